@@ -1,0 +1,26 @@
+# The core library: one static library per module, each with an fmp::<module> alias.
+# Dependencies point one way only (see the top-level CMakeLists.txt).
+
+function(fmp_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(fmp_${name} STATIC ${M_SOURCES})
+  target_include_directories(fmp_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
+  target_link_libraries(fmp_${name} PUBLIC ${M_DEPS})
+  add_library(fmp::${name} ALIAS fmp_${name})
+endfunction()
+
+fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc)
+
+# geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
+# expensive translation unit; keep their number small.
+fmp_module(geometry
+  SOURCES geometry/types.cc geometry/exact.cc
+  DEPS fmp::common CGAL::CGAL)
+
+fmp_module(io
+  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc
+  DEPS fmp::geometry fmp::proto)
+
+# Everything, for the unit-test binary.
+add_library(fmp_all_modules INTERFACE)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io)

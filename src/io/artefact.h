@@ -1,0 +1,70 @@
+// Artefact files: reading (binary, text format or JSON, detected), header checks, content
+// digests for lineage, and atomic writing (temporary file + rename, so a failed run leaves no
+// partial artefact).
+//
+// Every artefact message has `Header header = 1` (proto/header.proto). A task written by hand
+// has no header; one converted by fmp-pb has one of kind TASK.
+#pragma once
+
+#include <google/protobuf/message.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "header.pb.h"
+
+namespace fmp::io {
+
+enum class Format { kBinary, kText, kJson };
+
+// Schema version this build reads and writes, per kind.
+uint32_t SchemaVersion(fmp::v1::ArtefactKind kind);
+// "task", "cspace", ...
+std::string KindName(fmp::v1::ArtefactKind kind);
+
+// Reads a whole file ('-' is stdin). Missing or unreadable: kIoError. Empty: kDataError.
+std::string ReadFileBytes(const std::string& path);
+
+// Which format bytes are in: binary when they parse with an fmp header, JSON when they start
+// with '{', text format otherwise.
+Format DetectFormat(const std::string& bytes);
+
+// Parses bytes (from path, for messages) into msg in the given format; kDataError with the line
+// and column on failure.
+void ParseAs(const std::string& path, const std::string& bytes, Format format,
+             google::protobuf::Message* msg);
+
+// Reads the header of any artefact file, without knowing its kind. A file without header
+// (a hand-written task) gives a header with kind UNSPECIFIED.
+fmp::v1::Header ReadHeader(const std::string& path, const std::string& bytes);
+
+// Reads an artefact of `kind` into msg: checks the magic, the kind and the schema version
+// (kWrongKind otherwise). For kind TASK a missing header is accepted.
+void ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind,
+                  google::protobuf::Message* msg);
+
+// Lineage digest: hex SHA-256 of the deterministic binary serialization of msg without its
+// header (field 1), so that converting a file between formats keeps its digest.
+std::string ContentDigest(const google::protobuf::Message& msg);
+
+// A header for an artefact produced now by `tool`.
+fmp::v1::Header MakeHeader(fmp::v1::ArtefactKind kind, const std::string& tool,
+                           const std::vector<std::pair<std::string, std::string>>& options);
+void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind,
+              const std::string& path, const google::protobuf::Message& input);
+
+// Checks that `artefact_header` (read from artefact_path) was made from `input` in `role`;
+// kLineageMismatch naming both digests otherwise.
+void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path,
+                  const std::string& role, const google::protobuf::Message& input,
+                  const std::string& input_path);
+
+// Serializes msg in the format.
+std::string Serialize(const google::protobuf::Message& msg, Format format);
+
+// Writes bytes to path atomically ('-': stdout). Refuses to write binary to a terminal.
+void WriteFileAtomically(const std::string& path, const std::string& bytes,
+                         bool binary = false);
+
+}  // namespace fmp::io

@@ -1,0 +1,56 @@
+#include "io/kinds.h"
+
+#include <google/protobuf/text_format.h>
+
+#include <cstdio>
+
+#include "common/error.h"
+#include "io/artefact.h"
+#include "task.pb.h"
+
+namespace fmp::io {
+
+std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKind kind) {
+  switch (kind) {
+    case fmp::v1::ARTEFACT_KIND_TASK: return std::make_unique<fmp::v1::Task>();
+    default: return nullptr;
+  }
+}
+
+fmp::v1::ArtefactKind KindFromName(const std::string& name) {
+  for (int k = 1; fmp::v1::ArtefactKind_IsValid(k); ++k)
+    if (KindName(static_cast<fmp::v1::ArtefactKind>(k)) == name)
+      return static_cast<fmp::v1::ArtefactKind>(k);
+  return fmp::v1::ARTEFACT_KIND_UNSPECIFIED;
+}
+
+namespace {
+class PrecisionPrinter : public google::protobuf::TextFormat::FastFieldValuePrinter {
+ public:
+  explicit PrecisionPrinter(int digits) : digits_(digits) {}
+  void PrintDouble(double val, google::protobuf::TextFormat::BaseTextGenerator* gen) const override {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits_, val);
+    // Print -0 as 0 so that goldens do not depend on the sign of a zero.
+    if (std::string(buf) == "-0") buf[0] = '0', buf[1] = '\0';
+    gen->PrintString(buf);
+  }
+  void PrintFloat(float val, google::protobuf::TextFormat::BaseTextGenerator* gen) const override {
+    PrintDouble(val, gen);
+  }
+
+ private:
+  int digits_;
+};
+}  // namespace
+
+std::string ToText(const google::protobuf::Message& msg, int significant_digits) {
+  google::protobuf::TextFormat::Printer printer;
+  if (significant_digits > 0)
+    printer.SetDefaultFieldValuePrinter(new PrecisionPrinter(significant_digits));
+  std::string out;
+  printer.PrintToString(msg, &out);
+  return out;
+}
+
+}  // namespace fmp::io

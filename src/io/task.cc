@@ -1,0 +1,284 @@
+#include "io/task.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "geometry/exact.h"
+#include "io/artefact.h"
+
+namespace fmp::io {
+
+using geometry::Pose;
+using geometry::Ring;
+using geometry::Vec2;
+
+namespace {
+
+[[noreturn]] void Reject(const std::string& path, const std::string& message) {
+  throw Error(ExitCode::kDataError, path, message);
+}
+
+// Finds the first NaN or infinite number anywhere in the message, with its field path.
+void CheckFinite(const google::protobuf::Message& msg, const std::string& prefix,
+                 const std::string& path) {
+  const auto* refl = msg.GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  refl->ListFields(msg, &fields);
+  for (const auto* f : fields) {
+    std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
+    using FD = google::protobuf::FieldDescriptor;
+    if (f->cpp_type() == FD::CPPTYPE_DOUBLE || f->cpp_type() == FD::CPPTYPE_FLOAT) {
+      auto get = [&](int i) {
+        if (f->cpp_type() == FD::CPPTYPE_FLOAT)
+          return double(f->is_repeated() ? refl->GetRepeatedFloat(msg, f, i) : refl->GetFloat(msg, f));
+        return f->is_repeated() ? refl->GetRepeatedDouble(msg, f, i) : refl->GetDouble(msg, f);
+      };
+      int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
+      for (int i = 0; i < n; ++i) {
+        double v = get(i);
+        if (!std::isfinite(v))
+          Reject(path, "field '" + name + (f->is_repeated() ? "[" + std::to_string(i) + "]" : "") +
+                           "' is " + Num(v) + "; numbers must be finite");
+      }
+    } else if (f->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      if (f->is_repeated()) {
+        for (int i = 0; i < refl->FieldSize(msg, f); ++i)
+          CheckFinite(refl->GetRepeatedMessage(msg, f, i), name + "[" + std::to_string(i) + "]", path);
+      } else {
+        CheckFinite(refl->GetMessage(msg, f), name, path);
+      }
+    }
+  }
+}
+
+std::string PointText(Vec2 p) { return "(" + Num(p.x) + ", " + Num(p.y) + ")"; }
+
+PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& field,
+                             const std::string& kind, const std::string& default_name,
+                             const std::string& path) {
+  PolygonModel m;
+  m.short_name = poly.name().empty() ? default_name : poly.name();
+  m.name = kind + " '" + m.short_name + "' (" + field + ")";
+  for (const auto& v : poly.vertices()) m.ring.push_back({v.x(), v.y()});
+  const int n = static_cast<int>(m.ring.size());
+  if (n < 3)
+    Reject(path, m.name + " has " + std::to_string(n) + " vertices; a polygon needs at least 3");
+  for (int i = 0; i < n; ++i) {
+    int j = (i + 1) % n;
+    if (m.ring[i] == m.ring[j])
+      Reject(path, m.name + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
+                       " are the same point " + PointText(m.ring[i]) + "; remove the repeat");
+  }
+  int sign = geometry::AreaSign(m.ring);
+  if (sign == 0)
+    Reject(path, m.name + " has zero area (all its vertices are collinear)");
+  if (auto bad = geometry::FindSelfIntersection(m.ring)) {
+    auto [i, j] = *bad;
+    Reject(path, m.name + " is not simple: edge " + std::to_string(i) + " " +
+                     PointText(m.ring[i]) + "-" + PointText(m.ring[(i + 1) % n]) + " and edge " +
+                     std::to_string(j) + " " + PointText(m.ring[j]) + "-" +
+                     PointText(m.ring[(j + 1) % n]) + " intersect");
+  }
+  if (sign < 0) {
+    std::reverse(m.ring.begin(), m.ring.end());
+    m.reoriented = true;
+    Warn(ToolName(), path,
+         m.name + " is clockwise (area " + Num(geometry::SignedAreaApprox(m.ring) * -1) +
+             " mm^2); using it reoriented counter-clockwise");
+  }
+  return m;
+}
+
+void CheckNonNegative(double v, const std::string& field, const std::string& path) {
+  if (v < 0) Reject(path, "field '" + field + "' is " + Num(v) + "; it must be >= 0");
+}
+
+void CheckInterval(const fmp::v1::Workspace& ws, bool has, const fmp::v1::Interval& iv,
+                   const std::string& field, const std::string& path) {
+  if (!has) Reject(path, "missing field '" + field + "' (the reference point's range, mm)");
+  if (!(iv.min() < iv.max()))
+    Reject(path, "field '" + field + "' is [" + Num(iv.min()) + ", " + Num(iv.max()) +
+                     "]; it must have min < max");
+}
+
+std::string ConfigText(const Pose& p) {
+  return "(x " + Num(p.x) + " mm, y " + Num(p.y) + " mm, phi " + Num(p.phi_rad * 180 / M_PI) +
+         " deg)";
+}
+
+}  // namespace
+
+double PhiRad(const fmp::v1::Configuration& c) {
+  if (c.orientation_case() == fmp::v1::Configuration::kPhiDeg) return c.phi_deg() * M_PI / 180;
+  return c.phi_rad();
+}
+
+PlacementCheck CheckPlacement(const TaskModel& task, const Pose& world_from_object) {
+  PlacementCheck out;
+  Ring placed = geometry::Place(world_from_object, task.manipulated.ring);
+  out.clearance_mm = INFINITY;
+  for (size_t k = 0; k < task.statics.size(); ++k) {
+    geometry::Overlap o = geometry::Classify(placed, task.statics[k].ring);
+    if (o == geometry::Overlap::kPenetrating) {
+      out.state = PlacementCheck::State::kPenetrating;
+      out.object = static_cast<int>(k);
+      out.clearance_mm = 0;
+      return out;
+    }
+    if (o == geometry::Overlap::kTouching && out.state == PlacementCheck::State::kFree) {
+      out.state = PlacementCheck::State::kTouching;
+      out.object = static_cast<int>(k);
+    }
+    if (out.state == PlacementCheck::State::kFree)
+      out.clearance_mm = std::fmin(out.clearance_mm, geometry::BoundaryDistance(placed, task.statics[k].ring));
+  }
+  if (out.state != PlacementCheck::State::kFree) out.clearance_mm = 0;
+  return out;
+}
+
+TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path) {
+  TaskModel t;
+  t.path = path;
+  t.proto = proto;
+  CheckFinite(proto, "", path);
+
+  if (proto.static_objects_size() == 0)
+    Reject(path, "missing field 'static_objects' (a task needs at least one static object)");
+  if (!proto.has_manipulated_object()) Reject(path, "missing field 'manipulated_object'");
+  if (!proto.has_workspace()) Reject(path, "missing field 'workspace'");
+  if (!proto.has_initial()) Reject(path, "missing field 'initial' (the initial configuration)");
+  if (!proto.has_goal()) Reject(path, "missing field 'goal' (the goal configuration)");
+
+  for (int i = 0; i < proto.static_objects_size(); ++i)
+    t.statics.push_back(ValidatePolygon(proto.static_objects(i),
+                                        "static_objects[" + std::to_string(i) + "]",
+                                        "static object", "static[" + std::to_string(i) + "]", path));
+  t.manipulated = ValidatePolygon(proto.manipulated_object(), "manipulated_object",
+                                  "manipulated object", "manipulated", path);
+
+  const auto& ws = proto.workspace();
+  CheckInterval(ws, ws.has_x(), ws.x(), "workspace.x", path);
+  CheckInterval(ws, ws.has_y(), ws.y(), "workspace.y", path);
+  t.x_min = ws.x().min(); t.x_max = ws.x().max();
+  t.y_min = ws.y().min(); t.y_max = ws.y().max();
+  if (!ws.has_phi()) Reject(path, "missing field 'workspace.phi' (a range, or full_circle: true)");
+  const auto& phi = ws.phi();
+  bool has_rad = phi.has_min_rad() || phi.has_max_rad();
+  bool has_deg = phi.has_min_deg() || phi.has_max_deg();
+  if (phi.full_circle()) {
+    if (has_rad || has_deg)
+      Reject(path, "field 'workspace.phi' sets full_circle and bounds; give one or the other");
+    t.full_circle = true;
+    t.phi_min = -M_PI;
+    t.phi_max = M_PI;
+  } else {
+    if (has_rad && has_deg)
+      Reject(path, "field 'workspace.phi' mixes *_rad and *_deg bounds; use one unit");
+    if (!has_rad && !has_deg)
+      Reject(path, "missing field 'workspace.phi' bounds (min_deg and max_deg, min_rad and max_rad, or full_circle)");
+    bool both = has_rad ? (phi.has_min_rad() && phi.has_max_rad()) : (phi.has_min_deg() && phi.has_max_deg());
+    if (!both) Reject(path, "field 'workspace.phi' needs both a min and a max bound");
+    t.phi_min = has_rad ? phi.min_rad() : phi.min_deg() * M_PI / 180;
+    t.phi_max = has_rad ? phi.max_rad() : phi.max_deg() * M_PI / 180;
+    std::string unit = has_rad ? " rad" : " deg";
+    double lo = has_rad ? phi.min_rad() : phi.min_deg(), hi = has_rad ? phi.max_rad() : phi.max_deg();
+    if (!(t.phi_min < t.phi_max))
+      Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit +
+                       "; it must have min < max");
+    if (t.phi_max - t.phi_min >= 2 * M_PI)
+      Reject(path, "field 'workspace.phi' spans " + Num(hi - lo) + unit +
+                       ", a full turn or more; use full_circle: true");
+  }
+
+  if (proto.has_rho_mm_per_rad()) {
+    if (!(proto.rho_mm_per_rad() > 0))
+      Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + "; it must be > 0");
+    t.rho_mm_per_rad = proto.rho_mm_per_rad();
+  } else {
+    for (Vec2 v : t.manipulated.ring) t.rho_mm_per_rad = std::fmax(t.rho_mm_per_rad, geometry::Norm(v));
+  }
+
+  const auto& u = proto.uncertainty();
+  CheckNonNegative(u.eps_pr_mm(), "uncertainty.eps_pr_mm", path);
+  CheckNonNegative(u.eps_phir_rad(), "uncertainty.eps_phir_rad", path);
+  CheckNonNegative(u.eps_phir_deg(), "uncertainty.eps_phir_deg", path);
+  CheckNonNegative(u.eps_s_mm(), "uncertainty.eps_s_mm", path);
+  CheckNonNegative(u.eps_m_mm(), "uncertainty.eps_m_mm", path);
+  CheckNonNegative(u.eps_f_n(), "uncertainty.eps_f_n", path);
+  CheckNonNegative(u.eps_tau_nmm(), "uncertainty.eps_tau_nmm", path);
+  t.eps_pr_mm = u.eps_pr_mm();
+  t.eps_phir_rad = u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg
+                       ? u.eps_phir_deg() * M_PI / 180 : u.eps_phir_rad();
+  t.eps_s_mm = u.eps_s_mm();
+  t.eps_m_mm = u.eps_m_mm();
+  t.eps_f_n = u.eps_f_n();
+  t.eps_tau_nmm = u.eps_tau_nmm();
+  const auto& f = u.friction();
+  if (f.has_mu() && (f.has_mu_min() || f.has_mu_max()))
+    Reject(path, "field 'uncertainty.friction' sets mu and a range; give one or the other");
+  if (f.has_mu_min() != f.has_mu_max())
+    Reject(path, "field 'uncertainty.friction' needs both mu_min and mu_max");
+  t.friction.mu_min = f.has_mu() ? f.mu() : f.mu_min();
+  t.friction.mu_max = f.has_mu() ? f.mu() : f.mu_max();
+  CheckNonNegative(t.friction.mu_min, f.has_mu() ? "uncertainty.friction.mu" : "uncertainty.friction.mu_min", path);
+  CheckNonNegative(t.friction.mu_max, "uncertainty.friction.mu_max", path);
+  if (t.friction.mu_min > t.friction.mu_max)
+    Reject(path, "field 'uncertainty.friction' has mu_min " + Num(t.friction.mu_min) +
+                     " > mu_max " + Num(t.friction.mu_max));
+
+  const auto& c = proto.control();
+  if (c.damping_size() != 0 && c.damping_size() != 3)
+    Reject(path, "field 'control.damping' has " + std::to_string(c.damping_size()) +
+                     " values; it needs 3 (b_x, b_y, b_phi)");
+  for (int i = 0; i < c.damping_size(); ++i)
+    if (!(c.damping(i) > 0))
+      Reject(path, "field 'control.damping[" + std::to_string(i) + "]' is " + Num(c.damping(i)) +
+                       "; damping must be > 0");
+  CheckNonNegative(c.desired_force_n(), "control.desired_force_n", path);
+  CheckNonNegative(c.nominal_speed_mm_s(), "control.nominal_speed_mm_s", path);
+  CheckNonNegative(c.control_period_s(), "control.control_period_s", path);
+  CheckNonNegative(c.environment_stiffness_n_mm(), "control.environment_stiffness_n_mm", path);
+
+  t.initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
+  t.goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};
+  t.goal_in_contact = proto.goal_in_contact();
+  for (int which = 0; which < 2; ++which) {
+    Pose& p = which == 0 ? t.initial : t.goal;
+    std::string label = which == 0 ? "initial configuration" : "goal configuration";
+    if (t.full_circle) p.phi_rad = std::remainder(p.phi_rad, 2 * M_PI);
+    if (p.x < t.x_min || p.x > t.x_max)
+      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: x " + Num(p.x) +
+                       " is not in [" + Num(t.x_min) + ", " + Num(t.x_max) + "]");
+    if (p.y < t.y_min || p.y > t.y_max)
+      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: y " + Num(p.y) +
+                       " is not in [" + Num(t.y_min) + ", " + Num(t.y_max) + "]");
+    if (!t.full_circle && (p.phi_rad < t.phi_min || p.phi_rad > t.phi_max))
+      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: phi " +
+                       Num(p.phi_rad * 180 / M_PI) + " deg is not in [" + Num(t.phi_min * 180 / M_PI) +
+                       ", " + Num(t.phi_max * 180 / M_PI) + "] deg");
+    PlacementCheck check = CheckPlacement(t, p);
+    bool contact_allowed = which == 1 && t.goal_in_contact;
+    if (check.state == PlacementCheck::State::kPenetrating)
+      Reject(path, label + " " + ConfigText(p) + " is in collision: the manipulated object penetrates " +
+                       t.statics[check.object].name);
+    if (check.state == PlacementCheck::State::kTouching && !contact_allowed)
+      Reject(path, label + " " + ConfigText(p) + " touches " + t.statics[check.object].name +
+                       "; it must be free" +
+                       (which == 1 ? " (set goal_in_contact: true for a contact goal)" : ""));
+    if (contact_allowed && check.state == PlacementCheck::State::kFree)
+      Reject(path, label + " " + ConfigText(p) + " touches nothing (clearance " +
+                       Num(check.clearance_mm) + " mm) but goal_in_contact is set");
+  }
+  return t;
+}
+
+TaskModel LoadTask(const std::string& path) {
+  fmp::v1::Task proto;
+  ReadArtefact(path, fmp::v1::ARTEFACT_KIND_TASK, &proto);
+  return ValidateTask(proto, path);
+}
+
+}  // namespace fmp::io

@@ -1,0 +1,62 @@
+// Loading and validating a task (proto/task.proto) into the normalized model the stages use:
+// angles in radians, polygons counter-clockwise, defaults applied. Every rejection names the
+// object, vertex or field and the offending value (fmp::Error, kDataError); task-check and every
+// stage that reads a task go through LoadTask, so they reject the same inputs the same way.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "geometry/types.h"
+#include "task.pb.h"
+
+namespace fmp::io {
+
+struct PolygonModel {
+  std::string name;       // "static object 'hole' (static_objects[0])" style label for messages
+  std::string short_name; // the name field, or "static[i]" / "manipulated"
+  geometry::Ring ring;    // counter-clockwise, as given otherwise (collinear vertices kept)
+  bool reoriented = false;  // it was clockwise in the file
+};
+
+struct Friction {
+  double mu_min = 0;
+  double mu_max = 0;
+};
+
+struct TaskModel {
+  std::string path;
+  fmp::v1::Task proto;  // as read (the lineage digest is taken of it)
+
+  std::vector<PolygonModel> statics;  // world frame
+  PolygonModel manipulated;           // object frame; origin = reference point
+
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // mm, reference point bounds
+  bool full_circle = false;
+  double phi_min = 0, phi_max = 0;  // rad; [-pi, pi) when full_circle
+
+  geometry::Pose initial, goal;
+  bool goal_in_contact = false;
+  double rho_mm_per_rad = 0;
+
+  double eps_pr_mm = 0, eps_phir_rad = 0, eps_s_mm = 0, eps_m_mm = 0;
+  Friction friction;
+  double eps_f_n = 0, eps_tau_nmm = 0;
+};
+
+// How a configuration relates to the static objects, decided exactly on the placed polygons.
+struct PlacementCheck {
+  enum class State { kFree, kTouching, kPenetrating } state = State::kFree;
+  int object = -1;          // the first static object touched or penetrated
+  double clearance_mm = 0;  // distance to the nearest static object (0 when touching)
+};
+PlacementCheck CheckPlacement(const TaskModel& task, const geometry::Pose& world_from_object);
+
+// Reads (text format, binary or JSON) and validates. Warnings (a reoriented polygon) go to stderr.
+TaskModel LoadTask(const std::string& path);
+TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path);
+
+// The angle of a Configuration in radians.
+double PhiRad(const fmp::v1::Configuration& c);
+
+}  // namespace fmp::io

@@ -1,0 +1,15 @@
+# Thin mains over the library: each tools/<name>.cc parses its options with common/cli.h and
+# calls one library function. One entry per tool: "<tool>=<library>[,<library>...]".
+set(FMP_TOOLS
+  "task-check=fmp::io"
+  "fmp-pb=fmp::io"
+)
+foreach(entry ${FMP_TOOLS})
+  string(REPLACE "=" ";" parts "${entry}")
+  list(GET parts 0 tool)
+  list(GET parts 1 libs)
+  string(REPLACE "," ";" libs "${libs}")
+  add_executable(${tool} ${tool}.cc)
+  target_link_libraries(${tool} PRIVATE ${libs})
+  set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endforeach()

@@ -1,0 +1,101 @@
+// fmp-pb: look inside any fmp artefact, and convert it between binary, text format and JSON.
+//
+//   fmp-pb dump FILE [--precision N]      text format on stdout (doubles at N significant digits)
+//   fmp-pb header FILE                    the artefact header only
+//   fmp-pb convert FILE --to FORMAT -o OUT   FORMAT: binary, text or json
+#include <iostream>
+
+#include "common/cli.h"
+#include "io/artefact.h"
+#include "io/kinds.h"
+#include "io/task.h"
+
+namespace {
+
+using fmp::Error;
+using fmp::ExitCode;
+
+std::unique_ptr<google::protobuf::Message> Load(const std::string& path, const std::string& kind_opt,
+                                                fmp::v1::Header* header) {
+  std::string bytes = fmp::io::ReadFileBytes(path);
+  *header = fmp::io::ReadHeader(path, bytes);
+  fmp::v1::ArtefactKind kind = header->kind();
+  if (!kind_opt.empty()) {
+    fmp::v1::ArtefactKind forced = fmp::io::KindFromName(kind_opt);
+    if (forced == fmp::v1::ARTEFACT_KIND_UNSPECIFIED)
+      fmp::UsageError("unknown kind '" + kind_opt + "' for --kind (task, cspace, graph, plan, ...)");
+    if (kind != fmp::v1::ARTEFACT_KIND_UNSPECIFIED && kind != forced)
+      throw Error(ExitCode::kWrongKind, path,
+                  "is a " + fmp::io::KindName(kind) + " artefact, not a " + kind_opt + " one");
+    kind = forced;
+  }
+  if (kind == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) kind = fmp::v1::ARTEFACT_KIND_TASK;  // no header
+  auto msg = fmp::io::NewMessageForKind(kind);
+  if (!msg)
+    throw Error(ExitCode::kWrongKind, path,
+                "artefact kind " + fmp::io::KindName(kind) + " is not known to this build");
+  fmp::io::ReadArtefact(path, kind, msg.get());
+  return msg;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "fmp-pb";
+  spec.summary = "Look inside an fmp artefact or convert it between binary, text format and JSON.";
+  spec.usage = "dump|header|convert FILE [options]";
+  spec.description =
+      "  dump FILE      print the artefact in text format (doubles at --precision digits)\n"
+      "  header FILE    print only its header\n"
+      "  convert FILE   write it in --to FORMAT (binary, text, json) to -o OUT\n"
+      "FILE may be binary, text format or JSON; the kind is read from its header (a file\n"
+      "without header is a task).";
+  spec.min_positional = 2;
+  spec.max_positional = 2;
+  spec.has_output = true;
+  spec.options = {
+      {"precision", 0, "N", "significant digits of doubles in dump (0: exact)", "0"},
+      {"to", 0, "FORMAT", "output format of convert: binary, text or json", ""},
+      {"kind", 0, "KIND", "read FILE as this kind (task, cspace, ...) and check it", ""},
+  };
+  spec.inputs_of = [](const std::vector<std::string>& pos) {
+    return std::vector<std::string>(pos.begin() + 1, pos.end());
+  };
+  return fmp::RunTool(spec, argc, argv, [](const fmp::Args& args) {
+    const std::string& cmd = args.positional()[0];
+    const std::string& path = args.positional()[1];
+    if (cmd != "dump" && cmd != "header" && cmd != "convert")
+      fmp::UsageError("unknown command '" + cmd + "' (dump, header or convert)");
+    long precision = args.GetInt("precision");
+    if (precision < 0 || precision > 17)
+      fmp::UsageError("option --precision expects 0..17, got " + std::to_string(precision));
+    fmp::v1::Header header;
+    auto msg = Load(path, args.Get("kind"), &header);
+    if (cmd == "header") {
+      fmp::io::WriteFileAtomically(args.output(), fmp::io::ToText(header, 0));
+      return 0;
+    }
+    if (cmd == "dump") {
+      fmp::io::WriteFileAtomically(args.output(), fmp::io::ToText(*msg, int(precision)));
+      return 0;
+    }
+    std::string to = args.Get("to");
+    fmp::io::Format format;
+    if (to == "binary") format = fmp::io::Format::kBinary;
+    else if (to == "text") format = fmp::io::Format::kText;
+    else if (to == "json") format = fmp::io::Format::kJson;
+    else fmp::UsageError("option --to expects binary, text or json, got '" + to + "'");
+    if (header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) {
+      // A hand-written task: validate it, then give it a header so that it can be identified.
+      fmp::v1::Task task;
+      task.CopyFrom(*msg);
+      fmp::io::ValidateTask(task, path);
+      *task.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TASK, "fmp-pb", {});
+      msg->CopyFrom(task);
+    }
+    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(*msg, format),
+                                 format == fmp::io::Format::kBinary);
+    return 0;
+  });
+}
