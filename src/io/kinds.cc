@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "io/artefact.h"
+#include "cspace.pb.h"
 #include "task.pb.h"
 
 namespace fmp::io {
@@ -13,6 +14,7 @@ namespace fmp::io {
 std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKind kind) {
   switch (kind) {
     case fmp::v1::ARTEFACT_KIND_TASK: return std::make_unique<fmp::v1::Task>();
+    case fmp::v1::ARTEFACT_KIND_CSPACE: return std::make_unique<fmp::v1::CSpace>();
     default: return nullptr;
   }
 }

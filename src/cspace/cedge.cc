@@ -1,0 +1,145 @@
+#include "cspace/cedge.h"
+
+#include <cmath>
+#include <vector>
+
+#include "cspace/tolerances.h"
+
+namespace fmp::cspace {
+namespace {
+
+// The static vertices (world) and manipulated vertices (object frame) a contact involves.
+void Features(const ContactDef& c, std::vector<Vec2>* statics, std::vector<Vec2>* manips) {
+  switch (c.proto.type()) {
+    case fmp::v1::Contact::TYPE_A:
+      statics->push_back(c.b0);
+      manips->push_back(c.a0);
+      manips->push_back(c.a1);
+      break;
+    case fmp::v1::Contact::TYPE_B:
+      statics->push_back(c.b0);
+      statics->push_back(c.b1);
+      manips->push_back(c.a0);
+      break;
+    default:
+      break;
+  }
+}
+
+bool Contains(const std::vector<Vec2>& v, Vec2 p) {
+  for (Vec2 q : v)
+    if (q == p) return true;
+  return false;
+}
+
+}  // namespace
+
+bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
+  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
+  double h1 = a.h.At(phi), h2 = b.h.At(phi);
+  double det = a11 * a22 - a12 * a21;
+  double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
+  if (std::fabs(det) <= kSingularDet * scale) return false;
+  p->x = (h1 * a22 - a12 * h2) / det;
+  p->y = (a11 * h2 - h1 * a21) / det;
+  return true;
+}
+
+CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi, Vec2 vertex) {
+  CEdgeDef e;
+  e.contact_a = contact_a;
+  e.contact_b = contact_b;
+  const ContactDef& ca = model.contacts()[contact_a];
+  const ContactDef& cb = model.contacts()[contact_b];
+  bool bound_a = ca.proto.type() == fmp::v1::Contact::TYPE_BOUND;
+  bool bound_b = cb.proto.type() == fmp::v1::Contact::TYPE_BOUND;
+  if (bound_a && bound_b) {
+    e.kind = fmp::v1::CEdge::KIND_BOUND_CORNER;
+    return e;
+  }
+  if (bound_a || bound_b) {
+    e.kind = fmp::v1::CEdge::KIND_FACE_BOUND;
+    return e;
+  }
+  std::vector<Vec2> sa, ma, sb, mb;
+  Features(ca, &sa, &ma);
+  Features(cb, &sb, &mb);
+  // A vertex-vertex contact: a static vertex and a manipulated vertex of both contacts that meet
+  // at the slice vertex. Vertices are compared by coordinates, so touching static objects that
+  // share a vertex are handled too.
+  double scale = 1 + geometry::Norm(vertex);
+  for (Vec2 s : sa) {
+    if (!Contains(sb, s)) continue;
+    for (Vec2 m : ma) {
+      if (!Contains(mb, m)) continue;
+      Vec2 p = s - geometry::Rotate(phi, m);
+      if (geometry::Norm(p - vertex) <= kVertexMatch * scale) {
+        e.kind = fmp::v1::CEdge::KIND_VERTEX_VERTEX;
+        e.static_point = s;
+        e.manipulated_point = m;
+        return e;
+      }
+    }
+  }
+  e.kind = fmp::v1::CEdge::KIND_FACE_FACE;
+  return e;
+}
+
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) {
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
+    return e.static_point - geometry::Rotate(phi, e.manipulated_point);
+  Vec2 p;
+  if (!SolveFaces(model.contacts()[e.contact_a].face, model.contacts()[e.contact_b].face, phi, &p))
+    return {NAN, NAN};
+  return p;
+}
+
+Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi) {
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {
+    Vec2 m = e.manipulated_point;
+    double c = std::cos(phi), s = std::sin(phi);
+    // d/dphi of -R(phi) m = -(-s m.x - c m.y, c m.x - s m.y)
+    return {s * m.x + c * m.y, -c * m.x + s * m.y};
+  }
+  // N p = h  =>  N p' = h' - N' p.
+  const Face& a = model.contacts()[e.contact_a].face;
+  const Face& b = model.contacts()[e.contact_b].face;
+  Vec2 p = Evaluate(model, e, phi);
+  Face d;
+  d.nx = {0, 0, a.nx.At(phi)};
+  d.ny = {0, 0, a.ny.At(phi)};
+  d.h = {0, 0, a.h.Derivative(phi) - a.nx.Derivative(phi) * p.x - a.ny.Derivative(phi) * p.y};
+  Face d2;
+  d2.nx = {0, 0, b.nx.At(phi)};
+  d2.ny = {0, 0, b.ny.At(phi)};
+  d2.h = {0, 0, b.h.Derivative(phi) - b.nx.Derivative(phi) * p.x - b.ny.Derivative(phi) * p.y};
+  Vec2 v;
+  if (!SolveFaces(d, d2, 0, &v)) return {NAN, NAN};
+  return v;
+}
+
+CEdgeDef FromProto(const fmp::v1::CEdge& p) {
+  CEdgeDef e;
+  e.kind = p.kind();
+  e.contact_a = p.contact_a();
+  e.contact_b = p.contact_b();
+  e.static_point = {p.static_point().x(), p.static_point().y()};
+  e.manipulated_point = {p.manipulated_point().x(), p.manipulated_point().y()};
+  return e;
+}
+
+fmp::v1::CEdge ToProto(const CEdgeDef& e) {
+  fmp::v1::CEdge p;
+  p.set_kind(e.kind);
+  p.set_contact_a(e.contact_a);
+  p.set_contact_b(e.contact_b);
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {
+    p.mutable_static_point()->set_x(e.static_point.x);
+    p.mutable_static_point()->set_y(e.static_point.y);
+    p.mutable_manipulated_point()->set_x(e.manipulated_point.x);
+    p.mutable_manipulated_point()->set_y(e.manipulated_point.y);
+  }
+  return p;
+}
+
+}  // namespace fmp::cspace

@@ -1,0 +1,33 @@
+// C-edges: curves of double contacts, evaluated at any phi of their slab from their labels
+// alone (DESIGN.md section 2, "C-edges"), with their derivative in phi for arc tangents.
+// The contact faces come from the Model, which a reader of a CSpace artefact rebuilds from the
+// task embedded in it (contact ids are assigned deterministically).
+#pragma once
+
+#include "cspace.pb.h"
+#include "cspace/model.h"
+
+namespace fmp::cspace {
+
+struct CEdgeDef {
+  fmp::v1::CEdge::Kind kind = fmp::v1::CEdge::KIND_UNSPECIFIED;
+  int contact_a = -1, contact_b = -1;
+  Vec2 static_point, manipulated_point;  // KIND_VERTEX_VERTEX
+};
+
+// Classifies the double contact (a, b) whose slice vertex is `vertex` at phi: vertex-vertex
+// when a static vertex and a manipulated vertex taking part in both contacts meet there, else
+// face-face (face-bound, bound corner).
+CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi, Vec2 vertex);
+
+// The reference point of the C-edge at phi, and its derivative d/dphi.
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi);
+Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi);
+
+// Point where faces a and b meet at phi (2x2 solve); false if singular.
+bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);
+
+CEdgeDef FromProto(const fmp::v1::CEdge& p);
+fmp::v1::CEdge ToProto(const CEdgeDef& e);
+
+}  // namespace fmp::cspace

@@ -1,0 +1,331 @@
+#include "cspace/decompose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+
+#include "cspace/cedge.h"
+#include "cspace/events.h"
+#include "cspace/model.h"
+#include "cspace/sections.h"
+#include "cspace/tolerances.h"
+
+namespace fmp::cspace {
+namespace {
+
+using geometry::FreeSlice;
+
+struct SliceAt {
+  FreeSlice slice;
+  std::vector<std::string> structure;
+};
+
+SliceAt Slice(const Model& model, double phi) {
+  SliceAt s;
+  const int b[4] = {model.bound_contact(0), model.bound_contact(1), model.bound_contact(2), model.bound_contact(3)};
+  s.slice = geometry::ComputeFreeSlice(model.ObstaclePieces(phi), model.box(), {b[0], b[1], b[2], b[3]});
+  s.structure = Model::Structure(s.slice);
+  if (s.slice.pinched) s.structure.push_back("pinched");
+  return s;
+}
+
+// Where the structure changes between x0 (structure s0) and x1 (another structure), to 1e-10.
+double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0) {
+  while (x1 - x0 > 1e-10) {
+    double m = 0.5 * (x0 + x1);
+    if (Slice(model, m).structure == s0) x0 = m;
+    else x1 = m;
+  }
+  return 0.5 * (x0 + x1);
+}
+
+struct Interval {
+  double a, b;
+  fmp::v1::CriticalKind kind_a, kind_b;
+  std::vector<int> contacts_a, contacts_b;
+};
+
+class Builder {
+ public:
+  Builder(const io::TaskModel& task, const BuildOptions& options)
+      : task_(task), model_(task), options_(options) {}
+
+  fmp::v1::CSpace Run() {
+    auto t0 = std::chrono::steady_clock::now();
+    out_.mutable_task()->CopyFrom(task_.proto);
+    out_.mutable_task()->clear_header();
+    out_.set_rho_mm_per_rad(task_.rho_mm_per_rad);
+    out_.set_full_circle(task_.full_circle);
+    out_.set_phi_min(task_.phi_min);
+    out_.set_phi_max(task_.phi_max);
+    for (const ContactDef& c : model_.contacts()) *out_.add_contacts() = c.proto;
+
+    CandidateStats cstats;
+    std::vector<Candidate> cands = CriticalCandidates(model_, &cstats);
+    out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
+    if (options_.verbose)
+      std::cerr << "cspace-build: " << cands.size() << " candidate orientations (" << cstats.parallel
+                << " parallel pairs, " << cstats.triples_tested << " triples tested, " << cstats.triple_roots
+                << " roots, " << cstats.triple_events << " triple events)\n";
+    std::vector<Interval> work;
+    for (size_t k = 0; k + 1 < cands.size(); ++k)
+      work.push_back({cands[k].phi, cands[k + 1].phi, cands[k].kind, cands[k + 1].kind, cands[k].contacts,
+                      cands[k + 1].contacts});
+    // Process left to right; a split pushes the right part back to be processed next.
+    std::reverse(work.begin(), work.end());
+    while (!work.empty()) {
+      Interval iv = work.back();
+      work.pop_back();
+      Interval right;
+      if (ProcessSlab(iv, &right)) continue;
+      work.push_back(right);
+      work.push_back(Interval{iv.a, right.a, iv.kind_a, right.kind_a, iv.contacts_a, right.contacts_a});
+    }
+    for (size_t s = 0; s < out_.slabs_size(); ++s) {
+      const auto& slab = out_.slabs(s);
+      auto* c = out_.add_critical();
+      c->set_phi(slab.phi_begin());
+      c->set_kind(begin_kind_[s]);
+      for (int id : begin_contacts_[s]) c->add_contacts(id);
+    }
+    if (out_.slabs_size() > 0) {
+      auto* c = out_.add_critical();
+      c->set_phi(out_.slabs(out_.slabs_size() - 1).phi_end());
+      c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
+    }
+    ConnectSlabs();
+    out_.mutable_stats()->set_build_seconds(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return out_;
+  }
+
+ private:
+  // Builds the slab [iv.a, iv.b], or finds that it must be split: then returns false and sets
+  // right = the part from the split point on.
+  bool ProcessSlab(const Interval& iv, Interval* right) {
+    const double width = iv.b - iv.a;
+    if (width <= kPhiTolerance) return true;  // nothing lives in it at our precision
+    const double mid = 0.5 * (iv.a + iv.b);
+    const double delta = std::min(1e-8, width / 4);
+    SliceAt sm = Slice(model_, mid);
+    // Certify the structure: the same near both ends as in the middle.
+    for (int side = 0; side < 2; ++side) {
+      double x = side == 0 ? iv.a + delta : iv.b - delta;
+      SliceAt se = Slice(model_, x);
+      if (se.structure == sm.structure) continue;
+      double split = BisectStructure(model_, mid, x, sm.structure);
+      if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
+        // The change lies within the tolerance of the end: the end is the event.
+        continue;
+      }
+      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+      if (options_.verbose)
+        std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
+                  << iv.b << "], found by bisection\n";
+      *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
+      return false;
+    }
+    if (sm.slice.pinched) {
+      *right = Interval{mid, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
+      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+      return false;
+    }
+    std::vector<std::array<int, 3>> triangles = geometry::TriangulateFreeSlice(sm.slice);
+
+    // Loop vertices in triangulation order, with their C-edges and the loop edges.
+    struct LoopEdge {
+      int from, to, contact;
+    };
+    std::vector<CEdgeDef> vertex_cedge;
+    std::vector<LoopEdge> loop_edges;
+    std::vector<std::string> structure_lines;
+    auto add_loop = [&](const geometry::Loop& loop) {
+      const int n = static_cast<int>(loop.vertices.size());
+      const int base = static_cast<int>(vertex_cedge.size());
+      for (int k = 0; k < n; ++k) {
+        int in = loop.labels[(k + n - 1) % n], outl = loop.labels[k];
+        vertex_cedge.push_back(MakeCEdge(model_, in, outl, mid, loop.vertices[k]));
+      }
+      for (int k = 0; k < n; ++k) loop_edges.push_back({base + k, base + (k + 1) % n, loop.labels[k]});
+    };
+    for (const auto& comp : sm.slice.components) {
+      add_loop(comp.outer);
+      for (const auto& h : comp.holes) add_loop(h);
+    }
+    // Every triangle keeps a positive area over the slab, else split at the first sign change.
+    for (const auto& tri : triangles) {
+      auto area = [&](double phi) {
+        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], phi), p1 = Evaluate(model_, vertex_cedge[tri[1]], phi),
+             p2 = Evaluate(model_, vertex_cedge[tri[2]], phi);
+        return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+      };
+      if (!(area(mid) > 0)) throw std::logic_error("cspace: a triangle of the mid-slab slice is not positive");
+      double prev = mid;
+      for (int dir = -1; dir <= 1; dir += 2) {
+        prev = mid;
+        for (int k = 1; k <= kAreaSamples / 2; ++k) {
+          double x = mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2);
+          if (area(x) > 0) {
+            prev = x;
+            continue;
+          }
+          double good = prev, bad = x;
+          while (std::fabs(bad - good) > 1e-11) {
+            double m2 = 0.5 * (good + bad);
+            if (area(m2) > 0) good = m2;
+            else bad = m2;
+          }
+          double split = 0.5 * (good + bad);
+          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) break;
+          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
+          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
+          return false;
+        }
+      }
+    }
+
+    // Emit the slab.
+    const int slab_id = out_.slabs_size();
+    auto* slab = out_.add_slabs();
+    slab->set_phi_begin(iv.a);
+    slab->set_phi_end(iv.b);
+    slab->set_free_components(static_cast<int>(sm.slice.components.size()));
+    for (const auto& line : sm.structure) slab->add_structure(line);
+    begin_kind_.push_back(iv.kind_a);
+    begin_contacts_.push_back(iv.contacts_a);
+
+    std::vector<int> cedge_id(vertex_cedge.size());
+    for (size_t v = 0; v < vertex_cedge.size(); ++v) cedge_id[v] = CEdgeId(vertex_cedge[v]);
+    std::map<std::pair<int, int>, int> directed_edge_contact;  // loop edge (from, to) -> contact
+    for (const LoopEdge& e : loop_edges) directed_edge_contact[{e.from, e.to}] = e.contact;
+
+    std::map<std::pair<int, int>, std::pair<int, int>> side_owner;  // directed side -> (prism, side)
+    std::map<std::pair<int, int>, int> item_of_edge;
+    const int first_prism = out_.prisms_size();
+    for (const auto& tri : triangles) {
+      const int pid = out_.prisms_size();
+      auto* prism = out_.add_prisms();
+      prism->set_slab(slab_id);
+      slab->add_prisms(pid);
+      for (int k = 0; k < 3; ++k) prism->add_cedges(cedge_id[tri[k]]);
+      for (int k = 0; k < 3; ++k) {
+        std::pair<int, int> side{tri[k], tri[(k + 1) % 3]};
+        side_owner[side] = {pid, k};
+        prism->add_side_items(-1);
+        auto it = directed_edge_contact.find(side);
+        bool bound = it != directed_edge_contact.end() &&
+                     model_.contacts()[it->second].proto.type() == fmp::v1::Contact::TYPE_BOUND;
+        prism->add_side_bounds(bound ? it->second : -1);
+        if (it != directed_edge_contact.end() && !bound) {
+          const int iid = out_.items_size();
+          auto* item = out_.add_items();
+          item->set_slab(slab_id);
+          item->set_contact(it->second);
+          item->add_cedges(cedge_id[side.first]);
+          item->add_cedges(cedge_id[side.second]);
+          item->set_prism(pid);
+          slab->add_items(iid);
+          prism->set_side_items(k, iid);
+          item_of_edge[side] = iid;
+        }
+      }
+    }
+    // Prisms sharing an interior side.
+    for (const auto& [side, owner] : side_owner) {
+      auto twin = side_owner.find({side.second, side.first});
+      if (twin == side_owner.end() || owner.first > twin->second.first) continue;
+      auto* adj = out_.add_prism_adjacency();
+      adj->set_a(owner.first);
+      adj->set_b(twin->second.first);
+      adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
+    }
+    // Items sharing a C-edge: consecutive loop edges.
+    for (const LoopEdge& e : loop_edges) {
+      auto a = item_of_edge.find({e.from, e.to});
+      if (a == item_of_edge.end()) continue;
+      for (const LoopEdge& f : loop_edges) {
+        if (f.from != e.to) continue;
+        auto b = item_of_edge.find({f.from, f.to});
+        if (b == item_of_edge.end()) continue;
+        auto* adj = out_.add_item_adjacency();
+        adj->set_a(std::min(a->second, b->second));
+        adj->set_b(std::max(a->second, b->second));
+        adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
+      }
+    }
+    (void)first_prism;
+    return true;
+  }
+
+  int CEdgeId(const CEdgeDef& e) {
+    auto key = std::make_tuple(static_cast<int>(e.kind), std::min(e.contact_a, e.contact_b),
+                               std::max(e.contact_a, e.contact_b), e.static_point.x, e.static_point.y,
+                               e.manipulated_point.x, e.manipulated_point.y);
+    auto it = cedge_ids_.find(key);
+    if (it != cedge_ids_.end()) return it->second;
+    int id = out_.cedges_size();
+    *out_.add_cedges() = ToProto(e);
+    cedge_ids_[key] = id;
+    return id;
+  }
+
+  // Adjacency across slab boundaries (and the wrap of a full circle): sections that overlap.
+  void ConnectSlabs() {
+    Sections sections(model_, out_);
+    const int n = out_.slabs_size();
+    for (int s = 0; s + 1 < n; ++s) {
+      if (out_.slabs(s).phi_end() != out_.slabs(s + 1).phi_begin()) continue;
+      ConnectPair(sections, s, s + 1, out_.slabs(s).phi_end(), out_.slabs(s + 1).phi_begin(),
+                  fmp::v1::Adjacency::KIND_ACROSS_SLAB);
+    }
+    if (out_.full_circle() && n > 1)
+      ConnectPair(sections, n - 1, 0, out_.slabs(n - 1).phi_end(), out_.slabs(0).phi_begin(),
+                  fmp::v1::Adjacency::KIND_WRAP);
+  }
+
+  void ConnectPair(const Sections& sections, int s, int t, double phi_s, double phi_t,
+                   fmp::v1::Adjacency::Kind kind) {
+    for (int p : out_.slabs(s).prisms()) {
+      Triangle2 tp = sections.PrismAt(p, phi_s);
+      for (int q : out_.slabs(t).prisms()) {
+        Triangle2 tq = sections.PrismAt(q, phi_t);
+        if (OverlapArea(tp, tq) <= kMinOverlapArea) continue;
+        auto* adj = out_.add_prism_adjacency();
+        adj->set_a(p);
+        adj->set_b(q);
+        adj->set_kind(kind);
+        adj->set_phi(phi_s);
+      }
+    }
+    for (int i : out_.slabs(s).items()) {
+      for (int j : out_.slabs(t).items()) {
+        if (out_.items(i).contact() != out_.items(j).contact()) continue;
+        if (OverlapLength(sections.ItemAt(i, phi_s), sections.ItemAt(j, phi_t)) <= kMinOverlapLength) continue;
+        auto* adj = out_.add_item_adjacency();
+        adj->set_a(i);
+        adj->set_b(j);
+        adj->set_kind(kind);
+        adj->set_phi(phi_s);
+      }
+    }
+  }
+
+  const io::TaskModel& task_;
+  Model model_;
+  BuildOptions options_;
+  fmp::v1::CSpace out_;
+  std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
+  std::vector<fmp::v1::CriticalKind> begin_kind_;
+  std::vector<std::vector<int>> begin_contacts_;
+};
+
+}  // namespace
+
+fmp::v1::CSpace BuildCSpace(const io::TaskModel& task, const BuildOptions& options) {
+  return Builder(task, options).Run();
+}
+
+}  // namespace fmp::cspace

@@ -1,0 +1,322 @@
+#include "cspace/events.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "cspace/cedge.h"
+#include "cspace/tolerances.h"
+
+namespace fmp::cspace {
+namespace {
+
+// A homogeneous cubic form in (c, s, u=1): coefficient of c^i s^j u^(3-i-j) at p[i][j].
+struct Cubic {
+  double p[4][4] = {};
+};
+
+// A linear form a c + b s + k u.
+struct Linear {
+  double c, s, k;
+};
+
+// Re-expresses a*cos(phi) + b*sin(phi) + k in psi = phi - center.
+Linear Shift(const Trig& t, double center) {
+  double cc = std::cos(center), sc = std::sin(center);
+  return {t.c * cc + t.s * sc, -t.c * sc + t.s * cc, t.k};
+}
+
+// Product of three linear forms, accumulated with a sign.
+void AddProduct(Cubic* out, double sign, const Linear& x, const Linear& y, const Linear& z) {
+  const double lx[3] = {x.c, x.s, x.k}, ly[3] = {y.c, y.s, y.k}, lz[3] = {z.c, z.s, z.k};
+  // basis index 0 -> c, 1 -> s, 2 -> u
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int d = 0; d < 3; ++d) {
+        int ci = (a == 0) + (b == 0) + (d == 0);
+        int si = (a == 1) + (b == 1) + (d == 1);
+        out->p[ci][si] += sign * lx[a] * ly[b] * lz[d];
+      }
+}
+
+using Poly = std::vector<double>;  // coefficients, lowest power first
+
+Poly Mul(const Poly& a, const Poly& b) {
+  Poly r(a.size() + b.size() - 1, 0.0);
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) r[i + j] += a[i] * b[j];
+  return r;
+}
+
+Poly Pow(const Poly& a, int n) {
+  Poly r{1.0};
+  for (int i = 0; i < n; ++i) r = Mul(r, a);
+  return r;
+}
+
+double Det3(const Face& f1, const Face& f2, const Face& f3, double phi) {
+  double m[3][3] = {{f1.nx.At(phi), f1.ny.At(phi), f1.h.At(phi)},
+                    {f2.nx.At(phi), f2.ny.At(phi), f2.h.At(phi)},
+                    {f3.nx.At(phi), f3.ny.At(phi), f3.h.At(phi)}};
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+double FaceScale(const Face& f) {
+  return std::fabs(f.nx.c) + std::fabs(f.nx.s) + std::fabs(f.nx.k) + std::fabs(f.ny.c) +
+         std::fabs(f.ny.s) + std::fabs(f.ny.k) + std::fabs(f.h.c) + std::fabs(f.h.s) + std::fabs(f.h.k);
+}
+
+double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  Vec2 ab = b - a;
+  double len2 = geometry::Dot(ab, ab);
+  double t = len2 > 0 ? std::clamp(geometry::Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return geometry::Norm(p - (a + t * ab));
+}
+
+// Bounding box of the arc of centre c, radius r, angles [t0, t1] (t1 - t0 <= 2 pi).
+void AddArc(geometry::BBox* box, Vec2 c, double r, double t0, double t1) {
+  box->Add(c + r * Vec2{std::cos(t0), std::sin(t0)});
+  box->Add(c + r * Vec2{std::cos(t1), std::sin(t1)});
+  for (int k = -8; k <= 8; ++k) {
+    double t = k * M_PI / 2;
+    if (t > t0 && t < t1) box->Add(c + r * Vec2{std::cos(t), std::sin(t)});
+  }
+}
+
+// Box swept by the contact's segment over [lo, hi].
+geometry::BBox SweptBox(const ContactDef& c, double lo, double hi) {
+  geometry::BBox box;
+  auto moving = [&](Vec2 b, Vec2 a) {  // p = b - R(phi) a
+    double r = geometry::Norm(a);
+    double t = std::atan2(-a.y, -a.x);  // angle of -a
+    AddArc(&box, b, r, t + lo, t + hi);
+  };
+  switch (c.proto.type()) {
+    case fmp::v1::Contact::TYPE_B:
+      moving(c.b0, c.a0);
+      moving(c.b1, c.a0);
+      break;
+    case fmp::v1::Contact::TYPE_A:
+      moving(c.b0, c.a0);
+      moving(c.b0, c.a1);
+      break;
+    default:
+      box.Add(c.b0);
+      box.Add(c.b1);
+  }
+  return box;
+}
+
+bool InsideSomePiece(const std::vector<geometry::LabelledPolygon>& pieces, Vec2 p, double tol) {
+  for (const auto& piece : pieces) {
+    const size_t n = piece.ring.size();
+    double depth = INFINITY;
+    for (size_t k = 0; k < n && depth > tol; ++k) {
+      Vec2 a = piece.ring[k], b = piece.ring[(k + 1) % n];
+      Vec2 d = b - a;
+      double len = geometry::Norm(d);
+      if (len == 0) continue;
+      depth = std::fmin(depth, geometry::Cross(d, p - a) / len);
+    }
+    if (depth > tol) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi) {
+  const double center = 0.5 * (lo + hi);
+  Linear r[3][3];
+  const Face* f[3] = {&f1, &f2, &f3};
+  for (int i = 0; i < 3; ++i) {
+    r[i][0] = Shift(f[i]->nx, center);
+    r[i][1] = Shift(f[i]->ny, center);
+    r[i][2] = Shift(f[i]->h, center);
+  }
+  // det = sum over permutations of sign * r0[p0] r1[p1] r2[p2]
+  Cubic cubic;
+  const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {1, 0, 2}, {2, 1, 0}};
+  const double signs[6] = {1, 1, 1, -1, -1, -1};
+  for (int k = 0; k < 6; ++k)
+    AddProduct(&cubic, signs[k], r[0][perms[k][0]], r[1][perms[k][1]], r[2][perms[k][2]]);
+  // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3.
+  Poly poly(7, 0.0);
+  for (int i = 0; i <= 3; ++i)
+    for (int j = 0; i + j <= 3; ++j) {
+      if (cubic.p[i][j] == 0) continue;
+      Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
+      for (size_t d = 0; d < term.size(); ++d) poly[d] += cubic.p[i][j] * term[d];
+    }
+  double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
+  double max_coef = 0;
+  for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
+  std::vector<double> roots;
+  if (max_coef <= 1e-11 * scale) return roots;  // vanishes identically: concurrent faces
+  int deg = 6;
+  while (deg > 0 && std::fabs(poly[deg]) <= 1e-14 * max_coef) --deg;
+  std::vector<double> psis;
+  if (deg >= 1) {
+    Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
+    for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
+    for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
+    for (int i = 0; i < deg; ++i) {
+      std::complex<double> z = solver.eigenvalues()[i];
+      if (std::fabs(z.imag()) > 1e-6 * (1 + std::abs(z))) continue;
+      psis.push_back(2 * std::atan(z.real()));
+    }
+  }
+  // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
+  // around the centre, and the wrap point of a full circle, which is a slab end anyway.
+  for (double psi : psis) {
+    double phi = center + psi;
+    // Newton polish on f(phi) directly.
+    for (int it = 0; it < 8; ++it) {
+      double h = 1e-7;
+      double fv = Det3(f1, f2, f3, phi);
+      double df = (Det3(f1, f2, f3, phi + h) - Det3(f1, f2, f3, phi - h)) / (2 * h);
+      if (df == 0) break;
+      double step = fv / df;
+      phi -= step;
+      if (std::fabs(step) < 1e-13) break;
+    }
+    if (phi > lo && phi < hi) roots.push_back(phi);
+  }
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
+
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats) {
+  CandidateStats local;
+  CandidateStats& st = stats ? *stats : local;
+  const double lo = model.phi_min(), hi = model.phi_max();
+  std::vector<Candidate> out;
+  out.push_back({lo, fmp::v1::CRITICAL_KIND_RANGE_END, {}});
+  out.push_back({hi, fmp::v1::CRITICAL_KIND_RANGE_END, {}});
+
+  auto add_in_range = [&](double phi, fmp::v1::CriticalKind kind, std::vector<int> contacts) {
+    // All representatives phi + 2 pi k strictly inside the range.
+    double k0 = std::ceil((lo - phi) / (2 * M_PI)) - 1;
+    for (double k = k0; k <= k0 + 3; ++k) {
+      double v = phi + 2 * M_PI * k;
+      if (v > lo + kPhiTolerance && v < hi - kPhiTolerance) out.push_back({v, kind, contacts});
+    }
+  };
+
+  // Parallel edges: phi = beta_l + pi - gamma_j, where M's edge j (outward normal angle gamma_j
+  // in its frame) lies flush against S's edge l (outward normal angle beta_l).
+  const geometry::Ring& m = model.manipulated().ring;
+  for (int o = 0; o < static_cast<int>(model.statics().size()); ++o) {
+    const geometry::Ring& s = model.statics()[o].ring;
+    for (size_t l = 0; l < s.size(); ++l) {
+      Vec2 d = s[(l + 1) % s.size()] - s[l];
+      double beta = std::atan2(-d.x, d.y);
+      for (size_t j = 0; j < m.size(); ++j) {
+        Vec2 e = m[(j + 1) % m.size()] - m[j];
+        double gamma = std::atan2(-e.x, e.y);
+        ++st.parallel;
+        add_in_range(beta + M_PI - gamma, fmp::v1::CRITICAL_KIND_PARALLEL,
+                     {model.ContactB(o, static_cast<int>(l), static_cast<int>(j)),
+                      model.ContactA(o, static_cast<int>(l), static_cast<int>(j))});
+      }
+    }
+  }
+
+  // Triple contacts among the contacts that can bound the free space: type A at a convex static
+  // vertex, type B at a convex manipulated vertex, and the four bounds.
+  std::vector<int> active;
+  for (int id = 0; id < static_cast<int>(model.contacts().size()); ++id) {
+    const ContactDef& c = model.contacts()[id];
+    const auto& p = c.proto;
+    if (p.type() == fmp::v1::Contact::TYPE_A) {
+      const auto& sp = model.statics()[p.static_object()];
+      int k = static_cast<int>(std::find(sp.original.begin(), sp.original.end(), p.static_vertex()) - sp.original.begin());
+      if (!sp.convex_vertex[k]) continue;
+    } else if (p.type() == fmp::v1::Contact::TYPE_B) {
+      const auto& mp = model.manipulated();
+      int k = static_cast<int>(std::find(mp.original.begin(), mp.original.end(), p.manipulated_vertex()) - mp.original.begin());
+      if (!mp.convex_vertex[k]) continue;
+    }
+    active.push_back(id);
+  }
+  // Chunks of at most 5 degrees, so that swept boxes stay tight.
+  const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
+  std::set<std::array<int, 3>> done;
+  const geometry::Box& wb = model.box();
+  double box_scale = 1 + std::fabs(wb.xmin) + std::fabs(wb.xmax) + std::fabs(wb.ymin) + std::fabs(wb.ymax);
+  geometry::BBox workspace;
+  workspace.Add({wb.xmin, wb.ymin});
+  workspace.Add({wb.xmax, wb.ymax});
+  for (int ch = 0; ch < chunks; ++ch) {
+    double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
+    std::vector<std::pair<geometry::BBox, int>> boxes;
+    for (int id : active) {
+      geometry::BBox bx = SweptBox(model.contacts()[id], a, b);
+      if (bx.Overlaps(workspace, 1e-6 * box_scale)) boxes.push_back({bx, id});
+    }
+    std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
+    std::map<int, std::vector<int>> adj;  // neighbours with a larger id
+    double margin = 1e-9 * box_scale;
+    for (size_t i = 0; i < boxes.size(); ++i)
+      for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
+        if (boxes[i].first.Overlaps(boxes[j].first, margin)) {
+          int u = std::min(boxes[i].second, boxes[j].second), v = std::max(boxes[i].second, boxes[j].second);
+          adj[u].push_back(v);
+        }
+    for (auto& [u, vs] : adj) std::sort(vs.begin(), vs.end());
+    for (const auto& [u, vs] : adj) {
+      for (size_t x = 0; x < vs.size(); ++x) {
+        auto it = adj.find(vs[x]);
+        if (it == adj.end()) continue;
+        for (size_t y = x + 1; y < vs.size(); ++y) {
+          int v = vs[x], w = vs[y];
+          if (!std::binary_search(it->second.begin(), it->second.end(), w)) continue;
+          std::array<int, 3> key{u, v, w};
+          if (!done.insert(key).second) continue;
+          ++st.triples_tested;
+          const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
+          for (double phi : TripleRoots(c[0]->face, c[1]->face, c[2]->face, lo, hi)) {
+            ++st.triple_roots;
+            // The meeting point, from the best-conditioned pair.
+            Vec2 p;
+            bool ok = SolveFaces(c[0]->face, c[1]->face, phi, &p) || SolveFaces(c[0]->face, c[2]->face, phi, &p) ||
+                      SolveFaces(c[1]->face, c[2]->face, phi, &p);
+            if (!ok) continue;
+            double tol = kEventOnSegment * (1 + geometry::Norm(p));
+            bool on_all = true;
+            for (const ContactDef* cd : c) {
+              Vec2 p0, p1;
+              cd->Segment(phi, &p0, &p1);
+              if (SegmentDistance(p, p0, p1) > tol) on_all = false;
+            }
+            if (!on_all) continue;
+            if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
+            if (InsideSomePiece(model.ObstaclePieces(phi), p, tol)) continue;
+            ++st.triple_events;
+            add_in_range(phi, fmp::v1::CRITICAL_KIND_TRIPLE, {u, v, w});
+          }
+        }
+      }
+    }
+  }
+
+  std::sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.phi < y.phi; });
+  // Merge candidates closer than the tolerance; range ends win.
+  std::vector<Candidate> merged;
+  for (const Candidate& c : out) {
+    if (!merged.empty() && c.phi - merged.back().phi <= kPhiTolerance) {
+      if (c.kind == fmp::v1::CRITICAL_KIND_RANGE_END) merged.back() = c;
+      continue;
+    }
+    merged.push_back(c);
+  }
+  return merged;
+}
+
+}  // namespace fmp::cspace

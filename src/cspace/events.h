@@ -1,0 +1,35 @@
+// Candidate critical orientations, each computed from its equation (DESIGN.md section 2,
+// "Critical orientations and slabs"): an edge of M parallel to an edge of S (closed form), three
+// contact faces meeting (roots of det [N1 h1; N2 h2; N3 h3](phi), a trigonometric polynomial of
+// degree <= 3, solved as a polynomial of degree <= 6 in tan(psi/2)), and the ends of the range.
+// Candidate triples are pruned by the bounding boxes their contact segments sweep.
+#pragma once
+
+#include <vector>
+
+#include "cspace.pb.h"
+#include "cspace/model.h"
+
+namespace fmp::cspace {
+
+struct Candidate {
+  double phi = 0;  // rad
+  fmp::v1::CriticalKind kind = fmp::v1::CRITICAL_KIND_UNSPECIFIED;
+  std::vector<int> contacts;
+};
+
+struct CandidateStats {
+  long parallel = 0;
+  long triples_tested = 0;
+  long triple_roots = 0;
+  long triple_events = 0;
+};
+
+// Sorted by phi, within the model's phi range (ends included), merged within kPhiTolerance.
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats = nullptr);
+
+// Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces; exposed for
+// tests. Returns nothing when f vanishes identically.
+std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi);
+
+}  // namespace fmp::cspace

@@ -1,0 +1,92 @@
+// The contact model of a task, the input of the C-space construction (DESIGN.md section 2):
+// simplified polygons (collinear vertices removed), their convex pieces, every basic contact of
+// type A (static vertex on manipulated edge) and B (manipulated vertex on static edge) and the
+// four workspace bounds, each as a face equation N(phi) . p = h(phi), and the labelled convex
+// Minkowski sums whose union is the C-obstacle slice at any phi.
+#pragma once
+
+#include <array>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include "cspace.pb.h"
+#include "geometry/convex_partition.h"
+#include "geometry/free_slice.h"
+#include "geometry/types.h"
+#include "io/task.h"
+
+namespace fmp::cspace {
+
+using geometry::Vec2;
+
+// a * cos(phi) + b * sin(phi) + k.
+struct Trig {
+  double c = 0, s = 0, k = 0;
+  double At(double phi) const { return c * std::cos(phi) + s * std::sin(phi) + k; }
+  double Derivative(double phi) const { return -c * std::sin(phi) + s * std::cos(phi); }
+};
+
+// One contact face: nx(phi) * x + ny(phi) * y = h(phi).
+struct Face {
+  Trig nx, ny, h;
+};
+
+struct ContactDef {
+  fmp::v1::Contact proto;  // type and original indices (as written to the artefact)
+  // Geometry, in the frames of the features. Type B: a0 the manipulated vertex (object frame),
+  // [b0, b1] the static edge (world). Type A: b0 the static vertex, [a0, a1] the manipulated
+  // edge. Bound: [b0, b1] the box side.
+  Vec2 a0, a1, b0, b1;
+  Face face;
+  // The contact's segment on its face at phi: the reference points p at which the touching
+  // features meet within their extents.
+  void Segment(double phi, Vec2* p0, Vec2* p1) const;
+};
+
+struct SimplePolygon {
+  geometry::Ring ring;        // counter-clockwise, no collinear vertices
+  std::vector<int> original;  // original[i]: index of ring[i] in the task's polygon
+  std::vector<geometry::ConvexPiece> pieces;
+  std::vector<bool> convex_vertex;
+};
+
+class Model {
+ public:
+  explicit Model(const io::TaskModel& task);
+
+  const io::TaskModel& task() const { return *task_; }
+  const std::vector<SimplePolygon>& statics() const { return statics_; }
+  const SimplePolygon& manipulated() const { return manipulated_; }
+  const std::vector<ContactDef>& contacts() const { return contacts_; }
+  const geometry::Box& box() const { return box_; }
+  int bound_contact(int side) const { return bound_[side]; }  // 0 xmin, 1 xmax, 2 ymin, 3 ymax
+  bool full_circle() const { return task_->full_circle; }
+  double phi_min() const { return task_->phi_min; }
+  double phi_max() const { return task_->phi_max; }
+
+  // Contact ids: kNoContact if the pair does not form a contact (a diagonal of a piece).
+  static constexpr int kNoContact = geometry::kInternalLabel;
+  int ContactA(int object, int static_vertex, int manipulated_edge) const;
+  int ContactB(int object, int static_edge, int manipulated_vertex) const;
+
+  // The C-obstacle slice at phi as labelled convex polygons: one convex Minkowski sum
+  // P + (-R(phi) Q) per pair of a static piece P and a manipulated piece Q, each edge labelled
+  // with its contact (kNoContact for edges from diagonals).
+  std::vector<geometry::LabelledPolygon> ObstaclePieces(double phi) const;
+
+  // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
+  // smallest first label, loops sorted), for comparing slices.
+  static std::vector<std::string> Structure(const geometry::FreeSlice& slice);
+
+ private:
+  const io::TaskModel* task_;
+  std::vector<SimplePolygon> statics_;
+  SimplePolygon manipulated_;
+  std::vector<ContactDef> contacts_;
+  std::map<std::tuple<int, int, int>, int> a_index_, b_index_;
+  geometry::Box box_;
+  std::array<int, 4> bound_{};
+};
+
+}  // namespace fmp::cspace

@@ -1,0 +1,133 @@
+#include "cspace/query.h"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "common/error.h"
+#include "cspace/tolerances.h"
+
+namespace fmp::cspace {
+
+CSpaceIndex::CSpaceIndex(const fmp::v1::CSpace& cspace, const std::string& path) : cspace_(cspace) {
+  task_ = io::ValidateTask(cspace.task(), path);
+  model_ = std::make_unique<Model>(task_);
+  if (static_cast<int>(model_->contacts().size()) != cspace.contacts_size())
+    throw Error(ExitCode::kDataError, path,
+                "has " + std::to_string(cspace.contacts_size()) + " contacts, but its task gives " +
+                    std::to_string(model_->contacts().size()) + "; was it made by another version of cspace-build?");
+  sections_ = std::make_unique<Sections>(*model_, cspace_);
+}
+
+namespace {
+double SegmentDist(Vec2 p, Vec2 a, Vec2 b) {
+  Vec2 ab = b - a;
+  double len2 = geometry::Dot(ab, ab);
+  double t = len2 > 0 ? std::clamp(geometry::Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return geometry::Norm(p - (a + t * ab));
+}
+
+void AppendLine(std::string* out, const char* kind, int id, Vec2 p, double phi) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s %d %.17g %.17g %.17g\n", kind, id, p.x, p.y, phi);
+  *out += buf;
+}
+}  // namespace
+
+CSpaceIndex::Location CSpaceIndex::Locate(double x, double y, double phi) const {
+  Location loc;
+  if (cspace_.full_circle()) {
+    phi = std::remainder(phi, 2 * M_PI);
+    if (phi >= M_PI) phi -= 2 * M_PI;
+  }
+  const geometry::Box& box = model_->box();
+  if (!(phi >= cspace_.phi_min() && phi <= cspace_.phi_max()) || x < box.xmin || x > box.xmax ||
+      y < box.ymin || y > box.ymax)
+    return loc;
+  Vec2 p{x, y};
+  int best_prism = -1;
+  for (const auto& slab : cspace_.slabs()) {
+    if (phi < slab.phi_begin() || phi > slab.phi_end()) continue;
+    for (int item : slab.items()) {
+      Segment2 s = sections_->ItemAt(item, phi);
+      if (SegmentDist(p, s.a, s.b) <= kLocateContact * (1 + geometry::Norm(p))) {
+        loc.kind = Location::Kind::kContact;
+        loc.id = item;
+        return loc;
+      }
+    }
+    if (best_prism >= 0) continue;
+    for (int prism : slab.prisms()) {
+      Triangle2 t = sections_->PrismAt(prism, phi);
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k)
+        if (geometry::Cross(t.p[(k + 1) % 3] - t.p[k], p - t.p[k]) < 0) inside = false;
+      if (inside) {
+        best_prism = prism;
+        break;
+      }
+    }
+  }
+  if (best_prism >= 0) {
+    loc.kind = Location::Kind::kFree;
+    loc.id = best_prism;
+  } else {
+    loc.kind = Location::Kind::kObstacle;
+  }
+  return loc;
+}
+
+std::string CSpaceIndex::Sample(int per_cell, uint64_t seed) const {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  auto open01 = [&]() {
+    double u;
+    do u = uni(rng);
+    while (u <= 0.0);
+    return u;
+  };
+  std::string out;
+  for (int pid = 0; pid < cspace_.prisms_size(); ++pid) {
+    const auto& slab = cspace_.slabs(cspace_.prisms(pid).slab());
+    for (int k = 0; k < per_cell; ++k) {
+      double phi = slab.phi_begin() + (slab.phi_end() - slab.phi_begin()) * open01();
+      double r1 = open01(), r2 = open01();
+      if (r1 + r2 >= 1) {
+        r1 = 1 - r1;
+        r2 = 1 - r2;
+      }
+      if (r1 <= 0 || r2 <= 0 || r1 + r2 >= 1) {
+        --k;
+        continue;
+      }
+      Triangle2 t = sections_->PrismAt(pid, phi);
+      Vec2 p = t.p[0] + r1 * (t.p[1] - t.p[0]) + r2 * (t.p[2] - t.p[0]);
+      AppendLine(&out, "free", pid, p, phi);
+    }
+  }
+  for (int iid = 0; iid < cspace_.items_size(); ++iid) {
+    const auto& slab = cspace_.slabs(cspace_.items(iid).slab());
+    for (int k = 0; k < per_cell; ++k) {
+      double phi = slab.phi_begin() + (slab.phi_end() - slab.phi_begin()) * open01();
+      double a = open01();
+      if (a >= 1) {
+        --k;
+        continue;
+      }
+      Segment2 s = sections_->ItemAt(iid, phi);
+      AppendLine(&out, "contact", iid, s.a + a * (s.b - s.a), phi);
+    }
+  }
+  return out;
+}
+
+std::string LocationText(const CSpaceIndex::Location& loc) {
+  switch (loc.kind) {
+    case CSpaceIndex::Location::Kind::kFree: return "free " + std::to_string(loc.id);
+    case CSpaceIndex::Location::Kind::kContact: return "contact " + std::to_string(loc.id);
+    case CSpaceIndex::Location::Kind::kObstacle: return "obstacle";
+    default: return "outside";
+  }
+}
+
+}  // namespace fmp::cspace

@@ -1,0 +1,64 @@
+#include "cspace/sections.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fmp::cspace {
+
+Sections::Sections(const Model& model, const fmp::v1::CSpace& cspace) : model_(model), cspace_(cspace) {
+  for (const auto& e : cspace.cedges()) cedges_.push_back(FromProto(e));
+}
+
+Triangle2 Sections::PrismAt(int prism, double phi) const {
+  const auto& p = cspace_.prisms(prism);
+  Triangle2 t;
+  for (int k = 0; k < 3; ++k) t.p[k] = CEdgeAt(p.cedges(k), phi);
+  return t;
+}
+
+Segment2 Sections::ItemAt(int item, double phi) const {
+  const auto& it = cspace_.items(item);
+  return {CEdgeAt(it.cedges(0), phi), CEdgeAt(it.cedges(1), phi)};
+}
+
+namespace {
+double PolygonArea(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) a += geometry::Cross(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * a;
+}
+}  // namespace
+
+double OverlapArea(const Triangle2& a, const Triangle2& b) {
+  if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return 0;
+  if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return 0;
+  std::vector<Vec2> poly(a.p, a.p + 3);
+  for (int k = 0; k < 3 && !poly.empty(); ++k) {  // clip by each side of b (Sutherland-Hodgman)
+    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
+    auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
+    std::vector<Vec2> next;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+      double sp = side(p), sq = side(q);
+      if (sp >= 0) next.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (sp / (sp - sq)) * (q - p));
+    }
+    poly.swap(next);
+  }
+  return poly.size() < 3 ? 0 : PolygonArea(poly);
+}
+
+double OverlapLength(const Segment2& a, const Segment2& b) {
+  Vec2 d = a.b - a.a;
+  double len = geometry::Norm(d);
+  if (len == 0) return 0;
+  Vec2 u = (1 / len) * d;
+  // b must lie on a's line.
+  double off = std::max(std::fabs(geometry::Cross(u, b.a - a.a)), std::fabs(geometry::Cross(u, b.b - a.a)));
+  if (off > 1e-9 * (1 + len)) return 0;
+  double t0 = geometry::Dot(u, b.a - a.a), t1 = geometry::Dot(u, b.b - a.a);
+  double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(len, std::max(t0, t1));
+  return std::max(0.0, hi - lo);
+}
+
+}  // namespace fmp::cspace

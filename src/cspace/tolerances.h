@@ -1,0 +1,35 @@
+// Every tolerance of the C-space construction, named and stated in one place. Decisions on the
+// slice (union, labels, triangulation) are exact (geometry/free_slice.h); these tolerances only
+// govern the closed-form curves evaluated in double precision.
+#pragma once
+
+namespace fmp::cspace {
+
+// Critical orientations are found to this precision (rad), and candidates closer than it are
+// one orientation (DESIGN.md section 2: "find them to 1e-9 rad").
+constexpr double kPhiTolerance = 1e-9;
+
+// A 2x2 face system is singular when |det| <= kSingularDet * |N1| |N2|.
+constexpr double kSingularDet = 1e-12;
+
+// A slice vertex is the vertex-vertex point b - R(phi) a when within this distance, relative to
+// 1 + |vertex| (mm).
+constexpr double kVertexMatch = 1e-7;
+
+// A triple-contact root is an event where the meeting point lies within this distance (relative
+// to 1 + |point|, mm) of the three contact segments and is not deeper than it inside an obstacle
+// piece.
+constexpr double kEventOnSegment = 1e-7;
+
+// Samples per slab at which every triangle's signed area is checked to keep its sign.
+constexpr int kAreaSamples = 32;
+
+// Sections of prisms at a slab boundary overlap when their common area exceeds this (mm^2);
+// C-items overlap when their common length exceeds kMinOverlapLength (mm).
+constexpr double kMinOverlapArea = 1e-9;
+constexpr double kMinOverlapLength = 1e-9;
+
+// A queried configuration within this distance (mm) of a C-item is reported on the contact.
+constexpr double kLocateContact = 1e-9;
+
+}  // namespace fmp::cspace

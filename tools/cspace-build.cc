@@ -1,0 +1,41 @@
+// cspace-build TASK -o CSPACE: the exact cell decomposition of the task's configuration space.
+#include <cstdio>
+#include <iostream>
+
+#include "common/cli.h"
+#include "cspace/decompose.h"
+#include "io/artefact.h"
+#include "io/task.h"
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "cspace-build";
+  spec.summary = "Compute the exact cell decomposition of a task's configuration space (x, y, phi).";
+  spec.usage = "[options] TASK -o CSPACE";
+  spec.description =
+      "Writes a binary fmp.v1.CSpace artefact: critical orientations, slabs, C-edges, C-prisms,\n"
+      "C-items and their adjacency (see proto/cspace.proto; `fmp-pb dump` shows it as text).\n"
+      "Prints a one-line summary on stderr unless --quiet.";
+  spec.min_positional = 1;
+  spec.max_positional = 1;
+  spec.has_output = true;
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const std::string& path = args.positional()[0];
+    fmp::io::TaskModel task = fmp::io::LoadTask(path);
+    fmp::cspace::BuildOptions options;
+    options.verbose = args.verbose();
+    fmp::v1::CSpace cspace = fmp::cspace::BuildCSpace(task, options);
+    *cspace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_CSPACE, spec.name, args.Effective());
+    fmp::io::AddInput(cspace.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, path, task.proto);
+    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(cspace, fmp::io::Format::kBinary),
+                                 /*binary=*/true);
+    if (!args.quiet()) {
+      char line[256];
+      std::snprintf(line, sizeof line, "%s: %d slabs, %d prisms, %d items, %d C-edges, %.3f s\n",
+                    spec.name.c_str(), cspace.slabs_size(), cspace.prisms_size(), cspace.items_size(),
+                    cspace.cedges_size(), cspace.stats().build_seconds());
+      std::cerr << line;
+    }
+    return 0;
+  });
+}
