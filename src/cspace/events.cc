@@ -228,6 +228,10 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     }
   }
 
+  std::vector<double> parallel;
+  for (const Candidate& c : out)
+    if (c.kind == fmp::v1::CRITICAL_KIND_PARALLEL) parallel.push_back(c.phi);
+
   // Triple contacts among the contacts that can bound the free space: type A at a convex static
   // vertex, type B at a convex manipulated vertex, and the four bounds.
   std::vector<int> active;
@@ -299,6 +303,16 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
             if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
             if (InsideSomePiece(model.ObstaclePieces(phi), p, tol)) continue;
             ++st.triple_events;
+            // A root at a parallel orientation is usually a multiple root, found only to about
+            // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
+            // determinant vanishes there too.
+            double fscale = FaceScale(c[0]->face) * FaceScale(c[1]->face) * FaceScale(c[2]->face);
+            for (double par : parallel)
+              if (std::fabs(par - phi) <= kSnapToParallel &&
+                  std::fabs(Det3(c[0]->face, c[1]->face, c[2]->face, par)) <= 1e-12 * fscale) {
+                phi = par;
+                break;
+              }
             add_in_range(phi, fmp::v1::CRITICAL_KIND_TRIPLE, {u, v, w});
           }
         }
@@ -307,14 +321,21 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   }
 
   std::sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.phi < y.phi; });
-  // Merge candidates closer than the tolerance; range ends win.
+  // Merge candidates closer than the tolerance, keeping the most exact: range ends, then
+  // closed-form parallel orientations, then roots.
+  auto rank = [](fmp::v1::CriticalKind k) {
+    return k == fmp::v1::CRITICAL_KIND_RANGE_END ? 0 : k == fmp::v1::CRITICAL_KIND_PARALLEL ? 1 : 2;
+  };
   std::vector<Candidate> merged;
-  for (const Candidate& c : out) {
-    if (!merged.empty() && c.phi - merged.back().phi <= kPhiTolerance) {
-      if (c.kind == fmp::v1::CRITICAL_KIND_RANGE_END) merged.back() = c;
-      continue;
+  for (size_t i = 0; i < out.size();) {
+    size_t j = i;
+    Candidate best = out[i];
+    while (j < out.size() && out[j].phi - out[i].phi <= kPhiTolerance) {
+      if (rank(out[j].kind) < rank(best.kind)) best = out[j];
+      ++j;
     }
-    merged.push_back(c);
+    merged.push_back(best);
+    i = j;
   }
   return merged;
 }

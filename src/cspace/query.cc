@@ -89,6 +89,7 @@ std::string CSpaceIndex::Sample(int per_cell, uint64_t seed) const {
   std::string out;
   for (int pid = 0; pid < cspace_.prisms_size(); ++pid) {
     const auto& slab = cspace_.slabs(cspace_.prisms(pid).slab());
+    int rejected = 0;
     for (int k = 0; k < per_cell; ++k) {
       double phi = slab.phi_begin() + (slab.phi_end() - slab.phi_begin()) * open01();
       double r1 = open01(), r2 = open01();
@@ -102,6 +103,19 @@ std::string CSpaceIndex::Sample(int per_cell, uint64_t seed) const {
       }
       Triangle2 t = sections_->PrismAt(pid, phi);
       Vec2 p = t.p[0] + r1 * (t.p[1] - t.p[0]) + r2 * (t.p[2] - t.p[0]);
+      // Keep kSampleMargin from the sides that are contacts or bounds; give up on a cell after
+      // enough tries (a sliver thinner than the margin).
+      bool near_side = false;
+      const auto& prism = cspace_.prisms(pid);
+      for (int side = 0; side < 3; ++side)
+        if ((prism.side_items(side) >= 0 || prism.side_bounds(side) >= 0) &&
+            SegmentDist(p, t.p[side], t.p[(side + 1) % 3]) < kSampleMargin * (1 + geometry::Norm(p)))
+          near_side = true;
+      if (near_side) {
+        if (++rejected > 100 * per_cell) break;
+        --k;
+        continue;
+      }
       AppendLine(&out, "free", pid, p, phi);
     }
   }

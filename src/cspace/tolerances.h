@@ -21,6 +21,10 @@ constexpr double kVertexMatch = 1e-7;
 // piece.
 constexpr double kEventOnSegment = 1e-7;
 
+// A triple-contact root this close (rad) to a closed-form parallel orientation, where the
+// determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
+constexpr double kSnapToParallel = 1e-6;
+
 // Samples per slab at which every triangle's signed area is checked to keep its sign.
 constexpr int kAreaSamples = 32;
 
@@ -28,6 +32,11 @@ constexpr int kAreaSamples = 32;
 // C-items overlap when their common length exceeds kMinOverlapLength (mm).
 constexpr double kMinOverlapArea = 1e-9;
 constexpr double kMinOverlapLength = 1e-9;
+
+// cspace-query sample draws free configurations at least this far (mm) from the contact and
+// bound sides of their prism, so that an exact check on the placed polygons, made in double
+// precision, can tell them from contacts; slivers thinner than that get fewer samples.
+constexpr double kSampleMargin = 1e-9;
 
 // A queried configuration within this distance (mm) of a C-item is reported on the contact.
 constexpr double kLocateContact = 1e-9;
