@@ -14,13 +14,18 @@ fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc)
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
 # expensive translation unit; keep their number small.
 fmp_module(geometry
-  SOURCES geometry/types.cc geometry/exact.cc
+  SOURCES geometry/types.cc geometry/exact.cc geometry/free_slice.cc geometry/convex_partition.cc
   DEPS fmp::common CGAL::CGAL)
 
 fmp_module(io
-  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc
+  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/config_eval.cc
   DEPS fmp::geometry fmp::proto)
+
+fmp_module(cspace
+  SOURCES cspace/model.cc cspace/cedge.cc cspace/events.cc cspace/sections.cc cspace/decompose.cc
+          cspace/query.cc
+  DEPS fmp::io Eigen3::Eigen)
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace)

@@ -12,7 +12,45 @@ endif()
 find_program(FMP_FILECHECK NAMES FileCheck-14 FileCheck PATHS /usr/lib/llvm-14/bin REQUIRED)
 find_file(FMP_LIT lit.py PATHS /usr/lib/llvm-14/build/utils/lit NO_DEFAULT_PATH REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-get_filename_component(FMP_FILECHECK_DIR ${FMP_FILECHECK} DIRECTORY)
+# The directory of the real FileCheck (/usr/bin has only FileCheck-14), where not and count are too.
+get_filename_component(FMP_FILECHECK_REAL ${FMP_FILECHECK} REALPATH)
+get_filename_component(FMP_FILECHECK_DIR ${FMP_FILECHECK_REAL} DIRECTORY)
 configure_file(lit/lit.site.cfg.py.in ${CMAKE_CURRENT_BINARY_DIR}/lit/lit.site.cfg.py @ONLY)
 add_test(NAME lit
   COMMAND ${Python3_EXECUTABLE} ${FMP_LIT} -sv ${CMAKE_CURRENT_BINARY_DIR}/lit)
+
+# C-space soundness and coverage (tests/cspace/check_cspace.py): the decomposition of cspace-build
+# checked against config-eval, the exact oracle that shares no code with src/cspace/. Seeds,
+# sample counts and jobs are explicit. Added only once the cspace-build target exists.
+if(TARGET cspace-build AND TARGET cspace-query)
+  set(FMP_CSPACE_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_cspace.py
+      --bin ${CMAKE_BINARY_DIR}/bin)
+  file(GLOB FMP_SAMPLE_TASKS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/samples/*/task.txtpb)
+  add_test(NAME cspace_soundness_samples
+    COMMAND ${FMP_CSPACE_CHECK} --per-cell 20 --coverage 10000 --seed 20240601 --jobs 2
+            --work ${CMAKE_CURRENT_BINARY_DIR}/cspace/samples ${FMP_SAMPLE_TASKS})
+  # 50 random tasks, generated at test time into the build tree (a fixture).
+  set(FMP_RANDOM_TASKS_DIR ${CMAKE_CURRENT_BINARY_DIR}/cspace/random-tasks)
+  set(FMP_RANDOM_TASKS "")
+  foreach(i RANGE 0 49)
+    string(LENGTH "${i}" len)
+    if(len EQUAL 1)
+      set(i "00${i}")
+    else()
+      set(i "0${i}")
+    endif()
+    list(APPEND FMP_RANDOM_TASKS ${FMP_RANDOM_TASKS_DIR}/task-${i}.txtpb)
+  endforeach()
+  add_test(NAME cspace_random_tasks_generate
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/gen_tasks.py
+            --count 50 --seed 7301 --out ${FMP_RANDOM_TASKS_DIR} --bin ${CMAKE_BINARY_DIR}/bin
+            --quiet)
+  set_tests_properties(cspace_random_tasks_generate PROPERTIES
+    FIXTURES_SETUP fmp_random_tasks TIMEOUT 120)
+  add_test(NAME cspace_soundness_random
+    COMMAND ${FMP_CSPACE_CHECK} --per-cell 10 --coverage 2000 --seed 7302 --jobs 2
+            --work ${CMAKE_CURRENT_BINARY_DIR}/cspace/random ${FMP_RANDOM_TASKS})
+  set_tests_properties(cspace_soundness_samples cspace_soundness_random PROPERTIES
+    PROCESSORS 2 TIMEOUT 300)
+  set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
+endif()

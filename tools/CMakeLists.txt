@@ -3,6 +3,9 @@
 set(FMP_TOOLS
   "task-check=fmp::io"
   "fmp-pb=fmp::io"
+  "cspace-build=fmp::cspace"
+  "cspace-query=fmp::cspace"
+  "config-eval=fmp::io"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -25,8 +25,7 @@ struct SliceAt {
 
 SliceAt Slice(const Model& model, double phi) {
   SliceAt s;
-  const int b[4] = {model.bound_contact(0), model.bound_contact(1), model.bound_contact(2), model.bound_contact(3)};
-  s.slice = geometry::ComputeFreeSlice(model.ObstaclePieces(phi), model.box(), {b[0], b[1], b[2], b[3]});
+  s.slice = model.FreeSliceAt(phi);
   s.structure = Model::Structure(s.slice);
   if (s.slice.pinched) s.structure.push_back("pinched");
   return s;
@@ -34,7 +33,7 @@ SliceAt Slice(const Model& model, double phi) {
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to 1e-10.
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0) {
-  while (x1 - x0 > 1e-10) {
+  while (std::fabs(x1 - x0) > 1e-10) {
     double m = 0.5 * (x0 + x1);
     if (Slice(model, m).structure == s0) x0 = m;
     else x1 = m;

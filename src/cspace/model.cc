@@ -224,6 +224,10 @@ std::vector<geometry::LabelledPolygon> Model::ObstaclePieces(double phi) const {
   return out;
 }
 
+geometry::FreeSlice Model::FreeSliceAt(double phi) const {
+  return geometry::ComputeFreeSlice(ObstaclePieces(phi), box_, bound_);
+}
+
 std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice) {
   std::vector<std::string> lines;
   auto canon = [&](const geometry::Loop& loop, const char* tag) {

@@ -75,6 +75,9 @@ class Model {
   // with its contact (kNoContact for edges from diagonals).
   std::vector<geometry::LabelledPolygon> ObstaclePieces(double phi) const;
 
+  // The labelled free slice at phi (workspace box minus the union of ObstaclePieces).
+  geometry::FreeSlice FreeSliceAt(double phi) const;
+
   // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
   // smallest first label, loops sorted), for comparing slices.
   static std::vector<std::string> Structure(const geometry::FreeSlice& slice);

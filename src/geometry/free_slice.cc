@@ -235,6 +235,7 @@ std::vector<std::array<int, 3>> TriangulateFreeSlice(const FreeSlice& slice) {
   }
   if (static_cast<int>(cdt.number_of_vertices()) != next_index)
     throw std::logic_error("triangulate: slice vertices coincide");
+  if (cdt.dimension() < 2) return {};  // no free space (or none with area)
   MarkDomains(cdt);
   std::vector<std::array<int, 3>> triangles;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {

@@ -5,6 +5,7 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/json_util.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -57,10 +58,18 @@ std::string ReadFileBytes(const std::string& path) {
   } else {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw Error(ExitCode::kIoError, path, "cannot read (is it a directory?)");
+    // A directory opens, and reading it throws from inside the stream buffer (libstdc++).
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
+    try {
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::exception& e) {
+      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + e.what());
+    }
+    if (in.bad()) throw Error(ExitCode::kIoError, path, "cannot read");
   }
-  if (bytes.empty()) throw Error(ExitCode::kDataError, path, "file is empty");
+  if (bytes.empty()) throw Error(ExitCode::kIoError, path, "file is empty");
   return bytes;
 }
 
@@ -161,8 +170,9 @@ void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::
       throw Error(ExitCode::kWrongKind, path, "header magic is '" + header.magic() + "', not 'fmp'");
     if (header.kind() != kind)
       throw Error(ExitCode::kWrongKind, path,
-                  "is a " + KindName(header.kind()) + " artefact (made by " + header.producer() +
-                      "), expected a " + KindName(kind) + " artefact");
+                  "is a " + KindName(header.kind()) + " artefact" +
+                      (header.producer().empty() ? "" : " (made by " + header.producer() + ")") +
+                      ", expected a " + KindName(kind) + " artefact");
     if (header.schema_version() != SchemaVersion(kind))
       throw Error(ExitCode::kWrongKind, path,
                   KindName(kind) + " schema version " + std::to_string(header.schema_version()) +

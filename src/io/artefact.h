@@ -23,7 +23,7 @@ uint32_t SchemaVersion(fmp::v1::ArtefactKind kind);
 // "task", "cspace", ...
 std::string KindName(fmp::v1::ArtefactKind kind);
 
-// Reads a whole file ('-' is stdin). Missing or unreadable: kIoError. Empty: kDataError.
+// Reads a whole file ('-' is stdin). Missing, unreadable (a directory) or empty: kIoError.
 std::string ReadFileBytes(const std::string& path);
 
 // Which format bytes are in: binary when they parse with an fmp header, JSON when they start

@@ -56,6 +56,14 @@ void CheckFinite(const google::protobuf::Message& msg, const std::string& prefix
 
 std::string PointText(Vec2 p) { return "(" + Num(p.x) + ", " + Num(p.y) + ")"; }
 
+// Whether every vertex lies on the line through the first two (distinct: repeats are rejected
+// before this is asked).
+bool AllCollinear(const Ring& ring) {
+  for (size_t k = 2; k < ring.size(); ++k)
+    if (geometry::OrientationSign(ring[0], ring[1], ring[k]) != 0) return false;
+  return true;
+}
+
 PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& field,
                              const std::string& kind, const std::string& default_name,
                              const std::string& path) {
@@ -73,8 +81,9 @@ PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& fi
                        " are the same point " + PointText(m.ring[i]) + "; remove the repeat");
   }
   int sign = geometry::AreaSign(m.ring);
-  if (sign == 0)
+  if (sign == 0 && AllCollinear(m.ring))
     Reject(path, m.name + " has zero area (all its vertices are collinear)");
+  // A zero signed area with non-collinear vertices (a symmetric bow-tie) is a self-intersection.
   if (auto bad = geometry::FindSelfIntersection(m.ring)) {
     auto [i, j] = *bad;
     Reject(path, m.name + " is not simple: edge " + std::to_string(i) + " " +
@@ -82,6 +91,7 @@ PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& fi
                      std::to_string(j) + " " + PointText(m.ring[j]) + "-" +
                      PointText(m.ring[(j + 1) % n]) + " intersect");
   }
+  if (sign == 0) Reject(path, m.name + " has zero area");  // not reached for a simple ring
   if (sign < 0) {
     std::reverse(m.ring.begin(), m.ring.end());
     m.reoriented = true;

@@ -1,0 +1,320 @@
+#!/usr/bin/env python3
+"""Random task generator for the C-space soundness tests (tests/cspace/check_cspace.py).
+
+Writes N valid text-format fmp.v1.Task files (proto/task.proto) into DIR as task-000.txtpb ...:
+1-3 static objects (convex polygons, axis-aligned rectangles and non-convex star-shaped polygons,
+3-12 vertices, some with collinear vertices), a manipulated polygon (3-8 vertices, convex or not,
+its reference point inside or near it), a workspace box, a phi range (width 10-360 deg, sometimes
+the full circle, sometimes across +-180 deg), free initial and goal configurations (each candidate
+is checked with config-eval, resampled until free) and small uncertainties. Every task is checked
+with task-check before it is kept; a rejected one is drawn again.
+
+Coordinates are multiples of 1/16 mm, so that they are exact in binary and in the text file, and
+a collinear vertex inserted at the midpoint of an edge is exactly collinear.
+
+Deterministic: the same --seed (and the same options and tools) gives the same files.
+
+Usage: gen_tasks.py --count N --seed S --out DIR --bin BIN_DIR
+"""
+
+import argparse
+import math
+import os
+import random
+import subprocess
+import sys
+
+GRID = 1.0 / 16.0  # mm
+
+
+def snap(v):
+    """Rounds to the coordinate grid (exact in binary)."""
+    return round(v / GRID) * GRID
+
+
+def fmt(v):
+    """Shortest text that reads back as the same double."""
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return repr(v)
+
+
+def angles_around(rng, k):
+    """k increasing angles in [0, 2pi) whose consecutive gaps are all below 0.8 pi."""
+    while True:
+        gaps = [rng.uniform(0.4, 1.6) for _ in range(k)]
+        total = sum(gaps)
+        gaps = [g / total * 2 * math.pi for g in gaps]
+        if max(gaps) < 0.8 * math.pi:
+            break
+    start = rng.uniform(0, 2 * math.pi)
+    out, a = [], start
+    for g in gaps:
+        out.append(a)
+        a += g
+    return out
+
+
+def dedup(points):
+    out = []
+    for p in points:
+        if not out or out[-1] != p:
+            out.append(p)
+    while len(out) > 1 and out[0] == out[-1]:
+        out.pop()
+    return out
+
+
+def polygon(rng, kind, k, center, radius):
+    """A polygon of about k vertices around center: 'convex' (on an ellipse), 'star' (random
+    radii) or 'rect' (axis-aligned rectangle). Counter-clockwise, snapped to the grid."""
+    cx, cy = center
+    if kind == "rect":
+        w = snap(rng.uniform(0.5, 1.0) * radius) or GRID * 8
+        h = snap(rng.uniform(0.3, 1.0) * radius) or GRID * 8
+        x0, y0 = snap(cx - w), snap(cy - h)
+        pts = [(x0, y0), (x0 + 2 * w, y0), (x0 + 2 * w, y0 + 2 * h), (x0, y0 + 2 * h)]
+        return pts
+    angles = angles_around(rng, k)
+    pts = []
+    if kind == "convex":
+        rx = radius
+        ry = radius * rng.uniform(0.5, 1.0)
+        tilt = rng.uniform(0, math.pi)
+        for a in angles:
+            ex, ey = rx * math.cos(a), ry * math.sin(a)
+            pts.append((snap(cx + ex * math.cos(tilt) - ey * math.sin(tilt)),
+                        snap(cy + ex * math.sin(tilt) + ey * math.cos(tilt))))
+    else:
+        for a in angles:
+            r = radius * rng.uniform(0.35, 1.0)
+            pts.append((snap(cx + r * math.cos(a)), snap(cy + r * math.sin(a))))
+    return dedup(pts)
+
+
+def add_collinear(rng, pts, max_vertices, count):
+    """Inserts `count` exact edge midpoints (collinear vertices), staying within max_vertices."""
+    pts = list(pts)
+    for _ in range(count):
+        if len(pts) >= max_vertices:
+            break
+        i = rng.randrange(len(pts))
+        a, b = pts[i], pts[(i + 1) % len(pts)]
+        m = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        if m != a and m != b:
+            pts.insert(i + 1, m)
+    return pts
+
+
+def random_polygon(rng, min_k, max_k, center, radius, collinear_probability):
+    kind = rng.choice(["convex", "convex", "star", "star", "rect"])
+    k = rng.randint(min_k, max_k)
+    pts = polygon(rng, kind, k, center, radius)
+    if rng.random() < collinear_probability:
+        pts = add_collinear(rng, pts, max_k, rng.randint(1, 2))
+    return kind, pts
+
+
+def polygon_text(field, name, pts, indent=""):
+    lines = [f"{indent}{field} {{", f'{indent}  name: "{name}"']
+    for x, y in pts:
+        lines.append(f"{indent}  vertices {{ x: {fmt(x)} y: {fmt(y)} }}")
+    lines.append(f"{indent}}}")
+    return "\n".join(lines)
+
+
+class Task:
+    pass
+
+
+def draw_task(rng, index, opts):
+    t = Task()
+    # Workspace box of the reference point.
+    half_w = snap(rng.uniform(25, 60))
+    half_h = snap(rng.uniform(25, 60))
+    t.x = (-half_w, half_w)
+    t.y = (-half_h, half_h)
+    # Static objects: disjoint discs hold them, so they never overlap each other.
+    n_static = rng.randint(1, opts.max_statics)
+    discs = []
+    t.statics = []
+    attempts = 0
+    while len(t.statics) < n_static and attempts < 200:
+        attempts += 1
+        r = rng.uniform(6, 25)
+        c = (rng.uniform(-half_w - 5, half_w + 5), rng.uniform(-half_h - 5, half_h + 5))
+        if any(math.hypot(c[0] - d[0][0], c[1] - d[0][1]) < r + d[1] + 1 for d in discs):
+            continue
+        discs.append((c, r))
+        kind, pts = random_polygon(rng, 3, opts.max_static_vertices, c, r, 0.35)
+        t.statics.append((kind, pts))
+    # Manipulated object around a centre near the reference point (sometimes just outside it).
+    r_m = rng.uniform(3, 12)
+    off_scale = 0.3 if rng.random() < 0.8 else 1.2
+    a = rng.uniform(0, 2 * math.pi)
+    off = rng.uniform(0, off_scale) * r_m
+    kind, pts = random_polygon(rng, 3, opts.max_manipulated_vertices,
+                               (off * math.cos(a), off * math.sin(a)), r_m, 0.25)
+    t.manipulated = (kind, pts)
+    # Phi range.
+    if rng.random() < 0.2:
+        t.full_circle = True
+        t.phi_deg = (-180.0, 180.0)
+    else:
+        width = rng.choice([rng.uniform(10, 60), rng.uniform(10, 359)])
+        width = round(width * 2) / 2
+        if width >= 360:
+            width = 359.5
+        if rng.random() < 0.1:
+            lo = round(rng.uniform(180 - width, 180) * 2) / 2  # across +-180 deg
+        else:
+            lo = round(rng.uniform(-180, 180 - width) * 2) / 2
+        t.full_circle = False
+        t.phi_deg = (lo, lo + width)
+    t.uncertainty = dict(
+        eps_pr_mm=snap(rng.uniform(0.05, 0.2)),
+        eps_phir_deg=round(rng.uniform(0.05, 0.2), 3),
+        eps_s_mm=snap(rng.uniform(0.125, 1)),
+        eps_m_mm=snap(rng.uniform(0.0625, 0.5)),
+        mu=round(rng.uniform(0.1, 0.5), 2),
+    )
+    t.name = f"random-{opts.seed}-{index:03d}"
+    return t
+
+
+def candidate_configs(rng, t, n):
+    out = []
+    for _ in range(n):
+        x = snap(rng.uniform(*t.x))
+        y = snap(rng.uniform(*t.y))
+        lo, hi = t.phi_deg
+        phi_deg = round(rng.uniform(lo, hi) * 4) / 4
+        if t.full_circle and phi_deg >= 180:
+            phi_deg -= 360
+        out.append((x, y, phi_deg))
+    return out
+
+
+def phi_rad_of_deg(d):
+    # As io/task.cc computes it: phi_deg * M_PI / 180 (math.radians rounds differently).
+    return d * math.pi / 180
+
+
+PROBE_X = 100000.0  # mm, far beyond every generated static object
+
+
+def task_text(t, initial, goal, seed, index, x_max=None):
+    lines = [
+        f"# Generated by tests/cspace/gen_tasks.py --seed {seed} (task {index}); do not edit.",
+        "# proto-file: proto/task.proto",
+        "# proto-message: fmp.v1.Task",
+        f'name: "{t.name}"',
+        f'description: "random task: {len(t.statics)} static object(s) '
+        f'({", ".join(k for k, _ in t.statics)}), {t.manipulated[0]} manipulated object"',
+        "",
+    ]
+    for i, (kind, pts) in enumerate(t.statics):
+        lines.append(polygon_text("static_objects", f"s{i}-{kind}", pts))
+    lines.append(polygon_text("manipulated_object", f"m-{t.manipulated[0]}", t.manipulated[1]))
+    lines.append("")
+    lines.append("workspace {")
+    lines.append(f"  x {{ min: {fmt(t.x[0])} max: {fmt(t.x[1] if x_max is None else x_max)} }}")
+    lines.append(f"  y {{ min: {fmt(t.y[0])} max: {fmt(t.y[1])} }}")
+    if t.full_circle:
+        lines.append("  phi { full_circle: true }")
+    else:
+        lines.append(f"  phi {{ min_deg: {fmt(t.phi_deg[0])} max_deg: {fmt(t.phi_deg[1])} }}")
+    lines.append("}")
+    lines.append("")
+    for field, c in (("initial", initial), ("goal", goal)):
+        lines.append(f"{field} {{ x: {fmt(c[0])} y: {fmt(c[1])} phi_deg: {fmt(c[2])} }}")
+    u = t.uncertainty
+    lines += [
+        "",
+        "uncertainty {",
+        f"  eps_pr_mm: {fmt(u['eps_pr_mm'])}",
+        f"  eps_phir_deg: {fmt(u['eps_phir_deg'])}",
+        f"  eps_s_mm: {fmt(u['eps_s_mm'])}",
+        f"  eps_m_mm: {fmt(u['eps_m_mm'])}",
+        f"  friction {{ mu: {fmt(u['mu'])} }}",
+        "  eps_f_n: 0.5",
+        "  eps_tau_nmm: 10",
+        "}",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def run(cmd, stdin_text=None):
+    return subprocess.run(cmd, input=stdin_text, capture_output=True, text=True)
+
+
+def free_pair(t, rng, path, bin_dir, candidates=48):
+    """Two free configurations among random candidates (checked by config-eval), or None."""
+    configs = candidate_configs(rng, t, candidates)
+    text = "".join(f"{x!r} {y!r} {phi_rad_of_deg(d)!r}\n" for x, y, d in configs)
+    r = run([os.path.join(bin_dir, "config-eval"), path], text)
+    if r.returncode != 0:
+        return None, r.stderr.strip()
+    classes = [line.split()[0] for line in r.stdout.splitlines()]
+    free = [c for c, k in zip(configs, classes) if k == "free"]
+    if len(free) < 2:
+        return None, f"only {len(free)} of {candidates} candidates free"
+    return (free[0], free[1]), ""
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--count", type=int, required=True, help="number of tasks")
+    ap.add_argument("--seed", type=int, required=True, help="random seed")
+    ap.add_argument("--out", required=True, help="output directory (created)")
+    ap.add_argument("--bin", required=True, help="directory of config-eval and task-check")
+    ap.add_argument("--max-statics", type=int, default=3, help="static objects per task (1..)")
+    ap.add_argument("--max-static-vertices", type=int, default=12)
+    ap.add_argument("--max-manipulated-vertices", type=int, default=8)
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    opts = ap.parse_args()
+    if opts.count < 0:
+        sys.exit("gen_tasks.py: error: --count must be >= 0")
+    for tool in ("config-eval", "task-check"):
+        if not os.access(os.path.join(opts.bin, tool), os.X_OK):
+            sys.exit(f"gen_tasks.py: error: {opts.bin}: no executable {tool}")
+    os.makedirs(opts.out, exist_ok=True)
+    rng = random.Random(opts.seed)
+    for index in range(opts.count):
+        path = os.path.join(opts.out, f"task-{index:03d}.txtpb")
+        tmp = path + ".tmp"
+        for attempt in range(100):
+            t = draw_task(rng, index, opts)
+            # config-eval reads the task through LoadTask, which insists that the initial and goal
+            # configurations be free: probe with a copy whose box reaches far to the right and
+            # whose initial and goal lie there, away from every static object. The candidates
+            # are drawn in the real box, where the probe decides exactly as the real task would.
+            with open(tmp, "w") as f:
+                far = (PROBE_X, 0.0, t.phi_deg[0])
+                f.write(task_text(t, far, far, opts.seed, index, x_max=PROBE_X))
+            pair, why = free_pair(t, rng, tmp, opts.bin)
+            if pair is None:
+                if not opts.quiet:
+                    print(f"gen_tasks.py: note: task {index} attempt {attempt}: {why}",
+                          file=sys.stderr)
+                continue
+            with open(tmp, "w") as f:
+                f.write(task_text(t, pair[0], pair[1], opts.seed, index))
+            r = run([os.path.join(opts.bin, "task-check"), "--quiet", tmp])
+            if r.returncode != 0:
+                if not opts.quiet:
+                    print(f"gen_tasks.py: note: task {index} attempt {attempt}: {r.stderr.strip()}",
+                          file=sys.stderr)
+                continue
+            os.replace(tmp, path)
+            break
+        else:
+            sys.exit(f"gen_tasks.py: error: task {index}: no valid task in 100 attempts")
+    if not opts.quiet:
+        print(f"gen_tasks.py: wrote {opts.count} tasks to {opts.out} (seed {opts.seed})",
+              file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
