@@ -26,6 +26,14 @@ fmp_module(cspace
           cspace/query.cc
   DEPS fmp::io Eigen3::Eigen)
 
+fmp_module(graph
+  SOURCES graph/arcs.cc graph/build.cc graph/search.cc
+  DEPS fmp::cspace)
+
+fmp_module(planning
+  SOURCES planning/synthesis.cc planning/plan_path.cc
+  DEPS fmp::graph)
+
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::planning)

@@ -4,7 +4,9 @@ set(FMP_TOOLS
   "task-check=fmp::io"
   "fmp-pb=fmp::io"
   "cspace-build=fmp::cspace"
-  "cspace-query=fmp::cspace"
+  "cspace-query=fmp::planning"
+  "graph-build=fmp::graph"
+  "plan-synth=fmp::planning"
   "config-eval=fmp::io"
 )
 foreach(entry ${FMP_TOOLS})

@@ -1,24 +1,28 @@
 // cspace-query: look at a decomposition from outside.
 //   cspace-query sample CSPACE --per-cell K --seed S
 //   cspace-query locate CSPACE < lines "x y phi"
+//   cspace-query path PLAN --step MM
 #include <iostream>
 #include <sstream>
 
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "planning/plan_path.h"
 
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "cspace-query";
   spec.summary = "Sample or locate configurations in a C-space decomposition.";
-  spec.usage = "sample|locate CSPACE [options]";
+  spec.usage = "sample|locate CSPACE [options] | path PLAN --step MM";
   spec.description =
       "  sample CSPACE   print K configurations strictly inside each C-prism as\n"
       "                  `free <prism> <x> <y> <phi>` and K on each C-item as\n"
       "                  `contact <item> <x> <y> <phi>`\n"
       "  locate CSPACE   read lines `<x> <y> <phi>` on stdin and answer each with\n"
       "                  `free <prism>`, `contact <item>`, `obstacle` or `outside`\n"
+      "  path PLAN       print configurations along every arc of a plan, at most MM apart in\n"
+      "                  q = (x, y, rho phi): `free <arc> <x> <y> <phi>` or `contact <arc> ...`\n"
       "Numbers are printed with %.17g; phi is in radians.";
   spec.min_positional = 2;
   spec.max_positional = 2;
@@ -26,6 +30,7 @@ int main(int argc, char** argv) {
   spec.options = {
       {"per-cell", 0, "K", "configurations per cell for sample", "10"},
       {"seed", 0, "S", "random seed for sample", "1"},
+      {"step", 0, "MM", "largest distance in q between configurations of path", "0.1"},
   };
   spec.inputs_of = [](const std::vector<std::string>& pos) {
     return std::vector<std::string>(pos.begin() + 1, pos.end());
@@ -33,7 +38,16 @@ int main(int argc, char** argv) {
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& cmd = args.positional()[0];
     const std::string& path = args.positional()[1];
-    if (cmd != "sample" && cmd != "locate") fmp::UsageError("unknown command '" + cmd + "' (sample or locate)");
+    if (cmd != "sample" && cmd != "locate" && cmd != "path")
+      fmp::UsageError("unknown command '" + cmd + "' (sample, locate or path)");
+    if (cmd == "path") {
+      double step = args.GetDouble("step");
+      if (!(step > 0)) fmp::UsageError("option --step expects a distance > 0 mm, got " + args.Get("step"));
+      fmp::v1::Plan plan;
+      fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+      fmp::io::WriteFileAtomically(args.output(), fmp::planning::PlanPathText(plan, step, path));
+      return 0;
+    }
     long per_cell = args.GetInt("per-cell");
     long seed = args.GetInt("seed");
     if (per_cell < 0) fmp::UsageError("option --per-cell expects K >= 0, got " + std::to_string(per_cell));

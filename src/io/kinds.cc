@@ -7,6 +7,8 @@
 #include "common/error.h"
 #include "io/artefact.h"
 #include "cspace.pb.h"
+#include "graph.pb.h"
+#include "plan.pb.h"
 #include "task.pb.h"
 
 namespace fmp::io {
@@ -15,6 +17,8 @@ std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKi
   switch (kind) {
     case fmp::v1::ARTEFACT_KIND_TASK: return std::make_unique<fmp::v1::Task>();
     case fmp::v1::ARTEFACT_KIND_CSPACE: return std::make_unique<fmp::v1::CSpace>();
+    case fmp::v1::ARTEFACT_KIND_GRAPH: return std::make_unique<fmp::v1::Graph>();
+    case fmp::v1::ARTEFACT_KIND_PLAN: return std::make_unique<fmp::v1::Plan>();
     default: return nullptr;
   }
 }

@@ -1,0 +1,230 @@
+#include "graph/build.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "cspace/sections.h"
+#include "graph/arcs.h"
+
+namespace fmp::graph {
+
+using fmp::v1::CellPoint;
+using fmp::v1::Node;
+
+std::vector<cspace::CEdgeDef> PrismCEdges(const fmp::v1::CSpace& cs, int prism) {
+  std::vector<cspace::CEdgeDef> out;
+  for (int e : cs.prisms(prism).cedges()) out.push_back(cspace::FromProto(cs.cedges(e)));
+  return out;
+}
+
+std::vector<cspace::CEdgeDef> ItemCEdges(const fmp::v1::CSpace& cs, int item) {
+  std::vector<cspace::CEdgeDef> out;
+  for (int e : cs.items(item).cedges()) out.push_back(cspace::FromProto(cs.cedges(e)));
+  return out;
+}
+
+namespace {
+
+CellPoint Point(double alpha, double beta, double phi) {
+  CellPoint p;
+  p.set_alpha(alpha);
+  p.set_beta(beta);
+  p.set_phi(phi);
+  return p;
+}
+
+double MidPhi(const fmp::v1::Slab& s) { return 0.5 * (s.phi_begin() + s.phi_end()); }
+
+// Centroid of the intersection of two counter-clockwise triangles (clipping, as in
+// cspace::OverlapArea).
+Vec2 OverlapCentroid(const cspace::Triangle2& a, const cspace::Triangle2& b) {
+  std::vector<Vec2> poly(a.p, a.p + 3);
+  for (int k = 0; k < 3 && !poly.empty(); ++k) {
+    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
+    auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
+    std::vector<Vec2> next;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+      double sp = side(p), sq = side(q);
+      if (sp >= 0) next.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (sp / (sp - sq)) * (q - p));
+    }
+    poly.swap(next);
+  }
+  double area = 0, cx = 0, cy = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    double w = geometry::Cross(p, q);
+    area += w;
+    cx += (p.x + q.x) * w;
+    cy += (p.y + q.y) * w;
+  }
+  if (area == 0) return a.p[0];
+  return {cx / (3 * area), cy / (3 * area)};
+}
+
+class GraphBuilder {
+ public:
+  explicit GraphBuilder(const cspace::CSpaceIndex& index)
+      : index_(index), cs_(index.cspace()), model_(index.model()), sections_(index.sections()) {}
+
+  fmp::v1::Graph Run() {
+    graph_.set_rho_mm_per_rad(cs_.rho_mm_per_rad());
+    BuildCf();
+    BuildCc();
+    return graph_;
+  }
+
+ private:
+  int AddNode(fmp::v1::SubGraph* g, Node::Kind kind, Config c, const std::vector<std::pair<int, CellPoint>>& cells,
+              std::map<int, std::vector<int>>* nodes_of_cell) {
+    int id = g->nodes_size();
+    Node* n = g->add_nodes();
+    n->set_kind(kind);
+    n->set_x(c.x);
+    n->set_y(c.y);
+    n->set_phi(c.phi);
+    for (const auto& [cell, at] : cells) {
+      n->add_cells(cell);
+      *n->add_at() = at;
+      (*nodes_of_cell)[cell].push_back(id);
+    }
+    return id;
+  }
+
+  // Arcs between every pair of nodes of each cell.
+  void AddCellArcs(fmp::v1::SubGraph* g, CellKind kind, const std::map<int, std::vector<int>>& nodes_of_cell) {
+    for (const auto& [cell, nodes] : nodes_of_cell) {
+      std::vector<cspace::CEdgeDef> cedges = kind == CellKind::kPrism ? PrismCEdges(cs_, cell) : ItemCEdges(cs_, cell);
+      for (size_t i = 0; i < nodes.size(); ++i)
+        for (size_t j = i + 1; j < nodes.size(); ++j) {
+          CellArc arc{kind, cedges, AtOf(g->nodes(nodes[i]), cell), AtOf(g->nodes(nodes[j]), cell)};
+          auto* a = g->add_arcs();
+          a->set_kind(fmp::v1::Arc::KIND_IN_CELL);
+          a->set_from(nodes[i]);
+          a->set_to(nodes[j]);
+          a->set_cell(cell);
+          *a->mutable_from_at() = arc.from;
+          *a->mutable_to_at() = arc.to;
+          a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
+        }
+    }
+  }
+
+  static CellPoint AtOf(const Node& n, int cell) {
+    for (int k = 0; k < n.cells_size(); ++k)
+      if (n.cells(k) == cell) return n.at(k);
+    throw std::logic_error("graph: node is not in cell " + std::to_string(cell));
+  }
+
+  void BuildCf() {
+    fmp::v1::SubGraph* g = graph_.mutable_cf();
+    std::map<int, std::vector<int>> nodes_of_cell;
+    const double side_mid[3][2] = {{0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+    for (const auto& adj : cs_.prism_adjacency()) {
+      const auto& pa = cs_.prisms(adj.a());
+      const auto& pb = cs_.prisms(adj.b());
+      if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB) {
+        // The side of a whose C-edges are those of a side of b, reversed.
+        int ka = -1, kb = -1;
+        for (int i = 0; i < 3 && ka < 0; ++i)
+          for (int j = 0; j < 3; ++j)
+            if (pa.cedges(i) == pb.cedges((j + 1) % 3) && pa.cedges((i + 1) % 3) == pb.cedges(j)) {
+              ka = i;
+              kb = j;
+              break;
+            }
+        if (ka < 0) throw std::logic_error("graph: adjacent prisms share no side");
+        double phi = MidPhi(cs_.slabs(pa.slab()));
+        CellPoint at_a = Point(side_mid[ka][0], side_mid[ka][1], phi), at_b = Point(side_mid[kb][0], side_mid[kb][1], phi);
+        Config c = AtCellPoint(model_, CellKind::kPrism, PrismCEdges(cs_, adj.a()), at_a);
+        AddNode(g, Node::KIND_SIDE_MIDDLE, c, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+      } else {
+        const double phi_a = adj.phi();
+        const double phi_b = adj.kind() == fmp::v1::Adjacency::KIND_WRAP ? cs_.slabs(pb.slab()).phi_begin() : phi_a;
+        cspace::Triangle2 ta = sections_.PrismAt(adj.a(), phi_a), tb = sections_.PrismAt(adj.b(), phi_b);
+        Vec2 p = OverlapCentroid(ta, tb);
+        CellPoint at_a = PrismPoint(model_, PrismCEdges(cs_, adj.a()), p, phi_a);
+        CellPoint at_b = PrismPoint(model_, PrismCEdges(cs_, adj.b()), p, phi_b);
+        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+      }
+    }
+    AddCellArcs(g, CellKind::kPrism, nodes_of_cell);
+  }
+
+  void BuildCc() {
+    fmp::v1::SubGraph* g = graph_.mutable_cc();
+    std::map<int, std::vector<int>> nodes_of_cell;
+    for (int i = 0; i < cs_.items_size(); ++i) {
+      double phi = MidPhi(cs_.slabs(cs_.items(i).slab()));
+      CellPoint at = Point(0.5, 0, phi);
+      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), at), {{i, at}},
+              &nodes_of_cell);
+    }
+    // C-edge nodes, keyed by (C-edge, slab), for the arcs along C-edges.
+    std::map<std::pair<int, int>, int> cedge_node;
+    for (const auto& adj : cs_.item_adjacency()) {
+      const auto& ia = cs_.items(adj.a());
+      const auto& ib = cs_.items(adj.b());
+      if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB) {
+        int shared = -1;
+        for (int e : ia.cedges())
+          if (e == ib.cedges(0) || e == ib.cedges(1)) shared = e;
+        if (shared < 0) throw std::logic_error("graph: adjacent items share no C-edge");
+        double phi = MidPhi(cs_.slabs(ia.slab()));
+        CellPoint at_a = Point(ia.cedges(0) == shared ? 0 : 1, 0, phi);
+        CellPoint at_b = Point(ib.cedges(0) == shared ? 0 : 1, 0, phi);
+        Vec2 p = sections_.CEdgeAt(shared, phi);
+        int id = AddNode(g, Node::KIND_CEDGE_SHARED, {p.x, p.y, phi}, {{adj.a(), at_a}, {adj.b(), at_b}},
+                         &nodes_of_cell);
+        g->mutable_nodes(id)->set_cedge(shared);
+        cedge_node[{shared, ia.slab()}] = id;
+      } else {
+        const double phi_a = adj.phi();
+        const double phi_b = adj.kind() == fmp::v1::Adjacency::KIND_WRAP ? cs_.slabs(ib.slab()).phi_begin() : phi_a;
+        cspace::Segment2 sa = sections_.ItemAt(adj.a(), phi_a), sb = sections_.ItemAt(adj.b(), phi_b);
+        // Middle of the common part, along a.
+        Vec2 d = sa.b - sa.a;
+        double len2 = geometry::Dot(d, d);
+        if (len2 == 0) continue;
+        double t0 = geometry::Dot(sb.a - sa.a, d) / len2, t1 = geometry::Dot(sb.b - sa.a, d) / len2;
+        double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(1.0, std::max(t0, t1));
+        Vec2 p = sa.a + (0.5 * (lo + hi)) * d;
+        CellPoint at_a = ItemPoint(model_, ItemCEdges(cs_, adj.a()), p, phi_a);
+        CellPoint at_b = ItemPoint(model_, ItemCEdges(cs_, adj.b()), p, phi_b);
+        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+      }
+    }
+    AddCellArcs(g, CellKind::kItem, nodes_of_cell);
+    // Along a C-edge between its nodes in consecutive, contiguous slabs.
+    for (const auto& [key, id] : cedge_node) {
+      auto [cedge, slab] = key;
+      auto next = cedge_node.find({cedge, slab + 1});
+      if (next == cedge_node.end()) continue;
+      if (cs_.slabs(slab).phi_end() != cs_.slabs(slab + 1).phi_begin()) continue;
+      CellArc arc{CellKind::kCEdge, {cspace::FromProto(cs_.cedges(cedge))}, Point(0, 0, g->nodes(id).phi()),
+                  Point(0, 0, g->nodes(next->second).phi())};
+      auto* a = g->add_arcs();
+      a->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
+      a->set_from(id);
+      a->set_to(next->second);
+      a->set_cell(cedge);
+      *a->mutable_from_at() = arc.from;
+      *a->mutable_to_at() = arc.to;
+      a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
+    }
+  }
+
+  const cspace::CSpaceIndex& index_;
+  const fmp::v1::CSpace& cs_;
+  const cspace::Model& model_;
+  const cspace::Sections& sections_;
+  fmp::v1::Graph graph_;
+};
+
+}  // namespace
+
+fmp::v1::Graph BuildGraph(const cspace::CSpaceIndex& index) { return GraphBuilder(index).Run(); }
+
+}  // namespace fmp::graph

@@ -1,0 +1,59 @@
+#include "planning/plan_path.h"
+
+#include <cstdio>
+#include <functional>
+
+#include "common/error.h"
+#include "cspace/model.h"
+#include "graph/arcs.h"
+#include "io/task.h"
+
+namespace fmp::planning {
+
+std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
+  io::TaskModel task = io::ValidateTask(plan.task(), path);
+  cspace::Model model(task);
+  const double rho = plan.rho_mm_per_rad();
+  std::string out;
+  for (int a = 0; a < plan.arcs_size(); ++a) {
+    const auto& pa = plan.arcs(a);
+    graph::CellArc arc;
+    arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
+                    : pa.space() == fmp::v1::PlanArc::SPACE_FREE ? graph::CellKind::kPrism
+                                                                 : graph::CellKind::kItem;
+    for (const auto& e : pa.cedges()) arc.cedges.push_back(cspace::FromProto(e));
+    arc.from = pa.from_at();
+    arc.to = pa.to_at();
+    const char* kind = pa.space() == fmp::v1::PlanArc::SPACE_FREE ? "free" : "contact";
+    auto emit = [&](const graph::Config& c) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s %d %.17g %.17g %.17g\n", kind, a, c.x, c.y, c.phi);
+      out += buf;
+    };
+    // Subdivide until consecutive configurations are at most step_mm apart in q.
+    std::function<void(double, const graph::Config&, double, const graph::Config&, int)> fill =
+        [&](double s0, const graph::Config& c0, double s1, const graph::Config& c1, int depth) {
+          if (graph::QDistance(c0, c1, rho) <= step_mm || depth > 40) {
+            emit(c1);
+            return;
+          }
+          double sm = 0.5 * (s0 + s1);
+          graph::Config cm = graph::AtArc(model, arc, sm);
+          fill(s0, c0, sm, cm, depth + 1);
+          fill(sm, cm, s1, c1, depth + 1);
+        };
+    graph::Config c0 = graph::AtArc(model, arc, 0);
+    emit(c0);
+    // At least 8 pieces, so that an arc whose ends are close but whose middle is not is followed.
+    const int pieces = 8;
+    graph::Config prev = c0;
+    for (int k = 1; k <= pieces; ++k) {
+      graph::Config c = graph::AtArc(model, arc, double(k) / pieces);
+      fill(double(k - 1) / pieces, prev, double(k) / pieces, c, 0);
+      prev = c;
+    }
+  }
+  return out;
+}
+
+}  // namespace fmp::planning

@@ -1,0 +1,179 @@
+#include "planning/synthesis.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/error.h"
+#include "graph/arcs.h"
+#include "graph/build.h"
+#include "graph/search.h"
+
+namespace fmp::planning {
+
+using fmp::v1::CellPoint;
+using graph::CellArc;
+using graph::CellKind;
+using graph::Config;
+
+namespace {
+
+struct Anchor {
+  int prism = -1;
+  CellPoint at;     // the configuration in the prism's coordinates
+  std::string how;  // "free" or "contact"
+};
+
+Anchor Connect(const io::TaskModel& task, const cspace::CSpaceIndex& index, const geometry::Pose& pose,
+               const std::string& label) {
+  double phi = pose.phi_rad;
+  if (index.cspace().full_circle()) {
+    phi = std::remainder(phi, 2 * M_PI);
+    if (phi >= M_PI) phi -= 2 * M_PI;
+  }
+  cspace::CSpaceIndex::Location loc = index.Locate(pose.x, pose.y, phi);
+  Anchor a;
+  if (loc.kind == cspace::CSpaceIndex::Location::Kind::kFree) {
+    a.prism = loc.id;
+    a.how = "free";
+  } else if (loc.kind == cspace::CSpaceIndex::Location::Kind::kContact) {
+    a.prism = index.cspace().items(loc.id).prism();
+    a.how = "contact";
+  } else {
+    throw Error(ExitCode::kDataError, task.path,
+                "the " + label + " configuration lies in no cell of the decomposition (located " +
+                    cspace::LocationText(loc) + ")");
+  }
+  a.at = graph::PrismPoint(index.model(), graph::PrismCEdges(index.cspace(), a.prism), {pose.x, pose.y}, phi);
+  return a;
+}
+
+fmp::v1::Configuration ToConfiguration(const Config& c) {
+  fmp::v1::Configuration out;
+  out.set_x(c.x);
+  out.set_y(c.y);
+  out.set_phi_rad(c.phi);
+  return out;
+}
+
+}  // namespace
+
+fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceIndex& index,
+                                const fmp::v1::Graph& graph) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const cspace::Model& model = index.model();
+  const double rho = cs.rho_mm_per_rad();
+  fmp::v1::Plan plan;
+  plan.mutable_task()->CopyFrom(cs.task());
+  plan.set_rho_mm_per_rad(rho);
+
+  Anchor start = Connect(task, index, task.initial, "initial");
+  Anchor goal = Connect(task, index, task.goal, "goal");
+  plan.set_initial_cell(start.prism);
+  plan.set_goal_cell(goal.prism);
+
+  const fmp::v1::SubGraph& cf = graph.cf();
+  auto prism_cedges = [&](int p) { return graph::PrismCEdges(cs, p); };
+  // Connection arcs from the anchor to every node of its prism (Path-Synthesis step 1; we connect
+  // to all of them and let the search choose, which gives the minimum over the thesis' choice of
+  // the closest node too).
+  auto connections = [&](const Anchor& a, bool outgoing) {
+    std::vector<std::pair<int, double>> out;
+    for (int n = 0; n < cf.nodes_size(); ++n) {
+      const auto& node = cf.nodes(n);
+      for (int k = 0; k < node.cells_size(); ++k) {
+        if (node.cells(k) != a.prism) continue;
+        CellArc arc{CellKind::kPrism, prism_cedges(a.prism), outgoing ? a.at : node.at(k), outgoing ? node.at(k) : a.at};
+        out.push_back({n, graph::ArcLength(model, arc, rho)});
+      }
+    }
+    return out;
+  };
+  std::vector<std::pair<int, double>> sources = connections(start, true), targets = connections(goal, false);
+
+  graph::SearchGraph search(cf);
+  graph::SearchGraph::Result r = search.ShortestPath(sources, targets);
+  double direct_cost = INFINITY;
+  CellArc direct{CellKind::kPrism, prism_cedges(start.prism), start.at, goal.at};
+  if (start.prism == goal.prism) direct_cost = graph::ArcLength(model, direct, rho);
+
+  auto add_arc = [&](const CellArc& arc, int graph_arc, int cell, double cost) {
+    auto* pa = plan.add_arcs();
+    pa->set_space(fmp::v1::PlanArc::SPACE_FREE);
+    pa->set_kind(fmp::v1::Arc::KIND_IN_CELL);
+    pa->set_graph_arc(graph_arc);
+    pa->set_cell(cell);
+    for (int e : cs.prisms(cell).cedges()) *pa->add_cedges() = cs.cedges(e);
+    *pa->mutable_from_at() = arc.from;
+    *pa->mutable_to_at() = arc.to;
+    *pa->mutable_from() = ToConfiguration(graph::AtArc(model, arc, 0));
+    *pa->mutable_to() = ToConfiguration(graph::AtArc(model, arc, 1));
+    pa->set_cost(cost);
+    pa->set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+  };
+
+  auto* it = plan.add_iterations();
+  it->set_index(1);
+  if (direct_cost <= (r.found ? r.cost : INFINITY)) {
+    add_arc(direct, -1, start.prism, direct_cost);
+    plan.set_cost(direct_cost);
+  } else if (r.found) {
+    int first = sources[r.source].first, last = targets[r.target].first;
+    const auto& fnode = cf.nodes(first);
+    for (int k = 0; k < fnode.cells_size(); ++k)
+      if (fnode.cells(k) == start.prism) {
+        add_arc({CellKind::kPrism, prism_cedges(start.prism), start.at, fnode.at(k)}, -1, start.prism,
+                sources[r.source].second);
+        break;
+      }
+    for (size_t k = 0; k < r.arcs.size(); ++k) {
+      const auto& ga = cf.arcs(r.arcs[k]);
+      CellArc arc{CellKind::kPrism, prism_cedges(ga.cell()), r.forward[k] ? ga.from_at() : ga.to_at(),
+                  r.forward[k] ? ga.to_at() : ga.from_at()};
+      add_arc(arc, r.arcs[k], ga.cell(), ga.cost());
+    }
+    const auto& lnode = cf.nodes(last);
+    for (int k = 0; k < lnode.cells_size(); ++k)
+      if (lnode.cells(k) == goal.prism) {
+        add_arc({CellKind::kPrism, prism_cedges(goal.prism), lnode.at(k), goal.at}, -1, goal.prism,
+                targets[r.target].second);
+        break;
+      }
+    for (int n : r.nodes) plan.add_cf_nodes(n);
+    plan.set_cost(r.cost);
+  }
+
+  if (plan.arcs_size() == 0) {
+    plan.set_flag(fmp::v1::PLAN_FLAG_NON_FEASIBLE);
+    // Which connected components the two configurations lie in: prisms joined by Cf-arcs.
+    std::vector<int> comp = search.Components();
+    std::map<int, std::set<int>> prisms_of;
+    std::map<int, int> comp_of_prism;
+    for (int n = 0; n < cf.nodes_size(); ++n)
+      for (int p : cf.nodes(n).cells()) {
+        prisms_of[comp[n]].insert(p);
+        comp_of_prism[p] = comp[n];
+      }
+    auto describe = [&](int prism) {
+      auto c = comp_of_prism.find(prism);
+      if (c == comp_of_prism.end()) return std::string("an isolated prism (") + std::to_string(prism) + ")";
+      return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) +
+             " prisms)";
+    };
+    std::ostringstream why;
+    why << "no free path: the initial configuration lies in prism " << start.prism << ", "
+        << describe(start.prism) << ", and the goal in prism " << goal.prism << ", " << describe(goal.prism)
+        << "; the Cf-graph has " << prisms_of.size() << " components";
+    plan.set_explanation(why.str());
+    it->set_note("no path in the Cf-graph");
+    return plan;
+  }
+  plan.set_flag(fmp::v1::PLAN_FLAG_FREE);
+  it->set_cost(plan.cost());
+  it->set_arcs(plan.arcs_size());
+  it->set_note("nominal path; its arcs are not evaluated under uncertainty yet (UNEVALUATED)");
+  return plan;
+}
+
+}  // namespace fmp::planning

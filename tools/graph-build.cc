@@ -1,0 +1,36 @@
+// graph-build CSPACE -o GRAPH: the Cf-graph and Cc-graph of a decomposition.
+#include <cstdio>
+#include <iostream>
+
+#include "common/cli.h"
+#include "cspace/query.h"
+#include "graph/build.h"
+#include "io/artefact.h"
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "graph-build";
+  spec.summary = "Build the Cf-graph (free space) and the Cc-graph (contact space) of a decomposition.";
+  spec.usage = "[options] CSPACE -o GRAPH";
+  spec.description =
+      "Writes a binary fmp.v1.Graph artefact (proto/graph.proto). Prints a one-line summary on\n"
+      "stderr unless --quiet.";
+  spec.min_positional = 1;
+  spec.max_positional = 1;
+  spec.has_output = true;
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const std::string& path = args.positional()[0];
+    fmp::v1::CSpace cspace;
+    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    fmp::cspace::CSpaceIndex index(cspace, path);
+    fmp::v1::Graph graph = fmp::graph::BuildGraph(index);
+    *graph.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_GRAPH, spec.name, args.Effective());
+    fmp::io::AddInput(graph.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, path, cspace);
+    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(graph, fmp::io::Format::kBinary), true);
+    if (!args.quiet())
+      std::cerr << spec.name << ": Cf-graph " << graph.cf().nodes_size() << " nodes, " << graph.cf().arcs_size()
+                << " arcs; Cc-graph " << graph.cc().nodes_size() << " nodes, " << graph.cc().arcs_size()
+                << " arcs\n";
+    return 0;
+  });
+}
