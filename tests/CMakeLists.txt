@@ -54,3 +54,20 @@ if(TARGET cspace-build AND TARGET cspace-query)
     PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
 endif()
+
+# Plans end to end (tests/planning/check_plans.py): every sample's plan sampled every 0.01 mm in q
+# and checked free by config-eval, determinism of plan-synth, NON-FEASIBLE for an unreachable goal.
+if(TARGET plan-synth)
+  file(GLOB FMP_DEGENERATE_TASKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
+  add_test(NAME plans_collision_free
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/planning/check_plans.py
+            --bin ${CMAKE_BINARY_DIR}/bin --step 0.01
+            --infeasible ${CMAKE_CURRENT_SOURCE_DIR}/planning/unreachable.txtpb
+            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS})
+  set_tests_properties(plans_collision_free PROPERTIES TIMEOUT 300)
+  # The degenerate inputs through the soundness/coverage checker too.
+  add_test(NAME cspace_soundness_degenerate
+    COMMAND ${FMP_CSPACE_CHECK} --per-cell 20 --coverage 5000 --seed 424242 --jobs 2
+            --work ${CMAKE_CURRENT_BINARY_DIR}/cspace/degenerate ${FMP_DEGENERATE_TASKS})
+  set_tests_properties(cspace_soundness_degenerate PROPERTIES PROCESSORS 2 TIMEOUT 300)
+endif()

@@ -115,7 +115,7 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
 
   auto* it = plan.add_iterations();
   it->set_index(1);
-  if (direct_cost <= (r.found ? r.cost : INFINITY)) {
+  if (start.prism == goal.prism && (!r.found || direct_cost <= r.cost)) {
     add_arc(direct, -1, start.prism, direct_cost);
     plan.set_cost(direct_cost);
   } else if (r.found) {
