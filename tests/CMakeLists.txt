@@ -5,6 +5,7 @@ file(GLOB_RECURSE FMP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*_tes
 if(FMP_UNIT_TESTS)
   add_executable(fmp_unit_tests ${FMP_UNIT_TESTS})
   target_link_libraries(fmp_unit_tests PRIVATE fmp_all_modules GTest::gtest_main)
+  target_compile_definitions(fmp_unit_tests PRIVATE FMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(fmp_unit_tests DISCOVERY_TIMEOUT 60)
 endif()
 

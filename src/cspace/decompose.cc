@@ -65,6 +65,8 @@ class Builder {
     CandidateStats cstats;
     std::vector<Candidate> cands = CriticalCandidates(model_, &cstats);
     out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
+    for (const Candidate& c : cands)
+      if (c.kind == fmp::v1::CRITICAL_KIND_PARALLEL) parallel_.push_back(c.phi);
     if (options_.verbose)
       std::cerr << "cspace-build: " << cands.size() << " candidate orientations (" << cstats.parallel
                 << " parallel pairs, " << cstats.triples_tested << " triples tested, " << cstats.triple_roots
@@ -120,10 +122,17 @@ class Builder {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
       }
-      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+      bool rounding = false;
+      for (double par : parallel_)
+        if (std::fabs(split - par) <= kRoundingBand) rounding = true;
+      if (rounding)
+        out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
+      else
+        out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
       if (options_.verbose)
         std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
-                  << iv.b << "], found by bisection\n";
+                  << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
+                  << "\n";
       *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
       return false;
     }
@@ -317,6 +326,7 @@ class Builder {
   BuildOptions options_;
   fmp::v1::CSpace out_;
   std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
+  std::vector<double> parallel_;
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };

@@ -25,6 +25,10 @@ constexpr double kEventOnSegment = 1e-7;
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
 
+// A structure change found by bisection this close (rad) to a closed-form parallel orientation is
+// attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
+constexpr double kRoundingBand = 1e-7;
+
 // Samples per slab at which every triangle's signed area is checked to keep its sign.
 constexpr int kAreaSamples = 32;
 

@@ -1,0 +1,139 @@
+// The decomposition against a dense sweep of slices (DESIGN.md section 2: "the critical
+// orientations agree with a dense sweep of slices"), and unit checks of its parts.
+//
+// The sweep recomputes the labelled slice at 10,000 orientations over the range, independently of
+// the slab structure recorded at build time, and requires every one to have the structure of the
+// slab it falls in: no structural change inside any slab.
+#include "cspace/decompose.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "cspace/cedge.h"
+#include "cspace/events.h"
+#include "cspace/model.h"
+#include "cspace/tolerances.h"
+#include "io/task.h"
+
+namespace fmp::cspace {
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(FMP_SOURCE_DIR) + "/" + rel; }
+
+class SweepTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SweepTest, NoStructuralChangeInsideAnySlab) {
+  io::TaskModel task = io::LoadTask(Source(GetParam()));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  Model model(task);
+  ASSERT_GT(cs.slabs_size(), 0);
+  EXPECT_EQ(cs.stats().bisection_orientations(), 0) << "events missed by the equations";
+  const int kSlices = 10000;
+  const double lo = cs.phi_min(), hi = cs.phi_max();
+  int checked = 0;
+  size_t s = 0;
+  for (int k = 0; k < kSlices; ++k) {
+    double phi = lo + (hi - lo) * (k + 0.5) / kSlices;
+    while (s + 1 < static_cast<size_t>(cs.slabs_size()) && phi > cs.slabs(s).phi_end()) ++s;
+    const auto& slab = cs.slabs(s);
+    if (phi - slab.phi_begin() <= kPhiTolerance || slab.phi_end() - phi <= kPhiTolerance) continue;
+    std::vector<std::string> got = Model::Structure(model.FreeSliceAt(phi));
+    std::vector<std::string> want(slab.structure().begin(), slab.structure().end());
+    ASSERT_EQ(got, want) << GetParam() << ": slab " << s << " [" << slab.phi_begin() << ", " << slab.phi_end()
+                         << "] changes structure at phi " << phi;
+    ++checked;
+  }
+  EXPECT_GT(checked, kSlices * 9 / 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, SweepTest,
+                         ::testing::Values("samples/peg-in-hole/task.txtpb", "samples/chamfered-peg-in-hole/task.txtpb",
+                                           "samples/block-in-corner/task.txtpb", "samples/l-peg/task.txtpb",
+                                           "samples/pocket-field/task.txtpb",
+                                           "tests/cspace/degenerate/collinear.txtpb",
+                                           "tests/cspace/degenerate/touching-statics.txtpb",
+                                           "tests/cspace/degenerate/parallel-at-range-end.txtpb",
+                                           "tests/cspace/degenerate/full-circle.txtpb",
+                                           "tests/cspace/degenerate/vanishing.txtpb"));
+
+TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
+  // At phi = 0 the peg's sides are parallel to the hole's: a critical orientation, found in closed
+  // form, exactly.
+  io::TaskModel task = io::LoadTask(Source("samples/peg-in-hole/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  bool found = false;
+  for (const auto& c : cs.critical())
+    if (c.phi() == 0.0 && c.kind() == fmp::v1::CRITICAL_KIND_PARALLEL) found = true;
+  EXPECT_TRUE(found);
+}
+
+TEST(DecomposeTest, FullCircleWrapsAround) {
+  io::TaskModel task = io::LoadTask(Source("tests/cspace/degenerate/full-circle.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  ASSERT_TRUE(cs.full_circle());
+  EXPECT_DOUBLE_EQ(cs.slabs(0).phi_begin(), -M_PI);
+  EXPECT_DOUBLE_EQ(cs.slabs(cs.slabs_size() - 1).phi_end(), M_PI);
+  int wraps = 0;
+  for (const auto& a : cs.prism_adjacency())
+    if (a.kind() == fmp::v1::Adjacency::KIND_WRAP) ++wraps;
+  EXPECT_GT(wraps, 0);
+}
+
+TEST(DecomposeTest, VanishingFreeSpaceHasSlabsWithoutPrisms) {
+  // The 30 x 4 bar fits the 10 mm corridor only while 30 |sin phi| + 4 |cos phi| <= 10, i.e.
+  // |phi| <= 11.7 deg (solved by hand: sin(phi + atan(4/30)) * sqrt(30^2 + 4^2) = 10).
+  io::TaskModel task = io::LoadTask(Source("tests/cspace/degenerate/vanishing.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  const double limit = std::asin(10 / std::hypot(30, 4)) - std::atan2(4, 30);
+  for (const auto& slab : cs.slabs()) {
+    double mid = 0.5 * (slab.phi_begin() + slab.phi_end());
+    if (std::fabs(mid) < limit - 1e-6) EXPECT_GT(slab.prisms_size(), 0) << "slab at " << mid;
+    if (std::fabs(mid) > limit + 1e-6) EXPECT_EQ(slab.prisms_size(), 0) << "slab at " << mid;
+  }
+  // And the orientation where it vanishes is critical, to 1e-9 rad.
+  bool found = false;
+  for (const auto& c : cs.critical())
+    if (std::fabs(std::fabs(c.phi()) - limit) <= 1e-9) found = true;
+  EXPECT_TRUE(found) << "limit " << limit;
+}
+
+TEST(EventsTest, TripleRootsOfKnownFaces) {
+  // x = cos(phi), y = 0, x = 1/2 meet where cos(phi) = 1/2: phi = -pi/3, pi/3.
+  Face f1{{0, 0, 1}, {0, 0, 0}, {1, 0, 0}};
+  Face f2{{0, 0, 0}, {0, 0, 1}, {0, 0, 0}};
+  Face f3{{0, 0, 1}, {0, 0, 0}, {0, 0, 0.5}};
+  std::vector<double> roots = TripleRoots(f1, f2, f3, -M_PI, M_PI);
+  ASSERT_EQ(roots.size(), 2u);
+  EXPECT_NEAR(roots[0], -M_PI / 3, 1e-12);
+  EXPECT_NEAR(roots[1], M_PI / 3, 1e-12);
+  // Concurrent for every phi (three lines through the origin): no event.
+  Face g3{{1, 0, 1}, {0, 1, 0}, {0, 0, 0}};
+  Face g1{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}};
+  EXPECT_TRUE(TripleRoots(g1, f2, g3, -M_PI, M_PI).empty());
+}
+
+TEST(CEdgeTest, DerivativeMatchesFiniteDifference) {
+  io::TaskModel task = io::LoadTask(Source("samples/l-peg/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  Model model(task);
+  int checked = 0;
+  for (const auto& slab : cs.slabs()) {
+    double phi = 0.5 * (slab.phi_begin() + slab.phi_end());
+    double h = std::min(1e-6, 0.25 * (slab.phi_end() - slab.phi_begin()));
+    for (int p : slab.prisms())
+      for (int e : cs.prisms(p).cedges()) {
+        CEdgeDef d = FromProto(cs.cedges(e));
+        Vec2 fd = (1 / (2 * h)) * (Evaluate(model, d, phi + h) - Evaluate(model, d, phi - h));
+        Vec2 an = Derivative(model, d, phi);
+        EXPECT_NEAR(an.x, fd.x, 1e-4 * (1 + std::fabs(fd.x)));
+        EXPECT_NEAR(an.y, fd.y, 1e-4 * (1 + std::fabs(fd.y)));
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+}  // namespace fmp::cspace
