@@ -2,12 +2,14 @@
 //
 //   fmp-pb dump FILE [--precision N]      text format on stdout (doubles at N significant digits)
 //   fmp-pb header FILE                    the artefact header only
+//   fmp-pb summary FILE                   counts and results at a stated precision
 //   fmp-pb convert FILE --to FORMAT -o OUT   FORMAT: binary, text or json
 #include <iostream>
 
 #include "common/cli.h"
 #include "io/artefact.h"
 #include "io/kinds.h"
+#include "io/summary.h"
 #include "io/task.h"
 
 namespace {
@@ -44,10 +46,11 @@ int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "fmp-pb";
   spec.summary = "Look inside an fmp artefact or convert it between binary, text format and JSON.";
-  spec.usage = "dump|header|convert FILE [options]";
+  spec.usage = "dump|header|summary|convert FILE [options]";
   spec.description =
       "  dump FILE      print the artefact in text format (doubles at --precision digits)\n"
       "  header FILE    print only its header\n"
+      "  summary FILE   print counts and results (mm at %.6f, rad at %.9f)\n"
       "  convert FILE   write it in --to FORMAT (binary, text, json) to -o OUT\n"
       "FILE may be binary, text format or JSON; the kind is read from its header (a file\n"
       "without header is a task).";
@@ -65,8 +68,8 @@ int main(int argc, char** argv) {
   return fmp::RunTool(spec, argc, argv, [](const fmp::Args& args) {
     const std::string& cmd = args.positional()[0];
     const std::string& path = args.positional()[1];
-    if (cmd != "dump" && cmd != "header" && cmd != "convert")
-      fmp::UsageError("unknown command '" + cmd + "' (dump, header or convert)");
+    if (cmd != "dump" && cmd != "header" && cmd != "summary" && cmd != "convert")
+      fmp::UsageError("unknown command '" + cmd + "' (dump, header, summary or convert)");
     long precision = args.GetInt("precision");
     if (precision < 0 || precision > 17)
       fmp::UsageError("option --precision expects 0..17, got " + std::to_string(precision));
@@ -74,6 +77,12 @@ int main(int argc, char** argv) {
     auto msg = Load(path, args.Get("kind"), &header);
     if (cmd == "header") {
       fmp::io::WriteFileAtomically(args.output(), fmp::io::ToText(header, 0));
+      return 0;
+    }
+    if (cmd == "summary") {
+      fmp::v1::ArtefactKind kind =
+          header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED ? fmp::v1::ARTEFACT_KIND_TASK : header.kind();
+      fmp::io::WriteFileAtomically(args.output(), fmp::io::Summary(kind, *msg));
       return 0;
     }
     if (cmd == "dump") {
