@@ -30,7 +30,12 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 demo: build
-	@pipelines/run.sh samples/$(SAMPLE)/task.txtpb $(OUT)/$(SAMPLE) $(BUILD)/bin
+	@$(MAKE) --no-print-directory -f pipelines/pipeline.mk TASK=samples/$(SAMPLE)/task.txtpb \
+	  OUT=$(OUT)/$(SAMPLE) BIN=$(BUILD)/bin
+	@echo
+	@sed -n 's/^flag: /plan: /p; s/^cost_mm: /cost (mm): /p' $(OUT)/$(SAMPLE)/plan.summary
+	@echo "outputs in $(OUT)/$(SAMPLE)/ (fmp-pb dump FILE shows any .pb as text)"
+	@ls $(OUT)/$(SAMPLE)/*.svg 2>/dev/null | sed 's/^/pictures: /' || echo "pictures: none (render not built)"
 
 goldens: build
 	@scripts/regen-goldens.sh $(BUILD)/bin

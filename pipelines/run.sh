@@ -1,28 +1,33 @@
 #!/usr/bin/env bash
-# Runs the fmp pipeline on one task, for people who do not use make:
+# Runs the fmp pipeline on one task, for people who do not use make (pipelines/pipeline.mk runs
+# the same chain with caching):
 #   pipelines/run.sh TASK OUTDIR [BINDIR]
-# Each stage writes its artefact into OUTDIR; `make -f pipelines/pipeline.mk` runs the same chain
-# with caching.
 set -euo pipefail
 if [ $# -lt 2 ]; then echo "usage: pipelines/run.sh TASK OUTDIR [BINDIR]" >&2; exit 1; fi
 task=$1; out=$2; bin=${3:-build/bin}
 mkdir -p "$out"
-echo "== task-check $task"
+echo "== task-check"
 "$bin/task-check" "$task" | tee "$out/task-check.txt"
-stages_run="task-check"
-if [ -x "$bin/cspace-build" ]; then
-  echo "== cspace-build"
-  "$bin/cspace-build" "$task" -o "$out/cspace.pb"
-  "$bin/fmp-pb" dump "$out/cspace.pb" --precision 9 > "$out/cspace.txt"
-  stages_run="$stages_run cspace-build"
-fi
-if [ -x "$bin/render" ] && [ -f "$out/cspace.pb" ]; then
+echo "== cspace-build"
+"$bin/cspace-build" "$task" -o "$out/cspace.pb"
+echo "== graph-build"
+"$bin/graph-build" "$out/cspace.pb" -o "$out/graph.pb"
+echo "== plan-synth"
+rc=0
+"$bin/plan-synth" "$task" "$out/cspace.pb" "$out/graph.pb" -o "$out/plan.pb" || rc=$?
+if [ "$rc" != 0 ] && [ "$rc" != 6 ]; then exit "$rc"; fi
+for a in cspace graph plan; do
+  "$bin/fmp-pb" dump "$out/$a.pb" --precision 9 -o "$out/$a.txt"
+  "$bin/fmp-pb" summary "$out/$a.pb" -o "$out/$a.summary"
+done
+if [ -x "$bin/render" ]; then
+  echo "== render"
   "$bin/render" slices "$out/cspace.pb" -o "$out/slices.svg"
-  stages_run="$stages_run render"
+  if "$bin/render" --help | grep -q "render plan"; then "$bin/render" plan "$out/plan.pb" -o "$out/plan.svg"; fi
 fi
 echo
-echo "ran: $stages_run"
+sed -n 's/^flag: /plan: /p; s/^cost_mm: /cost (mm): /p' "$out/plan.summary"
 echo "outputs in $out/:"
 ls -1 "$out" | sed 's/^/  /'
-for svg in "$out"/*.svg; do [ -e "$svg" ] && echo "pictures: $svg"; done
+for svg in "$out"/*.svg; do [ -e "$svg" ] && echo "picture: $svg"; done
 exit 0

@@ -1,0 +1,49 @@
+# The fmp pipeline as make rules: every artefact lists the tool binary that makes it among its
+# prerequisites, so rebuilding one tool reruns exactly the stages after it, and an unchanged
+# stage is not rerun.
+#
+#   make -f pipelines/pipeline.mk TASK=samples/l-peg/task.txtpb [OUT=out/l-peg] [BIN=build/bin]
+#
+# Outputs in OUT: task-check.txt, cspace.pb, graph.pb, plan.pb, their text dumps (*.txt, doubles at
+# 9 significant digits) and summaries (*.summary), and the pictures (*.svg) when `render` exists.
+TASK ?= samples/peg-in-hole/task.txtpb
+OUT ?= out/$(notdir $(patsubst %/,%,$(dir $(TASK))))
+BIN ?= build/bin
+
+ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb
+TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt \
+         $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary
+PICTURES :=
+ifneq ($(wildcard $(BIN)/render),)
+PICTURES += $(OUT)/slices.svg
+endif
+
+.PHONY: all pictures
+all: $(ARTEFACTS) $(TEXTS) $(PICTURES)
+pictures: $(PICTURES)
+
+$(OUT):
+	@mkdir -p $@
+
+$(OUT)/task-check.txt: $(TASK) $(BIN)/task-check | $(OUT)
+	$(BIN)/task-check $(TASK) > $@.tmp && mv $@.tmp $@
+
+$(OUT)/cspace.pb: $(TASK) $(BIN)/cspace-build $(OUT)/task-check.txt
+	$(BIN)/cspace-build $(TASK) -o $@
+
+$(OUT)/graph.pb: $(OUT)/cspace.pb $(BIN)/graph-build
+	$(BIN)/graph-build $< -o $@
+
+# plan-synth exits 6 when no path exists: that is a result (the plan says NON_FEASIBLE), not a
+# failure of the pipeline.
+$(OUT)/plan.pb: $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb $(BIN)/plan-synth
+	$(BIN)/plan-synth $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb -o $@ || test $$? -eq 6
+
+$(OUT)/%.txt: $(OUT)/%.pb $(BIN)/fmp-pb
+	$(BIN)/fmp-pb dump $< --precision 9 -o $@
+
+$(OUT)/%.summary: $(OUT)/%.pb $(BIN)/fmp-pb
+	$(BIN)/fmp-pb summary $< -o $@
+
+$(OUT)/slices.svg: $(OUT)/cspace.pb $(BIN)/render
+	$(BIN)/render slices $< -o $@
