@@ -1,4 +1,5 @@
 // cspace-build TASK -o CSPACE: the exact cell decomposition of the task's configuration space.
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -24,7 +25,9 @@ int main(int argc, char** argv) {
     fmp::io::TaskModel task = fmp::io::LoadTask(path);
     fmp::cspace::BuildOptions options;
     options.verbose = args.verbose();
+    auto t0 = std::chrono::steady_clock::now();
     fmp::v1::CSpace cspace = fmp::cspace::BuildCSpace(task, options);
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     *cspace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_CSPACE, spec.name, args.Effective());
     fmp::io::AddInput(cspace.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, path, task.proto);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(cspace, fmp::io::Format::kBinary),
@@ -33,7 +36,7 @@ int main(int argc, char** argv) {
       char line[256];
       std::snprintf(line, sizeof line, "%s: %d slabs, %d prisms, %d items, %d C-edges, %.3f s\n",
                     spec.name.c_str(), cspace.slabs_size(), cspace.prisms_size(), cspace.items_size(),
-                    cspace.cedges_size(), cspace.stats().build_seconds());
+                    cspace.cedges_size(), seconds);
       std::cerr << line;
     }
     return 0;

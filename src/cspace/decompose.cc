@@ -53,7 +53,6 @@ class Builder {
       : task_(task), model_(task), options_(options) {}
 
   fmp::v1::CSpace Run() {
-    auto t0 = std::chrono::steady_clock::now();
     out_.mutable_task()->CopyFrom(task_.proto);
     out_.mutable_task()->clear_header();
     out_.set_rho_mm_per_rad(task_.rho_mm_per_rad);
@@ -98,8 +97,6 @@ class Builder {
       c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
     }
     ConnectSlabs();
-    out_.mutable_stats()->set_build_seconds(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return out_;
   }
 
