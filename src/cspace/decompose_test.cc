@@ -89,8 +89,12 @@ TEST(DecomposeTest, VanishingFreeSpaceHasSlabsWithoutPrisms) {
   const double limit = std::asin(10 / std::hypot(30, 4)) - std::atan2(4, 30);
   for (const auto& slab : cs.slabs()) {
     double mid = 0.5 * (slab.phi_begin() + slab.phi_end());
-    if (std::fabs(mid) < limit - 1e-6) EXPECT_GT(slab.prisms_size(), 0) << "slab at " << mid;
-    if (std::fabs(mid) > limit + 1e-6) EXPECT_EQ(slab.prisms_size(), 0) << "slab at " << mid;
+    if (std::fabs(mid) < limit - 1e-6) {
+      EXPECT_GT(slab.prisms_size(), 0) << "slab at " << mid;
+    }
+    if (std::fabs(mid) > limit + 1e-6) {
+      EXPECT_EQ(slab.prisms_size(), 0) << "slab at " << mid;
+    }
   }
   // And the orientation where it vanishes is critical, to 1e-9 rad.
   bool found = false;
