@@ -30,10 +30,21 @@ fmp_module(graph
   SOURCES graph/arcs.cc graph/build.cc graph/search.cc
   DEPS fmp::cspace)
 
+# uncertainty: contact frames and friction cones (DESIGN.md section 3); the CCDs, GFDs and
+# Arc-Evaluation come with the uncertainty issue.
+fmp_module(uncertainty
+  SOURCES uncertainty/friction_cone.cc
+  DEPS fmp::cspace)
+
 fmp_module(planning
   SOURCES planning/synthesis.cc planning/plan_path.cc
-  DEPS fmp::graph)
+  DEPS fmp::graph fmp::uncertainty)
+
+# sim: the robot interface (src/sim/robot.h) the executor will drive; header only for now.
+add_library(fmp_sim INTERFACE)
+target_include_directories(fmp_sim INTERFACE ${CMAKE_SOURCE_DIR}/src)
+add_library(fmp::sim ALIAS fmp_sim)
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::planning)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::sim)
