@@ -28,7 +28,7 @@ std::unique_ptr<google::protobuf::Message> Load(const std::string& path, const s
       fmp::UsageError("unknown kind '" + kind_opt + "' for --kind (task, cspace, graph, plan, ...)");
     if (kind != fmp::v1::ARTEFACT_KIND_UNSPECIFIED && kind != forced)
       throw Error(ExitCode::kWrongKind, path,
-                  "is a " + fmp::io::KindName(kind) + " artefact, not a " + kind_opt + " one");
+                  "is a " + fmp::io::KindName(kind) + " artefact, expected a " + kind_opt + " artefact");
     kind = forced;
   }
   if (kind == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) kind = fmp::v1::ARTEFACT_KIND_TASK;  // no header
@@ -95,12 +95,14 @@ int main(int argc, char** argv) {
     else if (to == "text") format = fmp::io::Format::kText;
     else if (to == "json") format = fmp::io::Format::kJson;
     else fmp::UsageError("option --to expects binary, text or json, got '" + to + "'");
-    if (header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) {
-      // A hand-written task: validate it, then give it a header so that it can be identified.
+    if (header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED || header.kind() == fmp::v1::ARTEFACT_KIND_TASK) {
+      // A task (hand-written, or converted and maybe edited since): validate it, and give it a
+      // header so that it can be identified.
       fmp::v1::Task task;
       task.CopyFrom(*msg);
       fmp::io::ValidateTask(task, path);
-      *task.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TASK, "fmp-pb", {});
+      if (!task.has_header())
+        *task.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TASK, "fmp-pb", {});
       msg->CopyFrom(task);
     }
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(*msg, format),

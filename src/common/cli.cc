@@ -1,6 +1,7 @@
 #include "common/cli.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -26,8 +27,8 @@ double Args::GetDouble(const std::string& name) const {
   char* end = nullptr;
   errno = 0;
   double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno == ERANGE)
-    UsageError("option --" + name + " expects a number, got '" + text + "'");
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(value))
+    UsageError("option --" + name + " expects a finite number, got '" + text + "'");
   return value;
 }
 

@@ -156,7 +156,7 @@ TEST(RunToolTest, BadNumbersInTheBodyAreUsageErrors) {
   };
   ToolRun r = RunDemo(DemoSpec(), {"in", "--scale", "2.5mm"}, body);
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "demo: error: option --scale expects a number, got '2.5mm'\n");
+  EXPECT_EQ(r.err, "demo: error: option --scale expects a finite number, got '2.5mm'\n");
   auto int_body = [](const Args& args) {
     args.GetInt("count");
     return 0;
