@@ -126,7 +126,32 @@ double PhiRad(const fmp::v1::Configuration& c) {
   return c.phi_rad();
 }
 
-PlacementCheck CheckPlacement(const TaskModel& task, const Pose& world_from_object) {
+PlacementCheck CheckPlacement(const TaskModel& task, const Pose& world_from_object, bool contact_goal) {
+  PlacementCheck out = CheckPlacementExact(task, world_from_object);
+  if (!contact_goal) return out;
+  if (out.state == PlacementCheck::State::kPenetrating) {
+    // A contact goal at an orientation whose cosine and sine are not exact (anything but a
+    // multiple of 90 degrees) cannot touch exactly once its vertices are rounded: accept an overlap
+    // up to kContactGoalOverlapMm2, or a gap up to kContactGoalGapMm, as the contact it describes.
+    Ring placed = geometry::Place(world_from_object, task.manipulated.ring);
+    double area = 0;
+    for (const auto& s : task.statics) area += geometry::IntersectionArea(placed, s.ring);
+    if (area <= kContactGoalOverlapMm2) {
+      out.state = PlacementCheck::State::kTouching;
+      out.clearance_mm = 0;
+    }
+  } else if (out.state == PlacementCheck::State::kFree && out.clearance_mm <= kContactGoalGapMm) {
+    out.state = PlacementCheck::State::kTouching;
+    for (size_t k = 0; k < task.statics.size() && out.object < 0; ++k)
+      if (geometry::BoundaryDistance(geometry::Place(world_from_object, task.manipulated.ring), task.statics[k].ring) <=
+          kContactGoalGapMm)
+        out.object = static_cast<int>(k);
+    out.clearance_mm = 0;
+  }
+  return out;
+}
+
+PlacementCheck CheckPlacementExact(const TaskModel& task, const Pose& world_from_object) {
   PlacementCheck out;
   Ring placed = geometry::Place(world_from_object, task.manipulated.ring);
   out.clearance_mm = INFINITY;
@@ -269,8 +294,8 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path) {
       Reject(path, label + " " + ConfigText(p) + " is outside the workspace: phi " +
                        Num(p.phi_rad * 180 / M_PI) + " deg is not in [" + Num(t.phi_min * 180 / M_PI) +
                        ", " + Num(t.phi_max * 180 / M_PI) + "] deg");
-    PlacementCheck check = CheckPlacement(t, p);
     bool contact_allowed = which == 1 && t.goal_in_contact;
+    PlacementCheck check = CheckPlacement(t, p, contact_allowed);
     if (check.state == PlacementCheck::State::kPenetrating)
       Reject(path, label + " " + ConfigText(p) + " is in collision: the manipulated object penetrates " +
                        t.statics[check.object].name);

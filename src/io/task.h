@@ -44,13 +44,22 @@ struct TaskModel {
   double eps_f_n = 0, eps_tau_nmm = 0;
 };
 
+// A goal with goal_in_contact may overlap the static objects by at most this area (mm^2), or miss
+// them by at most this gap (mm): the rounding of its placed vertices when its orientation is not a
+// multiple of 90 degrees. (The same bounds as a contact configuration in the C-space tests.)
+constexpr double kContactGoalOverlapMm2 = 1e-9;
+constexpr double kContactGoalGapMm = 1e-6;
+
 // How a configuration relates to the static objects, decided exactly on the placed polygons.
 struct PlacementCheck {
   enum class State { kFree, kTouching, kPenetrating } state = State::kFree;
   int object = -1;          // the first static object touched or penetrated
   double clearance_mm = 0;  // distance to the nearest static object (0 when touching)
 };
-PlacementCheck CheckPlacement(const TaskModel& task, const geometry::Pose& world_from_object);
+// Exact on the placed polygons. With contact_goal, the goal tolerances above apply.
+PlacementCheck CheckPlacementExact(const TaskModel& task, const geometry::Pose& world_from_object);
+PlacementCheck CheckPlacement(const TaskModel& task, const geometry::Pose& world_from_object,
+                              bool contact_goal = false);
 
 // Reads (text format, binary or JSON) and validates. Warnings (a reoriented polygon) go to stderr.
 TaskModel LoadTask(const std::string& path);

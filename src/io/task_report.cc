@@ -25,7 +25,7 @@ std::string PolygonLine(const PolygonModel& p) {
 }
 
 std::string PlacementLine(const char* label, const TaskModel& t, const geometry::Pose& p) {
-  PlacementCheck c = CheckPlacement(t, p);
+  PlacementCheck c = CheckPlacement(t, p, /*contact_goal=*/&p == &t.goal && t.goal_in_contact);
   std::ostringstream out;
   out << label << ": x " << F("%.6g", p.x) << " mm, y " << F("%.6g", p.y) << " mm, phi "
       << F("%.6g", p.phi_rad * 180 / M_PI) << " deg: ";
