@@ -71,13 +71,6 @@ double FaceScale(const Face& f) {
          std::fabs(f.ny.s) + std::fabs(f.ny.k) + std::fabs(f.h.c) + std::fabs(f.h.s) + std::fabs(f.h.k);
 }
 
-double SegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
-  Vec2 ab = b - a;
-  double len2 = geometry::Dot(ab, ab);
-  double t = len2 > 0 ? std::clamp(geometry::Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return geometry::Norm(p - (a + t * ab));
-}
-
 // Bounding box of the arc of centre c, radius r, angles [t0, t1] (t1 - t0 <= 2 pi).
 void AddArc(geometry::BBox* box, Vec2 c, double r, double t0, double t1) {
   box->Add(c + r * Vec2{std::cos(t0), std::sin(t0)});
@@ -297,7 +290,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
             for (const ContactDef* cd : c) {
               Vec2 p0, p1;
               cd->Segment(phi, &p0, &p1);
-              if (SegmentDistance(p, p0, p1) > tol) on_all = false;
+              if (geometry::PointSegmentDistance(p, p0, p1) > tol) on_all = false;
             }
             if (!on_all) continue;
             if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;

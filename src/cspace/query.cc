@@ -20,13 +20,6 @@ CSpaceIndex::CSpaceIndex(const fmp::v1::CSpace& cspace, const std::string& path)
 }
 
 namespace {
-double SegmentDist(Vec2 p, Vec2 a, Vec2 b) {
-  Vec2 ab = b - a;
-  double len2 = geometry::Dot(ab, ab);
-  double t = len2 > 0 ? std::clamp(geometry::Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return geometry::Norm(p - (a + t * ab));
-}
-
 void AppendLine(std::string* out, const char* kind, int id, Vec2 p, double phi) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s %d %.17g %.17g %.17g\n", kind, id, p.x, p.y, phi);
@@ -50,7 +43,7 @@ CSpaceIndex::Location CSpaceIndex::Locate(double x, double y, double phi) const 
     if (phi < slab.phi_begin() || phi > slab.phi_end()) continue;
     for (int item : slab.items()) {
       Segment2 s = sections_->ItemAt(item, phi);
-      if (SegmentDist(p, s.a, s.b) <= kLocateContact * (1 + geometry::Norm(p))) {
+      if (geometry::PointSegmentDistance(p, s.a, s.b) <= kLocateContact * (1 + geometry::Norm(p))) {
         loc.kind = Location::Kind::kContact;
         loc.id = item;
         return loc;
@@ -109,7 +102,7 @@ std::string CSpaceIndex::Sample(int per_cell, uint64_t seed) const {
       const auto& prism = cspace_.prisms(pid);
       for (int side = 0; side < 3; ++side)
         if ((prism.side_items(side) >= 0 || prism.side_bounds(side) >= 0) &&
-            SegmentDist(p, t.p[side], t.p[(side + 1) % 3]) < kSampleMargin * (1 + geometry::Norm(p)))
+            geometry::PointSegmentDistance(p, t.p[side], t.p[(side + 1) % 3]) < kSampleMargin * (1 + geometry::Norm(p)))
           near_side = true;
       if (near_side) {
         if (++rejected > 100 * per_cell) break;

@@ -29,11 +29,11 @@ double PolygonArea(const std::vector<Vec2>& p) {
 }
 }  // namespace
 
-double OverlapArea(const Triangle2& a, const Triangle2& b) {
-  if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return 0;
-  if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return 0;
+std::vector<Vec2> Intersection(const Triangle2& a, const Triangle2& b) {
+  if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return {};
+  if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return {};
   std::vector<Vec2> poly(a.p, a.p + 3);
-  for (int k = 0; k < 3 && !poly.empty(); ++k) {  // clip by each side of b (Sutherland-Hodgman)
+  for (int k = 0; k < 3 && !poly.empty(); ++k) {  // clip by each side of b
     Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
     auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
     std::vector<Vec2> next;
@@ -45,7 +45,27 @@ double OverlapArea(const Triangle2& a, const Triangle2& b) {
     }
     poly.swap(next);
   }
-  return poly.size() < 3 ? 0 : PolygonArea(poly);
+  if (poly.size() < 3) poly.clear();
+  return poly;
+}
+
+double OverlapArea(const Triangle2& a, const Triangle2& b) {
+  std::vector<Vec2> poly = Intersection(a, b);
+  return poly.empty() ? 0 : PolygonArea(poly);
+}
+
+Vec2 OverlapCentroid(const Triangle2& a, const Triangle2& b) {
+  std::vector<Vec2> poly = Intersection(a, b);
+  double area = 0, cx = 0, cy = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    double w = geometry::Cross(p, q);
+    area += w;
+    cx += (p.x + q.x) * w;
+    cy += (p.y + q.y) * w;
+  }
+  if (area == 0) return a.p[0];
+  return {cx / (3 * area), cy / (3 * area)};
 }
 
 double OverlapLength(const Segment2& a, const Segment2& b) {

@@ -33,8 +33,12 @@ class Sections {
   std::vector<CEdgeDef> cedges_;
 };
 
-// Area of the intersection of two counter-clockwise triangles (convex clipping, double).
+// The intersection of two counter-clockwise triangles as a convex polygon (Sutherland-Hodgman
+// clipping in double; empty when either triangle is degenerate or they do not overlap).
+std::vector<Vec2> Intersection(const Triangle2& a, const Triangle2& b);
+// Its area and centroid (the centroid of a when the intersection is empty).
 double OverlapArea(const Triangle2& a, const Triangle2& b);
+Vec2 OverlapCentroid(const Triangle2& a, const Triangle2& b);
 // Length of the common part of two segments on one line (0 if they are not on one line).
 double OverlapLength(const Segment2& a, const Segment2& b);
 

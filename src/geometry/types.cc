@@ -23,13 +23,14 @@ BBox BoundingBox(const Ring& ring) {
   return b;
 }
 
-namespace {
 double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
   Vec2 ab = b - a;
   double len2 = Dot(ab, ab);
   double t = len2 > 0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
   return Norm(p - (a + t * ab));
 }
+
+namespace {
 bool ProperCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   double d1 = Cross(b - a, c - a), d2 = Cross(b - a, d - a);
   double d3 = Cross(d - c, a - c), d4 = Cross(d - c, b - c);

@@ -62,6 +62,7 @@ BBox BoundingBox(const Ring& ring);
 
 // Distance between two segments, and between the boundaries of two rings (the clearance of two
 // disjoint polygons). Double precision: a measurement, never a decision.
+double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b);
 double SegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 double BoundaryDistance(const Ring& a, const Ring& b);
 

@@ -36,34 +36,6 @@ CellPoint Point(double alpha, double beta, double phi) {
 
 double MidPhi(const fmp::v1::Slab& s) { return 0.5 * (s.phi_begin() + s.phi_end()); }
 
-// Centroid of the intersection of two counter-clockwise triangles (clipping, as in
-// cspace::OverlapArea).
-Vec2 OverlapCentroid(const cspace::Triangle2& a, const cspace::Triangle2& b) {
-  std::vector<Vec2> poly(a.p, a.p + 3);
-  for (int k = 0; k < 3 && !poly.empty(); ++k) {
-    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
-    auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
-    std::vector<Vec2> next;
-    for (size_t i = 0; i < poly.size(); ++i) {
-      Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
-      double sp = side(p), sq = side(q);
-      if (sp >= 0) next.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (sp / (sp - sq)) * (q - p));
-    }
-    poly.swap(next);
-  }
-  double area = 0, cx = 0, cy = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
-    double w = geometry::Cross(p, q);
-    area += w;
-    cx += (p.x + q.x) * w;
-    cy += (p.y + q.y) * w;
-  }
-  if (area == 0) return a.p[0];
-  return {cx / (3 * area), cy / (3 * area)};
-}
-
 class GraphBuilder {
  public:
   explicit GraphBuilder(const cspace::CSpaceIndex& index)
@@ -144,7 +116,7 @@ class GraphBuilder {
         const double phi_a = adj.phi();
         const double phi_b = adj.kind() == fmp::v1::Adjacency::KIND_WRAP ? cs_.slabs(pb.slab()).phi_begin() : phi_a;
         cspace::Triangle2 ta = sections_.PrismAt(adj.a(), phi_a), tb = sections_.PrismAt(adj.b(), phi_b);
-        Vec2 p = OverlapCentroid(ta, tb);
+        Vec2 p = cspace::OverlapCentroid(ta, tb);
         CellPoint at_a = PrismPoint(model_, PrismCEdges(cs_, adj.a()), p, phi_a);
         CellPoint at_b = PrismPoint(model_, PrismCEdges(cs_, adj.b()), p, phi_b);
         AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
