@@ -1,5 +1,5 @@
 # fmp: fine-motion planning for planar assembly under uncertainty.
-# Module layering (bottom up; see docs/ARCHITECTURE.md and ../shared/DESIGN.md section 1):
+# Module layering (bottom up; see README.md "Layout" and ../shared/DESIGN.md section 1):
 #   common -> geometry (the only module that includes CGAL) -> io, cspace -> graph, uncertainty
 #   -> planning -> motion, render -> sim -> robot_rpc -> tools/
 cmake_minimum_required(VERSION 3.18)
