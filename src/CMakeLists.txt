@@ -40,6 +40,11 @@ fmp_module(planning
   SOURCES planning/synthesis.cc planning/plan_path.cc
   DEPS fmp::graph fmp::uncertainty)
 
+# render: SVG pictures (slices of a decomposition; plans and graphs later). No CGAL here.
+fmp_module(render
+  SOURCES render/svg.cc render/slice.cc
+  DEPS fmp::cspace)
+
 # sim: the robot interface (src/sim/robot.h) the executor will drive; header only for now.
 add_library(fmp_sim INTERFACE)
 target_include_directories(fmp_sim INTERFACE ${CMAKE_SOURCE_DIR}/src)
@@ -47,4 +52,4 @@ add_library(fmp::sim ALIAS fmp_sim)
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::sim)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::render fmp::sim)

@@ -8,6 +8,7 @@ set(FMP_TOOLS
   "graph-build=fmp::graph"
   "plan-synth=fmp::planning"
   "config-eval=fmp::io"
+  "render=fmp::render"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -272,6 +272,17 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes, bool
     if (!std::cout) throw Error(ExitCode::kIoError, "<stdout>", "write failed");
     return;
   }
+  // Only a regular file (or a new one) is replaced atomically; a device or a pipe (-o /dev/null,
+  // -o /dev/stderr) is written in place, never renamed over.
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw Error(ExitCode::kIoError, path, std::string("cannot open for writing: ") + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw Error(ExitCode::kIoError, path, "write failed");
+    return;
+  }
   std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -278,6 +279,21 @@ TEST(CheckLineageTest, MissingRoleThrows) {
   AddInput(&h, "cspace", ARTEFACT_KIND_CSPACE, "cspace.pb", task);
   EXPECT_EQ(CodeOf([&] { CheckLineage(h, "graph.pb", "task", task, "task.txtpb"); }),
             ExitCode::kLineageMismatch);
+}
+
+}  // namespace
+}  // namespace fmp::io
+
+namespace fmp::io {
+namespace {
+
+// Writing to a device must not replace it with a regular file (an atomic rename over /dev/null
+// did exactly that).
+TEST(WriteFileAtomicallyTest, WritesDevicesInPlace) {
+  WriteFileAtomically("/dev/null", "bytes");
+  struct stat st;
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
 }
 
 }  // namespace

@@ -1,0 +1,8 @@
+# Benchmarks (configured with -DFMP_BUILD_BENCH=ON; `make bench` builds them into build-bench and
+# runs bench/run.sh). See docs/BENCHMARKS.md for the results and how to read them.
+#
+# cspace_families.py (cspace-build on generated task families and the samples) needs only the
+# built tools in ${CMAKE_BINARY_DIR}/bin, so there is nothing to compile for it here.
+#
+# The fmp-vs-OMPL comparison: bench/ompl/ (ompl-plan, make_scenes.py, compare.py).
+add_subdirectory(ompl)

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Runs the benchmarks on the tools of a build and writes their results (`make bench` calls it).
+#
+#   bench/run.sh BUILD_DIR [RESULTS_DIR]
+#
+# BUILD_DIR is a configured and built tree (make bench: build-bench, Release, FMP_BUILD_BENCH=ON);
+# the tools are in BUILD_DIR/bin. RESULTS_DIR defaults to BUILD_DIR/bench-results; each
+# benchmark writes its report (Markdown) and its inputs there, one subdirectory each. The
+# curated results, with the machine and a reading of them, are in docs/BENCHMARKS.md: update it
+# by hand from a full run.
+#
+# Environment:
+#   BENCH_ONLY=name[,name]   run only these benchmarks (names below)
+#   BENCH_QUICK=1            the quick variant of each (smaller sizes, fewer runs)
+#
+# Benchmarks, one after the other (never two at once: the machines have 2 cores, and each
+# benchmark times one process at a time). Seeds, repeats and time limits are explicit here:
+#   cspace   bench/cspace_families.py: cspace-build on generated task families and the samples
+#   ompl     bench/ompl/compare.py: fmp versus OMPL's sampling planners (skipped when
+#            BUILD_DIR/bin/ompl-plan was not built)
+# A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
+set -uo pipefail
+
+if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
+  sed -n '2,21p' "$0" >&2
+  exit 2
+fi
+here="$(cd "$(dirname "$0")" && pwd)"
+build="$(cd "$1" && pwd)" || { echo "run.sh: error: $1: no such build directory" >&2; exit 2; }
+bin="$build/bin"
+results="${2:-$build/bench-results}"
+mkdir -p "$results"
+results="$(cd "$results" && pwd)"
+quick="${BENCH_QUICK:-0}"
+
+BENCHMARKS=(cspace ompl)
+
+bench_cspace() {
+  local out="$results/cspace"
+  mkdir -p "$out/tasks"
+  local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md")
+  if [ "$quick" = 1 ]; then
+    args+=(--quick --timeout 60)
+  else
+    args+=(--timeout 600)
+  fi
+  python3 "$here/cspace_families.py" "${args[@]}"
+}
+
+bench_ompl() {
+  if [ ! -x "$bin/ompl-plan" ] || [ ! -f "$here/ompl/compare.py" ]; then
+    echo "run.sh: note: ompl: skipped ($bin/ompl-plan or bench/ompl/compare.py is missing)" >&2
+    return 0
+  fi
+  local args=(--bin "$bin" --out "$results/ompl")
+  if [ "$quick" = 1 ]; then
+    args+=(--quick --runs 2 --time-limit 2)
+  else
+    args+=(--runs 30 --time-limit 20)  # seeds 1..30 per planner and scene
+  fi
+  python3 "$here/ompl/compare.py" "${args[@]}"
+}
+
+selected=("${BENCHMARKS[@]}")
+if [ -n "${BENCH_ONLY:-}" ]; then
+  IFS=, read -r -a selected <<< "$BENCH_ONLY"
+fi
+failed=()
+for name in "${selected[@]}"; do
+  if ! declare -F "bench_$name" > /dev/null; then
+    echo "run.sh: error: unknown benchmark '$name' (known: ${BENCHMARKS[*]})" >&2
+    exit 2
+  fi
+  echo "run.sh: benchmark $name" >&2
+  start=$(date +%s)
+  if bench_"$name"; then
+    echo "run.sh: $name done in $(( $(date +%s) - start )) s" >&2
+  else
+    echo "run.sh: error: benchmark $name failed (exit $?)" >&2
+    failed+=("$name")
+  fi
+done
+echo "run.sh: results in $results" >&2
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "run.sh: error: failed: ${failed[*]}" >&2
+  exit 1
+fi

@@ -1,0 +1,169 @@
+// render: SVG pictures of fmp artefacts, one subcommand per kind of picture.
+//   render slice CSPACE --phi-deg D -o FILE.svg    one C-space slice at orientation D
+//   render slices CSPACE [--count N] -o FILE.svg   a grid of N slices over the phi range
+// A subcommand is one entry of Commands() below: its name, its inputs, the options that apply to
+// it and the function that draws (in src/render/). Adding a picture (`render plan`, `render
+// graph`) is adding an entry; the usage line, --help, the argument count and the check that an
+// option applies to the command follow from the table.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/cli.h"
+#include "cspace/query.h"
+#include "io/artefact.h"
+#include "render/slice.h"
+
+namespace {
+
+struct Command {
+  std::string name;
+  std::string args;                   // for messages, e.g. "CSPACE"
+  int inputs;                         // positional arguments after the command name
+  std::set<std::string> options;      // the tool options that apply to it
+  std::string help;                   // lines for --help
+  std::string (*run)(const fmp::Args& args);  // returns the SVG document
+};
+
+// Reads a cspace artefact and rebuilds its contact model.
+struct LoadedCSpace {
+  explicit LoadedCSpace(const std::string& path) : path(path) {
+    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    index = std::make_unique<fmp::cspace::CSpaceIndex>(cspace, path);
+  }
+  std::string path;
+  fmp::v1::CSpace cspace;
+  std::unique_ptr<fmp::cspace::CSpaceIndex> index;
+};
+
+void Verbose(const fmp::Args& args, const std::string& text) {
+  if (args.verbose() && !args.quiet()) std::cerr << "render: " << text << "\n";
+}
+
+std::string Summary(const fmp::render::SliceSummary& s) {
+  return "slab " + std::to_string(s.slab) + ": " + std::to_string(s.prisms) + " prisms, " +
+         std::to_string(s.items) + " items, " + std::to_string(s.labels) + " item labels placed, " +
+         std::to_string(s.labels_skipped) + " left out";
+}
+
+// --view X0,Y0,X1,Y1 (mm): the world region drawn.
+bool ParseView(const fmp::Args& args, fmp::geometry::BBox* view) {
+  if (!args.Has("view")) return false;
+  const std::string text = args.Get("view");
+  double v[4];
+  char tail;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4 ||
+      !(v[0] < v[2] && v[1] < v[3]) || !std::isfinite(v[0] + v[1] + v[2] + v[3]))
+    fmp::UsageError("option --view expects X0,Y0,X1,Y1 in mm with X0 < X1 and Y0 < Y1, got '" + text + "'");
+  *view = fmp::geometry::BBox{v[0], v[1], v[2], v[3]};
+  return true;
+}
+
+std::string RunSlice(const fmp::Args& args) {
+  if (!args.Has("phi-deg")) fmp::UsageError("render slice needs --phi-deg D (the orientation, degrees)");
+  fmp::render::SliceOptions options;
+  options.phi_rad = args.GetDouble("phi-deg") * M_PI / 180;
+  options.ids = args.Has("ids");
+  options.has_view = ParseView(args, &options.view);
+  if (args.Has("width")) {
+    options.width_px = args.GetDouble("width");
+    if (!(options.width_px >= 200 && options.width_px <= 20000))
+      fmp::UsageError("option --width expects 200..20000 px for slice, got " + args.Get("width"));
+  }
+  LoadedCSpace in(args.positional()[1]);
+  fmp::render::SliceSummary summary;
+  std::string svg = fmp::render::RenderSlice(*in.index, in.path, options, &summary);
+  Verbose(args, Summary(summary));
+  return svg;
+}
+
+std::string RunSlices(const fmp::Args& args) {
+  fmp::render::SlicesOptions options;
+  long count = args.GetInt("count");
+  if (count < 1 || count > 64) fmp::UsageError("option --count expects 1..64, got " + std::to_string(count));
+  options.count = static_cast<int>(count);
+  options.ids = args.Has("ids");
+  options.has_view = ParseView(args, &options.view);
+  if (args.Has("width")) {
+    options.panel_width_px = args.GetDouble("width");
+    if (!(options.panel_width_px >= 160 && options.panel_width_px <= 5000))
+      fmp::UsageError("option --width expects 160..5000 px for slices, got " + args.Get("width"));
+  }
+  LoadedCSpace in(args.positional()[1]);
+  std::vector<fmp::render::SliceSummary> summaries;
+  std::string svg = fmp::render::RenderSlices(*in.index, in.path, options, &summaries);
+  for (const auto& s : summaries) Verbose(args, Summary(s));
+  return svg;
+}
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"slice", "CSPACE", 1, {"phi-deg", "width", "view", "ids"},
+       "  slice CSPACE --phi-deg D    the slice of the decomposition at orientation D degrees:\n"
+       "                              workspace box, static objects, C-obstacle, the C-prisms\n"
+       "                              and C-items of the slab holding D, the initial and goal\n"
+       "                              configurations, a legend and a mm scale bar\n",
+       RunSlice},
+      {"slices", "CSPACE", 1, {"count", "width", "view", "ids"},
+       "  slices CSPACE [--count N]   N slices side by side: the goal's orientation and the\n"
+       "                              middle of slabs spread evenly over the phi range\n",
+       RunSlices},
+  };
+  return commands;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "render";
+  spec.summary = "Draw fmp artefacts as SVG pictures.";
+  std::string names;
+  int max_inputs = 0;
+  for (const Command& c : Commands()) {
+    names += (names.empty() ? "" : "|") + c.name;
+    max_inputs = std::max(max_inputs, c.inputs);
+    spec.description += c.help;
+  }
+  spec.usage = names + " CSPACE [options] -o FILE.svg";
+  spec.description +=
+      "Contact labels: `B m2/s0e5` is vertex 2 of the manipulated object on edge 5 of static\n"
+      "object 0, `A s0v3/m1` vertex 3 of static object 0 on edge 1 of the manipulated object\n"
+      "(the task's vertex indices; edge k runs from vertex k). Hover a prism or an item in a\n"
+      "browser for its id.";
+  spec.min_positional = 2;
+  spec.max_positional = 1 + max_inputs;
+  spec.has_output = true;
+  spec.options = {
+      {"phi-deg", 0, "D", "slice: the orientation, degrees", ""},
+      {"count", 0, "N", "slices: number of panels", "6"},
+      {"width", 0, "PX", "drawing width, px (slice: 900, slices: 480 a panel)", ""},
+      {"view", 0, "X0,Y0,X1,Y1", "the world region drawn, mm (default: the workspace and the task)", ""},
+      {"ids", 0, "", "also label prisms with their ids and static vertices with their indices", ""},
+  };
+  spec.inputs_of = [](const std::vector<std::string>& pos) {
+    return std::vector<std::string>(pos.begin() + 1, pos.end());
+  };
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const std::string& name = args.positional()[0];
+    const Command* cmd = nullptr;
+    for (const Command& c : Commands())
+      if (c.name == name) cmd = &c;
+    if (!cmd) fmp::UsageError("unknown command '" + name + "' (" + names + ")");
+    const int inputs = static_cast<int>(args.positional().size()) - 1;
+    if (inputs != cmd->inputs)
+      fmp::UsageError("render " + cmd->name + " expects " + cmd->args + ", got " + std::to_string(inputs) +
+                      " arguments (see --help)");
+    for (const fmp::OptionSpec& o : spec.options)
+      if (args.Has(o.long_name) && !cmd->options.count(o.long_name))
+        fmp::UsageError("option --" + o.long_name + " does not apply to render " + cmd->name);
+    std::string svg = cmd->run(args);
+    fmp::io::WriteFileAtomically(args.output(), svg);
+    return 0;
+  });
+}
