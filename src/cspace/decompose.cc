@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/error.h"
 #include "cspace/cedge.h"
 #include "cspace/events.h"
 #include "cspace/model.h"
@@ -160,6 +161,30 @@ class Builder {
       add_loop(comp.outer);
       for (const auto& h : comp.holes) add_loop(h);
     }
+    // A triangle whose area, evaluated from its C-edges, is not positive in the middle of the slab
+    // is a sliver below double precision (the exact slice had it positive): it has no interior
+    // that a configuration could be told to be in, so it is left out (counted in the stats).
+    // Anything larger is a bug.
+    {
+      std::vector<std::array<int, 3>> kept;
+      for (const auto& tri : triangles) {
+        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], mid), p1 = Evaluate(model_, vertex_cedge[tri[1]], mid),
+             p2 = Evaluate(model_, vertex_cedge[tri[2]], mid);
+        double a = 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+        if (a > 0) {
+          kept.push_back(tri);
+          continue;
+        }
+        double scale = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1),
+                                 geometry::Dot(p0 - p2, p0 - p2)});
+        // Relative to the triangle, and to what double coordinates of this size can resolve.
+        double coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
+        if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
+          throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) + " has area " + Num(a) + " mm^2, longest side^2 " + Num(scale));
+        out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
+      }
+      triangles.swap(kept);
+    }
     // Every triangle keeps a positive area over the slab, else split at the first sign change.
     for (const auto& tri : triangles) {
       auto area = [&](double phi) {
@@ -167,7 +192,6 @@ class Builder {
              p2 = Evaluate(model_, vertex_cedge[tri[2]], phi);
         return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
       };
-      if (!(area(mid) > 0)) throw std::logic_error("cspace: a triangle of the mid-slab slice is not positive");
       double prev = mid;
       for (int dir = -1; dir <= 1; dir += 2) {
         prev = mid;

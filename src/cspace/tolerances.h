@@ -29,6 +29,11 @@ constexpr double kSnapToParallel = 1e-6;
 // attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
 constexpr double kRoundingBand = 1e-7;
 
+// A mid-slab triangle whose evaluated area is <= 0 but within kSliverArea * (L^2 + (1 + |p|) L)
+// (L its longest side, |p| the size of its coordinates, mm) is a sliver below double precision,
+// left out of the decomposition (CSpaceStats.sliver_triangles).
+constexpr double kSliverArea = 1e-12;
+
 // Samples per slab at which every triangle's signed area is checked to keep its sign.
 constexpr int kAreaSamples = 32;
 
