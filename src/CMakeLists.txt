@@ -40,10 +40,10 @@ fmp_module(planning
   SOURCES planning/synthesis.cc planning/plan_path.cc
   DEPS fmp::graph fmp::uncertainty)
 
-# render: SVG pictures (slices of a decomposition; plans and graphs later). No CGAL here.
+# render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.
 fmp_module(render
-  SOURCES render/svg.cc render/slice.cc
-  DEPS fmp::cspace)
+  SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc
+  DEPS fmp::planning)
 
 # sim: the robot interface (src/sim/robot.h) the executor will drive; header only for now.
 add_library(fmp_sim INTERFACE)

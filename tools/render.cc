@@ -1,6 +1,8 @@
 // render: SVG pictures of fmp artefacts, one subcommand per kind of picture.
 //   render slice CSPACE --phi-deg D -o FILE.svg    one C-space slice at orientation D
 //   render slices CSPACE [--count N] -o FILE.svg   a grid of N slices over the phi range
+//   render plan PLAN -o FILE.svg                   a plan's path over its task
+//   render graph CSPACE GRAPH --phi-deg D -o FILE.svg  the Cf-graph over the slice at D
 // A subcommand is one entry of Commands() below: its name, its inputs, the options that apply to
 // it and the function that draws (in src/render/). Adding a picture (`render plan`, `render
 // graph`) is adding an entry; the usage line, --help, the argument count and the check that an
@@ -17,6 +19,8 @@
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "render/graph_view.h"
+#include "render/plan.h"
 #include "render/slice.h"
 
 namespace {
@@ -101,6 +105,48 @@ std::string RunSlices(const fmp::Args& args) {
   return svg;
 }
 
+std::string RunPlan(const fmp::Args& args) {
+  fmp::render::PlanOptions options;
+  if (args.Has("width")) {
+    options.width_px = args.GetDouble("width");
+    if (!(options.width_px >= 200 && options.width_px <= 20000))
+      fmp::UsageError("option --width expects 200..20000 px for plan, got " + args.Get("width"));
+  }
+  const std::string path = args.positional()[1];
+  fmp::v1::Plan plan;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+  fmp::render::PlanSummary summary;
+  std::string svg = fmp::render::RenderPlan(plan, path, options, &summary);
+  Verbose(args, std::to_string(summary.arcs) + " arcs (" + std::to_string(summary.free_arcs) + " free, " +
+                    std::to_string(summary.contact_arcs) + " contact), " + std::to_string(summary.labels) +
+                    " node labels placed, " + std::to_string(summary.labels_skipped) + " left out");
+  return svg;
+}
+
+std::string RunGraph(const fmp::Args& args) {
+  if (!args.Has("phi-deg")) fmp::UsageError("render graph needs --phi-deg D (the orientation, degrees)");
+  fmp::render::SliceOptions options;
+  options.phi_rad = args.GetDouble("phi-deg") * M_PI / 180;
+  options.ids = args.Has("ids");
+  options.has_view = ParseView(args, &options.view);
+  if (args.Has("width")) {
+    options.width_px = args.GetDouble("width");
+    if (!(options.width_px >= 200 && options.width_px <= 20000))
+      fmp::UsageError("option --width expects 200..20000 px for graph, got " + args.Get("width"));
+  }
+  LoadedCSpace in(args.positional()[1]);
+  const std::string graph_path = args.positional()[2];
+  fmp::v1::Graph graph;
+  fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
+  fmp::io::CheckLineage(graph.header(), graph_path, "cspace", in.cspace, in.path);
+  fmp::render::GraphSummary summary;
+  std::string svg = fmp::render::RenderGraph(*in.index, in.path, graph, graph_path, options, &summary);
+  Verbose(args, "slab " + std::to_string(summary.slab) + ": " + std::to_string(summary.nodes) + " Cf-nodes (" +
+                    std::to_string(summary.overlap_nodes) + " slab-overlap), " + std::to_string(summary.arcs) +
+                    " Cf-arcs");
+  return svg;
+}
+
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"slice", "CSPACE", 1, {"phi-deg", "width", "view", "ids"},
@@ -113,6 +159,18 @@ const std::vector<Command>& Commands() {
        "  slices CSPACE [--count N]   N slices side by side: the goal's orientation and the\n"
        "                              middle of slabs spread evenly over the phi range\n",
        RunSlices},
+      {"plan", "PLAN", 1, {"width"},
+       "  plan PLAN                   a plan over its task: workspace box, static objects, the\n"
+       "                              reference point's trace along each arc (free / contact),\n"
+       "                              M at each path node and at the initial and goal, a title\n"
+       "                              with the flag, arcs and cost (NON_FEASIBLE: the reason)\n",
+       RunPlan},
+      {"graph", "CSPACE GRAPH", 2, {"phi-deg", "width", "view", "ids"},
+       "  graph CSPACE GRAPH --phi-deg D\n"
+       "                              the Cf-graph of the slab holding D over its slice (drawn as\n"
+       "                              by slice): the Cf-nodes of the slab's prisms at their (x, y)\n"
+       "                              and its Cf-arcs as straight segments (a projection)\n",
+       RunGraph},
   };
   return commands;
 }
@@ -130,7 +188,7 @@ int main(int argc, char** argv) {
     max_inputs = std::max(max_inputs, c.inputs);
     spec.description += c.help;
   }
-  spec.usage = names + " CSPACE [options] -o FILE.svg";
+  spec.usage = names + " INPUT... [options] -o FILE.svg";
   spec.description +=
       "Contact labels: `B m2/s0e5` is vertex 2 of the manipulated object on edge 5 of static\n"
       "object 0, `A s0v3/m1` vertex 3 of static object 0 on edge 1 of the manipulated object\n"
@@ -140,9 +198,9 @@ int main(int argc, char** argv) {
   spec.max_positional = 1 + max_inputs;
   spec.has_output = true;
   spec.options = {
-      {"phi-deg", 0, "D", "slice: the orientation, degrees", ""},
+      {"phi-deg", 0, "D", "slice, graph: the orientation, degrees", ""},
       {"count", 0, "N", "slices: number of panels", "6"},
-      {"width", 0, "PX", "drawing width, px (slice: 900, slices: 480 a panel)", ""},
+      {"width", 0, "PX", "drawing width, px (slice, graph, plan: 900, slices: 480 a panel)", ""},
       {"view", 0, "X0,Y0,X1,Y1", "the world region drawn, mm (default: the workspace and the task)", ""},
       {"ids", 0, "", "also label prisms with their ids and static vertices with their indices", ""},
   };

@@ -61,10 +61,12 @@ std::string ItemColor(const Contact& c) {
   }
 }
 
+}  // namespace
+
 // The world region a panel shows: the workspace box and M at the initial and goal configurations,
 // and the static objects as far as they lie within half the size of that region around it; then
 // a 4 % margin.
-geometry::BBox ViewBox(const io::TaskModel& task) {
+geometry::BBox TaskViewBox(const io::TaskModel& task) {
   geometry::BBox core;
   core.Add({task.x_min, task.y_min});
   core.Add({task.x_max, task.y_max});
@@ -83,6 +85,10 @@ geometry::BBox ViewBox(const io::TaskModel& task) {
   view.ymax += m;
   return view;
 }
+
+namespace {
+
+geometry::BBox ViewBox(const io::TaskModel& task) { return TaskViewBox(task); }
 
 struct PanelStyle {
   double label_px = 12, label_min_px = 9;
@@ -475,7 +481,7 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
   const SlabAt at = FindSlab(cs, options.phi_rad, path);
   const fmp::v1::Slab& slab = cs.slabs(at.slab);
 
-  const double margin = 16, title_h = 78, legend_px = 12;
+  const double margin = 16, base_title_h = 78, legend_px = 12;
   const geometry::BBox view = options.has_view ? options.view : ViewBox(task);
   const double vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
   double w = std::max(200.0, options.width_px), h = w * vh / vw;
@@ -483,11 +489,14 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
     h = 1.1 * w;
     w = h * vw / vh;
   }
-  const std::vector<LegendEntry> legend = Legend(task, options.ids);
+  std::vector<LegendEntry> legend = Legend(task, options.ids);
+  legend.insert(legend.end(), options.extra_legend.begin(), options.extra_legend.end());
   const double legend_w = LegendWidth(legend, "Legend", legend_px), legend_h = LegendHeight(legend, legend_px);
+  const double title_h = options.extra_line.empty() ? base_title_h : base_title_h + 20;
   const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
-  const std::string head = name + ": C-space slice at " + PhiText(at.phi_rad);
+  const std::string head =
+      options.title.empty() ? name + ": C-space slice at " + PhiText(at.phi_rad) : options.title;
   std::string line2 = "slab " + std::to_string(at.slab) + " of " + std::to_string(cs.slabs_size()) +
                       ", phi in " + SlabRange(slab);
   if (at.on_boundary)
@@ -502,7 +511,8 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
                       (cs.full_circle() ? std::string("full circle")
                                         : "[" + FormatDeg(cs.phi_min()) + ", " + FormatDeg(cs.phi_max()) + "] deg") +
                       ", " + std::to_string(cs.slabs_size()) + " slabs";
-  const double title_w = std::max({SansWidth(head, 18, true), SansWidth(line2, 13), SansWidth(line3, 13)});
+  const double title_w = std::max({SansWidth(head, 18, true), SansWidth(line2, 13), SansWidth(line3, 13),
+                                   SansWidth(options.extra_line, 13)});
   const double page_w = std::max(area.x1 + 20 + legend_w, margin + title_w) + margin;
   const double page_h = std::max(area.y1 + 44, area.y0 + legend_h) + margin;
   SvgDocument doc(page_w, page_h);
@@ -510,6 +520,11 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
 
   SliceSummary sum;
   DrawPanel(&doc, index, at, area, t, PanelStyle{legend_px, 9, 3.2, 4.5, options.ids}, "slice", &sum);
+  if (options.overlay) {
+    doc.BeginGroup("overlay", "clip-path=\"url(#slice-view)\"");
+    options.overlay(&doc, t, area, at);
+    doc.EndGroup();
+  }
   Style frame;
   frame.stroke = "#888";
   frame.stroke_width = 0.8;
@@ -526,6 +541,7 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
   t2.size_px = 13;
   doc.Text({margin, margin + 42}, line2, t2);
   doc.Text({margin, margin + 62}, line3, t2);
+  if (!options.extra_line.empty()) doc.Text({margin, margin + 82}, options.extra_line, t2);
   doc.EndGroup();
 
   DrawScaleBar(&doc, t, {area.x0, area.y1 + 32}, 120);

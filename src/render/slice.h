@@ -14,11 +14,13 @@
 // class="prism">, every C-item one <line class="item">, so tests can count them.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "cspace.pb.h"
 #include "cspace/query.h"
+#include "render/svg.h"
 
 namespace fmp::render {
 
@@ -52,7 +54,18 @@ struct SliceOptions {
   // configurations and the static objects near them.
   bool has_view = false;
   geometry::BBox view;
+  // For pictures drawn over a slice (`render graph`): overlay draws after the panel (with the
+  // panel's page transform and area, and the slab shown); title replaces the first title line;
+  // extra_line is a fourth title line; extra_legend is appended to the legend.
+  std::function<void(SvgDocument*, const Transform&, const Rect&, const SlabAt&)> overlay;
+  std::string title;
+  std::string extra_line;
+  std::vector<LegendEntry> extra_legend;
 };
+
+// The world region a picture of the task shows by default: the workspace box, M at the initial
+// and goal configurations and the static objects near them, with a 4 % margin.
+geometry::BBox TaskViewBox(const io::TaskModel& task);
 
 // What was drawn, for --verbose and tests.
 struct SliceSummary {
