@@ -15,7 +15,7 @@ TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt \
          $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary
 PICTURES :=
 ifneq ($(wildcard $(BIN)/render),)
-PICTURES += $(OUT)/slices.svg
+PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg
 endif
 
 .PHONY: all pictures
@@ -47,3 +47,6 @@ $(OUT)/%.summary: $(OUT)/%.pb $(BIN)/fmp-pb
 
 $(OUT)/slices.svg: $(OUT)/cspace.pb $(BIN)/render
 	$(BIN)/render slices $< -o $@
+
+$(OUT)/plan.svg: $(OUT)/plan.pb $(BIN)/render
+	$(BIN)/render plan $< -o $@

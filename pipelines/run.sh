@@ -23,7 +23,7 @@ done
 if [ -x "$bin/render" ]; then
   echo "== render"
   "$bin/render" slices "$out/cspace.pb" -o "$out/slices.svg"
-  if "$bin/render" --help | grep -q "render plan"; then "$bin/render" plan "$out/plan.pb" -o "$out/plan.svg"; fi
+  "$bin/render" plan "$out/plan.pb" -o "$out/plan.svg"
 fi
 echo
 sed -n 's/^flag: /plan: /p; s/^cost_mm: /cost (mm): /p' "$out/plan.summary"
