@@ -10,6 +10,17 @@
 
 namespace fmp::planning {
 
+graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
+  graph::CellArc arc;
+  arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
+                  : pa.space() == fmp::v1::PlanArc::SPACE_FREE ? graph::CellKind::kPrism
+                                                               : graph::CellKind::kItem;
+  for (const auto& e : pa.cedges()) arc.cedges.push_back(cspace::FromProto(e));
+  arc.from = pa.from_at();
+  arc.to = pa.to_at();
+  return arc;
+}
+
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path);
   cspace::Model model(task);
@@ -17,13 +28,7 @@ std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::s
   std::string out;
   for (int a = 0; a < plan.arcs_size(); ++a) {
     const auto& pa = plan.arcs(a);
-    graph::CellArc arc;
-    arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
-                    : pa.space() == fmp::v1::PlanArc::SPACE_FREE ? graph::CellKind::kPrism
-                                                                 : graph::CellKind::kItem;
-    for (const auto& e : pa.cedges()) arc.cedges.push_back(cspace::FromProto(e));
-    arc.from = pa.from_at();
-    arc.to = pa.to_at();
+    graph::CellArc arc = CellArcOf(pa);
     const char* kind = pa.space() == fmp::v1::PlanArc::SPACE_FREE ? "free" : "contact";
     auto emit = [&](const graph::Config& c) {
       char buf[160];

@@ -4,9 +4,13 @@
 
 #include <string>
 
+#include "graph/arcs.h"
 #include "plan.pb.h"
 
 namespace fmp::planning {
+
+// The arc of a plan in its cell's coordinates, evaluable with graph::AtArc.
+graph::CellArc CellArcOf(const fmp::v1::PlanArc& arc);
 
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path);
 

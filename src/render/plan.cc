@@ -1,5 +1,7 @@
 #include "render/plan.h"
 
+#include "planning/plan_path.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -97,13 +99,7 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
     const cspace::Model model(task);
     const int n = std::max(1, options.samples_per_arc);
     for (const auto& pa : plan.arcs()) {
-      graph::CellArc arc;
-      arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
-                      : pa.space() == fmp::v1::PlanArc::SPACE_FREE ? graph::CellKind::kPrism
-                                                                   : graph::CellKind::kItem;
-      for (const auto& e : pa.cedges()) arc.cedges.push_back(cspace::FromProto(e));
-      arc.from = pa.from_at();
-      arc.to = pa.to_at();
+      graph::CellArc arc = planning::CellArcOf(pa);
       Trace tr;
       tr.free = pa.space() == fmp::v1::PlanArc::SPACE_FREE;
       for (int k = 0; k <= n; ++k) {
@@ -150,30 +146,11 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
 
   std::vector<LegendEntry> legend;
   auto fill = [&](const std::string& color, const std::string& stroke, double opacity, double sw,
-                  const std::string& text) {
-    LegendEntry l;
-    l.swatch = LegendEntry::Swatch::kFill;
-    l.style.fill = color;
-    l.style.stroke = stroke;
-    l.style.stroke_width = sw;
-    l.style.fill_opacity = opacity;
-    l.text = text;
-    legend.push_back(l);
-  };
+                  const std::string& text) { legend.push_back(LegendFill(color, stroke, opacity, sw, text)); };
   auto line = [&](const std::string& color, double width, const std::string& dash, const std::string& text) {
-    LegendEntry l;
-    l.swatch = LegendEntry::Swatch::kLine;
-    l.style.stroke = color;
-    l.style.stroke_width = width;
-    l.style.dash = dash;
-    l.text = text;
-    legend.push_back(l);
+    legend.push_back(LegendLine(color, width, dash, text));
   };
-  auto note = [&](const std::string& text) {
-    LegendEntry l;
-    l.text = text;
-    legend.push_back(l);
-  };
+  auto note = [&](const std::string& text) { legend.push_back(LegendNote(text)); };
   const std::string m = task.manipulated.short_name;
   line("#000", 1, "6 3", "workspace box (reference point)");
   fill(kStaticFill, kStatic, -1, 1, "static objects S");

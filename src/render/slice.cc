@@ -351,29 +351,12 @@ std::string PhiText(double phi) {
 std::vector<LegendEntry> Legend(const io::TaskModel& task, bool ids) {
   std::vector<LegendEntry> e;
   auto fill = [&](const std::string& color, const std::string& stroke, double opacity, const std::string& text) {
-    LegendEntry l;
-    l.swatch = LegendEntry::Swatch::kFill;
-    l.style.fill = color;
-    l.style.stroke = stroke;
-    l.style.stroke_width = stroke.empty() ? -1 : 1;
-    l.style.fill_opacity = opacity;
-    l.text = text;
-    e.push_back(l);
+    e.push_back(LegendFill(color, stroke, opacity, stroke.empty() ? -1 : 1, text));
   };
   auto line = [&](const std::string& color, double width, const std::string& dash, const std::string& text) {
-    LegendEntry l;
-    l.swatch = LegendEntry::Swatch::kLine;
-    l.style.stroke = color;
-    l.style.stroke_width = width;
-    l.style.dash = dash;
-    l.text = text;
-    e.push_back(l);
+    e.push_back(LegendLine(color, width, dash, text));
   };
-  auto note = [&](const std::string& text) {
-    LegendEntry l;
-    l.text = text;
-    e.push_back(l);
-  };
+  auto note = [&](const std::string& text) { e.push_back(LegendNote(text)); };
   auto code = [&](const std::string& example, const std::string& text) {
     LegendEntry l;
     l.swatch = LegendEntry::Swatch::kCode;

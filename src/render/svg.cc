@@ -465,4 +465,33 @@ void DrawLabel(SvgDocument* doc, const PlacedLabel& label, const std::string& co
   doc->Text(label.baseline, label.text, t);
 }
 
+LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity,
+                       double stroke_width, const std::string& text) {
+  LegendEntry l;
+  l.swatch = LegendEntry::Swatch::kFill;
+  l.style.fill = fill;
+  l.style.stroke = stroke;
+  l.style.stroke_width = stroke_width;
+  l.style.fill_opacity = fill_opacity;
+  l.text = text;
+  return l;
+}
+
+LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash,
+                       const std::string& text) {
+  LegendEntry l;
+  l.swatch = LegendEntry::Swatch::kLine;
+  l.style.stroke = stroke;
+  l.style.stroke_width = width;
+  l.style.dash = dash;
+  l.text = text;
+  return l;
+}
+
+LegendEntry LegendNote(const std::string& text) {
+  LegendEntry l;
+  l.text = text;
+  return l;
+}
+
 }  // namespace fmp::render

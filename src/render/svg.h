@@ -150,6 +150,13 @@ struct LegendEntry {
   std::string text;
   std::string code;  // kCode: an example set in bold in a column of its own, then text
 };
+// Legend entries of the common kinds. stroke_width < 0: no outline.
+LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity,
+                       double stroke_width, const std::string& text);
+LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash,
+                       const std::string& text);
+LegendEntry LegendNote(const std::string& text);
+
 // Draws the legend with its top-left corner at top_left, inside a framed box `width` px wide;
 // returns the box it used.
 Rect DrawLegend(SvgDocument* doc, Vec2 top_left, double width, const std::string& heading,
