@@ -317,22 +317,48 @@ class Builder {
 
   void ConnectPair(const Sections& sections, int s, int t, double phi_s, double phi_t,
                    fmp::v1::Adjacency::Kind kind) {
-    for (int p : out_.slabs(s).prisms()) {
-      Triangle2 tp = sections.PrismAt(p, phi_s);
-      for (int q : out_.slabs(t).prisms()) {
-        Triangle2 tq = sections.PrismAt(q, phi_t);
-        if (OverlapArea(tp, tq) <= kMinOverlapArea) continue;
+    // Sections of both slabs at the boundary, once each; candidate pairs by bounding boxes, the
+    // boxes of t sorted by their left edge.
+    struct Section {
+      int id;
+      Triangle2 tri;
+      geometry::BBox box;
+    };
+    auto sections_of = [&](int slab, double phi) {
+      std::vector<Section> out;
+      for (int p : out_.slabs(slab).prisms()) {
+        Section sec{p, sections.PrismAt(p, phi), {}};
+        for (const Vec2& v : sec.tri.p) sec.box.Add(v);
+        out.push_back(sec);
+      }
+      return out;
+    };
+    std::vector<Section> from = sections_of(s, phi_s), to = sections_of(t, phi_t);
+    std::sort(to.begin(), to.end(), [](const Section& a, const Section& b) { return a.box.xmin < b.box.xmin; });
+    for (const Section& a : from) {
+      std::vector<int> hits;
+      for (const Section& b : to) {
+        if (b.box.xmin > a.box.xmax) break;
+        if (!a.box.Overlaps(b.box) || OverlapArea(a.tri, b.tri) <= kMinOverlapArea) continue;
+        hits.push_back(b.id);
+      }
+      std::sort(hits.begin(), hits.end());
+      for (int q : hits) {
         auto* adj = out_.add_prism_adjacency();
-        adj->set_a(p);
+        adj->set_a(a.id);
         adj->set_b(q);
         adj->set_kind(kind);
         adj->set_phi(phi_s);
       }
     }
+    std::map<int, std::vector<int>> items_by_contact;  // slab t's items, by contact, ascending
+    for (int j : out_.slabs(t).items()) items_by_contact[out_.items(j).contact()].push_back(j);
     for (int i : out_.slabs(s).items()) {
-      for (int j : out_.slabs(t).items()) {
-        if (out_.items(i).contact() != out_.items(j).contact()) continue;
-        if (OverlapLength(sections.ItemAt(i, phi_s), sections.ItemAt(j, phi_t)) <= kMinOverlapLength) continue;
+      auto it = items_by_contact.find(out_.items(i).contact());
+      if (it == items_by_contact.end()) continue;
+      Segment2 si = sections.ItemAt(i, phi_s);
+      for (int j : it->second) {
+        if (OverlapLength(si, sections.ItemAt(j, phi_t)) <= kMinOverlapLength) continue;
         auto* adj = out_.add_item_adjacency();
         adj->set_a(i);
         adj->set_b(j);
