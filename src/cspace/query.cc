@@ -10,7 +10,7 @@
 namespace fmp::cspace {
 
 CSpaceIndex::CSpaceIndex(const fmp::v1::CSpace& cspace, const std::string& path) : cspace_(cspace) {
-  task_ = io::ValidateTask(cspace.task(), path);
+  task_ = io::ValidateTask(cspace.task(), path, /*warn=*/false);
   model_ = std::make_unique<Model>(task_);
   if (static_cast<int>(model_->contacts().size()) != cspace.contacts_size())
     throw Error(ExitCode::kDataError, path,

@@ -66,7 +66,7 @@ bool AllCollinear(const Ring& ring) {
 
 PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& field,
                              const std::string& kind, const std::string& default_name,
-                             const std::string& path) {
+                             const std::string& path, bool warn) {
   PolygonModel m;
   m.short_name = poly.name().empty() ? default_name : poly.name();
   m.name = kind + " '" + m.short_name + "' (" + field + ")";
@@ -95,7 +95,8 @@ PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& fi
   if (sign < 0) {
     std::reverse(m.ring.begin(), m.ring.end());
     m.reoriented = true;
-    Warn(ToolName(), path,
+    if (warn)
+      Warn(ToolName(), path,
          m.name + " is clockwise (area " + Num(geometry::SignedAreaApprox(m.ring) * -1) +
              " mm^2); using it reoriented counter-clockwise");
   }
@@ -174,7 +175,7 @@ PlacementCheck CheckPlacementExact(const TaskModel& task, const Pose& world_from
   return out;
 }
 
-TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path) {
+TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn) {
   TaskModel t;
   t.path = path;
   t.proto = proto;
@@ -190,9 +191,9 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path) {
   for (int i = 0; i < proto.static_objects_size(); ++i)
     t.statics.push_back(ValidatePolygon(proto.static_objects(i),
                                         "static_objects[" + std::to_string(i) + "]",
-                                        "static object", "static[" + std::to_string(i) + "]", path));
+                                        "static object", "static[" + std::to_string(i) + "]", path, warn));
   t.manipulated = ValidatePolygon(proto.manipulated_object(), "manipulated_object",
-                                  "manipulated object", "manipulated", path);
+                                  "manipulated object", "manipulated", path, warn);
 
   const auto& ws = proto.workspace();
   CheckInterval(ws, ws.has_x(), ws.x(), "workspace.x", path);

@@ -63,7 +63,9 @@ PlacementCheck CheckPlacement(const TaskModel& task, const geometry::Pose& world
 
 // Reads (text format, binary or JSON) and validates. Warnings (a reoriented polygon) go to stderr.
 TaskModel LoadTask(const std::string& path);
-TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path);
+// warn: print warnings (a reoriented polygon); false for a task embedded in an artefact, whose
+// warnings were printed when the artefact was made.
+TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn = true);
 
 // The angle of a Configuration in radians.
 double PhiRad(const fmp::v1::Configuration& c);

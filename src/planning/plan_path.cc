@@ -22,7 +22,7 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
 }
 
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
-  io::TaskModel task = io::ValidateTask(plan.task(), path);
+  io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
   const double rho = plan.rho_mm_per_rad();
   std::string out;

@@ -83,7 +83,7 @@ std::string PlanFlagName(fmp::v1::PlanFlag flag) {
 
 std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const PlanOptions& options,
                        PlanSummary* summary) {
-  const io::TaskModel task = io::ValidateTask(plan.task(), path);
+  const io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   const bool feasible = plan.flag() != fmp::v1::PLAN_FLAG_NON_FEASIBLE;
 
   // The traces in world mm, one per arc (not for a NON_FEASIBLE plan).
