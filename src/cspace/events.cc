@@ -105,22 +105,6 @@ geometry::BBox SweptBox(const ContactDef& c, double lo, double hi) {
   return box;
 }
 
-bool InsideSomePiece(const std::vector<geometry::LabelledPolygon>& pieces, Vec2 p, double tol) {
-  for (const auto& piece : pieces) {
-    const size_t n = piece.ring.size();
-    double depth = INFINITY;
-    for (size_t k = 0; k < n && depth > tol; ++k) {
-      Vec2 a = piece.ring[k], b = piece.ring[(k + 1) % n];
-      Vec2 d = b - a;
-      double len = geometry::Norm(d);
-      if (len == 0) continue;
-      depth = std::fmin(depth, geometry::Cross(d, p - a) / len);
-    }
-    if (depth > tol) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi) {
@@ -294,7 +278,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
             }
             if (!on_all) continue;
             if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
-            if (InsideSomePiece(model.ObstaclePieces(phi), p, tol)) continue;
+            if (model.DeepInsideObstacle(phi, p, tol)) continue;
             ++st.triple_events;
             // A root at a parallel orientation is usually a multiple root, found only to about
             // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the

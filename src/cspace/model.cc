@@ -1,6 +1,7 @@
 #include "cspace/model.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -166,15 +167,59 @@ int Model::ContactB(int object, int static_edge, int manipulated_vertex) const {
 
 std::vector<geometry::LabelledPolygon> Model::ObstaclePieces(double phi) const {
   std::vector<geometry::LabelledPolygon> out;
+  ForEachPiece(
+      phi, [](const geometry::BBox&) { return true; },
+      [&](geometry::LabelledPolygon&& sum) {
+        out.push_back(std::move(sum));
+        return true;
+      });
+  return out;
+}
+
+bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
+  bool inside = false;
+  ForEachPiece(
+      phi,
+      [&](const geometry::BBox& b) {
+        return p.x > b.xmin + depth && p.x < b.xmax - depth && p.y > b.ymin + depth && p.y < b.ymax - depth;
+      },
+      [&](geometry::LabelledPolygon&& piece) {
+        const size_t n = piece.ring.size();
+        double d = INFINITY;
+        for (size_t k = 0; k < n && d > depth; ++k) {
+          Vec2 a = piece.ring[k], e = piece.ring[(k + 1) % n] - a;
+          double len = geometry::Norm(e);
+          if (len > 0) d = std::fmin(d, geometry::Cross(e, p - a) / len);
+        }
+        inside = d > depth;
+        return !inside;  // stop at the first piece that holds p
+      });
+  return inside;
+}
+
+void Model::ForEachPiece(double phi, const std::function<bool(const geometry::BBox&)>& wanted,
+                         const std::function<bool(geometry::LabelledPolygon&&)>& emit) const {
   const Ring& m = manipulated_.ring;
   for (int o = 0; o < static_cast<int>(statics_.size()); ++o) {
     const SimplePolygon& sp = statics_[o];
     for (const geometry::ConvexPiece& P : sp.pieces) {
       std::vector<Vec2> pv;
-      for (int v : P.vertices) pv.push_back(sp.ring[v]);
+      geometry::BBox pbox;
+      for (int v : P.vertices) {
+        pv.push_back(sp.ring[v]);
+        pbox.Add(sp.ring[v]);
+      }
       for (const geometry::ConvexPiece& Q : manipulated_.pieces) {
         std::vector<Vec2> wv;  // -R(phi) Q
-        for (int v : Q.vertices) wv.push_back(Vec2{0, 0} - Rot(phi, m[v]));
+        geometry::BBox wbox;
+        for (int v : Q.vertices) {
+          wv.push_back(Vec2{0, 0} - Rot(phi, m[v]));
+          wbox.Add(wv.back());
+        }
+        geometry::BBox sum_box;
+        sum_box.Add({pbox.xmin + wbox.xmin, pbox.ymin + wbox.ymin});
+        sum_box.Add({pbox.xmax + wbox.xmax, pbox.ymax + wbox.ymax});
+        if (!wanted(sum_box)) continue;
         const int np = static_cast<int>(pv.size()), nq = static_cast<int>(wv.size());
         const int i0 = Lowest(pv), j0 = Lowest(wv);
         geometry::LabelledPolygon sum;
@@ -217,11 +262,10 @@ std::vector<geometry::LabelledPolygon> Model::ObstaclePieces(double phi) const {
             ++j;
           }
         }
-        out.push_back(std::move(sum));
+        if (!emit(std::move(sum))) return;
       }
     }
   }
-  return out;
 }
 
 geometry::FreeSlice Model::FreeSliceAt(double phi) const {

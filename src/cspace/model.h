@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -75,6 +76,10 @@ class Model {
   // with its contact (kNoContact for edges from diagonals).
   std::vector<geometry::LabelledPolygon> ObstaclePieces(double phi) const;
 
+  // Whether p lies deeper than `depth` (mm) inside one of the ObstaclePieces at phi (pieces
+  // whose bounding box cannot hold p are not built).
+  bool DeepInsideObstacle(double phi, Vec2 p, double depth) const;
+
   // The labelled free slice at phi (workspace box minus the union of ObstaclePieces).
   geometry::FreeSlice FreeSliceAt(double phi) const;
 
@@ -83,6 +88,11 @@ class Model {
   static std::vector<std::string> Structure(const geometry::FreeSlice& slice);
 
  private:
+  // Builds the Minkowski sums whose bounding box `wanted` accepts and hands each to `emit`, which
+  // returns false to stop.
+  void ForEachPiece(double phi, const std::function<bool(const geometry::BBox&)>& wanted,
+                    const std::function<bool(geometry::LabelledPolygon&&)>& emit) const;
+
   const io::TaskModel* task_;
   std::vector<SimplePolygon> statics_;
   SimplePolygon manipulated_;
