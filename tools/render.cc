@@ -68,17 +68,29 @@ bool ParseView(const fmp::Args& args, fmp::geometry::BBox* view) {
   return true;
 }
 
-std::string RunSlice(const fmp::Args& args) {
-  if (!args.Has("phi-deg")) fmp::UsageError("render slice needs --phi-deg D (the orientation, degrees)");
+// --width for `command`, within [lo, hi] px; leaves *width_px alone when not given.
+void ParseWidth(const fmp::Args& args, double lo, double hi, const std::string& command, double* width_px) {
+  if (!args.Has("width")) return;
+  *width_px = args.GetDouble("width");
+  if (!(*width_px >= lo && *width_px <= hi))
+    fmp::UsageError("option --width expects " + fmp::Num(lo) + ".." + fmp::Num(hi) + " px for " + command +
+                    ", got " + args.Get("width"));
+}
+
+// The options of a single slice picture (render slice, render graph).
+fmp::render::SliceOptions SliceOptionsFrom(const fmp::Args& args, const std::string& command) {
+  if (!args.Has("phi-deg"))
+    fmp::UsageError("render " + command + " needs --phi-deg D (the orientation, degrees)");
   fmp::render::SliceOptions options;
   options.phi_rad = args.GetDouble("phi-deg") * M_PI / 180;
   options.ids = args.Has("ids");
   options.has_view = ParseView(args, &options.view);
-  if (args.Has("width")) {
-    options.width_px = args.GetDouble("width");
-    if (!(options.width_px >= 200 && options.width_px <= 20000))
-      fmp::UsageError("option --width expects 200..20000 px for slice, got " + args.Get("width"));
-  }
+  ParseWidth(args, 200, 20000, command, &options.width_px);
+  return options;
+}
+
+std::string RunSlice(const fmp::Args& args) {
+  fmp::render::SliceOptions options = SliceOptionsFrom(args, "slice");
   LoadedCSpace in(args.positional()[1]);
   fmp::render::SliceSummary summary;
   std::string svg = fmp::render::RenderSlice(*in.index, in.path, options, &summary);
@@ -93,11 +105,7 @@ std::string RunSlices(const fmp::Args& args) {
   options.count = static_cast<int>(count);
   options.ids = args.Has("ids");
   options.has_view = ParseView(args, &options.view);
-  if (args.Has("width")) {
-    options.panel_width_px = args.GetDouble("width");
-    if (!(options.panel_width_px >= 160 && options.panel_width_px <= 5000))
-      fmp::UsageError("option --width expects 160..5000 px for slices, got " + args.Get("width"));
-  }
+  ParseWidth(args, 160, 5000, "slices", &options.panel_width_px);
   LoadedCSpace in(args.positional()[1]);
   std::vector<fmp::render::SliceSummary> summaries;
   std::string svg = fmp::render::RenderSlices(*in.index, in.path, options, &summaries);
@@ -107,11 +115,7 @@ std::string RunSlices(const fmp::Args& args) {
 
 std::string RunPlan(const fmp::Args& args) {
   fmp::render::PlanOptions options;
-  if (args.Has("width")) {
-    options.width_px = args.GetDouble("width");
-    if (!(options.width_px >= 200 && options.width_px <= 20000))
-      fmp::UsageError("option --width expects 200..20000 px for plan, got " + args.Get("width"));
-  }
+  ParseWidth(args, 200, 20000, "plan", &options.width_px);
   const std::string path = args.positional()[1];
   fmp::v1::Plan plan;
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
@@ -124,16 +128,7 @@ std::string RunPlan(const fmp::Args& args) {
 }
 
 std::string RunGraph(const fmp::Args& args) {
-  if (!args.Has("phi-deg")) fmp::UsageError("render graph needs --phi-deg D (the orientation, degrees)");
-  fmp::render::SliceOptions options;
-  options.phi_rad = args.GetDouble("phi-deg") * M_PI / 180;
-  options.ids = args.Has("ids");
-  options.has_view = ParseView(args, &options.view);
-  if (args.Has("width")) {
-    options.width_px = args.GetDouble("width");
-    if (!(options.width_px >= 200 && options.width_px <= 20000))
-      fmp::UsageError("option --width expects 200..20000 px for graph, got " + args.Get("width"));
-  }
+  fmp::render::SliceOptions options = SliceOptionsFrom(args, "graph");
   LoadedCSpace in(args.positional()[1]);
   const std::string graph_path = args.positional()[2];
   fmp::v1::Graph graph;
