@@ -18,7 +18,7 @@ fmp_module(geometry
   DEPS fmp::common CGAL::CGAL)
 
 fmp_module(io
-  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/config_eval.cc io/summary.cc
+  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
   DEPS fmp::geometry fmp::proto)
 
 fmp_module(cspace

@@ -21,7 +21,7 @@ add_test(NAME lit
   COMMAND ${Python3_EXECUTABLE} ${FMP_LIT} -sv ${CMAKE_CURRENT_BINARY_DIR}/lit)
 
 # C-space soundness and coverage (tests/cspace/check_cspace.py): the decomposition of cspace-build
-# checked against config-eval, the exact oracle that shares no code with src/cspace/. Seeds,
+# checked against placement-check, the exact oracle that shares no code with src/cspace/. Seeds,
 # sample counts and jobs are explicit. Added only once the cspace-build target exists.
 if(TARGET cspace-build AND TARGET cspace-query)
   set(FMP_CSPACE_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_cspace.py
@@ -57,7 +57,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
 endif()
 
 # Plans end to end (tests/planning/check_plans.py): every sample's plan sampled every 0.01 mm in q
-# and checked free by config-eval, determinism of plan-synth, NON-FEASIBLE for an unreachable goal.
+# and checked free by placement-check, determinism of plan-synth, NON-FEASIBLE for an unreachable goal.
 if(TARGET plan-synth)
   file(GLOB FMP_DEGENERATE_TASKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   add_test(NAME plans_collision_free

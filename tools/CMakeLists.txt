@@ -7,7 +7,7 @@ set(FMP_TOOLS
   "cspace-query=fmp::planning"
   "graph-build=fmp::graph"
   "plan-synth=fmp::planning"
-  "config-eval=fmp::io"
+  "placement-check=fmp::io"
   "render=fmp::render"
 )
 foreach(entry ${FMP_TOOLS})

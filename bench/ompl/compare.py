@@ -9,12 +9,12 @@ path), one scene at a time and one process at a time:
     (CPU time of the process, start-up and file i/o included; --clock wall: wall clock);
     plan-synth exit 0 is a path,
     exit 6 is NON-FEASIBLE. When `cspace-query path` exists the plan is also checked densely
-    with config-eval, like the OMPL solutions;
+    with placement-check, like the OMPL solutions;
   * N runs of each OMPL planner (rrtconnect, prm, kpiece1, bitstar) with ompl-plan, seeds 1..N,
     the time limit S each (ompl-plan --clock cpu: the planner stops after S seconds of CPU
     time, so that other jobs on the machine do not shorten its budget); the time is the
     planner's own solve time (setup included) that ompl-plan prints. Every exact solution, interpolated by ompl-plan so that consecutive states
-    are at most --step (0.01 mm) apart in q, goes through `config-eval TASK`; the solution is
+    are at most --step (0.01 mm) apart in q, goes through `placement-check TASK`; the solution is
     "through an obstacle" if any of its states is penetrating (OMPL checks motions only at its
     validity-checking resolution).
 Prints a Markdown table (and writes it to DIR/table.md); the raw rows go to DIR/results.tsv and
@@ -126,7 +126,7 @@ def machine_info(bin_dir):
 
 
 def count_classes(eval_path):
-    """Counts config-eval's classes; returns (counts dict, largest overlap area)."""
+    """Counts placement-check's classes; returns (counts dict, largest overlap area)."""
     counts = {"free": 0, "touching": 0, "penetrating": 0, "outside": 0}
     max_overlap = 0.0
     with open(eval_path) as f:
@@ -141,10 +141,10 @@ def count_classes(eval_path):
 
 
 def check_states(runner, bin_dir, task, states_path, eval_path):
-    code, _, err, _ = runner.run([os.path.join(bin_dir, "config-eval"), task],
+    code, _, err, _ = runner.run([os.path.join(bin_dir, "placement-check"), task],
                                  stdin_path=states_path, stdout_path=eval_path)
     if code != 0:
-        raise SystemExit("compare.py: error: config-eval failed on %s: %s" % (states_path, err))
+        raise SystemExit("compare.py: error: placement-check failed on %s: %s" % (states_path, err))
     result = count_classes(eval_path)
     os.remove(eval_path)
     return result
@@ -325,7 +325,7 @@ def main():
     ap.add_argument("--resolution", type=float, default=0.01, help="ompl-plan --resolution "
                     "(fraction of the SE2 space's maximum extent; OMPL's default 0.01)")
     ap.add_argument("--step", type=float, default=0.01, help="spacing in q (mm) of the states "
-                    "checked with config-eval")
+                    "checked with placement-check")
     ap.add_argument("--keep-paths", action="store_true", help="keep the OMPL solutions that go "
                     "through an obstacle in DIR/work")
     ap.add_argument("-v", "--verbose", action="store_true")
@@ -341,7 +341,7 @@ def main():
         if p not in PLANNERS:
             ap.error("unknown planner '%s' (%s)" % (p, ", ".join(PLANNERS)))
     bin_dir = os.path.abspath(args.bin)
-    for tool in ("task-check", "config-eval", "ompl-plan"):
+    for tool in ("task-check", "placement-check", "ompl-plan"):
         if not os.access(os.path.join(bin_dir, tool), os.X_OK):
             sys.stderr.write("compare.py: error: %s: no %s (build with -DFMP_BUILD_BENCH=ON)\n"
                              % (bin_dir, tool))
@@ -407,7 +407,7 @@ def main():
             info.get("build_type", "?")),
         "Started %s; wall time %.0f s. Times are %s seconds. OMPL: %d runs per planner and "
         "scene, seeds 1..%d, time limit %g s (%s), validity-checking resolution %g of the SE2 "
-        "extent; solutions checked with config-eval every %g mm in q." % (
+        "extent; solutions checked with placement-check every %g mm in q." % (
             started, elapsed, "CPU (user + system)" if args.clock == "cpu" else "wall-clock",
             args.runs, args.runs, args.time_limit, args.clock, args.resolution, args.step),
         "",

@@ -15,7 +15,7 @@
 // io::CheckPlacement says kFree: touching counts as invalid. OMPL validates a motion only at
 // states spaced by --resolution times the space's maximum extent (OMPL's DiscreteMotionValidator),
 // so a motion it accepts may pass through an obstacle between two checked states; compare.py
-// checks every solution densely with config-eval.
+// checks every solution densely with placement-check.
 //
 // The planners (default settings, no path simplification; each stops at its first solution: the
 // path-length objective's cost threshold is infinite):
@@ -50,7 +50,7 @@
 #include "common/cli.h"
 #include "common/error.h"
 #include "io/artefact.h"
-#include "io/config_eval.h"
+#include "io/placement_eval.h"
 #include "io/task.h"
 
 namespace fmp::bench {

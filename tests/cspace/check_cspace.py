@@ -1,16 +1,16 @@
 #!/usr/bin/env python3
-"""Soundness and coverage check of cspace-build against the exact oracle config-eval.
+"""Soundness and coverage check of cspace-build against the exact oracle placement-check.
 
 For each TASK:
   1. cspace-build TASK -o WORK/<name>.cspace.pb --quiet
   2. soundness: `cspace-query sample PB --per-cell K --seed S` prints `free <prism-id> x y phi`
      (configurations strictly inside C-prisms) and `contact <item-id> x y phi` (configurations on
-     C-items); config-eval classifies each. Every free sample must be `free`; every contact sample
+     C-items); placement-check classifies each. Every free sample must be `free`; every contact sample
      must have overlap area <= 1e-9 mm^2, distance <= 1e-6 mm and not be `outside` (its reference
      point may be outside the box by 1e-6 mm at most: a C-item on a contact face that coincides
      with a workspace bound is sampled there up to rounding).
   3. coverage: N configurations drawn uniformly in the workspace (x, y box, phi range; seeded by
-     --seed and the task's file name) are classified by config-eval and located by
+     --seed and the task's file name) are classified by placement-check and located by
      `cspace-query locate PB` (answers `free <prism-id>`, `contact <item-id>`, `obstacle` or
      `outside`). Free ones farther than 1e-6 mm from every static object must be `free <id>`;
      free or touching ones within 1e-6 mm may be anything but `outside`; penetrating ones must
@@ -19,7 +19,7 @@ For each TASK:
 Prints a table per task (cells, samples checked, failures, times) and the first failures with the
 cell id and the configuration; exits 1 on any failure, 2 on a usage error.
 
-Python standard library only. config-eval shares no code with the decomposition (src/cspace/):
+Python standard library only. placement-check shares no code with the decomposition (src/cspace/):
 it decides on the placed polygons by exact intersection.
 """
 
@@ -105,8 +105,8 @@ def parse_config(words):
 
 
 def evaluate(bin_dir, task, lines):
-    """config-eval on lines ('[words] x y phi'); returns the list of (class, area, distance)."""
-    cmd = [os.path.join(bin_dir, "config-eval"), task]
+    """placement-check on lines ('[words] x y phi'); returns the list of (class, area, distance)."""
+    cmd = [os.path.join(bin_dir, "placement-check"), task]
     r = run(cmd, "".join(line + "\n" for line in lines))
     if r.returncode != 0:
         return None, (cmd, r)
@@ -115,7 +115,7 @@ def evaluate(bin_dir, task, lines):
         w = line.split()
         out.append((w[-3], float(w[-2]), float(w[-1])))
     if len(out) != len(lines):
-        raise RuntimeError(f"config-eval answered {len(out)} lines for {len(lines)}")
+        raise RuntimeError(f"placement-check answered {len(out)} lines for {len(lines)}")
     return out, None
 
 
@@ -243,9 +243,9 @@ def check_task(index, task, opts, work):
     result = Result(task)
     t0 = time.monotonic()
     try:
-        r = run([os.path.join(opts.bin, "config-eval"), task, "--print-workspace"])
+        r = run([os.path.join(opts.bin, "placement-check"), task, "--print-workspace"])
         if r.returncode != 0:
-            tool_error(result, ["config-eval", task, "--print-workspace"], r)
+            tool_error(result, ["placement-check", task, "--print-workspace"], r)
             return result
         ws = Workspace(r.stdout)
         result.ws = ws
@@ -298,10 +298,10 @@ def print_table(results, shown):
 
 def main():
     ap = argparse.ArgumentParser(
-        description="Check cspace-build's decomposition against the exact oracle config-eval.")
+        description="Check cspace-build's decomposition against the exact oracle placement-check.")
     ap.add_argument("tasks", nargs="+", metavar="TASK", help="task files (text format)")
     ap.add_argument("--bin", required=True, help="directory of cspace-build, cspace-query, "
-                    "config-eval")
+                    "placement-check")
     ap.add_argument("--per-cell", type=int, default=10, help="samples per cell (default 10)")
     ap.add_argument("--coverage", type=int, default=1000,
                     help="random configurations per task for the coverage check (default 1000)")
@@ -322,7 +322,7 @@ def main():
                     f"are not judged in the coverage check (default {NEAR_BOUND})")
     ap.add_argument("--show", type=int, default=5, help="failures shown per task (default 5)")
     opts = ap.parse_args()
-    for tool in ("cspace-build", "cspace-query", "config-eval"):
+    for tool in ("cspace-build", "cspace-query", "placement-check"):
         if not os.access(os.path.join(opts.bin, tool), os.X_OK):
             ap.error(f"{opts.bin}: no executable {tool}")
     for task in opts.tasks:

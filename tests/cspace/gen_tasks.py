@@ -6,7 +6,7 @@ Writes N valid text-format fmp.v1.Task files (proto/task.proto) into DIR as task
 3-12 vertices, some with collinear vertices), a manipulated polygon (3-8 vertices, convex or not,
 its reference point inside or near it), a workspace box, a phi range (width 10-360 deg, sometimes
 the full circle, sometimes across +-180 deg), free initial and goal configurations (each candidate
-is checked with config-eval, resampled until free) and small uncertainties. Every task is checked
+is checked with placement-check, resampled until free) and small uncertainties. Every task is checked
 with task-check before it is kept; a rejected one is drawn again.
 
 Coordinates are multiples of 1/16 mm, so that they are exact in binary and in the text file, and
@@ -250,10 +250,10 @@ def run(cmd, stdin_text=None):
 
 
 def free_pair(t, rng, path, bin_dir, candidates=48):
-    """Two free configurations among random candidates (checked by config-eval), or None."""
+    """Two free configurations among random candidates (checked by placement-check), or None."""
     configs = candidate_configs(rng, t, candidates)
     text = "".join(f"{x!r} {y!r} {phi_rad_of_deg(d)!r}\n" for x, y, d in configs)
-    r = run([os.path.join(bin_dir, "config-eval"), path], text)
+    r = run([os.path.join(bin_dir, "placement-check"), path], text)
     if r.returncode != 0:
         return None, r.stderr.strip()
     classes = [line.split()[0] for line in r.stdout.splitlines()]
@@ -268,7 +268,7 @@ def main():
     ap.add_argument("--count", type=int, required=True, help="number of tasks")
     ap.add_argument("--seed", type=int, required=True, help="random seed")
     ap.add_argument("--out", required=True, help="output directory (created)")
-    ap.add_argument("--bin", required=True, help="directory of config-eval and task-check")
+    ap.add_argument("--bin", required=True, help="directory of placement-check and task-check")
     ap.add_argument("--max-statics", type=int, default=3, help="static objects per task (1..)")
     ap.add_argument("--max-static-vertices", type=int, default=12)
     ap.add_argument("--max-manipulated-vertices", type=int, default=8)
@@ -276,7 +276,7 @@ def main():
     opts = ap.parse_args()
     if opts.count < 0:
         sys.exit("gen_tasks.py: error: --count must be >= 0")
-    for tool in ("config-eval", "task-check"):
+    for tool in ("placement-check", "task-check"):
         if not os.access(os.path.join(opts.bin, tool), os.X_OK):
             sys.exit(f"gen_tasks.py: error: {opts.bin}: no executable {tool}")
     os.makedirs(opts.out, exist_ok=True)
@@ -286,7 +286,7 @@ def main():
         tmp = path + ".tmp"
         for attempt in range(100):
             t = draw_task(rng, index, opts)
-            # config-eval reads the task through LoadTask, which insists that the initial and goal
+            # placement-check reads the task through LoadTask, which insists that the initial and goal
             # configurations be free: probe with a copy whose box reaches far to the right and
             # whose initial and goal lie there, away from every static object. The candidates
             # are drawn in the real box, where the probe decides exactly as the real task would.

@@ -3,7 +3,7 @@
 
   * the exit code: 0 (a path) or, for tasks listed with --infeasible, 6 (NON-FEASIBLE), and for
     those that plan-synth took at most --infeasible-factor times as long as cspace-build;
-  * every configuration along the plan (cspace-query path --step), classified by config-eval (the
+  * every configuration along the plan (cspace-query path --step), classified by placement-check (the
     exact check on the placed polygons that shares no code with the decomposition), is free;
     touching is accepted only at the goal of a task whose goal is a contact configuration;
   * the same inputs give the same plan, identical in its text dump.
@@ -81,11 +81,11 @@ def main():
                 print("%s: cspace-query path failed: %s" % (name, path.stderr.strip()))
                 failures += 1
                 continue
-            ev = run([b("config-eval"), task], input=path.stdout)
+            ev = run([b("placement-check"), task], input=path.stdout)
             lines = [l for l in path.stdout.splitlines() if l]
             evals = [l for l in ev.stdout.splitlines() if l]
             if ev.returncode != 0 or len(lines) != len(evals):
-                print("%s: config-eval failed: %s" % (name, ev.stderr.strip()))
+                print("%s: placement-check failed: %s" % (name, ev.stderr.strip()))
                 failures += 1
                 continue
             contact_goal = "goal_in_contact: true" in open(task).read()

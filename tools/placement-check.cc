@@ -1,15 +1,15 @@
-// config-eval TASK: classifies configurations read on stdin against the task's geometry, exactly
-// (the independent oracle of the C-space tests; see io/config_eval.h).
+// placement-check TASK: classifies configurations read on stdin against the task's geometry, exactly
+// (the independent oracle of the C-space tests; see io/placement_eval.h).
 #include <iostream>
 
 #include "common/cli.h"
 #include "io/artefact.h"
-#include "io/config_eval.h"
+#include "io/placement_eval.h"
 #include "io/task.h"
 
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
-  spec.name = "config-eval";
+  spec.name = "placement-check";
   spec.summary = "Classify configurations of the manipulated object exactly: free, touching, "
                  "penetrating or outside.";
   spec.usage = "[options] TASK < CONFIGURATIONS";
@@ -39,14 +39,14 @@ int main(int argc, char** argv) {
       fmp::io::WriteFileAtomically(args.output(), fmp::io::WorkspaceLine(task));
       return 0;
     }
-    fmp::io::ConfigEvalCounts counts;
-    std::string text = fmp::io::EvaluateConfigLines(task, std::cin, "<stdin>", &counts);
+    fmp::io::PlacementCounts counts;
+    std::string text = fmp::io::EvaluatePlacementLines(task, std::cin, "<stdin>", &counts);
     fmp::io::WriteFileAtomically(args.output(), text);
     if (args.verbose()) {
-      std::cerr << "config-eval: " << counts.total << " configurations:";
+      std::cerr << "placement-check: " << counts.total << " configurations:";
       for (int c = 0; c < 4; ++c)
         std::cerr << " " << counts.per_class[c] << " "
-                  << fmp::io::ConfigClassName(static_cast<fmp::io::ConfigClass>(c));
+                  << fmp::io::PlacementClassName(static_cast<fmp::io::PlacementClass>(c));
       std::cerr << "\n";
     }
     return 0;

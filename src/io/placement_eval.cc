@@ -1,6 +1,6 @@
-// The configuration oracle of config-eval (see config_eval.h): exact overlap tests on the placed
+// The configuration oracle of placement-check (see placement_eval.h): exact overlap tests on the placed
 // polygons, line parsing and output formatting.
-#include "io/config_eval.h"
+#include "io/placement_eval.h"
 
 #include <cerrno>
 #include <cmath>
@@ -17,12 +17,12 @@ namespace fmp::io {
 using geometry::Pose;
 using geometry::Ring;
 
-const char* ConfigClassName(ConfigClass c) {
+const char* PlacementClassName(PlacementClass c) {
   switch (c) {
-    case ConfigClass::kFree: return "free";
-    case ConfigClass::kTouching: return "touching";
-    case ConfigClass::kPenetrating: return "penetrating";
-    case ConfigClass::kOutside: return "outside";
+    case PlacementClass::kFree: return "free";
+    case PlacementClass::kTouching: return "touching";
+    case PlacementClass::kPenetrating: return "penetrating";
+    case PlacementClass::kOutside: return "outside";
   }
   return "?";
 }
@@ -35,9 +35,9 @@ bool InsideWorkspace(const TaskModel& task, const Pose& world_from_object) {
   return p.phi_rad >= task.phi_min && p.phi_rad <= task.phi_max;
 }
 
-ConfigEvaluation EvaluateConfiguration(const TaskModel& task, Pose world_from_object) {
+PlacementEvaluation EvaluatePlacement(const TaskModel& task, Pose world_from_object) {
   if (task.full_circle) world_from_object.phi_rad = std::remainder(world_from_object.phi_rad, 2 * M_PI);
-  ConfigEvaluation out;
+  PlacementEvaluation out;
   const Ring placed = geometry::Place(world_from_object, task.manipulated.ring);
   const geometry::BBox placed_box = geometry::BoundingBox(placed);
   double distance = INFINITY;
@@ -60,10 +60,10 @@ ConfigEvaluation EvaluateConfiguration(const TaskModel& task, Pose world_from_ob
     }
   }
   out.distance_mm = (out.penetrating || out.touching) ? 0.0 : distance;
-  if (!InsideWorkspace(task, world_from_object)) out.config_class = ConfigClass::kOutside;
-  else if (out.penetrating) out.config_class = ConfigClass::kPenetrating;
-  else if (out.touching) out.config_class = ConfigClass::kTouching;
-  else out.config_class = ConfigClass::kFree;
+  if (!InsideWorkspace(task, world_from_object)) out.config_class = PlacementClass::kOutside;
+  else if (out.penetrating) out.config_class = PlacementClass::kPenetrating;
+  else if (out.touching) out.config_class = PlacementClass::kTouching;
+  else out.config_class = PlacementClass::kFree;
   return out;
 }
 
@@ -110,8 +110,8 @@ std::string WorkspaceLine(const TaskModel& task) {
   return out;
 }
 
-std::string EvaluateConfigLines(const TaskModel& task, std::istream& in,
-                                const std::string& input_name, ConfigEvalCounts* counts) {
+std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in,
+                                const std::string& input_name, PlacementCounts* counts) {
   std::string out;
   std::string line;
   long line_number = 0;
@@ -130,9 +130,9 @@ std::string EvaluateConfigLines(const TaskModel& task, std::istream& in,
       throw Error(ExitCode::kDataError, input_name,
                   "line " + std::to_string(line_number) + ": expected three numbers x y phi, got " +
                       Quoted(line));
-    ConfigEvaluation e = EvaluateConfiguration(task, Pose{xyz[0], xyz[1], xyz[2]});
+    PlacementEvaluation e = EvaluatePlacement(task, Pose{xyz[0], xyz[1], xyz[2]});
     for (size_t k = 0; k + 3 < n; ++k) out += words[k] + " ";
-    out += ConfigClassName(e.config_class);
+    out += PlacementClassName(e.config_class);
     out += ' ';
     AppendNumber(&out, e.overlap_area_mm2);
     out += ' ';

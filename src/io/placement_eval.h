@@ -1,4 +1,4 @@
-// The independent configuration oracle behind config-eval: how one configuration (x, y, phi) of
+// The independent configuration oracle behind placement-check: how one configuration (x, y, phi) of
 // the manipulated object relates to the static objects and to the workspace, decided by exact
 // polygon intersection on the placed polygons (geometry/exact.h), never by the C-space
 // decomposition. The soundness and coverage checks of cspace-build (tests/cspace/) compare the
@@ -19,17 +19,17 @@
 
 namespace fmp::io {
 
-enum class ConfigClass {
+enum class PlacementClass {
   kFree,         // inside the workspace and no common point with any static object
   kTouching,     // inside the workspace, touches a static object, interiors disjoint
   kPenetrating,  // inside the workspace, interiors overlap a static object
   kOutside,      // the reference point is outside the x/y box or phi outside the phi range
 };
 // "free", "touching", "penetrating", "outside".
-const char* ConfigClassName(ConfigClass c);
+const char* PlacementClassName(PlacementClass c);
 
-struct ConfigEvaluation {
-  ConfigClass config_class = ConfigClass::kFree;
+struct PlacementEvaluation {
+  PlacementClass config_class = PlacementClass::kFree;
   // How the placed object relates to the static objects, whatever the workspace says (for an
   // `outside` configuration this is still computed).
   bool touching = false;
@@ -44,21 +44,21 @@ bool InsideWorkspace(const TaskModel& task, const geometry::Pose& world_from_obj
 
 // Evaluates one configuration. For a full-circle range phi is first wrapped to [-pi, pi] with
 // std::remainder (as LoadTask does for the initial and goal configurations).
-ConfigEvaluation EvaluateConfiguration(const TaskModel& task, geometry::Pose world_from_object);
+PlacementEvaluation EvaluatePlacement(const TaskModel& task, geometry::Pose world_from_object);
 
 // The workspace as LoadTask reads it, one line for scripts (numbers %.17g):
 // `x XMIN XMAX y YMIN YMAX phi PHIMIN PHIMAX full_circle 0|1 rho RHO\n` (mm, rad, mm/rad).
 std::string WorkspaceLine(const TaskModel& task);
 
-struct ConfigEvalCounts {
-  std::array<long, 4> per_class{};  // indexed by ConfigClass
+struct PlacementCounts {
+  std::array<long, 4> per_class{};  // indexed by PlacementClass
   long total = 0;
 };
 
 // Reads every line of `in` (named `input_name` in messages), evaluates each configuration and
 // returns the whole output text. A malformed line throws fmp::Error (kDataError):
 // `line N: expected three numbers x y phi, got '...'`; nothing is returned then.
-std::string EvaluateConfigLines(const TaskModel& task, std::istream& in,
-                                const std::string& input_name, ConfigEvalCounts* counts);
+std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in,
+                                const std::string& input_name, PlacementCounts* counts);
 
 }  // namespace fmp::io
