@@ -45,10 +45,13 @@ fmp_module(render
   SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc
   DEPS fmp::planning)
 
-# sim: the robot interface (src/sim/robot.h) the executor will drive; header only for now.
-add_library(fmp_sim INTERFACE)
-target_include_directories(fmp_sim INTERFACE ${CMAKE_SOURCE_DIR}/src)
-add_library(fmp::sim ALIAS fmp_sim)
+# sim: sampled worlds, the quasi-static contact physics, the force loop and the simulated robot
+# behind sim/robot.h (DESIGN.md section 6). Independent of src/uncertainty's damper code; never
+# depends on RPC.
+fmp_module(sim
+  SOURCES sim/random.cc sim/world.cc sim/contact.cc sim/lcp.cc sim/physics.cc sim/force_loop.cc
+          sim/simulated_robot.cc sim/simulate_motion.cc
+  DEPS fmp::planning Eigen3::Eigen)
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)

@@ -1,8 +1,8 @@
 // The robot interface the executor drives (DESIGN.md sections 1 and 6; thesis 4.5.1,
 // Execute-motion and Get-sensory-information). The in-process simulated robot implements it, and
 // the Cap'n Proto adapters of robot_rpc serve and consume it, so that a real robot driver can
-// replace the simulator; the simulator never depends on RPC. This header is the contract the
-// execution issue implements; nothing implements it yet.
+// replace the simulator; the simulator never depends on RPC. sim::SimulatedRobot
+// (sim/simulated_robot.h) implements it over a sampled world.
 #pragma once
 
 #include <array>

@@ -1,0 +1,100 @@
+#include "sim/lcp.h"
+
+#include <cmath>
+#include <vector>
+
+#include "sim/tolerances.h"
+
+namespace fmp::sim {
+namespace {
+
+// Tableau columns: w_0..w_{n-1}, z_0..z_{n-1}, z0 (artificial), rhs. Variable index v < n is w_v,
+// n <= v < 2n is z_{v-n}, 2n is z0. Rows hold the basic variables; the w columns of the tableau
+// are B^-1, used by the lexicographic ratio test.
+struct Tableau {
+  int n;
+  Eigen::MatrixXd t;
+  std::vector<int> basis;
+
+  Tableau(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) : n(static_cast<int>(q.size())) {
+    t = Eigen::MatrixXd::Zero(n, 2 * n + 2);
+    t.leftCols(n).setIdentity();
+    t.middleCols(n, n) = -M;
+    t.col(2 * n).setConstant(-1);
+    t.col(2 * n + 1) = q;
+    basis.resize(n);
+    for (int i = 0; i < n; ++i) basis[i] = i;
+  }
+
+  void Pivot(int row, int col) {
+    t.row(row) /= t(row, col);
+    for (int i = 0; i < n; ++i) {
+      if (i != row && t(i, col) != 0) t.row(i) -= t(i, col) * t.row(row);
+    }
+    basis[row] = col;
+  }
+
+  // Lexicographic minimum ratio over rows with a positive entry in `col`; -1 if none (a ray).
+  int RatioTest(int col) const {
+    double scale = t.col(col).cwiseAbs().maxCoeff();
+    int best = -1;
+    for (int i = 0; i < n; ++i) {
+      if (t(i, col) <= kLcpPivot * scale) continue;
+      if (best < 0 || LexLess(i, best, col)) best = i;
+    }
+    return best;
+  }
+
+  bool LexLess(int a, int b, int col) const {
+    double ra = t(a, 2 * n + 1) / t(a, col), rb = t(b, 2 * n + 1) / t(b, col);
+    double tol = 1e-13 * (1 + std::fabs(ra) + std::fabs(rb));
+    if (ra < rb - tol) return true;
+    if (ra > rb + tol) return false;
+    for (int j = 0; j < n; ++j) {
+      double ea = t(a, j) / t(a, col), eb = t(b, j) / t(b, col);
+      if (ea < eb - 1e-13) return true;
+      if (ea > eb + 1e-13) return false;
+    }
+    return false;
+  }
+};
+
+}  // namespace
+
+LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
+  const int n = static_cast<int>(q.size());
+  LcpResult out;
+  out.z = Eigen::VectorXd::Zero(n);
+  out.w = q;
+  if (n == 0 || q.minCoeff() >= 0) {
+    out.solved = true;
+    return out;
+  }
+  Tableau tab(M, q);
+  int row;
+  q.minCoeff(&row);
+  tab.Pivot(row, 2 * n);  // z0 enters, the most negative w leaves
+  int leaving = row;       // the variable that just left is basis index `row` before the pivot
+  int left_var = leaving;  // w_row left
+  for (out.pivots = 1; out.pivots < kLcpMaxPivots; ++out.pivots) {
+    int entering = left_var < n ? left_var + n : left_var - n;  // the complement
+    int r = tab.RatioTest(entering);
+    if (r < 0) return out;  // ray termination
+    left_var = tab.basis[r];
+    tab.Pivot(r, entering);
+    if (left_var == 2 * n) {  // z0 left: a solution
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i) {
+        int v = tab.basis[i];
+        if (v >= n && v < 2 * n) z(v - n) = std::max(0.0, tab.t(i, 2 * n + 1));
+      }
+      out.z = z;
+      out.w = M * z + q;
+      out.solved = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace fmp::sim

@@ -1,0 +1,221 @@
+#include "sim/physics.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "sim/lcp.h"
+#include "sim/tolerances.h"
+
+namespace fmp::sim {
+namespace {
+
+using geometry::Pose;
+
+Eigen::Vector3d E(const Vec3& v) { return {v[0], v[1], v[2]}; }
+Vec3 V(const Eigen::Vector3d& v) { return {v(0), v(1), v(2)}; }
+
+double Speed(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// An upper bound of the speed of any point of M (mm/s) under v in q.
+double PointSpeedBound(const Scene& s, const Vec3& v) {
+  return std::hypot(v[0], v[1]) + std::fabs(v[2] / s.rho_mm_per_rad) * s.m_radius_mm;
+}
+
+}  // namespace
+
+const char* ContactModeName(ContactState::Mode m) {
+  switch (m) {
+    case ContactState::Mode::kSeparating: return "separating";
+    case ContactState::Mode::kSticking: return "sticking";
+    case ContactState::Mode::kSlidingPositive: return "sliding+";
+    case ContactState::Mode::kSlidingNegative: return "sliding-";
+  }
+  return "?";
+}
+
+const char* MotionKindName(MotionKind k) {
+  switch (k) {
+    case MotionKind::kFree: return "free";
+    case MotionKind::kSliding: return "sliding";
+    case MotionKind::kPivoting: return "pivoting";
+    case MotionKind::kJammed: return "jammed";
+  }
+  return "?";
+}
+
+Vec3 ToQ(const std::array<double, 3>& v, double rho) { return {v[0], v[1], rho * v[2]}; }
+std::array<double, 3> FromQ(const Vec3& v, double rho) { return {v[0], v[1], v[2] / rho}; }
+
+Pose ScrewMotion(const Pose& pose, const Vec3& v, double rho, double h) {
+  double w = v[2] / rho, theta = w * h;
+  // p' = p + h [ (sin th / th) v + ((1 - cos th) / th) z x v ], by series near th = 0.
+  double a, b;
+  if (std::fabs(theta) < 1e-6) {
+    a = 1 - theta * theta / 6;
+    b = theta / 2 - theta * theta * theta / 24;
+  } else {
+    a = std::sin(theta) / theta;
+    b = (1 - std::cos(theta)) / theta;
+  }
+  return {pose.x + h * (a * v[0] - b * v[1]), pose.y + h * (a * v[1] + b * v[0]),
+          pose.phi_rad + theta};
+}
+
+QuasiStatic::QuasiStatic(const World& world)
+    : QuasiStatic(Scene::Of(world), world.damping, world.mu) {}
+
+QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
+    : scene_(std::move(scene)), damping_(damping), mu_(mu) {}
+
+// The planar friction LCP (physics.h). Unknowns per contact i: lambda_n, lambda_+, lambda_- (the
+// tangential reaction lambda_+ - lambda_- along T) and beta (the sliding speed):
+//   w_n = N.v >= 0 _|_ lambda_n,  w_+ = T.v + beta >= 0 _|_ lambda_+,
+//   w_- = -T.v + beta >= 0 _|_ lambda_-,  w_beta = mu lambda_n - lambda_+ - lambda_- >= 0 _|_ beta,
+// with v = v_c + A (sum lambda_n N + (lambda_+ - lambda_-) T).
+Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc) const {
+  const int k = static_cast<int>(contacts.size());
+  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  Eigen::MatrixXd G(3, 3 * k);  // force directions: N_i, T_i, -T_i
+  for (int i = 0; i < k; ++i) {
+    G.col(i) = E(contacts[i].N);
+    G.col(k + i) = E(contacts[i].T);
+    G.col(2 * k + i) = -E(contacts[i].T);
+  }
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(4 * k, 4 * k);
+  M.topLeftCorner(3 * k, 3 * k) = G.transpose() * A.asDiagonal() * G;
+  for (int i = 0; i < k; ++i) {
+    M(k + i, 3 * k + i) = M(2 * k + i, 3 * k + i) = 1;
+    M(3 * k + i, i) = mu_;
+    M(3 * k + i, k + i) = M(3 * k + i, 2 * k + i) = -1;
+  }
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(4 * k);
+  q.head(3 * k) = G.transpose() * E(vc);
+  LcpResult lcp = SolveLcp(M, q);
+
+  Response r;
+  r.solved = lcp.solved;
+  Eigen::Vector3d reaction = Eigen::Vector3d::Zero();
+  if (lcp.solved && k > 0) reaction = G * lcp.z.head(3 * k);
+  Eigen::Vector3d v = E(vc) + A.asDiagonal() * reaction;
+  if (!lcp.solved) v.setZero();
+  r.velocity_q = V(v);
+  r.reaction_q = V(reaction);
+  r.reaction_power = reaction.dot(v);
+  double rest = kRestSpeed * (1 + Speed(vc));
+  double load = 1e-12 * (1 + (A.cwiseInverse().asDiagonal() * E(vc)).norm());
+  bool loaded = false, sticking = false;
+  for (int i = 0; i < k; ++i) {
+    ContactState s;
+    s.contact = contacts[i];
+    if (lcp.solved) {
+      s.lambda_n = lcp.z(i);
+      s.lambda_t = lcp.z(k + i) - lcp.z(2 * k + i);
+    }
+    s.slip_mm_s = E(contacts[i].T).dot(v);
+    if (s.lambda_n > load) {
+      loaded = true;
+      if (std::fabs(s.slip_mm_s) <= rest) {
+        s.mode = ContactState::Mode::kSticking;
+        sticking = true;
+      } else {
+        s.mode = s.slip_mm_s > 0 ? ContactState::Mode::kSlidingPositive
+                                 : ContactState::Mode::kSlidingNegative;
+      }
+    }
+    r.contacts.push_back(s);
+  }
+  if (!loaded) r.kind = MotionKind::kFree;
+  else if (v.norm() <= rest) r.kind = MotionKind::kJammed;
+  else r.kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
+  return r;
+}
+
+Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const {
+  return SolveContacts(FindContacts(scene_, pose, kContactDistanceMm), commanded_q);
+}
+
+// Post-stabilisation: the loaded contacts that the screw motion carried below their edge line
+// (second order in the step) are pushed back to it along the damper metric,
+// dq = -A J^T (J A J^T)^+ g over the penetrating gaps g.
+Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) const {
+  if (loaded.empty()) return pose;
+  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  for (int pass = 0; pass < kProjectionPasses; ++pass) {
+    std::vector<Contact> deep;
+    for (const ContactState& s : loaded) {
+      Contact c = Reevaluate(scene_, s.contact, pose);
+      if (c.gap_mm < 0) deep.push_back(c);
+    }
+    if (deep.empty()) return pose;
+    Eigen::MatrixXd J(deep.size(), 3);
+    Eigen::VectorXd g(deep.size());
+    for (size_t i = 0; i < deep.size(); ++i) {
+      J.row(i) = E(deep[i].N).transpose();
+      g(i) = deep[i].gap_mm;
+    }
+    Eigen::MatrixXd JA = J * A.asDiagonal();
+    Eigen::VectorXd y = (JA * J.transpose()).completeOrthogonalDecomposition().solve(g);
+    Eigen::Vector3d dq = -(JA.transpose() * y);
+    pose = {pose.x + dq(0), pose.y + dq(1), pose.phi_rad + dq(2) / scene_.rho_mm_per_rad};
+  }
+  return pose;
+}
+
+Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h) const {
+  std::vector<ContactState> loaded;
+  for (const ContactState& s : r.contacts) {
+    if (s.mode != ContactState::Mode::kSeparating) loaded.push_back(s);
+  }
+  return Project(ScrewMotion(pose, r.velocity_q, scene_.rho_mm_per_rad, h), loaded);
+}
+
+Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
+  Advance out;
+  out.pose = start;
+  double t = 0;
+  while (t < dt && out.sub_steps < kMaxSubSteps) {
+    ++out.sub_steps;
+    Response r = Solve(out.pose, vc);
+    out.max_reaction_power = std::max(out.max_reaction_power, r.reaction_power);
+    double speed = PointSpeedBound(scene_, r.velocity_q);
+    double h = dt - t;
+    if (speed * h <= kEventLocationMm * 1e-3) {  // at rest
+      t = dt;
+      break;
+    }
+    Pose end = Move(out.pose, r, h);
+    double depth = PenetrationDepth(scene_, end);
+    if (depth <= kPenetrationToleranceMm) {
+      out.pose = end;
+      out.max_depth_mm = std::max(out.max_depth_mm, depth);
+      t = dt;
+      break;
+    }
+    // A contact event: bisect for the last sub-step length that keeps within the tolerance.
+    double lo = 0, hi = h;
+    Pose lo_pose = out.pose;
+    while (speed * (hi - lo) > kEventLocationMm) {
+      double mid = 0.5 * (lo + hi);
+      Pose p = Move(out.pose, r, mid);
+      double d = PenetrationDepth(scene_, p);
+      if (d <= kPenetrationToleranceMm) {
+        lo = mid, lo_pose = p;
+        out.max_depth_mm = std::max(out.max_depth_mm, d);
+      } else {
+        hi = mid;
+      }
+    }
+    ++out.events;
+    if (lo == 0) {
+      out.stalled = true;
+      break;
+    }
+    out.pose = lo_pose;
+    t += lo;
+  }
+  out.simulated_s = t;
+  out.response = Solve(out.pose, vc);
+  return out;
+}
+
+}  // namespace fmp::sim

@@ -1,0 +1,115 @@
+#include "sim/simulate_motion.h"
+
+#include <cmath>
+
+#include "sim/contact.h"
+#include "sim/simulated_robot.h"
+#include "sim/tolerances.h"
+
+namespace fmp::sim {
+namespace {
+
+using geometry::Pose;
+
+Vec3 Q(const Pose& p, double rho) { return {p.x, p.y, rho * p.phi_rad}; }
+
+// Distance from point c to the line start + s dir (all in q); to start for a zero direction.
+double DistanceToLine(const Vec3& c, const Vec3& start, const Vec3& dir) {
+  Vec3 d{c[0] - start[0], c[1] - start[1], c[2] - start[2]};
+  double dd = dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2];
+  double s = dd > 0 ? (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2]) / dd : 0;
+  Vec3 e{d[0] - s * dir[0], d[1] - s * dir[1], d[2] - s * dir[2]};
+  return std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+}
+
+bool SameContact(const Contact& a, const Contact& b) {
+  return a.type == b.type && a.static_object == b.static_object &&
+         a.static_vertex == b.static_vertex && a.static_edge == b.static_edge &&
+         a.manipulated_vertex == b.manipulated_vertex && a.manipulated_edge == b.manipulated_edge;
+}
+
+void RecordContacts(const Response& r, double t, const std::array<double, 3>& sensed,
+                    MotionOutcome& out) {
+  for (ContactSeen& seen : out.contacts) seen.last_mode = ContactState::Mode::kSeparating;
+  for (const ContactState& s : r.contacts) {
+    if (s.mode == ContactState::Mode::kSeparating) continue;
+    ContactSeen* seen = nullptr;
+    for (ContactSeen& c : out.contacts)
+      if (SameContact(c.contact, s.contact)) seen = &c;
+    if (!seen) {
+      out.contacts.push_back({s.contact, t, s.mode, s.mode, 0});
+      seen = &out.contacts.back();
+    }
+    seen->last_mode = s.mode;
+    seen->max_lambda_n = std::max(seen->max_lambda_n, s.lambda_n);
+  }
+  if (!out.contact_occurred && r.kind != MotionKind::kFree) {
+    out.contact_occurred = true;
+    out.first_contact_kind = r.kind;
+    out.first_contact_force = sensed;
+  }
+}
+
+}  // namespace
+
+const char* MotionStatusName(MotionOutcome::Status s) {
+  switch (s) {
+    case MotionOutcome::Status::kSimulated: return "simulated";
+    case MotionOutcome::Status::kStartPenetrates: return "start-penetrates";
+    case MotionOutcome::Status::kWorldInfeasible: return "world-infeasible";
+  }
+  return "?";
+}
+
+MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
+                                      const Vec3& vc, double horizon_s,
+                                      const SimulateOptions& options) {
+  MotionOutcome out;
+  const double rho = world.rho_mm_per_rad;
+  out.real_start = out.real_end = Real(world, observed);
+  out.observed_end = observed;
+  if (world.status != WorldStatus::kFeasible) {
+    out.status = MotionOutcome::Status::kWorldInfeasible;
+    return out;
+  }
+  SimulatedRobot robot(world, out.real_start);
+  if (PenetrationDepth(Scene::Of(world), out.real_start) > kPenetrationToleranceMm) {
+    out.status = MotionOutcome::Status::kStartPenetrates;
+    return out;
+  }
+  Vec3 start = options.nominal_start_q.value_or(Q(observed, rho));
+  Vec3 dir = options.nominal_direction_q.value_or(vc);
+  out.error_start_mm = DistanceToLine(Q(observed, rho), start, dir);
+  out.periods = static_cast<int>(std::ceil(horizon_s / world.period_s - 1e-9));
+  std::array<double, 3> v = FromQ(vc, rho);
+  for (int k = 0; k < out.periods; ++k) {
+    robot.Command(v);
+    Measured m = robot.Read();
+    const Advance& a = robot.last_advance();
+    out.stalled = out.stalled || a.stalled;
+    RecordContacts(a.response, m.t_s, m.force, out);
+    out.sensed_force = m.force;
+    if (options.keep_trace) {
+      out.trace.push_back({m.t_s, {m.config[0], m.config[1], m.config[2]}, m.force,
+                           a.response.kind});
+    }
+  }
+  const Response& last = robot.last_advance().response;
+  out.real_end = robot.real_pose();
+  out.observed_end = Observed(world, out.real_end);
+  out.final_kind = last.kind;
+  out.final_velocity_q = last.velocity_q;
+  out.reaction_q = last.reaction_q;
+  double w = last.velocity_q[2];
+  out.rotation_sense = w > kRestSpeed ? 1 : (w < -kRestSpeed ? -1 : 0);
+  double T = out.periods * world.period_s;
+  Vec3 q0 = Q(out.real_start, rho), q1 = Q(out.real_end, rho);
+  if (T > 0) out.mean_velocity_q = {(q1[0] - q0[0]) / T, (q1[1] - q0[1]) / T, (q1[2] - q0[2]) / T};
+  out.error_end_mm = DistanceToLine(Q(out.observed_end, rho), start, dir);
+  out.error_shrank = out.error_end_mm < out.error_start_mm ||
+                     (out.error_end_mm <= 1e-9 && out.error_start_mm <= 1e-9);
+  out.max_depth_mm = robot.max_depth_mm();
+  return out;
+}
+
+}  // namespace fmp::sim

@@ -1,0 +1,44 @@
+// The in-process simulated robot (DESIGN.md section 6): sim::Robot over a sampled world. Read()
+// gives the sensed configuration (the real one plus the world's sensing offset) and the sensed
+// generalized force (the damper's reaction plus bounded noise); Command(v) holds v for one control
+// period of quasi-static physics (physics.h).
+#pragma once
+
+#include "sim/physics.h"
+#include "sim/random.h"
+#include "sim/robot.h"
+#include "sim/world.h"
+
+namespace fmp::sim {
+
+class SimulatedRobot : public Robot {
+ public:
+  // real_start: the real configuration (world_from_gripper) the robot starts at.
+  SimulatedRobot(World world, const geometry::Pose& real_start);
+
+  double period_s() const override { return world_.period_s; }
+  Measured Read() override;
+  void Command(const std::array<double, 3>& velocity) override;
+  // Back to a real configuration at t = 0, at rest, the noise stream restarted.
+  void Reset(const geometry::Pose& real_start);
+
+  const World& world() const { return world_; }
+  const geometry::Pose& real_pose() const { return pose_; }
+  const Advance& last_advance() const { return last_; }
+  double max_depth_mm() const { return max_depth_mm_; }
+
+ private:
+  World world_;
+  QuasiStatic physics_;
+  Prng noise_;
+  geometry::Pose pose_;
+  Advance last_;
+  double t_s_ = 0;
+  double max_depth_mm_ = 0;
+};
+
+// The sensed generalized force (f_x N, f_y N, tau N*mm) of a reaction in q, with noise drawn
+// within eps_f (a disk) and eps_tau.
+std::array<double, 3> SensedForce(const World& world, const Vec3& reaction_q, Prng& noise);
+
+}  // namespace fmp::sim
