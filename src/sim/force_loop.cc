@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace fmp::sim {
+void Controller(const ForceLoopParams& p, Poly* num_c, Poly* den_c);
 
 ForceLoopParams ThesisForceLoop() {
   ForceLoopParams p;
@@ -17,7 +18,7 @@ ForceLoopParams ThesisForceLoop() {
 
 ForceLoopParams DefaultForceLoop() {
   ForceLoopParams p = ThesisForceLoop();
-  p.kp = 9.0, p.ki = 0, p.kd = 0;  // docs/FORCE-LOOP.md: the fastest P gain without overshoot
+  p.kp = 18.0, p.ki = 0, p.kd = 0;  // docs/FORCE-LOOP.md: settles in < 1 s, no overshoot
   return p;
 }
 
@@ -49,12 +50,22 @@ std::vector<std::complex<double>> PolyRoots(const Poly& p0) {
   return roots;
 }
 
-// C(z) = [kp T z (z - 1) + ki T^2 z^2 + kd (z - 1)^2] / [T z (z - 1)].
-Poly ClosedLoopPolynomial(const ForceLoopParams& p) {
+// C(z) = num_c / den_c in lowest terms: kp + ki T z / (z - 1) + kd (z - 1) / (T z), without the
+// factor (z - 1) when ki = 0 or z when kd = 0 (a cancelled pole is no pole of the loop).
+void Controller(const ForceLoopParams& p, Poly* num_c, Poly* den_c) {
   double T = p.period_s;
-  Poly num_c = PolyAdd(PolyAdd(PolyMul({p.kp * T, 0}, {1, -1}), {p.ki * T * T, 0, 0}),
-                       PolyMul({p.kd, -p.kd}, {1, -1}));
-  Poly den_c = {T, -T, 0};
+  Poly integ = p.ki != 0 ? Poly{1, -1} : Poly{1};   // z - 1
+  Poly deriv = p.kd != 0 ? Poly{T, 0} : Poly{1};    // T z
+  *den_c = PolyMul(integ, deriv);
+  Poly n = PolyMul({p.kp}, *den_c);
+  if (p.ki != 0) n = PolyAdd(n, PolyMul({p.ki * T, 0}, deriv));
+  if (p.kd != 0) n = PolyAdd(n, PolyMul({p.kd, -p.kd}, integ));
+  *num_c = n;
+}
+
+Poly ClosedLoopPolynomial(const ForceLoopParams& p) {
+  Poly num_c, den_c;
+  Controller(p, &num_c, &den_c);
   Poly a = PolyMul(PolyMul(den_c, p.robot_den), {p.stiffness_estimate_n_mm});
   Poly b = PolyMul(PolyMul(num_c, p.robot_num), {p.stiffness_n_mm});
   return PolyAdd(a, b);
