@@ -35,12 +35,20 @@ struct Tableau {
   }
 
   // Lexicographic minimum ratio over rows with a positive entry in `col`; -1 if none (a ray).
+  // When z0 ties for leaving, it leaves (the solution is reached).
   int RatioTest(int col) const {
     double scale = t.col(col).cwiseAbs().maxCoeff();
     int best = -1;
     for (int i = 0; i < n; ++i) {
       if (t(i, col) <= kLcpPivot * scale) continue;
       if (best < 0 || LexLess(i, best, col)) best = i;
+    }
+    if (best < 0) return best;
+    double rb = t(best, 2 * n + 1) / t(best, col);
+    for (int i = 0; i < n; ++i) {
+      if (basis[i] != 2 * n || t(i, col) <= kLcpPivot * scale) continue;
+      double ri = t(i, 2 * n + 1) / t(i, col);
+      if (ri <= rb + 1e-13 * (1 + std::fabs(rb))) return i;
     }
     return best;
   }
@@ -59,6 +67,30 @@ struct Tableau {
   }
 };
 
+// The tableau accumulates rounding over the pivots; the final basis is solved again directly:
+// w_B - M_{., zB} z_B = q with the non-basic variables at zero (full-pivot LU).
+Eigen::VectorXd Polish(const Eigen::MatrixXd& M, const Eigen::VectorXd& q,
+                       const std::vector<int>& basis) {
+  const int n = static_cast<int>(q.size());
+  Eigen::MatrixXd Bm(n, n);
+  for (int i = 0; i < n; ++i) {
+    int v = basis[i];
+    if (v < n) Bm.col(i) = Eigen::VectorXd::Unit(n, v);
+    else Bm.col(i) = -M.col(v - n);
+  }
+  Eigen::VectorXd x = Bm.fullPivLu().solve(q);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i)
+    if (basis[i] >= n) z(basis[i] - n) = std::max(0.0, x(i));
+  return z;
+}
+
+// The complementarity residual: max(-min w, |z . w|).
+double Residual(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z) {
+  Eigen::VectorXd w = M * z + q;
+  return std::max(-w.minCoeff(), std::fabs(z.dot(w)));
+}
+
 }  // namespace
 
 LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
@@ -74,8 +106,7 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
   int row;
   q.minCoeff(&row);
   tab.Pivot(row, 2 * n);  // z0 enters, the most negative w leaves
-  int leaving = row;       // the variable that just left is basis index `row` before the pivot
-  int left_var = leaving;  // w_row left
+  int left_var = row;  // w_row left
   for (out.pivots = 1; out.pivots < kLcpMaxPivots; ++out.pivots) {
     int entering = left_var < n ? left_var + n : left_var - n;  // the complement
     int r = tab.RatioTest(entering);
@@ -88,9 +119,13 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
         int v = tab.basis[i];
         if (v >= n && v < 2 * n) z(v - n) = std::max(0.0, tab.t(i, 2 * n + 1));
       }
-      out.z = z;
-      out.w = M * z + q;
-      out.solved = true;
+      Eigen::VectorXd polished = Polish(M, q, tab.basis);
+      out.z = Residual(M, q, polished) < Residual(M, q, z) ? polished : z;
+      out.w = M * out.z + q;
+      // Accept only a verified solution: w >= 0 and z . w = 0 within the residual tolerance.
+      double scale = 1 + q.cwiseAbs().maxCoeff() + (M * out.z).cwiseAbs().maxCoeff();
+      out.solved = out.w.minCoeff() >= -kLcpResidual * scale &&
+                   std::fabs(out.z.dot(out.w)) <= kLcpResidual * scale * (1 + out.z.sum());
       return out;
     }
   }

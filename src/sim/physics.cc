@@ -14,6 +14,12 @@ using geometry::Pose;
 Eigen::Vector3d E(const Vec3& v) { return {v[0], v[1], v[2]}; }
 Vec3 V(const Eigen::Vector3d& v) { return {v(0), v(1), v(2)}; }
 
+// |a - b| <= tol |a| (the generalized normals and tangents have |.| >= 1).
+bool Close(const Vec3& a, const Vec3& b, double tol) {
+  double d = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  return d <= tol * std::hypot(a[0], a[1], a[2]);
+}
+
 double Speed(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 // An upper bound of the speed of any point of M (mm/s) under v in q.
@@ -67,49 +73,80 @@ QuasiStatic::QuasiStatic(const World& world)
 QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
     : scene_(std::move(scene)), damping_(damping), mu_(mu) {}
 
-// The planar friction LCP (physics.h). Unknowns per contact i: lambda_n, lambda_+, lambda_- (the
-// tangential reaction lambda_+ - lambda_- along T) and beta (the sliding speed):
+// The planar friction LCP (physics.h). Unknowns: lambda_n per contact, and per group of contacts
+// that share one generalized tangent T (the two ends of an edge-edge contact: same line, so the
+// same T) lambda_+, lambda_- (the group's tangential reaction lambda_+ - lambda_- along T) and
+// beta (its sliding speed):
 //   w_n = N.v >= 0 _|_ lambda_n,  w_+ = T.v + beta >= 0 _|_ lambda_+,
-//   w_- = -T.v + beta >= 0 _|_ lambda_-,  w_beta = mu lambda_n - lambda_+ - lambda_- >= 0 _|_ beta,
-// with v = v_c + A (sum lambda_n N + (lambda_+ - lambda_-) T).
+//   w_- = -T.v + beta >= 0 _|_ lambda_-,
+//   w_beta = mu sum_group lambda_n - lambda_+ - lambda_- >= 0 _|_ beta,
+// with v = v_c + A (sum lambda_n N + sum_groups (lambda_+ - lambda_-) T). With one T for the
+// group this is exactly the per-contact Coulomb law (every member slips at T.v); solving it per
+// contact instead would leave the LCP degenerate, and near-parallel edges nearly so, which costs
+// Lemke its precision. A contact whose N repeats an earlier one's (the same vertex on two
+// collinear edges) adds nothing and carries no force.
 Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc) const {
   const int k = static_cast<int>(contacts.size());
   Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
-  Eigen::MatrixXd G(3, 3 * k);  // force directions: N_i, T_i, -T_i
+  std::vector<int> used, group_of(k, -1);  // the contacts in the LCP; each one's group
+  std::vector<int> group_first;            // a contact of each group (its T)
   for (int i = 0; i < k; ++i) {
-    G.col(i) = E(contacts[i].N);
-    G.col(k + i) = E(contacts[i].T);
-    G.col(2 * k + i) = -E(contacts[i].T);
+    bool repeat = false;
+    for (int j : used) repeat = repeat || Close(contacts[i].N, contacts[j].N, kSameNormal);
+    if (repeat) continue;
+    used.push_back(i);
+    for (size_t g = 0; g < group_first.size() && group_of[i] < 0; ++g)
+      if (Close(contacts[i].T, contacts[group_first[g]].T, kSameTangent)) group_of[i] = g;
+    if (group_of[i] < 0) {
+      group_of[i] = static_cast<int>(group_first.size());
+      group_first.push_back(i);
+    }
   }
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(4 * k, 4 * k);
-  M.topLeftCorner(3 * k, 3 * k) = G.transpose() * A.asDiagonal() * G;
-  for (int i = 0; i < k; ++i) {
-    M(k + i, 3 * k + i) = M(2 * k + i, 3 * k + i) = 1;
-    M(3 * k + i, i) = mu_;
-    M(3 * k + i, k + i) = M(3 * k + i, 2 * k + i) = -1;
+  const int m = static_cast<int>(used.size()), g = static_cast<int>(group_first.size());
+  Eigen::MatrixXd G(3, m + 2 * g);  // force directions: N_i, T_g, -T_g
+  for (int i = 0; i < m; ++i) G.col(i) = E(contacts[used[i]].N);
+  for (int j = 0; j < g; ++j) {
+    G.col(m + j) = E(contacts[group_first[j]].T);
+    G.col(m + g + j) = -E(contacts[group_first[j]].T);
   }
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(4 * k);
-  q.head(3 * k) = G.transpose() * E(vc);
+  const int n = m + 3 * g;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  M.topLeftCorner(m + 2 * g, m + 2 * g) = G.transpose() * A.asDiagonal() * G;
+  for (int j = 0; j < g; ++j) {
+    M(m + j, m + 2 * g + j) = M(m + g + j, m + 2 * g + j) = 1;
+    M(m + 2 * g + j, m + j) = M(m + 2 * g + j, m + g + j) = -1;
+  }
+  for (int i = 0; i < m; ++i) M(m + 2 * g + group_of[used[i]], i) = mu_;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  q.head(m + 2 * g) = G.transpose() * E(vc);
   LcpResult lcp = SolveLcp(M, q);
 
   Response r;
   r.solved = lcp.solved;
   Eigen::Vector3d reaction = Eigen::Vector3d::Zero();
-  if (lcp.solved && k > 0) reaction = G * lcp.z.head(3 * k);
+  if (lcp.solved && n > 0) reaction = G * lcp.z.head(m + 2 * g);
   Eigen::Vector3d v = E(vc) + A.asDiagonal() * reaction;
   if (!lcp.solved) v.setZero();
   r.velocity_q = V(v);
   r.reaction_q = V(reaction);
   r.reaction_power = reaction.dot(v);
+  std::vector<double> lambda_n(k, 0.0), group_n(g, 0.0);
+  if (lcp.solved) {
+    for (int i = 0; i < m; ++i) {
+      lambda_n[used[i]] = lcp.z(i);
+      group_n[group_of[used[i]]] += lcp.z(i);
+    }
+  }
   double rest = kRestSpeed * (1 + Speed(vc));
   double load = 1e-12 * (1 + (A.cwiseInverse().asDiagonal() * E(vc)).norm());
   bool loaded = false, sticking = false;
   for (int i = 0; i < k; ++i) {
     ContactState s;
     s.contact = contacts[i];
-    if (lcp.solved) {
-      s.lambda_n = lcp.z(i);
-      s.lambda_t = lcp.z(k + i) - lcp.z(2 * k + i);
+    s.lambda_n = lambda_n[i];
+    int gi = group_of[i];
+    if (lcp.solved && gi >= 0 && group_n[gi] > 0) {
+      s.lambda_t = (lcp.z(m + gi) - lcp.z(m + g + gi)) * lambda_n[i] / group_n[gi];
     }
     s.slip_mm_s = E(contacts[i].T).dot(v);
     if (s.lambda_n > load) {
@@ -134,9 +171,9 @@ Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const {
   return SolveContacts(FindContacts(scene_, pose, kContactDistanceMm), commanded_q);
 }
 
-// Post-stabilisation: the loaded contacts that the screw motion carried below their edge line
-// (second order in the step) are pushed back to it along the damper metric,
-// dq = -A J^T (J A J^T)^+ g over the penetrating gaps g.
+// Post-stabilisation: the loaded contacts, which the screw motion carries off their edge line at
+// second order in the step (and rounding over many steps), are put back on it along the damper
+// metric, dq = -A J^T (J A J^T)^+ g over their gaps g.
 Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) const {
   if (loaded.empty()) return pose;
   Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
@@ -144,7 +181,7 @@ Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) co
     std::vector<Contact> deep;
     for (const ContactState& s : loaded) {
       Contact c = Reevaluate(scene_, s.contact, pose);
-      if (c.gap_mm < 0) deep.push_back(c);
+      if (std::fabs(c.gap_mm) > 1e-3 * kPenetrationToleranceMm) deep.push_back(c);
     }
     if (deep.empty()) return pose;
     Eigen::MatrixXd J(deep.size(), 3);
@@ -176,6 +213,7 @@ Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
   while (t < dt && out.sub_steps < kMaxSubSteps) {
     ++out.sub_steps;
     Response r = Solve(out.pose, vc);
+    if (!r.solved) ++out.lcp_failures;
     out.max_reaction_power = std::max(out.max_reaction_power, r.reaction_power);
     double speed = PointSpeedBound(scene_, r.velocity_q);
     double h = dt - t;

@@ -55,6 +55,7 @@ struct Advance {
   int sub_steps = 0;
   int events = 0;               // sub-steps cut at a contact event
   bool stalled = false;         // a contact event left no progress (reported, M stops)
+  int lcp_failures = 0;         // sub-steps whose LCP Lemke did not solve (M held still)
   double max_depth_mm = 0;      // the deepest penetration at any sub-step end
   double max_reaction_power = -INFINITY;  // over the sub-steps
 };

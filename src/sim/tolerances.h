@@ -17,21 +17,30 @@ constexpr double kPenetrationToleranceMm = 1e-6;
 // no point of M by more than this (mm); the new contact is then within kContactDistanceMm.
 constexpr double kEventLocationMm = 2e-6;
 
-// A vertex whose neighbouring edges leave the other object's edge line by no less than
-// -kApplicabilityMm (mm) is applicable to it (DESIGN.md section 2: the neighbouring edges of the
-// touching vertex stay outside the other object). Covers edge-edge contact up to rounding.
-constexpr double kApplicabilityMm = 1e-7;
+// A vertex whose neighbouring vertices lie no deeper than kApplicabilityMm (mm) below the other
+// object's edge line is applicable to it (DESIGN.md section 2: the neighbouring edges of the
+// touching vertex stay outside the other object). Larger than the contact distance, so that an
+// edge-edge contact whose far end sits inside the penetration tolerance keeps both its ends.
+constexpr double kApplicabilityMm = 2 * kContactDistanceMm;
 
 // Complementarity (Lemke): a pivot element below this (relative to the largest entry of its
-// column) is zero; a complementarity residual below kLcpResidual (in the units of q velocity,
-// mm/s, scaled by 1 + |v_c|) is accepted.
+// column) is zero; a complementarity residual below kLcpResidual times the size of the problem
+// (1 + |q| + |M z|, mm/s) is accepted. Near-parallel contacts (an edge-edge contact at a slight
+// angle) make the problem nearly degenerate and cost the tableau ~1e-8 of relative precision.
 constexpr double kLcpPivot = 1e-12;
-constexpr double kLcpResidual = 1e-8;
+constexpr double kLcpResidual = 1e-6;
 constexpr int kLcpMaxPivots = 200;
+
+// Contacts whose generalized normals differ by at most kSameNormal (relative) are one constraint;
+// contacts whose generalized tangents differ by at most kSameTangent (relative; the ends of an
+// edge-edge contact share the tangent exactly, near-parallel edges nearly) share one friction
+// variable in the LCP (physics.cc).
+constexpr double kSameNormal = 1e-9;
+constexpr double kSameTangent = 1e-7;
 
 // Motion classification: a velocity in q below kRestSpeed * (1 + |v_c|) (mm/s) is rest (jam);
 // a contact whose tangential speed is below that is sticking.
-constexpr double kRestSpeed = 1e-9;
+constexpr double kRestSpeed = 1e-7;
 
 // Sub-steps of one simulated interval: at most this many contact events per control period
 // before the step gives up (the object is then left where it is and the event is reported).
