@@ -198,12 +198,21 @@ Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) co
   return pose;
 }
 
+// The motion over h: a straight line in configuration space (the robot holds its configuration
+// velocity; free motion follows the planner's straight C-arcs), except while a contact sticks, when
+// M turns about it: the screw about the instantaneous centre, which is that contact point, keeps
+// it fixed exactly where the straight line would drift off at second order.
 Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h) const {
   std::vector<ContactState> loaded;
   for (const ContactState& s : r.contacts) {
     if (s.mode != ContactState::Mode::kSeparating) loaded.push_back(s);
   }
-  return Project(ScrewMotion(pose, r.velocity_q, scene_.rho_mm_per_rad, h), loaded);
+  const Vec3& v = r.velocity_q;
+  Pose next = r.kind == MotionKind::kPivoting
+                  ? ScrewMotion(pose, v, scene_.rho_mm_per_rad, h)
+                  : Pose{pose.x + h * v[0], pose.y + h * v[1],
+                         pose.phi_rad + h * v[2] / scene_.rho_mm_per_rad};
+  return Project(next, loaded);
 }
 
 Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {

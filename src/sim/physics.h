@@ -9,8 +9,9 @@
 // lambda_t = -mu lambda_n sign(T.v_o)). This is the planar friction LCP (Anitescu and Potra
 // 1997; in the plane the friction cone is exact: two edges N +- mu T), solved by Lemke (lcp.h) for
 // any number of contacts: sliding, sticking, pivoting, jamming and wedging all come out of it.
-// Motion over an interval is a constant twist per sub-step (exact screw motion), cut at contact
-// events so that no vertex ends deeper than kPenetrationToleranceMm inside the other object.
+// Motion over an interval is a straight line in configuration space per sub-step (a screw about
+// the contact point while one sticks), cut at contact events so that no vertex ends deeper than
+// kPenetrationToleranceMm inside the other object.
 #pragma once
 
 #include <vector>
