@@ -5,4 +5,5 @@
 # built tools in ${CMAKE_BINARY_DIR}/bin, so there is nothing to compile for it here.
 #
 # The fmp-vs-OMPL comparison: bench/ompl/ (ompl-plan, make_scenes.py, compare.py).
+add_subdirectory(sim)   # sim-bench, force-loop-report (no dependency beyond fmp::sim)
 add_subdirectory(ompl)

@@ -18,11 +18,13 @@
 #   cspace   bench/cspace_families.py: cspace-build on generated task families and the samples
 #   ompl     bench/ompl/compare.py: fmp versus OMPL's sampling planners (skipped when
 #            BUILD_DIR/bin/ompl-plan was not built)
+#   sim      bench/sim: sim-bench (simulated peg-in-hole insertions, 20 worlds from seed 1, best of
+#            5) and force-loop-report (the force loop's poles and step responses)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,21p' "$0" >&2
+  sed -n '2,23p' "$0" >&2
   exit 2
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -33,7 +35,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl)
+BENCHMARKS=(cspace ompl sim)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -59,6 +61,14 @@ bench_ompl() {
     args+=(--runs 30 --time-limit 20)  # seeds 1..30 per planner and scene
   fi
   python3 "$here/ompl/compare.py" "${args[@]}"
+}
+
+bench_sim() {
+  local out="$results/sim" worlds=20
+  mkdir -p "$out"
+  if [ "$quick" = 1 ]; then worlds=5; fi
+  "$bin/sim-bench" --worlds "$worlds" --seed 1 --repeats 5 > "$out/sim-bench.md" &&
+    "$bin/force-loop-report" "$out/force-loop-step.svg" > "$out/force-loop.md"
 }
 
 selected=("${BENCHMARKS[@]}")
