@@ -5,7 +5,6 @@
 #include <cmath>
 
 namespace fmp::sim {
-void Controller(const ForceLoopParams& p, Poly* num_c, Poly* den_c);
 
 ForceLoopParams ThesisForceLoop() {
   ForceLoopParams p;
@@ -36,19 +35,7 @@ Poly PolyAdd(const Poly& a, const Poly& b) {
   return c;
 }
 
-std::vector<std::complex<double>> PolyRoots(const Poly& p0) {
-  Poly p = p0;
-  while (!p.empty() && p.front() == 0) p.erase(p.begin());
-  int n = static_cast<int>(p.size()) - 1;
-  std::vector<std::complex<double>> roots;
-  if (n < 1) return roots;
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);  // companion matrix
-  for (int j = 0; j < n; ++j) C(0, j) = -p[j + 1] / p[0];
-  for (int i = 1; i < n; ++i) C(i, i - 1) = 1;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(C, false);
-  for (int i = 0; i < n; ++i) roots.push_back(es.eigenvalues()(i));
-  return roots;
-}
+namespace {
 
 // C(z) = num_c / den_c in lowest terms: kp + ki T z / (z - 1) + kd (z - 1) / (T z), without the
 // factor (z - 1) when ki = 0 or z when kd = 0 (a cancelled pole is no pole of the loop).
@@ -61,6 +48,22 @@ void Controller(const ForceLoopParams& p, Poly* num_c, Poly* den_c) {
   if (p.ki != 0) n = PolyAdd(n, PolyMul({p.ki * T, 0}, deriv));
   if (p.kd != 0) n = PolyAdd(n, PolyMul({p.kd, -p.kd}, integ));
   *num_c = n;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> PolyRoots(const Poly& p0) {
+  Poly p = p0;
+  while (!p.empty() && p.front() == 0) p.erase(p.begin());
+  int n = static_cast<int>(p.size()) - 1;
+  std::vector<std::complex<double>> roots;
+  if (n < 1) return roots;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);  // companion matrix
+  for (int j = 0; j < n; ++j) C(0, j) = -p[j + 1] / p[0];
+  for (int i = 1; i < n; ++i) C(i, i - 1) = 1;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(C, false);
+  for (int i = 0; i < n; ++i) roots.push_back(es.eigenvalues()(i));
+  return roots;
 }
 
 Poly ClosedLoopPolynomial(const ForceLoopParams& p) {

@@ -50,6 +50,30 @@ void RecordContacts(const Response& r, double t, const std::array<double, 3>& se
   }
 }
 
+// The least s in (0, max] (to kEventLocationMm) at which start - s u is free, u = v_c / |v_c| in q;
+// -1 when there is none.
+double BackOff(const Scene& scene, const Pose& start, const Vec3& vc, double max_mm) {
+  double n = std::sqrt(vc[0] * vc[0] + vc[1] * vc[1] + vc[2] * vc[2]);
+  if (n == 0) return -1;
+  double rho = scene.rho_mm_per_rad;
+  auto at = [&](double s) {
+    return Pose{start.x - s * vc[0] / n, start.y - s * vc[1] / n, start.phi_rad - s * vc[2] / (n * rho)};
+  };
+  auto free = [&](double s) { return PenetrationDepth(scene, at(s)) <= kPenetrationToleranceMm; };
+  double hi = kEventLocationMm;
+  while (!free(hi)) {
+    if (hi >= max_mm) return -1;
+    hi = std::min(2 * hi, max_mm);
+  }
+  double lo = hi / 2;
+  if (free(lo)) return lo;
+  while (hi - lo > kEventLocationMm) {
+    double mid = 0.5 * (lo + hi);
+    (free(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 }  // namespace
 
 const char* MotionStatusName(MotionOutcome::Status s) {
@@ -72,14 +96,22 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
     out.status = MotionOutcome::Status::kWorldInfeasible;
     return out;
   }
-  SimulatedRobot robot(world, out.real_start);
-  if (PenetrationDepth(Scene::Of(world), out.real_start) > kPenetrationToleranceMm) {
-    out.status = MotionOutcome::Status::kStartPenetrates;
-    return out;
+  Scene scene = Scene::Of(world);
+  if (PenetrationDepth(scene, out.real_start) > kPenetrationToleranceMm) {
+    double s = options.back_off ? BackOff(scene, out.real_start, vc, options.max_back_off_mm) : -1;
+    if (s < 0) {
+      out.status = MotionOutcome::Status::kStartPenetrates;
+      return out;
+    }
+    double n = std::sqrt(vc[0] * vc[0] + vc[1] * vc[1] + vc[2] * vc[2]);
+    out.real_start = {out.real_start.x - s * vc[0] / n, out.real_start.y - s * vc[1] / n,
+                      out.real_start.phi_rad - s * vc[2] / (n * rho)};
+    out.backed_off_mm = s;
   }
+  SimulatedRobot robot(world, out.real_start);
   Vec3 start = options.nominal_start_q.value_or(Q(observed, rho));
   Vec3 dir = options.nominal_direction_q.value_or(vc);
-  out.error_start_mm = DistanceToLine(Q(observed, rho), start, dir);
+  out.error_start_mm = DistanceToLine(Q(Observed(world, out.real_start), rho), start, dir);
   out.periods = static_cast<int>(std::ceil(horizon_s / world.period_s - 1e-9));
   std::array<double, 3> v = FromQ(vc, rho);
   for (int k = 0; k < out.periods; ++k) {

@@ -20,6 +20,11 @@ struct SimulateOptions {
   std::optional<Vec3> nominal_start_q;      // (x mm, y mm, rho phi mm)
   std::optional<Vec3> nominal_direction_q;  // any non-zero length
   bool keep_trace = false;                  // one TraceSample per control period
+  // A real start (c_o minus the world's sensing offset) inside an object is not realizable. With
+  // back_off, the start is moved back along -v_c (in q) to where it is free, as if the robot had
+  // come along v_c and stopped at the contact; otherwise the outcome is kStartPenetrates.
+  bool back_off = false;
+  double max_back_off_mm = 20;              // in q
 };
 
 // One basic contact that carried force during the motion (its identity is the C-space model's
@@ -46,6 +51,7 @@ struct MotionOutcome {
     kWorldInfeasible,  // world.status is not feasible
   } status = Status::kSimulated;
   geometry::Pose real_start, real_end, observed_end;
+  double backed_off_mm = 0;  // how far (in q) the start was moved back along -v_c
   std::vector<ContactSeen> contacts;  // in order of first contact
   bool contact_occurred = false;
   MotionKind first_contact_kind = MotionKind::kFree;  // the motion at the first loaded period

@@ -114,6 +114,14 @@ TEST(SimulateMotionTest, ReportsARealStartInsideAnObject) {
   World w = BlockOverFloor(0.2);
   MotionOutcome out = SimulateCommandedMotion(w, Observed(w, {0, 4.0, 0}), {0, 1, 0}, 0.1);
   EXPECT_EQ(out.status, MotionOutcome::Status::kStartPenetrates);
+  // Backed off along -v_c = (0, +1): from y = 4 to the floor contact at y = 5, 1 mm.
+  SimulateOptions opt;
+  opt.back_off = true;
+  MotionOutcome back = SimulateCommandedMotion(w, Observed(w, {0, 4.0, 0}), {0, -1, 0}, 0.1, opt);
+  ASSERT_EQ(back.status, MotionOutcome::Status::kSimulated);
+  EXPECT_NEAR(back.backed_off_mm, 1.0, 2 * kEventLocationMm);
+  EXPECT_GE(back.real_start.y, 5.0 - kPenetrationToleranceMm);
+  EXPECT_EQ(back.final_kind, MotionKind::kJammed);
 }
 
 }  // namespace
