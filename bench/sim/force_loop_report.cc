@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   sim::ForceLoopParams per_sample_scaled = per_sample;
   per_sample_scaled.kp *= 1e-3, per_sample_scaled.ki *= 1e-3, per_sample_scaled.kd *= 1e-3;
   PrintPoles("seed preset, gains per sample, / 1000", per_sample_scaled);
+  sim::StepResponse ps = sim::SimulateStep(per_sample, 5.0, 400);
+  sim::StepResponse pss = sim::SimulateStep(per_sample_scaled, 5.0, 2000);
+  std::printf("per sample step: %s; per sample / 1000 step: overshoot %.3f, settling %.3f s\n\n",
+              ps.diverged ? "diverged" : "bounded", pss.overshoot, pss.settling_s);
 
   std::printf("## Proportional gain sweep (ki = kd = 0, k_m = k_hat = 100 N/mm, f_d = 5 N)\n\n");
   std::printf("| kp | spectral radius | overshoot | settling (2%%) s |\n| --- | --- | --- | --- |\n");

@@ -8,13 +8,13 @@
 // driven for 300 periods by a simple compliant law in the real frame (down at the task's nominal
 // speed, toward the hole's axis and back to the goal orientation), through contact with the
 // block's top, the fall into the hole, sliding down its wall, to the hole's bottom. Each insertion
-// is timed R times (the best is kept: one thread, no other work). Prints one Markdown table.
+// is timed R times in thread CPU time (the best is kept; one thread). Prints one Markdown table.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <time.h>
 
 #include "io/task.h"
 #include "sim/physics.h"
@@ -23,6 +23,13 @@
 namespace {
 
 using namespace fmp;
+
+// CPU time of this thread (s): the machines are shared, so wall time would time the neighbours.
+double CpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 struct Run {
   int periods = 0, contact_periods = 0, sub_steps = 0, events = 0;
@@ -40,7 +47,7 @@ Run Insert(const sim::World& w, double speed) {
   geometry::Vec2 start = geometry::Vec2{goal.x, goal.y} + geometry::Rotate(beta, {3.0, 30.0});
   geometry::Pose p{start.x, start.y, goal.phi_rad + 0.01};
   Run r;
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = CpuSeconds();
   for (int k = 0; k < 300; ++k) {
     double rho = w.rho_mm_per_rad;
     geometry::Vec2 d = geometry::Rotate(-beta, {p.x - goal.x, p.y - goal.y});
@@ -57,7 +64,7 @@ Run Insert(const sim::World& w, double speed) {
     r.max_depth = std::max(r.max_depth, a.max_depth_mm);
     if (a.response.kind != sim::MotionKind::kFree) ++r.contact_periods;
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = CpuSeconds() - t0;
   r.final_dy = geometry::Rotate(-beta, {p.x - goal.x, p.y - goal.y}).y;
   return r;
 }
