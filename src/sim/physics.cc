@@ -178,17 +178,20 @@ Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) co
   if (loaded.empty()) return pose;
   Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
   for (int pass = 0; pass < kProjectionPasses; ++pass) {
-    std::vector<Contact> deep;
+    // Every loaded contact is a row, the ones already on their line with target 0 too: moving
+    // one contact onto its line must not push another off (or into the other object).
+    std::vector<Contact> now;
+    double worst = 0;
     for (const ContactState& s : loaded) {
-      Contact c = Reevaluate(scene_, s.contact, pose);
-      if (std::fabs(c.gap_mm) > 1e-3 * kPenetrationToleranceMm) deep.push_back(c);
+      now.push_back(Reevaluate(scene_, s.contact, pose));
+      worst = std::max(worst, std::fabs(now.back().gap_mm));
     }
-    if (deep.empty()) return pose;
-    Eigen::MatrixXd J(deep.size(), 3);
-    Eigen::VectorXd g(deep.size());
-    for (size_t i = 0; i < deep.size(); ++i) {
-      J.row(i) = E(deep[i].N).transpose();
-      g(i) = deep[i].gap_mm;
+    if (worst <= 1e-3 * kPenetrationToleranceMm) return pose;
+    Eigen::MatrixXd J(now.size(), 3);
+    Eigen::VectorXd g(now.size());
+    for (size_t i = 0; i < now.size(); ++i) {
+      J.row(i) = E(now[i].N).transpose();
+      g(i) = now[i].gap_mm;
     }
     Eigen::MatrixXd JA = J * A.asDiagonal();
     Eigen::VectorXd y = (JA * J.transpose()).completeOrthogonalDecomposition().solve(g);

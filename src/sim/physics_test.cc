@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "geometry/exact.h"
 #include "sim/contact.h"
 
 namespace fmp::sim {
@@ -236,6 +237,37 @@ TEST(PhysicsTest, GuardedMotionStopsAtTheWallWithinTheTolerance) {
   EXPECT_GE(a.pose.y, 5.0 - kPenetrationToleranceMm);
   EXPECT_EQ(a.response.kind, MotionKind::kJammed);
   EXPECT_NEAR(a.response.reaction_q[1], 10.0, 1e-9);  // R = -B v_c
+}
+
+// A peg side almost flush with a wall (turned by 2e-7 rad): the wall's top corner on the side
+// (type A, gap 0) and the peg's lower corner 5e-6 mm off the wall (type B, within the contact
+// distance). Pressed in and down it slides; putting the lower corner on the wall must not push the
+// wall's corner into the peg (a projection that moved one contact alone stalled here).
+TEST(PhysicsTest, NearlyFlushEdgeContactSlidesWithoutStalling) {
+  double delta = 2e-7;
+  geometry::Ring peg = Rect(-10, -20, 10, 20);
+  Pose p{10.0, -5.0, delta};
+  Vec2 bl = geometry::Apply(p, {-10, -20}), tl = geometry::Apply(p, {-10, 20});
+  double s = (0 - bl.y) / (tl.y - bl.y);   // where the left side crosses y = 0
+  p.x -= bl.x + s * (tl.x - bl.x);         // put that point on the wall's corner (0, 0)
+  QuasiStatic physics = Physics({Rect(-30, -60, 0, 0)}, peg, 0.2, 22.36);
+  std::vector<Contact> c = FindContacts(physics.scene(), p, kContactDistanceMm);
+  ASSERT_EQ(c.size(), 2u);
+  for (int k = 0; k < 10; ++k) {
+    Advance a = physics.Run(p, {-1, -5, 0}, 0.032);
+    for (const ContactState& cs : a.response.contacts) {
+      // Post-stabilised: every loaded contact back on its line, none pushed into the other object.
+      if (cs.mode != ContactState::Mode::kSeparating) EXPECT_LE(std::fabs(cs.contact.gap_mm), 1e-9) << k;
+    }
+    ASSERT_FALSE(a.stalled) << k;
+    ASSERT_EQ(a.simulated_s, 0.032) << k;
+    ASSERT_LE(a.max_depth_mm, kPenetrationToleranceMm);
+    EXPECT_EQ(a.response.kind, MotionKind::kSliding) << k;
+    EXPECT_LE(geometry::IntersectionArea(geometry::Place(a.pose, peg), physics.scene().statics[0]),
+              kPenetrationToleranceMm * 120);
+    p = a.pose;
+  }
+  EXPECT_NEAR(p.y, -5.0 - 10 * 0.032 * (5 - 0.2 * 1), 1e-4);  // v_y = -(5 - mu 1)
 }
 
 }  // namespace
