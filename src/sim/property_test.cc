@@ -95,5 +95,41 @@ TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
               stats.contact_periods, stats.events);
 }
 
+// Full compliant insertions (the law of bench/sim/sim_bench.cc: onto the mouth 3 mm off the axis,
+// toward the axis, then against the hole's left wall down to the bottom) in sampled worlds of the
+// peg-in-hole samples: every period within the tolerance by the exact intersection area, never a
+// stall, and the peg reaches the hole's bottom (1 mm below the goal).
+TEST(SimPropertyTest, CompliantInsertionsReachTheBottomWithoutPenetrating) {
+  for (const char* sample : {"peg-in-hole", "chamfered-peg-in-hole"}) {
+    io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample +
+                                      "/task.txtpb");
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      World w = SampleWorld(task, seed);
+      ASSERT_EQ(w.status, WorldStatus::kFeasible);
+      QuasiStatic physics(w);
+      double beta = w.static_motion[w.goal_object].phi_rad, rho = w.rho_mm_per_rad;
+      geometry::Vec2 start = geometry::Vec2{w.goal.x, w.goal.y} + geometry::Rotate(beta, {3.0, 30.0});
+      Pose p{start.x, start.y, w.goal.phi_rad + 0.01};
+      double bound = kPenetrationToleranceMm * Perimeter(w.manipulated);
+      int contact_periods = 0;
+      for (int k = 0; k < 300; ++k) {
+        geometry::Vec2 d = geometry::Rotate(-beta, {p.x - w.goal.x, p.y - w.goal.y});
+        double lateral = d.y > 28.5 ? -std::copysign(std::min(2.0, 4 * std::fabs(d.x)), d.x) : -1.0;
+        geometry::Vec2 v = geometry::Rotate(beta, {lateral, -5.0});
+        Advance a = physics.Run(p, {v.x, v.y, rho * 20.0 * (w.goal.phi_rad - p.phi_rad)}, w.period_s);
+        ASSERT_FALSE(a.stalled) << sample << " seed " << seed << " period " << k;
+        ASSERT_EQ(a.lcp_failures, 0) << sample << " seed " << seed << " period " << k;
+        p = a.pose;
+        if (a.response.kind != MotionKind::kFree) ++contact_periods;
+        ASSERT_LE(geometry::IntersectionArea(geometry::Place(p, w.manipulated), w.statics[0]), bound)
+            << sample << " seed " << seed << " period " << k;
+      }
+      EXPECT_GT(contact_periods, 200) << sample << " seed " << seed;
+      EXPECT_NEAR(geometry::Rotate(-beta, {p.x - w.goal.x, p.y - w.goal.y}).y, -1.0, 1e-4)
+          << sample << " seed " << seed;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fmp::sim
