@@ -257,7 +257,9 @@ TEST(PhysicsTest, NearlyFlushEdgeContactSlidesWithoutStalling) {
     Advance a = physics.Run(p, {-1, -5, 0}, 0.032);
     for (const ContactState& cs : a.response.contacts) {
       // Post-stabilised: every loaded contact back on its line, none pushed into the other object.
-      if (cs.mode != ContactState::Mode::kSeparating) EXPECT_LE(std::fabs(cs.contact.gap_mm), 1e-9) << k;
+      if (cs.mode != ContactState::Mode::kSeparating) {
+        EXPECT_LE(std::fabs(cs.contact.gap_mm), 1e-9) << k;
+      }
     }
     ASSERT_FALSE(a.stalled) << k;
     ASSERT_EQ(a.simulated_s, 0.032) << k;

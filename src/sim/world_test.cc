@@ -86,13 +86,11 @@ TEST(WorldTest, GoalIsCarriedWithItsStaticObject) {
     geometry::Ring nominal_m = geometry::Place(task.goal, task.manipulated.ring);
     Pose back = Inverse(w.static_motion[0]);
     for (size_t i = 0; i < real_m.size(); ++i) {
+      // The real M's vertex i, seen from the real hole, is where the nominal M's vertex i sat in
+      // the nominal hole: the grip displacement is taken up by the robot's configuration.
       Vec2 in_hole = geometry::Apply(back, real_m[i]);
-      // The real M differs from the nominal one by its grip displacement only, undone here.
-      Vec2 expected = geometry::Apply(task.goal, geometry::Apply(Inverse(w.grip_from_nominal),
-                                                                 w.manipulated[i]));
-      EXPECT_NEAR(in_hole.x, expected.x, 1e-9);
-      EXPECT_NEAR(in_hole.y, expected.y, 1e-9);
-      (void)nominal_m;
+      EXPECT_NEAR(in_hole.x, nominal_m[i].x, 1e-9);
+      EXPECT_NEAR(in_hole.y, nominal_m[i].y, 1e-9);
     }
   }
 }
