@@ -58,7 +58,7 @@ void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
             w.rho_mm_per_rad * prng.Uniform(-0.3, 0.3)};
     double bound = kPenetrationToleranceMm * Perimeter(w.manipulated);
     Pose pose = start;
-    for (int k = 0; k < 12; ++k) {
+    for (int k = 0; k < 8; ++k) {
       Advance a = physics.Run(pose, vc, w.period_s);
       pose = a.pose;
       ++stats->periods;
@@ -83,11 +83,12 @@ void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
 
 TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
   Stats stats;
-  for (const char* sample : {"peg-in-hole", "chamfered-peg-in-hole", "l-peg", "block-in-corner"}) {
-    PushAround(sample, /*seeds=*/400, &stats);
+  for (const char* sample :
+       {"peg-in-hole", "chamfered-peg-in-hole", "l-peg", "block-in-corner", "pocket-field"}) {
+    PushAround(sample, /*seeds=*/640, &stats);
     if (HasFatalFailure()) return;
   }
-  EXPECT_GT(stats.pushes, 1000);
+  EXPECT_GT(stats.pushes, 2000);
   // The pushes must reach contacts for the property to mean something.
   EXPECT_GT(stats.contact_periods, stats.periods / 4);
   EXPECT_GT(stats.events, stats.pushes / 2);
