@@ -46,12 +46,13 @@ fmp_module(render
   DEPS fmp::planning)
 
 # sim: sampled worlds, the quasi-static contact physics, the force loop and the simulated robot
-# behind sim/robot.h (DESIGN.md section 6). Independent of src/uncertainty's damper code; never
-# depends on RPC.
+# behind sim/robot.h (DESIGN.md section 6). It sits above planning in the layering but links only
+# io (and geometry): it checks the planner's evaluation, so it must not use src/uncertainty's or
+# src/planning's damper code. Never depends on RPC.
 fmp_module(sim
   SOURCES sim/random.cc sim/world.cc sim/contact.cc sim/lcp.cc sim/physics.cc sim/force_loop.cc
           sim/simulated_robot.cc sim/simulate_motion.cc
-  DEPS fmp::planning Eigen3::Eigen)
+  DEPS fmp::io Eigen3::Eigen)
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
