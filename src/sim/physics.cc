@@ -27,6 +27,47 @@ double PointSpeedBound(const Scene& s, const Vec3& v) {
   return std::hypot(v[0], v[1]) + std::fabs(v[2] / s.rho_mm_per_rad) * s.m_radius_mm;
 }
 
+// Whether x = sum a_i g_i with a_i >= 0 for some one, two or three of the generators g
+// (Caratheodory in R^3), up to tol relative to |x|.
+bool InConeOf(const std::vector<Eigen::Vector3d>& g, const Eigen::Vector3d& x, double tol) {
+  const int n = static_cast<int>(g.size());
+  auto fits = [&](const Eigen::MatrixXd& cols) {
+    Eigen::VectorXd a = cols.colPivHouseholderQr().solve(x);
+    return a.minCoeff() >= -tol && (cols * a - x).norm() <= tol * x.norm();
+  };
+  for (int i = 0; i < n; ++i) {
+    if (fits(g[i])) return true;
+    for (int j = i + 1; j < n; ++j) {
+      Eigen::MatrixXd two(3, 2);
+      two << g[i], g[j];
+      if (fits(two)) return true;
+      for (int k = j + 1; k < n; ++k) {
+        Eigen::Matrix3d three;
+        three << g[i], g[j], g[k];
+        if (std::fabs(three.determinant()) > 1e-12 && fits(three)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Wedging: the cone spanned by the loaded contacts' edges N +- mu T contains a line, i.e. some
+// edge's opposite lies in the cone of the others.
+bool Wedged(const std::vector<ContactState>& contacts, double mu) {
+  std::vector<Eigen::Vector3d> edges;
+  for (const ContactState& s : contacts) {
+    if (s.mode == ContactState::Mode::kSeparating) continue;
+    edges.push_back(E(s.contact.N) + mu * E(s.contact.T));
+    edges.push_back(E(s.contact.N) - mu * E(s.contact.T));
+  }
+  for (size_t k = 0; k < edges.size(); ++k) {
+    std::vector<Eigen::Vector3d> others = edges;
+    others.erase(others.begin() + k);
+    if (InConeOf(others, -edges[k], 1e-9)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const char* ContactModeName(ContactState::Mode m) {
@@ -164,6 +205,7 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
   if (!loaded) r.kind = MotionKind::kFree;
   else if (v.norm() <= rest) r.kind = MotionKind::kJammed;
   else r.kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
+  r.wedged = r.kind == MotionKind::kJammed && Wedged(r.contacts, mu_);
   return r;
 }
 

@@ -46,6 +46,9 @@ struct Response {
   Vec3 reaction_q{};      // R in q (N, N, N*mm / rho)
   std::vector<ContactState> contacts;  // every contact found, with its force and mode
   MotionKind kind = MotionKind::kFree;
+  // Jammed, and the loaded contacts' friction cones hold each other: a non-zero internal reaction
+  // (sum of cone edges = 0) exists, so M would stay stuck with no command at all (wedging).
+  bool wedged = false;
   double reaction_power = 0;  // R . v_o (N*mm/s): <= 0, the reaction never does positive work
 };
 

@@ -200,6 +200,7 @@ TEST(PhysicsTest, PegInTwoPointContactJamsExactlyInsideTheJammingRegion) {
     if (inside) {
       ++jams;
       EXPECT_EQ(r.kind, MotionKind::kJammed) << trial;
+      EXPECT_FALSE(r.wedged) << trial;  // mu = 0.3 is far below this peg's wedging mu* (~1.4)
     } else {
       ++moves;
       EXPECT_NE(r.kind, MotionKind::kJammed) << trial;
@@ -211,6 +212,36 @@ TEST(PhysicsTest, PegInTwoPointContactJamsExactlyInsideTheJammingRegion) {
   QuasiStatic smooth = Physics({left, right}, peg, 0.0, rho, {1.0, 2.0, 0.5});
   for (int trial = 0; trial < 200; ++trial) {
     EXPECT_NE(smooth.Solve(p, {next(), next(), next()}).kind, MotionKind::kJammed) << trial;
+  }
+}
+
+// Wedging, the classic criterion: two contacts can hold an internal force iff the segment between
+// the contact points lies in both friction cones (the forces f and -f along it). The same tilted
+// peg as above: its contact points are the lower left corner and the hole's upper right corner.
+TEST(PhysicsTest, PegWedgesExactlyWhenTheContactSegmentLiesInBothCones) {
+  double theta = -0.05, rho = 22.36;
+  geometry::Ring peg = Rect(-10, -20, 10, 20);
+  Pose p{0.0, 0.0, theta};
+  Vec2 bl = geometry::Apply(p, {-10, -20}), br = geometry::Apply(p, {10, -20});
+  Vec2 tr = geometry::Apply(p, {10, 20});
+  double x_left = bl.x, y_top = bl.y + 30;
+  double s = (y_top - br.y) / (tr.y - br.y);
+  Vec2 corner{br.x + s * (tr.x - br.x), y_top};
+  Ring left = {{x_left - 30, bl.y - 20}, {x_left, bl.y - 20}, {x_left, y_top}, {x_left - 30, y_top}};
+  Ring right = {{corner.x, bl.y - 20}, {corner.x + 30, bl.y - 20}, {corner.x + 30, y_top}, corner};
+  // The reactions: +x at the wall, and the inward normal of the peg's right side at the corner.
+  Vec2 n1{1, 0}, n2 = geometry::Rotate(theta, {-1, 0});
+  Vec2 d = corner - bl;
+  auto tan_angle = [](Vec2 a, Vec2 b) { return std::fabs(geometry::Cross(a, b)) / geometry::Dot(a, b); };
+  double mu_star = std::max(tan_angle(n1, d), tan_angle(n2, -1.0 * d));
+  ASSERT_GT(mu_star, 1.0);
+  // Pushed down while turned further clockwise, the peg presses on both contacts and jams on
+  // either side of mu*; only above mu* is it wedged.
+  for (double f : {0.99, 1.01}) {
+    QuasiStatic physics = Physics({left, right}, peg, f * mu_star, rho);
+    Response r = physics.Solve(p, {0, -1, -1});
+    ASSERT_EQ(r.kind, MotionKind::kJammed) << f;
+    EXPECT_EQ(r.wedged, f > 1) << f;
   }
 }
 

@@ -56,6 +56,7 @@ struct MotionOutcome {
   bool contact_occurred = false;
   MotionKind first_contact_kind = MotionKind::kFree;  // the motion at the first loaded period
   MotionKind final_kind = MotionKind::kFree;          // the motion at the end
+  bool final_wedged = false;                          // jammed and wedged at the end
   Vec3 final_velocity_q{};     // v_o at the end
   Vec3 mean_velocity_q{};      // (end - start) / horizon in q
   double rotation_sense = 0;   // sign of the final rotation rate (pivot sense): -1, 0, +1
