@@ -70,6 +70,10 @@ bool Wedged(const std::vector<ContactState>& contacts, double mu) {
 
 }  // namespace
 
+bool IsWedged(const Response& response, double mu) {
+  return response.kind == MotionKind::kJammed && Wedged(response.contacts, mu);
+}
+
 const char* ContactModeName(ContactState::Mode m) {
   switch (m) {
     case ContactState::Mode::kSeparating: return "separating";
@@ -205,7 +209,6 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
   if (!loaded) r.kind = MotionKind::kFree;
   else if (v.norm() <= rest) r.kind = MotionKind::kJammed;
   else r.kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
-  r.wedged = r.kind == MotionKind::kJammed && Wedged(r.contacts, mu_);
   return r;
 }
 

@@ -46,9 +46,6 @@ struct Response {
   Vec3 reaction_q{};      // R in q (N, N, N*mm / rho)
   std::vector<ContactState> contacts;  // every contact found, with its force and mode
   MotionKind kind = MotionKind::kFree;
-  // Jammed, and the loaded contacts' friction cones hold each other: a non-zero internal reaction
-  // (sum of cone edges = 0) exists, so M would stay stuck with no command at all (wedging).
-  bool wedged = false;
   double reaction_power = 0;  // R . v_o (N*mm/s): <= 0, the reaction never does positive work
 };
 
@@ -86,6 +83,12 @@ class QuasiStatic {
   Vec3 damping_;
   double mu_;
 };
+
+// Wedging: jammed, and the loaded contacts' friction cones (mu) hold each other: a non-zero
+// internal reaction (a non-negative combination of cone edges summing to zero) exists, so M would
+// stay stuck with no command at all. Costs up to (2k)^3 small solves for k loaded contacts, so it
+// is asked for, not computed at every solve.
+bool IsWedged(const Response& response, double mu);
 
 // The constant-twist (screw) motion of world_from_gripper for time h at v in q.
 geometry::Pose ScrewMotion(const geometry::Pose& pose, const Vec3& velocity_q, double rho, double h);

@@ -200,7 +200,7 @@ TEST(PhysicsTest, PegInTwoPointContactJamsExactlyInsideTheJammingRegion) {
     if (inside) {
       ++jams;
       EXPECT_EQ(r.kind, MotionKind::kJammed) << trial;
-      EXPECT_FALSE(r.wedged) << trial;  // mu = 0.3 is far below this peg's wedging mu* (~1.4)
+      EXPECT_FALSE(IsWedged(r, mu)) << trial;  // mu = 0.3 is far below this peg's wedging mu* (~1.4)
     } else {
       ++moves;
       EXPECT_NE(r.kind, MotionKind::kJammed) << trial;
@@ -241,7 +241,7 @@ TEST(PhysicsTest, PegWedgesExactlyWhenTheContactSegmentLiesInBothCones) {
     QuasiStatic physics = Physics({left, right}, peg, f * mu_star, rho);
     Response r = physics.Solve(p, {0, -1, -1});
     ASSERT_EQ(r.kind, MotionKind::kJammed) << f;
-    EXPECT_EQ(r.wedged, f > 1) << f;
+    EXPECT_EQ(IsWedged(r, f * mu_star), f > 1) << f;
   }
 }
 

@@ -130,7 +130,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
   out.real_end = robot.real_pose();
   out.observed_end = Observed(world, out.real_end);
   out.final_kind = last.kind;
-  out.final_wedged = last.wedged;
+  out.final_wedged = IsWedged(last, world.mu);
   out.final_velocity_q = last.velocity_q;
   out.reaction_q = last.reaction_q;
   double w = last.velocity_q[2];
