@@ -30,14 +30,15 @@ fmp_module(graph
   SOURCES graph/arcs.cc graph/build.cc graph/search.cc
   DEPS fmp::cspace)
 
-# uncertainty: contact frames and friction cones (DESIGN.md section 3); the CCDs, GFDs and
-# Arc-Evaluation come with the uncertainty issue.
+# uncertainty: the uncertainty model (DESIGN.md section 3): contact frames and friction cones,
+# Contact Configuration Domains, Generalized Force Domains, the damper and the motion regions.
 fmp_module(uncertainty
-  SOURCES uncertainty/friction_cone.cc
+  SOURCES uncertainty/friction_cone.cc uncertainty/bounds.cc uncertainty/contact_domain.cc
+          uncertainty/force_domain.cc uncertainty/damper.cc uncertainty/motion_region.cc
   DEPS fmp::cspace)
 
 fmp_module(planning
-  SOURCES planning/synthesis.cc planning/plan_path.cc
+  SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc
   DEPS fmp::graph fmp::uncertainty)
 
 # render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.

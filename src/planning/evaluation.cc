@@ -1,0 +1,435 @@
+#include "planning/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cspace/cedge.h"
+#include "planning/plan_path.h"
+#include "uncertainty/tolerances.h"
+
+namespace fmp::planning {
+
+using uncertainty::ContactMode;
+using uncertainty::DamperContact;
+using uncertainty::DamperSolution;
+using uncertainty::Dot3;
+
+namespace {
+
+bool Subset(const Situation& a, const Situation& b) {
+  return a.contacts.size() < b.contacts.size() &&
+         std::includes(b.contacts.begin(), b.contacts.end(), a.contacts.begin(), a.contacts.end());
+}
+
+Vec3 Q(const Configuration& a, const Configuration& b, double rho) {
+  return {a.x - b.x, a.y - b.y, rho * (a.phi - b.phi)};
+}
+
+}  // namespace
+
+std::string LabelName(Label label) {
+  switch (label) {
+    case Label::kCompliant: return "COMPLIANT";
+    case Label::kGuarded: return "GUARDED";
+    case Label::kAmbiguous: return "AMBIGUOUS";
+  }
+  return "?";
+}
+
+fmp::v1::ArcLabel ToArcLabel(Label label) {
+  switch (label) {
+    case Label::kCompliant: return fmp::v1::ARC_LABEL_COMPLIANT;
+    case Label::kGuarded: return fmp::v1::ARC_LABEL_GUARDED;
+    case Label::kAmbiguous: return fmp::v1::ARC_LABEL_AMBIGUOUS;
+  }
+  return fmp::v1::ARC_LABEL_UNSPECIFIED;
+}
+
+std::string ReasonText(Reason reason) {
+  switch (reason) {
+    case Reason::kNone: return "compliant";
+    case Reason::kBandT: return "v_t in D_pi_t: it may press into the contact or leave it";
+    case Reason::kBandF: return "v_t in D_pi_f: it may slide either way or stick";
+    case Reason::kBandR0: return "v_t in D_pi_r0: the rotation may go either way";
+    case Reason::kSticks: return "the object sticks (pivots about the contact point)";
+    case Reason::kErrorNotReduced: return "the compliant motion does not reduce the error";
+    case Reason::kContactNotCompliant: return "not compliant at one of its contacts";
+    case Reason::kJams: return "the object jams (both contacts stop it)";
+    case Reason::kRegionsDiffer: return "the contacts' motion regions disagree";
+    case Reason::kAmbiguousMotion: return "the damper has several consistent motions";
+  }
+  return "?";
+}
+
+Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& bounds) : index_(model, bounds) {
+  of_model_contact_.assign(model.contacts().size(), -1);
+  for (int k = 0; k < static_cast<int>(index_.contacts().size()); ++k) of_model_contact_[index_.contacts()[k].id] = k;
+}
+
+std::vector<int> Evaluator::IndexContacts(const std::vector<int>& model_contacts) const {
+  std::vector<int> out;
+  for (int id : model_contacts)
+    if (id >= 0 && id < static_cast<int>(of_model_contact_.size()) && of_model_contact_[id] >= 0)
+      out.push_back(of_model_contact_[id]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+DamperContact Evaluator::DamperContactAt(int contact, const Configuration& c_A, double mu) const {
+  uncertainty::ContactFrame f =
+      uncertainty::FrameOf(index_.Def(contact), {c_A.x, c_A.y}, c_A.phi, bounds().rho_mm_per_rad);
+  return {f.N, f.T, mu};
+}
+
+Configuration Evaluator::NominalContactConfiguration(const Configuration& c, const Situation& s) const {
+  if (s.contacts.size() == 2) {
+    cspace::Vec2 p;
+    if (cspace::SolveFaces(index_.Def(s.contacts[0]).face, index_.Def(s.contacts[1]).face, c.phi, &p))
+      return {p.x, p.y, c.phi};
+  }
+  return index_.NearestContactConfiguration(s.contacts[0], c);
+}
+
+uncertainty::ForceDomain Evaluator::ForceDomainOf(const Configuration& c, const Situation& s) const {
+  std::vector<uncertainty::ForceRange> ranges;
+  for (int k : s.contacts) ranges.push_back(uncertainty::ForceRangeOf(index_, k, c));
+  return uncertainty::GeneralizedForceDomain(ranges, bounds());
+}
+
+// Compliant-Configuration(c_o, C_i, v_t), thesis 4.3.1 (one contact).
+ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t) const {
+  ContactVerdict v;
+  v.contact = contact;
+  v.range = uncertainty::ForceRangeOf(index_, contact, c_o);
+  // Partition the dual plane considering uncertainty: is v_t in D_pi_t, D_pi_f or D_pi_r0?
+  v.region = uncertainty::ClassifyCommand(v.range, v_t, bounds());
+  v.c_A = index_.NearestContactConfiguration(contact, c_o);
+  v.motion = uncertainty::SolveDamper({DamperContactAt(contact, v.c_A, bounds().mu_nominal)}, v_t,
+                                      bounds().accommodation);
+  const double rho = bounds().rho_mm_per_rad;
+  Vec3 e = Q(c_o, v.c_A, rho);
+  v.d1 = std::sqrt(Dot3(e, e));
+  if (v.region.in_pi_t()) return v.reason = Reason::kBandT, v;
+  if (v.region.leaves > 0) {
+    v.v_N = v_t;  // the contact breaks at once: the motion is the commanded one
+    return v;
+  }
+  if (v.region.in_pi_f()) return v.reason = Reason::kBandF, v;
+  if (v.region.mode == ContactMode::kStick) return v.reason = Reason::kSticks, v;
+  if (v.region.in_pi_r0()) return v.reason = Reason::kBandR0, v;
+  if (v.motion.size() != 1 || v.motion[0].modes[0] != v.region.mode) return v.reason = Reason::kAmbiguousMotion, v;
+  // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+.
+  v.v_N = v.motion[0].velocity;
+  Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
+  v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : std::sqrt(Dot3(dv, dv));
+  if (!(v.d2_rate < 0)) v.reason = Reason::kErrorNotReduced;
+  return v;
+}
+
+// Compliant-Configuration(c, C_S, v_t), thesis 4.3.1 (several contacts).
+SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  SituationVerdict v;
+  v.situation = s;
+  v.evaluated = true;
+  v.c_A = NominalContactConfiguration(c, s);
+  for (int k : s.contacts) v.contacts.push_back(CompliantContact(c, k, v_t));
+  for (const ContactVerdict& cv : v.contacts)
+    if (!cv.compliant()) {
+      v.reason = Reason::kContactNotCompliant;
+      if (s.contacts.size() == 1) v.reason = cv.reason;
+      if (s.contacts.size() == 1) v.motion = cv.motion;
+      return v;
+    }
+  if (s.contacts.size() == 1) {
+    v.motion = v.contacts[0].motion;
+    return v;
+  }
+  // The same motion region at every contact (our reading, docs/EVALUATION.md): the contacts that
+  // press rotate the object the same way, and the joint motion at c_A is one, no jam, and keeps
+  // each held contact's own sense of sliding.
+  const auto &r0 = v.contacts[0].region, &r1 = v.contacts[1].region;
+  if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation) return v.reason = Reason::kRegionsDiffer, v;
+  std::vector<DamperContact> dcs;
+  for (int k : s.contacts) dcs.push_back(DamperContactAt(k, v.c_A, bounds().mu_nominal));
+  v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
+  if (v.motion.size() != 1) return v.reason = Reason::kAmbiguousMotion, v;
+  if (v.motion[0].jam) return v.reason = Reason::kJams, v;
+  for (int i = 0; i < 2; ++i) {
+    ContactMode m = v.motion[0].modes[i];
+    if (m != ContactMode::kLeave && m != v.contacts[i].region.mode) return v.reason = Reason::kRegionsDiffer, v;
+  }
+  return v;
+}
+
+// Distinguishable-Configuration(c, C(c)), thesis 4.3.1 eq. 4.2.
+bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) const {
+  verdict->distinguishability_known = true;
+  verdict->distinguishable = true;
+  auto& sit = verdict->situations;
+  if (sit.size() < 2) return true;
+  for (SituationVerdict& s : sit)
+    if (s.gfd.generators.empty()) s.gfd = ForceDomainOf(verdict->c, s.situation);
+  for (size_t i = 0; i < sit.size(); ++i)
+    for (size_t j = i + 1; j < sit.size(); ++j) {
+      if (Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation)) continue;
+      Vec3 w;
+      if (uncertainty::ConesIntersect(sit[i].gfd.generators, sit[j].gfd.generators, &w)) {
+        verdict->distinguishable = false;
+        verdict->overlap_a = static_cast<int>(i);
+        verdict->overlap_b = static_cast<int>(j);
+        verdict->overlap_force = w;
+        return false;
+      }
+    }
+  return true;
+}
+
+// Configuration-Evaluation(c, v_t), thesis 4.3.1.
+ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
+                                                        const std::vector<int>& nominal, bool full) const {
+  ConfigurationVerdict v;
+  v.c = c;
+  v.v_t = v_t;
+  for (const Situation& s : index_.CompatibleConfiguration(c, nominal)) {
+    SituationVerdict sv;
+    sv.situation = s;
+    v.situations.push_back(sv);
+  }
+  for (size_t k = 0; k < v.situations.size(); ++k) {
+    if (v.first_non_compliant >= 0 && !full) break;
+    v.situations[k] = CompliantConfiguration(c, v.situations[k].situation, v_t);
+    if (full) v.situations[k].gfd = ForceDomainOf(c, v.situations[k].situation);
+    if (!v.situations[k].compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(k);
+  }
+  if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
+  if (v.first_non_compliant < 0) v.label = Label::kCompliant;
+  else v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
+  return v;
+}
+
+Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho) {
+  const double h = 1e-6;
+  double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
+  graph::Config a = graph::AtArc(model, arc, s0), b = graph::AtArc(model, arc, s1);
+  Vec3 d = {b.x - a.x, b.y - a.y, rho * (b.phi - a.phi)};
+  double n = std::sqrt(Dot3(d, d));
+  if (!(n > 0)) return {0, 0, 0};
+  return {d[0] / n, d[1] / n, d[2] / n};
+}
+
+// Arc-Evaluation(A), thesis 4.3.1.
+ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model) const {
+  const cspace::Model& model = index_.model();
+  const double rho = bounds().rho_mm_per_rad;
+  const double step = std::max(bounds().eps_pr_mm, uncertainty::kMinArcStepMm);
+  const std::vector<int> nominal = IndexContacts(nominal_model);
+  ArcVerdict out;
+  const double length = graph::ArcLength(model, arc, rho);
+  double s = 0, ds = length > step ? step / length : 1;
+  graph::Config prev = graph::AtArc(model, arc, 0);
+  bool guarded = false;
+  while (true) {
+    Vec3 t = ArcTangent(model, arc, s, rho);
+    if (Dot3(t, t) > 0) {
+      Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
+                  t[2] * bounds().nominal_speed_mm_s};
+      Configuration c = {prev.x, prev.y, prev.phi};
+      // On a contact-space arc the command also presses into the nominal contacts with f_d
+      // (the accommodation component, thesis eq. 4.7).
+      for (int k : nominal) {
+        DamperContact dc = DamperContactAt(k, c, 0);
+        double n = std::sqrt(Dot3(dc.N, dc.N));
+        for (int i = 0; i < 3; ++i)
+          v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
+      }
+      ++out.configurations;
+      ConfigurationVerdict cv = ConfigurationEvaluation(c, v_t, nominal, false);
+      if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
+        out.deciding = out.configurations - 1;
+        out.deciding_s = s;
+        out.decided = ConfigurationEvaluation(c, v_t, nominal, true);
+        out.label = cv.label;
+        if (cv.label == Label::kAmbiguous) return out;
+        guarded = true;
+      }
+    }
+    if (s >= 1) break;
+    double next = std::min(1.0, s + ds);
+    graph::Config c = graph::AtArc(model, arc, next);
+    while (graph::QDistance(prev, c, rho) > step && next - s > 1e-12) {
+      ds *= 0.5;
+      next = std::min(1.0, s + ds);
+      c = graph::AtArc(model, arc, next);
+    }
+    s = next;
+    prev = c;
+    ds *= 1.25;
+  }
+  return out;
+}
+
+ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa) const {
+  std::vector<int> nominal;
+  if (pa.space() == fmp::v1::PlanArc::SPACE_CONTACT && pa.cedges_size() > 0) {
+    if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
+      nominal = {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()};
+    } else if (pa.cedges_size() >= 2) {
+      for (int a : {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()})
+        if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) nominal = {a};
+    }
+  }
+  return ArcEvaluation(CellArcOf(pa), nominal);
+}
+
+}  // namespace fmp::planning
+
+// ---- Reports.
+
+namespace fmp::planning {
+
+namespace {
+
+std::string F(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
+std::string J3(const Vec3& v) { return "[" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + "]"; }
+std::string Deg(double rad) { return F(rad * 180 / M_PI); }
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+std::string ConfigText(const Configuration& c) { return "(" + F(c.x) + ", " + F(c.y) + ", " + Deg(c.phi) + " deg)"; }
+std::string ConfigJson(const Configuration& c) {
+  return "{\"x\": " + F(c.x) + ", \"y\": " + F(c.y) + ", \"phi_deg\": " + F(c.phi * 180 / M_PI) + "}";
+}
+std::string MotionText(const std::vector<DamperSolution>& m) {
+  if (m.empty()) return "no consistent motion";
+  std::string s;
+  for (const DamperSolution& d : m) s += (s.empty() ? "" : " | ") + d.Describe() + ", v_o = " + V3(d.velocity);
+  return s;
+}
+std::string MotionJson(const std::vector<DamperSolution>& m) {
+  std::string s = "[";
+  for (size_t k = 0; k < m.size(); ++k) {
+    const DamperSolution& d = m[k];
+    s += std::string(k ? ", " : "") + "{\"motion\": " + Quote(d.Describe()) + ", \"velocity\": " + J3(d.velocity) +
+         ", \"reactions\": [";
+    for (size_t r = 0; r < d.reactions.size(); ++r) s += std::string(r ? ", " : "") + J3(d.reactions[r]);
+    s += "]}";
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+std::string SituationLabel(const Evaluator& ev, const Situation& s) {
+  if (s.contacts.size() == 1) return ev.index().contacts()[s.contacts[0]].label;
+  std::string out = "{";
+  for (size_t k = 0; k < s.contacts.size(); ++k)
+    out += (k ? ", " : "") + ev.index().contacts()[s.contacts[k]].label;
+  return out + "}";
+}
+
+std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v) {
+  std::string out = "configuration " + ConfigText(v.c) + " velocity " + V3(v.v_t) + " (q: mm/s, mm/s, rho rad/s)\n";
+  out += "compatible situations: " + std::to_string(v.situations.size()) + "\n";
+  for (size_t k = 0; k < v.situations.size(); ++k) {
+    const SituationVerdict& s = v.situations[k];
+    out += "  [" + std::to_string(k) + "] " + SituationLabel(ev, s.situation) + ": ";
+    if (!s.evaluated) {
+      out += "not evaluated\n";
+      continue;
+    }
+    out += s.compliant() ? "compliant" : "NOT compliant: " + ReasonText(s.reason);
+    out += "\n";
+    for (const ContactVerdict& c : s.contacts) {
+      out += "      " + ev.index().contacts()[c.contact].label + ": " + c.region.Describe();
+      if (!c.compliant()) out += "; " + ReasonText(c.reason);
+      out += "; c_A " + ConfigText(c.c_A) + " at " + F(c.d1) + " mm\n";
+    }
+    out += "      motion at c_A: " + MotionText(s.motion) + "\n";
+    if (!s.gfd.generators.empty())
+      out += "      force domain: cone of " + std::to_string(s.gfd.generators.size()) + " generators\n";
+  }
+  if (v.distinguishability_known) {
+    if (v.distinguishable)
+      out += "distinguishable: yes\n";
+    else
+      out += "distinguishable: no, the force domains of [" + std::to_string(v.overlap_a) + "] and [" +
+             std::to_string(v.overlap_b) + "] overlap at F = " + V3(v.overlap_force) + "\n";
+  }
+  out += "verdict: " + LabelName(v.label) + "\n";
+  return out;
+}
+
+std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v) {
+  std::string out = "{\"configuration\": " + ConfigJson(v.c) + ", \"velocity_q\": " + J3(v.v_t) + ", \"situations\": [";
+  for (size_t k = 0; k < v.situations.size(); ++k) {
+    const SituationVerdict& s = v.situations[k];
+    out += std::string(k ? ", " : "") + "{\"contacts\": [";
+    for (size_t c = 0; c < s.situation.contacts.size(); ++c)
+      out += std::string(c ? ", " : "") + Quote(ev.index().contacts()[s.situation.contacts[c]].label);
+    out += "], \"evaluated\": " + std::string(s.evaluated ? "true" : "false") +
+           ", \"compliant\": " + (s.compliant() ? "true" : "false") + ", \"reason\": " + Quote(ReasonText(s.reason)) +
+           ", \"c_A\": " + ConfigJson(s.c_A) + ", \"per_contact\": [";
+    for (size_t c = 0; c < s.contacts.size(); ++c) {
+      const ContactVerdict& cv = s.contacts[c];
+      out += std::string(c ? ", " : "") + "{\"contact\": " + Quote(ev.index().contacts()[cv.contact].label) +
+             ", \"region\": " + Quote(cv.region.Describe()) + ", \"in_pi_t\": " + (cv.region.in_pi_t() ? "true" : "false") +
+             ", \"in_pi_f\": " + (cv.region.in_pi_f() ? "true" : "false") +
+             ", \"in_pi_r0\": " + (cv.region.in_pi_r0() ? "true" : "false") +
+             ", \"compliant\": " + (cv.compliant() ? "true" : "false") + ", \"reason\": " + Quote(ReasonText(cv.reason)) +
+             ", \"c_A\": " + ConfigJson(cv.c_A) + ", \"distance_mm\": " + F(cv.d1) + ", \"v_N\": " + J3(cv.v_N) +
+             ", \"normal_deg\": " + F(cv.range.theta0 * 180 / M_PI) + ", \"normal_spread_deg\": " +
+             F(cv.range.dtheta * 180 / M_PI) + "}";
+    }
+    out += "], \"motion\": " + MotionJson(s.motion) + ", \"force_domain\": [";
+    for (size_t g = 0; g < s.gfd.generators.size(); ++g) out += std::string(g ? ", " : "") + J3(s.gfd.generators[g]);
+    out += "]}";
+  }
+  out += "]";
+  if (v.distinguishability_known) {
+    out += ", \"distinguishable\": " + std::string(v.distinguishable ? "true" : "false");
+    if (!v.distinguishable)
+      out += ", \"overlap\": [" + std::to_string(v.overlap_a) + ", " + std::to_string(v.overlap_b) +
+             "], \"overlap_force\": " + J3(v.overlap_force);
+  }
+  return out + ", \"verdict\": " + Quote(LabelName(v.label)) + "}";
+}
+
+std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v) {
+  std::string out = "arc " + std::to_string(arc) + " " +
+                    (pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") + " " + LabelName(v.label) +
+                    " configurations " + std::to_string(v.configurations);
+  if (v.deciding >= 0) {
+    out += " decided at s=" + F(v.deciding_s) + " " + ConfigText(v.decided.c);
+    if (v.decided.first_non_compliant >= 0) {
+      const SituationVerdict& s = v.decided.situations[v.decided.first_non_compliant];
+      out += " by " + SituationLabel(ev, s.situation) + ": " + ReasonText(s.reason);
+    }
+    if (!v.decided.distinguishable)
+      out += "; force domains of " + SituationLabel(ev, v.decided.situations[v.decided.overlap_a].situation) + " and " +
+             SituationLabel(ev, v.decided.situations[v.decided.overlap_b].situation) + " overlap";
+  }
+  return out + "\n";
+}
+
+std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v) {
+  std::string out = "{\"arc\": " + std::to_string(arc) + ", \"space\": " +
+                    Quote(pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") +
+                    ", \"label\": " + Quote(LabelName(v.label)) + ", \"configurations\": " + std::to_string(v.configurations);
+  if (v.deciding >= 0)
+    out += ", \"deciding_s\": " + F(v.deciding_s) + ", \"decided\": " + VerdictJson(ev, v.decided);
+  return out + "}";
+}
+
+}  // namespace fmp::planning

@@ -1,0 +1,156 @@
+// Motion evaluation under uncertainty: the algorithms of thesis section 4.3.1, each under its
+// own name, over the uncertainty model of src/uncertainty (DESIGN.md section 3):
+//   Compliant-Configuration (one contact; a situation of several)  CompliantContact / CompliantConfiguration
+//   Distinguishable-Configuration                                   DistinguishableConfiguration
+//   Configuration-Evaluation                                        ConfigurationEvaluation
+//   Arc-Evaluation                                                  ArcEvaluation
+// (Contact-Identification and Compatible-Configuration are uncertainty::ContactIndex.)
+//
+// A COMPLIANT or GUARDED verdict is a promise about every world inside the bounds: compatible
+// contacts and force domains are outer bounds, motion regions inner bounds (docs/EVALUATION.md).
+// Results are structured so that a caller can check them: for a configuration, every compatible
+// situation with its contacts, whether it is compliant or why not, the nominal contact
+// configuration c_A it was judged at and the resulting motion predicted there, its force domain;
+// whether the set is distinguishable, or which pair of force domains overlaps and where.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graph/arcs.h"
+#include "plan.pb.h"
+#include "uncertainty/contact_domain.h"
+#include "uncertainty/damper.h"
+#include "uncertainty/force_domain.h"
+#include "uncertainty/motion_region.h"
+
+namespace fmp::planning {
+
+using uncertainty::Configuration;
+using uncertainty::Situation;
+using uncertainty::Vec3;
+
+enum class Label { kCompliant, kGuarded, kAmbiguous };
+std::string LabelName(Label label);  // "COMPLIANT", "GUARDED", "AMBIGUOUS"
+fmp::v1::ArcLabel ToArcLabel(Label label);
+
+// Why a contact or situation is not compliant (kNone: it is).
+enum class Reason {
+  kNone,
+  kBandT,           // v_t in D_pi_t: it may press into the contact or leave it
+  kBandF,           // v_t in D_pi_f: the sliding sense (or sticking) depends on the deviations
+  kBandR0,          // v_t in D_pi_r0: the rotation sense depends on the deviations
+  kSticks,          // the object sticks (pivots about the contact point) for every deviation
+  kErrorNotReduced, // the compliant motion at c_A does not reduce the distance to the nominal one
+  kContactNotCompliant,  // (situations) one of its contacts is not compliant
+  kJams,            // (two contacts) the object stops
+  kRegionsDiffer,   // (two contacts) the contacts' motion regions or the joint motion disagree
+  kAmbiguousMotion, // the damper has several consistent solutions at c_A
+};
+std::string ReasonText(Reason reason);
+
+// Compliant-Configuration(c_o, C_i, v_t) for one basic contact.
+struct ContactVerdict {
+  int contact = -1;                    // index into ContactIndex::contacts()
+  uncertainty::ForceRange range;       // what the deviations allow at c_o
+  uncertainty::MotionRegion region;    // where v_t lies, robustly
+  Configuration c_A;                   // the nominal contact configuration judged at
+  std::vector<uncertainty::DamperSolution> motion;  // the resulting motion at c_A (mu nominal)
+  Vec3 v_N = {0, 0, 0};                // the compliant motion at c_A (v_t when leaving)
+  double d1 = 0, d2_rate = 0;          // |c_o - c_A| (mm) and d/dt of it along (v_t, v_N)
+  Reason reason = Reason::kNone;
+  bool compliant() const { return reason == Reason::kNone; }
+};
+
+// Compliant-Configuration(c, C_S, v_t) for a situation, with what the checker needs.
+struct SituationVerdict {
+  Situation situation;
+  std::vector<ContactVerdict> contacts;              // one per basic contact of the situation
+  std::vector<uncertainty::DamperSolution> motion;   // the joint resulting motion at c_A (pairs)
+  Configuration c_A;                                 // nominal configuration of the situation
+  uncertainty::ForceDomain gfd;                      // G'_S (outer bound)
+  Reason reason = Reason::kNone;
+  bool evaluated = false;  // compliance evaluated (Configuration-Evaluation stops at the first no)
+  bool compliant() const { return reason == Reason::kNone; }
+};
+
+struct ConfigurationVerdict {
+  Configuration c;
+  Vec3 v_t = {0, 0, 0};
+  Label label = Label::kCompliant;
+  std::vector<SituationVerdict> situations;  // C(c), every one evaluated when `full`
+  bool distinguishability_known = false;     // evaluated (always when full, or when needed)
+  bool distinguishable = true;
+  int overlap_a = -1, overlap_b = -1;        // indices into situations: a pair whose G' meet
+  Vec3 overlap_force = {0, 0, 0};            // a generalized force in both
+  int first_non_compliant = -1;              // index into situations
+};
+
+struct ArcVerdict {
+  Label label = Label::kCompliant;
+  int configurations = 0;      // evaluated (up to the deciding one)
+  int deciding = -1;           // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
+  double deciding_s = 0;       // its arc parameter
+  ConfigurationVerdict decided;  // its evaluation (full)
+};
+
+class Evaluator {
+ public:
+  Evaluator(const cspace::Model& model, const uncertainty::Bounds& bounds);
+
+  const uncertainty::ContactIndex& index() const { return index_; }
+  const uncertainty::Bounds& bounds() const { return index_.bounds(); }
+
+  // Compliant-Configuration(c_o, C_i, v_t), thesis 4.3.1, one contact: v_t outside the bands
+  // D_pi_t, D_pi_f, D_pi_r0 and the compliant motion v_N at c_A error-corrective.
+  ContactVerdict CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t) const;
+  // Compliant-Configuration(c, C_S, v_t), thesis 4.3.1, several contacts: compliant at each and
+  // in the same motion region at all (docs/EVALUATION.md: our reading).
+  SituationVerdict CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const;
+  // Distinguishable-Configuration(c, C(c)), thesis 4.3.1 eq. 4.2 (the set, DESIGN.md section 8).
+  bool DistinguishableConfiguration(ConfigurationVerdict* verdict) const;
+  // Configuration-Evaluation(c, v_t), thesis 4.3.1. nominal: the situation c is nominally in
+  // (contact-space arcs), left out of C(c). full: evaluate every situation and the
+  // distinguishability even when the first non-compliant one decides.
+  ConfigurationVerdict ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
+                                               const std::vector<int>& nominal = {}, bool full = false) const;
+  // Arc-Evaluation(A), thesis 4.3.1: configurations of the arc at most eps_pr apart in q (DESIGN.md
+  // section 8), v_t the arc's tangent at each; AMBIGUOUS at the first ambiguous one, else GUARDED
+  // if any is guarded, else COMPLIANT. nominal as above (model contact ids).
+  ArcVerdict ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model_contacts = {}) const;
+  // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts).
+  ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc) const;
+
+  // The force domain G'_S of a situation at c.
+  uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s) const;
+  // The nominal configuration at which situation s occurs nearest c (one contact: on its face;
+  // two: where both faces meet, else the first's): where a simulator can place the object to
+  // check the predicted motion of a SituationVerdict.
+  Configuration NominalContactConfiguration(const Configuration& c, const Situation& s) const;
+  // The damper contact of basic contact k at a nominal contact configuration.
+  uncertainty::DamperContact DamperContactAt(int contact, const Configuration& c_A, double mu) const;
+
+ private:
+  std::vector<int> IndexContacts(const std::vector<int>& model_contacts) const;
+  uncertainty::ContactIndex index_;
+  std::vector<int> of_model_contact_;  // model contact id -> index, or -1
+};
+
+// The tangent of an arc at s, in q = (x, y, rho phi), unit length.
+Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho);
+
+}  // namespace fmp::planning
+
+namespace fmp::planning {
+
+// Reports for motion-eval (text: one block per configuration; JSON: one object), with every
+// situation's contacts (labels), compliance or why not, the predicted motion and force domain.
+std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v);
+std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v);
+// One line per plan arc: `arc <i> <space> <LABEL> configurations <n> [decided at s=... (x, y, phi_deg)]`.
+std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v);
+std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v);
+// "B m0/s0e3" or "{B m0/s0e3, A s0v4/m1}".
+std::string SituationLabel(const Evaluator& ev, const Situation& s);
+
+}  // namespace fmp::planning

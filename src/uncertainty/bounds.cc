@@ -1,0 +1,42 @@
+#include "uncertainty/bounds.h"
+
+#include <algorithm>
+
+namespace fmp::uncertainty {
+
+Bounds Bounds::FromTask(const io::TaskModel& task) {
+  Bounds b;
+  b.eps_pr_mm = task.eps_pr_mm;
+  b.eps_phir_rad = task.eps_phir_rad;
+  b.eps_s_mm = task.eps_s_mm;
+  b.eps_m_mm = task.eps_m_mm;
+  b.mu_min = task.friction.mu_min;
+  b.mu_max = task.friction.mu_max;
+  b.mu_nominal = 0.5 * (b.mu_min + b.mu_max);
+  b.eps_f_n = task.eps_f_n;
+  b.eps_tau_nmm = task.eps_tau_nmm;
+  b.rho_mm_per_rad = task.rho_mm_per_rad;
+  const auto& control = task.proto.control();
+  if (control.desired_force_n() > 0) b.desired_force_n = control.desired_force_n();
+  if (control.nominal_speed_mm_s() > 0) b.nominal_speed_mm_s = control.nominal_speed_mm_s();
+  if (control.damping_size() == 3)
+    for (int k = 0; k < 3; ++k)
+      if (control.damping(k) > 0) b.accommodation[k] = 1 / control.damping(k);
+  return b;
+}
+
+Bounds Bounds::Scaled(double k) const {
+  Bounds b = *this;
+  b.eps_pr_mm *= k;
+  b.eps_phir_rad *= k;
+  b.eps_s_mm *= k;
+  b.eps_m_mm *= k;
+  b.eps_f_n *= k;
+  b.eps_tau_nmm *= k;
+  double half = 0.5 * (mu_max - mu_min) * k;
+  b.mu_min = std::max(0.0, mu_nominal - half);
+  b.mu_max = mu_nominal + half;
+  return b;
+}
+
+}  // namespace fmp::uncertainty

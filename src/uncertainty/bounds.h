@@ -1,0 +1,40 @@
+// The uncertainty bounds and control constants the evaluation uses (DESIGN.md section 3), taken
+// from a task: robot position eps_pr and orientation eps_phir (observed versus real), static and
+// manipulated vertex disks eps_s, eps_m, the friction range [mu_min, mu_max], force and torque
+// sensing errors eps_f, eps_tau, and the generalized damper (thesis eq. 4.1) A = B^-1 in
+// q = (x, y, rho phi).
+#pragma once
+
+#include "io/task.h"
+#include "uncertainty/friction_cone.h"
+
+namespace fmp::uncertainty {
+
+struct Bounds {
+  double eps_pr_mm = 0;
+  double eps_phir_rad = 0;
+  double eps_s_mm = 0;
+  double eps_m_mm = 0;
+  double mu_min = 0, mu_max = 0;
+  double mu_nominal = 0;  // the middle of the range: the friction of the nominal damper solution
+  double eps_f_n = 0;
+  double eps_tau_nmm = 0;
+  double rho_mm_per_rad = 1;
+  // The force loop keeps the contact force at f_d (control.desired_force_n, default 5 N): a
+  // sensed generalized force has |F| >= f_d, the scale at which eps_f and eps_tau widen the force
+  // domains (docs/EVALUATION.md).
+  double desired_force_n = 5;
+  Vec3 accommodation = {1, 1, 1};  // A = B^-1, diagonal, mm/(N s) in q
+  // Speed along a nominal arc (control.nominal_speed_mm_s, default 5 mm/s): with f_d it sets the
+  // accommodation component A f_d of the command on a contact-space arc (thesis eq. 4.7).
+  double nominal_speed_mm_s = 5;
+
+  static Bounds FromTask(const io::TaskModel& task);
+  // Every uncertainty times k (the friction range about its middle); rho, f_d and A unchanged.
+  Bounds Scaled(double k) const;
+  // The radius (mm) within which a feature can touch: eps_s + eps_m + eps_pr, plus the sweep
+  // lever_mm * eps_phir of a point lever_mm from the reference point.
+  double Radius(double lever_mm) const { return eps_s_mm + eps_m_mm + eps_pr_mm + lever_mm * eps_phir_rad; }
+};
+
+}  // namespace fmp::uncertainty

@@ -1,0 +1,320 @@
+#include "uncertainty/contact_domain.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "uncertainty/tolerances.h"
+
+namespace fmp::uncertainty {
+
+using cspace::Vec2;
+using geometry::Cross;
+using geometry::Dot;
+using geometry::Norm;
+
+namespace {
+
+int IndexOf(const geometry::Ring& ring, Vec2 p) {
+  for (size_t k = 0; k < ring.size(); ++k)
+    if (ring[k] == p) return static_cast<int>(k);
+  return -1;
+}
+
+// The angle (rad) by which the direction of an edge of length len can turn when each of its ends
+// moves within eps: asin(2 eps / len), or pi/2 (any direction) when the end disks overlap.
+double EdgeTurn(double eps, double len) {
+  if (eps <= 0) return 0;
+  return 2 * eps < len ? std::asin(2 * eps / len) : M_PI / 2;
+}
+
+std::string LabelOf(const fmp::v1::Contact& c) {
+  const std::string so = std::to_string(c.static_object());
+  if (c.type() == fmp::v1::Contact::TYPE_A)
+    return "A s" + so + "v" + std::to_string(c.static_vertex()) + "/m" + std::to_string(c.manipulated_edge());
+  return "B m" + std::to_string(c.manipulated_vertex()) + "/s" + so + "e" + std::to_string(c.static_edge());
+}
+
+Vec2 Unit(Vec2 v) {
+  double n = Norm(v);
+  return {v.x / n, v.y / n};
+}
+
+}  // namespace
+
+ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : model_(model), bounds_(bounds) {
+  const geometry::Ring& m = model.manipulated().ring;
+  const int nm = static_cast<int>(m.size());
+  for (const Vec2& a : m) object_radius_ = std::max(object_radius_, Norm(a));
+  const auto& defs = model.contacts();
+  for (int id = 0; id < static_cast<int>(defs.size()); ++id) {
+    const cspace::ContactDef& d = defs[id];
+    const auto type = d.proto.type();
+    if (type != fmp::v1::Contact::TYPE_A && type != fmp::v1::Contact::TYPE_B) continue;  // bounds: no force
+    BasicContact c;
+    c.id = id;
+    c.type_a = type == fmp::v1::Contact::TYPE_A;
+    c.static_object = d.proto.static_object();
+    const geometry::Ring& s = model.statics()[c.static_object].ring;
+    const int ns = static_cast<int>(s.size());
+    if (c.type_a) {
+      c.static_feature = IndexOf(s, d.b0);
+      c.manipulated_feature = IndexOf(m, d.a0);
+      if (!model.statics()[c.static_object].convex_vertex[c.static_feature]) continue;  // a reflex vertex never touches
+      c.lever_mm = std::max(Norm(d.a0), Norm(d.a1));
+      c.manipulated_edge_len = Norm(d.a1 - d.a0);
+      Vec2 prev = s[(c.static_feature + ns - 1) % ns], next = s[(c.static_feature + 1) % ns];
+      c.vertex_edge_dir[0] = Unit(prev - d.b0);
+      c.vertex_edge_dir[1] = Unit(next - d.b0);
+      c.vertex_edge_len[0] = Norm(prev - d.b0);
+      c.vertex_edge_len[1] = Norm(next - d.b0);
+    } else {
+      c.static_feature = IndexOf(s, d.b0);
+      c.manipulated_feature = IndexOf(m, d.a0);
+      if (!model.manipulated().convex_vertex[c.manipulated_feature]) continue;
+      c.lever_mm = Norm(d.a0);
+      c.static_edge_len = Norm(d.b1 - d.b0);
+      Vec2 prev = m[(c.manipulated_feature + nm - 1) % nm], next = m[(c.manipulated_feature + 1) % nm];
+      c.vertex_edge_dir[0] = Unit(prev - d.a0);
+      c.vertex_edge_dir[1] = Unit(next - d.a0);
+      c.vertex_edge_len[0] = Norm(prev - d.a0);
+      c.vertex_edge_len[1] = Norm(next - d.a0);
+    }
+    c.label = LabelOf(d.proto);
+    contacts_.push_back(c);
+    radius_.push_back(bounds_.Radius(c.lever_mm));
+    max_radius_ = std::max(max_radius_, radius_.back());
+  }
+  BuildGrid();
+}
+
+void ContactIndex::BuildGrid() {
+  // Each contact goes into the cells its static feature, widened by its radius, meets.
+  std::vector<geometry::BBox> boxes;
+  geometry::BBox all;
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    const cspace::ContactDef& d = Def(static_cast<int>(k));
+    geometry::BBox b;
+    b.Add(d.b0);
+    if (!contacts_[k].type_a) b.Add(d.b1);
+    b = {b.xmin - radius_[k], b.ymin - radius_[k], b.xmax + radius_[k], b.ymax + radius_[k]};
+    boxes.push_back(b);
+    all.Add({b.xmin, b.ymin});
+    all.Add({b.xmax, b.ymax});
+  }
+  if (contacts_.empty()) return;
+  cell_mm_ = std::max({object_radius_, 1e-3, (all.xmax - all.xmin) / 256, (all.ymax - all.ymin) / 256});
+  x0_ = all.xmin;
+  y0_ = all.ymin;
+  nx_ = std::max(1, static_cast<int>(std::ceil((all.xmax - all.xmin) / cell_mm_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((all.ymax - all.ymin) / cell_mm_)));
+  cells_.assign(static_cast<size_t>(nx_) * ny_, {});
+  auto clampx = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_mm_)), 0, nx_ - 1); };
+  auto clampy = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_mm_)), 0, ny_ - 1); };
+  for (size_t k = 0; k < contacts_.size(); ++k)
+    for (int ix = clampx(boxes[k].xmin); ix <= clampx(boxes[k].xmax); ++ix)
+      for (int iy = clampy(boxes[k].ymin); iy <= clampy(boxes[k].ymax); ++iy)
+        cells_[static_cast<size_t>(iy) * nx_ + ix].push_back(static_cast<int>(k));
+  stamp_.assign(contacts_.size(), 0);
+}
+
+double ContactIndex::Distance(int contact, const Configuration& c) const {
+  Vec2 p0, p1;
+  Def(contact).Segment(c.phi, &p0, &p1);
+  return geometry::PointSegmentDistance({c.x, c.y}, p0, p1);
+}
+
+Configuration ContactIndex::NearestContactConfiguration(int contact, const Configuration& c) const {
+  Vec2 p0, p1;
+  Def(contact).Segment(c.phi, &p0, &p1);
+  Vec2 d = p1 - p0;
+  double len2 = Dot(d, d);
+  double t = len2 > 0 ? std::clamp(Dot(Vec2{c.x, c.y} - p0, d) / len2, 0.0, 1.0) : 0;
+  Vec2 p = p0 + t * d;
+  return {p.x, p.y, c.phi};
+}
+
+bool ContactIndex::Applicable(int contact, double phi) const {
+  const BasicContact& c = contacts_[contact];
+  const cspace::ContactDef& d = Def(contact);
+  // The normal the vertex's edges must not cross: the touched edge's outward normal (B: static,
+  // world; A: manipulated, turned by phi), in the frame of the vertex's edges.
+  Vec2 normal;
+  double turn_touched;
+  if (c.type_a) {
+    Vec2 e = d.a1 - d.a0;
+    normal = geometry::Rotate(phi, Unit({e.y, -e.x}));
+    turn_touched = EdgeTurn(bounds_.eps_m_mm, c.manipulated_edge_len);
+  } else {
+    Vec2 e = d.b1 - d.b0;
+    normal = geometry::Rotate(-phi, Unit({e.y, -e.x}));  // into the object frame of a0's edges
+    turn_touched = EdgeTurn(bounds_.eps_s_mm, c.static_edge_len);
+  }
+  for (int k = 0; k < 2; ++k) {
+    double turn = bounds_.eps_phir_rad + turn_touched +
+                  EdgeTurn(c.type_a ? bounds_.eps_s_mm : bounds_.eps_m_mm, c.vertex_edge_len[k]);
+    if (turn >= M_PI / 2) continue;
+    if (Dot(normal, c.vertex_edge_dir[k]) < -std::sin(turn) - kSignTolerance) return false;
+  }
+  return true;
+}
+
+std::vector<int> ContactIndex::CompatibleContacts(const Configuration& c) const {
+  std::vector<int> out;
+  if (cells_.empty()) return out;
+  ++query_;
+  const double reach = object_radius_;
+  auto cx = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_mm_)), 0, nx_ - 1); };
+  auto cy = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_mm_)), 0, ny_ - 1); };
+  if (c.x + reach < x0_ || c.y + reach < y0_ || c.x - reach > x0_ + nx_ * cell_mm_ ||
+      c.y - reach > y0_ + ny_ * cell_mm_)
+    return out;
+  for (int ix = cx(c.x - reach); ix <= cx(c.x + reach); ++ix)
+    for (int iy = cy(c.y - reach); iy <= cy(c.y + reach); ++iy)
+      for (int k : cells_[static_cast<size_t>(iy) * nx_ + ix]) {
+        if (stamp_[k] == query_) continue;
+        stamp_[k] = query_;
+        if (Distance(k, c) <= radius_[k] + kCompatibleSlackMm && Applicable(k, c.phi)) out.push_back(k);
+      }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) const {
+  const BasicContact &ci = contacts_[i], &cj = contacts_[j];
+  double shared = 0;  // a vertex both touch with: one deviation
+  if (!ci.type_a && !cj.type_a && ci.manipulated_feature == cj.manipulated_feature) shared = bounds_.eps_m_mm;
+  if (ci.type_a && cj.type_a && ci.static_object == cj.static_object && ci.static_feature == cj.static_feature)
+    shared = bounds_.eps_s_mm;
+  std::vector<Capsule> sets(3);
+  sets[0] = {{c.x, c.y}, {c.x, c.y}, bounds_.eps_pr_mm + shared};
+  int ids[2] = {i, j};
+  for (int k = 0; k < 2; ++k) {
+    Def(ids[k]).Segment(c.phi, &sets[k + 1].a, &sets[k + 1].b);
+    sets[k + 1].r = std::max(0.0, radius_[ids[k]] - bounds_.eps_pr_mm - shared);
+  }
+  return CapsulesMeet(sets, kCompatibleSlackMm);
+}
+
+bool ContactIndex::ContactIdentification(const Configuration& c, const Situation& s) const {
+  for (int k : s.contacts)
+    if (!(Distance(k, c) <= radius_[k] + kCompatibleSlackMm && Applicable(k, c.phi))) return false;
+  if (s.contacts.size() == 2) return PairIdentification(c, s.contacts[0], s.contacts[1]);
+  return s.contacts.size() == 1;
+}
+
+std::vector<Situation> ContactIndex::CompatibleConfiguration(const Configuration& c,
+                                                             const std::vector<int>& nominal) const {
+  std::vector<int> singles = CompatibleContacts(c);
+  std::vector<int> nominal_sorted = nominal;
+  std::sort(nominal_sorted.begin(), nominal_sorted.end());
+  std::vector<Situation> out;
+  for (int k : singles)
+    if (std::vector<int>{k} != nominal_sorted) out.push_back({{k}});
+  for (size_t a = 0; a < singles.size(); ++a)
+    for (size_t b = a + 1; b < singles.size(); ++b) {
+      std::vector<int> pair = {singles[a], singles[b]};
+      if (pair != nominal_sorted && PairIdentification(c, singles[a], singles[b])) out.push_back({pair});
+    }
+  return out;
+}
+
+// ---- The disk-capsule intersection test.
+
+namespace {
+
+double DistToSet(const Capsule& s, Vec2 p) { return geometry::PointSegmentDistance(p, s.a, s.b); }
+
+struct Line {
+  Vec2 p, d;  // point, unit direction
+};
+struct Circle {
+  Vec2 c;
+  double r;
+};
+
+void Boundary(const Capsule& s, std::vector<Line>* lines, std::vector<Circle>* circles) {
+  circles->push_back({s.a, s.r});
+  Vec2 d = s.b - s.a;
+  double len = Norm(d);
+  if (len <= 0) return;
+  circles->push_back({s.b, s.r});
+  Vec2 u = {d.x / len, d.y / len}, n = {-u.y, u.x};
+  lines->push_back({s.a + s.r * n, u});
+  lines->push_back({s.a - s.r * n, u});
+}
+
+void Intersect(const Line& l, const Line& m, std::vector<Vec2>* out) {
+  double den = Cross(l.d, m.d);
+  if (std::fabs(den) < 1e-14) return;
+  double t = Cross(m.p - l.p, m.d) / den;
+  out->push_back(l.p + t * l.d);
+}
+
+void Intersect(const Line& l, const Circle& c, std::vector<Vec2>* out) {
+  double t0 = Dot(c.c - l.p, l.d);
+  Vec2 foot = l.p + t0 * l.d;
+  double d = Norm(c.c - foot);
+  double h2 = c.r * c.r - d * d;
+  if (h2 < -1e-9 * (1 + c.r * c.r)) return;
+  double h = std::sqrt(std::max(0.0, h2));
+  out->push_back(foot + h * l.d);
+  out->push_back(foot - h * l.d);
+}
+
+void Intersect(const Circle& a, const Circle& b, std::vector<Vec2>* out) {
+  Vec2 d = b.c - a.c;
+  double dist = Norm(d);
+  if (dist <= 0) return;
+  double x = (dist * dist + a.r * a.r - b.r * b.r) / (2 * dist);
+  double h2 = a.r * a.r - x * x;
+  if (h2 < -1e-9 * (1 + a.r * a.r)) return;
+  double h = std::sqrt(std::max(0.0, h2));
+  Vec2 u = {d.x / dist, d.y / dist}, n = {-u.y, u.x};
+  out->push_back(a.c + x * u + h * n);
+  out->push_back(a.c + x * u - h * n);
+}
+
+}  // namespace
+
+bool CapsulesMeet(const std::vector<Capsule>& sets, double slack_mm) {
+  auto inside_all = [&](Vec2 p) {
+    for (const Capsule& s : sets)
+      if (DistToSet(s, p) > s.r + slack_mm) return false;
+    return true;
+  };
+  // A generic direction: the point of the intersection lowest along it has one or two active sets.
+  const Vec2 u = {std::sin(0.3717), -std::cos(0.3717)};
+  std::vector<Vec2> candidates;
+  std::vector<std::vector<Line>> lines(sets.size());
+  std::vector<std::vector<Circle>> circles(sets.size());
+  for (size_t k = 0; k < sets.size(); ++k) {
+    const Capsule& s = sets[k];
+    Vec2 end = Dot(u, s.a) >= Dot(u, s.b) ? s.a : s.b;  // the end further along u
+    candidates.push_back(end + s.r * u);
+    candidates.push_back((Dot(u, s.a) <= Dot(u, s.b) ? s.a : s.b) - s.r * u);
+    Boundary(s, &lines[k], &circles[k]);
+    for (const Line& l : lines[k]) {
+      candidates.push_back(l.p);
+      candidates.push_back(l.p + Norm(s.b - s.a) * l.d);
+    }
+  }
+  for (Vec2 p : candidates)
+    if (inside_all(p)) return true;
+  for (size_t i = 0; i < sets.size(); ++i)
+    for (size_t j = i + 1; j < sets.size(); ++j) {
+      std::vector<Vec2> pts;
+      for (const Line& l : lines[i]) {
+        for (const Line& m : lines[j]) Intersect(l, m, &pts);
+        for (const Circle& c : circles[j]) Intersect(l, c, &pts);
+      }
+      for (const Circle& c : circles[i]) {
+        for (const Line& m : lines[j]) Intersect(m, c, &pts);
+        for (const Circle& d : circles[j]) Intersect(c, d, &pts);
+      }
+      for (Vec2 p : pts)
+        if (inside_all(p)) return true;
+    }
+  return false;
+}
+
+}  // namespace fmp::uncertainty

@@ -1,0 +1,112 @@
+// Contact identification under uncertainty (DESIGN.md section 3, the reconstruction of thesis
+// chapter 3; thesis 4.3.1): the Contact Configuration Domain (CCD) of every basic contact and of
+// every two-contact situation, Contact-Identification(c_o, C_S) and Compatible-Configuration(c).
+//
+// Outer bounds (a compatible contact may in truth be impossible; an impossible one is never
+// missed), each a disk-capsule test in the reference point's plane at the observed orientation:
+//  - one basic contact: the observed reference point lies within
+//    R = eps_s + eps_m + eps_pr + lever * eps_phir of the contact's segment at phi_o (lever: the
+//    largest distance from the reference point to the manipulated feature; the sweep of a
+//    rotation by eps_phir moves it at most that far), and the contact is applicable at phi_o
+//    with its edge directions widened by eps_phir and asin(2 eps / L);
+//  - two basic contacts: one robot deviation for both (the disk of radius eps_pr about p_o meets
+//    both capsules of radius R - eps_pr); a vertex the two share has one deviation (its eps moves
+//    from the capsules to the disk). The orientation deviation is bounded per contact (its lever
+//    term), which is where the bound is outer.
+// Basic contacts are indexed by their static features in a uniform grid: a query tests only the
+// contacts whose static feature lies within the largest radius of the placed manipulated object.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cspace/model.h"
+#include "uncertainty/bounds.h"
+
+namespace fmp::uncertainty {
+
+struct Configuration {
+  double x = 0, y = 0, phi = 0;  // mm, mm, rad
+};
+
+// A basic contact of the model, with what the uncertainty tests need.
+struct BasicContact {
+  int id = -1;               // index into cspace::Model::contacts()
+  bool type_a = false;       // static vertex on manipulated edge (else type B)
+  int static_object = -1;
+  int static_feature = -1;   // simplified index: vertex (A) or edge (B)
+  int manipulated_feature = -1;  // simplified index: edge (A) or vertex (B)
+  double lever_mm = 0;       // largest distance from the reference point to the manipulated feature
+  double static_edge_len = 0, manipulated_edge_len = 0;  // type B / type A, mm
+  // Applicability: the directions (object frame for manipulated, world for static) of the two
+  // edges at the touching vertex, which must stay outside the touched edge.
+  cspace::Vec2 vertex_edge_dir[2];
+  double vertex_edge_len[2] = {0, 0};
+  std::string label;         // "B m2/s0e5" / "A s0v3/m1" (the task's indices)
+};
+
+// A contact situation: one or two basic contacts (indices into ContactIndex::contacts()), sorted.
+struct Situation {
+  std::vector<int> contacts;
+  bool operator==(const Situation& o) const { return contacts == o.contacts; }
+  bool operator<(const Situation& o) const { return contacts < o.contacts; }
+};
+
+class ContactIndex {
+ public:
+  ContactIndex(const cspace::Model& model, const Bounds& bounds);
+
+  const cspace::Model& model() const { return model_; }
+  const Bounds& bounds() const { return bounds_; }
+  const std::vector<BasicContact>& contacts() const { return contacts_; }
+  const cspace::ContactDef& Def(int contact) const { return model_.contacts()[contacts_[contact].id]; }
+
+  // The contact's segment of reference points at phi (cspace::ContactDef::Segment) and the
+  // distance of p to it, mm.
+  double Distance(int contact, const Configuration& c) const;
+  // The nominal contact configuration nearest to c at c's orientation (c_A of
+  // Compliant-Configuration, thesis 4.3.1).
+  Configuration NearestContactConfiguration(int contact, const Configuration& c) const;
+
+  // Contact-Identification(c_o, C_S), thesis 4.3.1 / chapter 3: whether situation S can occur at
+  // the observed configuration for some deviations (outer bound, see above).
+  bool ContactIdentification(const Configuration& c_o, const Situation& s) const;
+
+  // Compatible-Configuration(c), thesis 4.3.1: every situation of one or two basic contacts
+  // compatible with c, singles first then pairs, each sorted. `nominal` (contact-space arcs): the
+  // situation c nominally is in, left out (thesis: "without taking into account the contact
+  // situations where c is involved").
+  std::vector<Situation> CompatibleConfiguration(const Configuration& c,
+                                                 const std::vector<int>& nominal = {}) const;
+
+  // The basic contacts compatible with c alone (the singles of CompatibleConfiguration).
+  std::vector<int> CompatibleContacts(const Configuration& c) const;
+
+ private:
+  bool Applicable(int contact, double phi) const;
+  bool PairIdentification(const Configuration& c, int i, int j) const;
+  void BuildGrid();
+
+  const cspace::Model& model_;
+  Bounds bounds_;
+  std::vector<BasicContact> contacts_;
+  std::vector<double> radius_;  // R of each contact, mm
+  // Grid over the static features: cell -> contacts whose static feature's box meets the cell.
+  double cell_mm_ = 1, x0_ = 0, y0_ = 0, max_radius_ = 0, object_radius_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+  mutable std::vector<unsigned> stamp_;
+  mutable unsigned query_ = 0;
+};
+
+// Whether a disk and capsules (segments [a, b] widened by r; a disk is a = b) have a common point,
+// within slack mm: candidate points (extreme points, boundary intersections, the corners of the
+// capsules' straight sides) are tested for membership in all. Exact up to the slack for the
+// generic and the collinear cases (docs/EVALUATION.md).
+struct Capsule {
+  cspace::Vec2 a, b;
+  double r = 0;
+};
+bool CapsulesMeet(const std::vector<Capsule>& sets, double slack_mm);
+
+}  // namespace fmp::uncertainty

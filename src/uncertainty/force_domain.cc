@@ -1,0 +1,180 @@
+#include "uncertainty/force_domain.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "uncertainty/tolerances.h"
+
+namespace fmp::uncertainty {
+
+using cspace::Vec2;
+
+namespace {
+
+double EdgeTurn(double eps, double len) {
+  if (eps <= 0) return 0;
+  return 2 * eps < len ? std::asin(2 * eps / len) : M_PI / 2;
+}
+
+double Norm3(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// Phase-1 simplex: is there x >= 0 with M x = rhs (rows m, columns n)? Dense, Bland's rule.
+bool Feasible(std::vector<std::vector<double>> M, std::vector<double> rhs, std::vector<double>* x) {
+  const size_t m = M.size(), n = M.empty() ? 0 : M[0].size();
+  for (size_t r = 0; r < m; ++r)
+    if (rhs[r] < 0) {
+      for (double& v : M[r]) v = -v;
+      rhs[r] = -rhs[r];
+    }
+  // Tableau [M | I | rhs]; basis = the artificials; objective: minimize their sum.
+  const size_t cols = n + m;
+  std::vector<std::vector<double>> T(m, std::vector<double>(cols + 1, 0));
+  std::vector<size_t> basis(m);
+  for (size_t r = 0; r < m; ++r) {
+    for (size_t c = 0; c < n; ++c) T[r][c] = M[r][c];
+    T[r][n + r] = 1;
+    T[r][cols] = rhs[r];
+    basis[r] = n + r;
+  }
+  for (int iter = 0; iter < 500; ++iter) {
+    // Reduced costs of the phase-1 objective: -sum of the rows of the artificial basics.
+    size_t enter = cols;
+    for (size_t c = 0; c < cols && enter == cols; ++c) {
+      if (std::find(basis.begin(), basis.end(), c) != basis.end()) continue;
+      double rc = c >= n ? 1 : 0;
+      for (size_t r = 0; r < m; ++r)
+        if (basis[r] >= n) rc -= T[r][c];
+      if (rc < -kLpPivot) enter = c;
+    }
+    if (enter == cols) break;
+    size_t leave = m;
+    double best = INFINITY;
+    for (size_t r = 0; r < m; ++r)
+      if (T[r][enter] > kLpPivot) {
+        double ratio = T[r][cols] / T[r][enter];
+        if (ratio < best - 1e-15 || (ratio <= best + 1e-15 && leave < m && basis[r] < basis[leave])) {
+          best = ratio;
+          leave = r;
+        }
+      }
+    if (leave == m) break;  // unbounded direction: cannot happen in phase 1
+    double p = T[leave][enter];
+    for (double& v : T[leave]) v /= p;
+    for (size_t r = 0; r < m; ++r)
+      if (r != leave && T[r][enter] != 0) {
+        double f = T[r][enter];
+        for (size_t c = 0; c <= cols; ++c) T[r][c] -= f * T[leave][c];
+      }
+    basis[leave] = enter;
+  }
+  double residual = 0;
+  for (size_t r = 0; r < m; ++r)
+    if (basis[r] >= n) residual += T[r][cols];
+  if (x) {
+    x->assign(n, 0);
+    for (size_t r = 0; r < m; ++r)
+      if (basis[r] < n) (*x)[basis[r]] = T[r][cols];
+  }
+  return residual <= kLpFeasibility;
+}
+
+std::vector<Vec3> Unitized(const std::vector<Vec3>& g) {
+  std::vector<Vec3> out;
+  for (const Vec3& v : g) {
+    double n = Norm3(v);
+    if (n > 0) out.push_back({v[0] / n, v[1] / n, v[2] / n});
+  }
+  return out;
+}
+
+}  // namespace
+
+ForceRange ForceRangeOf(const ContactIndex& index, int contact, const Configuration& c_o) {
+  const BasicContact& c = index.contacts()[contact];
+  const cspace::ContactDef& d = index.Def(contact);
+  const Bounds& b = index.bounds();
+  ForceRange f;
+  if (c.type_a) {
+    // Static vertex b on manipulated edge [a0, a1]: the reaction on M along the edge's inward
+    // normal, applied at the static vertex.
+    Vec2 e = geometry::Rotate(c_o.phi, d.a1 - d.a0);
+    f.theta0 = std::atan2(e.x, -e.y);  // inward normal (-e.y, e.x)
+    f.dtheta = b.eps_phir_rad + EdgeTurn(b.eps_m_mm, c.manipulated_edge_len);
+    f.r0 = d.b0 - Vec2{c_o.x, c_o.y};
+    f.r_slack = b.eps_s_mm + b.eps_pr_mm;
+  } else {
+    // Manipulated vertex a on static edge [b0, b1]: along the edge's outward normal, at the vertex.
+    Vec2 e = d.b1 - d.b0;
+    f.theta0 = std::atan2(-e.x, e.y);  // outward normal (e.y, -e.x)
+    f.dtheta = EdgeTurn(b.eps_s_mm, c.static_edge_len);
+    f.r0 = geometry::Rotate(c_o.phi, d.a0);
+    f.r_slack = b.eps_m_mm + geometry::Norm(d.a0) * b.eps_phir_rad;
+  }
+  return f;
+}
+
+ForceDomain ReactionCone(const std::vector<ForceRange>& contacts, const Bounds& bounds) {
+  ForceDomain out;
+  const double rho = bounds.rho_mm_per_rad;
+  for (const ForceRange& f : contacts) {
+    double half = f.dtheta + std::atan(bounds.mu_max);
+    // Pieces of at most 80 degrees: within one, |u| <= alpha + beta for u = alpha u_k + beta u_k+1.
+    int pieces = std::max(1, static_cast<int>(std::ceil(2 * half / (80 * M_PI / 180))));
+    for (int k = 0; k <= pieces; ++k) {
+      double th = f.theta0 - half + 2 * half * k / pieces;
+      Vec2 u = {std::cos(th), std::sin(th)};
+      double tau = geometry::Cross(f.r0, u) / rho, spread = f.r_slack / rho;
+      out.generators.push_back({u.x, u.y, tau + spread});
+      out.generators.push_back({u.x, u.y, tau - spread});
+    }
+  }
+  return out;
+}
+
+ForceDomain GeneralizedForceDomain(const std::vector<ForceRange>& contacts, const Bounds& bounds) {
+  ForceDomain raw = ReactionCone(contacts, bounds);
+  if (bounds.eps_f_n <= 0 && bounds.eps_tau_nmm <= 0) return raw;
+  ForceDomain out;
+  const double ef = bounds.eps_f_n, et = bounds.eps_tau_nmm / bounds.rho_mm_per_rad;
+  for (const Vec3& g : raw.generators) {
+    double s = bounds.desired_force_n / Norm3(g);
+    for (int corner = 0; corner < 8; ++corner)
+      out.generators.push_back({s * g[0] + (corner & 1 ? ef : -ef), s * g[1] + (corner & 2 ? ef : -ef),
+                                s * g[2] + (corner & 4 ? et : -et)});
+  }
+  return out;
+}
+
+bool ConesIntersect(const std::vector<Vec3>& a_in, const std::vector<Vec3>& b_in, Vec3* witness) {
+  std::vector<Vec3> a = Unitized(a_in), b = Unitized(b_in);
+  if (a.empty() || b.empty()) return false;
+  const size_t n = a.size() + b.size();
+  std::vector<std::vector<double>> M(4, std::vector<double>(n, 0));
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int k = 0; k < 3; ++k) M[k][i] = a[i][k];
+    M[3][i] = 1;
+  }
+  for (size_t j = 0; j < b.size(); ++j)
+    for (int k = 0; k < 3; ++k) M[k][a.size() + j] = -b[j][k];
+  std::vector<double> x;
+  bool ok = Feasible(M, {0, 0, 0, 1}, &x);
+  if (ok && witness) {
+    *witness = {0, 0, 0};
+    for (size_t i = 0; i < a.size(); ++i)
+      for (int k = 0; k < 3; ++k) (*witness)[k] += x[i] * a[i][k];
+  }
+  return ok;
+}
+
+bool ConeContains(const std::vector<Vec3>& g_in, const Vec3& x) {
+  double nx = Norm3(x);
+  if (nx == 0) return true;
+  std::vector<Vec3> g = Unitized(g_in);
+  if (g.empty()) return false;
+  std::vector<std::vector<double>> M(3, std::vector<double>(g.size(), 0));
+  for (size_t i = 0; i < g.size(); ++i)
+    for (int k = 0; k < 3; ++k) M[k][i] = g[i][k];
+  return Feasible(M, {x[0] / nx, x[1] / nx, x[2] / nx}, nullptr);
+}
+
+}  // namespace fmp::uncertainty

@@ -1,0 +1,178 @@
+#include "uncertainty/motion_region.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "uncertainty/tolerances.h"
+
+namespace fmp::uncertainty {
+
+namespace {
+
+// Interval arithmetic (no directed rounding: kSignTolerance absorbs the last bits).
+struct I {
+  double lo, hi;
+};
+I operator+(I a, I b) { return {a.lo + b.lo, a.hi + b.hi}; }
+I operator-(I a, I b) { return {a.lo - b.hi, a.hi - b.lo}; }
+I operator*(I a, I b) {
+  double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+  return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
+}
+I operator*(double s, I a) { return s >= 0 ? I{s * a.lo, s * a.hi} : I{s * a.hi, s * a.lo}; }
+I operator/(I a, I b) {
+  if (b.lo <= 0 && b.hi >= 0) return {-INFINITY, INFINITY};
+  return a * I{1 / b.hi, 1 / b.lo};
+}
+I Point(double v) { return {v, v}; }
+
+// cos over [a, b].
+I Cos(double a, double b) {
+  double lo = std::min(std::cos(a), std::cos(b)), hi = std::max(std::cos(a), std::cos(b));
+  if (b - a >= 2 * M_PI) return {-1, 1};
+  if (std::floor(b / (2 * M_PI)) > std::floor(a / (2 * M_PI)) || std::fmod(a, 2 * M_PI) == 0) hi = 1;
+  if (std::floor((b - M_PI) / (2 * M_PI)) > std::floor((a - M_PI) / (2 * M_PI))) lo = -1;
+  return {lo, hi};
+}
+I Sin(double a, double b) { return Cos(a - M_PI / 2, b - M_PI / 2); }
+
+// The deviation box.
+struct Box {
+  double lo[4], hi[4];  // theta, r_x, r_y, mu
+};
+
+// The damper quantities over a box for command v (see motion_region.h).
+struct Frame {
+  I N[3], T[3];
+};
+Frame FrameOver(const Box& b, double rho) {
+  I c = Cos(b.lo[0], b.hi[0]), s = Sin(b.lo[0], b.hi[0]);
+  I rx = {b.lo[1], b.hi[1]}, ry = {b.lo[2], b.hi[2]};
+  Frame f;
+  f.N[0] = c;
+  f.N[1] = s;
+  f.N[2] = (1 / rho) * (rx * s - ry * c);
+  f.T[0] = Point(0) - s;
+  f.T[1] = c;
+  f.T[2] = (1 / rho) * (rx * c + ry * s);
+  return f;
+}
+I DotV(const I* a, const Vec3& v) { return v[0] * a[0] + v[1] * a[1] + v[2] * a[2]; }
+I DotA(const I* a, const I* b, const Vec3& A) { return A[0] * (a[0] * b[0]) + A[1] * (a[1] * b[1]) + A[2] * (a[2] * b[2]); }
+
+// The sign of f over the whole box: +1, -1, or 0 when it may be either (after splitting).
+int SignOver(const std::function<I(const Box&)>& f, const Box& box, const double* scale, int depth) {
+  I v = f(box);
+  const double tol = kSignTolerance * (1 + std::max(std::fabs(v.lo), std::fabs(v.hi)));
+  if (v.lo > tol) return 1;
+  if (v.hi < -tol) return -1;
+  if (depth == 0) return 0;
+  int dim = 0;
+  double widest = -1;
+  for (int k = 0; k < 4; ++k) {
+    double w = (box.hi[k] - box.lo[k]) * scale[k];
+    if (w > widest) widest = w, dim = k;
+  }
+  if (widest <= 0) return 0;
+  Box a = box, b = box;
+  a.hi[dim] = b.lo[dim] = 0.5 * (box.lo[dim] + box.hi[dim]);
+  int sa = SignOver(f, a, scale, depth - 1);
+  if (sa == 0) return 0;
+  return SignOver(f, b, scale, depth - 1) == sa ? sa : 0;
+}
+
+}  // namespace
+
+DamperContact ContactAt(double theta, cspace::Vec2 r, double mu, double rho) {
+  cspace::Vec2 n = {std::cos(theta), std::sin(theta)}, t = {-n.y, n.x};
+  return {{n.x, n.y, geometry::Cross(r, n) / rho}, {t.x, t.y, geometry::Cross(r, t) / rho}, mu};
+}
+
+std::string MotionRegion::Describe() const {
+  if (in_pi_t()) return "in D_pi_t (presses or leaves, depending on the deviations)";
+  std::string s = leaves > 0 ? "leaves" : "presses";
+  if (leaves < 0) s += mode_known ? ", " + std::string(mode == ContactMode::kStick ? "sticks (pivots)" : ContactModeName(mode))
+                                  : ", in D_pi_f (slides either way or sticks, depending on the deviations)";
+  if (leaves > 0 || mode_known)
+    s += rotation_zero ? ", no rotation"
+                       : rotation > 0 ? ", rotation +" : rotation < 0 ? ", rotation -" : ", in D_pi_r0 (rotation either way)";
+  return s;
+}
+
+MotionRegion ClassifyCommand(const ForceRange& range, const Vec3& v, const Bounds& bounds) {
+  const double rho = bounds.rho_mm_per_rad;
+  const Vec3 A = bounds.accommodation;
+  Box box;
+  box.lo[0] = range.theta0 - range.dtheta;
+  box.hi[0] = range.theta0 + range.dtheta;
+  box.lo[1] = range.r0.x - range.r_slack;
+  box.hi[1] = range.r0.x + range.r_slack;
+  box.lo[2] = range.r0.y - range.r_slack;
+  box.hi[2] = range.r0.y + range.r_slack;
+  box.lo[3] = bounds.mu_min;
+  box.hi[3] = bounds.mu_max;
+  const double r = geometry::Norm(range.r0) + range.r_slack;
+  const double scale[4] = {1 + r / rho, 1 / rho, 1 / rho, 1};
+  const int depth = kBandSplitDepth;
+  MotionRegion m;
+
+  m.leaves = SignOver([&](const Box& b) { Frame f = FrameOver(b, rho); return DotV(f.N, v); }, box, scale, depth);
+  if (m.leaves > 0) {
+    m.rotation_zero = std::fabs(v[2]) <= kSignTolerance;
+    m.rotation = v[2] > kSignTolerance ? 1 : v[2] < -kSignTolerance ? -1 : 0;
+    return m;
+  }
+  if (m.leaves == 0) return m;
+
+  // Sliding with sense s: E = N - s mu T, v_o = v - (N.v / N.AE) AE.
+  auto E = [&](const Frame& f, const Box& b, double s, I* e) {
+    I mu = {b.lo[3], b.hi[3]};
+    for (int k = 0; k < 3; ++k) e[k] = f.N[k] - s * (mu * f.T[k]);
+  };
+  auto denom = [&](double s) {
+    return [&, s](const Box& b) { Frame f = FrameOver(b, rho); I e[3]; E(f, b, s, e); return DotA(f.N, e, A); };
+  };
+  auto slip = [&](double s) {
+    return [&, s](const Box& b) {
+      Frame f = FrameOver(b, rho);
+      I e[3];
+      E(f, b, s, e);
+      return DotV(f.T, v) - DotV(f.N, v) * DotA(f.T, e, A) / DotA(f.N, e, A);
+    };
+  };
+  auto rot_slide = [&](double s) {
+    return [&, s](const Box& b) {
+      Frame f = FrameOver(b, rho);
+      I e[3];
+      E(f, b, s, e);
+      return Point(v[2]) - DotV(f.N, v) * (A[2] * e[2]) / DotA(f.N, e, A);
+    };
+  };
+  auto rot_stick = [&](const Box& b) {
+    Frame f = FrameOver(b, rho);
+    I nan = DotA(f.N, f.N, A), nat = DotA(f.N, f.T, A), tat = DotA(f.T, f.T, A);
+    I nv = DotV(f.N, v), tv = DotV(f.T, v);
+    I det = nan * tat - nat * nat;
+    I ln = (Point(0) - nv * tat + tv * nat) / det, lt = (Point(0) - tv * nan + nv * nat) / det;
+    return Point(v[2]) + A[2] * (ln * f.N[2] + lt * f.T[2]);
+  };
+
+  if (SignOver(denom(1), box, scale, depth) > 0 && SignOver(slip(1), box, scale, depth) > 0) {
+    m.mode_known = true;
+    m.mode = ContactMode::kSlidePositive;
+    m.rotation = SignOver(rot_slide(1), box, scale, depth);
+  } else if (SignOver(denom(-1), box, scale, depth) > 0 && SignOver(slip(-1), box, scale, depth) < 0) {
+    m.mode_known = true;
+    m.mode = ContactMode::kSlideNegative;
+    m.rotation = SignOver(rot_slide(-1), box, scale, depth);
+  } else if (SignOver(denom(1), box, scale, depth) > 0 && SignOver(denom(-1), box, scale, depth) > 0 &&
+             SignOver(slip(1), box, scale, depth) < 0 && SignOver(slip(-1), box, scale, depth) > 0) {
+    m.mode_known = true;
+    m.mode = ContactMode::kStick;
+    m.rotation = SignOver(rot_stick, box, scale, depth);
+  }
+  return m;
+}
+
+}  // namespace fmp::uncertainty

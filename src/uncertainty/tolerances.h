@@ -1,0 +1,32 @@
+// Every tolerance of the uncertainty evaluation (DESIGN.md section 3, thesis 4.3.1), named and
+// stated in one place with its unit. The bounds themselves (eps_pr, eps_s, ...) come from the task;
+// these only absorb double-precision rounding, and each is applied in the conservative direction
+// (a contact is compatible a little further out, a sign is "uncertain" a little earlier).
+#pragma once
+
+namespace fmp::uncertainty {
+
+// A contact is compatible with a configuration when its feature lies within the uncertainty
+// radius plus this slack (mm): the rounding of placing a polygon in double precision.
+constexpr double kCompatibleSlackMm = 1e-9;
+
+// A sign test on a quantity of size S (a dot product of unit-scale vectors, the bound of an
+// interval) counts as zero within kSignTolerance * (1 + S): such a value is "either sign" and
+// puts a command in its border's band.
+constexpr double kSignTolerance = 1e-12;
+
+// Phase-1 simplex of the force-domain intersection test: pivots smaller than this are zero, and
+// the two cones meet when the artificial residual is at most kLpFeasibility (generators are
+// scaled to unit length first).
+constexpr double kLpPivot = 1e-11;
+constexpr double kLpFeasibility = 1e-9;
+
+// The interval evaluation of the motion-region borders splits the deviation box at most this many
+// times (2^depth boxes) before it calls a command's sense uncertain.
+constexpr int kBandSplitDepth = 6;
+
+// Arc-Evaluation samples configurations at most eps_pr apart in q; with eps_pr below this (mm)
+// the spacing is this instead (eps_pr = 0 would need infinitely many).
+constexpr double kMinArcStepMm = 1e-3;
+
+}  // namespace fmp::uncertainty

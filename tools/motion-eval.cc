@@ -1,0 +1,142 @@
+// motion-eval: the evaluation of one motion under uncertainty (thesis 4.3.1; DESIGN.md section 3).
+//   motion-eval CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S   one configuration
+//   motion-eval [CSPACE] PLAN                                         every arc of a plan
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "common/cli.h"
+#include "cspace/model.h"
+#include "io/artefact.h"
+#include "io/task.h"
+#include "planning/evaluation.h"
+
+namespace {
+
+// Three comma-separated finite numbers.
+bool ParseTriple(const std::string& text, double v[3]) {
+  char tail;
+  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
+         std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+fmp::uncertainty::Bounds BoundsOf(const fmp::io::TaskModel& task, const fmp::Args& args) {
+  fmp::uncertainty::Bounds b = fmp::uncertainty::Bounds::FromTask(task);
+  if (args.Has("uncertainty-scale")) {
+    double k = args.GetDouble("uncertainty-scale");
+    if (!(k >= 0) || !std::isfinite(k))
+      fmp::UsageError("option --uncertainty-scale expects a finite factor >= 0, got " + args.Get("uncertainty-scale"));
+    b = b.Scaled(k);
+  }
+  return b;
+}
+
+// The configuration must lie in the workspace and must not penetrate a static object.
+void CheckConfiguration(const fmp::io::TaskModel& task, const std::string& path, double x, double y, double phi) {
+  auto outside = [&](const std::string& what) {
+    throw fmp::Error(fmp::ExitCode::kDataError, path,
+                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + fmp::Num(phi * 180 / M_PI) +
+                         " lies outside the workspace (" + what + ")");
+  };
+  if (x < task.x_min || x > task.x_max) outside("x range [" + fmp::Num(task.x_min) + ", " + fmp::Num(task.x_max) + "] mm");
+  if (y < task.y_min || y > task.y_max) outside("y range [" + fmp::Num(task.y_min) + ", " + fmp::Num(task.y_max) + "] mm");
+  if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
+    outside("phi range [" + fmp::Num(task.phi_min * 180 / M_PI) + ", " + fmp::Num(task.phi_max * 180 / M_PI) + "] deg");
+  fmp::io::PlacementCheck p = fmp::io::CheckPlacementExact(task, {x, y, phi});
+  if (p.state == fmp::io::PlacementCheck::State::kPenetrating)
+    throw fmp::Error(fmp::ExitCode::kDataError, path,
+                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + fmp::Num(phi * 180 / M_PI) + " penetrates " +
+                         task.statics[p.object].name);
+}
+
+std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path) {
+  if (!args.Has("config") || !args.Has("velocity"))
+    fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
+  double c[3], v[3];
+  if (!ParseTriple(args.Get("config"), c))
+    fmp::UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + args.Get("config") + "'");
+  if (!ParseTriple(args.Get("velocity"), v))
+    fmp::UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + args.Get("velocity") + "'");
+  if (v[0] == 0 && v[1] == 0 && v[2] == 0)
+    fmp::UsageError("option --velocity must not be zero, got '" + args.Get("velocity") + "'");
+  fmp::v1::CSpace cspace;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+  fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
+  const double phi = c[2] * M_PI / 180;
+  CheckConfiguration(task, path, c[0], c[1], phi);
+  fmp::cspace::Model model(task);
+  fmp::planning::Evaluator ev(model, BoundsOf(task, args));
+  const double rho = ev.bounds().rho_mm_per_rad;
+  fmp::planning::ConfigurationVerdict verdict =
+      ev.ConfigurationEvaluation({c[0], c[1], phi}, {v[0], v[1], rho * v[2] * M_PI / 180}, {}, /*full=*/true);
+  return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
+}
+
+std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
+  if (args.Has("config") || args.Has("velocity"))
+    fmp::UsageError("options --config and --velocity apply to motion-eval CSPACE, not to a plan");
+  fmp::v1::Plan plan;
+  fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+  if (!cspace_path.empty()) {
+    fmp::v1::CSpace cspace;
+    fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, cspace_path);
+  }
+  fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
+  fmp::cspace::Model model(task);
+  fmp::planning::Evaluator ev(model, BoundsOf(task, args));
+  std::string out = args.Has("json") ? "{\"arcs\": [" : "";
+  for (int a = 0; a < plan.arcs_size(); ++a) {
+    fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a));
+    out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
+                            : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
+  }
+  return args.Has("json") ? out + "]}\n" : out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "motion-eval";
+  spec.summary = "Evaluate a motion under the task's uncertainty: COMPLIANT, GUARDED or AMBIGUOUS.";
+  spec.usage = "CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S | [CSPACE] PLAN  [options]";
+  spec.description =
+      "  CSPACE --config ... --velocity ...\n"
+      "      Configuration-Evaluation (thesis 4.3.1) of the observed configuration (mm, mm, deg)\n"
+      "      under the commanded velocity (mm/s, mm/s, deg/s): every contact situation the\n"
+      "      uncertainty allows there, for each whether it is compliant or why not (which band\n"
+      "      D_pi_t, D_pi_f, D_pi_r0 holds the command, sticking, jamming, error not reduced), the\n"
+      "      motion the damper predicts at its nominal contact configuration, whether force sensing\n"
+      "      tells the situations apart (or which pair's force domains overlap), and the verdict.\n"
+      "  [CSPACE] PLAN\n"
+      "      Arc-Evaluation of every arc of the plan: one line per arc with its label and the first\n"
+      "      configuration that decided it. With CSPACE, the plan must have been made from it.\n"
+      "Exit codes: 0 evaluated (whatever the verdict), 1 bad command line (a zero or non-finite\n"
+      "velocity), 2 bad data (a configuration outside the workspace or penetrating), 3 i/o, 4 wrong\n"
+      "kind of artefact, 5 a plan made from another cspace.";
+  spec.min_positional = 1;
+  spec.max_positional = 2;
+  spec.has_output = true;
+  spec.options = {
+      {"config", 0, "X,Y,PHI_DEG", "the observed configuration (mm, mm, degrees)", ""},
+      {"velocity", 0, "VX,VY,WZ_DEG_S", "the commanded velocity (mm/s, mm/s, degrees/s)", ""},
+      {"json", 0, "", "print JSON instead of text", ""},
+      {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
+  };
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const auto& pos = args.positional();
+    std::string out;
+    if (pos.size() == 2) {
+      out = EvaluatePlan(args, pos[0], pos[1]);
+    } else {
+      fmp::v1::Header h = fmp::io::ReadHeader(pos[0], fmp::io::ReadFileBytes(pos[0]));
+      if (h.kind() == fmp::v1::ARTEFACT_KIND_PLAN)
+        out = EvaluatePlan(args, "", pos[0]);
+      else
+        out = EvaluateConfiguration(args, pos[0]);
+    }
+    fmp::io::WriteFileAtomically(args.output(), out);
+    return 0;
+  });
+}
