@@ -135,25 +135,21 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
   v.evaluated = true;
   v.c_A = NominalContactConfiguration(c, s);
   for (int k : s.contacts) v.contacts.push_back(CompliantContact(c, k, v_t));
-  for (const ContactVerdict& cv : v.contacts)
-    if (!cv.compliant()) {
-      v.reason = Reason::kContactNotCompliant;
-      if (s.contacts.size() == 1) v.reason = cv.reason;
-      if (s.contacts.size() == 1) v.motion = cv.motion;
-      return v;
-    }
   if (s.contacts.size() == 1) {
     v.motion = v.contacts[0].motion;
+    v.reason = v.contacts[0].reason;
     return v;
   }
+  std::vector<DamperContact> dcs;
+  for (int k : s.contacts) dcs.push_back(DamperContactAt(k, v.c_A, bounds().mu_nominal));
+  v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
+  for (const ContactVerdict& cv : v.contacts)
+    if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
   // The same motion region at every contact (our reading, docs/EVALUATION.md): the contacts that
   // press rotate the object the same way, and the joint motion at c_A is one, no jam, and keeps
   // each held contact's own sense of sliding.
   const auto &r0 = v.contacts[0].region, &r1 = v.contacts[1].region;
   if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation) return v.reason = Reason::kRegionsDiffer, v;
-  std::vector<DamperContact> dcs;
-  for (int k : s.contacts) dcs.push_back(DamperContactAt(k, v.c_A, bounds().mu_nominal));
-  v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
   if (v.motion.size() != 1) return v.reason = Reason::kAmbiguousMotion, v;
   if (v.motion[0].jam) return v.reason = Reason::kJams, v;
   for (int i = 0; i < 2; ++i) {

@@ -93,11 +93,12 @@ bool TryModes(const std::vector<DamperContact>& cs, const std::vector<ContactMod
     if (modes[i] == ContactMode::kLeave) continue;
     if (modes[i] == ContactMode::kStick) {
       double ln = lambda[j], lt = lambda[j + 1];
-      if (ln < -tol || std::fabs(lt) > c.mu * ln + tol) return false;
+      // A held contact carries a positive normal reaction (zero is the leaving mode).
+      if (!(ln > tol) || std::fabs(lt) > c.mu * ln + tol) return false;
       s.reactions[i] = Add(Mul({ln, ln, ln}, c.N), Mul({lt, lt, lt}, c.T));
       j += 2;
     } else {
-      if (lambda[j] < -tol) return false;
+      if (!(lambda[j] > tol)) return false;
       s.reactions[i] = Mul({lambda[j], lambda[j], lambda[j]}, W[j]);
       ++j;
     }

@@ -1,0 +1,124 @@
+// Contact identification: the disk-capsule intersection test against a dense grid, and the
+// Contact Configuration Domains' outer-bound claim checked in sampled worlds: wherever a contact
+// really occurs (the placed polygons of a perturbed task touch, decided exactly by
+// io::CheckPlacementExact), every observation within the robot's uncertainty is compatible with it.
+#include "uncertainty/contact_domain.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "io/task.h"
+
+namespace fmp::uncertainty {
+namespace {
+
+using cspace::Vec2;
+
+TEST(CapsulesMeet, AgreesWithADenseGrid) {
+  std::mt19937 rng(606);  // seed
+  std::uniform_real_distribution<double> u(-3, 3), ur(0.05, 1.5);
+  const double h = 0.01;  // grid step, mm
+  int meet = 0, disagree = 0;
+  for (int t = 0; t < 400; ++t) {
+    std::vector<Capsule> sets;
+    sets.push_back({{u(rng) / 3, u(rng) / 3}, {}, ur(rng)});
+    sets[0].b = sets[0].a;
+    for (int k = 0; k < 2; ++k) sets.push_back({{u(rng), u(rng)}, {u(rng), u(rng)}, ur(rng) / 2});
+    if (t % 5 == 0) sets[2].b = {sets[2].a.x + (sets[1].b.x - sets[1].a.x), sets[2].a.y + (sets[1].b.y - sets[1].a.y)};  // parallel
+    bool fast = CapsulesMeet(sets, 1e-9);
+    // Grid: a point within all sets shrunk by h proves "meet"; none within all sets widened by h
+    // proves "apart". In between the grid cannot tell: skipped.
+    bool in_shrunk = false, in_widened = false;
+    const Vec2 c = sets[0].a;
+    const double R = sets[0].r;
+    for (double x = c.x - R; x <= c.x + R; x += h)
+      for (double y = c.y - R; y <= c.y + R; y += h) {
+        double worst = -INFINITY;
+        for (const Capsule& s : sets) worst = std::max(worst, geometry::PointSegmentDistance({x, y}, s.a, s.b) - s.r);
+        in_shrunk |= worst <= -h;
+        in_widened |= worst <= h;
+      }
+    if (in_shrunk) EXPECT_TRUE(fast) << "case " << t;
+    if (!in_widened) EXPECT_FALSE(fast) << "case " << t;
+    disagree += in_shrunk != in_widened;
+    meet += fast;
+  }
+  EXPECT_GT(meet, 40);
+  EXPECT_LT(meet, 360);
+  EXPECT_LT(disagree, 40);
+}
+
+// Moves every vertex of the task's polygons within the stated disks (eps_s static, eps_m
+// manipulated), uniformly in the disk.
+io::TaskModel Perturbed(const io::TaskModel& task, std::mt19937& rng) {
+  io::TaskModel t = task;
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto move = [&](Vec2& p, double eps) {
+    double a = 2 * M_PI * u01(rng), r = eps * std::sqrt(u01(rng));
+    p = {p.x + r * std::cos(a), p.y + r * std::sin(a)};
+  };
+  for (auto& s : t.statics)
+    for (Vec2& p : s.ring) move(p, task.eps_s_mm);
+  for (Vec2& p : t.manipulated.ring) move(p, task.eps_m_mm);
+  return t;
+}
+
+void CheckOuterBound(const std::string& sample, uint32_t seed, int worlds) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+  cspace::Model model(task);
+  ContactIndex index(model, Bounds::FromTask(task));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  int checked = 0;
+  for (int w = 0; w < worlds; ++w) {
+    io::TaskModel real = Perturbed(task, rng);
+    cspace::Model real_model(real);
+    ASSERT_EQ(real_model.contacts().size(), model.contacts().size());
+    for (int tries = 0; tries < 20; ++tries) {
+      int k = std::uniform_int_distribution<int>(0, static_cast<int>(index.contacts().size()) - 1)(rng);
+      double phi = task.phi_min + (task.phi_max - task.phi_min) * u01(rng);
+      Vec2 p0, p1;
+      real_model.contacts()[index.contacts()[k].id].Segment(phi, &p0, &p1);
+      double s = u01(rng);
+      Vec2 p = p0 + s * (p1 - p0);
+      // Touching within the contact-goal tolerances (io/task.h): a real contact, up to rounding.
+      if (io::CheckPlacement(real, {p.x, p.y, phi}, /*contact_goal=*/true).state != io::PlacementCheck::State::kTouching) continue;
+      // The contact occurs in this world at (p, phi); the robot observes within its bounds.
+      double a = 2 * M_PI * u01(rng), r = task.eps_pr_mm * std::sqrt(u01(rng));
+      Configuration c_o = {p.x + r * std::cos(a), p.y + r * std::sin(a), phi + task.eps_phir_rad * (2 * u01(rng) - 1)};
+      std::vector<int> compatible = index.CompatibleContacts(c_o);
+      EXPECT_TRUE(std::count(compatible.begin(), compatible.end(), k)) << sample << " world " << w << " contact "
+                                                                       << index.contacts()[k].label;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, worlds / 2) << sample;
+}
+
+TEST(ContactIndex, OuterBoundOnPegInHole) { CheckOuterBound("peg-in-hole", 1, 150); }
+TEST(ContactIndex, OuterBoundOnLPeg) { CheckOuterBound("l-peg", 2, 150); }
+
+// The grid returns what testing every contact returns.
+TEST(ContactIndex, GridFindsWhatAFullScanFinds) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/pocket-field/task.txtpb");
+  cspace::Model model(task);
+  ContactIndex index(model, Bounds::FromTask(task));
+  std::mt19937 rng(3);  // seed
+  std::uniform_real_distribution<double> ux(task.x_min, task.x_max), uy(task.y_min, task.y_max),
+      up(task.phi_min, task.phi_max);
+  int found = 0;
+  for (int t = 0; t < 2000; ++t) {
+    Configuration c = {ux(rng), uy(rng), up(rng)};
+    std::vector<int> fast = index.CompatibleContacts(c), slow;
+    for (int k = 0; k < static_cast<int>(index.contacts().size()); ++k)
+      if (index.ContactIdentification(c, {{k}})) slow.push_back(k);
+    EXPECT_EQ(fast, slow) << t;
+    found += !fast.empty();
+  }
+  EXPECT_GT(found, 100);
+}
+
+}  // namespace
+}  // namespace fmp::uncertainty
