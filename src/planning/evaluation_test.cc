@@ -1,0 +1,305 @@
+// Configuration- and Arc-Evaluation (thesis 4.3.1) on tasks of our own that reproduce the classes
+// of the thesis' worked examples (figures 4.1, 4.2, 4.3), the properties the evaluation must have
+// over random tasks and configurations, and the peg-in-hole sample's arcs into the hole.
+#include "planning/evaluation.h"
+
+#include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cspace/decompose.h"
+#include "cspace/query.h"
+#include "graph/build.h"
+#include "io/task.h"
+#include "planning/synthesis.h"
+
+namespace fmp::planning {
+namespace {
+
+using cspace::Vec2;
+
+// A 20 x 20 mm peg whose reference point is 5 mm above its bottom edge: m0 (-10, -5) bottom left,
+// m1 (10, -5), m2 (10, 15), m3 (-10, 15); edge 0 is its bottom, 3 its left side.
+const char* kPeg = R"(
+manipulated_object { vertices { x: -10 y: -5 } vertices { x: 10 y: -5 } vertices { x: 10 y: 15 } vertices { x: -10 y: 15 } }
+workspace { x { min: -35 max: 35 } y { min: -30 max: 60 } phi { min_deg: -10 max_deg: 10 } }
+initial { x: 0 y: 50 phi_deg: 0 }
+goal { x: 0 y: 45 phi_deg: 0 }
+uncertainty { eps_pr_mm: 0.05 eps_phir_deg: 0.05 eps_s_mm: 0.1 eps_m_mm: 0.05 friction { mu: 0.2 } eps_f_n: 0.05 eps_tau_nmm: 0.5 }
+)";
+
+struct Scene {
+  explicit Scene(const std::string& statics) {
+    fmp::v1::Task proto;
+    EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(std::string(kPeg) + statics, &proto));
+    task = io::ValidateTask(proto, "scene", /*warn=*/false);
+    model = std::make_unique<cspace::Model>(task);
+    ev = std::make_unique<Evaluator>(*model, uncertainty::Bounds::FromTask(task));
+  }
+  // The observed configuration at phi = 0 that puts the peg's vertex `object_point` at `world`.
+  static Configuration Placing(Vec2 object_point, Vec2 world) {
+    return {world.x - object_point.x, world.y - object_point.y, 0};
+  }
+  double R(double lever) const { return ev->bounds().Radius(lever); }
+  const SituationVerdict* Find(const ConfigurationVerdict& v, const std::string& label) const {
+    for (const SituationVerdict& s : v.situations)
+      if (SituationLabel(*ev, s.situation) == label) return &s;
+    return nullptr;
+  }
+  io::TaskModel task;
+  std::unique_ptr<cspace::Model> model;
+  std::unique_ptr<Evaluator> ev;
+};
+
+std::string Poly(const std::vector<Vec2>& pts) {
+  std::string s = "static_objects { ";
+  for (Vec2 p : pts) s += "vertices { x: " + std::to_string(p.x) + " y: " + std::to_string(p.y) + " } ";
+  return s + "}\n";
+}
+
+const Vec2 kBottomLeft = {-10, -5};
+const Vec3 kDown = {0, -5, 0};
+const double kLever = std::hypot(10, 5);
+
+// Figure 4.1: moving toward a hole, the bottom-left vertex may be on the flat top (s0e4) or on the
+// chamfer into the hole (s0e3): compliant at the chamfer (it slides down into the hole),
+// non-compliant at the top (it sticks).
+TEST(Figures, Fig41CompliantAtOneContactNotAtTheOther) {
+  Scene s(Poly({{-40, -40}, {20, -40}, {20, -25}, {-2, -25}, {-2, -15}, {-12, -5}, {-40, -5}}));
+  const Vec2 brink = {-12, -5};
+  double d = 0.5 * s.R(kLever);
+  Vec2 w = {brink.x + d * std::cos(67.5 * M_PI / 180), brink.y + d * std::sin(67.5 * M_PI / 180)};
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(Scene::Placing(kBottomLeft, w), kDown, {}, true);
+  const SituationVerdict* chamfer = s.Find(v, "B m0/s0e4");
+  const SituationVerdict* top = s.Find(v, "B m0/s0e5");
+  ASSERT_TRUE(chamfer && top) << VerdictText(*s.ev, v);
+  EXPECT_TRUE(chamfer->compliant()) << VerdictText(*s.ev, v);
+  EXPECT_EQ(chamfer->contacts[0].region.mode, uncertainty::ContactMode::kSlideNegative);
+  EXPECT_GT(chamfer->contacts[0].v_N[0], 0);  // toward the hole
+  EXPECT_EQ(top->reason, Reason::kSticks) << VerdictText(*s.ev, v);
+  EXPECT_NE(v.label, Label::kCompliant);
+}
+
+// Figure 4.2, row 1: GUARDED. The bottom-left vertex may be on a 45-degree ramp (compliant) or the
+// peg's right side on a wall (the command is tangent to it: in D_pi_t); the force domains of
+// ramp and wall do not meet.
+TEST(Figures, Fig42GuardedDistinguishableAndNonCompliant) {
+  // Each within reach alone (d < R), not both at once: the ramp needs the robot lower left, the
+  // wall to the right, further apart than eps_pr allows.
+  Scene probe(Poly({{-40, -40}, {-5, -40}, {-5, -10}, {-40, 25}}));
+  const double d = probe.R(kLever) - 0.1 * probe.ev->bounds().eps_pr_mm;
+  const double cy = std::sqrt(2.0) * d;  // the ramp y = -x - 15 is 45 degrees: vertical gap = sqrt2 d
+  const double wall_x = 10 + d;
+  Scene s(Poly({{-40, -40}, {-5, -40}, {-5, -10}, {-40, 25}}) +
+          Poly({{wall_x, -40}, {34, -40}, {34, 40}, {wall_x, 40}}));
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation({0, cy, 0}, kDown, {}, true);
+  const SituationVerdict* ramp = s.Find(v, "B m0/s0e2");
+  const SituationVerdict* wall = s.Find(v, "B m1/s1e3");
+  ASSERT_TRUE(ramp && wall) << VerdictText(*s.ev, v);
+  EXPECT_TRUE(ramp->compliant()) << VerdictText(*s.ev, v);
+  EXPECT_EQ(wall->reason, Reason::kBandT) << VerdictText(*s.ev, v);
+  EXPECT_TRUE(v.distinguishable) << VerdictText(*s.ev, v);
+  EXPECT_EQ(v.label, Label::kGuarded) << VerdictText(*s.ev, v);
+}
+
+// Figure 4.2, row 2: COMPLIANT, non-distinguishable. The bottom-left vertex above a bend where a
+// 45-degree ramp turns into a 30-degree one: it slides down either, and with friction the two
+// force domains (the same contact point, normals 15 degrees apart) overlap.
+TEST(Figures, Fig42CompliantNonDistinguishable) {
+  const Vec2 V = {-10, -5};
+  const double t30 = std::tan(30 * M_PI / 180);
+  Scene s(Poly({{-40, -40}, {20, -40}, {20, V.y - 30 * t30}, V, {-40, V.y + 30}}));
+  double d = 0.5 * s.R(kLever), b = 52.5 * M_PI / 180;
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(
+      Scene::Placing(kBottomLeft, {V.x + d * std::cos(b), V.y + d * std::sin(b)}), kDown, {}, true);
+  ASSERT_TRUE(s.Find(v, "B m0/s0e2") && s.Find(v, "B m0/s0e3")) << VerdictText(*s.ev, v);
+  EXPECT_FALSE(v.distinguishable) << VerdictText(*s.ev, v);
+  EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
+}
+
+// Figure 4.2, row 3: COMPLIANT, distinguishable. A funnel: the bottom-left vertex may be on the
+// left ramp or the bottom-right one on the right ramp (not both: they need opposite robot
+// deviations); each slides inward, and the force domains (normals 90 degrees apart) do not meet.
+TEST(Figures, Fig42CompliantDistinguishable) {
+  Scene s(Poly({{-40, -40}, {-5, -40}, {-5, -10}, {-40, 25}}) + Poly({{5, -40}, {40, -40}, {40, 25}, {5, -10}}));
+  const double R = s.R(kLever), eps_pr = s.ev->bounds().eps_pr_mm;
+  const double d = R - 0.1 * eps_pr;  // each alone within reach, both at once not (see the test's comment)
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation({0, std::sqrt(2.0) * d, 0}, kDown, {}, true);
+  ASSERT_TRUE(s.Find(v, "B m0/s0e2") && s.Find(v, "B m1/s1e2")) << VerdictText(*s.ev, v);
+  EXPECT_EQ(v.situations.size(), 2u) << VerdictText(*s.ev, v);
+  EXPECT_TRUE(v.distinguishable) << VerdictText(*s.ev, v);
+  EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
+}
+
+// Figure 4.3: AMBIGUOUS. Pressing down on a flat top near its corner: the vertex on the top, the
+// corner on the peg's bottom edge (0.1 mm apart: their force domains overlap), the side contacts;
+// the object sticks.
+TEST(Figures, Fig43AmbiguousOverlappingAndSticking) {
+  Scene s(Poly({{-40, -40}, {-9.9, -40}, {-9.9, -5}, {-40, -5}}));
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(Scene::Placing(kBottomLeft, {-10, -4.9}), kDown, {}, true);
+  const SituationVerdict* top = s.Find(v, "B m0/s0e2");
+  ASSERT_TRUE(top && s.Find(v, "A s0v2/m0")) << VerdictText(*s.ev, v);
+  EXPECT_GE(v.situations.size(), 3u);
+  EXPECT_EQ(top->reason, Reason::kSticks) << VerdictText(*s.ev, v);
+  EXPECT_FALSE(v.distinguishable);
+  EXPECT_EQ(v.label, Label::kAmbiguous) << VerdictText(*s.ev, v);
+}
+
+// ---- Properties over random tasks and configurations.
+
+// A random task: 1-3 random convex-ish static polygons (jittered boxes) and a random peg.
+io::TaskModel RandomTask(std::mt19937& rng, fmp::v1::Task* proto) {
+  std::uniform_real_distribution<double> u(-1, 1), u01(0, 1);
+  for (int tries = 0; tries < 100; ++tries) {
+    *proto = fmp::v1::Task();
+    std::string text;
+    int n = 1 + static_cast<int>(3 * u01(rng));
+    for (int k = 0; k < n; ++k) {
+      double cx = -30 + 60 * (k + 0.5) / n, cy = -10 + 5 * u(rng), w = 20 / n + 3 * u01(rng), h = 6 + 6 * u01(rng);
+      int m = 4 + static_cast<int>(3 * u01(rng));
+      std::vector<Vec2> pts;
+      for (int i = 0; i < m; ++i) {
+        double a = 2 * M_PI * (i + 0.3 * u(rng)) / m;
+        pts.push_back({cx + w / 2 * std::cos(a), cy + h / 2 * std::sin(a)});
+      }
+      text += Poly(pts);
+    }
+    double pw = 3 + 6 * u01(rng), ph = 3 + 6 * u01(rng);
+    text += "manipulated_object { vertices { x: " + std::to_string(-pw) + " y: " + std::to_string(-ph) +
+            " } vertices { x: " + std::to_string(pw) + " y: " + std::to_string(-ph * (0.5 + 0.5 * u01(rng))) +
+            " } vertices { x: " + std::to_string(pw * 0.7) + " y: " + std::to_string(ph) + " } vertices { x: " +
+            std::to_string(-pw) + " y: " + std::to_string(ph) + " } }\n";
+    text += "workspace { x { min: -40 max: 40 } y { min: -25 max: 40 } phi { min_deg: -30 max_deg: 30 } }\n"
+            "initial { x: 0 y: 35 phi_deg: 0 } goal { x: 5 y: 35 phi_deg: 0 }\n"
+            "uncertainty { eps_pr_mm: 0.1 eps_phir_deg: 0.2 eps_s_mm: 1 eps_m_mm: 0.1 friction { mu_min: 0.15 mu_max: 0.3 }"
+            " eps_f_n: 0.2 eps_tau_nmm: 2 }\n";
+    if (!google::protobuf::TextFormat::ParseFromString(text, proto)) continue;
+    try {
+      return io::ValidateTask(*proto, "random", /*warn=*/false);
+    } catch (const std::exception&) {
+      continue;  // overlapping statics, ...
+    }
+  }
+  ADD_FAILURE() << "no valid random task";
+  return {};
+}
+
+uncertainty::Bounds Zero(uncertainty::Bounds b) {
+  b = b.Scaled(0);
+  return b;
+}
+
+TEST(Properties, ZeroUncertaintyFreeConfigurationIsCompatibleWithNothingAndCompliant) {
+  std::mt19937 rng(1001);  // seed
+  std::uniform_real_distribution<double> u(-1, 1);
+  int free = 0;
+  for (int t = 0; t < 20; ++t) {
+    fmp::v1::Task proto;
+    io::TaskModel task = RandomTask(rng, &proto);
+    cspace::Model model(task);
+    Evaluator ev(model, Zero(uncertainty::Bounds::FromTask(task)));
+    for (int k = 0; k < 200; ++k) {
+      Configuration c = {38 * u(rng), 7 + 30 * u(rng), 0.5 * u(rng)};
+      io::PlacementCheck p = io::CheckPlacementExact(task, {c.x, c.y, c.phi});
+      if (p.state != io::PlacementCheck::State::kFree || !(p.clearance_mm > 1e-6)) continue;
+      ++free;
+      ConfigurationVerdict v = ev.ConfigurationEvaluation(c, {u(rng), u(rng), u(rng)});
+      EXPECT_TRUE(v.situations.empty()) << VerdictText(ev, v);
+      EXPECT_EQ(v.label, Label::kCompliant);
+    }
+  }
+  EXPECT_GT(free, 1000);
+}
+
+// Growing any uncertainty never removes a situation from C(c) and never turns AMBIGUOUS into
+// something else. Configurations near the obstacles (within a few mm) so that C(c) is not empty.
+TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
+  std::mt19937 rng(2002);  // seed
+  std::uniform_real_distribution<double> u(-1, 1), u01(0, 1);
+  int ambiguous = 0, nonempty = 0, compared = 0;
+  for (int t = 0; t < 12; ++t) {
+    fmp::v1::Task proto;
+    io::TaskModel task = RandomTask(rng, &proto);
+    cspace::Model model(task);
+    uncertainty::Bounds base = uncertainty::Bounds::FromTask(task);
+    for (int k = 0; k < 150; ++k) {
+      Configuration c = {38 * u(rng), -5 + 25 * u01(rng), 0.5 * u(rng)};
+      io::PlacementCheck p = io::CheckPlacementExact(task, {c.x, c.y, c.phi});
+      if (p.state != io::PlacementCheck::State::kFree || p.clearance_mm > 1.5) continue;
+      Vec3 v_t = {u(rng), u(rng), 0.3 * u(rng)};
+      Evaluator small(model, base);
+      ConfigurationVerdict a = small.ConfigurationEvaluation(c, v_t);
+      nonempty += !a.situations.empty();
+      ambiguous += a.label == Label::kAmbiguous;
+      for (int which = 0; which < 8; ++which) {
+        uncertainty::Bounds g = base;
+        double f = 1 + 2 * u01(rng);
+        switch (which) {
+          case 0: g.eps_pr_mm *= f; break;
+          case 1: g.eps_phir_rad *= f; break;
+          case 2: g.eps_s_mm *= f; break;
+          case 3: g.eps_m_mm *= f; break;
+          case 4: g.mu_min = std::max(0.0, g.mu_nominal - f * (g.mu_nominal - g.mu_min));
+                  g.mu_max = g.mu_nominal + f * (g.mu_max - g.mu_nominal); break;
+          case 5: g.eps_f_n *= f; break;
+          case 6: g.eps_tau_nmm *= f; break;
+          default: g = base.Scaled(f);
+        }
+        Evaluator big(model, g);
+        ConfigurationVerdict b = big.ConfigurationEvaluation(c, v_t);
+        for (const SituationVerdict& s : a.situations) {
+          bool kept = false;
+          for (const SituationVerdict& r : b.situations) kept |= r.situation == s.situation;
+          EXPECT_TRUE(kept) << "task " << t << " parameter " << which << " lost " << SituationLabel(small, s.situation);
+        }
+        if (a.label == Label::kAmbiguous) EXPECT_EQ(b.label, Label::kAmbiguous) << "task " << t << " parameter " << which;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(nonempty, 50);
+  EXPECT_GT(ambiguous, 5);
+  EXPECT_GT(compared, 400);
+}
+
+// ---- The peg-in-hole sample: its free arcs into the hole.
+
+struct Pipeline {
+  explicit Pipeline(const std::string& sample) {
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+    cspace = cspace::BuildCSpace(task);
+    index = std::make_unique<cspace::CSpaceIndex>(cspace, sample);
+    graph = graph::BuildGraph(*index);
+    plan = SynthesizeNominal(task, *index, graph);
+  }
+  io::TaskModel task;
+  fmp::v1::CSpace cspace;
+  std::unique_ptr<cspace::CSpaceIndex> index;
+  fmp::v1::Graph graph;
+  fmp::v1::Plan plan;
+};
+
+TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncertainty) {
+  Pipeline p("peg-in-hole");
+  ASSERT_EQ(p.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  // Into the hole: the peg's bottom (20 mm below its reference point) below the block's top
+  // (y = 0) at the arc's end.
+  std::vector<int> into;
+  for (int a = 0; a < p.plan.arcs_size(); ++a)
+    if (p.plan.arcs(a).to().y() < 20) into.push_back(a);
+  ASSERT_GE(into.size(), 1u);
+  uncertainty::Bounds sample = uncertainty::Bounds::FromTask(p.task);
+  Evaluator coarse(p.index->model(), sample), fine(p.index->model(), sample.Scaled(0.01));
+  for (int a : into) {
+    ArcVerdict c = coarse.ArcEvaluation(p.plan.arcs(a));
+    EXPECT_EQ(c.label, Label::kAmbiguous) << ArcVerdictText(coarse, a, p.plan.arcs(a), c);
+    ArcVerdict f = fine.ArcEvaluation(p.plan.arcs(a));
+    EXPECT_EQ(f.label, Label::kCompliant) << ArcVerdictText(fine, a, p.plan.arcs(a), f);
+    EXPECT_GT(f.configurations, 1000);  // eps_pr = 0.001 mm: dense
+  }
+}
+
+}  // namespace
+}  // namespace fmp::planning
