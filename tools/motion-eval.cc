@@ -13,6 +13,13 @@
 
 namespace {
 
+// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
+std::string Deg(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / M_PI);
+  return buf;
+}
+
 // Three comma-separated finite numbers.
 bool ParseTriple(const std::string& text, double v[3]) {
   char tail;
@@ -35,21 +42,23 @@ fmp::uncertainty::Bounds BoundsOf(const fmp::io::TaskModel& task, const fmp::Arg
 void CheckConfiguration(const fmp::io::TaskModel& task, const std::string& path, double x, double y, double phi) {
   auto outside = [&](const std::string& what) {
     throw fmp::Error(fmp::ExitCode::kDataError, path,
-                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + fmp::Num(phi * 180 / M_PI) +
+                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + Deg(phi) +
                          " lies outside the workspace (" + what + ")");
   };
   if (x < task.x_min || x > task.x_max) outside("x range [" + fmp::Num(task.x_min) + ", " + fmp::Num(task.x_max) + "] mm");
   if (y < task.y_min || y > task.y_max) outside("y range [" + fmp::Num(task.y_min) + ", " + fmp::Num(task.y_max) + "] mm");
   if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
-    outside("phi range [" + fmp::Num(task.phi_min * 180 / M_PI) + ", " + fmp::Num(task.phi_max * 180 / M_PI) + "] deg");
+    outside("phi range [" + Deg(task.phi_min) + ", " + Deg(task.phi_max) + "] deg");
   fmp::io::PlacementCheck p = fmp::io::CheckPlacementExact(task, {x, y, phi});
   if (p.state == fmp::io::PlacementCheck::State::kPenetrating)
     throw fmp::Error(fmp::ExitCode::kDataError, path,
-                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + fmp::Num(phi * 180 / M_PI) + " penetrates " +
+                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + Deg(phi) + " penetrates " +
                          task.statics[p.object].name);
 }
 
 std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path) {
+  fmp::v1::CSpace cspace;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
   double c[3], v[3];
@@ -59,8 +68,6 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
     fmp::UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + args.Get("velocity") + "'");
   if (v[0] == 0 && v[1] == 0 && v[2] == 0)
     fmp::UsageError("option --velocity must not be zero, got '" + args.Get("velocity") + "'");
-  fmp::v1::CSpace cspace;
-  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
   const double phi = c[2] * M_PI / 180;
   CheckConfiguration(task, path, c[0], c[1], phi);
