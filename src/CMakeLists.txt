@@ -43,7 +43,7 @@ fmp_module(planning
 
 # render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.
 fmp_module(render
-  SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc
+  SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc render/config.cc
   DEPS fmp::planning)
 
 # sim: the robot interface (src/sim/robot.h) the executor will drive; header only for now.

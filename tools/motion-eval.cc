@@ -13,69 +13,16 @@
 
 namespace {
 
-// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
-std::string Deg(double rad) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / M_PI);
-  return buf;
-}
-
-// Three comma-separated finite numbers.
-bool ParseTriple(const std::string& text, double v[3]) {
-  char tail;
-  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
-         std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-fmp::uncertainty::Bounds BoundsOf(const fmp::io::TaskModel& task, const fmp::Args& args) {
-  fmp::uncertainty::Bounds b = fmp::uncertainty::Bounds::FromTask(task);
-  if (args.Has("uncertainty-scale")) {
-    double k = args.GetDouble("uncertainty-scale");
-    if (!(k >= 0) || !std::isfinite(k))
-      fmp::UsageError("option --uncertainty-scale expects a finite factor >= 0, got " + args.Get("uncertainty-scale"));
-    b = b.Scaled(k);
-  }
-  return b;
-}
-
-// The configuration must lie in the workspace and must not penetrate a static object.
-void CheckConfiguration(const fmp::io::TaskModel& task, const std::string& path, double x, double y, double phi) {
-  auto outside = [&](const std::string& what) {
-    throw fmp::Error(fmp::ExitCode::kDataError, path,
-                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + Deg(phi) +
-                         " lies outside the workspace (" + what + ")");
-  };
-  if (x < task.x_min || x > task.x_max) outside("x range [" + fmp::Num(task.x_min) + ", " + fmp::Num(task.x_max) + "] mm");
-  if (y < task.y_min || y > task.y_max) outside("y range [" + fmp::Num(task.y_min) + ", " + fmp::Num(task.y_max) + "] mm");
-  if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
-    outside("phi range [" + Deg(task.phi_min) + ", " + Deg(task.phi_max) + "] deg");
-  fmp::io::PlacementCheck p = fmp::io::CheckPlacementExact(task, {x, y, phi});
-  if (p.state == fmp::io::PlacementCheck::State::kPenetrating)
-    throw fmp::Error(fmp::ExitCode::kDataError, path,
-                     "--config " + fmp::Num(x) + "," + fmp::Num(y) + "," + Deg(phi) + " penetrates " +
-                         task.statics[p.object].name);
-}
-
 std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path) {
   fmp::v1::CSpace cspace;
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
-  double c[3], v[3];
-  if (!ParseTriple(args.Get("config"), c))
-    fmp::UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + args.Get("config") + "'");
-  if (!ParseTriple(args.Get("velocity"), v))
-    fmp::UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + args.Get("velocity") + "'");
-  if (v[0] == 0 && v[1] == 0 && v[2] == 0)
-    fmp::UsageError("option --velocity must not be zero, got '" + args.Get("velocity") + "'");
   fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
-  const double phi = c[2] * M_PI / 180;
-  CheckConfiguration(task, path, c[0], c[1], phi);
+  fmp::planning::Command command = fmp::planning::ParseCommand(args.Get("config"), args.Get("velocity"), task, path);
   fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, BoundsOf(task, args));
-  const double rho = ev.bounds().rho_mm_per_rad;
-  fmp::planning::ConfigurationVerdict verdict =
-      ev.ConfigurationEvaluation({c[0], c[1], phi}, {v[0], v[1], rho * v[2] * M_PI / 180}, {}, /*full=*/true);
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
   return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
 }
 
@@ -91,7 +38,7 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, BoundsOf(task, args));
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
     fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a));

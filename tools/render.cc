@@ -3,6 +3,7 @@
 //   render slices CSPACE [--count N] -o FILE.svg   a grid of N slices over the phi range
 //   render plan PLAN -o FILE.svg                   a plan's path over its task
 //   render graph CSPACE GRAPH --phi-deg D -o FILE.svg  the Cf-graph over the slice at D
+//   render config CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S -o FILE.svg  one evaluation
 // A subcommand is one entry of Commands() below: its name, its inputs, the options that apply to
 // it and the function that draws (in src/render/). Adding a picture (`render plan`, `render
 // graph`) is adding an entry; the usage line, --help, the argument count and the check that an
@@ -19,6 +20,7 @@
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "render/config.h"
 #include "render/graph_view.h"
 #include "render/plan.h"
 #include "render/slice.h"
@@ -142,6 +144,24 @@ std::string RunGraph(const fmp::Args& args) {
   return svg;
 }
 
+std::string RunConfig(const fmp::Args& args) {
+  fmp::render::ConfigOptions options;
+  ParseWidth(args, 300, 20000, "config", &options.width_px);
+  const std::string path = args.positional()[1];
+  fmp::v1::CSpace cspace;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+  if (!args.Has("config") || !args.Has("velocity"))
+    fmp::UsageError("render config needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
+  fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
+  fmp::planning::Command command = fmp::planning::ParseCommand(args.Get("config"), args.Get("velocity"), task, path);
+  fmp::cspace::Model model(task);
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
+  Verbose(args, std::to_string(verdict.situations.size()) + " compatible situations, " +
+                    fmp::planning::LabelName(verdict.label));
+  return fmp::render::RenderConfig(task, ev, verdict, options);
+}
+
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"slice", "CSPACE", 1, {"phi-deg", "width", "view", "ids"},
@@ -166,6 +186,14 @@ const std::vector<Command>& Commands() {
        "                              by slice): the Cf-nodes of the slab's prisms at their (x, y)\n"
        "                              and its Cf-arcs as straight segments (a projection)\n",
        RunGraph},
+      {"config", "CSPACE", 1, {"config", "velocity", "uncertainty-scale", "width"},
+       "  config CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S\n"
+       "                              one Configuration-Evaluation (as motion-eval): M at the\n"
+       "                              observed configuration, the commanded velocity, each\n"
+       "                              compatible situation as a ghost of M at its contact\n"
+       "                              configuration (green compliant, red not) and each contact's\n"
+       "                              force domain as a wedge of reaction directions\n",
+       RunConfig},
   };
   return commands;
 }
@@ -198,6 +226,9 @@ int main(int argc, char** argv) {
       {"width", 0, "PX", "drawing width, px (slice, graph, plan: 900, slices: 480 a panel)", ""},
       {"view", 0, "X0,Y0,X1,Y1", "the world region drawn, mm (default: the workspace and the task)", ""},
       {"ids", 0, "", "also label prisms with their ids and static vertices with their indices", ""},
+      {"config", 0, "X,Y,PHI_DEG", "config: the observed configuration (mm, mm, degrees)", ""},
+      {"velocity", 0, "VX,VY,WZ_DEG_S", "config: the commanded velocity (mm/s, mm/s, degrees/s)", ""},
+      {"uncertainty-scale", 0, "K", "config: every uncertainty bound of the task times K", ""},
   };
   spec.inputs_of = [](const std::vector<std::string>& pos) {
     return std::vector<std::string>(pos.begin() + 1, pos.end());

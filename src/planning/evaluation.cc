@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
+#include "common/cli.h"
+#include "common/error.h"
 #include "cspace/cedge.h"
 #include "planning/plan_path.h"
 #include "uncertainty/tolerances.h"
@@ -426,6 +429,62 @@ std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
   if (v.deciding >= 0)
     out += ", \"deciding_s\": " + F(v.deciding_s) + ", \"decided\": " + VerdictJson(ev, v.decided);
   return out + "}";
+}
+
+}  // namespace fmp::planning
+
+// ---- Commands from the command line.
+
+namespace fmp::planning {
+
+namespace {
+
+// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
+std::string DegText(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / M_PI);
+  return buf;
+}
+
+bool ParseTriple(const std::string& text, double v[3]) {
+  char tail;
+  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
+         std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+}  // namespace
+
+Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
+                     const std::string& path) {
+  double c[3], v[3];
+  if (!ParseTriple(config, c))
+    UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + config + "'");
+  if (!ParseTriple(velocity, v))
+    UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + velocity + "'");
+  if (v[0] == 0 && v[1] == 0 && v[2] == 0) UsageError("option --velocity must not be zero, got '" + velocity + "'");
+  const double phi = c[2] * M_PI / 180;
+  const std::string what = "--config " + Num(c[0]) + "," + Num(c[1]) + "," + DegText(phi);
+  auto outside = [&](const std::string& range) {
+    throw Error(ExitCode::kDataError, path, what + " lies outside the workspace (" + range + ")");
+  };
+  if (c[0] < task.x_min || c[0] > task.x_max) outside("x range [" + Num(task.x_min) + ", " + Num(task.x_max) + "] mm");
+  if (c[1] < task.y_min || c[1] > task.y_max) outside("y range [" + Num(task.y_min) + ", " + Num(task.y_max) + "] mm");
+  if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
+    outside("phi range [" + DegText(task.phi_min) + ", " + DegText(task.phi_max) + "] deg");
+  io::PlacementCheck p = io::CheckPlacementExact(task, {c[0], c[1], phi});
+  if (p.state == io::PlacementCheck::State::kPenetrating)
+    throw Error(ExitCode::kDataError, path, what + " penetrates " + task.statics[p.object].name);
+  return {{c[0], c[1], phi}, {v[0], v[1], task.rho_mm_per_rad * v[2] * M_PI / 180}};
+}
+
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale) {
+  uncertainty::Bounds b = uncertainty::Bounds::FromTask(task);
+  if (scale.empty()) return b;
+  char* end = nullptr;
+  double k = std::strtod(scale.c_str(), &end);
+  if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
+    UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
+  return b.Scaled(k);
 }
 
 }  // namespace fmp::planning

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "graph/arcs.h"
+#include "io/task.h"
 #include "plan.pb.h"
 #include "uncertainty/contact_domain.h"
 #include "uncertainty/damper.h"
@@ -152,5 +153,23 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
 std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v);
 // "B m0/s0e3" or "{B m0/s0e3, A s0v4/m1}".
 std::string SituationLabel(const Evaluator& ev, const Situation& s);
+
+}  // namespace fmp::planning
+
+namespace fmp::planning {
+
+// One motion to evaluate, from the command line of motion-eval and render config.
+struct Command {
+  Configuration c;
+  Vec3 v_t = {0, 0, 0};  // q-coordinates
+};
+// config "X,Y,PHI_DEG" (mm, mm, deg), velocity "VX,VY,WZ_DEG_S" (mm/s, mm/s, deg/s). Usage errors
+// (exit 1) for text that is not three finite numbers and for a zero velocity; data errors (exit
+// 2, naming path) for a configuration outside the workspace or penetrating a static object.
+Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
+                     const std::string& path);
+// The task's bounds, every uncertainty times the factor in `scale` (--uncertainty-scale; empty:
+// 1); a usage error for a factor that is negative or not finite.
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale);
 
 }  // namespace fmp::planning

@@ -1,0 +1,180 @@
+#include "render/config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/slice.h"
+#include "render/svg.h"
+
+namespace fmp::render {
+
+namespace {
+
+const char* const kStaticFill = "#b9ad9f";
+const char* const kStatic = "#5a4632";
+const char* const kObject = "#1f5fbf";
+const char* const kCompliant = "#1a9850";
+const char* const kNotCompliant = "#d73027";
+const char* const kCommand = "#000";
+
+std::string N6(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+// The world point where basic contact k acts at c_A: the manipulated vertex (type B) or the
+// static vertex (type A).
+Vec2 ContactPoint(const planning::Evaluator& ev, int k, const planning::Configuration& c_A) {
+  const cspace::ContactDef& d = ev.index().Def(k);
+  if (ev.index().contacts()[k].type_a) return d.b0;
+  return geometry::Rotate(c_A.phi, d.a0) + Vec2{c_A.x, c_A.y};
+}
+
+// The angular range (rad) of the planar parts of a force domain's generators about `mid`, or
+// false when they surround the origin (no wedge to draw).
+bool Wedge(const uncertainty::ForceDomain& g, double mid, double* lo, double* hi) {
+  *lo = INFINITY;
+  *hi = -INFINITY;
+  for (const uncertainty::Vec3& v : g.generators) {
+    if (std::hypot(v[0], v[1]) < 1e-12) return false;
+    double a = std::remainder(std::atan2(v[1], v[0]) - mid, 2 * M_PI);
+    *lo = std::min(*lo, a);
+    *hi = std::max(*hi, a);
+  }
+  if (*hi - *lo >= M_PI) return false;
+  *lo += mid;
+  *hi += mid;
+  return true;
+}
+
+}  // namespace
+
+std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& ev,
+                         const planning::ConfigurationVerdict& v, const ConfigOptions& options) {
+  // View: the object at c_o and its ghosts, with a margin of half the object's size.
+  const geometry::Pose at{v.c.x, v.c.y, v.c.phi};
+  geometry::BBox view = geometry::BoundingBox(geometry::Place(at, task.manipulated.ring));
+  for (const planning::SituationVerdict& s : v.situations)
+    for (Vec2 p : geometry::Place({s.c_A.x, s.c_A.y, s.c_A.phi}, task.manipulated.ring)) view.Add(p);
+  const double size = std::max(view.xmax - view.xmin, view.ymax - view.ymin);
+  view = {view.xmin - 0.5 * size, view.ymin - 0.5 * size, view.xmax + 0.5 * size, view.ymax + 0.5 * size};
+
+  const double margin = 16, title_h = 60;
+  const double w = std::max(300.0, options.width_px);
+  const double h = w * (view.ymax - view.ymin) / (view.xmax - view.xmin);
+  const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
+  const Transform t = Transform::Fit(view, area);
+
+  std::vector<LegendEntry> legend = {
+      LegendFill(kStaticFill, kStatic, -1, 1, "static objects S"),
+      LegendFill(kObject, kObject, 0.25, 2, "M at the observed configuration c_o"),
+      LegendLine(kCommand, 2, "", "commanded velocity v_t (x, y part)"),
+      LegendLine(kCompliant, 1.5, "5 3", "M at c_A: a compliant situation"),
+      LegendLine(kNotCompliant, 1.5, "5 3", "M at c_A: a non-compliant one"),
+      LegendFill(kCompliant, "none", 0.25, -1, "force domain of a contact (planar"),
+      LegendNote("directions of its reactions, every deviation)"),
+  };
+  const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
+  SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 40, area.y0 + legend_h) + margin);
+  const std::string head = (task.proto.name().empty() ? std::string("task") : task.proto.name()) + ": " +
+                           planning::LabelName(v.label);
+  doc.SetTitle(head);
+  TextStyle title;
+  title.size_px = 18;
+  title.bold = true;
+  title.css_class = "title";
+  doc.Text({margin, margin + 20}, head, title);
+  TextStyle sub;
+  sub.size_px = 13;
+  std::string line = "c_o (" + N6(v.c.x) + ", " + N6(v.c.y) + ", " + FormatDeg(v.c.phi) + " deg), v_t (" +
+                     N6(v.v_t[0]) + ", " + N6(v.v_t[1]) + ", " + N6(v.v_t[2]) + ") in q; " +
+                     std::to_string(v.situations.size()) + " compatible situations";
+  if (v.distinguishability_known)
+    line += v.distinguishable ? ", distinguishable" : ", force domains of [" + std::to_string(v.overlap_a) + "] and [" +
+                                                          std::to_string(v.overlap_b) + "] overlap";
+  doc.Text({margin, margin + 44}, line, sub);
+
+  doc.ClipRect("config-view", area);
+  doc.BeginGroup("config", "clip-path=\"url(#config-view)\"");
+  for (const auto& s : task.statics) {
+    Style st;
+    st.fill = kStaticFill;
+    st.stroke = kStatic;
+    st.stroke_width = 1.2;
+    st.css_class = "static";
+    st.tooltip = s.name;
+    doc.Polygon(t.PageFromWorld(s.ring), st);
+  }
+  for (size_t k = 0; k < v.situations.size(); ++k) {
+    const planning::SituationVerdict& s = v.situations[k];
+    const std::string color = s.compliant() ? kCompliant : kNotCompliant;
+    Style ghost;
+    ghost.stroke = color;
+    ghost.stroke_width = 1.2;
+    ghost.dash = "5 3";
+    ghost.css_class = s.compliant() ? "ghost compliant" : "ghost not-compliant";
+    ghost.tooltip = "[" + std::to_string(k) + "] " + planning::SituationLabel(ev, s.situation) + ": " +
+                    planning::ReasonText(s.reason);
+    doc.Polygon(t.PageFromWorld(geometry::Place({s.c_A.x, s.c_A.y, s.c_A.phi}, task.manipulated.ring)), ghost);
+  }
+  // The force domain of each basic contact once (its single situation, or the first holding it).
+  std::vector<bool> drawn(ev.index().contacts().size(), false);
+  const double arm_px = 0.12 * w;
+  for (const planning::SituationVerdict& s : v.situations)
+    for (const planning::ContactVerdict& c : s.contacts) {
+      if (drawn[c.contact]) continue;
+      drawn[c.contact] = true;
+      uncertainty::ForceDomain g = uncertainty::GeneralizedForceDomain({c.range}, ev.bounds());
+      double lo, hi;
+      Vec2 o = t.PageFromWorld(ContactPoint(ev, c.contact, c.c_A));
+      Style wedge;
+      wedge.fill = c.compliant() ? kCompliant : kNotCompliant;
+      wedge.fill_opacity = 0.25;
+      wedge.stroke = wedge.fill;
+      wedge.stroke_width = 0.8;
+      wedge.css_class = "force-domain";
+      wedge.tooltip = ev.index().contacts()[c.contact].label + ": " + c.region.Describe();
+      if (Wedge(g, c.range.theta0, &lo, &hi)) {
+        std::vector<Vec2> pts = {o};
+        for (int i = 0; i <= 16; ++i) {
+          double a = lo + (hi - lo) * i / 16;
+          pts.push_back({o.x + arm_px * std::cos(a), o.y - arm_px * std::sin(a)});  // page y is down
+        }
+        doc.Polygon(pts, wedge);
+      } else {
+        doc.Circle(o, arm_px, wedge);  // every planar direction
+      }
+    }
+  Style obj;
+  obj.fill = kObject;
+  obj.fill_opacity = 0.25;
+  obj.stroke = kObject;
+  obj.stroke_width = 2;
+  obj.css_class = "manipulated";
+  doc.Polygon(t.PageFromWorld(geometry::Place(at, task.manipulated.ring)), obj);
+  const double vn = std::hypot(v.v_t[0], v.v_t[1]);
+  Vec2 ref = t.PageFromWorld(Vec2{v.c.x, v.c.y});
+  if (vn > 0) {
+    Vec2 tip = {ref.x + arm_px * v.v_t[0] / vn, ref.y - arm_px * v.v_t[1] / vn};
+    Style arrow;
+    arrow.stroke = kCommand;
+    arrow.stroke_width = 2;
+    arrow.css_class = "command";
+    doc.Line(ref, tip, arrow);
+    Vec2 d = {(tip.x - ref.x) / arm_px, (tip.y - ref.y) / arm_px}, n = {-d.y, d.x};
+    doc.Polygon({tip, {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
+                 {tip.x - 10 * d.x - 5 * n.x, tip.y - 10 * d.y - 5 * n.y}},
+                Style{kCommand, kCommand});
+  }
+  Style dot;
+  dot.fill = kCommand;
+  doc.Circle(ref, 3, dot);
+  doc.EndGroup();
+  DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);
+  DrawScaleBar(&doc, t, {area.x0, area.y1 + 28}, 120);
+  return doc.str();
+}
+
+}  // namespace fmp::render
