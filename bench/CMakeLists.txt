@@ -6,3 +6,9 @@
 #
 # The fmp-vs-OMPL comparison: bench/ompl/ (ompl-plan, make_scenes.py, compare.py).
 add_subdirectory(ompl)
+
+# The cost of motion evaluation (Configuration- and Arc-Evaluation, thesis 4.3.1) on the samples:
+# bench/run.sh's `evaluation` benchmark runs it.
+add_executable(evaluation-bench evaluation_bench.cc)
+target_link_libraries(evaluation-bench PRIVATE fmp::planning)
+set_target_properties(evaluation-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -41,7 +41,7 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
-    fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a));
+    fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a), /*explain=*/true);
     out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
                             : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
   }

@@ -168,13 +168,33 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   verdict->distinguishable = true;
   auto& sit = verdict->situations;
   if (sit.size() < 2) return true;
-  for (SituationVerdict& s : sit)
-    if (s.gfd.generators.empty()) s.gfd = ForceDomainOf(verdict->c, s.situation);
+  auto related = [&](size_t i, size_t j) {
+    return Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation);
+  };
+  auto gfd = [&](size_t i) -> const uncertainty::ForceDomain& {
+    if (sit[i].gfd.generators.empty()) sit[i].gfd = ForceDomainOf(verdict->c, sit[i].situation);
+    return sit[i].gfd;
+  };
+  // Two situations that share a basic contact (and neither holds the other) both hold its
+  // reactions: their domains meet without a test.
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation)) continue;
+      if (related(i, j)) continue;
+      for (int k : sit[i].situation.contacts)
+        if (std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k)) {
+          verdict->distinguishable = false;
+          verdict->overlap_a = static_cast<int>(i);
+          verdict->overlap_b = static_cast<int>(j);
+          // A generator of G'_{k} is in both (each domain's generators include k's).
+          verdict->overlap_force = ForceDomainOf(verdict->c, {{k}}).generators[0];
+          return false;
+        }
+    }
+  for (size_t i = 0; i < sit.size(); ++i)
+    for (size_t j = i + 1; j < sit.size(); ++j) {
+      if (related(i, j)) continue;
       Vec3 w;
-      if (uncertainty::ConesIntersect(sit[i].gfd.generators, sit[j].gfd.generators, &w)) {
+      if (uncertainty::ConesIntersect(gfd(i).generators, gfd(j).generators, &w)) {
         verdict->distinguishable = false;
         verdict->overlap_a = static_cast<int>(i);
         verdict->overlap_b = static_cast<int>(j);
@@ -219,18 +239,23 @@ Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s,
 }
 
 // Arc-Evaluation(A), thesis 4.3.1.
-ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model) const {
+ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model,
+                                    bool explain) const {
   const cspace::Model& model = index_.model();
   const double rho = bounds().rho_mm_per_rad;
   const double step = std::max(bounds().eps_pr_mm, uncertainty::kMinArcStepMm);
   const std::vector<int> nominal = IndexContacts(nominal_model);
   ArcVerdict out;
-  const double length = graph::ArcLength(model, arc, rho);
+  // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
+  const double length = graph::ArcLength(model, arc, rho, 4);
   double s = 0, ds = length > step ? step / length : 1;
   graph::Config prev = graph::AtArc(model, arc, 0);
   bool guarded = false;
   while (true) {
-    Vec3 t = ArcTangent(model, arc, s, rho);
+    // A configuration compatible with no contact is COMPLIANT whatever v_t: skip the tangent.
+    const bool near = !index_.CompatibleContacts({prev.x, prev.y, prev.phi}).empty();
+    Vec3 t = near ? ArcTangent(model, arc, s, rho) : Vec3{0, 0, 0};
+    if (!near) ++out.configurations;
     if (Dot3(t, t) > 0) {
       Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
                   t[2] * bounds().nominal_speed_mm_s};
@@ -248,7 +273,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
         out.deciding_s = s;
-        out.decided = ConfigurationEvaluation(c, v_t, nominal, true);
+        out.decided = explain ? ConfigurationEvaluation(c, v_t, nominal, true) : cv;
         out.label = cv.label;
         if (cv.label == Label::kAmbiguous) return out;
         guarded = true;
@@ -269,7 +294,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   return out;
 }
 
-ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa) const {
+ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {
   std::vector<int> nominal;
   if (pa.space() == fmp::v1::PlanArc::SPACE_CONTACT && pa.cedges_size() > 0) {
     if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
@@ -279,7 +304,7 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa) const {
         if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) nominal = {a};
     }
   }
-  return ArcEvaluation(CellArcOf(pa), nominal);
+  return ArcEvaluation(CellArcOf(pa), nominal, explain);
 }
 
 }  // namespace fmp::planning

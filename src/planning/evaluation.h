@@ -92,7 +92,7 @@ struct ArcVerdict {
   int configurations = 0;      // evaluated (up to the deciding one)
   int deciding = -1;           // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
   double deciding_s = 0;       // its arc parameter
-  ConfigurationVerdict decided;  // its evaluation (full)
+  ConfigurationVerdict decided;  // its evaluation (in full with `explain`)
 };
 
 class Evaluator {
@@ -118,9 +118,13 @@ class Evaluator {
   // Arc-Evaluation(A), thesis 4.3.1: configurations of the arc at most eps_pr apart in q (DESIGN.md
   // section 8), v_t the arc's tangent at each; AMBIGUOUS at the first ambiguous one, else GUARDED
   // if any is guarded, else COMPLIANT. nominal as above (model contact ids).
-  ArcVerdict ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model_contacts = {}) const;
+  // explain: evaluate the deciding configuration in full (every situation, every force domain) for
+  // a report; otherwise `decided` holds what Configuration-Evaluation needed to decide (the
+  // situations up to the first non-compliant one, the overlapping pair), which is cheaper.
+  ArcVerdict ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model_contacts = {},
+                           bool explain = false) const;
   // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts).
-  ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc) const;
+  ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
 
   // The force domain G'_S of a situation at c.
   uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s) const;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "uncertainty/tolerances.h"
 
@@ -88,33 +90,65 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
 }
 
 void ContactIndex::BuildGrid() {
-  // Each contact goes into the cells its static feature, widened by its radius, meets.
-  std::vector<geometry::BBox> boxes;
-  geometry::BBox all;
+  // The static features, each with its contacts and its reach: no contact of the feature can be
+  // compatible with a reference point further than reach from it (the largest radius plus the
+  // largest distance of a manipulated feature from the reference point).
+  std::map<std::tuple<int, int, bool>, int> feature_of;
   for (size_t k = 0; k < contacts_.size(); ++k) {
-    const cspace::ContactDef& d = Def(static_cast<int>(k));
-    geometry::BBox b;
-    b.Add(d.b0);
-    if (!contacts_[k].type_a) b.Add(d.b1);
-    b = {b.xmin - radius_[k], b.ymin - radius_[k], b.xmax + radius_[k], b.ymax + radius_[k]};
+    const BasicContact& c = contacts_[k];
+    auto key = std::make_tuple(c.static_object, c.static_feature, c.type_a);
+    auto it = feature_of.find(key);
+    if (it == feature_of.end()) {
+      const cspace::ContactDef& d = Def(static_cast<int>(k));
+      it = feature_of.emplace(key, static_cast<int>(features_.size())).first;
+      features_.push_back({d.b0, c.type_a ? d.b0 : d.b1, {}, 0});
+    }
+    Feature& f = features_[it->second];
+    f.contacts.push_back(static_cast<int>(k));
+    f.reach = std::max(f.reach, radius_[k] + object_radius_ + kCompatibleSlackMm);
+  }
+  if (features_.empty()) return;
+  geometry::BBox all;
+  std::vector<geometry::BBox> boxes;
+  for (const Feature& f : features_) {
+    geometry::BBox b{std::fmin(f.a.x, f.b.x) - f.reach, std::fmin(f.a.y, f.b.y) - f.reach,
+                     std::fmax(f.a.x, f.b.x) + f.reach, std::fmax(f.a.y, f.b.y) + f.reach};
     boxes.push_back(b);
     all.Add({b.xmin, b.ymin});
     all.Add({b.xmax, b.ymax});
   }
-  if (contacts_.empty()) return;
-  cell_mm_ = std::max({object_radius_, 1e-3, (all.xmax - all.xmin) / 256, (all.ymax - all.ymin) / 256});
+  cell_mm_ = std::max({0.5 * object_radius_, 1e-3, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
   x0_ = all.xmin;
   y0_ = all.ymin;
   nx_ = std::max(1, static_cast<int>(std::ceil((all.xmax - all.xmin) / cell_mm_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((all.ymax - all.ymin) / cell_mm_)));
   cells_.assign(static_cast<size_t>(nx_) * ny_, {});
-  auto clampx = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_mm_)), 0, nx_ - 1); };
-  auto clampy = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_mm_)), 0, ny_ - 1); };
-  for (size_t k = 0; k < contacts_.size(); ++k)
-    for (int ix = clampx(boxes[k].xmin); ix <= clampx(boxes[k].xmax); ++ix)
-      for (int iy = clampy(boxes[k].ymin); iy <= clampy(boxes[k].ymax); ++iy)
-        cells_[static_cast<size_t>(iy) * nx_ + ix].push_back(static_cast<int>(k));
-  stamp_.assign(contacts_.size(), 0);
+  auto cx = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_mm_)), 0, nx_ - 1); };
+  auto cy = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_mm_)), 0, ny_ - 1); };
+  for (size_t f = 0; f < features_.size(); ++f)
+    for (int ix = cx(boxes[f].xmin); ix <= cx(boxes[f].xmax); ++ix)
+      for (int iy = cy(boxes[f].ymin); iy <= cy(boxes[f].ymax); ++iy)
+        cells_[static_cast<size_t>(iy) * nx_ + ix].push_back(static_cast<int>(f));
+}
+
+void ContactIndex::SegmentAt(int contact, double cs, double sn, Vec2* p0, Vec2* p1) const {
+  const cspace::ContactDef& d = Def(contact);
+  auto rot = [&](Vec2 v) { return Vec2{cs * v.x - sn * v.y, sn * v.x + cs * v.y}; };
+  if (contacts_[contact].type_a) {
+    *p0 = d.b0 - rot(d.a0);
+    *p1 = d.b0 - rot(d.a1);
+  } else {
+    Vec2 r = rot(d.a0);
+    *p0 = d.b0 - r;
+    *p1 = d.b1 - r;
+  }
+}
+
+bool ContactIndex::Compatible(int contact, const Configuration& c, double cs, double sn) const {
+  Vec2 p0, p1;
+  SegmentAt(contact, cs, sn, &p0, &p1);
+  return geometry::PointSegmentDistance({c.x, c.y}, p0, p1) <= radius_[contact] + kCompatibleSlackMm &&
+         Applicable(contact, cs, sn);
 }
 
 double ContactIndex::Distance(int contact, const Configuration& c) const {
@@ -133,7 +167,7 @@ Configuration ContactIndex::NearestContactConfiguration(int contact, const Confi
   return {p.x, p.y, c.phi};
 }
 
-bool ContactIndex::Applicable(int contact, double phi) const {
+bool ContactIndex::Applicable(int contact, double cs, double sn) const {
   const BasicContact& c = contacts_[contact];
   const cspace::ContactDef& d = Def(contact);
   // The normal the vertex's edges must not cross: the touched edge's outward normal (B: static,
@@ -142,11 +176,13 @@ bool ContactIndex::Applicable(int contact, double phi) const {
   double turn_touched;
   if (c.type_a) {
     Vec2 e = d.a1 - d.a0;
-    normal = geometry::Rotate(phi, Unit({e.y, -e.x}));
+    Vec2 n = Unit({e.y, -e.x});
+    normal = {cs * n.x - sn * n.y, sn * n.x + cs * n.y};
     turn_touched = EdgeTurn(bounds_.eps_m_mm, c.manipulated_edge_len);
   } else {
     Vec2 e = d.b1 - d.b0;
-    normal = geometry::Rotate(-phi, Unit({e.y, -e.x}));  // into the object frame of a0's edges
+    Vec2 n = Unit({e.y, -e.x});
+    normal = {cs * n.x + sn * n.y, -sn * n.x + cs * n.y};  // turned by -phi: the object frame of a0's edges
     turn_touched = EdgeTurn(bounds_.eps_s_mm, c.static_edge_len);
   }
   for (int k = 0; k < 2; ++k) {
@@ -161,20 +197,17 @@ bool ContactIndex::Applicable(int contact, double phi) const {
 std::vector<int> ContactIndex::CompatibleContacts(const Configuration& c) const {
   std::vector<int> out;
   if (cells_.empty()) return out;
-  ++query_;
-  const double reach = object_radius_;
-  auto cx = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_mm_)), 0, nx_ - 1); };
-  auto cy = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_mm_)), 0, ny_ - 1); };
-  if (c.x + reach < x0_ || c.y + reach < y0_ || c.x - reach > x0_ + nx_ * cell_mm_ ||
-      c.y - reach > y0_ + ny_ * cell_mm_)
-    return out;
-  for (int ix = cx(c.x - reach); ix <= cx(c.x + reach); ++ix)
-    for (int iy = cy(c.y - reach); iy <= cy(c.y + reach); ++iy)
-      for (int k : cells_[static_cast<size_t>(iy) * nx_ + ix]) {
-        if (stamp_[k] == query_) continue;
-        stamp_[k] = query_;
-        if (Distance(k, c) <= radius_[k] + kCompatibleSlackMm && Applicable(k, c.phi)) out.push_back(k);
-      }
+  const int ix = static_cast<int>(std::floor((c.x - x0_) / cell_mm_)), iy = static_cast<int>(std::floor((c.y - y0_) / cell_mm_));
+  if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return out;
+  const std::vector<int>& cell = cells_[static_cast<size_t>(iy) * nx_ + ix];
+  if (cell.empty()) return out;
+  const double cs = std::cos(c.phi), sn = std::sin(c.phi);
+  for (int f : cell) {
+    const Feature& feature = features_[f];
+    if (geometry::PointSegmentDistance({c.x, c.y}, feature.a, feature.b) > feature.reach) continue;
+    for (int k : feature.contacts)
+      if (Compatible(k, c, cs, sn)) out.push_back(k);
+  }
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -196,8 +229,9 @@ bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) cons
 }
 
 bool ContactIndex::ContactIdentification(const Configuration& c, const Situation& s) const {
+  const double cs = std::cos(c.phi), sn = std::sin(c.phi);
   for (int k : s.contacts)
-    if (!(Distance(k, c) <= radius_[k] + kCompatibleSlackMm && Applicable(k, c.phi))) return false;
+    if (!Compatible(k, c, cs, sn)) return false;
   if (s.contacts.size() == 2) return PairIdentification(c, s.contacts[0], s.contacts[1]);
   return s.contacts.size() == 1;
 }
@@ -232,46 +266,58 @@ struct Circle {
   double r;
 };
 
-void Boundary(const Capsule& s, std::vector<Line>* lines, std::vector<Circle>* circles) {
-  circles->push_back({s.a, s.r});
+// The boundary curves of a capsule: two lines and two circles (a disk: one circle).
+struct Curves {
+  Line lines[2];
+  Circle circles[2];
+  int nl = 0, nc = 0;
+};
+
+Curves Boundary(const Capsule& s) {
+  Curves out;
+  out.circles[out.nc++] = {s.a, s.r};
   Vec2 d = s.b - s.a;
   double len = Norm(d);
-  if (len <= 0) return;
-  circles->push_back({s.b, s.r});
+  if (len <= 0) return out;
+  out.circles[out.nc++] = {s.b, s.r};
   Vec2 u = {d.x / len, d.y / len}, n = {-u.y, u.x};
-  lines->push_back({s.a + s.r * n, u});
-  lines->push_back({s.a - s.r * n, u});
+  out.lines[out.nl++] = {s.a + s.r * n, u};
+  out.lines[out.nl++] = {s.a - s.r * n, u};
+  return out;
 }
 
-void Intersect(const Line& l, const Line& m, std::vector<Vec2>* out) {
+// Each Intersect calls `try_point` on the intersection points (at most two) and returns true as
+// soon as it does.
+template <class F>
+bool Intersect(const Line& l, const Line& m, F&& try_point) {
   double den = Cross(l.d, m.d);
-  if (std::fabs(den) < 1e-14) return;
+  if (std::fabs(den) < 1e-14) return false;
   double t = Cross(m.p - l.p, m.d) / den;
-  out->push_back(l.p + t * l.d);
+  return try_point(l.p + t * l.d);
 }
 
-void Intersect(const Line& l, const Circle& c, std::vector<Vec2>* out) {
+template <class F>
+bool Intersect(const Line& l, const Circle& c, F&& try_point) {
   double t0 = Dot(c.c - l.p, l.d);
   Vec2 foot = l.p + t0 * l.d;
   double d = Norm(c.c - foot);
   double h2 = c.r * c.r - d * d;
-  if (h2 < -1e-9 * (1 + c.r * c.r)) return;
+  if (h2 < -1e-9 * (1 + c.r * c.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
-  out->push_back(foot + h * l.d);
-  out->push_back(foot - h * l.d);
+  return try_point(foot + h * l.d) || try_point(foot - h * l.d);
 }
 
-void Intersect(const Circle& a, const Circle& b, std::vector<Vec2>* out) {
+template <class F>
+bool Intersect(const Circle& a, const Circle& b, F&& try_point) {
   Vec2 d = b.c - a.c;
   double dist = Norm(d);
-  if (dist <= 0) return;
+  if (dist <= 0) return false;
   double x = (dist * dist + a.r * a.r - b.r * b.r) / (2 * dist);
   double h2 = a.r * a.r - x * x;
-  if (h2 < -1e-9 * (1 + a.r * a.r)) return;
+  if (h2 < -1e-9 * (1 + a.r * a.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
   Vec2 u = {d.x / dist, d.y / dist}, n = {-u.y, u.x};
-  out->push_back(a.c + x * u + h * n);
-  out->push_back(a.c + x * u - h * n);
+  return try_point(a.c + x * u + h * n) || try_point(a.c + x * u - h * n);
 }
 
 }  // namespace
@@ -282,37 +328,36 @@ bool CapsulesMeet(const std::vector<Capsule>& sets, double slack_mm) {
       if (DistToSet(s, p) > s.r + slack_mm) return false;
     return true;
   };
-  // A generic direction: the point of the intersection lowest along it has one or two active sets.
+  // A generic direction: the point of the intersection lowest along it has one or two active sets;
+  // with one, it is that set's own extreme point; with two, a meeting point of their boundaries.
   const Vec2 u = {std::sin(0.3717), -std::cos(0.3717)};
-  std::vector<Vec2> candidates;
-  std::vector<std::vector<Line>> lines(sets.size());
-  std::vector<std::vector<Circle>> circles(sets.size());
-  for (size_t k = 0; k < sets.size(); ++k) {
-    const Capsule& s = sets[k];
-    Vec2 end = Dot(u, s.a) >= Dot(u, s.b) ? s.a : s.b;  // the end further along u
-    candidates.push_back(end + s.r * u);
-    candidates.push_back((Dot(u, s.a) <= Dot(u, s.b) ? s.a : s.b) - s.r * u);
-    Boundary(s, &lines[k], &circles[k]);
-    for (const Line& l : lines[k]) {
-      candidates.push_back(l.p);
-      candidates.push_back(l.p + Norm(s.b - s.a) * l.d);
+  std::vector<Curves> curves;
+  curves.reserve(sets.size());
+  for (const Capsule& s : sets) {
+    Vec2 hi = Dot(u, s.a) >= Dot(u, s.b) ? s.a : s.b, lo = Dot(u, s.a) >= Dot(u, s.b) ? s.b : s.a;
+    if (inside_all(hi + s.r * u) || inside_all(lo - s.r * u)) return true;
+    curves.push_back(Boundary(s));
+    // The ends of the straight sides (where two capsules along one line stop overlapping).
+    for (int k = 0; k < curves.back().nl; ++k) {
+      const Line& l = curves.back().lines[k];
+      if (inside_all(l.p) || inside_all(l.p + Norm(s.b - s.a) * l.d)) return true;
     }
   }
-  for (Vec2 p : candidates)
-    if (inside_all(p)) return true;
   for (size_t i = 0; i < sets.size(); ++i)
     for (size_t j = i + 1; j < sets.size(); ++j) {
-      std::vector<Vec2> pts;
-      for (const Line& l : lines[i]) {
-        for (const Line& m : lines[j]) Intersect(l, m, &pts);
-        for (const Circle& c : circles[j]) Intersect(l, c, &pts);
+      const Curves &a = curves[i], &b = curves[j];
+      for (int k = 0; k < a.nl; ++k) {
+        for (int m = 0; m < b.nl; ++m)
+          if (Intersect(a.lines[k], b.lines[m], inside_all)) return true;
+        for (int m = 0; m < b.nc; ++m)
+          if (Intersect(a.lines[k], b.circles[m], inside_all)) return true;
       }
-      for (const Circle& c : circles[i]) {
-        for (const Line& m : lines[j]) Intersect(m, c, &pts);
-        for (const Circle& d : circles[j]) Intersect(c, d, &pts);
+      for (int k = 0; k < a.nc; ++k) {
+        for (int m = 0; m < b.nl; ++m)
+          if (Intersect(b.lines[m], a.circles[k], inside_all)) return true;
+        for (int m = 0; m < b.nc; ++m)
+          if (Intersect(a.circles[k], b.circles[m], inside_all)) return true;
       }
-      for (Vec2 p : pts)
-        if (inside_all(p)) return true;
     }
   return false;
 }

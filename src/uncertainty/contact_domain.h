@@ -13,8 +13,9 @@
 //    both capsules of radius R - eps_pr); a vertex the two share has one deviation (its eps moves
 //    from the capsules to the disk). The orientation deviation is bounded per contact (its lever
 //    term), which is where the bound is outer.
-// Basic contacts are indexed by their static features in a uniform grid: a query tests only the
-// contacts whose static feature lies within the largest radius of the placed manipulated object.
+// Basic contacts are indexed by their static features in a uniform grid over the reference point's
+// plane: a query tests only the contacts of the features within reach (the uncertainty radius plus
+// the size of the manipulated object) of the observed reference point.
 #pragma once
 
 #include <string>
@@ -83,7 +84,14 @@ class ContactIndex {
   std::vector<int> CompatibleContacts(const Configuration& c) const;
 
  private:
-  bool Applicable(int contact, double phi) const;
+  struct Feature {
+    cspace::Vec2 a, b;          // the static vertex (a = b) or edge, world
+    std::vector<int> contacts;  // its basic contacts
+    double reach = 0;           // no contact of it is compatible with a reference point further away, mm
+  };
+  bool Applicable(int contact, double cs, double sn) const;
+  void SegmentAt(int contact, double cs, double sn, cspace::Vec2* p0, cspace::Vec2* p1) const;
+  bool Compatible(int contact, const Configuration& c, double cs, double sn) const;
   bool PairIdentification(const Configuration& c, int i, int j) const;
   void BuildGrid();
 
@@ -91,12 +99,11 @@ class ContactIndex {
   Bounds bounds_;
   std::vector<BasicContact> contacts_;
   std::vector<double> radius_;  // R of each contact, mm
-  // Grid over the static features: cell -> contacts whose static feature's box meets the cell.
+  std::vector<Feature> features_;
+  // Grid over the reference point's plane: cell -> the features whose reach meets it.
   double cell_mm_ = 1, x0_ = 0, y0_ = 0, max_radius_ = 0, object_radius_ = 0;
   int nx_ = 1, ny_ = 1;
   std::vector<std::vector<int>> cells_;
-  mutable std::vector<unsigned> stamp_;
-  mutable unsigned query_ = 0;
 };
 
 // Whether a disk and capsules (segments [a, b] widened by r; a disk is a = b) have a common point,
