@@ -18,6 +18,8 @@
 #   cspace   bench/cspace_families.py: cspace-build on generated task families and the samples
 #   ompl     bench/ompl/compare.py: fmp versus OMPL's sampling planners (skipped when
 #            BUILD_DIR/bin/ompl-plan was not built)
+#   evaluation  bench/evaluation_bench.cc: Configuration- and Arc-Evaluation on the samples
+#            (one thread, thread CPU time, best of 3; 1 in the quick variant)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
@@ -33,7 +35,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl)
+BENCHMARKS=(cspace ompl evaluation)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -59,6 +61,18 @@ bench_ompl() {
     args+=(--runs 30 --time-limit 20)  # seeds 1..30 per planner and scene
   fi
   python3 "$here/ompl/compare.py" "${args[@]}"
+}
+
+bench_evaluation() {
+  if [ ! -x "$bin/evaluation-bench" ]; then
+    echo "run.sh: note: evaluation: skipped ($bin/evaluation-bench was not built)" >&2
+    return 0
+  fi
+  mkdir -p "$results/evaluation"
+  local repeat=3
+  [ "$quick" = 1 ] && repeat=1
+  "$bin/evaluation-bench" "$here/../samples" --repeat "$repeat" > "$results/evaluation/evaluation.md"
+  cat "$results/evaluation/evaluation.md"
 }
 
 selected=("${BENCHMARKS[@]}")
