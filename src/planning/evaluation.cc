@@ -316,6 +316,7 @@ namespace fmp::planning {
 namespace {
 
 std::string F(double v) {
+  if (!std::isfinite(v)) return "null";  // JSON has no inf or nan
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < 1e-12 ? 0.0 : v);
   return buf;
@@ -510,6 +511,37 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
   if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
     UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
   return b.Scaled(k);
+}
+
+}  // namespace fmp::planning
+
+// ---- For simulation checks.
+
+namespace fmp::planning {
+
+std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict& v, int situation,
+                                const Configuration& c_real, const Vec3& v_observed) {
+  const SituationVerdict& s = v.situations.at(situation);
+  if (!s.evaluated || !s.compliant()) return "";  // nothing was promised
+  const double tol = 1e-6 * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
+  for (const ContactVerdict& c : s.contacts) {
+    if (c.region.leaves > 0) continue;
+    DamperContact dc = ev.DamperContactAt(c.contact, c_real, 0);
+    const std::string name = ev.index().contacts()[c.contact].label;
+    double slip = Dot3(dc.T, v_observed);
+    if (c.region.mode == ContactMode::kSlidePositive && !(slip > -tol))
+      return name + ": predicted slide+, observed slip " + F(slip);
+    if (c.region.mode == ContactMode::kSlideNegative && !(slip < tol))
+      return name + ": predicted slide-, observed slip " + F(slip);
+    if (c.region.rotation != 0 && c.region.rotation * v_observed[2] < -tol)
+      return name + ": predicted rotation " + std::string(c.region.rotation > 0 ? "+" : "-") + ", observed " +
+             F(v_observed[2]);
+  }
+  Vec3 e = Q(v.c, c_real, ev.bounds().rho_mm_per_rad);
+  Vec3 dv = {v.v_t[0] - v_observed[0], v.v_t[1] - v_observed[1], v.v_t[2] - v_observed[2]};
+  if (Dot3(e, e) > 0 && Dot3(e, dv) > tol * std::sqrt(Dot3(e, e)))
+    return "the observed motion does not reduce the error (rate " + F(Dot3(e, dv) / std::sqrt(Dot3(e, e))) + ")";
+  return "";
 }
 
 }  // namespace fmp::planning

@@ -177,3 +177,15 @@ Command ParseCommand(const std::string& config, const std::string& velocity, con
 uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale);
 
 }  // namespace fmp::planning
+
+namespace fmp::planning {
+
+// For `motion-eval --simulate` (issue 9): after a simulator, in a sampled world where situation
+// `situation` of v holds at the real configuration c_real, commanded v.v_t and observed the
+// resulting velocity v_observed (q), whether that agrees with the verdict. Empty when it does, or
+// when nothing was promised (a non-compliant situation); otherwise what disagrees: a contact's
+// predicted sense of sliding or of rotation, or an error that grows.
+std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict& v, int situation,
+                                const Configuration& c_real, const Vec3& v_observed);
+
+}  // namespace fmp::planning

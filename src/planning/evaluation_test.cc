@@ -303,3 +303,21 @@ TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncert
 
 }  // namespace
 }  // namespace fmp::planning
+
+namespace fmp::planning {
+namespace {
+
+// The simulation check accepts the damper's own prediction at c_A and rejects its opposite.
+TEST(CheckObservedMotion, AcceptsThePredictionAndRejectsItsReverse) {
+  Scene s(Poly({{-40, -40}, {-5, -40}, {-5, -10}, {-40, 25}}));
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation({0, 0.1, 0}, kDown, {}, true);
+  const SituationVerdict* ramp = s.Find(v, "B m0/s0e2");
+  ASSERT_TRUE(ramp && ramp->compliant() && ramp->motion.size() == 1) << VerdictText(*s.ev, v);
+  int k = static_cast<int>(ramp - v.situations.data());
+  Vec3 predicted = ramp->motion[0].velocity;
+  EXPECT_EQ(CheckObservedMotion(*s.ev, v, k, ramp->c_A, predicted), "");
+  EXPECT_NE(CheckObservedMotion(*s.ev, v, k, ramp->c_A, {-predicted[0], -predicted[1], -predicted[2]}), "");
+}
+
+}  // namespace
+}  // namespace fmp::planning
