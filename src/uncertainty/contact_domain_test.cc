@@ -97,6 +97,54 @@ void CheckOuterBound(const std::string& sample, uint32_t seed, int worlds) {
   EXPECT_GT(checked, worlds / 2) << sample;
 }
 
+// Two contacts at once: every vertex of a perturbed world's free slice between two contact edges is
+// a configuration where both hold; observed within the robot's bounds, the pair is compatible
+// (one robot deviation; a shared vertex has one deviation).
+void CheckPairOuterBound(const std::string& sample, uint32_t seed, int worlds) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+  cspace::Model model(task);
+  ContactIndex index(model, Bounds::FromTask(task));
+  std::vector<int> of_model(model.contacts().size(), -1);
+  for (int k = 0; k < static_cast<int>(index.contacts().size()); ++k) of_model[index.contacts()[k].id] = k;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  int checked = 0, shared = 0;
+  for (int w = 0; w < worlds; ++w) {
+    io::TaskModel real = Perturbed(task, rng);
+    cspace::Model real_model(real);
+    double phi = task.phi_min + (task.phi_max - task.phi_min) * u01(rng);
+    geometry::FreeSlice slice = real_model.FreeSliceAt(phi);
+    for (const auto& comp : slice.components) {
+      std::vector<const geometry::Loop*> loops = {&comp.outer};
+      for (const auto& h : comp.holes) loops.push_back(&h);
+      for (const geometry::Loop* loop : loops) {
+        const size_t n = loop->vertices.size();
+        for (size_t v = 0; v < n; ++v) {
+          int a = loop->labels[(v + n - 1) % n], b = loop->labels[v];
+          if (a < 0 || b < 0 || of_model[a] < 0 || of_model[b] < 0) continue;  // bounds, reflex vertices
+          int i = std::min(of_model[a], of_model[b]), j = std::max(of_model[a], of_model[b]);
+          Vec2 p = loop->vertices[v];
+          double ang = 2 * M_PI * u01(rng), r = task.eps_pr_mm * std::sqrt(u01(rng));
+          Configuration c_o = {p.x + r * std::cos(ang), p.y + r * std::sin(ang),
+                               phi + task.eps_phir_rad * (2 * u01(rng) - 1)};
+          EXPECT_TRUE(index.ContactIdentification(c_o, {{i, j}}))
+              << sample << " world " << w << ": " << index.contacts()[i].label << " + " << index.contacts()[j].label;
+          ++checked;
+          const BasicContact &ci = index.contacts()[i], &cj = index.contacts()[j];
+          shared += (!ci.type_a && !cj.type_a && ci.manipulated_feature == cj.manipulated_feature) ||
+                    (ci.type_a && cj.type_a && ci.static_object == cj.static_object &&
+                     ci.static_feature == cj.static_feature);
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, worlds) << sample;
+  EXPECT_GT(shared, 0) << sample;  // pairs with a shared vertex were among them
+}
+
+TEST(ContactIndex, PairOuterBoundOnPegInHole) { CheckPairOuterBound("peg-in-hole", 11, 60); }
+TEST(ContactIndex, PairOuterBoundOnLPeg) { CheckPairOuterBound("l-peg", 12, 60); }
+
 TEST(ContactIndex, OuterBoundOnPegInHole) { CheckOuterBound("peg-in-hole", 1, 150); }
 TEST(ContactIndex, OuterBoundOnLPeg) { CheckOuterBound("l-peg", 2, 150); }
 
