@@ -8,6 +8,7 @@
 #include "common/cli.h"
 #include "common/error.h"
 #include "cspace/cedge.h"
+#include "graph/build.h"
 #include "planning/plan_path.h"
 #include "uncertainty/tolerances.h"
 
@@ -292,6 +293,24 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
     ds *= 1.25;
   }
   return out;
+}
+
+ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& a, bool contact_space, bool reverse,
+                                    bool explain) const {
+  graph::CellArc arc;
+  std::vector<int> nominal;
+  if (!contact_space) {
+    arc = {graph::CellKind::kPrism, graph::PrismCEdges(cs, a.cell()), a.from_at(), a.to_at()};
+  } else if (a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
+    const fmp::v1::CEdge& e = cs.cedges(a.cell());
+    arc = {graph::CellKind::kCEdge, {cspace::FromProto(e)}, a.from_at(), a.to_at()};
+    nominal = {e.contact_a(), e.contact_b()};
+  } else {
+    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
+    nominal = {cs.items(a.cell()).contact()};
+  }
+  if (reverse) std::swap(arc.from, arc.to);
+  return ArcEvaluation(arc, nominal, explain);
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {

@@ -125,6 +125,10 @@ class Evaluator {
                            bool explain = false) const;
   // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts).
   ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
+  // A graph arc of cs's Cf-graph (contact_space false) or Cc-graph (true), traversed from its
+  // `from` node to its `to` node (a search that uses it backwards evaluates the reverse).
+  ArcVerdict ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& arc, bool contact_space, bool reverse = false,
+                           bool explain = false) const;
 
   // The force domain G'_S of a situation at c.
   uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s) const;

@@ -299,6 +299,20 @@ TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncert
     EXPECT_EQ(f.label, Label::kCompliant) << ArcVerdictText(fine, a, p.plan.arcs(a), f);
     EXPECT_GT(f.configurations, 1000);  // eps_pr = 0.001 mm: dense
   }
+  // A plan arc that is a Cf-arc evaluates as that graph arc, in the direction the plan uses it.
+  int compared = 0;
+  for (const auto& pa : p.plan.arcs()) {
+    if (pa.graph_arc() < 0) continue;
+    const fmp::v1::Arc& ga = p.graph.cf().arcs(pa.graph_arc());
+    bool reverse = ga.from_at().phi() != pa.from_at().phi() || ga.from_at().alpha() != pa.from_at().alpha() ||
+                   ga.from_at().beta() != pa.from_at().beta();
+    ArcVerdict g = coarse.ArcEvaluation(p.cspace, ga, /*contact_space=*/false, reverse);
+    ArcVerdict q = coarse.ArcEvaluation(pa);
+    EXPECT_EQ(g.label, q.label);
+    EXPECT_EQ(g.configurations, q.configurations);
+    ++compared;
+  }
+  EXPECT_GT(compared, 0);
 }
 
 }  // namespace
@@ -317,6 +331,31 @@ TEST(CheckObservedMotion, AcceptsThePredictionAndRejectsItsReverse) {
   Vec3 predicted = ramp->motion[0].velocity;
   EXPECT_EQ(CheckObservedMotion(*s.ev, v, k, ramp->c_A, predicted), "");
   EXPECT_NE(CheckObservedMotion(*s.ev, v, k, ramp->c_A, {-predicted[0], -predicted[1], -predicted[2]}), "");
+}
+
+}  // namespace
+}  // namespace fmp::planning
+
+namespace fmp::planning {
+namespace {
+
+// Contact-space arcs: the situation an arc is nominally in is never among the situations its
+// configurations are judged by, and every Cc-arc gets a label.
+TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
+  Pipeline p("peg-in-hole");
+  Evaluator ev(p.index->model(), uncertainty::Bounds::FromTask(p.task));
+  int labelled = 0, decided = 0;
+  for (const auto& a : p.graph.cc().arcs()) {
+    ArcVerdict v = ev.ArcEvaluation(p.cspace, a, /*contact_space=*/true, /*reverse=*/false, /*explain=*/true);
+    ++labelled;
+    if (v.deciding < 0 || a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) continue;
+    ++decided;
+    int nominal = p.cspace.items(a.cell()).contact();
+    for (const SituationVerdict& s : v.decided.situations)
+      EXPECT_FALSE(s.situation.contacts.size() == 1 && ev.index().contacts()[s.situation.contacts[0]].id == nominal);
+  }
+  EXPECT_EQ(labelled, p.graph.cc().arcs_size());
+  EXPECT_GT(decided, 0);
 }
 
 }  // namespace
