@@ -59,7 +59,7 @@ std::string ReasonText(Reason reason) {
     case Reason::kSticks: return "the object sticks (pivots about the contact point)";
     case Reason::kErrorNotReduced: return "the compliant motion does not reduce the error";
     case Reason::kContactNotCompliant: return "not compliant at one of its contacts";
-    case Reason::kJams: return "the object jams (both contacts stop it)";
+    case Reason::kJams: return "the object may jam (both contacts can stop it)";
     case Reason::kRegionsDiffer: return "the contacts' motion regions disagree";
     case Reason::kAmbiguousMotion: return "the damper has several consistent motions";
   }
@@ -149,10 +149,17 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
   v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
   for (const ContactVerdict& cv : v.contacts)
     if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
-  // The same motion region at every contact (our reading, docs/EVALUATION.md): the contacts that
-  // press rotate the object the same way, and the joint motion at c_A is one, no jam, and keeps
-  // each held contact's own sense of sliding.
+  // The same motion region at every contact (our reading, docs/EVALUATION.md): no world jams, the
+  // contacts that press rotate the object the same way, and the joint motion at c_A is one and
+  // keeps each held contact's own sense of sliding.
   const auto &r0 = v.contacts[0].region, &r1 = v.contacts[1].region;
+  // A jam needs the reaction -B v_t inside the sum of the two friction cones of the world; if it
+  // is outside the outer bound of every world's sum, no world jams. Otherwise some may: not compliant.
+  const Vec3& A = bounds().accommodation;
+  const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+  if (uncertainty::ConeContains(uncertainty::ReactionCone({v.contacts[0].range, v.contacts[1].range}, bounds()).generators,
+                                stop))
+    return v.reason = Reason::kJams, v;
   if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation) return v.reason = Reason::kRegionsDiffer, v;
   if (v.motion.size() != 1) return v.reason = Reason::kAmbiguousMotion, v;
   if (v.motion[0].jam) return v.reason = Reason::kJams, v;

@@ -44,7 +44,7 @@ enum class Reason {
   kSticks,          // the object sticks (pivots about the contact point) for every deviation
   kErrorNotReduced, // the compliant motion at c_A does not reduce the distance to the nominal one
   kContactNotCompliant,  // (situations) one of its contacts is not compliant
-  kJams,            // (two contacts) the object stops
+  kJams,            // (two contacts) the object may stop: -B v_t in the outer bound of the cones' sum
   kRegionsDiffer,   // (two contacts) the contacts' motion regions or the joint motion disagree
   kAmbiguousMotion, // the damper has several consistent solutions at c_A
 };

@@ -133,6 +133,19 @@ TEST(Figures, Fig42CompliantDistinguishable) {
   EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
 }
 
+// The same funnel with the peg lower: both ramps within reach at once, and pushing down may wedge
+// the peg between them (the pair may jam); the force domains still tell the sides apart: GUARDED.
+TEST(Figures, FunnelPairMayJam) {
+  Scene s(Poly({{-40, -40}, {-5, -40}, {-5, -10}, {-40, 25}}) + Poly({{5, -40}, {40, -40}, {40, 25}, {5, -10}}));
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation({0, std::sqrt(2.0) * 0.05, 0}, kDown, {}, true);
+  const SituationVerdict* pair = s.Find(v, "{B m0/s0e2, B m1/s1e2}");
+  ASSERT_TRUE(pair) << VerdictText(*s.ev, v);
+  EXPECT_EQ(pair->reason, Reason::kJams) << VerdictText(*s.ev, v);
+  ASSERT_EQ(pair->motion.size(), 1u);
+  EXPECT_TRUE(pair->motion[0].jam);  // and the nominal damper agrees
+  EXPECT_EQ(v.label, Label::kGuarded) << VerdictText(*s.ev, v);
+}
+
 // Figure 4.3: AMBIGUOUS. Pressing down on a flat top near its corner: the vertex on the top, the
 // corner on the peg's bottom edge (0.1 mm apart: their force domains overlap), the side contacts;
 // the object sticks.
