@@ -144,6 +144,7 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
     v.reason = v.contacts[0].reason;
     return v;
   }
+  if (s.contacts.size() == 3) return CompliantTriple(c, v, v_t);
   std::vector<DamperContact> dcs;
   for (int k : s.contacts) dcs.push_back(DamperContactAt(k, v.c_A, bounds().mu_nominal));
   v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
@@ -167,6 +168,24 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
     ContactMode m = v.motion[0].modes[i];
     if (m != ContactMode::kLeave && m != v.contacts[i].region.mode) return v.reason = Reason::kRegionsDiffer, v;
   }
+  return v;
+}
+
+// Three contacts (beyond the thesis' one or two): all three held stop the object (three
+// constraints on three velocities), so it moves only by breaking one, as one of its pairs: compliant
+// when no world can jam it with all three and each of its pairs is compliant.
+SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const {
+  for (const ContactVerdict& cv : v.contacts)
+    if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
+  const Vec3& A = bounds().accommodation;
+  const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+  std::vector<uncertainty::ForceRange> ranges;
+  for (const ContactVerdict& cv : v.contacts) ranges.push_back(cv.range);
+  if (uncertainty::ConeContains(uncertainty::ReactionCone(ranges, bounds()).generators, stop))
+    return v.reason = Reason::kJams, v;
+  const std::vector<int>& k = v.situation.contacts;
+  for (const Situation& pair : {Situation{{k[0], k[1]}}, Situation{{k[0], k[2]}}, Situation{{k[1], k[2]}}})
+    if (!CompliantConfiguration(c, pair, v_t).compliant()) return v.reason = Reason::kRegionsDiffer, v;
   return v;
 }
 
@@ -230,6 +249,25 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
     if (full) v.situations[k].gfd = ForceDomainOf(c, v.situations[k].situation);
     if (!v.situations[k].compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(k);
   }
+  if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
+  if (v.first_non_compliant < 0) v.label = Label::kCompliant;
+  else v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
+  if (v.label == Label::kAmbiguous && !full) return v;  // more situations cannot change it
+  // Situations of three contacts could make a COMPLIANT set non-compliant or a distinguishable one
+  // not (docs/EVALUATION.md): add them, and decide again.
+  std::vector<Situation> pairs;
+  for (const SituationVerdict& s : v.situations)
+    if (s.situation.contacts.size() == 2) pairs.push_back(s.situation);
+  std::vector<Situation> triples = index_.CompatibleTriples(c, pairs);
+  if (triples.empty()) return v;
+  for (const Situation& t : triples) {
+    SituationVerdict sv = CompliantConfiguration(c, t, v_t);
+    if (full) sv.gfd = ForceDomainOf(c, t);
+    if (!sv.compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(v.situations.size());
+    v.situations.push_back(sv);
+  }
+  for (SituationVerdict& s : v.situations)
+    if (!s.evaluated && (full || v.first_non_compliant < 0)) s = CompliantConfiguration(c, s.situation, v_t);
   if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
   if (v.first_non_compliant < 0) v.label = Label::kCompliant;
   else v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;

@@ -158,6 +158,19 @@ TEST(Figures, Fig43AmbiguousOverlappingAndSticking) {
   EXPECT_EQ(top->reason, Reason::kSticks) << VerdictText(*s.ev, v);
   EXPECT_FALSE(v.distinguishable);
   EXPECT_EQ(v.label, Label::kAmbiguous) << VerdictText(*s.ev, v);
+  // Near the corner three contacts can hold at once; every pair of such a triple is compatible too.
+  int triples = 0;
+  for (const SituationVerdict& t : v.situations) {
+    if (t.situation.contacts.size() != 3) continue;
+    ++triples;
+    const auto& k = t.situation.contacts;
+    for (const Situation& pair : {Situation{{k[0], k[1]}}, Situation{{k[0], k[2]}}, Situation{{k[1], k[2]}}}) {
+      bool listed = false;
+      for (const SituationVerdict& o : v.situations) listed |= o.situation == pair;
+      EXPECT_TRUE(listed);
+    }
+  }
+  EXPECT_GT(triples, 0) << VerdictText(*s.ev, v);
 }
 
 // ---- Properties over random tasks and configurations.
@@ -243,7 +256,9 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
       if (p.state != io::PlacementCheck::State::kFree || p.clearance_mm > 1.5) continue;
       Vec3 v_t = {u(rng), u(rng), 0.3 * u(rng)};
       Evaluator small(model, base);
-      ConfigurationVerdict a = small.ConfigurationEvaluation(c, v_t);
+      ConfigurationVerdict a = small.ConfigurationEvaluation(c, v_t, {}, /*full=*/true);
+      // Stopping at the first non-compliant situation decides the same.
+      EXPECT_EQ(small.ConfigurationEvaluation(c, v_t).label, a.label) << "task " << t;
       nonempty += !a.situations.empty();
       ambiguous += a.label == Label::kAmbiguous;
       for (int which = 0; which < 8; ++which) {
@@ -261,7 +276,7 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
           default: g = base.Scaled(f);
         }
         Evaluator big(model, g);
-        ConfigurationVerdict b = big.ConfigurationEvaluation(c, v_t);
+        ConfigurationVerdict b = big.ConfigurationEvaluation(c, v_t, {}, /*full=*/true);
         for (const SituationVerdict& s : a.situations) {
           bool kept = false;
           for (const SituationVerdict& r : b.situations) kept |= r.situation == s.situation;

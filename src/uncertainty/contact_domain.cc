@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "uncertainty/tolerances.h"
@@ -226,6 +227,36 @@ bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) cons
     sets[k + 1].r = std::max(0.0, radius_[ids[k]] - bounds_.eps_pr_mm - shared);
   }
   return CapsulesMeet(sets, kCompatibleSlackMm);
+}
+
+std::vector<Situation> ContactIndex::CompatibleTriples(const Configuration& c, const std::vector<Situation>& pairs) const {
+  std::set<std::pair<int, int>> have;
+  std::vector<int> members;
+  for (const Situation& s : pairs)
+    if (s.contacts.size() == 2) {
+      have.insert({s.contacts[0], s.contacts[1]});
+      members.push_back(s.contacts[0]);
+      members.push_back(s.contacts[1]);
+    }
+  std::sort(members.begin(), members.end());
+  members.erase(std::unique(members.begin(), members.end()), members.end());
+  std::vector<Situation> out;
+  for (size_t a = 0; a < members.size(); ++a)
+    for (size_t b = a + 1; b < members.size(); ++b) {
+      if (!have.count({members[a], members[b]})) continue;
+      for (size_t d = b + 1; d < members.size(); ++d) {
+        if (!have.count({members[a], members[d]}) || !have.count({members[b], members[d]})) continue;
+        std::vector<Capsule> sets(4);
+        sets[0] = {{c.x, c.y}, {c.x, c.y}, bounds_.eps_pr_mm};
+        int ids[3] = {members[a], members[b], members[d]};
+        for (int k = 0; k < 3; ++k) {
+          Def(ids[k]).Segment(c.phi, &sets[k + 1].a, &sets[k + 1].b);
+          sets[k + 1].r = std::max(0.0, radius_[ids[k]] - bounds_.eps_pr_mm);
+        }
+        if (CapsulesMeet(sets, kCompatibleSlackMm)) out.push_back({{ids[0], ids[1], ids[2]}});
+      }
+    }
+  return out;
 }
 
 bool ContactIndex::ContactIdentification(const Configuration& c, const Situation& s) const {

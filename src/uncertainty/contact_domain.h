@@ -83,6 +83,13 @@ class ContactIndex {
   // The basic contacts compatible with c alone (the singles of CompatibleConfiguration).
   std::vector<int> CompatibleContacts(const Configuration& c) const;
 
+  // Situations of three basic contacts compatible with c, from its compatible pairs (every pair of
+  // a triple must be compatible): one robot deviation for all three, every vertex deviation
+  // independent (an outer bound of a shared one). Beyond the thesis' one or two contacts: the
+  // evaluation adds them where they could change a COMPLIANT or GUARDED verdict
+  // (docs/EVALUATION.md).
+  std::vector<Situation> CompatibleTriples(const Configuration& c, const std::vector<Situation>& pairs) const;
+
  private:
   struct Feature {
     cspace::Vec2 a, b;          // the static vertex (a = b) or edge, world
