@@ -258,6 +258,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   std::vector<Situation> pairs;
   for (const SituationVerdict& s : v.situations)
     if (s.situation.contacts.size() == 2) pairs.push_back(s.situation);
+  if (pairs.size() < 3) return v;  // a triple needs its three pairs
   std::vector<Situation> triples = index_.CompatibleTriples(c, pairs);
   if (triples.empty()) return v;
   for (const Situation& t : triples) {
