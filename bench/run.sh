@@ -20,11 +20,13 @@
 #            BUILD_DIR/bin/ompl-plan was not built)
 #   sim      bench/sim: sim-bench (simulated peg-in-hole insertions, 20 worlds from seed 1, best of
 #            5) and force-loop-report (the force loop's poles and step responses)
+#   evaluation  bench/evaluation_bench.cc: Configuration- and Arc-Evaluation on the samples
+#            (one thread, thread CPU time, best of 3; 1 in the quick variant)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,23p' "$0" >&2
+  sed -n '2,25p' "$0" >&2
   exit 2
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -35,7 +37,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl sim)
+BENCHMARKS=(cspace ompl sim evaluation)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -69,6 +71,18 @@ bench_sim() {
   if [ "$quick" = 1 ]; then worlds=5; fi
   "$bin/sim-bench" --worlds "$worlds" --seed 1 --repeats 5 > "$out/sim-bench.md" &&
     "$bin/force-loop-report" "$out/force-loop-step.svg" > "$out/force-loop.md"
+}
+
+bench_evaluation() {
+  if [ ! -x "$bin/evaluation-bench" ]; then
+    echo "run.sh: note: evaluation: skipped ($bin/evaluation-bench was not built)" >&2
+    return 0
+  fi
+  mkdir -p "$results/evaluation"
+  local repeat=3
+  [ "$quick" = 1 ] && repeat=1
+  "$bin/evaluation-bench" "$here/../samples" --repeat "$repeat" > "$results/evaluation/evaluation.md"
+  cat "$results/evaluation/evaluation.md"
 }
 
 selected=("${BENCHMARKS[@]}")

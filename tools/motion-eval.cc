@@ -1,0 +1,96 @@
+// motion-eval: the evaluation of one motion under uncertainty (thesis 4.3.1; DESIGN.md section 3).
+//   motion-eval CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S   one configuration
+//   motion-eval [CSPACE] PLAN                                         every arc of a plan
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "common/cli.h"
+#include "cspace/model.h"
+#include "io/artefact.h"
+#include "io/task.h"
+#include "planning/evaluation.h"
+
+namespace {
+
+std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path) {
+  fmp::v1::CSpace cspace;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+  if (!args.Has("config") || !args.Has("velocity"))
+    fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
+  fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
+  fmp::planning::Command command = fmp::planning::ParseCommand(args.Get("config"), args.Get("velocity"), task, path);
+  fmp::cspace::Model model(task);
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
+  return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
+}
+
+std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
+  if (args.Has("config") || args.Has("velocity"))
+    fmp::UsageError("options --config and --velocity apply to motion-eval CSPACE, not to a plan");
+  fmp::v1::Plan plan;
+  fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+  if (!cspace_path.empty()) {
+    fmp::v1::CSpace cspace;
+    fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, cspace_path);
+  }
+  fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
+  fmp::cspace::Model model(task);
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  std::string out = args.Has("json") ? "{\"arcs\": [" : "";
+  for (int a = 0; a < plan.arcs_size(); ++a) {
+    fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a), /*explain=*/true);
+    out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
+                            : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
+  }
+  return args.Has("json") ? out + "]}\n" : out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "motion-eval";
+  spec.summary = "Evaluate a motion under the task's uncertainty: COMPLIANT, GUARDED or AMBIGUOUS.";
+  spec.usage = "CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S | [CSPACE] PLAN  [options]";
+  spec.description =
+      "  CSPACE --config ... --velocity ...\n"
+      "      Configuration-Evaluation (thesis 4.3.1) of the observed configuration (mm, mm, deg)\n"
+      "      under the commanded velocity (mm/s, mm/s, deg/s): every contact situation the\n"
+      "      uncertainty allows there, for each whether it is compliant or why not (which band\n"
+      "      D_pi_t, D_pi_f, D_pi_r0 holds the command, sticking, jamming, error not reduced), the\n"
+      "      motion the damper predicts at its nominal contact configuration, whether force sensing\n"
+      "      tells the situations apart (or which pair's force domains overlap), and the verdict.\n"
+      "  [CSPACE] PLAN\n"
+      "      Arc-Evaluation of every arc of the plan: one line per arc with its label and the first\n"
+      "      configuration that decided it. With CSPACE, the plan must have been made from it.\n"
+      "Exit codes: 0 evaluated (whatever the verdict), 1 bad command line (a zero or non-finite\n"
+      "velocity), 2 bad data (a configuration outside the workspace or penetrating), 3 i/o, 4 wrong\n"
+      "kind of artefact, 5 a plan made from another cspace.";
+  spec.min_positional = 1;
+  spec.max_positional = 2;
+  spec.has_output = true;
+  spec.options = {
+      {"config", 0, "X,Y,PHI_DEG", "the observed configuration (mm, mm, degrees)", ""},
+      {"velocity", 0, "VX,VY,WZ_DEG_S", "the commanded velocity (mm/s, mm/s, degrees/s)", ""},
+      {"json", 0, "", "print JSON instead of text", ""},
+      {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
+  };
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const auto& pos = args.positional();
+    std::string out;
+    if (pos.size() == 2) {
+      out = EvaluatePlan(args, pos[0], pos[1]);
+    } else {
+      fmp::v1::Header h = fmp::io::ReadHeader(pos[0], fmp::io::ReadFileBytes(pos[0]));
+      if (h.kind() == fmp::v1::ARTEFACT_KIND_PLAN)
+        out = EvaluatePlan(args, "", pos[0]);
+      else
+        out = EvaluateConfiguration(args, pos[0]);
+    }
+    fmp::io::WriteFileAtomically(args.output(), out);
+    return 0;
+  });
+}
