@@ -45,6 +45,24 @@ bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
   return true;
 }
 
+// At an orientation where the two faces are parallel, the slice vertex of a C-edge that ends
+// there (a slab boundary) is the limit of the 2x2 solution: both Cramer numerators vanish with the
+// determinant (the vertex stays in the bounded workspace), so by l'Hopital's rule the limit is the
+// ratio of their derivatives. Without it a section at such a boundary had NaN vertices (issue 15:
+// NaN slab-overlap nodes).
+bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) {
+  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
+  double h1 = a.h.At(phi), h2 = b.h.At(phi);
+  double d11 = a.nx.Derivative(phi), d12 = a.ny.Derivative(phi), d21 = b.nx.Derivative(phi),
+         d22 = b.ny.Derivative(phi), dh1 = a.h.Derivative(phi), dh2 = b.h.Derivative(phi);
+  double ddet = d11 * a22 + a11 * d22 - d12 * a21 - a12 * d21;
+  double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
+  if (std::fabs(ddet) <= kSingularDet * scale) return false;  // a double root: no limit by one step
+  p->x = (dh1 * a22 + h1 * d22 - d12 * h2 - a12 * dh2) / ddet;
+  p->y = (d11 * h2 + a11 * dh2 - dh1 * a21 - h1 * d21) / ddet;
+  return std::isfinite(p->x) && std::isfinite(p->y);
+}
+
 CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi, Vec2 vertex) {
   CEdgeDef e;
   e.contact_a = contact_a;
@@ -88,9 +106,10 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
 Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) {
   if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
     return e.static_point - geometry::Rotate(phi, e.manipulated_point);
+  const Face& a = model.contacts()[e.contact_a].face;
+  const Face& b = model.contacts()[e.contact_b].face;
   Vec2 p;
-  if (!SolveFaces(model.contacts()[e.contact_a].face, model.contacts()[e.contact_b].face, phi, &p))
-    return {NAN, NAN};
+  if (!SolveFaces(a, b, phi, &p) && !SolveFacesLimit(a, b, phi, &p)) return {NAN, NAN};
   return p;
 }
 

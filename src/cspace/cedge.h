@@ -27,6 +27,10 @@ Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi);
 // Point where faces a and b meet at phi (2x2 solve); false if singular.
 bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);
 
+// The limit of that point at an orientation where the faces are parallel (l'Hopital: the ratio of
+// the derivatives of Cramer's numerators and determinant); false if the determinant has a double root.
+bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p);
+
 CEdgeDef FromProto(const fmp::v1::CEdge& p);
 fmp::v1::CEdge ToProto(const CEdgeDef& e);
 

@@ -1,5 +1,6 @@
 #include "cspace/query.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -27,6 +28,24 @@ void AppendLine(std::string* out, const char* kind, int id, Vec2 p, double phi) 
 }
 }  // namespace
 
+namespace {
+// Distance from p to the triangle t (0 inside); t counter-clockwise and not degenerate.
+double TriangleDistance(const Triangle2& t, Vec2 p) {
+  bool inside = true;
+  double d = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    Vec2 a = t.p[k], b = t.p[(k + 1) % 3];
+    if (geometry::Cross(b - a, p - a) < 0) inside = false;
+    d = std::fmin(d, geometry::PointSegmentDistance(p, a, b));
+  }
+  return inside ? 0 : d;
+}
+}  // namespace
+
+// A configuration belongs to every cell it touches: on a side shared by two prisms, on a slab
+// boundary (the sections of both slabs), on a C-item. A prism whose section is degenerate at phi
+// (a slab boundary where its triangle flattens) is skipped: the point then lies on a side of the
+// prisms around it, and there its cell coordinates are finite.
 CSpaceIndex::Location CSpaceIndex::Locate(double x, double y, double phi) const {
   Location loc;
   if (cspace_.full_circle()) {
@@ -38,32 +57,33 @@ CSpaceIndex::Location CSpaceIndex::Locate(double x, double y, double phi) const 
       y < box.ymin || y > box.ymax)
     return loc;
   Vec2 p{x, y};
-  int best_prism = -1;
+  const double tol = kLocateContact * (1 + geometry::Norm(p));
+  auto add_prism = [&](int prism) {
+    if (std::find(loc.prisms.begin(), loc.prisms.end(), prism) == loc.prisms.end()) loc.prisms.push_back(prism);
+  };
+  std::vector<int> free_prisms;
   for (const auto& slab : cspace_.slabs()) {
     if (phi < slab.phi_begin() || phi > slab.phi_end()) continue;
     for (int item : slab.items()) {
       Segment2 s = sections_->ItemAt(item, phi);
-      if (geometry::PointSegmentDistance(p, s.a, s.b) <= kLocateContact * (1 + geometry::Norm(p))) {
-        loc.kind = Location::Kind::kContact;
-        loc.id = item;
-        return loc;
-      }
+      if (geometry::PointSegmentDistance(p, s.a, s.b) > tol) continue;
+      if (loc.kind != Location::Kind::kContact) loc.id = item;
+      loc.kind = Location::Kind::kContact;
+      loc.items.push_back(item);
     }
-    if (best_prism >= 0) continue;
     for (int prism : slab.prisms()) {
       Triangle2 t = sections_->PrismAt(prism, phi);
-      bool inside = true;
-      for (int k = 0; k < 3 && inside; ++k)
-        if (geometry::Cross(t.p[(k + 1) % 3] - t.p[k], p - t.p[k]) < 0) inside = false;
-      if (inside) {
-        best_prism = prism;
-        break;
-      }
+      if (!(geometry::Cross(t.p[1] - t.p[0], t.p[2] - t.p[0]) > 0)) continue;
+      if (TriangleDistance(t, p) <= tol) free_prisms.push_back(prism);
     }
   }
-  if (best_prism >= 0) {
+  if (loc.kind == Location::Kind::kContact) {
+    for (int item : loc.items) add_prism(cspace_.items(item).prism());
+    for (int prism : free_prisms) add_prism(prism);
+  } else if (!free_prisms.empty()) {
     loc.kind = Location::Kind::kFree;
-    loc.id = best_prism;
+    loc.id = free_prisms[0];
+    for (int prism : free_prisms) add_prism(prism);
   } else {
     loc.kind = Location::Kind::kObstacle;
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cspace.pb.h"
 #include "cspace/model.h"
@@ -23,7 +24,11 @@ class CSpaceIndex {
 
   struct Location {
     enum class Kind { kFree, kContact, kObstacle, kOutside } kind = Kind::kOutside;
-    int id = -1;  // prism or item
+    int id = -1;  // prism or item: the first one found (the text answer of cspace-query locate)
+    std::vector<int> items;   // every C-item within kLocateContact (kContact)
+    std::vector<int> prisms;  // every C-prism touched, in every slab whose range holds phi: a
+                              // configuration on a cell side or a slab boundary is in all of them
+                              // (with kContact: the prisms of its items first)
   };
   Location Locate(double x, double y, double phi) const;
 

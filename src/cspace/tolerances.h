@@ -47,7 +47,9 @@ constexpr double kMinOverlapLength = 1e-9;
 // precision, can tell them from contacts; slivers thinner than that get fewer samples.
 constexpr double kSampleMargin = 1e-9;
 
-// A queried configuration within this distance (mm) of a C-item is reported on the contact.
+// A queried configuration within this distance (mm, relative to 1 + |p|) of a C-item is reported
+// on the contact; within it of a C-prism's section it belongs to that prism (on a side shared by
+// two prisms, or on a slab boundary, it belongs to all of them).
 constexpr double kLocateContact = 1e-9;
 
 }  // namespace fmp::cspace

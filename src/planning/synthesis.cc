@@ -1,5 +1,6 @@
 #include "planning/synthesis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -25,28 +26,34 @@ struct Anchor {
   std::string how;  // "free" or "contact"
 };
 
-Anchor Connect(const io::TaskModel& task, const cspace::CSpaceIndex& index, const geometry::Pose& pose,
-               const std::string& label) {
+// Path-Synthesis step 1's cells of a configuration: every C-prism it touches (on a cell side or a
+// slab boundary it lies in several, and the search starts from all of them; a configuration on a
+// C-item starts from the item's prism).
+std::vector<Anchor> Connect(const io::TaskModel& task, const cspace::CSpaceIndex& index, const geometry::Pose& pose,
+                            const std::string& label) {
   double phi = pose.phi_rad;
   if (index.cspace().full_circle()) {
     phi = std::remainder(phi, 2 * M_PI);
     if (phi >= M_PI) phi -= 2 * M_PI;
   }
   cspace::CSpaceIndex::Location loc = index.Locate(pose.x, pose.y, phi);
-  Anchor a;
-  if (loc.kind == cspace::CSpaceIndex::Location::Kind::kFree) {
-    a.prism = loc.id;
-    a.how = "free";
-  } else if (loc.kind == cspace::CSpaceIndex::Location::Kind::kContact) {
-    a.prism = index.cspace().items(loc.id).prism();
-    a.how = "contact";
-  } else {
+  if (loc.prisms.empty())
     throw Error(ExitCode::kDataError, task.path,
                 "the " + label + " configuration lies in no cell of the decomposition (located " +
                     cspace::LocationText(loc) + ")");
+  std::vector<Anchor> out;
+  for (int prism : loc.prisms) {
+    Anchor a;
+    a.prism = prism;
+    a.how = loc.kind == cspace::CSpaceIndex::Location::Kind::kContact ? "contact" : "free";
+    a.at = graph::PrismPoint(index.model(), graph::PrismCEdges(index.cspace(), prism), {pose.x, pose.y}, phi);
+    if (std::isfinite(a.at.alpha()) && std::isfinite(a.at.beta())) out.push_back(a);
   }
-  a.at = graph::PrismPoint(index.model(), graph::PrismCEdges(index.cspace(), a.prism), {pose.x, pose.y}, phi);
-  return a;
+  if (out.empty())
+    throw Error(ExitCode::kInternal, task.path,
+                "plan-synth: the " + label + " configuration has no finite coordinates in its " +
+                    std::to_string(loc.prisms.size()) + " prisms");
+  return out;
 }
 
 fmp::v1::Configuration ToConfiguration(const Config& c) {
@@ -68,35 +75,69 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
   plan.mutable_task()->CopyFrom(cs.task());
   plan.set_rho_mm_per_rad(rho);
 
-  Anchor start = Connect(task, index, task.initial, "initial");
-  Anchor goal = Connect(task, index, task.goal, "goal");
-  plan.set_initial_cell(start.prism);
-  plan.set_goal_cell(goal.prism);
+  const std::vector<Anchor> starts = Connect(task, index, task.initial, "initial");
+  const std::vector<Anchor> goals = Connect(task, index, task.goal, "goal");
 
   const fmp::v1::SubGraph& cf = graph.cf();
   auto prism_cedges = [&](int p) { return graph::PrismCEdges(cs, p); };
-  // Connection arcs from the anchor to every node of its prism (Path-Synthesis step 1; we connect
-  // to all of them and let the search choose, which gives the minimum over the thesis' choice of
-  // the closest node too).
-  auto connections = [&](const Anchor& a, bool outgoing) {
-    std::vector<std::pair<int, double>> out;
-    for (int n = 0; n < cf.nodes_size(); ++n) {
-      const auto& node = cf.nodes(n);
-      for (int k = 0; k < node.cells_size(); ++k) {
-        if (node.cells(k) != a.prism) continue;
-        CellArc arc{CellKind::kPrism, prism_cedges(a.prism), outgoing ? a.at : node.at(k), outgoing ? node.at(k) : a.at};
-        out.push_back({n, graph::ArcLength(model, arc, rho)});
+  // Connection arcs from the anchors to every node of their prisms (Path-Synthesis step 1; we
+  // connect to all of them and let the search choose, which gives the minimum over the thesis'
+  // choice of the closest node too).
+  struct Connection {
+    int node, anchor;
+    CellPoint at;  // the node in the anchor's prism
+    double cost;
+  };
+  auto connections = [&](const std::vector<Anchor>& anchors, bool outgoing) {
+    std::vector<Connection> out;
+    for (size_t k = 0; k < anchors.size(); ++k) {
+      const Anchor& a = anchors[k];
+      for (int n = 0; n < cf.nodes_size(); ++n) {
+        const auto& node = cf.nodes(n);
+        for (int c = 0; c < node.cells_size(); ++c) {
+          if (node.cells(c) != a.prism) continue;
+          CellArc arc{CellKind::kPrism, prism_cedges(a.prism), outgoing ? a.at : node.at(c),
+                      outgoing ? node.at(c) : a.at};
+          out.push_back({n, static_cast<int>(k), node.at(c), graph::ArcLength(model, arc, rho)});
+        }
       }
     }
     return out;
   };
-  std::vector<std::pair<int, double>> sources = connections(start, true), targets = connections(goal, false);
+  const std::vector<Connection> source_arcs = connections(starts, true), target_arcs = connections(goals, false);
+  auto costs = [](const std::vector<Connection>& c) {
+    std::vector<std::pair<int, double>> out;
+    for (const auto& x : c) out.push_back({x.node, x.cost});
+    return out;
+  };
+  std::vector<std::pair<int, double>> sources = costs(source_arcs), targets = costs(target_arcs);
 
   graph::SearchGraph search(cf);
   graph::SearchGraph::Result r = search.ShortestPath(sources, targets);
+  // A direct arc where an initial and a goal prism coincide.
   double direct_cost = INFINITY;
-  CellArc direct{CellKind::kPrism, prism_cedges(start.prism), start.at, goal.at};
-  if (start.prism == goal.prism) direct_cost = graph::ArcLength(model, direct, rho);
+  CellArc direct;
+  int direct_prism = -1;
+  for (const Anchor& s0 : starts)
+    for (const Anchor& g0 : goals) {
+      if (s0.prism != g0.prism) continue;
+      CellArc arc{CellKind::kPrism, prism_cedges(s0.prism), s0.at, g0.at};
+      double cost = graph::ArcLength(model, arc, rho);
+      if (cost < direct_cost) {
+        direct_cost = cost;
+        direct = arc;
+        direct_prism = s0.prism;
+      }
+    }
+  const bool take_direct = direct_prism >= 0 && (!r.found || direct_cost <= r.cost);
+  const Anchor& start = take_direct ? *std::find_if(starts.begin(), starts.end(), [&](const Anchor& a) {
+    return a.prism == direct_prism;
+  }) : r.found ? starts[source_arcs[r.source].anchor] : starts[0];
+  const Anchor& goal = take_direct ? *std::find_if(goals.begin(), goals.end(), [&](const Anchor& a) {
+    return a.prism == direct_prism;
+  }) : r.found ? goals[target_arcs[r.target].anchor] : goals[0];
+  plan.set_initial_cell(start.prism);
+  plan.set_goal_cell(goal.prism);
 
   auto add_arc = [&](const CellArc& arc, int graph_arc, int cell, double cost) {
     auto* pa = plan.add_arcs();
@@ -115,31 +156,20 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
 
   auto* it = plan.add_iterations();
   it->set_index(1);
-  if (start.prism == goal.prism && (!r.found || direct_cost <= r.cost)) {
+  if (take_direct) {
     add_arc(direct, -1, start.prism, direct_cost);
     plan.set_cost(direct_cost);
   } else if (r.found) {
-    int first = sources[r.source].first, last = targets[r.target].first;
-    const auto& fnode = cf.nodes(first);
-    for (int k = 0; k < fnode.cells_size(); ++k)
-      if (fnode.cells(k) == start.prism) {
-        add_arc({CellKind::kPrism, prism_cedges(start.prism), start.at, fnode.at(k)}, -1, start.prism,
-                sources[r.source].second);
-        break;
-      }
+    const Connection& first = source_arcs[r.source];
+    const Connection& last = target_arcs[r.target];
+    add_arc({CellKind::kPrism, prism_cedges(start.prism), start.at, first.at}, -1, start.prism, first.cost);
     for (size_t k = 0; k < r.arcs.size(); ++k) {
       const auto& ga = cf.arcs(r.arcs[k]);
       CellArc arc{CellKind::kPrism, prism_cedges(ga.cell()), r.forward[k] ? ga.from_at() : ga.to_at(),
                   r.forward[k] ? ga.to_at() : ga.from_at()};
       add_arc(arc, r.arcs[k], ga.cell(), ga.cost());
     }
-    const auto& lnode = cf.nodes(last);
-    for (int k = 0; k < lnode.cells_size(); ++k)
-      if (lnode.cells(k) == goal.prism) {
-        add_arc({CellKind::kPrism, prism_cedges(goal.prism), lnode.at(k), goal.at}, -1, goal.prism,
-                targets[r.target].second);
-        break;
-      }
+    add_arc({CellKind::kPrism, prism_cedges(goal.prism), last.at, goal.at}, -1, goal.prism, last.cost);
     for (int n : r.nodes) plan.add_cf_nodes(n);
     plan.set_cost(r.cost);
   }
