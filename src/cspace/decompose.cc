@@ -381,7 +381,9 @@ class Builder {
 }  // namespace
 
 fmp::v1::CSpace BuildCSpace(const io::TaskModel& task, const BuildOptions& options) {
-  return Builder(task, options).Run();
+  fmp::v1::CSpace out = Builder(task, options).Run();
+  io::RequireFinite(out, "cspace-build", task.path);
+  return out;
 }
 
 }  // namespace fmp::cspace

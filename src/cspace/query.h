@@ -39,6 +39,8 @@ class CSpaceIndex {
   const Model& model() const { return *model_; }
   const Sections& sections() const { return *sections_; }
   const fmp::v1::CSpace& cspace() const { return cspace_; }
+  // The task embedded in the artefact; its path is the artefact's.
+  const io::TaskModel& task() const { return task_; }
 
  private:
   const fmp::v1::CSpace& cspace_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cspace/tolerances.h"
+
 namespace fmp::cspace {
 
 Sections::Sections(const Model& model, const fmp::v1::CSpace& cspace) : model_(model), cspace_(cspace) {
@@ -54,7 +56,7 @@ double OverlapArea(const Triangle2& a, const Triangle2& b) {
   return poly.empty() ? 0 : PolygonArea(poly);
 }
 
-Vec2 OverlapCentroid(const Triangle2& a, const Triangle2& b) {
+bool OverlapCentroid(const Triangle2& a, const Triangle2& b, Vec2* centroid) {
   std::vector<Vec2> poly = Intersection(a, b);
   double area = 0, cx = 0, cy = 0;
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -64,8 +66,10 @@ Vec2 OverlapCentroid(const Triangle2& a, const Triangle2& b) {
     cx += (p.x + q.x) * w;
     cy += (p.y + q.y) * w;
   }
-  if (area == 0) return a.p[0];
-  return {cx / (3 * area), cy / (3 * area)};
+  // area is twice the polygon's area.
+  if (!(0.5 * area > kMinOverlapArea)) return false;
+  *centroid = {cx / (3 * area), cy / (3 * area)};
+  return std::isfinite(centroid->x) && std::isfinite(centroid->y);
 }
 
 double OverlapLength(const Segment2& a, const Segment2& b) {

@@ -36,9 +36,10 @@ class Sections {
 // The intersection of two counter-clockwise triangles as a convex polygon (Sutherland-Hodgman
 // clipping in double; empty when either triangle is degenerate or they do not overlap).
 std::vector<Vec2> Intersection(const Triangle2& a, const Triangle2& b);
-// Its area and centroid (the centroid of a when the intersection is empty).
+// Its area, and its centroid: false (no centroid) when the overlap is empty, degenerate or not
+// more than kMinOverlapArea, so that such an overlap never becomes a graph node.
 double OverlapArea(const Triangle2& a, const Triangle2& b);
-Vec2 OverlapCentroid(const Triangle2& a, const Triangle2& b);
+bool OverlapCentroid(const Triangle2& a, const Triangle2& b, Vec2* centroid);
 // Length of the common part of two segments on one line (0 if they are not on one line).
 double OverlapLength(const Segment2& a, const Segment2& b);
 

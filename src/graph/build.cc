@@ -1,9 +1,11 @@
 #include "graph/build.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 
+#include "common/error.h"
 #include "cspace/sections.h"
 #include "graph/arcs.h"
 
@@ -32,6 +34,10 @@ CellPoint Point(double alpha, double beta, double phi) {
   p.set_beta(beta);
   p.set_phi(phi);
   return p;
+}
+
+bool Finite(const CellPoint& p) {
+  return std::isfinite(p.alpha()) && std::isfinite(p.beta()) && std::isfinite(p.phi());
 }
 
 double MidPhi(const fmp::v1::Slab& s) { return 0.5 * (s.phi_begin() + s.phi_end()); }
@@ -116,9 +122,16 @@ class GraphBuilder {
         const double phi_a = adj.phi();
         const double phi_b = adj.kind() == fmp::v1::Adjacency::KIND_WRAP ? cs_.slabs(pb.slab()).phi_begin() : phi_a;
         cspace::Triangle2 ta = sections_.PrismAt(adj.a(), phi_a), tb = sections_.PrismAt(adj.b(), phi_b);
-        Vec2 p = cspace::OverlapCentroid(ta, tb);
+        // A point in the overlap of the two sections (seed 4.1); an overlap that is empty or
+        // degenerate at this orientation is no passage and gives no node.
+        Vec2 p;
+        if (!cspace::OverlapCentroid(ta, tb, &p)) continue;
         CellPoint at_a = PrismPoint(model_, PrismCEdges(cs_, adj.a()), p, phi_a);
         CellPoint at_b = PrismPoint(model_, PrismCEdges(cs_, adj.b()), p, phi_b);
+        if (!Finite(at_a) || !Finite(at_b))
+          throw Error(ExitCode::kInternal, index_.task().path,
+                      "graph-build: the overlap of prisms " + std::to_string(adj.a()) + " and " +
+                          std::to_string(adj.b()) + " at phi " + Num(phi_a) + " rad has no finite cell coordinates");
         AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
       }
     }
@@ -197,6 +210,10 @@ class GraphBuilder {
 
 }  // namespace
 
-fmp::v1::Graph BuildGraph(const cspace::CSpaceIndex& index) { return GraphBuilder(index).Run(); }
+fmp::v1::Graph BuildGraph(const cspace::CSpaceIndex& index) {
+  fmp::v1::Graph graph = GraphBuilder(index).Run();
+  io::RequireFinite(graph, "graph-build", index.task().path);
+  return graph;
+}
 
 }  // namespace fmp::graph

@@ -4,6 +4,7 @@
 #include <google/protobuf/message.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "common/error.h"
 #include "geometry/exact.h"
@@ -19,39 +20,6 @@ namespace {
 
 [[noreturn]] void Reject(const std::string& path, const std::string& message) {
   throw Error(ExitCode::kDataError, path, message);
-}
-
-// Finds the first NaN or infinite number anywhere in the message, with its field path.
-void CheckFinite(const google::protobuf::Message& msg, const std::string& prefix,
-                 const std::string& path) {
-  const auto* refl = msg.GetReflection();
-  std::vector<const google::protobuf::FieldDescriptor*> fields;
-  refl->ListFields(msg, &fields);
-  for (const auto* f : fields) {
-    std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
-    using FD = google::protobuf::FieldDescriptor;
-    if (f->cpp_type() == FD::CPPTYPE_DOUBLE || f->cpp_type() == FD::CPPTYPE_FLOAT) {
-      auto get = [&](int i) {
-        if (f->cpp_type() == FD::CPPTYPE_FLOAT)
-          return double(f->is_repeated() ? refl->GetRepeatedFloat(msg, f, i) : refl->GetFloat(msg, f));
-        return f->is_repeated() ? refl->GetRepeatedDouble(msg, f, i) : refl->GetDouble(msg, f);
-      };
-      int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
-      for (int i = 0; i < n; ++i) {
-        double v = get(i);
-        if (!std::isfinite(v))
-          Reject(path, "field '" + name + (f->is_repeated() ? "[" + std::to_string(i) + "]" : "") +
-                           "' is " + Num(v) + "; numbers must be finite");
-      }
-    } else if (f->cpp_type() == FD::CPPTYPE_MESSAGE) {
-      if (f->is_repeated()) {
-        for (int i = 0; i < refl->FieldSize(msg, f); ++i)
-          CheckFinite(refl->GetRepeatedMessage(msg, f, i), name + "[" + std::to_string(i) + "]", path);
-      } else {
-        CheckFinite(refl->GetMessage(msg, f), name, path);
-      }
-    }
-  }
 }
 
 std::string PointText(Vec2 p) { return "(" + Num(p.x) + ", " + Num(p.y) + ")"; }
@@ -115,12 +83,107 @@ void CheckInterval(const fmp::v1::Workspace& ws, bool has, const fmp::v1::Interv
                      "]; it must have min < max");
 }
 
+// A limit for messages, to 3 significant digits.
+std::string Limit(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+void CheckCoordinate(double v, const std::string& field, const std::string& path) {
+  if (!(std::fabs(v) <= kMaxCoordinateMm))
+    Reject(path, "field '" + field + "' is " + Num(v) + " mm; coordinates must lie in [" + Num(-kMaxCoordinateMm) +
+                     ", " + Num(kMaxCoordinateMm) + "] mm (the range in which the C-space tolerances hold)");
+}
+
+// Every coordinate of the task within kMaxCoordinateMm; returns the largest |coordinate|.
+double CheckCoordinates(const fmp::v1::Task& proto, const std::string& path) {
+  double scale = 0;
+  auto polygon = [&](const fmp::v1::Polygon& poly, const std::string& field) {
+    for (int k = 0; k < poly.vertices_size(); ++k) {
+      std::string v = field + ".vertices[" + std::to_string(k) + "]";
+      CheckCoordinate(poly.vertices(k).x(), v + ".x", path);
+      CheckCoordinate(poly.vertices(k).y(), v + ".y", path);
+      scale = std::fmax(scale, std::fmax(std::fabs(poly.vertices(k).x()), std::fabs(poly.vertices(k).y())));
+    }
+  };
+  for (int i = 0; i < proto.static_objects_size(); ++i)
+    polygon(proto.static_objects(i), "static_objects[" + std::to_string(i) + "]");
+  polygon(proto.manipulated_object(), "manipulated_object");
+  const auto& ws = proto.workspace();
+  for (const auto& [iv, name] : {std::pair{&ws.x(), "workspace.x"}, std::pair{&ws.y(), "workspace.y"}}) {
+    CheckCoordinate(iv->min(), std::string(name) + ".min", path);
+    CheckCoordinate(iv->max(), std::string(name) + ".max", path);
+    scale = std::fmax(scale, std::fmax(std::fabs(iv->min()), std::fabs(iv->max())));
+  }
+  return scale;
+}
+
+void CheckWidth(double lo, double hi, double scale, const std::string& field, const std::string& path) {
+  const double min_width = kMinWorkspaceWidthRelative * (1 + scale);
+  if (hi - lo < min_width)
+    Reject(path, "field '" + field + "' is [" + Num(lo) + ", " + Num(hi) + "], " + Num(hi - lo) +
+                     " mm wide; at this task's scale (" + Num(scale) + " mm) a range narrower than " + Limit(min_width) +
+                     " mm is below what the C-space tolerances represent");
+}
+
 std::string ConfigText(const Pose& p) {
   return "(x " + Num(p.x) + " mm, y " + Num(p.y) + " mm, phi " + Num(p.phi_rad * 180 / M_PI) +
          " deg)";
 }
 
+// The static object nearest to the placed manipulated object, for messages.
+std::string ClosestObject(const TaskModel& t, const Pose& p) {
+  Ring placed = geometry::Place(p, t.manipulated.ring);
+  size_t best = 0;
+  double d = INFINITY;
+  for (size_t k = 0; k < t.statics.size(); ++k) {
+    double dk = geometry::BoundaryDistance(placed, t.statics[k].ring);
+    if (dk < d) {
+      d = dk;
+      best = k;
+    }
+  }
+  return t.statics[best].name;
+}
+
 }  // namespace
+
+// The first NaN or infinite number anywhere in the message: "field 'a.b[2].c' is nan", or "".
+std::string NonFiniteField(const google::protobuf::Message& msg, const std::string& prefix) {
+  const auto* refl = msg.GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  refl->ListFields(msg, &fields);
+  for (const auto* f : fields) {
+    std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
+    using FD = google::protobuf::FieldDescriptor;
+    const int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
+    auto indexed = [&](int i) { return f->is_repeated() ? name + "[" + std::to_string(i) + "]" : name; };
+    if (f->cpp_type() == FD::CPPTYPE_DOUBLE || f->cpp_type() == FD::CPPTYPE_FLOAT) {
+      for (int i = 0; i < n; ++i) {
+        double v = f->cpp_type() == FD::CPPTYPE_FLOAT
+                       ? double(f->is_repeated() ? refl->GetRepeatedFloat(msg, f, i) : refl->GetFloat(msg, f))
+                       : (f->is_repeated() ? refl->GetRepeatedDouble(msg, f, i) : refl->GetDouble(msg, f));
+        if (!std::isfinite(v)) return "field '" + indexed(i) + "' is " + Num(v);
+      }
+    } else if (f->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      for (int i = 0; i < n; ++i) {
+        std::string bad = NonFiniteField(f->is_repeated() ? refl->GetRepeatedMessage(msg, f, i) : refl->GetMessage(msg, f),
+                                         indexed(i));
+        if (!bad.empty()) return bad;
+      }
+    }
+  }
+  return "";
+}
+
+void RequireFinite(const google::protobuf::Message& msg, const std::string& stage, const std::string& file) {
+  std::string bad = NonFiniteField(msg, "");
+  if (!bad.empty())
+    throw Error(ExitCode::kInternal, file,
+                stage + " produced a non-finite number: " + bad + " (" + msg.GetDescriptor()->name() +
+                    "); nothing was written");
+}
 
 double PhiRad(const fmp::v1::Configuration& c) {
   if (c.orientation_case() == fmp::v1::Configuration::kPhiDeg) return c.phi_deg() * M_PI / 180;
@@ -179,7 +242,8 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   TaskModel t;
   t.path = path;
   t.proto = proto;
-  CheckFinite(proto, "", path);
+  if (std::string bad = NonFiniteField(proto, ""); !bad.empty())
+    Reject(path, bad + "; numbers must be finite");
 
   if (proto.static_objects_size() == 0)
     Reject(path, "missing field 'static_objects' (a task needs at least one static object)");
@@ -188,6 +252,7 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   if (!proto.has_initial()) Reject(path, "missing field 'initial' (the initial configuration)");
   if (!proto.has_goal()) Reject(path, "missing field 'goal' (the goal configuration)");
 
+  t.scale_mm = CheckCoordinates(proto, path);
   for (int i = 0; i < proto.static_objects_size(); ++i)
     t.statics.push_back(ValidatePolygon(proto.static_objects(i),
                                         "static_objects[" + std::to_string(i) + "]",
@@ -200,6 +265,8 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   CheckInterval(ws, ws.has_y(), ws.y(), "workspace.y", path);
   t.x_min = ws.x().min(); t.x_max = ws.x().max();
   t.y_min = ws.y().min(); t.y_max = ws.y().max();
+  CheckWidth(t.x_min, t.x_max, t.scale_mm, "workspace.x", path);
+  CheckWidth(t.y_min, t.y_max, t.scale_mm, "workspace.y", path);
   if (!ws.has_phi()) Reject(path, "missing field 'workspace.phi' (a range, or full_circle: true)");
   const auto& phi = ws.phi();
   bool has_rad = phi.has_min_rad() || phi.has_max_rad();
@@ -224,6 +291,10 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
     if (!(t.phi_min < t.phi_max))
       Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit +
                        "; it must have min < max");
+    if (t.phi_max - t.phi_min < kMinPhiRangeRad)
+      Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit + ", " +
+                       Num(t.phi_max - t.phi_min) + " rad wide; a phi range narrower than " + Num(kMinPhiRangeRad) +
+                       " rad is below the precision of the critical orientations");
     if (t.phi_max - t.phi_min >= 2 * M_PI)
       Reject(path, "field 'workspace.phi' spans " + Num(hi - lo) + unit +
                        ", a full turn or more; use full_circle: true");
@@ -232,6 +303,9 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   if (proto.has_rho_mm_per_rad()) {
     if (!(proto.rho_mm_per_rad() > 0))
       Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + "; it must be > 0");
+    if (proto.rho_mm_per_rad() > kMaxRhoMmPerRad)
+      Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + " mm/rad; it must be at most " +
+                       Num(kMaxRhoMmPerRad) + " mm/rad");
     t.rho_mm_per_rad = proto.rho_mm_per_rad();
   } else {
     for (Vec2 v : t.manipulated.ring) t.rho_mm_per_rad = std::fmax(t.rho_mm_per_rad, geometry::Norm(v));
@@ -304,6 +378,12 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
       Reject(path, label + " " + ConfigText(p) + " touches " + t.statics[check.object].name +
                        "; it must be free" +
                        (which == 1 ? " (set goal_in_contact: true for a contact goal)" : ""));
+    const double min_clearance = kMinClearanceRelative * (1 + t.scale_mm);
+    if (!contact_allowed && check.state == PlacementCheck::State::kFree && check.clearance_mm < min_clearance)
+      Reject(path, label + " " + ConfigText(p) + " is " + Num(check.clearance_mm) + " mm from " +
+                       ClosestObject(t, p) + "; at this task's scale (" + Num(t.scale_mm) +
+                       " mm) a clearance below " + Limit(min_clearance) +
+                       " mm is thinner than the C-space tolerances represent");
     if (contact_allowed && check.state == PlacementCheck::State::kFree)
       Reject(path, label + " " + ConfigText(p) + " touches nothing (clearance " +
                        Num(check.clearance_mm) + " mm) but goal_in_contact is set");

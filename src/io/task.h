@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <google/protobuf/message.h>
+
 #include "geometry/types.h"
 #include "task.pb.h"
 
@@ -38,6 +40,7 @@ struct TaskModel {
   geometry::Pose initial, goal;
   bool goal_in_contact = false;
   double rho_mm_per_rad = 0;
+  double scale_mm = 0;  // the largest |coordinate| of vertices and workspace bounds (S above)
 
   double eps_pr_mm = 0, eps_phir_rad = 0, eps_s_mm = 0, eps_m_mm = 0;
   Friction friction;
@@ -49,6 +52,29 @@ struct TaskModel {
 // multiple of 90 degrees. (The same bounds as a contact configuration in the C-space tests.)
 constexpr double kContactGoalOverlapMm2 = 1e-9;
 constexpr double kContactGoalGapMm = 1e-6;
+
+// The range of a task, chosen so that the C-space tolerances (src/cspace/tolerances.h) hold; a task
+// beyond it is refused by every tool that loads it (README "Writing a task", docs/DECISIONS.md).
+// Every coordinate (static and manipulated vertices, workspace bounds, hence initial and goal) lies
+// in [-kMaxCoordinateMm, kMaxCoordinateMm]: 10 m, so that the relative tolerances of the
+// construction (1e-9 .. 1e-7 of 1 + |p|) stay below 1 micrometre and no product of two
+// coordinates comes near overflow.
+constexpr double kMaxCoordinateMm = 1e4;
+// rho (mm/rad) is at most this: rho * 2 pi stays far from overflow in every arc cost.
+constexpr double kMaxRhoMmPerRad = 1e6;
+// The task's scale S is the largest |coordinate| above (mm). The workspace's x and y ranges are
+// at least kMinWorkspaceWidthRelative * (1 + S) wide: 100 times the relative tolerance with which a
+// slice vertex is matched (cspace kVertexMatch, kEventOnSegment: 1e-7).
+constexpr double kMinWorkspaceWidthRelative = 1e-5;
+// The phi range (not a full circle) is at least this wide (rad): 1000 times the precision to which
+// critical orientations are found (cspace kPhiTolerance, 1e-9 rad).
+constexpr double kMinPhiRangeRad = 1e-6;
+// A free initial or goal configuration is at least kMinClearanceRelative * (1 + S) mm from every
+// static object: 10 times the relative distance below which a configuration counts as a contact
+// (cspace kLocateContact, kSampleMargin: 1e-9), and, for a part of radius <= S, room enough to turn
+// by more than 10 kPhiTolerance. Below it the free space around the configuration is thinner than
+// what the decomposition can represent.
+constexpr double kMinClearanceRelative = 1e-8;
 
 // How a configuration relates to the static objects, decided exactly on the placed polygons.
 struct PlacementCheck {
@@ -66,6 +92,13 @@ TaskModel LoadTask(const std::string& path);
 // warn: print warnings (a reoriented polygon); false for a task embedded in an artefact, whose
 // warnings were printed when the artefact was made.
 TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn = true);
+
+// The first NaN or infinite number anywhere in msg, as "field 'a.b[2].c' is nan", or "" if every
+// number is finite. prefix is prepended to the field path.
+std::string NonFiniteField(const google::protobuf::Message& msg, const std::string& prefix = "");
+// Every number a stage produces is finite: otherwise an internal error (exit 7) naming the stage
+// and the field, thrown before anything is written. file: the input the stage worked on.
+void RequireFinite(const google::protobuf::Message& msg, const std::string& stage, const std::string& file);
 
 // The angle of a Configuration in radians.
 double PhiRad(const fmp::v1::Configuration& c);

@@ -197,12 +197,14 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
         << "; the Cf-graph has " << prisms_of.size() << " components";
     plan.set_explanation(why.str());
     it->set_note("no path in the Cf-graph");
+    io::RequireFinite(plan, "plan-synth", task.path);
     return plan;
   }
   plan.set_flag(fmp::v1::PLAN_FLAG_FREE);
   it->set_cost(plan.cost());
   it->set_arcs(plan.arcs_size());
   it->set_note("nominal path; its arcs are not evaluated under uncertainty yet (UNEVALUATED)");
+  io::RequireFinite(plan, "plan-synth", task.path);
   return plan;
 }
 
