@@ -200,7 +200,7 @@ def phi_rad_of_deg(d):
     return d * math.pi / 180
 
 
-PROBE_X = 100000.0  # mm, far beyond every generated static object
+PROBE_X = 5000.0  # mm, far beyond every generated static object, within kMaxCoordinateMm
 
 
 def task_text(t, initial, goal, seed, index, x_max=None):
