@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "common/cli.h"
 #include "cspace/decompose.h"
 #include "io/artefact.h"
@@ -20,11 +22,23 @@ int main(int argc, char** argv) {
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.has_output = true;
+  spec.options = {
+      {"max-triples", 0, "N", "refuse a task with more than N contact triples to test (<= 0: no limit)",
+       std::to_string(fmp::cspace::kDefaultMaxTriples)},
+      {"max-slab-work", 0, "N", "refuse a task whose parallel orientations x contacts exceed N (<= 0: no limit)",
+       std::to_string(fmp::cspace::kDefaultMaxSlabWork)},
+      {"max-prisms", 0, "N", "refuse a decomposition of more than N C-prisms (<= 0: no limit)",
+       std::to_string(fmp::cspace::kDefaultMaxPrisms)},
+  };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
     fmp::io::TaskModel task = fmp::io::LoadTask(path);
     fmp::cspace::BuildOptions options;
     options.verbose = args.verbose();
+    options.progress = !args.quiet() && isatty(STDERR_FILENO);
+    options.max_triples = args.GetInt("max-triples");
+    options.max_slab_work = args.GetInt("max-slab-work");
+    options.max_prisms = args.GetInt("max-prisms");
     auto t0 = std::chrono::steady_clock::now();
     fmp::v1::CSpace cspace = fmp::cspace::BuildCSpace(task, options);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,6 +2,7 @@
 //   cspace-query sample CSPACE --per-cell K --seed S
 //   cspace-query locate CSPACE < lines "x y phi"
 //   cspace-query path PLAN --step MM
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
       {"per-cell", 0, "K", "configurations per cell for sample", "10"},
       {"seed", 0, "S", "random seed for sample", "1"},
       {"step", 0, "MM", "largest distance in q between configurations of path", "0.1"},
+      {"max-configs", 0, "N", "refuse a path predicted to print more than N configurations (<= 0: no limit)",
+       std::to_string(fmp::planning::kDefaultMaxPathConfigs)},
   };
   spec.inputs_of = [](const std::vector<std::string>& pos) {
     return std::vector<std::string>(pos.begin() + 1, pos.end());
@@ -45,6 +48,16 @@ int main(int argc, char** argv) {
       if (!(step > 0)) fmp::UsageError("option --step expects a distance > 0 mm, got " + args.Get("step"));
       fmp::v1::Plan plan;
       fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+      const long max_configs = args.GetInt("max-configs");
+      const double predicted = fmp::planning::PredictPathConfigs(plan, step, path);
+      if (max_configs > 0 && !(predicted <= max_configs)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.3g", predicted);
+        throw fmp::Error(fmp::ExitCode::kDataError, path,
+                         "the path at --step " + args.Get("step") + " mm would print about " + buf +
+                             " configurations, more than --max-configs " + std::to_string(max_configs) +
+                             "; raise --max-configs or the step");
+      }
       fmp::io::WriteFileAtomically(args.output(), fmp::planning::PlanPathText(plan, step, path));
       return 0;
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -42,6 +43,31 @@ double BisectStructure(const Model& model, double x0, double x1, const std::vect
   return 0.5 * (x0 + x1);
 }
 
+// A progress line on stderr for long builds, redrawn at most twice a second (only when enabled:
+// the tool enables it when stderr is a terminal).
+class Progress {
+ public:
+  Progress(bool on, double lo, double hi) : on_(on), lo_(lo), hi_(hi), last_(std::chrono::steady_clock::now()) {}
+  void Show(double phi, int slabs, int prisms) {
+    if (!on_) return;
+    auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(500)) return;
+    last_ = now;
+    shown_ = true;
+    std::fprintf(stderr, "\rcspace-build: %3.0f%% of the phi range, %d slabs, %d prisms ", 100 * (phi - lo_) / (hi_ - lo_),
+                 slabs, prisms);
+    std::fflush(stderr);
+  }
+  void Done() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  bool on_, shown_ = false;
+  double lo_, hi_;
+  std::chrono::steady_clock::time_point last_;
+};
+
 struct Interval {
   double a, b;
   fmp::v1::CriticalKind kind_a, kind_b;
@@ -63,7 +89,8 @@ class Builder {
     for (const ContactDef& c : model_.contacts()) *out_.add_contacts() = c.proto;
 
     CandidateStats cstats;
-    std::vector<Candidate> cands = CriticalCandidates(model_, &cstats);
+    std::vector<Candidate> cands =
+        CriticalCandidates(model_, &cstats, {options_.max_triples, options_.max_slab_work, task_.path});
     out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
     for (const Candidate& c : cands)
       if (c.kind == fmp::v1::CRITICAL_KIND_PARALLEL) parallel_.push_back(c.phi);
@@ -77,9 +104,15 @@ class Builder {
                       cands[k + 1].contacts});
     // Process left to right; a split pushes the right part back to be processed next.
     std::reverse(work.begin(), work.end());
+    Progress progress(options_.progress, task_.phi_min, task_.phi_max);
     while (!work.empty()) {
       Interval iv = work.back();
       work.pop_back();
+      progress.Show(iv.a, out_.slabs_size(), out_.prisms_size());
+      if (options_.max_prisms > 0 && out_.prisms_size() > options_.max_prisms)
+        throw Error(ExitCode::kDataError, task_.path,
+                    "the decomposition has more than " + std::to_string(options_.max_prisms) +
+                        " C-prisms after " + std::to_string(out_.slabs_size()) + " slabs (the budget --max-prisms); raise --max-prisms to build it");
       Interval right;
       if (ProcessSlab(iv, &right)) continue;
       work.push_back(right);
@@ -97,6 +130,7 @@ class Builder {
       c->set_phi(out_.slabs(out_.slabs_size() - 1).phi_end());
       c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
     }
+    progress.Done();
     ConnectSlabs();
     return out_;
   }

@@ -9,8 +9,20 @@
 
 namespace fmp::cspace {
 
+// Work budgets (cspace-build options, README "cspace-build"): a task beyond one is refused with
+// exit 2 and a message naming the option, instead of running for minutes into bad_alloc.
+// Defaults: a few tens of seconds and at most a few hundred MB on the benchmark machine
+// (docs/BENCHMARKS.md, "Scaling and budgets"). <= 0: no limit.
+constexpr long kDefaultMaxTriples = 2000000;
+constexpr long kDefaultMaxSlabWork = 20000000;
+constexpr long kDefaultMaxPrisms = 2000000;
+
 struct BuildOptions {
   bool verbose = false;
+  bool progress = false;  // a progress line on stderr (the tool sets it when stderr is a terminal)
+  long max_triples = kDefaultMaxTriples;
+  long max_slab_work = kDefaultMaxSlabWork;
+  long max_prisms = kDefaultMaxPrisms;
 };
 
 // Builds the decomposition. The result has no header (the tool adds it).

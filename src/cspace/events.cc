@@ -1,5 +1,7 @@
 #include "cspace/events.h"
 
+#include "common/error.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -169,7 +171,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   return roots;
 }
 
-std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats) {
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats, const CandidateBudget& budget) {
   CandidateStats local;
   CandidateStats& st = stats ? *stats : local;
   const double lo = model.phi_min(), hi = model.phi_max();
@@ -226,6 +228,15 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     }
     active.push_back(id);
   }
+  // The slab work, known now: every parallel orientation in the range bounds a slab, and each
+  // slab's slices are built from the active contacts.
+  const long slab_work = static_cast<long>(out.size() - 1) * static_cast<long>(active.size());
+  if (budget.max_slab_work > 0 && slab_work > budget.max_slab_work)
+    throw Error(ExitCode::kDataError, budget.file,
+                "the decomposition needs at least " + std::to_string(out.size() - 1) + " slabs of " +
+                    std::to_string(active.size()) + " contacts each (slab work " + std::to_string(slab_work) +
+                    "), more than the budget --max-slab-work " + std::to_string(budget.max_slab_work) +
+                    "; raise --max-slab-work to build it");
   // Chunks of at most 5 degrees, so that swept boxes stay tight.
   const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
   std::set<std::array<int, 3>> done;
@@ -260,7 +271,11 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           if (!std::binary_search(it->second.begin(), it->second.end(), w)) continue;
           std::array<int, 3> key{u, v, w};
           if (!done.insert(key).second) continue;
-          ++st.triples_tested;
+          if (++st.triples_tested > budget.max_triples && budget.max_triples > 0)
+            throw Error(ExitCode::kDataError, budget.file,
+                        "more than " + std::to_string(budget.max_triples) +
+                            " contact triples to test for critical orientations (the budget --max-triples, " +
+                            std::to_string(active.size()) + " contacts); raise --max-triples to build it");
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
           for (double phi : TripleRoots(c[0]->face, c[1]->face, c[2]->face, lo, hi)) {
             ++st.triple_roots;

@@ -5,6 +5,7 @@
 // Candidate triples are pruned by the bounding boxes their contact segments sweep.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "cspace.pb.h"
@@ -25,8 +26,19 @@ struct CandidateStats {
   long triple_events = 0;
 };
 
+// Work budgets of the candidate enumeration (cspace-build --max-triples, --max-slab-work); <= 0:
+// none. Exceeding one throws fmp::Error (kDataError) naming the option, before the work is done
+// (slab work) or as soon as the count passes it (triples).
+struct CandidateBudget {
+  long max_triples = 0;    // contact triples whose roots are computed
+  long max_slab_work = 0;  // parallel orientations in the range x active contacts: a lower bound
+                           // on slabs times the contacts each slice is built from
+  std::string file;        // for messages
+};
+
 // Sorted by phi, within the model's phi range (ends included), merged within kPhiTolerance.
-std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats = nullptr);
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats = nullptr,
+                                          const CandidateBudget& budget = {});
 
 // Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces; exposed for
 // tests. Returns nothing when f vanishes identically.

@@ -1,5 +1,6 @@
 #include "planning/plan_path.h"
 
+#include <cmath>
 #include <cstdio>
 #include <functional>
 
@@ -19,6 +20,18 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
   arc.from = pa.from_at();
   arc.to = pa.to_at();
   return arc;
+}
+
+double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
+  io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
+  cspace::Model model(task);
+  double total = 0;
+  for (const auto& pa : plan.arcs()) {
+    double length = graph::ArcLength(model, CellArcOf(pa), plan.rho_mm_per_rad());
+    if (!std::isfinite(length)) return INFINITY;
+    total += 9 + 2 * std::ceil(length / step_mm);
+  }
+  return total;
 }
 
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {

@@ -12,6 +12,14 @@ namespace fmp::planning {
 // The arc of a plan in its cell's coordinates, evaluable with graph::AtArc.
 graph::CellArc CellArcOf(const fmp::v1::PlanArc& arc);
 
+// The number of configurations PlanPathText prints at step_mm, predicted from the arcs' lengths in
+// q before any is computed: the subdivision halves a piece until it is at most step_mm long, so
+// each arc gives at most 9 + 2 * length / step_mm lines. Infinite for a non-finite length.
+double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path);
+
+// Default of cspace-query path --max-configs: about 150 MB of text.
+constexpr long kDefaultMaxPathConfigs = 2000000;
+
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path);
 
 }  // namespace fmp::planning
