@@ -24,11 +24,21 @@ Config AtCellPoint(const cspace::Model& model, CellKind kind, const std::vector<
   return {q.x, q.y, phi};
 }
 
+namespace {
+// a + s (b - a), exactly a at s = 0 and b at s = 1, and never outside [a, b] by rounding (an
+// arc ending on the end of the phi range stayed 1 ulp outside it: issue 15's property test).
+double Lerp(double a, double b, double s) {
+  if (s >= 1) return b;
+  double v = a + s * (b - a);
+  return std::fmin(std::fmax(v, std::fmin(a, b)), std::fmax(a, b));
+}
+}  // namespace
+
 Config AtArc(const cspace::Model& model, const CellArc& arc, double s) {
   fmp::v1::CellPoint p;
-  p.set_alpha(arc.from.alpha() + s * (arc.to.alpha() - arc.from.alpha()));
-  p.set_beta(arc.from.beta() + s * (arc.to.beta() - arc.from.beta()));
-  p.set_phi(arc.from.phi() + s * (arc.to.phi() - arc.from.phi()));
+  p.set_alpha(Lerp(arc.from.alpha(), arc.to.alpha(), s));
+  p.set_beta(Lerp(arc.from.beta(), arc.to.beta(), s));
+  p.set_phi(Lerp(arc.from.phi(), arc.to.phi(), s));
   return AtCellPoint(model, arc.cell_kind, arc.cedges, p);
 }
 
