@@ -245,7 +245,9 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   geometry::BBox workspace;
   workspace.Add({wb.xmin, wb.ymin});
   workspace.Add({wb.xmax, wb.ymax});
-  for (int ch = 0; ch < chunks; ++ch) {
+  // The contacts whose swept boxes meet, per chunk of the range: adj[u] holds the neighbours of u
+  // with a larger id.
+  auto chunk_adjacency = [&](int ch) {
     double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
     std::vector<std::pair<geometry::BBox, int>> boxes;
     for (int id : active) {
@@ -253,7 +255,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
       if (bx.Overlaps(workspace, 1e-6 * box_scale)) boxes.push_back({bx, id});
     }
     std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
-    std::map<int, std::vector<int>> adj;  // neighbours with a larger id
+    std::map<int, std::vector<int>> adj;
     double margin = 1e-9 * box_scale;
     for (size_t i = 0; i < boxes.size(); ++i)
       for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
@@ -261,6 +263,22 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           int u = std::min(boxes[i].second, boxes[j].second), v = std::max(boxes[i].second, boxes[j].second);
           adj[u].push_back(v);
         }
+    return adj;
+  };
+  // The budget on triples, before any is tested: the pairs of neighbours of each contact, over the
+  // chunks, bound the triples enumerated (and the enumeration's own cost).
+  if (budget.max_triples > 0) {
+    long bound = 0;
+    for (int ch = 0; ch < chunks; ++ch)
+      for (const auto& [u, vs] : chunk_adjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    if (bound > budget.max_triples)
+      throw Error(ExitCode::kDataError, budget.file,
+                  "up to " + std::to_string(bound) + " contact triples to enumerate for critical orientations (" +
+                      std::to_string(active.size()) + " contacts), more than the budget --max-triples " +
+                      std::to_string(budget.max_triples) + "; raise --max-triples to build it");
+  }
+  for (int ch = 0; ch < chunks; ++ch) {
+    std::map<int, std::vector<int>> adj = chunk_adjacency(ch);
     for (auto& [u, vs] : adj) std::sort(vs.begin(), vs.end());
     for (const auto& [u, vs] : adj) {
       for (size_t x = 0; x < vs.size(); ++x) {
@@ -271,11 +289,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           if (!std::binary_search(it->second.begin(), it->second.end(), w)) continue;
           std::array<int, 3> key{u, v, w};
           if (!done.insert(key).second) continue;
-          if (++st.triples_tested > budget.max_triples && budget.max_triples > 0)
-            throw Error(ExitCode::kDataError, budget.file,
-                        "more than " + std::to_string(budget.max_triples) +
-                            " contact triples to test for critical orientations (the budget --max-triples, " +
-                            std::to_string(active.size()) + " contacts); raise --max-triples to build it");
+          ++st.triples_tested;
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
           for (double phi : TripleRoots(c[0]->face, c[1]->face, c[2]->face, lo, hi)) {
             ++st.triple_roots;

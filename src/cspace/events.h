@@ -27,10 +27,10 @@ struct CandidateStats {
 };
 
 // Work budgets of the candidate enumeration (cspace-build --max-triples, --max-slab-work); <= 0:
-// none. Exceeding one throws fmp::Error (kDataError) naming the option, before the work is done
-// (slab work) or as soon as the count passes it (triples).
+// none. Exceeding one throws fmp::Error (kDataError) naming the option, before the work is done.
 struct CandidateBudget {
-  long max_triples = 0;    // contact triples whose roots are computed
+  long max_triples = 0;    // the pairs of box-neighbours of each contact, summed over the 5-degree
+                           // chunks: a bound on the triples enumerated (those tested are fewer)
   long max_slab_work = 0;  // parallel orientations in the range x active contacts: a lower bound
                            // on slabs times the contacts each slice is built from
   std::string file;        // for messages

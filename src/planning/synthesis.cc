@@ -187,14 +187,33 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
       }
     auto describe = [&](int prism) {
       auto c = comp_of_prism.find(prism);
-      if (c == comp_of_prism.end()) return std::string("an isolated prism (") + std::to_string(prism) + ")";
+      if (c == comp_of_prism.end()) return std::string("isolated (no Cf-graph node)");
       return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) +
              " prisms)";
     };
+    // Every cell the configuration touches, grouped by component: "prisms 13 and 30, component 0
+    // (32 prisms)".
+    auto join = [](const std::vector<std::string>& parts) {
+      std::string out;
+      for (size_t k = 0; k < parts.size(); ++k) out += (k ? (k + 1 == parts.size() ? " and " : ", ") : "") + parts[k];
+      return out;
+    };
+    auto describe_all = [&](const std::vector<Anchor>& anchors) {
+      std::vector<std::pair<std::string, std::vector<std::string>>> groups;  // in order of appearance
+      for (const Anchor& a : anchors) {
+        std::string where = describe(a.prism);
+        auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == where; });
+        if (g == groups.end()) g = groups.insert(groups.end(), {where, {}});
+        g->second.push_back(std::to_string(a.prism));
+      }
+      std::vector<std::string> parts;
+      for (const auto& [where, prisms] : groups)
+        parts.push_back((prisms.size() > 1 ? "prisms " : "prism ") + join(prisms) + ", " + where);
+      return join(parts);
+    };
     std::ostringstream why;
-    why << "no free path: the initial configuration lies in prism " << start.prism << ", "
-        << describe(start.prism) << ", and the goal in prism " << goal.prism << ", " << describe(goal.prism)
-        << "; the Cf-graph has " << prisms_of.size() << " components";
+    why << "no free path: the initial configuration lies in " << describe_all(starts) << ", and the goal in "
+        << describe_all(goals) << "; the Cf-graph has " << prisms_of.size() << " components";
     plan.set_explanation(why.str());
     it->set_note("no path in the Cf-graph");
     io::RequireFinite(plan, "plan-synth", task.path);
