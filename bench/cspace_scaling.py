@@ -8,7 +8,9 @@ number of static vertices the part can touch, and where its work budgets refuse 
 Families (bench/scaling_tasks.py; the 20 x 40 mm peg, phi in [-30, 30] deg):
   squares K   K unit squares in a row under the peg (K static objects, 4K vertices);
   circle N    one convex N-gon of radius 30 mm (1 static object, N vertices, all touchable).
-Each task is built once (cspace-build is single-threaded; one process at a time) under
+For each task the two numbers the budgets compare are printed first (slab work: parallel
+orientations x contacts; triple bound: pairs of box-neighbours per contact over the chunks), read
+from cspace-build's own refusals with a budget of 1. Each task is then built once (cspace-build is single-threaded; one process at a time) under
 /usr/bin/time -v (Debian package `time`): wall time and peak resident memory. -v gives the counts
 of the candidate stage. A run over --timeout seconds (default 300) is killed and shown as such.
 The default budgets (--max-triples, --max-slab-work, --max-prisms) apply unless --budget-args
@@ -24,6 +26,19 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def budget_measures(bin_dir, task):
+    """The two numbers the budgets compare, read from cspace-build's refusals with a budget of 1
+    (both are known before any slab is built, in milliseconds)."""
+    out = {}
+    for args, key, pat in ((["--max-slab-work", "1", "--max-triples", "0"], "slab_work", r"slab work (\d+)"),
+                           (["--max-slab-work", "0", "--max-triples", "1"], "triple_bound", r"up to (\d+) contact triples")):
+        r = subprocess.run([os.path.join(bin_dir, "cspace-build"), task, "-o", task + ".probe"] + args,
+                           capture_output=True, text=True)
+        m = re.search(pat, r.stderr)
+        out[key] = int(m.group(1)) if m else None
+    return out
 
 
 def build(bin_dir, task, timeout, extra):
@@ -59,6 +74,16 @@ def build(bin_dir, task, timeout, extra):
     return row
 
 
+def cpu_model():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.machine()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", required=True)
@@ -71,20 +96,22 @@ def main():
     if not os.access("/usr/bin/time", os.X_OK):
         sys.exit("cspace_scaling.py: error: /usr/bin/time not found (Debian package time)")
     extra = a.budget_args.split()
-    lines = ["Machine: %s, %s; cspace-build %s; timeout %d s." %
-             (platform.node(), platform.processor() or platform.machine(), " ".join(extra) or "default budgets", a.timeout), ""]
-    lines.append("| family | static objects | touchable static vertices | candidate orientations | triples tested | slabs | prisms | wall s | peak RSS MiB | result |")
-    lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    lines = ["Machine: %s, %d cores; cspace-build %s; timeout %d s." %
+             (cpu_model(), os.cpu_count() or 0, " ".join(extra) or "default budgets", a.timeout), ""]
+    lines.append("| family | static objects | touchable static vertices | slab work | triple bound | candidate orientations | triples tested | slabs | prisms | wall s | peak RSS MiB | result |")
+    lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     with tempfile.TemporaryDirectory() as work:
         for family, sizes in (("squares", a.squares), ("circle", a.circle)):
             for n in [int(s) for s in sizes.split(",") if s]:
                 task = os.path.join(work, "%s-%d.txtpb" % (family, n))
                 subprocess.run([sys.executable, os.path.join(HERE, "scaling_tasks.py"), family, str(n), task], check=True)
                 row = build(a.bin, task, a.timeout, extra)
+                row.update({k: v for k, v in budget_measures(a.bin, task).items() if v is not None})
                 objects, vertices = (n, 4 * n) if family == "squares" else (1, n)
                 g = lambda k, f="%d": (f % row[k]) if k in row else "-"
-                lines.append("| %s | %d | %d | %s | %s | %s | %s | %s | %s | %s |" %
-                             (family, objects, vertices, g("cands"), g("triples"), g("slabs"), g("prisms"),
+                lines.append("| %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |" %
+                             (family, objects, vertices, g("slab_work"), g("triple_bound"), g("cands"),
+                              g("triples"), g("slabs"), g("prisms"),
                               g("wall", "%.2f"), g("rss", "%.0f"), row["result"]))
                 print(lines[-1], file=sys.stderr)
     text = "\n".join(lines) + "\n"

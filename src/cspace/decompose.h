@@ -13,7 +13,7 @@ namespace fmp::cspace {
 // exit 2 and a message naming the option, instead of running for minutes into bad_alloc.
 // Defaults: a few tens of seconds and at most a few hundred MB on the benchmark machine
 // (docs/BENCHMARKS.md, "Scaling and budgets"). <= 0: no limit.
-constexpr long kDefaultMaxTriples = 10000000;
+constexpr long kDefaultMaxTriples = 20000000;
 constexpr long kDefaultMaxSlabWork = 5000000;
 constexpr long kDefaultMaxPrisms = 2000000;
 
