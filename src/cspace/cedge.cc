@@ -99,6 +99,24 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
       }
     }
   }
+  // Two faces parallel at phi (two type B contacts of one manipulated vertex on collinear static
+  // edges of different objects, where one's segment ends along the other's): the 2x2 system is
+  // singular, and the slice vertex is the manipulated vertex at the end of a static edge, a
+  // vertex-vertex point of features from either contact (issue 15: overlapping static objects with
+  // collinear sides gave a NaN triangle in the middle of a slab).
+  Vec2 solved;
+  if (!SolveFaces(ca.face, cb.face, phi, &solved)) {
+    for (const auto* statics : {&sa, &sb})
+      for (Vec2 s : *statics)
+        for (const auto* manips : {&ma, &mb})
+          for (Vec2 m : *manips)
+            if (geometry::Norm(s - geometry::Rotate(phi, m) - vertex) <= kVertexMatch * scale) {
+              e.kind = fmp::v1::CEdge::KIND_VERTEX_VERTEX;
+              e.static_point = s;
+              e.manipulated_point = m;
+              return e;
+            }
+  }
   e.kind = fmp::v1::CEdge::KIND_FACE_FACE;
   return e;
 }
