@@ -47,15 +47,23 @@ double BisectStructure(const Model& model, double x0, double x1, const std::vect
 // the tool enables it when stderr is a terminal).
 class Progress {
  public:
-  Progress(bool on, double lo, double hi) : on_(on), lo_(lo), hi_(hi), last_(std::chrono::steady_clock::now()) {}
+  Progress(bool on, double lo, double hi)
+      : on_(on), lo_(lo), hi_(hi), last_(std::chrono::steady_clock::now() - std::chrono::seconds(1)) {}
+  // The candidate stage, before the slabs: one line, shown at once.
+  void Stage(const char* what) {
+    if (!on_) return;
+    shown_ = true;
+    std::fprintf(stderr, "\rcspace-build: %s\033[K", what);
+    std::fflush(stderr);
+  }
   void Show(double phi, int slabs, int prisms) {
     if (!on_) return;
     auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(500)) return;
     last_ = now;
     shown_ = true;
-    std::fprintf(stderr, "\rcspace-build: %3.0f%% of the phi range, %d slabs, %d prisms ", 100 * (phi - lo_) / (hi_ - lo_),
-                 slabs, prisms);
+    std::fprintf(stderr, "\rcspace-build: %3.0f%% of the phi range, %d slabs, %d prisms\033[K",
+                 100 * (phi - lo_) / (hi_ - lo_), slabs, prisms);
     std::fflush(stderr);
   }
   void Done() {
@@ -89,6 +97,8 @@ class Builder {
     for (const ContactDef& c : model_.contacts()) *out_.add_contacts() = c.proto;
 
     CandidateStats cstats;
+    Progress progress(options_.progress, task_.phi_min, task_.phi_max);
+    progress.Stage("finding the critical orientations");
     std::vector<Candidate> cands =
         CriticalCandidates(model_, &cstats, {options_.max_triples, options_.max_slab_work, task_.path});
     out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
@@ -104,7 +114,6 @@ class Builder {
                       cands[k + 1].contacts});
     // Process left to right; a split pushes the right part back to be processed next.
     std::reverse(work.begin(), work.end());
-    Progress progress(options_.progress, task_.phi_min, task_.phi_max);
     while (!work.empty()) {
       Interval iv = work.back();
       work.pop_back();
