@@ -21,7 +21,7 @@ lie; axis-aligned rectangles make those lines exact), and at random. Each is kep
 placement-check says free; the whole task must pass task-check.
 
 usage: check_connectivity.py --bin BIN --count N --seed S [--jobs J] [--grid MM] [--split-depth D]
-       [--keep DIR]
+       [--keep DIR] [--corner-lines]
 Deterministic for a given seed (tasks are drawn before any tool runs). Python standard library only.
 """
 import argparse
@@ -35,6 +35,7 @@ import sys
 import tempfile
 
 GRID = 1.0 / 16.0
+CORNER_LINES = False  # --corner-lines: also the "gap" kind (see main)
 NONFINITE = re.compile(r"(?<![\w.])-?(nan|inf)(?![\w])", re.IGNORECASE)
 
 
@@ -107,7 +108,9 @@ def parallel_orientations(statics, part, phi_deg):
 
 
 def candidates(rng, w, statics, part, phi_deg):
-    """Configurations (x, y, phi_deg) of the kinds above, several of each, shuffled by kind."""
+    """Configurations (kind, x, y, phi_deg): on lines between corners at one height ("gap"), on
+    C-obstacle edge lines ("side"), at critical orientations ("critical"), at random; in this
+    order of preference (the first two free ones are initial and goal)."""
     lo, hi = phi_deg
     crit = parallel_orientations(statics, part, phi_deg) + [float(lo), float(hi)]
     if lo <= 0 <= hi:
@@ -123,6 +126,19 @@ def candidates(rng, w, statics, part, phi_deg):
         sy = [p[1] for p in s]
         lines_x += [min(sx) - max(px), max(sx) - min(px)]
         lines_y += [min(sy) - max(py), max(sy) - min(py)]
+    # Between two grown boxes whose tops (or bottoms) are at one height, on that line: the segment
+    # joining their corners is a cell side, and at phi = 0 the prisms of one slab are flat on it
+    # (peg-in-hole with the initial configuration at (0, 20, 0), issue 15).
+    boxes = [(min(p[0] for p in s) - max(px), max(p[0] for p in s) - min(px),
+              min(p[1] for p in s) - max(py), max(p[1] for p in s) - min(py)) for s in statics]
+    if CORNER_LINES and lo <= 0 <= hi:
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                left, right = (a, b) if a[1] <= b[0] else (b, a)
+                if left[1] >= right[0]:
+                    continue
+                for y in {a[3] for _ in [0] if a[3] == b[3]} | {a[2] for _ in [0] if a[2] == b[2]}:
+                    out.append(("gap", snap(rng.uniform(left[1], right[0])), y, 0.0))
     for _ in range(6):
         kind = rng.random()
         if kind < 0.3 and lo <= 0 <= hi:
@@ -314,7 +330,13 @@ def main():
     ap.add_argument("--grid", type=float, default=1.0, help="grid spacing of the independent search, mm (default 1)")
     ap.add_argument("--split-depth", type=int, default=4, help="halvings of an uncertified edge (default 4)")
     ap.add_argument("--keep", help="keep the tasks and artefacts in this directory")
+    ap.add_argument("--corner-lines", action="store_true",
+                    help="also draw initial and goal between two corners at one height (the 'gap' kind); with "
+                         "--count 200 --seed 15 it exposes a known open failure, task 160: a FREE plan through a "
+                         "zero-clearance gap that penetrates the walls (tests/planning/known/zero-clearance-gap.txtpb)")
     a = ap.parse_args()
+    global CORNER_LINES
+    CORNER_LINES = a.corner_lines
     work = a.keep or tempfile.mkdtemp(prefix="fmp-prop-")
     os.makedirs(work, exist_ok=True)
     rng = random.Random(a.seed)
