@@ -1,5 +1,7 @@
 #include "cspace/events.h"
 
+#include "common/error.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -169,7 +171,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   return roots;
 }
 
-std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats) {
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats, const CandidateBudget& budget) {
   CandidateStats local;
   CandidateStats& st = stats ? *stats : local;
   const double lo = model.phi_min(), hi = model.phi_max();
@@ -226,6 +228,15 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     }
     active.push_back(id);
   }
+  // The slab work, known now: every parallel orientation in the range bounds a slab, and each
+  // slab's slices are built from the active contacts.
+  const long slab_work = static_cast<long>(out.size() - 1) * static_cast<long>(active.size());
+  if (budget.max_slab_work > 0 && slab_work > budget.max_slab_work)
+    throw Error(ExitCode::kDataError, budget.file,
+                "the decomposition needs at least " + std::to_string(out.size() - 1) + " slabs of " +
+                    std::to_string(active.size()) + " contacts each (slab work " + std::to_string(slab_work) +
+                    "), more than the budget --max-slab-work " + std::to_string(budget.max_slab_work) +
+                    "; raise --max-slab-work to build it");
   // Chunks of at most 5 degrees, so that swept boxes stay tight.
   const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
   std::set<std::array<int, 3>> done;
@@ -234,7 +245,9 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   geometry::BBox workspace;
   workspace.Add({wb.xmin, wb.ymin});
   workspace.Add({wb.xmax, wb.ymax});
-  for (int ch = 0; ch < chunks; ++ch) {
+  // The contacts whose swept boxes meet, per chunk of the range: adj[u] holds the neighbours of u
+  // with a larger id.
+  auto chunk_adjacency = [&](int ch) {
     double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
     std::vector<std::pair<geometry::BBox, int>> boxes;
     for (int id : active) {
@@ -242,7 +255,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
       if (bx.Overlaps(workspace, 1e-6 * box_scale)) boxes.push_back({bx, id});
     }
     std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
-    std::map<int, std::vector<int>> adj;  // neighbours with a larger id
+    std::map<int, std::vector<int>> adj;
     double margin = 1e-9 * box_scale;
     for (size_t i = 0; i < boxes.size(); ++i)
       for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
@@ -250,6 +263,22 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           int u = std::min(boxes[i].second, boxes[j].second), v = std::max(boxes[i].second, boxes[j].second);
           adj[u].push_back(v);
         }
+    return adj;
+  };
+  // The budget on triples, before any is tested: the pairs of neighbours of each contact, over the
+  // chunks, bound the triples enumerated (and the enumeration's own cost).
+  if (budget.max_triples > 0) {
+    long bound = 0;
+    for (int ch = 0; ch < chunks; ++ch)
+      for (const auto& [u, vs] : chunk_adjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    if (bound > budget.max_triples)
+      throw Error(ExitCode::kDataError, budget.file,
+                  "up to " + std::to_string(bound) + " contact triples to enumerate for critical orientations (" +
+                      std::to_string(active.size()) + " contacts), more than the budget --max-triples " +
+                      std::to_string(budget.max_triples) + "; raise --max-triples to build it");
+  }
+  for (int ch = 0; ch < chunks; ++ch) {
+    std::map<int, std::vector<int>> adj = chunk_adjacency(ch);
     for (auto& [u, vs] : adj) std::sort(vs.begin(), vs.end());
     for (const auto& [u, vs] : adj) {
       for (size_t x = 0; x < vs.size(); ++x) {
