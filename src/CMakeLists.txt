@@ -55,6 +55,12 @@ fmp_module(sim
           sim/simulated_robot.cc sim/simulate_motion.cc
   DEPS fmp::io Eigen3::Eigen)
 
+# simcheck: the check of the evaluation by simulation (motion-eval --simulate, issue 9 item 4):
+# the glue between the independent physics (sim) and the planner's verdicts (planning).
+fmp_module(simcheck
+  SOURCES simcheck/simcheck.cc simcheck/sweep.cc
+  DEPS fmp::sim fmp::planning)
+
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::render fmp::sim)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::render fmp::sim fmp::simcheck)

@@ -9,7 +9,7 @@ set(FMP_TOOLS
   "plan-synth=fmp::planning"
   "placement-check=fmp::io"
   "render=fmp::render"
-  "motion-eval=fmp::planning"
+  "motion-eval=fmp::simcheck"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -2,6 +2,7 @@
 //   motion-eval CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S   one configuration
 //   motion-eval [CSPACE] PLAN                                         every arc of a plan
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "io/artefact.h"
 #include "io/task.h"
 #include "planning/evaluation.h"
+#include "simcheck/simcheck.h"
 
 namespace {
 
@@ -23,11 +25,24 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
   fmp::cspace::Model model(task);
   fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
   fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
-  return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
+  if (!args.Has("simulate"))
+    return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
+  fmp::simcheck::SimCheckOptions options;
+  long worlds = args.GetInt("simulate"), seed = args.GetInt("seed");
+  if (worlds < 1 || worlds > 100000) fmp::UsageError("option --simulate expects 1 to 100000 worlds, got " + args.Get("simulate"));
+  if (seed < 0) fmp::UsageError("option --seed must not be negative, got " + args.Get("seed"));
+  if (args.Has("horizon")) options.horizon_s = args.GetDouble("horizon");
+  if (!(options.horizon_s > 0 && options.horizon_s <= 60))
+    fmp::UsageError("option --horizon expects seconds in (0, 60], got " + args.Get("horizon"));
+  fmp::simcheck::SimulationCheck check = fmp::simcheck::CheckBySimulation(ev, task, verdict, static_cast<int>(worlds), static_cast<std::uint64_t>(seed), options);
+  if (args.Has("json"))
+    return "{\"evaluation\": " + fmp::planning::VerdictJson(ev, verdict) + ", \"simulation\": " +
+           fmp::simcheck::SimulationJson(ev, check) + "}\n";
+  return fmp::planning::VerdictText(ev, verdict) + fmp::simcheck::SimulationText(ev, check);
 }
 
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
-  if (args.Has("config") || args.Has("velocity"))
+  if (args.Has("config") || args.Has("velocity") || args.Has("simulate"))
     fmp::UsageError("options --config and --velocity apply to motion-eval CSPACE, not to a plan");
   fmp::v1::Plan plan;
   fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
@@ -76,6 +91,9 @@ int main(int argc, char** argv) {
       {"config", 0, "X,Y,PHI_DEG", "the observed configuration (mm, mm, degrees)", ""},
       {"velocity", 0, "VX,VY,WZ_DEG_S", "the commanded velocity (mm/s, mm/s, degrees/s)", ""},
       {"json", 0, "", "print JSON instead of text", ""},
+      {"simulate", 0, "N", "also run the command from the configuration in N sampled worlds and check the verdict", ""},
+      {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
+      {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {

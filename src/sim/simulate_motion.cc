@@ -29,7 +29,7 @@ bool SameContact(const Contact& a, const Contact& b) {
 }
 
 void RecordContacts(const Response& r, double t, const std::array<double, 3>& sensed,
-                    MotionOutcome& out) {
+                    const Pose& real, MotionOutcome& out) {
   for (ContactSeen& seen : out.contacts) seen.last_mode = ContactState::Mode::kSeparating;
   for (const ContactState& s : r.contacts) {
     if (s.mode == ContactState::Mode::kSeparating) continue;
@@ -47,6 +47,11 @@ void RecordContacts(const Response& r, double t, const std::array<double, 3>& se
     out.contact_occurred = true;
     out.first_contact_kind = r.kind;
     out.first_contact_force = sensed;
+    out.first_contact_real = real;
+    out.first_contact_velocity_q = r.velocity_q;
+    out.first_contact_reaction_q = r.reaction_q;
+    for (const ContactState& s : r.contacts)
+      if (s.mode != ContactState::Mode::kSeparating) out.first_contact_states.push_back(s);
   }
 }
 
@@ -119,7 +124,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
     Measured m = robot.Read();
     const Advance& a = robot.last_advance();
     out.stalled = out.stalled || a.stalled;
-    RecordContacts(a.response, m.t_s, m.force, out);
+    RecordContacts(a.response, m.t_s, m.force, robot.real_pose(), out);
     out.sensed_force = m.force;
     if (options.keep_trace) {
       out.trace.push_back({m.t_s, {m.config[0], m.config[1], m.config[2]}, m.force,

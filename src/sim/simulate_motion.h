@@ -66,6 +66,12 @@ struct MotionOutcome {
   std::array<double, 3> sensed_force{};  // at the end, with noise
   Vec3 reaction_q{};                     // at the end, noise-free, in q
   std::optional<std::array<double, 3>> first_contact_force;  // sensed at the first loaded period
+  // At the end of the first loaded period: the real pose, v_o, the noise-free reaction (q) and every
+  // contact found there with its force and mode (the situation that occurred: its loaded ones).
+  geometry::Pose first_contact_real;
+  Vec3 first_contact_velocity_q{};
+  Vec3 first_contact_reaction_q{};
+  std::vector<ContactState> first_contact_states;
   int periods = 0;
   double max_depth_mm = 0;
   bool stalled = false;

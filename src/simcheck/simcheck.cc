@@ -1,0 +1,308 @@
+#include "simcheck/simcheck.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "sim/random.h"
+#include "uncertainty/force_domain.h"
+
+namespace fmp::simcheck {
+namespace {
+
+using planning::Configuration;
+using planning::ConfigurationVerdict;
+using planning::Evaluator;
+using planning::Label;
+using planning::SituationVerdict;
+using uncertainty::Situation;
+using Vec3 = std::array<double, 3>;
+
+double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+Configuration ConfigOf(const geometry::Pose& p) { return {p.x, p.y, p.phi_rad}; }
+
+std::string SimLabel(const sim::Contact& c, int edge) {
+  const std::string so = std::to_string(c.static_object);
+  if (c.type == sim::Contact::Type::kA)
+    return "A s" + so + "v" + std::to_string(c.static_vertex) + "/m" + std::to_string(edge);
+  return "B m" + std::to_string(c.manipulated_vertex) + "/s" + so + "e" + std::to_string(edge);
+}
+
+int FindLabel(const Evaluator& ev, const std::string& label) {
+  const auto& contacts = ev.index().contacts();
+  for (size_t k = 0; k < contacts.size(); ++k)
+    if (contacts[k].label == label) return static_cast<int>(k);
+  return -1;
+}
+
+// |c_o + v_t t - c_real| in q: how far the real configuration is from the nominal trajectory.
+double ErrorAt(const ConfigurationVerdict& v, double t, const geometry::Pose& real, double rho) {
+  Vec3 e = {v.c.x + v.v_t[0] * t - real.x, v.c.y + v.v_t[1] * t - real.y,
+            rho * v.c.phi + v.v_t[2] * t - rho * real.phi_rad};
+  return Norm(e);
+}
+
+int SituationIndex(const ConfigurationVerdict& v, const std::vector<int>& contacts) {
+  for (size_t k = 0; k < v.situations.size(); ++k)
+    if (v.situations[k].situation.contacts == contacts) return static_cast<int>(k);
+  return -1;
+}
+
+// Compatible at c (Contact-Identification, outer bound): a situation of one or two contacts
+// directly; of more, every contact and every pair.
+bool CompatibleAt(const Evaluator& ev, const Configuration& c, const std::vector<int>& contacts) {
+  if (contacts.size() <= 2) return ev.index().ContactIdentification(c, {contacts});
+  for (size_t a = 0; a < contacts.size(); ++a)
+    for (size_t b = a + 1; b < contacts.size(); ++b)
+      if (!ev.index().ContactIdentification(c, {{contacts[a], contacts[b]}})) return false;
+  return true;
+}
+
+// Identification by force: the reaction in its cone (noise-free), and the force the force loop
+// would sense (the reaction at magnitude max(|R|, f_d), plus this reading's noise) in the
+// situation's domain and in no domain disjoint from it.
+void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::MotionOutcome& o, double rho,
+                WorldCheck* w) {
+  const SituationVerdict& s = v.situations[w->situation];
+  std::vector<uncertainty::ForceRange> ranges;
+  for (int k : s.situation.contacts) ranges.push_back(uncertainty::ForceRangeOf(ev.index(), k, v.c));
+  const Vec3 R = o.first_contact_reaction_q;
+  const double n = Norm(R);
+  if (n == 0 || !o.first_contact_force) return;
+  w->judged_force = true;
+  w->reaction_in_cone = uncertainty::ConeContains(uncertainty::ReactionCone(ranges, ev.bounds()).generators, R);
+  const auto& sensed = *o.first_contact_force;
+  const double scale = std::max(1.0, ev.bounds().desired_force_n / n);
+  Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1],
+            scale * R[2] + sensed[2] / rho - R[2]};
+  const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation) : s.gfd;
+  w->identified = uncertainty::ConeContains(own.generators, F);
+  for (size_t k = 0; k < v.situations.size() && w->identified; ++k) {
+    if (static_cast<int>(k) == w->situation) continue;
+    const auto& other = v.situations[k].gfd.generators.empty() ? ev.ForceDomainOf(v.c, v.situations[k].situation).generators
+                                                               : v.situations[k].gfd.generators;
+    if (!uncertainty::ConesIntersect(own.generators, other) && uncertainty::ConeContains(other, F))
+      w->identified = false;
+  }
+}
+
+// The motion of a compliant situation: the evaluation's own check, and neither sticking where a
+// slide was predicted nor jamming where no world may jam.
+std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, const sim::MotionOutcome& o,
+                        const WorldCheck& w) {
+  const SituationVerdict& s = v.situations[w.situation];
+  if (!s.evaluated || !s.compliant()) return "";
+  std::string d = planning::CheckObservedMotion(ev, v, w.situation, ConfigOf(o.first_contact_real),
+                                                o.first_contact_velocity_q);
+  if (!d.empty()) return d;
+  if (o.first_contact_kind == sim::MotionKind::kJammed) return "jammed";
+  for (const planning::ContactVerdict& c : s.contacts) {
+    if (c.region.leaves > 0 || c.region.mode == uncertainty::ContactMode::kStick) continue;
+    for (size_t k = 0; k < w.contacts.size(); ++k)
+      if (w.contacts[k] == c.contact && o.first_contact_states[k].mode == sim::ContactState::Mode::kSticking)
+        return ev.index().contacts()[c.contact].label + ": predicted " + uncertainty::ContactModeName(c.region.mode) +
+               ", observed sticking";
+  }
+  return "";
+}
+
+std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
+  if (v.label == Label::kAmbiguous) return "";
+  if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is outside C(c_o) and C(c_1)";
+  if (w.kind != WorldCheck::Kind::kInCompatible) return "";
+  if (!w.motion_disagreement.empty()) return w.motion_disagreement;
+  if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)
+    return "the reaction lies outside the situation's reaction cone";
+  if (v.label == Label::kGuarded && w.judged_force && !w.identified) return "the sensed force does not identify the contact";
+  return "";
+}
+
+void Classify(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v, WorldCheck* w) {
+  const sim::MotionOutcome& o = w->outcome;
+  const double rho = ev.bounds().rho_mm_per_rad;
+  std::vector<std::pair<int, size_t>> order;  // index contact, position in first_contact_states
+  bool unknown = false;
+  for (size_t k = 0; k < o.first_contact_states.size(); ++k) {
+    int i = IndexContactOf(ev, task, o.first_contact_states[k].contact);
+    unknown = unknown || i < 0;
+    order.push_back({i, k});
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<sim::ContactState> states;
+  for (const auto& [i, k] : order) {
+    w->contacts.push_back(i);
+    const sim::Contact& c = o.first_contact_states[k].contact;
+    w->contact_labels.push_back(i >= 0 ? ev.index().contacts()[i].label
+                                       : SimLabel(c, c.type == sim::Contact::Type::kA ? c.manipulated_edge : c.static_edge));
+    states.push_back(o.first_contact_states[k]);
+  }
+  w->outcome.first_contact_states = states;  // in the order of contacts
+  w->situation = unknown ? -1 : SituationIndex(v, w->contacts);
+  if (w->situation >= 0) {
+    w->kind = WorldCheck::Kind::kInCompatible;
+  } else {
+    w->kind = !unknown && CompatibleAt(ev, w->c_1, w->contacts) ? WorldCheck::Kind::kBeyond
+                                                                : WorldCheck::Kind::kOutsideModel;
+    return;
+  }
+  JudgeForce(ev, v, o, rho, w);
+  w->motion_disagreement = JudgeMotion(ev, v, o, *w);
+}
+
+}  // namespace
+
+const char* WorldKindName(WorldCheck::Kind k) {
+  switch (k) {
+    case WorldCheck::Kind::kUnrealizable: return "unrealizable";
+    case WorldCheck::Kind::kNoContact: return "no-contact";
+    case WorldCheck::Kind::kInCompatible: return "contact-in-C";
+    case WorldCheck::Kind::kBeyond: return "contact-beyond-c_o";
+    case WorldCheck::Kind::kOutsideModel: return "contact-outside-model";
+  }
+  return "?";
+}
+
+int IndexContactOf(const Evaluator& ev, const io::TaskModel& task, const sim::Contact& c) {
+  const bool a = c.type == sim::Contact::Type::kA;
+  int edge = a ? c.manipulated_edge : c.static_edge;
+  const size_t n = a ? task.manipulated.ring.size() : task.statics.at(c.static_object).ring.size();
+  // A collinear vertex takes no part in contacts: the model's edge starts further back.
+  for (size_t back = 0; back < n; ++back) {
+    int k = FindLabel(ev, SimLabel(c, edge));
+    if (k >= 0) return k;
+    edge = (edge + static_cast<int>(n) - 1) % static_cast<int>(n);
+  }
+  return -1;
+}
+
+WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v,
+                      const sim::World& world, const SimCheckOptions& options) {
+  WorldCheck w;
+  w.seed = world.seed;
+  sim::SimulateOptions so;
+  so.back_off = true;
+  so.max_back_off_mm = options.max_back_off_mm;
+  w.outcome = sim::SimulateCommandedMotion(world, {v.c.x, v.c.y, v.c.phi}, v.v_t, options.horizon_s, so);
+  const sim::MotionOutcome& o = w.outcome;
+  if (o.status != sim::MotionOutcome::Status::kSimulated) {
+    w.kind = WorldCheck::Kind::kUnrealizable;
+    return w;
+  }
+  if (!o.contact_occurred) {
+    w.kind = WorldCheck::Kind::kNoContact;
+    return w;
+  }
+  // The observed configuration at the first contact (the world's sensing offset added back).
+  w.c_1 = ConfigOf(sim::Observed(world, o.first_contact_real));
+  Classify(ev, task, v, &w);
+  const double rho = ev.bounds().rho_mm_per_rad;
+  const double t_first = o.contacts.empty() ? 0 : o.contacts.front().first_time_s;
+  const double T = o.periods * world.period_s;
+  w.error_first_mm = ErrorAt(v, t_first, o.first_contact_real, rho);
+  w.error_end_mm = ErrorAt(v, T, o.real_end, rho);
+  w.error_shrank = w.error_end_mm < w.error_first_mm;
+  w.contradiction = Contradiction(v, w);
+  return w;
+}
+
+SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v,
+                                  int worlds, std::uint64_t seed, const SimCheckOptions& options) {
+  SimulationCheck s;
+  s.label = v.label;
+  s.worlds = worlds;
+  sim::SampleOptions sample;
+  sample.shape_errors = options.shape_errors;
+  for (int k = 0; k < worlds; ++k) {
+    sim::World world = sim::SampleWorld(task, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
+    WorldCheck w = CheckWorld(ev, task, v, world, options);
+    ++s.count[static_cast<int>(w.kind)];
+    s.backed_off += w.outcome.backed_off_mm > 0;
+    s.judged_force += w.judged_force;
+    s.identified += w.judged_force && w.identified;
+    s.error_shrank += w.kind == WorldCheck::Kind::kInCompatible && w.error_shrank;
+    s.contradictions += !w.contradiction.empty();
+    s.checks.push_back(std::move(w));
+  }
+  return s;
+}
+
+namespace {
+
+std::string Fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(x) ? x : 0.0);
+  return buf;
+}
+std::string V3(const Vec3& v) { return "(" + Fmt(v[0]) + ", " + Fmt(v[1]) + ", " + Fmt(v[2]) + ")"; }
+std::string J3(const Vec3& v) { return "[" + Fmt(v[0]) + ", " + Fmt(v[1]) + ", " + Fmt(v[2]) + "]"; }
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+std::string Labels(const WorldCheck& w) {
+  std::string out;
+  for (size_t k = 0; k < w.contact_labels.size(); ++k) out += (k ? ", " : "") + w.contact_labels[k];
+  return w.contact_labels.size() == 1 ? out : "{" + out + "}";
+}
+std::string Verdict(const SimulationCheck& s) {
+  if (s.label == Label::kAmbiguous) return "no promise (AMBIGUOUS)";
+  return s.confirms() ? "confirms the verdict" : "CONTRADICTS the verdict";
+}
+
+}  // namespace
+
+std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
+  (void)ev;
+  std::string out = "simulation: " + std::to_string(s.worlds) + " worlds: ";
+  for (int k = 0; k < 5; ++k)
+    out += std::string(k ? ", " : "") + WorldKindName(static_cast<WorldCheck::Kind>(k)) + " " + std::to_string(s.count[k]);
+  out += "; backed off " + std::to_string(s.backed_off) + "; identified by force " + std::to_string(s.identified) +
+         " of " + std::to_string(s.judged_force) + "; error shrank " + std::to_string(s.error_shrank) + " of " +
+         std::to_string(s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)]) + "\n";
+  for (const WorldCheck& w : s.checks) {
+    if (w.kind == WorldCheck::Kind::kNoContact || w.kind == WorldCheck::Kind::kUnrealizable) continue;
+    out += "  world " + std::to_string(w.seed) + ": " + WorldKindName(w.kind) + " " + Labels(w);
+    if (w.situation >= 0) out += " [" + std::to_string(w.situation) + "]";
+    out += std::string(" ") + sim::MotionKindName(w.outcome.first_contact_kind) + " v_o " +
+           V3(w.outcome.first_contact_velocity_q) + ", error " + Fmt(w.error_first_mm) + " -> " + Fmt(w.error_end_mm) +
+           " mm";
+    if (w.judged_force) out += w.identified ? ", identified" : ", NOT identified";
+    if (!w.contradiction.empty()) out += "; CONTRADICTION: " + w.contradiction;
+    out += "\n";
+  }
+  out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions)\n";
+  return out;
+}
+
+std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
+  (void)ev;
+  std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"counts\": {";
+  for (int k = 0; k < 5; ++k)
+    out += std::string(k ? ", " : "") + Quote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
+  out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
+         ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
+         ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"confirms\": " +
+         (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
+  for (size_t k = 0; k < s.checks.size(); ++k) {
+    const WorldCheck& w = s.checks[k];
+    out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + Quote(WorldKindName(w.kind)) +
+           ", \"backed_off_mm\": " + Fmt(w.outcome.backed_off_mm) + ", \"contacts\": [";
+    for (size_t c = 0; c < w.contact_labels.size(); ++c) out += std::string(c ? ", " : "") + Quote(w.contact_labels[c]);
+    out += "], \"situation\": " + std::to_string(w.situation) + ", \"first_motion\": " +
+           Quote(sim::MotionKindName(w.outcome.first_contact_kind)) + ", \"first_velocity_q\": " +
+           J3(w.outcome.first_contact_velocity_q) + ", \"final_motion\": " + Quote(sim::MotionKindName(w.outcome.final_kind)) +
+           ", \"mean_velocity_q\": " + J3(w.outcome.mean_velocity_q) + ", \"error_first_mm\": " + Fmt(w.error_first_mm) +
+           ", \"error_end_mm\": " + Fmt(w.error_end_mm) + ", \"error_shrank\": " + (w.error_shrank ? "true" : "false") +
+           ", \"force_judged\": " + (w.judged_force ? "true" : "false") + ", \"identified\": " +
+           (w.identified ? "true" : "false") + ", \"contradiction\": " + Quote(w.contradiction) + "}";
+  }
+  return out + "]}";
+}
+
+}  // namespace fmp::simcheck

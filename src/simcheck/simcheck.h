@@ -1,0 +1,92 @@
+// The check of the evaluation by simulation (issue 9 item 4; DESIGN.md section 6): a verdict of
+// Configuration-Evaluation (thesis 4.3.1) at an observed configuration c_o under a command v_t is
+// a promise about every world inside the task's bounds; this module runs v_t from c_o in sampled
+// worlds (sim::SampleWorld, sim::SimulateCommandedMotion) and says, world by world, whether what
+// happened agrees with the promise (docs/EVALUATION.md, "The check by simulation"):
+//  - COMPLIANT: the contact that occurs (if any) is one of C(c_o), and the motion complies (the
+//    predicted sense of sliding and of rotation at each contact, no sticking, no jamming) and
+//    reduces the error (planning::CheckObservedMotion);
+//  - GUARDED: every contact of C(c_o) that occurs is identified by its force (the sensed force
+//    lies in its own force domain and in no domain disjoint from it), and compliant situations
+//    move as predicted;
+//  - AMBIGUOUS: nothing is promised; what happened is reported.
+// The glue between fmp::sim (the independent physics) and fmp::planning (the evaluation): the
+// physics core knows nothing of the planner.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/task.h"
+#include "planning/evaluation.h"
+#include "sim/simulate_motion.h"
+
+namespace fmp::simcheck {
+
+struct SimCheckOptions {
+  double horizon_s = 0.25;      // how long v_t is held (rounded up to control periods)
+  double max_back_off_mm = 20;  // a penetrating real start is moved back along -v_t at most this far
+  bool shape_errors = false;    // sim::SampleOptions::shape_errors
+};
+
+// What one sampled world did under the command, and how it bears on the verdict.
+struct WorldCheck {
+  std::uint64_t seed = 0;  // the world's seed: sim::DeriveSeed(S, k)
+  enum class Kind {
+    kUnrealizable,  // the world is infeasible, or the real start penetrates and backing off failed
+    kNoContact,     // no contact within the horizon: the commanded motion, confirms trivially
+    kInCompatible,  // the contact that occurred is a situation of C(c_o)
+    kBeyond,        // it occurred away from c_o (c_1 != c_o) and is compatible at c_1, not at c_o
+    kOutsideModel,  // it is compatible neither at c_o nor at c_1, or unknown to the model
+  } kind = Kind::kNoContact;
+  sim::MotionOutcome outcome;
+  std::vector<int> contacts;     // the loaded contacts at the first loaded period (index contacts)
+  std::vector<std::string> contact_labels;  // their labels (the sim's, for unknown ones)
+  int situation = -1;            // index into the verdict's situations (kInCompatible)
+  planning::Configuration c_1;   // the observed configuration at the first loaded period
+  // Identification: the noise-free reaction lies in the reaction cone of the situation; the force
+  // the force loop would sense (the reaction at magnitude max(|R|, f_d) plus this reading's noise)
+  // lies in its force domain and in no domain disjoint from it.
+  bool judged_force = false;
+  bool reaction_in_cone = false;
+  bool identified = false;
+  std::string motion_disagreement;  // planning::CheckObservedMotion, sticking, jamming ("" agrees)
+  double error_first_mm = 0, error_end_mm = 0;  // |c_o + v_t t - c_real(t)| in q
+  bool error_shrank = false;
+  std::string contradiction;  // "" when the world confirms the verdict
+};
+const char* WorldKindName(WorldCheck::Kind k);
+
+struct SimulationCheck {
+  planning::Label label = planning::Label::kCompliant;
+  int worlds = 0;
+  int count[5] = {0, 0, 0, 0, 0};  // by WorldCheck::Kind
+  int backed_off = 0;              // worlds whose real start was backed off to the contact
+  int identified = 0, judged_force = 0;
+  int error_shrank = 0;
+  int contradictions = 0;
+  std::vector<WorldCheck> checks;
+  bool confirms() const { return contradictions == 0; }
+};
+
+// The basic contact of the evaluator's index that a simulated contact is (-1: none). The sim
+// numbers an edge by its first ring vertex; the model by its first non-collinear one.
+int IndexContactOf(const planning::Evaluator& ev, const io::TaskModel& task, const sim::Contact& c);
+
+// One world: simulate v.v_t from v.c and judge it against the verdict v (evaluated in full).
+WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,
+                      const planning::ConfigurationVerdict& v, const sim::World& world,
+                      const SimCheckOptions& options = {});
+
+// N worlds, world k sampled with seed sim::DeriveSeed(seed, k).
+SimulationCheck CheckBySimulation(const planning::Evaluator& ev, const io::TaskModel& task,
+                                  const planning::ConfigurationVerdict& v, int worlds, std::uint64_t seed,
+                                  const SimCheckOptions& options = {});
+
+// Reports for motion-eval --simulate: text (a summary, one line per world that made contact
+// and every contradiction) and JSON (one object).
+std::string SimulationText(const planning::Evaluator& ev, const SimulationCheck& s);
+std::string SimulationJson(const planning::Evaluator& ev, const SimulationCheck& s);
+
+}  // namespace fmp::simcheck

@@ -1,0 +1,42 @@
+// The property check of the evaluation by simulation (issue 9, Done-when): many seeded
+// configurations that matter (near static features, within the uncertainty radius of a contact;
+// on a plan's free arcs), commands along the contact's tangent, into it, along the arc's tangent
+// and in random directions; each evaluated (Configuration-Evaluation, thesis 4.3.1) and checked
+// in sampled worlds (simcheck.h). Shared by the ctest property test and bench/simcheck-sweep.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "simcheck/simcheck.h"
+
+namespace fmp::simcheck {
+
+struct FreeArc {
+  planning::Configuration from, to;  // a plan's free arc, straight in (x, y, phi)
+};
+
+struct SweepOptions {
+  int configurations = 100;
+  int worlds = 20;             // per configuration
+  std::uint64_t seed = 1;      // configuration i: DeriveSeed(seed, i); its worlds: DeriveSeed(seed, 1e6 + i)
+  std::vector<FreeArc> arcs;   // when given, this fraction of the configurations lies on them
+  double arc_fraction = 0.3;
+  SimCheckOptions check;
+};
+
+struct SweepResult {
+  int configurations = 0;
+  long worlds = 0;
+  int by_label[3] = {0, 0, 0};           // COMPLIANT, GUARDED, AMBIGUOUS
+  int contradicted_by_label[3] = {0, 0, 0};  // configurations with a contradicting world
+  long kinds[5] = {0, 0, 0, 0, 0};       // worlds by WorldCheck::Kind
+  long identified = 0, judged_force = 0;
+  std::vector<std::string> contradictions;  // one line each: configuration, command, world, what
+};
+
+SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, const SweepOptions& options);
+std::string SweepText(const std::string& name, const SweepResult& r);
+
+}  // namespace fmp::simcheck
