@@ -290,7 +290,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
                                     bool explain) const {
   const cspace::Model& model = index_.model();
   const double rho = bounds().rho_mm_per_rad;
-  const double step = std::max(bounds().eps_pr_mm, uncertainty::kMinArcStepMm);
+  const double step = ArcSpacing(bounds());
   const std::vector<int> nominal = IndexContacts(nominal_model);
   ArcVerdict out;
   // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
@@ -581,6 +581,10 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
 }  // namespace fmp::planning
 
 // ---- For simulation checks.
+
+namespace fmp::planning {
+double ArcSpacing(const uncertainty::Bounds& b) { return std::max(b.eps_pr_mm, uncertainty::kMinArcStepMm); }
+}  // namespace fmp::planning
 
 namespace fmp::planning {
 

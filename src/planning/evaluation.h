@@ -146,6 +146,11 @@ class Evaluator {
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1
 };
 
+// The spacing in q (mm) of the configurations Arc-Evaluation evaluates on an arc: eps_pr (DESIGN.md
+// section 8), at least uncertainty::kMinArcStepMm. A verdict speaks for its configuration to this
+// distance (the check by simulation, src/simcheck).
+double ArcSpacing(const uncertainty::Bounds& bounds);
+
 // The tangent of an arc at s, in q = (x, y, rho phi), unit length.
 Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho);
 

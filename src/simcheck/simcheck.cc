@@ -19,6 +19,8 @@ using planning::SituationVerdict;
 using uncertainty::Situation;
 using Vec3 = std::array<double, 3>;
 
+std::string V3(const Vec3& v);
+
 double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 Configuration ConfigOf(const geometry::Pose& p) { return {p.x, p.y, p.phi_rad}; }
@@ -38,9 +40,9 @@ int FindLabel(const Evaluator& ev, const std::string& label) {
 }
 
 // |c_o + v_t t - c_real| in q: how far the real configuration is from the nominal trajectory.
-double ErrorAt(const ConfigurationVerdict& v, double t, const geometry::Pose& real, double rho) {
+double ErrorAt(const ConfigurationVerdict& v, double t, const Configuration& real, double rho) {
   Vec3 e = {v.c.x + v.v_t[0] * t - real.x, v.c.y + v.v_t[1] * t - real.y,
-            rho * v.c.phi + v.v_t[2] * t - rho * real.phi_rad};
+            rho * v.c.phi + v.v_t[2] * t - rho * real.phi};
   return Norm(e);
 }
 
@@ -88,15 +90,48 @@ void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::M
   }
 }
 
+// The real configuration and velocity in the nominal frame of the static object touched (the
+// frame the task, its goal and the planner's model live in, carried with that object as the
+// world's goal is): g_nominal = static_motion^-1 * g * grip_from_nominal, so that the object
+// touches the nominal face there. The error to the nominal trajectory is measured in this frame.
+void InTouchedFrame(const sim::World& world, int object, const geometry::Pose& g, const Vec3& v_q,
+                    Configuration* c, Vec3* v) {
+  const double rho = world.rho_mm_per_rad;
+  const geometry::Pose S = world.static_motion.at(object), G = world.grip_from_nominal;
+  geometry::Pose n = sim::Compose(sim::Inverse(S), sim::Compose(g, G));
+  *c = ConfigOf(n);
+  // The velocity of the point g(G.t), turned by S^-1.
+  const double w = v_q[2] / rho;
+  geometry::Vec2 r = geometry::Rotate(g.phi_rad, {G.x, G.y});
+  geometry::Vec2 p = {v_q[0] - w * r.y, v_q[1] + w * r.x};
+  geometry::Vec2 q = geometry::Rotate(-S.phi_rad, p);
+  *v = {q.x, q.y, v_q[2]};
+}
+
 // The motion of a compliant situation: the evaluation's own check, and neither sticking where a
 // slide was predicted nor jamming where no world may jam.
-std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, const sim::MotionOutcome& o,
-                        const WorldCheck& w) {
+constexpr const char* kErrorNotReduced = "the observed motion does not reduce the error";
+
+std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, const sim::World& world,
+                        const sim::MotionOutcome& o, const WorldCheck& w, std::string* error_disagreement) {
   const SituationVerdict& s = v.situations[w.situation];
   if (!s.evaluated || !s.compliant()) return "";
-  std::string d = planning::CheckObservedMotion(ev, v, w.situation, ConfigOf(o.first_contact_real),
-                                                o.first_contact_velocity_q);
-  if (!d.empty()) return d;
+  Configuration c_real;
+  Vec3 v_real;
+  InTouchedFrame(world, o.first_contact_states.at(0).contact.static_object, o.first_contact_real,
+                 o.first_contact_velocity_q, &c_real, &v_real);
+  std::string d = planning::CheckObservedMotion(ev, v, w.situation, c_real, v_real);
+  if (!d.empty()) {
+    const double rho = ev.bounds().rho_mm_per_rad;
+    d += "; c - c_real " + V3({v.c.x - c_real.x, v.c.y - c_real.y, rho * (v.c.phi - c_real.phi)}) + ", v_real " + V3(v_real);
+    // Condition 2 (error-corrective) is the seed's nominal condition, not an outer bound
+    // (docs/EVALUATION.md): reported apart, never hidden.
+    if (d.rfind(kErrorNotReduced, 0) == 0) {
+      *error_disagreement = d;
+      d.clear();
+    }
+    if (!d.empty()) return d;
+  }
   if (o.first_contact_kind == sim::MotionKind::kJammed) return "jammed";
   for (const planning::ContactVerdict& c : s.contacts) {
     if (c.region.leaves > 0 || c.region.mode == uncertainty::ContactMode::kStick) continue;
@@ -111,7 +146,7 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
 std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   if (v.label == Label::kAmbiguous) return "";
   if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is outside C(c_o) and C(c_1)";
-  if (w.kind != WorldCheck::Kind::kInCompatible) return "";
+  if (w.kind != WorldCheck::Kind::kInCompatible && w.kind != WorldCheck::Kind::kBeyond) return "";
   if (!w.motion_disagreement.empty()) return w.motion_disagreement;
   if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)
     return "the reaction lies outside the situation's reaction cone";
@@ -119,9 +154,10 @@ std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   return "";
 }
 
-void Classify(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v, WorldCheck* w) {
+// The loaded contacts of the first loaded period, as index contacts (sorted; -1: unknown to the
+// model), their labels and states in the same order.
+bool MapContacts(const Evaluator& ev, const io::TaskModel& task, WorldCheck* w) {
   const sim::MotionOutcome& o = w->outcome;
-  const double rho = ev.bounds().rho_mm_per_rad;
   std::vector<std::pair<int, size_t>> order;  // index contact, position in first_contact_states
   bool unknown = false;
   for (size_t k = 0; k < o.first_contact_states.size(); ++k) {
@@ -138,17 +174,22 @@ void Classify(const Evaluator& ev, const io::TaskModel& task, const Configuratio
                                        : SimLabel(c, c.type == sim::Contact::Type::kA ? c.manipulated_edge : c.static_edge));
     states.push_back(o.first_contact_states[k]);
   }
-  w->outcome.first_contact_states = states;  // in the order of contacts
-  w->situation = unknown ? -1 : SituationIndex(v, w->contacts);
-  if (w->situation >= 0) {
-    w->kind = WorldCheck::Kind::kInCompatible;
-  } else {
-    w->kind = !unknown && CompatibleAt(ev, w->c_1, w->contacts) ? WorldCheck::Kind::kBeyond
-                                                                : WorldCheck::Kind::kOutsideModel;
+  w->outcome.first_contact_states = states;
+  return !unknown;
+}
+
+// Judges the contact against the verdict v that covers the configuration where it occurred.
+void Classify(const Evaluator& ev, const ConfigurationVerdict& v, const sim::World& world, bool known, bool at_c_o,
+              WorldCheck* w) {
+  w->situation = known ? SituationIndex(v, w->contacts) : -1;
+  if (w->situation < 0) {
+    w->kind = WorldCheck::Kind::kOutsideModel;
     return;
   }
-  JudgeForce(ev, v, o, rho, w);
-  w->motion_disagreement = JudgeMotion(ev, v, o, *w);
+  w->kind = at_c_o ? WorldCheck::Kind::kInCompatible : WorldCheck::Kind::kBeyond;
+  w->judged_compliant = v.situations[w->situation].evaluated && v.situations[w->situation].compliant();
+  JudgeForce(ev, v, w->outcome, ev.bounds().rho_mm_per_rad, w);
+  w->motion_disagreement = JudgeMotion(ev, v, world, w->outcome, *w, &w->error_disagreement);
 }
 
 }  // namespace
@@ -194,21 +235,39 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
     w.kind = WorldCheck::Kind::kNoContact;
     return w;
   }
-  // The observed configuration at the first contact (the world's sensing offset added back).
+  // The observed configuration at the first contact (the world's sensing offset added back). A
+  // verdict covers its configuration to the spacing of Arc-Evaluation; a contact further away is
+  // judged by the verdict at the configuration where it occurred (docs/EVALUATION.md).
   w.c_1 = ConfigOf(sim::Observed(world, o.first_contact_real));
-  Classify(ev, task, v, &w);
   const double rho = ev.bounds().rho_mm_per_rad;
+  const Vec3 d = {w.c_1.x - v.c.x, w.c_1.y - v.c.y, rho * (w.c_1.phi - v.c.phi)};
+  const bool at_c_o = Norm(d) <= planning::ArcSpacing(ev.bounds());
+  const bool known = MapContacts(ev, task, &w);
+  ConfigurationVerdict v_1;
+  if (!at_c_o) v_1 = ev.ConfigurationEvaluation(w.c_1, v.v_t, {}, /*full=*/true);
+  const ConfigurationVerdict& judged = at_c_o ? v : v_1;
+  w.judged_label = judged.label;
+  Classify(ev, judged, world, known, at_c_o, &w);
   const double t_first = o.contacts.empty() ? 0 : o.contacts.front().first_time_s;
   const double T = o.periods * world.period_s;
-  w.error_first_mm = ErrorAt(v, t_first, o.first_contact_real, rho);
-  w.error_end_mm = ErrorAt(v, T, o.real_end, rho);
+  // The error in the touched object's nominal frame (InTouchedFrame).
+  if (!o.first_contact_states.empty()) {
+    const int object = o.first_contact_states.front().contact.static_object;
+    Configuration first, end;
+    Vec3 unused;
+    InTouchedFrame(world, object, o.first_contact_real, {0, 0, 0}, &first, &unused);
+    InTouchedFrame(world, object, o.real_end, {0, 0, 0}, &end, &unused);
+    w.error_first_mm = ErrorAt(v, t_first, first, rho);
+    w.error_end_mm = ErrorAt(v, T, end, rho);
+  }
   w.error_shrank = w.error_end_mm < w.error_first_mm;
-  w.contradiction = Contradiction(v, w);
+  w.contradiction = Contradiction(judged, w);
   return w;
 }
 
 SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v,
                                   int worlds, std::uint64_t seed, const SimCheckOptions& options) {
+  auto judged_promise = [](const WorldCheck& w) { return w.judged_label != Label::kAmbiguous; };
   SimulationCheck s;
   s.label = v.label;
   s.worlds = worlds;
@@ -223,6 +282,7 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
     s.identified += w.judged_force && w.identified;
     s.error_shrank += w.kind == WorldCheck::Kind::kInCompatible && w.error_shrank;
     s.contradictions += !w.contradiction.empty();
+    s.error_not_reduced += judged_promise(w) && !w.error_disagreement.empty();
     s.checks.push_back(std::move(w));
   }
   return s;
@@ -269,14 +329,17 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
     if (w.kind == WorldCheck::Kind::kNoContact || w.kind == WorldCheck::Kind::kUnrealizable) continue;
     out += "  world " + std::to_string(w.seed) + ": " + WorldKindName(w.kind) + " " + Labels(w);
     if (w.situation >= 0) out += " [" + std::to_string(w.situation) + "]";
+    if (w.kind == WorldCheck::Kind::kBeyond) out += " (at " + V3({w.c_1.x, w.c_1.y, w.c_1.phi * 180 / M_PI}) + ": " + planning::LabelName(w.judged_label) + ")";
     out += std::string(" ") + sim::MotionKindName(w.outcome.first_contact_kind) + " v_o " +
            V3(w.outcome.first_contact_velocity_q) + ", error " + Fmt(w.error_first_mm) + " -> " + Fmt(w.error_end_mm) +
            " mm";
     if (w.judged_force) out += w.identified ? ", identified" : ", NOT identified";
     if (!w.contradiction.empty()) out += "; CONTRADICTION: " + w.contradiction;
+    if (!w.error_disagreement.empty()) out += "; error not reduced (condition 2 is nominal): " + w.error_disagreement;
     out += "\n";
   }
-  out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions)\n";
+  out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
+         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
   return out;
 }
 
@@ -287,7 +350,8 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
     out += std::string(k ? ", " : "") + Quote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
          ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
-         ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"confirms\": " +
+         ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
+         std::to_string(s.error_not_reduced) + ", \"confirms\": " +
          (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];
@@ -299,8 +363,11 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
            J3(w.outcome.first_contact_velocity_q) + ", \"final_motion\": " + Quote(sim::MotionKindName(w.outcome.final_kind)) +
            ", \"mean_velocity_q\": " + J3(w.outcome.mean_velocity_q) + ", \"error_first_mm\": " + Fmt(w.error_first_mm) +
            ", \"error_end_mm\": " + Fmt(w.error_end_mm) + ", \"error_shrank\": " + (w.error_shrank ? "true" : "false") +
+           ", \"c_1\": " + J3({w.c_1.x, w.c_1.y, w.c_1.phi}) + ", \"reaction_q\": " +
+           J3(w.outcome.first_contact_reaction_q) + ", \"reaction_in_cone\": " + (w.reaction_in_cone ? "true" : "false") +
            ", \"force_judged\": " + (w.judged_force ? "true" : "false") + ", \"identified\": " +
-           (w.identified ? "true" : "false") + ", \"contradiction\": " + Quote(w.contradiction) + "}";
+           (w.identified ? "true" : "false") + ", \"contradiction\": " + Quote(w.contradiction) +
+           ", \"error_not_reduced\": " + Quote(w.error_disagreement) + "}";
   }
   return out + "]}";
 }

@@ -36,14 +36,16 @@ struct WorldCheck {
   enum class Kind {
     kUnrealizable,  // the world is infeasible, or the real start penetrates and backing off failed
     kNoContact,     // no contact within the horizon: the commanded motion, confirms trivially
-    kInCompatible,  // the contact that occurred is a situation of C(c_o)
-    kBeyond,        // it occurred away from c_o (c_1 != c_o) and is compatible at c_1, not at c_o
-    kOutsideModel,  // it is compatible neither at c_o nor at c_1, or unknown to the model
+    kInCompatible,  // it occurred at c_o (c_1 within the Arc-Evaluation spacing) and is in C(c_o)
+    kBeyond,        // it occurred at c_1 away from c_o and is in C(c_1): judged by the verdict at c_1
+    kOutsideModel,  // it is not in C of the configuration where it occurred, or unknown to the model
   } kind = Kind::kNoContact;
   sim::MotionOutcome outcome;
   std::vector<int> contacts;     // the loaded contacts at the first loaded period (index contacts)
   std::vector<std::string> contact_labels;  // their labels (the sim's, for unknown ones)
-  int situation = -1;            // index into the verdict's situations (kInCompatible)
+  int situation = -1;            // index into the judged verdict's situations
+  planning::Label judged_label = planning::Label::kCompliant;  // the verdict judged by (at c_o or c_1)
+  bool judged_compliant = false;  // the situation that occurred is compliant in that verdict
   planning::Configuration c_1;   // the observed configuration at the first loaded period
   // Identification: the noise-free reaction lies in the reaction cone of the situation; the force
   // the force loop would sense (the reaction at magnitude max(|R|, f_d) plus this reading's noise)
@@ -52,6 +54,10 @@ struct WorldCheck {
   bool reaction_in_cone = false;
   bool identified = false;
   std::string motion_disagreement;  // planning::CheckObservedMotion, sticking, jamming ("" agrees)
+  // CheckObservedMotion's "does not reduce the error": condition 2 of Compliant-Configuration is
+  // the seed's nominal condition, not an outer bound (docs/EVALUATION.md), so it is reported here
+  // and not as a contradiction.
+  std::string error_disagreement;
   double error_first_mm = 0, error_end_mm = 0;  // |c_o + v_t t - c_real(t)| in q
   bool error_shrank = false;
   std::string contradiction;  // "" when the world confirms the verdict
@@ -66,6 +72,7 @@ struct SimulationCheck {
   int identified = 0, judged_force = 0;
   int error_shrank = 0;
   int contradictions = 0;
+  int error_not_reduced = 0;  // worlds with an error_disagreement under a COMPLIANT or GUARDED verdict
   std::vector<WorldCheck> checks;
   bool confirms() const { return contradictions == 0; }
 };

@@ -73,10 +73,12 @@ bool OnArc(const io::TaskModel& task, const planning::Evaluator& ev, const FreeA
   return true;
 }
 
-std::string Line(const Configuration& c, const Vec3& v, const WorldCheck& w) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "--config %.9g,%.9g,%.9g --velocity %.9g,%.9g,%.9g world %llu: ", c.x, c.y,
-                c.phi * 180 / M_PI, v[0], v[1], v[2] * 180 / M_PI, static_cast<unsigned long long>(w.seed));
+// The motion-eval command line that reproduces world k of a configuration.
+std::string Line(const Configuration& c, const Vec3& v, double rho, std::uint64_t seed, int k) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "--config %.17g,%.17g,%.17g --velocity %.17g,%.17g,%.17g --simulate %d --seed %llu: ",
+                c.x, c.y, c.phi * 180 / M_PI, v[0], v[1], v[2] / rho * 180 / M_PI, k + 1,
+                static_cast<unsigned long long>(seed));
   return buf;
 }
 
@@ -108,22 +110,38 @@ SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, cons
     for (int k = 0; k < 5; ++k) r.kinds[k] += s.count[k];
     r.identified += s.identified;
     r.judged_force += s.judged_force;
-    for (const WorldCheck& w : s.checks)
-      if (!w.contradiction.empty())
-        r.contradictions.push_back(planning::LabelName(verdict.label) + " " + Line(c, v, w) + w.contradiction);
+    for (size_t k = 0; k < s.checks.size(); ++k) {
+      const WorldCheck& w = s.checks[k];
+      if (w.kind == WorldCheck::Kind::kInCompatible || w.kind == WorldCheck::Kind::kBeyond)
+        ++r.contact_worlds_judged_by[static_cast<int>(w.judged_label)];
+      if (w.situation >= 0 && w.judged_label != planning::Label::kAmbiguous && w.judged_compliant)
+        ++r.compliant_contact_worlds;
+      if (!w.error_disagreement.empty() && w.judged_label != planning::Label::kAmbiguous)
+        r.error_not_reduced.push_back(planning::LabelName(w.judged_label) + " " +
+                                      Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k)) +
+                                      w.error_disagreement);
+      if (!s.checks[k].contradiction.empty())
+        r.contradictions.push_back(planning::LabelName(w.judged_label) + " " +
+                                   Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k)) +
+                                   s.checks[k].contradiction);
+    }
   }
   return r;
 }
 
 std::string SweepText(const std::string& name, const SweepResult& r) {
-  char buf[512];
+  char buf[768];
   std::snprintf(buf, sizeof buf,
                 "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds %ld (no contact %ld, "
-                "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld), identified %ld of %ld, "
-                "contradicted configurations: COMPLIANT %d, GUARDED %d; contradicting worlds %zu\n",
+                "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld; contact worlds judged by "
+                "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld), identified %ld of %ld, "
+                "contradicted configurations: COMPLIANT %d, GUARDED %d; contradicting worlds %zu; error not reduced in %zu "
+                "of %ld worlds at a compliant situation\n",
                 name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.worlds, r.kinds[1],
-                r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0], r.identified, r.judged_force,
-                r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradictions.size());
+                r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0], r.contact_worlds_judged_by[0],
+                r.contact_worlds_judged_by[1], r.contact_worlds_judged_by[2], r.identified, r.judged_force,
+                r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradictions.size(),
+                r.error_not_reduced.size(), r.compliant_contact_worlds);
   return buf;
 }
 

@@ -31,9 +31,12 @@ struct SweepResult {
   long worlds = 0;
   int by_label[3] = {0, 0, 0};           // COMPLIANT, GUARDED, AMBIGUOUS
   int contradicted_by_label[3] = {0, 0, 0};  // configurations with a contradicting world
+  long contact_worlds_judged_by[3] = {0, 0, 0};  // contact worlds by the label of the verdict judging them
   long kinds[5] = {0, 0, 0, 0, 0};       // worlds by WorldCheck::Kind
   long identified = 0, judged_force = 0;
   std::vector<std::string> contradictions;  // one line each: configuration, command, world, what
+  std::vector<std::string> error_not_reduced;  // the same, for WorldCheck::error_disagreement
+  long compliant_contact_worlds = 0;  // worlds whose contact a compliant situation of a promise covers
 };
 
 SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, const SweepOptions& options);
