@@ -39,11 +39,12 @@ int FindLabel(const Evaluator& ev, const std::string& label) {
   return -1;
 }
 
-// |c_o + v_t t - c_real| in q: how far the real configuration is from the nominal trajectory.
-double ErrorAt(const ConfigurationVerdict& v, double t, const Configuration& real, double rho) {
-  Vec3 e = {v.c.x + v.v_t[0] * t - real.x, v.c.y + v.v_t[1] * t - real.y,
-            rho * v.c.phi + v.v_t[2] * t - rho * real.phi};
-  return Norm(e);
+// The q-distance of the real configuration to the nominal trajectory, the line c_o + s v_t.
+double ErrorAt(const ConfigurationVerdict& v, const Configuration& real, double rho) {
+  Vec3 d = {real.x - v.c.x, real.y - v.c.y, rho * (real.phi - v.c.phi)};
+  double vv = v.v_t[0] * v.v_t[0] + v.v_t[1] * v.v_t[1] + v.v_t[2] * v.v_t[2];
+  double s = (d[0] * v.v_t[0] + d[1] * v.v_t[1] + d[2] * v.v_t[2]) / vv;
+  return Norm({d[0] - s * v.v_t[0], d[1] - s * v.v_t[1], d[2] - s * v.v_t[2]});
 }
 
 int SituationIndex(const ConfigurationVerdict& v, const std::vector<int>& contacts) {
@@ -248,8 +249,6 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
   const ConfigurationVerdict& judged = at_c_o ? v : v_1;
   w.judged_label = judged.label;
   Classify(ev, judged, world, known, at_c_o, &w);
-  const double t_first = o.contacts.empty() ? 0 : o.contacts.front().first_time_s;
-  const double T = o.periods * world.period_s;
   // The error in the touched object's nominal frame (InTouchedFrame).
   if (!o.first_contact_states.empty()) {
     const int object = o.first_contact_states.front().contact.static_object;
@@ -257,8 +256,8 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
     Vec3 unused;
     InTouchedFrame(world, object, o.first_contact_real, {0, 0, 0}, &first, &unused);
     InTouchedFrame(world, object, o.real_end, {0, 0, 0}, &end, &unused);
-    w.error_first_mm = ErrorAt(v, t_first, first, rho);
-    w.error_end_mm = ErrorAt(v, T, end, rho);
+    w.error_first_mm = ErrorAt(v, first, rho);
+    w.error_end_mm = ErrorAt(v, end, rho);
   }
   w.error_shrank = w.error_end_mm < w.error_first_mm;
   w.contradiction = Contradiction(judged, w);
@@ -268,13 +267,24 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
 SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v,
                                   int worlds, std::uint64_t seed, const SimCheckOptions& options) {
   auto judged_promise = [](const WorldCheck& w) { return w.judged_label != Label::kAmbiguous; };
+  // The worlds are drawn inside the bounds the evaluation used (--uncertainty-scale included).
+  io::TaskModel within = task;
+  const uncertainty::Bounds& b = ev.bounds();
+  within.eps_pr_mm = b.eps_pr_mm;
+  within.eps_phir_rad = b.eps_phir_rad;
+  within.eps_s_mm = b.eps_s_mm;
+  within.eps_m_mm = b.eps_m_mm;
+  within.friction.mu_min = b.mu_min;
+  within.friction.mu_max = b.mu_max;
+  within.eps_f_n = b.eps_f_n;
+  within.eps_tau_nmm = b.eps_tau_nmm;
   SimulationCheck s;
   s.label = v.label;
   s.worlds = worlds;
   sim::SampleOptions sample;
   sample.shape_errors = options.shape_errors;
   for (int k = 0; k < worlds; ++k) {
-    sim::World world = sim::SampleWorld(task, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
+    sim::World world = sim::SampleWorld(within, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
     WorldCheck w = CheckWorld(ev, task, v, world, options);
     ++s.count[static_cast<int>(w.kind)];
     s.backed_off += w.outcome.backed_off_mm > 0;

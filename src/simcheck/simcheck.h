@@ -58,7 +58,9 @@ struct WorldCheck {
   // the seed's nominal condition, not an outer bound (docs/EVALUATION.md), so it is reported here
   // and not as a contradiction.
   std::string error_disagreement;
-  double error_first_mm = 0, error_end_mm = 0;  // |c_o + v_t t - c_real(t)| in q
+  // The q-distance of the real configuration (in the touched object's nominal frame) to the
+  // nominal trajectory, the line c_o + s v_t: at the first loaded period and at the end.
+  double error_first_mm = 0, error_end_mm = 0;
   bool error_shrank = false;
   std::string contradiction;  // "" when the world confirms the verdict
 };

@@ -1,0 +1,96 @@
+// The check of the evaluation by simulation on hand-made worlds of peg-in-hole, with answers worked
+// out by hand: which model contact a simulated one is, a flat landing identified by its force, and
+// the error measured in the frame of the object touched (the regression of the sweep's first
+// false contradictions: the sensing offset alone made the error "grow").
+#include "simcheck/simcheck.h"
+
+#include <gtest/gtest.h>
+
+#include "cspace/model.h"
+
+namespace fmp::simcheck {
+namespace {
+
+class SimCheckPegInHole : public ::testing::Test {
+ protected:
+  SimCheckPegInHole()
+      : task_(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb")),
+        model_(task_),
+        ev_(model_, uncertainty::Bounds::FromTask(task_)) {}
+  io::TaskModel task_;
+  cspace::Model model_;
+  planning::Evaluator ev_;
+};
+
+TEST_F(SimCheckPegInHole, SimulatedContactsAreTheModelsBasicContacts) {
+  sim::Contact b;
+  b.type = sim::Contact::Type::kB;
+  b.static_object = 0;
+  b.static_edge = 2;  // the block's top right of the hole, (60, 0) -> (10.5, 0)
+  b.manipulated_vertex = 0;
+  int k = IndexContactOf(ev_, task_, b);
+  ASSERT_GE(k, 0);
+  EXPECT_EQ(ev_.index().contacts()[k].label, "B m0/s0e2");
+  sim::Contact a;
+  a.type = sim::Contact::Type::kA;
+  a.static_object = 0;
+  a.static_vertex = 4;  // (10.5, -30): a concave corner of the hole, never a contact
+  a.manipulated_edge = 0;
+  EXPECT_EQ(IndexContactOf(ev_, task_, a), -1);
+  a.static_vertex = 3;  // (10.5, 0): the hole's convex corner
+  k = IndexContactOf(ev_, task_, a);
+  ASSERT_GE(k, 0);
+  EXPECT_EQ(ev_.index().contacts()[k].label, "A s0v3/m0");
+}
+
+// The peg 0.05 mm above the block's top, pressed straight down in the nominal world: it lands flat
+// within the Arc-Evaluation spacing (0.1 mm) of c_o, on both bottom vertices (the edge-edge
+// contact), and the reaction (0, 5, 0) N identifies that pair.
+TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
+  sim::World world = sim::NominalWorld(task_);
+  planning::ConfigurationVerdict v = ev_.ConfigurationEvaluation({30, 20.05, 0}, {0, -5, 0}, {}, /*full=*/true);
+  WorldCheck w = CheckWorld(ev_, task_, v, world);
+  ASSERT_EQ(w.kind, WorldCheck::Kind::kInCompatible) << WorldKindName(w.kind);
+  ASSERT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"}));
+  EXPECT_EQ(v.situations[w.situation].situation.contacts, w.contacts);
+  EXPECT_EQ(w.outcome.first_contact_kind, sim::MotionKind::kJammed);
+  EXPECT_NEAR(w.outcome.first_contact_reaction_q[1], 5, 1e-6);
+  EXPECT_TRUE(w.judged_force);
+  EXPECT_TRUE(w.reaction_in_cone);
+  EXPECT_TRUE(w.identified);
+}
+
+// With a tenth of the sample's uncertainties: the block displaced up by 0.3 mm, the robot sensing
+// 0.005 mm low, the peg tilted by 0.5 degrees so that its left bottom vertex lands alone. From
+// c_o = (30, 20.1) the real start penetrates and is backed off along -v_t to the contact, which
+// the evaluation at c_1 calls compliant (slide). In the block's frame the observed c_1 lies above
+// the nominal top and the compliant slide reduces the error. Measured in the world frame (the
+// sweep's first reading) c_1 - c_real is just the sensing offset (0, -0.005), which points into the
+// contact: "does not reduce the error" in every such world, whatever the motion (the bug).
+TEST(SimCheckFrames, ErrorIsMeasuredInTheFrameOfTheObjectTouched) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  cspace::Model model(task);
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task).Scaled(0.1));
+  sim::World world = sim::NominalWorld(task);
+  for (geometry::Vec2& p : world.statics[0]) p.y += 0.3;
+  world.static_motion[0] = {0, 0.3, 0};
+  world.sensing_offset = {0, -0.005, 0};
+  const double phi = 0.5 * M_PI / 180;
+  planning::ConfigurationVerdict v = ev.ConfigurationEvaluation({30, 20.1, phi}, {3, -4, 0}, {}, /*full=*/true);
+  WorldCheck w = CheckWorld(ev, task, v, world);
+  ASSERT_EQ(w.kind, WorldCheck::Kind::kBeyond) << WorldKindName(w.kind);
+  ASSERT_EQ(w.contact_labels, std::vector<std::string>{"B m0/s0e2"});
+  EXPECT_GT(w.outcome.backed_off_mm, 0);
+  EXPECT_GT(w.c_1.y, 20.2);
+  EXPECT_TRUE(w.judged_compliant);
+  EXPECT_EQ(w.error_disagreement, "");
+  EXPECT_EQ(w.contradiction, "");
+  // The world-frame reading disagrees.
+  planning::ConfigurationVerdict v_1 = ev.ConfigurationEvaluation(w.c_1, v.v_t, {}, /*full=*/true);
+  const geometry::Pose& g = w.outcome.first_contact_real;
+  EXPECT_NE(planning::CheckObservedMotion(ev, v_1, w.situation, {g.x, g.y, g.phi_rad}, w.outcome.first_contact_velocity_q),
+            "");
+}
+
+}  // namespace
+}  // namespace fmp::simcheck
