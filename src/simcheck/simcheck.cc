@@ -53,16 +53,6 @@ int SituationIndex(const ConfigurationVerdict& v, const std::vector<int>& contac
   return -1;
 }
 
-// Compatible at c (Contact-Identification, outer bound): a situation of one or two contacts
-// directly; of more, every contact and every pair.
-bool CompatibleAt(const Evaluator& ev, const Configuration& c, const std::vector<int>& contacts) {
-  if (contacts.size() <= 2) return ev.index().ContactIdentification(c, {contacts});
-  for (size_t a = 0; a < contacts.size(); ++a)
-    for (size_t b = a + 1; b < contacts.size(); ++b)
-      if (!ev.index().ContactIdentification(c, {{contacts[a], contacts[b]}})) return false;
-  return true;
-}
-
 // Identification by force: the reaction in its cone (noise-free), and the force the force loop
 // would sense (the reaction at magnitude max(|R|, f_d), plus this reading's noise) in the
 // situation's domain and in no domain disjoint from it.
@@ -146,7 +136,7 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
 
 std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   if (v.label == Label::kAmbiguous) return "";
-  if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is outside C(c_o) and C(c_1)";
+  if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is not in C of the configuration where it occurred";
   if (w.kind != WorldCheck::Kind::kInCompatible && w.kind != WorldCheck::Kind::kBeyond) return "";
   if (!w.motion_disagreement.empty()) return w.motion_disagreement;
   if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)

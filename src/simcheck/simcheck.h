@@ -10,6 +10,10 @@
 //    lies in its own force domain and in no domain disjoint from it), and compliant situations
 //    move as predicted;
 //  - AMBIGUOUS: nothing is promised; what happened is reported.
+// A contact is judged by the verdict of the configuration where it occurred: c_o's when that is
+// within the Arc-Evaluation spacing of c_o, else Configuration-Evaluation at that configuration
+// c_1 (a backed-off start, or a contact after free travel). Condition 2 (error-corrective) is
+// reported apart: it is the seed's nominal condition, not an outer bound (docs/EVALUATION.md).
 // The glue between fmp::sim (the independent physics) and fmp::planning (the evaluation): the
 // physics core knows nothing of the planner.
 #pragma once

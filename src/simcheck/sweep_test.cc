@@ -54,6 +54,8 @@ TEST_P(SimulationNeverContradicts, CompliantOrGuardedVerdicts) {
   EXPECT_GT(r.configurations, options.configurations / 2);
   EXPECT_GT(r.kinds[static_cast<int>(WorldCheck::Kind::kInCompatible)], 0);
   for (const std::string& c : r.contradictions) ADD_FAILURE() << sample << ": " << c;
+  // Whatever the label: every contact that occurs is compatible where it occurs (outer bound).
+  EXPECT_EQ(r.kinds[static_cast<int>(WorldCheck::Kind::kOutsideModel)], 0);
   // Condition 2 is nominal (docs/EVALUATION.md): listed, never a failure.
   for (const std::string& c : r.error_not_reduced) std::printf("%s: error not reduced: %s\n", sample.c_str(), c.c_str());
 }
