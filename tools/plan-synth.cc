@@ -1,10 +1,12 @@
-// plan-synth TASK CSPACE GRAPH -o PLAN: the path from the initial to the goal configuration.
+// plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
+// (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
 #include <iostream>
 
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
 #include "io/task.h"
+#include "planning/evaluation.h"
 #include "planning/synthesis.h"
 
 int main(int argc, char** argv) {
@@ -13,16 +15,39 @@ int main(int argc, char** argv) {
   spec.summary = "Find the plan from the task's initial to its goal configuration.";
   spec.usage = "[options] TASK CSPACE GRAPH -o PLAN";
   spec.description =
-      "Writes a binary fmp.v1.Plan artefact (proto/plan.proto). Today: the nominal minimum-cost\n"
-      "free path, flagged FREE, its arcs UNEVALUATED. When no path exists the plan is written\n"
-      "with flag NON_FEASIBLE and an explanation, and the exit code is 6.";
+      "Writes a binary fmp.v1.Plan artefact (proto/plan.proto): Path-Synthesis (thesis 4.3.2).\n"
+      "Find-Path searches the Cf-graph for the minimum-cost path, evaluates every arc of it\n"
+      "(Arc-Evaluation, 4.3.1: COMPLIANT, GUARDED or AMBIGUOUS), removes the ambiguous arcs and\n"
+      "searches again; when no path without ambiguous arcs exists, Find-Patches bypasses each run\n"
+      "of ambiguous arcs through contact space (into contact at a C-item of the run's first prism,\n"
+      "Find-Path over the Cc-graph, out of contact from a C-item of its last prism). Flags: FREE (no\n"
+      "ambiguous arc), GUARANTEED (every run patched with non-ambiguous arcs), NON-GUARANTEED (some\n"
+      "run no patch fixed: its arcs stay AMBIGUOUS, the explanation names them), NON-FEASIBLE (no\n"
+      "path at all: the plan is written with an explanation and the exit code is 6).\n"
+      "The plan records every Find-Path iteration and every patch tried; --explain prints them.";
   spec.min_positional = 3;
   spec.max_positional = 3;
   spec.has_output = true;
+  spec.options = {
+      {"max-iterations", 0, "N", "Find-Path rounds per search (Cf and each patch's Cc search)", "100"},
+      {"patch-candidates", 0, "N", "C-items tried at each end of an ambiguous run, closest first", "3"},
+      {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", "1"},
+      {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
+      {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
+  };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& task_path = args.positional()[0];
     const std::string& cspace_path = args.positional()[1];
     const std::string& graph_path = args.positional()[2];
+    fmp::planning::SynthesisOptions options;
+    options.max_iterations = static_cast<int>(args.GetInt("max-iterations"));
+    options.patch_candidates = static_cast<int>(args.GetInt("patch-candidates"));
+    if (options.max_iterations < 1 || options.max_iterations > 1000000)
+      fmp::UsageError("--max-iterations must be in [1, 1000000], got " + args.Get("max-iterations"));
+    if (options.patch_candidates < 0 || options.patch_candidates > 1000)
+      fmp::UsageError("--patch-candidates must be in [0, 1000], got " + args.Get("patch-candidates"));
+    if (args.Has("explain") && args.output() == "-")
+      fmp::UsageError("--explain prints to stdout: write the plan to a file with -o");
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
     fmp::v1::CSpace cspace;
     fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
@@ -31,12 +56,21 @@ int main(int argc, char** argv) {
     fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
-    fmp::v1::Plan plan = fmp::planning::SynthesizeNominal(task, index, graph);
+    fmp::v1::Plan plan;
+    if (args.Has("nominal")) {
+      plan = fmp::planning::SynthesizeNominal(task, index, graph);
+    } else {
+      const std::string scale = args.Get("uncertainty-scale");
+      fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
+      options.uncertainty_scale = args.GetDouble("uncertainty-scale");
+      plan = fmp::planning::PathSynthesis(task, index, graph, ev, options);
+    }
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());
     fmp::io::AddInput(plan.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, task_path, task.proto);
     fmp::io::AddInput(plan.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, cspace_path, cspace);
     fmp::io::AddInput(plan.mutable_header(), "graph", fmp::v1::ARTEFACT_KIND_GRAPH, graph_path, graph);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(plan, fmp::io::Format::kBinary), true);
+    if (args.Has("explain")) std::cout << fmp::planning::ExplainPlan(plan);
     if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE) {
       std::cerr << spec.name << ": NON-FEASIBLE: " << plan.explanation() << "\n";
       return fmp::ToInt(fmp::ExitCode::kNoPlan);

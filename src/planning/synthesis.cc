@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -10,10 +12,12 @@
 #include "graph/arcs.h"
 #include "graph/build.h"
 #include "graph/search.h"
+#include "planning/plan_path.h"
 
 namespace fmp::planning {
 
 using fmp::v1::CellPoint;
+using fmp::v1::PlanArc;
 using graph::CellArc;
 using graph::CellKind;
 using graph::Config;
@@ -22,8 +26,7 @@ namespace {
 
 struct Anchor {
   int prism = -1;
-  CellPoint at;     // the configuration in the prism's coordinates
-  std::string how;  // "free" or "contact"
+  CellPoint at;  // the configuration in the prism's coordinates
 };
 
 // Path-Synthesis step 1's cells of a configuration: every C-prism it touches (on a cell side or a
@@ -45,7 +48,6 @@ std::vector<Anchor> Connect(const io::TaskModel& task, const cspace::CSpaceIndex
   for (int prism : loc.prisms) {
     Anchor a;
     a.prism = prism;
-    a.how = loc.kind == cspace::CSpaceIndex::Location::Kind::kContact ? "contact" : "free";
     a.at = graph::PrismPoint(index.model(), graph::PrismCEdges(index.cspace(), prism), {pose.x, pose.y}, phi);
     if (std::isfinite(a.at.alpha()) && std::isfinite(a.at.beta())) out.push_back(a);
   }
@@ -64,167 +66,585 @@ fmp::v1::Configuration ToConfiguration(const Config& c) {
   return out;
 }
 
+Config FromConfiguration(const fmp::v1::Configuration& c) { return {c.x(), c.y(), c.phi_rad()}; }
+
+bool Ambiguous(const PlanArc& a) { return a.label() == fmp::v1::ARC_LABEL_AMBIGUOUS; }
+
+int CountAmbiguous(const std::vector<PlanArc>& arcs) {
+  return static_cast<int>(std::count_if(arcs.begin(), arcs.end(), Ambiguous));
+}
+
+double Cost(const std::vector<PlanArc>& arcs) {
+  double c = 0;
+  for (const PlanArc& a : arcs) c += a.cost();
+  return c;
+}
+
+std::string Fmt(const char* fmt, double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, std::fabs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+std::string ConfigText(const fmp::v1::Configuration& c) {
+  return "(" + Fmt("%.4f", c.x()) + ", " + Fmt("%.4f", c.y()) + ", " + Fmt("%.4f", c.phi_rad() * 180 / M_PI) +
+         " deg)";
+}
+
+// A search's end: a graph node, reached from the anchor by a connection arc (Cf) or directly (Cc).
+struct Endpoint {
+  int node = -1;
+  std::optional<PlanArc> arc;
+  double cost() const { return arc ? arc->cost() : 0; }
+};
+
+// What Find-Path returns: the path (arcs evaluated), its nodes, its ambiguous arcs.
+struct FoundPath {
+  bool found = false;
+  std::vector<PlanArc> arcs;
+  std::vector<int> nodes;
+  std::vector<int> from_node, to_node;  // per arc, the graph nodes it joins (-1: an anchor)
+  int ambiguous = 0;
+};
+
+class Synthesis {
+ public:
+  Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
+            const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan)
+      : task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
+        options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {}
+
+  void Run();
+
+ private:
+  PlanArc FreeArc(int prism, const CellPoint& from, const CellPoint& to, int graph_arc, double cost = -1) const;
+  PlanArc ContactArc(int graph_arc, bool forward) const;
+  void Evaluate(PlanArc* arc);
+  FoundPath FindPath(const fmp::v1::SubGraph& g, bool contact_space, const std::vector<Endpoint>& sources,
+                     const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
+                     const std::string& name);
+  std::vector<Endpoint> Connections(int prism, const CellPoint& at, bool outgoing) const;
+  FoundPath FreePath(int from_prism, const CellPoint& from, int from_node, int to_prism, const CellPoint& to,
+                     int to_node, int patch, const std::string& name);
+  std::vector<PlanArc> FindPatches(const FoundPath& path, bool* guaranteed, std::string* unfixed);
+  std::optional<std::vector<PlanArc>> PatchPathSynthesis(const FoundPath& path, int first, int last, int run);
+  struct Candidate {
+    int item, node;
+    double distance;
+  };
+  std::vector<Candidate> CandidateItems(const fmp::v1::Configuration& c) const;
+  std::string NonFeasibleExplanation(const std::vector<Anchor>& starts, const std::vector<Anchor>& goals) const;
+
+  const io::TaskModel& task_;
+  const cspace::CSpaceIndex& index_;
+  const fmp::v1::CSpace& cs_;
+  const cspace::Model& model_;
+  const fmp::v1::Graph& graph_;
+  const Evaluator* ev_;
+  SynthesisOptions options_;
+  fmp::v1::Plan* plan_;
+  double rho_;
+  std::map<std::string, PlanArc> evaluated_;  // Arc-Evaluation is deterministic: each arc once
+};
+
+PlanArc Synthesis::FreeArc(int prism, const CellPoint& from, const CellPoint& to, int graph_arc, double cost) const {
+  PlanArc pa;
+  pa.set_space(PlanArc::SPACE_FREE);
+  pa.set_kind(fmp::v1::Arc::KIND_IN_CELL);
+  pa.set_graph_arc(graph_arc);
+  pa.set_cell(prism);
+  for (int e : cs_.prisms(prism).cedges()) *pa.add_cedges() = cs_.cedges(e);
+  *pa.mutable_from_at() = from;
+  *pa.mutable_to_at() = to;
+  CellArc arc = CellArcOf(pa);
+  *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
+  *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
+  pa.set_cost(cost >= 0 ? cost : graph::ArcLength(model_, arc, rho_));
+  pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+  return pa;
+}
+
+PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
+  const fmp::v1::Arc& ga = graph_.cc().arcs(graph_arc);
+  PlanArc pa;
+  pa.set_space(PlanArc::SPACE_CONTACT);
+  pa.set_kind(ga.kind());
+  pa.set_graph_arc(graph_arc);
+  pa.set_cell(ga.cell());
+  if (ga.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE)
+    *pa.add_cedges() = cs_.cedges(ga.cell());
+  else
+    for (int e : cs_.items(ga.cell()).cedges()) *pa.add_cedges() = cs_.cedges(e);
+  *pa.mutable_from_at() = forward ? ga.from_at() : ga.to_at();
+  *pa.mutable_to_at() = forward ? ga.to_at() : ga.from_at();
+  CellArc arc = CellArcOf(pa);
+  *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
+  *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
+  pa.set_cost(ga.cost());
+  pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+  return pa;
+}
+
+// Arc-Evaluation, thesis 4.3.1, of a plan arc: its label, and for GUARDED and AMBIGUOUS the
+// deciding configuration with motion-eval's line (its contacts and why).
+void Synthesis::Evaluate(PlanArc* arc) {
+  if (!ev_) return;  // the nominal plan
+  const std::string key = arc->SerializeAsString();
+  auto hit = evaluated_.find(key);
+  if (hit != evaluated_.end()) {
+    *arc = hit->second;
+    return;
+  }
+  ArcVerdict v = ev_->ArcEvaluation(*arc, /*explain=*/false);
+  arc->set_label(ToArcLabel(v.label));
+  if (v.deciding >= 0) {
+    *arc->mutable_deciding() = ToConfiguration({v.decided.c.x, v.decided.c.y, v.decided.c.phi});
+    std::string line = ArcVerdictText(*ev_, 0, *arc, v);
+    while (!line.empty() && line.back() == '\n') line.pop_back();
+    // "arc 0 free LABEL configurations N decided at ..." -> from "decided".
+    size_t at = line.find("decided at");
+    arc->set_evaluation(at == std::string::npos ? line : line.substr(at));
+  }
+  evaluated_.emplace(key, *arc);
+}
+
+// Find-Path(C-graph, n_i, n_g), thesis 4.3.2: Search-Graph, Arc-Evaluation of every arc of the
+// path, removal of the AMBIGUOUS ones (graph arcs, connection arcs and direct arcs alike) and a
+// new search, until a path has none (FREE) or no path is left; then the path with fewest
+// ambiguous arcs (the first found among equals). At most options_.max_iterations rounds.
+FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, const std::vector<Endpoint>& sources,
+                              const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
+                              const std::string& name) {
+  graph::SearchGraph search(g);
+  std::vector<bool> source_live(sources.size(), true), target_live(targets.size(), true),
+      direct_live(direct.size(), true);
+  FoundPath best;
+  for (int k = 1;; ++k) {
+    if (k > options_.max_iterations) {
+      plan_->set_iteration_cap_hit(true);
+      if (plan_->iterations_size() > 0)
+        plan_->mutable_iterations(plan_->iterations_size() - 1)
+            ->set_note("stopped: --max-iterations " + std::to_string(options_.max_iterations) + " reached");
+      break;
+    }
+    std::vector<std::pair<int, double>> s, t;
+    std::vector<int> s_of, t_of;
+    for (size_t j = 0; j < sources.size(); ++j)
+      if (source_live[j]) s.push_back({sources[j].node, sources[j].cost()}), s_of.push_back(j);
+    for (size_t j = 0; j < targets.size(); ++j)
+      if (target_live[j]) t.push_back({targets[j].node, targets[j].cost()}), t_of.push_back(j);
+    graph::SearchGraph::Result r = search.ShortestPath(s, t);
+    int d = -1;
+    for (size_t j = 0; j < direct.size(); ++j)
+      if (direct_live[j] && (d < 0 || direct[j].cost() < direct[d].cost())) d = j;
+    const bool take_direct = d >= 0 && (!r.found || direct[d].cost() <= r.cost);
+    if (!take_direct && !r.found) break;
+    // The path, with where each arc came from (to remove it): -2 - j direct, -1 connection.
+    FoundPath p;
+    p.found = true;
+    std::vector<std::pair<char, int>> origin;  // ('d'|'s'|'g'|'t', index)
+    auto add = [&](const PlanArc& arc, char kind, int j, int from, int to) {
+      p.arcs.push_back(arc);
+      origin.push_back({kind, j});
+      p.from_node.push_back(from);
+      p.to_node.push_back(to);
+    };
+    if (take_direct) {
+      add(direct[d], 'd', d, -1, -1);
+    } else {
+      const Endpoint& src = sources[s_of[r.source]];
+      const Endpoint& dst = targets[t_of[r.target]];
+      if (src.arc) add(*src.arc, 's', s_of[r.source], -1, src.node);
+      for (size_t a = 0; a < r.arcs.size(); ++a) {
+        p.from_node.push_back(r.nodes[a]);
+        p.to_node.push_back(r.nodes[a + 1]);
+        if (contact_space) {
+          p.arcs.push_back(ContactArc(r.arcs[a], r.forward[a]));
+        } else {
+          const fmp::v1::Arc& ga = g.arcs(r.arcs[a]);
+          p.arcs.push_back(FreeArc(ga.cell(), r.forward[a] ? ga.from_at() : ga.to_at(),
+                                   r.forward[a] ? ga.to_at() : ga.from_at(), r.arcs[a], ga.cost()));
+        }
+        origin.push_back({'g', r.arcs[a]});
+      }
+      if (dst.arc) add(*dst.arc, 't', t_of[r.target], dst.node, -1);
+      p.nodes = r.nodes;
+    }
+    auto* it = plan_->add_iterations();
+    it->set_index(k);
+    it->set_graph(name);
+    it->set_patch(patch);
+    for (size_t a = 0; a < p.arcs.size(); ++a) {
+      Evaluate(&p.arcs[a]);
+      it->add_path_graph_arcs(p.arcs[a].graph_arc());
+      it->add_path_labels(p.arcs[a].label());
+      if (!Ambiguous(p.arcs[a])) continue;
+      ++p.ambiguous;
+      auto [kind, j] = origin[a];
+      if (kind == 'g') search.RemoveArc(j), it->add_removed_graph_arcs(j);
+      if (kind == 's') source_live[j] = false;
+      if (kind == 't') target_live[j] = false;
+      if (kind == 'd') direct_live[j] = false;
+      auto* rm = it->add_removed();
+      rm->set_path_arc(static_cast<int>(a));
+      rm->set_graph_arc(p.arcs[a].graph_arc());
+      rm->set_cell(p.arcs[a].cell());
+      *rm->mutable_deciding() = p.arcs[a].deciding();
+      rm->set_why(p.arcs[a].evaluation());
+    }
+    it->set_cost(Cost(p.arcs));
+    it->set_arcs(static_cast<int>(p.arcs.size()));
+    it->set_ambiguous_arcs(p.ambiguous);
+    if (!ev_) it->set_note("nominal path; its arcs are not evaluated under uncertainty (UNEVALUATED)");
+    if (!best.found || p.ambiguous < best.ambiguous) best = p;
+    if (p.ambiguous == 0) break;
+  }
+  return best;
+}
+
+// The C-items closest to a configuration (Patch-Path-Synthesis step 1: "the middle configuration
+// of a C-item closest to c_i"), closest first in q, at most options_.patch_candidates. The thesis
+// takes one of the prism that contains c_i; that prism may have none (a prism of open free
+// space), so we take the closest anywhere and reach it by a free path (FreePath).
+std::vector<Synthesis::Candidate> Synthesis::CandidateItems(const fmp::v1::Configuration& c) const {
+  std::vector<Candidate> out;
+  const fmp::v1::SubGraph& cc = graph_.cc();
+  for (int n = 0; n < cc.nodes_size(); ++n) {
+    const fmp::v1::Node& node = cc.nodes(n);
+    if (node.kind() != fmp::v1::Node::KIND_ITEM_MIDDLE || node.cells_size() == 0) continue;
+    int item = node.cells(0);
+    out.push_back({item, n, graph::QDistance({node.x(), node.y(), node.phi()}, FromConfiguration(c), rho_)});
+  }
+  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+    return a.distance != b.distance ? a.distance < b.distance : a.item < b.item;
+  });
+  if (static_cast<int>(out.size()) > options_.patch_candidates) out.resize(options_.patch_candidates);
+  return out;
+}
+
+// Connection arcs between a point of a prism and every Cf-node of that prism (Path-Synthesis step
+// 1; we connect to all of them and let the search choose, which gives the minimum over the
+// thesis' closest node too).
+std::vector<Endpoint> Synthesis::Connections(int prism, const CellPoint& at, bool outgoing) const {
+  std::vector<Endpoint> out;
+  const fmp::v1::SubGraph& cf = graph_.cf();
+  for (int n = 0; n < cf.nodes_size(); ++n)
+    for (int c = 0; c < cf.nodes(n).cells_size(); ++c)
+      if (cf.nodes(n).cells(c) == prism)
+        out.push_back({n, outgoing ? FreeArc(prism, at, cf.nodes(n).at(c), -1) : FreeArc(prism, cf.nodes(n).at(c), at, -1)});
+  return out;
+}
+
+// Find-Path over the Cf-graph between two points of prisms (each possibly a Cf-node itself:
+// from_node, to_node >= 0), with the direct arc when they share a prism.
+FoundPath Synthesis::FreePath(int from_prism, const CellPoint& from, int from_node, int to_prism, const CellPoint& to,
+                              int to_node, int patch, const std::string& name) {
+  std::vector<Endpoint> sources = Connections(from_prism, from, true), targets = Connections(to_prism, to, false);
+  if (from_node >= 0) sources.push_back({from_node, std::nullopt});
+  if (to_node >= 0) targets.push_back({to_node, std::nullopt});
+  std::vector<PlanArc> direct;
+  if (from_prism == to_prism) direct.push_back(FreeArc(from_prism, from, to, -1));
+  return FindPath(graph_.cf(), false, sources, targets, direct, patch, name);
+}
+
+// Patch-Path-Synthesis(c_pi, c_pg), thesis 4.3.2, for the ambiguous run path[first..last]: for
+// each pair of candidate C-items (closest to c_pi, closest to c_pg), free arcs from c_pi into
+// contact at the entry item's middle ("Cf-in"), Find-Path over the Cc-graph to the exit item's
+// middle ("Cc"), free arcs out to c_pg ("Cf-out"); each of them an arc evaluated like any other.
+// Every patch tried is recorded; the first whose every arc is non-ambiguous is returned (none:
+// nullopt).
+std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPath& path, int first, int last,
+                                                                  int run) {
+  const PlanArc& a0 = path.arcs[first];
+  const PlanArc& a1 = path.arcs[last];
+  const std::vector<Candidate> entries = CandidateItems(a0.from());
+  const std::vector<Candidate> exits = CandidateItems(a1.to());
+  auto item_point = [&](const Candidate& c) {
+    const fmp::v1::Node& n = graph_.cc().nodes(c.node);
+    int prism = cs_.items(c.item).prism();
+    return std::make_pair(prism, graph::PrismPoint(model_, graph::PrismCEdges(cs_, prism), {n.x(), n.y()}, n.phi()));
+  };
+  std::map<int, FoundPath> into, out_of;  // by candidate index, computed once
+  for (size_t i = 0; i < entries.size(); ++i)
+    for (size_t j = 0; j < exits.size(); ++j) {
+      const Candidate& e = entries[i];
+      const Candidate& x = exits[j];
+      const int index = plan_->patches_size();
+      auto* rec = plan_->add_patches();
+      rec->set_run(run);
+      rec->set_first_arc(first);
+      rec->set_last_arc(last);
+      rec->set_entry_item(e.item);
+      rec->set_exit_item(x.item);
+      if (!into.count(i)) {
+        auto [prism, at] = item_point(e);
+        into[i] = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
+      }
+      if (!out_of.count(j)) {
+        auto [prism, at] = item_point(x);
+        out_of[j] = FreePath(prism, at, -1, a1.cell(), a1.to_at(), path.to_node[last], index, "Cf-out");
+      }
+      const FoundPath& in = into[i];
+      const FoundPath& out = out_of[j];
+      FoundPath cc;
+      if (in.found && out.found && in.ambiguous == 0 && out.ambiguous == 0)
+        cc = FindPath(graph_.cc(), true, {{e.node, std::nullopt}}, {{x.node, std::nullopt}}, {}, index, "Cc");
+      rec = plan_->mutable_patches(index);
+      if (!in.found || !out.found || !cc.found) {
+        rec->set_ambiguous_arcs(-1);
+        rec->set_result(!in.found    ? "no free path into contact at item " + std::to_string(e.item)
+                        : !out.found ? "no free path out of contact from item " + std::to_string(x.item)
+                        : in.ambiguous > 0
+                            ? "rejected: the move into contact at item " + std::to_string(e.item) + " has " +
+                                  std::to_string(in.ambiguous) + " ambiguous arcs (Cc-graph not searched)"
+                        : out.ambiguous > 0
+                            ? "rejected: the move out of contact from item " + std::to_string(x.item) + " has " +
+                                  std::to_string(out.ambiguous) + " ambiguous arcs (Cc-graph not searched)"
+                            : "no path in the Cc-graph from item " + std::to_string(e.item) + " to item " +
+                                  std::to_string(x.item));
+        continue;
+      }
+      std::vector<PlanArc> arcs = in.arcs;
+      arcs.insert(arcs.end(), cc.arcs.begin(), cc.arcs.end());
+      arcs.insert(arcs.end(), out.arcs.begin(), out.arcs.end());
+      const int ambiguous = CountAmbiguous(arcs);
+      rec->set_arcs(static_cast<int>(arcs.size()));
+      rec->set_ambiguous_arcs(ambiguous);
+      rec->set_cost(Cost(arcs));
+      if (ambiguous == 0) {
+        rec->set_accepted(true);
+        rec->set_guaranteed(true);
+        rec->set_result("accepted: every arc COMPLIANT or GUARDED");
+        for (PlanArc& a : arcs) a.set_patch(index);
+        return arcs;
+      }
+      std::string which;
+      for (const PlanArc& a : cc.arcs)
+        if (Ambiguous(a)) which += std::string(which.empty() ? "" : "; ") + "Cc arc " + std::to_string(a.graph_arc()) + " " + a.evaluation();
+      rec->set_result("rejected: " + std::to_string(ambiguous) + " ambiguous arcs in the Cc-graph path: " + which);
+    }
+  return std::nullopt;
+}
+
+// Find-Patches(P, N), thesis 4.3.2, as DESIGN.md section 8 reads it: scan the maximal runs of
+// ambiguous arcs once, patch each, return after the loop. A run no patch fixes stays in the path
+// as it is (AMBIGUOUS) and the result is NON-GUARANTEED.
+std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guaranteed, std::string* unfixed) {
+  std::vector<PlanArc> out;
+  *guaranteed = true;
+  const int n = static_cast<int>(path.arcs.size());
+  int run = 0;
+  for (int i = 0; i < n;) {
+    if (!Ambiguous(path.arcs[i])) {
+      out.push_back(path.arcs[i++]);
+      continue;
+    }
+    int z = i;
+    while (z + 1 < n && Ambiguous(path.arcs[z + 1])) ++z;
+    const int first_patch = plan_->patches_size();
+    std::optional<std::vector<PlanArc>> patch = PatchPathSynthesis(path, i, z, run);
+    if (patch) {
+      const int at = static_cast<int>(out.size());
+      out.insert(out.end(), patch->begin(), patch->end());
+      auto* rec = plan_->mutable_patches(plan_->patches_size() - 1);
+      rec->set_plan_first_arc(at);
+      rec->set_plan_last_arc(static_cast<int>(out.size()) - 1);
+    } else {
+      *guaranteed = false;
+      *unfixed += std::string(unfixed->empty() ? "" : "; ") + "path arcs " + std::to_string(i) + "-" +
+                  std::to_string(z) + " (plan arcs " + std::to_string(out.size()) + "-" +
+                  std::to_string(out.size() + z - i) + "), " + std::to_string(plan_->patches_size() - first_patch) +
+                  " patches tried";
+      for (int k = i; k <= z; ++k) out.push_back(path.arcs[k]);
+    }
+    i = z + 1;
+    ++run;
+  }
+  return out;
+}
+
+std::string Synthesis::NonFeasibleExplanation(const std::vector<Anchor>& starts,
+                                              const std::vector<Anchor>& goals) const {
+  const fmp::v1::SubGraph& cf = graph_.cf();
+  graph::SearchGraph search(cf);
+  // Which connected components the two configurations lie in: prisms joined by Cf-arcs.
+  std::vector<int> comp = search.Components();
+  std::map<int, std::set<int>> prisms_of;
+  std::map<int, int> comp_of_prism;
+  for (int n = 0; n < cf.nodes_size(); ++n)
+    for (int p : cf.nodes(n).cells()) {
+      prisms_of[comp[n]].insert(p);
+      comp_of_prism[p] = comp[n];
+    }
+  auto describe = [&](int prism) {
+    auto c = comp_of_prism.find(prism);
+    if (c == comp_of_prism.end()) return std::string("isolated (no Cf-graph node)");
+    return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) +
+           " prisms)";
+  };
+  // Every cell the configuration touches, grouped by component: "prisms 13 and 30, component 0
+  // (32 prisms)".
+  auto join = [](const std::vector<std::string>& parts) {
+    std::string out;
+    for (size_t k = 0; k < parts.size(); ++k) out += (k ? (k + 1 == parts.size() ? " and " : ", ") : "") + parts[k];
+    return out;
+  };
+  auto describe_all = [&](const std::vector<Anchor>& anchors) {
+    std::vector<std::pair<std::string, std::vector<std::string>>> groups;  // in order of appearance
+    for (const Anchor& a : anchors) {
+      std::string where = describe(a.prism);
+      auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == where; });
+      if (g == groups.end()) g = groups.insert(groups.end(), {where, {}});
+      g->second.push_back(std::to_string(a.prism));
+    }
+    std::vector<std::string> parts;
+    for (const auto& [where, prisms] : groups)
+      parts.push_back((prisms.size() > 1 ? "prisms " : "prism ") + join(prisms) + ", " + where);
+    return join(parts);
+  };
+  std::ostringstream why;
+  why << "no free path: the initial configuration lies in " << describe_all(starts) << ", and the goal in "
+      << describe_all(goals) << "; the Cf-graph has " << prisms_of.size() << " components";
+  return why.str();
+}
+
+// Path-Synthesis(c_i, c_g), thesis 4.3.2.
+void Synthesis::Run() {
+  plan_->mutable_task()->CopyFrom(cs_.task());
+  plan_->set_rho_mm_per_rad(rho_);
+  plan_->set_evaluated(ev_ != nullptr);
+  plan_->set_max_iterations(options_.max_iterations);
+  plan_->set_patch_candidates(options_.patch_candidates);
+  plan_->set_uncertainty_scale(options_.uncertainty_scale);
+  const std::vector<Anchor> starts = Connect(task_, index_, task_.initial, "initial");
+  const std::vector<Anchor> goals = Connect(task_, index_, task_.goal, "goal");
+  // Step 1: connection arcs from the anchors to the Cf-nodes of their prisms, and a direct arc
+  // where an initial and a goal prism coincide.
+  const fmp::v1::SubGraph& cf = graph_.cf();
+  std::vector<Endpoint> sources, targets;
+  for (const Anchor& a : starts)
+    for (Endpoint& e : Connections(a.prism, a.at, true)) sources.push_back(std::move(e));
+  for (const Anchor& a : goals)
+    for (Endpoint& e : Connections(a.prism, a.at, false)) targets.push_back(std::move(e));
+  std::vector<PlanArc> direct;
+  for (const Anchor& s : starts)
+    for (const Anchor& g : goals)
+      if (s.prism == g.prism) direct.push_back(FreeArc(s.prism, s.at, g.at, -1));
+  // Steps 2-3: Find-Path over the Cf-graph.
+  FoundPath path = FindPath(cf, false, sources, targets, direct, -1, "Cf");
+  if (!path.found) {
+    plan_->set_flag(fmp::v1::PLAN_FLAG_NON_FEASIBLE);
+    plan_->set_initial_cell(starts[0].prism);
+    plan_->set_goal_cell(goals[0].prism);
+    plan_->set_explanation(NonFeasibleExplanation(starts, goals));
+    if (plan_->iterations_size() == 0) plan_->add_iterations()->set_index(1);
+    auto* last = plan_->mutable_iterations(plan_->iterations_size() - 1);
+    if (last->note().empty()) last->set_note("no path in the Cf-graph");
+    return;
+  }
+  plan_->set_initial_cell(path.arcs.front().cell());
+  plan_->set_goal_cell(path.arcs.back().cell());
+  for (int n : path.nodes) plan_->add_cf_nodes(n);
+  std::vector<PlanArc> arcs = path.arcs;
+  plan_->set_flag(fmp::v1::PLAN_FLAG_FREE);
+  // Step 4: Find-Patches when the path has ambiguous arcs.
+  if (path.ambiguous > 0) {
+    bool guaranteed = false;
+    std::string unfixed;
+    arcs = FindPatches(path, &guaranteed, &unfixed);
+    plan_->set_flag(guaranteed ? fmp::v1::PLAN_FLAG_GUARANTEED : fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+    if (!guaranteed)
+      plan_->set_explanation("no free path without ambiguous arcs, and no patch through contact space made every "
+                             "arc of these runs non-ambiguous: " + unfixed);
+  }
+  for (const PlanArc& a : arcs) *plan_->add_arcs() = a;
+  plan_->set_cost(Cost(arcs));
+}
+
+std::string LabelText(fmp::v1::ArcLabel l) {
+  std::string s = fmp::v1::ArcLabel_Name(l);
+  return s.substr(std::string("ARC_LABEL_").size());
+}
+
+std::string FlagText(fmp::v1::PlanFlag f) {
+  std::string s = fmp::v1::PlanFlag_Name(f).substr(std::string("PLAN_FLAG_").size());
+  std::replace(s.begin(), s.end(), '_', '-');
+  return s;
+}
+
+void ExplainIterations(const fmp::v1::Plan& plan, int patch, const std::string& indent, std::ostringstream& out) {
+  for (const auto& it : plan.iterations()) {
+    if (it.patch() != patch) continue;
+    out << indent << it.graph() << " iteration " << it.index() << ": ";
+    if (it.arcs() == 0 && it.path_graph_arcs_size() == 0) {
+      out << (it.note().empty() ? "no path" : it.note()) << "\n";
+      continue;
+    }
+    out << it.arcs() << " arcs, cost " << Fmt("%.3f", it.cost()) << " mm, " << it.ambiguous_arcs() << " ambiguous\n";
+    out << indent << "  path:";
+    for (int k = 0; k < it.path_graph_arcs_size(); ++k)
+      out << " " << (it.path_graph_arcs(k) < 0 ? std::string("conn") : std::to_string(it.path_graph_arcs(k))) << "="
+          << LabelText(it.path_labels(k)).substr(0, 1);
+    out << "\n";
+    for (const auto& rm : it.removed())
+      out << indent << "  removed path arc " << rm.path_arc() << " ("
+          << (rm.graph_arc() < 0 ? std::string("connection arc") : it.graph() + " arc " + std::to_string(rm.graph_arc()))
+          << ", cell " << rm.cell() << "): " << rm.why() << "\n";
+    if (!it.note().empty()) out << indent << "  " << it.note() << "\n";
+  }
+}
+
 }  // namespace
+
+fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
+                            const Evaluator& ev, const SynthesisOptions& options) {
+  fmp::v1::Plan plan;
+  Synthesis(task, index, graph, &ev, options, &plan).Run();
+  io::RequireFinite(plan, "plan-synth", task.path);
+  return plan;
+}
 
 fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceIndex& index,
                                 const fmp::v1::Graph& graph) {
-  const fmp::v1::CSpace& cs = index.cspace();
-  const cspace::Model& model = index.model();
-  const double rho = cs.rho_mm_per_rad();
   fmp::v1::Plan plan;
-  plan.mutable_task()->CopyFrom(cs.task());
-  plan.set_rho_mm_per_rad(rho);
-
-  const std::vector<Anchor> starts = Connect(task, index, task.initial, "initial");
-  const std::vector<Anchor> goals = Connect(task, index, task.goal, "goal");
-
-  const fmp::v1::SubGraph& cf = graph.cf();
-  auto prism_cedges = [&](int p) { return graph::PrismCEdges(cs, p); };
-  // Connection arcs from the anchors to every node of their prisms (Path-Synthesis step 1; we
-  // connect to all of them and let the search choose, which gives the minimum over the thesis'
-  // choice of the closest node too).
-  struct Connection {
-    int node, anchor;
-    CellPoint at;  // the node in the anchor's prism
-    double cost;
-  };
-  auto connections = [&](const std::vector<Anchor>& anchors, bool outgoing) {
-    std::vector<Connection> out;
-    for (size_t k = 0; k < anchors.size(); ++k) {
-      const Anchor& a = anchors[k];
-      for (int n = 0; n < cf.nodes_size(); ++n) {
-        const auto& node = cf.nodes(n);
-        for (int c = 0; c < node.cells_size(); ++c) {
-          if (node.cells(c) != a.prism) continue;
-          CellArc arc{CellKind::kPrism, prism_cedges(a.prism), outgoing ? a.at : node.at(c),
-                      outgoing ? node.at(c) : a.at};
-          out.push_back({n, static_cast<int>(k), node.at(c), graph::ArcLength(model, arc, rho)});
-        }
-      }
-    }
-    return out;
-  };
-  const std::vector<Connection> source_arcs = connections(starts, true), target_arcs = connections(goals, false);
-  auto costs = [](const std::vector<Connection>& c) {
-    std::vector<std::pair<int, double>> out;
-    for (const auto& x : c) out.push_back({x.node, x.cost});
-    return out;
-  };
-  std::vector<std::pair<int, double>> sources = costs(source_arcs), targets = costs(target_arcs);
-
-  graph::SearchGraph search(cf);
-  graph::SearchGraph::Result r = search.ShortestPath(sources, targets);
-  // A direct arc where an initial and a goal prism coincide.
-  double direct_cost = INFINITY;
-  CellArc direct;
-  int direct_prism = -1;
-  for (const Anchor& s0 : starts)
-    for (const Anchor& g0 : goals) {
-      if (s0.prism != g0.prism) continue;
-      CellArc arc{CellKind::kPrism, prism_cedges(s0.prism), s0.at, g0.at};
-      double cost = graph::ArcLength(model, arc, rho);
-      if (cost < direct_cost) {
-        direct_cost = cost;
-        direct = arc;
-        direct_prism = s0.prism;
-      }
-    }
-  const bool take_direct = direct_prism >= 0 && (!r.found || direct_cost <= r.cost);
-  const Anchor& start = take_direct ? *std::find_if(starts.begin(), starts.end(), [&](const Anchor& a) {
-    return a.prism == direct_prism;
-  }) : r.found ? starts[source_arcs[r.source].anchor] : starts[0];
-  const Anchor& goal = take_direct ? *std::find_if(goals.begin(), goals.end(), [&](const Anchor& a) {
-    return a.prism == direct_prism;
-  }) : r.found ? goals[target_arcs[r.target].anchor] : goals[0];
-  plan.set_initial_cell(start.prism);
-  plan.set_goal_cell(goal.prism);
-
-  auto add_arc = [&](const CellArc& arc, int graph_arc, int cell, double cost) {
-    auto* pa = plan.add_arcs();
-    pa->set_space(fmp::v1::PlanArc::SPACE_FREE);
-    pa->set_kind(fmp::v1::Arc::KIND_IN_CELL);
-    pa->set_graph_arc(graph_arc);
-    pa->set_cell(cell);
-    for (int e : cs.prisms(cell).cedges()) *pa->add_cedges() = cs.cedges(e);
-    *pa->mutable_from_at() = arc.from;
-    *pa->mutable_to_at() = arc.to;
-    *pa->mutable_from() = ToConfiguration(graph::AtArc(model, arc, 0));
-    *pa->mutable_to() = ToConfiguration(graph::AtArc(model, arc, 1));
-    pa->set_cost(cost);
-    pa->set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
-  };
-
-  auto* it = plan.add_iterations();
-  it->set_index(1);
-  if (take_direct) {
-    add_arc(direct, -1, start.prism, direct_cost);
-    plan.set_cost(direct_cost);
-  } else if (r.found) {
-    const Connection& first = source_arcs[r.source];
-    const Connection& last = target_arcs[r.target];
-    add_arc({CellKind::kPrism, prism_cedges(start.prism), start.at, first.at}, -1, start.prism, first.cost);
-    for (size_t k = 0; k < r.arcs.size(); ++k) {
-      const auto& ga = cf.arcs(r.arcs[k]);
-      CellArc arc{CellKind::kPrism, prism_cedges(ga.cell()), r.forward[k] ? ga.from_at() : ga.to_at(),
-                  r.forward[k] ? ga.to_at() : ga.from_at()};
-      add_arc(arc, r.arcs[k], ga.cell(), ga.cost());
-    }
-    add_arc({CellKind::kPrism, prism_cedges(goal.prism), last.at, goal.at}, -1, goal.prism, last.cost);
-    for (int n : r.nodes) plan.add_cf_nodes(n);
-    plan.set_cost(r.cost);
-  }
-
-  if (plan.arcs_size() == 0) {
-    plan.set_flag(fmp::v1::PLAN_FLAG_NON_FEASIBLE);
-    // Which connected components the two configurations lie in: prisms joined by Cf-arcs.
-    std::vector<int> comp = search.Components();
-    std::map<int, std::set<int>> prisms_of;
-    std::map<int, int> comp_of_prism;
-    for (int n = 0; n < cf.nodes_size(); ++n)
-      for (int p : cf.nodes(n).cells()) {
-        prisms_of[comp[n]].insert(p);
-        comp_of_prism[p] = comp[n];
-      }
-    auto describe = [&](int prism) {
-      auto c = comp_of_prism.find(prism);
-      if (c == comp_of_prism.end()) return std::string("isolated (no Cf-graph node)");
-      return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) +
-             " prisms)";
-    };
-    // Every cell the configuration touches, grouped by component: "prisms 13 and 30, component 0
-    // (32 prisms)".
-    auto join = [](const std::vector<std::string>& parts) {
-      std::string out;
-      for (size_t k = 0; k < parts.size(); ++k) out += (k ? (k + 1 == parts.size() ? " and " : ", ") : "") + parts[k];
-      return out;
-    };
-    auto describe_all = [&](const std::vector<Anchor>& anchors) {
-      std::vector<std::pair<std::string, std::vector<std::string>>> groups;  // in order of appearance
-      for (const Anchor& a : anchors) {
-        std::string where = describe(a.prism);
-        auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == where; });
-        if (g == groups.end()) g = groups.insert(groups.end(), {where, {}});
-        g->second.push_back(std::to_string(a.prism));
-      }
-      std::vector<std::string> parts;
-      for (const auto& [where, prisms] : groups)
-        parts.push_back((prisms.size() > 1 ? "prisms " : "prism ") + join(prisms) + ", " + where);
-      return join(parts);
-    };
-    std::ostringstream why;
-    why << "no free path: the initial configuration lies in " << describe_all(starts) << ", and the goal in "
-        << describe_all(goals) << "; the Cf-graph has " << prisms_of.size() << " components";
-    plan.set_explanation(why.str());
-    it->set_note("no path in the Cf-graph");
-    io::RequireFinite(plan, "plan-synth", task.path);
-    return plan;
-  }
-  plan.set_flag(fmp::v1::PLAN_FLAG_FREE);
-  it->set_cost(plan.cost());
-  it->set_arcs(plan.arcs_size());
-  it->set_note("nominal path; its arcs are not evaluated under uncertainty yet (UNEVALUATED)");
+  SynthesisOptions options;
+  options.max_iterations = 1;
+  Synthesis(task, index, graph, nullptr, options, &plan).Run();
   io::RequireFinite(plan, "plan-synth", task.path);
   return plan;
+}
+
+std::string ExplainPlan(const fmp::v1::Plan& plan) {
+  std::ostringstream out;
+  out << "plan: " << FlagText(plan.flag()) << ", " << plan.arcs_size() << " arcs, cost " << Fmt("%.3f", plan.cost())
+      << " mm\n";
+  out << "settings: uncertainty scale " << Fmt("%g", plan.uncertainty_scale()) << ", max iterations "
+      << plan.max_iterations() << (plan.iteration_cap_hit() ? " (HIT: some search stopped there)" : "")
+      << ", patch candidates " << plan.patch_candidates() << (plan.evaluated() ? "" : ", arcs not evaluated") << "\n";
+  out << "Find-Path over the Cf-graph (thesis 4.3.2):\n";
+  ExplainIterations(plan, -1, "  ", out);
+  if (plan.patches_size() > 0) out << "Find-Patches:\n";
+  for (int p = 0; p < plan.patches_size(); ++p) {
+    const auto& pt = plan.patches(p);
+    out << "  patch " << p << " for run " << pt.run() << " (path arcs " << pt.first_arc() << "-" << pt.last_arc()
+        << "): into item " << pt.entry_item() << ", Cc-graph, out of item " << pt.exit_item() << ": ";
+    if (pt.ambiguous_arcs() >= 0) out << pt.arcs() << " arcs, cost " << Fmt("%.3f", pt.cost()) << " mm; ";
+    out << pt.result() << "\n";
+    ExplainIterations(plan, p, "    ", out);
+  }
+  out << "final path:\n";
+  for (int a = 0; a < plan.arcs_size(); ++a) {
+    const auto& pa = plan.arcs(a);
+    out << "  arc " << a << " " << (pa.space() == PlanArc::SPACE_FREE ? "free    prism " : "contact ")
+        << (pa.space() == PlanArc::SPACE_FREE ? "" : pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? "cedge " : "item ")
+        << pa.cell() << " " << LabelText(pa.label()) << " to " << ConfigText(pa.to());
+    if (pa.has_patch()) out << " [patch " << pa.patch() << "]";
+    if (!pa.evaluation().empty()) out << ": " << pa.evaluation();
+    out << "\n";
+  }
+  out << "flag: " << FlagText(plan.flag()) << "\n";
+  if (!plan.explanation().empty()) out << "explanation: " << plan.explanation() << "\n";
+  return out.str();
 }
 
 }  // namespace fmp::planning

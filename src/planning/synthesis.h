@@ -1,20 +1,53 @@
-// plan-synth's algorithm. This first form finds the nominal path (thesis 4.3.2, Path-Synthesis
-// steps 1-3: connect the initial and goal configurations to the Cf-graph inside their C-prisms,
-// search the minimum-cost path); the uncertainty evaluation of its arcs (Arc-Evaluation, 4.3.1),
-// Find-Path's removal loop and Find-Patches come with the uncertainty module, and plan.proto
-// already has their fields.
+// plan-synth's algorithm, thesis 4.3.2, each under its own name:
+//   Path-Synthesis         PathSynthesis: connect the initial and goal configurations to the
+//                          Cf-graph in their C-prisms, Find-Path, and Find-Patches when the
+//                          path has ambiguous arcs;
+//   Find-Path              FindPath: Search-Graph (graph/search.h, Dijkstra), Arc-Evaluation
+//                          (4.3.1, planning/evaluation.h) of every arc of the path, connection
+//                          arcs included, removal of the AMBIGUOUS ones, a new search; the path
+//                          with fewest ambiguous arcs when no clean one exists;
+//   Find-Patches           FindPatches: each maximal run of ambiguous Cf-arcs, scanned once
+//                          (DESIGN.md section 8), bypassed by
+//   Patch-Path-Synthesis   PatchPathSynthesis: a free arc from the run's start into contact at
+//                          the middle of a C-item of its prism, Find-Path over the Cc-graph, a
+//                          free arc out to the run's end; every one of them evaluated.
+// The flag is FREE, GUARANTEED, NON-GUARANTEED or NON-FEASIBLE. The plan records every
+// iteration (path, arcs removed and the configuration and contacts that made them ambiguous) and
+// every patch tried, so that ExplainPlan can tell the story.
 #pragma once
+
+#include <string>
 
 #include "cspace/query.h"
 #include "graph.pb.h"
 #include "io/task.h"
 #include "plan.pb.h"
+#include "planning/evaluation.h"
 
 namespace fmp::planning {
 
-// The nominal plan: flag FREE with its arcs labelled UNEVALUATED, or NON_FEASIBLE with an
-// explanation. No header (the tool adds it).
+struct SynthesisOptions {
+  // Find-Path rounds per search (the Cf search and each Cc search of a patch); the plan records
+  // when a search stopped at the cap (Plan.iteration_cap_hit).
+  int max_iterations = 100;
+  // C-items tried at each end of an ambiguous run, closest first (so at most the square of this
+  // many patches per run).
+  int patch_candidates = 3;
+  double uncertainty_scale = 1;  // recorded in the plan only: the Evaluator's bounds carry it
+};
+
+// Path-Synthesis(c_i, c_g), thesis 4.3.2, with every arc evaluated by `ev` (Arc-Evaluation,
+// 4.3.1). No header (the tool adds it).
+fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
+                            const Evaluator& ev, const SynthesisOptions& options = {});
+
+// The nominal plan (no uncertainty evaluation): the minimum-cost free path, flag FREE with its
+// arcs labelled UNEVALUATED, or NON_FEASIBLE with an explanation.
 fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceIndex& index,
                                 const fmp::v1::Graph& graph);
+
+// The plan's story for a person (plan-synth --explain): every iteration, the arcs removed and
+// why, the patches tried and their result, the final path with its labels and the flag.
+std::string ExplainPlan(const fmp::v1::Plan& plan);
 
 }  // namespace fmp::planning
