@@ -1,5 +1,7 @@
 // plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
 // (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include "common/cli.h"
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
       fmp::UsageError("--patch-candidates must be in [0, 1000], got " + args.Get("patch-candidates"));
     if (args.Has("explain") && args.output() == "-")
       fmp::UsageError("--explain prints to stdout: write the plan to a file with -o");
+    const auto t0 = std::chrono::steady_clock::now();
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
     fmp::v1::CSpace cspace;
     fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
@@ -57,13 +60,20 @@ int main(int argc, char** argv) {
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
     fmp::v1::Plan plan;
+    fmp::planning::SynthesisStats stats;
     if (args.Has("nominal")) {
       plan = fmp::planning::SynthesizeNominal(task, index, graph);
     } else {
       const std::string scale = args.Get("uncertainty-scale");
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
       options.uncertainty_scale = args.GetDouble("uncertainty-scale");
-      plan = fmp::planning::PathSynthesis(task, index, graph, ev, options);
+      plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
+    }
+    if (args.verbose()) {
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused\n",
+                   total, stats.evaluation_s, total > 0 ? 100 * stats.evaluation_s / total : 0.0, stats.evaluations,
+                   stats.reuses);
     }
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());
     fmp::io::AddInput(plan.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, task_path, task.proto);

@@ -1,6 +1,7 @@
 #include "planning/synthesis.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -23,6 +24,9 @@ using graph::CellKind;
 using graph::Config;
 
 namespace {
+
+// A connection arc at most this long in q joins a point to the node it coincides with (mm).
+constexpr double kSameConfigurationMm = 1e-9;
 
 struct Anchor {
   int prism = -1;
@@ -110,9 +114,11 @@ struct FoundPath {
 class Synthesis {
  public:
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-            const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan)
-      : task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
-        options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {}
+            const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats)
+      : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
+        options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {
+    if (!stats_) stats_ = &own_stats_;
+  }
 
   void Run();
 
@@ -124,6 +130,7 @@ class Synthesis {
                      const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
                      const std::string& name);
   std::vector<Endpoint> Connections(int prism, const CellPoint& at, bool outgoing) const;
+  std::vector<Endpoint> ContactConnections(const geometry::Pose& pose, bool outgoing) const;
   FoundPath FreePath(int from_prism, const CellPoint& from, int from_node, int to_prism, const CellPoint& to,
                      int to_node, int patch, const std::string& name);
   std::vector<PlanArc> FindPatches(const FoundPath& path, bool* guaranteed, std::string* unfixed);
@@ -133,8 +140,11 @@ class Synthesis {
     double distance;
   };
   std::vector<Candidate> CandidateItems(const fmp::v1::Configuration& c) const;
+  std::string PatchFailures(int first) const;
   std::string NonFeasibleExplanation(const std::vector<Anchor>& starts, const std::vector<Anchor>& goals) const;
 
+  SynthesisStats own_stats_;
+  SynthesisStats* stats_;
   const io::TaskModel& task_;
   const cspace::CSpaceIndex& index_;
   const fmp::v1::CSpace& cs_;
@@ -144,7 +154,10 @@ class Synthesis {
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
   double rho_;
-  std::map<std::string, PlanArc> evaluated_;  // Arc-Evaluation is deterministic: each arc once
+  std::map<std::string, PlanArc> evaluated_;
+  // For an initial or goal configuration in contact: contact arcs between it and the Cc-nodes of
+  // its C-items (empty for one in free space), so that a patch can start or end there in contact.
+  std::vector<Endpoint> contact_initial_, contact_goal_;  // Arc-Evaluation is deterministic: each arc once
 };
 
 PlanArc Synthesis::FreeArc(int prism, const CellPoint& from, const CellPoint& to, int graph_arc, double cost) const {
@@ -193,9 +206,13 @@ void Synthesis::Evaluate(PlanArc* arc) {
   auto hit = evaluated_.find(key);
   if (hit != evaluated_.end()) {
     *arc = hit->second;
+    ++stats_->reuses;
     return;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   ArcVerdict v = ev_->ArcEvaluation(*arc, /*explain=*/false);
+  stats_->evaluation_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++stats_->evaluations;
   arc->set_label(ToArcLabel(v.label));
   if (v.deciding >= 0) {
     *arc->mutable_deciding() = ToConfiguration({v.decided.c.x, v.decided.c.y, v.decided.c.phi});
@@ -330,8 +347,47 @@ std::vector<Endpoint> Synthesis::Connections(int prism, const CellPoint& at, boo
   const fmp::v1::SubGraph& cf = graph_.cf();
   for (int n = 0; n < cf.nodes_size(); ++n)
     for (int c = 0; c < cf.nodes(n).cells_size(); ++c)
-      if (cf.nodes(n).cells(c) == prism)
-        out.push_back({n, outgoing ? FreeArc(prism, at, cf.nodes(n).at(c), -1) : FreeArc(prism, cf.nodes(n).at(c), at, -1)});
+      if (cf.nodes(n).cells(c) == prism) {
+        PlanArc arc = outgoing ? FreeArc(prism, at, cf.nodes(n).at(c), -1) : FreeArc(prism, cf.nodes(n).at(c), at, -1);
+        // The point is the node itself: the search starts (ends) there, with no arc.
+        if (arc.cost() <= kSameConfigurationMm)
+          out.push_back({n, std::nullopt});
+        else
+          out.push_back({n, arc});
+      }
+  return out;
+}
+
+// Contact arcs between a configuration on C-items and every Cc-node of those items (none when it
+// lies in free space).
+std::vector<Endpoint> Synthesis::ContactConnections(const geometry::Pose& pose, bool outgoing) const {
+  std::vector<Endpoint> out;
+  cspace::CSpaceIndex::Location loc = index_.Locate(pose.x, pose.y, pose.phi_rad);
+  if (loc.kind != cspace::CSpaceIndex::Location::Kind::kContact) return out;
+  const fmp::v1::SubGraph& cc = graph_.cc();
+  for (int item : loc.items) {
+    std::vector<cspace::CEdgeDef> cedges = graph::ItemCEdges(cs_, item);
+    CellPoint at = graph::ItemPoint(model_, cedges, {pose.x, pose.y}, pose.phi_rad);
+    if (!std::isfinite(at.alpha())) continue;
+    for (int n = 0; n < cc.nodes_size(); ++n)
+      for (int c = 0; c < cc.nodes(n).cells_size(); ++c) {
+        if (cc.nodes(n).cells(c) != item) continue;
+        PlanArc pa;
+        pa.set_space(PlanArc::SPACE_CONTACT);
+        pa.set_kind(fmp::v1::Arc::KIND_IN_CELL);
+        pa.set_graph_arc(-1);
+        pa.set_cell(item);
+        for (int e : cs_.items(item).cedges()) *pa.add_cedges() = cs_.cedges(e);
+        *pa.mutable_from_at() = outgoing ? at : cc.nodes(n).at(c);
+        *pa.mutable_to_at() = outgoing ? cc.nodes(n).at(c) : at;
+        CellArc arc = CellArcOf(pa);
+        *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
+        *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
+        pa.set_cost(graph::ArcLength(model_, arc, rho_));
+        pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+        out.push_back({n, pa});
+      }
+  }
   return out;
 }
 
@@ -357,8 +413,12 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
                                                                   int run) {
   const PlanArc& a0 = path.arcs[first];
   const PlanArc& a1 = path.arcs[last];
-  const std::vector<Candidate> entries = CandidateItems(a0.from());
-  const std::vector<Candidate> exits = CandidateItems(a1.to());
+  // A run that starts at an initial configuration in contact (ends at a goal in contact) starts
+  // (ends) the patch there, in contact: its one candidate is the configuration itself (item -1).
+  const bool from_contact = first == 0 && !contact_initial_.empty();
+  const bool to_contact = last + 1 == static_cast<int>(path.arcs.size()) && !contact_goal_.empty();
+  const std::vector<Candidate> entries = from_contact ? std::vector<Candidate>{{-1, -1, 0}} : CandidateItems(a0.from());
+  const std::vector<Candidate> exits = to_contact ? std::vector<Candidate>{{-1, -1, 0}} : CandidateItems(a1.to());
   auto item_point = [&](const Candidate& c) {
     const fmp::v1::Node& n = graph_.cc().nodes(c.node);
     int prism = cs_.items(c.item).prism();
@@ -376,11 +436,15 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       rec->set_last_arc(last);
       rec->set_entry_item(e.item);
       rec->set_exit_item(x.item);
-      if (!into.count(i)) {
+      if (from_contact) {
+        into[i].found = true;
+      } else if (!into.count(i)) {
         auto [prism, at] = item_point(e);
         into[i] = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
       }
-      if (!out_of.count(j)) {
+      if (to_contact) {
+        out_of[j].found = true;
+      } else if (!out_of.count(j)) {
         auto [prism, at] = item_point(x);
         out_of[j] = FreePath(prism, at, -1, a1.cell(), a1.to_at(), path.to_node[last], index, "Cf-out");
       }
@@ -388,7 +452,9 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       const FoundPath& out = out_of[j];
       FoundPath cc;
       if (in.found && out.found && in.ambiguous == 0 && out.ambiguous == 0)
-        cc = FindPath(graph_.cc(), true, {{e.node, std::nullopt}}, {{x.node, std::nullopt}}, {}, index, "Cc");
+        cc = FindPath(graph_.cc(), true,
+                      from_contact ? contact_initial_ : std::vector<Endpoint>{{e.node, std::nullopt}},
+                      to_contact ? contact_goal_ : std::vector<Endpoint>{{x.node, std::nullopt}}, {}, index, "Cc");
       rec = plan_->mutable_patches(index);
       if (!in.found || !out.found || !cc.found) {
         rec->set_ambiguous_arcs(-1);
@@ -426,6 +492,34 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
   return std::nullopt;
 }
 
+// The arcs of an ambiguous run with the configurations that decided them.
+std::string RunText(const FoundPath& path, int first, int last) {
+  std::string out;
+  for (int k = first; k <= last; ++k) {
+    const PlanArc& a = path.arcs[k];
+    out += std::string(k > first ? "; " : "") + (a.graph_arc() < 0 ? "connection arc" : "Cf arc " + std::to_string(a.graph_arc())) +
+           " in prism " + std::to_string(a.cell()) + " AMBIGUOUS " + a.evaluation();
+  }
+  return out;
+}
+
+// Why the patches tried for a run (Plan.patches from `first`) failed, counted by stage.
+std::string Synthesis::PatchFailures(int first) const {
+  int in = 0, out = 0, cc = 0, none = 0;
+  for (int p = first; p < plan_->patches_size(); ++p) {
+    const std::string& r = plan_->patches(p).result();
+    if (r.find("move into contact") != std::string::npos) ++in;
+    else if (r.find("move out of contact") != std::string::npos) ++out;
+    else if (r.find("Cc-graph path") != std::string::npos) ++cc;
+    else ++none;
+  }
+  const int tried = plan_->patches_size() - first;
+  if (tried == 0) return "no C-item to patch through";
+  return std::to_string(tried) + " patches tried: " + std::to_string(in) + " with an ambiguous move into contact, " +
+         std::to_string(out) + " with an ambiguous move out of contact, " + std::to_string(cc) +
+         " with ambiguous arcs in the Cc-graph, " + std::to_string(none) + " without a path";
+}
+
 // Find-Patches(P, N), thesis 4.3.2, as DESIGN.md section 8 reads it: scan the maximal runs of
 // ambiguous arcs once, patch each, return after the loop. A run no patch fixes stays in the path
 // as it is (AMBIGUOUS) and the result is NON-GUARANTEED.
@@ -451,10 +545,9 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
       rec->set_plan_last_arc(static_cast<int>(out.size()) - 1);
     } else {
       *guaranteed = false;
-      *unfixed += std::string(unfixed->empty() ? "" : "; ") + "path arcs " + std::to_string(i) + "-" +
-                  std::to_string(z) + " (plan arcs " + std::to_string(out.size()) + "-" +
-                  std::to_string(out.size() + z - i) + "), " + std::to_string(plan_->patches_size() - first_patch) +
-                  " patches tried";
+      *unfixed += std::string(unfixed->empty() ? "" : "; ") + "plan arcs " + std::to_string(out.size()) + "-" +
+                  std::to_string(out.size() + z - i) + " (" + RunText(path, i, z) + "): " +
+                  PatchFailures(first_patch);
       for (int k = i; k <= z; ++k) out.push_back(path.arcs[k]);
     }
     i = z + 1;
@@ -518,6 +611,8 @@ void Synthesis::Run() {
   plan_->set_uncertainty_scale(options_.uncertainty_scale);
   const std::vector<Anchor> starts = Connect(task_, index_, task_.initial, "initial");
   const std::vector<Anchor> goals = Connect(task_, index_, task_.goal, "goal");
+  contact_initial_ = ContactConnections(task_.initial, true);
+  contact_goal_ = ContactConnections(task_.goal, false);
   // Step 1: connection arcs from the anchors to the Cf-nodes of their prisms, and a direct arc
   // where an initial and a goal prism coincide.
   const fmp::v1::SubGraph& cf = graph_.cf();
@@ -597,9 +692,9 @@ void ExplainIterations(const fmp::v1::Plan& plan, int patch, const std::string& 
 }  // namespace
 
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-                            const Evaluator& ev, const SynthesisOptions& options) {
+                            const Evaluator& ev, const SynthesisOptions& options, SynthesisStats* stats) {
   fmp::v1::Plan plan;
-  Synthesis(task, index, graph, &ev, options, &plan).Run();
+  Synthesis(task, index, graph, &ev, options, &plan, stats).Run();
   io::RequireFinite(plan, "plan-synth", task.path);
   return plan;
 }
@@ -609,7 +704,7 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
   fmp::v1::Plan plan;
   SynthesisOptions options;
   options.max_iterations = 1;
-  Synthesis(task, index, graph, nullptr, options, &plan).Run();
+  Synthesis(task, index, graph, nullptr, options, &plan, nullptr).Run();
   io::RequireFinite(plan, "plan-synth", task.path);
   return plan;
 }

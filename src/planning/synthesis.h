@@ -36,10 +36,19 @@ struct SynthesisOptions {
   double uncertainty_scale = 1;  // recorded in the plan only: the Evaluator's bounds carry it
 };
 
+// Where the time went (plan-synth --verbose, the benchmark); not in the plan, which stays
+// byte-identical from run to run.
+struct SynthesisStats {
+  double evaluation_s = 0;  // wall time inside Arc-Evaluation
+  int evaluations = 0;      // arcs evaluated (each distinct arc once)
+  int reuses = 0;           // evaluations answered from the cache
+};
+
 // Path-Synthesis(c_i, c_g), thesis 4.3.2, with every arc evaluated by `ev` (Arc-Evaluation,
 // 4.3.1). No header (the tool adds it).
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-                            const Evaluator& ev, const SynthesisOptions& options = {});
+                            const Evaluator& ev, const SynthesisOptions& options = {},
+                            SynthesisStats* stats = nullptr);
 
 // The nominal plan (no uncertainty evaluation): the minimum-cost free path, flag FREE with its
 // arcs labelled UNEVALUATED, or NON_FEASIBLE with an explanation.
