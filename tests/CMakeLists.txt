@@ -56,13 +56,15 @@ if(TARGET cspace-build AND TARGET cspace-query)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
 endif()
 
-# Plans end to end (tests/planning/check_plans.py): every sample's plan sampled every 0.01 mm in q
-# and checked free by placement-check, determinism of plan-synth, NON-FEASIBLE for an unreachable goal.
+# Plans end to end (tests/planning/check_plans.py): every sample's plan, at the sample's uncertainty
+# and a tenth of it, sampled every 0.01 mm in q and checked by placement-check (free arcs free,
+# contact arcs touching), its labels checked against motion-eval, determinism of plan-synth,
+# NON-FEASIBLE for an unreachable goal.
 if(TARGET plan-synth)
   file(GLOB FMP_DEGENERATE_TASKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   add_test(NAME plans_collision_free
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/planning/check_plans.py
-            --bin ${CMAKE_BINARY_DIR}/bin --step 0.01
+            --bin ${CMAKE_BINARY_DIR}/bin --step 0.01 --uncertainty-scale 1 --uncertainty-scale 0.1
             --infeasible ${CMAKE_CURRENT_SOURCE_DIR}/planning/unreachable.txtpb
             ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS})
   set_tests_properties(plans_collision_free PROPERTIES TIMEOUT 300)
