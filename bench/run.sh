@@ -22,6 +22,8 @@
 #            5) and force-loop-report (the force loop's poles and step responses)
 #   evaluation  bench/evaluation_bench.cc: Configuration- and Arc-Evaluation on the samples
 #            (one thread, thread CPU time, best of 3; 1 in the quick variant)
+#   plan     bench/plan_synth_bench.py: task -> plan per sample (cspace-build, graph-build,
+#            plan-synth) with the share of time in Arc-Evaluation (best of 3; 1 quick)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
@@ -37,7 +39,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl sim evaluation)
+BENCHMARKS=(cspace ompl sim evaluation plan)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -83,6 +85,14 @@ bench_evaluation() {
   [ "$quick" = 1 ] && repeat=1
   "$bin/evaluation-bench" "$here/../samples" --repeat "$repeat" > "$results/evaluation/evaluation.md"
   cat "$results/evaluation/evaluation.md"
+}
+
+bench_plan() {
+  mkdir -p "$results/plan"
+  local repeat=3
+  [ "$quick" = 1 ] && repeat=1
+  python3 "$here/plan_synth_bench.py" --bin "$bin" --repeat "$repeat" "$here/../samples" > "$results/plan/plan.md"
+  cat "$results/plan/plan.md"
 }
 
 selected=("${BENCHMARKS[@]}")
