@@ -22,6 +22,31 @@ const char* const kStaticFill = "#b9ad9f";
 const char* const kStatic = "#5a4632";
 const char* const kFreeTrace = "#1f5fbf";
 const char* const kContactTrace = "#e06000";
+// Arc labels (Arc-Evaluation): the trace's colour; UNEVALUATED arcs keep the space's colour.
+const char* const kCompliant = "#1a9641";
+const char* const kGuarded = "#e6a100";
+const char* const kAmbiguous = "#d7191c";
+const char* const kPatchHalo = "#7b3fb5";
+
+const char* LabelColor(fmp::v1::ArcLabel label, bool free) {
+  switch (label) {
+    case fmp::v1::ARC_LABEL_COMPLIANT: return kCompliant;
+    case fmp::v1::ARC_LABEL_GUARDED: return kGuarded;
+    case fmp::v1::ARC_LABEL_AMBIGUOUS: return kAmbiguous;
+    default: return free ? kFreeTrace : kContactTrace;
+  }
+}
+
+// The contacts a contact-space arc keeps (indices into the cspace's contacts): the item's contact
+// (shared by its two C-edges) or the C-edge's two.
+std::string KeptContacts(const fmp::v1::PlanArc& pa) {
+  if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE && pa.cedges_size() > 0)
+    return "contacts " + std::to_string(pa.cedges(0).contact_a()) + " and " + std::to_string(pa.cedges(0).contact_b());
+  if (pa.cedges_size() >= 2)
+    for (int a : {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()})
+      if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) return "contact " + std::to_string(a);
+  return "its contact";
+}
 const char* const kNodePose = "#6a6a6a";
 const char* const kInitial = "#1a9850";
 const char* const kGoal = "#c51b7d";
@@ -156,7 +181,11 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
   fill(kStaticFill, kStatic, -1, 1, "static objects S");
   if (feasible) {
     line(kFreeTrace, 2.4, "", "reference point, free arc");
-    line(kContactTrace, 2.4, "", "reference point, contact arc");
+    line(kContactTrace, 2.4, "6 2", "reference point, contact arc (dashed)");
+    line(kCompliant, 2.4, "", "arc COMPLIANT");
+    line(kGuarded, 2.4, "", "arc GUARDED");
+    line(kAmbiguous, 2.4, "", "arc AMBIGUOUS");
+    line(kPatchHalo, 7, "", "patch through contact space");
     fill(kNodePose, kNodePose, 0.06, 0.8, "M '" + m + "' at a path node");
   }
   fill(kInitial, kInitial, 0.2, 2, "M at the initial config.");
@@ -228,16 +257,35 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
     s.tooltip = m + std::string(" at the ") + (which == 0 ? "initial" : "goal") + " configuration";
     doc.Polygon(t.PageFromWorld(geometry::Place(pose, task.manipulated.ring)), s);
   }
+  // Find-Patches' patches: a halo under their arcs.
+  doc.BeginGroup("patches");
+  for (size_t k = 0; k < traces.size(); ++k) {
+    if (!plan.arcs(k).has_patch()) continue;
+    Style s;
+    s.stroke = kPatchHalo;
+    s.stroke_width = 7;
+    s.opacity = 0.3;
+    s.line_cap = "round";
+    s.css_class = "patch-halo";
+    s.tooltip = "patch " + std::to_string(plan.arcs(k).patch()) + ", arc " + std::to_string(k + 1);
+    doc.Polyline(t.PageFromWorld(traces[k].points), s);
+  }
+  doc.EndGroup();
   doc.BeginGroup("traces");
   std::vector<std::vector<Vec2>> trace_pages;
   for (size_t k = 0; k < traces.size(); ++k) {
+    const fmp::v1::PlanArc& pa = plan.arcs(k);
     Style s;
-    s.stroke = traces[k].free ? kFreeTrace : kContactTrace;
+    s.stroke = LabelColor(pa.label(), traces[k].free);
     s.stroke_width = 2.4;
+    if (!traces[k].free) s.dash = "6 2";
     s.line_cap = "round";
     s.css_class = traces[k].free ? "trace free" : "trace contact";
-    s.tooltip = "arc " + std::to_string(k + 1) + " (" + (traces[k].free ? "free" : "contact") + ", cost " +
-                Num("%.4g", plan.arcs(k).cost()) + " mm)";
+    std::string label = fmp::v1::ArcLabel_Name(pa.label());
+    label = label.substr(label.find("LABEL_") + 6);
+    s.tooltip = "arc " + std::to_string(k + 1) + " (" + (traces[k].free ? "free" : "contact, keeps " + KeptContacts(pa)) +
+                ", " + label + (pa.has_patch() ? ", patch " + std::to_string(pa.patch()) : "") + ", cost " +
+                Num("%.4g", pa.cost()) + " mm)";
     trace_pages.push_back(t.PageFromWorld(traces[k].points));
     doc.Polyline(trace_pages.back(), s);
   }
