@@ -5,6 +5,7 @@
 #   make build    configure and build (Release) into $(BUILD)
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
+#   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL)
 #   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
 BUILD ?= build
@@ -12,7 +13,7 @@ JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
 OUT ?= out
 
-.PHONY: all deps build configure test demo goldens bench format lint clean
+.PHONY: all deps build configure test demo goldens plans bench format lint clean
 
 all: build
 
@@ -39,6 +40,9 @@ demo: build
 
 goldens: build
 	@scripts/regen-goldens.sh $(BUILD)/bin
+
+plans: build
+	@$(MAKE) --no-print-directory -f pipelines/plans.mk OUT=$(OUT) BIN=$(BUILD)/bin
 
 bench:
 	@scripts/deps.sh --bench

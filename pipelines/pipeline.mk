@@ -5,14 +5,18 @@
 #   make -f pipelines/pipeline.mk TASK=samples/l-peg/task.txtpb [OUT=out/l-peg] [BIN=build/bin]
 #
 # Outputs in OUT: task-check.txt, cspace.pb, graph.pb, plan.pb, their text dumps (*.txt, doubles at
-# 9 significant digits) and summaries (*.summary), and the pictures (*.svg) when `render` exists.
+# 9 significant digits) and summaries (*.summary), the plan's story (plan.explain: plan-synth
+# --explain), and the pictures (*.svg) when `render` exists. PLAN_OPTIONS are passed to plan-synth
+# (e.g. PLAN_OPTIONS='--uncertainty-scale 0.1'); changing them does not rerun it by itself (make
+# compares files, not variables): use another OUT or delete plan.pb.
 TASK ?= samples/peg-in-hole/task.txtpb
 OUT ?= out/$(notdir $(patsubst %/,%,$(dir $(TASK))))
 BIN ?= build/bin
+PLAN_OPTIONS ?=
 
 ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb
 TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt \
-         $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary
+         $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary $(OUT)/plan.explain
 PICTURES :=
 ifneq ($(wildcard $(BIN)/render),)
 PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg
@@ -35,9 +39,13 @@ $(OUT)/graph.pb: $(OUT)/cspace.pb $(BIN)/graph-build
 	$(BIN)/graph-build $< -o $@
 
 # plan-synth exits 6 when no path exists: that is a result (the plan says NON_FEASIBLE), not a
-# failure of the pipeline.
+# failure of the pipeline. The plan's story is written by the same run.
 $(OUT)/plan.pb: $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb $(BIN)/plan-synth
-	$(BIN)/plan-synth $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb -o $@ || test $$? -eq 6
+	$(BIN)/plan-synth $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb -o $@ --explain $(PLAN_OPTIONS) \
+	  > $(OUT)/plan.explain.tmp || test $$? -eq 6
+	mv $(OUT)/plan.explain.tmp $(OUT)/plan.explain
+
+$(OUT)/plan.explain: $(OUT)/plan.pb
 
 $(OUT)/%.txt: $(OUT)/%.pb $(BIN)/fmp-pb
 	$(BIN)/fmp-pb dump $< --precision 9 -o $@
