@@ -1,0 +1,122 @@
+// Path-Synthesis (thesis 4.3.2) on the samples: the invariants of the plan and of its story, each
+// checked from the plan itself or by a fresh evaluation, not by asking the synthesis again.
+#include "planning/synthesis.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "cspace/decompose.h"
+#include "cspace/query.h"
+#include "graph/build.h"
+#include "io/task.h"
+#include "planning/plan_path.h"
+
+namespace fmp::planning {
+namespace {
+
+// Consecutive arcs meet within this distance in q (mm): each arc's ends are computed from its own
+// cell's coordinates, so they agree up to rounding.
+constexpr double kJoinMm = 1e-6;
+
+struct Synthesized {
+  Synthesized(const std::string& sample, double scale) {
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+    cs = cspace::BuildCSpace(task);
+    index = std::make_unique<cspace::CSpaceIndex>(cs, sample);
+    graph = graph::BuildGraph(*index);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", scale);
+    ev = std::make_unique<Evaluator>(index->model(), BoundsWithScale(task, buf));
+    SynthesisOptions options;
+    options.uncertainty_scale = scale;
+    plan = PathSynthesis(task, *index, graph, *ev, options);
+  }
+  io::TaskModel task;
+  fmp::v1::CSpace cs;
+  std::unique_ptr<cspace::CSpaceIndex> index;
+  fmp::v1::Graph graph;
+  std::unique_ptr<Evaluator> ev;
+  fmp::v1::Plan plan;
+};
+
+void ExpectStoryConsistent(const Synthesized& s) {
+  const fmp::v1::Plan& plan = s.plan;
+  const double rho = plan.rho_mm_per_rad();
+  ASSERT_GT(plan.arcs_size(), 0);
+  // The path runs from the initial to the goal configuration without gaps.
+  auto config = [](const fmp::v1::Configuration& c) { return graph::Config{c.x(), c.y(), c.phi_rad()}; };
+  EXPECT_LT(graph::QDistance(config(plan.arcs(0).from()), {s.task.initial.x, s.task.initial.y, s.task.initial.phi_rad}, rho),
+            kJoinMm);
+  EXPECT_LT(graph::QDistance(config(plan.arcs(plan.arcs_size() - 1).to()), {s.task.goal.x, s.task.goal.y, s.task.goal.phi_rad}, rho),
+            kJoinMm);
+  for (int k = 0; k + 1 < plan.arcs_size(); ++k)
+    EXPECT_LT(graph::QDistance(config(plan.arcs(k).to()), config(plan.arcs(k + 1).from()), rho), kJoinMm) << "arc " << k;
+  // Every label is what a fresh Arc-Evaluation says.
+  int ambiguous = 0;
+  for (int k = 0; k < plan.arcs_size(); ++k) {
+    EXPECT_EQ(plan.arcs(k).label(), ToArcLabel(s.ev->ArcEvaluation(plan.arcs(k)).label)) << "arc " << k;
+    ambiguous += plan.arcs(k).label() == fmp::v1::ARC_LABEL_AMBIGUOUS;
+  }
+  // AMBIGUOUS only inside a NON-GUARANTEED plan; a patch's arcs only where a patch was accepted.
+  if (plan.flag() != fmp::v1::PLAN_FLAG_NON_GUARANTEED) EXPECT_EQ(ambiguous, 0);
+  else EXPECT_GT(ambiguous, 0);
+  for (const auto& pa : plan.arcs())
+    if (pa.has_patch()) {
+      ASSERT_LT(pa.patch(), plan.patches_size());
+      EXPECT_TRUE(plan.patches(pa.patch()).accepted());
+    }
+  // Each iteration removed exactly its path's ambiguous arcs, and says why (a deciding
+  // configuration and the contacts there).
+  int min_cf = 1 << 30;
+  for (const auto& it : plan.iterations()) {
+    const int labelled = static_cast<int>(std::count(it.path_labels().begin(), it.path_labels().end(),
+                                                     fmp::v1::ARC_LABEL_AMBIGUOUS));
+    EXPECT_EQ(it.ambiguous_arcs(), labelled);
+    EXPECT_EQ(it.removed_size(), labelled);
+    for (const auto& rm : it.removed()) EXPECT_NE(rm.why().find("decided at"), std::string::npos);
+    if (it.graph() == "Cf" && it.arcs() > 0) min_cf = std::min(min_cf, it.ambiguous_arcs());
+  }
+  // Find-Path keeps the Cf path with fewest ambiguous arcs: a plan without accepted patches has
+  // exactly that many.
+  if (plan.patches_size() == 0 || plan.flag() == fmp::v1::PLAN_FLAG_NON_GUARANTEED) {
+    bool any_accepted = false;
+    for (const auto& p : plan.patches()) any_accepted |= p.accepted();
+    if (!any_accepted) EXPECT_EQ(ambiguous, min_cf);
+  }
+}
+
+TEST(PathSynthesis, PegInHoleIsNonGuaranteedAndNamesTheArcsNoPatchFixed) {
+  Synthesized s("peg-in-hole", 1);
+  EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+  EXPECT_GT(s.plan.patches_size(), 0);
+  EXPECT_NE(s.plan.explanation().find("AMBIGUOUS decided at"), std::string::npos) << s.plan.explanation();
+  ExpectStoryConsistent(s);
+}
+
+TEST(PathSynthesis, PegInHoleIsFreeWithAHundredthOfTheUncertainty) {
+  Synthesized s("peg-in-hole", 0.01);
+  EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  EXPECT_EQ(s.plan.patches_size(), 0);
+  ExpectStoryConsistent(s);
+}
+
+TEST(PathSynthesis, LPegIsGuaranteedWithAContactPatchAtATenthOfTheUncertainty) {
+  Synthesized s("l-peg", 0.1);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  int contact = 0;
+  for (const auto& pa : s.plan.arcs()) contact += pa.space() == fmp::v1::PlanArc::SPACE_CONTACT;
+  EXPECT_GT(contact, 0);
+  ExpectStoryConsistent(s);
+}
+
+TEST(PathSynthesis, SameTaskSameBytes) {
+  Synthesized a("l-peg", 0.1), b("l-peg", 0.1);
+  EXPECT_EQ(a.plan.SerializeAsString(), b.plan.SerializeAsString());
+}
+
+}  // namespace
+}  // namespace fmp::planning
