@@ -287,7 +287,9 @@ def check(job):
         r = run(cmd)
         if r.returncode != 0:
             return index, kinds, "error", ["%s exit %d: %s" % (os.path.basename(cmd[0]), r.returncode, r.stderr.strip())]
-    r = run([b("plan-synth"), task, base + ".cs", base + ".g", "-o", base + ".p", "--quiet"])
+    # The free path's connectivity is under test: --nominal (no uncertainty evaluation, so no
+    # patches through contact space; check_plans.py checks the evaluated plans).
+    r = run([b("plan-synth"), task, base + ".cs", base + ".g", "-o", base + ".p", "--quiet", "--nominal"])
     if r.returncode not in (0, 6):
         return index, kinds, "error", ["plan-synth exit %d: %s" % (r.returncode, r.stderr.strip())]
     verdict = "FREE" if r.returncode == 0 else "NON-FEASIBLE"
