@@ -9,7 +9,7 @@ function(fmp_module name)
   add_library(fmp::${name} ALIAS fmp_${name})
 endfunction()
 
-fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc)
+fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc)
 
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
 # expensive translation unit; keep their number small.
@@ -19,6 +19,7 @@ fmp_module(geometry
 
 fmp_module(io
   SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
+          io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc
   DEPS fmp::geometry fmp::proto)
 
 fmp_module(cspace

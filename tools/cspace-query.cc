@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
       fmp::io::WriteFileAtomically(args.output(), fmp::planning::PlanPathText(plan, step, path));
       return 0;
     }
+    if (cmd == "locate" && path == "-")
+      fmp::UsageError("CSPACE cannot be '-' for locate: the configurations are read on stdin");
     long per_cell = args.GetInt("per-cell");
     long seed = args.GetInt("seed");
     if (per_cell < 0) fmp::UsageError("option --per-cell expects K >= 0, got " + std::to_string(per_cell));

@@ -5,6 +5,7 @@
 #include "cspace/query.h"
 #include "io/artefact.h"
 #include "io/task.h"
+#include "io/validate.h"
 #include "planning/synthesis.h"
 
 int main(int argc, char** argv) {
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
     fmp::v1::Graph graph;
     fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
+    fmp::io::ValidateGraphFor(graph, graph_path, cspace);
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
     fmp::v1::Plan plan = fmp::planning::SynthesizeNominal(task, index, graph);
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());

@@ -19,6 +19,7 @@
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "io/validate.h"
 #include "render/graph_view.h"
 #include "render/plan.h"
 #include "render/slice.h"
@@ -134,6 +135,7 @@ std::string RunGraph(const fmp::Args& args) {
   fmp::v1::Graph graph;
   fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
   fmp::io::CheckLineage(graph.header(), graph_path, "cspace", in.cspace, in.path);
+  fmp::io::ValidateGraphFor(graph, graph_path, in.cspace);
   fmp::render::GraphSummary summary;
   std::string svg = fmp::render::RenderGraph(*in.index, in.path, graph, graph_path, options, &summary);
   Verbose(args, "slab " + std::to_string(summary.slab) + ": " + std::to_string(summary.nodes) + " Cf-nodes (" +

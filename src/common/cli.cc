@@ -1,10 +1,19 @@
 #include "common/cli.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
 #include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <sstream>
+
+#include "common/temp_file.h"
 
 #include "fmp_version.h"
 
@@ -32,16 +41,21 @@ double Args::GetDouble(const std::string& name) const {
   return value;
 }
 
-long GetIntImpl(const std::string& name, const std::string& text) {
+long GetIntImpl(const std::string& name, const std::string& text, long lo, long hi) {
   char* end = nullptr;
   errno = 0;
   long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE)
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])) || *end != '\0')
     UsageError("option --" + name + " expects an integer, got '" + text + "'");
+  if (errno == ERANGE || value < lo || value > hi)
+    UsageError("option --" + name + " expects an integer from " + std::to_string(lo) + " to " +
+               std::to_string(hi) + ", got '" + text + "'");
   return value;
 }
 
-long Args::GetInt(const std::string& name) const { return GetIntImpl(name, Get(name)); }
+long Args::GetInt(const std::string& name, long lo, long hi) const {
+  return GetIntImpl(name, Get(name), lo, hi);
+}
 
 std::vector<std::pair<std::string, std::string>> Args::Effective() const {
   std::vector<std::pair<std::string, std::string>> out;
@@ -96,8 +110,55 @@ void PrintHelp(const ToolSpec& spec) {
   out << "\nstandard options:\n";
   print(StandardOptions(spec));
   out << "\nexit codes: 0 ok, 1 usage, 2 invalid data, 3 i/o error, 4 wrong artefact kind or\n"
-         "version, 5 lineage mismatch, 6 no plan exists, 7 internal error (see README.md)\n";
+         "version, 5 lineage mismatch, 6 no plan exists, 7 internal error, 8 damaged artefact\n"
+         "(see README.md)\n";
   std::cout << out.str();
+}
+
+std::vector<std::string> InputsOf(const ToolSpec& spec, const std::vector<std::string>& positional) {
+  return spec.inputs_of ? spec.inputs_of(positional) : positional;
+}
+
+// stdin can be read once: refuses '-' for two inputs.
+void CheckStdinOnce(const std::vector<std::string>& inputs) {
+  int dashes = 0;
+  for (const std::string& p : inputs) dashes += p == "-";
+  if (dashes > 1)
+    UsageError("'-' (stdin) is given for " + std::to_string(dashes) + " inputs; stdin can be read for one only");
+}
+
+// Refuses an output that is one of the inputs (the same file by device and inode, so also
+// through a link): writing it would destroy the input.
+void CheckOutputIsNoInput(const std::string& output, const std::vector<std::string>& inputs) {
+  struct stat out;
+  if (output == "-" || ::stat(output.c_str(), &out) != 0 || !S_ISREG(out.st_mode)) return;
+  for (const std::string& p : inputs) {
+    struct stat in;
+    if (p != "-" && ::stat(p.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
+      UsageError("output " + output + " is the input " + p + " (the same file); write the output elsewhere");
+  }
+}
+
+// Flushes stdout and checks that everything written to it arrived (a full disk, /dev/full, a
+// closed pipe): kIoError otherwise. The descriptor stays open (a duplicate is closed, which
+// reports a deferred write error as close(stdout) would).
+void CheckStdout() {
+  std::cout.flush();
+  bool ok = static_cast<bool>(std::cout) && std::fflush(stdout) == 0 && !std::ferror(stdout);
+  int err = errno;
+  if (ok) {
+    int fd = ::dup(STDOUT_FILENO);
+    if (fd >= 0 && ::close(fd) != 0) ok = false, err = errno;
+  }
+  if (!ok) throw Error(ExitCode::kIoError, "<stdout>", std::string("write failed: ") + std::strerror(err));
+}
+
+// The files an internal error concerns: the inputs of the run (an internal error names the
+// stage, which is the tool, and what it was working on).
+std::string InputsText(const std::vector<std::string>& inputs) {
+  std::string text;
+  for (const std::string& p : inputs) text += (text.empty() ? "" : ", ") + p;
+  return text;
 }
 
 }  // namespace
@@ -105,6 +166,12 @@ void PrintHelp(const ToolSpec& spec) {
 int RunTool(const ToolSpec& spec, int argc, char** argv,
             const std::function<int(const Args&)>& body) {
   SetToolName(spec.name);
+  InstallSignalCleanup();
+  std::vector<std::string> inputs;  // known once the arguments are parsed
+  auto finish = [](int code) {
+    CheckStdout();
+    return code;
+  };
   try {
     Args args;
     args.spec_ = &spec;
@@ -157,11 +224,11 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
       }
       if (o->long_name == "help") {
         PrintHelp(spec);
-        return 0;
+        return finish(0);
       }
       if (o->long_name == "version") {
         std::cout << spec.name << " (fmp) " << FMP_VERSION_STRING << "\n";
-        return 0;
+        return finish(0);
       }
       if (o->long_name == "verbose") args.verbose_ = true;
       else if (o->long_name == "quiet") args.quiet_ = true;
@@ -173,20 +240,23 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
       UsageError("missing argument: expected " + spec.usage + " (see --help)");
     if (spec.max_positional >= 0 && n > spec.max_positional)
       UsageError("unexpected argument '" + args.positional_[spec.max_positional] + "'");
+    inputs = InputsOf(spec, args.positional_);
     if (args.values_.count("list-inputs")) {
-      std::vector<std::string> inputs =
-          spec.inputs_of ? spec.inputs_of(args.positional_) : args.positional_;
       for (const std::string& p : inputs) std::cout << p << "\n";
-      return 0;
+      return finish(0);
     }
     if (args.output_.empty()) UsageError("option --output needs a file name ('-' for stdout)");
-    return body(args);
+    CheckStdinOnce(inputs);
+    if (spec.has_output) CheckOutputIsNoInput(args.output_, inputs);
+    return finish(body(args));
   } catch (const Error& e) {
     std::cout.flush();
-    std::cerr << FormatDiagnostic(spec.name, "error", e.file(), e.what()) << "\n";
+    // An internal error names the stage (the tool) and the inputs it was working on.
+    std::string file = e.file().empty() && e.code() == ExitCode::kInternal ? InputsText(inputs) : e.file();
+    std::cerr << FormatDiagnostic(spec.name, "error", file, e.what()) << "\n";
     return ToInt(e.code());
   } catch (const std::exception& e) {
-    std::cerr << FormatDiagnostic(spec.name, "error", "",
+    std::cerr << FormatDiagnostic(spec.name, "error", InputsText(inputs),
                                   std::string("internal error: ") + e.what())
               << "\n";
     return ToInt(ExitCode::kInternal);

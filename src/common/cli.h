@@ -2,8 +2,11 @@
 //
 // Standard options on every tool: -h/--help, --version, -o/--output FILE ('-' is stdout),
 // -v/--verbose, --quiet, --list-inputs (prints the input files one per line, for Makefiles).
-// An input path '-' is stdin. Errors are printed by RunTool as `tool: error: file: message` on
-// stderr with the exit code of common/exit_codes.h; stdout stays empty.
+// An input path '-' is stdin (for one input at most). Errors are printed by RunTool as
+// `tool: error: file: message` on stderr with the exit code of common/exit_codes.h; stdout stays
+// empty. RunTool also refuses an output that is one of the inputs (same device and inode), checks
+// that everything written to stdout arrived (exit 3 otherwise, also for --help), and removes the
+// temporary file of an interrupted write on SIGINT/SIGTERM/SIGHUP (common/temp_file.h).
 #pragma once
 
 #include <functional>
@@ -45,7 +48,9 @@ class Args {
   bool Has(const std::string& name) const;
   std::string Get(const std::string& name) const;
   double GetDouble(const std::string& name) const;  // throws a usage Error if not a number
-  long GetInt(const std::string& name) const;       // throws a usage Error if not an integer
+  // Throws a usage Error if not an integer in [lo, hi] (by default the range of int, so that a
+  // value never wraps when a tool stores it in an int: --per-cell 4294967297 is refused).
+  long GetInt(const std::string& name, long lo = -2147483647L - 1, long hi = 2147483647L) const;
   // Effective options (after defaults), for the artefact header.
   std::vector<std::pair<std::string, std::string>> Effective() const;
 

@@ -199,7 +199,8 @@ TEST(RunToolTest, ErrorsFromTheBody) {
   EXPECT_EQ(r.err, "demo: error: no file named\n");
   r = RunDemo(DemoSpec(), {"in"}, [](const Args&) -> int { throw std::logic_error("boom"); });
   EXPECT_EQ(r.code, 7);
-  EXPECT_EQ(r.err, "demo: error: internal error: boom\n");
+  // An internal error names the inputs of the run (the tool is the stage).
+  EXPECT_EQ(r.err, "demo: error: in: internal error: boom\n");
   // The body's own exit code passes through.
   r = RunDemo(DemoSpec(), {"in"}, [](const Args&) { return 6; });
   EXPECT_EQ(r.code, 6);

@@ -13,6 +13,8 @@ enum class ExitCode : int {
   kLineageMismatch = 5,// inputs that were not made from each other
   kNoPlan = 6,         // a result: no path exists (NON-FEASIBLE)
   kInternal = 7,       // a bug: an invariant of fmp itself failed
+  kCorrupt = 8,        // an artefact is damaged: its payload does not match the SHA-256 digest in
+                       // its header (or it has none), or its binary form does not parse
 };
 
 inline int ToInt(ExitCode code) { return static_cast<int>(code); }

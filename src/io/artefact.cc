@@ -5,12 +5,16 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/json_util.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -18,7 +22,9 @@
 
 #include "common/error.h"
 #include "common/sha256.h"
+#include "common/temp_file.h"
 #include "fmp_version.h"
+#include "io/validate.h"
 
 namespace fmp::io {
 
@@ -51,23 +57,79 @@ std::string KindName(ArtefactKind kind) {
   }
 }
 
+size_t MaxInputBytes() {
+  const char* env = std::getenv("FMP_MAX_INPUT_MB");
+  if (env && *env) {
+    char* end = nullptr;
+    errno = 0;
+    unsigned long long mb = std::strtoull(env, &end, 10);
+    if (*end != '\0' || errno == ERANGE || mb == 0 || mb > (1ull << 20))
+      throw Error(ExitCode::kUsage, "", std::string("FMP_MAX_INPUT_MB expects a size in MiB from 1 to 1048576, got '") +
+                                            env + "'");
+    return static_cast<size_t>(mb) << 20;
+  }
+  return kDefaultMaxInputMiB << 20;
+}
+
+namespace {
+
+[[noreturn]] void TooLarge(const std::string& path, size_t limit) {
+  throw Error(ExitCode::kIoError, path,
+              "is larger than the input limit of " + std::to_string(limit >> 20) +
+                  " MiB (set FMP_MAX_INPUT_MB to raise it)");
+}
+
+// Reads fd to its end, refusing more than `limit` bytes.
+std::string ReadAll(int fd, const std::string& path, size_t limit) {
+  std::string bytes;
+  char buf[1 << 16];
+  for (;;) {
+    ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+    if (n == 0) return bytes;
+    if (bytes.size() + static_cast<size_t>(n) > limit) TooLarge(path, limit);
+    bytes.append(buf, static_cast<size_t>(n));
+  }
+}
+
+std::string ReadStdinOnce(size_t limit) {
+  // Read once, however many readers ask (fmp-pb reads a file's header before its body).
+  static bool read = false;
+  static std::string bytes;
+  if (!read) {
+    bytes = ReadAll(STDIN_FILENO, "-", limit);
+    read = true;
+  }
+  return bytes;
+}
+
+}  // namespace
+
 std::string ReadFileBytes(const std::string& path) {
+  const size_t limit = MaxInputBytes();
   std::string bytes;
   if (path == "-") {
-    bytes.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    bytes = ReadStdinOnce(limit);
   } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
-    // A directory opens, and reading it throws from inside the stream buffer (libstdc++).
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
     struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+      ::close(fd);
       throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
-    try {
-      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    } catch (const std::exception& e) {
-      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + e.what());
     }
-    if (in.bad()) throw Error(ExitCode::kIoError, path, "cannot read");
+    if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > limit) {
+      ::close(fd);
+      TooLarge(path, limit);
+    }
+    try {
+      bytes = ReadAll(fd, path, limit);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    ::close(fd);
   }
   if (bytes.empty()) throw Error(ExitCode::kIoError, path, "file is empty");
   return bytes;
@@ -75,12 +137,20 @@ std::string ReadFileBytes(const std::string& path) {
 
 namespace {
 
+// A binary artefact opens with field 1 (the header), length-delimited: tag 0x0a, the length as a
+// varint, then the header, whose magic is "fmp". Only that prefix is parsed, so that a file damaged
+// after its header is still recognised as binary (and refused as damaged, not as bad text).
 bool ParseBinaryHeader(const std::string& bytes, Header* header) {
   if (bytes.empty() || static_cast<unsigned char>(bytes[0]) != 0x0a) return false;
-  fmp::v1::ArtefactPrefix prefix;
-  if (!prefix.ParseFromString(bytes)) return false;
-  if (prefix.header().magic() != "fmp") return false;
-  *header = prefix.header();
+  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()) + 1,
+                                            static_cast<int>(std::min<size_t>(bytes.size() - 1, INT_MAX)));
+  uint32_t length = 0;
+  if (!in.ReadVarint32(&length) || length > bytes.size()) return false;
+  std::string slice;
+  if (!in.ReadString(&slice, static_cast<int>(length))) return false;
+  Header parsed;
+  if (!parsed.ParseFromString(slice) || parsed.magic() != "fmp") return false;
+  *header = parsed;
   return true;
 }
 
@@ -110,7 +180,8 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
   switch (format) {
     case Format::kBinary:
       if (!msg->ParseFromString(bytes))
-        throw Error(ExitCode::kDataError, path, "binary " + msg->GetTypeName() + " does not parse");
+        throw Error(ExitCode::kCorrupt, path,
+                    "binary " + msg->GetTypeName() + " does not parse: the file is damaged (truncated?)");
       return;
     case Format::kJson: {
       auto status = google::protobuf::util::JsonStringToMessage(bytes, msg);
@@ -158,36 +229,88 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
   return prefix.header();
 }
 
-void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
-  std::string bytes = ReadFileBytes(path);
-  Header header = ReadHeader(path, bytes);
+namespace {
+
+// The header field (field 1) of an artefact message, or nullptr when msg has none.
+const google::protobuf::FieldDescriptor* HeaderField(const google::protobuf::Message& msg) {
+  const auto* field = msg.GetDescriptor()->FindFieldByNumber(1);
+  if (field && field->message_type() &&
+      field->message_type()->full_name() == Header::descriptor()->full_name() && !field->is_repeated())
+    return field;
+  return nullptr;
+}
+
+const Header* HeaderOf(const google::protobuf::Message& msg) {
+  const auto* field = HeaderField(msg);
+  if (!field || !msg.GetReflection()->HasField(msg, field)) return nullptr;
+  return dynamic_cast<const Header*>(&msg.GetReflection()->GetMessage(msg, field));
+}
+
+void CheckHeader(const std::string& path, ArtefactKind kind, const Header& header) {
   if (header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED && kind != fmp::v1::ARTEFACT_KIND_TASK) {
     throw Error(ExitCode::kWrongKind, path,
                 "not an fmp artefact (no header); expected a " + KindName(kind) + " artefact");
   }
-  if (header.kind() != fmp::v1::ARTEFACT_KIND_UNSPECIFIED) {
-    if (header.magic() != "fmp")
-      throw Error(ExitCode::kWrongKind, path, "header magic is '" + header.magic() + "', not 'fmp'");
-    if (header.kind() != kind)
-      throw Error(ExitCode::kWrongKind, path,
-                  "is a " + KindName(header.kind()) + " artefact" +
-                      (header.producer().empty() ? "" : " (made by " + header.producer() + ")") +
-                      ", expected a " + KindName(kind) + " artefact");
-    if (header.schema_version() != SchemaVersion(kind))
-      throw Error(ExitCode::kWrongKind, path,
-                  KindName(kind) + " schema version " + std::to_string(header.schema_version()) +
-                      " is not the supported version " + std::to_string(SchemaVersion(kind)));
+  if (header.kind() == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) return;
+  if (header.magic() != "fmp")
+    throw Error(ExitCode::kWrongKind, path, "header magic is '" + header.magic() + "', not 'fmp'");
+  if (header.kind() != kind)
+    throw Error(ExitCode::kWrongKind, path,
+                "is a " + KindName(header.kind()) + " artefact" +
+                    (header.producer().empty() ? "" : " (made by " + header.producer() + ")") +
+                    ", expected a " + KindName(kind) + " artefact");
+  if (header.schema_version() != SchemaVersion(kind))
+    throw Error(ExitCode::kWrongKind, path,
+                KindName(kind) + " schema version " + std::to_string(header.schema_version()) +
+                    " is not the supported version " + std::to_string(SchemaVersion(kind)));
+}
+
+}  // namespace
+
+void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header& header,
+                        const google::protobuf::Message& msg) {
+  const std::string& recorded = header.payload_sha256();
+  if (recorded.empty()) {
+    // A task is written by hand; its header, when it has one, only identifies it.
+    if (kind == fmp::v1::ARTEFACT_KIND_TASK) return;
+    throw Error(ExitCode::kCorrupt, path,
+                "records no payload digest (header.payload_sha256); if it was written by hand on purpose, "
+                "`fmp-pb reseal " + path + "` accepts it");
   }
+  const std::string actual = ContentDigest(msg);
+  if (actual != recorded)
+    throw Error(ExitCode::kCorrupt, path,
+                "payload digest mismatch: the header records " + recorded + ", the content has " + actual +
+                    "; the file is damaged, or was edited (if on purpose: `fmp-pb reseal " + path + "`)");
+}
+
+Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
+  std::string bytes = ReadFileBytes(path);
+  CheckHeader(path, kind, ReadHeader(path, bytes));
+  Format format = DetectFormat(bytes);
+  ParseAs(path, bytes, format, msg);
+  CheckFields(*msg, path);
+  return format;
+}
+
+void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
+  std::string bytes = ReadFileBytes(path);
+  Header header = ReadHeader(path, bytes);
+  CheckHeader(path, kind, header);
   ParseAs(path, bytes, DetectFormat(bytes), msg);
+  // The header as parsed with the whole message (a damaged file may hold a second one).
+  if (const Header* parsed = HeaderOf(*msg)) {
+    if (parsed->kind() != header.kind() || parsed->magic() != header.magic()) CheckHeader(path, kind, *parsed);
+    header = *parsed;
+  }
+  CheckPayloadDigest(path, kind, header, *msg);
+  ValidateArtefact(kind, *msg, path);
 }
 
 std::string ContentDigest(const google::protobuf::Message& msg) {
   std::unique_ptr<google::protobuf::Message> copy(msg.New());
   copy->CopyFrom(msg);
-  const auto* field = copy->GetDescriptor()->FindFieldByNumber(1);
-  if (field && field->message_type() &&
-      field->message_type()->full_name() == fmp::v1::Header::descriptor()->full_name())
-    copy->GetReflection()->ClearField(copy.get(), field);
+  if (const auto* field = HeaderField(*copy)) copy->GetReflection()->ClearField(copy.get(), field);
   std::string bytes;
   {
     google::protobuf::io::StringOutputStream stream(&bytes);
@@ -240,65 +363,126 @@ void CheckLineage(const Header& artefact_header, const std::string& artefact_pat
 }
 
 std::string Serialize(const google::protobuf::Message& msg, Format format) {
+  const std::string non_finite = FirstNonFinite(msg);
+  if (!non_finite.empty())
+    throw Error(ExitCode::kInternal, "",
+                "internal error: refusing to write a non-finite number into the " + msg.GetTypeName() +
+                    " artefact: " + non_finite);
+  std::unique_ptr<google::protobuf::Message> sealed;
+  if (HeaderOf(msg)) {
+    sealed.reset(msg.New());
+    sealed->CopyFrom(msg);
+    Seal(sealed.get());
+  }
+  const google::protobuf::Message& out_msg = sealed ? *sealed : msg;
   std::string out;
   switch (format) {
     case Format::kBinary: {
       google::protobuf::io::StringOutputStream stream(&out);
       google::protobuf::io::CodedOutputStream coded(&stream);
       coded.SetSerializationDeterministic(true);
-      msg.SerializeToCodedStream(&coded);
+      out_msg.SerializeToCodedStream(&coded);
       break;
     }
     case Format::kText:
-      google::protobuf::TextFormat::PrintToString(msg, &out);
+      google::protobuf::TextFormat::PrintToString(out_msg, &out);
       break;
     case Format::kJson: {
       google::protobuf::util::JsonPrintOptions options;
       options.add_whitespace = true;
       options.preserve_proto_field_names = true;
-      (void)google::protobuf::util::MessageToJsonString(msg, &out, options);
+      (void)google::protobuf::util::MessageToJsonString(out_msg, &out, options);
       break;
     }
   }
   return out;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& bytes, bool binary) {
-  if (path == "-") {
-    if (binary && isatty(STDOUT_FILENO))
-      throw Error(ExitCode::kUsage, "", "refusing to write a binary artefact to a terminal; use -o FILE");
-    std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    std::cout.flush();
-    if (!std::cout) throw Error(ExitCode::kIoError, "<stdout>", "write failed");
-    return;
+void Seal(google::protobuf::Message* msg) {
+  const auto* field = HeaderField(*msg);
+  if (!field || !msg->GetReflection()->HasField(*msg, field)) return;
+  auto* header = dynamic_cast<Header*>(msg->GetReflection()->MutableMessage(msg, field));
+  if (header) header->set_payload_sha256(ContentDigest(*msg));
+}
+
+namespace {
+
+// The file a path names once every symbolic link on the way is followed (a missing target is
+// the file to create), so that -o LINK writes through to its target instead of replacing LINK.
+std::string FollowSymlinks(const std::string& path) {
+  std::string current = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st;
+    if (::lstat(current.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return current;
+    char target[PATH_MAX];
+    ssize_t n = ::readlink(current.c_str(), target, sizeof target - 1);
+    if (n < 0) return current;
+    target[n] = '\0';
+    std::string next = target;
+    if (next[0] != '/') {
+      size_t slash = current.rfind('/');
+      if (slash != std::string::npos) next = current.substr(0, slash + 1) + next;
+    }
+    current = next;
   }
+  throw Error(ExitCode::kIoError, path, "too many levels of symbolic links");
+}
+
+// Tests only: seconds to wait with the temporary file written and not yet renamed, so that a
+// test can signal the tool in the middle of a write (FMP_TEST_WRITE_DELAY_S).
+void TestWriteDelay() {
+  const char* env = std::getenv("FMP_TEST_WRITE_DELAY_S");
+  if (env && *env) ::sleep(static_cast<unsigned>(std::atoi(env)));
+}
+
+void WriteStdout(const std::string& bytes, bool binary) {
+  if (binary && isatty(STDOUT_FILENO))
+    throw Error(ExitCode::kUsage, "", "refusing to write a binary artefact to a terminal; use -o FILE");
+  std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+    throw Error(ExitCode::kIoError, "<stdout>", std::string("write failed: ") + std::strerror(errno));
+}
+
+void WriteInPlace(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Error(ExitCode::kIoError, path, std::string("cannot open for writing: ") + std::strerror(errno));
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw Error(ExitCode::kIoError, path, "write failed");
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::string& bytes, bool binary) {
+  if (path == "-") return WriteStdout(bytes, binary);
+  const std::string target = FollowSymlinks(path);
   // Only a regular file (or a new one) is replaced atomically; a device or a pipe (-o /dev/null,
   // -o /dev/stderr) is written in place, never renamed over.
   struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw Error(ExitCode::kIoError, path, std::string("cannot open for writing: ") + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) throw Error(ExitCode::kIoError, path, "write failed");
-    return;
-  }
-  std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  if (::stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return WriteInPlace(target, bytes);
+  std::string tmp = target + ".tmp." + std::to_string(::getpid());
+  RegisterTemporary(tmp);
+  auto fail = [&](const std::string& message) {
+    std::remove(tmp.c_str());
+    ReleaseTemporary();
+    throw Error(ExitCode::kIoError, path, message);
+  };
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ExitCode::kIoError, path, std::string("cannot create: ") + std::strerror(errno));
+    if (!out) {
+      int err = errno;
+      ReleaseTemporary();
+      throw Error(ExitCode::kIoError, path, std::string("cannot create: ") + std::strerror(err));
+    }
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error(ExitCode::kIoError, path, "write failed");
-    }
+    if (!out) fail("write failed");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    std::remove(tmp.c_str());
-    throw Error(ExitCode::kIoError, path, std::string("cannot rename into place: ") + std::strerror(err));
-  }
+  TestWriteDelay();
+  if (std::rename(tmp.c_str(), target.c_str()) != 0)
+    fail(std::string("cannot rename into place: ") + std::strerror(errno));
+  ReleaseTemporary();
 }
 
 }  // namespace fmp::io

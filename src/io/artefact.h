@@ -23,7 +23,14 @@ uint32_t SchemaVersion(fmp::v1::ArtefactKind kind);
 // "task", "cspace", ...
 std::string KindName(fmp::v1::ArtefactKind kind);
 
-// Reads a whole file ('-' is stdin). Missing, unreadable (a directory) or empty: kIoError.
+// The largest input a reader accepts, in MiB, unless the environment variable FMP_MAX_INPUT_MB
+// says otherwise (1 .. 1048576): a bound on the memory a reader may take (`task-check /dev/zero`
+// stops at it). The largest artefact of the samples is well below 1 MiB.
+constexpr size_t kDefaultMaxInputMiB = 256;
+size_t MaxInputBytes();
+
+// Reads a whole file ('-' is stdin, read once: a second read of '-' gives the same bytes).
+// Missing, unreadable (a directory), empty or larger than MaxInputBytes(): kIoError.
 std::string ReadFileBytes(const std::string& path);
 
 // Which format bytes are in: binary when they parse with an fmp header, JSON when they start
@@ -40,9 +47,23 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
 fmp::v1::Header ReadHeader(const std::string& path, const std::string& bytes);
 
 // Reads an artefact of `kind` into msg: checks the magic, the kind and the schema version
-// (kWrongKind otherwise). For kind TASK a missing header is accepted.
+// (kWrongKind otherwise), the payload digest (kCorrupt), and validates it (io/validate.h:
+// kDataError). For kind TASK a missing header, or a header without digest, is accepted.
 void ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind,
                   google::protobuf::Message* msg);
+
+// For `fmp-pb reseal`: reads like ReadArtefact (header, parse, finite numbers, known fields) but
+// neither checks the payload digest nor validates the structure; returns the file's format.
+Format ReadArtefactUnsealed(const std::string& path, fmp::v1::ArtefactKind kind,
+                            google::protobuf::Message* msg);
+
+// Checks header.payload_sha256 against ContentDigest(msg): kCorrupt naming both digests on a
+// mismatch, or when it is absent (except for a task).
+void CheckPayloadDigest(const std::string& path, fmp::v1::ArtefactKind kind,
+                        const fmp::v1::Header& header, const google::protobuf::Message& msg);
+
+// Records ContentDigest(*msg) as the payload digest of msg's header (nothing when it has none).
+void Seal(google::protobuf::Message* msg);
 
 // Lineage digest: hex SHA-256 of the deterministic binary serialization of msg without its
 // header (field 1), so that converting a file between formats keeps its digest.
@@ -60,10 +81,15 @@ void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& art
                   const std::string& role, const google::protobuf::Message& input,
                   const std::string& input_path);
 
-// Serializes msg in the format.
+// Serializes msg in the format, sealed (its header, if it has one, records its payload digest).
+// A non-finite number anywhere in msg is an internal error (kInternal, naming the field): no
+// artefact holds one.
 std::string Serialize(const google::protobuf::Message& msg, Format format);
 
-// Writes bytes to path atomically ('-': stdout). Refuses to write binary to a terminal.
+// Writes bytes to path atomically ('-': stdout): a temporary file PATH.tmp.PID renamed over it,
+// removed again on failure or on SIGINT/SIGTERM/SIGHUP (common/temp_file.h). A symbolic link is
+// written through to its target; a device or pipe is written in place. Refuses to write binary
+// to a terminal.
 void WriteFileAtomically(const std::string& path, const std::string& bytes,
                          bool binary = false);
 

@@ -7,6 +7,7 @@
 #include "cspace/model.h"
 #include "graph/arcs.h"
 #include "io/task.h"
+#include "io/validate.h"
 
 namespace fmp::planning {
 
@@ -24,6 +25,7 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
 std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
+  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
   const double rho = plan.rho_mm_per_rad();
   std::string out;
   for (int a = 0; a < plan.arcs_size(); ++a) {

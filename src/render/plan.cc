@@ -11,6 +11,7 @@
 #include "cspace/model.h"
 #include "graph/arcs.h"
 #include "io/task.h"
+#include "io/validate.h"
 #include "render/slice.h"
 #include "render/svg.h"
 
@@ -97,6 +98,7 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
   geometry::BBox view = TaskViewBox(task);
   if (feasible && plan.arcs_size() > 0) {
     const cspace::Model model(task);
+    io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
     const int n = std::max(1, options.samples_per_arc);
     for (const auto& pa : plan.arcs()) {
       graph::CellArc arc = planning::CellArcOf(pa);

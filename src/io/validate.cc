@@ -1,0 +1,138 @@
+#include "io/validate.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/unknown_field_set.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "common/error.h"
+
+namespace fmp::io {
+
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+
+namespace internal {
+
+void Violation(const std::string& path, const std::string& where, const std::string& what) {
+  throw Error(ExitCode::kDataError, path, where.empty() ? what : where + ": " + what);
+}
+
+void CheckIndex(const std::string& path, const std::string& where, const std::string& field,
+                long index, int size, const std::string& of, bool allow_none) {
+  if (allow_none && index == -1) return;
+  if (index < 0 || index >= size)
+    Violation(path, where,
+              field + " is " + std::to_string(index) + ", not an index into the " + std::to_string(size) + " " +
+                  of + (allow_none ? " (or -1)" : ""));
+}
+
+void CheckCount(const std::string& path, const std::string& where, const std::string& field,
+                int count, int expected) {
+  if (count != expected)
+    Violation(path, where,
+              field + " has " + std::to_string(count) + " entries, expected " + std::to_string(expected));
+}
+
+}  // namespace internal
+
+namespace {
+
+// Visits every set field of msg and its sub-messages, depth first, with its path
+// ("slabs[3].phi_end"); index is -1 for a singular field. visit returns false to stop.
+using Visitor = std::function<bool(const Message& msg, const FieldDescriptor* f, int index,
+                                   const std::string& name)>;
+
+bool Walk(const Message& msg, const std::string& prefix, const Visitor& visit,
+          const std::function<bool(const Message&, const std::string&)>& on_message) {
+  if (!on_message(msg, prefix)) return false;
+  const auto* refl = msg.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  refl->ListFields(msg, &fields);
+  for (const FieldDescriptor* f : fields) {
+    std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
+    int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
+    for (int i = 0; i < n; ++i) {
+      std::string item = f->is_repeated() ? name + "[" + std::to_string(i) + "]" : name;
+      int index = f->is_repeated() ? i : -1;
+      if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+        const Message& sub = index < 0 ? refl->GetMessage(msg, f) : refl->GetRepeatedMessage(msg, f, i);
+        if (!Walk(sub, item, visit, on_message)) return false;
+      } else if (!visit(msg, f, index, item)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// The number of a double or float field (singular: index -1); NaN-free fields return 0.
+double NumberOf(const Message& msg, const FieldDescriptor* f, int index) {
+  const auto* refl = msg.GetReflection();
+  if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE)
+    return index < 0 ? refl->GetDouble(msg, f) : refl->GetRepeatedDouble(msg, f, index);
+  return index < 0 ? refl->GetFloat(msg, f) : refl->GetRepeatedFloat(msg, f, index);
+}
+
+bool IsNumber(const FieldDescriptor* f) {
+  return f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT;
+}
+
+const auto kAnyMessage = [](const Message&, const std::string&) { return true; };
+
+}  // namespace
+
+void CheckFields(const Message& msg, const std::string& path) {
+  Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
+    if (IsNumber(f)) {
+      double v = NumberOf(m, f, index);
+      if (!std::isfinite(v)) internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; numbers must be finite");
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_ENUM) {
+      const auto* refl = m.GetReflection();
+      int v = index < 0 ? refl->GetEnumValue(m, f) : refl->GetRepeatedEnumValue(m, f, index);
+      if (!f->enum_type()->FindValueByNumber(v))
+        internal::Violation(path, "", "field '" + name + "' is " + std::to_string(v) + ", not a value of " +
+                                          f->enum_type()->full_name());
+    }
+    return true;
+  };
+  auto no_unknown = [&](const Message& m, const std::string& name) {
+    const auto& unknown = m.GetReflection()->GetUnknownFields(m);
+    if (!unknown.empty())
+      internal::Violation(path, "",
+                          "field number " + std::to_string(unknown.field(0).number()) + " of " +
+                              (name.empty() ? m.GetTypeName() : "'" + name + "'") +
+                              " is unknown to this build (unknown fields are refused in every format)");
+    return true;
+  };
+  Walk(msg, "", visit, no_unknown);
+}
+
+std::string FirstNonFinite(const Message& msg) {
+  std::string found;
+  Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
+    if (!IsNumber(f)) return true;
+    double v = NumberOf(m, f, index);
+    if (std::isfinite(v)) return true;
+    found = name + " = " + Num(v);
+    return false;
+  };
+  Walk(msg, "", visit, kAnyMessage);
+  return found;
+}
+
+void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std::string& path) {
+  CheckFields(msg, path);
+  if (kind == fmp::v1::ARTEFACT_KIND_CSPACE) {
+    if (const auto* cspace = dynamic_cast<const fmp::v1::CSpace*>(&msg)) ValidateCSpace(*cspace, path);
+  } else if (kind == fmp::v1::ARTEFACT_KIND_GRAPH) {
+    if (const auto* graph = dynamic_cast<const fmp::v1::Graph*>(&msg)) ValidateGraph(*graph, path);
+  } else if (kind == fmp::v1::ARTEFACT_KIND_PLAN) {
+    if (const auto* plan = dynamic_cast<const fmp::v1::Plan*>(&msg)) ValidatePlan(*plan, path);
+  }
+  // A task: io::ValidateTask checks it. Later kinds add their validator here.
+}
+
+}  // namespace fmp::io

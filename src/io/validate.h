@@ -1,0 +1,61 @@
+// Structural validation of artefacts on read: what every stage may trust once ReadArtefact has
+// returned. One validator per kind, next to its schema (validate_cspace.cc, validate_graph.cc,
+// validate_plan.cc), and the checks common to every message (this file's .cc):
+//   - every double finite, every enum value one the schema names, no unknown field;
+//   - every index in range, every count consistent, slabs ordered and non-overlapping.
+// A violation is refused with kDataError naming the first one, e.g.
+//   `cspace.pb: prism 17: cedges has 2 entries, expected 3`.
+// The digest check (io/artefact.cc) catches damage; these catch what a digest cannot: a
+// hand-edited artefact resealed with `fmp-pb reseal`, or a bug in a writer.
+#pragma once
+
+#include <google/protobuf/message.h>
+
+#include <string>
+
+#include "cspace.pb.h"
+#include "graph.pb.h"
+#include "header.pb.h"
+#include "plan.pb.h"
+
+namespace fmp::io {
+
+// Every double and float finite, every enum value known to the schema, no unknown field
+// (one rule for binary, text and JSON). kDataError: "field 'slabs[3].phi_end' is nan; numbers
+// must be finite".
+void CheckFields(const google::protobuf::Message& msg, const std::string& path);
+
+// The first non-finite number of msg as "slabs[3].phi_end = nan", or "" when all are finite.
+// Writers assert it is "" (io::Serialize): writing a non-finite number is an internal error.
+std::string FirstNonFinite(const google::protobuf::Message& msg);
+
+// The validator of each kind (indices, counts, order). path is for messages.
+void ValidateCSpace(const fmp::v1::CSpace& cspace, const std::string& path);
+void ValidateGraph(const fmp::v1::Graph& graph, const std::string& path);
+void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path);
+
+// Cross-artefact checks a single file cannot make.
+// The graph's cells and C-edges exist in the cspace it was built from.
+void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path,
+                      const fmp::v1::CSpace& cspace);
+// The contacts the plan's C-edges name exist in the contact model of its task (`contacts` of
+// them, cspace::Model::contacts().size()).
+void ValidatePlanContacts(const fmp::v1::Plan& plan, const std::string& path, int contacts);
+
+// CheckFields, then the validator of the kind (none for a task: io::ValidateTask checks it).
+// Called by ReadArtefact on every artefact it returns.
+void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg,
+                      const std::string& path);
+
+namespace internal {
+// Throws kDataError at path: "<where>: <what>" (where empty: just what).
+[[noreturn]] void Violation(const std::string& path, const std::string& where, const std::string& what);
+// Checks 0 <= index < size (or index == -1 when allow_none), naming the field.
+void CheckIndex(const std::string& path, const std::string& where, const std::string& field,
+                long index, int size, const std::string& of, bool allow_none = false);
+// Checks that a repeated field has exactly `expected` entries.
+void CheckCount(const std::string& path, const std::string& where, const std::string& field,
+                int count, int expected);
+}  // namespace internal
+
+}  // namespace fmp::io

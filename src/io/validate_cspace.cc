@@ -1,0 +1,142 @@
+// The structural validator of a cspace artefact (proto/cspace.proto): every index in range, three
+// C-edges and three side entries per prism, two C-edges per item, slabs ordered and not
+// overlapping within [phi_min, phi_max]. See io/validate.h.
+#include <string>
+
+#include "common/error.h"
+#include "io/validate.h"
+
+namespace fmp::io {
+
+using internal::CheckCount;
+using internal::CheckIndex;
+using internal::Violation;
+
+namespace {
+
+std::string At(const std::string& what, int i) { return what + " " + std::to_string(i); }
+
+int VertexCount(const fmp::v1::Task& task, int object) {
+  return task.static_objects(object).vertices_size();
+}
+
+void ValidateContact(const fmp::v1::CSpace& cs, int i, const std::string& path) {
+  const fmp::v1::Contact& c = cs.contacts(i);
+  const std::string where = At("contact", i);
+  const fmp::v1::Task& task = cs.task();
+  const int manipulated = task.manipulated_object().vertices_size();
+  switch (c.type()) {
+    case fmp::v1::Contact::TYPE_A:
+      CheckIndex(path, where, "static_object", c.static_object(), task.static_objects_size(), "static objects");
+      CheckIndex(path, where, "static_vertex", c.static_vertex(), VertexCount(task, c.static_object()), "vertices");
+      CheckIndex(path, where, "manipulated_edge", c.manipulated_edge(), manipulated, "manipulated vertices");
+      return;
+    case fmp::v1::Contact::TYPE_B:
+      CheckIndex(path, where, "static_object", c.static_object(), task.static_objects_size(), "static objects");
+      CheckIndex(path, where, "static_edge", c.static_edge(), VertexCount(task, c.static_object()), "vertices");
+      CheckIndex(path, where, "manipulated_vertex", c.manipulated_vertex(), manipulated, "manipulated vertices");
+      return;
+    case fmp::v1::Contact::TYPE_BOUND:
+      if (c.bound() == fmp::v1::Contact::BOUND_UNSPECIFIED) Violation(path, where, "a bound contact without bound");
+      return;
+    default:
+      Violation(path, where, "type is " + std::to_string(c.type()) + ", not A, B or BOUND");
+  }
+}
+
+void ValidateCEdges(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int i = 0; i < cs.cedges_size(); ++i) {
+    const fmp::v1::CEdge& e = cs.cedges(i);
+    const std::string where = At("C-edge", i);
+    if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
+    CheckIndex(path, where, "contact_a", e.contact_a(), cs.contacts_size(), "contacts");
+    CheckIndex(path, where, "contact_b", e.contact_b(), cs.contacts_size(), "contacts");
+  }
+  for (int i = 0; i < cs.critical_size(); ++i)
+    for (int c : cs.critical(i).contacts())
+      CheckIndex(path, At("critical orientation", i), "contacts", c, cs.contacts_size(), "contacts");
+}
+
+void ValidateSlabs(const fmp::v1::CSpace& cs, const std::string& path) {
+  if (!(cs.phi_min() < cs.phi_max()))
+    Violation(path, "", "phi_min " + Num(cs.phi_min()) + " is not below phi_max " + Num(cs.phi_max()));
+  if (!(cs.rho_mm_per_rad() > 0)) Violation(path, "", "rho_mm_per_rad is " + Num(cs.rho_mm_per_rad()) + ", not > 0");
+  double previous_end = cs.phi_min();
+  for (int s = 0; s < cs.slabs_size(); ++s) {
+    const fmp::v1::Slab& slab = cs.slabs(s);
+    const std::string where = At("slab", s);
+    if (!(slab.phi_begin() < slab.phi_end()))
+      Violation(path, where, "phi_begin " + Num(slab.phi_begin()) + " is not below phi_end " + Num(slab.phi_end()));
+    if (slab.phi_begin() < previous_end)
+      Violation(path, where,
+                "phi_begin " + Num(slab.phi_begin()) + " is below " + Num(previous_end) +
+                    (s == 0 ? " (phi_min)" : " (the end of slab " + std::to_string(s - 1) + ")") +
+                    ": slabs must be ordered and not overlap");
+    if (slab.phi_end() > cs.phi_max())
+      Violation(path, where, "phi_end " + Num(slab.phi_end()) + " is above phi_max " + Num(cs.phi_max()));
+    if (slab.free_components() < 0) Violation(path, where, "free_components is negative");
+    for (int p : slab.prisms()) {
+      CheckIndex(path, where, "prisms", p, cs.prisms_size(), "prisms");
+      if (cs.prisms(p).slab() != s)
+        Violation(path, where, "lists prism " + std::to_string(p) + ", which is in slab " + std::to_string(cs.prisms(p).slab()));
+    }
+    for (int i : slab.items()) {
+      CheckIndex(path, where, "items", i, cs.items_size(), "items");
+      if (cs.items(i).slab() != s)
+        Violation(path, where, "lists item " + std::to_string(i) + ", which is in slab " + std::to_string(cs.items(i).slab()));
+    }
+    previous_end = slab.phi_end();
+  }
+}
+
+void ValidatePrisms(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int p = 0; p < cs.prisms_size(); ++p) {
+    const fmp::v1::Prism& prism = cs.prisms(p);
+    const std::string where = At("prism", p);
+    CheckIndex(path, where, "slab", prism.slab(), cs.slabs_size(), "slabs");
+    CheckCount(path, where, "cedges", prism.cedges_size(), 3);
+    CheckCount(path, where, "side_items", prism.side_items_size(), 3);
+    CheckCount(path, where, "side_bounds", prism.side_bounds_size(), 3);
+    for (int k = 0; k < 3; ++k) {
+      CheckIndex(path, where, "cedges", prism.cedges(k), cs.cedges_size(), "C-edges");
+      CheckIndex(path, where, "side_items", prism.side_items(k), cs.items_size(), "items", /*allow_none=*/true);
+      CheckIndex(path, where, "side_bounds", prism.side_bounds(k), cs.contacts_size(), "contacts", true);
+    }
+  }
+}
+
+void ValidateItems(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int i = 0; i < cs.items_size(); ++i) {
+    const fmp::v1::Item& item = cs.items(i);
+    const std::string where = At("item", i);
+    CheckIndex(path, where, "slab", item.slab(), cs.slabs_size(), "slabs");
+    CheckIndex(path, where, "contact", item.contact(), cs.contacts_size(), "contacts");
+    CheckCount(path, where, "cedges", item.cedges_size(), 2);
+    for (int e : item.cedges()) CheckIndex(path, where, "cedges", e, cs.cedges_size(), "C-edges");
+    CheckIndex(path, where, "prism", item.prism(), cs.prisms_size(), "prisms");
+  }
+}
+
+void ValidateAdjacency(const google::protobuf::RepeatedPtrField<fmp::v1::Adjacency>& list, const std::string& name,
+                       int cells, const std::string& of, const std::string& path) {
+  for (int i = 0; i < list.size(); ++i) {
+    const std::string where = name + " " + std::to_string(i);
+    if (list[i].kind() == fmp::v1::Adjacency::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
+    CheckIndex(path, where, "a", list[i].a(), cells, of);
+    CheckIndex(path, where, "b", list[i].b(), cells, of);
+  }
+}
+
+}  // namespace
+
+void ValidateCSpace(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int i = 0; i < cs.contacts_size(); ++i) ValidateContact(cs, i, path);
+  ValidateCEdges(cs, path);
+  ValidateSlabs(cs, path);
+  ValidatePrisms(cs, path);
+  ValidateItems(cs, path);
+  ValidateAdjacency(cs.prism_adjacency(), "prism_adjacency", cs.prisms_size(), "prisms", path);
+  ValidateAdjacency(cs.item_adjacency(), "item_adjacency", cs.items_size(), "items", path);
+}
+
+}  // namespace fmp::io
