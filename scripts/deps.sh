@@ -10,7 +10,7 @@ set -euo pipefail
 packages=(
   cmake make g++ pkg-config python3
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
-  libprotobuf-dev protobuf-compiler
+  libprotobuf-dev protobuf-compiler python3-protobuf
   capnproto libcapnp-dev
   googletest libgtest-dev libgmock-dev
   llvm-14-tools

@@ -1,6 +1,7 @@
 // The structural validator of a cspace artefact (proto/cspace.proto): every index in range, three
 // C-edges and three side entries per prism, two C-edges per item, slabs ordered and not
 // overlapping within [phi_min, phi_max]. See io/validate.h.
+#include <algorithm>
 #include <string>
 
 #include "common/error.h"
@@ -117,13 +118,70 @@ void ValidateItems(const fmp::v1::CSpace& cs, const std::string& path) {
   }
 }
 
-void ValidateAdjacency(const google::protobuf::RepeatedPtrField<fmp::v1::Adjacency>& list, const std::string& name,
-                       int cells, const std::string& of, const std::string& path) {
-  for (int i = 0; i < list.size(); ++i) {
-    const std::string where = name + " " + std::to_string(i);
-    if (list[i].kind() == fmp::v1::Adjacency::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
-    CheckIndex(path, where, "a", list[i].a(), cells, of);
-    CheckIndex(path, where, "b", list[i].b(), cells, of);
+// Whether prisms a and b share a side: a side of a whose C-edges are those of a side of b,
+// reversed (both counter-clockwise).
+bool ShareSide(const fmp::v1::Prism& a, const fmp::v1::Prism& b) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a.cedges(i) == b.cedges((j + 1) % 3) && a.cedges((i + 1) % 3) == b.cedges(j)) return true;
+  return false;
+}
+
+bool ShareCEdge(const fmp::v1::Item& a, const fmp::v1::Item& b) {
+  for (int e : a.cedges())
+    if (e == b.cedges(0) || e == b.cedges(1)) return true;
+  return false;
+}
+
+// The slabs of an adjacency's cells fit its kind: the same slab within one, consecutive slabs
+// meeting at phi across a boundary, the last and the first of a full circle across the wrap.
+void CheckAdjacentSlabs(const fmp::v1::CSpace& cs, const fmp::v1::Adjacency& adj, int slab_a, int slab_b,
+                        const std::string& where, const std::string& path) {
+  const std::string slabs = "slabs " + std::to_string(slab_a) + " and " + std::to_string(slab_b);
+  const int last = cs.slabs_size() - 1;
+  switch (adj.kind()) {
+    case fmp::v1::Adjacency::KIND_WITHIN_SLAB:
+      if (slab_a != slab_b) Violation(path, where, "within one slab, but its cells are in " + slabs);
+      return;
+    case fmp::v1::Adjacency::KIND_ACROSS_SLAB: {
+      if (slab_b != slab_a + 1 && slab_a != slab_b + 1)
+        Violation(path, where, "across a slab boundary, but its cells are in " + slabs);
+      double boundary = cs.slabs(std::max(slab_a, slab_b)).phi_begin();
+      if (adj.phi() != boundary)
+        Violation(path, where, "phi " + Num(adj.phi()) + " is not the boundary " + Num(boundary) + " of " + slabs);
+      return;
+    }
+    case fmp::v1::Adjacency::KIND_WRAP:
+      if (!cs.full_circle() || !((slab_a == last && slab_b == 0) || (slab_a == 0 && slab_b == last)))
+        Violation(path, where, "across the wrap, but its cells are in " + slabs + " of " +
+                                   std::to_string(cs.slabs_size()) + (cs.full_circle() ? "" : " (not a full circle)"));
+      return;
+    default:
+      Violation(path, where, "kind is unspecified");
+  }
+}
+
+void ValidatePrismAdjacency(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int i = 0; i < cs.prism_adjacency_size(); ++i) {
+    const fmp::v1::Adjacency& adj = cs.prism_adjacency(i);
+    const std::string where = At("prism_adjacency", i);
+    CheckIndex(path, where, "a", adj.a(), cs.prisms_size(), "prisms");
+    CheckIndex(path, where, "b", adj.b(), cs.prisms_size(), "prisms");
+    CheckAdjacentSlabs(cs, adj, cs.prisms(adj.a()).slab(), cs.prisms(adj.b()).slab(), where, path);
+    if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB && !ShareSide(cs.prisms(adj.a()), cs.prisms(adj.b())))
+      Violation(path, where, "prisms " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no side");
+  }
+}
+
+void ValidateItemAdjacency(const fmp::v1::CSpace& cs, const std::string& path) {
+  for (int i = 0; i < cs.item_adjacency_size(); ++i) {
+    const fmp::v1::Adjacency& adj = cs.item_adjacency(i);
+    const std::string where = At("item_adjacency", i);
+    CheckIndex(path, where, "a", adj.a(), cs.items_size(), "items");
+    CheckIndex(path, where, "b", adj.b(), cs.items_size(), "items");
+    CheckAdjacentSlabs(cs, adj, cs.items(adj.a()).slab(), cs.items(adj.b()).slab(), where, path);
+    if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB && !ShareCEdge(cs.items(adj.a()), cs.items(adj.b())))
+      Violation(path, where, "items " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no C-edge");
   }
 }
 
@@ -135,8 +193,8 @@ void ValidateCSpace(const fmp::v1::CSpace& cs, const std::string& path) {
   ValidateSlabs(cs, path);
   ValidatePrisms(cs, path);
   ValidateItems(cs, path);
-  ValidateAdjacency(cs.prism_adjacency(), "prism_adjacency", cs.prisms_size(), "prisms", path);
-  ValidateAdjacency(cs.item_adjacency(), "item_adjacency", cs.items_size(), "items", path);
+  ValidatePrismAdjacency(cs, path);
+  ValidateItemAdjacency(cs, path);
 }
 
 }  // namespace fmp::io
