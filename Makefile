@@ -6,13 +6,23 @@
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL)
+#   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
+#   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
 #   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
 OUT ?= out
 
-.PHONY: all deps build configure test demo goldens bench format lint clean
+FUZZ_CASES ?= 20000
+FUZZ_SEED ?= 20261215
+SANITIZE_FUZZ_CASES ?= 2000
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+# Sanitizer reports fail the run: UBSan aborts at the first one, ASan at any error (leaks included).
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps build configure test demo goldens bench fuzz sanitize format lint clean
 
 all: build
 
@@ -40,6 +50,19 @@ demo: build
 goldens: build
 	@scripts/regen-goldens.sh $(BUILD)/bin
 
+fuzz: build
+	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \
+	  --jobs $(JOBS) --work $(BUILD)/fuzz
+
+sanitize: deps
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  > $(BUILD)-asan.configure.log 2>&1 || { cat $(BUILD)-asan.configure.log; exit 1; }
+	@cmake --build $(BUILD)-asan -j$(JOBS)
+	@cd $(BUILD)-asan && $(SANITIZE_ENV) ctest --output-on-failure -j$(JOBS)
+	@$(SANITIZE_ENV) python3 tests/fuzz/fuzz.py --bin $(BUILD)-asan/bin --cases $(SANITIZE_FUZZ_CASES) \
+	  --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)-asan/fuzz
+
 bench:
 	@scripts/deps.sh --bench
 	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DFMP_BUILD_BENCH=ON -DFMP_BUILD_TESTS=OFF
@@ -54,4 +77,4 @@ lint: configure
 	@cppcheck --quiet --enable=warning,performance --std=c++17 -I src $$(git ls-files 'src/*.cc' 'tools/*.cc')
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-bench $(BUILD).configure.log $(OUT)
+	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-asan $(BUILD).configure.log $(BUILD)-asan.configure.log $(OUT)

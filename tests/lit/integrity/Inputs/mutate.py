@@ -8,6 +8,12 @@
   mutate.py edit IN PATTERN REPL COUNT OUT  text IN with the first COUNT matches of the regular
                                           expression PATTERN replaced by REPL (re.sub syntax);
                                           fails unless exactly COUNT were replaced
+  mutate.py set IN BLOCK INDEX FIELD VALUE OUT
+                                          text IN with the first `FIELD: ...` line of the
+                                          INDEX-th (from 0) `BLOCK {` (at any depth, in file
+                                          order) set to VALUE (VALUE `-`: the line deleted)
+  mutate.py strip-digest IN OUT           binary IN without header.payload_sha256 (as fmp wrote
+                                          artefacts before it recorded one)
 """
 import re
 import sys
@@ -30,8 +36,60 @@ def main(argv):
         if n != count:
             sys.exit("mutate.py: error: %r matched %d times in %s, expected %d" % (argv[3], n, argv[2], count))
         open(argv[6], "w").write(out)
+    elif op == "set":
+        set_in_block(argv[2], argv[3], int(argv[4]), argv[5], argv[6], argv[7])
+    elif op == "strip-digest":
+        open(argv[3], "wb").write(strip_digest(open(argv[2], "rb").read()))
     else:
         sys.exit("mutate.py: error: unknown operation %r" % op)
+
+
+def set_in_block(path, block, index, field, value, out):
+    lines = open(path).read().split("\n")
+    starts = [i for i, line in enumerate(lines) if line.strip() == block + " {"]
+    if index >= len(starts):
+        sys.exit("mutate.py: error: %s has %d '%s' blocks, not %d" % (path, len(starts), block, index + 1))
+    i = starts[index] + 1
+    end = lines[starts[index]][: lines[starts[index]].index(block)] + "}"
+    while lines[i] != end:
+        if lines[i].lstrip().startswith(field + ": "):
+            if value == "-":
+                del lines[i]
+            else:
+                lines[i] = lines[i][: len(lines[i]) - len(lines[i].lstrip())] + field + ": " + value
+            open(out, "w").write("\n".join(lines))
+            return
+        i += 1
+    sys.exit("mutate.py: error: block %s %d of %s has no field %s" % (block, index, path, field))
+
+
+def varint(n):
+    out = bytearray()
+    while True:
+        b, n = n & 0x7F, n >> 7
+        out.append(b | 0x80 if n else b)
+        if not n:
+            return bytes(out)
+
+
+def read_varint(data, i):
+    n, shift = 0, 0
+    while True:
+        b = data[i]
+        n |= (b & 0x7F) << shift
+        i, shift = i + 1, shift + 7
+        if b < 0x80:
+            return n, i
+
+
+def strip_digest(data):
+    """The header is field 1, first; the digest is its field 8 (tag 0x42), 64 hex characters, last."""
+    assert data[0] == 0x0A, "not a binary artefact"
+    length, i = read_varint(data, 1)
+    header, rest = data[i:i + length], data[i + length:]
+    assert header[-66:-64] == bytes([0x42, 0x40]), "no payload digest at the end of the header"
+    header = header[:-66]
+    return bytes([0x0A]) + varint(len(header)) + header + rest
 
 
 if __name__ == "__main__":
