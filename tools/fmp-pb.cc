@@ -47,12 +47,6 @@ std::unique_ptr<google::protobuf::Message> Load(const std::string& path, const s
   fmp::v1::ArtefactKind kind;
   auto msg = NewMessageFor(path, kind_opt, header, &kind);
   fmp::io::ReadArtefact(path, kind, msg.get());
-  // A task is read as every stage reads it (io/task.h), warnings left to task-check.
-  if (kind == fmp::v1::ARTEFACT_KIND_TASK) {
-    fmp::v1::Task task;
-    task.CopyFrom(*msg);
-    fmp::io::ValidateTask(task, path, /*warn=*/false);
-  }
   return msg;
 }
 

@@ -53,7 +53,8 @@ READERS = {
     "task": [
         ["task-check", "in"],
         ["cspace-build", "in", "-o", "out", "--quiet"],
-        ["fmp-pb", "dump", "--kind", "task", "in"],
+        # dump does not validate a task (it shows an incomplete one); convert reads it as the stages do.
+        ["fmp-pb", "convert", "--kind", "task", "in", "--to", "text", "-o", "out"],
     ],
     "cspace": [
         ["graph-build", "in", "-o", "out", "--quiet"],
