@@ -1,0 +1,170 @@
+// Integrity and structural validation of artefacts (io/validate.h, io/artefact.h): the generic
+// field checks, the write-side finiteness assertion, sealing and digest verification, and the
+// cspace validator on a small hand-made decomposition.
+#include "io/validate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "common/error.h"
+#include "io/artefact.h"
+
+namespace fmp::io {
+namespace {
+
+struct Thrown {
+  ExitCode code = ExitCode::kOk;
+  std::string message;
+};
+
+Thrown Throws(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return {e.code(), e.what()};
+  }
+  return {};
+}
+
+// One slab, one prism on three C-edges (bound corners), one item on two of them: the smallest
+// decomposition every index of which can be broken.
+fmp::v1::CSpace SmallCSpace() {
+  fmp::v1::CSpace cs;
+  *cs.mutable_header() = MakeHeader(fmp::v1::ARTEFACT_KIND_CSPACE, "test", {});
+  cs.mutable_task()->add_static_objects()->add_vertices();
+  cs.mutable_task()->mutable_manipulated_object()->add_vertices();
+  cs.set_rho_mm_per_rad(10);
+  cs.set_phi_min(-1);
+  cs.set_phi_max(1);
+  for (auto bound : {fmp::v1::Contact::BOUND_X_MIN, fmp::v1::Contact::BOUND_X_MAX, fmp::v1::Contact::BOUND_Y_MIN}) {
+    auto* c = cs.add_contacts();
+    c->set_type(fmp::v1::Contact::TYPE_BOUND);
+    c->set_bound(bound);
+  }
+  for (int k = 0; k < 3; ++k) {
+    auto* e = cs.add_cedges();
+    e->set_kind(fmp::v1::CEdge::KIND_BOUND_CORNER);
+    e->set_contact_a(k);
+    e->set_contact_b((k + 1) % 3);
+  }
+  auto* slab = cs.add_slabs();
+  slab->set_phi_begin(-1);
+  slab->set_phi_end(1);
+  slab->add_prisms(0);
+  slab->add_items(0);
+  auto* prism = cs.add_prisms();
+  for (int k = 0; k < 3; ++k) {
+    prism->add_cedges(k);
+    prism->add_side_items(k == 0 ? 0 : -1);
+    prism->add_side_bounds(-1);
+  }
+  auto* item = cs.add_items();
+  item->set_contact(0);
+  item->add_cedges(0);
+  item->add_cedges(1);
+  return cs;
+}
+
+TEST(CheckFieldsTest, NamesTheFirstNonFiniteNumberByItsPath) {
+  fmp::v1::CSpace cs = SmallCSpace();
+  EXPECT_EQ(Throws([&] { CheckFields(cs, "cs.pb"); }).code, ExitCode::kOk);
+  cs.mutable_slabs(0)->set_phi_end(NAN);
+  Thrown t = Throws([&] { CheckFields(cs, "cs.pb"); });
+  EXPECT_EQ(t.code, ExitCode::kDataError);
+  EXPECT_EQ(t.message, "field 'slabs[0].phi_end' is nan; numbers must be finite");
+  EXPECT_EQ(FirstNonFinite(cs), "slabs[0].phi_end = nan");
+  cs.mutable_slabs(0)->set_phi_end(-INFINITY);
+  EXPECT_EQ(FirstNonFinite(cs), "slabs[0].phi_end = -inf");
+}
+
+TEST(CheckFieldsTest, RefusesUnknownEnumValuesAndUnknownFields) {
+  fmp::v1::CSpace cs = SmallCSpace();
+  cs.mutable_cedges(1)->set_kind(static_cast<fmp::v1::CEdge::Kind>(17));
+  EXPECT_EQ(Throws([&] { CheckFields(cs, "cs.pb"); }).message,
+            "field 'cedges[1].kind' is 17, not a value of fmp.v1.CEdge.Kind");
+  cs = SmallCSpace();
+  cs.mutable_prisms(0)->GetReflection()->MutableUnknownFields(cs.mutable_prisms(0))->AddVarint(99, 1);
+  EXPECT_EQ(Throws([&] { CheckFields(cs, "cs.pb"); }).message,
+            "field number 99 of 'prisms[0]' is unknown to this build (unknown fields are refused in every format)");
+}
+
+TEST(SerializeTest, WritingANonFiniteNumberIsAnInternalError) {
+  fmp::v1::CSpace cs = SmallCSpace();
+  cs.mutable_cedges(2)->mutable_static_point()->set_y(NAN);
+  Thrown t = Throws([&] { Serialize(cs, Format::kBinary); });
+  EXPECT_EQ(t.code, ExitCode::kInternal);
+  EXPECT_NE(t.message.find("cedges[2].static_point.y = nan"), std::string::npos) << t.message;
+}
+
+TEST(SealTest, SerializeSealsAndADifferentPayloadIsRefusedWithBothDigests) {
+  fmp::v1::CSpace cs = SmallCSpace();
+  fmp::v1::CSpace read;
+  ASSERT_TRUE(read.ParseFromString(Serialize(cs, Format::kBinary)));
+  EXPECT_EQ(read.header().payload_sha256(), ContentDigest(cs));
+  EXPECT_EQ(Throws([&] { CheckPayloadDigest("cs.pb", fmp::v1::ARTEFACT_KIND_CSPACE, read.header(), read); }).code,
+            ExitCode::kOk);
+  fmp::v1::CSpace edited = read;
+  edited.set_rho_mm_per_rad(11);
+  Thrown t = Throws([&] { CheckPayloadDigest("cs.pb", fmp::v1::ARTEFACT_KIND_CSPACE, edited.header(), edited); });
+  EXPECT_EQ(t.code, ExitCode::kCorrupt);
+  EXPECT_NE(t.message.find(ContentDigest(cs)), std::string::npos) << t.message;
+  EXPECT_NE(t.message.find(ContentDigest(edited)), std::string::npos) << t.message;
+  // No digest at all: refused, except for a task.
+  edited.mutable_header()->clear_payload_sha256();
+  EXPECT_EQ(Throws([&] { CheckPayloadDigest("cs.pb", fmp::v1::ARTEFACT_KIND_CSPACE, edited.header(), edited); }).code,
+            ExitCode::kCorrupt);
+  fmp::v1::Task task;
+  EXPECT_EQ(Throws([&] { CheckPayloadDigest("t.pb", fmp::v1::ARTEFACT_KIND_TASK, fmp::v1::Header(), task); }).code,
+            ExitCode::kOk);
+}
+
+TEST(ValidateCSpaceTest, AcceptsTheSmallDecomposition) {
+  EXPECT_EQ(Throws([] { ValidateCSpace(SmallCSpace(), "cs.pb"); }).message, "");
+}
+
+TEST(ValidateCSpaceTest, NamesTheFirstViolation) {
+  struct Case {
+    std::function<void(fmp::v1::CSpace*)> edit;
+    std::string message;
+  };
+  const Case cases[] = {
+      {[](fmp::v1::CSpace* c) { c->mutable_prisms(0)->mutable_cedges()->RemoveLast(); },
+       "prism 0: cedges has 2 entries, expected 3"},
+      {[](fmp::v1::CSpace* c) { c->mutable_prisms(0)->set_cedges(1, 3); },
+       "prism 0: cedges is 3, not an index into the 3 C-edges"},
+      {[](fmp::v1::CSpace* c) { c->mutable_prisms(0)->set_side_items(1, 1); },
+       "prism 0: side_items is 1, not an index into the 1 items (or -1)"},
+      {[](fmp::v1::CSpace* c) { c->mutable_items(0)->add_cedges(2); }, "item 0: cedges has 3 entries, expected 2"},
+      {[](fmp::v1::CSpace* c) { c->mutable_cedges(0)->set_contact_b(-1); },
+       "C-edge 0: contact_b is -1, not an index into the 3 contacts"},
+      {[](fmp::v1::CSpace* c) { c->mutable_slabs(0)->set_phi_end(-1); },
+       "slab 0: phi_begin -1 is not below phi_end -1"},
+      {[](fmp::v1::CSpace* c) { c->mutable_slabs(0)->set_phi_end(2); }, "slab 0: phi_end 2 is above phi_max 1"},
+      {[](fmp::v1::CSpace* c) {
+         auto* s = c->add_slabs();
+         s->set_phi_begin(0.5);
+         s->set_phi_end(0.9);
+       },
+       "slab 1: phi_begin 0.5 is below 1 (the end of slab 0): slabs must be ordered and not overlap"},
+      {[](fmp::v1::CSpace* c) { c->mutable_slabs(0)->add_prisms(1); },
+       "slab 0: prisms is 1, not an index into the 1 prisms"},
+      {[](fmp::v1::CSpace* c) {
+         auto* a = c->add_prism_adjacency();
+         a->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
+       },
+       "prism_adjacency 0: prisms 0 and 0 share no side"},
+  };
+  for (const Case& c : cases) {
+    fmp::v1::CSpace cs = SmallCSpace();
+    c.edit(&cs);
+    Thrown t = Throws([&] { ValidateCSpace(cs, "cs.pb"); });
+    EXPECT_EQ(t.code, ExitCode::kDataError) << c.message;
+    EXPECT_EQ(t.message, c.message);
+  }
+}
+
+}  // namespace
+}  // namespace fmp::io
