@@ -300,7 +300,7 @@ void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::
   ParseAs(path, bytes, DetectFormat(bytes), msg);
   // The header as parsed with the whole message (a damaged file may hold a second one).
   if (const Header* parsed = HeaderOf(*msg)) {
-    if (parsed->kind() != header.kind() || parsed->magic() != header.magic()) CheckHeader(path, kind, *parsed);
+    CheckHeader(path, kind, *parsed);
     header = *parsed;
   }
   CheckPayloadDigest(path, kind, header, *msg);

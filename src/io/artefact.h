@@ -1,6 +1,7 @@
 // Artefact files: reading (binary, text format or JSON, detected), header checks, content
-// digests for lineage, and atomic writing (temporary file + rename, so a failed run leaves no
-// partial artefact).
+// digests for lineage and integrity (every artefact records the digest of its own payload, and
+// every reader verifies it, then validates the structure: io/validate.h), and atomic writing
+// (temporary file + rename, so a failed run leaves no partial artefact).
 //
 // Every artefact message has `Header header = 1` (proto/header.proto). A task written by hand
 // has no header; one converted by fmp-pb has one of kind TASK.
