@@ -61,7 +61,7 @@ sanitize: deps
 	@cmake --build $(BUILD)-asan -j$(JOBS)
 	@cd $(BUILD)-asan && $(SANITIZE_ENV) ctest --output-on-failure -j$(JOBS)
 	@$(SANITIZE_ENV) python3 tests/fuzz/fuzz.py --bin $(BUILD)-asan/bin --cases $(SANITIZE_FUZZ_CASES) \
-	  --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)-asan/fuzz
+	  --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)-asan/fuzz --memory-limit-mb 0
 
 bench:
 	@scripts/deps.sh --bench

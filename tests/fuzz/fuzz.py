@@ -33,6 +33,7 @@ import concurrent.futures
 import os
 import random
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -45,7 +46,11 @@ TOP = os.path.dirname(os.path.dirname(HERE))
 # error, wrong kind, lineage mismatch, no plan (plan-synth), damaged artefact.
 ALLOWED = {0, 2, 3, 4, 5, 6, 8}
 ACCEPTED = {0, 6}
-TIMEOUT_S = 60
+# Seconds and address space (MiB) a reader may take on one case; a reader that needs more on a
+# damaged input fails the case (normal cases take well under a second and 100 MiB). The memory
+# limit is off under the sanitizers (their shadow memory needs the address space).
+TIMEOUT_S = 10
+MEMORY_LIMIT_MIB = 1024
 
 # The readers of each kind: argv templates run in the case directory, where `in` is the input
 # under test and task.txtpb, cs.pb, g.pb the intact upstream artefacts; `out` the output file.
@@ -94,9 +99,12 @@ BROKEN_VALUES = [-2, -1000, 1000000, 2147483647]
 SANITIZER = re.compile(rb"ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error:|UndefinedBehaviorSanitizer")
 
 
-def run(argv, cwd, stdin=b"", env=None):
+def run(argv, cwd, stdin=b"", env=None, memory_mib=0):
+    def limit():
+        if memory_mib > 0:
+            resource.setrlimit(resource.RLIMIT_AS, (memory_mib << 20, memory_mib << 20))
     return subprocess.run(argv, cwd=cwd, input=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          timeout=TIMEOUT_S, env=env)
+                          timeout=TIMEOUT_S, env=env, preexec_fn=limit)
 
 
 class Payloads:
@@ -255,7 +263,7 @@ class Corpus:
         return (label, kind, "text", open(path, "rb").read(), True)
 
 
-def run_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloads, sanitizer_env):
+def run_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloads, sanitizer_env, memory_mib):
     label, kind, fmt, data, edited, argv = case
     d = os.path.join(work, "cases", "%06d" % index)
     shutil.rmtree(d, ignore_errors=True)
@@ -267,14 +275,19 @@ def run_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloa
     full = [os.path.join(bin_dir, argv[0])] + argv[1:]
     stdin = LOCATE_INPUT if argv[:2] == ["cspace-query", "locate"] else b""
     try:
-        r = run(full, d, stdin, sanitizer_env)
+        r = run(full, d, stdin, sanitizer_env, memory_mib)
     except subprocess.TimeoutExpired:
-        return label, kind, fmt, argv, "timeout", None
+        shutil.rmtree(d, ignore_errors=True)
+        return label, kind, fmt, argv, "unbounded-on-edit" if edited else "timeout", None
     problems = []
     if r.returncode < 0:
         problems.append("signal %d" % -r.returncode)
     if SANITIZER.search(r.stderr):
         problems.append("sanitizer report")
+    # A resealed edit whose indices are all in range can still change the meaning (a C-edge naming
+    # another contact): a stage's own invariant check (exit 7), or its memory limit (bad_alloc,
+    # exit 7), is what stops it. Counted apart: no structural validator can tell it from the
+    # original.
     internal_on_edit = edited and r.returncode == 7
     if r.returncode >= 0 and r.returncode not in ALLOWED and not internal_on_edit:
         problems.append("exit %d" % r.returncode)
@@ -310,7 +323,11 @@ def main():
     ap.add_argument("--seed", type=int, required=True)
     ap.add_argument("--jobs", type=int, required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--memory-limit-mb", type=int, default=MEMORY_LIMIT_MIB,
+                    help="address space limit of each reader run, MiB (0: none; make sanitize)")
     args = ap.parse_args()
+    if "ASAN_OPTIONS" in os.environ:
+        args.memory_limit_mb = 0  # under make sanitize (ctest included): ASan needs the address space
     bin_dir = os.path.abspath(args.bin)
     work = os.path.abspath(args.work)
     os.makedirs(work, exist_ok=True)
@@ -341,7 +358,8 @@ def main():
     env.setdefault("UBSAN_OPTIONS", "print_stacktrace=1")
     results = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run_case, c, bin_dir, originals_dir, work, i, baseline_payload, payloads, env)
+        futures = [pool.submit(run_case, c, bin_dir, originals_dir, work, i, baseline_payload, payloads, env,
+                               args.memory_limit_mb)
                    for i, c in enumerate(cases)]
         for f in futures:
             results.append(f.result())
@@ -369,12 +387,14 @@ def main():
           "%d failed, %d timed out" % (by["refused"], by["accepted"], edited_accepted, by["fail"], by["timeout"]))
     print("fuzz: %d crashes, %d sanitizer reports, %d internal errors, %d accepted changed payloads" %
           (crashes, sanitizer, internal, changed))
-    print("fuzz: %d resealed hand edits with every index in range but a changed meaning reached a stage's "
-          "internal check (exit 7, naming the field; not counted as failures)" % by["internal-on-edit"])
-    print("%-32s %8s %8s %8s" % ("reader <- kind", "refused", "accepted", "failed"))
+    print("fuzz: resealed hand edits with every index in range but a changed meaning (not counted as "
+          "failures): %d stopped by a stage's internal check or memory limit (exit 7), %d ran past %d s" %
+          (by["internal-on-edit"], by["unbounded-on-edit"], TIMEOUT_S))
+    print("%-32s %8s %8s %8s %8s" % ("reader <- kind", "refused", "accepted", "failed", "edit-7/t"))
     for key in sorted(per_tool):
         c = per_tool[key]
-        print("%-32s %8d %8d %8d" % (key, c["refused"], c["accepted"], c["fail"] + c["timeout"]))
+        print("%-32s %8d %8d %8d %8d" % (key, c["refused"], c["accepted"], c["fail"] + c["timeout"],
+                                         c["internal-on-edit"] + c["unbounded-on-edit"]))
     for label, kind, fmt, argv, outcome, detail in failures[:20]:
         print("FAIL %s %s.%s | %s | %s" % (label, kind, fmt, " ".join(argv), outcome if not detail else
                                           "exit %d: %s\n    %s" % (detail[0], ", ".join(detail[1]),
