@@ -19,8 +19,9 @@ FUZZ_SEED ?= 20261215
 SANITIZE_FUZZ_CASES ?= 2000
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 # Sanitizer reports fail the run: UBSan aborts at the first one, ASan at any error (leaks included).
+# tests/ubsan.supp suppresses one report inside CGAL's headers (it says why).
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/ubsan.supp
 
 .PHONY: all deps build configure test demo goldens bench fuzz sanitize format lint clean
 
