@@ -17,11 +17,15 @@ OUT ?= out
 FUZZ_CASES ?= 20000
 FUZZ_SEED ?= 20261215
 SANITIZE_FUZZ_CASES ?= 2000
-SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+# UBSan's vptr check is left out: CGAL's Arrangement_2 iterators downcast a DCEL face to the
+# arrangement's Face type, of which the object is only a base (CGAL's design, in every cspace-build
+# run), and a runtime suppression of it makes the C-space tests hundreds of times slower (the check
+# takes the slow path at every downcast). Every other check of -fsanitize=undefined is on.
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined \
+  -fno-omit-frame-pointer
 # Sanitizer reports fail the run: UBSan aborts at the first one, ASan at any error (leaks included).
-# tests/ubsan.supp suppresses one report inside CGAL's headers (it says why).
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/ubsan.supp
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .PHONY: all deps build configure test demo goldens bench fuzz sanitize format lint clean
 
