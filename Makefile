@@ -7,13 +7,28 @@
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL)
+#   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
+#   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
 #   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
 OUT ?= out
 
-.PHONY: all deps build configure test demo goldens plans bench format lint clean
+FUZZ_CASES ?= 20000
+FUZZ_SEED ?= 20261215
+SANITIZE_FUZZ_CASES ?= 2000
+# UBSan's vptr check is left out: CGAL's Arrangement_2 iterators downcast a DCEL face to the
+# arrangement's Face type, of which the object is only a base (CGAL's design, in every cspace-build
+# run), and a runtime suppression of it makes the C-space tests hundreds of times slower (the check
+# takes the slow path at every downcast). Every other check of -fsanitize=undefined is on.
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined \
+  -fno-omit-frame-pointer
+# Sanitizer reports fail the run: UBSan aborts at the first one, ASan at any error (leaks included).
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps build configure test demo goldens plans bench fuzz sanitize format lint clean
 
 all: build
 
@@ -44,6 +59,19 @@ goldens: build
 plans: build
 	@$(MAKE) --no-print-directory -f pipelines/plans.mk OUT=$(OUT) BIN=$(BUILD)/bin
 
+fuzz: build
+	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \
+	  --jobs $(JOBS) --work $(BUILD)/fuzz
+
+sanitize: deps
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  > $(BUILD)-asan.configure.log 2>&1 || { cat $(BUILD)-asan.configure.log; exit 1; }
+	@cmake --build $(BUILD)-asan -j$(JOBS)
+	@cd $(BUILD)-asan && $(SANITIZE_ENV) ctest --output-on-failure -j$(JOBS)
+	@$(SANITIZE_ENV) python3 tests/fuzz/fuzz.py --bin $(BUILD)-asan/bin --cases $(SANITIZE_FUZZ_CASES) \
+	  --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)-asan/fuzz --memory-limit-mb 0
+
 bench:
 	@scripts/deps.sh --bench
 	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DFMP_BUILD_BENCH=ON -DFMP_BUILD_TESTS=OFF
@@ -58,4 +86,4 @@ lint: configure
 	@cppcheck --quiet --enable=warning,performance --std=c++17 -I src $$(git ls-files 'src/*.cc' 'tools/*.cc')
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-bench $(BUILD).configure.log $(OUT)
+	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-asan $(BUILD).configure.log $(BUILD)-asan.configure.log $(OUT)

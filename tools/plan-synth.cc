@@ -9,6 +9,7 @@
 #include "io/artefact.h"
 #include "io/task.h"
 #include "planning/evaluation.h"
+#include "io/validate.h"
 #include "planning/synthesis.h"
 
 int main(int argc, char** argv) {
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     fmp::v1::Graph graph;
     fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
+    fmp::io::ValidateGraphFor(graph, graph_path, cspace);
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
     fmp::v1::Plan plan;
     fmp::planning::SynthesisStats stats;
