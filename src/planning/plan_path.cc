@@ -26,6 +26,7 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
 double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
+  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
   double total = 0;
   for (const auto& pa : plan.arcs()) {
     double length = graph::ArcLength(model, CellArcOf(pa), plan.rho_mm_per_rad());
