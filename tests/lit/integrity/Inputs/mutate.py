@@ -12,6 +12,9 @@
                                           text IN with the first `FIELD: ...` line of the
                                           INDEX-th (from 0) `BLOCK {` (at any depth, in file
                                           order) set to VALUE (VALUE `-`: the line deleted)
+  mutate.py flip-double IN OUT           binary IN with the lowest mantissa byte of the first
+                                          double (wire type 1) after the header flipped: the
+                                          binary still parses, only its payload changed
   mutate.py strip-digest IN OUT           binary IN without header.payload_sha256 (as fmp wrote
                                           artefacts before it recorded one)
 """
@@ -38,10 +41,59 @@ def main(argv):
         open(argv[6], "w").write(out)
     elif op == "set":
         set_in_block(argv[2], argv[3], int(argv[4]), argv[5], argv[6], argv[7])
+    elif op == "flip-double":
+        data = bytearray(open(argv[2], "rb").read())
+        offset = first_double(bytes(data), skip_field=1)
+        if offset is None:
+            sys.exit("mutate.py: error: no double after the header in %s" % argv[2])
+        data[offset] ^= 1
+        open(argv[3], "wb").write(bytes(data))
     elif op == "strip-digest":
         open(argv[3], "wb").write(strip_digest(open(argv[2], "rb").read()))
     else:
         sys.exit("mutate.py: error: unknown operation %r" % op)
+
+
+def read_varint(data, i):
+    value, shift = 0, 0
+    while True:
+        b = data[i]
+        i += 1
+        value |= (b & 0x7F) << shift
+        shift += 7
+        if not b & 0x80:
+            return value, i
+
+
+def first_double(data, skip_field=None, start=0, end=None):
+    """Offset of the first byte of the first fixed64 value in the message data[start:end], looking
+    into length-delimited fields that parse as messages; None if there is none."""
+    end = len(data) if end is None else end
+    i = start
+    try:
+        while i < end:
+            key, i = read_varint(data, i)
+            field, wire = key >> 3, key & 7
+            if wire == 0:
+                _, i = read_varint(data, i)
+            elif wire == 1:
+                if field != skip_field:
+                    return i
+                i += 8
+            elif wire == 5:
+                i += 4
+            elif wire == 2:
+                n, i = read_varint(data, i)
+                if field != skip_field:
+                    inner = first_double(data, None, i, i + n)
+                    if inner is not None:
+                        return inner
+                i += n
+            else:
+                return None
+        return None
+    except IndexError:
+        return None
 
 
 def set_in_block(path, block, index, field, value, out):
