@@ -8,9 +8,11 @@
 namespace fmp::cspace {
 namespace {
 
-// The static vertices (world) and manipulated vertices (object frame) a contact involves.
-void Features(const ContactDef& c, std::vector<Vec2>* statics, std::vector<Vec2>* manips) {
-  switch (c.proto.type()) {
+// The static vertices (world) and manipulated vertices (object frame) a contact involves, in the
+// frame of g.
+void Features(const ContactGeometry& c, fmp::v1::Contact::Type type, std::vector<Vec2>* statics,
+              std::vector<Vec2>* manips) {
+  switch (type) {
     case fmp::v1::Contact::TYPE_A:
       statics->push_back(c.b0);
       manips->push_back(c.a0);
@@ -79,24 +81,28 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
     e.kind = fmp::v1::CEdge::KIND_FACE_BOUND;
     return e;
   }
-  std::vector<Vec2> sa, ma, sb, mb;
-  Features(ca, &sa, &ma);
-  Features(cb, &sb, &mb);
+  // World features (what the C-edge records) and the same features in the local frame (what is
+  // compared with the local slice vertex), index by index.
+  std::vector<Vec2> sa, ma, sb, mb, lsa, lma, lsb, lmb;
+  Features(ca, ca.proto.type(), &sa, &ma);
+  Features(cb, cb.proto.type(), &sb, &mb);
+  Features(ca.local, ca.proto.type(), &lsa, &lma);
+  Features(cb.local, cb.proto.type(), &lsb, &lmb);
+  auto vertex_vertex = [&](Vec2 s, Vec2 m) {
+    e.kind = fmp::v1::CEdge::KIND_VERTEX_VERTEX;
+    e.static_point = s;
+    e.manipulated_point = m;
+    return e;
+  };
   // A vertex-vertex contact: a static vertex and a manipulated vertex of both contacts that meet
   // at the slice vertex. Vertices are compared by coordinates, so touching static objects that
   // share a vertex are handled too.
-  double scale = 1 + geometry::Norm(vertex);
-  for (Vec2 s : sa) {
-    if (!Contains(sb, s)) continue;
-    for (Vec2 m : ma) {
-      if (!Contains(mb, m)) continue;
-      Vec2 p = s - geometry::Rotate(phi, m);
-      if (geometry::Norm(p - vertex) <= kVertexMatch * scale) {
-        e.kind = fmp::v1::CEdge::KIND_VERTEX_VERTEX;
-        e.static_point = s;
-        e.manipulated_point = m;
-        return e;
-      }
+  const double tol = kVertexMatch;  // local frame
+  for (size_t i = 0; i < sa.size(); ++i) {
+    if (!Contains(sb, sa[i])) continue;
+    for (size_t j = 0; j < ma.size(); ++j) {
+      if (!Contains(mb, ma[j])) continue;
+      if (geometry::Norm(lsa[i] - geometry::Rotate(phi, lma[j]) - vertex) <= tol) return vertex_vertex(sa[i], ma[j]);
     }
   }
   // Two faces parallel at phi (two type B contacts of one manipulated vertex on collinear static
@@ -105,17 +111,15 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
   // vertex-vertex point of features from either contact (issue 15: overlapping static objects with
   // collinear sides gave a NaN triangle in the middle of a slab).
   Vec2 solved;
-  if (!SolveFaces(ca.face, cb.face, phi, &solved)) {
-    for (const auto* statics : {&sa, &sb})
-      for (Vec2 s : *statics)
-        for (const auto* manips : {&ma, &mb})
-          for (Vec2 m : *manips)
-            if (geometry::Norm(s - geometry::Rotate(phi, m) - vertex) <= kVertexMatch * scale) {
-              e.kind = fmp::v1::CEdge::KIND_VERTEX_VERTEX;
-              e.static_point = s;
-              e.manipulated_point = m;
-              return e;
-            }
+  if (!SolveFaces(ca.local.face, cb.local.face, phi, &solved)) {
+    const std::vector<Vec2>* statics[2][2] = {{&sa, &lsa}, {&sb, &lsb}};
+    const std::vector<Vec2>* manips[2][2] = {{&ma, &lma}, {&mb, &lmb}};
+    for (const auto& st : statics)
+      for (size_t i = 0; i < st[0]->size(); ++i)
+        for (const auto& mn : manips)
+          for (size_t j = 0; j < mn[0]->size(); ++j)
+            if (geometry::Norm((*st[1])[i] - geometry::Rotate(phi, (*mn[1])[j]) - vertex) <= tol)
+              return vertex_vertex((*st[0])[i], (*mn[0])[j]);
   }
   e.kind = fmp::v1::CEdge::KIND_FACE_FACE;
   return e;
@@ -126,6 +130,17 @@ Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) {
     return e.static_point - geometry::Rotate(phi, e.manipulated_point);
   const Face& a = model.contacts()[e.contact_a].face;
   const Face& b = model.contacts()[e.contact_b].face;
+  Vec2 p;
+  if (!SolveFaces(a, b, phi, &p) && !SolveFacesLimit(a, b, phi, &p)) return {NAN, NAN};
+  return p;
+}
+
+Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi) {
+  const Frame& f = model.frame();
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
+    return f.ToLocal(e.static_point) - geometry::Rotate(phi, f.ToLocalPart(e.manipulated_point));
+  const Face& a = model.contacts()[e.contact_a].local.face;
+  const Face& b = model.contacts()[e.contact_b].local.face;
   Vec2 p;
   if (!SolveFaces(a, b, phi, &p) && !SolveFacesLimit(a, b, phi, &p)) return {NAN, NAN};
   return p;

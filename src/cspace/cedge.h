@@ -15,7 +15,8 @@ struct CEdgeDef {
   Vec2 static_point, manipulated_point;  // KIND_VERTEX_VERTEX
 };
 
-// Classifies the double contact (a, b) whose slice vertex is `vertex` at phi: vertex-vertex
+// Classifies the double contact (a, b) whose slice vertex is `vertex` (in the task-local frame,
+// Model::LocalFreeSliceAt) at phi: vertex-vertex
 // when a static vertex and a manipulated vertex taking part in both contacts meet there, else
 // face-face (face-bound, bound corner).
 CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi, Vec2 vertex);
@@ -23,6 +24,8 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
 // The reference point of the C-edge at phi, and its derivative d/dphi.
 Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi);
 Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi);
+// The same point in the task-local frame, from the local faces (what cspace-build decides on).
+Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi);
 
 // Point where faces a and b meet at phi (2x2 solve); false if singular.
 bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);

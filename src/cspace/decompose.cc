@@ -27,15 +27,15 @@ struct SliceAt {
 
 SliceAt Slice(const Model& model, double phi) {
   SliceAt s;
-  s.slice = model.FreeSliceAt(phi);
+  s.slice = model.LocalFreeSliceAt(phi);  // decisions in the task-local frame
   s.structure = Model::Structure(s.slice);
   if (s.slice.pinched) s.structure.push_back("pinched");
   return s;
 }
 
-// Where the structure changes between x0 (structure s0) and x1 (another structure), to 1e-10.
+// Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0) {
-  while (std::fabs(x1 - x0) > 1e-10) {
+  while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
     if (Slice(model, m).structure == s0) x0 = m;
     else x1 = m;
@@ -75,6 +75,17 @@ class Progress {
   double lo_, hi_;
   std::chrono::steady_clock::time_point last_;
 };
+
+// Signed area of the triangle of three C-edges at phi, in the task-local frame.
+double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, const std::array<int, 3>& tri,
+                    double phi, double* longest2 = nullptr, double* coord = nullptr) {
+  Vec2 p0 = EvaluateLocal(model, cedges[tri[0]], phi), p1 = EvaluateLocal(model, cedges[tri[1]], phi),
+       p2 = EvaluateLocal(model, cedges[tri[2]], phi);
+  if (longest2)
+    *longest2 = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1), geometry::Dot(p0 - p2, p0 - p2)});
+  if (coord) *coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
+  return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+}
 
 struct Interval {
   double a, b;
@@ -151,7 +162,7 @@ class Builder {
     const double width = iv.b - iv.a;
     if (width <= kPhiTolerance) return true;  // nothing lives in it at our precision
     const double mid = 0.5 * (iv.a + iv.b);
-    const double delta = std::min(1e-8, width / 4);
+    const double delta = std::min(kStructureProbe, width / 4);
     SliceAt sm = Slice(model_, mid);
     // Certify the structure: the same near both ends as in the middle.
     for (int side = 0; side < 2; ++side) {
@@ -211,30 +222,23 @@ class Builder {
     {
       std::vector<std::array<int, 3>> kept;
       for (const auto& tri : triangles) {
-        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], mid), p1 = Evaluate(model_, vertex_cedge[tri[1]], mid),
-             p2 = Evaluate(model_, vertex_cedge[tri[2]], mid);
-        double a = 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+        double scale = 0, coord = 0;
+        double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
         if (a > 0) {
           kept.push_back(tri);
           continue;
         }
-        double scale = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1),
-                                 geometry::Dot(p0 - p2, p0 - p2)});
         // Relative to the triangle, and to what double coordinates of this size can resolve.
-        double coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
         if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
-          throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) + " has area " + Num(a) + " mm^2, longest side^2 " + Num(scale));
+          throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
+                                 " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
         out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
       }
       triangles.swap(kept);
     }
     // Every triangle keeps a positive area over the slab, else split at the first sign change.
     for (const auto& tri : triangles) {
-      auto area = [&](double phi) {
-        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], phi), p1 = Evaluate(model_, vertex_cedge[tri[1]], phi),
-             p2 = Evaluate(model_, vertex_cedge[tri[2]], phi);
-        return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
-      };
+      auto area = [&](double phi) { return TriangleArea(model_, vertex_cedge, tri, phi); };
       double prev = mid;
       for (int dir = -1; dir <= 1; dir += 2) {
         prev = mid;
@@ -245,7 +249,7 @@ class Builder {
             continue;
           }
           double good = prev, bad = x;
-          while (std::fabs(bad - good) > 1e-11) {
+          while (std::fabs(bad - good) > kBisectTrianglePhi) {
             double m2 = 0.5 * (good + bad);
             if (area(m2) > 0) good = m2;
             else bad = m2;
@@ -276,7 +280,6 @@ class Builder {
 
     std::map<std::pair<int, int>, std::pair<int, int>> side_owner;  // directed side -> (prism, side)
     std::map<std::pair<int, int>, int> item_of_edge;
-    const int first_prism = out_.prisms_size();
     for (const auto& tri : triangles) {
       const int pid = out_.prisms_size();
       auto* prism = out_.add_prisms();
@@ -328,7 +331,6 @@ class Builder {
         adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
       }
     }
-    (void)first_prism;
     return true;
   }
 

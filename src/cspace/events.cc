@@ -83,15 +83,15 @@ void AddArc(geometry::BBox* box, Vec2 c, double r, double t0, double t1) {
   }
 }
 
-// Box swept by the contact's segment over [lo, hi].
-geometry::BBox SweptBox(const ContactDef& c, double lo, double hi) {
+// Box swept by the contact's segment over [lo, hi] (in the frame of g).
+geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, double lo, double hi) {
   geometry::BBox box;
   auto moving = [&](Vec2 b, Vec2 a) {  // p = b - R(phi) a
     double r = geometry::Norm(a);
     double t = std::atan2(-a.y, -a.x);  // angle of -a
     AddArc(&box, b, r, t + lo, t + hi);
   };
-  switch (c.proto.type()) {
+  switch (type) {
     case fmp::v1::Contact::TYPE_B:
       moving(c.b0, c.a0);
       moving(c.b1, c.a0);
@@ -136,9 +136,9 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> roots;
-  if (max_coef <= 1e-11 * scale) return roots;  // vanishes identically: concurrent faces
+  if (max_coef <= kTripleIdenticallyZero * scale) return roots;  // vanishes identically: concurrent faces
   int deg = 6;
-  while (deg > 0 && std::fabs(poly[deg]) <= 1e-14 * max_coef) --deg;
+  while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
   std::vector<double> psis;
   if (deg >= 1) {
     Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
@@ -147,7 +147,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
     for (int i = 0; i < deg; ++i) {
       std::complex<double> z = solver.eigenvalues()[i];
-      if (std::fabs(z.imag()) > 1e-6 * (1 + std::abs(z))) continue;
+      if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
       psis.push_back(2 * std::atan(z.real()));
     }
   }
@@ -157,13 +157,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     double phi = center + psi;
     // Newton polish on f(phi) directly.
     for (int it = 0; it < 8; ++it) {
-      double h = 1e-7;
+      double h = kTripleNewtonStep;
       double fv = Det3(f1, f2, f3, phi);
       double df = (Det3(f1, f2, f3, phi + h) - Det3(f1, f2, f3, phi - h)) / (2 * h);
       if (df == 0) break;
       double step = fv / df;
       phi -= step;
-      if (std::fabs(step) < 1e-13) break;
+      if (std::fabs(step) < kTripleNewtonStop) break;
     }
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
@@ -240,8 +240,8 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   // Chunks of at most 5 degrees, so that swept boxes stay tight.
   const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
   std::set<std::array<int, 3>> done;
-  const geometry::Box& wb = model.box();
-  double box_scale = 1 + std::fabs(wb.xmin) + std::fabs(wb.xmax) + std::fabs(wb.ymin) + std::fabs(wb.ymax);
+  // In the task-local frame: the workspace is [-1, 1] on its larger side, margins dimensionless.
+  const geometry::Box& wb = model.local_box();
   geometry::BBox workspace;
   workspace.Add({wb.xmin, wb.ymin});
   workspace.Add({wb.xmax, wb.ymax});
@@ -251,12 +251,13 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
     std::vector<std::pair<geometry::BBox, int>> boxes;
     for (int id : active) {
-      geometry::BBox bx = SweptBox(model.contacts()[id], a, b);
-      if (bx.Overlaps(workspace, 1e-6 * box_scale)) boxes.push_back({bx, id});
+      const ContactDef& c = model.contacts()[id];
+      geometry::BBox bx = SweptBox(c.proto.type(), c.local, a, b);
+      if (bx.Overlaps(workspace, kSweptBoxWorkspaceMargin)) boxes.push_back({bx, id});
     }
     std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
     std::map<int, std::vector<int>> adj;
-    double margin = 1e-9 * box_scale;
+    const double margin = kSweptBoxMargin;
     for (size_t i = 0; i < boxes.size(); ++i)
       for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
         if (boxes[i].first.Overlaps(boxes[j].first, margin)) {
@@ -291,31 +292,31 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           if (!done.insert(key).second) continue;
           ++st.triples_tested;
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
-          for (double phi : TripleRoots(c[0]->face, c[1]->face, c[2]->face, lo, hi)) {
+          const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
+          for (double phi : TripleRoots(*f0, *f1, *f2, lo, hi)) {
             ++st.triple_roots;
-            // The meeting point, from the best-conditioned pair.
+            // The meeting point (local), from the best-conditioned pair.
             Vec2 p;
-            bool ok = SolveFaces(c[0]->face, c[1]->face, phi, &p) || SolveFaces(c[0]->face, c[2]->face, phi, &p) ||
-                      SolveFaces(c[1]->face, c[2]->face, phi, &p);
+            bool ok = SolveFaces(*f0, *f1, phi, &p) || SolveFaces(*f0, *f2, phi, &p) || SolveFaces(*f1, *f2, phi, &p);
             if (!ok) continue;
-            double tol = kEventOnSegment * (1 + geometry::Norm(p));
+            const double tol = kEventOnSegment;
             bool on_all = true;
             for (const ContactDef* cd : c) {
               Vec2 p0, p1;
-              cd->Segment(phi, &p0, &p1);
+              cd->local.Segment(phi, &p0, &p1);
               if (geometry::PointSegmentDistance(p, p0, p1) > tol) on_all = false;
             }
             if (!on_all) continue;
             if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
-            if (model.DeepInsideObstacle(phi, p, tol)) continue;
+            if (model.DeepInsideObstacle(phi, model.frame().ToWorld(p), tol * model.frame().size)) continue;
             ++st.triple_events;
             // A root at a parallel orientation is usually a multiple root, found only to about
             // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
             // determinant vanishes there too.
-            double fscale = FaceScale(c[0]->face) * FaceScale(c[1]->face) * FaceScale(c[2]->face);
+            const double fscale = FaceScale(*f0) * FaceScale(*f1) * FaceScale(*f2);
             for (double par : parallel)
               if (std::fabs(par - phi) <= kSnapToParallel &&
-                  std::fabs(Det3(c[0]->face, c[1]->face, c[2]->face, par)) <= 1e-12 * fscale) {
+                  std::fabs(Det3(*f0, *f1, *f2, par)) <= kSnapDeterminant * fscale) {
                 phi = par;
                 break;
               }

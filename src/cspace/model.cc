@@ -50,8 +50,6 @@ Vec2 OutwardNormal(Vec2 a, Vec2 b) {
   return {d.y / len, -d.x / len};
 }
 
-Vec2 Rot(double phi, Vec2 v) { return geometry::Rotate(phi, v); }
-
 // Polar angle of v in [0, 2 pi).
 double Angle(Vec2 v) {
   double a = std::atan2(v.y, v.x);
@@ -65,17 +63,55 @@ int Lowest(const std::vector<Vec2>& pts) {
   return best;
 }
 
+// Type A in one frame: static vertex b0 on the manipulated edge [a0, a1]:
+// (R(phi) nu) . (b0 - p) = nu . a0.
+void SetTypeA(ContactGeometry* g, Vec2 b0, Vec2 a0, Vec2 a1) {
+  g->type = fmp::v1::Contact::TYPE_A;
+  g->b0 = b0;
+  g->a0 = a0;
+  g->a1 = a1;
+  Vec2 nu = OutwardNormal(a0, a1);
+  double d = geometry::Dot(nu, a0);
+  g->face.nx = {nu.x, -nu.y, 0};
+  g->face.ny = {nu.y, nu.x, 0};
+  g->face.h = {nu.x * b0.x + nu.y * b0.y, -nu.y * b0.x + nu.x * b0.y, -d};
+}
+
+// Type B in one frame: manipulated vertex a0 on the static edge [b0, b1]: eta . (p + R(phi) a0) = eta . b0.
+void SetTypeB(ContactGeometry* g, Vec2 a0, Vec2 b0, Vec2 b1) {
+  g->type = fmp::v1::Contact::TYPE_B;
+  g->a0 = a0;
+  g->b0 = b0;
+  g->b1 = b1;
+  Vec2 eta = OutwardNormal(b0, b1);
+  g->face.nx = {0, 0, eta.x};
+  g->face.ny = {0, 0, eta.y};
+  g->face.h = {-(eta.x * a0.x + eta.y * a0.y), -(eta.y * a0.x - eta.x * a0.y), geometry::Dot(eta, b0)};
+}
+
+// A workspace bound in one frame: x = xmin, x = xmax, y = ymin, y = ymax for side 0..3.
+void SetBound(ContactGeometry* g, int side, const geometry::Box& box) {
+  g->type = fmp::v1::Contact::TYPE_BOUND;
+  bool vertical = side < 2;
+  double v = side == 0 ? box.xmin : side == 1 ? box.xmax : side == 2 ? box.ymin : box.ymax;
+  g->face.nx = {0, 0, vertical ? 1.0 : 0.0};
+  g->face.ny = {0, 0, vertical ? 0.0 : 1.0};
+  g->face.h = {0, 0, v};
+  g->b0 = vertical ? Vec2{v, box.ymin} : Vec2{box.xmin, v};
+  g->b1 = vertical ? Vec2{v, box.ymax} : Vec2{box.xmax, v};
+}
+
 }  // namespace
 
-void ContactDef::Segment(double phi, Vec2* p0, Vec2* p1) const {
-  switch (proto.type()) {
+void ContactGeometry::Segment(double phi, Vec2* p0, Vec2* p1) const {
+  switch (type) {
     case fmp::v1::Contact::TYPE_B:
-      *p0 = b0 - Rot(phi, a0);
-      *p1 = b1 - Rot(phi, a0);
+      *p0 = b0 - geometry::Rotate(phi, a0);
+      *p1 = b1 - geometry::Rotate(phi, a0);
       return;
     case fmp::v1::Contact::TYPE_A:
-      *p0 = b0 - Rot(phi, a0);
-      *p1 = b0 - Rot(phi, a1);
+      *p0 = b0 - geometry::Rotate(phi, a0);
+      *p1 = b0 - geometry::Rotate(phi, a1);
       return;
     default:
       *p0 = b0;
@@ -88,11 +124,21 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
   for (const auto& s : task.statics) statics_.push_back(Simplify(s.ring));
   manipulated_ = Simplify(task.manipulated.ring);
   box_ = {task.x_min, task.x_max, task.y_min, task.y_max};
-  const Ring& m = manipulated_.ring;
+  frame_.centre = {0.5 * (box_.xmin + box_.xmax), 0.5 * (box_.ymin + box_.ymax)};
+  // A power of two, so that scaling to the frame is exact.
+  frame_.size = std::exp2(std::ceil(std::log2(0.5 * std::max(box_.xmax - box_.xmin, box_.ymax - box_.ymin))));
+  const Vec2 lmin = frame_.ToLocal({box_.xmin, box_.ymin}), lmax = frame_.ToLocal({box_.xmax, box_.ymax});
+  local_box_ = {lmin.x, lmax.x, lmin.y, lmax.y};
+  for (const SimplePolygon& sp : statics_) {
+    local_statics_.emplace_back();
+    for (Vec2 v : sp.ring) local_statics_.back().push_back(frame_.ToLocal(v));
+  }
+  for (Vec2 v : manipulated_.ring) local_manipulated_.push_back(frame_.ToLocalPart(v));
+  const Ring &m = manipulated_.ring, &lm = local_manipulated_;
   const int nm = static_cast<int>(m.size());
 
   for (int o = 0; o < static_cast<int>(statics_.size()); ++o) {
-    const Ring& s = statics_[o].ring;
+    const Ring &s = statics_[o].ring, &ls = local_statics_[o];
     const int ns = static_cast<int>(s.size());
     // Type A: static vertex k on manipulated edge j.
     for (int k = 0; k < ns; ++k) {
@@ -102,14 +148,8 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
         c.proto.set_static_object(o);
         c.proto.set_static_vertex(statics_[o].original[k]);
         c.proto.set_manipulated_edge(manipulated_.original[j]);
-        c.b0 = s[k];
-        c.a0 = m[j];
-        c.a1 = m[(j + 1) % nm];
-        Vec2 nu = OutwardNormal(c.a0, c.a1);
-        double d = geometry::Dot(nu, c.a0);
-        c.face.nx = {nu.x, -nu.y, 0};
-        c.face.ny = {nu.y, nu.x, 0};
-        c.face.h = {nu.x * c.b0.x + nu.y * c.b0.y, -nu.y * c.b0.x + nu.x * c.b0.y, -d};
+        SetTypeA(&c, s[k], m[j], m[(j + 1) % nm]);
+        SetTypeA(&c.local, ls[k], lm[j], lm[(j + 1) % nm]);
         a_index_[{o, k, j}] = static_cast<int>(contacts_.size());
         contacts_.push_back(c);
       }
@@ -122,14 +162,8 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
         c.proto.set_static_object(o);
         c.proto.set_static_edge(statics_[o].original[l]);
         c.proto.set_manipulated_vertex(manipulated_.original[i]);
-        c.a0 = m[i];
-        c.b0 = s[l];
-        c.b1 = s[(l + 1) % ns];
-        Vec2 eta = OutwardNormal(c.b0, c.b1);
-        c.face.nx = {0, 0, eta.x};
-        c.face.ny = {0, 0, eta.y};
-        c.face.h = {-(eta.x * c.a0.x + eta.y * c.a0.y), -(eta.y * c.a0.x - eta.x * c.a0.y),
-                    geometry::Dot(eta, c.b0)};
+        SetTypeB(&c, m[i], s[l], s[(l + 1) % ns]);
+        SetTypeB(&c.local, lm[i], ls[l], ls[(l + 1) % ns]);
         b_index_[{o, l, i}] = static_cast<int>(contacts_.size());
         contacts_.push_back(c);
       }
@@ -143,13 +177,8 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
     ContactDef c;
     c.proto.set_type(fmp::v1::Contact::TYPE_BOUND);
     c.proto.set_bound(bounds[side]);
-    bool vertical = side < 2;
-    double v = side == 0 ? box_.xmin : side == 1 ? box_.xmax : side == 2 ? box_.ymin : box_.ymax;
-    c.face.nx = {0, 0, vertical ? 1.0 : 0.0};
-    c.face.ny = {0, 0, vertical ? 0.0 : 1.0};
-    c.face.h = {0, 0, v};
-    c.b0 = vertical ? Vec2{v, box_.ymin} : Vec2{box_.xmin, v};
-    c.b1 = vertical ? Vec2{v, box_.ymax} : Vec2{box_.xmax, v};
+    SetBound(&c, side, box_);
+    SetBound(&c.local, side, local_box_);
     bound_[side] = static_cast<int>(contacts_.size());
     contacts_.push_back(c);
   }
@@ -168,7 +197,7 @@ int Model::ContactB(int object, int static_edge, int manipulated_vertex) const {
 std::vector<geometry::LabelledPolygon> Model::ObstaclePieces(double phi) const {
   std::vector<geometry::LabelledPolygon> out;
   ForEachPiece(
-      phi, [](const geometry::BBox&) { return true; },
+      phi, /*local=*/false, [](const geometry::BBox&) { return true; },
       [&](geometry::LabelledPolygon&& sum) {
         out.push_back(std::move(sum));
         return true;
@@ -179,7 +208,7 @@ std::vector<geometry::LabelledPolygon> Model::ObstaclePieces(double phi) const {
 bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
   bool inside = false;
   ForEachPiece(
-      phi,
+      phi, /*local=*/false,
       [&](const geometry::BBox& b) {
         return p.x > b.xmin + depth && p.x < b.xmax - depth && p.y > b.ymin + depth && p.y < b.ymax - depth;
       },
@@ -197,23 +226,24 @@ bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
   return inside;
 }
 
-void Model::ForEachPiece(double phi, const std::function<bool(const geometry::BBox&)>& wanted,
+void Model::ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
                          const std::function<bool(geometry::LabelledPolygon&&)>& emit) const {
-  const Ring& m = manipulated_.ring;
+  const Ring& m = local ? local_manipulated_ : manipulated_.ring;
   for (int o = 0; o < static_cast<int>(statics_.size()); ++o) {
     const SimplePolygon& sp = statics_[o];
+    const Ring& ring = local ? local_statics_[o] : sp.ring;
     for (const geometry::ConvexPiece& P : sp.pieces) {
       std::vector<Vec2> pv;
       geometry::BBox pbox;
       for (int v : P.vertices) {
-        pv.push_back(sp.ring[v]);
-        pbox.Add(sp.ring[v]);
+        pv.push_back(ring[v]);
+        pbox.Add(ring[v]);
       }
       for (const geometry::ConvexPiece& Q : manipulated_.pieces) {
         std::vector<Vec2> wv;  // -R(phi) Q
         geometry::BBox wbox;
         for (int v : Q.vertices) {
-          wv.push_back(Vec2{0, 0} - Rot(phi, m[v]));
+          wv.push_back(Vec2{0, 0} - geometry::Rotate(phi, m[v]));
           wbox.Add(wv.back());
         }
         geometry::BBox sum_box;
@@ -270,6 +300,17 @@ void Model::ForEachPiece(double phi, const std::function<bool(const geometry::BB
 
 geometry::FreeSlice Model::FreeSliceAt(double phi) const {
   return geometry::ComputeFreeSlice(ObstaclePieces(phi), box_, bound_);
+}
+
+geometry::FreeSlice Model::LocalFreeSliceAt(double phi) const {
+  std::vector<geometry::LabelledPolygon> pieces;
+  ForEachPiece(
+      phi, /*local=*/true, [](const geometry::BBox&) { return true; },
+      [&](geometry::LabelledPolygon&& sum) {
+        pieces.push_back(std::move(sum));
+        return true;
+      });
+  return geometry::ComputeFreeSlice(pieces, local_box_, bound_);
 }
 
 std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice) {

@@ -33,16 +33,36 @@ struct Face {
   Trig nx, ny, h;
 };
 
-struct ContactDef {
-  fmp::v1::Contact proto;  // type and original indices (as written to the artefact)
-  // Geometry, in the frames of the features. Type B: a0 the manipulated vertex (object frame),
-  // [b0, b1] the static edge (world). Type A: b0 the static vertex, [a0, a1] the manipulated
-  // edge. Bound: [b0, b1] the box side.
+// The task-local frame (issue 7): world point w is local point (w - centre) / size, centre the
+// centre of the workspace and size half its larger side rounded up to a power of two (mm, so
+// that the scaling is exact). The manipulated part's own frame is
+// scaled by 1 / size (not moved). Every decision of the construction (triple-contact roots, their
+// snap and validity, the slices and the structure, triangle signs) is taken in this frame with
+// dimensionless tolerances, so that moving or scaling a task changes nothing but the output's
+// coordinates, which stay in the world frame.
+struct Frame {
+  Vec2 centre{0, 0};
+  double size = 1;  // mm
+  Vec2 ToLocal(Vec2 w) const { return (1 / size) * (w - centre); }
+  Vec2 ToWorld(Vec2 l) const { return centre + size * l; }
+  Vec2 ToLocalPart(Vec2 a) const { return (1 / size) * a; }  // a point of the manipulated part
+};
+
+// The geometry of one basic contact in one frame. Type B: a0 the manipulated vertex (object
+// frame), [b0, b1] the static edge (world). Type A: b0 the static vertex, [a0, a1] the
+// manipulated edge. Bound: [b0, b1] the box side.
+struct ContactGeometry {
+  fmp::v1::Contact::Type type = fmp::v1::Contact::TYPE_UNSPECIFIED;
   Vec2 a0, a1, b0, b1;
   Face face;
   // The contact's segment on its face at phi: the reference points p at which the touching
   // features meet within their extents.
   void Segment(double phi, Vec2* p0, Vec2* p1) const;
+};
+
+struct ContactDef : ContactGeometry {  // the world frame (as written to the artefact)
+  fmp::v1::Contact proto;  // type and original indices (as written to the artefact)
+  ContactGeometry local;   // the same contact in the task-local frame (Frame)
 };
 
 struct SimplePolygon {
@@ -61,6 +81,8 @@ class Model {
   const SimplePolygon& manipulated() const { return manipulated_; }
   const std::vector<ContactDef>& contacts() const { return contacts_; }
   const geometry::Box& box() const { return box_; }
+  const Frame& frame() const { return frame_; }
+  const geometry::Box& local_box() const { return local_box_; }
   int bound_contact(int side) const { return bound_[side]; }  // 0 xmin, 1 xmax, 2 ymin, 3 ymax
   bool full_circle() const { return task_->full_circle; }
   double phi_min() const { return task_->phi_min; }
@@ -82,6 +104,9 @@ class Model {
 
   // The labelled free slice at phi (workspace box minus the union of ObstaclePieces).
   geometry::FreeSlice FreeSliceAt(double phi) const;
+  // The same slice computed in the task-local frame (its vertices are local points): the slice
+  // on which cspace-build takes its decisions.
+  geometry::FreeSlice LocalFreeSliceAt(double phi) const;
 
   // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
   // smallest first label, loops sorted), for comparing slices.
@@ -90,12 +115,17 @@ class Model {
  private:
   // Builds the Minkowski sums whose bounding box `wanted` accepts and hands each to `emit`, which
   // returns false to stop.
-  void ForEachPiece(double phi, const std::function<bool(const geometry::BBox&)>& wanted,
+  // `local`: from the task-local rings.
+  void ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
                     const std::function<bool(geometry::LabelledPolygon&&)>& emit) const;
 
   const io::TaskModel* task_;
   std::vector<SimplePolygon> statics_;
   SimplePolygon manipulated_;
+  std::vector<geometry::Ring> local_statics_;  // statics_[o].ring in the task-local frame
+  geometry::Ring local_manipulated_;
+  Frame frame_;
+  geometry::Box local_box_;
   std::vector<ContactDef> contacts_;
   std::map<std::tuple<int, int, int>, int> a_index_, b_index_;
   geometry::Box box_;

@@ -79,7 +79,7 @@ double OverlapLength(const Segment2& a, const Segment2& b) {
   Vec2 u = (1 / len) * d;
   // b must lie on a's line.
   double off = std::max(std::fabs(geometry::Cross(u, b.a - a.a)), std::fabs(geometry::Cross(u, b.b - a.a)));
-  if (off > 1e-9 * (1 + len)) return 0;
+  if (off > kSameLine * (1 + len)) return 0;
   double t0 = geometry::Dot(u, b.a - a.a), t1 = geometry::Dot(u, b.b - a.a);
   double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(len, std::max(t0, t1));
   return std::max(0.0, hi - lo);

@@ -1,6 +1,11 @@
 // Every tolerance of the C-space construction, named and stated in one place. Decisions on the
 // slice (union, labels, triangulation) are exact (geometry/free_slice.h); these tolerances only
 // govern the closed-form curves evaluated in double precision.
+//
+// Units (issue 7): a length tolerance is dimensionless, relative to the task's size: it applies in
+// the task-local frame (cspace::Frame: centred on the workspace, unit = half its larger side), or,
+// in world mm, multiplied by Frame::size. Angles are in rad, coefficient tests relative to the
+// coefficients' own scale. None depends on where the task stands.
 #pragma once
 
 namespace fmp::cspace {
@@ -12,14 +17,43 @@ constexpr double kPhiTolerance = 1e-9;
 // A 2x2 face system is singular when |det| <= kSingularDet * |N1| |N2|.
 constexpr double kSingularDet = 1e-12;
 
-// A slice vertex is the vertex-vertex point b - R(phi) a when within this distance, relative to
-// 1 + |vertex| (mm).
+// A slice vertex is the vertex-vertex point b - R(phi) a when within this distance (relative to
+// the task size).
 constexpr double kVertexMatch = 1e-7;
 
 // A triple-contact root is an event where the meeting point lies within this distance (relative
-// to 1 + |point|, mm) of the three contact segments and is not deeper than it inside an obstacle
+// to the task size) of the three contact segments and is not deeper than it inside an obstacle
 // piece.
 constexpr double kEventOnSegment = 1e-7;
+
+// The triple-contact determinant (a polynomial of degree <= 6 in tan(psi/2), from the local faces)
+// vanishes identically when its largest coefficient is <= kTripleIdenticallyZero times the product
+// of the three faces' coefficient sums (FaceScale, dimensionless in the local frame); its degree
+// drops while the leading coefficient is <= kTripleDegreeDrop times the largest; an eigenvalue of
+// its companion matrix is a real root when |imag| <= kTripleRealRoot (1 + |z|); Newton's polish
+// uses central differences of step kTripleNewtonStep (rad) and stops below kTripleNewtonStop (rad).
+constexpr double kTripleIdenticallyZero = 1e-11;
+constexpr double kTripleDegreeDrop = 1e-14;
+constexpr double kTripleRealRoot = 1e-6;
+constexpr double kTripleNewtonStep = 1e-7;
+constexpr double kTripleNewtonStop = 1e-13;
+
+// A triple root near a parallel orientation snaps to it when the determinant there is <= this
+// times the product of the FaceScales (local frame).
+constexpr double kSnapDeterminant = 1e-12;
+
+// Candidate triples: swept boxes (local frame) are kept when within kSweptBoxWorkspaceMargin of
+// the workspace, and are neighbours when within kSweptBoxMargin of each other (relative to the
+// task size).
+constexpr double kSweptBoxWorkspaceMargin = 1e-6;
+constexpr double kSweptBoxMargin = 1e-9;
+
+// The slab certification: the structure is compared at the middle and kStructureProbe (rad, at
+// most a quarter of the slab) from each end; a structure change, or a triangle's sign change, is
+// located by bisection to kBisectPhi (rad), resp. kBisectTrianglePhi (rad).
+constexpr double kStructureProbe = 1e-8;
+constexpr double kBisectPhi = 1e-10;
+constexpr double kBisectTrianglePhi = 1e-11;
 
 // A triple-contact root this close (rad) to a closed-form parallel orientation, where the
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
@@ -29,27 +63,32 @@ constexpr double kSnapToParallel = 1e-6;
 // attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
 constexpr double kRoundingBand = 1e-7;
 
-// A mid-slab triangle whose evaluated area is <= 0 but within kSliverArea * (L^2 + (1 + |p|) L)
-// (L its longest side, |p| the size of its coordinates, mm) is a sliver below double precision,
-// left out of the decomposition (CSpaceStats.sliver_triangles).
+// A mid-slab triangle whose area evaluated in the local frame is <= 0 but within
+// kSliverArea * (L^2 + (1 + |p|) L) (L its longest side, |p| the size of its coordinates, both
+// local) is a sliver below double precision, left out of the decomposition
+// (CSpaceStats.sliver_triangles).
 constexpr double kSliverArea = 1e-12;
 
 // Samples per slab at which every triangle's signed area is checked to keep its sign.
 constexpr int kAreaSamples = 32;
 
 // Sections of prisms at a slab boundary overlap when their common area exceeds this (mm^2);
-// C-items overlap when their common length exceeds kMinOverlapLength (mm).
+// C-items overlap when their common length exceeds kMinOverlapLength (mm). (World mm: the graph
+// builder applies the same area test to its nodes, src/graph/build.cc.) Two segments lie on one
+// line when the second is within kSameLine (1 + |first|) (mm) of the first's line.
 constexpr double kMinOverlapArea = 1e-9;
 constexpr double kMinOverlapLength = 1e-9;
+constexpr double kSameLine = 1e-9;
 
-// cspace-query sample draws free configurations at least this far (mm) from the contact and
-// bound sides of their prism, so that an exact check on the placed polygons, made in double
+// cspace-query sample draws free configurations at least this far from the contact and bound
+// sides of their prism (relative: times 1 + |p|, p in world mm, the precision of the placed
+// polygons' coordinates), so that an exact check on the placed polygons, made in double
 // precision, can tell them from contacts; slivers thinner than that get fewer samples.
 constexpr double kSampleMargin = 1e-9;
 
-// A queried configuration within this distance (mm, relative to 1 + |p|) of a C-item is reported
-// on the contact; within it of a C-prism's section it belongs to that prism (on a side shared by
-// two prisms, or on a slab boundary, it belongs to all of them).
+// A queried configuration within this distance (relative: times 1 + |p|, p in world mm) of a
+// C-item is reported on the contact; within it of a C-prism's section it belongs to that prism (on
+// a side shared by two prisms, or on a slab boundary, it belongs to all of them).
 constexpr double kLocateContact = 1e-9;
 
 }  // namespace fmp::cspace
