@@ -237,32 +237,7 @@ class Builder {
       triangles.swap(kept);
     }
     // Every triangle keeps a positive area over the slab, else split at the first sign change.
-    for (const auto& tri : triangles) {
-      auto area = [&](double phi) { return TriangleArea(model_, vertex_cedge, tri, phi); };
-      double prev = mid;
-      for (int dir = -1; dir <= 1; dir += 2) {
-        prev = mid;
-        for (int k = 1; k <= kAreaSamples / 2; ++k) {
-          double x = mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2);
-          if (area(x) > 0) {
-            prev = x;
-            continue;
-          }
-          double good = prev, bad = x;
-          while (std::fabs(bad - good) > kBisectTrianglePhi) {
-            double m2 = 0.5 * (good + bad);
-            if (area(m2) > 0) good = m2;
-            else bad = m2;
-          }
-          double split = 0.5 * (good + bad);
-          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) break;
-          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
-          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
-          return false;
-        }
-      }
-    }
-
+    if (FindTriangleInversion(iv, mid, triangles, vertex_cedge, right)) return false;
     // Emit the slab.
     const int slab_id = out_.slabs_size();
     auto* slab = out_.add_slabs();
@@ -332,6 +307,52 @@ class Builder {
       }
     }
     return true;
+  }
+
+  // Certification by algebra (issue 7): the signed area of each triangle keeps its sign between
+  // consecutive roots of its polynomial (TriangleAreaRoots), so it is checked once between each
+  // two, from the middle outwards; a sign change is located by bisection and the slab split there
+  // (triangulation_splits). The kAreaSamples fixed samples stay as an assertion: a sign change
+  // only they see is one the equations missed, counted in bisection_orientations.
+  bool FindTriangleInversion(const Interval& iv, double mid, const std::vector<std::array<int, 3>>& triangles,
+                             const std::vector<CEdgeDef>& cedges, Interval* right) {
+    const double width = iv.b - iv.a;
+    for (const auto& tri : triangles) {
+      auto area = [&](double phi) { return TriangleArea(model_, cedges, tri, phi); };
+      std::vector<double> roots = TriangleAreaRoots(model_, {&cedges[tri[0]], &cedges[tri[1]], &cedges[tri[2]]}, iv.a, iv.b);
+      std::vector<double> probes;  // one between each two consecutive roots (and the ends)
+      std::vector<double> cuts{iv.a};
+      for (double r : roots) cuts.push_back(r);
+      cuts.push_back(iv.b);
+      for (size_t k = 0; k + 1 < cuts.size(); ++k) probes.push_back(0.5 * (cuts[k] + cuts[k + 1]));
+      for (int pass = 0; pass < 2; ++pass) {
+        std::vector<double> xs = probes;
+        if (pass == 1) {
+          xs.clear();
+          for (int k = 1; k <= kAreaSamples / 2; ++k)
+            for (int dir = -1; dir <= 1; dir += 2) xs.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
+        }
+        // From the middle outwards, so that the split is the first sign change on each side.
+        std::sort(xs.begin(), xs.end(), [&](double x, double y) { return std::fabs(x - mid) < std::fabs(y - mid); });
+        for (double x : xs) {
+          if (area(x) > 0) continue;
+          double good = mid, bad = x;
+          while (std::fabs(bad - good) > kBisectTrianglePhi) {
+            double m2 = 0.5 * (good + bad);
+            if (area(m2) > 0) good = m2;
+            else bad = m2;
+          }
+          double split = 0.5 * (good + bad);
+          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) continue;
+          if (pass == 1)
+            out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
+          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
+          return true;
+        }
+      }
+    }
+    return false;
   }
 
   int CEdgeId(const CEdgeDef& e) {

@@ -118,6 +118,51 @@ TEST(EventsTest, TripleRootsOfKnownFaces) {
   EXPECT_TRUE(TripleRoots(g1, f2, g3, -M_PI, M_PI).empty());
 }
 
+// Certification by algebra (issue 7): every sign change of a prism triangle's area, seen by a
+// dense sweep of its world-frame vertices (Evaluate, not the polynomial) over the whole phi range,
+// has a root of TriangleAreaRoots in its sample interval (apart from poles, where a C-edge's 2x2
+// system is singular and the vertex runs off).
+TEST(EventsTest, TriangleAreaRootsMatchADenseSweep) {
+  io::TaskModel task = io::LoadTask(Source("samples/l-peg/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  Model model(task);
+  const double lo = cs.phi_min(), hi = cs.phi_max();
+  const int kSweep = 20000;
+  const double step = (hi - lo) / kSweep, far = 10 * model.frame().size;
+  int changes = 0, prisms = 0;
+  for (int p = 0; p < cs.prisms_size(); p += 3) {
+    std::array<CEdgeDef, 3> e;
+    for (int k = 0; k < 3; ++k) e[k] = FromProto(cs.cedges(cs.prisms(p).cedges(k)));
+    std::vector<double> roots = TriangleAreaRoots(model, {&e[0], &e[1], &e[2]}, lo, hi);
+    auto area = [&](double phi, bool* pole) {
+      Vec2 v[3];
+      for (int k = 0; k < 3; ++k) {
+        v[k] = Evaluate(model, e[k], phi);
+        if (!(geometry::Norm(v[k] - model.frame().centre) < far)) *pole = true;
+      }
+      return geometry::Cross(v[1] - v[0], v[2] - v[0]);
+    };
+    bool pole = false;
+    double prev = area(lo, &pole);
+    for (int k = 1; k <= kSweep; ++k) {
+      double x0 = lo + (k - 1) * step, x1 = lo + k * step;
+      bool pole1 = false;
+      double cur = area(x1, &pole1);
+      if (!pole && !pole1 && ((prev > 0 && cur < 0) || (prev < 0 && cur > 0))) {
+        ++changes;
+        bool found = false;
+        for (double r : roots) found = found || (r >= x0 - 1e-9 && r <= x1 + 1e-9);
+        EXPECT_TRUE(found) << "prism " << p << ": the area changes sign in [" << x0 << ", " << x1 << "], no root";
+      }
+      prev = cur;
+      pole = pole1;
+    }
+    ++prisms;
+  }
+  EXPECT_GT(prisms, 20);
+  EXPECT_GT(changes, 0) << "the sweep saw no sign change: the test checks nothing";
+}
+
 TEST(CEdgeTest, DerivativeMatchesFiniteDifference) {
   io::TaskModel task = io::LoadTask(Source("samples/l-peg/task.txtpb"));
   fmp::v1::CSpace cs = BuildCSpace(task);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cspace/cedge.h"
+#include "cspace/model.h"
 #include "cspace/tolerances.h"
 
 namespace fmp::cspace {
@@ -58,6 +59,78 @@ Poly Pow(const Poly& a, int n) {
   for (int i = 0; i < n; ++i) r = Mul(r, a);
   return r;
 }
+
+// Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
+// its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
+std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero) {
+  double max_coef = 0;
+  for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
+  std::vector<double> psis;
+  *identically_zero = max_coef <= zero_below;
+  if (*identically_zero) return psis;
+  int deg = static_cast<int>(poly.size()) - 1;
+  while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
+  if (deg < 1) return psis;
+  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
+  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
+  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
+  for (int i = 0; i < deg; ++i) {
+    std::complex<double> z = solver.eigenvalues()[i];
+    if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
+    psis.push_back(2 * std::atan(z.real()));
+  }
+  return psis;
+}
+
+// A trigonometric polynomial in psi as p(t) / (1 + t^2)^n, t = tan(psi / 2).
+struct TPoly {
+  Poly p{0.0};
+  int n = 0;
+};
+
+TPoly FromLinear(const Linear& l) {  // c cos + s sin + k
+  return {{l.c + l.k, 2 * l.s, l.k - l.c}, 1};
+}
+
+TPoly Raise(const TPoly& a, int n) {
+  TPoly r = a;
+  for (; r.n < n; ++r.n) r.p = Mul(r.p, {1, 0, 1});
+  return r;
+}
+
+TPoly operator*(const TPoly& a, const TPoly& b) { return {Mul(a.p, b.p), a.n + b.n}; }
+
+TPoly Combine(const TPoly& a, const TPoly& b, double sign) {
+  const int n = std::max(a.n, b.n);
+  TPoly x = Raise(a, n), y = Raise(b, n);
+  Poly r(std::max(x.p.size(), y.p.size()), 0.0);
+  for (size_t i = 0; i < x.p.size(); ++i) r[i] += x.p[i];
+  for (size_t i = 0; i < y.p.size(); ++i) r[i] += sign * y.p[i];
+  return {r, n};
+}
+TPoly operator+(const TPoly& a, const TPoly& b) { return Combine(a, b, 1); }
+TPoly operator-(const TPoly& a, const TPoly& b) { return Combine(a, b, -1); }
+
+// A C-edge's local point as (X, Y) / D, trigonometric polynomials in psi = phi - center.
+struct RationalPoint {
+  TPoly x, y, d;
+};
+
+RationalPoint PointOf(const Model& model, const CEdgeDef& e, double center) {
+  const Frame& f = model.frame();
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {  // s - R(phi) m
+    Vec2 sp = f.ToLocal(e.static_point), m = f.ToLocalPart(e.manipulated_point);
+    return {FromLinear(Shift({-m.x, m.y, sp.x}, center)), FromLinear(Shift({-m.y, -m.x, sp.y}, center)), {{1.0}, 0}};
+  }
+  const Face& a = model.contacts()[e.contact_a].local.face;
+  const Face& b = model.contacts()[e.contact_b].local.face;
+  TPoly a11 = FromLinear(Shift(a.nx, center)), a12 = FromLinear(Shift(a.ny, center)), h1 = FromLinear(Shift(a.h, center));
+  TPoly a21 = FromLinear(Shift(b.nx, center)), a22 = FromLinear(Shift(b.ny, center)), h2 = FromLinear(Shift(b.h, center));
+  return {h1 * a22 - a12 * h2, a11 * h2 - h1 * a21, a11 * a22 - a12 * a21};
+}
+
+TPoly CrossOf(const RationalPoint& p, const RationalPoint& q) { return p.x * q.y - p.y * q.x; }
 
 double Det3(const Face& f1, const Face& f2, const Face& f3, double phi) {
   double m[3][3] = {{f1.nx.At(phi), f1.ny.At(phi), f1.h.At(phi)},
@@ -132,25 +205,11 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
       Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
       for (size_t d = 0; d < term.size(); ++d) poly[d] += cubic.p[i][j] * term[d];
     }
-  double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
-  double max_coef = 0;
-  for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
+  const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
-  if (max_coef <= kTripleIdenticallyZero * scale) return roots;  // vanishes identically: concurrent faces
-  int deg = 6;
-  while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
-  std::vector<double> psis;
-  if (deg >= 1) {
-    Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
-    for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
-    for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
-    for (int i = 0; i < deg; ++i) {
-      std::complex<double> z = solver.eigenvalues()[i];
-      if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
-      psis.push_back(2 * std::atan(z.real()));
-    }
-  }
+  bool zero = false;
+  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero);
+  if (zero) return roots;  // vanishes identically: concurrent faces
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
@@ -167,6 +226,21 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     }
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
+
+std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const CEdgeDef*, 3>& e, double lo,
+                                      double hi) {
+  const double center = 0.5 * (lo + hi);
+  RationalPoint p[3];
+  for (int k = 0; k < 3; ++k) p[k] = PointOf(model, *e[k], center);
+  // 2 area = p1 x p2 + p2 x p0 + p0 x p1; times D0 D1 D2: D0 (P1 x P2) + D1 (P2 x P0) + D2 (P0 x P1).
+  TPoly num = p[0].d * CrossOf(p[1], p[2]) + p[1].d * CrossOf(p[2], p[0]) + p[2].d * CrossOf(p[0], p[1]);
+  bool zero = false;
+  std::vector<double> roots;
+  for (double psi : RealPsiRoots(num.p, 0.0, &zero))
+    if (center + psi > lo && center + psi < hi) roots.push_back(center + psi);
   std::sort(roots.begin(), roots.end());
   return roots;
 }

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "cspace.pb.h"
+#include <array>
+
+#include "cspace/cedge.h"
 #include "cspace/model.h"
 
 namespace fmp::cspace {
@@ -43,5 +46,12 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
 // Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces; exposed for
 // tests. Returns nothing when f vanishes identically.
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi);
+
+// Certification by algebra (issue 7): the real roots in (lo, hi), sorted, of the signed area of
+// the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once
+// multiplied by the three C-edges' 2x2 determinants (degree <= 6, a polynomial of degree <= 12 in
+// tan(psi/2)): between two consecutive roots the area keeps its sign.
+std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const CEdgeDef*, 3>& e, double lo,
+                                      double hi);
 
 }  // namespace fmp::cspace

@@ -69,7 +69,9 @@ constexpr double kRoundingBand = 1e-7;
 // (CSpaceStats.sliver_triangles).
 constexpr double kSliverArea = 1e-12;
 
-// Samples per slab at which every triangle's signed area is checked to keep its sign.
+// Fixed samples per slab at which every triangle's signed area is checked to keep its sign, an
+// assertion after the algebraic check (TriangleAreaRoots): a sign change only they find counts in
+// CSpaceStats.bisection_orientations.
 constexpr int kAreaSamples = 32;
 
 // Sections of prisms at a slab boundary overlap when their common area exceeds this (mm^2);
