@@ -87,6 +87,11 @@ double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, con
   return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
 }
 
+// A loop edge of the mid-slab slice: from vertex to vertex (triangulation order), on a contact.
+struct LoopEdge {
+  int from, to, contact;
+};
+
 struct Interval {
   double a, b;
   fmp::v1::CriticalKind kind_a, kind_b;
@@ -162,9 +167,36 @@ class Builder {
     const double width = iv.b - iv.a;
     if (width <= kPhiTolerance) return true;  // nothing lives in it at our precision
     const double mid = 0.5 * (iv.a + iv.b);
-    const double delta = std::min(kStructureProbe, width / 4);
     SliceAt sm = Slice(model_, mid);
-    // Certify the structure: the same near both ends as in the middle.
+    if (StructureChanges(iv, mid, sm, right)) return false;
+    std::vector<std::array<int, 3>> triangles = geometry::TriangulateFreeSlice(sm.slice);
+    // Loop vertices in triangulation order, with their C-edges and the loop edges.
+    std::vector<CEdgeDef> vertex_cedge;
+    std::vector<LoopEdge> loop_edges;
+    auto add_loop = [&](const geometry::Loop& loop) {
+      const int n = static_cast<int>(loop.vertices.size());
+      const int base = static_cast<int>(vertex_cedge.size());
+      for (int k = 0; k < n; ++k) {
+        int in = loop.labels[(k + n - 1) % n], outl = loop.labels[k];
+        vertex_cedge.push_back(MakeCEdge(model_, in, outl, mid, loop.vertices[k]));
+      }
+      for (int k = 0; k < n; ++k) loop_edges.push_back({base + k, base + (k + 1) % n, loop.labels[k]});
+    };
+    for (const auto& comp : sm.slice.components) {
+      add_loop(comp.outer);
+      for (const auto& h : comp.holes) add_loop(h);
+    }
+    DropSlivers(mid, vertex_cedge, &triangles);
+    // Every triangle keeps a positive area over the slab, else split at the first sign change.
+    if (FindTriangleInversion(iv, mid, triangles, vertex_cedge, right)) return false;
+    EmitSlab(iv, sm, triangles, vertex_cedge, loop_edges);
+    return true;
+  }
+
+  // Certifies the structure: the same near both ends as in the middle; else (or when the middle
+  // slice is pinched) sets right to the part from the change on and returns true.
+  bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
+    const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
     for (int side = 0; side < 2; ++side) {
       double x = side == 0 ? iv.a + delta : iv.b - delta;
       SliceAt se = Slice(model_, x);
@@ -186,59 +218,42 @@ class Builder {
                   << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
                   << "\n";
       *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
-      return false;
+      return true;
     }
     if (sm.slice.pinched) {
       *right = Interval{mid, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
       out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
-      return false;
+      return true;
     }
-    std::vector<std::array<int, 3>> triangles = geometry::TriangulateFreeSlice(sm.slice);
+    return false;
+  }
 
-    // Loop vertices in triangulation order, with their C-edges and the loop edges.
-    struct LoopEdge {
-      int from, to, contact;
-    };
-    std::vector<CEdgeDef> vertex_cedge;
-    std::vector<LoopEdge> loop_edges;
-    std::vector<std::string> structure_lines;
-    auto add_loop = [&](const geometry::Loop& loop) {
-      const int n = static_cast<int>(loop.vertices.size());
-      const int base = static_cast<int>(vertex_cedge.size());
-      for (int k = 0; k < n; ++k) {
-        int in = loop.labels[(k + n - 1) % n], outl = loop.labels[k];
-        vertex_cedge.push_back(MakeCEdge(model_, in, outl, mid, loop.vertices[k]));
+  // A triangle whose area, evaluated from its C-edges, is not positive in the middle of the slab
+  // is a sliver below double precision (the exact slice had it positive): it has no interior
+  // that a configuration could be told to be in, so it is left out (counted in the stats).
+  // Anything larger is a bug.
+  void DropSlivers(double mid, const std::vector<CEdgeDef>& vertex_cedge, std::vector<std::array<int, 3>>* triangles) {
+    std::vector<std::array<int, 3>> kept;
+    for (const auto& tri : *triangles) {
+      double scale = 0, coord = 0;
+      double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
+      if (a > 0) {
+        kept.push_back(tri);
+        continue;
       }
-      for (int k = 0; k < n; ++k) loop_edges.push_back({base + k, base + (k + 1) % n, loop.labels[k]});
-    };
-    for (const auto& comp : sm.slice.components) {
-      add_loop(comp.outer);
-      for (const auto& h : comp.holes) add_loop(h);
+      // Relative to the triangle, and to what double coordinates of this size can resolve.
+      if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
+        throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
+                               " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
+      out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
     }
-    // A triangle whose area, evaluated from its C-edges, is not positive in the middle of the slab
-    // is a sliver below double precision (the exact slice had it positive): it has no interior
-    // that a configuration could be told to be in, so it is left out (counted in the stats).
-    // Anything larger is a bug.
-    {
-      std::vector<std::array<int, 3>> kept;
-      for (const auto& tri : triangles) {
-        double scale = 0, coord = 0;
-        double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
-        if (a > 0) {
-          kept.push_back(tri);
-          continue;
-        }
-        // Relative to the triangle, and to what double coordinates of this size can resolve.
-        if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
-          throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
-                                 " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
-        out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
-      }
-      triangles.swap(kept);
-    }
-    // Every triangle keeps a positive area over the slab, else split at the first sign change.
-    if (FindTriangleInversion(iv, mid, triangles, vertex_cedge, right)) return false;
-    // Emit the slab.
+    triangles->swap(kept);
+  }
+
+  // Emits the certified slab: its prisms (one per triangle), their C-items (sides on a contact),
+  // and the adjacencies within the slab.
+  void EmitSlab(const Interval& iv, const SliceAt& sm, const std::vector<std::array<int, 3>>& triangles,
+                const std::vector<CEdgeDef>& vertex_cedge, const std::vector<LoopEdge>& loop_edges) {
     const int slab_id = out_.slabs_size();
     auto* slab = out_.add_slabs();
     slab->set_phi_begin(iv.a);
@@ -306,7 +321,6 @@ class Builder {
         adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
       }
     }
-    return true;
   }
 
   // Certification by algebra (issue 7): the signed area of each triangle keeps its sign between
