@@ -193,6 +193,18 @@ class Builder {
     return true;
   }
 
+  // Whether phi lies within kRoundingBand of a parallel orientation, where cos and sin round to
+  // the exactly parallel values and a change found by sampling is attributed to that rounding.
+  bool NearParallel(double phi) const {
+    for (double par : parallel_)
+      if (std::fabs(phi - par) <= kRoundingBand) return true;
+    return false;
+  }
+  void CountSplit(bool rounding) {
+    if (rounding) out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
+    else out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+  }
+
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
@@ -206,13 +218,8 @@ class Builder {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
       }
-      bool rounding = false;
-      for (double par : parallel_)
-        if (std::fabs(split - par) <= kRoundingBand) rounding = true;
-      if (rounding)
-        out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
-      else
-        out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+      const bool rounding = NearParallel(split);
+      CountSplit(rounding);
       if (options_.verbose)
         std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
                   << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
@@ -358,8 +365,14 @@ class Builder {
           }
           double split = 0.5 * (good + bad);
           if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) continue;
-          if (pass == 1)
-            out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+          if (pass == 1) {  // missed by the equations, or rounding near a parallel orientation
+            const bool rounding = NearParallel(split);
+            CountSplit(rounding);
+            if (options_.verbose)
+              std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", " << iv.b
+                        << "], found by the fixed samples, not by its area's roots"
+                        << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
+          }
           out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
           *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
           return true;

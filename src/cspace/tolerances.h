@@ -71,7 +71,8 @@ constexpr double kSliverArea = 1e-12;
 
 // Fixed samples per slab at which every triangle's signed area is checked to keep its sign, an
 // assertion after the algebraic check (TriangleAreaRoots): a sign change only they find counts in
-// CSpaceStats.bisection_orientations.
+// CSpaceStats.bisection_orientations (rounding_orientations within kRoundingBand of a parallel
+// orientation, where the area is at the level of the rounding of cos and sin).
 constexpr int kAreaSamples = 32;
 
 // Sections of prisms at a slab boundary overlap when their common area exceeds this (mm^2);
