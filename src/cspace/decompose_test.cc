@@ -69,6 +69,61 @@ TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
   EXPECT_TRUE(found);
 }
 
+// Issue 7 item 5: the parallel orientations checked independently of the closed form, on samples
+// with edges that are not axis-aligned: every PARALLEL critical orientation names a static edge and
+// a manipulated edge that are antiparallel there (R(phi) e_m x e_s = 0, R(phi) e_m . e_s < 0, from
+// the task's own polygons), and every orientation where some pair is antiparallel, found by a
+// sweep of that cross product and bisection, is a critical orientation to 1e-9 rad.
+class ParallelTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ParallelTest, ParallelOrientationsAreTheAntiparallelEdgePairs) {
+  io::TaskModel task = io::LoadTask(Source(GetParam()));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  const geometry::Ring& m = task.manipulated.ring;
+  auto edge = [](const geometry::Ring& r, int k) { return r[(k + 1) % r.size()] - r[k]; };
+  int named = 0;
+  for (const auto& c : cs.critical()) {
+    if (c.kind() != fmp::v1::CRITICAL_KIND_PARALLEL) continue;
+    ASSERT_EQ(c.contacts_size(), 2);
+    const auto& b = cs.contacts(c.contacts(0));  // type B: static edge, manipulated vertex
+    const auto& a = cs.contacts(c.contacts(1));  // type A: static vertex, manipulated edge
+    Vec2 es = edge(task.statics[b.static_object()].ring, b.static_edge());
+    Vec2 em = geometry::Rotate(c.phi(), edge(m, a.manipulated_edge()));
+    EXPECT_LE(std::fabs(geometry::Cross(em, es)), 1e-9 * geometry::Norm(em) * geometry::Norm(es)) << "phi " << c.phi();
+    EXPECT_LT(geometry::Dot(em, es), 0) << "phi " << c.phi();
+    ++named;
+  }
+  EXPECT_GT(named, 0);
+  int swept = 0;
+  const double lo = cs.phi_min(), hi = cs.phi_max(), step = 1e-3;
+  for (const auto& st : task.statics)
+    for (size_t l = 0; l < st.ring.size(); ++l)
+      for (size_t j = 0; j < m.size(); ++j) {
+        Vec2 es = edge(st.ring, static_cast<int>(l)), e0 = edge(m, static_cast<int>(j));
+        auto cross = [&](double phi) { return geometry::Cross(geometry::Rotate(phi, e0), es); };
+        for (double x = lo; x < hi; x += step) {
+          double y = std::min(x + step, hi), x0 = x, x1 = y;
+          if (!(cross(x0) * cross(x1) < 0)) continue;
+          while (x1 - x0 > 1e-13) {
+            double mid = 0.5 * (x0 + x1);
+            if (cross(x0) * cross(mid) <= 0) x1 = mid;
+            else x0 = mid;
+          }
+          double root = 0.5 * (x0 + x1);
+          if (geometry::Dot(geometry::Rotate(root, e0), es) >= 0 || root - lo < 1e-9 || hi - root < 1e-9) continue;
+          bool found = false;
+          for (const auto& c : cs.critical()) found = found || std::fabs(c.phi() - root) <= 1e-9;
+          EXPECT_TRUE(found) << "edges antiparallel at phi " << root << " is not a critical orientation";
+          ++swept;
+        }
+      }
+  EXPECT_GT(swept, 0) << "no antiparallel pair inside the range: the sweep checks nothing";
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, ParallelTest,
+                         ::testing::Values("samples/chamfered-peg-in-hole/task.txtpb", "samples/l-peg/task.txtpb",
+                                           "samples/peg-in-hole/task.txtpb", "tests/cspace/degenerate/full-circle.txtpb"));
+
 TEST(DecomposeTest, FullCircleWrapsAround) {
   io::TaskModel task = io::LoadTask(Source("tests/cspace/degenerate/full-circle.txtpb"));
   fmp::v1::CSpace cs = BuildCSpace(task);
