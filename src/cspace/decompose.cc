@@ -27,15 +27,15 @@ struct SliceAt {
 
 SliceAt Slice(const Model& model, double phi) {
   SliceAt s;
-  s.slice = model.FreeSliceAt(phi);
+  s.slice = model.LocalFreeSliceAt(phi);  // decisions in the task-local frame
   s.structure = Model::Structure(s.slice);
   if (s.slice.pinched) s.structure.push_back("pinched");
   return s;
 }
 
-// Where the structure changes between x0 (structure s0) and x1 (another structure), to 1e-10.
+// Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0) {
-  while (std::fabs(x1 - x0) > 1e-10) {
+  while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
     if (Slice(model, m).structure == s0) x0 = m;
     else x1 = m;
@@ -74,6 +74,22 @@ class Progress {
   bool on_, shown_ = false;
   double lo_, hi_;
   std::chrono::steady_clock::time_point last_;
+};
+
+// Signed area of the triangle of three C-edges at phi, in the task-local frame.
+double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, const std::array<int, 3>& tri,
+                    double phi, double* longest2 = nullptr, double* coord = nullptr) {
+  Vec2 p0 = EvaluateLocal(model, cedges[tri[0]], phi), p1 = EvaluateLocal(model, cedges[tri[1]], phi),
+       p2 = EvaluateLocal(model, cedges[tri[2]], phi);
+  if (longest2)
+    *longest2 = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1), geometry::Dot(p0 - p2, p0 - p2)});
+  if (coord) *coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
+  return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+}
+
+// A loop edge of the mid-slab slice: from vertex to vertex (triangulation order), on a contact.
+struct LoopEdge {
+  int from, to, contact;
 };
 
 struct Interval {
@@ -151,46 +167,12 @@ class Builder {
     const double width = iv.b - iv.a;
     if (width <= kPhiTolerance) return true;  // nothing lives in it at our precision
     const double mid = 0.5 * (iv.a + iv.b);
-    const double delta = std::min(1e-8, width / 4);
     SliceAt sm = Slice(model_, mid);
-    // Certify the structure: the same near both ends as in the middle.
-    for (int side = 0; side < 2; ++side) {
-      double x = side == 0 ? iv.a + delta : iv.b - delta;
-      SliceAt se = Slice(model_, x);
-      if (se.structure == sm.structure) continue;
-      double split = BisectStructure(model_, mid, x, sm.structure);
-      if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
-        // The change lies within the tolerance of the end: the end is the event.
-        continue;
-      }
-      bool rounding = false;
-      for (double par : parallel_)
-        if (std::fabs(split - par) <= kRoundingBand) rounding = true;
-      if (rounding)
-        out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
-      else
-        out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
-      if (options_.verbose)
-        std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
-                  << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
-                  << "\n";
-      *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
-      return false;
-    }
-    if (sm.slice.pinched) {
-      *right = Interval{mid, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
-      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
-      return false;
-    }
+    if (StructureChanges(iv, mid, sm, right)) return false;
     std::vector<std::array<int, 3>> triangles = geometry::TriangulateFreeSlice(sm.slice);
-
     // Loop vertices in triangulation order, with their C-edges and the loop edges.
-    struct LoopEdge {
-      int from, to, contact;
-    };
     std::vector<CEdgeDef> vertex_cedge;
     std::vector<LoopEdge> loop_edges;
-    std::vector<std::string> structure_lines;
     auto add_loop = [&](const geometry::Loop& loop) {
       const int n = static_cast<int>(loop.vertices.size());
       const int base = static_cast<int>(vertex_cedge.size());
@@ -204,62 +186,81 @@ class Builder {
       add_loop(comp.outer);
       for (const auto& h : comp.holes) add_loop(h);
     }
-    // A triangle whose area, evaluated from its C-edges, is not positive in the middle of the slab
-    // is a sliver below double precision (the exact slice had it positive): it has no interior
-    // that a configuration could be told to be in, so it is left out (counted in the stats).
-    // Anything larger is a bug.
-    {
-      std::vector<std::array<int, 3>> kept;
-      for (const auto& tri : triangles) {
-        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], mid), p1 = Evaluate(model_, vertex_cedge[tri[1]], mid),
-             p2 = Evaluate(model_, vertex_cedge[tri[2]], mid);
-        double a = 0.5 * geometry::Cross(p1 - p0, p2 - p0);
-        if (a > 0) {
-          kept.push_back(tri);
-          continue;
-        }
-        double scale = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1),
-                                 geometry::Dot(p0 - p2, p0 - p2)});
-        // Relative to the triangle, and to what double coordinates of this size can resolve.
-        double coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
-        if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
-          throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) + " has area " + Num(a) + " mm^2, longest side^2 " + Num(scale));
-        out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
-      }
-      triangles.swap(kept);
-    }
+    DropSlivers(mid, vertex_cedge, &triangles);
     // Every triangle keeps a positive area over the slab, else split at the first sign change.
-    for (const auto& tri : triangles) {
-      auto area = [&](double phi) {
-        Vec2 p0 = Evaluate(model_, vertex_cedge[tri[0]], phi), p1 = Evaluate(model_, vertex_cedge[tri[1]], phi),
-             p2 = Evaluate(model_, vertex_cedge[tri[2]], phi);
-        return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
-      };
-      double prev = mid;
-      for (int dir = -1; dir <= 1; dir += 2) {
-        prev = mid;
-        for (int k = 1; k <= kAreaSamples / 2; ++k) {
-          double x = mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2);
-          if (area(x) > 0) {
-            prev = x;
-            continue;
-          }
-          double good = prev, bad = x;
-          while (std::fabs(bad - good) > 1e-11) {
-            double m2 = 0.5 * (good + bad);
-            if (area(m2) > 0) good = m2;
-            else bad = m2;
-          }
-          double split = 0.5 * (good + bad);
-          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) break;
-          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
-          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
-          return false;
-        }
-      }
-    }
+    if (FindTriangleInversion(iv, mid, triangles, vertex_cedge, right)) return false;
+    EmitSlab(iv, sm, triangles, vertex_cedge, loop_edges);
+    return true;
+  }
 
-    // Emit the slab.
+  // Whether phi lies within kRoundingBand of a parallel orientation, where cos and sin round to
+  // the exactly parallel values and a change found by sampling is attributed to that rounding.
+  bool NearParallel(double phi) const {
+    for (double par : parallel_)
+      if (std::fabs(phi - par) <= kRoundingBand) return true;
+    return false;
+  }
+  void CountSplit(bool rounding) {
+    if (rounding) out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
+    else out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+  }
+
+  // Certifies the structure: the same near both ends as in the middle; else (or when the middle
+  // slice is pinched) sets right to the part from the change on and returns true.
+  bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
+    const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
+    for (int side = 0; side < 2; ++side) {
+      double x = side == 0 ? iv.a + delta : iv.b - delta;
+      SliceAt se = Slice(model_, x);
+      if (se.structure == sm.structure) continue;
+      double split = BisectStructure(model_, mid, x, sm.structure);
+      if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
+        // The change lies within the tolerance of the end: the end is the event.
+        continue;
+      }
+      const bool rounding = NearParallel(split);
+      CountSplit(rounding);
+      if (options_.verbose)
+        std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
+                  << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
+                  << "\n";
+      *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
+      return true;
+    }
+    if (sm.slice.pinched) {
+      *right = Interval{mid, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
+      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+      return true;
+    }
+    return false;
+  }
+
+  // A triangle whose area, evaluated from its C-edges, is not positive in the middle of the slab
+  // is a sliver below double precision (the exact slice had it positive): it has no interior
+  // that a configuration could be told to be in, so it is left out (counted in the stats).
+  // Anything larger is a bug.
+  void DropSlivers(double mid, const std::vector<CEdgeDef>& vertex_cedge, std::vector<std::array<int, 3>>* triangles) {
+    std::vector<std::array<int, 3>> kept;
+    for (const auto& tri : *triangles) {
+      double scale = 0, coord = 0;
+      double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
+      if (a > 0) {
+        kept.push_back(tri);
+        continue;
+      }
+      // Relative to the triangle, and to what double coordinates of this size can resolve.
+      if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
+        throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
+                               " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
+      out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
+    }
+    triangles->swap(kept);
+  }
+
+  // Emits the certified slab: its prisms (one per triangle), their C-items (sides on a contact),
+  // and the adjacencies within the slab.
+  void EmitSlab(const Interval& iv, const SliceAt& sm, const std::vector<std::array<int, 3>>& triangles,
+                const std::vector<CEdgeDef>& vertex_cedge, const std::vector<LoopEdge>& loop_edges) {
     const int slab_id = out_.slabs_size();
     auto* slab = out_.add_slabs();
     slab->set_phi_begin(iv.a);
@@ -276,7 +277,6 @@ class Builder {
 
     std::map<std::pair<int, int>, std::pair<int, int>> side_owner;  // directed side -> (prism, side)
     std::map<std::pair<int, int>, int> item_of_edge;
-    const int first_prism = out_.prisms_size();
     for (const auto& tri : triangles) {
       const int pid = out_.prisms_size();
       auto* prism = out_.add_prisms();
@@ -328,8 +328,58 @@ class Builder {
         adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
       }
     }
-    (void)first_prism;
-    return true;
+  }
+
+  // Certification by algebra (issue 7): the signed area of each triangle keeps its sign between
+  // consecutive roots of its polynomial (TriangleAreaRoots), so it is checked once between each
+  // two, from the middle outwards; a sign change is located by bisection and the slab split there
+  // (triangulation_splits). The kAreaSamples fixed samples stay as an assertion: a sign change
+  // only they see is one the equations missed, counted in bisection_orientations.
+  bool FindTriangleInversion(const Interval& iv, double mid, const std::vector<std::array<int, 3>>& triangles,
+                             const std::vector<CEdgeDef>& cedges, Interval* right) {
+    const double width = iv.b - iv.a;
+    for (const auto& tri : triangles) {
+      auto area = [&](double phi) { return TriangleArea(model_, cedges, tri, phi); };
+      std::vector<double> roots = TriangleAreaRoots(model_, {&cedges[tri[0]], &cedges[tri[1]], &cedges[tri[2]]}, iv.a, iv.b);
+      std::vector<double> probes;  // one between each two consecutive roots (and the ends)
+      std::vector<double> cuts{iv.a};
+      for (double r : roots) cuts.push_back(r);
+      cuts.push_back(iv.b);
+      for (size_t k = 0; k + 1 < cuts.size(); ++k) probes.push_back(0.5 * (cuts[k] + cuts[k + 1]));
+      for (int pass = 0; pass < 2; ++pass) {
+        std::vector<double> xs = probes;
+        if (pass == 1) {
+          xs.clear();
+          for (int k = 1; k <= kAreaSamples / 2; ++k)
+            for (int dir = -1; dir <= 1; dir += 2) xs.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
+        }
+        // From the middle outwards, so that the split is the first sign change on each side.
+        std::sort(xs.begin(), xs.end(), [&](double x, double y) { return std::fabs(x - mid) < std::fabs(y - mid); });
+        for (double x : xs) {
+          if (area(x) > 0) continue;
+          double good = mid, bad = x;
+          while (std::fabs(bad - good) > kBisectTrianglePhi) {
+            double m2 = 0.5 * (good + bad);
+            if (area(m2) > 0) good = m2;
+            else bad = m2;
+          }
+          double split = 0.5 * (good + bad);
+          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) continue;
+          if (pass == 1) {  // missed by the equations, or rounding near a parallel orientation
+            const bool rounding = NearParallel(split);
+            CountSplit(rounding);
+            if (options_.verbose)
+              std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", " << iv.b
+                        << "], found by the fixed samples, not by its area's roots"
+                        << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
+          }
+          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
+          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
+          return true;
+        }
+      }
+    }
+    return false;
   }
 
   int CEdgeId(const CEdgeDef& e) {

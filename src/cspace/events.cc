@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cspace/cedge.h"
+#include "cspace/model.h"
 #include "cspace/tolerances.h"
 
 namespace fmp::cspace {
@@ -59,6 +60,78 @@ Poly Pow(const Poly& a, int n) {
   return r;
 }
 
+// Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
+// its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
+std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero) {
+  double max_coef = 0;
+  for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
+  std::vector<double> psis;
+  *identically_zero = max_coef <= zero_below;
+  if (*identically_zero) return psis;
+  int deg = static_cast<int>(poly.size()) - 1;
+  while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
+  if (deg < 1) return psis;
+  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
+  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
+  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
+  for (int i = 0; i < deg; ++i) {
+    std::complex<double> z = solver.eigenvalues()[i];
+    if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
+    psis.push_back(2 * std::atan(z.real()));
+  }
+  return psis;
+}
+
+// A trigonometric polynomial in psi as p(t) / (1 + t^2)^n, t = tan(psi / 2).
+struct TPoly {
+  Poly p{0.0};
+  int n = 0;
+};
+
+TPoly FromLinear(const Linear& l) {  // c cos + s sin + k
+  return {{l.c + l.k, 2 * l.s, l.k - l.c}, 1};
+}
+
+TPoly Raise(const TPoly& a, int n) {
+  TPoly r = a;
+  for (; r.n < n; ++r.n) r.p = Mul(r.p, {1, 0, 1});
+  return r;
+}
+
+TPoly operator*(const TPoly& a, const TPoly& b) { return {Mul(a.p, b.p), a.n + b.n}; }
+
+TPoly Combine(const TPoly& a, const TPoly& b, double sign) {
+  const int n = std::max(a.n, b.n);
+  TPoly x = Raise(a, n), y = Raise(b, n);
+  Poly r(std::max(x.p.size(), y.p.size()), 0.0);
+  for (size_t i = 0; i < x.p.size(); ++i) r[i] += x.p[i];
+  for (size_t i = 0; i < y.p.size(); ++i) r[i] += sign * y.p[i];
+  return {r, n};
+}
+TPoly operator+(const TPoly& a, const TPoly& b) { return Combine(a, b, 1); }
+TPoly operator-(const TPoly& a, const TPoly& b) { return Combine(a, b, -1); }
+
+// A C-edge's local point as (X, Y) / D, trigonometric polynomials in psi = phi - center.
+struct RationalPoint {
+  TPoly x, y, d;
+};
+
+RationalPoint PointOf(const Model& model, const CEdgeDef& e, double center) {
+  const Frame& f = model.frame();
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {  // s - R(phi) m
+    Vec2 sp = f.ToLocal(e.static_point), m = f.ToLocalPart(e.manipulated_point);
+    return {FromLinear(Shift({-m.x, m.y, sp.x}, center)), FromLinear(Shift({-m.y, -m.x, sp.y}, center)), {{1.0}, 0}};
+  }
+  const Face& a = model.contacts()[e.contact_a].local.face;
+  const Face& b = model.contacts()[e.contact_b].local.face;
+  TPoly a11 = FromLinear(Shift(a.nx, center)), a12 = FromLinear(Shift(a.ny, center)), h1 = FromLinear(Shift(a.h, center));
+  TPoly a21 = FromLinear(Shift(b.nx, center)), a22 = FromLinear(Shift(b.ny, center)), h2 = FromLinear(Shift(b.h, center));
+  return {h1 * a22 - a12 * h2, a11 * h2 - h1 * a21, a11 * a22 - a12 * a21};
+}
+
+TPoly CrossOf(const RationalPoint& p, const RationalPoint& q) { return p.x * q.y - p.y * q.x; }
+
 double Det3(const Face& f1, const Face& f2, const Face& f3, double phi) {
   double m[3][3] = {{f1.nx.At(phi), f1.ny.At(phi), f1.h.At(phi)},
                     {f2.nx.At(phi), f2.ny.At(phi), f2.h.At(phi)},
@@ -83,15 +156,15 @@ void AddArc(geometry::BBox* box, Vec2 c, double r, double t0, double t1) {
   }
 }
 
-// Box swept by the contact's segment over [lo, hi].
-geometry::BBox SweptBox(const ContactDef& c, double lo, double hi) {
+// Box swept by the contact's segment over [lo, hi] (in the frame of g).
+geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, double lo, double hi) {
   geometry::BBox box;
   auto moving = [&](Vec2 b, Vec2 a) {  // p = b - R(phi) a
     double r = geometry::Norm(a);
     double t = std::atan2(-a.y, -a.x);  // angle of -a
     AddArc(&box, b, r, t + lo, t + hi);
   };
-  switch (c.proto.type()) {
+  switch (type) {
     case fmp::v1::Contact::TYPE_B:
       moving(c.b0, c.a0);
       moving(c.b1, c.a0);
@@ -132,41 +205,42 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
       Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
       for (size_t d = 0; d < term.size(); ++d) poly[d] += cubic.p[i][j] * term[d];
     }
-  double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
-  double max_coef = 0;
-  for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
+  const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
-  if (max_coef <= 1e-11 * scale) return roots;  // vanishes identically: concurrent faces
-  int deg = 6;
-  while (deg > 0 && std::fabs(poly[deg]) <= 1e-14 * max_coef) --deg;
-  std::vector<double> psis;
-  if (deg >= 1) {
-    Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
-    for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
-    for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
-    for (int i = 0; i < deg; ++i) {
-      std::complex<double> z = solver.eigenvalues()[i];
-      if (std::fabs(z.imag()) > 1e-6 * (1 + std::abs(z))) continue;
-      psis.push_back(2 * std::atan(z.real()));
-    }
-  }
+  bool zero = false;
+  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero);
+  if (zero) return roots;  // vanishes identically: concurrent faces
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
     double phi = center + psi;
     // Newton polish on f(phi) directly.
     for (int it = 0; it < 8; ++it) {
-      double h = 1e-7;
+      double h = kTripleNewtonStep;
       double fv = Det3(f1, f2, f3, phi);
       double df = (Det3(f1, f2, f3, phi + h) - Det3(f1, f2, f3, phi - h)) / (2 * h);
       if (df == 0) break;
       double step = fv / df;
       phi -= step;
-      if (std::fabs(step) < 1e-13) break;
+      if (std::fabs(step) < kTripleNewtonStop) break;
     }
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
+
+std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const CEdgeDef*, 3>& e, double lo,
+                                      double hi) {
+  const double center = 0.5 * (lo + hi);
+  RationalPoint p[3];
+  for (int k = 0; k < 3; ++k) p[k] = PointOf(model, *e[k], center);
+  // 2 area = p1 x p2 + p2 x p0 + p0 x p1; times D0 D1 D2: D0 (P1 x P2) + D1 (P2 x P0) + D2 (P0 x P1).
+  TPoly num = p[0].d * CrossOf(p[1], p[2]) + p[1].d * CrossOf(p[2], p[0]) + p[2].d * CrossOf(p[0], p[1]);
+  bool zero = false;
+  std::vector<double> roots;
+  for (double psi : RealPsiRoots(num.p, 0.0, &zero))
+    if (center + psi > lo && center + psi < hi) roots.push_back(center + psi);
   std::sort(roots.begin(), roots.end());
   return roots;
 }
@@ -240,8 +314,8 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   // Chunks of at most 5 degrees, so that swept boxes stay tight.
   const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
   std::set<std::array<int, 3>> done;
-  const geometry::Box& wb = model.box();
-  double box_scale = 1 + std::fabs(wb.xmin) + std::fabs(wb.xmax) + std::fabs(wb.ymin) + std::fabs(wb.ymax);
+  // In the task-local frame: the workspace is [-1, 1] on its larger side, margins dimensionless.
+  const geometry::Box& wb = model.local_box();
   geometry::BBox workspace;
   workspace.Add({wb.xmin, wb.ymin});
   workspace.Add({wb.xmax, wb.ymax});
@@ -251,12 +325,13 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
     std::vector<std::pair<geometry::BBox, int>> boxes;
     for (int id : active) {
-      geometry::BBox bx = SweptBox(model.contacts()[id], a, b);
-      if (bx.Overlaps(workspace, 1e-6 * box_scale)) boxes.push_back({bx, id});
+      const ContactDef& c = model.contacts()[id];
+      geometry::BBox bx = SweptBox(c.proto.type(), c.local, a, b);
+      if (bx.Overlaps(workspace, kSweptBoxWorkspaceMargin)) boxes.push_back({bx, id});
     }
     std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
     std::map<int, std::vector<int>> adj;
-    double margin = 1e-9 * box_scale;
+    const double margin = kSweptBoxMargin;
     for (size_t i = 0; i < boxes.size(); ++i)
       for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
         if (boxes[i].first.Overlaps(boxes[j].first, margin)) {
@@ -291,31 +366,31 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           if (!done.insert(key).second) continue;
           ++st.triples_tested;
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
-          for (double phi : TripleRoots(c[0]->face, c[1]->face, c[2]->face, lo, hi)) {
+          const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
+          for (double phi : TripleRoots(*f0, *f1, *f2, lo, hi)) {
             ++st.triple_roots;
-            // The meeting point, from the best-conditioned pair.
+            // The meeting point (local), from the best-conditioned pair.
             Vec2 p;
-            bool ok = SolveFaces(c[0]->face, c[1]->face, phi, &p) || SolveFaces(c[0]->face, c[2]->face, phi, &p) ||
-                      SolveFaces(c[1]->face, c[2]->face, phi, &p);
+            bool ok = SolveFaces(*f0, *f1, phi, &p) || SolveFaces(*f0, *f2, phi, &p) || SolveFaces(*f1, *f2, phi, &p);
             if (!ok) continue;
-            double tol = kEventOnSegment * (1 + geometry::Norm(p));
+            const double tol = kEventOnSegment;
             bool on_all = true;
             for (const ContactDef* cd : c) {
               Vec2 p0, p1;
-              cd->Segment(phi, &p0, &p1);
+              cd->local.Segment(phi, &p0, &p1);
               if (geometry::PointSegmentDistance(p, p0, p1) > tol) on_all = false;
             }
             if (!on_all) continue;
             if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
-            if (model.DeepInsideObstacle(phi, p, tol)) continue;
+            if (model.DeepInsideObstacle(phi, model.frame().ToWorld(p), tol * model.frame().size)) continue;
             ++st.triple_events;
             // A root at a parallel orientation is usually a multiple root, found only to about
             // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
             // determinant vanishes there too.
-            double fscale = FaceScale(c[0]->face) * FaceScale(c[1]->face) * FaceScale(c[2]->face);
+            const double fscale = FaceScale(*f0) * FaceScale(*f1) * FaceScale(*f2);
             for (double par : parallel)
               if (std::fabs(par - phi) <= kSnapToParallel &&
-                  std::fabs(Det3(c[0]->face, c[1]->face, c[2]->face, par)) <= 1e-12 * fscale) {
+                  std::fabs(Det3(*f0, *f1, *f2, par)) <= kSnapDeterminant * fscale) {
                 phi = par;
                 break;
               }
