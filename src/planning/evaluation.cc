@@ -132,6 +132,28 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   return v;
 }
 
+// Two pressing contacts on one edge (type B on one static edge, or type A on one manipulated
+// edge: a flat edge-edge contact) whose robust rotation senses differ: each contact alone would
+// turn the object INTO the other one, for every deviation, so neither can hold alone and both stay
+// (a jam is excluded apart): the object slides flat, as the joint motion checked next says. With
+// contact i held, the other contact point's normal velocity is omega_i Cross(d_ij, N) (N the
+// common reaction direction, d_ij = r_j - r_i); it presses when that is negative. Robust when
+// |Cross(d, N0)| exceeds what the contact points' disks and the normal's turn can change.
+bool Evaluator::HoldsFlat(const SituationVerdict& v, const Situation& s) const {
+  const uncertainty::BasicContact &a = index_.contacts()[s.contacts[0]], &b = index_.contacts()[s.contacts[1]];
+  const bool same_edge = a.type_a == b.type_a && a.static_object == b.static_object &&
+                         (a.type_a ? a.manipulated_feature == b.manipulated_feature && a.static_feature != b.static_feature
+                                   : a.static_feature == b.static_feature && a.manipulated_feature != b.manipulated_feature);
+  if (!same_edge) return false;
+  const uncertainty::ForceRange &fa = v.contacts[0].range, &fb = v.contacts[1].range;
+  const cspace::Vec2 d = fb.r0 - fa.r0, n = {std::cos(fa.theta0), std::sin(fa.theta0)};
+  const double cross = geometry::Cross(d, n);
+  const double margin = fa.r_slack + fb.r_slack + geometry::Norm(d) * std::sin(std::max(fa.dtheta, fb.dtheta));
+  if (!(std::fabs(cross) > margin)) return false;
+  const int wa = v.contacts[0].region.rotation, wb = v.contacts[1].region.rotation;
+  return wa * cross < 0 && wb * -cross < 0;
+}
+
 // Compliant-Configuration(c, C_S, v_t), thesis 4.3.1 (several contacts).
 SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const {
   SituationVerdict v;
@@ -161,7 +183,8 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
   if (uncertainty::ConeContains(uncertainty::ReactionCone({v.contacts[0].range, v.contacts[1].range}, bounds()).generators,
                                 stop))
     return v.reason = Reason::kJams, v;
-  if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation) return v.reason = Reason::kRegionsDiffer, v;
+  if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation && !HoldsFlat(v, s))
+    return v.reason = Reason::kRegionsDiffer, v;
   if (v.motion.size() != 1) return v.reason = Reason::kAmbiguousMotion, v;
   if (v.motion[0].jam) return v.reason = Reason::kJams, v;
   for (int i = 0; i < 2; ++i) {
@@ -593,6 +616,9 @@ std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict&
   const SituationVerdict& s = v.situations.at(situation);
   if (!s.evaluated || !s.compliant()) return "";  // nothing was promised
   const double tol = 1e-6 * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
+  // A pair held flat (HoldsFlat: the contacts' rotation senses differ) predicts that both stay:
+  // each contact's own sense of rotation is not a prediction then.
+  const bool flat = s.contacts.size() == 2 && s.contacts[0].region.rotation != s.contacts[1].region.rotation;
   for (const ContactVerdict& c : s.contacts) {
     if (c.region.leaves > 0) continue;
     DamperContact dc = ev.DamperContactAt(c.contact, c_real, 0);
@@ -602,7 +628,7 @@ std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict&
       return name + ": predicted slide+, observed slip " + F(slip);
     if (c.region.mode == ContactMode::kSlideNegative && !(slip < tol))
       return name + ": predicted slide-, observed slip " + F(slip);
-    if (c.region.rotation != 0 && c.region.rotation * v_observed[2] < -tol)
+    if (!flat && c.region.rotation != 0 && c.region.rotation * v_observed[2] < -tol)
       return name + ": predicted rotation " + std::string(c.region.rotation > 0 ? "+" : "-") + ", observed " +
              F(v_observed[2]);
   }

@@ -141,6 +141,7 @@ class Evaluator {
 
  private:
   std::vector<int> IndexContacts(const std::vector<int>& model_contacts) const;
+  bool HoldsFlat(const SituationVerdict& v, const Situation& s) const;
   SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
   uncertainty::ContactIndex index_;
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1

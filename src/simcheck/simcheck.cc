@@ -68,6 +68,7 @@ void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::M
   w->reaction_in_cone = uncertainty::ConeContains(uncertainty::ReactionCone(ranges, ev.bounds()).generators, R);
   const auto& sensed = *o.first_contact_force;
   const double scale = std::max(1.0, ev.bounds().desired_force_n / n);
+  w->sensed_noise_free = {scale * R[0], scale * R[1], scale * R[2]};
   Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1],
             scale * R[2] + sensed[2] / rho - R[2]};
   const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation) : s.gfd;
@@ -183,6 +184,25 @@ void Classify(const Evaluator& ev, const ConfigurationVerdict& v, const sim::Wor
   w->motion_disagreement = JudgeMotion(ev, v, world, w->outcome, *w, &w->error_disagreement);
 }
 
+// Pairs of worlds that force sensing cannot tell apart although their contacts are situations not
+// related by inclusion (SimulationCheck::confusable_pairs).
+void FindConfusablePairs(const uncertainty::Bounds& b, SimulationCheck* s) {
+  auto related = [](std::vector<int> a, std::vector<int> c) {
+    std::sort(a.begin(), a.end());
+    std::sort(c.begin(), c.end());
+    return std::includes(a.begin(), a.end(), c.begin(), c.end()) || std::includes(c.begin(), c.end(), a.begin(), a.end());
+  };
+  const double df = 2 * b.eps_f_n, dtau = 2 * b.eps_tau_nmm / b.rho_mm_per_rad;
+  for (size_t i = 0; i < s->checks.size(); ++i)
+    for (size_t j = i + 1; j < s->checks.size(); ++j) {
+      const WorldCheck &a = s->checks[i], &c = s->checks[j];
+      if (!a.judged_force || !c.judged_force || related(a.contacts, c.contacts)) continue;
+      const Vec3 &fa = a.sensed_noise_free, &fc = c.sensed_noise_free;
+      if (std::fabs(fa[0] - fc[0]) > df || std::fabs(fa[1] - fc[1]) > df || std::fabs(fa[2] - fc[2]) > dtau) continue;
+      if (s->confusable_pairs++ == 0) s->confusable_a = static_cast<int>(i), s->confusable_b = static_cast<int>(j);
+    }
+}
+
 }  // namespace
 
 const char* WorldKindName(WorldCheck::Kind k) {
@@ -285,6 +305,7 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
     s.error_not_reduced += judged_promise(w) && !w.error_disagreement.empty();
     s.checks.push_back(std::move(w));
   }
+  FindConfusablePairs(ev.bounds(), &s);
   return s;
 }
 
@@ -338,6 +359,12 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
     if (!w.error_disagreement.empty()) out += "; error not reduced (condition 2 is nominal): " + w.error_disagreement;
     out += "\n";
   }
+  if (s.confusable_pairs > 0) {
+    const WorldCheck &a = s.checks[s.confusable_a], &c = s.checks[s.confusable_b];
+    out += "force sensing cannot tell apart " + std::to_string(s.confusable_pairs) + " pairs of worlds, e.g. world " +
+           std::to_string(a.seed) + " " + Labels(a) + " sensing " + V3(a.sensed_noise_free) + " and world " +
+           std::to_string(c.seed) + " " + Labels(c) + " sensing " + V3(c.sensed_noise_free) + " (q: N, N, N mm / rho)\n";
+  }
   out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
          std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
   return out;
@@ -351,7 +378,8 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
          ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
          ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
-         std::to_string(s.error_not_reduced) + ", \"confirms\": " +
+         std::to_string(s.error_not_reduced) + ", \"confusable_pairs\": " + std::to_string(s.confusable_pairs) +
+         ", \"confirms\": " +
          (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];

@@ -18,6 +18,7 @@
 // physics core knows nothing of the planner.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ struct WorldCheck {
   bool judged_force = false;
   bool reaction_in_cone = false;
   bool identified = false;
+  // The force the force loop would sense without noise (the reaction at magnitude max(|R|, f_d)),
+  // q units (N, N, N mm / rho); set with judged_force.
+  std::array<double, 3> sensed_noise_free = {0, 0, 0};
   std::string motion_disagreement;  // planning::CheckObservedMotion, sticking, jamming ("" agrees)
   // CheckObservedMotion's "does not reduce the error": condition 2 of Compliant-Configuration is
   // the seed's nominal condition, not an outer bound (docs/EVALUATION.md), so it is reported here
@@ -79,6 +83,13 @@ struct SimulationCheck {
   int error_shrank = 0;
   int contradictions = 0;
   int error_not_reduced = 0;  // worlds with an error_disagreement under a COMPLIANT or GUARDED verdict
+  // Evidence that force sensing cannot tell situations apart (an AMBIGUOUS verdict's second half,
+  // shown by the physics rather than by the domains): pairs of worlds whose first contacts are
+  // situations not related by inclusion and whose noise-free sensed forces differ by at most the
+  // sum of two readings' noise (2 eps_f per force component, 2 eps_tau in torque), so that one
+  // reading could come from either. The first such pair, as indices into checks.
+  int confusable_pairs = 0;
+  int confusable_a = -1, confusable_b = -1;
   std::vector<WorldCheck> checks;
   bool confirms() const { return contradictions == 0; }
 };

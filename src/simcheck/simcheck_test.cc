@@ -60,6 +60,37 @@ TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
   EXPECT_TRUE(w.identified);
 }
 
+// A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
+// peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
+// turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the
+// pair holds and slides flat; the evaluation used to call the pair non-compliant because those
+// two senses differ ("the contacts' motion regions disagree"). The physics (nominal world) lands
+// on both vertices and slides without turning, as the verdict now predicts.
+TEST(SimCheckFlat, FlatPairSlidesFlatAndIsCompliant) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  cspace::Model model(task);
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task).Scaled(0.1));
+  planning::ConfigurationVerdict v = ev.ConfigurationEvaluation({30, 20.01, 0}, {-4, -3, 0}, {}, /*full=*/true);
+  const planning::SituationVerdict* pair = nullptr;
+  for (const planning::SituationVerdict& s : v.situations)
+    if (planning::SituationLabel(ev, s.situation) == "{B m0/s0e2, B m1/s0e2}") pair = &s;
+  ASSERT_TRUE(pair) << planning::VerdictText(ev, v);
+  EXPECT_TRUE(pair->compliant()) << planning::VerdictText(ev, v);
+  EXPECT_EQ(pair->contacts[0].region.rotation, -1) << planning::VerdictText(ev, v);
+  EXPECT_EQ(pair->contacts[1].region.rotation, +1) << planning::VerdictText(ev, v);
+  ASSERT_EQ(pair->motion.size(), 1u);
+  EXPECT_NEAR(pair->motion[0].velocity[2], 0, 1e-9);
+  // The physics, independently: both vertices land and the peg slides left without turning.
+  WorldCheck w = CheckWorld(ev, task, v, sim::NominalWorld(task));
+  ASSERT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"})) << WorldKindName(w.kind);
+  EXPECT_EQ(w.outcome.first_contact_kind, sim::MotionKind::kSliding) << sim::MotionKindName(w.outcome.first_contact_kind);
+  EXPECT_LT(w.outcome.first_contact_velocity_q[0], 0);
+  EXPECT_NEAR(w.outcome.first_contact_velocity_q[1], 0, 1e-6);
+  EXPECT_NEAR(w.outcome.first_contact_velocity_q[2], 0, 1e-6);
+  EXPECT_EQ(w.motion_disagreement, "");
+  EXPECT_EQ(w.contradiction, "");
+}
+
 // With a tenth of the sample's uncertainties: the block displaced up by 0.3 mm, the robot sensing
 // 0.005 mm low, the peg tilted by 0.5 degrees so that its left bottom vertex lands alone. From
 // c_o = (30, 20.1) the real start penetrates and is backed off along -v_t to the contact, which
