@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cspace/model.h"
 
 namespace fmp::simcheck {
@@ -121,6 +124,41 @@ TEST(SimCheckFrames, ErrorIsMeasuredInTheFrameOfTheObjectTouched) {
   const geometry::Pose& g = w.outcome.first_contact_real;
   EXPECT_NE(planning::CheckObservedMotion(ev, v_1, w.situation, {g.x, g.y, g.phi_rad}, w.outcome.first_contact_velocity_q),
             "");
+}
+
+}  // namespace
+}  // namespace fmp::simcheck
+
+namespace fmp::simcheck {
+namespace {
+
+// The evidence of a TRUE ambiguity (docs/EVALUATION.md "Confusable worlds"): on peg-in-hole at the
+// deciding configuration of the plan's last arc into the hole, worlds whose first contacts are the
+// hole's corner on the peg (A s0v3/m0) and a peg vertex on a face sense forces within two
+// readings' noise. Each reported pair is checked here from the worlds' own numbers.
+TEST(SimCheckConfusable, PegIntoTheHoleHasWorldsForceSensingCannotTellApart) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  cspace::Model model(task);
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task));
+  const double phi = 0.965407 * M_PI / 180;
+  planning::ConfigurationVerdict v =
+      ev.ConfigurationEvaluation({-0.0842078, 4.99716, phi}, {0.0303877, -4.99806, -0.136091}, {}, /*full=*/true);
+  ASSERT_EQ(v.label, planning::Label::kAmbiguous);
+  SimulationCheck s = CheckBySimulation(ev, task, v, 40, /*seed=*/1);
+  ASSERT_GT(s.confusable_pairs, 0);
+  const WorldCheck &a = s.checks.at(s.confusable_a), &b = s.checks.at(s.confusable_b);
+  EXPECT_TRUE(a.judged_force && b.judged_force);
+  EXPECT_NE(a.contacts, b.contacts);
+  for (int k : a.contacts) EXPECT_EQ(std::count(b.contacts.begin(), b.contacts.end(), k), 0);  // singles or disjoint here
+  const uncertainty::Bounds& bd = ev.bounds();
+  EXPECT_LE(std::fabs(a.sensed_noise_free[0] - b.sensed_noise_free[0]), 2 * bd.eps_f_n);
+  EXPECT_LE(std::fabs(a.sensed_noise_free[1] - b.sensed_noise_free[1]), 2 * bd.eps_f_n);
+  EXPECT_LE(std::fabs(a.sensed_noise_free[2] - b.sensed_noise_free[2]), 2 * bd.eps_tau_nmm / bd.rho_mm_per_rad);
+  // Each is a real reaction of at least f_d (the force loop's magnitude).
+  for (const WorldCheck* w : {&a, &b}) {
+    const auto& f = w->sensed_noise_free;
+    EXPECT_GE(std::hypot(f[0], f[1], f[2]), bd.desired_force_n - 1e-9);
+  }
 }
 
 }  // namespace
