@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cspace/model.h"
 
 namespace fmp::simcheck {
@@ -60,6 +63,37 @@ TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
   EXPECT_TRUE(w.identified);
 }
 
+// A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
+// peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
+// turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the
+// pair holds and slides flat; the evaluation used to call the pair non-compliant because those
+// two senses differ ("the contacts' motion regions disagree"). The physics (nominal world) lands
+// on both vertices and slides without turning, as the verdict now predicts.
+TEST(SimCheckFlat, FlatPairSlidesFlatAndIsCompliant) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  cspace::Model model(task);
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task).Scaled(0.1));
+  planning::ConfigurationVerdict v = ev.ConfigurationEvaluation({30, 20.01, 0}, {-4, -3, 0}, {}, /*full=*/true);
+  const planning::SituationVerdict* pair = nullptr;
+  for (const planning::SituationVerdict& s : v.situations)
+    if (planning::SituationLabel(ev, s.situation) == "{B m0/s0e2, B m1/s0e2}") pair = &s;
+  ASSERT_TRUE(pair) << planning::VerdictText(ev, v);
+  EXPECT_TRUE(pair->compliant()) << planning::VerdictText(ev, v);
+  EXPECT_EQ(pair->contacts[0].region.rotation, -1) << planning::VerdictText(ev, v);
+  EXPECT_EQ(pair->contacts[1].region.rotation, +1) << planning::VerdictText(ev, v);
+  ASSERT_EQ(pair->motion.size(), 1u);
+  EXPECT_NEAR(pair->motion[0].velocity[2], 0, 1e-9);
+  // The physics, independently: both vertices land and the peg slides left without turning.
+  WorldCheck w = CheckWorld(ev, task, v, sim::NominalWorld(task));
+  ASSERT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"})) << WorldKindName(w.kind);
+  EXPECT_EQ(w.outcome.first_contact_kind, sim::MotionKind::kSliding) << sim::MotionKindName(w.outcome.first_contact_kind);
+  EXPECT_LT(w.outcome.first_contact_velocity_q[0], 0);
+  EXPECT_NEAR(w.outcome.first_contact_velocity_q[1], 0, 1e-6);
+  EXPECT_NEAR(w.outcome.first_contact_velocity_q[2], 0, 1e-6);
+  EXPECT_EQ(w.motion_disagreement, "");
+  EXPECT_EQ(w.contradiction, "");
+}
+
 // With a tenth of the sample's uncertainties: the block displaced up by 0.3 mm, the robot sensing
 // 0.005 mm low, the peg tilted by 0.5 degrees so that its left bottom vertex lands alone. From
 // c_o = (30, 20.1) the real start penetrates and is backed off along -v_t to the contact, which
@@ -90,6 +124,41 @@ TEST(SimCheckFrames, ErrorIsMeasuredInTheFrameOfTheObjectTouched) {
   const geometry::Pose& g = w.outcome.first_contact_real;
   EXPECT_NE(planning::CheckObservedMotion(ev, v_1, w.situation, {g.x, g.y, g.phi_rad}, w.outcome.first_contact_velocity_q),
             "");
+}
+
+}  // namespace
+}  // namespace fmp::simcheck
+
+namespace fmp::simcheck {
+namespace {
+
+// The evidence of a TRUE ambiguity (docs/EVALUATION.md "Confusable worlds"): on peg-in-hole at the
+// deciding configuration of the plan's last arc into the hole, worlds whose first contacts are the
+// hole's corner on the peg (A s0v3/m0) and a peg vertex on a face sense forces within two
+// readings' noise. Each reported pair is checked here from the worlds' own numbers.
+TEST(SimCheckConfusable, PegIntoTheHoleHasWorldsForceSensingCannotTellApart) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  cspace::Model model(task);
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task));
+  const double phi = 0.965407 * M_PI / 180;
+  planning::ConfigurationVerdict v =
+      ev.ConfigurationEvaluation({-0.0842078, 4.99716, phi}, {0.0303877, -4.99806, -0.136091}, {}, /*full=*/true);
+  ASSERT_EQ(v.label, planning::Label::kAmbiguous);
+  SimulationCheck s = CheckBySimulation(ev, task, v, 40, /*seed=*/1);
+  ASSERT_GT(s.confusable_pairs, 0);
+  const WorldCheck &a = s.checks.at(s.confusable_a), &b = s.checks.at(s.confusable_b);
+  EXPECT_TRUE(a.judged_force && b.judged_force);
+  EXPECT_NE(a.contacts, b.contacts);
+  for (int k : a.contacts) EXPECT_EQ(std::count(b.contacts.begin(), b.contacts.end(), k), 0);  // singles or disjoint here
+  const uncertainty::Bounds& bd = ev.bounds();
+  EXPECT_LE(std::fabs(a.sensed_noise_free[0] - b.sensed_noise_free[0]), 2 * bd.eps_f_n);
+  EXPECT_LE(std::fabs(a.sensed_noise_free[1] - b.sensed_noise_free[1]), 2 * bd.eps_f_n);
+  EXPECT_LE(std::fabs(a.sensed_noise_free[2] - b.sensed_noise_free[2]), 2 * bd.eps_tau_nmm / bd.rho_mm_per_rad);
+  // Each is a real reaction of at least f_d (the force loop's magnitude).
+  for (const WorldCheck* w : {&a, &b}) {
+    const auto& f = w->sensed_noise_free;
+    EXPECT_GE(std::hypot(f[0], f[1], f[2]), bd.desired_force_n - 1e-9);
+  }
 }
 
 }  // namespace
