@@ -19,7 +19,7 @@ fmp_module(geometry
 
 fmp_module(io
   SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
-          io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc
+          io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc
   DEPS fmp::geometry fmp::proto)
 
 fmp_module(cspace
@@ -41,6 +41,12 @@ fmp_module(uncertainty
 fmp_module(planning
   SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc
   DEPS fmp::graph fmp::uncertainty)
+
+# motion: the motion commands of a plan and the thesis' Compute-motion and Terminate (4.4, 4.5.1;
+# DESIGN.md section 5), shared by cmd-gen, the executor and the robot server.
+fmp_module(motion
+  SOURCES motion/motion.cc
+  DEPS fmp::planning)
 
 # render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.
 fmp_module(render
@@ -64,4 +70,4 @@ fmp_module(simcheck
 
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::render fmp::sim fmp::simcheck)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::motion fmp::render fmp::sim fmp::simcheck)

@@ -10,6 +10,7 @@ set(FMP_TOOLS
   "placement-check=fmp::io"
   "render=fmp::render"
   "motion-eval=fmp::simcheck"
+  "cmd-gen=fmp::motion"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "io/artefact.h"
+#include "commands.pb.h"
 #include "cspace.pb.h"
 #include "graph.pb.h"
 #include "plan.pb.h"
@@ -19,6 +20,7 @@ std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKi
     case fmp::v1::ARTEFACT_KIND_CSPACE: return std::make_unique<fmp::v1::CSpace>();
     case fmp::v1::ARTEFACT_KIND_GRAPH: return std::make_unique<fmp::v1::Graph>();
     case fmp::v1::ARTEFACT_KIND_PLAN: return std::make_unique<fmp::v1::Plan>();
+    case fmp::v1::ARTEFACT_KIND_COMMANDS: return std::make_unique<fmp::v1::Commands>();
     default: return nullptr;
   }
 }

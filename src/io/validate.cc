@@ -131,6 +131,8 @@ void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std:
     if (const auto* graph = dynamic_cast<const fmp::v1::Graph*>(&msg)) ValidateGraph(*graph, path);
   } else if (kind == fmp::v1::ARTEFACT_KIND_PLAN) {
     if (const auto* plan = dynamic_cast<const fmp::v1::Plan*>(&msg)) ValidatePlan(*plan, path);
+  } else if (kind == fmp::v1::ARTEFACT_KIND_COMMANDS) {
+    if (const auto* c = dynamic_cast<const fmp::v1::Commands*>(&msg)) ValidateCommands(*c, path);
   }
   // A task: io::ValidateTask checks it. Later kinds add their validator here.
 }

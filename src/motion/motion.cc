@@ -1,0 +1,373 @@
+#include "motion/motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "common/error.h"
+#include "cspace/cedge.h"
+#include "io/validate.h"
+#include "uncertainty/friction_cone.h"
+
+namespace fmp::motion {
+
+namespace {
+
+using fmp::v1::Motion;
+using fmp::v1::PlanArc;
+
+std::string PolygonName(const fmp::v1::Task& task, int object) {
+  if (object < 0 || object >= task.static_objects_size()) return "static[" + std::to_string(object) + "]";
+  const std::string& n = task.static_objects(object).name();
+  return n.empty() ? "static[" + std::to_string(object) + "]" : n;
+}
+
+std::string ContactName(const fmp::v1::Task& task, const fmp::v1::Contact& c) {
+  const std::string m = task.manipulated_object().name().empty() ? "manipulated" : task.manipulated_object().name();
+  if (c.type() == fmp::v1::Contact::TYPE_A)
+    return "vertex " + std::to_string(c.static_vertex()) + " of `" + PolygonName(task, c.static_object()) +
+           "` on edge " + std::to_string(c.manipulated_edge()) + " of `" + m + "`";
+  if (c.type() == fmp::v1::Contact::TYPE_B)
+    return "vertex " + std::to_string(c.manipulated_vertex()) + " of `" + m + "` on edge " +
+           std::to_string(c.static_edge()) + " of `" + PolygonName(task, c.static_object()) + "`";
+  return "workspace bound " + fmp::v1::Contact::Bound_Name(c.bound());
+}
+
+bool IsForceContact(const cspace::Model& model, int c) {
+  return model.contacts()[c].proto.type() != fmp::v1::Contact::TYPE_BOUND;
+}
+
+fmp::v1::WatchedContact Watched(const cspace::Model& model, const fmp::v1::Task& task, int c) {
+  fmp::v1::WatchedContact w;
+  w.set_contact(c);
+  w.set_name(ContactName(task, model.contacts()[c].proto));
+  return w;
+}
+
+// The contacts an arc keeps: an item's (common to its two C-edges), a C-edge's two.
+std::vector<int> KeptContacts(const cspace::Model& model, const PlanArc& arc) {
+  std::vector<int> kept;
+  if (arc.space() != PlanArc::SPACE_CONTACT) return kept;
+  if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
+    kept = {arc.cedges(0).contact_a(), arc.cedges(0).contact_b()};
+  } else {
+    const auto& a = arc.cedges(0);
+    const auto& b = arc.cedges(1);
+    for (int c : {a.contact_a(), a.contact_b()})
+      if (c == b.contact_a() || c == b.contact_b()) kept.push_back(c);
+    if (kept.size() > 1) kept.resize(1);
+  }
+  kept.erase(std::remove_if(kept.begin(), kept.end(), [&](int c) { return !IsForceContact(model, c); }), kept.end());
+  return kept;
+}
+
+graph::Config ConfigOf(const fmp::v1::Configuration& c) { return {c.x(), c.y(), c.phi_rad()}; }
+
+double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Whether a cone edge of a kept contact dips below the tangent plane at c (e . N <= 0 in q).
+bool ConeEdgeDips(const cspace::Model& model, const std::vector<int>& kept, const graph::Config& c, double mu,
+                  double rho) {
+  for (int k : kept) {
+    auto frame = uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho);
+    for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu))
+      if (Dot(e, frame.N) <= 0) return true;
+  }
+  return false;
+}
+
+Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspace::Model& model, int a) {
+  const PlanArc& arc = plan.arcs(a);
+  const double scale = plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1;
+  Motion m;
+  m.set_plan_arc(a);
+  m.set_type(arc.label() == fmp::v1::ARC_LABEL_COMPLIANT ? Motion::TYPE_COMPLIANT : Motion::TYPE_GUARDED);
+  m.set_guaranteed(arc.label() == fmp::v1::ARC_LABEL_COMPLIANT || arc.label() == fmp::v1::ARC_LABEL_GUARDED);
+  m.set_space(arc.space());
+  m.set_kind(arc.kind());
+  *m.mutable_cedges() = arc.cedges();
+  *m.mutable_from_at() = arc.from_at();
+  *m.mutable_to_at() = arc.to_at();
+  *m.mutable_from() = arc.from();
+  *m.mutable_to() = arc.to();
+  const auto& control = task.proto.control();
+  m.set_speed_mm_s(control.nominal_speed_mm_s() > 0 ? control.nominal_speed_mm_s() : 5);
+  m.set_desired_force_n(control.desired_force_n() > 0 ? control.desired_force_n() : 5);
+  const std::vector<int> kept = KeptContacts(model, arc);
+  for (int c : kept) *m.add_kept_contacts() = Watched(model, task.proto, c);
+  const double mu = task.friction.mu_min;
+  m.set_accommodation(!kept.empty() && !ConeEdgeDips(model, kept, ConfigOf(arc.from()), mu, plan.rho_mm_per_rad()) &&
+                      !ConeEdgeDips(model, kept, ConfigOf(arc.to()), mu, plan.rho_mm_per_rad()));
+  std::set<int> watched;
+  for (const auto& e : arc.cedges())
+    for (int c : {e.contact_a(), e.contact_b()})
+      if (IsForceContact(model, c)) watched.insert(c);
+  for (int c : watched) *m.add_watched_contacts() = Watched(model, task.proto, c);
+  // The goal's contact situation: the next arc's kept contacts (the last arc: none beyond its own).
+  std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1)) : kept;
+  auto* tcc = m.mutable_tcc();
+  *tcc->mutable_goal() = arc.to();
+  tcc->set_radius_mm(std::max(kMinTccRadiusMm, task.eps_pr_mm * scale));
+  tcc->set_half_height_rad(std::max(kMinTccHalfHeightRad, task.eps_phir_rad * scale));
+  for (int c : goal) *tcc->add_goal_contacts() = Watched(model, task.proto, c);
+  auto* tcf = m.mutable_tcf();
+  tcf->set_eps_f_n(task.eps_f_n * scale);
+  tcf->set_min_force_n(std::max(kFeltEpsFFactor * task.eps_f_n * scale, kFeltDesiredFraction * m.desired_force_n()));
+  // TCF ends the motion when the goal has a contact the arc does not keep (thesis 4.5.1).
+  bool more = std::any_of(goal.begin(), goal.end(),
+                          [&](int c) { return std::find(kept.begin(), kept.end(), c) == kept.end(); });
+  // The goal's contact situation: the kept contacts and the new ones (a C-edge between two items).
+  if (more) {
+    std::set<int> situation(kept.begin(), kept.end());
+    situation.insert(goal.begin(), goal.end());
+    for (int c : situation) *tcf->add_expected_contacts() = Watched(model, task.proto, c);
+  }
+  return m;
+}
+
+// Least-squares nonnegative fit of f by up to three of the generators; residual of the best.
+double ConeResidual(const std::vector<Vec3>& g, const Vec3& f) {
+  double best = std::sqrt(Dot(f, f));
+  const int n = static_cast<int>(g.size());
+  // Subsets of one, two or three generators: solve the normal equations, keep nonnegative fits.
+  for (int mask = 1; mask < (1 << n); ++mask) {
+    std::vector<int> idx;
+    for (int i = 0; i < n; ++i)
+      if (mask & (1 << i)) idx.push_back(i);
+    if (idx.size() > 3) continue;
+    const int k = static_cast<int>(idx.size());
+    double G[3][4] = {};
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0; c < k; ++c) G[r][c] = Dot(g[idx[r]], g[idx[c]]);
+      G[r][3] = Dot(g[idx[r]], f);
+    }
+    bool ok = true;
+    for (int p = 0; p < k && ok; ++p) {  // Gauss-Jordan with partial pivoting
+      int piv = p;
+      for (int r = p + 1; r < k; ++r)
+        if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
+      if (std::abs(G[piv][p]) < 1e-12) { ok = false; break; }
+      for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
+      for (int r = 0; r < k; ++r)
+        if (r != p) {
+          double q = G[r][p] / G[p][p];
+          for (int c = 0; c < 4; ++c) G[r][c] -= q * G[p][c];
+        }
+    }
+    if (!ok) continue;
+    Vec3 fit{};
+    for (int r = 0; r < k; ++r) {
+      double coef = G[r][3] / G[r][r];
+      if (coef < 0) { ok = false; break; }
+      for (int d = 0; d < 3; ++d) fit[d] += coef * g[idx[r]][d];
+    }
+    if (!ok) continue;
+    Vec3 res{f[0] - fit[0], f[1] - fit[1], f[2] - fit[2]};
+    best = std::min(best, std::sqrt(Dot(res, res)));
+  }
+  return best;
+}
+
+std::vector<int> Contacts(const google::protobuf::RepeatedPtrField<fmp::v1::WatchedContact>& w) {
+  std::vector<int> out;
+  for (const auto& c : w) out.push_back(c.contact());
+  return out;
+}
+
+bool TccHolds(const fmp::v1::Tcc& tcc, const graph::Config& c) {
+  return std::hypot(c.x - tcc.goal().x(), c.y - tcc.goal().y()) <= tcc.radius_mm() &&
+         std::abs(c.phi - tcc.goal().phi_rad()) <= tcc.half_height_rad();
+}
+
+}  // namespace
+
+fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string& path) {
+  if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE)
+    throw Error(ExitCode::kDataError, path, "the plan is NON_FEASIBLE: it has no arcs to command");
+  io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
+  cspace::Model model(task);
+  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  fmp::v1::Commands out;
+  *out.mutable_task() = plan.task();
+  out.set_flag(plan.flag());
+  out.set_rho_mm_per_rad(plan.rho_mm_per_rad());
+  const auto& d = task.proto.control().damping();
+  for (int i = 0; i < 3; ++i) out.add_damping(d.size() == 3 ? d[i] : 1.0);
+  out.set_control_period_s(task.proto.control().control_period_s() > 0 ? task.proto.control().control_period_s() : 0.032);
+  out.set_mu(task.friction.mu_min);
+  for (int a = 0; a < plan.arcs_size(); ++a) *out.add_motions() = MotionOf(plan, task, model, a);
+  return out;
+}
+
+Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
+    : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {}
+
+graph::CellArc ArcOf(const Motion& m) {
+  graph::CellArc arc;
+  arc.cell_kind = m.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
+                  : m.space() == PlanArc::SPACE_FREE        ? graph::CellKind::kPrism
+                                                            : graph::CellKind::kItem;
+  for (const auto& e : m.cedges()) arc.cedges.push_back(cspace::FromProto(e));
+  arc.from = m.from_at();
+  arc.to = m.to_at();
+  return arc;
+}
+
+namespace {
+
+// The parameter of the arc's point closest in q to c.
+double Locate(const cspace::Model& model, const graph::CellArc& arc, const graph::Config& c, double rho) {
+  auto dist = [&](double s) { return graph::QDistance(graph::AtArc(model, arc, s), c, rho); };
+  int best = 0;
+  double best_d = dist(0);
+  for (int i = 1; i <= kLocateSamples; ++i) {
+    double d = dist(double(i) / kLocateSamples);
+    if (d < best_d) best_d = d, best = i;
+  }
+  double lo = std::max(0.0, (best - 1.0) / kLocateSamples), hi = std::min(1.0, (best + 1.0) / kLocateSamples);
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 60; ++it) {
+    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (dist(a) < dist(b)) hi = b; else lo = a;
+  }
+  return (lo + hi) / 2;
+}
+
+Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
+
+}  // namespace
+
+Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, const Vec3& /*force*/) {
+  const Motion& m = f.commands().motions(index);
+  const double rho = f.rho(), T = f.commands().control_period_s();
+  const graph::CellArc arc = ArcOf(m);
+  const double length = graph::ArcLength(f.model(), arc, rho);
+  const double s = Locate(f.model(), arc, measured, rho);
+  const double step = length > 0 ? m.speed_mm_s() * T / length : 1;
+  const Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
+  const Vec3 here = Q(measured, rho);
+  Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
+  if (m.accommodation()) {
+    // Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k.
+    Vec3 vf{};
+    for (const auto& kc : m.kept_contacts()) {
+      auto frame = uncertainty::FrameOf(f.model().contacts()[kc.contact()], {measured.x, measured.y}, measured.phi, rho);
+      auto edges = uncertainty::FrictionConeEdges(frame, f.commands().mu());
+      const Vec3& e = Dot(edges[0], v) <= Dot(edges[1], v) ? edges[0] : edges[1];
+      for (int d = 0; d < 3; ++d) vf[d] -= m.desired_force_n() * e[d] / f.commands().damping(d);
+    }
+    for (int d = 0; d < 3; ++d) v[d] += vf[d];
+  }
+  return {v[0], v[1], v[2] / rho};
+}
+
+bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
+             double mu, double tolerance_n) {
+  std::vector<Vec3> g;
+  for (int k : contacts) {
+    auto frame = uncertainty::FrameOf(f.model().contacts()[k], {c.x, c.y}, c.phi, f.rho());
+    for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu)) g.push_back(e);
+  }
+  if (g.empty()) return false;
+  const double magnitude = std::sqrt(Dot(force_q, force_q));
+  return ConeResidual(g, force_q) <= kConeResidualFraction * magnitude + tolerance_n;
+}
+
+const char* VerdictName(Termination::Verdict v) {
+  switch (v) {
+    case Termination::Verdict::kContinue: return "continue";
+    case Termination::Verdict::kDone: return "done";
+    case Termination::Verdict::kComply: return "comply";
+    case Termination::Verdict::kUnexpectedContact: return "unexpected contact";
+  }
+  return "?";
+}
+
+Termination Terminate(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
+  const Motion& m = f.commands().motions(index);
+  const double rho = f.rho();
+  const Vec3 fq{force[0], force[1], force[2] / rho};
+  const double magnitude = std::sqrt(Dot(fq, fq));
+  const double mu_max = std::max(f.task().friction.mu_max, f.commands().mu());
+  Termination t;
+  auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
+  const std::vector<int> kept = Contacts(m.kept_contacts());
+  const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
+  const bool felt = magnitude >= m.tcf().min_force_n();
+  if (felt && !expected.empty() && in(expected)) {
+    t.verdict = Termination::Verdict::kDone;
+    t.by = "TCF";
+    return t;
+  }
+  if (!felt || (!kept.empty() && in(kept))) {
+    if (expected.empty() && TccHolds(m.tcc(), measured)) {
+      t.verdict = Termination::Verdict::kDone;
+      t.by = "TCC";
+    }
+    return t;
+  }
+  // A contact neither kept nor expected: which one (alone or with the kept ones).
+  t.verdict = Termination::Verdict::kUnexpectedContact;
+  t.name = "an unidentified contact";
+  for (int c = 0; c < static_cast<int>(f.model().contacts().size()); ++c) {
+    if (!IsForceContact(f.model(), c)) continue;
+    std::vector<int> with = kept;
+    with.push_back(c);
+    if (in({c}) || in(with)) {
+      t.contact = c;
+      t.name = ContactName(f.task().proto, f.model().contacts()[c].proto);
+      break;
+    }
+  }
+  // Thesis 4.4: a guarded motion meeting a contact on its cell's boundary resumes compliant there
+  // when the commanded motion slides along it (not inside the negated cone: no sticking).
+  if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {
+    const Vec3 v = ComputeMotion(f, index, measured, force);
+    const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), -v[2] * rho * f.commands().damping(2)};
+    if (!InCones(f, {t.contact}, measured, vq, f.commands().mu(), 0)) t.verdict = Termination::Verdict::kComply;
+  }
+  return t;
+}
+
+std::string ExplainCommands(const fmp::v1::Commands& cmds) {
+  std::ostringstream out;
+  out << "commands: " << fmp::v1::PlanFlag_Name(cmds.flag()) << ", " << cmds.motions_size() << " motions\n";
+  auto list = [](const google::protobuf::RepeatedPtrField<fmp::v1::WatchedContact>& w) {
+    std::string s;
+    for (int i = 0; i < w.size(); ++i) s += (i ? " and " : "") + w[i].name();
+    return s;
+  };
+  char buf[256];
+  for (int i = 0; i < cmds.motions_size(); ++i) {
+    const Motion& m = cmds.motions(i);
+    out << "motion " << i << ": " << (m.type() == Motion::TYPE_COMPLIANT ? "compliant" : "guarded")
+        << (m.guaranteed() ? "" : " (NOT GUARANTEED: the arc is " +
+                                      std::string(m.type() == Motion::TYPE_GUARDED ? "ambiguous or unevaluated" : "") + ")")
+        << " move along arc " << m.plan_arc() << (m.space() == PlanArc::SPACE_FREE ? " in free space" : " in contact");
+    std::snprintf(buf, sizeof buf, " from (%.4f, %.4f, %.4f deg) to (%.4f, %.4f, %.4f deg) at %.3g mm/s", m.from().x(),
+                  m.from().y(), m.from().phi_rad() * 180 / M_PI, m.to().x(), m.to().y(), m.to().phi_rad() * 180 / M_PI,
+                  m.speed_mm_s());
+    out << buf;
+    if (m.kept_contacts_size() > 0) {
+      out << ", keeping contact " << list(m.kept_contacts());
+      std::snprintf(buf, sizeof buf, " (f_d %.3g N%s)", m.desired_force_n(),
+                    m.accommodation() ? "" : ", no accommodation: a cone edge dips below the tangent plane");
+      out << buf;
+    }
+    if (m.tcf().expected_contacts_size() > 0) {
+      std::snprintf(buf, sizeof buf, " until contact is felt (force at least %.3g N, within the friction cones to %.3g N) with ",
+                    m.tcf().min_force_n(), m.tcf().eps_f_n());
+      out << buf << list(m.tcf().expected_contacts()) << ", then comply";
+    } else {
+      std::snprintf(buf, sizeof buf, " until within %.3g mm and %.3g deg of the goal", m.tcc().radius_mm(),
+                    m.tcc().half_height_rad() * 180 / M_PI);
+      out << buf;
+      if (m.tcc().goal_contacts_size() > 0) out << " in contact with " << list(m.tcc().goal_contacts());
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace fmp::motion

@@ -1,0 +1,94 @@
+// Motion commands (thesis 4.4 and 4.5.1; DESIGN.md section 5): GenerateCommands turns a plan into
+// one motion per arc (proto/commands.proto); ComputeMotion and Terminate are the thesis'
+// Compute-motion() and Terminate(), shared by the executor and the robot server.
+//
+// Velocity law (4.4.1, eq. 4.3 / 4.5 re-anchored): every control period the measured configuration
+// is located on the nominal C-arc (its closest point, parameter s*), and the commanded velocity
+// carries it in one period to the arc's point one step of speed * period further (clamped at the
+// arc's end): the arc's tangent from the measured configuration, so that a deviation is corrected
+// in the same period. Accommodation (4.4.2): on an arc in contact v_f = -B^-1 f_d sum_k e_k with
+// e_k the cone edge of kept contact k opposing the tangential motion (eq. 4.7 one contact, 4.8 two
+// with beta_i = beta_j = f_d): under the damper the reaction is then f_d e_k, i.e. the normal
+// reaction of each kept contact is f_d. v_f is zero where a cone edge dips below the tangent plane
+// (Motion.accommodation false).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "commands.pb.h"
+#include "cspace/model.h"
+#include "graph/arcs.h"
+#include "io/task.h"
+#include "plan.pb.h"
+
+namespace fmp::motion {
+
+using Vec3 = std::array<double, 3>;
+
+// A force is felt (TCF) when its magnitude is at least max(kFeltEpsFFactor * eps_f,
+// kFeltDesiredFraction * f_d), N: above the sensing noise, below the accommodation's force.
+constexpr double kFeltEpsFFactor = 2.0;
+constexpr double kFeltDesiredFraction = 0.2;
+// A force lies in a cone of cone edges when its residual off the cone is at most this fraction of
+// its magnitude plus eps_f (dimensionless).
+constexpr double kConeResidualFraction = 1e-3;
+// The TCC cylinder is at least this wide (mm) and high (rad), so that a zero uncertainty still
+// lets the motion end (the velocity law reaches the goal to rounding).
+constexpr double kMinTccRadiusMm = 1e-4;
+constexpr double kMinTccHalfHeightRad = 1e-6;
+// The closest point of the arc to the measured configuration: the arc sampled at this many
+// pieces, then refined by golden section.
+constexpr int kLocateSamples = 64;
+
+// cmd-gen: the commands of a plan (its task read from the plan). path is for messages.
+fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string& path);
+
+// The motions in words (cmd-gen --explain).
+std::string ExplainCommands(const fmp::v1::Commands& commands);
+
+// The commands with the contact model of their task, for ComputeMotion and Terminate.
+class Follower {
+ public:
+  Follower(const fmp::v1::Commands& commands, const std::string& path);
+  const fmp::v1::Commands& commands() const { return commands_; }
+  const cspace::Model& model() const { return model_; }
+  const io::TaskModel& task() const { return task_; }
+  double rho() const { return commands_.rho_mm_per_rad(); }
+
+ private:
+  fmp::v1::Commands commands_;
+  io::TaskModel task_;
+  cspace::Model model_;
+};
+
+// The motion's nominal C-arc, evaluable with graph::AtArc.
+graph::CellArc ArcOf(const fmp::v1::Motion& motion);
+
+// Compute-motion (thesis 4.4): the commanded velocity (x mm/s, y mm/s, phi rad/s) at the measured
+// configuration (x mm, y mm, phi rad) and generalized force (f_x N, f_y N, tau N*mm).
+Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
+
+struct Termination {
+  enum class Verdict {
+    kContinue,
+    kDone,               // by TCC or TCF
+    kComply,             // guarded motion stopped by a contact it can comply with: resume compliant
+    kUnexpectedContact,  // a contact neither kept nor expected (contact, name)
+  } verdict = Verdict::kContinue;
+  std::string by;        // "TCC" or "TCF" when done
+  int contact = -1;      // the contact identified (-1: none or unidentified)
+  std::string name;      // its name, or "an unidentified contact"
+};
+const char* VerdictName(Termination::Verdict v);
+
+// Terminate (thesis 4.5.1) with TCC and TCF of the motion.
+Termination Terminate(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
+
+// Whether the force (in q: f_x, f_y, tau / rho) lies in the friction cones (mu) of the contacts
+// at the configuration, to the tolerance: the GFD test of TCF.
+bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::Config& c,
+             const Vec3& force_q, double mu, double tolerance_n);
+
+}  // namespace fmp::motion
