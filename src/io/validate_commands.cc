@@ -38,6 +38,7 @@ void ValidateMotion(const fmp::v1::Motion& m, int i, const std::string& path) {
   };
   check(m.kept_contacts(), "kept_contacts");
   check(m.watched_contacts(), "watched_contacts");
+  check(m.start_contacts(), "start_contacts");
   check(m.tcc().goal_contacts(), "tcc.goal_contacts");
   check(m.tcf().expected_contacts(), "tcf.expected_contacts");
 }

@@ -77,6 +77,21 @@ bool ConeEdgeDips(const cspace::Model& model, const std::vector<int>& kept, cons
   return false;
 }
 
+// The contacts (with force) whose contact face holds the configuration, to kOnContactMm.
+std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
+  std::vector<int> out;
+  for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
+    if (!IsForceContact(model, k)) continue;
+    cspace::Vec2 p0, p1;
+    model.contacts()[k].Segment(c.phi, &p0, &p1);
+    const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    if (std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy) <= kOnContactMm) out.push_back(k);
+  }
+  return out;
+}
+
 Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspace::Model& model, int a) {
   const PlanArc& arc = plan.arcs(a);
   const double scale = plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1;
@@ -104,8 +119,9 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
     for (int c : {e.contact_a(), e.contact_b()})
       if (IsForceContact(model, c)) watched.insert(c);
   for (int c : watched) *m.add_watched_contacts() = Watched(model, task.proto, c);
-  // The goal's contact situation: the next arc's kept contacts (the last arc: none beyond its own).
-  std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1)) : kept;
+  for (int c : ContactsAt(model, ConfigOf(arc.from()))) *m.add_start_contacts() = Watched(model, task.proto, c);
+  // The goal's contact situation: every contact that holds at the arc's end.
+  const std::vector<int> goal = ContactsAt(model, ConfigOf(arc.to()));
   auto* tcc = m.mutable_tcc();
   *tcc->mutable_goal() = arc.to();
   tcc->set_radius_mm(std::max(kMinTccRadiusMm, task.eps_pr_mm * scale));
@@ -245,9 +261,20 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
   const double length = graph::ArcLength(f.model(), arc, rho);
   const double s = Locate(f.model(), arc, measured, rho);
   const double step = length > 0 ? m.speed_mm_s() * T / length : 1;
-  const Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
+  Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
+  if (m.tcf().expected_contacts_size() > 0 && graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm) {
+    // At the arc's end and the expected contact not felt yet: a guarded move presses on along the
+    // normals of the new contacts (thesis 4.4), with the force f_d under the damper.
+    for (const auto& ec : m.tcf().expected_contacts()) {
+      bool is_kept = false;
+      for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
+      if (is_kept) continue;
+      auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, rho);
+      for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
+    }
+  }
   if (m.accommodation()) {
     // Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k.
     Vec3 vf{};
@@ -295,12 +322,15 @@ Termination Terminate(const Follower& f, int index, const graph::Config& measure
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
   const bool felt = magnitude >= m.tcf().min_force_n();
-  if (felt && !expected.empty() && in(expected)) {
+  const std::vector<int> start = Contacts(m.start_contacts());
+  // Only the kept (or departed) contacts loaded: the expected situation is not reached yet.
+  const bool old_only = (!kept.empty() && in(kept)) || (!start.empty() && in(start));
+  if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
     t.by = "TCF";
     return t;
   }
-  if (!felt || (!kept.empty() && in(kept))) {
+  if (!felt || old_only || in(expected)) {
     if (expected.empty() && TccHolds(m.tcc(), measured)) {
       t.verdict = Termination::Verdict::kDone;
       t.by = "TCC";
