@@ -129,6 +129,7 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   for (int c : goal) *tcc->add_goal_contacts() = Watched(model, task.proto, c);
   auto* tcf = m.mutable_tcf();
   tcf->set_eps_f_n(task.eps_f_n * scale);
+  tcf->set_identify_radius_mm(task.eps_pr_mm + task.eps_s_mm + task.eps_m_mm);
   tcf->set_min_force_n(std::max(kFeltEpsFFactor * task.eps_f_n * scale, kFeltDesiredFraction * m.desired_force_n()));
   // TCF ends the motion when the goal has a contact the arc does not keep (thesis 4.5.1).
   bool more = std::any_of(goal.begin(), goal.end(),
@@ -301,6 +302,54 @@ bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::C
   return ConeResidual(g, force_q) <= kConeResidualFraction * magnitude + tolerance_n;
 }
 
+namespace {
+
+double SegmentDistance(const cspace::ContactDef& def, const graph::Config& c) {
+  cspace::Vec2 p0, p1;
+  def.Segment(c.phi, &p0, &p1);
+  const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
+  const double t = std::clamp(len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0.0, 0.0, 1.0);
+  return std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy);
+}
+
+// The contact (among those whose face is within identify_radius_mm) whose friction cone (mu_max)
+// fits the force best, or the best pair when no single one fits to the tolerance; -1 if none near.
+int Identify(const Follower& f, const Motion& m, const graph::Config& c, const Vec3& fq, std::string* name) {
+  const double mu = std::max(f.task().friction.mu_max, f.commands().mu());
+  auto edges = [&](int k) {
+    auto frame = uncertainty::FrameOf(f.model().contacts()[k], {c.x, c.y}, c.phi, f.rho());
+    auto e = uncertainty::FrictionConeEdges(frame, mu);
+    return std::vector<Vec3>{e[0], e[1]};
+  };
+  std::vector<int> near;
+  for (int k = 0; k < static_cast<int>(f.model().contacts().size()); ++k)
+    if (IsForceContact(f.model(), k) && SegmentDistance(f.model().contacts()[k], c) <= m.tcf().identify_radius_mm())
+      near.push_back(k);
+  auto label = [&](int k) { return ContactName(f.task().proto, f.model().contacts()[k].proto); };
+  int best = -1;
+  double best_r = INFINITY;
+  for (int k : near) {
+    double r = ConeResidual(edges(k), fq);
+    if (r < best_r) best_r = r, best = k;
+  }
+  *name = best < 0 ? "an unidentified contact" : label(best);
+  // The contact point may be off the nominal one by identify_radius_mm: a torque error up to
+  // |f| * radius, i.e. |f| * radius / rho in q.
+  const double tolerance = (kConeResidualFraction + m.tcf().identify_radius_mm() / f.rho()) * std::sqrt(Dot(fq, fq)) +
+                           m.tcf().eps_f_n();
+  if (best < 0 || best_r <= tolerance) return best;
+  for (size_t a = 0; a < near.size(); ++a)
+    for (size_t b = a + 1; b < near.size(); ++b) {
+      std::vector<Vec3> g = edges(near[a]);
+      for (const Vec3& e : edges(near[b])) g.push_back(e);
+      double r = ConeResidual(g, fq);
+      if (r < best_r - tolerance) best_r = r, best = int(near[a]), *name = label(near[a]) + " and " + label(near[b]);
+    }
+  return best;
+}
+
+}  // namespace
+
 const char* VerdictName(Termination::Verdict v) {
   switch (v) {
     case Termination::Verdict::kContinue: return "continue";
@@ -340,16 +389,7 @@ Termination Terminate(const Follower& f, int index, const graph::Config& measure
   // A contact neither kept nor expected: which one (alone or with the kept ones).
   t.verdict = Termination::Verdict::kUnexpectedContact;
   t.name = "an unidentified contact";
-  for (int c = 0; c < static_cast<int>(f.model().contacts().size()); ++c) {
-    if (!IsForceContact(f.model(), c)) continue;
-    std::vector<int> with = kept;
-    with.push_back(c);
-    if (in({c}) || in(with)) {
-      t.contact = c;
-      t.name = ContactName(f.task().proto, f.model().contacts()[c].proto);
-      break;
-    }
-  }
+  t.contact = Identify(f, m, measured, fq, &t.name);
   // Thesis 4.4: a guarded motion meeting a contact on its cell's boundary resumes compliant there
   // when the commanded motion slides along it (not inside the negated cone: no sticking).
   if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {

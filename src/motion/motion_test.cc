@@ -83,8 +83,11 @@ std::pair<double, double> Deviation(const cspace::Model& model, const graph::Cel
 }
 
 // Task-execution (thesis 4.5.1) in the nominal world: each motion until Terminate says done.
-std::vector<MotionRun> Execute(const Sample& s, const Follower& f) {
+std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shift = {0, 0, 0},
+                               std::vector<sim::ContactState>* last_contacts = nullptr) {
   sim::World world = sim::NominalWorld(s.task);
+  for (auto& ring : world.statics)
+    for (auto& v : ring) v.x += shift[0], v.y += shift[1];
   sim::SimulatedRobot robot(world, s.task.initial);
   std::vector<MotionRun> runs;
   const double rho = f.rho();
@@ -99,13 +102,11 @@ std::vector<MotionRun> Execute(const Sample& s, const Follower& f) {
       sim::Measured meas = robot.Read();
       graph::Config c{meas.config[0], meas.config[1], meas.config[2]};
       run.end = Terminate(f, i, c, meas.force);
-      if (getenv("FMP_DEBUG_MOTION") && i == atoi(getenv("FMP_DEBUG_MOTION")))
-        std::fprintf(stderr, "m%d k%d c %.6f %.6f %.6f f %.4f %.4f %.4f %s\n", i, run.periods, c.x, c.y, c.phi,
-                     meas.force[0], meas.force[1], meas.force[2], VerdictName(run.end.verdict));
       if (run.end.verdict == Termination::Verdict::kDone ||
           run.end.verdict == Termination::Verdict::kUnexpectedContact) {
         run.end_mm = std::hypot(c.x - to.x(), c.y - to.y());
         run.end_deg = std::abs(c.phi - to.phi_rad()) * 180 / M_PI;
+        if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
         break;
       }
       robot.Command(ComputeMotion(f, i, c, meas.force));
@@ -124,7 +125,8 @@ std::vector<MotionRun> Execute(const Sample& s, const Follower& f) {
   return runs;
 }
 
-void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag flag) {
+void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag flag,
+                      std::vector<MotionRun>* out = nullptr) {
   Sample s(name, scale);
   ASSERT_EQ(s.plan.flag(), flag) << name;
   Follower f(s.commands, name);
@@ -142,6 +144,11 @@ void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag f
     // TCF ends exactly the motions whose goal has a contact more; TCC the others.
     EXPECT_EQ(runs[i].end.by, s.commands.motions(i).tcf().expected_contacts_size() > 0 ? "TCF" : "TCC");
   }
+  double mm = 0, deg = 0;
+  for (const auto& r : runs) mm = std::max(mm, r.max_mm), deg = std::max(deg, r.max_deg);
+  std::printf("%s x%g: %d motions followed, largest deviation from the arc %.3g mm, %.3g deg\n", name.c_str(), scale,
+              int(runs.size()), mm, deg);
+  if (out) *out = runs;
 }
 
 TEST(Commands, FreePlansAreReproducedInTheNominalWorld) {
@@ -155,8 +162,67 @@ TEST(Commands, NonGuaranteedPlanIsReproducedInTheNominalWorld) {
   ExpectReproduced("block-in-corner", 0.01, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
 }
 
-TEST(Commands, LPegContactPatchIsReproducedInTheNominalWorld) {
-  ExpectReproduced("l-peg", 0.1, fmp::v1::PLAN_FLAG_GUARANTEED);
+// The first periods of a contact motion (the accommodation taking over from the previous
+// motion's press) and its last (arriving at the next contact, TCF) are not the settled force.
+constexpr int kSettlePeriods = 2;
+
+TEST(Commands, LPegContactPatchIsReproducedAndTheAccommodationHoldsTheForce) {
+  std::vector<MotionRun> runs;
+  ExpectReproduced("l-peg", 0.1, fmp::v1::PLAN_FLAG_GUARANTEED, &runs);
+  Sample s("l-peg", 0.1);
+  int checked = 0;
+  double lo = INFINITY, hi = 0;
+  for (int i = 0; i < int(runs.size()); ++i) {
+    const auto& m = s.commands.motions(i);
+    if (m.kept_contacts_size() != 1 || !m.accommodation()) continue;
+    const auto& normals = runs[i].normal_n;
+    for (int k = kSettlePeriods; k + kSettlePeriods < int(normals.size()); ++k) {
+      SCOPED_TRACE("motion " + std::to_string(i) + " period " + std::to_string(k));
+      ASSERT_EQ(normals[k].size(), 1u) << "the single contact is kept, and only it";
+      EXPECT_NEAR(normals[k][0], m.desired_force_n(), kForceFraction * m.desired_force_n());
+      lo = std::min(lo, normals[k][0]), hi = std::max(hi, normals[k][0]);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20) << "periods in single contact checked";
+  std::printf("l-peg x0.1: %d periods in single contact, normal force %.4f .. %.4f N (f_d 5 N)\n", checked, lo, hi);
+}
+
+// The static objects moved by kShiftMm sideways: the peg meets the hole's side, a contact no motion
+// of the FREE plan expects. Terminate names it; the simulator's own contact (its features,
+// independent of the planner's contact model) says which it is.
+constexpr double kShiftMm = 1.0;
+
+TEST(Commands, AnUnexpectedContactIsReportedByName) {
+  Sample s("peg-in-hole", 0.01);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  Follower f(s.commands, "peg-in-hole");
+  std::vector<sim::ContactState> contacts;
+  std::vector<MotionRun> runs = Execute(s, f, {kShiftMm, 0, 0}, &contacts);
+  ASSERT_FALSE(runs.empty());
+  const Termination& end = runs.back().end;
+  ASSERT_TRUE(end.verdict == Termination::Verdict::kUnexpectedContact || end.verdict == Termination::Verdict::kComply)
+      << VerdictName(end.verdict) << " after " << runs.size() << " motions";
+  ASSERT_GE(end.contact, 0) << end.name;
+  const auto& def = f.model().contacts()[end.contact].proto;
+  bool matches = false;
+  std::string seen;
+  for (const auto& c : contacts) {
+    if (!(c.lambda_n > 0)) continue;
+    const auto& k = c.contact;
+    seen += " [" + std::to_string(int(k.type)) + " obj " + std::to_string(k.static_object) + " sv " +
+            std::to_string(k.static_vertex) + " se " + std::to_string(k.static_edge) + " mv " +
+            std::to_string(k.manipulated_vertex) + " me " + std::to_string(k.manipulated_edge) + "]";
+    if (k.static_object != def.static_object()) continue;
+    if (k.type == sim::Contact::Type::kA && def.type() == fmp::v1::Contact::TYPE_A)
+      matches |= k.static_vertex == def.static_vertex() && k.manipulated_edge == def.manipulated_edge();
+    if (k.type == sim::Contact::Type::kB && def.type() == fmp::v1::Contact::TYPE_B)
+      matches |= k.manipulated_vertex == def.manipulated_vertex() && k.static_edge == def.static_edge();
+  }
+  std::printf("peg-in-hole, statics moved %g mm: motion %d: %s: %s\n", kShiftMm, int(runs.size()) - 1,
+              VerdictName(end.verdict), end.name.c_str());
+  EXPECT_TRUE(matches) << "named " << end.name << "; the simulator's loaded contacts:" << seen;
+  EXPECT_NE(end.name.find("`"), std::string::npos) << end.name;
 }
 
 }  // namespace
