@@ -99,6 +99,7 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   m.set_plan_arc(a);
   m.set_type(arc.label() == fmp::v1::ARC_LABEL_COMPLIANT ? Motion::TYPE_COMPLIANT : Motion::TYPE_GUARDED);
   m.set_guaranteed(arc.label() == fmp::v1::ARC_LABEL_COMPLIANT || arc.label() == fmp::v1::ARC_LABEL_GUARDED);
+  m.set_label(arc.label());
   m.set_space(arc.space());
   m.set_kind(arc.kind());
   *m.mutable_cedges() = arc.cedges();
@@ -412,8 +413,8 @@ std::string ExplainCommands(const fmp::v1::Commands& cmds) {
   for (int i = 0; i < cmds.motions_size(); ++i) {
     const Motion& m = cmds.motions(i);
     out << "motion " << i << ": " << (m.type() == Motion::TYPE_COMPLIANT ? "compliant" : "guarded")
-        << (m.guaranteed() ? "" : " (NOT GUARANTEED: the arc is " +
-                                      std::string(m.type() == Motion::TYPE_GUARDED ? "ambiguous or unevaluated" : "") + ")")
+        << (m.guaranteed() ? "" : std::string(" (NOT GUARANTEED: the arc is ") +
+                                      (m.label() == fmp::v1::ARC_LABEL_AMBIGUOUS ? "AMBIGUOUS" : "UNEVALUATED") + ")")
         << " move along arc " << m.plan_arc() << (m.space() == PlanArc::SPACE_FREE ? " in free space" : " in contact");
     std::snprintf(buf, sizeof buf, " from (%.4f, %.4f, %.4f deg) to (%.4f, %.4f, %.4f deg) at %.3g mm/s", m.from().x(),
                   m.from().y(), m.from().phi_rad() * 180 / M_PI, m.to().x(), m.to().y(), m.to().phi_rad() * 180 / M_PI,
