@@ -4,7 +4,8 @@
 #
 #   make -f pipelines/pipeline.mk TASK=samples/l-peg/task.txtpb [OUT=out/l-peg] [BIN=build/bin]
 #
-# Outputs in OUT: task-check.txt, cspace.pb, graph.pb, plan.pb, their text dumps (*.txt, doubles at
+# Outputs in OUT: task-check.txt, cspace.pb, graph.pb, plan.pb, commands.pb (cmd-gen, with the
+# motions in words in commands.explain; a NON-FEASIBLE plan stops the pipeline there), their text dumps (*.txt, doubles at
 # 9 significant digits) and summaries (*.summary), the plan's story (plan.explain: plan-synth
 # --explain), and the pictures (*.svg) when `render` exists. PLAN_OPTIONS are passed to plan-synth
 # (e.g. PLAN_OPTIONS='--uncertainty-scale 0.1'); changing them does not rerun it by itself (make
@@ -14,9 +15,10 @@ OUT ?= out/$(notdir $(patsubst %/,%,$(dir $(TASK))))
 BIN ?= build/bin
 PLAN_OPTIONS ?=
 
-ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb
-TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt \
-         $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary $(OUT)/plan.explain
+ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb $(OUT)/commands.pb
+TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt $(OUT)/commands.txt \
+         $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary $(OUT)/plan.explain \
+         $(OUT)/commands.explain
 PICTURES :=
 ifneq ($(wildcard $(BIN)/render),)
 PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg
@@ -46,6 +48,14 @@ $(OUT)/plan.pb: $(TASK) $(OUT)/cspace.pb $(OUT)/graph.pb $(BIN)/plan-synth
 	mv $(OUT)/plan.explain.tmp $(OUT)/plan.explain
 
 $(OUT)/plan.explain: $(OUT)/plan.pb
+
+# The motion commands, and the motions in words from the same run. cmd-gen refuses a NON-FEASIBLE
+# plan (exit 2: no arcs to command), so the pipeline stops there for such a task.
+$(OUT)/commands.pb: $(OUT)/plan.pb $(OUT)/cspace.pb $(BIN)/cmd-gen
+	$(BIN)/cmd-gen $< --cspace $(OUT)/cspace.pb -o $@ --explain > $(OUT)/commands.explain.tmp
+	mv $(OUT)/commands.explain.tmp $(OUT)/commands.explain
+
+$(OUT)/commands.explain: $(OUT)/commands.pb
 
 $(OUT)/%.txt: $(OUT)/%.pb $(BIN)/fmp-pb
 	$(BIN)/fmp-pb dump $< --precision 9 -o $@
