@@ -121,8 +121,12 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
       if (IsForceContact(model, c)) watched.insert(c);
   for (int c : watched) *m.add_watched_contacts() = Watched(model, task.proto, c);
   for (int c : ContactsAt(model, ConfigOf(arc.from()))) *m.add_start_contacts() = Watched(model, task.proto, c);
-  // The goal's contact situation: every contact that holds at the arc's end.
-  const std::vector<int> goal = ContactsAt(model, ConfigOf(arc.to()));
+  // The goal's contact situation: the contacts the next arc keeps; at the plan's end, those that
+  // hold at a goal in contact. (Not every contact touching the arc's end: at a critical
+  // orientation more faces meet than the path goes on with.)
+  const std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1))
+                                : task.goal_in_contact    ? ContactsAt(model, ConfigOf(arc.to()))
+                                                          : std::vector<int>{};
   auto* tcc = m.mutable_tcc();
   *tcc->mutable_goal() = arc.to();
   tcc->set_radius_mm(std::max(kMinTccRadiusMm, task.eps_pr_mm * scale));

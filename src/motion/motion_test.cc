@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 #include "cspace/decompose.h"
 #include "cspace/query.h"
@@ -84,11 +85,12 @@ std::pair<double, double> Deviation(const cspace::Model& model, const graph::Cel
 
 // Task-execution (thesis 4.5.1) in the nominal world: each motion until Terminate says done.
 std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shift = {0, 0, 0},
-                               std::vector<sim::ContactState>* last_contacts = nullptr) {
+                               std::vector<sim::ContactState>* last_contacts = nullptr,
+                               const geometry::Pose* start = nullptr) {
   sim::World world = sim::NominalWorld(s.task);
   for (auto& ring : world.statics)
     for (auto& v : ring) v.x += shift[0], v.y += shift[1];
-  sim::SimulatedRobot robot(world, s.task.initial);
+  sim::SimulatedRobot robot(world, start ? *start : s.task.initial);
   std::vector<MotionRun> runs;
   const double rho = f.rho();
   for (int i = 0; i < f.commands().motions_size(); ++i) {
@@ -186,6 +188,66 @@ TEST(Commands, LPegContactPatchIsReproducedAndTheAccommodationHoldsTheForce) {
   }
   EXPECT_GT(checked, 20) << "periods in single contact checked";
   std::printf("l-peg x0.1: %d periods in single contact, normal force %.4f .. %.4f N (f_d 5 N)\n", checked, lo, hi);
+}
+
+// The l-peg's Cc-graph arcs along a C-edge (two contacts), each as a one-arc COMPLIANT plan, from
+// its start in the nominal world: both contacts are kept (loaded in the simulator at every
+// period) and the arc followed. One arc on each of the first kCEdgeArcs face-face C-edges (two
+// distinct contact points) with both contacts force contacts and the accommodation on.
+// (Vertex-vertex C-edges, a vertex on a vertex, are not asserted here: docs/COMMANDS.md.)
+constexpr int kCEdgeArcs = 6;
+
+TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
+  Sample s("l-peg", 0.1);
+  fmp::v1::Graph graph = graph::BuildGraph(*s.index);
+  const cspace::Model& model = s.index->model();
+  int tried = 0;
+  std::set<int> seen;  // one arc per C-edge
+  for (int gi = 0; gi < graph.cc().arcs_size(); ++gi) {
+    const auto& ga = graph.cc().arcs(gi);
+    if (ga.kind() != fmp::v1::Arc::KIND_ALONG_CEDGE || tried >= kCEdgeArcs) continue;
+    const fmp::v1::CEdge& ce = s.cs.cedges(ga.cell());
+    if (ce.kind() != fmp::v1::CEdge::KIND_FACE_FACE || !seen.insert(ga.cell()).second) continue;
+    auto force = [&](int c) { return model.contacts()[c].proto.type() != fmp::v1::Contact::TYPE_BOUND; };
+    if (!force(ce.contact_a()) || !force(ce.contact_b())) continue;
+    fmp::v1::Plan plan = s.plan;
+    plan.clear_arcs();
+    plan.clear_patches();
+    auto* pa = plan.add_arcs();
+    pa->set_space(fmp::v1::PlanArc::SPACE_CONTACT);
+    pa->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
+    pa->set_cell(ga.cell());
+    *pa->add_cedges() = ce;
+    *pa->mutable_from_at() = ga.from_at();
+    *pa->mutable_to_at() = ga.to_at();
+    pa->set_label(fmp::v1::ARC_LABEL_COMPLIANT);
+    std::vector<cspace::CEdgeDef> defs{cspace::FromProto(ce)};
+    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.from_at());
+    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.to_at());
+    pa->mutable_from()->set_x(from.x), pa->mutable_from()->set_y(from.y), pa->mutable_from()->set_phi_rad(from.phi);
+    pa->mutable_to()->set_x(to.x), pa->mutable_to()->set_y(to.y), pa->mutable_to()->set_phi_rad(to.phi);
+    fmp::v1::Commands commands = GenerateCommands(plan, "l-peg");
+    if (!commands.motions(0).accommodation()) continue;
+    ++tried;
+    SCOPED_TRACE("C-edge " + std::to_string(ga.cell()) + " arc " + std::to_string(gi));
+    Follower f(commands, "l-peg");
+    const geometry::Pose start{from.x, from.y, from.phi};
+    std::vector<MotionRun> runs = Execute(s, f, {0, 0, 0}, nullptr, &start);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(runs[0].end.verdict, Termination::Verdict::kDone)
+        << runs[0].end.name << "; expected " << commands.motions(0).tcf().expected_contacts_size() << ", end at "
+        << runs[0].end_mm << " mm; to " << to.x << " " << to.y << " " << to.phi << " from " << from.x << " " << from.y
+        << " " << from.phi;
+    EXPECT_LE(runs[0].max_mm, kArcMm);
+    EXPECT_LE(runs[0].max_deg, kArcDeg);
+    int both = 0;
+    for (const auto& n : runs[0].normal_n) both += n.size() == 2;
+    EXPECT_EQ(both, int(runs[0].normal_n.size())) << "periods with both contacts loaded";
+    std::printf("l-peg C-edge %d %s (arc %d): %d periods, both contacts loaded in %d, deviation %.3g mm %.3g deg\n", ga.cell(),
+                fmp::v1::CEdge::Kind_Name(ce.kind()).c_str(), gi,
+                int(runs[0].normal_n.size()), both, runs[0].max_mm, runs[0].max_deg);
+  }
+  EXPECT_EQ(tried, kCEdgeArcs);
 }
 
 // The static objects moved by kShiftMm sideways: the peg meets the hole's side, a contact no motion
