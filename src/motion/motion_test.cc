@@ -1,0 +1,291 @@
+// Following the commands in the simulated nominal world (src/sim: no deviation, exact sensing, the
+// quasi-static physics independent of the planner) reproduces each arc of the sample plans; the
+// accommodation keeps the contact at f_d; TCC and TCF fire where their arcs end (issue 11).
+#include "motion/motion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <set>
+
+#include "cspace/decompose.h"
+#include "cspace/query.h"
+#include "graph/build.h"
+#include "io/task.h"
+#include "planning/evaluation.h"
+#include "planning/synthesis.h"
+#include "sim/simulated_robot.h"
+#include "sim/world.h"
+
+namespace fmp::motion {
+namespace {
+
+// Done-when bounds (issue 11): the reference point within 0.01 mm and phi within 0.01 degree of
+// the arc; the normal force within 5 % of f_d.
+constexpr double kArcMm = 0.01;
+constexpr double kArcDeg = 0.01;
+constexpr double kForceFraction = 0.05;
+// A motion ends within this many control periods of its arc's length / speed (plus slack).
+constexpr int kSlackPeriods = 50;
+// The dense sampling of an arc for the deviation check (pieces), refined by bisection.
+constexpr int kDenseSamples = 4000;
+
+struct Sample {
+  Sample(const std::string& name, double scale) {
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + name + "/task.txtpb");
+    cs = cspace::BuildCSpace(task);
+    index = std::make_unique<cspace::CSpaceIndex>(cs, name);
+    fmp::v1::Graph graph = graph::BuildGraph(*index);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", scale);
+    planning::Evaluator ev(index->model(), planning::BoundsWithScale(task, buf));
+    planning::SynthesisOptions options;
+    options.uncertainty_scale = scale;
+    plan = planning::PathSynthesis(task, *index, graph, ev, options);
+    commands = GenerateCommands(plan, name);
+  }
+  io::TaskModel task;
+  fmp::v1::CSpace cs;
+  std::unique_ptr<cspace::CSpaceIndex> index;
+  fmp::v1::Plan plan;
+  fmp::v1::Commands commands;
+};
+
+struct MotionRun {
+  double max_mm = 0, max_deg = 0;  // deviation from the arc, after every period
+  Termination end;
+  double end_mm = INFINITY, end_deg = INFINITY;  // where it ended, from the arc's end
+  int periods = 0;
+  std::vector<std::vector<double>> normal_n;  // per period: the loaded contacts' lambda_n
+};
+
+// The deviation of a configuration from the arc: the closest point in q of a dense sampling,
+// refined between its neighbours; |dp| mm and |dphi| deg there.
+std::pair<double, double> Deviation(const cspace::Model& model, const graph::CellArc& arc, const graph::Config& c,
+                                    double rho) {
+  int best = 0;
+  double best_d = INFINITY;
+  for (int i = 0; i <= kDenseSamples; ++i) {
+    double d = graph::QDistance(graph::AtArc(model, arc, double(i) / kDenseSamples), c, rho);
+    if (d < best_d) best_d = d, best = i;
+  }
+  double lo = std::max(0, best - 1) / double(kDenseSamples), hi = std::min(kDenseSamples, best + 1) / double(kDenseSamples);
+  for (int it = 0; it < 50; ++it) {
+    double a = (2 * lo + hi) / 3, b = (lo + 2 * hi) / 3;
+    if (graph::QDistance(graph::AtArc(model, arc, a), c, rho) < graph::QDistance(graph::AtArc(model, arc, b), c, rho))
+      hi = b;
+    else
+      lo = a;
+  }
+  graph::Config p = graph::AtArc(model, arc, (lo + hi) / 2);
+  return {std::hypot(p.x - c.x, p.y - c.y), std::abs(p.phi - c.phi) * 180 / M_PI};
+}
+
+// Task-execution (thesis 4.5.1) in the nominal world: each motion until Terminate says done.
+std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shift = {0, 0, 0},
+                               std::vector<sim::ContactState>* last_contacts = nullptr,
+                               const geometry::Pose* start = nullptr) {
+  sim::World world = sim::NominalWorld(s.task);
+  for (auto& ring : world.statics)
+    for (auto& v : ring) v.x += shift[0], v.y += shift[1];
+  sim::SimulatedRobot robot(world, start ? *start : s.task.initial);
+  std::vector<MotionRun> runs;
+  const double rho = f.rho();
+  for (int i = 0; i < f.commands().motions_size(); ++i) {
+    const auto& m = f.commands().motions(i);
+    const graph::CellArc arc = ArcOf(m);
+    const double length = graph::ArcLength(f.model(), arc, rho);
+    const int max_periods = int(length / m.speed_mm_s() / robot.period_s()) + kSlackPeriods;
+    MotionRun run;
+    const auto& to = m.to();
+    for (; run.periods <= max_periods; ++run.periods) {
+      sim::Measured meas = robot.Read();
+      graph::Config c{meas.config[0], meas.config[1], meas.config[2]};
+      run.end = Terminate(f, i, c, meas.force);
+      if (run.end.verdict == Termination::Verdict::kDone ||
+          run.end.verdict == Termination::Verdict::kUnexpectedContact) {
+        run.end_mm = std::hypot(c.x - to.x(), c.y - to.y());
+        run.end_deg = std::abs(c.phi - to.phi_rad()) * 180 / M_PI;
+        if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
+        break;
+      }
+      robot.Command(ComputeMotion(f, i, c, meas.force));
+      const geometry::Pose& p = robot.real_pose();
+      auto [mm, deg] = Deviation(f.model(), arc, {p.x, p.y, p.phi_rad}, rho);
+      run.max_mm = std::max(run.max_mm, mm);
+      run.max_deg = std::max(run.max_deg, deg);
+      std::vector<double> normals;
+      for (const auto& cs : robot.last_advance().response.contacts)
+        if (cs.lambda_n > 0) normals.push_back(cs.lambda_n);
+      run.normal_n.push_back(normals);
+    }
+    runs.push_back(run);
+    if (run.end.verdict != Termination::Verdict::kDone) break;
+  }
+  return runs;
+}
+
+void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag flag,
+                      std::vector<MotionRun>* out = nullptr) {
+  Sample s(name, scale);
+  ASSERT_EQ(s.plan.flag(), flag) << name;
+  Follower f(s.commands, name);
+  std::vector<MotionRun> runs = Execute(s, f);
+  ASSERT_EQ(int(runs.size()), s.commands.motions_size())
+      << name << ": stopped early: " << VerdictName(runs.back().end.verdict) << " " << runs.back().end.name << " after "
+      << runs.back().periods << " periods, deviation " << runs.back().max_mm << " mm";
+  for (int i = 0; i < int(runs.size()); ++i) {
+    SCOPED_TRACE(name + " motion " + std::to_string(i));
+    EXPECT_EQ(runs[i].end.verdict, Termination::Verdict::kDone) << runs[i].end.name;
+    EXPECT_LE(runs[i].max_mm, kArcMm);
+    EXPECT_LE(runs[i].max_deg, kArcDeg);
+    EXPECT_LE(runs[i].end_mm, kArcMm);
+    EXPECT_LE(runs[i].end_deg, kArcDeg);
+    // TCF ends exactly the motions whose goal has a contact more; TCC the others.
+    EXPECT_EQ(runs[i].end.by, s.commands.motions(i).tcf().expected_contacts_size() > 0 ? "TCF" : "TCC");
+  }
+  double mm = 0, deg = 0;
+  for (const auto& r : runs) mm = std::max(mm, r.max_mm), deg = std::max(deg, r.max_deg);
+  std::printf("%s x%g: %d motions followed, largest deviation from the arc %.3g mm, %.3g deg\n", name.c_str(), scale,
+              int(runs.size()), mm, deg);
+  if (out) *out = runs;
+}
+
+TEST(Commands, FreePlansAreReproducedInTheNominalWorld) {
+  for (const char* name : {"peg-in-hole", "chamfered-peg-in-hole", "l-peg"})
+    ExpectReproduced(name, 0.01, fmp::v1::PLAN_FLAG_FREE);
+}
+
+// block-in-corner stays NON-GUARANTEED at every scale: its AMBIGUOUS arcs are emitted as guarded
+// motions flagged not guaranteed, and the nominal world follows them too.
+TEST(Commands, NonGuaranteedPlanIsReproducedInTheNominalWorld) {
+  ExpectReproduced("block-in-corner", 0.01, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+}
+
+// The first periods of a contact motion (the accommodation taking over from the previous
+// motion's press) and its last (arriving at the next contact, TCF) are not the settled force.
+constexpr int kSettlePeriods = 2;
+
+TEST(Commands, LPegContactPatchIsReproducedAndTheAccommodationHoldsTheForce) {
+  std::vector<MotionRun> runs;
+  ExpectReproduced("l-peg", 0.1, fmp::v1::PLAN_FLAG_GUARANTEED, &runs);
+  Sample s("l-peg", 0.1);
+  int checked = 0;
+  double lo = INFINITY, hi = 0;
+  for (int i = 0; i < int(runs.size()); ++i) {
+    const auto& m = s.commands.motions(i);
+    if (m.kept_contacts_size() != 1 || !m.accommodation()) continue;
+    const auto& normals = runs[i].normal_n;
+    for (int k = kSettlePeriods; k + kSettlePeriods < int(normals.size()); ++k) {
+      SCOPED_TRACE("motion " + std::to_string(i) + " period " + std::to_string(k));
+      ASSERT_EQ(normals[k].size(), 1u) << "the single contact is kept, and only it";
+      EXPECT_NEAR(normals[k][0], m.desired_force_n(), kForceFraction * m.desired_force_n());
+      lo = std::min(lo, normals[k][0]), hi = std::max(hi, normals[k][0]);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20) << "periods in single contact checked";
+  std::printf("l-peg x0.1: %d periods in single contact, normal force %.4f .. %.4f N (f_d 5 N)\n", checked, lo, hi);
+}
+
+// The l-peg's Cc-graph arcs along a C-edge (two contacts), each as a one-arc COMPLIANT plan, from
+// its start in the nominal world: both contacts are kept (loaded in the simulator at every
+// period) and the arc followed. One arc on each of the first kCEdgeArcs face-face C-edges (two
+// distinct contact points) with both contacts force contacts and the accommodation on.
+// (Vertex-vertex C-edges, a vertex on a vertex, are not asserted here: docs/COMMANDS.md.)
+constexpr int kCEdgeArcs = 6;
+
+TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
+  Sample s("l-peg", 0.1);
+  fmp::v1::Graph graph = graph::BuildGraph(*s.index);
+  const cspace::Model& model = s.index->model();
+  int tried = 0;
+  std::set<int> seen;  // one arc per C-edge
+  for (int gi = 0; gi < graph.cc().arcs_size(); ++gi) {
+    const auto& ga = graph.cc().arcs(gi);
+    if (ga.kind() != fmp::v1::Arc::KIND_ALONG_CEDGE || tried >= kCEdgeArcs) continue;
+    const fmp::v1::CEdge& ce = s.cs.cedges(ga.cell());
+    if (ce.kind() != fmp::v1::CEdge::KIND_FACE_FACE || !seen.insert(ga.cell()).second) continue;
+    auto force = [&](int c) { return model.contacts()[c].proto.type() != fmp::v1::Contact::TYPE_BOUND; };
+    if (!force(ce.contact_a()) || !force(ce.contact_b())) continue;
+    fmp::v1::Plan plan = s.plan;
+    plan.clear_arcs();
+    plan.clear_patches();
+    auto* pa = plan.add_arcs();
+    pa->set_space(fmp::v1::PlanArc::SPACE_CONTACT);
+    pa->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
+    pa->set_cell(ga.cell());
+    *pa->add_cedges() = ce;
+    *pa->mutable_from_at() = ga.from_at();
+    *pa->mutable_to_at() = ga.to_at();
+    pa->set_label(fmp::v1::ARC_LABEL_COMPLIANT);
+    std::vector<cspace::CEdgeDef> defs{cspace::FromProto(ce)};
+    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.from_at());
+    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.to_at());
+    pa->mutable_from()->set_x(from.x), pa->mutable_from()->set_y(from.y), pa->mutable_from()->set_phi_rad(from.phi);
+    pa->mutable_to()->set_x(to.x), pa->mutable_to()->set_y(to.y), pa->mutable_to()->set_phi_rad(to.phi);
+    fmp::v1::Commands commands = GenerateCommands(plan, "l-peg");
+    if (!commands.motions(0).accommodation()) continue;
+    ++tried;
+    SCOPED_TRACE("C-edge " + std::to_string(ga.cell()) + " arc " + std::to_string(gi));
+    Follower f(commands, "l-peg");
+    const geometry::Pose start{from.x, from.y, from.phi};
+    std::vector<MotionRun> runs = Execute(s, f, {0, 0, 0}, nullptr, &start);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(runs[0].end.verdict, Termination::Verdict::kDone)
+        << runs[0].end.name << "; expected " << commands.motions(0).tcf().expected_contacts_size() << ", end at "
+        << runs[0].end_mm << " mm; to " << to.x << " " << to.y << " " << to.phi << " from " << from.x << " " << from.y
+        << " " << from.phi;
+    EXPECT_LE(runs[0].max_mm, kArcMm);
+    EXPECT_LE(runs[0].max_deg, kArcDeg);
+    int both = 0;
+    for (const auto& n : runs[0].normal_n) both += n.size() == 2;
+    EXPECT_EQ(both, int(runs[0].normal_n.size())) << "periods with both contacts loaded";
+    std::printf("l-peg C-edge %d %s (arc %d): %d periods, both contacts loaded in %d, deviation %.3g mm %.3g deg\n", ga.cell(),
+                fmp::v1::CEdge::Kind_Name(ce.kind()).c_str(), gi,
+                int(runs[0].normal_n.size()), both, runs[0].max_mm, runs[0].max_deg);
+  }
+  EXPECT_EQ(tried, kCEdgeArcs);
+}
+
+// The static objects moved by kShiftMm sideways: the peg meets the hole's side, a contact no motion
+// of the FREE plan expects. Terminate names it; the simulator's own contact (its features,
+// independent of the planner's contact model) says which it is.
+constexpr double kShiftMm = 1.0;
+
+TEST(Commands, AnUnexpectedContactIsReportedByName) {
+  Sample s("peg-in-hole", 0.01);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  Follower f(s.commands, "peg-in-hole");
+  std::vector<sim::ContactState> contacts;
+  std::vector<MotionRun> runs = Execute(s, f, {kShiftMm, 0, 0}, &contacts);
+  ASSERT_FALSE(runs.empty());
+  const Termination& end = runs.back().end;
+  ASSERT_TRUE(end.verdict == Termination::Verdict::kUnexpectedContact || end.verdict == Termination::Verdict::kComply)
+      << VerdictName(end.verdict) << " after " << runs.size() << " motions";
+  ASSERT_GE(end.contact, 0) << end.name;
+  const auto& def = f.model().contacts()[end.contact].proto;
+  bool matches = false;
+  std::string seen;
+  for (const auto& c : contacts) {
+    if (!(c.lambda_n > 0)) continue;
+    const auto& k = c.contact;
+    seen += " [" + std::to_string(int(k.type)) + " obj " + std::to_string(k.static_object) + " sv " +
+            std::to_string(k.static_vertex) + " se " + std::to_string(k.static_edge) + " mv " +
+            std::to_string(k.manipulated_vertex) + " me " + std::to_string(k.manipulated_edge) + "]";
+    if (k.static_object != def.static_object()) continue;
+    if (k.type == sim::Contact::Type::kA && def.type() == fmp::v1::Contact::TYPE_A)
+      matches |= k.static_vertex == def.static_vertex() && k.manipulated_edge == def.manipulated_edge();
+    if (k.type == sim::Contact::Type::kB && def.type() == fmp::v1::Contact::TYPE_B)
+      matches |= k.manipulated_vertex == def.manipulated_vertex() && k.static_edge == def.static_edge();
+  }
+  std::printf("peg-in-hole, statics moved %g mm: motion %d: %s: %s\n", kShiftMm, int(runs.size()) - 1,
+              VerdictName(end.verdict), end.name.c_str());
+  EXPECT_TRUE(matches) << "named " << end.name << "; the simulator's loaded contacts:" << seen;
+  EXPECT_NE(end.name.find("`"), std::string::npos) << end.name;
+}
+
+}  // namespace
+}  // namespace fmp::motion
