@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
                              " configurations, more than --max-configs " + std::to_string(max_configs) +
                              "; raise --max-configs or the step");
       }
-      fmp::io::WriteFileAtomically(args.output(), fmp::planning::PlanPathText(plan, step, path));
+      fmp::io::WriteFileAtomically(args.output(), fmp::planning::PlanPathText(plan, step, path, max_configs));
       return 0;
     }
     if (cmd == "locate" && path == "-")

@@ -36,17 +36,27 @@ double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::
   return total;
 }
 
-std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
+std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path,
+                         long max_configs) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
   io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
   const double rho = plan.rho_mm_per_rad();
   std::string out;
+  long printed = 0;
   for (int a = 0; a < plan.arcs_size(); ++a) {
     const auto& pa = plan.arcs(a);
     graph::CellArc arc = CellArcOf(pa);
     const char* kind = pa.space() == fmp::v1::PlanArc::SPACE_FREE ? "free" : "contact";
     auto emit = [&](const graph::Config& c) {
+      if (max_configs > 0 && ++printed > max_configs) {
+        char step[32];
+        std::snprintf(step, sizeof step, "%g", step_mm);
+        throw Error(ExitCode::kDataError, path,
+                    std::string("the path at --step ") + step + " mm prints more than --max-configs " +
+                        std::to_string(max_configs) + " configurations (arc " + std::to_string(a) +
+                        " is longer than its estimate); raise --max-configs or the step");
+      }
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s %d %.17g %.17g %.17g\n", kind, a, c.x, c.y, c.phi);
       out += buf;

@@ -13,6 +13,7 @@
 #include "cspace/query.h"
 #include "graph/build.h"
 #include "io/task.h"
+#include "common/error.h"
 #include "planning/plan_path.h"
 
 namespace fmp::planning {
@@ -116,6 +117,29 @@ TEST(PathSynthesis, LPegIsGuaranteedWithAContactPatchAtATenthOfTheUncertainty) {
 TEST(PathSynthesis, SameTaskSameBytes) {
   Synthesized a("l-peg", 0.1), b("l-peg", 0.1);
   EXPECT_EQ(a.plan.SerializeAsString(), b.plan.SerializeAsString());
+}
+
+}  // namespace
+}  // namespace fmp::planning
+
+namespace fmp::planning {
+namespace {
+
+// cspace-query path's hard cap (PlanPathText max_configs): the prediction is an estimate, so the
+// generator itself stops at the limit. With the limit at the exact number of lines it prints
+// everything; one line fewer and it refuses, naming --max-configs.
+TEST(PlanPathText, RefusesAtTheLineAfterMaxConfigs) {
+  Synthesized s("peg-in-hole", 0.01);
+  const std::string all = PlanPathText(s.plan, 0.05, "plan.pb");
+  const long lines = static_cast<long>(std::count(all.begin(), all.end(), '\n'));
+  ASSERT_GT(lines, 100);
+  EXPECT_EQ(PlanPathText(s.plan, 0.05, "plan.pb", lines), all);
+  try {
+    PlanPathText(s.plan, 0.05, "plan.pb", lines - 1);
+    FAIL() << "no refusal at " << lines - 1;
+  } catch (const ::fmp::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--max-configs " + std::to_string(lines - 1)), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
