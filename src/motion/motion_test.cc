@@ -83,6 +83,42 @@ std::pair<double, double> Deviation(const cspace::Model& model, const graph::Cel
   return {std::hypot(p.x - c.x, p.y - c.y), std::abs(p.phi - c.phi) * 180 / M_PI};
 }
 
+// One motion followed from the robot's state until Terminate says done or unexpected contact (or
+// comply, when stop_on_comply), or the period budget runs out.
+MotionRun FollowMotion(sim::SimulatedRobot& robot, const Follower& f, int i,
+                       std::vector<sim::ContactState>* last_contacts = nullptr, bool stop_on_comply = false) {
+  const double rho = f.rho();
+  const auto& m = f.commands().motions(i);
+  const graph::CellArc arc = ArcOf(m);
+  const double length = graph::ArcLength(f.model(), arc, rho);
+  const int max_periods = int(length / m.speed_mm_s() / robot.period_s()) + kSlackPeriods;
+  MotionRun run;
+  const auto& to = m.to();
+  for (; run.periods <= max_periods; ++run.periods) {
+    sim::Measured meas = robot.Read();
+    graph::Config c{meas.config[0], meas.config[1], meas.config[2]};
+    run.end = Terminate(f, i, c, meas.force);
+    if (run.end.verdict == Termination::Verdict::kDone ||
+        run.end.verdict == Termination::Verdict::kUnexpectedContact ||
+        (stop_on_comply && run.end.verdict == Termination::Verdict::kComply)) {
+      run.end_mm = std::hypot(c.x - to.x(), c.y - to.y());
+      run.end_deg = std::abs(c.phi - to.phi_rad()) * 180 / M_PI;
+      if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
+      break;
+    }
+    robot.Command(ComputeMotion(f, i, c, meas.force));
+    const geometry::Pose& p = robot.real_pose();
+    auto [mm, deg] = Deviation(f.model(), arc, {p.x, p.y, p.phi_rad}, rho);
+    run.max_mm = std::max(run.max_mm, mm);
+    run.max_deg = std::max(run.max_deg, deg);
+    std::vector<double> normals;
+    for (const auto& cs : robot.last_advance().response.contacts)
+      if (cs.lambda_n > 0) normals.push_back(cs.lambda_n);
+    run.normal_n.push_back(normals);
+  }
+  return run;
+}
+
 // Task-execution (thesis 4.5.1) in the nominal world: each motion until Terminate says done.
 std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shift = {0, 0, 0},
                                std::vector<sim::ContactState>* last_contacts = nullptr,
@@ -92,37 +128,9 @@ std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shi
     for (auto& v : ring) v.x += shift[0], v.y += shift[1];
   sim::SimulatedRobot robot(world, start ? *start : s.task.initial);
   std::vector<MotionRun> runs;
-  const double rho = f.rho();
   for (int i = 0; i < f.commands().motions_size(); ++i) {
-    const auto& m = f.commands().motions(i);
-    const graph::CellArc arc = ArcOf(m);
-    const double length = graph::ArcLength(f.model(), arc, rho);
-    const int max_periods = int(length / m.speed_mm_s() / robot.period_s()) + kSlackPeriods;
-    MotionRun run;
-    const auto& to = m.to();
-    for (; run.periods <= max_periods; ++run.periods) {
-      sim::Measured meas = robot.Read();
-      graph::Config c{meas.config[0], meas.config[1], meas.config[2]};
-      run.end = Terminate(f, i, c, meas.force);
-      if (run.end.verdict == Termination::Verdict::kDone ||
-          run.end.verdict == Termination::Verdict::kUnexpectedContact) {
-        run.end_mm = std::hypot(c.x - to.x(), c.y - to.y());
-        run.end_deg = std::abs(c.phi - to.phi_rad()) * 180 / M_PI;
-        if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
-        break;
-      }
-      robot.Command(ComputeMotion(f, i, c, meas.force));
-      const geometry::Pose& p = robot.real_pose();
-      auto [mm, deg] = Deviation(f.model(), arc, {p.x, p.y, p.phi_rad}, rho);
-      run.max_mm = std::max(run.max_mm, mm);
-      run.max_deg = std::max(run.max_deg, deg);
-      std::vector<double> normals;
-      for (const auto& cs : robot.last_advance().response.contacts)
-        if (cs.lambda_n > 0) normals.push_back(cs.lambda_n);
-      run.normal_n.push_back(normals);
-    }
-    runs.push_back(run);
-    if (run.end.verdict != Termination::Verdict::kDone) break;
+    runs.push_back(FollowMotion(robot, f, i, last_contacts));
+    if (runs.back().end.verdict != Termination::Verdict::kDone) break;
   }
   return runs;
 }
@@ -285,6 +293,81 @@ TEST(Commands, AnUnexpectedContactIsReportedByName) {
               VerdictName(end.verdict), end.name.c_str());
   EXPECT_TRUE(matches) << "named " << end.name << "; the simulator's loaded contacts:" << seen;
   EXPECT_NE(end.name.find("`"), std::string::npos) << end.name;
+}
+
+// Thesis 4.4: a guarded motion stopped by a contact it can comply with resumes as a compliant
+// motion there. On l-peg x0.1 the longest single-contact COMPLIANT motion (sliding on one face, TCC
+// at its end) is replaced by a GUARDED motion along the same arc that knows nothing of the contact
+// (no kept or start contacts, no accommodation), as if the plan had thought the arc free. The
+// previous motion leaves the peg pressed on that face, so Terminate must answer comply and name the
+// face the original motion keeps; the executor's resumption (the same motion COMPLIANT keeping the
+// identified contact, accommodation on) must then slide along the arc and end by TCC at its end,
+// the contact loaded in every period (the simulator's own contact forces). It fails if
+// Terminate answers unexpected contact (e.g. the slide test inside the negated cone inverted), names
+// another contact, or the resumed accommodation presses the wrong way (the contact is lost and the
+// peg leaves the arc).
+fmp::v1::Motion Resumed(const fmp::v1::Motion& guarded, const Termination& t) {
+  fmp::v1::Motion m = guarded;
+  m.set_type(fmp::v1::Motion::TYPE_COMPLIANT);
+  auto* kc = m.add_kept_contacts();
+  kc->set_contact(t.contact);
+  kc->set_name(t.name);
+  m.set_accommodation(true);
+  return m;
+}
+
+TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToItsArcsEnd) {
+  Sample s("l-peg", 0.1);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  Follower f(s.commands, "l-peg");
+  int i = -1;  // the longest one
+  double longest = 0;
+  for (int k = 1; k < s.commands.motions_size(); ++k) {
+    const auto& m = s.commands.motions(k);
+    const double length = graph::ArcLength(f.model(), ArcOf(m), f.rho());
+    if (m.type() == fmp::v1::Motion::TYPE_COMPLIANT && m.kept_contacts_size() == 1 && m.accommodation() &&
+        m.tcf().expected_contacts_size() == 0 && m.tcc().goal_contacts_size() == 1 &&
+        m.tcc().goal_contacts(0).contact() == m.kept_contacts(0).contact() && length > longest)
+      i = k, longest = length;
+  }
+  ASSERT_GE(i, 1) << "no single-contact compliant motion after the first";
+  const int face = s.commands.motions(i).kept_contacts(0).contact();
+  fmp::v1::Commands guarded = s.commands;
+  fmp::v1::Motion* g = guarded.mutable_motions(i);
+  g->set_type(fmp::v1::Motion::TYPE_GUARDED);
+  g->clear_kept_contacts();
+  g->clear_start_contacts();
+  g->set_accommodation(false);
+  Follower fg(guarded, "l-peg");
+
+  sim::SimulatedRobot robot(sim::NominalWorld(s.task), s.task.initial);
+  for (int k = 0; k < i; ++k) {
+    MotionRun run = FollowMotion(robot, fg, k);
+    ASSERT_EQ(run.end.verdict, Termination::Verdict::kDone) << "motion " << k << ": " << run.end.name;
+  }
+  MotionRun met = FollowMotion(robot, fg, i, nullptr, /*stop_on_comply=*/true);
+  ASSERT_EQ(met.end.verdict, Termination::Verdict::kComply) << met.end.name << " after " << met.periods << " periods";
+  EXPECT_EQ(met.end.contact, face) << met.end.name << "; the original motion keeps "
+                                   << s.commands.motions(i).kept_contacts(0).name();
+
+  fmp::v1::Commands resumed = guarded;
+  *resumed.mutable_motions(i) = Resumed(*g, met.end);
+  Follower fr(resumed, "l-peg");
+  MotionRun run = FollowMotion(robot, fr, i);
+  EXPECT_EQ(run.end.verdict, Termination::Verdict::kDone) << run.end.name;
+  EXPECT_EQ(run.end.by, "TCC");
+  EXPECT_LE(run.end_mm, kArcMm);
+  EXPECT_LE(run.end_deg, kArcDeg);
+  EXPECT_LE(run.max_mm, kArcMm);
+  EXPECT_LE(run.max_deg, kArcDeg);
+  const double length = graph::ArcLength(fr.model(), ArcOf(*g), fr.rho());
+  EXPECT_GE(run.periods, int(length / g->speed_mm_s() / robot.period_s()) - 1) << "slid the whole arc, not jumped";
+  int loaded = 0;
+  for (const auto& n : run.normal_n) loaded += n.size() == 1;
+  EXPECT_EQ(loaded, int(run.normal_n.size())) << "periods with the single contact loaded";
+  std::printf("l-peg x0.1 motion %d as guarded: comply at period %d on %s; resumed compliant: %d periods, end %.3g mm "
+              "%.3g deg from the arc's end by %s, deviation %.3g mm\n",
+              i, met.periods, met.end.name.c_str(), run.periods, run.end_mm, run.end_deg, run.end.by.c_str(), run.max_mm);
 }
 
 }  // namespace
