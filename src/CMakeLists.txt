@@ -51,7 +51,8 @@ fmp_module(motion
 # render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.
 fmp_module(render
   SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc render/config.cc
-  DEPS fmp::planning)
+          render/commands.cc
+  DEPS fmp::planning fmp::motion)
 
 # sim: sampled worlds, the quasi-static contact physics, the force loop and the simulated robot
 # behind sim/robot.h (DESIGN.md section 6). It sits above planning in the layering but links only

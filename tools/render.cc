@@ -2,6 +2,7 @@
 //   render slice CSPACE --phi-deg D -o FILE.svg    one C-space slice at orientation D
 //   render slices CSPACE [--count N] -o FILE.svg   a grid of N slices over the phi range
 //   render plan PLAN -o FILE.svg                   a plan's path over its task
+//   render commands COMMANDS -o FILE.svg           cmd-gen's motions: arcs, TCC domains, v_f
 //   render graph CSPACE GRAPH --phi-deg D -o FILE.svg  the Cf-graph over the slice at D
 //   render config CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S -o FILE.svg  one evaluation
 // A subcommand is one entry of Commands() below: its name, its inputs, the options that apply to
@@ -20,6 +21,7 @@
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "render/commands.h"
 #include "render/config.h"
 #include "io/validate.h"
 #include "render/graph_view.h"
@@ -130,6 +132,16 @@ std::string RunPlan(const fmp::Args& args) {
   return svg;
 }
 
+std::string RunCommands(const fmp::Args& args) {
+  fmp::render::CommandsOptions options;
+  ParseWidth(args, 200, 20000, "commands", &options.width_px);
+  const std::string path = args.positional()[1];
+  fmp::v1::Commands commands;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
+  Verbose(args, std::to_string(commands.motions_size()) + " motions");
+  return fmp::render::RenderCommands(commands, path, options);
+}
+
 std::string RunGraph(const fmp::Args& args) {
   fmp::render::SliceOptions options = SliceOptionsFrom(args, "graph");
   LoadedCSpace in(args.positional()[1]);
@@ -182,6 +194,13 @@ const std::vector<Command>& Commands() {
        "                              M at each path node and at the initial and goal, a title\n"
        "                              with the flag, arcs and cost (NON_FEASIBLE: the reason)\n",
        RunPlan},
+      {"commands", "COMMANDS", 1, {"width"},
+       "  commands COMMANDS           cmd-gen's motions over their task: each nominal arc (the\n"
+       "                              reference point's trace) by type (compliant / guarded,\n"
+       "                              dotted: not guaranteed), its TCC domain at the arc's end (the\n"
+       "                              eps_pr circle, x-y projection) and the accommodation\n"
+       "                              direction v_f on contact arcs\n",
+       RunCommands},
       {"graph", "CSPACE GRAPH", 2, {"phi-deg", "width", "view", "ids"},
        "  graph CSPACE GRAPH --phi-deg D\n"
        "                              the Cf-graph of the slab holding D over its slice (drawn as\n"
@@ -225,7 +244,7 @@ int main(int argc, char** argv) {
   spec.options = {
       {"phi-deg", 0, "D", "slice, graph: the orientation, degrees", ""},
       {"count", 0, "N", "slices: number of panels", "6"},
-      {"width", 0, "PX", "drawing width, px (slice, graph, plan: 900, slices: 480 a panel)", ""},
+      {"width", 0, "PX", "drawing width, px (slice, graph, plan, commands: 900, slices: 480 a panel)", ""},
       {"view", 0, "X0,Y0,X1,Y1", "the world region drawn, mm (default: the workspace and the task)", ""},
       {"ids", 0, "", "also label prisms with their ids and static vertices with their indices", ""},
       {"config", 0, "X,Y,PHI_DEG", "config: the observed configuration (mm, mm, degrees)", ""},

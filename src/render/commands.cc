@@ -1,0 +1,134 @@
+#include "render/commands.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "graph/arcs.h"
+#include "motion/motion.h"
+#include "render/slice.h"
+#include "render/svg.h"
+
+namespace fmp::render {
+
+namespace {
+
+const char* const kStaticFill = "#b9ad9f";
+const char* const kStatic = "#5a4632";
+const char* const kCompliant = "#1a9641";
+const char* const kGuarded = "#e6a100";
+const char* const kTcc = "#7b3fb5";
+const char* const kAccommodation = "#d7191c";
+const char* const kInitial = "#1a9850";
+const char* const kGoal = "#c51b7d";
+
+// v_f (thesis 4.4.2, eq. 4.7 / 4.8) at c: Compute-motion with the accommodation minus without it.
+motion::Vec3 Accommodation(const motion::Follower& with, const motion::Follower& without, int i,
+                           const graph::Config& c) {
+  const motion::Vec3 a = motion::ComputeMotion(with, i, c, {0, 0, 0});
+  const motion::Vec3 b = motion::ComputeMotion(without, i, c, {0, 0, 0});
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+}  // namespace
+
+std::string RenderCommands(const fmp::v1::Commands& commands, const std::string& path,
+                           const CommandsOptions& options) {
+  const motion::Follower with(commands, path);
+  fmp::v1::Commands plain = commands;
+  for (auto& m : *plain.mutable_motions()) m.set_accommodation(false);
+  const motion::Follower without(plain, path);
+  const io::TaskModel& task = with.task();
+  geometry::BBox view = TaskViewBox(task);
+  std::vector<std::vector<Vec2>> traces;
+  const int n = std::max(1, options.samples_per_arc);
+  for (const auto& m : commands.motions()) {
+    traces.emplace_back();
+    const graph::CellArc arc = motion::ArcOf(m);
+    for (int k = 0; k <= n; ++k) {
+      graph::Config c = graph::AtArc(with.model(), arc, double(k) / n);
+      traces.back().push_back({c.x, c.y});
+      view.Add({c.x, c.y});
+    }
+  }
+  const std::string name = task.proto.name().empty() ? "(unnamed task)" : task.proto.name();
+  const std::string head = name + ": " + std::to_string(commands.motions_size()) + " motions";
+  const double margin = 16, title_h = 34;
+  const double vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
+  const double w = std::max(200.0, options.width_px), h = std::min(1.1 * w, w * vh / vw);
+  const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
+  const Transform t = Transform::Fit(view, area);
+
+  std::vector<LegendEntry> legend{
+      LegendLine("#000", 1, "6 3", "workspace box (reference point)"),
+      LegendFill(kStaticFill, kStatic, -1, 1, "static objects S"),
+      LegendLine(kCompliant, 2.4, "", "COMPLIANT motion: nominal arc"),
+      LegendLine(kGuarded, 2.4, "", "GUARDED motion: nominal arc"),
+      LegendLine(kGuarded, 2.4, "2 3", "not guaranteed (dotted)"),
+      LegendLine(kTcc, 1.2, "", "TCC domain at the arc's end: the"),
+      LegendNote("eps_pr circle: the x-y projection of the"),
+      LegendNote("eps_pr x eps_phir cylinder"),
+      LegendLine(kAccommodation, 1.6, "", "accommodation direction v_f (x-y)"),
+      LegendFill(kInitial, kInitial, 0.2, 2, "M at the initial config."),
+      LegendFill(kGoal, kGoal, 0.2, 2, "M at the goal config."),
+  };
+  const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
+  SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 44, area.y0 + legend_h) + margin);
+  doc.SetTitle(head);
+  doc.ClipRect("commands-view", area);
+  doc.BeginGroup("commands", "clip-path=\"url(#commands-view)\"");
+  Style box;
+  box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
+  doc.Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
+  for (const auto& s : task.statics) {
+    Style st;
+    st.fill = kStaticFill, st.stroke = kStatic, st.stroke_width = 1.2, st.css_class = "static", st.tooltip = s.name;
+    doc.Polygon(t.PageFromWorld(s.ring), st);
+  }
+  for (int which = 0; which < 2; ++which) {
+    const std::string color = which == 0 ? kInitial : kGoal;
+    Style s;
+    s.fill = color, s.fill_opacity = 0.2, s.stroke = color, s.stroke_width = 2, s.css_class = "manipulated";
+    doc.Polygon(t.PageFromWorld(geometry::Place(which == 0 ? task.initial : task.goal, task.manipulated.ring)), s);
+  }
+  for (int i = 0; i < commands.motions_size(); ++i) {
+    const auto& m = commands.motions(i);
+    const bool compliant = m.type() == fmp::v1::Motion::TYPE_COMPLIANT;
+    Style s;
+    s.stroke = compliant ? kCompliant : kGuarded, s.stroke_width = 2.4, s.line_cap = "round";
+    s.css_class = std::string("motion ") + (compliant ? "compliant" : "guarded") + (m.guaranteed() ? "" : " not-guaranteed");
+    if (!m.guaranteed()) s.dash = "2 3";
+    s.tooltip = "motion " + std::to_string(i + 1) + ": " + (compliant ? "compliant" : "guarded") +
+                (m.guaranteed() ? "" : ", NOT GUARANTEED") + ", ends by " +
+                (m.tcf().expected_contacts_size() > 0 ? "TCF" : "TCC");
+    doc.Polyline(t.PageFromWorld(traces[i]), s);
+    Style c;
+    c.stroke = kTcc, c.stroke_width = 1.2, c.css_class = "tcc";
+    c.tooltip = "TCC of motion " + std::to_string(i + 1) + ": radius " + Fmt(m.tcc().radius_mm()) + " mm";
+    doc.Circle(t.PageFromWorld(Vec2{m.tcc().goal().x(), m.tcc().goal().y()}), m.tcc().radius_mm() * t.scale(), c);
+    if (!m.accommodation() || m.kept_contacts_size() == 0) continue;
+    const graph::Config mid = graph::AtArc(with.model(), motion::ArcOf(m), 0.5);
+    const motion::Vec3 vf = Accommodation(with, without, i, mid);
+    const double len = std::hypot(vf[0], vf[1]);
+    if (!(len > 0)) continue;
+    const Vec2 a = t.PageFromWorld(Vec2{mid.x, mid.y});
+    const Vec2 b{a.x + options.arrow_px * vf[0] / len, a.y - options.arrow_px * vf[1] / len};
+    Style v;
+    v.stroke = kAccommodation, v.stroke_width = 1.6, v.line_cap = "round", v.css_class = "accommodation";
+    v.tooltip = "v_f of motion " + std::to_string(i + 1);
+    doc.Line(a, b, v);
+    const double ux = (b.x - a.x) / options.arrow_px, uy = (b.y - a.y) / options.arrow_px;
+    Style head_style = v;
+    head_style.css_class = "accommodation-head";
+    doc.Polyline({{b.x - 5 * ux - 3 * uy, b.y - 5 * uy + 3 * ux}, b, {b.x - 5 * ux + 3 * uy, b.y - 5 * uy - 3 * ux}},
+                 head_style);
+  }
+  doc.EndGroup();
+  TextStyle t1;
+  t1.size_px = 18, t1.bold = true;
+  doc.Text({margin, margin + 18}, head, t1);
+  DrawScaleBar(&doc, t, {area.x0, area.y1 + 32}, 120);
+  DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);
+  return doc.str();
+}
+
+}  // namespace fmp::render
