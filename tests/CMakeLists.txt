@@ -92,10 +92,11 @@ if(TARGET plan-synth)
   # Property test (issue 15): 200 seeded random tasks, initial and goal on critical orientations,
   # on C-obstacle edge lines and at random; every plan free every 0.01 mm by placement-check,
   # every NON-FEASIBLE confirmed by an independent grid search of the free space, no non-finite
-  # number in any artefact. About 15 s with 2 jobs; a longer setting: --count 1000 --grid 0.5.
+  # number in any artefact; --corner-lines also draws them between two corners at one height (the
+  # zero-clearance gap of issue 15). About 32 s with 2 jobs; a longer setting: --count 1000 --grid 0.5.
   add_test(NAME plans_property_random
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/planning/check_connectivity.py
-            --bin ${CMAKE_BINARY_DIR}/bin --count 200 --seed 15 --jobs 2 --grid 1 --split-depth 4)
+            --bin ${CMAKE_BINARY_DIR}/bin --count 200 --seed 15 --jobs 2 --grid 1 --split-depth 4 --corner-lines)
   set_tests_properties(plans_property_random PROPERTIES PROCESSORS 2 TIMEOUT 300)
   # The degenerate inputs through the soundness/coverage checker too.
   add_test(NAME cspace_soundness_degenerate

@@ -244,12 +244,15 @@ class Builder {
     for (const auto& tri : *triangles) {
       double scale = 0, coord = 0;
       double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
-      if (a > 0) {
+      // Relative to the triangle, and to what double coordinates of this size can resolve: a
+      // positive area within it is no more certain than a negative one (issue 15: a needle in a
+      // zero-clearance gap next to a parallel orientation, whose interior penetrates the walls).
+      const double bound = kSliverArea * scale + kSliverArea * coord * std::sqrt(scale);
+      if (a > bound) {
         kept.push_back(tri);
         continue;
       }
-      // Relative to the triangle, and to what double coordinates of this size can resolve.
-      if (!(std::fabs(a) <= kSliverArea * scale + kSliverArea * coord * std::sqrt(scale)))
+      if (!(std::fabs(a) <= bound))
         throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
                                " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
       out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);

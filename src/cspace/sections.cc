@@ -24,9 +24,12 @@ Segment2 Sections::ItemAt(int item, double phi) const {
 }
 
 namespace {
+// Shoelace sums taken relative to the first vertex: with world coordinates of a few mm, a sliver's
+// area of 1e-8 mm^2 is lost to the cancellation of terms ~|p|^2 (issue 15: an overlap centroid
+// 1.7e-7 mm off, outside a needle 1e-8 mm wide, by the walls of a zero-clearance gap).
 double PolygonArea(const std::vector<Vec2>& p) {
   double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) a += geometry::Cross(p[i], p[(i + 1) % p.size()]);
+  for (size_t i = 1; i + 1 < p.size(); ++i) a += geometry::Cross(p[i] - p[0], p[i + 1] - p[0]);
   return 0.5 * a;
 }
 }  // namespace
@@ -58,9 +61,11 @@ double OverlapArea(const Triangle2& a, const Triangle2& b) {
 
 bool OverlapCentroid(const Triangle2& a, const Triangle2& b, Vec2* centroid) {
   std::vector<Vec2> poly = Intersection(a, b);
+  if (poly.empty()) return false;
+  // Relative to the first vertex, as PolygonArea.
   double area = 0, cx = 0, cy = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    Vec2 p = poly[i] - poly[0], q = poly[i + 1] - poly[0];
     double w = geometry::Cross(p, q);
     area += w;
     cx += (p.x + q.x) * w;
@@ -68,7 +73,7 @@ bool OverlapCentroid(const Triangle2& a, const Triangle2& b, Vec2* centroid) {
   }
   // area is twice the polygon's area.
   if (!(0.5 * area > kMinOverlapArea)) return false;
-  *centroid = {cx / (3 * area), cy / (3 * area)};
+  *centroid = {poly[0].x + cx / (3 * area), poly[0].y + cy / (3 * area)};
   return std::isfinite(centroid->x) && std::isfinite(centroid->y);
 }
 

@@ -334,8 +334,8 @@ def main():
     ap.add_argument("--keep", help="keep the tasks and artefacts in this directory")
     ap.add_argument("--corner-lines", action="store_true",
                     help="also draw initial and goal between two corners at one height (the 'gap' kind); with "
-                         "--count 200 --seed 15 it exposes a known open failure, task 160: a FREE plan through a "
-                         "zero-clearance gap that penetrates the walls (tests/planning/known/zero-clearance-gap.txtpb)")
+                         "--count 200 --seed 15 its task 160 was a FREE plan through a zero-clearance gap that "
+                         "penetrated the walls (issue 15; tests/lit/plan-synth/Inputs/zero-clearance-gap.txtpb)")
     a = ap.parse_args()
     global CORNER_LINES
     CORNER_LINES = a.corner_lines
