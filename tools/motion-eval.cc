@@ -20,11 +20,11 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
-  fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
-  fmp::planning::Command command = fmp::planning::ParseCommand(args.Get("config"), args.Get("velocity"), task, path);
-  fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
-  fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
+  const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
+                                           args.Get("uncertainty-scale"));
+  const fmp::planning::Evaluator& ev = e.ev;
+  const fmp::io::TaskModel& task = e.task;
+  const fmp::planning::ConfigurationVerdict& verdict = e.verdict;
   if (!args.Has("simulate"))
     return args.Has("json") ? fmp::planning::VerdictJson(ev, verdict) + "\n" : fmp::planning::VerdictText(ev, verdict);
   fmp::simcheck::SimCheckOptions options;

@@ -166,14 +166,11 @@ std::string RunConfig(const fmp::Args& args) {
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("render config needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
-  fmp::io::TaskModel task = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
-  fmp::planning::Command command = fmp::planning::ParseCommand(args.Get("config"), args.Get("velocity"), task, path);
-  fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
-  fmp::planning::ConfigurationVerdict verdict = ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true);
-  Verbose(args, std::to_string(verdict.situations.size()) + " compatible situations, " +
-                    fmp::planning::LabelName(verdict.label));
-  return fmp::render::RenderConfig(task, ev, verdict, options);
+  const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
+                                           args.Get("uncertainty-scale"));
+  Verbose(args, std::to_string(e.verdict.situations.size()) + " compatible situations, " +
+                    fmp::planning::LabelName(e.verdict.label));
+  return fmp::render::RenderConfig(e.task, e.ev, e.verdict, options);
 }
 
 const std::vector<Command>& Commands() {

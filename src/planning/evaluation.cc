@@ -401,6 +401,20 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) co
 
 namespace fmp::planning {
 
+std::string JsonQuote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+}  // namespace fmp::planning
+
+
+namespace fmp::planning {
+
 namespace {
 
 std::string F(double v) {
@@ -412,14 +426,6 @@ std::string F(double v) {
 std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
 std::string J3(const Vec3& v) { return "[" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + "]"; }
 std::string Deg(double rad) { return F(rad * 180 / M_PI); }
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
-  }
-  return out + "\"";
-}
 std::string ConfigText(const Configuration& c) { return "(" + F(c.x) + ", " + F(c.y) + ", " + Deg(c.phi) + " deg)"; }
 std::string ConfigJson(const Configuration& c) {
   return "{\"x\": " + F(c.x) + ", \"y\": " + F(c.y) + ", \"phi_deg\": " + F(c.phi * 180 / M_PI) + "}";
@@ -434,7 +440,7 @@ std::string MotionJson(const std::vector<DamperSolution>& m) {
   std::string s = "[";
   for (size_t k = 0; k < m.size(); ++k) {
     const DamperSolution& d = m[k];
-    s += std::string(k ? ", " : "") + "{\"motion\": " + Quote(d.Describe()) + ", \"velocity\": " + J3(d.velocity) +
+    s += std::string(k ? ", " : "") + "{\"motion\": " + JsonQuote(d.Describe()) + ", \"velocity\": " + J3(d.velocity) +
          ", \"reactions\": [";
     for (size_t r = 0; r < d.reactions.size(); ++r) s += std::string(r ? ", " : "") + J3(d.reactions[r]);
     s += "]}";
@@ -490,17 +496,17 @@ std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v) {
     const SituationVerdict& s = v.situations[k];
     out += std::string(k ? ", " : "") + "{\"contacts\": [";
     for (size_t c = 0; c < s.situation.contacts.size(); ++c)
-      out += std::string(c ? ", " : "") + Quote(ev.index().contacts()[s.situation.contacts[c]].label);
+      out += std::string(c ? ", " : "") + JsonQuote(ev.index().contacts()[s.situation.contacts[c]].label);
     out += "], \"evaluated\": " + std::string(s.evaluated ? "true" : "false") +
-           ", \"compliant\": " + (s.compliant() ? "true" : "false") + ", \"reason\": " + Quote(ReasonText(s.reason)) +
+           ", \"compliant\": " + (s.compliant() ? "true" : "false") + ", \"reason\": " + JsonQuote(ReasonText(s.reason)) +
            ", \"c_A\": " + ConfigJson(s.c_A) + ", \"per_contact\": [";
     for (size_t c = 0; c < s.contacts.size(); ++c) {
       const ContactVerdict& cv = s.contacts[c];
-      out += std::string(c ? ", " : "") + "{\"contact\": " + Quote(ev.index().contacts()[cv.contact].label) +
-             ", \"region\": " + Quote(cv.region.Describe()) + ", \"in_pi_t\": " + (cv.region.in_pi_t() ? "true" : "false") +
+      out += std::string(c ? ", " : "") + "{\"contact\": " + JsonQuote(ev.index().contacts()[cv.contact].label) +
+             ", \"region\": " + JsonQuote(cv.region.Describe()) + ", \"in_pi_t\": " + (cv.region.in_pi_t() ? "true" : "false") +
              ", \"in_pi_f\": " + (cv.region.in_pi_f() ? "true" : "false") +
              ", \"in_pi_r0\": " + (cv.region.in_pi_r0() ? "true" : "false") +
-             ", \"compliant\": " + (cv.compliant() ? "true" : "false") + ", \"reason\": " + Quote(ReasonText(cv.reason)) +
+             ", \"compliant\": " + (cv.compliant() ? "true" : "false") + ", \"reason\": " + JsonQuote(ReasonText(cv.reason)) +
              ", \"c_A\": " + ConfigJson(cv.c_A) + ", \"distance_mm\": " + F(cv.d1) + ", \"v_N\": " + J3(cv.v_N) +
              ", \"normal_deg\": " + F(cv.range.theta0 * 180 / M_PI) + ", \"normal_spread_deg\": " +
              F(cv.range.dtheta * 180 / M_PI) + "}";
@@ -516,7 +522,7 @@ std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v) {
       out += ", \"overlap\": [" + std::to_string(v.overlap_a) + ", " + std::to_string(v.overlap_b) +
              "], \"overlap_force\": " + J3(v.overlap_force);
   }
-  return out + ", \"verdict\": " + Quote(LabelName(v.label)) + "}";
+  return out + ", \"verdict\": " + JsonQuote(LabelName(v.label)) + "}";
 }
 
 std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v) {
@@ -538,8 +544,8 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
 
 std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v) {
   std::string out = "{\"arc\": " + std::to_string(arc) + ", \"space\": " +
-                    Quote(pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") +
-                    ", \"label\": " + Quote(LabelName(v.label)) + ", \"configurations\": " + std::to_string(v.configurations);
+                    JsonQuote(pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") +
+                    ", \"label\": " + JsonQuote(LabelName(v.label)) + ", \"configurations\": " + std::to_string(v.configurations);
   if (v.deciding >= 0)
     out += ", \"deciding_s\": " + F(v.deciding_s) + ", \"decided\": " + VerdictJson(ev, v.decided);
   return out + "}";
@@ -600,6 +606,15 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
     UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
   return b.Scaled(k);
 }
+
+CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path,
+                                     const std::string& config, const std::string& velocity,
+                                     const std::string& scale)
+    : task(io::ValidateTask(cspace.task(), path, /*warn=*/false)),
+      command(ParseCommand(config, velocity, task, path)),
+      model(task),
+      ev(model, BoundsWithScale(task, scale)),
+      verdict(ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true)) {}
 
 }  // namespace fmp::planning
 

@@ -162,6 +162,8 @@ namespace fmp::planning {
 // Reports for motion-eval (text: one block per configuration; JSON: one object), with every
 // situation's contacts (labels), compliance or why not, the predicted motion and force domain.
 std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v);
+// `s` as a JSON string literal (quotes and backslashes escaped), for every JSON report.
+std::string JsonQuote(const std::string& s);
 std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v);
 // One line per plan arc: `arc <i> <space> <LABEL> configurations <n> [decided at s=... (x, y, phi_deg)]`.
 std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v);
@@ -186,6 +188,20 @@ Command ParseCommand(const std::string& config, const std::string& velocity, con
 // The task's bounds, every uncertainty times the factor in `scale` (--uncertainty-scale; empty:
 // 1); a usage error for a factor that is negative or not finite.
 uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale);
+
+// One command evaluated in full (every situation and the distinguishability), as motion-eval
+// CSPACE and render config do it: the cspace's task (read from `path`), the command parsed by
+// ParseCommand, the model and evaluator at BoundsWithScale(task, scale), and the verdict. Held
+// together because the evaluator refers to the model and the model to the task.
+struct CommandEvaluation {
+  CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const std::string& config,
+                    const std::string& velocity, const std::string& scale);
+  io::TaskModel task;
+  Command command;
+  cspace::Model model;
+  Evaluator ev;
+  ConfigurationVerdict verdict;
+};
 
 }  // namespace fmp::planning
 

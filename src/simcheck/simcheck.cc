@@ -318,14 +318,6 @@ std::string Fmt(double x) {
 }
 std::string V3(const Vec3& v) { return "(" + Fmt(v[0]) + ", " + Fmt(v[1]) + ", " + Fmt(v[2]) + ")"; }
 std::string J3(const Vec3& v) { return "[" + Fmt(v[0]) + ", " + Fmt(v[1]) + ", " + Fmt(v[2]) + "]"; }
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
-  }
-  return out + "\"";
-}
 std::string Labels(const WorldCheck& w) {
   std::string out;
   for (size_t k = 0; k < w.contact_labels.size(); ++k) out += (k ? ", " : "") + w.contact_labels[k];
@@ -374,7 +366,7 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
   std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"counts\": {";
   for (int k = 0; k < 5; ++k)
-    out += std::string(k ? ", " : "") + Quote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
+    out += std::string(k ? ", " : "") + planning::JsonQuote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
          ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
          ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
@@ -383,19 +375,19 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
          (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];
-    out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + Quote(WorldKindName(w.kind)) +
+    out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + planning::JsonQuote(WorldKindName(w.kind)) +
            ", \"backed_off_mm\": " + Fmt(w.outcome.backed_off_mm) + ", \"contacts\": [";
-    for (size_t c = 0; c < w.contact_labels.size(); ++c) out += std::string(c ? ", " : "") + Quote(w.contact_labels[c]);
+    for (size_t c = 0; c < w.contact_labels.size(); ++c) out += std::string(c ? ", " : "") + planning::JsonQuote(w.contact_labels[c]);
     out += "], \"situation\": " + std::to_string(w.situation) + ", \"first_motion\": " +
-           Quote(sim::MotionKindName(w.outcome.first_contact_kind)) + ", \"first_velocity_q\": " +
-           J3(w.outcome.first_contact_velocity_q) + ", \"final_motion\": " + Quote(sim::MotionKindName(w.outcome.final_kind)) +
+           planning::JsonQuote(sim::MotionKindName(w.outcome.first_contact_kind)) + ", \"first_velocity_q\": " +
+           J3(w.outcome.first_contact_velocity_q) + ", \"final_motion\": " + planning::JsonQuote(sim::MotionKindName(w.outcome.final_kind)) +
            ", \"mean_velocity_q\": " + J3(w.outcome.mean_velocity_q) + ", \"error_first_mm\": " + Fmt(w.error_first_mm) +
            ", \"error_end_mm\": " + Fmt(w.error_end_mm) + ", \"error_shrank\": " + (w.error_shrank ? "true" : "false") +
            ", \"c_1\": " + J3({w.c_1.x, w.c_1.y, w.c_1.phi}) + ", \"reaction_q\": " +
            J3(w.outcome.first_contact_reaction_q) + ", \"reaction_in_cone\": " + (w.reaction_in_cone ? "true" : "false") +
            ", \"force_judged\": " + (w.judged_force ? "true" : "false") + ", \"identified\": " +
-           (w.identified ? "true" : "false") + ", \"contradiction\": " + Quote(w.contradiction) +
-           ", \"error_not_reduced\": " + Quote(w.error_disagreement) + "}";
+           (w.identified ? "true" : "false") + ", \"contradiction\": " + planning::JsonQuote(w.contradiction) +
+           ", \"error_not_reduced\": " + planning::JsonQuote(w.error_disagreement) + "}";
   }
   return out + "]}";
 }
