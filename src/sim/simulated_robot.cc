@@ -1,5 +1,8 @@
 #include "sim/simulated_robot.h"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace fmp::sim {
 
 std::array<double, 3> SensedForce(const World& world, const Vec3& r, Prng& noise) {
@@ -36,6 +39,49 @@ void SimulatedRobot::Command(const std::array<double, 3>& velocity) {
   pose_ = last_.pose;
   t_s_ += world_.period_s;
   max_depth_mm_ = std::max(max_depth_mm_, last_.max_depth_mm);
+}
+
+InProcessTrialRobot::InProcessTrialRobot(io::TaskModel task) : task_(std::move(task)) {}
+
+double InProcessTrialRobot::period_s() const {
+  return robot_ ? robot_->period_s() : NominalWorld(task_).period_s;
+}
+
+Measured InProcessTrialRobot::Read() {
+  if (!robot_) throw std::logic_error("InProcessTrialRobot::Read before Reset");
+  return robot_->Read();
+}
+
+void InProcessTrialRobot::Command(const std::array<double, 3>& velocity) {
+  if (!robot_) throw std::logic_error("InProcessTrialRobot::Command before Reset");
+  robot_->Command(velocity);
+}
+
+TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {
+  SampleOptions options;
+  options.shape_errors = spec.shape_errors;
+  World world = spec.nominal ? NominalWorld(task_) : SampleWorld(task_, spec.world_seed, options);
+  TrialWorld out;
+  out.status = world.status;
+  out.status_detail = world.status_detail;
+  out.goal = world.goal;
+  out.goal_in_contact = world.goal_in_contact;
+  out.period_s = world.period_s;
+  robot_ = std::make_unique<SimulatedRobot>(std::move(world), spec.real_start);
+  return out;
+}
+
+Truth InProcessTrialRobot::truth() {
+  if (!robot_) throw std::logic_error("InProcessTrialRobot::truth before Reset");
+  Truth t;
+  t.real = robot_->real_pose();
+  const Response& r = robot_->last_advance().response;
+  t.contact_force_n = std::hypot(r.reaction_q[0], r.reaction_q[1]);
+  t.contact_torque_nmm = std::abs(r.reaction_q[2]) * robot_->world().rho_mm_per_rad;
+  t.max_depth_mm = robot_->max_depth_mm();
+  for (const auto& c : r.contacts)
+    if (c.lambda_n > 0) ++t.contacts;
+  return t;
 }
 
 }  // namespace fmp::sim

@@ -4,9 +4,12 @@
 // period of quasi-static physics (physics.h).
 #pragma once
 
+#include <memory>
+
 #include "sim/physics.h"
 #include "sim/random.h"
 #include "sim/robot.h"
+#include "sim/trial_robot.h"
 #include "sim/world.h"
 
 namespace fmp::sim {
@@ -35,6 +38,24 @@ class SimulatedRobot : public Robot {
   Advance last_;
   double t_s_ = 0;
   double max_depth_mm_ = 0;
+};
+
+// TrialRobot in process: each Reset draws the trial's world from the task (SampleWorld) and runs
+// a SimulatedRobot in it. robot-sim serves exactly this over RPC.
+class InProcessTrialRobot : public TrialRobot {
+ public:
+  explicit InProcessTrialRobot(io::TaskModel task);
+  double period_s() const override;
+  Measured Read() override;
+  void Command(const std::array<double, 3>& velocity) override;
+  TrialWorld Reset(const TrialSpec& spec) override;
+  Truth truth() override;
+  // The world of the last Reset (empty before it).
+  const SimulatedRobot* robot() const { return robot_.get(); }
+
+ private:
+  io::TaskModel task_;
+  std::unique_ptr<SimulatedRobot> robot_;
 };
 
 // The sensed generalized force (f_x N, f_y N, tau N*mm) of a reaction in q, with noise drawn
