@@ -69,6 +69,21 @@ fmp_module(simcheck
   SOURCES simcheck/simcheck.cc simcheck/sweep.cc
   DEPS fmp::sim fmp::planning)
 
+# robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the
+# server robot-sim runs and the client adapter execute --robot drives. The only module (with
+# tools/robot-sim) that links Cap'n Proto; sim never depends on it.
+find_package(CapnProto REQUIRED)
+set(CAPNPC_SRC_PREFIX ${CMAKE_SOURCE_DIR}/proto)
+set(CAPNPC_OUTPUT_DIR ${CMAKE_BINARY_DIR}/capnp)
+file(MAKE_DIRECTORY ${CAPNPC_OUTPUT_DIR})
+capnp_generate_cpp(FMP_CAPNP_SRCS FMP_CAPNP_HDRS ${CMAKE_SOURCE_DIR}/proto/robot.capnp)
+set_source_files_properties(${FMP_CAPNP_SRCS} PROPERTIES COMPILE_OPTIONS -w)
+fmp_module(robot_rpc
+  SOURCES robot_rpc/address.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
+          ${FMP_CAPNP_SRCS}
+  DEPS fmp::sim CapnProto::capnp-rpc)
+target_include_directories(fmp_robot_rpc PUBLIC ${CAPNPC_OUTPUT_DIR})
+
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::motion fmp::render fmp::sim fmp::simcheck)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::motion fmp::render fmp::sim fmp::simcheck fmp::robot_rpc)

@@ -1,0 +1,86 @@
+// The client adapter (docs/ROBOT-RPC.md): a sim::TrialRobot whose robot is a server across a
+// socket (robot-sim, or a driver for a real robot implementing proto/robot.capnp). execute drives
+// it through the same interface as the in-process robot:
+//
+//   auto factory = [&] { return robot_rpc::Connect(address, robot_rpc::TaskDigest(task),
+//                                                  robot_rpc::TaskPeriod(task)); };
+//
+// Every failure is an fmp::Error whose file is the address:
+//   kUsage           the address does not parse (address.h);
+//   kIoError         cannot connect; the server closed the connection (killed); or it stopped
+//                    answering: a call unanswered for kCallTimeoutPeriods control periods;
+//   kLineageMismatch the server serves another task (its digest differs from task_digest);
+//   kWrongKind       the server speaks another protocol version (proto/robot.capnp);
+//   kDataError       the server serves another control period, or refused a call (a call before
+//                    the first Reset, a non-finite velocity): the message is the server's.
+// After a call timed out or the connection was lost the robot is unusable: every later call
+// repeats that error. A refused call leaves it usable.
+//
+// The robot owns a thread running Cap'n Proto's event loop; its calls block the calling thread
+// until answered. It may be made on one thread and used on another (one thread at a time), and
+// any number of them may exist in one thread.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "common/exit_codes.h"
+#include "sim/trial_robot.h"
+
+namespace fmp::robot_rpc {
+
+struct ConnectOptions {
+  // A call unanswered for this long means the server stopped answering, s; 0: kCallTimeoutPeriods
+  // control periods (limits.h).
+  double call_timeout_s = 0;
+  // Connecting and the handshake, s; 0: kConnectTimeoutS.
+  double connect_timeout_s = 0;
+  // Reset (a real robot moves to the start), s; 0: kResetTimeoutS.
+  double reset_timeout_s = 0;
+};
+
+class RemoteTrialRobot : public sim::TrialRobot {
+ public:
+  // Connects and shakes hands (naming the task by its lineage digest and the control period).
+  RemoteTrialRobot(const std::string& address, const std::string& task_digest, double period_s,
+                   const ConnectOptions& options = {});
+  ~RemoteTrialRobot() override;
+  RemoteTrialRobot(const RemoteTrialRobot&) = delete;
+  RemoteTrialRobot& operator=(const RemoteTrialRobot&) = delete;
+
+  double period_s() const override { return period_s_; }
+  sim::Measured Read() override;
+  void Command(const std::array<double, 3>& velocity) override;
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override;
+  sim::Truth truth() override;
+  // Command, then Read, in one round trip (the control loop's).
+  sim::Measured Step(const std::array<double, 3>& velocity);
+
+  const std::string& address() const { return address_; }
+  double call_timeout_s() const { return call_timeout_s_; }
+  // The server's answer to the handshake: its version, task digest and period.
+  const std::string& server_task_digest() const { return server_digest_; }
+
+ private:
+  struct Loop;
+  template <typename Call>
+  auto Run(const char* method, double timeout_s, Call&& call);
+  [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description,
+                         bool timed_out, bool disconnected);
+
+  std::string address_;
+  double period_s_;
+  double call_timeout_s_;
+  double reset_timeout_s_;
+  std::string server_digest_;
+  std::string broken_;  // the first failure, repeated by every later call
+  ExitCode broken_code_ = ExitCode::kOk;
+  std::unique_ptr<Loop> loop_;
+};
+
+// A RemoteTrialRobot as the executor's factory wants it.
+std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest,
+                                         double period_s, const ConnectOptions& options = {});
+
+}  // namespace fmp::robot_rpc

@@ -1,0 +1,20 @@
+// The robot protocol's timeouts and limits, in one place (docs/ROBOT-RPC.md "Timeouts").
+#pragma once
+
+#include <cstdint>
+
+namespace fmp::robot_rpc {
+
+// A call (read, command, step, truth, reset) unanswered for this many control periods means the
+// server stopped answering: the client gives up on it with an error (issue 13: "detected within
+// two control periods").
+constexpr double kCallTimeoutPeriods = 2;
+// Connecting and the handshake: the server may be busy with another client's call, s.
+constexpr double kConnectTimeoutS = 2.0;
+// Reset: the simulator draws a world (milliseconds); a real robot moves to the start, s.
+constexpr double kResetTimeoutS = 10.0;
+// The largest message either side reads, in 8-byte words (512 KiB; the largest real message, a
+// TrialWorld with its status text, is well under 1 KiB). A bigger one ends the connection.
+constexpr std::uint64_t kMaxMessageWords = std::uint64_t{1} << 16;
+
+}  // namespace fmp::robot_rpc

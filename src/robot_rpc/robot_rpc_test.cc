@@ -1,0 +1,480 @@
+// The robot over RPC (issue 13): the remote robot against the in-process one driven through the
+// same sequence (bit-identical Measured and Truth), and the faults: a killed server, a stopped
+// one (detected within two control periods), garbage on the socket, a client that disconnects in
+// the middle of a call, two clients at once, the wrong task.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include "common/error.h"
+#include "io/task.h"
+#include "robot_rpc/address.h"
+#include "robot_rpc/client.h"
+#include "robot_rpc/limits.h"
+#include "robot_rpc/server.h"
+#include "sim/simulated_robot.h"
+
+namespace fmp::robot_rpc {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The peg-in-hole sample: a peg pressed from above and beside the hole's mouth onto the block and
+// towards the hole's bottom, so the sequence has free motion and contact.
+const io::TaskModel& Task() {
+  static const io::TaskModel task =
+      io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  return task;
+}
+
+// A Unix socket path in a fresh directory of its own (short: sun_path holds 107 bytes).
+class SocketDir {
+ public:
+  SocketDir() {
+    char pattern[] = "/tmp/fmp-rpc-test.XXXXXX";
+    char* made = mkdtemp(pattern);
+    if (!made) throw std::runtime_error("mkdtemp failed");
+    path_ = made;
+  }
+  ~SocketDir() { fs::remove_all(path_); }
+  std::string Address(const std::string& name = "robot.sock") const { return "unix:" + path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+sim::TrialSpec Spec(std::uint64_t seed) {
+  sim::TrialSpec spec;
+  spec.world_seed = seed;
+  spec.real_start = {25, 40, 0.02};
+  return spec;
+}
+
+// The deterministic policy: proportional towards 3 mm below the world's goal (inside the block:
+// the peg lands on the block's top or in the hole and presses), at most 10 mm/s.
+std::array<double, 3> Policy(const sim::TrialWorld& world, const sim::Measured& m) {
+  double dx = world.goal.x - m.config[0], dy = world.goal.y - 3.0 - m.config[1];
+  double scale = std::min(1.0, 10.0 / std::max(1e-9, std::hypot(2 * dx, 2 * dy)));
+  return {2 * dx * scale, 2 * dy * scale, 2 * (world.goal.phi_rad - m.config[2])};
+}
+
+std::uint64_t Bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+struct Trace {
+  sim::TrialWorld world;
+  std::vector<sim::Measured> measured;
+  std::vector<sim::Truth> truth;
+};
+
+// Runs one trial of `periods` periods; `step` lets the remote robot use its one-call round trip
+// on every other period (Command then Read otherwise), which must not change anything.
+Trace RunTrial(sim::TrialRobot& robot, const sim::TrialSpec& spec, int periods, bool step = false) {
+  Trace t;
+  t.world = robot.Reset(spec);
+  sim::Measured m = robot.Read();
+  t.measured.push_back(m);
+  for (int k = 0; k < periods; ++k) {
+    std::array<double, 3> v = Policy(t.world, m);
+    auto* remote = dynamic_cast<RemoteTrialRobot*>(&robot);
+    if (step && remote && k % 2 == 1) {
+      m = remote->Step(v);
+    } else {
+      robot.Command(v);
+      m = robot.Read();
+    }
+    t.measured.push_back(m);
+    t.truth.push_back(robot.truth());
+  }
+  return t;
+}
+
+void ExpectSame(const Trace& a, const Trace& b) {
+  EXPECT_EQ(a.world.status, b.world.status);
+  EXPECT_EQ(a.world.status_detail, b.world.status_detail);
+  EXPECT_EQ(Bits(a.world.goal.x), Bits(b.world.goal.x));
+  EXPECT_EQ(Bits(a.world.goal.y), Bits(b.world.goal.y));
+  EXPECT_EQ(Bits(a.world.goal.phi_rad), Bits(b.world.goal.phi_rad));
+  EXPECT_EQ(a.world.goal_in_contact, b.world.goal_in_contact);
+  EXPECT_EQ(Bits(a.world.period_s), Bits(b.world.period_s));
+  ASSERT_EQ(a.measured.size(), b.measured.size());
+  ASSERT_EQ(a.truth.size(), b.truth.size());
+  for (std::size_t k = 0; k < a.measured.size(); ++k) {
+    const sim::Measured &p = a.measured[k], &q = b.measured[k];
+    ASSERT_EQ(Bits(p.t_s), Bits(q.t_s)) << "period " << k;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(Bits(p.config[i]), Bits(q.config[i])) << "period " << k << " config " << i;
+      ASSERT_EQ(Bits(p.force[i]), Bits(q.force[i])) << "period " << k << " force " << i;
+    }
+  }
+  for (std::size_t k = 0; k < a.truth.size(); ++k) {
+    const sim::Truth &p = a.truth[k], &q = b.truth[k];
+    ASSERT_EQ(Bits(p.real.x), Bits(q.real.x)) << "period " << k;
+    ASSERT_EQ(Bits(p.real.y), Bits(q.real.y)) << "period " << k;
+    ASSERT_EQ(Bits(p.real.phi_rad), Bits(q.real.phi_rad)) << "period " << k;
+    ASSERT_EQ(Bits(p.contact_force_n), Bits(q.contact_force_n)) << "period " << k;
+    ASSERT_EQ(Bits(p.contact_torque_nmm), Bits(q.contact_torque_nmm)) << "period " << k;
+    ASSERT_EQ(Bits(p.max_depth_mm), Bits(q.max_depth_mm)) << "period " << k;
+    ASSERT_EQ(p.contacts, q.contacts) << "period " << k;
+  }
+}
+
+int ContactPeriods(const Trace& t) {
+  return static_cast<int>(std::count_if(t.truth.begin(), t.truth.end(),
+                                        [](const sim::Truth& x) { return x.contacts > 0; }));
+}
+
+// Generous call timeouts where the timeout is not what is tested (a loaded machine).
+ConnectOptions Patient() {
+  ConnectOptions o;
+  o.call_timeout_s = 5;
+  return o;
+}
+
+std::unique_ptr<RemoteTrialRobot> Remote(const std::string& address, const ConnectOptions& o = Patient()) {
+  return std::make_unique<RemoteTrialRobot>(address, TaskDigest(Task()), TaskPeriod(Task()), o);
+}
+
+TEST(RobotRpcTest, RemoteRobotGivesTheInProcessSequenceBitForBit) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  auto remote = Remote(server.address());
+  sim::InProcessTrialRobot local(Task());
+  for (std::uint64_t seed : {1u, 7u}) {
+    Trace expected = RunTrial(local, Spec(seed), 300);
+    Trace got = RunTrial(*remote, Spec(seed), 300, /*step=*/true);
+    ASSERT_EQ(expected.world.status, sim::WorldStatus::kFeasible) << "seed " << seed;
+    // The sequence exercises contact, and the worlds of the two seeds differ.
+    EXPECT_GT(ContactPeriods(expected), 50) << "seed " << seed;
+    ExpectSame(expected, got);
+  }
+  // The nominal world too.
+  sim::TrialSpec nominal = Spec(0);
+  nominal.nominal = true;
+  ExpectSame(RunTrial(local, nominal, 50), RunTrial(*remote, nominal, 50));
+}
+
+TEST(RobotRpcTest, TheSequenceDependsOnTheWorldSeed) {
+  // The check above would pass for a server ignoring the spec only if every world were the same.
+  sim::InProcessTrialRobot local(Task());
+  Trace a = RunTrial(local, Spec(1), 20), b = RunTrial(local, Spec(7), 20);
+  EXPECT_NE(Bits(a.world.goal.x), Bits(b.world.goal.x));
+  EXPECT_NE(Bits(a.measured.back().config[0]), Bits(b.measured.back().config[0]));
+}
+
+TEST(RobotRpcTest, OverTcpLoopback) {
+  ServerThread server(Task(), "tcp:127.0.0.1:0");
+  Address bound = ParseAddress(server.address());
+  EXPECT_GT(bound.port, 0);
+  auto remote = Remote(server.address());
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(3), 60), RunTrial(*remote, Spec(3), 60, true));
+}
+
+TEST(RobotRpcTest, SeedOffsetServesOtherWorlds) {
+  SocketDir dir;
+  ServerOptions options;
+  options.seed_offset = 10;
+  ServerThread server(Task(), dir.Address(), options);
+  auto remote = Remote(server.address());
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(11), 20), RunTrial(*remote, Spec(1), 20));
+}
+
+TEST(RobotRpcTest, TwoClientsAtOnceEachGetTheirOwnWorld) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  sim::InProcessTrialRobot local(Task());
+  Trace expected[2] = {RunTrial(local, Spec(2), 150), RunTrial(local, Spec(5), 150)};
+  Trace got[2];
+  std::thread clients[2];
+  for (int i = 0; i < 2; ++i)
+    clients[i] = std::thread([&, i] {
+      auto remote = Remote(server.address());
+      got[i] = RunTrial(*remote, Spec(i == 0 ? 2 : 5), 150, i == 1);
+    });
+  for (auto& c : clients) c.join();
+  ExpectSame(expected[0], got[0]);
+  ExpectSame(expected[1], got[1]);
+}
+
+TEST(RobotRpcTest, ARobotServingAnotherTaskIsRefused) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  std::string other(64, 'a');
+  try {
+    RemoteTrialRobot robot(server.address(), other, TaskPeriod(Task()));
+    FAIL() << "connected to a robot serving another task";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kLineageMismatch);
+    EXPECT_EQ(e.file(), server.address());
+    EXPECT_NE(std::string(e.what()).find(TaskDigest(Task())), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(other), std::string::npos) << e.what();
+  }
+  try {
+    RemoteTrialRobot robot(server.address(), TaskDigest(Task()), 0.05);
+    FAIL() << "connected to a robot of another control period";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataError);
+    EXPECT_NE(std::string(e.what()).find("control period is 0.032 s"), std::string::npos) << e.what();
+  }
+  // The refusals left the server serving.
+  auto remote = Remote(server.address());
+  EXPECT_EQ(remote->Reset(Spec(1)).status, sim::WorldStatus::kFeasible);
+}
+
+TEST(RobotRpcTest, RefusedCallsLeaveTheRobotUsable) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  auto remote = Remote(server.address());
+  try {
+    remote->Read();
+    FAIL() << "read before reset answered";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataError);
+    EXPECT_NE(std::string(e.what()).find("before Reset"), std::string::npos) << e.what();
+  }
+  remote->Reset(Spec(1));
+  try {
+    remote->Command({NAN, 0, 0});
+    FAIL() << "a non-finite velocity was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataError);
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(1), 20), RunTrial(*remote, Spec(1), 20));
+}
+
+TEST(RobotRpcTest, BadAddressesAndNoServer) {
+  for (const char* bad : {"", "unix:", "tcp:127.0.0.1", "tcp::5", "tcp:127.0.0.1:70000",
+                          "tcp:127.0.0.1:x", "http://x", "/tmp/sock"}) {
+    try {
+      ParseAddress(bad);
+      FAIL() << "accepted '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kUsage) << bad;
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ParseAddress("unix:/" + std::string(kMaxUnixPathBytes, 'a')), Error);
+  EXPECT_EQ(FormatAddress(ParseAddress("tcp:127.0.0.1:5555")), "tcp:127.0.0.1:5555");
+  SocketDir dir;
+  try {
+    Remote(dir.Address("nobody.sock"));
+    FAIL() << "connected to nobody";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kIoError);
+    EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos) << e.what();
+  }
+}
+
+// Writes bytes to a Unix socket from a plain POSIX client, then closes it.
+void SendRaw(const std::string& address, const std::string& bytes, bool wait_for_close) {
+  Address a = ParseAddress(address);
+  int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  std::strncpy(sa.sun_path, a.path.c_str(), sizeof(sa.sun_path) - 1);
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0) << std::strerror(errno);
+  ASSERT_EQ(send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL), static_cast<ssize_t>(bytes.size()));
+  if (wait_for_close) {
+    // The server answers garbage by closing the connection (after an abort message).
+    char buf[4096];
+    timeval tv{2, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    ssize_t n;
+    while ((n = recv(fd, buf, sizeof buf, 0)) > 0) {
+    }
+    EXPECT_EQ(n, 0) << "the server neither answered nor closed";
+  }
+  close(fd);
+}
+
+TEST(RobotRpcTest, GarbageAndDisconnectsDoNotHurtOtherClients) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  sim::InProcessTrialRobot local(Task());
+  auto before = Remote(server.address());  // connected before the garbage, used after it
+  before->Reset(Spec(4));
+  std::string noise;
+  std::uint64_t x = 88172645463325252ull;  // xorshift64, seed explicit
+  for (int i = 0; i < 4096; ++i) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    noise.push_back(static_cast<char>(x & 0xff));
+  }
+  SendRaw(server.address(), noise, true);
+  // A frame claiming 2^28 words: refused without allocating it.
+  SendRaw(server.address(), std::string("\0\0\0\0\0\0\0\x10", 8), true);
+  // Half a frame, then gone.
+  SendRaw(server.address(), std::string("\0\0\0\0\x10\0\0\0\1\2\3", 11), false);
+  // A client that disconnects in the middle of a call: its reset times out at once and the robot
+  // is destroyed while the server works on (or answers) the call.
+  {
+    ConnectOptions hasty = Patient();
+    hasty.reset_timeout_s = 1e-6;
+    auto gone = Remote(server.address(), hasty);
+    EXPECT_THROW(gone->Reset(Spec(1)), Error);
+  }
+  Trace after = RunTrial(*Remote(server.address()), Spec(4), 40);
+  ExpectSame(RunTrial(local, Spec(4), 40), after);
+  ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*before, Spec(4), 40));
+}
+
+// robot-sim's loop in a child process (so that it can be killed and stopped); the address as
+// bound comes back through a pipe.
+class ChildServer {
+ public:
+  explicit ChildServer(const std::string& address) {
+    int fds[2];
+    if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(fds[0]);
+      int code = 0;
+      try {
+        ServeUntilSignal(Task(), address, {}, [&](const std::string& bound) {
+          std::string line = bound + "\n";
+          if (write(fds[1], line.data(), line.size()) < 0) _exit(9);
+          close(fds[1]);
+        });
+      } catch (...) {
+        code = 8;
+      }
+      _exit(code);
+    }
+    close(fds[1]);
+    char c;
+    while (read(fds[0], &c, 1) == 1 && c != '\n') address_.push_back(c);
+    close(fds[0]);
+    if (address_.empty()) throw std::runtime_error("the child server did not start");
+  }
+  ~ChildServer() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      kill(pid_, SIGCONT);
+      Wait();
+    }
+  }
+  int Wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return status;
+  }
+  pid_t pid() const { return pid_; }
+  const std::string& address() const { return address_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  std::string address_;
+};
+
+TEST(RobotRpcFaultTest, AServerKilledMidTrialFailsTheCallClearly) {
+  SocketDir dir;
+  ChildServer child(dir.Address());
+  auto remote = Remote(child.address());
+  sim::TrialWorld world = remote->Reset(Spec(1));
+  sim::Measured m = remote->Read();
+  for (int k = 0; k < 20; ++k) m = remote->Step(Policy(world, m));
+  kill(child.pid(), SIGKILL);
+  child.Wait();
+  auto start = Clock::now();
+  try {
+    remote->Step(Policy(world, m));
+    FAIL() << "a call to a killed server answered";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kIoError);
+    EXPECT_EQ(e.file(), child.address());
+    EXPECT_NE(std::string(e.what()).find("lost the connection to the robot during step"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.0);
+  // Every later call repeats the error.
+  try {
+    remote->truth();
+    FAIL() << "a broken robot answered";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lost the connection"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
+  SocketDir dir;
+  ChildServer child(dir.Address());
+  ConnectOptions defaults;  // the call timeout of the protocol: two control periods
+  auto remote = Remote(child.address(), defaults);
+  double period = TaskPeriod(Task());
+  EXPECT_EQ(remote->call_timeout_s(), kCallTimeoutPeriods * period);
+  EXPECT_EQ(kCallTimeoutPeriods, 2);
+  sim::TrialWorld world = remote->Reset(Spec(1));
+  sim::Measured m = remote->Read();
+  for (int k = 0; k < 5; ++k) m = remote->Step(Policy(world, m));
+  kill(child.pid(), SIGSTOP);
+  auto start = Clock::now();
+  try {
+    remote->Step(Policy(world, m));
+    FAIL() << "a stopped server answered";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kIoError);
+    EXPECT_NE(std::string(e.what()).find("stopped answering: no reply to step within 0.064 s"),
+              std::string::npos) << e.what();
+  }
+  double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  // Detected at the timeout itself: not before (it waited), and within two periods plus the
+  // scheduling slack of a loaded test machine.
+  constexpr double kSchedulingSlackS = 0.05;
+  EXPECT_GE(elapsed, 2 * period - 1e-3);
+  EXPECT_LE(elapsed, 2 * period + kSchedulingSlackS);
+  kill(child.pid(), SIGCONT);
+}
+
+TEST(RobotRpcFaultTest, SigtermStopsTheServerCleanly) {
+  SocketDir dir;
+  ChildServer child(dir.Address());
+  std::string path = ParseAddress(child.address()).path;
+  EXPECT_TRUE(fs::exists(path));
+  {
+    auto remote = Remote(child.address());
+    remote->Reset(Spec(1));
+    kill(child.pid(), SIGTERM);
+    int status = child.Wait();
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    EXPECT_THROW(remote->Read(), Error);
+  }
+  EXPECT_FALSE(fs::exists(path));
+  // A stale socket left by a killed server is replaced; a live one is refused.
+  ChildServer killed(dir.Address());
+  kill(killed.pid(), SIGKILL);
+  killed.Wait();
+  EXPECT_TRUE(fs::exists(path));
+  ChildServer again(dir.Address());
+  EXPECT_EQ(Remote(again.address())->Reset(Spec(1)).status, sim::WorldStatus::kFeasible);
+  try {
+    ServerThread twice(Task(), again.address());
+    FAIL() << "listened on a live server's socket";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kIoError);
+    EXPECT_NE(std::string(e.what()).find("already listening"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fmp::robot_rpc

@@ -1,0 +1,49 @@
+// robot-sim TASK --listen ADDRESS [--seed S]: the simulated robot (src/sim) served over Cap'n
+// Proto RPC (proto/robot.capnp; robot_rpc/server.h, docs/ROBOT-RPC.md), so that execute --robot
+// ADDRESS drives it across a process boundary, as it would a driver for a real robot.
+#include <csignal>
+#include <iostream>
+
+#include "common/cli.h"
+#include "io/task.h"
+#include "robot_rpc/address.h"
+#include "robot_rpc/server.h"
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "robot-sim";
+  spec.summary = "Serve the simulated robot of a task over Cap'n Proto RPC.";
+  spec.usage = "[options] TASK --listen ADDRESS";
+  spec.description =
+      "ADDRESS is unix:PATH or tcp:HOST:PORT (tcp:127.0.0.1:0 picks a free port). Once listening,\n"
+      "prints `robot-sim: listening on ADDRESS` (the address as bound) on stderr; serves until\n"
+      "SIGTERM or SIGINT, then exits 0 and removes its Unix socket. Every client that shakes hands\n"
+      "with the task's digest and control period gets a robot of its own: each Reset draws the\n"
+      "trial's world (the world execute draws in process for the same trial), and a trial runs as\n"
+      "in sim::InProcessTrialRobot. --seed S adds S to every trial's world seed (0: the very\n"
+      "worlds of the in-process robot; the nominal world takes no seed).";
+  spec.min_positional = 1;
+  spec.max_positional = 1;
+  spec.options = {
+      {"listen", 0, "ADDRESS", "where to listen: unix:PATH or tcp:HOST:PORT (required)", ""},
+      {"seed", 0, "S", "added to every trial's world seed", "0"},
+  };
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    if (!args.Has("listen")) fmp::UsageError("--listen ADDRESS is required");
+    std::string address = args.Get("listen");
+    fmp::robot_rpc::ParseAddress(address);  // a bad address is a usage error before the task is read
+    fmp::robot_rpc::ServerOptions options;
+    options.seed_offset = static_cast<std::uint64_t>(args.GetInt("seed", 0, 9223372036854775807L));
+    options.verbose = args.verbose();
+    fmp::io::TaskModel task = fmp::io::LoadTask(args.positional()[0]);
+    std::signal(SIGPIPE, SIG_IGN);
+    fmp::robot_rpc::ServeUntilSignal(task, address, options, [&](const std::string& bound) {
+      if (!args.quiet())
+        std::cerr << spec.name << ": listening on " << bound << " (task "
+                  << fmp::robot_rpc::TaskDigest(task) << ", period "
+                  << fmp::robot_rpc::TaskPeriod(task) << " s)" << std::endl;
+    });
+    if (args.verbose()) std::cerr << spec.name << ": stopped\n";
+    return 0;
+  });
+}
