@@ -24,6 +24,8 @@
 #            (one thread, thread CPU time, best of 3; 1 in the quick variant)
 #   plan     bench/plan_synth_bench.py: task -> plan per sample (cspace-build, graph-build,
 #            plan-synth) with the share of time in Arc-Evaluation (best of 3; 1 quick)
+#   rpc      bench/robot_rpc_bench.cc: the control round trip to robot-sim over a Unix socket
+#            and tcp loopback (peg-in-hole, 20 trials of 300 periods from seed 1; 3 quick)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
@@ -39,7 +41,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl sim evaluation plan)
+BENCHMARKS=(cspace ompl sim evaluation plan rpc)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -93,6 +95,15 @@ bench_plan() {
   [ "$quick" = 1 ] && repeat=1
   python3 "$here/plan_synth_bench.py" --bin "$bin" --repeat "$repeat" "$here/../samples" > "$results/plan/plan.md"
   cat "$results/plan/plan.md"
+}
+
+bench_rpc() {
+  mkdir -p "$results/rpc"
+  local trials=20
+  [ "$quick" = 1 ] && trials=3
+  "$bin/robot-rpc-bench" "$here/../samples/peg-in-hole/task.txtpb" --trials "$trials" --seed 1 \
+    > "$results/rpc/robot-rpc.md"
+  cat "$results/rpc/robot-rpc.md"
 }
 
 selected=("${BENCHMARKS[@]}")

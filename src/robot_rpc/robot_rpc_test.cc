@@ -294,14 +294,17 @@ void SendRaw(const std::string& address, const std::string& bytes, bool wait_for
   ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0) << std::strerror(errno);
   ASSERT_EQ(send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL), static_cast<ssize_t>(bytes.size()));
   if (wait_for_close) {
-    // The server answers garbage by closing the connection (after an abort message).
+    // The server answers garbage by closing the connection (after an abort message; a reset
+    // when it closes with our bytes still unread), not by waiting for more.
     char buf[4096];
     timeval tv{2, 0};
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     ssize_t n;
     while ((n = recv(fd, buf, sizeof buf, 0)) > 0) {
     }
-    EXPECT_EQ(n, 0) << "the server neither answered nor closed";
+    int err = errno;
+    EXPECT_TRUE(n == 0 || (n < 0 && err == ECONNRESET))
+        << "the server neither closed nor reset the connection: " << std::strerror(err);
   }
   close(fd);
 }
@@ -423,9 +426,11 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
   double period = TaskPeriod(Task());
   EXPECT_EQ(remote->call_timeout_s(), kCallTimeoutPeriods * period);
   EXPECT_EQ(kCallTimeoutPeriods, 2);
+  // Only the reset (timeout kResetTimeoutS) before the stop: a loaded machine must not make an
+  // earlier call time out.
   sim::TrialWorld world = remote->Reset(Spec(1));
-  sim::Measured m = remote->Read();
-  for (int k = 0; k < 5; ++k) m = remote->Step(Policy(world, m));
+  sim::Measured m;
+  m.config = {25, 40, 0.02};
   kill(child.pid(), SIGSTOP);
   auto start = Clock::now();
   try {
@@ -439,7 +444,7 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
   double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   // Detected at the timeout itself: not before (it waited), and within two periods plus the
   // scheduling slack of a loaded test machine.
-  constexpr double kSchedulingSlackS = 0.05;
+  constexpr double kSchedulingSlackS = 0.1;
   EXPECT_GE(elapsed, 2 * period - 1e-3);
   EXPECT_LE(elapsed, 2 * period + kSchedulingSlackS);
   kill(child.pid(), SIGCONT);

@@ -39,10 +39,12 @@ def connect():
 
 s = connect()
 s.sendall(random.Random(a.seed).randbytes(4096))
-while True:
-    data = s.recv(4096)
-    if not data:
-        break
+# The server closes (or, with our bytes still unread, resets) the connection.
+try:
+    while s.recv(4096):
+        pass
+except ConnectionResetError:
+    pass
 print("garbage: connection closed by the server")
 s.close()
 connect().close()
