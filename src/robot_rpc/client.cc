@@ -35,7 +35,7 @@ bool IsTimeout(const kj::Exception& e) {
   return std::string(e.getDescription().cStr()).find(kTimedOut) != std::string::npos;
 }
 
-std::string Describe(const kj::Exception& e) { return e.getDescription().cStr(); }
+std::string Describe(const kj::Exception& e) { return BriefDescription(e); }
 
 }  // namespace
 

@@ -25,7 +25,7 @@
 #include <memory>
 #include <string>
 
-#include "common/exit_codes.h"
+#include "common/error.h"
 #include "sim/trial_robot.h"
 
 namespace fmp::robot_rpc {

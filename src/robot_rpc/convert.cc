@@ -1,5 +1,7 @@
 #include "robot_rpc/convert.h"
 
+#include <regex>
+
 namespace fmp::robot_rpc {
 
 namespace {
@@ -107,6 +109,20 @@ sim::Truth FromWire(wire::Truth::Reader in) {
   t.max_depth_mm = in.getMaxDepthMm();
   t.contacts = in.getContacts();
   return t;
+}
+
+std::string BriefDescription(const kj::Exception& e) {
+  std::string text = e.getDescription().cStr();
+  std::string reason;
+  static const std::string kGai = "gai_strerror(status) = ";
+  std::size_t gai = text.find(kGai);
+  if (gai != std::string::npos) reason = text.substr(gai + kGai.size());
+  std::size_t cut = text.find("; ");
+  if (cut != std::string::npos) text = text.substr(0, cut);
+  static const std::regex kSyscall(R"((?:::)?(\w+)\([^)]*\): )");
+  text = std::regex_replace(text, kSyscall, "$1: ");
+  if (!reason.empty()) text += " (" + reason + ")";
+  return text;
 }
 
 }  // namespace fmp::robot_rpc

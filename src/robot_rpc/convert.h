@@ -28,10 +28,18 @@ sim::Truth FromWire(wire::Truth::Reader in);
 }  // namespace fmp::robot_rpc
 
 #include <capnp/message.h>
+#include <kj/exception.h>
+
+#include <string>
 
 #include "robot_rpc/limits.h"
 
 namespace fmp::robot_rpc {
+
+// A kj exception's description for a message: "::bind(sockfd, &addr.generic, addrlen): Address
+// already in use; toString() = 127.0.0.1:5" becomes "bind: Address already in use"; a failed DNS
+// lookup keeps its reason.
+std::string BriefDescription(const kj::Exception& e);
 
 // What either side accepts of a message (limits.h).
 inline capnp::ReaderOptions ReaderLimits() {

@@ -170,7 +170,7 @@ class Listener final : private kj::TaskSet::ErrorHandler {
       auto kj_address = io.provider->getNetwork().parseAddress(KjAddress(address_)).wait(io.waitScope);
       receiver_ = kj_address->listen();
     } catch (const kj::Exception& e) {
-      throw Error(ExitCode::kIoError, address, "cannot listen: " + std::string(e.getDescription().cStr()));
+      throw Error(ExitCode::kIoError, address, "cannot listen: " + BriefDescription(e));
     }
     if (address_.kind == Address::Kind::kTcp) address_.port = static_cast<int>(receiver_->getPort());
     bound_ = FormatAddress(address_);
@@ -198,7 +198,7 @@ class Listener final : private kj::TaskSet::ErrorHandler {
   void taskFailed(kj::Exception&& exception) override {
     // A connection that failed (a malformed message, a reset peer) is dropped; the others go on.
     if (options_.verbose)
-      std::cerr << "robot-sim: connection dropped: " << exception.getDescription().cStr() << "\n";
+      std::cerr << "robot-sim: connection dropped: " << BriefDescription(exception) << "\n";
   }
 
   const io::TaskModel& task_;

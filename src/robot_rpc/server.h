@@ -41,6 +41,7 @@ void ServeUntilSignal(const io::TaskModel& task, const std::string& address,
 // returns (it throws fmp::Error when it cannot), stopped and joined by the destructor.
 class ServerThread {
  public:
+  // task must outlive the server.
   ServerThread(const io::TaskModel& task, const std::string& address, const ServerOptions& options = {});
   ~ServerThread();
   ServerThread(const ServerThread&) = delete;
