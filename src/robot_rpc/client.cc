@@ -13,6 +13,7 @@
 #include "robot_rpc/address.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
+#include "robot_rpc/server.h"
 
 namespace fmp::robot_rpc {
 
@@ -228,6 +229,14 @@ sim::Truth RemoteTrialRobot::truth() {
 std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest,
                                          double period_s, const ConnectOptions& options) {
   return std::make_unique<RemoteTrialRobot>(address, task_digest, period_s, options);
+}
+
+RobotFactory RemoteRobotFactory(const std::string& address, const io::TaskModel& task,
+                                const ConnectOptions& options) {
+  ParseAddress(address);
+  std::string digest = TaskDigest(task);
+  double period_s = TaskPeriod(task);
+  return [=] { return Connect(address, digest, period_s, options); };
 }
 
 }  // namespace fmp::robot_rpc

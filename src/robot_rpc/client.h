@@ -2,8 +2,9 @@
 // socket (robot-sim, or a driver for a real robot implementing proto/robot.capnp). execute drives
 // it through the same interface as the in-process robot:
 //
-//   auto factory = [&] { return robot_rpc::Connect(address, robot_rpc::TaskDigest(task),
-//                                                  robot_rpc::TaskPeriod(task)); };
+//   auto factory = robot_rpc::RemoteRobotFactory(args.Get("robot"), task);
+//
+// (or, by hand: [=] { return robot_rpc::Connect(address, digest, period); }).
 //
 // Every failure is an fmp::Error whose file is the address:
 //   kUsage           the address does not parse (address.h);
@@ -22,10 +23,12 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "common/error.h"
+#include "io/task.h"
 #include "sim/trial_robot.h"
 
 namespace fmp::robot_rpc {
@@ -82,5 +85,12 @@ class RemoteTrialRobot : public sim::TrialRobot {
 // A RemoteTrialRobot as the executor's factory wants it.
 std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest,
                                          double period_s, const ConnectOptions& options = {});
+
+// The executor's robot factory for a server at address serving task: parses the address at once
+// (a usage error for a bad one), and each call connects a robot of its own (a world of its own on
+// the server), naming the task by robot_rpc::TaskDigest and its period by robot_rpc::TaskPeriod.
+using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;
+RobotFactory RemoteRobotFactory(const std::string& address, const io::TaskModel& task,
+                                const ConnectOptions& options = {});
 
 }  // namespace fmp::robot_rpc

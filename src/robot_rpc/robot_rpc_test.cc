@@ -212,6 +212,26 @@ TEST(RobotRpcTest, TwoClientsAtOnceEachGetTheirOwnWorld) {
   ExpectSame(expected[1], got[1]);
 }
 
+TEST(RobotRpcTest, TheFactoryConnectsARobotOfItsOwnPerCall) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  EXPECT_THROW(RemoteRobotFactory("unix", Task()), Error);  // the address is checked at once
+  RobotFactory factory = RemoteRobotFactory(server.address(), Task(), Patient());
+  std::unique_ptr<sim::TrialRobot> a = factory(), b = factory();
+  sim::InProcessTrialRobot local(Task());
+  // Interleaved: a's trial is not disturbed by b's reset and commands in between.
+  Trace ta;
+  ta.world = a->Reset(Spec(2));
+  ta.measured.push_back(a->Read());
+  for (int k = 0; k < 30; ++k) {
+    a->Command(Policy(ta.world, ta.measured.back()));
+    if (k == 10) ExpectSame(RunTrial(local, Spec(5), 30), RunTrial(*b, Spec(5), 30));
+    ta.measured.push_back(a->Read());
+    ta.truth.push_back(a->truth());
+  }
+  ExpectSame(RunTrial(local, Spec(2), 30), ta);
+}
+
 TEST(RobotRpcTest, ARobotServingAnotherTaskIsRefused) {
   SocketDir dir;
   ServerThread server(Task(), dir.Address());
