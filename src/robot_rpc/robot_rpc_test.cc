@@ -470,6 +470,40 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
   kill(child.pid(), SIGCONT);
 }
 
+TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) {
+  SocketDir dir;
+  ChildServer server(dir.Address());
+  auto before = Remote(server.address());  // connected before, used after
+  before->Reset(Spec(4));
+  // A client process in a tight loop of calls (every moment is inside a call or between two),
+  // killed after 50 ms: the server sees the connection go in the middle of a call or of a message.
+  pid_t client = fork();
+  if (client == 0) {
+    try {
+      auto robot = Remote(server.address());
+      sim::TrialWorld world = robot->Reset(Spec(1));
+      sim::Measured m = robot->Read();
+      for (;;) {
+        m = robot->Step(Policy(world, m));
+        if (m.t_s > 5) {
+          robot->Reset(Spec(1));
+          m = robot->Read();
+        }
+      }
+    } catch (...) {
+    }
+    _exit(7);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(client, SIGKILL);
+  int status = 0;
+  waitpid(client, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the client process ended before it was killed";
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*Remote(server.address()), Spec(4), 40));
+  ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*before, Spec(4), 40));
+}
+
 TEST(RobotRpcFaultTest, SigtermStopsTheServerCleanly) {
   SocketDir dir;
   ChildServer child(dir.Address());
