@@ -80,7 +80,7 @@ capnp_generate_cpp(FMP_CAPNP_SRCS FMP_CAPNP_HDRS ${CMAKE_SOURCE_DIR}/proto/robot
 set_source_files_properties(${FMP_CAPNP_SRCS} PROPERTIES COMPILE_OPTIONS -w)
 fmp_module(robot_rpc
   SOURCES robot_rpc/address.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
-          ${FMP_CAPNP_SRCS}
+          ${FMP_CAPNP_SRCS} ${FMP_CAPNP_HDRS}
   DEPS fmp::sim CapnProto::capnp-rpc)
 target_include_directories(fmp_robot_rpc PUBLIC ${CAPNPC_OUTPUT_DIR})
 
