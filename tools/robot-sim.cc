@@ -16,12 +16,13 @@ int main(int argc, char** argv) {
   spec.usage = "[options] TASK --listen ADDRESS";
   spec.description =
       "ADDRESS is unix:PATH or tcp:HOST:PORT (tcp:127.0.0.1:0 picks a free port). Once listening,\n"
-      "prints `robot-sim: listening on ADDRESS` (the address as bound) on stderr; serves until\n"
-      "SIGTERM or SIGINT, then exits 0 and removes its Unix socket. Every client that shakes hands\n"
-      "with the task's digest and control period gets a robot of its own: each Reset draws the\n"
-      "trial's world (the world execute draws in process for the same trial), and a trial runs as\n"
-      "in sim::InProcessTrialRobot. --seed S adds S to every trial's world seed (0: the very\n"
-      "worlds of the in-process robot; the nominal world takes no seed).";
+      "prints `robot-sim: listening on ADDRESS` (the address as bound) on stderr (unless --quiet);\n"
+      "serves until SIGTERM or SIGINT, then exits 0 and removes its Unix socket. Every client\n"
+      "that shakes hands with the task's digest and control period gets a robot of its own: each\n"
+      "Reset draws the trial's world (the world execute draws in process for the same trial), and\n"
+      "a trial runs as in sim::InProcessTrialRobot. --seed S adds S to every trial's world seed\n"
+      "(0: the very worlds of the in-process robot; the nominal world takes no seed). Protocol,\n"
+      "timeouts and faults: docs/ROBOT-RPC.md.";
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.options = {
