@@ -13,6 +13,8 @@ constexpr double kCallTimeoutPeriods = 2;
 constexpr double kConnectTimeoutS = 2.0;
 // Reset: the simulator draws a world (milliseconds); a real robot moves to the start, s.
 constexpr double kResetTimeoutS = 10.0;
+// After a failed accept (no file descriptor left), the server tries again after this long, ms.
+constexpr int kAcceptRetryMs = 100;
 // The largest message either side reads, in 8-byte words (512 KiB; the largest real message, a
 // TrialWorld with its status text, is well under 1 KiB). A bigger one ends the connection.
 constexpr std::uint64_t kMaxMessageWords = std::uint64_t{1} << 16;

@@ -4,6 +4,7 @@
 // the middle of a call, two clients at once, the wrong task.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -363,12 +364,17 @@ TEST(RobotRpcTest, GarbageAndDisconnectsDoNotHurtOtherClients) {
 // bound comes back through a pipe.
 class ChildServer {
  public:
-  explicit ChildServer(const std::string& address) {
+  // max_fds > 0: the child's limit of open file descriptors (RLIMIT_NOFILE).
+  explicit ChildServer(const std::string& address, rlim_t max_fds = 0) {
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
     pid_ = fork();
     if (pid_ == 0) {
       close(fds[0]);
+      if (max_fds > 0) {
+        rlimit limit{max_fds, max_fds};
+        if (setrlimit(RLIMIT_NOFILE, &limit) != 0) _exit(10);
+      }
       int code = 0;
       try {
         ServeUntilSignal(Task(), address, {}, [&](const std::string& bound) {
@@ -502,6 +508,37 @@ TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) 
   sim::InProcessTrialRobot local(Task());
   ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*Remote(server.address()), Spec(4), 40));
   ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*before, Spec(4), 40));
+}
+
+// Opens a raw connection to a Unix socket (-1 when connect fails).
+int OpenRaw(const std::string& address) {
+  Address a = ParseAddress(address);
+  int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  std::strncpy(sa.sun_path, a.path.c_str(), sizeof(sa.sun_path) - 1);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+TEST(RobotRpcFaultTest, AServerOutOfFileDescriptorsAcceptsAgainLater) {
+  SocketDir dir;
+  ChildServer server(dir.Address(), 24);  // a few more than the server's own descriptors
+  // More connections than the server has descriptors for: its accepts fail (EMFILE) while they
+  // are open (the kernel still completes them into the backlog).
+  std::vector<int> raw;
+  for (int i = 0; i < 40; ++i) {
+    int fd = OpenRaw(server.address());
+    if (fd >= 0) raw.push_back(fd);
+  }
+  EXPECT_GE(raw.size(), 24u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int fd : raw) close(fd);
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(3), 20), RunTrial(*Remote(server.address()), Spec(3), 20));
 }
 
 TEST(RobotRpcFaultTest, SigtermStopsTheServerCleanly) {

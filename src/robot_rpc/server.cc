@@ -3,6 +3,7 @@
 #include <capnp/rpc-twoparty.h>
 #include <kj/async-io.h>
 #include <kj/async-unix.h>
+#include <kj/timer.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -164,7 +165,7 @@ class Listener final : private kj::TaskSet::ErrorHandler {
   Listener(kj::AsyncIoContext& io, const io::TaskModel& task, const std::string& address,
            const ServerOptions& options)
       : task_(task), digest_(TaskDigest(task)), period_s_(TaskPeriod(task)), options_(options),
-        address_(ParseAddress(address)), tasks_(*this) {
+        address_(ParseAddress(address)), timer_(io.provider->getTimer()), tasks_(*this) {
     if (address_.kind == Address::Kind::kUnix) PrepareUnixPath(address, address_.path);
     try {
       auto kj_address = io.provider->getNetwork().parseAddress(KjAddress(address_)).wait(io.waitScope);
@@ -176,15 +177,18 @@ class Listener final : private kj::TaskSet::ErrorHandler {
     bound_ = FormatAddress(address_);
     tasks_.add(AcceptLoop());
   }
+  // The connections and the pending accept go first (tasks_ is the last member), then the
+  // listening socket.
   ~Listener() {
-    receiver_ = nullptr;
     if (address_.kind == Address::Kind::kUnix) unlink(address_.path.c_str());
   }
   const std::string& bound() const { return bound_; }
 
  private:
   kj::Promise<void> AcceptLoop() {
-    return receiver_->accept().then([this](kj::Own<kj::AsyncIoStream>&& stream) {
+    // evalNow: kj's accept throws at once when accept(2) fails without waiting (EMFILE).
+    return kj::evalNow([this] { return receiver_->accept(); }).then([this](kj::Own<kj::AsyncIoStream>&& stream) {
+      accept_failing_ = false;
       int id = ++connections_;
       if (options_.verbose) std::cerr << "robot-sim: connection " << id << " opened\n";
       auto conn = kj::heap<Connection>(
@@ -193,6 +197,11 @@ class Listener final : private kj::TaskSet::ErrorHandler {
         if (options_.verbose) std::cerr << "robot-sim: connection " << id << " closed\n";
       }));
       return AcceptLoop();
+    }, [this](kj::Exception&& e) {
+      // Out of file descriptors, say: go on accepting once some are free again.
+      if (!accept_failing_) std::cerr << "robot-sim: warning: accept failed: " << BriefDescription(e) << "\n";
+      accept_failing_ = true;  // said once until an accept succeeds again
+      return timer_.afterDelay(kAcceptRetryMs * kj::MILLISECONDS).then([this] { return AcceptLoop(); });
     });
   }
   void taskFailed(kj::Exception&& exception) override {
@@ -208,6 +217,8 @@ class Listener final : private kj::TaskSet::ErrorHandler {
   Address address_;
   std::string bound_;
   int connections_ = 0;
+  bool accept_failing_ = false;
+  kj::Timer& timer_;
   kj::Own<kj::ConnectionReceiver> receiver_;
   kj::TaskSet tasks_;
 };
