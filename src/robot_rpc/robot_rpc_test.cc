@@ -364,14 +364,21 @@ TEST(RobotRpcTest, GarbageAndDisconnectsDoNotHurtOtherClients) {
 // bound comes back through a pipe.
 class ChildServer {
  public:
-  // max_fds > 0: the child's limit of open file descriptors (RLIMIT_NOFILE).
-  explicit ChildServer(const std::string& address, rlim_t max_fds = 0) {
+  // spare_fds > 0: the child may open only this many file descriptors beyond those open when it
+  // starts (RLIMIT_NOFILE; whatever a sanitizer keeps open is counted in).
+  explicit ChildServer(const std::string& address, int spare_fds = 0) {
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
     pid_ = fork();
     if (pid_ == 0) {
       close(fds[0]);
-      if (max_fds > 0) {
+      if (spare_fds > 0) {
+        // New descriptors take the lowest free numbers, and the limit bounds the numbers: with n
+        // open, numbers below n + spare leave at least spare free (more if some open ones are
+        // high, as a test harness's may be).
+        int open = 0;
+        for (const auto& entry : fs::directory_iterator("/proc/self/fd")) open += !entry.path().empty();
+        rlim_t max_fds = static_cast<rlim_t>(open + spare_fds);
         rlimit limit{max_fds, max_fds};
         if (setrlimit(RLIMIT_NOFILE, &limit) != 0) _exit(10);
       }
@@ -526,7 +533,7 @@ int OpenRaw(const std::string& address) {
 
 TEST(RobotRpcFaultTest, AServerOutOfFileDescriptorsAcceptsAgainLater) {
   SocketDir dir;
-  ChildServer server(dir.Address(), 24);  // a few more than the server's own descriptors
+  ChildServer server(dir.Address(), 12);  // the event loop's own, and a few connections
   // More connections than the server has descriptors for: its accepts fail (EMFILE) while they
   // are open (the kernel still completes them into the backlog).
   std::vector<int> raw;
@@ -534,7 +541,7 @@ TEST(RobotRpcFaultTest, AServerOutOfFileDescriptorsAcceptsAgainLater) {
     int fd = OpenRaw(server.address());
     if (fd >= 0) raw.push_back(fd);
   }
-  EXPECT_GE(raw.size(), 24u);
+  EXPECT_GE(raw.size(), 20u);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   for (int fd : raw) close(fd);
   sim::InProcessTrialRobot local(Task());
