@@ -141,6 +141,7 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
       L->Publish(nullptr);
       stop.promise.wait(io.waitScope);
       L->robot = nullptr;
+      L->stop = nullptr;  // kj objects die on their loop's thread
     } catch (...) {
       L->Publish(std::current_exception());
     }
@@ -156,7 +157,11 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
 
 RemoteTrialRobot::~RemoteTrialRobot() {
   Loop* L = loop_.get();
-  L->executor->executeSync([L] { L->stop->fulfill(); });
+  try {
+    L->executor->executeSync([L] { L->stop->fulfill(); });
+  } catch (const kj::Exception&) {
+    // The loop has ended already.
+  }
   L->thread.join();
 }
 

@@ -267,6 +267,7 @@ ServerThread::ServerThread(const io::TaskModel& task, const std::string& address
       }
       s->cv.notify_all();
       paf.promise.wait(io.waitScope);
+      s->stop = nullptr;  // kj objects die on their loop's thread
     } catch (...) {
       std::lock_guard<std::mutex> lock(s->mutex);
       s->error = std::current_exception();
@@ -285,7 +286,11 @@ ServerThread::ServerThread(const io::TaskModel& task, const std::string& address
 
 ServerThread::~ServerThread() {
   State* s = state_.get();
-  s->executor->executeSync([s] { s->stop->fulfill(); });
+  try {
+    s->executor->executeSync([s] { s->stop->fulfill(); });
+  } catch (const kj::Exception&) {
+    // The loop has ended already.
+  }
   s->thread.join();
 }
 
