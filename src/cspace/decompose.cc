@@ -25,7 +25,9 @@ struct SliceAt {
   std::vector<std::string> structure;
 };
 
-SliceAt Slice(const Model& model, double phi) {
+// `count` counts the exact slices computed (cspace-build -v prints it: the bulk of the cost).
+SliceAt Slice(const Model& model, double phi, long* count) {
+  ++*count;
   SliceAt s;
   s.slice = model.LocalFreeSliceAt(phi);  // decisions in the task-local frame
   s.structure = Model::Structure(s.slice);
@@ -34,10 +36,11 @@ SliceAt Slice(const Model& model, double phi) {
 }
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
-double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0) {
+double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0,
+                       long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (Slice(model, m).structure == s0) x0 = m;
+    if (Slice(model, m, count).structure == s0) x0 = m;
     else x1 = m;
   }
   return 0.5 * (x0 + x1);
@@ -156,6 +159,7 @@ class Builder {
       c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
     }
     progress.Done();
+    if (options_.verbose) std::cerr << "cspace-build: " << slices_ << " exact slices computed\n";
     ConnectSlabs();
     return out_;
   }
@@ -167,7 +171,7 @@ class Builder {
     const double width = iv.b - iv.a;
     if (width <= kPhiTolerance) return true;  // nothing lives in it at our precision
     const double mid = 0.5 * (iv.a + iv.b);
-    SliceAt sm = Slice(model_, mid);
+    SliceAt sm = Slice(model_, mid, &slices_);
     if (StructureChanges(iv, mid, sm, right)) return false;
     std::vector<std::array<int, 3>> triangles = geometry::TriangulateFreeSlice(sm.slice);
     // Loop vertices in triangulation order, with their C-edges and the loop edges.
@@ -211,9 +215,9 @@ class Builder {
     const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
     for (int side = 0; side < 2; ++side) {
       double x = side == 0 ? iv.a + delta : iv.b - delta;
-      SliceAt se = Slice(model_, x);
+      SliceAt se = Slice(model_, x, &slices_);
       if (se.structure == sm.structure) continue;
-      double split = BisectStructure(model_, mid, x, sm.structure);
+      double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
@@ -470,6 +474,7 @@ class Builder {
   fmp::v1::CSpace out_;
   std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
   std::vector<double> parallel_;
+  long slices_ = 0;  // exact slices computed
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };
