@@ -6,7 +6,10 @@
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
-#   make bench    build and run the benchmarks (installs the benchmark peers, OMPL)
+#   make bench    build and run the benchmarks (installs the benchmark peers, OMPL); the default
+#                 setting takes well under 15 min on 2 cores; BENCH_FULL=1 the long setting of
+#                 the issues (~3 h), BENCH_QUICK=1 the quick one, BENCH_ONLY=cspace,... a subset
+#                 (bench/run.sh, docs/BENCHMARKS.md)
 #   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
 #   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
@@ -14,6 +17,10 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
 OUT ?= out
+
+BENCH_FULL ?= 0
+BENCH_QUICK ?= 0
+BENCH_ONLY ?=
 
 FUZZ_CASES ?= 20000
 FUZZ_SEED ?= 20261215
@@ -76,7 +83,7 @@ bench:
 	@scripts/deps.sh --bench
 	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DFMP_BUILD_BENCH=ON -DFMP_BUILD_TESTS=OFF
 	@cmake --build $(BUILD)-bench -j$(JOBS)
-	@bench/run.sh $(BUILD)-bench
+	@BENCH_FULL=$(BENCH_FULL) BENCH_QUICK=$(BENCH_QUICK) BENCH_ONLY=$(BENCH_ONLY) bench/run.sh $(BUILD)-bench
 
 format:
 	@clang-format -i $$(git ls-files '*.cc' '*.h')

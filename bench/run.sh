@@ -9,9 +9,14 @@
 # curated results, with the machine and a reading of them, are in docs/BENCHMARKS.md: update it
 # by hand from a full run.
 #
-# Environment:
+# Environment (the setting; `make bench` passes them through):
 #   BENCH_ONLY=name[,name]   run only these benchmarks (names below)
-#   BENCH_QUICK=1            the quick variant of each (smaller sizes, fewer runs)
+#   BENCH_QUICK=1            the quick variant of each (smaller sizes, fewer runs; ~3 min)
+#   BENCH_FULL=1             the long setting of the issues (OMPL 30 runs x 20 s per planner and
+#                            scene, cspace --large with 3 runs per task): about 3 h on 2 cores
+#   (neither)                the default: well under 15 min on the 2-core benchmark machine
+#                            (OMPL 3 runs x 2 s, cspace standard sizes plus the before/after
+#                            cases of issue 7 once each; docs/BENCHMARKS.md)
 #
 # Benchmarks, one after the other (never two at once: the machines have 2 cores, and each
 # benchmark times one process at a time). Seeds, repeats and time limits are explicit here:
@@ -28,7 +33,7 @@
 set -uo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,25p' "$0" >&2
+  sed -n '2,30p' "$0" >&2
   exit 2
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -38,6 +43,7 @@ results="${2:-$build/bench-results}"
 mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
+full="${BENCH_FULL:-0}"
 
 BENCHMARKS=(cspace ompl sim evaluation plan)
 
@@ -47,6 +53,8 @@ bench_cspace() {
   local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md")
   if [ "$quick" = 1 ]; then
     args+=(--quick --timeout 60)
+  elif [ "$full" = 1 ]; then
+    args+=(--timeout 600 --large)
   else
     args+=(--timeout 600)
   fi
@@ -61,8 +69,10 @@ bench_ompl() {
   local args=(--bin "$bin" --out "$results/ompl")
   if [ "$quick" = 1 ]; then
     args+=(--quick --runs 2 --time-limit 2)
+  elif [ "$full" = 1 ]; then
+    args+=(--runs 30 --time-limit 20)  # seeds 1..30 per planner and scene (~3 h)
   else
-    args+=(--runs 30 --time-limit 20)  # seeds 1..30 per planner and scene
+    args+=(--runs 3 --time-limit 2)  # seeds 1..3 per planner and scene
   fi
   python3 "$here/ompl/compare.py" "${args[@]}"
 }
