@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <stdexcept>
+#include <utility>
 
 #include "common/error.h"
 #include "cspace/cedge.h"
@@ -161,7 +162,7 @@ class Builder {
     progress.Done();
     if (options_.verbose) std::cerr << "cspace-build: " << slices_ << " exact slices computed\n";
     ConnectSlabs();
-    return out_;
+    return std::move(out_);  // not a copy: the decomposition can hold millions of cells
   }
 
  private:

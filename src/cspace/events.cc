@@ -83,6 +83,19 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   return psis;
 }
 
+// Whether the polynomial (lowest power first) certainly has no root, real or complex, with
+// |t| <= r: its constant term outweighs the rest there, |p0| > sum |pk| r^k, with a margin for
+// the rounding of the sum (kNoRootMargin). Most triangles of a slab are far from degenerate and pass this test,
+// which spares them the companion matrix's eigenvalues.
+bool NoRootNearZero(const Poly& p, double r) {
+  double rest = 0, rk = 1;
+  for (size_t k = 1; k < p.size(); ++k) {
+    rk *= r;
+    rest += std::fabs(p[k]) * rk;
+  }
+  return std::fabs(p[0]) > (1 + kNoRootMargin) * rest;
+}
+
 // A trigonometric polynomial in psi as p(t) / (1 + t^2)^n, t = tan(psi / 2).
 struct TPoly {
   Poly p{0.0};
@@ -237,6 +250,7 @@ std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const
   for (int k = 0; k < 3; ++k) p[k] = PointOf(model, *e[k], center);
   // 2 area = p1 x p2 + p2 x p0 + p0 x p1; times D0 D1 D2: D0 (P1 x P2) + D1 (P2 x P0) + D2 (P0 x P1).
   TPoly num = p[0].d * CrossOf(p[1], p[2]) + p[1].d * CrossOf(p[2], p[0]) + p[2].d * CrossOf(p[0], p[1]);
+  if (NoRootNearZero(num.p, std::tan(0.25 * (hi - lo)))) return {};
   bool zero = false;
   std::vector<double> roots;
   for (double psi : RealPsiRoots(num.p, 0.0, &zero))

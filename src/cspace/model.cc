@@ -318,7 +318,9 @@ std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice) {
   auto canon = [&](const geometry::Loop& loop, const char* tag) {
     const size_t n = loop.labels.size();
     std::vector<int> best;
+    const int least = n ? *std::min_element(loop.labels.begin(), loop.labels.end()) : 0;
     for (size_t r = 0; r < n; ++r) {
+      if (loop.labels[r] != least) continue;  // the smallest rotation starts at the least label
       std::vector<int> rot(n);
       for (size_t k = 0; k < n; ++k) rot[k] = loop.labels[(r + k) % n];
       if (best.empty() || rot < best) best = rot;

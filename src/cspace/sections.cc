@@ -23,46 +23,59 @@ Segment2 Sections::ItemAt(int item, double phi) const {
   return {CEdgeAt(it.cedges(0), phi), CEdgeAt(it.cedges(1), phi)};
 }
 
+
 namespace {
-// Shoelace sums taken relative to the first vertex: with world coordinates of a few mm, a sliver's
-// area of 1e-8 mm^2 is lost to the cancellation of terms ~|p|^2 (issue 15: an overlap centroid
-// 1.7e-7 mm off, outside a needle 1e-8 mm wide, by the walls of a zero-clearance gap).
-double PolygonArea(const std::vector<Vec2>& p) {
-  double a = 0;
-  for (size_t i = 1; i + 1 < p.size(); ++i) a += geometry::Cross(p[i] - p[0], p[i + 1] - p[0]);
-  return 0.5 * a;
+// A convex polygon of at most 9 vertices (a triangle clipped by three half-planes has at most 6),
+// on the stack: the adjacency across slabs clips millions of pairs.
+struct SmallPolygon {
+  Vec2 v[9];
+  int n = 0;
+};
+
+// Sutherland-Hodgman clipping of a by the sides of b; n = 0 when either is degenerate or they do
+// not overlap.
+SmallPolygon Clip(const Triangle2& a, const Triangle2& b) {
+  SmallPolygon poly;
+  if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return poly;
+  if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return poly;
+  for (int k = 0; k < 3; ++k) poly.v[k] = a.p[k];
+  poly.n = 3;
+  for (int k = 0; k < 3 && poly.n > 0; ++k) {  // clip by each side of b
+    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
+    auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
+    SmallPolygon next;
+    for (int i = 0; i < poly.n; ++i) {
+      Vec2 p = poly.v[i], q = poly.v[(i + 1) % poly.n];
+      double sp = side(p), sq = side(q);
+      if (sp >= 0) next.v[next.n++] = p;
+      if ((sp >= 0) != (sq >= 0)) next.v[next.n++] = p + (sp / (sp - sq)) * (q - p);
+    }
+    poly = next;
+  }
+  if (poly.n < 3) poly.n = 0;
+  return poly;
 }
 }  // namespace
 
 std::vector<Vec2> Intersection(const Triangle2& a, const Triangle2& b) {
-  if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return {};
-  if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return {};
-  std::vector<Vec2> poly(a.p, a.p + 3);
-  for (int k = 0; k < 3 && !poly.empty(); ++k) {  // clip by each side of b
-    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
-    auto side = [&](Vec2 q) { return geometry::Cross(d - c, q - c); };
-    std::vector<Vec2> next;
-    for (size_t i = 0; i < poly.size(); ++i) {
-      Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
-      double sp = side(p), sq = side(q);
-      if (sp >= 0) next.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (sp / (sp - sq)) * (q - p));
-    }
-    poly.swap(next);
-  }
-  if (poly.size() < 3) poly.clear();
-  return poly;
+  SmallPolygon poly = Clip(a, b);
+  return std::vector<Vec2>(poly.v, poly.v + poly.n);
 }
 
 double OverlapArea(const Triangle2& a, const Triangle2& b) {
-  std::vector<Vec2> poly = Intersection(a, b);
-  return poly.empty() ? 0 : PolygonArea(poly);
+  SmallPolygon poly = Clip(a, b);
+  // Shoelace sums taken relative to the first vertex: with world coordinates of a few mm, a
+  // sliver's area of 1e-8 mm^2 is lost to the cancellation of terms ~|p|^2 (issue 15: an overlap
+  // centroid 1.7e-7 mm off, outside a needle 1e-8 mm wide, by the walls of a zero-clearance gap).
+  double area = 0;
+  for (int i = 1; i + 1 < poly.n; ++i) area += geometry::Cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
+  return 0.5 * area;
 }
 
 bool OverlapCentroid(const Triangle2& a, const Triangle2& b, Vec2* centroid) {
   std::vector<Vec2> poly = Intersection(a, b);
   if (poly.empty()) return false;
-  // Relative to the first vertex, as PolygonArea.
+  // Relative to the first vertex, as OverlapArea.
   double area = 0, cx = 0, cy = 0;
   for (size_t i = 1; i + 1 < poly.size(); ++i) {
     Vec2 p = poly[i] - poly[0], q = poly[i + 1] - poly[0];

@@ -69,6 +69,11 @@ constexpr double kRoundingBand = 1e-7;
 // (CSpaceStats.sliver_triangles).
 constexpr double kSliverArea = 1e-12;
 
+// A triangle's area polynomial (TriangleAreaRoots) certainly has no root inside the slab when its
+// constant term exceeds the sum of the other terms' bounds by this relative margin (for the
+// rounding of that sum); only the others get their roots computed.
+constexpr double kNoRootMargin = 1e-9;
+
 // Fixed samples per slab at which every triangle's signed area is checked to keep its sign, an
 // assertion after the algebraic check (TriangleAreaRoots): a sign change only they find counts in
 // CSpaceStats.bisection_orientations (rounding_orientations within kRoundingBand of a parallel

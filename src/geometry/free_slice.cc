@@ -12,6 +12,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <cmath>
 #include <list>
 #include <map>
 #include <stdexcept>
@@ -38,17 +39,62 @@ bool OnSegment(const InputEdge& e, const Point& p) {
   return CGAL::collinear(e.a, e.b, p) && CGAL::collinear_are_ordered_along_line(e.a, p, e.b);
 }
 
+// The input edges by x: buckets of equal width over their x range, each edge in every bucket its
+// box spans, so that labelling a boundary edge looks at its neighbours only (not every input).
+class EdgeIndex {
+ public:
+  explicit EdgeIndex(const std::vector<InputEdge>& in) : inputs(&in) {
+    for (const InputEdge& e : in) {
+      lo_ = std::fmin(lo_, e.box.xmin);
+      hi_ = std::fmax(hi_, e.box.xmax);
+    }
+    const int n = static_cast<int>(std::max<size_t>(1, in.size() / 4));
+    buckets_.resize(n);
+    width_ = hi_ > lo_ ? (hi_ - lo_) / n : 1;
+    for (int i = 0; i < static_cast<int>(in.size()); ++i)
+      for (int b = Bucket(in[i].box.xmin); b <= Bucket(in[i].box.xmax); ++b) buckets_[b].push_back(i);
+    stamp_.assign(in.size(), -1);
+  }
+  // Every input whose box may meet [x0, x1], in input order (LabelEdge takes the first covering
+  // edge, so the order must not depend on the index).
+  std::vector<int> Candidates(double x0, double x1) const {
+    std::vector<int> out;
+    ++query_;
+    for (int b = Bucket(x0); b <= Bucket(x1); ++b)
+      for (int i : buckets_[b])
+        if (stamp_[i] != query_) {
+          stamp_[i] = query_;
+          out.push_back(i);
+        }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  const std::vector<InputEdge>* inputs;
+
+ private:
+  int Bucket(double x) const {
+    double k = std::floor((x - lo_) / width_);
+    return static_cast<int>(std::clamp(k, 0.0, static_cast<double>(buckets_.size() - 1)));
+  }
+  double lo_ = INFINITY, hi_ = -INFINITY, width_ = 1;
+  std::vector<std::vector<int>> buckets_;
+  mutable std::vector<int> stamp_;
+  mutable int query_ = 0;
+};
+
 // Labels the boundary edge (u, v): the label of an input edge that contains it, or several
 // labels for sub-segments when no single input edge does (collinear input edges end inside it).
-void LabelEdge(const Point& u, const Point& v, const std::vector<InputEdge>& inputs,
-               std::vector<Point>* out_points, std::vector<int>* out_labels) {
+void LabelEdge(const Point& u, const Point& v, const EdgeIndex& index, std::vector<Point>* out_points,
+               std::vector<int>* out_labels) {
+  const std::vector<InputEdge>& inputs = *index.inputs;
   BBox eb;
   eb.Add(ToVec(u));
   eb.Add(ToVec(v));
   double margin = 1e-9 * (1 + std::fabs(eb.xmin) + std::fabs(eb.ymin) + std::fabs(eb.xmax) +
                           std::fabs(eb.ymax));
   std::vector<const InputEdge*> collinear;
-  for (const InputEdge& e : inputs) {
+  for (int i : index.Candidates(eb.xmin - margin, eb.xmax + margin)) {
+    const InputEdge& e = inputs[i];
     if (!e.box.Overlaps(eb, margin)) continue;
     if (!CGAL::collinear(e.a, e.b, u) || !CGAL::collinear(e.a, e.b, v)) continue;
     collinear.push_back(&e);
@@ -94,7 +140,7 @@ void LabelEdge(const Point& u, const Point& v, const std::vector<InputEdge>& inp
   }
 }
 
-Loop MakeLoop(const Polygon& poly, const std::vector<InputEdge>& inputs) {
+Loop MakeLoop(const Polygon& poly, const EdgeIndex& inputs) {
   std::vector<Point> pts;
   std::vector<int> labels;
   const size_t n = poly.size();
@@ -157,12 +203,13 @@ FreeSlice ComputeFreeSlice(const std::vector<LabelledPolygon>& obstacles, const 
 
   std::list<PolygonWithHoles> parts;
   free_set.polygons_with_holes(std::back_inserter(parts));
+  const EdgeIndex index(inputs);
   FreeSlice slice;
   std::map<std::pair<double, double>, int> seen;
   for (const PolygonWithHoles& pwh : parts) {
     FreeComponent comp;
-    comp.outer = MakeLoop(pwh.outer_boundary(), inputs);
-    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) comp.holes.push_back(MakeLoop(*h, inputs));
+    comp.outer = MakeLoop(pwh.outer_boundary(), index);
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) comp.holes.push_back(MakeLoop(*h, index));
     auto note = [&](const Loop& loop) {
       for (Vec2 p : loop.vertices)
         if (seen[{p.x, p.y}]++ > 0) slice.pinched = true;
