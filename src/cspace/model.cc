@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "geometry/exact.h"
 
@@ -103,6 +104,31 @@ void SetBound(ContactGeometry* g, int side, const geometry::Box& box) {
 
 }  // namespace
 
+namespace {
+
+// Edge angles of a convex ring from its lowest vertex, made non-decreasing (they only wrap past
+// 2 pi by rounding).
+std::vector<double> EdgeAngles(const std::vector<Vec2>& v, int start) {
+  const int n = static_cast<int>(v.size());
+  std::vector<double> a(n);
+  for (int k = 0; k < n; ++k) {
+    a[k] = Angle(v[(start + k + 1) % n] - v[(start + k) % n]);
+    if (k > 0 && a[k] < a[k - 1]) a[k] += 2 * M_PI;
+  }
+  return a;
+}
+
+Model::PlacedPiece Place(std::vector<Vec2> v) {
+  Model::PlacedPiece p;
+  p.v = std::move(v);
+  for (Vec2 q : p.v) p.box.Add(q);
+  p.lowest = Lowest(p.v);
+  p.angles = EdgeAngles(p.v, p.lowest);
+  return p;
+}
+
+}  // namespace
+
 void ContactGeometry::Segment(double phi, Vec2* p0, Vec2* p1) const {
   switch (type) {
     case fmp::v1::Contact::TYPE_B:
@@ -134,6 +160,19 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
     for (Vec2 v : sp.ring) local_statics_.back().push_back(frame_.ToLocal(v));
   }
   for (Vec2 v : manipulated_.ring) local_manipulated_.push_back(frame_.ToLocalPart(v));
+  for (size_t o = 0; o < statics_.size(); ++o) {  // the static pieces do not turn: placed once
+    placed_world_.emplace_back();
+    placed_local_.emplace_back();
+    for (const geometry::ConvexPiece& P : statics_[o].pieces) {
+      std::vector<Vec2> w, l;
+      for (int v : P.vertices) {
+        w.push_back(statics_[o].ring[v]);
+        l.push_back(local_statics_[o][v]);
+      }
+      placed_world_.back().push_back(Place(std::move(w)));
+      placed_local_.back().push_back(Place(std::move(l)));
+    }
+  }
   const Ring &m = manipulated_.ring, &lm = local_manipulated_;
   const int nm = static_cast<int>(m.size());
 
@@ -226,45 +265,38 @@ bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
   return inside;
 }
 
+
 void Model::ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
                          const std::function<bool(geometry::LabelledPolygon&&)>& emit) const {
   const Ring& m = local ? local_manipulated_ : manipulated_.ring;
+  // -R(phi) Q for every manipulated piece Q, once per call.
+  std::vector<PlacedPiece> turned;
+  turned.reserve(manipulated_.pieces.size());
+  for (const geometry::ConvexPiece& Q : manipulated_.pieces) {
+    std::vector<Vec2> wv;
+    for (int v : Q.vertices) wv.push_back(Vec2{0, 0} - geometry::Rotate(phi, m[v]));
+    turned.push_back(Place(std::move(wv)));
+  }
   for (int o = 0; o < static_cast<int>(statics_.size()); ++o) {
     const SimplePolygon& sp = statics_[o];
-    const Ring& ring = local ? local_statics_[o] : sp.ring;
-    for (const geometry::ConvexPiece& P : sp.pieces) {
-      std::vector<Vec2> pv;
-      geometry::BBox pbox;
-      for (int v : P.vertices) {
-        pv.push_back(ring[v]);
-        pbox.Add(ring[v]);
-      }
-      for (const geometry::ConvexPiece& Q : manipulated_.pieces) {
-        std::vector<Vec2> wv;  // -R(phi) Q
-        geometry::BBox wbox;
-        for (int v : Q.vertices) {
-          wv.push_back(Vec2{0, 0} - geometry::Rotate(phi, m[v]));
-          wbox.Add(wv.back());
-        }
+    for (size_t k = 0; k < sp.pieces.size(); ++k) {
+      const geometry::ConvexPiece& P = sp.pieces[k];
+      const PlacedPiece& placed = (local ? placed_local_ : placed_world_)[o][k];
+      const std::vector<Vec2>& pv = placed.v;
+      const geometry::BBox& pbox = placed.box;
+      for (size_t q = 0; q < manipulated_.pieces.size(); ++q) {
+        const geometry::ConvexPiece& Q = manipulated_.pieces[q];
+        const std::vector<Vec2>& wv = turned[q].v;
+        const geometry::BBox& wbox = turned[q].box;
         geometry::BBox sum_box;
         sum_box.Add({pbox.xmin + wbox.xmin, pbox.ymin + wbox.ymin});
         sum_box.Add({pbox.xmax + wbox.xmax, pbox.ymax + wbox.ymax});
         if (!wanted(sum_box)) continue;
         const int np = static_cast<int>(pv.size()), nq = static_cast<int>(wv.size());
-        const int i0 = Lowest(pv), j0 = Lowest(wv);
+        const int i0 = placed.lowest, j0 = turned[q].lowest;
         geometry::LabelledPolygon sum;
-        // Edge angles from the lowest vertices, made non-decreasing (they only wrap past 2 pi
-        // by rounding).
-        auto angles = [](const std::vector<Vec2>& v, int start) {
-          const int n = static_cast<int>(v.size());
-          std::vector<double> a(n);
-          for (int k = 0; k < n; ++k) {
-            a[k] = Angle(v[(start + k + 1) % n] - v[(start + k) % n]);
-            if (k > 0 && a[k] < a[k - 1]) a[k] += 2 * M_PI;
-          }
-          return a;
-        };
-        const std::vector<double> ap = angles(pv, i0), aq = angles(wv, j0);
+        const std::vector<double>& ap = placed.angles;
+        const std::vector<double>& aq = turned[q].angles;
         auto label_p = [&](int pi, int qj) {  // P's edge pi with Q's vertex qj: type B
           int edge = P.edges[pi];
           return edge < 0 ? kNoContact : ContactB(o, edge, Q.vertices[qj]);

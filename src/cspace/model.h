@@ -112,6 +112,15 @@ class Model {
   // smallest first label, loops sorted), for comparing slices.
   static std::vector<std::string> Structure(const geometry::FreeSlice& slice);
 
+  // A convex piece's vertices in one frame, with its box, lowest vertex and edge angles (the
+  // Minkowski sums merge the edges of two pieces by angle from their lowest vertices).
+  struct PlacedPiece {
+    std::vector<Vec2> v;
+    geometry::BBox box;
+    int lowest = 0;
+    std::vector<double> angles;
+  };
+
  private:
   // Builds the Minkowski sums whose bounding box `wanted` accepts and hands each to `emit`, which
   // returns false to stop.
@@ -124,6 +133,7 @@ class Model {
   SimplePolygon manipulated_;
   std::vector<geometry::Ring> local_statics_;  // statics_[o].ring in the task-local frame
   geometry::Ring local_manipulated_;
+  std::vector<std::vector<PlacedPiece>> placed_world_, placed_local_;  // [object][piece]
   Frame frame_;
   geometry::Box local_box_;
   std::vector<ContactDef> contacts_;
