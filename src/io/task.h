@@ -56,10 +56,11 @@ constexpr double kContactGoalGapMm = 1e-6;
 // The range of a task, chosen so that the C-space tolerances (src/cspace/tolerances.h) hold; a task
 // beyond it is refused by every tool that loads it (README "Writing a task", docs/DECISIONS.md).
 // Every coordinate (static and manipulated vertices, workspace bounds, hence initial and goal) lies
-// in [-kMaxCoordinateMm, kMaxCoordinateMm]: 10 m, so that the relative tolerances of the
-// construction (1e-9 .. 1e-7 of 1 + |p|) stay below 1 micrometre and no product of two
-// coordinates comes near overflow.
-constexpr double kMaxCoordinateMm = 1e4;
+// in [-kMaxCoordinateMm, kMaxCoordinateMm]: 100 m, so that a task can stand where a workcell puts
+// it (issue 7: moves of +-30 m). cspace-build takes its decisions in the task-local frame, whatever
+// the offset; the world-frame tolerances of the readers (1e-9 of 1 + |p|: locating, sampling,
+// overlaps) stay below 0.1 micrometre, and no product of two coordinates comes near overflow.
+constexpr double kMaxCoordinateMm = 1e5;
 // rho (mm/rad) is at most this: rho * 2 pi stays far from overflow in every arc cost.
 constexpr double kMaxRhoMmPerRad = 1e6;
 // The task's scale S is the largest |coordinate| above (mm). The workspace's x and y ranges are

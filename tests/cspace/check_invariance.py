@@ -11,7 +11,7 @@ against placement-check, the exact oracle on the placed polygons) with --per-cel
 
 Transforms (comma-separated):
   move:DX:DY    translate by (DX, DY) mm; DX or DY 'max' (or '-max'): the largest offset that
-                keeps every coordinate within task-check's range (+-1e4 mm), minus 1 mm
+                keeps every coordinate within task-check's range (+-1e5 mm), minus 1 mm
   scale:S       scale about the origin by S (skipped, with a note, if a coordinate leaves the range)
   rot90:K       rotate about the origin by K * 90 degrees (exact on an axis-aligned workspace; not
                 for a full circle, whose range end stays at -pi; skipped with a note there)
@@ -31,7 +31,7 @@ import subprocess
 import sys
 import tempfile
 
-MAX_COORD = 1e4  # src/io/task.h kMaxCoordinateMm
+MAX_COORD = 1e5  # src/io/task.h kMaxCoordinateMm
 
 
 def run(cmd):
@@ -209,7 +209,7 @@ def check_task(index, task_path, opts):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", required=True, help="directory of cspace-build, cspace-query, fmp-pb, placement-check")
-    ap.add_argument("--transforms", default="move:3000:-3000,move:-max:max,move:max:-max,rot90:1,scale:0.01,scale:100",
+    ap.add_argument("--transforms", default="move:3000:-3000,move:-30000:30000,move:-max:max,move:max:-max,rot90:1,scale:0.01,scale:100",
                     help="comma-separated transforms (see above)")
     ap.add_argument("--phi-tol", type=float, default=1e-9, help="critical orientations agree to this (rad)")
     ap.add_argument("--jobs", type=int, default=1)
