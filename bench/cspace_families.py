@@ -3,6 +3,7 @@
 
     bench/cspace_families.py --bin BIN_DIR [--repeat R] [--seed S] [--timeout T] [--quick]
                              [--large] [--family NAME ...] [--work DIR] [--out FILE]
+                             [--before FILE] [--record FILE]
 
 Families (DESIGN.md section 7), each varying one parameter with the others fixed:
   static          static vertices 10, 25, 50, 100, 200 (--quick: 10, 25, 50; --large adds 400,
@@ -18,7 +19,10 @@ Families (DESIGN.md section 7), each varying one parameter with the others fixed
   phi             phi range width 10, 30, 90, 180, 360 deg = full circle (--quick: 10, 30, 90),
                   centred on 0: the chamfered peg-in-hole geometry (10 static, 6 manipulated
                   vertices; samples/chamfered-peg-in-hole), no seed;
-  samples         each samples/*/task.txtpb as it is.
+  samples         each samples/*/task.txtpb as it is;
+  cases           each bench/cases/*.txtpb as it is (static-400 and static-drafted-800 of seed 1,
+                  the two large cases of issue 7's speed target), built --cases-repeat times
+                  (default 1) whatever --repeat says, so that the default `make bench` stays short.
 Every generated task is checked with task-check (initial and goal free, inside the workspace)
 before it is measured; a rejected task is an error of this script.
 
@@ -46,6 +50,12 @@ The growth of cost: k in time ~ n^k, fitted by least squares on log-log over the
 finished, for the vertex families (and the phi width), on the wall time, on the CPU time, on the
 prism count and on the number of contact triples tested; also over the largest 3 sizes alone.
 
+Before and after (issue 7): --record FILE writes this run's per-task results (slices computed,
+slabs, prisms, wall and CPU time, peak memory) as JSON; --before FILE reads such a recording (made
+with the binaries of an earlier commit: bench/cspace_before.json, main's c54d748) and prints, per
+family, a table of the cost before beside the cost after with the ratios. The number of exact
+slices computed is what `cspace-build -v` prints ("N exact slices computed").
+
 Exits 1 when cspace-build fails on a task (the table shows its exit code and message; a timeout
 is not a failure). Deterministic: the same --seed gives the same task files (kept with --work
 DIR). Prints the report on stdout; --out FILE also writes it there. Python standard library only.
@@ -53,6 +63,7 @@ DIR). Prints the report on stdout; --out FILE also writes it there. Python stand
 
 import argparse
 import datetime
+import json
 import math
 import os
 import platform
@@ -79,12 +90,13 @@ SIZES = {  # family: (sizes, --quick sizes, sizes --large adds)
     "manipulated": ([4, 6, 8, 12, 16], [4, 6, 8], [24, 32]),
     "phi": ([10, 30, 90, 180, 360], [10, 30, 90], []),
 }
-FAMILY_ORDER = ["static", "static-drafted", "manipulated", "phi", "samples"]
+FAMILY_ORDER = ["static", "static-drafted", "manipulated", "phi", "samples", "cases"]
 SUMMARY_RE = re.compile(
     r"cspace-build: (\d+) slabs, (\d+) prisms, (\d+) items, (\d+) C-edges, ([0-9.]+) s")
 CANDIDATES_RE = re.compile(
     r"cspace-build: (\d+) candidate orientations \((\d+) parallel pairs, (\d+) triples tested, "
     r"(\d+) roots, (\d+) triple events\)")
+SLICES_RE = re.compile(r"cspace-build: (\d+) exact slices computed")
 
 
 def snap(v):
@@ -282,6 +294,7 @@ PARAMETER = {
     "manipulated": "manipulated vertices",
     "phi": "phi range (deg)",
     "samples": "sample",
+    "cases": "case",
 }
 
 
@@ -394,12 +407,15 @@ def measure(bin_dir, task, artefact, repeat, timeout_s, method):
         r.build_s = float(m.group(5))
         r.cand_t, m = cands[-1]
         r.cand = tuple(int(m.group(i)) for i in range(1, 6))
+        slices = [SLICES_RE.search(line) for _, line in r.lines if SLICES_RE.search(line)]
+        r.slices = int(slices[-1].group(1)) if slices else None
     counts = {r.counts for r in res.runs}
     if len(counts) != 1:
         res.status = f"counts differ between runs: {sorted(counts)}"
         return res
     res.counts = res.runs[0].counts
     res.cand = res.runs[0].cand
+    res.slices = res.runs[0].slices
     res.wall_s = statistics.median(r.wall_s for r in res.runs)
     res.build_s = statistics.median(r.build_s for r in res.runs)
     res.cpu_s = statistics.median(r.cpu_s for r in res.runs)
@@ -597,6 +613,49 @@ def family_tables(family, rows, opts):
     return out
 
 
+def record(report_rows):
+    """{family: {parameter: {slices, slabs, prisms, wall_s, cpu_s, maxrss_mib}}} of the tasks
+    that built."""
+    out = {}
+    for family, rows in report_rows.items():
+        for param, res in rows:
+            if res is None or res.status != "ok":
+                continue
+            out.setdefault(family, {})[str(param)] = {
+                "slices": res.slices, "slabs": res.counts[0], "prisms": res.counts[1],
+                "wall_s": round(res.wall_s, 4), "cpu_s": round(res.cpu_s, 4),
+                "maxrss_mib": None if res.maxrss_mib is None else round(res.maxrss_mib, 1)}
+    return out
+
+
+def before_after_tables(before, after, families):
+    """Per family: the cost before (a --record file) beside the cost after (this run)."""
+    src = before.get("source", "?").replace("- source: ", "")
+    out = ["### before and after", "",
+           f"Before: `{before.get('command', '?')}` on {before.get('date', '?')}, {src}. After: this "
+           "run. CPU s is user + system (the machine is shared; wall times move with its load); "
+           "*x* is before / after.", ""]
+    ratio = lambda b, a: f"{b / a:.2f}" if a and b else "?"
+    num = lambda v, f="{}": "?" if v is None else f.format(v)
+    for family in families:
+        b_rows, a_rows = before.get("results", {}).get(family, {}), after.get(family, {})
+        keys = [k for k in a_rows if k in b_rows]
+        if not keys:
+            continue
+        out += [f"{family}:", "",
+                f"| {PARAMETER[family]} | slices before | after | slabs before | after | prisms before | "
+                "after | CPU s before | after | x | max RSS MiB before | after |",
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for k in keys:
+            b, a = b_rows[k], a_rows[k]
+            out.append(f"| {k} | {num(b['slices'])} | {num(a['slices'])} | {b['slabs']} | {a['slabs']} | "
+                       f"{b['prisms']} | {a['prisms']} | {b['cpu_s']:.3f} | {a['cpu_s']:.3f} | "
+                       f"{ratio(b['cpu_s'], a['cpu_s'])} | {num(b['maxrss_mib'], '{:.1f}')} | "
+                       f"{num(a['maxrss_mib'], '{:.1f}')} |")
+        out.append("")
+    return out
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -617,6 +676,10 @@ def main():
                     help="run only this family (repeatable; default all)")
     ap.add_argument("--work", help="keep the task files and artefacts in this directory")
     ap.add_argument("--out", help="also write the report to this file")
+    ap.add_argument("--cases-repeat", type=int, default=1,
+                    help="runs per task of the 'cases' family (default 1)")
+    ap.add_argument("--before", help="a --record file of an earlier build: print before and after")
+    ap.add_argument("--record", help="write this run's per-task results (JSON) to this file")
     opts = ap.parse_args()
     if opts.repeat < 1:
         sys.exit("cspace_families.py: error: --repeat must be >= 1")
@@ -643,6 +706,10 @@ def main():
             cases = [(name, os.path.join(sample_dir, name, "task.txtpb"))
                      for name in sorted(os.listdir(sample_dir))
                      if os.path.isfile(os.path.join(sample_dir, name, "task.txtpb"))]
+        elif family == "cases":
+            case_dir = os.path.join(HERE, "cases")
+            cases = [(name[:-len(".txtpb")], os.path.join(case_dir, name))
+                     for name in sorted(os.listdir(case_dir)) if name.endswith(".txtpb")]
         else:
             sizes = SIZES[family][1] if opts.quick else SIZES[family][0]
             if opts.large:
@@ -661,7 +728,8 @@ def main():
             check_task(opts.bin, path)
             artefact = os.path.join(work, f"{family}-{param}.cspace.pb")
             print(f"cspace_families.py: {family} {param} ...", file=sys.stderr, flush=True)
-            res = measure(opts.bin, path, artefact, opts.repeat, opts.timeout, method)
+            repeat = opts.cases_repeat if family == "cases" else opts.repeat
+            res = measure(opts.bin, path, artefact, repeat, opts.timeout, method)
             if res.status == "ok":
                 print(f"cspace_families.py:   {res.counts[0]} slabs, {res.counts[1]} prisms, "
                       f"median {res.wall_s:.3f} s, {rss_text(res)} MiB", file=sys.stderr,
@@ -705,6 +773,17 @@ def main():
     ]
     for family in families:
         lines += family_tables(family, report_rows[family], opts)
+    recorded = record(report_rows)
+    if opts.before:
+        with open(opts.before) as f:
+            before = json.load(f)
+        lines += before_after_tables(before, recorded, families)
+    if opts.record:
+        with open(opts.record, "w") as f:
+            json.dump({"command": command, "source": machine_text(opts.bin)[2],
+                       "date": started.strftime('%Y-%m-%d %H:%M UTC'), "results": recorded},
+                      f, indent=1, sort_keys=True)
+            f.write("\n")
     text = "\n".join(wrap_prose(lines))
     print(text)
     if opts.out:

@@ -20,7 +20,8 @@
 #
 # Benchmarks, one after the other (never two at once: the machines have 2 cores, and each
 # benchmark times one process at a time). Seeds, repeats and time limits are explicit here:
-#   cspace   bench/cspace_families.py: cspace-build on generated task families and the samples
+#   cspace   bench/cspace_families.py: cspace-build on generated task families, the samples and
+#            bench/cases (once each), the cost before (bench/cspace_before.json) beside after
 #   ompl     bench/ompl/compare.py: fmp versus OMPL's sampling planners (skipped when
 #            BUILD_DIR/bin/ompl-plan was not built)
 #   sim      bench/sim: sim-bench (simulated peg-in-hole insertions, 20 worlds from seed 1, best of
@@ -50,9 +51,12 @@ BENCHMARKS=(cspace ompl sim evaluation plan)
 bench_cspace() {
   local out="$results/cspace"
   mkdir -p "$out/tasks"
-  local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md")
+  # Before and after issue 7's speed work: bench/cspace_before.json (main's c54d748, this machine).
+  local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md"
+              --before "$here/cspace_before.json" --record "$out/cspace-build.json")
   if [ "$quick" = 1 ]; then
-    args+=(--quick --timeout 60)
+    args+=(--quick --timeout 60 --family static --family static-drafted --family manipulated
+           --family phi --family samples)
   elif [ "$full" = 1 ]; then
     args+=(--timeout 600 --large)
   else
