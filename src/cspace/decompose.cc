@@ -147,7 +147,7 @@ class Builder {
       work.push_back(right);
       work.push_back(Interval{iv.a, right.a, iv.kind_a, right.kind_a, iv.contacts_a, right.contacts_a});
     }
-    for (size_t s = 0; s < out_.slabs_size(); ++s) {
+    for (int s = 0; s < out_.slabs_size(); ++s) {
       const auto& slab = out_.slabs(s);
       auto* c = out_.add_critical();
       c->set_phi(slab.phi_begin());
@@ -162,7 +162,10 @@ class Builder {
     progress.Done();
     if (options_.verbose) std::cerr << "cspace-build: " << slices_ << " exact slices computed\n";
     ConnectSlabs();
-    return std::move(out_);  // not a copy: the decomposition can hold millions of cells
+    // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
+    // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
+    // higher while the artefact was written).
+    return out_;
   }
 
  private:
