@@ -59,7 +59,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
   # scaled by 2^-7 and 2^7: the same slabs, prisms, items and critical orientations (to 1e-9 rad);
   # the samples and degenerate tasks, transformed, also through check_cspace.py. About 25 s with 2
   # jobs; the long setting: --soundness on every task, --transforms with rot90:1,scale:0.01,scale:100
-  # (known to differ, docs/DECISIONS.md "Task-local frame").
+  # (known to differ: docs/DECISIONS.md "What still breaks invariance under rotation and scaling").
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7
