@@ -55,7 +55,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
     PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
   # Invariance (issue 7, tests/cspace/check_invariance.py): every sample, degenerate task and random
-  # task moved by (-3, +3) m and by (+30, -30) m (task-check's range is +-1e5 mm), and
+  # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm), and
   # scaled by 2^-7 and 2^7: the same slabs, prisms, items and critical orientations (to 1e-9 rad);
   # the samples and degenerate tasks, transformed, also through check_cspace.py. About 25 s with 2
   # jobs; the long setting: --soundness on every task, --transforms with rot90:1,scale:0.01,scale:100
@@ -63,7 +63,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7
-      --transforms move:-3000:3000,move:30000:-30000,scale:0.0078125,scale:128)
+      --transforms move:-3000:3000,move:30000:-30000,move:-30000:30000,scale:0.0078125,scale:128)
   add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} ${FMP_RANDOM_TASKS})
   add_test(NAME cspace_invariance_samples
     COMMAND ${FMP_INVARIANCE} --soundness --per-cell 2 --coverage 300 ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
