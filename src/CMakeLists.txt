@@ -36,6 +36,7 @@ fmp_module(graph
 fmp_module(uncertainty
   SOURCES uncertainty/friction_cone.cc uncertainty/bounds.cc uncertainty/contact_domain.cc
           uncertainty/force_domain.cc uncertainty/damper.cc uncertainty/motion_region.cc
+          uncertainty/load_bound.cc
   DEPS fmp::cspace)
 
 fmp_module(planning

@@ -96,10 +96,21 @@ Configuration Evaluator::NominalContactConfiguration(const Configuration& c, con
   return index_.NearestContactConfiguration(s.contacts[0], c);
 }
 
-uncertainty::ForceDomain Evaluator::ForceDomainOf(const Configuration& c, const Situation& s) const {
+namespace {
+std::vector<uncertainty::ForceRange> RangesOf(const uncertainty::ContactIndex& index, const Configuration& c,
+                                              const Situation& s) {
   std::vector<uncertainty::ForceRange> ranges;
-  for (int k : s.contacts) ranges.push_back(uncertainty::ForceRangeOf(index_, k, c));
-  return uncertainty::GeneralizedForceDomain(ranges, bounds());
+  for (int k : s.contacts) ranges.push_back(uncertainty::ForceRangeOf(index, k, c));
+  return ranges;
+}
+}  // namespace
+
+uncertainty::ForceDomain Evaluator::ForceDomainOf(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  return uncertainty::GeneralizedForceDomainUnder(RangesOf(index_, c, s), v_t, bounds());
+}
+
+uncertainty::ForceDomain Evaluator::ReactionConeOf(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  return uncertainty::ReactionConeUnder(RangesOf(index_, c, s), v_t, bounds());
 }
 
 // Compliant-Configuration(c_o, C_i, v_t), thesis 4.3.1 (one contact).
@@ -222,21 +233,25 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     return Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation);
   };
   auto gfd = [&](size_t i) -> const uncertainty::ForceDomain& {
-    if (sit[i].gfd.generators.empty()) sit[i].gfd = ForceDomainOf(verdict->c, sit[i].situation);
+    if (sit[i].gfd.generators.empty() && !sit[i].gfd.impossible) sit[i].gfd = ForceDomainOf(verdict->c, sit[i].situation, verdict->v_t);
     return sit[i].gfd;
   };
   // Two situations that share a basic contact (and neither holds the other) both hold its
-  // reactions: their domains meet without a test.
+  // reactions when neither domain is reduced under the command: they meet without a test.
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
       if (related(i, j)) continue;
+      bool shares = false;
+      for (int k : sit[i].situation.contacts)
+        shares = shares || std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k);
+      if (!shares || gfd(i).under_command || gfd(j).under_command) continue;
       for (int k : sit[i].situation.contacts)
         if (std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k)) {
           verdict->distinguishable = false;
           verdict->overlap_a = static_cast<int>(i);
           verdict->overlap_b = static_cast<int>(j);
           // A generator of G'_{k} is in both (each domain's generators include k's).
-          verdict->overlap_force = ForceDomainOf(verdict->c, {{k}}).generators[0];
+          verdict->overlap_force = ForceDomainOf(verdict->c, {{k}}, verdict->v_t).generators[0];
           return false;
         }
     }
@@ -269,7 +284,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   for (size_t k = 0; k < v.situations.size(); ++k) {
     if (v.first_non_compliant >= 0 && !full) break;
     v.situations[k] = CompliantConfiguration(c, v.situations[k].situation, v_t);
-    if (full) v.situations[k].gfd = ForceDomainOf(c, v.situations[k].situation);
+    if (full) v.situations[k].gfd = ForceDomainOf(c, v.situations[k].situation, v_t);
     if (!v.situations[k].compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(k);
   }
   if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
@@ -286,7 +301,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   if (triples.empty()) return v;
   for (const Situation& t : triples) {
     SituationVerdict sv = CompliantConfiguration(c, t, v_t);
-    if (full) sv.gfd = ForceDomainOf(c, t);
+    if (full) sv.gfd = ForceDomainOf(c, t, v_t);
     if (!sv.compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(v.situations.size());
     v.situations.push_back(sv);
   }
@@ -476,8 +491,11 @@ std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v) {
       out += "; c_A " + ConfigText(c.c_A) + " at " + F(c.d1) + " mm\n";
     }
     out += "      motion at c_A: " + MotionText(s.motion) + "\n";
-    if (!s.gfd.generators.empty())
-      out += "      force domain: cone of " + std::to_string(s.gfd.generators.size()) + " generators\n";
+    if (s.gfd.impossible)
+      out += "      force domain: none (no world loads this situation under the command)\n";
+    else if (!s.gfd.generators.empty())
+      out += "      force domain: cone of " + std::to_string(s.gfd.generators.size()) + " generators" +
+             (s.gfd.under_command ? ", reduced under the command" : "") + "\n";
   }
   if (v.distinguishability_known) {
     if (v.distinguishable)

@@ -23,6 +23,7 @@
 #include "uncertainty/contact_domain.h"
 #include "uncertainty/damper.h"
 #include "uncertainty/force_domain.h"
+#include "uncertainty/load_bound.h"
 #include "uncertainty/motion_region.h"
 
 namespace fmp::planning {
@@ -69,7 +70,7 @@ struct SituationVerdict {
   std::vector<ContactVerdict> contacts;              // one per basic contact of the situation
   std::vector<uncertainty::DamperSolution> motion;   // the joint resulting motion at c_A (pairs)
   Configuration c_A;                                 // nominal configuration of the situation
-  uncertainty::ForceDomain gfd;                      // G'_S (outer bound)
+  uncertainty::ForceDomain gfd;                      // G'_S under v_t (outer bound)
   Reason reason = Reason::kNone;
   bool evaluated = false;  // compliance evaluated (Configuration-Evaluation stops at the first no)
   bool compliant() const { return reason == Reason::kNone; }
@@ -130,8 +131,12 @@ class Evaluator {
   ArcVerdict ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& arc, bool contact_space, bool reverse = false,
                            bool explain = false) const;
 
-  // The force domain G'_S of a situation at c.
-  uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s) const;
+  // The force domain G'_S of a situation at c under the command v_t: for two contacts reduced to
+  // what the loads v_t imposes allow (uncertainty/load_bound.h; an outer bound of what the sensor
+  // can read in any world), else the whole G'_S.
+  uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s, const Vec3& v_t) const;
+  // The reactions (no sensing error) of situation s at c under v_t, the cone ForceDomainOf widens.
+  uncertainty::ForceDomain ReactionConeOf(const Configuration& c, const Situation& s, const Vec3& v_t) const;
   // The nominal configuration at which situation s occurs nearest c (one contact: on its face;
   // two: where both faces meet, else the first's): where a simulator can place the object to
   // check the predicted motion of a SituationVerdict.

@@ -59,23 +59,21 @@ int SituationIndex(const ConfigurationVerdict& v, const std::vector<int>& contac
 void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::MotionOutcome& o, double rho,
                 WorldCheck* w) {
   const SituationVerdict& s = v.situations[w->situation];
-  std::vector<uncertainty::ForceRange> ranges;
-  for (int k : s.situation.contacts) ranges.push_back(uncertainty::ForceRangeOf(ev.index(), k, v.c));
   const Vec3 R = o.first_contact_reaction_q;
   const double n = Norm(R);
   if (n == 0 || !o.first_contact_force) return;
   w->judged_force = true;
-  w->reaction_in_cone = uncertainty::ConeContains(uncertainty::ReactionCone(ranges, ev.bounds()).generators, R);
+  w->reaction_in_cone = uncertainty::ConeContains(ev.ReactionConeOf(v.c, s.situation, v.v_t).generators, R);
   const auto& sensed = *o.first_contact_force;
   const double scale = std::max(1.0, ev.bounds().desired_force_n / n);
   w->sensed_noise_free = {scale * R[0], scale * R[1], scale * R[2]};
   Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1],
             scale * R[2] + sensed[2] / rho - R[2]};
-  const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation) : s.gfd;
+  const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation, v.v_t) : s.gfd;
   w->identified = uncertainty::ConeContains(own.generators, F);
   for (size_t k = 0; k < v.situations.size() && w->identified; ++k) {
     if (static_cast<int>(k) == w->situation) continue;
-    const auto& other = v.situations[k].gfd.generators.empty() ? ev.ForceDomainOf(v.c, v.situations[k].situation).generators
+    const auto& other = v.situations[k].gfd.generators.empty() ? ev.ForceDomainOf(v.c, v.situations[k].situation, v.v_t).generators
                                                                : v.situations[k].gfd.generators;
     if (!uncertainty::ConesIntersect(own.generators, other) && uncertainty::ConeContains(other, F))
       w->identified = false;

@@ -117,9 +117,9 @@ ForceDomain ReactionCone(const std::vector<ForceRange>& contacts, const Bounds& 
   ForceDomain out;
   const double rho = bounds.rho_mm_per_rad;
   for (const ForceRange& f : contacts) {
-    double half = f.dtheta + std::atan(bounds.mu_max);
-    // Pieces of at most 80 degrees: within one, |u| <= alpha + beta for u = alpha u_k + beta u_k+1.
-    int pieces = std::max(1, static_cast<int>(std::ceil(2 * half / (80 * M_PI / 180))));
+    int pieces = 1;
+    ReactionPieceAngle(f, bounds, &pieces);
+    const double half = f.dtheta + std::atan(bounds.mu_max);
     for (int k = 0; k <= pieces; ++k) {
       double th = f.theta0 - half + 2 * half * k / pieces;
       Vec2 u = {std::cos(th), std::sin(th)};
@@ -131,8 +131,19 @@ ForceDomain ReactionCone(const std::vector<ForceRange>& contacts, const Bounds& 
   return out;
 }
 
+double ReactionPieceAngle(const ForceRange& f, const Bounds& bounds, int* pieces) {
+  double half = f.dtheta + std::atan(bounds.mu_max);
+  // Pieces of at most 80 degrees: within one, |u| <= alpha + beta for u = alpha u_k + beta u_k+1.
+  int n = std::max(1, static_cast<int>(std::ceil(2 * half / (80 * M_PI / 180))));
+  if (pieces) *pieces = n;
+  return 2 * half / n;
+}
+
 ForceDomain GeneralizedForceDomain(const std::vector<ForceRange>& contacts, const Bounds& bounds) {
-  ForceDomain raw = ReactionCone(contacts, bounds);
+  return SensedForceDomain(ReactionCone(contacts, bounds), bounds);
+}
+
+ForceDomain SensedForceDomain(const ForceDomain& raw, const Bounds& bounds) {
   if (bounds.eps_f_n <= 0 && bounds.eps_tau_nmm <= 0) return raw;
   ForceDomain out;
   const double ef = bounds.eps_f_n, et = bounds.eps_tau_nmm / bounds.rho_mm_per_rad;

@@ -37,10 +37,18 @@ ForceRange ForceRangeOf(const ContactIndex& index, int contact, const Configurat
 
 struct ForceDomain {
   std::vector<Vec3> generators;  // the cone they generate; at least one
+  bool under_command = false;    // reduced under a command (load_bound.h), not the whole G'_S
+  bool impossible = false;       // under that command no world loads the situation: no generators
 };
 
 // The Generalized Force Domain G'_S of a situation (outer bound; sensing errors included).
 ForceDomain GeneralizedForceDomain(const std::vector<ForceRange>& contacts, const Bounds& bounds);
+// The sensing errors added to a cone of reactions: each generator scaled to f_d and replaced by the
+// 8 corners of its noise box (GeneralizedForceDomain = SensedForceDomain(ReactionCone)).
+ForceDomain SensedForceDomain(const ForceDomain& reactions, const Bounds& bounds);
+// The angle of the pieces ReactionCone splits a contact's direction range into (at most 80
+// degrees), and how many.
+double ReactionPieceAngle(const ForceRange& f, const Bounds& bounds, int* pieces = nullptr);
 // The cone of the contacts' reactions alone, without the sensing error (outer bound).
 ForceDomain ReactionCone(const std::vector<ForceRange>& contacts, const Bounds& bounds);
 

@@ -25,6 +25,15 @@ constexpr double kLpFeasibility = 1e-9;
 // times (2^depth boxes) before it calls a command's sense uncertain.
 constexpr int kBandSplitDepth = 6;
 
+// The enclosure of a situation's reactions under a command (load_bound.h) splits the deviation box
+// (4 dimensions per contact) uniformly kLoadUniformDepth times (2^depth boxes, for a tight cone),
+// and at most kLoadSplitDepth times where a load may vanish before it gives up (the whole G'_S).
+constexpr int kLoadUniformDepth = 4;
+constexpr int kLoadSplitDepth = 10;
+// The cone of the reactions' enclosures is reduced to its extreme rays by a central projection
+// onto a plane; it is used only when every point lies at least this cosine inside (pointed cone).
+constexpr double kConeProjection = 1e-6;
+
 // Arc-Evaluation samples configurations at most eps_pr apart in q; with eps_pr below this (mm)
 // the spacing is this instead (eps_pr = 0 would need infinitely many).
 constexpr double kMinArcStepMm = 1e-3;
