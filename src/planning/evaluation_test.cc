@@ -106,16 +106,26 @@ TEST(Figures, Fig42GuardedDistinguishableAndNonCompliant) {
 
 // Figure 4.2, row 2: COMPLIANT, non-distinguishable. The bottom-left vertex above a bend where a
 // 45-degree ramp turns into a 30-degree one: it slides down either, and with friction the two
-// force domains (the same contact point, normals 15 degrees apart) overlap.
+// whole force domains G'_S (the same contact point, normals 15 degrees apart) overlap, as in the
+// thesis. Under the command the vertex slides down each ramp for every deviation, so its reaction
+// lies on that ramp's friction edge (load_bound.h): the domains under the command come apart, and
+// the set is distinguishable (the label stays COMPLIANT: both slide).
 TEST(Figures, Fig42CompliantNonDistinguishable) {
   const Vec2 V = {-10, -5};
   const double t30 = std::tan(30 * M_PI / 180);
   Scene s(Poly({{-40, -40}, {20, -40}, {20, V.y - 30 * t30}, V, {-40, V.y + 30}}));
   double d = 0.5 * s.R(kLever), b = 52.5 * M_PI / 180;
-  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(
-      Scene::Placing(kBottomLeft, {V.x + d * std::cos(b), V.y + d * std::sin(b)}), kDown, {}, true);
-  ASSERT_TRUE(s.Find(v, "B m0/s0e2") && s.Find(v, "B m0/s0e3")) << VerdictText(*s.ev, v);
-  EXPECT_FALSE(v.distinguishable) << VerdictText(*s.ev, v);
+  const uncertainty::Configuration c = Scene::Placing(kBottomLeft, {V.x + d * std::cos(b), V.y + d * std::sin(b)});
+  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(c, kDown, {}, true);
+  const SituationVerdict *a = s.Find(v, "B m0/s0e2"), *e = s.Find(v, "B m0/s0e3");
+  ASSERT_TRUE(a && e) << VerdictText(*s.ev, v);
+  auto whole = [&](const SituationVerdict* sv) {
+    return uncertainty::GeneralizedForceDomain({uncertainty::ForceRangeOf(s.ev->index(), sv->situation.contacts[0], c)},
+                                               s.ev->bounds()).generators;
+  };
+  EXPECT_TRUE(uncertainty::ConesIntersect(whole(a), whole(e))) << VerdictText(*s.ev, v);
+  EXPECT_TRUE(a->gfd.under_command && e->gfd.under_command) << VerdictText(*s.ev, v);
+  EXPECT_FALSE(uncertainty::ConesIntersect(a->gfd.generators, e->gfd.generators)) << VerdictText(*s.ev, v);
   EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
 }
 

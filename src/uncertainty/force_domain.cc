@@ -18,62 +18,68 @@ double EdgeTurn(double eps, double len) {
 
 double Norm3(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-// Phase-1 simplex: is there x >= 0 with M x = rhs (rows m, columns n)? Dense, Bland's rule.
-bool Feasible(std::vector<std::vector<double>> M, std::vector<double> rhs, std::vector<double>* x) {
-  const size_t m = M.size(), n = M.empty() ? 0 : M[0].size();
+// Phase-1 simplex: is there x >= 0 with M x = rhs (rows m, columns n; M row-major, m * n)? Dense,
+// Bland's rule, one flat tableau.
+bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs, std::vector<double>* x) {
   for (size_t r = 0; r < m; ++r)
     if (rhs[r] < 0) {
-      for (double& v : M[r]) v = -v;
+      for (size_t c = 0; c < n; ++c) M[r * n + c] = -M[r * n + c];
       rhs[r] = -rhs[r];
     }
   // Tableau [M | I | rhs]; basis = the artificials; objective: minimize their sum.
-  const size_t cols = n + m;
-  std::vector<std::vector<double>> T(m, std::vector<double>(cols + 1, 0));
+  const size_t cols = n + m, w = cols + 1;
+  std::vector<double> T(m * w, 0);
   std::vector<size_t> basis(m);
+  std::vector<char> in_basis(cols, 0);
   for (size_t r = 0; r < m; ++r) {
-    for (size_t c = 0; c < n; ++c) T[r][c] = M[r][c];
-    T[r][n + r] = 1;
-    T[r][cols] = rhs[r];
+    for (size_t c = 0; c < n; ++c) T[r * w + c] = M[r * n + c];
+    T[r * w + n + r] = 1;
+    T[r * w + cols] = rhs[r];
     basis[r] = n + r;
+    in_basis[n + r] = 1;
   }
   for (int iter = 0; iter < 500; ++iter) {
     // Reduced costs of the phase-1 objective: -sum of the rows of the artificial basics.
     size_t enter = cols;
     for (size_t c = 0; c < cols && enter == cols; ++c) {
-      if (std::find(basis.begin(), basis.end(), c) != basis.end()) continue;
+      if (in_basis[c]) continue;
       double rc = c >= n ? 1 : 0;
       for (size_t r = 0; r < m; ++r)
-        if (basis[r] >= n) rc -= T[r][c];
+        if (basis[r] >= n) rc -= T[r * w + c];
       if (rc < -kLpPivot) enter = c;
     }
     if (enter == cols) break;
     size_t leave = m;
     double best = INFINITY;
     for (size_t r = 0; r < m; ++r)
-      if (T[r][enter] > kLpPivot) {
-        double ratio = T[r][cols] / T[r][enter];
+      if (T[r * w + enter] > kLpPivot) {
+        double ratio = T[r * w + cols] / T[r * w + enter];
         if (ratio < best - 1e-15 || (ratio <= best + 1e-15 && leave < m && basis[r] < basis[leave])) {
           best = ratio;
           leave = r;
         }
       }
     if (leave == m) break;  // unbounded direction: cannot happen in phase 1
-    double p = T[leave][enter];
-    for (double& v : T[leave]) v /= p;
+    double* L = &T[leave * w];
+    const double p = L[enter];
+    for (size_t c = 0; c < w; ++c) L[c] /= p;
     for (size_t r = 0; r < m; ++r)
-      if (r != leave && T[r][enter] != 0) {
-        double f = T[r][enter];
-        for (size_t c = 0; c <= cols; ++c) T[r][c] -= f * T[leave][c];
+      if (r != leave && T[r * w + enter] != 0) {
+        double* R = &T[r * w];
+        const double f = R[enter];
+        for (size_t c = 0; c < w; ++c) R[c] -= f * L[c];
       }
+    in_basis[basis[leave]] = 0;
     basis[leave] = enter;
+    in_basis[enter] = 1;
   }
   double residual = 0;
   for (size_t r = 0; r < m; ++r)
-    if (basis[r] >= n) residual += T[r][cols];
+    if (basis[r] >= n) residual += T[r * w + cols];
   if (x) {
     x->assign(n, 0);
     for (size_t r = 0; r < m; ++r)
-      if (basis[r] < n) (*x)[basis[r]] = T[r][cols];
+      if (basis[r] < n) (*x)[basis[r]] = T[r * w + cols];
   }
   return residual <= kLpFeasibility;
 }
@@ -160,15 +166,15 @@ bool ConesIntersect(const std::vector<Vec3>& a_in, const std::vector<Vec3>& b_in
   std::vector<Vec3> a = Unitized(a_in), b = Unitized(b_in);
   if (a.empty() || b.empty()) return false;
   const size_t n = a.size() + b.size();
-  std::vector<std::vector<double>> M(4, std::vector<double>(n, 0));
+  std::vector<double> M(4 * n, 0);
   for (size_t i = 0; i < a.size(); ++i) {
-    for (int k = 0; k < 3; ++k) M[k][i] = a[i][k];
-    M[3][i] = 1;
+    for (int k = 0; k < 3; ++k) M[k * n + i] = a[i][k];
+    M[3 * n + i] = 1;
   }
   for (size_t j = 0; j < b.size(); ++j)
-    for (int k = 0; k < 3; ++k) M[k][a.size() + j] = -b[j][k];
+    for (int k = 0; k < 3; ++k) M[k * n + a.size() + j] = -b[j][k];
   std::vector<double> x;
-  bool ok = Feasible(M, {0, 0, 0, 1}, &x);
+  bool ok = Feasible(M, 4, n, {0, 0, 0, 1}, &x);
   if (ok && witness) {
     *witness = {0, 0, 0};
     for (size_t i = 0; i < a.size(); ++i)
@@ -182,10 +188,11 @@ bool ConeContains(const std::vector<Vec3>& g_in, const Vec3& x) {
   if (nx == 0) return true;
   std::vector<Vec3> g = Unitized(g_in);
   if (g.empty()) return false;
-  std::vector<std::vector<double>> M(3, std::vector<double>(g.size(), 0));
-  for (size_t i = 0; i < g.size(); ++i)
-    for (int k = 0; k < 3; ++k) M[k][i] = g[i][k];
-  return Feasible(M, {x[0] / nx, x[1] / nx, x[2] / nx}, nullptr);
+  const size_t n = g.size();
+  std::vector<double> M(3 * n, 0);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) M[k * n + i] = g[i][k];
+  return Feasible(M, 3, n, {x[0] / nx, x[1] / nx, x[2] / nx}, nullptr);
 }
 
 }  // namespace fmp::uncertainty

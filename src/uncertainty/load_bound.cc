@@ -106,9 +106,11 @@ struct Collector {
   double scale[kMaxDims];
   std::vector<Vec3> corners;
   bool failed = false;
+  int evaluations = 0;
 
   void Over(const Box& b, int depth) {
     if (failed) return;
+    if (++evaluations > kLoadEnclosureBudget) return void(failed = true);
     const bool uniform = depth > kLoadSplitDepth - kLoadUniformDepth;
     Piece p = Enclose(law, b, v_t, bounds, depth == 0);
     if (p.status < 0) return;
@@ -159,7 +161,8 @@ Vec3 Cross3(const Vec3& a, const Vec3& b) {
 
 // Whether three held contacts stop the object in every world: the determinant of their generalized
 // normals keeps its sign over the deviation boxes, split where it may vanish.
-bool IndependentOver(const double* lo, const double* hi, const double* scale, double rho, int depth) {
+bool IndependentOver(const double* lo, const double* hi, const double* scale, double rho, int depth, int* budget) {
+  if (--*budget < 0) return false;
   I N[3][3];
   for (int i = 0; i < 3; ++i) {
     I c = Cos(lo[3 * i], hi[3 * i]), s = Sin(lo[3 * i], hi[3 * i]);
@@ -181,7 +184,8 @@ bool IndependentOver(const double* lo, const double* hi, const double* scale, do
   std::copy(hi, hi + 9, a_hi);
   std::copy(lo, lo + 9, b_lo);
   a_hi[dim] = b_lo[dim] = 0.5 * (lo[dim] + hi[dim]);
-  return IndependentOver(lo, a_hi, scale, rho, depth - 1) && IndependentOver(b_lo, hi, scale, rho, depth - 1);
+  return IndependentOver(lo, a_hi, scale, rho, depth - 1, budget) &&
+         IndependentOver(b_lo, hi, scale, rho, depth - 1, budget);
 }
 
 // Three held contacts that stop the object in every world leave v_o = 0, so R = -B v_t: one ray,
@@ -211,7 +215,8 @@ bool ThreeHeldStop(const std::vector<ForceRange>& f, const Bounds& bounds) {
     scale[3 * i] = 1 + (geometry::Norm(f[i].r0) + f[i].r_slack) / rho;
     scale[3 * i + 1] = scale[3 * i + 2] = 1 / rho;
   }
-  return IndependentOver(lo, hi, scale, rho, kLoadSplitDepth);
+  int budget = kLoadEnclosureBudget;
+  return IndependentOver(lo, hi, scale, rho, kLoadSplitDepth, &budget);
 }
 
 bool ExtremeRays(const std::vector<Vec3>& points, std::vector<Vec3>* rays) {
@@ -280,6 +285,7 @@ ForceDomain ReactionConeUnder(const std::vector<ForceRange>& contacts, const Vec
     SetContact(&box, col.scale, 0, contacts[0], -bounds.mu_max, bounds.mu_max, rho);
     SetContact(&box, col.scale, kPerContact, contacts[1], -bounds.mu_max, bounds.mu_max, rho);
   }
+  col.corners.reserve(8 << kLoadUniformDepth);
   col.Over(box, kLoadSplitDepth);
   ForceDomain out;
   if (col.failed) return ReactionCone(contacts, bounds);

@@ -30,6 +30,8 @@ constexpr int kBandSplitDepth = 6;
 // and at most kLoadSplitDepth times where a load may vanish before it gives up (the whole G'_S).
 constexpr int kLoadUniformDepth = 4;
 constexpr int kLoadSplitDepth = 10;
+// ... and gives up (the whole G'_S) after this many enclosures of one situation.
+constexpr int kLoadEnclosureBudget = 256;
 // The cone of the reactions' enclosures is reduced to its extreme rays by a central projection
 // onto a plane; it is used only when every point lies at least this cosine inside (pointed cone).
 constexpr double kConeProjection = 1e-6;
