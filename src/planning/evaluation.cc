@@ -259,11 +259,17 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     for (size_t j = i + 1; j < sit.size(); ++j) {
       if (related(i, j)) continue;
       Vec3 w;
-      if (uncertainty::ConesIntersect(gfd(i).generators, gfd(j).generators, &w)) {
+      if (uncertainty::DomainsMeet(gfd(i), gfd(j), &w)) {
         verdict->distinguishable = false;
         verdict->overlap_a = static_cast<int>(i);
         verdict->overlap_b = static_cast<int>(j);
         verdict->overlap_force = w;
+        const Vec3& A = bounds().accommodation;
+        const Vec3& v_t = verdict->v_t;
+        const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+        verdict->overlap_both_stop =
+            uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, stop) &&
+            uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[j].situation, v_t).generators, stop);
         return false;
       }
     }
@@ -502,7 +508,8 @@ std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v) {
       out += "distinguishable: yes\n";
     else
       out += "distinguishable: no, the force domains of [" + std::to_string(v.overlap_a) + "] and [" +
-             std::to_string(v.overlap_b) + "] overlap at F = " + V3(v.overlap_force) + "\n";
+             std::to_string(v.overlap_b) + "] overlap at F = " + V3(v.overlap_force) +
+             (v.overlap_both_stop ? " (both may stop the object: -B v_t is a reaction of each)" : "") + "\n";
   }
   out += "verdict: " + LabelName(v.label) + "\n";
   return out;
@@ -555,7 +562,8 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
     }
     if (!v.decided.distinguishable)
       out += "; force domains of " + SituationLabel(ev, v.decided.situations[v.decided.overlap_a].situation) + " and " +
-             SituationLabel(ev, v.decided.situations[v.decided.overlap_b].situation) + " overlap";
+             SituationLabel(ev, v.decided.situations[v.decided.overlap_b].situation) + " overlap" +
+             (v.decided.overlap_both_stop ? " (both may stop the object: -B v_t is a reaction of each)" : "");
   }
   return out + "\n";
 }

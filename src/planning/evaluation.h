@@ -85,6 +85,9 @@ struct ConfigurationVerdict {
   bool distinguishable = true;
   int overlap_a = -1, overlap_b = -1;        // indices into situations: a pair whose G' meet
   Vec3 overlap_force = {0, 0, 0};            // a generalized force in both
+  // Both situations of the overlapping pair may stop the object (v_o = 0): the reaction -B v_t is in
+  // the reactions of each under the command, so no sensed force can tell them apart.
+  bool overlap_both_stop = false;
   int first_non_compliant = -1;              // index into situations
 };
 

@@ -70,13 +70,13 @@ void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::M
   Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1],
             scale * R[2] + sensed[2] / rho - R[2]};
   const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation, v.v_t) : s.gfd;
-  w->identified = uncertainty::ConeContains(own.generators, F);
+  w->identified = uncertainty::DomainContains(own, F);
   for (size_t k = 0; k < v.situations.size() && w->identified; ++k) {
     if (static_cast<int>(k) == w->situation) continue;
-    const auto& other = v.situations[k].gfd.generators.empty() ? ev.ForceDomainOf(v.c, v.situations[k].situation, v.v_t).generators
-                                                               : v.situations[k].gfd.generators;
-    if (!uncertainty::ConesIntersect(own.generators, other) && uncertainty::ConeContains(other, F))
-      w->identified = false;
+    const uncertainty::ForceDomain other = v.situations[k].gfd.generators.empty()
+                                               ? ev.ForceDomainOf(v.c, v.situations[k].situation, v.v_t)
+                                               : v.situations[k].gfd;
+    if (!uncertainty::DomainsMeet(own, other) && uncertainty::DomainContains(other, F)) w->identified = false;
   }
 }
 

@@ -20,7 +20,8 @@ double Norm3(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] 
 
 // Phase-1 simplex: is there x >= 0 with M x = rhs (rows m, columns n; M row-major, m * n)? Dense,
 // Bland's rule, one flat tableau.
-bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs, std::vector<double>* x) {
+bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs, std::vector<double>* x,
+              double tolerance) {
   for (size_t r = 0; r < m; ++r)
     if (rhs[r] < 0) {
       for (size_t c = 0; c < n; ++c) M[r * n + c] = -M[r * n + c];
@@ -38,7 +39,11 @@ bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs
     basis[r] = n + r;
     in_basis[n + r] = 1;
   }
-  for (int iter = 0; iter < 500; ++iter) {
+  // Bland's rule terminates; the cap only guards against rounding cycles, and hitting it answers
+  // "feasible" (the conservative answer for every caller: cones that meet, a force inside).
+  const size_t cap = 20 * (n + m);
+  bool capped = true;
+  for (size_t iter = 0; iter < cap; ++iter) {
     // Reduced costs of the phase-1 objective: -sum of the rows of the artificial basics.
     size_t enter = cols;
     for (size_t c = 0; c < cols && enter == cols; ++c) {
@@ -48,7 +53,10 @@ bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs
         if (basis[r] >= n) rc -= T[r * w + c];
       if (rc < -kLpPivot) enter = c;
     }
-    if (enter == cols) break;
+    if (enter == cols) {
+      capped = false;
+      break;
+    }
     size_t leave = m;
     double best = INFINITY;
     for (size_t r = 0; r < m; ++r)
@@ -59,7 +67,10 @@ bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs
           leave = r;
         }
       }
-    if (leave == m) break;  // unbounded direction: cannot happen in phase 1
+    if (leave == m) {  // unbounded direction: cannot happen in phase 1
+      capped = false;
+      break;
+    }
     double* L = &T[leave * w];
     const double p = L[enter];
     for (size_t c = 0; c < w; ++c) L[c] /= p;
@@ -81,7 +92,7 @@ bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs
     for (size_t r = 0; r < m; ++r)
       if (basis[r] < n) (*x)[basis[r]] = T[r * w + cols];
   }
-  return residual <= kLpFeasibility;
+  return capped || residual <= tolerance;
 }
 
 std::vector<Vec3> Unitized(const std::vector<Vec3>& g) {
@@ -174,13 +185,30 @@ bool ConesIntersect(const std::vector<Vec3>& a_in, const std::vector<Vec3>& b_in
   for (size_t j = 0; j < b.size(); ++j)
     for (int k = 0; k < 3; ++k) M[k * n + a.size() + j] = -b[j][k];
   std::vector<double> x;
-  bool ok = Feasible(M, 4, n, {0, 0, 0, 1}, &x);
+  bool ok = Feasible(M, 4, n, {0, 0, 0, 1}, &x, kLpFeasibility);
   if (ok && witness) {
     *witness = {0, 0, 0};
     for (size_t i = 0; i < a.size(); ++i)
       for (int k = 0; k < 3; ++k) (*witness)[k] += x[i] * a[i][k];
   }
   return ok;
+}
+
+bool DomainContains(const ForceDomain& d, const Vec3& x) {
+  return ConeContains(d.generators, x) && (d.whole.empty() || ConeContains(d.whole, x));
+}
+
+// Each domain is inside each of its cones, so two domains are disjoint as soon as one cone of
+// each are (four tests of two cones, the reduced ones first); "meet" when none separates them
+// (conservative: the intersections of the cones could still be apart).
+bool DomainsMeet(const ForceDomain& a, const ForceDomain& b, Vec3* witness) {
+  if (!ConesIntersect(a.generators, b.generators, witness)) return false;
+  const std::vector<Vec3>& wa = a.whole.empty() ? a.generators : a.whole;
+  const std::vector<Vec3>& wb = b.whole.empty() ? b.generators : b.whole;
+  if (&wa != &a.generators && !ConesIntersect(wa, b.generators)) return false;
+  if (&wb != &b.generators && !ConesIntersect(a.generators, wb)) return false;
+  if ((&wa != &a.generators || &wb != &b.generators) && !ConesIntersect(wa, wb)) return false;
+  return true;
 }
 
 bool ConeContains(const std::vector<Vec3>& g_in, const Vec3& x) {
@@ -192,7 +220,7 @@ bool ConeContains(const std::vector<Vec3>& g_in, const Vec3& x) {
   std::vector<double> M(3 * n, 0);
   for (size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) M[k * n + i] = g[i][k];
-  return Feasible(M, 3, n, {x[0] / nx, x[1] / nx, x[2] / nx}, nullptr);
+  return Feasible(M, 3, n, {x[0] / nx, x[1] / nx, x[2] / nx}, nullptr, kLpFeasibility);
 }
 
 }  // namespace fmp::uncertainty

@@ -39,7 +39,16 @@ struct ForceDomain {
   std::vector<Vec3> generators;  // the cone they generate; at least one
   bool under_command = false;    // reduced under a command (load_bound.h), not the whole G'_S
   bool impossible = false;       // under that command no world loads the situation: no generators
+  // When under_command: the whole G'_S as well. Both are outer bounds, so the domain is their
+  // intersection (the reduction's enclosures may stick out of the whole cone a little).
+  std::vector<Vec3> whole;
 };
+
+// Whether a sensed force lies in a domain (in every cone it is given by).
+bool DomainContains(const ForceDomain& d, const Vec3& x);
+// Whether two domains may have a common point other than the origin: false when a cone of one and
+// a cone of the other are disjoint (an outer answer: "meet" may be said of disjoint domains).
+bool DomainsMeet(const ForceDomain& a, const ForceDomain& b, Vec3* witness = nullptr);
 
 // The Generalized Force Domain G'_S of a situation (outer bound; sensing errors included).
 ForceDomain GeneralizedForceDomain(const std::vector<ForceRange>& contacts, const Bounds& bounds);

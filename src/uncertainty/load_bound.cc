@@ -61,7 +61,9 @@ struct Piece {
   I R[3];
 };
 
-Piece Enclose(Law law, const Box& b, const Vec3& v_t, const Bounds& bounds, bool last) {
+// sense[i] (pairs): +1 / -1 contact i slides with that sense of slip T . v_o (f_i = -sense mu; a box
+// whose slip has the other sign for every world holds no such world), 0 any f_i (it may stick).
+Piece Enclose(Law law, const Box& b, const Vec3& v_t, const Bounds& bounds, const int* sense, bool last) {
   const double rho = bounds.rho_mm_per_rad;
   const Vec3& A = bounds.accommodation;
   Piece p;
@@ -91,6 +93,24 @@ Piece Enclose(Law law, const Box& b, const Vec3& v_t, const Bounds& bounds, bool
   const int sj = Sign(qj), sk = Sign(qk);
   if (sj != 0 && sk != 0 && sj != sk) return p.status = -1, p;  // the loads have opposite signs
   int s = sj != 0 ? sj : sk;
+  // l = -q / det > 0: q has the sign opposite to det's; and the senses of slip, v_o = v_t + A R with
+  // R = -(q_j W_j + q_k W_k) / det: det T_i . v_o = det T_i . v_t - T_i . A (q_j W_j + q_k W_k).
+  const I det = DotA(j.N, j.W, A) * DotA(k.N, k.W, A) - DotA(j.N, k.W, A) * DotA(k.N, j.W, A);
+  const int sd = Sign(det);
+  if (s != 0 && sd == s) return p.status = -1, p;
+  if (sense[0] != 0 || sense[1] != 0) {
+    if (sd == 0 && !last) return p;
+    if (sd != 0) {
+      I R[3];
+      for (int c = 0; c < 3; ++c) R[c] = qj * j.W[c] + qk * k.W[c];
+      const Frame* f[2] = {&j, &k};
+      for (int i = 0; i < 2; ++i) {
+        if (sense[i] == 0) continue;
+        const int slip = Sign(det * DotV(f[i]->T, v_t) - DotA(f[i]->T, R, A)) * sd;
+        if (slip == -sense[i]) return p.status = -1, p;
+      }
+    }
+  }
   if ((sj == 0 || sk == 0) && !last) return p;
   if (s == 0) return p;  // both may vanish: no enclosure excludes the origin
   if (s < 0) qj = Point(0) - qj, qk = Point(0) - qk;
@@ -107,12 +127,13 @@ struct Collector {
   std::vector<Vec3> corners;
   bool failed = false;
   int evaluations = 0;
+  int sense[2] = {0, 0};
 
   void Over(const Box& b, int depth) {
     if (failed) return;
     if (++evaluations > kLoadEnclosureBudget) return void(failed = true);
     const bool uniform = depth > kLoadSplitDepth - kLoadUniformDepth;
-    Piece p = Enclose(law, b, v_t, bounds, depth == 0);
+    Piece p = Enclose(law, b, v_t, bounds, sense, depth == 0);
     if (p.status < 0) return;
     if (p.status > 0 && !uniform) return Add(p);
     if (depth == 0) {
@@ -159,33 +180,57 @@ Vec3 Cross3(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-// Whether three held contacts stop the object in every world: the determinant of their generalized
-// normals keeps its sign over the deviation boxes, split where it may vanish.
-bool IndependentOver(const double* lo, const double* hi, const double* scale, double rho, int depth, int* budget) {
+// Whether three generalized vectors of the contacts (N of each, or T of one: `tangent_of`) are
+// independent in every world: their determinant keeps its sign over the deviation boxes (theta,
+// r_x, r_y per contact), split where it may vanish.
+bool IndependentOver(const double* lo, const double* hi, const double* scale, double rho, int tangent_of, int depth,
+                     int* budget) {
   if (--*budget < 0) return false;
   I N[3][3];
   for (int i = 0; i < 3; ++i) {
-    I c = Cos(lo[3 * i], hi[3 * i]), s = Sin(lo[3 * i], hi[3 * i]);
-    I rx = {lo[3 * i + 1], hi[3 * i + 1]}, ry = {lo[3 * i + 2], hi[3 * i + 2]};
-    N[i][0] = c;
-    N[i][1] = s;
-    N[i][2] = (1 / rho) * (rx * s - ry * c);
+    const int c = i == 2 && tangent_of >= 0 ? tangent_of : i;
+    I cs = Cos(lo[3 * c], hi[3 * c]), sn = Sin(lo[3 * c], hi[3 * c]);
+    I rx = {lo[3 * c + 1], hi[3 * c + 1]}, ry = {lo[3 * c + 2], hi[3 * c + 2]};
+    if (i == 2 && tangent_of >= 0) {
+      N[i][0] = Point(0) - sn;
+      N[i][1] = cs;
+      N[i][2] = (1 / rho) * (rx * cs + ry * sn);
+    } else {
+      N[i][0] = cs;
+      N[i][1] = sn;
+      N[i][2] = (1 / rho) * (rx * sn - ry * cs);
+    }
   }
   I det = N[0][0] * (N[1][1] * N[2][2] - N[1][2] * N[2][1]) - N[0][1] * (N[1][0] * N[2][2] - N[1][2] * N[2][0]) +
           N[0][2] * (N[1][0] * N[2][1] - N[1][1] * N[2][0]);
   if (Sign(det) != 0) return true;
   if (depth == 0) return false;
+  const int dims = tangent_of >= 0 ? 6 : 9;
   int dim = 0;
   double widest = -1;
-  for (int d = 0; d < 9; ++d)
+  for (int d = 0; d < dims; ++d)
     if ((hi[d] - lo[d]) * scale[d] > widest) widest = (hi[d] - lo[d]) * scale[d], dim = d;
   if (!(widest > 0)) return false;
   double a_hi[9], b_lo[9];
   std::copy(hi, hi + 9, a_hi);
   std::copy(lo, lo + 9, b_lo);
   a_hi[dim] = b_lo[dim] = 0.5 * (lo[dim] + hi[dim]);
-  return IndependentOver(lo, a_hi, scale, rho, depth - 1, budget) &&
-         IndependentOver(b_lo, hi, scale, rho, depth - 1, budget);
+  return IndependentOver(lo, a_hi, scale, rho, tangent_of, depth - 1, budget) &&
+         IndependentOver(b_lo, hi, scale, rho, tangent_of, depth - 1, budget);
+}
+
+bool IndependentFor(const std::vector<ForceRange>& f, int tangent_of, const Bounds& bounds) {
+  double lo[9] = {0}, hi[9] = {0}, scale[9] = {0};
+  const double rho = bounds.rho_mm_per_rad;
+  for (size_t i = 0; i < f.size() && i < 3; ++i) {
+    lo[3 * i] = f[i].theta0 - f[i].dtheta, hi[3 * i] = f[i].theta0 + f[i].dtheta;
+    lo[3 * i + 1] = f[i].r0.x - f[i].r_slack, hi[3 * i + 1] = f[i].r0.x + f[i].r_slack;
+    lo[3 * i + 2] = f[i].r0.y - f[i].r_slack, hi[3 * i + 2] = f[i].r0.y + f[i].r_slack;
+    scale[3 * i] = 1 + (geometry::Norm(f[i].r0) + f[i].r_slack) / rho;
+    scale[3 * i + 1] = scale[3 * i + 2] = 1 / rho;
+  }
+  int budget = kLoadEnclosureBudget;
+  return IndependentOver(lo, hi, scale, rho, tangent_of, kLoadSplitDepth, &budget);
 }
 
 // Three held contacts that stop the object in every world leave v_o = 0, so R = -B v_t: one ray,
@@ -205,19 +250,7 @@ ForceDomain TripleUnder(const std::vector<ForceRange>& contacts, const Vec3& v_t
 
 }  // namespace
 
-bool ThreeHeldStop(const std::vector<ForceRange>& f, const Bounds& bounds) {
-  double lo[9], hi[9], scale[9];
-  const double rho = bounds.rho_mm_per_rad;
-  for (int i = 0; i < 3; ++i) {
-    lo[3 * i] = f[i].theta0 - f[i].dtheta, hi[3 * i] = f[i].theta0 + f[i].dtheta;
-    lo[3 * i + 1] = f[i].r0.x - f[i].r_slack, hi[3 * i + 1] = f[i].r0.x + f[i].r_slack;
-    lo[3 * i + 2] = f[i].r0.y - f[i].r_slack, hi[3 * i + 2] = f[i].r0.y + f[i].r_slack;
-    scale[3 * i] = 1 + (geometry::Norm(f[i].r0) + f[i].r_slack) / rho;
-    scale[3 * i + 1] = scale[3 * i + 2] = 1 / rho;
-  }
-  int budget = kLoadEnclosureBudget;
-  return IndependentOver(lo, hi, scale, rho, kLoadSplitDepth, &budget);
-}
+bool ThreeHeldStop(const std::vector<ForceRange>& f, const Bounds& bounds) { return IndependentFor(f, -1, bounds); }
 
 bool ExtremeRays(const std::vector<Vec3>& points, std::vector<Vec3>* rays) {
   rays->clear();
@@ -263,6 +296,38 @@ bool ExtremeRays(const std::vector<Vec3>& points, std::vector<Vec3>* rays) {
   return true;
 }
 
+// Two loaded contacts are both held. Each slides with a sense of slip (f_i = -s_i mu), or its slip
+// is zero: then v_o, normal to N_j, N_k and T_i, is zero (the jam: R = -B v_t) unless those three
+// are dependent in some world (the object can pivot about contact i while the other slides), and
+// only then is f_i left free in [-mu_max, mu_max]. Every combination of senses is enclosed, boxes
+// whose slip has the other sense in every world dropped; the jam adds the ray -B v_t when the
+// contacts' cones can hold it.
+bool PairUnder(const std::vector<ForceRange>& contacts, const Vec3& v_t, const Bounds& bounds, Collector* col) {
+  const double rho = bounds.rho_mm_per_rad;
+  std::vector<int> senses[2];
+  for (int i = 0; i < 2; ++i)
+    senses[i] = IndependentFor(contacts, i, bounds) ? std::vector<int>{1, -1} : std::vector<int>{0};
+  for (int sj : senses[0])
+    for (int sk : senses[1]) {
+      Box box;
+      const int s[2] = {sj, sk};
+      for (int i = 0; i < 2; ++i) {
+        double lo = -bounds.mu_max, hi = bounds.mu_max;
+        if (s[i] > 0) lo = -bounds.mu_max, hi = -bounds.mu_min;
+        if (s[i] < 0) lo = bounds.mu_min, hi = bounds.mu_max;
+        SetContact(&box, col->scale, i * kPerContact, contacts[i], lo, hi, rho);
+      }
+      col->sense[0] = sj, col->sense[1] = sk;
+      col->evaluations = 0;
+      col->Over(box, kLoadSplitDepth);
+      if (col->failed) return false;
+    }
+  const Vec3& A = bounds.accommodation;
+  const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+  if (ConeContains(ReactionCone(contacts, bounds).generators, stop)) col->corners.push_back(stop);
+  return true;
+}
+
 ForceDomain ReactionConeUnder(const std::vector<ForceRange>& contacts, const Vec3& v_t, const Bounds& bounds,
                               bool* refined) {
   if (refined) *refined = false;
@@ -281,12 +346,10 @@ ForceDomain ReactionConeUnder(const std::vector<ForceRange>& contacts, const Vec
     col.law = m.mode == ContactMode::kStick ? Law::kStick : Law::kSlide;
     col.dims = col.law == Law::kStick ? kPerContact - 1 : kPerContact;
     SetContact(&box, col.scale, 0, contacts[0], f_lo, f_hi, rho);
-  } else {
-    SetContact(&box, col.scale, 0, contacts[0], -bounds.mu_max, bounds.mu_max, rho);
-    SetContact(&box, col.scale, kPerContact, contacts[1], -bounds.mu_max, bounds.mu_max, rho);
+    col.Over(box, kLoadSplitDepth);
+  } else if (!PairUnder(contacts, v_t, bounds, &col)) {
+    return ReactionCone(contacts, bounds);
   }
-  col.corners.reserve(8 << kLoadUniformDepth);
-  col.Over(box, kLoadSplitDepth);
   ForceDomain out;
   if (col.failed) return ReactionCone(contacts, bounds);
   out.under_command = true;
@@ -301,6 +364,7 @@ ForceDomain GeneralizedForceDomainUnder(const std::vector<ForceRange>& contacts,
   ForceDomain out = SensedForceDomain(ReactionConeUnder(contacts, v_t, bounds, &refined), bounds);
   out.under_command = refined;
   out.impossible = out.generators.empty();
+  if (refined && !out.impossible) out.whole = GeneralizedForceDomain(contacts, bounds).generators;
   return out;
 }
 
