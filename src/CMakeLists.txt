@@ -19,7 +19,7 @@ fmp_module(geometry
 
 fmp_module(io
   SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
-          io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc
+          io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc io/validate_trace.cc
   DEPS fmp::geometry fmp::proto)
 
 fmp_module(cspace
@@ -69,6 +69,12 @@ fmp_module(simcheck
   SOURCES simcheck/simcheck.cc simcheck/sweep.cc
   DEPS fmp::sim fmp::planning)
 
+# execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
+# worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
+fmp_module(execute
+  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc
+  DEPS fmp::motion fmp::sim fmp::io)
+
 # Everything, for the unit-test binary.
 add_library(fmp_all_modules INTERFACE)
-target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::motion fmp::render fmp::sim fmp::simcheck)
+target_link_libraries(fmp_all_modules INTERFACE fmp::common fmp::geometry fmp::io fmp::cspace fmp::graph fmp::uncertainty fmp::planning fmp::motion fmp::render fmp::sim fmp::simcheck fmp::execute)

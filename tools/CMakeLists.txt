@@ -11,6 +11,7 @@ set(FMP_TOOLS
   "render=fmp::render"
   "motion-eval=fmp::simcheck"
   "cmd-gen=fmp::motion"
+  "execute=fmp::execute"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

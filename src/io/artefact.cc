@@ -38,7 +38,7 @@ uint32_t SchemaVersion(ArtefactKind kind) {
     case fmp::v1::ARTEFACT_KIND_GRAPH:
     case fmp::v1::ARTEFACT_KIND_PLAN:
     case fmp::v1::ARTEFACT_KIND_COMMANDS:
-    case fmp::v1::ARTEFACT_KIND_EXECUTION:
+    case fmp::v1::ARTEFACT_KIND_TRACE:
       return 1;
     default:
       return 0;
@@ -52,7 +52,7 @@ std::string KindName(ArtefactKind kind) {
     case fmp::v1::ARTEFACT_KIND_GRAPH: return "graph";
     case fmp::v1::ARTEFACT_KIND_PLAN: return "plan";
     case fmp::v1::ARTEFACT_KIND_COMMANDS: return "commands";
-    case fmp::v1::ARTEFACT_KIND_EXECUTION: return "execution";
+    case fmp::v1::ARTEFACT_KIND_TRACE: return "trace";
     default: return "unspecified (" + std::to_string(int(kind)) + ")";
   }
 }

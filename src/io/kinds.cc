@@ -11,6 +11,7 @@
 #include "graph.pb.h"
 #include "plan.pb.h"
 #include "task.pb.h"
+#include "trace.pb.h"
 
 namespace fmp::io {
 
@@ -21,6 +22,7 @@ std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKi
     case fmp::v1::ARTEFACT_KIND_GRAPH: return std::make_unique<fmp::v1::Graph>();
     case fmp::v1::ARTEFACT_KIND_PLAN: return std::make_unique<fmp::v1::Plan>();
     case fmp::v1::ARTEFACT_KIND_COMMANDS: return std::make_unique<fmp::v1::Commands>();
+    case fmp::v1::ARTEFACT_KIND_TRACE: return std::make_unique<fmp::v1::Trace>();
     default: return nullptr;
   }
 }

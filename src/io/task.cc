@@ -351,6 +351,10 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   CheckNonNegative(c.nominal_speed_mm_s(), "control.nominal_speed_mm_s", path);
   CheckNonNegative(c.control_period_s(), "control.control_period_s", path);
   CheckNonNegative(c.environment_stiffness_n_mm(), "control.environment_stiffness_n_mm", path);
+  CheckNonNegative(c.max_force_n(), "control.max_force_n", path);
+  CheckNonNegative(c.goal_tolerance_mm(), "control.goal_tolerance_mm", path);
+  CheckNonNegative(c.goal_tolerance_rad(), "control.goal_tolerance_rad", path);
+  CheckNonNegative(c.goal_tolerance_deg(), "control.goal_tolerance_deg", path);
 
   t.initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
   t.goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};

@@ -133,6 +133,8 @@ void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std:
     if (const auto* plan = dynamic_cast<const fmp::v1::Plan*>(&msg)) ValidatePlan(*plan, path);
   } else if (kind == fmp::v1::ARTEFACT_KIND_COMMANDS) {
     if (const auto* c = dynamic_cast<const fmp::v1::Commands*>(&msg)) ValidateCommands(*c, path);
+  } else if (kind == fmp::v1::ARTEFACT_KIND_TRACE) {
+    if (const auto* t = dynamic_cast<const fmp::v1::Trace*>(&msg)) ValidateTrace(*t, path);
   }
   // A task: io::ValidateTask checks it. Later kinds add their validator here.
 }

@@ -1,6 +1,6 @@
 // Structural validation of artefacts on read: what every stage may trust once ReadArtefact has
 // returned. One validator per kind, next to its schema (validate_cspace.cc, validate_graph.cc,
-// validate_plan.cc, validate_commands.cc), and the checks common to every message (this file's .cc):
+// validate_plan.cc, validate_commands.cc, validate_trace.cc), and the checks common to every message (this file's .cc):
 //   - every double finite, every enum value one the schema names, no unknown field;
 //   - every index in range, every count consistent, slabs ordered and non-overlapping.
 // A violation is refused with kDataError naming the first one, e.g.
@@ -18,6 +18,7 @@
 #include "graph.pb.h"
 #include "header.pb.h"
 #include "plan.pb.h"
+#include "trace.pb.h"
 
 namespace fmp::io {
 
@@ -35,6 +36,7 @@ void ValidateCSpace(const fmp::v1::CSpace& cspace, const std::string& path);
 void ValidateGraph(const fmp::v1::Graph& graph, const std::string& path);
 void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path);
 void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path);
+void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path);
 
 // Cross-artefact checks a single file cannot make.
 // The graph's cells and C-edges exist in the cspace it was built from.

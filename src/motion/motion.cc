@@ -218,6 +218,7 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
   for (int i = 0; i < 3; ++i) out.add_damping(d.size() == 3 ? d[i] : 1.0);
   out.set_control_period_s(task.proto.control().control_period_s() > 0 ? task.proto.control().control_period_s() : 0.032);
   out.set_mu(task.friction.mu_min);
+  out.set_uncertainty_scale(plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1);
   for (int a = 0; a < plan.arcs_size(); ++a) *out.add_motions() = MotionOf(plan, task, model, a);
   return out;
 }
@@ -260,8 +261,23 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 
 }  // namespace
 
-Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, const Vec3& /*force*/) {
-  const Motion& m = f.commands().motions(index);
+Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
+  Vec3 v{};
+  for (const auto& ec : m.tcf().expected_contacts()) {
+    bool is_kept = false;
+    for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
+    if (is_kept) continue;
+    auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
+  }
+  return v;
+}
+
+Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
+  return ComputeMotion(f, f.commands().motions(index), measured, force);
+}
+
+Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& /*force*/) {
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);
   const double length = graph::ArcLength(f.model(), arc, rho);
@@ -273,13 +289,8 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
   if (m.tcf().expected_contacts_size() > 0 && graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm) {
     // At the arc's end and the expected contact not felt yet: a guarded move presses on along the
     // normals of the new contacts (thesis 4.4), with the force f_d under the damper.
-    for (const auto& ec : m.tcf().expected_contacts()) {
-      bool is_kept = false;
-      for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
-      if (is_kept) continue;
-      auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, rho);
-      for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
-    }
+    const Vec3 press = PressVelocity(f, m, measured);
+    for (int d = 0; d < 3; ++d) v[d] += press[d];
   }
   if (m.accommodation()) {
     // Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k.
@@ -366,7 +377,20 @@ const char* VerdictName(Termination::Verdict v) {
 }
 
 Termination Terminate(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
-  const Motion& m = f.commands().motions(index);
+  return Terminate(f, f.commands().motions(index), measured, force);
+}
+
+Motion Resumed(const Motion& guarded, const Termination& t) {
+  Motion m = guarded;
+  m.set_type(Motion::TYPE_COMPLIANT);
+  auto* kc = m.add_kept_contacts();
+  kc->set_contact(t.contact);
+  kc->set_name(t.name);
+  m.set_accommodation(true);
+  return m;
+}
+
+Termination Terminate(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho();
   const Vec3 fq{force[0], force[1], force[2] / rho};
   const double magnitude = std::sqrt(Dot(fq, fq));
@@ -398,7 +422,7 @@ Termination Terminate(const Follower& f, int index, const graph::Config& measure
   // Thesis 4.4: a guarded motion meeting a contact on its cell's boundary resumes compliant there
   // when the commanded motion slides along it (not inside the negated cone: no sticking).
   if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {
-    const Vec3 v = ComputeMotion(f, index, measured, force);
+    const Vec3 v = ComputeMotion(f, m, measured, force);
     const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), -v[2] * rho * f.commands().damping(2)};
     if (!InCones(f, {t.contact}, measured, vq, f.commands().mu(), 0)) t.verdict = Termination::Verdict::kComply;
   }

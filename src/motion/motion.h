@@ -75,6 +75,13 @@ graph::CellArc ArcOf(const fmp::v1::Motion& motion);
 // Compute-motion (thesis 4.4): the commanded velocity (x mm/s, y mm/s, phi rad/s) at the measured
 // configuration (x mm, y mm, phi rad) and generalized force (f_x N, f_y N, tau N*mm).
 Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
+// The same for a motion of the executor's own (e.g. a guarded motion resumed compliant, thesis 4.4).
+Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
+
+// The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected
+// new contacts, f_d under the damper: what a motion ended by TCF adds at its arc's end (and what the
+// executor adds when the motion stalls short of it, the contact met early: docs/EXECUTION.md).
+Vec3 PressVelocity(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured);
 
 struct Termination {
   enum class Verdict {
@@ -91,6 +98,11 @@ const char* VerdictName(Termination::Verdict v);
 
 // Terminate (thesis 4.5.1) with TCC and TCF of the motion.
 Termination Terminate(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
+Termination Terminate(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
+
+// A guarded motion stopped by a contact it can comply with (Terminate: kComply), resumed as a
+// compliant motion keeping the identified contact, accommodation on (thesis 4.4).
+fmp::v1::Motion Resumed(const fmp::v1::Motion& guarded, const Termination& t);
 
 // Whether the force (in q: f_x, f_y, tau / rho) lies in the friction cones (mu) of the contacts
 // at the configuration, to the tolerance: the GFD test of TCF.

@@ -306,16 +306,6 @@ TEST(Commands, AnUnexpectedContactIsReportedByName) {
 // Terminate answers unexpected contact (e.g. the slide test inside the negated cone inverted), names
 // another contact, or the resumed accommodation presses the wrong way (the contact is lost and the
 // peg leaves the arc).
-fmp::v1::Motion Resumed(const fmp::v1::Motion& guarded, const Termination& t) {
-  fmp::v1::Motion m = guarded;
-  m.set_type(fmp::v1::Motion::TYPE_COMPLIANT);
-  auto* kc = m.add_kept_contacts();
-  kc->set_contact(t.contact);
-  kc->set_name(t.name);
-  m.set_accommodation(true);
-  return m;
-}
-
 TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToItsArcsEnd) {
   Sample s("l-peg", 0.1);
   ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);

@@ -1,0 +1,373 @@
+#include "execute/execute.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "common/error.h"
+#include "sim/random.h"
+
+namespace fmp::execute {
+
+namespace {
+
+using fmp::v1::Motion;
+using fmp::v1::TrialOutcome;
+
+// Get-sensory-information (thesis 4.5.1): the robot's measured configuration and force, and the
+// simulator's truth (a real robot: its own measurement) for judging the trial.
+struct Sensing {
+  sim::Measured measured;
+  sim::Truth truth;
+  graph::Config config() const { return {measured.config[0], measured.config[1], measured.config[2]}; }
+};
+
+Sensing GetSensoryInformation(sim::TrialRobot& robot) {
+  Sensing s;
+  s.measured = robot.Read();
+  s.truth = robot.truth();
+  return s;
+}
+
+// Execute-motion (thesis 4.5.1): the commanded velocity held for one control period.
+void ExecuteMotion(sim::TrialRobot& robot, const motion::Vec3& velocity) { robot.Command(velocity); }
+
+fmp::v1::Configuration ConfigurationOf(const geometry::Pose& p) {
+  fmp::v1::Configuration c;
+  c.set_x(p.x), c.set_y(p.y), c.set_phi_rad(p.phi_rad);
+  return c;
+}
+
+// One trial: the robot, its sensing, the estimate and the running figures.
+class Trial {
+ public:
+  Trial(const Executor& ex, sim::TrialRobot& robot, bool keep)
+      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(EstimateBound(ex)) {}
+
+  TrialResult Run(int trial, std::uint64_t seed);
+
+ private:
+  static double EstimateBound(const Executor& ex) {
+    const auto& m = ex.follower().commands();
+    return m.motions_size() > 0 ? m.motions(0).tcf().identify_radius_mm() : 0;
+  }
+  void TaskExecution();
+  bool FollowMotion(int i);
+  bool FollowPositionPath(int i);
+  bool Advance(const motion::Vec3& velocity, int i);
+  void EstimateParameters(const std::vector<int>& contacts);
+  graph::Config Nominal() const {
+    return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config()) : s_.config();
+  }
+  bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
+  bool Jammed(int i);
+  bool Stalled(const Motion& m, int k) const;
+  bool LeftWorkspace() const;
+  void Judge();
+  int Budget(const Motion& m) const {
+    const double length = graph::ArcLength(f_.model(), motion::ArcOf(m), f_.rho());
+    return int(kBudgetFactor * length / m.speed_mm_s() / f_.commands().control_period_s()) + kSlackPeriods;
+  }
+
+  const Executor& ex_;
+  const motion::Follower& f_;
+  sim::TrialRobot& robot_;
+  bool keep_;
+  OffsetEstimate estimate_;
+  sim::TrialWorld world_;
+  Sensing s_;
+  TrialResult out_;
+  int periods_ = 0;
+  int contact_run_ = 0;           // consecutive periods with a loaded contact
+  std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
+  bool failed_ = false;
+};
+
+TrialResult Trial::Run(int trial, std::uint64_t seed) {
+  auto& sum = out_.summary;
+  sum.set_trial(trial);
+  sum.set_motion(-1);
+  out_.series.set_trial(trial);
+  sim::TrialSpec spec;
+  spec.world_seed = TrialSeed(seed, trial);
+  spec.nominal = ex_.options().nominal;
+  spec.shape_errors = ex_.options().shape_errors;
+  spec.real_start = f_.task().initial;
+  sum.set_world_seed(spec.world_seed);
+  world_ = robot_.Reset(spec);
+  *sum.mutable_world_goal() = ConfigurationOf(world_.goal);
+  if (world_.status != sim::WorldStatus::kFeasible) {
+    sum.set_outcome(fmp::v1::TRIAL_OUTCOME_INFEASIBLE);
+    sum.set_detail(std::string(sim::WorldStatusName(world_.status)) +
+                   (world_.status_detail.empty() ? "" : ": " + world_.status_detail));
+    return out_;
+  }
+  s_ = GetSensoryInformation(robot_);
+  TaskExecution();
+  if (!failed_) Judge();
+  sum.set_time_s(s_.measured.t_s);
+  sum.set_periods(periods_);
+  *sum.mutable_final_real() = ConfigurationOf(s_.truth.real);
+  sum.set_estimates(estimate_.rows());
+  sum.set_estimate_x_mm(estimate_.x());
+  sum.set_estimate_y_mm(estimate_.y());
+  return out_;
+}
+
+// Task-execution (thesis 4.5.1): every motion of the solution sequence until its termination
+// condition holds; the baseline follows the same arcs as a position-controlled path.
+void Trial::TaskExecution() {
+  for (int i = 0; i < f_.commands().motions_size(); ++i) {
+    const bool ok = ex_.options().mode == Mode::kPosition ? FollowPositionPath(i) : FollowMotion(i);
+    if (!ok) return;
+  }
+}
+
+// One motion: DO Compute-motion, Execute-motion, Get-sensory-information, Estimate-parameters
+// WHILE Terminate() != TRUE (thesis 4.5.1). Terminate is asked first, so that a motion whose goal
+// already holds (e.g. a contact kept from the previous one) commands nothing. A guarded motion
+// stopped by a contact it can comply with resumes compliant there (thesis 4.4).
+bool Trial::FollowMotion(int i) {
+  Motion resumed;
+  const Motion* m = &f_.commands().motions(i);
+  const int budget = Budget(*m);
+  for (int k = 0;; ++k) {
+    const graph::Config c = Nominal();
+    const motion::Termination t = motion::Terminate(f_, *m, c, s_.measured.force);
+    using V = motion::Termination::Verdict;
+    if (t.verdict == V::kDone) {
+      if (t.by == "TCF") {
+        std::vector<int> contacts;
+        for (const auto& w : m->tcf().expected_contacts()) contacts.push_back(w.contact());
+        EstimateParameters(contacts);
+      }
+      return true;
+    }
+    if (t.verdict == V::kComply) {
+      resumed = motion::Resumed(*m, t);
+      m = &resumed;
+      EstimateParameters({t.contact});
+      continue;
+    }
+    if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
+    if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
+    if (Stalled(*m, k)) {
+      const motion::Vec3 press = motion::PressVelocity(f_, *m, c);
+      v[0] += press[0], v[1] += press[1], v[2] += press[2] / f_.rho();
+    }
+    if (!Advance(v, i)) return false;
+  }
+}
+
+// A motion ended by TCF that stopped short of its arc's end (the expected contact met early in this
+// world, the velocity law's step then too small to feel it): the guarded move presses on (thesis
+// 4.4, "until contact is felt").
+bool Trial::Stalled(const Motion& m, int k) const {
+  if (m.tcf().expected_contacts_size() == 0 || k < kStallPeriods || int(recent_.size()) <= kStallPeriods) return false;
+  const graph::Config& before = recent_[recent_.size() - 1 - kStallPeriods];
+  const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kStallPeriods;
+  return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
+}
+
+// The position baseline: the motion's nominal arc as a path in time (speed along it in q), the
+// velocity carrying the measured configuration to the path's point of the next period; no
+// accommodation, no force termination, no compliance. Done when the path's time is over and the
+// measured configuration lies in the TCC cylinder of the arc's end.
+bool Trial::FollowPositionPath(int i) {
+  const Motion& m = f_.commands().motions(i);
+  const graph::CellArc arc = motion::ArcOf(m);
+  const double rho = f_.rho(), T = f_.commands().control_period_s();
+  const double length = graph::ArcLength(f_.model(), arc, rho);
+  const int steps = std::max(1, int(std::ceil(length / (m.speed_mm_s() * T))));
+  for (int k = 0;; ++k) {
+    const graph::Config c = s_.config();
+    const auto& g = m.tcc().goal();
+    if (k >= steps && std::hypot(c.x - g.x(), c.y - g.y()) <= m.tcc().radius_mm() &&
+        std::abs(c.phi - g.phi_rad()) <= m.tcc().half_height_rad())
+      return true;
+    if (k >= steps + kSlackPeriods) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    const graph::Config p = graph::AtArc(f_.model(), arc, std::min(1.0, double(k + 1) / steps));
+    if (!Advance({(p.x - c.x) / T, (p.y - c.y) / T, (p.phi - c.phi) / T}, i)) return false;
+  }
+}
+
+// Execute-motion, Get-sensory-information, and the failure conditions seen in the new state.
+bool Trial::Advance(const motion::Vec3& velocity, int i) {
+  ExecuteMotion(robot_, velocity);
+  s_ = GetSensoryInformation(robot_);
+  ++periods_;
+  auto& sum = out_.summary;
+  sum.set_peak_force_n(std::max(sum.peak_force_n(), s_.truth.contact_force_n));
+  if (keep_) {
+    auto* p = out_.series.add_samples();
+    p->set_t_s(s_.measured.t_s);
+    p->set_x_mm(s_.measured.config[0]), p->set_y_mm(s_.measured.config[1]), p->set_phi_rad(s_.measured.config[2]);
+    p->set_fx_n(s_.measured.force[0]), p->set_fy_n(s_.measured.force[1]), p->set_tau_nmm(s_.measured.force[2]);
+    p->set_real_x_mm(s_.truth.real.x), p->set_real_y_mm(s_.truth.real.y), p->set_real_phi_rad(s_.truth.real.phi_rad);
+    p->set_force_n(s_.truth.contact_force_n);
+    p->set_motion(i);
+  }
+  if (s_.truth.contact_force_n > ex_.limits().max_force_n)
+    return Fail(fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE, i, "contact force " + Num(s_.truth.contact_force_n) + " N");
+  if (LeftWorkspace()) return Fail(fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE, i, "");
+  if (Jammed(i)) return Fail(fmp::v1::TRIAL_OUTCOME_JAMMED, i, "");
+  return true;
+}
+
+bool Trial::Jammed(int i) {
+  contact_run_ = s_.truth.contacts > 0 ? contact_run_ + 1 : 0;
+  recent_.push_back(s_.config());
+  if (int(recent_.size()) > kJamPeriods + 1) recent_.pop_front();
+  if (contact_run_ < kJamPeriods || int(recent_.size()) <= kJamPeriods) return false;
+  const Motion& m = f_.commands().motions(i);
+  const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kJamPeriods;
+  return graph::QDistance(recent_.front(), recent_.back(), f_.rho()) < kJamFraction * asked;
+}
+
+// The real reference point outside the task's workspace, widened by the estimate's bound (the
+// worlds' deviations), or phi outside its range widened by eps_phir.
+bool Trial::LeftWorkspace() const {
+  const io::TaskModel& task = f_.task();
+  const double margin = EstimateBound(ex_) + kMinWorkspaceMarginMm;
+  const geometry::Pose& r = s_.truth.real;
+  if (r.x < task.x_min - margin || r.x > task.x_max + margin || r.y < task.y_min - margin || r.y > task.y_max + margin)
+    return true;
+  const double phi_margin = task.eps_phir_rad + motion::kMinTccHalfHeightRad;
+  return !task.full_circle && (r.phi_rad < task.phi_min - phi_margin || r.phi_rad > task.phi_max + phi_margin);
+}
+
+// Estimate-parameters (thesis 4.5.1; docs/EXECUTION.md): the identified contacts' faces hold the
+// measured configuration.
+void Trial::EstimateParameters(const std::vector<int>& contacts) {
+  if (!ex_.options().estimate || ex_.options().mode != Mode::kPlan) return;
+  for (int k : contacts)
+    if (k >= 0 && k < int(f_.model().contacts().size())) estimate_.AddContact(f_.model().contacts()[k], s_.config());
+}
+
+bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
+  failed_ = true;
+  auto& sum = out_.summary;
+  sum.set_outcome(outcome);
+  sum.set_detail(detail);
+  const Motion& m = f_.commands().motions(i);
+  sum.set_motion(i);
+  sum.set_plan_arc(m.plan_arc());
+  sum.set_guaranteed(m.guaranteed());
+  sum.set_label(m.label());
+  const geometry::Pose& r = s_.truth.real;
+  sum.set_goal_error_mm(std::hypot(r.x - world_.goal.x, r.y - world_.goal.y));
+  sum.set_goal_error_rad(std::abs(r.phi_rad - world_.goal.phi_rad));
+  return false;
+}
+
+// Every motion done: success when M is at the world's goal within the tolerance (the force limit
+// held, or the trial would have stopped).
+void Trial::Judge() {
+  auto& sum = out_.summary;
+  const geometry::Pose& r = s_.truth.real;
+  const double mm = std::hypot(r.x - world_.goal.x, r.y - world_.goal.y);
+  const double rad = std::abs(r.phi_rad - world_.goal.phi_rad);
+  sum.set_goal_error_mm(mm);
+  sum.set_goal_error_rad(rad);
+  if (mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad) {
+    sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
+    return;
+  }
+  const int last = f_.commands().motions_size() - 1;
+  Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, Num(mm) + " mm, " + Num(rad * 180 / M_PI) + " deg from the goal");
+}
+
+}  // namespace
+
+const char* ModeName(Mode mode) {
+  switch (mode) {
+    case Mode::kPlan: return "plan";
+    case Mode::kPosition: return "position";
+    case Mode::kNominalCompliant: return "nominal-compliant";
+  }
+  return "?";
+}
+
+Limits LimitsOf(const io::TaskModel& task) {
+  const auto& c = task.proto.control();
+  const double fd = c.desired_force_n() > 0 ? c.desired_force_n() : 5;
+  Limits l;
+  l.max_force_n = c.max_force_n() > 0 ? c.max_force_n() : kMaxForceFactor * fd;
+  l.goal_tolerance_mm = std::max(motion::kMinTccRadiusMm, c.goal_tolerance_mm() > 0 ? c.goal_tolerance_mm() : task.eps_pr_mm);
+  const double rad = c.goal_tolerance_rad() > 0   ? c.goal_tolerance_rad()
+                     : c.goal_tolerance_deg() > 0 ? c.goal_tolerance_deg() * M_PI / 180
+                                                  : task.eps_phir_rad;
+  l.goal_tolerance_rad = std::max(motion::kMinTccHalfHeightRad, rad);
+  return l;
+}
+
+io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path) {
+  io::TaskModel task = io::ValidateTask(commands.task(), path, /*warn=*/false);
+  const double k = commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
+  task.eps_pr_mm *= k, task.eps_phir_rad *= k, task.eps_s_mm *= k, task.eps_m_mm *= k;
+  task.eps_f_n *= k, task.eps_tau_nmm *= k;
+  const double mid = 0.5 * (task.friction.mu_min + task.friction.mu_max);
+  const double half = 0.5 * (task.friction.mu_max - task.friction.mu_min) * k;
+  task.friction.mu_min = std::max(0.0, mid - half);
+  task.friction.mu_max = mid + half;
+  return task;
+}
+
+std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }
+
+Executor::Executor(const fmp::v1::Commands& commands, const std::string& path, const Options& options)
+    : follower_(commands, path), options_(options), limits_(LimitsOf(follower_.task())) {
+  if (commands.motions_size() == 0) throw Error(ExitCode::kDataError, path, "the commands hold no motion");
+  if (options.mode == Mode::kNominalCompliant)
+    for (const auto& m : commands.motions())
+      if (m.space() != fmp::v1::PlanArc::SPACE_FREE)
+        throw Error(ExitCode::kDataError, path,
+                    "--baseline nominal-compliant runs a free path, but motion " + std::to_string(m.plan_arc()) +
+                        " is in contact: pass the commands of a `plan-synth --nominal` plan");
+}
+
+TrialResult Executor::RunTrial(sim::TrialRobot& robot, int trial, std::uint64_t seed, bool keep) const {
+  Trial t(*this, robot, keep);
+  return t.Run(trial, seed);
+}
+
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
+                                   int threads, int keep, std::atomic<int>* done) {
+  std::vector<TrialResult> results(std::max(0, n));
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    try {
+      std::unique_ptr<sim::TrialRobot> robot = factory();
+      for (int k; (k = next.fetch_add(1)) < n;) {
+        results[k] = executor.RunTrial(*robot, k, seed, k < keep);
+        if (done) done->fetch_add(1);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next.store(n);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return results;
+}
+
+Interval Wilson(int k, int n, double z) {
+  if (n <= 0) return {0, 1};
+  const double p = double(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+}  // namespace fmp::execute

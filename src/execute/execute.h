@@ -1,0 +1,117 @@
+// Task-execution (thesis 4.5.1; DESIGN.md section 6; docs/EXECUTION.md): the commands of a plan
+// run on a robot, motion after motion, each motion repeating Compute-motion, Execute-motion,
+// Get-sensory-information and Estimate-parameters until Terminate() says it is done. A trial is
+// one such run in one world the robot is reset into (sim::TrialRobot: the in-process simulator or,
+// later, robot-sim over RPC); RunTrials runs many trials in sampled worlds on several threads, one
+// robot per thread, with results that do not depend on the thread count.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.pb.h"
+#include "execute/estimate.h"
+#include "motion/motion.h"
+#include "sim/trial_robot.h"
+#include "trace.pb.h"
+
+namespace fmp::execute {
+
+// A motion's period budget: kBudgetFactor times its arc's length / speed, plus kSlackPeriods
+// (a guarded motion's press at the arc's end, a comply resumption, the first periods' correction).
+constexpr double kBudgetFactor = 3.0;
+constexpr int kSlackPeriods = 100;
+// Jammed: in contact (a loaded contact in the truth) in each of the last kJamPeriods periods while
+// the measured configuration moved less than kJamFraction of the distance the velocity law asks for
+// in that time (speed * T * kJamPeriods, in q).
+constexpr int kJamPeriods = 25;
+constexpr double kJamFraction = 0.05;
+// Left the workspace: the real reference point beyond the task's workspace by more than the
+// worlds' deviation (eps_pr + eps_s + eps_m, scaled) plus this, mm.
+constexpr double kMinWorkspaceMarginMm = 1e-3;
+// A motion ended by TCF has stalled short of its arc's end when the measured configuration moved
+// less than kStallFraction of its step in each of the last kStallPeriods periods: it then presses
+// on along its new contacts' normals (motion::PressVelocity).
+constexpr int kStallPeriods = 3;
+constexpr double kStallFraction = 0.1;
+// The default force limit, as a multiple of f_d (task control.max_force_n; docs/EXECUTION.md).
+constexpr double kMaxForceFactor = 4.0;
+
+// What runs: the plan's commands (Task-execution), or a baseline in the same worlds.
+enum class Mode {
+  kPlan,              // Task-execution of the commands (thesis 4.5.1)
+  kPosition,          // the commands' nominal arcs as a timed position path: no accommodation, no
+                      // termination by force, no compliance; stops on excessive force
+  kNominalCompliant,  // Task-execution of a free path's commands (plan-synth --nominal), no patches,
+                      // no Estimate-parameters
+};
+const char* ModeName(Mode mode);
+
+struct Options {
+  Mode mode = Mode::kPlan;
+  bool estimate = true;       // Estimate-parameters (--no-estimate: off)
+  bool nominal = false;       // the task's nominal world in every trial (--nominal)
+  bool shape_errors = false;  // sim::SampleOptions::shape_errors (--shape-errors)
+};
+
+// The limits a trial is judged by: the task's control.max_force_n (default kMaxForceFactor f_d)
+// and goal tolerance (default eps_pr, eps_phir of the task, unscaled).
+struct Limits {
+  double max_force_n = 0;
+  double goal_tolerance_mm = 0;
+  double goal_tolerance_rad = 0;
+};
+Limits LimitsOf(const io::TaskModel& task);
+
+// The task whose bounds the trial worlds are drawn from: the commands' task with every bound
+// (eps_pr, eps_phir, eps_s, eps_m, eps_f, eps_tau and the friction range about its middle) times
+// the commands' uncertainty scale, as plan-synth --uncertainty-scale scaled the planner's.
+io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path);
+
+// The world seed of trial k: sim::DeriveSeed(seed, k), whatever thread runs it.
+std::uint64_t TrialSeed(std::uint64_t seed, int trial);
+
+// One trial's result: its summary and, when kept, its time series.
+struct TrialResult {
+  fmp::v1::TrialSummary summary;
+  fmp::v1::TrialSeries series;
+};
+
+// The commands, their contact model and the limits: built once, then shared read-only by every
+// thread (Follower, ComputeMotion and Terminate keep no mutable state).
+class Executor {
+ public:
+  Executor(const fmp::v1::Commands& commands, const std::string& path, const Options& options);
+  const motion::Follower& follower() const { return follower_; }
+  const Options& options() const { return options_; }
+  const Limits& limits() const { return limits_; }
+
+  // Trial k (world seed TrialSeed(seed, k)) on the robot: Reset, then Task-execution or the
+  // baseline; keep: record the time series.
+  TrialResult RunTrial(sim::TrialRobot& robot, int trial, std::uint64_t seed, bool keep) const;
+
+ private:
+  motion::Follower follower_;
+  Options options_;
+  Limits limits_;
+};
+
+using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;
+
+// Trials 0 .. n-1 on `threads` threads, each with its own robot from the factory; results in trial
+// order (the same for every thread count). The first `keep` keep their time series. `done`, when
+// given, counts finished trials (for a progress bar).
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
+                                   int threads, int keep, std::atomic<int>* done = nullptr);
+
+// Wilson score interval (95 %: z = 1.96) of k successes in n trials.
+struct Interval {
+  double lo = 0, hi = 0;
+};
+Interval Wilson(int k, int n, double z = 1.96);
+
+}  // namespace fmp::execute

@@ -1,0 +1,184 @@
+#include "execute/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace fmp::execute {
+
+namespace {
+
+// The q-th quantile (0..1) of values by the nearest-rank method; 0 when empty.
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const int rank = std::max(1, int(std::ceil(q * v.size())));
+  return v[std::min<int>(rank, v.size()) - 1];
+}
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    }
+    else out += c;
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string OutcomeName(fmp::v1::TrialOutcome o) {
+  switch (o) {
+    case fmp::v1::TRIAL_OUTCOME_SUCCESS: return "success";
+    case fmp::v1::TRIAL_OUTCOME_JAMMED: return "jammed";
+    case fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT: return "unexpected contact";
+    case fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE: return "excessive force";
+    case fmp::v1::TRIAL_OUTCOME_TIMEOUT: return "timeout";
+    case fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE: return "left the workspace";
+    case fmp::v1::TRIAL_OUTCOME_OFF_GOAL: return "off the goal";
+    case fmp::v1::TRIAL_OUTCOME_INFEASIBLE: return "infeasible";
+    default: return "unspecified";
+  }
+}
+
+Report Summarize(const Executor& executor, const std::vector<TrialResult>& results) {
+  Report r;
+  r.mode = ModeName(executor.options().mode);
+  r.estimate = executor.options().estimate && executor.options().mode == Mode::kPlan;
+  const auto& commands = executor.follower().commands();
+  r.uncertainty_scale = commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
+  r.limits = executor.limits();
+  r.trials = int(results.size());
+  for (int o = fmp::v1::TRIAL_OUTCOME_JAMMED; o <= fmp::v1::TRIAL_OUTCOME_OFF_GOAL; ++o)
+    r.causes[OutcomeName(fmp::v1::TrialOutcome(o))] = 0;
+  std::map<int, FailureSite> sites;
+  std::vector<double> times, forces;
+  for (const auto& t : results) {
+    const auto& s = t.summary;
+    if (s.outcome() == fmp::v1::TRIAL_OUTCOME_INFEASIBLE) {
+      ++r.infeasible;
+      continue;
+    }
+    ++r.feasible;
+    forces.push_back(s.peak_force_n());
+    if (s.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS) {
+      ++r.successes;
+      times.push_back(s.time_s());
+      continue;
+    }
+    ++r.failures;
+    r.causes[OutcomeName(s.outcome())]++;
+    FailureSite& site = sites[s.motion()];
+    site.motion = s.motion(), site.plan_arc = s.plan_arc(), site.guaranteed = s.guaranteed();
+    site.label = fmp::v1::ArcLabel_Name(s.label());
+    site.causes[OutcomeName(s.outcome())]++;
+    ++site.count;
+    if (!s.guaranteed()) ++r.failures_on_unguaranteed;
+  }
+  for (auto& [k, site] : sites) r.sites.push_back(site);
+  r.success_interval = Wilson(r.successes, r.feasible);
+  r.time_median_s = Quantile(times, 0.5), r.time_p95_s = Quantile(times, 0.95);
+  r.force_median_n = Quantile(forces, 0.5);
+  r.force_max_n = forces.empty() ? 0 : *std::max_element(forces.begin(), forces.end());
+  return r;
+}
+
+std::string ReportText(const Report& r) {
+  std::ostringstream out;
+  out << "execute: " << r.trials << " trials (" << r.mode << (r.estimate ? ", Estimate-parameters on" : "")
+      << ", worlds at uncertainty x" << r.uncertainty_scale << ")\n";
+  out << "infeasible worlds: " << r.infeasible << " (not counted)\n";
+  const double rate = r.feasible > 0 ? double(r.successes) / r.feasible : 0;
+  out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate) << " % (Wilson 95 %: "
+      << Fmt("%.1f", 100 * r.success_interval.lo) << " .. " << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
+  out << "failures: " << r.failures;
+  for (const auto& [name, n] : r.causes)
+    if (n > 0) out << "; " << name << " " << n;
+  out << "\n";
+  out << "time to goal (s): median " << Fmt("%.3f", r.time_median_s) << ", p95 " << Fmt("%.3f", r.time_p95_s) << "\n";
+  out << "peak force (N): median " << Fmt("%.3f", r.force_median_n) << ", max " << Fmt("%.3f", r.force_max_n)
+      << " (limit " << Fmt("%.3g", r.limits.max_force_n) << ")\n";
+  out << "goal tolerance: " << Fmt("%.4g", r.limits.goal_tolerance_mm) << " mm, "
+      << Fmt("%.4g", r.limits.goal_tolerance_rad * 180 / M_PI) << " deg\n";
+  if (r.failures > 0) {
+    out << "failures started on arcs that are not guaranteed: " << r.failures_on_unguaranteed << " of " << r.failures << "\n";
+    for (const auto& s : r.sites) {
+      out << "  motion " << s.motion << " (plan arc " << s.plan_arc << ", " << s.label
+          << (s.guaranteed ? "" : ", NOT GUARANTEED") << "): " << s.count;
+      for (const auto& [name, n] : s.causes) out << "; " << name << " " << n;
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string ReportJson(const Report& r) {
+  std::ostringstream out;
+  out << "{\"mode\": " << Quote(r.mode) << ", \"estimate\": " << (r.estimate ? "true" : "false")
+      << ", \"uncertainty_scale\": " << JsonNumber(r.uncertainty_scale) << ", \"trials\": " << r.trials
+      << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible << ", \"successes\": " << r.successes
+      << ", \"success_rate\": " << JsonNumber(r.feasible > 0 ? double(r.successes) / r.feasible : 0)
+      << ", \"wilson95\": [" << JsonNumber(r.success_interval.lo) << ", " << JsonNumber(r.success_interval.hi) << "]"
+      << ", \"failures\": " << r.failures << ", \"causes\": {";
+  bool first = true;
+  for (const auto& [name, n] : r.causes) out << (first ? "" : ", ") << Quote(name) << ": " << n, first = false;
+  out << "}, \"time_to_goal_s\": {\"median\": " << JsonNumber(r.time_median_s) << ", \"p95\": " << JsonNumber(r.time_p95_s)
+      << "}, \"peak_force_n\": {\"median\": " << JsonNumber(r.force_median_n) << ", \"max\": " << JsonNumber(r.force_max_n)
+      << ", \"limit\": " << JsonNumber(r.limits.max_force_n) << "}, \"goal_tolerance\": {\"mm\": "
+      << JsonNumber(r.limits.goal_tolerance_mm) << ", \"rad\": " << JsonNumber(r.limits.goal_tolerance_rad)
+      << "}, \"failures_not_guaranteed\": " << r.failures_on_unguaranteed << ", \"failure_sites\": [";
+  first = true;
+  for (const auto& s : r.sites) {
+    out << (first ? "" : ", ") << "{\"motion\": " << s.motion << ", \"plan_arc\": " << s.plan_arc
+        << ", \"guaranteed\": " << (s.guaranteed ? "true" : "false") << ", \"label\": " << Quote(s.label)
+        << ", \"count\": " << s.count << ", \"causes\": {";
+    bool f2 = true;
+    for (const auto& [name, n] : s.causes) out << (f2 ? "" : ", ") << Quote(name) << ": " << n, f2 = false;
+    out << "}}";
+    first = false;
+  }
+  out << "]}\n";
+  return out.str();
+}
+
+fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult>& results, std::uint64_t seed) {
+  const auto& commands = executor.follower().commands();
+  fmp::v1::Trace trace;
+  *trace.mutable_task() = commands.task();
+  trace.set_flag(commands.flag());
+  trace.set_motions(commands.motions_size());
+  trace.set_seed(seed);
+  trace.set_mode(ModeName(executor.options().mode));
+  trace.set_estimate(executor.options().estimate && executor.options().mode == Mode::kPlan);
+  trace.set_nominal(executor.options().nominal);
+  trace.set_shape_errors(executor.options().shape_errors);
+  trace.set_uncertainty_scale(commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1);
+  trace.set_goal_tolerance_mm(executor.limits().goal_tolerance_mm);
+  trace.set_goal_tolerance_rad(executor.limits().goal_tolerance_rad);
+  trace.set_max_force_n(executor.limits().max_force_n);
+  for (const auto& r : results) {
+    *trace.add_trials() = r.summary;
+    if (r.series.samples_size() > 0) *trace.add_series() = r.series;
+  }
+  return trace;
+}
+
+}  // namespace fmp::execute

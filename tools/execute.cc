@@ -1,0 +1,120 @@
+// execute COMMANDS --trials N --seed S: the commands run in N sampled worlds (thesis 4.5;
+// execute/execute.h, docs/EXECUTION.md).
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "common/cli.h"
+#include "execute/execute.h"
+#include "execute/report.h"
+#include "io/artefact.h"
+#include "sim/simulated_robot.h"
+
+namespace {
+
+// The progress bar, on stderr only when it is a terminal, redrawn until every trial is done.
+void ShowProgress(const std::atomic<int>& done, int n, const std::atomic<bool>& finished) {
+  while (!finished.load()) {
+    const int k = done.load();
+    const int width = 40, filled = n > 0 ? width * k / n : width;
+    std::fprintf(stderr, "\rexecute: [%s%s] %d/%d", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), k, n);
+    std::fflush(stderr);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::fprintf(stderr, "\r%*s\r", 60, "");
+}
+
+fmp::execute::Mode ModeOf(const fmp::Args& args) {
+  if (!args.Has("baseline")) return fmp::execute::Mode::kPlan;
+  const std::string b = args.Get("baseline");
+  if (b == "position") return fmp::execute::Mode::kPosition;
+  if (b == "nominal-compliant") return fmp::execute::Mode::kNominalCompliant;
+  fmp::UsageError("option --baseline expects position or nominal-compliant, got '" + b + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fmp::ToolSpec spec;
+  spec.name = "execute";
+  spec.summary = "Run motion commands in many sampled worlds and report how often they succeed.";
+  spec.usage = "[options] COMMANDS --trials N [--seed S] [-o TRACE]";
+  spec.description =
+      "Task-execution (thesis 4.5.1) of the commands (cmd-gen) in N independent worlds drawn within\n"
+      "the task's uncertainty times the plan's uncertainty scale (trial k's world seed is derived\n"
+      "from S and k: the results do not depend on --threads). Prints the success rate with its Wilson\n"
+      "95 % interval, the failure causes, the infeasible worlds (not counted), time to goal, peak\n"
+      "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
+      "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
+      "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
+      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.";
+  spec.min_positional = 1;
+  spec.max_positional = 1;
+  spec.has_output = true;
+  spec.options = {
+      {"trials", 0, "N", "the number of trials (worlds), >= 1", "100"},
+      {"seed", 0, "S", "the seed the worlds are derived from", "1"},
+      {"threads", 0, "T", "worker threads, each with its own robot, >= 1", "2"},
+      {"keep", 0, "K", "keep the time series of the first K trials in the trace", "10"},
+      {"json", 0, "", "print the report as JSON", ""},
+      {"baseline", 0, "KIND", "position or nominal-compliant instead of the plan's commands", ""},
+      {"no-estimate", 0, "", "no Estimate-parameters (the contacts do not refine the world)", ""},
+      {"nominal", 0, "", "every trial in the task's nominal world (no deviation)", ""},
+      {"shape-errors", 0, "", "independent vertex deviations instead of rigid displacements", ""},
+      {"robot", 0, "ADDRESS", "drive a robot-sim server instead of the in-process simulator", ""},
+  };
+  return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    const std::string& path = args.positional()[0];
+    const int trials = int(args.GetInt("trials", 1, 100000000));
+    const long seed = args.GetInt("seed", 0, 2147483647L);
+    const int threads = int(args.GetInt("threads", 1, 256));
+    const int keep = int(args.GetInt("keep", 0, 100000000));
+    fmp::execute::Options options;
+    options.mode = ModeOf(args);
+    options.estimate = !args.Has("no-estimate");
+    options.nominal = args.Has("nominal");
+    options.shape_errors = args.Has("shape-errors");
+    // --robot ADDRESS: the Cap'n Proto client of robot_rpc (a sim::TrialRobot) goes here, as the
+    // factory below; until it is wired, the option is refused.
+    if (args.Has("robot"))
+      fmp::UsageError("option --robot is not available yet in this build (the in-process simulator is used without it)");
+
+    fmp::v1::Commands commands;
+    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
+    const fmp::execute::Executor executor(commands, path, options);
+    const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path);
+    const fmp::execute::RobotFactory factory = [&world_task] {
+      return std::make_unique<fmp::sim::InProcessTrialRobot>(world_task);
+    };
+
+    std::atomic<int> done{0};
+    std::atomic<bool> finished{false};
+    std::thread progress;
+    if (!args.quiet() && ::isatty(STDERR_FILENO)) progress = std::thread(ShowProgress, std::cref(done), trials, std::cref(finished));
+    std::vector<fmp::execute::TrialResult> results;
+    try {
+      results = fmp::execute::RunTrials(executor, factory, trials, std::uint64_t(seed), threads, keep, &done);
+    } catch (...) {
+      finished = true;
+      if (progress.joinable()) progress.join();
+      throw;
+    }
+    finished = true;
+    if (progress.joinable()) progress.join();
+
+    const fmp::execute::Report report = fmp::execute::Summarize(executor, results);
+    if (args.output() != "-") {
+      fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed));
+      *trace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TRACE, spec.name, args.Effective());
+      fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands);
+      fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(trace, fmp::io::Format::kBinary), true);
+    }
+    std::cout << (args.Has("json") ? fmp::execute::ReportJson(report) : fmp::execute::ReportText(report));
+    return 0;
+  });
+}
