@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
       {"no-estimate", 0, "", "no Estimate-parameters (the contacts do not refine the world)", ""},
       {"nominal", 0, "", "every trial in the task's nominal world (no deviation)", ""},
       {"shape-errors", 0, "", "independent vertex deviations instead of rigid displacements", ""},
+      {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
+      {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
       {"robot", 0, "ADDRESS", "drive a robot-sim server instead of the in-process simulator", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
@@ -84,6 +87,13 @@ int main(int argc, char** argv) {
     if (args.Has("robot"))
       fmp::UsageError("option --robot is not available yet in this build (the in-process simulator is used without it)");
 
+    auto tolerance = [&](const std::string& name) {
+      const double v = args.GetDouble(name);
+      if (!(v > 0) || !std::isfinite(v)) fmp::UsageError("option --" + name + " expects a finite value > 0, got '" + args.Get(name) + "'");
+      return v;
+    };
+    if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
+    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") * M_PI / 180;
     fmp::v1::Commands commands;
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);

@@ -65,6 +65,8 @@ class Trial {
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
   bool Jammed(int i);
   bool Stalled(const Motion& m, int k) const;
+  bool NoProgress(const Motion& m) const;
+  bool InContactDomain(const Motion& m, const graph::Config& c) const;
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
@@ -152,7 +154,17 @@ bool Trial::FollowMotion(int i) {
       EstimateParameters({t.contact});
       continue;
     }
+    if (t.verdict == V::kUnexpectedContact && m->type() == Motion::TYPE_COMPLIANT && t.contact >= 0 &&
+        m->kept_contacts_size() == 0) {
+      // A COMPLIANT arc's motion complies with the new contacts it meets (commands.proto): resumed
+      // keeping the identified contact (thesis 4.4).
+      resumed = motion::Resumed(*m, t);
+      m = &resumed;
+      EstimateParameters({t.contact});
+      continue;
+    }
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
+    if (k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
     if (Stalled(*m, k)) {
@@ -167,10 +179,40 @@ bool Trial::FollowMotion(int i) {
 // world, the velocity law's step then too small to feel it): the guarded move presses on (thesis
 // 4.4, "until contact is felt").
 bool Trial::Stalled(const Motion& m, int k) const {
-  if (m.tcf().expected_contacts_size() == 0 || k < kStallPeriods || int(recent_.size()) <= kStallPeriods) return false;
+  return m.tcf().expected_contacts_size() > 0 && k >= kStallPeriods && NoProgress(m);
+}
+
+// The measured configuration moved less than kStallFraction of the motion's step in each of the
+// last kStallPeriods periods.
+bool Trial::NoProgress(const Motion& m) const {
+  if (int(recent_.size()) <= kStallPeriods) return false;
   const graph::Config& before = recent_[recent_.size() - 1 - kStallPeriods];
   const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kStallPeriods;
   return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
+}
+
+// TCC in contact space (thesis 4.5.1): the goal's Termination Configuration Domain is its Contact
+// Configuration Domain, wider than the eps_pr x eps_phir cylinder the commands state by the static
+// and manipulated deviations. A motion in contact (or to a contact goal) that has stopped (the real
+// C-arc ends here: the velocity law cannot carry it further) within that domain, the goal's contacts
+// loaded (the measured force in their cones; none for a contact arc ending in free space), is done.
+bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
+  if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
+    return false;
+  const double scale = f_.commands().uncertainty_scale() > 0 ? f_.commands().uncertainty_scale() : 1;
+  const auto& g = m.tcc().goal();
+  const double radius = m.tcc().radius_mm() + m.tcf().identify_radius_mm() * scale;
+  if (std::hypot(c.x - g.x(), c.y - g.y()) > radius) return false;
+  if (std::abs(c.phi - g.phi_rad()) > m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale) return false;
+  const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
+  const double magnitude = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + fq[2] * fq[2]);
+  if (magnitude < m.tcf().min_force_n()) return false;
+  std::vector<int> goal;
+  for (const auto& w : m.tcc().goal_contacts()) goal.push_back(w.contact());
+  if (goal.empty()) return true;  // a contact arc ending in free space, stopped at its real end
+  const double mu = std::max(f_.task().friction.mu_max, f_.commands().mu());
+  const double tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / f_.rho() * magnitude;
+  return motion::InCones(f_, goal, c, fq, mu, tolerance);
 }
 
 // The position baseline: the motion's nominal arc as a path in time (speed along it in q), the
@@ -321,6 +363,8 @@ std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(
 
 Executor::Executor(const fmp::v1::Commands& commands, const std::string& path, const Options& options)
     : follower_(commands, path), options_(options), limits_(LimitsOf(follower_.task())) {
+  if (options.goal_tolerance_mm > 0) limits_.goal_tolerance_mm = options.goal_tolerance_mm;
+  if (options.goal_tolerance_rad > 0) limits_.goal_tolerance_rad = options.goal_tolerance_rad;
   if (commands.motions_size() == 0) throw Error(ExitCode::kDataError, path, "the commands hold no motion");
   if (options.mode == Mode::kNominalCompliant)
     for (const auto& m : commands.motions())

@@ -56,6 +56,9 @@ struct Options {
   bool estimate = true;       // Estimate-parameters (--no-estimate: off)
   bool nominal = false;       // the task's nominal world in every trial (--nominal)
   bool shape_errors = false;  // sim::SampleOptions::shape_errors (--shape-errors)
+  // Success tolerances instead of the task's (0: the task's; --goal-tolerance-mm, -deg).
+  double goal_tolerance_mm = 0;
+  double goal_tolerance_rad = 0;
 };
 
 // The limits a trial is judged by: the task's control.max_force_n (default kMaxForceFactor f_d)

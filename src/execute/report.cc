@@ -79,6 +79,7 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
     }
     ++r.feasible;
     forces.push_back(s.peak_force_n());
+    if (s.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS || s.outcome() == fmp::v1::TRIAL_OUTCOME_OFF_GOAL) ++r.completed;
     if (s.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS) {
       ++r.successes;
       times.push_back(s.time_s());
@@ -109,6 +110,7 @@ std::string ReportText(const Report& r) {
   const double rate = r.feasible > 0 ? double(r.successes) / r.feasible : 0;
   out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate) << " % (Wilson 95 %: "
       << Fmt("%.1f", 100 * r.success_interval.lo) << " .. " << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
+  out << "every motion terminated: " << r.completed << " of " << r.feasible << " (success or off the goal)\n";
   out << "failures: " << r.failures;
   for (const auto& [name, n] : r.causes)
     if (n > 0) out << "; " << name << " " << n;
@@ -137,7 +139,7 @@ std::string ReportJson(const Report& r) {
       << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible << ", \"successes\": " << r.successes
       << ", \"success_rate\": " << JsonNumber(r.feasible > 0 ? double(r.successes) / r.feasible : 0)
       << ", \"wilson95\": [" << JsonNumber(r.success_interval.lo) << ", " << JsonNumber(r.success_interval.hi) << "]"
-      << ", \"failures\": " << r.failures << ", \"causes\": {";
+      << ", \"completed\": " << r.completed << ", \"failures\": " << r.failures << ", \"causes\": {";
   bool first = true;
   for (const auto& [name, n] : r.causes) out << (first ? "" : ", ") << Quote(name) << ": " << n, first = false;
   out << "}, \"time_to_goal_s\": {\"median\": " << JsonNumber(r.time_median_s) << ", \"p95\": " << JsonNumber(r.time_p95_s)

@@ -25,6 +25,7 @@ struct Report {
   bool estimate = false;
   double uncertainty_scale = 1;
   int trials = 0, infeasible = 0, feasible = 0, successes = 0;
+  int completed = 0;  // every motion terminated (success or off the goal)
   Interval success_interval;
   std::map<std::string, int> causes;  // failure outcome name -> count (in TrialOutcome order)
   std::vector<FailureSite> sites;     // by motion

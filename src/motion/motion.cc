@@ -401,8 +401,13 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
   const bool felt = magnitude >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
-  // Only the kept (or departed) contacts loaded: the expected situation is not reached yet.
-  const bool old_only = (!kept.empty() && in(kept)) || (!start.empty() && in(start));
+  // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
+  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale): a torque error
+  // up to |f| times that radius, as in Identify.
+  const double scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
+  const double old_tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / rho * magnitude;
+  auto in_old = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, old_tolerance); };
+  const bool old_only = (!kept.empty() && in_old(kept)) || (!start.empty() && in_old(start));
   if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
     t.by = "TCF";
