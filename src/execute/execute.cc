@@ -41,6 +41,11 @@ fmp::v1::Configuration ConfigurationOf(const geometry::Pose& p) {
   return c;
 }
 
+// |f| of a measured generalized force (f_x N, f_y N, tau N*mm) in q (tau / rho).
+double MagnitudeQ(const std::array<double, 3>& f, double rho) {
+  return std::sqrt(f[0] * f[0] + f[1] * f[1] + (f[2] / rho) * (f[2] / rho));
+}
+
 // One trial: the robot, its sensing, the estimate and the running figures.
 class Trial {
  public:
@@ -65,6 +70,7 @@ class Trial {
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
   bool Jammed(int i);
   bool Stalled(const Motion& m, int k) const;
+  double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
   bool LeftWorkspace() const;
@@ -136,8 +142,12 @@ bool Trial::FollowMotion(int i) {
   Motion resumed;
   const Motion* m = &f_.commands().motions(i);
   const int budget = Budget(*m);
+  const Motion* original = m;
   for (int k = 0;; ++k) {
     const graph::Config c = Nominal();
+    // A motion resumed on a contact met on its way goes back to its own law once the contact is
+    // lost (no force felt): its arc leads away from the face.
+    if (m != original && Magnitude(s_.measured.force) < m->tcf().min_force_n()) m = original;
     const motion::Termination t = motion::Terminate(f_, *m, c, s_.measured.force);
     using V = motion::Termination::Verdict;
     if (t.verdict == V::kDone) {
