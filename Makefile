@@ -6,6 +6,7 @@
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
+#   make study    every sample's plan (x1, x0.1) run in 1,000 sampled worlds, plan vs baseline (pipelines/study.py)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL)
 #   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
@@ -28,7 +29,7 @@ SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-r
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build configure test demo goldens plans bench fuzz sanitize format lint clean
+.PHONY: all deps build configure test demo goldens plans study bench fuzz sanitize format lint clean
 
 all: build
 
@@ -58,6 +59,9 @@ goldens: build
 
 plans: build
 	@$(MAKE) --no-print-directory -f pipelines/plans.mk OUT=$(OUT) BIN=$(BUILD)/bin
+
+study: build
+	@python3 pipelines/study.py --bin $(BUILD)/bin --out $(OUT)/study
 
 fuzz: build
 	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \

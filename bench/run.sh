@@ -22,6 +22,8 @@
 #            5) and force-loop-report (the force loop's poles and step responses)
 #   evaluation  bench/evaluation_bench.cc: Configuration- and Arc-Evaluation on the samples
 #            (one thread, thread CPU time, best of 3; 1 in the quick variant)
+#   execute  bench/execute_bench.py: 1,000 trials of peg-in-hole's commands (x1 and x0.1), seed 1,
+#            threads 1 and 2, best of 3 (1 quick)
 #   plan     bench/plan_synth_bench.py: task -> plan per sample (cspace-build, graph-build,
 #            plan-synth) with the share of time in Arc-Evaluation (best of 3; 1 quick)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
@@ -39,7 +41,7 @@ mkdir -p "$results"
 results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 
-BENCHMARKS=(cspace ompl sim evaluation plan)
+BENCHMARKS=(cspace ompl sim evaluation plan execute)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -93,6 +95,14 @@ bench_plan() {
   [ "$quick" = 1 ] && repeat=1
   python3 "$here/plan_synth_bench.py" --bin "$bin" --repeat "$repeat" "$here/../samples" > "$results/plan/plan.md"
   cat "$results/plan/plan.md"
+}
+
+bench_execute() {
+  mkdir -p "$results/execute"
+  local repeat=3
+  [ "$quick" = 1 ] && repeat=1
+  python3 "$here/execute_bench.py" --bin "$bin" --work "$results/execute/work" --repeat "$repeat" > "$results/execute/execute.md"
+  cat "$results/execute/execute.md"
 }
 
 selected=("${BENCHMARKS[@]}")

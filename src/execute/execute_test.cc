@@ -1,0 +1,245 @@
+// Task-execution (issue 12): the Wilson interval against published values, Estimate-parameters on
+// faces of known position, the same results for any thread count, every sample plan reaching its
+// goal in the nominal world, and the failure causes on worlds built to cause them.
+#include "execute/execute.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cspace/decompose.h"
+#include "cspace/query.h"
+#include "execute/estimate.h"
+#include "execute/report.h"
+#include "graph/build.h"
+#include "io/task.h"
+#include "planning/evaluation.h"
+#include "planning/synthesis.h"
+#include "sim/simulated_robot.h"
+#include "sim/world.h"
+
+namespace fmp::execute {
+namespace {
+
+// Wilson 95 % intervals as published (Newcombe 1998, Table I; z = 1.96), to 4 decimals.
+TEST(Wilson, MatchesPublishedIntervals) {
+  struct Case {
+    int k, n;
+    double lo, hi;
+  } cases[] = {{81, 263, 0.2553, 0.3662}, {15, 148, 0.0624, 0.1605}, {0, 20, 0.0, 0.1611}, {1, 29, 0.0061, 0.1718}};
+  for (const auto& c : cases) {
+    Interval w = Wilson(c.k, c.n);
+    EXPECT_NEAR(w.lo, c.lo, 1e-4) << c.k << "/" << c.n;
+    EXPECT_NEAR(w.hi, c.hi, 1e-4) << c.k << "/" << c.n;
+  }
+}
+
+// A type B contact (M's vertex at its origin on a static edge from b0 to b1): its C-face at phi = 0
+// is the edge itself.
+cspace::ContactDef Edge(cspace::Vec2 b0, cspace::Vec2 b1) {
+  cspace::ContactDef d;
+  d.type = fmp::v1::Contact::TYPE_B;
+  d.a0 = {0, 0};
+  d.a1 = {0, 0};
+  d.b0 = b0;
+  d.b1 = b1;
+  return d;
+}
+
+// Faces of known position moved by D = (0.2, 0.3) mm: one face gives D's normal component only, two
+// non-parallel faces give D; a row beyond the bound is refused.
+TEST(EstimateParameters, RecoversTheOffsetOfFacesOfKnownPosition) {
+  const double dx = 0.2, dy = 0.3;
+  OffsetEstimate e(1.0);
+  ASSERT_TRUE(e.AddContact(Edge({0, 0}, {10, 0}), {5 + dx, 0 + dy, 0}));  // the floor y = 0
+  EXPECT_NEAR(e.x(), 0, 1e-9);
+  EXPECT_NEAR(e.y(), dy, 1e-5);
+  ASSERT_TRUE(e.AddContact(Edge({0, 10}, {0, 0}), {0 + dx, 5 + dy, 0}));  // the wall x = 0
+  EXPECT_NEAR(e.x(), dx, 1e-5);
+  EXPECT_NEAR(e.y(), dy, 1e-5);
+  EXPECT_EQ(e.rows(), 2);
+  const graph::Config c = e.Apply({1, 2, 0.5});
+  EXPECT_NEAR(c.x, 1 - dx, 1e-5);
+  EXPECT_NEAR(c.y, 2 - dy, 1e-5);
+  EXPECT_EQ(c.phi, 0.5);
+
+  OffsetEstimate tight(0.25);
+  EXPECT_FALSE(tight.AddContact(Edge({0, 0}, {10, 0}), {5, 0.3, 0})) << "0.3 mm off a face, bound 0.25 mm";
+  EXPECT_EQ(tight.rows(), 0);
+  EXPECT_FALSE(tight.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
+}
+
+struct Sample {
+  Sample(const std::string& name, double scale) {
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + name + "/task.txtpb");
+    cs = cspace::BuildCSpace(task);
+    index = std::make_unique<cspace::CSpaceIndex>(cs, name);
+    fmp::v1::Graph graph = graph::BuildGraph(*index);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", scale);
+    planning::Evaluator ev(index->model(), planning::BoundsWithScale(task, buf));
+    planning::SynthesisOptions options;
+    options.uncertainty_scale = scale;
+    plan = planning::PathSynthesis(task, *index, graph, ev, options);
+    commands = motion::GenerateCommands(plan, name);
+  }
+  io::TaskModel task;
+  fmp::v1::CSpace cs;
+  std::unique_ptr<cspace::CSpaceIndex> index;
+  fmp::v1::Plan plan;
+  fmp::v1::Commands commands;
+};
+
+RobotFactory InProcess(const fmp::v1::Commands& commands) {
+  io::TaskModel task = WorldTask(commands, "commands");
+  return [task] { return std::make_unique<sim::InProcessTrialRobot>(task); };
+}
+
+// Trials are independent of the thread that runs them: 1 and 2 threads (and 3, more threads than
+// a round number of trials) give byte-identical summaries and kept series.
+TEST(Execute, TheSameSeedGivesTheSameResultsWhateverTheThreadCount) {
+  Sample s("peg-in-hole", 0.1);
+  Executor ex(s.commands, "peg-in-hole", Options{});
+  const int n = 10, keep = 2;
+  const std::uint64_t seed = 20261215;
+  auto run = [&](int threads) {
+    std::string bytes;
+    for (const auto& r : RunTrials(ex, InProcess(s.commands), n, seed, threads, keep))
+      bytes += r.summary.SerializeAsString() + r.series.SerializeAsString();
+    return bytes;
+  };
+  const std::string one = run(1);
+  EXPECT_EQ(one, run(2));
+  EXPECT_EQ(one, run(3));
+  // And the trials differ from one another (the worlds are not all the same).
+  auto results = RunTrials(ex, InProcess(s.commands), 2, seed, 1, 0);
+  EXPECT_NE(results[0].summary.world_seed(), results[1].summary.world_seed());
+  EXPECT_NE(results[0].summary.final_real().x(), results[1].summary.final_real().x());
+}
+
+// With zero deviations every sample plan reaches its goal: at the task's uncertainty (every plan
+// NON-GUARANTEED) and l-peg at x0.1 (GUARANTEED, 10 contact arcs). Success is judged by the
+// simulator's real pose against the world's goal at the task's tolerance.
+TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
+  struct Case {
+    const char* name;
+    double scale;
+  } cases[] = {{"peg-in-hole", 1}, {"chamfered-peg-in-hole", 1}, {"l-peg", 1}, {"block-in-corner", 1},
+               {"pocket-field", 1}, {"l-peg", 0.1}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::string(c.name) + " x" + std::to_string(c.scale));
+    Sample s(c.name, c.scale);
+    Options o;
+    o.nominal = true;
+    Executor ex(s.commands, c.name, o);
+    auto results = RunTrials(ex, InProcess(s.commands), 1, 1, 1, 0);
+    const auto& sum = results[0].summary;
+    EXPECT_EQ(sum.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
+        << OutcomeName(sum.outcome()) << " at motion " << sum.motion() << ": " << sum.detail();
+    EXPECT_LE(sum.goal_error_mm(), ex.limits().goal_tolerance_mm);
+    EXPECT_LE(sum.goal_error_rad(), ex.limits().goal_tolerance_rad);
+    std::printf("%s x%g (%s, %d motions): nominal world, %s in %.2f s, %.3g mm and %.3g deg from the goal\n", c.name,
+                c.scale, fmp::v1::PlanFlag_Name(s.plan.flag()).c_str(), s.commands.motions_size(),
+                OutcomeName(sum.outcome()).c_str(), sum.time_s(), sum.goal_error_mm(), sum.goal_error_rad() * 180 / M_PI);
+  }
+}
+
+// A robot in a world of the test's own making (the nominal world with the static objects moved).
+class WorldRobot : public sim::TrialRobot {
+ public:
+  explicit WorldRobot(sim::World world) : world_(std::move(world)) {}
+  double period_s() const override { return world_.period_s; }
+  sim::Measured Read() override { return robot_->Read(); }
+  void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
+    robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
+    sim::TrialWorld w;
+    w.goal = world_.goal;
+    w.period_s = world_.period_s;
+    return w;
+  }
+  sim::Truth truth() override {
+    sim::Truth t;
+    t.real = robot_->real_pose();
+    const auto& r = robot_->last_advance().response;
+    t.contact_force_n = std::hypot(r.reaction_q[0], r.reaction_q[1]);
+    for (const auto& c : r.contacts) t.contacts += c.lambda_n > 0;
+    return t;
+  }
+
+ private:
+  sim::World world_;
+  std::unique_ptr<sim::SimulatedRobot> robot_;
+};
+
+// The nominal world with the static objects moved by (dx, dy) mm (the goal with them).
+RobotFactory Moved(const io::TaskModel& task, double dx, double dy) {
+  sim::World w = sim::NominalWorld(task);
+  for (auto& ring : w.statics)
+    for (auto& v : ring) v.x += dx, v.y += dy;
+  w.goal.x += dx, w.goal.y += dy;
+  return [w] { return std::make_unique<WorldRobot>(w); };
+}
+
+// The failure causes on worlds built to cause them, each checked against the simulator's own
+// account (its contact force, where the object is).
+TEST(Execute, FailuresAreClassifiedAndPlacedOnTheMotionTheyStartedOn) {
+  Sample s("l-peg", 0.1);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  // The first motion that presses: a TCF (guarded into contact) or kept contacts.
+  int first_press = -1;
+  for (int i = 0; i < s.commands.motions_size() && first_press < 0; ++i)
+    if (s.commands.motions(i).tcf().expected_contacts_size() > 0 || s.commands.motions(i).kept_contacts_size() > 0)
+      first_press = i;
+  ASSERT_GE(first_press, 0);
+  {
+    // A force limit below f_d: the first press exceeds it.
+    fmp::v1::Commands c = s.commands;
+    c.mutable_task()->mutable_control()->set_max_force_n(0.5 * s.commands.motions(0).desired_force_n());
+    Executor ex(c, "l-peg", Options{});
+    auto r = RunTrials(ex, Moved(s.task, 0, 0), 1, 1, 1, 1)[0];
+    EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE) << OutcomeName(r.summary.outcome());
+    EXPECT_EQ(r.summary.motion(), first_press);
+    EXPECT_EQ(r.summary.plan_arc(), s.commands.motions(first_press).plan_arc());
+    EXPECT_TRUE(r.summary.guaranteed());
+    ASSERT_GT(r.series.samples_size(), 0);
+    EXPECT_GT(r.series.samples(r.series.samples_size() - 1).force_n(), 0.5 * s.commands.motions(0).desired_force_n());
+    EXPECT_LE(r.summary.peak_force_n(), r.series.samples(r.series.samples_size() - 1).force_n());
+  }
+  {
+    // The static objects moved 1 mm (10 times what the plan allows at x0.1): M meets the block
+    // where no motion expects it: a failure (never a success, never an infeasible world), placed on
+    // a motion.
+    Executor ex(s.commands, "l-peg", Options{});
+    auto r = RunTrials(ex, Moved(s.task, 1.0, 0), 1, 1, 1, 0)[0];
+    EXPECT_NE(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS);
+    EXPECT_NE(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_INFEASIBLE);
+    EXPECT_GE(r.summary.motion(), 0);
+    std::printf("l-peg x0.1, statics moved 1 mm: %s at motion %d (first press %d): %s\n",
+                OutcomeName(r.summary.outcome()).c_str(), r.summary.motion(), first_press, r.summary.detail().c_str());
+  }
+}
+
+// Estimate-parameters in a world whose static objects are moved by less than the plan allows:
+// after the contacts the estimate is that offset's direction, within the estimate's stated model
+// (translation only: here exactly a translation, and the sensing exact).
+TEST(Execute, EstimateParametersFindsTheStaticObjectsTranslation) {
+  Sample s("l-peg", 0.1);
+  const double dx = 0.06, dy = -0.04;  // within eps_s x0.1 = 0.1 mm
+  Executor ex(s.commands, "l-peg", Options{});
+  auto r = RunTrials(ex, Moved(s.task, dx, dy), 1, 1, 1, 0)[0];
+  EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
+      << OutcomeName(r.summary.outcome()) << " at motion " << r.summary.motion() << ": " << r.summary.detail();
+  ASSERT_GE(r.summary.estimates(), 2);
+  EXPECT_NEAR(r.summary.estimate_x_mm(), dx, 0.01);
+  EXPECT_NEAR(r.summary.estimate_y_mm(), dy, 0.01);
+  EXPECT_LE(r.summary.goal_error_mm(), ex.limits().goal_tolerance_mm);
+  std::printf("l-peg x0.1, statics moved (%g, %g) mm: estimate (%.4f, %.4f) mm from %d contacts, %s\n", dx, dy,
+              r.summary.estimate_x_mm(), r.summary.estimate_y_mm(), r.summary.estimates(),
+              OutcomeName(r.summary.outcome()).c_str());
+}
+
+}  // namespace
+}  // namespace fmp::execute
