@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The execution study (issue 12, `make study`): every sample's plan at its own uncertainty and at
 --uncertainty-scale 0.1, each run in 1,000 sampled worlds (execute, drawn at the plan's scale) with
-the plan's commands (Estimate-parameters on and off) and the position baseline in the same worlds
+the plan's commands (Estimate-parameters rigid, translation only, off) and the position baseline in the same worlds
 (same seed); one Markdown table on stdout (docs/EXECUTION.md, "The study").
 
     pipelines/study.py --bin BIN_DIR [--out DIR] [--trials 1000] [--seed 1] [--threads 2]
@@ -53,9 +53,10 @@ def main():
                      if os.path.exists(os.path.join(TOP, "samples", d, "task.txtpb")))
     print(f"{a.trials} trials per row, seed {a.seed}, worlds drawn at the plan's uncertainty scale; success "
           "with its Wilson 95 % interval over the feasible worlds; NG: a motion on an arc that is not guaranteed.\n")
-    print("| sample | scale | plan | success (plan) | without Estimate-parameters | position baseline | "
-          "every motion terminated | failure causes (plan) | failures by starting motion (plan) | infeasible |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| sample | scale | plan | success (plan) | estimate: translation only | without Estimate-parameters | "
+          "position baseline | every motion terminated | failure causes (plan) | failures by starting motion (plan) | "
+          "infeasible |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for label, options in SCALES:
         out = os.path.join(a.out, label)
         subprocess.run(["make", "--no-print-directory", "-s", "-f", os.path.join(TOP, "pipelines/plans.mk"),
@@ -64,7 +65,7 @@ def main():
         for s in samples:
             commands = os.path.join(out, s, "commands.pb")
             if not os.path.exists(commands):
-                print(f"| {s} | {label} | NON_FEASIBLE | - | - | - | - | - | - | - |")
+                print(f"| {s} | {label} | NON_FEASIBLE | - | - | - | - | - | - | - | - |")
                 continue
             flag = "?"
             with open(os.path.join(out, s, "plan.summary")) as f:
@@ -72,9 +73,10 @@ def main():
                     if line.startswith("flag:"):
                         flag = line.split()[1].replace("PLAN_FLAG_", "")
             plan = execute(a.bin, commands, a, [])
+            translation = execute(a.bin, commands, a, ["--translation-only"])
             plain = execute(a.bin, commands, a, ["--no-estimate"])
             position = execute(a.bin, commands, a, ["--baseline", "position"])
-            print(f"| {s} | {label} | {flag} | {rate(plan)} | {rate(plain)} | {rate(position)} | "
+            print(f"| {s} | {label} | {flag} | {rate(plan)} | {rate(translation)} | {rate(plain)} | {rate(position)} | "
                   f"{plan['completed']}/{plan['feasible']} | {causes(plan)} | {sites(plan)} | {plan['infeasible']} |",
                   flush=True)
 

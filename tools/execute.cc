@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       {"json", 0, "", "print the report as JSON", ""},
       {"baseline", 0, "KIND", "position or nominal-compliant instead of the plan's commands", ""},
       {"no-estimate", 0, "", "no Estimate-parameters (the contacts do not refine the world)", ""},
+      {"translation-only", 0, "", "Estimate-parameters estimates the translation only, not the rotation", ""},
       {"nominal", 0, "", "every trial in the task's nominal world (no deviation)", ""},
       {"shape-errors", 0, "", "independent vertex deviations instead of rigid displacements", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
     fmp::execute::Options options;
     options.mode = ModeOf(args);
     options.estimate = !args.Has("no-estimate");
+    options.estimate_rotation = !args.Has("translation-only");
     options.nominal = args.Has("nominal");
     options.shape_errors = args.Has("shape-errors");
     // --robot ADDRESS: the Cap'n Proto client of robot_rpc (a sim::TrialRobot) goes here, as the

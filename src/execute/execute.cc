@@ -50,7 +50,9 @@ double MagnitudeQ(const std::array<double, 3>& f, double rho) {
 class Trial {
  public:
   Trial(const Executor& ex, sim::TrialRobot& robot, bool keep)
-      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(EstimateBound(ex)) {}
+      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(EstimateBound(ex), ex.follower().rho(),
+                  {ex.follower().task().goal.x, ex.follower().task().goal.y, ex.follower().task().goal.phi_rad},
+                  ex.options().estimate_rotation) {}
 
   TrialResult Run(int trial, std::uint64_t seed);
 
@@ -122,6 +124,7 @@ TrialResult Trial::Run(int trial, std::uint64_t seed) {
   sum.set_estimates(estimate_.rows());
   sum.set_estimate_x_mm(estimate_.x());
   sum.set_estimate_y_mm(estimate_.y());
+  sum.set_estimate_phi_rad(estimate_.theta());
   return out_;
 }
 

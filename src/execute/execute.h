@@ -54,6 +54,7 @@ const char* ModeName(Mode mode);
 struct Options {
   Mode mode = Mode::kPlan;
   bool estimate = true;       // Estimate-parameters (--no-estimate: off)
+  bool estimate_rotation = true;  // and the rotation with the translation (--translation-only: not)
   bool nominal = false;       // the task's nominal world in every trial (--nominal)
   bool shape_errors = false;  // sim::SampleOptions::shape_errors (--shape-errors)
   // Success tolerances instead of the task's (0: the task's; --goal-tolerance-mm, -deg).

@@ -71,6 +71,37 @@ TEST(EstimateParameters, RecoversTheOffsetOfFacesOfKnownPosition) {
   EXPECT_FALSE(tight.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
 }
 
+// The rigid model: faces of known position turned by theta = 0.002 rad about the pivot (the
+// origin) and moved by D = (0.1, -0.05) mm. Two rows on the floor (at x = +-5 mm: the lever that
+// makes theta observable) and one on the wall give D and theta to the first-order model's error
+// (theta |D| + theta^2 * 5 mm ~ 2.4e-4 mm: kModelMm); with the translation only, theta stays 0.
+TEST(EstimateParameters, RecoversARotationWhenTheContactsDetermineIt) {
+  const double th = 0.002, dx = 0.1, dy = -0.05;
+  const double kModelMm = 3e-4;
+  auto moved = [&](double px, double py) {
+    return graph::Config{px * std::cos(th) - py * std::sin(th) + dx, px * std::sin(th) + py * std::cos(th) + dy, 0};
+  };
+  OffsetEstimate e(1.0, /*rho=*/1, /*pivot=*/{0, 0, 0}, /*rotation=*/true);
+  ASSERT_TRUE(e.AddContact(Edge({-10, 0}, {10, 0}), moved(5, 0)));
+  EXPECT_EQ(e.theta(), 0) << "one row: theta is not determined";
+  ASSERT_TRUE(e.AddContact(Edge({-10, 0}, {10, 0}), moved(-5, 0)));
+  ASSERT_TRUE(e.AddContact(Edge({0, 10}, {0, -10}), moved(0, 5)));
+  EXPECT_NEAR(e.theta(), th, 1e-5);
+  EXPECT_NEAR(e.x(), dx, kModelMm);
+  EXPECT_NEAR(e.y(), dy, kModelMm);
+  // W(c) of a moved point is the nominal point.
+  const graph::Config w = e.Apply(moved(3, 4));
+  EXPECT_NEAR(w.x, 3, kModelMm);
+  EXPECT_NEAR(w.y, 4, kModelMm);
+  EXPECT_NEAR(w.phi, -th, 1e-5);
+
+  OffsetEstimate t(1.0, 1, {0, 0, 0}, /*rotation=*/false);
+  for (auto [p, face] : {std::pair{moved(5, 0), Edge({-10, 0}, {10, 0})}, {moved(-5, 0), Edge({-10, 0}, {10, 0})},
+                         {moved(0, 5), Edge({0, 10}, {0, -10})}})
+    ASSERT_TRUE(t.AddContact(face, p));
+  EXPECT_EQ(t.theta(), 0);
+}
+
 struct Sample {
   Sample(const std::string& name, double scale) {
     task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + name + "/task.txtpb");

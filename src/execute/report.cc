@@ -63,6 +63,7 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
   Report r;
   r.mode = ModeName(executor.options().mode);
   r.estimate = executor.options().estimate && executor.options().mode == Mode::kPlan;
+  r.estimate_rotation = r.estimate && executor.options().estimate_rotation;
   const auto& commands = executor.follower().commands();
   r.uncertainty_scale = commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
   r.limits = executor.limits();
@@ -104,7 +105,8 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
 
 std::string ReportText(const Report& r) {
   std::ostringstream out;
-  out << "execute: " << r.trials << " trials (" << r.mode << (r.estimate ? ", Estimate-parameters on" : "")
+  out << "execute: " << r.trials << " trials (" << r.mode
+      << (r.estimate ? (r.estimate_rotation ? ", Estimate-parameters on" : ", Estimate-parameters on (translation only)") : "")
       << ", worlds at uncertainty x" << r.uncertainty_scale << ")\n";
   out << "infeasible worlds: " << r.infeasible << " (not counted)\n";
   const double rate = r.feasible > 0 ? double(r.successes) / r.feasible : 0;
@@ -135,6 +137,7 @@ std::string ReportText(const Report& r) {
 std::string ReportJson(const Report& r) {
   std::ostringstream out;
   out << "{\"mode\": " << Quote(r.mode) << ", \"estimate\": " << (r.estimate ? "true" : "false")
+      << ", \"estimate_rotation\": " << (r.estimate_rotation ? "true" : "false")
       << ", \"uncertainty_scale\": " << JsonNumber(r.uncertainty_scale) << ", \"trials\": " << r.trials
       << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible << ", \"successes\": " << r.successes
       << ", \"success_rate\": " << JsonNumber(r.feasible > 0 ? double(r.successes) / r.feasible : 0)
@@ -170,6 +173,7 @@ fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult
   trace.set_seed(seed);
   trace.set_mode(ModeName(executor.options().mode));
   trace.set_estimate(executor.options().estimate && executor.options().mode == Mode::kPlan);
+  trace.set_estimate_rotation(trace.estimate() && executor.options().estimate_rotation);
   trace.set_nominal(executor.options().nominal);
   trace.set_shape_errors(executor.options().shape_errors);
   trace.set_uncertainty_scale(commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1);

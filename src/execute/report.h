@@ -23,6 +23,7 @@ struct FailureSite {
 struct Report {
   std::string mode;
   bool estimate = false;
+  bool estimate_rotation = false;
   double uncertainty_scale = 1;
   int trials = 0, infeasible = 0, feasible = 0, successes = 0;
   int completed = 0;  // every motion terminated (success or off the goal)
