@@ -16,6 +16,7 @@
 #include "io/task.h"
 #include "planning/evaluation.h"
 #include "planning/synthesis.h"
+#include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
 
@@ -32,26 +33,7 @@ constexpr int kSlackPeriods = 50;
 // The dense sampling of an arc for the deviation check (pieces), refined by bisection.
 constexpr int kDenseSamples = 4000;
 
-struct Sample {
-  Sample(const std::string& name, double scale) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + name + "/task.txtpb");
-    cs = cspace::BuildCSpace(task);
-    index = std::make_unique<cspace::CSpaceIndex>(cs, name);
-    fmp::v1::Graph graph = graph::BuildGraph(*index);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", scale);
-    planning::Evaluator ev(index->model(), planning::BoundsWithScale(task, buf));
-    planning::SynthesisOptions options;
-    options.uncertainty_scale = scale;
-    plan = planning::PathSynthesis(task, *index, graph, ev, options);
-    commands = GenerateCommands(plan, name);
-  }
-  io::TaskModel task;
-  fmp::v1::CSpace cs;
-  std::unique_ptr<cspace::CSpaceIndex> index;
-  fmp::v1::Plan plan;
-  fmp::v1::Commands commands;
-};
+using Sample = motion::test_support::SamplePlan;
 
 struct MotionRun {
   double max_mm = 0, max_deg = 0;  // deviation from the arc, after every period
