@@ -399,7 +399,13 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
-  const bool felt = magnitude >= m.tcf().min_force_n();
+  // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
+  // bound (eps_tau x the plan's scale): on a small part (rho of a few mm) eps_tau / rho alone
+  // exceeds min_force_n, and every period in free space would feel "an unidentified contact".
+  const double noise_scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
+  const double tau_beyond_noise =
+      std::max(0.0, std::abs(force[2]) - kFeltEpsFFactor * f.task().eps_tau_nmm * noise_scale) / rho;
+  const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
   // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
   // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale): a torque error
