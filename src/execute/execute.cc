@@ -78,7 +78,7 @@ class Trial {
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
-    const double length = graph::ArcLength(f_.model(), motion::ArcOf(m), f_.rho());
+    const double length = f_.ArcLength(m);
     return int(kBudgetFactor * length / m.speed_mm_s() / f_.commands().control_period_s()) + kSlackPeriods;
   }
 
@@ -235,8 +235,8 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
 bool Trial::FollowPositionPath(int i) {
   const Motion& m = f_.commands().motions(i);
   const graph::CellArc arc = motion::ArcOf(m);
-  const double rho = f_.rho(), T = f_.commands().control_period_s();
-  const double length = graph::ArcLength(f_.model(), arc, rho);
+  const double T = f_.commands().control_period_s();
+  const double length = f_.ArcLength(m);
   const int steps = std::max(1, int(std::ceil(length / (m.speed_mm_s() * T))));
   for (int k = 0;; ++k) {
     const graph::Config c = s_.config();

@@ -224,7 +224,20 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
 }
 
 Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
-    : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {}
+    : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {
+  for (const auto& m : commands_.motions()) lengths_.push_back(graph::ArcLength(model_, ArcOf(m), rho()));
+}
+
+double Follower::ArcLength(const Motion& m) const {
+  const int i = m.plan_arc();
+  if (i >= 0 && i < commands_.motions_size()) {
+    const Motion& own = commands_.motions(i);
+    if (own.from_at().SerializeAsString() == m.from_at().SerializeAsString() &&
+        own.to_at().SerializeAsString() == m.to_at().SerializeAsString() && own.cedges_size() == m.cedges_size())
+      return lengths_[i];
+  }
+  return graph::ArcLength(model_, ArcOf(m), rho());
+}
 
 graph::CellArc ArcOf(const Motion& m) {
   graph::CellArc arc;
@@ -249,10 +262,17 @@ double Locate(const cspace::Model& model, const graph::CellArc& arc, const graph
     if (d < best_d) best_d = d, best = i;
   }
   double lo = std::max(0.0, (best - 1.0) / kLocateSamples), hi = std::min(1.0, (best + 1.0) / kLocateSamples);
+  // Golden-section search, one new evaluation per step.
   const double g = (std::sqrt(5.0) - 1) / 2;
-  for (int it = 0; it < 60; ++it) {
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (dist(a) < dist(b)) hi = b; else lo = a;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo), da = dist(a), db = dist(b);
+  for (int it = 0; it < kLocateGoldenSteps; ++it) {
+    if (da < db) {
+      hi = b, b = a, db = da;
+      a = hi - g * (hi - lo), da = dist(a);
+    } else {
+      lo = a, a = b, da = db;
+      b = lo + g * (hi - lo), db = dist(b);
+    }
   }
   return (lo + hi) / 2;
 }
@@ -280,7 +300,7 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
 Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& /*force*/) {
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);
-  const double length = graph::ArcLength(f.model(), arc, rho);
+  const double length = f.ArcLength(m);
   const double s = Locate(f.model(), arc, measured, rho);
   const double step = length > 0 ? m.speed_mm_s() * T / length : 1;
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);

@@ -47,6 +47,9 @@ constexpr double kAtEndMm = 1e-3;
 // The closest point of the arc to the measured configuration: the arc sampled at this many
 // pieces, then refined by golden section.
 constexpr int kLocateSamples = 64;
+// Golden-section steps after the sampling: the bracket of 2 / kLocateSamples shrinks by 0.618 per
+// step, to 1e-12 of the arc in 50.
+constexpr int kLocateGoldenSteps = 50;
 
 // cmd-gen: the commands of a plan (its task read from the plan). path is for messages.
 fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string& path);
@@ -62,11 +65,15 @@ class Follower {
   const cspace::Model& model() const { return model_; }
   const io::TaskModel& task() const { return task_; }
   double rho() const { return commands_.rho_mm_per_rad(); }
+  // The length in q (graph::ArcLength) of a motion's nominal arc, computed once: the arc of plan arc
+  // m.plan_arc() (a resumed motion keeps its arc), or computed now for a motion of another arc.
+  double ArcLength(const fmp::v1::Motion& m) const;
 
  private:
   fmp::v1::Commands commands_;
   io::TaskModel task_;
   cspace::Model model_;
+  std::vector<double> lengths_;  // per motion
 };
 
 // The motion's nominal C-arc, evaluable with graph::AtArc.
