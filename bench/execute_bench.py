@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""execute's benchmark (issue 12): 1,000 trials of peg-in-hole's commands, wall time per thread
-count, best of --repeat, printed as a Markdown table (docs/BENCHMARKS.md, "execute").
+"""execute's benchmark (issue 12): 1,000 trials of peg-in-hole's commands, wall and CPU time per
+thread count, best of --repeat (by wall time), printed as a Markdown table (docs/BENCHMARKS.md, "execute").
 
     bench/execute_bench.py --bin BIN_DIR [--work DIR] [--repeat 3]
 
@@ -10,6 +10,7 @@ threads 1 and 2."""
 import argparse
 import os
 import re
+import resource
 import subprocess
 import tempfile
 import time
@@ -35,23 +36,28 @@ def main():
     cs, g = os.path.join(work, "cs.pb"), os.path.join(work, "g.pb")
     run([b("cspace-build"), task, "-o", cs, "--quiet"])
     run([b("graph-build"), cs, "-o", g, "--quiet"])
-    print(f"| commands | trials | threads | wall time (best of {a.repeat}) | trials per second | success |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    print(f"| commands | trials | threads | wall time (best of {a.repeat}) | CPU time (user + sys) | trials per second "
+          "(wall) | success |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     for scale in ("1", "0.1"):
         p, c = os.path.join(work, f"p{scale}.pb"), os.path.join(work, f"c{scale}.pb")
         run([b("plan-synth"), task, cs, g, "-o", p, "--quiet", "--uncertainty-scale", scale])
         run([b("cmd-gen"), p, "-o", c, "--quiet"])
         for threads in (1, 2):
-            best, report = None, ""
+            best, cpu, report = None, None, ""
             for _ in range(a.repeat):
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 start = time.monotonic()
                 out = subprocess.run([b("execute"), c, "--trials", str(TRIALS), "--seed", str(SEED),
                                       "--threads", str(threads), "--keep", "0", "--quiet"],
                                      check=True, stdout=subprocess.PIPE, text=True).stdout
                 t = time.monotonic() - start
-                best, report = (t, out) if best is None or t < best else (best, report)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                used = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+                if best is None or t < best:
+                    best, cpu, report = t, used, out
             m = re.search(r"^success: (\d+ of \d+)", report, re.M)
-            print(f"| peg-in-hole x{scale} | {TRIALS} | {threads} | {best:.2f} s | {TRIALS / best:.0f} | "
+            print(f"| peg-in-hole x{scale} | {TRIALS} | {threads} | {best:.2f} s | {cpu:.2f} s | {TRIALS / best:.0f} | "
                   f"{m.group(1) if m else '?'} |")
 
 
