@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
       {"translation-only", 0, "", "Estimate-parameters estimates the translation only, not the rotation", ""},
       {"nominal", 0, "", "every trial in the task's nominal world (no deviation)", ""},
       {"shape-errors", 0, "", "independent vertex deviations instead of rigid displacements", ""},
+      {"uncertainty-scale", 0, "K", "draw the worlds at K times the task's bounds, not at the plan's scale", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
       {"robot", 0, "ADDRESS", "drive a robot-sim server instead of the in-process simulator", ""},
@@ -94,12 +95,18 @@ int main(int argc, char** argv) {
       if (!(v > 0) || !std::isfinite(v)) fmp::UsageError("option --" + name + " expects a finite value > 0, got '" + args.Get(name) + "'");
       return v;
     };
+    if (args.Has("uncertainty-scale")) {
+      const double k = args.GetDouble("uncertainty-scale");
+      if (!(k > 0) || !std::isfinite(k))
+        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" + args.Get("uncertainty-scale") + "'");
+      options.world_scale = k;
+    }
     if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
     if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") * M_PI / 180;
     fmp::v1::Commands commands;
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
-    const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path);
+    const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
     const fmp::execute::RobotFactory factory = [&world_task] {
       return std::make_unique<fmp::sim::InProcessTrialRobot>(world_task);
     };

@@ -360,9 +360,16 @@ Limits LimitsOf(const io::TaskModel& task) {
   return l;
 }
 
-io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path) {
+double WorldScale(const fmp::v1::Commands& commands, const Options& options) {
+  if (options.world_scale > 0) return options.world_scale;
+  return commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
+}
+
+io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path, double scale) {
   io::TaskModel task = io::ValidateTask(commands.task(), path, /*warn=*/false);
-  const double k = commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
+  Options o;
+  o.world_scale = scale;
+  const double k = WorldScale(commands, o);
   task.eps_pr_mm *= k, task.eps_phir_rad *= k, task.eps_s_mm *= k, task.eps_m_mm *= k;
   task.eps_f_n *= k, task.eps_tau_nmm *= k;
   const double mid = 0.5 * (task.friction.mu_min + task.friction.mu_max);

@@ -57,6 +57,10 @@ struct Options {
   bool estimate_rotation = true;  // and the rotation with the translation (--translation-only: not)
   bool nominal = false;       // the task's nominal world in every trial (--nominal)
   bool shape_errors = false;  // sim::SampleOptions::shape_errors (--shape-errors)
+  // Worlds drawn at this uncertainty scale instead of the commands' (0: the commands';
+  // --uncertainty-scale: e.g. the nominal-compliant baseline on a `plan-synth --nominal` plan's
+  // commands, which record no scale, in the worlds of a plan made at x0.1).
+  double world_scale = 0;
   // Success tolerances instead of the task's (0: the task's; --goal-tolerance-mm, -deg).
   double goal_tolerance_mm = 0;
   double goal_tolerance_rad = 0;
@@ -74,7 +78,10 @@ Limits LimitsOf(const io::TaskModel& task);
 // The task whose bounds the trial worlds are drawn from: the commands' task with every bound
 // (eps_pr, eps_phir, eps_s, eps_m, eps_f, eps_tau and the friction range about its middle) times
 // the commands' uncertainty scale, as plan-synth --uncertainty-scale scaled the planner's.
-io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path);
+// scale > 0: that scale instead of the commands'.
+io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path, double scale = 0);
+// The scale the trial worlds are drawn at: options.world_scale, or the commands' (0 read as 1).
+double WorldScale(const fmp::v1::Commands& commands, const Options& options);
 
 // The world seed of trial k: sim::DeriveSeed(seed, k), whatever thread runs it.
 std::uint64_t TrialSeed(std::uint64_t seed, int trial);

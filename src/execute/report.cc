@@ -65,7 +65,7 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
   r.estimate = executor.options().estimate && executor.options().mode == Mode::kPlan;
   r.estimate_rotation = r.estimate && executor.options().estimate_rotation;
   const auto& commands = executor.follower().commands();
-  r.uncertainty_scale = commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1;
+  r.uncertainty_scale = WorldScale(commands, executor.options());
   r.limits = executor.limits();
   r.trials = int(results.size());
   for (int o = fmp::v1::TRIAL_OUTCOME_JAMMED; o <= fmp::v1::TRIAL_OUTCOME_OFF_GOAL; ++o)
@@ -176,7 +176,7 @@ fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult
   trace.set_estimate_rotation(trace.estimate() && executor.options().estimate_rotation);
   trace.set_nominal(executor.options().nominal);
   trace.set_shape_errors(executor.options().shape_errors);
-  trace.set_uncertainty_scale(commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1);
+  trace.set_uncertainty_scale(WorldScale(commands, executor.options()));
   trace.set_goal_tolerance_mm(executor.limits().goal_tolerance_mm);
   trace.set_goal_tolerance_rad(executor.limits().goal_tolerance_rad);
   trace.set_max_force_n(executor.limits().max_force_n);
