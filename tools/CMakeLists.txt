@@ -12,6 +12,7 @@ set(FMP_TOOLS
   "motion-eval=fmp::simcheck"
   "cmd-gen=fmp::motion"
   "robot-sim=fmp::robot_rpc"
+  "execute=fmp::execute"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -218,12 +218,26 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
   for (int i = 0; i < 3; ++i) out.add_damping(d.size() == 3 ? d[i] : 1.0);
   out.set_control_period_s(task.proto.control().control_period_s() > 0 ? task.proto.control().control_period_s() : 0.032);
   out.set_mu(task.friction.mu_min);
+  out.set_uncertainty_scale(plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1);
   for (int a = 0; a < plan.arcs_size(); ++a) *out.add_motions() = MotionOf(plan, task, model, a);
   return out;
 }
 
 Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
-    : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {}
+    : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {
+  for (const auto& m : commands_.motions()) lengths_.push_back(graph::ArcLength(model_, ArcOf(m), rho()));
+}
+
+double Follower::ArcLength(const Motion& m) const {
+  const int i = m.plan_arc();
+  if (i >= 0 && i < commands_.motions_size()) {
+    const Motion& own = commands_.motions(i);
+    if (own.from_at().SerializeAsString() == m.from_at().SerializeAsString() &&
+        own.to_at().SerializeAsString() == m.to_at().SerializeAsString() && own.cedges_size() == m.cedges_size())
+      return lengths_[i];
+  }
+  return graph::ArcLength(model_, ArcOf(m), rho());
+}
 
 graph::CellArc ArcOf(const Motion& m) {
   graph::CellArc arc;
@@ -248,10 +262,17 @@ double Locate(const cspace::Model& model, const graph::CellArc& arc, const graph
     if (d < best_d) best_d = d, best = i;
   }
   double lo = std::max(0.0, (best - 1.0) / kLocateSamples), hi = std::min(1.0, (best + 1.0) / kLocateSamples);
+  // Golden-section search, one new evaluation per step.
   const double g = (std::sqrt(5.0) - 1) / 2;
-  for (int it = 0; it < 60; ++it) {
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (dist(a) < dist(b)) hi = b; else lo = a;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo), da = dist(a), db = dist(b);
+  for (int it = 0; it < kLocateGoldenSteps; ++it) {
+    if (da < db) {
+      hi = b, b = a, db = da;
+      a = hi - g * (hi - lo), da = dist(a);
+    } else {
+      lo = a, a = b, da = db;
+      b = lo + g * (hi - lo), db = dist(b);
+    }
   }
   return (lo + hi) / 2;
 }
@@ -260,11 +281,26 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 
 }  // namespace
 
-Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, const Vec3& /*force*/) {
-  const Motion& m = f.commands().motions(index);
+Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
+  Vec3 v{};
+  for (const auto& ec : m.tcf().expected_contacts()) {
+    bool is_kept = false;
+    for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
+    if (is_kept) continue;
+    auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
+  }
+  return v;
+}
+
+Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
+  return ComputeMotion(f, f.commands().motions(index), measured, force);
+}
+
+Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& /*force*/) {
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);
-  const double length = graph::ArcLength(f.model(), arc, rho);
+  const double length = f.ArcLength(m);
   const double s = Locate(f.model(), arc, measured, rho);
   const double step = length > 0 ? m.speed_mm_s() * T / length : 1;
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
@@ -273,13 +309,8 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
   if (m.tcf().expected_contacts_size() > 0 && graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm) {
     // At the arc's end and the expected contact not felt yet: a guarded move presses on along the
     // normals of the new contacts (thesis 4.4), with the force f_d under the damper.
-    for (const auto& ec : m.tcf().expected_contacts()) {
-      bool is_kept = false;
-      for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
-      if (is_kept) continue;
-      auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, rho);
-      for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
-    }
+    const Vec3 press = PressVelocity(f, m, measured);
+    for (int d = 0; d < 3; ++d) v[d] += press[d];
   }
   if (m.accommodation()) {
     // Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k.
@@ -366,7 +397,20 @@ const char* VerdictName(Termination::Verdict v) {
 }
 
 Termination Terminate(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
-  const Motion& m = f.commands().motions(index);
+  return Terminate(f, f.commands().motions(index), measured, force);
+}
+
+Motion Resumed(const Motion& guarded, const Termination& t) {
+  Motion m = guarded;
+  m.set_type(Motion::TYPE_COMPLIANT);
+  auto* kc = m.add_kept_contacts();
+  kc->set_contact(t.contact);
+  kc->set_name(t.name);
+  m.set_accommodation(true);
+  return m;
+}
+
+Termination Terminate(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho();
   const Vec3 fq{force[0], force[1], force[2] / rho};
   const double magnitude = std::sqrt(Dot(fq, fq));
@@ -375,10 +419,21 @@ Termination Terminate(const Follower& f, int index, const graph::Config& measure
   auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
-  const bool felt = magnitude >= m.tcf().min_force_n();
+  // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
+  // bound (eps_tau x the plan's scale): on a small part (rho of a few mm) eps_tau / rho alone
+  // exceeds min_force_n, and every period in free space would feel "an unidentified contact".
+  const double noise_scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
+  const double tau_beyond_noise =
+      std::max(0.0, std::abs(force[2]) - kFeltEpsFFactor * f.task().eps_tau_nmm * noise_scale) / rho;
+  const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
-  // Only the kept (or departed) contacts loaded: the expected situation is not reached yet.
-  const bool old_only = (!kept.empty() && in(kept)) || (!start.empty() && in(start));
+  // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
+  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale): a torque error
+  // up to |f| times that radius, as in Identify.
+  const double scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
+  const double old_tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / rho * magnitude;
+  auto in_old = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, old_tolerance); };
+  const bool old_only = (!kept.empty() && in_old(kept)) || (!start.empty() && in_old(start));
   if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
     t.by = "TCF";
@@ -398,7 +453,7 @@ Termination Terminate(const Follower& f, int index, const graph::Config& measure
   // Thesis 4.4: a guarded motion meeting a contact on its cell's boundary resumes compliant there
   // when the commanded motion slides along it (not inside the negated cone: no sticking).
   if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {
-    const Vec3 v = ComputeMotion(f, index, measured, force);
+    const Vec3 v = ComputeMotion(f, m, measured, force);
     const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), -v[2] * rho * f.commands().damping(2)};
     if (!InCones(f, {t.contact}, measured, vq, f.commands().mu(), 0)) t.verdict = Termination::Verdict::kComply;
   }
