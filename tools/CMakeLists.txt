@@ -12,7 +12,7 @@ set(FMP_TOOLS
   "motion-eval=fmp::simcheck"
   "cmd-gen=fmp::motion"
   "robot-sim=fmp::robot_rpc"
-  "execute=fmp::execute"
+  "execute=fmp::execute,fmp::robot_rpc"
 )
 foreach(entry ${FMP_TOOLS})
   string(REPLACE "=" ";" parts "${entry}")

@@ -13,6 +13,7 @@
 #include "execute/execute.h"
 #include "execute/report.h"
 #include "io/artefact.h"
+#include "robot_rpc/client.h"
 #include "sim/simulated_robot.h"
 
 namespace {
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
       {"uncertainty-scale", 0, "K", "draw the worlds at K times the task's bounds, not at the plan's scale", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
-      {"robot", 0, "ADDRESS", "drive a robot-sim server instead of the in-process simulator", ""},
+      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator", ""},
+      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
@@ -85,10 +87,6 @@ int main(int argc, char** argv) {
     options.estimate_rotation = !args.Has("translation-only");
     options.nominal = args.Has("nominal");
     options.shape_errors = args.Has("shape-errors");
-    // --robot ADDRESS: the Cap'n Proto client of robot_rpc (a sim::TrialRobot) goes here, as the
-    // factory below; until it is wired, the option is refused.
-    if (args.Has("robot"))
-      fmp::UsageError("option --robot is not available yet in this build (the in-process simulator is used without it)");
 
     auto tolerance = [&](const std::string& name) {
       const double v = args.GetDouble(name);
@@ -107,17 +105,31 @@ int main(int argc, char** argv) {
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
     const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
-    const fmp::execute::RobotFactory factory = [&world_task] {
+    // The trials' robots: in process, or (--robot ADDRESS) robot-sim or a real robot's driver over
+    // Cap'n Proto (robot_rpc), which must serve world_task: the handshake compares its digest.
+    fmp::execute::RobotFactory factory = [&world_task] {
       return std::make_unique<fmp::sim::InProcessTrialRobot>(world_task);
     };
+    if (args.Has("robot")) {
+      fmp::robot_rpc::ConnectOptions connect;
+      if (args.Has("robot-timeout")) {
+        connect.call_timeout_s = args.GetDouble("robot-timeout");
+        if (!(connect.call_timeout_s > 0) || !std::isfinite(connect.call_timeout_s))
+          fmp::UsageError("option --robot-timeout expects a finite time > 0 in s, got '" + args.Get("robot-timeout") + "'");
+      }
+      factory = fmp::robot_rpc::RemoteRobotFactory(args.Get("robot"), world_task, connect);
+    } else if (args.Has("robot-timeout")) {
+      fmp::UsageError("option --robot-timeout needs --robot");
+    }
 
     std::atomic<int> done{0};
     std::atomic<bool> finished{false};
     std::thread progress;
     if (!args.quiet() && ::isatty(STDERR_FILENO)) progress = std::thread(ShowProgress, std::cref(done), trials, std::cref(finished));
     std::vector<fmp::execute::TrialResult> results;
+    std::shared_ptr<fmp::Error> robot_error;
     try {
-      results = fmp::execute::RunTrials(executor, factory, trials, std::uint64_t(seed), threads, keep, &done);
+      results = fmp::execute::RunTrials(executor, factory, trials, std::uint64_t(seed), threads, keep, &done, &robot_error);
     } catch (...) {
       finished = true;
       if (progress.joinable()) progress.join();
@@ -126,13 +138,22 @@ int main(int argc, char** argv) {
     finished = true;
     if (progress.joinable()) progress.join();
 
-    const fmp::execute::Report report = fmp::execute::Summarize(executor, results);
     if (args.output() != "-") {
       fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed));
       *trace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TRACE, spec.name, args.Effective());
       fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands);
       fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(trace, fmp::io::Format::kBinary), true);
     }
+    // The robot failed (--robot: connection lost, no answer): that trial was stopped and no other
+    // started; the trace of the trials run so far is written, nothing on stdout, the robot's error.
+    if (robot_error) {
+      const int run = int(results.size());
+      throw fmp::Error(robot_error->code(), robot_error->file(),
+                       std::string(robot_error->what()) + " (trial " + std::to_string(run - 1) + " stopped; " +
+                           std::to_string(run) + " of " + std::to_string(trials) + " trials run" +
+                           (args.output() != "-" ? ", their trace written to " + args.output() : "") + ")");
+    }
+    const fmp::execute::Report report = fmp::execute::Summarize(executor, results);
     std::cout << (args.Has("json") ? fmp::execute::ReportJson(report) : fmp::execute::ReportText(report));
     return 0;
   });

@@ -1,6 +1,7 @@
 // robot-sim TASK --listen ADDRESS [--seed S]: the simulated robot (src/sim) served over Cap'n
 // Proto RPC (proto/robot.capnp; robot_rpc/server.h, docs/ROBOT-RPC.md), so that execute --robot
 // ADDRESS drives it across a process boundary, as it would a driver for a real robot.
+#include <cmath>
 #include <csignal>
 #include <iostream>
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   spec.options = {
       {"listen", 0, "ADDRESS", "where to listen: unix:PATH or tcp:HOST:PORT (required)", ""},
       {"seed", 0, "S", "added to every trial's world seed", "0"},
+      {"uncertainty-scale", 0, "K", "serve worlds drawn at the task's uncertainty times K (as plan-synth and execute --uncertainty-scale; the handshake's task digest names the scaled task)", "1"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     if (!args.Has("listen")) fmp::UsageError("--listen ADDRESS is required");
@@ -36,7 +38,13 @@ int main(int argc, char** argv) {
     fmp::robot_rpc::ServerOptions options;
     options.seed_offset = static_cast<std::uint64_t>(args.GetInt("seed", 0, 9223372036854775807L));
     options.verbose = args.verbose();
-    fmp::io::TaskModel task = fmp::io::LoadTask(args.positional()[0]);
+    double scale = 1;
+    if (args.Has("uncertainty-scale")) {
+      scale = args.GetDouble("uncertainty-scale");
+      if (!(scale > 0) || !std::isfinite(scale))
+        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" + args.Get("uncertainty-scale") + "'");
+    }
+    fmp::io::TaskModel task = fmp::io::ScaleUncertainty(fmp::io::LoadTask(args.positional()[0]), scale);
     std::signal(SIGPIPE, SIG_IGN);
     fmp::robot_rpc::ServeUntilSignal(task, address, options, [&](const std::string& bound) {
       if (!args.quiet())

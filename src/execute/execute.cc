@@ -70,6 +70,8 @@ class Trial {
     return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config()) : s_.config();
   }
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
+  TrialResult RobotFailed(const Error& e);
+  TrialResult Finish();
   bool Jammed(int i);
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
@@ -94,6 +96,7 @@ class Trial {
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
   bool failed_ = false;
+  std::shared_ptr<Error> robot_error_;
 };
 
 TrialResult Trial::Run(int trial, std::uint64_t seed) {
@@ -107,7 +110,11 @@ TrialResult Trial::Run(int trial, std::uint64_t seed) {
   spec.shape_errors = ex_.options().shape_errors;
   spec.real_start = f_.task().initial;
   sum.set_world_seed(spec.world_seed);
-  world_ = robot_.Reset(spec);
+  try {
+    world_ = robot_.Reset(spec);
+  } catch (const Error& e) {
+    return RobotFailed(e);
+  }
   *sum.mutable_world_goal() = ConfigurationOf(world_.goal);
   if (world_.status != sim::WorldStatus::kFeasible) {
     sum.set_outcome(fmp::v1::TRIAL_OUTCOME_INFEASIBLE);
@@ -115,9 +122,28 @@ TrialResult Trial::Run(int trial, std::uint64_t seed) {
                    (world_.status_detail.empty() ? "" : ": " + world_.status_detail));
     return out_;
   }
-  s_ = GetSensoryInformation(robot_);
-  TaskExecution();
+  try {
+    s_ = GetSensoryInformation(robot_);
+    TaskExecution();
+  } catch (const Error& e) {
+    return RobotFailed(e);
+  }
   if (!failed_) Judge();
+  return Finish();
+}
+
+// The trial stopped by a failure of the robot itself (the connection lost, no answer within the
+// robot's timeout): what was measured so far is kept; RunTrials starts no other trial.
+TrialResult Trial::RobotFailed(const Error& e) {
+  auto& sum = out_.summary;
+  sum.set_outcome(fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE);
+  sum.set_detail((e.file().empty() ? "" : e.file() + ": ") + e.what());
+  robot_error_ = std::make_shared<Error>(e);
+  return Finish();
+}
+
+TrialResult Trial::Finish() {
+  auto& sum = out_.summary;
   sum.set_time_s(s_.measured.t_s);
   sum.set_periods(periods_);
   *sum.mutable_final_real() = ConfigurationOf(s_.truth.real);
@@ -125,6 +151,7 @@ TrialResult Trial::Run(int trial, std::uint64_t seed) {
   sum.set_estimate_x_mm(estimate_.x());
   sum.set_estimate_y_mm(estimate_.y());
   sum.set_estimate_phi_rad(estimate_.theta());
+  out_.robot_error = robot_error_;
   return out_;
 }
 
@@ -366,17 +393,9 @@ double WorldScale(const fmp::v1::Commands& commands, const Options& options) {
 }
 
 io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path, double scale) {
-  io::TaskModel task = io::ValidateTask(commands.task(), path, /*warn=*/false);
   Options o;
   o.world_scale = scale;
-  const double k = WorldScale(commands, o);
-  task.eps_pr_mm *= k, task.eps_phir_rad *= k, task.eps_s_mm *= k, task.eps_m_mm *= k;
-  task.eps_f_n *= k, task.eps_tau_nmm *= k;
-  const double mid = 0.5 * (task.friction.mu_min + task.friction.mu_max);
-  const double half = 0.5 * (task.friction.mu_max - task.friction.mu_min) * k;
-  task.friction.mu_min = std::max(0.0, mid - half);
-  task.friction.mu_max = mid + half;
-  return task;
+  return io::ScaleUncertainty(io::ValidateTask(commands.task(), path, /*warn=*/false), WorldScale(commands, o));
 }
 
 std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }
@@ -400,17 +419,26 @@ TrialResult Executor::RunTrial(sim::TrialRobot& robot, int trial, std::uint64_t 
 }
 
 std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
-                                   int threads, int keep, std::atomic<int>* done) {
+                                   int threads, int keep, std::atomic<int>* done, std::shared_ptr<Error>* robot_error) {
   std::vector<TrialResult> results(std::max(0, n));
+  std::vector<char> ran(results.size(), 0);
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  std::shared_ptr<Error> first_robot_error;
   auto worker = [&] {
     try {
       std::unique_ptr<sim::TrialRobot> robot = factory();
       for (int k; (k = next.fetch_add(1)) < n;) {
         results[k] = executor.RunTrial(*robot, k, seed, k < keep);
+        ran[k] = 1;
         if (done) done->fetch_add(1);
+        if (results[k].robot_error) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!first_robot_error) first_robot_error = results[k].robot_error;
+          next.store(n);
+          return;
+        }
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
@@ -422,7 +450,16 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (first_robot_error && robot_error) {
+    // Every trial handed out ran to its end or to the failure, so the trials run are 0 .. m.
+    int m = 0;
+    while (m < n && ran[m]) ++m;
+    results.resize(m);
+    *robot_error = first_robot_error;
+    return results;
+  }
   if (error) std::rethrow_exception(error);
+  if (first_robot_error) throw *first_robot_error;
   return results;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.pb.h"
+#include "common/error.h"
 #include "execute/estimate.h"
 #include "motion/motion.h"
 #include "sim/trial_robot.h"
@@ -90,6 +91,7 @@ std::uint64_t TrialSeed(std::uint64_t seed, int trial);
 struct TrialResult {
   fmp::v1::TrialSummary summary;
   fmp::v1::TrialSeries series;
+  std::shared_ptr<Error> robot_error;  // TRIAL_OUTCOME_ROBOT_FAILURE: the robot's error
 };
 
 // The commands, their contact model and the limits: built once, then shared read-only by every
@@ -115,9 +117,14 @@ using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;
 
 // Trials 0 .. n-1 on `threads` threads, each with its own robot from the factory; results in trial
 // order (the same for every thread count). The first `keep` keep their time series. `done`, when
-// given, counts finished trials (for a progress bar).
+// given, counts finished trials (for a progress bar). A failure of the robot (an fmp::Error from
+// its calls: execute --robot's connection lost or unanswered) stops that trial where it stood
+// (TRIAL_OUTCOME_ROBOT_FAILURE) and starts no other: with robot_error given, the trials run so far
+// (0 .. m; the failed ones among the last, one per thread at most) are returned and *robot_error is set; without, the
+// error is thrown.
 std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
-                                   int threads, int keep, std::atomic<int>* done = nullptr);
+                                   int threads, int keep, std::atomic<int>* done = nullptr,
+                                   std::shared_ptr<Error>* robot_error = nullptr);
 
 // Wilson score interval (95 %: z = 1.96) of k successes in n trials.
 struct Interval {

@@ -1,10 +1,12 @@
 // Task-execution (issue 12): the Wilson interval against published values, Estimate-parameters on
 // faces of known position, the same results for any thread count, every sample plan reaching its
-// goal in the nominal world, and the failure causes on worlds built to cause them.
+// goal in the nominal world, the failure causes on worlds built to cause them, and a robot failing
+// in the middle of a run.
 #include "execute/execute.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -214,8 +216,19 @@ TEST(Execute, FailuresAreClassifiedAndPlacedOnTheMotionTheyStartedOn) {
     Executor ex(c, "l-peg", Options{});
     auto r = RunTrials(ex, Moved(s.task, 0, 0), 1, 1, 1, 1)[0];
     EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE) << OutcomeName(r.summary.outcome());
-    EXPECT_EQ(r.summary.motion(), first_press);
-    EXPECT_EQ(r.summary.plan_arc(), s.commands.motions(first_press).plan_arc());
+    // Placed on the motion during which the simulator's contact force first went over the limit
+    // (a guarded motion into contact may stop below it, at the felt force; the next one presses
+    // with f_d), never before the first motion that presses.
+    const double limit = 0.5 * s.commands.motions(0).desired_force_n();
+    int over = -1;
+    for (const auto& sample : r.series.samples())
+      if (sample.force_n() > limit) {
+        over = sample.motion();
+        break;
+      }
+    EXPECT_GE(r.summary.motion(), first_press);
+    EXPECT_EQ(r.summary.motion(), over);
+    EXPECT_EQ(r.summary.plan_arc(), s.commands.motions(r.summary.motion()).plan_arc());
     EXPECT_TRUE(r.summary.guaranteed());
     ASSERT_GT(r.series.samples_size(), 0);
     EXPECT_GT(r.series.samples(r.series.samples_size() - 1).force_n(), 0.5 * s.commands.motions(0).desired_force_n());
@@ -252,6 +265,78 @@ TEST(Execute, EstimateParametersFindsTheStaticObjectsTranslation) {
   std::printf("l-peg x0.1, statics moved (%g, %g) mm: estimate (%.4f, %.4f) mm from %d contacts, %s\n", dx, dy,
               r.summary.estimate_x_mm(), r.summary.estimate_y_mm(), r.summary.estimates(),
               OutcomeName(r.summary.outcome()).c_str());
+}
+
+
+// A robot that fails (as robot_rpc's client does when the connection is lost) at its n-th command
+// of the whole run, over the in-process simulator.
+class FailingRobot : public sim::TrialRobot {
+ public:
+  FailingRobot(io::TaskModel task, std::shared_ptr<std::atomic<int>> commands, int fail_at)
+      : robot_(std::move(task)), commands_(std::move(commands)), fail_at_(fail_at) {}
+  double period_s() const override { return robot_.period_s(); }
+  sim::Measured Read() override { return robot_.Read(); }
+  void Command(const std::array<double, 3>& v) override {
+    if (commands_->fetch_add(1) >= fail_at_)
+      throw Error(ExitCode::kIoError, "unix:/nowhere", "lost the connection to the robot during command");
+    robot_.Command(v);
+  }
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override { return robot_.Reset(spec); }
+  sim::Truth truth() override { return robot_.truth(); }
+
+ private:
+  sim::InProcessTrialRobot robot_;
+  std::shared_ptr<std::atomic<int>> commands_;
+  int fail_at_;
+};
+
+// A robot failing in the middle of a run: that trial stops where it stood (ROBOT_FAILURE, the
+// robot's error as detail, its series kept up to there), no later trial starts, the trials before
+// are those of a run without the failure; without robot_error, the error is thrown.
+TEST(Execute, ARobotFailureStopsTheTrialAndTheRunKeepingWhatRan) {
+  Sample s("l-peg", 0.1);
+  const io::TaskModel world_task = WorldTask(s.commands, "l-peg");
+  Executor ex(s.commands, "l-peg", Options{});
+  const auto reference = RunTrials(ex, InProcess(s.commands), 3, 5, 1, 3);
+  int first_two = 0;
+  for (int k = 0; k < 2; ++k) first_two += reference[k].summary.periods();
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    auto commands = std::make_shared<std::atomic<int>>(0);
+    // With one thread: the failure falls 10 commands into trial 2.
+    const int fail_at = threads == 1 ? first_two + 10 : first_two / 2;
+    RobotFactory failing = [&] { return std::make_unique<FailingRobot>(world_task, commands, fail_at); };
+    std::shared_ptr<Error> error;
+    const auto r = RunTrials(ex, failing, 50, 5, threads, 50, nullptr, &error);
+    ASSERT_TRUE(error);
+    EXPECT_EQ(error->code(), ExitCode::kIoError);
+    ASSERT_GE(int(r.size()), 1);
+    ASSERT_LT(int(r.size()), 50);
+    int failures = 0;
+    for (int k = 0; k < int(r.size()); ++k) {
+      EXPECT_EQ(r[k].summary.trial(), k);
+      if (r[k].summary.outcome() != fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE) continue;
+      ++failures;
+      EXPECT_NE(r[k].summary.detail().find("lost the connection"), std::string::npos) << r[k].summary.detail();
+      EXPECT_GT(r[k].series.samples_size(), 0);
+    }
+    EXPECT_GE(failures, 1);
+    EXPECT_LE(failures, threads);
+    if (threads == 1) {
+      ASSERT_EQ(int(r.size()), 3);
+      EXPECT_EQ(r[2].summary.outcome(), fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE);
+      // Stopped at its 11th command: the 10 periods commanded are kept, as in the run without the
+      // failure (a sample a period, the same as the reference's first 10).
+      EXPECT_EQ(reference[2].series.samples_size(), reference[2].summary.periods());
+      EXPECT_EQ(r[2].summary.periods(), 10);
+      ASSERT_EQ(r[2].series.samples_size(), 10);
+      for (int i = 0; i < 10; ++i)
+        EXPECT_EQ(r[2].series.samples(i).SerializeAsString(), reference[2].series.samples(i).SerializeAsString());
+      for (int k = 0; k < 2; ++k) EXPECT_EQ(r[k].summary.SerializeAsString(), reference[k].summary.SerializeAsString());
+    }
+    commands->store(0);
+    EXPECT_THROW(RunTrials(ex, failing, 50, 5, threads, 0), Error);
+  }
 }
 
 }  // namespace

@@ -55,6 +55,7 @@ std::string OutcomeName(fmp::v1::TrialOutcome o) {
     case fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE: return "left the workspace";
     case fmp::v1::TRIAL_OUTCOME_OFF_GOAL: return "off the goal";
     case fmp::v1::TRIAL_OUTCOME_INFEASIBLE: return "infeasible";
+    case fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE: return "robot failure";
     default: return "unspecified";
   }
 }

@@ -1,5 +1,6 @@
 #include "io/task.h"
 
+#include <algorithm>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
@@ -399,6 +400,28 @@ TaskModel LoadTask(const std::string& path) {
   fmp::v1::Task proto;
   ReadArtefact(path, fmp::v1::ARTEFACT_KIND_TASK, &proto);
   return ValidateTask(proto, path);
+}
+
+TaskModel ScaleUncertainty(TaskModel task, double k) {
+  if (k == 1) return task;
+  task.eps_pr_mm *= k, task.eps_phir_rad *= k, task.eps_s_mm *= k, task.eps_m_mm *= k;
+  task.eps_f_n *= k, task.eps_tau_nmm *= k;
+  const double mid = 0.5 * (task.friction.mu_min + task.friction.mu_max);
+  const double half = 0.5 * (task.friction.mu_max - task.friction.mu_min) * k;
+  task.friction.mu_min = std::max(0.0, mid - half);
+  task.friction.mu_max = mid + half;
+  fmp::v1::Uncertainty* u = task.proto.mutable_uncertainty();
+  u->set_eps_pr_mm(task.eps_pr_mm);
+  u->set_eps_phir_rad(task.eps_phir_rad);
+  u->set_eps_s_mm(task.eps_s_mm);
+  u->set_eps_m_mm(task.eps_m_mm);
+  u->set_eps_f_n(task.eps_f_n);
+  u->set_eps_tau_nmm(task.eps_tau_nmm);
+  fmp::v1::Friction* f = u->mutable_friction();
+  f->Clear();
+  f->set_mu_min(task.friction.mu_min);
+  f->set_mu_max(task.friction.mu_max);
+  return task;
 }
 
 }  // namespace fmp::io

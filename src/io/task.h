@@ -94,6 +94,13 @@ TaskModel LoadTask(const std::string& path);
 // warnings were printed when the artefact was made.
 TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn = true);
 
+// The task with every uncertainty bound multiplied by k (plan-synth / execute / robot-sim
+// --uncertainty-scale; uncertainty::Bounds::Scaled scales the planner's bounds the same way): eps_pr,
+// eps_phir, eps_s, eps_m, eps_f, eps_tau, and the friction range about its middle (mu_min clamped
+// at 0). The proto is rewritten too, so that the scaled task's lineage digest names it (a robot
+// serving another scale is another task). k == 1 returns the task unchanged.
+TaskModel ScaleUncertainty(TaskModel task, double k);
+
 // The first NaN or infinite number anywhere in msg, as "field 'a.b[2].c' is nan", or "" if every
 // number is finite. prefix is prepended to the field path.
 std::string NonFiniteField(const google::protobuf::Message& msg, const std::string& prefix = "");
