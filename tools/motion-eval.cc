@@ -31,6 +31,8 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
   long worlds = args.GetInt("simulate"), seed = args.GetInt("seed");
   if (worlds < 1 || worlds > 100000) fmp::UsageError("option --simulate expects 1 to 100000 worlds, got " + args.Get("simulate"));
   if (seed < 0) fmp::UsageError("option --seed must not be negative, got " + args.Get("seed"));
+  options.shape_errors = args.Has("shape-errors");
+  options.keep_goal_not_contact = args.Has("keep-goal-not-contact");
   if (args.Has("horizon")) options.horizon_s = args.GetDouble("horizon");
   if (!(options.horizon_s > 0 && options.horizon_s <= 60))
     fmp::UsageError("option --horizon expects seconds in (0, 60], got " + args.Get("horizon"));
@@ -42,7 +44,8 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
 }
 
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
-  if (args.Has("config") || args.Has("velocity") || args.Has("simulate"))
+  if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("shape-errors") ||
+      args.Has("keep-goal-not-contact"))
     fmp::UsageError("options --config and --velocity apply to motion-eval CSPACE, not to a plan");
   fmp::v1::Plan plan;
   fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
       {"simulate", 0, "N", "also run the command from the configuration in N sampled worlds and check the verdict", ""},
       {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
       {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
+      {"shape-errors", 0, "", "with --simulate: every vertex deviated independently (the planner's own model) instead of rigid displacements", ""},
+      {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {

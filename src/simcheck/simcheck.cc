@@ -268,8 +268,19 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
     w.error_end_mm = ErrorAt(v, end, rho);
   }
   w.error_shrank = w.error_end_mm < w.error_first_mm;
+  MeasureGoal(world, ev.bounds().eps_pr_mm, ev.bounds().eps_phir_rad, &w);
   w.contradiction = Contradiction(judged, w);
   return w;
+}
+
+void MeasureGoal(const sim::World& world, double eps_pr_mm, double eps_phir_rad, WorldCheck* w) {
+  if (!world.goal_in_contact || world.status != sim::WorldStatus::kFeasible) return;
+  const geometry::Pose& end = w->outcome.real_end;
+  w->goal_measured = true;
+  w->goal_distance_mm = std::hypot(end.x - world.goal.x, end.y - world.goal.y);
+  w->goal_dphi_rad = std::fabs(std::remainder(end.phi_rad - world.goal.phi_rad, 2 * M_PI));
+  w->ended_at_goal = w->goal_distance_mm <= eps_pr_mm && w->goal_dphi_rad <= eps_phir_rad;
+  w->ended_stopped = w->outcome.final_kind == sim::MotionKind::kJammed;
 }
 
 SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task, const ConfigurationVerdict& v,
@@ -293,6 +304,10 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
   sample.shape_errors = options.shape_errors;
   for (int k = 0; k < worlds; ++k) {
     sim::World world = sim::SampleWorld(within, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
+    // With shape errors the nominal contact goal rarely touches exactly (sim::CheckGoal): such a
+    // world can still be simulated, its goal the nominal one (no rigid part carries it).
+    if (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact)
+      world.status = sim::WorldStatus::kFeasible;
     WorldCheck w = CheckWorld(ev, task, v, world, options);
     ++s.count[static_cast<int>(w.kind)];
     s.backed_off += w.outcome.backed_off_mm > 0;
@@ -301,6 +316,9 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
     s.error_shrank += w.kind == WorldCheck::Kind::kInCompatible && w.error_shrank;
     s.contradictions += !w.contradiction.empty();
     s.error_not_reduced += judged_promise(w) && !w.error_disagreement.empty();
+    const bool contact = w.kind != WorldCheck::Kind::kUnrealizable && w.kind != WorldCheck::Kind::kNoContact;
+    s.stopped += contact && w.goal_measured && w.ended_stopped;
+    s.stopped_at_goal += contact && w.goal_measured && w.ended_stopped && w.ended_at_goal;
     s.checks.push_back(std::move(w));
   }
   FindConfusablePairs(ev.bounds(), &s);
@@ -345,6 +363,10 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
            V3(w.outcome.first_contact_velocity_q) + ", error " + Fmt(w.error_first_mm) + " -> " + Fmt(w.error_end_mm) +
            " mm";
     if (w.judged_force) out += w.identified ? ", identified" : ", NOT identified";
+    if (w.goal_measured)
+      out += std::string("; ended ") + (w.ended_stopped ? "stopped " : "moving ") + Fmt(w.goal_distance_mm) + " mm, " +
+             Fmt(w.goal_dphi_rad * 180 / M_PI) + " deg from the world's goal (" +
+             (w.ended_at_goal ? "inside" : "OUTSIDE") + " the goal domain)";
     if (!w.contradiction.empty()) out += "; CONTRADICTION: " + w.contradiction;
     if (!w.error_disagreement.empty()) out += "; error not reduced (condition 2 is nominal): " + w.error_disagreement;
     out += "\n";
@@ -355,6 +377,9 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
            std::to_string(a.seed) + " " + Labels(a) + " sensing " + V3(a.sensed_noise_free) + " and world " +
            std::to_string(c.seed) + " " + Labels(c) + " sensing " + V3(c.sensed_noise_free) + " (q: N, N, N mm / rho)\n";
   }
+  if (s.stopped > 0)
+    out += "stopped at the end: " + std::to_string(s.stopped) + " contact worlds, " + std::to_string(s.stopped_at_goal) +
+           " of them inside the goal domain (eps_pr, eps_phir of the world's goal)\n";
   out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
          std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
   return out;
@@ -369,6 +394,7 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
          ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
          ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
          std::to_string(s.error_not_reduced) + ", \"confusable_pairs\": " + std::to_string(s.confusable_pairs) +
+         ", \"stopped\": " + std::to_string(s.stopped) + ", \"stopped_at_goal\": " + std::to_string(s.stopped_at_goal) +
          ", \"confirms\": " +
          (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
@@ -385,7 +411,12 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
            J3(w.outcome.first_contact_reaction_q) + ", \"reaction_in_cone\": " + (w.reaction_in_cone ? "true" : "false") +
            ", \"force_judged\": " + (w.judged_force ? "true" : "false") + ", \"identified\": " +
            (w.identified ? "true" : "false") + ", \"contradiction\": " + planning::JsonQuote(w.contradiction) +
-           ", \"error_not_reduced\": " + planning::JsonQuote(w.error_disagreement) + "}";
+           ", \"error_not_reduced\": " + planning::JsonQuote(w.error_disagreement);
+    if (w.goal_measured)
+      out += std::string(", \"goal\": {\"distance_mm\": ") + Fmt(w.goal_distance_mm) + ", \"dphi_deg\": " +
+             Fmt(w.goal_dphi_rad * 180 / M_PI) + ", \"stopped\": " + (w.ended_stopped ? "true" : "false") +
+             ", \"inside\": " + (w.ended_at_goal ? "true" : "false") + "}";
+    out += "}";
   }
   return out + "]}";
 }

@@ -33,6 +33,11 @@ struct SimCheckOptions {
   double horizon_s = 0.25;      // how long v_t is held (rounded up to control periods)
   double max_back_off_mm = 20;  // a penetrating real start is moved back along -v_t at most this far
   bool shape_errors = false;    // sim::SampleOptions::shape_errors
+  // Simulate the worlds whose contact goal penetrates or no longer touches (WorldStatus::
+  // kGoalNotContact; with shape_errors, almost every world) instead of counting them unrealizable;
+  // their goal stays sim::World::goal (the nominal one when no rigid motion carries it). For the
+  // measurement of where a motion into a contact goal stops (WorldCheck::goal_distance_mm).
+  bool keep_goal_not_contact = false;
 };
 
 // What one sampled world did under the command, and how it bears on the verdict.
@@ -70,6 +75,15 @@ struct WorldCheck {
   // nominal trajectory, the line c_o + s v_t: at the first loaded period and at the end.
   double error_first_mm = 0, error_end_mm = 0;
   bool error_shrank = false;
+  // For a task whose goal is a contact (io::TaskModel::goal_in_contact): where the motion ended
+  // relative to the world's goal (sim::World::goal, the nominal goal carried with the static
+  // object it touches), in the gripper frame: |dx, dy| (mm) and |dphi| (rad), and whether that
+  // is inside the goal domain (eps_pr x eps_phir of the bounds the evaluation used), and whether
+  // the object was stopped there (jammed at the end). Measured, never a contradiction: no verdict
+  // promises the goal (docs/EVALUATION.md, "Stopped at the goal").
+  bool goal_measured = false;
+  double goal_distance_mm = 0, goal_dphi_rad = 0;
+  bool ended_at_goal = false, ended_stopped = false;
   std::string contradiction;  // "" when the world confirms the verdict
 };
 const char* WorldKindName(WorldCheck::Kind k);
@@ -90,6 +104,9 @@ struct SimulationCheck {
   // reading could come from either. The first such pair, as indices into checks.
   int confusable_pairs = 0;
   int confusable_a = -1, confusable_b = -1;
+  // Contact worlds of a contact-goal task that ended stopped (jammed), and of those the ones
+  // inside the goal domain (WorldCheck::ended_at_goal).
+  int stopped = 0, stopped_at_goal = 0;
   std::vector<WorldCheck> checks;
   bool confirms() const { return contradictions == 0; }
 };
@@ -97,6 +114,10 @@ struct SimulationCheck {
 // The basic contact of the evaluator's index that a simulated contact is (-1: none). The sim
 // numbers an edge by its first ring vertex; the model by its first non-collinear one.
 int IndexContactOf(const planning::Evaluator& ev, const io::TaskModel& task, const sim::Contact& c);
+
+// Where a motion ended relative to the world's goal: sets w's goal_* fields when the task's goal
+// is a contact (eps_pr_mm and eps_phir_rad: the goal domain's radius and half-height).
+void MeasureGoal(const sim::World& world, double eps_pr_mm, double eps_phir_rad, WorldCheck* w);
 
 // One world: simulate v.v_t from v.c and judge it against the verdict v (evaluated in full).
 WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,

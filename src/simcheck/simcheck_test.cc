@@ -163,3 +163,81 @@ TEST(SimCheckConfusable, PegIntoTheHoleHasWorldsForceSensingCannotTellApart) {
 
 }  // namespace
 }  // namespace fmp::simcheck
+
+namespace fmp::simcheck {
+namespace {
+
+// Stopped at the goal (docs/EVALUATION.md, "Stopped at the goal: the termination rule examined"):
+// block-in-corner at a hundredth of its uncertainties, the plan's last arc at its deciding
+// configuration (0.025 mm before the goal), its command held 1.2 s. In rigid worlds (the
+// simulator's default) the block pushed into the corner always ends flat at the world's goal,
+// whichever contacts carry the load; in the planner's own model (independent vertex deviations)
+// the goal is not where the corner is, and the stopped block ends outside the goal domain.
+class SimCheckCornerGoal : public ::testing::Test {
+ protected:
+  SimCheckCornerGoal()
+      : task_(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb")),
+        model_(task_),
+        ev_(model_, uncertainty::Bounds::FromTask(task_).Scaled(0.01)) {}
+  planning::ConfigurationVerdict Deciding() const {
+    const double rho = task_.rho_mm_per_rad, w = -2.426894 * M_PI / 180;
+    return ev_.ConfigurationEvaluation({-29.9757, 5.01476, 0.0138792 * M_PI / 180}, {-4.25638, -2.5805, rho * w}, {},
+                                       /*full=*/true);
+  }
+  io::TaskModel task_;
+  cspace::Model model_;
+  planning::Evaluator ev_;
+};
+
+TEST_F(SimCheckCornerGoal, RigidWorldsStopAtTheWorldsGoal) {
+  SimCheckOptions options;
+  options.horizon_s = 1.2;
+  SimulationCheck s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
+  EXPECT_EQ(s.label, planning::Label::kAmbiguous);
+  EXPECT_GE(s.stopped, 20);
+  EXPECT_EQ(s.stopped_at_goal, s.stopped);
+  for (const WorldCheck& w : s.checks) {
+    if (!w.goal_measured || !w.ended_stopped) continue;
+    EXPECT_LE(w.goal_distance_mm, 1e-5) << w.seed;
+  }
+}
+
+TEST_F(SimCheckCornerGoal, ShapeErrorWorldsStopOutsideTheGoalDomain) {
+  SimCheckOptions options;
+  options.horizon_s = 1.2;
+  options.shape_errors = true;
+  SimulationCheck s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
+  EXPECT_EQ(s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)], 24);  // the nominal goal no longer touches
+  options.keep_goal_not_contact = true;
+  s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
+  EXPECT_GE(s.stopped, 20);
+  EXPECT_LE(s.stopped_at_goal, 2);
+}
+
+// The measurement itself, on a hand-made outcome: inside within eps_pr and eps_phir, else outside.
+TEST(SimCheckGoal, MeasuresAgainstTheWorldsGoal) {
+  sim::World world;
+  world.goal_in_contact = true;
+  world.goal = {-30, 5, 0};
+  WorldCheck w;
+  w.outcome.real_end = {-30.0006, 5.0008, 0.9e-5};
+  w.outcome.final_kind = sim::MotionKind::kJammed;
+  MeasureGoal(world, 0.001, 1e-5, &w);
+  EXPECT_TRUE(w.goal_measured);
+  EXPECT_NEAR(w.goal_distance_mm, 0.001, 1e-9);
+  EXPECT_TRUE(w.ended_at_goal);
+  EXPECT_TRUE(w.ended_stopped);
+  w.outcome.real_end.phi_rad = 1.1e-5;
+  MeasureGoal(world, 0.001, 1e-5, &w);
+  EXPECT_FALSE(w.ended_at_goal);
+  w.outcome.real_end = {-30.0011, 5, 0};
+  MeasureGoal(world, 0.001, 1e-5, &w);
+  EXPECT_FALSE(w.ended_at_goal);
+  world.goal_in_contact = false;
+  WorldCheck free_goal;
+  MeasureGoal(world, 0.001, 1e-5, &free_goal);
+  EXPECT_FALSE(free_goal.goal_measured);
+}
+
+}  // namespace
+}  // namespace fmp::simcheck
