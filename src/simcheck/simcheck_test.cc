@@ -214,6 +214,28 @@ TEST_F(SimCheckCornerGoal, ShapeErrorWorldsStopOutsideTheGoalDomain) {
   EXPECT_LE(s.stopped_at_goal, 2);
 }
 
+// A world of the planner's bounds, by hand: the nominal world with the wall's two vertices (the
+// corner (-40, 0) and (-40, 50)) moved 0.019 mm left, within eps_s = 0.02 mm at x0.01. The floor
+// and the wall stay straight and at right angles, the nominal goal still touches the floor and
+// penetrates nothing (a feasible world), and no rigid motion carries the goal: the block stops flat
+// in the corner 0.019 mm (19 eps_pr) from the world's goal, outside the goal domain, in whichever
+// situation. No rule about stopped situations can make this arc reach the goal domain.
+TEST_F(SimCheckCornerGoal, AWallMovedWithinEpsSMovesTheStopOutOfTheGoalDomain) {
+  sim::World world = sim::NominalWorld(task_);
+  ASSERT_EQ(world.statics[0][3].x, -40);
+  ASSERT_EQ(world.statics[0][4].x, -40);
+  world.statics[0][3].x -= 0.019;
+  world.statics[0][4].x -= 0.019;
+  ASSERT_EQ(world.status, sim::WorldStatus::kFeasible);
+  SimCheckOptions options;
+  options.horizon_s = 1.2;
+  WorldCheck w = CheckWorld(ev_, task_, Deciding(), world, options);
+  ASSERT_TRUE(w.goal_measured);
+  EXPECT_TRUE(w.ended_stopped);
+  EXPECT_NEAR(w.goal_distance_mm, 0.019, 1e-4);
+  EXPECT_FALSE(w.ended_at_goal);
+}
+
 // The measurement itself, on a hand-made outcome: inside within eps_pr and eps_phir, else outside.
 TEST(SimCheckGoal, MeasuresAgainstTheWorldsGoal) {
   sim::World world;
