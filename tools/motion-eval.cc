@@ -46,7 +46,8 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
   if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("shape-errors") ||
       args.Has("keep-goal-not-contact"))
-    fmp::UsageError("options --config and --velocity apply to motion-eval CSPACE, not to a plan");
+    fmp::UsageError("options --config, --velocity, --simulate, --shape-errors and --keep-goal-not-contact apply to "
+                    "motion-eval CSPACE, not to a plan");
   fmp::v1::Plan plan;
   fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
   if (!cspace_path.empty()) {
