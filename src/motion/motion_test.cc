@@ -289,9 +289,9 @@ TEST(Commands, AnUnexpectedContactIsReportedByName) {
 // another contact, or the resumed accommodation presses the wrong way (the contact is lost and the
 // peg leaves the arc).
 TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToItsArcsEnd) {
-  // At x0.08 the GUARANTEED plan has a compliant motion keeping one contact from a one-contact start
-  // to its arc's end (at x0.1 every such motion of the plan starts in two contacts).
-  Sample s("l-peg", 0.08);
+  // At x0.1 the GUARANTEED plan has a compliant motion keeping one contact from a one-contact start
+  // to its arc's end.
+  Sample s("l-peg", 0.1);
   ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
   Follower f(s.commands, "l-peg");
   int i = -1;  // the longest one
@@ -339,7 +339,7 @@ TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToIts
   int loaded = 0;
   for (const auto& n : run.normal_n) loaded += n.size() == 1;
   EXPECT_EQ(loaded, int(run.normal_n.size())) << "periods with the single contact loaded";
-  std::printf("l-peg x0.08 motion %d as guarded: comply at period %d on %s; resumed compliant: %d periods, end %.3g mm "
+  std::printf("l-peg x0.1 motion %d as guarded: comply at period %d on %s; resumed compliant: %d periods, end %.3g mm "
               "%.3g deg from the arc's end by %s, deviation %.3g mm\n",
               i, met.periods, met.end.name.c_str(), run.periods, run.end_mm, run.end_deg, run.end.by.c_str(), run.max_mm);
 }

@@ -106,10 +106,12 @@ std::vector<uncertainty::ForceRange> RangesOf(const uncertainty::ContactIndex& i
 }  // namespace
 
 uncertainty::ForceDomain Evaluator::ForceDomainOf(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  if (!bounds().force_domains_under_command) return uncertainty::GeneralizedForceDomain(RangesOf(index_, c, s), bounds());
   return uncertainty::GeneralizedForceDomainUnder(RangesOf(index_, c, s), v_t, bounds());
 }
 
 uncertainty::ForceDomain Evaluator::ReactionConeOf(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  if (!bounds().force_domains_under_command) return uncertainty::ReactionCone(RangesOf(index_, c, s), bounds());
   return uncertainty::ReactionConeUnder(RangesOf(index_, c, s), v_t, bounds());
 }
 

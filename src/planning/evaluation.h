@@ -134,9 +134,9 @@ class Evaluator {
   ArcVerdict ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& arc, bool contact_space, bool reverse = false,
                            bool explain = false) const;
 
-  // The force domain G'_S of a situation at c under the command v_t: for two contacts reduced to
-  // what the loads v_t imposes allow (uncertainty/load_bound.h; an outer bound of what the sensor
-  // can read in any world), else the whole G'_S.
+  // The force domain G'_S of a situation at c under the command v_t: the whole G'_S, or, with
+  // bounds().force_domains_under_command (off by default: see bounds.h), reduced to what the loads
+  // v_t imposes allow (uncertainty/load_bound.h).
   uncertainty::ForceDomain ForceDomainOf(const Configuration& c, const Situation& s, const Vec3& v_t) const;
   // The reactions (no sensing error) of situation s at c under v_t, the cone ForceDomainOf widens.
   uncertainty::ForceDomain ReactionConeOf(const Configuration& c, const Situation& s, const Vec3& v_t) const;

@@ -107,26 +107,34 @@ TEST(Figures, Fig42GuardedDistinguishableAndNonCompliant) {
 // Figure 4.2, row 2: COMPLIANT, non-distinguishable. The bottom-left vertex above a bend where a
 // 45-degree ramp turns into a 30-degree one: it slides down either, and with friction the two
 // whole force domains G'_S (the same contact point, normals 15 degrees apart) overlap, as in the
-// thesis. Under the command the vertex slides down each ramp for every deviation, so its reaction
-// lies on that ramp's friction edge (load_bound.h): the domains under the command come apart, and
-// the set is distinguishable (the label stays COMPLIANT: both slide).
+// thesis: the set is not distinguishable, and the label is COMPLIANT (both slide). With the force
+// domains reduced under the command (Bounds::force_domains_under_command, off by default: see
+// bounds.h) the vertex slides down each ramp for every deviation, so its reaction lies on that
+// ramp's friction edge (load_bound.h) and the reduced domains come apart.
 TEST(Figures, Fig42CompliantNonDistinguishable) {
   const Vec2 V = {-10, -5};
   const double t30 = std::tan(30 * M_PI / 180);
   Scene s(Poly({{-40, -40}, {20, -40}, {20, V.y - 30 * t30}, V, {-40, V.y + 30}}));
   double d = 0.5 * s.R(kLever), b = 52.5 * M_PI / 180;
   const uncertainty::Configuration c = Scene::Placing(kBottomLeft, {V.x + d * std::cos(b), V.y + d * std::sin(b)});
-  ConfigurationVerdict v = s.ev->ConfigurationEvaluation(c, kDown, {}, true);
-  const SituationVerdict *a = s.Find(v, "B m0/s0e2"), *e = s.Find(v, "B m0/s0e3");
-  ASSERT_TRUE(a && e) << VerdictText(*s.ev, v);
-  auto whole = [&](const SituationVerdict* sv) {
-    return uncertainty::GeneralizedForceDomain({uncertainty::ForceRangeOf(s.ev->index(), sv->situation.contacts[0], c)},
-                                               s.ev->bounds()).generators;
-  };
-  EXPECT_TRUE(uncertainty::ConesIntersect(whole(a), whole(e))) << VerdictText(*s.ev, v);
-  EXPECT_TRUE(a->gfd.under_command && e->gfd.under_command) << VerdictText(*s.ev, v);
-  EXPECT_FALSE(uncertainty::ConesIntersect(a->gfd.generators, e->gfd.generators)) << VerdictText(*s.ev, v);
-  EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
+  for (bool under_command : {false, true}) {
+    SCOPED_TRACE(under_command ? "force domains under the command" : "whole force domains");
+    uncertainty::Bounds bounds = uncertainty::Bounds::FromTask(s.task);
+    bounds.force_domains_under_command = under_command;
+    s.ev = std::make_unique<Evaluator>(*s.model, bounds);
+    ConfigurationVerdict v = s.ev->ConfigurationEvaluation(c, kDown, {}, true);
+    const SituationVerdict *a = s.Find(v, "B m0/s0e2"), *e = s.Find(v, "B m0/s0e3");
+    ASSERT_TRUE(a && e) << VerdictText(*s.ev, v);
+    auto whole = [&](const SituationVerdict* sv) {
+      return uncertainty::GeneralizedForceDomain({uncertainty::ForceRangeOf(s.ev->index(), sv->situation.contacts[0], c)},
+                                                 s.ev->bounds()).generators;
+    };
+    EXPECT_TRUE(uncertainty::ConesIntersect(whole(a), whole(e))) << VerdictText(*s.ev, v);
+    EXPECT_EQ(a->gfd.under_command && e->gfd.under_command, under_command) << VerdictText(*s.ev, v);
+    EXPECT_EQ(uncertainty::ConesIntersect(a->gfd.generators, e->gfd.generators), !under_command) << VerdictText(*s.ev, v);
+    EXPECT_EQ(v.distinguishable, under_command) << VerdictText(*s.ev, v);
+    EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
+  }
 }
 
 // Figure 4.2, row 3: COMPLIANT, distinguishable. A funnel: the bottom-left vertex may be on the

@@ -28,6 +28,13 @@ struct Bounds {
   // Speed along a nominal arc (control.nominal_speed_mm_s, default 5 mm/s): with f_d it sets the
   // accommodation component A f_d of the command on a contact-space arc (thesis eq. 4.7).
   double nominal_speed_mm_s = 5;
+  // Force domains reduced under the command (load_bound.h) in Distinguishable-Configuration; off:
+  // the whole G'_S of each situation, as the thesis states it. Off by default since running plans
+  // exposed the reduction (docs/EVALUATION.md, "Force domains under the command: exposed by
+  // execution"): l-peg at x0.1 got a GUARANTEED plan that succeeds in 450 of 1,000 sampled worlds
+  // (jammed on a two-contact arc labelled GUARDED), against 999 of 1,000 for the plan made with the
+  // whole domains. Kept for the tests of load_bound and for finding the defect.
+  bool force_domains_under_command = false;
 
   static Bounds FromTask(const io::TaskModel& task);
   // Every uncertainty times k (the friction range about its middle); rho, f_d and A unchanged.
