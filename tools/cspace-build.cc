@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
        std::to_string(fmp::cspace::kDefaultMaxSlabWork)},
       {"max-prisms", 0, "N", "refuse a decomposition of more than N C-prisms (<= 0: no limit)",
        std::to_string(fmp::cspace::kDefaultMaxPrisms)},
+      {"verify-slabs", 0, "", "probe the structure near every slab end with an exact slice (an assertion: "
+                              "what the equations missed counts in stats.bisection_orientations)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
     options.max_triples = args.GetInt("max-triples");
     options.max_slab_work = args.GetInt("max-slab-work");
     options.max_prisms = args.GetInt("max-prisms");
+    options.verify_slabs = args.Has("verify-slabs");
     auto t0 = std::chrono::steady_clock::now();
     fmp::v1::CSpace cspace = fmp::cspace::BuildCSpace(task, options);
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

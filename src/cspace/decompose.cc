@@ -160,7 +160,9 @@ class Builder {
       c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
     }
     progress.Done();
-    if (options_.verbose) std::cerr << "cspace-build: " << slices_ << " exact slices computed\n";
+    if (options_.verbose)
+      std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
+                << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
     ConnectSlabs();
     // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
     // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
@@ -213,13 +215,35 @@ class Builder {
     else out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
   }
 
+  // Whether the structure near a slab end is compared with the middle by an exact slice. The
+  // label structure of a slice changes only where a loop vertex (two contacts) meets a third
+  // contact, a triple-contact event, or where two edges turn parallel: both are candidate
+  // orientations computed from their equations, so inside a slab the structure is that of its
+  // middle, and a probe 1e-8 rad inside a triple or parallel end sees the middle's structure. The
+  // equations do not decide within kRoundingBand of a parallel orientation where the rotation is
+  // exact in double precision (a multiple of pi/2: cos and sin round to 0 and +-1): there exact
+  // degeneracies of the input (flush edges) survive the rotation, and the exact slice of the
+  // rounded vertices has sub-ulp features decided by the rounding of cos and sin
+  // (rounding_orientations). There, at the range ends and at ends found by bisection the probe
+  // stays. With --verify-slabs every end is probed, an assertion that counts what the equations
+  // missed (bisection_orientations; ctest compares both builds of every test task).
+  bool ProbeEnd(double phi, fmp::v1::CriticalKind kind) const {
+    if (options_.verify_slabs) return true;
+    if (kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
+        kind != fmp::v1::CRITICAL_KIND_TRIANGULATION)
+      return true;
+    return NearParallel(phi) && std::fabs(std::remainder(phi, M_PI / 2)) <= kRoundingBand;
+  }
+
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
     const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
     for (int side = 0; side < 2; ++side) {
+      if (!ProbeEnd(side == 0 ? iv.a : iv.b, side == 0 ? iv.kind_a : iv.kind_b)) continue;
       double x = side == 0 ? iv.a + delta : iv.b - delta;
       SliceAt se = Slice(model_, x, &slices_);
+      ++structure_probes_;
       if (se.structure == sm.structure) continue;
       double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
@@ -479,6 +503,7 @@ class Builder {
   std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
   std::vector<double> parallel_;
   long slices_ = 0;  // exact slices computed
+  long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };

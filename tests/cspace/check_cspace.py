@@ -2,7 +2,9 @@
 """Soundness and coverage check of cspace-build against the exact oracle placement-check.
 
 For each TASK:
-  1. cspace-build TASK -o WORK/<name>.cspace.pb --quiet
+  1. cspace-build TASK -o WORK/<name>.cspace.pb --quiet, and again with --verify-slabs (every slab
+     end probed with an exact slice): the two decompositions must be the same (`fmp-pb dump`
+     without the header), else an event the equations missed was caught by the probes only
   2. soundness: `cspace-query sample PB --per-cell K --seed S` prints `free <prism-id> x y phi`
      (configurations strictly inside C-prisms) and `contact <item-id> x y phi` (configurations on
      C-items); placement-check classifies each. Every free sample must be `free`; every contact sample
@@ -239,6 +241,39 @@ def check_coverage(result, opts, pb, ws):
                             f"cspace-query sample never printed")
 
 
+def payload_text(opts, pb):
+    """The artefact as text without its header (the header records the options)."""
+    r = run([os.path.join(opts.bin, "fmp-pb"), "dump", pb])
+    if r.returncode != 0:
+        raise RuntimeError(f"fmp-pb dump {pb}: exit {r.returncode}: {r.stderr.strip()}")
+    out, skipping = [], False
+    for line in r.stdout.splitlines():
+        if line.startswith("header {"):
+            skipping = True
+        elif skipping and line == "}":
+            skipping = False
+        elif not skipping:
+            out.append(line)
+    return out
+
+
+def check_verified(result, opts, task, pb):
+    """The default build probes a slab end with an exact slice only where the equations do not
+    decide; --verify-slabs probes every end. Both must give the same decomposition (an event the
+    equations missed would split a slab in the verified build only)."""
+    verified = pb[:-len(".cspace.pb")] + ".verified.cspace.pb"
+    cmd = [os.path.join(opts.bin, "cspace-build"), task, "-o", verified, "--quiet", "--verify-slabs"]
+    r = run(cmd)
+    if r.returncode != 0:
+        tool_error(result, cmd, r)
+        return
+    a, b = payload_text(opts, pb), payload_text(opts, verified)
+    if a != b:
+        first = next((k for k in range(min(len(a), len(b))) if a[k] != b[k]), min(len(a), len(b)))
+        result.fail(f"the decomposition differs from the --verify-slabs build at line {first + 1} of "
+                    f"`fmp-pb dump` (payload {len(a)} vs {len(b)} lines): an event the equations missed")
+
+
 def check_task(index, task, opts, work):
     result = Result(task)
     t0 = time.monotonic()
@@ -260,6 +295,7 @@ def check_task(index, task, opts, work):
         if r.returncode != 0:
             tool_error(result, cmd, r)
             return result
+        check_verified(result, opts, task, pb)
         check_soundness(result, opts, pb)
         check_coverage(result, opts, pb, ws)
     except Exception as e:  # a bug of the checker or an unexpected output: a failure, reported
@@ -322,7 +358,7 @@ def main():
                     f"are not judged in the coverage check (default {NEAR_BOUND})")
     ap.add_argument("--show", type=int, default=5, help="failures shown per task (default 5)")
     opts = ap.parse_args()
-    for tool in ("cspace-build", "cspace-query", "placement-check"):
+    for tool in ("cspace-build", "cspace-query", "placement-check", "fmp-pb"):
         if not os.access(os.path.join(opts.bin, tool), os.X_OK):
             ap.error(f"{opts.bin}: no executable {tool}")
     for task in opts.tasks:
