@@ -43,19 +43,25 @@ void Block(uint32_t h[8], const unsigned char* p) {
 
 }  // namespace
 
-std::string Sha256Hex(const std::string& bytes) {
+std::string Sha256Hex(const char* data, size_t size) {
   uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::string msg = bytes;
-  uint64_t bit_len = uint64_t(bytes.size()) * 8;
-  msg.push_back(char(0x80));
-  while (msg.size() % 64 != 56) msg.push_back('\0');
-  for (int i = 7; i >= 0; --i) msg.push_back(char((bit_len >> (8 * i)) & 0xff));
-  for (size_t off = 0; off < msg.size(); off += 64)
-    Block(h, reinterpret_cast<const unsigned char*>(msg.data() + off));
+  // Whole blocks straight from the input; the padded tail (one or two blocks) apart, so that a
+  // large artefact is not copied to be hashed.
+  const size_t whole = size - size % 64;
+  for (size_t off = 0; off < whole; off += 64) Block(h, reinterpret_cast<const unsigned char*>(data + off));
+  std::string tail(data + whole, size - whole);
+  uint64_t bit_len = uint64_t(size) * 8;
+  tail.push_back(char(0x80));
+  while (tail.size() % 64 != 56) tail.push_back('\0');
+  for (int i = 7; i >= 0; --i) tail.push_back(char((bit_len >> (8 * i)) & 0xff));
+  for (size_t off = 0; off < tail.size(); off += 64)
+    Block(h, reinterpret_cast<const unsigned char*>(tail.data() + off));
   char out[65];
   for (int i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h[i]);
   return std::string(out, 64);
 }
+
+std::string Sha256Hex(const std::string& bytes) { return Sha256Hex(bytes.data(), bytes.size()); }
 
 }  // namespace fmp

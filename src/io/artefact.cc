@@ -19,6 +19,7 @@
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/error.h"
 #include "common/sha256.h"
@@ -307,18 +308,39 @@ void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::
   ValidateArtefact(kind, *msg, path);
 }
 
-std::string ContentDigest(const google::protobuf::Message& msg) {
-  std::unique_ptr<google::protobuf::Message> copy(msg.New());
-  copy->CopyFrom(msg);
-  if (const auto* field = HeaderField(*copy)) copy->GetReflection()->ClearField(copy.get(), field);
+namespace {
+
+// The deterministic binary serialization of msg.
+std::string DeterministicBytes(const google::protobuf::Message& msg) {
   std::string bytes;
   {
     google::protobuf::io::StringOutputStream stream(&bytes);
     google::protobuf::io::CodedOutputStream coded(&stream);
     coded.SetSerializationDeterministic(true);
-    copy->SerializeToCodedStream(&coded);
+    msg.SerializeToCodedStream(&coded);
   }
-  return Sha256Hex(bytes);
+  return bytes;
+}
+
+// The length of the header's record at the start of msg's serialization (0 without a header).
+// Fields are serialized in field-number order and the header is field 1, so the rest of the
+// bytes is the serialization of msg without its header, without copying the message.
+size_t HeaderRecordLength(const google::protobuf::Message& msg, const std::string& bytes) {
+  if (!HeaderOf(msg)) return 0;
+  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                            static_cast<int>(std::min<size_t>(bytes.size(), 1 << 20)));
+  uint32_t length = 0;
+  if (in.ReadTag() != ((1u << 3) | 2u) || !in.ReadVarint32(&length))
+    throw std::logic_error("artefact: the serialization does not start with the header");
+  return static_cast<size_t>(in.CurrentPosition()) + length;
+}
+
+}  // namespace
+
+std::string ContentDigest(const google::protobuf::Message& msg) {
+  const std::string bytes = DeterministicBytes(msg);
+  const size_t skip = HeaderRecordLength(msg, bytes);
+  return Sha256Hex(bytes.data() + skip, bytes.size() - skip);
 }
 
 Header MakeHeader(ArtefactKind kind, const std::string& tool,
@@ -362,12 +384,40 @@ void CheckLineage(const Header& artefact_header, const std::string& artefact_pat
               "records no " + role + " input, so it cannot be checked against " + input_path);
 }
 
+namespace {
+
+// The binary artefact with its header sealed (Seal), from one serialization of msg and no copy
+// of the message: the sealed header's record, then the rest of msg's bytes.
+std::string SerializeSealedBinary(const google::protobuf::Message& msg) {
+  std::string bytes = DeterministicBytes(msg);
+  const Header* header = HeaderOf(msg);
+  if (!header) return bytes;
+  const size_t skip = HeaderRecordLength(msg, bytes);
+  Header sealed = *header;
+  sealed.set_payload_sha256(Sha256Hex(bytes.data() + skip, bytes.size() - skip));
+  std::string out;
+  {
+    google::protobuf::io::StringOutputStream stream(&out);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    coded.WriteTag((1u << 3) | 2u);
+    coded.WriteVarint32(static_cast<uint32_t>(sealed.ByteSizeLong()));
+    sealed.SerializeWithCachedSizes(&coded);
+  }
+  // The sealed header's record in place of the unsealed one (the payload moves within bytes).
+  bytes.replace(0, skip, out);
+  return bytes;
+}
+
+}  // namespace
+
 std::string Serialize(const google::protobuf::Message& msg, Format format) {
   const std::string non_finite = FirstNonFinite(msg);
   if (!non_finite.empty())
     throw Error(ExitCode::kInternal, "",
                 "internal error: refusing to write a non-finite number into the " + msg.GetTypeName() +
                     " artefact: " + non_finite);
+  if (format == Format::kBinary) return SerializeSealedBinary(msg);
   std::unique_ptr<google::protobuf::Message> sealed;
   if (HeaderOf(msg)) {
     sealed.reset(msg.New());
