@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -37,11 +38,12 @@ SliceAt Slice(const Model& model, double phi, long* count) {
 }
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
+// `decided(m)`: the equations say that the structure at m is s0 (no exact slice needed).
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0,
-                       long* count) {
+                       const std::function<bool(double)>& decided, long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (Slice(model, m, count).structure == s0) x0 = m;
+    if (decided(m) || Slice(model, m, count).structure == s0) x0 = m;
     else x1 = m;
   }
   return 0.5 * (x0 + x1);
@@ -232,6 +234,10 @@ class Builder {
     if (kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
         kind != fmp::v1::CRITICAL_KIND_TRIANGULATION)
       return true;
+    return NearExactParallel(phi);
+  }
+  // Within kRoundingBand of a parallel orientation that is a multiple of pi/2.
+  bool NearExactParallel(double phi) const {
     return NearParallel(phi) && std::fabs(std::remainder(phi, M_PI / 2)) <= kRoundingBand;
   }
 
@@ -245,7 +251,11 @@ class Builder {
       SliceAt se = Slice(model_, x, &slices_);
       ++structure_probes_;
       if (se.structure == sm.structure) continue;
-      double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
+      // A change near an exact parallel orientation is the rounding's: outside that band the
+      // equations hold the middle's structure (with --verify-slabs every point is sliced).
+      const bool rounding_probe = !options_.verify_slabs && NearExactParallel(x);
+      double split = BisectStructure(
+          model_, mid, x, sm.structure, [&](double m) { return rounding_probe && !NearExactParallel(m); }, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
