@@ -32,12 +32,32 @@ struct SmallPolygon {
   int n = 0;
 };
 
+// Whether a lies outside a side of b, so that clipping a by b (Clip) leaves nothing: a prefilter
+// that decides as the clipping would. By side 0 exactly (the clipping tests a's own vertices
+// there with the same sign test); by sides 1 and 2 the clipping tests points cut from a, which
+// lie in a up to a few ulps of the coordinates, so those sides need a's vertices outside by a
+// margin far above that rounding (kClipSeparation of the side's length times the coordinates).
+bool SeparatedBySide(const Triangle2& a, const Triangle2& b) {
+  double coord = 1;
+  for (const Vec2& v : a.p) coord = std::fmax(coord, std::fmax(std::fabs(v.x), std::fabs(v.y)));
+  for (const Vec2& v : b.p) coord = std::fmax(coord, std::fmax(std::fabs(v.x), std::fabs(v.y)));
+  for (int k = 0; k < 3; ++k) {
+    Vec2 c = b.p[k], d = b.p[(k + 1) % 3];
+    const double margin = k == 0 ? 0 : kClipSeparation * (std::fabs(d.x - c.x) + std::fabs(d.y - c.y)) * coord;
+    bool outside = true;
+    for (int i = 0; i < 3 && outside; ++i) outside = geometry::Cross(d - c, a.p[i] - c) < -margin;
+    if (outside) return true;
+  }
+  return false;
+}
+
 // Sutherland-Hodgman clipping of a by the sides of b; n = 0 when either is degenerate or they do
 // not overlap.
 SmallPolygon Clip(const Triangle2& a, const Triangle2& b) {
   SmallPolygon poly;
   if (geometry::Cross(a.p[1] - a.p[0], a.p[2] - a.p[0]) <= 0) return poly;
   if (geometry::Cross(b.p[1] - b.p[0], b.p[2] - b.p[0]) <= 0) return poly;
+  if (SeparatedBySide(a, b)) return poly;
   for (int k = 0; k < 3; ++k) poly.v[k] = a.p[k];
   poly.n = 3;
   for (int k = 0; k < 3 && poly.n > 0; ++k) {  // clip by each side of b

@@ -85,6 +85,10 @@ constexpr int kAreaSamples = 32;
 // builder applies the same area test to its nodes, src/graph/build.cc.) Two segments lie on one
 // line when the second is within kSameLine (1 + |first|) (mm) of the first's line.
 constexpr double kMinOverlapArea = 1e-9;
+// The triangle-overlap prefilter (sections.cc SeparatedBySide): a triangle whose vertices lie
+// outside a side of the other by more than kClipSeparation x the side's length (L1) x the largest
+// coordinate (dimensionless; ~1000x the rounding of the points the clipping cuts) has no overlap.
+constexpr double kClipSeparation = 1e-12;
 constexpr double kMinOverlapLength = 1e-9;
 constexpr double kSameLine = 1e-9;
 
