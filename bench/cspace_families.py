@@ -56,8 +56,12 @@ with the binaries of an earlier commit: bench/cspace_before.json, main's c54d748
 family, a table of the cost before beside the cost after with the ratios. The number of exact
 slices computed is what `cspace-build -v` prints ("N exact slices computed").
 
-Exits 1 when cspace-build fails on a task (the table shows its exit code and message; a timeout
-is not a failure). Deterministic: the same --seed gives the same task files (kept with --work
+With --verify (make bench sets it), every task is also built once with `cspace-build
+--verify-slabs` (every slab end probed by an exact slice, as before issue 7's speed work) and the
+two decompositions must be the same (`fmp-pb dump` without the header).
+
+Exits 1 when cspace-build fails on a task or the --verify-slabs build differs (the table shows
+its exit code and message; a timeout is not a failure). Deterministic: the same --seed gives the same task files (kept with --work
 DIR). Prints the report on stdout; --out FILE also writes it there. Python standard library only.
 """
 
@@ -444,6 +448,39 @@ def artefact_stats(bin_dir, artefact, timeout_s):
     return out
 
 
+def payload_dump(bin_dir, artefact, timeout_s):
+    """`fmp-pb dump` of an artefact without its header (which records the options)."""
+    p = subprocess.run([os.path.join(bin_dir, "fmp-pb"), "dump", artefact],
+                       capture_output=True, text=True, timeout=timeout_s)
+    if p.returncode != 0:
+        return None
+    out, skipping = [], False
+    for line in p.stdout.splitlines():
+        if line.startswith("header {"):
+            skipping = True
+        elif skipping and line == "}":
+            skipping = False
+        elif not skipping:
+            out.append(line)
+    return out
+
+
+def verify_slabs(bin_dir, task, artefact, timeout_s):
+    """Builds task with --verify-slabs; "" when its decomposition equals artefact's, else why."""
+    verified = artefact + ".verified.pb"
+    cmd = [os.path.join(bin_dir, "cspace-build"), "--quiet", "--verify-slabs", task, "-o", verified]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return "the --verify-slabs build timed out"
+    if r.returncode != 0:
+        return f"the --verify-slabs build failed: exit {r.returncode}"
+    a, b = payload_dump(bin_dir, artefact, timeout_s), payload_dump(bin_dir, verified, timeout_s)
+    if a is None or b is None or a != b:
+        return "differs from the --verify-slabs build (an event the equations missed)"
+    return ""
+
+
 def check_task(bin_dir, path):
     p = subprocess.run([os.path.join(bin_dir, "task-check"), "--quiet", path],
                        capture_output=True, text=True)
@@ -680,6 +717,9 @@ def main():
                     help="runs per task of the 'cases' family (default 1)")
     ap.add_argument("--before", help="a --record file of an earlier build: print before and after")
     ap.add_argument("--record", help="write this run's per-task results (JSON) to this file")
+    ap.add_argument("--verify", action="store_true",
+                    help="also build every task once with --verify-slabs (every slab end probed "
+                         "by an exact slice) and require the same decomposition")
     opts = ap.parse_args()
     if opts.repeat < 1:
         sys.exit("cspace_families.py: error: --repeat must be >= 1")
@@ -730,6 +770,10 @@ def main():
             print(f"cspace_families.py: {family} {param} ...", file=sys.stderr, flush=True)
             repeat = opts.cases_repeat if family == "cases" else opts.repeat
             res = measure(opts.bin, path, artefact, repeat, opts.timeout, method)
+            if opts.verify and res.status == "ok":
+                why = verify_slabs(opts.bin, path, artefact, opts.timeout)
+                if why:
+                    res.status = why
             if res.status == "ok":
                 print(f"cspace_families.py:   {res.counts[0]} slabs, {res.counts[1]} prisms, "
                       f"median {res.wall_s:.3f} s, {rss_text(res)} MiB", file=sys.stderr,

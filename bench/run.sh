@@ -55,7 +55,7 @@ bench_cspace() {
   mkdir -p "$out/tasks"
   # Before and after issue 7's speed work: bench/cspace_before.json (main's c54d748, this machine).
   local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md"
-              --before "$here/cspace_before.json" --record "$out/cspace-build.json")
+              --before "$here/cspace_before.json" --record "$out/cspace-build.json" --verify)
   if [ "$quick" = 1 ]; then
     args+=(--quick --timeout 60 --family static --family static-drafted --family manipulated
            --family phi --family samples)
