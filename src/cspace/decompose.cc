@@ -16,6 +16,7 @@
 #include "cspace/model.h"
 #include "cspace/sections.h"
 #include "cspace/tolerances.h"
+#include "io/artefact.h"
 
 namespace fmp::cspace {
 namespace {
@@ -522,7 +523,7 @@ class Builder {
 
 fmp::v1::CSpace BuildCSpace(const io::TaskModel& task, const BuildOptions& options) {
   fmp::v1::CSpace out = Builder(task, options).Run();
-  io::RequireFinite(out, "cspace-build", task.path);
+  if (!io::AllFinite(out)) io::RequireFinite(out, "cspace-build", task.path);  // names the field
   return out;
 }
 

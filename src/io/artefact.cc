@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -411,8 +413,67 @@ std::string SerializeSealedBinary(const google::protobuf::Message& msg) {
 
 }  // namespace
 
+namespace {
+
+using google::protobuf::Descriptor;
+using google::protobuf::FieldDescriptor;
+
+// Whether messages of this type can hold a double or float (in themselves or a sub-message).
+bool HoldsNumbers(const Descriptor* d, std::map<const Descriptor*, bool>* memo) {
+  auto it = memo->find(d);
+  if (it != memo->end()) return it->second;
+  (*memo)[d] = false;  // a recursive type is settled by its other fields
+  bool holds = false;
+  for (int k = 0; k < d->field_count() && !holds; ++k) {
+    const FieldDescriptor* f = d->field(k);
+    holds = f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
+            (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && HoldsNumbers(f->message_type(), memo));
+  }
+  return (*memo)[d] = holds;
+}
+
+bool AllFiniteIn(const google::protobuf::Message& msg, std::map<const Descriptor*, bool>* memo) {
+  if (!HoldsNumbers(msg.GetDescriptor(), memo)) return true;
+  const auto* refl = msg.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  refl->ListFields(msg, &fields);
+  for (const FieldDescriptor* f : fields) {
+    const int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
+    switch (f->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_DOUBLE:
+        for (int i = 0; i < n; ++i)
+          if (!std::isfinite(f->is_repeated() ? refl->GetRepeatedDouble(msg, f, i) : refl->GetDouble(msg, f)))
+            return false;
+        break;
+      case FieldDescriptor::CPPTYPE_FLOAT:
+        for (int i = 0; i < n; ++i)
+          if (!std::isfinite(f->is_repeated() ? refl->GetRepeatedFloat(msg, f, i) : refl->GetFloat(msg, f)))
+            return false;
+        break;
+      case FieldDescriptor::CPPTYPE_MESSAGE:
+        if (!HoldsNumbers(f->message_type(), memo)) break;
+        for (int i = 0; i < n; ++i)
+          if (!AllFiniteIn(f->is_repeated() ? refl->GetRepeatedMessage(msg, f, i) : refl->GetMessage(msg, f), memo))
+            return false;
+        break;
+      default:
+        break;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool AllFinite(const google::protobuf::Message& msg) {
+  std::map<const Descriptor*, bool> memo;
+  return AllFiniteIn(msg, &memo);
+}
+
 std::string Serialize(const google::protobuf::Message& msg, Format format) {
-  const std::string non_finite = FirstNonFinite(msg);
+  // The fast test first (no field names, message types without numbers skipped); the walk that
+  // names the field only when there is one to name.
+  const std::string non_finite = AllFinite(msg) ? "" : FirstNonFinite(msg);
   if (!non_finite.empty())
     throw Error(ExitCode::kInternal, "",
                 "internal error: refusing to write a non-finite number into the " + msg.GetTypeName() +

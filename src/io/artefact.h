@@ -86,6 +86,9 @@ void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& art
 // A non-finite number anywhere in msg is an internal error (kInternal, naming the field): no
 // artefact holds one.
 std::string Serialize(const google::protobuf::Message& msg, Format format);
+// Whether every double and float of msg (and its sub-messages) is finite; fast (no field names:
+// FirstNonFinite in io/validate.h names the first one that is not).
+bool AllFinite(const google::protobuf::Message& msg);
 
 // Writes bytes to path atomically ('-': stdout): a temporary file PATH.tmp.PID renamed over it,
 // removed again on failure or on SIGINT/SIGTERM/SIGHUP (common/temp_file.h). A symbolic link is
