@@ -2,10 +2,13 @@
 // lineage checks.
 #include "io/artefact.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -14,6 +17,7 @@
 
 #include "common/error.h"
 #include "fmp_version.h"
+#include "cspace.pb.h"
 #include "task.pb.h"
 
 namespace fmp::io {
@@ -140,6 +144,38 @@ TEST(ContentDigestTest, UnchangedByHeader) {
   EXPECT_EQ(ContentDigest(other_header), ContentDigest(plain));
   // ContentDigest works on a copy: the header is still there.
   EXPECT_EQ(with_header.header().producer(), "fmp-pb");
+}
+
+// Serialize writes the sealed binary artefact from one serialization of the message; it must be
+// the bytes of the straightforward way: a copy, sealed, serialized deterministically.
+TEST(SerializeTest, BinaryEqualsTheSealedCopySerialized) {
+  fmp::v1::Task task = SmallTask();
+  *task.mutable_header() = MakeHeader(ARTEFACT_KIND_TASK, "test", {{"seed", "7"}});
+  task.mutable_header()->set_payload_sha256("stale");
+  fmp::v1::Task sealed = task;
+  sealed.mutable_header()->set_payload_sha256(ContentDigest(task));
+  std::string expected;
+  {
+    google::protobuf::io::StringOutputStream stream(&expected);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    sealed.SerializeToCodedStream(&coded);
+  }
+  EXPECT_EQ(Serialize(task, Format::kBinary), expected);
+  fmp::v1::Task plain = SmallTask();  // no header: the plain serialization
+  EXPECT_EQ(Serialize(plain, Format::kBinary), plain.SerializeAsString());
+}
+
+TEST(SerializeTest, RefusesANonFiniteNumberDeepInside) {
+  fmp::v1::CSpace cspace;
+  cspace.add_slabs()->set_phi_end(0.5);
+  EXPECT_TRUE(AllFinite(cspace));
+  cspace.add_slabs()->set_phi_end(std::nan(""));
+  EXPECT_FALSE(AllFinite(cspace));
+  EXPECT_NE(MessageOf([&] { Serialize(cspace, Format::kBinary); }).find("slabs[1].phi_end"), std::string::npos);
+  fmp::v1::CSpace inf;
+  inf.add_prism_adjacency()->set_phi(-INFINITY);
+  EXPECT_FALSE(AllFinite(inf));
 }
 
 TEST(ContentDigestTest, ChangedByContent) {
