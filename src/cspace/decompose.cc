@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "cspace/model.h"
 #include "cspace/sections.h"
 #include "cspace/tolerances.h"
+#include "io/artefact.h"
 
 namespace fmp::cspace {
 namespace {
@@ -37,11 +39,12 @@ SliceAt Slice(const Model& model, double phi, long* count) {
 }
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
+// `decided(m)`: the equations say that the structure at m is s0 (no exact slice needed).
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0,
-                       long* count) {
+                       const std::function<bool(double)>& decided, long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (Slice(model, m, count).structure == s0) x0 = m;
+    if (decided(m) || Slice(model, m, count).structure == s0) x0 = m;
     else x1 = m;
   }
   return 0.5 * (x0 + x1);
@@ -160,7 +163,9 @@ class Builder {
       c->set_kind(fmp::v1::CRITICAL_KIND_RANGE_END);
     }
     progress.Done();
-    if (options_.verbose) std::cerr << "cspace-build: " << slices_ << " exact slices computed\n";
+    if (options_.verbose)
+      std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
+                << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
     ConnectSlabs();
     // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
     // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
@@ -213,15 +218,45 @@ class Builder {
     else out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
   }
 
+  // Whether the structure near a slab end is compared with the middle by an exact slice. The
+  // label structure of a slice changes only where a loop vertex (two contacts) meets a third
+  // contact, a triple-contact event, or where two edges turn parallel: both are candidate
+  // orientations computed from their equations, so inside a slab the structure is that of its
+  // middle, and a probe 1e-8 rad inside a triple or parallel end sees the middle's structure. The
+  // equations do not decide within kRoundingBand of a parallel orientation where the rotation is
+  // exact in double precision (a multiple of pi/2: cos and sin round to 0 and +-1): there exact
+  // degeneracies of the input (flush edges) survive the rotation, and the exact slice of the
+  // rounded vertices has sub-ulp features decided by the rounding of cos and sin
+  // (rounding_orientations). There, at the range ends and at ends found by bisection the probe
+  // stays. With --verify-slabs every end is probed, an assertion that counts what the equations
+  // missed (bisection_orientations; ctest compares both builds of every test task).
+  bool ProbeEnd(double phi, fmp::v1::CriticalKind kind) const {
+    if (options_.verify_slabs) return true;
+    if (kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
+        kind != fmp::v1::CRITICAL_KIND_TRIANGULATION)
+      return true;
+    return NearExactParallel(phi);
+  }
+  // Within kRoundingBand of a parallel orientation that is a multiple of pi/2.
+  bool NearExactParallel(double phi) const {
+    return NearParallel(phi) && std::fabs(std::remainder(phi, M_PI / 2)) <= kRoundingBand;
+  }
+
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
     const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
     for (int side = 0; side < 2; ++side) {
+      if (!ProbeEnd(side == 0 ? iv.a : iv.b, side == 0 ? iv.kind_a : iv.kind_b)) continue;
       double x = side == 0 ? iv.a + delta : iv.b - delta;
       SliceAt se = Slice(model_, x, &slices_);
+      ++structure_probes_;
       if (se.structure == sm.structure) continue;
-      double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
+      // A change near an exact parallel orientation is the rounding's: outside that band the
+      // equations hold the middle's structure (with --verify-slabs every point is sliced).
+      const bool rounding_probe = !options_.verify_slabs && NearExactParallel(x);
+      double split = BisectStructure(
+          model_, mid, x, sm.structure, [&](double m) { return rounding_probe && !NearExactParallel(m); }, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
@@ -479,6 +514,7 @@ class Builder {
   std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
   std::vector<double> parallel_;
   long slices_ = 0;  // exact slices computed
+  long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };
@@ -487,7 +523,7 @@ class Builder {
 
 fmp::v1::CSpace BuildCSpace(const io::TaskModel& task, const BuildOptions& options) {
   fmp::v1::CSpace out = Builder(task, options).Run();
-  io::RequireFinite(out, "cspace-build", task.path);
+  if (!io::AllFinite(out)) io::RequireFinite(out, "cspace-build", task.path);  // names the field
   return out;
 }
 
