@@ -52,7 +52,7 @@ fmp_module(motion
 # render: SVG pictures (slices of a decomposition, plans, graphs). No CGAL here.
 fmp_module(render
   SOURCES render/svg.cc render/slice.cc render/plan.cc render/graph_view.cc render/config.cc
-          render/commands.cc
+          render/commands.cc render/execution.cc
   DEPS fmp::planning fmp::motion)
 
 # sim: sampled worlds, the quasi-static contact physics, the force loop and the simulated robot

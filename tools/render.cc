@@ -5,6 +5,8 @@
 //   render commands COMMANDS -o FILE.svg           cmd-gen's motions: arcs, TCC domains, v_f
 //   render graph CSPACE GRAPH --phi-deg D -o FILE.svg  the Cf-graph over the slice at D
 //   render config CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S -o FILE.svg  one evaluation
+//   render execution TRACE [--trial K] -o FILE.svg  a kept trial of execute, animated
+//   render trials TRACE [--around goal|task] -o FILE.svg  the final positions of all trials
 // A subcommand is one entry of Commands() below: its name, its inputs, the options that apply to
 // it and the function that draws (in src/render/). Adding a picture (`render plan`, `render
 // graph`) is adding an entry; the usage line, --help, the argument count and the check that an
@@ -23,6 +25,7 @@
 #include "io/artefact.h"
 #include "render/commands.h"
 #include "render/config.h"
+#include "render/execution.h"
 #include "io/validate.h"
 #include "render/graph_view.h"
 #include "render/plan.h"
@@ -173,6 +176,39 @@ std::string RunConfig(const fmp::Args& args) {
   return fmp::render::RenderConfig(e.task, e.ev, e.verdict, options);
 }
 
+fmp::v1::Trace ReadTrace(const std::string& path) {
+  fmp::v1::Trace trace;
+  fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_TRACE, &trace);
+  return trace;
+}
+
+std::string RunExecution(const fmp::Args& args) {
+  fmp::render::ExecutionOptions options;
+  ParseWidth(args, 300, 20000, "execution", &options.width_px);
+  if (args.Has("trial")) {
+    const long k = args.GetInt("trial");
+    if (k < 0) fmp::UsageError("option --trial expects a trial number >= 0, got " + args.Get("trial"));
+    options.trial = static_cast<int>(std::min<long>(k, 1L << 30));
+  }
+  const std::string path = args.positional()[1];
+  const fmp::v1::Trace trace = ReadTrace(path);
+  Verbose(args, std::to_string(trace.series_size()) + " kept trials");
+  return fmp::render::RenderExecution(trace, path, options);
+}
+
+std::string RunTrials(const fmp::Args& args) {
+  fmp::render::TrialsOptions options;
+  ParseWidth(args, 300, 20000, "trials", &options.width_px);
+  const std::string around = args.Get("around");
+  if (around != "goal" && around != "task")
+    fmp::UsageError("option --around expects goal or task, got '" + around + "'");
+  options.around_task = around == "task";
+  const std::string path = args.positional()[1];
+  const fmp::v1::Trace trace = ReadTrace(path);
+  Verbose(args, std::to_string(trace.trials_size()) + " trials");
+  return fmp::render::RenderTrials(trace, path, options);
+}
+
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"slice", "CSPACE", 1, {"phi-deg", "width", "view", "ids"},
@@ -212,6 +248,19 @@ const std::vector<Command>& Commands() {
        "                              configuration (green compliant, red not) and each contact's\n"
        "                              force domain as a wedge of reaction directions\n",
        RunConfig},
+      {"execution", "TRACE", 1, {"trial", "width"},
+       "  execution TRACE [--trial K]  one trial kept by execute (--keep) as an SVG animation:\n"
+       "                              M moving at its real configuration over the static objects,\n"
+       "                              the measured force as an arrow, and below a plot of |F| and\n"
+       "                              of the distance to the world's goal over time with the\n"
+       "                              motion boundaries and the outcome (default: the first kept)\n",
+       RunExecution},
+      {"trials", "TRACE", 1, {"around", "width"},
+       "  trials TRACE [--around goal|task]\n"
+       "                              the final real positions of all trials coloured by outcome\n"
+       "                              (M's outline for the first 200), the world goals as crosses,\n"
+       "                              a legend with the count of each outcome\n",
+       RunTrials},
   };
   return commands;
 }
@@ -247,6 +296,8 @@ int main(int argc, char** argv) {
       {"config", 0, "X,Y,PHI_DEG", "config: the observed configuration (mm, mm, degrees)", ""},
       {"velocity", 0, "VX,VY,WZ_DEG_S", "config: the commanded velocity (mm/s, mm/s, degrees/s)", ""},
       {"uncertainty-scale", 0, "K", "config: every uncertainty bound of the task times K", ""},
+      {"trial", 0, "K", "execution: the kept trial drawn (default: the first kept)", ""},
+      {"around", 0, "goal|task", "trials: zoom around the goal region or show the whole task", "goal"},
   };
   spec.inputs_of = [](const std::vector<std::string>& pos) {
     return std::vector<std::string>(pos.begin() + 1, pos.end());

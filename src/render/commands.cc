@@ -12,8 +12,6 @@ namespace fmp::render {
 
 namespace {
 
-const char* const kStaticFill = "#b9ad9f";
-const char* const kStatic = "#5a4632";
 const char* const kCompliant = "#1a9641";
 const char* const kGuarded = "#e6a100";
 const char* const kTcc = "#7b3fb5";
@@ -60,7 +58,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
 
   std::vector<LegendEntry> legend{
       LegendLine("#000", 1, "6 3", "workspace box (reference point)"),
-      LegendFill(kStaticFill, kStatic, -1, 1, "static objects S"),
+      LegendFill(kStaticFillColor, kStaticColor, -1, 1, "static objects S"),
       LegendLine(kCompliant, 2.4, "", "COMPLIANT motion: nominal arc"),
       LegendLine(kGuarded, 2.4, "", "GUARDED motion: nominal arc"),
       LegendLine(kGuarded, 2.4, "2 3", "not guaranteed (dotted)"),
@@ -76,14 +74,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
   doc.SetTitle(head);
   doc.ClipRect("commands-view", area);
   doc.BeginGroup("commands", "clip-path=\"url(#commands-view)\"");
-  Style box;
-  box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
-  doc.Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
-  for (const auto& s : task.statics) {
-    Style st;
-    st.fill = kStaticFill, st.stroke = kStatic, st.stroke_width = 1.2, st.css_class = "static", st.tooltip = s.name;
-    doc.Polygon(t.PageFromWorld(s.ring), st);
-  }
+  DrawTaskGround(&doc, t, task);
   for (int which = 0; which < 2; ++which) {
     const std::string color = which == 0 ? kInitial : kGoal;
     Style s;

@@ -86,6 +86,21 @@ geometry::BBox TaskViewBox(const io::TaskModel& task) {
   return view;
 }
 
+const char* const kStaticFillColor = "#b9ad9f";
+const char* const kStaticColor = "#5a4632";
+
+void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task) {
+  Style box;
+  box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
+  doc->Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
+  for (const auto& s : task.statics) {
+    Style st;
+    st.fill = kStaticFillColor, st.stroke = kStaticColor, st.stroke_width = 1.2, st.css_class = "static";
+    st.tooltip = s.name;
+    doc->Polygon(t.PageFromWorld(s.ring), st);
+  }
+}
+
 namespace {
 
 geometry::BBox ViewBox(const io::TaskModel& task) { return TaskViewBox(task); }

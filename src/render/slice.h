@@ -67,6 +67,12 @@ struct SliceOptions {
 // and goal configurations and the static objects near them, with a 4 % margin.
 geometry::BBox TaskViewBox(const io::TaskModel& task);
 
+// The ground of a picture of the task: the workspace box (<rect class="workspace">, dashed) and
+// the static objects (<polygon class="static">, with their names as tooltips), mapped by t.
+void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task);
+extern const char* const kStaticFillColor;  // the static objects' fill and outline
+extern const char* const kStaticColor;
+
 // What was drawn, for --verbose and tests.
 struct SliceSummary {
   int slab = -1;

@@ -112,6 +112,9 @@ class SvgDocument {
   // <title> of the document (shown by viewers as the tooltip / window title).
   void SetTitle(const std::string& title) { title_ = title; }
   void Comment(const std::string& text);
+  // Already formatted, well-formed XML appended as is (an element with animation children:
+  // <animate>, <animateTransform>).
+  void Raw(const std::string& xml) { body_ += xml + "\n"; }
   // <g> with a class (may be empty) and optional extra attributes already formatted
   // (e.g. `clip-path="url(#box)"`). Groups nest; str() closes any left open.
   void BeginGroup(const std::string& css_class, const std::string& extra_attributes = "");
