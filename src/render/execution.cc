@@ -329,8 +329,17 @@ std::vector<LegendEntry> TrialsLegend(const fmp::v1::Trace& trace, int outside) 
     legend.push_back(e);
   }
   legend.push_back(LegendNote("dot: the final real reference point"));
+  legend.push_back(LegendNote("(ring: not run, at its world goal)"));
   if (outside > 0) legend.push_back(LegendNote(std::to_string(outside) + " final point(s) outside the view"));
   return legend;
+}
+
+// Where a trial's dot goes: its final real reference point; a trial that was not run (an
+// infeasible world, a robot that failed at the reset) has none: at its world goal, or the task's.
+Vec2 FinalPoint(const fmp::v1::TrialSummary& s, const io::TaskModel& task) {
+  if (s.has_final_real()) return {s.final_real().x(), s.final_real().y()};
+  if (s.has_world_goal()) return {s.world_goal().x(), s.world_goal().y()};
+  return {task.goal.x, task.goal.y};
 }
 
 void DrawTrial(SvgDocument* doc, const Transform& t, const io::TaskModel& task, const fmp::v1::TrialSummary& s,
@@ -338,15 +347,16 @@ void DrawTrial(SvgDocument* doc, const Transform& t, const io::TaskModel& task, 
   const OutcomeLook& look = Look(s.outcome());
   const std::string tip = "trial " + std::to_string(s.trial()) + ": " + OutcomeText(s) + "; goal error " +
                           G6(s.goal_error_mm()) + " mm";
-  if (outline) {
+  if (outline && s.has_final_real()) {
     Style o;
     o.stroke = look.color, o.stroke_width = 0.8, o.opacity = 0.5, o.css_class = std::string("final-pose ") + look.css;
     doc->Polygon(t.PageFromWorld(geometry::Place(PoseOf(s.final_real()), task.manipulated.ring)), o);
   }
   Style c;
   c.fill = look.color, c.stroke = "#fff", c.stroke_width = 0.6, c.css_class = std::string("trial ") + look.css;
-  c.tooltip = tip;
-  doc->Circle(t.PageFromWorld(Vec2{s.final_real().x(), s.final_real().y()}), 3.5, c);
+  if (!s.has_final_real()) c.fill = "#fff", c.stroke = look.color, c.stroke_width = 1.5, c.css_class += " not-run";
+  c.tooltip = s.has_final_real() ? tip : tip + " (not run: drawn at its goal)";
+  doc->Circle(t.PageFromWorld(FinalPoint(s, task)), 3.5, c);
 }
 
 }  // namespace
@@ -355,10 +365,10 @@ std::string RenderTrials(const fmp::v1::Trace& trace, const std::string& path, c
   const io::TaskModel task = io::ValidateTask(trace.task(), path, false);
   geometry::BBox view = options.around_task ? TaskViewBox(task) : GoalViewBox(trace, task);
   if (options.around_task)
-    for (const auto& s : trace.trials()) view.Add({s.final_real().x(), s.final_real().y()});
+    for (const auto& s : trace.trials()) view.Add(FinalPoint(s, task));
   int outside = 0;
   for (const auto& s : trace.trials()) {
-    const double x = s.final_real().x(), y = s.final_real().y();
+    const double x = FinalPoint(s, task).x, y = FinalPoint(s, task).y;
     if (x < view.xmin || x > view.xmax || y < view.ymin || y > view.ymax) ++outside;
   }
   const double margin = 16, title_h = 34, vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;

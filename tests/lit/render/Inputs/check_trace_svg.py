@@ -4,8 +4,9 @@
   check_trace_svg.py trials SVG TRACE.json
       the SVG parses as XML; one <circle class="trial OUTCOME"> per trial, in trial order, each of
       the outcome of its trial, the counts by class equal to the trace's counts by outcome; the
-      circles' centres are one map (x, y) -> (ox + s x, oy - s y) of the trials' final_real (fitted
-      on two trials, checked on all); one world-goal cross per trial.
+      circles' centres are one map (x, y) -> (ox + s x, oy - s y) of the trials' final_real (a
+      trial not run: its world goal; fitted on two trials, checked on all); one world-goal cross
+      per trial.
   check_trace_svg.py execution SVG TRACE.json K
       the SVG parses; M's group <g class="object"> animates translate and rotate with one key frame
       per sample of kept trial K; the translations are one world -> page map of the real (x, y), the
@@ -40,13 +41,15 @@ def classes(e):
 
 
 def fit_map(world, page):
-    """The map (x, y) -> (ox + s x, oy - s y) through the two points farthest apart in x."""
-    i = min(range(len(world)), key=lambda k: world[k][0])
-    j = max(range(len(world)), key=lambda k: world[k][0])
-    if world[j][0] - world[i][0] < 1e-6:
-        fail("the points do not spread in x")
-    s = (page[j][0] - page[i][0]) / (world[j][0] - world[i][0])
-    return s, page[i][0] - s * world[i][0], page[i][1] + s * world[i][1]
+    """The map (x, y) -> (ox + s x, oy - s y) nearest the points (least squares)."""
+    n = len(world)
+    mx, my = sum(w[0] for w in world) / n, sum(w[1] for w in world) / n
+    px, py = sum(p[0] for p in page) / n, sum(p[1] for p in page) / n
+    den = sum((w[0] - mx) ** 2 + (w[1] - my) ** 2 for w in world)
+    if den < 1e-12:
+        fail("the points do not spread")
+    s = sum((w[0] - mx) * (p[0] - px) - (w[1] - my) * (p[1] - py) for w, p in zip(world, page)) / den
+    return s, px - s * mx, py + s * my
 
 
 def check_map(world, page, what, tol=PX):
@@ -84,7 +87,11 @@ def trials(root, trace):
         if want not in classes(c):
             fail("trial %d: class '%s', its outcome is %s" % (k, c.attrib.get("class"), s["outcome"]))
         counts[want] = counts.get(want, 0) + 1
-    world = [(s["final_real"].get("x", 0), s["final_real"].get("y", 0)) for s in summaries]
+    goal = trace["task"]["goal"]
+    world = []
+    for s in summaries:  # a trial not run has no final_real: drawn at its world goal, or the task's
+        at = s.get("final_real", s.get("world_goal", goal))
+        world.append((at.get("x", 0), at.get("y", 0)))
     page = [(float(c.attrib["cx"]), float(c.attrib["cy"])) for c in circles]
     check_map(world, page, "trial")
     crosses = [e for e in root.iter(NS + "g") if "world-goal" in classes(e)]
