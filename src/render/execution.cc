@@ -116,7 +116,7 @@ const fmp::v1::TrialSeries& KeptSeries(const fmp::v1::Trace& trace, int trial, c
 std::string OutcomeText(const fmp::v1::TrialSummary& sum) {
   std::string text = OutcomeClass(sum.outcome());
   if (sum.motion() >= 0)
-    text += " on motion " + std::to_string(sum.motion() + 1) + " (plan arc " + std::to_string(sum.plan_arc()) +
+    text += " on motion " + std::to_string(sum.motion()) + " (plan arc " + std::to_string(sum.plan_arc()) +
             (sum.guaranteed() ? ", guaranteed)" : ", not guaranteed)");
   if (!sum.detail().empty()) text += ": " + sum.detail();
   return text;
@@ -219,9 +219,9 @@ void DrawPlot(SvgDocument* doc, const Rect& r, const fmp::v1::TrialSeries& serie
   for (int i = 0; i < series.samples_size(); ++i) {
     if (i > 0 && series.samples(i).motion() == series.samples(i - 1).motion()) continue;
     const double x = X(v.t[i]);
-    b.tooltip = "motion " + std::to_string(series.samples(i).motion() + 1) + " starts at " + G6(v.t[i]) + " s";
+    b.tooltip = "motion " + std::to_string(series.samples(i).motion()) + " starts at " + G6(v.t[i]) + " s";
     if (i > 0) doc->Line({x, r.y0}, {x, r.y1}, b);
-    doc->Text({x + 2, r.y1 - 4}, std::to_string(series.samples(i).motion() + 1), m);
+    doc->Text({x + 2, r.y1 - 4}, std::to_string(series.samples(i).motion()), m);
   }
   Style end;
   end.stroke = Look(sum.outcome()).color, end.stroke_width = 2.5;
@@ -251,7 +251,7 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
   const io::TaskModel task = io::ValidateTask(trace.task(), path, false);
   geometry::BBox view = TaskViewBox(task);
   for (const auto& s : series.samples()) view.Add(RealPoint(s));
-  const double margin = 16, title_h = 56, vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
+  const double margin = 16, title_h = 74, vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
   const double w = std::max(300.0, options.width_px), h = std::min(1.1 * w, w * vh / vw);
   const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
   const Rect plot{margin + 8, area.y1 + 40, margin + w - 8, area.y1 + 40 + options.plot_height_px};
@@ -268,14 +268,14 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
       LegendFill(kGoal, kGoal, -1, 1.2, "M at the world's goal (dashed)"),
       LegendLine(kForce, 1.4, "", "plot: measured |F| (N)"),
       LegendLine(kDistance, 1.4, "", "plot: distance to the world's goal"),
-      LegendLine(kBoundary, 1, "3 3", "plot: a motion starts (its number)"),
+      LegendLine(kBoundary, 1, "3 3", "plot: a motion starts (its index)"),
       LegendLine(Look(sum.outcome()).color, 2.5, "", "plot: the end, " + OutcomeClass(sum.outcome())),
   };
   const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
   SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(plot.y1 + 24, area.y0 + legend_h) + margin);
   const std::string head = TraceHead(trace, task);
-  const std::string line2 = "trial " + std::to_string(series.trial()) + ": " + OutcomeText(sum) + "; " +
-                            std::to_string(series.samples_size()) + " samples, " + G6(sum.time_s()) + " s, peak " +
+  const std::string line2 = "trial " + std::to_string(series.trial()) + ": " + OutcomeText(sum);
+  const std::string line3 = std::to_string(series.samples_size()) + " samples, " + G6(sum.time_s()) + " s, peak " +
                             G6(sum.peak_force_n()) + " N, goal error " + G6(sum.goal_error_mm()) + " mm";
   doc.SetTitle(head);
   doc.ClipRect("execution-view", area);
@@ -299,6 +299,7 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
   TextStyle t2;
   t2.size_px = 13;
   doc.Text({margin, margin + 40}, line2, t2);
+  doc.Text({margin, margin + 58}, line3, t2);
   DrawScaleBar(&doc, t, {area.x0, area.y1 + 28}, 120);
   DrawPlot(&doc, plot, series, values, sum, timing);
   DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);
