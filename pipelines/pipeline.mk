@@ -7,21 +7,26 @@
 # Outputs in OUT: task-check.txt, cspace.pb, graph.pb, plan.pb, commands.pb (cmd-gen, with the
 # motions in words in commands.explain; a NON-FEASIBLE plan stops the pipeline there), their text dumps (*.txt, doubles at
 # 9 significant digits) and summaries (*.summary), the plan's story (plan.explain: plan-synth
-# --explain), and the pictures (*.svg) when `render` exists. PLAN_OPTIONS are passed to plan-synth
+# --explain), the commands run in sampled worlds (trace.pb and its report execute.txt: execute
+# EXECUTE_OPTIONS, default 200 trials, seed 1, the first 3 kept), and the pictures (*.svg: the
+# slices, the plan, the trials' final positions, the first trial's animation) when `render`
+# exists. PLAN_OPTIONS are passed to plan-synth
 # (e.g. PLAN_OPTIONS='--uncertainty-scale 0.1'); changing them does not rerun it by itself (make
 # compares files, not variables): use another OUT or delete plan.pb.
 TASK ?= samples/peg-in-hole/task.txtpb
 OUT ?= out/$(notdir $(patsubst %/,%,$(dir $(TASK))))
 BIN ?= build/bin
 PLAN_OPTIONS ?=
+EXECUTE_OPTIONS ?= --trials 200 --seed 1 --keep 3
 
-ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb $(OUT)/commands.pb
+ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.pb $(OUT)/commands.pb \
+             $(OUT)/trace.pb
 TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt $(OUT)/commands.txt \
          $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary $(OUT)/plan.explain \
-         $(OUT)/commands.explain
+         $(OUT)/commands.explain $(OUT)/execute.txt
 PICTURES :=
 ifneq ($(wildcard $(BIN)/render),)
-PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg
+PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg $(OUT)/trials.svg $(OUT)/execution.svg
 endif
 
 .PHONY: all pictures
@@ -57,6 +62,14 @@ $(OUT)/commands.pb: $(OUT)/plan.pb $(OUT)/cspace.pb $(BIN)/cmd-gen
 
 $(OUT)/commands.explain: $(OUT)/commands.pb
 
+# The commands run in sampled worlds of the plan's uncertainty (execute, docs/EXECUTION.md): the
+# trace, and the report (success rate with its Wilson interval, failure causes) from the same run.
+$(OUT)/trace.pb: $(OUT)/commands.pb $(BIN)/execute
+	$(BIN)/execute $< $(EXECUTE_OPTIONS) --quiet -o $@ > $(OUT)/execute.txt.tmp
+	mv $(OUT)/execute.txt.tmp $(OUT)/execute.txt
+
+$(OUT)/execute.txt: $(OUT)/trace.pb
+
 $(OUT)/%.txt: $(OUT)/%.pb $(BIN)/fmp-pb
 	$(BIN)/fmp-pb dump $< --precision 9 -o $@
 
@@ -68,3 +81,9 @@ $(OUT)/slices.svg: $(OUT)/cspace.pb $(BIN)/render
 
 $(OUT)/plan.svg: $(OUT)/plan.pb $(BIN)/render
 	$(BIN)/render plan $< -o $@
+
+$(OUT)/trials.svg: $(OUT)/trace.pb $(BIN)/render
+	$(BIN)/render trials $< -o $@
+
+$(OUT)/execution.svg: $(OUT)/trace.pb $(BIN)/render
+	$(BIN)/render execution $< -o $@

@@ -20,10 +20,20 @@ for a in cspace graph plan; do
   "$bin/fmp-pb" dump "$out/$a.pb" --precision 9 -o "$out/$a.txt"
   "$bin/fmp-pb" summary "$out/$a.pb" -o "$out/$a.summary"
 done
+if [ "$rc" = 0 ]; then  # a NON-FEASIBLE plan (exit 6) has no motions to command
+  echo "== cmd-gen"
+  "$bin/cmd-gen" "$out/plan.pb" --cspace "$out/cspace.pb" -o "$out/commands.pb" --explain > "$out/commands.explain"
+  echo "== execute"
+  "$bin/execute" "$out/commands.pb" --trials 200 --seed 1 --keep 3 --quiet -o "$out/trace.pb" | tee "$out/execute.txt"
+fi
 if [ -x "$bin/render" ]; then
   echo "== render"
   "$bin/render" slices "$out/cspace.pb" -o "$out/slices.svg"
   "$bin/render" plan "$out/plan.pb" -o "$out/plan.svg"
+  if [ -e "$out/trace.pb" ]; then
+    "$bin/render" trials "$out/trace.pb" -o "$out/trials.svg"
+    "$bin/render" execution "$out/trace.pb" -o "$out/execution.svg"
+  fi
 fi
 echo
 sed -n 's/^flag: /plan: /p; s/^cost_mm: /cost (mm): /p' "$out/plan.summary"
