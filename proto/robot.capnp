@@ -74,6 +74,7 @@ struct Truth {
   contactTorqueNmm @2 :Float64;
   maxDepthMm @3 :Float64;
   contacts @4 :Int32;
+  goalContactsHeld @5 :Bool;  # a contact goal: M touches every goal edge (io/contact_goal.h)
 }
 
 struct ServerInfo {

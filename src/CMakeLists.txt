@@ -18,7 +18,7 @@ fmp_module(geometry
   DEPS fmp::common CGAL::CGAL)
 
 fmp_module(io
-  SOURCES io/artefact.cc io/task.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
+  SOURCES io/artefact.cc io/task.cc io/contact_goal.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
           io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc io/validate_trace.cc
   DEPS fmp::geometry fmp::proto)
 

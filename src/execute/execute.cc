@@ -76,6 +76,13 @@ class Trial {
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
+  // The measured configuration moved less than kStallFraction of the motion's step in the last
+  // period (one period: pressing on at speed against the goal would build the force past the limit).
+  bool StoppedLastPeriod(const Motion& m) const;
+  // Motion i is the last one and the task's goal is a contact.
+  bool IntoContactGoal(int i) const {
+    return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size();
+  }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
   bool LeftWorkspace() const;
   void Judge();
@@ -178,8 +185,13 @@ bool Trial::FollowMotion(int i) {
     // A motion resumed on a contact met on its way goes back to its own law once the contact is
     // lost (no force felt): its arc leads away from the face.
     if (m != original && Magnitude(s_.measured.force) < m->tcf().min_force_n()) m = original;
-    const motion::Termination t = motion::Terminate(f_, *m, c, s_.measured.force);
+    motion::Termination t = motion::Terminate(f_, *m, c, s_.measured.force);
     using V = motion::Termination::Verdict;
+    // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
+    // a compliant slide that loads a goal contact on the way goes on (the planner's promise for
+    // it, planning::ConfigurationVerdict::into_goal).
+    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !StoppedLastPeriod(*m))
+      t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") {
         std::vector<int> contacts;
@@ -229,6 +241,12 @@ bool Trial::NoProgress(const Motion& m) const {
   const graph::Config& before = recent_[recent_.size() - 1 - kStallPeriods];
   const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kStallPeriods;
   return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
+}
+
+bool Trial::StoppedLastPeriod(const Motion& m) const {
+  if (recent_.size() < 2) return false;
+  const double asked = m.speed_mm_s() * f_.commands().control_period_s();
+  return graph::QDistance(recent_[recent_.size() - 2], recent_.back(), f_.rho()) < kStallFraction * asked;
 }
 
 // TCC in contact space (thesis 4.5.1): the goal's Termination Configuration Domain is its Contact
@@ -347,7 +365,9 @@ bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
 }
 
 // Every motion done: success when M is at the world's goal within the tolerance (the force limit
-// held, or the trial would have stopped).
+// held, or the trial would have stopped); for a contact goal, when M touches every static edge the
+// nominal goal touches, in the world's geometry (io/contact_goal.h; the robot's Truth): the distance
+// to the world's goal is reported, not judged (docs/DECISIONS.md "Success of a contact goal").
 void Trial::Judge() {
   auto& sum = out_.summary;
   const geometry::Pose& r = s_.truth.real;
@@ -355,6 +375,17 @@ void Trial::Judge() {
   const double rad = std::abs(r.phi_rad - world_.goal.phi_rad);
   sum.set_goal_error_mm(mm);
   sum.set_goal_error_rad(rad);
+  if (world_.goal_in_contact) {
+    if (s_.truth.goal_contacts_held) {
+      sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
+      return;
+    }
+    const int last = f_.commands().motions_size() - 1;
+    Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last,
+         "not touching every edge of the contact goal (" + Num(mm) + " mm, " + Num(rad * 180 / M_PI) +
+             " deg from the goal)");
+    return;
+  }
   if (mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad) {
     sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
     return;

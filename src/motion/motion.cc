@@ -281,15 +281,24 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 
 }  // namespace
 
+// The press of a guarded move at its arc's end: the force f_d in all (not f_d per contact: a goal
+// with four contacts on two edges would press with 4 f_d, past the force limit), along the sum of
+// the unit normals of the new contacts.
 Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
-  Vec3 v{};
+  Vec3 n{};
   for (const auto& ec : m.tcf().expected_contacts()) {
     bool is_kept = false;
     for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
     if (is_kept) continue;
     auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
-    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
+    const double len = std::sqrt(Dot(frame.N, frame.N));
+    if (len > 0)
+      for (int d = 0; d < 3; ++d) n[d] += frame.N[d] / len;
   }
+  const double len = std::sqrt(Dot(n, n));
+  Vec3 v{};
+  if (!(len > 0)) return v;
+  for (int d = 0; d < 3; ++d) v[d] = -m.desired_force_n() * n[d] / len / f.commands().damping(d);
   return v;
 }
 

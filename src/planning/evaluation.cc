@@ -66,9 +66,46 @@ std::string ReasonText(Reason reason) {
   return "?";
 }
 
-Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& bounds) : index_(model, bounds) {
+Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& bounds)
+    : index_(model, bounds), goal_edges_(io::GoalEdges(model.task())) {
   of_model_contact_.assign(model.contacts().size(), -1);
   for (int k = 0; k < static_cast<int>(index_.contacts().size()); ++k) of_model_contact_[index_.contacts()[k].id] = k;
+}
+
+// The task edges a basic contact touches: type B its static edge, from its first vertex to the
+// next vertex of the model's polygon (collinear task vertices between them included: one edge);
+// type A the two edges that meet at its static vertex.
+bool Evaluator::ReachesGoal(const Situation& s) const {
+  if (goal_edges_.empty()) return false;
+  const cspace::Model& model = index_.model();
+  std::vector<bool> touched(goal_edges_.size(), false);
+  for (int k : s.contacts) {
+    const fmp::v1::Contact& c = index_.Def(k).proto;
+    const int o = c.static_object();
+    if (o < 0 || o >= static_cast<int>(model.task().statics.size())) continue;
+    const int n = static_cast<int>(model.task().statics[o].ring.size());
+    std::vector<int> edges;  // task edges (first vertices)
+    if (c.type() == fmp::v1::Contact::TYPE_A) {
+      edges = {(c.static_vertex() + n - 1) % n, c.static_vertex()};
+    } else if (c.type() == fmp::v1::Contact::TYPE_B) {
+      const std::vector<int>& orig = model.statics()[o].original;
+      const int m = static_cast<int>(orig.size());
+      for (int i = 0; i < m; ++i)
+        if (orig[i] == c.static_edge())
+          for (int v = orig[i]; v != orig[(i + 1) % m]; v = (v + 1) % n) edges.push_back(v);
+    }
+    for (size_t g = 0; g < goal_edges_.size(); ++g)
+      for (int e : edges) touched[g] = touched[g] || (goal_edges_[g].object == o && goal_edges_[g].vertex == e);
+  }
+  return std::all_of(touched.begin(), touched.end(), [](bool t) { return t; });
+}
+
+bool Evaluator::EndsAtContactGoal(const fmp::v1::PlanArc& pa) const {
+  const io::TaskModel& task = index_.model().task();
+  if (!task.goal_in_contact || goal_edges_.empty()) return false;
+  const double tol = uncertainty::kAtGoalRelative * (1 + task.scale_mm);
+  return std::hypot(pa.to().x() - task.goal.x, pa.to().y() - task.goal.y) <= tol &&
+         std::abs(std::remainder(pa.to().phi_rad() - task.goal.phi_rad, 2 * M_PI)) <= uncertainty::kAtGoalRad;
 }
 
 std::vector<int> Evaluator::IndexContacts(const std::vector<int>& model_contacts) const {
@@ -231,7 +268,36 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   verdict->distinguishable = true;
   auto& sit = verdict->situations;
   if (sit.size() < 2) return true;
+  // Related by inclusion (thesis eq. 4.2), or, on the motion into a contact goal, both the goal:
+  // ending in either is the task achieved (docs/EVALUATION.md "The motion into a contact goal").
+  // On the motion into a contact goal the executor ends the motion when M has stopped with the
+  // force in a goal situation's domain (execute: Trial::FollowMotion), and success is the goal's
+  // edges touched (io/contact_goal.h). So a pair is told apart there when both reach the goal
+  // (ending in either is the task achieved), or when one reaches it and the other is compliant
+  // (M moves on in it: not stopped). A situation that stops M short of the goal must be told
+  // apart from every goal situation, even one that contains it: inclusion does not excuse that
+  // pair (the stop would be taken for the goal).
+  std::vector<int> goal(sit.size(), -1);
+  auto reaches = [&](size_t i) {
+    if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation) ? 1 : 0;
+    return goal[i] == 1;
+  };
+  auto compliant = [&](size_t i) {
+    if (!sit[i].evaluated) sit[i] = CompliantConfiguration(verdict->c, sit[i].situation, verdict->v_t);
+    return sit[i].compliant();
+  };
+  auto both_goal = [&](size_t i, size_t j) {
+    if (!verdict->into_goal) return false;
+    const bool gi = reaches(i), gj = reaches(j);
+    return (gi && gj) || (gi && compliant(j)) || (gj && compliant(i));
+  };
+  auto stop_short = [&](size_t i, size_t j) {  // one a goal, the other a stop short of it
+    if (!verdict->into_goal) return false;
+    const bool gi = reaches(i), gj = reaches(j);
+    return (gi && !gj && !compliant(j)) || (gj && !gi && !compliant(i));
+  };
   auto related = [&](size_t i, size_t j) {
+    if (stop_short(i, j)) return false;
     return Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation);
   };
   auto gfd = [&](size_t i) -> const uncertainty::ForceDomain& {
@@ -240,9 +306,13 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   };
   // Two situations that share a basic contact (and neither holds the other) both hold its
   // reactions when neither domain is reduced under the command: they meet without a test.
+  verdict->goal_pairs_exempted = 0;
+  for (size_t i = 0; i < sit.size(); ++i)
+    for (size_t j = i + 1; j < sit.size(); ++j)
+      if (!related(i, j) && both_goal(i, j)) ++verdict->goal_pairs_exempted;
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j)) continue;
+      if (related(i, j) || both_goal(i, j)) continue;
       bool shares = false;
       for (int k : sit[i].situation.contacts)
         shares = shares || std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k);
@@ -259,7 +329,7 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     }
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j)) continue;
+      if (related(i, j) || both_goal(i, j)) continue;
       Vec3 w;
       if (uncertainty::DomainsMeet(gfd(i), gfd(j), &w)) {
         verdict->distinguishable = false;
@@ -280,10 +350,12 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
 
 // Configuration-Evaluation(c, v_t), thesis 4.3.1.
 ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
-                                                        const std::vector<int>& nominal, bool full) const {
+                                                        const std::vector<int>& nominal, bool full,
+                                                        bool into_goal) const {
   ConfigurationVerdict v;
   v.c = c;
   v.v_t = v_t;
+  v.into_goal = into_goal;
   for (const Situation& s : index_.CompatibleConfiguration(c, nominal)) {
     SituationVerdict sv;
     sv.situation = s;
@@ -333,7 +405,7 @@ Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s,
 
 // Arc-Evaluation(A), thesis 4.3.1.
 ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model,
-                                    bool explain) const {
+                                    bool explain, bool into_goal) const {
   const cspace::Model& model = index_.model();
   const double rho = bounds().rho_mm_per_rad;
   const double step = ArcSpacing(bounds());
@@ -362,11 +434,11 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
           v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
       }
       ++out.configurations;
-      ConfigurationVerdict cv = ConfigurationEvaluation(c, v_t, nominal, false);
+      ConfigurationVerdict cv = ConfigurationEvaluation(c, v_t, nominal, false, into_goal);
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
         out.deciding_s = s;
-        out.decided = explain ? ConfigurationEvaluation(c, v_t, nominal, true) : cv;
+        out.decided = explain ? ConfigurationEvaluation(c, v_t, nominal, true, into_goal) : cv;
         out.label = cv.label;
         if (cv.label == Label::kAmbiguous) return out;
         guarded = true;
@@ -415,7 +487,7 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) co
         if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) nominal = {a};
     }
   }
-  return ArcEvaluation(CellArcOf(pa), nominal, explain);
+  return ArcEvaluation(CellArcOf(pa), nominal, explain, EndsAtContactGoal(pa));
 }
 
 }  // namespace fmp::planning

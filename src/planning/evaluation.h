@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "graph/arcs.h"
+#include "io/contact_goal.h"
 #include "io/task.h"
 #include "plan.pb.h"
 #include "uncertainty/contact_domain.h"
@@ -89,6 +90,11 @@ struct ConfigurationVerdict {
   // the reactions of each under the command, so no sensed force can tell them apart.
   bool overlap_both_stop = false;
   int first_non_compliant = -1;              // index into situations
+  // The motion ends at the task's contact goal: two situations that both reach the goal (each
+  // touches every goal edge, io/contact_goal.h) need not be told apart (docs/EVALUATION.md "The
+  // motion into a contact goal"); goal_pairs_exempted counts the overlapping pairs so excused.
+  bool into_goal = false;
+  int goal_pairs_exempted = 0;
 };
 
 struct ArcVerdict {
@@ -117,8 +123,10 @@ class Evaluator {
   // Configuration-Evaluation(c, v_t), thesis 4.3.1. nominal: the situation c is nominally in
   // (contact-space arcs), left out of C(c). full: evaluate every situation and the
   // distinguishability even when the first non-compliant one decides.
+  // into_goal: the motion ends at the task's contact goal (ConfigurationVerdict::into_goal).
   ConfigurationVerdict ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
-                                               const std::vector<int>& nominal = {}, bool full = false) const;
+                                               const std::vector<int>& nominal = {}, bool full = false,
+                                               bool into_goal = false) const;
   // Arc-Evaluation(A), thesis 4.3.1: configurations of the arc at most eps_pr apart in q (DESIGN.md
   // section 8), v_t the arc's tangent at each; AMBIGUOUS at the first ambiguous one, else GUARDED
   // if any is guarded, else COMPLIANT. nominal as above (model contact ids).
@@ -126,8 +134,9 @@ class Evaluator {
   // a report; otherwise `decided` holds what Configuration-Evaluation needed to decide (the
   // situations up to the first non-compliant one, the overlapping pair), which is cheaper.
   ArcVerdict ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model_contacts = {},
-                           bool explain = false) const;
-  // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts).
+                           bool explain = false, bool into_goal = false) const;
+  // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts). An arc that
+  // ends at the goal of a task with goal_in_contact is the motion into the goal (into_goal).
   ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
   // A graph arc of cs's Cf-graph (contact_space false) or Cc-graph (true), traversed from its
   // `from` node to its `to` node (a search that uses it backwards evaluates the reverse).
@@ -144,6 +153,12 @@ class Evaluator {
   // two: where both faces meet, else the first's): where a simulator can place the object to
   // check the predicted motion of a SituationVerdict.
   Configuration NominalContactConfiguration(const Configuration& c, const Situation& s) const;
+  // Whether situation s touches every static edge the contact goal touches (io::GoalEdges): a
+  // type B contact touches its edge, a type A contact the two edges at its static vertex. False
+  // when the task's goal is free.
+  bool ReachesGoal(const Situation& s) const;
+  // Whether plan arc pa ends at the task's contact goal.
+  bool EndsAtContactGoal(const fmp::v1::PlanArc& pa) const;
   // The damper contact of basic contact k at a nominal contact configuration.
   uncertainty::DamperContact DamperContactAt(int contact, const Configuration& c_A, double mu) const;
 
@@ -153,6 +168,7 @@ class Evaluator {
   SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
   uncertainty::ContactIndex index_;
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1
+  std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)
 };
 
 // The spacing in q (mm) of the configurations Arc-Evaluation evaluates on an arc: eps_pr (DESIGN.md

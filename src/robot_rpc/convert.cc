@@ -99,6 +99,7 @@ void ToWire(const sim::Truth& t, wire::Truth::Builder out) {
   out.setContactTorqueNmm(t.contact_torque_nmm);
   out.setMaxDepthMm(t.max_depth_mm);
   out.setContacts(t.contacts);
+  out.setGoalContactsHeld(t.goal_contacts_held);
 }
 
 sim::Truth FromWire(wire::Truth::Reader in) {
@@ -108,6 +109,7 @@ sim::Truth FromWire(wire::Truth::Reader in) {
   t.contact_torque_nmm = in.getContactTorqueNmm();
   t.max_depth_mm = in.getMaxDepthMm();
   t.contacts = in.getContacts();
+  t.goal_contacts_held = in.getGoalContactsHeld();
   return t;
 }
 

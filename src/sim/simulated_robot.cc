@@ -41,7 +41,8 @@ void SimulatedRobot::Command(const std::array<double, 3>& velocity) {
   max_depth_mm_ = std::max(max_depth_mm_, last_.max_depth_mm);
 }
 
-InProcessTrialRobot::InProcessTrialRobot(io::TaskModel task) : task_(std::move(task)) {}
+InProcessTrialRobot::InProcessTrialRobot(io::TaskModel task)
+    : task_(std::move(task)), goal_edges_(io::GoalEdges(task_)) {}
 
 double InProcessTrialRobot::period_s() const {
   return robot_ ? robot_->period_s() : NominalWorld(task_).period_s;
@@ -81,6 +82,10 @@ Truth InProcessTrialRobot::truth() {
   t.max_depth_mm = robot_->max_depth_mm();
   for (const auto& c : r.contacts)
     if (c.lambda_n > 0) ++t.contacts;
+  const World& w = robot_->world();
+  if (w.goal_in_contact && !goal_edges_.empty())
+    t.goal_contacts_held = io::TouchesEveryEdge(geometry::Place(t.real, w.manipulated), w.statics, goal_edges_,
+                                                io::kGoalEdgeTouchMm);
   return t;
 }
 

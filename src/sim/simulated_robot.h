@@ -5,7 +5,9 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
+#include "io/contact_goal.h"
 #include "sim/physics.h"
 #include "sim/random.h"
 #include "sim/robot.h"
@@ -55,6 +57,7 @@ class InProcessTrialRobot : public TrialRobot {
 
  private:
   io::TaskModel task_;
+  std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges(task_)
   std::unique_ptr<SimulatedRobot> robot_;
 };
 

@@ -41,6 +41,10 @@ struct Truth {
   double contact_torque_nmm = 0; // |reaction torque| at the last command, N*mm
   double max_depth_mm = 0;       // deepest penetration so far (the simulator's bound: 1e-6 mm)
   int contacts = 0;              // contacts loaded at the last command
+  // A contact goal (task.goal_in_contact): M touches every static edge M at the nominal goal
+  // touches, in this world's geometry, to io::kGoalEdgeTouchMm (io/contact_goal.h): the success
+  // criterion of a contact goal. False for a free goal.
+  bool goal_contacts_held = false;
 };
 
 class TrialRobot : public Robot {

@@ -65,8 +65,10 @@ int GoalObject(const io::TaskModel& task) {
   return best;
 }
 
-// Sets world.status from the real goal placement (DESIGN.md section 6).
-void CheckGoal(World& world) {
+// Sets world.status from the real goal placement (DESIGN.md section 6). With shape errors a contact
+// goal is the goal's edges touched (io/contact_goal.h), not a placement carried rigidly (no rigid
+// motion carries it): only the shapes are checked.
+void CheckGoal(World& world, bool shape_errors) {
   for (size_t k = 0; k < world.statics.size(); ++k) {
     if (!ValidShape(world.statics[k])) {
       world.status = WorldStatus::kShapeInvalid;
@@ -79,6 +81,7 @@ void CheckGoal(World& world) {
     world.status_detail = "the manipulated object is not simple";
     return;
   }
+  if (shape_errors && world.goal_in_contact) return;
   Ring placed = geometry::Place(world.goal, world.manipulated);
   bool touches_carrier = false;
   for (size_t k = 0; k < world.statics.size(); ++k) {
@@ -186,7 +189,7 @@ World SampleWorld(const io::TaskModel& task, std::uint64_t seed, const SampleOpt
   // so the gripper at that placement * grip_from_nominal^-1.
   Pose carrier = w.goal_object >= 0 ? w.static_motion[w.goal_object] : Pose{};
   w.goal = Compose(Compose(carrier, task.goal), Inverse(w.grip_from_nominal));
-  CheckGoal(w);
+  CheckGoal(w, options.shape_errors);
   return w;
 }
 

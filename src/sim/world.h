@@ -23,7 +23,8 @@ using Vec3 = std::array<double, 3>;
 struct SampleOptions {
   // Independent vertex deviations (shape errors) within the same disks instead of rigid
   // displacements: the planner's own model. A world whose polygons stop being simple, or whose
-  // goal stops being free (or a contact, for a contact goal), is reported, not simulated.
+  // free goal stops being free, is reported, not simulated. A contact goal is then its edges
+  // touched (io/contact_goal.h; no rigid motion carries the nominal goal): never reported.
   bool shape_errors = false;
 };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "io/contact_goal.h"
 #include "sim/random.h"
 #include "uncertainty/force_domain.h"
 
@@ -269,6 +270,9 @@ WorldCheck CheckWorld(const Evaluator& ev, const io::TaskModel& task, const Conf
   }
   w.error_shrank = w.error_end_mm < w.error_first_mm;
   MeasureGoal(world, ev.bounds().eps_pr_mm, ev.bounds().eps_phir_rad, &w);
+  if (w.goal_measured)
+    w.ended_touching_goal = io::TouchesEveryEdge(geometry::Place(w.outcome.real_end, world.manipulated), world.statics,
+                                                 io::GoalEdges(task), io::kGoalEdgeTouchMm);
   w.contradiction = Contradiction(judged, w);
   return w;
 }
@@ -319,6 +323,7 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
     const bool contact = w.kind != WorldCheck::Kind::kUnrealizable && w.kind != WorldCheck::Kind::kNoContact;
     s.stopped += contact && w.goal_measured && w.ended_stopped;
     s.stopped_at_goal += contact && w.goal_measured && w.ended_stopped && w.ended_at_goal;
+    s.stopped_touching_goal += contact && w.goal_measured && w.ended_stopped && w.ended_touching_goal;
     s.checks.push_back(std::move(w));
   }
   FindConfusablePairs(ev.bounds(), &s);
@@ -366,7 +371,8 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
     if (w.goal_measured)
       out += std::string("; ended ") + (w.ended_stopped ? "stopped " : "moving ") + Fmt(w.goal_distance_mm) + " mm, " +
              Fmt(w.goal_dphi_rad * 180 / M_PI) + " deg from the world's goal (" +
-             (w.ended_at_goal ? "inside" : "OUTSIDE") + " the goal domain)";
+             (w.ended_at_goal ? "inside" : "OUTSIDE") + " the goal domain, " +
+             (w.ended_touching_goal ? "touching" : "NOT touching") + " every goal edge)";
     if (!w.contradiction.empty()) out += "; CONTRADICTION: " + w.contradiction;
     if (!w.error_disagreement.empty()) out += "; error not reduced (condition 2 is nominal): " + w.error_disagreement;
     out += "\n";
@@ -379,7 +385,8 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
   }
   if (s.stopped > 0)
     out += "stopped at the end: " + std::to_string(s.stopped) + " contact worlds, " + std::to_string(s.stopped_at_goal) +
-           " of them inside the goal domain (eps_pr, eps_phir of the world's goal)\n";
+           " of them inside the goal domain (eps_pr, eps_phir of the world's goal), " +
+           std::to_string(s.stopped_touching_goal) + " touching every goal edge\n";
   out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
          std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
   return out;
@@ -395,6 +402,7 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
          ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
          std::to_string(s.error_not_reduced) + ", \"confusable_pairs\": " + std::to_string(s.confusable_pairs) +
          ", \"stopped\": " + std::to_string(s.stopped) + ", \"stopped_at_goal\": " + std::to_string(s.stopped_at_goal) +
+         ", \"stopped_touching_goal\": " + std::to_string(s.stopped_touching_goal) +
          ", \"confirms\": " +
          (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
@@ -415,7 +423,8 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
     if (w.goal_measured)
       out += std::string(", \"goal\": {\"distance_mm\": ") + Fmt(w.goal_distance_mm) + ", \"dphi_deg\": " +
              Fmt(w.goal_dphi_rad * 180 / M_PI) + ", \"stopped\": " + (w.ended_stopped ? "true" : "false") +
-             ", \"inside\": " + (w.ended_at_goal ? "true" : "false") + "}";
+             ", \"inside\": " + (w.ended_at_goal ? "true" : "false") +
+             ", \"touching\": " + (w.ended_touching_goal ? "true" : "false") + "}";
     out += "}";
   }
   return out + "]}";

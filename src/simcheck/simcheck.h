@@ -84,6 +84,9 @@ struct WorldCheck {
   bool goal_measured = false;
   double goal_distance_mm = 0, goal_dphi_rad = 0;
   bool ended_at_goal = false, ended_stopped = false;
+  // ... and whether M ends touching every static edge of the contact goal in this world's
+  // geometry (io/contact_goal.h: the success criterion of a contact goal).
+  bool ended_touching_goal = false;
   std::string contradiction;  // "" when the world confirms the verdict
 };
 const char* WorldKindName(WorldCheck::Kind k);
@@ -107,6 +110,7 @@ struct SimulationCheck {
   // Contact worlds of a contact-goal task that ended stopped (jammed), and of those the ones
   // inside the goal domain (WorldCheck::ended_at_goal).
   int stopped = 0, stopped_at_goal = 0;
+  int stopped_touching_goal = 0;  // ... and the ones touching every goal edge (ended_touching_goal)
   std::vector<WorldCheck> checks;
   bool confirms() const { return contradictions == 0; }
 };

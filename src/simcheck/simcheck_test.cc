@@ -202,16 +202,18 @@ TEST_F(SimCheckCornerGoal, RigidWorldsStopAtTheWorldsGoal) {
   }
 }
 
-TEST_F(SimCheckCornerGoal, ShapeErrorWorldsStopOutsideTheGoalDomain) {
+TEST_F(SimCheckCornerGoal, ShapeErrorWorldsStopTouchingTheGoalEdgesOutsideTheGoalDomain) {
   SimCheckOptions options;
   options.horizon_s = 1.2;
   options.shape_errors = true;
+  // A contact goal under shape errors is its edges touched (io/contact_goal.h): every world is
+  // simulated, and the stopped block touches floor and wall in each while it lies outside the
+  // goal domain about the nominal goal in almost all.
   SimulationCheck s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
-  EXPECT_EQ(s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)], 24);  // the nominal goal no longer touches
-  options.keep_goal_not_contact = true;
-  s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
+  EXPECT_EQ(s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)], 0);
   EXPECT_GE(s.stopped, 20);
   EXPECT_LE(s.stopped_at_goal, 2);
+  EXPECT_EQ(s.stopped_touching_goal, s.stopped);
 }
 
 // A world of the planner's bounds, by hand: the nominal world with the wall's two vertices (the

@@ -40,4 +40,9 @@ constexpr double kConeProjection = 1e-6;
 // the spacing is this instead (eps_pr = 0 would need infinitely many).
 constexpr double kMinArcStepMm = 1e-3;
 
+// A plan arc ends at the task's contact goal when its end lies within kAtGoalRelative (1 + S) mm of
+// the goal (S the task's scale) and kAtGoalRad in phi (planning::Evaluator::EndsAtContactGoal).
+constexpr double kAtGoalRelative = 1e-9;
+constexpr double kAtGoalRad = 1e-9;
+
 }  // namespace fmp::uncertainty
