@@ -20,8 +20,12 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("motion-eval CSPACE needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
+  if (args.Has("into-goal")) {
+    const fmp::io::TaskModel t = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
+    if (!t.goal_in_contact) fmp::UsageError("option --into-goal needs a task whose goal is a contact (goal_in_contact)");
+  }
   const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
-                                           args.Get("uncertainty-scale"));
+                                           args.Get("uncertainty-scale"), args.Has("into-goal"));
   const fmp::planning::Evaluator& ev = e.ev;
   const fmp::io::TaskModel& task = e.task;
   const fmp::planning::ConfigurationVerdict& verdict = e.verdict;
@@ -45,7 +49,7 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
 
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
   if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("shape-errors") ||
-      args.Has("keep-goal-not-contact"))
+      args.Has("keep-goal-not-contact") || args.Has("into-goal"))
     fmp::UsageError("options --config, --velocity, --simulate, --shape-errors and --keep-goal-not-contact apply to "
                     "motion-eval CSPACE, not to a plan");
   fmp::v1::Plan plan;
@@ -99,6 +103,7 @@ int main(int argc, char** argv) {
       {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
       {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
       {"shape-errors", 0, "", "with --simulate: every vertex deviated independently (the planner's own model) instead of rigid displacements", ""},
+      {"into-goal", 0, "", "the motion ends at the task's contact goal: situations that all touch every goal edge need not be told apart (as plan-synth judges a plan's last arc)", ""},
       {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
   };

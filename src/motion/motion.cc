@@ -109,6 +109,7 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   *m.mutable_to() = arc.to();
   const auto& control = task.proto.control();
   m.set_speed_mm_s(control.nominal_speed_mm_s() > 0 ? control.nominal_speed_mm_s() : 5);
+  m.set_into_contact_goal(task.goal_in_contact && a + 1 == plan.arcs_size());
   m.set_desired_force_n(control.desired_force_n() > 0 ? control.desired_force_n() : 5);
   const std::vector<int> kept = KeptContacts(model, arc);
   for (int c : kept) *m.add_kept_contacts() = Watched(model, task.proto, c);
@@ -315,6 +316,17 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
+  if (m.into_contact_goal()) {
+    // The motion into a contact goal: along the arc's tangent at the measured configuration's place
+    // on it, at speed (DESIGN.md section 5; the command Arc-Evaluation judged the arc under), and
+    // past the arc's end along its final tangent, until M stops: no pull back onto the nominal arc,
+    // which a contact met early (the world's goal off the nominal one) would turn into a press.
+    const double at = std::min(s, 1 - kTangentStep);
+    const Vec3 p0 = Q(graph::AtArc(f.model(), arc, at), rho), p1 = Q(graph::AtArc(f.model(), arc, at + kTangentStep), rho);
+    const Vec3 d{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const double n = std::sqrt(Dot(d, d));
+    if (n > 0) v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
+  }
   if (m.tcf().expected_contacts_size() > 0 && graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm) {
     // At the arc's end and the expected contact not felt yet: a guarded move presses on along the
     // normals of the new contacts (thesis 4.4), with the force f_d under the damper.
@@ -494,7 +506,13 @@ std::string ExplainCommands(const fmp::v1::Commands& cmds) {
                     m.accommodation() ? "" : ", no accommodation: a cone edge dips below the tangent plane");
       out << buf;
     }
-    if (m.tcf().expected_contacts_size() > 0) {
+    if (m.into_contact_goal() && m.tcf().expected_contacts_size() > 0) {
+      std::snprintf(buf, sizeof buf,
+                    ", on past the arc's end along its final tangent, until M stops with the force (at least %.3g N, "
+                    "within the friction cones to %.3g N) of ",
+                    m.tcf().min_force_n(), m.tcf().eps_f_n());
+      out << buf << list(m.tcf().expected_contacts()) << ": the contact goal (every goal edge touched)";
+    } else if (m.tcf().expected_contacts_size() > 0) {
       std::snprintf(buf, sizeof buf, " until contact is felt (force at least %.3g N, within the friction cones to %.3g N) with ",
                     m.tcf().min_force_n(), m.tcf().eps_f_n());
       out << buf << list(m.tcf().expected_contacts()) << ", then comply";

@@ -44,6 +44,9 @@ constexpr double kOnContactMm = 1e-6;
 // A motion ended by TCF presses into its new contacts once the measured configuration is this
 // close (in q, mm) to its arc's end.
 constexpr double kAtEndMm = 1e-3;
+// The final tangent of an arc (the motion into a contact goal past its end) is taken over this
+// last fraction of the arc's parameter.
+constexpr double kTangentStep = 1e-6;
 // The closest point of the arc to the measured configuration: the arc sampled at this many
 // pieces, then refined by golden section.
 constexpr int kLocateSamples = 64;

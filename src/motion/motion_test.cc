@@ -148,10 +148,15 @@ TEST(Commands, FreePlansAreReproducedInTheNominalWorld) {
     ExpectReproduced(name, 0.01, fmp::v1::PLAN_FLAG_FREE);
 }
 
-// block-in-corner stays NON-GUARANTEED at every scale: its AMBIGUOUS arcs are emitted as guarded
-// motions flagged not guaranteed, and the nominal world follows them too.
+// peg-in-hole at a tenth of its uncertainties is NON-GUARANTEED: its AMBIGUOUS arcs are
+// emitted as guarded motions that are not guaranteed; in the nominal world they still reach the
+// goal. block-in-corner's plan is FREE, its last motion the motion into a contact goal.
 TEST(Commands, NonGuaranteedPlanIsReproducedInTheNominalWorld) {
-  ExpectReproduced("block-in-corner", 0.01, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+  ExpectReproduced("peg-in-hole", 0.1, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+}
+
+TEST(Commands, ContactGoalPlanIsReproducedInTheNominalWorld) {
+  ExpectReproduced("block-in-corner", 1, fmp::v1::PLAN_FLAG_FREE);
 }
 
 // The first periods of a contact motion (the accommodation taking over from the previous

@@ -26,6 +26,12 @@ bool Subset(const Situation& a, const Situation& b) {
          std::includes(b.contacts.begin(), b.contacts.end(), a.contacts.begin(), a.contacts.end());
 }
 
+// The reaction that holds the object still under the command v_t: v_o = v_t + A R = 0.
+Vec3 StopReaction(const uncertainty::Bounds& bounds, const Vec3& v_t) {
+  const Vec3& A = bounds.accommodation;
+  return {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+}
+
 Vec3 Q(const Configuration& a, const Configuration& b, double rho) {
   return {a.x - b.x, a.y - b.y, rho * (a.phi - b.phi)};
 }
@@ -228,8 +234,7 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
   const auto &r0 = v.contacts[0].region, &r1 = v.contacts[1].region;
   // A jam needs the reaction -B v_t inside the sum of the two friction cones of the world; if it
   // is outside the outer bound of every world's sum, no world jams. Otherwise some may: not compliant.
-  const Vec3& A = bounds().accommodation;
-  const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+  const Vec3 stop = StopReaction(bounds(), v_t);
   if (uncertainty::ConeContains(uncertainty::ReactionCone({v.contacts[0].range, v.contacts[1].range}, bounds()).generators,
                                 stop))
     return v.reason = Reason::kJams, v;
@@ -250,8 +255,7 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
 SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const {
   for (const ContactVerdict& cv : v.contacts)
     if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
-  const Vec3& A = bounds().accommodation;
-  const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
+  const Vec3 stop = StopReaction(bounds(), v_t);
   std::vector<uncertainty::ForceRange> ranges;
   for (const ContactVerdict& cv : v.contacts) ranges.push_back(cv.range);
   if (uncertainty::ConeContains(uncertainty::ReactionCone(ranges, bounds()).generators, stop))
@@ -268,33 +272,31 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   verdict->distinguishable = true;
   auto& sit = verdict->situations;
   if (sit.size() < 2) return true;
-  // Related by inclusion (thesis eq. 4.2), or, on the motion into a contact goal, both the goal:
-  // ending in either is the task achieved (docs/EVALUATION.md "The motion into a contact goal").
-  // On the motion into a contact goal the executor ends the motion when M has stopped with the
+  // Related by inclusion (thesis eq. 4.2), or both harmless on the motion into a contact goal
+  // (docs/EVALUATION.md "The motion into a contact goal"). On the motion into a contact goal the executor ends the motion when M has stopped with the
   // force in a goal situation's domain (execute: Trial::FollowMotion), and success is the goal's
-  // edges touched (io/contact_goal.h). So a pair is told apart there when both reach the goal
-  // (ending in either is the task achieved), or when one reaches it and the other is compliant
-  // (M moves on in it: not stopped). A situation that stops M short of the goal must be told
-  // apart from every goal situation, even one that contains it: inclusion does not excuse that
-  // pair (the stop would be taken for the goal).
-  std::vector<int> goal(sit.size(), -1);
+  // edges touched (io/contact_goal.h). The one decision taken there is "stopped: the goal". So a
+  // pair needs no telling apart when each of its situations either reaches the goal or cannot stop
+  // M (the stop reaction -B v_t outside the outer bound of its reactions under v_t: M moves on in
+  // it). A situation that can stop M short of the goal must be told apart from every other one,
+  // even from a goal situation that contains it: inclusion does not excuse that pair (the stop
+  // would be taken for the goal).
+  std::vector<int> goal(sit.size(), -1), stops(sit.size(), -1);
+  const Vec3& v_t = verdict->v_t;
+  const Vec3 stop = StopReaction(bounds(), v_t);
   auto reaches = [&](size_t i) {
     if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation) ? 1 : 0;
     return goal[i] == 1;
   };
-  auto compliant = [&](size_t i) {
-    if (!sit[i].evaluated) sit[i] = CompliantConfiguration(verdict->c, sit[i].situation, verdict->v_t);
-    return sit[i].compliant();
+  auto may_stop = [&](size_t i) {
+    if (stops[i] < 0)
+      stops[i] = uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, stop) ? 1 : 0;
+    return stops[i] == 1;
   };
-  auto both_goal = [&](size_t i, size_t j) {
-    if (!verdict->into_goal) return false;
-    const bool gi = reaches(i), gj = reaches(j);
-    return (gi && gj) || (gi && compliant(j)) || (gj && compliant(i));
-  };
+  auto harmless = [&](size_t i) { return reaches(i) || !may_stop(i); };
+  auto both_goal = [&](size_t i, size_t j) { return verdict->into_goal && harmless(i) && harmless(j); };
   auto stop_short = [&](size_t i, size_t j) {  // one a goal, the other a stop short of it
-    if (!verdict->into_goal) return false;
-    const bool gi = reaches(i), gj = reaches(j);
-    return (gi && !gj && !compliant(j)) || (gj && !gi && !compliant(i));
+    return verdict->into_goal && ((reaches(i) && !harmless(j)) || (reaches(j) && !harmless(i)));
   };
   auto related = [&](size_t i, size_t j) {
     if (stop_short(i, j)) return false;
@@ -336,12 +338,7 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
         verdict->overlap_a = static_cast<int>(i);
         verdict->overlap_b = static_cast<int>(j);
         verdict->overlap_force = w;
-        const Vec3& A = bounds().accommodation;
-        const Vec3& v_t = verdict->v_t;
-        const Vec3 stop = {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
-        verdict->overlap_both_stop =
-            uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, stop) &&
-            uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[j].situation, v_t).generators, stop);
+        verdict->overlap_both_stop = may_stop(i) && may_stop(j);
         return false;
       }
     }
@@ -709,12 +706,12 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
 
 CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path,
                                      const std::string& config, const std::string& velocity,
-                                     const std::string& scale)
+                                     const std::string& scale, bool into_goal)
     : task(io::ValidateTask(cspace.task(), path, /*warn=*/false)),
       command(ParseCommand(config, velocity, task, path)),
       model(task),
       ev(model, BoundsWithScale(task, scale)),
-      verdict(ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true)) {}
+      verdict(ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true, into_goal)) {}
 
 }  // namespace fmp::planning
 

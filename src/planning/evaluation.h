@@ -219,7 +219,7 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
 // together because the evaluator refers to the model and the model to the task.
 struct CommandEvaluation {
   CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const std::string& config,
-                    const std::string& velocity, const std::string& scale);
+                    const std::string& velocity, const std::string& scale, bool into_goal = false);
   io::TaskModel task;
   Command command;
   cspace::Model model;

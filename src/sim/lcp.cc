@@ -93,7 +93,64 @@ double Residual(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen:
 
 }  // namespace
 
+namespace {
+
+// Whether z solves the LCP within the residual tolerance (w >= 0, z . w = 0), w = M z + q.
+bool Verified(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z, Eigen::VectorXd* w) {
+  *w = M * z + q;
+  const double scale = 1 + q.cwiseAbs().maxCoeff() + (M * z).cwiseAbs().maxCoeff();
+  return z.minCoeff() >= 0 && w->minCoeff() >= -kLcpResidual * scale &&
+         std::fabs(z.dot(*w)) <= kLcpResidual * scale * (1 + z.sum());
+}
+
+}  // namespace
+
+LcpResult SolveLcpByEnumeration(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
+  const int n = static_cast<int>(q.size());
+  LcpResult out;
+  out.z = Eigen::VectorXd::Zero(n);
+  out.w = q;
+  for (unsigned set = 0; set < (1u << n); ++set) {
+    std::vector<int> idx;
+    for (int i = 0; i < n; ++i)
+      if (set & (1u << i)) idx.push_back(i);
+    const int k = static_cast<int>(idx.size());
+    Eigen::MatrixXd Mss(k, k);
+    Eigen::VectorXd qs(k);
+    for (int a = 0; a < k; ++a) {
+      qs(a) = q(idx[a]);
+      for (int b = 0; b < k; ++b) Mss(a, b) = M(idx[a], idx[b]);
+    }
+    const Eigen::VectorXd zs = k > 0 ? Eigen::VectorXd(Mss.colPivHouseholderQr().solve(-qs)) : Eigen::VectorXd();
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+    for (int a = 0; a < k; ++a) z(idx[a]) = std::max(0.0, zs(a));
+    if (k > 0 && zs.minCoeff() < -kLcpResidual * (1 + zs.cwiseAbs().maxCoeff())) continue;
+    Eigen::VectorXd w;
+    if (Verified(M, q, z, &w)) {
+      out.z = z, out.w = w, out.solved = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+namespace {
+LcpResult SolveByLemke(const Eigen::MatrixXd& M, const Eigen::VectorXd& q);
+}  // namespace
+
 LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
+  LcpResult out = SolveByLemke(M, q);
+  if (!out.solved && q.size() <= kLcpEnumerateMax) {
+    const int pivots = out.pivots;
+    out = SolveLcpByEnumeration(M, q);
+    out.pivots = pivots;
+  }
+  return out;
+}
+
+namespace {
+
+LcpResult SolveByLemke(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
   const int n = static_cast<int>(q.size());
   LcpResult out;
   out.z = Eigen::VectorXd::Zero(n);
@@ -123,13 +180,13 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
       out.z = Residual(M, q, polished) < Residual(M, q, z) ? polished : z;
       out.w = M * out.z + q;
       // Accept only a verified solution: w >= 0 and z . w = 0 within the residual tolerance.
-      double scale = 1 + q.cwiseAbs().maxCoeff() + (M * out.z).cwiseAbs().maxCoeff();
-      out.solved = out.w.minCoeff() >= -kLcpResidual * scale &&
-                   std::fabs(out.z.dot(out.w)) <= kLcpResidual * scale * (1 + out.z.sum());
+      out.solved = Verified(M, q, out.z, &out.w);
       return out;
     }
   }
   return out;
 }
+
+}  // namespace
 
 }  // namespace fmp::sim

@@ -16,6 +16,13 @@ struct LcpResult {
   int pivots = 0;
 };
 
+// Lemke's method; where it fails in floating point (a ray or the pivot limit: seen with two
+// contacts met at once near a corner), SolveLcpByEnumeration for problems of at most
+// kLcpEnumerateMax unknowns.
 LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q);
+
+// Every complementary basis (z_i free where i is in the set, w_i free elsewhere), 2^n small
+// solves: the first whose solution verifies (z, w >= 0, z . w = 0 within kLcpResidual).
+LcpResult SolveLcpByEnumeration(const Eigen::MatrixXd& M, const Eigen::VectorXd& q);
 
 }  // namespace fmp::sim

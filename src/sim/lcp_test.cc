@@ -31,6 +31,29 @@ TEST(LcpTest, LeavesAnInactiveConstraintAtZero) {
   EXPECT_NEAR(r.w(1), 2.5, 1e-12);
 }
 
+// The enumeration fallback against Lemke on seeded random positive definite problems (unique
+// solution): the same z, and on the hand-worked Murty example.
+TEST(LcpTest, EnumerationAgreesWithLemke) {
+  Eigen::MatrixXd M(2, 2);
+  M << 2, 1, 1, 2;
+  Eigen::VectorXd q(2);
+  q << -5, -6;
+  LcpResult e = SolveLcpByEnumeration(M, q);
+  ASSERT_TRUE(e.solved);
+  EXPECT_NEAR(e.z(0), 4.0 / 3, 1e-12);
+  EXPECT_NEAR(e.z(1), 7.0 / 3, 1e-12);
+  std::srand(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 6;
+    Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+    Eigen::MatrixXd P = B * B.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd r = Eigen::VectorXd::Random(n);
+    LcpResult a = SolveLcp(P, r), b = SolveLcpByEnumeration(P, r);
+    ASSERT_TRUE(a.solved && b.solved) << trial;
+    EXPECT_LT((a.z - b.z).norm(), 1e-8 * (1 + a.z.norm())) << trial;
+  }
+}
+
 // A degenerate problem (two identical rows) still terminates with a solution.
 TEST(LcpTest, TerminatesOnADegenerateProblem) {
   Eigen::MatrixXd M(3, 3);

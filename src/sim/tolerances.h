@@ -30,6 +30,9 @@ constexpr double kApplicabilityMm = 2 * kContactDistanceMm;
 constexpr double kLcpPivot = 1e-12;
 constexpr double kLcpResidual = 1e-6;
 constexpr int kLcpMaxPivots = 200;
+// Where Lemke's method fails in floating point, problems of at most this many unknowns are solved
+// by enumerating their complementary bases (2^n small solves; lcp.h).
+constexpr int kLcpEnumerateMax = 12;
 
 // Contacts whose generalized normals differ by at most kSameNormal (relative) are one constraint;
 // contacts whose generalized tangents differ by at most kSameTangent (relative; the ends of an
