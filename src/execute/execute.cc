@@ -76,7 +76,7 @@ class Trial {
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
-  // The measured configuration moved less than kStallFraction of the motion's step in the last
+  // The measured configuration moved less than kGoalStopFraction of the motion's step in the last
   // period (one period: pressing on at speed against the goal would build the force past the limit).
   bool StoppedLastPeriod(const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
@@ -246,7 +246,7 @@ bool Trial::NoProgress(const Motion& m) const {
 bool Trial::StoppedLastPeriod(const Motion& m) const {
   if (recent_.size() < 2) return false;
   const double asked = m.speed_mm_s() * f_.commands().control_period_s();
-  return graph::QDistance(recent_[recent_.size() - 2], recent_.back(), f_.rho()) < kStallFraction * asked;
+  return graph::QDistance(recent_[recent_.size() - 2], recent_.back(), f_.rho()) < kGoalStopFraction * asked;
 }
 
 // TCC in contact space (thesis 4.5.1): the goal's Termination Configuration Domain is its Contact

@@ -39,6 +39,10 @@ constexpr double kMinWorkspaceMarginMm = 1e-3;
 // on along its new contacts' normals (motion::PressVelocity).
 constexpr int kStallPeriods = 3;
 constexpr double kStallFraction = 0.1;
+// The motion into a contact goal ends once M has stopped: it moved less than this fraction of the
+// motion's step in the last period. A tenth let a slow pivot on a wall (3 % of the step, mu 1)
+// pass for a stop short of the floor.
+constexpr double kGoalStopFraction = 0.01;
 // The default force limit, as a multiple of f_d (task control.max_force_n; docs/EXECUTION.md).
 constexpr double kMaxForceFactor = 4.0;
 
