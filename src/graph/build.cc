@@ -7,7 +7,9 @@
 
 #include "common/error.h"
 #include "cspace/sections.h"
+#include "cspace/tolerances.h"
 #include "graph/arcs.h"
+#include "graph/tolerances.h"
 
 namespace fmp::graph {
 
@@ -41,6 +43,27 @@ bool Finite(const CellPoint& p) {
 }
 
 double MidPhi(const fmp::v1::Slab& s) { return 0.5 * (s.phi_begin() + s.phi_end()); }
+
+bool IsFlat(const Node& n) { return n.kind() == Node::KIND_FLAT_MIDDLE || n.kind() == Node::KIND_FLAT_END; }
+
+// The common section of the C-items of two flush contacts at a parallel orientation phi: from p
+// to q along item a (DESIGN.md section 4, "flat contacts").
+struct FlatSection {
+  int a = -1, b = -1;
+  double phi = 0;
+  Vec2 p, q;
+};
+
+double DistanceToSegment(Vec2 x, Vec2 p, Vec2 q) {
+  Vec2 d = q - p;
+  double len2 = geometry::Dot(d, d);
+  double t = len2 > 0 ? std::clamp(geometry::Dot(x - p, d) / len2, 0.0, 1.0) : 0;
+  return geometry::Norm(x - (p + t * d));
+}
+
+bool OnFlat(Vec2 x, double phi, const FlatSection& f) {
+  return phi == f.phi && DistanceToSegment(x, f.p, f.q) <= kOnFlat * (1 + geometry::Norm(x));
+}
 
 class GraphBuilder {
  public:
@@ -77,6 +100,7 @@ class GraphBuilder {
       std::vector<cspace::CEdgeDef> cedges = kind == CellKind::kPrism ? PrismCEdges(cs_, cell) : ItemCEdges(cs_, cell);
       for (size_t i = 0; i < nodes.size(); ++i)
         for (size_t j = i + 1; j < nodes.size(); ++j) {
+          if (OnOneFlat(g->nodes(nodes[i]), g->nodes(nodes[j]))) continue;  // a flat arc joins them
           CellArc arc{kind, cedges, AtOf(g->nodes(nodes[i]), cell), AtOf(g->nodes(nodes[j]), cell)};
           auto* a = g->add_arcs();
           a->set_kind(fmp::v1::Arc::KIND_IN_CELL);
@@ -88,6 +112,15 @@ class GraphBuilder {
           a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
         }
     }
+  }
+
+  // Both nodes on one flat section: the arc between them keeps both flush contacts, a flat arc,
+  // not an in-item arc of one of them.
+  bool OnOneFlat(const Node& m, const Node& n) const {
+    if (m.phi() != n.phi()) return false;
+    for (const FlatSection& f : flats_)
+      if (OnFlat({m.x(), m.y()}, m.phi(), f) && OnFlat({n.x(), n.y()}, n.phi(), f)) return true;
+    return false;
   }
 
   static CellPoint AtOf(const Node& n, int cell) {
@@ -181,6 +214,7 @@ class GraphBuilder {
         AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
       }
     }
+    BuildFlat(g, &nodes_of_cell);
     AddCellArcs(g, CellKind::kItem, nodes_of_cell);
     // Along a C-edge between its nodes in consecutive, contiguous slabs.
     for (const auto& [key, id] : cedge_node) {
@@ -201,11 +235,96 @@ class GraphBuilder {
     }
   }
 
+  // The C-items with a slab end at phi (the key), for the flat contacts there.
+  std::map<double, std::vector<int>> ItemsAtSlabEnds() const {
+    std::map<double, std::vector<int>> out;
+    for (int i = 0; i < cs_.items_size(); ++i) {
+      const fmp::v1::Slab& s = cs_.slabs(cs_.items(i).slab());
+      out[s.phi_begin()].push_back(i);
+      out[s.phi_end()].push_back(i);
+    }
+    return out;
+  }
+
+  // Items a and b at phi (a slab end of both) are the C-items of two flush contacts: different
+  // contacts whose sections there lie on one line, the free side on the same side, and overlap.
+  bool FlatPair(int a, int b, double phi, const cspace::Segment2& sa, const cspace::Segment2& sb,
+                FlatSection* out) const {
+    if (cs_.items(a).contact() == cs_.items(b).contact()) return false;
+    if (!(cspace::OverlapLength(sa, sb) > cspace::kMinOverlapLength)) return false;
+    Vec2 d = sa.b - sa.a;
+    if (!(geometry::Dot(d, sb.b - sb.a) > 0)) return false;
+    double len2 = geometry::Dot(d, d);
+    double t0 = geometry::Dot(sb.a - sa.a, d) / len2, t1 = geometry::Dot(sb.b - sa.a, d) / len2;
+    *out = {a, b, phi, sa.a + std::max(0.0, std::min(t0, t1)) * d, sa.a + std::min(1.0, std::max(t0, t1)) * d};
+    return true;
+  }
+
+  // The flat node at x (phi), made or found (one node per point), in every C-item with a slab end
+  // at phi whose section there holds it.
+  int FlatNode(fmp::v1::SubGraph* g, Vec2 x, double phi, Node::Kind kind, const std::vector<int>& items,
+               std::map<int, std::vector<int>>* nodes_of_cell) {
+    for (int n = 0; n < g->nodes_size(); ++n) {
+      const Node& node = g->nodes(n);
+      if (IsFlat(node) && node.phi() == phi &&
+          geometry::Norm(Vec2{node.x(), node.y()} - x) <= kOnFlat * (1 + geometry::Norm(x))) {
+        if (kind == Node::KIND_FLAT_MIDDLE) g->mutable_nodes(n)->set_kind(kind);
+        return n;
+      }
+    }
+    std::vector<std::pair<int, CellPoint>> cells;
+    for (int i : items) {
+      cspace::Segment2 s = sections_.ItemAt(i, phi);
+      if (DistanceToSegment(x, s.a, s.b) > kOnFlat * (1 + geometry::Norm(x))) continue;
+      CellPoint at = ItemPoint(model_, ItemCEdges(cs_, i), x, phi);
+      if (Finite(at)) cells.push_back({i, at});
+    }
+    return AddNode(g, kind, {x.x, x.y, phi}, cells, nodes_of_cell);
+  }
+
+  void AddFlatArc(fmp::v1::SubGraph* g, const FlatSection& f, int from, int to) {
+    CellArc arc{CellKind::kItem, ItemCEdges(cs_, f.a), AtOf(g->nodes(from), f.a), AtOf(g->nodes(to), f.a)};
+    auto* a = g->add_arcs();
+    a->set_kind(fmp::v1::Arc::KIND_FLAT);
+    a->set_from(from);
+    a->set_to(to);
+    a->set_cell(f.a);
+    a->set_flat_item(f.b);
+    a->add_flat_contacts(cs_.items(f.a).contact());
+    a->add_flat_contacts(cs_.items(f.b).contact());
+    *a->mutable_from_at() = arc.from;
+    *a->mutable_to_at() = arc.to;
+    a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
+  }
+
+  // Flat contacts (an edge of M flush on an edge of S) at the parallel orientations that are slab
+  // ends: no C-item lies there (the orientation is a slab boundary), but the sections there of the
+  // C-items of the two basic contacts at the ends of the edges' overlap coincide on one segment.
+  // Nodes at its ends and middle (joining the items of both contacts) and flat arcs along it.
+  void BuildFlat(fmp::v1::SubGraph* g, std::map<int, std::vector<int>>* nodes_of_cell) {
+    for (const auto& [phi, items] : ItemsAtSlabEnds()) {
+      std::vector<cspace::Segment2> sections;
+      for (int i : items) sections.push_back(sections_.ItemAt(i, phi));
+      for (size_t i = 0; i < items.size(); ++i)
+        for (size_t j = i + 1; j < items.size(); ++j) {
+          FlatSection f;
+          if (!FlatPair(items[i], items[j], phi, sections[i], sections[j], &f)) continue;
+          flats_.push_back(f);
+          const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
+          const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, nodes_of_cell);
+          const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
+          AddFlatArc(g, f, p, m);
+          AddFlatArc(g, f, m, q);
+        }
+    }
+  }
+
   const cspace::CSpaceIndex& index_;
   const fmp::v1::CSpace& cs_;
   const cspace::Model& model_;
   const cspace::Sections& sections_;
   fmp::v1::Graph graph_;
+  std::vector<FlatSection> flats_;
 };
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The structural validator of a graph artefact (proto/graph.proto): every arc between existing
 // nodes, one cell coordinate per cell of a node, costs >= 0; against its cspace, every cell and
-// C-edge it names exists. See io/validate.h.
+// C-edge it names exists; a flat arc names two contacts and the other item. See io/validate.h.
 #include <string>
 
 #include "common/error.h"
@@ -8,10 +8,26 @@
 
 namespace fmp::io {
 
+using internal::CheckCount;
 using internal::CheckIndex;
 using internal::Violation;
 
 namespace {
+
+// A flat arc (KIND_FLAT) is a Cc-arc with two different contacts and the other item; any other
+// arc names none.
+void ValidateFlatArc(const fmp::v1::Arc& arc, const std::string& name, const std::string& where,
+                     const std::string& path) {
+  if (arc.kind() != fmp::v1::Arc::KIND_FLAT) {
+    if (arc.flat_contacts_size() > 0) Violation(path, where, "names flat_contacts but is not a flat arc");
+    return;
+  }
+  if (name != "Cc") Violation(path, where, "is a flat arc outside the Cc-graph");
+  CheckCount(path, where, "flat_contacts", arc.flat_contacts_size(), 2);
+  if (arc.flat_contacts(0) == arc.flat_contacts(1))
+    Violation(path, where, "flat_contacts names contact " + std::to_string(arc.flat_contacts(0)) + " twice");
+  if (arc.flat_item() < 0) Violation(path, where, "flat_item is " + std::to_string(arc.flat_item()) + ", not an item index");
+}
 
 void ValidateSubGraph(const fmp::v1::SubGraph& g, const std::string& name, const std::string& path) {
   for (int n = 0; n < g.nodes_size(); ++n) {
@@ -34,6 +50,7 @@ void ValidateSubGraph(const fmp::v1::SubGraph& g, const std::string& name, const
     CheckIndex(path, where, "to", arc.to(), g.nodes_size(), name + " nodes");
     if (arc.cell() < 0) Violation(path, where, "cell is " + std::to_string(arc.cell()) + ", not a cell index");
     if (!(arc.cost() >= 0)) Violation(path, where, "cost is " + Num(arc.cost()) + ", not >= 0");
+    ValidateFlatArc(arc, name, where, path);
   }
 }
 
@@ -54,6 +71,10 @@ void ValidateCells(const fmp::v1::SubGraph& g, const std::string& name, int cell
       CheckIndex(path, where, "cell", arc.cell(), cs.cedges_size(), "C-edges of the cspace");
     else
       CheckIndex(path, where, "cell", arc.cell(), cells, of + " of the cspace");
+    if (arc.kind() == fmp::v1::Arc::KIND_FLAT) {
+      CheckIndex(path, where, "flat_item", arc.flat_item(), cells, of + " of the cspace");
+      for (int c : arc.flat_contacts()) CheckIndex(path, where, "flat_contacts", c, cs.contacts_size(), "contacts of the cspace");
+    }
   }
 }
 

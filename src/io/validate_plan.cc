@@ -1,6 +1,7 @@
 // The structural validator of a plan artefact (proto/plan.proto): every arc with the C-edges its
-// cell has (3 for a prism, 2 for an item, 1 along a C-edge), patches over existing arcs; against
-// the contact model of its task, every contact its C-edges name exists. See io/validate.h.
+// cell has (3 for a prism, 2 for an item or a flat arc, 1 along a C-edge), a flat arc two
+// different contacts, patches over existing arcs; against the contact model of its task, every
+// contact its C-edges and flat arcs name exists. See io/validate.h.
 #include <string>
 
 #include "common/error.h"
@@ -26,6 +27,14 @@ void ValidateArc(const fmp::v1::Plan& plan, int a, const std::string& path) {
   if (arc.kind() == fmp::v1::Arc::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
   if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE && arc.space() != fmp::v1::PlanArc::SPACE_CONTACT)
     Violation(path, where, "runs along a C-edge but is not in contact space");
+  if (arc.kind() == fmp::v1::Arc::KIND_FLAT) {
+    if (arc.space() != fmp::v1::PlanArc::SPACE_CONTACT) Violation(path, where, "is flat but not in contact space");
+    CheckCount(path, where, "flat_contacts", arc.flat_contacts_size(), 2);
+    if (arc.flat_contacts(0) == arc.flat_contacts(1))
+      Violation(path, where, "flat_contacts names contact " + std::to_string(arc.flat_contacts(0)) + " twice");
+  } else if (arc.flat_contacts_size() > 0) {
+    Violation(path, where, "names flat_contacts but is not a flat arc");
+  }
   CheckCount(path, where, "cedges", arc.cedges_size(), ExpectedCEdges(arc));
   for (int k = 0; k < arc.cedges_size(); ++k) {
     const fmp::v1::CEdge& e = arc.cedges(k);
@@ -67,6 +76,9 @@ void ValidatePlanContacts(const fmp::v1::Plan& plan, const std::string& path, in
       CheckIndex(path, where, "contact_a", e.contact_a(), contacts, "contacts of its task");
       CheckIndex(path, where, "contact_b", e.contact_b(), contacts, "contacts of its task");
     }
+  for (int a = 0; a < plan.arcs_size(); ++a)
+    for (int c : plan.arcs(a).flat_contacts())
+      CheckIndex(path, "arc " + std::to_string(a), "flat_contacts", c, contacts, "contacts of its task");
 }
 
 }  // namespace fmp::io

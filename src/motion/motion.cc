@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "planning/plan_path.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::motion {
@@ -45,19 +46,10 @@ fmp::v1::WatchedContact Watched(const cspace::Model& model, const fmp::v1::Task&
   return w;
 }
 
-// The contacts an arc keeps: an item's (common to its two C-edges), a C-edge's two.
+// The contacts an arc keeps (planning::ArcContacts: an item's, a C-edge's two, a flat arc's two),
+// those with a force.
 std::vector<int> KeptContacts(const cspace::Model& model, const PlanArc& arc) {
-  std::vector<int> kept;
-  if (arc.space() != PlanArc::SPACE_CONTACT) return kept;
-  if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
-    kept = {arc.cedges(0).contact_a(), arc.cedges(0).contact_b()};
-  } else {
-    const auto& a = arc.cedges(0);
-    const auto& b = arc.cedges(1);
-    for (int c : {a.contact_a(), a.contact_b()})
-      if (c == b.contact_a() || c == b.contact_b()) kept.push_back(c);
-    if (kept.size() > 1) kept.resize(1);
-  }
+  std::vector<int> kept = planning::ArcContacts(arc);
   kept.erase(std::remove_if(kept.begin(), kept.end(), [&](int c) { return !IsForceContact(model, c); }), kept.end());
   return kept;
 }

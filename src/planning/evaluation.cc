@@ -387,6 +387,11 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   return out;
 }
 
+namespace {
+// A flat Cc-arc's nominal situation: both flush contacts (at a parallel orientation, thesis eq. 4.8).
+std::vector<int> FlatArcContacts(const fmp::v1::Arc& a) { return {a.flat_contacts().begin(), a.flat_contacts().end()}; }
+}  // namespace
+
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& a, bool contact_space, bool reverse,
                                     bool explain) const {
   graph::CellArc arc;
@@ -397,6 +402,9 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Ar
     const fmp::v1::CEdge& e = cs.cedges(a.cell());
     arc = {graph::CellKind::kCEdge, {cspace::FromProto(e)}, a.from_at(), a.to_at()};
     nominal = {e.contact_a(), e.contact_b()};
+  } else if (a.kind() == fmp::v1::Arc::KIND_FLAT) {
+    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
+    nominal = FlatArcContacts(a);
   } else {
     arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
     nominal = {cs.items(a.cell()).contact()};
@@ -406,16 +414,7 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Ar
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {
-  std::vector<int> nominal;
-  if (pa.space() == fmp::v1::PlanArc::SPACE_CONTACT && pa.cedges_size() > 0) {
-    if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
-      nominal = {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()};
-    } else if (pa.cedges_size() >= 2) {
-      for (int a : {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()})
-        if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) nominal = {a};
-    }
-  }
-  return ArcEvaluation(CellArcOf(pa), nominal, explain);
+  return ArcEvaluation(CellArcOf(pa), ArcContacts(pa), explain);
 }
 
 }  // namespace fmp::planning

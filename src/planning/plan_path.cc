@@ -23,6 +23,16 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
   return arc;
 }
 
+std::vector<int> ArcContacts(const fmp::v1::PlanArc& pa) {
+  if (pa.space() != fmp::v1::PlanArc::SPACE_CONTACT || pa.cedges_size() == 0) return {};
+  if (pa.kind() == fmp::v1::Arc::KIND_FLAT) return {pa.flat_contacts().begin(), pa.flat_contacts().end()};
+  if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) return {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()};
+  if (pa.cedges_size() >= 2)
+    for (int a : {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()})
+      if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) return {a};
+  return {};
+}
+
 double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);

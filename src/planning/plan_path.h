@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "graph/arcs.h"
 #include "plan.pb.h"
@@ -11,6 +12,11 @@ namespace fmp::planning {
 
 // The arc of a plan in its cell's coordinates, evaluable with graph::AtArc.
 graph::CellArc CellArcOf(const fmp::v1::PlanArc& arc);
+
+// The basic contacts a plan arc keeps (model contact ids, workspace bounds included): none for a
+// free arc; an item's (the one common to its two C-edges); a C-edge's two; a flat arc's two
+// (PlanArc.flat_contacts). Arc-Evaluation's nominal situation, cmd-gen's kept contacts.
+std::vector<int> ArcContacts(const fmp::v1::PlanArc& arc);
 
 // The number of configurations PlanPathText prints at step_mm, predicted from the arcs' lengths in
 // q before any is computed: the subdivision halves a piece until it is at most step_mm long, so

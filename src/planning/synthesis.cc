@@ -74,6 +74,10 @@ Config FromConfiguration(const fmp::v1::Configuration& c) { return {c.x(), c.y()
 
 bool Ambiguous(const PlanArc& a) { return a.label() == fmp::v1::ARC_LABEL_AMBIGUOUS; }
 
+bool IsFlatNode(const fmp::v1::Node& n) {
+  return n.kind() == fmp::v1::Node::KIND_FLAT_MIDDLE || n.kind() == fmp::v1::Node::KIND_FLAT_END;
+}
+
 int CountAmbiguous(const std::vector<PlanArc>& arcs) {
   return static_cast<int>(std::count_if(arcs.begin(), arcs.end(), Ambiguous));
 }
@@ -131,6 +135,9 @@ class Synthesis {
                      const std::string& name);
   std::vector<Endpoint> Connections(int prism, const CellPoint& at, bool outgoing) const;
   std::vector<Endpoint> ContactConnections(const geometry::Pose& pose, bool outgoing) const;
+  PlanArc ItemConnection(int item, const CellPoint& from, const CellPoint& to,
+                         const google::protobuf::RepeatedField<int>& flat_contacts) const;
+  std::vector<int> FlatArcsThrough(const Config& c) const;
   FoundPath FreePath(int from_prism, const CellPoint& from, int from_node, int to_prism, const CellPoint& to,
                      int to_node, int patch, const std::string& name);
   std::vector<PlanArc> FindPatches(const FoundPath& path, bool* guaranteed, std::string* unfixed);
@@ -138,6 +145,7 @@ class Synthesis {
   struct Candidate {
     int item, node;
     double distance;
+    bool flat = false;  // a flat node (Node.KIND_FLAT_MIDDLE) of item
   };
   std::vector<Candidate> CandidateItems(const fmp::v1::Configuration& c) const;
   std::string PatchFailures(int first) const;
@@ -188,6 +196,7 @@ PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
     *pa.add_cedges() = cs_.cedges(ga.cell());
   else
     for (int e : cs_.items(ga.cell()).cedges()) *pa.add_cedges() = cs_.cedges(e);
+  *pa.mutable_flat_contacts() = ga.flat_contacts();
   *pa.mutable_from_at() = forward ? ga.from_at() : ga.to_at();
   *pa.mutable_to_at() = forward ? ga.to_at() : ga.from_at();
   CellArc arc = CellArcOf(pa);
@@ -320,7 +329,9 @@ FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, co
 }
 
 // The C-items closest to a configuration (Patch-Path-Synthesis step 1: "the middle configuration
-// of a C-item closest to c_i"), closest first in q, at most options_.patch_candidates. The thesis
+// of a C-item closest to c_i"), closest first in q, at most options_.patch_candidates; the middle
+// of a flat section (two flush contacts at a parallel orientation, Node.KIND_FLAT_MIDDLE) is a
+// candidate like an item's middle, reached by a free move at that orientation. The thesis
 // takes one of the prism that contains c_i; that prism may have none (a prism of open free
 // space), so we take the closest anywhere and reach it by a free path (FreePath).
 std::vector<Synthesis::Candidate> Synthesis::CandidateItems(const fmp::v1::Configuration& c) const {
@@ -328,9 +339,10 @@ std::vector<Synthesis::Candidate> Synthesis::CandidateItems(const fmp::v1::Confi
   const fmp::v1::SubGraph& cc = graph_.cc();
   for (int n = 0; n < cc.nodes_size(); ++n) {
     const fmp::v1::Node& node = cc.nodes(n);
-    if (node.kind() != fmp::v1::Node::KIND_ITEM_MIDDLE || node.cells_size() == 0) continue;
+    const bool flat = node.kind() == fmp::v1::Node::KIND_FLAT_MIDDLE;
+    if ((node.kind() != fmp::v1::Node::KIND_ITEM_MIDDLE && !flat) || node.cells_size() == 0) continue;
     int item = node.cells(0);
-    out.push_back({item, n, graph::QDistance({node.x(), node.y(), node.phi()}, FromConfiguration(c), rho_)});
+    out.push_back({item, n, graph::QDistance({node.x(), node.y(), node.phi()}, FromConfiguration(c), rho_), flat});
   }
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.distance != b.distance ? a.distance < b.distance : a.item < b.item;
@@ -358,13 +370,64 @@ std::vector<Endpoint> Synthesis::Connections(int prism, const CellPoint& at, boo
   return out;
 }
 
+// A contact arc of item `item` between two of its points, not a graph arc; flat (KIND_FLAT, both
+// contacts kept) when flat_contacts are given.
+PlanArc Synthesis::ItemConnection(int item, const CellPoint& from, const CellPoint& to,
+                                  const google::protobuf::RepeatedField<int>& flat_contacts) const {
+  PlanArc pa;
+  pa.set_space(PlanArc::SPACE_CONTACT);
+  pa.set_kind(flat_contacts.empty() ? fmp::v1::Arc::KIND_IN_CELL : fmp::v1::Arc::KIND_FLAT);
+  pa.set_graph_arc(-1);
+  pa.set_cell(item);
+  for (int e : cs_.items(item).cedges()) *pa.add_cedges() = cs_.cedges(e);
+  *pa.mutable_flat_contacts() = flat_contacts;
+  *pa.mutable_from_at() = from;
+  *pa.mutable_to_at() = to;
+  CellArc arc = CellArcOf(pa);
+  *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
+  *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
+  pa.set_cost(graph::ArcLength(model_, arc, rho_));
+  pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+  return pa;
+}
+
+// The flat Cc-arcs (KIND_FLAT) whose segment holds the configuration c.
+std::vector<int> Synthesis::FlatArcsThrough(const Config& c) const {
+  std::vector<int> out;
+  const fmp::v1::SubGraph& cc = graph_.cc();
+  for (int a = 0; a < cc.arcs_size(); ++a) {
+    const fmp::v1::Arc& ga = cc.arcs(a);
+    const fmp::v1::Node &p = cc.nodes(ga.from()), &q = cc.nodes(ga.to());
+    if (ga.kind() != fmp::v1::Arc::KIND_FLAT || p.phi() != c.phi) continue;
+    const Config cp{p.x(), p.y(), p.phi()}, cq{q.x(), q.y(), q.phi()};
+    if (graph::QDistance(cp, c, rho_) + graph::QDistance(c, cq, rho_) <=
+        graph::QDistance(cp, cq, rho_) + kSameConfigurationMm)
+      out.push_back(a);
+  }
+  return out;
+}
+
 // Contact arcs between a configuration on C-items and every Cc-node of those items (none when it
-// lies in free space).
+// lies in free space): none when it is a Cc-node itself (the search starts or ends there); on a
+// flat section, flat arcs to the ends of the flat arc that holds it, and no in-item arc along it.
 std::vector<Endpoint> Synthesis::ContactConnections(const geometry::Pose& pose, bool outgoing) const {
   std::vector<Endpoint> out;
   cspace::CSpaceIndex::Location loc = index_.Locate(pose.x, pose.y, pose.phi_rad);
   if (loc.kind != cspace::CSpaceIndex::Location::Kind::kContact) return out;
   const fmp::v1::SubGraph& cc = graph_.cc();
+  const Config here{pose.x, pose.y, pose.phi_rad};
+  for (int n = 0; n < cc.nodes_size(); ++n)
+    if (graph::QDistance({cc.nodes(n).x(), cc.nodes(n).y(), cc.nodes(n).phi()}, here, rho_) <= kSameConfigurationMm)
+      out.push_back({n, std::nullopt});
+  if (!out.empty()) return out;
+  const std::vector<int> flat = FlatArcsThrough(here);
+  for (int a : flat) {
+    const fmp::v1::Arc& ga = cc.arcs(a);
+    CellPoint at = graph::ItemPoint(model_, graph::ItemCEdges(cs_, ga.cell()), {pose.x, pose.y}, pose.phi_rad);
+    for (const auto& [node, end] : {std::make_pair(ga.from(), ga.from_at()), std::make_pair(ga.to(), ga.to_at())})
+      out.push_back({node, outgoing ? ItemConnection(ga.cell(), at, end, ga.flat_contacts())
+                                    : ItemConnection(ga.cell(), end, at, ga.flat_contacts())});
+  }
   for (int item : loc.items) {
     std::vector<cspace::CEdgeDef> cedges = graph::ItemCEdges(cs_, item);
     CellPoint at = graph::ItemPoint(model_, cedges, {pose.x, pose.y}, pose.phi_rad);
@@ -372,20 +435,9 @@ std::vector<Endpoint> Synthesis::ContactConnections(const geometry::Pose& pose, 
     for (int n = 0; n < cc.nodes_size(); ++n)
       for (int c = 0; c < cc.nodes(n).cells_size(); ++c) {
         if (cc.nodes(n).cells(c) != item) continue;
-        PlanArc pa;
-        pa.set_space(PlanArc::SPACE_CONTACT);
-        pa.set_kind(fmp::v1::Arc::KIND_IN_CELL);
-        pa.set_graph_arc(-1);
-        pa.set_cell(item);
-        for (int e : cs_.items(item).cedges()) *pa.add_cedges() = cs_.cedges(e);
-        *pa.mutable_from_at() = outgoing ? at : cc.nodes(n).at(c);
-        *pa.mutable_to_at() = outgoing ? cc.nodes(n).at(c) : at;
-        CellArc arc = CellArcOf(pa);
-        *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
-        *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
-        pa.set_cost(graph::ArcLength(model_, arc, rho_));
-        pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
-        out.push_back({n, pa});
+        if (!flat.empty() && IsFlatNode(cc.nodes(n)) && cc.nodes(n).phi() == pose.phi_rad) continue;
+        const CellPoint& node_at = cc.nodes(n).at(c);
+        out.push_back({n, outgoing ? ItemConnection(item, at, node_at, {}) : ItemConnection(item, node_at, at, {})});
       }
   }
   return out;
@@ -436,6 +488,8 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       rec->set_last_arc(last);
       rec->set_entry_item(e.item);
       rec->set_exit_item(x.item);
+      rec->set_entry_flat(e.flat);
+      rec->set_exit_flat(x.flat);
       if (from_contact) {
         into[i].found = true;
       } else if (!into.count(i)) {
@@ -722,7 +776,8 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
   for (int p = 0; p < plan.patches_size(); ++p) {
     const auto& pt = plan.patches(p);
     out << "  patch " << p << " for run " << pt.run() << " (path arcs " << pt.first_arc() << "-" << pt.last_arc()
-        << "): into item " << pt.entry_item() << ", Cc-graph, out of item " << pt.exit_item() << ": ";
+        << "): into " << (pt.entry_flat() ? "the flat section of item " : "item ") << pt.entry_item()
+        << ", Cc-graph, out of " << (pt.exit_flat() ? "the flat section of item " : "item ") << pt.exit_item() << ": ";
     if (pt.ambiguous_arcs() >= 0) out << pt.arcs() << " arcs, cost " << Fmt("%.3f", pt.cost()) << " mm; ";
     out << pt.result() << "\n";
     ExplainIterations(plan, p, "    ", out);
@@ -732,7 +787,8 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
     const auto& pa = plan.arcs(a);
     out << "  arc " << a << " " << (pa.space() == PlanArc::SPACE_FREE ? "free    prism " : "contact ")
         << (pa.space() == PlanArc::SPACE_FREE ? "" : pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? "cedge " : "item ")
-        << pa.cell() << " " << LabelText(pa.label()) << " to " << ConfigText(pa.to());
+        << pa.cell() << (pa.kind() == fmp::v1::Arc::KIND_FLAT ? " flat" : "") << " " << LabelText(pa.label())
+        << " to " << ConfigText(pa.to());
     if (pa.has_patch()) out << " [patch " << pa.patch() << "]";
     if (!pa.evaluation().empty()) out << ": " << pa.evaluation();
     out << "\n";

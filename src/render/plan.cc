@@ -38,15 +38,14 @@ const char* LabelColor(fmp::v1::ArcLabel label, bool free) {
   }
 }
 
-// The contacts a contact-space arc keeps (indices into the cspace's contacts): the item's contact
-// (shared by its two C-edges) or the C-edge's two.
+// The contacts a contact-space arc keeps (indices into the cspace's contacts, planning::ArcContacts):
+// the item's contact, the C-edge's two, or a flat arc's two.
 std::string KeptContacts(const fmp::v1::PlanArc& pa) {
-  if (pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE && pa.cedges_size() > 0)
-    return "contacts " + std::to_string(pa.cedges(0).contact_a()) + " and " + std::to_string(pa.cedges(0).contact_b());
-  if (pa.cedges_size() >= 2)
-    for (int a : {pa.cedges(0).contact_a(), pa.cedges(0).contact_b()})
-      if (a == pa.cedges(1).contact_a() || a == pa.cedges(1).contact_b()) return "contact " + std::to_string(a);
-  return "its contact";
+  const std::vector<int> kept = planning::ArcContacts(pa);
+  if (kept.empty()) return "its contact";
+  std::string out = kept.size() == 1 ? "contact " : "contacts ";
+  for (size_t k = 0; k < kept.size(); ++k) out += (k ? " and " : "") + std::to_string(kept[k]);
+  return pa.kind() == fmp::v1::Arc::KIND_FLAT ? out + " (flat)" : out;
 }
 const char* const kNodePose = "#6a6a6a";
 const char* const kInitial = "#1a9850";
