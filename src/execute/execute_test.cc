@@ -10,14 +10,18 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
+#include <sstream>
 
 #include "cspace/decompose.h"
 #include "cspace/query.h"
 #include "execute/estimate.h"
 #include "execute/report.h"
 #include "graph/build.h"
+#include "io/placement_eval.h"
 #include "io/task.h"
 #include "planning/evaluation.h"
+#include "planning/plan_path.h"
 #include "planning/synthesis.h"
 #include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
@@ -159,6 +163,85 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
                 c.scale, fmp::v1::PlanFlag_Name(s.plan.flag()).c_str(), s.commands.motions_size(),
                 OutcomeName(sum.outcome()).c_str(), sum.time_s(), sum.goal_error_mm(), sum.goal_error_rad() * 180 / M_PI);
   }
+}
+
+// A plan that ends with the flat slide along the floor (Arc.KIND_FLAT, both bottom vertices kept;
+// docs/DECISIONS.md "Flat contacts"): block-in-corner's free path down onto the floor flat at its
+// middle (plan-synth's nominal form, to that configuration), then the Cc-graph's flat arc from there
+// to the corner, the goal. Every configuration of it is checked by the exact oracle; cmd-gen makes
+// the flat arc a two-contact motion (both floor contacts kept, accommodation on, thesis eq. 4.8);
+// with zero deviations execute reaches the goal.
+TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) {
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb");
+  fmp::v1::CSpace cs = cspace::BuildCSpace(task);
+  cspace::CSpaceIndex index(cs, "block-in-corner");
+  fmp::v1::Graph graph = graph::BuildGraph(index);
+  // The contacts of the block's bottom vertices on the floor (static edge 2).
+  std::vector<int> floor;
+  for (int k = 0; k < static_cast<int>(index.model().contacts().size()); ++k) {
+    const fmp::v1::Contact& c = index.model().contacts()[k].proto;
+    if (c.type() == fmp::v1::Contact::TYPE_B && c.static_edge() == 2 && c.manipulated_vertex() <= 1) floor.push_back(k);
+  }
+  ASSERT_EQ(floor.size(), 2u);
+  // The flat arc on the floor that ends at the goal, and its other end.
+  int flat = -1;
+  bool forward = true;
+  const fmp::v1::SubGraph& cc = graph.cc();
+  auto at_goal = [&](const fmp::v1::Node& n) {
+    return std::hypot(n.x() - task.goal.x, n.y() - task.goal.y) < 1e-9 && n.phi() == task.goal.phi_rad;
+  };
+  for (int i = 0; i < cc.arcs_size() && flat < 0; ++i) {
+    const fmp::v1::Arc& a = cc.arcs(i);
+    if (a.kind() != fmp::v1::Arc::KIND_FLAT || std::set<int>(a.flat_contacts().begin(), a.flat_contacts().end()) !=
+                                                   std::set<int>(floor.begin(), floor.end()))
+      continue;
+    if (at_goal(cc.nodes(a.to()))) flat = i, forward = true;
+    if (at_goal(cc.nodes(a.from()))) flat = i, forward = false;
+  }
+  ASSERT_GE(flat, 0) << "no flat arc on the floor ends at the goal";
+  const fmp::v1::Node& start = cc.nodes(forward ? cc.arcs(flat).from() : cc.arcs(flat).to());
+  io::TaskModel onto_flat = task;
+  onto_flat.goal = {start.x(), start.y(), start.phi()};
+  fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
+  ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  *plan.add_arcs() = planning::CcPlanArc(index, graph, flat, forward);
+  plan.set_cost(plan.cost() + plan.arcs(plan.arcs_size() - 1).cost());
+  const int last = plan.arcs_size() - 1;
+  EXPECT_EQ(planning::ArcContacts(plan.arcs(last)).size(), 2u);
+  // Every configuration 0.01 mm apart, by the exact oracle: free arcs free but at their end on the
+  // floor, the flat arc touching without penetration.
+  std::istringstream path(planning::PlanPathText(plan, 0.01, "plan"));
+  std::string space;
+  int arc;
+  double x, y, phi;
+  int checked = 0;
+  while (path >> space >> arc >> x >> y >> phi) {
+    const io::PlacementEvaluation e = io::EvaluatePlacement(task, {x, y, phi});
+    const bool end_of_free = arc == last - 1 && std::hypot(x - start.x(), y - start.y()) < 1e-9;
+    if (space == "free" && !end_of_free)
+      EXPECT_EQ(e.config_class, io::PlacementClass::kFree) << arc << " " << x << " " << y << " " << phi;
+    else
+      EXPECT_TRUE(e.config_class == io::PlacementClass::kTouching && !e.penetrating)
+          << arc << " " << x << " " << y << " " << phi << ": " << io::PlacementClassName(e.config_class);
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+  const fmp::v1::Commands commands = motion::GenerateCommands(plan, "block-in-corner");
+  ASSERT_EQ(commands.motions_size(), plan.arcs_size());
+  const fmp::v1::Motion& slide = commands.motions(last);
+  std::set<int> kept;
+  for (const auto& k : slide.kept_contacts()) kept.insert(k.contact());
+  EXPECT_EQ(kept, std::set<int>(floor.begin(), floor.end()));
+  EXPECT_TRUE(slide.accommodation());
+  Options o;
+  o.nominal = true;
+  Executor ex(commands, "block-in-corner", o);
+  auto results = RunTrials(ex, InProcess(commands), 1, 1, 1, 0);
+  const auto& sum = results[0].summary;
+  EXPECT_EQ(sum.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
+      << OutcomeName(sum.outcome()) << " at motion " << sum.motion() << ": " << sum.detail();
+  EXPECT_LE(sum.goal_error_mm(), ex.limits().goal_tolerance_mm);
+  EXPECT_LE(sum.goal_error_rad(), ex.limits().goal_tolerance_rad);
 }
 
 // A robot in a world of the test's own making (the nominal world with the static objects moved).

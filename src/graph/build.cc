@@ -100,7 +100,7 @@ class GraphBuilder {
       std::vector<cspace::CEdgeDef> cedges = kind == CellKind::kPrism ? PrismCEdges(cs_, cell) : ItemCEdges(cs_, cell);
       for (size_t i = 0; i < nodes.size(); ++i)
         for (size_t j = i + 1; j < nodes.size(); ++j) {
-          if (OnOneFlat(g->nodes(nodes[i]), g->nodes(nodes[j]))) continue;  // a flat arc joins them
+          if (kind == CellKind::kItem && OnItemsFlat(g->nodes(nodes[i]), g->nodes(nodes[j]), cell)) continue;
           CellArc arc{kind, cedges, AtOf(g->nodes(nodes[i]), cell), AtOf(g->nodes(nodes[j]), cell)};
           auto* a = g->add_arcs();
           a->set_kind(fmp::v1::Arc::KIND_IN_CELL);
@@ -114,13 +114,18 @@ class GraphBuilder {
     }
   }
 
-  // Both nodes on one flat section: the arc between them keeps both flush contacts, a flat arc,
-  // not an in-item arc of one of them.
-  bool OnOneFlat(const Node& m, const Node& n) const {
+  // Both nodes on flat sections of item `cell` at one orientation: the arc of the item between them
+  // runs along its section there, where every point keeps two flush contacts; the flat arcs join
+  // them, not an in-item arc keeping one contact.
+  bool OnItemsFlat(const Node& m, const Node& n, int cell) const {
     if (m.phi() != n.phi()) return false;
-    for (const FlatSection& f : flats_)
-      if (OnFlat({m.x(), m.y()}, m.phi(), f) && OnFlat({n.x(), n.y()}, n.phi(), f)) return true;
-    return false;
+    bool on_m = false, on_n = false;
+    for (const FlatSection& f : flats_) {
+      if (f.a != cell && f.b != cell) continue;
+      on_m = on_m || OnFlat({m.x(), m.y()}, m.phi(), f);
+      on_n = on_n || OnFlat({n.x(), n.y()}, n.phi(), f);
+    }
+    return on_m && on_n;
   }
 
   static CellPoint AtOf(const Node& n, int cell) {

@@ -6,6 +6,8 @@
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 
@@ -396,9 +398,16 @@ TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
     ++labelled;
     if (v.deciding < 0 || a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) continue;
     ++decided;
-    int nominal = p.cspace.items(a.cell()).contact();
-    for (const SituationVerdict& s : v.decided.situations)
-      EXPECT_FALSE(s.situation.contacts.size() == 1 && ev.index().contacts()[s.situation.contacts[0]].id == nominal);
+    // An in-item arc's nominal situation is its item's contact, a flat arc's its two contacts.
+    std::vector<int> nominal = {p.cspace.items(a.cell()).contact()};
+    if (a.kind() == fmp::v1::Arc::KIND_FLAT) nominal.assign(a.flat_contacts().begin(), a.flat_contacts().end());
+    std::sort(nominal.begin(), nominal.end());
+    for (const SituationVerdict& s : v.decided.situations) {
+      std::vector<int> ids;
+      for (int k : s.situation.contacts) ids.push_back(ev.index().contacts()[k].id);
+      std::sort(ids.begin(), ids.end());
+      EXPECT_NE(ids, nominal);
+    }
   }
   EXPECT_EQ(labelled, p.graph.cc().arcs_size());
   EXPECT_GT(decided, 0);

@@ -186,25 +186,7 @@ PlanArc Synthesis::FreeArc(int prism, const CellPoint& from, const CellPoint& to
 }
 
 PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
-  const fmp::v1::Arc& ga = graph_.cc().arcs(graph_arc);
-  PlanArc pa;
-  pa.set_space(PlanArc::SPACE_CONTACT);
-  pa.set_kind(ga.kind());
-  pa.set_graph_arc(graph_arc);
-  pa.set_cell(ga.cell());
-  if (ga.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE)
-    *pa.add_cedges() = cs_.cedges(ga.cell());
-  else
-    for (int e : cs_.items(ga.cell()).cedges()) *pa.add_cedges() = cs_.cedges(e);
-  *pa.mutable_flat_contacts() = ga.flat_contacts();
-  *pa.mutable_from_at() = forward ? ga.from_at() : ga.to_at();
-  *pa.mutable_to_at() = forward ? ga.to_at() : ga.from_at();
-  CellArc arc = CellArcOf(pa);
-  *pa.mutable_from() = ToConfiguration(graph::AtArc(model_, arc, 0));
-  *pa.mutable_to() = ToConfiguration(graph::AtArc(model_, arc, 1));
-  pa.set_cost(ga.cost());
-  pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
-  return pa;
+  return CcPlanArc(index_, graph_, graph_arc, forward);
 }
 
 // Arc-Evaluation, thesis 4.3.1, of a plan arc: its label, and for GUARDED and AMBIGUOUS the
@@ -744,6 +726,29 @@ void ExplainIterations(const fmp::v1::Plan& plan, int patch, const std::string& 
 }
 
 }  // namespace
+
+PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph, int graph_arc, bool forward) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const fmp::v1::Arc& ga = graph.cc().arcs(graph_arc);
+  PlanArc pa;
+  pa.set_space(PlanArc::SPACE_CONTACT);
+  pa.set_kind(ga.kind());
+  pa.set_graph_arc(graph_arc);
+  pa.set_cell(ga.cell());
+  if (ga.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE)
+    *pa.add_cedges() = cs.cedges(ga.cell());
+  else
+    for (int e : cs.items(ga.cell()).cedges()) *pa.add_cedges() = cs.cedges(e);
+  *pa.mutable_flat_contacts() = ga.flat_contacts();
+  *pa.mutable_from_at() = forward ? ga.from_at() : ga.to_at();
+  *pa.mutable_to_at() = forward ? ga.to_at() : ga.from_at();
+  CellArc arc = CellArcOf(pa);
+  *pa.mutable_from() = ToConfiguration(graph::AtArc(index.model(), arc, 0));
+  *pa.mutable_to() = ToConfiguration(graph::AtArc(index.model(), arc, 1));
+  pa.set_cost(ga.cost());
+  pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
+  return pa;
+}
 
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
                             const Evaluator& ev, const SynthesisOptions& options, SynthesisStats* stats) {

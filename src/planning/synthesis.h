@@ -55,6 +55,11 @@ fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex
 fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceIndex& index,
                                 const fmp::v1::Graph& graph);
 
+// The plan arc of Cc-graph arc `graph_arc` (an in-item, along-C-edge or flat arc), traversed from
+// its `from` node (forward) or its `to` node, labelled UNEVALUATED.
+fmp::v1::PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph, int graph_arc,
+                           bool forward);
+
 // The plan's story for a person (plan-synth --explain): every iteration, the arcs removed and
 // why, the patches tried and their result, the final path with its labels and the flag.
 std::string ExplainPlan(const fmp::v1::Plan& plan);
