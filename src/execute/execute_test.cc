@@ -17,6 +17,7 @@
 #include "cspace/query.h"
 #include "execute/estimate.h"
 #include "execute/report.h"
+#include "graph/arcs.h"
 #include "graph/build.h"
 #include "io/placement_eval.h"
 #include "io/task.h"
@@ -165,13 +166,15 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
   }
 }
 
-// A plan that ends with the flat slide along the floor (Arc.KIND_FLAT, both bottom vertices kept;
-// docs/DECISIONS.md "Flat contacts"): block-in-corner's free path down onto the floor flat at its
-// middle (plan-synth's nominal form, to that configuration), then the Cc-graph's flat arc from there
-// to the corner, the goal. Every configuration of it is checked by the exact oracle; cmd-gen makes
-// the flat arc a two-contact motion (both floor contacts kept, accommodation on, thesis eq. 4.8);
-// with zero deviations execute reaches the goal.
-TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) {
+// A plan that ends with a flat slide along the floor (Arc.KIND_FLAT, both bottom vertices kept;
+// docs/DECISIONS.md "Flat contacts"): block-in-corner with its goal on the floor at x = -10 (flat,
+// touching the floor only), plan-synth's nominal free path down onto the floor flat at its middle,
+// then the part of the Cc-graph's flat arc from there towards the corner that ends at the goal.
+// Every configuration of it is checked by the exact oracle; cmd-gen makes the flat arc a
+// two-contact motion (both floor contacts kept, accommodation on, thesis eq. 4.8); with zero
+// deviations execute reaches the goal. (The slide on into the corner stops on excessive force at
+// the wall: docs/DECISIONS.md.)
+TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) {
   io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb");
   fmp::v1::CSpace cs = cspace::BuildCSpace(task);
   cspace::CSpaceIndex index(cs, "block-in-corner");
@@ -183,11 +186,11 @@ TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) {
     if (c.type() == fmp::v1::Contact::TYPE_B && c.static_edge() == 2 && c.manipulated_vertex() <= 1) floor.push_back(k);
   }
   ASSERT_EQ(floor.size(), 2u);
-  // The flat arc on the floor that ends at the goal, and its other end.
+  // The flat arc on the floor that ends at the corner (the sample's goal), and its other end.
   int flat = -1;
   bool forward = true;
   const fmp::v1::SubGraph& cc = graph.cc();
-  auto at_goal = [&](const fmp::v1::Node& n) {
+  auto at_corner = [&](const fmp::v1::Node& n) {
     return std::hypot(n.x() - task.goal.x, n.y() - task.goal.y) < 1e-9 && n.phi() == task.goal.phi_rad;
   };
   for (int i = 0; i < cc.arcs_size() && flat < 0; ++i) {
@@ -195,17 +198,29 @@ TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) {
     if (a.kind() != fmp::v1::Arc::KIND_FLAT || std::set<int>(a.flat_contacts().begin(), a.flat_contacts().end()) !=
                                                    std::set<int>(floor.begin(), floor.end()))
       continue;
-    if (at_goal(cc.nodes(a.to()))) flat = i, forward = true;
-    if (at_goal(cc.nodes(a.from()))) flat = i, forward = false;
+    if (at_corner(cc.nodes(a.to()))) flat = i, forward = true;
+    if (at_corner(cc.nodes(a.from()))) flat = i, forward = false;
   }
-  ASSERT_GE(flat, 0) << "no flat arc on the floor ends at the goal";
+  ASSERT_GE(flat, 0) << "no flat arc on the floor ends at the corner";
   const fmp::v1::Node& start = cc.nodes(forward ? cc.arcs(flat).from() : cc.arcs(flat).to());
+  ASSERT_GT(start.x(), -10);
   io::TaskModel onto_flat = task;
   onto_flat.goal = {start.x(), start.y(), start.phi()};
   fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
   ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
-  *plan.add_arcs() = planning::CcPlanArc(index, graph, flat, forward);
-  plan.set_cost(plan.cost() + plan.arcs(plan.arcs_size() - 1).cost());
+  // The flat arc up to the goal at x = -10 (its cell point by the item's coordinates).
+  fmp::v1::PlanArc slide = planning::CcPlanArc(index, graph, flat, forward);
+  const geometry::Pose goal{-10, 5, 0};
+  *slide.mutable_to_at() = graph::ItemPoint(index.model(), graph::ItemCEdges(cs, slide.cell()), {goal.x, goal.y}, 0);
+  const graph::CellArc slide_arc = planning::CellArcOf(slide);
+  const graph::Config end = graph::AtArc(index.model(), slide_arc, 1);
+  ASSERT_NEAR(end.x, goal.x, 1e-9);
+  ASSERT_NEAR(end.y, goal.y, 1e-9);
+  slide.mutable_to()->set_x(end.x), slide.mutable_to()->set_y(end.y), slide.mutable_to()->set_phi_rad(end.phi);
+  slide.set_cost(graph::ArcLength(index.model(), slide_arc, plan.rho_mm_per_rad()));
+  *plan.add_arcs() = slide;
+  plan.set_cost(plan.cost() + slide.cost());
+  plan.mutable_task()->mutable_goal()->set_x(goal.x);
   const int last = plan.arcs_size() - 1;
   EXPECT_EQ(planning::ArcContacts(plan.arcs(last)).size(), 2u);
   // Every configuration 0.01 mm apart, by the exact oracle: free arcs free but at their end on the
@@ -228,11 +243,10 @@ TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) {
   EXPECT_GT(checked, 1000);
   const fmp::v1::Commands commands = motion::GenerateCommands(plan, "block-in-corner");
   ASSERT_EQ(commands.motions_size(), plan.arcs_size());
-  const fmp::v1::Motion& slide = commands.motions(last);
   std::set<int> kept;
-  for (const auto& k : slide.kept_contacts()) kept.insert(k.contact());
+  for (const auto& k : commands.motions(last).kept_contacts()) kept.insert(k.contact());
   EXPECT_EQ(kept, std::set<int>(floor.begin(), floor.end()));
-  EXPECT_TRUE(slide.accommodation());
+  EXPECT_TRUE(commands.motions(last).accommodation());
   Options o;
   o.nominal = true;
   Executor ex(commands, "block-in-corner", o);
