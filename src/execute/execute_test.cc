@@ -167,14 +167,12 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
 }
 
 // A plan that ends with a flat slide along the floor (Arc.KIND_FLAT, both bottom vertices kept;
-// docs/DECISIONS.md "Flat contacts"): block-in-corner with its goal on the floor at x = -10 (flat,
-// touching the floor only), plan-synth's nominal free path down onto the floor flat at its middle,
-// then the part of the Cc-graph's flat arc from there towards the corner that ends at the goal.
-// Every configuration of it is checked by the exact oracle; cmd-gen makes the flat arc a
-// two-contact motion (both floor contacts kept, accommodation on, thesis eq. 4.8); with zero
-// deviations execute reaches the goal. (The slide on into the corner stops on excessive force at
-// the wall: docs/DECISIONS.md.)
-TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) {
+// docs/DECISIONS.md "Flat contacts"): block-in-corner with its goal on the floor at x = goal_x,
+// plan-synth's nominal free path down onto the floor flat at its middle, then the part of the
+// Cc-graph's flat arc from there towards the corner that ends at the goal. Every configuration of
+// it is checked by the exact oracle; cmd-gen makes the flat arc a two-contact motion (both floor
+// contacts kept, accommodation on, thesis eq. 4.8); with zero deviations execute reaches the goal.
+void FlatSlideReachesItsGoal(double goal_x) {
   io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb");
   fmp::v1::CSpace cs = cspace::BuildCSpace(task);
   cspace::CSpaceIndex index(cs, "block-in-corner");
@@ -203,14 +201,14 @@ TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) {
   }
   ASSERT_GE(flat, 0) << "no flat arc on the floor ends at the corner";
   const fmp::v1::Node& start = cc.nodes(forward ? cc.arcs(flat).from() : cc.arcs(flat).to());
-  ASSERT_GT(start.x(), -10);
+  ASSERT_GT(start.x(), goal_x);
   io::TaskModel onto_flat = task;
   onto_flat.goal = {start.x(), start.y(), start.phi()};
   fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
   ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   // The flat arc up to the goal at x = -10 (its cell point by the item's coordinates).
   fmp::v1::PlanArc slide = planning::CcPlanArc(index, graph, flat, forward);
-  const geometry::Pose goal{-10, 5, 0};
+  const geometry::Pose goal{goal_x, 5, 0};
   *slide.mutable_to_at() = graph::ItemPoint(index.model(), graph::ItemCEdges(cs, slide.cell()), {goal.x, goal.y}, 0);
   const graph::CellArc slide_arc = planning::CellArcOf(slide);
   const graph::Config end = graph::AtArc(index.model(), slide_arc, 1);
@@ -257,6 +255,11 @@ TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) {
   EXPECT_LE(sum.goal_error_mm(), ex.limits().goal_tolerance_mm);
   EXPECT_LE(sum.goal_error_rad(), ex.limits().goal_tolerance_rad);
 }
+
+// On the floor (x = -10: touching the floor only, ended by TCC) and into the corner (x = -30, the
+// sample's goal: ended by TCF when the wall is felt).
+TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) { FlatSlideReachesItsGoal(-10); }
+TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) { FlatSlideReachesItsGoal(-30); }
 
 // A robot in a world of the test's own making (the nominal world with the static objects moved).
 class WorldRobot : public sim::TrialRobot {

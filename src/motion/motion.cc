@@ -332,6 +332,24 @@ bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::C
 
 namespace {
 
+// Whether the force lies in the friction cones of the contacts with their contact points anywhere
+// within offset_mm of the nominal ones along their faces (to tolerance_n, N): moving the contact
+// point by d along the tangent t changes only the torque of the normal, r x n by -d (t x n = -1),
+// so the cones at the two extreme points span every one between (conic combinations). The forces
+// are not widened: a wall met while sliding on a floor is not the floor's friction.
+bool InConesOffPoint(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
+                     double mu, double offset_mm, double tolerance_n) {
+  std::vector<Vec3> g;
+  for (int k : contacts)
+    for (double d : {-offset_mm, offset_mm}) {
+      uncertainty::ContactFrame frame = uncertainty::FrameOf(f.model().contacts()[k], {c.x, c.y}, c.phi, f.rho());
+      frame.N[2] -= d / f.rho();
+      for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu)) g.push_back(e);
+    }
+  if (g.empty()) return false;
+  return ConeResidual(g, force_q) <= kConeResidualFraction * std::sqrt(Dot(force_q, force_q)) + tolerance_n;
+}
+
 double SegmentDistance(const cspace::ContactDef& def, const graph::Config& c) {
   cspace::Vec2 p0, p1;
   def.Segment(c.phi, &p0, &p1);
@@ -406,7 +424,6 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const double rho = f.rho();
   const Vec3 fq{force[0], force[1], force[2] / rho};
   const double mu_max = std::max(f.task().friction.mu_max, f.commands().mu());
-  const double magnitude = std::sqrt(Dot(fq, fq));
   Termination t;
   auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
@@ -420,11 +437,16 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
   // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
-  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale): a torque error
-  // up to |f| times that radius, as in Identify.
+  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale) along their faces:
+  // the torque of each normal off by up to that radius (InConesOffPoint), to the sensing noise
+  // (eps_f, and eps_tau / rho on the torque). The forces are not widened by the torque's slack
+  // (before: a tolerance of |f| times the radius on every component), so that a wall met at the
+  // end of a flat slide on a floor, pressed by 2 f_d, is felt (docs/EXECUTION.md).
   const double scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
-  const double old_tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / rho * magnitude;
-  auto in_old = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, old_tolerance); };
+  auto in_old = [&](const std::vector<int>& cs) {
+    return InConesOffPoint(f, cs, measured, fq, mu_max, m.tcf().identify_radius_mm() * scale,
+                           m.tcf().eps_f_n() + f.task().eps_tau_nmm * noise_scale / rho);
+  };
   const bool old_only = (!kept.empty() && in_old(kept)) || (!start.empty() && in_old(start));
   if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
