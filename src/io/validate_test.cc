@@ -166,5 +166,70 @@ TEST(ValidateCSpaceTest, NamesTheFirstViolation) {
   }
 }
 
+// A plan of one flat arc (Arc.KIND_FLAT: two flush contacts kept) on the C-edges of SmallCSpace.
+fmp::v1::Plan FlatPlan() {
+  fmp::v1::Plan plan;
+  plan.set_flag(fmp::v1::PLAN_FLAG_GUARANTEED);
+  plan.set_rho_mm_per_rad(10);
+  auto* a = plan.add_arcs();
+  a->set_space(fmp::v1::PlanArc::SPACE_CONTACT);
+  a->set_kind(fmp::v1::Arc::KIND_FLAT);
+  *a->add_cedges() = SmallCSpace().cedges(0);
+  *a->add_cedges() = SmallCSpace().cedges(1);
+  a->add_flat_contacts(0);
+  a->add_flat_contacts(1);
+  return plan;
+}
+
+TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
+  EXPECT_EQ(Throws([] { ValidatePlan(FlatPlan(), "p.pb"); }).message, "");
+  EXPECT_EQ(Throws([] { ValidatePlanContacts(FlatPlan(), "p.pb", 3); }).message, "");
+  struct Case {
+    std::function<void(fmp::v1::PlanArc*)> edit;
+    std::string message;
+  };
+  const Case cases[] = {
+      {[](fmp::v1::PlanArc* a) { a->mutable_flat_contacts()->RemoveLast(); }, "arc 0: flat_contacts has 1 entries, expected 2"},
+      {[](fmp::v1::PlanArc* a) { a->set_flat_contacts(1, 0); }, "arc 0: flat_contacts names contact 0 twice"},
+      {[](fmp::v1::PlanArc* a) { a->set_space(fmp::v1::PlanArc::SPACE_FREE); }, "arc 0: is flat but not in contact space"},
+      {[](fmp::v1::PlanArc* a) { a->set_kind(fmp::v1::Arc::KIND_IN_CELL); },
+       "arc 0: names flat_contacts but is not a flat arc"},
+  };
+  for (const Case& c : cases) {
+    fmp::v1::Plan plan = FlatPlan();
+    c.edit(plan.mutable_arcs(0));
+    Thrown t = Throws([&] { ValidatePlan(plan, "p.pb"); });
+    EXPECT_EQ(t.code, ExitCode::kDataError) << c.message;
+    EXPECT_EQ(t.message, c.message);
+  }
+  fmp::v1::Plan plan = FlatPlan();
+  plan.mutable_arcs(0)->set_flat_contacts(1, 5);
+  EXPECT_EQ(Throws([&] { ValidatePlanContacts(plan, "p.pb", 3); }).message,
+            "arc 0: flat_contacts is 5, not an index into the 3 contacts of its task");
+}
+
+TEST(ValidateGraphTest, AFlatArcIsACcArcWithTwoContactsOfTheCSpace) {
+  fmp::v1::Graph graph;
+  graph.set_rho_mm_per_rad(10);
+  for (fmp::v1::SubGraph* g : {graph.mutable_cf(), graph.mutable_cc()}) {
+    auto* n = g->add_nodes();
+    n->set_kind(fmp::v1::Node::KIND_FLAT_END);
+    n->add_cells(0);
+    n->add_at();
+    auto* a = g->add_arcs();
+    a->set_kind(fmp::v1::Arc::KIND_FLAT);
+    a->add_flat_contacts(0);
+    a->add_flat_contacts(1);
+  }
+  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "Cf arc 0: is a flat arc outside the Cc-graph");
+  graph.mutable_cf()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_IN_CELL);
+  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "Cf arc 0: names flat_contacts but is not a flat arc");
+  graph.mutable_cf()->mutable_arcs(0)->clear_flat_contacts();
+  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "");
+  graph.mutable_cc()->mutable_arcs(0)->set_flat_contacts(1, 7);
+  EXPECT_EQ(Throws([&] { ValidateGraphFor(graph, "g.pb", SmallCSpace()); }).message,
+            "Cc arc 0: flat_contacts is 7, not an index into the 3 contacts of the cspace");
+}
+
 }  // namespace
 }  // namespace fmp::io
