@@ -273,14 +273,30 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 
 }  // namespace
 
+// The press is f_d per new contact face: new contacts whose normals agree within
+// kFlushNormalRad (an edge flush on a face: its two vertices on the face, the face's vertex on the
+// edge) are one contact, pressed with f_d along the mean of their unit generalized normals. With
+// f_d for each label, block-in-corner's corner (four new labels, two faces) was pressed with 4 f_d,
+// above the force limit.
 Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
-  Vec3 v{};
+  std::vector<std::pair<cspace::Vec2, Vec3>> faces;  // (normal, sum of unit generalized normals)
   for (const auto& ec : m.tcf().expected_contacts()) {
     bool is_kept = false;
     for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
     if (is_kept) continue;
     auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
-    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * frame.N[d] / f.commands().damping(d);
+    const double norm = std::sqrt(Dot(frame.N, frame.N));
+    auto face = std::find_if(faces.begin(), faces.end(), [&](const auto& fc) {
+      return geometry::Dot(fc.first, frame.normal) >= std::cos(kFlushNormalRad);
+    });
+    if (face == faces.end()) face = faces.insert(faces.end(), {frame.normal, Vec3{}});
+    for (int d = 0; d < 3; ++d) face->second[d] += frame.N[d] / norm;
+  }
+  Vec3 v{};
+  for (const auto& [normal, n] : faces) {
+    const double norm = std::sqrt(Dot(n, n));
+    if (!(norm > 0)) continue;
+    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
   }
   return v;
 }

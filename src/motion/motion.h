@@ -44,6 +44,11 @@ constexpr double kOnContactMm = 1e-6;
 // A motion ended by TCF presses into its new contacts once the measured configuration is this
 // close (in q, mm) to its arc's end.
 constexpr double kAtEndMm = 1e-3;
+// Expected new contacts whose unit normals (world) agree within this angle (rad) lie on one face
+// (an edge flush on it): PressVelocity presses them together with f_d, not with f_d each. Faces
+// of the tasks differ by degrees (chamfers 30-45 deg); the normals of one flush contact differ by
+// the measured orientation's error (eps_phir, 1.7e-3 rad for the samples) at most.
+constexpr double kFlushNormalRad = 0.01;
 // The closest point of the arc to the measured configuration: the arc sampled at this many
 // pieces, then refined by golden section.
 constexpr int kLocateSamples = 64;
@@ -86,7 +91,7 @@ Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured,
 Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
 
 // The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected
-// new contacts, f_d under the damper: what a motion ended by TCF adds at its arc's end (and what the
+// new contacts, f_d under the damper per face they lie on (kFlushNormalRad): what a motion ended by TCF adds at its arc's end (and what the
 // executor adds when the motion stalls short of it, the contact met early: docs/EXECUTION.md).
 Vec3 PressVelocity(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured);
 
