@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "common/error.h"
@@ -43,8 +44,6 @@ bool Finite(const CellPoint& p) {
 }
 
 double MidPhi(const fmp::v1::Slab& s) { return 0.5 * (s.phi_begin() + s.phi_end()); }
-
-bool IsFlat(const Node& n) { return n.kind() == Node::KIND_FLAT_MIDDLE || n.kind() == Node::KIND_FLAT_END; }
 
 // The common section of the C-items of two flush contacts at a parallel orientation phi: from p
 // to q along item a (DESIGN.md section 4, "flat contacts").
@@ -119,11 +118,12 @@ class GraphBuilder {
   // them, not an in-item arc keeping one contact.
   bool OnItemsFlat(const Node& m, const Node& n, int cell) const {
     if (m.phi() != n.phi()) return false;
+    auto flats = flats_of_item_.find(cell);
+    if (flats == flats_of_item_.end()) return false;
     bool on_m = false, on_n = false;
-    for (const FlatSection& f : flats_) {
-      if (f.a != cell && f.b != cell) continue;
-      on_m = on_m || OnFlat({m.x(), m.y()}, m.phi(), f);
-      on_n = on_n || OnFlat({n.x(), n.y()}, n.phi(), f);
+    for (int k : flats->second) {
+      on_m = on_m || OnFlat({m.x(), m.y()}, m.phi(), flats_[k]);
+      on_n = on_n || OnFlat({n.x(), n.y()}, n.phi(), flats_[k]);
     }
     return on_m && on_n;
   }
@@ -269,14 +269,15 @@ class GraphBuilder {
   // at phi whose section there holds it.
   int FlatNode(fmp::v1::SubGraph* g, Vec2 x, double phi, Node::Kind kind, const std::vector<int>& items,
                std::map<int, std::vector<int>>* nodes_of_cell) {
-    for (int n = 0; n < g->nodes_size(); ++n) {
+    std::vector<int>& at_phi = flat_nodes_at_[phi];
+    for (int n : at_phi) {
       const Node& node = g->nodes(n);
-      if (IsFlat(node) && node.phi() == phi &&
-          geometry::Norm(Vec2{node.x(), node.y()} - x) <= kOnFlat * (1 + geometry::Norm(x))) {
+      if (geometry::Norm(Vec2{node.x(), node.y()} - x) <= kOnFlat * (1 + geometry::Norm(x))) {
         if (kind == Node::KIND_FLAT_MIDDLE) g->mutable_nodes(n)->set_kind(kind);
         return n;
       }
     }
+    at_phi.push_back(g->nodes_size());
     std::vector<std::pair<int, CellPoint>> cells;
     for (int i : items) {
       cspace::Segment2 s = sections_.ItemAt(i, phi);
@@ -310,18 +311,41 @@ class GraphBuilder {
     for (const auto& [phi, items] : ItemsAtSlabEnds()) {
       std::vector<cspace::Segment2> sections;
       for (int i : items) sections.push_back(sections_.ItemAt(i, phi));
-      for (size_t i = 0; i < items.size(); ++i)
-        for (size_t j = i + 1; j < items.size(); ++j) {
-          FlatSection f;
-          if (!FlatPair(items[i], items[j], phi, sections[i], sections[j], &f)) continue;
-          flats_.push_back(f);
-          const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
-          const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, nodes_of_cell);
-          const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
-          AddFlatArc(g, f, p, m);
-          AddFlatArc(g, f, m, q);
-        }
+      for (auto [i, j] : ParallelPairs(sections)) {
+        FlatSection f;
+        if (!FlatPair(items[i], items[j], phi, sections[i], sections[j], &f)) continue;
+        flats_of_item_[f.a].push_back(static_cast<int>(flats_.size()));
+        flats_of_item_[f.b].push_back(static_cast<int>(flats_.size()));
+        flats_.push_back(f);
+        const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
+        const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, nodes_of_cell);
+        const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
+        AddFlatArc(g, f, p, m);
+        AddFlatArc(g, f, m, q);
+      }
     }
+  }
+
+  // The pairs (i < j, in order) of sections whose directions agree within kFlatPrefilterRad: the
+  // only candidates for FlatPair (sorted by direction, so that a slab end with many items is not
+  // a quadratic number of tests).
+  static std::vector<std::pair<int, int>> ParallelPairs(const std::vector<cspace::Segment2>& sections) {
+    std::vector<std::pair<double, int>> by_angle;
+    for (int i = 0; i < static_cast<int>(sections.size()); ++i) {
+      Vec2 d = sections[i].b - sections[i].a;
+      if (!(geometry::Norm(d) > 0)) continue;
+      double angle = std::atan2(d.y, d.x);
+      by_angle.push_back({angle, i});
+      if (angle < -M_PI + kFlatPrefilterRad) by_angle.push_back({angle + 2 * M_PI, i});  // the wrap
+    }
+    std::sort(by_angle.begin(), by_angle.end());
+    std::set<std::pair<int, int>> pairs;
+    for (size_t k = 0; k < by_angle.size(); ++k)
+      for (size_t l = k + 1; l < by_angle.size() && by_angle[l].first - by_angle[k].first <= kFlatPrefilterRad; ++l) {
+        const int i = by_angle[k].second, j = by_angle[l].second;
+        if (i != j) pairs.insert({std::min(i, j), std::max(i, j)});
+      }
+    return {pairs.begin(), pairs.end()};
   }
 
   const cspace::CSpaceIndex& index_;
@@ -330,6 +354,8 @@ class GraphBuilder {
   const cspace::Sections& sections_;
   fmp::v1::Graph graph_;
   std::vector<FlatSection> flats_;
+  std::map<int, std::vector<int>> flats_of_item_;     // item -> indices into flats_
+  std::map<double, std::vector<int>> flat_nodes_at_;  // phi -> the flat Cc-nodes there
 };
 
 }  // namespace

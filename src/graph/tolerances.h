@@ -10,5 +10,10 @@ namespace fmp::graph {
 // parallel orientation form a flat section when they lie on one line (cspace::OverlapLength, to
 // cspace::kSameLine) and overlap by more than cspace::kMinOverlapLength.
 constexpr double kOnFlat = 1e-9;
+// Only sections whose directions agree within this angle (rad) are tested for a flat section: a
+// prefilter, wider than the collinearity the test itself requires (both ends within kSameLine
+// (1 + L_a) of a's line) for every section longer than 2e-6 (1 + L_a) mm; a flat section of a
+// shorter one (not 2 micrometres on a part of 1 mm) is left out.
+constexpr double kFlatPrefilterRad = 1e-3;
 
 }  // namespace fmp::graph
