@@ -268,7 +268,7 @@ class GraphBuilder {
   // The flat node at x (phi), made or found (one node per point), in every C-item with a slab end
   // at phi whose section there holds it.
   int FlatNode(fmp::v1::SubGraph* g, Vec2 x, double phi, Node::Kind kind, const std::vector<int>& items,
-               std::map<int, std::vector<int>>* nodes_of_cell) {
+               const std::vector<cspace::Segment2>& sections, std::map<int, std::vector<int>>* nodes_of_cell) {
     std::vector<int>& at_phi = flat_nodes_at_[phi];
     for (int n : at_phi) {
       const Node& node = g->nodes(n);
@@ -279,9 +279,9 @@ class GraphBuilder {
     }
     at_phi.push_back(g->nodes_size());
     std::vector<std::pair<int, CellPoint>> cells;
-    for (int i : items) {
-      cspace::Segment2 s = sections_.ItemAt(i, phi);
-      if (DistanceToSegment(x, s.a, s.b) > kOnFlat * (1 + geometry::Norm(x))) continue;
+    for (size_t k = 0; k < items.size(); ++k) {
+      const int i = items[k];
+      if (DistanceToSegment(x, sections[k].a, sections[k].b) > kOnFlat * (1 + geometry::Norm(x))) continue;
       CellPoint at = ItemPoint(model_, ItemCEdges(cs_, i), x, phi);
       if (Finite(at)) cells.push_back({i, at});
     }
@@ -311,40 +311,51 @@ class GraphBuilder {
     for (const auto& [phi, items] : ItemsAtSlabEnds()) {
       std::vector<cspace::Segment2> sections;
       for (int i : items) sections.push_back(sections_.ItemAt(i, phi));
-      for (auto [i, j] : ParallelPairs(sections)) {
+      for (auto [i, j] : CollinearCandidates(sections)) {
         FlatSection f;
         if (!FlatPair(items[i], items[j], phi, sections[i], sections[j], &f)) continue;
         flats_of_item_[f.a].push_back(static_cast<int>(flats_.size()));
         flats_of_item_[f.b].push_back(static_cast<int>(flats_.size()));
         flats_.push_back(f);
-        const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
-        const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, nodes_of_cell);
-        const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, nodes_of_cell);
+        const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, sections, nodes_of_cell);
+        const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, sections, nodes_of_cell);
+        const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, sections, nodes_of_cell);
         AddFlatArc(g, f, p, m);
         AddFlatArc(g, f, m, q);
       }
     }
   }
 
-  // The pairs (i < j, in order) of sections whose directions agree within kFlatPrefilterRad: the
-  // only candidates for FlatPair (sorted by direction, so that a slab end with many items is not
-  // a quadratic number of tests).
-  static std::vector<std::pair<int, int>> ParallelPairs(const std::vector<cspace::Segment2>& sections) {
-    std::vector<std::pair<double, int>> by_angle;
+  // The pairs (i < j, in order) of sections that may lie on one line: directions within
+  // kFlatPrefilterRad and offsets of their lines from the task's centre within kFlatPrefilterOffset
+  // (1 + size) mm, found through a grid of cells of those widths (a slab end with many parallel
+  // items, e.g. axis-aligned edges, is not a quadratic number of tests).
+  std::vector<std::pair<int, int>> CollinearCandidates(const std::vector<cspace::Segment2>& sections) const {
+    const cspace::Frame& frame = model_.frame();
+    const double offset_cell = kFlatPrefilterOffset * (1 + frame.size);
+    std::map<std::pair<long, long>, std::vector<int>> grid;
+    std::vector<std::pair<long, long>> key(sections.size());
     for (int i = 0; i < static_cast<int>(sections.size()); ++i) {
       Vec2 d = sections[i].b - sections[i].a;
-      if (!(geometry::Norm(d) > 0)) continue;
-      double angle = std::atan2(d.y, d.x);
-      by_angle.push_back({angle, i});
-      if (angle < -M_PI + kFlatPrefilterRad) by_angle.push_back({angle + 2 * M_PI, i});  // the wrap
+      const double len = geometry::Norm(d);
+      if (!(len > 0)) continue;
+      const Vec2 u = (1 / len) * d;
+      const double angle = std::atan2(u.y, u.x), offset = geometry::Cross(u, sections[i].a - frame.centre);
+      key[i] = {std::lround(std::floor(angle / kFlatPrefilterRad)), std::lround(std::floor(offset / offset_cell))};
+      grid[key[i]].push_back(i);
     }
-    std::sort(by_angle.begin(), by_angle.end());
+    const long wrap = std::lround(std::floor(M_PI / kFlatPrefilterRad)) - std::lround(std::floor(-M_PI / kFlatPrefilterRad));
     std::set<std::pair<int, int>> pairs;
-    for (size_t k = 0; k < by_angle.size(); ++k)
-      for (size_t l = k + 1; l < by_angle.size() && by_angle[l].first - by_angle[k].first <= kFlatPrefilterRad; ++l) {
-        const int i = by_angle[k].second, j = by_angle[l].second;
-        if (i != j) pairs.insert({std::min(i, j), std::max(i, j)});
-      }
+    for (const auto& [cell, members] : grid)
+      for (long da : {-1L, 0L, 1L})
+        for (long dc : {-1L, 0L, 1L})
+          for (long w : {0L, wrap, -wrap}) {
+            auto other = grid.find({cell.first + da + w, cell.second + dc});
+            if (other == grid.end()) continue;
+            for (int i : members)
+              for (int j : other->second)
+                if (i < j) pairs.insert({i, j});
+          }
     return {pairs.begin(), pairs.end()};
   }
 

@@ -10,10 +10,14 @@ namespace fmp::graph {
 // parallel orientation form a flat section when they lie on one line (cspace::OverlapLength, to
 // cspace::kSameLine) and overlap by more than cspace::kMinOverlapLength.
 constexpr double kOnFlat = 1e-9;
-// Only sections whose directions agree within this angle (rad) are tested for a flat section: a
-// prefilter, wider than the collinearity the test itself requires (both ends within kSameLine
-// (1 + L_a) of a's line) for every section longer than 2e-6 (1 + L_a) mm; a flat section of a
-// shorter one (not 2 micrometres on a part of 1 mm) is left out.
-constexpr double kFlatPrefilterRad = 1e-3;
+// Only sections whose directions agree within kFlatPrefilterRad (rad) and whose lines' offsets
+// from the task's centre agree within kFlatPrefilterOffset (1 + size) mm (size: the task-local
+// frame's unit, half the workspace's larger side) are tested for a flat section: a prefilter, wider
+// than the collinearity the test itself requires (both ends within kSameLine (1 + L_a) of a's
+// line) for sections longer than about 1e-3 (1 + size) mm, whose directions the rounding of their
+// ends (1e-12 of the coordinates) cannot turn by 1e-6 rad; a flat section of a shorter one is left
+// out.
+constexpr double kFlatPrefilterRad = 1e-6;
+constexpr double kFlatPrefilterOffset = 1e-6;
 
 }  // namespace fmp::graph
