@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "planning/plan_path.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::motion {
@@ -45,19 +46,10 @@ fmp::v1::WatchedContact Watched(const cspace::Model& model, const fmp::v1::Task&
   return w;
 }
 
-// The contacts an arc keeps: an item's (common to its two C-edges), a C-edge's two.
+// The contacts an arc keeps (planning::ArcContacts: an item's, a C-edge's two, a flat arc's two),
+// those with a force.
 std::vector<int> KeptContacts(const cspace::Model& model, const PlanArc& arc) {
-  std::vector<int> kept;
-  if (arc.space() != PlanArc::SPACE_CONTACT) return kept;
-  if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
-    kept = {arc.cedges(0).contact_a(), arc.cedges(0).contact_b()};
-  } else {
-    const auto& a = arc.cedges(0);
-    const auto& b = arc.cedges(1);
-    for (int c : {a.contact_a(), a.contact_b()})
-      if (c == b.contact_a() || c == b.contact_b()) kept.push_back(c);
-    if (kept.size() > 1) kept.resize(1);
-  }
+  std::vector<int> kept = planning::ArcContacts(arc);
   kept.erase(std::remove_if(kept.begin(), kept.end(), [&](int c) { return !IsForceContact(model, c); }), kept.end());
   return kept;
 }
@@ -282,24 +274,31 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 
 }  // namespace
 
-// The press of a guarded move at its arc's end: the force f_d in all (not f_d per contact: a goal
-// with four contacts on two edges would press with 4 f_d, past the force limit), along the sum of
-// the unit normals of the new contacts.
+// The press is f_d per new contact face: new contacts whose normals agree within
+// kFlushNormalRad (an edge flush on a face: its two vertices on the face, the face's vertex on the
+// edge) are one contact, pressed with f_d along the mean of their unit generalized normals. With
+// f_d for each label, block-in-corner's corner (four new labels, two faces) was pressed with 4 f_d,
+// above the force limit.
 Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
-  Vec3 n{};
+  std::vector<std::pair<cspace::Vec2, Vec3>> faces;  // (normal, sum of unit generalized normals)
   for (const auto& ec : m.tcf().expected_contacts()) {
     bool is_kept = false;
     for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
     if (is_kept) continue;
     auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
-    const double len = std::sqrt(Dot(frame.N, frame.N));
-    if (len > 0)
-      for (int d = 0; d < 3; ++d) n[d] += frame.N[d] / len;
+    const double norm = std::sqrt(Dot(frame.N, frame.N));
+    auto face = std::find_if(faces.begin(), faces.end(), [&](const auto& fc) {
+      return geometry::Dot(fc.first, frame.normal) >= std::cos(kFlushNormalRad);
+    });
+    if (face == faces.end()) face = faces.insert(faces.end(), {frame.normal, Vec3{}});
+    for (int d = 0; d < 3; ++d) face->second[d] += frame.N[d] / norm;
   }
-  const double len = std::sqrt(Dot(n, n));
   Vec3 v{};
-  if (!(len > 0)) return v;
-  for (int d = 0; d < 3; ++d) v[d] = -m.desired_force_n() * n[d] / len / f.commands().damping(d);
+  for (const auto& [normal, n] : faces) {
+    const double norm = std::sqrt(Dot(n, n));
+    if (!(norm > 0)) continue;
+    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
+  }
   return v;
 }
 
@@ -360,6 +359,24 @@ bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::C
 }
 
 namespace {
+
+// Whether the force lies in the friction cones of the contacts with their contact points anywhere
+// within offset_mm of the nominal ones along their faces (to tolerance_n, N): moving the contact
+// point by d along the tangent t changes only the torque of the normal, r x n by -d (t x n = -1),
+// so the cones at the two extreme points span every one between (conic combinations). The forces
+// are not widened: a wall met while sliding on a floor is not the floor's friction.
+bool InConesOffPoint(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
+                     double mu, double offset_mm, double tolerance_n) {
+  std::vector<Vec3> g;
+  for (int k : contacts)
+    for (double d : {-offset_mm, offset_mm}) {
+      uncertainty::ContactFrame frame = uncertainty::FrameOf(f.model().contacts()[k], {c.x, c.y}, c.phi, f.rho());
+      frame.N[2] -= d / f.rho();
+      for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu)) g.push_back(e);
+    }
+  if (g.empty()) return false;
+  return ConeResidual(g, force_q) <= kConeResidualFraction * std::sqrt(Dot(force_q, force_q)) + tolerance_n;
+}
 
 double SegmentDistance(const cspace::ContactDef& def, const graph::Config& c) {
   cspace::Vec2 p0, p1;
@@ -434,7 +451,6 @@ Motion Resumed(const Motion& guarded, const Termination& t) {
 Termination Terminate(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho();
   const Vec3 fq{force[0], force[1], force[2] / rho};
-  const double magnitude = std::sqrt(Dot(fq, fq));
   const double mu_max = std::max(f.task().friction.mu_max, f.commands().mu());
   Termination t;
   auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
@@ -449,11 +465,16 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
   // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
-  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale): a torque error
-  // up to |f| times that radius, as in Identify.
+  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale) along their faces:
+  // the torque of each normal off by up to that radius (InConesOffPoint), to the sensing noise
+  // (eps_f, and eps_tau / rho on the torque). The forces are not widened by the torque's slack
+  // (before: a tolerance of |f| times the radius on every component), so that a wall met at the
+  // end of a flat slide on a floor, pressed by 2 f_d, is felt (docs/EXECUTION.md).
   const double scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
-  const double old_tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / rho * magnitude;
-  auto in_old = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, old_tolerance); };
+  auto in_old = [&](const std::vector<int>& cs) {
+    return InConesOffPoint(f, cs, measured, fq, mu_max, m.tcf().identify_radius_mm() * scale,
+                           m.tcf().eps_f_n() + f.task().eps_tau_nmm * noise_scale / rho);
+  };
   const bool old_only = (!kept.empty() && in_old(kept)) || (!start.empty() && in_old(start));
   if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
