@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -39,12 +38,10 @@ SliceAt Slice(const Model& model, double phi, long* count) {
 }
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
-// `decided(m)`: the equations say that the structure at m is s0 (no exact slice needed).
-double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0,
-                       const std::function<bool(double)>& decided, long* count) {
+double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0, long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (decided(m) || Slice(model, m, count).structure == s0) x0 = m;
+    if (Slice(model, m, count).structure == s0) x0 = m;
     else x1 = m;
   }
   return 0.5 * (x0 + x1);
@@ -222,41 +219,49 @@ class Builder {
   // label structure of a slice changes only where a loop vertex (two contacts) meets a third
   // contact, a triple-contact event, or where two edges turn parallel: both are candidate
   // orientations computed from their equations, so inside a slab the structure is that of its
-  // middle, and a probe 1e-8 rad inside a triple or parallel end sees the middle's structure. The
-  // equations do not decide within kRoundingBand of a parallel orientation where the rotation is
-  // exact in double precision (a multiple of pi/2: cos and sin round to 0 and +-1): there exact
-  // degeneracies of the input (flush edges) survive the rotation, and the exact slice of the
-  // rounded vertices has sub-ulp features decided by the rounding of cos and sin
-  // (rounding_orientations). There, at the range ends and at ends found by bisection the probe
-  // stays. With --verify-slabs every end is probed, an assertion that counts what the equations
-  // missed (bisection_orientations; ctest compares both builds of every test task).
-  bool ProbeEnd(double phi, fmp::v1::CriticalKind kind) const {
+  // middle, and a probe near a triple, parallel or triangulation end would see the middle's
+  // structure. Range ends and ends found by bisection are probed. With --verify-slabs every end
+  // is probed, an assertion that counts what the equations missed (bisection_orientations; ctest
+  // compares both builds of every test task).
+  bool ProbeEnd(fmp::v1::CriticalKind kind) const {
     if (options_.verify_slabs) return true;
-    if (kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
-        kind != fmp::v1::CRITICAL_KIND_TRIANGULATION)
-      return true;
-    return NearExactParallel(phi);
+    return kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
+           kind != fmp::v1::CRITICAL_KIND_TRIANGULATION;
   }
-  // Within kRoundingBand of a parallel orientation that is a multiple of pi/2.
-  bool NearExactParallel(double phi) const {
-    return NearParallel(phi) && std::fabs(std::remainder(phi, M_PI / 2)) <= kRoundingBand;
+
+  // Where the structure near the end `end` of the slab iv is probed: kStructureProbe (at most a
+  // quarter of the slab) inside it, or, within kRoundingBand of a parallel orientation, just
+  // outside that band. Inside the band R(phi) evaluated in double is not a rotation (cos phi
+  // rounds to 1 for |phi| < 1.05e-8 near phi = 0), the exact slice of the rounded vertices has
+  // sub-ulp features decided by that rounding, not by the geometry, and a probe there saw
+  // structure changes that split micro-slabs off (issue 7: rounding_orientations, different for
+  // the same task moved, turned or scaled). The structure there is the equations': no candidate
+  // lies between the end and the probe. Returns false when the half-slab lies inside the band
+  // (the middle slice is the only one).
+  bool ProbePoint(const Interval& iv, int side, double* x) const {
+    const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
+    const double half = 0.5 * (iv.b - iv.a);
+    double d = std::min(kStructureProbe, half / 2);
+    for (double par : parallel_) {
+      const double from_par = dir * (end - par);  // how far inside the slab the end lies from par
+      if (std::fabs(end + dir * d - par) <= kRoundingBand)
+        d = std::max(d, kRoundingBand + kStructureProbe - from_par);
+    }
+    if (d >= half) return false;
+    *x = end + dir * d;
+    return !NearParallel(*x);
   }
 
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
-    const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
     for (int side = 0; side < 2; ++side) {
-      if (!ProbeEnd(side == 0 ? iv.a : iv.b, side == 0 ? iv.kind_a : iv.kind_b)) continue;
-      double x = side == 0 ? iv.a + delta : iv.b - delta;
+      double x;
+      if (!ProbeEnd(side == 0 ? iv.kind_a : iv.kind_b) || !ProbePoint(iv, side, &x)) continue;
       SliceAt se = Slice(model_, x, &slices_);
       ++structure_probes_;
       if (se.structure == sm.structure) continue;
-      // A change near an exact parallel orientation is the rounding's: outside that band the
-      // equations hold the middle's structure (with --verify-slabs every point is sliced).
-      const bool rounding_probe = !options_.verify_slabs && NearExactParallel(x);
-      double split = BisectStructure(
-          model_, mid, x, sm.structure, [&](double m) { return rounding_probe && !NearExactParallel(m); }, &slices_);
+      double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
         // The change lies within the tolerance of the end: the end is the event.
         continue;

@@ -60,9 +60,37 @@ Poly Pow(const Poly& a, int n) {
   return r;
 }
 
+// Divides the polynomial (lowest power first, degree deg) by (t - z) as often as it vanishes at z
+// to kKnownRootResidual of its coefficients' size (issue 7: a multiple root at a closed-form
+// orientation). Returns how often; *deg drops by as much.
+int DeflateKnownRoot(Poly* p, int* deg, double z) {
+  int times = 0;
+  while (*deg >= 1) {
+    double value = 0, size = 0;  // size: sum |p_k| max(1, |z|)^k, not vanishing with z
+    const double zs = std::fmax(1.0, std::fabs(z));
+    for (int k = *deg; k >= 0; --k) {
+      value = value * z + (*p)[k];
+      size = size * zs + std::fabs((*p)[k]);
+    }
+    if (!(std::fabs(value) <= kKnownRootResidual * size)) break;
+    Poly q(*deg, 0.0);  // synthetic division, the remainder (value) dropped
+    q[*deg - 1] = (*p)[*deg];
+    for (int k = *deg - 1; k >= 1; --k) q[k - 1] = (*p)[k] + z * q[k];
+    *p = q;
+    --*deg;
+    ++times;
+  }
+  return times;
+}
+
 // Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
 // its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
-std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero) {
+// `known_psi`: closed-form orientations (|psi| < pi / 2 + 1) where the polynomial may have a
+// multiple root. A root there is found only to about eps^(1 / multiplicity) by any double
+// method (5e-6 rad for a triple root), so it is divided out first (DeflateKnownRoot) and returned
+// exactly, in *exact_psi (once per multiplicity); the other roots come from the quotient.
+std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero,
+                                 const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> psis;
@@ -70,6 +98,12 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   if (*identically_zero) return psis;
   int deg = static_cast<int>(poly.size()) - 1;
   while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
+  poly.resize(deg + 1);
+  for (double psi : known_psi) {
+    if (!(std::fabs(psi) < 0.5 * M_PI + 1)) continue;  // t = tan(psi / 2) stays below ~2.4
+    for (int k = DeflateKnownRoot(&poly, &deg, std::tan(0.5 * psi)); k > 0; --k)
+      if (exact_psi) exact_psi->push_back(psi);
+  }
   if (deg < 1) return psis;
   Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
   for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
@@ -195,7 +229,8 @@ geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, d
 
 }  // namespace
 
-std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi) {
+std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
+                                const std::vector<double>& parallel) {
   const double center = 0.5 * (lo + hi);
   Linear r[3][3];
   const Face* f[3] = {&f1, &f2, &f3};
@@ -221,8 +256,12 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
   bool zero = false;
-  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero);
+  std::vector<double> known, exact;
+  for (double par : parallel)
+    if (par > lo && par < hi) known.push_back(par - center);
+  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact);
   if (zero) return roots;  // vanishes identically: concurrent faces
+  for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
@@ -240,6 +279,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
   std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
   return roots;
 }
 
@@ -253,7 +293,9 @@ std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const
   if (NoRootNearZero(num.p, std::tan(0.25 * (hi - lo)))) return {};
   bool zero = false;
   std::vector<double> roots;
-  for (double psi : RealPsiRoots(num.p, 0.0, &zero))
+  // The slab's ends are events, where a triangle may degenerate (at a parallel orientation, with
+  // a double root): those roots are divided out, so that none is found next to an end.
+  for (double psi : RealPsiRoots(num.p, 0.0, &zero, {lo - center, hi - center}))
     if (center + psi > lo && center + psi < hi) roots.push_back(center + psi);
   std::sort(roots.begin(), roots.end());
   return roots;
@@ -381,7 +423,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           ++st.triples_tested;
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
           const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
-          for (double phi : TripleRoots(*f0, *f1, *f2, lo, hi)) {
+          for (double phi : TripleRoots(*f0, *f1, *f2, lo, hi, parallel)) {
             ++st.triple_roots;
             // The meeting point (local), from the best-conditioned pair.
             Vec2 p;

@@ -43,9 +43,11 @@ struct CandidateBudget {
 std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats = nullptr,
                                           const CandidateBudget& budget = {});
 
-// Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces; exposed for
-// tests. Returns nothing when f vanishes identically.
-std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi);
+// Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces, sorted, distinct;
+// exposed for tests. Returns nothing when f vanishes identically. A root at one of `parallel`
+// (closed-form parallel orientations, often a multiple root) is that orientation exactly.
+std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
+                                const std::vector<double>& parallel = {});
 
 // Certification by algebra (issue 7): the real roots in (lo, hi), sorted, of the signed area of
 // the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once

@@ -55,6 +55,12 @@ constexpr double kStructureProbe = 1e-8;
 constexpr double kBisectPhi = 1e-10;
 constexpr double kBisectTrianglePhi = 1e-11;
 
+// A polynomial (triple determinant or triangle area, in t = tan(psi/2)) has a root at a
+// closed-form orientation t0 (a parallel orientation, a slab end) when |p(t0)| <= kKnownRootResidual
+// * sum |p_k| max(1, |t0|)^k (relative to its coefficients); it is divided out as often as that holds, so that a
+// multiple root there (found only to eps^(1/m) rad otherwise: 5e-6 rad for m = 3) is exact.
+constexpr double kKnownRootResidual = 1e-10;
+
 // A triple-contact root this close (rad) to a closed-form parallel orientation, where the
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
