@@ -163,6 +163,8 @@ class Builder {
     if (options_.verbose)
       std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
                 << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
+    if (options_.verbose && options_.verify_slabs)
+      std::cerr << "cspace-build: --verify-slabs: " << band_mismatches_ << " exact slices inside kRoundingBand with another structure than their slab\n";
     ConnectSlabs();
     // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
     // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
@@ -252,9 +254,45 @@ class Builder {
     return !NearParallel(*x);
   }
 
+  // --verify-slabs inside kRoundingBand of a parallel orientation, where the rounded slices do not
+  // decide: the slices of the input under a true rotation (Model::LocalFreeSliceAt with
+  // exact_rotation) at kBandProbes points between the end and the band's edge must have the
+  // middle's label structure (their vertices may round to one double: "pinched" is not compared).
+  // What differs is a change the equations did not put at the end: it counts in
+  // bisection_orientations (the slab is not split: the artefact then differs from the default
+  // build's, which check_cspace.py reports).
+  void VerifyBand(const Interval& iv, double mid, const SliceAt& sm) {
+    for (int side = 0; side < 2; ++side) {
+      const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
+      for (double par : parallel_) {
+        if (std::fabs(end - par) > kRoundingBand) continue;
+        for (int k = 0; k < kBandProbes; ++k) {  // kRoundingBand / 10^(k/2): 1e-7 .. 1e-9 rad
+          const double x = par + dir * kRoundingBand * std::pow(10.0, -0.5 * k);
+          if (dir * (x - end) <= kPhiTolerance || dir * (mid - x) <= 0) continue;
+          ++slices_;
+          std::vector<std::string> got = Model::Structure(model_.LocalFreeSliceAt(x, /*exact_rotation=*/true));
+          if (got == sm.structure) continue;
+          ++band_mismatches_;
+          CountSplit(false);
+          if (options_.verbose) {
+            std::cerr << "cspace-build: --verify-slabs: the exact slice at phi " << x << " (" << (x - par)
+                      << " rad from the parallel orientation " << par << ") has another structure than slab ["
+                      << iv.a << ", " << iv.b << "]:";
+            for (const auto& l : got) std::cerr << " " << l;
+            std::cerr << " / middle:";
+            for (const auto& l : sm.structure) std::cerr << " " << l;
+            std::cerr << "\n";
+          }
+        }
+        break;
+      }
+    }
+  }
+
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
+    if (options_.verify_slabs && !sm.slice.pinched) VerifyBand(iv, mid, sm);
     for (int side = 0; side < 2; ++side) {
       double x;
       if (!ProbeEnd(side == 0 ? iv.kind_a : iv.kind_b) || !ProbePoint(iv, side, &x)) continue;
@@ -520,6 +558,7 @@ class Builder {
   std::vector<double> parallel_;
   long slices_ = 0;  // exact slices computed
   long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
+  long band_mismatches_ = 0;   // VerifyBand
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };

@@ -267,7 +267,7 @@ bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
 
 
 void Model::ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
-                         const std::function<bool(geometry::LabelledPolygon&&)>& emit) const {
+                         const std::function<bool(geometry::LabelledPolygon&&)>& emit, bool inputs) const {
   const Ring& m = local ? local_manipulated_ : manipulated_.ring;
   // -R(phi) Q for every manipulated piece Q, once per call.
   std::vector<PlacedPiece> turned;
@@ -305,10 +305,16 @@ void Model::ForEachPiece(double phi, bool local, const std::function<bool(const 
           int edge = Q.edges[qj];
           return edge < 0 ? kNoContact : ContactA(o, P.vertices[pi], edge);
         };
+        auto vertex = [&](int pi, int qj) {
+          sum.ring.push_back(pv[pi] + wv[qj]);
+          if (!inputs) return;
+          sum.fixed.push_back(pv[pi]);
+          sum.turned.push_back(m[Q.vertices[qj]]);
+        };
         int i = 0, j = 0;
         while (i < np || j < nq) {
           int pi = (i0 + i) % np, qj = (j0 + j) % nq;
-          sum.ring.push_back(pv[pi] + wv[qj]);
+          vertex(pi, qj);
           double a = i < np ? ap[i] : INFINITY, b = j < nq ? aq[j] : INFINITY;
           if (a < b) {
             sum.labels.push_back(label_p(pi, qj));
@@ -318,7 +324,7 @@ void Model::ForEachPiece(double phi, bool local, const std::function<bool(const 
             ++j;
           } else {  // parallel edges (only at a critical orientation): both, P's first
             sum.labels.push_back(label_p(pi, qj));
-            sum.ring.push_back(pv[(pi + 1) % np] + wv[qj]);
+            vertex((pi + 1) % np, qj);
             sum.labels.push_back(label_q((pi + 1) % np, qj));
             ++i;
             ++j;
@@ -334,15 +340,17 @@ geometry::FreeSlice Model::FreeSliceAt(double phi) const {
   return geometry::ComputeFreeSlice(ObstaclePieces(phi), box_, bound_);
 }
 
-geometry::FreeSlice Model::LocalFreeSliceAt(double phi) const {
+geometry::FreeSlice Model::LocalFreeSliceAt(double phi, bool exact_rotation) const {
   std::vector<geometry::LabelledPolygon> pieces;
   ForEachPiece(
       phi, /*local=*/true, [](const geometry::BBox&) { return true; },
       [&](geometry::LabelledPolygon&& sum) {
         pieces.push_back(std::move(sum));
         return true;
-      });
-  return geometry::ComputeFreeSlice(pieces, local_box_, bound_);
+      },
+      exact_rotation);
+  const double t = std::tan(0.5 * phi);
+  return geometry::ComputeFreeSlice(pieces, local_box_, bound_, exact_rotation ? &t : nullptr);
 }
 
 std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice) {

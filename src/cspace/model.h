@@ -106,7 +106,10 @@ class Model {
   geometry::FreeSlice FreeSliceAt(double phi) const;
   // The same slice computed in the task-local frame (its vertices are local points): the slice
   // on which cspace-build takes its decisions.
-  geometry::FreeSlice LocalFreeSliceAt(double phi) const;
+  // With exact_rotation, the slice of the input under a true rotation, by 2 atan(t) with t the
+  // double nearest tan(phi / 2) (within 1e-16 rad of phi), exact (geometry::ComputeFreeSlice's
+  // rational_t), instead of the exact slice of the vertices rotated in double.
+  geometry::FreeSlice LocalFreeSliceAt(double phi, bool exact_rotation = false) const;
 
   // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
   // smallest first label, loops sorted), for comparing slices.
@@ -125,8 +128,9 @@ class Model {
   // Builds the Minkowski sums whose bounding box `wanted` accepts and hands each to `emit`, which
   // returns false to stop.
   // `local`: from the task-local rings.
+  // `inputs`: also each sum vertex's static and (unturned) manipulated point.
   void ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
-                    const std::function<bool(geometry::LabelledPolygon&&)>& emit) const;
+                    const std::function<bool(geometry::LabelledPolygon&&)>& emit, bool inputs = false) const;
 
   const io::TaskModel* task_;
   std::vector<SimplePolygon> statics_;

@@ -69,6 +69,10 @@ constexpr double kSnapToParallel = 1e-6;
 // attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
 constexpr double kRoundingBand = 1e-7;
 
+// cspace-build --verify-slabs slices each slab end within kRoundingBand of a parallel orientation
+// under an exact rotation at this many points, kRoundingBand / 10^(k/2) (k = 0, 1, ...) from it.
+constexpr int kBandProbes = 5;
+
 // A mid-slab triangle whose area evaluated in the local frame is <= 0 but within
 // kSliverArea * (L^2 + (1 + |p|) L) (L its longest side, |p| the size of its coordinates, both
 // local) is a sliver below double precision, left out of the decomposition

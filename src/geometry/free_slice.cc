@@ -166,13 +166,29 @@ Loop MakeLoop(const Polygon& poly, const EdgeIndex& inputs) {
 }  // namespace
 
 FreeSlice ComputeFreeSlice(const std::vector<LabelledPolygon>& obstacles, const Box& box,
-                           const std::array<int, 4>& box_labels) {
+                           const std::array<int, 4>& box_labels, const double* rational_t) {
   std::vector<InputEdge> inputs;
   std::vector<Polygon> polys;
   polys.reserve(obstacles.size());
+  K::FT cos_t = 1, sin_t = 0;
+  if (rational_t) {
+    const K::FT t(*rational_t), w = 1 + t * t;
+    cos_t = (1 - t * t) / w;
+    sin_t = 2 * t / w;
+  }
   for (const LabelledPolygon& lp : obstacles) {
     Polygon poly;
-    for (Vec2 p : lp.ring) poly.push_back(ToPoint(p));
+    if (rational_t) {
+      if (lp.fixed.size() != lp.ring.size() || lp.turned.size() != lp.ring.size())
+        throw std::logic_error("free slice: an exact rotation needs every obstacle vertex's inputs");
+      for (size_t k = 0; k < lp.ring.size(); ++k) {
+        const K::FT qx(lp.turned[k].x), qy(lp.turned[k].y);
+        poly.push_back(Point(K::FT(lp.fixed[k].x) - (cos_t * qx - sin_t * qy),
+                             K::FT(lp.fixed[k].y) - (sin_t * qx + cos_t * qy)));
+      }
+    } else {
+      for (Vec2 p : lp.ring) poly.push_back(ToPoint(p));
+    }
     if (poly.size() < 3 || poly.orientation() != CGAL::COUNTERCLOCKWISE)
       throw std::logic_error("free slice: an obstacle piece is not a counter-clockwise polygon");
     const size_t n = lp.ring.size();

@@ -19,6 +19,9 @@ constexpr int kInternalLabel = -1;
 struct LabelledPolygon {
   Ring ring;                // convex, counter-clockwise
   std::vector<int> labels;  // labels[k]: label of edge ring[k] -> ring[k+1]
+  // Optional, for an exact rotation (ComputeFreeSlice's rational_t): ring[k] is
+  // fixed[k] - R(phi) turned[k] rounded to double.
+  std::vector<Vec2> fixed, turned;
 };
 
 struct Box {
@@ -45,9 +48,12 @@ struct FreeSlice {
 };
 
 // Free slice = box minus the union of the obstacles. box_labels: labels of the box sides
-// x = xmin, x = xmax, y = ymin, y = ymax.
+// x = xmin, x = xmax, y = ymin, y = ymax. With rational_t (issue 7), the obstacles' vertices are
+// built exactly as fixed[k] - R turned[k], R the rotation with cos = (1 - t^2) / (1 + t^2),
+// sin = 2t / (1 + t^2) for t = *rational_t (a true rotation, by 2 atan(t)), instead of the
+// rounded ring: the slice of the input at that orientation, exact. (Costlier: an assertion.)
 FreeSlice ComputeFreeSlice(const std::vector<LabelledPolygon>& obstacles, const Box& box,
-                           const std::array<int, 4>& box_labels);
+                           const std::array<int, 4>& box_labels, const double* rational_t = nullptr);
 
 // Constrained Delaunay triangulation of the free slice using only its vertices. Vertices are
 // numbered in loop order: component by component, the outer loop then the holes. Each triangle
