@@ -173,6 +173,35 @@ TEST(EventsTest, TripleRootsOfKnownFaces) {
   EXPECT_TRUE(TripleRoots(g1, f2, g3, -M_PI, M_PI).empty());
 }
 
+// Issue 7: a multiple root at a closed-form parallel orientation is found only to about
+// eps^(1/3) by the eigenvalues (5e-6 rad for a triple root: random task 42 of ctest had one
+// 1.7e-6 rad off, beyond kSnapToParallel, only in some of its frames); given that orientation,
+// TripleRoots divides it out and returns it exactly, here at |t| < 1 and at |t| > 1 (psi = 1.9).
+TEST(EventsTest, TripleRootsMultipleRootAtAParallelOrientationIsExact) {
+  for (double phi0 : {0.0, 2.9}) {
+    const double c0 = std::cos(phi0), s0 = std::sin(phi0);
+    // x = sin(phi - phi0), y = 0, (1 - cos(phi - phi0)) x = 0: det = -sin (1 - cos)(phi - phi0).
+    Face f1{{0, 0, 1}, {0, 0, 0}, {-s0, c0, 0}};
+    Face f2{{0, 0, 0}, {0, 0, 1}, {0, 0, 0}};
+    Face f3{{-c0, -s0, 1}, {0, 0, 0}, {0, 0, 0}};
+    // Roots near phi0 (the simple root at phi0 - pi, inside [-1, 3] for phi0 = 2.9, is left).
+    auto near = [&](const std::vector<double>& roots) {
+      std::vector<double> out;
+      for (double r : roots)
+        if (std::fabs(r - phi0) < 1e-3) out.push_back(r);
+        else EXPECT_NEAR(r, phi0 - M_PI, 1e-12) << "phi0 " << phi0;
+      return out;
+    };
+    std::vector<double> loose = near(TripleRoots(f1, f2, f3, -1, 3.0));
+    std::vector<double> exact = near(TripleRoots(f1, f2, f3, -1, 3.0, {phi0}));
+    ASSERT_EQ(exact.size(), 1u) << "phi0 " << phi0;
+    EXPECT_EQ(exact[0], phi0);
+    bool any_off = loose.empty();
+    for (double r : loose) any_off = any_off || std::fabs(r - phi0) > 1e-9;
+    EXPECT_TRUE(any_off) << "the test needs a root that double precision does not locate";
+  }
+}
+
 // Certification by algebra (issue 7): every sign change of a prism triangle's area, seen by a
 // dense sweep of its world-frame vertices (Evaluate, not the polynomial) over the whole phi range,
 // has a root of TriangleAreaRoots in its sample interval (apart from poles, where a C-edge's 2x2

@@ -60,32 +60,49 @@ Poly Pow(const Poly& a, int n) {
   return r;
 }
 
-// Divides the polynomial (lowest power first, degree deg) by (t - z) as often as it vanishes at z
-// to kKnownRootResidual of its coefficients' size (issue 7: a multiple root at a closed-form
-// orientation). Returns how often; *deg drops by as much.
+// Whether the polynomial (lowest power first, degree deg) vanishes at z to kKnownRootResidual
+// of its coefficients' size (sum |p_k| max(1, |z|)^k, which does not vanish with z).
+bool VanishesAt(const Poly& p, int deg, double z) {
+  double value = 0, size = 0;
+  const double zs = std::fmax(1.0, std::fabs(z));
+  for (int k = deg; k >= 0; --k) {
+    value = value * z + p[k];
+    size = size * zs + std::fabs(p[k]);
+  }
+  return std::fabs(value) <= kKnownRootResidual * size;
+}
+
+// p / (t - z), the remainder dropped: by synthetic division for |z| <= 1, else on the reversed
+// polynomial (root 1 / z), so that the recurrence does not amplify the rounding by |z| per step.
+Poly DivideByRoot(const Poly& p, int deg, double z) {
+  Poly q(deg, 0.0);
+  if (std::fabs(z) <= 1) {
+    q[deg - 1] = p[deg];
+    for (int k = deg - 1; k >= 1; --k) q[k - 1] = p[k] + z * q[k];
+    return q;
+  }
+  // p(t) = t^deg r(1/t) with r_k = p_(deg-k); r(u) = (u - 1/z) s(u), and then
+  // p(t) = (t - z) (-1/z) t^(deg-1) s(1/t): q_k = -s_(deg-1-k) / z.
+  Poly r(deg + 1), sq(deg, 0.0);
+  for (int k = 0; k <= deg; ++k) r[k] = p[deg - k];
+  const double w = 1 / z;
+  sq[deg - 1] = r[deg];
+  for (int k = deg - 1; k >= 1; --k) sq[k - 1] = r[k] + w * sq[k];
+  for (int k = 0; k < deg; ++k) q[k] = -sq[deg - 1 - k] * w;
+  return q;
+}
+
+// Divides the polynomial by (t - z) as often as it vanishes at z (issue 7: a multiple root at a
+// closed-form orientation). Returns how often; *deg drops by as much.
 int DeflateKnownRoot(Poly* p, int* deg, double z) {
   int times = 0;
-  while (*deg >= 1) {
-    double value = 0, size = 0;  // size: sum |p_k| max(1, |z|)^k, not vanishing with z
-    const double zs = std::fmax(1.0, std::fabs(z));
-    for (int k = *deg; k >= 0; --k) {
-      value = value * z + (*p)[k];
-      size = size * zs + std::fabs((*p)[k]);
-    }
-    if (!(std::fabs(value) <= kKnownRootResidual * size)) break;
-    Poly q(*deg, 0.0);  // synthetic division, the remainder (value) dropped
-    q[*deg - 1] = (*p)[*deg];
-    for (int k = *deg - 1; k >= 1; --k) q[k - 1] = (*p)[k] + z * q[k];
-    *p = q;
-    --*deg;
-    ++times;
-  }
+  for (; *deg >= 1 && VanishesAt(*p, *deg, z); --*deg, ++times) *p = DivideByRoot(*p, *deg, z);
   return times;
 }
 
 // Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
 // its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
-// `known_psi`: closed-form orientations (|psi| < pi / 2 + 1) where the polynomial may have a
+// `known_psi`: closed-form orientations (|psi| <= 3, |t| <= 14) where the polynomial may have a
 // multiple root. A root there is found only to about eps^(1 / multiplicity) by any double
 // method (5e-6 rad for a triple root), so it is divided out first (DeflateKnownRoot) and returned
 // exactly, in *exact_psi (once per multiplicity); the other roots come from the quotient.
@@ -100,7 +117,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
   poly.resize(deg + 1);
   for (double psi : known_psi) {
-    if (!(std::fabs(psi) < 0.5 * M_PI + 1)) continue;  // t = tan(psi / 2) stays below ~2.4
+    if (!(std::fabs(psi) <= 3)) continue;  // t = tan(psi / 2) stays below ~14
     for (int k = DeflateKnownRoot(&poly, &deg, std::tan(0.5 * psi)); k > 0; --k)
       if (exact_psi) exact_psi->push_back(psi);
   }
