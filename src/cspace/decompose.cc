@@ -266,8 +266,8 @@ class Builder {
       const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
       for (double par : parallel_) {
         if (std::fabs(end - par) > kRoundingBand) continue;
-        for (int k = 0; k < kBandProbes; ++k) {  // kRoundingBand / 10^(k/2): 1e-7 .. 1e-9 rad
-          const double x = par + dir * kRoundingBand * std::pow(10.0, -0.5 * k);
+        for (int k = 0; k < kBandProbes; ++k) {  // kRoundingBand / 10^(k + 1/2): 3.2e-8, 3.2e-9 rad
+          const double x = par + dir * kRoundingBand * std::pow(10.0, -0.5 - k);
           if (dir * (x - end) <= kPhiTolerance || dir * (mid - x) <= 0) continue;
           ++slices_;
           std::vector<std::string> got = Model::Structure(model_.LocalFreeSliceAt(x, /*exact_rotation=*/true));
