@@ -15,8 +15,14 @@ Transforms (comma-separated):
   scale:S       scale about the origin by S (skipped, with a note, if a coordinate leaves the range)
   rot90:K       rotate about the origin by K * 90 degrees (exact on an axis-aligned workspace; not
                 for a full circle, whose range end stays at -pi; skipped with a note there)
+  rotback:DEG   rotate every static vertex about the workspace's centre by DEG degrees and back by
+                -DEG, in double precision (the workspace, the part and phi unchanged): the task as a
+                task-local frame that undoes a rotation by DEG would see it, i.e. what rotating by
+                an arbitrary angle leaves once the workspace may turn with the task
 Only multiples of 90 degrees: the workspace is an axis-aligned box (a task field), so a task
-rotated by any other angle is another task (its workspace bounds are other contacts).
+rotated by any other angle is another task (its workspace bounds are other contacts); rotback
+measures the part of an arbitrary rotation that a rotated workspace frame could not undo, the
+rounding of the coordinates.
 
 Python standard library only; the tasks are converted to JSON and back by fmp-pb.
 Exits 1 on any difference or soundness failure, 2 on a usage error.
@@ -67,6 +73,7 @@ class Transform:
         self.spec = spec
         kind, *args = spec.split(":")
         self.scale, self.quarter, self.dx, self.dy = 1.0, 0, 0.0, 0.0
+        self.back = None  # rotback: (angle rad, centre)
         size = largest_coordinate(task)
         if kind == "move":
             room = math.floor(MAX_COORD - size - 1)
@@ -77,6 +84,11 @@ class Transform:
             self.scale = float(args[0])
         elif kind == "rot90":
             self.quarter = int(args[0]) % 4
+        elif kind == "rotback":
+            ws = task["workspace"]
+            centre = (0.5 * (ws["x"].get("min", 0.0) + ws["x"].get("max", 0.0)),
+                      0.5 * (ws["y"].get("min", 0.0) + ws["y"].get("max", 0.0)))
+            self.back = (math.radians(float(args[0])), centre)
         else:
             raise ValueError(f"unknown transform {spec}")
         self.name = f"{kind}{'_'.join(a.replace('-', 'm') for a in args)}"
@@ -84,6 +96,13 @@ class Transform:
     @property
     def theta(self):
         return self.quarter * math.pi / 2
+
+    def turn_back(self, x, y):
+        a, (cx, cy) = self.back
+        for t in (a, -a):
+            c, s = math.cos(t), math.sin(t)
+            x, y = cx + c * (x - cx) - s * (y - cy), cy + s * (x - cx) + c * (y - cy)
+        return x, y
 
     def world(self, x, y):
         x, y = self.scale * x, self.scale * y
@@ -96,7 +115,10 @@ class Transform:
         t.pop("header", None)
         for s in t.get("static_objects", []):
             for v in s.get("vertices", []):
-                v["x"], v["y"] = self.world(v.get("x", 0.0), v.get("y", 0.0))
+                if self.back:
+                    v["x"], v["y"] = self.turn_back(v.get("x", 0.0), v.get("y", 0.0))
+                else:
+                    v["x"], v["y"] = self.world(v.get("x", 0.0), v.get("y", 0.0))
         for v in t["manipulated_object"].get("vertices", []):
             v["x"], v["y"] = self.scale * v.get("x", 0.0), self.scale * v.get("y", 0.0)
         ws = t["workspace"]
