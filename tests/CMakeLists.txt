@@ -55,19 +55,27 @@ if(TARGET cspace-build AND TARGET cspace-query)
     PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
   # Invariance (issue 7, tests/cspace/check_invariance.py): every sample, degenerate task and random
-  # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm), and
-  # scaled by 2^-7 and 2^7: the same slabs, prisms, items and critical orientations (to 1e-9 rad);
-  # the samples and degenerate tasks, transformed, also through check_cspace.py. About 25 s with 2
-  # jobs; the long setting: --soundness on every task, --transforms with rot90:1,scale:0.01,scale:100
-  # (known to differ: docs/DECISIONS.md "What still breaks invariance under rotation and scaling").
+  # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm),
+  # rotated by 90 degrees and scaled by 2^-7, 2^7 and 100: the same slabs, prisms, items and
+  # critical orientations (to 1e-9 rad); the samples and degenerate tasks, transformed, also
+  # through check_cspace.py, and scaled by 0.01 (counts and orientations only: 0.01 is not dyadic,
+  # the rounded input is another task; for l-peg x0.01 the --verify-slabs build finds a structure
+  # change within 3e-8 rad of phi = 0 that the equations put at 0; the random tasks are not scaled
+  # by 0.01: the rounded coordinates of 20 of the 50 lose the exact collinearity of three
+  # consecutive vertices; docs/DECISIONS.md "What still breaks invariance"). About 35 s with 2
+  # jobs; the long setting: --soundness on every task.
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
-      --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7
-      --transforms move:-3000:3000,move:30000:-30000,move:-30000:30000,scale:0.0078125,scale:128)
-  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} ${FMP_RANDOM_TASKS})
+      --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
+  set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,scale:0.0078125,scale:128,scale:100)
+  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} ${FMP_RANDOM_TASKS})
   add_test(NAME cspace_invariance_samples
-    COMMAND ${FMP_INVARIANCE} --soundness --per-cell 2 --coverage 300 ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
-  set_tests_properties(cspace_invariance_random cspace_invariance_samples PROPERTIES PROCESSORS 2 TIMEOUT 300)
+    COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} --soundness --per-cell 2 --coverage 300
+            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
+  add_test(NAME cspace_invariance_samples_x0.01
+    COMMAND ${FMP_INVARIANCE} --transforms scale:0.01 ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
+  set_tests_properties(cspace_invariance_random cspace_invariance_samples cspace_invariance_samples_x0.01
+    PROPERTIES PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_invariance_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
   # The posts case of issue 7 at the origin, at (9900, 9900) and at (30000, 30000) mm: sound and covered.
   add_test(NAME cspace_soundness_posts
