@@ -517,9 +517,24 @@ class Builder {
     };
     std::vector<Section> from = sections_of(s, phi_s), to = sections_of(t, phi_t);
     std::sort(to.begin(), to.end(), [](const Section& a, const Section& b) { return a.box.xmin < b.box.xmin; });
+    // A prism of t on the same three C-edges as a prism of s has the same section at the boundary
+    // (a twin); the other prisms of t, a triangulation of the same slice, have interiors disjoint
+    // from it, so a's only overlap is its twin (unless the twin is flat there: then all are tried).
+    auto cedges_of = [&](int prism) {
+      const auto& c = out_.prisms(prism).cedges();
+      std::array<int, 3> key{c[0], c[1], c[2]};
+      std::sort(key.begin(), key.end());
+      return key;
+    };
+    std::map<std::array<int, 3>, size_t> twin;
+    for (size_t k = 0; k < to.size(); ++k) twin.emplace(cedges_of(to[k].id), k);
     for (const Section& a : from) {
       std::vector<int> hits;
+      auto it = twin.find(cedges_of(a.id));
+      const bool twinned = it != twin.end() && OverlapArea(a.tri, to[it->second].tri) > kMinOverlapArea;
+      if (twinned) hits.push_back(to[it->second].id);
       for (const Section& b : to) {
+        if (twinned) break;
         if (b.box.xmin > a.box.xmax) break;
         if (!a.box.Overlaps(b.box) || OverlapArea(a.tri, b.tri) <= kMinOverlapArea) continue;
         hits.push_back(b.id);
