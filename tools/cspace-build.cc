@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
        std::to_string(fmp::cspace::kDefaultMaxSlabWork)},
       {"max-prisms", 0, "N", "refuse a decomposition of more than N C-prisms (<= 0: no limit)",
        std::to_string(fmp::cspace::kDefaultMaxPrisms)},
-      {"verify-slabs", 0, "", "probe the structure near every slab end with an exact slice (an assertion: "
-                              "what the equations missed counts in stats.bisection_orientations)", ""},
+      {"verify-slabs", 0, "", "probe the structure near every slab end with an exact slice, and within 1e-7 rad "
+                              "of a parallel orientation under an exact rotation (an assertion: what the "
+                              "equations missed counts in stats.bisection_orientations)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];

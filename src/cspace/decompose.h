@@ -23,10 +23,11 @@ struct BuildOptions {
   long max_triples = kDefaultMaxTriples;
   long max_slab_work = kDefaultMaxSlabWork;
   long max_prisms = kDefaultMaxPrisms;
-  // Probe the structure near every slab end with an exact slice (an assertion: a change found
-  // counts in bisection_orientations), not only where the equations do not decide (ProbeEnd in
-  // decompose.cc). Off by default: 2 exact slices more per slab; on in ctest's soundness,
-  // invariance and sweep checks and in the benchmark's check run.
+  // Probe the structure near every slab end with an exact slice, and within kRoundingBand of a
+  // parallel orientation with kBandProbes slices under an exact rotation (an assertion: a change
+  // found counts in bisection_orientations), not only where the equations do not decide
+  // (ProbeEnd, ProbePoint, VerifyBand in decompose.cc). Off by default: 2 to 6 exact slices more
+  // per slab; on in ctest's soundness and invariance checks and in the benchmark's check run.
   bool verify_slabs = false;
 };
 

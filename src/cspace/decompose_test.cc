@@ -173,6 +173,30 @@ TEST(EventsTest, TripleRootsOfKnownFaces) {
   EXPECT_TRUE(TripleRoots(g1, f2, g3, -M_PI, M_PI).empty());
 }
 
+// Issue 7 (cs3): next to a parallel orientation the slices made with R(phi) rounded in double are
+// not the task's (cos phi is exactly 1 for |phi| < 1.05e-8): on l-peg the rounded slice 3e-9 rad
+// from phi = 0 has another label structure than the slab that ends there, which split a
+// micro-slab off before. The slice under a true rotation (t = tan(phi/2) rational) has the slab's
+// structure, and no slab boundary lies in (-1e-7, 0).
+TEST(DecomposeTest, ExactRotationSliceNextToAParallelOrientationHasTheSlabStructure) {
+  io::TaskModel task = io::LoadTask(Source("samples/l-peg/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  Model model(task);
+  int slab = -1;
+  for (int s = 0; s < cs.slabs_size(); ++s)
+    if (cs.slabs(s).phi_end() == 0.0) slab = s;
+  ASSERT_GE(slab, 0);
+  EXPECT_LT(cs.slabs(slab).phi_begin(), -1e-3);
+  std::vector<std::string> want(cs.slabs(slab).structure().begin(), cs.slabs(slab).structure().end());
+  for (double phi : {-3e-9, -1e-8}) {
+    EXPECT_EQ(Model::Structure(model.LocalFreeSliceAt(phi, /*exact_rotation=*/true)), want) << "phi " << phi;
+    EXPECT_NE(Model::Structure(model.LocalFreeSliceAt(phi)), want) << "phi " << phi << ": the rounded slice";
+  }
+  EXPECT_EQ(Model::Structure(model.LocalFreeSliceAt(-0.03, true)), Model::Structure(model.LocalFreeSliceAt(-0.03)));
+  EXPECT_EQ(cs.stats().rounding_orientations(), 0);
+  EXPECT_EQ(cs.stats().bisection_orientations(), 0);
+}
+
 // Issue 7: a multiple root at a closed-form parallel orientation is found only to about
 // eps^(1/3) by the eigenvalues (5e-6 rad for a triple root: random task 42 of ctest had one
 // 1.7e-6 rad off, beyond kSnapToParallel, only in some of its frames); given that orientation,

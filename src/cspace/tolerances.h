@@ -65,8 +65,11 @@ constexpr double kKnownRootResidual = 1e-10;
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
 
-// A structure change found by bisection this close (rad) to a closed-form parallel orientation is
-// attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
+// Within this distance (rad) of a closed-form parallel orientation a slice made with R(phi)
+// rounded in double is not decisive (cos phi rounds to 1 for |phi| < 1.05e-8 near phi = 0): no
+// slab end is probed there (the probe goes just beyond it), --verify-slabs slices it under an
+// exact rotation instead, and a sign change that only the fixed area samples see there counts in
+// CSpaceStats.rounding_orientations.
 constexpr double kRoundingBand = 1e-7;
 
 // cspace-build --verify-slabs slices each slab end within kRoundingBand of a parallel orientation
