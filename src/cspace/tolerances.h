@@ -75,7 +75,7 @@ constexpr double kRoundingBand = 1e-7;
 // cspace-build --verify-slabs slices each slab end within kRoundingBand of a parallel orientation
 // under an exact rotation at kBandProbes points, kRoundingBand / 10^(k + 1/2) (k = 0, 1, ...) from
 // that orientation: 3.2e-8 rad (mid-band) and 3.2e-9 rad (where cos rounds to exactly 1 near
-// phi = 0). Each costs about one slice (drafted-800: 666 ends, ~55 ms each).
+// phi = 0). Each costs about one slice (drafted-800: 666 such ends, ~65 ms each).
 constexpr int kBandProbes = 2;
 
 // A mid-slab triangle whose area evaluated in the local frame is <= 0 but within
