@@ -69,9 +69,11 @@ if(TARGET cspace-build AND TARGET cspace-query)
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
   set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,scale:0.0078125,scale:128,scale:100)
   add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} ${FMP_RANDOM_TASKS})
+  # The posts case of issue 7 too (its double roots at 45 deg, one orientation since cs3's
+  # RefineDoubleRoot, at every position and scale).
   add_test(NAME cspace_invariance_samples
     COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} --soundness --per-cell 2 --coverage 300
-            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
+            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/posts/posts-0.txtpb)
   add_test(NAME cspace_invariance_samples_x0.01
     COMMAND ${FMP_INVARIANCE} --transforms scale:0.01 ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
   set_tests_properties(cspace_invariance_random cspace_invariance_samples cspace_invariance_samples_x0.01

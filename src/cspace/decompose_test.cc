@@ -226,6 +226,22 @@ TEST(EventsTest, TripleRootsMultipleRootAtAParallelOrientationIsExact) {
   }
 }
 
+// Issue 7 (cs3): a double root off any closed-form orientation (the posts case: a bar along the
+// diagonal of two posts at 45 deg, a cluster of roots within 2.6e-8 rad, one micro-slab each) is
+// located as the root of the derivative (RefineDoubleRoot), to the rounding.
+TEST(EventsTest, TripleRootsDoubleRootIsLocatedToTheRounding) {
+  for (double phi0 : {0.3, M_PI / 4, 2.9}) {
+    const double c0 = std::cos(phi0), s0 = std::sin(phi0);
+    // x = cos(phi - phi0), y = 0, x = 1: det = 1 - cos(phi - phi0), a double root at phi0.
+    Face f1{{0, 0, 1}, {0, 0, 0}, {c0, s0, 0}};
+    Face f2{{0, 0, 0}, {0, 0, 1}, {0, 0, 0}};
+    Face f3{{0, 0, 1}, {0, 0, 0}, {0, 0, 1}};
+    std::vector<double> roots = TripleRoots(f1, f2, f3, -1, 3.0);
+    ASSERT_FALSE(roots.empty()) << "phi0 " << phi0;
+    for (double r : roots) EXPECT_NEAR(r, phi0, 1e-12) << "phi0 " << phi0;
+  }
+}
+
 // Certification by algebra (issue 7): every sign change of a prism triangle's area, seen by a
 // dense sweep of its world-frame vertices (Evaluate, not the polynomial) over the whole phi range,
 // has a root of TriangleAreaRoots in its sample interval (apart from poles, where a C-edge's 2x2

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "cspace/cedge.h"
 #include "cspace/model.h"
@@ -98,6 +99,45 @@ int DeflateKnownRoot(Poly* p, int* deg, double z) {
   int times = 0;
   for (; *deg >= 1 && VanishesAt(*p, *deg, z); --*deg, ++times) *p = DivideByRoot(*p, *deg, z);
   return times;
+}
+
+Poly Derivative(const Poly& p) {
+  Poly d(p.size() > 1 ? p.size() - 1 : 1, 0.0);
+  for (size_t k = 1; k < p.size(); ++k) d[k - 1] = k * p[k];
+  return d;
+}
+
+// (value, size) of the polynomial at z, size = sum |p_k| max(1, |z|)^k (as VanishesAt).
+std::pair<double, double> EvalWithSize(const Poly& p, double z) {
+  double value = 0, size = 0;
+  const double zs = std::fmax(1.0, std::fabs(z));
+  for (size_t k = p.size(); k-- > 0;) {
+    value = value * z + p[k];
+    size = size * zs + std::fabs(p[k]);
+  }
+  return {value, size};
+}
+
+// A root t of p where p' vanishes too (to kMultipleRootSlope of its size) is a double root,
+// found by the eigenvalues and Newton's polish only to ~sqrt(eps) (1e-8 rad): it is the root of
+// p' there, simple, which Newton locates to the rounding. Returns t unchanged otherwise, or when
+// the refined point is not a root of p (to kKnownRootResidual) or lies farther than
+// kMultipleRootMove (rad) away.
+double RefineDoubleRoot(const Poly& p, double t) {
+  const Poly d = Derivative(p), dd = Derivative(d);
+  auto [slope, slope_size] = EvalWithSize(d, t);
+  if (!(std::fabs(slope) <= kMultipleRootSlope * slope_size)) return t;
+  double u = t;
+  for (int it = 0; it < 30; ++it) {
+    const double f = EvalWithSize(d, u).first, df = EvalWithSize(dd, u).first;
+    if (df == 0) break;
+    const double step = f / df;
+    u -= step;
+    if (!(std::fabs(step) > 1e-16 * (1 + std::fabs(u)))) break;
+  }
+  if (!std::isfinite(u) || std::fabs(2 * std::atan(u) - 2 * std::atan(t)) > kMultipleRootMove) return t;
+  auto [value, size] = EvalWithSize(p, u);
+  return std::fabs(value) <= kKnownRootResidual * size ? u : t;
 }
 
 // Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
@@ -293,6 +333,8 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
       phi -= step;
       if (std::fabs(step) < kTripleNewtonStop) break;
     }
+    const double t = std::tan(0.5 * (phi - center)), u = RefineDoubleRoot(poly, t);
+    if (u != t) phi = center + 2 * std::atan(u);
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
   std::sort(roots.begin(), roots.end());

@@ -61,6 +61,12 @@ constexpr double kBisectTrianglePhi = 1e-11;
 // multiple root there (found only to eps^(1/m) rad otherwise: 5e-6 rad for m = 3) is exact.
 constexpr double kKnownRootResidual = 1e-10;
 
+// A triple-contact root where the polynomial's derivative vanishes to kMultipleRootSlope of its
+// coefficients' size is a double root, relocated as the derivative's root if that lies within
+// kMultipleRootMove (rad) and is a root to kKnownRootResidual (RefineDoubleRoot).
+constexpr double kMultipleRootSlope = 1e-6;
+constexpr double kMultipleRootMove = 1e-6;
+
 // A triple-contact root this close (rad) to a closed-form parallel orientation, where the
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
