@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -39,12 +38,10 @@ SliceAt Slice(const Model& model, double phi, long* count) {
 }
 
 // Where the structure changes between x0 (structure s0) and x1 (another structure), to kBisectPhi.
-// `decided(m)`: the equations say that the structure at m is s0 (no exact slice needed).
-double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0,
-                       const std::function<bool(double)>& decided, long* count) {
+double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0, long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (decided(m) || Slice(model, m, count).structure == s0) x0 = m;
+    if (Slice(model, m, count).structure == s0) x0 = m;
     else x1 = m;
   }
   return 0.5 * (x0 + x1);
@@ -166,6 +163,8 @@ class Builder {
     if (options_.verbose)
       std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
                 << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
+    if (options_.verbose && options_.verify_slabs)
+      std::cerr << "cspace-build: --verify-slabs: " << band_mismatches_ << " exact slices inside kRoundingBand with another structure than their slab\n";
     ConnectSlabs();
     // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
     // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
@@ -222,41 +221,85 @@ class Builder {
   // label structure of a slice changes only where a loop vertex (two contacts) meets a third
   // contact, a triple-contact event, or where two edges turn parallel: both are candidate
   // orientations computed from their equations, so inside a slab the structure is that of its
-  // middle, and a probe 1e-8 rad inside a triple or parallel end sees the middle's structure. The
-  // equations do not decide within kRoundingBand of a parallel orientation where the rotation is
-  // exact in double precision (a multiple of pi/2: cos and sin round to 0 and +-1): there exact
-  // degeneracies of the input (flush edges) survive the rotation, and the exact slice of the
-  // rounded vertices has sub-ulp features decided by the rounding of cos and sin
-  // (rounding_orientations). There, at the range ends and at ends found by bisection the probe
-  // stays. With --verify-slabs every end is probed, an assertion that counts what the equations
-  // missed (bisection_orientations; ctest compares both builds of every test task).
-  bool ProbeEnd(double phi, fmp::v1::CriticalKind kind) const {
+  // middle, and a probe near a triple, parallel or triangulation end would see the middle's
+  // structure. Range ends and ends found by bisection are probed. With --verify-slabs every end
+  // is probed, an assertion that counts what the equations missed (bisection_orientations; ctest
+  // compares both builds of every test task).
+  bool ProbeEnd(fmp::v1::CriticalKind kind) const {
     if (options_.verify_slabs) return true;
-    if (kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
-        kind != fmp::v1::CRITICAL_KIND_TRIANGULATION)
-      return true;
-    return NearExactParallel(phi);
+    return kind != fmp::v1::CRITICAL_KIND_TRIPLE && kind != fmp::v1::CRITICAL_KIND_PARALLEL &&
+           kind != fmp::v1::CRITICAL_KIND_TRIANGULATION;
   }
-  // Within kRoundingBand of a parallel orientation that is a multiple of pi/2.
-  bool NearExactParallel(double phi) const {
-    return NearParallel(phi) && std::fabs(std::remainder(phi, M_PI / 2)) <= kRoundingBand;
+
+  // Where the structure near the end `end` of the slab iv is probed: kStructureProbe (at most a
+  // quarter of the slab) inside it, or, within kRoundingBand of a parallel orientation, just
+  // outside that band. Inside the band R(phi) evaluated in double is not a rotation (cos phi
+  // rounds to 1 for |phi| < 1.05e-8 near phi = 0), the exact slice of the rounded vertices has
+  // sub-ulp features decided by that rounding, not by the geometry, and a probe there saw
+  // structure changes that split micro-slabs off (issue 7: rounding_orientations, different for
+  // the same task moved, turned or scaled). The structure there is the equations': no candidate
+  // lies between the end and the probe. Returns false when the half-slab lies inside the band
+  // (the middle slice is the only one).
+  bool ProbePoint(const Interval& iv, int side, double* x) const {
+    const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
+    const double half = 0.5 * (iv.b - iv.a);
+    double d = std::min(kStructureProbe, half / 2);
+    for (double par : parallel_) {
+      const double from_par = dir * (end - par);  // how far inside the slab the end lies from par
+      if (std::fabs(end + dir * d - par) <= kRoundingBand)
+        d = std::max(d, kRoundingBand + kStructureProbe - from_par);
+    }
+    if (d >= half) return false;
+    *x = end + dir * d;
+    return !NearParallel(*x);
+  }
+
+  // --verify-slabs inside kRoundingBand of a parallel orientation, where the rounded slices do not
+  // decide: the slices of the input under a true rotation (Model::LocalFreeSliceAt with
+  // exact_rotation) at kBandProbes points between the end and the band's edge must have the
+  // middle's label structure (their vertices may round to one double: "pinched" is not compared).
+  // What differs is a change the equations did not put at the end: it counts in
+  // bisection_orientations (the slab is not split: the artefact then differs from the default
+  // build's, which check_cspace.py reports).
+  void VerifyBand(const Interval& iv, double mid, const SliceAt& sm) {
+    for (int side = 0; side < 2; ++side) {
+      const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
+      for (double par : parallel_) {
+        if (std::fabs(end - par) > kRoundingBand) continue;
+        for (int k = 0; k < kBandProbes; ++k) {  // kRoundingBand / 10^(k + 1/2): 3.2e-8, 3.2e-9 rad
+          const double x = par + dir * kRoundingBand * std::pow(10.0, -0.5 - k);
+          if (dir * (x - end) <= kPhiTolerance || dir * (mid - x) <= 0) continue;
+          ++slices_;
+          std::vector<std::string> got = Model::Structure(model_.LocalFreeSliceAt(x, /*exact_rotation=*/true));
+          if (got == sm.structure) continue;
+          ++band_mismatches_;
+          CountSplit(false);
+          if (options_.verbose) {
+            std::cerr << "cspace-build: --verify-slabs: the exact slice at phi " << x << " (" << (x - par)
+                      << " rad from the parallel orientation " << par << ") has another structure than slab ["
+                      << iv.a << ", " << iv.b << "]:";
+            for (const auto& l : got) std::cerr << " " << l;
+            std::cerr << " / middle:";
+            for (const auto& l : sm.structure) std::cerr << " " << l;
+            std::cerr << "\n";
+          }
+        }
+        break;
+      }
+    }
   }
 
   // Certifies the structure: the same near both ends as in the middle; else (or when the middle
   // slice is pinched) sets right to the part from the change on and returns true.
   bool StructureChanges(const Interval& iv, double mid, const SliceAt& sm, Interval* right) {
-    const double delta = std::min(kStructureProbe, (iv.b - iv.a) / 4);
+    if (options_.verify_slabs && !sm.slice.pinched) VerifyBand(iv, mid, sm);
     for (int side = 0; side < 2; ++side) {
-      if (!ProbeEnd(side == 0 ? iv.a : iv.b, side == 0 ? iv.kind_a : iv.kind_b)) continue;
-      double x = side == 0 ? iv.a + delta : iv.b - delta;
+      double x;
+      if (!ProbeEnd(side == 0 ? iv.kind_a : iv.kind_b) || !ProbePoint(iv, side, &x)) continue;
       SliceAt se = Slice(model_, x, &slices_);
       ++structure_probes_;
       if (se.structure == sm.structure) continue;
-      // A change near an exact parallel orientation is the rounding's: outside that band the
-      // equations hold the middle's structure (with --verify-slabs every point is sliced).
-      const bool rounding_probe = !options_.verify_slabs && NearExactParallel(x);
-      double split = BisectStructure(
-          model_, mid, x, sm.structure, [&](double m) { return rounding_probe && !NearExactParallel(m); }, &slices_);
+      double split = BisectStructure(model_, mid, x, sm.structure, &slices_);
       if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) {
         // The change lies within the tolerance of the end: the end is the event.
         continue;
@@ -474,9 +517,24 @@ class Builder {
     };
     std::vector<Section> from = sections_of(s, phi_s), to = sections_of(t, phi_t);
     std::sort(to.begin(), to.end(), [](const Section& a, const Section& b) { return a.box.xmin < b.box.xmin; });
+    // A prism of t on the same three C-edges as a prism of s has the same section at the boundary
+    // (a twin); the other prisms of t, a triangulation of the same slice, have interiors disjoint
+    // from it, so a's only overlap is its twin (unless the twin is flat there: then all are tried).
+    auto cedges_of = [&](int prism) {
+      const auto& c = out_.prisms(prism).cedges();
+      std::array<int, 3> key{c[0], c[1], c[2]};
+      std::sort(key.begin(), key.end());
+      return key;
+    };
+    std::map<std::array<int, 3>, size_t> twin;
+    for (size_t k = 0; k < to.size(); ++k) twin.emplace(cedges_of(to[k].id), k);
     for (const Section& a : from) {
       std::vector<int> hits;
+      auto it = twin.find(cedges_of(a.id));
+      const bool twinned = it != twin.end() && OverlapArea(a.tri, to[it->second].tri) > kMinOverlapArea;
+      if (twinned) hits.push_back(to[it->second].id);
       for (const Section& b : to) {
+        if (twinned) break;
         if (b.box.xmin > a.box.xmax) break;
         if (!a.box.Overlaps(b.box) || OverlapArea(a.tri, b.tri) <= kMinOverlapArea) continue;
         hits.push_back(b.id);
@@ -515,6 +573,7 @@ class Builder {
   std::vector<double> parallel_;
   long slices_ = 0;  // exact slices computed
   long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
+  long band_mismatches_ = 0;   // VerifyBand
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };

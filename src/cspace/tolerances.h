@@ -55,13 +55,34 @@ constexpr double kStructureProbe = 1e-8;
 constexpr double kBisectPhi = 1e-10;
 constexpr double kBisectTrianglePhi = 1e-11;
 
+// A polynomial (triple determinant or triangle area, in t = tan(psi/2)) has a root at a
+// closed-form orientation t0 (a parallel orientation, a slab end) when |p(t0)| <= kKnownRootResidual
+// * sum |p_k| max(1, |t0|)^k (relative to its coefficients); it is divided out as often as that holds, so that a
+// multiple root there (found only to eps^(1/m) rad otherwise: 5e-6 rad for m = 3) is exact.
+constexpr double kKnownRootResidual = 1e-10;
+
+// A triple-contact root where the polynomial's derivative vanishes to kMultipleRootSlope of its
+// coefficients' size is a double root, relocated as the derivative's root if that lies within
+// kMultipleRootMove (rad) and is a root to kKnownRootResidual (RefineDoubleRoot).
+constexpr double kMultipleRootSlope = 1e-6;
+constexpr double kMultipleRootMove = 1e-6;
+
 // A triple-contact root this close (rad) to a closed-form parallel orientation, where the
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
 
-// A structure change found by bisection this close (rad) to a closed-form parallel orientation is
-// attributed to the rounding of cos(phi), sin(phi) near it (CSpaceStats.rounding_orientations).
+// Within this distance (rad) of a closed-form parallel orientation a slice made with R(phi)
+// rounded in double is not decisive (cos phi rounds to 1 for |phi| < 1.05e-8 near phi = 0): no
+// slab end is probed there (the probe goes just beyond it), --verify-slabs slices it under an
+// exact rotation instead, and a sign change that only the fixed area samples see there counts in
+// CSpaceStats.rounding_orientations.
 constexpr double kRoundingBand = 1e-7;
+
+// cspace-build --verify-slabs slices each slab end within kRoundingBand of a parallel orientation
+// under an exact rotation at kBandProbes points, kRoundingBand / 10^(k + 1/2) (k = 0, 1, ...) from
+// that orientation: 3.2e-8 rad (mid-band) and 3.2e-9 rad (where cos rounds to exactly 1 near
+// phi = 0). Each costs about one slice (drafted-800: 666 such ends, ~65 ms each).
+constexpr int kBandProbes = 2;
 
 // A mid-slab triangle whose area evaluated in the local frame is <= 0 but within
 // kSliverArea * (L^2 + (1 + |p|) L) (L its longest side, |p| the size of its coordinates, both
