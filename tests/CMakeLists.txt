@@ -60,15 +60,15 @@ if(TARGET cspace-build AND TARGET cspace-query)
   # critical orientations (to 1e-9 rad); the samples and degenerate tasks, transformed, also
   # through check_cspace.py, and scaled by 0.01 (counts and orientations only: 0.01 is not dyadic,
   # the rounded input is another task; for l-peg x0.01 the --verify-slabs build finds a structure
-  # change within 3e-8 rad of phi = 0 that the equations put at 0; the random tasks are not scaled
-  # by 0.01: the rounded coordinates of 20 of the 50 lose the exact collinearity of three
-  # consecutive vertices; docs/DECISIONS.md "What still breaks invariance"). About 35 s with 2
-  # jobs; the long setting: --soundness on every task.
+  # change within 3e-8 rad of phi = 0 that the equations put at 0); the random tasks scaled by 0.01
+  # too (their rounded coordinates lose the exact collinearity of three consecutive vertices in 20
+  # of the 50: such a vertex is collinear to kCollinearRelative, cspace/tolerances.h). About 45 s
+  # with 2 jobs; the long setting: --soundness on every task.
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
   set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,scale:0.0078125,scale:128,scale:100)
-  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} ${FMP_RANDOM_TASKS})
+  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS},scale:0.01 ${FMP_RANDOM_TASKS})
   # The posts case of issue 7 too (its double roots at 45 deg, one orientation since cs3's
   # RefineDoubleRoot, at every position and scale).
   add_test(NAME cspace_invariance_samples

@@ -10,6 +10,12 @@
 
 namespace fmp::cspace {
 
+// A polygon vertex within kCollinearRelative times the polygon's largest |coordinate| of the
+// segment joining its neighbours (and between them) is collinear: it takes no part in contacts,
+// as an exactly collinear one (the model's SimplePolygon). Far above the rounding of a scaled
+// input (1e-16 relative), far below every other tolerance.
+constexpr double kCollinearRelative = 1e-12;
+
 // Critical orientations are found to this precision (rad), and candidates closer than it are
 // one orientation (DESIGN.md section 2: "find them to 1e-9 rad").
 constexpr double kPhiTolerance = 1e-9;
