@@ -56,7 +56,8 @@ if(TARGET cspace-build AND TARGET cspace-query)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
   # Invariance (issue 7, tests/cspace/check_invariance.py): every sample, degenerate task and random
   # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm),
-  # rotated by 90 degrees and scaled by 2^-7, 2^7 and 100: the same slabs, prisms, items and
+  # rotated by 90 degrees, by 37.3 degrees with its workspace frame (task.proto
+  # Workspace.frame_deg), and scaled by 2^-7, 2^7 and 100: the same slabs, prisms, items and
   # critical orientations (to 1e-9 rad); the samples and degenerate tasks, transformed, also
   # through check_cspace.py, and scaled by 0.01 (counts and orientations only: 0.01 is not dyadic,
   # the rounded input is another task; for l-peg x0.01 the --verify-slabs build finds a structure
@@ -67,7 +68,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
-  set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,scale:0.0078125,scale:128,scale:100)
+  set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,rot:37.3,scale:0.0078125,scale:128,scale:100)
   add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS},scale:0.01 ${FMP_RANDOM_TASKS})
   # The posts case of issue 7 too (its double roots at 45 deg, one orientation since cs3's
   # RefineDoubleRoot, at every position and scale).

@@ -262,6 +262,24 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
                                   "manipulated object", "manipulated", path, warn);
 
   const auto& ws = proto.workspace();
+  // The workspace frame (task.proto Workspace.frame_deg): everything in it from here on.
+  const double frame = std::remainder(ws.frame_deg(), 360.0) * M_PI / 180;
+  if (frame != 0) {
+    const double c = std::cos(-frame), s = std::sin(-frame);
+    auto turn = [&](double& x, double& y) {
+      const double u = c * x - s * y, v = s * x + c * y;
+      x = u, y = v;
+    };
+    double scale = 0;
+    for (auto& poly : t.statics)
+      for (Vec2& p : poly.ring) {
+        turn(p.x, p.y);
+        scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
+      }
+    for (Vec2 p : t.manipulated.ring) scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
+    for (double b : {ws.x().min(), ws.x().max(), ws.y().min(), ws.y().max()}) scale = std::fmax(scale, std::fabs(b));
+    t.scale_mm = scale;
+  }
   CheckInterval(ws, ws.has_x(), ws.x(), "workspace.x", path);
   CheckInterval(ws, ws.has_y(), ws.y(), "workspace.y", path);
   t.x_min = ws.x().min(); t.x_max = ws.x().max();
@@ -359,6 +377,11 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
 
   t.initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
   t.goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};
+  if (frame != 0) {
+    if (!t.full_circle) t.phi_min -= frame, t.phi_max -= frame;
+    const double c = std::cos(-frame), s = std::sin(-frame);
+    for (Pose* p : {&t.initial, &t.goal}) *p = {c * p->x - s * p->y, s * p->x + c * p->y, p->phi_rad - frame};
+  }
   t.goal_in_contact = proto.goal_in_contact();
   for (int which = 0; which < 2; ++which) {
     Pose& p = which == 0 ? t.initial : t.goal;

@@ -51,6 +51,9 @@ std::string TaskSummary(const TaskModel& t) {
   else
     out << "[" << F("%.6g", t.phi_min * 180 / M_PI) << ", " << F("%.6g", t.phi_max * 180 / M_PI)
         << "] deg\n";
+  if (t.proto.workspace().frame_deg() != 0)
+    out << "workspace frame: turned by " << F("%.6g", t.proto.workspace().frame_deg())
+        << " deg; the objects, configurations and phi above (and every artefact) are in that frame\n";
   out << "rho: " << F("%.6g", t.rho_mm_per_rad) << " mm/rad"
       << (t.proto.has_rho_mm_per_rad() ? "" : " (default: farthest vertex of the manipulated object)")
       << "\n";

@@ -19,10 +19,14 @@ Transforms (comma-separated):
                 -DEG, in double precision (the workspace, the part and phi unchanged): the task as a
                 task-local frame that undoes a rotation by DEG would see it, i.e. what rotating by
                 an arbitrary angle leaves once the workspace may turn with the task
-Only multiples of 90 degrees: the workspace is an axis-aligned box (a task field), so a task
-rotated by any other angle is another task (its workspace bounds are other contacts); rotback
-measures the part of an arbitrary rotation that a rotated workspace frame could not undo, the
-rounding of the coordinates.
+  rot:DEG       rotate the task about the origin by DEG degrees with its workspace: the static
+                vertices, the initial and goal configurations and the phi range turn by DEG, the
+                box's bounds stay and workspace.frame_deg grows by DEG (task.proto: the box in a
+                turned frame). Every stage works in the workspace frame, so the artefact's critical
+                orientations equal the original's (no shift) and every count must agree
+A rotation by an angle other than a multiple of 90 degrees keeps the workspace box only with
+workspace.frame_deg (rot:DEG); rotback measures what the rounding of the turned coordinates
+leaves (rot:DEG includes it: the loader turns them back).
 
 Python standard library only; the tasks are converted to JSON and back by fmp-pb.
 Exits 1 on any difference or soundness failure, 2 on a usage error.
@@ -74,6 +78,7 @@ class Transform:
         kind, *args = spec.split(":")
         self.scale, self.quarter, self.dx, self.dy = 1.0, 0, 0.0, 0.0
         self.back = None  # rotback: (angle rad, centre)
+        self.turn = 0.0   # rot: angle rad (with the workspace frame)
         size = largest_coordinate(task)
         if kind == "move":
             room = math.floor(MAX_COORD - size - 1)
@@ -84,6 +89,8 @@ class Transform:
             self.scale = float(args[0])
         elif kind == "rot90":
             self.quarter = int(args[0]) % 4
+        elif kind == "rot":
+            self.turn = math.radians(float(args[0]))
         elif kind == "rotback":
             ws = task["workspace"]
             centre = (0.5 * (ws["x"].get("min", 0.0) + ws["x"].get("max", 0.0)),
@@ -104,6 +111,10 @@ class Transform:
             x, y = cx + c * (x - cx) - s * (y - cy), cy + s * (x - cx) + c * (y - cy)
         return x, y
 
+    def turned(self, x, y):
+        c, s = math.cos(self.turn), math.sin(self.turn)
+        return c * x - s * y, s * x + c * y
+
     def world(self, x, y):
         x, y = self.scale * x, self.scale * y
         for _ in range(self.quarter):
@@ -111,6 +122,8 @@ class Transform:
         return x + self.dx, y + self.dy
 
     def apply(self, task):
+        if self.turn:
+            return self.apply_turn(task)
         t = json.loads(json.dumps(task))
         t.pop("header", None)
         for s in t.get("static_objects", []):
@@ -155,6 +168,34 @@ class Transform:
                 u[key] *= self.scale
         if "eps_tau_nmm" in u:
             u["eps_tau_nmm"] *= self.scale
+        return t
+
+
+    def apply_turn(self, task):
+        """rot:DEG: the task and its workspace frame turned by DEG about the origin."""
+        t = json.loads(json.dumps(task))
+        t.pop("header", None)
+        for s in t.get("static_objects", []):
+            for v in s.get("vertices", []):
+                v["x"], v["y"] = self.turned(v.get("x", 0.0), v.get("y", 0.0))
+        ws = t["workspace"]
+        deg = math.degrees(self.turn)
+        ws["frame_deg"] = ws.get("frame_deg", 0.0) + deg
+        phi = ws["phi"]
+        if not phi.get("full_circle"):
+            # JSON leaves a zero bound out: both bounds of the unit in use.
+            unit, amount = ("deg", deg) if any(k in phi for k in ("min_deg", "max_deg")) else ("rad", self.turn)
+            for key in ("min_" + unit, "max_" + unit):
+                phi[key] = phi.get(key, 0.0) + amount
+        for key in ("initial", "goal"):
+            c = t.get(key)
+            if c is None:
+                continue
+            c["x"], c["y"] = self.turned(c.get("x", 0.0), c.get("y", 0.0))
+            if "phi_deg" in c:
+                c["phi_deg"] = c["phi_deg"] + deg
+            else:
+                c["phi_rad"] = c.get("phi_rad", 0.0) + self.turn
         return t
 
 
