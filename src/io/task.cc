@@ -278,6 +278,9 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
       }
     for (Vec2 p : t.manipulated.ring) scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
     for (double b : {ws.x().min(), ws.x().max(), ws.y().min(), ws.y().max()}) scale = std::fmax(scale, std::fabs(b));
+    if (scale > kMaxCoordinateMm)
+      Reject(path, "field 'workspace.frame_deg' is " + Num(ws.frame_deg()) + " deg: in that frame a static vertex has a coordinate of " +
+                       Num(scale) + " mm; coordinates must lie in [" + Num(-kMaxCoordinateMm) + ", " + Num(kMaxCoordinateMm) + "] mm");
     t.scale_mm = scale;
   }
   CheckInterval(ws, ws.has_x(), ws.x(), "workspace.x", path);
@@ -378,9 +381,22 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   t.initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
   t.goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};
   if (frame != 0) {
-    if (!t.full_circle) t.phi_min -= frame, t.phi_max -= frame;
+    // Angles given in degrees are turned in degrees (a range end at -60 in a frame of 30 is -90
+    // exactly, the same double as -90 written plainly: a range end on a parallel orientation stays on it).
+    const double frame_deg = std::remainder(ws.frame_deg(), 360.0);
+    const auto& ph = ws.phi();
+    if (!t.full_circle) {
+      const bool deg = ph.has_min_deg() || ph.has_max_deg();
+      t.phi_min = deg ? (ph.min_deg() - frame_deg) * M_PI / 180 : t.phi_min - frame;
+      t.phi_max = deg ? (ph.max_deg() - frame_deg) * M_PI / 180 : t.phi_max - frame;
+    }
     const double c = std::cos(-frame), s = std::sin(-frame);
-    for (Pose* p : {&t.initial, &t.goal}) *p = {c * p->x - s * p->y, s * p->x + c * p->y, p->phi_rad - frame};
+    auto turned_phi = [&](const fmp::v1::Configuration& q) {
+      return q.orientation_case() == fmp::v1::Configuration::kPhiDeg ? (q.phi_deg() - frame_deg) * M_PI / 180
+                                                                      : q.phi_rad() - frame;
+    };
+    t.initial = {c * t.initial.x - s * t.initial.y, s * t.initial.x + c * t.initial.y, turned_phi(proto.initial())};
+    t.goal = {c * t.goal.x - s * t.goal.y, s * t.goal.x + c * t.goal.y, turned_phi(proto.goal())};
   }
   t.goal_in_contact = proto.goal_in_contact();
   for (int which = 0; which < 2; ++which) {
