@@ -272,15 +272,15 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   verdict->distinguishable = true;
   auto& sit = verdict->situations;
   if (sit.size() < 2) return true;
-  // Related by inclusion (thesis eq. 4.2), or both harmless on the motion into a contact goal
-  // (docs/EVALUATION.md "The motion into a contact goal"). On the motion into a contact goal the executor ends the motion when M has stopped with the
-  // force in a goal situation's domain (execute: Trial::FollowMotion), and success is the goal's
-  // edges touched (io/contact_goal.h). The one decision taken there is "stopped: the goal". So a
-  // pair needs no telling apart when each of its situations either reaches the goal or cannot stop
-  // M (the stop reaction -B v_t outside the outer bound of its reactions under v_t: M moves on in
-  // it). A situation that can stop M short of the goal must be told apart from every other one,
-  // even from a goal situation that contains it: inclusion does not excuse that pair (the stop
-  // would be taken for the goal).
+  // A pair is excused when related by inclusion (thesis eq. 4.2), or, on the motion into a contact
+  // goal (docs/EVALUATION.md "The motion into a contact goal"), when both are harmless. There the
+  // executor ends the motion once M has stopped with the force in a goal situation's domain
+  // (execute: Trial::FollowMotion) and success is the goal's edges touched (io/contact_goal.h): the
+  // one decision taken is "stopped: the goal". A situation is harmless when it reaches the goal or
+  // cannot stop M (the stop reaction -B v_t outside the outer bound of its reactions under v_t: M
+  // moves on in it). A situation that can stop M short of the goal must be told apart from every
+  // other one, even from a goal situation that contains it: inclusion does not excuse that pair
+  // (the stop would be taken for the goal).
   std::vector<int> goal(sit.size(), -1), stops(sit.size(), -1);
   const Vec3& v_t = verdict->v_t;
   const Vec3 stop = StopReaction(bounds(), v_t);
@@ -294,7 +294,7 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     return stops[i] == 1;
   };
   auto harmless = [&](size_t i) { return reaches(i) || !may_stop(i); };
-  auto both_goal = [&](size_t i, size_t j) { return verdict->into_goal && harmless(i) && harmless(j); };
+  auto harmless_pair = [&](size_t i, size_t j) { return verdict->into_goal && harmless(i) && harmless(j); };
   auto stop_short = [&](size_t i, size_t j) {  // one a goal, the other a stop short of it
     return verdict->into_goal && ((reaches(i) && !harmless(j)) || (reaches(j) && !harmless(i)));
   };
@@ -311,10 +311,10 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   verdict->goal_pairs_exempted = 0;
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j)
-      if (!related(i, j) && both_goal(i, j)) ++verdict->goal_pairs_exempted;
+      if (!related(i, j) && harmless_pair(i, j)) ++verdict->goal_pairs_exempted;
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j) || both_goal(i, j)) continue;
+      if (related(i, j) || harmless_pair(i, j)) continue;
       bool shares = false;
       for (int k : sit[i].situation.contacts)
         shares = shares || std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k);
@@ -331,7 +331,7 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     }
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j) || both_goal(i, j)) continue;
+      if (related(i, j) || harmless_pair(i, j)) continue;
       Vec3 w;
       if (uncertainty::DomainsMeet(gfd(i), gfd(j), &w)) {
         verdict->distinguishable = false;
@@ -581,6 +581,9 @@ std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v) {
              std::to_string(v.overlap_b) + "] overlap at F = " + V3(v.overlap_force) +
              (v.overlap_both_stop ? " (both may stop the object: -B v_t is a reaction of each)" : "") + "\n";
   }
+  if (v.into_goal && v.distinguishability_known)
+    out += "the motion into the contact goal: " + std::to_string(v.goal_pairs_exempted) +
+           " pairs excused (each situation reaches the goal or cannot stop the object)\n";
   out += "verdict: " + LabelName(v.label) + "\n";
   return out;
 }

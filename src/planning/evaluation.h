@@ -90,9 +90,10 @@ struct ConfigurationVerdict {
   // the reactions of each under the command, so no sensed force can tell them apart.
   bool overlap_both_stop = false;
   int first_non_compliant = -1;              // index into situations
-  // The motion ends at the task's contact goal: two situations that both reach the goal (each
-  // touches every goal edge, io/contact_goal.h) need not be told apart (docs/EVALUATION.md "The
-  // motion into a contact goal"); goal_pairs_exempted counts the overlapping pairs so excused.
+  // The motion ends at the task's contact goal: a pair of situations each of which reaches the goal
+  // (touches every goal edge, io/contact_goal.h) or cannot stop the object need not be told apart
+  // (docs/EVALUATION.md "The motion into a contact goal"); goal_pairs_exempted counts the pairs so
+  // excused (motion-eval's report prints it).
   bool into_goal = false;
   int goal_pairs_exempted = 0;
 };
