@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
       {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
       {"shape-errors", 0, "", "with --simulate: every vertex deviated independently (the planner's own model) instead of rigid displacements", ""},
-      {"into-goal", 0, "", "the motion ends at the task's contact goal: situations that all touch every goal edge need not be told apart (as plan-synth judges a plan's last arc)", ""},
+      {"into-goal", 0, "", "the motion ends at the task's contact goal: a pair of situations each of which touches every goal edge or cannot stop the object need not be told apart (as plan-synth judges the arc into a contact goal)", ""},
       {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
   };
