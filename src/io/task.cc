@@ -265,15 +265,10 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   // The workspace frame (task.proto Workspace.frame_deg): everything in it from here on.
   const double frame = std::remainder(ws.frame_deg(), 360.0) * M_PI / 180;
   if (frame != 0) {
-    const double c = std::cos(-frame), s = std::sin(-frame);
-    auto turn = [&](double& x, double& y) {
-      const double u = c * x - s * y, v = s * x + c * y;
-      x = u, y = v;
-    };
     double scale = 0;
     for (auto& poly : t.statics)
       for (Vec2& p : poly.ring) {
-        turn(p.x, p.y);
+        p = geometry::Rotate(-frame, p);
         scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
       }
     for (Vec2 p : t.manipulated.ring) scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
@@ -390,13 +385,14 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
       t.phi_min = deg ? (ph.min_deg() - frame_deg) * M_PI / 180 : t.phi_min - frame;
       t.phi_max = deg ? (ph.max_deg() - frame_deg) * M_PI / 180 : t.phi_max - frame;
     }
-    const double c = std::cos(-frame), s = std::sin(-frame);
-    auto turned_phi = [&](const fmp::v1::Configuration& q) {
-      return q.orientation_case() == fmp::v1::Configuration::kPhiDeg ? (q.phi_deg() - frame_deg) * M_PI / 180
-                                                                      : q.phi_rad() - frame;
+    auto turned = [&](const Pose& p, const fmp::v1::Configuration& q) {
+      const Vec2 v = geometry::Rotate(-frame, {p.x, p.y});
+      return Pose{v.x, v.y,
+                  q.orientation_case() == fmp::v1::Configuration::kPhiDeg ? (q.phi_deg() - frame_deg) * M_PI / 180
+                                                                          : q.phi_rad() - frame};
     };
-    t.initial = {c * t.initial.x - s * t.initial.y, s * t.initial.x + c * t.initial.y, turned_phi(proto.initial())};
-    t.goal = {c * t.goal.x - s * t.goal.y, s * t.goal.x + c * t.goal.y, turned_phi(proto.goal())};
+    t.initial = turned(t.initial, proto.initial());
+    t.goal = turned(t.goal, proto.goal());
   }
   t.goal_in_contact = proto.goal_in_contact();
   for (int which = 0; which < 2; ++which) {
