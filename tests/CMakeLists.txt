@@ -57,27 +57,27 @@ if(TARGET cspace-build AND TARGET cspace-query)
   # Invariance (issue 7, tests/cspace/check_invariance.py): every sample, degenerate task and random
   # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm),
   # rotated by 90 degrees, by 37.3 degrees with its workspace frame (task.proto
-  # Workspace.frame_deg), and scaled by 2^-7, 2^7 and 100: the same slabs, prisms, items and
-  # critical orientations (to 1e-9 rad); the samples and degenerate tasks, transformed, also
-  # through check_cspace.py, and scaled by 0.01 (counts and orientations only: 0.01 is not dyadic,
-  # the rounded input is another task; for l-peg x0.01 the --verify-slabs build finds a structure
-  # change within 3e-8 rad of phi = 0 that the equations put at 0); the random tasks scaled by 0.01
-  # too (their rounded coordinates lose the exact collinearity of three consecutive vertices in 20
-  # of the 50: such a vertex is collinear to kCollinearRelative, cspace/tolerances.h). About 45 s
-  # with 2 jobs; the long setting: --soundness on every task.
+  # Workspace.frame_deg), and scaled by 2^-7, 2^7, 100 and 0.01: the same slabs, prisms, items and
+  # critical orientations (to 1e-9 rad); the samples, degenerate tasks, the posts and task-check's
+  # minimal task (its range ends at +-90 deg are parallel orientations), transformed, also through
+  # check_cspace.py, and also turned by 30 degrees and back (rotback:30: the rounding of turned
+  # coordinates). 0.01 is not dyadic and rounding splits multiple roots at parallel orientations
+  # into real roots up to ~1e-7 rad apart (l-peg x0.01, the minimal task turned): one root cluster,
+  # certified (cspace/tolerances.h kRootClusterRad). The random tasks scaled by 0.01 lose the exact
+  # collinearity of three consecutive vertices in 20 of the 50: such a vertex is collinear to
+  # kCollinearRelative. About 45 s with 2 jobs; the long setting: --soundness on every task.
   file(GLOB FMP_DEGENERATE_TASKS_CS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cspace/degenerate/*.txtpb)
   set(FMP_INVARIANCE ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/check_invariance.py
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
-  set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,rot:37.3,scale:0.0078125,scale:128,scale:100)
-  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS},scale:0.01 ${FMP_RANDOM_TASKS})
+  set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,rot:37.3,scale:0.0078125,scale:128,scale:100,scale:0.01)
+  add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} ${FMP_RANDOM_TASKS})
   # The posts case of issue 7 too (its double roots at 45 deg, one orientation since cs3's
   # RefineDoubleRoot, at every position and scale).
   add_test(NAME cspace_invariance_samples
-    COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} --soundness --per-cell 2 --coverage 300
-            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/posts/posts-0.txtpb)
-  add_test(NAME cspace_invariance_samples_x0.01
-    COMMAND ${FMP_INVARIANCE} --transforms scale:0.01 ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS})
-  set_tests_properties(cspace_invariance_random cspace_invariance_samples cspace_invariance_samples_x0.01
+    COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS},rotback:30 --soundness --per-cell 2 --coverage 300
+            ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/posts/posts-0.txtpb
+            ${CMAKE_CURRENT_SOURCE_DIR}/lit/Inputs/task-check/valid-minimal.txtpb)
+  set_tests_properties(cspace_invariance_random cspace_invariance_samples
     PROPERTIES PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_invariance_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
   # The posts case of issue 7 at the origin, at (9900, 9900) and at (30000, 30000) mm: sound and covered.

@@ -123,7 +123,7 @@ class Builder {
         CriticalCandidates(model_, &cstats, {options_.max_triples, options_.max_slab_work, task_.path});
     out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
     for (const Candidate& c : cands)
-      if (c.kind == fmp::v1::CRITICAL_KIND_PARALLEL) parallel_.push_back(c.phi);
+      if (c.at_parallel) parallel_.push_back({c.phi, c.cluster_rad, c.cluster_contacts});
     if (options_.verbose)
       std::cerr << "cspace-build: " << cands.size() << " candidate orientations (" << cstats.parallel
                 << " parallel pairs, " << cstats.triples_tested << " triples tested, " << cstats.triple_roots
@@ -164,7 +164,9 @@ class Builder {
       std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
                 << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
     if (options_.verbose && options_.verify_slabs)
-      std::cerr << "cspace-build: --verify-slabs: " << band_mismatches_ << " exact slices inside kRoundingBand with another structure than their slab\n";
+      std::cerr << "cspace-build: --verify-slabs: " << band_mismatches_
+                << " exact slices inside kRoundingBand with another structure than their slab; " << cluster_mismatches_
+                << " inside a certified root cluster, differing only in its contacts\n";
     ConnectSlabs();
     // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
     // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
@@ -208,8 +210,8 @@ class Builder {
   // Whether phi lies within kRoundingBand of a parallel orientation, where cos and sin round to
   // the exactly parallel values and a change found by sampling is attributed to that rounding.
   bool NearParallel(double phi) const {
-    for (double par : parallel_)
-      if (std::fabs(phi - par) <= kRoundingBand) return true;
+    for (const Parallel& par : parallel_)
+      if (std::fabs(phi - par.phi) <= par.Band()) return true;
     return false;
   }
   void CountSplit(bool rounding) {
@@ -244,10 +246,9 @@ class Builder {
     const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
     const double half = 0.5 * (iv.b - iv.a);
     double d = std::min(kStructureProbe, half / 2);
-    for (double par : parallel_) {
-      const double from_par = dir * (end - par);  // how far inside the slab the end lies from par
-      if (std::fabs(end + dir * d - par) <= kRoundingBand)
-        d = std::max(d, kRoundingBand + kStructureProbe - from_par);
+    for (const Parallel& par : parallel_) {
+      const double from_par = dir * (end - par.phi);  // how far inside the slab the end lies from par
+      if (std::fabs(end + dir * d - par.phi) <= par.Band()) d = std::max(d, par.Band() + kStructureProbe - from_par);
     }
     if (d >= half) return false;
     *x = end + dir * d;
@@ -260,23 +261,34 @@ class Builder {
   // middle's label structure (their vertices may round to one double: "pinched" is not compared).
   // What differs is a change the equations did not put at the end: it counts in
   // bisection_orientations (the slab is not split: the artefact then differs from the default
-  // build's, which check_cspace.py reports).
+  // build's, which check_cspace.py reports). Where a cluster of triple roots was merged into the
+  // orientation (Candidate::cluster_rad), a probe inside its certified disc may differ from the
+  // middle in the cluster's contacts only (what the merge decided: the structure of the exact
+  // multiple root; counted apart), and one more probe, at 1.5 times the disc, must agree.
   void VerifyBand(const Interval& iv, double mid, const SliceAt& sm) {
     for (int side = 0; side < 2; ++side) {
       const double end = side == 0 ? iv.a : iv.b, dir = side == 0 ? 1 : -1;
-      for (double par : parallel_) {
-        if (std::fabs(end - par) > kRoundingBand) continue;
-        for (int k = 0; k < kBandProbes; ++k) {  // kRoundingBand / 10^(k + 1/2): 3.2e-8, 3.2e-9 rad
-          const double x = par + dir * kRoundingBand * std::pow(10.0, -0.5 - k);
+      for (const Parallel& par : parallel_) {
+        if (std::fabs(end - par.phi) > kRoundingBand) continue;
+        std::vector<double> offsets;
+        for (int k = 0; k < kBandProbes; ++k) offsets.push_back(kRoundingBand * std::pow(10.0, -0.5 - k));  // 3.2e-8, 3.2e-9 rad
+        if (par.rad > 0) offsets.push_back(1.5 * par.rad);
+        for (double off : offsets) {
+          const double x = par.phi + dir * off;
           if (dir * (x - end) <= kPhiTolerance || dir * (mid - x) <= 0) continue;
           ++slices_;
-          std::vector<std::string> got = Model::Structure(model_.LocalFreeSliceAt(x, /*exact_rotation=*/true));
+          const geometry::FreeSlice exact = model_.LocalFreeSliceAt(x, /*exact_rotation=*/true);
+          std::vector<std::string> got = Model::Structure(exact);
           if (got == sm.structure) continue;
+          if (off < par.rad && Model::Structure(exact, &par.contacts) == Model::Structure(sm.slice, &par.contacts)) {
+            ++cluster_mismatches_;
+            continue;
+          }
           ++band_mismatches_;
           CountSplit(false);
           if (options_.verbose) {
-            std::cerr << "cspace-build: --verify-slabs: the exact slice at phi " << x << " (" << (x - par)
-                      << " rad from the parallel orientation " << par << ") has another structure than slab ["
+            std::cerr << "cspace-build: --verify-slabs: the exact slice at phi " << x << " (" << (x - par.phi)
+                      << " rad from the parallel orientation " << par.phi << ") has another structure than slab ["
                       << iv.a << ", " << iv.b << "]:";
             for (const auto& l : got) std::cerr << " " << l;
             std::cerr << " / middle:";
@@ -570,10 +582,18 @@ class Builder {
   BuildOptions options_;
   fmp::v1::CSpace out_;
   std::map<std::tuple<int, int, int, double, double, double, double>, int> cedge_ids_;
-  std::vector<double> parallel_;
+  // The closed-form parallel orientations in the range (ends included), each with the certified
+  // disc of the root clusters merged into it and their contacts.
+  struct Parallel {
+    double phi, rad;
+    std::vector<int> contacts;
+    double Band() const { return std::max(kRoundingBand, rad); }
+  };
+  std::vector<Parallel> parallel_;
   long slices_ = 0;  // exact slices computed
   long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
   long band_mismatches_ = 0;   // VerifyBand
+  long cluster_mismatches_ = 0;  // VerifyBand, inside a certified root cluster
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;
 };

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "cspace/cedge.h"
@@ -239,6 +240,63 @@ TEST(EventsTest, TripleRootsDoubleRootIsLocatedToTheRounding) {
     std::vector<double> roots = TripleRoots(f1, f2, f3, -1, 3.0);
     ASSERT_FALSE(roots.empty()) << "phi0 " << phi0;
     for (double r : roots) EXPECT_NEAR(r, phi0, 1e-12) << "phi0 " << phi0;
+  }
+}
+
+// Issue 7: Pellet's certificate of a root cluster, against polynomials built from known roots.
+TEST(EventsTest, CertifyRootClusterCountsTheRootsOfItsDisc) {
+  auto from_roots = [](const std::vector<double>& roots) {
+    std::vector<double> p{1.0};
+    for (double x : roots) {  // p * (t - x)
+      std::vector<double> q(p.size() + 1, 0.0);
+      for (size_t k = 0; k < p.size(); ++k) {
+        q[k + 1] += p[k];
+        q[k] -= x * p[k];
+      }
+      p = q;
+    }
+    return p;
+  };
+  int m = 0;
+  double r = 0;
+  // A double root split 3e-8 apart, off-centre, beside simple roots at 0.5 and -3.
+  ASSERT_TRUE(CertifyRootCluster(from_roots({-2e-8, 1e-8, 0.5, -3}), 0, 1e-6, &m, &r));
+  EXPECT_EQ(m, 2);
+  EXPECT_GT(r, 2e-8);
+  EXPECT_LT(r, 2e-7);
+  // A simple root at z and another 3e-7 away: the least cluster is the root at z alone.
+  ASSERT_TRUE(CertifyRootCluster(from_roots({0, 3e-7, 0.5}), 0, 1e-6, &m, &r));
+  EXPECT_EQ(m, 1);
+  EXPECT_LT(r, 3e-7);
+  // A triple root perturbed to (t^3 - 1e-21)(t - 0.7): its three roots lie on |t| = 1e-7 (one
+  // real), and no disc about 0 holds fewer than all three.
+  ASSERT_TRUE(CertifyRootCluster({0.7e-21, -1e-21, 0, -0.7, 1}, 0, 1e-6, &m, &r));
+  EXPECT_EQ(m, 3);
+  EXPECT_GT(r, 1e-7);
+  EXPECT_LT(r, 2e-7);
+  // No root within r_max of z.
+  EXPECT_FALSE(CertifyRootCluster(from_roots({1e-3, 0.5}), 0, 1e-6, &m, &r));
+}
+
+// Issue 7: a double root at a parallel orientation that the rounding of the input split into two
+// real roots ~1.4e-8 rad apart on each side (det = 1 - delta - cos(phi - phi0)) is that
+// orientation once, and its certified disc holds both true roots, phi0 +- acos(1 - delta).
+TEST(EventsTest, TripleRootsSplitDoubleRootAtAParallelOrientationIsOneCluster) {
+  for (double phi0 : {0.0, 1.2}) {
+    const double c0 = std::cos(phi0), s0 = std::sin(phi0), delta = 2.0 * std::numeric_limits<double>::epsilon();
+    Face f1{{0, 0, 1}, {0, 0, 0}, {c0, s0, 0}};
+    Face f2{{0, 0, 0}, {0, 0, 1}, {0, 0, 0}};
+    Face f3{{0, 0, 1}, {0, 0, 0}, {0, 0, 1 - delta}};
+    std::vector<std::pair<double, double>> clusters;
+    std::vector<double> roots = TripleRoots(f1, f2, f3, -1, 3.0, {phi0}, &clusters);
+    ASSERT_EQ(roots.size(), 1u) << "phi0 " << phi0;
+    EXPECT_EQ(roots[0], phi0);
+    ASSERT_EQ(clusters.size(), 1u);
+    EXPECT_EQ(clusters[0].first, phi0);
+    const double split = std::acos(1 - delta);
+    EXPECT_GT(split, 1e-8) << "the test needs a split that double precision sees";
+    EXPECT_GT(clusters[0].second, split);
+    EXPECT_LE(clusters[0].second, kRootClusterRad);
   }
 }
 

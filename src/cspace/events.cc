@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <utility>
@@ -140,14 +141,81 @@ double RefineDoubleRoot(const Poly& p, double t) {
   return std::fabs(value) <= kKnownRootResidual * size ? u : t;
 }
 
+// The Taylor coefficients a_k = p^(k)(z) / k! of p (degree deg) at z, by repeated synthetic
+// division, with bounds err_k on their error: what the coefficients' own errors coef_err become
+// (the same shift applied to them at |z|, linear and positive), plus the rounding of the shift
+// (gamma_(2 deg) times the shift of |p| at |z|, where nothing cancels).
+void TaylorAt(const Poly& p, int deg, double z, const Poly& coef_err, Poly* a, Poly* err) {
+  Poly b(p.begin(), p.begin() + deg + 1), s(deg + 1), e(coef_err.begin(), coef_err.begin() + deg + 1);
+  for (int j = 0; j <= deg; ++j) s[j] = std::fabs(p[j]);
+  const double az = std::fabs(z);
+  for (int k = 0; k < deg; ++k)
+    for (int j = deg - 1; j >= k; --j) {
+      b[j] += z * b[j + 1];
+      s[j] += az * s[j + 1];
+      e[j] += az * e[j + 1];
+    }
+  const double gamma = 2.2 * deg * std::numeric_limits<double>::epsilon();
+  *a = b;
+  err->resize(deg + 1);
+  for (int j = 0; j <= deg; ++j) (*err)[j] = e[j] + gamma * s[j];
+}
+
+// A cluster of roots at z (issue 7): the least m >= 1, and for it the least radius r <= r_max
+// (on a grid of ratio 2^(1/4)), for which Pellet's inequality |a_m| r^m > sum_(k != m) |a_k| r^k
+// holds at z, every |a_k| taken on the safe side of its error bound: then p has exactly m roots,
+// counted with multiplicity, in the disc |t - z| < r. For fixed m the inequality holds on one
+// interval of r (its sign pattern changes twice), so the least r is the grid's first hit from
+// below. A multiple root that the rounding of the input split into m roots a few 1e-8 rad apart
+// (issue 7: l-peg scaled by 0.01) is certified here as one cluster.
+bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_max, int* m, double* r) {
+  Poly a, err;
+  TaylorAt(p, deg, z, coef_err, &a, &err);
+  Poly hi(deg + 1), lo(deg + 1);  // |a_k| bounded above and below
+  for (int k = 0; k <= deg; ++k) {
+    hi[k] = std::fabs(a[k]) + err[k];
+    lo[k] = std::fmax(0.0, std::fabs(a[k]) - err[k]);
+  }
+  constexpr int kGrid = 240;  // r_max 2^(-k/4): down to 1e-18 r_max
+  for (int mm = 1; mm <= deg; ++mm) {
+    if (lo[mm] == 0) continue;
+    double best = -1;
+    for (int g = kGrid; g >= 0; --g) {
+      const double rr = r_max * std::exp2(-0.25 * g);
+      double others = 0, rk = 1, lead = 0;
+      for (int k = 0; k <= deg; ++k, rk *= rr) {
+        if (k == mm) lead = lo[k] * rk;
+        else others += hi[k] * rk;
+      }
+      if (lead > others * (1 + 1e-12)) {
+        best = rr;
+        break;
+      }
+    }
+    if (best > 0) {
+      *m = mm;
+      *r = best;
+      return true;
+    }
+  }
+  return false;
+}
+
 // Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
 // its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
 // `known_psi`: closed-form orientations (|psi| <= 3, |t| <= 14) where the polynomial may have a
 // multiple root. A root there is found only to about eps^(1 / multiplicity) by any double
-// method (5e-6 rad for a triple root), so it is divided out first (DeflateKnownRoot) and returned
-// exactly, in *exact_psi (once per multiplicity); the other roots come from the quotient.
+// method (5e-6 rad for a triple root), and the rounding of the input may split it into several
+// roots that far apart; so where the polynomial vanishes at a known orientation (to
+// kKnownRootResidual), the cluster of its roots there is certified (ClusterAt, a disc of at most
+// kRootClusterRad), divided out, and returned as that orientation, in *exact_psi (once per
+// multiplicity), and in *clusters (psi, the disc's radius in rad) when m >= 2; the other roots come from the
+// quotient. Without such a disc the root is divided out as often as the quotient vanishes there
+// (DeflateKnownRoot). `coef_err`: bounds on the coefficients' errors (default: their rounding).
 std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero,
-                                 const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr) {
+                                 const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr,
+                                 Poly coef_err = {},
+                                 std::vector<std::pair<double, double>>* clusters = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> psis;
@@ -156,10 +224,36 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   int deg = static_cast<int>(poly.size()) - 1;
   while (deg > 0 && std::fabs(poly[deg]) <= kTripleDegreeDrop * max_coef) --deg;
   poly.resize(deg + 1);
+  constexpr double kU = std::numeric_limits<double>::epsilon();
+  if (coef_err.size() < poly.size()) {
+    coef_err.assign(poly.size(), 0.0);
+    for (int k = 0; k <= deg; ++k) coef_err[k] = 4 * (deg + 1) * kU * std::fabs(poly[k]);
+  }
+  // Certified on the polynomial itself (its clusters at two orientations do not interact), divided
+  // on the quotient so far.
+  const Poly orig = poly, orig_err = coef_err;
+  const int orig_deg = deg;
+  std::vector<std::pair<double, double>> discs;  // (t, radius in t) of the certified clusters
+  std::vector<double> done;
   for (double psi : known_psi) {
     if (!(std::fabs(psi) <= 3)) continue;  // t = tan(psi / 2) stays below ~14
-    for (int k = DeflateKnownRoot(&poly, &deg, std::tan(0.5 * psi)); k > 0; --k)
-      if (exact_psi) exact_psi->push_back(psi);
+    bool seen = false;  // one orientation given twice (within kPhiTolerance) is one
+    for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
+    if (seen) continue;
+    done.push_back(psi);
+    const double z = std::tan(0.5 * psi), dt_dpsi = 0.5 * (1 + z * z);
+    if (deg < 1 || !VanishesAt(orig, orig_deg, z)) continue;
+    int m = 0, times = 0;
+    double r = 0;
+    if (ClusterAt(orig, orig_deg, z, orig_err, kRootClusterRad * dt_dpsi, &m, &r) && m <= deg) {
+      for (; times < m; ++times, --deg) poly = DivideByRoot(poly, deg, z);
+      discs.push_back({z, r});
+      if (clusters && m >= 2) clusters->push_back({psi, r / dt_dpsi});
+    } else {
+      times = DeflateKnownRoot(&poly, &deg, z);
+    }
+    if (exact_psi)
+      for (int k = 0; k < times; ++k) exact_psi->push_back(psi);
   }
   if (deg < 1) return psis;
   Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
@@ -169,6 +263,10 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   for (int i = 0; i < deg; ++i) {
     std::complex<double> z = solver.eigenvalues()[i];
     if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
+    // A quotient's root inside a certified disc is what is left of that cluster's division.
+    bool in_disc = false;
+    for (const auto& [t0, r] : discs) in_disc = in_disc || std::abs(z - t0) < r;
+    if (in_disc) continue;
     psis.push_back(2 * std::atan(z.real()));
   }
   return psis;
@@ -286,8 +384,17 @@ geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, d
 
 }  // namespace
 
+bool CertifyRootCluster(const std::vector<double>& poly, double z, double r_max, int* m, double* r) {
+  const int deg = static_cast<int>(poly.size()) - 1;
+  if (deg < 1) return false;
+  Poly err(poly.size());
+  for (int k = 0; k <= deg; ++k) err[k] = 4 * (deg + 1) * std::numeric_limits<double>::epsilon() * std::fabs(poly[k]);
+  return ClusterAt(poly, deg, z, err, r_max, m, r);
+}
+
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
-                                const std::vector<double>& parallel) {
+                                const std::vector<double>& parallel,
+                                std::vector<std::pair<double, double>>* clusters) {
   const double center = 0.5 * (lo + hi);
   Linear r[3][3];
   const Face* f[3] = {&f1, &f2, &f3};
@@ -300,25 +407,43 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   Cubic cubic;
   const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {1, 0, 2}, {2, 1, 0}};
   const double signs[6] = {1, 1, 1, -1, -1, -1};
-  for (int k = 0; k < 6; ++k)
+  // The same sum of products with every term's magnitude: nothing cancels in it, so it bounds the
+  // rounding of the coefficients (of the faces, of the shift and of the products).
+  Cubic cubic_abs;
+  auto abs_linear = [](const Linear& l) { return Linear{std::fabs(l.c), std::fabs(l.s), std::fabs(l.k)}; };
+  for (int k = 0; k < 6; ++k) {
     AddProduct(&cubic, signs[k], r[0][perms[k][0]], r[1][perms[k][1]], r[2][perms[k][2]]);
+    AddProduct(&cubic_abs, 1, abs_linear(r[0][perms[k][0]]), abs_linear(r[1][perms[k][1]]),
+               abs_linear(r[2][perms[k][2]]));
+  }
   // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3.
-  Poly poly(7, 0.0);
+  Poly poly(7, 0.0), poly_abs(7, 0.0);
   for (int i = 0; i <= 3; ++i)
     for (int j = 0; i + j <= 3; ++j) {
-      if (cubic.p[i][j] == 0) continue;
+      if (cubic_abs.p[i][j] == 0) continue;
       Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
-      for (size_t d = 0; d < term.size(); ++d) poly[d] += cubic.p[i][j] * term[d];
+      for (size_t d = 0; d < term.size(); ++d) {
+        poly[d] += cubic.p[i][j] * term[d];
+        poly_abs[d] += cubic_abs.p[i][j] * std::fabs(term[d]);
+      }
     }
+  Poly coef_err(7);
+  for (int d = 0; d < 7; ++d) coef_err[d] = kTripleCoefficientRounding * std::numeric_limits<double>::epsilon() * poly_abs[d];
   const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
   bool zero = false;
   std::vector<double> known, exact;
+  std::vector<std::pair<double, double>> found;
+  // Parallel orientations up to kRootClusterRad beyond the range's ends too: a multiple root at a
+  // range end that is also a parallel orientation (+-90 deg for axis-parallel edges) splits, in a
+  // turned or scaled task, into roots on both sides of it.
   for (double par : parallel)
-    if (par > lo && par < hi) known.push_back(par - center);
-  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact);
+    if (par >= lo - kRootClusterRad && par <= hi + kRootClusterRad) known.push_back(par - center);
+  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found);
   if (zero) return roots;  // vanishes identically: concurrent faces
   for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
+  if (clusters)
+    for (const auto& [psi, rad] : found) clusters->push_back({center + psi, rad});
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
@@ -379,6 +504,18 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
 
   // Parallel edges: phi = beta_l + pi - gamma_j, where M's edge j (outward normal angle gamma_j
   // in its frame) lies flush against S's edge l (outward normal angle beta_l).
+  // `parallel` holds them all, and those up to kRootClusterRad beyond the range's ends (a
+  // multiple root there is divided out of the triple determinants, and roots snap to it; a
+  // candidate within kPhiTolerance of one is at_parallel).
+  std::vector<double> parallel;
+  auto add_parallel = [&](double phi, std::vector<int> contacts) {
+    const double k0 = std::ceil((lo - phi) / (2 * M_PI)) - 1;
+    for (double k = k0; k <= k0 + 3; ++k) {
+      const double v = phi + 2 * M_PI * k;
+      if (v >= lo - kRootClusterRad && v <= hi + kRootClusterRad) parallel.push_back(v);
+    }
+    add_in_range(phi, fmp::v1::CRITICAL_KIND_PARALLEL, std::move(contacts));
+  };
   const geometry::Ring& m = model.manipulated().ring;
   for (int o = 0; o < static_cast<int>(model.statics().size()); ++o) {
     const geometry::Ring& s = model.statics()[o].ring;
@@ -389,16 +526,25 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
         Vec2 e = m[(j + 1) % m.size()] - m[j];
         double gamma = std::atan2(-e.x, e.y);
         ++st.parallel;
-        add_in_range(beta + M_PI - gamma, fmp::v1::CRITICAL_KIND_PARALLEL,
+        add_parallel(beta + M_PI - gamma,
                      {model.ContactB(o, static_cast<int>(l), static_cast<int>(j)),
                       model.ContactA(o, static_cast<int>(l), static_cast<int>(j))});
       }
     }
   }
 
-  std::vector<double> parallel;
-  for (const Candidate& c : out)
-    if (c.kind == fmp::v1::CRITICAL_KIND_PARALLEL) parallel.push_back(c.phi);
+  // One value per orientation (several edge pairs turn parallel at once, in a turned task 1e-16
+  // rad apart).
+  std::sort(parallel.begin(), parallel.end());
+  parallel.erase(std::unique(parallel.begin(), parallel.end(),
+                             [](double a, double b) { return b - a <= kPhiTolerance; }),
+                 parallel.end());
+  struct Cluster {
+    double phi, rad;
+    std::array<int, 3> contacts;
+  };
+  std::vector<Cluster> clusters;
+  std::vector<std::pair<double, double>> found;
 
   // Triple contacts among the contacts that can bound the free space: type A at a convex static
   // vertex, type B at a convex manipulated vertex, and the four bounds.
@@ -482,7 +628,10 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           ++st.triples_tested;
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
           const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
-          for (double phi : TripleRoots(*f0, *f1, *f2, lo, hi, parallel)) {
+          found.clear();
+          const std::vector<double> triple_roots = TripleRoots(*f0, *f1, *f2, lo, hi, parallel, &found);
+          for (const auto& [phi, rad] : found) clusters.push_back({phi, rad, key});
+          for (double phi : triple_roots) {
             ++st.triple_roots;
             // The meeting point (local), from the best-conditioned pair.
             Vec2 p;
@@ -532,6 +681,18 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
     }
     merged.push_back(best);
     i = j;
+  }
+  for (Candidate& c : merged) {
+    auto near = std::lower_bound(parallel.begin(), parallel.end(), c.phi - kPhiTolerance);
+    c.at_parallel = c.kind == fmp::v1::CRITICAL_KIND_PARALLEL ||
+                    (near != parallel.end() && *near <= c.phi + kPhiTolerance);
+    for (const Cluster& cl : clusters) {
+      if (std::fabs(cl.phi - c.phi) > kPhiTolerance) continue;
+      c.cluster_rad = std::max(c.cluster_rad, cl.rad);
+      c.cluster_contacts.insert(c.cluster_contacts.end(), cl.contacts.begin(), cl.contacts.end());
+    }
+    std::sort(c.cluster_contacts.begin(), c.cluster_contacts.end());
+    c.cluster_contacts.erase(std::unique(c.cluster_contacts.begin(), c.cluster_contacts.end()), c.cluster_contacts.end());
   }
   return merged;
 }

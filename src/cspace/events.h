@@ -10,6 +10,7 @@
 
 #include "cspace.pb.h"
 #include <array>
+#include <utility>
 
 #include "cspace/cedge.h"
 #include "cspace/model.h"
@@ -20,6 +21,15 @@ struct Candidate {
   double phi = 0;  // rad
   fmp::v1::CriticalKind kind = fmp::v1::CRITICAL_KIND_UNSPECIFIED;
   std::vector<int> contacts;
+  // A closed-form parallel orientation lies within kPhiTolerance (also when the kind kept is
+  // RANGE_END).
+  bool at_parallel = false;
+  // The largest certified disc (rad) of a cluster of triple-contact roots (multiplicity >= 2)
+  // merged into this orientation (TripleRoots; in double precision a multiple root is only known
+  // to such a disc, ~1e-7 rad, and the rounding of a scaled or turned input may split it into
+  // real roots that far apart), 0 if none; and the contacts of those triples, sorted.
+  double cluster_rad = 0;
+  std::vector<int> cluster_contacts;
 };
 
 struct CandidateStats {
@@ -45,9 +55,17 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
 
 // Real roots in (lo, hi) of f(phi) = det [N1 h1; N2 h2; N3 h3] for three faces, sorted, distinct;
 // exposed for tests. Returns nothing when f vanishes identically. A root at one of `parallel`
-// (closed-form parallel orientations, often a multiple root) is that orientation exactly.
+// (closed-form parallel orientations, often a multiple root) is that orientation exactly; so is a
+// cluster of roots there that a certified disc of at most kRootClusterRad (Pellet's theorem)
+// holds, each such cluster of multiplicity >= 2 reported in *clusters as (phi, radius in rad).
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
-                                const std::vector<double>& parallel = {});
+                                const std::vector<double>& parallel = {},
+                                std::vector<std::pair<double, double>>* clusters = nullptr);
+
+// The cluster of roots of a polynomial (lowest power first, coefficients taken as exact to their
+// rounding) at z (issue 7; events.cc ClusterAt): the least m >= 1 and radius r <= r_max for which
+// Pellet's theorem certifies exactly m roots, with multiplicity, in |t - z| < r. False if none.
+bool CertifyRootCluster(const std::vector<double>& poly, double z, double r_max, int* m, double* r);
 
 // Certification by algebra (issue 7): the real roots in (lo, hi), sorted, of the signed area of
 // the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once

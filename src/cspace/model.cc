@@ -368,16 +368,27 @@ geometry::FreeSlice Model::LocalFreeSliceAt(double phi, bool exact_rotation) con
   return geometry::ComputeFreeSlice(pieces, local_box_, bound_, exact_rotation ? &t : nullptr);
 }
 
-std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice) {
+std::vector<std::string> Model::Structure(const geometry::FreeSlice& slice, const std::vector<int>* without) {
   std::vector<std::string> lines;
-  auto canon = [&](const geometry::Loop& loop, const char* tag) {
-    const size_t n = loop.labels.size();
+  auto canon = [&](const geometry::Loop& full, const char* tag) {
+    std::vector<int> labels;
+    for (int l : full.labels)
+      if (!without || !std::binary_search(without->begin(), without->end(), l)) labels.push_back(l);
+    if (without) {  // a label on both sides of one left out is one edge
+      std::vector<int> merged;
+      for (int l : labels)
+        if (merged.empty() || merged.back() != l) merged.push_back(l);
+      while (merged.size() > 1 && merged.front() == merged.back()) merged.pop_back();
+      labels = std::move(merged);
+      if (labels.empty()) return;
+    }
+    const size_t n = labels.size();
     std::vector<int> best;
-    const int least = n ? *std::min_element(loop.labels.begin(), loop.labels.end()) : 0;
+    const int least = n ? *std::min_element(labels.begin(), labels.end()) : 0;
     for (size_t r = 0; r < n; ++r) {
-      if (loop.labels[r] != least) continue;  // the smallest rotation starts at the least label
+      if (labels[r] != least) continue;  // the smallest rotation starts at the least label
       std::vector<int> rot(n);
-      for (size_t k = 0; k < n; ++k) rot[k] = loop.labels[(r + k) % n];
+      for (size_t k = 0; k < n; ++k) rot[k] = labels[(r + k) % n];
       if (best.empty() || rot < best) best = rot;
     }
     std::string s = tag;

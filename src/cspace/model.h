@@ -113,7 +113,8 @@ class Model {
 
   // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
   // smallest first label, loops sorted), for comparing slices.
-  static std::vector<std::string> Structure(const geometry::FreeSlice& slice);
+  // With `without`: those contacts' labels left out (a loop left empty is dropped).
+  static std::vector<std::string> Structure(const geometry::FreeSlice& slice, const std::vector<int>* without = nullptr);
 
   // A convex piece's vertices in one frame, with its box, lowest vertex and edge angles (the
   // Minkowski sums merge the edges of two pieces by angle from their lowest vertices).

@@ -73,6 +73,17 @@ constexpr double kKnownRootResidual = 1e-10;
 constexpr double kMultipleRootSlope = 1e-6;
 constexpr double kMultipleRootMove = 1e-6;
 
+// A multiple root at a closed-form orientation that the rounding of the input (a task scaled by
+// 0.01, turned by 30 deg) split into several real roots up to ~1e-7 rad apart is one root there
+// when a disc of at most kRootClusterRad (rad) around it holds exactly that many roots, certified
+// by Pellet's theorem on the polynomial's Taylor coefficients with their error bounds (events.cc
+// ClusterAt). The coefficients of a triple determinant are taken to be exact to
+// kTripleCoefficientRounding units of rounding of the sum of their terms' magnitudes.
+// cspace-build --verify-slabs does not probe inside such a disc (it probes just beyond), and the
+// structure probe of a slab end lies beyond it (docs/DECISIONS.md "Root clusters").
+constexpr double kRootClusterRad = 1e-6;
+constexpr double kTripleCoefficientRounding = 32;
+
 // A triple-contact root this close (rad) to a closed-form parallel orientation, where the
 // determinant also vanishes, is that orientation (a multiple root is only found to ~1e-8 rad).
 constexpr double kSnapToParallel = 1e-6;
