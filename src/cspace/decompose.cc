@@ -124,6 +124,15 @@ class Builder {
     out_.mutable_stats()->set_candidate_orientations(static_cast<int>(cands.size()));
     for (const Candidate& c : cands)
       if (c.at_parallel) parallel_.push_back({c.phi, c.cluster_rad, c.cluster_contacts});
+    if (options_.verbose) {
+      int clustered = 0;
+      double widest = 0;
+      for (const Candidate& c : cands)
+        if (c.cluster_rad > 0) ++clustered, widest = std::max(widest, c.cluster_rad);
+      std::cerr << "cspace-build: " << clustered << " orientations hold a certified cluster of multiple triple roots";
+      if (clustered) std::cerr << " (widest disc " << widest << " rad)";
+      std::cerr << "\n";
+    }
     if (options_.verbose)
       std::cerr << "cspace-build: " << cands.size() << " candidate orientations (" << cstats.parallel
                 << " parallel pairs, " << cstats.triples_tested << " triples tested, " << cstats.triple_roots

@@ -243,39 +243,44 @@ TEST(EventsTest, TripleRootsDoubleRootIsLocatedToTheRounding) {
   }
 }
 
-// Issue 7: Pellet's certificate of a root cluster, against polynomials built from known roots.
+// Issue 7: the certificate of a root cluster (ClusterAt), against polynomials of known roots,
+// with coefficients known to 1e-15 (absolute; they are O(1)).
 TEST(EventsTest, CertifyRootClusterCountsTheRootsOfItsDisc) {
-  auto from_roots = [](const std::vector<double>& roots) {
-    std::vector<double> p{1.0};
-    for (double x : roots) {  // p * (t - x)
-      std::vector<double> q(p.size() + 1, 0.0);
-      for (size_t k = 0; k < p.size(); ++k) {
-        q[k + 1] += p[k];
-        q[k] -= x * p[k];
-      }
-      p = q;
-    }
+  auto times = [](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> p(a.size() + b.size() - 1, 0.0);
+    for (size_t i = 0; i < a.size(); ++i)
+      for (size_t j = 0; j < b.size(); ++j) p[i + j] += a[i] * b[j];
     return p;
   };
+  const std::vector<double> others = times({-0.5, 1}, {3, 1});  // roots 0.5 and -3
+  auto err = [](double e, size_t n) { return std::vector<double>(n, e); };
   int m = 0;
   double r = 0;
-  // A double root split 3e-8 apart, off-centre, beside simple roots at 0.5 and -3.
-  ASSERT_TRUE(CertifyRootCluster(from_roots({-2e-8, 1e-8, 0.5, -3}), 0, 1e-6, &m, &r));
+  // A double root split +-1e-8, below what the coefficients resolve: one cluster of 2, whose disc
+  // holds both roots.
+  std::vector<double> pair = times({-1e-16, 0, 1}, others);
+  ASSERT_TRUE(CertifyRootCluster(pair, err(1e-15, pair.size()), 0, 1e-6, &m, &r));
   EXPECT_EQ(m, 2);
-  EXPECT_GT(r, 2e-8);
-  EXPECT_LT(r, 2e-7);
-  // A simple root at z and another 3e-7 away: the least cluster is the root at z alone.
-  ASSERT_TRUE(CertifyRootCluster(from_roots({0, 3e-7, 0.5}), 0, 1e-6, &m, &r));
+  EXPECT_GT(r, 1e-8);
+  EXPECT_LT(r, 1e-7);
+  // The same pair off-centre (-2e-8, 1e-8): its sum is resolved, so it is no multiple root at 0.
+  std::vector<double> off = times(times({2e-8, 1}, {-1e-8, 1}), others);
+  EXPECT_FALSE(CertifyRootCluster(off, err(1e-15, off.size()), 0, 1e-6, &m, &r));
+  // A simple root at z and another 3e-7 away: the cluster is the root at z alone.
+  std::vector<double> near = times(times({0, 1}, {-3e-7, 1}), {-0.5, 1});
+  ASSERT_TRUE(CertifyRootCluster(near, err(1e-15, near.size()), 0, 1e-6, &m, &r));
   EXPECT_EQ(m, 1);
   EXPECT_LT(r, 3e-7);
-  // A triple root perturbed to (t^3 - 1e-21)(t - 0.7): its three roots lie on |t| = 1e-7 (one
-  // real), and no disc about 0 holds fewer than all three.
-  ASSERT_TRUE(CertifyRootCluster({0.7e-21, -1e-21, 0, -0.7, 1}, 0, 1e-6, &m, &r));
+  // A triple root perturbed to (t^3 - 1e-21)(t - 0.7), coefficients known to 1e-20: its three
+  // roots lie on |t| = 1e-7 (one real), and the disc holds all three.
+  std::vector<double> triple{0.7e-21, -1e-21, 0, -0.7, 1};
+  ASSERT_TRUE(CertifyRootCluster(triple, err(1e-20, triple.size()), 0, 1e-6, &m, &r));
   EXPECT_EQ(m, 3);
   EXPECT_GT(r, 1e-7);
-  EXPECT_LT(r, 2e-7);
-  // No root within r_max of z.
-  EXPECT_FALSE(CertifyRootCluster(from_roots({1e-3, 0.5}), 0, 1e-6, &m, &r));
+  EXPECT_LT(r, 1e-6);
+  // No root at z.
+  std::vector<double> none = times({-1e-3, 1}, {-0.5, 1});
+  EXPECT_FALSE(CertifyRootCluster(none, err(1e-15, none.size()), 0, 1e-6, &m, &r));
 }
 
 // Issue 7: a double root at a parallel orientation that the rounding of the input split into two

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -161,10 +162,12 @@ void TaylorAt(const Poly& p, int deg, double z, const Poly& coef_err, Poly* a, P
   for (int j = 0; j <= deg; ++j) (*err)[j] = e[j] + gamma * s[j];
 }
 
-// A cluster of roots at z (issue 7): the least m >= 1, and for it the least radius r <= r_max
-// (on a grid of ratio 2^(1/4)), for which Pellet's inequality |a_m| r^m > sum_(k != m) |a_k| r^k
-// holds at z, every |a_k| taken on the safe side of its error bound: then p has exactly m roots,
-// counted with multiplicity, in the disc |t - z| < r. For fixed m the inequality holds on one
+// A cluster of roots at z (issue 7): the least m >= 1 such that z is a root of multiplicity m to
+// the coefficients' precision (a_0 .. a_(m-1) vanish within their error bounds: the cluster
+// cannot be told from a multiple root at z), and for it the least radius r <= r_max (on a grid of
+// ratio 2^(1/4)) for which Pellet's inequality |a_m| r^m > sum_(k != m) |a_k| r^k holds at z,
+// every |a_k| taken on the safe side of its error bound: then p has exactly m roots, counted with
+// multiplicity, in the disc |t - z| < r. For fixed m the inequality holds on one
 // interval of r (its sign pattern changes twice), so the least r is the grid's first hit from
 // below. A multiple root that the rounding of the input split into m roots a few 1e-8 rad apart
 // (issue 7: l-peg scaled by 0.01) is certified here as one cluster.
@@ -178,6 +181,9 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
   }
   constexpr int kGrid = 240;  // r_max 2^(-k/4): down to 1e-18 r_max
   for (int mm = 1; mm <= deg; ++mm) {
+    // Only a root of multiplicity mm to the coefficients' precision: a_0 .. a_(mm-1) vanish
+    // within their bounds (a_(mm-1) certainly nonzero leaves at most mm - 1 roots at z).
+    if (lo[mm - 1] > 0) break;
     if (lo[mm] == 0) continue;
     double best = -1;
     for (int g = kGrid; g >= 0; --g) {
@@ -201,6 +207,10 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
   return false;
 }
 
+// Certifies the cluster of roots at a known orientation psi (ClusterAt on a polynomial that the
+// caller may build centred there): its multiplicity m and disc radius (rad).
+using Certify = std::function<bool(double psi, int* m, double* rad)>;
+
 // Real roots t of the polynomial (lowest power first), as psi = 2 atan(t), by the eigenvalues of
 // its companion matrix; empty when it vanishes identically (max coefficient <= zero_below).
 // `known_psi`: closed-form orientations (|psi| <= 3, |t| <= 14) where the polynomial may have a
@@ -215,7 +225,8 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
 std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero,
                                  const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr,
                                  Poly coef_err = {},
-                                 std::vector<std::pair<double, double>>* clusters = nullptr) {
+                                 std::vector<std::pair<double, double>>* clusters = nullptr,
+                                 const Certify& certify = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> psis;
@@ -245,10 +256,19 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
     if (deg < 1 || !VanishesAt(orig, orig_deg, z)) continue;
     int m = 0, times = 0;
     double r = 0;
-    if (ClusterAt(orig, orig_deg, z, orig_err, kRootClusterRad * dt_dpsi, &m, &r) && m <= deg) {
+    double rad = 0;  // the disc's radius in rad
+    bool certified = false;
+    if (certify) {
+      certified = certify(psi, &m, &rad);
+      r = rad * dt_dpsi;
+    } else {
+      certified = ClusterAt(orig, orig_deg, z, orig_err, kRootClusterRad * dt_dpsi, &m, &r);
+      rad = r / dt_dpsi;
+    }
+    if (certified && m <= deg) {
       for (; times < m; ++times, --deg) poly = DivideByRoot(poly, deg, z);
       discs.push_back({z, r});
-      if (clusters && m >= 2) clusters->push_back({psi, r / dt_dpsi});
+      if (clusters && m >= 2) clusters->push_back({psi, rad});
     } else {
       times = DeflateKnownRoot(&poly, &deg, z);
     }
@@ -384,18 +404,21 @@ geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, d
 
 }  // namespace
 
-bool CertifyRootCluster(const std::vector<double>& poly, double z, double r_max, int* m, double* r) {
+bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z,
+                        double r_max, int* m, double* r) {
   const int deg = static_cast<int>(poly.size()) - 1;
-  if (deg < 1) return false;
-  Poly err(poly.size());
-  for (int k = 0; k <= deg; ++k) err[k] = 4 * (deg + 1) * std::numeric_limits<double>::epsilon() * std::fabs(poly[k]);
-  return ClusterAt(poly, deg, z, err, r_max, m, r);
+  if (deg < 1 || coef_err.size() != poly.size()) return false;
+  return ClusterAt(poly, deg, z, coef_err, r_max, m, r);
 }
 
-std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
-                                const std::vector<double>& parallel,
-                                std::vector<std::pair<double, double>>* clusters) {
-  const double center = 0.5 * (lo + hi);
+namespace {
+
+// The triple-contact determinant det [N1 h1; N2 h2; N3 h3](phi) as a polynomial of degree <= 6 in
+// t = tan((phi - center) / 2) (times (1 + t^2)^3), lowest power first, and bounds on its
+// coefficients' errors: the same sum of products taken with every term's magnitude, where nothing
+// cancels, times kTripleCoefficientRounding units of rounding (of the faces, the shift to the
+// centre and the products).
+void TriplePolynomial(const Face& f1, const Face& f2, const Face& f3, double center, Poly* poly, Poly* coef_err) {
   Linear r[3][3];
   const Face* f[3] = {&f1, &f2, &f3};
   for (int i = 0; i < 3; ++i) {
@@ -404,12 +427,9 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     r[i][2] = Shift(f[i]->h, center);
   }
   // det = sum over permutations of sign * r0[p0] r1[p1] r2[p2]
-  Cubic cubic;
+  Cubic cubic, cubic_abs;
   const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {1, 0, 2}, {2, 1, 0}};
   const double signs[6] = {1, 1, 1, -1, -1, -1};
-  // The same sum of products with every term's magnitude: nothing cancels in it, so it bounds the
-  // rounding of the coefficients (of the faces, of the shift and of the products).
-  Cubic cubic_abs;
   auto abs_linear = [](const Linear& l) { return Linear{std::fabs(l.c), std::fabs(l.s), std::fabs(l.k)}; };
   for (int k = 0; k < 6; ++k) {
     AddProduct(&cubic, signs[k], r[0][perms[k][0]], r[1][perms[k][1]], r[2][perms[k][2]]);
@@ -417,18 +437,40 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
                abs_linear(r[2][perms[k][2]]));
   }
   // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3.
-  Poly poly(7, 0.0), poly_abs(7, 0.0);
+  poly->assign(7, 0.0);
+  Poly poly_abs(7, 0.0);
   for (int i = 0; i <= 3; ++i)
     for (int j = 0; i + j <= 3; ++j) {
       if (cubic_abs.p[i][j] == 0) continue;
       Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
       for (size_t d = 0; d < term.size(); ++d) {
-        poly[d] += cubic.p[i][j] * term[d];
+        (*poly)[d] += cubic.p[i][j] * term[d];
         poly_abs[d] += cubic_abs.p[i][j] * std::fabs(term[d]);
       }
     }
-  Poly coef_err(7);
-  for (int d = 0; d < 7; ++d) coef_err[d] = kTripleCoefficientRounding * std::numeric_limits<double>::epsilon() * poly_abs[d];
+  coef_err->assign(7, 0.0);
+  for (int d = 0; d < 7; ++d)
+    (*coef_err)[d] = kTripleCoefficientRounding * std::numeric_limits<double>::epsilon() * poly_abs[d];
+}
+
+}  // namespace
+
+std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
+                                const std::vector<double>& parallel,
+                                std::vector<std::pair<double, double>>* clusters) {
+  const double center = 0.5 * (lo + hi);
+  Poly poly, coef_err;
+  TriplePolynomial(f1, f2, f3, center, &poly, &coef_err);
+  // A cluster at a known orientation is certified on the polynomial centred there (t0 = 0: no
+  // Taylor shift to amplify the coefficients' errors by |t0|^k).
+  Certify certify = [&](double psi, int* m, double* rad) {
+    Poly p, e;
+    TriplePolynomial(f1, f2, f3, center + psi, &p, &e);
+    double r = 0;
+    if (!ClusterAt(p, 6, 0.0, e, 0.5 * kRootClusterRad, m, &r)) return false;
+    *rad = 2 * r;  // t = tan(psi / 2) ~ psi / 2 at 0
+    return true;
+  };
   const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
   bool zero = false;
@@ -439,7 +481,8 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   // turned or scaled task, into roots on both sides of it.
   for (double par : parallel)
     if (par >= lo - kRootClusterRad && par <= hi + kRootClusterRad) known.push_back(par - center);
-  std::vector<double> psis = RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found);
+  std::vector<double> psis =
+      RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify);
   if (zero) return roots;  // vanishes identically: concurrent faces
   for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
   if (clusters)
@@ -490,15 +533,15 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   CandidateStats& st = stats ? *stats : local;
   const double lo = model.phi_min(), hi = model.phi_max();
   std::vector<Candidate> out;
-  out.push_back({lo, fmp::v1::CRITICAL_KIND_RANGE_END, {}});
-  out.push_back({hi, fmp::v1::CRITICAL_KIND_RANGE_END, {}});
+  out.push_back({lo, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
+  out.push_back({hi, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
 
   auto add_in_range = [&](double phi, fmp::v1::CriticalKind kind, std::vector<int> contacts) {
     // All representatives phi + 2 pi k strictly inside the range.
     double k0 = std::ceil((lo - phi) / (2 * M_PI)) - 1;
     for (double k = k0; k <= k0 + 3; ++k) {
       double v = phi + 2 * M_PI * k;
-      if (v > lo + kPhiTolerance && v < hi - kPhiTolerance) out.push_back({v, kind, contacts});
+      if (v > lo + kPhiTolerance && v < hi - kPhiTolerance) out.push_back({v, kind, contacts, false, 0, {}});
     }
   };
 

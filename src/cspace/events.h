@@ -62,10 +62,12 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
                                 const std::vector<double>& parallel = {},
                                 std::vector<std::pair<double, double>>* clusters = nullptr);
 
-// The cluster of roots of a polynomial (lowest power first, coefficients taken as exact to their
-// rounding) at z (issue 7; events.cc ClusterAt): the least m >= 1 and radius r <= r_max for which
+// The cluster of roots at z of a polynomial (lowest power first) whose coefficients are known to
+// coef_err (issue 7; events.cc ClusterAt): the least m >= 1 such that a_0 .. a_(m-1) (Taylor
+// coefficients at z) vanish within their error bounds, and the least radius r <= r_max for which
 // Pellet's theorem certifies exactly m roots, with multiplicity, in |t - z| < r. False if none.
-bool CertifyRootCluster(const std::vector<double>& poly, double z, double r_max, int* m, double* r);
+bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z,
+                        double r_max, int* m, double* r);
 
 // Certification by algebra (issue 7): the real roots in (lo, hi), sorted, of the signed area of
 // the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once
