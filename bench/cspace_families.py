@@ -449,20 +449,12 @@ def artefact_stats(bin_dir, artefact, timeout_s):
 
 
 def payload_dump(bin_dir, artefact, timeout_s):
-    """`fmp-pb dump` of an artefact without its header (which records the options)."""
-    p = subprocess.run([os.path.join(bin_dir, "fmp-pb"), "dump", artefact],
+    """`fmp-pb dump --payload` of an artefact: without its header (which records the options)."""
+    p = subprocess.run([os.path.join(bin_dir, "fmp-pb"), "dump", "--payload", artefact],
                        capture_output=True, text=True, timeout=timeout_s)
     if p.returncode != 0:
         return None
-    out, skipping = [], False
-    for line in p.stdout.splitlines():
-        if line.startswith("header {"):
-            skipping = True
-        elif skipping and line == "}":
-            skipping = False
-        elif not skipping:
-            out.append(line)
-    return out
+    return p.stdout.splitlines()
 
 
 def verify_slabs(bin_dir, task, artefact, timeout_s):

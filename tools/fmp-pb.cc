@@ -1,6 +1,7 @@
 // fmp-pb: look inside any fmp artefact, and convert it between binary, text format and JSON.
 //
-//   fmp-pb dump FILE [--precision N]      text format on stdout (doubles at N significant digits)
+//   fmp-pb dump FILE [--precision N] [--payload]   text format on stdout (doubles at N significant
+//                                         digits; --payload: without the header)
 //   fmp-pb header FILE                    the artefact header only
 //   fmp-pb summary FILE                   counts and results at a stated precision
 //   fmp-pb convert FILE --to FORMAT -o OUT   FORMAT: binary, text or json
@@ -82,7 +83,8 @@ int main(int argc, char** argv) {
   spec.summary = "Look inside an fmp artefact or convert it between binary, text format and JSON.";
   spec.usage = "dump|header|summary|convert|reseal FILE [options]";
   spec.description =
-      "  dump FILE      print the artefact in text format (doubles at --precision digits)\n"
+      "  dump FILE      print the artefact in text format (doubles at --precision digits;\n"
+      "                 --payload: without its header, to compare two builds' contents)\n"
       "  header FILE    print only its header\n"
       "  summary FILE   print counts and results (mm at %.6f, rad at %.9f)\n"
       "  convert FILE   write it in --to FORMAT (binary, text, json) to -o OUT\n"
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
   spec.has_output = true;
   spec.options = {
       {"precision", 0, "N", "significant digits of doubles in dump (0: exact)", "0"},
+      {"payload", 0, "", "dump without the header (producer, options, inputs, digest)", ""},
       {"to", 0, "FORMAT", "output format of convert: binary, text or json", ""},
       {"kind", 0, "KIND", "read FILE as this kind (task, cspace, ...) and check it", ""},
   };
@@ -124,6 +127,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "dump") {
+      if (args.Has("payload")) {
+        const google::protobuf::FieldDescriptor* field = msg->GetDescriptor()->FindFieldByName("header");
+        if (field) msg->GetReflection()->ClearField(msg.get(), field);
+      }
       fmp::io::WriteFileAtomically(args.output(), fmp::io::ToText(*msg, int(precision)));
       return 0;
     }

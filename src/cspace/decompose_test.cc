@@ -57,7 +57,9 @@ INSTANTIATE_TEST_SUITE_P(Samples, SweepTest,
                                            "tests/cspace/degenerate/touching-statics.txtpb",
                                            "tests/cspace/degenerate/parallel-at-range-end.txtpb",
                                            "tests/cspace/degenerate/full-circle.txtpb",
-                                           "tests/cspace/degenerate/vanishing.txtpb"));
+                                           "tests/cspace/degenerate/vanishing.txtpb",
+                                           "tests/cspace/posts/posts-0.txtpb",
+                                           "tests/lit/Inputs/task-check/valid-minimal.txtpb"));
 
 TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
   // At phi = 0 the peg's sides are parallel to the hole's: a critical orientation, found in closed

@@ -243,18 +243,10 @@ def check_coverage(result, opts, pb, ws):
 
 def payload_text(opts, pb):
     """The artefact as text without its header (the header records the options)."""
-    r = run([os.path.join(opts.bin, "fmp-pb"), "dump", pb])
+    r = run([os.path.join(opts.bin, "fmp-pb"), "dump", "--payload", pb])
     if r.returncode != 0:
         raise RuntimeError(f"fmp-pb dump {pb}: exit {r.returncode}: {r.stderr.strip()}")
-    out, skipping = [], False
-    for line in r.stdout.splitlines():
-        if line.startswith("header {"):
-            skipping = True
-        elif skipping and line == "}":
-            skipping = False
-        elif not skipping:
-            out.append(line)
-    return out
+    return r.stdout.splitlines()
 
 
 def check_verified(result, opts, task, pb):
