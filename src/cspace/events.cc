@@ -528,216 +528,261 @@ std::vector<double> TriangleAreaRoots(const Model& model, const std::array<const
   return roots;
 }
 
-std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats, const CandidateBudget& budget) {
-  CandidateStats local;
-  CandidateStats& st = stats ? *stats : local;
-  const double lo = model.phi_min(), hi = model.phi_max();
-  std::vector<Candidate> out;
-  out.push_back({lo, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
-  out.push_back({hi, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
+namespace {
 
-  auto add_in_range = [&](double phi, fmp::v1::CriticalKind kind, std::vector<int> contacts) {
-    // All representatives phi + 2 pi k strictly inside the range.
-    double k0 = std::ceil((lo - phi) / (2 * M_PI)) - 1;
-    for (double k = k0; k <= k0 + 3; ++k) {
-      double v = phi + 2 * M_PI * k;
-      if (v > lo + kPhiTolerance && v < hi - kPhiTolerance) out.push_back({v, kind, contacts, false, 0, {}});
-    }
-  };
+// The candidate critical orientations of a model (CriticalCandidates), found in named steps.
+class CandidateFinder {
+ public:
+  CandidateFinder(const Model& model, CandidateStats* stats, const CandidateBudget& budget)
+      : model_(model), st_(*stats), budget_(budget), lo_(model.phi_min()), hi_(model.phi_max()) {}
 
-  // Parallel edges: phi = beta_l + pi - gamma_j, where M's edge j (outward normal angle gamma_j
-  // in its frame) lies flush against S's edge l (outward normal angle beta_l).
-  // `parallel` holds them all, and those up to kRootClusterRad beyond the range's ends (a
-  // multiple root there is divided out of the triple determinants, and roots snap to it; a
-  // candidate within kPhiTolerance of one is at_parallel).
-  std::vector<double> parallel;
-  auto add_parallel = [&](double phi, std::vector<int> contacts) {
-    const double k0 = std::ceil((lo - phi) / (2 * M_PI)) - 1;
-    for (double k = k0; k <= k0 + 3; ++k) {
-      const double v = phi + 2 * M_PI * k;
-      if (v >= lo - kRootClusterRad && v <= hi + kRootClusterRad) parallel.push_back(v);
-    }
-    add_in_range(phi, fmp::v1::CRITICAL_KIND_PARALLEL, std::move(contacts));
-  };
-  const geometry::Ring& m = model.manipulated().ring;
-  for (int o = 0; o < static_cast<int>(model.statics().size()); ++o) {
-    const geometry::Ring& s = model.statics()[o].ring;
-    for (size_t l = 0; l < s.size(); ++l) {
-      Vec2 d = s[(l + 1) % s.size()] - s[l];
-      double beta = std::atan2(-d.x, d.y);
-      for (size_t j = 0; j < m.size(); ++j) {
-        Vec2 e = m[(j + 1) % m.size()] - m[j];
-        double gamma = std::atan2(-e.x, e.y);
-        ++st.parallel;
-        add_parallel(beta + M_PI - gamma,
-                     {model.ContactB(o, static_cast<int>(l), static_cast<int>(j)),
-                      model.ContactA(o, static_cast<int>(l), static_cast<int>(j))});
-      }
-    }
+  std::vector<Candidate> Run() {
+    out_.push_back({lo_, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
+    out_.push_back({hi_, fmp::v1::CRITICAL_KIND_RANGE_END, {}, false, 0, {}});
+    ParallelOrientations();
+    ActiveContacts();
+    CheckSlabWork();
+    // In the task-local frame: the workspace is [-1, 1] on its larger side, margins dimensionless.
+    const geometry::Box& wb = model_.local_box();
+    workspace_.Add({wb.xmin, wb.ymin});
+    workspace_.Add({wb.xmax, wb.ymax});
+    CheckTripleBudget();
+    for (int ch = 0; ch < Chunks(); ++ch) TriplesOfChunk(ch);
+    return Merged();
   }
 
-  // One value per orientation (several edge pairs turn parallel at once, in a turned task 1e-16
-  // rad apart).
-  std::sort(parallel.begin(), parallel.end());
-  parallel.erase(std::unique(parallel.begin(), parallel.end(),
-                             [](double a, double b) { return b - a <= kPhiTolerance; }),
-                 parallel.end());
+ private:
   struct Cluster {
     double phi, rad;
     std::array<int, 3> contacts;
   };
-  std::vector<Cluster> clusters;
-  std::vector<std::pair<double, double>> found;
 
-  // Triple contacts among the contacts that can bound the free space: type A at a convex static
-  // vertex, type B at a convex manipulated vertex, and the four bounds.
-  std::vector<int> active;
-  for (int id = 0; id < static_cast<int>(model.contacts().size()); ++id) {
-    const ContactDef& c = model.contacts()[id];
-    const auto& p = c.proto;
-    if (p.type() == fmp::v1::Contact::TYPE_A) {
-      const auto& sp = model.statics()[p.static_object()];
-      int k = static_cast<int>(std::find(sp.original.begin(), sp.original.end(), p.static_vertex()) - sp.original.begin());
-      if (!sp.convex_vertex[k]) continue;
-    } else if (p.type() == fmp::v1::Contact::TYPE_B) {
-      const auto& mp = model.manipulated();
-      int k = static_cast<int>(std::find(mp.original.begin(), mp.original.end(), p.manipulated_vertex()) - mp.original.begin());
-      if (!mp.convex_vertex[k]) continue;
+  // All representatives phi + 2 pi k strictly inside the range.
+  void AddInRange(double phi, fmp::v1::CriticalKind kind, const std::vector<int>& contacts) {
+    const double k0 = std::ceil((lo_ - phi) / (2 * M_PI)) - 1;
+    for (double k = k0; k <= k0 + 3; ++k) {
+      const double v = phi + 2 * M_PI * k;
+      if (v > lo_ + kPhiTolerance && v < hi_ - kPhiTolerance) out_.push_back({v, kind, contacts, false, 0, {}});
     }
-    active.push_back(id);
   }
+
+  // Parallel edges: phi = beta_l + pi - gamma_j, where M's edge j (outward normal angle gamma_j
+  // in its frame) lies flush against S's edge l (outward normal angle beta_l). parallel_ holds
+  // them all, and those up to kRootClusterRad beyond the range's ends (a multiple root there is
+  // divided out of the triple determinants, and roots snap to it; a candidate within
+  // kPhiTolerance of one is at_parallel), one value per orientation (several edge pairs turn
+  // parallel at once, in a turned task 1e-16 rad apart).
+  void ParallelOrientations() {
+    const geometry::Ring& m = model_.manipulated().ring;
+    for (int o = 0; o < static_cast<int>(model_.statics().size()); ++o) {
+      const geometry::Ring& s = model_.statics()[o].ring;
+      for (size_t l = 0; l < s.size(); ++l) {
+        const Vec2 d = s[(l + 1) % s.size()] - s[l];
+        const double beta = std::atan2(-d.x, d.y);
+        for (size_t j = 0; j < m.size(); ++j) {
+          const Vec2 e = m[(j + 1) % m.size()] - m[j];
+          const double phi = beta + M_PI - std::atan2(-e.x, e.y);
+          ++st_.parallel;
+          const double k0 = std::ceil((lo_ - phi) / (2 * M_PI)) - 1;
+          for (double k = k0; k <= k0 + 3; ++k) {
+            const double v = phi + 2 * M_PI * k;
+            if (v >= lo_ - kRootClusterRad && v <= hi_ + kRootClusterRad) parallel_.push_back(v);
+          }
+          AddInRange(phi, fmp::v1::CRITICAL_KIND_PARALLEL,
+                     {model_.ContactB(o, static_cast<int>(l), static_cast<int>(j)),
+                      model_.ContactA(o, static_cast<int>(l), static_cast<int>(j))});
+        }
+      }
+    }
+    std::sort(parallel_.begin(), parallel_.end());
+    parallel_.erase(std::unique(parallel_.begin(), parallel_.end(),
+                                [](double a, double b) { return b - a <= kPhiTolerance; }),
+                    parallel_.end());
+  }
+
+  // The contacts that can bound the free space: type A at a convex static vertex, type B at a
+  // convex manipulated vertex, and the four bounds.
+  void ActiveContacts() {
+    for (int id = 0; id < static_cast<int>(model_.contacts().size()); ++id) {
+      const auto& p = model_.contacts()[id].proto;
+      if (p.type() == fmp::v1::Contact::TYPE_A) {
+        const auto& sp = model_.statics()[p.static_object()];
+        const auto k = std::find(sp.original.begin(), sp.original.end(), p.static_vertex()) - sp.original.begin();
+        if (!sp.convex_vertex[k]) continue;
+      } else if (p.type() == fmp::v1::Contact::TYPE_B) {
+        const auto& mp = model_.manipulated();
+        const auto k = std::find(mp.original.begin(), mp.original.end(), p.manipulated_vertex()) - mp.original.begin();
+        if (!mp.convex_vertex[k]) continue;
+      }
+      active_.push_back(id);
+    }
+  }
+
   // The slab work, known now: every parallel orientation in the range bounds a slab, and each
   // slab's slices are built from the active contacts.
-  const long slab_work = static_cast<long>(out.size() - 1) * static_cast<long>(active.size());
-  if (budget.max_slab_work > 0 && slab_work > budget.max_slab_work)
-    throw Error(ExitCode::kDataError, budget.file,
-                "the decomposition needs at least " + std::to_string(out.size() - 1) + " slabs of " +
-                    std::to_string(active.size()) + " contacts each (slab work " + std::to_string(slab_work) +
-                    "), more than the budget --max-slab-work " + std::to_string(budget.max_slab_work) +
-                    "; raise --max-slab-work to build it");
+  void CheckSlabWork() const {
+    const long slabs = static_cast<long>(out_.size() - 1), contacts = static_cast<long>(active_.size());
+    const long slab_work = slabs * contacts;
+    if (budget_.max_slab_work > 0 && slab_work > budget_.max_slab_work)
+      throw Error(ExitCode::kDataError, budget_.file,
+                  "the decomposition needs at least " + std::to_string(slabs) + " slabs of " +
+                      std::to_string(contacts) + " contacts each (slab work " + std::to_string(slab_work) +
+                      "), more than the budget --max-slab-work " + std::to_string(budget_.max_slab_work) +
+                      "; raise --max-slab-work to build it");
+  }
+
   // Chunks of at most 5 degrees, so that swept boxes stay tight.
-  const int chunks = std::max(1, static_cast<int>(std::ceil((hi - lo) / (5 * M_PI / 180))));
-  std::set<std::array<int, 3>> done;
-  // In the task-local frame: the workspace is [-1, 1] on its larger side, margins dimensionless.
-  const geometry::Box& wb = model.local_box();
-  geometry::BBox workspace;
-  workspace.Add({wb.xmin, wb.ymin});
-  workspace.Add({wb.xmax, wb.ymax});
-  // The contacts whose swept boxes meet, per chunk of the range: adj[u] holds the neighbours of u
-  // with a larger id.
-  auto chunk_adjacency = [&](int ch) {
-    double a = lo + (hi - lo) * ch / chunks, b = lo + (hi - lo) * (ch + 1) / chunks;
+  int Chunks() const { return std::max(1, static_cast<int>(std::ceil((hi_ - lo_) / (5 * M_PI / 180)))); }
+
+  // The contacts whose swept boxes meet over chunk ch of the range: adj[u] holds the neighbours of
+  // u with a larger id, sorted.
+  std::map<int, std::vector<int>> ChunkAdjacency(int ch) const {
+    const int chunks = Chunks();
+    const double a = lo_ + (hi_ - lo_) * ch / chunks, b = lo_ + (hi_ - lo_) * (ch + 1) / chunks;
     std::vector<std::pair<geometry::BBox, int>> boxes;
-    for (int id : active) {
-      const ContactDef& c = model.contacts()[id];
+    for (int id : active_) {
+      const ContactDef& c = model_.contacts()[id];
       geometry::BBox bx = SweptBox(c.proto.type(), c.local, a, b);
-      if (bx.Overlaps(workspace, kSweptBoxWorkspaceMargin)) boxes.push_back({bx, id});
+      if (bx.Overlaps(workspace_, kSweptBoxWorkspaceMargin)) boxes.push_back({bx, id});
     }
     std::sort(boxes.begin(), boxes.end(), [](const auto& x, const auto& y) { return x.first.xmin < y.first.xmin; });
     std::map<int, std::vector<int>> adj;
-    const double margin = kSweptBoxMargin;
     for (size_t i = 0; i < boxes.size(); ++i)
-      for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + margin; ++j)
-        if (boxes[i].first.Overlaps(boxes[j].first, margin)) {
-          int u = std::min(boxes[i].second, boxes[j].second), v = std::max(boxes[i].second, boxes[j].second);
+      for (size_t j = i + 1; j < boxes.size() && boxes[j].first.xmin <= boxes[i].first.xmax + kSweptBoxMargin; ++j)
+        if (boxes[i].first.Overlaps(boxes[j].first, kSweptBoxMargin)) {
+          const int u = std::min(boxes[i].second, boxes[j].second), v = std::max(boxes[i].second, boxes[j].second);
           adj[u].push_back(v);
         }
+    for (auto& [u, vs] : adj) std::sort(vs.begin(), vs.end());
     return adj;
-  };
+  }
+
   // The budget on triples, before any is tested: the pairs of neighbours of each contact, over the
   // chunks, bound the triples enumerated (and the enumeration's own cost).
-  if (budget.max_triples > 0) {
+  void CheckTripleBudget() const {
+    if (budget_.max_triples <= 0) return;
     long bound = 0;
-    for (int ch = 0; ch < chunks; ++ch)
-      for (const auto& [u, vs] : chunk_adjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
-    if (bound > budget.max_triples)
-      throw Error(ExitCode::kDataError, budget.file,
+    for (int ch = 0; ch < Chunks(); ++ch)
+      for (const auto& [u, vs] : ChunkAdjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    if (bound > budget_.max_triples)
+      throw Error(ExitCode::kDataError, budget_.file,
                   "up to " + std::to_string(bound) + " contact triples to enumerate for critical orientations (" +
-                      std::to_string(active.size()) + " contacts), more than the budget --max-triples " +
-                      std::to_string(budget.max_triples) + "; raise --max-triples to build it");
+                      std::to_string(active_.size()) + " contacts), more than the budget --max-triples " +
+                      std::to_string(budget_.max_triples) + "; raise --max-triples to build it");
   }
-  for (int ch = 0; ch < chunks; ++ch) {
-    std::map<int, std::vector<int>> adj = chunk_adjacency(ch);
-    for (auto& [u, vs] : adj) std::sort(vs.begin(), vs.end());
-    for (const auto& [u, vs] : adj) {
+
+  // Every triple of mutually neighbouring contacts of the chunk, once over the range.
+  void TriplesOfChunk(int ch) {
+    const std::map<int, std::vector<int>> adj = ChunkAdjacency(ch);
+    for (const auto& [u, vs] : adj)
       for (size_t x = 0; x < vs.size(); ++x) {
         auto it = adj.find(vs[x]);
         if (it == adj.end()) continue;
         for (size_t y = x + 1; y < vs.size(); ++y) {
-          int v = vs[x], w = vs[y];
+          const int v = vs[x], w = vs[y];
           if (!std::binary_search(it->second.begin(), it->second.end(), w)) continue;
-          std::array<int, 3> key{u, v, w};
-          if (!done.insert(key).second) continue;
-          ++st.triples_tested;
-          const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
-          const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
-          found.clear();
-          const std::vector<double> triple_roots = TripleRoots(*f0, *f1, *f2, lo, hi, parallel, &found);
-          for (const auto& [phi, rad] : found) clusters.push_back({phi, rad, key});
-          for (double phi : triple_roots) {
-            ++st.triple_roots;
-            // The meeting point (local), from the best-conditioned pair.
-            Vec2 p;
-            bool ok = SolveFaces(*f0, *f1, phi, &p) || SolveFaces(*f0, *f2, phi, &p) || SolveFaces(*f1, *f2, phi, &p);
-            if (!ok) continue;
-            const double tol = kEventOnSegment;
-            bool on_all = true;
-            for (const ContactDef* cd : c) {
-              Vec2 p0, p1;
-              cd->local.Segment(phi, &p0, &p1);
-              if (geometry::PointSegmentDistance(p, p0, p1) > tol) on_all = false;
-            }
-            if (!on_all) continue;
-            if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) continue;
-            if (model.DeepInsideObstacle(phi, model.frame().ToWorld(p), tol * model.frame().size)) continue;
-            ++st.triple_events;
-            // A root at a parallel orientation is usually a multiple root, found only to about
-            // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
-            // determinant vanishes there too.
-            const double fscale = FaceScale(*f0) * FaceScale(*f1) * FaceScale(*f2);
-            for (double par : parallel)
-              if (std::fabs(par - phi) <= kSnapToParallel &&
-                  std::fabs(Det3(*f0, *f1, *f2, par)) <= kSnapDeterminant * fscale) {
-                phi = par;
-                break;
-              }
-            add_in_range(phi, fmp::v1::CRITICAL_KIND_TRIPLE, {u, v, w});
-          }
+          const std::array<int, 3> key{u, v, w};
+          if (done_.insert(key).second) TripleEvents(key);
         }
       }
+  }
+
+  // The roots of the triple's determinant where the three contacts meet on their segments, inside
+  // the workspace and not deep inside an obstacle: triple-contact events.
+  void TripleEvents(const std::array<int, 3>& key) {
+    ++st_.triples_tested;
+    const Face& f0 = model_.contacts()[key[0]].local.face;
+    const Face& f1 = model_.contacts()[key[1]].local.face;
+    const Face& f2 = model_.contacts()[key[2]].local.face;
+    std::vector<std::pair<double, double>> found;
+    const std::vector<double> roots = TripleRoots(f0, f1, f2, lo_, hi_, parallel_, &found);
+    for (const auto& [phi, rad] : found) clusters_.push_back({phi, rad, key});
+    for (double phi : roots) {
+      ++st_.triple_roots;
+      if (!MeetOnSegments(key, phi)) continue;
+      ++st_.triple_events;
+      // A root at a parallel orientation is usually a multiple root, found only to about
+      // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
+      // determinant vanishes there too.
+      const double fscale = FaceScale(f0) * FaceScale(f1) * FaceScale(f2);
+      for (double par : parallel_)
+        if (std::fabs(par - phi) <= kSnapToParallel && std::fabs(Det3(f0, f1, f2, par)) <= kSnapDeterminant * fscale) {
+          phi = par;
+          break;
+        }
+      AddInRange(phi, fmp::v1::CRITICAL_KIND_TRIPLE, {key[0], key[1], key[2]});
     }
   }
 
-  std::sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.phi < y.phi; });
-  // Merge candidates closer than the tolerance, keeping the most exact: range ends, then
-  // closed-form parallel orientations, then roots.
-  auto rank = [](fmp::v1::CriticalKind k) {
-    return k == fmp::v1::CRITICAL_KIND_RANGE_END ? 0 : k == fmp::v1::CRITICAL_KIND_PARALLEL ? 1 : 2;
-  };
-  std::vector<Candidate> merged;
-  for (size_t i = 0; i < out.size();) {
-    size_t j = i;
-    Candidate best = out[i];
-    while (j < out.size() && out[j].phi - out[i].phi <= kPhiTolerance) {
-      if (rank(out[j].kind) < rank(best.kind)) best = out[j];
-      ++j;
+  // Whether the three contacts' segments meet at phi (their meeting point, from the
+  // best-conditioned pair of faces, within kEventOnSegment of all three), inside the workspace
+  // and not deeper than that inside an obstacle piece.
+  bool MeetOnSegments(const std::array<int, 3>& key, double phi) const {
+    const ContactDef* c[3] = {&model_.contacts()[key[0]], &model_.contacts()[key[1]], &model_.contacts()[key[2]]};
+    const Face &f0 = c[0]->local.face, &f1 = c[1]->local.face, &f2 = c[2]->local.face;
+    Vec2 p;
+    if (!(SolveFaces(f0, f1, phi, &p) || SolveFaces(f0, f2, phi, &p) || SolveFaces(f1, f2, phi, &p))) return false;
+    const double tol = kEventOnSegment;
+    for (const ContactDef* cd : c) {
+      Vec2 p0, p1;
+      cd->local.Segment(phi, &p0, &p1);
+      if (geometry::PointSegmentDistance(p, p0, p1) > tol) return false;
     }
-    merged.push_back(best);
-    i = j;
+    const geometry::Box& wb = model_.local_box();
+    if (p.x < wb.xmin - tol || p.x > wb.xmax + tol || p.y < wb.ymin - tol || p.y > wb.ymax + tol) return false;
+    return !model_.DeepInsideObstacle(phi, model_.frame().ToWorld(p), tol * model_.frame().size);
   }
-  for (Candidate& c : merged) {
-    auto near = std::lower_bound(parallel.begin(), parallel.end(), c.phi - kPhiTolerance);
-    c.at_parallel = c.kind == fmp::v1::CRITICAL_KIND_PARALLEL ||
-                    (near != parallel.end() && *near <= c.phi + kPhiTolerance);
-    for (const Cluster& cl : clusters) {
-      if (std::fabs(cl.phi - c.phi) > kPhiTolerance) continue;
-      c.cluster_rad = std::max(c.cluster_rad, cl.rad);
-      c.cluster_contacts.insert(c.cluster_contacts.end(), cl.contacts.begin(), cl.contacts.end());
+
+  // The candidates sorted, those closer than the tolerance merged into the most exact (range
+  // ends, then closed-form parallel orientations, then roots), each with its parallel flag and
+  // the root clusters merged into it.
+  std::vector<Candidate> Merged() {
+    std::sort(out_.begin(), out_.end(), [](const Candidate& x, const Candidate& y) { return x.phi < y.phi; });
+    auto rank = [](fmp::v1::CriticalKind k) {
+      return k == fmp::v1::CRITICAL_KIND_RANGE_END ? 0 : k == fmp::v1::CRITICAL_KIND_PARALLEL ? 1 : 2;
+    };
+    std::vector<Candidate> merged;
+    for (size_t i = 0; i < out_.size();) {
+      size_t j = i;
+      Candidate best = out_[i];
+      for (; j < out_.size() && out_[j].phi - out_[i].phi <= kPhiTolerance; ++j)
+        if (rank(out_[j].kind) < rank(best.kind)) best = out_[j];
+      merged.push_back(best);
+      i = j;
     }
-    std::sort(c.cluster_contacts.begin(), c.cluster_contacts.end());
-    c.cluster_contacts.erase(std::unique(c.cluster_contacts.begin(), c.cluster_contacts.end()), c.cluster_contacts.end());
+    std::sort(clusters_.begin(), clusters_.end(), [](const Cluster& x, const Cluster& y) { return x.phi < y.phi; });
+    for (Candidate& c : merged) {
+      auto near = std::lower_bound(parallel_.begin(), parallel_.end(), c.phi - kPhiTolerance);
+      c.at_parallel = c.kind == fmp::v1::CRITICAL_KIND_PARALLEL || (near != parallel_.end() && *near <= c.phi + kPhiTolerance);
+      auto cl = std::lower_bound(clusters_.begin(), clusters_.end(), c.phi - kPhiTolerance,
+                                 [](const Cluster& x, double phi) { return x.phi < phi; });
+      for (; cl != clusters_.end() && cl->phi <= c.phi + kPhiTolerance; ++cl) {
+        c.cluster_rad = std::max(c.cluster_rad, cl->rad);
+        c.cluster_contacts.insert(c.cluster_contacts.end(), cl->contacts.begin(), cl->contacts.end());
+      }
+      std::sort(c.cluster_contacts.begin(), c.cluster_contacts.end());
+      c.cluster_contacts.erase(std::unique(c.cluster_contacts.begin(), c.cluster_contacts.end()), c.cluster_contacts.end());
+    }
+    return merged;
   }
-  return merged;
+
+  const Model& model_;
+  CandidateStats& st_;
+  const CandidateBudget& budget_;
+  const double lo_, hi_;
+  std::vector<Candidate> out_;
+  std::vector<double> parallel_;
+  std::vector<int> active_;
+  geometry::BBox workspace_;
+  std::set<std::array<int, 3>> done_;
+  std::vector<Cluster> clusters_;
+};
+
+}  // namespace
+
+std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* stats, const CandidateBudget& budget) {
+  CandidateStats local;
+  return CandidateFinder(model, stats ? stats : &local, budget).Run();
 }
 
 }  // namespace fmp::cspace
