@@ -226,7 +226,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
                                  const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr,
                                  Poly coef_err = {},
                                  std::vector<std::pair<double, double>>* clusters = nullptr,
-                                 const Certify& certify = nullptr) {
+                                 const Certify& certify = nullptr, std::vector<double>* certified_psi = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> psis;
@@ -269,6 +269,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
       for (; times < m; ++times, --deg) poly = DivideByRoot(poly, deg, z);
       discs.push_back({z, r});
       if (clusters && m >= 2) clusters->push_back({psi, rad});
+      if (certified_psi) certified_psi->push_back(psi);
     } else {
       times = DeflateKnownRoot(&poly, &deg, z);
     }
@@ -453,11 +454,25 @@ void TriplePolynomial(const Face& f1, const Face& f2, const Face& f3, double cen
     (*coef_err)[d] = kTripleCoefficientRounding * std::numeric_limits<double>::epsilon() * poly_abs[d];
 }
 
+// Whether p(u) is certainly not zero given its coefficients' error bounds (plus the rounding of
+// the evaluation, gamma_(2 deg) of sum |p_k| |u|^k).
+bool ResolvedFromZero(const Poly& p, const Poly& coef_err, double u) {
+  double value = 0, bound = 0, size = 0;
+  const double au = std::fabs(u);
+  for (size_t k = p.size(); k-- > 0;) {
+    value = value * u + p[k];
+    bound = bound * au + (k < coef_err.size() ? coef_err[k] : 0.0);
+    size = size * au + std::fabs(p[k]);
+  }
+  const double gamma = 2.2 * 2 * p.size() * std::numeric_limits<double>::epsilon();
+  return std::fabs(value) > bound + gamma * size;
+}
+
 }  // namespace
 
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
                                 const std::vector<double>& parallel,
-                                std::vector<std::pair<double, double>>* clusters) {
+                                std::vector<std::pair<double, double>>* clusters, std::vector<double>* certified) {
   const double center = 0.5 * (lo + hi);
   Poly poly, coef_err;
   TriplePolynomial(f1, f2, f3, center, &poly, &coef_err);
@@ -474,7 +489,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
   bool zero = false;
-  std::vector<double> known, exact;
+  std::vector<double> known, exact, resolved;
   std::vector<std::pair<double, double>> found;
   // Parallel orientations up to kRootClusterRad beyond the range's ends too: a multiple root at a
   // range end that is also a parallel orientation (+-90 deg for axis-parallel edges) splits, in a
@@ -482,11 +497,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   for (double par : parallel)
     if (par >= lo - kRootClusterRad && par <= hi + kRootClusterRad) known.push_back(par - center);
   std::vector<double> psis =
-      RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify);
+      RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify, &resolved);
   if (zero) return roots;  // vanishes identically: concurrent faces
   for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
   if (clusters)
     for (const auto& [psi, rad] : found) clusters->push_back({center + psi, rad});
+  if (certified)
+    for (double psi : resolved) certified->push_back(center + psi);
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
@@ -501,8 +518,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
       phi -= step;
       if (std::fabs(step) < kTripleNewtonStop) break;
     }
-    const double t = std::tan(0.5 * (phi - center)), u = RefineDoubleRoot(poly, t);
-    if (u != t) phi = center + 2 * std::atan(u);
+    const double t = std::tan(0.5 * (phi - center));
+    const double u = RefineDoubleRoot(poly, t);
+    // A root relocated to its derivative's root only where the polynomial's value there is within
+    // its error bound (a double root that rounding split): a value resolved from zero there means
+    // two or more distinct roots around a point where the slope only turns (issue 7: the roots
+    // at 0 and +-delta of t (a + b t^2) moved to +-delta / sqrt(3)).
+    if (u != t && !ResolvedFromZero(poly, coef_err, u)) phi = center + 2 * std::atan(u);
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
   std::sort(roots.begin(), roots.end());
@@ -588,6 +610,7 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
   };
   std::vector<Cluster> clusters;
   std::vector<std::pair<double, double>> found;
+  std::vector<double> certified;
 
   // Triple contacts among the contacts that can bound the free space: type A at a convex static
   // vertex, type B at a convex manipulated vertex, and the four bounds.
@@ -672,7 +695,8 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
           const ContactDef* c[3] = {&model.contacts()[u], &model.contacts()[v], &model.contacts()[w]};
           const Face *f0 = &c[0]->local.face, *f1 = &c[1]->local.face, *f2 = &c[2]->local.face;
           found.clear();
-          const std::vector<double> triple_roots = TripleRoots(*f0, *f1, *f2, lo, hi, parallel, &found);
+          certified.clear();
+          const std::vector<double> triple_roots = TripleRoots(*f0, *f1, *f2, lo, hi, parallel, &found, &certified);
           for (const auto& [phi, rad] : found) clusters.push_back({phi, rad, key});
           for (double phi : triple_roots) {
             ++st.triple_roots;
@@ -695,8 +719,16 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
             // sqrt(machine epsilon); the closed-form orientation is exact, so snap to it when the
             // determinant vanishes there too.
             const double fscale = FaceScale(*f0) * FaceScale(*f1) * FaceScale(*f2);
+            // Not where this triple's cluster at par was certified (TripleRoots): the roots there
+            // are par exactly, and a root outside the disc is a distinct one (issue 7: a true
+            // triple event 8.8e-7 rad from a flush pair was snapped onto it).
+            auto is_certified = [&](double par) {
+              for (double c : certified)
+                if (std::fabs(c - par) <= kPhiTolerance) return true;
+              return false;
+            };
             for (double par : parallel)
-              if (std::fabs(par - phi) <= kSnapToParallel &&
+              if (std::fabs(par - phi) <= kSnapToParallel && !is_certified(par) &&
                   std::fabs(Det3(*f0, *f1, *f2, par)) <= kSnapDeterminant * fscale) {
                 phi = par;
                 break;

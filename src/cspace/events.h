@@ -57,10 +57,12 @@ std::vector<Candidate> CriticalCandidates(const Model& model, CandidateStats* st
 // exposed for tests. Returns nothing when f vanishes identically. A root at one of `parallel`
 // (closed-form parallel orientations, often a multiple root) is that orientation exactly; so is a
 // cluster of roots there that a certified disc of at most kRootClusterRad (Pellet's theorem)
-// holds, each such cluster of multiplicity >= 2 reported in *clusters as (phi, radius in rad).
+// holds, each such cluster of multiplicity >= 2 reported in *clusters as (phi, radius in rad), and
+// every orientation of `parallel` where a cluster (any multiplicity) was certified in *certified.
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
                                 const std::vector<double>& parallel = {},
-                                std::vector<std::pair<double, double>>* clusters = nullptr);
+                                std::vector<std::pair<double, double>>* clusters = nullptr,
+                                std::vector<double>* certified = nullptr);
 
 // The cluster of roots at z of a polynomial (lowest power first) whose coefficients are known to
 // coef_err (issue 7; events.cc ClusterAt): the least m >= 1 such that a_0 .. a_(m-1) (Taylor
