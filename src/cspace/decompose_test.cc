@@ -61,6 +61,52 @@ INSTANTIATE_TEST_SUITE_P(Samples, SweepTest,
                                            "tests/cspace/posts/posts-0.txtpb",
                                            "tests/lit/Inputs/task-check/valid-minimal.txtpb"));
 
+// Issue 7 (adv): a true triple event next to a parallel orientation is kept, where it is. The
+// tasks (tests/cspace/{degenerate,near-parallel}/near-parallel-event-*.txtpb, their comments give
+// the construction): M's corner pinned at the floor's step corner, flush at phi = 0, its far
+// corner against a slanted edge moved by eta; the exact event is at phi = -delta,
+// delta = 2 asin(sqrt(-0.04 eta)) (closed form). First the exact oracle: exact slices (rational
+// rotation) just outside and inside -delta differ, so the event is real; then the decomposition
+// has a critical orientation at -delta (to 1e-9 rad) and its slabs have those structures on each
+// side. Before the fix, delta 3.8e-7 and 1.5e-6 were merged into 0 (RefineDoubleRoot moved the
+// roots to +-delta / sqrt(3), kSnapToParallel to 0) and 1.9e-6 was put at -1.08e-6.
+struct NearParallelEvent {
+  const char* file;
+  double eta;  // mm, exact
+};
+class NearParallelEventTest : public ::testing::TestWithParam<NearParallelEvent> {};
+
+TEST_P(NearParallelEventTest, TrueEventNextToAParallelOrientationIsKept) {
+  const NearParallelEvent& c = GetParam();
+  io::TaskModel task = io::LoadTask(Source(c.file));
+  Model model(task);
+  const double delta = 2 * std::asin(std::sqrt(-0.04 * c.eta)), w = 0.05 * delta;
+  auto exact = [&](double phi) { return Model::Structure(model.LocalFreeSliceAt(phi, /*exact_rotation=*/true)); };
+  const std::vector<std::string> outside = exact(-delta - w), inside = exact(-delta + w);
+  ASSERT_NE(outside, inside) << c.file << ": the exact slices see no event at -delta = " << -delta;
+  ASSERT_EQ(inside, exact(-0.5 * delta)) << c.file;
+  ASSERT_EQ(outside, exact(-2 * delta)) << c.file;
+
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  int at = -1;
+  for (int s = 0; s < cs.slabs_size(); ++s)
+    if (std::fabs(cs.slabs(s).phi_end() + delta) <= kPhiTolerance) at = s;
+  ASSERT_GE(at, 0) << c.file << ": no slab ends at -delta = " << -delta;
+  ASSERT_LT(at + 1, cs.slabs_size());
+  auto structure = [&](int s) {
+    return std::vector<std::string>(cs.slabs(s).structure().begin(), cs.slabs(s).structure().end());
+  };
+  EXPECT_EQ(structure(at), outside) << c.file;
+  EXPECT_EQ(structure(at + 1), inside) << c.file;
+  EXPECT_EQ(cs.stats().bisection_orientations(), 0) << c.file;
+}
+
+INSTANTIATE_TEST_SUITE_P(Steps, NearParallelEventTest,
+                         ::testing::Values(NearParallelEvent{"tests/cspace/near-parallel/near-parallel-event-3.8e-7.txtpb", -0x1p-40},
+                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.5e-6.txtpb", -0x1p-36},
+                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.9e-6.txtpb", -0x3p-37},
+                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-3.1e-6.txtpb", -0x1p-34}));
+
 TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
   // At phi = 0 the peg's sides are parallel to the hole's: a critical orientation, found in closed
   // form, exactly.

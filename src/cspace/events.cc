@@ -481,6 +481,12 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   Certify certify = [&](double psi, int* m, double* rad) {
     Poly p, e;
     TriplePolynomial(f1, f2, f3, center + psi, &p, &e);
+    // The orientation itself is a rounded closed form (atan2 and a sum of angles: a few ulps off
+    // the exact one, as pi / 2 is): a root exactly there is one within dt of t = 0, so a_0 may be
+    // a_1 dt (rot90 of a task: a_0 = 1.8e-28 against a bound of 5e-31 made the cluster uncertified
+    // and DeflateKnownRoot merged a true event 3e-6 rad away into it).
+    const double dt = 2 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, std::fabs(center + psi));
+    e[0] += (std::fabs(p[1]) + e[1]) * dt;
     double r = 0;
     if (!ClusterAt(p, 6, 0.0, e, 0.5 * kRootClusterRad, m, &r)) return false;
     *rad = 2 * r;  // t = tan(psi / 2) ~ psi / 2 at 0
