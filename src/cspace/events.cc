@@ -226,7 +226,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
                                  const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr,
                                  Poly coef_err = {},
                                  std::vector<std::pair<double, double>>* clusters = nullptr,
-                                 const Certify& certify = nullptr) {
+                                 const Certify& certify = nullptr, std::vector<double>* certified_psi = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
   std::vector<double> psis;
@@ -269,6 +269,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
       for (; times < m; ++times, --deg) poly = DivideByRoot(poly, deg, z);
       discs.push_back({z, r});
       if (clusters && m >= 2) clusters->push_back({psi, rad});
+      if (certified_psi) certified_psi->push_back(psi);
     } else {
       times = DeflateKnownRoot(&poly, &deg, z);
     }
@@ -453,11 +454,25 @@ void TriplePolynomial(const Face& f1, const Face& f2, const Face& f3, double cen
     (*coef_err)[d] = kTripleCoefficientRounding * std::numeric_limits<double>::epsilon() * poly_abs[d];
 }
 
+// Whether p(u) is certainly not zero given its coefficients' error bounds (plus the rounding of
+// the evaluation, gamma_(2 deg) of sum |p_k| |u|^k).
+bool ResolvedFromZero(const Poly& p, const Poly& coef_err, double u) {
+  double value = 0, bound = 0, size = 0;
+  const double au = std::fabs(u);
+  for (size_t k = p.size(); k-- > 0;) {
+    value = value * u + p[k];
+    bound = bound * au + (k < coef_err.size() ? coef_err[k] : 0.0);
+    size = size * au + std::fabs(p[k]);
+  }
+  const double gamma = 2.2 * 2 * p.size() * std::numeric_limits<double>::epsilon();
+  return std::fabs(value) > bound + gamma * size;
+}
+
 }  // namespace
 
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
                                 const std::vector<double>& parallel,
-                                std::vector<std::pair<double, double>>* clusters) {
+                                std::vector<std::pair<double, double>>* clusters, std::vector<double>* certified) {
   const double center = 0.5 * (lo + hi);
   Poly poly, coef_err;
   TriplePolynomial(f1, f2, f3, center, &poly, &coef_err);
@@ -466,6 +481,12 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   Certify certify = [&](double psi, int* m, double* rad) {
     Poly p, e;
     TriplePolynomial(f1, f2, f3, center + psi, &p, &e);
+    // The orientation itself is a rounded closed form (atan2 and a sum of angles: a few ulps off
+    // the exact one, as pi / 2 is): a root exactly there is one within dt of t = 0, so a_0 may be
+    // a_1 dt (rot90 of a task: a_0 = 1.8e-28 against a bound of 5e-31 made the cluster uncertified
+    // and DeflateKnownRoot merged a true event 3e-6 rad away into it).
+    const double dt = 2 * std::numeric_limits<double>::epsilon() * std::fmax(1.0, std::fabs(center + psi));
+    e[0] += (std::fabs(p[1]) + e[1]) * dt;
     double r = 0;
     if (!ClusterAt(p, 6, 0.0, e, 0.5 * kRootClusterRad, m, &r)) return false;
     *rad = 2 * r;  // t = tan(psi / 2) ~ psi / 2 at 0
@@ -474,7 +495,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   const double scale = FaceScale(f1) * FaceScale(f2) * FaceScale(f3);
   std::vector<double> roots;
   bool zero = false;
-  std::vector<double> known, exact;
+  std::vector<double> known, exact, resolved;
   std::vector<std::pair<double, double>> found;
   // Parallel orientations up to kRootClusterRad beyond the range's ends too: a multiple root at a
   // range end that is also a parallel orientation (+-90 deg for axis-parallel edges) splits, in a
@@ -482,11 +503,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
   for (double par : parallel)
     if (par >= lo - kRootClusterRad && par <= hi + kRootClusterRad) known.push_back(par - center);
   std::vector<double> psis =
-      RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify);
+      RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify, &resolved);
   if (zero) return roots;  // vanishes identically: concurrent faces
   for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
   if (clusters)
     for (const auto& [psi, rad] : found) clusters->push_back({center + psi, rad});
+  if (certified)
+    for (double psi : resolved) certified->push_back(center + psi);
   // A degree drop means a root at t = infinity, psi = pi: outside any range narrower than 2 pi
   // around the centre, and the wrap point of a full circle, which is a slab end anyway.
   for (double psi : psis) {
@@ -501,8 +524,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
       phi -= step;
       if (std::fabs(step) < kTripleNewtonStop) break;
     }
-    const double t = std::tan(0.5 * (phi - center)), u = RefineDoubleRoot(poly, t);
-    if (u != t) phi = center + 2 * std::atan(u);
+    const double t = std::tan(0.5 * (phi - center));
+    const double u = RefineDoubleRoot(poly, t);
+    // A root relocated to its derivative's root only where the polynomial's value there is within
+    // its error bound (a double root that rounding split): a value resolved from zero there means
+    // two or more distinct roots around a point where the slope only turns (issue 7: the roots
+    // at 0 and +-delta of t (a + b t^2) moved to +-delta / sqrt(3)).
+    if (u != t && !ResolvedFromZero(poly, coef_err, u)) phi = center + 2 * std::atan(u);
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
   std::sort(roots.begin(), roots.end());
@@ -695,8 +723,17 @@ class CandidateFinder {
     const Face& f1 = model_.contacts()[key[1]].local.face;
     const Face& f2 = model_.contacts()[key[2]].local.face;
     std::vector<std::pair<double, double>> found;
-    const std::vector<double> roots = TripleRoots(f0, f1, f2, lo_, hi_, parallel_, &found);
+    std::vector<double> certified;
+    const std::vector<double> roots = TripleRoots(f0, f1, f2, lo_, hi_, parallel_, &found, &certified);
     for (const auto& [phi, rad] : found) clusters_.push_back({phi, rad, key});
+    // Not where this triple's cluster at par was certified (TripleRoots): the roots there are par
+    // exactly, and a root outside the disc is a distinct one (issue 7, adv: a true triple event
+    // 8.8e-7 rad from a flush pair was snapped onto it).
+    auto is_certified = [&](double par) {
+      for (double c : certified)
+        if (std::fabs(c - par) <= kPhiTolerance) return true;
+      return false;
+    };
     for (double phi : roots) {
       ++st_.triple_roots;
       if (!MeetOnSegments(key, phi)) continue;
@@ -706,7 +743,8 @@ class CandidateFinder {
       // determinant vanishes there too.
       const double fscale = FaceScale(f0) * FaceScale(f1) * FaceScale(f2);
       for (double par : parallel_)
-        if (std::fabs(par - phi) <= kSnapToParallel && std::fabs(Det3(f0, f1, f2, par)) <= kSnapDeterminant * fscale) {
+        if (std::fabs(par - phi) <= kSnapToParallel && !is_certified(par) &&
+            std::fabs(Det3(f0, f1, f2, par)) <= kSnapDeterminant * fscale) {
           phi = par;
           break;
         }
