@@ -114,11 +114,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
                  head_style);
   }
   doc.EndGroup();
-  TextStyle t1;
-  t1.size_px = 18, t1.bold = true;
-  doc.Text({margin, margin + 18}, head, t1);
-  DrawScaleBar(&doc, t, {area.x0, area.y1 + 32}, 120);
-  DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);
+  DrawPageFrame(&doc, t, area, margin, head, legend_w, "Legend", legend);
   return doc.str();
 }
 

@@ -392,11 +392,7 @@ std::string RenderTrials(const fmp::v1::Trace& trace, const std::string& path, c
           "world goal of trial " + std::to_string(s.trial()));
   for (const auto& s : trace.trials()) DrawTrial(&doc, t, task, s, s.trial() < options.max_outlines);
   doc.EndGroup();
-  TextStyle t1;
-  t1.size_px = 18, t1.bold = true;
-  doc.Text({margin, margin + 18}, head, t1);
-  DrawScaleBar(&doc, t, {area.x0, area.y1 + 32}, 120);
-  DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Outcomes", legend);
+  DrawPageFrame(&doc, t, area, margin, head, legend_w, "Outcomes", legend);
   return doc.str();
 }
 

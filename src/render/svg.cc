@@ -297,6 +297,16 @@ double NiceLength(double target_mm) {
   return nice * p;
 }
 
+void DrawPageFrame(SvgDocument* doc, const Transform& page_from_world, const Rect& area, double margin,
+                   const std::string& title, double legend_width, const std::string& legend_heading,
+                   const std::vector<LegendEntry>& legend) {
+  TextStyle t1;
+  t1.size_px = 18, t1.bold = true;
+  doc->Text({margin, margin + 18}, title, t1);
+  DrawScaleBar(doc, page_from_world, {area.x0, area.y1 + 32}, 120);
+  DrawLegend(doc, {area.x1 + 20, area.y0}, legend_width, legend_heading, legend);
+}
+
 Rect DrawScaleBar(SvgDocument* doc, const Transform& page_from_world, Vec2 left_bottom, double target_px,
                   double size_px) {
   const double len_mm = NiceLength(target_px / page_from_world.scale());

@@ -176,6 +176,12 @@ double NiceLength(double target_mm);
 Rect DrawScaleBar(SvgDocument* doc, const Transform& page_from_world, Vec2 left_bottom,
                   double target_px, double size_px = 11);
 
+// The frame of a single-view page: its title (18 px bold) at the top-left margin, a scale bar under
+// the view `area`, and the legend to the view's right.
+void DrawPageFrame(SvgDocument* doc, const Transform& page_from_world, const Rect& area, double margin,
+                   const std::string& title, double legend_width, const std::string& legend_heading,
+                   const std::vector<LegendEntry>& legend);
+
 // Greedy label placement: labels are placed one at a time, each at the first of a few candidate
 // positions around its anchor where its box stays inside the bounds and meets no placed label, no
 // reserved rectangle and no reserved segment. The candidates (8 directions, 5 distances, sizes
