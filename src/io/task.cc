@@ -343,6 +343,22 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   t.eps_m_mm = u.eps_m_mm();
   t.eps_f_n = u.eps_f_n();
   t.eps_tau_nmm = u.eps_tau_nmm();
+  if (u.has_placement()) {
+    const auto& pl = u.placement();
+    CheckNonNegative(pl.theta_s_rad(), "uncertainty.placement.theta_s_rad", path);
+    CheckNonNegative(pl.theta_s_deg(), "uncertainty.placement.theta_s_deg", path);
+    CheckNonNegative(pl.theta_m_rad(), "uncertainty.placement.theta_m_rad", path);
+    CheckNonNegative(pl.theta_m_deg(), "uncertainty.placement.theta_m_deg", path);
+    CheckNonNegative(pl.sigma_s_mm(), "uncertainty.placement.sigma_s_mm", path);
+    CheckNonNegative(pl.sigma_m_mm(), "uncertainty.placement.sigma_m_mm", path);
+    t.deviation = DeviationModel::kPlacement;
+    t.theta_s_rad = pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg ? pl.theta_s_deg() * M_PI / 180
+                                                                               : pl.theta_s_rad();
+    t.theta_m_rad = pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg ? pl.theta_m_deg() * M_PI / 180
+                                                                                    : pl.theta_m_rad();
+    t.sigma_s_mm = pl.sigma_s_mm();
+    t.sigma_m_mm = pl.sigma_m_mm();
+  }
   const auto& f = u.friction();
   if (f.has_mu() && (f.has_mu_min() || f.has_mu_max()))
     Reject(path, "field 'uncertainty.friction' sets mu and a range; give one or the other");
@@ -441,6 +457,7 @@ TaskModel ScaleUncertainty(TaskModel task, double k) {
   if (k == 1) return task;
   task.eps_pr_mm *= k, task.eps_phir_rad *= k, task.eps_s_mm *= k, task.eps_m_mm *= k;
   task.eps_f_n *= k, task.eps_tau_nmm *= k;
+  task.theta_s_rad *= k, task.theta_m_rad *= k, task.sigma_s_mm *= k, task.sigma_m_mm *= k;
   const double mid = 0.5 * (task.friction.mu_min + task.friction.mu_max);
   const double half = 0.5 * (task.friction.mu_max - task.friction.mu_min) * k;
   task.friction.mu_min = std::max(0.0, mid - half);
@@ -452,11 +469,37 @@ TaskModel ScaleUncertainty(TaskModel task, double k) {
   u->set_eps_m_mm(task.eps_m_mm);
   u->set_eps_f_n(task.eps_f_n);
   u->set_eps_tau_nmm(task.eps_tau_nmm);
+  if (task.deviation == DeviationModel::kPlacement) {
+    fmp::v1::Placement* pl = u->mutable_placement();
+    pl->set_theta_s_rad(task.theta_s_rad);
+    pl->set_theta_m_rad(task.theta_m_rad);
+    pl->set_sigma_s_mm(task.sigma_s_mm);
+    pl->set_sigma_m_mm(task.sigma_m_mm);
+  }
   fmp::v1::Friction* f = u->mutable_friction();
   f->Clear();
   f->set_mu_min(task.friction.mu_min);
   f->set_mu_max(task.friction.mu_max);
   return task;
+}
+
+const char* DeviationModelName(DeviationModel model) {
+  return model == DeviationModel::kPlacement ? "placement" : "per-vertex";
+}
+
+double VertexDeviationMm(const TaskModel& task, bool static_object, double lever_mm) {
+  const double eps = static_object ? task.eps_s_mm : task.eps_m_mm;
+  if (task.deviation == DeviationModel::kPerVertex) return eps;
+  const double theta = static_object ? task.theta_s_rad : task.theta_m_rad;
+  const double sigma = static_object ? task.sigma_s_mm : task.sigma_m_mm;
+  return eps + 2 * std::sin(std::min(theta, M_PI) / 2) * lever_mm + sigma;
+}
+
+double EdgeTurnRad(const TaskModel& task, bool static_object, double length_mm) {
+  auto turn = [&](double eps) { return 2 * eps < length_mm ? std::asin(2 * eps / length_mm) : M_PI / 2; };
+  if (task.deviation == DeviationModel::kPerVertex) return turn(static_object ? task.eps_s_mm : task.eps_m_mm);
+  const double theta = static_object ? task.theta_s_rad : task.theta_m_rad;
+  return std::min(M_PI / 2, theta + turn(static_object ? task.sigma_s_mm : task.sigma_m_mm));
 }
 
 }  // namespace fmp::io

@@ -26,6 +26,8 @@ struct Friction {
   double mu_max = 0;
 };
 
+enum class DeviationModel { kPerVertex, kPlacement };
+
 struct TaskModel {
   std::string path;
   fmp::v1::Task proto;  // as read (the lineage digest is taken of it)
@@ -42,10 +44,27 @@ struct TaskModel {
   double rho_mm_per_rad = 0;
   double scale_mm = 0;  // the largest |coordinate| of vertices and workspace bounds (S above)
 
+  // The uncertainty declaration (task.proto Uncertainty; docs/DESIGN.md): which worlds exist.
+  // Per-vertex: every static vertex within eps_s, every vertex of M within eps_m, independently.
+  // Placement: each static object rigidly within eps_s (translation) and theta_s (rotation about
+  // its vertex centroid), M in the gripper within eps_m and theta_m, then every vertex within
+  // sigma_s (static) or sigma_m (M) of its rigid place.
+  DeviationModel deviation = DeviationModel::kPerVertex;
   double eps_pr_mm = 0, eps_phir_rad = 0, eps_s_mm = 0, eps_m_mm = 0;
+  double theta_s_rad = 0, theta_m_rad = 0, sigma_s_mm = 0, sigma_m_mm = 0;  // placement only
   Friction friction;
   double eps_f_n = 0, eps_tau_nmm = 0;
 };
+
+// The largest distance (mm) a static vertex (static_object) or a vertex of M (!static_object) at
+// `lever_mm` from its object's vertex centroid can move in a world of the declaration: eps per
+// vertex, or eps + 2 sin(theta / 2) lever + sigma under placement.
+double VertexDeviationMm(const TaskModel& task, bool static_object, double lever_mm);
+// The largest turn (rad) of an edge of length L of a static object or of M: asin(2 eps / L)
+// per vertex (pi / 2 once the end disks overlap), theta + asin(2 sigma / L) under placement.
+double EdgeTurnRad(const TaskModel& task, bool static_object, double length_mm);
+const char* DeviationModelName(DeviationModel model);  // "per-vertex", "placement"
+
 
 // A goal with goal_in_contact may overlap the static objects by at most this area (mm^2), or miss
 // them by at most this gap (mm): the rounding of its placed vertices when its orientation is not a

@@ -63,6 +63,14 @@ std::string TaskSummary(const TaskModel& t) {
       << F("%.6g", t.eps_phir_rad * 180 / M_PI) << " deg, eps_s " << F("%.6g", t.eps_s_mm)
       << " mm, eps_m " << F("%.6g", t.eps_m_mm) << " mm, mu [" << F("%.6g", t.friction.mu_min)
       << ", " << F("%.6g", t.friction.mu_max) << "], eps_f " << F("%.6g", t.eps_f_n) << " N\n";
+  if (t.deviation == DeviationModel::kPlacement)
+    out << "deviations: placement (each static object rigidly within " << F("%.6g", t.eps_s_mm) << " mm and "
+        << F("%.6g", t.theta_s_rad * 180 / M_PI) << " deg, M in the gripper within " << F("%.6g", t.eps_m_mm)
+        << " mm and " << F("%.6g", t.theta_m_rad * 180 / M_PI) << " deg; shape tolerance "
+        << F("%.6g", t.sigma_s_mm) << " mm static, " << F("%.6g", t.sigma_m_mm) << " mm manipulated)\n";
+  else
+    out << "deviations: per-vertex (every static vertex within " << F("%.6g", t.eps_s_mm)
+        << " mm, every vertex of M within " << F("%.6g", t.eps_m_mm) << " mm, independently)\n";
   out << "ok\n";
   return out.str();
 }
