@@ -16,37 +16,9 @@ using geometry::Ring;
 
 namespace {
 
-// Whether b lies on the segment a-c up to kCollinearRelative of the ring's coordinates: a vertex
-// that is collinear in the task but whose rounded coordinates are not (a task scaled by 0.01,
-// which is not dyadic) takes no part in contacts either (issue 7: the same decomposition).
-bool OnSegment(Vec2 a, Vec2 b, Vec2 c, double scale) {
-  if (geometry::OrientationSign(a, b, c) == 0) return true;
-  const Vec2 d = c - a, e = b - a;
-  const double len2 = d.x * d.x + d.y * d.y;
-  const double t = e.x * d.x + e.y * d.y;
-  if (!(len2 > 0) || t <= 0 || t >= len2) return false;
-  return std::fabs(d.x * e.y - d.y * e.x) <= kCollinearRelative * scale * std::sqrt(len2);
-}
-
 SimplePolygon Simplify(const Ring& ring) {
   SimplePolygon out;
-  double scale = 0;
-  for (const Vec2& p : ring) scale = std::max({scale, std::fabs(p.x), std::fabs(p.y)});
-  std::vector<int> idx(ring.size());
-  for (size_t i = 0; i < ring.size(); ++i) idx[i] = static_cast<int>(i);
-  bool changed = true;
-  while (changed && idx.size() > 3) {
-    changed = false;
-    for (size_t k = 0; k < idx.size(); ++k) {
-      size_t n = idx.size();
-      Vec2 a = ring[idx[(k + n - 1) % n]], b = ring[idx[k]], c = ring[idx[(k + 1) % n]];
-      if (OnSegment(a, b, c, scale)) {
-        idx.erase(idx.begin() + static_cast<long>(k));
-        changed = true;
-        break;
-      }
-    }
-  }
+  const std::vector<int> idx = io::CornerVertices(ring);
   for (int i : idx) {
     out.ring.push_back(ring[i]);
     out.original.push_back(i);

@@ -10,11 +10,8 @@
 
 namespace fmp::cspace {
 
-// A polygon vertex within kCollinearRelative times the polygon's largest |coordinate| of the
-// segment joining its neighbours (and between them) is collinear: it takes no part in contacts,
-// as an exactly collinear one (the model's SimplePolygon). Far above the rounding of a scaled
-// input (1e-16 relative), far below every other tolerance.
-constexpr double kCollinearRelative = 1e-12;
+// Collinear polygon vertices (no part in contacts): io::kCollinearRelative, shared with the
+// sampled worlds.
 
 // Critical orientations are found to this precision (rad), and candidates closer than it are
 // one orientation (DESIGN.md section 2: "find them to 1e-9 rad").

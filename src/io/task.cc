@@ -487,19 +487,82 @@ const char* DeviationModelName(DeviationModel model) {
   return model == DeviationModel::kPlacement ? "placement" : "per-vertex";
 }
 
+PartDeviation DeviationOf(const TaskModel& task, bool static_object) {
+  PartDeviation d;
+  d.model = task.deviation;
+  d.eps_mm = static_object ? task.eps_s_mm : task.eps_m_mm;
+  if (task.deviation == DeviationModel::kPlacement) {
+    d.theta_rad = static_object ? task.theta_s_rad : task.theta_m_rad;
+    d.sigma_mm = static_object ? task.sigma_s_mm : task.sigma_m_mm;
+  }
+  return d;
+}
+
+double PartDeviation::VertexMm(double lever_mm) const {
+  if (model == DeviationModel::kPerVertex) return eps_mm;
+  return eps_mm + 2 * std::sin(std::min(theta_rad, M_PI) / 2) * lever_mm + sigma_mm;
+}
+
+double PartDeviation::EdgeTurnRad(double length_mm) const {
+  auto turn = [&](double eps) {
+    if (eps <= 0) return 0.0;
+    return 2 * eps < length_mm ? std::asin(2 * eps / length_mm) : M_PI / 2;
+  };
+  if (model == DeviationModel::kPerVertex) return turn(eps_mm);
+  return std::min(M_PI / 2, theta_rad + turn(sigma_mm));
+}
+
 double VertexDeviationMm(const TaskModel& task, bool static_object, double lever_mm) {
-  const double eps = static_object ? task.eps_s_mm : task.eps_m_mm;
-  if (task.deviation == DeviationModel::kPerVertex) return eps;
-  const double theta = static_object ? task.theta_s_rad : task.theta_m_rad;
-  const double sigma = static_object ? task.sigma_s_mm : task.sigma_m_mm;
-  return eps + 2 * std::sin(std::min(theta, M_PI) / 2) * lever_mm + sigma;
+  return DeviationOf(task, static_object).VertexMm(lever_mm);
 }
 
 double EdgeTurnRad(const TaskModel& task, bool static_object, double length_mm) {
-  auto turn = [&](double eps) { return 2 * eps < length_mm ? std::asin(2 * eps / length_mm) : M_PI / 2; };
-  if (task.deviation == DeviationModel::kPerVertex) return turn(static_object ? task.eps_s_mm : task.eps_m_mm);
-  const double theta = static_object ? task.theta_s_rad : task.theta_m_rad;
-  return std::min(M_PI / 2, theta + turn(static_object ? task.sigma_s_mm : task.sigma_m_mm));
+  return DeviationOf(task, static_object).EdgeTurnRad(length_mm);
 }
+
+namespace {
+
+// Whether b lies on the segment a-c up to kCollinearRelative of the ring's coordinates: a vertex
+// that is collinear in the task but whose rounded coordinates are not (a task scaled by 0.01,
+// which is not dyadic) takes no part in contacts either.
+bool OnSegment(Vec2 a, Vec2 b, Vec2 c, double scale) {
+  if (geometry::OrientationSign(a, b, c) == 0) return true;
+  const Vec2 d = c - a, e = b - a;
+  const double len2 = d.x * d.x + d.y * d.y;
+  const double t = e.x * d.x + e.y * d.y;
+  if (!(len2 > 0) || t <= 0 || t >= len2) return false;
+  return std::fabs(d.x * e.y - d.y * e.x) <= kCollinearRelative * scale * std::sqrt(len2);
+}
+
+}  // namespace
+
+std::vector<int> CornerVertices(const geometry::Ring& ring) {
+  double scale = 0;
+  for (const Vec2& p : ring) scale = std::max({scale, std::fabs(p.x), std::fabs(p.y)});
+  std::vector<int> idx(ring.size());
+  for (size_t i = 0; i < ring.size(); ++i) idx[i] = static_cast<int>(i);
+  bool changed = true;
+  while (changed && idx.size() > 3) {
+    changed = false;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      size_t n = idx.size();
+      Vec2 a = ring[idx[(k + n - 1) % n]], b = ring[idx[k]], c = ring[idx[(k + 1) % n]];
+      if (OnSegment(a, b, c, scale)) {
+        idx.erase(idx.begin() + static_cast<long>(k));
+        changed = true;
+        break;
+      }
+    }
+  }
+  return idx;
+}
+
+geometry::Vec2 VertexCentroid(const geometry::Ring& ring) {
+  geometry::Vec2 c;
+  for (geometry::Vec2 v : ring) c = c + v;
+  return ring.empty() ? c : (1.0 / ring.size()) * c;
+}
+
+double RecordedScale(double recorded) { return recorded > 0 ? recorded : 1; }
 
 }  // namespace fmp::io

@@ -28,6 +28,23 @@ struct Friction {
 
 enum class DeviationModel { kPerVertex, kPlacement };
 
+// How the vertices of one part (the static objects, or M) may deviate in the worlds of a task's
+// uncertainty declaration (task.proto Uncertainty): per vertex within eps_mm independently, or
+// (placement) the part displaced rigidly, its translation within eps_mm and its rotation about its
+// vertex centroid within theta_rad, then each vertex within sigma_mm of its rigid place.
+struct PartDeviation {
+  DeviationModel model = DeviationModel::kPerVertex;
+  double eps_mm = 0, theta_rad = 0, sigma_mm = 0;
+  // The largest distance a vertex lever_mm from its part's vertex centroid can move, mm: eps per
+  // vertex; eps + 2 sin(theta / 2) lever + sigma under placement.
+  double VertexMm(double lever_mm) const;
+  // The part of every vertex's move its whole part shares (the rigid translation), mm: 0 per vertex.
+  double SharedMm() const { return model == DeviationModel::kPlacement ? eps_mm : 0; }
+  // The largest turn (rad) of an edge of length L: asin(2 eps / L) per vertex (pi / 2 once its end
+  // disks overlap); theta + asin(2 sigma / L) under placement.
+  double EdgeTurnRad(double length_mm) const;
+};
+
 struct TaskModel {
   std::string path;
   fmp::v1::Task proto;  // as read (the lineage digest is taken of it)
@@ -56,14 +73,23 @@ struct TaskModel {
   double eps_f_n = 0, eps_tau_nmm = 0;
 };
 
-// The largest distance (mm) a static vertex (static_object) or a vertex of M (!static_object) at
-// `lever_mm` from its object's vertex centroid can move in a world of the declaration: eps per
-// vertex, or eps + 2 sin(theta / 2) lever + sigma under placement.
+// The declaration's deviations of the static objects (static_object) or of M.
+PartDeviation DeviationOf(const TaskModel& task, bool static_object);
+// PartDeviation::VertexMm and EdgeTurnRad of the static objects or of M.
 double VertexDeviationMm(const TaskModel& task, bool static_object, double lever_mm);
-// The largest turn (rad) of an edge of length L of a static object or of M: asin(2 eps / L)
-// per vertex (pi / 2 once the end disks overlap), theta + asin(2 sigma / L) under placement.
 double EdgeTurnRad(const TaskModel& task, bool static_object, double length_mm);
 const char* DeviationModelName(DeviationModel model);  // "per-vertex", "placement"
+// A polygon vertex within kCollinearRelative times the polygon's largest |coordinate| of the
+// segment joining its neighbours (and between them) is collinear: it takes no part in contacts
+// (the C-space model drops it), and in a sampled world it stays on the segment of its neighbours
+// (it is a point of an edge, not a corner of the part). Far above the rounding of a scaled input
+// (1e-16 relative), far below every other tolerance.
+constexpr double kCollinearRelative = 1e-12;
+// The indices of a ring's corners (its vertices that are not collinear, removed one at a time until
+// none is left or three remain), in order.
+std::vector<int> CornerVertices(const geometry::Ring& ring);
+// The vertex centroid of a ring: the centre of rotation of a part's rigid deviation.
+geometry::Vec2 VertexCentroid(const geometry::Ring& ring);
 
 
 // A goal with goal_in_contact may overlap the static objects by at most this area (mm^2), or miss
@@ -119,6 +145,9 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
 // at 0). The proto is rewritten too, so that the scaled task's lineage digest names it (a robot
 // serving another scale is another task). k == 1 returns the task unchanged.
 TaskModel ScaleUncertainty(TaskModel task, double k);
+// The uncertainty scale an artefact records (Plan, Commands, Trace uncertainty_scale): 0, in an
+// artefact made before the field existed, reads as 1.
+double RecordedScale(double recorded);
 
 // The first NaN or infinite number anywhere in msg, as "field 'a.b[2].c' is nan", or "" if every
 // number is finite. prefix is prepended to the field path.

@@ -152,7 +152,7 @@ TEST(Commands, FreePlansAreReproducedInTheNominalWorld) {
 // emitted as guarded motions that are not guaranteed; in the nominal world they still reach the
 // goal. block-in-corner's plan is FREE, its last motion the motion into a contact goal.
 TEST(Commands, NonGuaranteedPlanIsReproducedInTheNominalWorld) {
-  ExpectReproduced("peg-in-hole", 0.1, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+  ExpectReproduced("tests/tasks/peg-in-hole-per-vertex.txtpb", 0.1, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
 }
 
 TEST(Commands, ContactGoalPlanIsReproducedInTheNominalWorld) {

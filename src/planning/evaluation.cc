@@ -697,13 +697,12 @@ Command ParseCommand(const std::string& config, const std::string& velocity, con
 }
 
 uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale) {
-  uncertainty::Bounds b = uncertainty::Bounds::FromTask(task);
-  if (scale.empty()) return b;
+  if (scale.empty()) return uncertainty::Bounds::FromTask(task);
   char* end = nullptr;
   double k = std::strtod(scale.c_str(), &end);
   if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
     UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
-  return b.Scaled(k);
+  return uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, k));
 }
 
 CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path,

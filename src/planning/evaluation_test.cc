@@ -44,7 +44,11 @@ struct Scene {
   static Configuration Placing(Vec2 object_point, Vec2 world) {
     return {world.x - object_point.x, world.y - object_point.y, 0};
   }
-  double R(double lever) const { return ev->bounds().Radius(lever); }
+  // The per-vertex contact radius worked out by hand: eps_s + eps_m + eps_pr + lever eps_phir.
+  double R(double lever) const {
+    const uncertainty::Bounds& b = ev->bounds();
+    return b.statics.eps_mm + b.manipulated.eps_mm + b.eps_pr_mm + lever * b.eps_phir_rad;
+  }
   const SituationVerdict* Find(const ConfigurationVerdict& v, const std::string& label) const {
     for (const SituationVerdict& s : v.situations)
       if (SituationLabel(*ev, s.situation) == label) return &s;
@@ -232,9 +236,8 @@ io::TaskModel RandomTask(std::mt19937& rng, fmp::v1::Task* proto) {
   return {};
 }
 
-uncertainty::Bounds Zero(uncertainty::Bounds b) {
-  b = b.Scaled(0);
-  return b;
+uncertainty::Bounds Zero(const io::TaskModel& task) {
+  return uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, 0));
 }
 
 TEST(Properties, ZeroUncertaintyFreeConfigurationIsCompatibleWithNothingAndCompliant) {
@@ -245,7 +248,7 @@ TEST(Properties, ZeroUncertaintyFreeConfigurationIsCompatibleWithNothingAndCompl
     fmp::v1::Task proto;
     io::TaskModel task = RandomTask(rng, &proto);
     cspace::Model model(task);
-    Evaluator ev(model, Zero(uncertainty::Bounds::FromTask(task)));
+    Evaluator ev(model, Zero(task));
     for (int k = 0; k < 200; ++k) {
       Configuration c = {38 * u(rng), 7 + 30 * u(rng), 0.5 * u(rng)};
       io::PlacementCheck p = io::CheckPlacementExact(task, {c.x, c.y, c.phi});
@@ -287,13 +290,13 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
         switch (which) {
           case 0: g.eps_pr_mm *= f; break;
           case 1: g.eps_phir_rad *= f; break;
-          case 2: g.eps_s_mm *= f; break;
-          case 3: g.eps_m_mm *= f; break;
+          case 2: g.statics.eps_mm *= f; break;
+          case 3: g.manipulated.eps_mm *= f; break;
           case 4: g.mu_min = std::max(0.0, g.mu_nominal - f * (g.mu_nominal - g.mu_min));
                   g.mu_max = g.mu_nominal + f * (g.mu_max - g.mu_nominal); break;
           case 5: g.eps_f_n *= f; break;
           case 6: g.eps_tau_nmm *= f; break;
-          default: g = base.Scaled(f);
+          default: g = uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, f));
         }
         Evaluator big(model, g);
         ConfigurationVerdict b = big.ConfigurationEvaluation(c, v_t, {}, /*full=*/true);
@@ -316,7 +319,7 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
 
 struct Pipeline {
   explicit Pipeline(const std::string& sample) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos ? "/samples/" + (sample) + "/task.txtpb" : "/" + (sample)));
     cspace = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cspace, sample);
     graph = graph::BuildGraph(*index);
@@ -330,7 +333,7 @@ struct Pipeline {
 };
 
 TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncertainty) {
-  Pipeline p("peg-in-hole");
+  Pipeline p("tests/tasks/peg-in-hole-per-vertex.txtpb");  // the thesis' per-vertex reading
   ASSERT_EQ(p.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   // Into the hole: the peg's bottom (20 mm below its reference point) below the block's top
   // (y = 0) at the arc's end.
@@ -339,7 +342,8 @@ TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncert
     if (p.plan.arcs(a).to().y() < 20) into.push_back(a);
   ASSERT_GE(into.size(), 1u);
   uncertainty::Bounds sample = uncertainty::Bounds::FromTask(p.task);
-  Evaluator coarse(p.index->model(), sample), fine(p.index->model(), sample.Scaled(0.01));
+  Evaluator coarse(p.index->model(), sample),
+      fine(p.index->model(), uncertainty::Bounds::FromTask(io::ScaleUncertainty(p.task, 0.01)));
   for (int a : into) {
     ArcVerdict c = coarse.ArcEvaluation(p.plan.arcs(a));
     EXPECT_EQ(c.label, Label::kAmbiguous) << ArcVerdictText(coarse, a, p.plan.arcs(a), c);
@@ -390,7 +394,7 @@ namespace {
 // Contact-space arcs: the situation an arc is nominally in is never among the situations its
 // configurations are judged by, and every Cc-arc gets a label.
 TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
-  Pipeline p("peg-in-hole");
+  Pipeline p("tests/tasks/peg-in-hole-per-vertex.txtpb");  // the thesis' per-vertex reading
   Evaluator ev(p.index->model(), uncertainty::Bounds::FromTask(p.task));
   int labelled = 0, decided = 0;
   for (const auto& a : p.graph.cc().arcs()) {

@@ -25,7 +25,7 @@ constexpr double kJoinMm = 1e-6;
 
 struct Synthesized {
   Synthesized(const std::string& sample, double scale) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos ? "/samples/" + (sample) + "/task.txtpb" : "/" + (sample)));
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, sample);
     graph = graph::BuildGraph(*index);
@@ -90,8 +90,8 @@ void ExpectStoryConsistent(const Synthesized& s) {
   }
 }
 
-TEST(PathSynthesis, PegInHoleIsNonGuaranteedAndNamesTheArcsNoPatchFixed) {
-  Synthesized s("peg-in-hole", 1);
+TEST(PathSynthesis, PerVertexPegInHoleIsNonGuaranteedAndNamesTheArcsNoPatchFixed) {
+  Synthesized s("tests/tasks/peg-in-hole-per-vertex.txtpb", 1);
   EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_NON_GUARANTEED);
   EXPECT_GT(s.plan.patches_size(), 0);
   EXPECT_NE(s.plan.explanation().find("AMBIGUOUS decided at"), std::string::npos) << s.plan.explanation();

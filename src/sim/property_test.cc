@@ -38,7 +38,9 @@ void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
   io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample +
                                     "/task.txtpb");
   for (std::uint64_t seed = 0; seed < seeds; ++seed) {
-    World w = SampleWorld(task, seed);
+    SampleOptions rigid;  // the physics in rigid worlds (every vertex within its disk)
+    rigid.only = WorldKind::kRigid;
+    World w = SampleWorld(task, seed, rigid);
     if (w.status != WorldStatus::kFeasible) continue;
     QuasiStatic physics(w);
     Prng prng(DeriveSeed(seed, 99));
@@ -101,11 +103,12 @@ TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
 // peg-in-hole samples: every period within the tolerance by the exact intersection area, never a
 // stall, and the peg reaches the hole's bottom (1 mm below the goal).
 TEST(SimPropertyTest, CompliantInsertionsReachTheBottomWithoutPenetrating) {
-  for (const char* sample : {"peg-in-hole", "chamfered-peg-in-hole"}) {
-    io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample +
-                                      "/task.txtpb");
+  for (const char* sample : {"tests/tasks/peg-in-hole-per-vertex.txtpb", "samples/chamfered-peg-in-hole/task.txtpb"}) {
+    io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/" + sample);
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      World w = SampleWorld(task, seed);
+      SampleOptions rigid;
+      rigid.only = WorldKind::kRigid;
+      World w = SampleWorld(task, seed, rigid);
       ASSERT_EQ(w.status, WorldStatus::kFeasible);
       QuasiStatic physics(w);
       double beta = w.static_motion[w.goal_object].phi_rad, rho = w.rho_mm_per_rad;

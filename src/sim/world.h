@@ -20,13 +20,29 @@ namespace fmp::sim {
 
 using Vec3 = std::array<double, 3>;
 
+
+// The kind of a sampled world, as the task's uncertainty declaration allows it (io/task.h): under
+// the per-vertex declaration rigid (every part displaced rigidly, each vertex within its disk),
+// independent (every corner within its disk on its own) or mixed (a rigid part and independent
+// corners, together within the disk); under placement, the placement (every part rigidly within
+// its translation and rotation bounds, every corner within its shape tolerance).
+enum class WorldKind { kNominal, kRigid, kIndependent, kMixed, kPlacement };
+const char* WorldKindName(WorldKind kind);
+// The fraction of sampled worlds that are extreme: every draw (a disk's point, a rotation, mu) on
+// the boundary of its bound rather than inside it.
+constexpr double kExtremeWorldFraction = 0.25;
+
 struct SampleOptions {
-  // Independent vertex deviations (shape errors) within the same disks instead of rigid
-  // displacements: the planner's own model. A world whose polygons stop being simple, or whose
-  // free goal stops being free, is reported, not simulated. A contact goal is then its edges
-  // touched (io/contact_goal.h; no rigid motion carries the nominal goal): never reported.
+  // Per-vertex declarations: only the independent kind of world (every vertex within its disk,
+  // no rigid part). A world whose polygons stop being simple, or whose free goal stops being free,
+  // is reported, not simulated. A contact goal is then its edges touched (io/contact_goal.h; no
+  // rigid motion carries the nominal goal): never reported.
   bool shape_errors = false;
+  // Per-vertex declarations: only this kind (kRigid, kIndependent or kMixed), e.g. for a test of
+  // the physics in rigid worlds; kNominal: every kind, as the declaration allows.
+  WorldKind only = WorldKind::kNominal;
 };
+
 
 enum class WorldStatus {
   kFeasible,
@@ -52,6 +68,9 @@ struct World {
   geometry::Pose goal;                        // real robot configuration at the world's goal
   bool goal_in_contact = false;
   int goal_object = -1;                       // the static object the goal is carried with
+  WorldKind kind = WorldKind::kNominal;
+  bool extreme = false;  // every draw on its bound
+  bool rigid = true;     // no vertex moves but with its part's rigid motion
   WorldStatus status = WorldStatus::kFeasible;
   std::string status_detail;
 };
@@ -59,9 +78,10 @@ struct World {
 // The task's nominal world: no deviation, mu = mu_min, no noise.
 World NominalWorld(const io::TaskModel& task);
 
-// Draws one world (deterministic per seed; random.h). Default: rigid displacements, every vertex
-// of a static object within eps_s, every vertex of M within eps_m, sensing offset within eps_pr
-// (a disk) and eps_phir, mu uniform in [mu_min, mu_max], sensor noise bounds eps_f, eps_tau.
+// Draws one world (deterministic per seed; random.h) of the task's uncertainty declaration: the
+// parts deviated as its model says (WorldKind), the sensing offset within eps_pr (a disk) and
+// eps_phir, mu in [mu_min, mu_max], sensor noise bounds eps_f, eps_tau; a quarter of the worlds
+// extreme (kExtremeWorldFraction).
 World SampleWorld(const io::TaskModel& task, std::uint64_t seed, const SampleOptions& options = {});
 
 // Pose algebra: (a * b)(p) = a(b(p)), and the inverse.

@@ -42,14 +42,20 @@ TEST(PrngTest, FixedSequenceForASeed) {
   }
 }
 
-TEST(WorldTest, RigidDeviationsStayInsideTheirBounds) {
-  for (const char* name : {"peg-in-hole", "l-peg", "pocket-field"}) {
+// Per-vertex declarations: every vertex within its disk in every kind of world; rigid worlds keep
+// every edge's length; every kind occurs, and extreme worlds put the draws on their bounds.
+TEST(WorldTest, PerVertexWorldsStayInsideTheirDisksAndCoverEveryKind) {
+  int kinds[5] = {0, 0, 0, 0, 0}, extreme = 0;
+  for (const char* name : {"l-peg", "pocket-field"}) {
     io::TaskModel task = Sample(name);
+    task.deviation = io::DeviationModel::kPerVertex;
     for (std::uint64_t seed = 0; seed < 200; ++seed) {
       World w = SampleWorld(task, seed);
+      ++kinds[static_cast<int>(w.kind)];
+      extreme += w.extreme;
       for (size_t k = 0; k < w.statics.size(); ++k) {
         EXPECT_LE(MaxVertexMove(w.statics[k], task.statics[k].ring), task.eps_s_mm * (1 + 1e-12));
-        // Rigid: every edge keeps its length.
+        if (w.kind != WorldKind::kRigid) continue;
         for (size_t i = 0; i < w.statics[k].size(); ++i) {
           size_t j = (i + 1) % w.statics[k].size();
           EXPECT_NEAR(geometry::Norm(w.statics[k][j] - w.statics[k][i]),
@@ -57,10 +63,73 @@ TEST(WorldTest, RigidDeviationsStayInsideTheirBounds) {
         }
       }
       EXPECT_LE(MaxVertexMove(w.manipulated, task.manipulated.ring), task.eps_m_mm * (1 + 1e-12));
-      EXPECT_LE(std::hypot(w.sensing_offset.x, w.sensing_offset.y), task.eps_pr_mm);
+      const double offset = std::hypot(w.sensing_offset.x, w.sensing_offset.y);
+      EXPECT_LE(offset, task.eps_pr_mm * (1 + 1e-12));
       EXPECT_LE(std::fabs(w.sensing_offset.phi_rad), task.eps_phir_rad);
+      if (w.extreme) {
+        EXPECT_NEAR(offset, task.eps_pr_mm, 1e-12);
+        EXPECT_EQ(std::fabs(w.sensing_offset.phi_rad), task.eps_phir_rad);
+      }
       EXPECT_GE(w.mu, task.friction.mu_min);
       EXPECT_LE(w.mu, task.friction.mu_max);
+    }
+  }
+  EXPECT_EQ(kinds[static_cast<int>(WorldKind::kNominal)], 0);
+  EXPECT_EQ(kinds[static_cast<int>(WorldKind::kPlacement)], 0);
+  for (WorldKind k : {WorldKind::kRigid, WorldKind::kIndependent, WorldKind::kMixed})
+    EXPECT_GT(kinds[static_cast<int>(k)], 100) << WorldKindName(k);  // a third of 400 each
+  EXPECT_GT(extreme, 70);
+  EXPECT_LT(extreme, 130);
+}
+
+// Placement declarations: each static object and M displaced rigidly within (eps, theta) about the
+// vertex centroid, every vertex within sigma of its rigid place; the goal is carried rigidly.
+TEST(WorldTest, PlacementWorldsStayInsideTheirBounds) {
+  io::TaskModel task = Sample("l-peg");
+  task.deviation = io::DeviationModel::kPlacement;
+  task.eps_s_mm = 2, task.theta_s_rad = 0.02, task.sigma_s_mm = 0.05;
+  task.eps_m_mm = 1, task.theta_m_rad = 0.01, task.sigma_m_mm = 0.02;
+  double largest_theta = 0, largest_t = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    World w = SampleWorld(task, seed);
+    EXPECT_EQ(w.kind, WorldKind::kPlacement);
+    auto check = [&](const geometry::Ring& real, const geometry::Ring& nominal, const Pose& rigid, double eps,
+                     double theta, double sigma) {
+      EXPECT_LE(std::fabs(rigid.phi_rad), theta * (1 + 1e-12));
+      // The translation of the vertex centroid.
+      Vec2 c = io::VertexCentroid(nominal), moved = geometry::Apply(rigid, c);
+      EXPECT_LE(geometry::Norm(moved - c), eps * (1 + 1e-12));
+      geometry::Ring placed = geometry::Place(rigid, nominal);
+      EXPECT_LE(MaxVertexMove(real, placed), sigma * (1 + 1e-12));
+      largest_theta = std::max(largest_theta, std::fabs(rigid.phi_rad) / theta);
+      largest_t = std::max(largest_t, geometry::Norm(moved - c) / eps);
+    };
+    for (size_t k = 0; k < w.statics.size(); ++k)
+      check(w.statics[k], task.statics[k].ring, w.static_motion[k], task.eps_s_mm, task.theta_s_rad, task.sigma_s_mm);
+    check(w.manipulated, task.manipulated.ring, w.grip_from_nominal, task.eps_m_mm, task.theta_m_rad, task.sigma_m_mm);
+  }
+  EXPECT_GT(largest_theta, 0.999);  // extreme worlds reach the bounds
+  EXPECT_GT(largest_t, 0.999);
+}
+
+// A collinear vertex is a point of its edge: in every kind of world it stays on the segment of its
+// neighbouring corners (it never bulges out and touches first).
+TEST(WorldTest, CollinearVerticesStayOnTheirEdge) {
+  io::TaskModel task = Sample("l-peg");
+  // M gets a collinear vertex in the middle of its bottom edge, between corners 0 and 1.
+  geometry::Ring& m = task.manipulated.ring;
+  m.insert(m.begin() + 1, 0.5 * (m[0] + m[1]));
+  ASSERT_EQ(io::CornerVertices(m).size(), m.size() - 1);
+  for (io::DeviationModel model : {io::DeviationModel::kPerVertex, io::DeviationModel::kPlacement}) {
+    task.deviation = model;
+    task.sigma_m_mm = 0.3;
+    for (std::uint64_t seed = 0; seed < 100; ++seed) {
+      World w = SampleWorld(task, seed);
+      // Still collinear by the model's own rule (to the rounding of the interpolation), so still no
+      // corner: the corners of the world's M are the nominal ones.
+      EXPECT_EQ(io::CornerVertices(w.manipulated), io::CornerVertices(m)) << "seed " << seed;
+      const Vec2 a = w.manipulated[0], b = w.manipulated[1], c = w.manipulated[2];
+      EXPECT_LE(std::fabs(geometry::Cross(c - a, b - a)) / geometry::Norm(c - a), 1e-12) << "seed " << seed;
     }
   }
 }
@@ -78,8 +147,11 @@ TEST(WorldTest, SameSeedSameWorldOtherSeedOtherWorld) {
 // placed at the real goal sits where the nominal M sat relative to the nominal hole.
 TEST(WorldTest, GoalIsCarriedWithItsStaticObject) {
   io::TaskModel task = Sample("peg-in-hole");
+  task.deviation = io::DeviationModel::kPerVertex;
+  SampleOptions rigid;
+  rigid.only = WorldKind::kRigid;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    World w = SampleWorld(task, seed);
+    World w = SampleWorld(task, seed, rigid);
     ASSERT_EQ(w.goal_object, 0);
     EXPECT_EQ(w.status, WorldStatus::kFeasible) << w.status_detail;
     geometry::Ring real_m = geometry::Place(w.goal, w.manipulated);
@@ -98,8 +170,11 @@ TEST(WorldTest, GoalIsCarriedWithItsStaticObject) {
 TEST(WorldTest, ContactGoalStaysAContactUnderRigidDeviations) {
   io::TaskModel task = Sample("block-in-corner");
   ASSERT_TRUE(task.goal_in_contact);
+  task.deviation = io::DeviationModel::kPerVertex;
+  SampleOptions rigid;
+  rigid.only = WorldKind::kRigid;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    World w = SampleWorld(task, seed);
+    World w = SampleWorld(task, seed, rigid);
     EXPECT_EQ(w.status, WorldStatus::kFeasible) << seed << ": " << w.status_detail;
   }
 }
@@ -107,7 +182,7 @@ TEST(WorldTest, ContactGoalStaysAContactUnderRigidDeviations) {
 // Shape errors of eps_s = 5 mm in a 21 mm hole for a 20 mm peg: many worlds lose the goal, and each
 // report is confirmed by the exact classification of the placed goal.
 TEST(WorldTest, ShapeErrorsReportWorldsWhoseGoalIsNoLongerFree) {
-  io::TaskModel task = Sample("peg-in-hole");
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/tests/tasks/peg-in-hole-per-vertex.txtpb");
   SampleOptions opt;
   opt.shape_errors = true;
   int infeasible = 0, feasible = 0;
@@ -115,7 +190,7 @@ TEST(WorldTest, ShapeErrorsReportWorldsWhoseGoalIsNoLongerFree) {
     World w = SampleWorld(task, seed, opt);
     for (size_t k = 0; k < w.statics.size(); ++k)
       for (size_t i = 0; i < w.statics[k].size(); ++i)
-        EXPECT_LE(geometry::Norm(w.statics[k][i] - task.statics[k].ring[i]), task.eps_s_mm);
+        EXPECT_LE(geometry::Norm(w.statics[k][i] - task.statics[k].ring[i]), task.eps_s_mm * (1 + 1e-12));
     if (w.status == WorldStatus::kShapeInvalid) continue;
     geometry::Overlap o = geometry::Classify(geometry::Place(w.goal, w.manipulated), w.statics[0]);
     if (w.status == WorldStatus::kGoalNotFree) {

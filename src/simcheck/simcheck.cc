@@ -295,8 +295,13 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
   const uncertainty::Bounds& b = ev.bounds();
   within.eps_pr_mm = b.eps_pr_mm;
   within.eps_phir_rad = b.eps_phir_rad;
-  within.eps_s_mm = b.eps_s_mm;
-  within.eps_m_mm = b.eps_m_mm;
+  within.deviation = b.statics.model;
+  within.eps_s_mm = b.statics.eps_mm;
+  within.theta_s_rad = b.statics.theta_rad;
+  within.sigma_s_mm = b.statics.sigma_mm;
+  within.eps_m_mm = b.manipulated.eps_mm;
+  within.theta_m_rad = b.manipulated.theta_rad;
+  within.sigma_m_mm = b.manipulated.sigma_mm;
   within.friction.mu_min = b.mu_min;
   within.friction.mu_max = b.mu_max;
   within.eps_f_n = b.eps_f_n;
@@ -306,6 +311,7 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
   s.worlds = worlds;
   sim::SampleOptions sample;
   sample.shape_errors = options.shape_errors;
+  sample.only = options.only;
   for (int k = 0; k < worlds; ++k) {
     sim::World world = sim::SampleWorld(within, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
     // With shape errors the nominal contact goal rarely touches exactly (sim::CheckGoal): such a

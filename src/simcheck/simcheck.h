@@ -33,6 +33,7 @@ struct SimCheckOptions {
   double horizon_s = 0.25;      // how long v_t is held (rounded up to control periods)
   double max_back_off_mm = 20;  // a penetrating real start is moved back along -v_t at most this far
   bool shape_errors = false;    // sim::SampleOptions::shape_errors
+  sim::WorldKind only = sim::WorldKind::kNominal;  // sim::SampleOptions::only
   // Simulate the worlds whose contact goal penetrates or no longer touches (WorldStatus::
   // kGoalNotContact; with shape_errors, almost every world) instead of counting them unrealizable;
   // their goal stays sim::World::goal (the nominal one when no rigid motion carries it). For the

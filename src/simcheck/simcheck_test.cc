@@ -17,7 +17,7 @@ namespace {
 class SimCheckPegInHole : public ::testing::Test {
  protected:
   SimCheckPegInHole()
-      : task_(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb")),
+      : task_(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/tests/tasks/peg-in-hole-per-vertex.txtpb")),
         model_(task_),
         ev_(model_, uncertainty::Bounds::FromTask(task_)) {}
   io::TaskModel task_;
@@ -70,9 +70,9 @@ TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
 // two senses differ ("the contacts' motion regions disagree"). The physics (nominal world) lands
 // on both vertices and slides without turning, as the verdict now predicts.
 TEST(SimCheckFlat, FlatPairSlidesFlatAndIsCompliant) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/tests/tasks/peg-in-hole-per-vertex.txtpb");
   cspace::Model model(task);
-  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task).Scaled(0.1));
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, 0.1)));
   planning::ConfigurationVerdict v = ev.ConfigurationEvaluation({30, 20.01, 0}, {-4, -3, 0}, {}, /*full=*/true);
   const planning::SituationVerdict* pair = nullptr;
   for (const planning::SituationVerdict& s : v.situations)
@@ -102,9 +102,9 @@ TEST(SimCheckFlat, FlatPairSlidesFlatAndIsCompliant) {
 // sweep's first reading) c_1 - c_real is just the sensing offset (0, -0.005), which points into the
 // contact: "does not reduce the error" in every such world, whatever the motion (the bug).
 TEST(SimCheckFrames, ErrorIsMeasuredInTheFrameOfTheObjectTouched) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/tests/tasks/peg-in-hole-per-vertex.txtpb");
   cspace::Model model(task);
-  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task).Scaled(0.1));
+  planning::Evaluator ev(model, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, 0.1)));
   sim::World world = sim::NominalWorld(task);
   for (geometry::Vec2& p : world.statics[0]) p.y += 0.3;
   world.static_motion[0] = {0, 0.3, 0};
@@ -137,7 +137,7 @@ namespace {
 // hole's corner on the peg (A s0v3/m0) and a peg vertex on a face sense forces within two
 // readings' noise. Each reported pair is checked here from the worlds' own numbers.
 TEST(SimCheckConfusable, PegIntoTheHoleHasWorldsForceSensingCannotTellApart) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/tests/tasks/peg-in-hole-per-vertex.txtpb");
   cspace::Model model(task);
   planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task));
   const double phi = 0.965407 * M_PI / 180;
@@ -178,7 +178,7 @@ class SimCheckCornerGoal : public ::testing::Test {
   SimCheckCornerGoal()
       : task_(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb")),
         model_(task_),
-        ev_(model_, uncertainty::Bounds::FromTask(task_).Scaled(0.01)) {}
+        ev_(model_, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task_, 0.01))) {}
   planning::ConfigurationVerdict Deciding() const {
     const double rho = task_.rho_mm_per_rad, w = -2.426894 * M_PI / 180;
     return ev_.ConfigurationEvaluation({-29.9757, 5.01476, 0.0138792 * M_PI / 180}, {-4.25638, -2.5805, rho * w}, {},
@@ -192,6 +192,7 @@ class SimCheckCornerGoal : public ::testing::Test {
 TEST_F(SimCheckCornerGoal, RigidWorldsStopAtTheWorldsGoal) {
   SimCheckOptions options;
   options.horizon_s = 1.2;
+  options.only = sim::WorldKind::kRigid;
   SimulationCheck s = CheckBySimulation(ev_, task_, Deciding(), 24, /*seed=*/1, options);
   EXPECT_EQ(s.label, planning::Label::kAmbiguous);
   EXPECT_GE(s.stopped, 20);

@@ -44,7 +44,7 @@ bool NearContact(const io::TaskModel& task, const planning::Evaluator& ev, sim::
   double phi = prng.Uniform01() < 0.5 ? prng.Uniform(phi_lo, phi_hi) : std::clamp(0.0, phi_lo, phi_hi);
   Configuration p = {prng.Uniform(task.x_min, task.x_max), prng.Uniform(task.y_min, task.y_max), phi};
   Configuration c_A = ev.index().NearestContactConfiguration(k, p);
-  double R = ev.bounds().Radius(contacts[k].lever_mm);
+  double R = ev.index().Radius(k);
   geometry::Vec2 d = prng.InDisk(R);
   *c = {c_A.x + d.x, c_A.y + d.y, c_A.phi + prng.Uniform(-1, 1) * ev.bounds().eps_phir_rad};
   if (!Admissible(task, *c)) return false;

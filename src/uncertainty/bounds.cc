@@ -1,15 +1,13 @@
 #include "uncertainty/bounds.h"
 
-#include <algorithm>
-
 namespace fmp::uncertainty {
 
 Bounds Bounds::FromTask(const io::TaskModel& task) {
   Bounds b;
   b.eps_pr_mm = task.eps_pr_mm;
   b.eps_phir_rad = task.eps_phir_rad;
-  b.eps_s_mm = task.eps_s_mm;
-  b.eps_m_mm = task.eps_m_mm;
+  b.statics = io::DeviationOf(task, /*static_object=*/true);
+  b.manipulated = io::DeviationOf(task, /*static_object=*/false);
   b.mu_min = task.friction.mu_min;
   b.mu_max = task.friction.mu_max;
   b.mu_nominal = 0.5 * (b.mu_min + b.mu_max);
@@ -22,20 +20,6 @@ Bounds Bounds::FromTask(const io::TaskModel& task) {
   if (control.damping_size() == 3)
     for (int k = 0; k < 3; ++k)
       if (control.damping(k) > 0) b.accommodation[k] = 1 / control.damping(k);
-  return b;
-}
-
-Bounds Bounds::Scaled(double k) const {
-  Bounds b = *this;
-  b.eps_pr_mm *= k;
-  b.eps_phir_rad *= k;
-  b.eps_s_mm *= k;
-  b.eps_m_mm *= k;
-  b.eps_f_n *= k;
-  b.eps_tau_nmm *= k;
-  double half = 0.5 * (mu_max - mu_min) * k;
-  b.mu_min = std::max(0.0, mu_nominal - half);
-  b.mu_max = mu_nominal + half;
   return b;
 }
 

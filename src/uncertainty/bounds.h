@@ -1,6 +1,6 @@
 // The uncertainty bounds and control constants the evaluation uses (DESIGN.md section 3), taken
-// from a task: robot position eps_pr and orientation eps_phir (observed versus real), static and
-// manipulated vertex disks eps_s, eps_m, the friction range [mu_min, mu_max], force and torque
+// from a task: robot position eps_pr and orientation eps_phir (observed versus real), how the
+// static and manipulated vertices deviate (the declaration: per vertex, or placement), the friction range [mu_min, mu_max], force and torque
 // sensing errors eps_f, eps_tau, and the generalized damper (thesis eq. 4.1) A = B^-1 in
 // q = (x, y, rho phi).
 #pragma once
@@ -13,8 +13,8 @@ namespace fmp::uncertainty {
 struct Bounds {
   double eps_pr_mm = 0;
   double eps_phir_rad = 0;
-  double eps_s_mm = 0;
-  double eps_m_mm = 0;
+  // How the static objects' and M's vertices may deviate (the task's declaration, io/task.h).
+  io::PartDeviation statics, manipulated;
   double mu_min = 0, mu_max = 0;
   double mu_nominal = 0;  // the middle of the range: the friction of the nominal damper solution
   double eps_f_n = 0;
@@ -36,12 +36,9 @@ struct Bounds {
   // whole domains. Kept for the tests of load_bound and for finding the defect.
   bool force_domains_under_command = false;
 
+  // The bounds of a task as read (a task at another uncertainty scale: io::ScaleUncertainty first,
+  // the one implementation of the scale).
   static Bounds FromTask(const io::TaskModel& task);
-  // Every uncertainty times k (the friction range about its middle); rho, f_d and A unchanged.
-  Bounds Scaled(double k) const;
-  // The radius (mm) within which a feature can touch: eps_s + eps_m + eps_pr, plus the sweep
-  // lever_mm * eps_phir of a point lever_mm from the reference point.
-  double Radius(double lever_mm) const { return eps_s_mm + eps_m_mm + eps_pr_mm + lever_mm * eps_phir_rad; }
 };
 
 }  // namespace fmp::uncertainty

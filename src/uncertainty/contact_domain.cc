@@ -23,13 +23,6 @@ int IndexOf(const geometry::Ring& ring, Vec2 p) {
   return -1;
 }
 
-// The angle (rad) by which the direction of an edge of length len can turn when each of its ends
-// moves within eps: asin(2 eps / len), or pi/2 (any direction) when the end disks overlap.
-double EdgeTurn(double eps, double len) {
-  if (eps <= 0) return 0;
-  return 2 * eps < len ? std::asin(2 * eps / len) : M_PI / 2;
-}
-
 std::string LabelOf(const fmp::v1::Contact& c) {
   const std::string so = std::to_string(c.static_object());
   if (c.type() == fmp::v1::Contact::TYPE_A)
@@ -47,6 +40,14 @@ Vec2 Unit(Vec2 v) {
 ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : model_(model), bounds_(bounds) {
   const geometry::Ring& m = model.manipulated().ring;
   const int nm = static_cast<int>(m.size());
+  // The centres of the parts' rigid deviations: the vertex centroids of the task's own rings (the
+  // worlds' sim::SampleWorld turns each part about them).
+  const io::TaskModel& task = model.task();
+  std::vector<Vec2> static_centre;
+  for (const auto& o : task.statics) static_centre.push_back(io::VertexCentroid(o.ring));
+  const Vec2 manipulated_centre = io::VertexCentroid(task.manipulated.ring);
+  auto static_move = [&](int object, Vec2 p) { return bounds_.statics.VertexMm(Norm(p - static_centre[object])); };
+  auto manipulated_move = [&](Vec2 a) { return bounds_.manipulated.VertexMm(Norm(a - manipulated_centre)); };
   for (const Vec2& a : m) object_radius_ = std::max(object_radius_, Norm(a));
   const auto& defs = model.contacts();
   for (int id = 0; id < static_cast<int>(defs.size()); ++id) {
@@ -65,6 +66,8 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
       if (!model.statics()[c.static_object].convex_vertex[c.static_feature]) continue;  // a reflex vertex never touches
       c.lever_mm = std::max(Norm(d.a0), Norm(d.a1));
       c.manipulated_edge_len = Norm(d.a1 - d.a0);
+      c.static_move_mm = static_move(c.static_object, d.b0);
+      c.manipulated_move_mm = std::max(manipulated_move(d.a0), manipulated_move(d.a1));
       Vec2 prev = s[(c.static_feature + ns - 1) % ns], next = s[(c.static_feature + 1) % ns];
       c.vertex_edge_dir[0] = Unit(prev - d.b0);
       c.vertex_edge_dir[1] = Unit(next - d.b0);
@@ -76,6 +79,8 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
       if (!model.manipulated().convex_vertex[c.manipulated_feature]) continue;
       c.lever_mm = Norm(d.a0);
       c.static_edge_len = Norm(d.b1 - d.b0);
+      c.static_move_mm = std::max(static_move(c.static_object, d.b0), static_move(c.static_object, d.b1));
+      c.manipulated_move_mm = manipulated_move(d.a0);
       Vec2 prev = m[(c.manipulated_feature + nm - 1) % nm], next = m[(c.manipulated_feature + 1) % nm];
       c.vertex_edge_dir[0] = Unit(prev - d.a0);
       c.vertex_edge_dir[1] = Unit(next - d.a0);
@@ -84,7 +89,7 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
     }
     c.label = LabelOf(d.proto);
     contacts_.push_back(c);
-    radius_.push_back(bounds_.Radius(c.lever_mm));
+    radius_.push_back(c.static_move_mm + c.manipulated_move_mm + bounds_.eps_pr_mm + c.lever_mm * bounds_.eps_phir_rad);
     max_radius_ = std::max(max_radius_, radius_.back());
   }
   BuildGrid();
@@ -179,16 +184,16 @@ bool ContactIndex::Applicable(int contact, double cs, double sn) const {
     Vec2 e = d.a1 - d.a0;
     Vec2 n = Unit({e.y, -e.x});
     normal = {cs * n.x - sn * n.y, sn * n.x + cs * n.y};
-    turn_touched = EdgeTurn(bounds_.eps_m_mm, c.manipulated_edge_len);
+    turn_touched = bounds_.manipulated.EdgeTurnRad(c.manipulated_edge_len);
   } else {
     Vec2 e = d.b1 - d.b0;
     Vec2 n = Unit({e.y, -e.x});
     normal = {cs * n.x + sn * n.y, -sn * n.x + cs * n.y};  // turned by -phi: the object frame of a0's edges
-    turn_touched = EdgeTurn(bounds_.eps_s_mm, c.static_edge_len);
+    turn_touched = bounds_.statics.EdgeTurnRad(c.static_edge_len);
   }
   for (int k = 0; k < 2; ++k) {
     double turn = bounds_.eps_phir_rad + turn_touched +
-                  EdgeTurn(c.type_a ? bounds_.eps_s_mm : bounds_.eps_m_mm, c.vertex_edge_len[k]);
+                  (c.type_a ? bounds_.statics : bounds_.manipulated).EdgeTurnRad(c.vertex_edge_len[k]);
     if (turn >= M_PI / 2) continue;
     if (Dot(normal, c.vertex_edge_dir[k]) < -std::sin(turn) - kSignTolerance) return false;
   }
@@ -213,18 +218,37 @@ std::vector<int> ContactIndex::CompatibleContacts(const Configuration& c) const 
   return out;
 }
 
+double ContactIndex::SharedMove(const std::vector<int>& ids) const {
+  // M's part: the whole move of a vertex every contact touches with (type B, one manipulated
+  // vertex), else M's rigid translation (placement; 0 per vertex).
+  const BasicContact& first = contacts_[ids[0]];
+  bool one_m_vertex = !first.type_a, one_s_vertex = first.type_a, one_object = true;
+  for (int k : ids) {
+    const BasicContact& c = contacts_[k];
+    one_m_vertex = one_m_vertex && !c.type_a && c.manipulated_feature == first.manipulated_feature;
+    one_s_vertex = one_s_vertex && c.type_a && c.static_object == first.static_object &&
+                   c.static_feature == first.static_feature;
+    one_object = one_object && c.static_object == first.static_object;
+  }
+  double shared_m = one_m_vertex ? first.manipulated_move_mm : bounds_.manipulated.SharedMm();
+  // The static part: the whole move of one static vertex, else the static object's rigid
+  // translation when every contact touches the same object.
+  double shared_s = one_s_vertex ? first.static_move_mm : one_object ? bounds_.statics.SharedMm() : 0;
+  for (int k : ids) {
+    shared_m = std::min(shared_m, contacts_[k].manipulated_move_mm);
+    shared_s = std::min(shared_s, contacts_[k].static_move_mm);
+  }
+  return bounds_.eps_pr_mm + shared_m + shared_s;
+}
+
 bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) const {
-  const BasicContact &ci = contacts_[i], &cj = contacts_[j];
-  double shared = 0;  // a vertex both touch with: one deviation
-  if (!ci.type_a && !cj.type_a && ci.manipulated_feature == cj.manipulated_feature) shared = bounds_.eps_m_mm;
-  if (ci.type_a && cj.type_a && ci.static_object == cj.static_object && ci.static_feature == cj.static_feature)
-    shared = bounds_.eps_s_mm;
+  const double shared = SharedMove({i, j});
   std::vector<Capsule> sets(3);
-  sets[0] = {{c.x, c.y}, {c.x, c.y}, bounds_.eps_pr_mm + shared};
+  sets[0] = {{c.x, c.y}, {c.x, c.y}, shared};
   int ids[2] = {i, j};
   for (int k = 0; k < 2; ++k) {
     Def(ids[k]).Segment(c.phi, &sets[k + 1].a, &sets[k + 1].b);
-    sets[k + 1].r = std::max(0.0, radius_[ids[k]] - bounds_.eps_pr_mm - shared);
+    sets[k + 1].r = std::max(0.0, radius_[ids[k]] - shared);
   }
   return CapsulesMeet(sets, kCompatibleSlackMm);
 }
@@ -247,11 +271,14 @@ std::vector<Situation> ContactIndex::CompatibleTriples(const Configuration& c, c
       for (size_t d = b + 1; d < members.size(); ++d) {
         if (!have.count({members[a], members[d]}) || !have.count({members[b], members[d]})) continue;
         std::vector<Capsule> sets(4);
-        sets[0] = {{c.x, c.y}, {c.x, c.y}, bounds_.eps_pr_mm};
         int ids[3] = {members[a], members[b], members[d]};
+        // The shared deviations of all three (vertex deviations otherwise independent: an outer
+        // bound of shared ones).
+        const double shared = SharedMove({ids[0], ids[1], ids[2]});
+        sets[0] = {{c.x, c.y}, {c.x, c.y}, shared};
         for (int k = 0; k < 3; ++k) {
           Def(ids[k]).Segment(c.phi, &sets[k + 1].a, &sets[k + 1].b);
-          sets[k + 1].r = std::max(0.0, radius_[ids[k]] - bounds_.eps_pr_mm);
+          sets[k + 1].r = std::max(0.0, radius_[ids[k]] - shared);
         }
         if (CapsulesMeet(sets, kCompatibleSlackMm)) out.push_back({{ids[0], ids[1], ids[2]}});
       }

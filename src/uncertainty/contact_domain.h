@@ -5,14 +5,17 @@
 // Outer bounds (a compatible contact may in truth be impossible; an impossible one is never
 // missed), each a disk-capsule test in the reference point's plane at the observed orientation:
 //  - one basic contact: the observed reference point lies within
-//    R = eps_s + eps_m + eps_pr + lever * eps_phir of the contact's segment at phi_o (lever: the
-//    largest distance from the reference point to the manipulated feature; the sweep of a
-//    rotation by eps_phir moves it at most that far), and the contact is applicable at phi_o
-//    with its edge directions widened by eps_phir and asin(2 eps / L);
-//  - two basic contacts: one robot deviation for both (the disk of radius eps_pr about p_o meets
-//    both capsules of radius R - eps_pr); a vertex the two share has one deviation (its eps moves
-//    from the capsules to the disk). The orientation deviation is bounded per contact (its lever
-//    term), which is where the bound is outer.
+//    R = d_s + d_m + eps_pr + lever * eps_phir of the contact's segment at phi_o (d_s, d_m: the
+//    largest move of the touching static and manipulated features under the declaration,
+//    io::PartDeviation::VertexMm; lever: the largest distance from the reference point to the
+//    manipulated feature; the sweep of a rotation by eps_phir moves it at most that far), and the
+//    contact is applicable at phi_o with its edge directions widened by eps_phir and each edge's
+//    turn (io::PartDeviation::EdgeTurnRad);
+//  - two basic contacts: the deviations both share are one (the disk of radius eps_pr about p_o,
+//    plus M's rigid translation under placement, plus the static object's when both touch the
+//    same one, plus the whole move of a vertex both touch with, meets both capsules of radius R
+//    less that shared part). Rotations are bounded per contact (their lever terms), which is where
+//    the bound is outer.
 // Basic contacts are indexed by their static features in a uniform grid over the reference point's
 // plane: a query tests only the contacts of the features within reach (the uncertainty radius plus
 // the size of the manipulated object) of the observed reference point.
@@ -38,6 +41,9 @@ struct BasicContact {
   int static_feature = -1;   // simplified index: vertex (A) or edge (B)
   int manipulated_feature = -1;  // simplified index: edge (A) or vertex (B)
   double lever_mm = 0;       // largest distance from the reference point to the manipulated feature
+  // The largest move of the touching features in a world of the declaration (io::PartDeviation):
+  // the static vertex or edge (its end vertices), the manipulated vertex or edge, mm.
+  double static_move_mm = 0, manipulated_move_mm = 0;
   double static_edge_len = 0, manipulated_edge_len = 0;  // type B / type A, mm
   // Applicability: the directions (object frame for manipulated, world for static) of the two
   // edges at the touching vertex, which must stay outside the touched edge.
@@ -62,6 +68,9 @@ class ContactIndex {
   const std::vector<BasicContact>& contacts() const { return contacts_; }
   const cspace::ContactDef& Def(int contact) const { return model_.contacts()[contacts_[contact].id]; }
 
+  // R of the contact (above): no world touches it from an observed reference point further from
+  // its segment, mm.
+  double Radius(int contact) const { return radius_[contact]; }
   // The contact's segment of reference points at phi (cspace::ContactDef::Segment) and the
   // distance of p to it, mm.
   double Distance(int contact, const Configuration& c) const;
@@ -105,6 +114,8 @@ class ContactIndex {
   const cspace::Model& model_;
   Bounds bounds_;
   std::vector<BasicContact> contacts_;
+  // The deviations both contacts of a pair (or all of a triple) share, mm (see above).
+  double SharedMove(const std::vector<int>& contacts) const;
   std::vector<double> radius_;  // R of each contact, mm
   std::vector<Feature> features_;
   // Grid over the reference point's plane: cell -> the features whose reach meets it.

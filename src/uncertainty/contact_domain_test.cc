@@ -50,23 +50,41 @@ TEST(CapsulesMeet, AgreesWithADenseGrid) {
   EXPECT_LT(disagree, 40);
 }
 
-// Moves every vertex of the task's polygons within the stated disks (eps_s static, eps_m
-// manipulated), uniformly in the disk.
+// A world of the task's declaration, written out here from its definition (task.proto): per
+// vertex, every vertex within its disk (eps_s static, eps_m manipulated) uniformly; placement,
+// each part turned within theta about its vertex centroid and moved within eps, then every vertex
+// within sigma. A third of the draws take their bounds (the extreme worlds).
 io::TaskModel Perturbed(const io::TaskModel& task, std::mt19937& rng) {
   io::TaskModel t = task;
   std::uniform_real_distribution<double> u01(0, 1);
-  auto move = [&](Vec2& p, double eps) {
-    double a = 2 * M_PI * u01(rng), r = eps * std::sqrt(u01(rng));
-    p = {p.x + r * std::cos(a), p.y + r * std::sin(a)};
+  auto disk = [&](double eps) {
+    double a = 2 * M_PI * u01(rng), r = u01(rng) < 1.0 / 3 ? eps : eps * std::sqrt(u01(rng));
+    return Vec2{r * std::cos(a), r * std::sin(a)};
   };
-  for (auto& s : t.statics)
-    for (Vec2& p : s.ring) move(p, task.eps_s_mm);
-  for (Vec2& p : t.manipulated.ring) move(p, task.eps_m_mm);
+  auto deviate = [&](geometry::Ring& ring, double eps, double theta, double sigma) {
+    if (task.deviation == io::DeviationModel::kPerVertex) {
+      for (Vec2& p : ring) p = p + disk(eps);
+      return;
+    }
+    Vec2 c{0, 0};
+    for (Vec2 p : ring) c = c + p;
+    c = (1.0 / ring.size()) * c;
+    const double th = u01(rng) < 1.0 / 3 ? (u01(rng) < 0.5 ? -theta : theta) : theta * (2 * u01(rng) - 1);
+    const Vec2 shift = disk(eps);
+    for (Vec2& p : ring) p = c + geometry::Rotate(th, p - c) + shift + disk(sigma);
+  };
+  for (auto& s : t.statics) deviate(s.ring, task.eps_s_mm, task.theta_s_rad, task.sigma_s_mm);
+  deviate(t.manipulated.ring, task.eps_m_mm, task.theta_m_rad, task.sigma_m_mm);
   return t;
 }
 
+io::TaskModel Task(const std::string& name) {
+  const std::string path = name.find('/') == std::string::npos ? "/samples/" + name + "/task.txtpb" : "/" + name;
+  return io::LoadTask(std::string(FMP_SOURCE_DIR) + path);
+}
+
 void CheckOuterBound(const std::string& sample, uint32_t seed, int worlds) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+  io::TaskModel task = Task(sample);
   cspace::Model model(task);
   ContactIndex index(model, Bounds::FromTask(task));
   std::mt19937 rng(seed);
@@ -100,8 +118,8 @@ void CheckOuterBound(const std::string& sample, uint32_t seed, int worlds) {
 // Two contacts at once: every vertex of a perturbed world's free slice between two contact edges is
 // a configuration where both hold; observed within the robot's bounds, the pair is compatible
 // (one robot deviation; a shared vertex has one deviation).
-void CheckPairOuterBound(const std::string& sample, uint32_t seed, int worlds) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
+void CheckPairOuterBound(const std::string& sample, uint32_t seed, int worlds, bool expect_shared = true) {
+  io::TaskModel task = Task(sample);
   cspace::Model model(task);
   ContactIndex index(model, Bounds::FromTask(task));
   std::vector<int> of_model(model.contacts().size(), -1);
@@ -139,13 +157,21 @@ void CheckPairOuterBound(const std::string& sample, uint32_t seed, int worlds) {
     }
   }
   EXPECT_GT(checked, worlds) << sample;
-  EXPECT_GT(shared, 0) << sample;  // pairs with a shared vertex were among them
+  if (expect_shared) EXPECT_GT(shared, 0) << sample;  // pairs with a shared vertex were among them
 }
 
-TEST(ContactIndex, PairOuterBoundOnPegInHole) { CheckPairOuterBound("peg-in-hole", 11, 60); }
+// Placement worlds keep the hole's shape: the peg never reaches into a corner with one vertex at two
+// faces at a random orientation, so no pair with a shared vertex occurs (the other tasks have them).
+TEST(ContactIndex, PairOuterBoundOnPegInHole) { CheckPairOuterBound("peg-in-hole", 11, 60, /*expect_shared=*/false); }
+TEST(ContactIndex, PairOuterBoundOnPerVertexPegInHole) {
+  CheckPairOuterBound("tests/tasks/peg-in-hole-per-vertex.txtpb", 13, 60);
+}
 TEST(ContactIndex, PairOuterBoundOnLPeg) { CheckPairOuterBound("l-peg", 12, 60); }
 
 TEST(ContactIndex, OuterBoundOnPegInHole) { CheckOuterBound("peg-in-hole", 1, 150); }
+TEST(ContactIndex, OuterBoundOnPerVertexPegInHole) {
+  CheckOuterBound("tests/tasks/peg-in-hole-per-vertex.txtpb", 3, 150);
+}
 TEST(ContactIndex, OuterBoundOnLPeg) { CheckOuterBound("l-peg", 2, 150); }
 
 // The grid returns what testing every contact returns.

@@ -11,11 +11,6 @@ using cspace::Vec2;
 
 namespace {
 
-double EdgeTurn(double eps, double len) {
-  if (eps <= 0) return 0;
-  return 2 * eps < len ? std::asin(2 * eps / len) : M_PI / 2;
-}
-
 double Norm3(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 // Phase-1 simplex: is there x >= 0 with M x = rhs (rows m, columns n; M row-major, m * n)? Dense,
@@ -116,16 +111,16 @@ ForceRange ForceRangeOf(const ContactIndex& index, int contact, const Configurat
     // normal, applied at the static vertex.
     Vec2 e = geometry::Rotate(c_o.phi, d.a1 - d.a0);
     f.theta0 = std::atan2(e.x, -e.y);  // inward normal (-e.y, e.x)
-    f.dtheta = b.eps_phir_rad + EdgeTurn(b.eps_m_mm, c.manipulated_edge_len);
+    f.dtheta = b.eps_phir_rad + b.manipulated.EdgeTurnRad(c.manipulated_edge_len);
     f.r0 = d.b0 - Vec2{c_o.x, c_o.y};
-    f.r_slack = b.eps_s_mm + b.eps_pr_mm;
+    f.r_slack = c.static_move_mm + b.eps_pr_mm;
   } else {
     // Manipulated vertex a on static edge [b0, b1]: along the edge's outward normal, at the vertex.
     Vec2 e = d.b1 - d.b0;
     f.theta0 = std::atan2(-e.x, e.y);  // outward normal (e.y, -e.x)
-    f.dtheta = EdgeTurn(b.eps_s_mm, c.static_edge_len);
+    f.dtheta = b.statics.EdgeTurnRad(c.static_edge_len);
     f.r0 = geometry::Rotate(c_o.phi, d.a0);
-    f.r_slack = b.eps_m_mm + geometry::Norm(d.a0) * b.eps_phir_rad;
+    f.r_slack = c.manipulated_move_mm + geometry::Norm(d.a0) * b.eps_phir_rad;
   }
   return f;
 }
