@@ -18,7 +18,7 @@
 using Cxx = import "/capnp/c++.capnp";
 $Cxx.namespace("fmp::rpc::v1");
 
-const protocolVersion :UInt32 = 1;
+const protocolVersion :UInt32 = 2;
 
 struct Pose {
   # world_from_gripper: x mm, y mm, phi rad.
@@ -104,4 +104,7 @@ interface TrialRobot {
   step @3 (velocity :Vec3) -> (measured :Measured);
   # command, then read: the control loop's round trip in one call.
   truth @4 () -> (truth :Truth);
+  setDamping @5 (damping :Vec3) -> ();
+  # sim::Robot::SetDamping: the accommodation from now on, the diagonal of B in q (N*s/mm); an
+  # infinite c (b_phi) holds the orientation stiffly. Reset restores the task's damping.
 }

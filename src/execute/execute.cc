@@ -63,6 +63,7 @@ class Trial {
   }
   void TaskExecution();
   bool FollowMotion(int i);
+  void SetAccommodation(const Motion& m);
   bool FollowPositionPath(int i);
   bool Advance(const motion::Vec3& velocity, int i);
   void EstimateParameters(const std::vector<int>& contacts);
@@ -178,6 +179,7 @@ void Trial::TaskExecution() {
 bool Trial::FollowMotion(int i) {
   Motion resumed;
   const Motion* m = &f_.commands().motions(i);
+  SetAccommodation(*m);
   const int budget = Budget(*m);
   const Motion* original = m;
   for (int k = 0;; ++k) {
@@ -225,6 +227,15 @@ bool Trial::FollowMotion(int i) {
     }
     if (!Advance(v, i)) return false;
   }
+}
+
+// The motion's accommodation (DESIGN.md section 5): the commands' damping, with an infinite b_phi
+// where the motion holds the orientation.
+void Trial::SetAccommodation(const Motion& m) {
+  const auto& d = f_.commands().damping();
+  const std::array<double, 3> b = {d.size() == 3 ? d[0] : 1, d.size() == 3 ? d[1] : 1,
+                                   m.orientation_held() ? INFINITY : d.size() == 3 ? d[2] : 1};
+  robot_.SetDamping(b);
 }
 
 // A motion ended by TCF that stopped short of its arc's end (the expected contact met early in this

@@ -268,6 +268,7 @@ class WorldRobot : public sim::TrialRobot {
   double period_s() const override { return world_.period_s; }
   sim::Measured Read() override { return robot_->Read(); }
   void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
+  void SetDamping(const std::array<double, 3>& b) override { robot_->SetDamping(b); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
     sim::TrialWorld w;
@@ -376,6 +377,7 @@ class FailingRobot : public sim::TrialRobot {
       : robot_(std::move(task)), commands_(std::move(commands)), fail_at_(fail_at) {}
   double period_s() const override { return robot_.period_s(); }
   sim::Measured Read() override { return robot_.Read(); }
+  void SetDamping(const std::array<double, 3>& b) override { robot_.SetDamping(b); }
   void Command(const std::array<double, 3>& v) override {
     if (commands_->fetch_add(1) >= fail_at_)
       throw Error(ExitCode::kIoError, "unix:/nowhere", "lost the connection to the robot during command");

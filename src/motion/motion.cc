@@ -69,20 +69,7 @@ bool ConeEdgeDips(const cspace::Model& model, const std::vector<int>& kept, cons
   return false;
 }
 
-// The contacts (with force) whose contact face holds the configuration, to kOnContactMm.
-std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
-  std::vector<int> out;
-  for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
-    if (!IsForceContact(model, k)) continue;
-    cspace::Vec2 p0, p1;
-    model.contacts()[k].Segment(c.phi, &p0, &p1);
-    const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
-    double t = len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0;
-    t = std::clamp(t, 0.0, 1.0);
-    if (std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy) <= kOnContactMm) out.push_back(k);
-  }
-  return out;
-}
+using planning::ContactsAt;
 
 Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspace::Model& model, int a) {
   const PlanArc& arc = plan.arcs(a);
@@ -102,6 +89,7 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   const auto& control = task.proto.control();
   m.set_speed_mm_s(control.nominal_speed_mm_s() > 0 ? control.nominal_speed_mm_s() : 5);
   m.set_into_contact_goal(task.goal_in_contact && a + 1 == plan.arcs_size());
+  m.set_orientation_held(arc.orientation_held());
   m.set_desired_force_n(control.desired_force_n() > 0 ? control.desired_force_n() : 5);
   const std::vector<int> kept = KeptContacts(model, arc);
   for (int c : kept) *m.add_kept_contacts() = Watched(model, task.proto, c);
@@ -297,7 +285,7 @@ Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& meas
   for (const auto& [normal, n] : faces) {
     const double norm = std::sqrt(Dot(n, n));
     if (!(norm > 0)) continue;
-    for (int d = 0; d < 3; ++d) v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
+    for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d) v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
   }
   return v;
 }
@@ -339,7 +327,8 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
       auto frame = uncertainty::FrameOf(f.model().contacts()[kc.contact()], {measured.x, measured.y}, measured.phi, rho);
       auto edges = uncertainty::FrictionConeEdges(frame, f.commands().mu());
       const Vec3& e = Dot(edges[0], v) <= Dot(edges[1], v) ? edges[0] : edges[1];
-      for (int d = 0; d < 3; ++d) vf[d] -= m.desired_force_n() * e[d] / f.commands().damping(d);
+      // With the orientation held only x and y comply: the torque part is the robot's.
+      for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d) vf[d] -= m.desired_force_n() * e[d] / f.commands().damping(d);
     }
     for (int d = 0; d < 3; ++d) v[d] += vf[d];
   }
@@ -496,8 +485,18 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   // when the commanded motion slides along it (not inside the negated cone: no sticking).
   if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {
     const Vec3 v = ComputeMotion(f, m, measured, force);
-    const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), -v[2] * rho * f.commands().damping(2)};
-    if (!InCones(f, {t.contact}, measured, vq, f.commands().mu(), 0)) t.verdict = Termination::Verdict::kComply;
+    if (m.orientation_held()) {
+      // Only the translation complies: the contact stops M when -B v's translation lies in its cone's.
+      std::vector<Vec3> g;
+      auto frame = uncertainty::FrameOf(f.model().contacts()[t.contact], {measured.x, measured.y}, measured.phi, rho);
+      for (Vec3 e : uncertainty::FrictionConeEdges(frame, f.commands().mu())) g.push_back({e[0], e[1], 0});
+      const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), 0};
+      if (ConeResidual(g, vq) > kConeResidualFraction * std::sqrt(Dot(vq, vq))) t.verdict = Termination::Verdict::kComply;
+    } else {
+      const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1),
+                    -v[2] * rho * f.commands().damping(2)};
+      if (!InCones(f, {t.contact}, measured, vq, f.commands().mu(), 0)) t.verdict = Termination::Verdict::kComply;
+    }
   }
   return t;
 }

@@ -38,9 +38,6 @@ constexpr double kConeResidualFraction = 1e-3;
 // lets the motion end (the velocity law reaches the goal to rounding).
 constexpr double kMinTccRadiusMm = 1e-4;
 constexpr double kMinTccHalfHeightRad = 1e-6;
-// A configuration is on a contact's face (the goal's contact situation) within this distance, mm:
-// the arcs' ends are computed from their cells' coordinates, to rounding.
-constexpr double kOnContactMm = 1e-6;
 // A motion ended by TCF presses into its new contacts once the measured configuration is this
 // close (in q, mm) to its arc's end.
 constexpr double kAtEndMm = 1e-3;

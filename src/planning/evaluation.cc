@@ -26,11 +26,6 @@ bool Subset(const Situation& a, const Situation& b) {
          std::includes(b.contacts.begin(), b.contacts.end(), a.contacts.begin(), a.contacts.end());
 }
 
-// The reaction that holds the object still under the command v_t: v_o = v_t + A R = 0.
-Vec3 StopReaction(const uncertainty::Bounds& bounds, const Vec3& v_t) {
-  const Vec3& A = bounds.accommodation;
-  return {-v_t[0] / A[0], -v_t[1] / A[1], -v_t[2] / A[2]};
-}
 
 Vec3 Q(const Configuration& a, const Configuration& b, double rho) {
   return {a.x - b.x, a.y - b.y, rho * (a.phi - b.phi)};
@@ -76,6 +71,9 @@ Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& boun
     : index_(model, bounds), goal_edges_(io::GoalEdges(model.task())) {
   of_model_contact_.assign(model.contacts().size(), -1);
   for (int k = 0; k < static_cast<int>(index_.contacts().size()); ++k) of_model_contact_[index_.contacts()[k].id] = k;
+  const io::TaskModel& task = model.task();
+  if (task.goal_in_contact)
+    goal_contacts_ = IndexContacts(ContactsAt(model, {task.goal.x, task.goal.y, task.goal.phi_rad}));
 }
 
 // The task edges a basic contact touches: type B its static edge, from its first vertex to the
@@ -83,6 +81,10 @@ Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& boun
 // type A the two edges that meet at its static vertex.
 bool Evaluator::ReachesGoal(const Situation& s) const {
   if (goal_edges_.empty()) return false;
+  // Held only by contacts of the goal itself: a stop held by another contact as well (a key's stem
+  // leaning on the pocket's mouth while its foot touches the floor) is not M seated at the goal.
+  for (int k : s.contacts)
+    if (!std::binary_search(goal_contacts_.begin(), goal_contacts_.end(), k)) return false;
   const cspace::Model& model = index_.model();
   std::vector<bool> touched(goal_edges_.size(), false);
   for (int k : s.contacts) {
@@ -171,7 +173,12 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   const double rho = bounds().rho_mm_per_rad;
   Vec3 e = Q(c_o, v.c_A, rho);
   v.d1 = std::sqrt(Dot3(e, e));
-  if (v.region.in_pi_t()) return v.reason = Reason::kBandT, v;
+  // In D_pi_t (a command along the face: it may press into the contact or leave it) the command
+  // is compliant when both outcomes are benign (the revised reading, docs/EVALUATION.md): leaving
+  // moves M along v_t, pressing slides it with one sense (and one sense of rotation) in every world
+  // that presses, without moving it away from the nominal one.
+  const bool along_face = v.region.in_pi_t_benign();
+  if (v.region.in_pi_t() && !along_face) return v.reason = Reason::kBandT, v;
   if (v.region.leaves > 0) {
     v.v_N = v_t;  // the contact breaks at once: the motion is the commanded one
     return v;
@@ -179,6 +186,18 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   if (v.region.in_pi_f()) return v.reason = Reason::kBandF, v;
   if (v.region.mode == ContactMode::kStick) return v.reason = Reason::kSticks, v;
   if (v.region.in_pi_r0()) return v.reason = Reason::kBandR0, v;
+  if (along_face) {
+    // At c_A (on the face) the command is tangent or leaves; pressing elsewhere slides along the
+    // face: the error is not increased (d2 <= d1), and the motion is v_t's own where it leaves.
+    const DamperSolution* pressed = nullptr;
+    for (const DamperSolution& d : v.motion)
+      if (d.modes[0] == v.region.mode) pressed = &d;
+    v.v_N = pressed ? pressed->velocity : v_t;
+    Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
+    v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : 0;
+    if (v.d2_rate > uncertainty::kSignTolerance * (1 + std::sqrt(Dot3(v_t, v_t)))) v.reason = Reason::kErrorNotReduced;
+    return v;
+  }
   if (v.motion.size() != 1 || v.motion[0].modes[0] != v.region.mode) return v.reason = Reason::kAmbiguousMotion, v;
   // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+.
   v.v_N = v.motion[0].velocity;
@@ -234,9 +253,8 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
   const auto &r0 = v.contacts[0].region, &r1 = v.contacts[1].region;
   // A jam needs the reaction -B v_t inside the sum of the two friction cones of the world; if it
   // is outside the outer bound of every world's sum, no world jams. Otherwise some may: not compliant.
-  const Vec3 stop = StopReaction(bounds(), v_t);
-  if (uncertainty::ConeContains(uncertainty::ReactionCone({v.contacts[0].range, v.contacts[1].range}, bounds()).generators,
-                                stop))
+  if (uncertainty::MayStop(uncertainty::ReactionCone({v.contacts[0].range, v.contacts[1].range}, bounds()).generators,
+                           v_t, bounds().accommodation))
     return v.reason = Reason::kJams, v;
   if (r0.leaves < 0 && r1.leaves < 0 && r0.rotation != r1.rotation && !HoldsFlat(v, s))
     return v.reason = Reason::kRegionsDiffer, v;
@@ -255,10 +273,9 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
 SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const {
   for (const ContactVerdict& cv : v.contacts)
     if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
-  const Vec3 stop = StopReaction(bounds(), v_t);
   std::vector<uncertainty::ForceRange> ranges;
   for (const ContactVerdict& cv : v.contacts) ranges.push_back(cv.range);
-  if (uncertainty::ConeContains(uncertainty::ReactionCone(ranges, bounds()).generators, stop))
+  if (uncertainty::MayStop(uncertainty::ReactionCone(ranges, bounds()).generators, v_t, bounds().accommodation))
     return v.reason = Reason::kJams, v;
   const std::vector<int>& k = v.situation.contacts;
   for (const Situation& pair : {Situation{{k[0], k[1]}}, Situation{{k[0], k[2]}}, Situation{{k[1], k[2]}}})
@@ -283,14 +300,14 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   // (the stop would be taken for the goal).
   std::vector<int> goal(sit.size(), -1), stops(sit.size(), -1);
   const Vec3& v_t = verdict->v_t;
-  const Vec3 stop = StopReaction(bounds(), v_t);
   auto reaches = [&](size_t i) {
     if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation) ? 1 : 0;
     return goal[i] == 1;
   };
   auto may_stop = [&](size_t i) {
     if (stops[i] < 0)
-      stops[i] = uncertainty::ConeContains(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, stop) ? 1 : 0;
+      stops[i] = uncertainty::MayStop(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, v_t,
+                                      bounds().accommodation) ? 1 : 0;
     return stops[i] == 1;
   };
   auto harmless = [&](size_t i) { return reaches(i) || !may_stop(i); };
@@ -343,6 +360,26 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
       }
     }
   return true;
+}
+
+void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<int>& allowed) const {
+  if (v->label != Label::kGuarded) return;
+  for (size_t k = 0; k < v->situations.size(); ++k) {
+    SituationVerdict& s = v->situations[k];
+    if (!s.evaluated) s = CompliantConfiguration(v->c, s.situation, v->v_t);
+    if (s.compliant()) continue;
+    const bool own = std::all_of(s.situation.contacts.begin(), s.situation.contacts.end(),
+                                 [&](int c) { return std::binary_search(allowed.begin(), allowed.end(), c); });
+    if (own) continue;
+    if (v->into_goal &&
+        (ReachesGoal(s.situation) ||
+         !uncertainty::MayStop(ReactionConeOf(v->c, s.situation, v->v_t).generators, v->v_t,
+                               bounds().accommodation)))
+      continue;
+    v->stop_outside_goal = static_cast<int>(k);
+    v->label = Label::kAmbiguous;
+    return;
+  }
 }
 
 // Configuration-Evaluation(c, v_t), thesis 4.3.1.
@@ -407,6 +444,11 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   const double rho = bounds().rho_mm_per_rad;
   const double step = ArcSpacing(bounds());
   const std::vector<int> nominal = IndexContacts(nominal_model);
+  // The arc's own goal: the contacts holding at its end, and its own (a guarded stop elsewhere has
+  // no recovery plan).
+  std::vector<int> allowed_model = ContactsAt(model, graph::AtArc(model, arc, 1));
+  allowed_model.insert(allowed_model.end(), nominal_model.begin(), nominal_model.end());
+  const std::vector<int> allowed = IndexContacts(allowed_model);
   ArcVerdict out;
   // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
   const double length = graph::ArcLength(model, arc, rho, 4);
@@ -432,10 +474,16 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
       }
       ++out.configurations;
       ConfigurationVerdict cv = ConfigurationEvaluation(c, v_t, nominal, false, into_goal);
+      RequireStopsAtGoal(&cv, allowed);
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
         out.deciding_s = s;
-        out.decided = explain ? ConfigurationEvaluation(c, v_t, nominal, true, into_goal) : cv;
+        if (explain) {
+          out.decided = ConfigurationEvaluation(c, v_t, nominal, true, into_goal);
+          RequireStopsAtGoal(&out.decided, allowed);
+        } else {
+          out.decided = cv;
+        }
         out.label = cv.label;
         if (cv.label == Label::kAmbiguous) return out;
         guarded = true;
@@ -581,6 +629,9 @@ std::string VerdictText(const Evaluator& ev, const ConfigurationVerdict& v) {
              std::to_string(v.overlap_b) + "] overlap at F = " + V3(v.overlap_force) +
              (v.overlap_both_stop ? " (both may stop the object: -B v_t is a reaction of each)" : "") + "\n";
   }
+  if (v.stop_outside_goal >= 0)
+    out += "the guarded motion may stop at [" + std::to_string(v.stop_outside_goal) +
+           "], which is not the arc's goal (no recovery plan): counted AMBIGUOUS\n";
   if (v.into_goal && v.distinguishability_known)
     out += "the motion into the contact goal: " + std::to_string(v.goal_pairs_exempted) +
            " pairs excused (each situation reaches the goal or cannot stop the object)\n";
@@ -637,6 +688,10 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
       out += "; force domains of " + SituationLabel(ev, v.decided.situations[v.decided.overlap_a].situation) + " and " +
              SituationLabel(ev, v.decided.situations[v.decided.overlap_b].situation) + " overlap" +
              (v.decided.overlap_both_stop ? " (both may stop the object: -B v_t is a reaction of each)" : "");
+    else if (v.decided.stop_outside_goal >= 0)
+      out += "; guarded, but it may stop at " +
+             SituationLabel(ev, v.decided.situations[v.decided.stop_outside_goal].situation) +
+             ", which is not the arc's goal (no recovery plan)";
   }
   return out + "\n";
 }

@@ -96,6 +96,11 @@ struct ConfigurationVerdict {
   // excused (motion-eval's report prints it).
   bool into_goal = false;
   int goal_pairs_exempted = 0;
+  // Arc-Evaluation: a non-compliant situation that can stop the motion short of the arc's own goal
+  // (its contacts not among those holding at the arc's end nor the arc's own): the guarded motion
+  // would stop there with no recovery plan, so the configuration counts as AMBIGUOUS
+  // (docs/EVALUATION.md "A guarded stop is the arc's own goal"). Index into situations, or -1.
+  int stop_outside_goal = -1;
 };
 
 struct ArcVerdict {
@@ -158,6 +163,12 @@ class Evaluator {
   // type B contact touches its edge, a type A contact the two edges at its static vertex. False
   // when the task's goal is free.
   bool ReachesGoal(const Situation& s) const;
+  // Whether every non-compliant situation of a GUARDED verdict is a stop at the arc's own goal:
+  // its contacts among `allowed` (index ids: those holding at the arc's end and the arc's own),
+  // or, on the motion into a contact goal, a situation that reaches the goal or cannot stop M.
+  // Otherwise the verdict becomes AMBIGUOUS with stop_outside_goal set. Evaluates every
+  // situation's compliance it needs.
+  void RequireStopsAtGoal(ConfigurationVerdict* verdict, const std::vector<int>& allowed) const;
   // Whether plan arc pa ends at the task's contact goal.
   bool EndsAtContactGoal(const fmp::v1::PlanArc& pa) const;
   // The damper contact of basic contact k at a nominal contact configuration.
@@ -170,6 +181,7 @@ class Evaluator {
   uncertainty::ContactIndex index_;
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1
   std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)
+  std::vector<int> goal_contacts_;        // index ids of the contacts holding at a contact goal
 };
 
 // The spacing in q (mm) of the configurations Arc-Evaluation evaluates on an arc: eps_pr (DESIGN.md

@@ -33,6 +33,20 @@ std::vector<int> ArcContacts(const fmp::v1::PlanArc& pa) {
   return {};
 }
 
+std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
+  std::vector<int> out;
+  for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
+    if (model.contacts()[k].proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
+    cspace::Vec2 p0, p1;
+    model.contacts()[k].Segment(c.phi, &p0, &p1);
+    const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0;
+    t = std::min(1.0, std::max(0.0, t));
+    if (std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy) <= kOnContactMm) out.push_back(k);
+  }
+  return out;
+}
+
 double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);

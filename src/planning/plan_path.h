@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cspace/model.h"
 #include "graph/arcs.h"
 #include "plan.pb.h"
 
@@ -17,6 +18,14 @@ graph::CellArc CellArcOf(const fmp::v1::PlanArc& arc);
 // free arc; an item's (the one common to its two C-edges); a C-edge's two; a flat arc's two
 // (PlanArc.flat_contacts). Arc-Evaluation's nominal situation, cmd-gen's kept contacts.
 std::vector<int> ArcContacts(const fmp::v1::PlanArc& arc);
+
+// A configuration lies on a basic contact's face (its segment of reference points at its
+// orientation) within this distance, mm: the arcs' ends are computed from their cells'
+// coordinates, to rounding.
+constexpr double kOnContactMm = 1e-6;
+// The basic contacts with a force (no workspace bound) whose face holds configuration c, to
+// kOnContactMm (model contact ids): the contact situation an arc ends in.
+std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c);
 
 // The number of configurations PlanPathText prints at step_mm, predicted from the arcs' lengths in
 // q before any is computed: the subdivision halves a piece until it is at most step_mm long, so

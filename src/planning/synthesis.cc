@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -122,6 +123,10 @@ class Synthesis {
       : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
         options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {
     if (!stats_) stats_ = &own_stats_;
+    // The accommodation is chosen per motion: with Control.hold_orientation every arc is also
+    // evaluated with the orientation held, and gets the better of the two.
+    if (ev_ && task.proto.control().hold_orientation())
+      held_ = std::make_unique<Evaluator>(ev_->index().model(), ev_->bounds().OrientationHeld());
   }
 
   void Run();
@@ -159,6 +164,7 @@ class Synthesis {
   const cspace::Model& model_;
   const fmp::v1::Graph& graph_;
   const Evaluator* ev_;
+  std::unique_ptr<Evaluator> held_;  // the same bounds, the orientation held (or none)
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
   double rho_;
@@ -202,12 +208,20 @@ void Synthesis::Evaluate(PlanArc* arc) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   ArcVerdict v = ev_->ArcEvaluation(*arc, /*explain=*/false);
+  const Evaluator* by = ev_;
+  if (held_ && v.label != Label::kCompliant) {
+    // The better label wins (COMPLIANT, GUARDED, AMBIGUOUS in that order); a tie keeps the task's
+    // damping.
+    ArcVerdict h = held_->ArcEvaluation(*arc, /*explain=*/false);
+    if (static_cast<int>(h.label) < static_cast<int>(v.label)) v = std::move(h), by = held_.get();
+  }
+  arc->set_orientation_held(by == held_.get());
   stats_->evaluation_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_->evaluations;
   arc->set_label(ToArcLabel(v.label));
   if (v.deciding >= 0) {
     *arc->mutable_deciding() = ToConfiguration({v.decided.c.x, v.decided.c.y, v.decided.c.phi});
-    std::string line = ArcVerdictText(*ev_, 0, *arc, v);
+    std::string line = ArcVerdictText(*by, 0, *arc, v);
     while (!line.empty() && line.back() == '\n') line.pop_back();
     // "arc 0 free LABEL configurations N decided at ..." -> from "decided".
     size_t at = line.find("decided at");
@@ -795,6 +809,7 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
         << pa.cell() << (pa.kind() == fmp::v1::Arc::KIND_FLAT ? " flat" : "") << " " << LabelText(pa.label())
         << " to " << ConfigText(pa.to());
     if (pa.has_patch()) out << " [patch " << pa.patch() << "]";
+    if (pa.orientation_held()) out << " (orientation held)";
     if (!pa.evaluation().empty()) out << ": " << pa.evaluation();
     out << "\n";
   }

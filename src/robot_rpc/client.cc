@@ -206,6 +206,14 @@ void RemoteTrialRobot::Command(const std::array<double, 3>& velocity) {
   });
 }
 
+void RemoteTrialRobot::SetDamping(const std::array<double, 3>& damping) {
+  Run("setDamping", call_timeout_s_, [&damping](wire::TrialRobot::Client& robot) {
+    auto request = robot.setDampingRequest();
+    ToWire(damping, request.initDamping());
+    return request.send().then([](capnp::Response<wire::TrialRobot::SetDampingResults>&&) {});
+  });
+}
+
 sim::Measured RemoteTrialRobot::Step(const std::array<double, 3>& velocity) {
   return Run("step", call_timeout_s_, [&velocity](wire::TrialRobot::Client& robot) {
     auto request = robot.stepRequest();

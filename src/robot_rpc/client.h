@@ -55,6 +55,7 @@ class RemoteTrialRobot : public sim::TrialRobot {
   double period_s() const override { return period_s_; }
   sim::Measured Read() override;
   void Command(const std::array<double, 3>& velocity) override;
+  void SetDamping(const std::array<double, 3>& damping) override;
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override;
   sim::Truth truth() override;
   // Command, then Read, in one round trip (the control loop's).

@@ -79,6 +79,16 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
       ToWire(robot_.Read(), context.getResults().initMeasured());
     });
   }
+  kj::Promise<void> setDamping(SetDampingContext context) override {
+    return Answer("setDamping", [&] {
+      const std::array<double, 3> b = FromWire(context.getParams().getDamping());
+      // b_x and b_y positive and finite; b_phi positive, infinite to hold the orientation.
+      if (!(b[0] > 0 && b[1] > 0 && b[2] > 0) || !std::isfinite(b[0]) || !std::isfinite(b[1]) || std::isnan(b[2]))
+        throw std::invalid_argument("the damping (" + Num(b[0]) + ", " + Num(b[1]) + ", " + Num(b[2]) +
+                                    ") is not positive (b_x and b_y finite)");
+      robot_.SetDamping(b);
+    });
+  }
   kj::Promise<void> truth(TruthContext context) override {
     return Answer("truth", [&] { ToWire(robot_.truth(), context.getResults().initTruth()); });
   }

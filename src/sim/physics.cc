@@ -132,12 +132,19 @@ QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
 // collinear edges) adds nothing and carries no force.
 Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc) const {
   const int k = static_cast<int>(contacts.size());
-  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  // An infinite b_phi holds the orientation: the rotation is commanded, only x and y comply, and the
+  // robot supplies any torque, so two contacts whose translational normals agree (the two ends of
+  // an edge flush on a face) constrain the motion as one.
+  const bool held = !std::isfinite(damping_[2]);
+  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], held ? 0.0 : 1 / damping_[2]);
+  auto same_normal = [&](const Vec3& a, const Vec3& b) {
+    return held ? Close({a[0], a[1], 0}, {b[0], b[1], 0}, kSameNormal) : Close(a, b, kSameNormal);
+  };
   std::vector<int> used, group_of(k, -1);  // the contacts in the LCP; each one's group
   std::vector<int> group_first;            // a contact of each group (its T)
   for (int i = 0; i < k; ++i) {
     bool repeat = false;
-    for (int j : used) repeat = repeat || Close(contacts[i].N, contacts[j].N, kSameNormal);
+    for (int j : used) repeat = repeat || same_normal(contacts[i].N, contacts[j].N);
     if (repeat) continue;
     used.push_back(i);
     for (size_t g = 0; g < group_first.size() && group_of[i] < 0; ++g)
@@ -183,7 +190,8 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
     }
   }
   double rest = kRestSpeed * (1 + Speed(vc));
-  double load = 1e-12 * (1 + (A.cwiseInverse().asDiagonal() * E(vc)).norm());
+  const Eigen::Vector3d B(damping_[0], damping_[1], held ? 0.0 : damping_[2]);
+  double load = 1e-12 * (1 + (B.asDiagonal() * E(vc)).norm());
   bool loaded = false, sticking = false;
   for (int i = 0; i < k; ++i) {
     ContactState s;
@@ -221,7 +229,7 @@ Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const {
 // metric, dq = -A J^T (J A J^T)^+ g over their gaps g.
 Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) const {
   if (loaded.empty()) return pose;
-  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], std::isfinite(damping_[2]) ? 1 / damping_[2] : 0.0);
   for (int pass = 0; pass < kProjectionPasses; ++pass) {
     // Every loaded contact is a row, the ones already on their line with target 0 too: moving
     // one contact onto its line must not push another off (or into the other object).

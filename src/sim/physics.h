@@ -73,6 +73,9 @@ class QuasiStatic {
 
   const Scene& scene() const { return scene_; }
   double mu() const { return mu_; }
+  // The damping from now on (Robot::SetDamping): an infinite b_phi holds the orientation.
+  void set_damping(const Vec3& damping) { damping_ = damping; }
+  const Vec3& damping() const { return damping_; }
 
  private:
   Response SolveContacts(const std::vector<Contact>& contacts, const Vec3& commanded_q) const;

@@ -24,6 +24,10 @@ class Robot {
   virtual Measured Read() = 0;
   // Commands a velocity (x mm/s, y mm/s, phi rad/s) held for one control period, then returns.
   virtual void Command(const std::array<double, 3>& velocity) = 0;
+  // The accommodation from now on (a motion's, DESIGN.md section 5): the diagonal of the damping B
+  // in q = (x, y, rho phi), N*s/mm; an infinite b_phi holds the orientation stiffly (the rotation
+  // position-controlled, only x and y complying). Reset restores the task's damping.
+  virtual void SetDamping(const std::array<double, 3>& damping) = 0;
 };
 
 }  // namespace fmp::sim

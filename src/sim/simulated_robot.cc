@@ -18,6 +18,7 @@ SimulatedRobot::SimulatedRobot(World world, const geometry::Pose& real_start)
 
 void SimulatedRobot::Reset(const geometry::Pose& real_start) {
   pose_ = real_start;
+  physics_.set_damping(world_.damping);
   noise_ = Prng(world_.noise_seed);
   last_ = Advance{};
   last_.pose = pose_;
@@ -33,6 +34,8 @@ Measured SimulatedRobot::Read() {
   m.force = SensedForce(world_, last_.response.reaction_q, noise_);
   return m;
 }
+
+void SimulatedRobot::SetDamping(const std::array<double, 3>& damping) { physics_.set_damping(damping); }
 
 void SimulatedRobot::Command(const std::array<double, 3>& velocity) {
   last_ = physics_.Run(pose_, ToQ(velocity, world_.rho_mm_per_rad), world_.period_s);
@@ -51,6 +54,11 @@ double InProcessTrialRobot::period_s() const {
 Measured InProcessTrialRobot::Read() {
   if (!robot_) throw std::logic_error("InProcessTrialRobot::Read before Reset");
   return robot_->Read();
+}
+
+void InProcessTrialRobot::SetDamping(const std::array<double, 3>& damping) {
+  if (!robot_) throw std::logic_error("InProcessTrialRobot::SetDamping before Reset");
+  robot_->SetDamping(damping);
 }
 
 void InProcessTrialRobot::Command(const std::array<double, 3>& velocity) {

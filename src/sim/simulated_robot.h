@@ -24,7 +24,8 @@ class SimulatedRobot : public Robot {
   double period_s() const override { return world_.period_s; }
   Measured Read() override;
   void Command(const std::array<double, 3>& velocity) override;
-  // Back to a real configuration at t = 0, at rest, the noise stream restarted.
+  void SetDamping(const std::array<double, 3>& damping) override;
+  // Back to a real configuration at t = 0, at rest, the noise stream restarted, the world's damping.
   void Reset(const geometry::Pose& real_start);
 
   const World& world() const { return world_; }
@@ -50,6 +51,7 @@ class InProcessTrialRobot : public TrialRobot {
   double period_s() const override;
   Measured Read() override;
   void Command(const std::array<double, 3>& velocity) override;
+  void SetDamping(const std::array<double, 3>& damping) override;
   TrialWorld Reset(const TrialSpec& spec) override;
   Truth truth() override;
   // The world of the last Reset (empty before it).

@@ -39,6 +39,14 @@ struct Bounds {
   // The bounds of a task as read (a task at another uncertainty scale: io::ScaleUncertainty first,
   // the one implementation of the scale).
   static Bounds FromTask(const io::TaskModel& task);
+  // The same bounds with the orientation held stiffly (task Control.hold_orientation): the
+  // accommodation in phi is 0, the rotation is position-controlled and only x and y comply.
+  Bounds OrientationHeld() const {
+    Bounds b = *this;
+    b.accommodation[2] = 0;
+    return b;
+  }
+  bool orientation_held() const { return accommodation[2] == 0; }
 };
 
 }  // namespace fmp::uncertainty

@@ -138,6 +138,17 @@ std::string DamperSolution::Describe() const {
          " at contact " + std::to_string(kept + 1);
 }
 
+Vec3 StopReaction(const Vec3& v_c, const Vec3& A) {
+  return {-v_c[0] / A[0], -v_c[1] / A[1], A[2] == 0 ? 0.0 : -v_c[2] / A[2]};
+}
+
+bool MayStop(const std::vector<Vec3>& reactions, const Vec3& v_c, const Vec3& A) {
+  if (A[2] != 0) return ConeContains(reactions, StopReaction(v_c, A));
+  std::vector<Vec3> planar = reactions;
+  for (Vec3& g : planar) g[2] = 0;
+  return ConeContains(planar, StopReaction(v_c, A));
+}
+
 std::vector<DamperSolution> SolveDamper(const std::vector<DamperContact>& cs, const Vec3& v_c, const Vec3& A) {
   std::vector<DamperSolution> out;
   const double scale = Norm3(v_c) * (1 + Norm3(A));
@@ -149,19 +160,36 @@ std::vector<DamperSolution> SolveDamper(const std::vector<DamperContact>& cs, co
       if (TryModes(cs, {m}, v_c, A, scale, &s)) out.push_back(s);
     return out;
   }
+  // The orientation held (A[2] == 0): only the translation complies, and two contacts whose
+  // translational normals are parallel (an edge flush on a face) constrain it as one: the motion is
+  // that of the first (the load shared between them is not determined, and not needed).
+  const bool held = A[2] == 0;
+  if (held && std::fabs(cs[0].N[0] * cs[1].N[1] - cs[0].N[1] * cs[1].N[0]) <= kParallelNormals &&
+      cs[0].N[0] * cs[1].N[0] + cs[0].N[1] * cs[1].N[1] > 0) {
+    for (ContactMode m : all)
+      if (TryModes({cs[0]}, {m}, v_c, A, scale, &s)) {
+        s.modes = {m, m};
+        s.reactions = {s.reactions[0], {0, 0, 0}};
+        out.push_back(s);
+      }
+    return out;
+  }
   for (ContactMode m0 : all)
     for (ContactMode m1 : all) {
       bool held0 = m0 != ContactMode::kLeave, held1 = m1 != ContactMode::kLeave;
       if (held0 && held1 && (m0 == ContactMode::kStick || m1 == ContactMode::kStick)) continue;  // jam, below
       if (TryModes(cs, {m0, m1}, v_c, A, scale, &s)) out.push_back(s);
     }
-  // Jam: v_o = 0, so R = -B v_c must lie in the sum of the two friction cones.
-  Vec3 need = {-v_c[0] / A[0], -v_c[1] / A[1], -v_c[2] / A[2]};
+  // Jam: v_o = 0, so R = -B v_c must lie in the sum of the two friction cones (with the orientation
+  // held, in the translations: the robot supplies any torque).
+  Vec3 need = StopReaction(v_c, A);
   std::vector<Vec3> gens;
   for (const DamperContact& c : cs) {
     gens.push_back(Add(c.N, c.T, c.mu));
     gens.push_back(Add(c.N, c.T, -c.mu));
   }
+  if (held)
+    for (Vec3& g : gens) g[2] = 0;
   if (ConeContains(gens, need)) {
     DamperSolution j;
     j.jam = true;

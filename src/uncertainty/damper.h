@@ -35,9 +35,21 @@ struct DamperSolution {
   std::string Describe() const;
 };
 
-// A = diag(accommodation). One or two contacts; v_c nonzero.
+// A = diag(accommodation). One or two contacts; v_c nonzero. accommodation[2] == 0: the orientation
+// held stiffly (the rotation is commanded, only the translation complies).
 std::vector<DamperSolution> SolveDamper(const std::vector<DamperContact>& contacts, const Vec3& v_c,
                                         const Vec3& accommodation);
+
+// The reaction that holds M still under v_c: v_o = v_c + A R = 0, R = -B v_c; with the orientation
+// held its torque is 0 (the robot supplies whatever torque it takes).
+Vec3 StopReaction(const Vec3& v_c, const Vec3& accommodation);
+// Whether reactions of the cone `reactions` can hold M still under v_c (StopReaction in the cone;
+// with the orientation held, in the cone's translational part).
+bool MayStop(const std::vector<Vec3>& reactions, const Vec3& v_c, const Vec3& accommodation);
+
+// Two contacts' translational normals whose cross product is at most this (unit vectors) are
+// parallel: an edge flush on a face, or its vertices within rounding of it.
+constexpr double kParallelNormals = 1e-9;
 
 double Dot3(const Vec3& a, const Vec3& b);
 

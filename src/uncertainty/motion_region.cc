@@ -69,6 +69,9 @@ DamperContact ContactAt(double theta, cspace::Vec2 r, double mu, double rho) {
 }
 
 std::string MotionRegion::Describe() const {
+  if (in_pi_t_benign())
+    return "in D_pi_t (leaves, or presses and " + ContactModeName(mode) +
+           (rotation_zero ? ", no rotation)" : rotation > 0 ? ", rotation +)" : ", rotation -)");
   if (in_pi_t()) return "in D_pi_t (presses or leaves, depending on the deviations)";
   std::string s = leaves > 0 ? "leaves" : "presses";
   if (leaves < 0) s += mode_known ? ", " + std::string(mode == ContactMode::kStick ? "sticks (pivots)" : ContactModeName(mode))
@@ -97,12 +100,18 @@ MotionRegion ClassifyCommand(const ForceRange& range, const Vec3& v, const Bound
   MotionRegion m;
 
   m.leaves = SignOver([&](const Box& b) { Frame f = FrameOver(b, rho); return DotV(f.N, v); }, box, scale, depth);
-  if (m.leaves > 0) {
+  // The commanded rotation itself: leaving, or with the orientation held.
+  const bool held = A[2] == 0;
+  auto own_rotation = [&] {
     m.rotation_zero = std::fabs(v[2]) <= kSignTolerance;
     m.rotation = v[2] > kSignTolerance ? 1 : v[2] < -kSignTolerance ? -1 : 0;
+  };
+  if (m.leaves > 0) {
+    own_rotation();
     return m;
   }
-  if (m.leaves == 0) return m;
+  // In D_pi_t the pressing worlds are classified too (over the whole box: a sense found there holds
+  // in every world that presses).
 
   // Sliding with sense s: E = N - s mu T, v_o = v - (N.v / N.AE) AE.
   auto E = [&](const Frame& f, const Box& b, double s, I* e) {
@@ -140,16 +149,16 @@ MotionRegion ClassifyCommand(const ForceRange& range, const Vec3& v, const Bound
   if (SignOver(denom(1), box, scale, depth) > 0 && SignOver(slip(1), box, scale, depth) > 0) {
     m.mode_known = true;
     m.mode = ContactMode::kSlidePositive;
-    m.rotation = SignOver(rot_slide(1), box, scale, depth);
+    if (held) own_rotation(); else m.rotation = SignOver(rot_slide(1), box, scale, depth);
   } else if (SignOver(denom(-1), box, scale, depth) > 0 && SignOver(slip(-1), box, scale, depth) < 0) {
     m.mode_known = true;
     m.mode = ContactMode::kSlideNegative;
-    m.rotation = SignOver(rot_slide(-1), box, scale, depth);
+    if (held) own_rotation(); else m.rotation = SignOver(rot_slide(-1), box, scale, depth);
   } else if (SignOver(denom(1), box, scale, depth) > 0 && SignOver(denom(-1), box, scale, depth) > 0 &&
              SignOver(slip(1), box, scale, depth) < 0 && SignOver(slip(-1), box, scale, depth) > 0) {
     m.mode_known = true;
     m.mode = ContactMode::kStick;
-    m.rotation = SignOver(rot_stick, box, scale, depth);
+    if (held) own_rotation(); else m.rotation = SignOver(rot_stick, box, scale, depth);
   }
   return m;
 }

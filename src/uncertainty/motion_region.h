@@ -27,11 +27,18 @@ namespace fmp::uncertainty {
 // +1, -1, or 0: the sense may be either (the command is in the band).
 struct MotionRegion {
   int leaves = 0;     // +1 leaves the contact, -1 presses into it, 0 in D_pi_t
-  // When pressing: the resulting contact mode, known unless the command is in D_pi_f.
+  // When pressing (also in D_pi_t, for the worlds in which it presses): the resulting contact mode,
+  // known unless the command is in D_pi_f.
   bool mode_known = false;
   ContactMode mode = ContactMode::kLeave;
   int rotation = 0;   // sense of the resulting rotation rate; 0 in D_pi_r0 (or exactly zero, see below)
-  bool rotation_zero = false;  // the resulting rotation is zero for every deviation (leaving, v_t pure translation)
+  // The resulting rotation is zero for every deviation (leaving, or the orientation held, with v_t a
+  // pure translation).
+  bool rotation_zero = false;
+  // In D_pi_t, both outcomes benign: it leaves (M moves along v_t), or it presses and slides with
+  // one sense and one sense of rotation for every deviation (the revised reading of
+  // Compliant-Configuration, docs/EVALUATION.md).
+  bool in_pi_t_benign() const { return leaves == 0 && mode_known && mode != ContactMode::kStick && (rotation != 0 || rotation_zero); }
 
   bool in_pi_t() const { return leaves == 0; }
   bool in_pi_f() const { return leaves < 0 && !mode_known; }
@@ -39,6 +46,9 @@ struct MotionRegion {
   std::string Describe() const;  // e.g. "presses, slide+, rotation -" or "in D_pi_f"
 };
 
+// The motion region of v_t. With bounds.accommodation[2] == 0 (the orientation held stiffly: the
+// robot's rotation is position-controlled while x and y comply) the resulting rotation is v_t's
+// own for every deviation.
 MotionRegion ClassifyCommand(const ForceRange& range, const Vec3& v_t, const Bounds& bounds);
 
 // The generalized normal and tangent of a contact whose reaction direction is theta, applied at
