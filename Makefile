@@ -13,7 +13,9 @@
 #                 (bench/run.sh, docs/BENCHMARKS.md)
 #   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
-#   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
+#   make format   clang-format every C++ file in place (.clang-format: Google style, 120 columns)
+#   make format-check  list the files clang-format would change (scripts/format-check.sh; exit 1 if any)
+#   make lint     clang-tidy + cppcheck (the tests need neither)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
@@ -36,7 +38,7 @@ SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-r
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build configure test demo goldens plans study bench fuzz sanitize format lint clean
+.PHONY: all deps build configure test demo goldens plans study bench fuzz sanitize format format-check lint clean
 
 all: build
 
@@ -91,7 +93,10 @@ bench:
 	@BENCH_FULL=$(BENCH_FULL) BENCH_QUICK=$(BENCH_QUICK) BENCH_ONLY=$(BENCH_ONLY) bench/run.sh $(BUILD)-bench
 
 format:
-	@clang-format -i $$(git ls-files '*.cc' '*.h')
+	@clang-format --style=file -i $$(git ls-files '*.cc' '*.h')
+
+format-check:
+	@scripts/format-check.sh
 
 lint: configure
 	@clang-tidy -p $(BUILD) --quiet $$(git ls-files 'src/*.cc' 'tools/*.cc') 2>/dev/null | grep -E 'warning|error' || true
