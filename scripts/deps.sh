@@ -12,6 +12,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libprotobuf-dev protobuf-compiler python3-protobuf
   capnproto libcapnp-dev
+  libssl-dev
   googletest libgtest-dev libgmock-dev
   llvm-14-tools
 )

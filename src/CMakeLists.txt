@@ -9,7 +9,10 @@ function(fmp_module name)
   add_library(fmp::${name} ALIAS fmp_${name})
 endfunction()
 
-fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc)
+# common: the tool layer, the error type, SHA-256 (OpenSSL's libcrypto) and temporary files.
+find_package(OpenSSL REQUIRED)
+fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc
+  DEPS OpenSSL::Crypto)
 
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
 # expensive translation unit; keep their number small.
@@ -44,7 +47,7 @@ fmp_module(planning
   DEPS fmp::graph fmp::uncertainty)
 
 # motion: the motion commands of a plan and the thesis' Compute-motion and Terminate (4.4, 4.5.1;
-# DESIGN.md section 5), shared by cmd-gen, the executor and the robot server.
+# DESIGN.md section 5), used by cmd-gen and the executor (the robot server needs none of it).
 fmp_module(motion
   SOURCES motion/motion.cc
   DEPS fmp::planning)
@@ -64,7 +67,7 @@ fmp_module(sim
           sim/simulated_robot.cc sim/simulate_motion.cc
   DEPS fmp::io Eigen3::Eigen)
 
-# simcheck: the check of the evaluation by simulation (motion-eval --simulate, issue 9 item 4):
+# simcheck: the check of the evaluation by simulation (motion-eval --simulate):
 # the glue between the independent physics (sim) and the planner's verdicts (planning).
 fmp_module(simcheck
   SOURCES simcheck/simcheck.cc simcheck/sweep.cc

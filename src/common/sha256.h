@@ -1,4 +1,5 @@
-// SHA-256 (FIPS 180-4), for artefact lineage digests. Not for security.
+// SHA-256 digests for artefact lineage and payload integrity, computed by OpenSSL's libcrypto
+// (EVP_sha256). Not used for security: a digest names content, it does not authenticate it.
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
-// SHA-256 against the FIPS 180-2 / NIST example vectors, and against messages whose lengths
-// straddle the padding boundaries (55/56 bytes: the length still fits in the last block or not;
-// 63/64/65: a full block), with digests from GNU coreutils' sha256sum, an independent
-// implementation.
+// Sha256Hex (libcrypto underneath) against the FIPS 180-2 / NIST example vectors, and against
+// messages whose lengths straddle the padding boundaries (55/56 bytes: the length still fits in
+// the last block or not; 63/64/65: a full block), with digests from GNU coreutils' sha256sum, an
+// independent implementation. The artefacts' goldens and integrity tests pin the digests too.
 #include "common/sha256.h"
 
 #include <gtest/gtest.h>
