@@ -95,8 +95,8 @@ Poly DivideByRoot(const Poly& p, int deg, double z) {
   return q;
 }
 
-// Divides the polynomial by (t - z) as often as it vanishes at z (issue 7: a multiple root at a
-// closed-form orientation). Returns how often; *deg drops by as much.
+// Divides the polynomial by (t - z) as often as it vanishes at z (a multiple root at a closed-form
+// orientation). Returns how often; *deg drops by as much.
 int DeflateKnownRoot(Poly* p, int* deg, double z) {
   int times = 0;
   for (; *deg >= 1 && VanishesAt(*p, *deg, z); --*deg, ++times) *p = DivideByRoot(*p, *deg, z);
@@ -135,7 +135,7 @@ double RefineDoubleRoot(const Poly& p, double t) {
     if (df == 0) break;
     const double step = f / df;
     u -= step;
-    if (!(std::fabs(step) > 1e-16 * (1 + std::fabs(u)))) break;
+    if (!(std::fabs(step) > kNewtonStepRelative * (1 + std::fabs(u)))) break;
   }
   if (!std::isfinite(u) || std::fabs(2 * std::atan(u) - 2 * std::atan(t)) > kMultipleRootMove) return t;
   auto [value, size] = EvalWithSize(p, u);
@@ -162,7 +162,7 @@ void TaylorAt(const Poly& p, int deg, double z, const Poly& coef_err, Poly* a, P
   for (int j = 0; j <= deg; ++j) (*err)[j] = e[j] + gamma * s[j];
 }
 
-// A cluster of roots at z (issue 7): the least m >= 1 such that z is a root of multiplicity m to
+// A cluster of roots at z: the least m >= 1 such that z is a root of multiplicity m to
 // the coefficients' precision (a_0 .. a_(m-1) vanish within their error bounds: the cluster
 // cannot be told from a multiple root at z), and for it the least radius r <= r_max (on a grid of
 // ratio 2^(1/4)) for which Pellet's inequality |a_m| r^m > sum_(k != m) |a_k| r^k holds at z,
@@ -170,7 +170,7 @@ void TaylorAt(const Poly& p, int deg, double z, const Poly& coef_err, Poly* a, P
 // multiplicity, in the disc |t - z| < r. For fixed m the inequality holds on one
 // interval of r (its sign pattern changes twice), so the least r is the grid's first hit from
 // below. A multiple root that the rounding of the input split into m roots a few 1e-8 rad apart
-// (issue 7: l-peg scaled by 0.01) is certified here as one cluster.
+// (l-peg scaled by 0.01) is certified here as one cluster.
 bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_max, int* m, double* r) {
   Poly a, err;
   TaylorAt(p, deg, z, coef_err, &a, &err);
@@ -193,7 +193,7 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
         if (k == mm) lead = lo[k] * rk;
         else others += hi[k] * rk;
       }
-      if (lead > others * (1 + 1e-12)) {
+      if (lead > others * (1 + kPelletMargin)) {
         best = rr;
         break;
       }
@@ -528,8 +528,8 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     const double u = RefineDoubleRoot(poly, t);
     // A root relocated to its derivative's root only where the polynomial's value there is within
     // its error bound (a double root that rounding split): a value resolved from zero there means
-    // two or more distinct roots around a point where the slope only turns (issue 7: the roots
-    // at 0 and +-delta of t (a + b t^2) moved to +-delta / sqrt(3)).
+    // two or more distinct roots around a point where the slope only turns (e.g. the roots
+    // at 0 and +-delta of t (a + b t^2) would move to +-delta / sqrt(3)).
     if (u != t && !ResolvedFromZero(poly, coef_err, u)) phi = center + 2 * std::atan(u);
     if (phi > lo && phi < hi) roots.push_back(phi);
   }
@@ -727,8 +727,8 @@ class CandidateFinder {
     const std::vector<double> roots = TripleRoots(f0, f1, f2, lo_, hi_, parallel_, &found, &certified);
     for (const auto& [phi, rad] : found) clusters_.push_back({phi, rad, key});
     // Not where this triple's cluster at par was certified (TripleRoots): the roots there are par
-    // exactly, and a root outside the disc is a distinct one (issue 7, adv: a true triple event
-    // 8.8e-7 rad from a flush pair was snapped onto it).
+    // exactly, and a root outside the disc is a distinct one (a true triple event
+    // 8.8e-7 rad from a flush pair would be snapped onto it).
     auto is_certified = [&](double par) {
       for (double c : certified)
         if (std::fabs(c - par) <= kPhiTolerance) return true;

@@ -2,7 +2,7 @@
 // slice (union, labels, triangulation) are exact (geometry/free_slice.h); these tolerances only
 // govern the closed-form curves evaluated in double precision.
 //
-// Units (issue 7): a length tolerance is dimensionless, relative to the task's size: it applies in
+// Units: a length tolerance is dimensionless, relative to the task's size: it applies in
 // the task-local frame (cspace::Frame: centred on the workspace, unit = half its larger side), or,
 // in world mm, multiplied by Frame::size. Angles are in rad, coefficient tests relative to the
 // coefficients' own scale. None depends on where the task stands.
@@ -140,5 +140,13 @@ constexpr double kSampleMargin = 1e-9;
 // C-item is reported on the contact; within it of a C-prism's section it belongs to that prism (on
 // a side shared by two prisms, or on a slab boundary, it belongs to all of them).
 constexpr double kLocateContact = 1e-9;
+
+// Newton's iteration on a polynomial in t = tan(psi/2) stops once its step is below this (relative:
+// times 1 + |t|): the unit roundoff of t, below which a step changes nothing.
+constexpr double kNewtonStepRelative = 1e-16;
+
+// Pellet's test (ClusterAt, events.cc) accepts a disc only when the lead term exceeds the sum of
+// the others by this relative margin, so that a rounding-level tie never certifies a cluster.
+constexpr double kPelletMargin = 1e-12;
 
 }  // namespace fmp::cspace

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "motion/tolerances.h"
 #include "planning/plan_path.h"
 #include "uncertainty/friction_cone.h"
 
@@ -162,7 +163,7 @@ double ConeResidual(const std::vector<Vec3>& g, const Vec3& f) {
       int piv = p;
       for (int r = p + 1; r < k; ++r)
         if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
-      if (std::abs(G[piv][p]) < 1e-12) { ok = false; break; }
+      if (std::abs(G[piv][p]) < kGramPivot) { ok = false; break; }
       for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
       for (int r = 0; r < k; ++r)
         if (r != p) {

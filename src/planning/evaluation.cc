@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "common/cli.h"
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "graph/build.h"
 #include "planning/plan_path.h"
+#include "planning/tolerances.h"
 #include "uncertainty/tolerances.h"
 
 namespace fmp::planning {
@@ -391,7 +391,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
 }
 
 Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho) {
-  const double h = 1e-6;
+  const double h = kTangentStepS;
   double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
   graph::Config a = graph::AtArc(model, arc, s0), b = graph::AtArc(model, arc, s1);
   Vec3 d = {b.x - a.x, b.y - a.y, rho * (b.phi - a.phi)};
@@ -444,7 +444,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
     if (s >= 1) break;
     double next = std::min(1.0, s + ds);
     graph::Config c = graph::AtArc(model, arc, next);
-    while (graph::QDistance(prev, c, rho) > step && next - s > 1e-12) {
+    while (graph::QDistance(prev, c, rho) > step && next - s > kMinArcStepS) {
       ds *= 0.5;
       next = std::min(1.0, s + ds);
       c = graph::AtArc(model, arc, next);
@@ -511,7 +511,7 @@ namespace {
 std::string F(double v) {
   if (!std::isfinite(v)) return "null";  // JSON has no inf or nan
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < kPrintedZero ? 0.0 : v);
   return buf;
 }
 std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
@@ -652,65 +652,42 @@ std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
 
 }  // namespace fmp::planning
 
-// ---- Commands from the command line.
+// ---- One command, checked against its task.
 
 namespace fmp::planning {
 
-namespace {
-
-// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
-std::string DegText(double rad) {
+std::string DegreesText(double rad) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / M_PI);
   return buf;
 }
 
-bool ParseTriple(const std::string& text, double v[3]) {
-  char tail;
-  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
-         std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-}  // namespace
-
-Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
-                     const std::string& path) {
-  double c[3], v[3];
-  if (!ParseTriple(config, c))
-    UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + config + "'");
-  if (!ParseTriple(velocity, v))
-    UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + velocity + "'");
-  if (v[0] == 0 && v[1] == 0 && v[2] == 0) UsageError("option --velocity must not be zero, got '" + velocity + "'");
-  const double phi = c[2] * M_PI / 180;
-  const std::string what = "--config " + Num(c[0]) + "," + Num(c[1]) + "," + DegText(phi);
+Command MakeCommand(const io::TaskModel& task, const Configuration& c, const Vec3& velocity_rad_s,
+                    const std::string& path, const std::string& what) {
+  const double phi = c.phi;
   auto outside = [&](const std::string& range) {
     throw Error(ExitCode::kDataError, path, what + " lies outside the workspace (" + range + ")");
   };
-  if (c[0] < task.x_min || c[0] > task.x_max) outside("x range [" + Num(task.x_min) + ", " + Num(task.x_max) + "] mm");
-  if (c[1] < task.y_min || c[1] > task.y_max) outside("y range [" + Num(task.y_min) + ", " + Num(task.y_max) + "] mm");
-  if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
-    outside("phi range [" + DegText(task.phi_min) + ", " + DegText(task.phi_max) + "] deg");
-  io::PlacementCheck p = io::CheckPlacementExact(task, {c[0], c[1], phi});
+  if (c.x < task.x_min || c.x > task.x_max) outside("x range [" + Num(task.x_min) + ", " + Num(task.x_max) + "] mm");
+  if (c.y < task.y_min || c.y > task.y_max) outside("y range [" + Num(task.y_min) + ", " + Num(task.y_max) + "] mm");
+  if (!task.full_circle && (phi < task.phi_min - kPhiRangeSlackRad || phi > task.phi_max + kPhiRangeSlackRad))
+    outside("phi range [" + DegreesText(task.phi_min) + ", " + DegreesText(task.phi_max) + "] deg");
+  io::PlacementCheck p = io::CheckPlacementExact(task, {c.x, c.y, phi});
   if (p.state == io::PlacementCheck::State::kPenetrating)
     throw Error(ExitCode::kDataError, path, what + " penetrates " + task.statics[p.object].name);
-  return {{c[0], c[1], phi}, {v[0], v[1], task.rho_mm_per_rad * v[2] * M_PI / 180}};
+  const Vec3& v = velocity_rad_s;
+  return {c, {v[0], v[1], task.rho_mm_per_rad * v[2]}};
 }
 
-uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale) {
-  uncertainty::Bounds b = uncertainty::Bounds::FromTask(task);
-  if (scale.empty()) return b;
-  char* end = nullptr;
-  double k = std::strtod(scale.c_str(), &end);
-  if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
-    UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
-  return b.Scaled(k);
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, double scale) {
+  return uncertainty::Bounds::FromTask(task).Scaled(scale);
 }
 
-CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path,
-                                     const std::string& config, const std::string& velocity,
-                                     const std::string& scale, bool into_goal)
+CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const Configuration& c,
+                                     const Vec3& velocity_rad_s, const std::string& what, double scale,
+                                     bool into_goal)
     : task(io::ValidateTask(cspace.task(), path, /*warn=*/false)),
-      command(ParseCommand(config, velocity, task, path)),
+      command(MakeCommand(task, c, velocity_rad_s, path, what)),
       model(task),
       ev(model, BoundsWithScale(task, scale)),
       verdict(ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true, into_goal)) {}
@@ -729,7 +706,7 @@ std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict&
                                 const Configuration& c_real, const Vec3& v_observed) {
   const SituationVerdict& s = v.situations.at(situation);
   if (!s.evaluated || !s.compliant()) return "";  // nothing was promised
-  const double tol = 1e-6 * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
+  const double tol = kObservedMotionRelative * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
   // A pair held flat (HoldsFlat: the contacts' rotation senses differ) predicts that both stay:
   // each contact's own sense of rotation is not a prediction then.
   const bool flat = s.contacts.size() == 2 && s.contacts[0].region.rotation != s.contacts[1].region.rotation;

@@ -14,6 +14,7 @@
 #include "graph/build.h"
 #include "graph/search.h"
 #include "planning/plan_path.h"
+#include "planning/tolerances.h"
 
 namespace fmp::planning {
 
@@ -90,7 +91,7 @@ double Cost(const std::vector<PlanArc>& arcs) {
 
 std::string Fmt(const char* fmt, double v) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, fmt, std::fabs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, fmt, std::fabs(v) < kPrintedZero ? 0.0 : v);
   return buf;
 }
 

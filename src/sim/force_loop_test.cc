@@ -1,4 +1,4 @@
-// The force loop (issue 9 item 3): the seed's values read literally are unstable, the checked
+// The force loop: the seed's values read literally are unstable, the checked
 // default settles without overshoot. Each claim is checked twice, by the roots of the closed-loop
 // polynomial and by running the loop's difference equations, which share no code.
 #include "sim/force_loop.h"

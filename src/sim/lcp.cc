@@ -48,20 +48,20 @@ struct Tableau {
     for (int i = 0; i < n; ++i) {
       if (basis[i] != 2 * n || t(i, col) <= kLcpPivot * scale) continue;
       double ri = t(i, 2 * n + 1) / t(i, col);
-      if (ri <= rb + 1e-13 * (1 + std::fabs(rb))) return i;
+      if (ri <= rb + kLcpRatioTie * (1 + std::fabs(rb))) return i;
     }
     return best;
   }
 
   bool LexLess(int a, int b, int col) const {
     double ra = t(a, 2 * n + 1) / t(a, col), rb = t(b, 2 * n + 1) / t(b, col);
-    double tol = 1e-13 * (1 + std::fabs(ra) + std::fabs(rb));
+    double tol = kLcpRatioTie * (1 + std::fabs(ra) + std::fabs(rb));
     if (ra < rb - tol) return true;
     if (ra > rb + tol) return false;
     for (int j = 0; j < n; ++j) {
       double ea = t(a, j) / t(a, col), eb = t(b, j) / t(b, col);
-      if (ea < eb - 1e-13) return true;
-      if (ea > eb + 1e-13) return false;
+      if (ea < eb - kLcpRatioTie) return true;
+      if (ea > eb + kLcpRatioTie) return false;
     }
     return false;
   }

@@ -44,7 +44,7 @@ bool InConeOf(const std::vector<Eigen::Vector3d>& g, const Eigen::Vector3d& x, d
       for (int k = j + 1; k < n; ++k) {
         Eigen::Matrix3d three;
         three << g[i], g[j], g[k];
-        if (std::fabs(three.determinant()) > 1e-12 && fits(three)) return true;
+        if (std::fabs(three.determinant()) > kConeBasisDeterminant && fits(three)) return true;
       }
     }
   }
@@ -63,7 +63,7 @@ bool Wedged(const std::vector<ContactState>& contacts, double mu) {
   for (size_t k = 0; k < edges.size(); ++k) {
     std::vector<Eigen::Vector3d> others = edges;
     others.erase(others.begin() + k);
-    if (InConeOf(others, -edges[k], 1e-9)) return true;
+    if (InConeOf(others, -edges[k], kConeMembership)) return true;
   }
   return false;
 }
@@ -101,7 +101,7 @@ Pose ScrewMotion(const Pose& pose, const Vec3& v, double rho, double h) {
   double w = v[2] / rho, theta = w * h;
   // p' = p + h [ (sin th / th) v + ((1 - cos th) / th) z x v ], by series near th = 0.
   double a, b;
-  if (std::fabs(theta) < 1e-6) {
+  if (std::fabs(theta) < kScrewSeriesRad) {
     a = 1 - theta * theta / 6;
     b = theta / 2 - theta * theta * theta / 24;
   } else {
@@ -183,7 +183,7 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
     }
   }
   double rest = kRestSpeed * (1 + Speed(vc));
-  double load = 1e-12 * (1 + (A.cwiseInverse().asDiagonal() * E(vc)).norm());
+  double load = kLoadedReaction * (1 + (A.cwiseInverse().asDiagonal() * E(vc)).norm());
   bool loaded = false, sticking = false;
   for (int i = 0; i < k; ++i) {
     ContactState s;
@@ -231,7 +231,7 @@ Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) co
       now.push_back(Reevaluate(scene_, s.contact, pose));
       worst = std::max(worst, std::fabs(now.back().gap_mm));
     }
-    if (worst <= 1e-3 * kPenetrationToleranceMm) return pose;
+    if (worst <= kProjectionDoneFraction * kPenetrationToleranceMm) return pose;
     Eigen::MatrixXd J(now.size(), 3);
     Eigen::VectorXd g(now.size());
     for (size_t i = 0; i < now.size(); ++i) {
@@ -274,7 +274,7 @@ Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
     out.max_reaction_power = std::max(out.max_reaction_power, r.reaction_power);
     double speed = PointSpeedBound(scene_, r.velocity_q);
     double h = dt - t;
-    if (speed * h <= kEventLocationMm * 1e-3) {  // at rest
+    if (speed * h <= kEventLocationMm * kRestStepFraction) {  // at rest
       t = dt;
       break;
     }

@@ -1,4 +1,4 @@
-// Known-answer tests of the quasi-static damper physics (issue 9): each expected value comes from
+// Known-answer tests of the quasi-static damper physics: each expected value comes from
 // the friction cone worked out in the test (or by an independent cone-membership computation),
 // never from the LCP under test.
 #include "sim/physics.h"

@@ -1,4 +1,4 @@
-// Property tests of the physics over sampled worlds of the samples (issue 9): thousands of seeded
+// Property tests of the physics over sampled worlds of the samples: thousands of seeded
 // random pushes, each control period checked by an independent exact method (the exact
 // intersection area of the placed polygons, geometry/exact.h), and the damper's dissipation.
 #include <gtest/gtest.h>

@@ -117,7 +117,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
   Vec3 start = options.nominal_start_q.value_or(Q(observed, rho));
   Vec3 dir = options.nominal_direction_q.value_or(vc);
   out.error_start_mm = DistanceToLine(Q(Observed(world, out.real_start), rho), start, dir);
-  out.periods = static_cast<int>(std::ceil(horizon_s / world.period_s - 1e-9));
+  out.periods = static_cast<int>(std::ceil(horizon_s / world.period_s - kPeriodRounding));
   std::array<double, 3> v = FromQ(vc, rho);
   for (int k = 0; k < out.periods; ++k) {
     robot.Command(v);
@@ -145,7 +145,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
   if (T > 0) out.mean_velocity_q = {(q1[0] - q0[0]) / T, (q1[1] - q0[1]) / T, (q1[2] - q0[2]) / T};
   out.error_end_mm = DistanceToLine(Q(out.observed_end, rho), start, dir);
   out.error_shrank = out.error_end_mm < out.error_start_mm ||
-                     (out.error_end_mm <= 1e-9 && out.error_start_mm <= 1e-9);
+                     (out.error_end_mm <= kZeroErrorMm && out.error_start_mm <= kZeroErrorMm);
   out.max_depth_mm = robot.max_depth_mm();
   return out;
 }

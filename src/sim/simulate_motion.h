@@ -1,4 +1,4 @@
-// The check of the evaluation by simulation (issue 9 item 4; DESIGN.md section 6): run one
+// The check of the evaluation by simulation (DESIGN.md section 6): run one
 // commanded motion from an observed configuration c_o in a sampled world for a short horizon and
 // report what really happened: which basic contacts carried force, the resulting motion, whether
 // the error to the nominal trajectory shrank, and the sensed generalized force (to be tested

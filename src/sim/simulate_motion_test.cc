@@ -1,5 +1,5 @@
-// The simulated robot and the check-by-simulation entry point (issue 9 items 4 and the lead's
-// motion-eval --simulate): what they report, worked out by hand on small scenes.
+// The simulated robot and the check-by-simulation entry point (motion-eval
+// --simulate): what they report, worked out by hand on small scenes.
 #include "sim/simulate_motion.h"
 
 #include <gtest/gtest.h>

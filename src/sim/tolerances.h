@@ -53,4 +53,37 @@ constexpr int kMaxSubSteps = 64;
 // while rotating leaves the edge line at second order): at most this many Gauss-Newton passes.
 constexpr int kProjectionPasses = 3;
 
+// Lemke's ratio test: two ratios within kLcpRatioTie (relative: times 1 + |ratio|) are a tie, broken
+// in favour of the artificial variable, then lexicographically; entries of the lexicographic rule
+// within kLcpRatioTie (absolute) are equal. ~500 units of rounding: a tie that rounding split must
+// not decide the pivot.
+constexpr double kLcpRatioTie = 1e-13;
+
+// InConeOf (physics.cc): three cone generators whose determinant is below this (dimensionless:
+// generalized normals and tangents are of unit scale) are dependent and give no basis; a vector is
+// in a cone when its non-negative weights reproduce it within kConeMembership (relative).
+constexpr double kConeBasisDeterminant = 1e-12;
+constexpr double kConeMembership = 1e-9;
+
+// ScrewMotion: below this rotation in one step (rad) sin(th)/th and (1 - cos th)/th are taken from
+// their series (the closed forms lose their digits to cancellation there).
+constexpr double kScrewSeriesRad = 1e-6;
+
+// A contact is loaded when its normal reaction exceeds kLoadedReaction (relative: times 1 + the
+// damper's force of the command, N); below it the reaction is the LCP solution's rounding.
+constexpr double kLoadedReaction = 1e-12;
+
+// Post-stabilisation stops once every loaded contact's gap is within this fraction of
+// kPenetrationToleranceMm; a sub-step is "at rest" when its point speed times the remaining time
+// moves M by less than this fraction of kEventLocationMm (dimensionless fractions).
+constexpr double kProjectionDoneFraction = 1e-3;
+constexpr double kRestStepFraction = 1e-3;
+
+// A horizon that is a whole number of control periods up to rounding is that many periods, not
+// one more (dimensionless, in periods).
+constexpr double kPeriodRounding = 1e-9;
+
+// The tracking error of a simulated motion counts as zero below this (mm): both zero is "shrank".
+constexpr double kZeroErrorMm = 1e-9;
+
 }  // namespace fmp::sim

@@ -1,4 +1,4 @@
-// Sampled worlds (issue 9 item 1): bounds, determinism, the goal carried with its static object,
+// Sampled worlds: bounds, determinism, the goal carried with its static object,
 // and the shape-error option's reports. Every bound is checked on the vertices themselves.
 #include "sim/world.h"
 

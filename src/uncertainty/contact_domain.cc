@@ -118,7 +118,7 @@ void ContactIndex::BuildGrid() {
     all.Add({b.xmin, b.ymin});
     all.Add({b.xmax, b.ymax});
   }
-  cell_mm_ = std::max({0.5 * object_radius_, 1e-3, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
+  cell_mm_ = std::max({0.5 * object_radius_, kMinIndexCellMm, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
   x0_ = all.xmin;
   y0_ = all.ymin;
   nx_ = std::max(1, static_cast<int>(std::ceil((all.xmax - all.xmin) / cell_mm_)));
@@ -322,7 +322,7 @@ Curves Boundary(const Capsule& s) {
 template <class F>
 bool Intersect(const Line& l, const Line& m, F&& try_point) {
   double den = Cross(l.d, m.d);
-  if (std::fabs(den) < 1e-14) return false;
+  if (std::fabs(den) < kParallelLines) return false;
   double t = Cross(m.p - l.p, m.d) / den;
   return try_point(l.p + t * l.d);
 }
@@ -333,7 +333,7 @@ bool Intersect(const Line& l, const Circle& c, F&& try_point) {
   Vec2 foot = l.p + t0 * l.d;
   double d = Norm(c.c - foot);
   double h2 = c.r * c.r - d * d;
-  if (h2 < -1e-9 * (1 + c.r * c.r)) return false;
+  if (h2 < -kTangentSlack * (1 + c.r * c.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
   return try_point(foot + h * l.d) || try_point(foot - h * l.d);
 }
@@ -345,7 +345,7 @@ bool Intersect(const Circle& a, const Circle& b, F&& try_point) {
   if (dist <= 0) return false;
   double x = (dist * dist + a.r * a.r - b.r * b.r) / (2 * dist);
   double h2 = a.r * a.r - x * x;
-  if (h2 < -1e-9 * (1 + a.r * a.r)) return false;
+  if (h2 < -kTangentSlack * (1 + a.r * a.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
   Vec2 u = {d.x / dist, d.y / dist}, n = {-u.y, u.x};
   return try_point(a.c + x * u + h * n) || try_point(a.c + x * u - h * n);

@@ -26,7 +26,7 @@ bool Solve(std::vector<std::vector<double>> M, std::vector<double> b, std::vecto
     size_t p = c;
     for (size_t r = c + 1; r < n; ++r)
       if (std::fabs(M[r][c]) > std::fabs(M[p][c])) p = r;
-    if (std::fabs(M[p][c]) < 1e-13) return false;
+    if (std::fabs(M[p][c]) < kDamperPivot) return false;
     std::swap(M[p], M[c]);
     std::swap(b[p], b[c]);
     for (size_t r = c + 1; r < n; ++r) {
@@ -179,7 +179,7 @@ std::vector<DamperSolution> SolveDamper(const std::vector<DamperContact>& cs, co
         for (int c = 0; c < 3; ++c) M[r][c] = gens[idx[c]][r];
       std::vector<double> w;
       if (!Solve(M, {need[0], need[1], need[2]}, &w)) continue;
-      if (w[0] < -1e-9 || w[1] < -1e-9 || w[2] < -1e-9) continue;
+      if (w[0] < -kNegativeWeight || w[1] < -kNegativeWeight || w[2] < -kNegativeWeight) continue;
       for (int c = 0; c < 3; ++c)
         j.reactions[idx[c] / 2] = Add(j.reactions[idx[c] / 2], gens[idx[c]], std::max(0.0, w[c]));
       break;

@@ -62,7 +62,7 @@ bool Feasible(std::vector<double> M, size_t m, size_t n, std::vector<double> rhs
     for (size_t r = 0; r < m; ++r)
       if (T[r * w + enter] > kLpPivot) {
         double ratio = T[r * w + cols] / T[r * w + enter];
-        if (ratio < best - 1e-15 || (ratio <= best + 1e-15 && leave < m && basis[r] < basis[leave])) {
+        if (ratio < best - kLpRatioTie || (ratio <= best + kLpRatioTie && leave < m && basis[r] < basis[leave])) {
           best = ratio;
           leave = r;
         }

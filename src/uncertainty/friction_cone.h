@@ -1,7 +1,8 @@
 // Contact geometry for the uncertainty evaluation (DESIGN.md section 3, reconstruction of thesis
 // chapter 3): the contact frame of a basic contact at a configuration and its generalized friction
-// cone in q = (x, y, rho phi). The Contact Configuration Domains, the Generalized Force Domains
-// and Arc-Evaluation (thesis 4.3.1) build on these in the next issue.
+// cone in q = (x, y, rho phi). The Contact Configuration Domains (contact_domain.h), the
+// Generalized Force Domains (force_domain.h) and Arc-Evaluation (planning/evaluation.h, thesis
+// 4.3.1) build on these.
 #pragma once
 
 #include <array>

@@ -45,4 +45,28 @@ constexpr double kMinArcStepMm = 1e-3;
 constexpr double kAtGoalRelative = 1e-9;
 constexpr double kAtGoalRad = 1e-9;
 
+// The spatial index of the basic contacts (contact_domain.cc) uses cells at least this large (mm),
+// so that a tiny object over a large scene does not make a grid of billions of cells.
+constexpr double kMinIndexCellMm = 1e-3;
+
+// Two lines with unit directions whose cross product is below this (dimensionless) are parallel:
+// they have no single intersection point (the CCD boundary tests then use the other primitives).
+constexpr double kParallelLines = 1e-14;
+
+// A line or circle that misses a circle by at most kTangentSlack (relative: times 1 + r^2, mm^2,
+// on h^2 = r^2 - d^2) touches it: rounding of a tangency must not lose the touching point.
+constexpr double kTangentSlack = 1e-9;
+
+// Gaussian elimination of the damper's small systems (n <= 3, entries of unit scale): a pivot
+// below this (dimensionless) is zero and the system singular.
+constexpr double kDamperPivot = 1e-13;
+
+// The weights of a reaction on three cone generators (damper.cc, jamming) are non-negative when
+// they exceed -kNegativeWeight (N): the rounding of a weight that is exactly zero.
+constexpr double kNegativeWeight = 1e-9;
+
+// The simplex's ratio test (force_domain.cc): ratios within this (absolute, generators scaled to
+// unit length) are a tie, broken by the lower basis index (Bland's rule, so it cannot cycle).
+constexpr double kLpRatioTie = 1e-15;
+
 }  // namespace fmp::uncertainty

@@ -1,0 +1,28 @@
+// Every tolerance of the planning module (Arc-Evaluation and Path-Synthesis, thesis 4.3), named and
+// stated in one place with its unit. The uncertainty bounds come from the task; these only absorb
+// double-precision rounding (src/uncertainty/tolerances.h holds the evaluation's own).
+#pragma once
+
+namespace fmp::planning {
+
+// An arc's tangent at parameter s is the central difference of AtArc over s +- kTangentStepS
+// (dimensionless, s in [0, 1]): small against the arc, large against the rounding of AtArc.
+constexpr double kTangentStepS = 1e-6;
+
+// Arc-Evaluation halves its parameter step until consecutive configurations are at most eps_pr
+// apart in q, but not below this (dimensionless, in s): a step that small is a point of the arc.
+constexpr double kMinArcStepS = 1e-12;
+
+// A configuration's phi lies in the task's range when it is within kPhiRangeSlackRad (rad) of it:
+// the rounding of a degree value given on the command line.
+constexpr double kPhiRangeSlackRad = 1e-12;
+
+// CheckObservedMotion (the simulator's check of a verdict): observed and predicted motion agree
+// within kObservedMotionRelative (relative: times 1 + |v_t|, mm/s in q).
+constexpr double kObservedMotionRelative = 1e-6;
+
+// Reports (motion-eval's JSON, plan-synth's explanation) print a value below this in magnitude as
+// 0: it is the rounding of a zero, and "-3.1e-17" would read as a result.
+constexpr double kPrintedZero = 1e-12;
+
+}  // namespace fmp::planning
