@@ -1,15 +1,18 @@
 # Thin mains over the library: each tools/<name>.cc parses its options with common/cli.h and
 # calls one library function. One entry per tool: "<tool>=<library>[,<library>...]".
+# fmp_tool_options parses the option values several tools share (tools/command_line.h).
+add_library(fmp_tool_options STATIC command_line.cc)
+target_link_libraries(fmp_tool_options PUBLIC fmp::planning)
 set(FMP_TOOLS
   "task-check=fmp::io"
   "fmp-pb=fmp::io"
   "cspace-build=fmp::cspace"
   "cspace-query=fmp::planning"
   "graph-build=fmp::graph"
-  "plan-synth=fmp::planning"
+  "plan-synth=fmp::planning,fmp_tool_options"
   "placement-check=fmp::io"
-  "render=fmp::render"
-  "motion-eval=fmp::simcheck"
+  "render=fmp::render,fmp_tool_options"
+  "motion-eval=fmp::simcheck,fmp_tool_options"
   "cmd-gen=fmp::motion"
   "robot-sim=fmp::robot_rpc"
   "execute=fmp::execute,fmp::robot_rpc"

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "command_line.h"
 #include "common/cli.h"
 #include "cspace/model.h"
 #include "io/artefact.h"
@@ -24,8 +25,8 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
     const fmp::io::TaskModel t = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
     if (!t.goal_in_contact) fmp::UsageError("option --into-goal needs a task whose goal is a contact (goal_in_contact)");
   }
-  const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
-                                           args.Get("uncertainty-scale"), args.Has("into-goal"));
+  const fmp::planning::CommandEvaluation e =
+      fmp::tools::EvaluateCommandOptions(args, cspace, path, args.Has("into-goal"));
   const fmp::planning::Evaluator& ev = e.ev;
   const fmp::io::TaskModel& task = e.task;
   const fmp::planning::ConfigurationVerdict& verdict = e.verdict;
@@ -61,7 +62,7 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, fmp::tools::UncertaintyScaleOption(args)));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
     fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a), /*explain=*/true);

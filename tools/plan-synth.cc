@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "command_line.h"
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
     if (args.Has("nominal")) {
       plan = fmp::planning::SynthesizeNominal(task, index, graph);
     } else {
-      const std::string scale = args.Get("uncertainty-scale");
+      const double scale = fmp::tools::UncertaintyScaleOption(args);
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
-      options.uncertainty_scale = args.GetDouble("uncertainty-scale");
+      options.uncertainty_scale = scale;
       plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
     }
     if (args.verbose()) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.h"
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
@@ -169,8 +170,7 @@ std::string RunConfig(const fmp::Args& args) {
   fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
   if (!args.Has("config") || !args.Has("velocity"))
     fmp::UsageError("render config needs --config X,Y,PHI_DEG and --velocity VX,VY,WZ_DEG_S");
-  const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
-                                           args.Get("uncertainty-scale"));
+  const fmp::planning::CommandEvaluation e = fmp::tools::EvaluateCommandOptions(args, cspace, path);
   Verbose(args, std::to_string(e.verdict.situations.size()) + " compatible situations, " +
                     fmp::planning::LabelName(e.verdict.label));
   return fmp::render::RenderConfig(e.task, e.ev, e.verdict, options);

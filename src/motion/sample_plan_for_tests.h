@@ -23,9 +23,7 @@ struct SamplePlan {
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, name);
     fmp::v1::Graph graph = graph::BuildGraph(*index);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", scale);
-    planning::Evaluator ev(index->model(), planning::BoundsWithScale(task, buf));
+    planning::Evaluator ev(index->model(), planning::BoundsWithScale(task, scale));
     planning::SynthesisOptions options;
     options.uncertainty_scale = scale;
     plan = planning::PathSynthesis(task, *index, graph, ev, options);

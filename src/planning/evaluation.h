@@ -200,27 +200,29 @@ std::string SituationLabel(const Evaluator& ev, const Situation& s);
 
 namespace fmp::planning {
 
-// One motion to evaluate, from the command line of motion-eval and render config.
+// One motion to evaluate: an observed configuration and a commanded velocity (q-coordinates).
 struct Command {
   Configuration c;
   Vec3 v_t = {0, 0, 0};  // q-coordinates
 };
-// config "X,Y,PHI_DEG" (mm, mm, deg), velocity "VX,VY,WZ_DEG_S" (mm/s, mm/s, deg/s). Usage errors
-// (exit 1) for text that is not three finite numbers and for a zero velocity; data errors (exit
-// 2, naming path) for a configuration outside the workspace or penetrating a static object.
-Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
-                     const std::string& path);
-// The task's bounds, every uncertainty times the factor in `scale` (--uncertainty-scale; empty:
-// 1); a usage error for a factor that is negative or not finite.
-uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale);
+// The command at configuration c (mm, mm, rad) with velocity (vx mm/s, vy mm/s, wz rad/s), checked
+// against the task: data errors (exit 2, naming path, the configuration called `what` in the
+// message) for a configuration outside the workspace or penetrating a static object. The velocity
+// is taken as given (the caller refuses a zero one).
+Command MakeCommand(const io::TaskModel& task, const Configuration& c, const Vec3& velocity_rad_s,
+                    const std::string& path, const std::string& what);
+// The task's bounds, every uncertainty times `scale` (a finite factor >= 0).
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, double scale);
+// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
+std::string DegreesText(double rad);
 
 // One command evaluated in full (every situation and the distinguishability), as motion-eval
-// CSPACE and render config do it: the cspace's task (read from `path`), the command parsed by
-// ParseCommand, the model and evaluator at BoundsWithScale(task, scale), and the verdict. Held
+// CSPACE and render config do it: the cspace's task (read from `path`), the command made by
+// MakeCommand, the model and evaluator at BoundsWithScale(task, scale), and the verdict. Held
 // together because the evaluator refers to the model and the model to the task.
 struct CommandEvaluation {
-  CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const std::string& config,
-                    const std::string& velocity, const std::string& scale, bool into_goal = false);
+  CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const Configuration& c,
+                    const Vec3& velocity_rad_s, const std::string& what, double scale, bool into_goal = false);
   io::TaskModel task;
   Command command;
   cspace::Model model;
@@ -232,7 +234,7 @@ struct CommandEvaluation {
 
 namespace fmp::planning {
 
-// For `motion-eval --simulate` (issue 9): after a simulator, in a sampled world where situation
+// For `motion-eval --simulate`: after a simulator, in a sampled world where situation
 // `situation` of v holds at the real configuration c_real, commanded v.v_t and observed the
 // resulting velocity v_observed (q), whether that agrees with the verdict. Empty when it does, or
 // when nothing was promised (a non-compliant situation); otherwise what disagrees: a contact's

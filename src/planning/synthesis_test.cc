@@ -29,9 +29,7 @@ struct Synthesized {
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, sample);
     graph = graph::BuildGraph(*index);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", scale);
-    ev = std::make_unique<Evaluator>(index->model(), BoundsWithScale(task, buf));
+    ev = std::make_unique<Evaluator>(index->model(), BoundsWithScale(task, scale));
     SynthesisOptions options;
     options.uncertainty_scale = scale;
     plan = PathSynthesis(task, *index, graph, *ev, options);

@@ -1,0 +1,52 @@
+#include "command_line.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace fmp::tools {
+
+namespace {
+
+bool ParseTriple(const std::string& text, double v[3]) {
+  char tail;
+  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
+         std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+}  // namespace
+
+double UncertaintyScaleOption(const Args& args) {
+  const std::string scale = args.Get("uncertainty-scale");
+  if (scale.empty()) return 1;
+  char* end = nullptr;
+  double k = std::strtod(scale.c_str(), &end);
+  if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
+    UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
+  return k;
+}
+
+CommandOptions ParseCommandOptions(const Args& args) {
+  const std::string config = args.Get("config"), velocity = args.Get("velocity");
+  double c[3], v[3];
+  if (!ParseTriple(config, c))
+    UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + config + "'");
+  if (!ParseTriple(velocity, v))
+    UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + velocity + "'");
+  if (v[0] == 0 && v[1] == 0 && v[2] == 0) UsageError("option --velocity must not be zero, got '" + velocity + "'");
+  CommandOptions out;
+  const double phi = c[2] * M_PI / 180;
+  out.c = {c[0], c[1], phi};
+  out.velocity_rad_s = {v[0], v[1], v[2] * M_PI / 180};
+  out.what = "--config " + Num(c[0]) + "," + Num(c[1]) + "," + planning::DegreesText(phi);
+  return out;
+}
+
+planning::CommandEvaluation EvaluateCommandOptions(const Args& args, const fmp::v1::CSpace& cspace,
+                                                   const std::string& path, bool into_goal) {
+  const CommandOptions command = ParseCommandOptions(args);
+  return planning::CommandEvaluation(cspace, path, command.c, command.velocity_rad_s, command.what,
+                                     UncertaintyScaleOption(args), into_goal);
+}
+
+}  // namespace fmp::tools
