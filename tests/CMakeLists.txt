@@ -54,7 +54,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
   set_tests_properties(cspace_soundness_samples cspace_soundness_random PROPERTIES
     PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_soundness_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
-  # Invariance (issue 7, tests/cspace/check_invariance.py): every sample, degenerate task and random
+  # Invariance (tests/cspace/check_invariance.py): every sample, degenerate task and random
   # task moved by (-3, +3) m, (+30, -30) m and (-30, +30) m (task-check's range is +-1e5 mm),
   # rotated by 90 degrees, by 37.3 degrees with its workspace frame (task.proto
   # Workspace.frame_deg), and scaled by 2^-7, 2^7, 100 and 0.01: the same slabs, prisms, items and
@@ -71,8 +71,8 @@ if(TARGET cspace-build AND TARGET cspace-query)
       --bin ${CMAKE_BINARY_DIR}/bin --jobs 2 --quiet --seed 7)
   set(FMP_INVARIANCE_TRANSFORMS move:-3000:3000,move:30000:-30000,move:-30000:30000,rot90:1,rot:37.3,scale:0.0078125,scale:128,scale:100,scale:0.01)
   add_test(NAME cspace_invariance_random COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS} ${FMP_RANDOM_TASKS})
-  # The posts case of issue 7 too (its double roots at 45 deg, one orientation since cs3's
-  # RefineDoubleRoot, at every position and scale).
+  # The posts case too (its double roots at 45 deg are one orientation, by RefineDoubleRoot, at
+  # every position and scale).
   add_test(NAME cspace_invariance_samples
     COMMAND ${FMP_INVARIANCE} --transforms ${FMP_INVARIANCE_TRANSFORMS},rotback:30 --soundness --per-cell 2 --coverage 300
             ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS_CS} ${CMAKE_CURRENT_SOURCE_DIR}/cspace/posts/posts-0.txtpb
@@ -80,7 +80,7 @@ if(TARGET cspace-build AND TARGET cspace-query)
   set_tests_properties(cspace_invariance_random cspace_invariance_samples
     PROPERTIES PROCESSORS 2 TIMEOUT 300)
   set_tests_properties(cspace_invariance_random PROPERTIES FIXTURES_REQUIRED fmp_random_tasks)
-  # The posts case of issue 7 at the origin, at (9900, 9900) and at (30000, 30000) mm: sound and covered.
+  # The posts case at the origin, at (9900, 9900) and at (30000, 30000) mm: sound and covered.
   add_test(NAME cspace_soundness_posts
     COMMAND ${FMP_CSPACE_CHECK} --per-cell 20 --coverage 5000 --seed 7 --jobs 2
             --work ${CMAKE_CURRENT_BINARY_DIR}/cspace/posts
@@ -101,11 +101,11 @@ if(TARGET plan-synth)
             --infeasible ${CMAKE_CURRENT_SOURCE_DIR}/planning/unreachable.txtpb
             ${FMP_SAMPLE_TASKS} ${FMP_DEGENERATE_TASKS})
   set_tests_properties(plans_collision_free PROPERTIES TIMEOUT 300)
-  # Property test (issue 15): 200 seeded random tasks, initial and goal on critical orientations,
+  # Property test: 200 seeded random tasks, initial and goal on critical orientations,
   # on C-obstacle edge lines and at random; every plan free every 0.01 mm by placement-check,
   # every NON-FEASIBLE confirmed by an independent grid search of the free space, no non-finite
-  # number in any artefact; --corner-lines also draws them between two corners at one height (the
-  # zero-clearance gap of issue 15). About 32 s with 2 jobs; a longer setting: --count 1000 --grid 0.5.
+  # number in any artefact; --corner-lines also draws them between two corners at one height (a
+  # zero-clearance gap). About 32 s with 2 jobs; a longer setting: --count 1000 --grid 0.5.
   add_test(NAME plans_property_random
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/planning/check_connectivity.py
             --bin ${CMAKE_BINARY_DIR}/bin --count 200 --seed 15 --jobs 2 --grid 1 --split-depth 4 --corner-lines)

@@ -50,8 +50,8 @@ bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
 // At an orientation where the two faces are parallel, the slice vertex of a C-edge that ends
 // there (a slab boundary) is the limit of the 2x2 solution: both Cramer numerators vanish with the
 // determinant (the vertex stays in the bounded workspace), so by l'Hopital's rule the limit is the
-// ratio of their derivatives. Without it a section at such a boundary had NaN vertices (issue 15:
-// NaN slab-overlap nodes).
+// ratio of their derivatives. Without it a section at such a boundary has NaN vertices (and
+// the slab-overlap nodes NaN coordinates).
 bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) {
   double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
   double h1 = a.h.At(phi), h2 = b.h.At(phi);
@@ -108,8 +108,8 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
   // Two faces parallel at phi (two type B contacts of one manipulated vertex on collinear static
   // edges of different objects, where one's segment ends along the other's): the 2x2 system is
   // singular, and the slice vertex is the manipulated vertex at the end of a static edge, a
-  // vertex-vertex point of features from either contact (issue 15: overlapping static objects with
-  // collinear sides gave a NaN triangle in the middle of a slab).
+  // vertex-vertex point of features from either contact (overlapping static objects with
+  // collinear sides: without this, a NaN triangle in the middle of a slab).
   Vec2 solved;
   if (!SolveFaces(ca.local.face, cb.local.face, phi, &solved)) {
     const std::vector<Vec2>* statics[2][2] = {{&sa, &lsa}, {&sb, &lsb}};

@@ -247,8 +247,8 @@ class Builder {
   // outside that band. Inside the band R(phi) evaluated in double is not a rotation (cos phi
   // rounds to 1 for |phi| < 1.05e-8 near phi = 0), the exact slice of the rounded vertices has
   // sub-ulp features decided by that rounding, not by the geometry, and a probe there saw
-  // structure changes that split micro-slabs off (issue 7: rounding_orientations, different for
-  // the same task moved, turned or scaled). The structure there is the equations': no candidate
+  // structure changes that split micro-slabs off (rounding_orientations, different for the
+  // same task moved, turned or scaled). The structure there is the equations': no candidate
   // lies between the end and the probe. Returns false when the half-slab lies inside the band
   // (the middle slice is the only one).
   bool ProbePoint(const Interval& iv, int side, double* x) const {
@@ -352,7 +352,7 @@ class Builder {
       double scale = 0, coord = 0;
       double a = TriangleArea(model_, vertex_cedge, tri, mid, &scale, &coord);
       // Relative to the triangle, and to what double coordinates of this size can resolve: a
-      // positive area within it is no more certain than a negative one (issue 15: a needle in a
+      // positive area within it is no more certain than a negative one (e.g. a needle in a
       // zero-clearance gap next to a parallel orientation, whose interior penetrates the walls).
       const double bound = kSliverArea * scale + kSliverArea * coord * std::sqrt(scale);
       if (a > bound) {
@@ -440,7 +440,7 @@ class Builder {
     }
   }
 
-  // Certification by algebra (issue 7): the signed area of each triangle keeps its sign between
+  // Certification by algebra: the signed area of each triangle keeps its sign between
   // consecutive roots of its polynomial (TriangleAreaRoots), so it is checked once between each
   // two, from the middle outwards; a sign change is located by bisection and the slab split there
   // (triangulation_splits). The kAreaSamples fixed samples stay as an assertion: a sign change

@@ -61,7 +61,7 @@ INSTANTIATE_TEST_SUITE_P(Samples, SweepTest,
                                            "tests/cspace/posts/posts-0.txtpb",
                                            "tests/lit/Inputs/task-check/valid-minimal.txtpb"));
 
-// Issue 7 (adv): a true triple event next to a parallel orientation is kept, where it is. The
+// A true triple event next to a parallel orientation is kept, where it is. The
 // tasks (tests/cspace/{degenerate,near-parallel}/near-parallel-event-*.txtpb, their comments give
 // the construction): M's corner pinned at the floor's step corner, flush at phi = 0, its far
 // corner against a slanted edge moved by eta; the exact event is at phi = -delta,
@@ -118,7 +118,7 @@ TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
   EXPECT_TRUE(found);
 }
 
-// Issue 7 item 5: the parallel orientations checked independently of the closed form, on samples
+// The parallel orientations checked independently of the closed form, on samples
 // with edges that are not axis-aligned: every PARALLEL critical orientation names a static edge and
 // a manipulated edge that are antiparallel there (R(phi) e_m x e_s = 0, R(phi) e_m . e_s < 0, from
 // the task's own polygons), and every orientation where some pair is antiparallel, found by a
@@ -222,7 +222,7 @@ TEST(EventsTest, TripleRootsOfKnownFaces) {
   EXPECT_TRUE(TripleRoots(g1, f2, g3, -M_PI, M_PI).empty());
 }
 
-// Issue 7 (cs3): next to a parallel orientation the slices made with R(phi) rounded in double are
+// Next to a parallel orientation the slices made with R(phi) rounded in double are
 // not the task's (cos phi is exactly 1 for |phi| < 1.05e-8): on l-peg the rounded slice 3e-9 rad
 // from phi = 0 has another label structure than the slab that ends there, which split a
 // micro-slab off before. The slice under a true rotation (t = tan(phi/2) rational) has the slab's
@@ -246,7 +246,7 @@ TEST(DecomposeTest, ExactRotationSliceNextToAParallelOrientationHasTheSlabStruct
   EXPECT_EQ(cs.stats().bisection_orientations(), 0);
 }
 
-// Issue 7: a multiple root at a closed-form parallel orientation is found only to about
+// A multiple root at a closed-form parallel orientation is found only to about
 // eps^(1/3) by the eigenvalues (5e-6 rad for a triple root: random task 42 of ctest had one
 // 1.7e-6 rad off, beyond kSnapToParallel, only in some of its frames); given that orientation,
 // TripleRoots divides it out and returns it exactly, here at |t| < 1 and at |t| > 1 (psi = 1.9).
@@ -275,7 +275,7 @@ TEST(EventsTest, TripleRootsMultipleRootAtAParallelOrientationIsExact) {
   }
 }
 
-// Issue 7 (cs3): a double root off any closed-form orientation (the posts case: a bar along the
+// A double root off any closed-form orientation (the posts case: a bar along the
 // diagonal of two posts at 45 deg, a cluster of roots within 2.6e-8 rad, one micro-slab each) is
 // located as the root of the derivative (RefineDoubleRoot), to the rounding.
 TEST(EventsTest, TripleRootsDoubleRootIsLocatedToTheRounding) {
@@ -291,7 +291,7 @@ TEST(EventsTest, TripleRootsDoubleRootIsLocatedToTheRounding) {
   }
 }
 
-// Issue 7: the certificate of a root cluster (ClusterAt), against polynomials of known roots,
+// The certificate of a root cluster (ClusterAt), against polynomials of known roots,
 // with coefficients known to 1e-15 (absolute; they are O(1)).
 TEST(EventsTest, CertifyRootClusterCountsTheRootsOfItsDisc) {
   auto times = [](const std::vector<double>& a, const std::vector<double>& b) {
@@ -331,7 +331,7 @@ TEST(EventsTest, CertifyRootClusterCountsTheRootsOfItsDisc) {
   EXPECT_FALSE(CertifyRootCluster(none, err(1e-15, none.size()), 0, 1e-6, &m, &r));
 }
 
-// Issue 7: a double root at a parallel orientation that the rounding of the input split into two
+// A double root at a parallel orientation that the rounding of the input split into two
 // real roots ~1.4e-8 rad apart on each side (det = 1 - delta - cos(phi - phi0)) is that
 // orientation once, and its certified disc holds both true roots, phi0 +- acos(1 - delta).
 TEST(EventsTest, TripleRootsSplitDoubleRootAtAParallelOrientationIsOneCluster) {
@@ -353,7 +353,7 @@ TEST(EventsTest, TripleRootsSplitDoubleRootAtAParallelOrientationIsOneCluster) {
   }
 }
 
-// Certification by algebra (issue 7): every sign change of a prism triangle's area, seen by a
+// Certification by algebra: every sign change of a prism triangle's area, seen by a
 // dense sweep of its world-frame vertices (Evaluate, not the polynomial) over the whole phi range,
 // has a root of TriangleAreaRoots in its sample interval (apart from poles, where a C-edge's 2x2
 // system is singular and the vertex runs off).

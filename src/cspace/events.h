@@ -65,13 +65,13 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
                                 std::vector<double>* certified = nullptr);
 
 // The cluster of roots at z of a polynomial (lowest power first) whose coefficients are known to
-// coef_err (issue 7; events.cc ClusterAt): the least m >= 1 such that a_0 .. a_(m-1) (Taylor
+// coef_err (events.cc ClusterAt): the least m >= 1 such that a_0 .. a_(m-1) (Taylor
 // coefficients at z) vanish within their error bounds, and the least radius r <= r_max for which
 // Pellet's theorem certifies exactly m roots, with multiplicity, in |t - z| < r. False if none.
 bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z,
                         double r_max, int* m, double* r);
 
-// Certification by algebra (issue 7): the real roots in (lo, hi), sorted, of the signed area of
+// Certification by algebra: the real roots in (lo, hi), sorted, of the signed area of
 // the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once
 // multiplied by the three C-edges' 2x2 determinants (degree <= 6, a polynomial of degree <= 12 in
 // tan(psi/2)): between two consecutive roots the area keeps its sign.

@@ -18,7 +18,7 @@ namespace {
 
 // Whether b lies on the segment a-c up to kCollinearRelative of the ring's coordinates: a vertex
 // that is collinear in the task but whose rounded coordinates are not (a task scaled by 0.01,
-// which is not dyadic) takes no part in contacts either (issue 7: the same decomposition).
+// which is not dyadic) takes no part in contacts either (so it gives the same decomposition).
 bool OnSegment(Vec2 a, Vec2 b, Vec2 c, double scale) {
   if (geometry::OrientationSign(a, b, c) == 0) return true;
   const Vec2 d = c - a, e = b - a;

@@ -33,7 +33,7 @@ struct Face {
   Trig nx, ny, h;
 };
 
-// The task-local frame (issue 7): world point w is local point (w - centre) / size, centre the
+// The task-local frame: world point w is local point (w - centre) / size, centre the
 // centre of the workspace and size half its larger side rounded up to a power of two (mm, so
 // that the scaling is exact). The manipulated part's own frame is
 // scaled by 1 / size (not moved). Every decision of the construction (triple-contact roots, their

@@ -1,5 +1,5 @@
 // Locating configurations on cell sides and slab boundaries, and the C-edge limit at an
-// orientation where its two faces are parallel (issue 15). Expected values worked out by hand;
+// orientation where its two faces are parallel. Expected values worked out by hand;
 // "inside a prism" is decided here by barycentric coordinates computed from the triangle alone.
 #include "cspace/query.h"
 

@@ -85,8 +85,8 @@ std::vector<Vec2> Intersection(const Triangle2& a, const Triangle2& b) {
 double OverlapArea(const Triangle2& a, const Triangle2& b) {
   SmallPolygon poly = Clip(a, b);
   // Shoelace sums taken relative to the first vertex: with world coordinates of a few mm, a
-  // sliver's area of 1e-8 mm^2 is lost to the cancellation of terms ~|p|^2 (issue 15: an overlap
-  // centroid 1.7e-7 mm off, outside a needle 1e-8 mm wide, by the walls of a zero-clearance gap).
+  // sliver's area of 1e-8 mm^2 is lost to the cancellation of terms ~|p|^2 (summed in world coordinates, an
+  // overlap centroid came out 1.7e-7 mm off, outside a needle 1e-8 mm wide, by the walls of a zero-clearance gap).
   double area = 0;
   for (int i = 1; i + 1 < poly.n; ++i) area += geometry::Cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
   return 0.5 * area;

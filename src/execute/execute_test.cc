@@ -1,4 +1,4 @@
-// Task-execution (issue 12): the Wilson interval against published values, Estimate-parameters on
+// Task-execution: the Wilson interval against published values, Estimate-parameters on
 // faces of known position, the same results for any thread count, every sample plan reaching its
 // goal in the nominal world, the failure causes on worlds built to cause them, and a robot failing
 // in the middle of a run.

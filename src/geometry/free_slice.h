@@ -48,7 +48,7 @@ struct FreeSlice {
 };
 
 // Free slice = box minus the union of the obstacles. box_labels: labels of the box sides
-// x = xmin, x = xmax, y = ymin, y = ymax. With rational_t (issue 7), the obstacles' vertices are
+// x = xmin, x = xmax, y = ymin, y = ymax. With rational_t, the obstacles' vertices are
 // built exactly as fixed[k] - R turned[k], R the rotation with cos = (1 - t^2) / (1 + t^2),
 // sin = 2t / (1 + t^2) for t = *rational_t (a true rotation, by 2 atan(t)), instead of the
 // rounded ring: the slice of the input at that orientation, exact. (Costlier: an assertion.)

@@ -26,7 +26,7 @@ Config AtCellPoint(const cspace::Model& model, CellKind kind, const std::vector<
 
 namespace {
 // a + s (b - a), exactly a at s = 0 and b at s = 1, and never outside [a, b] by rounding (an
-// arc ending on the end of the phi range stayed 1 ulp outside it: issue 15's property test).
+// arc ending on the end of the phi range must not end 1 ulp outside it: tests/planning's property test).
 double Lerp(double a, double b, double s) {
   if (s >= 1) return b;
   double v = a + s * (b - a);

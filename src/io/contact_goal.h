@@ -1,4 +1,4 @@
-// A contact goal (task.goal_in_contact) as the static edges it touches (issue 10; docs/DECISIONS.md
+// A contact goal (task.goal_in_contact) as the static edges it touches (docs/DECISIONS.md
 // "Success of a contact goal"). "Block into the corner; the goal touches both the floor and the
 // wall": the task is achieved when M touches every static edge that M at the nominal goal touches.
 // That is what the planner promises for the motion into the goal (planning::Evaluator: situations

@@ -1,5 +1,5 @@
 // Loading and validating a task (proto/task.proto) into the normalized model the stages use:
-// angles in radians, polygons counter-clockwise, defaults applied. Every rejection names the
+// angles in radians, polygons counter-clockwise, rho defaulted. Every rejection names the
 // object, vertex or field and the offending value (fmp::Error, kDataError); task-check and every
 // stage that reads a task go through LoadTask, so they reject the same inputs the same way.
 #pragma once
@@ -76,7 +76,7 @@ constexpr double kContactGoalGapMm = 1e-6;
 // beyond it is refused by every tool that loads it (README "Writing a task", docs/DECISIONS.md).
 // Every coordinate (static and manipulated vertices, workspace bounds, hence initial and goal) lies
 // in [-kMaxCoordinateMm, kMaxCoordinateMm]: 100 m, so that a task can stand where a workcell puts
-// it (issue 7: moves of +-30 m). cspace-build takes its decisions in the task-local frame, whatever
+// it (a move of +-30 m is tested). cspace-build takes its decisions in the task-local frame, whatever
 // the offset; the world-frame tolerances of the readers (1e-9 of 1 + |p|: locating, sampling,
 // overlaps) stay below 0.1 micrometre, and no product of two coordinates comes near overflow.
 constexpr double kMaxCoordinateMm = 1e5;

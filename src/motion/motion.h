@@ -1,6 +1,6 @@
 // Motion commands (thesis 4.4 and 4.5.1; DESIGN.md section 5): GenerateCommands turns a plan into
 // one motion per arc (proto/commands.proto); ComputeMotion and Terminate are the thesis'
-// Compute-motion() and Terminate(), shared by the executor and the robot server.
+// Compute-motion() and Terminate(), which the executor (src/execute) runs every control period.
 //
 // Velocity law (4.4.1, eq. 4.3 / 4.5 re-anchored): every control period the measured configuration
 // is located on the nominal C-arc (its closest point, parameter s*), and the commanded velocity

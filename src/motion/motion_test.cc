@@ -1,6 +1,6 @@
 // Following the commands in the simulated nominal world (src/sim: no deviation, exact sensing, the
 // quasi-static physics independent of the planner) reproduces each arc of the sample plans; the
-// accommodation keeps the contact at f_d; TCC and TCF fire where their arcs end (issue 11).
+// accommodation keeps the contact at f_d; TCC and TCF fire where their arcs end.
 #include "motion/motion.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@
 namespace fmp::motion {
 namespace {
 
-// Done-when bounds (issue 11): the reference point within 0.01 mm and phi within 0.01 degree of
+// The bounds checked: the reference point within 0.01 mm and phi within 0.01 degree of
 // the arc; the normal force within 5 % of f_d.
 constexpr double kArcMm = 0.01;
 constexpr double kArcDeg = 0.01;

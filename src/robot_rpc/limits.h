@@ -6,8 +6,8 @@
 namespace fmp::robot_rpc {
 
 // A call (read, command, step, truth, reset) unanswered for this many control periods means the
-// server stopped answering: the client gives up on it with an error (issue 13: "detected within
-// two control periods").
+// server stopped answering: the client gives up on it with an error (a dead
+// server is detected within two control periods).
 constexpr double kCallTimeoutPeriods = 2;
 // Connecting and the handshake: the server may be busy with another client's call, s.
 constexpr double kConnectTimeoutS = 2.0;

@@ -1,4 +1,4 @@
-// The robot over RPC (issue 13): the remote robot against the in-process one driven through the
+// The robot over RPC: the remote robot against the in-process one driven through the
 // same sequence (bit-identical Measured and Truth), and the faults: a killed server, a stopped
 // one (detected within two control periods), garbage on the socket, a client that disconnects in
 // the middle of a call, two clients at once, the wrong task.

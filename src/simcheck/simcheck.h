@@ -1,4 +1,4 @@
-// The check of the evaluation by simulation (issue 9 item 4; DESIGN.md section 6): a verdict of
+// The check of the evaluation by simulation (DESIGN.md section 6): a verdict of
 // Configuration-Evaluation (thesis 4.3.1) at an observed configuration c_o under a command v_t is
 // a promise about every world inside the task's bounds; this module runs v_t from c_o in sampled
 // worlds (sim::SampleWorld, sim::SimulateCommandedMotion) and says, world by world, whether what

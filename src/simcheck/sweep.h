@@ -1,4 +1,4 @@
-// The property check of the evaluation by simulation (issue 9, Done-when): many seeded
+// The property check of the evaluation by simulation: many seeded
 // configurations that matter (near static features, within the uncertainty radius of a contact;
 // on a plan's free arcs), commands along the contact's tangent, into it, along the arc's tangent
 // and in random directions; each evaluated (Configuration-Evaluation, thesis 4.3.1) and checked

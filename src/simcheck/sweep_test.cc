@@ -1,4 +1,4 @@
-// The seeded property test of the evaluation by simulation (issue 9, Done-when): on all five
+// The seeded property test of the evaluation by simulation: on all five
 // samples, configurations near static features (within a contact's uncertainty radius) with
 // commands along the contact's tangent, into it and random, each checked in sampled worlds: no
 // world may contradict a COMPLIANT or GUARDED verdict. Sizes: FMP_SIMCHECK_CONFIGS (per sample,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Invariance of cspace-build under moving, rotating and scaling a task (issue 7).
+"""Invariance of cspace-build under moving, rotating and scaling a task.
 
 For each TASK and each transform of --transforms, the task is rewritten (statics, workspace,
 initial, goal and the mm fields of the uncertainty transformed; the manipulated part, in its own

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fuzz test of every artefact reader (issue 14): a seeded corpus of damaged and hand-edited
+"""Fuzz test of every artefact reader: a seeded corpus of damaged and hand-edited
 artefacts through every tool that reads each kind.
 
 The corpus is made from one sample's artefacts (task converted to binary, cspace, graph, plan, in

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Property test of plan-synth over seeded random tasks (issue 15, "Done when"):
+"""Property test of plan-synth over seeded random tasks:
 
   * a returned plan is collision-free: every configuration of `cspace-query path --step 0.01`
     is classified free by placement-check (the exact check on the placed polygons);
@@ -128,7 +128,7 @@ def candidates(rng, w, statics, part, phi_deg):
         lines_y += [min(sy) - max(py), max(sy) - min(py)]
     # Between two grown boxes whose tops (or bottoms) are at one height, on that line: the segment
     # joining their corners is a cell side, and at phi = 0 the prisms of one slab are flat on it
-    # (peg-in-hole with the initial configuration at (0, 20, 0), issue 15).
+    # (peg-in-hole with the initial configuration at (0, 20, 0)).
     boxes = [(min(p[0] for p in s) - max(px), max(p[0] for p in s) - min(px),
               min(p[1] for p in s) - max(py), max(p[1] for p in s) - min(py)) for s in statics]
     if CORNER_LINES and lo <= 0 <= hi:
@@ -335,7 +335,7 @@ def main():
     ap.add_argument("--corner-lines", action="store_true",
                     help="also draw initial and goal between two corners at one height (the 'gap' kind); with "
                          "--count 200 --seed 15 its task 160 was a FREE plan through a zero-clearance gap that "
-                         "penetrated the walls (issue 15; tests/lit/plan-synth/Inputs/zero-clearance-gap.txtpb)")
+                         "penetrated the walls (tests/lit/plan-synth/Inputs/zero-clearance-gap.txtpb)")
     a = ap.parse_args()
     global CORNER_LINES
     CORNER_LINES = a.corner_lines
