@@ -1,7 +1,6 @@
 # fmp: fine-motion planning for planar assembly under uncertainty.
-# Module layering (bottom up; see README.md "Layout" and ../shared/DESIGN.md section 1):
-#   common -> geometry (the only module that includes CGAL) -> io, cspace -> graph, uncertainty
-#   -> planning -> motion, render -> sim -> robot_rpc -> tools/
+# The modules of src/ and their one-way dependencies: docs/DESIGN.md section 1 (checked by ctest's
+# design_module_graph against the targets of src/CMakeLists.txt).
 cmake_minimum_required(VERSION 3.18)
 # C is enabled because Debian's CapnProtoConfig.cmake probes libatomic with check_library_exists.
 project(fmp VERSION 0.1.0 LANGUAGES C CXX)

@@ -1,5 +1,6 @@
 # The core library: one static library per module, each with an fmp::<module> alias.
-# Dependencies point one way only (see the top-level CMakeLists.txt).
+# Dependencies point one way only; docs/DESIGN.md section 1 states the graph, and ctest's
+# design_module_graph checks it against these targets.
 
 function(fmp_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
@@ -7,6 +8,7 @@ function(fmp_module name)
   target_include_directories(fmp_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
   target_link_libraries(fmp_${name} PUBLIC ${M_DEPS})
   add_library(fmp::${name} ALIAS fmp_${name})
+  set_property(GLOBAL APPEND PROPERTY FMP_MODULES ${name})
 endfunction()
 
 # common: the tool layer, the error type, SHA-256 (OpenSSL's libcrypto) and temporary files.

@@ -20,6 +20,24 @@ configure_file(lit/lit.site.cfg.py.in ${CMAKE_CURRENT_BINARY_DIR}/lit/lit.site.c
 add_test(NAME lit
   COMMAND ${Python3_EXECUTABLE} ${FMP_LIT} -sv ${CMAKE_CURRENT_BINARY_DIR}/lit)
 
+# The module graph of docs/DESIGN.md against the targets' link libraries (written here, at
+# configure time, from src/CMakeLists.txt's fmp_module targets) and the includes of src/.
+get_property(FMP_MODULES GLOBAL PROPERTY FMP_MODULES)
+set(FMP_MODULE_GRAPH "")
+foreach(m ${FMP_MODULES})
+  get_target_property(libs fmp_${m} LINK_LIBRARIES)
+  if(NOT libs)
+    set(libs "")
+  endif()
+  string(REPLACE ";" " " libs "${libs}")
+  string(APPEND FMP_MODULE_GRAPH "${m}: ${libs}\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/module-graph.txt "${FMP_MODULE_GRAPH}")
+add_test(NAME design_module_graph
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/design/check_module_graph.py
+          --design ${CMAKE_SOURCE_DIR}/docs/DESIGN.md --cmake-graph ${CMAKE_CURRENT_BINARY_DIR}/module-graph.txt
+          --src ${CMAKE_SOURCE_DIR}/src)
+
 # C-space soundness and coverage (tests/cspace/check_cspace.py): the decomposition of cspace-build
 # checked against placement-check, the exact oracle that shares no code with src/cspace/. Seeds,
 # sample counts and jobs are explicit. Added only once the cspace-build target exists.
