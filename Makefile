@@ -13,6 +13,7 @@
 #                 (bench/run.sh, docs/BENCHMARKS.md)
 #   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
+#   make readme-picture  the demo's plan picture, copied to docs/peg-in-hole-plan.svg (the README's)
 #   make format   clang-format every C++ file in place (.clang-format: Google style, 120 columns)
 #   make format-check  list the files clang-format would change (scripts/format-check.sh; exit 1 if any)
 #   make lint     clang-tidy + cppcheck (the tests need neither)
@@ -38,7 +39,7 @@ SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-r
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build configure test demo goldens plans study bench fuzz sanitize format format-check lint clean
+.PHONY: all deps build configure test demo readme-picture goldens plans study bench fuzz sanitize format format-check lint clean
 
 all: build
 
@@ -63,6 +64,12 @@ demo: build
 	@sed -n 's/^success: /execution in sampled worlds: success /p' $(OUT)/$(SAMPLE)/execute.txt
 	@echo "outputs in $(OUT)/$(SAMPLE)/ (fmp-pb dump FILE shows any .pb as text)"
 	@ls $(OUT)/$(SAMPLE)/*.svg 2>/dev/null | sed 's/^/pictures: /' || echo "pictures: none (render not built)"
+
+readme-picture: build
+	@$(MAKE) --no-print-directory -f pipelines/pipeline.mk TASK=samples/peg-in-hole/task.txtpb \
+	  OUT=$(OUT)/peg-in-hole BIN=$(BUILD)/bin $(OUT)/peg-in-hole/plan.svg
+	@cp $(OUT)/peg-in-hole/plan.svg docs/peg-in-hole-plan.svg
+	@echo "docs/peg-in-hole-plan.svg: from $(OUT)/peg-in-hole/plan.svg"
 
 goldens: build
 	@scripts/regen-goldens.sh $(BUILD)/bin
