@@ -6,18 +6,13 @@
 #include "graph/arcs.h"
 #include "motion/motion.h"
 #include "render/slice.h"
+#include "render/palette.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
 
-const char* const kCompliant = "#1a9641";
-const char* const kGuarded = "#e6a100";
-const char* const kTcc = "#7b3fb5";
-const char* const kAccommodation = "#d7191c";
-const char* const kInitial = "#1a9850";
-const char* const kGoal = "#c51b7d";
 
 // v_f (thesis 4.4.2, eq. 4.7 / 4.8) at c: Compute-motion with the accommodation minus without it.
 motion::Vec3 Accommodation(const motion::Follower& with, const motion::Follower& without, int i,
@@ -58,16 +53,16 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
 
   std::vector<LegendEntry> legend{
       LegendLine("#000", 1, "6 3", "workspace box (reference point)"),
-      LegendFill(kStaticFillColor, kStaticColor, -1, 1, "static objects S"),
-      LegendLine(kCompliant, 2.4, "", "COMPLIANT motion: nominal arc"),
-      LegendLine(kGuarded, 2.4, "", "GUARDED motion: nominal arc"),
-      LegendLine(kGuarded, 2.4, "2 3", "not guaranteed (dotted)"),
-      LegendLine(kTcc, 1.2, "", "TCC domain at the arc's end: the"),
+      LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S"),
+      LegendLine(palette::kCompliant, 2.4, "", "COMPLIANT motion: nominal arc"),
+      LegendLine(palette::kGuarded, 2.4, "", "GUARDED motion: nominal arc"),
+      LegendLine(palette::kGuarded, 2.4, "2 3", "not guaranteed (dotted)"),
+      LegendLine(palette::kTcc, 1.2, "", "TCC domain at the arc's end: the"),
       LegendNote("eps_pr circle: the x-y projection of the"),
       LegendNote("eps_pr x eps_phir cylinder"),
-      LegendLine(kAccommodation, 1.6, "", "accommodation direction v_f (x-y)"),
-      LegendFill(kInitial, kInitial, 0.2, 2, "M at the initial config."),
-      LegendFill(kGoal, kGoal, 0.2, 2, "M at the goal config."),
+      LegendLine(palette::kAccommodation, 1.6, "", "accommodation direction v_f (x-y)"),
+      LegendFill(palette::kInitial, palette::kInitial, 0.2, 2, "M at the initial config."),
+      LegendFill(palette::kGoal, palette::kGoal, 0.2, 2, "M at the goal config."),
   };
   const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
   SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 44, area.y0 + legend_h) + margin);
@@ -76,7 +71,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
   doc.BeginGroup("commands", "clip-path=\"url(#commands-view)\"");
   DrawTaskGround(&doc, t, task);
   for (int which = 0; which < 2; ++which) {
-    const std::string color = which == 0 ? kInitial : kGoal;
+    const std::string color = which == 0 ? palette::kInitial : palette::kGoal;
     Style s;
     s.fill = color, s.fill_opacity = 0.2, s.stroke = color, s.stroke_width = 2, s.css_class = "manipulated";
     doc.Polygon(t.PageFromWorld(geometry::Place(which == 0 ? task.initial : task.goal, task.manipulated.ring)), s);
@@ -85,7 +80,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
     const auto& m = commands.motions(i);
     const bool compliant = m.type() == fmp::v1::Motion::TYPE_COMPLIANT;
     Style s;
-    s.stroke = compliant ? kCompliant : kGuarded, s.stroke_width = 2.4, s.line_cap = "round";
+    s.stroke = compliant ? palette::kCompliant : palette::kGuarded, s.stroke_width = 2.4, s.line_cap = "round";
     s.css_class = std::string("motion ") + (compliant ? "compliant" : "guarded") + (m.guaranteed() ? "" : " not-guaranteed");
     if (!m.guaranteed()) s.dash = "2 3";
     s.tooltip = "motion " + std::to_string(i + 1) + ": " + (compliant ? "compliant" : "guarded") +
@@ -93,7 +88,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
                 (m.tcf().expected_contacts_size() > 0 ? "TCF" : "TCC");
     doc.Polyline(t.PageFromWorld(traces[i]), s);
     Style c;
-    c.stroke = kTcc, c.stroke_width = 1.2, c.css_class = "tcc";
+    c.stroke = palette::kTcc, c.stroke_width = 1.2, c.css_class = "tcc";
     c.tooltip = "TCC of motion " + std::to_string(i + 1) + ": radius " + Fmt(m.tcc().radius_mm()) + " mm";
     doc.Circle(t.PageFromWorld(Vec2{m.tcc().goal().x(), m.tcc().goal().y()}), m.tcc().radius_mm() * t.scale(), c);
     if (!m.accommodation() || m.kept_contacts_size() == 0) continue;
@@ -104,7 +99,7 @@ std::string RenderCommands(const fmp::v1::Commands& commands, const std::string&
     const Vec2 a = t.PageFromWorld(Vec2{mid.x, mid.y});
     const Vec2 b{a.x + options.arrow_px * vf[0] / len, a.y - options.arrow_px * vf[1] / len};
     Style v;
-    v.stroke = kAccommodation, v.stroke_width = 1.6, v.line_cap = "round", v.css_class = "accommodation";
+    v.stroke = palette::kAccommodation, v.stroke_width = 1.6, v.line_cap = "round", v.css_class = "accommodation";
     v.tooltip = "v_f of motion " + std::to_string(i + 1);
     doc.Line(a, b, v);
     const double ux = (b.x - a.x) / options.arrow_px, uy = (b.y - a.y) / options.arrow_px;

@@ -5,18 +5,13 @@
 #include <cstdio>
 
 #include "render/slice.h"
+#include "render/palette.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
 
-const char* const kStaticFill = "#b9ad9f";
-const char* const kStatic = "#5a4632";
-const char* const kObject = "#1f5fbf";
-const char* const kCompliant = "#1a9850";
-const char* const kNotCompliant = "#d73027";
-const char* const kCommand = "#000";
 
 std::string N6(double v) {
   char buf[32];
@@ -68,12 +63,12 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   const Transform t = Transform::Fit(view, area);
 
   std::vector<LegendEntry> legend = {
-      LegendFill(kStaticFill, kStatic, -1, 1, "static objects S"),
-      LegendFill(kObject, kObject, 0.25, 2, "M at the observed configuration c_o"),
-      LegendLine(kCommand, 2, "", "commanded velocity v_t (x, y part)"),
-      LegendLine(kCompliant, 1.5, "5 3", "M at c_A: a compliant situation"),
-      LegendLine(kNotCompliant, 1.5, "5 3", "M at c_A: a non-compliant one"),
-      LegendFill(kCompliant, "none", 0.25, -1, "force domain of a contact (planar"),
+      LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S"),
+      LegendFill(palette::kManipulated, palette::kManipulated, 0.25, 2, "M at the observed configuration c_o"),
+      LegendLine(palette::kCommand, 2, "", "commanded velocity v_t (x, y part)"),
+      LegendLine(palette::kCompliant, 1.5, "5 3", "M at c_A: a compliant situation"),
+      LegendLine(palette::kNotCompliant, 1.5, "5 3", "M at c_A: a non-compliant one"),
+      LegendFill(palette::kCompliant, "none", 0.25, -1, "force domain of a contact (planar"),
       LegendNote("directions of its reactions, every deviation)"),
   };
   const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
@@ -100,8 +95,8 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   doc.BeginGroup("config", "clip-path=\"url(#config-view)\"");
   for (const auto& s : task.statics) {
     Style st;
-    st.fill = kStaticFill;
-    st.stroke = kStatic;
+    st.fill = palette::kStaticFill;
+    st.stroke = palette::kStatic;
     st.stroke_width = 1.2;
     st.css_class = "static";
     st.tooltip = s.name;
@@ -109,7 +104,7 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   }
   for (size_t k = 0; k < v.situations.size(); ++k) {
     const planning::SituationVerdict& s = v.situations[k];
-    const std::string color = s.compliant() ? kCompliant : kNotCompliant;
+    const std::string color = s.compliant() ? palette::kCompliant : palette::kNotCompliant;
     Style ghost;
     ghost.stroke = color;
     ghost.stroke_width = 1.2;
@@ -130,7 +125,7 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
       double lo, hi;
       Vec2 o = t.PageFromWorld(ContactPoint(ev, c.contact, c.c_A));
       Style wedge;
-      wedge.fill = c.compliant() ? kCompliant : kNotCompliant;
+      wedge.fill = c.compliant() ? palette::kCompliant : palette::kNotCompliant;
       wedge.fill_opacity = 0.25;
       wedge.stroke = wedge.fill;
       wedge.stroke_width = 0.8;
@@ -148,9 +143,9 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
       }
     }
   Style obj;
-  obj.fill = kObject;
+  obj.fill = palette::kManipulated;
   obj.fill_opacity = 0.25;
-  obj.stroke = kObject;
+  obj.stroke = palette::kManipulated;
   obj.stroke_width = 2;
   obj.css_class = "manipulated";
   doc.Polygon(t.PageFromWorld(geometry::Place(at, task.manipulated.ring)), obj);
@@ -159,17 +154,17 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   if (vn > 0) {
     Vec2 tip = {ref.x + arm_px * v.v_t[0] / vn, ref.y - arm_px * v.v_t[1] / vn};
     Style arrow;
-    arrow.stroke = kCommand;
+    arrow.stroke = palette::kCommand;
     arrow.stroke_width = 2;
     arrow.css_class = "command";
     doc.Line(ref, tip, arrow);
     Vec2 d = {(tip.x - ref.x) / arm_px, (tip.y - ref.y) / arm_px}, n = {-d.y, d.x};
     doc.Polygon({tip, {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
                  {tip.x - 10 * d.x - 5 * n.x, tip.y - 10 * d.y - 5 * n.y}},
-                Style{kCommand, kCommand});
+                Style{palette::kCommand, palette::kCommand});
   }
   Style dot;
-  dot.fill = kCommand;
+  dot.fill = palette::kCommand;
   doc.Circle(ref, 3, dot);
   doc.EndGroup();
   DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);

@@ -8,17 +8,13 @@
 #include "common/error.h"
 #include "io/task.h"
 #include "render/slice.h"
+#include "render/palette.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
 
-const char* const kGoal = "#c51b7d";
-const char* const kPath = "#1f5fbf";
-const char* const kForce = "#d7191c";
-const char* const kDistance = "#1f5fbf";
-const char* const kBoundary = "#777";
 
 struct OutcomeLook {
   fmp::v1::TrialOutcome outcome;
@@ -26,15 +22,15 @@ struct OutcomeLook {
   const char* color;
 };
 const OutcomeLook kOutcomes[] = {
-    {fmp::v1::TRIAL_OUTCOME_SUCCESS, "success", "#1a9641"},
-    {fmp::v1::TRIAL_OUTCOME_OFF_GOAL, "off-goal", "#e6a100"},
-    {fmp::v1::TRIAL_OUTCOME_JAMMED, "jammed", "#d7191c"},
-    {fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, "unexpected-contact", "#7b3fb5"},
-    {fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE, "excessive-force", "#8c510a"},
-    {fmp::v1::TRIAL_OUTCOME_TIMEOUT, "timeout", "#2c7bb6"},
-    {fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE, "left-workspace", "#f768a1"},
-    {fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE, "robot-failure", "#555555"},
-    {fmp::v1::TRIAL_OUTCOME_INFEASIBLE, "infeasible", "#aaaaaa"},
+    {fmp::v1::TRIAL_OUTCOME_SUCCESS, "success", palette::kSuccess},
+    {fmp::v1::TRIAL_OUTCOME_OFF_GOAL, "off-goal", palette::kOffGoal},
+    {fmp::v1::TRIAL_OUTCOME_JAMMED, "jammed", palette::kJammed},
+    {fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, "unexpected-contact", palette::kUnexpectedContact},
+    {fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE, "excessive-force", palette::kExcessiveForce},
+    {fmp::v1::TRIAL_OUTCOME_TIMEOUT, "timeout", palette::kTimeout},
+    {fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE, "left-workspace", palette::kLeftWorkspace},
+    {fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE, "robot-failure", palette::kRobotFailure},
+    {fmp::v1::TRIAL_OUTCOME_INFEASIBLE, "infeasible", palette::kInfeasible},
 };
 
 const OutcomeLook& Look(fmp::v1::TrialOutcome outcome) {
@@ -138,7 +134,7 @@ void DrawMovingObject(SvgDocument* doc, const io::TaskModel& task, const Transfo
   doc->Raw(AnimateTransform("translate", moves, false, timing));
   doc->Raw(AnimateTransform("rotate", turns, true, timing));
   Style m;
-  m.fill = kPath, m.fill_opacity = 0.3, m.stroke = kPath, m.stroke_width = 2, m.css_class = "manipulated";
+  m.fill = palette::kManipulated, m.fill_opacity = 0.3, m.stroke = palette::kManipulated, m.stroke_width = 2, m.css_class = "manipulated";
   m.tooltip = task.manipulated.short_name + " at its real configuration";
   doc->Polygon(ring, m);
   doc->EndGroup();
@@ -157,7 +153,7 @@ void DrawForceArrow(SvgDocument* doc, const Transform& t, const fmp::v1::TrialSe
   }
   doc->BeginGroup("force");
   doc->Raw("<line class=\"force-arrow\" x1=\"" + x1[0] + "\" y1=\"" + y1[0] + "\" x2=\"" + x2[0] + "\" y2=\"" + y2[0] +
-           "\" stroke=\"" + kForce + "\" stroke-width=\"2.4\" stroke-linecap=\"round\">" +
+           "\" stroke=\"" + palette::kForce + "\" stroke-width=\"2.4\" stroke-linecap=\"round\">" +
            Animate("x1", x1, timing) + Animate("y1", y1, timing) + Animate("x2", x2, timing) +
            Animate("y2", y2, timing) + "</line>");
   doc->EndGroup();
@@ -196,7 +192,7 @@ void DrawPlot(SvgDocument* doc, const Rect& r, const fmp::v1::TrialSeries& serie
     std::vector<Vec2> points;
     for (size_t i = 0; i < values.size(); ++i) points.push_back({X(v.t[i]), Y(values[i], max)});
     Style s;
-    s.stroke = which == 0 ? kForce : kDistance, s.stroke_width = 1.4;
+    s.stroke = which == 0 ? palette::kForce : palette::kDistance, s.stroke_width = 1.4;
     s.css_class = which == 0 ? "plot force" : "plot distance";
     doc->Polyline(points, s);
   }
@@ -204,7 +200,7 @@ void DrawPlot(SvgDocument* doc, const Rect& r, const fmp::v1::TrialSeries& serie
   label.size_px = 11;
   TextStyle right = label;
   right.anchor = "end";
-  label.fill = kForce, right.fill = kDistance;
+  label.fill = palette::kForce, right.fill = palette::kDistance;
   doc->Text({r.x0 + 4, r.y0 + 13}, "|F| max " + G6(v.max_force) + " N", label);
   doc->Text({r.x1 - 4, r.y0 + 13}, "distance max " + G6(v.max_distance) + " mm", right);
   TextStyle axis;
@@ -213,9 +209,9 @@ void DrawPlot(SvgDocument* doc, const Rect& r, const fmp::v1::TrialSeries& serie
   axis.anchor = "end";
   doc->Text({r.x1, r.y1 + 14}, G6(t1) + " s", axis);
   Style b;
-  b.stroke = kBoundary, b.stroke_width = 1, b.dash = "3 3", b.css_class = "motion-boundary";
+  b.stroke = palette::kMotionBoundary, b.stroke_width = 1, b.dash = "3 3", b.css_class = "motion-boundary";
   TextStyle m;
-  m.size_px = 10, m.fill = kBoundary;
+  m.size_px = 10, m.fill = palette::kMotionBoundary;
   for (int i = 0; i < series.samples_size(); ++i) {
     if (i > 0 && series.samples(i).motion() == series.samples(i - 1).motion()) continue;
     const double x = X(v.t[i]);
@@ -261,14 +257,14 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
 
   std::vector<LegendEntry> legend{
       LegendLine("#000", 1, "6 3", "workspace box (reference point)"),
-      LegendFill(kStaticFillColor, kStaticColor, -1, 1, "static objects S (nominal)"),
-      LegendFill(kPath, kPath, 0.3, 2, "M at its real configuration"),
-      LegendLine(kPath, 1, "", "real path of the reference point"),
-      LegendLine(kForce, 2.4, "", "measured force (x, y), animated"),
-      LegendFill(kGoal, kGoal, -1, 1.2, "M at the world's goal (dashed)"),
-      LegendLine(kForce, 1.4, "", "plot: measured |F| (N)"),
-      LegendLine(kDistance, 1.4, "", "plot: distance to the world's goal"),
-      LegendLine(kBoundary, 1, "3 3", "plot: a motion starts (its index)"),
+      LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S (nominal)"),
+      LegendFill(palette::kManipulated, palette::kManipulated, 0.3, 2, "M at its real configuration"),
+      LegendLine(palette::kManipulated, 1, "", "real path of the reference point"),
+      LegendLine(palette::kForce, 2.4, "", "measured force (x, y), animated"),
+      LegendFill(palette::kGoal, palette::kGoal, -1, 1.2, "M at the world's goal (dashed)"),
+      LegendLine(palette::kForce, 1.4, "", "plot: measured |F| (N)"),
+      LegendLine(palette::kDistance, 1.4, "", "plot: distance to the world's goal"),
+      LegendLine(palette::kMotionBoundary, 1, "3 3", "plot: a motion starts (its index)"),
       LegendLine(Look(sum.outcome()).color, 2.5, "", "plot: the end, " + OutcomeClass(sum.outcome())),
   };
   const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
@@ -282,13 +278,13 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
   doc.BeginGroup("execution", "clip-path=\"url(#execution-view)\"");
   DrawTaskGround(&doc, t, task);
   Style goal;
-  goal.stroke = kGoal, goal.stroke_width = 1.2, goal.dash = "4 2", goal.css_class = "world-goal";
+  goal.stroke = palette::kGoal, goal.stroke_width = 1.2, goal.dash = "4 2", goal.css_class = "world-goal";
   goal.tooltip = "M at the world's goal";
   doc.Polygon(t.PageFromWorld(geometry::Place(PoseOf(sum.world_goal()), task.manipulated.ring)), goal);
   std::vector<Vec2> real_path;
   for (const auto& s : series.samples()) real_path.push_back(t.PageFromWorld(RealPoint(s)));
   Style p;
-  p.stroke = kPath, p.stroke_width = 1, p.css_class = "path";
+  p.stroke = palette::kManipulated, p.stroke_width = 1, p.css_class = "path";
   doc.Polyline(real_path, p);
   DrawMovingObject(&doc, task, t, series, timing);
   DrawForceArrow(&doc, t, series, values.max_force, timing, 60);
@@ -319,9 +315,9 @@ geometry::BBox GoalViewBox(const fmp::v1::Trace& trace, const io::TaskModel& tas
 std::vector<LegendEntry> TrialsLegend(const fmp::v1::Trace& trace, int outside) {
   std::map<int, int> counts;
   for (const auto& s : trace.trials()) ++counts[s.outcome()];
-  std::vector<LegendEntry> legend{LegendFill(kStaticFillColor, kStaticColor, -1, 1, "static objects S (nominal)"),
-                                  LegendFill(kGoal, kGoal, -1, 1.2, "M at the task's goal (dashed)"),
-                                  LegendLine(kGoal, 1.4, "", "x: a world's goal")};
+  std::vector<LegendEntry> legend{LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S (nominal)"),
+                                  LegendFill(palette::kGoal, palette::kGoal, -1, 1.2, "M at the task's goal (dashed)"),
+                                  LegendLine(palette::kGoal, 1.4, "", "x: a world's goal")};
   for (const auto& [outcome, n] : counts) {
     LegendEntry e;
     e.swatch = LegendEntry::Swatch::kMarker;
@@ -385,10 +381,10 @@ std::string RenderTrials(const fmp::v1::Trace& trace, const std::string& path, c
   doc.BeginGroup("trials", "clip-path=\"url(#trials-view)\"");
   DrawTaskGround(&doc, t, task);
   Style goal;
-  goal.stroke = kGoal, goal.stroke_width = 1.2, goal.dash = "4 2", goal.css_class = "task-goal";
+  goal.stroke = palette::kGoal, goal.stroke_width = 1.2, goal.dash = "4 2", goal.css_class = "task-goal";
   doc.Polygon(t.PageFromWorld(geometry::Place(task.goal, task.manipulated.ring)), goal);
   for (const auto& s : trace.trials())
-    Cross(&doc, t.PageFromWorld(Vec2{s.world_goal().x(), s.world_goal().y()}), 3, kGoal, "world-goal",
+    Cross(&doc, t.PageFromWorld(Vec2{s.world_goal().x(), s.world_goal().y()}), 3, palette::kGoal, "world-goal",
           "world goal of trial " + std::to_string(s.trial()));
   for (const auto& s : trace.trials()) DrawTrial(&doc, t, task, s, s.trial() < options.max_outlines);
   doc.EndGroup();

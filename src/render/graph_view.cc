@@ -4,15 +4,13 @@
 #include <set>
 
 #include "common/error.h"
+#include "render/palette.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
 
-const char* const kArc = "#6a3d9a";
-const char* const kMidNode = "#6a3d9a";
-const char* const kOverlapNode = "#b15928";
 
 }  // namespace
 
@@ -66,16 +64,16 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
   options.extra_legend.push_back(blank);
   add(LegendEntry::Swatch::kNote, Style{}, "Cf-graph of the slab shown:");
   Style arc_style;
-  arc_style.stroke = kArc;
+  arc_style.stroke = palette::kGraphArc;
   arc_style.stroke_width = 1.4;
   add(LegendEntry::Swatch::kLine, arc_style, "Cf-arc, drawn straight between");
   add(LegendEntry::Swatch::kBlank, Style{}, "its nodes' (x, y): a projection");
   Style mid;
-  mid.fill = kMidNode;
+  mid.fill = palette::kGraphMidNode;
   add(LegendEntry::Swatch::kMarker, mid, "Cf-node at the slab's middle phi");
   Style ring;
   ring.fill = "#fff";
-  ring.stroke = kOverlapNode;
+  ring.stroke = palette::kGraphOverlapNode;
   ring.stroke_width = 1.6;
   add(LegendEntry::Swatch::kMarker, ring, "slab-overlap Cf-node (on a slab");
   add(LegendEntry::Swatch::kBlank, Style{}, "boundary, shared with the next slab)");
@@ -87,7 +85,7 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
       const auto& f = cf.nodes(arc.from());
       const auto& g = cf.nodes(arc.to());
       Style s;
-      s.stroke = kArc;
+      s.stroke = palette::kGraphArc;
       s.stroke_width = 1.4;
       s.opacity = 0.85;
       s.css_class = "cf-arc";
@@ -104,11 +102,11 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
       Style s;
       if (overlap) {
         s.fill = "#fff";
-        s.stroke = kOverlapNode;
+        s.stroke = palette::kGraphOverlapNode;
         s.stroke_width = 1.6;
         s.css_class = "cf-node overlap";
       } else {
-        s.fill = kMidNode;
+        s.fill = palette::kGraphMidNode;
         s.stroke = "#fff";
         s.stroke_width = 0.8;
         s.css_class = "cf-node mid";

@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "cspace/tolerances.h"
+#include "render/palette.h"
 #include "render/svg.h"
 
 namespace fmp::render {
@@ -17,29 +18,9 @@ using fmp::v1::Contact;
 
 constexpr double kSamePhi = 1e-9;  // rad: M is drawn at a configuration whose phi is this close
 
-// Colours (colour-blind safe pairs: blue / orange for the contact types, green / red-purple for
-// initial / goal).
-const char* const kObstacleFill = "#c9c9c9";
-const char* const kPrismFill = "#e3eefa";
-const char* const kPrismStroke = "#8aa9cf";
-const char* const kTypeB = "#1f5fbf";
-const char* const kTypeA = "#e06000";
-const char* const kBoundItem = "#777";
-const char* const kStatic = "#5a4632";
-const char* const kInitial = "#1a9850";
-const char* const kGoal = "#c51b7d";
-const char* const kSmallFree = "#004c6d";
 
 // A free component whose page size is below this (px) is circled.
 constexpr double kSmallComponentPx = 8;
-
-std::string Printf(const char* format, double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, value);
-  std::string s = buf;
-  if (s == "-0") s = "0";
-  return s;
-}
 
 double Wrap(double phi) {
   double w = std::remainder(phi, 2 * M_PI);
@@ -55,9 +36,9 @@ bool SamePhi(const fmp::v1::CSpace& cs, double a, double b) {
 
 std::string ItemColor(const Contact& c) {
   switch (c.type()) {
-    case Contact::TYPE_A: return kTypeA;
-    case Contact::TYPE_B: return kTypeB;
-    default: return kBoundItem;
+    case Contact::TYPE_A: return palette::kTypeA;
+    case Contact::TYPE_B: return palette::kTypeB;
+    default: return palette::kBoundItem;
   }
 }
 
@@ -86,19 +67,19 @@ geometry::BBox TaskViewBox(const io::TaskModel& task) {
   return view;
 }
 
-const char* const kStaticFillColor = "#b9ad9f";
-const char* const kStaticColor = "#5a4632";
-
-void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task) {
+void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
+                    const std::string& statics_group) {
   Style box;
   box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
   doc->Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
+  if (!statics_group.empty()) doc->BeginGroup(statics_group);
   for (const auto& s : task.statics) {
     Style st;
-    st.fill = kStaticFillColor, st.stroke = kStaticColor, st.stroke_width = 1.2, st.css_class = "static";
+    st.fill = palette::kStaticFill, st.stroke = palette::kStatic, st.stroke_width = 1.2, st.css_class = "static";
     st.tooltip = s.name;
     doc->Polygon(t.PageFromWorld(s.ring), st);
   }
+  if (!statics_group.empty()) doc->EndGroup();
 }
 
 namespace {
@@ -119,29 +100,29 @@ std::vector<std::vector<Vec2>> PageRings(const Transform& t, const geometry::Fre
   return rings;
 }
 
-// Draws one slice panel into area (page px) with the world mapped by t.
-void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt& at, const Rect& area,
-               const Transform& t, const PanelStyle& ps, const std::string& id, SliceSummary* summary) {
-  const fmp::v1::CSpace& cs = index.cspace();
-  const cspace::Model& model = index.model();
-  const io::TaskModel& task = model.task();
-  const cspace::Sections& sections = index.sections();
-  const fmp::v1::Slab& slab = cs.slabs(at.slab);
-  const double phi = at.phi_rad;
-  const geometry::Box& box = model.box();
-  const Rect box_page = t.PageFromWorld(geometry::BBox{box.xmin, box.ymin, box.xmax, box.ymax});
+// What the labels of a panel are placed around (page px).
+struct ItemPage {
+  int id;
+  Vec2 a, b;
+  std::string label, color;
+};
+struct Marker {
+  Vec2 p;
+  std::string text, color;
+};
+struct Pending {
+  PlacedLabel label;
+  std::string color, css;
+};
 
-  doc->ClipRect(id + "-view", area);
-  doc->ClipRect(id + "-box", box_page);
-  // data-slab and data-phi-rad let tests match the panel against the artefact.
-  doc->BeginGroup("panel", "clip-path=\"url(#" + id + "-view)\" data-slab=\"" + std::to_string(at.slab) +
-                               "\" data-phi-rad=\"" + Printf("%.17g", phi) + "\"");
-
-  // The C-obstacle slice: the box filled, the free slice cut out of it.
-  std::vector<Vec2> small;  // centres of free components too small to see (page px)
+// The C-obstacle slice: the box filled, the free slice cut out of it. Returns the centres of the
+// free components too small to see (page px).
+std::vector<Vec2> DrawCObstacle(SvgDocument* doc, const cspace::Model& model, double phi, const Transform& t,
+                                const Rect& box_page, const std::string& id) {
+  std::vector<Vec2> small;
   doc->BeginGroup("c-obstacle");
   Style obstacle;
-  obstacle.fill = kObstacleFill;
+  obstacle.fill = palette::kObstacleFill;
   obstacle.css_class = "obstacle";
   Style free;
   free.fill = "#fff";
@@ -166,22 +147,28 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
     doc->EndGroup();
   }
   doc->EndGroup();
+  return small;
+}
 
-  // The C-prisms of the slab at phi.
+// The C-prisms of the slab at phi.
+void DrawPrisms(SvgDocument* doc, const fmp::v1::Slab& slab, const cspace::Sections& sections, double phi,
+                const Transform& t) {
   doc->BeginGroup("prisms");
   for (int p : slab.prisms()) {
     cspace::Triangle2 tri = sections.PrismAt(p, phi);
     Style s;
-    s.fill = kPrismFill;
-    s.stroke = kPrismStroke;
+    s.fill = palette::kPrismFill;
+    s.stroke = palette::kPrismStroke;
     s.stroke_width = 0.6;
     s.css_class = "prism";
     s.tooltip = "prism " + std::to_string(p);
     doc->Polygon(t.PageFromWorld(std::vector<Vec2>{tri.p[0], tri.p[1], tri.p[2]}), s);
   }
   doc->EndGroup();
+}
 
-  // The workspace box and the static objects.
+// The workspace box and the static objects' outlines.
+void DrawBoxAndStatics(SvgDocument* doc, const io::TaskModel& task, const Transform& t, const Rect& box_page) {
   Style box_style;
   box_style.stroke = "#000";
   box_style.stroke_width = 1;
@@ -191,20 +178,19 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
   doc->BeginGroup("statics");
   for (const auto& s : task.statics) {
     Style st;
-    st.stroke = kStatic;
+    st.stroke = palette::kStatic;
     st.stroke_width = 1.3;
     st.css_class = "static";
     st.tooltip = s.name;
     doc->Polygon(t.PageFromWorld(s.ring), st);
   }
   doc->EndGroup();
+}
 
-  // The C-items.
-  struct ItemPage {
-    int id;
-    Vec2 a, b;
-    std::string label, color;
-  };
+// The C-items of the slab at phi, coloured by contact type.
+std::vector<ItemPage> DrawItems(SvgDocument* doc, const fmp::v1::CSpace& cs, const fmp::v1::Slab& slab,
+                                const cspace::Sections& sections, double phi, const Transform& t,
+                                double item_width) {
   std::vector<ItemPage> items;
   doc->BeginGroup("items");
   for (int it : slab.items()) {
@@ -213,7 +199,7 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
     ItemPage ip{it, t.PageFromWorld(seg.a), t.PageFromWorld(seg.b), ContactLabel(c), ItemColor(c)};
     Style s;
     s.stroke = ip.color;
-    s.stroke_width = ps.item_width;
+    s.stroke_width = item_width;
     s.line_cap = "round";
     s.css_class = "item";
     s.tooltip = "item " + std::to_string(it) + ": " + ip.label + " (contact " +
@@ -222,17 +208,18 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
     items.push_back(ip);
   }
   doc->EndGroup();
+  return items;
+}
 
-  // The manipulated object at the initial and goal configurations.
-  struct Marker {
-    Vec2 p;
-    std::string text, color;
-  };
+// The manipulated object at the initial and goal configurations when their phi is the panel's,
+// and their reference points.
+std::vector<Marker> DrawConfigurations(SvgDocument* doc, const fmp::v1::CSpace& cs, const io::TaskModel& task,
+                                       double phi, const Transform& t, double marker_r) {
   std::vector<Marker> markers;
   doc->BeginGroup("configurations");
   for (int which = 0; which < 2; ++which) {
     const geometry::Pose& pose = which == 0 ? task.initial : task.goal;
-    const std::string color = which == 0 ? kInitial : kGoal;
+    const std::string color = which == 0 ? palette::kInitial : palette::kGoal;
     std::string text = which == 0 ? "initial" : "goal";
     if (SamePhi(cs, pose.phi_rad, phi)) {
       Style m;
@@ -254,76 +241,117 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
     s.stroke = "#fff";
     s.stroke_width = 1.2;
     s.css_class = "reference-point";
-    doc->Circle(m.p, ps.marker_r, s);
+    doc->Circle(m.p, marker_r, s);
   }
   doc->EndGroup();
+  return markers;
+}
+
+// A dashed circle around each free component too small to see.
+void DrawSmallFree(SvgDocument* doc, const std::vector<Vec2>& small) {
   for (Vec2 c : small) {
     Style s;
-    s.stroke = kSmallFree;
+    s.stroke = palette::kSmallFree;
     s.stroke_width = 1.2;
     s.dash = "2 2";
     s.css_class = "small-free";
     s.tooltip = "a free component smaller than " + Fmt(kSmallComponentPx) + " px";
     doc->Circle(c, 9, s);
   }
-  doc->EndGroup();  // panel
+}
 
-  // Labels, placed greedily: configurations first, then the C-items (longest first), then ids.
-  LabelPlacer placer(area.Inflated(-2));
-  for (const Marker& m : markers)
-    placer.Reserve(Rect{m.p.x, m.p.y, m.p.x, m.p.y}.Inflated(ps.marker_r + 1));
-  for (const ItemPage& ip : items) placer.ReserveSegment(ip.a, ip.b, 0.5 * ps.item_width + 0.5);
-  // Keep labels off the workspace box's dashed outline too.
-  const Vec2 corners[4] = {{box_page.x0, box_page.y0}, {box_page.x1, box_page.y0}, {box_page.x1, box_page.y1},
-                           {box_page.x0, box_page.y1}};
-  for (int k = 0; k < 4; ++k) placer.ReserveSegment(corners[k], corners[(k + 1) % 4], 1);
-  struct Pending {
-    PlacedLabel label;
-    std::string color, css;
-  };
-  std::vector<Pending> drawn;
-  for (const Marker& m : markers)
-    if (auto l = placer.Place(m.p, m.text, ps.label_px, ps.label_min_px, {1, -1}))
-      drawn.push_back({*l, m.color, "label config"});
+// The C-items' labels, longest item first, each preferring the obstacle side (the free side is on
+// the item's left, in the world frame); counts the placed and skipped ones.
+void PlaceItemLabels(LabelPlacer* placer, const Rect& area, const std::vector<ItemPage>& items,
+                     const PanelStyle& ps, std::vector<Pending>* drawn, int* placed, int* skipped) {
   std::vector<const ItemPage*> order;
   for (const ItemPage& ip : items) order.push_back(&ip);
   std::stable_sort(order.begin(), order.end(), [](const ItemPage* x, const ItemPage* y) {
     return geometry::Norm(x->b - x->a) > geometry::Norm(y->b - y->a);
   });
-  int placed_items = 0, skipped_items = 0;
   for (const ItemPage* ip : order) {
-    // Prefer the obstacle side (the free side is on the item's left, in the world frame).
     if (!area.Contains(0.5 * (ip->a + ip->b))) continue;  // outside the view (--view)
     const Vec2 d = ip->b - ip->a;
     const Vec2 obstacle_side{-d.y, d.x};  // right of d in the world = this in the page (y down)
-    auto l = placer.Place(0.5 * (ip->a + ip->b), ip->label, ps.label_px, ps.label_min_px, obstacle_side);
+    auto l = placer->Place(0.5 * (ip->a + ip->b), ip->label, ps.label_px, ps.label_min_px, obstacle_side);
     if (l) {
-      drawn.push_back({*l, ip->color, "label item"});
-      ++placed_items;
+      drawn->push_back({*l, ip->color, "label item"});
+      ++*placed;
     } else {
-      ++skipped_items;
+      ++*skipped;
     }
   }
-  if (ps.ids) {
-    for (size_t o = 0; o < task.statics.size(); ++o)
-      for (size_t v = 0; v < task.statics[o].ring.size(); ++v) {
-        Vec2 p = t.PageFromWorld(task.statics[o].ring[v]);
-        if (!area.Contains(p)) continue;
-        std::string text = "s" + std::to_string(o) + "v" + std::to_string(v);
-        if (auto l = placer.Place(p, text, 0.85 * ps.label_px, ps.label_min_px * 0.85, {-1, 1}))
-          drawn.push_back({*l, kStatic, "label vertex"});
-      }
-    for (int p : slab.prisms()) {
-      cspace::Triangle2 tri = sections.PrismAt(p, phi);
-      Vec2 c = t.PageFromWorld((1.0 / 3) * (tri.p[0] + tri.p[1] + tri.p[2]));
-      if (auto l = placer.Place(c, "p" + std::to_string(p), 0.8 * ps.label_px, ps.label_min_px * 0.8))
-        drawn.push_back({*l, "#4a6a94", "label prism"});
+}
+
+// --ids: the static vertices' indices and the prisms' ids.
+void PlaceIdLabels(LabelPlacer* placer, const Rect& area, const io::TaskModel& task, const fmp::v1::Slab& slab,
+                   const cspace::Sections& sections, double phi, const Transform& t, const PanelStyle& ps,
+                   std::vector<Pending>* drawn) {
+  for (size_t o = 0; o < task.statics.size(); ++o)
+    for (size_t v = 0; v < task.statics[o].ring.size(); ++v) {
+      Vec2 p = t.PageFromWorld(task.statics[o].ring[v]);
+      if (!area.Contains(p)) continue;
+      std::string text = "s" + std::to_string(o) + "v" + std::to_string(v);
+      if (auto l = placer->Place(p, text, 0.85 * ps.label_px, ps.label_min_px * 0.85, {-1, 1}))
+        drawn->push_back({*l, palette::kStatic, "label vertex"});
     }
+  for (int p : slab.prisms()) {
+    cspace::Triangle2 tri = sections.PrismAt(p, phi);
+    Vec2 c = t.PageFromWorld((1.0 / 3) * (tri.p[0] + tri.p[1] + tri.p[2]));
+    if (auto l = placer->Place(c, "p" + std::to_string(p), 0.8 * ps.label_px, ps.label_min_px * 0.8))
+      drawn->push_back({*l, palette::kPrismLabel, "label prism"});
   }
+}
+
+// Labels, placed greedily: configurations first, then the C-items (longest first), then ids.
+void DrawPanelLabels(SvgDocument* doc, const cspace::CSpaceIndex& index, const fmp::v1::Slab& slab, double phi,
+                     const Rect& area, const Transform& t, const Rect& box_page, const PanelStyle& ps,
+                     const std::vector<Marker>& markers, const std::vector<ItemPage>& items, int* placed_items,
+                     int* skipped_items) {
+  LabelPlacer placer(area.Inflated(-2));
+  for (const Marker& m : markers) placer.Reserve(Rect{m.p.x, m.p.y, m.p.x, m.p.y}.Inflated(ps.marker_r + 1));
+  for (const ItemPage& ip : items) placer.ReserveSegment(ip.a, ip.b, 0.5 * ps.item_width + 0.5);
+  // Keep labels off the workspace box's dashed outline too.
+  const Vec2 corners[4] = {{box_page.x0, box_page.y0}, {box_page.x1, box_page.y0}, {box_page.x1, box_page.y1},
+                           {box_page.x0, box_page.y1}};
+  for (int k = 0; k < 4; ++k) placer.ReserveSegment(corners[k], corners[(k + 1) % 4], 1);
+  std::vector<Pending> drawn;
+  for (const Marker& m : markers)
+    if (auto l = placer.Place(m.p, m.text, ps.label_px, ps.label_min_px, {1, -1}))
+      drawn.push_back({*l, m.color, "label config"});
+  PlaceItemLabels(&placer, area, items, ps, &drawn, placed_items, skipped_items);
+  if (ps.ids)
+    PlaceIdLabels(&placer, area, index.model().task(), slab, index.sections(), phi, t, ps, &drawn);
   doc->BeginGroup("labels");
   for (const Pending& p : drawn) DrawLabel(doc, p.label, p.color, p.css);
   doc->EndGroup();
+}
 
+// Draws one slice panel into area (page px) with the world mapped by t.
+void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt& at, const Rect& area,
+               const Transform& t, const PanelStyle& ps, const std::string& id, SliceSummary* summary) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const cspace::Model& model = index.model();
+  const fmp::v1::Slab& slab = cs.slabs(at.slab);
+  const double phi = at.phi_rad;
+  const geometry::Box& box = model.box();
+  const Rect box_page = t.PageFromWorld(geometry::BBox{box.xmin, box.ymin, box.xmax, box.ymax});
+
+  doc->ClipRect(id + "-view", area);
+  doc->ClipRect(id + "-box", box_page);
+  // data-slab and data-phi-rad let tests match the panel against the artefact.
+  doc->BeginGroup("panel", "clip-path=\"url(#" + id + "-view)\" data-slab=\"" + std::to_string(at.slab) +
+                               "\" data-phi-rad=\"" + Printf("%.17g", phi) + "\"");
+  const std::vector<Vec2> small = DrawCObstacle(doc, model, phi, t, box_page, id);
+  DrawPrisms(doc, slab, index.sections(), phi, t);
+  DrawBoxAndStatics(doc, model.task(), t, box_page);
+  const std::vector<ItemPage> items = DrawItems(doc, cs, slab, index.sections(), phi, t, ps.item_width);
+  const std::vector<Marker> markers = DrawConfigurations(doc, cs, model.task(), phi, t, ps.marker_r);
+  DrawSmallFree(doc, small);
+  doc->EndGroup();  // panel
+
+  int placed_items = 0, skipped_items = 0;
+  DrawPanelLabels(doc, index, slab, phi, area, t, box_page, ps, markers, items, &placed_items, &skipped_items);
   if (summary) {
     summary->slab = at.slab;
     summary->prisms = slab.prisms_size();
@@ -335,11 +363,6 @@ void DrawPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt&
 
 // "[a, b] deg", with as many digits as it takes to tell a from b; a slab narrower than 0.001 deg
 // also gets its width.
-// Estimated width (px) of text in the sans-serif font (DejaVu Sans averages about 0.55 em a
-// character on our titles; bold a little more).
-double SansWidth(const std::string& text, double size_px, bool bold = false) {
-  return TextWidth(text, size_px) * (bold ? 1.05 : 0.95);
-}
 
 std::string SlabRange(const fmp::v1::Slab& slab) {
   const double a = slab.phi_begin() * 180 / M_PI, b = slab.phi_end() * 180 / M_PI;
@@ -390,26 +413,26 @@ std::vector<LegendEntry> Legend(const io::TaskModel& task, bool ids) {
       names.back() += " " + piece;
   }
   const std::string m = task.manipulated.short_name;
-  fill(kObstacleFill, "", -1, "C-obstacle: box minus free slice");
-  fill(kPrismFill, kPrismStroke, -1, "C-prism at phi: a free triangle");
-  line(kTypeB, 3.2, "", "C-item, type B: M vertex on S edge");
-  line(kTypeA, 3.2, "", "C-item, type A: S vertex on M edge");
+  fill(palette::kObstacleFill, "", -1, "C-obstacle: box minus free slice");
+  fill(palette::kPrismFill, palette::kPrismStroke, -1, "C-prism at phi: a free triangle");
+  line(palette::kTypeB, 3.2, "", "C-item, type B: M vertex on S edge");
+  line(palette::kTypeA, 3.2, "", "C-item, type A: S vertex on M edge");
   line("#000", 1, "6 3", "workspace box (reference point)");
-  line(kStatic, 1.3, "", names[0]);
+  line(palette::kStatic, 1.3, "", names[0]);
   for (size_t k = 1; k < names.size(); ++k) {
     LegendEntry l;
     l.swatch = LegendEntry::Swatch::kBlank;
     l.text = names[k];
     e.push_back(l);
   }
-  fill(kInitial, kInitial, 0.13, "M '" + m + "' at the initial config.");
-  fill(kGoal, kGoal, 0.13, "M '" + m + "' at the goal config.");
+  fill(palette::kInitial, palette::kInitial, 0.13, "M '" + m + "' at the initial config.");
+  fill(palette::kGoal, palette::kGoal, 0.13, "M '" + m + "' at the goal config.");
   LegendEntry ref;
   ref.swatch = LegendEntry::Swatch::kMarker;
   ref.style.fill = "#444";
   ref.text = "reference point of M there";
   e.push_back(ref);
-  line(kSmallFree, 1.2, "2 2", "circled: a free part too small to see");
+  line(palette::kSmallFree, 1.2, "2 2", "circled: a free part too small to see");
   note("M is drawn where the configuration's phi");
   note("is the slice's, else only its reference");
   note("point (with its phi).");
@@ -472,29 +495,12 @@ SlabAt FindSlab(const fmp::v1::CSpace& cs, double phi_rad, const std::string& pa
   return at;
 }
 
-std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& path, const SliceOptions& options,
-                        SliceSummary* summary) {
-  const fmp::v1::CSpace& cs = index.cspace();
-  const io::TaskModel& task = index.model().task();
-  const SlabAt at = FindSlab(cs, options.phi_rad, path);
-  const fmp::v1::Slab& slab = cs.slabs(at.slab);
+namespace {
 
-  const double margin = 16, base_title_h = 78, legend_px = 12;
-  const geometry::BBox view = options.has_view ? options.view : ViewBox(task);
-  const double vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
-  double w = std::max(200.0, options.width_px), h = w * vh / vw;
-  if (h > 1.1 * w) {  // a tall scene: keep the page at most about square
-    h = 1.1 * w;
-    w = h * vw / vh;
-  }
-  std::vector<LegendEntry> legend = Legend(task, options.ids);
-  legend.insert(legend.end(), options.extra_legend.begin(), options.extra_legend.end());
-  const double legend_w = LegendWidth(legend, "Legend", legend_px), legend_h = LegendHeight(legend, legend_px);
-  const double title_h = options.extra_line.empty() ? base_title_h : base_title_h + 20;
-  const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
-  const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
-  const std::string head =
-      options.title.empty() ? name + ": C-space slice at " + PhiText(at.phi_rad) : options.title;
+// The title lines of `render slice` under its heading: the slab shown and why, the cells and the
+// decomposition's range, and the caller's extra line.
+std::vector<std::string> SliceTitleLines(const fmp::v1::CSpace& cs, const SlabAt& at, const SliceOptions& options) {
+  const fmp::v1::Slab& slab = cs.slabs(at.slab);
   std::string line2 = "slab " + std::to_string(at.slab) + " of " + std::to_string(cs.slabs_size()) +
                       ", phi in " + SlabRange(slab);
   if (at.on_boundary)
@@ -509,11 +515,29 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
                       (cs.full_circle() ? std::string("full circle")
                                         : "[" + FormatDeg(cs.phi_min()) + ", " + FormatDeg(cs.phi_max()) + "] deg") +
                       ", " + std::to_string(cs.slabs_size()) + " slabs";
-  const double title_w = std::max({SansWidth(head, 18, true), SansWidth(line2, 13), SansWidth(line3, 13),
-                                   SansWidth(options.extra_line, 13)});
-  const double page_w = std::max(area.x1 + 20 + legend_w, margin + title_w) + margin;
-  const double page_h = std::max(area.y1 + 44, area.y0 + legend_h) + margin;
-  SvgDocument doc(page_w, page_h);
+  std::vector<std::string> lines = {line2, line3};
+  if (!options.extra_line.empty()) lines.push_back(options.extra_line);
+  return lines;
+}
+
+}  // namespace
+
+std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& path, const SliceOptions& options,
+                        SliceSummary* summary) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const io::TaskModel& task = index.model().task();
+  const SlabAt at = FindSlab(cs, options.phi_rad, path);
+  const double legend_px = 12;
+  const geometry::BBox view = options.has_view ? options.view : ViewBox(task);
+  std::vector<LegendEntry> legend = Legend(task, options.ids);
+  legend.insert(legend.end(), options.extra_legend.begin(), options.extra_legend.end());
+  const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
+  const std::string head =
+      options.title.empty() ? name + ": C-space slice at " + PhiText(at.phi_rad) : options.title;
+  const std::vector<std::string> lines = SliceTitleLines(cs, at, options);
+  const ViewPage page = LayoutViewPage(view, options.width_px, head, lines, legend, legend_px);
+  const Rect& area = page.area;
+  SvgDocument doc(page.width, page.height);
   const Transform t = Transform::Fit(view, area);
 
   SliceSummary sum;
@@ -523,38 +547,20 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
     options.overlay(&doc, t, area, at);
     doc.EndGroup();
   }
-  Style frame;
-  frame.stroke = "#888";
-  frame.stroke_width = 0.8;
-  doc.Rectangle(area, frame);
-
-  // Title.
   doc.SetTitle(head);
-  doc.BeginGroup("title");
-  TextStyle t1;
-  t1.size_px = 18;
-  t1.bold = true;
-  doc.Text({margin, margin + 18}, head, t1);
-  TextStyle t2;
-  t2.size_px = 13;
-  doc.Text({margin, margin + 42}, line2, t2);
-  doc.Text({margin, margin + 62}, line3, t2);
-  if (!options.extra_line.empty()) doc.Text({margin, margin + 82}, options.extra_line, t2);
-  doc.EndGroup();
-
-  DrawScaleBar(&doc, t, {area.x0, area.y1 + 32}, 120);
+  DrawViewPageFrame(&doc, t, page, head, lines);
   if (sum.labels_skipped > 0) {
     TextStyle n;
     n.size_px = 11;
-    n.fill = "#a00";
+    n.fill = palette::kWarning;
     const std::string note = std::to_string(sum.labels_skipped) + " of " + std::to_string(sum.items) +
                              " C-item labels left out for lack of room: hover an item for its label, or use"
                              " --width or --view";
     doc.Text({area.x0, area.y1 + 50}, note, n);
-    doc.SetSize(std::max(doc.width(), area.x0 + SansWidth(note, 11) + margin),
-                std::max(doc.height(), area.y1 + 50 + margin));
+    doc.SetSize(std::max(doc.width(), area.x0 + SansWidth(note, 11) + page.margin),
+                std::max(doc.height(), area.y1 + 50 + page.margin));
   }
-  DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend, legend_px);
+  DrawLegend(&doc, {area.x1 + 20, area.y0}, page.legend_width, "Legend", legend, legend_px);
   if (summary) *summary = sum;
   return doc.str();
 }
@@ -586,6 +592,50 @@ std::vector<double> SliceOrientations(const fmp::v1::CSpace& cs, double goal_phi
   return phis;
 }
 
+namespace {
+
+// One panel of `render slices` in the grid cell whose top-left corner is (x0, y0): the slice,
+// its frame, its two title lines, a scale bar and the count of labels left out.
+void DrawSlicesPanel(SvgDocument* doc, const cspace::CSpaceIndex& index, const SlabAt& at, const geometry::BBox& view,
+                     Vec2 top_left, Vec2 panel_size, double panel_title_h, bool ids, int k, SliceSummary* sum) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const io::TaskModel& task = index.model().task();
+  const double x0 = top_left.x, y0 = top_left.y;
+  const Rect area{x0, y0 + panel_title_h, x0 + panel_size.x, y0 + panel_title_h + panel_size.y};
+  const Transform t = Transform::Fit(view, area);
+  DrawPanel(doc, index, at, area, t, PanelStyle{10, 7.5, 2.6, 3.5, ids}, "panel" + std::to_string(k), sum);
+  Style frame;
+  frame.stroke = palette::kViewFrame;
+  frame.stroke_width = 0.8;
+  doc->Rectangle(area, frame);
+  doc->BeginGroup("panel-title");
+  TextStyle pt;
+  pt.size_px = 12;
+  pt.bold = true;
+  std::string l1 = PhiText(at.phi_rad);
+  if (SamePhi(cs, task.goal.phi_rad, at.phi_rad)) l1 += " (goal)";
+  doc->Text({x0, y0 + 13}, l1, pt);
+  TextStyle ps;
+  ps.size_px = 11;
+  std::string l2 = "slab " + std::to_string(at.slab) + " " + SlabRange(cs.slabs(at.slab));
+  if (at.on_boundary) l2 += " (after the boundary)";
+  l2 += ": " + std::to_string(sum->prisms) + " prisms, " + std::to_string(sum->items) + " items";
+  doc->Text({x0, y0 + 29}, l2, ps);
+  doc->EndGroup();
+  DrawScaleBar(doc, t, {area.x0, area.y1 + 26}, 80, 10);
+  if (sum->labels_skipped > 0) {
+    TextStyle note;
+    note.size_px = 10;
+    note.fill = palette::kWarning;
+    note.anchor = "end";
+    doc->Text({area.x1, area.y1 + 26},
+              std::to_string(sum->labels_skipped) + (sum->labels_skipped == 1 ? " label" : " labels") + " left out",
+              note);
+  }
+}
+
+}  // namespace
+
 std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& path, const SlicesOptions& options,
                          std::vector<SliceSummary>* summaries) {
   const fmp::v1::CSpace& cs = index.cspace();
@@ -597,13 +647,8 @@ std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& pa
 
   const double margin = 16, title_h = 50, panel_title_h = 36, gap = 18, legend_px = 12;
   const geometry::BBox view = options.has_view ? options.view : ViewBox(task);
-  const double vw = view.xmax - view.xmin, vh = view.ymax - view.ymin;
-  double pw = std::max(160.0, options.panel_width_px), ph = pw * vh / vw;
-  if (ph > 1.1 * pw) {
-    ph = 1.1 * pw;
-    pw = ph * vw / vh;
-  }
-  const double cell_w = pw, cell_h = panel_title_h + ph + 30;
+  const Vec2 panel = ViewSize(view, options.panel_width_px, 160);
+  const double cell_w = panel.x, cell_h = panel_title_h + panel.y + 30;
   const std::vector<LegendEntry> legend = Legend(task, options.ids);
   const double legend_w = LegendWidth(legend, "Legend", legend_px), legend_h = LegendHeight(legend, legend_px);
   const double grid_x0 = margin, grid_y0 = margin + title_h;
@@ -626,46 +671,13 @@ std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& pa
   doc.Text({margin, margin + 38},
            std::to_string(cs.slabs_size()) + " slabs; the goal's orientation and the middle of slabs spread over the range",
            t2);
-
-  int skipped = 0;
   for (int k = 0; k < n; ++k) {
     const int r = k / cols, c = k % cols;
-    const double x0 = grid_x0 + c * (cell_w + gap), y0 = grid_y0 + r * (cell_h + gap);
-    const Rect area{x0, y0 + panel_title_h, x0 + pw, y0 + panel_title_h + ph};
-    const SlabAt at = FindSlab(cs, phis[k], path);
-    const Transform t = Transform::Fit(view, area);
     SliceSummary sum;
-    DrawPanel(&doc, index, at, area, t, PanelStyle{10, 7.5, 2.6, 3.5, options.ids}, "panel" + std::to_string(k),
-              &sum);
-    skipped += sum.labels_skipped;
+    DrawSlicesPanel(&doc, index, FindSlab(cs, phis[k], path), view,
+                    {grid_x0 + c * (cell_w + gap), grid_y0 + r * (cell_h + gap)}, panel, panel_title_h, options.ids, k,
+                    &sum);
     if (summaries) summaries->push_back(sum);
-    Style frame;
-    frame.stroke = "#888";
-    frame.stroke_width = 0.8;
-    doc.Rectangle(area, frame);
-    doc.BeginGroup("panel-title");
-    TextStyle pt;
-    pt.size_px = 12;
-    pt.bold = true;
-    std::string l1 = PhiText(at.phi_rad);
-    if (SamePhi(cs, task.goal.phi_rad, at.phi_rad)) l1 += " (goal)";
-    doc.Text({x0, y0 + 13}, l1, pt);
-    TextStyle ps;
-    ps.size_px = 11;
-    std::string l2 = "slab " + std::to_string(at.slab) + " " + SlabRange(cs.slabs(at.slab));
-    if (at.on_boundary) l2 += " (after the boundary)";
-    l2 += ": " + std::to_string(sum.prisms) + " prisms, " + std::to_string(sum.items) + " items";
-    doc.Text({x0, y0 + 29}, l2, ps);
-    doc.EndGroup();
-    DrawScaleBar(&doc, t, {area.x0, area.y1 + 26}, 80, 10);
-    if (sum.labels_skipped > 0) {
-      TextStyle note;
-      note.size_px = 10;
-      note.fill = "#a00";
-      note.anchor = "end";
-      doc.Text({area.x1, area.y1 + 26}, std::to_string(sum.labels_skipped) +
-                                            (sum.labels_skipped == 1 ? " label" : " labels") + " left out", note);
-    }
   }
   DrawLegend(&doc, {grid_x0 + grid_w + 20, grid_y0}, legend_w, "Legend", legend, legend_px);
   return doc.str();

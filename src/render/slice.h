@@ -68,10 +68,10 @@ struct SliceOptions {
 geometry::BBox TaskViewBox(const io::TaskModel& task);
 
 // The ground of a picture of the task: the workspace box (<rect class="workspace">, dashed) and
-// the static objects (<polygon class="static">, with their names as tooltips), mapped by t.
-void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task);
-extern const char* const kStaticFillColor;  // the static objects' fill and outline
-extern const char* const kStaticColor;
+// the static objects (<polygon class="static">, with their names as tooltips), mapped by t; the
+// static objects in a group of class statics_group when it is not empty.
+void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
+                    const std::string& statics_group = "");
 
 // What was drawn, for --verbose and tests.
 struct SliceSummary {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/palette.h"
+
 namespace fmp::render {
 
 bool SegmentMeetsRect(Vec2 a, Vec2 b, const Rect& r) {
@@ -305,6 +307,64 @@ void DrawPageFrame(SvgDocument* doc, const Transform& page_from_world, const Rec
   doc->Text({margin, margin + 18}, title, t1);
   DrawScaleBar(doc, page_from_world, {area.x0, area.y1 + 32}, 120);
   DrawLegend(doc, {area.x1 + 20, area.y0}, legend_width, legend_heading, legend);
+}
+
+double SansWidth(const std::string& text, double size_px, bool bold) {
+  return TextWidth(text, size_px) * (bold ? 1.05 : 0.95);
+}
+
+std::string Printf(const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  std::string s = buf;
+  if (s == "-0") s = "0";
+  return s;
+}
+
+Vec2 ViewSize(const geometry::BBox& world, double width_px, double min_width_px) {
+  const double vw = world.xmax - world.xmin, vh = world.ymax - world.ymin;
+  double w = std::max(min_width_px, width_px), h = w * vh / vw;
+  if (h > 1.1 * w) {  // a tall scene: keep the view at most about square
+    h = 1.1 * w;
+    w = h * vw / vh;
+  }
+  return {w, h};
+}
+
+ViewPage LayoutViewPage(const geometry::BBox& world, double width_px, const std::string& heading,
+                        const std::vector<std::string>& lines, const std::vector<LegendEntry>& legend,
+                        double legend_px) {
+  ViewPage page;
+  const double margin = page.margin;
+  const double title_h = 34 + 20 * lines.size() + 4;
+  const Vec2 size = ViewSize(world, width_px, 200);
+  page.area = {margin, margin + title_h, margin + size.x, margin + title_h + size.y};
+  page.legend_width = LegendWidth(legend, "Legend", legend_px);
+  double title_w = SansWidth(heading, 18, true);
+  for (const std::string& l : lines) title_w = std::max(title_w, SansWidth(l, 13));
+  page.width = std::max(page.area.x1 + 20 + page.legend_width, margin + title_w) + margin;
+  page.height = std::max(page.area.y1 + 44, page.area.y0 + LegendHeight(legend, legend_px)) + margin;
+  return page;
+}
+
+void DrawViewPageFrame(SvgDocument* doc, const Transform& page_from_world, const ViewPage& page,
+                       const std::string& heading, const std::vector<std::string>& lines,
+                       const std::string& line_fill) {
+  Style frame;
+  frame.stroke = palette::kViewFrame;
+  frame.stroke_width = 0.8;
+  doc->Rectangle(page.area, frame);
+  doc->BeginGroup("title");
+  TextStyle t1;
+  t1.size_px = 18;
+  t1.bold = true;
+  doc->Text({page.margin, page.margin + 18}, heading, t1);
+  TextStyle t2;
+  t2.size_px = 13;
+  t2.fill = line_fill;
+  for (size_t k = 0; k < lines.size(); ++k) doc->Text({page.margin, page.margin + 42 + 20 * k}, lines[k], t2);
+  doc->EndGroup();
+  DrawScaleBar(doc, page_from_world, {page.area.x0, page.area.y1 + 32}, 120);
 }
 
 Rect DrawScaleBar(SvgDocument* doc, const Transform& page_from_world, Vec2 left_bottom, double target_px,

@@ -182,6 +182,35 @@ void DrawPageFrame(SvgDocument* doc, const Transform& page_from_world, const Rec
                    const std::string& title, double legend_width, const std::string& legend_heading,
                    const std::vector<LegendEntry>& legend);
 
+// Estimated width (px) of text in the sans-serif font of titles (DejaVu Sans averages about 0.55
+// em a character on our titles; bold a little more).
+double SansWidth(const std::string& text, double size_px, bool bold = false);
+// printf of one number, "-0" written "0".
+std::string Printf(const char* format, double value);
+
+// The size (px, x the width, y the height) of a view of `world` about width_px wide (at least
+// min_width_px) and at most 1.1 times as tall as wide: a tall scene is drawn narrower instead.
+Vec2 ViewSize(const geometry::BBox& world, double width_px, double min_width_px);
+
+// A page with one view (render plan, render slice): a title block at the top (a heading, then
+// lines 20 px apart), the view under it, the legend to the view's right, a scale bar under it.
+struct ViewPage {
+  double margin = 16;
+  Rect area;                     // the view, page px
+  double width = 0, height = 0;  // the page, px
+  double legend_width = 0;
+};
+// The layout of such a page for a view of `world` about width_px wide (at least 200 px), for the
+// heading (18 px bold), the lines (13 px) and the legend (entries at legend_px).
+ViewPage LayoutViewPage(const geometry::BBox& world, double width_px, const std::string& heading,
+                        const std::vector<std::string>& lines, const std::vector<LegendEntry>& legend,
+                        double legend_px);
+// The page's frame around the view, its title block (a "title" group; lines in line_fill) and the
+// scale bar under the view.
+void DrawViewPageFrame(SvgDocument* doc, const Transform& page_from_world, const ViewPage& page,
+                       const std::string& heading, const std::vector<std::string>& lines,
+                       const std::string& line_fill = "#000");
+
 // Greedy label placement: labels are placed one at a time, each at the first of a few candidate
 // positions around its anchor where its box stays inside the bounds and meets no placed label, no
 // reserved rectangle and no reserved segment. The candidates (8 directions, 5 distances, sizes
