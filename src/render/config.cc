@@ -44,25 +44,18 @@ bool Wedge(const uncertainty::ForceDomain& g, double mid, double* lo, double* hi
   return true;
 }
 
-}  // namespace
-
-std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& ev,
-                         const planning::ConfigurationVerdict& v, const ConfigOptions& options) {
-  // View: the object at c_o and its ghosts, with a margin of half the object's size.
+// The world region drawn: the object at c_o and its ghosts, with a margin of half the object's size.
+geometry::BBox ConfigView(const io::TaskModel& task, const planning::ConfigurationVerdict& v) {
   const geometry::Pose at{v.c.x, v.c.y, v.c.phi};
   geometry::BBox view = geometry::BoundingBox(geometry::Place(at, task.manipulated.ring));
   for (const planning::SituationVerdict& s : v.situations)
     for (Vec2 p : geometry::Place({s.c_A.x, s.c_A.y, s.c_A.phi}, task.manipulated.ring)) view.Add(p);
   const double size = std::max(view.xmax - view.xmin, view.ymax - view.ymin);
-  view = {view.xmin - 0.5 * size, view.ymin - 0.5 * size, view.xmax + 0.5 * size, view.ymax + 0.5 * size};
+  return {view.xmin - 0.5 * size, view.ymin - 0.5 * size, view.xmax + 0.5 * size, view.ymax + 0.5 * size};
+}
 
-  const double margin = 16, title_h = 60;
-  const double w = std::max(300.0, options.width_px);
-  const double h = w * (view.ymax - view.ymin) / (view.xmax - view.xmin);
-  const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
-  const Transform t = Transform::Fit(view, area);
-
-  std::vector<LegendEntry> legend = {
+std::vector<LegendEntry> ConfigLegend() {
+  return {
       LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S"),
       LegendFill(palette::kManipulated, palette::kManipulated, 0.25, 2, "M at the observed configuration c_o"),
       LegendLine(palette::kCommand, 2, "", "commanded velocity v_t (x, y part)"),
@@ -71,16 +64,16 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
       LegendFill(palette::kCompliant, "none", 0.25, -1, "force domain of a contact (planar"),
       LegendNote("directions of its reactions, every deviation)"),
   };
-  const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
-  SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 40, area.y0 + legend_h) + margin);
-  const std::string head = (task.proto.name().empty() ? std::string("task") : task.proto.name()) + ": " +
-                           planning::LabelName(v.label);
-  doc.SetTitle(head);
+}
+
+// The title (the task and the verdict) and the line under it (c_o, v_t, the situations).
+void DrawConfigTitle(SvgDocument* doc, double margin, const std::string& head, const planning::ConfigurationVerdict& v) {
+  doc->SetTitle(head);
   TextStyle title;
   title.size_px = 18;
   title.bold = true;
   title.css_class = "title";
-  doc.Text({margin, margin + 20}, head, title);
+  doc->Text({margin, margin + 20}, head, title);
   TextStyle sub;
   sub.size_px = 13;
   std::string line = "c_o (" + N6(v.c.x) + ", " + N6(v.c.y) + ", " + FormatDeg(v.c.phi) + " deg), v_t (" +
@@ -89,19 +82,12 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   if (v.distinguishability_known)
     line += v.distinguishable ? ", distinguishable" : ", force domains of [" + std::to_string(v.overlap_a) + "] and [" +
                                                           std::to_string(v.overlap_b) + "] overlap";
-  doc.Text({margin, margin + 44}, line, sub);
+  doc->Text({margin, margin + 44}, line, sub);
+}
 
-  doc.ClipRect("config-view", area);
-  doc.BeginGroup("config", "clip-path=\"url(#config-view)\"");
-  for (const auto& s : task.statics) {
-    Style st;
-    st.fill = palette::kStaticFill;
-    st.stroke = palette::kStatic;
-    st.stroke_width = 1.2;
-    st.css_class = "static";
-    st.tooltip = s.name;
-    doc.Polygon(t.PageFromWorld(s.ring), st);
-  }
+// M at the nominal contact configuration c_A of every compatible situation, dashed.
+void DrawGhosts(SvgDocument* doc, const Transform& t, const io::TaskModel& task, const planning::Evaluator& ev,
+                const planning::ConfigurationVerdict& v) {
   for (size_t k = 0; k < v.situations.size(); ++k) {
     const planning::SituationVerdict& s = v.situations[k];
     const std::string color = s.compliant() ? palette::kCompliant : palette::kNotCompliant;
@@ -112,11 +98,15 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
     ghost.css_class = s.compliant() ? "ghost compliant" : "ghost not-compliant";
     ghost.tooltip = "[" + std::to_string(k) + "] " + planning::SituationLabel(ev, s.situation) + ": " +
                     planning::ReasonText(s.reason);
-    doc.Polygon(t.PageFromWorld(geometry::Place({s.c_A.x, s.c_A.y, s.c_A.phi}, task.manipulated.ring)), ghost);
+    doc->Polygon(t.PageFromWorld(geometry::Place({s.c_A.x, s.c_A.y, s.c_A.phi}, task.manipulated.ring)), ghost);
   }
-  // The force domain of each basic contact once (its single situation, or the first holding it).
+}
+
+// The force domain of each basic contact once (its single situation, or the first holding it), as
+// a wedge of arm_px at its contact point, or a disc where it holds every planar direction.
+void DrawForceDomains(SvgDocument* doc, const Transform& t, const planning::Evaluator& ev,
+                      const planning::ConfigurationVerdict& v, double arm_px) {
   std::vector<bool> drawn(ev.index().contacts().size(), false);
-  const double arm_px = 0.12 * w;
   for (const planning::SituationVerdict& s : v.situations)
     for (const planning::ContactVerdict& c : s.contacts) {
       if (drawn[c.contact]) continue;
@@ -137,18 +127,23 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
           double a = lo + (hi - lo) * i / 16;
           pts.push_back({o.x + arm_px * std::cos(a), o.y - arm_px * std::sin(a)});  // page y is down
         }
-        doc.Polygon(pts, wedge);
+        doc->Polygon(pts, wedge);
       } else {
-        doc.Circle(o, arm_px, wedge);  // every planar direction
+        doc->Circle(o, arm_px, wedge);  // every planar direction
       }
     }
+}
+
+// M at c_o, the commanded velocity's (x, y) part as an arrow of arm_px, and the reference point.
+void DrawObjectAndCommand(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
+                          const planning::ConfigurationVerdict& v, double arm_px) {
   Style obj;
   obj.fill = palette::kManipulated;
   obj.fill_opacity = 0.25;
   obj.stroke = palette::kManipulated;
   obj.stroke_width = 2;
   obj.css_class = "manipulated";
-  doc.Polygon(t.PageFromWorld(geometry::Place(at, task.manipulated.ring)), obj);
+  doc->Polygon(t.PageFromWorld(geometry::Place({v.c.x, v.c.y, v.c.phi}, task.manipulated.ring)), obj);
   const double vn = std::hypot(v.v_t[0], v.v_t[1]);
   Vec2 ref = t.PageFromWorld(Vec2{v.c.x, v.c.y});
   if (vn > 0) {
@@ -157,15 +152,44 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
     arrow.stroke = palette::kCommand;
     arrow.stroke_width = 2;
     arrow.css_class = "command";
-    doc.Line(ref, tip, arrow);
+    doc->Line(ref, tip, arrow);
     Vec2 d = {(tip.x - ref.x) / arm_px, (tip.y - ref.y) / arm_px}, n = {-d.y, d.x};
-    doc.Polygon({tip, {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
-                 {tip.x - 10 * d.x - 5 * n.x, tip.y - 10 * d.y - 5 * n.y}},
-                Style{palette::kCommand, palette::kCommand});
+    Style head;
+    head.fill = palette::kCommand;
+    head.stroke = palette::kCommand;
+    doc->Polygon({tip, {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
+                  {tip.x - 10 * d.x - 5 * n.x, tip.y - 10 * d.y - 5 * n.y}},
+                 head);
   }
   Style dot;
   dot.fill = palette::kCommand;
-  doc.Circle(ref, 3, dot);
+  doc->Circle(ref, 3, dot);
+}
+
+}  // namespace
+
+std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& ev,
+                         const planning::ConfigurationVerdict& v, const ConfigOptions& options) {
+  const geometry::BBox view = ConfigView(task, v);
+  const double margin = 16, title_h = 60;
+  const double w = std::max(300.0, options.width_px);
+  const double h = w * (view.ymax - view.ymin) / (view.xmax - view.xmin);
+  const Rect area{margin, margin + title_h, margin + w, margin + title_h + h};
+  const Transform t = Transform::Fit(view, area);
+  const std::vector<LegendEntry> legend = ConfigLegend();
+  const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
+  SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 40, area.y0 + legend_h) + margin);
+  const std::string head = (task.proto.name().empty() ? std::string("task") : task.proto.name()) + ": " +
+                           planning::LabelName(v.label);
+  DrawConfigTitle(&doc, margin, head, v);
+
+  doc.ClipRect("config-view", area);
+  doc.BeginGroup("config", "clip-path=\"url(#config-view)\"");
+  DrawStatics(&doc, t, task);
+  DrawGhosts(&doc, t, task, ev, v);
+  const double arm_px = 0.12 * w;
+  DrawForceDomains(&doc, t, ev, v, arm_px);
+  DrawObjectAndCommand(&doc, t, task, v, arm_px);
   doc.EndGroup();
   DrawLegend(&doc, {area.x1 + 20, area.y0}, legend_w, "Legend", legend);
   DrawScaleBar(&doc, t, {area.x0, area.y1 + 28}, 120);

@@ -12,29 +12,24 @@ namespace fmp::render {
 namespace {
 
 
-}  // namespace
-
-std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path,
-                        const fmp::v1::Graph& graph, const std::string& graph_path, SliceOptions options,
-                        GraphSummary* summary) {
-  const fmp::v1::CSpace& cs = index.cspace();
-  const SlabAt at = FindSlab(cs, options.phi_rad, cspace_path);
-  const fmp::v1::Slab& slab = cs.slabs(at.slab);
-  const std::set<int> prisms(slab.prisms().begin(), slab.prisms().end());
-  const fmp::v1::SubGraph& cf = graph.cf();
-
-  GraphSummary sum;
-  sum.slab = at.slab;
-  std::vector<bool> shown(cf.nodes_size(), false);
+// The Cf-graph of the slab shown: which nodes have a cell among its prisms, and its arcs (checked
+// to name nodes of the graph).
+struct SlabGraph {
+  std::vector<bool> shown;  // per Cf-node
+  std::vector<int> arcs;
+};
+SlabGraph GraphOfSlab(const fmp::v1::SubGraph& cf, const std::set<int>& prisms, const std::string& graph_path,
+                      GraphSummary* sum) {
+  SlabGraph g;
+  g.shown.assign(cf.nodes_size(), false);
   for (int n = 0; n < cf.nodes_size(); ++n) {
     for (int c : cf.nodes(n).cells())
-      if (prisms.count(c)) shown[n] = true;
-    if (shown[n]) {
-      ++sum.nodes;
-      if (cf.nodes(n).kind() == fmp::v1::Node::KIND_SLAB_OVERLAP) ++sum.overlap_nodes;
+      if (prisms.count(c)) g.shown[n] = true;
+    if (g.shown[n]) {
+      ++sum->nodes;
+      if (cf.nodes(n).kind() == fmp::v1::Node::KIND_SLAB_OVERLAP) ++sum->overlap_nodes;
     }
   }
-  std::vector<int> arcs;
   for (int a = 0; a < cf.arcs_size(); ++a) {
     const auto& arc = cf.arcs(a);
     if (!prisms.count(arc.cell())) continue;
@@ -42,26 +37,23 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
       throw Error(ExitCode::kDataError, graph_path,
                   "Cf-arc " + std::to_string(a) + " names node " + std::to_string(arc.from()) + " or " +
                       std::to_string(arc.to()) + " of " + std::to_string(cf.nodes_size()));
-    arcs.push_back(a);
+    g.arcs.push_back(a);
   }
-  sum.arcs = static_cast<int>(arcs.size());
+  sum->arcs = static_cast<int>(g.arcs.size());
+  return g;
+}
 
-  const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
-  options.title = name + ": Cf-graph at phi = " + FormatDeg(at.phi_rad) + " deg, slab " + std::to_string(at.slab);
-  options.extra_line = std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) +
-                       " slab-overlap), " + std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " +
-                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(cf.arcs_size()) +
-                       " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) + " Cc-nodes, " +
-                       std::to_string(graph.cc().arcs_size()) + " Cc-arcs";
+// The legend entries the graph adds to the slice's.
+std::vector<LegendEntry> GraphLegend() {
+  std::vector<LegendEntry> legend;
   auto add = [&](LegendEntry::Swatch sw, const Style& st, const std::string& text) {
     LegendEntry l;
     l.swatch = sw;
     l.style = st;
     l.text = text;
-    options.extra_legend.push_back(l);
+    legend.push_back(l);
   };
-  LegendEntry blank;
-  options.extra_legend.push_back(blank);
+  legend.push_back(LegendEntry{});
   add(LegendEntry::Swatch::kNote, Style{}, "Cf-graph of the slab shown:");
   Style arc_style;
   arc_style.stroke = palette::kGraphArc;
@@ -77,45 +69,75 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
   ring.stroke_width = 1.6;
   add(LegendEntry::Swatch::kMarker, ring, "slab-overlap Cf-node (on a slab");
   add(LegendEntry::Swatch::kBlank, Style{}, "boundary, shared with the next slab)");
+  return legend;
+}
 
+// The Cf-arcs (straight between their nodes' (x, y)) and the Cf-nodes shown, over the slice.
+void DrawSlabGraph(SvgDocument* doc, const Transform& t, const fmp::v1::SubGraph& cf, const SlabGraph& g) {
+  doc->BeginGroup("cf-arcs");
+  for (int a : g.arcs) {
+    const auto& arc = cf.arcs(a);
+    const auto& f = cf.nodes(arc.from());
+    const auto& to = cf.nodes(arc.to());
+    Style s;
+    s.stroke = palette::kGraphArc;
+    s.stroke_width = 1.4;
+    s.opacity = 0.85;
+    s.css_class = "cf-arc";
+    s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from()) + " - " +
+                std::to_string(arc.to()) + " in prism " + std::to_string(arc.cell());
+    doc->Line(t.PageFromWorld(Vec2{f.x(), f.y()}), t.PageFromWorld(Vec2{to.x(), to.y()}), s);
+  }
+  doc->EndGroup();
+  doc->BeginGroup("cf-nodes");
+  for (int n = 0; n < cf.nodes_size(); ++n) {
+    if (!g.shown[n]) continue;
+    const auto& node = cf.nodes(n);
+    const bool overlap = node.kind() == fmp::v1::Node::KIND_SLAB_OVERLAP;
+    Style s;
+    if (overlap) {
+      s.fill = "#fff";
+      s.stroke = palette::kGraphOverlapNode;
+      s.stroke_width = 1.6;
+      s.css_class = "cf-node overlap";
+    } else {
+      s.fill = palette::kGraphMidNode;
+      s.stroke = "#fff";
+      s.stroke_width = 0.8;
+      s.css_class = "cf-node mid";
+    }
+    s.tooltip = "Cf-node " + std::to_string(n) + " at (" + Fmt(node.x()) + ", " + Fmt(node.y()) + ", " +
+                FormatDeg(node.phi()) + " deg)";
+    doc->Circle(t.PageFromWorld(Vec2{node.x(), node.y()}), overlap ? 3.2 : 3, s);
+  }
+  doc->EndGroup();
+}
+
+}  // namespace
+
+std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path,
+                        const fmp::v1::Graph& graph, const std::string& graph_path, SliceOptions options,
+                        GraphSummary* summary) {
+  const fmp::v1::CSpace& cs = index.cspace();
+  const SlabAt at = FindSlab(cs, options.phi_rad, cspace_path);
+  const fmp::v1::Slab& slab = cs.slabs(at.slab);
+  const std::set<int> prisms(slab.prisms().begin(), slab.prisms().end());
+  const fmp::v1::SubGraph& cf = graph.cf();
+  GraphSummary sum;
+  sum.slab = at.slab;
+  const SlabGraph g = GraphOfSlab(cf, prisms, graph_path, &sum);
+
+  const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
+  options.title = name + ": Cf-graph at phi = " + FormatDeg(at.phi_rad) + " deg, slab " + std::to_string(at.slab);
+  options.extra_line = std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) +
+                       " slab-overlap), " + std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " +
+                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(cf.arcs_size()) +
+                       " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) + " Cc-nodes, " +
+                       std::to_string(graph.cc().arcs_size()) + " Cc-arcs";
+  const std::vector<LegendEntry> legend = GraphLegend();
+  options.extra_legend.insert(options.extra_legend.end(), legend.begin(), legend.end());
   options.overlay = [&](SvgDocument* doc, const Transform& t, const Rect&, const SlabAt&) {
-    doc->BeginGroup("cf-arcs");
-    for (int a : arcs) {
-      const auto& arc = cf.arcs(a);
-      const auto& f = cf.nodes(arc.from());
-      const auto& g = cf.nodes(arc.to());
-      Style s;
-      s.stroke = palette::kGraphArc;
-      s.stroke_width = 1.4;
-      s.opacity = 0.85;
-      s.css_class = "cf-arc";
-      s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from()) + " - " +
-                  std::to_string(arc.to()) + " in prism " + std::to_string(arc.cell());
-      doc->Line(t.PageFromWorld(Vec2{f.x(), f.y()}), t.PageFromWorld(Vec2{g.x(), g.y()}), s);
-    }
-    doc->EndGroup();
-    doc->BeginGroup("cf-nodes");
-    for (int n = 0; n < cf.nodes_size(); ++n) {
-      if (!shown[n]) continue;
-      const auto& node = cf.nodes(n);
-      const bool overlap = node.kind() == fmp::v1::Node::KIND_SLAB_OVERLAP;
-      Style s;
-      if (overlap) {
-        s.fill = "#fff";
-        s.stroke = palette::kGraphOverlapNode;
-        s.stroke_width = 1.6;
-        s.css_class = "cf-node overlap";
-      } else {
-        s.fill = palette::kGraphMidNode;
-        s.stroke = "#fff";
-        s.stroke_width = 0.8;
-        s.css_class = "cf-node mid";
-      }
-      s.tooltip = "Cf-node " + std::to_string(n) + " at (" + Fmt(node.x()) + ", " + Fmt(node.y()) + ", " +
-                  FormatDeg(node.phi()) + " deg)";
-      doc->Circle(t.PageFromWorld(Vec2{node.x(), node.y()}), overlap ? 3.2 : 3, s);
-    }
-    doc->EndGroup();
+    DrawSlabGraph(doc, t, cf, g);
   };
   std::string svg = RenderSlice(index, cspace_path, options);
   if (summary) *summary = sum;

@@ -73,13 +73,17 @@ void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& t
   box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
   doc->Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
   if (!statics_group.empty()) doc->BeginGroup(statics_group);
+  DrawStatics(doc, t, task);
+  if (!statics_group.empty()) doc->EndGroup();
+}
+
+void DrawStatics(SvgDocument* doc, const Transform& t, const io::TaskModel& task) {
   for (const auto& s : task.statics) {
     Style st;
     st.fill = palette::kStaticFill, st.stroke = palette::kStatic, st.stroke_width = 1.2, st.css_class = "static";
     st.tooltip = s.name;
     doc->Polygon(t.PageFromWorld(s.ring), st);
   }
-  if (!statics_group.empty()) doc->EndGroup();
 }
 
 namespace {

@@ -72,6 +72,8 @@ geometry::BBox TaskViewBox(const io::TaskModel& task);
 // static objects in a group of class statics_group when it is not empty.
 void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
                     const std::string& statics_group = "");
+// The static objects alone, filled, as DrawTaskGround draws them.
+void DrawStatics(SvgDocument* doc, const Transform& t, const io::TaskModel& task);
 
 // What was drawn, for --verbose and tests.
 struct SliceSummary {
