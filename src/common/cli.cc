@@ -161,6 +161,87 @@ std::string InputsText(const std::vector<std::string>& inputs) {
   return text;
 }
 
+// The command line, parsed: what it asks for (help or the version are printed and done), the
+// positional arguments and the options' values.
+struct CommandLine {
+  enum class Ask { kRun, kHelp, kVersion } ask = Ask::kRun;
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> values;
+  std::string output = "-";
+  bool verbose = false, quiet = false;
+};
+
+// One option argument argv[*i] ('-x', '--name', '--name=value'): its spec and value (the next
+// argument for an option that takes one; *i moves past it).
+const OptionSpec& ParseOption(const std::vector<OptionSpec>& all, int argc, char** argv, int* i,
+                              std::string* value) {
+  const std::string a = argv[*i];
+  const OptionSpec* o = nullptr;
+  bool has_inline_value = false;
+  if (a.rfind("--", 0) == 0) {
+    std::string name = a.substr(2);
+    const size_t eq = name.find('=');
+    if (eq != std::string::npos) {
+      *value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_inline_value = true;
+    }
+    for (const OptionSpec& c : all)
+      if (!o && c.long_name == name) o = &c;
+  } else if (a.size() == 2) {  // no bundling: "-fn" is no option
+    for (const OptionSpec& c : all)
+      if (!o && c.short_name == a[1]) o = &c;
+  }
+  if (!o) UsageError("unknown option '" + a + "' (see --help)");
+  if (o->value_name.empty()) {
+    if (has_inline_value) UsageError("option --" + o->long_name + " takes no value");
+    *value = "true";
+  } else if (!has_inline_value) {
+    if (*i + 1 >= argc) UsageError("option --" + o->long_name + " needs a value " + o->value_name);
+    *value = argv[++*i];
+  }
+  return *o;
+}
+
+// Parses argv in order: '-', '' and everything after '--' are positional arguments; --help and
+// --version stop the parsing (what follows them is not looked at).
+CommandLine ParseArguments(const ToolSpec& spec, int argc, char** argv) {
+  std::vector<OptionSpec> all = StandardOptions(spec);
+  all.insert(all.end(), spec.options.begin(), spec.options.end());
+  CommandLine cl;
+  bool only_positional = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (only_positional || a == "-" || a.empty() || a[0] != '-') {
+      cl.positional.push_back(a);
+      continue;
+    }
+    if (a == "--") {
+      only_positional = true;
+      continue;
+    }
+    std::string value;
+    const OptionSpec& o = ParseOption(all, argc, argv, &i, &value);
+    if (o.long_name == "help" || o.long_name == "version") {
+      cl.ask = o.long_name == "help" ? CommandLine::Ask::kHelp : CommandLine::Ask::kVersion;
+      return cl;
+    }
+    if (o.long_name == "verbose") cl.verbose = true;
+    else if (o.long_name == "quiet") cl.quiet = true;
+    else if (o.long_name == "output") cl.output = value;
+    else cl.values[o.long_name] = value;
+  }
+  return cl;
+}
+
+// The number of positional arguments against the spec.
+void CheckArgumentCount(const ToolSpec& spec, const std::vector<std::string>& positional) {
+  const int n = static_cast<int>(positional.size());
+  if (n < spec.min_positional) UsageError("missing argument: expected " + spec.usage + " (see --help)");
+  if (spec.max_positional >= 0 && n > spec.max_positional)
+    UsageError("unexpected argument '" + positional[spec.max_positional] + "'");
+}
+
 }  // namespace
 
 int RunTool(const ToolSpec& spec, int argc, char** argv,
@@ -173,73 +254,23 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
     return code;
   };
   try {
+    CommandLine cl = ParseArguments(spec, argc, argv);
+    if (cl.ask == CommandLine::Ask::kHelp) {
+      PrintHelp(spec);
+      return finish(0);
+    }
+    if (cl.ask == CommandLine::Ask::kVersion) {
+      std::cout << spec.name << " (fmp) " << FMP_VERSION_STRING << "\n";
+      return finish(0);
+    }
+    CheckArgumentCount(spec, cl.positional);
     Args args;
     args.spec_ = &spec;
-    std::vector<OptionSpec> all = StandardOptions(spec);
-    all.insert(all.end(), spec.options.begin(), spec.options.end());
-    auto find_long = [&](const std::string& n) -> const OptionSpec* {
-      for (const OptionSpec& o : all)
-        if (o.long_name == n) return &o;
-      return nullptr;
-    };
-    auto find_short = [&](char c) -> const OptionSpec* {
-      for (const OptionSpec& o : all)
-        if (o.short_name == c) return &o;
-      return nullptr;
-    };
-    bool only_positional = false;
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      if (only_positional || a == "-" || a.empty() || a[0] != '-') {
-        args.positional_.push_back(a);
-        continue;
-      }
-      if (a == "--") {
-        only_positional = true;
-        continue;
-      }
-      const OptionSpec* o = nullptr;
-      std::string value;
-      bool has_inline_value = false;
-      if (a.rfind("--", 0) == 0) {
-        std::string name = a.substr(2);
-        size_t eq = name.find('=');
-        if (eq != std::string::npos) {
-          value = name.substr(eq + 1);
-          name = name.substr(0, eq);
-          has_inline_value = true;
-        }
-        o = find_long(name);
-        if (!o) UsageError("unknown option '" + a + "' (see --help)");
-      } else {
-        o = a.size() == 2 ? find_short(a[1]) : nullptr;
-        if (!o) UsageError("unknown option '" + a + "' (see --help)");
-      }
-      if (o->value_name.empty()) {
-        if (has_inline_value) UsageError("option --" + o->long_name + " takes no value");
-        value = "true";
-      } else if (!has_inline_value) {
-        if (i + 1 >= argc) UsageError("option --" + o->long_name + " needs a value " + o->value_name);
-        value = argv[++i];
-      }
-      if (o->long_name == "help") {
-        PrintHelp(spec);
-        return finish(0);
-      }
-      if (o->long_name == "version") {
-        std::cout << spec.name << " (fmp) " << FMP_VERSION_STRING << "\n";
-        return finish(0);
-      }
-      if (o->long_name == "verbose") args.verbose_ = true;
-      else if (o->long_name == "quiet") args.quiet_ = true;
-      else if (o->long_name == "output") args.output_ = value;
-      else args.values_[o->long_name] = value;
-    }
-    int n = static_cast<int>(args.positional_.size());
-    if (n < spec.min_positional)
-      UsageError("missing argument: expected " + spec.usage + " (see --help)");
-    if (spec.max_positional >= 0 && n > spec.max_positional)
-      UsageError("unexpected argument '" + args.positional_[spec.max_positional] + "'");
+    args.positional_ = std::move(cl.positional);
+    args.values_ = std::move(cl.values);
+    args.output_ = cl.output;
+    args.verbose_ = cl.verbose;
+    args.quiet_ = cl.quiet;
     inputs = InputsOf(spec, args.positional_);
     if (args.values_.count("list-inputs")) {
       for (const std::string& p : inputs) std::cout << p << "\n";
