@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
       "eps_pr x eps_phir cylinder around the arc's end, restricted to the goal's contacts) and TCF\n"
       "(the force of the goal's contact situation). An AMBIGUOUS (or UNEVALUATED) arc becomes a\n"
       "guarded motion flagged not guaranteed. The task and the C-edges are read from the plan;\n"
-      "--task and --cspace, when given, must be the plan's own (exit 5 otherwise).";
+      "--task and --cspace, when given, must be the plan's own (exit 5 otherwise, and for a plan\n"
+      "whose embedded task is not the task its header records). A NON-FEASIBLE plan has no arcs\n"
+      "to command: exit 2.";
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.has_output = true;

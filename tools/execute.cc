@@ -54,7 +54,11 @@ int main(int argc, char** argv) {
       "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
       "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
       "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
-      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.";
+      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.\n"
+      "With --robot: exit 3 when it cannot connect, loses the connection or a call goes unanswered\n"
+      "(stdout stays empty; the trace of the trials run so far is still written), 5 for a robot\n"
+      "serving another task, 4 for another protocol version, 2 for another control period or a\n"
+      "call the robot refused.";
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.has_output = true;

@@ -283,7 +283,10 @@ int main(int argc, char** argv) {
       "Contact labels: `B m2/s0e5` is vertex 2 of the manipulated object on edge 5 of static\n"
       "object 0, `A s0v3/m1` vertex 3 of static object 0 on edge 1 of the manipulated object\n"
       "(the task's vertex indices; edge k runs from vertex k). Hover a prism or an item in a\n"
-      "browser for its id.";
+      "browser for its id.\n"
+      "render config exits as motion-eval does: 0 whatever the verdict, 1 for a --config or\n"
+      "--velocity that is not three finite numbers or a zero velocity, 2 for a configuration\n"
+      "outside the workspace or penetrating a static object.";
   spec.min_positional = 2;
   spec.max_positional = 1 + max_inputs;
   spec.has_output = true;

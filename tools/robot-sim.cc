@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
       "Reset draws the trial's world (the world execute draws in process for the same trial), and\n"
       "a trial runs as in sim::InProcessTrialRobot. --seed S adds S to every trial's world seed\n"
       "(0: the very worlds of the in-process robot; the nominal world takes no seed). Protocol,\n"
-      "timeouts and faults: docs/ROBOT-RPC.md.";
+      "timeouts and faults: docs/ROBOT-RPC.md.\n"
+      "Exit codes: 0 on SIGTERM or SIGINT, 1 for a bad --listen address or --seed, 3 when it\n"
+      "cannot listen (a live server or a file that is not a socket at the path, a port in use).";
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.options = {
