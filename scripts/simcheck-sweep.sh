@@ -1,5 +1,5 @@
 #!/bin/sh
-# The full check of the evaluation by simulation (issue 9, Done-when; docs/EVALUATION.md "The
+# The full check of the evaluation by simulation (docs/EVALUATION.md "The
 # check by simulation"): CONFIGS seeded configurations per sample (near static features and on the
 # plan's free arcs), each checked in WORLDS sampled worlds (motion-eval --simulate WORLDS), on all
 # five samples. Usage: scripts/simcheck-sweep.sh [BUILD_DIR] [CONFIGS] [WORLDS]

@@ -145,7 +145,7 @@ constexpr double kLocateContact = 1e-9;
 // times 1 + |t|): the unit roundoff of t, below which a step changes nothing.
 constexpr double kNewtonStepRelative = 1e-16;
 
-// Pellet's test (ClusterAt, events.cc) accepts a disc only when the lead term exceeds the sum of
+// Pellet's test (ClusterAt, events.cc) accepts a disc only when the leading term exceeds the sum of
 // the others by this relative margin, so that a rounding-level tie never certifies a cluster.
 constexpr double kPelletMargin = 1e-12;
 

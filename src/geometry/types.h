@@ -1,5 +1,5 @@
 // Plain geometric types of fmp: points, rings (simple polygons as vertex lists), poses, and the
-// inexact helpers that only measure (areas for reports, distances for clearance). Every decision
+// inexact functions that only measure (areas for reports, distances for clearance). Every decision
 // (orientation, simplicity, overlap) goes through the exact predicates of geometry/exact.h.
 //
 // Frames: a Pose is world_from_object, p_world = R(phi) * p_object + (x, y).

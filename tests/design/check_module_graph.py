@@ -9,7 +9,7 @@ prefix, external targets as CMake names them). CMake writes the targets' link li
   1. the stated graph equals CMake's, module by module (the same modules, the same direct deps);
   2. no cycle;
   3. every `#include "M/..."` of a library file in src/<module>/ names its own module or one
-     reachable from it (unit tests and test helpers link every module and are left out);
+     reachable from it (unit tests and their support files link every module and are left out);
   4. CGAL is included only in src/geometry, Cap'n Proto (capnp/, kj/) only in src/robot_rpc.
 
 Prints each difference; exit 1 if there is any.
