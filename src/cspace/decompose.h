@@ -9,7 +9,7 @@
 
 namespace fmp::cspace {
 
-// Work budgets (cspace-build options, README "cspace-build"): a task beyond one is refused with
+// Work budgets (cspace-build options, docs/TASKS.md "Work budgets"): a task beyond one is refused with
 // exit 2 and a message naming the option, instead of running for minutes into bad_alloc.
 // Defaults: a few tens of seconds and at most a few hundred MB on the benchmark machine
 // (docs/BENCHMARKS.md, "Scaling and budgets"). <= 0: no limit.

@@ -1,8 +1,8 @@
 // Task-execution (thesis 4.5.1; DESIGN.md section 6; docs/EXECUTION.md): the commands of a plan
 // run on a robot, motion after motion, each motion repeating Compute-motion, Execute-motion,
 // Get-sensory-information and Estimate-parameters until Terminate() says it is done. A trial is
-// one such run in one world the robot is reset into (sim::TrialRobot: the in-process simulator or,
-// later, robot-sim over RPC); RunTrials runs many trials in sampled worlds on several threads, one
+// one such run in one world the robot is reset into (sim::TrialRobot: the in-process simulator or
+// robot-sim over RPC); RunTrials runs many trials in sampled worlds on several threads, one
 // robot per thread, with results that do not depend on the thread count.
 #pragma once
 

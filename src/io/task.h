@@ -73,7 +73,7 @@ constexpr double kContactGoalOverlapMm2 = 1e-9;
 constexpr double kContactGoalGapMm = 1e-6;
 
 // The range of a task, chosen so that the C-space tolerances (src/cspace/tolerances.h) hold; a task
-// beyond it is refused by every tool that loads it (README "Writing a task", docs/DECISIONS.md).
+// beyond it is refused by every tool that loads it (docs/TASKS.md, docs/DECISIONS.md).
 // Every coordinate (static and manipulated vertices, workspace bounds, hence initial and goal) lies
 // in [-kMaxCoordinateMm, kMaxCoordinateMm]: 100 m, so that a task can stand where a workcell puts
 // it (a move of +-30 m is tested). cspace-build takes its decisions in the task-local frame, whatever
