@@ -54,11 +54,7 @@ int main(int argc, char** argv) {
       "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
       "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
       "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
-      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.\n"
-      "With --robot: exit 3 when it cannot connect, loses the connection or a call goes unanswered\n"
-      "(stdout stays empty; the trace of the trials run so far is still written), 5 for a robot\n"
-      "serving another task, 4 for another protocol version, 2 for another control period or a\n"
-      "call the robot refused.";
+      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.";
   spec.min_positional = 1;
   spec.max_positional = 1;
   spec.has_output = true;
@@ -76,7 +72,7 @@ int main(int argc, char** argv) {
       {"uncertainty-scale", 0, "K", "draw the worlds at K times the task's bounds, not at the plan's scale", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
-      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator", ""},
+      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator; exit 3 when it cannot connect, loses the connection or a call goes unanswered (the trace of the trials run so far is still written), 5 for a robot serving another task, 4 for another protocol version, 2 for another control period or a call the robot refused", ""},
       {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
