@@ -18,7 +18,7 @@ double UncertaintyScaleOption(const Args& args);
 // mm/s, mm/s, deg/s), the velocity not zero. Returned in radians, with the configuration's name for
 // messages ("--config 80,40,0").
 struct CommandOptions {
-  planning::Configuration c;              // mm, mm, rad
+  planning::Configuration c;               // mm, mm, rad
   planning::Vec3 velocity_rad_s{0, 0, 0};  // mm/s, mm/s, rad/s
   std::string what;
 };

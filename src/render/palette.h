@@ -7,8 +7,8 @@
 namespace fmp::render::palette {
 
 // The task.
-constexpr const char* kStaticFill = "#b9ad9f";  // the static objects S
-constexpr const char* kStatic = "#5a4632";      // their outlines
+constexpr const char* kStaticFill = "#b9ad9f";   // the static objects S
+constexpr const char* kStatic = "#5a4632";       // their outlines
 constexpr const char* kManipulated = "#1f5fbf";  // M where it is (observed, in a trial)
 constexpr const char* kInitial = "#1a9850";
 constexpr const char* kGoal = "#c51b7d";
@@ -18,9 +18,9 @@ constexpr const char* kObstacleFill = "#c9c9c9";  // the C-obstacle slice
 constexpr const char* kPrismFill = "#e3eefa";
 constexpr const char* kPrismStroke = "#8aa9cf";
 constexpr const char* kPrismLabel = "#4a6a94";
-constexpr const char* kTypeB = "#1f5fbf";  // a C-item of a type B contact (vertex of M on S)
-constexpr const char* kTypeA = "#e06000";  // a C-item of a type A contact (vertex of S on M)
-constexpr const char* kBoundItem = "#777";  // a side on a workspace bound
+constexpr const char* kTypeB = "#1f5fbf";      // a C-item of a type B contact (vertex of M on S)
+constexpr const char* kTypeA = "#e06000";      // a C-item of a type A contact (vertex of S on M)
+constexpr const char* kBoundItem = "#777";     // a side on a workspace bound
 constexpr const char* kSmallFree = "#004c6d";  // the circle around a free component too small to see
 constexpr const char* kGraphArc = "#6a3d9a";
 constexpr const char* kGraphMidNode = "#6a3d9a";
@@ -32,11 +32,11 @@ constexpr const char* kContactArc = "#e06000";  // an unevaluated arc in contact
 constexpr const char* kCompliant = "#1a9641";
 constexpr const char* kGuarded = "#e6a100";
 constexpr const char* kAmbiguous = "#d7191c";
-constexpr const char* kNotCompliant = "#d73027";  // a situation that is not compliant (render config)
-constexpr const char* kPatch = "#7b3fb5";         // Find-Patches' patches
-constexpr const char* kNodePose = "#6a6a6a";      // M at a path node
-constexpr const char* kCommand = "#000";          // the commanded velocity
-constexpr const char* kTcc = "#7b3fb5";           // a motion's TCC domain
+constexpr const char* kNotCompliant = "#d73027";   // a situation that is not compliant (render config)
+constexpr const char* kPatch = "#7b3fb5";          // Find-Patches' patches
+constexpr const char* kNodePose = "#6a6a6a";       // M at a path node
+constexpr const char* kCommand = "#000";           // the commanded velocity
+constexpr const char* kTcc = "#7b3fb5";            // a motion's TCC domain
 constexpr const char* kAccommodation = "#d7191c";  // the accommodation direction v_f
 
 // Execution (render execution, trials).
