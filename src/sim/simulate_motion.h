@@ -62,7 +62,7 @@ struct MotionOutcome {
   double rotation_sense = 0;   // sign of the final rotation rate (pivot sense): -1, 0, +1
   double error_start_mm = 0;   // q-distance of the observed configuration to the nominal line
   double error_end_mm = 0;
-  bool error_shrank = false;   // error_end < error_start (or both 0 within 1e-9 mm)
+  bool error_shrank = false;   // error_end < error_start (or both 0 within kZeroErrorMm)
   std::array<double, 3> sensed_force{};  // at the end, with noise
   Vec3 reaction_q{};                     // at the end, noise-free, in q
   std::optional<std::array<double, 3>> first_contact_force;  // sensed at the first loaded period
