@@ -14,7 +14,7 @@ add_executable(evaluation-bench evaluation_bench.cc)
 target_link_libraries(evaluation-bench PRIVATE fmp::planning)
 set_target_properties(evaluation-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# The control round trip over the robot protocol (issue 13; docs/BENCHMARKS.md "Robot RPC"): runs
+# The control round trip over the robot protocol (docs/BENCHMARKS.md "Robot RPC"): runs
 # robot-sim from the same bin directory.
 add_executable(robot-rpc-bench robot_rpc_bench.cc)
 target_link_libraries(robot-rpc-bench PRIVATE fmp::robot_rpc)

@@ -21,7 +21,7 @@ Families (DESIGN.md section 7), each varying one parameter with the others fixed
                   vertices; samples/chamfered-peg-in-hole), no seed;
   samples         each samples/*/task.txtpb as it is;
   cases           each bench/cases/*.txtpb as it is (static-400 and static-drafted-800 of seed 1,
-                  the two large cases of issue 7's speed target), built --cases-repeat times
+                  the two large benchmark cases), built --cases-repeat times
                   (default 1) whatever --repeat says, so that the default `make bench` stays short.
 Every generated task is checked with task-check (initial and goal free, inside the workspace)
 before it is measured; a rejected task is an error of this script.
@@ -50,14 +50,14 @@ The growth of cost: k in time ~ n^k, fitted by least squares on log-log over the
 finished, for the vertex families (and the phi width), on the wall time, on the CPU time, on the
 prism count and on the number of contact triples tested; also over the largest 3 sizes alone.
 
-Before and after (issue 7): --record FILE writes this run's per-task results (slices computed,
+Before and after: --record FILE writes this run's per-task results (slices computed,
 slabs, prisms, wall and CPU time, peak memory) as JSON; --before FILE reads such a recording (made
-with the binaries of an earlier commit: bench/cspace_before.json, main's c54d748) and prints, per
+with the binaries of an earlier version: bench/cspace_before.json) and prints, per
 family, a table of the cost before beside the cost after with the ratios. The number of exact
 slices computed is what `cspace-build -v` prints ("N exact slices computed").
 
 With --verify (make bench sets it), every task is also built once with `cspace-build
---verify-slabs` (every slab end probed by an exact slice, as before issue 7's speed work) and the
+--verify-slabs` (every slab end probed by an exact slice) and the
 two decompositions must be the same (`fmp-pb dump` without the header).
 
 Exits 1 when cspace-build fails on a task or the --verify-slabs build differs (the table shows

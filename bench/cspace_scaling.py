@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """How cspace-build's time and peak memory grow with the number of static objects and with the
-number of static vertices the part can touch, and where its work budgets refuse (issue 15).
+number of static vertices the part can touch, and where its work budgets refuse.
 
     bench/cspace_scaling.py --bin BIN_DIR [--timeout T] [--squares K,K,...] [--circle N,N,...]
                             [--budget-args "ARGS"] [--out FILE]

@@ -1,4 +1,4 @@
-// The cost of motion evaluation (thesis 4.3.1; issue 8): per Configuration-Evaluation (median,
+// The cost of motion evaluation (thesis 4.3.1): per Configuration-Evaluation (median,
 // p95) on the configurations Arc-Evaluation visits, per Arc-Evaluation, and the time to evaluate
 // every Cf-arc of every sample's graph, in thread CPU time. One thread; every sample of samples/ with its own
 // uncertainties; the best of --repeat runs for the totals. Prints a Markdown table.

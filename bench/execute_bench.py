@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""execute's benchmark (issue 12): 1,000 trials of peg-in-hole's commands, wall and CPU time per
+"""execute's benchmark: 1,000 trials of peg-in-hole's commands, wall and CPU time per
 thread count, best of --repeat (by wall time), printed as a Markdown table (docs/BENCHMARKS.md, "execute").
 
     bench/execute_bench.py --bin BIN_DIR [--work DIR] [--repeat 3]

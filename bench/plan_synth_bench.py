@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""task -> plan for every sample (issue 10): cspace-build, graph-build and plan-synth (Path-Synthesis
+"""task -> plan for every sample: cspace-build, graph-build and plan-synth (Path-Synthesis
 with Arc-Evaluation, Find-Path's removal loop and Find-Patches) at the sample's own uncertainty,
 wall time of each tool (best of --repeat runs, one process at a time), and the share of
 plan-synth's time spent in Arc-Evaluation (plan-synth --verbose). Prints a Markdown table.

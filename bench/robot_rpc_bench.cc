@@ -1,4 +1,4 @@
-// robot-rpc-bench: the control round trip over the robot protocol (issue 13 benchmark; target:
+// robot-rpc-bench: the control round trip over the robot protocol (target:
 // ample room inside the 32 ms control period).
 //
 //   robot-rpc-bench [TASK] [--robot-sim PATH] [--trials N] [--seed S]

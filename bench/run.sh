@@ -16,7 +16,7 @@
 #                            scene, cspace --large with 3 runs per task): about 3 h on 2 cores
 #   (neither)                the default: well under 15 min on the 2-core benchmark machine
 #                            (OMPL 3 runs x 2 s, cspace standard sizes plus the before/after
-#                            cases of issue 7 once each; docs/BENCHMARKS.md)
+#                            benchmark cases once each; docs/BENCHMARKS.md)
 #
 # Benchmarks, one after the other (never two at once: the machines have 2 cores, and each
 # benchmark times one process at a time). Seeds, repeats and time limits are explicit here:
@@ -55,7 +55,7 @@ BENCHMARKS=(cspace ompl sim evaluation plan execute rpc)
 bench_cspace() {
   local out="$results/cspace"
   mkdir -p "$out/tasks"
-  # Before and after issue 7's speed work: bench/cspace_before.json (main's c54d748, this machine).
+  # The cost before beside the cost after: bench/cspace_before.json, an earlier version on this machine.
   local args=(--bin "$bin" --seed 1 --repeat 3 --work "$out/tasks" --out "$out/cspace-build.md"
               --before "$here/cspace_before.json" --record "$out/cspace-build.json" --verify)
   if [ "$quick" = 1 ]; then

@@ -1,4 +1,4 @@
-# The simulator's benchmark and the force loop's report (issue 9; docs/BENCHMARKS.md "sim",
+# The simulator's benchmark and the force loop's report (docs/BENCHMARKS.md "sim",
 # docs/FORCE-LOOP.md). Plain executables on std::chrono: no dependency beyond fmp::sim.
 foreach(prog sim-bench force-loop-report)
   string(REPLACE "-" "_" src ${prog})

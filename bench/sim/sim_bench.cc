@@ -1,5 +1,5 @@
-// sim-bench: simulated control periods per second on peg-in-hole insertions (issue 9 benchmark;
-// target: a full insertion of ~300 control periods in under 5 ms).
+// sim-bench: simulated control periods per second on peg-in-hole insertions (target: a full
+// insertion of ~300 control periods in under 5 ms).
 //
 //   sim-bench [TASK] [--worlds N] [--seed S] [--repeats R]
 //
