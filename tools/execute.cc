@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
       {"uncertainty-scale", 0, "K", "draw the worlds at K times the task's bounds, not at the plan's scale", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
-      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator", ""},
+      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator; exit 3 when it cannot connect, loses the connection or a call goes unanswered (the trace of the trials run so far is still written), 5 for a robot serving another task, 4 for another protocol version, 2 for another control period or a call the robot refused", ""},
       {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
