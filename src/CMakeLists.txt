@@ -73,7 +73,7 @@ fmp_module(simcheck
 # execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
-  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc
+  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc execute/merge.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the

@@ -11,6 +11,7 @@
 
 #include "common/cli.h"
 #include "execute/execute.h"
+#include "execute/merge.h"
 #include "execute/report.h"
 #include "io/artefact.h"
 #include "robot_rpc/client.h"
@@ -39,13 +40,32 @@ fmp::execute::Mode ModeOf(const fmp::Args& args) {
   fmp::UsageError("option --baseline expects position or nominal-compliant, got '" + b + "'");
 }
 
+// execute --merge SHARD...: the shards' traces joined (execute/merge.h), the merged trace to -o and
+// the report of the merged trials on stdout, as the whole run would print them.
+int Merge(const fmp::ToolSpec& spec, const fmp::Args& args) {
+  for (const auto& o : spec.options)
+    if (o.long_name != "merge" && o.long_name != "json" && args.Has(o.long_name))
+      fmp::UsageError("option --" + o.long_name + " does not apply to --merge (the shards' traces hold their run's options)");
+  std::vector<fmp::execute::Shard> shards;
+  for (const std::string& path : args.positional()) {
+    shards.push_back({path, {}});
+    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_TRACE, &shards.back().trace);
+  }
+  const fmp::v1::Trace merged = fmp::execute::MergeShards(shards);
+  if (args.output() != "-")
+    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(merged, fmp::io::Format::kBinary), true);
+  const fmp::execute::Report report = fmp::execute::Summarize(merged);
+  std::cout << (args.Has("json") ? fmp::execute::ReportJson(report) : fmp::execute::ReportText(report));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "execute";
   spec.summary = "Run motion commands in many sampled worlds and report how often they succeed.";
-  spec.usage = "[options] COMMANDS --trials N [--seed S] [-o TRACE]";
+  spec.usage = "[options] COMMANDS --trials N [--seed S] [--first-trial K | --trial K] [-o TRACE] | --merge SHARD...";
   spec.description =
       "Task-execution (thesis 4.5.1) of the commands (cmd-gen) in N independent worlds drawn within\n"
       "the task's uncertainty times the plan's uncertainty scale (trial k's world seed is derived\n"
@@ -54,12 +74,18 @@ int main(int argc, char** argv) {
       "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
       "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
       "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
-      "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.";
+      "runs the commands of a free path (plan-synth --nominal) with compliance.\n"
+      "--first-trial K --trials N runs trials K .. K+N-1 of the run (a shard); --merge joins the shards'\n"
+      "traces into the whole run's (the same trace payload and report); --trial K reruns trial K alone,\n"
+      "as in the whole run, and keeps its time series. docs/EXECUTION.md.";
   spec.min_positional = 1;
-  spec.max_positional = 1;
+  spec.max_positional = -1;
   spec.has_output = true;
   spec.options = {
       {"trials", 0, "N", "the number of trials (worlds), >= 1", "100"},
+      {"first-trial", 0, "K", "the index of the first trial: run trials K .. K+N-1 of the run (a shard; default 0)", ""},
+      {"trial", 0, "K", "rerun trial K of the run alone, keeping its time series (not with --trials, --first-trial)", ""},
+      {"merge", 0, "", "join the traces of shards (the positional arguments) into the whole run's trace and report", ""},
       {"seed", 0, "S", "the seed the worlds are derived from", "1"},
       {"threads", 0, "T", "worker threads, each with its own robot, >= 1", "2"},
       {"keep", 0, "K", "keep the time series of the first K trials in the trace", "10"},
@@ -76,11 +102,23 @@ int main(int argc, char** argv) {
       {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    if (args.Has("merge")) return Merge(spec, args);
+    if (args.positional().size() != 1)
+      fmp::UsageError("expected one COMMANDS file, got " + std::to_string(args.positional().size()) +
+                      " (several traces are merged with --merge)");
     const std::string& path = args.positional()[0];
-    const int trials = int(args.GetInt("trials", 1, 100000000));
+    fmp::execute::TrialRange range{0, int(args.GetInt("trials", 1, 100000000))};
+    int keep = int(args.GetInt("keep", 0, 100000000));
+    if (args.Has("trial")) {
+      if (args.Has("trials") || args.Has("first-trial")) fmp::UsageError("option --trial runs one trial: not with --trials or --first-trial");
+      range = {int(args.GetInt("trial", 0, 2147483646L)), 1};
+      keep = range.first + 1;
+    } else if (args.Has("first-trial")) {
+      range.first = int(args.GetInt("first-trial", 0, 2147483647L - range.count));
+    }
+    const int trials = range.count;
     const long seed = args.GetInt("seed", 0, 2147483647L);
     const int threads = int(args.GetInt("threads", 1, 256));
-    const int keep = int(args.GetInt("keep", 0, 100000000));
     fmp::execute::Options options;
     options.mode = ModeOf(args);
     options.estimate = !args.Has("no-estimate");
@@ -129,7 +167,7 @@ int main(int argc, char** argv) {
     std::vector<fmp::execute::TrialResult> results;
     std::shared_ptr<fmp::Error> robot_error;
     try {
-      results = fmp::execute::RunTrials(executor, factory, trials, std::uint64_t(seed), threads, keep, &done, &robot_error);
+      results = fmp::execute::RunTrials(executor, factory, range, std::uint64_t(seed), threads, keep, &done, &robot_error);
     } catch (...) {
       finished = true;
       if (progress.joinable()) progress.join();
@@ -139,7 +177,7 @@ int main(int argc, char** argv) {
     if (progress.joinable()) progress.join();
 
     if (args.output() != "-") {
-      fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed));
+      fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed), range.first);
       *trace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TRACE, spec.name, args.Effective());
       fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands);
       fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(trace, fmp::io::Format::kBinary), true);
@@ -149,7 +187,7 @@ int main(int argc, char** argv) {
     if (robot_error) {
       const int run = int(results.size());
       throw fmp::Error(robot_error->code(), robot_error->file(),
-                       std::string(robot_error->what()) + " (trial " + std::to_string(run - 1) + " stopped; " +
+                       std::string(robot_error->what()) + " (trial " + std::to_string(range.first + run - 1) + " stopped; " +
                            std::to_string(run) + " of " + std::to_string(trials) + " trials run" +
                            (args.output() != "-" ? ", their trace written to " + args.output() : "") + ")");
     }

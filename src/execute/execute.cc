@@ -449,9 +449,11 @@ TrialResult Executor::RunTrial(sim::TrialRobot& robot, int trial, std::uint64_t 
   return t.Run(trial, seed);
 }
 
-std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
-                                   int threads, int keep, std::atomic<int>* done, std::shared_ptr<Error>* robot_error) {
-  std::vector<TrialResult> results(std::max(0, n));
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, TrialRange range,
+                                   std::uint64_t seed, int threads, int keep, std::atomic<int>* done,
+                                   std::shared_ptr<Error>* robot_error) {
+  const int n = std::max(0, range.count);
+  std::vector<TrialResult> results(n);
   std::vector<char> ran(results.size(), 0);
   std::atomic<int> next{0};
   std::exception_ptr error;
@@ -460,13 +462,14 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   auto worker = [&] {
     try {
       std::unique_ptr<sim::TrialRobot> robot = factory();
-      for (int k; (k = next.fetch_add(1)) < n;) {
-        results[k] = executor.RunTrial(*robot, k, seed, k < keep);
-        ran[k] = 1;
+      for (int i; (i = next.fetch_add(1)) < n;) {
+        const int k = range.first + i;
+        results[i] = executor.RunTrial(*robot, k, seed, k < keep);
+        ran[i] = 1;
         if (done) done->fetch_add(1);
-        if (results[k].robot_error) {
+        if (results[i].robot_error) {
           std::lock_guard<std::mutex> lock(error_mutex);
-          if (!first_robot_error) first_robot_error = results[k].robot_error;
+          if (!first_robot_error) first_robot_error = results[i].robot_error;
           next.store(n);
           return;
         }
@@ -482,7 +485,7 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   worker();
   for (auto& t : pool) t.join();
   if (first_robot_error && robot_error) {
-    // Every trial handed out ran to its end or to the failure, so the trials run are 0 .. m.
+    // Every trial handed out ran to its end or to the failure, so the trials run are first .. first + m.
     int m = 0;
     while (m < n && ran[m]) ++m;
     results.resize(m);
@@ -492,6 +495,11 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   if (error) std::rethrow_exception(error);
   if (first_robot_error) throw *first_robot_error;
   return results;
+}
+
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
+                                   int threads, int keep, std::atomic<int>* done, std::shared_ptr<Error>* robot_error) {
+  return RunTrials(executor, factory, TrialRange{0, n}, seed, threads, keep, done, robot_error);
 }
 
 Interval Wilson(int k, int n, double z) {

@@ -119,13 +119,26 @@ class Executor {
 
 using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;
 
-// Trials 0 .. n-1 on `threads` threads, each with its own robot from the factory; results in trial
-// order (the same for every thread count). The first `keep` keep their time series. `done`, when
-// given, counts finished trials (for a progress bar). A failure of the robot (an fmp::Error from
-// its calls: execute --robot's connection lost or unanswered) stops that trial where it stood
-// (TRIAL_OUTCOME_ROBOT_FAILURE) and starts no other: with robot_error given, the trials run so far
-// (0 .. m; the failed ones among the last, one per thread at most) are returned and *robot_error is set; without, the
-// error is thrown.
+// The trials of one run (or of one shard of it, execute --first-trial): first .. first + count - 1.
+// Trial k's world is TrialSeed(seed, k) whatever range it is run in, so shards of a run hold the
+// same trials as the whole run.
+struct TrialRange {
+  int first = 0;
+  int count = 0;
+};
+
+// The trials of the range on `threads` threads, each with its own robot from the factory; results in
+// trial order (the same for every thread count and every split into ranges). Trial k keeps its time
+// series when k < keep (the run's index, not the range's: a shard keeps the series the whole run
+// would). `done`, when given, counts finished trials (for a progress bar). A failure of the robot (an
+// fmp::Error from its calls: execute --robot's connection lost or unanswered) stops that trial where
+// it stood (TRIAL_OUTCOME_ROBOT_FAILURE) and starts no other: with robot_error given, the trials run
+// so far (first .. first + m; the failed ones among the last, one per thread at most) are returned
+// and *robot_error is set; without, the error is thrown.
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, TrialRange range,
+                                   std::uint64_t seed, int threads, int keep, std::atomic<int>* done = nullptr,
+                                   std::shared_ptr<Error>* robot_error = nullptr);
+// Trials 0 .. n-1: RunTrials of the range {0, n}.
 std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
                                    int threads, int keep, std::atomic<int>* done = nullptr,
                                    std::shared_ptr<Error>* robot_error = nullptr);

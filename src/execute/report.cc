@@ -60,21 +60,19 @@ std::string OutcomeName(fmp::v1::TrialOutcome o) {
   }
 }
 
-Report Summarize(const Executor& executor, const std::vector<TrialResult>& results) {
-  Report r;
-  r.mode = ModeName(executor.options().mode);
-  r.estimate = executor.options().estimate && executor.options().mode == Mode::kPlan;
-  r.estimate_rotation = r.estimate && executor.options().estimate_rotation;
-  const auto& commands = executor.follower().commands();
-  r.uncertainty_scale = WorldScale(commands, executor.options());
-  r.limits = executor.limits();
-  r.trials = int(results.size());
+namespace {
+
+// The counts of a report whose settings (mode, estimate, scale, limits) are set: every trial's
+// summary, in trial order.
+Report Tally(Report r, int first_trial, const std::vector<const fmp::v1::TrialSummary*>& trials) {
+  r.first_trial = first_trial;
+  r.trials = int(trials.size());
   for (int o = fmp::v1::TRIAL_OUTCOME_JAMMED; o <= fmp::v1::TRIAL_OUTCOME_OFF_GOAL; ++o)
     r.causes[OutcomeName(fmp::v1::TrialOutcome(o))] = 0;
   std::map<int, FailureSite> sites;
   std::vector<double> times, forces;
-  for (const auto& t : results) {
-    const auto& s = t.summary;
+  for (const fmp::v1::TrialSummary* t : trials) {
+    const auto& s = *t;
     if (s.outcome() == fmp::v1::TRIAL_OUTCOME_INFEASIBLE) {
       ++r.infeasible;
       continue;
@@ -89,6 +87,7 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
     }
     ++r.failures;
     r.causes[OutcomeName(s.outcome())]++;
+    if (int(r.first_failures.size()) < kListedFailures) r.first_failures.push_back({s.trial(), OutcomeName(s.outcome())});
     FailureSite& site = sites[s.motion()];
     site.motion = s.motion(), site.plan_arc = s.plan_arc(), site.guaranteed = s.guaranteed();
     site.label = fmp::v1::ArcLabel_Name(s.label());
@@ -104,9 +103,39 @@ Report Summarize(const Executor& executor, const std::vector<TrialResult>& resul
   return r;
 }
 
+}  // namespace
+
+Report Summarize(const Executor& executor, const std::vector<TrialResult>& results) {
+  Report r;
+  r.mode = ModeName(executor.options().mode);
+  r.estimate = executor.options().estimate && executor.options().mode == Mode::kPlan;
+  r.estimate_rotation = r.estimate && executor.options().estimate_rotation;
+  r.uncertainty_scale = WorldScale(executor.follower().commands(), executor.options());
+  r.limits = executor.limits();
+  std::vector<const fmp::v1::TrialSummary*> trials;
+  for (const auto& t : results) trials.push_back(&t.summary);
+  return Tally(r, results.empty() ? 0 : results.front().summary.trial(), trials);
+}
+
+Report Summarize(const fmp::v1::Trace& trace) {
+  Report r;
+  r.mode = trace.mode();
+  r.estimate = trace.estimate();
+  r.estimate_rotation = trace.estimate_rotation();
+  r.uncertainty_scale = trace.uncertainty_scale();
+  r.limits.max_force_n = trace.max_force_n();
+  r.limits.goal_tolerance_mm = trace.goal_tolerance_mm();
+  r.limits.goal_tolerance_rad = trace.goal_tolerance_rad();
+  std::vector<const fmp::v1::TrialSummary*> trials;
+  for (const auto& s : trace.trials()) trials.push_back(&s);
+  return Tally(r, trace.first_trial(), trials);
+}
+
 std::string ReportText(const Report& r) {
   std::ostringstream out;
-  out << "execute: " << r.trials << " trials (" << r.mode
+  out << "execute: " << r.trials << " trials";
+  if (r.first_trial > 0) out << ", " << r.first_trial << " .. " << r.first_trial + r.trials - 1;
+  out << " (" << r.mode
       << (r.estimate ? (r.estimate_rotation ? ", Estimate-parameters on" : ", Estimate-parameters on (translation only)") : "")
       << ", worlds at uncertainty x" << r.uncertainty_scale << ")\n";
   out << "infeasible worlds: " << r.infeasible << " (not counted)\n";
@@ -131,6 +160,9 @@ std::string ReportText(const Report& r) {
       for (const auto& [name, n] : s.causes) out << "; " << name << " " << n;
       out << "\n";
     }
+    out << "first failed trials (execute --trial K replays one alone):";
+    for (const auto& f : r.first_failures) out << (&f == &r.first_failures.front() ? " " : ", ") << f.trial << " " << f.outcome;
+    out << "\n";
   }
   return out.str();
 }
@@ -139,7 +171,8 @@ std::string ReportJson(const Report& r) {
   std::ostringstream out;
   out << "{\"mode\": " << Quote(r.mode) << ", \"estimate\": " << (r.estimate ? "true" : "false")
       << ", \"estimate_rotation\": " << (r.estimate_rotation ? "true" : "false")
-      << ", \"uncertainty_scale\": " << JsonNumber(r.uncertainty_scale) << ", \"trials\": " << r.trials
+      << ", \"uncertainty_scale\": " << JsonNumber(r.uncertainty_scale) << ", \"first_trial\": " << r.first_trial
+      << ", \"trials\": " << r.trials
       << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible << ", \"successes\": " << r.successes
       << ", \"success_rate\": " << JsonNumber(r.feasible > 0 ? double(r.successes) / r.feasible : 0)
       << ", \"wilson95\": [" << JsonNumber(r.success_interval.lo) << ", " << JsonNumber(r.success_interval.hi) << "]"
@@ -161,11 +194,18 @@ std::string ReportJson(const Report& r) {
     out << "}}";
     first = false;
   }
+  out << "], \"first_failures\": [";
+  first = true;
+  for (const auto& f : r.first_failures) {
+    out << (first ? "" : ", ") << "{\"trial\": " << f.trial << ", \"outcome\": " << Quote(f.outcome) << "}";
+    first = false;
+  }
   out << "]}\n";
   return out.str();
 }
 
-fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult>& results, std::uint64_t seed) {
+fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult>& results, std::uint64_t seed,
+                         int first_trial) {
   const auto& commands = executor.follower().commands();
   fmp::v1::Trace trace;
   *trace.mutable_task() = commands.task();
@@ -181,6 +221,7 @@ fmp::v1::Trace MakeTrace(const Executor& executor, const std::vector<TrialResult
   trace.set_goal_tolerance_mm(executor.limits().goal_tolerance_mm);
   trace.set_goal_tolerance_rad(executor.limits().goal_tolerance_rad);
   trace.set_max_force_n(executor.limits().max_force_n);
+  trace.set_first_trial(first_trial);
   for (const auto& r : results) {
     *trace.add_trials() = r.summary;
     if (r.series.samples_size() > 0) *trace.add_series() = r.series;

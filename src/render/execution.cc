@@ -247,7 +247,7 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
   const fmp::v1::TrialSeries& series = KeptSeries(trace, options.trial, path);
   if (series.samples_size() == 0)
     throw Error(ExitCode::kDataError, path, "trial " + std::to_string(series.trial()) + " was kept with no sample");
-  const fmp::v1::TrialSummary& sum = trace.trials(series.trial());
+  const fmp::v1::TrialSummary& sum = trace.trials(series.trial() - trace.first_trial());  // validated: in range
   const io::TaskModel task = io::ValidateTask(trace.task(), path, false);
   geometry::BBox view = TaskViewBox(task);
   for (const auto& s : series.samples()) view.Add(RealPoint(s));
@@ -390,7 +390,7 @@ std::string RenderTrials(const fmp::v1::Trace& trace, const std::string& path, c
   for (const auto& s : trace.trials())
     Cross(&doc, t.PageFromWorld(Vec2{s.world_goal().x(), s.world_goal().y()}), 3, kGoal, "world-goal",
           "world goal of trial " + std::to_string(s.trial()));
-  for (const auto& s : trace.trials()) DrawTrial(&doc, t, task, s, s.trial() < options.max_outlines);
+  for (const auto& s : trace.trials()) DrawTrial(&doc, t, task, s, s.trial() - trace.first_trial() < options.max_outlines);
   doc.EndGroup();
   DrawPageFrame(&doc, t, area, margin, head, legend_w, "Outcomes", legend);
   return doc.str();
