@@ -6,7 +6,9 @@
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
-#   make study    every sample's plan (x1, x0.1) run in 1,000 sampled worlds, plan vs baseline (pipelines/study.py)
+#   make study    the study (pipelines/Snakefile, docs/STUDIES.md): every sample's plan run in 1,000 sampled
+#                 worlds against the baselines, the tolerance margins and design sweeps, their tables
+#                 and plots written into docs/; cached by Snakemake (a second run does nothing)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL); the default
 #                 setting takes well under 15 min on 2 cores; BENCH_FULL=1 the long setting of
 #                 the issues (~3 h), BENCH_QUICK=1 the quick one, BENCH_ONLY=cspace,... a subset
@@ -69,7 +71,7 @@ plans: build
 	@$(MAKE) --no-print-directory -f pipelines/plans.mk OUT=$(OUT) BIN=$(BUILD)/bin
 
 study: build
-	@python3 pipelines/study.py --bin $(BUILD)/bin --out $(OUT)/study
+	@snakemake -s pipelines/Snakefile --cores $(JOBS) --config bin=$(BUILD)/bin out=$(OUT)/study
 
 fuzz: build
 	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \

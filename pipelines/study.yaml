@@ -1,6 +1,7 @@
-# The study of `make study` (pipelines/Snakefile, docs/STUDIES.md). Every path is relative to the
-# repository's top directory (the workflow's working directory). Override any key with
-# `--configfile OTHER.yaml` (pipelines/study-quick.yaml: the CI setting) or `--config key=value`.
+# The study of `make study` (pipelines/Snakefile, docs/STUDIES.md). bin and out are relative to the
+# workflow's working directory (the repository's top directory, or snakemake -d DIR), the sweeps'
+# templates to the repository. Another setting: `--configfile OTHER.yaml` (a complete one, e.g.
+# pipelines/study-quick.yaml, the CI setting); one key: `--config key=value`.
 
 bin: build/bin    # the tools (each rule depends on its tool's binary)
 out: out/study    # every artefact of the study

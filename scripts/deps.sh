@@ -14,6 +14,7 @@ packages=(
   capnproto libcapnp-dev
   googletest libgtest-dev libgmock-dev
   llvm-14-tools
+  snakemake
 )
 bench_packages=(libbenchmark-dev libompl-dev)
 
