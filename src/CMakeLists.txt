@@ -9,7 +9,7 @@ function(fmp_module name)
   add_library(fmp::${name} ALIAS fmp_${name})
 endfunction()
 
-fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc)
+fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc common/status_line.cc)
 
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
 # expensive translation unit; keep their number small.

@@ -1,10 +1,14 @@
 // plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
 // (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "common/cli.h"
+#include "common/status_line.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
 #include "io/task.h"
@@ -52,6 +56,9 @@ int main(int argc, char** argv) {
     if (args.Has("explain") && args.output() == "-")
       fmp::UsageError("--explain prints to stdout: write the plan to a file with -o");
     const auto t0 = std::chrono::steady_clock::now();
+    // The stage and the time so far on a terminal, for large decompositions (common/status_line.h).
+    auto status = std::make_unique<fmp::StatusLine>(spec.name, !args.quiet() && isatty(STDERR_FILENO));
+    status->Stage("reading the inputs");
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
     fmp::v1::CSpace cspace;
     fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
@@ -60,7 +67,9 @@ int main(int argc, char** argv) {
     fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
     fmp::io::ValidateGraphFor(graph, graph_path, cspace);
+    status->Stage("indexing the C-space");
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
+    status->Stage(args.Has("nominal") ? "Find-Path" : "Path-Synthesis (Find-Path, Arc-Evaluation, Find-Patches)");
     fmp::v1::Plan plan;
     fmp::planning::SynthesisStats stats;
     if (args.Has("nominal")) {
@@ -71,6 +80,7 @@ int main(int argc, char** argv) {
       options.uncertainty_scale = args.GetDouble("uncertainty-scale");
       plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
     }
+    status.reset();
     if (args.verbose()) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused\n",
