@@ -18,6 +18,7 @@ from common import read_csv, write_atomically
 # Okabe-Ito colours (told apart with the common colour-vision deficiencies).
 COLOURS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"]
 FONT = 'font-family="sans-serif" font-size="12"'
+TITLE_FONT = 'font-family="sans-serif" font-size="15"'
 
 
 class Axes:
@@ -75,9 +76,10 @@ def success_vs_scale(spec, curve, margins):
     scales = sorted({float(r["scale"]) for r in curve})
     margin_of = {r["task"]: r for r in margins}
     lo, hi = scales[0] / 1.5, scales[-1] * 1.5
-    ax = Axes(70, 40, 560, 330, (lo, hi), (0, 100), x_log=True)
-    body = [f'<text x="{ax.left}" y="24" {FONT} font-size="15">Success against uncertainty scale: the plan '
-            f'(solid) and the position baseline (dashed), {spec["trials"] * len(spec["seeds"])} worlds per point</text>']
+    ax = Axes(70, 56, 560, 330, (lo, hi), (0, 100), x_log=True)
+    body = [f'<text x="{ax.left}" y="22" {TITLE_FONT}>Success against uncertainty scale</text>',
+            f'<text x="{ax.left}" y="40" {FONT} fill="#444">the plan at each scale (solid) and the position baseline '
+            f'in the same worlds (dashed), {spec["trials"] * len(spec["seeds"])} worlds per point</text>']
     body += frame(ax, [(s, f"x{s:g}") for s in scales], [(v, f"{v} %") for v in range(0, 101, 20)],
                   "uncertainty scale (every bound of the task times it; log)", "success (feasible worlds)")
     for i, task in enumerate(tasks):
@@ -127,13 +129,14 @@ def margin_vs_parameter(spec, sweep, margins):
     grid = spec["margin"]["grid"]
     glo, ghi = min(grid), max(grid)
     span = (values[-1] - values[0]) or 1
-    ax = Axes(70, 40, 480, 300, (values[0] - 0.08 * span, values[-1] + 0.08 * span), (glo / 1.5, ghi * 1.5), y_log=True)
+    ax = Axes(70, 56, 480, 300, (values[0] - 0.08 * span, values[-1] + 0.08 * span), (glo / 1.5, ghi * 1.5), y_log=True)
     fixed = ", ".join(f"{k} {v:g}" for k, v in sorted(s["fixed"].items()))
-    body = [f'<text x="{ax.left}" y="24" {FONT} font-size="15">{escape(sweep)}: the tolerance margin against '
-            f'{escape(s["parameter"])} ({escape(fixed)})</text>']
-    decades = [10.0 ** e for e in range(math.floor(math.log10(glo)), math.ceil(math.log10(ghi)) + 1)]
-    body += frame(ax, [(v, f"{v:g}") for v in values], [(v, f"x{v:g}") for v in decades if glo / 1.5 <= v <= ghi * 1.5],
-                  s["parameter"], "margin: the largest scale with a FREE or GUARANTEED plan (log)")
+    body = [f'<text x="{ax.left}" y="22" {TITLE_FONT}>{escape(sweep)}: the tolerance margin against '
+            f'{escape(s["parameter"])}</text>',
+            f'<text x="{ax.left}" y="40" {FONT} fill="#444">the largest uncertainty scale with a FREE or GUARANTEED '
+            f'plan; {escape(fixed or "nothing else")} fixed</text>']
+    body += frame(ax, [(v, f"{v:g}") for v in values], [(v, f"x{v:g}") for v in grid],
+                  s["parameter"], "margin (log)")
     pts, start = [], len(body)
     for r in rows:
         x = ax.x(float(r["value"]))
@@ -153,7 +156,7 @@ def margin_vs_parameter(spec, sweep, margins):
                         f'<title>{escape(tip)}</title></circle>')
         body.append(f'<text x="{x + 8:.1f}" y="{y - 8:.1f}" {FONT}>{label}</text>')
     body = body[:start] + polyline(pts, COLOURS[0]) + body[start:]  # the line under the points
-    return svg(ax.left + ax.width + 40, ax.top + ax.height + 50, body, f"{sweep}: margin against {s['parameter']}")
+    return svg(ax.left + ax.width + 140, ax.top + ax.height + 50, body, f"{sweep}: margin against {s['parameter']}")
 
 
 def main():

@@ -15,6 +15,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 
 bin_dir, out, precision, trials, seed = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5]
 
@@ -80,6 +81,8 @@ print(f"execution table: {rows} rows")
 
 with open(os.path.join(out, "tables", "curve.csv")) as f:
     points = len(list(csv.DictReader(f)))
+for name in os.listdir(os.path.join(out, "plots")):
+    ET.parse(os.path.join(out, "plots", name))  # well-formed XML
 svg = open(os.path.join(out, "plots", "success-vs-scale.svg")).read()
 assert svg.count('<circle class="plan"') == points, (svg.count('<circle class="plan"'), points)
 assert svg.count('<rect class="position"') == points
