@@ -15,6 +15,7 @@ packages=(
   libssl-dev
   googletest libgtest-dev libgmock-dev
   llvm-14-tools
+  snakemake
 )
 bench_packages=(libbenchmark-dev libompl-dev)
 

@@ -14,6 +14,7 @@ endfunction()
 # common: the tool layer, the error type, SHA-256 (OpenSSL's libcrypto) and temporary files.
 find_package(OpenSSL REQUIRED)
 fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc
+          common/status_line.cc
   DEPS OpenSSL::Crypto)
 
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
@@ -78,7 +79,7 @@ fmp_module(simcheck
 # execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
-  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc
+  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc execute/merge.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the
