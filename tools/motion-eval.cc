@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "command_line.h"
 #include "common/cli.h"
 #include "cspace/model.h"
 #include "io/artefact.h"
@@ -24,8 +26,8 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
     const fmp::io::TaskModel t = fmp::io::ValidateTask(cspace.task(), path, /*warn=*/false);
     if (!t.goal_in_contact) fmp::UsageError("option --into-goal needs a task whose goal is a contact (goal_in_contact)");
   }
-  const fmp::planning::CommandEvaluation e(cspace, path, args.Get("config"), args.Get("velocity"),
-                                           args.Get("uncertainty-scale"), args.Has("into-goal"));
+  const fmp::planning::CommandEvaluation e =
+      fmp::tools::EvaluateCommandOptions(args, cspace, path, args.Has("into-goal"));
   const fmp::planning::Evaluator& ev = e.ev;
   const fmp::io::TaskModel& task = e.task;
   const fmp::planning::ConfigurationVerdict& verdict = e.verdict;
@@ -61,10 +63,23 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);
-  fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  const fmp::uncertainty::Bounds bounds = fmp::planning::BoundsWithScale(task, fmp::tools::UncertaintyScaleOption(args));
+  fmp::planning::Evaluator by_task(model, bounds), held(model, bounds.OrientationHeld());
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
-    fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a), /*explain=*/true);
+    // Each arc under the accommodation it was planned with (or the orientation held throughout).
+    const fmp::v1::PlanArc& pa = plan.arcs(a);
+    const bool hold = pa.orientation_held() || args.Has("orientation-held");
+    std::unique_ptr<fmp::planning::Evaluator> located;
+    if (pa.has_localized()) {
+      // After the event that located M (PlanArc.localized), under the bounds it left.
+      const fmp::v1::Localization& l = pa.localized();
+      fmp::uncertainty::Bounds b = bounds.Localized({l.static_point().x(), l.static_point().y()},
+                                                    {l.manipulated_point().x(), l.manipulated_point().y()}, l.residual_mm());
+      located = std::make_unique<fmp::planning::Evaluator>(model, hold ? b.OrientationHeld() : b);
+    }
+    const fmp::planning::Evaluator& ev = located ? *located : hold ? held : by_task;
+    fmp::planning::ArcVerdict v = ev.ArcEvaluation(pa, /*explain=*/true);
     out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
                             : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
   }
@@ -106,6 +121,8 @@ int main(int argc, char** argv) {
       {"into-goal", 0, "", "the motion ends at the task's contact goal: a pair of situations each of which touches every goal edge or cannot stop the object need not be told apart (as plan-synth judges the arc into a contact goal)", ""},
       {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
+      {"orientation-held", 0, "", "evaluate with the orientation held stiffly (only x and y comply; a plan's arcs: each under its own accommodation otherwise)", ""},
+      {"localized", 0, "SX,SY,MX,MY,RES", "evaluate as after an event that located M (a plan arc's `localized`): the static point (world mm), M's point (its frame, mm) and the residual (mm)", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const auto& pos = args.positional();

@@ -67,6 +67,8 @@ class Trial {
   bool FollowPositionPath(int i);
   bool Advance(const motion::Vec3& velocity, int i);
   void EstimateParameters(const std::vector<int>& contacts);
+  void EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured);
+  std::vector<int> NextKeptContacts(int i) const;
   graph::Config Nominal() const {
     return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config()) : s_.config();
   }
@@ -182,8 +184,24 @@ bool Trial::FollowMotion(int i) {
   SetAccommodation(*m);
   const int budget = Budget(*m);
   const Motion* original = m;
+  bool supported = false;  // until_support_lost: the kept contacts' force felt in this motion
+  graph::Config last_supported;
   for (int k = 0;; ++k) {
     const graph::Config c = Nominal();
+    // A motion that ends when its support is lost (its face ends where the world's does, e.g. a
+    // slide off an edge into a hole): done once the force felt so far is gone; the configuration
+    // where it was last felt lies where the next motion's contacts take over (Estimate-parameters).
+    if (original->until_support_lost()) {
+      const bool felt = Magnitude(s_.measured.force) >= original->tcf().min_force_n();
+      if (felt) supported = true, last_supported = s_.config();
+      if (supported && !felt) {
+        // Where the support was last felt, M stood on its face and at the next one's: both hold.
+        std::vector<int> rows = NextKeptContacts(i);
+        for (const auto& w : original->kept_contacts()) rows.push_back(w.contact());
+        EstimateParametersAt(rows, last_supported);
+        return true;
+      }
+    }
     // A motion resumed on a contact met on its way goes back to its own law once the contact is
     // lost (no force felt): its arc leads away from the face.
     if (m != original && Magnitude(s_.measured.force) < m->tcf().min_force_n()) m = original;
@@ -218,7 +236,8 @@ bool Trial::FollowMotion(int i) {
       continue;
     }
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
-    if (k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c)) return true;
+    if (!original->until_support_lost() && k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c))
+      return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
     if (Stalled(*m, k)) {
@@ -353,10 +372,20 @@ bool Trial::LeftWorkspace() const {
 
 // Estimate-parameters (thesis 4.5.1; docs/EXECUTION.md): the identified contacts' faces hold the
 // measured configuration.
-void Trial::EstimateParameters(const std::vector<int>& contacts) {
+void Trial::EstimateParameters(const std::vector<int>& contacts) { EstimateParametersAt(contacts, s_.config()); }
+
+void Trial::EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured) {
   if (!ex_.options().estimate || ex_.options().mode != Mode::kPlan) return;
   for (int k : contacts)
-    if (k >= 0 && k < int(f_.model().contacts().size())) estimate_.AddContact(f_.model().contacts()[k], s_.config());
+    if (k >= 0 && k < int(f_.model().contacts().size())) estimate_.AddContact(f_.model().contacts()[k], measured);
+}
+
+// The contacts motion i + 1 keeps (none after the last).
+std::vector<int> Trial::NextKeptContacts(int i) const {
+  std::vector<int> out;
+  if (i + 1 < f_.commands().motions_size())
+    for (const auto& w : f_.commands().motions(i + 1).kept_contacts()) out.push_back(w.contact());
+  return out;
 }
 
 bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
@@ -421,11 +450,9 @@ Limits LimitsOf(const io::TaskModel& task) {
   const double fd = c.desired_force_n() > 0 ? c.desired_force_n() : 5;
   Limits l;
   l.max_force_n = c.max_force_n() > 0 ? c.max_force_n() : kMaxForceFactor * fd;
-  l.goal_tolerance_mm = std::max(motion::kMinTccRadiusMm, c.goal_tolerance_mm() > 0 ? c.goal_tolerance_mm() : task.eps_pr_mm);
-  const double rad = c.goal_tolerance_rad() > 0   ? c.goal_tolerance_rad()
-                     : c.goal_tolerance_deg() > 0 ? c.goal_tolerance_deg() * M_PI / 180
-                                                  : task.eps_phir_rad;
-  l.goal_tolerance_rad = std::max(motion::kMinTccHalfHeightRad, rad);
+  const io::GoalTolerance tolerance = io::GoalToleranceOf(task.proto, task.eps_pr_mm, task.eps_phir_rad);
+  l.goal_tolerance_mm = tolerance.mm;
+  l.goal_tolerance_rad = tolerance.rad;
   return l;
 }
 
@@ -460,9 +487,11 @@ TrialResult Executor::RunTrial(sim::TrialRobot& robot, int trial, std::uint64_t 
   return t.Run(trial, seed);
 }
 
-std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
-                                   int threads, int keep, std::atomic<int>* done, std::shared_ptr<Error>* robot_error) {
-  std::vector<TrialResult> results(std::max(0, n));
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, TrialRange range,
+                                   std::uint64_t seed, int threads, int keep, std::atomic<int>* done,
+                                   std::shared_ptr<Error>* robot_error) {
+  const int n = std::max(0, range.count);
+  std::vector<TrialResult> results(n);
   std::vector<char> ran(results.size(), 0);
   std::atomic<int> next{0};
   std::exception_ptr error;
@@ -471,13 +500,14 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   auto worker = [&] {
     try {
       std::unique_ptr<sim::TrialRobot> robot = factory();
-      for (int k; (k = next.fetch_add(1)) < n;) {
-        results[k] = executor.RunTrial(*robot, k, seed, k < keep);
-        ran[k] = 1;
+      for (int i; (i = next.fetch_add(1)) < n;) {
+        const int k = range.first + i;
+        results[i] = executor.RunTrial(*robot, k, seed, k < keep);
+        ran[i] = 1;
         if (done) done->fetch_add(1);
-        if (results[k].robot_error) {
+        if (results[i].robot_error) {
           std::lock_guard<std::mutex> lock(error_mutex);
-          if (!first_robot_error) first_robot_error = results[k].robot_error;
+          if (!first_robot_error) first_robot_error = results[i].robot_error;
           next.store(n);
           return;
         }
@@ -493,7 +523,7 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   worker();
   for (auto& t : pool) t.join();
   if (first_robot_error && robot_error) {
-    // Every trial handed out ran to its end or to the failure, so the trials run are 0 .. m.
+    // Every trial handed out ran to its end or to the failure, so the trials run are first .. first + m.
     int m = 0;
     while (m < n && ran[m]) ++m;
     results.resize(m);
@@ -503,6 +533,11 @@ std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory&
   if (error) std::rethrow_exception(error);
   if (first_robot_error) throw *first_robot_error;
   return results;
+}
+
+std::vector<TrialResult> RunTrials(const Executor& executor, const RobotFactory& factory, int n, std::uint64_t seed,
+                                   int threads, int keep, std::atomic<int>* done, std::shared_ptr<Error>* robot_error) {
+  return RunTrials(executor, factory, TrialRange{0, n}, seed, threads, keep, done, robot_error);
 }
 
 Interval Wilson(int k, int n, double z) {

@@ -565,4 +565,15 @@ geometry::Vec2 VertexCentroid(const geometry::Ring& ring) {
 
 double RecordedScale(double recorded) { return recorded > 0 ? recorded : 1; }
 
+GoalTolerance GoalToleranceOf(const fmp::v1::Task& task, double eps_pr_mm, double eps_phir_rad) {
+  const auto& c = task.control();
+  GoalTolerance t;
+  t.mm = std::max(kMinGoalToleranceMm, c.goal_tolerance_mm() > 0 ? c.goal_tolerance_mm() : eps_pr_mm);
+  const double rad = c.goal_tolerance_rad() > 0   ? c.goal_tolerance_rad()
+                     : c.goal_tolerance_deg() > 0 ? c.goal_tolerance_deg() * M_PI / 180
+                                                  : eps_phir_rad;
+  t.rad = std::max(kMinGoalToleranceRad, rad);
+  return t;
+}
+
 }  // namespace fmp::io

@@ -1,5 +1,5 @@
 // Loading and validating a task (proto/task.proto) into the normalized model the stages use:
-// angles in radians, polygons counter-clockwise, defaults applied. Every rejection names the
+// angles in radians, polygons counter-clockwise, rho defaulted. Every rejection names the
 // object, vertex or field and the offending value (fmp::Error, kDataError); task-check and every
 // stage that reads a task go through LoadTask, so they reject the same inputs the same way.
 #pragma once
@@ -88,6 +88,16 @@ constexpr double kCollinearRelative = 1e-12;
 // The indices of a ring's corners (its vertices that are not collinear, removed one at a time until
 // none is left or three remain), in order.
 std::vector<int> CornerVertices(const geometry::Ring& ring);
+// The success tolerance of the task's goal (Control.goal_tolerance_*: what the user accepts as
+// assembled): default eps_pr and eps_phir of the task as written (not scaled: what the user accepts
+// does not change with a plan's uncertainty scale), at least kMinGoalToleranceMm and
+// kMinGoalToleranceRad so that a zero uncertainty still lets a motion end.
+struct GoalTolerance {
+  double mm = 0, rad = 0;
+};
+constexpr double kMinGoalToleranceMm = 1e-4;
+constexpr double kMinGoalToleranceRad = 1e-6;
+GoalTolerance GoalToleranceOf(const fmp::v1::Task& task, double eps_pr_mm, double eps_phir_rad);
 // The vertex centroid of a ring: the centre of rotation of a part's rigid deviation.
 geometry::Vec2 VertexCentroid(const geometry::Ring& ring);
 
@@ -99,10 +109,10 @@ constexpr double kContactGoalOverlapMm2 = 1e-9;
 constexpr double kContactGoalGapMm = 1e-6;
 
 // The range of a task, chosen so that the C-space tolerances (src/cspace/tolerances.h) hold; a task
-// beyond it is refused by every tool that loads it (README "Writing a task", docs/DECISIONS.md).
+// beyond it is refused by every tool that loads it (docs/TASKS.md, docs/DECISIONS.md).
 // Every coordinate (static and manipulated vertices, workspace bounds, hence initial and goal) lies
 // in [-kMaxCoordinateMm, kMaxCoordinateMm]: 100 m, so that a task can stand where a workcell puts
-// it (issue 7: moves of +-30 m). cspace-build takes its decisions in the task-local frame, whatever
+// it (a move of +-30 m is tested). cspace-build takes its decisions in the task-local frame, whatever
 // the offset; the world-frame tolerances of the readers (1e-9 of 1 + |p|: locating, sampling,
 // overlaps) stay below 0.1 micrometre, and no product of two coordinates comes near overflow.
 constexpr double kMaxCoordinateMm = 1e5;

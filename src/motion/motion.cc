@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "motion/tolerances.h"
 #include "planning/plan_path.h"
 #include "uncertainty/friction_cone.h"
 
@@ -90,6 +91,7 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   m.set_speed_mm_s(control.nominal_speed_mm_s() > 0 ? control.nominal_speed_mm_s() : 5);
   m.set_into_contact_goal(task.goal_in_contact && a + 1 == plan.arcs_size());
   m.set_orientation_held(arc.orientation_held());
+  m.set_until_support_lost(arc.until_support_lost());
   m.set_desired_force_n(control.desired_force_n() > 0 ? control.desired_force_n() : 5);
   const std::vector<int> kept = KeptContacts(model, arc);
   for (int c : kept) *m.add_kept_contacts() = Watched(model, task.proto, c);
@@ -150,7 +152,7 @@ double ConeResidual(const std::vector<Vec3>& g, const Vec3& f) {
       int piv = p;
       for (int r = p + 1; r < k; ++r)
         if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
-      if (std::abs(G[piv][p]) < 1e-12) { ok = false; break; }
+      if (std::abs(G[piv][p]) < kGramPivot) { ok = false; break; }
       for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
       for (int r = 0; r < k; ++r)
         if (r != p) {
@@ -303,11 +305,12 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
-  if (m.into_contact_goal()) {
+  if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep)) {
     // The motion into a contact goal: along the arc's tangent at the measured configuration's place
     // on it, at speed (DESIGN.md section 5; the command Arc-Evaluation judged the arc under), and
     // past the arc's end along its final tangent, until M stops: no pull back onto the nominal arc,
     // which a contact met early (the world's goal off the nominal one) would turn into a press.
+    // A motion that ends when its support is lost goes on past its arc's end the same way.
     const double at = std::min(s, 1 - kTangentStep);
     const Vec3 p0 = Q(graph::AtArc(f.model(), arc, at), rho), p1 = Q(graph::AtArc(f.model(), arc, at + kTangentStep), rho);
     const Vec3 d{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};

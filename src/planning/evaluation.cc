@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "common/cli.h"
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "graph/build.h"
 #include "planning/plan_path.h"
+#include "planning/tolerances.h"
 #include "uncertainty/tolerances.h"
 
 namespace fmp::planning {
@@ -72,19 +72,22 @@ Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& boun
   of_model_contact_.assign(model.contacts().size(), -1);
   for (int k = 0; k < static_cast<int>(index_.contacts().size()); ++k) of_model_contact_[index_.contacts()[k].id] = k;
   const io::TaskModel& task = model.task();
-  if (task.goal_in_contact)
-    goal_contacts_ = IndexContacts(ContactsAt(model, {task.goal.x, task.goal.y, task.goal.phi_rad}));
+  goal_tolerance_ = io::GoalToleranceOf(task.proto, task.eps_pr_mm, task.eps_phir_rad);
 }
 
 // The task edges a basic contact touches: type B its static edge, from its first vertex to the
 // next vertex of the model's polygon (collinear task vertices between them included: one edge);
 // type A the two edges that meet at its static vertex.
-bool Evaluator::ReachesGoal(const Situation& s) const {
+bool Evaluator::ReachesGoal(const Situation& s, const Configuration& c) const {
   if (goal_edges_.empty()) return false;
-  // Held only by contacts of the goal itself: a stop held by another contact as well (a key's stem
-  // leaning on the pocket's mouth while its foot touches the floor) is not M seated at the goal.
-  for (int k : s.contacts)
-    if (!std::binary_search(goal_contacts_.begin(), goal_contacts_.end(), k)) return false;
+  // Where the situation holds M near c, within the tolerance of the goal: a stop held by another
+  // contact short of it, or tilted (a key's stem leaning on the pocket's mouth while its foot
+  // touches the floor), is not M seated at the goal.
+  const io::TaskModel& goal_task = index_.model().task();
+  const Configuration at = NominalContactConfiguration(c, s);
+  if (std::hypot(at.x - goal_task.goal.x, at.y - goal_task.goal.y) > goal_tolerance_.mm ||
+      std::fabs(std::remainder(at.phi - goal_task.goal.phi_rad, 2 * M_PI)) > goal_tolerance_.rad)
+    return false;
   const cspace::Model& model = index_.model();
   std::vector<bool> touched(goal_edges_.size(), false);
   for (int k : s.contacts) {
@@ -111,9 +114,13 @@ bool Evaluator::ReachesGoal(const Situation& s) const {
 bool Evaluator::EndsAtContactGoal(const fmp::v1::PlanArc& pa) const {
   const io::TaskModel& task = index_.model().task();
   if (!task.goal_in_contact || goal_edges_.empty()) return false;
-  const double tol = uncertainty::kAtGoalRelative * (1 + task.scale_mm);
-  return std::hypot(pa.to().x() - task.goal.x, pa.to().y() - task.goal.y) <= tol &&
-         std::abs(std::remainder(pa.to().phi_rad() - task.goal.phi_rad, 2 * M_PI)) <= uncertainty::kAtGoalRad;
+  return AtContactGoal({pa.to().x(), pa.to().y(), pa.to().phi_rad()});
+}
+
+bool Evaluator::AtContactGoal(const Configuration& c) const {
+  if (!index_.model().task().goal_in_contact || goal_edges_.empty()) return false;
+  const std::vector<int> here = IndexContacts(ContactsAt(index_.model(), {c.x, c.y, c.phi}));
+  return !here.empty() && ReachesGoal({here}, c);
 }
 
 std::vector<int> Evaluator::IndexContacts(const std::vector<int>& model_contacts) const {
@@ -199,10 +206,13 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
     return v;
   }
   if (v.motion.size() != 1 || v.motion[0].modes[0] != v.region.mode) return v.reason = Reason::kAmbiguousMotion, v;
-  // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+.
+  // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+. On the
+  // contact itself (d1 = 0: the observation is the nominal contact configuration) there is no error
+  // to reduce, and the robust slide is the motion (our reading, docs/EVALUATION.md).
   v.v_N = v.motion[0].velocity;
   Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
-  v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : std::sqrt(Dot3(dv, dv));
+  if (v.d1 <= kOnContactMm) return v;
+  v.d2_rate = Dot3(e, dv) / v.d1;
   if (!(v.d2_rate < 0)) v.reason = Reason::kErrorNotReduced;
   return v;
 }
@@ -301,7 +311,7 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   std::vector<int> goal(sit.size(), -1), stops(sit.size(), -1);
   const Vec3& v_t = verdict->v_t;
   auto reaches = [&](size_t i) {
-    if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation) ? 1 : 0;
+    if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation, verdict->c) ? 1 : 0;
     return goal[i] == 1;
   };
   auto may_stop = [&](size_t i) {
@@ -311,7 +321,14 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     return stops[i] == 1;
   };
   auto harmless = [&](size_t i) { return reaches(i) || !may_stop(i); };
-  auto harmless_pair = [&](size_t i, size_t j) { return verdict->into_goal && harmless(i) && harmless(j); };
+  const std::vector<int>& own = verdict->arc_goal;
+  auto within_goal = [&](size_t i) {
+    return !own.empty() && std::all_of(sit[i].situation.contacts.begin(), sit[i].situation.contacts.end(),
+                                       [&](int c) { return std::binary_search(own.begin(), own.end(), c); });
+  };
+  auto harmless_pair = [&](size_t i, size_t j) {
+    return (verdict->into_goal && harmless(i) && harmless(j)) || (within_goal(i) && within_goal(j));
+  };
   auto stop_short = [&](size_t i, size_t j) {  // one a goal, the other a stop short of it
     return verdict->into_goal && ((reaches(i) && !harmless(j)) || (reaches(j) && !harmless(i)));
   };
@@ -372,7 +389,7 @@ void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<in
                                  [&](int c) { return std::binary_search(allowed.begin(), allowed.end(), c); });
     if (own) continue;
     if (v->into_goal &&
-        (ReachesGoal(s.situation) ||
+        (ReachesGoal(s.situation, v->c) ||
          !uncertainty::MayStop(ReactionConeOf(v->c, s.situation, v->v_t).generators, v->v_t,
                                bounds().accommodation)))
       continue;
@@ -385,12 +402,21 @@ void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<in
 // Configuration-Evaluation(c, v_t), thesis 4.3.1.
 ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
                                                         const std::vector<int>& nominal, bool full,
-                                                        bool into_goal) const {
+                                                        bool into_goal, const std::vector<int>& arc_goal,
+                                                        bool supported, const std::vector<int>& departed) const {
   ConfigurationVerdict v;
   v.c = c;
   v.v_t = v_t;
   v.into_goal = into_goal;
+  v.arc_goal = arc_goal;
   for (const Situation& s : index_.CompatibleConfiguration(c, nominal)) {
+    if (supported && std::none_of(s.contacts.begin(), s.contacts.end(), [&](int k) {
+          return std::binary_search(nominal.begin(), nominal.end(), k);
+        }))
+      continue;  // without its support the motion has ended
+    if (std::any_of(s.contacts.begin(), s.contacts.end(),
+                    [&](int k) { return std::binary_search(departed.begin(), departed.end(), k); }))
+      continue;  // released by an earlier event, and out of reach since
     SituationVerdict sv;
     sv.situation = s;
     v.situations.push_back(sv);
@@ -407,13 +433,22 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   if (v.label == Label::kAmbiguous && !full) return v;  // more situations cannot change it
   // Situations of three contacts could make a COMPLIANT set non-compliant or a distinguishable one
   // not (docs/EVALUATION.md): add them, and decide again.
+  // (Every compatible pair makes triples, also those a supported motion leaves out: a triple with
+  // its support can hold the pair without it.)
   std::vector<Situation> pairs;
-  for (const SituationVerdict& s : v.situations)
-    if (s.situation.contacts.size() == 2) pairs.push_back(s.situation);
+  for (const Situation& s : index_.CompatibleConfiguration(c, nominal))
+    if (s.contacts.size() == 2) pairs.push_back(s);
   if (pairs.size() < 3) return v;  // a triple needs its three pairs
   std::vector<Situation> triples = index_.CompatibleTriples(c, pairs);
   if (triples.empty()) return v;
   for (const Situation& t : triples) {
+    if (supported && std::none_of(t.contacts.begin(), t.contacts.end(), [&](int k) {
+          return std::binary_search(nominal.begin(), nominal.end(), k);
+        }))
+      continue;
+    if (std::any_of(t.contacts.begin(), t.contacts.end(),
+                    [&](int k) { return std::binary_search(departed.begin(), departed.end(), k); }))
+      continue;
     SituationVerdict sv = CompliantConfiguration(c, t, v_t);
     if (full) sv.gfd = ForceDomainOf(c, t, v_t);
     if (!sv.compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(v.situations.size());
@@ -428,7 +463,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
 }
 
 Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho) {
-  const double h = 1e-6;
+  const double h = kTangentStepS;
   double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
   graph::Config a = graph::AtArc(model, arc, s0), b = graph::AtArc(model, arc, s1);
   Vec3 d = {b.x - a.x, b.y - a.y, rho * (b.phi - a.phi)};
@@ -439,7 +474,8 @@ Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s,
 
 // Arc-Evaluation(A), thesis 4.3.1.
 ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model,
-                                    bool explain, bool into_goal) const {
+                                    bool explain, bool into_goal, bool until_support_lost,
+                                    const std::vector<int>& departed_model) const {
   const cspace::Model& model = index_.model();
   const double rho = bounds().rho_mm_per_rad;
   const double step = ArcSpacing(bounds());
@@ -449,16 +485,22 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   std::vector<int> allowed_model = ContactsAt(model, graph::AtArc(model, arc, 1));
   allowed_model.insert(allowed_model.end(), nominal_model.begin(), nominal_model.end());
   const std::vector<int> allowed = IndexContacts(allowed_model);
+  const std::vector<int> departed = IndexContacts(departed_model);
   ArcVerdict out;
   // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
   const double length = graph::ArcLength(model, arc, rho, 4);
   double s = 0, ds = length > step ? step / length : 1;
   graph::Config prev = graph::AtArc(model, arc, 0);
   bool guarded = false;
+  // Past the end (until_support_lost): along the final tangent, up to the nominal contacts' reach.
+  double beyond = 0, reach = 0;
+  const Vec3 final_tangent = until_support_lost ? ArcTangent(model, arc, 1, rho) : Vec3{0, 0, 0};
+  for (int k : nominal) reach = std::max(reach, index_.Radius(k));
+  const graph::Config end = graph::AtArc(model, arc, 1);
   while (true) {
     // A configuration compatible with no contact is COMPLIANT whatever v_t: skip the tangent.
     const bool near = !index_.CompatibleContacts({prev.x, prev.y, prev.phi}).empty();
-    Vec3 t = near ? ArcTangent(model, arc, s, rho) : Vec3{0, 0, 0};
+    Vec3 t = !near ? Vec3{0, 0, 0} : beyond > 0 ? final_tangent : ArcTangent(model, arc, s, rho);
     if (!near) ++out.configurations;
     if (Dot3(t, t) > 0) {
       Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
@@ -473,13 +515,15 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
           v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
       }
       ++out.configurations;
-      ConfigurationVerdict cv = ConfigurationEvaluation(c, v_t, nominal, false, into_goal);
+      ConfigurationVerdict cv =
+          ConfigurationEvaluation(c, v_t, nominal, false, into_goal, allowed, until_support_lost, departed);
       RequireStopsAtGoal(&cv, allowed);
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
         out.deciding_s = s;
         if (explain) {
-          out.decided = ConfigurationEvaluation(c, v_t, nominal, true, into_goal);
+          out.decided =
+              ConfigurationEvaluation(c, v_t, nominal, true, into_goal, allowed, until_support_lost, departed);
           RequireStopsAtGoal(&out.decided, allowed);
         } else {
           out.decided = cv;
@@ -489,10 +533,16 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
         guarded = true;
       }
     }
-    if (s >= 1) break;
+    if (s >= 1) {
+      if (!until_support_lost || beyond >= reach || !(Dot3(final_tangent, final_tangent) > 0)) break;
+      beyond = std::min(reach, beyond + step);
+      prev = {end.x + beyond * final_tangent[0], end.y + beyond * final_tangent[1],
+              end.phi + beyond * final_tangent[2] / rho};
+      continue;
+    }
     double next = std::min(1.0, s + ds);
     graph::Config c = graph::AtArc(model, arc, next);
-    while (graph::QDistance(prev, c, rho) > step && next - s > 1e-12) {
+    while (graph::QDistance(prev, c, rho) > step && next - s > kMinArcStepS) {
       ds *= 0.5;
       next = std::min(1.0, s + ds);
       c = graph::AtArc(model, arc, next);
@@ -531,7 +581,8 @@ ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Ar
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {
-  return ArcEvaluation(CellArcOf(pa), ArcContacts(pa), explain, EndsAtContactGoal(pa));
+  return ArcEvaluation(CellArcOf(pa), ArcContacts(pa), explain, EndsAtContactGoal(pa), pa.until_support_lost(),
+                       {pa.departed_contacts().begin(), pa.departed_contacts().end()});
 }
 
 }  // namespace fmp::planning
@@ -559,7 +610,7 @@ namespace {
 std::string F(double v) {
   if (!std::isfinite(v)) return "null";  // JSON has no inf or nan
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, "%.6g", std::fabs(v) < kPrintedZero ? 0.0 : v);
   return buf;
 }
 std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
@@ -707,66 +758,53 @@ std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
 
 }  // namespace fmp::planning
 
-// ---- Commands from the command line.
+// ---- One command, checked against its task.
 
 namespace fmp::planning {
 
-namespace {
-
-// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
-std::string DegText(double rad) {
+std::string DegreesText(double rad) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / M_PI);
   return buf;
 }
 
-bool ParseTriple(const std::string& text, double v[3]) {
-  char tail;
-  return std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3 && std::isfinite(v[0]) &&
-         std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-}  // namespace
-
-Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
-                     const std::string& path) {
-  double c[3], v[3];
-  if (!ParseTriple(config, c))
-    UsageError("option --config expects X,Y,PHI_DEG (three finite numbers), got '" + config + "'");
-  if (!ParseTriple(velocity, v))
-    UsageError("option --velocity expects VX,VY,WZ_DEG_S (three finite numbers), got '" + velocity + "'");
-  if (v[0] == 0 && v[1] == 0 && v[2] == 0) UsageError("option --velocity must not be zero, got '" + velocity + "'");
-  const double phi = c[2] * M_PI / 180;
-  const std::string what = "--config " + Num(c[0]) + "," + Num(c[1]) + "," + DegText(phi);
+Command MakeCommand(const io::TaskModel& task, const Configuration& c, const Vec3& velocity_rad_s,
+                    const std::string& path, const std::string& what) {
+  const double phi = c.phi;
   auto outside = [&](const std::string& range) {
     throw Error(ExitCode::kDataError, path, what + " lies outside the workspace (" + range + ")");
   };
-  if (c[0] < task.x_min || c[0] > task.x_max) outside("x range [" + Num(task.x_min) + ", " + Num(task.x_max) + "] mm");
-  if (c[1] < task.y_min || c[1] > task.y_max) outside("y range [" + Num(task.y_min) + ", " + Num(task.y_max) + "] mm");
-  if (!task.full_circle && (phi < task.phi_min - 1e-12 || phi > task.phi_max + 1e-12))
-    outside("phi range [" + DegText(task.phi_min) + ", " + DegText(task.phi_max) + "] deg");
-  io::PlacementCheck p = io::CheckPlacementExact(task, {c[0], c[1], phi});
+  if (c.x < task.x_min || c.x > task.x_max) outside("x range [" + Num(task.x_min) + ", " + Num(task.x_max) + "] mm");
+  if (c.y < task.y_min || c.y > task.y_max) outside("y range [" + Num(task.y_min) + ", " + Num(task.y_max) + "] mm");
+  if (!task.full_circle && (phi < task.phi_min - kPhiRangeSlackRad || phi > task.phi_max + kPhiRangeSlackRad))
+    outside("phi range [" + DegreesText(task.phi_min) + ", " + DegreesText(task.phi_max) + "] deg");
+  io::PlacementCheck p = io::CheckPlacementExact(task, {c.x, c.y, phi});
   if (p.state == io::PlacementCheck::State::kPenetrating)
     throw Error(ExitCode::kDataError, path, what + " penetrates " + task.statics[p.object].name);
-  return {{c[0], c[1], phi}, {v[0], v[1], task.rho_mm_per_rad * v[2] * M_PI / 180}};
+  const Vec3& v = velocity_rad_s;
+  return {c, {v[0], v[1], task.rho_mm_per_rad * v[2]}};
 }
 
-uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale) {
-  if (scale.empty()) return uncertainty::Bounds::FromTask(task);
-  char* end = nullptr;
-  double k = std::strtod(scale.c_str(), &end);
-  if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
-    UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
-  return uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, k));
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, double scale) {
+  return uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, scale));
 }
 
-CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path,
-                                     const std::string& config, const std::string& velocity,
-                                     const std::string& scale, bool into_goal)
+uncertainty::Bounds CommandBounds(const io::TaskModel& task, double scale, bool orientation_held,
+                                  const fmp::v1::Localization* l) {
+  uncertainty::Bounds b = BoundsWithScale(task, scale);
+  if (l)
+    b = b.Localized({l->static_point().x(), l->static_point().y()}, {l->manipulated_point().x(), l->manipulated_point().y()},
+                    l->residual_mm());
+  return orientation_held ? b.OrientationHeld() : b;
+}
+
+CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const Configuration& c,
+                                     const Vec3& velocity_rad_s, const std::string& what, double scale,
+                                     bool into_goal, bool orientation_held, const fmp::v1::Localization* localized)
     : task(io::ValidateTask(cspace.task(), path, /*warn=*/false)),
-      command(ParseCommand(config, velocity, task, path)),
+      command(MakeCommand(task, c, velocity_rad_s, path, what)),
       model(task),
-      ev(model, BoundsWithScale(task, scale)),
+      ev(model, CommandBounds(task, scale, orientation_held, localized)),
       verdict(ev.ConfigurationEvaluation(command.c, command.v_t, {}, /*full=*/true, into_goal)) {}
 
 }  // namespace fmp::planning
@@ -783,7 +821,7 @@ std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict&
                                 const Configuration& c_real, const Vec3& v_observed) {
   const SituationVerdict& s = v.situations.at(situation);
   if (!s.evaluated || !s.compliant()) return "";  // nothing was promised
-  const double tol = 1e-6 * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
+  const double tol = kObservedMotionRelative * (1 + std::sqrt(Dot3(v.v_t, v.v_t)));
   // A pair held flat (HoldsFlat: the contacts' rotation senses differ) predicts that both stay:
   // each contact's own sense of rotation is not a prediction then.
   const bool flat = s.contacts.size() == 2 && s.contacts[0].region.rotation != s.contacts[1].region.rotation;

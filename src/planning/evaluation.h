@@ -96,6 +96,10 @@ struct ConfigurationVerdict {
   // excused (motion-eval's report prints it).
   bool into_goal = false;
   int goal_pairs_exempted = 0;
+  // Arc-Evaluation: the arc's own goal (index ids: the contacts holding at its end and the arc's
+  // own). Two situations both within it need not be told apart either: a guarded stop in either is
+  // the stop the motion is for (TCF ends it on any of them).
+  std::vector<int> arc_goal;
   // Arc-Evaluation: a non-compliant situation that can stop the motion short of the arc's own goal
   // (its contacts not among those holding at the arc's end nor the arc's own): the guarded motion
   // would stop there with no recovery plan, so the configuration counts as AMBIGUOUS
@@ -132,15 +136,23 @@ class Evaluator {
   // into_goal: the motion ends at the task's contact goal (ConfigurationVerdict::into_goal).
   ConfigurationVerdict ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
                                                const std::vector<int>& nominal = {}, bool full = false,
-                                               bool into_goal = false) const;
+                                               bool into_goal = false, const std::vector<int>& arc_goal = {},
+                                               bool supported = false, const std::vector<int>& departed = {}) const;
   // Arc-Evaluation(A), thesis 4.3.1: configurations of the arc at most eps_pr apart in q (DESIGN.md
   // section 8), v_t the arc's tangent at each; AMBIGUOUS at the first ambiguous one, else GUARDED
   // if any is guarded, else COMPLIANT. nominal as above (model contact ids).
   // explain: evaluate the deciding configuration in full (every situation, every force domain) for
   // a report; otherwise `decided` holds what Configuration-Evaluation needed to decide (the
   // situations up to the first non-compliant one, the overlapping pair), which is cheaper.
+  // until_support_lost: the motion ends when its nominal contacts lose their force (a slide that
+  // ends where its face really ends, DESIGN.md section 5): it may go on past the arc's end along
+  // its final tangent by the contacts' reach, and only situations that hold one of its nominal
+  // contacts can occur on it (without them the support is lost, and the motion over).
+  // departed_model: contacts released by an earlier support-lost event that cannot recur (PlanArc
+  // departed_contacts): situations holding them are left out.
   ArcVerdict ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model_contacts = {},
-                           bool explain = false, bool into_goal = false) const;
+                           bool explain = false, bool into_goal = false, bool until_support_lost = false,
+                           const std::vector<int>& departed_model = {}) const;
   // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts). An arc that
   // ends at the goal of a task with goal_in_contact is the motion into the goal (into_goal).
   ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
@@ -162,15 +174,21 @@ class Evaluator {
   // Whether situation s touches every static edge the contact goal touches (io::GoalEdges): a
   // type B contact touches its edge, a type A contact the two edges at its static vertex. False
   // when the task's goal is free.
-  bool ReachesGoal(const Situation& s) const;
+  // ... and, near configuration c, holds M within the goal's tolerance of the goal (io::GoalToleranceOf:
+  // a part seated anywhere within the clearance the user accepts; one held tilted, or short of the
+  // goal, by another contact is not at the goal).
+  bool ReachesGoal(const Situation& s, const Configuration& c) const;
   // Whether every non-compliant situation of a GUARDED verdict is a stop at the arc's own goal:
   // its contacts among `allowed` (index ids: those holding at the arc's end and the arc's own),
   // or, on the motion into a contact goal, a situation that reaches the goal or cannot stop M.
   // Otherwise the verdict becomes AMBIGUOUS with stop_outside_goal set. Evaluates every
   // situation's compliance it needs.
   void RequireStopsAtGoal(ConfigurationVerdict* verdict, const std::vector<int>& allowed) const;
-  // Whether plan arc pa ends at the task's contact goal.
+  // Whether plan arc pa ends at the task's contact goal: its end reaches the goal (AtContactGoal).
   bool EndsAtContactGoal(const fmp::v1::PlanArc& pa) const;
+  // Whether the contacts holding at configuration c (planning::ContactsAt) reach the contact goal
+  // there (ReachesGoal): c is one of the goal's configurations, within its tolerance.
+  bool AtContactGoal(const Configuration& c) const;
   // The damper contact of basic contact k at a nominal contact configuration.
   uncertainty::DamperContact DamperContactAt(int contact, const Configuration& c_A, double mu) const;
 
@@ -181,7 +199,7 @@ class Evaluator {
   uncertainty::ContactIndex index_;
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1
   std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)
-  std::vector<int> goal_contacts_;        // index ids of the contacts holding at a contact goal
+  io::GoalTolerance goal_tolerance_;      // of the task as written
 };
 
 // The spacing in q (mm) of the configurations Arc-Evaluation evaluates on an arc: eps_pr (DESIGN.md
@@ -212,27 +230,35 @@ std::string SituationLabel(const Evaluator& ev, const Situation& s);
 
 namespace fmp::planning {
 
-// One motion to evaluate, from the command line of motion-eval and render config.
+// One motion to evaluate: an observed configuration and a commanded velocity (q-coordinates).
 struct Command {
   Configuration c;
   Vec3 v_t = {0, 0, 0};  // q-coordinates
 };
-// config "X,Y,PHI_DEG" (mm, mm, deg), velocity "VX,VY,WZ_DEG_S" (mm/s, mm/s, deg/s). Usage errors
-// (exit 1) for text that is not three finite numbers and for a zero velocity; data errors (exit
-// 2, naming path) for a configuration outside the workspace or penetrating a static object.
-Command ParseCommand(const std::string& config, const std::string& velocity, const io::TaskModel& task,
-                     const std::string& path);
-// The task's bounds, every uncertainty times the factor in `scale` (--uncertainty-scale; empty:
-// 1); a usage error for a factor that is negative or not finite.
-uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string& scale);
+// The command at configuration c (mm, mm, rad) with velocity (vx mm/s, vy mm/s, wz rad/s), checked
+// against the task: data errors (exit 2, naming path, the configuration called `what` in the
+// message) for a configuration outside the workspace or penetrating a static object. The velocity
+// is taken as given (the caller refuses a zero one).
+Command MakeCommand(const io::TaskModel& task, const Configuration& c, const Vec3& velocity_rad_s,
+                    const std::string& path, const std::string& what);
+// The task's bounds, every uncertainty times `scale` (a finite factor >= 0).
+uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, double scale);
+// Degrees for messages, rounded to 12 digits (30, not 29.999999999999996).
+std::string DegreesText(double rad);
 
 // One command evaluated in full (every situation and the distinguishability), as motion-eval
-// CSPACE and render config do it: the cspace's task (read from `path`), the command parsed by
-// ParseCommand, the model and evaluator at BoundsWithScale(task, scale), and the verdict. Held
+// CSPACE and render config do it: the cspace's task (read from `path`), the command made by
+// MakeCommand, the model and evaluator at BoundsWithScale(task, scale), and the verdict. Held
 // together because the evaluator refers to the model and the model to the task.
+// The bounds of a command's evaluation: the task's at the scale, located (PlanArc.localized) and with
+// the orientation held when asked.
+uncertainty::Bounds CommandBounds(const io::TaskModel& task, double scale, bool orientation_held,
+                                  const fmp::v1::Localization* localized);
+
 struct CommandEvaluation {
-  CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const std::string& config,
-                    const std::string& velocity, const std::string& scale, bool into_goal = false);
+  CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const Configuration& c,
+                    const Vec3& velocity_rad_s, const std::string& what, double scale, bool into_goal = false,
+                    bool orientation_held = false, const fmp::v1::Localization* localized = nullptr);
   io::TaskModel task;
   Command command;
   cspace::Model model;
@@ -244,7 +270,7 @@ struct CommandEvaluation {
 
 namespace fmp::planning {
 
-// For `motion-eval --simulate` (issue 9): after a simulator, in a sampled world where situation
+// For `motion-eval --simulate`: after a simulator, in a sampled world where situation
 // `situation` of v holds at the real configuration c_real, commanded v.v_t and observed the
 // resulting velocity v_observed (q), whether that agrees with the verdict. Empty when it does, or
 // when nothing was promised (a non-compliant situation); otherwise what disagrees: a contact's

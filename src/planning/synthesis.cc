@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "graph/build.h"
 #include "graph/search.h"
 #include "planning/plan_path.h"
+#include "planning/tolerances.h"
 
 namespace fmp::planning {
 
@@ -23,11 +25,29 @@ using fmp::v1::PlanArc;
 using graph::CellArc;
 using graph::CellKind;
 using graph::Config;
+using geometry::Vec2;
 
 namespace {
 
 // A connection arc at most this long in q joins a point to the node it coincides with (mm).
 constexpr double kSameConfigurationMm = 1e-9;
+// The guarded move into contact starts this many times the contact's CCD radius out along its
+// normal (the first that is free and shares a prism with the contact node), so that only the
+// contact itself is compatible where the motion may meet it.
+constexpr double kApproachHeights[] = {1.2, 1.6, 2.5, 4.0};
+// A point lies in a prism when its cell coordinates are within this of the triangle (rounding).
+constexpr double kInPrismSlack = 1e-9;
+// A straight free motion crosses at most this many prisms; the prism it enters is found at this
+// fraction of the segment beyond the crossing.
+constexpr int kMaxStraightPieces = 64;
+constexpr double kStraightProbe = 1e-7;
+// An arc moves against a face's outward normal when the cosine between its tangent (in x, y) and
+// the normal is below minus this: well beyond the normals' turn under the samples' placement
+// bounds (about 1 degree), and far from a tangent motion.
+constexpr double kAgainstNormal = 0.5;
+// An event's contacts locate M in both directions when two of their faces' unit normals cross by
+// more than this (sine of the angle between them).
+constexpr double kSpanningNormals = 0.5;
 
 struct Anchor {
   int prism = -1;
@@ -91,7 +111,7 @@ double Cost(const std::vector<PlanArc>& arcs) {
 
 std::string Fmt(const char* fmt, double v) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, fmt, std::fabs(v) < 1e-12 ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, fmt, std::fabs(v) < kPrintedZero ? 0.0 : v);
   return buf;
 }
 
@@ -151,8 +171,26 @@ class Synthesis {
     int item, node;
     double distance;
     bool flat = false;  // a flat node (Node.KIND_FLAT_MIDDLE) of item
+    bool isolated = false;  // every contact compatible there holds there (Isolated)
   };
+  // Every basic contact compatible with configuration c (under the uncertainty) holds at c: a
+  // guarded move that ends there can meet no other.
+  bool Isolated(const Config& c) const;
   std::vector<Candidate> CandidateItems(const fmp::v1::Configuration& c) const;
+  // The guarded move into contact at a candidate: from a free point straight out along the
+  // contact's normal, far enough that only the candidate's contact is compatible near it, down to
+  // the candidate's node, inside one prism. nullopt where no such point is found.
+  struct Approach {
+    int prism = -1;
+    CellPoint above;               // the free point, in `prism`
+    std::vector<PlanArc> descent;  // above -> the node, one arc per prism crossed
+  };
+  std::optional<Approach> ApproachOf(const Candidate& c) const;
+  std::optional<std::vector<PlanArc>> StraightFree(const geometry::Pose& a, const geometry::Pose& b) const;
+  void MarkSupportLost(std::vector<PlanArc>* arcs) const;
+  bool MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts) const;
+  std::optional<fmp::v1::Localization> LocalizationAt(const Config& c, const std::vector<int>& contacts) const;
+  const Evaluator* EvaluatorFor(const PlanArc& arc, bool held);
   std::string PatchFailures(int first) const;
   std::string NonFeasibleExplanation(const std::vector<Anchor>& starts, const std::vector<Anchor>& goals) const;
 
@@ -165,6 +203,7 @@ class Synthesis {
   const fmp::v1::Graph& graph_;
   const Evaluator* ev_;
   std::unique_ptr<Evaluator> held_;  // the same bounds, the orientation held (or none)
+  std::map<std::string, std::unique_ptr<Evaluator>> localized_;  // by Localization and held
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
   double rho_;
@@ -195,6 +234,117 @@ PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
   return CcPlanArc(index_, graph_, graph_arc, forward);
 }
 
+// A contact arc followed by one that trades some of its contacts for others (a slide that reaches
+// the end of its face, where another face takes over: a peg sliding off a top face into its hole)
+// ends when its support is lost (PlanArc.until_support_lost).
+// A contact arc followed by one that trades some of its contacts for others (a slide that reaches
+// the end of its face, where another face takes over: a peg sliding off a top face into its hole)
+// ends when its support is lost (PlanArc.until_support_lost). The contacts it releases then cannot
+// recur while the arcs after it move against their faces' normals (the part stays below the face's
+// level, past its end): those arcs carry them as departed_contacts.
+void Synthesis::MarkSupportLost(std::vector<PlanArc>* arcs) const {
+  for (PlanArc& pa : *arcs) pa.clear_departed_contacts();
+  for (size_t a = 0; a + 1 < arcs->size(); ++a) {
+    PlanArc& pa = (*arcs)[a];
+    const PlanArc& next = (*arcs)[a + 1];
+    pa.set_until_support_lost(false);
+    if (pa.space() != PlanArc::SPACE_CONTACT || next.space() != PlanArc::SPACE_CONTACT) continue;
+    std::vector<int> mine = ArcContacts(pa), theirs = ArcContacts(next);
+    std::sort(mine.begin(), mine.end());
+    std::sort(theirs.begin(), theirs.end());
+    const bool drops = !std::includes(theirs.begin(), theirs.end(), mine.begin(), mine.end());
+    const bool adds = !std::includes(mine.begin(), mine.end(), theirs.begin(), theirs.end());
+    pa.set_until_support_lost(drops && adds);
+    if (!pa.until_support_lost()) continue;
+    std::vector<int> departed;
+    std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(), std::back_inserter(departed));
+    for (size_t b = a + 1; b < arcs->size(); ++b) {
+      PlanArc& later = (*arcs)[b];
+      if (!MovesAgainst(later, departed)) break;
+      for (int d : departed) later.add_departed_contacts(d);
+    }
+    // Where the support ended, M stood against the object on both faces: located there.
+    std::vector<int> both = mine;
+    both.insert(both.end(), theirs.begin(), theirs.end());
+    std::optional<fmp::v1::Localization> where = LocalizationAt(FromConfiguration(pa.to()), both);
+    if (where)
+      for (size_t b = a + 1; b < arcs->size(); ++b) *(*arcs)[b].mutable_localized() = *where;
+  }
+}
+
+// The located points of an event at configuration c in the contacts (model ids): under the
+// placement model, where their faces' normals span both directions and they touch one static
+// object, at a static vertex one of them touches (type A) or at M's vertex (type B).
+std::optional<fmp::v1::Localization> Synthesis::LocalizationAt(const Config& c, const std::vector<int>& contacts) const {
+  if (!ev_ || task_.deviation != io::DeviationModel::kPlacement || contacts.empty()) return std::nullopt;
+  const int object = model_.contacts()[contacts[0]].proto.static_object();
+  std::vector<Vec2> normals;
+  for (int k : contacts) {
+    const cspace::ContactDef& d = model_.contacts()[k];
+    if (d.proto.type() == fmp::v1::Contact::TYPE_BOUND || d.proto.static_object() != object) return std::nullopt;
+    normals.push_back(uncertainty::FrameOf(d, {c.x, c.y}, c.phi, rho_).normal);
+  }
+  bool spans = false;
+  for (size_t i = 0; i < normals.size(); ++i)
+    for (size_t j = i + 1; j < normals.size(); ++j) spans = spans || std::fabs(geometry::Cross(normals[i], normals[j])) > kSpanningNormals;
+  if (!spans) return std::nullopt;
+  const cspace::ContactDef& d = model_.contacts()[contacts[0]];
+  const Vec2 p{c.x, c.y};
+  Vec2 world, own;
+  auto type_a = std::find_if(contacts.begin(), contacts.end(),
+                             [&](int k) { return model_.contacts()[k].proto.type() == fmp::v1::Contact::TYPE_A; });
+  if (type_a != contacts.end()) {
+    world = model_.contacts()[*type_a].b0;
+    own = geometry::Rotate(-c.phi, world - p);
+  } else {
+    own = d.a0;
+    world = p + geometry::Rotate(c.phi, own);
+  }
+  fmp::v1::Localization out;
+  out.mutable_static_point()->set_x(world.x), out.mutable_static_point()->set_y(world.y);
+  out.mutable_manipulated_point()->set_x(own.x), out.mutable_manipulated_point()->set_y(own.y);
+  const auto& control = task_.proto.control();
+  const double speed = control.nominal_speed_mm_s() > 0 ? control.nominal_speed_mm_s() : 5;
+  const double period = control.control_period_s() > 0 ? control.control_period_s() : 0.032;
+  out.set_residual_mm(speed * period + ev_->bounds().statics.sigma_mm + ev_->bounds().manipulated.sigma_mm);
+  return out;
+}
+
+// The evaluator of an arc: the task's bounds, or those since the event that located the arc's
+// start (PlanArc.localized), with the orientation held or not.
+const Evaluator* Synthesis::EvaluatorFor(const PlanArc& arc, bool held) {
+  if (!arc.has_localized()) return held ? held_.get() : ev_;
+  const fmp::v1::Localization& l = arc.localized();
+  const std::string key = l.SerializeAsString() + (held ? "h" : "f");
+  auto it = localized_.find(key);
+  if (it == localized_.end()) {
+    uncertainty::Bounds b = ev_->bounds().Localized({l.static_point().x(), l.static_point().y()},
+                                                    {l.manipulated_point().x(), l.manipulated_point().y()}, l.residual_mm());
+    if (held) b = b.OrientationHeld();
+    it = localized_.emplace(key, std::make_unique<Evaluator>(ev_->index().model(), b)).first;
+  }
+  return it->second.get();
+}
+
+// Whether the arc moves against the outward normal of every one of the contacts' faces (by more
+// than the normals' turn under the uncertainty) at its start, middle and end.
+bool Synthesis::MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts) const {
+  if (!ev_) return false;
+  const CellArc arc = CellArcOf(pa);
+  for (double s : {0.0, 0.5, 1.0}) {
+    const Config c = graph::AtArc(model_, arc, s);
+    const uncertainty::Vec3 t = ArcTangent(model_, arc, s, rho_);
+    const double speed = std::hypot(t[0], t[1]);
+    if (!(speed > 0)) return false;
+    for (int k : contacts) {
+      const uncertainty::ContactFrame f = uncertainty::FrameOf(model_.contacts()[k], {c.x, c.y}, c.phi, rho_);
+      if (!(f.normal.x * t[0] + f.normal.y * t[1] < -kAgainstNormal * speed)) return false;
+    }
+  }
+  return true;
+}
+
+
 // Arc-Evaluation, thesis 4.3.1, of a plan arc: its label, and for GUARDED and AMBIGUOUS the
 // deciding configuration with motion-eval's line (its contacts and why).
 void Synthesis::Evaluate(PlanArc* arc) {
@@ -207,15 +357,20 @@ void Synthesis::Evaluate(PlanArc* arc) {
     return;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  ArcVerdict v = ev_->ArcEvaluation(*arc, /*explain=*/false);
-  const Evaluator* by = ev_;
+  const Evaluator* by = EvaluatorFor(*arc, /*held=*/false);
+  ArcVerdict v = by->ArcEvaluation(*arc, /*explain=*/false);
+  bool held = false;
   if (held_ && v.label != Label::kCompliant) {
     // The better label wins (COMPLIANT, GUARDED, AMBIGUOUS in that order); a tie keeps the task's
-    // damping.
-    ArcVerdict h = held_->ArcEvaluation(*arc, /*explain=*/false);
-    if (static_cast<int>(h.label) < static_cast<int>(v.label)) v = std::move(h), by = held_.get();
+    // damping. Between two AMBIGUOUS verdicts, the one decided further along the arc (which tells
+    // more of what stands in the way).
+    const Evaluator* h_ev = EvaluatorFor(*arc, /*held=*/true);
+    ArcVerdict h = h_ev->ArcEvaluation(*arc, /*explain=*/false);
+    if (static_cast<int>(h.label) < static_cast<int>(v.label) ||
+        (h.label == Label::kAmbiguous && v.label == Label::kAmbiguous && h.deciding_s > v.deciding_s))
+      v = std::move(h), by = h_ev, held = true;
   }
-  arc->set_orientation_held(by == held_.get());
+  arc->set_orientation_held(held);
   stats_->evaluation_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_->evaluations;
   arc->set_label(ToArcLabel(v.label));
@@ -296,6 +451,7 @@ FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, co
     it->set_index(k);
     it->set_graph(name);
     it->set_patch(patch);
+    MarkSupportLost(&p.arcs);
     for (size_t a = 0; a < p.arcs.size(); ++a) {
       Evaluate(&p.arcs[a]);
       it->add_path_graph_arcs(p.arcs[a].graph_arc());
@@ -338,13 +494,94 @@ std::vector<Synthesis::Candidate> Synthesis::CandidateItems(const fmp::v1::Confi
     const bool flat = node.kind() == fmp::v1::Node::KIND_FLAT_MIDDLE;
     if ((node.kind() != fmp::v1::Node::KIND_ITEM_MIDDLE && !flat) || node.cells_size() == 0) continue;
     int item = node.cells(0);
-    out.push_back({item, n, graph::QDistance({node.x(), node.y(), node.phi()}, FromConfiguration(c), rho_), flat});
+    Candidate cand{item, n, graph::QDistance({node.x(), node.y(), node.phi()}, FromConfiguration(c), rho_), flat};
+    cand.isolated = Isolated({node.x(), node.y(), node.phi()});
+    out.push_back(cand);
   }
+  // Isolated contacts first (where a guarded move can only meet that contact), closest first.
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.isolated != b.isolated) return a.isolated;
     return a.distance != b.distance ? a.distance < b.distance : a.item < b.item;
   });
   if (static_cast<int>(out.size()) > options_.patch_candidates) out.resize(options_.patch_candidates);
   return out;
+}
+
+// The straight motion from a to b at one orientation through free space (b may be a contact), as
+// free arcs, one per prism it crosses: at a fixed orientation a prism's cell coordinates are affine
+// in (x, y), so the segment leaves a prism where one of them reaches 0. nullopt where it meets an
+// obstacle or crosses more than kMaxStraightPieces prisms.
+std::optional<std::vector<PlanArc>> Synthesis::StraightFree(const geometry::Pose& a, const geometry::Pose& b) const {
+  const double phi = a.phi_rad;
+  auto at = [&](double t) { return Vec2{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}; };
+  auto coords = [&](int prism, double t) {
+    const fmp::v1::CellPoint c = graph::PrismPoint(model_, graph::PrismCEdges(cs_, prism), at(t), phi);
+    return std::array<double, 3>{c.alpha(), c.beta(), 1 - c.alpha() - c.beta()};
+  };
+  auto inside = [&](const std::array<double, 3>& w) {
+    return w[0] >= -kInPrismSlack && w[1] >= -kInPrismSlack && w[2] >= -kInPrismSlack;
+  };
+  std::vector<PlanArc> out;
+  double t = 0;
+  int previous = -1;
+  for (int piece = 0; piece < kMaxStraightPieces; ++piece) {
+    // The prism holding the segment just after t (not the one it just left).
+    const Vec2 probe = at(std::min(1.0, t + kStraightProbe));
+    int prism = -1;
+    for (int p : index_.Locate(probe.x, probe.y, phi).prisms)
+      if (p != previous && inside(coords(p, t))) prism = p;
+    if (prism < 0) return std::nullopt;
+    const std::array<double, 3> w0 = coords(prism, t), w1 = coords(prism, 1);
+    double exit = 1;
+    for (int k = 0; k < 3; ++k)
+      if (w1[k] < -kInPrismSlack && w0[k] > w1[k]) exit = std::min(exit, t + (1 - t) * w0[k] / (w0[k] - w1[k]));
+    const Vec2 p0 = at(t), p1 = at(exit);
+    const auto& cedges = graph::PrismCEdges(cs_, prism);
+    out.push_back(FreeArc(prism, graph::PrismPoint(model_, cedges, p0, phi), graph::PrismPoint(model_, cedges, p1, phi), -1));
+    if (exit >= 1) return out;
+    if (!(exit > t)) return std::nullopt;
+    t = exit;
+    previous = prism;
+  }
+  return std::nullopt;
+}
+
+bool Synthesis::Isolated(const Config& c) const {
+  if (!ev_) return false;
+  std::vector<int> here = ContactsAt(model_, c);
+  std::sort(here.begin(), here.end());
+  for (int k : ev_->index().CompatibleContacts({c.x, c.y, c.phi}))
+    if (!std::binary_search(here.begin(), here.end(), ev_->index().contacts()[k].id)) return false;
+  return true;
+}
+
+std::optional<Synthesis::Approach> Synthesis::ApproachOf(const Candidate& cand) const {
+  if (!ev_ || cand.node < 0) return std::nullopt;
+  const fmp::v1::Node& n = graph_.cc().nodes(cand.node);
+  const int contact = cs_.items(cand.item).contact();
+  const cspace::ContactDef& def = model_.contacts()[contact];
+  if (def.proto.type() == fmp::v1::Contact::TYPE_BOUND) return std::nullopt;
+  const uncertainty::ContactFrame frame = uncertainty::FrameOf(def, {n.x(), n.y()}, n.phi(), rho_);
+  // The contact's own reach (its CCD radius) sets how far out the descent starts.
+  double reach = 0;
+  for (int k = 0; k < static_cast<int>(ev_->index().contacts().size()); ++k)
+    if (ev_->index().contacts()[k].id == contact) reach = std::max(reach, ev_->index().Radius(k));
+  if (!(reach > 0)) return std::nullopt;
+  const geometry::Pose node{n.x(), n.y(), n.phi()};
+  for (double factor : kApproachHeights) {
+    const double d = factor * reach;
+    const geometry::Pose above{n.x() + d * frame.normal.x, n.y() + d * frame.normal.y, n.phi()};
+    if (above.x < task_.x_min || above.x > task_.x_max || above.y < task_.y_min || above.y > task_.y_max) continue;
+    if (io::CheckPlacementExact(task_, above).state != io::PlacementCheck::State::kFree) continue;
+    std::optional<std::vector<PlanArc>> descent = StraightFree(above, node);
+    if (!descent) continue;
+    Approach out;
+    out.prism = descent->front().cell();
+    out.above = descent->front().from_at();
+    out.descent = std::move(*descent);
+    return out;
+  }
+  return std::nullopt;
 }
 
 // Connection arcs between a point of a prism and every Cf-node of that prism (Path-Synthesis step
@@ -489,8 +726,24 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       if (from_contact) {
         into[i].found = true;
       } else if (!into.count(i)) {
-        auto [prism, at] = item_point(e);
-        into[i] = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
+        // The move into contact: a free path to a point straight out from the candidate, then the
+        // straight guarded descent onto it; or, where there is none, a free path to it directly.
+        std::optional<Approach> approach = ApproachOf(e);
+        if (approach) {
+          into[i] = FreePath(a0.cell(), a0.from_at(), path.from_node[first], approach->prism, approach->above, -1,
+                             index, "Cf-in");
+          if (into[i].found)
+            for (PlanArc descent : approach->descent) {
+              Evaluate(&descent);
+              into[i].ambiguous += Ambiguous(descent);
+              into[i].arcs.push_back(descent);
+            }
+        }
+        if (!approach || !into[i].found || into[i].ambiguous > 0) {
+          auto [prism, at] = item_point(e);
+          FoundPath direct = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
+          if (!into[i].found || (direct.found && direct.ambiguous < into[i].ambiguous)) into[i] = direct;
+        }
       }
       if (to_contact) {
         out_of[j].found = true;
@@ -663,6 +916,15 @@ void Synthesis::Run() {
   const std::vector<Anchor> goals = Connect(task_, index_, task_.goal, "goal");
   contact_initial_ = ContactConnections(task_.initial, true);
   contact_goal_ = ContactConnections(task_.goal, false);
+  // A contact goal is every configuration of it within its tolerance (M seated anywhere the user
+  // accepts): the Cc-nodes there are goals as well as the goal itself.
+  if (ev_ && task_.goal_in_contact)
+    for (int n = 0; n < graph_.cc().nodes_size(); ++n) {
+      const fmp::v1::Node& node = graph_.cc().nodes(n);
+      if (ev_->AtContactGoal({node.x(), node.y(), node.phi()}) &&
+          std::none_of(contact_goal_.begin(), contact_goal_.end(), [&](const Endpoint& e) { return e.node == n && !e.arc; }))
+        contact_goal_.push_back({n, std::nullopt});
+    }
   // Step 1: connection arcs from the anchors to the Cf-nodes of their prisms, and a direct arc
   // where an initial and a goal prism coincide.
   const fmp::v1::SubGraph& cf = graph_.cf();

@@ -5,6 +5,8 @@
 // q = (x, y, rho phi).
 #pragma once
 
+#include <optional>
+
 #include "io/task.h"
 #include "uncertainty/friction_cone.h"
 
@@ -39,6 +41,24 @@ struct Bounds {
   // The bounds of a task as read (a task at another uncertainty scale: io::ScaleUncertainty first,
   // the one implementation of the scale).
   static Bounds FromTask(const io::TaskModel& task);
+  // After an event located M against the static objects (both parts rigid: the placement model):
+  // the translations (eps_pr, eps_s, eps_m) are known up to residual_mm, and what remains is the
+  // rotations about the located points (static_point in the world, manipulated_point in M's frame;
+  // the sensing orientation error goes with M's rotation) and the shape tolerances.
+  Bounds Localized(geometry::Vec2 static_point, geometry::Vec2 manipulated_point, double residual_mm) const {
+    Bounds b = *this;
+    b.eps_pr_mm = residual_mm;
+    b.statics.eps_mm = 0;
+    b.manipulated.eps_mm = 0;
+    b.manipulated.theta_rad += b.eps_phir_rad;
+    b.eps_phir_rad = 0;
+    b.static_pivot = static_point;
+    b.manipulated_pivot = manipulated_point;
+    return b;
+  }
+  bool localized() const { return static_pivot.has_value(); }
+  // Localized: the centres of the parts' rotations (else their vertex centroids).
+  std::optional<geometry::Vec2> static_pivot, manipulated_pivot;
   // The same bounds with the orientation held stiffly (task Control.hold_orientation): the
   // accommodation in phi is 0, the rotation is position-controlled and only x and y comply.
   Bounds OrientationHeld() const {

@@ -43,11 +43,10 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
   // The centres of the parts' rigid deviations: the vertex centroids of the task's own rings (the
   // worlds' sim::SampleWorld turns each part about them).
   const io::TaskModel& task = model.task();
-  std::vector<Vec2> static_centre;
-  for (const auto& o : task.statics) static_centre.push_back(io::VertexCentroid(o.ring));
-  const Vec2 manipulated_centre = io::VertexCentroid(task.manipulated.ring);
-  auto static_move = [&](int object, Vec2 p) { return bounds_.statics.VertexMm(Norm(p - static_centre[object])); };
-  auto manipulated_move = [&](Vec2 a) { return bounds_.manipulated.VertexMm(Norm(a - manipulated_centre)); };
+  for (const auto& o : task.statics) static_centre_.push_back(bounds_.static_pivot.value_or(io::VertexCentroid(o.ring)));
+  manipulated_centre_ = bounds_.manipulated_pivot.value_or(io::VertexCentroid(task.manipulated.ring));
+  auto static_move = [&](int object, Vec2 p) { return bounds_.statics.VertexMm(Norm(p - static_centre_[object])); };
+  auto manipulated_move = [&](Vec2 a) { return bounds_.manipulated.VertexMm(Norm(a - manipulated_centre_)); };
   for (const Vec2& a : m) object_radius_ = std::max(object_radius_, Norm(a));
   const auto& defs = model.contacts();
   for (int id = 0; id < static_cast<int>(defs.size()); ++id) {
@@ -123,7 +122,7 @@ void ContactIndex::BuildGrid() {
     all.Add({b.xmin, b.ymin});
     all.Add({b.xmax, b.ymax});
   }
-  cell_mm_ = std::max({0.5 * object_radius_, 1e-3, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
+  cell_mm_ = std::max({0.5 * object_radius_, kMinIndexCellMm, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
   x0_ = all.xmin;
   y0_ = all.ymin;
   nx_ = std::max(1, static_cast<int>(std::ceil((all.xmax - all.xmin) / cell_mm_)));
@@ -241,7 +240,41 @@ double ContactIndex::SharedMove(const std::vector<int>& ids) const {
   return bounds_.eps_pr_mm + shared_m + shared_s;
 }
 
+
+bool ContactIndex::PairAboutPivot(const Configuration& c, int i, int j) const {
+  // Both contacts touch one static object, whose shape the placement keeps: what matters is M's
+  // pose relative to it. Its rotation relative to the observed one lies within
+  // eps_phir + theta_m + theta_s; its reference point within eps_pr + eps_m (+ M's turn about its
+  // centroid) + eps_s (+ the object's turn about its own, at M's reference point) of the observed
+  // one; the shapes within sigma_s + sigma_m. The rotation is sampled, each sample widened by how
+  // far a contact's segment of reference points moves between samples (its lever times half the
+  // step).
+  const io::PartDeviation &st = bounds_.statics, &mp = bounds_.manipulated;
+  const int object = contacts_[i].static_object;
+  const double turn_s = 2 * std::sin(std::min(st.theta_rad, M_PI) / 2), turn_m = 2 * std::sin(std::min(mp.theta_rad, M_PI) / 2);
+  const double near = bounds_.eps_pr_mm + mp.eps_mm + turn_m * Norm(manipulated_centre_) + st.eps_mm;
+  const double shared = near + turn_s * (Norm(Vec2{c.x, c.y} - static_centre_[object]) + near);
+  const double span = bounds_.eps_phir_rad + mp.theta_rad + st.theta_rad;
+  const int samples = std::max(1, static_cast<int>(std::ceil(2 * span / kPairRotationStepRad)));
+  const double half_step = span / samples;
+  const int ids[2] = {i, j};
+  std::vector<Capsule> sets(3);
+  sets[0] = {{c.x, c.y}, {c.x, c.y}, shared};
+  for (int k = 0; k <= samples; ++k) {
+    const double phi = c.phi - span + 2 * span * k / samples;
+    for (int n = 0; n < 2; ++n) {
+      Def(ids[n]).Segment(phi, &sets[n + 1].a, &sets[n + 1].b);
+      sets[n + 1].r = st.sigma_mm + mp.sigma_mm + contacts_[ids[n]].lever_mm * half_step;
+    }
+    if (CapsulesMeet(sets, kCompatibleSlackMm)) return true;
+  }
+  return false;
+}
+
 bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) const {
+  if (bounds_.statics.model == io::DeviationModel::kPlacement &&
+      contacts_[i].static_object == contacts_[j].static_object && !PairAboutPivot(c, i, j))
+    return false;
   const double shared = SharedMove({i, j});
   std::vector<Capsule> sets(3);
   sets[0] = {{c.x, c.y}, {c.x, c.y}, shared};
@@ -299,13 +332,18 @@ std::vector<Situation> ContactIndex::CompatibleConfiguration(const Configuration
   std::vector<int> singles = CompatibleContacts(c);
   std::vector<int> nominal_sorted = nominal;
   std::sort(nominal_sorted.begin(), nominal_sorted.end());
+  // The nominal situation and every situation within it (one vertex of a flush edge: the arc's own
+  // contact with less support) are the arc's own motion, not contacts it may meet.
+  auto own = [&](const std::vector<int>& s) {
+    return !nominal_sorted.empty() && std::includes(nominal_sorted.begin(), nominal_sorted.end(), s.begin(), s.end());
+  };
   std::vector<Situation> out;
   for (int k : singles)
-    if (std::vector<int>{k} != nominal_sorted) out.push_back({{k}});
+    if (!own({k})) out.push_back({{k}});
   for (size_t a = 0; a < singles.size(); ++a)
     for (size_t b = a + 1; b < singles.size(); ++b) {
       std::vector<int> pair = {singles[a], singles[b]};
-      if (pair != nominal_sorted && PairIdentification(c, singles[a], singles[b])) out.push_back({pair});
+      if (!own(pair) && PairIdentification(c, singles[a], singles[b])) out.push_back({pair});
     }
   return out;
 }
@@ -349,7 +387,7 @@ Curves Boundary(const Capsule& s) {
 template <class F>
 bool Intersect(const Line& l, const Line& m, F&& try_point) {
   double den = Cross(l.d, m.d);
-  if (std::fabs(den) < 1e-14) return false;
+  if (std::fabs(den) < kParallelLines) return false;
   double t = Cross(m.p - l.p, m.d) / den;
   return try_point(l.p + t * l.d);
 }
@@ -360,7 +398,7 @@ bool Intersect(const Line& l, const Circle& c, F&& try_point) {
   Vec2 foot = l.p + t0 * l.d;
   double d = Norm(c.c - foot);
   double h2 = c.r * c.r - d * d;
-  if (h2 < -1e-9 * (1 + c.r * c.r)) return false;
+  if (h2 < -kTangentSlack * (1 + c.r * c.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
   return try_point(foot + h * l.d) || try_point(foot - h * l.d);
 }
@@ -372,7 +410,7 @@ bool Intersect(const Circle& a, const Circle& b, F&& try_point) {
   if (dist <= 0) return false;
   double x = (dist * dist + a.r * a.r - b.r * b.r) / (2 * dist);
   double h2 = a.r * a.r - x * x;
-  if (h2 < -1e-9 * (1 + a.r * a.r)) return false;
+  if (h2 < -kTangentSlack * (1 + a.r * a.r)) return false;
   double h = std::sqrt(std::max(0.0, h2));
   Vec2 u = {d.x / dist, d.y / dist}, n = {-u.y, u.x};
   return try_point(a.c + x * u + h * n) || try_point(a.c + x * u - h * n);

@@ -84,8 +84,8 @@ class ContactIndex {
 
   // Compatible-Configuration(c), thesis 4.3.1: every situation of one or two basic contacts
   // compatible with c, singles first then pairs, each sorted. `nominal` (contact-space arcs): the
-  // situation c nominally is in, left out (thesis: "without taking into account the contact
-  // situations where c is involved").
+  // situation c nominally is in, and every situation within it, left out (thesis: "without taking
+  // into account the contact situations where c is involved").
   std::vector<Situation> CompatibleConfiguration(const Configuration& c,
                                                  const std::vector<int>& nominal = {}) const;
 
@@ -116,6 +116,12 @@ class ContactIndex {
   std::vector<BasicContact> contacts_;
   // The deviations both contacts of a pair (or all of a triple) share, mm (see above).
   double SharedMove(const std::vector<int>& contacts) const;
+  // Placement, two contacts on one static object: the pair test on M's pose relative to that object
+  // (its shape kept), the relative rotation sampled. An outer bound like the other; a pair must
+  // pass both.
+  bool PairAboutPivot(const Configuration& c, int i, int j) const;
+  std::vector<cspace::Vec2> static_centre_;  // vertex centroids of the task's rings
+  cspace::Vec2 manipulated_centre_;
   std::vector<double> radius_;  // R of each contact, mm
   std::vector<Feature> features_;
   // Grid over the reference point's plane: cell -> the features whose reach meets it.
