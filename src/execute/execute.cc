@@ -73,6 +73,10 @@ class Trial {
   TrialResult RobotFailed(const Error& e);
   TrialResult Finish();
   bool Jammed(int i);
+  // A motion starts its windows anew (jam, stall, stop): the periods of the motion before say
+  // nothing about this one's progress (a motion reversing the one before it nets no displacement
+  // over a window that spans both).
+  void StartWindows();
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
@@ -176,6 +180,7 @@ void Trial::TaskExecution() {
 // already holds (e.g. a contact kept from the previous one) commands nothing. A guarded motion
 // stopped by a contact it can comply with resumes compliant there (thesis 4.4).
 bool Trial::FollowMotion(int i) {
+  StartWindows();
   Motion resumed;
   const Motion* m = &f_.commands().motions(i);
   const int budget = Budget(*m);
@@ -278,6 +283,7 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
 // accommodation, no force termination, no compliance. Done when the path's time is over and the
 // measured configuration lies in the TCC cylinder of the arc's end.
 bool Trial::FollowPositionPath(int i) {
+  StartWindows();
   const Motion& m = f_.commands().motions(i);
   const graph::CellArc arc = motion::ArcOf(m);
   const double T = f_.commands().control_period_s();
@@ -316,6 +322,12 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
   if (LeftWorkspace()) return Fail(fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE, i, "");
   if (Jammed(i)) return Fail(fmp::v1::TRIAL_OUTCOME_JAMMED, i, "");
   return true;
+}
+
+void Trial::StartWindows() {
+  contact_run_ = 0;
+  recent_.clear();
+  recent_.push_back(s_.config());
 }
 
 bool Trial::Jammed(int i) {

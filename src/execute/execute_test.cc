@@ -112,8 +112,9 @@ TEST(EstimateParameters, RecoversARotationWhenTheContactsDetermineIt) {
 
 using Sample = motion::test_support::SamplePlan;
 
-RobotFactory InProcess(const fmp::v1::Commands& commands) {
-  io::TaskModel task = WorldTask(commands, "commands");
+// The in-process simulator in the worlds of the commands' scale (or of `scale` > 0).
+RobotFactory InProcess(const fmp::v1::Commands& commands, double scale = 0) {
+  io::TaskModel task = WorldTask(commands, "commands", scale);
   return [task] { return std::make_unique<sim::InProcessTrialRobot>(task); };
 }
 
@@ -172,7 +173,7 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
 // Cc-graph's flat arc from there towards the corner that ends at the goal. Every configuration of
 // it is checked by the exact oracle; cmd-gen makes the flat arc a two-contact motion (both floor
 // contacts kept, accommodation on, thesis eq. 4.8); with zero deviations execute reaches the goal.
-void FlatSlideReachesItsGoal(double goal_x) {
+void MakeFlatSlidePlan(double goal_x, io::TaskModel* task_out, fmp::v1::Plan* plan_out) {
   io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb");
   fmp::v1::CSpace cs = cspace::BuildCSpace(task);
   cspace::CSpaceIndex index(cs, "block-in-corner");
@@ -239,11 +240,22 @@ void FlatSlideReachesItsGoal(double goal_x) {
     ++checked;
   }
   EXPECT_GT(checked, 1000);
+  *task_out = task;
+  *plan_out = plan;
+}
+
+void FlatSlideReachesItsGoal(double goal_x) {
+  io::TaskModel task;
+  fmp::v1::Plan plan;
+  MakeFlatSlidePlan(goal_x, &task, &plan);
+  if (::testing::Test::HasFatalFailure()) return;
+  const int last = plan.arcs_size() - 1;
   const fmp::v1::Commands commands = motion::GenerateCommands(plan, "block-in-corner");
   ASSERT_EQ(commands.motions_size(), plan.arcs_size());
   std::set<int> kept;
   for (const auto& k : commands.motions(last).kept_contacts()) kept.insert(k.contact());
-  EXPECT_EQ(kept, std::set<int>(floor.begin(), floor.end()));
+  const auto& flat = plan.arcs(last).flat_contacts();
+  EXPECT_EQ(kept, std::set<int>(flat.begin(), flat.end()));  // both bottom vertices on the floor
   EXPECT_TRUE(commands.motions(last).accommodation());
   Options o;
   o.nominal = true;
@@ -260,6 +272,48 @@ void FlatSlideReachesItsGoal(double goal_x) {
 // sample's goal: ended by TCF when the wall is felt).
 TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesItsGoal) { FlatSlideReachesItsGoal(-10); }
 TEST(Execute, WithZeroDeviationsAFlatSlideAlongTheFloorReachesTheCorner) { FlatSlideReachesItsGoal(-30); }
+
+// The same arc reversed.
+fmp::v1::PlanArc Reversed(const fmp::v1::PlanArc& a) {
+  fmp::v1::PlanArc r = a;
+  *r.mutable_from_at() = a.to_at();
+  *r.mutable_to_at() = a.from_at();
+  *r.mutable_from() = a.to();
+  *r.mutable_to() = a.from();
+  return r;
+}
+
+// A motion that reverses the one before it is not jammed: the flat slide along the floor to
+// x = -10, back along the same arc to its start, and to x = -10 again (each at least 14 mm, in
+// contact throughout). With the jam window kept across the motion boundary, the 25 periods
+// spanning the reversal net less than 5 % of the distance asked (0.2 mm at 5 mm/s), and the trial
+// was declared jammed about 12 periods into the reversed slide, in the nominal world too.
+TEST(Execute, AMotionReversingTheOneBeforeItIsNotJammed) {
+  io::TaskModel task;
+  fmp::v1::Plan plan;
+  MakeFlatSlidePlan(-10, &task, &plan);
+  ASSERT_FALSE(HasFatalFailure());
+  const fmp::v1::PlanArc slide = plan.arcs(plan.arcs_size() - 1);
+  const double length = std::hypot(slide.to().x() - slide.from().x(), slide.to().y() - slide.from().y());
+  ASSERT_GT(length, 14.0);
+  *plan.add_arcs() = Reversed(slide);
+  *plan.add_arcs() = slide;
+  const fmp::v1::Commands commands = motion::GenerateCommands(plan, "block-in-corner");
+  for (bool nominal : {true, false}) {
+    SCOPED_TRACE(nominal ? "nominal world" : "worlds at x0.01");
+    Options o;
+    o.nominal = nominal;
+    Executor ex(commands, "block-in-corner", o);
+    // Worlds at x0.01: the hand-made plan is not robust to the task's own deviations.
+    for (const auto& r : RunTrials(ex, InProcess(commands, 0.01), nominal ? 1 : 5, 7, 1, 0)) {
+      const auto& sum = r.summary;
+      EXPECT_NE(sum.outcome(), fmp::v1::TRIAL_OUTCOME_JAMMED) << "trial " << sum.trial() << " at motion " << sum.motion();
+      EXPECT_EQ(sum.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
+          << "trial " << sum.trial() << ": " << OutcomeName(sum.outcome()) << " at motion " << sum.motion() << ": "
+          << sum.detail();
+    }
+  }
+}
 
 // A robot in a world of the test's own making (the nominal world with the static objects moved).
 class WorldRobot : public sim::TrialRobot {
