@@ -27,6 +27,7 @@
 #include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
+#include "uncertainty/friction_cone.h"
 
 namespace fmp::execute {
 namespace {
@@ -111,6 +112,53 @@ TEST(EstimateParameters, RecoversARotationWhenTheContactsDetermineIt) {
 }
 
 using Sample = motion::test_support::SamplePlan;
+
+// A guarded motion's own expected contact, felt with a force outside the goal's domain (its
+// torque 1 mm times the force off the nominal contact point's: outside the domain's contact-point
+// spread, inside Identify's radius), is neither complied with nor an unexpected contact: the motion
+// goes on. Complied with, it became a kept contact of the resumed motion, its force then counted as
+// a kept contact's, and TCF never fired: the part sat under f_d until the jam detector ended the
+// trial.
+TEST(Terminate, AGuardedMotionsOwnExpectedContactIsNeverCompliedWith) {
+  Sample s("l-peg", 0.1);
+  const motion::Follower f(s.commands, "l-peg");
+  const double rho = f.rho(), offset_mm = 1.0;
+  int checked = 0, sliding = 0;
+  for (int i = 0; i < s.commands.motions_size(); ++i) {
+    const fmp::v1::Motion& m = s.commands.motions(i);
+    for (const auto& ec : m.tcf().expected_contacts()) {
+      bool kept = false;
+      for (const auto& kc : m.kept_contacts()) kept |= kc.contact() == ec.contact();
+      if (kept) continue;
+      SCOPED_TRACE("motion " + std::to_string(i) + ", contact " + ec.name());
+      // The guarded move into that contact alone (keeping nothing, expecting only it).
+      fmp::v1::Motion alone = m;
+      alone.clear_kept_contacts();
+      alone.clear_start_contacts();
+      alone.mutable_tcf()->clear_expected_contacts();
+      *alone.mutable_tcf()->add_expected_contacts() = ec;
+      // At the arc's end (the guarded press into the contact: the defect answered unexpected
+      // contact) and before it on the arc (the command along the arc: the defect answered comply
+      // where it slides along the contact's face).
+      std::vector<graph::Config> at{{m.to().x(), m.to().y(), m.to().phi_rad()}};
+      for (double u : {0.9, 0.97, 0.99}) at.push_back(graph::AtArc(f.model(), motion::ArcOf(m), u));
+      for (const graph::Config& c : at) {
+        const auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {c.x, c.y}, c.phi, rho);
+        const double fd = m.desired_force_n();
+        // The force on the contact's normal, its torque (N*mm) off by offset_mm times the force.
+        const motion::Vec3 force{fd * frame.N[0], fd * frame.N[1], fd * (frame.N[2] * rho - offset_mm)};
+        const motion::Termination t = motion::Terminate(f, alone, c, force);
+        ASSERT_EQ(t.contact, ec.contact()) << "Identify names " << t.name << ": the test's force is not that contact's";
+        EXPECT_EQ(t.verdict, motion::Termination::Verdict::kContinue)
+            << motion::VerdictName(t.verdict) << " at (" << c.x << ", " << c.y << ", " << c.phi << ")";
+        ++checked;
+        sliding += c.x != m.to().x();
+      }
+    }
+  }
+  EXPECT_GE(checked, 4);
+  EXPECT_GE(sliding, 2);
+}
 
 // The in-process simulator in the worlds of the commands' scale (or of `scale` > 0).
 RobotFactory InProcess(const fmp::v1::Commands& commands, double scale = 0) {

@@ -492,6 +492,15 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   t.verdict = Termination::Verdict::kUnexpectedContact;
   t.name = "an unidentified contact";
   t.contact = Identify(f, m, measured, fq, &t.name);
+  // A contact the motion keeps or expects is never complied with (nor failed on) as if it were
+  // unexpected: its force is not in the goal's domain yet (a first noisy reading, the press still
+  // building up), so the motion goes on. Resumed keeping its own expected contact, the force of
+  // that contact would count as a kept contact's and TCF would never fire.
+  if (t.contact >= 0 && (std::find(expected.begin(), expected.end(), t.contact) != expected.end() ||
+                         std::find(kept.begin(), kept.end(), t.contact) != kept.end())) {
+    t.verdict = Termination::Verdict::kContinue;
+    return t;
+  }
   // Thesis 4.4: a guarded motion meeting a contact on its cell's boundary resumes compliant there
   // when the commanded motion slides along it (not inside the negated cone: no sticking).
   if (t.contact >= 0 && m.type() == Motion::TYPE_GUARDED) {

@@ -106,7 +106,9 @@ struct Termination {
     kUnexpectedContact,  // a contact neither kept nor expected (contact, name)
   } verdict = Verdict::kContinue;
   std::string by;        // "TCC" or "TCF" when done
-  int contact = -1;      // the contact identified (-1: none or unidentified)
+  // The contact identified (-1: none or unidentified); with kContinue, a contact the motion keeps
+  // or expects whose force is not (yet) in the goal's domain: never complied with.
+  int contact = -1;
   std::string name;      // its name, or "an unidentified contact"
 };
 const char* VerdictName(Termination::Verdict v);
