@@ -134,9 +134,13 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
   return "";
 }
 
+}  // namespace
+
 std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
-  if (v.label == Label::kAmbiguous) return "";
+  // The contact identification is an outer bound whatever the label: counted before the label's
+  // promise is asked for.
   if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is not in C of the configuration where it occurred";
+  if (v.label == Label::kAmbiguous) return "";
   if (w.kind != WorldCheck::Kind::kInCompatible && w.kind != WorldCheck::Kind::kBeyond) return "";
   if (!w.motion_disagreement.empty()) return w.motion_disagreement;
   if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)
@@ -144,6 +148,8 @@ std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   if (v.label == Label::kGuarded && w.judged_force && !w.identified) return "the sensed force does not identify the contact";
   return "";
 }
+
+namespace {
 
 // The loaded contacts of the first loaded period, as index contacts (sorted; -1: unknown to the
 // model), their labels and states in the same order.
@@ -345,7 +351,8 @@ std::string Labels(const WorldCheck& w) {
   return w.contact_labels.size() == 1 ? out : "{" + out + "}";
 }
 std::string Verdict(const SimulationCheck& s) {
-  if (s.label == Label::kAmbiguous) return "no promise (AMBIGUOUS)";
+  if (s.label == Label::kAmbiguous)
+    return s.confirms() ? "no promise (AMBIGUOUS)" : "CONTRADICTS the model (a contact outside it, AMBIGUOUS)";
   return s.confirms() ? "confirms the verdict" : "CONTRADICTS the verdict";
 }
 
@@ -404,7 +411,7 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
          ", \"stopped\": " + std::to_string(s.stopped) + ", \"stopped_at_goal\": " + std::to_string(s.stopped_at_goal) +
          ", \"stopped_touching_goal\": " + std::to_string(s.stopped_touching_goal) +
          ", \"confirms\": " +
-         (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
+         (s.label == Label::kAmbiguous && s.confirms() ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];
     out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + planning::JsonQuote(WorldKindName(w.kind)) +

@@ -112,7 +112,7 @@ struct SimulationCheck {
   int stopped = 0, stopped_at_goal = 0;
   int stopped_touching_goal = 0;  // ... and the ones touching every goal edge (ended_touching_goal)
   std::vector<WorldCheck> checks;
-  bool confirms() const { return contradictions == 0; }
+  bool confirms() const { return contradictions == 0; }  // AMBIGUOUS: no contact outside the model
 };
 
 // The basic contact of the evaluator's index that a simulated contact is (-1: none). The sim
@@ -122,6 +122,12 @@ int IndexContactOf(const planning::Evaluator& ev, const io::TaskModel& task, con
 // Where a motion ended relative to the world's goal: sets w's goal_* fields when the task's goal
 // is a contact (eps_pr_mm and eps_phir_rad: the goal domain's radius and half-height).
 void MeasureGoal(const sim::World& world, double eps_pr_mm, double eps_phir_rad, WorldCheck* w);
+
+// What in a judged world contradicts the verdict v that judged it ("" when nothing does): a contact
+// outside the model whatever the label (the contact identification is an outer bound); under a
+// COMPLIANT or GUARDED verdict also a compliant situation moving otherwise than predicted, and under
+// GUARDED a contact not identified by its force.
+std::string Contradiction(const planning::ConfigurationVerdict& v, const WorldCheck& w);
 
 // One world: simulate v.v_t from v.c and judge it against the verdict v (evaluated in full).
 WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,

@@ -63,6 +63,29 @@ TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
   EXPECT_TRUE(w.identified);
 }
 
+// A contact outside the model is a contradiction whatever the label (the contact identification is
+// an outer bound, docs/EVALUATION.md): the block moved 21 mm left, beyond its 5 mm bound, the peg
+// over the nominal hole pressed down lands flat on the block's right top face 1 mm below c_o. At
+// c_1 the nominal right top face is within reach of the peg's right bottom vertex only, so the
+// pair that occurred is not in C(c_1), whose verdict is AMBIGUOUS (entering the hole). It used to
+// be dropped before it was counted.
+TEST_F(SimCheckPegInHole, AContactOutsideTheModelContradictsEvenAnAmbiguousVerdict) {
+  sim::World world = sim::NominalWorld(task_);
+  const double dx = -21;
+  for (geometry::Vec2& p : world.statics[0]) p.x += dx;
+  world.static_motion[0] = {dx, 0, 0};
+  planning::ConfigurationVerdict v = ev_.ConfigurationEvaluation({0, 21, 0}, {0, -5, 0}, {}, /*full=*/true);
+  WorldCheck w = CheckWorld(ev_, task_, v, world);
+  ASSERT_EQ(w.kind, WorldCheck::Kind::kOutsideModel) << WorldKindName(w.kind);
+  EXPECT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"}));
+  EXPECT_NEAR(w.c_1.y, 20, 1e-3);
+  ASSERT_EQ(w.judged_label, planning::Label::kAmbiguous);
+  EXPECT_FALSE(w.contradiction.empty());
+  EXPECT_FALSE(Contradiction(v, w).empty());
+  // Under the AMBIGUOUS verdict at c_o too (whose contact this is not either).
+  ASSERT_EQ(v.label, planning::Label::kAmbiguous);
+}
+
 // A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
 // peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
 // turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the

@@ -135,12 +135,12 @@ std::string SweepText(const std::string& name, const SweepResult& r) {
                 "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds %ld (no contact %ld, "
                 "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld; contact worlds judged by "
                 "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld), identified %ld of %ld, "
-                "contradicted configurations: COMPLIANT %d, GUARDED %d; contradicting worlds %zu; error not reduced in %zu "
+                "contradicted configurations: COMPLIANT %d, GUARDED %d, AMBIGUOUS %d; contradicting worlds %zu; error not reduced in %zu "
                 "of %ld worlds at a compliant situation\n",
                 name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.worlds, r.kinds[1],
                 r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0], r.contact_worlds_judged_by[0],
                 r.contact_worlds_judged_by[1], r.contact_worlds_judged_by[2], r.identified, r.judged_force,
-                r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradictions.size(),
+                r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradicted_by_label[2], r.contradictions.size(),
                 r.error_not_reduced.size(), r.compliant_contact_worlds);
   return buf;
 }
