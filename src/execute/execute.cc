@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "geometry/exact.h"
 #include "sim/random.h"
 
 namespace fmp::execute {
@@ -50,9 +51,7 @@ double MagnitudeQ(const std::array<double, 3>& f, double rho) {
 class Trial {
  public:
   Trial(const Executor& ex, sim::TrialRobot& robot, bool keep)
-      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(EstimateBound(ex), ex.follower().rho(),
-                  {ex.follower().task().goal.x, ex.follower().task().goal.y, ex.follower().task().goal.phi_rad},
-                  ex.options().estimate_rotation) {}
+      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(ex.estimate_model()) {}
 
   TrialResult Run(int trial, std::uint64_t seed);
 
@@ -66,9 +65,14 @@ class Trial {
   bool FollowPositionPath(int i);
   bool Advance(const motion::Vec3& velocity, int i);
   void EstimateParameters(const std::vector<int>& contacts);
+  // The measured configuration in the nominal C-space of the motion's static object (W_j(c),
+  // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
-    return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config()) : s_.config();
+    return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config(), object_)
+                                                                        : s_.config();
   }
+  // The static object of a motion's contacts (kept, expected, goal, start), or the goal's object.
+  int MotionObject(const Motion& m) const;
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
   TrialResult RobotFailed(const Error& e);
   TrialResult Finish();
@@ -104,6 +108,7 @@ class Trial {
   Sensing s_;
   TrialResult out_;
   int periods_ = 0;
+  int object_ = 0;                // the static object whose frame the current motion runs in
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
   bool failed_ = false;
@@ -158,10 +163,12 @@ TrialResult Trial::Finish() {
   sum.set_time_s(s_.measured.t_s);
   sum.set_periods(periods_);
   *sum.mutable_final_real() = ConfigurationOf(s_.truth.real);
+  // The estimate in the goal's object's frame (its translation, and the orientation's offset).
+  const int g = ex_.goal_object();
   sum.set_estimates(estimate_.rows());
-  sum.set_estimate_x_mm(estimate_.x());
-  sum.set_estimate_y_mm(estimate_.y());
-  sum.set_estimate_phi_rad(estimate_.theta());
+  sum.set_estimate_x_mm(estimate_.x(g));
+  sum.set_estimate_y_mm(estimate_.y(g));
+  sum.set_estimate_phi_rad(estimate_.theta(g) + estimate_.psi());
   out_.robot_error = robot_error_;
   return out_;
 }
@@ -183,6 +190,7 @@ bool Trial::FollowMotion(int i) {
   StartWindows();
   Motion resumed;
   const Motion* m = &f_.commands().motions(i);
+  object_ = MotionObject(*m);
   const int budget = Budget(*m);
   const Motion* original = m;
   for (int k = 0;; ++k) {
@@ -258,7 +266,8 @@ bool Trial::StoppedLastPeriod(const Motion& m) const {
 // Configuration Domain, wider than the eps_pr x eps_phir cylinder the commands state by the static
 // and manipulated deviations. A motion in contact (or to a contact goal) that has stopped (the real
 // C-arc ends here: the velocity law cannot carry it further) within that domain, the goal's contacts
-// loaded (the measured force in their cones; none for a contact arc ending in free space), is done.
+// loaded (the measured force in their Generalized Force Domain; none for a contact arc ending in
+// free space), is done.
 bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
   if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
     return false;
@@ -266,16 +275,18 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
   const auto& g = m.tcc().goal();
   const double radius = m.tcc().radius_mm() + m.tcf().identify_radius_mm() * scale;
   if (std::hypot(c.x - g.x(), c.y - g.y()) > radius) return false;
-  if (std::abs(c.phi - g.phi_rad()) > m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale) return false;
+  // The orientation widened by eps_phir and by that radius in q (rho dphi): along a contact arc that
+  // turns M as it moves, a face met early by its deviation stops M at another orientation (l-peg's
+  // arc 20, turning 10 degrees over 2.8 mm: 0.02 degree off at 0.008 mm from its end).
+  const double phi_slack = m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale + radius / f_.rho();
+  if (std::abs(c.phi - g.phi_rad()) > phi_slack) return false;
   const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
   const double magnitude = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + fq[2] * fq[2]);
   if (magnitude < m.tcf().min_force_n()) return false;
   std::vector<int> goal;
   for (const auto& w : m.tcc().goal_contacts()) goal.push_back(w.contact());
   if (goal.empty()) return true;  // a contact arc ending in free space, stopped at its real end
-  const double mu = std::max(f_.task().friction.mu_max, f_.commands().mu());
-  const double tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / f_.rho() * magnitude;
-  return motion::InCones(f_, goal, c, fq, mu, tolerance);
+  return motion::InForceDomain(f_, goal, c, fq);
 }
 
 // The position baseline: the motion's nominal arc as a path in time (speed along it in q), the
@@ -358,6 +369,17 @@ void Trial::EstimateParameters(const std::vector<int>& contacts) {
   if (!ex_.options().estimate || ex_.options().mode != Mode::kPlan) return;
   for (int k : contacts)
     if (k >= 0 && k < int(f_.model().contacts().size())) estimate_.AddContact(f_.model().contacts()[k], s_.config());
+}
+
+int Trial::MotionObject(const Motion& m) const {
+  for (const auto* list : {&m.kept_contacts(), &m.tcf().expected_contacts(), &m.tcc().goal_contacts(), &m.start_contacts()})
+    for (const auto& w : *list) {
+      const int k = w.contact();
+      if (k < 0 || k >= int(f_.model().contacts().size())) continue;
+      const auto& c = f_.model().contacts()[k].proto;
+      if (c.type() == fmp::v1::Contact::TYPE_A || c.type() == fmp::v1::Contact::TYPE_B) return c.static_object();
+    }
+  return ex_.goal_object();
 }
 
 bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
@@ -443,8 +465,34 @@ io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& pa
 
 std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }
 
+namespace {
+
+// The static object nearest to M placed at the task's goal (the one the world's goal is carried
+// with, sim/world.h).
+int GoalObject(const io::TaskModel& task) {
+  const geometry::Ring placed = geometry::Place(task.goal, task.manipulated.ring);
+  int best = 0;
+  double best_d = INFINITY;
+  for (size_t k = 0; k < task.statics.size(); ++k) {
+    const double d = geometry::Classify(placed, task.statics[k].ring) != geometry::Overlap::kSeparate
+                         ? 0
+                         : geometry::BoundaryDistance(placed, task.statics[k].ring);
+    if (d < best_d) best_d = d, best = static_cast<int>(k);
+  }
+  return best;
+}
+
+}  // namespace
+
 Executor::Executor(const fmp::v1::Commands& commands, const std::string& path, const Options& options)
-    : follower_(commands, path), options_(options), limits_(LimitsOf(follower_.task())) {
+    : follower_(commands, path),
+      options_(options),
+      limits_(LimitsOf(follower_.task())),
+      estimate_model_(EstimateModelOf(io::ScaleUncertainty(follower_.task(), commands.uncertainty_scale() > 0
+                                                                                  ? commands.uncertainty_scale()
+                                                                                  : 1),
+                                      options.estimate_rotation)),
+      goal_object_(GoalObject(follower_.task())) {
   if (options.goal_tolerance_mm > 0) limits_.goal_tolerance_mm = options.goal_tolerance_mm;
   if (options.goal_tolerance_rad > 0) limits_.goal_tolerance_rad = options.goal_tolerance_rad;
   if (commands.motions_size() == 0) throw Error(ExitCode::kDataError, path, "the commands hold no motion");

@@ -106,6 +106,11 @@ class Executor {
   const motion::Follower& follower() const { return follower_; }
   const Options& options() const { return options_; }
   const Limits& limits() const { return limits_; }
+  // What Estimate-parameters fits: the task's declaration at the plan's uncertainty scale.
+  const EstimateModel& estimate_model() const { return estimate_model_; }
+  // The static object the task's goal lies in or touches (the nearest to M at the goal): the frame
+  // of a motion that touches nothing.
+  int goal_object() const { return goal_object_; }
 
   // Trial k (world seed TrialSeed(seed, k)) on the robot: Reset, then Task-execution or the
   // baseline; keep: record the time series.
@@ -115,6 +120,8 @@ class Executor {
   motion::Follower follower_;
   Options options_;
   Limits limits_;
+  EstimateModel estimate_model_;
+  int goal_object_ = 0;
 };
 
 using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;

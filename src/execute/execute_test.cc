@@ -27,6 +27,7 @@
 #include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
+#include "uncertainty/force_domain.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::execute {
@@ -45,11 +46,13 @@ TEST(Wilson, MatchesPublishedIntervals) {
   }
 }
 
-// A type B contact (M's vertex at its origin on a static edge from b0 to b1): its C-face at phi = 0
-// is the edge itself.
-cspace::ContactDef Edge(cspace::Vec2 b0, cspace::Vec2 b1) {
+// A type B contact (M's vertex at its origin on a static edge of static object `object` from b0 to
+// b1): its C-face at phi = 0 is the edge itself.
+cspace::ContactDef Edge(cspace::Vec2 b0, cspace::Vec2 b1, int object = 0) {
   cspace::ContactDef d;
   d.type = fmp::v1::Contact::TYPE_B;
+  d.proto.set_type(fmp::v1::Contact::TYPE_B);
+  d.proto.set_static_object(object);
   d.a0 = {0, 0};
   d.a1 = {0, 0};
   d.b0 = b0;
@@ -57,58 +60,142 @@ cspace::ContactDef Edge(cspace::Vec2 b0, cspace::Vec2 b1) {
   return d;
 }
 
-// Faces of known position moved by D = (0.2, 0.3) mm: one face gives D's normal component only, two
-// non-parallel faces give D; a row beyond the bound is refused.
+// An estimate model by hand: `objects` static objects pivoting about the origin (and (100, 0), ...),
+// translations within 1 mm, rotations within rotation_rad, no grip or orientation offset, shape
+// allowances static_mm and manipulated_mm, rows refused beyond 1 mm.
+EstimateModel HandModel(int objects, double rotation_rad, double static_mm = 0, double manipulated_mm = 0) {
+  EstimateModel m;
+  for (int j = 0; j < objects; ++j) {
+    m.pivots.push_back({100.0 * j, 0});
+    m.translation_mm.push_back(1);
+    m.rotation_rad.push_back(rotation_rad);
+  }
+  m.static_shape_mm = static_mm;
+  m.manipulated_shape_mm = manipulated_mm;
+  m.row_bound_mm = 1;
+  return m;
+}
+
+// The floor y = 0 and the wall x = 0 of object 0 (x from -10 to 10, y from -10 to 10).
+const cspace::ContactDef kFloor = Edge({-10, 0}, {10, 0}), kWall = Edge({0, 10}, {0, -10});
+
+// Faces of known position moved by D = (0.2, 0.3) mm, rigid rows (no shape allowance): one face
+// gives D's normal component only, two non-parallel faces give D; a row beyond the bound is refused.
 TEST(EstimateParameters, RecoversTheOffsetOfFacesOfKnownPosition) {
   const double dx = 0.2, dy = 0.3;
-  OffsetEstimate e(1.0);
-  ASSERT_TRUE(e.AddContact(Edge({0, 0}, {10, 0}), {5 + dx, 0 + dy, 0}));  // the floor y = 0
-  EXPECT_NEAR(e.x(), 0, 1e-9);
-  EXPECT_NEAR(e.y(), dy, 1e-5);
-  ASSERT_TRUE(e.AddContact(Edge({0, 10}, {0, 0}), {0 + dx, 5 + dy, 0}));  // the wall x = 0
-  EXPECT_NEAR(e.x(), dx, 1e-5);
-  EXPECT_NEAR(e.y(), dy, 1e-5);
+  OffsetEstimate e(HandModel(1, 0));
+  ASSERT_TRUE(e.AddContact(kFloor, {5 + dx, 0 + dy, 0}));
+  EXPECT_NEAR(e.x(0), 0, 1e-9);
+  EXPECT_NEAR(e.y(0), dy, 1e-5);
+  ASSERT_TRUE(e.AddContact(kWall, {0 + dx, 5 + dy, 0}));
+  EXPECT_NEAR(e.x(0), dx, 1e-5);
+  EXPECT_NEAR(e.y(0), dy, 1e-5);
   EXPECT_EQ(e.rows(), 2);
-  const graph::Config c = e.Apply({1, 2, 0.5});
+  const graph::Config c = e.Apply({1, 2, 0.5}, 0);
   EXPECT_NEAR(c.x, 1 - dx, 1e-5);
   EXPECT_NEAR(c.y, 2 - dy, 1e-5);
   EXPECT_EQ(c.phi, 0.5);
 
-  OffsetEstimate tight(0.25);
-  EXPECT_FALSE(tight.AddContact(Edge({0, 0}, {10, 0}), {5, 0.3, 0})) << "0.3 mm off a face, bound 0.25 mm";
-  EXPECT_EQ(tight.rows(), 0);
-  EXPECT_FALSE(tight.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
+  EstimateModel tight = HandModel(1, 0);
+  tight.row_bound_mm = 0.25;
+  OffsetEstimate t(tight);
+  EXPECT_FALSE(t.AddContact(kFloor, {5, 0.3, 0})) << "0.3 mm off a face, bound 0.25 mm";
+  EXPECT_EQ(t.rows(), 0);
+  EXPECT_FALSE(t.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
 }
 
 // The rigid model: faces of known position turned by theta = 0.002 rad about the pivot (the
 // origin) and moved by D = (0.1, -0.05) mm. Two rows on the floor (at x = +-5 mm: the lever that
 // makes theta observable) and one on the wall give D and theta to the first-order model's error
 // (theta |D| + theta^2 * 5 mm ~ 2.4e-4 mm: kModelMm); with the translation only, theta stays 0.
+const double kModelMm = 3e-4;
+graph::Config Moved(double px, double py, double th, double dx, double dy) {
+  return {px * std::cos(th) - py * std::sin(th) + dx, px * std::sin(th) + py * std::cos(th) + dy, 0};
+}
+
 TEST(EstimateParameters, RecoversARotationWhenTheContactsDetermineIt) {
   const double th = 0.002, dx = 0.1, dy = -0.05;
-  const double kModelMm = 3e-4;
-  auto moved = [&](double px, double py) {
-    return graph::Config{px * std::cos(th) - py * std::sin(th) + dx, px * std::sin(th) + py * std::cos(th) + dy, 0};
-  };
-  OffsetEstimate e(1.0, /*rho=*/1, /*pivot=*/{0, 0, 0}, /*rotation=*/true);
-  ASSERT_TRUE(e.AddContact(Edge({-10, 0}, {10, 0}), moved(5, 0)));
-  EXPECT_EQ(e.theta(), 0) << "one row: theta is not determined";
-  ASSERT_TRUE(e.AddContact(Edge({-10, 0}, {10, 0}), moved(-5, 0)));
-  ASSERT_TRUE(e.AddContact(Edge({0, 10}, {0, -10}), moved(0, 5)));
-  EXPECT_NEAR(e.theta(), th, 1e-5);
-  EXPECT_NEAR(e.x(), dx, kModelMm);
-  EXPECT_NEAR(e.y(), dy, kModelMm);
+  OffsetEstimate e(HandModel(1, 0.01));
+  ASSERT_TRUE(e.AddContact(kFloor, Moved(5, 0, th, dx, dy)));
+  ASSERT_TRUE(e.AddContact(kFloor, Moved(-5, 0, th, dx, dy)));
+  ASSERT_TRUE(e.AddContact(kWall, Moved(0, 5, th, dx, dy)));
+  EXPECT_NEAR(e.theta(0), th, 1e-5);
+  EXPECT_NEAR(e.x(0), dx, kModelMm);
+  EXPECT_NEAR(e.y(0), dy, kModelMm);
   // W(c) of a moved point is the nominal point.
-  const graph::Config w = e.Apply(moved(3, 4));
+  const graph::Config w = e.Apply(Moved(3, 4, th, dx, dy), 0);
   EXPECT_NEAR(w.x, 3, kModelMm);
   EXPECT_NEAR(w.y, 4, kModelMm);
   EXPECT_NEAR(w.phi, -th, 1e-5);
 
-  OffsetEstimate t(1.0, 1, {0, 0, 0}, /*rotation=*/false);
-  for (auto [p, face] : {std::pair{moved(5, 0), Edge({-10, 0}, {10, 0})}, {moved(-5, 0), Edge({-10, 0}, {10, 0})},
-                         {moved(0, 5), Edge({0, 10}, {0, -10})}})
+  OffsetEstimate t(EstimateModelOf(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/l-peg/task.txtpb"),
+                                   /*rotation=*/false));
+  for (auto [p, face] : {std::pair{Moved(5, 0, th, dx, dy), kFloor}, {Moved(-5, 0, th, dx, dy), kFloor},
+                         {Moved(0, 5, th, dx, dy), kWall}})
     ASSERT_TRUE(t.AddContact(face, p));
-  EXPECT_EQ(t.theta(), 0);
+  EXPECT_EQ(t.theta(0), 0);
+  EXPECT_EQ(t.psi(), 0);
+}
+
+// With shape allowances (static vertices 0.1 mm, M's 0.05 mm, as l-peg's per-vertex declaration
+// at x0.1): rows that one rigid motion within the bounds explains exactly and over-determines (five
+// rows, three unknowns) are taken as that motion; rows that only shape errors explain are not.
+// The floor's right vertex raised by h tilts the floor by h / 20 mm: a rigid rotation would need
+// the wall turned too, and the wall's rows say it is not (h = 0.03 mm: a rotation of 0.0015 rad,
+// within the 0.002 rad bound), or a rotation beyond the bound (h = 0.08 mm). Fitted as one rigid
+// motion (the estimate before the declaration's model, or without shape allowances) the tilt is a
+// rotation of h / 20 mm; the world has none, and its goal did not turn.
+TEST(EstimateParameters, ShapeErrorsAreNotFittedAsARigidMotion) {
+  const EstimateModel model = HandModel(1, 0.002, 0.1, 0.05);
+  {
+    const double th = 0.0015, dx = 0.08, dy = -0.05;
+    OffsetEstimate e(model);
+    for (auto [p, face] : {std::pair{Moved(-5, 0, th, dx, dy), kFloor}, {Moved(0, 0, th, dx, dy), kFloor},
+                           {Moved(5, 0, th, dx, dy), kFloor}, {Moved(0, 2, th, dx, dy), kWall},
+                           {Moved(0, 6, th, dx, dy), kWall}})
+      ASSERT_TRUE(e.AddContact(face, p));
+    EXPECT_NEAR(e.theta(0), th, 1e-5) << "a rigid motion the rows over-determine";
+    EXPECT_NEAR(e.x(0), dx, kModelMm);
+    EXPECT_NEAR(e.y(0), dy, kModelMm);
+  }
+  for (double h : {0.03, 0.08}) {
+    SCOPED_TRACE("floor's right vertex raised " + std::to_string(h) + " mm");
+    auto floor_at = [&](double x) { return graph::Config{x, h * (x + 10) / 20, 0}; };
+    OffsetEstimate e(model);
+    for (auto [p, face] : {std::pair{floor_at(-5), kFloor}, {floor_at(0), kFloor}, {floor_at(5), kFloor},
+                           {graph::Config{0, 2, 0}, kWall}, {graph::Config{0, 6, 0}, kWall}})
+      ASSERT_TRUE(e.AddContact(face, p));
+    const double tilt = h / 20;
+    EXPECT_LT(std::abs(e.theta(0)), 0.25 * tilt) << "theta " << e.theta(0);
+    // The goal (at the pivot, where the floor's point is raised by h / 2) is moved by less than the
+    // shape error there.
+    const graph::Config w = e.Apply({0, 1, 0}, 0);
+    EXPECT_LT(std::hypot(w.x, w.y - 1), h / 2);
+    // One rigid motion (no shape allowance) turns it by the tilt (to the bound).
+    OffsetEstimate rigid(HandModel(1, 0.002));
+    for (auto [p, face] : {std::pair{floor_at(-5), kFloor}, {floor_at(0), kFloor}, {floor_at(5), kFloor},
+                           {graph::Config{0, 2, 0}, kWall}, {graph::Config{0, 6, 0}, kWall}})
+      ASSERT_TRUE(rigid.AddContact(face, p));
+    EXPECT_GT(std::abs(rigid.theta(0)), 0.5 * std::min(tilt, 0.002));
+  }
+}
+
+// Each static object has its own displacement (placements are independent): object 0 (its floor
+// and wall about the origin) moved by (0.05, 0.02) mm and object 1 (the same faces about x = 100)
+// by (-0.04, 0.06) mm; one translation for both cannot be either.
+TEST(EstimateParameters, EachStaticObjectHasItsOwnDisplacement) {
+  OffsetEstimate e(HandModel(2, 0));
+  const cspace::ContactDef floor1 = Edge({90, 0}, {110, 0}, 1), wall1 = Edge({100, 10}, {100, -10}, 1);
+  ASSERT_TRUE(e.AddContact(kFloor, {5.05, 0.02, 0}));
+  ASSERT_TRUE(e.AddContact(kWall, {0.05, 5.02, 0}));
+  ASSERT_TRUE(e.AddContact(floor1, {104.96, 0.06, 0}));
+  ASSERT_TRUE(e.AddContact(wall1, {99.96, 5.06, 0}));
+  EXPECT_NEAR(e.x(0), 0.05, 1e-6);
+  EXPECT_NEAR(e.y(0), 0.02, 1e-6);
+  EXPECT_NEAR(e.x(1), -0.04, 1e-6);
+  EXPECT_NEAR(e.y(1), 0.06, 1e-6);
+  EXPECT_NEAR(e.Apply({101, 2, 0}, 1).x, 101.04, 1e-6);
+  EXPECT_NEAR(e.Apply({1, 2, 0}, 0).x, 0.95, 1e-6);
 }
 
 using Sample = motion::test_support::SamplePlan;
@@ -158,6 +245,55 @@ TEST(Terminate, AGuardedMotionsOwnExpectedContactIsNeverCompliedWith) {
   }
   EXPECT_GE(checked, 4);
   EXPECT_GE(sliding, 2);
+}
+
+// TCF tests the measured force against the Generalized Force Domain of the goal's situation over
+// every deviation the bounds allow (thesis 4.5.1), not against the nominal friction cones: on
+// peg-in-hole at its own uncertainty (eps_s 5 mm) the hole's 21 mm bottom may turn by
+// asin(2 eps_s / L) = 28.4 degrees, and a peg corner pressed on it at the friction cone's edge
+// (mu_max) of a bottom turned by 0.9 of that feels a force 25 degrees outside the nominal cone
+// (2.2 N off it at f_d = 5 N, against eps_f = 0.5 N). The guarded move into that contact ends by
+// TCF; tested against the nominal cones it did not.
+TEST(Terminate, TcfTestsTheForceDomainOverTheDeclaredDeviations) {
+  Sample s("peg-in-hole", 1);
+  const motion::Follower f(s.commands, "peg-in-hole");
+  const double rho = f.rho(), mu_max = f.bounds().mu_max;
+  // The contact of the peg's bottom-left vertex on the hole's bottom.
+  int bottom = -1;
+  for (int i = 0; i < static_cast<int>(f.index().contacts().size()); ++i)
+    if (f.index().contacts()[i].label == "B m0/s0e4") bottom = i;
+  ASSERT_GE(bottom, 0);
+  const int k = f.index().contacts()[bottom].id;
+  const uncertainty::Configuration on = f.index().NearestContactConfiguration(bottom, {0, -9.5, 0});
+  const graph::Config c{on.x, on.y, on.phi};
+  const uncertainty::ForceRange range = uncertainty::ForceRangeOf(f.index(), bottom, on);
+  EXPECT_NEAR(range.dtheta, std::asin(2 * 5.0 / 21), 1e-9);
+  // A guarded move into that contact (the plan's first motion's limits, expecting that contact).
+  fmp::v1::Motion into = s.commands.motions(0);
+  into.set_type(fmp::v1::Motion::TYPE_GUARDED);
+  into.clear_kept_contacts();
+  into.clear_start_contacts();
+  into.mutable_tcf()->clear_expected_contacts();
+  into.mutable_tcf()->add_expected_contacts()->set_contact(k);
+  const double fd = into.desired_force_n();
+  for (double side : {-1.0, 1.0}) {
+    SCOPED_TRACE(side < 0 ? "turned clockwise" : "turned anticlockwise");
+    const double th = range.theta0 + side * (std::atan(mu_max) + 0.9 * range.dtheta);
+    const geometry::Vec2 u{std::cos(th), std::sin(th)};
+    const motion::Vec3 fq{fd * u.x, fd * u.y, fd * geometry::Cross(range.r0, u) / rho};
+    // Independently of the domain: the force is that far outside the nominal cone at mu_max.
+    const double outside = fd * std::sin(0.9 * range.dtheta);
+    EXPECT_GT(outside, 4 * f.bounds().eps_f_n);
+    EXPECT_FALSE(motion::InCones(f, {k}, c, fq, mu_max, f.bounds().eps_f_n));
+    EXPECT_TRUE(motion::InForceDomain(f, {k}, c, fq));
+    const motion::Termination t = motion::Terminate(f, into, c, {fq[0], fq[1], fq[2] * rho});
+    EXPECT_EQ(t.verdict, motion::Termination::Verdict::kDone) << motion::VerdictName(t.verdict) << " " << t.name;
+    EXPECT_EQ(t.by, "TCF");
+    // Beyond the declared turn (1.5 of it: 1.2 N off the domain) the force is not the contact's.
+    const double beyond = range.theta0 + side * (std::atan(mu_max) + 1.5 * range.dtheta);
+    const geometry::Vec2 w{std::cos(beyond), std::sin(beyond)};
+    EXPECT_FALSE(motion::InForceDomain(f, {k}, c, {fd * w.x, fd * w.y, fd * geometry::Cross(range.r0, w) / rho}));
+  }
 }
 
 // The in-process simulator in the worlds of the commands' scale (or of `scale` > 0).
@@ -398,6 +534,77 @@ RobotFactory Moved(const io::TaskModel& task, double dx, double dy) {
     for (auto& v : ring) v.x += dx, v.y += dy;
   w.goal.x += dx, w.goal.y += dy;
   return [w] { return std::make_unique<WorldRobot>(w); };
+}
+
+// The nominal world with some vertices of static object 0 moved (a shape error within the bounds;
+// the goal stays: no rigid motion carries it).
+using VertexMoves = std::vector<std::pair<int, geometry::Vec2>>;
+RobotFactory VerticesMoved(const io::TaskModel& task, const VertexMoves& statics, const VertexMoves& manipulated = {},
+                           geometry::Pose sensing_offset = {}) {
+  sim::World w = sim::NominalWorld(task);
+  w.sensing_offset = sensing_offset;
+  for (const auto& [k, d] : statics) w.statics[0][k] = w.statics[0][k] + d;
+  for (const auto& [k, d] : manipulated) w.manipulated[k] = w.manipulated[k] + d;
+  return [w] { return std::make_unique<WorldRobot>(w); };
+}
+
+// A guarded motion goes on past its arc's end along its new contact's normal until the contact is
+// felt: l-peg x0.1 with the pocket's left wall (block edge 7, x = -16) moved left by dx mm at both
+// ends (within eps_s x0.1 = 0.1 mm), where motion 19 expects the key's vertex 0. The velocity law's
+// pull back onto the arc's end (a gain of 1 / T) held the key short of the wall, only the kept
+// contact loaded (1.9 N), TCF never fired, and the trial jammed at motion 19 (as 48 of 500
+// shape-error worlds of seed 777 did).
+TEST(Execute, AGuardedMotionPressesOnPastItsArcsEndUntilTheContactIsFelt) {
+  Sample s("l-peg", 0.1);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  Options o;
+  o.estimate = false;  // the wall's shift alone, not the estimate's view of it
+  Executor ex(s.commands, "l-peg", o);
+  for (double dx : {0.03, 0.06, 0.09}) {
+    SCOPED_TRACE("wall moved " + std::to_string(dx) + " mm");
+    auto r = RunTrials(ex, VerticesMoved(s.task, {{7, {-dx, 0}}, {8, {-dx, 0}}}), 1, 1, 1, 0)[0];
+    const int last = s.commands.motions_size() - 1;
+    EXPECT_TRUE(r.summary.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS ||
+                (r.summary.outcome() == fmp::v1::TRIAL_OUTCOME_OFF_GOAL && r.summary.motion() == last))
+        << OutcomeName(r.summary.outcome()) << " at motion " << r.summary.motion() << ": " << r.summary.detail();
+  }
+}
+
+// A motion in contact that stops before its arc's end, held by the next arc's contact met early
+// (shape errors within the bounds), is done there (TCC in contact space: stopped within the contact
+// domain of its end, the goal's contacts loaded). l-peg x0.1's motion 16 slides the key along the
+// lip's corner (block vertex 3 on the key's edge 3) while turning it 12 degrees; in these worlds
+// (every vertex deviation of the block and the key and the sensing offset of two of seed 777's
+// shape-error worlds, trials 5 and 9) it stops short of the arc's end at an orientation off the
+// end's by more than eps_phir (the arc turns as it moves). With the orientation widened by eps_phir
+// alone the motion never ended, and both trials jammed at motion 16 (50 of 500 such worlds).
+TEST(Execute, AMotionInContactStoppedEarlyByTheNextContactEndsThere) {
+  Sample s("l-peg", 0.1);
+  Executor ex(s.commands, "l-peg", Options{});
+  struct World {
+    VertexMoves block, key;
+    geometry::Pose sensing;
+  } worlds[] = {
+      {{{0, {-0.0723, 0.0495}}, {1, {0.0119, 0.0158}}, {2, {-0.0468, -0.0053}}, {3, {0.0918, -0.0329}},
+        {4, {-0.0419, 0.0260}}, {5, {0.0026, -0.0145}}, {6, {0.0335, -0.0501}}, {7, {-0.0870, -0.0380}},
+        {8, {-0.0453, 0.0141}}, {9, {0.0102, -0.0744}}},
+       {{0, {-0.0174, 0.0086}}, {1, {0.0022, 0.0049}}, {2, {-0.0139, -0.0253}}, {3, {-0.0184, -0.0125}},
+        {4, {-0.0209, -0.0438}}, {5, {0.0082, -0.0071}}},
+       {-0.0070, 0.0068, -0.00008}},
+      {{{0, {0.0315, -0.0867}}, {1, {0.0499, 0.0215}}, {2, {0.0718, 0.0138}}, {3, {0.0336, -0.0425}},
+        {4, {-0.0553, -0.0144}}, {5, {-0.0118, 0.0427}}, {6, {0.0908, 0.0111}}, {7, {-0.0711, -0.0140}},
+        {8, {-0.0933, -0.0091}}, {9, {0.0303, 0.0159}}},
+       {{0, {0.0416, 0.0253}}, {1, {-0.0156, -0.0170}}, {2, {0.0330, 0.0316}}, {3, {-0.0446, -0.0117}},
+        {4, {0.0160, 0.0294}}, {5, {0.0302, -0.0273}}},
+       {-0.0066, -0.0055, -0.00008}},
+  };
+  for (const World& w : worlds) {
+    auto r = RunTrials(ex, VerticesMoved(s.task, w.block, w.key, w.sensing), 1, 1, 1, 0)[0];
+    const int last = s.commands.motions_size() - 1;
+    EXPECT_TRUE(r.summary.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS ||
+                (r.summary.outcome() == fmp::v1::TRIAL_OUTCOME_OFF_GOAL && r.summary.motion() == last))
+        << OutcomeName(r.summary.outcome()) << " at motion " << r.summary.motion() << ": " << r.summary.detail();
+  }
 }
 
 // The failure causes on worlds built to cause them, each checked against the simulator's own

@@ -9,6 +9,7 @@
 #include "cspace/cedge.h"
 #include "io/validate.h"
 #include "planning/plan_path.h"
+#include "uncertainty/force_domain.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::motion {
@@ -141,48 +142,8 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   return m;
 }
 
-// Least-squares nonnegative fit of f by up to three of the generators; residual of the best.
-double ConeResidual(const std::vector<Vec3>& g, const Vec3& f) {
-  double best = std::sqrt(Dot(f, f));
-  const int n = static_cast<int>(g.size());
-  // Subsets of one, two or three generators: solve the normal equations, keep nonnegative fits.
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    std::vector<int> idx;
-    for (int i = 0; i < n; ++i)
-      if (mask & (1 << i)) idx.push_back(i);
-    if (idx.size() > 3) continue;
-    const int k = static_cast<int>(idx.size());
-    double G[3][4] = {};
-    for (int r = 0; r < k; ++r) {
-      for (int c = 0; c < k; ++c) G[r][c] = Dot(g[idx[r]], g[idx[c]]);
-      G[r][3] = Dot(g[idx[r]], f);
-    }
-    bool ok = true;
-    for (int p = 0; p < k && ok; ++p) {  // Gauss-Jordan with partial pivoting
-      int piv = p;
-      for (int r = p + 1; r < k; ++r)
-        if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
-      if (std::abs(G[piv][p]) < 1e-12) { ok = false; break; }
-      for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
-      for (int r = 0; r < k; ++r)
-        if (r != p) {
-          double q = G[r][p] / G[p][p];
-          for (int c = 0; c < 4; ++c) G[r][c] -= q * G[p][c];
-        }
-    }
-    if (!ok) continue;
-    Vec3 fit{};
-    for (int r = 0; r < k; ++r) {
-      double coef = G[r][3] / G[r][r];
-      if (coef < 0) { ok = false; break; }
-      for (int d = 0; d < 3; ++d) fit[d] += coef * g[idx[r]][d];
-    }
-    if (!ok) continue;
-    Vec3 res{f[0] - fit[0], f[1] - fit[1], f[2] - fit[2]};
-    best = std::min(best, std::sqrt(Dot(res, res)));
-  }
-  return best;
-}
+// The distance of f to the cone of the generators (ConeDistance).
+double ConeResidual(const std::vector<Vec3>& g, const Vec3& f) { return ConeDistance(g, f); }
 
 std::vector<int> Contacts(const google::protobuf::RepeatedPtrField<fmp::v1::WatchedContact>& w) {
   std::vector<int> out;
@@ -218,7 +179,44 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
 
 Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
     : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {
+  const double scale = commands_.uncertainty_scale() > 0 ? commands_.uncertainty_scale() : 1;
+  index_ = std::make_unique<uncertainty::ContactIndex>(
+      model_, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task_, scale)));
+  index_of_.assign(model_.contacts().size(), -1);
+  for (int i = 0; i < static_cast<int>(index_->contacts().size()); ++i) index_of_[index_->contacts()[i].id] = i;
   for (const auto& m : commands_.motions()) lengths_.push_back(graph::ArcLength(model_, ArcOf(m), rho()));
+}
+
+int Follower::IndexContact(int model_contact) const {
+  return model_contact >= 0 && model_contact < static_cast<int>(index_of_.size()) ? index_of_[model_contact] : -1;
+}
+
+std::vector<Vec3> Follower::ReactionGenerators(const std::vector<int>& contacts, const graph::Config& c) const {
+  std::vector<uncertainty::ForceRange> ranges;
+  std::vector<Vec3> out;
+  const double mu_max = std::max(bounds().mu_max, commands_.mu());
+  for (int k : contacts) {
+    const int i = IndexContact(k);
+    if (i >= 0) {
+      ranges.push_back(uncertainty::ForceRangeOf(*index_, i, {c.x, c.y, c.phi}));
+    } else if (k >= 0 && k < static_cast<int>(model_.contacts().size()) && IsForceContact(model_, k)) {
+      const auto frame = uncertainty::FrameOf(model_.contacts()[k], {c.x, c.y}, c.phi, rho());
+      for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu_max)) out.push_back(e);
+    }
+  }
+  for (const Vec3& g : uncertainty::ReactionCone(ranges, bounds()).generators) out.push_back(g);
+  return out;
+}
+
+double Follower::NoiseQ() const {
+  const uncertainty::Bounds& b = bounds();
+  return std::hypot(b.eps_f_n, b.eps_tau_nmm / rho());
+}
+
+bool InForceDomain(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q) {
+  const std::vector<Vec3> g = f.ReactionGenerators(contacts, c);
+  if (g.empty()) return false;
+  return ConeDistance(g, force_q) <= kConeResidualFraction * std::sqrt(Dot(force_q, force_q)) + f.NoiseQ();
 }
 
 double Follower::ArcLength(const Motion& m) const {
@@ -326,10 +324,20 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
     const double n = std::sqrt(Dot(d, d));
     if (n > 0) v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
   }
-  if (m.tcf().expected_contacts_size() > 0 && graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm) {
-    // At the arc's end and the expected contact not felt yet: a guarded move presses on along the
-    // normals of the new contacts (thesis 4.4), with the force f_d under the damper.
+  const bool at_end = graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm;
+  if (m.tcf().expected_contacts_size() > 0 && (at_end || (!m.into_contact_goal() && s >= 1 - kTangentStep))) {
+    // At (or past) the arc's end and the expected contact not felt yet: a guarded move presses on
+    // along the normals of the new contacts (thesis 4.4: "until contact is felt"),
+    // with the force f_d under the damper, and the velocity law no longer pulls it back onto the
+    // arc's end along that press: where the world's face lies beyond the nominal one, the pull
+    // (a gain of 1 / T) held the part f_d / B x T short of the end's press, 0.16 mm, and the
+    // contact was never made.
     const Vec3 press = PressVelocity(f, m, measured);
+    const double pp = Dot(press, press);
+    if (!m.into_contact_goal() && pp > 0 && Dot(v, press) < 0) {
+      const double k = Dot(v, press) / pp;
+      for (int d = 0; d < 3; ++d) v[d] -= k * press[d];
+    }
     for (int d = 0; d < 3; ++d) v[d] += press[d];
   }
   if (m.accommodation()) {
@@ -346,6 +354,85 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   return {v[0], v[1], v[2] / rho};
 }
 
+// Lawson and Hanson's NNLS (Solving Least Squares Problems, 1974, ch. 23) on the unit generators:
+// the passive set P grows by the generator of the largest gradient, the unconstrained fit on P is
+// taken as far as the coefficients stay non-negative, and a generator whose coefficient reaches 0
+// leaves P. In 3 dimensions P holds at most 3 independent generators.
+double ConeDistance(const std::vector<Vec3>& generators, const Vec3& f) {
+  std::vector<Vec3> g;
+  for (const Vec3& v : generators) {
+    const double n = std::sqrt(Dot(v, v));
+    if (n > 0) g.push_back({v[0] / n, v[1] / n, v[2] / n});
+  }
+  const int n = static_cast<int>(g.size());
+  std::vector<double> x(n, 0.0);
+  std::vector<char> passive(n, 0);
+  auto residual = [&] {
+    Vec3 r = f;
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) r[d] -= x[i] * g[i][d];
+    return r;
+  };
+  // The unconstrained least-squares fit of f by the passive generators (normal equations, at most
+  // 3 x 3, Gauss-Jordan with partial pivoting); false when they are dependent.
+  auto fit = [&](std::vector<double>* z) {
+    std::vector<int> idx;
+    for (int i = 0; i < n; ++i)
+      if (passive[i]) idx.push_back(i);
+    const int k = static_cast<int>(idx.size());
+    if (k > 3) return false;
+    double G[3][4] = {};
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0; c < k; ++c) G[r][c] = Dot(g[idx[r]], g[idx[c]]);
+      G[r][3] = Dot(g[idx[r]], f);
+    }
+    for (int p = 0; p < k; ++p) {
+      int piv = p;
+      for (int r = p + 1; r < k; ++r)
+        if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
+      if (std::abs(G[piv][p]) < kNnlsPivot) return false;
+      for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
+      for (int r = 0; r < k; ++r)
+        if (r != p) {
+          const double q = G[r][p] / G[p][p];
+          for (int c = 0; c < 4; ++c) G[r][c] -= q * G[p][c];
+        }
+    }
+    z->assign(n, 0.0);
+    for (int r = 0; r < k; ++r) (*z)[idx[r]] = G[r][3] / G[r][r];
+    return true;
+  };
+  const double tol = kNnlsGradient * (1 + std::sqrt(Dot(f, f)));
+  for (int outer = 0; outer < 3 * n + 3; ++outer) {
+    const Vec3 r = residual();
+    int enter = -1;
+    double best = tol;
+    for (int i = 0; i < n; ++i)
+      if (!passive[i] && Dot(g[i], r) > best) best = Dot(g[i], r), enter = i;
+    if (enter < 0) break;
+    passive[enter] = 1;
+    bool entered = false;
+    for (int inner = 0; inner < n + 1; ++inner) {
+      std::vector<double> z;
+      if (!fit(&z)) {  // dependent on the passive set: it adds nothing
+        passive[enter] = 0;
+        break;
+      }
+      entered = true;
+      double alpha = 1;
+      for (int i = 0; i < n; ++i)
+        if (passive[i] && z[i] <= 0) alpha = std::min(alpha, x[i] / (x[i] - z[i]));
+      for (int i = 0; i < n; ++i) x[i] += alpha * (z[i] - x[i]);
+      if (alpha >= 1) break;
+      for (int i = 0; i < n; ++i)
+        if (passive[i] && x[i] <= 0) passive[i] = 0, x[i] = 0;
+    }
+    if (!entered) break;
+  }
+  const Vec3 r = residual();
+  return std::min(std::sqrt(Dot(r, r)), std::sqrt(Dot(f, f)));
+}
+
 bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
              double mu, double tolerance_n) {
   std::vector<Vec3> g;
@@ -359,24 +446,6 @@ bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::C
 }
 
 namespace {
-
-// Whether the force lies in the friction cones of the contacts with their contact points anywhere
-// within offset_mm of the nominal ones along their faces (to tolerance_n, N): moving the contact
-// point by d along the tangent t changes only the torque of the normal, r x n by -d (t x n = -1),
-// so the cones at the two extreme points span every one between (conic combinations). The forces
-// are not widened: a wall met while sliding on a floor is not the floor's friction.
-bool InConesOffPoint(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
-                     double mu, double offset_mm, double tolerance_n) {
-  std::vector<Vec3> g;
-  for (int k : contacts)
-    for (double d : {-offset_mm, offset_mm}) {
-      uncertainty::ContactFrame frame = uncertainty::FrameOf(f.model().contacts()[k], {c.x, c.y}, c.phi, f.rho());
-      frame.N[2] -= d / f.rho();
-      for (const Vec3& e : uncertainty::FrictionConeEdges(frame, mu)) g.push_back(e);
-    }
-  if (g.empty()) return false;
-  return ConeResidual(g, force_q) <= kConeResidualFraction * std::sqrt(Dot(force_q, force_q)) + tolerance_n;
-}
 
 double SegmentDistance(const cspace::ContactDef& def, const graph::Config& c) {
   cspace::Vec2 p0, p1;
@@ -451,9 +520,11 @@ Motion Resumed(const Motion& guarded, const Termination& t) {
 Termination Terminate(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho();
   const Vec3 fq{force[0], force[1], force[2] / rho};
-  const double mu_max = std::max(f.task().friction.mu_max, f.commands().mu());
   Termination t;
-  auto in = [&](const std::vector<int>& cs) { return InCones(f, cs, measured, fq, mu_max, m.tcf().eps_f_n()); };
+  // TCF (thesis 4.5.1): the measured force in the Generalized Force Domain of the goal's contact
+  // situation, over every deviation the plan's bounds allow (InForceDomain: normals turned within
+  // their edges' declared turn, contact points within their disks), to the sensing error.
+  auto in = [&](const std::vector<int>& cs) { return InForceDomain(f, cs, measured, fq); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
   // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
@@ -464,18 +535,9 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
       std::max(0.0, std::abs(force[2]) - kFeltEpsFFactor * f.task().eps_tau_nmm * noise_scale) / rho;
   const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
-  // Only the kept (or departed) contacts loaded, their contact point off the nominal one by up to
-  // the worlds' deviation (identify_radius_mm times the plan's uncertainty scale) along their faces:
-  // the torque of each normal off by up to that radius (InConesOffPoint), to the sensing noise
-  // (eps_f, and eps_tau / rho on the torque). The forces are not widened by the torque's slack
-  // (before: a tolerance of |f| times the radius on every component), so that a wall met at the
-  // end of a flat slide on a floor, pressed by 2 f_d, is felt (docs/EXECUTION.md).
-  const double scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
-  auto in_old = [&](const std::vector<int>& cs) {
-    return InConesOffPoint(f, cs, measured, fq, mu_max, m.tcf().identify_radius_mm() * scale,
-                           m.tcf().eps_f_n() + f.task().eps_tau_nmm * noise_scale / rho);
-  };
-  const bool old_only = (!kept.empty() && in_old(kept)) || (!start.empty() && in_old(start));
+  // Only the kept (or departed) contacts loaded: the force in their own domain (the same test),
+  // which the goal's domain contains; the new contact is felt once the force leaves it.
+  const bool old_only = (!kept.empty() && in(kept)) || (!start.empty() && in(start));
   if (felt && !expected.empty() && in(expected) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
     t.by = "TCF";

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "graph/arcs.h"
 #include "io/task.h"
 #include "plan.pb.h"
+#include "uncertainty/contact_domain.h"
 
 namespace fmp::motion {
 
@@ -34,6 +36,10 @@ constexpr double kFeltDesiredFraction = 0.2;
 // A force lies in a cone of cone edges when its residual off the cone is at most this fraction of
 // its magnitude plus eps_f (dimensionless).
 constexpr double kConeResidualFraction = 1e-3;
+// ConeDistance (NNLS): a pivot below this on the unit generators' Gram matrix means dependent
+// generators; a gradient below this times (1 + |f|) ends the fit.
+constexpr double kNnlsPivot = 1e-12;
+constexpr double kNnlsGradient = 1e-12;
 // The TCC cylinder is at least this wide (mm) and high (rad), so that a zero uncertainty still
 // lets the motion end (the velocity law reaches the goal to rounding).
 constexpr double kMinTccRadiusMm = 1e-4;
@@ -69,6 +75,8 @@ std::string ExplainCommands(const fmp::v1::Commands& commands);
 class Follower {
  public:
   Follower(const fmp::v1::Commands& commands, const std::string& path);
+  Follower(const Follower&) = delete;  // the contact index refers to the model
+  Follower& operator=(const Follower&) = delete;
   const fmp::v1::Commands& commands() const { return commands_; }
   const cspace::Model& model() const { return model_; }
   const io::TaskModel& task() const { return task_; }
@@ -76,11 +84,27 @@ class Follower {
   // The length in q (graph::ArcLength) of a motion's nominal arc, computed once: the arc of plan arc
   // m.plan_arc() (a resumed motion keeps its arc), or computed now for a motion of another arc.
   double ArcLength(const fmp::v1::Motion& m) const;
+  // The bounds the plan was made for: the task's uncertainty declaration times the commands'
+  // uncertainty scale (uncertainty::Bounds of io::ScaleUncertainty), and its contact index.
+  const uncertainty::Bounds& bounds() const { return index_->bounds(); }
+  const uncertainty::ContactIndex& index() const { return *index_; }
+  // The index contact of a model contact (-1: none, e.g. a workspace bound).
+  int IndexContact(int model_contact) const;
+  // The generators of the cone of every reaction the contacts (model indices) can produce at the
+  // observed configuration c over every deviation of the bounds (uncertainty::ReactionCone of their
+  // force ranges: normals turned as the declaration lets their edges turn, contact points anywhere
+  // in their disks): the Generalized Force Domain without the sensing error. A contact the index
+  // does not hold gives its nominal friction cone at mu_max.
+  std::vector<std::array<double, 3>> ReactionGenerators(const std::vector<int>& contacts, const graph::Config& c) const;
+  // The largest sensing error of a reading in q: |(e_f, e_tau / rho)| <= sqrt(eps_f^2 + (eps_tau / rho)^2).
+  double NoiseQ() const;
 
  private:
   fmp::v1::Commands commands_;
   io::TaskModel task_;
   cspace::Model model_;
+  std::unique_ptr<uncertainty::ContactIndex> index_;
+  std::vector<int> index_of_;    // model contact -> index contact
   std::vector<double> lengths_;  // per motion
 };
 
@@ -120,6 +144,15 @@ Termination Terminate(const Follower& f, const fmp::v1::Motion& motion, const gr
 // A guarded motion stopped by a contact it can comply with (Terminate: kComply), resumed as a
 // compliant motion keeping the identified contact, accommodation on (thesis 4.4).
 fmp::v1::Motion Resumed(const fmp::v1::Motion& guarded, const Termination& t);
+
+// The distance (Euclidean, in the units of x) of x to the cone the generators span (0 inside it).
+double ConeDistance(const std::vector<Vec3>& generators, const Vec3& x);
+
+// Whether the force (in q) lies in the Generalized Force Domain of the contacts' situation at c
+// (thesis 4.5.1, TCF: "the measured force belongs to the GFD of the goal's contact situation"):
+// within the sensing error (Follower::NoiseQ, and kConeResidualFraction of |F| for rounding) of the
+// cone of Follower::ReactionGenerators.
+bool InForceDomain(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q);
 
 // Whether the force (in q: f_x, f_y, tau / rho) lies in the friction cones (mu) of the contacts
 // at the configuration, to the tolerance: the GFD test of TCF.

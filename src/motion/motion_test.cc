@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <set>
 
 #include "cspace/decompose.h"
@@ -34,6 +35,95 @@ constexpr int kSlackPeriods = 50;
 constexpr int kDenseSamples = 4000;
 
 using Sample = motion::test_support::SamplePlan;
+
+// The distance to a cone by brute force: in 3 dimensions the projection onto a cone lies in the
+// cone of at most 3 of its generators (Caratheodory), so the least-squares fit with non-negative
+// coefficients over every subset of 1 to 3 generators, the best kept, is the distance.
+double BruteConeDistance(const std::vector<Vec3>& g, const Vec3& f) {
+  auto dot = [](const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  double best = std::sqrt(dot(f, f));
+  const int n = static_cast<int>(g.size());
+  std::vector<std::vector<int>> subsets;
+  for (int a = 0; a < n; ++a) {
+    subsets.push_back({a});
+    for (int b = a + 1; b < n; ++b) {
+      subsets.push_back({a, b});
+      for (int c = b + 1; c < n; ++c) subsets.push_back({a, b, c});
+    }
+  }
+  for (const auto& idx : subsets) {
+    const int k = static_cast<int>(idx.size());
+    double G[3][4] = {};
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0; c < k; ++c) G[r][c] = dot(g[idx[r]], g[idx[c]]);
+      G[r][3] = dot(g[idx[r]], f);
+    }
+    bool ok = true;
+    for (int p = 0; p < k && ok; ++p) {
+      int piv = p;
+      for (int r = p + 1; r < k; ++r)
+        if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
+      if (std::abs(G[piv][p]) < 1e-12) ok = false;
+      if (!ok) break;
+      for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
+      for (int r = 0; r < k; ++r)
+        if (r != p) {
+          const double q = G[r][p] / G[p][p];
+          for (int c = 0; c < 4; ++c) G[r][c] -= q * G[p][c];
+        }
+    }
+    if (!ok) continue;
+    Vec3 fit{};
+    for (int r = 0; r < k && ok; ++r) {
+      const double coef = G[r][3] / G[r][r];
+      if (coef < 0) ok = false;
+      for (int d = 0; d < 3; ++d) fit[d] += coef * g[idx[r]][d];
+    }
+    if (!ok) continue;
+    const Vec3 res{f[0] - fit[0], f[1] - fit[1], f[2] - fit[2]};
+    best = std::min(best, std::sqrt(dot(res, res)));
+  }
+  return best;
+}
+
+// ConeDistance (Lawson-Hanson NNLS) against the brute force on 3,000 seeded cones of 1 to 16
+// generators (random, and the friction-cone pairs of random contacts, nearly parallel ones among
+// them) and points inside, outside and on their boundary.
+TEST(ConeDistance, AgreesWithTheBruteForceFit) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inside = 0, outside = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 1 + trial % 16;
+    std::vector<Vec3> g;
+    for (int i = 0; i < n; ++i) {
+      if (trial % 3 == 0 && i + 1 < n) {  // a friction pair about a random normal
+        const Vec3 N{u(rng), u(rng), u(rng)}, T{u(rng), u(rng), u(rng)};
+        const double mu = 0.01 + 0.5 * (u(rng) + 1);
+        g.push_back({N[0] + mu * T[0], N[1] + mu * T[1], N[2] + mu * T[2]});
+        g.push_back({N[0] - mu * T[0], N[1] - mu * T[1], N[2] - mu * T[2]});
+        ++i;
+      } else {
+        const double scale = 0.1 + 3 * (u(rng) + 1);
+        g.push_back({scale * u(rng), scale * u(rng), scale * u(rng)});
+      }
+    }
+    Vec3 f{5 * u(rng), 5 * u(rng), 5 * u(rng)};
+    if (trial % 4 == 1) {  // a point inside: a non-negative combination
+      f = {0, 0, 0};
+      for (const Vec3& v : g) {
+        const double w = u(rng) + 1;
+        for (int d = 0; d < 3; ++d) f[d] += w * v[d];
+      }
+    }
+    const double got = ConeDistance(g, f), want = BruteConeDistance(g, f);
+    ASSERT_NEAR(got, want, 1e-7 * (1 + std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])))
+        << "trial " << trial << ", " << n << " generators";
+    (want < 1e-6 ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(outside, 500);
+}
 
 struct MotionRun {
   double max_mm = 0, max_deg = 0;  // deviation from the arc, after every period
