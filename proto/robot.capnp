@@ -65,6 +65,7 @@ struct TrialWorld {
   goal @2 :Pose;            # the real robot configuration at the world's goal
   goalInContact @3 :Bool;
   periodS @4 :Float64;
+  goalCarried @5 :Bool;     # the world's goal is the nominal goal carried rigidly (sim::TrialWorld)
 }
 
 struct Truth {

@@ -84,9 +84,9 @@ class Trial {
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
-  // The measured configuration moved less than kGoalStopFraction of the motion's step in the last
-  // period (one period: pressing on at speed against the goal would build the force past the limit).
-  bool StoppedLastPeriod(const Motion& m) const;
+  // The configurations (measured, or the truth's real ones) moved less than kGoalStopFraction of
+  // the motion's step in each of the last kGoalStopPeriods periods.
+  bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
   bool IntoContactGoal(int i) const {
     return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size();
@@ -111,6 +111,7 @@ class Trial {
   int object_ = 0;                // the static object whose frame the current motion runs in
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
+  std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
   bool failed_ = false;
   std::shared_ptr<Error> robot_error_;
 };
@@ -176,10 +177,16 @@ TrialResult Trial::Finish() {
 // Task-execution (thesis 4.5.1): every motion of the solution sequence until its termination
 // condition holds; the baseline follows the same arcs as a position-controlled path.
 void Trial::TaskExecution() {
-  for (int i = 0; i < f_.commands().motions_size(); ++i) {
+  const int n = f_.commands().motions_size();
+  for (int i = 0; i < n; ++i) {
     const bool ok = ex_.options().mode == Mode::kPosition ? FollowPositionPath(i) : FollowMotion(i);
     if (!ok) return;
   }
+  // At a contact goal the robot stops and M comes to rest (the judge asks for it at rest over these
+  // periods: a part that goes on moving without a command, or a robot whose arm does, is not seated).
+  if (world_.goal_in_contact)
+    for (int k = 0; k < kGoalStopPeriods; ++k)
+      if (!Advance({0, 0, 0}, n - 1)) return;
 }
 
 // One motion: DO Compute-motion, Execute-motion, Get-sensory-information, Estimate-parameters
@@ -203,7 +210,7 @@ bool Trial::FollowMotion(int i) {
     // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
     // a compliant slide that loads a goal contact on the way goes on (the planner's promise for
     // it, planning::ConfigurationVerdict::into_goal).
-    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !StoppedLastPeriod(*m))
+    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m))
       t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") {
@@ -232,7 +239,9 @@ bool Trial::FollowMotion(int i) {
     if (k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
-    if (Stalled(*m, k)) {
+    // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
+    // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
+    if (Stalled(*m, k) && graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
       const motion::Vec3 press = motion::PressVelocity(f_, *m, c);
       v[0] += press[0], v[1] += press[1], v[2] += press[2] / f_.rho();
     }
@@ -256,10 +265,12 @@ bool Trial::NoProgress(const Motion& m) const {
   return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
 }
 
-bool Trial::StoppedLastPeriod(const Motion& m) const {
-  if (recent_.size() < 2) return false;
+bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) const {
+  if (int(configs.size()) <= kGoalStopPeriods) return false;
   const double asked = m.speed_mm_s() * f_.commands().control_period_s();
-  return graph::QDistance(recent_[recent_.size() - 2], recent_.back(), f_.rho()) < kGoalStopFraction * asked;
+  for (size_t k = configs.size() - kGoalStopPeriods; k < configs.size(); ++k)
+    if (graph::QDistance(configs[k - 1], configs[k], f_.rho()) >= kGoalStopFraction * asked) return false;
+  return true;
 }
 
 // TCC in contact space (thesis 4.5.1): the goal's Termination Configuration Domain is its Contact
@@ -317,6 +328,8 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
   ExecuteMotion(robot_, velocity);
   s_ = GetSensoryInformation(robot_);
   ++periods_;
+  real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
+  if (int(real_.size()) > kGoalStopPeriods + 1) real_.pop_front();
   auto& sum = out_.summary;
   sum.set_peak_force_n(std::max(sum.peak_force_n(), s_.truth.contact_force_n));
   if (keep_) {
@@ -399,9 +412,10 @@ bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
 }
 
 // Every motion done: success when M is at the world's goal within the tolerance (the force limit
-// held, or the trial would have stopped); for a contact goal, when M touches every static edge the
-// nominal goal touches, in the world's geometry (io/contact_goal.h; the robot's Truth): the distance
-// to the world's goal is reported, not judged (docs/DECISIONS.md "Success of a contact goal").
+// held, or the trial would have stopped); for a contact goal, when M is at rest, touches every static
+// edge the nominal goal touches, in the world's geometry (io/contact_goal.h; the robot's Truth), and,
+// where the world's goal is carried rigidly (sim::TrialWorld::goal_carried), is within the tolerance
+// of it (DESIGN.md section 6). With shape errors no rigid motion carries the goal: the edges decide.
 void Trial::Judge() {
   auto& sum = out_.summary;
   const geometry::Pose& r = s_.truth.real;
@@ -409,23 +423,28 @@ void Trial::Judge() {
   const double rad = std::abs(r.phi_rad - world_.goal.phi_rad);
   sum.set_goal_error_mm(mm);
   sum.set_goal_error_rad(rad);
+  const int last = f_.commands().motions_size() - 1;
+  const std::string where = Num(mm) + " mm, " + Num(rad * 180 / M_PI) + " deg from the goal";
+  const bool within = mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad;
   if (world_.goal_in_contact) {
-    if (s_.truth.goal_contacts_held) {
+    // Seated: at rest (a part still turning on its way is not), touching every goal edge, and where
+    // the world's goal is carried rigidly, within the tolerance of it (DESIGN.md section 6).
+    if (!Stopped(real_, f_.commands().motions(last))) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not at rest at the contact goal (" + where + ")");
+    } else if (!s_.truth.goal_contacts_held) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not touching every edge of the contact goal (" + where + ")");
+    } else if (world_.goal_carried && !within) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "touching every goal edge, but " + where);
+    } else {
       sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
-      return;
     }
-    const int last = f_.commands().motions_size() - 1;
-    Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last,
-         "not touching every edge of the contact goal (" + Num(mm) + " mm, " + Num(rad * 180 / M_PI) +
-             " deg from the goal)");
     return;
   }
-  if (mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad) {
+  if (within) {
     sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
     return;
   }
-  const int last = f_.commands().motions_size() - 1;
-  Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, Num(mm) + " mm, " + Num(rad * 180 / M_PI) + " deg from the goal");
+  Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, where);
 }
 
 }  // namespace

@@ -39,10 +39,16 @@ constexpr double kMinWorkspaceMarginMm = 1e-3;
 // on along its new contacts' normals (motion::PressVelocity).
 constexpr int kStallPeriods = 3;
 constexpr double kStallFraction = 0.1;
-// The motion into a contact goal ends once M has stopped: it moved less than this fraction of the
-// motion's step in the last period. A tenth let a slow pivot on a wall (3 % of the step, mu 1)
-// pass for a stop short of the floor.
+// The motion into a contact goal ends once M has stopped: it moved (in q: a turn counts) less than
+// this fraction of the motion's step in each of the last kGoalStopPeriods periods. A tenth let a
+// slow pivot on a wall (3 % of the step, mu 1) pass for a stop short of the floor; one period let a
+// pivot into the corner that caught for one period pass for seated (block-in-corner, 3 of 1,000
+// rigid worlds ended 0.54-0.77 mm and 2.8-4.0 degrees from the goal, still turning).
 constexpr double kGoalStopFraction = 0.01;
+constexpr int kGoalStopPeriods = 5;
+// A contact goal is achieved with M at rest: after the last motion the robot holds still for
+// kGoalStopPeriods periods, and M's real configuration moved less than kGoalStopFraction of the last
+// motion's step in each of them.
 // The default force limit, as a multiple of f_d (task control.max_force_n; docs/EXECUTION.md).
 constexpr double kMaxForceFactor = 4.0;
 

@@ -19,6 +19,7 @@
 #include "execute/report.h"
 #include "graph/arcs.h"
 #include "graph/build.h"
+#include "io/contact_goal.h"
 #include "io/placement_eval.h"
 #include "io/task.h"
 #include "planning/evaluation.h"
@@ -502,7 +503,10 @@ TEST(Execute, AMotionReversingTheOneBeforeItIsNotJammed) {
 // A robot in a world of the test's own making (the nominal world with the static objects moved).
 class WorldRobot : public sim::TrialRobot {
  public:
-  explicit WorldRobot(sim::World world) : world_(std::move(world)) {}
+  // goal_edges: a contact goal's edges (io::GoalEdges), judged in this world's geometry; the
+  // world's goal is carried rigidly (a world by hand: rigid, or its goal left nominal).
+  explicit WorldRobot(sim::World world, std::vector<io::TaskEdge> goal_edges = {})
+      : world_(std::move(world)), goal_edges_(std::move(goal_edges)) {}
   double period_s() const override { return world_.period_s; }
   sim::Measured Read() override { return robot_->Read(); }
   void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
@@ -510,6 +514,8 @@ class WorldRobot : public sim::TrialRobot {
     robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
     sim::TrialWorld w;
     w.goal = world_.goal;
+    w.goal_in_contact = world_.goal_in_contact;
+    w.goal_carried = true;
     w.period_s = world_.period_s;
     return w;
   }
@@ -519,13 +525,121 @@ class WorldRobot : public sim::TrialRobot {
     const auto& r = robot_->last_advance().response;
     t.contact_force_n = std::hypot(r.reaction_q[0], r.reaction_q[1]);
     for (const auto& c : r.contacts) t.contacts += c.lambda_n > 0;
+    if (world_.goal_in_contact)
+      t.goal_contacts_held = io::TouchesEveryEdge(geometry::Place(t.real, world_.manipulated), world_.statics,
+                                                  goal_edges_, io::kGoalEdgeTouchMm);
     return t;
   }
 
  private:
   sim::World world_;
+  std::vector<io::TaskEdge> goal_edges_;
   std::unique_ptr<sim::SimulatedRobot> robot_;
 };
+
+// A rigid world by hand: the static objects displaced by `statics`, M in the gripper by `grip`, the
+// sensing offset and mu given; the world's goal the nominal goal carried with the static object.
+RobotFactory RigidWorld(const io::TaskModel& task, geometry::Pose statics, geometry::Pose grip, geometry::Pose sensing,
+                        double mu) {
+  sim::World w = sim::NominalWorld(task);
+  for (auto& ring : w.statics) ring = geometry::Place(statics, ring);
+  for (auto& m : w.static_motion) m = statics;
+  w.manipulated = geometry::Place(grip, task.manipulated.ring);
+  w.grip_from_nominal = grip;
+  w.sensing_offset = sensing;
+  w.mu = mu;
+  w.goal = sim::Compose(sim::Compose(statics, task.goal), sim::Inverse(grip));
+  const std::vector<io::TaskEdge> edges = io::GoalEdges(task);
+  return [w, edges] { return std::make_unique<WorldRobot>(w, edges); };
+}
+
+// The motion into a contact goal ends with M seated: block-in-corner's plan in one of seed 777's
+// rigid worlds (trial 32 of 500: the block displaced by (0.387, 0.400) mm and 1.69 degrees, M by
+// (-0.032, 0.340) mm and 0.34 degree in the gripper, mu 0.39). The block pivots into the corner and
+// catches for one period; ended there, it stood 0.54 mm and 2.8 degrees from the world's goal,
+// touching both edges and still turning (and was judged a success). M must end at rest, touching
+// both edges, within the goal tolerance of the world's goal, measured here from the trial's final
+// real pose.
+TEST(Execute, TheMotionIntoAContactGoalEndsWithMSeated) {
+  Sample s("block-in-corner", 1);
+  ASSERT_TRUE(s.task.goal_in_contact);
+  Executor ex(s.commands, "block-in-corner", Options{});
+  const geometry::Pose statics{0.386994, 0.399620, 0.0295175}, grip{-0.032061, 0.340203, 0.0060092};
+  auto r = RunTrials(ex, RigidWorld(s.task, statics, grip, {-0.045218, -0.078172, 0.0015718}, 0.3936), 1, 1, 1, 0)[0];
+  EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << OutcomeName(r.summary.outcome()) << ": " << r.summary.detail();
+  const geometry::Pose goal = sim::Compose(sim::Compose(statics, s.task.goal), sim::Inverse(grip));
+  const auto& end = r.summary.final_real();
+  EXPECT_LT(std::hypot(end.x() - goal.x, end.y() - goal.y), 1e-3);
+  EXPECT_LT(std::abs(end.phi_rad() - goal.phi_rad), 1e-4);
+}
+
+// Touching is not seated (DESIGN.md section 6): a contact goal is achieved with M at rest, touching
+// every goal edge, and within the goal tolerance of the world's goal. The block ends seated in the
+// corner of a rigid world whose stated goal lies 0.5 mm beside that corner (the world's goal moved by
+// hand): touching both edges, but not a success (it was, judged by the edges alone). And a robot
+// whose truth has the block still drifting 0.01 mm a period when the motion ends (a part still
+// moving on its way): not at rest, not a success.
+class DriftingRobot : public sim::TrialRobot {
+ public:
+  DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm) : robot_(std::move(robot)), drift_mm_(drift_mm) {}
+  double period_s() const override { return robot_->period_s(); }
+  sim::Measured Read() override { return robot_->Read(); }
+  void Command(const std::array<double, 3>& v) override {
+    robot_->Command(v);
+    ++commands_;
+  }
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
+    commands_ = 0;
+    return robot_->Reset(spec);
+  }
+  sim::Truth truth() override {
+    sim::Truth t = robot_->truth();
+    t.real.x += drift_mm_ * commands_;
+    return t;
+  }
+
+ private:
+  std::unique_ptr<sim::TrialRobot> robot_;
+  double drift_mm_;
+  int commands_ = 0;
+};
+
+TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
+  Sample s("block-in-corner", 1);
+  Executor ex(s.commands, "block-in-corner", Options{});
+  const geometry::Pose statics{0.2, -0.3, 0.01}, grip{0.1, 0.1, 0.002}, sensing{0.03, -0.02, 0.0005};
+  auto seated = RunTrials(ex, RigidWorld(s.task, statics, grip, sensing, 0.3), 1, 1, 1, 0)[0];
+  ASSERT_EQ(seated.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << seated.summary.detail();
+  // The same world with its goal stated 0.5 mm beside the corner.
+  sim::World w = sim::NominalWorld(s.task);
+  {
+    auto robot = RigidWorld(s.task, statics, grip, sensing, 0.3)();
+    sim::TrialSpec spec;
+    spec.real_start = s.task.initial;
+    w.goal = robot->Reset(spec).goal;
+  }
+  const std::vector<io::TaskEdge> edges = io::GoalEdges(s.task);
+  RobotFactory beside = [&] {
+    sim::World moved = sim::NominalWorld(s.task);
+    for (auto& ring : moved.statics) ring = geometry::Place(statics, ring);
+    moved.manipulated = geometry::Place(grip, s.task.manipulated.ring);
+    moved.sensing_offset = sensing;
+    moved.mu = 0.3;
+    moved.goal = {w.goal.x + 0.5, w.goal.y, w.goal.phi_rad};
+    return std::make_unique<WorldRobot>(moved, edges);
+  };
+  auto off = RunTrials(ex, beside, 1, 1, 1, 0)[0];
+  EXPECT_EQ(off.summary.outcome(), fmp::v1::TRIAL_OUTCOME_OFF_GOAL) << off.summary.detail();
+  EXPECT_NE(off.summary.detail().find("touching every goal edge, but"), std::string::npos) << off.summary.detail();
+  EXPECT_NEAR(off.summary.goal_error_mm(), 0.5, 1e-3);
+  // Still moving when the motion ends: not at rest.
+  RobotFactory drifting = [&] {
+    return std::make_unique<DriftingRobot>(RigidWorld(s.task, statics, grip, sensing, 0.3)(), 0.01);
+  };
+  auto moving = RunTrials(ex, drifting, 1, 1, 1, 0)[0];
+  EXPECT_EQ(moving.summary.outcome(), fmp::v1::TRIAL_OUTCOME_OFF_GOAL) << moving.summary.detail();
+  EXPECT_NE(moving.summary.detail().find("not at rest"), std::string::npos) << moving.summary.detail();
+}
 
 // The nominal world with the static objects moved by (dx, dy) mm (the goal with them).
 RobotFactory Moved(const io::TaskModel& task, double dx, double dy) {

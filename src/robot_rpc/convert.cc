@@ -81,6 +81,7 @@ void ToWire(const sim::TrialWorld& w, wire::TrialWorld::Builder out) {
   ToWire(w.goal, out.initGoal());
   out.setGoalInContact(w.goal_in_contact);
   out.setPeriodS(w.period_s);
+  out.setGoalCarried(w.goal_carried);
 }
 
 sim::TrialWorld FromWire(wire::TrialWorld::Reader in) {
@@ -90,6 +91,7 @@ sim::TrialWorld FromWire(wire::TrialWorld::Reader in) {
   w.goal = FromWire(in.getGoal());
   w.goal_in_contact = in.getGoalInContact();
   w.period_s = in.getPeriodS();
+  w.goal_carried = in.getGoalCarried();
   return w;
 }
 

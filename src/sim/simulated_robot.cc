@@ -67,6 +67,7 @@ TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {
   out.status_detail = world.status_detail;
   out.goal = world.goal;
   out.goal_in_contact = world.goal_in_contact;
+  out.goal_carried = !spec.shape_errors || spec.nominal;
   out.period_s = world.period_s;
   robot_ = std::make_unique<SimulatedRobot>(std::move(world), spec.real_start);
   return out;

@@ -31,6 +31,10 @@ struct TrialWorld {
   std::string status_detail;
   geometry::Pose goal;  // the real robot configuration at the world's goal
   bool goal_in_contact = false;
+  // The world's goal is the nominal goal carried rigidly with its static object (every deviation of
+  // the world a rigid motion): a contact goal is then within the task's tolerance of it as well.
+  // False: no rigid motion carries it (shape errors), and a contact goal is its edges touched.
+  bool goal_carried = false;
   double period_s = 0.032;
 };
 
