@@ -1,8 +1,10 @@
 #!/bin/sh
-# The full check of the evaluation by simulation (issue 9, Done-when; docs/EVALUATION.md "The
-# check by simulation"): CONFIGS seeded configurations per sample (near static features and on the
-# plan's free arcs), each checked in WORLDS sampled worlds (motion-eval --simulate WORLDS), on all
-# five samples. Usage: scripts/simcheck-sweep.sh [BUILD_DIR] [CONFIGS] [WORLDS]
+# The full check of the evaluation by simulation (docs/EVALUATION.md "The check by simulation"):
+# CONFIGS seeded configurations per sample (near static features and on the plan's free arcs),
+# each checked until WORLDS sampled worlds are judged (motion-eval --simulate WORLDS; at most 20
+# WORLDS draws), on all five samples, in the default worlds and in worlds with every vertex deviated
+# independently (per-vertex shape errors). Each line prints the worlds judged of those drawn.
+# Usage: scripts/simcheck-sweep.sh [BUILD_DIR] [CONFIGS] [WORLDS]
 set -eu
 BUILD=${1:-build}
 CONFIGS=${2:-120}

@@ -35,6 +35,11 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
   long worlds = args.GetInt("simulate"), seed = args.GetInt("seed");
   if (worlds < 1 || worlds > 100000) fmp::UsageError("option --simulate expects 1 to 100000 worlds, got " + args.Get("simulate"));
   if (seed < 0) fmp::UsageError("option --seed must not be negative, got " + args.Get("seed"));
+  if (args.Has("max-draws")) {
+    const long draws = args.GetInt("max-draws");
+    if (draws < 1 || draws > 10000000) fmp::UsageError("option --max-draws expects 1 to 10000000 draws, got " + args.Get("max-draws"));
+    options.max_draws = static_cast<int>(draws);
+  }
   options.shape_errors = args.Has("shape-errors");
   options.keep_goal_not_contact = args.Has("keep-goal-not-contact");
   if (args.Has("horizon")) options.horizon_s = args.GetDouble("horizon");
@@ -48,7 +53,7 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
 }
 
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
-  if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("shape-errors") ||
+  if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("max-draws") || args.Has("shape-errors") ||
       args.Has("keep-goal-not-contact") || args.Has("into-goal"))
     fmp::UsageError("options --config, --velocity, --simulate, --shape-errors and --keep-goal-not-contact apply to "
                     "motion-eval CSPACE, not to a plan");
@@ -99,7 +104,8 @@ int main(int argc, char** argv) {
       {"config", 0, "X,Y,PHI_DEG", "the observed configuration (mm, mm, degrees)", ""},
       {"velocity", 0, "VX,VY,WZ_DEG_S", "the commanded velocity (mm/s, mm/s, degrees/s)", ""},
       {"json", 0, "", "print JSON instead of text", ""},
-      {"simulate", 0, "N", "also run the command from the configuration in N sampled worlds and check the verdict", ""},
+      {"simulate", 0, "N", "also run the command from the configuration in sampled worlds until N are judged (realizable) and check the verdict", ""},
+      {"max-draws", 0, "M", "with --simulate: draw at most M worlds (default 20 N)", ""},
       {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
       {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
       {"shape-errors", 0, "", "with --simulate: every vertex deviated independently (the planner's own model) instead of rigid displacements", ""},

@@ -309,16 +309,24 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
   within.eps_tau_nmm = b.eps_tau_nmm;
   SimulationCheck s;
   s.label = v.label;
-  s.worlds = worlds;
+  s.target = worlds;
+  s.max_draws = options.max_draws > 0 ? options.max_draws : kDrawsPerJudgedWorld * worlds;
   sim::SampleOptions sample;
   sample.shape_errors = options.shape_errors;
-  for (int k = 0; k < worlds; ++k) {
+  for (int k = 0; k < s.max_draws && s.judged < s.target; ++k) {
     sim::World world = sim::SampleWorld(within, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
-    // With shape errors the nominal contact goal rarely touches exactly (sim::CheckGoal): such a
-    // world can still be simulated, its goal the nominal one (no rigid part carries it).
-    if (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact)
-      world.status = sim::WorldStatus::kFeasible;
+    ++s.worlds;
+    // A world whose goal is not free or not a contact is a world of the bounds: the verdict speaks
+    // for it. With keep_goal_not_contact a contact goal that no longer touches is measured too (with
+    // shape errors its goal is the nominal one: no rigid part carries it).
+    const bool goal_infeasible =
+        world.status == sim::WorldStatus::kGoalNotFree || world.status == sim::WorldStatus::kGoalNotContact;
+    const bool measure_goal = !goal_infeasible || (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact);
+    if (goal_infeasible) world.status = sim::WorldStatus::kFeasible;
     WorldCheck w = CheckWorld(ev, task, v, world, options);
+    if (!measure_goal) w.goal_measured = w.ended_at_goal = w.ended_stopped = w.ended_touching_goal = false;
+    s.judged += w.kind != WorldCheck::Kind::kUnrealizable;
+    s.goal_infeasible += goal_infeasible && w.kind != WorldCheck::Kind::kUnrealizable;
     ++s.count[static_cast<int>(w.kind)];
     s.backed_off += w.outcome.backed_off_mm > 0;
     s.judged_force += w.judged_force;
@@ -360,7 +368,9 @@ std::string Verdict(const SimulationCheck& s) {
 
 std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
-  std::string out = "simulation: " + std::to_string(s.worlds) + " worlds: ";
+  std::string out = "simulation: " + std::to_string(s.judged) + " worlds judged of " + std::to_string(s.worlds) +
+                    " drawn (target " + std::to_string(s.target) + ", at most " + std::to_string(s.max_draws) +
+                    " draws; " + std::to_string(s.goal_infeasible) + " judged with their goal not free or not a contact): ";
   for (int k = 0; k < 5; ++k)
     out += std::string(k ? ", " : "") + WorldKindName(static_cast<WorldCheck::Kind>(k)) + " " + std::to_string(s.count[k]);
   out += "; backed off " + std::to_string(s.backed_off) + "; identified by force " + std::to_string(s.identified) +
@@ -395,13 +405,19 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
            " of them inside the goal domain (eps_pr, eps_phir of the world's goal), " +
            std::to_string(s.stopped_touching_goal) + " touching every goal edge\n";
   out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
-         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
+         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal" +
+         (s.judged < s.target ? "; only " + std::to_string(s.judged) + " of " + std::to_string(s.target) +
+                                    " worlds judged in " + std::to_string(s.worlds) + " draws"
+                              : "") +
+         ")\n";
   return out;
 }
 
 std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
-  std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"counts\": {";
+  std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"judged\": " + std::to_string(s.judged) +
+                    ", \"target\": " + std::to_string(s.target) + ", \"max_draws\": " + std::to_string(s.max_draws) +
+                    ", \"goal_infeasible\": " + std::to_string(s.goal_infeasible) + ", \"counts\": {";
   for (int k = 0; k < 5; ++k)
     out += std::string(k ? ", " : "") + planning::JsonQuote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +

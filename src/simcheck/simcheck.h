@@ -38,7 +38,13 @@ struct SimCheckOptions {
   // their goal stays sim::World::goal (the nominal one when no rigid motion carries it). For the
   // measurement of where a motion into a contact goal stops (WorldCheck::goal_distance_mm).
   bool keep_goal_not_contact = false;
+  // CheckBySimulation draws worlds until `worlds` are judged (realizable: simulated from c_o) or
+  // this many are drawn (0: kDrawsPerJudgedWorld times `worlds`).
+  int max_draws = 0;
 };
+// The default cap on draws per world to judge: with shape errors most worlds of a tight task are
+// not realizable from c_o (a real start inside a deviated object that backing off cannot free).
+constexpr int kDrawsPerJudgedWorld = 20;
 
 // What one sampled world did under the command, and how it bears on the verdict.
 struct WorldCheck {
@@ -93,7 +99,13 @@ const char* WorldKindName(WorldCheck::Kind k);
 
 struct SimulationCheck {
   planning::Label label = planning::Label::kCompliant;
-  int worlds = 0;
+  int worlds = 0;   // drawn
+  int target = 0;   // worlds to judge
+  int max_draws = 0;
+  int judged = 0;   // realizable worlds (every kind but kUnrealizable)
+  // Judged worlds whose goal is not free (or not a contact) in that world: still worlds of the
+  // bounds, and simulated for the verdict (their goal is not measured).
+  int goal_infeasible = 0;
   int count[5] = {0, 0, 0, 0, 0};  // by WorldCheck::Kind
   int backed_off = 0;              // worlds whose real start was backed off to the contact
   int identified = 0, judged_force = 0;
@@ -134,7 +146,10 @@ WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,
                       const planning::ConfigurationVerdict& v, const sim::World& world,
                       const SimCheckOptions& options = {});
 
-// N worlds, world k sampled with seed sim::DeriveSeed(seed, k).
+// Worlds k = 0, 1, ... sampled with seed sim::DeriveSeed(seed, k) until `worlds` are judged or
+// options.max_draws are drawn. A world whose goal is not free (or not a contact) in it is a world of
+// the bounds all the same: simulated for the verdict, its goal not measured (unless
+// keep_goal_not_contact); only a world that is not realizable from c_o is not judged.
 SimulationCheck CheckBySimulation(const planning::Evaluator& ev, const io::TaskModel& task,
                                   const planning::ConfigurationVerdict& v, int worlds, std::uint64_t seed,
                                   const SimCheckOptions& options = {});

@@ -86,6 +86,32 @@ TEST_F(SimCheckPegInHole, AContactOutsideTheModelContradictsEvenAnAmbiguousVerdi
   ASSERT_EQ(v.label, planning::Label::kAmbiguous);
 }
 
+// A check judges the worlds it reports: it draws until the worlds asked for are judged (realizable
+// from c_o), at most max_draws, and says how many it judged. With shape errors at peg-in-hole's own
+// uncertainty (eps_s 5 mm against a 0.5 mm clearance) the hole's goal is not free in almost every
+// world; those are worlds of the bounds all the same, and the verdict at the block's top speaks for
+// them. Before, 190-195 of 200 such worlds were dropped as unrealizable and the check judged 5-10.
+TEST_F(SimCheckPegInHole, DrawsUntilTheWorldsAskedForAreJudged) {
+  planning::ConfigurationVerdict v = ev_.ConfigurationEvaluation({30, 20.05, 0}, {0, -5, 0}, {}, /*full=*/true);
+  SimCheckOptions o;
+  o.shape_errors = true;
+  SimulationCheck s = CheckBySimulation(ev_, task_, v, 50, 11, o);
+  EXPECT_EQ(s.target, 50);
+  EXPECT_EQ(s.max_draws, kDrawsPerJudgedWorld * 50);
+  EXPECT_EQ(s.judged, 50);
+  EXPECT_EQ(s.judged, s.worlds - s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)]);
+  EXPECT_GE(s.goal_infeasible, 40) << "the hole's goal is not free in most shape-error worlds";
+  const int contact = s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)] + s.count[static_cast<int>(WorldCheck::Kind::kBeyond)];
+  EXPECT_GE(contact, 30);
+  EXPECT_TRUE(s.confirms());
+  // Capped: at most max_draws drawn, and the shortfall said.
+  o.max_draws = 3;
+  SimulationCheck capped = CheckBySimulation(ev_, task_, v, 50, 11, o);
+  EXPECT_EQ(capped.worlds, 3);
+  EXPECT_LE(capped.judged, 3);
+  EXPECT_NE(SimulationText(ev_, capped).find("worlds judged in 3 draws"), std::string::npos);
+}
+
 // A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
 // peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
 // turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the

@@ -73,11 +73,13 @@ bool OnArc(const io::TaskModel& task, const planning::Evaluator& ev, const FreeA
   return true;
 }
 
-// The motion-eval command line that reproduces world k of a configuration.
-std::string Line(const Configuration& c, const Vec3& v, double rho, std::uint64_t seed, int k) {
-  char buf[320];
-  std::snprintf(buf, sizeof buf, "--config %.17g,%.17g,%.17g --velocity %.17g,%.17g,%.17g --simulate %d --seed %llu: ",
-                c.x, c.y, c.phi * 180 / M_PI, v[0], v[1], v[2] / rho * 180 / M_PI, k + 1,
+// The motion-eval command line that reproduces world k (drawn k-th, judged j-th) of a configuration:
+// its last world is that one.
+std::string Line(const Configuration& c, const Vec3& v, double rho, std::uint64_t seed, int k, int j) {
+  char buf[360];
+  std::snprintf(buf, sizeof buf,
+                "--config %.17g,%.17g,%.17g --velocity %.17g,%.17g,%.17g --simulate %d --max-draws %d --seed %llu: ", c.x,
+                c.y, c.phi * 180 / M_PI, v[0], v[1], v[2] / rho * 180 / M_PI, j, k + 1,
                 static_cast<unsigned long long>(seed));
   return buf;
 }
@@ -105,24 +107,29 @@ SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, cons
     SimulationCheck s = CheckBySimulation(ev, task, verdict, options.worlds, world_seed, options.check);
     ++r.configurations;
     r.worlds += s.worlds;
+    r.judged += s.judged;
+    r.goal_infeasible += s.goal_infeasible;
+    r.short_of_target += s.judged < s.target;
     ++r.by_label[static_cast<int>(verdict.label)];
     r.contradicted_by_label[static_cast<int>(verdict.label)] += !s.confirms();
     for (int k = 0; k < 5; ++k) r.kinds[k] += s.count[k];
     r.identified += s.identified;
     r.judged_force += s.judged_force;
+    int judged = 0;
     for (size_t k = 0; k < s.checks.size(); ++k) {
       const WorldCheck& w = s.checks[k];
+      judged += w.kind != WorldCheck::Kind::kUnrealizable;
       if (w.kind == WorldCheck::Kind::kInCompatible || w.kind == WorldCheck::Kind::kBeyond)
         ++r.contact_worlds_judged_by[static_cast<int>(w.judged_label)];
       if (w.situation >= 0 && w.judged_label != planning::Label::kAmbiguous && w.judged_compliant)
         ++r.compliant_contact_worlds;
       if (!w.error_disagreement.empty() && w.judged_label != planning::Label::kAmbiguous)
         r.error_not_reduced.push_back(planning::LabelName(w.judged_label) + " " +
-                                      Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k)) +
+                                      Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k), judged) +
                                       w.error_disagreement);
       if (!s.checks[k].contradiction.empty())
         r.contradictions.push_back(planning::LabelName(w.judged_label) + " " +
-                                   Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k)) +
+                                   Line(c, v, ev.bounds().rho_mm_per_rad, world_seed, static_cast<int>(k), judged) +
                                    s.checks[k].contradiction);
     }
   }
@@ -130,14 +137,16 @@ SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, cons
 }
 
 std::string SweepText(const std::string& name, const SweepResult& r) {
-  char buf[768];
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds %ld (no contact %ld, "
+                "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds judged %ld of %ld drawn (%ld with "
+                "the goal not free or not a contact; %d configurations short of their target): no contact %ld, "
                 "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld; contact worlds judged by "
-                "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld), identified %ld of %ld, "
+                "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld; identified %ld of %ld, "
                 "contradicted configurations: COMPLIANT %d, GUARDED %d, AMBIGUOUS %d; contradicting worlds %zu; error not reduced in %zu "
                 "of %ld worlds at a compliant situation\n",
-                name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.worlds, r.kinds[1],
+                name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.judged, r.worlds,
+                r.goal_infeasible, r.short_of_target, r.kinds[1],
                 r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0], r.contact_worlds_judged_by[0],
                 r.contact_worlds_judged_by[1], r.contact_worlds_judged_by[2], r.identified, r.judged_force,
                 r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradicted_by_label[2], r.contradictions.size(),

@@ -1,15 +1,18 @@
-// The seeded property test of the evaluation by simulation (issue 9, Done-when): on all five
-// samples, configurations near static features (within a contact's uncertainty radius) with
-// commands along the contact's tangent, into it and random, each checked in sampled worlds: no
-// world may contradict a COMPLIANT or GUARDED verdict. Sizes: FMP_SIMCHECK_CONFIGS (per sample,
-// default 60) and FMP_SIMCHECK_WORLDS (default 12); FMP_SIMCHECK_PLANS=DIR adds the free arcs of
-// DIR/<sample>.plan (scripts/simcheck-sweep.sh runs the full sweep: 200 worlds each).
+// The seeded property test of the evaluation by simulation: on all five samples, configurations
+// near static features (within a contact's uncertainty radius) with commands along the contact's
+// tangent, into it and random, each checked until its worlds are judged, in the default worlds and
+// in worlds with every vertex deviated independently: no world may contradict a COMPLIANT or GUARDED
+// verdict, and no contact may fall outside the model under any verdict. Sizes: FMP_SIMCHECK_CONFIGS
+// (per sample, default 60) and FMP_SIMCHECK_WORLDS (worlds to judge, default 12);
+// FMP_SIMCHECK_PLANS=DIR adds the free arcs of DIR/<sample>.plan (scripts/simcheck-sweep.sh runs the
+// full sweep: 200 worlds each).
 #include "simcheck/sweep.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <tuple>
 
 #include "cspace/model.h"
 #include "io/artefact.h"
@@ -36,10 +39,11 @@ std::vector<FreeArc> PlanArcs(const std::string& sample) {
   return arcs;
 }
 
-class SimulationNeverContradicts : public ::testing::TestWithParam<const char*> {};
+// (sample, shape errors): the default worlds, and worlds with every vertex deviated independently.
+class SimulationNeverContradicts : public ::testing::TestWithParam<std::tuple<const char*, bool>> {};
 
 TEST_P(SimulationNeverContradicts, CompliantOrGuardedVerdicts) {
-  const std::string sample = GetParam();
+  const std::string sample = std::get<0>(GetParam());
   io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
   cspace::Model model(task);
   planning::Evaluator ev(model, uncertainty::Bounds::FromTask(task));
@@ -48,11 +52,14 @@ TEST_P(SimulationNeverContradicts, CompliantOrGuardedVerdicts) {
   options.worlds = EnvInt("FMP_SIMCHECK_WORLDS", 12);
   options.seed = 20261215;
   options.arcs = PlanArcs(sample);
+  options.check.shape_errors = std::get<1>(GetParam());
   SweepResult r = Sweep(task, ev, options);
-  std::printf("%s", SweepText(sample, r).c_str());
+  std::printf("%s%s", options.check.shape_errors ? "[shape errors] " : "", SweepText(sample, r).c_str());
   // The sweep must exercise contacts, and verdicts that promise something.
   EXPECT_GT(r.configurations, options.configurations / 2);
   EXPECT_GT(r.kinds[static_cast<int>(WorldCheck::Kind::kInCompatible)], 0);
+  // And judge what it asks for: at least 90 % of the worlds asked of every configuration.
+  EXPECT_GE(r.judged, 0.9 * options.worlds * r.configurations) << r.judged << " judged of " << r.worlds << " drawn";
   for (const std::string& c : r.contradictions) ADD_FAILURE() << sample << ": " << c;
   // Whatever the label: every contact that occurs is compatible where it occurs (outer bound).
   EXPECT_EQ(r.kinds[static_cast<int>(WorldCheck::Kind::kOutsideModel)], 0);
@@ -61,13 +68,14 @@ TEST_P(SimulationNeverContradicts, CompliantOrGuardedVerdicts) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, SimulationNeverContradicts,
-                         ::testing::Values("peg-in-hole", "chamfered-peg-in-hole", "l-peg", "block-in-corner",
-                                           "pocket-field"),
+                         ::testing::Combine(::testing::Values("peg-in-hole", "chamfered-peg-in-hole", "l-peg",
+                                                              "block-in-corner", "pocket-field"),
+                                            ::testing::Bool()),
                          [](const auto& info) {
-                           std::string n = info.param;
+                           std::string n = std::get<0>(info.param);
                            for (char& ch : n)
                              if (ch == '-') ch = '_';
-                           return n;
+                           return n + (std::get<1>(info.param) ? "_shape_errors" : "");
                          });
 
 }  // namespace
