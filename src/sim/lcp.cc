@@ -145,6 +145,19 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
     out = SolveLcpByEnumeration(M, q);
     out.pivots = pivots;
   }
+  if (!out.solved && q.size() > 0) {
+    // Redundant contacts (a vertex in a concave corner on both of its edges, with a second contact
+    // on each) leave M singular and no basis verifies in floating point: the problem with a
+    // compliance of kLcpRegularization (relative) on every unknown, whose solution is verified
+    // against the problem as given.
+    const int pivots = out.pivots;
+    const double delta = kLcpRegularization * (1 + M.cwiseAbs().maxCoeff());
+    const Eigen::MatrixXd R = M + delta * Eigen::MatrixXd::Identity(M.rows(), M.cols());
+    LcpResult r = SolveByLemke(R, q);
+    Eigen::VectorXd w;
+    if (r.solved && Verified(M, q, r.z, &w)) out.z = r.z, out.w = w, out.solved = true;
+    out.pivots = pivots + r.pivots;
+  }
   return out;
 }
 

@@ -18,7 +18,8 @@ struct LcpResult {
 
 // Lemke's method; where it fails in floating point (a ray or the pivot limit: seen with two
 // contacts met at once near a corner), SolveLcpByEnumeration for problems of at most
-// kLcpEnumerateMax unknowns.
+// kLcpEnumerateMax unknowns; where that fails too (redundant contacts), Lemke's method on the
+// slightly regularized problem (kLcpRegularization), its solution verified against the problem.
 LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q);
 
 // Every complementary basis (z_i free where i is in the set, w_i free elsewhere), 2^n small

@@ -305,3 +305,40 @@ TEST(PhysicsTest, NearlyFlushEdgeContactSlidesWithoutStalling) {
 
 }  // namespace
 }  // namespace fmp::sim
+
+namespace fmp::sim {
+namespace {
+
+// A block pressed into a corner with redundant contacts: its vertex 0 sits in the concave corner
+// (on the floor and on the wall), vertex 1 on the floor and vertex 3 on the wall (a rigid world of
+// a generated corner task, the block tilted 3.6 degrees, reached by execute's press into the
+// corner). M of the LCP is singular; neither Lemke's method nor the enumeration verified a basis in
+// floating point, the step reported an LCP failure, and the robot stayed put with no force for the
+// rest of the motion. The block is jammed: v_o = 0 and the reaction -B v_c exactly.
+TEST(PhysicsTest, ABlockWedgedInACornerOnRedundantContactsIsSolved) {
+  Scene s;
+  s.statics = {{{-49.766420335275896, -10.550647447786098}, {81.852827869783169, -9.3201487947783654},
+                {81.759342691966822, 0.67941422175033839}, {-39.860342496563547, -0.45759925344104152},
+                {-40.381522362889712, 55.289964563706484}, {-50.381085379418415, 55.196479385890129}}};
+  s.static_boxes = {geometry::BoundingBox(s.statics[0])};
+  s.manipulated = {{-7.4429088763907112, -2.1181561992405484}, {7.1615538882780738, -2.8929415601005415},
+                   {7.4264377723327728, 2.1000371628631456}, {-7.1780249923360122, 2.8748225237231386}};
+  for (geometry::Vec2 v : s.manipulated) s.m_radius_mm = std::max(s.m_radius_mm, geometry::Norm(v));
+  s.rho_mm_per_rad = 7.7280434943134217;
+  QuasiStatic q(s, {1, 1, 1}, 0.30029947325786943);
+  const geometry::Pose pose{-32.563878434286664, 2.1202071536144524, 0.062350304250684913};
+  const Vec3 vc{-13.125243745750701, -12.442473275086687, 0.34109057527275227 * s.rho_mm_per_rad};
+  ASSERT_EQ(FindContacts(s, pose, kContactDistanceMm).size(), 4u);
+  const Response r = q.Solve(pose, vc);
+  ASSERT_TRUE(r.solved);
+  EXPECT_EQ(r.kind, MotionKind::kJammed);
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(r.velocity_q[d], 0, 1e-6);
+    EXPECT_NEAR(r.reaction_q[d], -vc[d], 1e-5 * (1 + std::abs(vc[d])));
+  }
+  const Advance a = q.Run(pose, vc, 0.032);
+  EXPECT_EQ(a.lcp_failures, 0);
+}
+
+}  // namespace
+}  // namespace fmp::sim

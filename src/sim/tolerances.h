@@ -33,6 +33,10 @@ constexpr int kLcpMaxPivots = 200;
 // Where Lemke's method fails in floating point, problems of at most this many unknowns are solved
 // by enumerating their complementary bases (2^n small solves; lcp.h).
 constexpr int kLcpEnumerateMax = 12;
+// Where neither finds a verified solution (redundant contacts make M singular), Lemke's method on M
+// plus this (relative to 1 + its largest entry) times the identity: a compliance far below the
+// residual the solution is then verified to against M itself.
+constexpr double kLcpRegularization = 1e-9;
 
 // Contacts whose generalized normals differ by at most kSameNormal (relative) are one constraint;
 // contacts whose generalized tangents differ by at most kSameTangent (relative; the ends of an
