@@ -84,14 +84,20 @@ class Trial {
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
-  // The configurations (measured, or the truth's real ones) moved less than kGoalStopFraction of
-  // the motion's step in each of the last kGoalStopPeriods periods.
+  // The configurations (measured, or the truth's real ones) stayed within kGoalStopFraction of the
+  // motion's step per period (times kGoalStopPeriods) of where they were kGoalStopPeriods ago.
   bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
   bool IntoContactGoal(int i) const {
     return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size();
   }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
+  // Within the contact domain of the motion's arc end: its TCC cylinder widened by the worlds'
+  // deviations (eps_pr + eps_s + eps_m, scaled), the orientation also by that radius over rho.
+  bool NearArcEnd(const Motion& m, const graph::Config& c) const;
+  // Over the last kStallPeriods periods the measured configuration travelled less than
+  // kStallFraction of what was commanded (|v| T in q, summed), and something was commanded.
+  bool Blocked() const;
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
@@ -112,6 +118,7 @@ class Trial {
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
   std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
+  std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kStallPeriods periods
   bool failed_ = false;
   std::shared_ptr<Error> robot_error_;
 };
@@ -237,6 +244,12 @@ bool Trial::FollowMotion(int i) {
     }
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c)) return true;
+    // A free motion blocked near its arc's end (the velocity law asks for motion and M does not
+    // move: a face within the deviations stands where the nominal arc ends) is done there, but for
+    // the last motion to a free goal, whose tolerance is the task's.
+    if (k >= kStallPeriods && m->space() == fmp::v1::PlanArc::SPACE_FREE && m->tcf().expected_contacts_size() == 0 &&
+        !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(*m, c))
+      return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
@@ -268,8 +281,9 @@ bool Trial::NoProgress(const Motion& m) const {
 bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) const {
   if (int(configs.size()) <= kGoalStopPeriods) return false;
   const double asked = m.speed_mm_s() * f_.commands().control_period_s();
+  const graph::Config& first = configs[configs.size() - 1 - kGoalStopPeriods];
   for (size_t k = configs.size() - kGoalStopPeriods; k < configs.size(); ++k)
-    if (graph::QDistance(configs[k - 1], configs[k], f_.rho()) >= kGoalStopFraction * asked) return false;
+    if (graph::QDistance(first, configs[k], f_.rho()) >= kGoalStopFraction * asked * kGoalStopPeriods) return false;
   return true;
 }
 
@@ -279,9 +293,7 @@ bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) c
 // C-arc ends here: the velocity law cannot carry it further) within that domain, the goal's contacts
 // loaded (the measured force in their Generalized Force Domain; none for a contact arc ending in
 // free space), is done.
-bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
-  if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
-    return false;
+bool Trial::NearArcEnd(const Motion& m, const graph::Config& c) const {
   const double scale = f_.commands().uncertainty_scale() > 0 ? f_.commands().uncertainty_scale() : 1;
   const auto& g = m.tcc().goal();
   const double radius = m.tcc().radius_mm() + m.tcf().identify_radius_mm() * scale;
@@ -290,7 +302,13 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
   // turns M as it moves, a face met early by its deviation stops M at another orientation (l-peg's
   // arc 20, turning 10 degrees over 2.8 mm: 0.02 degree off at 0.008 mm from its end).
   const double phi_slack = m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale + radius / f_.rho();
-  if (std::abs(c.phi - g.phi_rad()) > phi_slack) return false;
+  return std::abs(c.phi - g.phi_rad()) <= phi_slack;
+}
+
+bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
+  if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
+    return false;
+  if (!NearArcEnd(m, c)) return false;
   const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
   const double magnitude = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + fq[2] * fq[2]);
   if (magnitude < m.tcf().min_force_n()) return false;
@@ -326,6 +344,10 @@ bool Trial::FollowPositionPath(int i) {
 // Execute-motion, Get-sensory-information, and the failure conditions seen in the new state.
 bool Trial::Advance(const motion::Vec3& velocity, int i) {
   ExecuteMotion(robot_, velocity);
+  const double T = f_.commands().control_period_s(), rho = f_.rho();
+  asked_.push_back(T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] +
+                                 rho * rho * velocity[2] * velocity[2]));
+  if (int(asked_.size()) > kStallPeriods) asked_.pop_front();
   s_ = GetSensoryInformation(robot_);
   ++periods_;
   real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
@@ -352,6 +374,16 @@ void Trial::StartWindows() {
   contact_run_ = 0;
   recent_.clear();
   recent_.push_back(s_.config());
+  asked_.clear();
+}
+
+bool Trial::Blocked() const {
+  if (int(asked_.size()) < kStallPeriods || int(recent_.size()) <= kStallPeriods) return false;
+  double asked = 0, path = 0;
+  for (double a : asked_) asked += a;
+  for (size_t k = recent_.size() - kStallPeriods; k < recent_.size(); ++k)
+    path += graph::QDistance(recent_[k - 1], recent_[k], f_.rho());
+  return asked > kMinBlockedAskMm && path < kStallFraction * asked;
 }
 
 bool Trial::Jammed(int i) {
@@ -361,7 +393,11 @@ bool Trial::Jammed(int i) {
   if (contact_run_ < kJamPeriods || int(recent_.size()) <= kJamPeriods) return false;
   const Motion& m = f_.commands().motions(i);
   const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kJamPeriods;
-  return graph::QDistance(recent_.front(), recent_.back(), f_.rho()) < kJamFraction * asked;
+  // The path travelled, not the net displacement: a part that turns back within the window (the
+  // press at a stall reversing a tilt) has moved.
+  double path = 0;
+  for (size_t k = 1; k < recent_.size(); ++k) path += graph::QDistance(recent_[k - 1], recent_[k], f_.rho());
+  return path < kJamFraction * asked;
 }
 
 // The real reference point outside the task's workspace, widened by the estimate's bound (the

@@ -27,10 +27,12 @@ namespace fmp::execute {
 constexpr double kBudgetFactor = 3.0;
 constexpr int kSlackPeriods = 100;
 // Jammed: in contact (a loaded contact in the truth) in each of the last kJamPeriods periods while
-// the measured configuration moved less than kJamFraction of the distance the velocity law asks for
-// in that time (speed * T * kJamPeriods, in q).
+// the measured configuration travelled (the path, period by period) less than kJamFraction of the
+// distance the velocity law asks for in that time (speed * T * kJamPeriods, in q). A twentieth of
+// the net displacement took a tilted block pivoting into a corner under the press (2 % of the asked
+// speed, seated a second later), and a block whose tilt the press reversed, for jammed.
 constexpr int kJamPeriods = 25;
-constexpr double kJamFraction = 0.05;
+constexpr double kJamFraction = 0.01;
 // Left the workspace: the real reference point beyond the task's workspace by more than the
 // worlds' deviation (eps_pr + eps_s + eps_m, scaled) plus this, mm.
 constexpr double kMinWorkspaceMarginMm = 1e-3;
@@ -39,16 +41,22 @@ constexpr double kMinWorkspaceMarginMm = 1e-3;
 // on along its new contacts' normals (motion::PressVelocity).
 constexpr int kStallPeriods = 3;
 constexpr double kStallFraction = 0.1;
-// The motion into a contact goal ends once M has stopped: it moved (in q: a turn counts) less than
-// this fraction of the motion's step in each of the last kGoalStopPeriods periods. A tenth let a
-// slow pivot on a wall (3 % of the step, mu 1) pass for a stop short of the floor; one period let a
-// pivot into the corner that caught for one period pass for seated (block-in-corner, 3 of 1,000
-// rigid worlds ended 0.54-0.77 mm and 2.8-4.0 degrees from the goal, still turning).
+// A free motion is blocked when, over the last kStallPeriods periods, it travelled less than
+// kStallFraction of the motion commanded and more than this was commanded (mm in q): near its arc's
+// end within the worlds' deviations it is then done (a face stands where the nominal arc ends).
+constexpr double kMinBlockedAskMm = 1e-3;
+// The motion into a contact goal ends once M has stopped: over each of the last kGoalStopPeriods
+// periods it stayed (in q: a turn counts) within this fraction of the motion's step per period of
+// where it was kGoalStopPeriods periods ago. A tenth let a slow pivot on a wall (3 % of the step,
+// mu 1) pass for a stop short of the floor; one period let a pivot into the corner that caught for
+// one period pass for seated (block-in-corner, 3 of 1,000 rigid worlds ended 0.54-0.77 mm and
+// 2.8-4.0 degrees from the goal, still turning); each period's own motion kept a part dithering in
+// place (2 % of the step back and forth every period, seated) from ever stopping.
 constexpr double kGoalStopFraction = 0.01;
 constexpr int kGoalStopPeriods = 5;
 // A contact goal is achieved with M at rest: after the last motion the robot holds still for
-// kGoalStopPeriods periods, and M's real configuration moved less than kGoalStopFraction of the last
-// motion's step in each of them.
+// kGoalStopPeriods periods, and M's real configuration stays within kGoalStopFraction of the last
+// motion's step per period (times kGoalStopPeriods) over them.
 // The default force limit, as a multiple of f_d (task control.max_force_n; docs/EXECUTION.md).
 constexpr double kMaxForceFactor = 4.0;
 

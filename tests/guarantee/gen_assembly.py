@@ -1,0 +1,251 @@
+#!/usr/bin/env python3
+"""Assembly-like task generator for the guarantee test (tests/guarantee/check_guarantees.py).
+
+Writes N valid text-format fmp.v1.Task files (proto/task.proto) into DIR as task-000.txtpb ...,
+each one of four kinds with random dimensions, so that the planner finds FREE and GUARANTEED plans
+(the random shapes of tests/cspace/gen_tasks.py almost never give one):
+
+- corner:   a rectangular block pushed into the corner of a floor and a wall (the wall on the left
+            or on the right): a contact goal touching both, as samples/block-in-corner.
+- slot:     a block into the bottom corner of a rectangular slot (0.5 to 3 mm wider than the
+            block): a contact goal touching the slot's bottom and one of its walls.
+- peg:      a peg into a hole (0.25 to 2 mm clearance a side), its goal free 1 mm above the
+            hole's bottom, judged within the clearance (the tolerance a user would state:
+            control.goal_tolerance_mm, goal_tolerance_deg).
+- step:     a block onto a step: a contact goal on the step's tread against its riser.
+
+Uncertainties are drawn per task (eps_pr, eps_phir, eps_s, eps_m, a friction range) in the
+per-vertex declaration. Coordinates are multiples of 1/16 mm. Every task is checked with
+task-check before it is kept; a rejected one is drawn again. Deterministic: the same --seed (and
+the same tools) gives the same files.
+
+Usage: gen_assembly.py --count N --seed S --out DIR --bin BIN_DIR [--kinds corner,slot,peg,step]
+"""
+
+import argparse
+import os
+import random
+import subprocess
+import sys
+
+GRID = 1.0 / 16.0  # mm
+KINDS = ("corner", "slot", "peg", "step")
+
+
+def snap(v):
+    """Rounds to the coordinate grid (exact in binary)."""
+    return round(v / GRID) * GRID
+
+
+def fmt(v):
+    """Shortest text that reads back as the same double."""
+    if v == int(v) and abs(v) < 1e15:
+        return str(int(v))
+    return repr(v)
+
+
+def mirrored(points):
+    """The polygon mirrored in x = 0, still counter-clockwise."""
+    return [(-x, y) for x, y in reversed(points)]
+
+
+def polygon_text(field, name, pts):
+    lines = [f"{field} {{", f'  name: "{name}"']
+    lines += [f"  vertices {{ x: {fmt(x)} y: {fmt(y)} }}" for x, y in pts]
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def block(a, b):
+    """A rectangle of half sizes a, b about the reference point (counter-clockwise)."""
+    return [(-a, -b), (a, -b), (a, b), (-a, b)]
+
+
+def uncertainty(rng):
+    mu_min = round(rng.uniform(0.1, 0.3), 2)
+    return dict(
+        eps_pr_mm=snap(rng.uniform(0.05, 0.125)),
+        eps_phir_deg=round(rng.uniform(0.05, 0.1), 3),
+        eps_s_mm=snap(rng.uniform(0.25, 1.5)),
+        eps_m_mm=snap(rng.uniform(0.0625, 0.5)),
+        mu_min=mu_min,
+        mu_max=round(mu_min + rng.uniform(0, 0.15), 2),
+    )
+
+
+class Task:
+    def __init__(self, kind):
+        self.kind = kind
+        self.control = {}
+
+
+def draw_corner(rng):
+    t = Task("corner")
+    a, b = snap(rng.uniform(4, 12)), snap(rng.uniform(2.5, 8))
+    floor_right = snap(rng.uniform(60, 100))
+    wall = -40.0
+    top = snap(rng.uniform(40, 60))
+    statics = [(wall - 10, -10), (floor_right, -10), (floor_right, 0), (wall, 0), (wall, top), (wall - 10, top)]
+    goal = (wall + a, b, 0.0)
+    initial = (snap(goal[0] + rng.uniform(20, 40)), snap(b + rng.uniform(15, 30)), float(rng.randint(-20, 20)))
+    box = ((wall + a - 5, initial[0] + 15), (b - 3, initial[1] + 15))
+    if rng.random() < 0.5:  # the wall on the right
+        statics = mirrored(statics)
+        goal = (-goal[0], goal[1], 0.0)
+        initial = (-initial[0], initial[1], -initial[2])
+        box = ((-box[0][1], -box[0][0]), box[1])
+    t.statics, t.manipulated, t.goal, t.initial, t.box = statics, block(a, b), goal, initial, box
+    t.phi = (-45.0, 45.0)
+    t.goal_in_contact = True
+    t.description = f"block {2 * a:g} x {2 * b:g} mm into a corner"
+    return t
+
+
+def hole(half_width, depth, outer=60.0):
+    """A U: the top at y = 0, the hole x in [-half_width, half_width], y in [-depth, 0]."""
+    return [(-outer, -depth - 10), (outer, -depth - 10), (outer, 0), (half_width, 0), (half_width, -depth),
+            (-half_width, -depth), (-half_width, 0), (-outer, 0)]
+
+
+def draw_slot(rng):
+    t = Task("slot")
+    a, b = snap(rng.uniform(4, 10)), snap(rng.uniform(3, 8))
+    clearance = snap(rng.uniform(0.5, 3))
+    depth = snap(rng.uniform(1.2 * b, 3 * b))
+    half = a + clearance
+    left = rng.random() < 0.5
+    t.statics = hole(half, depth)
+    t.manipulated = block(a, b)
+    t.goal = ((-half + a) if left else (half - a), -depth + b, 0.0)
+    t.initial = (snap(rng.uniform(-20, 20)), snap(b + rng.uniform(10, 25)), float(rng.randint(-10, 10)))
+    t.box = ((-40.0, 40.0), (-depth + b - 2, t.initial[1] + 10))
+    t.phi = (-30.0, 30.0)
+    t.goal_in_contact = True
+    t.description = f"block {2 * a:g} x {2 * b:g} mm into the {'left' if left else 'right'} bottom corner of a slot {2 * clearance:g} mm wider"
+    return t
+
+
+def draw_peg(rng):
+    t = Task("peg")
+    a, b = snap(rng.uniform(4, 10)), snap(rng.uniform(8, 20))
+    clearance = snap(rng.uniform(0.25, 2))
+    depth = snap(rng.uniform(1.0 * b, 1.8 * b))
+    t.statics = hole(a + clearance, depth)
+    t.manipulated = block(a, b)
+    t.goal = (0.0, -depth + b + 1, 0.0)
+    t.initial = (snap(rng.uniform(15, 30)), snap(b + rng.uniform(10, 25)), 0.0)
+    t.box = ((-40.0, 40.0), (-depth + b - 2, t.initial[1] + 10))
+    t.phi = (-20.0, 20.0)
+    t.goal_in_contact = False
+    # Within the clearance of the goal, in position and in the tilt that clearance allows.
+    t.control = dict(goal_tolerance_mm=clearance, goal_tolerance_deg=round(57.29578 * clearance / b, 3))
+    t.description = f"peg {2 * a:g} x {2 * b:g} mm into a hole, {clearance:g} mm clearance a side"
+    return t
+
+
+def draw_step(rng):
+    t = Task("step")
+    a, b = snap(rng.uniform(4, 10)), snap(rng.uniform(2.5, 6))
+    rise = snap(rng.uniform(3, 12))
+    riser = snap(rng.uniform(-10, 10))
+    # The floor at y = 0 left of the riser, the tread at y = rise right of it up to a wall: the goal
+    # on the tread against the wall, reached over the step's edge.
+    wall = snap(riser + 2 * a + rng.uniform(10, 30))
+    t.statics = [(-60, -10), (wall + 10, -10), (wall + 10, rise + 40), (wall, rise + 40), (wall, rise), (riser, rise),
+                 (riser, 0), (-60, 0)]
+    t.manipulated = block(a, b)
+    t.goal = (wall - a, rise + b, 0.0)
+    t.initial = (snap(riser - a - rng.uniform(5, 20)), snap(rise + b + rng.uniform(10, 25)), float(rng.randint(-15, 15)))
+    t.box = ((-50.0, wall - a + 5), (b - 2, t.initial[1] + 10))
+    t.phi = (-40.0, 40.0)
+    t.goal_in_contact = True
+    t.description = f"block {2 * a:g} x {2 * b:g} mm onto a {rise:g} mm step, against the wall beyond it"
+    return t
+
+
+DRAW = {"corner": draw_corner, "slot": draw_slot, "peg": draw_peg, "step": draw_step}
+
+
+def task_text(t, name, seed, index):
+    u = t.uncertainty
+    lines = [
+        f"# Generated by tests/guarantee/gen_assembly.py --seed {seed} (task {index}); do not edit.",
+        "# proto-file: proto/task.proto",
+        "# proto-message: fmp.v1.Task",
+        f'name: "{name}"',
+        f'description: "{t.kind}: {t.description}"',
+        "",
+        polygon_text("static_objects", t.kind, t.statics),
+        polygon_text("manipulated_object", "part", t.manipulated),
+        "",
+        "workspace {",
+        f"  x {{ min: {fmt(snap(t.box[0][0]))} max: {fmt(snap(t.box[0][1]))} }}",
+        f"  y {{ min: {fmt(snap(t.box[1][0]))} max: {fmt(snap(t.box[1][1]))} }}",
+        f"  phi {{ min_deg: {fmt(t.phi[0])} max_deg: {fmt(t.phi[1])} }}",
+        "}",
+        "",
+        f"initial {{ x: {fmt(t.initial[0])} y: {fmt(t.initial[1])} phi_deg: {fmt(t.initial[2])} }}",
+        f"goal {{ x: {fmt(t.goal[0])} y: {fmt(t.goal[1])} phi_deg: {fmt(t.goal[2])} }}",
+    ]
+    if t.goal_in_contact:
+        lines.append("goal_in_contact: true")
+    lines += [
+        "",
+        "uncertainty {",
+        f"  eps_pr_mm: {fmt(u['eps_pr_mm'])}",
+        f"  eps_phir_deg: {fmt(u['eps_phir_deg'])}",
+        f"  eps_s_mm: {fmt(u['eps_s_mm'])}",
+        f"  eps_m_mm: {fmt(u['eps_m_mm'])}",
+        f"  friction {{ mu_min: {fmt(u['mu_min'])} mu_max: {fmt(u['mu_max'])} }}",
+        "  eps_f_n: 0.5",
+        "  eps_tau_nmm: 10",
+        "}",
+    ]
+    if t.control:
+        lines += ["", "control {"] + [f"  {k}: {fmt(v)}" for k, v in t.control.items()] + ["}"]
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--count", type=int, required=True, help="number of tasks")
+    ap.add_argument("--seed", type=int, required=True, help="random seed")
+    ap.add_argument("--out", required=True, help="output directory (created)")
+    ap.add_argument("--bin", required=True, help="directory of task-check")
+    ap.add_argument("--kinds", default=",".join(KINDS), help="comma-separated kinds, drawn in turn")
+    ap.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    opts = ap.parse_args()
+    kinds = [k for k in opts.kinds.split(",") if k]
+    if opts.count < 0:
+        sys.exit("gen_assembly.py: error: --count must be >= 0")
+    for k in kinds:
+        if k not in DRAW:
+            sys.exit(f"gen_assembly.py: error: unknown kind '{k}' (kinds: {', '.join(KINDS)})")
+    check = os.path.join(opts.bin, "task-check")
+    if not os.access(check, os.X_OK):
+        sys.exit(f"gen_assembly.py: error: {opts.bin}: no executable task-check")
+    os.makedirs(opts.out, exist_ok=True)
+    rng = random.Random(opts.seed)
+    for index in range(opts.count):
+        path = os.path.join(opts.out, f"task-{index:03d}.txtpb")
+        tmp = path + ".tmp"
+        kind = kinds[index % len(kinds)]
+        for attempt in range(100):
+            t = DRAW[kind](rng)
+            t.uncertainty = uncertainty(rng)
+            with open(tmp, "w") as f:
+                f.write(task_text(t, f"{kind}-{opts.seed}-{index:03d}", opts.seed, index))
+            r = subprocess.run([check, "--quiet", tmp], capture_output=True, text=True)
+            if r.returncode == 0:
+                os.replace(tmp, path)
+                break
+            if not opts.quiet:
+                print(f"gen_assembly.py: note: task {index} attempt {attempt}: {r.stderr.strip()}", file=sys.stderr)
+        else:
+            sys.exit(f"gen_assembly.py: error: task {index}: no valid task in 100 attempts")
+    if not opts.quiet:
+        print(f"gen_assembly.py: wrote {opts.count} tasks to {opts.out} (seed {opts.seed})", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
