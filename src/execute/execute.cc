@@ -95,8 +95,8 @@ class Trial {
   // Within the contact domain of the motion's arc end: its TCC cylinder widened by the worlds'
   // deviations (eps_pr + eps_s + eps_m, scaled), the orientation also by that radius over rho.
   bool NearArcEnd(const Motion& m, const graph::Config& c) const;
-  // Over the last kStallPeriods periods the measured configuration travelled less than
-  // kStallFraction of what was commanded (|v| T in q, summed), and something was commanded.
+  // Over the last kBlockedPeriods periods the measured configuration got less than kStallFraction
+  // of what was commanded (|v| T in q, summed) away from where it was, and something was commanded.
   bool Blocked() const;
   bool LeftWorkspace() const;
   void Judge();
@@ -118,7 +118,7 @@ class Trial {
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
   std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
-  std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kStallPeriods periods
+  std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kBlockedPeriods periods
   bool failed_ = false;
   std::shared_ptr<Error> robot_error_;
 };
@@ -244,10 +244,11 @@ bool Trial::FollowMotion(int i) {
     }
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c)) return true;
-    // A free motion blocked near its arc's end (the velocity law asks for motion and M does not
-    // move: a face within the deviations stands where the nominal arc ends) is done there, but for
-    // the last motion to a free goal, whose tolerance is the task's.
-    if (k >= kStallPeriods && m->space() == fmp::v1::PlanArc::SPACE_FREE && m->tcf().expected_contacts_size() == 0 &&
+    // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
+    // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
+    // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
+    // tolerance is the task's.
+    if (k >= kStallPeriods && m->tcf().expected_contacts_size() == 0 &&
         !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(*m, c))
       return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
@@ -347,7 +348,7 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
   const double T = f_.commands().control_period_s(), rho = f_.rho();
   asked_.push_back(T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] +
                                  rho * rho * velocity[2] * velocity[2]));
-  if (int(asked_.size()) > kStallPeriods) asked_.pop_front();
+  if (int(asked_.size()) > kBlockedPeriods) asked_.pop_front();
   s_ = GetSensoryInformation(robot_);
   ++periods_;
   real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
@@ -378,12 +379,11 @@ void Trial::StartWindows() {
 }
 
 bool Trial::Blocked() const {
-  if (int(asked_.size()) < kStallPeriods || int(recent_.size()) <= kStallPeriods) return false;
-  double asked = 0, path = 0;
+  if (int(asked_.size()) < kBlockedPeriods || int(recent_.size()) <= kBlockedPeriods) return false;
+  double asked = 0;
   for (double a : asked_) asked += a;
-  for (size_t k = recent_.size() - kStallPeriods; k < recent_.size(); ++k)
-    path += graph::QDistance(recent_[k - 1], recent_[k], f_.rho());
-  return asked > kMinBlockedAskMm && path < kStallFraction * asked;
+  const double moved = graph::QDistance(recent_[recent_.size() - 1 - kBlockedPeriods], recent_.back(), f_.rho());
+  return asked > kMinBlockedAskMm && moved < kStallFraction * asked;
 }
 
 bool Trial::Jammed(int i) {

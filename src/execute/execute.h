@@ -41,9 +41,12 @@ constexpr double kMinWorkspaceMarginMm = 1e-3;
 // on along its new contacts' normals (motion::PressVelocity).
 constexpr int kStallPeriods = 3;
 constexpr double kStallFraction = 0.1;
-// A free motion is blocked when, over the last kStallPeriods periods, it travelled less than
-// kStallFraction of the motion commanded and more than this was commanded (mm in q): near its arc's
-// end within the worlds' deviations it is then done (a face stands where the nominal arc ends).
+// A motion is blocked when, over the last kBlockedPeriods periods, it got less than kStallFraction
+// of the motion commanded away from where it was, and more than kMinBlockedAskMm (mm in q) was
+// commanded: near its arc's end within the worlds' deviations it is then done (a face stands where
+// the nominal arc ends). An even number of periods: a part dithering between two places, one each
+// period, against a face has not moved.
+constexpr int kBlockedPeriods = 4;
 constexpr double kMinBlockedAskMm = 1e-3;
 // The motion into a contact goal ends once M has stopped: over each of the last kGoalStopPeriods
 // periods it stayed (in q: a turn counts) within this fraction of the motion's step per period of

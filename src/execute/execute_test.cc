@@ -248,6 +248,38 @@ TEST(Terminate, AGuardedMotionsOwnExpectedContactIsNeverCompliedWith) {
   EXPECT_GE(sliding, 2);
 }
 
+// In contact the velocity law corrects a deviation no faster than the motion's speed into the face
+// of a kept contact: l-peg x0.1's motions that keep a contact, each at its arc's start moved 0.5 mm
+// off the face (the world's face nearer than the nominal one: the next motion starts off its arc).
+// The law alone would pull the part back onto the nominal face, into the real one, at 0.5 mm / T =
+// 15.6 mm/s; with the accommodation's f_d / B on top it pressed an L key into a pocket's wall with
+// 20-30 N. The command into the face stays within the speed plus the accommodation's press.
+TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
+  Sample s("l-peg", 0.1);
+  const motion::Follower f(s.commands, "l-peg");
+  const double rho = f.rho(), off_mm = 0.5;
+  int checked = 0;
+  for (const auto& m : s.commands.motions()) {
+    if (m.kept_contacts_size() != 1 || !m.accommodation()) continue;
+    const graph::Config from{m.from().x(), m.from().y(), m.from().phi_rad()};
+    const auto frame = uncertainty::FrameOf(f.model().contacts()[m.kept_contacts(0).contact()], {from.x, from.y}, from.phi, rho);
+    const double n = std::sqrt(frame.N[0] * frame.N[0] + frame.N[1] * frame.N[1] + frame.N[2] * frame.N[2]);
+    const motion::Vec3 u{frame.N[0] / n, frame.N[1] / n, frame.N[2] / n};
+    // Off the face along its generalized normal, in q.
+    const graph::Config off{from.x + off_mm * u[0], from.y + off_mm * u[1], from.phi + off_mm * u[2] / rho};
+    const motion::Vec3 v = motion::ComputeMotion(f, m, off, {0, 0, 0});
+    const double into = -(v[0] * u[0] + v[1] * u[1] + v[2] * rho * u[2]);
+    // The accommodation presses with f_d / B along a cone edge (mu < 1): at most f_d / B_min (1 + mu).
+    double b_min = 1e9;
+    for (int d = 0; d < 3; ++d) b_min = std::min(b_min, s.commands.damping(d));
+    const double press = m.desired_force_n() / b_min * (1 + s.commands.mu());
+    EXPECT_LE(into, m.speed_mm_s() + press + 1e-9) << "motion " << m.plan_arc() << ": " << into << " mm/s into the face";
+    EXPECT_GT(into, 0) << "motion " << m.plan_arc() << ": the accommodation still presses";
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
 // TCF tests the measured force against the Generalized Force Domain of the goal's situation over
 // every deviation the bounds allow (thesis 4.5.1), not against the nominal friction cones: on
 // peg-in-hole at its own uncertainty (eps_s 5 mm) the hole's 21 mm bottom may turn by

@@ -313,6 +313,31 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
+  if (m.accommodation() && m.kept_contacts_size() > 0) {
+    // In contact the accommodation presses across the faces (thesis 4.4.2); the law corrects a
+    // deviation within one period, but not faster than the motion's speed into the face of a kept or
+    // departed contact: a motion that starts off its arc (its expected contact met early in the
+    // world, so the motion before ended there) pulled the part onto the nominal face, into the real
+    // one, at tens of mm/s (an L key 0.85 mm off its arc pressed the pocket's walls with 20-30 N in
+    // its first period).
+    std::vector<Vec3> basis;  // the kept and the departed contacts' normals, orthonormalized
+    std::vector<int> faces = Contacts(m.kept_contacts());
+    for (int c : Contacts(m.start_contacts())) faces.push_back(c);
+    for (int c : faces) {
+      Vec3 n = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, rho).N;
+      for (const Vec3& b : basis) {
+        const double k = Dot(n, b);
+        for (int d = 0; d < 3; ++d) n[d] -= k * b[d];
+      }
+      const double norm = std::sqrt(Dot(n, n));
+      if (norm > kNormalIndependence) basis.push_back({n[0] / norm, n[1] / norm, n[2] / norm});
+    }
+    for (const Vec3& b : basis) {
+      const double k = Dot(v, b), limit = -m.speed_mm_s();
+      if (k < limit)
+        for (int d = 0; d < 3; ++d) v[d] -= (k - limit) * b[d];
+    }
+  }
   if (m.into_contact_goal()) {
     // The motion into a contact goal: along the arc's tangent at the measured configuration's place
     // on it, at speed (DESIGN.md section 5; the command Arc-Evaluation judged the arc under), and

@@ -53,6 +53,9 @@ constexpr double kAtEndMm = 1e-3;
 // The final tangent of an arc (the motion into a contact goal past its end) is taken over this
 // last fraction of the arc's parameter.
 constexpr double kTangentStep = 1e-6;
+// Kept contacts' generalized normals (unit) whose part independent of the others is below this are
+// not another direction (a flat edge's two ends).
+constexpr double kNormalIndependence = 1e-6;
 // Expected new contacts whose unit normals (world) agree within this angle (rad) lie on one face
 // (an edge flush on it): PressVelocity presses them together with f_d, not with f_d each. Faces
 // of the tasks differ by degrees (chamfers 30-45 deg); the normals of one flush contact differ by

@@ -33,6 +33,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROMISED = ("PLAN_FLAG_FREE", "PLAN_FLAG_GUARANTEED")
 KINDS = (("default", []), ("shape-errors", ["--shape-errors"]))
+NO_PLAN = 6  # plan-synth's exit status for a NON-FEASIBLE result (src/common/exit_codes.h): a plan all the same
 CAUSES = ("off the goal", "jammed", "unexpected contact", "excessive force", "timeout", "left the workspace")
 
 
@@ -40,9 +41,9 @@ class PipelineError(Exception):
     pass
 
 
-def run(cmd):
+def run(cmd, ok=(0,)):
     r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode not in (0,):
+    if r.returncode not in ok:
         raise PipelineError(f"{' '.join(cmd)}: exit {r.returncode}: {r.stderr.strip()}")
     return r.stdout
 
@@ -84,7 +85,7 @@ def check_task(opts, path, index):
     rows = []
     for scale in opts.scales:
         p, c = os.path.join(d, f"x{scale}.plan.pb"), os.path.join(d, f"x{scale}.commands.pb")
-        run([tool(opts, "plan-synth"), path, cs, g, "-o", p, "--quiet", "--uncertainty-scale", scale])
+        run([tool(opts, "plan-synth"), path, cs, g, "-o", p, "--quiet", "--uncertainty-scale", scale], ok=(0, NO_PLAN))
         m = re.search(r"^flag:\s*(\S+)", run([tool(opts, "fmp-pb"), "summary", p]), re.M)
         flag = m.group(1) if m else "?"
         if flag not in PROMISED:

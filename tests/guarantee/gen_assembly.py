@@ -2,7 +2,7 @@
 """Assembly-like task generator for the guarantee test (tests/guarantee/check_guarantees.py).
 
 Writes N valid text-format fmp.v1.Task files (proto/task.proto) into DIR as task-000.txtpb ...,
-each one of four kinds with random dimensions, so that the planner finds FREE and GUARANTEED plans
+each one of five kinds with random dimensions, so that the planner finds FREE and GUARANTEED plans
 (the random shapes of tests/cspace/gen_tasks.py almost never give one):
 
 - corner:   a rectangular block pushed into the corner of a floor and a wall (the wall on the left
@@ -12,14 +12,17 @@ each one of four kinds with random dimensions, so that the planner finds FREE an
 - peg:      a peg into a hole (0.25 to 2 mm clearance a side), its goal free 1 mm above the
             hole's bottom, judged within the clearance (the tolerance a user would state:
             control.goal_tolerance_mm, goal_tolerance_deg).
-- step:     a block onto a step: a contact goal on the step's tread against its riser.
+- step:     a block onto a step: a contact goal on the step's tread against the wall beyond it.
+- pocket:   an L-shaped key into an L-shaped pocket under a lip whose mouth is narrower than the
+            key's foot (as samples/l-peg): it enters tilted and turns upright inside; the goal free
+            1 mm above the pocket's floor, judged within the clearance.
 
 Uncertainties are drawn per task (eps_pr, eps_phir, eps_s, eps_m, a friction range) in the
 per-vertex declaration. Coordinates are multiples of 1/16 mm. Every task is checked with
 task-check before it is kept; a rejected one is drawn again. Deterministic: the same --seed (and
 the same tools) gives the same files.
 
-Usage: gen_assembly.py --count N --seed S --out DIR --bin BIN_DIR [--kinds corner,slot,peg,step]
+Usage: gen_assembly.py --count N --seed S --out DIR --bin BIN_DIR [--kinds corner,slot,peg,step,pocket]
 """
 
 import argparse
@@ -29,7 +32,7 @@ import subprocess
 import sys
 
 GRID = 1.0 / 16.0  # mm
-KINDS = ("corner", "slot", "peg", "step")
+KINDS = ("corner", "slot", "peg", "step", "pocket")
 
 
 def snap(v):
@@ -163,7 +166,32 @@ def draw_step(rng):
     return t
 
 
-DRAW = {"corner": draw_corner, "slot": draw_slot, "peg": draw_peg, "step": draw_step}
+def draw_pocket(rng):
+    """An L-shaped key into an L-shaped pocket whose mouth is narrower than the key's foot (as
+    samples/l-peg): the key enters tilted under the lip and turns upright inside."""
+    t = Task("pocket")
+    half = snap(rng.uniform(14, 17))            # the pocket x in [-half, half]
+    floor = -snap(rng.uniform(8 + 14, 8 + 22))  # its floor; the lip's underside at y = -8
+    mouth = snap(rng.uniform(2, 6))             # the mouth x in [-half, mouth], under y = 0
+    clearance = snap(rng.uniform(1, 2.5))
+    foot = half - clearance                     # the key's foot x in [-foot, foot]
+    height = snap(rng.uniform(6, 9))
+    stem = snap(rng.uniform(0.4, 0.55) * 2 * foot)
+    t.statics = [(-half - 24, floor - 14), (half + 24, floor - 14), (half + 24, 0), (mouth, 0), (mouth, -8), (half, -8),
+                 (half, floor), (-half, floor), (-half, 0), (-half - 24, 0)]
+    t.manipulated = [(-foot, 0), (foot, 0), (foot, height), (-foot + stem, height), (-foot + stem, 32), (-foot, 32)]
+    t.goal = (0.0, floor + 1, 0.0)
+    t.initial = (0.0, 30.0, 0.0)
+    t.box = ((-half - 14, half + 14), (floor, 60.0))
+    t.phi = (-70.0, 10.0)
+    t.goal_in_contact = False
+    t.control = dict(goal_tolerance_mm=clearance, goal_tolerance_deg=round(57.29578 * clearance / (2 * foot), 3))
+    t.description = (f"L key (foot {2 * foot:g} mm) into a pocket {2 * half:g} mm wide under a lip, mouth "
+                     f"{mouth + half:g} mm, {clearance:g} mm clearance a side")
+    return t
+
+
+DRAW = {"corner": draw_corner, "slot": draw_slot, "peg": draw_peg, "step": draw_step, "pocket": draw_pocket}
 
 
 def task_text(t, name, seed, index):
