@@ -7,6 +7,8 @@
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
 #   make study    every sample's plan (x1, x0.1) run in 1,000 sampled worlds, plan vs baseline (pipelines/study.py)
+#   make guarantees  every FREE or GUARANTEED plan of 50 generated tasks (x1, x0.1) and of the samples
+#                 (x1, x0.1, x0.01) in 1,000 worlds of each kind, with the position baseline (before a merge)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL); the default
 #                 setting takes well under 15 min on 2 cores; BENCH_FULL=1 the long setting of
 #                 the issues (~3 h), BENCH_QUICK=1 the quick one, BENCH_ONLY=cspace,... a subset
@@ -36,7 +38,7 @@ SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-r
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build configure test demo goldens plans study bench fuzz sanitize format lint clean
+.PHONY: all deps build configure test demo goldens plans study guarantees bench fuzz sanitize format lint clean
 
 all: build
 
@@ -70,6 +72,18 @@ plans: build
 
 study: build
 	@python3 pipelines/study.py --bin $(BUILD)/bin --out $(OUT)/study
+
+GUARANTEE_TASKS ?= 50
+GUARANTEE_WORLDS ?= 1000
+guarantees: build
+	@status=0; \
+	python3 tests/guarantee/check_guarantees.py --bin $(BUILD)/bin --work $(BUILD)/guarantees/generated \
+	  --generate $(GUARANTEE_TASKS) --gen-seed 20261215 --scales 1,0.1 --worlds $(GUARANTEE_WORLDS) \
+	  --jobs $(JOBS) || status=1; \
+	python3 tests/guarantee/check_guarantees.py --bin $(BUILD)/bin --work $(BUILD)/guarantees/samples \
+	  $(foreach s,$(wildcard samples/*/task.txtpb),--task $(s)) --scales 1,0.1,0.01 --worlds $(GUARANTEE_WORLDS) \
+	  --jobs $(JOBS) || status=1; \
+	exit $$status
 
 fuzz: build
 	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \

@@ -127,3 +127,16 @@ if(TARGET plan-synth AND TARGET render AND TARGET fmp-pb)
             --cases 400 --seed 14 --jobs 2 --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
   set_tests_properties(fuzz_readers PROPERTIES PROCESSORS 2 TIMEOUT 300)
 endif()
+
+# The guarantee test (tests/guarantee/check_guarantees.py, docs/EXECUTION.md "The guarantee test"):
+# 10 generated assembly-like tasks (seed 1), planned at x1 and x0.1; every FREE or GUARANTEED plan
+# run in 200 worlds of each kind its declaration allows (execute, and --shape-errors), the position
+# baseline in the same worlds; a failing trial fails the test unless known_failures.txt records it.
+# About a minute with 2 jobs; `make guarantees` runs 50 tasks in 1,000 worlds.
+if(TARGET execute AND TARGET plan-synth AND TARGET cmd-gen AND TARGET fmp-pb)
+  add_test(NAME guarantees_generated
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/guarantee/check_guarantees.py
+            --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_CURRENT_BINARY_DIR}/guarantee --generate 10 --gen-seed 1
+            --scales 1,0.1 --worlds 200 --seed 1 --jobs 2)
+  set_tests_properties(guarantees_generated PROPERTIES PROCESSORS 2 TIMEOUT 300)
+endif()

@@ -85,7 +85,11 @@ def check_task(opts, path, index):
     rows = []
     for scale in opts.scales:
         p, c = os.path.join(d, f"x{scale}.plan.pb"), os.path.join(d, f"x{scale}.commands.pb")
-        run([tool(opts, "plan-synth"), path, cs, g, "-o", p, "--quiet", "--uncertainty-scale", scale], ok=(0, NO_PLAN))
+        try:
+            run([tool(opts, "plan-synth"), path, cs, g, "-o", p, "--quiet", "--uncertainty-scale", scale], ok=(0, NO_PLAN))
+        except PipelineError as e:  # a tool's own defect on a valid task: a failure of the test
+            rows.append(dict(task=name, path=path, scale=scale, flag="ERROR", kind="pipeline", error=str(e)))
+            continue
         m = re.search(r"^flag:\s*(\S+)", run([tool(opts, "fmp-pb"), "summary", p]), re.M)
         flag = m.group(1) if m else "?"
         if flag not in PROMISED:
@@ -103,7 +107,8 @@ def check_task(opts, path, index):
 
 
 def load_known(path):
-    """Known failures: lines `TASK SCALE KIND CAUSE...  # why` (CAUSE as execute names it)."""
+    """Known failures: lines `TASK SCALE KIND CAUSE...  # why` (KIND default, shape-errors or pipeline;
+    CAUSE as execute names it, or `error` for a pipeline error)."""
     known = []
     if not path or not os.path.exists(path):
         return known
@@ -174,7 +179,15 @@ def main():
     print(f"| task | scale | flag | worlds | feasible | success (plan) | failures by cause | position baseline |")
     print(f"| --- | --- | --- | --- | ---: | --- | --- | --- |")
     unexpected, known_hits, promised = [], 0, 0
+    errors = []
     for r in rows:
+        if r["kind"] == "pipeline":
+            print(f"| {r['task']} | x{r['scale']} | ERROR | - | - | - | - | - |")
+            if any(k[0] == r["task"] and k[1] == r["scale"] and k[2] == "pipeline" for k in known):
+                known_hits += 1
+            else:
+                errors.append(r)
+            continue
         if r["kind"] == "-":
             print(f"| {r['task']} | x{r['scale']} | {r['flag'][10:]} | - | - | - | - | - |")
             continue
@@ -190,13 +203,16 @@ def main():
             unexpected.append((r, f, cause))
     plans = sum(1 for r in rows if r["kind"] == "default")
     print(f"\n{len({r['task'] for r in rows})} tasks, {plans} FREE or GUARANTEED plans, {promised} runs of "
-          f"{opts.worlds} worlds; {len(unexpected)} failing trials, {known_hits} known failures left")
+          f"{opts.worlds} worlds; {len(unexpected)} failing trials, {len(errors)} pipeline errors, {known_hits} known "
+          f"failures left")
+    for r in errors:
+        print(f"ERROR {r['task']} ({r['path']}) x{r['scale']}: {r['error']}")
     for r, f, cause in unexpected:
         replay = " ".join([os.path.join(opts.bin, "execute"), r["commands"], "--trials", str(f["trial"] + 1), "--seed",
                            str(opts.seed)] + r["extra"])
         print(f"FAIL {r['task']} ({r['path']}) x{r['scale']} {r['flag'][10:]} worlds {r['kind']}: trial {f['trial']} "
               f"(world seed {f['world_seed']}): {cause} at motion {f['motion']}: {f['detail']}  [replay: {replay}]")
-    return 1 if unexpected else 0
+    return 1 if unexpected or errors else 0
 
 
 if __name__ == "__main__":
