@@ -6,7 +6,9 @@
 #   make deps     install missing Debian packages (scripts/deps.sh)
 #   make goldens  regenerate the golden files of tests/lit (review them in the diff)
 #   make plans    every sample's plan in $(OUT)/<sample>/ (pipelines/plans.mk, cached by make)
-#   make study    every sample's plan (x1, x0.1) run in 1,000 sampled worlds, plan vs baseline (pipelines/study.py)
+#   make study    the study (pipelines/Snakefile, docs/STUDIES.md): every sample's plan run in 1,000 sampled
+#                 worlds against the baselines, the tolerance margins and design sweeps, their tables
+#                 and plots written into docs/; cached by Snakemake (a second run does nothing)
 #   make guarantees  every FREE or GUARANTEED plan of 50 generated tasks (x1, x0.1) and of the samples
 #                 (x1, x0.1, x0.01) in 1,000 worlds of each kind, with the position baseline (before a merge)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL); the default
@@ -15,7 +17,10 @@
 #                 (bench/run.sh, docs/BENCHMARKS.md)
 #   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
-#   make format / make lint   clang-format / clang-tidy + cppcheck (the tests do not need them)
+#   make readme-picture  the demo's plan picture, copied to docs/peg-in-hole-plan.svg (the README's)
+#   make format   clang-format every C++ file in place (.clang-format: Google style, 120 columns)
+#   make format-check  list the files clang-format would change (scripts/format-check.sh; exit 1 if any)
+#   make lint     clang-tidy + cppcheck (the tests need neither)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 SAMPLE ?= peg-in-hole
@@ -38,7 +43,7 @@ SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-r
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps build configure test demo goldens plans study guarantees bench fuzz sanitize format lint clean
+.PHONY: all deps build configure test demo readme-picture goldens plans study guarantees bench fuzz sanitize format format-check lint clean
 
 all: build
 
@@ -64,6 +69,12 @@ demo: build
 	@echo "outputs in $(OUT)/$(SAMPLE)/ (fmp-pb dump FILE shows any .pb as text)"
 	@ls $(OUT)/$(SAMPLE)/*.svg 2>/dev/null | sed 's/^/pictures: /' || echo "pictures: none (render not built)"
 
+readme-picture: build
+	@$(MAKE) --no-print-directory -f pipelines/pipeline.mk TASK=samples/peg-in-hole/task.txtpb \
+	  OUT=$(OUT)/peg-in-hole BIN=$(BUILD)/bin $(OUT)/peg-in-hole/plan.svg
+	@cp $(OUT)/peg-in-hole/plan.svg docs/peg-in-hole-plan.svg
+	@echo "docs/peg-in-hole-plan.svg: from $(OUT)/peg-in-hole/plan.svg"
+
 goldens: build
 	@scripts/regen-goldens.sh $(BUILD)/bin
 
@@ -71,7 +82,7 @@ plans: build
 	@$(MAKE) --no-print-directory -f pipelines/plans.mk OUT=$(OUT) BIN=$(BUILD)/bin
 
 study: build
-	@python3 pipelines/study.py --bin $(BUILD)/bin --out $(OUT)/study
+	@snakemake -s pipelines/Snakefile --cores $(JOBS) --config bin=$(BUILD)/bin out=$(OUT)/study
 
 GUARANTEE_TASKS ?= 50
 GUARANTEE_WORLDS ?= 1000
@@ -105,7 +116,10 @@ bench:
 	@BENCH_FULL=$(BENCH_FULL) BENCH_QUICK=$(BENCH_QUICK) BENCH_ONLY=$(BENCH_ONLY) bench/run.sh $(BUILD)-bench
 
 format:
-	@clang-format -i $$(git ls-files '*.cc' '*.h')
+	@clang-format --style=file -i $$(git ls-files '*.cc' '*.h')
+
+format-check:
+	@scripts/format-check.sh
 
 lint: configure
 	@clang-tidy -p $(BUILD) --quiet $$(git ls-files 'src/*.cc' 'tools/*.cc') 2>/dev/null | grep -E 'warning|error' || true

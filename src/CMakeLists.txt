@@ -1,5 +1,6 @@
 # The core library: one static library per module, each with an fmp::<module> alias.
-# Dependencies point one way only (see the top-level CMakeLists.txt).
+# Dependencies point one way only; docs/DESIGN.md section 1 states the graph, and ctest's
+# design_module_graph checks it against these targets.
 
 function(fmp_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
@@ -7,9 +8,14 @@ function(fmp_module name)
   target_include_directories(fmp_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
   target_link_libraries(fmp_${name} PUBLIC ${M_DEPS})
   add_library(fmp::${name} ALIAS fmp_${name})
+  set_property(GLOBAL APPEND PROPERTY FMP_MODULES ${name})
 endfunction()
 
-fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc)
+# common: the tool layer, the error type, SHA-256 (OpenSSL's libcrypto) and temporary files.
+find_package(OpenSSL REQUIRED)
+fmp_module(common SOURCES common/error.cc common/cli.cc common/sha256.cc common/temp_file.cc
+          common/status_line.cc
+  DEPS OpenSSL::Crypto)
 
 # geometry: the only module that includes CGAL. Each .cc here that includes CGAL is one
 # expensive translation unit; keep their number small.
@@ -44,7 +50,7 @@ fmp_module(planning
   DEPS fmp::graph fmp::uncertainty)
 
 # motion: the motion commands of a plan and the thesis' Compute-motion and Terminate (4.4, 4.5.1;
-# DESIGN.md section 5), shared by cmd-gen, the executor and the robot server.
+# DESIGN.md section 5), used by cmd-gen and the executor (the robot server needs none of it).
 fmp_module(motion
   SOURCES motion/motion.cc
   DEPS fmp::planning)
@@ -64,7 +70,7 @@ fmp_module(sim
           sim/simulated_robot.cc sim/simulate_motion.cc
   DEPS fmp::io Eigen3::Eigen)
 
-# simcheck: the check of the evaluation by simulation (motion-eval --simulate, issue 9 item 4):
+# simcheck: the check of the evaluation by simulation (motion-eval --simulate):
 # the glue between the independent physics (sim) and the planner's verdicts (planning).
 fmp_module(simcheck
   SOURCES simcheck/simcheck.cc simcheck/sweep.cc
@@ -73,7 +79,7 @@ fmp_module(simcheck
 # execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
-  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc
+  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc execute/merge.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "motion/tolerances.h"
 #include "planning/plan_path.h"
 #include "uncertainty/force_domain.h"
 #include "uncertainty/friction_cone.h"
@@ -415,7 +416,7 @@ double ConeDistance(const std::vector<Vec3>& generators, const Vec3& f) {
       int piv = p;
       for (int r = p + 1; r < k; ++r)
         if (std::abs(G[r][p]) > std::abs(G[piv][p])) piv = r;
-      if (std::abs(G[piv][p]) < kNnlsPivot) return false;
+      if (std::abs(G[piv][p]) < kGramPivot) return false;
       for (int c = 0; c < 4; ++c) std::swap(G[p][c], G[piv][c]);
       for (int r = 0; r < k; ++r)
         if (r != p) {

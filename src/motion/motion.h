@@ -1,6 +1,6 @@
 // Motion commands (thesis 4.4 and 4.5.1; DESIGN.md section 5): GenerateCommands turns a plan into
 // one motion per arc (proto/commands.proto); ComputeMotion and Terminate are the thesis'
-// Compute-motion() and Terminate(), shared by the executor and the robot server.
+// Compute-motion() and Terminate(), which the executor (src/execute) runs every control period.
 //
 // Velocity law (4.4.1, eq. 4.3 / 4.5 re-anchored): every control period the measured configuration
 // is located on the nominal C-arc (its closest point, parameter s*), and the commanded velocity
@@ -36,10 +36,6 @@ constexpr double kFeltDesiredFraction = 0.2;
 // A force lies in a cone of cone edges when its residual off the cone is at most this fraction of
 // its magnitude plus eps_f (dimensionless).
 constexpr double kConeResidualFraction = 1e-3;
-// ConeDistance (NNLS): a pivot below this on the unit generators' Gram matrix means dependent
-// generators; a gradient below this times (1 + |f|) ends the fit.
-constexpr double kNnlsPivot = 1e-12;
-constexpr double kNnlsGradient = 1e-12;
 // The TCC cylinder is at least this wide (mm) and high (rad), so that a zero uncertainty still
 // lets the motion end (the velocity law reaches the goal to rounding).
 constexpr double kMinTccRadiusMm = 1e-4;
