@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "geometry/exact.h"
 #include "sim/random.h"
 
 namespace fmp::execute {
@@ -50,9 +51,7 @@ double MagnitudeQ(const std::array<double, 3>& f, double rho) {
 class Trial {
  public:
   Trial(const Executor& ex, sim::TrialRobot& robot, bool keep)
-      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(EstimateBound(ex), ex.follower().rho(),
-                  {ex.follower().task().goal.x, ex.follower().task().goal.y, ex.follower().task().goal.phi_rad},
-                  ex.options().estimate_rotation) {}
+      : ex_(ex), f_(ex.follower()), robot_(robot), keep_(keep), estimate_(ex.estimate_model()) {}
 
   TrialResult Run(int trial, std::uint64_t seed);
 
@@ -69,24 +68,39 @@ class Trial {
   void EstimateParameters(const std::vector<int>& contacts);
   void EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured);
   std::vector<int> NextKeptContacts(int i) const;
+  // The measured configuration in the nominal C-space of the motion's static object (W_j(c),
+  // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
-    return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config()) : s_.config();
+    return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config(), object_)
+                                                                        : s_.config();
   }
+  // The static object of a motion's contacts (kept, expected, goal, start), or the goal's object.
+  int MotionObject(const Motion& m) const;
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
   TrialResult RobotFailed(const Error& e);
   TrialResult Finish();
   bool Jammed(int i);
+  // A motion starts its windows anew (jam, stall, stop): the periods of the motion before say
+  // nothing about this one's progress (a motion reversing the one before it nets no displacement
+  // over a window that spans both).
+  void StartWindows();
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
-  // The measured configuration moved less than kGoalStopFraction of the motion's step in the last
-  // period (one period: pressing on at speed against the goal would build the force past the limit).
-  bool StoppedLastPeriod(const Motion& m) const;
+  // The configurations (measured, or the truth's real ones) stayed within kGoalStopFraction of the
+  // motion's step per period (times kGoalStopPeriods) of where they were kGoalStopPeriods ago.
+  bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
   bool IntoContactGoal(int i) const {
     return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size();
   }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
+  // Within the contact domain of the motion's arc end: its TCC cylinder widened by the worlds'
+  // deviations (eps_pr + eps_s + eps_m, scaled), the orientation also by that radius over rho.
+  bool NearArcEnd(const Motion& m, const graph::Config& c) const;
+  // Over the last kBlockedPeriods periods the measured configuration got less than kStallFraction
+  // of what was commanded (|v| T in q, summed) away from where it was, and something was commanded.
+  bool Blocked() const;
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
@@ -103,8 +117,11 @@ class Trial {
   Sensing s_;
   TrialResult out_;
   int periods_ = 0;
+  int object_ = 0;                // the static object whose frame the current motion runs in
   int contact_run_ = 0;           // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
+  std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
+  std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kBlockedPeriods periods
   bool failed_ = false;
   std::shared_ptr<Error> robot_error_;
 };
@@ -157,10 +174,12 @@ TrialResult Trial::Finish() {
   sum.set_time_s(s_.measured.t_s);
   sum.set_periods(periods_);
   *sum.mutable_final_real() = ConfigurationOf(s_.truth.real);
+  // The estimate in the goal's object's frame (its translation, and the orientation's offset).
+  const int g = ex_.goal_object();
   sum.set_estimates(estimate_.rows());
-  sum.set_estimate_x_mm(estimate_.x());
-  sum.set_estimate_y_mm(estimate_.y());
-  sum.set_estimate_phi_rad(estimate_.theta());
+  sum.set_estimate_x_mm(estimate_.x(g));
+  sum.set_estimate_y_mm(estimate_.y(g));
+  sum.set_estimate_phi_rad(estimate_.theta(g) + estimate_.psi());
   out_.robot_error = robot_error_;
   return out_;
 }
@@ -168,10 +187,16 @@ TrialResult Trial::Finish() {
 // Task-execution (thesis 4.5.1): every motion of the solution sequence until its termination
 // condition holds; the baseline follows the same arcs as a position-controlled path.
 void Trial::TaskExecution() {
-  for (int i = 0; i < f_.commands().motions_size(); ++i) {
+  const int n = f_.commands().motions_size();
+  for (int i = 0; i < n; ++i) {
     const bool ok = ex_.options().mode == Mode::kPosition ? FollowPositionPath(i) : FollowMotion(i);
     if (!ok) return;
   }
+  // At a contact goal the robot stops and M comes to rest (the judge asks for it at rest over these
+  // periods: a part that goes on moving without a command, or a robot whose arm does, is not seated).
+  if (world_.goal_in_contact)
+    for (int k = 0; k < kGoalStopPeriods; ++k)
+      if (!Advance({0, 0, 0}, n - 1)) return;
 }
 
 // One motion: DO Compute-motion, Execute-motion, Get-sensory-information, Estimate-parameters
@@ -179,9 +204,11 @@ void Trial::TaskExecution() {
 // already holds (e.g. a contact kept from the previous one) commands nothing. A guarded motion
 // stopped by a contact it can comply with resumes compliant there (thesis 4.4).
 bool Trial::FollowMotion(int i) {
+  StartWindows();
   Motion resumed;
   const Motion* m = &f_.commands().motions(i);
   SetAccommodation(*m);
+  object_ = MotionObject(*m);
   const int budget = Budget(*m);
   const Motion* original = m;
   bool supported = false;  // until_support_lost: the kept contacts' force felt in this motion
@@ -210,7 +237,7 @@ bool Trial::FollowMotion(int i) {
     // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
     // a compliant slide that loads a goal contact on the way goes on (the planner's promise for
     // it, planning::ConfigurationVerdict::into_goal).
-    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !StoppedLastPeriod(*m))
+    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m))
       t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") {
@@ -238,9 +265,19 @@ bool Trial::FollowMotion(int i) {
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (!original->until_support_lost() && k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c))
       return true;
+    // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
+    // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
+    // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
+    // tolerance is the task's.
+    if (!original->until_support_lost() && k >= kStallPeriods && m->tcf().expected_contacts_size() == 0 &&
+        !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(*m, c))
+      return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
-    if (Stalled(*m, k)) {
+    // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
+    // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
+    // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.
+    if (Stalled(*m, k) && !(m->into_contact_goal() && m->tcf().expected_contacts_size() > 0) && graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
       const motion::Vec3 press = motion::PressVelocity(f_, *m, c);
       v[0] += press[0], v[1] += press[1], v[2] += press[2] / f_.rho();
     }
@@ -273,34 +310,44 @@ bool Trial::NoProgress(const Motion& m) const {
   return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
 }
 
-bool Trial::StoppedLastPeriod(const Motion& m) const {
-  if (recent_.size() < 2) return false;
+bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) const {
+  if (int(configs.size()) <= kGoalStopPeriods) return false;
   const double asked = m.speed_mm_s() * f_.commands().control_period_s();
-  return graph::QDistance(recent_[recent_.size() - 2], recent_.back(), f_.rho()) < kGoalStopFraction * asked;
+  const graph::Config& first = configs[configs.size() - 1 - kGoalStopPeriods];
+  for (size_t k = configs.size() - kGoalStopPeriods; k < configs.size(); ++k)
+    if (graph::QDistance(first, configs[k], f_.rho()) >= kGoalStopFraction * asked * kGoalStopPeriods) return false;
+  return true;
 }
 
 // TCC in contact space (thesis 4.5.1): the goal's Termination Configuration Domain is its Contact
 // Configuration Domain, wider than the eps_pr x eps_phir cylinder the commands state by the static
 // and manipulated deviations. A motion in contact (or to a contact goal) that has stopped (the real
 // C-arc ends here: the velocity law cannot carry it further) within that domain, the goal's contacts
-// loaded (the measured force in their cones; none for a contact arc ending in free space), is done.
-bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
-  if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
-    return false;
+// loaded (the measured force in their Generalized Force Domain; none for a contact arc ending in
+// free space), is done.
+bool Trial::NearArcEnd(const Motion& m, const graph::Config& c) const {
   const double scale = f_.commands().uncertainty_scale() > 0 ? f_.commands().uncertainty_scale() : 1;
   const auto& g = m.tcc().goal();
   const double radius = m.tcc().radius_mm() + m.tcf().identify_radius_mm() * scale;
   if (std::hypot(c.x - g.x(), c.y - g.y()) > radius) return false;
-  if (std::abs(c.phi - g.phi_rad()) > m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale) return false;
+  // The orientation widened by eps_phir and by that radius in q (rho dphi): along a contact arc that
+  // turns M as it moves, a face met early by its deviation stops M at another orientation (l-peg's
+  // arc 20, turning 10 degrees over 2.8 mm: 0.02 degree off at 0.008 mm from its end).
+  const double phi_slack = m.tcc().half_height_rad() + f_.task().eps_phir_rad * scale + radius / f_.rho();
+  return std::abs(c.phi - g.phi_rad()) <= phi_slack;
+}
+
+bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
+  if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
+    return false;
+  if (!NearArcEnd(m, c)) return false;
   const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
   const double magnitude = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + fq[2] * fq[2]);
   if (magnitude < m.tcf().min_force_n()) return false;
   std::vector<int> goal;
   for (const auto& w : m.tcc().goal_contacts()) goal.push_back(w.contact());
   if (goal.empty()) return true;  // a contact arc ending in free space, stopped at its real end
-  const double mu = std::max(f_.task().friction.mu_max, f_.commands().mu());
-  const double tolerance = m.tcf().eps_f_n() + m.tcf().identify_radius_mm() * scale / f_.rho() * magnitude;
-  return motion::InCones(f_, goal, c, fq, mu, tolerance);
+  return motion::InForceDomain(f_, goal, c, fq);
 }
 
 // The position baseline: the motion's nominal arc as a path in time (speed along it in q), the
@@ -308,6 +355,7 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
 // accommodation, no force termination, no compliance. Done when the path's time is over and the
 // measured configuration lies in the TCC cylinder of the arc's end.
 bool Trial::FollowPositionPath(int i) {
+  StartWindows();
   const Motion& m = f_.commands().motions(i);
   const graph::CellArc arc = motion::ArcOf(m);
   const double T = f_.commands().control_period_s();
@@ -328,8 +376,14 @@ bool Trial::FollowPositionPath(int i) {
 // Execute-motion, Get-sensory-information, and the failure conditions seen in the new state.
 bool Trial::Advance(const motion::Vec3& velocity, int i) {
   ExecuteMotion(robot_, velocity);
+  const double T = f_.commands().control_period_s(), rho = f_.rho();
+  asked_.push_back(T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] +
+                                 rho * rho * velocity[2] * velocity[2]));
+  if (int(asked_.size()) > kBlockedPeriods) asked_.pop_front();
   s_ = GetSensoryInformation(robot_);
   ++periods_;
+  real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
+  if (int(real_.size()) > kGoalStopPeriods + 1) real_.pop_front();
   auto& sum = out_.summary;
   sum.set_peak_force_n(std::max(sum.peak_force_n(), s_.truth.contact_force_n));
   if (keep_) {
@@ -348,6 +402,21 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
   return true;
 }
 
+void Trial::StartWindows() {
+  contact_run_ = 0;
+  recent_.clear();
+  recent_.push_back(s_.config());
+  asked_.clear();
+}
+
+bool Trial::Blocked() const {
+  if (int(asked_.size()) < kBlockedPeriods || int(recent_.size()) <= kBlockedPeriods) return false;
+  double asked = 0;
+  for (double a : asked_) asked += a;
+  const double moved = graph::QDistance(recent_[recent_.size() - 1 - kBlockedPeriods], recent_.back(), f_.rho());
+  return asked > kMinBlockedAskMm && moved < kStallFraction * asked;
+}
+
 bool Trial::Jammed(int i) {
   contact_run_ = s_.truth.contacts > 0 ? contact_run_ + 1 : 0;
   recent_.push_back(s_.config());
@@ -355,7 +424,11 @@ bool Trial::Jammed(int i) {
   if (contact_run_ < kJamPeriods || int(recent_.size()) <= kJamPeriods) return false;
   const Motion& m = f_.commands().motions(i);
   const double asked = m.speed_mm_s() * f_.commands().control_period_s() * kJamPeriods;
-  return graph::QDistance(recent_.front(), recent_.back(), f_.rho()) < kJamFraction * asked;
+  // The path travelled, not the net displacement: a part that turns back within the window (the
+  // press at a stall reversing a tilt) has moved.
+  double path = 0;
+  for (size_t k = 1; k < recent_.size(); ++k) path += graph::QDistance(recent_[k - 1], recent_[k], f_.rho());
+  return path < kJamFraction * asked;
 }
 
 // The real reference point outside the task's workspace, widened by the estimate's bound (the
@@ -388,6 +461,17 @@ std::vector<int> Trial::NextKeptContacts(int i) const {
   return out;
 }
 
+int Trial::MotionObject(const Motion& m) const {
+  for (const auto* list : {&m.kept_contacts(), &m.tcf().expected_contacts(), &m.tcc().goal_contacts(), &m.start_contacts()})
+    for (const auto& w : *list) {
+      const int k = w.contact();
+      if (k < 0 || k >= int(f_.model().contacts().size())) continue;
+      const auto& c = f_.model().contacts()[k].proto;
+      if (c.type() == fmp::v1::Contact::TYPE_A || c.type() == fmp::v1::Contact::TYPE_B) return c.static_object();
+    }
+  return ex_.goal_object();
+}
+
 bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
   failed_ = true;
   auto& sum = out_.summary;
@@ -405,9 +489,10 @@ bool Trial::Fail(TrialOutcome outcome, int i, const std::string& detail) {
 }
 
 // Every motion done: success when M is at the world's goal within the tolerance (the force limit
-// held, or the trial would have stopped); for a contact goal, when M touches every static edge the
-// nominal goal touches, in the world's geometry (io/contact_goal.h; the robot's Truth): the distance
-// to the world's goal is reported, not judged (docs/DECISIONS.md "Success of a contact goal").
+// held, or the trial would have stopped); for a contact goal, when M is at rest, touches every static
+// edge the nominal goal touches, in the world's geometry (io/contact_goal.h; the robot's Truth), and,
+// where the world's goal is carried rigidly (sim::TrialWorld::goal_carried), is within the tolerance
+// of it (DESIGN.md section 6). With shape errors no rigid motion carries the goal: the edges decide.
 void Trial::Judge() {
   auto& sum = out_.summary;
   const geometry::Pose& r = s_.truth.real;
@@ -415,23 +500,28 @@ void Trial::Judge() {
   const double rad = std::abs(r.phi_rad - world_.goal.phi_rad);
   sum.set_goal_error_mm(mm);
   sum.set_goal_error_rad(rad);
+  const int last = f_.commands().motions_size() - 1;
+  const std::string where = Num(mm) + " mm, " + Num(rad * 180 / M_PI) + " deg from the goal";
+  const bool within = mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad;
   if (world_.goal_in_contact) {
-    if (s_.truth.goal_contacts_held) {
+    // Seated: at rest (a part still turning on its way is not), touching every goal edge, and where
+    // the world's goal is carried rigidly, within the tolerance of it (DESIGN.md section 6).
+    if (!Stopped(real_, f_.commands().motions(last))) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not at rest at the contact goal (" + where + ")");
+    } else if (!s_.truth.goal_contacts_held) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not touching every edge of the contact goal (" + where + ")");
+    } else if (world_.goal_carried && !within) {
+      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "touching every goal edge, but " + where);
+    } else {
       sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
-      return;
     }
-    const int last = f_.commands().motions_size() - 1;
-    Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last,
-         "not touching every edge of the contact goal (" + Num(mm) + " mm, " + Num(rad * 180 / M_PI) +
-             " deg from the goal)");
     return;
   }
-  if (mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad) {
+  if (within) {
     sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
     return;
   }
-  const int last = f_.commands().motions_size() - 1;
-  Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, Num(mm) + " mm, " + Num(rad * 180 / M_PI) + " deg from the goal");
+  Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, where);
 }
 
 }  // namespace
@@ -469,8 +559,34 @@ io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& pa
 
 std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }
 
+namespace {
+
+// The static object nearest to M placed at the task's goal (the one the world's goal is carried
+// with, sim/world.h).
+int GoalObject(const io::TaskModel& task) {
+  const geometry::Ring placed = geometry::Place(task.goal, task.manipulated.ring);
+  int best = 0;
+  double best_d = INFINITY;
+  for (size_t k = 0; k < task.statics.size(); ++k) {
+    const double d = geometry::Classify(placed, task.statics[k].ring) != geometry::Overlap::kSeparate
+                         ? 0
+                         : geometry::BoundaryDistance(placed, task.statics[k].ring);
+    if (d < best_d) best_d = d, best = static_cast<int>(k);
+  }
+  return best;
+}
+
+}  // namespace
+
 Executor::Executor(const fmp::v1::Commands& commands, const std::string& path, const Options& options)
-    : follower_(commands, path), options_(options), limits_(LimitsOf(follower_.task())) {
+    : follower_(commands, path),
+      options_(options),
+      limits_(LimitsOf(follower_.task())),
+      estimate_model_(EstimateModelOf(io::ScaleUncertainty(follower_.task(), commands.uncertainty_scale() > 0
+                                                                                  ? commands.uncertainty_scale()
+                                                                                  : 1),
+                                      options.estimate_rotation)),
+      goal_object_(GoalObject(follower_.task())) {
   if (options.goal_tolerance_mm > 0) limits_.goal_tolerance_mm = options.goal_tolerance_mm;
   if (options.goal_tolerance_rad > 0) limits_.goal_tolerance_rad = options.goal_tolerance_rad;
   if (commands.motions_size() == 0) throw Error(ExitCode::kDataError, path, "the commands hold no motion");

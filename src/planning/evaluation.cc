@@ -207,12 +207,12 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   }
   if (v.motion.size() != 1 || v.motion[0].modes[0] != v.region.mode) return v.reason = Reason::kAmbiguousMotion, v;
   // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+. On the
-  // contact itself (d1 = 0: the observation is the nominal contact configuration) there is no error
-  // to reduce, and the robust slide is the motion (our reading, docs/EVALUATION.md).
+  // contact itself (d1 = 0) the error grows at |v_t - v_N| unless the two motions agree: reading
+  // d1 = 0 as "no error to reduce" labelled pocket-field's contact arcs GUARANTEED, and its plan
+  // then succeeded in 0 to 33 of 100 sampled worlds (docs/EVALUATION.md).
   v.v_N = v.motion[0].velocity;
   Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
-  if (v.d1 <= kOnContactMm) return v;
-  v.d2_rate = Dot3(e, dv) / v.d1;
+  v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : std::sqrt(Dot3(dv, dv));
   if (!(v.d2_rate < 0)) v.reason = Reason::kErrorNotReduced;
   return v;
 }

@@ -188,6 +188,8 @@ class Synthesis {
   std::optional<Approach> ApproachOf(const Candidate& c) const;
   std::optional<std::vector<PlanArc>> StraightFree(const geometry::Pose& a, const geometry::Pose& b) const;
   void MarkSupportLost(std::vector<PlanArc>* arcs) const;
+  // Whether the arc's end moves into the contact's face (its outward normal against the tangent).
+  bool ArrivesAgainst(const PlanArc& pa, int contact) const;
   bool MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts) const;
   std::optional<fmp::v1::Localization> LocalizationAt(const Config& c, const std::vector<int>& contacts) const;
   const Evaluator* EvaluatorFor(const PlanArc& arc, bool held);
@@ -236,9 +238,6 @@ PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
 
 // A contact arc followed by one that trades some of its contacts for others (a slide that reaches
 // the end of its face, where another face takes over: a peg sliding off a top face into its hole)
-// ends when its support is lost (PlanArc.until_support_lost).
-// A contact arc followed by one that trades some of its contacts for others (a slide that reaches
-// the end of its face, where another face takes over: a peg sliding off a top face into its hole)
 // ends when its support is lost (PlanArc.until_support_lost). The contacts it releases then cannot
 // recur while the arcs after it move against their faces' normals (the part stays below the face's
 // level, past its end): those arcs carry them as departed_contacts.
@@ -254,7 +253,12 @@ void Synthesis::MarkSupportLost(std::vector<PlanArc>* arcs) const {
     std::sort(theirs.begin(), theirs.end());
     const bool drops = !std::includes(theirs.begin(), theirs.end(), mine.begin(), mine.end());
     const bool adds = !std::includes(mine.begin(), mine.end(), theirs.begin(), theirs.end());
-    pa.set_until_support_lost(drops && adds);
+    // A contact the next arc adds that the arc's end moves into is met by force (TCF ends the arc
+    // there), not found where a support ends (pocket-field: a corner slide into the pocket's wall).
+    std::vector<int> added;
+    std::set_difference(theirs.begin(), theirs.end(), mine.begin(), mine.end(), std::back_inserter(added));
+    const bool met = std::any_of(added.begin(), added.end(), [&](int k) { return ArrivesAgainst(pa, k); });
+    pa.set_until_support_lost(drops && adds && !met);
     if (!pa.until_support_lost()) continue;
     std::vector<int> departed;
     std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(), std::back_inserter(departed));
@@ -328,6 +332,18 @@ const Evaluator* Synthesis::EvaluatorFor(const PlanArc& arc, bool held) {
 
 // Whether the arc moves against the outward normal of every one of the contacts' faces (by more
 // than the normals' turn under the uncertainty) at its start, middle and end.
+bool Synthesis::ArrivesAgainst(const PlanArc& pa, int contact) const {
+  if (!ev_) return false;
+  const CellArc arc = CellArcOf(pa);
+  const Config c = graph::AtArc(model_, arc, 1);
+  const uncertainty::Vec3 t = ArcTangent(model_, arc, 1, rho_);
+  const uncertainty::ContactFrame f = uncertainty::FrameOf(model_.contacts()[contact], {c.x, c.y}, c.phi, rho_);
+  // In q (the turn included: a turning part can press a face its translation slides along).
+  const double speed = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  const double n = std::sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]);
+  return speed > 0 && n > 0 && (f.N[0] * t[0] + f.N[1] * t[1] + f.N[2] * t[2]) / n < -kAgainstNormal * speed;
+}
+
 bool Synthesis::MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts) const {
   if (!ev_) return false;
   const CellArc arc = CellArcOf(pa);

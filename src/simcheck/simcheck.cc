@@ -134,9 +134,13 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
   return "";
 }
 
+}  // namespace
+
 std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
-  if (v.label == Label::kAmbiguous) return "";
+  // The contact identification is an outer bound whatever the label: counted before the label's
+  // promise is asked for.
   if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is not in C of the configuration where it occurred";
+  if (v.label == Label::kAmbiguous) return "";
   if (w.kind != WorldCheck::Kind::kInCompatible && w.kind != WorldCheck::Kind::kBeyond) return "";
   if (!w.motion_disagreement.empty()) return w.motion_disagreement;
   if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)
@@ -144,6 +148,8 @@ std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   if (v.label == Label::kGuarded && w.judged_force && !w.identified) return "the sensed force does not identify the contact";
   return "";
 }
+
+namespace {
 
 // The loaded contacts of the first loaded period, as index contacts (sorted; -1: unknown to the
 // model), their labels and states in the same order.
@@ -308,17 +314,25 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
   within.eps_tau_nmm = b.eps_tau_nmm;
   SimulationCheck s;
   s.label = v.label;
-  s.worlds = worlds;
+  s.target = worlds;
+  s.max_draws = options.max_draws > 0 ? options.max_draws : kDrawsPerJudgedWorld * worlds;
   sim::SampleOptions sample;
   sample.shape_errors = options.shape_errors;
   sample.only = options.only;
-  for (int k = 0; k < worlds; ++k) {
+  for (int k = 0; k < s.max_draws && s.judged < s.target; ++k) {
     sim::World world = sim::SampleWorld(within, sim::DeriveSeed(seed, static_cast<std::uint64_t>(k)), sample);
-    // With shape errors the nominal contact goal rarely touches exactly (sim::CheckGoal): such a
-    // world can still be simulated, its goal the nominal one (no rigid part carries it).
-    if (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact)
-      world.status = sim::WorldStatus::kFeasible;
+    ++s.worlds;
+    // A world whose goal is not free or not a contact is a world of the bounds: the verdict speaks
+    // for it. With keep_goal_not_contact a contact goal that no longer touches is measured too (with
+    // shape errors its goal is the nominal one: no rigid part carries it).
+    const bool goal_infeasible =
+        world.status == sim::WorldStatus::kGoalNotFree || world.status == sim::WorldStatus::kGoalNotContact;
+    const bool measure_goal = !goal_infeasible || (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact);
+    if (goal_infeasible) world.status = sim::WorldStatus::kFeasible;
     WorldCheck w = CheckWorld(ev, task, v, world, options);
+    if (!measure_goal) w.goal_measured = w.ended_at_goal = w.ended_stopped = w.ended_touching_goal = false;
+    s.judged += w.kind != WorldCheck::Kind::kUnrealizable;
+    s.goal_infeasible += goal_infeasible && w.kind != WorldCheck::Kind::kUnrealizable;
     ++s.count[static_cast<int>(w.kind)];
     s.backed_off += w.outcome.backed_off_mm > 0;
     s.judged_force += w.judged_force;
@@ -351,7 +365,8 @@ std::string Labels(const WorldCheck& w) {
   return w.contact_labels.size() == 1 ? out : "{" + out + "}";
 }
 std::string Verdict(const SimulationCheck& s) {
-  if (s.label == Label::kAmbiguous) return "no promise (AMBIGUOUS)";
+  if (s.label == Label::kAmbiguous)
+    return s.confirms() ? "no promise (AMBIGUOUS)" : "CONTRADICTS the model (a contact outside it, AMBIGUOUS)";
   return s.confirms() ? "confirms the verdict" : "CONTRADICTS the verdict";
 }
 
@@ -359,7 +374,9 @@ std::string Verdict(const SimulationCheck& s) {
 
 std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
-  std::string out = "simulation: " + std::to_string(s.worlds) + " worlds: ";
+  std::string out = "simulation: " + std::to_string(s.judged) + " worlds judged of " + std::to_string(s.worlds) +
+                    " drawn (target " + std::to_string(s.target) + ", at most " + std::to_string(s.max_draws) +
+                    " draws; " + std::to_string(s.goal_infeasible) + " judged with their goal not free or not a contact): ";
   for (int k = 0; k < 5; ++k)
     out += std::string(k ? ", " : "") + WorldKindName(static_cast<WorldCheck::Kind>(k)) + " " + std::to_string(s.count[k]);
   out += "; backed off " + std::to_string(s.backed_off) + "; identified by force " + std::to_string(s.identified) +
@@ -394,13 +411,19 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
            " of them inside the goal domain (eps_pr, eps_phir of the world's goal), " +
            std::to_string(s.stopped_touching_goal) + " touching every goal edge\n";
   out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
-         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal)\n";
+         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal" +
+         (s.judged < s.target ? "; only " + std::to_string(s.judged) + " of " + std::to_string(s.target) +
+                                    " worlds judged in " + std::to_string(s.worlds) + " draws"
+                              : "") +
+         ")\n";
   return out;
 }
 
 std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
-  std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"counts\": {";
+  std::string out = "{\"worlds\": " + std::to_string(s.worlds) + ", \"judged\": " + std::to_string(s.judged) +
+                    ", \"target\": " + std::to_string(s.target) + ", \"max_draws\": " + std::to_string(s.max_draws) +
+                    ", \"goal_infeasible\": " + std::to_string(s.goal_infeasible) + ", \"counts\": {";
   for (int k = 0; k < 5; ++k)
     out += std::string(k ? ", " : "") + planning::JsonQuote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
@@ -410,7 +433,7 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
          ", \"stopped\": " + std::to_string(s.stopped) + ", \"stopped_at_goal\": " + std::to_string(s.stopped_at_goal) +
          ", \"stopped_touching_goal\": " + std::to_string(s.stopped_touching_goal) +
          ", \"confirms\": " +
-         (s.label == Label::kAmbiguous ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
+         (s.label == Label::kAmbiguous && s.confirms() ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];
     out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + planning::JsonQuote(WorldKindName(w.kind)) +

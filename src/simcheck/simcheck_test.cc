@@ -63,7 +63,56 @@ TEST_F(SimCheckPegInHole, FlatLandingIsThePairAndIsIdentified) {
   EXPECT_TRUE(w.identified);
 }
 
-// A flat edge-edge contact slides flat (a regression test from block-in-corner's patches): the
+// A contact outside the model is a contradiction whatever the label (the contact identification is
+// an outer bound, docs/EVALUATION.md): the block moved 21 mm left, beyond its 5 mm bound, the peg
+// over the nominal hole pressed down lands flat on the block's right top face 1 mm below c_o. At
+// c_1 the nominal right top face is within reach of the peg's right bottom vertex only, so the
+// pair that occurred is not in C(c_1), whose verdict is AMBIGUOUS (entering the hole). It used to
+// be dropped before it was counted.
+TEST_F(SimCheckPegInHole, AContactOutsideTheModelContradictsEvenAnAmbiguousVerdict) {
+  sim::World world = sim::NominalWorld(task_);
+  const double dx = -21;
+  for (geometry::Vec2& p : world.statics[0]) p.x += dx;
+  world.static_motion[0] = {dx, 0, 0};
+  planning::ConfigurationVerdict v = ev_.ConfigurationEvaluation({0, 21, 0}, {0, -5, 0}, {}, /*full=*/true);
+  WorldCheck w = CheckWorld(ev_, task_, v, world);
+  ASSERT_EQ(w.kind, WorldCheck::Kind::kOutsideModel) << WorldKindName(w.kind);
+  EXPECT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"}));
+  EXPECT_NEAR(w.c_1.y, 20, 1e-3);
+  ASSERT_EQ(w.judged_label, planning::Label::kAmbiguous);
+  EXPECT_FALSE(w.contradiction.empty());
+  EXPECT_FALSE(Contradiction(v, w).empty());
+  // Under the AMBIGUOUS verdict at c_o too (whose contact this is not either).
+  ASSERT_EQ(v.label, planning::Label::kAmbiguous);
+}
+
+// A check judges the worlds it reports: it draws until the worlds asked for are judged (realizable
+// from c_o), at most max_draws, and says how many it judged. With shape errors at peg-in-hole's own
+// uncertainty (eps_s 5 mm against a 0.5 mm clearance) the hole's goal is not free in almost every
+// world; those are worlds of the bounds all the same, and the verdict at the block's top speaks for
+// them. Before, 190-195 of 200 such worlds were dropped as unrealizable and the check judged 5-10.
+TEST_F(SimCheckPegInHole, DrawsUntilTheWorldsAskedForAreJudged) {
+  planning::ConfigurationVerdict v = ev_.ConfigurationEvaluation({30, 20.05, 0}, {0, -5, 0}, {}, /*full=*/true);
+  SimCheckOptions o;
+  o.shape_errors = true;
+  SimulationCheck s = CheckBySimulation(ev_, task_, v, 50, 11, o);
+  EXPECT_EQ(s.target, 50);
+  EXPECT_EQ(s.max_draws, kDrawsPerJudgedWorld * 50);
+  EXPECT_EQ(s.judged, 50);
+  EXPECT_EQ(s.judged, s.worlds - s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)]);
+  EXPECT_GE(s.goal_infeasible, 40) << "the hole's goal is not free in most shape-error worlds";
+  const int contact = s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)] + s.count[static_cast<int>(WorldCheck::Kind::kBeyond)];
+  EXPECT_GE(contact, 30);
+  EXPECT_TRUE(s.confirms());
+  // Capped: at most max_draws drawn, and the shortfall said.
+  o.max_draws = 3;
+  SimulationCheck capped = CheckBySimulation(ev_, task_, v, 50, 11, o);
+  EXPECT_EQ(capped.worlds, 3);
+  EXPECT_LE(capped.judged, 3);
+  EXPECT_NE(SimulationText(ev_, capped).find("worlds judged in 3 draws"), std::string::npos);
+}
+
+// A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
 // peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
 // turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the
 // pair holds and slides flat; the evaluation used to call the pair non-compliant because those

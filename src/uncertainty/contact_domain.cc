@@ -30,6 +30,24 @@ std::string LabelOf(const fmp::v1::Contact& c) {
   return "B m" + std::to_string(c.manipulated_vertex()) + "/s" + so + "e" + std::to_string(c.static_edge());
 }
 
+// min over the segment a-b of |p - s| - r(s), r growing linearly from ra at a to rb at b: the gap
+// between p and a segment whose radius varies along it. Convex along the segment; with x the
+// distance from a along it, the unconstrained minimum is at x - along = k h / sqrt(1 - k^2), k the
+// radius' slope (|k| < 1: a radius never grows faster than the segment), clamped to the segment.
+double TaperedGap(Vec2 p, Vec2 a, Vec2 b, double ra, double rb) {
+  const double length = Norm(b - a);
+  auto gap = [&](double x) {
+    const double t = length > 0 ? x / length : 0;
+    return Norm(p - (a + t * (b - a))) - (ra + t * (rb - ra));
+  };
+  if (!(length > 0)) return gap(0);
+  const double k = (rb - ra) / length;
+  if (!(std::fabs(k) < 1)) return std::min(gap(0), gap(length));
+  const Vec2 u = (1 / length) * (b - a), q = p - a;
+  const double along = u.x * q.x + u.y * q.y, h = std::fabs(u.x * q.y - u.y * q.x);
+  return gap(std::clamp(along + k * h / std::sqrt(1 - k * k), 0.0, length));
+}
+
 Vec2 Unit(Vec2 v) {
   double n = Norm(v);
   return {v.x / n, v.y / n};
@@ -54,6 +72,7 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
     const auto type = d.proto.type();
     if (type != fmp::v1::Contact::TYPE_A && type != fmp::v1::Contact::TYPE_B) continue;  // bounds: no force
     BasicContact c;
+    std::pair<double, double> ends;  // R at the segment's ends, but for eps_pr
     c.id = id;
     c.type_a = type == fmp::v1::Contact::TYPE_A;
     c.static_object = d.proto.static_object();
@@ -67,6 +86,8 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
       c.manipulated_edge_len = Norm(d.a1 - d.a0);
       c.static_move_mm = static_move(c.static_object, d.b0);
       c.manipulated_move_mm = std::max(manipulated_move(d.a0), manipulated_move(d.a1));
+      ends = {c.static_move_mm + manipulated_move(d.a0) + Norm(d.a0) * bounds_.eps_phir_rad,
+              c.static_move_mm + manipulated_move(d.a1) + Norm(d.a1) * bounds_.eps_phir_rad};
       Vec2 prev = s[(c.static_feature + ns - 1) % ns], next = s[(c.static_feature + 1) % ns];
       c.vertex_edge_dir[0] = Unit(prev - d.b0);
       c.vertex_edge_dir[1] = Unit(next - d.b0);
@@ -80,6 +101,8 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
       c.static_edge_len = Norm(d.b1 - d.b0);
       c.static_move_mm = std::max(static_move(c.static_object, d.b0), static_move(c.static_object, d.b1));
       c.manipulated_move_mm = manipulated_move(d.a0);
+      ends = {static_move(c.static_object, d.b0) + c.manipulated_move_mm + c.lever_mm * bounds_.eps_phir_rad,
+              static_move(c.static_object, d.b1) + c.manipulated_move_mm + c.lever_mm * bounds_.eps_phir_rad};
       Vec2 prev = m[(c.manipulated_feature + nm - 1) % nm], next = m[(c.manipulated_feature + 1) % nm];
       c.vertex_edge_dir[0] = Unit(prev - d.a0);
       c.vertex_edge_dir[1] = Unit(next - d.a0);
@@ -89,6 +112,7 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
     c.label = LabelOf(d.proto);
     contacts_.push_back(c);
     radius_.push_back(c.static_move_mm + c.manipulated_move_mm + bounds_.eps_pr_mm + c.lever_mm * bounds_.eps_phir_rad);
+    radius_ends_.push_back({ends.first + bounds_.eps_pr_mm, ends.second + bounds_.eps_pr_mm});
     max_radius_ = std::max(max_radius_, radius_.back());
   }
   BuildGrid();
@@ -152,8 +176,12 @@ void ContactIndex::SegmentAt(int contact, double cs, double sn, Vec2* p0, Vec2* 
 bool ContactIndex::Compatible(int contact, const Configuration& c, double cs, double sn) const {
   Vec2 p0, p1;
   SegmentAt(contact, cs, sn, &p0, &p1);
-  return geometry::PointSegmentDistance({c.x, c.y}, p0, p1) <= radius_[contact] + kCompatibleSlackMm &&
-         Applicable(contact, cs, sn);
+  const Vec2 p{c.x, c.y};
+  const double d = geometry::PointSegmentDistance(p, p0, p1);
+  const auto [r0, r1] = radius_ends_[contact];
+  if (d > std::max(r0, r1) + kCompatibleSlackMm) return false;
+  if (d > std::min(r0, r1) + kCompatibleSlackMm && TaperedGap(p, p0, p1, r0, r1) > kCompatibleSlackMm) return false;
+  return Applicable(contact, cs, sn);
 }
 
 double ContactIndex::Distance(int contact, const Configuration& c) const {

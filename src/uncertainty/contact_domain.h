@@ -122,7 +122,12 @@ class ContactIndex {
   bool PairAboutPivot(const Configuration& c, int i, int j) const;
   std::vector<cspace::Vec2> static_centre_;  // vertex centroids of the task's rings
   cspace::Vec2 manipulated_centre_;
-  std::vector<double> radius_;  // R of each contact, mm
+  std::vector<double> radius_;  // R of each contact (the larger of its ends' below), mm
+  // R at the two ends of the contact's segment (SegmentAt's p0 and p1): under the placement model a
+  // feature's move grows with its distance from the part's centre of rotation, so a long face moves
+  // little near that centre. Along the segment R is at most the ends' linear interpolation (the
+  // distance to a point is convex along a segment), the bound Compatible uses.
+  std::vector<std::pair<double, double>> radius_ends_;
   std::vector<Feature> features_;
   // Grid over the reference point's plane: cell -> the features whose reach meets it.
   double cell_mm_ = 1, x0_ = 0, y0_ = 0, max_radius_ = 0, object_radius_ = 0;
