@@ -208,7 +208,7 @@ using Sample = motion::test_support::SamplePlan;
 // a kept contact's, and TCF never fired: the part sat under f_d until the jam detector ended the
 // trial.
 TEST(Terminate, AGuardedMotionsOwnExpectedContactIsNeverCompliedWith) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   const motion::Follower f(s.commands, "l-peg");
   const double rho = f.rho(), offset_mm = 1.0;
   int checked = 0, sliding = 0;
@@ -255,7 +255,7 @@ TEST(Terminate, AGuardedMotionsOwnExpectedContactIsNeverCompliedWith) {
 // 15.6 mm/s; with the accommodation's f_d / B on top it pressed an L key into a pocket's wall with
 // 20-30 N. The command into the face stays within the speed plus the accommodation's press.
 TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   const motion::Follower f(s.commands, "l-peg");
   const double rho = f.rho(), off_mm = 0.5;
   int checked = 0;
@@ -282,13 +282,13 @@ TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
 
 // TCF tests the measured force against the Generalized Force Domain of the goal's situation over
 // every deviation the bounds allow (thesis 4.5.1), not against the nominal friction cones: on
-// peg-in-hole at its own uncertainty (eps_s 5 mm) the hole's 21 mm bottom may turn by
+// peg-in-hole under the per-vertex declaration (eps_s 5 mm) the hole's 21 mm bottom may turn by
 // asin(2 eps_s / L) = 28.4 degrees, and a peg corner pressed on it at the friction cone's edge
 // (mu_max) of a bottom turned by 0.9 of that feels a force 25 degrees outside the nominal cone
 // (2.2 N off it at f_d = 5 N, against eps_f = 0.5 N). The guarded move into that contact ends by
 // TCF; tested against the nominal cones it did not.
 TEST(Terminate, TcfTestsTheForceDomainOverTheDeclaredDeviations) {
-  Sample s("peg-in-hole", 1);
+  Sample s("tests/tasks/peg-in-hole-per-vertex.txtpb", 1);
   const motion::Follower f(s.commands, "peg-in-hole");
   const double rho = f.rho(), mu_max = f.bounds().mu_max;
   // The contact of the peg's bottom-left vertex on the hole's bottom.
@@ -703,7 +703,7 @@ RobotFactory VerticesMoved(const io::TaskModel& task, const VertexMoves& statics
 // contact loaded (1.9 N), TCF never fired, and the trial jammed at motion 19 (as 48 of 500
 // shape-error worlds of seed 777 did).
 TEST(Execute, AGuardedMotionPressesOnPastItsArcsEndUntilTheContactIsFelt) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
   Options o;
   o.estimate = false;  // the wall's shift alone, not the estimate's view of it
@@ -727,7 +727,7 @@ TEST(Execute, AGuardedMotionPressesOnPastItsArcsEndUntilTheContactIsFelt) {
 // end's by more than eps_phir (the arc turns as it moves). With the orientation widened by eps_phir
 // alone the motion never ended, and both trials jammed at motion 16 (50 of 500 such worlds).
 TEST(Execute, AMotionInContactStoppedEarlyByTheNextContactEndsThere) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   Executor ex(s.commands, "l-peg", Options{});
   struct World {
     VertexMoves block, key;
@@ -758,7 +758,7 @@ TEST(Execute, AMotionInContactStoppedEarlyByTheNextContactEndsThere) {
 // The failure causes on worlds built to cause them, each checked against the simulator's own
 // account (its contact force, where the object is).
 TEST(Execute, FailuresAreClassifiedAndPlacedOnTheMotionTheyStartedOn) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
   // The first motion that presses: a TCF (guarded into contact) or kept contacts.
   int first_press = -1;
@@ -809,7 +809,7 @@ TEST(Execute, FailuresAreClassifiedAndPlacedOnTheMotionTheyStartedOn) {
 // after the contacts the estimate is that offset's direction, within the estimate's stated model
 // (translation only: here exactly a translation, and the sensing exact).
 TEST(Execute, EstimateParametersFindsTheStaticObjectsTranslation) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   const double dx = 0.06, dy = -0.04;  // within eps_s x0.1 = 0.1 mm
   Executor ex(s.commands, "l-peg", Options{});
   auto r = RunTrials(ex, Moved(s.task, dx, dy), 1, 1, 1, 0)[0];
@@ -852,7 +852,7 @@ class FailingRobot : public sim::TrialRobot {
 // robot's error as detail, its series kept up to there), no later trial starts, the trials before
 // are those of a run without the failure; without robot_error, the error is thrown.
 TEST(Execute, ARobotFailureStopsTheTrialAndTheRunKeepingWhatRan) {
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
   const io::TaskModel world_task = WorldTask(s.commands, "l-peg");
   Executor ex(s.commands, "l-peg", Options{});
   const auto reference = RunTrials(ex, InProcess(s.commands), 3, 5, 1, 3);

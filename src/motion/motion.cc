@@ -331,9 +331,12 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // A guarded motion into a contact goal seats M once it is past its arc's end or a contact is felt
   // (the world's goal met early): pressed along the goal contacts' normals (below), a translation,
   // and not carried on along the tangent: an arc that turns M into a face flush (l-peg's key seated
-  // on the pocket's bottom) touched with one vertex first, and the tangent's turn carried on pivoted
-  // the key up about that vertex.
-  const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 &&
+  // on the pocket's bottom) touched with one vertex first, and the tangent's turn carried on (even
+  // only up to the end's orientation) rocked or pivoted the key about that vertex.
+  // Only a motion from free space: one that keeps contacts goes on along its tangent as the
+  // command it was judged under (a flat slide into a corner pressed the wall with the press alone
+  // and its force stayed inside the floor's friction cone widened by the deviations: TCF never fired).
+  const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
   if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep)) {
     // The motion into a contact goal: along the arc's tangent at the measured configuration's place

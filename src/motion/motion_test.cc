@@ -207,9 +207,8 @@ std::vector<MotionRun> Execute(const Sample& s, const Follower& f, sim::Vec3 shi
   return runs;
 }
 
-void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag flag,
+void ExpectReproduced(const Sample& s, const std::string& name, fmp::v1::PlanFlag flag,
                       std::vector<MotionRun>* out = nullptr) {
-  Sample s(name, scale);
   ASSERT_EQ(s.plan.flag(), flag) << name;
   Follower f(s.commands, name);
   std::vector<MotionRun> runs = Execute(s, f);
@@ -219,6 +218,9 @@ void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag f
   for (int i = 0; i < int(runs.size()); ++i) {
     SCOPED_TRACE(name + " motion " + std::to_string(i));
     EXPECT_EQ(runs[i].end.verdict, Termination::Verdict::kDone) << runs[i].end.name;
+    // A guarded motion into a contact goal leaves its arc at the first contact felt (seating,
+    // ComputeMotion): Execute.WithZeroDeviationsEverySamplePlanReachesItsGoal judges where it ends.
+    if (s.commands.motions(i).into_contact_goal() && s.commands.motions(i).tcf().expected_contacts_size() > 0) continue;
     EXPECT_LE(runs[i].max_mm, kArcMm);
     EXPECT_LE(runs[i].max_deg, kArcDeg);
     EXPECT_LE(runs[i].end_mm, kArcMm);
@@ -228,25 +230,26 @@ void ExpectReproduced(const std::string& name, double scale, fmp::v1::PlanFlag f
   }
   double mm = 0, deg = 0;
   for (const auto& r : runs) mm = std::max(mm, r.max_mm), deg = std::max(deg, r.max_deg);
-  std::printf("%s x%g: %d motions followed, largest deviation from the arc %.3g mm, %.3g deg\n", name.c_str(), scale,
-              int(runs.size()), mm, deg);
+  std::printf("%s x%g: %d motions followed, largest deviation from the arc %.3g mm, %.3g deg\n", name.c_str(),
+              s.commands.uncertainty_scale(), int(runs.size()), mm, deg);
   if (out) *out = runs;
 }
 
 TEST(Commands, FreePlansAreReproducedInTheNominalWorld) {
   for (const char* name : {"peg-in-hole", "chamfered-peg-in-hole", "l-peg"})
-    ExpectReproduced(name, 0.01, fmp::v1::PLAN_FLAG_FREE);
+    ExpectReproduced(Sample(name, 0.01), name, fmp::v1::PLAN_FLAG_FREE);
 }
 
 // peg-in-hole at a tenth of its uncertainties is NON-GUARANTEED: its AMBIGUOUS arcs are
 // emitted as guarded motions that are not guaranteed; in the nominal world they still reach the
 // goal. block-in-corner's plan is FREE, its last motion the motion into a contact goal.
 TEST(Commands, NonGuaranteedPlanIsReproducedInTheNominalWorld) {
-  ExpectReproduced("tests/tasks/peg-in-hole-per-vertex.txtpb", 0.1, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+  const std::string task = "tests/tasks/peg-in-hole-per-vertex.txtpb";
+  ExpectReproduced(Sample(task, 0.1), task, fmp::v1::PLAN_FLAG_NON_GUARANTEED);
 }
 
 TEST(Commands, ContactGoalPlanIsReproducedInTheNominalWorld) {
-  ExpectReproduced("block-in-corner", 1, fmp::v1::PLAN_FLAG_FREE);
+  ExpectReproduced(Sample("block-in-corner", 1), "block-in-corner", fmp::v1::PLAN_FLAG_FREE);
 }
 
 // The first periods of a contact motion (the accommodation taking over from the previous
@@ -255,8 +258,8 @@ constexpr int kSettlePeriods = 2;
 
 TEST(Commands, LPegContactPatchIsReproducedAndTheAccommodationHoldsTheForce) {
   std::vector<MotionRun> runs;
-  ExpectReproduced("l-peg", 0.1, fmp::v1::PLAN_FLAG_GUARANTEED, &runs);
-  Sample s("l-peg", 0.1);
+  ExpectReproduced(Sample::Frozen(test_support::kLPegPatchCommands), "l-peg", fmp::v1::PLAN_FLAG_GUARANTEED, &runs);
+  Sample s = Sample::Frozen(test_support::kLPegPatchCommands);
   int checked = 0;
   double lo = INFINITY, hi = 0;
   for (int i = 0; i < int(runs.size()); ++i) {
@@ -283,7 +286,7 @@ TEST(Commands, LPegContactPatchIsReproducedAndTheAccommodationHoldsTheForce) {
 constexpr int kCEdgeArcs = 6;
 
 TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
-  Sample s("l-peg", 0.1);
+  Sample s("tests/tasks/l-peg-per-vertex.txtpb", 0.1);
   fmp::v1::Graph graph = graph::BuildGraph(*s.index);
   const cspace::Model& model = s.index->model();
   int tried = 0;
@@ -386,7 +389,7 @@ TEST(Commands, AnUnexpectedContactIsReportedByName) {
 TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToItsArcsEnd) {
   // At x0.1 the GUARANTEED plan has a compliant motion keeping one contact from a one-contact start
   // to its arc's end.
-  Sample s("l-peg", 0.1);
+  Sample s = Sample::Frozen(test_support::kLPegPatchCommands);
   ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
   Follower f(s.commands, "l-peg");
   int i = -1;  // the longest one

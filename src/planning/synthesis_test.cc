@@ -103,9 +103,19 @@ TEST(PathSynthesis, PegInHoleIsFreeWithAHundredthOfTheUncertainty) {
   ExpectStoryConsistent(s);
 }
 
-TEST(PathSynthesis, LPegIsGuaranteedWithAContactPatchAtATenthOfTheUncertainty) {
+// Under placement at x0.1 the key's deviations (0.1 mm, 0.1 degree) leave free arcs that no world
+// can touch, and the plan is FREE; under the per-vertex reading the same scale needs a patch
+// through contact space (its arcs judged, the flag what they give).
+TEST(PathSynthesis, LPegIsFreeAtATenthOfThePlacementUncertainty) {
   Synthesized s("l-peg", 0.1);
-  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
+  ExpectStoryConsistent(s);
+}
+
+TEST(PathSynthesis, PerVertexLPegIsPatchedThroughContactSpaceAtATenthOfTheUncertainty) {
+  Synthesized s("tests/tasks/l-peg-per-vertex.txtpb", 0.1);
+  ASSERT_NE(s.plan.flag(), fmp::v1::PLAN_FLAG_NON_FEASIBLE);
+  ASSERT_GT(s.plan.patches_size(), 0);
   int contact = 0;
   for (const auto& pa : s.plan.arcs()) contact += pa.space() == fmp::v1::PlanArc::SPACE_CONTACT;
   EXPECT_GT(contact, 0);

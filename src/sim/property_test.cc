@@ -101,7 +101,7 @@ TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
 // Full compliant insertions (the law of bench/sim/sim_bench.cc: onto the mouth 3 mm off the axis,
 // toward the axis, then against the hole's left wall down to the bottom) in sampled worlds of the
 // peg-in-hole samples: every period within the tolerance by the exact intersection area, never a
-// stall, and the peg reaches the hole's bottom (1 mm below the goal).
+// stall, and the peg reaches the hole's bottom.
 TEST(SimPropertyTest, CompliantInsertionsReachTheBottomWithoutPenetrating) {
   for (const char* sample : {"tests/tasks/peg-in-hole-per-vertex.txtpb", "samples/chamfered-peg-in-hole/task.txtpb"}) {
     io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/" + sample);
@@ -129,7 +129,12 @@ TEST(SimPropertyTest, CompliantInsertionsReachTheBottomWithoutPenetrating) {
             << sample << " seed " << seed << " period " << k;
       }
       EXPECT_GT(contact_periods, 200) << sample << " seed " << seed;
-      EXPECT_NEAR(geometry::Rotate(-beta, {p.x - w.goal.x, p.y - w.goal.y}).y, -1.0, 1e-4)
+      // The bottom: the goal itself where the goal is the peg seated on it, else 1 mm below it;
+      // under placement the parts' shape tolerances move the bottom and the peg's end off the
+      // carried goal by at most sigma_s + sigma_m.
+      const double bottom = task.goal_in_contact ? 0.0 : -1.0;
+      EXPECT_NEAR(geometry::Rotate(-beta, {p.x - w.goal.x, p.y - w.goal.y}).y, bottom,
+                  1e-4 + task.sigma_s_mm + task.sigma_m_mm)
           << sample << " seed " << seed;
     }
   }
