@@ -84,7 +84,22 @@ bool Evaluator::ReachesGoal(const Situation& s, const Configuration& c) const {
   // contact short of it, or tilted (a key's stem leaning on the pocket's mouth while its foot
   // touches the floor), is not M seated at the goal.
   const io::TaskModel& goal_task = index_.model().task();
-  const Configuration at = NominalContactConfiguration(c, s);
+  // A situation of three contacts holds at one orientation only: where it is, is best told by the
+  // pair of its contacts whose configuration at c's orientation lies nearest c (the pair of the
+  // first two alone put a peg wedged on the hole's bottom at the mouth's height).
+  Configuration at = NominalContactConfiguration(c, s);
+  if (s.contacts.size() == 3) {
+    const double rho = bounds().rho_mm_per_rad;
+    double best = INFINITY;
+    for (int a = 0; a < 3; ++a)
+      for (int b = a + 1; b < 3; ++b) {
+        cspace::Vec2 p;
+        if (!cspace::SolveFaces(index_.Def(s.contacts[a]).face, index_.Def(s.contacts[b]).face, c.phi, &p)) continue;
+        const Configuration here{p.x, p.y, c.phi};
+        const Vec3 e = Q(c, here, rho);
+        if (Dot3(e, e) < best) best = Dot3(e, e), at = here;
+      }
+  }
   if (std::hypot(at.x - goal_task.goal.x, at.y - goal_task.goal.y) > goal_tolerance_.mm ||
       std::fabs(std::remainder(at.phi - goal_task.goal.phi_rad, 2 * M_PI)) > goal_tolerance_.rad)
     return false;
