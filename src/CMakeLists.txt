@@ -18,7 +18,7 @@ fmp_module(geometry
   DEPS fmp::common CGAL::CGAL)
 
 fmp_module(io
-  SOURCES io/artefact.cc io/task.cc io/contact_goal.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
+  SOURCES io/artefact.cc io/task.cc io/task_ranges.cc io/contact_goal.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
           io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc io/validate_trace.cc
   DEPS fmp::geometry fmp::proto)
 
@@ -40,7 +40,7 @@ fmp_module(uncertainty
   DEPS fmp::cspace)
 
 fmp_module(planning
-  SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc
+  SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc planning/references.cc
   DEPS fmp::graph fmp::uncertainty)
 
 # motion: the motion commands of a plan and the thesis' Compute-motion and Terminate (4.4, 4.5.1;
@@ -73,7 +73,7 @@ fmp_module(simcheck
 # execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
-  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc
+  SOURCES execute/execute.cc execute/estimate.cc execute/limits.cc execute/report.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the

@@ -5,6 +5,7 @@
 #include "common/cli.h"
 #include "io/artefact.h"
 #include "io/task.h"
+#include "io/validate.h"
 #include "motion/motion.h"
 
 int main(int argc, char** argv) {
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     if (args.Has("cspace")) {
       fmp::io::ReadArtefact(args.Get("cspace"), fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
       fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, args.Get("cspace"));
+      fmp::io::ValidatePlanFor(plan, plan_path, cspace);
     }
     fmp::v1::Commands commands = fmp::motion::GenerateCommands(plan, plan_path);
     *commands.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_COMMANDS, spec.name, args.Effective());

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       {"per-cell", 0, "K", "configurations per cell for sample", "10"},
       {"seed", 0, "S", "random seed for sample", "1"},
       {"step", 0, "MM", "largest distance in q between configurations of path", "0.1"},
-      {"max-configs", 0, "N", "refuse a path predicted to print more than N configurations (<= 0: no limit)",
+      {"max-configs", 0, "N", "refuse a path or sample predicted to print more than N configurations (<= 0: no limit)",
        std::to_string(fmp::planning::kDefaultMaxPathConfigs)},
   };
   spec.inputs_of = [](const std::vector<std::string>& pos) {
@@ -68,6 +68,14 @@ int main(int argc, char** argv) {
     if (per_cell < 0) fmp::UsageError("option --per-cell expects K >= 0, got " + std::to_string(per_cell));
     fmp::v1::CSpace cspace;
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    const long max_configs = args.GetInt("max-configs");
+    const double cells = double(cspace.prisms_size()) + cspace.items_size();
+    if (cmd == "sample" && max_configs > 0 && double(per_cell) * cells > double(max_configs))
+      throw fmp::Error(fmp::ExitCode::kDataError, path,
+                       "sample at --per-cell " + std::to_string(per_cell) + " would print " +
+                           fmp::Num(double(per_cell) * cells) + " configurations (" + fmp::Num(cells) +
+                           " cells), more than --max-configs " + std::to_string(max_configs) +
+                           "; raise --max-configs or lower --per-cell");
     fmp::cspace::CSpaceIndex index(cspace, path);
     std::string out;
     if (cmd == "sample") {

@@ -11,6 +11,7 @@
 
 #include "common/cli.h"
 #include "execute/execute.h"
+#include "execute/limits.h"
 #include "execute/report.h"
 #include "io/artefact.h"
 #include "robot_rpc/client.h"
@@ -29,6 +30,12 @@ void ShowProgress(const std::atomic<int>& done, int n, const std::atomic<bool>& 
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::fprintf(stderr, "\r%*s\r", 60, "");
+}
+
+double NonNegative(const fmp::Args& args, const std::string& name) {
+  const double v = args.GetDouble(name);
+  if (v < 0) fmp::UsageError("option --" + name + " expects a number >= 0, got '" + args.Get(name) + "'");
+  return v;
 }
 
 fmp::execute::Mode ModeOf(const fmp::Args& args) {
@@ -52,7 +59,10 @@ int main(int argc, char** argv) {
       "from S and k: the results do not depend on --threads). Prints the success rate with its Wilson\n"
       "95 % interval, the failure causes, the infeasible worlds (not counted), time to goal, peak\n"
       "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
-      "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
+      "-o writes the trace (every trial's summary, the time series of the first --keep trials) to a\n"
+      "file; the report is on stdout, so -o - is a usage error. A run is refused before it starts\n"
+      "(exit 2) when its trials could take more than --max-periods control periods or their kept\n"
+      "series more than --max-trace-mb MiB (docs/EXECUTION.md \"Budgets\").\n"
       "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
       "runs the commands of a free path (plan-synth --nominal) with compliance. docs/EXECUTION.md.";
   spec.min_positional = 1;
@@ -73,10 +83,16 @@ int main(int argc, char** argv) {
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
       {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator", ""},
-      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
+      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds (at most 3600) means the robot stopped answering (default: two control periods)", ""},
+      {"max-periods", 0, "N", "refuse a run whose trials could take more than N control periods in all (0: no limit)",
+       "1e8"},
+      {"max-trace-mb", 0, "MB", "refuse a run whose kept time series and summaries could take more than MB MiB (0: no limit)",
+       "256"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
+    if (args.output_given() && args.output() == "-")
+      fmp::UsageError("-o - would mix the binary trace with the report on stdout; write the trace to a file");
     const int trials = int(args.GetInt("trials", 1, 100000000));
     const long seed = args.GetInt("seed", 0, 2147483647L);
     const int threads = int(args.GetInt("threads", 1, 256));
@@ -105,6 +121,8 @@ int main(int argc, char** argv) {
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
     const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
+    fmp::execute::CheckOptions(options, world_task);
+    fmp::execute::CheckRun(executor, path, trials, keep, NonNegative(args, "max-periods"), NonNegative(args, "max-trace-mb"));
     // The trials' robots: in process, or (--robot ADDRESS) robot-sim or a real robot's driver over
     // Cap'n Proto (robot_rpc), which must serve world_task: the handshake compares its digest.
     fmp::execute::RobotFactory factory = [&world_task] {
@@ -114,8 +132,8 @@ int main(int argc, char** argv) {
       fmp::robot_rpc::ConnectOptions connect;
       if (args.Has("robot-timeout")) {
         connect.call_timeout_s = args.GetDouble("robot-timeout");
-        if (!(connect.call_timeout_s > 0) || !std::isfinite(connect.call_timeout_s))
-          fmp::UsageError("option --robot-timeout expects a finite time > 0 in s, got '" + args.Get("robot-timeout") + "'");
+        if (!(connect.call_timeout_s > 0) || !(connect.call_timeout_s <= fmp::execute::kMaxRobotTimeoutS))
+          fmp::UsageError("option --robot-timeout expects a time in (0, 3600] s, got '" + args.Get("robot-timeout") + "'");
       }
       factory = fmp::robot_rpc::RemoteRobotFactory(args.Get("robot"), world_task, connect);
     } else if (args.Has("robot-timeout")) {

@@ -10,7 +10,9 @@
 #include "cspace/model.h"
 #include "io/artefact.h"
 #include "io/task.h"
+#include "io/validate.h"
 #include "planning/evaluation.h"
+#include "planning/references.h"
 #include "simcheck/simcheck.h"
 
 namespace {
@@ -58,9 +60,11 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
     fmp::v1::CSpace cspace;
     fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, cspace_path);
+    fmp::io::ValidatePlanFor(plan, plan_path, cspace);
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);
+  fmp::planning::CheckPlanReferences(plan, plan_path, model);
   fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {

@@ -7,6 +7,7 @@
 
 #include "common/cli.h"
 #include "io/task.h"
+#include "io/task_ranges.h"
 #include "robot_rpc/address.h"
 #include "robot_rpc/server.h"
 
@@ -44,7 +45,9 @@ int main(int argc, char** argv) {
       if (!(scale > 0) || !std::isfinite(scale))
         fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" + args.Get("uncertainty-scale") + "'");
     }
-    fmp::io::TaskModel task = fmp::io::ScaleUncertainty(fmp::io::LoadTask(args.positional()[0]), scale);
+    fmp::io::TaskModel task = fmp::io::LoadTask(args.positional()[0]);
+    fmp::io::CheckUncertaintyScale(task, scale, "--uncertainty-scale");
+    task = fmp::io::ScaleUncertainty(task, scale);
     std::signal(SIGPIPE, SIG_IGN);
     fmp::robot_rpc::ServeUntilSignal(task, address, options, [&](const std::string& bound) {
       if (!args.quiet())

@@ -232,7 +232,7 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
       }
       if (o->long_name == "verbose") args.verbose_ = true;
       else if (o->long_name == "quiet") args.quiet_ = true;
-      else if (o->long_name == "output") args.output_ = value;
+      else if (o->long_name == "output") args.output_ = value, args.output_given_ = true;
       else args.values_[o->long_name] = value;
     }
     int n = static_cast<int>(args.positional_.size());

@@ -43,6 +43,8 @@ class Args {
  public:
   const std::vector<std::string>& positional() const { return positional_; }
   const std::string& output() const { return output_; }
+  // Whether -o/--output was given (output() is "-" both when it was given as '-' and when absent).
+  bool output_given() const { return output_given_; }
   bool verbose() const { return verbose_; }
   bool quiet() const { return quiet_; }
   bool Has(const std::string& name) const;
@@ -60,6 +62,7 @@ class Args {
   std::vector<std::string> positional_;
   std::map<std::string, std::string> values_;
   std::string output_ = "-";
+  bool output_given_ = false;
   bool verbose_ = false;
   bool quiet_ = false;
 };

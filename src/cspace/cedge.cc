@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/error.h"
 #include "cspace/tolerances.h"
 
 namespace fmp::cspace {
@@ -168,6 +169,36 @@ Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi) {
   Vec2 v;
   if (!SolveFaces(d, d2, 0, &v)) return {NAN, NAN};
   return v;
+}
+
+std::string CEdgeMismatch(const Model& model, const fmp::v1::CEdge& e) {
+  const int n = static_cast<int>(model.contacts().size());
+  for (const auto& [c, field] : {std::pair{e.contact_a(), "contact_a"}, std::pair{e.contact_b(), "contact_b"}})
+    if (c < 0 || c >= n)
+      return std::string(field) + " is " + std::to_string(c) + ", not an index into the " + std::to_string(n) +
+             " contacts of its task";
+  const ContactDef& ca = model.contacts()[e.contact_a()];
+  const ContactDef& cb = model.contacts()[e.contact_b()];
+  const int bounds = (ca.proto.type() == fmp::v1::Contact::TYPE_BOUND) + (cb.proto.type() == fmp::v1::Contact::TYPE_BOUND);
+  const bool kind_fits = bounds == 2   ? e.kind() == fmp::v1::CEdge::KIND_BOUND_CORNER
+                         : bounds == 1 ? e.kind() == fmp::v1::CEdge::KIND_FACE_BOUND
+                                       : e.kind() == fmp::v1::CEdge::KIND_VERTEX_VERTEX ||
+                                             e.kind() == fmp::v1::CEdge::KIND_FACE_FACE;
+  if (!kind_fits)
+    return "kind " + fmp::v1::CEdge::Kind_Name(e.kind()) + " does not fit contacts " + std::to_string(e.contact_a()) +
+           " and " + std::to_string(e.contact_b()) + " (" + std::to_string(bounds) + " of them workspace bounds)";
+  if (e.kind() != fmp::v1::CEdge::KIND_VERTEX_VERTEX) return "";
+  std::vector<Vec2> statics, manips;
+  Features(ca, ca.proto.type(), &statics, &manips);
+  Features(cb, cb.proto.type(), &statics, &manips);
+  const Vec2 s{e.static_point().x(), e.static_point().y()}, m{e.manipulated_point().x(), e.manipulated_point().y()};
+  if (!Contains(statics, s))
+    return "static_point (" + Num(s.x) + ", " + Num(s.y) + ") is not a static vertex of contacts " +
+           std::to_string(e.contact_a()) + " and " + std::to_string(e.contact_b());
+  if (!Contains(manips, m))
+    return "manipulated_point (" + Num(m.x) + ", " + Num(m.y) + ") is not a manipulated vertex of contacts " +
+           std::to_string(e.contact_a()) + " and " + std::to_string(e.contact_b());
+  return "";
 }
 
 CEdgeDef FromProto(const fmp::v1::CEdge& p) {

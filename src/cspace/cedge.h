@@ -4,6 +4,8 @@
 // task embedded in it (contact ids are assigned deterministically).
 #pragma once
 
+#include <string>
+
 #include "cspace.pb.h"
 #include "cspace/model.h"
 
@@ -33,6 +35,13 @@ bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);
 // The limit of that point at an orientation where the faces are parallel (l'Hopital: the ratio of
 // the derivatives of Cramer's numerators and determinant); false if the determinant has a double root.
 bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p);
+
+// What is wrong with a C-edge an artefact holds, against the contact model of its task, or "": its
+// contacts are indices into model.contacts(); its kind is that of two workspace bounds (a corner),
+// one (face-bound) or none (vertex-vertex or face-face); a vertex-vertex C-edge's static_point is a
+// static vertex and its manipulated_point a manipulated vertex of its contacts (the very doubles
+// MakeCEdge copies from them).
+std::string CEdgeMismatch(const Model& model, const fmp::v1::CEdge& e);
 
 CEdgeDef FromProto(const fmp::v1::CEdge& p);
 fmp::v1::CEdge ToProto(const CEdgeDef& e);

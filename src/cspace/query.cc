@@ -18,6 +18,38 @@ CSpaceIndex::CSpaceIndex(const fmp::v1::CSpace& cspace, const std::string& path)
                 "has " + std::to_string(cspace.contacts_size()) + " contacts, but its task gives " +
                     std::to_string(model_->contacts().size()) + "; was it made by another version of cspace-build?");
   sections_ = std::make_unique<Sections>(*model_, cspace_);
+  CheckReferences(path);
+}
+
+// What the artefact's contacts, C-edges and cells refer to, against the model rebuilt from its
+// task: each contact is the model's, each C-edge fits its contacts (CEdgeMismatch), each prism is a
+// finite counter-clockwise triangle and each item a finite segment at its slab's middle (a C-edge
+// resealed with another contact evaluates elsewhere, or to NaN). kDataError naming the first.
+void CSpaceIndex::CheckReferences(const std::string& path) const {
+  auto violation = [&](const std::string& where, const std::string& what) {
+    throw Error(ExitCode::kDataError, path, where + ": " + what);
+  };
+  for (int i = 0; i < cspace_.contacts_size(); ++i)
+    if (cspace_.contacts(i).SerializeAsString() != model_->contacts()[i].proto.SerializeAsString())
+      violation("contact " + std::to_string(i), "is not contact " + std::to_string(i) + " of its task's model");
+  for (int i = 0; i < cspace_.cedges_size(); ++i)
+    if (std::string bad = CEdgeMismatch(*model_, cspace_.cedges(i)); !bad.empty()) violation("C-edge " + std::to_string(i), bad);
+  auto finite = [](Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  for (int p = 0; p < cspace_.prisms_size(); ++p) {
+    const auto& slab = cspace_.slabs(cspace_.prisms(p).slab());
+    const Triangle2 t = sections_->PrismAt(p, 0.5 * (slab.phi_begin() + slab.phi_end()));
+    const double area2 = geometry::Cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
+    if (!finite(t.p[0]) || !finite(t.p[1]) || !finite(t.p[2]) || !(area2 > 0))
+      violation("prism " + std::to_string(p),
+                "its C-edges do not form a counter-clockwise triangle at the middle of its slab (twice its area: " +
+                    Num(area2) + " mm^2)");
+  }
+  for (int i = 0; i < cspace_.items_size(); ++i) {
+    const auto& slab = cspace_.slabs(cspace_.items(i).slab());
+    const Segment2 s = sections_->ItemAt(i, 0.5 * (slab.phi_begin() + slab.phi_end()));
+    if (!finite(s.a) || !finite(s.b))
+      violation("item " + std::to_string(i), "its C-edges do not meet at the middle of its slab");
+  }
 }
 
 namespace {

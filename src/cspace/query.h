@@ -43,6 +43,7 @@ class CSpaceIndex {
   const io::TaskModel& task() const { return task_; }
 
  private:
+  void CheckReferences(const std::string& path) const;
   const fmp::v1::CSpace& cspace_;
   io::TaskModel task_;
   std::unique_ptr<Model> model_;

@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "common/error.h"
+#include "execute/limits.h"
+#include "io/task_ranges.h"
 #include "sim/random.h"
 
 namespace fmp::execute {
@@ -88,7 +90,7 @@ class Trial {
   void Judge();
   int Budget(const Motion& m) const {
     const double length = f_.ArcLength(m);
-    return int(kBudgetFactor * length / m.speed_mm_s() / f_.commands().control_period_s()) + kSlackPeriods;
+    return PeriodBudget(length, m.speed_mm_s(), f_.commands().control_period_s());
   }
 
   const Executor& ex_;
@@ -282,14 +284,14 @@ bool Trial::FollowPositionPath(int i) {
   const graph::CellArc arc = motion::ArcOf(m);
   const double T = f_.commands().control_period_s();
   const double length = f_.ArcLength(m);
-  const int steps = std::max(1, int(std::ceil(length / (m.speed_mm_s() * T))));
+  const int steps = PositionSteps(length, m.speed_mm_s(), T);
   for (int k = 0;; ++k) {
     const graph::Config c = s_.config();
     const auto& g = m.tcc().goal();
     if (k >= steps && std::hypot(c.x - g.x(), c.y - g.y()) <= m.tcc().radius_mm() &&
         std::abs(c.phi - g.phi_rad()) <= m.tcc().half_height_rad())
       return true;
-    if (k >= steps + kSlackPeriods) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    if (k - kSlackPeriods >= steps) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     const graph::Config p = graph::AtArc(f_.model(), arc, std::min(1.0, double(k + 1) / steps));
     if (!Advance({(p.x - c.x) / T, (p.y - c.y) / T, (p.phi - c.phi) / T}, i)) return false;
   }
@@ -426,7 +428,13 @@ double WorldScale(const fmp::v1::Commands& commands, const Options& options) {
 io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path, double scale) {
   Options o;
   o.world_scale = scale;
-  return io::ScaleUncertainty(io::ValidateTask(commands.task(), path, /*warn=*/false), WorldScale(commands, o));
+  const io::TaskModel task = io::ValidateTask(commands.task(), path, /*warn=*/false);
+  const double k = WorldScale(commands, o);
+  if (scale > 0)
+    io::CheckUncertaintyScale(task, k, "--uncertainty-scale");
+  else
+    io::CheckRecordedUncertaintyScale(task, k, path, "uncertainty_scale");
+  return io::ScaleUncertainty(task, k);
 }
 
 std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }

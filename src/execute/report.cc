@@ -111,8 +111,11 @@ std::string ReportText(const Report& r) {
       << ", worlds at uncertainty x" << r.uncertainty_scale << ")\n";
   out << "infeasible worlds: " << r.infeasible << " (not counted)\n";
   const double rate = r.feasible > 0 ? double(r.successes) / r.feasible : 0;
-  out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate) << " % (Wilson 95 %: "
-      << Fmt("%.1f", 100 * r.success_interval.lo) << " .. " << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
+  if (r.feasible == 0)
+    out << "success: no rate: every one of the " << r.trials << " worlds is infeasible, no trial ran\n";
+  else
+    out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate) << " % (Wilson 95 %: "
+        << Fmt("%.1f", 100 * r.success_interval.lo) << " .. " << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
   out << "every motion terminated: " << r.completed << " of " << r.feasible << " (success or off the goal)\n";
   out << "failures: " << r.failures;
   for (const auto& [name, n] : r.causes)

@@ -287,11 +287,24 @@ void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header
                     "; the file is damaged, or was edited (if on purpose: `fmp-pb reseal " + path + "`)");
 }
 
+namespace {
+
+// A file that parses as a message with no field set (white space, a comment, a byte that is an
+// empty binary message) holds no artefact of any kind.
+void RequireSomeField(const std::string& path, ArtefactKind kind, const google::protobuf::Message& msg) {
+  if (msg.ByteSizeLong() == 0)
+    throw Error(ExitCode::kDataError, path,
+                "holds no " + KindName(kind) + ": it parses as an empty message (nothing but white space or comments?)");
+}
+
+}  // namespace
+
 Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
   std::string bytes = ReadFileBytes(path);
   CheckHeader(path, kind, ReadHeader(path, bytes));
   Format format = DetectFormat(bytes);
   ParseAs(path, bytes, format, msg);
+  RequireSomeField(path, kind, *msg);
   CheckFields(*msg, path);
   return format;
 }
@@ -301,6 +314,7 @@ void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::
   Header header = ReadHeader(path, bytes);
   CheckHeader(path, kind, header);
   ParseAs(path, bytes, DetectFormat(bytes), msg);
+  RequireSomeField(path, kind, *msg);
   // The header as parsed with the whole message (a damaged file may hold a second one).
   if (const Header* parsed = HeaderOf(*msg)) {
     CheckHeader(path, kind, *parsed);

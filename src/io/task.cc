@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "geometry/exact.h"
 #include "io/artefact.h"
+#include "io/task_ranges.h"
 
 namespace fmp::io {
 
@@ -239,96 +240,141 @@ PlacementCheck CheckPlacementExact(const TaskModel& task, const Pose& world_from
   return out;
 }
 
-TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn) {
-  TaskModel t;
-  t.path = path;
-  t.proto = proto;
+namespace {
+
+// The steps of ValidateTask, in the order it takes them (a task with several faults is refused
+// for the first). Each reads one part of the task into t, or refuses it.
+
+void RequireParts(const fmp::v1::Task& proto, const std::string& path) {
   if (std::string bad = NonFiniteField(proto, ""); !bad.empty())
     Reject(path, bad + "; numbers must be finite");
-
   if (proto.static_objects_size() == 0)
     Reject(path, "missing field 'static_objects' (a task needs at least one static object)");
   if (!proto.has_manipulated_object()) Reject(path, "missing field 'manipulated_object'");
   if (!proto.has_workspace()) Reject(path, "missing field 'workspace'");
   if (!proto.has_initial()) Reject(path, "missing field 'initial' (the initial configuration)");
   if (!proto.has_goal()) Reject(path, "missing field 'goal' (the goal configuration)");
+}
 
-  t.scale_mm = CheckCoordinates(proto, path);
+void ReadPolygons(const fmp::v1::Task& proto, const std::string& path, bool warn, TaskModel* t) {
+  t->scale_mm = CheckCoordinates(proto, path);
   for (int i = 0; i < proto.static_objects_size(); ++i)
-    t.statics.push_back(ValidatePolygon(proto.static_objects(i),
-                                        "static_objects[" + std::to_string(i) + "]",
-                                        "static object", "static[" + std::to_string(i) + "]", path, warn));
-  t.manipulated = ValidatePolygon(proto.manipulated_object(), "manipulated_object",
-                                  "manipulated object", "manipulated", path, warn);
+    t->statics.push_back(ValidatePolygon(proto.static_objects(i), "static_objects[" + std::to_string(i) + "]",
+                                         "static object", "static[" + std::to_string(i) + "]", path, warn));
+  t->manipulated =
+      ValidatePolygon(proto.manipulated_object(), "manipulated_object", "manipulated object", "manipulated", path, warn);
+}
 
-  const auto& ws = proto.workspace();
-  // The workspace frame (task.proto Workspace.frame_deg): everything in it from here on.
+// The workspace frame (task.proto Workspace.frame_deg): the static objects turned into it, the
+// scale taken there. Returns the frame's angle, rad (0: the world's axes).
+double ApplyFrame(const fmp::v1::Workspace& ws, const std::string& path, TaskModel* t) {
   const double frame = std::remainder(ws.frame_deg(), 360.0) * M_PI / 180;
-  if (frame != 0) {
-    double scale = 0;
-    for (auto& poly : t.statics)
-      for (Vec2& p : poly.ring) {
-        p = geometry::Rotate(-frame, p);
-        scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
-      }
-    for (Vec2 p : t.manipulated.ring) scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
-    for (double b : {ws.x().min(), ws.x().max(), ws.y().min(), ws.y().max()}) scale = std::fmax(scale, std::fabs(b));
-    if (scale > kMaxCoordinateMm)
-      Reject(path, "field 'workspace.frame_deg' is " + Num(ws.frame_deg()) + " deg: in that frame a static vertex has a coordinate of " +
-                       Num(scale) + " mm; coordinates must lie in [" + Num(-kMaxCoordinateMm) + ", " + Num(kMaxCoordinateMm) + "] mm");
-    t.scale_mm = scale;
-  }
+  if (frame == 0) return 0;
+  double scale = 0;
+  for (auto& poly : t->statics)
+    for (Vec2& p : poly.ring) {
+      p = geometry::Rotate(-frame, p);
+      scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
+    }
+  for (Vec2 p : t->manipulated.ring) scale = std::fmax(scale, std::fmax(std::fabs(p.x), std::fabs(p.y)));
+  for (double b : {ws.x().min(), ws.x().max(), ws.y().min(), ws.y().max()}) scale = std::fmax(scale, std::fabs(b));
+  if (scale > kMaxCoordinateMm)
+    Reject(path, "field 'workspace.frame_deg' is " + Num(ws.frame_deg()) +
+                     " deg: in that frame a static vertex has a coordinate of " + Num(scale) +
+                     " mm; coordinates must lie in [" + Num(-kMaxCoordinateMm) + ", " + Num(kMaxCoordinateMm) + "] mm");
+  t->scale_mm = scale;
+  return frame;
+}
+
+void ReadWorkspaceBox(const fmp::v1::Workspace& ws, const std::string& path, TaskModel* t) {
   CheckInterval(ws, ws.has_x(), ws.x(), "workspace.x", path);
   CheckInterval(ws, ws.has_y(), ws.y(), "workspace.y", path);
-  t.x_min = ws.x().min(); t.x_max = ws.x().max();
-  t.y_min = ws.y().min(); t.y_max = ws.y().max();
-  CheckWidth(t.x_min, t.x_max, t.scale_mm, "workspace.x", path);
-  CheckWidth(t.y_min, t.y_max, t.scale_mm, "workspace.y", path);
+  t->x_min = ws.x().min(), t->x_max = ws.x().max();
+  t->y_min = ws.y().min(), t->y_max = ws.y().max();
+  CheckWidth(t->x_min, t->x_max, t->scale_mm, "workspace.x", path);
+  CheckWidth(t->y_min, t->y_max, t->scale_mm, "workspace.y", path);
+}
+
+void ReadPhiBounds(const fmp::v1::PhiRange& phi, const std::string& path, TaskModel* t) {
+  const bool has_rad = phi.has_min_rad() || phi.has_max_rad();
+  const bool has_deg = phi.has_min_deg() || phi.has_max_deg();
+  if (has_rad && has_deg) Reject(path, "field 'workspace.phi' mixes *_rad and *_deg bounds; use one unit");
+  if (!has_rad && !has_deg)
+    Reject(path, "missing field 'workspace.phi' bounds (min_deg and max_deg, min_rad and max_rad, or full_circle)");
+  const bool both = has_rad ? (phi.has_min_rad() && phi.has_max_rad()) : (phi.has_min_deg() && phi.has_max_deg());
+  if (!both) Reject(path, "field 'workspace.phi' needs both a min and a max bound");
+  t->phi_min = has_rad ? phi.min_rad() : phi.min_deg() * M_PI / 180;
+  t->phi_max = has_rad ? phi.max_rad() : phi.max_deg() * M_PI / 180;
+  const std::string unit = has_rad ? " rad" : " deg";
+  const double lo = has_rad ? phi.min_rad() : phi.min_deg(), hi = has_rad ? phi.max_rad() : phi.max_deg();
+  if (!(t->phi_min < t->phi_max))
+    Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit + "; it must have min < max");
+  if (t->phi_max - t->phi_min < kMinPhiRangeRad)
+    Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit + ", " +
+                     Num(t->phi_max - t->phi_min) + " rad wide; a phi range narrower than " + Num(kMinPhiRangeRad) +
+                     " rad is below the precision of the critical orientations");
+  if (t->phi_max - t->phi_min >= 2 * M_PI)
+    Reject(path, "field 'workspace.phi' spans " + Num(hi - lo) + unit + ", a full turn or more; use full_circle: true");
+  if (std::fmax(std::fabs(t->phi_min), std::fabs(t->phi_max)) > kMaxPhiBoundRad)
+    Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit + "; its bounds must lie in [" +
+                     Num(has_rad ? -kMaxPhiBoundRad : -360) + ", " + Num(has_rad ? kMaxPhiBoundRad : 360) + "]" + unit +
+                     " (a full turn either way)");
+}
+
+void ReadPhiRange(const fmp::v1::Workspace& ws, const std::string& path, TaskModel* t) {
   if (!ws.has_phi()) Reject(path, "missing field 'workspace.phi' (a range, or full_circle: true)");
   const auto& phi = ws.phi();
-  bool has_rad = phi.has_min_rad() || phi.has_max_rad();
-  bool has_deg = phi.has_min_deg() || phi.has_max_deg();
-  if (phi.full_circle()) {
-    if (has_rad || has_deg)
-      Reject(path, "field 'workspace.phi' sets full_circle and bounds; give one or the other");
-    t.full_circle = true;
-    t.phi_min = -M_PI;
-    t.phi_max = M_PI;
-  } else {
-    if (has_rad && has_deg)
-      Reject(path, "field 'workspace.phi' mixes *_rad and *_deg bounds; use one unit");
-    if (!has_rad && !has_deg)
-      Reject(path, "missing field 'workspace.phi' bounds (min_deg and max_deg, min_rad and max_rad, or full_circle)");
-    bool both = has_rad ? (phi.has_min_rad() && phi.has_max_rad()) : (phi.has_min_deg() && phi.has_max_deg());
-    if (!both) Reject(path, "field 'workspace.phi' needs both a min and a max bound");
-    t.phi_min = has_rad ? phi.min_rad() : phi.min_deg() * M_PI / 180;
-    t.phi_max = has_rad ? phi.max_rad() : phi.max_deg() * M_PI / 180;
-    std::string unit = has_rad ? " rad" : " deg";
-    double lo = has_rad ? phi.min_rad() : phi.min_deg(), hi = has_rad ? phi.max_rad() : phi.max_deg();
-    if (!(t.phi_min < t.phi_max))
-      Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit +
-                       "; it must have min < max");
-    if (t.phi_max - t.phi_min < kMinPhiRangeRad)
-      Reject(path, "field 'workspace.phi' is [" + Num(lo) + ", " + Num(hi) + "]" + unit + ", " +
-                       Num(t.phi_max - t.phi_min) + " rad wide; a phi range narrower than " + Num(kMinPhiRangeRad) +
-                       " rad is below the precision of the critical orientations");
-    if (t.phi_max - t.phi_min >= 2 * M_PI)
-      Reject(path, "field 'workspace.phi' spans " + Num(hi - lo) + unit +
-                       ", a full turn or more; use full_circle: true");
-  }
+  if (!phi.full_circle()) return ReadPhiBounds(phi, path, t);
+  if (phi.has_min_rad() || phi.has_max_rad() || phi.has_min_deg() || phi.has_max_deg())
+    Reject(path, "field 'workspace.phi' sets full_circle and bounds; give one or the other");
+  t->full_circle = true;
+  t->phi_min = -M_PI;
+  t->phi_max = M_PI;
+}
 
-  if (proto.has_rho_mm_per_rad()) {
-    if (!(proto.rho_mm_per_rad() > 0))
-      Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + "; it must be > 0");
-    if (proto.rho_mm_per_rad() > kMaxRhoMmPerRad)
-      Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + " mm/rad; it must be at most " +
-                       Num(kMaxRhoMmPerRad) + " mm/rad");
-    t.rho_mm_per_rad = proto.rho_mm_per_rad();
-  } else {
-    for (Vec2 v : t.manipulated.ring) t.rho_mm_per_rad = std::fmax(t.rho_mm_per_rad, geometry::Norm(v));
+void ReadRho(const fmp::v1::Task& proto, const std::string& path, TaskModel* t) {
+  if (!proto.has_rho_mm_per_rad()) {
+    for (Vec2 v : t->manipulated.ring) t->rho_mm_per_rad = std::fmax(t->rho_mm_per_rad, geometry::Norm(v));
+    return;
   }
+  if (!(proto.rho_mm_per_rad() > 0))
+    Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + "; it must be > 0");
+  if (proto.rho_mm_per_rad() > kMaxRhoMmPerRad)
+    Reject(path, "field 'rho_mm_per_rad' is " + Num(proto.rho_mm_per_rad()) + " mm/rad; it must be at most " +
+                     Num(kMaxRhoMmPerRad) + " mm/rad");
+  t->rho_mm_per_rad = proto.rho_mm_per_rad();
+}
 
-  const auto& u = proto.uncertainty();
+void ReadPlacement(const fmp::v1::Placement& pl, const std::string& path, TaskModel* t) {
+  CheckNonNegative(pl.theta_s_rad(), "uncertainty.placement.theta_s_rad", path);
+  CheckNonNegative(pl.theta_s_deg(), "uncertainty.placement.theta_s_deg", path);
+  CheckNonNegative(pl.theta_m_rad(), "uncertainty.placement.theta_m_rad", path);
+  CheckNonNegative(pl.theta_m_deg(), "uncertainty.placement.theta_m_deg", path);
+  CheckNonNegative(pl.sigma_s_mm(), "uncertainty.placement.sigma_s_mm", path);
+  CheckNonNegative(pl.sigma_m_mm(), "uncertainty.placement.sigma_m_mm", path);
+  t->deviation = DeviationModel::kPlacement;
+  t->theta_s_rad =
+      pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg ? pl.theta_s_deg() * M_PI / 180 : pl.theta_s_rad();
+  t->theta_m_rad = pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg ? pl.theta_m_deg() * M_PI / 180
+                                                                                   : pl.theta_m_rad();
+  t->sigma_s_mm = pl.sigma_s_mm();
+  t->sigma_m_mm = pl.sigma_m_mm();
+}
+
+void ReadFriction(const fmp::v1::Friction& f, const std::string& path, TaskModel* t) {
+  if (f.has_mu() && (f.has_mu_min() || f.has_mu_max()))
+    Reject(path, "field 'uncertainty.friction' sets mu and a range; give one or the other");
+  if (f.has_mu_min() != f.has_mu_max()) Reject(path, "field 'uncertainty.friction' needs both mu_min and mu_max");
+  t->friction.mu_min = f.has_mu() ? f.mu() : f.mu_min();
+  t->friction.mu_max = f.has_mu() ? f.mu() : f.mu_max();
+  CheckNonNegative(t->friction.mu_min, f.has_mu() ? "uncertainty.friction.mu" : "uncertainty.friction.mu_min", path);
+  CheckNonNegative(t->friction.mu_max, "uncertainty.friction.mu_max", path);
+  if (t->friction.mu_min > t->friction.mu_max)
+    Reject(path, "field 'uncertainty.friction' has mu_min " + Num(t->friction.mu_min) + " > mu_max " +
+                     Num(t->friction.mu_max));
+}
+
+void ReadUncertainty(const fmp::v1::Uncertainty& u, const std::string& path, TaskModel* t) {
   CheckNonNegative(u.eps_pr_mm(), "uncertainty.eps_pr_mm", path);
   CheckNonNegative(u.eps_phir_rad(), "uncertainty.eps_phir_rad", path);
   CheckNonNegative(u.eps_phir_deg(), "uncertainty.eps_phir_deg", path);
@@ -336,43 +382,18 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   CheckNonNegative(u.eps_m_mm(), "uncertainty.eps_m_mm", path);
   CheckNonNegative(u.eps_f_n(), "uncertainty.eps_f_n", path);
   CheckNonNegative(u.eps_tau_nmm(), "uncertainty.eps_tau_nmm", path);
-  t.eps_pr_mm = u.eps_pr_mm();
-  t.eps_phir_rad = u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg
-                       ? u.eps_phir_deg() * M_PI / 180 : u.eps_phir_rad();
-  t.eps_s_mm = u.eps_s_mm();
-  t.eps_m_mm = u.eps_m_mm();
-  t.eps_f_n = u.eps_f_n();
-  t.eps_tau_nmm = u.eps_tau_nmm();
-  if (u.has_placement()) {
-    const auto& pl = u.placement();
-    CheckNonNegative(pl.theta_s_rad(), "uncertainty.placement.theta_s_rad", path);
-    CheckNonNegative(pl.theta_s_deg(), "uncertainty.placement.theta_s_deg", path);
-    CheckNonNegative(pl.theta_m_rad(), "uncertainty.placement.theta_m_rad", path);
-    CheckNonNegative(pl.theta_m_deg(), "uncertainty.placement.theta_m_deg", path);
-    CheckNonNegative(pl.sigma_s_mm(), "uncertainty.placement.sigma_s_mm", path);
-    CheckNonNegative(pl.sigma_m_mm(), "uncertainty.placement.sigma_m_mm", path);
-    t.deviation = DeviationModel::kPlacement;
-    t.theta_s_rad = pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg ? pl.theta_s_deg() * M_PI / 180
-                                                                               : pl.theta_s_rad();
-    t.theta_m_rad = pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg ? pl.theta_m_deg() * M_PI / 180
-                                                                                    : pl.theta_m_rad();
-    t.sigma_s_mm = pl.sigma_s_mm();
-    t.sigma_m_mm = pl.sigma_m_mm();
-  }
-  const auto& f = u.friction();
-  if (f.has_mu() && (f.has_mu_min() || f.has_mu_max()))
-    Reject(path, "field 'uncertainty.friction' sets mu and a range; give one or the other");
-  if (f.has_mu_min() != f.has_mu_max())
-    Reject(path, "field 'uncertainty.friction' needs both mu_min and mu_max");
-  t.friction.mu_min = f.has_mu() ? f.mu() : f.mu_min();
-  t.friction.mu_max = f.has_mu() ? f.mu() : f.mu_max();
-  CheckNonNegative(t.friction.mu_min, f.has_mu() ? "uncertainty.friction.mu" : "uncertainty.friction.mu_min", path);
-  CheckNonNegative(t.friction.mu_max, "uncertainty.friction.mu_max", path);
-  if (t.friction.mu_min > t.friction.mu_max)
-    Reject(path, "field 'uncertainty.friction' has mu_min " + Num(t.friction.mu_min) +
-                     " > mu_max " + Num(t.friction.mu_max));
+  t->eps_pr_mm = u.eps_pr_mm();
+  t->eps_phir_rad = u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg ? u.eps_phir_deg() * M_PI / 180
+                                                                                     : u.eps_phir_rad();
+  t->eps_s_mm = u.eps_s_mm();
+  t->eps_m_mm = u.eps_m_mm();
+  t->eps_f_n = u.eps_f_n();
+  t->eps_tau_nmm = u.eps_tau_nmm();
+  if (u.has_placement()) ReadPlacement(u.placement(), path, t);
+  ReadFriction(u.friction(), path, t);
+}
 
-  const auto& c = proto.control();
+void ReadControl(const fmp::v1::Control& c, const std::string& path) {
   if (c.damping_size() != 0 && c.damping_size() != 3)
     Reject(path, "field 'control.damping' has " + std::to_string(c.damping_size()) +
                      " values; it needs 3 (b_x, b_y, b_phi)");
@@ -388,62 +409,90 @@ TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool
   CheckNonNegative(c.goal_tolerance_mm(), "control.goal_tolerance_mm", path);
   CheckNonNegative(c.goal_tolerance_rad(), "control.goal_tolerance_rad", path);
   CheckNonNegative(c.goal_tolerance_deg(), "control.goal_tolerance_deg", path);
+}
 
-  t.initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
-  t.goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};
-  if (frame != 0) {
-    // Angles given in degrees are turned in degrees (a range end at -60 in a frame of 30 is -90
-    // exactly, the same double as -90 written plainly: a range end on a parallel orientation stays on it).
-    const double frame_deg = std::remainder(ws.frame_deg(), 360.0);
-    const auto& ph = ws.phi();
-    if (!t.full_circle) {
-      const bool deg = ph.has_min_deg() || ph.has_max_deg();
-      t.phi_min = deg ? (ph.min_deg() - frame_deg) * M_PI / 180 : t.phi_min - frame;
-      t.phi_max = deg ? (ph.max_deg() - frame_deg) * M_PI / 180 : t.phi_max - frame;
-    }
-    auto turned = [&](const Pose& p, const fmp::v1::Configuration& q) {
-      const Vec2 v = geometry::Rotate(-frame, {p.x, p.y});
-      return Pose{v.x, v.y,
-                  q.orientation_case() == fmp::v1::Configuration::kPhiDeg ? (q.phi_deg() - frame_deg) * M_PI / 180
-                                                                          : q.phi_rad() - frame};
-    };
-    t.initial = turned(t.initial, proto.initial());
-    t.goal = turned(t.goal, proto.goal());
+// The initial and goal configurations, turned into the workspace frame (frame rad, as the static
+// objects), and the phi range with them.
+void ReadConfigurations(const fmp::v1::Task& proto, double frame, TaskModel* t) {
+  t->initial = {proto.initial().x(), proto.initial().y(), PhiRad(proto.initial())};
+  t->goal = {proto.goal().x(), proto.goal().y(), PhiRad(proto.goal())};
+  t->goal_in_contact = proto.goal_in_contact();
+  if (frame == 0) return;
+  // Angles given in degrees are turned in degrees (a range end at -60 in a frame of 30 is -90
+  // exactly, the same double as -90 written plainly: a range end on a parallel orientation stays on it).
+  const double frame_deg = std::remainder(proto.workspace().frame_deg(), 360.0);
+  const auto& ph = proto.workspace().phi();
+  if (!t->full_circle) {
+    const bool deg = ph.has_min_deg() || ph.has_max_deg();
+    t->phi_min = deg ? (ph.min_deg() - frame_deg) * M_PI / 180 : t->phi_min - frame;
+    t->phi_max = deg ? (ph.max_deg() - frame_deg) * M_PI / 180 : t->phi_max - frame;
   }
-  t.goal_in_contact = proto.goal_in_contact();
-  for (int which = 0; which < 2; ++which) {
-    Pose& p = which == 0 ? t.initial : t.goal;
-    std::string label = which == 0 ? "initial configuration" : "goal configuration";
-    if (t.full_circle) p.phi_rad = std::remainder(p.phi_rad, 2 * M_PI);
-    if (p.x < t.x_min || p.x > t.x_max)
-      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: x " + Num(p.x) +
-                       " is not in [" + Num(t.x_min) + ", " + Num(t.x_max) + "]");
-    if (p.y < t.y_min || p.y > t.y_max)
-      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: y " + Num(p.y) +
-                       " is not in [" + Num(t.y_min) + ", " + Num(t.y_max) + "]");
-    if (!t.full_circle && (p.phi_rad < t.phi_min || p.phi_rad > t.phi_max))
-      Reject(path, label + " " + ConfigText(p) + " is outside the workspace: phi " +
-                       Num(p.phi_rad * 180 / M_PI) + " deg is not in [" + Num(t.phi_min * 180 / M_PI) +
-                       ", " + Num(t.phi_max * 180 / M_PI) + "] deg");
-    bool contact_allowed = which == 1 && t.goal_in_contact;
-    PlacementCheck check = CheckPlacement(t, p, contact_allowed);
-    if (check.state == PlacementCheck::State::kPenetrating)
-      Reject(path, label + " " + ConfigText(p) + " is in collision: the manipulated object penetrates " +
-                       t.statics[check.object].name);
-    if (check.state == PlacementCheck::State::kTouching && !contact_allowed)
-      Reject(path, label + " " + ConfigText(p) + " touches " + t.statics[check.object].name +
-                       "; it must be free" +
-                       (which == 1 ? " (set goal_in_contact: true for a contact goal)" : ""));
-    const double min_clearance = kMinClearanceRelative * (1 + t.scale_mm);
-    if (!contact_allowed && check.state == PlacementCheck::State::kFree && check.clearance_mm < min_clearance)
-      Reject(path, label + " " + ConfigText(p) + " is " + Num(check.clearance_mm) + " mm from " +
-                       ClosestObject(t, p) + "; at this task's scale (" + Num(t.scale_mm) +
-                       " mm) a clearance below " + Limit(min_clearance) +
-                       " mm is thinner than the C-space tolerances represent");
-    if (contact_allowed && check.state == PlacementCheck::State::kFree)
-      Reject(path, label + " " + ConfigText(p) + " touches nothing (clearance " +
-                       Num(check.clearance_mm) + " mm) but goal_in_contact is set");
-  }
+  auto turned = [&](const Pose& p, const fmp::v1::Configuration& q) {
+    const Vec2 v = geometry::Rotate(-frame, {p.x, p.y});
+    return Pose{v.x, v.y,
+                q.orientation_case() == fmp::v1::Configuration::kPhiDeg ? (q.phi_deg() - frame_deg) * M_PI / 180
+                                                                        : q.phi_rad() - frame};
+  };
+  t->initial = turned(t->initial, proto.initial());
+  t->goal = turned(t->goal, proto.goal());
+}
+
+void CheckInWorkspace(const TaskModel& t, const Pose& p, const std::string& label, const std::string& path) {
+  if (p.x < t.x_min || p.x > t.x_max)
+    Reject(path, label + " " + ConfigText(p) + " is outside the workspace: x " + Num(p.x) + " is not in [" +
+                     Num(t.x_min) + ", " + Num(t.x_max) + "]");
+  if (p.y < t.y_min || p.y > t.y_max)
+    Reject(path, label + " " + ConfigText(p) + " is outside the workspace: y " + Num(p.y) + " is not in [" +
+                     Num(t.y_min) + ", " + Num(t.y_max) + "]");
+  if (!t.full_circle && (p.phi_rad < t.phi_min || p.phi_rad > t.phi_max))
+    Reject(path, label + " " + ConfigText(p) + " is outside the workspace: phi " + Num(p.phi_rad * 180 / M_PI) +
+                     " deg is not in [" + Num(t.phi_min * 180 / M_PI) + ", " + Num(t.phi_max * 180 / M_PI) + "] deg");
+}
+
+// The initial (which 0) or goal (1) configuration: in the workspace, and free (the goal touching
+// without penetrating when goal_in_contact), at least the minimum clearance from the static objects.
+void CheckConfiguration(TaskModel* t, int which, const std::string& path) {
+  Pose& p = which == 0 ? t->initial : t->goal;
+  const std::string label = which == 0 ? "initial configuration" : "goal configuration";
+  if (t->full_circle) p.phi_rad = std::remainder(p.phi_rad, 2 * M_PI);
+  CheckInWorkspace(*t, p, label, path);
+  const bool contact_allowed = which == 1 && t->goal_in_contact;
+  const PlacementCheck check = CheckPlacement(*t, p, contact_allowed);
+  if (check.state == PlacementCheck::State::kPenetrating)
+    Reject(path, label + " " + ConfigText(p) + " is in collision: the manipulated object penetrates " +
+                     t->statics[check.object].name);
+  if (check.state == PlacementCheck::State::kTouching && !contact_allowed)
+    Reject(path, label + " " + ConfigText(p) + " touches " + t->statics[check.object].name + "; it must be free" +
+                     (which == 1 ? " (set goal_in_contact: true for a contact goal)" : ""));
+  const double min_clearance = kMinClearanceRelative * (1 + t->scale_mm);
+  if (!contact_allowed && check.state == PlacementCheck::State::kFree && check.clearance_mm < min_clearance)
+    Reject(path, label + " " + ConfigText(p) + " is " + Num(check.clearance_mm) + " mm from " + ClosestObject(*t, p) +
+                     "; at this task's scale (" + Num(t->scale_mm) + " mm) a clearance below " + Limit(min_clearance) +
+                     " mm is thinner than the C-space tolerances represent");
+  if (contact_allowed && check.state == PlacementCheck::State::kFree)
+    Reject(path, label + " " + ConfigText(p) + " touches nothing (clearance " + Num(check.clearance_mm) +
+                     " mm) but goal_in_contact is set");
+}
+
+}  // namespace
+
+TaskModel ValidateTask(const fmp::v1::Task& proto, const std::string& path, bool warn) {
+  TaskModel t;
+  t.path = path;
+  t.proto = proto;
+  RequireParts(proto, path);
+  ReadPolygons(proto, path, warn, &t);
+  const double frame = ApplyFrame(proto.workspace(), path, &t);
+  ReadWorkspaceBox(proto.workspace(), path, &t);
+  ReadPhiRange(proto.workspace(), path, &t);
+  ReadRho(proto, path, &t);
+  ReadUncertainty(proto.uncertainty(), path, &t);
+  ReadControl(proto.control(), path);
+  t.size_mm = TaskSizeMm(t);
+  CheckTaskRanges(t, path);
+  ReadConfigurations(proto, frame, &t);
+  for (int which = 0; which < 2; ++which) CheckConfiguration(&t, which, path);
+  if (warn) WarnOverlappingStatics(t, path);
   return t;
 }
 

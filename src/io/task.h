@@ -4,6 +4,7 @@
 // stage that reads a task go through LoadTask, so they reject the same inputs the same way.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ struct TaskModel {
   bool goal_in_contact = false;
   double rho_mm_per_rad = 0;
   double scale_mm = 0;  // the largest |coordinate| of vertices and workspace bounds (S above)
+  double size_mm = 0;   // the task's size (io/task_ranges.h TaskSizeMm), translation invariant
 
   // The uncertainty declaration (task.proto Uncertainty; docs/DESIGN.md): which worlds exist.
   // Per-vertex: every static vertex within eps_s, every vertex of M within eps_m, independently.
@@ -89,6 +91,9 @@ constexpr double kMinWorkspaceWidthRelative = 1e-5;
 // The phi range (not a full circle) is at least this wide (rad): 1000 times the precision to which
 // critical orientations are found (cspace kPhiTolerance, 1e-9 rad).
 constexpr double kMinPhiRangeRad = 1e-6;
+// The phi range's bounds lie within a full turn either way of 0 (rad): the orientations of a
+// task, not their multiples (sin and cos of 1e6 rad keep 10 digits only).
+constexpr double kMaxPhiBoundRad = 2 * M_PI;
 // A free initial or goal configuration is at least kMinClearanceRelative * (1 + S) mm from every
 // static object: 10 times the relative distance below which a configuration counts as a contact
 // (cspace kLocateContact, kSampleMargin: 1e-9), and, for a part of radius <= S, room enough to turn

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "io/task.h"
 
 namespace fmp::io {
 
@@ -34,6 +35,34 @@ void CheckCount(const std::string& path, const std::string& where, const std::st
   if (count != expected)
     Violation(path, where,
               field + " has " + std::to_string(count) + " entries, expected " + std::to_string(expected));
+}
+
+void CheckCellPoint(const std::string& path, const std::string& where, const std::string& field,
+                    const fmp::v1::CellPoint& p, bool prism) {
+  auto in_unit = [](double v) { return v >= -kCellPointSlack && v <= 1 + kCellPointSlack; };
+  if (!in_unit(p.alpha())) Violation(path, where, field + ".alpha is " + Num(p.alpha()) + ", not in [0, 1]");
+  if (!in_unit(p.beta())) Violation(path, where, field + ".beta is " + Num(p.beta()) + ", not in [0, 1]");
+  if (prism && !(p.alpha() + p.beta() <= 1 + kCellPointSlack))
+    Violation(path, where,
+              field + ".alpha + beta is " + Num(p.alpha() + p.beta()) + ", above 1 (outside its prism)");
+}
+
+void CheckConfiguration(const std::string& path, const std::string& where, const std::string& field,
+                        const fmp::v1::Configuration& c) {
+  // field "": the fields x, y and phi of the message itself (a graph node).
+  const std::string prefix = field.empty() ? "" : field + ".";
+  for (const auto& [v, name] : {std::pair{c.x(), "x"}, std::pair{c.y(), "y"}})
+    if (!(std::fabs(v) <= kMaxCoordinateMm))
+      Violation(path, where,
+                prefix + name + " is " + Num(v) + " mm, outside [" + Num(-kMaxCoordinateMm) + ", " +
+                    Num(kMaxCoordinateMm) + "] mm (the range of a task's coordinates)");
+  if (!(std::fabs(c.phi_rad()) <= kMaxConfigurationPhiRad))
+    Violation(path, where, prefix + (field.empty() ? "phi" : "phi_rad") + " is " + Num(c.phi_rad()) +
+                               ", not an orientation of a task");
+}
+
+void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value) {
+  if (!(value >= 0)) Violation(path, where, field + " is " + Num(value) + ", not >= 0");
 }
 
 }  // namespace internal
@@ -84,11 +113,14 @@ const auto kAnyMessage = [](const Message&, const std::string&) { return true; }
 
 }  // namespace
 
-void CheckFields(const Message& msg, const std::string& path) {
+void CheckFields(const Message& msg, const std::string& path, double max_magnitude) {
   Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
     if (IsNumber(f)) {
       double v = NumberOf(m, f, index);
       if (!std::isfinite(v)) internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; numbers must be finite");
+      if (std::fabs(v) > max_magnitude)
+        internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; no number of an artefact exceeds " +
+                                          Num(max_magnitude) + " in magnitude");
     } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_ENUM) {
       const auto* refl = m.GetReflection();
       int v = index < 0 ? refl->GetEnumValue(m, f) : refl->GetRepeatedEnumValue(m, f, index);
@@ -124,7 +156,7 @@ std::string FirstNonFinite(const Message& msg) {
 }
 
 void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std::string& path) {
-  CheckFields(msg, path);
+  CheckFields(msg, path, kind == fmp::v1::ARTEFACT_KIND_TASK ? INFINITY : kMaxArtefactMagnitude);
   if (kind == fmp::v1::ARTEFACT_KIND_CSPACE) {
     if (const auto* cspace = dynamic_cast<const fmp::v1::CSpace*>(&msg)) ValidateCSpace(*cspace, path);
   } else if (kind == fmp::v1::ARTEFACT_KIND_GRAPH) {

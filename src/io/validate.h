@@ -11,6 +11,7 @@
 
 #include <google/protobuf/message.h>
 
+#include <cmath>
 #include <string>
 
 #include "commands.pb.h"
@@ -22,10 +23,25 @@
 
 namespace fmp::io {
 
-// Every double and float finite, every enum value known to the schema, no unknown field
-// (one rule for binary, text and JSON). kDataError: "field 'slabs[3].phi_end' is nan; numbers
-// must be finite".
-void CheckFields(const google::protobuf::Message& msg, const std::string& path);
+// Every double and float finite (and with max_magnitude, |v| <= max_magnitude), every enum value
+// known to the schema, no unknown field (one rule for binary, text and JSON). kDataError: "field
+// 'slabs[3].phi_end' is nan; numbers must be finite".
+void CheckFields(const google::protobuf::Message& msg, const std::string& path, double max_magnitude = INFINITY);
+
+// No number of an artefact (other than a task, whose every value has its own range, io/task.h
+// and io/task_ranges.h) exceeds this magnitude: coordinates stay within 1e5 mm, rho within 1e6
+// mm/rad, costs, times and forces far below; the product of two such numbers is finite.
+constexpr double kMaxArtefactMagnitude = 1e15;
+// A cell point's coordinates (alpha, beta) lie in [0, 1], alpha + beta <= 1 in a prism, to this
+// slack (dimensionless): the rounding of a point computed on a side of its cell.
+constexpr double kCellPointSlack = 1e-6;
+// A cell point's phi lies in its cell's slab to this slack, rad (the slabs' ends are the critical
+// orientations, written and read back exactly; the slack is for a point computed at one).
+constexpr double kCellPhiSlackRad = 1e-9;
+// A configuration an artefact records has |x|, |y| <= kMaxCoordinateMm (io/task.h) and |phi| at
+// most this (rad): the task's phi range (within a full turn of 0) turned by its frame (a half turn
+// at most), with room.
+constexpr double kMaxConfigurationPhiRad = 4 * M_PI;
 
 // The first non-finite number of msg as "slabs[3].phi_end = nan", or "" when all are finite.
 // Writers assert it is "" (io::Serialize): writing a non-finite number is an internal error.
@@ -42,9 +58,12 @@ void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path);
 // The graph's cells and C-edges exist in the cspace it was built from.
 void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path,
                       const fmp::v1::CSpace& cspace);
-// The contacts the plan's C-edges name exist in the contact model of its task (`contacts` of
-// them, cspace::Model::contacts().size()).
-void ValidatePlanContacts(const fmp::v1::Plan& plan, const std::string& path, int contacts);
+// (The contacts and C-edges of a plan and of commands against the contact model of their task:
+// planning/references.h; of a cspace: cspace::CSpaceIndex.)
+// The plan's record of its cspace's sizes is the cspace's, and every arc's C-edges are those of its
+// cell there (a reader that has the cspace the plan was made from: cmd-gen --cspace, motion-eval
+// CSPACE PLAN).
+void ValidatePlanFor(const fmp::v1::Plan& plan, const std::string& plan_path, const fmp::v1::CSpace& cspace);
 
 // CheckFields, then the validator of the kind (none for a task: io::ValidateTask checks it).
 // Called by ReadArtefact on every artefact it returns.
@@ -60,6 +79,14 @@ void CheckIndex(const std::string& path, const std::string& where, const std::st
 // Checks that a repeated field has exactly `expected` entries.
 void CheckCount(const std::string& path, const std::string& where, const std::string& field,
                 int count, int expected);
+// Checks a cell point's alpha and beta in [0, 1] (alpha + beta <= 1 when prism), to kCellPointSlack.
+void CheckCellPoint(const std::string& path, const std::string& where, const std::string& field,
+                    const fmp::v1::CellPoint& p, bool prism);
+// Checks |x|, |y| <= kMaxCoordinateMm and |phi_rad| <= kMaxConfigurationPhiRad.
+void CheckConfiguration(const std::string& path, const std::string& where, const std::string& field,
+                        const fmp::v1::Configuration& c);
+// Checks value >= 0, naming the field.
+void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value);
 }  // namespace internal
 
 }  // namespace fmp::io

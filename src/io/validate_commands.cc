@@ -1,14 +1,20 @@
 // The structural validator of a commands artefact (proto/commands.proto): every motion with a
-// type, the C-edges its cell has, 0..2 kept contacts, positive speed, force and TCC bounds, and its
-// plan arc in order. See io/validate.h.
+// type, the C-edges its cell has, 0..2 kept contacts, positive speed, force and TCC bounds within
+// the ranges of a task's values (io/task_ranges.h), cell points in their cell, configurations in a
+// task's range, and its plan arc in order. Against the contact model of its task (motion::Follower,
+// cspace/references.h): every contact index and C-edge. See io/validate.h.
 #include <string>
 
 #include "common/error.h"
+#include "io/task_ranges.h"
 #include "io/validate.h"
 
 namespace fmp::io {
 
+using internal::CheckCellPoint;
+using internal::CheckConfiguration;
 using internal::CheckCount;
+using internal::CheckNonNegative;
 using internal::Violation;
 
 namespace {
@@ -16,6 +22,45 @@ namespace {
 int ExpectedCEdges(const fmp::v1::Motion& m) {
   if (m.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) return 1;
   return m.space() == fmp::v1::PlanArc::SPACE_FREE ? 3 : 2;
+}
+
+// A positive value at most hi (a range of io/task_ranges.h), with its unit.
+void CheckPositive(const std::string& path, const std::string& where, const std::string& field, double v, double hi,
+                   const std::string& unit) {
+  if (!(v > 0)) Violation(path, where, field + " is " + Num(v) + ", not > 0");
+  if (!(v <= hi)) Violation(path, where, field + " is " + Num(v) + unit + ", above " + Num(hi) + unit);
+}
+
+void CheckWatched(const google::protobuf::RepeatedPtrField<fmp::v1::WatchedContact>& w, const std::string& field,
+                  const std::string& where, const std::string& path) {
+  for (const auto& c : w)
+    if (c.contact() < 0) Violation(path, where, field + " names contact " + std::to_string(c.contact()));
+}
+
+void ValidateMotionEnds(const fmp::v1::Motion& m, const std::string& where, const std::string& path) {
+  const bool prism = m.space() == fmp::v1::PlanArc::SPACE_FREE;
+  CheckCellPoint(path, where, "from_at", m.from_at(), prism);
+  CheckCellPoint(path, where, "to_at", m.to_at(), prism);
+  CheckConfiguration(path, where, "from", m.from());
+  CheckConfiguration(path, where, "to", m.to());
+  CheckConfiguration(path, where, "tcc.goal", m.tcc().goal());
+  for (int k = 0; k < m.cedges_size(); ++k) {
+    const fmp::v1::CEdge& e = m.cedges(k);
+    const std::string edge = where + ": cedges[" + std::to_string(k) + "]";
+    if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, edge, "kind is unspecified");
+    if (e.contact_a() < 0 || e.contact_b() < 0) Violation(path, edge, "names a negative contact");
+  }
+}
+
+void ValidateTermination(const fmp::v1::Motion& m, const std::string& where, const std::string& path) {
+  CheckPositive(path, where, "tcc.radius_mm", m.tcc().radius_mm(), kMaxCoordinateMm, " mm");
+  CheckPositive(path, where, "tcc.half_height_rad", m.tcc().half_height_rad(), kMaxConfigurationPhiRad, " rad");
+  CheckPositive(path, where, "tcf.min_force_n", m.tcf().min_force_n(), kMaxForceN, " N");
+  CheckNonNegative(path, where, "tcf.eps_f_n", m.tcf().eps_f_n());
+  CheckNonNegative(path, where, "tcf.identify_radius_mm", m.tcf().identify_radius_mm());
+  if (!(m.tcf().identify_radius_mm() <= kMaxCoordinateMm))
+    Violation(path, where, "tcf.identify_radius_mm is " + Num(m.tcf().identify_radius_mm()) + " mm, above " +
+                               Num(kMaxCoordinateMm) + " mm");
 }
 
 void ValidateMotion(const fmp::v1::Motion& m, int i, const std::string& path) {
@@ -26,35 +71,34 @@ void ValidateMotion(const fmp::v1::Motion& m, int i, const std::string& path) {
   if (m.plan_arc() != i) Violation(path, where, "plan_arc is " + std::to_string(m.plan_arc()) + ", expected " + std::to_string(i));
   CheckCount(path, where, "cedges", m.cedges_size(), ExpectedCEdges(m));
   if (m.kept_contacts_size() > 2) Violation(path, where, "kept_contacts has " + std::to_string(m.kept_contacts_size()) + " entries, at most 2");
-  if (!(m.speed_mm_s() > 0)) Violation(path, where, "speed_mm_s is " + Num(m.speed_mm_s()) + ", not > 0");
-  if (!(m.desired_force_n() > 0)) Violation(path, where, "desired_force_n is " + Num(m.desired_force_n()) + ", not > 0");
-  if (!(m.tcc().radius_mm() > 0)) Violation(path, where, "tcc.radius_mm is " + Num(m.tcc().radius_mm()) + ", not > 0");
-  if (!(m.tcc().half_height_rad() > 0))
-    Violation(path, where, "tcc.half_height_rad is " + Num(m.tcc().half_height_rad()) + ", not > 0");
-  if (!(m.tcf().min_force_n() > 0)) Violation(path, where, "tcf.min_force_n is " + Num(m.tcf().min_force_n()) + ", not > 0");
-  auto check = [&](const google::protobuf::RepeatedPtrField<fmp::v1::WatchedContact>& w, const std::string& field) {
-    for (const auto& c : w)
-      if (c.contact() < 0) Violation(path, where, field + " names contact " + std::to_string(c.contact()));
-  };
-  check(m.kept_contacts(), "kept_contacts");
-  check(m.watched_contacts(), "watched_contacts");
-  check(m.start_contacts(), "start_contacts");
-  check(m.tcc().goal_contacts(), "tcc.goal_contacts");
-  check(m.tcf().expected_contacts(), "tcf.expected_contacts");
+  CheckPositive(path, where, "speed_mm_s", m.speed_mm_s(), kMaxSpeedMmS, " mm/s");
+  CheckPositive(path, where, "desired_force_n", m.desired_force_n(), kMaxForceN, " N");
+  ValidateTermination(m, where, path);
+  ValidateMotionEnds(m, where, path);
+  CheckWatched(m.kept_contacts(), "kept_contacts", where, path);
+  CheckWatched(m.watched_contacts(), "watched_contacts", where, path);
+  CheckWatched(m.start_contacts(), "start_contacts", where, path);
+  CheckWatched(m.tcc().goal_contacts(), "tcc.goal_contacts", where, path);
+  CheckWatched(m.tcf().expected_contacts(), "tcf.expected_contacts", where, path);
 }
 
 }  // namespace
 
 void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path) {
   if (commands.flag() == fmp::v1::PLAN_FLAG_UNSPECIFIED) Violation(path, "", "flag is unspecified");
-  if (!(commands.rho_mm_per_rad() > 0))
-    Violation(path, "", "rho_mm_per_rad is " + Num(commands.rho_mm_per_rad()) + ", not > 0");
+  CheckPositive(path, "", "rho_mm_per_rad", commands.rho_mm_per_rad(), kMaxRhoMmPerRad, " mm/rad");
   CheckCount(path, "", "damping", commands.damping_size(), 3);
   for (double b : commands.damping())
-    if (!(b > 0)) Violation(path, "", "damping holds " + Num(b) + ", not > 0");
-  if (!(commands.control_period_s() > 0))
-    Violation(path, "", "control_period_s is " + Num(commands.control_period_s()) + ", not > 0");
-  if (!(commands.mu() >= 0)) Violation(path, "", "mu is " + Num(commands.mu()) + ", not >= 0");
+    if (!(b >= kMinDampingNsPerMm && b <= kMaxDampingNsPerMm))
+      Violation(path, "", "damping holds " + Num(b) + " N*s/mm, not in [" + Num(kMinDampingNsPerMm) + ", " +
+                              Num(kMaxDampingNsPerMm) + "] N*s/mm");
+  if (!(commands.control_period_s() >= kMinControlPeriodS && commands.control_period_s() <= kMaxControlPeriodS))
+    Violation(path, "", "control_period_s is " + Num(commands.control_period_s()) + " s, not in [" +
+                            Num(kMinControlPeriodS) + ", " + Num(kMaxControlPeriodS) + "] s");
+  if (!(commands.mu() >= 0 && commands.mu() <= kMaxFriction))
+    Violation(path, "", "mu is " + Num(commands.mu()) + ", not in [0, " + Num(kMaxFriction) + "]");
+  // 0: made before the scale was recorded, read as 1 (commands.proto).
+  CheckNonNegative(path, "", "uncertainty_scale", commands.uncertainty_scale());
   for (int i = 0; i < commands.motions_size(); ++i) ValidateMotion(commands.motions(i), i, path);
 }
 

@@ -1,6 +1,7 @@
 // The structural validator of a graph artefact (proto/graph.proto): every arc between existing
-// nodes, one cell coordinate per cell of a node, costs >= 0; against its cspace, every cell and
-// C-edge it names exists; a flat arc names two contacts and the other item. See io/validate.h.
+// nodes, one cell coordinate per cell of a node, cell points in their cell, costs >= 0; against
+// its cspace, every cell and C-edge it names exists and every cell point's phi lies in its cell's
+// slab; a flat arc names two contacts and the other item. See io/validate.h.
 #include <string>
 
 #include "common/error.h"
@@ -27,6 +28,27 @@ void ValidateFlatArc(const fmp::v1::Arc& arc, const std::string& name, const std
   if (arc.flat_contacts(0) == arc.flat_contacts(1))
     Violation(path, where, "flat_contacts names contact " + std::to_string(arc.flat_contacts(0)) + " twice");
   if (arc.flat_item() < 0) Violation(path, where, "flat_item is " + std::to_string(arc.flat_item()) + ", not an item index");
+}
+
+// Every cell point of the subgraph's nodes and arcs in its cell (barycentrics in [0, 1]), every
+// node's configuration in a task's range.
+void ValidatePoints(const fmp::v1::SubGraph& g, const std::string& name, const std::string& path) {
+  const bool prisms = name == "Cf";
+  for (int n = 0; n < g.nodes_size(); ++n) {
+    const fmp::v1::Node& node = g.nodes(n);
+    const std::string where = name + " node " + std::to_string(n);
+    for (int k = 0; k < node.at_size(); ++k)
+      internal::CheckCellPoint(path, where, "at[" + std::to_string(k) + "]", node.at(k), prisms);
+    fmp::v1::Configuration c;
+    c.set_x(node.x()), c.set_y(node.y()), c.set_phi_rad(node.phi());
+    internal::CheckConfiguration(path, where, "", c);
+  }
+  for (int a = 0; a < g.arcs_size(); ++a) {
+    const fmp::v1::Arc& arc = g.arcs(a);
+    const std::string where = name + " arc " + std::to_string(a);
+    internal::CheckCellPoint(path, where, "from_at", arc.from_at(), prisms);
+    internal::CheckCellPoint(path, where, "to_at", arc.to_at(), prisms);
+  }
 }
 
 void ValidateSubGraph(const fmp::v1::SubGraph& g, const std::string& name, const std::string& path) {
@@ -78,6 +100,30 @@ void ValidateCells(const fmp::v1::SubGraph& g, const std::string& name, int cell
   }
 }
 
+// Every cell point's phi within its cell's slab (kCellPhiSlackRad), against the cspace.
+void ValidateSlabPhis(const fmp::v1::SubGraph& g, const std::string& name, const fmp::v1::CSpace& cs,
+                      const std::string& path) {
+  const bool prisms = name == "Cf";
+  auto slab_of = [&](int cell) { return prisms ? cs.prisms(cell).slab() : cs.items(cell).slab(); };
+  auto check = [&](const std::string& where, const std::string& field, int cell, double phi) {
+    const fmp::v1::Slab& slab = cs.slabs(slab_of(cell));
+    if (!(phi >= slab.phi_begin() - kCellPhiSlackRad && phi <= slab.phi_end() + kCellPhiSlackRad))
+      Violation(path, where,
+                field + ".phi is " + Num(phi) + ", outside the slab [" + Num(slab.phi_begin()) + ", " +
+                    Num(slab.phi_end()) + "] of its cell " + std::to_string(cell));
+  };
+  for (int n = 0; n < g.nodes_size(); ++n)
+    for (int k = 0; k < g.nodes(n).cells_size(); ++k)
+      check(name + " node " + std::to_string(n), "at[" + std::to_string(k) + "]", g.nodes(n).cells(k),
+            g.nodes(n).at(k).phi());
+  for (int a = 0; a < g.arcs_size(); ++a) {
+    const fmp::v1::Arc& arc = g.arcs(a);
+    if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) continue;  // its cell is a C-edge
+    check(name + " arc " + std::to_string(a), "from_at", arc.cell(), arc.from_at().phi());
+    check(name + " arc " + std::to_string(a), "to_at", arc.cell(), arc.to_at().phi());
+  }
+}
+
 }  // namespace
 
 void ValidateGraph(const fmp::v1::Graph& graph, const std::string& path) {
@@ -85,11 +131,15 @@ void ValidateGraph(const fmp::v1::Graph& graph, const std::string& path) {
     Violation(path, "", "rho_mm_per_rad is " + Num(graph.rho_mm_per_rad()) + ", not > 0");
   ValidateSubGraph(graph.cf(), "Cf", path);
   ValidateSubGraph(graph.cc(), "Cc", path);
+  ValidatePoints(graph.cf(), "Cf", path);
+  ValidatePoints(graph.cc(), "Cc", path);
 }
 
 void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path, const fmp::v1::CSpace& cs) {
   ValidateCells(graph.cf(), "Cf", cs.prisms_size(), "prisms", cs, graph_path);
   ValidateCells(graph.cc(), "Cc", cs.items_size(), "items", cs, graph_path);
+  ValidateSlabPhis(graph.cf(), "Cf", cs, graph_path);
+  ValidateSlabPhis(graph.cc(), "Cc", cs, graph_path);
 }
 
 }  // namespace fmp::io

@@ -171,6 +171,9 @@ fmp::v1::Plan FlatPlan() {
   fmp::v1::Plan plan;
   plan.set_flag(fmp::v1::PLAN_FLAG_GUARANTEED);
   plan.set_rho_mm_per_rad(10);
+  plan.set_cspace_prisms(1);
+  plan.set_cspace_items(1);
+  plan.set_cspace_cedges(3);
   auto* a = plan.add_arcs();
   a->set_space(fmp::v1::PlanArc::SPACE_CONTACT);
   a->set_kind(fmp::v1::Arc::KIND_FLAT);
@@ -183,7 +186,6 @@ fmp::v1::Plan FlatPlan() {
 
 TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
   EXPECT_EQ(Throws([] { ValidatePlan(FlatPlan(), "p.pb"); }).message, "");
-  EXPECT_EQ(Throws([] { ValidatePlanContacts(FlatPlan(), "p.pb", 3); }).message, "");
   struct Case {
     std::function<void(fmp::v1::PlanArc*)> edit;
     std::string message;
@@ -202,10 +204,6 @@ TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
     EXPECT_EQ(t.code, ExitCode::kDataError) << c.message;
     EXPECT_EQ(t.message, c.message);
   }
-  fmp::v1::Plan plan = FlatPlan();
-  plan.mutable_arcs(0)->set_flat_contacts(1, 5);
-  EXPECT_EQ(Throws([&] { ValidatePlanContacts(plan, "p.pb", 3); }).message,
-            "arc 0: flat_contacts is 5, not an index into the 3 contacts of its task");
 }
 
 TEST(ValidateGraphTest, AFlatArcIsACcArcWithTwoContactsOfTheCSpace) {

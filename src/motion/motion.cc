@@ -8,7 +8,9 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "io/validate.h"
+#include "io/task_ranges.h"
 #include "planning/plan_path.h"
+#include "planning/references.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::motion {
@@ -201,8 +203,10 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
   if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE)
     throw Error(ExitCode::kDataError, path, "the plan is NON_FEASIBLE: it has no arcs to command");
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
+  io::CheckRecordedUncertaintyScale(task, plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1, path,
+                                    "uncertainty_scale");
   cspace::Model model(task);
-  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  planning::CheckPlanReferences(plan, path, model);
   fmp::v1::Commands out;
   *out.mutable_task() = plan.task();
   out.set_flag(plan.flag());
@@ -218,6 +222,7 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
 
 Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
     : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {
+  planning::CheckCommandsReferences(commands_, path, model_);
   for (const auto& m : commands_.motions()) lengths_.push_back(graph::ArcLength(model_, ArcOf(m), rho()));
 }
 

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "graph/build.h"
+#include "io/task_ranges.h"
 #include "planning/plan_path.h"
 #include "uncertainty/tolerances.h"
 
@@ -703,6 +704,7 @@ uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, const std::string
   double k = std::strtod(scale.c_str(), &end);
   if (end == scale.c_str() || *end != 0 || !(k >= 0) || !std::isfinite(k))
     UsageError("option --uncertainty-scale expects a finite factor >= 0, got '" + scale + "'");
+  io::CheckUncertaintyScale(task, k, "--uncertainty-scale");
   return b.Scaled(k);
 }
 

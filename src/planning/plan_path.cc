@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "cspace/model.h"
 #include "graph/arcs.h"
+#include "planning/references.h"
 #include "io/task.h"
 #include "io/validate.h"
 
@@ -36,7 +37,7 @@ std::vector<int> ArcContacts(const fmp::v1::PlanArc& pa) {
 double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
-  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  CheckPlanReferences(plan, path, model);
   double total = 0;
   for (const auto& pa : plan.arcs()) {
     double length = graph::ArcLength(model, CellArcOf(pa), plan.rho_mm_per_rad());
@@ -50,7 +51,7 @@ std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::s
                          long max_configs) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
-  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  CheckPlanReferences(plan, path, model);
   const double rho = plan.rho_mm_per_rad();
   std::string out;
   long printed = 0;

@@ -645,6 +645,9 @@ void Synthesis::Run() {
   plan_->set_max_iterations(options_.max_iterations);
   plan_->set_patch_candidates(options_.patch_candidates);
   plan_->set_uncertainty_scale(options_.uncertainty_scale);
+  plan_->set_cspace_prisms(cs_.prisms_size());
+  plan_->set_cspace_items(cs_.items_size());
+  plan_->set_cspace_cedges(cs_.cedges_size());
   const std::vector<Anchor> starts = Connect(task_, index_, task_.initial, "initial");
   const std::vector<Anchor> goals = Connect(task_, index_, task_.goal, "goal");
   contact_initial_ = ContactConnections(task_.initial, true);

@@ -1,6 +1,7 @@
 #include "render/plan.h"
 
 #include "planning/plan_path.h"
+#include "planning/references.h"
 
 #include <algorithm>
 #include <cmath>
@@ -122,7 +123,7 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
   geometry::BBox view = TaskViewBox(task);
   if (feasible && plan.arcs_size() > 0) {
     const cspace::Model model(task);
-    io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+    planning::CheckPlanReferences(plan, path, model);
     const int n = std::max(1, options.samples_per_arc);
     for (const auto& pa : plan.arcs()) {
       graph::CellArc arc = planning::CellArcOf(pa);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/error.h"
+
 namespace fmp::render {
 
 bool SegmentMeetsRect(Vec2 a, Vec2 b, const Rect& r) {
@@ -75,11 +77,20 @@ std::string XmlEscape(const std::string& text) {
   return out;
 }
 
+// Numbers of at most this magnitude are written in fixed notation (px).
+constexpr double kFixedPx = 1e15;
+
 std::string Fmt(double value) {
+  // A picture never holds a non-finite number: the readers keep every input within the ranges in
+  // which the drawing's arithmetic stays finite, so one here is a bug.
+  if (!std::isfinite(value))
+    throw Error(ExitCode::kInternal, "", "the picture would hold a non-finite number (" + Num(value) + "); nothing was written");
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f", value);
+  // Beyond kFixedPx the fixed notation would not fit: such a number is far off the page anyway.
+  const bool fixed = std::fabs(value) < kFixedPx;
+  std::snprintf(buf, sizeof buf, fixed ? "%.2f" : "%.6e", value);
   std::string s = buf;
-  if (s.find('.') != std::string::npos) {
+  if (fixed && s.find('.') != std::string::npos) {
     while (s.back() == '0') s.pop_back();
     if (s.back() == '.') s.pop_back();
   }

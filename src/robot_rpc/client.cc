@@ -21,8 +21,14 @@ namespace {
 
 constexpr char kTimedOut[] = "fmp robot call timed out";
 
+// kj's durations are int64 nanoseconds (292 years): a longer timeout is clamped to this, ns.
+constexpr double kMaxDurationNs = 9e18;
+
+// s to a kj duration, the conversion checked (a negative or NaN time is none; the timeouts are
+// range-checked where they are given, this keeps the conversion defined whatever it gets).
 kj::Duration ToDuration(double s) {
-  return static_cast<int64_t>(std::llround(s * 1e9)) * kj::NANOSECONDS;
+  const double ns = s * 1e9;
+  return static_cast<int64_t>(std::llround(ns > 0 ? std::fmin(ns, kMaxDurationNs) : 0.0)) * kj::NANOSECONDS;
 }
 
 template <typename T>
