@@ -87,7 +87,7 @@ void CheckOptions(const Options& options, const io::TaskModel& task) {
     UsageError("option --goal-tolerance-mm is " + Num(options.goal_tolerance_mm) + " mm; it must be at most " +
                Short(task.size_mm) + " mm (the task's size)");
   if (options.goal_tolerance_rad > io::kMaxGoalToleranceRad)
-    UsageError("option --goal-tolerance-deg is " + Num(options.goal_tolerance_rad * 180 / M_PI) +
+    UsageError("option --goal-tolerance-deg is " + Num(options.goal_tolerance_rad / M_PI * 180) +
                " deg; it must be at most 180 deg (a half turn: every orientation is within it)");
 }
 

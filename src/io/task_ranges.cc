@@ -26,13 +26,14 @@ std::string AtMostSize(double size_mm) {
   return "it must be at most " + Short(size_mm) + " mm (the task's size: an uncertainty beyond the whole task bounds nothing)";
 }
 
-// A rotation field as written (rad or deg) against a limit in rad.
-std::optional<RangeViolation> Rotation(const std::string& field_rad, double value_rad, bool in_deg, double limit_rad,
-                                       const std::string& reason) {
+// A rotation field as written (rad, or deg: written_deg, the field's value times k) against a
+// limit in rad.
+std::optional<RangeViolation> Rotation(const std::string& field_rad, double value_rad, bool in_deg, double written_deg,
+                                       double limit_rad, const std::string& reason) {
   if (value_rad <= limit_rad) return std::nullopt;
   const std::string base = field_rad.substr(0, field_rad.size() - 4);  // without "_rad"
   if (in_deg)
-    return RangeViolation{base + "_deg", value_rad * 180 / M_PI, " deg",
+    return RangeViolation{base + "_deg", written_deg, " deg",
                           "it must be at most " + Short(limit_rad * 180 / M_PI) + " deg (" + reason + ")"};
   return RangeViolation{field_rad, value_rad, " rad", "it must be at most " + Short(limit_rad) + " rad (" + reason + ")"};
 }
@@ -48,12 +49,12 @@ std::optional<RangeViolation> PlacementBeyondRange(const TaskModel& t, double k)
   if (t.deviation != DeviationModel::kPlacement) return std::nullopt;
   const auto& pl = t.proto.uncertainty().placement();
   if (auto v = Rotation("uncertainty.placement.theta_s_rad", t.theta_s_rad * k,
-                        pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg, kMaxRotationUncertaintyRad,
-                        kQuarterTurn))
+                        pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg, pl.theta_s_deg() * k,
+                        kMaxRotationUncertaintyRad, kQuarterTurn))
     return v;
   if (auto v = Rotation("uncertainty.placement.theta_m_rad", t.theta_m_rad * k,
-                        pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg, kMaxRotationUncertaintyRad,
-                        kQuarterTurn))
+                        pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg, pl.theta_m_deg() * k,
+                        kMaxRotationUncertaintyRad, kQuarterTurn))
     return v;
   if (auto v = Length("uncertainty.placement.sigma_s_mm", t.sigma_s_mm * k, t.size_mm)) return v;
   return Length("uncertainty.placement.sigma_m_mm", t.sigma_m_mm * k, t.size_mm);
@@ -163,8 +164,8 @@ std::optional<RangeViolation> UncertaintyBeyondRange(const TaskModel& t, double 
   const auto& u = t.proto.uncertainty();
   if (auto v = Length("uncertainty.eps_pr_mm", t.eps_pr_mm * k, t.size_mm)) return v;
   if (auto v = Rotation("uncertainty.eps_phir_rad", t.eps_phir_rad * k,
-                        u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg, kMaxRotationUncertaintyRad,
-                        kQuarterTurn))
+                        u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg, u.eps_phir_deg() * k,
+                        kMaxRotationUncertaintyRad, kQuarterTurn))
     return v;
   if (auto v = Length("uncertainty.eps_s_mm", t.eps_s_mm * k, t.size_mm)) return v;
   if (auto v = Length("uncertainty.eps_m_mm", t.eps_m_mm * k, t.size_mm)) return v;

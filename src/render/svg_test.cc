@@ -3,8 +3,11 @@
 // reserved area, a reserved segment or a leader line, and stay inside the bounds).
 #include "render/svg.h"
 
+#include "common/error.h"
+
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -60,6 +63,21 @@ TEST(SvgTransform, DegenerateWorldIsWidened) {
   Transform t = Transform::Fit(geometry::BBox{3, 4, 3, 4}, Rect{0, 0, 100, 100});
   EXPECT_DOUBLE_EQ(t.scale(), 100);
   ExpectNear(t.PageFromWorld(Vec2{3, 4}), {50, 50});
+}
+
+// A picture never holds a non-finite number: Fmt refuses one as an internal error (the readers'
+// bounds keep every drawn number finite); numbers too large for fixed notation keep their value.
+TEST(Svg, FmtRefusesNonFiniteNumbers) {
+  for (double v : {double(NAN), double(INFINITY), -double(INFINITY)}) {
+    try {
+      Fmt(v);
+      ADD_FAILURE() << "Fmt(" << v << ") did not throw";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kInternal);
+    }
+  }
+  EXPECT_EQ(Fmt(1e20), "1.000000e+20");
+  EXPECT_EQ(std::stod(Fmt(-3e300)), -3e300);
 }
 
 TEST(Svg, FmtAndEscape) {
