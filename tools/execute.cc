@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
       options.world_scale = k;
     }
     if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
-    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") * M_PI / 180;
+    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") / 180 * M_PI;  // no overflow
     fmp::v1::Commands commands;
     fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);

@@ -12,6 +12,7 @@
 #include "io/task.h"
 #include "io/validate.h"
 #include "planning/evaluation.h"
+#include "planning/plan_path.h"
 #include "planning/references.h"
 #include "simcheck/simcheck.h"
 
@@ -66,8 +67,10 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   fmp::cspace::Model model(task);
   fmp::planning::CheckPlanReferences(plan, plan_path, model);
   fmp::planning::Evaluator ev(model, fmp::planning::BoundsWithScale(task, args.Get("uncertainty-scale")));
+  fmp::planning::EvaluationBudget budget(args.GetDouble("max-configurations"));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
+    budget.Charge(ev, fmp::planning::CellArcOf(plan.arcs(a)), plan_path, "arc " + std::to_string(a));
     fmp::planning::ArcVerdict v = ev.ArcEvaluation(plan.arcs(a), /*explain=*/true);
     out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
                             : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
       {"into-goal", 0, "", "the motion ends at the task's contact goal: a pair of situations each of which touches every goal edge or cannot stop the object need not be told apart (as plan-synth judges the arc into a contact goal)", ""},
       {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
+      {"max-configurations", 0, "N", "with a plan: refuse when its Arc-Evaluations would take more than N configurations (0: no limit)", "1e7"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const auto& pos = args.positional();

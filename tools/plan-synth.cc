@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       {"patch-candidates", 0, "N", "C-items tried at each end of an ambiguous run, closest first", "3"},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", "1"},
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
+      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations (0: no limit)", "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
       const std::string scale = args.Get("uncertainty-scale");
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
       options.uncertainty_scale = args.GetDouble("uncertainty-scale");
+      options.max_configurations = args.GetDouble("max-configurations");
       plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
     }
     if (args.verbose()) {

@@ -15,10 +15,11 @@ namespace {
 // agree to this relative difference (dimensionless; the shoelace sum's rounding, with room).
 constexpr double kAreaRoundingRelative = 1e-12;
 
-// A limit for messages, to 3 significant digits.
+// A limit or a scaled value for messages, to 6 significant digits (a value just beyond its limit
+// must read so).
 std::string Short(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
+  std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
 

@@ -34,6 +34,9 @@ constexpr double kMaxFriction = 10;
 // times the task's size.
 constexpr double kMinForceN = 1e-3;
 constexpr double kMaxForceN = 1e4;
+// The force a motion's termination asks for (TCF's min_force_n, a multiple of eps_f or f_d:
+// motion.h) is at most this, N.
+constexpr double kMaxTerminationForceN = 10 * kMaxForceN;
 // The damping matrix B's diagonal (thesis eq. 4.1), N*s/mm: the accommodation A f_d = f_d / b of the
 // default f_d (5 N) between 5e-3 and 5e3 mm/s.
 constexpr double kMinDampingNsPerMm = 1e-3;

@@ -55,7 +55,7 @@ void ValidateMotionEnds(const fmp::v1::Motion& m, const std::string& where, cons
 void ValidateTermination(const fmp::v1::Motion& m, const std::string& where, const std::string& path) {
   CheckPositive(path, where, "tcc.radius_mm", m.tcc().radius_mm(), kMaxCoordinateMm, " mm");
   CheckPositive(path, where, "tcc.half_height_rad", m.tcc().half_height_rad(), kMaxConfigurationPhiRad, " rad");
-  CheckPositive(path, where, "tcf.min_force_n", m.tcf().min_force_n(), kMaxForceN, " N");
+  CheckPositive(path, where, "tcf.min_force_n", m.tcf().min_force_n(), kMaxTerminationForceN, " N");
   CheckNonNegative(path, where, "tcf.eps_f_n", m.tcf().eps_f_n());
   CheckNonNegative(path, where, "tcf.identify_radius_mm", m.tcf().identify_radius_mm());
   if (!(m.tcf().identify_radius_mm() <= kMaxCoordinateMm))

@@ -15,6 +15,11 @@
 
 namespace fmp::motion {
 
+// What cmd-gen writes is what the commands' readers accept (io/validate_commands.cc).
+static_assert(kFeltEpsFFactor * io::kMaxForceN <= io::kMaxTerminationForceN &&
+                  kFeltDesiredFraction * io::kMaxForceN <= io::kMaxTerminationForceN,
+              "TCF's force of a task in range exceeds what the commands' validator accepts");
+
 namespace {
 
 using fmp::v1::Motion;

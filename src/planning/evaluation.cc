@@ -723,6 +723,23 @@ CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::s
 
 namespace fmp::planning {
 double ArcSpacing(const uncertainty::Bounds& b) { return std::max(b.eps_pr_mm, uncertainty::kMinArcStepMm); }
+
+void EvaluationBudget::Charge(const Evaluator& ev, const graph::CellArc& arc, const std::string& path,
+                              const std::string& what) {
+  const double spacing = ArcSpacing(ev.bounds());
+  const double length = graph::ArcLength(ev.index().model(), arc, ev.bounds().rho_mm_per_rad);
+  const double configurations = std::ceil(length / spacing) + 1;
+  if (max_ > 0 && !(used_ + configurations <= max_)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "Arc-Evaluation of %s (%.3g mm in q, a configuration every %.3g mm) would take the "
+                  "configurations evaluated to %.3g, more than --max-configurations %.3g; raise it, or lower "
+                  "rho_mm_per_rad",
+                  what.c_str(), length, spacing, used_ + configurations, max_);
+    throw Error(ExitCode::kDataError, path, buf);
+  }
+  used_ += configurations;
+}
 }  // namespace fmp::planning
 
 namespace fmp::planning {

@@ -177,6 +177,23 @@ class Evaluator {
 // distance (the check by simulation, src/simcheck).
 double ArcSpacing(const uncertainty::Bounds& bounds);
 
+// The work of Arc-Evaluations, bounded (plan-synth and motion-eval PLAN --max-configurations):
+// an arc costs at most its length in q over ArcSpacing, plus one, configurations; one that would
+// take the total past the budget is refused before it is evaluated (kDataError at path, naming the
+// option). A long arc in q comes of a large rho (phi weighs rho mm per rad) or of a small eps_pr.
+constexpr double kDefaultMaxConfigurations = 1e7;
+class EvaluationBudget {
+ public:
+  explicit EvaluationBudget(double max_configurations) : max_(max_configurations) {}
+  // Charges the arc's configurations (`what` names it in the message); max <= 0: no limit.
+  void Charge(const Evaluator& ev, const graph::CellArc& arc, const std::string& path, const std::string& what);
+  double used() const { return used_; }
+
+ private:
+  double max_;
+  double used_ = 0;
+};
+
 // The tangent of an arc at s, in q = (x, y, rho phi), unit length.
 Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho);
 

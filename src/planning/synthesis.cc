@@ -120,7 +120,7 @@ class Synthesis {
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
             const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats)
       : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
-        options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {
+        options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()), budget_(options.max_configurations) {
     if (!stats_) stats_ = &own_stats_;
   }
 
@@ -162,6 +162,7 @@ class Synthesis {
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
   double rho_;
+  EvaluationBudget budget_;
   std::map<std::string, PlanArc> evaluated_;
   // For an initial or goal configuration in contact: contact arcs between it and the Cc-nodes of
   // its C-items (empty for one in free space), so that a patch can start or end there in contact.
@@ -200,6 +201,9 @@ void Synthesis::Evaluate(PlanArc* arc) {
     ++stats_->reuses;
     return;
   }
+  budget_.Charge(*ev_, CellArcOf(*arc), task_.path,
+                 std::string(arc->space() == PlanArc::SPACE_FREE ? "an arc in prism " : "an arc on cell ") +
+                     std::to_string(arc->cell()));
   const auto t0 = std::chrono::steady_clock::now();
   ArcVerdict v = ev_->ArcEvaluation(*arc, /*explain=*/false);
   stats_->evaluation_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -34,6 +34,8 @@ struct SynthesisOptions {
   // many patches per run).
   int patch_candidates = 3;
   double uncertainty_scale = 1;  // recorded in the plan only: the Evaluator's bounds carry it
+  // The configurations every Arc-Evaluation together may take (EvaluationBudget; <= 0: no limit).
+  double max_configurations = kDefaultMaxConfigurations;
 };
 
 // Where the time went (plan-synth --verbose, the benchmark); not in the plan, which stays

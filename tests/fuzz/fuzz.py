@@ -1,30 +1,37 @@
 #!/usr/bin/env python3
-"""Fuzz test of every artefact reader (issue 14): a seeded corpus of damaged and hand-edited
-artefacts through every tool that reads each kind.
+"""Fuzz test of every artefact reader and of the pipeline: seeded damaged artefacts, resealed hand
+edits, and extreme task values, through every tool that reads each kind.
 
-The corpus is made from one sample's artefacts (task converted to binary, cspace, graph, plan, in
-binary, text and JSON):
-  - truncations at every power of two and at random offsets,
-  - single-byte flips (random offset, random xor mask),
-  - wrong kinds (an intact artefact of another kind),
-  - hand edits of the text form that break an index or a count, resealed with `fmp-pb reseal` so
-    that their digest is valid (the structural validators must refuse them).
+Three corpora, made from one sample's artefacts (the task converted to binary, the cspace, graph,
+plan, commands and trace, each in binary, text and JSON):
+  - damage (--cases): truncations at every power of two and at random offsets, single-byte flips
+    (random offset, random xor mask), wrong kinds (an intact artefact of another kind);
+  - resealed edits (--edits, edits.py): one integer or number field of the text form set to
+    another value (out of range, or the neighbouring index, a coordinate moved: a change of
+    meaning) or its line deleted, at the first, middle and last occurrence of every index and
+    coordinate field of every kind, then random ones; resealed with `fmp-pb reseal`, so that only
+    the validators and the stages stand between the edit and the stage's arithmetic;
+  - extreme tasks (--tasks, extreme_tasks.py): the sample with its uncertainty, friction, force and
+    control values (and the uncertainty scale) at extremes, inside and outside their ranges, through
+    task-check, cspace-build, graph-build, plan-synth, cmd-gen, execute, render and motion-eval.
 
-Each case runs one reader and asserts:
+Each run of a tool asserts:
   - no signal and no sanitizer report (AddressSanitizer / UBSan "runtime error:" on stderr),
-  - an exit code in the documented set for a damaged input (0, 2, 3, 4, 5, 6, 8; 7 is an internal
-    error and fails the case; for a resealed hand edit whose indices are all in range but whose
-    meaning changed, e.g. a C-edge naming another contact, exit 7 from a stage's own invariant
-    check is counted apart: no structural validator can tell such an edit from the original),
+  - an exit code in the documented set (0, 1, 2, 3, 4, 5, 6, 8); 7, an internal error, fails the
+    case, on a damaged, an edited or an extreme input alike,
+  - at most TIMEOUT_S seconds and MEMORY_LIMIT_MIB of address space,
   - on error: stdout empty and no output file left (not even OUT.tmp.PID),
+  - a picture it writes holds no non-finite number,
   - an accepted damaged input (exit 0, or 6 from plan-synth) is byte-identical to the original in
     its payload, checked independently with Python's protobuf (pure-Python implementation): the
-    message without its header, deterministically serialized. Hand edits are meant (resealed):
-    an accepted one is counted, not a failure, but a reader must not crash on it.
+    message without its header, deterministically serialized. A resealed edit is meant by whoever
+    made it: accepting it is not a failure;
+  - for an extreme task: task-check accepts it exactly when every value lies in its range as
+    README states it (restated and computed in extreme_tasks.py).
 
-  fuzz.py --bin DIR [--sample TASK] --cases N --seed S --jobs J --work DIR
+  fuzz.py --bin DIR [--sample TASK] --cases N --edits E --tasks T --seed S --jobs J --work DIR
 
-Prints the figures; exits 1 if any case failed. `make fuzz` runs >= 20,000 cases; ctest a few
+Prints the figures; exits 1 if any case failed. `make fuzz` runs thousands of each; ctest a few
 hundred (tests/CMakeLists.txt).
 """
 import argparse
@@ -41,16 +48,24 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOP = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import edits as edit_corpus  # noqa: E402
+import extreme_tasks  # noqa: E402
 
-# Damaged input: the exit codes a reader may give (README "Exit codes"): ok, invalid data, i/o
-# error, wrong kind, lineage mismatch, no plan (plan-synth), damaged artefact.
-ALLOWED = {0, 2, 3, 4, 5, 6, 8}
+# The exit codes a tool may give on a bad input (README "Exit codes"): ok, usage (an option a
+# task's range refuses), invalid data, i/o error, wrong kind, lineage mismatch, no plan
+# (plan-synth), damaged artefact. 7 (internal error) is never one.
+ALLOWED = {0, 1, 2, 3, 4, 5, 6, 8}
 ACCEPTED = {0, 6}
-# Seconds and address space (MiB) a reader may take on one case; a reader that needs more on a
-# damaged input fails the case (normal cases take well under a second and 100 MiB). The memory
-# limit is off under the sanitizers (their shadow memory needs the address space).
-TIMEOUT_S = 10
+# Seconds and address space (MiB) a tool may take on one case (normal runs take well under a second
+# and 100 MiB). The memory limit is off under the sanitizers (their shadow memory needs it).
+TIMEOUT_S = 30
 MEMORY_LIMIT_MIB = 1024
+# execute's work on a case: 2 trials, one kept, within a million control periods (about 12 s at
+# most; the default budget, 1e8, is for real runs); Arc-Evaluation's (plan-synth, motion-eval PLAN)
+# within 2e6 configurations (about 6 s of the cheapest; the default, 1e7, for real runs).
+EXECUTE = ["--trials", "2", "--keep", "1", "--max-periods", "1e6", "--quiet"]
+EVALUATION = ["--max-configurations", "2e6"]
 
 # The readers of each kind: argv templates run in the case directory, where `in` is the input
 # under test and task.txtpb, cs.pb, g.pb the intact upstream artefacts; `out` the output file.
@@ -63,7 +78,7 @@ READERS = {
     ],
     "cspace": [
         ["graph-build", "in", "-o", "out", "--quiet"],
-        ["plan-synth", "task.txtpb", "in", "g.pb", "-o", "out", "--quiet"],
+        ["plan-synth", "task.txtpb", "in", "g.pb", "-o", "out", "--quiet"] + EVALUATION,
         ["render", "slice", "in", "--phi-deg", "0", "-o", "out"],
         ["render", "slices", "in", "--count", "3", "-o", "out"],
         ["render", "graph", "in", "g.pb", "--phi-deg", "0", "-o", "out"],
@@ -72,31 +87,34 @@ READERS = {
         ["fmp-pb", "dump", "--kind", "cspace", "in"],
     ],
     "graph": [
-        ["plan-synth", "task.txtpb", "cs.pb", "in", "-o", "out", "--quiet"],
+        ["plan-synth", "task.txtpb", "cs.pb", "in", "-o", "out", "--quiet"] + EVALUATION,
         ["render", "graph", "cs.pb", "in", "--phi-deg", "0", "-o", "out"],
         ["fmp-pb", "dump", "--kind", "graph", "in"],
     ],
     "plan": [
         ["cspace-query", "path", "in", "--step", "1"],
         ["render", "plan", "in", "-o", "out"],
+        ["cmd-gen", "in", "-o", "out", "--quiet"],
+        ["motion-eval", "in"] + EVALUATION,
+        ["motion-eval", "cs.pb", "in"] + EVALUATION,
         ["fmp-pb", "dump", "--kind", "plan", "in"],
     ],
+    "commands": [
+        ["execute", "in", "-o", "out"] + EXECUTE,
+        ["render", "commands", "in", "-o", "out"],
+        ["fmp-pb", "dump", "--kind", "commands", "in"],
+    ],
+    "trace": [
+        ["render", "trials", "in", "-o", "out"],
+        ["render", "execution", "in", "-o", "out"],
+        ["fmp-pb", "dump", "--kind", "trace", "in"],
+    ],
 }
+UPSTREAM = ("task.txtpb", "cs.pb", "g.pb")
 # Configurations for `cspace-query locate` (stdin).
 LOCATE_INPUT = b"0 20 0\n25 40 0\n0 -9 0.1\n"
-KIND_ENUM = {"task": 1, "cspace": 2, "graph": 3, "plan": 4}
-# Integer fields of the text forms that are indices or counted entries, per kind (the hand
-# edits break one of them).
-INDEX_FIELDS = {
-    "task": [],
-    "cspace": ["contact_a", "contact_b", "slab", "prisms", "items", "cedges", "side_items", "side_bounds",
-               "contact", "prism", "a", "b", "static_object", "static_vertex", "static_edge",
-               "manipulated_vertex", "manipulated_edge"],
-    "graph": ["from", "to", "cell", "cells", "cedge"],
-    "plan": ["cell", "graph_arc", "contact_a", "contact_b", "first_arc", "last_arc", "cf_nodes"],
-}
-BROKEN_VALUES = [-2, -1000, 1000000, 2147483647]
 SANITIZER = re.compile(rb"ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error:|UndefinedBehaviorSanitizer")
+NON_FINITE_SVG = re.compile(rb'="[^"]*\b(inf|nan)\b[^"]*"', re.I)
 
 
 def run(argv, cwd, stdin=b"", env=None, memory_mib=0):
@@ -107,28 +125,36 @@ def run(argv, cwd, stdin=b"", env=None, memory_mib=0):
                           timeout=TIMEOUT_S, env=env, preexec_fn=limit)
 
 
+def import_protos(work):
+    """Python's protobuf (pure-Python implementation, Debian python3-protobuf) with fmp's schemas:
+    the module of each kind."""
+    os.environ["PROTOCOL_BUFFERS_PYTHON_IMPLEMENTATION"] = "python"
+    try:
+        import google.protobuf  # noqa: F401
+    except ImportError:
+        sys.path.append("/usr/lib/python3/dist-packages")  # Debian's python3-protobuf
+    out = os.path.join(work, "pb")
+    os.makedirs(out, exist_ok=True)
+    protos = sorted(f for f in os.listdir(os.path.join(TOP, "proto")) if f.endswith(".proto"))
+    subprocess.run(["protoc", "-I", os.path.join(TOP, "proto"), "--python_out", out] + protos, check=True)
+    sys.path.insert(0, out)
+    import commands_pb2
+    import cspace_pb2
+    import graph_pb2
+    import plan_pb2
+    import task_pb2
+    import trace_pb2
+    return {"task": task_pb2.Task, "cspace": cspace_pb2.CSpace, "graph": graph_pb2.Graph, "plan": plan_pb2.Plan,
+            "commands": commands_pb2.Commands, "trace": trace_pb2.Trace}
+
+
 class Payloads:
     """The payload of an artefact (its message without header, deterministically serialized), read
     with Python's protobuf: independent of fmp's own digest and validation code."""
 
-    def __init__(self, work):
-        os.environ["PROTOCOL_BUFFERS_PYTHON_IMPLEMENTATION"] = "python"
-        try:
-            import google.protobuf  # noqa: F401
-        except ImportError:
-            sys.path.append("/usr/lib/python3/dist-packages")  # Debian's python3-protobuf
-        out = os.path.join(work, "pb")
-        os.makedirs(out, exist_ok=True)
-        protos = sorted(f for f in os.listdir(os.path.join(TOP, "proto")) if f.endswith(".proto"))
-        subprocess.run(["protoc", "-I", os.path.join(TOP, "proto"), "--python_out", out] + protos, check=True)
-        sys.path.insert(0, out)
-        import cspace_pb2
-        import graph_pb2
-        import plan_pb2
-        import task_pb2
+    def __init__(self, types):
         from google.protobuf import json_format, text_format
-        self.types = {"task": task_pb2.Task, "cspace": cspace_pb2.CSpace, "graph": graph_pb2.Graph,
-                      "plan": plan_pb2.Plan}
+        self.types = types
         self.text_format, self.json_format = text_format, json_format
 
     def of(self, kind, data):
@@ -169,8 +195,8 @@ class Payloads:
 
 
 def make_originals(bin_dir, sample, work):
-    """The sample's artefacts: task.txtpb (as written), task.pb, cs.pb, g.pb, p.pb, and the text and
-    JSON forms of each artefact (named <kind>.<format>)."""
+    """The sample's artefacts: task.txtpb (as written), task.pb, cs.pb, g.pb, p.pb, c.pb, t.pb, and
+    the text and JSON forms of each artefact (named <kind>.<format>)."""
     base = os.path.join(work, "originals")
     shutil.rmtree(base, ignore_errors=True)
     os.makedirs(base)
@@ -181,12 +207,15 @@ def make_originals(bin_dir, sample, work):
         [b("cspace-build"), "task.txtpb", "-o", "cs.pb", "--quiet"],
         [b("graph-build"), "cs.pb", "-o", "g.pb", "--quiet"],
         [b("plan-synth"), "task.txtpb", "cs.pb", "g.pb", "-o", "p.pb", "--quiet"],
+        [b("cmd-gen"), "p.pb", "-o", "c.pb", "--quiet"],
+        [b("execute"), "c.pb", "--trials", "3", "--keep", "1", "--quiet", "-o", "t.pb"],
     ]
     for argv in steps:
         r = run(argv, base)
         if r.returncode not in (0, 6):
             sys.exit("fuzz.py: error: %s failed (%d): %s" % (" ".join(argv), r.returncode, r.stderr.decode()))
-    files = {"task": "task.pb", "cspace": "cs.pb", "graph": "g.pb", "plan": "p.pb"}
+    files = {"task": "task.pb", "cspace": "cs.pb", "graph": "g.pb", "plan": "p.pb", "commands": "c.pb",
+             "trace": "t.pb"}
     originals = {}
     for kind, name in files.items():
         originals[(kind, "binary")] = open(os.path.join(base, name), "rb").read()
@@ -198,107 +227,95 @@ def make_originals(bin_dir, sample, work):
     return base, originals
 
 
-class Corpus:
-    """Seeded cases: (label, kind, format of the original, input bytes, reader argv, edited?)."""
+class DamageCorpus:
+    """Seeded damaged inputs: (label, kind, format of the original, input bytes)."""
 
-    def __init__(self, originals, seed, bin_dir, work):
+    def __init__(self, originals, seed):
         self.originals = originals
         self.rng = random.Random(seed)
-        self.bin_dir = bin_dir
-        self.scratch = os.path.join(work, "reseal")
-        os.makedirs(self.scratch, exist_ok=True)
 
     def systematic(self):
         """Truncations at every power of two of every original, and every wrong kind."""
         for (kind, fmt), data in sorted(self.originals.items()):
             n = 1
             while n < len(data):
-                yield ("truncate-%d" % n, kind, fmt, data[:n], False)
+                yield ("truncate-%d" % n, kind, fmt, data[:n])
                 n *= 2
         for (kind, fmt), data in sorted(self.originals.items()):
             if fmt != "binary":
                 continue
             for other in READERS:
                 if other != kind:
-                    yield ("wrong-kind-%s" % kind, other, fmt, data, False)
+                    yield ("wrong-kind-%s" % kind, other, fmt, data)
 
     def random_case(self):
         kind, fmt = self.rng.choice(sorted(self.originals))
         data = self.originals[(kind, fmt)]
-        op = self.rng.choice(["flip", "flip", "flip", "truncate", "edit"])
-        if op == "truncate":
+        if self.rng.random() < 0.25:
             n = self.rng.randrange(len(data))
-            return ("truncate-%d" % n, kind, fmt, data[:n], False)
-        if op == "edit" and INDEX_FIELDS[kind]:
-            edited = self.edit(kind)
-            if edited is not None:
-                return edited
+            return ("truncate-%d" % n, kind, fmt, data[:n])
         i = self.rng.randrange(len(data))
         mask = self.rng.randrange(1, 256)
         flipped = bytearray(data)
         flipped[i] ^= mask
-        return ("flip-%d^%d" % (i, mask), kind, fmt, bytes(flipped), False)
-
-    def edit(self, kind):
-        """The text form with one index field broken (or one entry of a counted field deleted),
-        resealed with fmp-pb reseal."""
-        text = self.originals[(kind, "text")].decode()
-        field = self.rng.choice(INDEX_FIELDS[kind])
-        matches = list(re.finditer(r"^(\s*)%s: (-?\d+)$" % re.escape(field), text, re.M))
-        if not matches:
-            return None
-        m = self.rng.choice(matches)
-        if self.rng.random() < 0.25:
-            edited, label = text[: m.start()] + text[m.end() + 1:], "delete-%s@%d" % (field, m.start())
-        else:
-            value = self.rng.choice(BROKEN_VALUES)
-            edited = text[: m.start()] + "%s%s: %d" % (m.group(1), field, value) + text[m.end():]
-            label = "edit-%s@%d=%d" % (field, m.start(), value)
-        path = os.path.join(self.scratch, "edited.txtpb")
-        with open(path, "w") as f:
-            f.write(edited)
-        r = run([os.path.join(self.bin_dir, "fmp-pb"), "reseal", path], self.scratch)
-        if r.returncode != 0:
-            return None  # refused already by reseal (e.g. not a field of that message)
-        return (label, kind, "text", open(path, "rb").read(), True)
+        return ("flip-%d^%d" % (i, mask), kind, fmt, bytes(flipped))
 
 
-def run_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloads, sanitizer_env, memory_mib):
-    label, kind, fmt, data, edited, argv = case
-    d = os.path.join(work, "cases", "%06d" % index)
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
-    for name in ("task.txtpb", "cs.pb", "g.pb"):
-        os.symlink(os.path.join(originals_dir, name), os.path.join(d, name))
-    with open(os.path.join(d, "in"), "wb") as f:
-        f.write(data)
-    full = [os.path.join(bin_dir, argv[0])] + argv[1:]
-    stdin = LOCATE_INPUT if argv[:2] == ["cspace-query", "locate"] else b""
-    try:
-        r = run(full, d, stdin, sanitizer_env, memory_mib)
-    except subprocess.TimeoutExpired:
-        shutil.rmtree(d, ignore_errors=True)
-        return label, kind, fmt, argv, "unbounded-on-edit" if edited else "timeout", None
+def check_run(r, d, keep, accepted_codes=ACCEPTED):
+    """The problems of one finished run in directory d (keep: the files that were there before)."""
     problems = []
     if r.returncode < 0:
         problems.append("signal %d" % -r.returncode)
     if SANITIZER.search(r.stderr):
         problems.append("sanitizer report")
-    # A resealed edit whose indices are all in range can still change the meaning (a C-edge naming
-    # another contact): a stage's own invariant check (exit 7), or its memory limit (bad_alloc,
-    # exit 7), is what stops it. Counted apart: no structural validator can tell it from the
-    # original.
-    internal_on_edit = edited and r.returncode == 7
-    if r.returncode >= 0 and r.returncode not in ALLOWED and not internal_on_edit:
+    if r.returncode >= 0 and r.returncode not in ALLOWED:
         problems.append("exit %d" % r.returncode)
-    left = sorted(set(os.listdir(d)) - {"task.txtpb", "cs.pb", "g.pb", "in"})
-    accepted = r.returncode in ACCEPTED and not (r.returncode == 6 and argv[0] != "plan-synth")
+    left = sorted(set(os.listdir(d)) - set(keep))
+    accepted = r.returncode in accepted_codes
     if not accepted:
         if r.stdout:
             problems.append("stdout not empty on error")
         if left:
             problems.append("left %s" % " ".join(left))
-    elif not edited:
+    for name in left:
+        if name.endswith(".svg") or name == "out":
+            with open(os.path.join(d, name), "rb") as f:
+                head = f.read(1 << 20)
+            if head.startswith(b"<svg") or b"<svg" in head[:200]:
+                if NON_FINITE_SVG.search(open(os.path.join(d, name), "rb").read()):
+                    problems.append("non-finite number in %s" % name)
+    return accepted, problems
+
+
+def run_reader_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloads, env, memory_mib):
+    """One damaged or edited input through one reader."""
+    label, kind, fmt, data, edited, argv = case
+    d = os.path.join(work, "cases", "%06d" % index)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    for name in UPSTREAM:
+        os.symlink(os.path.join(originals_dir, name), os.path.join(d, name))
+    if edited:
+        # data is the edited text: resealed here (in parallel), refused by fmp-pb when it no longer
+        # parses (not a case then).
+        with open(os.path.join(d, "in"), "w") as f:
+            f.write(data)
+        if not edit_corpus.reseal(bin_dir, os.path.join(d, "in")):
+            shutil.rmtree(d, ignore_errors=True)
+            return label, kind, fmt, argv, "unsealed", None
+    else:
+        with open(os.path.join(d, "in"), "wb") as f:
+            f.write(data)
+    full = [os.path.join(bin_dir, argv[0])] + argv[1:]
+    stdin = LOCATE_INPUT if argv[:2] == ["cspace-query", "locate"] else b""
+    try:
+        r = run(full, d, stdin, env, memory_mib)
+    except subprocess.TimeoutExpired:
+        shutil.rmtree(d, ignore_errors=True)
+        return label, kind, fmt, argv, "timeout", None
+    codes = ACCEPTED if argv[0] == "plan-synth" else {0}
+    accepted, problems = check_run(r, d, list(UPSTREAM) + ["in"], codes)
+    if accepted and not edited:
         # A damaged input accepted: its payload must be the original's. Python's parsers are
         # stricter about text and JSON whitespace than protobuf's C++ ones (a form feed), so a
         # text or JSON input Python cannot read is converted to binary by fmp-pb first.
@@ -309,97 +326,214 @@ def run_case(case, bin_dir, originals_dir, work, index, baseline_payload, payloa
         if payload != baseline_payload[kind]:
             problems.append("accepted a changed payload")
     shutil.rmtree(d, ignore_errors=True)
-    outcome = "accepted" if accepted and not problems else ("fail" if problems else "refused")
-    if outcome == "refused" and internal_on_edit:
-        outcome = "internal-on-edit"
+    outcome = "fail" if problems else ("accepted" if accepted else "refused")
     return label, kind, fmt, argv, outcome, (r.returncode, problems, r.stderr.decode(errors="replace")[-400:])
+
+
+def pipeline_steps(scale_option):
+    """The stages an extreme task goes through: (name, argv, inputs it needs, accepted codes)."""
+    scale = list(scale_option[:2]) if scale_option else []
+    return [
+        ("cspace-build", ["cspace-build", "task.txtpb", "-o", "cs.pb", "--quiet"], ["task.txtpb"], {0}),
+        ("graph-build", ["graph-build", "cs.pb", "-o", "g.pb", "--quiet"], ["cs.pb"], {0}),
+        ("plan-synth", ["plan-synth", "task.txtpb", "cs.pb", "g.pb", "-o", "p.pb", "--quiet"] + EVALUATION + scale,
+         ["g.pb"], {0, 6}),
+        ("motion-eval", ["motion-eval", "p.pb"] + EVALUATION + scale, ["p.pb"], {0}),
+        ("cmd-gen", ["cmd-gen", "p.pb", "-o", "c.pb", "--quiet"], ["p.pb"], {0}),
+        ("render commands", ["render", "commands", "c.pb", "-o", "c.svg"], ["c.pb"], {0}),
+        ("execute", ["execute", "c.pb", "-o", "t.pb"] + EXECUTE + scale, ["c.pb"], {0}),
+        ("render trials", ["render", "trials", "t.pb", "-o", "trials.svg"], ["t.pb"], {0}),
+        ("render execution", ["render", "execution", "t.pb", "-o", "execution.svg"], ["t.pb"], {0}),
+    ]
+
+
+def run_task_case(variant, bin_dir, work, index, env, memory_mib):
+    """One extreme task through the pipeline: (label, [(stage, outcome, detail)])."""
+    label, text, valid, scale_options = variant
+    d = os.path.join(work, "tasks", "%05d" % index)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    with open(os.path.join(d, "task.txtpb"), "w") as f:
+        f.write(text)
+    results = []
+
+    def stage(name, argv, accepted_codes, expect=None, wrote=False):
+        before = os.listdir(d)
+        try:
+            r = run([os.path.join(bin_dir, argv[0])] + argv[1:], d, b"", env, memory_mib)
+        except subprocess.TimeoutExpired:
+            results.append((name, "timeout", None))
+            return None
+        accepted, problems = check_run(r, d, before, accepted_codes)
+        # What the pipeline wrote from a valid task, a stage reads: it refuses only for a budget.
+        if wrote and not accepted and expect is None and b"--max-" not in r.stderr:
+            problems.append("refused what the pipeline wrote")
+        if expect is not None and accepted != expect:
+            problems.append("%s where the ranges say %s" % ("accepted" if accepted else "exit %d" % r.returncode,
+                                                           "valid" if expect else "invalid"))
+        detail = (r.returncode, problems, r.stderr.decode(errors="replace")[-400:])
+        results.append((name, "fail" if problems else ("accepted" if accepted else "refused"), detail))
+        return accepted and not problems
+
+    if stage("task-check", ["task-check", "task.txtpb"], {0}, expect=valid) and valid:
+        scale_valid = all(v for _, _, v in scale_options) if scale_options else True
+        for name, argv, needs, codes in pipeline_steps(scale_options[0] if scale_options else None):
+            if not all(os.path.exists(os.path.join(d, n)) for n in needs):
+                break
+            expect = None
+            if scale_options and "--uncertainty-scale" in argv:
+                expect = scale_valid
+            if not stage(name, argv, codes, expect, wrote=name != "cspace-build"):
+                break
+    elif not valid:
+        # Every stage that loads the task refuses it the same way (exit 2).
+        stage("cspace-build", ["cspace-build", "task.txtpb", "-o", "cs.pb", "--quiet"], {0}, expect=False)
+    shutil.rmtree(d, ignore_errors=True)
+    return label, results
+
+
+def reader_cases(args, originals, bin_dir, work):
+    """The damaged and edited inputs, each with the reader it goes through."""
+    damage = DamageCorpus(originals, args.seed)
+    cases = []
+    for label, kind, fmt, data in damage.systematic():
+        for argv in READERS[kind]:
+            cases.append((label, kind, fmt, data, False, argv))
+    if len(cases) > args.cases // 2:
+        # A short run: a seeded half of its cases from the systematic ones, the rest random.
+        cases = random.Random(args.seed).sample(cases, args.cases // 2)
+    turn = collections.Counter()
+
+    def reader(kind):
+        argv = READERS[kind][turn[kind] % len(READERS[kind])]
+        turn[kind] += 1
+        return argv
+
+    while len(cases) < args.cases:
+        label, kind, fmt, data = damage.random_case()
+        cases.append((label, kind, fmt, data, False, reader(kind)))
+    texts = {kind: originals[(kind, "text")].decode() for kind in READERS}
+    corpus = edit_corpus.EditCorpus(texts, random.Random(args.seed + 1))
+    targeted = list(corpus.targeted())
+    if args.edits < len(targeted):
+        # A short run: a seeded half of its edits from the targeted ones, the rest random.
+        targeted = random.Random(args.seed + 2).sample(targeted, args.edits // 2)
+    edits = [(label, kind, "text", text, True, reader(kind)) for kind, label, text in targeted]
+    while len(edits) < args.edits:
+        kind, label, text = corpus.random()
+        edits.append((label, kind, "text", text, True, reader(kind)))
+    return cases + edits
+
+
+def task_variants(args, work, types):
+    from google.protobuf import text_format
+    text = open(args.sample).read()
+    task = types["task"]()
+    text_format.Parse(text, task)
+    variants = extreme_tasks.Variants(text, task, random.Random(args.seed + 3))
+    out = list(variants.systematic())
+    if len(out) > args.tasks:
+        out = random.Random(args.seed + 4).sample(out, args.tasks)
+    while len(out) < args.tasks:
+        out.append(variants.random())
+    return out
+
+
+def report(results, task_results, args, elapsed):
+    by = collections.Counter()
+    per_tool = collections.defaultdict(collections.Counter)
+    failures = []
+    edits = collections.Counter()
+    for (label, kind, fmt, argv, outcome, detail), edited in results:
+        by[outcome] += 1
+        if edited:
+            edits[outcome] += 1
+        tool = " ".join(argv[:2]) if argv[0] in ("render", "cspace-query", "fmp-pb") else argv[0]
+        per_tool["%s <- %s%s" % (tool, kind, " (edit)" if edited else "")][outcome] += 1
+        if outcome in ("fail", "timeout"):
+            failures.append(("%s %s.%s | %s" % (label, kind, fmt, " ".join(argv)), outcome, detail))
+    stages = collections.defaultdict(collections.Counter)
+    task_failures = 0
+    for label, res in task_results:
+        for name, outcome, detail in res:
+            stages[name][outcome] += 1
+            if outcome in ("fail", "timeout"):
+                task_failures += 1
+                failures.append(("task %s | %s" % (label, name), outcome, detail))
+    problems = [p for _, _, d in failures if d for p in d[1]]
+    count = lambda pred: sum(1 for p in problems if pred(p))  # noqa: E731
+    timeouts = sum(1 for f in failures if f[1] == "timeout")
+    resealed = sum(edits.values()) - edits["unsealed"]
+    print("fuzz: %d reader cases (%d damaged, %d resealed edits) and %d extreme tasks (seed %d, %d jobs, sample %s) "
+          "in %.1f s" % (len(results) - edits["unsealed"], len(results) - sum(edits.values()), resealed,
+                         len(task_results), args.seed, args.jobs, os.path.relpath(args.sample, TOP), elapsed))
+    print("fuzz: damaged: %d refused, %d accepted; resealed edits: %d refused, %d accepted (meant by their editor), "
+          "%d more not resealable (no longer text of their kind)" %
+          (by["refused"] - edits["refused"], by["accepted"] - edits["accepted"], edits["refused"], edits["accepted"],
+           edits["unsealed"]))
+    print("fuzz: %d crashes, %d sanitizer reports, %d internal errors, %d runs past %d s, %d accepted changed "
+          "payloads, %d non-finite pictures, %d range disagreements, %d other failures" %
+          (count(lambda p: p.startswith("signal")), count(lambda p: p == "sanitizer report"),
+           count(lambda p: p == "exit 7"), timeouts, TIMEOUT_S, count(lambda p: p == "accepted a changed payload"),
+           count(lambda p: p.startswith("non-finite")), count(lambda p: "where the ranges say" in p),
+           len(failures) - timeouts - len([1 for _, _, d in failures if d and any(
+               q.startswith("signal") or q in ("sanitizer report", "exit 7", "accepted a changed payload") or
+               q.startswith("non-finite") or "where the ranges say" in q for q in d[1])])))
+    print("%-40s %8s %8s %8s" % ("reader <- kind", "refused", "accepted", "failed"))
+    for key in sorted(per_tool):
+        c = per_tool[key]
+        print("%-40s %8d %8d %8d" % (key, c["refused"], c["accepted"], c["fail"] + c["timeout"]))
+    if task_results:
+        print("%-40s %8s %8s %8s" % ("extreme tasks: stage", "refused", "accepted", "failed"))
+        order = ["task-check"] + [s[0] for s in pipeline_steps(None)]
+        for name in order:
+            c = stages.get(name)
+            if c:
+                print("%-40s %8d %8d %8d" % (name, c["refused"], c["accepted"], c["fail"] + c["timeout"]))
+    for what, outcome, detail in failures[:20]:
+        print("FAIL %s | %s" % (what, outcome if not detail else "exit %d: %s\n    %s" % (
+            detail[0], ", ".join(detail[1]), detail[2].strip().replace("\n", "\n    "))))
+    return 1 if failures else 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", required=True)
     ap.add_argument("--sample", default=os.path.join(TOP, "samples", "peg-in-hole", "task.txtpb"))
-    ap.add_argument("--cases", type=int, required=True, help="reader runs (systematic ones first)")
+    ap.add_argument("--cases", type=int, required=True, help="damaged inputs through a reader (systematic ones first)")
+    ap.add_argument("--edits", type=int, default=0, help="resealed edits through a reader (targeted ones first)")
+    ap.add_argument("--tasks", type=int, default=0, help="extreme tasks through the pipeline")
     ap.add_argument("--seed", type=int, required=True)
     ap.add_argument("--jobs", type=int, required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--memory-limit-mb", type=int, default=MEMORY_LIMIT_MIB,
-                    help="address space limit of each reader run, MiB (0: none; make sanitize)")
+                    help="address space limit of each run, MiB (0: none; make sanitize)")
     args = ap.parse_args()
     if "ASAN_OPTIONS" in os.environ:
         args.memory_limit_mb = 0  # under make sanitize (ctest included): ASan needs the address space
+    args.sample = os.path.abspath(args.sample)
     bin_dir = os.path.abspath(args.bin)
     work = os.path.abspath(args.work)
     os.makedirs(work, exist_ok=True)
     started = time.time()
-    originals_dir, originals = make_originals(bin_dir, os.path.abspath(args.sample), work)
-    payloads = Payloads(work)
+    originals_dir, originals = make_originals(bin_dir, args.sample, work)
+    types = import_protos(work)
+    payloads = Payloads(types)
     baseline_payload = {k: payloads.of(k, originals[(k, "binary")]) for k in READERS}
-    corpus = Corpus(originals, args.seed, bin_dir, work)
-
-    # Systematic inputs first (each through every reader of its kind; in a short run a sample of
-    # them), then random ones, each through one reader of its kind (round robin), up to --cases.
-    cases = []
-    for label, kind, fmt, data, edited in corpus.systematic():
-        for argv in READERS[kind]:
-            cases.append((label, kind, fmt, data, edited, argv))
-    if len(cases) > args.cases // 2:
-        # A short run: a seeded half of its cases from the systematic ones, the rest random.
-        cases = random.Random(args.seed).sample(cases, args.cases // 2)
-    turn = collections.Counter()
-    while len(cases) < args.cases:
-        label, kind, fmt, data, edited = corpus.random_case()
-        argv = READERS[kind][turn[kind] % len(READERS[kind])]
-        turn[kind] += 1
-        cases.append((label, kind, fmt, data, edited, argv))
+    cases = reader_cases(args, originals, bin_dir, work)
+    variants = task_variants(args, work, types) if args.tasks > 0 else []
 
     env = dict(os.environ)
     env.setdefault("ASAN_OPTIONS", "detect_leaks=0:abort_on_error=0")
     env.setdefault("UBSAN_OPTIONS", "print_stacktrace=1")
-    results = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run_case, c, bin_dir, originals_dir, work, i, baseline_payload, payloads, env,
-                               args.memory_limit_mb)
-                   for i, c in enumerate(cases)]
-        for f in futures:
-            results.append(f.result())
-    elapsed = time.time() - started
-
-    by = collections.Counter()
-    per_tool = collections.defaultdict(collections.Counter)
-    failures = []
-    edited_accepted = 0
-    for (label, kind, fmt, argv, outcome, detail), case in zip(results, cases):
-        by[outcome] += 1
-        tool = " ".join(argv[:2]) if argv[0] in ("render", "cspace-query", "fmp-pb") else argv[0]
-        per_tool["%s <- %s" % (tool, kind)][outcome] += 1
-        if outcome in ("fail", "timeout"):
-            failures.append((label, kind, fmt, argv, outcome, detail))
-        if outcome == "accepted" and case[4]:
-            edited_accepted += 1
-    crashes = sum(1 for f in failures if f[5] and any(p.startswith("signal") for p in f[5][1]))
-    sanitizer = sum(1 for f in failures if f[5] and "sanitizer report" in f[5][1])
-    changed = sum(1 for f in failures if f[5] and "accepted a changed payload" in f[5][1])
-    internal = sum(1 for f in failures if f[5] and "exit 7" in f[5][1])
-    print("fuzz: %d cases (seed %d, %d jobs, sample %s) in %.1f s" %
-          (len(results), args.seed, args.jobs, os.path.relpath(args.sample, TOP), elapsed))
-    print("fuzz: %d refused, %d accepted (%d of them resealed hand edits with a valid structure), "
-          "%d failed, %d timed out" % (by["refused"], by["accepted"], edited_accepted, by["fail"], by["timeout"]))
-    print("fuzz: %d crashes, %d sanitizer reports, %d internal errors, %d accepted changed payloads" %
-          (crashes, sanitizer, internal, changed))
-    print("fuzz: resealed hand edits with every index in range but a changed meaning (not counted as "
-          "failures): %d stopped by a stage's internal check or memory limit (exit 7), %d ran past %d s" %
-          (by["internal-on-edit"], by["unbounded-on-edit"], TIMEOUT_S))
-    print("%-32s %8s %8s %8s %8s" % ("reader <- kind", "refused", "accepted", "failed", "edit-7/t"))
-    for key in sorted(per_tool):
-        c = per_tool[key]
-        print("%-32s %8d %8d %8d %8d" % (key, c["refused"], c["accepted"], c["fail"] + c["timeout"],
-                                         c["internal-on-edit"] + c["unbounded-on-edit"]))
-    for label, kind, fmt, argv, outcome, detail in failures[:20]:
-        print("FAIL %s %s.%s | %s | %s" % (label, kind, fmt, " ".join(argv), outcome if not detail else
-                                          "exit %d: %s\n    %s" % (detail[0], ", ".join(detail[1]),
-                                                                   detail[2].strip().replace("\n", "\n    "))))
-    return 1 if failures else 0
+        futures = [pool.submit(run_reader_case, c, bin_dir, originals_dir, work, i, baseline_payload, payloads, env,
+                               args.memory_limit_mb) for i, c in enumerate(cases)]
+        task_futures = [pool.submit(run_task_case, v, bin_dir, work, i, env, args.memory_limit_mb)
+                        for i, v in enumerate(variants)]
+        results = [(f.result(), c[4]) for f, c in zip(futures, cases)]
+        task_results = [f.result() for f in task_futures]
+    return report(results, task_results, args, time.time() - started)
 
 
 if __name__ == "__main__":
