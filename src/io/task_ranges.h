@@ -1,5 +1,5 @@
-// The physical range of every value of a task beyond its geometry (README "The range a task must
-// lie in", docs/ROBUSTNESS.md): the uncertainty bounds, friction, forces and control parameters a
+// The physical range of every value of a task beyond its geometry (docs/TASKS.md "The range a
+// task must lie in", docs/ROBUSTNESS.md): the uncertainty bounds, friction, forces and control parameters a
 // real planar assembly can have. io::ValidateTask refuses a task beyond them (kDataError, naming
 // the field, its value and the limit), so that no stage meets a value that overflows its arithmetic
 // or its work (an uncertainty of 1e308 mm, a control period of 1e-9 s); the same ranges hold for
@@ -7,7 +7,7 @@
 // --uncertainty-scale; the scale a commands artefact records).
 //
 // A new task value gets its range here, in the same form: a named limit with its unit and reason,
-// checked by CheckTaskRanges and named in README.
+// checked by CheckTaskRanges and named in docs/TASKS.md.
 #pragma once
 
 #include <cmath>

@@ -6,6 +6,7 @@
 #include "cspace/cedge.h"
 #include "graph/arcs.h"
 #include "planning/plan_path.h"
+#include "planning/tolerances.h"
 
 namespace fmp::planning {
 
@@ -33,15 +34,15 @@ void CheckCEdges(const cspace::Model& model, const RepeatedPtrField<fmp::v1::CEd
       Refuse(path, where + ": cedges[" + std::to_string(k) + "]", bad);
 }
 
-// Within the task's workspace and phi range (kWorkspaceSlackRelative, kPhiRangeSlackRad).
+// Within the task's workspace and phi range (kRecordedWorkspaceSlackRelative, kRecordedPhiSlackRad).
 void CheckInWorkspace(const io::TaskModel& t, const fmp::v1::Configuration& c, const std::string& field,
                       const std::string& where, const std::string& path) {
-  const double slack = kWorkspaceSlackRelative * (1 + t.scale_mm);
+  const double slack = kRecordedWorkspaceSlackRelative * (1 + t.scale_mm);
   if (!(c.x() >= t.x_min - slack && c.x() <= t.x_max + slack && c.y() >= t.y_min - slack && c.y() <= t.y_max + slack))
     Refuse(path, where,
            field + " (" + Num(c.x()) + ", " + Num(c.y()) + ") mm is outside the workspace [" + Num(t.x_min) + ", " +
                Num(t.x_max) + "] x [" + Num(t.y_min) + ", " + Num(t.y_max) + "] mm");
-  if (!(c.phi_rad() >= t.phi_min - kPhiRangeSlackRad && c.phi_rad() <= t.phi_max + kPhiRangeSlackRad))
+  if (!(c.phi_rad() >= t.phi_min - kRecordedPhiSlackRad && c.phi_rad() <= t.phi_max + kRecordedPhiSlackRad))
     Refuse(path, where,
            field + ".phi_rad " + Num(c.phi_rad()) + " is outside the phi range [" + Num(t.phi_min) + ", " +
                Num(t.phi_max) + "] rad");

@@ -15,16 +15,7 @@
 
 namespace fmp::planning {
 
-// Configurations an artefact records lie within the task's workspace and phi range to this slack,
-// relative to 1 + the task's scale S (mm) and in rad: the rounding of a point computed on a
-// workspace bound.
-constexpr double kWorkspaceSlackRelative = 1e-6;
-constexpr double kPhiRangeSlackRad = 1e-6;
-// An arc's recorded end configuration matches the one its cell gives (graph::AtArc, which made it)
-// to this distance, relative to 1 + S (mm; rad for phi): the same computation gives the same
-// doubles, the slack is for another build's rounding.
-constexpr double kEndMatchRelative = 1e-9;
-
+// (The slacks of these checks: planning/tolerances.h.)
 void CheckPlanReferences(const fmp::v1::Plan& plan, const std::string& path, const cspace::Model& model);
 void CheckCommandsReferences(const fmp::v1::Commands& commands, const std::string& path, const cspace::Model& model);
 

@@ -5,14 +5,14 @@ then task-check, cspace-build, graph-build, plan-synth, cmd-gen, execute, render
 it. Every stage either refuses (a documented exit code, nothing on stdout, no output file) or
 finishes within the time limit; none crashes or stops at an internal error.
 
-The ranges are restated here from README ("The range a task must lie in") and computed on the
+The ranges are restated here from docs/TASKS.md ("The range a task must lie in") and computed on the
 task independently of fmp's code: a value inside its range must be accepted by task-check and one
 outside refused (exit 2), so the test also checks the ranges themselves.
 """
 import math
 import re
 
-# The limits of README's table (io/task_ranges.h), restated.
+# The limits of docs/TASKS.md's table (io/task_ranges.h), restated.
 MAX_ROTATION_DEG = 90.0
 MAX_GOAL_TOLERANCE_DEG = 180.0
 MAX_FRICTION = 10.0
