@@ -13,7 +13,8 @@
 #                 setting takes well under 15 min on 2 cores; BENCH_FULL=1 the long setting of
 #                 the issues (~3 h), BENCH_QUICK=1 the quick one, BENCH_ONLY=cspace,... a subset
 #                 (bench/run.sh, docs/BENCHMARKS.md)
-#   make fuzz     the long fuzz run of every artefact reader (FUZZ_CASES, default 20000; docs/ROBUSTNESS.md)
+#   make fuzz     the long fuzz run of every artefact reader and the pipeline (FUZZ_CASES damaged inputs,
+#                 default 20000, FUZZ_EDITS resealed edits, 6000, FUZZ_TASKS extreme tasks, 240; docs/ROBUSTNESS.md)
 #   make sanitize build with AddressSanitizer + UBSan into $(BUILD)-asan, run every test and the fuzz corpus
 #   make readme-picture  the demo's plan picture, copied to docs/peg-in-hole-plan.svg (the README's)
 #   make format   clang-format every C++ file in place (.clang-format: Google style, 120 columns)
@@ -29,8 +30,12 @@ BENCH_QUICK ?= 0
 BENCH_ONLY ?=
 
 FUZZ_CASES ?= 20000
+FUZZ_EDITS ?= 6000
+FUZZ_TASKS ?= 240
 FUZZ_SEED ?= 20261215
 SANITIZE_FUZZ_CASES ?= 2000
+SANITIZE_FUZZ_EDITS ?= 600
+SANITIZE_FUZZ_TASKS ?= 24
 # UBSan's vptr check is left out: CGAL's Arrangement_2 iterators downcast a DCEL face to the
 # arrangement's Face type, of which the object is only a base (CGAL's design, in every cspace-build
 # run), and a runtime suppression of it makes the C-space tests hundreds of times slower (the check
@@ -83,8 +88,8 @@ study: build
 	@snakemake -s pipelines/Snakefile --cores $(JOBS) --config bin=$(BUILD)/bin out=$(OUT)/study
 
 fuzz: build
-	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \
-	  --jobs $(JOBS) --work $(BUILD)/fuzz
+	@python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --cases $(FUZZ_CASES) --edits $(FUZZ_EDITS) \
+	  --tasks $(FUZZ_TASKS) --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)/fuzz
 
 sanitize: deps
 	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -93,7 +98,8 @@ sanitize: deps
 	@cmake --build $(BUILD)-asan -j$(JOBS)
 	@cd $(BUILD)-asan && $(SANITIZE_ENV) ctest --output-on-failure -j$(JOBS)
 	@$(SANITIZE_ENV) python3 tests/fuzz/fuzz.py --bin $(BUILD)-asan/bin --cases $(SANITIZE_FUZZ_CASES) \
-	  --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)-asan/fuzz --memory-limit-mb 0
+	  --edits $(SANITIZE_FUZZ_EDITS) --tasks $(SANITIZE_FUZZ_TASKS) --seed $(FUZZ_SEED) --jobs $(JOBS) \
+	  --work $(BUILD)-asan/fuzz --memory-limit-mb 0
 
 bench:
 	@scripts/deps.sh --bench

@@ -135,13 +135,14 @@ if(TARGET plan-synth)
   set_tests_properties(cspace_soundness_degenerate PROPERTIES PROCESSORS 2 TIMEOUT 300)
 endif()
 
-# Every artefact reader under a seeded corpus of damaged and hand-edited artefacts
-# (tests/fuzz/fuzz.py, docs/ROBUSTNESS.md): no signal, no sanitizer report, a documented exit code,
-# nothing on stdout and no output file on error, no damaged payload accepted. A few hundred cases
-# here (a few seconds); `make fuzz` runs 20,000.
+# Every artefact reader under seeded damaged artefacts and resealed hand edits, and the pipeline
+# under extreme task values (tests/fuzz/fuzz.py, docs/ROBUSTNESS.md): no signal, no sanitizer
+# report, no internal error, a documented exit code, nothing on stdout and no output file on error,
+# no damaged payload accepted, task-check's verdict that of the stated ranges. A few hundred of each
+# here (about a minute on 2 cores); `make fuzz` runs thousands.
 if(TARGET plan-synth AND TARGET render AND TARGET fmp-pb)
   add_test(NAME fuzz_readers
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.py --bin ${CMAKE_BINARY_DIR}/bin
-            --cases 400 --seed 14 --jobs 2 --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
+            --cases 300 --edits 500 --tasks 24 --seed 14 --jobs 2 --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
   set_tests_properties(fuzz_readers PROPERTIES PROCESSORS 2 TIMEOUT 300)
 endif()

@@ -18,9 +18,11 @@ int Saturated(double periods) {
   return static_cast<int>(periods);
 }
 
-std::string Short(double v) {
+// A figure for messages: to 3 significant digits (budgets), or to 6 (a limit a value must read as
+// beyond, the task-range messages' precision).
+std::string Short(double v, int digits = 3) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 
@@ -85,7 +87,7 @@ void CheckRun(const Executor& executor, const std::string& path, int trials, int
 void CheckOptions(const Options& options, const io::TaskModel& task) {
   if (options.goal_tolerance_mm > task.size_mm)
     UsageError("option --goal-tolerance-mm is " + Num(options.goal_tolerance_mm) + " mm; it must be at most " +
-               Short(task.size_mm) + " mm (the task's size)");
+               Short(task.size_mm, 6) + " mm (the task's size)");
   if (options.goal_tolerance_rad > io::kMaxGoalToleranceRad)
     UsageError("option --goal-tolerance-deg is " + Num(options.goal_tolerance_rad / M_PI * 180) +
                " deg; it must be at most 180 deg (a half turn: every orientation is within it)");
