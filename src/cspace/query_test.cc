@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "common/error.h"
 #include "cspace/cedge.h"
 #include "cspace/decompose.h"
 #include "io/task.h"
@@ -95,6 +96,61 @@ TEST(LocateTest, ConfigurationInsideOnePrismIsInThatPrismOnly) {
   ASSERT_EQ(loc.kind, CSpaceIndex::Location::Kind::kFree);
   EXPECT_EQ(loc.prisms.size(), 1u);
   EXPECT_EQ(loc.prisms[0], loc.id);
+}
+
+// CEdgeMismatch (what an artefact's C-edge refers to): every C-edge cspace-build writes fits the
+// model; one naming a contact out of range, of the wrong kind for its contacts, or with a vertex
+// that is not one of its contacts' (by coordinates, from the task's polygons) does not.
+TEST(CEdgeMismatchTest, EveryBuiltCEdgeFitsAndEditsDoNot) {
+  io::TaskModel task = io::LoadTask(Source("samples/peg-in-hole/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  Model model(task);
+  int vertex_vertex = -1, face_face = -1;
+  for (int i = 0; i < cs.cedges_size(); ++i) {
+    EXPECT_EQ(CEdgeMismatch(model, cs.cedges(i)), "") << "C-edge " << i;
+    if (cs.cedges(i).kind() == fmp::v1::CEdge::KIND_VERTEX_VERTEX) vertex_vertex = i;
+    if (cs.cedges(i).kind() == fmp::v1::CEdge::KIND_FACE_FACE) face_face = i;
+  }
+  ASSERT_GE(vertex_vertex, 0);
+  ASSERT_GE(face_face, 0);
+  fmp::v1::CEdge e = cs.cedges(vertex_vertex);
+  e.set_contact_a(cs.contacts_size());
+  EXPECT_EQ(CEdgeMismatch(model, e), "contact_a is " + std::to_string(cs.contacts_size()) +
+                                         ", not an index into the " + std::to_string(cs.contacts_size()) +
+                                         " contacts of its task");
+  // The peg's vertices are (+-10, +-20): (-10, -2000) is none of them.
+  e = cs.cedges(vertex_vertex);
+  e.mutable_manipulated_point()->set_y(-2000);
+  EXPECT_NE(CEdgeMismatch(model, e).find("is not a manipulated vertex of contacts"), std::string::npos);
+  // A block vertex moved by a rounding is no longer the vertex.
+  e = cs.cedges(vertex_vertex);
+  e.mutable_static_point()->set_x(std::nextafter(e.static_point().x(), 1e9));
+  EXPECT_NE(CEdgeMismatch(model, e).find("is not a static vertex of contacts"), std::string::npos);
+  // Two contacts that are not workspace bounds make neither a corner nor a face-bound C-edge.
+  e = cs.cedges(face_face);
+  e.set_kind(fmp::v1::CEdge::KIND_FACE_BOUND);
+  EXPECT_NE(CEdgeMismatch(model, e).find("does not fit contacts"), std::string::npos);
+}
+
+// CheckReferences (CSpaceIndex): a prism whose C-edges are given in the other order is clockwise at
+// mid-slab, and refused.
+TEST(CSpaceReferencesTest, AClockwisePrismIsRefused) {
+  io::TaskModel task = io::LoadTask(Source("samples/peg-in-hole/task.txtpb"));
+  fmp::v1::CSpace cs = BuildCSpace(task);
+  EXPECT_NO_THROW(CSpaceIndex(cs, "cs.pb"));
+  auto* prism = cs.mutable_prisms(0);
+  const int first = prism->cedges(0);
+  prism->set_cedges(0, prism->cedges(1));
+  prism->set_cedges(1, first);
+  try {
+    CSpaceIndex index(cs, "cs.pb");
+    FAIL() << "a clockwise prism was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataError);
+    EXPECT_NE(std::string(e.what()).find("prism 0: its C-edges do not form a counter-clockwise triangle"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

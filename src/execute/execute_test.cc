@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "cspace/decompose.h"
 #include "cspace/query.h"
 #include "execute/estimate.h"
+#include "execute/limits.h"
 #include "execute/report.h"
 #include "graph/arcs.h"
 #include "graph/build.h"
@@ -115,6 +117,43 @@ using Sample = motion::test_support::SamplePlan;
 RobotFactory InProcess(const fmp::v1::Commands& commands) {
   io::TaskModel task = WorldTask(commands, "commands");
   return [task] { return std::make_unique<sim::InProcessTrialRobot>(task); };
+}
+
+// A motion's period budget: 3 L / (v T) + 100, by hand; saturated at the largest int where the
+// quotient overflows it (a speed of 1e-300 mm/s made it "0 periods" before the conversion was checked).
+TEST(Limits, PeriodBudgetIsCheckedAndSaturates) {
+  EXPECT_EQ(PeriodBudget(16, 5, 0.032), 3 * 100 + kSlackPeriods);
+  EXPECT_EQ(PeriodBudget(200, 1e-300, 0.032), INT_MAX);
+  EXPECT_EQ(PeriodBudget(1, 1, 1e-300), INT_MAX);
+  EXPECT_EQ(PeriodBudget(NAN, 1, 1), INT_MAX);
+  EXPECT_EQ(PositionSteps(16, 5, 0.032), 100);
+  EXPECT_EQ(PositionSteps(0, 5, 0.032), 1);
+  EXPECT_EQ(PositionSteps(200, 1e-300, 0.032), INT_MAX);
+}
+
+// The run's bound is the sum of its motions' budgets (each plus the period that finds it spent)
+// times the trials, computed from the commands' own arc lengths; a run beyond --max-periods or
+// --max-trace-mb is refused naming the option, one within runs.
+TEST(Limits, ARunBeyondItsBudgetIsRefusedBeforeItStarts) {
+  Sample s("peg-in-hole", 1);
+  Executor ex(s.commands, "c.pb", Options{});
+  double periods = 0;
+  for (const auto& m : s.commands.motions())
+    periods += PeriodBudget(ex.follower().ArcLength(m), m.speed_mm_s(), s.commands.control_period_s()) + 1;
+  EXPECT_DOUBLE_EQ(BoundTrial(ex).periods, periods);
+  auto refusal = [&](int trials, int keep, double max_periods, double max_mb) {
+    try {
+      CheckRun(ex, "c.pb", trials, keep, max_periods, max_mb);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kDataError);
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal(10, 10, 10 * periods, 0), "");
+  EXPECT_NE(refusal(11, 0, 10 * periods, 0).find("more than --max-periods"), std::string::npos);
+  EXPECT_EQ(refusal(1000000, 0, 0, 0), "") << "0: no limit";
+  EXPECT_NE(refusal(10, 10, 0, 1e-3).find("more than --max-trace-mb"), std::string::npos);
 }
 
 // Trials are independent of the thread that runs them: 1 and 2 threads (and 3, more threads than

@@ -102,20 +102,25 @@ void CheckAtMost(double v, double hi, const std::string& field, const std::strin
                   ")");
 }
 
-// A motion across the task's size takes at most kMaxPeriodsAcrossTask control periods.
+// A motion across the task's size takes at most kMaxPeriodsAcrossTask control periods. The message
+// names the fields the task sets (a default is said to be one).
 void CheckPeriodsAcross(const TaskModel& t, const std::string& path) {
   const auto& c = t.proto.control();
   const double v = c.nominal_speed_mm_s() > 0 ? c.nominal_speed_mm_s() : kDefaultSpeedMmS;
   const double period = c.control_period_s() > 0 ? c.control_period_s() : kDefaultControlPeriodS;
   const double periods = t.size_mm / (v * period);
   if (periods <= kMaxPeriodsAcrossTask) return;
-  const bool speed = c.nominal_speed_mm_s() > 0;
+  const std::string speed_field = "'control.nominal_speed_mm_s' (" + Num(v) + " mm/s)";
+  const std::string period_field = "'control.control_period_s' (" + Num(period) + " s)";
+  const bool speed = c.nominal_speed_mm_s() > 0, period_set = c.control_period_s() > 0;
+  const std::string fields = speed && period_set ? "fields " + speed_field + " and " + period_field
+                             : speed             ? "field " + speed_field + " at the default control period of " +
+                                                       Num(period) + " s"
+                                                 : "field " + period_field + " at the default speed of " + Num(v) +
+                                                       " mm/s";
   throw Error(ExitCode::kDataError, path,
-              std::string("field '") + (speed ? "control.nominal_speed_mm_s" : "control.control_period_s") + "' is " +
-                  Num(speed ? v : period) + (speed ? " mm/s" : " s") + ": at " + Num(v) + " mm/s and a control period of " +
-                  Num(period) + " s a motion across the task's size (" + Short(t.size_mm) + " mm) takes " +
-                  Short(periods) + " control periods, more than " + Short(kMaxPeriodsAcrossTask) +
-                  "; raise the speed or the period");
+              fields + ": a motion across the task's size (" + Short(t.size_mm) + " mm) takes " + Short(periods) +
+                  " control periods, more than " + Short(kMaxPeriodsAcrossTask) + "; raise the speed or the period");
 }
 
 void CheckControlRanges(const TaskModel& t, const std::string& path) {

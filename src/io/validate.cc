@@ -61,6 +61,25 @@ void CheckConfiguration(const std::string& path, const std::string& where, const
                                ", not an orientation of a task");
 }
 
+void CheckArcEnds(const std::string& path, const std::string& where, bool prism, const fmp::v1::CellPoint& from_at,
+                  const fmp::v1::CellPoint& to_at, const fmp::v1::Configuration& from,
+                  const fmp::v1::Configuration& to) {
+  CheckCellPoint(path, where, "from_at", from_at, prism);
+  CheckCellPoint(path, where, "to_at", to_at, prism);
+  CheckConfiguration(path, where, "from", from);
+  CheckConfiguration(path, where, "to", to);
+}
+
+void CheckCEdgeFields(const std::string& path, const std::string& where,
+                      const google::protobuf::RepeatedPtrField<fmp::v1::CEdge>& cedges) {
+  for (int k = 0; k < cedges.size(); ++k) {
+    const fmp::v1::CEdge& e = cedges.Get(k);
+    const std::string edge = where + ": cedges[" + std::to_string(k) + "]";
+    if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, edge, "kind is unspecified");
+    if (e.contact_a() < 0 || e.contact_b() < 0) Violation(path, edge, "names a negative contact");
+  }
+}
+
 void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value) {
   if (!(value >= 0)) Violation(path, where, field + " is " + Num(value) + ", not >= 0");
 }

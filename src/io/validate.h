@@ -85,6 +85,14 @@ void CheckCellPoint(const std::string& path, const std::string& where, const std
 // Checks |x|, |y| <= kMaxCoordinateMm and |phi_rad| <= kMaxConfigurationPhiRad.
 void CheckConfiguration(const std::string& path, const std::string& where, const std::string& field,
                         const fmp::v1::Configuration& c);
+// An arc's recorded ends (a plan arc's, a motion's): its cell points (in a prism when prism) and
+// its configurations.
+void CheckArcEnds(const std::string& path, const std::string& where, bool prism, const fmp::v1::CellPoint& from_at,
+                  const fmp::v1::CellPoint& to_at, const fmp::v1::Configuration& from,
+                  const fmp::v1::Configuration& to);
+// Every C-edge of an arc with a kind and two non-negative contacts ("<where>: cedges[k]: ...").
+void CheckCEdgeFields(const std::string& path, const std::string& where,
+                      const google::protobuf::RepeatedPtrField<fmp::v1::CEdge>& cedges);
 // Checks value >= 0, naming the field.
 void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value);
 }  // namespace internal

@@ -11,7 +11,8 @@
 
 namespace fmp::io {
 
-using internal::CheckCellPoint;
+using internal::CheckArcEnds;
+using internal::CheckCEdgeFields;
 using internal::CheckConfiguration;
 using internal::CheckCount;
 using internal::CheckNonNegative;
@@ -38,18 +39,9 @@ void CheckWatched(const google::protobuf::RepeatedPtrField<fmp::v1::WatchedConta
 }
 
 void ValidateMotionEnds(const fmp::v1::Motion& m, const std::string& where, const std::string& path) {
-  const bool prism = m.space() == fmp::v1::PlanArc::SPACE_FREE;
-  CheckCellPoint(path, where, "from_at", m.from_at(), prism);
-  CheckCellPoint(path, where, "to_at", m.to_at(), prism);
-  CheckConfiguration(path, where, "from", m.from());
-  CheckConfiguration(path, where, "to", m.to());
+  CheckArcEnds(path, where, m.space() == fmp::v1::PlanArc::SPACE_FREE, m.from_at(), m.to_at(), m.from(), m.to());
   CheckConfiguration(path, where, "tcc.goal", m.tcc().goal());
-  for (int k = 0; k < m.cedges_size(); ++k) {
-    const fmp::v1::CEdge& e = m.cedges(k);
-    const std::string edge = where + ": cedges[" + std::to_string(k) + "]";
-    if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, edge, "kind is unspecified");
-    if (e.contact_a() < 0 || e.contact_b() < 0) Violation(path, edge, "names a negative contact");
-  }
+  CheckCEdgeFields(path, where, m.cedges());
 }
 
 void ValidateTermination(const fmp::v1::Motion& m, const std::string& where, const std::string& path) {

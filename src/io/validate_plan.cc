@@ -12,7 +12,8 @@
 
 namespace fmp::io {
 
-using internal::CheckCellPoint;
+using internal::CheckArcEnds;
+using internal::CheckCEdgeFields;
 using internal::CheckConfiguration;
 using internal::CheckCount;
 using internal::CheckIndex;
@@ -44,11 +45,8 @@ void ValidateFlat(const fmp::v1::PlanArc& arc, const std::string& where, const s
 }
 
 void ValidateArcEnds(const fmp::v1::PlanArc& arc, const std::string& where, const std::string& path) {
-  const bool prism = arc.space() == fmp::v1::PlanArc::SPACE_FREE;
-  CheckCellPoint(path, where, "from_at", arc.from_at(), prism);
-  CheckCellPoint(path, where, "to_at", arc.to_at(), prism);
-  CheckConfiguration(path, where, "from", arc.from());
-  CheckConfiguration(path, where, "to", arc.to());
+  CheckArcEnds(path, where, arc.space() == fmp::v1::PlanArc::SPACE_FREE, arc.from_at(), arc.to_at(), arc.from(),
+               arc.to());
   if (arc.has_deciding()) CheckConfiguration(path, where, "deciding", arc.deciding());
 }
 
@@ -61,12 +59,7 @@ void ValidateArc(const fmp::v1::Plan& plan, int a, const std::string& path) {
     Violation(path, where, "runs along a C-edge but is not in contact space");
   ValidateFlat(arc, where, path);
   CheckCount(path, where, "cedges", arc.cedges_size(), ExpectedCEdges(arc));
-  for (int k = 0; k < arc.cedges_size(); ++k) {
-    const fmp::v1::CEdge& e = arc.cedges(k);
-    const std::string edge = where + ": cedges[" + std::to_string(k) + "]";
-    if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, edge, "kind is unspecified");
-    if (e.contact_a() < 0 || e.contact_b() < 0) Violation(path, edge, "names a negative contact");
-  }
+  CheckCEdgeFields(path, where, arc.cedges());
   if (arc.graph_arc() < -1) Violation(path, where, "graph_arc is " + std::to_string(arc.graph_arc()) + ", below -1");
   if (arc.cell() < 0) Violation(path, where, "cell is " + std::to_string(arc.cell()) + ", not a cell index");
   std::string of;
