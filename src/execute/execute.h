@@ -27,10 +27,12 @@ namespace fmp::execute {
 constexpr double kBudgetFactor = 3.0;
 constexpr int kSlackPeriods = 100;
 // Jammed: in contact (a loaded contact in the truth) in each of the last kJamPeriods periods while
-// the measured configuration moved less than kJamFraction of the distance the velocity law asks for
-// in that time (speed * T * kJamPeriods, in q).
+// the measured configuration travelled (the path, period by period) less than kJamFraction of the
+// distance the velocity law asks for in that time (speed * T * kJamPeriods, in q). A twentieth of
+// the net displacement took a tilted block pivoting into a corner under the press (2 % of the asked
+// speed, seated a second later), and a block whose tilt the press reversed, for jammed.
 constexpr int kJamPeriods = 25;
-constexpr double kJamFraction = 0.05;
+constexpr double kJamFraction = 0.01;
 // Left the workspace: the real reference point beyond the task's workspace by more than the
 // worlds' deviation (eps_pr + eps_s + eps_m, scaled) plus this, mm.
 constexpr double kMinWorkspaceMarginMm = 1e-3;
@@ -39,10 +41,25 @@ constexpr double kMinWorkspaceMarginMm = 1e-3;
 // on along its new contacts' normals (motion::PressVelocity).
 constexpr int kStallPeriods = 3;
 constexpr double kStallFraction = 0.1;
-// The motion into a contact goal ends once M has stopped: it moved less than this fraction of the
-// motion's step in the last period. A tenth let a slow pivot on a wall (3 % of the step, mu 1)
-// pass for a stop short of the floor.
+// A motion is blocked when, over the last kBlockedPeriods periods, it got less than kStallFraction
+// of the motion commanded away from where it was, and more than kMinBlockedAskMm (mm in q) was
+// commanded: near its arc's end within the worlds' deviations it is then done (a face stands where
+// the nominal arc ends). An even number of periods: a part dithering between two places, one each
+// period, against a face has not moved.
+constexpr int kBlockedPeriods = 4;
+constexpr double kMinBlockedAskMm = 1e-3;
+// The motion into a contact goal ends once M has stopped: over each of the last kGoalStopPeriods
+// periods it stayed (in q: a turn counts) within this fraction of the motion's step per period of
+// where it was kGoalStopPeriods periods ago. A tenth let a slow pivot on a wall (3 % of the step,
+// mu 1) pass for a stop short of the floor; one period let a pivot into the corner that caught for
+// one period pass for seated (block-in-corner, 3 of 1,000 rigid worlds ended 0.54-0.77 mm and
+// 2.8-4.0 degrees from the goal, still turning); each period's own motion kept a part dithering in
+// place (2 % of the step back and forth every period, seated) from ever stopping.
 constexpr double kGoalStopFraction = 0.01;
+constexpr int kGoalStopPeriods = 5;
+// A contact goal is achieved with M at rest: after the last motion the robot holds still for
+// kGoalStopPeriods periods, and M's real configuration stays within kGoalStopFraction of the last
+// motion's step per period (times kGoalStopPeriods) over them.
 // The default force limit, as a multiple of f_d (task control.max_force_n; docs/EXECUTION.md).
 constexpr double kMaxForceFactor = 4.0;
 
@@ -106,6 +123,11 @@ class Executor {
   const motion::Follower& follower() const { return follower_; }
   const Options& options() const { return options_; }
   const Limits& limits() const { return limits_; }
+  // What Estimate-parameters fits: the task's declaration at the plan's uncertainty scale.
+  const EstimateModel& estimate_model() const { return estimate_model_; }
+  // The static object the task's goal lies in or touches (the nearest to M at the goal): the frame
+  // of a motion that touches nothing.
+  int goal_object() const { return goal_object_; }
 
   // Trial k (world seed TrialSeed(seed, k)) on the robot: Reset, then Task-execution or the
   // baseline; keep: record the time series.
@@ -115,6 +137,8 @@ class Executor {
   motion::Follower follower_;
   Options options_;
   Limits limits_;
+  EstimateModel estimate_model_;
+  int goal_object_ = 0;
 };
 
 using RobotFactory = std::function<std::unique_ptr<sim::TrialRobot>()>;

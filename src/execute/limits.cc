@@ -53,11 +53,17 @@ TrialBound BoundTrial(const Executor& executor) {
   double longest = -1;
   for (int i = 0; i < f.commands().motions_size(); ++i) {
     const auto& m = f.commands().motions(i);
-    // Each motion runs at most its budget plus the period that finds it spent.
-    const double budget = double(PeriodBudget(f.ArcLength(m), m.speed_mm_s(), f.commands().control_period_s())) + 1;
+    // Each motion runs at most its budget (the position baseline: its steps plus the slack) plus the
+    // period that finds it spent.
+    const double length = f.ArcLength(m), period = f.commands().control_period_s();
+    const double budget = std::max(double(PeriodBudget(length, m.speed_mm_s(), period)),
+                                   double(PositionSteps(length, m.speed_mm_s(), period)) + kSlackPeriods) +
+                          1;
     b.periods += budget;
     if (budget > longest) longest = budget, b.longest_motion = i;
   }
+  // At a contact goal the robot then holds still while M comes to rest.
+  b.periods += kGoalStopPeriods;
   return b;
 }
 

@@ -4,8 +4,10 @@
 
 namespace fmp::motion {
 
-// The accommodation's Gram system (eq. 4.8, at most 3 x 3 over generators of unit scale) is
+// The Gram systems of unit generators (at most 3 x 3: ConeDistance's fit on its passive set) are
 // solved by Gauss-Jordan; a pivot below this (dimensionless) is zero and the generators dependent.
 constexpr double kGramPivot = 1e-12;
+// ConeDistance (Lawson-Hanson NNLS) ends when no generator's gradient exceeds this times (1 + |f|).
+constexpr double kNnlsGradient = 1e-12;
 
 }  // namespace fmp::motion

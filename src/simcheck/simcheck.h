@@ -38,7 +38,13 @@ struct SimCheckOptions {
   // their goal stays sim::World::goal (the nominal one when no rigid motion carries it). For the
   // measurement of where a motion into a contact goal stops (WorldCheck::goal_distance_mm).
   bool keep_goal_not_contact = false;
+  // CheckBySimulation draws worlds until `worlds` are judged (realizable: simulated from c_o) or
+  // this many are drawn (0: kDrawsPerJudgedWorld times `worlds`).
+  int max_draws = 0;
 };
+// The default cap on draws per world to judge: with shape errors most worlds of a tight task are
+// not realizable from c_o (a real start inside a deviated object that backing off cannot free).
+constexpr int kDrawsPerJudgedWorld = 20;
 
 // What one sampled world did under the command, and how it bears on the verdict.
 struct WorldCheck {
@@ -93,7 +99,13 @@ const char* WorldKindName(WorldCheck::Kind k);
 
 struct SimulationCheck {
   planning::Label label = planning::Label::kCompliant;
-  int worlds = 0;
+  int worlds = 0;   // drawn
+  int target = 0;   // worlds to judge
+  int max_draws = 0;
+  int judged = 0;   // realizable worlds (every kind but kUnrealizable)
+  // Judged worlds whose goal is not free (or not a contact) in that world: still worlds of the
+  // bounds, and simulated for the verdict (their goal is not measured).
+  int goal_infeasible = 0;
   int count[5] = {0, 0, 0, 0, 0};  // by WorldCheck::Kind
   int backed_off = 0;              // worlds whose real start was backed off to the contact
   int identified = 0, judged_force = 0;
@@ -112,7 +124,7 @@ struct SimulationCheck {
   int stopped = 0, stopped_at_goal = 0;
   int stopped_touching_goal = 0;  // ... and the ones touching every goal edge (ended_touching_goal)
   std::vector<WorldCheck> checks;
-  bool confirms() const { return contradictions == 0; }
+  bool confirms() const { return contradictions == 0; }  // AMBIGUOUS: no contact outside the model
 };
 
 // The basic contact of the evaluator's index that a simulated contact is (-1: none). The sim
@@ -123,12 +135,21 @@ int IndexContactOf(const planning::Evaluator& ev, const io::TaskModel& task, con
 // is a contact (eps_pr_mm and eps_phir_rad: the goal domain's radius and half-height).
 void MeasureGoal(const sim::World& world, double eps_pr_mm, double eps_phir_rad, WorldCheck* w);
 
+// What in a judged world contradicts the verdict v that judged it ("" when nothing does): a contact
+// outside the model whatever the label (the contact identification is an outer bound); under a
+// COMPLIANT or GUARDED verdict also a compliant situation moving otherwise than predicted, and under
+// GUARDED a contact not identified by its force.
+std::string Contradiction(const planning::ConfigurationVerdict& v, const WorldCheck& w);
+
 // One world: simulate v.v_t from v.c and judge it against the verdict v (evaluated in full).
 WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,
                       const planning::ConfigurationVerdict& v, const sim::World& world,
                       const SimCheckOptions& options = {});
 
-// N worlds, world k sampled with seed sim::DeriveSeed(seed, k).
+// Worlds k = 0, 1, ... sampled with seed sim::DeriveSeed(seed, k) until `worlds` are judged or
+// options.max_draws are drawn. A world whose goal is not free (or not a contact) in it is a world of
+// the bounds all the same: simulated for the verdict, its goal not measured (unless
+// keep_goal_not_contact); only a world that is not realizable from c_o is not judged.
 SimulationCheck CheckBySimulation(const planning::Evaluator& ev, const io::TaskModel& task,
                                   const planning::ConfigurationVerdict& v, int worlds, std::uint64_t seed,
                                   const SimCheckOptions& options = {});
