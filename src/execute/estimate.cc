@@ -94,7 +94,23 @@ EstimateModel EstimateModelOf(const io::TaskModel& task, bool rotation) {
   return m;
 }
 
-OffsetEstimate::OffsetEstimate(EstimateModel model) : model_(std::move(model)), u_(3 * model_.pivots.size() + 3, 0.0) {}
+namespace {
+
+// The model with every bound below kNegligibleBound set to 0 (not estimated).
+EstimateModel WithoutNegligibleBounds(EstimateModel m) {
+  const auto fix = [](double& bound) {
+    if (bound < kNegligibleBound) bound = 0;
+  };
+  for (double& b : m.translation_mm) fix(b);
+  for (double& b : m.rotation_rad) fix(b);
+  fix(m.grip_mm), fix(m.phi_rad), fix(m.static_shape_mm), fix(m.manipulated_shape_mm);
+  return m;
+}
+
+}  // namespace
+
+OffsetEstimate::OffsetEstimate(EstimateModel model)
+    : model_(WithoutNegligibleBounds(std::move(model))), u_(3 * model_.pivots.size() + 3, 0.0) {}
 
 int OffsetEstimate::VertexOf(bool manipulated, int object, geometry::Vec2 at) {
   for (size_t k = 0; k < vertices_.size(); ++k) {

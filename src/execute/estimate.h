@@ -58,6 +58,10 @@ constexpr double kSameRowMm = 1e-3;
 constexpr double kSameRowLeverRad = 1e-3;
 // A pivot below this (rows scaled to unit norm) does not add to the rows' rank.
 constexpr double kRankPivot = 1e-6;
+// A bound below this (mm, or rad) is no freedom: its parameter is fixed at zero. A millionth of
+// kRowNoiseMm, nothing the rows could tell; below 1e-154 the prior 1 / bound^2 overflowed to inf
+// (a task's sigma_m_mm of 1e-300, within its range) and filled the estimate with NaN.
+constexpr double kNegligibleBound = 1e-10;
 
 // What the declaration lets the estimate fit (docs/EXECUTION.md "Estimate-parameters").
 struct EstimateModel {

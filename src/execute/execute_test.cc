@@ -108,6 +108,31 @@ TEST(EstimateParameters, RecoversTheOffsetOfFacesOfKnownPosition) {
   EXPECT_FALSE(t.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
 }
 
+// A bound so small its prior 1 / bound^2 overflows (a task's sigma_m_mm of 1e-300, within its range)
+// is no freedom: the estimate is the one without that parameter, finite (it was NaN, and execute
+// refused to write the trace: exit 7).
+TEST(EstimateParameters, ABoundTooSmallToMatterFixesItsParameter) {
+  const double dx = 0.2, dy = 0.3;
+  const auto estimate = [&](const EstimateModel& model) {
+    OffsetEstimate e(model);
+    EXPECT_TRUE(e.AddContact(kFloor, {5 + dx, 0 + dy, 0}));
+    EXPECT_TRUE(e.AddContact(kWall, {0 + dx, 5 + dy, 0}));
+    return std::pair<double, double>{e.x(0), e.y(0)};
+  };
+  const auto plain = estimate(HandModel(1, 0));
+  EXPECT_NEAR(plain.first, dx, 1e-5);
+  EXPECT_NEAR(plain.second, dy, 1e-5);
+  EXPECT_EQ(estimate(HandModel(1, 0, 1e-300, 1e-300)), plain) << "shape allowances of 1e-300 mm";
+  EstimateModel rotation = HandModel(1, 1e-300);
+  EXPECT_EQ(estimate(rotation), plain) << "a rotation bound of 1e-300 rad";
+  EstimateModel pinned = HandModel(1, 0);
+  pinned.translation_mm[0] = 1e-300;
+  pinned.grip_mm = pinned.phi_rad = 1e-300;
+  const auto fixed = estimate(pinned);
+  EXPECT_EQ(fixed.first, 0) << "a translation bound of 1e-300 mm: no translation";
+  EXPECT_EQ(fixed.second, 0);
+}
+
 // The rigid model: faces of known position turned by theta = 0.002 rad about the pivot (the
 // origin) and moved by D = (0.1, -0.05) mm. Two rows on the floor (at x = +-5 mm: the lever that
 // makes theta observable) and one on the wall give D and theta to the first-order model's error
