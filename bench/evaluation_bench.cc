@@ -56,10 +56,10 @@ Row Measure(const std::string& name, const std::string& path, int repeat) {
   const double rho = ev.bounds().rho_mm_per_rad;
   Row row;
   row.sample = name;
-  row.cf_arcs = graph.cf().arcs_size();
+  const fmp::graph::SubGraphIndex cf(index, graph.cf(), fmp::graph::Space::kFree, /*lengths=*/false);
+  row.cf_arcs = cf.num_arcs();
   std::vector<fmp::graph::CellArc> arcs;
-  for (const auto& a : graph.cf().arcs())
-    arcs.push_back({fmp::graph::CellKind::kPrism, fmp::graph::PrismCEdges(cs, a.cell()), a.from_at(), a.to_at()});
+  for (int a = 0; a < cf.num_arcs(); ++a) arcs.push_back(cf.ArcOf(a));
 
   // Configuration-Evaluation on the configurations of every Cf-arc, eps_pr apart (as Arc-Evaluation
   // spaces them), v_t the arc's tangent.

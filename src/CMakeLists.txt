@@ -28,7 +28,7 @@ fmp_module(cspace
   DEPS fmp::io Eigen3::Eigen)
 
 fmp_module(graph
-  SOURCES graph/arcs.cc graph/build.cc graph/search.cc
+  SOURCES graph/arcs.cc graph/build.cc graph/index.cc
   DEPS fmp::cspace)
 
 # uncertainty: the uncertainty model (DESIGN.md section 3): contact frames and friction cones,

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     if (args.Has("explain") && args.output() == "-")
       fmp::UsageError("--explain prints to stdout: write the commands to a file with -o");
     fmp::v1::Plan plan;
-    fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
+    const std::string plan_digest = fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
     // The plan's embedded task is the one it was made from.
     fmp::io::CheckLineage(plan.header(), plan_path, "task", plan.task(), plan_path);
     if (args.Has("task")) {
@@ -41,15 +41,16 @@ int main(int argc, char** argv) {
       fmp::io::CheckLineage(plan.header(), plan_path, "task", task.proto, args.Get("task"));
     }
     fmp::v1::CSpace cspace;
+    std::string cspace_digest;
     if (args.Has("cspace")) {
-      fmp::io::ReadArtefact(args.Get("cspace"), fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
-      fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, args.Get("cspace"));
+      cspace_digest = fmp::io::ReadArtefact(args.Get("cspace"), fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+      fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace_digest, args.Get("cspace"));
     }
     fmp::v1::Commands commands = fmp::motion::GenerateCommands(plan, plan_path);
     *commands.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_COMMANDS, spec.name, args.Effective());
-    fmp::io::AddInput(commands.mutable_header(), "plan", fmp::v1::ARTEFACT_KIND_PLAN, plan_path, plan);
+    fmp::io::AddInput(commands.mutable_header(), "plan", fmp::v1::ARTEFACT_KIND_PLAN, plan_path, plan_digest);
     if (args.Has("cspace"))
-      fmp::io::AddInput(commands.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, args.Get("cspace"), cspace);
+      fmp::io::AddInput(commands.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, args.Get("cspace"), cspace_digest);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(commands, fmp::io::Format::kBinary), true);
     if (args.Has("explain")) std::cout << fmp::motion::ExplainCommands(commands);
     if (!args.quiet())

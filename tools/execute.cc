@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
     if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
     if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") * M_PI / 180;
     fmp::v1::Commands commands;
-    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
+    const std::string commands_digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
     const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
     // The trials' robots: in process, or (--robot ADDRESS) robot-sim or a real robot's driver over
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     if (args.output() != "-") {
       fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed));
       *trace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TRACE, spec.name, args.Effective());
-      fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands);
+      fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands_digest);
       fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(trace, fmp::io::Format::kBinary), true);
     }
     // The robot failed (--robot: connection lost, no answer): that trial was stopped and no other

@@ -6,6 +6,7 @@
 #include "cspace/query.h"
 #include "graph/build.h"
 #include "io/artefact.h"
+#include "io/validate.h"
 
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
@@ -21,16 +22,16 @@ int main(int argc, char** argv) {
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
     fmp::v1::CSpace cspace;
-    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    const std::string cspace_digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     fmp::cspace::CSpaceIndex index(cspace, path);
     fmp::v1::Graph graph = fmp::graph::BuildGraph(index);
     *graph.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_GRAPH, spec.name, args.Effective());
-    fmp::io::AddInput(graph.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, path, cspace);
+    fmp::io::AddInput(graph.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, path, cspace_digest);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(graph, fmp::io::Format::kBinary), true);
     if (!args.quiet())
-      std::cerr << spec.name << ": Cf-graph " << graph.cf().nodes_size() << " nodes, " << graph.cf().arcs_size()
-                << " arcs; Cc-graph " << graph.cc().nodes_size() << " nodes, " << graph.cc().arcs_size()
-                << " arcs\n";
+      std::cerr << spec.name << ": Cf-graph " << graph.cf().nodes_size() << " nodes, "
+                << fmp::io::GraphArcCount(graph.cf()) << " arcs; Cc-graph " << graph.cc().nodes_size() << " nodes, "
+                << fmp::io::GraphArcCount(graph.cc()) << " arcs\n";
     return 0;
   });
 }

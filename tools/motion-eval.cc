@@ -56,8 +56,8 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
   if (!cspace_path.empty()) {
     fmp::v1::CSpace cspace;
-    fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
-    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, cspace_path);
+    const std::string cspace_digest = fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace_digest, cspace_path);
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);

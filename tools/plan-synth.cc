@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
     fmp::v1::CSpace cspace;
-    fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    const std::string cspace_digest = fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     fmp::io::CheckLineage(cspace.header(), cspace_path, "task", task.proto, task_path);
     fmp::v1::Graph graph;
-    fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
-    fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace, cspace_path);
+    const std::string graph_digest = fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
+    fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace_digest, cspace_path);
     fmp::io::ValidateGraphFor(graph, graph_path, cspace);
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
     fmp::v1::Plan plan;
@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
     }
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());
     fmp::io::AddInput(plan.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, task_path, task.proto);
-    fmp::io::AddInput(plan.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, cspace_path, cspace);
-    fmp::io::AddInput(plan.mutable_header(), "graph", fmp::v1::ARTEFACT_KIND_GRAPH, graph_path, graph);
+    fmp::io::AddInput(plan.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, cspace_path, cspace_digest);
+    fmp::io::AddInput(plan.mutable_header(), "graph", fmp::v1::ARTEFACT_KIND_GRAPH, graph_path, graph_digest);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(plan, fmp::io::Format::kBinary), true);
     if (args.Has("explain")) std::cout << fmp::planning::ExplainPlan(plan);
     if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE) {

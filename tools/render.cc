@@ -45,11 +45,12 @@ struct Command {
 // Reads a cspace artefact and rebuilds its contact model.
 struct LoadedCSpace {
   explicit LoadedCSpace(const std::string& path) : path(path) {
-    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     index = std::make_unique<fmp::cspace::CSpaceIndex>(cspace, path);
   }
   std::string path;
   fmp::v1::CSpace cspace;
+  std::string digest;  // its payload digest, for lineage checks
   std::unique_ptr<fmp::cspace::CSpaceIndex> index;
 };
 
@@ -151,7 +152,7 @@ std::string RunGraph(const fmp::Args& args) {
   const std::string graph_path = args.positional()[2];
   fmp::v1::Graph graph;
   fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
-  fmp::io::CheckLineage(graph.header(), graph_path, "cspace", in.cspace, in.path);
+  fmp::io::CheckLineage(graph.header(), graph_path, "cspace", in.digest, in.path);
   fmp::io::ValidateGraphFor(graph, graph_path, in.cspace);
   fmp::render::GraphSummary summary;
   std::string svg = fmp::render::RenderGraph(*in.index, in.path, graph, graph_path, options, &summary);

@@ -36,9 +36,12 @@ bool Contains(const std::vector<Vec2>& v, Vec2 p) {
 
 }  // namespace
 
-bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
-  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
-  double h1 = a.h.At(phi), h2 = b.h.At(phi);
+bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) { return SolveFaces(a, b, Angle(phi), p); }
+
+bool SolveFaces(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
+  const double c = phi.cos, s = phi.sin;
+  double a11 = a.nx.At(c, s), a12 = a.ny.At(c, s), a21 = b.nx.At(c, s), a22 = b.ny.At(c, s);
+  double h1 = a.h.At(c, s), h2 = b.h.At(c, s);
   double det = a11 * a22 - a12 * a21;
   double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
   if (std::fabs(det) <= kSingularDet * scale) return false;
@@ -53,10 +56,15 @@ bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
 // ratio of their derivatives. Without it a section at such a boundary had NaN vertices (issue 15:
 // NaN slab-overlap nodes).
 bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) {
-  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
-  double h1 = a.h.At(phi), h2 = b.h.At(phi);
-  double d11 = a.nx.Derivative(phi), d12 = a.ny.Derivative(phi), d21 = b.nx.Derivative(phi),
-         d22 = b.ny.Derivative(phi), dh1 = a.h.Derivative(phi), dh2 = b.h.Derivative(phi);
+  return SolveFacesLimit(a, b, Angle(phi), p);
+}
+
+bool SolveFacesLimit(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
+  const double c = phi.cos, s = phi.sin;
+  double a11 = a.nx.At(c, s), a12 = a.ny.At(c, s), a21 = b.nx.At(c, s), a22 = b.ny.At(c, s);
+  double h1 = a.h.At(c, s), h2 = b.h.At(c, s);
+  double d11 = a.nx.Derivative(c, s), d12 = a.ny.Derivative(c, s), d21 = b.nx.Derivative(c, s),
+         d22 = b.ny.Derivative(c, s), dh1 = a.h.Derivative(c, s), dh2 = b.h.Derivative(c, s);
   double ddet = d11 * a22 + a11 * d22 - d12 * a21 - a12 * d21;
   double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
   if (std::fabs(ddet) <= kSingularDet * scale) return false;  // a double root: no limit by one step
@@ -125,9 +133,14 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
   return e;
 }
 
-Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) {
-  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
-    return e.static_point - geometry::Rotate(phi, e.manipulated_point);
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) { return Evaluate(model, e, Angle(phi)); }
+
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, const Angle& phi) {
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {
+    // geometry::Rotate(phi, m), from the angle's cosine and sine.
+    const Vec2 m = e.manipulated_point;
+    return e.static_point - Vec2{phi.cos * m.x - phi.sin * m.y, phi.sin * m.x + phi.cos * m.y};
+  }
   const Face& a = model.contacts()[e.contact_a].face;
   const Face& b = model.contacts()[e.contact_b].face;
   Vec2 p;

@@ -4,6 +4,8 @@
 // task embedded in it (contact ids are assigned deterministically).
 #pragma once
 
+#include <cmath>
+
 #include "cspace.pb.h"
 #include "cspace/model.h"
 
@@ -21,18 +23,28 @@ struct CEdgeDef {
 // face-face (face-bound, bound corner).
 CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi, Vec2 vertex);
 
-// The reference point of the C-edge at phi, and its derivative d/dphi.
+// An orientation with its cosine and sine, computed once for every C-edge evaluated there.
+struct Angle {
+  explicit Angle(double phi_rad) : phi(phi_rad), cos(std::cos(phi_rad)), sin(std::sin(phi_rad)) {}
+  double phi, cos, sin;
+};
+
+// The reference point of the C-edge at phi, and its derivative d/dphi. Both forms of Evaluate
+// give the same bits.
 Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi);
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, const Angle& phi);
 Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi);
 // The same point in the task-local frame, from the local faces (what cspace-build decides on).
 Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi);
 
 // Point where faces a and b meet at phi (2x2 solve); false if singular.
 bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);
+bool SolveFaces(const Face& a, const Face& b, const Angle& phi, Vec2* p);
 
 // The limit of that point at an orientation where the faces are parallel (l'Hopital: the ratio of
 // the derivatives of Cramer's numerators and determinant); false if the determinant has a double root.
 bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p);
+bool SolveFacesLimit(const Face& a, const Face& b, const Angle& phi, Vec2* p);
 
 CEdgeDef FromProto(const fmp::v1::CEdge& p);
 fmp::v1::CEdge ToProto(const CEdgeDef& e);

@@ -24,8 +24,11 @@ using geometry::Vec2;
 // a * cos(phi) + b * sin(phi) + k.
 struct Trig {
   double c = 0, s = 0, k = 0;
-  double At(double phi) const { return c * std::cos(phi) + s * std::sin(phi) + k; }
-  double Derivative(double phi) const { return -c * std::sin(phi) + s * std::cos(phi); }
+  double At(double phi) const { return At(std::cos(phi), std::sin(phi)); }
+  double Derivative(double phi) const { return Derivative(std::cos(phi), std::sin(phi)); }
+  // The same from cos(phi) and sin(phi), evaluated once for every term at one orientation.
+  double At(double cos_phi, double sin_phi) const { return c * cos_phi + s * sin_phi + k; }
+  double Derivative(double cos_phi, double sin_phi) const { return -c * sin_phi + s * cos_phi; }
 };
 
 // One contact face: nx(phi) * x + ny(phi) * y = h(phi).

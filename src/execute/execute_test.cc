@@ -207,7 +207,8 @@ void FlatSlideReachesItsGoal(double goal_x) {
   fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
   ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   // The flat arc up to the goal at x = -10 (its cell point by the item's coordinates).
-  fmp::v1::PlanArc slide = planning::CcPlanArc(index, graph, flat, forward);
+  const graph::SubGraphIndex cc_view(index, graph.cc(), graph::Space::kContact);
+  fmp::v1::PlanArc slide = planning::CcPlanArc(index, cc_view, flat, forward);
   const geometry::Pose goal{goal_x, 5, 0};
   *slide.mutable_to_at() = graph::ItemPoint(index.model(), graph::ItemCEdges(cs, slide.cell()), {goal.x, goal.y}, 0);
   const graph::CellArc slide_arc = planning::CellArcOf(slide);

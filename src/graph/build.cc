@@ -17,18 +17,6 @@ namespace fmp::graph {
 using fmp::v1::CellPoint;
 using fmp::v1::Node;
 
-std::vector<cspace::CEdgeDef> PrismCEdges(const fmp::v1::CSpace& cs, int prism) {
-  std::vector<cspace::CEdgeDef> out;
-  for (int e : cs.prisms(prism).cedges()) out.push_back(cspace::FromProto(cs.cedges(e)));
-  return out;
-}
-
-std::vector<cspace::CEdgeDef> ItemCEdges(const fmp::v1::CSpace& cs, int item) {
-  std::vector<cspace::CEdgeDef> out;
-  for (int e : cs.items(item).cedges()) out.push_back(cspace::FromProto(cs.cedges(e)));
-  return out;
-}
-
 namespace {
 
 CellPoint Point(double alpha, double beta, double phi) {
@@ -73,44 +61,22 @@ class GraphBuilder {
     graph_.set_rho_mm_per_rad(cs_.rho_mm_per_rad());
     BuildCf();
     BuildCc();
-    return graph_;
+    return std::move(graph_);
   }
 
  private:
-  int AddNode(fmp::v1::SubGraph* g, Node::Kind kind, Config c, const std::vector<std::pair<int, CellPoint>>& cells,
-              std::map<int, std::vector<int>>* nodes_of_cell) {
+  int AddNode(fmp::v1::SubGraph* g, Node::Kind kind, Config c, std::initializer_list<int> cells) {
+    return AddNode(g, kind, c, std::vector<int>(cells));
+  }
+  int AddNode(fmp::v1::SubGraph* g, Node::Kind kind, Config c, const std::vector<int>& cells) {
     int id = g->nodes_size();
     Node* n = g->add_nodes();
     n->set_kind(kind);
     n->set_x(c.x);
     n->set_y(c.y);
     n->set_phi(c.phi);
-    for (const auto& [cell, at] : cells) {
-      n->add_cells(cell);
-      *n->add_at() = at;
-      (*nodes_of_cell)[cell].push_back(id);
-    }
+    for (int cell : cells) n->add_cells(cell);
     return id;
-  }
-
-  // Arcs between every pair of nodes of each cell.
-  void AddCellArcs(fmp::v1::SubGraph* g, CellKind kind, const std::map<int, std::vector<int>>& nodes_of_cell) {
-    for (const auto& [cell, nodes] : nodes_of_cell) {
-      std::vector<cspace::CEdgeDef> cedges = kind == CellKind::kPrism ? PrismCEdges(cs_, cell) : ItemCEdges(cs_, cell);
-      for (size_t i = 0; i < nodes.size(); ++i)
-        for (size_t j = i + 1; j < nodes.size(); ++j) {
-          if (kind == CellKind::kItem && OnItemsFlat(g->nodes(nodes[i]), g->nodes(nodes[j]), cell)) continue;
-          CellArc arc{kind, cedges, AtOf(g->nodes(nodes[i]), cell), AtOf(g->nodes(nodes[j]), cell)};
-          auto* a = g->add_arcs();
-          a->set_kind(fmp::v1::Arc::KIND_IN_CELL);
-          a->set_from(nodes[i]);
-          a->set_to(nodes[j]);
-          a->set_cell(cell);
-          *a->mutable_from_at() = arc.from;
-          *a->mutable_to_at() = arc.to;
-          a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
-        }
-    }
   }
 
   // Both nodes on flat sections of item `cell` at one orientation: the arc of the item between them
@@ -128,34 +94,44 @@ class GraphBuilder {
     return on_m && on_n;
   }
 
-  static CellPoint AtOf(const Node& n, int cell) {
-    for (int k = 0; k < n.cells_size(); ++k)
-      if (n.cells(k) == cell) return n.at(k);
-    throw std::logic_error("graph: node is not in cell " + std::to_string(cell));
+  // The pairs of nodes of an item with a flat section that no in-item arc joins (SubGraph.unjoined),
+  // in increasing (item, a, b).
+  void AddUnjoined(fmp::v1::SubGraph* g) {
+    std::map<int, std::vector<int>> nodes_of_item;
+    for (int n = 0; n < g->nodes_size(); ++n)
+      for (int c : g->nodes(n).cells())
+        if (flats_of_item_.count(c)) nodes_of_item[c].push_back(n);
+    for (const auto& [item, nodes] : nodes_of_item)
+      for (size_t i = 0; i < nodes.size(); ++i)
+        for (size_t j = i + 1; j < nodes.size(); ++j)
+          if (OnItemsFlat(g->nodes(nodes[i]), g->nodes(nodes[j]), item)) {
+            auto* u = g->add_unjoined();
+            u->set_cell(item);
+            u->set_a(nodes[i]);
+            u->set_b(nodes[j]);
+          }
   }
 
   void BuildCf() {
     fmp::v1::SubGraph* g = graph_.mutable_cf();
-    std::map<int, std::vector<int>> nodes_of_cell;
     const double side_mid[3][2] = {{0.5, 0}, {0.5, 0.5}, {0, 0.5}};
     for (const auto& adj : cs_.prism_adjacency()) {
       const auto& pa = cs_.prisms(adj.a());
       const auto& pb = cs_.prisms(adj.b());
       if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB) {
         // The side of a whose C-edges are those of a side of b, reversed.
-        int ka = -1, kb = -1;
+        int ka = -1;
         for (int i = 0; i < 3 && ka < 0; ++i)
           for (int j = 0; j < 3; ++j)
             if (pa.cedges(i) == pb.cedges((j + 1) % 3) && pa.cedges((i + 1) % 3) == pb.cedges(j)) {
               ka = i;
-              kb = j;
               break;
             }
         if (ka < 0) throw std::logic_error("graph: adjacent prisms share no side");
         double phi = MidPhi(cs_.slabs(pa.slab()));
-        CellPoint at_a = Point(side_mid[ka][0], side_mid[ka][1], phi), at_b = Point(side_mid[kb][0], side_mid[kb][1], phi);
-        Config c = AtCellPoint(model_, CellKind::kPrism, PrismCEdges(cs_, adj.a()), at_a);
-        AddNode(g, Node::KIND_SIDE_MIDDLE, c, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+        Config c = AtCellPoint(model_, CellKind::kPrism, PrismCEdges(cs_, adj.a()),
+                               Point(side_mid[ka][0], side_mid[ka][1], phi));
+        AddNode(g, Node::KIND_SIDE_MIDDLE, c, {adj.a(), adj.b()});
       } else {
         const double phi_a = adj.phi();
         const double phi_b = adj.kind() == fmp::v1::Adjacency::KIND_WRAP ? cs_.slabs(pb.slab()).phi_begin() : phi_a;
@@ -164,26 +140,24 @@ class GraphBuilder {
         // degenerate at this orientation is no passage and gives no node.
         Vec2 p;
         if (!cspace::OverlapCentroid(ta, tb, &p)) continue;
+        // Its coordinates in both prisms (what readers derive, graph/index.h) must be finite.
         CellPoint at_a = PrismPoint(model_, PrismCEdges(cs_, adj.a()), p, phi_a);
         CellPoint at_b = PrismPoint(model_, PrismCEdges(cs_, adj.b()), p, phi_b);
         if (!Finite(at_a) || !Finite(at_b))
           throw Error(ExitCode::kInternal, index_.task().path,
                       "graph-build: the overlap of prisms " + std::to_string(adj.a()) + " and " +
                           std::to_string(adj.b()) + " at phi " + Num(phi_a) + " rad has no finite cell coordinates");
-        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {adj.a(), adj.b()});
       }
     }
-    AddCellArcs(g, CellKind::kPrism, nodes_of_cell);
   }
 
   void BuildCc() {
     fmp::v1::SubGraph* g = graph_.mutable_cc();
-    std::map<int, std::vector<int>> nodes_of_cell;
     for (int i = 0; i < cs_.items_size(); ++i) {
       double phi = MidPhi(cs_.slabs(cs_.items(i).slab()));
-      CellPoint at = Point(0.5, 0, phi);
-      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), at), {{i, at}},
-              &nodes_of_cell);
+      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), Point(0.5, 0, phi)),
+              {i});
     }
     // C-edge nodes, keyed by (C-edge, slab), for the arcs along C-edges.
     std::map<std::pair<int, int>, int> cedge_node;
@@ -196,11 +170,8 @@ class GraphBuilder {
           if (e == ib.cedges(0) || e == ib.cedges(1)) shared = e;
         if (shared < 0) throw std::logic_error("graph: adjacent items share no C-edge");
         double phi = MidPhi(cs_.slabs(ia.slab()));
-        CellPoint at_a = Point(ia.cedges(0) == shared ? 0 : 1, 0, phi);
-        CellPoint at_b = Point(ib.cedges(0) == shared ? 0 : 1, 0, phi);
         Vec2 p = sections_.CEdgeAt(shared, phi);
-        int id = AddNode(g, Node::KIND_CEDGE_SHARED, {p.x, p.y, phi}, {{adj.a(), at_a}, {adj.b(), at_b}},
-                         &nodes_of_cell);
+        int id = AddNode(g, Node::KIND_CEDGE_SHARED, {p.x, p.y, phi}, {adj.a(), adj.b()});
         g->mutable_nodes(id)->set_cedge(shared);
         cedge_node[{shared, ia.slab()}] = id;
       } else {
@@ -214,29 +185,22 @@ class GraphBuilder {
         double t0 = geometry::Dot(sb.a - sa.a, d) / len2, t1 = geometry::Dot(sb.b - sa.a, d) / len2;
         double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(1.0, std::max(t0, t1));
         Vec2 p = sa.a + (0.5 * (lo + hi)) * d;
-        CellPoint at_a = ItemPoint(model_, ItemCEdges(cs_, adj.a()), p, phi_a);
-        CellPoint at_b = ItemPoint(model_, ItemCEdges(cs_, adj.b()), p, phi_b);
-        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {{adj.a(), at_a}, {adj.b(), at_b}}, &nodes_of_cell);
+        AddNode(g, Node::KIND_SLAB_OVERLAP, {p.x, p.y, phi_a}, {adj.a(), adj.b()});
       }
     }
-    BuildFlat(g, &nodes_of_cell);
-    AddCellArcs(g, CellKind::kItem, nodes_of_cell);
+    BuildFlat(g);
+    AddUnjoined(g);
     // Along a C-edge between its nodes in consecutive, contiguous slabs.
     for (const auto& [key, id] : cedge_node) {
       auto [cedge, slab] = key;
       auto next = cedge_node.find({cedge, slab + 1});
       if (next == cedge_node.end()) continue;
       if (cs_.slabs(slab).phi_end() != cs_.slabs(slab + 1).phi_begin()) continue;
-      CellArc arc{CellKind::kCEdge, {cspace::FromProto(cs_.cedges(cedge))}, Point(0, 0, g->nodes(id).phi()),
-                  Point(0, 0, g->nodes(next->second).phi())};
       auto* a = g->add_arcs();
       a->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
       a->set_from(id);
       a->set_to(next->second);
       a->set_cell(cedge);
-      *a->mutable_from_at() = arc.from;
-      *a->mutable_to_at() = arc.to;
-      a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
     }
   }
 
@@ -268,7 +232,7 @@ class GraphBuilder {
   // The flat node at x (phi), made or found (one node per point), in every C-item with a slab end
   // at phi whose section there holds it.
   int FlatNode(fmp::v1::SubGraph* g, Vec2 x, double phi, Node::Kind kind, const std::vector<int>& items,
-               const std::vector<cspace::Segment2>& sections, std::map<int, std::vector<int>>* nodes_of_cell) {
+               const std::vector<cspace::Segment2>& sections) {
     std::vector<int>& at_phi = flat_nodes_at_[phi];
     for (int n : at_phi) {
       const Node& node = g->nodes(n);
@@ -278,18 +242,17 @@ class GraphBuilder {
       }
     }
     at_phi.push_back(g->nodes_size());
-    std::vector<std::pair<int, CellPoint>> cells;
+    std::vector<int> cells;
     for (size_t k = 0; k < items.size(); ++k) {
       const int i = items[k];
       if (DistanceToSegment(x, sections[k].a, sections[k].b) > kOnFlat * (1 + geometry::Norm(x))) continue;
-      CellPoint at = ItemPoint(model_, ItemCEdges(cs_, i), x, phi);
-      if (Finite(at)) cells.push_back({i, at});
+      // Its coordinates in the item (what readers derive, graph/index.h) must be finite.
+      if (Finite(ItemPoint(model_, ItemCEdges(cs_, i), x, phi))) cells.push_back(i);
     }
-    return AddNode(g, kind, {x.x, x.y, phi}, cells, nodes_of_cell);
+    return AddNode(g, kind, {x.x, x.y, phi}, cells);
   }
 
   void AddFlatArc(fmp::v1::SubGraph* g, const FlatSection& f, int from, int to) {
-    CellArc arc{CellKind::kItem, ItemCEdges(cs_, f.a), AtOf(g->nodes(from), f.a), AtOf(g->nodes(to), f.a)};
     auto* a = g->add_arcs();
     a->set_kind(fmp::v1::Arc::KIND_FLAT);
     a->set_from(from);
@@ -298,16 +261,13 @@ class GraphBuilder {
     a->set_flat_item(f.b);
     a->add_flat_contacts(cs_.items(f.a).contact());
     a->add_flat_contacts(cs_.items(f.b).contact());
-    *a->mutable_from_at() = arc.from;
-    *a->mutable_to_at() = arc.to;
-    a->set_cost(ArcLength(model_, arc, cs_.rho_mm_per_rad()));
   }
 
   // Flat contacts (an edge of M flush on an edge of S) at the parallel orientations that are slab
   // ends: no C-item lies there (the orientation is a slab boundary), but the sections there of the
   // C-items of the two basic contacts at the ends of the edges' overlap coincide on one segment.
   // Nodes at its ends and middle (joining the items of both contacts) and flat arcs along it.
-  void BuildFlat(fmp::v1::SubGraph* g, std::map<int, std::vector<int>>* nodes_of_cell) {
+  void BuildFlat(fmp::v1::SubGraph* g) {
     for (const auto& [phi, items] : ItemsAtSlabEnds()) {
       std::vector<cspace::Segment2> sections;
       for (int i : items) sections.push_back(sections_.ItemAt(i, phi));
@@ -317,9 +277,9 @@ class GraphBuilder {
         flats_of_item_[f.a].push_back(static_cast<int>(flats_.size()));
         flats_of_item_[f.b].push_back(static_cast<int>(flats_.size()));
         flats_.push_back(f);
-        const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, sections, nodes_of_cell);
-        const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, sections, nodes_of_cell);
-        const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, sections, nodes_of_cell);
+        const int p = FlatNode(g, f.p, phi, Node::KIND_FLAT_END, items, sections);
+        const int m = FlatNode(g, 0.5 * (f.p + f.q), phi, Node::KIND_FLAT_MIDDLE, items, sections);
+        const int q = FlatNode(g, f.q, phi, Node::KIND_FLAT_END, items, sections);
         AddFlatArc(g, f, p, m);
         AddFlatArc(g, f, m, q);
       }

@@ -24,7 +24,8 @@ struct BlockInCorner {
       : task(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb")),
         cs(cspace::BuildCSpace(task)),
         index(cs, "block-in-corner"),
-        graph(BuildGraph(index)) {}
+        graph(BuildGraph(index)),
+        cc(index, graph.cc(), Space::kContact) {}
   // The model id of type-B contact "manipulated vertex m on static edge e" of the one static object.
   int ContactB(int m, int e) const {
     for (int k = 0; k < static_cast<int>(index.model().contacts().size()); ++k) {
@@ -44,10 +45,7 @@ struct BlockInCorner {
     }
     return out;
   }
-  CellArc ArcOf(int i) const {
-    const fmp::v1::Arc& arc = graph.cc().arcs(i);
-    return {CellKind::kItem, ItemCEdges(cs, arc.cell()), arc.from_at(), arc.to_at()};
-  }
+  CellArc ArcOf(int i) const { return cc.ArcOf(i); }
   // Vertex k of the block placed at c, from the task's own numbers.
   geometry::Vec2 Vertex(const Config& c, int k) const {
     const auto& v = task.proto.manipulated_object().vertices(k);
@@ -57,6 +55,7 @@ struct BlockInCorner {
   fmp::v1::CSpace cs;
   cspace::CSpaceIndex index;
   fmp::v1::Graph graph;
+  SubGraphIndex cc;  // the Cc-graph's view (graph/index.h)
 };
 
 // Floor: static edge 2 (y = 0, from (50, 0) to (-40, 0)); wall: static edge 3 (x = -40). Block
@@ -124,6 +123,7 @@ TEST(FlatContacts, BlockInCornerWallArcsTouchWithBothLeftVertices) {
 TEST(FlatContacts, FlatNodesJoinBothSlabsAndReplaceInItemArcsAlongTheFlat) {
   BlockInCorner b;
   const fmp::v1::SubGraph& cc = b.graph.cc();
+  const SubGraphIndex& view = b.cc;
   bool joins = false;
   for (const fmp::v1::Node& n : cc.nodes()) {
     if (n.kind() != fmp::v1::Node::KIND_FLAT_MIDDLE && n.kind() != fmp::v1::Node::KIND_FLAT_END) continue;
@@ -133,10 +133,10 @@ TEST(FlatContacts, FlatNodesJoinBothSlabsAndReplaceInItemArcsAlongTheFlat) {
     joins = joins || slabs.size() == 2;
   }
   EXPECT_TRUE(joins);
-  for (int i = 0; i < cc.arcs_size(); ++i) {
-    const fmp::v1::Arc& arc = cc.arcs(i);
-    if (arc.kind() != fmp::v1::Arc::KIND_IN_CELL) continue;
-    const fmp::v1::Node &p = cc.nodes(arc.from()), &q = cc.nodes(arc.to());
+  for (int i = 0; i < view.num_arcs(); ++i) {
+    const ArcInfo arc = view.arc(i);
+    if (arc.kind != fmp::v1::Arc::KIND_IN_CELL) continue;
+    const fmp::v1::Node &p = cc.nodes(arc.from), &q = cc.nodes(arc.to);
     const bool on_floor_flat = p.phi() == 0 && q.phi() == 0 && std::fabs(p.y() - 5) < 1e-9 && std::fabs(q.y() - 5) < 1e-9;
     EXPECT_FALSE(on_floor_flat) << "in-item Cc arc " << i << " along the floor flat";
   }

@@ -1,48 +1,167 @@
 // Minimum-cost search over a graph whose arcs can be removed (the Search-Graph of thesis 4.3.2,
 // Dijkstra), ready for Find-Path's loop that removes ambiguous arcs and searches again.
+//
+// The search reads its graph through three calls: num_nodes(), num_arcs(), and ForEachArc(n, f),
+// which calls f(arc, other node, cost, forward) for every arc at node n (forward: n is the arc's
+// `from`). graph::SubGraphIndex (graph/index.h) is the graph of an artefact; EdgeList below a
+// graph given arc by arc.
 #pragma once
 
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <queue>
 #include <utility>
 #include <vector>
 
-#include "graph.pb.h"
-
 namespace fmp::graph {
 
+// A graph given as a list of undirected arcs (from, to, cost).
+class EdgeList {
+ public:
+  explicit EdgeList(int nodes) : at_(nodes) {}
+  // Adds an arc, numbered in the order of the calls.
+  int AddArc(int from, int to, double cost) {
+    const int a = static_cast<int>(arcs_.size());
+    arcs_.push_back({from, to, cost});
+    at_[from].push_back(a);
+    if (to != from) at_[to].push_back(a);
+    return a;
+  }
+  int num_nodes() const { return static_cast<int>(at_.size()); }
+  int num_arcs() const { return static_cast<int>(arcs_.size()); }
+  template <typename F>
+  void ForEachArc(int n, F&& f) const {
+    for (int a : at_[n]) {
+      const Arc& arc = arcs_[a];
+      f(a, arc.from == n ? arc.to : arc.from, arc.cost, arc.from == n);
+    }
+  }
+
+ private:
+  struct Arc {
+    int from, to;
+    double cost;
+  };
+  std::vector<Arc> arcs_;
+  std::vector<std::vector<int>> at_;
+};
+
+struct SearchResult {
+  bool found = false;
+  double cost = 0;
+  int source = -1;            // index into the sources given
+  int target = -1;            // index into the targets given
+  std::vector<int> nodes;     // visited nodes, source node first
+  std::vector<int> arcs;      // arcs between them
+  std::vector<bool> forward;  // whether arcs[k] is traversed from its `from` to its `to`
+};
+
+template <typename Graph>
 class SearchGraph {
  public:
-  explicit SearchGraph(const fmp::v1::SubGraph& g);
+  using Result = SearchResult;
+
+  // g must outlive the search.
+  explicit SearchGraph(const Graph& g) : g_(g), removed_(g.num_arcs(), false) {}
 
   void RemoveArc(int arc) { removed_[arc] = true; }
   bool IsRemoved(int arc) const { return removed_[arc]; }
-  int num_nodes() const { return static_cast<int>(adj_.size()); }
-
-  struct Result {
-    bool found = false;
-    double cost = 0;
-    int source = -1;            // index into the sources given
-    int target = -1;            // index into the targets given
-    std::vector<int> nodes;     // visited nodes, source node first
-    std::vector<int> arcs;      // arcs between them
-    std::vector<bool> forward;  // whether arcs[k] is traversed from its `from` to its `to`
-  };
+  int num_nodes() const { return g_.num_nodes(); }
 
   // Minimum of (source cost + path cost + target cost) over the given sources and targets
   // (node, cost). Ties are broken by node index, so the result is deterministic.
   Result ShortestPath(const std::vector<std::pair<int, double>>& sources,
-                      const std::vector<std::pair<int, double>>& targets) const;
+                      const std::vector<std::pair<int, double>>& targets) const {
+    const int n = num_nodes();
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> dist(n, inf);
+    std::vector<int> prev_node(n, -1), prev_arc(n, -1), origin(n, -1);
+    std::vector<bool> prev_forward(n, false);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    for (int i = 0; i < static_cast<int>(sources.size()); ++i) {
+      auto [node, cost] = sources[i];
+      if (cost < dist[node] || (cost == dist[node] && i < origin[node])) {
+        dist[node] = cost;
+        origin[node] = i;
+        queue.push({cost, node});
+      }
+    }
+    std::vector<bool> done(n, false);
+    while (!queue.empty()) {
+      auto [d, u] = queue.top();
+      queue.pop();
+      if (done[u] || d > dist[u]) continue;
+      done[u] = true;
+      g_.ForEachArc(u, [&](int arc, int v, double cost, bool forward) {
+        if (removed_[arc]) return;
+        const double nd = d + cost;
+        if (nd < dist[v]) {
+          dist[v] = nd;
+          prev_node[v] = u;
+          prev_arc[v] = arc;
+          prev_forward[v] = forward;
+          origin[v] = origin[u];
+          queue.push({nd, v});
+        }
+      });
+    }
+    Result r;
+    double best = inf;
+    for (int j = 0; j < static_cast<int>(targets.size()); ++j) {
+      auto [node, cost] = targets[j];
+      if (dist[node] + cost < best) {
+        best = dist[node] + cost;
+        r.target = j;
+      }
+    }
+    if (r.target < 0) return r;
+    r.found = true;
+    r.cost = best;
+    int v = targets[r.target].first;
+    r.source = origin[v];
+    r.nodes.push_back(v);
+    while (prev_arc[v] >= 0) {
+      r.arcs.push_back(prev_arc[v]);
+      r.forward.push_back(prev_forward[v]);
+      v = prev_node[v];
+      r.nodes.push_back(v);
+    }
+    std::reverse(r.nodes.begin(), r.nodes.end());
+    std::reverse(r.arcs.begin(), r.arcs.end());
+    std::reverse(r.forward.begin(), r.forward.end());
+    return r;
+  }
 
   // Connected component of every node over the arcs not removed (components numbered from 0 in
   // order of their smallest node).
-  std::vector<int> Components() const;
+  std::vector<int> Components() const {
+    const int n = num_nodes();
+    std::vector<int> comp(n, -1);
+    int next = 0;
+    std::vector<int> stack;
+    for (int s = 0; s < n; ++s) {
+      if (comp[s] >= 0) continue;
+      stack.assign(1, s);
+      comp[s] = next;
+      while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        g_.ForEachArc(u, [&](int arc, int v, double, bool) {
+          if (!removed_[arc] && comp[v] < 0) {
+            comp[v] = next;
+            stack.push_back(v);
+          }
+        });
+      }
+      ++next;
+    }
+    return comp;
+  }
 
  private:
-  struct Edge {
-    int to, arc;
-    double cost;
-    bool forward;
-  };
-  std::vector<std::vector<Edge>> adj_;
+  const Graph& g_;
   std::vector<bool> removed_;
 };
 

@@ -36,9 +36,10 @@ using fmp::v1::Header;
 
 uint32_t SchemaVersion(ArtefactKind kind) {
   switch (kind) {
+    case fmp::v1::ARTEFACT_KIND_GRAPH:
+      return 2;  // 2: in-cell arcs implied by their cells' nodes, cell coordinates and lengths derived
     case fmp::v1::ARTEFACT_KIND_TASK:
     case fmp::v1::ARTEFACT_KIND_CSPACE:
-    case fmp::v1::ARTEFACT_KIND_GRAPH:
     case fmp::v1::ARTEFACT_KIND_PLAN:
     case fmp::v1::ARTEFACT_KIND_COMMANDS:
     case fmp::v1::ARTEFACT_KIND_TRACE:
@@ -82,18 +83,26 @@ namespace {
                   " MiB (set FMP_MAX_INPUT_MB to raise it)");
 }
 
-// Reads fd to its end, refusing more than `limit` bytes.
-std::string ReadAll(int fd, const std::string& path, size_t limit) {
+// Reads fd to its end, refusing more than `limit` bytes; `size_hint` (a regular file's size) is
+// read straight into the result, without a buffer in between or the result growing.
+std::string ReadAll(int fd, const std::string& path, size_t limit, size_t size_hint = 0) {
   std::string bytes;
-  char buf[1 << 16];
+  size_t used = 0;
+  bytes.resize(std::max<size_t>(size_hint + 1, 1 << 16));
   for (;;) {
-    ssize_t n = ::read(fd, buf, sizeof buf);
+    if (used == bytes.size()) {
+      if (bytes.size() > limit) TooLarge(path, limit);
+      bytes.resize(std::min(2 * bytes.size(), limit + 1));
+    }
+    ssize_t n = ::read(fd, &bytes[used], bytes.size() - used);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
-    if (n == 0) return bytes;
-    if (bytes.size() + static_cast<size_t>(n) > limit) TooLarge(path, limit);
-    bytes.append(buf, static_cast<size_t>(n));
+    if (n == 0) break;
+    used += static_cast<size_t>(n);
+    if (used > limit) TooLarge(path, limit);
   }
+  bytes.resize(used);
+  return bytes;
 }
 
 std::string ReadStdinOnce(size_t limit) {
@@ -117,7 +126,7 @@ std::string ReadFileBytes(const std::string& path) {
   } else {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
-    struct stat st;
+    struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
       ::close(fd);
       throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
@@ -127,7 +136,7 @@ std::string ReadFileBytes(const std::string& path) {
       TooLarge(path, limit);
     }
     try {
-      bytes = ReadAll(fd, path, limit);
+      bytes = ReadAll(fd, path, limit, S_ISREG(st.st_mode) ? static_cast<size_t>(st.st_size) : 0);
     } catch (...) {
       ::close(fd);
       throw;
@@ -270,8 +279,11 @@ void CheckHeader(const std::string& path, ArtefactKind kind, const Header& heade
 
 }  // namespace
 
-void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header& header,
-                        const google::protobuf::Message& msg) {
+namespace {
+
+// The digest a header records is of this payload: kCorrupt when it records none (except for a
+// task) or another.
+void CheckRecordedDigest(const std::string& path, ArtefactKind kind, const Header& header, const std::string& actual) {
   const std::string& recorded = header.payload_sha256();
   if (recorded.empty()) {
     // A task is written by hand; its header, when it has one, only identifies it.
@@ -280,11 +292,29 @@ void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header
                 "records no payload digest (header.payload_sha256); if it was written by hand on purpose, "
                 "`fmp-pb reseal " + path + "` accepts it");
   }
-  const std::string actual = ContentDigest(msg);
   if (actual != recorded)
     throw Error(ExitCode::kCorrupt, path,
                 "payload digest mismatch: the header records " + recorded + ", the content has " + actual +
                     "; the file is damaged, or was edited (if on purpose: `fmp-pb reseal " + path + "`)");
+}
+
+// The length of the record of field 1 (the header) at the start of a binary message's bytes, or 0
+// when they do not start with one.
+size_t LeadingHeaderRecord(const char* data, size_t size) {
+  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(data),
+                                            static_cast<int>(std::min<size_t>(size, 1 << 20)));
+  uint32_t length = 0;
+  if (in.ReadTag() != ((1u << 3) | 2u) || !in.ReadVarint32(&length)) return 0;
+  const size_t end = static_cast<size_t>(in.CurrentPosition()) + length;
+  return end <= size ? end : 0;
+}
+
+}  // namespace
+
+void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header& header,
+                        const google::protobuf::Message& msg) {
+  if (header.payload_sha256().empty()) return CheckRecordedDigest(path, kind, header, "");
+  CheckRecordedDigest(path, kind, header, ContentDigest(msg));
 }
 
 Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
@@ -296,18 +326,31 @@ Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::
   return format;
 }
 
-void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
+std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
   std::string bytes = ReadFileBytes(path);
   Header header = ReadHeader(path, bytes);
   CheckHeader(path, kind, header);
-  ParseAs(path, bytes, DetectFormat(bytes), msg);
+  const Format format = DetectFormat(bytes);
+  ParseAs(path, bytes, format, msg);
   // The header as parsed with the whole message (a damaged file may hold a second one).
   if (const Header* parsed = HeaderOf(*msg)) {
     CheckHeader(path, kind, *parsed);
     header = *parsed;
   }
-  CheckPayloadDigest(path, kind, header, *msg);
+  // The payload digest over the bytes as read: fmp writes the deterministic serialization, header
+  // first, so the bytes after the header's record are what ContentDigest hashes, and a match is
+  // that digest. Otherwise (text or JSON, another writer's encoding of the same content, a damaged
+  // file) it is computed from the parsed message, which decides.
+  std::string digest;
+  if (format == Format::kBinary && !header.payload_sha256().empty()) {
+    const size_t skip = LeadingHeaderRecord(bytes.data(), bytes.size());
+    if (skip > 0) digest = Sha256Hex(bytes.data() + skip, bytes.size() - skip);
+  }
+  std::string().swap(bytes);  // the parsed message is all that is needed from here
+  if (digest != header.payload_sha256()) digest = ContentDigest(*msg);
+  CheckRecordedDigest(path, kind, header, digest);
   ValidateArtefact(kind, *msg, path);
+  return digest;
 }
 
 namespace {
@@ -329,12 +372,9 @@ std::string DeterministicBytes(const google::protobuf::Message& msg) {
 // bytes is the serialization of msg without its header, without copying the message.
 size_t HeaderRecordLength(const google::protobuf::Message& msg, const std::string& bytes) {
   if (!HeaderOf(msg)) return 0;
-  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()),
-                                            static_cast<int>(std::min<size_t>(bytes.size(), 1 << 20)));
-  uint32_t length = 0;
-  if (in.ReadTag() != ((1u << 3) | 2u) || !in.ReadVarint32(&length))
-    throw std::logic_error("artefact: the serialization does not start with the header");
-  return static_cast<size_t>(in.CurrentPosition()) + length;
+  const size_t length = LeadingHeaderRecord(bytes.data(), bytes.size());
+  if (length == 0) throw std::logic_error("artefact: the serialization does not start with the header");
+  return length;
 }
 
 }  // namespace
@@ -363,17 +403,26 @@ Header MakeHeader(ArtefactKind kind, const std::string& tool,
 
 void AddInput(Header* header, const std::string& role, ArtefactKind kind, const std::string& path,
               const google::protobuf::Message& input) {
+  AddInput(header, role, kind, path, ContentDigest(input));
+}
+
+void AddInput(Header* header, const std::string& role, ArtefactKind kind, const std::string& path,
+              const std::string& input_digest) {
   auto* in = header->add_inputs();
   in->set_role(role);
   in->set_kind(kind);
   in->set_path(path);
-  in->set_sha256(ContentDigest(input));
+  in->set_sha256(input_digest);
 }
 
 void CheckLineage(const Header& artefact_header, const std::string& artefact_path,
                   const std::string& role, const google::protobuf::Message& input,
                   const std::string& input_path) {
-  std::string digest = ContentDigest(input);
+  CheckLineage(artefact_header, artefact_path, role, ContentDigest(input), input_path);
+}
+
+void CheckLineage(const Header& artefact_header, const std::string& artefact_path, const std::string& role,
+                  const std::string& digest, const std::string& input_path) {
   for (const auto& in : artefact_header.inputs()) {
     if (in.role() != role) continue;
     if (in.sha256() == digest) return;

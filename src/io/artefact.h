@@ -50,8 +50,11 @@ fmp::v1::Header ReadHeader(const std::string& path, const std::string& bytes);
 // Reads an artefact of `kind` into msg: checks the magic, the kind and the schema version
 // (kWrongKind otherwise), the payload digest (kCorrupt), and validates it (io/validate.h:
 // kDataError). For kind TASK a missing header, or a header without digest, is accepted.
-void ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind,
-                  google::protobuf::Message* msg);
+// Returns the payload's digest, ContentDigest(*msg), for AddInput and CheckLineage: for a binary
+// artefact as fmp writes it (deterministic serialization), the SHA-256 of the bytes as read after
+// the header's record, so that the message is neither re-serialized nor hashed again.
+std::string ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind,
+                         google::protobuf::Message* msg);
 
 // For `fmp-pb reseal`: reads like ReadArtefact (header, parse, finite numbers, known fields) but
 // neither checks the payload digest nor validates the structure; returns the file's format.
@@ -75,12 +78,18 @@ fmp::v1::Header MakeHeader(fmp::v1::ArtefactKind kind, const std::string& tool,
                            const std::vector<std::pair<std::string, std::string>>& options);
 void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind,
               const std::string& path, const google::protobuf::Message& input);
+// The same with the input's digest known (what ReadArtefact returned).
+void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind,
+              const std::string& path, const std::string& input_digest);
 
 // Checks that `artefact_header` (read from artefact_path) was made from `input` in `role`;
 // kLineageMismatch naming both digests otherwise.
 void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path,
                   const std::string& role, const google::protobuf::Message& input,
                   const std::string& input_path);
+// The same with the input's digest known (what ReadArtefact returned).
+void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path,
+                  const std::string& role, const std::string& input_digest, const std::string& input_path);
 
 // Serializes msg in the format, sealed (its header, if it has one, records its payload digest).
 // A non-finite number anywhere in msg is an internal error (kInternal, naming the field): no

@@ -6,6 +6,7 @@
 #include "cspace.pb.h"
 #include "graph.pb.h"
 #include "io/artefact.h"
+#include "io/validate.h"
 #include "plan.pb.h"
 #include "task.pb.h"
 
@@ -29,8 +30,8 @@ void CSpaceSummary(const fmp::v1::CSpace& cs, std::ostringstream& out) {
 }
 
 void GraphSummary(const fmp::v1::Graph& g, std::ostringstream& out) {
-  out << "cf_nodes: " << g.cf().nodes_size() << "\ncf_arcs: " << g.cf().arcs_size()
-      << "\ncc_nodes: " << g.cc().nodes_size() << "\ncc_arcs: " << g.cc().arcs_size() << "\n";
+  out << "cf_nodes: " << g.cf().nodes_size() << "\ncf_arcs: " << GraphArcCount(g.cf())
+      << "\ncc_nodes: " << g.cc().nodes_size() << "\ncc_arcs: " << GraphArcCount(g.cc()) << "\n";
 }
 
 void PlanSummary(const fmp::v1::Plan& p, std::ostringstream& out) {

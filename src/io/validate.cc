@@ -1,10 +1,12 @@
 #include "io/validate.h"
 
 #include <google/protobuf/descriptor.h>
+#include <google/protobuf/reflection.h>
 #include <google/protobuf/unknown_field_set.h>
 
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "common/error.h"
@@ -84,7 +86,68 @@ const auto kAnyMessage = [](const Message&, const std::string&) { return true; }
 
 }  // namespace
 
+namespace {
+
+bool FiniteNumber(double v) { return std::isfinite(v); }
+
+template <typename T>
+bool AllOf(const Message& m, const FieldDescriptor* f, bool (*ok)(T)) {
+  for (T v : m.GetReflection()->GetRepeatedFieldRef<T>(m, f))
+    if (!ok(v)) return false;
+  return true;
+}
+
+// Whether msg and its sub-messages pass CheckFields, without naming anything: one pass over the
+// fields each message type declares, no string built, nothing copied (the named walk below runs
+// only to describe a violation found here).
+bool FieldsOk(const Message& m) {
+  const auto* refl = m.GetReflection();
+  if (!refl->GetUnknownFields(m).empty()) return false;
+  const auto* d = m.GetDescriptor();
+  for (int k = 0; k < d->field_count(); ++k) {
+    const FieldDescriptor* f = d->field(k);
+    const bool repeated = f->is_repeated();
+    switch (f->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_DOUBLE:
+        if (repeated ? !AllOf<double>(m, f, FiniteNumber) : !std::isfinite(refl->GetDouble(m, f))) return false;
+        break;
+      case FieldDescriptor::CPPTYPE_FLOAT:
+        if (repeated ? !AllOf<float>(m, f, [](float v) { return std::isfinite(v); })
+                     : !std::isfinite(refl->GetFloat(m, f)))
+          return false;
+        break;
+      case FieldDescriptor::CPPTYPE_ENUM: {
+        const auto* type = f->enum_type();
+        if (!repeated) {
+          if (!type->FindValueByNumber(refl->GetEnumValue(m, f))) return false;
+          break;
+        }
+        const int n = refl->FieldSize(m, f);
+        for (int i = 0; i < n; ++i)
+          if (!type->FindValueByNumber(refl->GetRepeatedEnumValue(m, f, i))) return false;
+        break;
+      }
+      case FieldDescriptor::CPPTYPE_MESSAGE: {
+        if (!repeated) {
+          if (refl->HasField(m, f) && !FieldsOk(refl->GetMessage(m, f))) return false;
+          break;
+        }
+        const int n = refl->FieldSize(m, f);
+        for (int i = 0; i < n; ++i)
+          if (!FieldsOk(refl->GetRepeatedMessage(m, f, i))) return false;
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void CheckFields(const Message& msg, const std::string& path) {
+  if (FieldsOk(msg)) return;
   Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
     if (IsNumber(f)) {
       double v = NumberOf(m, f, index);
@@ -108,6 +171,7 @@ void CheckFields(const Message& msg, const std::string& path) {
     return true;
   };
   Walk(msg, "", visit, no_unknown);
+  throw std::logic_error("CheckFields: the named walk found nothing where the check found a violation");
 }
 
 std::string FirstNonFinite(const Message& msg) {

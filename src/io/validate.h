@@ -11,6 +11,7 @@
 
 #include <google/protobuf/message.h>
 
+#include <cstdint>
 #include <string>
 
 #include "commands.pb.h"
@@ -37,6 +38,9 @@ void ValidateGraph(const fmp::v1::Graph& graph, const std::string& path);
 void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path);
 void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path);
 void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path);
+
+// The arcs of a subgraph (graph.proto): the written ones and those its cells' nodes imply.
+int64_t GraphArcCount(const fmp::v1::SubGraph& g);
 
 // Cross-artefact checks a single file cannot make.
 // The graph's cells and C-edges exist in the cspace it was built from.

@@ -208,27 +208,126 @@ TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
             "arc 0: flat_contacts is 5, not an index into the 3 contacts of its task");
 }
 
-TEST(ValidateGraphTest, AFlatArcIsACcArcWithTwoContactsOfTheCSpace) {
+// A Cc-graph on SmallCSpace's one item: its middle (mid-slab), two flat nodes at the slab's end
+// phi = 1 joined by a flat arc, and the pair of flat nodes unjoined by an in-item arc.
+fmp::v1::Graph SmallGraph() {
   fmp::v1::Graph graph;
   graph.set_rho_mm_per_rad(10);
-  for (fmp::v1::SubGraph* g : {graph.mutable_cf(), graph.mutable_cc()}) {
+  fmp::v1::SubGraph* g = graph.mutable_cc();
+  auto node = [&](fmp::v1::Node::Kind kind, double phi) {
     auto* n = g->add_nodes();
-    n->set_kind(fmp::v1::Node::KIND_FLAT_END);
+    n->set_kind(kind);
+    n->set_phi(phi);
     n->add_cells(0);
-    n->add_at();
-    auto* a = g->add_arcs();
-    a->set_kind(fmp::v1::Arc::KIND_FLAT);
-    a->add_flat_contacts(0);
-    a->add_flat_contacts(1);
-  }
-  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "Cf arc 0: is a flat arc outside the Cc-graph");
-  graph.mutable_cf()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_IN_CELL);
-  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "Cf arc 0: names flat_contacts but is not a flat arc");
-  graph.mutable_cf()->mutable_arcs(0)->clear_flat_contacts();
+  };
+  node(fmp::v1::Node::KIND_ITEM_MIDDLE, 0);
+  node(fmp::v1::Node::KIND_FLAT_END, 1);
+  node(fmp::v1::Node::KIND_FLAT_END, 1);
+  auto* a = g->add_arcs();
+  a->set_kind(fmp::v1::Arc::KIND_FLAT);
+  a->set_from(1);
+  a->set_to(2);
+  a->add_flat_contacts(0);
+  a->add_flat_contacts(1);
+  auto* u = g->add_unjoined();
+  u->set_a(1);
+  u->set_b(2);
+  return graph;
+}
+
+TEST(ValidateGraphTest, TheSmallGraphIsValidAndImpliesTwoInItemArcs) {
+  const fmp::v1::Graph graph = SmallGraph();
   EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "");
-  graph.mutable_cc()->mutable_arcs(0)->set_flat_contacts(1, 7);
-  EXPECT_EQ(Throws([&] { ValidateGraphFor(graph, "g.pb", SmallCSpace()); }).message,
-            "Cc arc 0: flat_contacts is 7, not an index into the 3 contacts of the cspace");
+  EXPECT_EQ(Throws([&] { ValidateGraphFor(graph, "g.pb", SmallCSpace()); }).message, "");
+  // Three nodes in item 0 imply three pairs, one unjoined; the flat arc is written.
+  EXPECT_EQ(GraphArcCount(graph.cc()), 3);
+  EXPECT_EQ(GraphArcCount(graph.cf()), 0);
+}
+
+// Each structural rule of graph.proto, broken once: the message names the place and the rule.
+TEST(ValidateGraphTest, EachRuleBrokenOnceIsNamed) {
+  struct Case {
+    std::function<void(fmp::v1::Graph*)> edit;
+    bool against_cspace;  // found by ValidateGraphFor (the cspace's cells), not by ValidateGraph
+    std::string message;
+  };
+  const Case cases[] = {
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_nodes(0)->set_kind(fmp::v1::Node::KIND_SIDE_MIDDLE); }, false,
+       "Cc node 0: is a KIND_SIDE_MIDDLE node in the Cc-graph"},
+      {[](fmp::v1::Graph* g) { *g->mutable_cf()->add_nodes() = g->cc().nodes(0); }, false,
+       "Cf node 0: is a KIND_ITEM_MIDDLE node in the Cf-graph"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_nodes(0)->add_cells(0); }, false,
+       "Cc node 0: cells has 2 entries, expected 1"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_nodes(1)->add_cells(0); }, false,
+       "Cc node 1: cells names cell 0 twice"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_IN_CELL); }, false,
+       "Cc arc 0: is a written KIND_IN_CELL arc (in-cell arcs follow from the nodes' cells)"},
+      {[](fmp::v1::Graph* g) { *g->mutable_cf()->add_arcs() = g->cc().arcs(0); }, false,
+       "Cf arc 0: is a KIND_FLAT arc outside the Cc-graph"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_to(1); }, false,
+       "Cc arc 0: joins node 1 to itself"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_to(3); }, false,
+       "Cc arc 0: to is 3, not an index into the 3 Cc nodes"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_flat_contacts(1, 0); }, false,
+       "Cc arc 0: flat_contacts names contact 0 twice"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_unjoined(0)->set_a(2); }, false,
+       "Cc unjoined pair 0: a 2 is not below b 2"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_unjoined(0)->set_cell(1); }, false,
+       "Cc unjoined pair 0: nodes 1 and 2 are not both in cell 1"},
+      {[](fmp::v1::Graph* g) { *g->mutable_cc()->add_unjoined() = g->cc().unjoined(0); }, false,
+       "Cc unjoined pair 1: is not after the pair before it (increasing cell, a, b)"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_nodes(0)->set_cells(0, 1); }, true,
+       "Cc node 0: cells is 1, not an index into the 1 items of the cspace"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_nodes(2)->set_phi(0.5); }, true,
+       "Cc node 2: phi 0.5 is not an end of cell 0's slab [-1, 1]"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_flat_contacts(1, 7); }, true,
+       "Cc arc 0: flat_contacts is 7, not an index into the 3 contacts of the cspace"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_cell(1); }, true,
+       "Cc arc 0: cell is 1, not an index into the 1 items of the cspace"},
+      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
+                               g->mutable_cc()->mutable_arcs(0)->clear_flat_contacts(); }, true,
+       "Cc arc 0: runs along C-edge 0, but node 1 is not a node on it"},
+      {[](fmp::v1::Graph* g) {
+         auto* n = g->mutable_cc()->mutable_nodes(0);
+         n->set_kind(fmp::v1::Node::KIND_CEDGE_SHARED);
+         n->set_cedge(2);
+         n->add_cells(1);
+       }, true, "Cc node 0: cells is 1, not an index into the 1 items of the cspace"},
+  };
+  for (const Case& c : cases) {
+    fmp::v1::Graph graph = SmallGraph();
+    c.edit(&graph);
+    const Thrown local = Throws([&] { ValidateGraph(graph, "g.pb"); });
+    if (!c.against_cspace) {
+      EXPECT_EQ(local.code, ExitCode::kDataError) << c.message;
+      EXPECT_EQ(local.message, c.message);
+      continue;
+    }
+    EXPECT_EQ(local.message, "") << c.message;
+    const Thrown t = Throws([&] { ValidateGraphFor(graph, "g.pb", SmallCSpace()); });
+    EXPECT_EQ(t.code, ExitCode::kDataError) << c.message;
+    EXPECT_EQ(t.message, c.message);
+  }
+}
+
+// A C-edge node lies on an end of each of its items: graph/index.h derives its coordinate from it.
+TEST(ValidateGraphTest, ACEdgeNodeIsOnAnEndOfItsItem) {
+  fmp::v1::Graph graph = SmallGraph();
+  auto* n = graph.mutable_cc()->mutable_nodes(0);
+  n->set_kind(fmp::v1::Node::KIND_CEDGE_SHARED);
+  n->set_cedge(2);
+  n->add_cells(0);
+  // Two cells of one node must differ; with cell 0 twice the local check refuses it first.
+  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "Cc node 0: cells names cell 0 twice");
+  fmp::v1::CSpace cs = SmallCSpace();
+  *cs.add_items() = cs.items(0);
+  cs.mutable_slabs(0)->add_items(1);
+  n->set_cells(1, 1);
+  EXPECT_EQ(Throws([&] { ValidateGraph(graph, "g.pb"); }).message, "");
+  EXPECT_EQ(Throws([&] { ValidateGraphFor(graph, "g.pb", cs); }).message,
+            "Cc node 0: C-edge 2 is not an end of item 0");
+  n->set_cedge(1);
+  EXPECT_EQ(Throws([&] { ValidateGraphFor(graph, "g.pb", cs); }).message, "");
 }
 
 }  // namespace

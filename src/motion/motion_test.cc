@@ -195,6 +195,7 @@ constexpr int kCEdgeArcs = 6;
 TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
   Sample s("l-peg", 0.1);
   fmp::v1::Graph graph = graph::BuildGraph(*s.index);
+  const graph::SubGraphIndex cc(*s.index, graph.cc(), graph::Space::kContact, /*lengths=*/false);
   const cspace::Model& model = s.index->model();
   int tried = 0;
   std::set<int> seen;  // one arc per C-edge
@@ -213,12 +214,12 @@ TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
     pa->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
     pa->set_cell(ga.cell());
     *pa->add_cedges() = ce;
-    *pa->mutable_from_at() = ga.from_at();
-    *pa->mutable_to_at() = ga.to_at();
+    *pa->mutable_from_at() = cc.FromAt(gi);
+    *pa->mutable_to_at() = cc.ToAt(gi);
     pa->set_label(fmp::v1::ARC_LABEL_COMPLIANT);
     std::vector<cspace::CEdgeDef> defs{cspace::FromProto(ce)};
-    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.from_at());
-    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.to_at());
+    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, pa->from_at());
+    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, pa->to_at());
     pa->mutable_from()->set_x(from.x), pa->mutable_from()->set_y(from.y), pa->mutable_from()->set_phi_rad(from.phi);
     pa->mutable_to()->set_x(to.x), pa->mutable_to()->set_y(to.y), pa->mutable_to()->set_phi_rad(to.phi);
     fmp::v1::Commands commands = GenerateCommands(plan, "l-peg");

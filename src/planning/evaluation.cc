@@ -409,7 +409,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   const std::vector<int> nominal = IndexContacts(nominal_model);
   ArcVerdict out;
   // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
-  const double length = graph::ArcLength(model, arc, rho, 4);
+  const double length = graph::PolylineLength(model, arc, rho, 4);
   double s = 0, ds = length > step ? step / length : 1;
   graph::Config prev = graph::AtArc(model, arc, 0);
   bool guarded = false;
@@ -456,30 +456,22 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   return out;
 }
 
-namespace {
-// A flat Cc-arc's nominal situation: both flush contacts (at a parallel orientation, thesis eq. 4.8).
-std::vector<int> FlatArcContacts(const fmp::v1::Arc& a) { return {a.flat_contacts().begin(), a.flat_contacts().end()}; }
-}  // namespace
-
-ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& a, bool contact_space, bool reverse,
-                                    bool explain) const {
-  graph::CellArc arc;
+ArcVerdict Evaluator::ArcEvaluation(const graph::SubGraphIndex& g, int a, bool reverse, bool explain) const {
+  const graph::ArcInfo info = g.arc(a);
+  const fmp::v1::CSpace& cs = g.cspace_index().cspace();
   std::vector<int> nominal;
-  if (!contact_space) {
-    arc = {graph::CellKind::kPrism, graph::PrismCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-  } else if (a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
-    const fmp::v1::CEdge& e = cs.cedges(a.cell());
-    arc = {graph::CellKind::kCEdge, {cspace::FromProto(e)}, a.from_at(), a.to_at()};
-    nominal = {e.contact_a(), e.contact_b()};
-  } else if (a.kind() == fmp::v1::Arc::KIND_FLAT) {
-    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-    nominal = FlatArcContacts(a);
-  } else {
-    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-    nominal = {cs.items(a.cell()).contact()};
+  if (g.space() == graph::Space::kContact) {
+    if (info.kind == fmp::v1::Arc::KIND_ALONG_CEDGE) {
+      nominal = {cs.cedges(info.cell).contact_a(), cs.cedges(info.cell).contact_b()};
+    } else if (info.kind == fmp::v1::Arc::KIND_FLAT) {
+      // A flat Cc-arc's nominal situation: both flush contacts (at a parallel orientation, thesis eq. 4.8).
+      const auto& flat = g.proto().arcs(info.written).flat_contacts();
+      nominal.assign(flat.begin(), flat.end());
+    } else {
+      nominal = {cs.items(info.cell).contact()};
+    }
   }
-  if (reverse) std::swap(arc.from, arc.to);
-  return ArcEvaluation(arc, nominal, explain);
+  return ArcEvaluation(g.ArcOf(a, reverse), nominal, explain);
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "graph/arcs.h"
+#include "graph/index.h"
 #include "io/contact_goal.h"
 #include "io/task.h"
 #include "plan.pb.h"
@@ -139,10 +140,9 @@ class Evaluator {
   // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts). An arc that
   // ends at the goal of a task with goal_in_contact is the motion into the goal (into_goal).
   ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
-  // A graph arc of cs's Cf-graph (contact_space false) or Cc-graph (true), traversed from its
-  // `from` node to its `to` node (a search that uses it backwards evaluates the reverse).
-  ArcVerdict ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& arc, bool contact_space, bool reverse = false,
-                           bool explain = false) const;
+  // Arc a of a Cf- or Cc-graph, traversed from its `from` node to its `to` node (a search that
+  // uses it backwards evaluates the reverse).
+  ArcVerdict ArcEvaluation(const graph::SubGraphIndex& g, int a, bool reverse = false, bool explain = false) const;
 
   // The force domain G'_S of a situation at c under the command v_t: the whole G'_S, or, with
   // bounds().force_domains_under_command (off by default: see bounds.h), reduced to what the loads

@@ -320,12 +320,14 @@ struct Pipeline {
     cspace = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cspace, sample);
     graph = graph::BuildGraph(*index);
+    graphs = std::make_unique<graph::GraphIndex>(*index, graph);
     plan = SynthesizeNominal(task, *index, graph);
   }
   io::TaskModel task;
   fmp::v1::CSpace cspace;
   std::unique_ptr<cspace::CSpaceIndex> index;
   fmp::v1::Graph graph;
+  std::unique_ptr<graph::GraphIndex> graphs;
   fmp::v1::Plan plan;
 };
 
@@ -351,10 +353,11 @@ TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncert
   int compared = 0;
   for (const auto& pa : p.plan.arcs()) {
     if (pa.graph_arc() < 0) continue;
-    const fmp::v1::Arc& ga = p.graph.cf().arcs(pa.graph_arc());
-    bool reverse = ga.from_at().phi() != pa.from_at().phi() || ga.from_at().alpha() != pa.from_at().alpha() ||
-                   ga.from_at().beta() != pa.from_at().beta();
-    ArcVerdict g = coarse.ArcEvaluation(p.cspace, ga, /*contact_space=*/false, reverse);
+    const graph::SubGraphIndex& cf = p.graphs->cf();
+    const fmp::v1::CellPoint from = cf.FromAt(pa.graph_arc());
+    bool reverse = from.phi() != pa.from_at().phi() || from.alpha() != pa.from_at().alpha() ||
+                   from.beta() != pa.from_at().beta();
+    ArcVerdict g = coarse.ArcEvaluation(cf, pa.graph_arc(), reverse);
     ArcVerdict q = coarse.ArcEvaluation(pa);
     EXPECT_EQ(g.label, q.label);
     EXPECT_EQ(g.configurations, q.configurations);
@@ -393,14 +396,19 @@ TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
   Pipeline p("peg-in-hole");
   Evaluator ev(p.index->model(), uncertainty::Bounds::FromTask(p.task));
   int labelled = 0, decided = 0;
-  for (const auto& a : p.graph.cc().arcs()) {
-    ArcVerdict v = ev.ArcEvaluation(p.cspace, a, /*contact_space=*/true, /*reverse=*/false, /*explain=*/true);
+  const graph::SubGraphIndex& cc = p.graphs->cc();
+  for (int k = 0; k < cc.num_arcs(); ++k) {
+    const graph::ArcInfo a = cc.arc(k);
+    ArcVerdict v = ev.ArcEvaluation(cc, k, /*reverse=*/false, /*explain=*/true);
     ++labelled;
-    if (v.deciding < 0 || a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) continue;
+    if (v.deciding < 0 || a.kind == fmp::v1::Arc::KIND_ALONG_CEDGE) continue;
     ++decided;
     // An in-item arc's nominal situation is its item's contact, a flat arc's its two contacts.
-    std::vector<int> nominal = {p.cspace.items(a.cell()).contact()};
-    if (a.kind() == fmp::v1::Arc::KIND_FLAT) nominal.assign(a.flat_contacts().begin(), a.flat_contacts().end());
+    std::vector<int> nominal = {p.cspace.items(a.cell).contact()};
+    if (a.kind == fmp::v1::Arc::KIND_FLAT) {
+      const auto& flat = cc.proto().arcs(a.written).flat_contacts();
+      nominal.assign(flat.begin(), flat.end());
+    }
     std::sort(nominal.begin(), nominal.end());
     for (const SituationVerdict& s : v.decided.situations) {
       std::vector<int> ids;
@@ -409,7 +417,7 @@ TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
       EXPECT_NE(ids, nominal);
     }
   }
-  EXPECT_EQ(labelled, p.graph.cc().arcs_size());
+  EXPECT_EQ(labelled, cc.num_arcs());
   EXPECT_GT(decided, 0);
 }
 

@@ -8,10 +8,11 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/error.h"
 #include "graph/arcs.h"
-#include "graph/build.h"
+#include "graph/index.h"
 #include "graph/search.h"
 #include "planning/plan_path.h"
 
@@ -119,7 +120,8 @@ class Synthesis {
  public:
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
             const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats)
-      : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph), ev_(ev),
+      : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph),
+        graphs_(index, graph), ev_(ev),
         options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()) {
     if (!stats_) stats_ = &own_stats_;
   }
@@ -130,7 +132,7 @@ class Synthesis {
   PlanArc FreeArc(int prism, const CellPoint& from, const CellPoint& to, int graph_arc, double cost = -1) const;
   PlanArc ContactArc(int graph_arc, bool forward) const;
   void Evaluate(PlanArc* arc);
-  FoundPath FindPath(const fmp::v1::SubGraph& g, bool contact_space, const std::vector<Endpoint>& sources,
+  FoundPath FindPath(const graph::SubGraphIndex& g, const std::vector<Endpoint>& sources,
                      const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
                      const std::string& name);
   std::vector<Endpoint> Connections(int prism, const CellPoint& at, bool outgoing) const;
@@ -138,6 +140,8 @@ class Synthesis {
   PlanArc ItemConnection(int item, const CellPoint& from, const CellPoint& to,
                          const google::protobuf::RepeatedField<int>& flat_contacts) const;
   std::vector<int> FlatArcsThrough(const Config& c) const;
+  // A Cc-node's coordinates in one of its items (graph.proto), without the Cc-graph's view.
+  CellPoint ContactAt(int node, int item) const;
   FoundPath FreePath(int from_prism, const CellPoint& from, int from_node, int to_prism, const CellPoint& to,
                      int to_node, int patch, const std::string& name);
   std::vector<PlanArc> FindPatches(const FoundPath& path, bool* guaranteed, std::string* unfixed);
@@ -158,6 +162,7 @@ class Synthesis {
   const fmp::v1::CSpace& cs_;
   const cspace::Model& model_;
   const fmp::v1::Graph& graph_;
+  graph::GraphIndex graphs_;  // the Cf-graph's and (when a patch needs it) the Cc-graph's view
   const Evaluator* ev_;
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
@@ -186,7 +191,7 @@ PlanArc Synthesis::FreeArc(int prism, const CellPoint& from, const CellPoint& to
 }
 
 PlanArc Synthesis::ContactArc(int graph_arc, bool forward) const {
-  return CcPlanArc(index_, graph_, graph_arc, forward);
+  return CcPlanArc(index_, graphs_.cc(), graph_arc, forward);
 }
 
 // Arc-Evaluation, thesis 4.3.1, of a plan arc: its label, and for GUARDED and AMBIGUOUS the
@@ -220,10 +225,11 @@ void Synthesis::Evaluate(PlanArc* arc) {
 // path, removal of the AMBIGUOUS ones (graph arcs, connection arcs and direct arcs alike) and a
 // new search, until a path has none (FREE) or no path is left; then the path with fewest
 // ambiguous arcs (the first found among equals). At most options_.max_iterations rounds.
-FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, const std::vector<Endpoint>& sources,
+FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<Endpoint>& sources,
                               const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
                               const std::string& name) {
-  graph::SearchGraph search(g);
+  const bool contact_space = g.space() == graph::Space::kContact;
+  graph::SearchGraph<graph::SubGraphIndex> search(g);
   std::vector<bool> source_live(sources.size(), true), target_live(targets.size(), true),
       direct_live(direct.size(), true);
   FoundPath best;
@@ -241,7 +247,7 @@ FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, co
       if (source_live[j]) s.push_back({sources[j].node, sources[j].cost()}), s_of.push_back(j);
     for (size_t j = 0; j < targets.size(); ++j)
       if (target_live[j]) t.push_back({targets[j].node, targets[j].cost()}), t_of.push_back(j);
-    graph::SearchGraph::Result r = search.ShortestPath(s, t);
+    graph::SearchResult r = search.ShortestPath(s, t);
     int d = -1;
     for (size_t j = 0; j < direct.size(); ++j)
       if (direct_live[j] && (d < 0 || direct[j].cost() < direct[d].cost())) d = j;
@@ -269,9 +275,9 @@ FoundPath Synthesis::FindPath(const fmp::v1::SubGraph& g, bool contact_space, co
         if (contact_space) {
           p.arcs.push_back(ContactArc(r.arcs[a], r.forward[a]));
         } else {
-          const fmp::v1::Arc& ga = g.arcs(r.arcs[a]);
-          p.arcs.push_back(FreeArc(ga.cell(), r.forward[a] ? ga.from_at() : ga.to_at(),
-                                   r.forward[a] ? ga.to_at() : ga.from_at(), r.arcs[a], ga.cost()));
+          const int ga = r.arcs[a];
+          const CellPoint from = g.FromAt(ga), to = g.ToAt(ga);
+          p.arcs.push_back(FreeArc(g.arc(ga).cell, r.forward[a] ? from : to, r.forward[a] ? to : from, ga, g.cost(ga)));
         }
         origin.push_back({'g', r.arcs[a]});
       }
@@ -338,17 +344,16 @@ std::vector<Synthesis::Candidate> Synthesis::CandidateItems(const fmp::v1::Confi
 // thesis' closest node too).
 std::vector<Endpoint> Synthesis::Connections(int prism, const CellPoint& at, bool outgoing) const {
   std::vector<Endpoint> out;
-  const fmp::v1::SubGraph& cf = graph_.cf();
-  for (int n = 0; n < cf.nodes_size(); ++n)
-    for (int c = 0; c < cf.nodes(n).cells_size(); ++c)
-      if (cf.nodes(n).cells(c) == prism) {
-        PlanArc arc = outgoing ? FreeArc(prism, at, cf.nodes(n).at(c), -1) : FreeArc(prism, cf.nodes(n).at(c), at, -1);
-        // The point is the node itself: the search starts (ends) there, with no arc.
-        if (arc.cost() <= kSameConfigurationMm)
-          out.push_back({n, std::nullopt});
-        else
-          out.push_back({n, arc});
-      }
+  const graph::SubGraphIndex& cf = graphs_.cf();
+  for (int n : cf.CellNodes(prism)) {
+    const CellPoint node_at = cf.At(n, prism);
+    PlanArc arc = outgoing ? FreeArc(prism, at, node_at, -1) : FreeArc(prism, node_at, at, -1);
+    // The point is the node itself: the search starts (ends) there, with no arc.
+    if (arc.cost() <= kSameConfigurationMm)
+      out.push_back({n, std::nullopt});
+    else
+      out.push_back({n, arc});
+  }
   return out;
 }
 
@@ -371,6 +376,13 @@ PlanArc Synthesis::ItemConnection(int item, const CellPoint& from, const CellPoi
   pa.set_cost(graph::ArcLength(model_, arc, rho_));
   pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
   return pa;
+}
+
+CellPoint Synthesis::ContactAt(int node, int item) const {
+  const fmp::v1::Node& n = graph_.cc().nodes(node);
+  for (int k = 0; k < n.cells_size(); ++k)
+    if (n.cells(k) == item) return graph::NodeCellPoint(index_, graph::Space::kContact, n, k);
+  throw std::logic_error("plan-synth: Cc-node " + std::to_string(node) + " is not in item " + std::to_string(item));
 }
 
 // The flat Cc-arcs (KIND_FLAT) whose segment holds the configuration c.
@@ -406,7 +418,8 @@ std::vector<Endpoint> Synthesis::ContactConnections(const geometry::Pose& pose, 
   for (int a : flat) {
     const fmp::v1::Arc& ga = cc.arcs(a);
     CellPoint at = graph::ItemPoint(model_, graph::ItemCEdges(cs_, ga.cell()), {pose.x, pose.y}, pose.phi_rad);
-    for (const auto& [node, end] : {std::make_pair(ga.from(), ga.from_at()), std::make_pair(ga.to(), ga.to_at())})
+    for (const auto& [node, end] : {std::make_pair(ga.from(), ContactAt(ga.from(), ga.cell())),
+                                    std::make_pair(ga.to(), ContactAt(ga.to(), ga.cell()))})
       out.push_back({node, outgoing ? ItemConnection(ga.cell(), at, end, ga.flat_contacts())
                                     : ItemConnection(ga.cell(), end, at, ga.flat_contacts())});
   }
@@ -418,7 +431,7 @@ std::vector<Endpoint> Synthesis::ContactConnections(const geometry::Pose& pose, 
       for (int c = 0; c < cc.nodes(n).cells_size(); ++c) {
         if (cc.nodes(n).cells(c) != item) continue;
         if (!flat.empty() && IsFlatNode(cc.nodes(n)) && cc.nodes(n).phi() == pose.phi_rad) continue;
-        const CellPoint& node_at = cc.nodes(n).at(c);
+        const CellPoint node_at = graph::NodeCellPoint(index_, graph::Space::kContact, cc.nodes(n), c);
         out.push_back({n, outgoing ? ItemConnection(item, at, node_at, {}) : ItemConnection(item, node_at, at, {})});
       }
   }
@@ -434,7 +447,7 @@ FoundPath Synthesis::FreePath(int from_prism, const CellPoint& from, int from_no
   if (to_node >= 0) targets.push_back({to_node, std::nullopt});
   std::vector<PlanArc> direct;
   if (from_prism == to_prism) direct.push_back(FreeArc(from_prism, from, to, -1));
-  return FindPath(graph_.cf(), false, sources, targets, direct, patch, name);
+  return FindPath(graphs_.cf(), sources, targets, direct, patch, name);
 }
 
 // Patch-Path-Synthesis(c_pi, c_pg), thesis 4.3.2, for the ambiguous run path[first..last]: for
@@ -488,7 +501,7 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       const FoundPath& out = out_of[j];
       FoundPath cc;
       if (in.found && out.found && in.ambiguous == 0 && out.ambiguous == 0)
-        cc = FindPath(graph_.cc(), true,
+        cc = FindPath(graphs_.cc(),
                       from_contact ? contact_initial_ : std::vector<Endpoint>{{e.node, std::nullopt}},
                       to_contact ? contact_goal_ : std::vector<Endpoint>{{x.node, std::nullopt}}, {}, index, "Cc");
       rec = plan_->mutable_patches(index);
@@ -595,7 +608,7 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
 std::string Synthesis::NonFeasibleExplanation(const std::vector<Anchor>& starts,
                                               const std::vector<Anchor>& goals) const {
   const fmp::v1::SubGraph& cf = graph_.cf();
-  graph::SearchGraph search(cf);
+  graph::SearchGraph<graph::SubGraphIndex> search(graphs_.cf());
   // Which connected components the two configurations lie in: prisms joined by Cf-arcs.
   std::vector<int> comp = search.Components();
   std::map<int, std::set<int>> prisms_of;
@@ -651,7 +664,6 @@ void Synthesis::Run() {
   contact_goal_ = ContactConnections(task_.goal, false);
   // Step 1: connection arcs from the anchors to the Cf-nodes of their prisms, and a direct arc
   // where an initial and a goal prism coincide.
-  const fmp::v1::SubGraph& cf = graph_.cf();
   std::vector<Endpoint> sources, targets;
   for (const Anchor& a : starts)
     for (Endpoint& e : Connections(a.prism, a.at, true)) sources.push_back(std::move(e));
@@ -662,7 +674,7 @@ void Synthesis::Run() {
     for (const Anchor& g : goals)
       if (s.prism == g.prism) direct.push_back(FreeArc(s.prism, s.at, g.at, -1));
   // Steps 2-3: Find-Path over the Cf-graph.
-  FoundPath path = FindPath(cf, false, sources, targets, direct, -1, "Cf");
+  FoundPath path = FindPath(graphs_.cf(), sources, targets, direct, -1, "Cf");
   if (!path.found) {
     plan_->set_flag(fmp::v1::PLAN_FLAG_NON_FEASIBLE);
     plan_->set_initial_cell(starts[0].prism);
@@ -727,25 +739,26 @@ void ExplainIterations(const fmp::v1::Plan& plan, int patch, const std::string& 
 
 }  // namespace
 
-PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph, int graph_arc, bool forward) {
+PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const graph::SubGraphIndex& cc, int graph_arc, bool forward) {
   const fmp::v1::CSpace& cs = index.cspace();
-  const fmp::v1::Arc& ga = graph.cc().arcs(graph_arc);
+  const graph::ArcInfo ga = cc.arc(graph_arc);
   PlanArc pa;
   pa.set_space(PlanArc::SPACE_CONTACT);
-  pa.set_kind(ga.kind());
+  pa.set_kind(ga.kind);
   pa.set_graph_arc(graph_arc);
-  pa.set_cell(ga.cell());
-  if (ga.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE)
-    *pa.add_cedges() = cs.cedges(ga.cell());
+  pa.set_cell(ga.cell);
+  if (ga.kind == fmp::v1::Arc::KIND_ALONG_CEDGE)
+    *pa.add_cedges() = cs.cedges(ga.cell);
   else
-    for (int e : cs.items(ga.cell()).cedges()) *pa.add_cedges() = cs.cedges(e);
-  *pa.mutable_flat_contacts() = ga.flat_contacts();
-  *pa.mutable_from_at() = forward ? ga.from_at() : ga.to_at();
-  *pa.mutable_to_at() = forward ? ga.to_at() : ga.from_at();
+    for (int e : cs.items(ga.cell).cedges()) *pa.add_cedges() = cs.cedges(e);
+  if (ga.written >= 0) *pa.mutable_flat_contacts() = cc.proto().arcs(ga.written).flat_contacts();
+  const CellPoint from = cc.FromAt(graph_arc), to = cc.ToAt(graph_arc);
+  *pa.mutable_from_at() = forward ? from : to;
+  *pa.mutable_to_at() = forward ? to : from;
   CellArc arc = CellArcOf(pa);
   *pa.mutable_from() = ToConfiguration(graph::AtArc(index.model(), arc, 0));
   *pa.mutable_to() = ToConfiguration(graph::AtArc(index.model(), arc, 1));
-  pa.set_cost(ga.cost());
+  pa.set_cost(cc.cost(graph_arc));
   pa.set_label(fmp::v1::ARC_LABEL_UNEVALUATED);
   return pa;
 }

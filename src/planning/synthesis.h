@@ -20,6 +20,7 @@
 
 #include "cspace/query.h"
 #include "graph.pb.h"
+#include "graph/index.h"
 #include "io/task.h"
 #include "plan.pb.h"
 #include "planning/evaluation.h"
@@ -57,7 +58,7 @@ fmp::v1::Plan SynthesizeNominal(const io::TaskModel& task, const cspace::CSpaceI
 
 // The plan arc of Cc-graph arc `graph_arc` (an in-item, along-C-edge or flat arc), traversed from
 // its `from` node (forward) or its `to` node, labelled UNEVALUATED.
-fmp::v1::PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph, int graph_arc,
+fmp::v1::PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const graph::SubGraphIndex& cc, int graph_arc,
                            bool forward);
 
 // The plan's story for a person (plan-synth --explain): every iteration, the arcs removed and

@@ -1,9 +1,11 @@
 #include "render/graph_view.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "common/error.h"
+#include "graph/index.h"
 #include "render/svg.h"
 
 namespace fmp::render {
@@ -36,25 +38,28 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
       if (cf.nodes(n).kind() == fmp::v1::Node::KIND_SLAB_OVERLAP) ++sum.overlap_nodes;
     }
   }
+  // The in-cell arcs of the slab's prisms (the Cf-graph has no other), in increasing index.
+  const graph::SubGraphIndex view(index, cf, graph::Space::kFree, /*lengths=*/false);
   std::vector<int> arcs;
-  for (int a = 0; a < cf.arcs_size(); ++a) {
-    const auto& arc = cf.arcs(a);
-    if (!prisms.count(arc.cell())) continue;
-    if (arc.from() < 0 || arc.from() >= cf.nodes_size() || arc.to() < 0 || arc.to() >= cf.nodes_size())
-      throw Error(ExitCode::kDataError, graph_path,
-                  "Cf-arc " + std::to_string(a) + " names node " + std::to_string(arc.from()) + " or " +
-                      std::to_string(arc.to()) + " of " + std::to_string(cf.nodes_size()));
-    arcs.push_back(a);
+  for (int p : prisms) {
+    const graph::NodeRange in = view.CellNodes(p);
+    for (int i = 0; i < in.size(); ++i)
+      view.ForEachArc(in[i], [&](int a, int other, double, bool forward) {
+        if (forward && view.arc(a).cell == p) arcs.push_back(a);
+      });
   }
+  std::sort(arcs.begin(), arcs.end());
+  arcs.erase(std::unique(arcs.begin(), arcs.end()), arcs.end());
   sum.arcs = static_cast<int>(arcs.size());
 
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
   options.title = name + ": Cf-graph at phi = " + FormatDeg(at.phi_rad) + " deg, slab " + std::to_string(at.slab);
   options.extra_line = std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) +
                        " slab-overlap), " + std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " +
-                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(cf.arcs_size()) +
+                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(view.num_arcs()) +
                        " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) + " Cc-nodes, " +
-                       std::to_string(graph.cc().arcs_size()) + " Cc-arcs";
+                       std::to_string(graph::SubGraphIndex(index, graph.cc(), graph::Space::kContact, false).num_arcs()) +
+                       " Cc-arcs";
   auto add = [&](LegendEntry::Swatch sw, const Style& st, const std::string& text) {
     LegendEntry l;
     l.swatch = sw;
@@ -83,16 +88,16 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
   options.overlay = [&](SvgDocument* doc, const Transform& t, const Rect&, const SlabAt&) {
     doc->BeginGroup("cf-arcs");
     for (int a : arcs) {
-      const auto& arc = cf.arcs(a);
-      const auto& f = cf.nodes(arc.from());
-      const auto& g = cf.nodes(arc.to());
+      const graph::ArcInfo arc = view.arc(a);
+      const auto& f = cf.nodes(arc.from);
+      const auto& g = cf.nodes(arc.to);
       Style s;
       s.stroke = kArc;
       s.stroke_width = 1.4;
       s.opacity = 0.85;
       s.css_class = "cf-arc";
-      s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from()) + " - " +
-                  std::to_string(arc.to()) + " in prism " + std::to_string(arc.cell());
+      s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from) + " - " +
+                  std::to_string(arc.to) + " in prism " + std::to_string(arc.cell);
       doc->Line(t.PageFromWorld(Vec2{f.x(), f.y()}), t.PageFromWorld(Vec2{g.x(), g.y()}), s);
     }
     doc->EndGroup();
