@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   spec.has_output = true;
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
-    fmp::v1::CSpace cspace;
+    google::protobuf::Arena arena(fmp::io::LargeArtefactArenaOptions());  // the cspace, parsed at once
+    fmp::v1::CSpace& cspace = *google::protobuf::Arena::CreateMessage<fmp::v1::CSpace>(&arena);
     const std::string cspace_digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     fmp::cspace::CSpaceIndex index(cspace, path);
     fmp::v1::Graph graph = fmp::graph::BuildGraph(index);

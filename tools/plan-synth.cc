@@ -1,6 +1,11 @@
 // plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
 // (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
+#include <google/protobuf/arena.h>
+
 #include <chrono>
+#include <ctime>
+
+#include <sys/resource.h>
 #include <cstdio>
 #include <iostream>
 
@@ -52,14 +57,18 @@ int main(int argc, char** argv) {
     if (args.Has("explain") && args.output() == "-")
       fmp::UsageError("--explain prints to stdout: write the plan to a file with -o");
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
-    fmp::v1::CSpace cspace;
+    // The two large inputs on an arena: parsed without a heap allocation per message, freed at once.
+    google::protobuf::Arena arena(fmp::io::LargeArtefactArenaOptions());
+    fmp::v1::CSpace& cspace = *google::protobuf::Arena::CreateMessage<fmp::v1::CSpace>(&arena);
     const std::string cspace_digest = fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
     fmp::io::CheckLineage(cspace.header(), cspace_path, "task", task.proto, task_path);
-    fmp::v1::Graph graph;
+    fmp::v1::Graph& graph = *google::protobuf::Arena::CreateMessage<fmp::v1::Graph>(&arena);
     const std::string graph_digest = fmp::io::ReadArtefact(graph_path, fmp::v1::ARTEFACT_KIND_GRAPH, &graph);
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace_digest, cspace_path);
     fmp::io::ValidateGraphFor(graph, graph_path, cspace);
+    const std::clock_t cpu_read = std::clock();
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
     fmp::v1::Plan plan;
     fmp::planning::SynthesisStats stats;
@@ -83,6 +92,18 @@ int main(int argc, char** argv) {
     fmp::io::AddInput(plan.mutable_header(), "graph", fmp::v1::ARTEFACT_KIND_GRAPH, graph_path, graph_digest);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(plan, fmp::io::Format::kBinary), true);
     if (args.Has("explain")) std::cout << fmp::planning::ExplainPlan(plan);
+    if (args.verbose()) {
+      // Against the whole process so far (start-up, reading, synthesis, writing), user + system.
+      struct rusage usage;
+      getrusage(RUSAGE_SELF, &usage);
+      const double all_s = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
+                           1e-6 * usage.ru_stime.tv_usec;
+      const double read_s = double(cpu_read - cpu0) / CLOCKS_PER_SEC;
+      std::fprintf(stderr,
+                   "plan-synth: reading the inputs (task, cspace, graph: parse, digests, validation) %.4f s of CPU, "
+                   "%.0f%% of the process's %.4f s\n",
+                   read_s, all_s > 0 ? 100 * read_s / all_s : 0.0, all_s);
+    }
     if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE) {
       std::cerr << spec.name << ": NON-FEASIBLE: " << plan.explanation() << "\n";
       return fmp::ToInt(fmp::ExitCode::kNoPlan);

@@ -3,6 +3,11 @@
 #include <cstdint>
 #include <cstdio>
 
+#if defined(__x86_64__)
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
+
 namespace fmp {
 namespace {
 
@@ -41,26 +46,93 @@ void Block(uint32_t h[8], const unsigned char* p) {
   h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
 }
 
-}  // namespace
+void Blocks(uint32_t h[8], const unsigned char* p, size_t blocks) {
+  for (size_t b = 0; b < blocks; ++b) Block(h, p + 64 * b);
+}
 
-std::string Sha256Hex(const char* data, size_t size) {
+#if defined(__x86_64__)
+// The same blocks by the x86 SHA extensions (SHA-NI: sha256rnds2 does two rounds, sha256msg1 and
+// sha256msg2 the message schedule), four rounds per 128-bit group of schedule words:
+//   X[g] = W[4g .. 4g+3];  X[g] = msg2(msg1(X[g-4], X[g-3]) + W[4g-7 .. 4g-4], X[g-1]) for g >= 4.
+// The state is kept as (A, B, E, F) and (C, D, G, H), as sha256rnds2 wants it.
+__attribute__((target("sha,sse4.1,ssse3"))) void BlocksShaNi(uint32_t h[8], const unsigned char* p, size_t blocks) {
+  const __m128i kByteSwap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[0]));  // A B C D (lane 0 first)
+  __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[4]));  // E F G H
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);
+  state1 = _mm_shuffle_epi32(state1, 0x1B);
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);  // A B E F
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);        // C D G H
+  for (size_t b = 0; b < blocks; ++b, p += 64) {
+    const __m128i save0 = state0, save1 = state1;
+    __m128i x[16];
+    for (int g = 0; g < 16; ++g) {
+      if (g < 4) {
+        x[g] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * g)), kByteSwap);
+      } else {
+        const __m128i w7 = _mm_alignr_epi8(x[g - 1], x[g - 2], 4);
+        x[g] = _mm_sha256msg2_epu32(_mm_add_epi32(_mm_sha256msg1_epu32(x[g - 4], x[g - 3]), w7), x[g - 1]);
+      }
+      __m128i msg = _mm_add_epi32(x[g], _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kK[4 * g])));
+      state1 = _mm_sha256rnds2_epu32(state1, state0, msg);
+      msg = _mm_shuffle_epi32(msg, 0x0E);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, msg);
+    }
+    state0 = _mm_add_epi32(state0, save0);
+    state1 = _mm_add_epi32(state1, save1);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);
+  state1 = _mm_shuffle_epi32(state1, 0xB1);
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);  // A B C D
+  state1 = _mm_alignr_epi8(state1, tmp, 8);     // E F G H
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[4]), state1);
+}
+
+bool HasShaNi() {
+  unsigned a, b, c, d;
+  if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_SSSE3) || !(c & bit_SSE4_1)) return false;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  return (b & bit_SHA) != 0;
+}
+#endif
+
+using BlocksFunction = void (*)(uint32_t h[8], const unsigned char* p, size_t blocks);
+
+BlocksFunction Fastest() {
+#if defined(__x86_64__)
+  static const bool sha_ni = HasShaNi();
+  if (sha_ni) return BlocksShaNi;
+#endif
+  return Blocks;
+}
+
+std::string Digest(BlocksFunction blocks, const char* data, size_t size) {
   uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   // Whole blocks straight from the input; the padded tail (one or two blocks) apart, so that a
   // large artefact is not copied to be hashed.
   const size_t whole = size - size % 64;
-  for (size_t off = 0; off < whole; off += 64) Block(h, reinterpret_cast<const unsigned char*>(data + off));
+  blocks(h, reinterpret_cast<const unsigned char*>(data), whole / 64);
   std::string tail(data + whole, size - whole);
   uint64_t bit_len = uint64_t(size) * 8;
   tail.push_back(char(0x80));
   while (tail.size() % 64 != 56) tail.push_back('\0');
   for (int i = 7; i >= 0; --i) tail.push_back(char((bit_len >> (8 * i)) & 0xff));
-  for (size_t off = 0; off < tail.size(); off += 64)
-    Block(h, reinterpret_cast<const unsigned char*>(tail.data() + off));
+  blocks(h, reinterpret_cast<const unsigned char*>(tail.data()), tail.size() / 64);
   char out[65];
   for (int i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h[i]);
   return std::string(out, 64);
 }
+
+}  // namespace
+
+std::string Sha256Hex(const char* data, size_t size) { return Digest(Fastest(), data, size); }
+
+namespace internal {
+std::string Sha256HexPortable(const char* data, size_t size) { return Digest(Blocks, data, size); }
+bool Sha256UsesHardware() { return Fastest() != Blocks; }
+}  // namespace internal
 
 std::string Sha256Hex(const std::string& bytes) { return Sha256Hex(bytes.data(), bytes.size()); }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 
 namespace fmp {
@@ -56,6 +57,20 @@ TEST(Sha256Test, BytesAboveSevenBitsAndZeroBytes) {
   // Binary artefacts contain NUL and bytes >= 0x80 (a signed char on this platform).
   EXPECT_EQ(Sha256Hex(std::string("\x00\xff\x80", 3)),
             "f742b965f156c10374bc23aea96e3a8aff8facd6fc079defeaa30219ad86f211");
+}
+
+// The hardware path (when this processor has one) and the portable one agree on every length up
+// to five blocks, block boundaries and odd tails included, and on a few MiB of random bytes; the
+// known vectors above go through Sha256Hex, which takes the hardware path where there is one.
+TEST(Sha256Test, HardwareAndPortableAgree) {
+  std::mt19937 rng(20261223);
+  std::string bytes(4 << 20, '\0');
+  for (char& c : bytes) c = static_cast<char>(rng());
+  for (size_t n = 0; n <= 320; ++n)
+    ASSERT_EQ(Sha256Hex(bytes.data(), n), internal::Sha256HexPortable(bytes.data(), n)) << "length " << n;
+  EXPECT_EQ(Sha256Hex(bytes), internal::Sha256HexPortable(bytes.data(), bytes.size()));
+  EXPECT_EQ(Sha256Hex(bytes.data() + 7, bytes.size() - 13), internal::Sha256HexPortable(bytes.data() + 7, bytes.size() - 13));
+  if (!internal::Sha256UsesHardware()) GTEST_SKIP() << "no SHA extensions here: only the portable code ran";
 }
 
 }  // namespace

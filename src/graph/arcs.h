@@ -45,7 +45,7 @@ Config AtArc(const cspace::Model& model, const CellArc& arc, double s);
 // arc, the combination's O(h^4)). Exact on an arc at constant phi (a straight segment in q). The
 // arc is sampled from its lower end (phi, then alpha, then beta) whichever way it is given, so
 // that both directions of an arc have the same length, bit for bit.
-constexpr int kLengthSegments = 4;
+constexpr int kLengthSegments = 8;
 
 // The C-edges of a cell evaluated at the sample orientations of the arcs between phi_lo and
 // phi_hi (phi_lo <= phi_hi): what every arc of the cell between those orientations shares, so

@@ -1,6 +1,7 @@
 #include "graph/index.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -188,6 +189,35 @@ SubGraphIndex::SubGraphIndex(const cspace::CSpaceIndex& index, const fmp::v1::Su
         cost_[a] = ArcLengthFrom(*s, kind, at[i], at[j], rho);
       }
   }
+}
+
+SubGraphIndex::Bound SubGraphIndex::TargetBound(const std::vector<int>& targets) const {
+  Bound b;
+  b.g_ = this;
+  for (int t : targets) {
+    const Node& n = g_.nodes(t);
+    const double q[3] = {n.x(), n.y(), n.phi()};
+    for (int k = 0; k < 3; ++k) {
+      b.lo_[k] = b.empty_ ? q[k] : std::fmin(b.lo_[k], q[k]);
+      b.hi_[k] = b.empty_ ? q[k] : std::fmax(b.hi_[k], q[k]);
+    }
+    b.empty_ = false;
+  }
+  return b;
+}
+
+double SubGraphIndex::Bound::operator()(int n) const {
+  if (empty_) return 0;
+  const Node& node = g_->g_.nodes(n);
+  const fmp::v1::CSpace& cs = g_->index_.cspace();
+  auto outside = [](double v, double lo, double hi) { return std::fmax(0.0, std::fmax(lo - v, v - hi)); };
+  const double dx = outside(node.x(), lo_[0], hi_[0]), dy = outside(node.y(), lo_[1], hi_[1]);
+  double dphi = outside(node.phi(), lo_[2], hi_[2]);
+  if (cs.full_circle())
+    dphi = std::fmin(dphi, std::fmin(outside(node.phi() + 2 * M_PI, lo_[2], hi_[2]),
+                                     outside(node.phi() - 2 * M_PI, lo_[2], hi_[2])));
+  const double rho = cs.rho_mm_per_rad();
+  return std::fmax(0.0, std::sqrt(dx * dx + dy * dy + rho * rho * dphi * dphi) - kLowerBoundSlackMm);
 }
 
 ArcInfo SubGraphIndex::arc(int a) const {

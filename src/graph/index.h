@@ -21,6 +21,11 @@
 
 namespace fmp::graph {
 
+// What SubGraphIndex::TargetBound leaves out of the distance to the targets, mm: far more than
+// the rounding of a node's stored configuration against the configurations of its arcs' ends
+// (evaluated from its cell coordinates, about 1e-12 of the coordinates), far less than any arc.
+constexpr double kLowerBoundSlackMm = 1e-6;
+
 // Which graph: the Cf-graph over C-prisms or the Cc-graph over C-items.
 enum class Space { kFree, kContact };
 
@@ -78,6 +83,23 @@ class SubGraphIndex {
   fmp::v1::CellPoint ToAt(int a) const;
   // The arc's cell kind and C-edges, from its `from` to its `to` (reversed: the other way).
   CellArc ArcOf(int a, bool reversed = false) const;
+
+  // A lower bound on the cost of any path from a node to the nearest of `targets` (graph/search.h):
+  // the distance in q to the targets' bounding box in q (no arc is shorter than the straight line
+  // between its ends: the length's quadrature never is), across the wrap of a full circle the
+  // shorter way round, less kLowerBoundSlackMm for the rounding of the nodes' stored configurations
+  // against their arcs' cell coordinates.
+  class Bound {
+   public:
+    double operator()(int n) const;
+
+   private:
+    friend class SubGraphIndex;
+    const SubGraphIndex* g_ = nullptr;
+    double lo_[3] = {}, hi_[3] = {};  // x, y, phi (rad)
+    bool empty_ = true;
+  };
+  Bound TargetBound(const std::vector<int>& targets) const;
 
   // Calls f(arc, other node, cost, forward) for every arc at node n (forward: n is its `from`):
   // the in-cell arcs of each of its cells, then the written arcs.

@@ -1,13 +1,19 @@
 // Minimum-cost search over a graph whose arcs can be removed (the Search-Graph of thesis 4.3.2,
 // Dijkstra), ready for Find-Path's loop that removes ambiguous arcs and searches again.
 //
-// The search reads its graph through three calls: num_nodes(), num_arcs(), and ForEachArc(n, f),
-// which calls f(arc, other node, cost, forward) for every arc at node n (forward: n is the arc's
-// `from`). graph::SubGraphIndex (graph/index.h) is the graph of an artefact; EdgeList below a
-// graph given arc by arc.
+// The search reads its graph through four calls: num_nodes(), num_arcs(), ForEachArc(n, f), which
+// calls f(arc, other node, cost, forward) for every arc at node n (forward: n is the arc's
+// `from`), and TargetBound(targets), a function of a node giving a lower bound on the cost of any
+// path from it to the nearest of the target nodes, which never decreases by more than an arc's
+// cost along it (consistent; 0 is one). With a non-zero bound the search is A* (Hart, Nilsson and
+// Raphael 1968): it expands the nodes in the order of cost so far plus the bound, and finds a
+// minimum-cost path having expanded fewer. graph::SubGraphIndex (graph/index.h) is the graph of
+// an artefact (its bound: the distance in q to the targets' bounding box, as no arc is shorter
+// than the straight line between its ends); EdgeList below a graph given arc by arc.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -30,6 +36,19 @@ class EdgeList {
   }
   int num_nodes() const { return static_cast<int>(at_.size()); }
   int num_arcs() const { return static_cast<int>(arcs_.size()); }
+  // Node positions for a lower bound: the Euclidean distance between them (0 without positions).
+  void SetPosition(int n, double x, double y) {
+    if (xy_.empty()) xy_.assign(at_.size(), {0, 0});
+    xy_[n] = {x, y};
+  }
+  std::function<double(int)> TargetBound(const std::vector<int>& targets) const {
+    return [this, targets](int n) {
+      double b = xy_.empty() ? 0 : std::numeric_limits<double>::infinity();
+      for (int t : targets)
+        if (!xy_.empty()) b = std::min(b, std::hypot(xy_[n].first - xy_[t].first, xy_[n].second - xy_[t].second));
+      return b;
+    };
+  }
   template <typename F>
   void ForEachArc(int n, F&& f) const {
     for (int a : at_[n]) {
@@ -45,6 +64,7 @@ class EdgeList {
   };
   std::vector<Arc> arcs_;
   std::vector<std::vector<int>> at_;
+  std::vector<std::pair<double, double>> xy_;
 };
 
 struct SearchResult {
@@ -73,27 +93,50 @@ class SearchGraph {
   // (node, cost). Ties are broken by node index, so the result is deterministic.
   Result ShortestPath(const std::vector<std::pair<int, double>>& sources,
                       const std::vector<std::pair<int, double>>& targets) const {
+    Result r;
+    if (sources.empty() || targets.empty()) return r;  // nothing to search from or for
     const int n = num_nodes();
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> dist(n, inf);
     std::vector<int> prev_node(n, -1), prev_arc(n, -1), origin(n, -1);
     std::vector<bool> prev_forward(n, false);
-    using Entry = std::pair<double, int>;
+    // The bound to the nearest target, computed when a node is first reached.
+    std::vector<int> target_nodes;
+    for (const auto& t : targets) target_nodes.push_back(t.first);
+    const auto target_bound = g_.TargetBound(target_nodes);
+    std::vector<double> bound(n, -1);
+    auto bound_of = [&](int v) {
+      if (bound[v] < 0) bound[v] = target_bound(v);
+      return bound[v];
+    };
+    struct Entry {
+      double key, cost;  // cost so far plus the bound; cost so far
+      int node;
+      bool operator>(const Entry& o) const { return key != o.key ? key > o.key : node > o.node; }
+    };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
     for (int i = 0; i < static_cast<int>(sources.size()); ++i) {
       auto [node, cost] = sources[i];
       if (cost < dist[node] || (cost == dist[node] && i < origin[node])) {
         dist[node] = cost;
         origin[node] = i;
-        queue.push({cost, node});
+        queue.push({cost + bound_of(node), cost, node});
       }
     }
-    std::vector<bool> done(n, false);
+    // The best total over the targets so far: once every node left is farther than it (by its
+    // key, a lower bound on any total through it), nothing can improve the result; a node whose
+    // key is exactly that total is still expanded, so that ties come out as a complete search's.
+    std::vector<double> target_cost(n, inf);
+    for (auto [node, cost] : targets) target_cost[node] = std::min(target_cost[node], cost);
+    double best_total = inf;
     while (!queue.empty()) {
-      auto [d, u] = queue.top();
+      const Entry e = queue.top();
+      if (e.key > best_total) break;
       queue.pop();
-      if (done[u] || d > dist[u]) continue;
-      done[u] = true;
+      const int u = e.node;
+      const double d = e.cost;
+      if (d > dist[u]) continue;  // reached at a lower cost since
+      best_total = std::min(best_total, d + target_cost[u]);
       g_.ForEachArc(u, [&](int arc, int v, double cost, bool forward) {
         if (removed_[arc]) return;
         const double nd = d + cost;
@@ -103,11 +146,10 @@ class SearchGraph {
           prev_arc[v] = arc;
           prev_forward[v] = forward;
           origin[v] = origin[u];
-          queue.push({nd, v});
+          queue.push({nd + bound_of(v), nd, v});
         }
       });
     }
-    Result r;
     double best = inf;
     for (int j = 0; j < static_cast<int>(targets.size()); ++j) {
       auto [node, cost] = targets[j];

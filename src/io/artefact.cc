@@ -7,6 +7,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -116,7 +117,108 @@ std::string ReadStdinOnce(size_t limit) {
   return bytes;
 }
 
+// Memory for large artefacts: anonymous, 2 MiB aligned, advised as transparent huge pages, so that
+// filling it faults once per 2 MiB instead of once per 4 KiB page (on a virtual machine a fault
+// costs microseconds: page faults were the largest part of reading a large cspace).
+constexpr size_t kHugePage = size_t{2} << 20;
+size_t HugeRound(size_t n) { return (n + kHugePage - 1) & ~(kHugePage - 1); }
+
+void* HugeAlloc(size_t size) {
+  const size_t length = HugeRound(std::max<size_t>(size, 1));
+  void* raw = ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(raw);
+  const uintptr_t aligned = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  if (aligned > begin) ::munmap(raw, aligned - begin);
+  if (begin + kHugePage > aligned) ::munmap(reinterpret_cast<void*>(aligned + length), begin + kHugePage - aligned);
+  ::madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);
+  return reinterpret_cast<void*>(aligned);
+}
+
+void HugeFree(void* p, size_t size) { ::munmap(p, HugeRound(std::max<size_t>(size, 1))); }
+
+// The bytes of a file, as ReadFileBytes reads them (the same checks and errors), for a regular
+// file in huge-page memory read into directly.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const size_t limit = MaxInputBytes();
+    if (path == "-") {
+      owned_ = ReadStdinOnce(limit);
+    } else {
+      int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
+      try {
+        Read(fd, path, limit);
+      } catch (...) {
+        ::close(fd);
+        throw;
+      }
+      ::close(fd);
+    }
+    if (view().empty()) throw Error(ExitCode::kIoError, path, "file is empty");
+  }
+  ~FileBytes() { Release(); }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view view() const {
+    return buffer_ ? std::string_view(static_cast<const char*>(buffer_), size_) : std::string_view(owned_);
+  }
+  void Release() {
+    if (buffer_) HugeFree(buffer_, capacity_);
+    buffer_ = nullptr;
+    std::string().swap(owned_);
+  }
+
+ private:
+  void Read(int fd, const std::string& path, size_t limit) {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
+      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
+    if (!S_ISREG(st.st_mode) || st.st_size == 0) {
+      owned_ = ReadAll(fd, path, limit);
+      return;
+    }
+    if (static_cast<unsigned long long>(st.st_size) > limit) TooLarge(path, limit);
+    capacity_ = static_cast<size_t>(st.st_size);
+    buffer_ = HugeAlloc(capacity_);
+    char* out = static_cast<char*>(buffer_);
+    while (size_ < capacity_) {
+      ssize_t n = ::read(fd, out + size_, capacity_ - size_);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+      if (n == 0) return;  // shorter than it was: what is there
+      size_ += static_cast<size_t>(n);
+    }
+    char more;
+    ssize_t n;
+    do n = ::read(fd, &more, 1);
+    while (n < 0 && errno == EINTR);
+    if (n == 0) return;
+    // It grew while read: all of it, the ordinary way.
+    Release();
+    size_ = 0;
+    if (::lseek(fd, 0, SEEK_SET) != 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+    owned_ = ReadAll(fd, path, limit);
+  }
+
+  void* buffer_ = nullptr;
+  size_t size_ = 0, capacity_ = 0;
+  std::string owned_;
+};
+
 }  // namespace
+
+google::protobuf::ArenaOptions LargeArtefactArenaOptions() {
+  google::protobuf::ArenaOptions options;
+  // Even a small artefact: one huge page costs less to fault in than its 4 KiB pages one by one.
+  options.start_block_size = kHugePage;
+  options.max_block_size = 16 * kHugePage;
+  options.block_alloc = HugeAlloc;
+  options.block_dealloc = HugeFree;
+  return options;
+}
 
 std::string ReadFileBytes(const std::string& path) {
   const size_t limit = MaxInputBytes();
@@ -152,7 +254,7 @@ namespace {
 // A binary artefact opens with field 1 (the header), length-delimited: tag 0x0a, the length as a
 // varint, then the header, whose magic is "fmp". Only that prefix is parsed, so that a file damaged
 // after its header is still recognised as binary (and refused as damaged, not as bad text).
-bool ParseBinaryHeader(const std::string& bytes, Header* header) {
+bool ParseBinaryHeader(std::string_view bytes, Header* header) {
   if (bytes.empty() || static_cast<unsigned char>(bytes[0]) != 0x0a) return false;
   google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()) + 1,
                                             static_cast<int>(std::min<size_t>(bytes.size() - 1, INT_MAX)));
@@ -179,24 +281,25 @@ class Collector : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-Format DetectFormat(const std::string& bytes) {
+Format DetectFormat(std::string_view bytes) {
   Header header;
   if (ParseBinaryHeader(bytes, &header)) return Format::kBinary;
   size_t i = bytes.find_first_not_of(" \t\r\n");
-  if (i != std::string::npos && bytes[i] == '{') return Format::kJson;
+  if (i != std::string_view::npos && bytes[i] == '{') return Format::kJson;
   return Format::kText;
 }
 
-void ParseAs(const std::string& path, const std::string& bytes, Format format,
-             google::protobuf::Message* msg) {
+void ParseAs(const std::string& path, std::string_view bytes, Format format, google::protobuf::Message* msg) {
   switch (format) {
     case Format::kBinary:
-      if (!msg->ParseFromString(bytes))
+      if (bytes.size() > static_cast<size_t>(INT_MAX) ||
+          !msg->ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
         throw Error(ExitCode::kCorrupt, path,
                     "binary " + msg->GetTypeName() + " does not parse: the file is damaged (truncated?)");
       return;
     case Format::kJson: {
-      auto status = google::protobuf::util::JsonStringToMessage(bytes, msg);
+      auto status = google::protobuf::util::JsonStringToMessage(
+          google::protobuf::StringPiece(bytes.data(), bytes.size()), msg);
       if (!status.ok())
         throw Error(ExitCode::kDataError, path,
                     "json does not parse as " + msg->GetTypeName() + ": " +
@@ -207,7 +310,8 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
       google::protobuf::TextFormat::Parser parser;
       Collector collector;
       parser.RecordErrorsTo(&collector);
-      if (!parser.ParseFromString(bytes, msg))
+      google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+      if (!parser.Parse(&input, msg))
         throw Error(ExitCode::kDataError, path,
                     "text does not parse as " + msg->GetTypeName() + ": " + collector.first);
       return;
@@ -215,7 +319,7 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
   }
 }
 
-Header ReadHeader(const std::string& path, const std::string& bytes) {
+Header ReadHeader(const std::string& path, std::string_view bytes) {
   Header header;
   Format format = DetectFormat(bytes);
   if (format == Format::kBinary) {
@@ -227,7 +331,8 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
   if (format == Format::kJson) {
     google::protobuf::util::JsonParseOptions options;
     options.ignore_unknown_fields = true;
-    auto status = google::protobuf::util::JsonStringToMessage(bytes, &prefix, options);
+    auto status = google::protobuf::util::JsonStringToMessage(
+        google::protobuf::StringPiece(bytes.data(), bytes.size()), &prefix, options);
     if (!status.ok())
       throw Error(ExitCode::kDataError, path, "json does not parse: " + std::string(status.message()));
   } else {
@@ -235,7 +340,8 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
     Collector collector;
     parser.RecordErrorsTo(&collector);
     parser.AllowUnknownField(true);
-    if (!parser.ParseFromString(bytes, &prefix))
+    google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+    if (!parser.Parse(&input, &prefix))
       throw Error(ExitCode::kDataError, path, "text does not parse: " + collector.first);
   }
   return prefix.header();
@@ -318,7 +424,8 @@ void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header
 }
 
 Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
-  std::string bytes = ReadFileBytes(path);
+  FileBytes file(path);
+  const std::string_view bytes = file.view();
   CheckHeader(path, kind, ReadHeader(path, bytes));
   Format format = DetectFormat(bytes);
   ParseAs(path, bytes, format, msg);
@@ -327,7 +434,8 @@ Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::
 }
 
 std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
-  std::string bytes = ReadFileBytes(path);
+  FileBytes file(path);
+  const std::string_view bytes = file.view();
   Header header = ReadHeader(path, bytes);
   CheckHeader(path, kind, header);
   const Format format = DetectFormat(bytes);
@@ -346,10 +454,12 @@ std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::pro
     const size_t skip = LeadingHeaderRecord(bytes.data(), bytes.size());
     if (skip > 0) digest = Sha256Hex(bytes.data() + skip, bytes.size() - skip);
   }
-  std::string().swap(bytes);  // the parsed message is all that is needed from here
+  // The field checks over the bytes too (CheckFields on the parsed message when they do not hold).
+  const bool fields_ok = format == Format::kBinary && BinaryFieldsOk(msg->GetDescriptor(), bytes.data(), bytes.size());
+  file.Release();  // the parsed message is all that is needed from here
   if (digest != header.payload_sha256()) digest = ContentDigest(*msg);
   CheckRecordedDigest(path, kind, header, digest);
-  ValidateArtefact(kind, *msg, path);
+  ValidateArtefact(kind, *msg, path, fields_ok);
   return digest;
 }
 

@@ -7,9 +7,11 @@
 // has no header; one converted by fmp-pb has one of kind TASK.
 #pragma once
 
+#include <google/protobuf/arena.h>
 #include <google/protobuf/message.h>
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -36,16 +38,20 @@ std::string ReadFileBytes(const std::string& path);
 
 // Which format bytes are in: binary when they parse with an fmp header, JSON when they start
 // with '{', text format otherwise.
-Format DetectFormat(const std::string& bytes);
+Format DetectFormat(std::string_view bytes);
 
 // Parses bytes (from path, for messages) into msg in the given format; kDataError with the line
 // and column on failure.
-void ParseAs(const std::string& path, const std::string& bytes, Format format,
-             google::protobuf::Message* msg);
+void ParseAs(const std::string& path, std::string_view bytes, Format format, google::protobuf::Message* msg);
 
 // Reads the header of any artefact file, without knowing its kind. A file without header
 // (a hand-written task) gives a header with kind UNSPECIFIED.
-fmp::v1::Header ReadHeader(const std::string& path, const std::string& bytes);
+fmp::v1::Header ReadHeader(const std::string& path, std::string_view bytes);
+
+// Options for an arena holding large artefacts (google::protobuf::Arena arena(...)): blocks of 2 MiB
+// and more on transparent huge pages, so that parsing a large cspace or graph into it allocates no
+// memory per message and faults once per 2 MiB. ReadArtefact parses into whatever msg lives on.
+google::protobuf::ArenaOptions LargeArtefactArenaOptions();
 
 // Reads an artefact of `kind` into msg: checks the magic, the kind and the schema version
 // (kWrongKind otherwise), the payload digest (kCorrupt), and validates it (io/validate.h:

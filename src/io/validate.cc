@@ -5,6 +5,10 @@
 #include <google/protobuf/unknown_field_set.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <memory>
 #include <functional>
 #include <stdexcept>
 #include <vector>
@@ -146,6 +150,195 @@ bool FieldsOk(const Message& m) {
 
 }  // namespace
 
+namespace {
+
+// The binary scan of BinaryFieldsOk: each message type's fields by number, with the check its values
+// need, built once per scan for the types reachable from the top one.
+struct EnumPlan {
+  const google::protobuf::EnumDescriptor* type = nullptr;
+  int min = 0;
+  std::vector<bool> valid;  // value - min, for a range of at most kDenseEnum values; else ask type
+  bool Valid(int v) const {
+    if (valid.empty()) return type->FindValueByNumber(v) != nullptr;
+    return v >= min && v - int64_t{min} < static_cast<int64_t>(valid.size()) && valid[v - min];
+  }
+};
+constexpr int kDenseEnum = 4096;
+
+struct MessagePlan;
+struct FieldPlan {
+  enum class Check : uint8_t { kNone, kDouble, kFloat, kEnum, kMessage };
+  bool known = false;
+  bool packable = false;  // a repeated numeric field: packed (wire type 2) or one by one
+  int wire = -1;          // the wire type of one value
+  Check check = Check::kNone;
+  const MessagePlan* sub = nullptr;
+  const EnumPlan* en = nullptr;
+};
+struct MessagePlan {
+  std::vector<FieldPlan> by_number;
+};
+
+class Plans {
+ public:
+  const MessagePlan* Of(const google::protobuf::Descriptor* d) {
+    auto it = messages_.find(d);
+    if (it != messages_.end()) return it->second.get();
+    auto& plan = messages_[d];
+    plan = std::make_unique<MessagePlan>();
+    MessagePlan* out = plan.get();
+    int max = 0;
+    for (int k = 0; k < d->field_count(); ++k) max = std::max(max, d->field(k)->number());
+    if (max > (1 << 16)) return nullptr;  // sparse numbering: not planned (the reflection check runs)
+    out->by_number.resize(max + 1);
+    for (int k = 0; k < d->field_count(); ++k) {
+      const FieldDescriptor* f = d->field(k);
+      FieldPlan fp;
+      fp.known = true;
+      switch (f->type()) {
+        case FieldDescriptor::TYPE_DOUBLE: fp.wire = 1; fp.check = FieldPlan::Check::kDouble; break;
+        case FieldDescriptor::TYPE_FIXED64:
+        case FieldDescriptor::TYPE_SFIXED64: fp.wire = 1; break;
+        case FieldDescriptor::TYPE_FLOAT: fp.wire = 5; fp.check = FieldPlan::Check::kFloat; break;
+        case FieldDescriptor::TYPE_FIXED32:
+        case FieldDescriptor::TYPE_SFIXED32: fp.wire = 5; break;
+        case FieldDescriptor::TYPE_ENUM: fp.wire = 0; fp.check = FieldPlan::Check::kEnum; fp.en = Enum(f->enum_type()); break;
+        case FieldDescriptor::TYPE_STRING:
+        case FieldDescriptor::TYPE_BYTES: fp.wire = 2; break;
+        case FieldDescriptor::TYPE_MESSAGE:
+          fp.wire = 2;
+          fp.check = FieldPlan::Check::kMessage;
+          fp.sub = Of(f->message_type());
+          if (!fp.sub) return nullptr;
+          break;
+        case FieldDescriptor::TYPE_GROUP: return nullptr;
+        default: fp.wire = 0; break;  // the varint types
+      }
+      fp.packable = f->is_repeated() && fp.wire != 2;
+      out->by_number[f->number()] = fp;
+    }
+    return out;
+  }
+
+ private:
+  const EnumPlan* Enum(const google::protobuf::EnumDescriptor* e) {
+    auto& plan = enums_[e];
+    if (plan) return plan.get();
+    plan = std::make_unique<EnumPlan>();
+    plan->type = e;
+    int lo = 0, hi = 0;
+    for (int k = 0; k < e->value_count(); ++k) {
+      lo = k == 0 ? e->value(k)->number() : std::min(lo, e->value(k)->number());
+      hi = k == 0 ? e->value(k)->number() : std::max(hi, e->value(k)->number());
+    }
+    if (int64_t{hi} - lo < kDenseEnum) {
+      plan->min = lo;
+      plan->valid.assign(hi - lo + 1, false);
+      for (int k = 0; k < e->value_count(); ++k) plan->valid[e->value(k)->number() - lo] = true;
+    }
+    return plan.get();
+  }
+  std::map<const google::protobuf::Descriptor*, std::unique_ptr<MessagePlan>> messages_;
+  std::map<const google::protobuf::EnumDescriptor*, std::unique_ptr<EnumPlan>> enums_;
+};
+
+bool ReadVarint(const uint8_t*& p, const uint8_t* end, uint64_t* v) {
+  uint64_t out = 0;
+  for (int shift = 0; shift < 64 && p < end; shift += 7) {
+    const uint8_t b = *p++;
+    out |= uint64_t(b & 0x7f) << shift;
+    if (!(b & 0x80)) {
+      *v = out;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FiniteBits(const uint8_t* p, int size) {
+  if (size == 8) {
+    double v;
+    std::memcpy(&v, p, 8);
+    return std::isfinite(v);
+  }
+  float v;
+  std::memcpy(&v, p, 4);
+  return std::isfinite(v);
+}
+
+bool ScanMessage(const MessagePlan& plan, const uint8_t* p, const uint8_t* end) {
+  using Check = FieldPlan::Check;
+  while (p < end) {
+    uint64_t tag;
+    if (!ReadVarint(p, end, &tag)) return false;
+    const uint64_t number = tag >> 3;
+    const int wire = static_cast<int>(tag & 7);
+    if (number == 0 || number >= plan.by_number.size() || !plan.by_number[number].known) return false;
+    const FieldPlan& f = plan.by_number[number];
+    if (wire == f.wire) {
+      switch (wire) {
+        case 0: {
+          uint64_t v;
+          if (!ReadVarint(p, end, &v)) return false;
+          if (f.check == Check::kEnum && !f.en->Valid(static_cast<int32_t>(v))) return false;
+          break;
+        }
+        case 1:
+        case 5: {
+          const int size = wire == 1 ? 8 : 4;
+          if (end - p < size) return false;
+          if ((f.check == Check::kDouble || f.check == Check::kFloat) && !FiniteBits(p, size)) return false;
+          p += size;
+          break;
+        }
+        case 2: {
+          uint64_t length;
+          if (!ReadVarint(p, end, &length) || length > static_cast<uint64_t>(end - p)) return false;
+          if (f.check == Check::kMessage && !ScanMessage(*f.sub, p, p + length)) return false;
+          p += length;
+          break;
+        }
+        default:
+          return false;
+      }
+      continue;
+    }
+    if (wire != 2 || !f.packable) return false;  // a wire type the parser keeps as an unknown field
+    uint64_t length;
+    if (!ReadVarint(p, end, &length) || length > static_cast<uint64_t>(end - p)) return false;
+    const uint8_t* q = p;
+    p += length;
+    if (f.wire == 0) {
+      while (q < p) {
+        uint64_t v;
+        if (!ReadVarint(q, p, &v)) return false;
+        if (f.check == Check::kEnum && !f.en->Valid(static_cast<int32_t>(v))) return false;
+      }
+      continue;
+    }
+    const int size = f.wire == 1 ? 8 : 4;
+    if (length % size != 0) return false;
+    if (f.check == Check::kDouble || f.check == Check::kFloat)
+      for (; q < p; q += size)
+        if (!FiniteBits(q, size)) return false;
+  }
+  return p == end;
+}
+
+}  // namespace
+
+bool BinaryFieldsOk(const google::protobuf::Descriptor* type, const char* data, size_t size) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  Plans plans;
+  const MessagePlan* plan = plans.Of(type);
+  if (!plan) return false;
+  const uint8_t* p = reinterpret_cast<const uint8_t*>(data);
+  return ScanMessage(*plan, p, p + size);
+#else
+  return false;  // the wire format's numbers are little-endian: the reflection check runs
+#endif
+}
+
 void CheckFields(const Message& msg, const std::string& path) {
   if (FieldsOk(msg)) return;
   Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
@@ -187,8 +380,8 @@ std::string FirstNonFinite(const Message& msg) {
   return found;
 }
 
-void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std::string& path) {
-  CheckFields(msg, path);
+void ValidateArtefact(fmp::v1::ArtefactKind kind, const Message& msg, const std::string& path, bool fields_checked) {
+  if (!fields_checked) CheckFields(msg, path);
   if (kind == fmp::v1::ARTEFACT_KIND_CSPACE) {
     if (const auto* cspace = dynamic_cast<const fmp::v1::CSpace*>(&msg)) ValidateCSpace(*cspace, path);
   } else if (kind == fmp::v1::ARTEFACT_KIND_GRAPH) {

@@ -50,12 +50,28 @@ void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path
 // them, cspace::Model::contacts().size()).
 void ValidatePlanContacts(const fmp::v1::Plan& plan, const std::string& path, int contacts);
 
-// CheckFields, then the validator of the kind (none for a task: io::ValidateTask checks it).
-// Called by ReadArtefact on every artefact it returns.
+// Whether the binary serialization of a message of `type` passes CheckFields once parsed: every
+// field known to the schema with its wire type, every double and float finite, every enum value
+// named. A scan of the bytes, linear in them (no reflection, nothing copied). False also where
+// CheckFields would pass (a singular field given twice, a malformed message): the parsed message's
+// CheckFields decides then.
+bool BinaryFieldsOk(const google::protobuf::Descriptor* type, const char* data, size_t size);
+
+// CheckFields (unless fields_checked: BinaryFieldsOk held for the bytes msg was parsed from), then
+// the validator of the kind (none for a task: io::ValidateTask checks it). Called by ReadArtefact
+// on every artefact it returns.
 void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg,
-                      const std::string& path);
+                      const std::string& path, bool fields_checked = false);
 
 namespace internal {
+// Where a check is, spelled only when it fails: `what index` ("prism 17"), or `what` alone for
+// index -1. Validators walking millions of cells pass this instead of a string they would build
+// for every cell.
+struct Where {
+  const char* what = "";
+  long index = -1;
+  std::string str() const { return index < 0 ? std::string(what) : std::string(what) + " " + std::to_string(index); }
+};
 // Throws kDataError at path: "<where>: <what>" (where empty: just what).
 [[noreturn]] void Violation(const std::string& path, const std::string& where, const std::string& what);
 // Checks 0 <= index < size (or index == -1 when allow_none), naming the field.
@@ -64,6 +80,18 @@ void CheckIndex(const std::string& path, const std::string& where, const std::st
 // Checks that a repeated field has exactly `expected` entries.
 void CheckCount(const std::string& path, const std::string& where, const std::string& field,
                 int count, int expected);
+// The same at a lazily spelled place: nothing is built unless the check fails.
+[[noreturn]] inline void Violation(const std::string& path, const Where& where, const std::string& what) {
+  Violation(path, where.str(), what);
+}
+inline void CheckIndex(const std::string& path, const Where& where, const char* field, long index, int size,
+                       const char* of, bool allow_none = false) {
+  if ((allow_none && index == -1) || (index >= 0 && index < size)) return;
+  CheckIndex(path, where.str(), field, index, size, of, allow_none);
+}
+inline void CheckCount(const std::string& path, const Where& where, const char* field, int count, int expected) {
+  if (count != expected) CheckCount(path, where.str(), field, count, expected);
+}
 }  // namespace internal
 
 }  // namespace fmp::io

@@ -12,10 +12,9 @@ namespace fmp::io {
 using internal::CheckCount;
 using internal::CheckIndex;
 using internal::Violation;
+using internal::Where;
 
 namespace {
-
-std::string At(const std::string& what, int i) { return what + " " + std::to_string(i); }
 
 int VertexCount(const fmp::v1::Task& task, int object) {
   return task.static_objects(object).vertices_size();
@@ -23,7 +22,7 @@ int VertexCount(const fmp::v1::Task& task, int object) {
 
 void ValidateContact(const fmp::v1::CSpace& cs, int i, const std::string& path) {
   const fmp::v1::Contact& c = cs.contacts(i);
-  const std::string where = At("contact", i);
+  const Where where{"contact", i};
   const fmp::v1::Task& task = cs.task();
   const int manipulated = task.manipulated_object().vertices_size();
   switch (c.type()) {
@@ -48,14 +47,14 @@ void ValidateContact(const fmp::v1::CSpace& cs, int i, const std::string& path) 
 void ValidateCEdges(const fmp::v1::CSpace& cs, const std::string& path) {
   for (int i = 0; i < cs.cedges_size(); ++i) {
     const fmp::v1::CEdge& e = cs.cedges(i);
-    const std::string where = At("C-edge", i);
+    const Where where{"C-edge", i};
     if (e.kind() == fmp::v1::CEdge::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
     CheckIndex(path, where, "contact_a", e.contact_a(), cs.contacts_size(), "contacts");
     CheckIndex(path, where, "contact_b", e.contact_b(), cs.contacts_size(), "contacts");
   }
   for (int i = 0; i < cs.critical_size(); ++i)
     for (int c : cs.critical(i).contacts())
-      CheckIndex(path, At("critical orientation", i), "contacts", c, cs.contacts_size(), "contacts");
+      CheckIndex(path, Where{"critical orientation", i}, "contacts", c, cs.contacts_size(), "contacts");
 }
 
 void ValidateSlabs(const fmp::v1::CSpace& cs, const std::string& path) {
@@ -65,7 +64,7 @@ void ValidateSlabs(const fmp::v1::CSpace& cs, const std::string& path) {
   double previous_end = cs.phi_min();
   for (int s = 0; s < cs.slabs_size(); ++s) {
     const fmp::v1::Slab& slab = cs.slabs(s);
-    const std::string where = At("slab", s);
+    const Where where{"slab", s};
     if (!(slab.phi_begin() < slab.phi_end()))
       Violation(path, where, "phi_begin " + Num(slab.phi_begin()) + " is not below phi_end " + Num(slab.phi_end()));
     if (slab.phi_begin() < previous_end)
@@ -93,7 +92,7 @@ void ValidateSlabs(const fmp::v1::CSpace& cs, const std::string& path) {
 void ValidatePrisms(const fmp::v1::CSpace& cs, const std::string& path) {
   for (int p = 0; p < cs.prisms_size(); ++p) {
     const fmp::v1::Prism& prism = cs.prisms(p);
-    const std::string where = At("prism", p);
+    const Where where{"prism", p};
     CheckIndex(path, where, "slab", prism.slab(), cs.slabs_size(), "slabs");
     CheckCount(path, where, "cedges", prism.cedges_size(), 3);
     CheckCount(path, where, "side_items", prism.side_items_size(), 3);
@@ -109,7 +108,7 @@ void ValidatePrisms(const fmp::v1::CSpace& cs, const std::string& path) {
 void ValidateItems(const fmp::v1::CSpace& cs, const std::string& path) {
   for (int i = 0; i < cs.items_size(); ++i) {
     const fmp::v1::Item& item = cs.items(i);
-    const std::string where = At("item", i);
+    const Where where{"item", i};
     CheckIndex(path, where, "slab", item.slab(), cs.slabs_size(), "slabs");
     CheckIndex(path, where, "contact", item.contact(), cs.contacts_size(), "contacts");
     CheckCount(path, where, "cedges", item.cedges_size(), 2);
@@ -136,24 +135,24 @@ bool ShareCEdge(const fmp::v1::Item& a, const fmp::v1::Item& b) {
 // The slabs of an adjacency's cells fit its kind: the same slab within one, consecutive slabs
 // meeting at phi across a boundary, the last and the first of a full circle across the wrap.
 void CheckAdjacentSlabs(const fmp::v1::CSpace& cs, const fmp::v1::Adjacency& adj, int slab_a, int slab_b,
-                        const std::string& where, const std::string& path) {
-  const std::string slabs = "slabs " + std::to_string(slab_a) + " and " + std::to_string(slab_b);
+                        const Where& where, const std::string& path) {
+  auto slabs = [&] { return "slabs " + std::to_string(slab_a) + " and " + std::to_string(slab_b); };
   const int last = cs.slabs_size() - 1;
   switch (adj.kind()) {
     case fmp::v1::Adjacency::KIND_WITHIN_SLAB:
-      if (slab_a != slab_b) Violation(path, where, "within one slab, but its cells are in " + slabs);
+      if (slab_a != slab_b) Violation(path, where, "within one slab, but its cells are in " + slabs());
       return;
     case fmp::v1::Adjacency::KIND_ACROSS_SLAB: {
       if (slab_b != slab_a + 1 && slab_a != slab_b + 1)
-        Violation(path, where, "across a slab boundary, but its cells are in " + slabs);
+        Violation(path, where, "across a slab boundary, but its cells are in " + slabs());
       double boundary = cs.slabs(std::max(slab_a, slab_b)).phi_begin();
       if (adj.phi() != boundary)
-        Violation(path, where, "phi " + Num(adj.phi()) + " is not the boundary " + Num(boundary) + " of " + slabs);
+        Violation(path, where, "phi " + Num(adj.phi()) + " is not the boundary " + Num(boundary) + " of " + slabs());
       return;
     }
     case fmp::v1::Adjacency::KIND_WRAP:
       if (!cs.full_circle() || !((slab_a == last && slab_b == 0) || (slab_a == 0 && slab_b == last)))
-        Violation(path, where, "across the wrap, but its cells are in " + slabs + " of " +
+        Violation(path, where, "across the wrap, but its cells are in " + slabs() + " of " +
                                    std::to_string(cs.slabs_size()) + (cs.full_circle() ? "" : " (not a full circle)"));
       return;
     default:
@@ -164,7 +163,7 @@ void CheckAdjacentSlabs(const fmp::v1::CSpace& cs, const fmp::v1::Adjacency& adj
 void ValidatePrismAdjacency(const fmp::v1::CSpace& cs, const std::string& path) {
   for (int i = 0; i < cs.prism_adjacency_size(); ++i) {
     const fmp::v1::Adjacency& adj = cs.prism_adjacency(i);
-    const std::string where = At("prism_adjacency", i);
+    const Where where{"prism_adjacency", i};
     CheckIndex(path, where, "a", adj.a(), cs.prisms_size(), "prisms");
     CheckIndex(path, where, "b", adj.b(), cs.prisms_size(), "prisms");
     CheckAdjacentSlabs(cs, adj, cs.prisms(adj.a()).slab(), cs.prisms(adj.b()).slab(), where, path);
@@ -176,7 +175,7 @@ void ValidatePrismAdjacency(const fmp::v1::CSpace& cs, const std::string& path) 
 void ValidateItemAdjacency(const fmp::v1::CSpace& cs, const std::string& path) {
   for (int i = 0; i < cs.item_adjacency_size(); ++i) {
     const fmp::v1::Adjacency& adj = cs.item_adjacency(i);
-    const std::string where = At("item_adjacency", i);
+    const Where where{"item_adjacency", i};
     CheckIndex(path, where, "a", adj.a(), cs.items_size(), "items");
     CheckIndex(path, where, "b", adj.b(), cs.items_size(), "items");
     CheckAdjacentSlabs(cs, adj, cs.items(adj.a()).slab(), cs.items(adj.b()).slab(), where, path);

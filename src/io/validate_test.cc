@@ -208,6 +208,46 @@ TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
             "arc 0: flat_contacts is 5, not an index into the 3 contacts of its task");
 }
 
+// The scan of the bytes (BinaryFieldsOk) against the parsed message's CheckFields: it passes what
+// fmp writes, and refuses each kind of violation CheckFields names; and it is sound: bytes it
+// passes never give a message CheckFields refuses (checked over single-byte changes of a cspace).
+TEST(BinaryFieldsOkTest, AgreesWithCheckFields) {
+  const fmp::v1::CSpace cs = SmallCSpace();
+  const google::protobuf::Descriptor* type = cs.GetDescriptor();
+  const std::string bytes = cs.SerializeAsString();
+  EXPECT_TRUE(BinaryFieldsOk(type, bytes.data(), bytes.size()));
+  auto refused = [&](const std::string& b) {
+    fmp::v1::CSpace parsed;
+    if (!parsed.ParseFromString(b)) return true;
+    return Throws([&] { CheckFields(parsed, "cs.pb"); }).code != ExitCode::kOk;
+  };
+  // A non-finite double deep inside, an enum value the schema does not name, an unknown field, a
+  // known field in another wire type (which the parser keeps as an unknown field).
+  fmp::v1::CSpace nan = cs;
+  nan.mutable_slabs(0)->set_phi_end(NAN);
+  fmp::v1::CSpace bad_enum = cs;
+  bad_enum.mutable_cedges(1)->set_kind(static_cast<fmp::v1::CEdge::Kind>(17));
+  const std::string unknown = bytes + std::string("\x98\x06\x01", 3);     // field 99, varint 1
+  const std::string mistyped = bytes + std::string("\x18\x05", 2);         // field 3 (a double) as a varint
+  for (const std::string& b : {nan.SerializeAsString(), bad_enum.SerializeAsString(), unknown, mistyped}) {
+    EXPECT_FALSE(BinaryFieldsOk(type, b.data(), b.size()));
+    EXPECT_TRUE(refused(b));
+  }
+  // Soundness over every single-byte change (each byte replaced by 256 values).
+  int passed = 0;
+  for (size_t i = 0; i < bytes.size(); ++i)
+    for (int v = 0; v < 256; ++v) {
+      std::string b = bytes;
+      b[i] = static_cast<char>(v);
+      if (!BinaryFieldsOk(type, b.data(), b.size())) continue;
+      ++passed;
+      fmp::v1::CSpace parsed;
+      if (!parsed.ParseFromString(b)) continue;
+      ASSERT_EQ(Throws([&] { CheckFields(parsed, "cs.pb"); }).message, "") << "byte " << i << " = " << v;
+    }
+  EXPECT_GT(passed, 0);
+}
+
 // A Cc-graph on SmallCSpace's one item: its middle (mid-slab), two flat nodes at the slab's end
 // phi = 1 joined by a flat arc, and the pair of flat nodes unjoined by an in-item arc.
 fmp::v1::Graph SmallGraph() {

@@ -5,7 +5,9 @@ cspace and graph it was drawn from (both converted with `fmp-pb convert --to jso
 The SVG must parse as XML and hold one panel (<g class="panel" data-slab=S>). It must draw one
 <circle class="cf-node ..."> per Cf-node that belongs to a prism of slab S ("overlap" for the
 slab-overlap nodes, "mid" for the others), at the node's (x, y) (the mapping is taken from the
-first node), and one <line class="cf-arc"> per Cf-arc in a prism of slab S. Prints
+first node), and one <line class="cf-arc"> per Cf-arc in a prism of slab S: the Cf-graph's arcs
+are implied (graph.proto), one between every two nodes of a prism, less the pairs the graph lists
+as unjoined; each line must join the drawn places of two nodes of one prism of the slab. Prints
 `slab S: N nodes, K overlap, M arcs` so that the test can FileCheck it.
 """
 import json
@@ -32,7 +34,16 @@ def main():
     cf = graph.get("cf", {})
     nodes = [n for n in cf.get("nodes", []) if prisms & set(n.get("cells", []))]
     overlap = [n for n in nodes if n.get("kind") == "KIND_SLAB_OVERLAP"]
-    arcs = [a for a in cf.get("arcs", []) if a.get("cell", 0) in prisms]
+    in_prism = {}
+    for i, n in enumerate(cf.get("nodes", [])):
+        for c in n.get("cells", []):
+            if c in prisms:
+                in_prism.setdefault(c, []).append(i)
+    unjoined = {(u.get("cell", 0), u.get("a", 0), u.get("b", 0)) for u in cf.get("unjoined", [])}
+    arcs = [(c, a, b) for c, members in in_prism.items() for k, a in enumerate(members) for b in members[k + 1:]
+            if (c, a, b) not in unjoined]
+    if cf.get("arcs"):
+        fail("the Cf-graph writes %d arcs: only the Cc-graph has arcs along C-edges or flat" % len(cf["arcs"]))
     circles = [c for c in doc.getElementsByTagName("circle") if c.getAttribute("class").startswith("cf-node")]
     lines = [l for l in doc.getElementsByTagName("line") if l.getAttribute("class") == "cf-arc"]
     if len(circles) != len(nodes):
@@ -55,6 +66,16 @@ def main():
         for x, y, px, py in pts:
             if abs(a + s * x - px) > 0.05 or abs(b - s * y - py) > 0.05:
                 fail("a Cf-node at (%g, %g) is drawn at (%g, %g)" % (x, y, px, py))
+        # Every line joins two nodes of one prism of the slab, at their drawn places.
+        all_nodes = cf.get("nodes", [])
+        place = lambda i: (a + s * all_nodes[i].get("x", 0.0), b - s * all_nodes[i].get("y", 0.0))
+        pairs = [(place(u), place(v)) for _, u, v in arcs]
+        for l in lines:
+            ends = ((float(l.getAttribute("x1")), float(l.getAttribute("y1"))),
+                    (float(l.getAttribute("x2")), float(l.getAttribute("y2"))))
+            near = lambda p, q: abs(p[0] - q[0]) <= 0.05 and abs(p[1] - q[1]) <= 0.05
+            if not any((near(ends[0], p) and near(ends[1], q)) or (near(ends[0], q) and near(ends[1], p)) for p, q in pairs):
+                fail("a Cf-arc line from (%g, %g) to (%g, %g) joins no two nodes of one prism" % (ends[0] + ends[1]))
     print("slab %d: %d nodes, %d overlap, %d arcs" % (slab, len(nodes), len(overlap), len(arcs)))
 
 
