@@ -1,6 +1,7 @@
 // plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
 // (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
 #include <google/protobuf/arena.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <ctime>
@@ -8,8 +9,11 @@
 #include <sys/resource.h>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
+#include "command_line.h"
 #include "common/cli.h"
+#include "common/status_line.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
 #include "io/task.h"
@@ -58,6 +62,9 @@ int main(int argc, char** argv) {
       fmp::UsageError("--explain prints to stdout: write the plan to a file with -o");
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
+    // The stage and the time so far on a terminal, for large decompositions (common/status_line.h).
+    auto status = std::make_unique<fmp::StatusLine>(spec.name, !args.quiet() && isatty(STDERR_FILENO));
+    status->Stage("reading the inputs");
     fmp::io::TaskModel task = fmp::io::LoadTask(task_path);
     // The two large inputs on an arena: parsed without a heap allocation per message, freed at once.
     google::protobuf::Arena arena(fmp::io::LargeArtefactArenaOptions());
@@ -69,17 +76,20 @@ int main(int argc, char** argv) {
     fmp::io::CheckLineage(graph.header(), graph_path, "cspace", cspace_digest, cspace_path);
     fmp::io::ValidateGraphFor(graph, graph_path, cspace);
     const std::clock_t cpu_read = std::clock();
+    status->Stage("indexing the C-space");
     fmp::cspace::CSpaceIndex index(cspace, cspace_path);
+    status->Stage(args.Has("nominal") ? "Find-Path" : "Path-Synthesis (Find-Path, Arc-Evaluation, Find-Patches)");
     fmp::v1::Plan plan;
     fmp::planning::SynthesisStats stats;
     if (args.Has("nominal")) {
       plan = fmp::planning::SynthesizeNominal(task, index, graph);
     } else {
-      const std::string scale = args.Get("uncertainty-scale");
+      const double scale = fmp::tools::UncertaintyScaleOption(args);
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
-      options.uncertainty_scale = args.GetDouble("uncertainty-scale");
+      options.uncertainty_scale = scale;
       plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
     }
+    status.reset();
     if (args.verbose()) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused\n",

@@ -1,4 +1,5 @@
-// SHA-256 (FIPS 180-4), for artefact lineage digests. Not for security.
+// SHA-256 digests for artefact lineage and payload integrity, computed by OpenSSL's libcrypto
+// (EVP_sha256). Not used for security: a digest names content, it does not authenticate it.
 #pragma once
 
 #include <cstddef>
@@ -6,15 +7,8 @@
 
 namespace fmp {
 
-// Lower-case hex SHA-256 of the bytes: by the processor's SHA extensions where it has them (x86
-// SHA-NI, about 1.5 GB/s here), otherwise by the portable code (about 250 MB/s).
+// Lower-case hex SHA-256 of the bytes.
 std::string Sha256Hex(const std::string& bytes);
 std::string Sha256Hex(const char* data, size_t size);
-
-namespace internal {
-// The portable code alone, and whether Sha256Hex uses the hardware (for the tests).
-std::string Sha256HexPortable(const char* data, size_t size);
-bool Sha256UsesHardware();
-}  // namespace internal
 
 }  // namespace fmp
