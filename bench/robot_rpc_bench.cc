@@ -121,10 +121,12 @@ void Measure(const std::string& exe, const io::TaskModel& task, const std::strin
              const std::string& transport, int trials, std::uint64_t seed, std::vector<Row>& rows) {
   RobotSim server(exe, task.path, listen);
   robot_rpc::RemoteTrialRobot robot(server.address, robot_rpc::TaskDigest(task), robot_rpc::TaskPeriod(task));
-  rows.push_back({transport, "step (command + read)",
-                  TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) { return robot.Step(v); })});
+  rows.push_back({transport, "step (command + read + truth)",
+                  TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
+                    return robot.Step({v, {}}).measured;
+                  })});
   rows.push_back({transport, "command, then read", TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
-                    robot.Command(v);
+                    robot.Command({v, {}});
                     return robot.Read();
                   })});
 }
@@ -157,7 +159,7 @@ int main(int argc, char** argv) {
   {
     sim::InProcessTrialRobot local(task);
     rows.push_back({"in process", "command, then read", TimeTrials(local, trials, seed, [&](const std::array<double, 3>& v) {
-                      local.Command(v);
+                      local.Command({v, {}});
                       return local.Read();
                     })});
   }

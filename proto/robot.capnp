@@ -18,7 +18,9 @@
 using Cxx = import "/capnp/c++.capnp";
 $Cxx.namespace("fmp::rpc::v1");
 
-const protocolVersion :UInt32 = 1;
+const protocolVersion :UInt32 = 2;
+# 2: command and step carry the damping of the force controller for the period; step answers the
+# truth too (one round trip per control period).
 
 struct Pose {
   # world_from_gripper: x mm, y mm, phi rad.
@@ -98,10 +100,13 @@ interface TrialRobot {
   # reset fails.
   reset @0 (spec :TrialSpec) -> (world :TrialWorld);
   read @1 () -> (measured :Measured);
-  command @2 (velocity :Vec3) -> ();
-  # Holds the velocity (x mm/s, y mm/s, phi rad/s) for one control period; answered once the
-  # period has been simulated (a real robot: once it has elapsed).
-  step @3 (velocity :Vec3) -> (measured :Measured);
-  # command, then read: the control loop's round trip in one call.
+  command @2 (velocity :Vec3, damping :Vec3) -> ();
+  # Holds the velocity (x mm/s, y mm/s, phi rad/s) for one control period with B's diagonal
+  # `damping` (b_x, b_y, b_phi) in q = (x, y, rho phi), N*s/mm, as the force controller's
+  # damping (sim::PeriodCommand: an entry 0, or no damping, takes the task's control.damping);
+  # answered once the period has been simulated (a real robot: once it has elapsed).
+  step @3 (velocity :Vec3, damping :Vec3) -> (measured :Measured, truth :Truth);
+  # command, then read, then truth: the control loop's round trip in one call
+  # (sim::TrialRobot::Step).
   truth @4 () -> (truth :Truth);
 }

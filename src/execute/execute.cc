@@ -32,8 +32,19 @@ Sensing GetSensoryInformation(sim::TrialRobot& robot) {
   return s;
 }
 
-// Execute-motion (thesis 4.5.1): the commanded velocity held for one control period.
-void ExecuteMotion(sim::TrialRobot& robot, const motion::Vec3& velocity) { robot.Command(velocity); }
+// Execute-motion (thesis 4.5.1): the commanded velocity held for one control period with the
+// damping of the robot's force controller, and Get-sensory-information after it, in one step of the
+// robot (one round trip over a link).
+Sensing ExecuteMotion(sim::TrialRobot& robot, const sim::PeriodCommand& command) {
+  sim::StepResult r = robot.Step(command);
+  Sensing s;
+  s.measured = r.measured;
+  s.truth = r.truth;
+  return s;
+}
+
+// The damping the commands give the force controller (B's diagonal in q, N*s/mm).
+std::array<double, 3> CommandsDamping(const fmp::v1::Commands& c) { return {c.damping(0), c.damping(1), c.damping(2)}; }
 
 fmp::v1::Configuration ConfigurationOf(const geometry::Pose& p) {
   fmp::v1::Configuration c;
@@ -297,8 +308,7 @@ bool Trial::FollowPositionPath(int i) {
 
 // Execute-motion, Get-sensory-information, and the failure conditions seen in the new state.
 bool Trial::Advance(const motion::Vec3& velocity, int i) {
-  ExecuteMotion(robot_, velocity);
-  s_ = GetSensoryInformation(robot_);
+  s_ = ExecuteMotion(robot_, {velocity, CommandsDamping(f_.commands())});
   ++periods_;
   auto& sum = out_.summary;
   sum.set_peak_force_n(std::max(sum.peak_force_n(), s_.truth.contact_force_n));

@@ -268,7 +268,7 @@ class WorldRobot : public sim::TrialRobot {
   explicit WorldRobot(sim::World world) : world_(std::move(world)) {}
   double period_s() const override { return world_.period_s; }
   sim::Measured Read() override { return robot_->Read(); }
-  void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
+  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
     sim::TrialWorld w;
@@ -377,10 +377,10 @@ class FailingRobot : public sim::TrialRobot {
       : robot_(std::move(task)), commands_(std::move(commands)), fail_at_(fail_at) {}
   double period_s() const override { return robot_.period_s(); }
   sim::Measured Read() override { return robot_.Read(); }
-  void Command(const std::array<double, 3>& v) override {
+  void Command(const sim::PeriodCommand& c) override {
     if (commands_->fetch_add(1) >= fail_at_)
       throw Error(ExitCode::kIoError, "unix:/nowhere", "lost the connection to the robot during command");
-    robot_.Command(v);
+    robot_.Command(c);
   }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override { return robot_.Reset(spec); }
   sim::Truth truth() override { return robot_.truth(); }

@@ -88,7 +88,7 @@ MotionRun FollowMotion(sim::SimulatedRobot& robot, const Follower& f, int i,
       if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
       break;
     }
-    robot.Command(ComputeMotion(f, i, c, meas.force));
+    robot.Command({ComputeMotion(f, i, c, meas.force), {}});
     const geometry::Pose& p = robot.real_pose();
     auto [mm, deg] = Deviation(f.model(), arc, {p.x, p.y, p.phi_rad}, rho);
     run.max_mm = std::max(run.max_mm, mm);

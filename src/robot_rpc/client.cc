@@ -198,20 +198,26 @@ sim::Measured RemoteTrialRobot::Read() {
   });
 }
 
-void RemoteTrialRobot::Command(const std::array<double, 3>& velocity) {
-  Run("command", call_timeout_s_, [&velocity](wire::TrialRobot::Client& robot) {
+void RemoteTrialRobot::Command(const sim::PeriodCommand& command) {
+  Run("command", call_timeout_s_, [&command](wire::TrialRobot::Client& robot) {
     auto request = robot.commandRequest();
-    ToWire(velocity, request.initVelocity());
+    ToWire(command.velocity, request.initVelocity());
+    ToWire(command.damping, request.initDamping());
     return request.send().then([](capnp::Response<wire::TrialRobot::CommandResults>&&) {});
   });
 }
 
-sim::Measured RemoteTrialRobot::Step(const std::array<double, 3>& velocity) {
-  return Run("step", call_timeout_s_, [&velocity](wire::TrialRobot::Client& robot) {
+sim::StepResult RemoteTrialRobot::Step(const sim::PeriodCommand& command) {
+  return Run("step", call_timeout_s_, [&command](wire::TrialRobot::Client& robot) {
     auto request = robot.stepRequest();
-    ToWire(velocity, request.initVelocity());
-    return request.send().then(
-        [](capnp::Response<wire::TrialRobot::StepResults>&& r) { return FromWire(r.getMeasured()); });
+    ToWire(command.velocity, request.initVelocity());
+    ToWire(command.damping, request.initDamping());
+    return request.send().then([](capnp::Response<wire::TrialRobot::StepResults>&& r) {
+      sim::StepResult out;
+      out.measured = FromWire(r.getMeasured());
+      out.truth = FromWire(r.getTruth());
+      return out;
+    });
   });
 }
 

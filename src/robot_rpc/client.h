@@ -54,11 +54,11 @@ class RemoteTrialRobot : public sim::TrialRobot {
 
   double period_s() const override { return period_s_; }
   sim::Measured Read() override;
-  void Command(const std::array<double, 3>& velocity) override;
+  void Command(const sim::PeriodCommand& command) override;
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override;
   sim::Truth truth() override;
-  // Command, then Read, in one round trip (the control loop's).
-  sim::Measured Step(const std::array<double, 3>& velocity);
+  // Command, then Read, then truth, in one round trip (the control loop's).
+  sim::StepResult Step(const sim::PeriodCommand& command) override;
 
   const std::string& address() const { return address_; }
   double call_timeout_s() const { return call_timeout_s_; }

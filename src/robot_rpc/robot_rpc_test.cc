@@ -82,24 +82,35 @@ struct Trace {
   std::vector<sim::Truth> truth;
 };
 
-// Runs one trial of `periods` periods; `step` lets the remote robot use its one-call round trip
-// on every other period (Command then Read otherwise), which must not change anything.
-Trace RunTrial(sim::TrialRobot& robot, const sim::TrialSpec& spec, int periods, bool step = false) {
+// The force controller's damping for period k (B's diagonal in q, N*s/mm): each entry varied on
+// its own, 0 (the task's) on every third period, so that a robot that drops it, swaps its entries
+// or reads it for another period runs another trial.
+std::array<double, 3> DampingOf(int k) {
+  if (k % 3 == 2) return {0, 0, 0};
+  return {0.5 + 0.25 * (k % 4), 2.0 - 0.5 * (k % 3), k % 2 ? 0.75 : 0.0};
+}
+
+// Runs one trial of `periods` periods; `step` uses the one-call round trip (TrialRobot::Step:
+// command, read, truth) on every other period (Command, Read, truth otherwise), which must not
+// change anything; `damped` sends DampingOf(k) with every command (the task's damping otherwise).
+Trace RunTrial(sim::TrialRobot& robot, const sim::TrialSpec& spec, int periods, bool step = false,
+               bool damped = false) {
   Trace t;
   t.world = robot.Reset(spec);
   sim::Measured m = robot.Read();
   t.measured.push_back(m);
   for (int k = 0; k < periods; ++k) {
-    std::array<double, 3> v = Policy(t.world, m);
-    auto* remote = dynamic_cast<RemoteTrialRobot*>(&robot);
-    if (step && remote && k % 2 == 1) {
-      m = remote->Step(v);
+    const sim::PeriodCommand command{Policy(t.world, m), damped ? DampingOf(k) : std::array<double, 3>{}};
+    if (step && k % 2 == 1) {
+      const sim::StepResult r = robot.Step(command);
+      m = r.measured;
+      t.truth.push_back(r.truth);
     } else {
-      robot.Command(v);
+      robot.Command(command);
       m = robot.Read();
+      t.truth.push_back(robot.truth());
     }
     t.measured.push_back(m);
-    t.truth.push_back(robot.truth());
   }
   return t;
 }
@@ -169,6 +180,25 @@ TEST(RobotRpcTest, RemoteRobotGivesTheInProcessSequenceBitForBit) {
   ExpectSame(RunTrial(local, nominal, 50), RunTrial(*remote, nominal, 50));
 }
 
+// The damping of the force controller, sent with each command (command and step alike), gives the
+// in-process robot's trial bit for bit; and it is not ignored: the damped trial is another one.
+TEST(RobotRpcTest, TheDampingSentOverRpcGivesTheInProcessTrialBitForBit) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  auto remote = Remote(server.address());
+  sim::InProcessTrialRobot local(Task());
+  const Trace expected = RunTrial(local, Spec(1), 200, /*step=*/false, /*damped=*/true);
+  EXPECT_GT(ContactPeriods(expected), 50);
+  ExpectSame(expected, RunTrial(*remote, Spec(1), 200, /*step=*/true, /*damped=*/true));
+  ExpectSame(expected, RunTrial(local, Spec(1), 200, /*step=*/true, /*damped=*/true));
+  const Trace undamped = RunTrial(local, Spec(1), 200);
+  int differ = 0;
+  for (size_t k = 0; k < expected.measured.size(); ++k)
+    differ += Bits(expected.measured[k].force[0]) != Bits(undamped.measured[k].force[0]) ||
+              Bits(expected.measured[k].config[1]) != Bits(undamped.measured[k].config[1]);
+  EXPECT_GT(differ, 50) << "the damping changed nothing";
+}
+
 TEST(RobotRpcTest, TheSequenceDependsOnTheWorldSeed) {
   // The check above would pass for a server ignoring the spec only if every world were the same.
   sim::InProcessTrialRobot local(Task());
@@ -225,7 +255,7 @@ TEST(RobotRpcTest, TheFactoryConnectsARobotOfItsOwnPerCall) {
   ta.world = a->Reset(Spec(2));
   ta.measured.push_back(a->Read());
   for (int k = 0; k < 30; ++k) {
-    a->Command(Policy(ta.world, ta.measured.back()));
+    a->Command({Policy(ta.world, ta.measured.back()), {}});
     if (k == 10) ExpectSame(RunTrial(local, Spec(5), 30), RunTrial(*b, Spec(5), 30));
     ta.measured.push_back(a->Read());
     ta.truth.push_back(a->truth());
@@ -271,11 +301,18 @@ TEST(RobotRpcTest, RefusedCallsLeaveTheRobotUsable) {
   }
   remote->Reset(Spec(1));
   try {
-    remote->Command({NAN, 0, 0});
+    remote->Command({{NAN, 0, 0}, {}});
     FAIL() << "a non-finite velocity was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kDataError);
     EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  try {
+    remote->Step({{1, 0, 0}, {1, -2, 1}});
+    FAIL() << "a negative damping was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataError);
+    EXPECT_NE(std::string(e.what()).find("negative or not finite"), std::string::npos) << e.what();
   }
   sim::InProcessTrialRobot local(Task());
   ExpectSame(RunTrial(local, Spec(1), 20), RunTrial(*remote, Spec(1), 20));
@@ -428,12 +465,12 @@ TEST(RobotRpcFaultTest, AServerKilledMidTrialFailsTheCallClearly) {
   auto remote = Remote(child.address());
   sim::TrialWorld world = remote->Reset(Spec(1));
   sim::Measured m = remote->Read();
-  for (int k = 0; k < 20; ++k) m = remote->Step(Policy(world, m));
+  for (int k = 0; k < 20; ++k) m = remote->Step({Policy(world, m), {}}).measured;
   kill(child.pid(), SIGKILL);
   child.Wait();
   auto start = Clock::now();
   try {
-    remote->Step(Policy(world, m));
+    remote->Step({Policy(world, m), {}});
     FAIL() << "a call to a killed server answered";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kIoError);
@@ -467,7 +504,7 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
   kill(child.pid(), SIGSTOP);
   auto start = Clock::now();
   try {
-    remote->Step(Policy(world, m));
+    remote->Step({Policy(world, m), {}});
     FAIL() << "a stopped server answered";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kIoError);
@@ -497,7 +534,7 @@ TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) 
       sim::TrialWorld world = robot->Reset(Spec(1));
       sim::Measured m = robot->Read();
       for (;;) {
-        m = robot->Step(Policy(world, m));
+        m = robot->Step({Policy(world, m), {}}).measured;
         if (m.t_s > 5) {
           robot->Reset(Spec(1));
           m = robot->Read();

@@ -71,12 +71,18 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
     return Answer("read", [&] { ToWire(robot_.Read(), context.getResults().initMeasured()); });
   }
   kj::Promise<void> command(CommandContext context) override {
-    return Answer("command", [&] { Command(FromWire(context.getParams().getVelocity())); });
+    return Answer("command", [&] {
+      auto params = context.getParams();
+      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
+    });
   }
   kj::Promise<void> step(StepContext context) override {
     return Answer("step", [&] {
-      Command(FromWire(context.getParams().getVelocity()));
-      ToWire(robot_.Read(), context.getResults().initMeasured());
+      auto params = context.getParams();
+      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
+      auto results = context.getResults();
+      ToWire(robot_.Read(), results.initMeasured());
+      ToWire(robot_.truth(), results.initTruth());
     });
   }
   kj::Promise<void> truth(TruthContext context) override {
@@ -84,9 +90,11 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
   }
 
  private:
-  void Command(const std::array<double, 3>& v) {
+  void Command(const std::array<double, 3>& v, const std::array<double, 3>& damping) {
     RequireFinite("the velocity", v);
-    robot_.Command(v);
+    sim::PeriodCommand command{v, damping};
+    sim::EffectiveDamping(command, {1, 1, 1});  // refuses a negative or non-finite damping here
+    robot_.Command(command);
   }
 
   sim::InProcessTrialRobot robot_;

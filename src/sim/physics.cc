@@ -130,9 +130,9 @@ QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
 // contact instead would leave the LCP degenerate, and near-parallel edges nearly so, which costs
 // Lemke its precision. A contact whose N repeats an earlier one's (the same vertex on two
 // collinear edges) adds nothing and carries no force.
-Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc) const {
+Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc, const Vec3& damping) const {
   const int k = static_cast<int>(contacts.size());
-  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  Eigen::Vector3d A(1 / damping[0], 1 / damping[1], 1 / damping[2]);
   std::vector<int> used, group_of(k, -1);  // the contacts in the LCP; each one's group
   std::vector<int> group_first;            // a contact of each group (its T)
   for (int i = 0; i < k; ++i) {
@@ -212,16 +212,18 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
   return r;
 }
 
-Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const {
-  return SolveContacts(FindContacts(scene_, pose, kContactDistanceMm), commanded_q);
+Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const { return Solve(pose, commanded_q, damping_); }
+
+Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q, const Vec3& damping) const {
+  return SolveContacts(FindContacts(scene_, pose, kContactDistanceMm), commanded_q, damping);
 }
 
 // Post-stabilisation: the loaded contacts, which the screw motion carries off their edge line at
 // second order in the step (and rounding over many steps), are put back on it along the damper
 // metric, dq = -A J^T (J A J^T)^+ g over their gaps g.
-Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) const {
+Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded, const Vec3& damping) const {
   if (loaded.empty()) return pose;
-  Eigen::Vector3d A(1 / damping_[0], 1 / damping_[1], 1 / damping_[2]);
+  Eigen::Vector3d A(1 / damping[0], 1 / damping[1], 1 / damping[2]);
   for (int pass = 0; pass < kProjectionPasses; ++pass) {
     // Every loaded contact is a row, the ones already on their line with target 0 too: moving
     // one contact onto its line must not push another off (or into the other object).
@@ -250,7 +252,7 @@ Pose QuasiStatic::Project(Pose pose, const std::vector<ContactState>& loaded) co
 // velocity; free motion follows the planner's straight C-arcs), except while a contact sticks, when
 // M turns about it: the screw about the instantaneous centre, which is that contact point, keeps
 // it fixed exactly where the straight line would drift off at second order.
-Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h) const {
+Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h, const Vec3& damping) const {
   std::vector<ContactState> loaded;
   for (const ContactState& s : r.contacts) {
     if (s.mode != ContactState::Mode::kSeparating) loaded.push_back(s);
@@ -260,16 +262,18 @@ Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h) const {
                   ? ScrewMotion(pose, v, scene_.rho_mm_per_rad, h)
                   : Pose{pose.x + h * v[0], pose.y + h * v[1],
                          pose.phi_rad + h * v[2] / scene_.rho_mm_per_rad};
-  return Project(next, loaded);
+  return Project(next, loaded, damping);
 }
 
-Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
+Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const { return Run(start, vc, dt, damping_); }
+
+Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt, const Vec3& damping) const {
   Advance out;
   out.pose = start;
   double t = 0;
   while (t < dt && out.sub_steps < kMaxSubSteps) {
     ++out.sub_steps;
-    Response r = Solve(out.pose, vc);
+    Response r = Solve(out.pose, vc, damping);
     if (!r.solved) ++out.lcp_failures;
     out.max_reaction_power = std::max(out.max_reaction_power, r.reaction_power);
     double speed = PointSpeedBound(scene_, r.velocity_q);
@@ -278,7 +282,7 @@ Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
       t = dt;
       break;
     }
-    Pose end = Move(out.pose, r, h);
+    Pose end = Move(out.pose, r, h, damping);
     double depth = PenetrationDepth(scene_, end);
     if (depth <= kPenetrationToleranceMm) {
       out.pose = end;
@@ -291,7 +295,7 @@ Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
     Pose lo_pose = out.pose;
     while (speed * (hi - lo) > kEventLocationMm) {
       double mid = 0.5 * (lo + hi);
-      Pose p = Move(out.pose, r, mid);
+      Pose p = Move(out.pose, r, mid, damping);
       double d = PenetrationDepth(scene_, p);
       if (d <= kPenetrationToleranceMm) {
         lo = mid, lo_pose = p;
@@ -309,7 +313,7 @@ Advance QuasiStatic::Run(const Pose& start, const Vec3& vc, double dt) const {
     t += lo;
   }
   out.simulated_s = t;
-  out.response = Solve(out.pose, vc);
+  out.response = Solve(out.pose, vc, damping);
   return out;
 }
 

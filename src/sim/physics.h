@@ -66,18 +66,22 @@ class QuasiStatic {
   QuasiStatic(const World& world);
   QuasiStatic(Scene scene, Vec3 damping, double mu);
 
-  // The damper's response at a configuration to a commanded velocity in q.
+  // The damper's response at a configuration to a commanded velocity in q (with the damping given
+  // at construction, or B's diagonal `damping` in q, N*s/mm).
   Response Solve(const geometry::Pose& pose, const Vec3& commanded_q) const;
-  // Holds the commanded velocity for dt seconds from pose.
+  Response Solve(const geometry::Pose& pose, const Vec3& commanded_q, const Vec3& damping) const;
+  // Holds the commanded velocity for dt seconds from pose (damping as for Solve).
   Advance Run(const geometry::Pose& pose, const Vec3& commanded_q, double dt) const;
+  Advance Run(const geometry::Pose& pose, const Vec3& commanded_q, double dt, const Vec3& damping) const;
 
   const Scene& scene() const { return scene_; }
   double mu() const { return mu_; }
+  const Vec3& damping() const { return damping_; }
 
  private:
-  Response SolveContacts(const std::vector<Contact>& contacts, const Vec3& commanded_q) const;
-  geometry::Pose Project(geometry::Pose pose, const std::vector<ContactState>& loaded) const;
-  geometry::Pose Move(const geometry::Pose& pose, const Response& r, double h) const;
+  Response SolveContacts(const std::vector<Contact>& contacts, const Vec3& commanded_q, const Vec3& damping) const;
+  geometry::Pose Project(geometry::Pose pose, const std::vector<ContactState>& loaded, const Vec3& damping) const;
+  geometry::Pose Move(const geometry::Pose& pose, const Response& r, double h, const Vec3& damping) const;
 
   Scene scene_;
   Vec3 damping_;

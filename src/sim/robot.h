@@ -15,6 +15,17 @@ struct Measured {
   std::array<double, 3> force{};      // measured generalized force on M (f_x N, f_y N, tau N*mm)
 };
 
+// What the robot is told for one control period: the velocity to hold, and the damping its force
+// controller applies meanwhile (the generalized damper of thesis eq. 4.1, v_o = v_c + A f with
+// A = B^-1: the accommodation the planner chose for the motion).
+struct PeriodCommand {
+  std::array<double, 3> velocity{};  // x mm/s, y mm/s, phi rad/s
+  // The diagonal of B in q = (x, y, rho phi): (b_x, b_y, b_phi), N*s/mm. An entry 0 takes the
+  // task's control.damping for that entry (all 0: the task's damping); a negative or non-finite
+  // entry is refused.
+  std::array<double, 3> damping{};
+};
+
 class Robot {
  public:
   virtual ~Robot() = default;
@@ -22,8 +33,12 @@ class Robot {
   virtual double period_s() const = 0;
   // Reads the sensors (configuration and force) at the current time.
   virtual Measured Read() = 0;
-  // Commands a velocity (x mm/s, y mm/s, phi rad/s) held for one control period, then returns.
-  virtual void Command(const std::array<double, 3>& velocity) = 0;
+  // Holds the command's velocity for one control period with its damping, then returns.
+  virtual void Command(const PeriodCommand& command) = 0;
 };
+
+// The damping a robot applies for a command: the command's entries, its zeros replaced by the
+// task's (task_damping). Throws std::invalid_argument for a negative or non-finite entry.
+std::array<double, 3> EffectiveDamping(const PeriodCommand& command, const std::array<double, 3>& task_damping);
 
 }  // namespace fmp::sim

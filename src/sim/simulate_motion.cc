@@ -120,7 +120,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
   out.periods = static_cast<int>(std::ceil(horizon_s / world.period_s - kPeriodRounding));
   std::array<double, 3> v = FromQ(vc, rho);
   for (int k = 0; k < out.periods; ++k) {
-    robot.Command(v);
+    robot.Command({v, {}});
     Measured m = robot.Read();
     const Advance& a = robot.last_advance();
     out.stalled = out.stalled || a.stalled;

@@ -46,7 +46,7 @@ TEST(SimulatedRobotTest, ReadsTheOffsetConfigurationAndBoundedNoise) {
     // Free space: the reaction is zero, the reading is the noise alone.
     EXPECT_LE(std::hypot(m.force[0], m.force[1]), 0.5);
     EXPECT_LE(std::fabs(m.force[2]), 10);
-    robot.Command({1.0, 2.0, 0.01});
+    robot.Command({{1.0, 2.0, 0.01}, {}});
   }
   // 50 free periods: the configuration moved by 50 T v along a straight line in C.
   EXPECT_NEAR(robot.real_pose().x, 50 * 0.032 * 1.0, 1e-12);
@@ -57,7 +57,7 @@ TEST(SimulatedRobotTest, ReadsTheOffsetConfigurationAndBoundedNoise) {
 TEST(SimulatedRobotTest, ResetReplaysTheSameNoise) {
   SimulatedRobot robot(BlockOverFloor(0.3), {0, 20, 0});
   Measured a = robot.Read();
-  robot.Command({0, -1, 0});
+  robot.Command({{0, -1, 0}, {}});
   robot.Reset({0, 20, 0});
   Measured b = robot.Read();
   EXPECT_EQ(a.force, b.force);

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "common/error.h"
 
 namespace fmp::sim {
 
@@ -34,8 +37,21 @@ Measured SimulatedRobot::Read() {
   return m;
 }
 
-void SimulatedRobot::Command(const std::array<double, 3>& velocity) {
-  last_ = physics_.Run(pose_, ToQ(velocity, world_.rho_mm_per_rad), world_.period_s);
+std::array<double, 3> EffectiveDamping(const PeriodCommand& command, const std::array<double, 3>& task_damping) {
+  std::array<double, 3> out;
+  for (int k = 0; k < 3; ++k) {
+    const double b = command.damping[k];
+    if (!std::isfinite(b) || b < 0)
+      throw std::invalid_argument("the damping (" + Num(command.damping[0]) + ", " + Num(command.damping[1]) + ", " +
+                                  Num(command.damping[2]) + ") N*s/mm has an entry that is negative or not finite");
+    out[k] = b > 0 ? b : task_damping[k];
+  }
+  return out;
+}
+
+void SimulatedRobot::Command(const PeriodCommand& command) {
+  last_ = physics_.Run(pose_, ToQ(command.velocity, world_.rho_mm_per_rad), world_.period_s,
+                       EffectiveDamping(command, world_.damping));
   pose_ = last_.pose;
   t_s_ += world_.period_s;
   max_depth_mm_ = std::max(max_depth_mm_, last_.max_depth_mm);
@@ -53,9 +69,9 @@ Measured InProcessTrialRobot::Read() {
   return robot_->Read();
 }
 
-void InProcessTrialRobot::Command(const std::array<double, 3>& velocity) {
+void InProcessTrialRobot::Command(const PeriodCommand& command) {
   if (!robot_) throw std::logic_error("InProcessTrialRobot::Command before Reset");
-  robot_->Command(velocity);
+  robot_->Command(command);
 }
 
 TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {

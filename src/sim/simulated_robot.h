@@ -1,7 +1,8 @@
 // The in-process simulated robot (DESIGN.md section 6): sim::Robot over a sampled world. Read()
 // gives the sensed configuration (the real one plus the world's sensing offset) and the sensed
-// generalized force (the damper's reaction plus bounded noise); Command(v) holds v for one control
-// period of quasi-static physics (physics.h).
+// generalized force (the damper's reaction plus bounded noise); Command holds its velocity for one
+// control period of quasi-static physics (physics.h) under its damping (the world's, the task's
+// control.damping, for a zero entry).
 #pragma once
 
 #include <memory>
@@ -23,7 +24,7 @@ class SimulatedRobot : public Robot {
 
   double period_s() const override { return world_.period_s; }
   Measured Read() override;
-  void Command(const std::array<double, 3>& velocity) override;
+  void Command(const PeriodCommand& command) override;
   // Back to a real configuration at t = 0, at rest, the noise stream restarted.
   void Reset(const geometry::Pose& real_start);
 
@@ -49,7 +50,7 @@ class InProcessTrialRobot : public TrialRobot {
   explicit InProcessTrialRobot(io::TaskModel task);
   double period_s() const override;
   Measured Read() override;
-  void Command(const std::array<double, 3>& velocity) override;
+  void Command(const PeriodCommand& command) override;
   TrialWorld Reset(const TrialSpec& spec) override;
   Truth truth() override;
   // The world of the last Reset (empty before it).

@@ -47,12 +47,28 @@ struct Truth {
   bool goal_contacts_held = false;
 };
 
+// What the executor needs after each control period: the measurement (Get-sensory-information) and
+// the truth its judge reads.
+struct StepResult {
+  Measured measured;
+  Truth truth;
+};
+
 class TrialRobot : public Robot {
  public:
   // Puts the robot into the trial's world at rest at spec.real_start, time 0, the sensor noise
   // stream restarted.
   virtual TrialWorld Reset(const TrialSpec& spec) = 0;
   virtual Truth truth() = 0;
+  // One control period: Command, then Read, then truth, in that order (the same noise is drawn as
+  // by the three calls). A robot across a link answers it in one round trip.
+  virtual StepResult Step(const PeriodCommand& command) {
+    Command(command);
+    StepResult out;
+    out.measured = Read();
+    out.truth = truth();
+    return out;
+  }
 };
 
 }  // namespace fmp::sim
