@@ -92,7 +92,7 @@ file(MAKE_DIRECTORY ${CAPNPC_OUTPUT_DIR})
 capnp_generate_cpp(FMP_CAPNP_SRCS FMP_CAPNP_HDRS ${CMAKE_SOURCE_DIR}/proto/robot.capnp)
 set_source_files_properties(${FMP_CAPNP_SRCS} PROPERTIES COMPILE_OPTIONS -w)
 fmp_module(robot_rpc
-  SOURCES robot_rpc/address.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
+  SOURCES robot_rpc/address.cc robot_rpc/buffered_stream.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
           ${FMP_CAPNP_SRCS} ${FMP_CAPNP_HDRS}
   DEPS fmp::sim CapnProto::capnp-rpc)
 target_include_directories(fmp_robot_rpc PUBLIC ${CAPNPC_OUTPUT_DIR})

@@ -4,13 +4,15 @@
 #include <kj/async-io.h>
 #include <kj/timer.h>
 
+#include <unistd.h>
+
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "common/error.h"
 #include "robot_rpc/address.h"
+#include "robot_rpc/buffered_stream.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
 #include "robot_rpc/server.h"
@@ -40,25 +42,59 @@ std::string Describe(const kj::Exception& e) { return BriefDescription(e); }
 
 }  // namespace
 
-struct RemoteTrialRobot::Loop {
-  std::thread thread;
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool started = false;
-  std::exception_ptr error;  // of connecting or the handshake
-  // Set once started; used on the loop's thread only, except the executor.
-  const kj::Executor* executor = nullptr;
-  kj::Timer* timer = nullptr;
-  wire::TrialRobot::Client* robot = nullptr;
-  kj::Own<kj::PromiseFulfiller<void>> stop;
+namespace {
 
-  void Publish(std::exception_ptr e) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      error = e;
-      started = true;
-    }
-    cv.notify_all();
+// The event loop of the calling thread, shared by every remote robot the thread holds: a robot's
+// calls run on the thread that uses it (no hand-over to a thread of its own, which cost two
+// context switches per call), and several robots in one thread share the thread's loop.
+struct ThreadIo {
+  kj::AsyncIoContext io = kj::setupAsyncIo();
+  int robots = 0;
+  pid_t pid = getpid();  // a child of fork() cannot use its parent's loop (they share its fds)
+};
+thread_local ThreadIo* thread_io = nullptr;
+
+ThreadIo& AcquireThreadIo() {
+  if (thread_io && thread_io->pid != getpid())  // kj's loop is bound to the parent's thread
+    throw std::logic_error("robot_rpc: a remote robot made in a child of fork() whose thread held one before");
+  if (!thread_io) thread_io = new ThreadIo;
+  ++thread_io->robots;
+  return *thread_io;
+}
+
+void ReleaseThreadIo() {
+  if (thread_io && --thread_io->robots == 0) {
+    delete thread_io;
+    thread_io = nullptr;
+  }
+}
+
+}  // namespace
+
+// An answer kept until the next call is sent: releasing it sends the call's Finish, which then
+// leaves in the same write as the next call (BufferedStream's coalesced writes).
+struct HeldAnswer {
+  virtual ~HeldAnswer() noexcept(false) {}
+};
+template <typename T>
+struct HeldAnswerOf final : HeldAnswer {
+  explicit HeldAnswerOf(T&& answer) : value(kj::mv(answer)) {}
+  T value;
+};
+
+// The connection: its socket (read through a buffer), its RPC system and the session's robot.
+struct RemoteTrialRobot::Loop {
+  ThreadIo* io = nullptr;
+  std::thread::id owner;
+  kj::Own<kj::AsyncIoStream> stream;
+  kj::Own<capnp::TwoPartyVatNetwork> network;
+  kj::Own<capnp::RpcSystem<capnp::rpc::twoparty::VatId>> rpc;
+  kj::Maybe<wire::TrialRobot::Client> robot;
+  std::unique_ptr<HeldAnswer> last_answer;
+
+  template <typename T>
+  void Keep(T&& answer) {
+    last_answer = std::make_unique<HeldAnswerOf<T>>(kj::mv(answer));
   }
 };
 
@@ -94,76 +130,64 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
       reset_timeout_s_(options.reset_timeout_s > 0 ? options.reset_timeout_s : kResetTimeoutS),
       loop_(std::make_unique<Loop>()) {
   Address parsed = ParseAddress(address);
-  double connect_s = options.connect_timeout_s > 0 ? options.connect_timeout_s : kConnectTimeoutS;
+  const double connect_s = options.connect_timeout_s > 0 ? options.connect_timeout_s : kConnectTimeoutS;
   Loop* L = loop_.get();
-  std::string* server_digest = &server_digest_;
-  L->thread = std::thread([=] {
+  L->owner = std::this_thread::get_id();
+  L->io = &AcquireThreadIo();
+  try {
+    kj::AsyncIoContext& io = L->io->io;
+    kj::Timer& timer = io.provider->getTimer();
     try {
-      auto io = kj::setupAsyncIo();
-      kj::Timer& timer = io.provider->getTimer();
-      kj::Own<kj::AsyncIoStream> stream;
-      try {
-        auto connecting = io.provider->getNetwork().parseAddress(KjAddress(parsed)).then(
-            [](kj::Own<kj::NetworkAddress> a) { return a->connect().attach(kj::mv(a)); });
-        stream = WithTimeout(timer, connect_s, kj::mv(connecting)).wait(io.waitScope);
-      } catch (const kj::Exception& e) {
-        throw Error(ExitCode::kIoError, address,
-                    "cannot connect to the robot: " +
-                        (IsTimeout(e) ? "no connection within " + Num(connect_s) + " s" : Describe(e)));
-      }
-      capnp::TwoPartyVatNetwork network(*stream, capnp::rpc::twoparty::Side::CLIENT, ReaderLimits());
-      auto rpc = capnp::makeRpcClient(network);
-      capnp::MallocMessageBuilder vat_message;
-      auto vat = vat_message.initRoot<capnp::rpc::twoparty::VatId>();
-      vat.setSide(capnp::rpc::twoparty::Side::SERVER);
-      auto server = rpc.bootstrap(vat).castAs<wire::RobotServer>();
-      auto request = server.handshakeRequest();
-      request.setVersion(wire::PROTOCOL_VERSION);
-      request.setTaskDigest(task_digest);
-      request.setPeriodS(period_s);
-      wire::TrialRobot::Client robot = nullptr;
-      try {
-        auto response = WithTimeout(timer, connect_s, kj::Promise<capnp::Response<
-            wire::RobotServer::HandshakeResults>>(request.send())).wait(io.waitScope);
-        *server_digest = response.getServer().getTaskDigest().cStr();
-        CheckServer(address, response.getServer(), task_digest, period_s);
-        robot = response.getRobot();
-      } catch (const kj::Exception& e) {
-        throw Error(ExitCode::kIoError, address,
-                    "no handshake with the robot: " +
-                        (IsTimeout(e) ? "no answer within " + Num(connect_s) + " s" : Describe(e)));
-      }
-      auto stop = kj::newPromiseAndFulfiller<void>();
-      L->executor = &kj::getCurrentThreadExecutor();
-      L->timer = &timer;
-      L->robot = &robot;
-      L->stop = kj::mv(stop.fulfiller);
-      L->Publish(nullptr);
-      stop.promise.wait(io.waitScope);
-      L->robot = nullptr;
-      L->stop = nullptr;  // kj objects die on their loop's thread
-    } catch (...) {
-      L->Publish(std::current_exception());
+      auto connecting = io.provider->getNetwork().parseAddress(KjAddress(parsed)).then(
+          [](kj::Own<kj::NetworkAddress> a) { return a->connect().attach(kj::mv(a)); });
+      L->stream = kj::heap<BufferedStream>(WithTimeout(timer, connect_s, kj::mv(connecting)).wait(io.waitScope),
+                                           /*coalesce_writes=*/true);
+    } catch (const kj::Exception& e) {
+      throw Error(ExitCode::kIoError, address,
+                  "cannot connect to the robot: " +
+                      (IsTimeout(e) ? "no connection within " + Num(connect_s) + " s" : Describe(e)));
     }
-  });
-  std::unique_lock<std::mutex> lock(L->mutex);
-  L->cv.wait(lock, [L] { return L->started; });
-  if (L->error) {
-    lock.unlock();
-    L->thread.join();
-    std::rethrow_exception(L->error);
+    L->network = kj::heap<capnp::TwoPartyVatNetwork>(*L->stream, capnp::rpc::twoparty::Side::CLIENT, ReaderLimits());
+    L->rpc = kj::heap(capnp::makeRpcClient(*L->network));
+    capnp::MallocMessageBuilder vat_message;
+    auto vat = vat_message.initRoot<capnp::rpc::twoparty::VatId>();
+    vat.setSide(capnp::rpc::twoparty::Side::SERVER);
+    auto server = L->rpc->bootstrap(vat).castAs<wire::RobotServer>();
+    auto request = server.handshakeRequest();
+    request.setVersion(wire::PROTOCOL_VERSION);
+    request.setTaskDigest(task_digest);
+    request.setPeriodS(period_s);
+    try {
+      auto response = WithTimeout(timer, connect_s, kj::Promise<capnp::Response<
+          wire::RobotServer::HandshakeResults>>(request.send())).wait(io.waitScope);
+      server_digest_ = response.getServer().getTaskDigest().cStr();
+      CheckServer(address, response.getServer(), task_digest, period_s);
+      L->robot = response.getRobot();
+    } catch (const kj::Exception& e) {
+      throw Error(ExitCode::kIoError, address,
+                  "no handshake with the robot: " +
+                      (IsTimeout(e) ? "no answer within " + Num(connect_s) + " s" : Describe(e)));
+    }
+  } catch (...) {
+    Close();
+    throw;
   }
 }
 
-RemoteTrialRobot::~RemoteTrialRobot() {
+void RemoteTrialRobot::Close() {
   Loop* L = loop_.get();
-  try {
-    L->executor->executeSync([L] { L->stop->fulfill(); });
-  } catch (const kj::Exception&) {
-    // The loop has ended already.
-  }
-  L->thread.join();
+  if (!L || !L->io) return;
+  // kj objects die with their loop current: on the thread that made the robot.
+  L->last_answer.reset();
+  L->robot = nullptr;
+  L->rpc = nullptr;
+  L->network = nullptr;
+  L->stream = nullptr;
+  L->io = nullptr;
+  ReleaseThreadIo();
 }
+
+RemoteTrialRobot::~RemoteTrialRobot() { Close(); }
 
 void RemoteTrialRobot::Fail(const char* method, double timeout_s, const std::string& description,
                             bool timed_out, bool disconnected) {
@@ -184,56 +208,74 @@ template <typename Call>
 auto RemoteTrialRobot::Run(const char* method, double timeout_s, Call&& call) {
   if (!broken_.empty()) throw Error(broken_code_, address_, broken_);
   Loop* L = loop_.get();
+  if (std::this_thread::get_id() != L->owner)
+    throw std::logic_error("robot_rpc: a remote robot is used on a thread other than the one that made it");
+  kj::AsyncIoContext& io = L->io->io;
   try {
-    return L->executor->executeSync([&]() { return WithTimeout(*L->timer, timeout_s, call(*L->robot)); });
+    KJ_IF_MAYBE(robot, L->robot) {
+      auto answer = call(*robot, *L);  // sent (queued in the stream)
+      L->last_answer.reset();          // the previous call's Finish, in the same write
+      return WithTimeout(io.provider->getTimer(), timeout_s, kj::mv(answer)).wait(io.waitScope);
+    }
+    throw std::logic_error("robot_rpc: no robot");
   } catch (const kj::Exception& e) {
     Fail(method, timeout_s, Describe(e), IsTimeout(e), e.getType() == kj::Exception::Type::DISCONNECTED);
   }
 }
 
 sim::Measured RemoteTrialRobot::Read() {
-  return Run("read", call_timeout_s_, [](wire::TrialRobot::Client& robot) {
-    return robot.readRequest().send().then(
-        [](capnp::Response<wire::TrialRobot::ReadResults>&& r) { return FromWire(r.getMeasured()); });
+  return Run("read", call_timeout_s_, [](wire::TrialRobot::Client& robot, Loop& L) {
+    return robot.readRequest().send().then([&L](capnp::Response<wire::TrialRobot::ReadResults>&& r) {
+      sim::Measured out = FromWire(r.getMeasured());
+      L.Keep(kj::mv(r));
+      return out;
+    });
   });
 }
 
 void RemoteTrialRobot::Command(const sim::PeriodCommand& command) {
-  Run("command", call_timeout_s_, [&command](wire::TrialRobot::Client& robot) {
+  Run("command", call_timeout_s_, [&command](wire::TrialRobot::Client& robot, Loop& L) {
     auto request = robot.commandRequest();
     ToWire(command.velocity, request.initVelocity());
     ToWire(command.damping, request.initDamping());
-    return request.send().then([](capnp::Response<wire::TrialRobot::CommandResults>&&) {});
+    return request.send().then([&L](capnp::Response<wire::TrialRobot::CommandResults>&& r) { L.Keep(kj::mv(r)); });
   });
 }
 
 sim::StepResult RemoteTrialRobot::Step(const sim::PeriodCommand& command) {
-  return Run("step", call_timeout_s_, [&command](wire::TrialRobot::Client& robot) {
+  return Run("step", call_timeout_s_, [&command](wire::TrialRobot::Client& robot, Loop& L) {
     auto request = robot.stepRequest();
     ToWire(command.velocity, request.initVelocity());
     ToWire(command.damping, request.initDamping());
-    return request.send().then([](capnp::Response<wire::TrialRobot::StepResults>&& r) {
+    return request.send().then([&L](capnp::Response<wire::TrialRobot::StepResults>&& r) {
       sim::StepResult out;
       out.measured = FromWire(r.getMeasured());
       out.truth = FromWire(r.getTruth());
+      L.Keep(kj::mv(r));
       return out;
     });
   });
 }
 
 sim::TrialWorld RemoteTrialRobot::Reset(const sim::TrialSpec& spec) {
-  return Run("reset", reset_timeout_s_, [&spec](wire::TrialRobot::Client& robot) {
+  return Run("reset", reset_timeout_s_, [&spec](wire::TrialRobot::Client& robot, Loop& L) {
     auto request = robot.resetRequest();
     ToWire(spec, request.initSpec());
-    return request.send().then(
-        [](capnp::Response<wire::TrialRobot::ResetResults>&& r) { return FromWire(r.getWorld()); });
+    return request.send().then([&L](capnp::Response<wire::TrialRobot::ResetResults>&& r) {
+      sim::TrialWorld out = FromWire(r.getWorld());
+      L.Keep(kj::mv(r));
+      return out;
+    });
   });
 }
 
 sim::Truth RemoteTrialRobot::truth() {
-  return Run("truth", call_timeout_s_, [](wire::TrialRobot::Client& robot) {
-    return robot.truthRequest().send().then(
-        [](capnp::Response<wire::TrialRobot::TruthResults>&& r) { return FromWire(r.getTruth()); });
+  return Run("truth", call_timeout_s_, [](wire::TrialRobot::Client& robot, Loop& L) {
+    return robot.truthRequest().send().then([&L](capnp::Response<wire::TrialRobot::TruthResults>&& r) {
+      sim::Truth out = FromWire(r.getTruth());
+      L.Keep(kj::mv(r));
+      return out;
+    });
   });
 }
 

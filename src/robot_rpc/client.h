@@ -17,9 +17,12 @@
 // After a call timed out or the connection was lost the robot is unusable: every later call
 // repeats that error. A refused call leaves it usable.
 //
-// The robot owns a thread running Cap'n Proto's event loop; its calls block the calling thread
-// until answered. It may be made on one thread and used on another (one thread at a time), and
-// any number of them may exist in one thread.
+// The robot's calls run on the thread that made it, in that thread's Cap'n Proto event loop (one
+// per thread, shared by every remote robot the thread holds, made with the first): a call sends
+// its request and waits on the socket itself, with no hand-over to another thread. It is used on
+// the thread that made it only (another thread's call is a logic error), and that thread must not
+// run an event loop of its own. Any number of them may exist in one thread. A child of fork() makes
+// no robot in a thread that held one when it forked (the loop is its parent's).
 #pragma once
 
 #include <array>
@@ -71,6 +74,7 @@ class RemoteTrialRobot : public sim::TrialRobot {
   auto Run(const char* method, double timeout_s, Call&& call);
   [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description,
                          bool timed_out, bool disconnected);
+  void Close();  // releases the connection and the thread's event loop
 
   std::string address_;
   double period_s_;

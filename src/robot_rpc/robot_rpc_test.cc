@@ -523,10 +523,9 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
 TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) {
   SocketDir dir;
   ChildServer server(dir.Address());
-  auto before = Remote(server.address());  // connected before, used after
-  before->Reset(Spec(4));
   // A client process in a tight loop of calls (every moment is inside a call or between two),
   // killed after 50 ms: the server sees the connection go in the middle of a call or of a message.
+  // (Forked before this process makes a robot: a robot's event loop is its thread's.)
   pid_t client = fork();
   if (client == 0) {
     try {
@@ -544,6 +543,8 @@ TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) 
     }
     _exit(7);
   }
+  auto before = Remote(server.address());  // connected before the kill, used after
+  before->Reset(Spec(4));
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(client, SIGKILL);
   int status = 0;

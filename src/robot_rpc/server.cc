@@ -21,6 +21,7 @@
 #include "common/error.h"
 #include "io/artefact.h"
 #include "robot_rpc/address.h"
+#include "robot_rpc/buffered_stream.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
 #include "sim/simulated_robot.h"
@@ -139,7 +140,7 @@ class RobotServerImpl final : public wire::RobotServer::Server {
 // One accepted connection and its RPC system.
 struct Connection {
   Connection(kj::Own<kj::AsyncIoStream> s, capnp::Capability::Client bootstrap)
-      : stream(kj::mv(s)),
+      : stream(kj::heap<BufferedStream>(kj::mv(s))),
         network(*stream, capnp::rpc::twoparty::Side::SERVER, ReaderLimits()),
         rpc(capnp::makeRpcServer(network, kj::mv(bootstrap))) {}
   kj::Own<kj::AsyncIoStream> stream;
