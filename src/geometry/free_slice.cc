@@ -1,5 +1,14 @@
 // CGAL translation unit: exact union/difference of labelled polygons and the constrained
 // triangulation of the result.
+//
+// Its CGAL runs single-threaded: free slices are computed on one thread (cspace-build, render),
+// and CGAL_HAS_NO_THREADS drops the lazy exact kernel's std::call_once around every lazy exact
+// evaluation (each a futex wake in glibc: about a tenth of cspace-build's time). Its CGAL lives in a
+// namespace of its own, so that these instantiations, laid out without the thread-safety members,
+// are not taken for the thread-safe ones of the CGAL unit that threads share (exact.cc: the
+// sampled worlds' checks). Nothing of CGAL crosses free_slice.h.
+#define CGAL_HAS_NO_THREADS
+#define CGAL fmp_cgal_single_threaded
 #include "geometry/free_slice.h"
 
 #include <CGAL/Boolean_set_operations_2.h>
