@@ -1,5 +1,6 @@
-// SHA-256 digests for artefact lineage and payload integrity, computed by OpenSSL's libcrypto
-// (EVP_sha256). Not used for security: a digest names content, it does not authenticate it.
+// SHA-256 digests for artefact lineage and payload integrity, computed by OpenSSL's libcrypto (its
+// low-level SHA-256 functions, common/sha256.cc). Not used for security: a digest names content, it
+// does not authenticate it.
 #pragma once
 
 #include <cstddef>
