@@ -66,14 +66,17 @@ def main():
     ap.add_argument("--label", action="append", default=[], help="a name per --bin (default: the directory)")
     ap.add_argument("--work", default=None)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeats", default=None, help="runs per --bin, comma-separated (overrides --repeat)")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp()
     task = os.path.join(TOP, "samples/l-peg/task.txtpb")
-    print("| build | robot | threads | wall time (best of %d) | execute CPU | robot-sim CPU | wall / in process | "
-          "threads 1 / 2 (wall) | success |" % a.repeat)
+    print("| build | robot | threads | wall time (best of %s) | execute CPU | robot-sim CPU | wall / in process | "
+          "threads 1 / 2 (wall) | success |" % (a.repeats or a.repeat))
     print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+    repeats = [int(r) for r in a.repeats.split(",")] if a.repeats else [a.repeat] * len(a.bin)
     for k, bin_dir in enumerate(a.bin):
         label = a.label[k] if k < len(a.label) else bin_dir
+        repeat = repeats[k] if k < len(repeats) else repeats[-1]
         out = os.path.join(work, "build%d" % k)
         subprocess.run(["make", "-s", "-f", os.path.join(TOP, "pipelines/pipeline.mk"), "TASK=" + task, "OUT=" + out,
                         "BIN=" + bin_dir, "PLAN_OPTIONS=--uncertainty-scale 0.1"], check=True, cwd=TOP,
@@ -84,7 +87,7 @@ def main():
             walls = {}
             for threads in (1, 2):
                 best = None
-                for _ in range(a.repeat):
+                for _ in range(repeat):
                     if robot == "in process":
                         wall, used, success = run_execute(os.path.join(bin_dir, "execute"), commands, threads)
                         server_cpu = None
