@@ -34,11 +34,16 @@
 #            plan-synth) with the share of time in Arc-Evaluation (best of 3; 1 quick)
 #   rpc      bench/robot_rpc_bench.cc: the control round trip to robot-sim over a Unix socket
 #            and tcp loopback (peg-in-hole, 20 trials of 300 periods from seed 1; 3 quick)
+#   budget   bench/task_to_plan_budget.py: task -> plan on bench/cases/static-drafted-800-seed1
+#            and pocket-field with the default limits, CPU and peak memory per stage (quick:
+#            pocket-field only; drafted-800 takes about 35 s of CPU)
+#   robotexec  bench/execute_robot_bench.py: 1,000 trials of l-peg x0.1 in process and through
+#            robot-sim, threads 1 and 2 (best of 3; 1 quick)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,30p' "$0" >&2
+  sed -n '2,42p' "$0" >&2
   exit 2
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -50,7 +55,7 @@ results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 full="${BENCH_FULL:-0}"
 
-BENCHMARKS=(cspace ompl sim evaluation plan execute rpc)
+BENCHMARKS=(cspace ompl sim evaluation plan execute rpc budget robotexec)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -120,6 +125,24 @@ bench_rpc() {
   "$bin/robot-rpc-bench" "$here/../samples/peg-in-hole/task.txtpb" --trials "$trials" --seed 1 \
     > "$results/rpc/robot-rpc.md"
   cat "$results/rpc/robot-rpc.md"
+}
+
+bench_budget() {
+  mkdir -p "$results/budget"
+  local tasks=("$here/cases/static-drafted-800-seed1.txtpb" "$here/../samples/pocket-field/task.txtpb")
+  [ "$quick" = 1 ] && tasks=("$here/../samples/pocket-field/task.txtpb")
+  python3 "$here/task_to_plan_budget.py" --bin "$bin" --work "$results/budget/work" "${tasks[@]}" \
+    > "$results/budget/budget.md"
+  cat "$results/budget/budget.md"
+}
+
+bench_robotexec() {
+  mkdir -p "$results/robotexec"
+  local repeat=3
+  [ "$quick" = 1 ] && repeat=1
+  python3 "$here/execute_robot_bench.py" --bin "$bin" --work "$results/robotexec/work" --repeat "$repeat" \
+    > "$results/robotexec/robotexec.md"
+  cat "$results/robotexec/robotexec.md"
 }
 
 bench_execute() {

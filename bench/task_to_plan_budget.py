@@ -45,6 +45,7 @@ def main():
     ap.add_argument("tasks", nargs="+")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix="fmp-budget.")
+    os.makedirs(work, exist_ok=True)
     print("| task | build | stage | exit | CPU s | peak RSS MiB | output MB | notes |")
     print("| --- | --- | --- | ---: | ---: | ---: | ---: | --- |")
     for task in a.tasks:
