@@ -493,7 +493,8 @@ void MakeFlatSlidePlan(double goal_x, io::TaskModel* task_out, fmp::v1::Plan* pl
   fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
   ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   // The flat arc up to the goal at x = -10 (its cell point by the item's coordinates).
-  fmp::v1::PlanArc slide = planning::CcPlanArc(index, graph, flat, forward);
+  const graph::SubGraphIndex cc_view(index, graph.cc(), graph::Space::kContact);
+  fmp::v1::PlanArc slide = planning::CcPlanArc(index, cc_view, flat, forward);
   const geometry::Pose goal{goal_x, 5, 0};
   *slide.mutable_to_at() = graph::ItemPoint(index.model(), graph::ItemCEdges(cs, slide.cell()), {goal.x, goal.y}, 0);
   const graph::CellArc slide_arc = planning::CellArcOf(slide);
@@ -609,7 +610,7 @@ class WorldRobot : public sim::TrialRobot {
       : world_(std::move(world)), goal_edges_(std::move(goal_edges)) {}
   double period_s() const override { return world_.period_s; }
   sim::Measured Read() override { return robot_->Read(); }
-  void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
+  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
     sim::TrialWorld w;
@@ -684,8 +685,8 @@ class DriftingRobot : public sim::TrialRobot {
   DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm) : robot_(std::move(robot)), drift_mm_(drift_mm) {}
   double period_s() const override { return robot_->period_s(); }
   sim::Measured Read() override { return robot_->Read(); }
-  void Command(const std::array<double, 3>& v) override {
-    robot_->Command(v);
+  void Command(const sim::PeriodCommand& c) override {
+    robot_->Command(c);
     ++commands_;
   }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
@@ -899,10 +900,10 @@ class FailingRobot : public sim::TrialRobot {
       : robot_(std::move(task)), commands_(std::move(commands)), fail_at_(fail_at) {}
   double period_s() const override { return robot_.period_s(); }
   sim::Measured Read() override { return robot_.Read(); }
-  void Command(const std::array<double, 3>& v) override {
+  void Command(const sim::PeriodCommand& c) override {
     if (commands_->fetch_add(1) >= fail_at_)
       throw Error(ExitCode::kIoError, "unix:/nowhere", "lost the connection to the robot during command");
-    robot_.Command(v);
+    robot_.Command(c);
   }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override { return robot_.Reset(spec); }
   sim::Truth truth() override { return robot_.truth(); }

@@ -12,6 +12,7 @@
 #include <google/protobuf/message.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "commands.pb.h"
@@ -32,6 +33,10 @@ void CheckFields(const google::protobuf::Message& msg, const std::string& path, 
 // and io/task_ranges.h) exceeds this magnitude: coordinates stay within 1e5 mm, rho within 1e6
 // mm/rad, costs, times and forces far below; the product of two such numbers is finite.
 constexpr double kMaxArtefactMagnitude = 1e15;
+// The bound of CheckFields for an artefact of `kind`: kMaxArtefactMagnitude, none for a task.
+inline double MaxMagnitudeOf(fmp::v1::ArtefactKind kind) {
+  return kind == fmp::v1::ARTEFACT_KIND_TASK ? INFINITY : kMaxArtefactMagnitude;
+}
 // A cell point's coordinates (alpha, beta) lie in [0, 1], alpha + beta <= 1 in a prism, to this
 // slack (dimensionless): the rounding of a point computed on a side of its cell.
 constexpr double kCellPointSlack = 1e-6;
@@ -54,6 +59,9 @@ void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path);
 void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path);
 void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path);
 
+// The arcs of a subgraph (graph.proto): the written ones and those its cells' nodes imply.
+int64_t GraphArcCount(const fmp::v1::SubGraph& g);
+
 // Cross-artefact checks a single file cannot make.
 // The graph's cells and C-edges exist in the cspace it was built from.
 void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path,
@@ -65,12 +73,29 @@ void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path
 // CSPACE PLAN).
 void ValidatePlanFor(const fmp::v1::Plan& plan, const std::string& plan_path, const fmp::v1::CSpace& cspace);
 
-// CheckFields, then the validator of the kind (none for a task: io::ValidateTask checks it).
-// Called by ReadArtefact on every artefact it returns.
+// Whether the binary serialization of a message of `type` passes CheckFields once parsed: every
+// field known to the schema with its wire type, every double and float finite and within
+// max_magnitude, every enum value named. A scan of the bytes, linear in them (no reflection,
+// nothing copied). False also where CheckFields would pass (a singular field given twice, a
+// malformed message): the parsed message's CheckFields decides then.
+bool BinaryFieldsOk(const google::protobuf::Descriptor* type, const char* data, size_t size,
+                    double max_magnitude = INFINITY);
+
+// CheckFields (unless fields_checked: BinaryFieldsOk held for the bytes msg was parsed from), then
+// the validator of the kind (none for a task: io::ValidateTask checks it). Called by ReadArtefact
+// on every artefact it returns.
 void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg,
-                      const std::string& path);
+                      const std::string& path, bool fields_checked = false);
 
 namespace internal {
+// Where a check is, spelled only when it fails: `what index` ("prism 17"), or `what` alone for
+// index -1. Validators walking millions of cells pass this instead of a string they would build
+// for every cell.
+struct Where {
+  const char* what = "";
+  long index = -1;
+  std::string str() const { return index < 0 ? std::string(what) : std::string(what) + " " + std::to_string(index); }
+};
 // Throws kDataError at path: "<where>: <what>" (where empty: just what).
 [[noreturn]] void Violation(const std::string& path, const std::string& where, const std::string& what);
 // Checks 0 <= index < size (or index == -1 when allow_none), naming the field.
@@ -95,6 +120,18 @@ void CheckCEdgeFields(const std::string& path, const std::string& where,
                       const google::protobuf::RepeatedPtrField<fmp::v1::CEdge>& cedges);
 // Checks value >= 0, naming the field.
 void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value);
+// The same at a lazily spelled place: nothing is built unless the check fails.
+[[noreturn]] inline void Violation(const std::string& path, const Where& where, const std::string& what) {
+  Violation(path, where.str(), what);
+}
+inline void CheckIndex(const std::string& path, const Where& where, const char* field, long index, int size,
+                       const char* of, bool allow_none = false) {
+  if ((allow_none && index == -1) || (index >= 0 && index < size)) return;
+  CheckIndex(path, where.str(), field, index, size, of, allow_none);
+}
+inline void CheckCount(const std::string& path, const Where& where, const char* field, int count, int expected) {
+  if (count != expected) CheckCount(path, where.str(), field, count, expected);
+}
 }  // namespace internal
 
 }  // namespace fmp::io

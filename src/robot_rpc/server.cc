@@ -21,6 +21,7 @@
 #include "common/error.h"
 #include "io/artefact.h"
 #include "robot_rpc/address.h"
+#include "robot_rpc/buffered_stream.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
 #include "sim/simulated_robot.h"
@@ -71,12 +72,18 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
     return Answer("read", [&] { ToWire(robot_.Read(), context.getResults().initMeasured()); });
   }
   kj::Promise<void> command(CommandContext context) override {
-    return Answer("command", [&] { Command(FromWire(context.getParams().getVelocity())); });
+    return Answer("command", [&] {
+      auto params = context.getParams();
+      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
+    });
   }
   kj::Promise<void> step(StepContext context) override {
     return Answer("step", [&] {
-      Command(FromWire(context.getParams().getVelocity()));
-      ToWire(robot_.Read(), context.getResults().initMeasured());
+      auto params = context.getParams();
+      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
+      auto results = context.getResults();
+      ToWire(robot_.Read(), results.initMeasured());
+      ToWire(robot_.truth(), results.initTruth());
     });
   }
   kj::Promise<void> truth(TruthContext context) override {
@@ -84,9 +91,11 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
   }
 
  private:
-  void Command(const std::array<double, 3>& v) {
+  void Command(const std::array<double, 3>& v, const std::array<double, 3>& damping) {
     RequireFinite("the velocity", v);
-    robot_.Command(v);
+    sim::PeriodCommand command{v, damping};
+    sim::EffectiveDamping(command, {1, 1, 1});  // refuses a negative or non-finite damping here
+    robot_.Command(command);
   }
 
   sim::InProcessTrialRobot robot_;
@@ -131,7 +140,7 @@ class RobotServerImpl final : public wire::RobotServer::Server {
 // One accepted connection and its RPC system.
 struct Connection {
   Connection(kj::Own<kj::AsyncIoStream> s, capnp::Capability::Client bootstrap)
-      : stream(kj::mv(s)),
+      : stream(kj::heap<BufferedStream>(kj::mv(s))),
         network(*stream, capnp::rpc::twoparty::Side::SERVER, ReaderLimits()),
         rpc(capnp::makeRpcServer(network, kj::mv(bootstrap))) {}
   kj::Own<kj::AsyncIoStream> stream;
