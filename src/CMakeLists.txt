@@ -24,7 +24,7 @@ fmp_module(geometry
   DEPS fmp::common CGAL::CGAL)
 
 fmp_module(io
-  SOURCES io/artefact.cc io/task.cc io/contact_goal.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
+  SOURCES io/artefact.cc io/task.cc io/task_ranges.cc io/contact_goal.cc io/task_report.cc io/kinds.cc io/placement_eval.cc io/summary.cc
           io/validate.cc io/validate_cspace.cc io/validate_graph.cc io/validate_plan.cc io/validate_commands.cc io/validate_trace.cc
   DEPS fmp::geometry fmp::proto)
 
@@ -34,7 +34,7 @@ fmp_module(cspace
   DEPS fmp::io Eigen3::Eigen)
 
 fmp_module(graph
-  SOURCES graph/arcs.cc graph/build.cc graph/search.cc
+  SOURCES graph/arcs.cc graph/build.cc graph/index.cc
   DEPS fmp::cspace)
 
 # uncertainty: the uncertainty model (DESIGN.md section 3): contact frames and friction cones,
@@ -46,7 +46,7 @@ fmp_module(uncertainty
   DEPS fmp::cspace)
 
 fmp_module(planning
-  SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc
+  SOURCES planning/synthesis.cc planning/plan_path.cc planning/evaluation.cc planning/references.cc
   DEPS fmp::graph fmp::uncertainty)
 
 # motion: the motion commands of a plan and the thesis' Compute-motion and Terminate (4.4, 4.5.1;
@@ -79,7 +79,7 @@ fmp_module(simcheck
 # execute: Task-execution (thesis 4.5.1; DESIGN.md section 6): the commands run in many sampled
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
-  SOURCES execute/execute.cc execute/estimate.cc execute/report.cc execute/merge.cc
+  SOURCES execute/execute.cc execute/estimate.cc execute/limits.cc execute/report.cc execute/merge.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the
@@ -92,7 +92,7 @@ file(MAKE_DIRECTORY ${CAPNPC_OUTPUT_DIR})
 capnp_generate_cpp(FMP_CAPNP_SRCS FMP_CAPNP_HDRS ${CMAKE_SOURCE_DIR}/proto/robot.capnp)
 set_source_files_properties(${FMP_CAPNP_SRCS} PROPERTIES COMPILE_OPTIONS -w)
 fmp_module(robot_rpc
-  SOURCES robot_rpc/address.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
+  SOURCES robot_rpc/address.cc robot_rpc/buffered_stream.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
           ${FMP_CAPNP_SRCS} ${FMP_CAPNP_HDRS}
   DEPS fmp::sim CapnProto::capnp-rpc)
 target_include_directories(fmp_robot_rpc PUBLIC ${CAPNPC_OUTPUT_DIR})

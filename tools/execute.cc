@@ -11,6 +11,7 @@
 
 #include "common/cli.h"
 #include "execute/execute.h"
+#include "execute/limits.h"
 #include "execute/merge.h"
 #include "execute/report.h"
 #include "io/artefact.h"
@@ -30,6 +31,12 @@ void ShowProgress(const std::atomic<int>& done, int n, const std::atomic<bool>& 
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::fprintf(stderr, "\r%*s\r", 60, "");
+}
+
+double NonNegative(const fmp::Args& args, const std::string& name) {
+  const double v = args.GetDouble(name);
+  if (v < 0) fmp::UsageError("option --" + name + " expects a number >= 0, got '" + args.Get(name) + "'");
+  return v;
 }
 
 fmp::execute::Mode ModeOf(const fmp::Args& args) {
@@ -72,7 +79,10 @@ int main(int argc, char** argv) {
       "from S and k: the results do not depend on --threads). Prints the success rate with its Wilson\n"
       "95 % interval, the failure causes, the infeasible worlds (not counted), time to goal, peak\n"
       "force and the motion (plan arc) each failure started on; --json prints the same as JSON.\n"
-      "-o writes the trace (every trial's summary, the time series of the first --keep trials).\n"
+      "-o writes the trace (every trial's summary, the time series of the first --keep trials) to a\n"
+      "file; the report is on stdout, so -o - is a usage error. A run is refused before it starts\n"
+      "(exit 2) when its trials could take more than --max-periods control periods or their kept\n"
+      "series more than --max-trace-mb MiB (docs/EXECUTION.md \"Budgets\").\n"
       "--baseline position follows the same arcs position-controlled; --baseline nominal-compliant\n"
       "runs the commands of a free path (plan-synth --nominal) with compliance.\n"
       "--first-trial K --trials N runs trials K .. K+N-1 of the run (a shard); --merge joins the shards'\n"
@@ -99,9 +109,15 @@ int main(int argc, char** argv) {
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
       {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator; exit 3 when it cannot connect, loses the connection or a call goes unanswered (the trace of the trials run so far is still written), 5 for a robot serving another task, 4 for another protocol version, 2 for another control period or a call the robot refused", ""},
-      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds means the robot stopped answering (default: two control periods)", ""},
+      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds (at most 3600) means the robot stopped answering (default: two control periods)", ""},
+      {"max-periods", 0, "N", "refuse a run whose trials could take more than N control periods in all (0: no limit)",
+       "1e8"},
+      {"max-trace-mb", 0, "MB", "refuse a run whose kept time series and summaries could take more than MB MiB (0: no limit)",
+       "256"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
+    if (args.output_given() && args.output() == "-")
+      fmp::UsageError("-o - would mix the binary trace with the report on stdout; write the trace to a file");
     if (args.Has("merge")) return Merge(spec, args);
     if (args.positional().size() != 1)
       fmp::UsageError("expected one COMMANDS file, got " + std::to_string(args.positional().size()) +
@@ -138,11 +154,13 @@ int main(int argc, char** argv) {
       options.world_scale = k;
     }
     if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
-    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") * M_PI / 180;
+    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") / 180 * M_PI;  // no overflow
     fmp::v1::Commands commands;
-    fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
+    const std::string commands_digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
     const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
+    fmp::execute::CheckOptions(options, world_task);
+    fmp::execute::CheckRun(executor, path, trials, keep, NonNegative(args, "max-periods"), NonNegative(args, "max-trace-mb"));
     // The trials' robots: in process, or (--robot ADDRESS) robot-sim or a real robot's driver over
     // Cap'n Proto (robot_rpc), which must serve world_task: the handshake compares its digest.
     fmp::execute::RobotFactory factory = [&world_task] {
@@ -152,8 +170,8 @@ int main(int argc, char** argv) {
       fmp::robot_rpc::ConnectOptions connect;
       if (args.Has("robot-timeout")) {
         connect.call_timeout_s = args.GetDouble("robot-timeout");
-        if (!(connect.call_timeout_s > 0) || !std::isfinite(connect.call_timeout_s))
-          fmp::UsageError("option --robot-timeout expects a finite time > 0 in s, got '" + args.Get("robot-timeout") + "'");
+        if (!(connect.call_timeout_s > 0) || !(connect.call_timeout_s <= fmp::execute::kMaxRobotTimeoutS))
+          fmp::UsageError("option --robot-timeout expects a time in (0, 3600] s, got '" + args.Get("robot-timeout") + "'");
       }
       factory = fmp::robot_rpc::RemoteRobotFactory(args.Get("robot"), world_task, connect);
     } else if (args.Has("robot-timeout")) {
@@ -179,7 +197,7 @@ int main(int argc, char** argv) {
     if (args.output() != "-") {
       fmp::v1::Trace trace = fmp::execute::MakeTrace(executor, results, std::uint64_t(seed), range.first);
       *trace.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TRACE, spec.name, args.Effective());
-      fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands);
+      fmp::io::AddInput(trace.mutable_header(), "commands", fmp::v1::ARTEFACT_KIND_COMMANDS, path, commands_digest);
       fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(trace, fmp::io::Format::kBinary), true);
     }
     // The robot failed (--robot: connection lost, no answer): that trial was stopped and no other

@@ -12,7 +12,10 @@
 #include "cspace/model.h"
 #include "io/artefact.h"
 #include "io/task.h"
+#include "io/validate.h"
 #include "planning/evaluation.h"
+#include "planning/plan_path.h"
+#include "planning/references.h"
 #include "simcheck/simcheck.h"
 
 namespace {
@@ -63,13 +66,16 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
   fmp::io::ReadArtefact(plan_path, fmp::v1::ARTEFACT_KIND_PLAN, &plan);
   if (!cspace_path.empty()) {
     fmp::v1::CSpace cspace;
-    fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
-    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace, cspace_path);
+    const std::string cspace_digest = fmp::io::ReadArtefact(cspace_path, fmp::v1::ARTEFACT_KIND_CSPACE, &cspace);
+    fmp::io::CheckLineage(plan.header(), plan_path, "cspace", cspace_digest, cspace_path);
+    fmp::io::ValidatePlanFor(plan, plan_path, cspace);
   }
   fmp::io::TaskModel task = fmp::io::ValidateTask(plan.task(), plan_path, /*warn=*/false);
   fmp::cspace::Model model(task);
+  fmp::planning::CheckPlanReferences(plan, plan_path, model);
   const fmp::uncertainty::Bounds bounds = fmp::planning::BoundsWithScale(task, fmp::tools::UncertaintyScaleOption(args));
   fmp::planning::Evaluator by_task(model, bounds), held(model, bounds.OrientationHeld());
+  fmp::planning::EvaluationBudget budget(args.GetDouble("max-configurations"));
   std::string out = args.Has("json") ? "{\"arcs\": [" : "";
   for (int a = 0; a < plan.arcs_size(); ++a) {
     // Each arc under the accommodation it was planned with (or the orientation held throughout).
@@ -84,6 +90,7 @@ std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, 
       located = std::make_unique<fmp::planning::Evaluator>(model, hold ? b.OrientationHeld() : b);
     }
     const fmp::planning::Evaluator& ev = located ? *located : hold ? held : by_task;
+    budget.Charge(ev, fmp::planning::CellArcOf(pa), plan_path, "arc " + std::to_string(a));
     fmp::planning::ArcVerdict v = ev.ArcEvaluation(pa, /*explain=*/true);
     out += args.Has("json") ? std::string(a ? ", " : "") + fmp::planning::ArcVerdictJson(ev, a, plan.arcs(a), v)
                             : fmp::planning::ArcVerdictText(ev, a, plan.arcs(a), v);
@@ -129,6 +136,7 @@ int main(int argc, char** argv) {
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
       {"orientation-held", 0, "", "evaluate with the orientation held stiffly (only x and y comply; a plan's arcs: each under its own accommodation otherwise)", ""},
       {"localized", 0, "SX,SY,MX,MY,RES", "evaluate as after an event that located M (a plan arc's `localized`): the static point (world mm), M's point (its frame, mm) and the residual (mm)", ""},
+      {"max-configurations", 0, "N", "with a plan: refuse when its Arc-Evaluations would take more than N configurations (0: no limit)", "1e7"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const auto& pos = args.positional();

@@ -168,6 +168,7 @@ struct CommandLine {
   std::vector<std::string> positional;
   std::map<std::string, std::string> values;
   std::string output = "-";
+  bool output_given = false;
   bool verbose = false, quiet = false;
 };
 
@@ -228,7 +229,7 @@ CommandLine ParseArguments(const ToolSpec& spec, int argc, char** argv) {
     }
     if (o.long_name == "verbose") cl.verbose = true;
     else if (o.long_name == "quiet") cl.quiet = true;
-    else if (o.long_name == "output") cl.output = value;
+    else if (o.long_name == "output") cl.output = value, cl.output_given = true;
     else cl.values[o.long_name] = value;
   }
   return cl;
@@ -269,6 +270,7 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
     args.positional_ = std::move(cl.positional);
     args.values_ = std::move(cl.values);
     args.output_ = cl.output;
+    args.output_given_ = cl.output_given;
     args.verbose_ = cl.verbose;
     args.quiet_ = cl.quiet;
     inputs = InputsOf(spec, args.positional_);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/error.h"
 #include "cspace/tolerances.h"
 
 namespace fmp::cspace {
@@ -36,9 +37,12 @@ bool Contains(const std::vector<Vec2>& v, Vec2 p) {
 
 }  // namespace
 
-bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
-  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
-  double h1 = a.h.At(phi), h2 = b.h.At(phi);
+bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) { return SolveFaces(a, b, Angle(phi), p); }
+
+bool SolveFaces(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
+  const double c = phi.cos, s = phi.sin;
+  double a11 = a.nx.At(c, s), a12 = a.ny.At(c, s), a21 = b.nx.At(c, s), a22 = b.ny.At(c, s);
+  double h1 = a.h.At(c, s), h2 = b.h.At(c, s);
   double det = a11 * a22 - a12 * a21;
   double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
   if (std::fabs(det) <= kSingularDet * scale) return false;
@@ -53,10 +57,15 @@ bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p) {
 // ratio of their derivatives. Without it a section at such a boundary has NaN vertices (and
 // the slab-overlap nodes NaN coordinates).
 bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) {
-  double a11 = a.nx.At(phi), a12 = a.ny.At(phi), a21 = b.nx.At(phi), a22 = b.ny.At(phi);
-  double h1 = a.h.At(phi), h2 = b.h.At(phi);
-  double d11 = a.nx.Derivative(phi), d12 = a.ny.Derivative(phi), d21 = b.nx.Derivative(phi),
-         d22 = b.ny.Derivative(phi), dh1 = a.h.Derivative(phi), dh2 = b.h.Derivative(phi);
+  return SolveFacesLimit(a, b, Angle(phi), p);
+}
+
+bool SolveFacesLimit(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
+  const double c = phi.cos, s = phi.sin;
+  double a11 = a.nx.At(c, s), a12 = a.ny.At(c, s), a21 = b.nx.At(c, s), a22 = b.ny.At(c, s);
+  double h1 = a.h.At(c, s), h2 = b.h.At(c, s);
+  double d11 = a.nx.Derivative(c, s), d12 = a.ny.Derivative(c, s), d21 = b.nx.Derivative(c, s),
+         d22 = b.ny.Derivative(c, s), dh1 = a.h.Derivative(c, s), dh2 = b.h.Derivative(c, s);
   double ddet = d11 * a22 + a11 * d22 - d12 * a21 - a12 * d21;
   double scale = std::hypot(a11, a12) * std::hypot(a21, a22);
   if (std::fabs(ddet) <= kSingularDet * scale) return false;  // a double root: no limit by one step
@@ -125,9 +134,14 @@ CEdgeDef MakeCEdge(const Model& model, int contact_a, int contact_b, double phi,
   return e;
 }
 
-Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) {
-  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
-    return e.static_point - geometry::Rotate(phi, e.manipulated_point);
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi) { return Evaluate(model, e, Angle(phi)); }
+
+Vec2 Evaluate(const Model& model, const CEdgeDef& e, const Angle& phi) {
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {
+    // geometry::Rotate(phi, m), from the angle's cosine and sine.
+    const Vec2 m = e.manipulated_point;
+    return e.static_point - Vec2{phi.cos * m.x - phi.sin * m.y, phi.sin * m.x + phi.cos * m.y};
+  }
   const Face& a = model.contacts()[e.contact_a].face;
   const Face& b = model.contacts()[e.contact_b].face;
   Vec2 p;
@@ -168,6 +182,36 @@ Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi) {
   Vec2 v;
   if (!SolveFaces(d, d2, 0, &v)) return {NAN, NAN};
   return v;
+}
+
+std::string CEdgeMismatch(const Model& model, const fmp::v1::CEdge& e) {
+  const int n = static_cast<int>(model.contacts().size());
+  for (const auto& [c, field] : {std::pair{e.contact_a(), "contact_a"}, std::pair{e.contact_b(), "contact_b"}})
+    if (c < 0 || c >= n)
+      return std::string(field) + " is " + std::to_string(c) + ", not an index into the " + std::to_string(n) +
+             " contacts of its task";
+  const ContactDef& ca = model.contacts()[e.contact_a()];
+  const ContactDef& cb = model.contacts()[e.contact_b()];
+  const int bounds = (ca.proto.type() == fmp::v1::Contact::TYPE_BOUND) + (cb.proto.type() == fmp::v1::Contact::TYPE_BOUND);
+  const bool kind_fits = bounds == 2   ? e.kind() == fmp::v1::CEdge::KIND_BOUND_CORNER
+                         : bounds == 1 ? e.kind() == fmp::v1::CEdge::KIND_FACE_BOUND
+                                       : e.kind() == fmp::v1::CEdge::KIND_VERTEX_VERTEX ||
+                                             e.kind() == fmp::v1::CEdge::KIND_FACE_FACE;
+  if (!kind_fits)
+    return "kind " + fmp::v1::CEdge::Kind_Name(e.kind()) + " does not fit contacts " + std::to_string(e.contact_a()) +
+           " and " + std::to_string(e.contact_b()) + " (" + std::to_string(bounds) + " of them workspace bounds)";
+  if (e.kind() != fmp::v1::CEdge::KIND_VERTEX_VERTEX) return "";
+  std::vector<Vec2> statics, manips;
+  Features(ca, ca.proto.type(), &statics, &manips);
+  Features(cb, cb.proto.type(), &statics, &manips);
+  const Vec2 s{e.static_point().x(), e.static_point().y()}, m{e.manipulated_point().x(), e.manipulated_point().y()};
+  if (!Contains(statics, s))
+    return "static_point (" + Num(s.x) + ", " + Num(s.y) + ") is not a static vertex of contacts " +
+           std::to_string(e.contact_a()) + " and " + std::to_string(e.contact_b());
+  if (!Contains(manips, m))
+    return "manipulated_point (" + Num(m.x) + ", " + Num(m.y) + ") is not a manipulated vertex of contacts " +
+           std::to_string(e.contact_a()) + " and " + std::to_string(e.contact_b());
+  return "";
 }
 
 CEdgeDef FromProto(const fmp::v1::CEdge& p) {

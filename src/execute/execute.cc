@@ -8,7 +8,9 @@
 #include <thread>
 
 #include "common/error.h"
+#include "execute/limits.h"
 #include "geometry/exact.h"
+#include "io/task_ranges.h"
 #include "sim/random.h"
 
 namespace fmp::execute {
@@ -33,8 +35,19 @@ Sensing GetSensoryInformation(sim::TrialRobot& robot) {
   return s;
 }
 
-// Execute-motion (thesis 4.5.1): the commanded velocity held for one control period.
-void ExecuteMotion(sim::TrialRobot& robot, const motion::Vec3& velocity) { robot.Command(velocity); }
+// Execute-motion (thesis 4.5.1): the commanded velocity held for one control period with the
+// damping of the robot's force controller, and Get-sensory-information after it, in one step of the
+// robot (one round trip over a link).
+Sensing ExecuteMotion(sim::TrialRobot& robot, const sim::PeriodCommand& command) {
+  sim::StepResult r = robot.Step(command);
+  Sensing s;
+  s.measured = r.measured;
+  s.truth = r.truth;
+  return s;
+}
+
+// The damping the commands give the force controller (B's diagonal in q, N*s/mm).
+std::array<double, 3> CommandsDamping(const fmp::v1::Commands& c) { return {c.damping(0), c.damping(1), c.damping(2)}; }
 
 fmp::v1::Configuration ConfigurationOf(const geometry::Pose& p) {
   fmp::v1::Configuration c;
@@ -105,7 +118,7 @@ class Trial {
   void Judge();
   int Budget(const Motion& m) const {
     const double length = f_.ArcLength(m);
-    return int(kBudgetFactor * length / m.speed_mm_s() / f_.commands().control_period_s()) + kSlackPeriods;
+    return PeriodBudget(length, m.speed_mm_s(), f_.commands().control_period_s());
   }
 
   const Executor& ex_;
@@ -115,6 +128,8 @@ class Trial {
   OffsetEstimate estimate_;
   sim::TrialWorld world_;
   Sensing s_;
+  // The damping the robot is commanded with: the current motion's accommodation (SetAccommodation).
+  std::array<double, 3> damping_{};
   TrialResult out_;
   int periods_ = 0;
   int object_ = 0;                // the static object whose frame the current motion runs in
@@ -291,7 +306,7 @@ void Trial::SetAccommodation(const Motion& m) {
   const auto& d = f_.commands().damping();
   const std::array<double, 3> b = {d.size() == 3 ? d[0] : 1, d.size() == 3 ? d[1] : 1,
                                    m.orientation_held() ? INFINITY : d.size() == 3 ? d[2] : 1};
-  robot_.SetDamping(b);
+  damping_ = b;
 }
 
 // A motion ended by TCF that stopped short of its arc's end (the expected contact met early in this
@@ -360,14 +375,14 @@ bool Trial::FollowPositionPath(int i) {
   const graph::CellArc arc = motion::ArcOf(m);
   const double T = f_.commands().control_period_s();
   const double length = f_.ArcLength(m);
-  const int steps = std::max(1, int(std::ceil(length / (m.speed_mm_s() * T))));
+  const int steps = PositionSteps(length, m.speed_mm_s(), T);
   for (int k = 0;; ++k) {
     const graph::Config c = s_.config();
     const auto& g = m.tcc().goal();
     if (k >= steps && std::hypot(c.x - g.x(), c.y - g.y()) <= m.tcc().radius_mm() &&
         std::abs(c.phi - g.phi_rad()) <= m.tcc().half_height_rad())
       return true;
-    if (k >= steps + kSlackPeriods) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    if (k - kSlackPeriods >= steps) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     const graph::Config p = graph::AtArc(f_.model(), arc, std::min(1.0, double(k + 1) / steps));
     if (!Advance({(p.x - c.x) / T, (p.y - c.y) / T, (p.phi - c.phi) / T}, i)) return false;
   }
@@ -375,12 +390,11 @@ bool Trial::FollowPositionPath(int i) {
 
 // Execute-motion, Get-sensory-information, and the failure conditions seen in the new state.
 bool Trial::Advance(const motion::Vec3& velocity, int i) {
-  ExecuteMotion(robot_, velocity);
+  s_ = ExecuteMotion(robot_, {velocity, damping_});
   const double T = f_.commands().control_period_s(), rho = f_.rho();
   asked_.push_back(T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] +
                                  rho * rho * velocity[2] * velocity[2]));
   if (int(asked_.size()) > kBlockedPeriods) asked_.pop_front();
-  s_ = GetSensoryInformation(robot_);
   ++periods_;
   real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
   if (int(real_.size()) > kGoalStopPeriods + 1) real_.pop_front();
@@ -554,7 +568,13 @@ double WorldScale(const fmp::v1::Commands& commands, const Options& options) {
 io::TaskModel WorldTask(const fmp::v1::Commands& commands, const std::string& path, double scale) {
   Options o;
   o.world_scale = scale;
-  return io::ScaleUncertainty(io::ValidateTask(commands.task(), path, /*warn=*/false), WorldScale(commands, o));
+  const io::TaskModel task = io::ValidateTask(commands.task(), path, /*warn=*/false);
+  const double k = WorldScale(commands, o);
+  if (scale > 0)
+    io::CheckUncertaintyScale(task, k, "--uncertainty-scale");
+  else
+    io::CheckRecordedUncertaintyScale(task, k, path, "uncertainty_scale");
+  return io::ScaleUncertainty(task, k);
 }
 
 std::uint64_t TrialSeed(std::uint64_t seed, int trial) { return sim::DeriveSeed(seed, std::uint64_t(trial)); }

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -16,6 +18,7 @@
 #include "cspace/decompose.h"
 #include "cspace/query.h"
 #include "execute/estimate.h"
+#include "execute/limits.h"
 #include "execute/report.h"
 #include "graph/arcs.h"
 #include "graph/build.h"
@@ -103,6 +106,31 @@ TEST(EstimateParameters, RecoversTheOffsetOfFacesOfKnownPosition) {
   EXPECT_FALSE(t.AddContact(kFloor, {5, 0.3, 0})) << "0.3 mm off a face, bound 0.25 mm";
   EXPECT_EQ(t.rows(), 0);
   EXPECT_FALSE(t.AddContact(Edge({1, 1}, {1, 1}), {1, 1, 0})) << "a point face has no normal";
+}
+
+// A bound so small its prior 1 / bound^2 overflows (a task's sigma_m_mm of 1e-300, within its range)
+// is no freedom: the estimate is the one without that parameter, finite (it was NaN, and execute
+// refused to write the trace: exit 7).
+TEST(EstimateParameters, ABoundTooSmallToMatterFixesItsParameter) {
+  const double dx = 0.2, dy = 0.3;
+  const auto estimate = [&](const EstimateModel& model) {
+    OffsetEstimate e(model);
+    EXPECT_TRUE(e.AddContact(kFloor, {5 + dx, 0 + dy, 0}));
+    EXPECT_TRUE(e.AddContact(kWall, {0 + dx, 5 + dy, 0}));
+    return std::pair<double, double>{e.x(0), e.y(0)};
+  };
+  const auto plain = estimate(HandModel(1, 0));
+  EXPECT_NEAR(plain.first, dx, 1e-5);
+  EXPECT_NEAR(plain.second, dy, 1e-5);
+  EXPECT_EQ(estimate(HandModel(1, 0, 1e-300, 1e-300)), plain) << "shape allowances of 1e-300 mm";
+  EstimateModel rotation = HandModel(1, 1e-300);
+  EXPECT_EQ(estimate(rotation), plain) << "a rotation bound of 1e-300 rad";
+  EstimateModel pinned = HandModel(1, 0);
+  pinned.translation_mm[0] = 1e-300;
+  pinned.grip_mm = pinned.phi_rad = 1e-300;
+  const auto fixed = estimate(pinned);
+  EXPECT_EQ(fixed.first, 0) << "a translation bound of 1e-300 mm: no translation";
+  EXPECT_EQ(fixed.second, 0);
 }
 
 // The rigid model: faces of known position turned by theta = 0.002 rad about the pivot (the
@@ -335,6 +363,46 @@ RobotFactory InProcess(const fmp::v1::Commands& commands, double scale = 0) {
   return [task] { return std::make_unique<sim::InProcessTrialRobot>(task); };
 }
 
+// A motion's period budget: 3 L / (v T) + 100, by hand; saturated at the largest int where the
+// quotient overflows it (a speed of 1e-300 mm/s made it "0 periods" before the conversion was checked).
+TEST(Limits, PeriodBudgetIsCheckedAndSaturates) {
+  EXPECT_EQ(PeriodBudget(16, 5, 0.032), 3 * 100 + kSlackPeriods);
+  EXPECT_EQ(PeriodBudget(200, 1e-300, 0.032), INT_MAX);
+  EXPECT_EQ(PeriodBudget(1, 1, 1e-300), INT_MAX);
+  EXPECT_EQ(PeriodBudget(NAN, 1, 1), INT_MAX);
+  EXPECT_EQ(PositionSteps(16, 5, 0.032), 100);
+  EXPECT_EQ(PositionSteps(0, 5, 0.032), 1);
+  EXPECT_EQ(PositionSteps(200, 1e-300, 0.032), INT_MAX);
+}
+
+// The run's bound is the sum of its motions' budgets (each plus the period that finds it spent) and
+// the goal's rest periods, times the trials, computed from the commands' own arc lengths; a run beyond --max-periods or
+// --max-trace-mb is refused naming the option, one within runs.
+TEST(Limits, ARunBeyondItsBudgetIsRefusedBeforeItStarts) {
+  Sample s("peg-in-hole", 1);
+  Executor ex(s.commands, "c.pb", Options{});
+  double periods = 0;
+  for (const auto& m : s.commands.motions()) {
+    const double length = ex.follower().ArcLength(m), v = m.speed_mm_s(), T = s.commands.control_period_s();
+    periods += std::max(PeriodBudget(length, v, T), PositionSteps(length, v, T) + kSlackPeriods) + 1;
+  }
+  periods += kGoalStopPeriods;  // M comes to rest at a contact goal (counted whatever the goal)
+  EXPECT_DOUBLE_EQ(BoundTrial(ex).periods, periods);
+  auto refusal = [&](int trials, int keep, double max_periods, double max_mb) {
+    try {
+      CheckRun(ex, "c.pb", trials, keep, max_periods, max_mb);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kDataError);
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal(10, 10, 10 * periods, 0), "");
+  EXPECT_NE(refusal(11, 0, 10 * periods, 0).find("more than --max-periods"), std::string::npos);
+  EXPECT_EQ(refusal(1000000, 0, 0, 0), "") << "0: no limit";
+  EXPECT_NE(refusal(10, 10, 0, 1e-3).find("more than --max-trace-mb"), std::string::npos);
+}
+
 // Trials are independent of the thread that runs them: 1 and 2 threads (and 3, more threads than
 // a round number of trials) give byte-identical summaries and kept series.
 TEST(Execute, TheSameSeedGivesTheSameResultsWhateverTheThreadCount) {
@@ -425,7 +493,8 @@ void MakeFlatSlidePlan(double goal_x, io::TaskModel* task_out, fmp::v1::Plan* pl
   fmp::v1::Plan plan = planning::SynthesizeNominal(onto_flat, index, graph);
   ASSERT_EQ(plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   // The flat arc up to the goal at x = -10 (its cell point by the item's coordinates).
-  fmp::v1::PlanArc slide = planning::CcPlanArc(index, graph, flat, forward);
+  const graph::SubGraphIndex cc_view(index, graph.cc(), graph::Space::kContact);
+  fmp::v1::PlanArc slide = planning::CcPlanArc(index, cc_view, flat, forward);
   const geometry::Pose goal{goal_x, 5, 0};
   *slide.mutable_to_at() = graph::ItemPoint(index.model(), graph::ItemCEdges(cs, slide.cell()), {goal.x, goal.y}, 0);
   const graph::CellArc slide_arc = planning::CellArcOf(slide);
@@ -541,8 +610,7 @@ class WorldRobot : public sim::TrialRobot {
       : world_(std::move(world)), goal_edges_(std::move(goal_edges)) {}
   double period_s() const override { return world_.period_s; }
   sim::Measured Read() override { return robot_->Read(); }
-  void Command(const std::array<double, 3>& v) override { robot_->Command(v); }
-  void SetDamping(const std::array<double, 3>& b) override { robot_->SetDamping(b); }
+  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     robot_ = std::make_unique<sim::SimulatedRobot>(world_, spec.real_start);
     sim::TrialWorld w;
@@ -617,11 +685,10 @@ class DriftingRobot : public sim::TrialRobot {
   DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm) : robot_(std::move(robot)), drift_mm_(drift_mm) {}
   double period_s() const override { return robot_->period_s(); }
   sim::Measured Read() override { return robot_->Read(); }
-  void Command(const std::array<double, 3>& v) override {
-    robot_->Command(v);
+  void Command(const sim::PeriodCommand& c) override {
+    robot_->Command(c);
     ++commands_;
   }
-  void SetDamping(const std::array<double, 3>& b) override { robot_->SetDamping(b); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     commands_ = 0;
     return robot_->Reset(spec);
@@ -833,11 +900,10 @@ class FailingRobot : public sim::TrialRobot {
       : robot_(std::move(task)), commands_(std::move(commands)), fail_at_(fail_at) {}
   double period_s() const override { return robot_.period_s(); }
   sim::Measured Read() override { return robot_.Read(); }
-  void SetDamping(const std::array<double, 3>& b) override { robot_.SetDamping(b); }
-  void Command(const std::array<double, 3>& v) override {
+  void Command(const sim::PeriodCommand& c) override {
     if (commands_->fetch_add(1) >= fail_at_)
       throw Error(ExitCode::kIoError, "unix:/nowhere", "lost the connection to the robot during command");
-    robot_.Command(v);
+    robot_.Command(c);
   }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override { return robot_.Reset(spec); }
   sim::Truth truth() override { return robot_.truth(); }

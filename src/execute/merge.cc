@@ -88,8 +88,9 @@ void CheckSameRun(const Shard& ref, const Shard& s) {
 }  // namespace
 
 bool IsRangeOrHowOption(const std::string& name) {
+  // The budgets only refuse a run before it starts: how it ran, not what.
   return name == "trials" || name == "first-trial" || name == "threads" || name == "json" || name == "robot" ||
-         name == "robot-timeout";
+         name == "robot-timeout" || name == "max-periods" || name == "max-trace-mb";
 }
 
 fmp::v1::Trace MergeShards(const std::vector<Shard>& shards) {

@@ -7,6 +7,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -36,9 +37,10 @@ using fmp::v1::Header;
 
 uint32_t SchemaVersion(ArtefactKind kind) {
   switch (kind) {
+    case fmp::v1::ARTEFACT_KIND_GRAPH:
+      return 2;  // 2: in-cell arcs implied by their cells' nodes, cell coordinates and lengths derived
     case fmp::v1::ARTEFACT_KIND_TASK:
     case fmp::v1::ARTEFACT_KIND_CSPACE:
-    case fmp::v1::ARTEFACT_KIND_GRAPH:
     case fmp::v1::ARTEFACT_KIND_PLAN:
     case fmp::v1::ARTEFACT_KIND_COMMANDS:
     case fmp::v1::ARTEFACT_KIND_TRACE:
@@ -82,18 +84,26 @@ namespace {
                   " MiB (set FMP_MAX_INPUT_MB to raise it)");
 }
 
-// Reads fd to its end, refusing more than `limit` bytes.
-std::string ReadAll(int fd, const std::string& path, size_t limit) {
+// Reads fd to its end, refusing more than `limit` bytes; `size_hint` (a regular file's size) is
+// read straight into the result, without a buffer in between or the result growing.
+std::string ReadAll(int fd, const std::string& path, size_t limit, size_t size_hint = 0) {
   std::string bytes;
-  char buf[1 << 16];
+  size_t used = 0;
+  bytes.resize(std::max<size_t>(size_hint + 1, 1 << 16));
   for (;;) {
-    ssize_t n = ::read(fd, buf, sizeof buf);
+    if (used == bytes.size()) {
+      if (bytes.size() > limit) TooLarge(path, limit);
+      bytes.resize(std::min(2 * bytes.size(), limit + 1));
+    }
+    ssize_t n = ::read(fd, &bytes[used], bytes.size() - used);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
-    if (n == 0) return bytes;
-    if (bytes.size() + static_cast<size_t>(n) > limit) TooLarge(path, limit);
-    bytes.append(buf, static_cast<size_t>(n));
+    if (n == 0) break;
+    used += static_cast<size_t>(n);
+    if (used > limit) TooLarge(path, limit);
   }
+  bytes.resize(used);
+  return bytes;
 }
 
 std::string ReadStdinOnce(size_t limit) {
@@ -107,7 +117,108 @@ std::string ReadStdinOnce(size_t limit) {
   return bytes;
 }
 
+// Memory for large artefacts: anonymous, 2 MiB aligned, advised as transparent huge pages, so that
+// filling it faults once per 2 MiB instead of once per 4 KiB page (on a virtual machine a fault
+// costs microseconds: page faults were the largest part of reading a large cspace).
+constexpr size_t kHugePage = size_t{2} << 20;
+size_t HugeRound(size_t n) { return (n + kHugePage - 1) & ~(kHugePage - 1); }
+
+void* HugeAlloc(size_t size) {
+  const size_t length = HugeRound(std::max<size_t>(size, 1));
+  void* raw = ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(raw);
+  const uintptr_t aligned = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  if (aligned > begin) ::munmap(raw, aligned - begin);
+  if (begin + kHugePage > aligned) ::munmap(reinterpret_cast<void*>(aligned + length), begin + kHugePage - aligned);
+  ::madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);
+  return reinterpret_cast<void*>(aligned);
+}
+
+void HugeFree(void* p, size_t size) { ::munmap(p, HugeRound(std::max<size_t>(size, 1))); }
+
+// The bytes of a file, as ReadFileBytes reads them (the same checks and errors), for a regular
+// file in huge-page memory read into directly.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const size_t limit = MaxInputBytes();
+    if (path == "-") {
+      owned_ = ReadStdinOnce(limit);
+    } else {
+      int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
+      try {
+        Read(fd, path, limit);
+      } catch (...) {
+        ::close(fd);
+        throw;
+      }
+      ::close(fd);
+    }
+    if (view().empty()) throw Error(ExitCode::kIoError, path, "file is empty");
+  }
+  ~FileBytes() { Release(); }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view view() const {
+    return buffer_ ? std::string_view(static_cast<const char*>(buffer_), size_) : std::string_view(owned_);
+  }
+  void Release() {
+    if (buffer_) HugeFree(buffer_, capacity_);
+    buffer_ = nullptr;
+    std::string().swap(owned_);
+  }
+
+ private:
+  void Read(int fd, const std::string& path, size_t limit) {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
+      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
+    if (!S_ISREG(st.st_mode) || st.st_size == 0) {
+      owned_ = ReadAll(fd, path, limit);
+      return;
+    }
+    if (static_cast<unsigned long long>(st.st_size) > limit) TooLarge(path, limit);
+    capacity_ = static_cast<size_t>(st.st_size);
+    buffer_ = HugeAlloc(capacity_);
+    char* out = static_cast<char*>(buffer_);
+    while (size_ < capacity_) {
+      ssize_t n = ::read(fd, out + size_, capacity_ - size_);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+      if (n == 0) return;  // shorter than it was: what is there
+      size_ += static_cast<size_t>(n);
+    }
+    char more;
+    ssize_t n;
+    do n = ::read(fd, &more, 1);
+    while (n < 0 && errno == EINTR);
+    if (n == 0) return;
+    // It grew while read: all of it, the ordinary way.
+    Release();
+    size_ = 0;
+    if (::lseek(fd, 0, SEEK_SET) != 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+    owned_ = ReadAll(fd, path, limit);
+  }
+
+  void* buffer_ = nullptr;
+  size_t size_ = 0, capacity_ = 0;
+  std::string owned_;
+};
+
 }  // namespace
+
+google::protobuf::ArenaOptions LargeArtefactArenaOptions() {
+  google::protobuf::ArenaOptions options;
+  // Even a small artefact: one huge page costs less to fault in than its 4 KiB pages one by one.
+  options.start_block_size = kHugePage;
+  options.max_block_size = 16 * kHugePage;
+  options.block_alloc = HugeAlloc;
+  options.block_dealloc = HugeFree;
+  return options;
+}
 
 std::string ReadFileBytes(const std::string& path) {
   const size_t limit = MaxInputBytes();
@@ -117,7 +228,7 @@ std::string ReadFileBytes(const std::string& path) {
   } else {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(ExitCode::kIoError, path, std::string("cannot open: ") + std::strerror(errno));
-    struct stat st;
+    struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
       ::close(fd);
       throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(EISDIR));
@@ -127,7 +238,7 @@ std::string ReadFileBytes(const std::string& path) {
       TooLarge(path, limit);
     }
     try {
-      bytes = ReadAll(fd, path, limit);
+      bytes = ReadAll(fd, path, limit, S_ISREG(st.st_mode) ? static_cast<size_t>(st.st_size) : 0);
     } catch (...) {
       ::close(fd);
       throw;
@@ -143,7 +254,7 @@ namespace {
 // A binary artefact opens with field 1 (the header), length-delimited: tag 0x0a, the length as a
 // varint, then the header, whose magic is "fmp". Only that prefix is parsed, so that a file damaged
 // after its header is still recognised as binary (and refused as damaged, not as bad text).
-bool ParseBinaryHeader(const std::string& bytes, Header* header) {
+bool ParseBinaryHeader(std::string_view bytes, Header* header) {
   if (bytes.empty() || static_cast<unsigned char>(bytes[0]) != 0x0a) return false;
   google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()) + 1,
                                             static_cast<int>(std::min<size_t>(bytes.size() - 1, INT_MAX)));
@@ -170,24 +281,25 @@ class Collector : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-Format DetectFormat(const std::string& bytes) {
+Format DetectFormat(std::string_view bytes) {
   Header header;
   if (ParseBinaryHeader(bytes, &header)) return Format::kBinary;
   size_t i = bytes.find_first_not_of(" \t\r\n");
-  if (i != std::string::npos && bytes[i] == '{') return Format::kJson;
+  if (i != std::string_view::npos && bytes[i] == '{') return Format::kJson;
   return Format::kText;
 }
 
-void ParseAs(const std::string& path, const std::string& bytes, Format format,
-             google::protobuf::Message* msg) {
+void ParseAs(const std::string& path, std::string_view bytes, Format format, google::protobuf::Message* msg) {
   switch (format) {
     case Format::kBinary:
-      if (!msg->ParseFromString(bytes))
+      if (bytes.size() > static_cast<size_t>(INT_MAX) ||
+          !msg->ParseFromArray(bytes.data(), static_cast<int>(bytes.size())))
         throw Error(ExitCode::kCorrupt, path,
                     "binary " + msg->GetTypeName() + " does not parse: the file is damaged (truncated?)");
       return;
     case Format::kJson: {
-      auto status = google::protobuf::util::JsonStringToMessage(bytes, msg);
+      auto status = google::protobuf::util::JsonStringToMessage(
+          google::protobuf::StringPiece(bytes.data(), bytes.size()), msg);
       if (!status.ok())
         throw Error(ExitCode::kDataError, path,
                     "json does not parse as " + msg->GetTypeName() + ": " +
@@ -198,7 +310,8 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
       google::protobuf::TextFormat::Parser parser;
       Collector collector;
       parser.RecordErrorsTo(&collector);
-      if (!parser.ParseFromString(bytes, msg))
+      google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+      if (!parser.Parse(&input, msg))
         throw Error(ExitCode::kDataError, path,
                     "text does not parse as " + msg->GetTypeName() + ": " + collector.first);
       return;
@@ -206,7 +319,7 @@ void ParseAs(const std::string& path, const std::string& bytes, Format format,
   }
 }
 
-Header ReadHeader(const std::string& path, const std::string& bytes) {
+Header ReadHeader(const std::string& path, std::string_view bytes) {
   Header header;
   Format format = DetectFormat(bytes);
   if (format == Format::kBinary) {
@@ -218,7 +331,8 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
   if (format == Format::kJson) {
     google::protobuf::util::JsonParseOptions options;
     options.ignore_unknown_fields = true;
-    auto status = google::protobuf::util::JsonStringToMessage(bytes, &prefix, options);
+    auto status = google::protobuf::util::JsonStringToMessage(
+        google::protobuf::StringPiece(bytes.data(), bytes.size()), &prefix, options);
     if (!status.ok())
       throw Error(ExitCode::kDataError, path, "json does not parse: " + std::string(status.message()));
   } else {
@@ -226,7 +340,8 @@ Header ReadHeader(const std::string& path, const std::string& bytes) {
     Collector collector;
     parser.RecordErrorsTo(&collector);
     parser.AllowUnknownField(true);
-    if (!parser.ParseFromString(bytes, &prefix))
+    google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+    if (!parser.Parse(&input, &prefix))
       throw Error(ExitCode::kDataError, path, "text does not parse: " + collector.first);
   }
   return prefix.header();
@@ -270,8 +385,11 @@ void CheckHeader(const std::string& path, ArtefactKind kind, const Header& heade
 
 }  // namespace
 
-void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header& header,
-                        const google::protobuf::Message& msg) {
+namespace {
+
+// The digest a header records is of this payload: kCorrupt when it records none (except for a
+// task) or another.
+void CheckRecordedDigest(const std::string& path, ArtefactKind kind, const Header& header, const std::string& actual) {
   const std::string& recorded = header.payload_sha256();
   if (recorded.empty()) {
     // A task is written by hand; its header, when it has one, only identifies it.
@@ -280,34 +398,80 @@ void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header
                 "records no payload digest (header.payload_sha256); if it was written by hand on purpose, "
                 "`fmp-pb reseal " + path + "` accepts it");
   }
-  const std::string actual = ContentDigest(msg);
   if (actual != recorded)
     throw Error(ExitCode::kCorrupt, path,
                 "payload digest mismatch: the header records " + recorded + ", the content has " + actual +
                     "; the file is damaged, or was edited (if on purpose: `fmp-pb reseal " + path + "`)");
 }
 
+// A file that parses as a message with no field set (white space, a comment, a byte that is an
+// empty binary message) holds no artefact of any kind.
+void RequireSomeField(const std::string& path, ArtefactKind kind, const google::protobuf::Message& msg) {
+  if (msg.ByteSizeLong() == 0)
+    throw Error(ExitCode::kDataError, path,
+                "holds no " + KindName(kind) + ": it parses as an empty message (nothing but white space or comments?)");
+}
+
+// The length of the record of field 1 (the header) at the start of a binary message's bytes, or 0
+// when they do not start with one.
+size_t LeadingHeaderRecord(const char* data, size_t size) {
+  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(data),
+                                            static_cast<int>(std::min<size_t>(size, 1 << 20)));
+  uint32_t length = 0;
+  if (in.ReadTag() != ((1u << 3) | 2u) || !in.ReadVarint32(&length)) return 0;
+  const size_t end = static_cast<size_t>(in.CurrentPosition()) + length;
+  return end <= size ? end : 0;
+}
+
+}  // namespace
+
+void CheckPayloadDigest(const std::string& path, ArtefactKind kind, const Header& header,
+                        const google::protobuf::Message& msg) {
+  if (header.payload_sha256().empty()) return CheckRecordedDigest(path, kind, header, "");
+  CheckRecordedDigest(path, kind, header, ContentDigest(msg));
+}
+
 Format ReadArtefactUnsealed(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
-  std::string bytes = ReadFileBytes(path);
+  FileBytes file(path);
+  const std::string_view bytes = file.view();
   CheckHeader(path, kind, ReadHeader(path, bytes));
   Format format = DetectFormat(bytes);
   ParseAs(path, bytes, format, msg);
+  RequireSomeField(path, kind, *msg);
   CheckFields(*msg, path);
   return format;
 }
 
-void ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
-  std::string bytes = ReadFileBytes(path);
+std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::protobuf::Message* msg) {
+  FileBytes file(path);
+  const std::string_view bytes = file.view();
   Header header = ReadHeader(path, bytes);
   CheckHeader(path, kind, header);
-  ParseAs(path, bytes, DetectFormat(bytes), msg);
+  const Format format = DetectFormat(bytes);
+  ParseAs(path, bytes, format, msg);
+  RequireSomeField(path, kind, *msg);
   // The header as parsed with the whole message (a damaged file may hold a second one).
   if (const Header* parsed = HeaderOf(*msg)) {
     CheckHeader(path, kind, *parsed);
     header = *parsed;
   }
-  CheckPayloadDigest(path, kind, header, *msg);
-  ValidateArtefact(kind, *msg, path);
+  // The payload digest over the bytes as read: fmp writes the deterministic serialization, header
+  // first, so the bytes after the header's record are what ContentDigest hashes, and a match is
+  // that digest. Otherwise (text or JSON, another writer's encoding of the same content, a damaged
+  // file) it is computed from the parsed message, which decides.
+  std::string digest;
+  if (format == Format::kBinary && !header.payload_sha256().empty()) {
+    const size_t skip = LeadingHeaderRecord(bytes.data(), bytes.size());
+    if (skip > 0) digest = Sha256Hex(bytes.data() + skip, bytes.size() - skip);
+  }
+  // The field checks over the bytes too (CheckFields on the parsed message when they do not hold).
+  const bool fields_ok =
+      format == Format::kBinary && BinaryFieldsOk(msg->GetDescriptor(), bytes.data(), bytes.size(), MaxMagnitudeOf(kind));
+  file.Release();  // the parsed message is all that is needed from here
+  if (digest != header.payload_sha256()) digest = ContentDigest(*msg);
+  CheckRecordedDigest(path, kind, header, digest);
+  ValidateArtefact(kind, *msg, path, fields_ok);
+  return digest;
 }
 
 namespace {
@@ -329,12 +493,9 @@ std::string DeterministicBytes(const google::protobuf::Message& msg) {
 // bytes is the serialization of msg without its header, without copying the message.
 size_t HeaderRecordLength(const google::protobuf::Message& msg, const std::string& bytes) {
   if (!HeaderOf(msg)) return 0;
-  google::protobuf::io::CodedInputStream in(reinterpret_cast<const uint8_t*>(bytes.data()),
-                                            static_cast<int>(std::min<size_t>(bytes.size(), 1 << 20)));
-  uint32_t length = 0;
-  if (in.ReadTag() != ((1u << 3) | 2u) || !in.ReadVarint32(&length))
-    throw std::logic_error("artefact: the serialization does not start with the header");
-  return static_cast<size_t>(in.CurrentPosition()) + length;
+  const size_t length = LeadingHeaderRecord(bytes.data(), bytes.size());
+  if (length == 0) throw std::logic_error("artefact: the serialization does not start with the header");
+  return length;
 }
 
 }  // namespace
@@ -363,17 +524,26 @@ Header MakeHeader(ArtefactKind kind, const std::string& tool,
 
 void AddInput(Header* header, const std::string& role, ArtefactKind kind, const std::string& path,
               const google::protobuf::Message& input) {
+  AddInput(header, role, kind, path, ContentDigest(input));
+}
+
+void AddInput(Header* header, const std::string& role, ArtefactKind kind, const std::string& path,
+              const std::string& input_digest) {
   auto* in = header->add_inputs();
   in->set_role(role);
   in->set_kind(kind);
   in->set_path(path);
-  in->set_sha256(ContentDigest(input));
+  in->set_sha256(input_digest);
 }
 
 void CheckLineage(const Header& artefact_header, const std::string& artefact_path,
                   const std::string& role, const google::protobuf::Message& input,
                   const std::string& input_path) {
-  std::string digest = ContentDigest(input);
+  CheckLineage(artefact_header, artefact_path, role, ContentDigest(input), input_path);
+}
+
+void CheckLineage(const Header& artefact_header, const std::string& artefact_path, const std::string& role,
+                  const std::string& digest, const std::string& input_path) {
   for (const auto& in : artefact_header.inputs()) {
     if (in.role() != role) continue;
     if (in.sha256() == digest) return;

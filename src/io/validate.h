@@ -11,6 +11,8 @@
 
 #include <google/protobuf/message.h>
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "commands.pb.h"
@@ -22,10 +24,29 @@
 
 namespace fmp::io {
 
-// Every double and float finite, every enum value known to the schema, no unknown field
-// (one rule for binary, text and JSON). kDataError: "field 'slabs[3].phi_end' is nan; numbers
-// must be finite".
-void CheckFields(const google::protobuf::Message& msg, const std::string& path);
+// Every double and float finite (and with max_magnitude, |v| <= max_magnitude), every enum value
+// known to the schema, no unknown field (one rule for binary, text and JSON). kDataError: "field
+// 'slabs[3].phi_end' is nan; numbers must be finite".
+void CheckFields(const google::protobuf::Message& msg, const std::string& path, double max_magnitude = INFINITY);
+
+// No number of an artefact (other than a task, whose every value has its own range, io/task.h
+// and io/task_ranges.h) exceeds this magnitude: coordinates stay within 1e5 mm, rho within 1e6
+// mm/rad, costs, times and forces far below; the product of two such numbers is finite.
+constexpr double kMaxArtefactMagnitude = 1e15;
+// The bound of CheckFields for an artefact of `kind`: kMaxArtefactMagnitude, none for a task.
+inline double MaxMagnitudeOf(fmp::v1::ArtefactKind kind) {
+  return kind == fmp::v1::ARTEFACT_KIND_TASK ? INFINITY : kMaxArtefactMagnitude;
+}
+// A cell point's coordinates (alpha, beta) lie in [0, 1], alpha + beta <= 1 in a prism, to this
+// slack (dimensionless): the rounding of a point computed on a side of its cell.
+constexpr double kCellPointSlack = 1e-6;
+// A cell point's phi lies in its cell's slab to this slack, rad (the slabs' ends are the critical
+// orientations, written and read back exactly; the slack is for a point computed at one).
+constexpr double kCellPhiSlackRad = 1e-9;
+// A configuration an artefact records has |x|, |y| <= kMaxCoordinateMm (io/task.h) and |phi| at
+// most this (rad): the task's phi range (within a full turn of 0) turned by its frame (a half turn
+// at most), with room.
+constexpr double kMaxConfigurationPhiRad = 4 * M_PI;
 
 // The first non-finite number of msg as "slabs[3].phi_end = nan", or "" when all are finite.
 // Writers assert it is "" (io::Serialize): writing a non-finite number is an internal error.
@@ -38,20 +59,43 @@ void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path);
 void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path);
 void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path);
 
+// The arcs of a subgraph (graph.proto): the written ones and those its cells' nodes imply.
+int64_t GraphArcCount(const fmp::v1::SubGraph& g);
+
 // Cross-artefact checks a single file cannot make.
 // The graph's cells and C-edges exist in the cspace it was built from.
 void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path,
                       const fmp::v1::CSpace& cspace);
-// The contacts the plan's C-edges name exist in the contact model of its task (`contacts` of
-// them, cspace::Model::contacts().size()).
-void ValidatePlanContacts(const fmp::v1::Plan& plan, const std::string& path, int contacts);
+// (The contacts and C-edges of a plan and of commands against the contact model of their task:
+// planning/references.h; of a cspace: cspace::CSpaceIndex.)
+// The plan's record of its cspace's sizes is the cspace's, and every arc's C-edges are those of its
+// cell there (a reader that has the cspace the plan was made from: cmd-gen --cspace, motion-eval
+// CSPACE PLAN).
+void ValidatePlanFor(const fmp::v1::Plan& plan, const std::string& plan_path, const fmp::v1::CSpace& cspace);
 
-// CheckFields, then the validator of the kind (none for a task: io::ValidateTask checks it).
-// Called by ReadArtefact on every artefact it returns.
+// Whether the binary serialization of a message of `type` passes CheckFields once parsed: every
+// field known to the schema with its wire type, every double and float finite and within
+// max_magnitude, every enum value named. A scan of the bytes, linear in them (no reflection,
+// nothing copied). False also where CheckFields would pass (a singular field given twice, a
+// malformed message): the parsed message's CheckFields decides then.
+bool BinaryFieldsOk(const google::protobuf::Descriptor* type, const char* data, size_t size,
+                    double max_magnitude = INFINITY);
+
+// CheckFields (unless fields_checked: BinaryFieldsOk held for the bytes msg was parsed from), then
+// the validator of the kind (none for a task: io::ValidateTask checks it). Called by ReadArtefact
+// on every artefact it returns.
 void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg,
-                      const std::string& path);
+                      const std::string& path, bool fields_checked = false);
 
 namespace internal {
+// Where a check is, spelled only when it fails: `what index` ("prism 17"), or `what` alone for
+// index -1. Validators walking millions of cells pass this instead of a string they would build
+// for every cell.
+struct Where {
+  const char* what = "";
+  long index = -1;
+  std::string str() const { return index < 0 ? std::string(what) : std::string(what) + " " + std::to_string(index); }
+};
 // Throws kDataError at path: "<where>: <what>" (where empty: just what).
 [[noreturn]] void Violation(const std::string& path, const std::string& where, const std::string& what);
 // Checks 0 <= index < size (or index == -1 when allow_none), naming the field.
@@ -60,6 +104,34 @@ void CheckIndex(const std::string& path, const std::string& where, const std::st
 // Checks that a repeated field has exactly `expected` entries.
 void CheckCount(const std::string& path, const std::string& where, const std::string& field,
                 int count, int expected);
+// Checks a cell point's alpha and beta in [0, 1] (alpha + beta <= 1 when prism), to kCellPointSlack.
+void CheckCellPoint(const std::string& path, const std::string& where, const std::string& field,
+                    const fmp::v1::CellPoint& p, bool prism);
+// Checks |x|, |y| <= kMaxCoordinateMm and |phi_rad| <= kMaxConfigurationPhiRad.
+void CheckConfiguration(const std::string& path, const std::string& where, const std::string& field,
+                        const fmp::v1::Configuration& c);
+// An arc's recorded ends (a plan arc's, a motion's): its cell points (in a prism when prism) and
+// its configurations.
+void CheckArcEnds(const std::string& path, const std::string& where, bool prism, const fmp::v1::CellPoint& from_at,
+                  const fmp::v1::CellPoint& to_at, const fmp::v1::Configuration& from,
+                  const fmp::v1::Configuration& to);
+// Every C-edge of an arc with a kind and two non-negative contacts ("<where>: cedges[k]: ...").
+void CheckCEdgeFields(const std::string& path, const std::string& where,
+                      const google::protobuf::RepeatedPtrField<fmp::v1::CEdge>& cedges);
+// Checks value >= 0, naming the field.
+void CheckNonNegative(const std::string& path, const std::string& where, const std::string& field, double value);
+// The same at a lazily spelled place: nothing is built unless the check fails.
+[[noreturn]] inline void Violation(const std::string& path, const Where& where, const std::string& what) {
+  Violation(path, where.str(), what);
+}
+inline void CheckIndex(const std::string& path, const Where& where, const char* field, long index, int size,
+                       const char* of, bool allow_none = false) {
+  if ((allow_none && index == -1) || (index >= 0 && index < size)) return;
+  CheckIndex(path, where.str(), field, index, size, of, allow_none);
+}
+inline void CheckCount(const std::string& path, const Where& where, const char* field, int count, int expected) {
+  if (count != expected) CheckCount(path, where.str(), field, count, expected);
+}
 }  // namespace internal
 
 }  // namespace fmp::io

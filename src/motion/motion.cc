@@ -7,13 +7,20 @@
 
 #include "common/error.h"
 #include "cspace/cedge.h"
+#include "io/task_ranges.h"
 #include "io/validate.h"
 #include "motion/tolerances.h"
 #include "planning/plan_path.h"
+#include "planning/references.h"
 #include "uncertainty/force_domain.h"
 #include "uncertainty/friction_cone.h"
 
 namespace fmp::motion {
+
+// What cmd-gen writes is what the commands' readers accept (io/validate_commands.cc).
+static_assert(kFeltEpsFFactor * io::kMaxForceN <= io::kMaxTerminationForceN &&
+                  kFeltDesiredFraction * io::kMaxForceN <= io::kMaxTerminationForceN,
+              "TCF's force of a task in range exceeds what the commands' validator accepts");
 
 namespace {
 
@@ -152,8 +159,10 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
   if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE)
     throw Error(ExitCode::kDataError, path, "the plan is NON_FEASIBLE: it has no arcs to command");
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
+  io::CheckRecordedUncertaintyScale(task, plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1, path,
+                                    "uncertainty_scale");
   cspace::Model model(task);
-  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  planning::CheckPlanReferences(plan, path, model);
   fmp::v1::Commands out;
   *out.mutable_task() = plan.task();
   out.set_flag(plan.flag());
@@ -169,7 +178,11 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
 
 Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
     : commands_(commands), task_(io::ValidateTask(commands.task(), path, /*warn=*/false)), model_(task_) {
+  planning::CheckCommandsReferences(commands_, path, model_);
+  // The recorded scale within the ranges before the contact index is built at it (a scale of 1e308
+  // made the bounds infinite).
   const double scale = commands_.uncertainty_scale() > 0 ? commands_.uncertainty_scale() : 1;
+  io::CheckRecordedUncertaintyScale(task_, scale, path, "uncertainty_scale");
   index_ = std::make_unique<uncertainty::ContactIndex>(
       model_, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task_, scale)));
   index_of_.assign(model_.contacts().size(), -1);

@@ -178,7 +178,7 @@ MotionRun FollowMotion(sim::SimulatedRobot& robot, const Follower& f, int i,
       if (last_contacts) *last_contacts = robot.last_advance().response.contacts;
       break;
     }
-    robot.Command(ComputeMotion(f, i, c, meas.force));
+    robot.Command({ComputeMotion(f, i, c, meas.force), {}});
     const geometry::Pose& p = robot.real_pose();
     auto [mm, deg] = Deviation(f.model(), arc, {p.x, p.y, p.phi_rad}, rho);
     run.max_mm = std::max(run.max_mm, mm);
@@ -288,6 +288,7 @@ constexpr int kCEdgeArcs = 6;
 TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
   Sample s("tests/tasks/l-peg-per-vertex.txtpb", 0.1);
   fmp::v1::Graph graph = graph::BuildGraph(*s.index);
+  const graph::SubGraphIndex cc(*s.index, graph.cc(), graph::Space::kContact, /*lengths=*/false);
   const cspace::Model& model = s.index->model();
   int tried = 0;
   std::set<int> seen;  // one arc per C-edge
@@ -306,12 +307,12 @@ TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
     pa->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
     pa->set_cell(ga.cell());
     *pa->add_cedges() = ce;
-    *pa->mutable_from_at() = ga.from_at();
-    *pa->mutable_to_at() = ga.to_at();
+    *pa->mutable_from_at() = cc.FromAt(gi);
+    *pa->mutable_to_at() = cc.ToAt(gi);
     pa->set_label(fmp::v1::ARC_LABEL_COMPLIANT);
     std::vector<cspace::CEdgeDef> defs{cspace::FromProto(ce)};
-    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.from_at());
-    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, ga.to_at());
+    graph::Config from = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, pa->from_at());
+    graph::Config to = graph::AtCellPoint(model, graph::CellKind::kCEdge, defs, pa->to_at());
     pa->mutable_from()->set_x(from.x), pa->mutable_from()->set_y(from.y), pa->mutable_from()->set_phi_rad(from.phi);
     pa->mutable_to()->set_x(to.x), pa->mutable_to()->set_y(to.y), pa->mutable_to()->set_phi_rad(to.phi);
     fmp::v1::Commands commands = GenerateCommands(plan, "l-peg");

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "cspace/cedge.h"
 #include "graph/build.h"
+#include "io/task_ranges.h"
 #include "planning/plan_path.h"
 #include "planning/tolerances.h"
 #include "uncertainty/tolerances.h"
@@ -503,7 +504,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   const std::vector<int> departed = IndexContacts(departed_model);
   ArcVerdict out;
   // A first guess of the step in s from a coarse length; the march below keeps every step <= `step`.
-  const double length = graph::ArcLength(model, arc, rho, 4);
+  const double length = graph::PolylineLength(model, arc, rho, 4);
   double s = 0, ds = length > step ? step / length : 1;
   graph::Config prev = graph::AtArc(model, arc, 0);
   bool guarded = false;
@@ -569,30 +570,22 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   return out;
 }
 
-namespace {
-// A flat Cc-arc's nominal situation: both flush contacts (at a parallel orientation, thesis eq. 4.8).
-std::vector<int> FlatArcContacts(const fmp::v1::Arc& a) { return {a.flat_contacts().begin(), a.flat_contacts().end()}; }
-}  // namespace
-
-ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& a, bool contact_space, bool reverse,
-                                    bool explain) const {
-  graph::CellArc arc;
+ArcVerdict Evaluator::ArcEvaluation(const graph::SubGraphIndex& g, int a, bool reverse, bool explain) const {
+  const graph::ArcInfo info = g.arc(a);
+  const fmp::v1::CSpace& cs = g.cspace_index().cspace();
   std::vector<int> nominal;
-  if (!contact_space) {
-    arc = {graph::CellKind::kPrism, graph::PrismCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-  } else if (a.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) {
-    const fmp::v1::CEdge& e = cs.cedges(a.cell());
-    arc = {graph::CellKind::kCEdge, {cspace::FromProto(e)}, a.from_at(), a.to_at()};
-    nominal = {e.contact_a(), e.contact_b()};
-  } else if (a.kind() == fmp::v1::Arc::KIND_FLAT) {
-    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-    nominal = FlatArcContacts(a);
-  } else {
-    arc = {graph::CellKind::kItem, graph::ItemCEdges(cs, a.cell()), a.from_at(), a.to_at()};
-    nominal = {cs.items(a.cell()).contact()};
+  if (g.space() == graph::Space::kContact) {
+    if (info.kind == fmp::v1::Arc::KIND_ALONG_CEDGE) {
+      nominal = {cs.cedges(info.cell).contact_a(), cs.cedges(info.cell).contact_b()};
+    } else if (info.kind == fmp::v1::Arc::KIND_FLAT) {
+      // A flat Cc-arc's nominal situation: both flush contacts (at a parallel orientation, thesis eq. 4.8).
+      const auto& flat = g.proto().arcs(info.written).flat_contacts();
+      nominal.assign(flat.begin(), flat.end());
+    } else {
+      nominal = {cs.items(info.cell).contact()};
+    }
   }
-  if (reverse) std::swap(arc.from, arc.to);
-  return ArcEvaluation(arc, nominal, explain);
+  return ArcEvaluation(g.ArcOf(a, reverse), nominal, explain);
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const fmp::v1::PlanArc& pa, bool explain) const {
@@ -801,6 +794,7 @@ Command MakeCommand(const io::TaskModel& task, const Configuration& c, const Vec
 }
 
 uncertainty::Bounds BoundsWithScale(const io::TaskModel& task, double scale) {
+  io::CheckUncertaintyScale(task, scale, "--uncertainty-scale");
   return uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, scale));
 }
 
@@ -828,6 +822,23 @@ CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::s
 
 namespace fmp::planning {
 double ArcSpacing(const uncertainty::Bounds& b) { return std::max(b.eps_pr_mm, uncertainty::kMinArcStepMm); }
+
+void EvaluationBudget::Charge(const Evaluator& ev, const graph::CellArc& arc, const std::string& path,
+                              const std::string& what) {
+  const double spacing = ArcSpacing(ev.bounds());
+  const double length = graph::ArcLength(ev.index().model(), arc, ev.bounds().rho_mm_per_rad);
+  const double configurations = std::ceil(length / spacing) + 1;
+  if (max_ > 0 && !(used_ + configurations <= max_)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "Arc-Evaluation of %s (%.3g mm in q, a configuration every %.3g mm) would take the "
+                  "configurations evaluated to %.3g, more than --max-configurations %.3g; raise it, or lower "
+                  "rho_mm_per_rad",
+                  what.c_str(), length, spacing, used_ + configurations, max_);
+    throw Error(ExitCode::kDataError, path, buf);
+  }
+  used_ += configurations;
+}
 }  // namespace fmp::planning
 
 namespace fmp::planning {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "graph/arcs.h"
+#include "graph/index.h"
 #include "io/contact_goal.h"
 #include "io/task.h"
 #include "plan.pb.h"
@@ -156,10 +157,9 @@ class Evaluator {
   // A plan arc (its cell's C-edges are in it; contact-space arcs keep their contacts). An arc that
   // ends at the goal of a task with goal_in_contact is the motion into the goal (into_goal).
   ArcVerdict ArcEvaluation(const fmp::v1::PlanArc& arc, bool explain = false) const;
-  // A graph arc of cs's Cf-graph (contact_space false) or Cc-graph (true), traversed from its
-  // `from` node to its `to` node (a search that uses it backwards evaluates the reverse).
-  ArcVerdict ArcEvaluation(const fmp::v1::CSpace& cs, const fmp::v1::Arc& arc, bool contact_space, bool reverse = false,
-                           bool explain = false) const;
+  // Arc a of a Cf- or Cc-graph, traversed from its `from` node to its `to` node (a search that
+  // uses it backwards evaluates the reverse).
+  ArcVerdict ArcEvaluation(const graph::SubGraphIndex& g, int a, bool reverse = false, bool explain = false) const;
 
   // The force domain G'_S of a situation at c under the command v_t: the whole G'_S, or, with
   // bounds().force_domains_under_command (off by default: see bounds.h), reduced to what the loads
@@ -206,6 +206,23 @@ class Evaluator {
 // section 8), at least uncertainty::kMinArcStepMm. A verdict speaks for its configuration to this
 // distance (the check by simulation, src/simcheck).
 double ArcSpacing(const uncertainty::Bounds& bounds);
+
+// The work of Arc-Evaluations, bounded (plan-synth and motion-eval PLAN --max-configurations):
+// an arc costs at most its length in q over ArcSpacing, plus one, configurations; one that would
+// take the total past the budget is refused before it is evaluated (kDataError at path, naming the
+// option). A long arc in q comes of a large rho (phi weighs rho mm per rad) or of a small eps_pr.
+constexpr double kDefaultMaxConfigurations = 1e7;
+class EvaluationBudget {
+ public:
+  explicit EvaluationBudget(double max_configurations) : max_(max_configurations) {}
+  // Charges the arc's configurations (`what` names it in the message); max <= 0: no limit.
+  void Charge(const Evaluator& ev, const graph::CellArc& arc, const std::string& path, const std::string& what);
+  double used() const { return used_; }
+
+ private:
+  double max_;
+  double used_ = 0;
+};
 
 // The tangent of an arc at s, in q = (x, y, rho phi), unit length.
 Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s, double rho);

@@ -17,6 +17,16 @@ constexpr double kMinArcStepS = 1e-12;
 // the rounding of a degree value given on the command line.
 constexpr double kPhiRangeSlackRad = 1e-12;
 
+// Configurations an artefact records (a plan's or a commands artefact's arcs, planning/references.h)
+// lie within the task's workspace and phi range to these slacks, relative to 1 + the task's scale S
+// (mm) and in rad: the rounding of a point computed on a workspace bound.
+constexpr double kRecordedWorkspaceSlackRelative = 1e-6;
+constexpr double kRecordedPhiSlackRad = 1e-6;
+// An arc's recorded end configuration matches the one its cell gives (graph::AtArc, which made it)
+// to this distance, relative to 1 + S (mm; rad for phi): the same computation gives the same
+// doubles, the slack is for another build's rounding.
+constexpr double kEndMatchRelative = 1e-9;
+
 // CheckObservedMotion (the simulator's check of a verdict): observed and predicted motion agree
 // within kObservedMotionRelative (relative: times 1 + |v_t|, mm/s in q).
 constexpr double kObservedMotionRelative = 1e-6;

@@ -1,9 +1,11 @@
 #include "render/graph_view.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "common/error.h"
+#include "graph/index.h"
 #include "render/palette.h"
 #include "render/svg.h"
 
@@ -12,14 +14,14 @@ namespace fmp::render {
 namespace {
 
 
-// The Cf-graph of the slab shown: which nodes have a cell among its prisms, and its arcs (checked
-// to name nodes of the graph).
+// The Cf-graph of the slab shown: which nodes have a cell among its prisms, and its arcs (the
+// in-cell arcs of those prisms, graph.proto: the Cf-graph has no other), in increasing index.
 struct SlabGraph {
   std::vector<bool> shown;  // per Cf-node
   std::vector<int> arcs;
 };
-SlabGraph GraphOfSlab(const fmp::v1::SubGraph& cf, const std::set<int>& prisms, const std::string& graph_path,
-                      GraphSummary* sum) {
+SlabGraph GraphOfSlab(const graph::SubGraphIndex& view, const std::set<int>& prisms, GraphSummary* sum) {
+  const fmp::v1::SubGraph& cf = view.proto();
   SlabGraph g;
   g.shown.assign(cf.nodes_size(), false);
   for (int n = 0; n < cf.nodes_size(); ++n) {
@@ -30,15 +32,12 @@ SlabGraph GraphOfSlab(const fmp::v1::SubGraph& cf, const std::set<int>& prisms, 
       if (cf.nodes(n).kind() == fmp::v1::Node::KIND_SLAB_OVERLAP) ++sum->overlap_nodes;
     }
   }
-  for (int a = 0; a < cf.arcs_size(); ++a) {
-    const auto& arc = cf.arcs(a);
-    if (!prisms.count(arc.cell())) continue;
-    if (arc.from() < 0 || arc.from() >= cf.nodes_size() || arc.to() < 0 || arc.to() >= cf.nodes_size())
-      throw Error(ExitCode::kDataError, graph_path,
-                  "Cf-arc " + std::to_string(a) + " names node " + std::to_string(arc.from()) + " or " +
-                      std::to_string(arc.to()) + " of " + std::to_string(cf.nodes_size()));
-    g.arcs.push_back(a);
-  }
+  for (int p : prisms)
+    for (int n : view.CellNodes(p))
+      view.ForEachArc(n, [&](int a, int, double, bool forward) {
+        if (forward && view.arc(a).cell == p) g.arcs.push_back(a);
+      });
+  std::sort(g.arcs.begin(), g.arcs.end());
   sum->arcs = static_cast<int>(g.arcs.size());
   return g;
 }
@@ -73,19 +72,20 @@ std::vector<LegendEntry> GraphLegend() {
 }
 
 // The Cf-arcs (straight between their nodes' (x, y)) and the Cf-nodes shown, over the slice.
-void DrawSlabGraph(SvgDocument* doc, const Transform& t, const fmp::v1::SubGraph& cf, const SlabGraph& g) {
+void DrawSlabGraph(SvgDocument* doc, const Transform& t, const graph::SubGraphIndex& view, const SlabGraph& g) {
+  const fmp::v1::SubGraph& cf = view.proto();
   doc->BeginGroup("cf-arcs");
   for (int a : g.arcs) {
-    const auto& arc = cf.arcs(a);
-    const auto& f = cf.nodes(arc.from());
-    const auto& to = cf.nodes(arc.to());
+    const graph::ArcInfo arc = view.arc(a);
+    const auto& f = cf.nodes(arc.from);
+    const auto& to = cf.nodes(arc.to);
     Style s;
     s.stroke = palette::kGraphArc;
     s.stroke_width = 1.4;
     s.opacity = 0.85;
     s.css_class = "cf-arc";
-    s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from()) + " - " +
-                std::to_string(arc.to()) + " in prism " + std::to_string(arc.cell());
+    s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from) + " - " +
+                std::to_string(arc.to) + " in prism " + std::to_string(arc.cell);
     doc->Line(t.PageFromWorld(Vec2{f.x(), f.y()}), t.PageFromWorld(Vec2{to.x(), to.y()}), s);
   }
   doc->EndGroup();
@@ -125,19 +125,21 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
   const fmp::v1::SubGraph& cf = graph.cf();
   GraphSummary sum;
   sum.slab = at.slab;
-  const SlabGraph g = GraphOfSlab(cf, prisms, graph_path, &sum);
+  const graph::SubGraphIndex view(index, cf, graph::Space::kFree, /*lengths=*/false);
+  const SlabGraph g = GraphOfSlab(view, prisms, &sum);
 
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
   options.title = name + ": Cf-graph at phi = " + FormatDeg(at.phi_rad) + " deg, slab " + std::to_string(at.slab);
   options.extra_line = std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) +
                        " slab-overlap), " + std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " +
-                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(cf.arcs_size()) +
+                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(view.num_arcs()) +
                        " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) + " Cc-nodes, " +
-                       std::to_string(graph.cc().arcs_size()) + " Cc-arcs";
+                       std::to_string(graph::SubGraphIndex(index, graph.cc(), graph::Space::kContact, false).num_arcs()) +
+                       " Cc-arcs";
   const std::vector<LegendEntry> legend = GraphLegend();
   options.extra_legend.insert(options.extra_legend.end(), legend.begin(), legend.end());
   options.overlay = [&](SvgDocument* doc, const Transform& t, const Rect&, const SlabAt&) {
-    DrawSlabGraph(doc, t, cf, g);
+    DrawSlabGraph(doc, t, view, g);
   };
   std::string svg = RenderSlice(index, cspace_path, options);
   if (summary) *summary = sum;

@@ -1,6 +1,7 @@
 #include "render/plan.h"
 
 #include "planning/plan_path.h"
+#include "planning/references.h"
 
 #include <algorithm>
 #include <cmath>
@@ -85,7 +86,7 @@ std::vector<Trace> PlanTraces(const fmp::v1::Plan& plan, const io::TaskModel& ta
   std::vector<Trace> traces;
   if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE || plan.arcs_size() == 0) return traces;
   const cspace::Model model(task);
-  io::ValidatePlanContacts(plan, path, static_cast<int>(model.contacts().size()));
+  planning::CheckPlanReferences(plan, path, model);
   for (const auto& pa : plan.arcs()) {
     graph::CellArc arc = planning::CellArcOf(pa);
     Trace tr;

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "common/error.h"
 
 namespace fmp::sim {
 
@@ -18,7 +21,6 @@ SimulatedRobot::SimulatedRobot(World world, const geometry::Pose& real_start)
 
 void SimulatedRobot::Reset(const geometry::Pose& real_start) {
   pose_ = real_start;
-  physics_.set_damping(world_.damping);
   noise_ = Prng(world_.noise_seed);
   last_ = Advance{};
   last_.pose = pose_;
@@ -35,10 +37,22 @@ Measured SimulatedRobot::Read() {
   return m;
 }
 
-void SimulatedRobot::SetDamping(const std::array<double, 3>& damping) { physics_.set_damping(damping); }
+std::array<double, 3> EffectiveDamping(const PeriodCommand& command, const std::array<double, 3>& task_damping) {
+  std::array<double, 3> out;
+  for (int k = 0; k < 3; ++k) {
+    const double b = command.damping[k];
+    // An infinite entry holds that axis stiffly (b_phi: the orientation held, DESIGN.md section 5).
+    if (std::isnan(b) || b < 0)
+      throw std::invalid_argument("the damping (" + Num(command.damping[0]) + ", " + Num(command.damping[1]) + ", " +
+                                  Num(command.damping[2]) + ") N*s/mm has an entry that is negative or not a number");
+    out[k] = b > 0 ? b : task_damping[k];
+  }
+  return out;
+}
 
-void SimulatedRobot::Command(const std::array<double, 3>& velocity) {
-  last_ = physics_.Run(pose_, ToQ(velocity, world_.rho_mm_per_rad), world_.period_s);
+void SimulatedRobot::Command(const PeriodCommand& command) {
+  last_ = physics_.Run(pose_, ToQ(command.velocity, world_.rho_mm_per_rad), world_.period_s,
+                       EffectiveDamping(command, world_.damping));
   pose_ = last_.pose;
   t_s_ += world_.period_s;
   max_depth_mm_ = std::max(max_depth_mm_, last_.max_depth_mm);
@@ -56,14 +70,9 @@ Measured InProcessTrialRobot::Read() {
   return robot_->Read();
 }
 
-void InProcessTrialRobot::SetDamping(const std::array<double, 3>& damping) {
-  if (!robot_) throw std::logic_error("InProcessTrialRobot::SetDamping before Reset");
-  robot_->SetDamping(damping);
-}
-
-void InProcessTrialRobot::Command(const std::array<double, 3>& velocity) {
+void InProcessTrialRobot::Command(const PeriodCommand& command) {
   if (!robot_) throw std::logic_error("InProcessTrialRobot::Command before Reset");
-  robot_->Command(velocity);
+  robot_->Command(command);
 }
 
 TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {
@@ -75,7 +84,7 @@ TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {
   out.status_detail = world.status_detail;
   out.goal = world.goal;
   out.goal_in_contact = world.goal_in_contact;
-  out.goal_carried = world.rigid || spec.nominal;  // no rigid motion carries the goal of a world with shape errors
+  out.goal_carried = !spec.shape_errors || spec.nominal;
   out.period_s = world.period_s;
   robot_ = std::make_unique<SimulatedRobot>(std::move(world), spec.real_start);
   return out;
