@@ -25,6 +25,8 @@ for tool in ("FileCheck", "count", "not", "split-file"):
 config.environment["PATH"] = os.pathsep.join(
     [config.fmp_bin_dir, llvm_tools_dir, config.environment.get("PATH", "/usr/bin:/bin")])
 config.substitutions.append(("%samples", os.path.join(config.fmp_source_dir, "samples")))
+# %tasks: tests/tasks, the variants of the samples kept for tests (e.g. the per-vertex readings).
+config.substitutions.append(("%tasks", os.path.join(config.fmp_source_dir, "tests", "tasks")))
 config.substitutions.append(("%inputs", os.path.join(config.test_source_root, "Inputs")))
 config.substitutions.append(("%python", config.python))
 
