@@ -46,6 +46,13 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
     options.max_draws = static_cast<int>(draws);
   }
   options.shape_errors = args.Has("shape-errors");
+  if (args.Has("worlds")) {
+    const std::string kind = args.Get("worlds");
+    if (kind == "rigid") options.only = fmp::sim::WorldKind::kRigid;
+    else if (kind == "independent") options.only = fmp::sim::WorldKind::kIndependent;
+    else if (kind == "mixed") options.only = fmp::sim::WorldKind::kMixed;
+    else if (kind != "all") fmp::UsageError("option --worlds expects all, rigid, independent or mixed, got '" + kind + "'");
+  }
   options.keep_goal_not_contact = args.Has("keep-goal-not-contact");
   if (args.Has("horizon")) options.horizon_s = args.GetDouble("horizon");
   if (!(options.horizon_s > 0 && options.horizon_s <= 60))
@@ -59,7 +66,7 @@ std::string EvaluateConfiguration(const fmp::Args& args, const std::string& path
 
 std::string EvaluatePlan(const fmp::Args& args, const std::string& cspace_path, const std::string& plan_path) {
   if (args.Has("config") || args.Has("velocity") || args.Has("simulate") || args.Has("max-draws") || args.Has("shape-errors") ||
-      args.Has("keep-goal-not-contact") || args.Has("into-goal"))
+      args.Has("keep-goal-not-contact") || args.Has("into-goal") || args.Has("worlds"))
     fmp::UsageError("options --config, --velocity, --simulate, --shape-errors and --keep-goal-not-contact apply to "
                     "motion-eval CSPACE, not to a plan");
   fmp::v1::Plan plan;
@@ -131,6 +138,7 @@ int main(int argc, char** argv) {
       {"seed", 0, "S", "the seed of the sampled worlds (world k: DeriveSeed(S, k))", "1"},
       {"horizon", 0, "SECONDS", "how long the command is held in each world (default 0.25)", ""},
       {"shape-errors", 0, "", "with --simulate: every vertex deviated independently (the planner's own model) instead of rigid displacements", ""},
+      {"worlds", 0, "KIND", "with --simulate and a per-vertex declaration: only worlds of this kind (rigid, independent, mixed; all: every kind the declaration allows)", "all"},
       {"into-goal", 0, "", "the motion ends at the task's contact goal: a pair of situations each of which touches every goal edge or cannot stop the object need not be told apart (as plan-synth judges the arc into a contact goal)", ""},
       {"keep-goal-not-contact", 0, "", "with --simulate: also simulate worlds whose contact goal no longer touches (or penetrates), measured against that goal", ""},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", ""},
