@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -280,6 +281,16 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 // edge) are one contact, pressed with f_d along the mean of their unit generalized normals. With
 // f_d for each label, block-in-corner's corner (four new labels, two faces) was pressed with 4 f_d,
 // above the force limit.
+bool GoalOnOneFace(const Follower& f, const Motion& m, const graph::Config& measured) {
+  std::optional<cspace::Vec2> first;
+  for (const auto& ec : m.tcf().expected_contacts()) {
+    const auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    if (!first) first = frame.normal;
+    else if (geometry::Dot(*first, frame.normal) < std::cos(kFlushNormalRad)) return false;
+  }
+  return true;
+}
+
 Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
   std::vector<std::pair<cspace::Vec2, Vec3>> faces;  // (normal, sum of unit generalized normals)
   for (const auto& ec : m.tcf().expected_contacts()) {
@@ -349,7 +360,11 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // Only a motion from free space: one that keeps contacts goes on along its tangent as the
   // command it was judged under (a flat slide into a corner pressed the wall with the press alone
   // and its force stayed inside the floor's friction cone widened by the deviations: TCF never fired).
+  // And only a goal on one face (its contacts' normals within kFlushNormalRad): into a corner the
+  // tangent goes on until M stops, the walls turning it (a sticky corner pressed by the walls'
+  // normals alone stuck short of it in 5 of 300 worlds).
   const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
+                                GoalOnOneFace(f, m, measured) &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
   if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep)) {
     // The motion into a contact goal: along the arc's tangent at the measured configuration's place

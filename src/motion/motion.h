@@ -116,6 +116,9 @@ Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph
 // The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected
 // new contacts, f_d under the damper per face they lie on (kFlushNormalRad): what a motion ended by TCF adds at its arc's end (and what the
 // executor adds when the motion stalls short of it, the contact met early: docs/EXECUTION.md).
+// Whether the expected contacts of a motion all lie on one face (their normals within
+// kFlushNormalRad at the measured configuration): a goal seated flush, not a corner.
+bool GoalOnOneFace(const Follower& f, const fmp::v1::Motion& m, const graph::Config& measured);
 Vec3 PressVelocity(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured);
 
 struct Termination {

@@ -84,7 +84,7 @@ TrialWorld InProcessTrialRobot::Reset(const TrialSpec& spec) {
   out.status_detail = world.status_detail;
   out.goal = world.goal;
   out.goal_in_contact = world.goal_in_contact;
-  out.goal_carried = !spec.shape_errors || spec.nominal;
+  out.goal_carried = world.rigid || spec.nominal;  // no rigid motion carries the goal of a world with shape errors
   out.period_s = world.period_s;
   robot_ = std::make_unique<SimulatedRobot>(std::move(world), spec.real_start);
   return out;
