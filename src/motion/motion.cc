@@ -364,7 +364,6 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // tangent goes on until M stops, the walls turning it (a sticky corner pressed by the walls'
   // normals alone stuck short of it in 5 of 300 worlds).
   const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
-                                GoalOnOneFace(f, m, measured) &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
   if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep)) {
     // The motion into a contact goal: along the arc's tangent at the measured configuration's place
@@ -380,8 +379,8 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
     const Vec3 p0 = Q(graph::AtArc(f.model(), arc, at), rho), p1 = Q(graph::AtArc(f.model(), arc, at + kTangentStep), rho);
     const Vec3 d{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     const double n = std::sqrt(Dot(d, d));
-    if (pressed_past_end) v = {0, 0, 0};
-    else if (n > 0) v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
+    if (n > 0) v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
+    if (pressed_past_end) v[2] = 0;  // the tangent's translation goes on, its turn does not
   }
   const bool at_end = graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm;
   if (m.tcf().expected_contacts_size() > 0 && (at_end || pressed_past_end || (!m.into_contact_goal() && s >= 1 - kTangentStep))) {

@@ -312,7 +312,7 @@ TEST(RobotRpcTest, RefusedCallsLeaveTheRobotUsable) {
     FAIL() << "a negative damping was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kDataError);
-    EXPECT_NE(std::string(e.what()).find("negative or not finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("negative or not a number"), std::string::npos) << e.what();
   }
   sim::InProcessTrialRobot local(Task());
   ExpectSame(RunTrial(local, Spec(1), 20), RunTrial(*remote, Spec(1), 20));

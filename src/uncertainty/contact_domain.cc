@@ -283,7 +283,10 @@ bool ContactIndex::PairAboutPivot(const Configuration& c, int i, int j) const {
   const double near = bounds_.eps_pr_mm + mp.eps_mm + turn_m * Norm(manipulated_centre_) + st.eps_mm;
   const double shared = near + turn_s * (Norm(Vec2{c.x, c.y} - static_centre_[object]) + near);
   const double span = bounds_.eps_phir_rad + mp.theta_rad + st.theta_rad;
-  const int samples = std::max(1, static_cast<int>(std::ceil(2 * span / kPairRotationStepRad)));
+  // At most kMaxPairRotationSamples: a coarser step stays an outer bound (each sample's widening
+  // grows with it); a quarter-turn theta_s sampled at the fine step ran plan-synth past 30 s.
+  const int samples =
+      std::clamp(static_cast<int>(std::ceil(2 * span / kPairRotationStepRad)), 1, kMaxPairRotationSamples);
   const double half_step = span / samples;
   const int ids[2] = {i, j};
   std::vector<Capsule> sets(3);

@@ -73,5 +73,7 @@ constexpr double kLpRatioTie = 1e-15;
 // The placement model's pair test samples M's rotation relative to the static object at this step
 // (rad), each sample widened by the lever's sweep over half a step.
 constexpr double kPairRotationStepRad = 1e-3;
+// The most rotation samples of one placement pair test (PairAboutPivot).
+constexpr int kMaxPairRotationSamples = 64;
 
 }  // namespace fmp::uncertainty

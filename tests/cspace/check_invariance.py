@@ -168,6 +168,13 @@ class Transform:
                 u[key] *= self.scale
         if "eps_tau_nmm" in u:
             u["eps_tau_nmm"] *= self.scale
+        placement = u.get("placement", {})
+        for key in ("sigma_s_mm", "sigma_m_mm"):
+            if key in placement:
+                placement[key] *= self.scale
+        control = t.get("control", {})
+        if "goal_tolerance_mm" in control:
+            control["goal_tolerance_mm"] *= self.scale
         return t
 
 

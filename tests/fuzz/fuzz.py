@@ -366,7 +366,10 @@ def run_task_case(variant, bin_dir, work, index, env, memory_mib):
             return None
         accepted, problems = check_run(r, d, before, accepted_codes)
         # What the pipeline wrote from a valid task, a stage reads: it refuses only for a budget.
-        if wrote and not accepted and expect is None and b"--max-" not in r.stderr:
+        # (A trace that keeps no trial's series, every world of the task infeasible, has nothing
+        # for render execution to draw: its refusal says so.)
+        nothing_to_draw = name == "render execution" and b"keeps no trial's time series" in r.stderr
+        if wrote and not accepted and expect is None and b"--max-" not in r.stderr and not nothing_to_draw:
             problems.append("refused what the pipeline wrote")
         if expect is not None and accepted != expect:
             problems.append("%s where the ranges say %s" % ("accepted" if accepted else "exit %d" % r.returncode,
