@@ -112,7 +112,7 @@ TEST_F(SimCheckPegInHole, DrawsUntilTheWorldsAskedForAreJudged) {
   EXPECT_NE(SimulationText(ev_, capped).find("worlds judged in 3 draws"), std::string::npos);
 }
 
-// A flat edge-edge contact slides flat (the regression of issue 10's block-in-corner patches): the
+// A flat edge-edge contact slides flat (the regression of block-in-corner's patches): the
 // peg 0.01 mm above the block's top, commanded left and down. Alone, the left bottom vertex would
 // turn the peg clockwise and the right one anticlockwise, each INTO the other's contact, so the
 // pair holds and slides flat; the evaluation used to call the pair non-compliant because those
