@@ -32,6 +32,15 @@ struct CellArc {
 };
 
 // The configuration at a cell point (cedges: CEdgeCount(kind) of them).
+// The cell point (alpha, beta, phi).
+inline fmp::v1::CellPoint MakeCellPoint(double alpha, double beta, double phi) {
+  fmp::v1::CellPoint p;
+  p.set_alpha(alpha);
+  p.set_beta(beta);
+  p.set_phi(phi);
+  return p;
+}
+
 Config AtCellPoint(const cspace::Model& model, CellKind kind, const cspace::CEdgeDef* cedges,
                    const fmp::v1::CellPoint& p);
 Config AtCellPoint(const cspace::Model& model, CellKind kind, const std::vector<cspace::CEdgeDef>& cedges,

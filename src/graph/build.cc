@@ -19,14 +19,6 @@ using fmp::v1::Node;
 
 namespace {
 
-CellPoint Point(double alpha, double beta, double phi) {
-  CellPoint p;
-  p.set_alpha(alpha);
-  p.set_beta(beta);
-  p.set_phi(phi);
-  return p;
-}
-
 bool Finite(const CellPoint& p) {
   return std::isfinite(p.alpha()) && std::isfinite(p.beta()) && std::isfinite(p.phi());
 }
@@ -130,7 +122,7 @@ class GraphBuilder {
         if (ka < 0) throw std::logic_error("graph: adjacent prisms share no side");
         double phi = MidPhi(cs_.slabs(pa.slab()));
         Config c = AtCellPoint(model_, CellKind::kPrism, PrismCEdges(cs_, adj.a()),
-                               Point(side_mid[ka][0], side_mid[ka][1], phi));
+                               MakeCellPoint(side_mid[ka][0], side_mid[ka][1], phi));
         AddNode(g, Node::KIND_SIDE_MIDDLE, c, {adj.a(), adj.b()});
       } else {
         const double phi_a = adj.phi();
@@ -156,7 +148,7 @@ class GraphBuilder {
     fmp::v1::SubGraph* g = graph_.mutable_cc();
     for (int i = 0; i < cs_.items_size(); ++i) {
       double phi = MidPhi(cs_.slabs(cs_.items(i).slab()));
-      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), Point(0.5, 0, phi)),
+      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), MakeCellPoint(0.5, 0, phi)),
               {i});
     }
     // C-edge nodes, keyed by (C-edge, slab), for the arcs along C-edges.

@@ -24,14 +24,6 @@ std::vector<cspace::CEdgeDef> ItemCEdges(const fmp::v1::CSpace& cs, int item) {
 
 namespace {
 
-CellPoint Point(double alpha, double beta, double phi) {
-  CellPoint p;
-  p.set_alpha(alpha);
-  p.set_beta(beta);
-  p.set_phi(phi);
-  return p;
-}
-
 const fmp::v1::Slab& SlabOf(const fmp::v1::CSpace& cs, Space space, int cell) {
   return cs.slabs(space == Space::kFree ? cs.prisms(cell).slab() : cs.items(cell).slab());
 }
@@ -72,12 +64,12 @@ CellPoint NodeCellPointWith(const cspace::CSpaceIndex& index, Space space, const
       const int side = SharedSide(cs.prisms(cell), cs.prisms(other));
       if (side < 0) throw std::logic_error("graph: prisms " + std::to_string(cell) + " and " +
                                            std::to_string(other) + " of a side-middle node share no side");
-      return Point(kSideMiddle[side][0], kSideMiddle[side][1], MidPhi(slab));
+      return MakeCellPoint(kSideMiddle[side][0], kSideMiddle[side][1], MidPhi(slab));
     }
     case Node::KIND_ITEM_MIDDLE:
-      return Point(0.5, 0, MidPhi(slab));
+      return MakeCellPoint(0.5, 0, MidPhi(slab));
     case Node::KIND_CEDGE_SHARED:
-      return Point(cs.items(cell).cedges(0) == node.cedge() ? 0 : 1, 0, MidPhi(slab));
+      return MakeCellPoint(cs.items(cell).cedges(0) == node.cedge() ? 0 : 1, 0, MidPhi(slab));
     default: {
       const double phi = CellPhi(node.phi(), slab);
       return space == Space::kFree ? PrismPoint(index.model(), cedges, {node.x(), node.y()}, phi)
@@ -258,7 +250,7 @@ CellPoint SubGraphIndex::At(int node, int cell) const {
 }
 
 namespace {
-CellPoint OnCEdge(double phi) { return Point(0, 0, phi); }
+CellPoint OnCEdge(double phi) { return MakeCellPoint(0, 0, phi); }
 }  // namespace
 
 CellPoint SubGraphIndex::FromAt(int a) const {
