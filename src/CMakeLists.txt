@@ -80,6 +80,7 @@ fmp_module(simcheck
 # worlds through sim::TrialRobot, Estimate-parameters, the baselines, the statistics and the trace.
 fmp_module(execute
   SOURCES execute/execute.cc execute/estimate.cc execute/limits.cc execute/report.cc execute/merge.cc
+          execute/confirm.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
 # robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the

@@ -9,7 +9,7 @@ set(FMP_TOOLS
   "cspace-build=fmp::cspace"
   "cspace-query=fmp::planning"
   "graph-build=fmp::graph"
-  "plan-synth=fmp::planning,fmp_tool_options"
+  "plan-synth=fmp::planning,fmp::execute,fmp_tool_options"
   "placement-check=fmp::io"
   "render=fmp::render,fmp_tool_options"
   "motion-eval=fmp::simcheck,fmp_tool_options"

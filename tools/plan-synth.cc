@@ -15,6 +15,7 @@
 #include "common/cli.h"
 #include "common/status_line.h"
 #include "cspace/query.h"
+#include "execute/confirm.h"
 #include "io/artefact.h"
 #include "io/task.h"
 #include "planning/evaluation.h"
@@ -36,7 +37,11 @@ int main(int argc, char** argv) {
       "ambiguous arc), GUARANTEED (every run patched with non-ambiguous arcs), NON-GUARANTEED (some\n"
       "run no patch fixed: its arcs stay AMBIGUOUS, the explanation names them), NON-FEASIBLE (no\n"
       "path at all: the plan is written with an explanation and the exit code is 6).\n"
-      "The plan records every Find-Path iteration and every patch tried; --explain prints them.";
+      "The plan records every Find-Path iteration and every patch tried; --explain prints them.\n"
+      "A FREE or GUARANTEED plan is then confirmed (--confirm N): its commands run in N worlds of the\n"
+      "task's declared uncertainty at the plan's scale, as execute runs them (--confirm-seed S:\n"
+      "execute --seed S --trial K replays world K). A failure in any world makes the plan\n"
+      "NON-GUARANTEED, the failure named in its explanation (docs/EXECUTION.md \"Confirmation\").";
   spec.min_positional = 3;
   spec.max_positional = 3;
   spec.has_output = true;
@@ -47,6 +52,8 @@ int main(int argc, char** argv) {
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
       {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations (0: no limit)", "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
+      {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", "100"},
+      {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", "2"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& task_path = args.positional()[0];
@@ -90,6 +97,14 @@ int main(int argc, char** argv) {
       options.uncertainty_scale = scale;
       options.max_configurations = args.GetDouble("max-configurations");
       plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
+      fmp::execute::ConfirmOptions confirm;
+      confirm.worlds = int(args.GetInt("confirm", 0, 1000000));
+      confirm.seed = std::uint64_t(args.GetInt("confirm-seed", 0, 2147483647L));
+      confirm.threads = 2;
+      if (confirm.worlds > 0 && (plan.flag() == fmp::v1::PLAN_FLAG_FREE || plan.flag() == fmp::v1::PLAN_FLAG_GUARANTEED)) {
+        status->Stage("confirming the plan in sampled worlds");
+        fmp::execute::ApplyConfirmation(fmp::execute::ConfirmPlan(plan, task_path, confirm), &plan);
+      }
     }
     status.reset();
     if (args.verbose()) {
@@ -122,7 +137,15 @@ int main(int argc, char** argv) {
     }
     if (!args.quiet())
       std::cerr << spec.name << ": " << fmp::v1::PlanFlag_Name(plan.flag()) << ", " << plan.arcs_size()
-                << " arcs, cost " << plan.cost() << " mm\n";
+                << " arcs, cost " << plan.cost() << " mm"
+                << (plan.confirmation().worlds() > 0
+                        ? "; confirmed in " + std::to_string(plan.confirmation().successes()) + " of " +
+                              std::to_string(plan.confirmation().judged()) + " sampled worlds" +
+                              (plan.confirmation().model_flag() != plan.flag()
+                                   ? " (" + fmp::v1::PlanFlag_Name(plan.confirmation().model_flag()) + " by the model)"
+                                   : "")
+                        : "")
+                << "\n";
     return 0;
   });
 }

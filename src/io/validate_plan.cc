@@ -4,6 +4,7 @@
 // existing arcs, every cell index within the sizes of the cspace the plan records (and those
 // equal to the cspace's where a reader has it). What the C-edges refer to, against the contact
 // model of its task: planning/references.h. See io/validate.h.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -128,6 +129,19 @@ void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path) {
   if (!(plan.cost() >= 0)) Violation(path, "", "cost is " + Num(plan.cost()) + ", not >= 0");
   if (!(plan.uncertainty_scale() >= 0))
     Violation(path, "", "uncertainty_scale is " + Num(plan.uncertainty_scale()) + ", not >= 0");
+  if (plan.has_confirmation()) {
+    const auto& c = plan.confirmation();
+    if (c.worlds() < 0 || c.judged() < 0 || c.judged() > c.worlds() || c.successes() < 0 || c.successes() > c.judged())
+      Violation(path, "confirmation", "worlds " + std::to_string(c.worlds()) + ", judged " + std::to_string(c.judged()) +
+                                          ", successes " + std::to_string(c.successes()) +
+                                          ": not 0 <= successes <= judged <= worlds");
+    if (c.first_failed_arc() < -1 || c.first_failed_arc() >= plan.arcs_size())
+      Violation(path, "confirmation", "first_failed_arc is " + std::to_string(c.first_failed_arc()) +
+                                          ", not -1 or a plan arc (0 .. " + std::to_string(plan.arcs_size() - 1) + ")");
+    if (c.first_failed_trial() < -1 || c.first_failed_trial() >= std::max(1, c.worlds()))
+      Violation(path, "confirmation", "first_failed_trial is " + std::to_string(c.first_failed_trial()) +
+                                          ", not -1 or a trial of the " + std::to_string(c.worlds()) + " run");
+  }
   if (plan.initial_cell() < -1) Violation(path, "", "initial_cell is " + std::to_string(plan.initial_cell()));
   if (plan.goal_cell() < -1) Violation(path, "", "goal_cell is " + std::to_string(plan.goal_cell()));
   ValidateCSpaceSizes(plan, path);

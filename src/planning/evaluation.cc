@@ -567,7 +567,35 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
     prev = c;
     ds *= 1.25;
   }
+  if (out.label == Label::kGuarded && !until_support_lost) {
+    out.unfelt_end_contact = UnfeltEndContact(arc, nominal_model);
+    if (out.unfelt_end_contact >= 0) out.label = Label::kAmbiguous;
+  }
   return out;
+}
+
+// The guarded stop at an arc's end is felt only where the motion runs into the contacts that begin
+// there: each contact holding at the end and not kept along the arc must be met head on by the
+// final tangent (its generalized normal against the tangent). A contact the tangent leaves or
+// runs along carries no force when the world's end lies beyond the nominal one.
+int Evaluator::UnfeltEndContact(const graph::CellArc& arc, const std::vector<int>& nominal_model) const {
+  const cspace::Model& model = index_.model();
+  const double rho = bounds().rho_mm_per_rad;
+  const Vec3 t = ArcTangent(model, arc, 1, rho);
+  const double norm_t = std::sqrt(Dot3(t, t));
+  if (!(norm_t > 0)) return -1;
+  const graph::Config end = graph::AtArc(model, arc, 1);
+  const Configuration c{end.x, end.y, end.phi};
+  for (int k : ContactsAt(model, end)) {
+    if (std::find(nominal_model.begin(), nominal_model.end(), k) != nominal_model.end()) continue;
+    const int index = k < int(of_model_contact_.size()) ? of_model_contact_[k] : -1;
+    if (index < 0) continue;
+    const DamperContact dc = DamperContactAt(index, c, 0);
+    const double norm_n = std::sqrt(Dot3(dc.N, dc.N));
+    if (!(norm_n > 0)) continue;
+    if (Dot3(dc.N, t) / (norm_n * norm_t) > -kArrivalCos) return index;
+  }
+  return -1;
 }
 
 ArcVerdict Evaluator::ArcEvaluation(const graph::SubGraphIndex& g, int a, bool reverse, bool explain) const {
@@ -752,6 +780,10 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
              SituationLabel(ev, v.decided.situations[v.decided.stop_outside_goal].situation) +
              ", which is not the arc's goal (no recovery plan)";
   }
+  if (v.unfelt_end_contact >= 0)
+    out += "; guarded, but its end is not felt: the final tangent does not run into " +
+           ev.index().contacts()[v.unfelt_end_contact].label +
+           " (where the world's end lies beyond the nominal one, M passes it unloaded)";
   return out + "\n";
 }
 

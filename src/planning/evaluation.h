@@ -114,6 +114,12 @@ struct ArcVerdict {
   int deciding = -1;           // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
   double deciding_s = 0;       // its arc parameter
   ConfigurationVerdict decided;  // its evaluation (in full with `explain`)
+  // A GUARDED arc whose end TCF cannot feel: the final tangent leaves (or runs along) this contact
+  // of the end (an index id, ContactIndex::contacts()), so in a world where the end lies a little further on, M
+  // passes the nominal end without loading it (e.g. a corner of M reaching a corner of a static
+  // object from below its top face). The arc is AMBIGUOUS (docs/EVALUATION.md "A guarded stop
+  // must be felt"). -1: none.
+  int unfelt_end_contact = -1;
 };
 
 class Evaluator {
@@ -186,6 +192,8 @@ class Evaluator {
   void RequireStopsAtGoal(ConfigurationVerdict* verdict, const std::vector<int>& allowed) const;
   // Whether plan arc pa ends at the task's contact goal: its end reaches the goal (AtContactGoal).
   bool EndsAtContactGoal(const fmp::v1::PlanArc& pa) const;
+  // ArcVerdict::unfelt_end_contact of a GUARDED arc (nominal_model: the contacts kept along it).
+  int UnfeltEndContact(const graph::CellArc& arc, const std::vector<int>& nominal_model) const;
   // Whether the contacts holding at configuration c (planning::ContactsAt) reach the contact goal
   // there (ReachesGoal): c is one of the goal's configurations, within its tolerance.
   bool AtContactGoal(const Configuration& c) const;

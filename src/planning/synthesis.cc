@@ -1111,6 +1111,11 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
     if (!pa.evaluation().empty()) out << ": " << pa.evaluation();
     out << "\n";
   }
+  if (plan.confirmation().worlds() > 0) {
+    const auto& c = plan.confirmation();
+    out << "confirmation: " << FlagText(c.model_flag()) << " by the model; " << c.successes() << " of " << c.judged()
+        << " sampled worlds succeeded (" << c.worlds() << " run, seed " << c.seed() << ")\n";
+  }
   out << "flag: " << FlagText(plan.flag()) << "\n";
   if (!plan.explanation().empty()) out << "explanation: " << plan.explanation() << "\n";
   return out.str();

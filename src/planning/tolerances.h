@@ -13,6 +13,11 @@ constexpr double kTangentStepS = 1e-6;
 // apart in q, but not below this (dimensionless, in s): a step that small is a point of the arc.
 constexpr double kMinArcStepS = 1e-12;
 
+// A guarded arc's end is felt where its final tangent runs into each contact beginning there: the
+// cosine between the tangent and the contact's inward generalized normal (q: mm, rho rad) is at least
+// kArrivalCos (dimensionless; about 0.6 degrees from running along the face).
+constexpr double kArrivalCos = 0.01;
+
 // A configuration's phi lies in the task's range when it is within kPhiRangeSlackRad (rad) of it:
 // the rounding of a degree value given on the command line.
 constexpr double kPhiRangeSlackRad = 1e-12;
