@@ -90,16 +90,22 @@ SubGraphIndex::SubGraphIndex(const cspace::CSpaceIndex& index, const fmp::v1::Su
                              bool lengths)
     : index_(index), g_(g), space_(space) {
   const fmp::v1::CSpace& cs = index.cspace();
-  const cspace::Model& model = index.model();
-  const double rho = cs.rho_mm_per_rad();
   const int cells = space == Space::kFree ? cs.prisms_size() : cs.items_size();
-  const int nodes = g.nodes_size();
-  // Incidences: each node's cells, and each cell's nodes in increasing node index.
+  IndexIncidences(cells);
+  IndexUnjoined(cells);
+  IndexWrittenArcs();
+  num_arcs_ = static_cast<int>(g.arcs_size() + cell_arc_begin_[cells]);
+  if (lengths) ComputeLengths();
+}
+
+// Incidences: each node's cells, and each cell's nodes in increasing node index.
+void SubGraphIndex::IndexIncidences(int cells) {
+  const int nodes = g_.nodes_size();
   node_begin_.assign(nodes + 1, 0);
   cell_begin_.assign(cells + 1, 0);
   for (int n = 0; n < nodes; ++n) {
-    node_begin_[n + 1] = node_begin_[n] + g.nodes(n).cells_size();
-    for (int c : g.nodes(n).cells()) ++cell_begin_[c + 1];
+    node_begin_[n + 1] = node_begin_[n] + g_.nodes(n).cells_size();
+    for (int c : g_.nodes(n).cells()) ++cell_begin_[c + 1];
   }
   for (int c = 0; c < cells; ++c) cell_begin_[c + 1] += cell_begin_[c];
   node_cell_.resize(node_begin_[nodes]);
@@ -107,80 +113,93 @@ SubGraphIndex::SubGraphIndex(const cspace::CSpaceIndex& index, const fmp::v1::Su
   cell_node_.resize(cell_begin_[cells]);
   std::vector<int> fill(cell_begin_.begin(), cell_begin_.end() - 1);
   for (int n = 0; n < nodes; ++n)
-    for (int k = 0; k < g.nodes(n).cells_size(); ++k) {
-      const int c = g.nodes(n).cells(k);
+    for (int k = 0; k < g_.nodes(n).cells_size(); ++k) {
+      const int c = g_.nodes(n).cells(k);
       node_cell_[node_begin_[n] + k] = c;
       node_pos_[node_begin_[n] + k] = fill[c] - cell_begin_[c];
       cell_node_[fill[c]++] = n;
     }
-  // Unjoined pairs as pair indices within their cells (graph.proto lists them in increasing order).
+}
+
+// Unjoined pairs as pair indices within their cells (graph.proto lists them in increasing order),
+// and from them the first in-cell arc of each cell.
+void SubGraphIndex::IndexUnjoined(int cells) {
   unjoined_begin_.assign(cells + 1, 0);
-  for (const auto& u : g.unjoined()) ++unjoined_begin_[u.cell() + 1];
+  for (const auto& u : g_.unjoined()) ++unjoined_begin_[u.cell() + 1];
   for (int c = 0; c < cells; ++c) unjoined_begin_[c + 1] += unjoined_begin_[c];
-  unjoined_.resize(g.unjoined_size());
-  {
-    std::vector<int> next(unjoined_begin_.begin(), unjoined_begin_.end() - 1);
-    for (const auto& u : g.unjoined()) {
-      const NodeRange in = CellNodes(u.cell());
-      const int i = static_cast<int>(std::lower_bound(in.begin(), in.end(), u.a()) - in.begin());
-      const int j = static_cast<int>(std::lower_bound(in.begin(), in.end(), u.b()) - in.begin());
-      unjoined_[next[u.cell()]++] = PairIndex(i, j, in.size());
-    }
+  unjoined_.resize(g_.unjoined_size());
+  std::vector<int> next(unjoined_begin_.begin(), unjoined_begin_.end() - 1);
+  for (const auto& u : g_.unjoined()) {
+    const NodeRange in = CellNodes(u.cell());
+    const int i = static_cast<int>(std::lower_bound(in.begin(), in.end(), u.a()) - in.begin());
+    const int j = static_cast<int>(std::lower_bound(in.begin(), in.end(), u.b()) - in.begin());
+    unjoined_[next[u.cell()]++] = PairIndex(i, j, in.size());
   }
   cell_arc_begin_.assign(cells + 1, 0);
   for (int c = 0; c < cells; ++c) {
     const int64_t k = cell_begin_[c + 1] - cell_begin_[c];
     cell_arc_begin_[c + 1] = cell_arc_begin_[c] + k * (k - 1) / 2 - (unjoined_begin_[c + 1] - unjoined_begin_[c]);
   }
-  // The written arcs at each node.
+}
+
+// The written arcs at each node.
+void SubGraphIndex::IndexWrittenArcs() {
+  const int nodes = g_.nodes_size();
   written_begin_.assign(nodes + 1, 0);
-  for (const auto& a : g.arcs()) ++written_begin_[a.from() + 1], ++written_begin_[a.to() + 1];
+  for (const auto& a : g_.arcs()) ++written_begin_[a.from() + 1], ++written_begin_[a.to() + 1];
   for (int n = 0; n < nodes; ++n) written_begin_[n + 1] += written_begin_[n];
   written_at_.resize(written_begin_[nodes]);
-  {
-    std::vector<int> next(written_begin_.begin(), written_begin_.end() - 1);
-    for (int a = 0; a < g.arcs_size(); ++a) {
-      written_at_[next[g.arcs(a).from()]++] = a;
-      written_at_[next[g.arcs(a).to()]++] = a;
-    }
+  std::vector<int> next(written_begin_.begin(), written_begin_.end() - 1);
+  for (int a = 0; a < g_.arcs_size(); ++a) {
+    written_at_[next[g_.arcs(a).from()]++] = a;
+    written_at_[next[g_.arcs(a).to()]++] = a;
   }
-  // The lengths: the written arcs one by one, the in-cell arcs cell by cell with the cell's C-edges
-  // sampled once per pair of end orientations.
-  num_arcs_ = static_cast<int>(g.arcs_size() + cell_arc_begin_[cells]);
-  if (!lengths) return;
+}
+
+// The lengths: the written arcs one by one, the in-cell arcs cell by cell (InCellLengths).
+void SubGraphIndex::ComputeLengths() {
   cost_.resize(num_arcs_);
-  for (int a = 0; a < g.arcs_size(); ++a) cost_[a] = ArcLength(model, ArcOf(a), rho);
-  const CellKind kind = space == Space::kFree ? CellKind::kPrism : CellKind::kItem;
+  const double rho = index_.cspace().rho_mm_per_rad();
+  for (int a = 0; a < g_.arcs_size(); ++a) cost_[a] = ArcLength(index_.model(), ArcOf(a), rho);
   std::vector<CellPoint> at;
   std::vector<LengthSamples> samples;
-  for (int c = 0; c < cells; ++c) {
-    const NodeRange in = CellNodes(c);
-    if (in.size() < 2) continue;
-    cspace::CEdgeDef cedges[3];
-    CellCEdges(cs, space, c, cedges);
-    at.clear();
-    for (int n : in) {
-      const Node& node = g.nodes(n);
-      int k = 0;
-      while (node.cells(k) != c) ++k;
-      at.push_back(NodeCellPointWith(index, space, node, k, cedges));
-    }
-    samples.clear();
-    for (int i = 0; i < in.size(); ++i)
-      for (int j = i + 1; j < in.size(); ++j) {
-        const int a = InCellArc(c, i, j, in.size());
-        if (a < 0) continue;
-        const double lo = std::min(at[i].phi(), at[j].phi()), hi = std::max(at[i].phi(), at[j].phi());
-        auto s = std::find_if(samples.begin(), samples.end(),
-                              [&](const LengthSamples& x) { return x.phi_lo == lo && x.phi_hi == hi; });
-        if (s == samples.end()) {
-          samples.emplace_back();
-          SampleCEdges(model, kind, cedges, lo, hi, &samples.back());
-          s = samples.end() - 1;
-        }
-        cost_[a] = ArcLengthFrom(*s, kind, at[i], at[j], rho);
-      }
+  for (int c = 0; c < num_cells(); ++c) InCellLengths(c, &at, &samples);
+}
+
+// The lengths of cell c's in-cell arcs, with the cell's C-edges sampled once per pair of end
+// orientations; at and samples are scratch space kept from cell to cell.
+void SubGraphIndex::InCellLengths(int c, std::vector<CellPoint>* at, std::vector<LengthSamples>* samples) {
+  const NodeRange in = CellNodes(c);
+  if (in.size() < 2) return;
+  const cspace::Model& model = index_.model();
+  const double rho = index_.cspace().rho_mm_per_rad();
+  const CellKind kind = space_ == Space::kFree ? CellKind::kPrism : CellKind::kItem;
+  cspace::CEdgeDef cedges[3];
+  CellCEdges(index_.cspace(), space_, c, cedges);
+  at->clear();
+  for (int n : in) {
+    const Node& node = g_.nodes(n);
+    int k = 0;
+    while (node.cells(k) != c) ++k;
+    at->push_back(NodeCellPointWith(index_, space_, node, k, cedges));
   }
+  samples->clear();
+  for (int i = 0; i < in.size(); ++i)
+    for (int j = i + 1; j < in.size(); ++j) {
+      const int a = InCellArc(c, i, j, in.size());
+      if (a < 0) continue;
+      const CellPoint& from = (*at)[i];
+      const CellPoint& to = (*at)[j];
+      const double lo = std::min(from.phi(), to.phi()), hi = std::max(from.phi(), to.phi());
+      auto s = std::find_if(samples->begin(), samples->end(),
+                            [&](const LengthSamples& x) { return x.phi_lo == lo && x.phi_hi == hi; });
+      if (s == samples->end()) {
+        samples->emplace_back();
+        SampleCEdges(model, kind, cedges, lo, hi, &samples->back());
+        s = samples->end() - 1;
+      }
+      cost_[a] = ArcLengthFrom(*s, kind, from, to, rho);
+    }
 }
 
 SubGraphIndex::Bound SubGraphIndex::TargetBound(const std::vector<int>& targets) const {

@@ -134,6 +134,13 @@ class SubGraphIndex {
   }
   static int64_t PairIndex(int64_t i, int64_t j, int64_t size) { return i * size - i * (i + 1) / 2 + (j - i - 1); }
   fmp::v1::CellPoint AtPosition(int node, int k) const;  // k: the index into the node's cells
+  // The constructor's steps (index.cc): the incidences, the unjoined pairs and each cell's first
+  // in-cell arc, the written arcs at each node, the arc lengths (all, and one cell's).
+  void IndexIncidences(int cells);
+  void IndexUnjoined(int cells);
+  void IndexWrittenArcs();
+  void ComputeLengths();
+  void InCellLengths(int cell, std::vector<fmp::v1::CellPoint>* at, std::vector<LengthSamples>* samples);
 
   const cspace::CSpaceIndex& index_;
   const fmp::v1::SubGraph& g_;

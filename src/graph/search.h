@@ -93,87 +93,8 @@ class SearchGraph {
   // (node, cost). Ties are broken by node index, so the result is deterministic.
   Result ShortestPath(const std::vector<std::pair<int, double>>& sources,
                       const std::vector<std::pair<int, double>>& targets) const {
-    Result r;
-    if (sources.empty() || targets.empty()) return r;  // nothing to search from or for
-    const int n = num_nodes();
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> dist(n, inf);
-    std::vector<int> prev_node(n, -1), prev_arc(n, -1), origin(n, -1);
-    std::vector<bool> prev_forward(n, false);
-    // The bound to the nearest target, computed when a node is first reached.
-    std::vector<int> target_nodes;
-    for (const auto& t : targets) target_nodes.push_back(t.first);
-    const auto target_bound = g_.TargetBound(target_nodes);
-    std::vector<double> bound(n, -1);
-    auto bound_of = [&](int v) {
-      if (bound[v] < 0) bound[v] = target_bound(v);
-      return bound[v];
-    };
-    struct Entry {
-      double key, cost;  // cost so far plus the bound; cost so far
-      int node;
-      bool operator>(const Entry& o) const { return key != o.key ? key > o.key : node > o.node; }
-    };
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-    for (int i = 0; i < static_cast<int>(sources.size()); ++i) {
-      auto [node, cost] = sources[i];
-      if (cost < dist[node] || (cost == dist[node] && i < origin[node])) {
-        dist[node] = cost;
-        origin[node] = i;
-        queue.push({cost + bound_of(node), cost, node});
-      }
-    }
-    // The best total over the targets so far: once every node left is farther than it (by its
-    // key, a lower bound on any total through it), nothing can improve the result; a node whose
-    // key is exactly that total is still expanded, so that ties come out as a complete search's.
-    std::vector<double> target_cost(n, inf);
-    for (auto [node, cost] : targets) target_cost[node] = std::min(target_cost[node], cost);
-    double best_total = inf;
-    while (!queue.empty()) {
-      const Entry e = queue.top();
-      if (e.key > best_total) break;
-      queue.pop();
-      const int u = e.node;
-      const double d = e.cost;
-      if (d > dist[u]) continue;  // reached at a lower cost since
-      best_total = std::min(best_total, d + target_cost[u]);
-      g_.ForEachArc(u, [&](int arc, int v, double cost, bool forward) {
-        if (removed_[arc]) return;
-        const double nd = d + cost;
-        if (nd < dist[v]) {
-          dist[v] = nd;
-          prev_node[v] = u;
-          prev_arc[v] = arc;
-          prev_forward[v] = forward;
-          origin[v] = origin[u];
-          queue.push({nd + bound_of(v), nd, v});
-        }
-      });
-    }
-    double best = inf;
-    for (int j = 0; j < static_cast<int>(targets.size()); ++j) {
-      auto [node, cost] = targets[j];
-      if (dist[node] + cost < best) {
-        best = dist[node] + cost;
-        r.target = j;
-      }
-    }
-    if (r.target < 0) return r;
-    r.found = true;
-    r.cost = best;
-    int v = targets[r.target].first;
-    r.source = origin[v];
-    r.nodes.push_back(v);
-    while (prev_arc[v] >= 0) {
-      r.arcs.push_back(prev_arc[v]);
-      r.forward.push_back(prev_forward[v]);
-      v = prev_node[v];
-      r.nodes.push_back(v);
-    }
-    std::reverse(r.nodes.begin(), r.nodes.end());
-    std::reverse(r.arcs.begin(), r.arcs.end());
-    std::reverse(r.forward.begin(), r.forward.end());
-    return r;
+    if (sources.empty() || targets.empty()) return Result();  // nothing to search from or for
+    return PathTo(Expand(sources, targets), targets);
   }
 
   // Connected component of every node over the arcs not removed (components numbered from 0 in
@@ -203,6 +124,110 @@ class SearchGraph {
   }
 
  private:
+  // What a search knows of each node: its least cost so far, the node, arc and direction it was
+  // reached by from there, and the index of the source it came from.
+  struct Labels {
+    std::vector<double> dist;
+    std::vector<int> prev_node, prev_arc, origin;
+    std::vector<bool> prev_forward;
+  };
+
+  // The labels of a search from the sources towards the targets, both non-empty (Search-Graph,
+  // thesis 4.3.2): Dijkstra over the arcs not removed, A* with the graph's TargetBound, until no
+  // node left can improve the best total over the targets.
+  Labels Expand(const std::vector<std::pair<int, double>>& sources,
+                const std::vector<std::pair<int, double>>& targets) const {
+    const int n = num_nodes();
+    const double inf = std::numeric_limits<double>::infinity();
+    Labels l;
+    l.dist.assign(n, inf);
+    l.prev_node.assign(n, -1);
+    l.prev_arc.assign(n, -1);
+    l.origin.assign(n, -1);
+    l.prev_forward.assign(n, false);
+    // The bound to the nearest target, computed when a node is first reached.
+    std::vector<int> target_nodes;
+    for (const auto& t : targets) target_nodes.push_back(t.first);
+    const auto target_bound = g_.TargetBound(target_nodes);
+    std::vector<double> bound(n, -1);
+    auto bound_of = [&](int v) {
+      if (bound[v] < 0) bound[v] = target_bound(v);
+      return bound[v];
+    };
+    struct Entry {
+      double key, cost;  // cost so far plus the bound; cost so far
+      int node;
+      bool operator>(const Entry& o) const { return key != o.key ? key > o.key : node > o.node; }
+    };
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    for (int i = 0; i < static_cast<int>(sources.size()); ++i) {
+      auto [node, cost] = sources[i];
+      if (cost < l.dist[node] || (cost == l.dist[node] && i < l.origin[node])) {
+        l.dist[node] = cost;
+        l.origin[node] = i;
+        queue.push({cost + bound_of(node), cost, node});
+      }
+    }
+    // The best total over the targets so far: once every node left is farther than it (by its
+    // key, a lower bound on any total through it), nothing can improve the result; a node whose
+    // key is exactly that total is still expanded, so that ties come out as a complete search's.
+    std::vector<double> target_cost(n, inf);
+    for (auto [node, cost] : targets) target_cost[node] = std::min(target_cost[node], cost);
+    double best_total = inf;
+    while (!queue.empty()) {
+      const Entry e = queue.top();
+      if (e.key > best_total) break;
+      queue.pop();
+      const int u = e.node;
+      const double d = e.cost;
+      if (d > l.dist[u]) continue;  // reached at a lower cost since
+      best_total = std::min(best_total, d + target_cost[u]);
+      g_.ForEachArc(u, [&](int arc, int v, double cost, bool forward) {
+        if (removed_[arc]) return;
+        const double nd = d + cost;
+        if (nd < l.dist[v]) {
+          l.dist[v] = nd;
+          l.prev_node[v] = u;
+          l.prev_arc[v] = arc;
+          l.prev_forward[v] = forward;
+          l.origin[v] = l.origin[u];
+          queue.push({nd + bound_of(v), nd, v});
+        }
+      });
+    }
+    return l;
+  }
+
+  // The least-cost path the labels give to the targets (the first of equal totals), traced back
+  // from its target to its source; not found when no target was reached.
+  static Result PathTo(const Labels& l, const std::vector<std::pair<int, double>>& targets) {
+    Result r;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < static_cast<int>(targets.size()); ++j) {
+      auto [node, cost] = targets[j];
+      if (l.dist[node] + cost < best) {
+        best = l.dist[node] + cost;
+        r.target = j;
+      }
+    }
+    if (r.target < 0) return r;
+    r.found = true;
+    r.cost = best;
+    int v = targets[r.target].first;
+    r.source = l.origin[v];
+    r.nodes.push_back(v);
+    while (l.prev_arc[v] >= 0) {
+      r.arcs.push_back(l.prev_arc[v]);
+      r.forward.push_back(l.prev_forward[v]);
+      v = l.prev_node[v];
+      r.nodes.push_back(v);
+    }
+    std::reverse(r.nodes.begin(), r.nodes.end());
+    std::reverse(r.arcs.begin(), r.arcs.end());
+    std::reverse(r.forward.begin(), r.forward.end());
+    return r;
+  }
+
   const Graph& g_;
   std::vector<bool> removed_;
 };

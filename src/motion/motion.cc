@@ -318,6 +318,99 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
   return ComputeMotion(f, f.commands().motions(index), measured, force);
 }
 
+namespace {
+
+// The accommodation's velocity v limited across the faces of the kept and the departed contacts
+// to the motion's speed into them.
+void LimitIntoFaces(const Follower& f, const Motion& m, const graph::Config& measured, Vec3* v) {
+  // In contact the accommodation presses across the faces (thesis 4.4.2); the law corrects a
+  // deviation within one period, but not faster than the motion's speed into the face of a kept or
+  // departed contact: a motion that starts off its arc (its expected contact met early in the
+  // world, so the motion before ended there) pulled the part onto the nominal face, into the real
+  // one, at tens of mm/s (an L key 0.85 mm off its arc pressed the pocket's walls with 20-30 N in
+  // its first period).
+  std::vector<Vec3> basis;  // the kept and the departed contacts' normals, orthonormalized
+  std::vector<int> faces = Contacts(m.kept_contacts());
+  for (int c : Contacts(m.start_contacts())) faces.push_back(c);
+  for (int c : faces) {
+    Vec3 n = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho()).N;
+    for (const Vec3& b : basis) {
+      const double k = Dot(n, b);
+      for (int d = 0; d < 3; ++d) n[d] -= k * b[d];
+    }
+    const double norm = std::sqrt(Dot(n, n));
+    if (norm > kNormalIndependence) basis.push_back({n[0] / norm, n[1] / norm, n[2] / norm});
+  }
+  for (const Vec3& b : basis) {
+    const double k = Dot(*v, b), limit = -m.speed_mm_s();
+    if (k < limit)
+      for (int d = 0; d < 3; ++d) (*v)[d] -= (k - limit) * b[d];
+  }
+}
+
+// The velocity at speed along the arc's tangent at parameter s (at most 1 - kTangentStep: past
+// the arc's end its final tangent), into v; without the turn where pressed past the end.
+void AlongTangent(const Follower& f, const Motion& m, const graph::CellArc& arc, double s, bool pressed_past_end,
+                  Vec3* v) {
+  // The motion into a contact goal: along the arc's tangent at the measured configuration's place
+  // on it, at speed (DESIGN.md section 5; the command Arc-Evaluation judged the arc under), and
+  // past the arc's end along its final tangent, until M stops: no pull back onto the nominal arc,
+  // which a contact met early (the world's goal off the nominal one) would turn into a press.
+  // A motion that ends when its support is lost goes on past its arc's end the same way.
+  // Past its end a guarded motion into a contact goal is pressed along its goal contacts' normals
+  // (below) and not carried on along the tangent: an arc that turns M into a face flush (l-peg's
+  // key seated on the pocket's bottom) touched with one vertex first, and the tangent's turn
+  // carried on pivoted the key up off the bottom about that vertex.
+  const double rho = f.rho();
+  const double at = std::min(s, 1 - kTangentStep);
+  const Vec3 p0 = Q(graph::AtArc(f.model(), arc, at), rho);
+  const Vec3 p1 = Q(graph::AtArc(f.model(), arc, at + kTangentStep), rho);
+  const Vec3 d{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+  const double n = std::sqrt(Dot(d, d));
+  if (n > 0) *v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
+  if (pressed_past_end) (*v)[2] = 0;  // the tangent's translation goes on, its turn does not
+}
+
+// v with the guarded move's press into the new contacts added (PressVelocity), its part against
+// the press removed unless the motion is into a contact goal.
+void PressOn(const Follower& f, const Motion& m, const graph::Config& measured, bool pressed_past_end, Vec3* v) {
+  // At (or past) the arc's end and the expected contact not felt yet: a guarded move presses on
+  // along the normals of the new contacts (thesis 4.4: "until contact is felt"),
+  // with the force f_d under the damper, and the velocity law no longer pulls it back onto the
+  // arc's end along that press: where the world's face lies beyond the nominal one, the pull
+  // (a gain of 1 / T) held the part f_d / B x T short of the end's press, 0.16 mm, and the
+  // contact was never made.
+  Vec3 press = PressVelocity(f, m, measured);
+  // Past its end, the press into a contact goal is a translation: the contacts' own torque turns M
+  // flush through the accommodation (a press with the summed normals' torque rocked a key on one
+  // vertex of a bottom turned by 0.1 degree, never at rest).
+  if (pressed_past_end) press[2] = 0;
+  const double pp = Dot(press, press);
+  if (!m.into_contact_goal() && pp > 0 && Dot(*v, press) < 0) {
+    const double k = Dot(*v, press) / pp;
+    for (int d = 0; d < 3; ++d) (*v)[d] -= k * press[d];
+  }
+  for (int d = 0; d < 3; ++d) (*v)[d] += press[d];
+}
+
+// Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k, with e_k the edge of
+// kept contact k's friction cone least along v.
+Vec3 AccommodationVelocity(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& v) {
+  Vec3 vf{};
+  for (const auto& kc : m.kept_contacts()) {
+    auto frame =
+        uncertainty::FrameOf(f.model().contacts()[kc.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    auto edges = uncertainty::FrictionConeEdges(frame, f.commands().mu());
+    const Vec3& e = Dot(edges[0], v) <= Dot(edges[1], v) ? edges[0] : edges[1];
+    // With the orientation held only x and y comply: the torque part is the robot's.
+    for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d)
+      vf[d] -= m.desired_force_n() * e[d] / f.commands().damping(d);
+  }
+  return vf;
+}
+
+}  // namespace
+
 Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);
@@ -327,33 +420,9 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
-  if (m.accommodation() && m.kept_contacts_size() > 0) {
-    // In contact the accommodation presses across the faces (thesis 4.4.2); the law corrects a
-    // deviation within one period, but not faster than the motion's speed into the face of a kept or
-    // departed contact: a motion that starts off its arc (its expected contact met early in the
-    // world, so the motion before ended there) pulled the part onto the nominal face, into the real
-    // one, at tens of mm/s (an L key 0.85 mm off its arc pressed the pocket's walls with 20-30 N in
-    // its first period).
-    std::vector<Vec3> basis;  // the kept and the departed contacts' normals, orthonormalized
-    std::vector<int> faces = Contacts(m.kept_contacts());
-    for (int c : Contacts(m.start_contacts())) faces.push_back(c);
-    for (int c : faces) {
-      Vec3 n = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, rho).N;
-      for (const Vec3& b : basis) {
-        const double k = Dot(n, b);
-        for (int d = 0; d < 3; ++d) n[d] -= k * b[d];
-      }
-      const double norm = std::sqrt(Dot(n, n));
-      if (norm > kNormalIndependence) basis.push_back({n[0] / norm, n[1] / norm, n[2] / norm});
-    }
-    for (const Vec3& b : basis) {
-      const double k = Dot(v, b), limit = -m.speed_mm_s();
-      if (k < limit)
-        for (int d = 0; d < 3; ++d) v[d] -= (k - limit) * b[d];
-    }
-  }
+  if (m.accommodation() && m.kept_contacts_size() > 0) LimitIntoFaces(f, m, measured, &v);
   // A guarded motion into a contact goal seats M once it is past its arc's end or a contact is felt
-  // (the world's goal met early): pressed along the goal contacts' normals (below), a translation,
+  // (the world's goal met early): pressed along the goal contacts' normals (PressOn), a translation,
   // and not carried on along the tangent: an arc that turns M into a face flush (l-peg's key seated
   // on the pocket's bottom) touched with one vertex first, and the tangent's turn carried on (even
   // only up to the end's orientation) rocked or pivoted the key about that vertex.
@@ -365,53 +434,15 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // normals alone stuck short of it in 5 of 300 worlds).
   const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
-  if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep)) {
-    // The motion into a contact goal: along the arc's tangent at the measured configuration's place
-    // on it, at speed (DESIGN.md section 5; the command Arc-Evaluation judged the arc under), and
-    // past the arc's end along its final tangent, until M stops: no pull back onto the nominal arc,
-    // which a contact met early (the world's goal off the nominal one) would turn into a press.
-    // A motion that ends when its support is lost goes on past its arc's end the same way.
-    // Past its end a guarded motion into a contact goal is pressed along its goal contacts' normals
-    // (below) and not carried on along the tangent: an arc that turns M into a face flush (l-peg's
-    // key seated on the pocket's bottom) touched with one vertex first, and the tangent's turn
-    // carried on pivoted the key up off the bottom about that vertex.
-    const double at = std::min(s, 1 - kTangentStep);
-    const Vec3 p0 = Q(graph::AtArc(f.model(), arc, at), rho), p1 = Q(graph::AtArc(f.model(), arc, at + kTangentStep), rho);
-    const Vec3 d{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    const double n = std::sqrt(Dot(d, d));
-    if (n > 0) v = {m.speed_mm_s() * d[0] / n, m.speed_mm_s() * d[1] / n, m.speed_mm_s() * d[2] / n};
-    if (pressed_past_end) v[2] = 0;  // the tangent's translation goes on, its turn does not
-  }
+  if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep))
+    AlongTangent(f, m, arc, s, pressed_past_end, &v);
   const bool at_end = graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm;
-  if (m.tcf().expected_contacts_size() > 0 && (at_end || pressed_past_end || (!m.into_contact_goal() && s >= 1 - kTangentStep))) {
-    // At (or past) the arc's end and the expected contact not felt yet: a guarded move presses on
-    // along the normals of the new contacts (thesis 4.4: "until contact is felt"),
-    // with the force f_d under the damper, and the velocity law no longer pulls it back onto the
-    // arc's end along that press: where the world's face lies beyond the nominal one, the pull
-    // (a gain of 1 / T) held the part f_d / B x T short of the end's press, 0.16 mm, and the
-    // contact was never made.
-    Vec3 press = PressVelocity(f, m, measured);
-    // Past its end, the press into a contact goal is a translation: the contacts' own torque turns M
-    // flush through the accommodation (a press with the summed normals' torque rocked a key on one
-    // vertex of a bottom turned by 0.1 degree, never at rest).
-    if (pressed_past_end) press[2] = 0;
-    const double pp = Dot(press, press);
-    if (!m.into_contact_goal() && pp > 0 && Dot(v, press) < 0) {
-      const double k = Dot(v, press) / pp;
-      for (int d = 0; d < 3; ++d) v[d] -= k * press[d];
-    }
-    for (int d = 0; d < 3; ++d) v[d] += press[d];
+  if (m.tcf().expected_contacts_size() > 0 &&
+      (at_end || pressed_past_end || (!m.into_contact_goal() && s >= 1 - kTangentStep))) {
+    PressOn(f, m, measured, pressed_past_end, &v);
   }
   if (m.accommodation()) {
-    // Accommodation, thesis 4.4.2 (eq. 4.7 / 4.8): v_f = -B^-1 f_d sum_k e_k.
-    Vec3 vf{};
-    for (const auto& kc : m.kept_contacts()) {
-      auto frame = uncertainty::FrameOf(f.model().contacts()[kc.contact()], {measured.x, measured.y}, measured.phi, rho);
-      auto edges = uncertainty::FrictionConeEdges(frame, f.commands().mu());
-      const Vec3& e = Dot(edges[0], v) <= Dot(edges[1], v) ? edges[0] : edges[1];
-      // With the orientation held only x and y comply: the torque part is the robot's.
-      for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d) vf[d] -= m.desired_force_n() * e[d] / f.commands().damping(d);
-    }
+    const Vec3 vf = AccommodationVelocity(f, m, measured, v);
     for (int d = 0; d < 3; ++d) v[d] += vf[d];
   }
   return {v[0], v[1], v[2] / rho};

@@ -118,75 +118,81 @@ QuasiStatic::QuasiStatic(const World& world)
 QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
     : scene_(std::move(scene)), damping_(damping), mu_(mu) {}
 
-// The planar friction LCP (physics.h). Unknowns: lambda_n per contact, and per group of contacts
-// that share one generalized tangent T (the two ends of an edge-edge contact: same line, so the
-// same T) lambda_+, lambda_- (the group's tangential reaction lambda_+ - lambda_- along T) and
-// beta (its sliding speed):
-//   w_n = N.v >= 0 _|_ lambda_n,  w_+ = T.v + beta >= 0 _|_ lambda_+,
-//   w_- = -T.v + beta >= 0 _|_ lambda_-,
-//   w_beta = mu sum_group lambda_n - lambda_+ - lambda_- >= 0 _|_ beta,
-// with v = v_c + A (sum lambda_n N + sum_groups (lambda_+ - lambda_-) T). With one T for the
-// group this is exactly the per-contact Coulomb law (every member slips at T.v); solving it per
-// contact instead would leave the LCP degenerate, and near-parallel edges nearly so, which costs
-// Lemke its precision. A contact whose N repeats an earlier one's (the same vertex on two
-// collinear edges) adds nothing and carries no force.
-Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc, const Vec3& damping) const {
+namespace {
+
+// The contacts of the friction LCP and their groups of one generalized tangent T.
+struct ContactGroups {
+  std::vector<int> used;         // the contacts in the LCP
+  std::vector<int> group_of;     // each contact's group (-1: not in the LCP)
+  std::vector<int> group_first;  // a contact of each group (its T)
+  int m() const { return static_cast<int>(used.size()); }
+  int g() const { return static_cast<int>(group_first.size()); }
+};
+
+// The contacts in the LCP (those whose N, or with the orientation held its translational part,
+// repeats no earlier one's) grouped by their T.
+ContactGroups GroupContacts(const std::vector<Contact>& contacts, bool held) {
   const int k = static_cast<int>(contacts.size());
-  // An infinite b_phi holds the orientation: the rotation is commanded, only x and y comply, and the
-  // robot supplies any torque, so two contacts whose translational normals agree (the two ends of
-  // an edge flush on a face) constrain the motion as one.
-  const bool held = !std::isfinite(damping[2]);
-  Eigen::Vector3d A(1 / damping[0], 1 / damping[1], held ? 0.0 : 1 / damping[2]);
   auto same_normal = [&](const Vec3& a, const Vec3& b) {
     return held ? Close({a[0], a[1], 0}, {b[0], b[1], 0}, kSameNormal) : Close(a, b, kSameNormal);
   };
-  std::vector<int> used, group_of(k, -1);  // the contacts in the LCP; each one's group
-  std::vector<int> group_first;            // a contact of each group (its T)
+  ContactGroups out;
+  out.group_of.assign(k, -1);
   for (int i = 0; i < k; ++i) {
     bool repeat = false;
-    for (int j : used) repeat = repeat || same_normal(contacts[i].N, contacts[j].N);
+    for (int j : out.used) repeat = repeat || same_normal(contacts[i].N, contacts[j].N);
     if (repeat) continue;
-    used.push_back(i);
-    for (size_t g = 0; g < group_first.size() && group_of[i] < 0; ++g)
-      if (Close(contacts[i].T, contacts[group_first[g]].T, kSameTangent)) group_of[i] = g;
-    if (group_of[i] < 0) {
-      group_of[i] = static_cast<int>(group_first.size());
-      group_first.push_back(i);
+    out.used.push_back(i);
+    for (size_t g = 0; g < out.group_first.size() && out.group_of[i] < 0; ++g)
+      if (Close(contacts[i].T, contacts[out.group_first[g]].T, kSameTangent)) out.group_of[i] = g;
+    if (out.group_of[i] < 0) {
+      out.group_of[i] = static_cast<int>(out.group_first.size());
+      out.group_first.push_back(i);
     }
   }
-  const int m = static_cast<int>(used.size()), g = static_cast<int>(group_first.size());
-  Eigen::MatrixXd G(3, m + 2 * g);  // force directions: N_i, T_g, -T_g
-  for (int i = 0; i < m; ++i) G.col(i) = E(contacts[used[i]].N);
+  return out;
+}
+
+// The LCP w = M z + q of the grouped contacts under the command vc and the damper's inverse A,
+// and the force directions G (N_i, T_g, -T_g) of its first m + 2 g unknowns.
+struct FrictionLcp {
+  Eigen::MatrixXd G, M;
+  Eigen::VectorXd q;
+};
+
+FrictionLcp BuildFrictionLcp(const std::vector<Contact>& contacts, const ContactGroups& groups,
+                             const Eigen::Vector3d& A, const Vec3& vc, double mu) {
+  const int m = groups.m(), g = groups.g();
+  FrictionLcp lcp;
+  lcp.G.resize(3, m + 2 * g);
+  for (int i = 0; i < m; ++i) lcp.G.col(i) = E(contacts[groups.used[i]].N);
   for (int j = 0; j < g; ++j) {
-    G.col(m + j) = E(contacts[group_first[j]].T);
-    G.col(m + g + j) = -E(contacts[group_first[j]].T);
+    lcp.G.col(m + j) = E(contacts[groups.group_first[j]].T);
+    lcp.G.col(m + g + j) = -E(contacts[groups.group_first[j]].T);
   }
   const int n = m + 3 * g;
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
-  M.topLeftCorner(m + 2 * g, m + 2 * g) = G.transpose() * A.asDiagonal() * G;
+  lcp.M = Eigen::MatrixXd::Zero(n, n);
+  lcp.M.topLeftCorner(m + 2 * g, m + 2 * g) = lcp.G.transpose() * A.asDiagonal() * lcp.G;
   for (int j = 0; j < g; ++j) {
-    M(m + j, m + 2 * g + j) = M(m + g + j, m + 2 * g + j) = 1;
-    M(m + 2 * g + j, m + j) = M(m + 2 * g + j, m + g + j) = -1;
+    lcp.M(m + j, m + 2 * g + j) = lcp.M(m + g + j, m + 2 * g + j) = 1;
+    lcp.M(m + 2 * g + j, m + j) = lcp.M(m + 2 * g + j, m + g + j) = -1;
   }
-  for (int i = 0; i < m; ++i) M(m + 2 * g + group_of[used[i]], i) = mu_;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
-  q.head(m + 2 * g) = G.transpose() * E(vc);
-  LcpResult lcp = SolveLcp(M, q);
+  for (int i = 0; i < m; ++i) lcp.M(m + 2 * g + groups.group_of[groups.used[i]], i) = mu;
+  lcp.q = Eigen::VectorXd::Zero(n);
+  lcp.q.head(m + 2 * g) = lcp.G.transpose() * E(vc);
+  return lcp;
+}
 
-  Response r;
-  r.solved = lcp.solved;
-  Eigen::Vector3d reaction = Eigen::Vector3d::Zero();
-  if (lcp.solved && n > 0) reaction = G * lcp.z.head(m + 2 * g);
-  Eigen::Vector3d v = E(vc) + A.asDiagonal() * reaction;
-  if (!lcp.solved) v.setZero();
-  r.velocity_q = V(v);
-  r.reaction_q = V(reaction);
-  r.reaction_power = reaction.dot(v);
+// Each contact's reactions, slip and mode from the LCP's solution z and the resulting velocity v
+// (a loaded contact sticks or slides), and from them the motion's kind, into r.
+void ClassifyContacts(const std::vector<Contact>& contacts, const ContactGroups& groups, const LcpResult& lcp,
+                      const Eigen::Vector3d& v, const Vec3& vc, const Vec3& damping, bool held, Response* r) {
+  const int k = static_cast<int>(contacts.size()), m = groups.m(), g = groups.g();
   std::vector<double> lambda_n(k, 0.0), group_n(g, 0.0);
   if (lcp.solved) {
     for (int i = 0; i < m; ++i) {
-      lambda_n[used[i]] = lcp.z(i);
-      group_n[group_of[used[i]]] += lcp.z(i);
+      lambda_n[groups.used[i]] = lcp.z(i);
+      group_n[groups.group_of[groups.used[i]]] += lcp.z(i);
     }
   }
   double rest = kRestSpeed * (1 + Speed(vc));
@@ -197,7 +203,7 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
     ContactState s;
     s.contact = contacts[i];
     s.lambda_n = lambda_n[i];
-    int gi = group_of[i];
+    int gi = groups.group_of[i];
     if (lcp.solved && gi >= 0 && group_n[gi] > 0) {
       s.lambda_t = (lcp.z(m + gi) - lcp.z(m + g + gi)) * lambda_n[i] / group_n[gi];
     }
@@ -212,11 +218,47 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
                                  : ContactState::Mode::kSlidingNegative;
       }
     }
-    r.contacts.push_back(s);
+    r->contacts.push_back(s);
   }
-  if (!loaded) r.kind = MotionKind::kFree;
-  else if (v.norm() <= rest) r.kind = MotionKind::kJammed;
-  else r.kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
+  if (!loaded) r->kind = MotionKind::kFree;
+  else if (v.norm() <= rest) r->kind = MotionKind::kJammed;
+  else r->kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
+}
+
+}  // namespace
+
+// The planar friction LCP (physics.h). Unknowns: lambda_n per contact, and per group of contacts
+// that share one generalized tangent T (the two ends of an edge-edge contact: same line, so the
+// same T) lambda_+, lambda_- (the group's tangential reaction lambda_+ - lambda_- along T) and
+// beta (its sliding speed):
+//   w_n = N.v >= 0 _|_ lambda_n,  w_+ = T.v + beta >= 0 _|_ lambda_+,
+//   w_- = -T.v + beta >= 0 _|_ lambda_-,
+//   w_beta = mu sum_group lambda_n - lambda_+ - lambda_- >= 0 _|_ beta,
+// with v = v_c + A (sum lambda_n N + sum_groups (lambda_+ - lambda_-) T). With one T for the
+// group this is exactly the per-contact Coulomb law (every member slips at T.v); solving it per
+// contact instead would leave the LCP degenerate, and near-parallel edges nearly so, which costs
+// Lemke its precision. A contact whose N repeats an earlier one's (the same vertex on two
+// collinear edges) adds nothing and carries no force.
+Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const Vec3& vc, const Vec3& damping) const {
+  // An infinite b_phi holds the orientation: the rotation is commanded, only x and y comply, and the
+  // robot supplies any torque, so two contacts whose translational normals agree (the two ends of
+  // an edge flush on a face) constrain the motion as one.
+  const bool held = !std::isfinite(damping[2]);
+  const Eigen::Vector3d A(1 / damping[0], 1 / damping[1], held ? 0.0 : 1 / damping[2]);
+  const ContactGroups groups = GroupContacts(contacts, held);
+  const FrictionLcp problem = BuildFrictionLcp(contacts, groups, A, vc, mu_);
+  const LcpResult lcp = SolveLcp(problem.M, problem.q);
+
+  Response r;
+  r.solved = lcp.solved;
+  Eigen::Vector3d reaction = Eigen::Vector3d::Zero();
+  if (lcp.solved && problem.q.size() > 0) reaction = problem.G * lcp.z.head(problem.G.cols());
+  Eigen::Vector3d v = E(vc) + A.asDiagonal() * reaction;
+  if (!lcp.solved) v.setZero();
+  r.velocity_q = V(v);
+  r.reaction_q = V(reaction);
+  r.reaction_power = reaction.dot(v);
+  ClassifyContacts(contacts, groups, lcp, v, vc, damping, held, &r);
   return r;
 }
 
