@@ -4,7 +4,10 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "uncertainty/tolerances.h"
 
 namespace fmp::uncertainty::interval {
 
@@ -33,5 +36,36 @@ inline I Cos(double a, double b) {
   return {lo, hi};
 }
 inline I Sin(double a, double b) { return Cos(a - M_PI / 2, b - M_PI / 2); }
+
+// The sign of v: +1 or -1 where all of it is beyond kSignTolerance * (1 + its size) of 0, else 0
+// (either sign).
+inline int Sign(I v) {
+  const double tol = kSignTolerance * (1 + std::max(std::fabs(v.lo), std::fabs(v.hi)));
+  return v.lo > tol ? 1 : v.hi < -tol ? -1 : 0;
+}
+
+// A contact's generalized normal N = (cos theta, sin theta, (r x n) / rho) and tangent
+// T = (-sin theta, cos theta, (r x t) / rho) in q (uncertainty/friction_cone.h), enclosed over
+// theta in [theta_lo, theta_hi] and the contact point r in the intervals rx, ry.
+struct Frame {
+  I N[3], T[3];
+};
+inline Frame FrameOver(double theta_lo, double theta_hi, I rx, I ry, double rho) {
+  I c = Cos(theta_lo, theta_hi), s = Sin(theta_lo, theta_hi);
+  Frame f;
+  f.N[0] = c;
+  f.N[1] = s;
+  f.N[2] = (1 / rho) * (rx * s - ry * c);
+  f.T[0] = Point(0) - s;
+  f.T[1] = c;
+  f.T[2] = (1 / rho) * (rx * c + ry * s);
+  return f;
+}
+
+// a . v and the damper-weighted a . diag(A) b, for interval vectors a, b in q.
+inline I DotV(const I* a, const std::array<double, 3>& v) { return v[0] * a[0] + v[1] * a[1] + v[2] * a[2]; }
+inline I DotA(const I* a, const I* b, const std::array<double, 3>& A) {
+  return A[0] * (a[0] * b[0]) + A[1] * (a[1] * b[1]) + A[2] * (a[2] * b[2]);
+}
 
 }  // namespace fmp::uncertainty::interval

@@ -11,10 +11,11 @@ namespace fmp::uncertainty {
 
 namespace {
 
-using interval::Cos;
+using interval::DotA;
+using interval::DotV;
 using interval::I;
 using interval::Point;
-using interval::Sin;
+using interval::Sign;
 
 // The deviations: per contact the normal's direction theta, the contact point (r_x, r_y) and the
 // friction multiplier f of W = N + f T (f unused when the contact sticks).
@@ -28,27 +29,20 @@ struct Frame {
   I N[3], T[3], W[3];
 };
 
+// The frame (interval::FrameOver) and W of the contact whose deviations start at box dimension at.
 Frame FrameOver(const Box& b, int at, double rho) {
-  I c = Cos(b.lo[at], b.hi[at]), s = Sin(b.lo[at], b.hi[at]);
-  I rx = {b.lo[at + 1], b.hi[at + 1]}, ry = {b.lo[at + 2], b.hi[at + 2]}, f = {b.lo[at + 3], b.hi[at + 3]};
+  const interval::Frame nt =
+      interval::FrameOver(b.lo[at], b.hi[at], {b.lo[at + 1], b.hi[at + 1]}, {b.lo[at + 2], b.hi[at + 2]}, rho);
+  const I f = {b.lo[at + 3], b.hi[at + 3]};
   Frame out;
-  out.N[0] = c;
-  out.N[1] = s;
-  out.N[2] = (1 / rho) * (rx * s - ry * c);
-  out.T[0] = Point(0) - s;
-  out.T[1] = c;
-  out.T[2] = (1 / rho) * (rx * c + ry * s);
-  for (int k = 0; k < 3; ++k) out.W[k] = out.N[k] + f * out.T[k];
+  for (int k = 0; k < 3; ++k) {
+    out.N[k] = nt.N[k];
+    out.T[k] = nt.T[k];
+    out.W[k] = out.N[k] + f * out.T[k];
+  }
   return out;
 }
 
-I DotV(const I* a, const Vec3& v) { return v[0] * a[0] + v[1] * a[1] + v[2] * a[2]; }
-I DotA(const I* a, const I* b, const Vec3& A) { return A[0] * (a[0] * b[0]) + A[1] * (a[1] * b[1]) + A[2] * (a[2] * b[2]); }
-
-int Sign(I v) {
-  const double tol = kSignTolerance * (1 + std::max(std::fabs(v.lo), std::fabs(v.hi)));
-  return v.lo > tol ? 1 : v.hi < -tol ? -1 : 0;
-}
 I NonNegative(I v) { return {std::max(0.0, v.lo), std::max(0.0, v.hi)}; }
 
 enum class Law { kSlide, kStick, kPair };
@@ -189,17 +183,10 @@ bool IndependentOver(const double* lo, const double* hi, const double* scale, do
   I N[3][3];
   for (int i = 0; i < 3; ++i) {
     const int c = i == 2 && tangent_of >= 0 ? tangent_of : i;
-    I cs = Cos(lo[3 * c], hi[3 * c]), sn = Sin(lo[3 * c], hi[3 * c]);
-    I rx = {lo[3 * c + 1], hi[3 * c + 1]}, ry = {lo[3 * c + 2], hi[3 * c + 2]};
-    if (i == 2 && tangent_of >= 0) {
-      N[i][0] = Point(0) - sn;
-      N[i][1] = cs;
-      N[i][2] = (1 / rho) * (rx * cs + ry * sn);
-    } else {
-      N[i][0] = cs;
-      N[i][1] = sn;
-      N[i][2] = (1 / rho) * (rx * sn - ry * cs);
-    }
+    const interval::Frame f =
+        interval::FrameOver(lo[3 * c], hi[3 * c], {lo[3 * c + 1], hi[3 * c + 1]}, {lo[3 * c + 2], hi[3 * c + 2]}, rho);
+    std::copy(f.N, f.N + 3, N[i]);
+    if (i == 2 && tangent_of >= 0) std::copy(f.T, f.T + 3, N[i]);
   }
   I det = N[0][0] * (N[1][1] * N[2][2] - N[1][2] * N[2][1]) - N[0][1] * (N[1][0] * N[2][2] - N[1][2] * N[2][0]) +
           N[0][2] * (N[1][0] * N[2][1] - N[1][1] * N[2][0]);

@@ -11,10 +11,11 @@ namespace fmp::uncertainty {
 
 namespace {
 
-using interval::Cos;
+using interval::DotA;
+using interval::DotV;
+using interval::Frame;
 using interval::I;
 using interval::Point;
-using interval::Sin;
 
 // The deviation box.
 struct Box {
@@ -22,30 +23,14 @@ struct Box {
 };
 
 // The damper quantities over a box for command v (see motion_region.h).
-struct Frame {
-  I N[3], T[3];
-};
 Frame FrameOver(const Box& b, double rho) {
-  I c = Cos(b.lo[0], b.hi[0]), s = Sin(b.lo[0], b.hi[0]);
-  I rx = {b.lo[1], b.hi[1]}, ry = {b.lo[2], b.hi[2]};
-  Frame f;
-  f.N[0] = c;
-  f.N[1] = s;
-  f.N[2] = (1 / rho) * (rx * s - ry * c);
-  f.T[0] = Point(0) - s;
-  f.T[1] = c;
-  f.T[2] = (1 / rho) * (rx * c + ry * s);
-  return f;
+  return interval::FrameOver(b.lo[0], b.hi[0], {b.lo[1], b.hi[1]}, {b.lo[2], b.hi[2]}, rho);
 }
-I DotV(const I* a, const Vec3& v) { return v[0] * a[0] + v[1] * a[1] + v[2] * a[2]; }
-I DotA(const I* a, const I* b, const Vec3& A) { return A[0] * (a[0] * b[0]) + A[1] * (a[1] * b[1]) + A[2] * (a[2] * b[2]); }
 
 // The sign of f over the whole box: +1, -1, or 0 when it may be either (after splitting).
 int SignOver(const std::function<I(const Box&)>& f, const Box& box, const double* scale, int depth) {
-  I v = f(box);
-  const double tol = kSignTolerance * (1 + std::max(std::fabs(v.lo), std::fabs(v.hi)));
-  if (v.lo > tol) return 1;
-  if (v.hi < -tol) return -1;
+  const int sign = interval::Sign(f(box));
+  if (sign != 0) return sign;
   if (depth == 0) return 0;
   int dim = 0;
   double widest = -1;
