@@ -86,7 +86,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-GRID = 1.0 / 16.0  # mm: coordinates are multiples of it, exact in binary and in text
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from taskgen import (SCHEMA_LINES, configuration_line, polygon_text, snap, uncertainty_lines,  # noqa: E402
+                     workspace_lines)
 
 SIZES = {  # family: (sizes, --quick sizes, sizes --large adds)
     "static": ([10, 25, 50, 100, 200], [10, 25, 50], [400, 800]),
@@ -101,17 +103,6 @@ CANDIDATES_RE = re.compile(
     r"cspace-build: (\d+) candidate orientations \((\d+) parallel pairs, (\d+) triples tested, "
     r"(\d+) roots, (\d+) triple events\)")
 SLICES_RE = re.compile(r"cspace-build: (\d+) exact slices computed")
-
-
-def snap(v):
-    return round(v / GRID) * GRID
-
-
-def fmt(v):
-    """Shortest text that reads back as the same double."""
-    if v == int(v) and abs(v) < 1e15:
-        return str(int(v))
-    return repr(v)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -195,18 +186,9 @@ def ellipse_polygon(rng, k, rx, ry):
     return pts
 
 
-def polygon_text(field, name, pts):
-    lines = [f"{field} {{", f'  name: "{name}"']
-    lines += [f"  vertices {{ x: {fmt(x)} y: {fmt(y)} }}" for x, y in pts]
-    lines.append("}")
-    return "\n".join(lines)
-
-
 def task_text(name, comment, statics, manipulated, x_range, y_range, phi, initial, goal):
     """phi: (min_deg, max_deg) or None for the full circle."""
-    lines = [f"# {line}" for line in comment] + [
-        "# proto-file: proto/task.proto",
-        "# proto-message: fmp.v1.Task",
+    lines = [f"# {line}" for line in comment] + SCHEMA_LINES + [
         f'name: "{name}"',
         f'description: "cspace-build benchmark task {name}"',
         "",
@@ -214,19 +196,9 @@ def task_text(name, comment, statics, manipulated, x_range, y_range, phi, initia
     for static_name, pts in statics:
         lines.append(polygon_text("static_objects", static_name, pts))
     lines.append(polygon_text("manipulated_object", manipulated[0], manipulated[1]))
-    lines += ["", "workspace {",
-              f"  x {{ min: {fmt(x_range[0])} max: {fmt(x_range[1])} }}",
-              f"  y {{ min: {fmt(y_range[0])} max: {fmt(y_range[1])} }}"]
-    if phi is None:
-        lines.append("  phi { full_circle: true }")
-    else:
-        lines.append(f"  phi {{ min_deg: {fmt(phi[0])} max_deg: {fmt(phi[1])} }}")
-    lines += ["}", ""]
-    for field, c in (("initial", initial), ("goal", goal)):
-        lines.append(f"{field} {{ x: {fmt(c[0])} y: {fmt(c[1])} phi_deg: {fmt(c[2])} }}")
-    lines += ["", "uncertainty {", "  eps_pr_mm: 0.1", "  eps_phir_deg: 0.1", "  eps_s_mm: 1",
-              "  eps_m_mm: 0.5", "  friction { mu: 0.25 }", "  eps_f_n: 0.5",
-              "  eps_tau_nmm: 10", "}", ""]
+    lines += [""] + workspace_lines(x_range, y_range, phi) + [""]
+    lines += [configuration_line("initial", initial), configuration_line("goal", goal)]
+    lines += [""] + uncertainty_lines(0.1, 0.1, 1, 0.5, {"mu": 0.25}) + [""]
     return "\n".join(lines)
 
 
