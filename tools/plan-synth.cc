@@ -40,8 +40,10 @@ int main(int argc, char** argv) {
       "The plan records every Find-Path iteration and every patch tried; --explain prints them.\n"
       "A FREE or GUARANTEED plan is then confirmed (--confirm N): its commands run in N worlds of the\n"
       "task's declared uncertainty at the plan's scale, as execute runs them (--confirm-seed S:\n"
-      "execute --seed S --trial K replays world K). A failure in any world makes the plan\n"
-      "NON-GUARANTEED, the failure named in its explanation (docs/EXECUTION.md \"Confirmation\").";
+      "execute --seed S --trial K replays world K). The arc most failures started on is rejected\n"
+      "(AMBIGUOUS) and the synthesis runs again, at most --confirm-rounds times; a plan that still\n"
+      "fails in a world is NON-GUARANTEED, the failure named in its explanation\n"
+      "(docs/EXECUTION.md \"Confirmation\").";
   spec.min_positional = 3;
   spec.max_positional = 3;
   spec.has_output = true;
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
       {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", "100"},
       {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", "2"},
+      {"confirm-rounds", 0, "R", "syntheses at most: an arc the confirmation broke is rejected and the search runs again", "4"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& task_path = args.positional()[0];
@@ -96,14 +99,39 @@ int main(int argc, char** argv) {
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
       options.uncertainty_scale = scale;
       options.max_configurations = args.GetDouble("max-configurations");
-      plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
       fmp::execute::ConfirmOptions confirm;
       confirm.worlds = int(args.GetInt("confirm", 0, 1000000));
       confirm.seed = std::uint64_t(args.GetInt("confirm-seed", 0, 2147483647L));
       confirm.threads = 2;
-      if (confirm.worlds > 0 && (plan.flag() == fmp::v1::PLAN_FLAG_FREE || plan.flag() == fmp::v1::PLAN_FLAG_GUARANTEED)) {
+      const int rounds = int(args.GetInt("confirm-rounds", 1, 1000));
+      // Path-Synthesis, then the confirmation; an arc the worlds broke is rejected and the synthesis
+      // runs again, at most `rounds` times (docs/EXECUTION.md "Confirmation").
+      std::vector<std::string> rejected;
+      for (int round = 1;; ++round) {
+        status->Stage(round == 1 ? "Path-Synthesis (Find-Path, Arc-Evaluation, Find-Patches)"
+                                 : "Path-Synthesis again, round " + std::to_string(round));
+        plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
+        const bool promised = plan.flag() == fmp::v1::PLAN_FLAG_FREE || plan.flag() == fmp::v1::PLAN_FLAG_GUARANTEED;
+        if (confirm.worlds == 0 || !promised) break;
         status->Stage("confirming the plan in sampled worlds");
-        fmp::execute::ApplyConfirmation(fmp::execute::ConfirmPlan(plan, task_path, confirm), &plan);
+        fmp::v1::Confirmation c = fmp::execute::ConfirmPlan(plan, task_path, confirm);
+        c.set_rounds(round);
+        for (const auto& r : rejected) c.add_rejected(r);
+        const bool held = c.judged() == c.successes();
+        if (held || round >= rounds || c.most_failed_arc() < 0) {
+          fmp::execute::ApplyConfirmation(c, &plan);
+          break;
+        }
+        const auto& arc = plan.arcs(c.most_failed_arc());
+        const std::string why = "rejected by the confirmation: " + std::to_string(c.most_failed_count()) + " of " +
+                                std::to_string(c.judged()) + " sampled worlds (seed " + std::to_string(c.seed()) +
+                                ") failed on it";
+        rejected.push_back("round " + std::to_string(round) + ": plan arc " + std::to_string(c.most_failed_arc()) +
+                           " (" + (arc.space() == fmp::v1::PlanArc::SPACE_FREE ? "prism " : "cell ") +
+                           std::to_string(arc.cell()) + ", graph arc " + std::to_string(arc.graph_arc()) + ", " +
+                           fmp::v1::ArcLabel_Name(arc.label()) + "): " + std::to_string(c.most_failed_count()) +
+                           " of " + std::to_string(c.judged()) + " worlds failed on it");
+        options.rejected.push_back({arc, why});
       }
     }
     status.reset();

@@ -27,13 +27,22 @@ fmp::v1::Confirmation ConfirmPlan(const fmp::v1::Plan& plan, const std::string& 
   const std::vector<TrialResult> results =
       RunTrials(executor, factory, TrialRange{0, worlds}, options.seed, std::max(1, options.threads), 0);
   out.set_worlds(worlds);
+  out.set_most_failed_arc(-1);
+  std::vector<int> failed_on(plan.arcs_size(), 0);
   for (const TrialResult& r : results) {
     const fmp::v1::TrialSummary& s = r.summary;
     if (s.outcome() == fmp::v1::TRIAL_OUTCOME_INFEASIBLE) continue;
     out.set_judged(out.judged() + 1);
     if (s.outcome() == fmp::v1::TRIAL_OUTCOME_SUCCESS) {
       out.set_successes(out.successes() + 1);
-    } else if (out.first_failed_trial() < 0) {
+      continue;
+    }
+    const int arc = s.plan_arc();
+    if (arc >= 0 && arc < plan.arcs_size() && ++failed_on[arc] > out.most_failed_count()) {
+      out.set_most_failed_arc(arc);
+      out.set_most_failed_count(failed_on[arc]);
+    }
+    if (out.first_failed_trial() < 0) {
       out.set_first_failed_trial(s.trial());
       out.set_first_failed_arc(s.plan_arc());
       std::string outcome = fmp::v1::TrialOutcome_Name(s.outcome());

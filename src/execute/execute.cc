@@ -292,7 +292,7 @@ bool Trial::FollowMotion(int i) {
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
     // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.
-    if (Stalled(*m, k) && !(m->into_contact_goal() && m->tcf().expected_contacts_size() > 0 && m->kept_contacts_size() == 0) && graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
+    if (Stalled(*m, k) && !original->until_support_lost() && !(m->into_contact_goal() && m->tcf().expected_contacts_size() > 0 && m->kept_contacts_size() == 0) && graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
       const motion::Vec3 press = motion::PressVelocity(f_, *m, c);
       v[0] += press[0], v[1] += press[1], v[2] += press[2] / f_.rho();
     }

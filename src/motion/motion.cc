@@ -434,10 +434,17 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // normals alone stuck short of it in 5 of 300 worlds).
   const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
-  if (m.into_contact_goal() || (m.until_support_lost() && s >= 1 - kTangentStep))
+  // A motion that ends where its support is lost goes at speed through its last step and on past
+  // its end: the law's pull onto the end slows it there to a speed friction holds (peg-in-hole's
+  // slide on the top face stuck 0.012 mm short of its end, 11 N pressed, where the world's hole lay
+  // 2 mm further on).
+  if (m.into_contact_goal() || (m.until_support_lost() && s + step >= 1))
     AlongTangent(f, m, arc, s, pressed_past_end, &v);
   const bool at_end = graph::QDistance(measured, graph::AtArc(f.model(), arc, 1), rho) <= kAtEndMm;
-  if (m.tcf().expected_contacts_size() > 0 &&
+  // Not a motion that ends where its support is lost: it ends by losing a contact, not by meeting
+  // one, and a press into the next arc's contacts held the slide back from where the world's
+  // support ends.
+  if (m.tcf().expected_contacts_size() > 0 && !m.until_support_lost() &&
       (at_end || pressed_past_end || (!m.into_contact_goal() && s >= 1 - kTangentStep))) {
     PressOn(f, m, measured, pressed_past_end, &v);
   }

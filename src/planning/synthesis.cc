@@ -371,6 +371,13 @@ bool Synthesis::MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts
 // deciding configuration with motion-eval's line (its contacts and why).
 void Synthesis::Evaluate(PlanArc* arc) {
   if (!ev_) return;  // the nominal plan
+  for (const auto& r : options_.rejected) {
+    if (RejectionKey(r.arc) != RejectionKey(*arc)) continue;
+    arc->set_label(fmp::v1::ARC_LABEL_AMBIGUOUS);
+    *arc->mutable_deciding() = arc->to();
+    arc->set_evaluation(r.why);
+    return;
+  }
   const std::string key = arc->SerializeAsString();
   auto hit = evaluated_.find(key);
   if (hit != evaluated_.end()) {
@@ -386,12 +393,15 @@ void Synthesis::Evaluate(PlanArc* arc) {
   ArcVerdict v = by->ArcEvaluation(*arc, /*explain=*/false);
   bool held = false;
   if (held_ && v.label != Label::kCompliant) {
-    // The better label wins (COMPLIANT, GUARDED, AMBIGUOUS in that order); a tie keeps the task's
-    // damping. Between two AMBIGUOUS verdicts, the one decided further along the arc (which tells
-    // more of what stands in the way).
+    // The better label wins (COMPLIANT, GUARDED, AMBIGUOUS in that order); a tie of GUARDED
+    // verdicts holds the orientation (the verdict is taken along the nominal arc, and under the
+    // task's damping a guarded slide may turn M off it on the way: peg-in-hole's peg tipped 18
+    // degrees sliding down the hole's wall). Between two AMBIGUOUS verdicts, the one decided further
+    // along the arc (which tells more of what stands in the way).
     const Evaluator* h_ev = EvaluatorFor(*arc, /*held=*/true);
     ArcVerdict h = h_ev->ArcEvaluation(*arc, /*explain=*/false);
     if (static_cast<int>(h.label) < static_cast<int>(v.label) ||
+        (h.label == Label::kGuarded && v.label == Label::kGuarded) ||
         (h.label == Label::kAmbiguous && v.label == Label::kAmbiguous && h.deciding_s > v.deciding_s))
       v = std::move(h), by = h_ev, held = true;
   }
@@ -864,6 +874,7 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
   *guaranteed = true;
   const int n = static_cast<int>(path.arcs.size());
   int run = 0;
+  int floor = 0;  // the first path arc a patch may replace: after the previous run
   for (int i = 0; i < n;) {
     if (!Ambiguous(path.arcs[i])) {
       out.push_back(path.arcs[i++]);
@@ -872,8 +883,30 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
     int z = i;
     while (z + 1 < n && Ambiguous(path.arcs[z + 1])) ++z;
     const int first_patch = plan_->patches_size();
-    std::optional<std::vector<PlanArc>> patch = PatchPathSynthesis(path, i, z, run);
+    // The patch replaces the run; where none is found for it because every move into (out of)
+    // contact from the run's start (to its end) is ambiguous, it replaces one more path arc before
+    // (after) the run and tries again, up to kPatchWidenArcs times: the run's ends may lie too close
+    // to the parts for any move into or out of contact there to be non-ambiguous, and widened to the
+    // path's last arc a patch ends at a contact goal in contact.
+    std::optional<std::vector<PlanArc>> patch;
+    int start = i, end = z;
+    for (int w = 0; w <= kPatchWidenArcs; ++w) {
+      const int tried = plan_->patches_size();
+      patch = PatchPathSynthesis(path, start, end, run);
+      if (patch) break;
+      bool into_failed = false, out_failed = false;
+      for (int p = tried; p < plan_->patches_size(); ++p) {
+        const std::string& r = plan_->patches(p).result();
+        into_failed |= r.find("into contact") != std::string::npos;
+        out_failed |= r.find("out of contact") != std::string::npos;
+      }
+      if (into_failed && start > floor) --start;
+      else if (out_failed && end + 1 < n) ++end;
+      else break;
+    }
     if (patch) {
+      out.resize(out.size() - (i - start));
+      z = end;  // the arcs after the run it replaced too
       const int at = static_cast<int>(out.size());
       out.insert(out.end(), patch->begin(), patch->end());
       auto* rec = plan_->mutable_patches(plan_->patches_size() - 1);
@@ -887,6 +920,7 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
       for (int k = i; k <= z; ++k) out.push_back(path.arcs[k]);
     }
     i = z + 1;
+    floor = i;
     ++run;
   }
   return out;
@@ -1062,6 +1096,17 @@ PlanArc CcPlanArc(const cspace::CSpaceIndex& index, const graph::SubGraphIndex& 
   return pa;
 }
 
+std::string RejectionKey(const fmp::v1::PlanArc& arc) {
+  fmp::v1::PlanArc k;
+  k.set_space(arc.space());
+  k.set_kind(arc.kind());
+  k.set_cell(arc.cell());
+  k.set_graph_arc(arc.graph_arc());
+  *k.mutable_from_at() = arc.from_at();
+  *k.mutable_to_at() = arc.to_at();
+  return k.SerializeAsString();
+}
+
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
                             const Evaluator& ev, const SynthesisOptions& options, SynthesisStats* stats) {
   fmp::v1::Plan plan;
@@ -1114,7 +1159,9 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
   if (plan.confirmation().worlds() > 0) {
     const auto& c = plan.confirmation();
     out << "confirmation: " << FlagText(c.model_flag()) << " by the model; " << c.successes() << " of " << c.judged()
-        << " sampled worlds succeeded (" << c.worlds() << " run, seed " << c.seed() << ")\n";
+        << " sampled worlds succeeded (" << c.worlds() << " run, seed " << c.seed() << "; synthesis round "
+        << std::max(1, c.rounds()) << ")\n";
+    for (const auto& r : c.rejected()) out << "  rejected in " << r << "\n";
   }
   out << "flag: " << FlagText(plan.flag()) << "\n";
   if (!plan.explanation().empty()) out << "explanation: " << plan.explanation() << "\n";

@@ -37,7 +37,19 @@ struct SynthesisOptions {
   double uncertainty_scale = 1;  // recorded in the plan only: the Evaluator's bounds carry it
   // The configurations every Arc-Evaluation together may take (EvaluationBudget; <= 0: no limit).
   double max_configurations = kDefaultMaxConfigurations;
+  // Arcs a confirmation in sampled worlds found broken (plan-synth --confirm-rounds): an arc of the
+  // search with the same cell and ends (RejectionKey) is AMBIGUOUS, its evaluation `why`, so that
+  // Find-Path and Find-Patches look for another way.
+  struct RejectedArc {
+    fmp::v1::PlanArc arc;
+    std::string why;
+  };
+  std::vector<RejectedArc> rejected;
 };
+
+// What identifies a plan arc across syntheses of one task: its space, kind, cell, graph arc and
+// the cell points of its ends (a connection arc is made the same way each time).
+std::string RejectionKey(const fmp::v1::PlanArc& arc);
 
 // Where the time went (plan-synth --verbose, the benchmark); not in the plan, which stays
 // byte-identical from run to run.

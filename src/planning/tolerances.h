@@ -40,4 +40,9 @@ constexpr double kObservedMotionRelative = 1e-6;
 // 0: it is the rounding of a zero, and "-3.1e-17" would read as a result.
 constexpr double kPrintedZero = 1e-12;
 
+// Find-Patches: where every move into (out of) contact of a run's patches is ambiguous, a patch may
+// replace up to this many path arcs more, before (after) the run, one at a time. A count, not a
+// tolerance; it bounds the patches tried per run to K + 1 times the square of --patch-candidates.
+constexpr int kPatchWidenArcs = 4;
+
 }  // namespace fmp::planning
