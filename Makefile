@@ -71,6 +71,7 @@ demo: build
 	@echo
 	@sed -n 's/^flag: /plan: /p; s/^cost_mm: /cost (mm): /p' $(OUT)/$(SAMPLE)/plan.summary
 	@sed -n 's/^success: /execution in sampled worlds: success /p' $(OUT)/$(SAMPLE)/execute.txt
+	@sed -n 's/^success: /position baseline in the same worlds: success /p' $(OUT)/$(SAMPLE)/baseline.txt
 	@echo "outputs in $(OUT)/$(SAMPLE)/ (fmp-pb dump FILE shows any .pb as text)"
 	@ls $(OUT)/$(SAMPLE)/*.svg 2>/dev/null | sed 's/^/pictures: /' || echo "pictures: none (render not built)"
 

@@ -8,7 +8,8 @@
 # motions in words in commands.explain; a NON-FEASIBLE plan stops the pipeline there), their text dumps (*.txt, doubles at
 # 9 significant digits) and summaries (*.summary), the plan's story (plan.explain: plan-synth
 # --explain), the commands run in sampled worlds (trace.pb and its report execute.txt: execute
-# EXECUTE_OPTIONS, default 200 trials, seed 1, the first 3 kept), and the pictures (*.svg: the
+# EXECUTE_OPTIONS, default 200 trials, seed 1, the first 3 kept), the position baseline in the same
+# worlds (baseline.txt), and the pictures (*.svg: the
 # slices, the plan, the trials' final positions, the first trial's animation) when `render`
 # exists. PLAN_OPTIONS are passed to plan-synth
 # (e.g. PLAN_OPTIONS='--uncertainty-scale 0.1'); changing them does not rerun it by itself (make
@@ -23,7 +24,7 @@ ARTEFACTS := $(OUT)/task-check.txt $(OUT)/cspace.pb $(OUT)/graph.pb $(OUT)/plan.
              $(OUT)/trace.pb
 TEXTS := $(OUT)/cspace.txt $(OUT)/graph.txt $(OUT)/plan.txt $(OUT)/commands.txt \
          $(OUT)/cspace.summary $(OUT)/graph.summary $(OUT)/plan.summary $(OUT)/plan.explain \
-         $(OUT)/commands.explain $(OUT)/execute.txt
+         $(OUT)/commands.explain $(OUT)/execute.txt $(OUT)/baseline.txt
 PICTURES :=
 ifneq ($(wildcard $(BIN)/render),)
 PICTURES += $(OUT)/slices.svg $(OUT)/plan.svg $(OUT)/trials.svg $(OUT)/execution.svg
@@ -69,6 +70,11 @@ $(OUT)/trace.pb: $(OUT)/commands.pb $(BIN)/execute
 	mv $(OUT)/execute.txt.tmp $(OUT)/execute.txt
 
 $(OUT)/execute.txt: $(OUT)/trace.pb
+
+# The position baseline in the same worlds (execute --baseline position, the same options): its report.
+$(OUT)/baseline.txt: $(OUT)/commands.pb $(BIN)/execute
+	$(BIN)/execute $< $(EXECUTE_OPTIONS) --baseline position --quiet > $@.tmp
+	mv $@.tmp $@
 
 $(OUT)/%.txt: $(OUT)/%.pb $(BIN)/fmp-pb
 	$(BIN)/fmp-pb dump $< --precision 9 -o $@

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 
 #include <sys/resource.h>
@@ -52,10 +53,11 @@ int main(int argc, char** argv) {
       {"patch-candidates", 0, "N", "C-items tried at each end of an ambiguous run, closest first", "3"},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", "1"},
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
-      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations (0: no limit)", "1e7"},
+      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact situation compatible with it (0: no limit)", "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
       {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", "100"},
       {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", "2"},
+      {"confirm-max-periods", 0, "N", "the control periods the confirmation's worlds may take together at most (fewer worlds where N would take more)", "1e7"},
       {"confirm-rounds", 0, "R", "syntheses at most: an arc the confirmation broke is rejected and the search runs again", "4"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
@@ -103,43 +105,21 @@ int main(int argc, char** argv) {
       confirm.worlds = int(args.GetInt("confirm", 0, 1000000));
       confirm.seed = std::uint64_t(args.GetInt("confirm-seed", 0, 2147483647L));
       confirm.threads = 2;
-      const int rounds = int(args.GetInt("confirm-rounds", 1, 1000));
-      // Path-Synthesis, then the confirmation; an arc the worlds broke is rejected and the synthesis
-      // runs again, at most `rounds` times (docs/EXECUTION.md "Confirmation").
-      std::vector<std::string> rejected;
-      for (int round = 1;; ++round) {
-        status->Stage(round == 1 ? "Path-Synthesis (Find-Path, Arc-Evaluation, Find-Patches)"
-                                 : "Path-Synthesis again, round " + std::to_string(round));
-        plan = fmp::planning::PathSynthesis(task, index, graph, ev, options, &stats);
-        const bool promised = plan.flag() == fmp::v1::PLAN_FLAG_FREE || plan.flag() == fmp::v1::PLAN_FLAG_GUARANTEED;
-        if (confirm.worlds == 0 || !promised) break;
-        status->Stage("confirming the plan in sampled worlds");
-        fmp::v1::Confirmation c = fmp::execute::ConfirmPlan(plan, task_path, confirm);
-        c.set_rounds(round);
-        for (const auto& r : rejected) c.add_rejected(r);
-        const bool held = c.judged() == c.successes();
-        if (held || round >= rounds || c.most_failed_arc() < 0) {
-          fmp::execute::ApplyConfirmation(c, &plan);
-          break;
-        }
-        const auto& arc = plan.arcs(c.most_failed_arc());
-        const std::string why = "rejected by the confirmation: " + std::to_string(c.most_failed_count()) + " of " +
-                                std::to_string(c.judged()) + " sampled worlds (seed " + std::to_string(c.seed()) +
-                                ") failed on it";
-        rejected.push_back("round " + std::to_string(round) + ": plan arc " + std::to_string(c.most_failed_arc()) +
-                           " (" + (arc.space() == fmp::v1::PlanArc::SPACE_FREE ? "prism " : "cell ") +
-                           std::to_string(arc.cell()) + ", graph arc " + std::to_string(arc.graph_arc()) + ", " +
-                           fmp::v1::ArcLabel_Name(arc.label()) + "): " + std::to_string(c.most_failed_count()) +
-                           " of " + std::to_string(c.judged()) + " worlds failed on it");
-        options.rejected.push_back({arc, why});
-      }
+      confirm.max_periods = args.GetDouble("confirm-max-periods");
+      if (!(confirm.max_periods >= 0) || !std::isfinite(confirm.max_periods))
+        fmp::UsageError("--confirm-max-periods must be a finite count >= 0, got " + args.Get("confirm-max-periods"));
+      confirm.rounds = int(args.GetInt("confirm-rounds", 1, 1000));
+      plan = fmp::execute::ConfirmedPathSynthesis(task, index, graph, ev, options, confirm, task_path, &stats,
+                                                  [&](const std::string& stage) { status->Stage(stage); });
     }
     status.reset();
     if (args.verbose()) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused\n",
+      std::fprintf(stderr,
+                   "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused, "
+                   "%.0f configuration-situations (--max-configurations)\n",
                    total, stats.evaluation_s, total > 0 ? 100 * stats.evaluation_s / total : 0.0, stats.evaluations,
-                   stats.reuses);
+                   stats.reuses, stats.work);
     }
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());
     fmp::io::AddInput(plan.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, task_path, task.proto);
@@ -167,8 +147,8 @@ int main(int argc, char** argv) {
       std::cerr << spec.name << ": " << fmp::v1::PlanFlag_Name(plan.flag()) << ", " << plan.arcs_size()
                 << " arcs, cost " << plan.cost() << " mm"
                 << (plan.confirmation().worlds() > 0
-                        ? "; confirmed in " + std::to_string(plan.confirmation().successes()) + " of " +
-                              std::to_string(plan.confirmation().judged()) + " sampled worlds" +
+                        ? "; " + std::to_string(plan.confirmation().successes()) + " of " +
+                              std::to_string(plan.confirmation().judged()) + " sampled worlds succeeded" +
                               (plan.confirmation().model_flag() != plan.flag()
                                    ? " (" + fmp::v1::PlanFlag_Name(plan.confirmation().model_flag()) + " by the model)"
                                    : "")

@@ -17,6 +17,7 @@
 
 #include "cspace/decompose.h"
 #include "cspace/query.h"
+#include "execute/confirm.h"
 #include "execute/estimate.h"
 #include "execute/limits.h"
 #include "execute/report.h"
@@ -425,9 +426,27 @@ TEST(Execute, TheSameSeedGivesTheSameResultsWhateverTheThreadCount) {
   EXPECT_NE(results[0].summary.final_real().x(), results[1].summary.final_real().x());
 }
 
-// With zero deviations every sample plan reaches its goal: at the task's uncertainty (every plan
-// NON-GUARANTEED) and l-peg at x0.1 (GUARANTEED, 10 contact arcs). Success is judged by the
-// simulator's real pose against the world's goal at the task's tolerance.
+// A sample's plan as plan-synth makes it: Path-Synthesis with the confirmation (its defaults: 100
+// worlds, seed 2, 4 rounds), and the plan's commands.
+Sample Confirmed(const std::string& name, double scale) {
+  Sample s(name, scale);
+  const fmp::v1::Graph graph = graph::BuildGraph(*s.index);
+  planning::Evaluator ev(s.index->model(), planning::BoundsWithScale(s.task, scale));
+  planning::SynthesisOptions options;
+  options.uncertainty_scale = scale;
+  ConfirmOptions confirm;
+  confirm.worlds = 100;
+  confirm.seed = 2;
+  confirm.threads = 2;
+  confirm.rounds = 4;
+  s.plan = ConfirmedPathSynthesis(s.task, *s.index, graph, ev, options, confirm, name);
+  s.commands = motion::GenerateCommands(s.plan, name);
+  return s;
+}
+
+// With zero deviations every sample plan (as plan-synth makes it) reaches its goal: at the task's
+// uncertainty and l-peg at x0.1. Success is judged by the simulator's real pose against the world's
+// goal at the task's tolerance.
 TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
   struct Case {
     const char* name;
@@ -436,7 +455,7 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
                {"pocket-field", 1}, {"l-peg", 0.1}};
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string(c.name) + " x" + std::to_string(c.scale));
-    Sample s(c.name, c.scale);
+    Sample s = Confirmed(c.name, c.scale);
     Options o;
     o.nominal = true;
     Executor ex(s.commands, c.name, o);

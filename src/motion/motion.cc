@@ -116,9 +116,15 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   // The goal's contact situation: the contacts the next arc keeps; at the plan's end, those that
   // hold at a goal in contact. (Not every contact touching the arc's end: at a critical
   // orientation more faces meet than the path goes on with.)
-  const std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1))
-                                : task.goal_in_contact    ? ContactsAt(model, ConfigOf(arc.to()))
-                                                          : std::vector<int>{};
+  std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1))
+                          : task.goal_in_contact    ? ContactsAt(model, ConfigOf(arc.to()))
+                                                    : std::vector<int>{};
+  // A guarded move into contact followed by a free arc (a patch that touches a face and leaves it
+  // at once): its goal is the contacts holding at its end, so that TCF ends it there (and
+  // Estimate-parameters learns from the touch) before the free arc leaves.
+  if (goal.empty() && arc.label() == fmp::v1::ARC_LABEL_GUARDED && a + 1 < plan.arcs_size())
+    for (int c : ContactsAt(model, ConfigOf(arc.to())))
+      if (IsForceContact(model, c)) goal.push_back(c);
   auto* tcc = m.mutable_tcc();
   *tcc->mutable_goal() = arc.to();
   tcc->set_radius_mm(std::max(kMinTccRadiusMm, task.eps_pr_mm * scale));

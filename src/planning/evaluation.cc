@@ -517,7 +517,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
     // A configuration compatible with no contact is COMPLIANT whatever v_t: skip the tangent.
     const bool near = !index_.CompatibleContacts({prev.x, prev.y, prev.phi}).empty();
     Vec3 t = !near ? Vec3{0, 0, 0} : beyond > 0 ? final_tangent : ArcTangent(model, arc, s, rho);
-    if (!near) ++out.configurations;
+    if (!near) ++out.configurations, out.work += 1;
     if (Dot3(t, t) > 0) {
       Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
                   t[2] * bounds().nominal_speed_mm_s};
@@ -534,6 +534,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
       ConfigurationVerdict cv =
           ConfigurationEvaluation(c, v_t, nominal, false, into_goal, allowed, until_support_lost, departed);
       RequireStopsAtGoal(&cv, allowed);
+      out.work += std::max<double>(1, cv.situations.size());
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
         out.deciding_s = s;
@@ -864,12 +865,13 @@ void EvaluationBudget::Charge(const Evaluator& ev, const graph::CellArc& arc, co
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "Arc-Evaluation of %s (%.3g mm in q, a configuration every %.3g mm) would take the "
-                  "configurations evaluated to %.3g, more than --max-configurations %.3g; raise it, or lower "
-                  "rho_mm_per_rad",
+                  "configurations evaluated (each once per contact situation compatible with it) to %.3g, more "
+                  "than --max-configurations %.3g; raise it, or lower rho_mm_per_rad",
                   what.c_str(), length, spacing, used_ + configurations, max_);
     throw Error(ExitCode::kDataError, path, buf);
   }
   used_ += configurations;
+  last_ = configurations;
 }
 }  // namespace fmp::planning
 

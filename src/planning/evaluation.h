@@ -111,6 +111,10 @@ struct ConfigurationVerdict {
 struct ArcVerdict {
   Label label = Label::kCompliant;
   int configurations = 0;      // evaluated (up to the deciding one)
+  // What they cost: each configuration counted once per contact situation compatible with it (at
+  // least once): the unit of EvaluationBudget, as a configuration near k contacts takes about k
+  // situations' evaluations.
+  double work = 0;
   int deciding = -1;           // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
   double deciding_s = 0;       // its arc parameter
   ConfigurationVerdict decided;  // its evaluation (in full with `explain`)
@@ -225,11 +229,16 @@ class EvaluationBudget {
   explicit EvaluationBudget(double max_configurations) : max_(max_configurations) {}
   // Charges the arc's configurations (`what` names it in the message); max <= 0: no limit.
   void Charge(const Evaluator& ev, const graph::CellArc& arc, const std::string& path, const std::string& what);
+  // After the arc's evaluation: its work (ArcVerdict::work) replaces the configurations charged for
+  // it, so that the next Charge refuses once the evaluations together did more than the budget.
+  void Settle(double charged, double work) { used_ += work - charged; }
+  double last_charge() const { return last_; }
   double used() const { return used_; }
 
  private:
   double max_;
   double used_ = 0;
+  double last_ = 0;
 };
 
 // The tangent of an arc at s, in q = (x, y, rho phi), unit length.

@@ -177,6 +177,10 @@ class Synthesis {
     bool flat = false;  // a flat node (Node.KIND_FLAT_MIDDLE) of item
     bool isolated = false;  // every contact compatible there holds there (Isolated)
   };
+  std::pair<int, CellPoint> ItemPoint(const Candidate& c) const;
+  FoundPath MoveIntoContact(const Candidate& e, const FoundPath& path, int first, int index);
+  static std::string PatchFailure(const FoundPath& in, const FoundPath& out, const Candidate& e,
+                                  const Candidate& x);
   // Every basic contact compatible with configuration c (under the uncertainty) holds at c: a
   // guarded move that ends there can meet no other.
   bool Isolated(const Config& c) const;
@@ -391,6 +395,8 @@ void Synthesis::Evaluate(PlanArc* arc) {
   const auto t0 = std::chrono::steady_clock::now();
   const Evaluator* by = EvaluatorFor(*arc, /*held=*/false);
   ArcVerdict v = by->ArcEvaluation(*arc, /*explain=*/false);
+  double work = v.work;
+  const double charged = budget_.last_charge();
   bool held = false;
   if (held_ && v.label != Label::kCompliant) {
     // The better label wins (COMPLIANT, GUARDED, AMBIGUOUS in that order); a tie of GUARDED
@@ -400,12 +406,15 @@ void Synthesis::Evaluate(PlanArc* arc) {
     // along the arc (which tells more of what stands in the way).
     const Evaluator* h_ev = EvaluatorFor(*arc, /*held=*/true);
     ArcVerdict h = h_ev->ArcEvaluation(*arc, /*explain=*/false);
+    work += h.work;
     if (static_cast<int>(h.label) < static_cast<int>(v.label) ||
         (h.label == Label::kGuarded && v.label == Label::kGuarded) ||
         (h.label == Label::kAmbiguous && v.label == Label::kAmbiguous && h.deciding_s > v.deciding_s))
       v = std::move(h), by = h_ev, held = true;
   }
   arc->set_orientation_held(held);
+  budget_.Settle(charged, work);
+  stats_->work += work;
   stats_->evaluation_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_->evaluations;
   arc->set_label(ToArcLabel(v.label));
@@ -737,6 +746,52 @@ FoundPath Synthesis::FreePath(int from_prism, const CellPoint& from, int from_no
 // middle ("Cc"), free arcs out to c_pg ("Cf-out"); each of them an arc evaluated like any other.
 // Every patch tried is recorded; the first whose every arc is non-ambiguous is returned (none:
 // nullopt).
+// A candidate's Cc-node as a point of the prism of its item.
+std::pair<int, CellPoint> Synthesis::ItemPoint(const Candidate& c) const {
+  const fmp::v1::Node& n = graph_.cc().nodes(c.node);
+  const int prism = cs_.items(c.item).prism();
+  return {prism, graph::PrismPoint(model_, graph::PrismCEdges(cs_, prism), {n.x(), n.y()}, n.phi())};
+}
+
+// The move into contact at candidate e from the start of path arc `first`: a free path to a point
+// straight out from the candidate, then the straight guarded descent onto it; or, where there is
+// none (or it is ambiguous), a free path to it directly, whichever has fewer ambiguous arcs.
+FoundPath Synthesis::MoveIntoContact(const Candidate& e, const FoundPath& path, int first, int index) {
+  const PlanArc& a0 = path.arcs[first];
+  FoundPath into;
+  std::optional<Approach> approach = ApproachOf(e);
+  if (approach) {
+    into = FreePath(a0.cell(), a0.from_at(), path.from_node[first], approach->prism, approach->above, -1, index,
+                    "Cf-in");
+    if (into.found)
+      for (PlanArc descent : approach->descent) {
+        Evaluate(&descent);
+        into.ambiguous += Ambiguous(descent);
+        into.arcs.push_back(descent);
+      }
+  }
+  if (!approach || !into.found || into.ambiguous > 0) {
+    auto [prism, at] = ItemPoint(e);
+    FoundPath direct = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
+    if (!into.found || (direct.found && direct.ambiguous < into.ambiguous)) into = direct;
+  }
+  return into;
+}
+
+// Why a patch with entry e and exit x was not made, for Patch.result (PatchFailures counts these).
+std::string Synthesis::PatchFailure(const FoundPath& in, const FoundPath& out,
+                                    const Candidate& e, const Candidate& x) {
+  if (!in.found) return "no free path into contact at item " + std::to_string(e.item);
+  if (!out.found) return "no free path out of contact from item " + std::to_string(x.item);
+  if (in.ambiguous > 0)
+    return "rejected: the move into contact at item " + std::to_string(e.item) + " has " +
+           std::to_string(in.ambiguous) + " ambiguous arcs (Cc-graph not searched)";
+  if (out.ambiguous > 0)
+    return "rejected: the move out of contact from item " + std::to_string(x.item) + " has " +
+           std::to_string(out.ambiguous) + " ambiguous arcs (Cc-graph not searched)";
+  return "no path in the Cc-graph from item " + std::to_string(e.item) + " to item " + std::to_string(x.item);
+}
+
 std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPath& path, int first, int last,
                                                                   int run) {
   const PlanArc& a0 = path.arcs[first];
@@ -747,11 +802,6 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
   const bool to_contact = last + 1 == static_cast<int>(path.arcs.size()) && !contact_goal_.empty();
   const std::vector<Candidate> entries = from_contact ? std::vector<Candidate>{{-1, -1, 0}} : CandidateItems(a0.from());
   const std::vector<Candidate> exits = to_contact ? std::vector<Candidate>{{-1, -1, 0}} : CandidateItems(a1.to());
-  auto item_point = [&](const Candidate& c) {
-    const fmp::v1::Node& n = graph_.cc().nodes(c.node);
-    int prism = cs_.items(c.item).prism();
-    return std::make_pair(prism, graph::PrismPoint(model_, graph::PrismCEdges(cs_, prism), {n.x(), n.y()}, n.phi()));
-  };
   std::map<int, FoundPath> into, out_of;  // by candidate index, computed once
   for (size_t i = 0; i < entries.size(); ++i)
     for (size_t j = 0; j < exits.size(); ++j) {
@@ -769,29 +819,12 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       if (from_contact) {
         into[i].found = true;
       } else if (!into.count(i)) {
-        // The move into contact: a free path to a point straight out from the candidate, then the
-        // straight guarded descent onto it; or, where there is none, a free path to it directly.
-        std::optional<Approach> approach = ApproachOf(e);
-        if (approach) {
-          into[i] = FreePath(a0.cell(), a0.from_at(), path.from_node[first], approach->prism, approach->above, -1,
-                             index, "Cf-in");
-          if (into[i].found)
-            for (PlanArc descent : approach->descent) {
-              Evaluate(&descent);
-              into[i].ambiguous += Ambiguous(descent);
-              into[i].arcs.push_back(descent);
-            }
-        }
-        if (!approach || !into[i].found || into[i].ambiguous > 0) {
-          auto [prism, at] = item_point(e);
-          FoundPath direct = FreePath(a0.cell(), a0.from_at(), path.from_node[first], prism, at, -1, index, "Cf-in");
-          if (!into[i].found || (direct.found && direct.ambiguous < into[i].ambiguous)) into[i] = direct;
-        }
+        into[i] = MoveIntoContact(e, path, first, index);
       }
       if (to_contact) {
         out_of[j].found = true;
       } else if (!out_of.count(j)) {
-        auto [prism, at] = item_point(x);
+        auto [prism, at] = ItemPoint(x);
         out_of[j] = FreePath(prism, at, -1, a1.cell(), a1.to_at(), path.to_node[last], index, "Cf-out");
       }
       const FoundPath& in = into[i];
@@ -804,16 +837,14 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       rec = plan_->mutable_patches(index);
       if (!in.found || !out.found || !cc.found) {
         rec->set_ambiguous_arcs(-1);
-        rec->set_result(!in.found    ? "no free path into contact at item " + std::to_string(e.item)
-                        : !out.found ? "no free path out of contact from item " + std::to_string(x.item)
-                        : in.ambiguous > 0
-                            ? "rejected: the move into contact at item " + std::to_string(e.item) + " has " +
-                                  std::to_string(in.ambiguous) + " ambiguous arcs (Cc-graph not searched)"
-                        : out.ambiguous > 0
-                            ? "rejected: the move out of contact from item " + std::to_string(x.item) + " has " +
-                                  std::to_string(out.ambiguous) + " ambiguous arcs (Cc-graph not searched)"
-                            : "no path in the Cc-graph from item " + std::to_string(e.item) + " to item " +
-                                  std::to_string(x.item));
+        rec->set_result(PatchFailure(in, out, e, x));
+        continue;
+      }
+      if (cc.arcs.empty() && !from_contact && !to_contact) {
+        // Into contact and straight out again at the same node: no motion through contact space.
+        rec->set_ambiguous_arcs(-1);
+        rec->set_result("rejected: no Cc-arc between item " + std::to_string(e.item) + " and item " +
+                        std::to_string(x.item) + " (into contact and out again at once)");
         continue;
       }
       std::vector<PlanArc> arcs = in.arcs;

@@ -57,6 +57,7 @@ struct SynthesisStats {
   double evaluation_s = 0;  // wall time inside Arc-Evaluation
   int evaluations = 0;      // arcs evaluated (each distinct arc once)
   int reuses = 0;           // evaluations answered from the cache
+  double work = 0;          // their configurations, each once per compatible situation (ArcVerdict::work)
 };
 
 // Path-Synthesis(c_i, c_g), thesis 4.3.2, with every arc evaluated by `ev` (Arc-Evaluation,

@@ -65,7 +65,8 @@ MEMORY_LIMIT_MIB = 1024
 # most; the default budget, 1e8, is for real runs); Arc-Evaluation's (plan-synth, motion-eval PLAN)
 # within 2e6 configurations (about 6 s of the cheapest; the default, 1e7, for real runs).
 EXECUTE = ["--trials", "2", "--keep", "1", "--max-periods", "1e6", "--quiet"]
-EVALUATION = ["--max-configurations", "2e6"]
+# About 40 us per configuration-situation here: 3e5 of them bound a plan-synth run to ~12 s.
+EVALUATION = ["--max-configurations", "3e5"]
 
 # The readers of each kind: argv templates run in the case directory, where `in` is the input
 # under test and task.txtpb, cs.pb, g.pb the intact upstream artefacts; `out` the output file.
@@ -78,7 +79,7 @@ READERS = {
     ],
     "cspace": [
         ["graph-build", "in", "-o", "out", "--quiet"],
-        ["plan-synth", "task.txtpb", "in", "g.pb", "-o", "out", "--quiet"] + EVALUATION,
+        ["plan-synth", "task.txtpb", "in", "g.pb", "-o", "out", "--quiet", "--confirm", "0"] + EVALUATION,
         ["render", "slice", "in", "--phi-deg", "0", "-o", "out"],
         ["render", "slices", "in", "--count", "3", "-o", "out"],
         ["render", "graph", "in", "g.pb", "--phi-deg", "0", "-o", "out"],
@@ -87,7 +88,7 @@ READERS = {
         ["fmp-pb", "dump", "--kind", "cspace", "in"],
     ],
     "graph": [
-        ["plan-synth", "task.txtpb", "cs.pb", "in", "-o", "out", "--quiet"] + EVALUATION,
+        ["plan-synth", "task.txtpb", "cs.pb", "in", "-o", "out", "--quiet", "--confirm", "0"] + EVALUATION,
         ["render", "graph", "cs.pb", "in", "--phi-deg", "0", "-o", "out"],
         ["fmp-pb", "dump", "--kind", "graph", "in"],
     ],
@@ -336,7 +337,8 @@ def pipeline_steps(scale_option):
     return [
         ("cspace-build", ["cspace-build", "task.txtpb", "-o", "cs.pb", "--quiet"], ["task.txtpb"], {0}),
         ("graph-build", ["graph-build", "cs.pb", "-o", "g.pb", "--quiet"], ["cs.pb"], {0}),
-        ("plan-synth", ["plan-synth", "task.txtpb", "cs.pb", "g.pb", "-o", "p.pb", "--quiet"] + EVALUATION + scale,
+        ("plan-synth", ["plan-synth", "task.txtpb", "cs.pb", "g.pb", "-o", "p.pb", "--quiet", "--confirm", "10",
+                        "--confirm-max-periods", "1e6"] + EVALUATION + scale,
          ["g.pb"], {0, 6}),
         ("motion-eval", ["motion-eval", "p.pb"] + EVALUATION + scale, ["p.pb"], {0}),
         ("cmd-gen", ["cmd-gen", "p.pb", "-o", "c.pb", "--quiet"], ["p.pb"], {0}),

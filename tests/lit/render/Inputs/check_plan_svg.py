@@ -64,7 +64,23 @@ def main():
         centre = [(float(c.getAttribute("cx")), float(c.getAttribute("cy"))) for c in refs]
         if pts and not near(pts[0][0], centre[0]):
             fail("the first trace starts at %s, the initial reference point is at %s" % (pts[0][0], centre[0]))
-        if pts and not near(pts[-1][-1], centre[1]):
+        # The plan ends at the goal; a plan to a contact goal ends where its last arc seats M, any
+        # goal configuration within the task's tolerance: the trace ends that far (in px) from the
+        # goal's reference point, the scale taken from the initial and goal reference points.
+        task = plan.get("task", {})
+        goal, initial = task.get("goal", {}), task.get("initial", {})
+        last = arcs[-1].get("to", {}) if arcs else {}
+        off_mm = math.hypot(last.get("x", 0) - goal.get("x", 0), last.get("y", 0) - goal.get("y", 0))
+        span_mm = math.hypot(goal.get("x", 0) - initial.get("x", 0), goal.get("y", 0) - initial.get("y", 0))
+        span_px = math.hypot(centre[1][0] - centre[0][0], centre[1][1] - centre[0][1])
+        if task.get("goalInContact", task.get("goal_in_contact")) and span_mm > 0:
+            if off_mm > float(task.get("control", {}).get("goal_tolerance_mm", task.get("control", {}).get("goalToleranceMm", 0))) + 1e-6:
+                fail("the last arc ends %.3f mm from the goal, beyond the task's goal tolerance" % off_mm)
+            allowed = off_mm * span_px / span_mm
+            end_off = math.hypot(pts[-1][-1][0] - centre[1][0], pts[-1][-1][1] - centre[1][1]) if pts else 0
+            if pts and abs(end_off - allowed) > 0.05 + 0.01 * allowed:
+                fail("the last trace ends %.2f px from the goal reference point, its arc %.2f px" % (end_off, allowed))
+        elif pts and not near(pts[-1][-1], centre[1]):
             fail("the last trace ends at %s, the goal reference point is at %s" % (pts[-1][-1], centre[1]))
     free = sum(1 for a in arcs if a.get("space") == "SPACE_FREE")
     print("flag %s: %d arcs, %d free, %d contact, %d nodes" %
