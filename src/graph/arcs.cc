@@ -1,7 +1,10 @@
 #include "graph/arcs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
+
+#include "graph/tolerances.h"
 
 namespace fmp::graph {
 
@@ -116,9 +119,27 @@ fmp::v1::CellPoint PrismPoint(const cspace::Model& model, const cspace::CEdgeDef
   Vec2 u = e2 - e1, v = e3 - e1, w = p - e1;
   double det = geometry::Cross(u, v);
   fmp::v1::CellPoint out;
-  out.set_alpha(geometry::Cross(w, v) / det);
-  out.set_beta(geometry::Cross(u, w) / det);
   out.set_phi(phi);
+  if (std::fabs(det) > kDegeneratePrismRelative * (geometry::Dot(u, u) + geometry::Dot(v, v))) {
+    out.set_alpha(geometry::Cross(w, v) / det);
+    out.set_beta(geometry::Cross(u, w) / det);
+    return out;
+  }
+  // A prism whose section is a segment (or a point) at phi, where its C-edges meet (at a slab's end):
+  // the point's place along the longest side, in that side's cell coordinates.
+  struct Side {
+    Vec2 a, b;
+    double alpha_a, beta_a, alpha_b, beta_b;
+  } sides[3] = {{e1, e2, 0, 0, 1, 0}, {e1, e3, 0, 0, 0, 1}, {e2, e3, 1, 0, 0, 1}};
+  const Side* longest = &sides[0];
+  for (const Side& side : sides)
+    if (geometry::Dot(side.b - side.a, side.b - side.a) > geometry::Dot(longest->b - longest->a, longest->b - longest->a))
+      longest = &side;
+  const Vec2 d = longest->b - longest->a;
+  const double len2 = geometry::Dot(d, d);
+  const double t = len2 > 0 ? std::clamp(geometry::Dot(p - longest->a, d) / len2, 0.0, 1.0) : 0.5;
+  out.set_alpha(longest->alpha_a + t * (longest->alpha_b - longest->alpha_a));
+  out.set_beta(longest->beta_a + t * (longest->beta_b - longest->beta_a));
   return out;
 }
 

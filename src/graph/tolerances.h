@@ -20,4 +20,9 @@ constexpr double kOnFlat = 1e-9;
 constexpr double kFlatPrefilterRad = 1e-6;
 constexpr double kFlatPrefilterOffset = 1e-6;
 
+// A prism's section at phi is a triangle while |det| of its sides exceeds this fraction of their
+// squared lengths (dimensionless): below it the section is a segment or a point (its C-edges meet,
+// at a slab's end) and a point's cell coordinates are taken along its longest side.
+constexpr double kDegeneratePrismRelative = 1e-12;
+
 }  // namespace fmp::graph
