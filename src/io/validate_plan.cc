@@ -74,8 +74,13 @@ void ValidateArc(const fmp::v1::Plan& plan, int a, const std::string& path) {
 void ValidatePatch(const fmp::v1::Plan& plan, int p, const std::string& path) {
   const fmp::v1::Patch& patch = plan.patches(p);
   const std::string where = "patch " + std::to_string(p);
-  CheckIndex(path, where, "first_arc", patch.first_arc(), plan.arcs_size(), "arcs");
-  CheckIndex(path, where, "last_arc", patch.last_arc(), plan.arcs_size(), "arcs");
+  // The run it replaces is arcs of the Cf path Find-Patches worked on (the best Cf iteration), not of
+  // the final plan: a patch may replace more path arcs than it has.
+  int path_arcs = 0;
+  for (const auto& it : plan.iterations())
+    if (it.patch() < 0) path_arcs = std::max(path_arcs, it.arcs());
+  CheckIndex(path, where, "first_arc", patch.first_arc(), path_arcs, "arcs of the Cf path");
+  CheckIndex(path, where, "last_arc", patch.last_arc(), path_arcs, "arcs of the Cf path");
   if (patch.last_arc() < patch.first_arc()) Violation(path, where, "last_arc is before first_arc");
   const std::string items = "items of its cspace";
   CheckIndex(path, where, "entry_item", patch.entry_item(), plan.cspace_items(), items, /*allow_none=*/true);
