@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       {"patch-candidates", 0, "N", "C-items tried at each end of an ambiguous run, closest first", "3"},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", "1"},
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
-      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact situation compatible with it (0: no limit)", "1e7"},
+      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact situation compatible with it (0: no limit; each confirmation round searches anew)", "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
       {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", "100"},
       {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", "2"},

@@ -65,8 +65,9 @@ MEMORY_LIMIT_MIB = 1024
 # most; the default budget, 1e8, is for real runs); Arc-Evaluation's (plan-synth, motion-eval PLAN)
 # within 2e6 configurations (about 6 s of the cheapest; the default, 1e7, for real runs).
 EXECUTE = ["--trials", "2", "--keep", "1", "--max-periods", "1e6", "--quiet"]
-# About 40 us per configuration-situation here: 3e5 of them bound a plan-synth run to ~12 s.
-EVALUATION = ["--max-configurations", "3e5"]
+# About 40 us per configuration-situation here: 1e5 of them bound a synthesis to ~4 s, and a
+# plan-synth run (one confirmation round and the plan without patches) to ~8 s on an idle core.
+EVALUATION = ["--max-configurations", "1e5"]
 
 # The readers of each kind: argv templates run in the case directory, where `in` is the input
 # under test and task.txtpb, cs.pb, g.pb the intact upstream artefacts; `out` the output file.
@@ -338,7 +339,7 @@ def pipeline_steps(scale_option):
         ("cspace-build", ["cspace-build", "task.txtpb", "-o", "cs.pb", "--quiet"], ["task.txtpb"], {0}),
         ("graph-build", ["graph-build", "cs.pb", "-o", "g.pb", "--quiet"], ["cs.pb"], {0}),
         ("plan-synth", ["plan-synth", "task.txtpb", "cs.pb", "g.pb", "-o", "p.pb", "--quiet", "--confirm", "10",
-                        "--confirm-max-periods", "1e6"] + EVALUATION + scale,
+                        "--confirm-rounds", "1", "--confirm-max-periods", "1e6"] + EVALUATION + scale,
          ["g.pb"], {0, 6}),
         ("motion-eval", ["motion-eval", "p.pb"] + EVALUATION + scale, ["p.pb"], {0}),
         ("cmd-gen", ["cmd-gen", "p.pb", "-o", "c.pb", "--quiet"], ["p.pb"], {0}),
