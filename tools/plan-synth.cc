@@ -24,6 +24,7 @@
 #include "planning/synthesis.h"
 
 int main(int argc, char** argv) {
+  const fmp::execute::ConfirmOptions kConfirm;  // the confirmation's defaults
   fmp::ToolSpec spec;
   spec.name = "plan-synth";
   spec.summary = "Find the plan from the task's initial to its goal configuration.";
@@ -55,10 +56,10 @@ int main(int argc, char** argv) {
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
       {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact situation compatible with it (0: no limit; each confirmation round searches anew)", "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
-      {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", "100"},
-      {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", "2"},
+      {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", std::to_string(kConfirm.worlds)},
+      {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", std::to_string(kConfirm.seed)},
       {"confirm-max-periods", 0, "N", "the control periods the confirmation's worlds may take together at most (fewer worlds where N would take more)", "1e7"},
-      {"confirm-rounds", 0, "R", "syntheses at most: an arc the confirmation broke is rejected and the search runs again", "4"},
+      {"confirm-rounds", 0, "R", "syntheses at most: an arc the confirmation broke is rejected and the search runs again", std::to_string(kConfirm.rounds)},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& task_path = args.positional()[0];
@@ -101,10 +102,9 @@ int main(int argc, char** argv) {
       fmp::planning::Evaluator ev(index.model(), fmp::planning::BoundsWithScale(task, scale));
       options.uncertainty_scale = scale;
       options.max_configurations = args.GetDouble("max-configurations");
-      fmp::execute::ConfirmOptions confirm;
+      fmp::execute::ConfirmOptions confirm;  // threads: the library's default
       confirm.worlds = int(args.GetInt("confirm", 0, 1000000));
       confirm.seed = std::uint64_t(args.GetInt("confirm-seed", 0, 2147483647L));
-      confirm.threads = 2;
       confirm.max_periods = args.GetDouble("confirm-max-periods");
       if (!(confirm.max_periods >= 0) || !std::isfinite(confirm.max_periods))
         fmp::UsageError("--confirm-max-periods must be a finite count >= 0, got " + args.Get("confirm-max-periods"));

@@ -426,20 +426,15 @@ TEST(Execute, TheSameSeedGivesTheSameResultsWhateverTheThreadCount) {
   EXPECT_NE(results[0].summary.final_real().x(), results[1].summary.final_real().x());
 }
 
-// A sample's plan as plan-synth makes it: Path-Synthesis with the confirmation (its defaults: 100
-// worlds, seed 2, 4 rounds), and the plan's commands.
+// A sample's plan as plan-synth makes it: Path-Synthesis with the confirmation at its defaults
+// (ConfirmOptions), and the plan's commands.
 Sample Confirmed(const std::string& name, double scale) {
   Sample s(name, scale);
   const fmp::v1::Graph graph = graph::BuildGraph(*s.index);
   planning::Evaluator ev(s.index->model(), planning::BoundsWithScale(s.task, scale));
   planning::SynthesisOptions options;
   options.uncertainty_scale = scale;
-  ConfirmOptions confirm;
-  confirm.worlds = 100;
-  confirm.seed = 2;
-  confirm.threads = 2;
-  confirm.rounds = 4;
-  s.plan = ConfirmedPathSynthesis(s.task, *s.index, graph, ev, options, confirm, name);
+  s.plan = ConfirmedPathSynthesis(s.task, *s.index, graph, ev, options, ConfirmOptions{}, name);
   s.commands = motion::GenerateCommands(s.plan, name);
   return s;
 }
