@@ -561,6 +561,14 @@ double PartDeviation::EdgeTurnRad(double length_mm) const {
   return std::min(M_PI / 2, theta_rad + turn(sigma_mm));
 }
 
+double RigidTurnWithinRad(double eps_mm, double radius_mm) {
+  return radius_mm > 0 && eps_mm > 0 ? 2 * std::asin(std::min(1.0, eps_mm / (2 * radius_mm))) : 0;
+}
+
+double PartDeviation::RigidTurnRad(double radius_mm) const {
+  return model == DeviationModel::kPlacement ? theta_rad : RigidTurnWithinRad(eps_mm, radius_mm);
+}
+
 double VertexDeviationMm(const TaskModel& task, bool static_object, double lever_mm) {
   return DeviationOf(task, static_object).VertexMm(lever_mm);
 }
@@ -610,6 +618,13 @@ geometry::Vec2 VertexCentroid(const geometry::Ring& ring) {
   geometry::Vec2 c;
   for (geometry::Vec2 v : ring) c = c + v;
   return ring.empty() ? c : (1.0 / ring.size()) * c;
+}
+
+double VertexRadius(const geometry::Ring& ring) {
+  const geometry::Vec2 c = VertexCentroid(ring);
+  double r = 0;
+  for (geometry::Vec2 v : ring) r = std::max(r, geometry::Norm(v - c));
+  return r;
 }
 
 double RecordedScale(double recorded) { return recorded > 0 ? recorded : 1; }

@@ -44,7 +44,13 @@ struct PartDeviation {
   // The largest turn (rad) of an edge of length L: asin(2 eps / L) per vertex (pi / 2 once its end
   // disks overlap); theta + asin(2 sigma / L) under placement.
   double EdgeTurnRad(double length_mm) const;
+  // The largest rigid turn of a part whose farthest vertex lies radius_mm from its vertex centroid:
+  // theta under placement; per vertex, the turn about the centroid that moves that vertex by eps
+  // (RigidTurnWithinRad).
+  double RigidTurnRad(double radius_mm) const;
 };
+// The largest turn about a point that moves nothing radius_mm from it by more than eps_mm (rad).
+double RigidTurnWithinRad(double eps_mm, double radius_mm);
 
 struct TaskModel {
   std::string path;
@@ -102,6 +108,8 @@ constexpr double kMinGoalToleranceRad = 1e-6;
 GoalTolerance GoalToleranceOf(const fmp::v1::Task& task, double eps_pr_mm, double eps_phir_rad);
 // The vertex centroid of a ring: the centre of rotation of a part's rigid deviation.
 geometry::Vec2 VertexCentroid(const geometry::Ring& ring);
+// The distance of the ring's farthest vertex from its vertex centroid, mm.
+double VertexRadius(const geometry::Ring& ring);
 
 
 // A goal with goal_in_contact may overlap the static objects by at most this area (mm^2), or miss

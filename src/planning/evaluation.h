@@ -201,6 +201,8 @@ class Evaluator {
   // Whether the contacts holding at configuration c (planning::ContactsAt) reach the contact goal
   // there (ReachesGoal): c is one of the goal's configurations, within its tolerance.
   bool AtContactGoal(const Configuration& c) const;
+  // The goal's success tolerance (io::GoalToleranceOf of the task as written).
+  const io::GoalTolerance& goal_tolerance() const { return goal_tolerance_; }
   // The damper contact of basic contact k at a nominal contact configuration.
   uncertainty::DamperContact DamperContactAt(int contact, const Configuration& c_A, double mu) const;
 

@@ -203,6 +203,7 @@ class Synthesis {
   const Evaluator* EvaluatorFor(const PlanArc& arc, bool held);
   std::string PatchFailures(int first) const;
   std::string NonFeasibleExplanation(const std::vector<Anchor>& starts, const std::vector<Anchor>& goals) const;
+  std::string UnlearnedGoalExplanation() const;
 
   SynthesisStats own_stats_;
   SynthesisStats* stats_;
@@ -1002,6 +1003,40 @@ std::string Synthesis::NonFeasibleExplanation(const std::vector<Anchor>& starts,
   return why.str();
 }
 
+// A free goal reached by free arcs only is reached where the robot believes it is: nothing is
+// touched on the way, so nothing tells it where the goal lies in the world (Estimate-parameters
+// has no contact to fit). The world's goal is the nominal one carried with its static object and
+// seen through M's grip and the position sensing, so it lies up to eps_pr + eps_s + eps_m from
+// there (every translation aligned: a world the declaration allows; the rotations' levers only add
+// to it) and turned up to eps_phir plus the largest rigid turns of the carrier and of M in the
+// grip (io::PartDeviation::RigidTurnRad; of the carrier, the least over the static objects, which
+// ever carries the goal). Where either exceeds the goal's tolerance, a set of worlds of positive
+// measure misses the goal: the plan is no promise (DESIGN.md section 6). Empty when it is.
+std::string Synthesis::UnlearnedGoalExplanation() const {
+  if (!ev_ || task_.goal_in_contact) return "";
+  const uncertainty::Bounds& b = ev_->bounds();
+  const io::GoalTolerance& tol = ev_->goal_tolerance();
+  double carrier_turn = task_.statics.empty() ? 0 : INFINITY;
+  for (const auto& s : task_.statics) carrier_turn = std::min(carrier_turn, b.statics.RigidTurnRad(io::VertexRadius(s.ring)));
+  const double m_turn = b.manipulated.RigidTurnRad(io::VertexRadius(task_.manipulated.ring));
+  const double mm = b.eps_pr_mm + b.statics.eps_mm + b.manipulated.eps_mm;
+  const double rad = b.eps_phir_rad + carrier_turn + m_turn;
+  if (mm <= tol.mm && rad <= tol.rad) return "";
+  const double deg = 180 / M_PI;
+  std::ostringstream why;
+  why << "the goal is free and the plan touches nothing before it, so it is reached where the robot believes it "
+         "is; in the world the goal lies up to "
+      << Fmt("%.4g", mm) << " mm (eps_pr " << Fmt("%.4g", b.eps_pr_mm) << " + eps_s " << Fmt("%.4g", b.statics.eps_mm)
+      << " + eps_m " << Fmt("%.4g", b.manipulated.eps_mm) << ") and " << Fmt("%.4g", rad * deg) << " deg (eps_phir "
+      << Fmt("%.4g", b.eps_phir_rad * deg) << " + the static object's turn " << Fmt("%.4g", carrier_turn * deg)
+      << " + M's turn in the grip " << Fmt("%.4g", m_turn * deg) << ") from there, beyond its tolerance of " << Fmt("%.4g", tol.mm) << " mm and " << Fmt("%.4g", tol.rad * deg)
+      << " deg; a contact goal (goal_in_contact: M seated against the edges it touches there), or a tolerance of at "
+         "least "
+      << Fmt("%.4g", std::max(mm, tol.mm)) << " mm and " << Fmt("%.4g", std::max(rad, tol.rad) * deg)
+      << " deg (control.goal_tolerance_mm, goal_tolerance_deg), would make the goal one a plan can promise";
+  return why.str();
+}
+
 // Path-Synthesis(c_i, c_g), thesis 4.3.2.
 void Synthesis::Run() {
   plan_->mutable_task()->CopyFrom(cs_.task());
@@ -1054,6 +1089,13 @@ void Synthesis::Run() {
   for (int n : path.nodes) plan_->add_cf_nodes(n);
   std::vector<PlanArc> arcs = path.arcs;
   plan_->set_flag(fmp::v1::PLAN_FLAG_FREE);
+  if (path.ambiguous == 0) {
+    const std::string unlearned = UnlearnedGoalExplanation();
+    if (!unlearned.empty()) {
+      plan_->set_flag(fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+      plan_->set_explanation(unlearned);
+    }
+  }
   // Step 4: Find-Patches when the path has ambiguous arcs.
   if (path.ambiguous > 0) {
     bool guaranteed = false;

@@ -27,9 +27,8 @@ Vec2 DiskPoint(double r, bool extreme, Prng& prng) {
 // vertex of `ring` by at most eps: |(R - I)(v - c) + t| <= 2 |sin(theta / 2)| r_max + |t| <= eps.
 Pose RigidWithin(const Ring& ring, double eps, bool extreme, Prng& prng) {
   Vec2 c = io::VertexCentroid(ring);
-  double r_max = 0;
-  for (Vec2 v : ring) r_max = std::max(r_max, geometry::Norm(v - c));
-  double theta_max = r_max > 0 ? 2 * std::asin(std::min(1.0, eps / (2 * r_max))) : 0;
+  const double r_max = io::VertexRadius(ring);
+  double theta_max = io::RigidTurnWithinRad(eps, r_max);
   double theta = prng.Uniform(-theta_max, theta_max);
   double budget = std::max(0.0, eps - 2 * std::fabs(std::sin(theta / 2)) * r_max);
   Vec2 t = DiskPoint(budget, extreme, prng);
