@@ -268,15 +268,23 @@ bool Trial::FollowMotion(int i) {
       EstimateParameters({t.contact});
       continue;
     }
-    if (t.verdict == V::kUnexpectedContact && m->type() == Motion::TYPE_COMPLIANT && t.contact >= 0 &&
-        m->kept_contacts_size() == 0) {
+    if (t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT && t.contact >= 0 &&
+        original->kept_contacts_size() == 0) {
       // A COMPLIANT arc's motion complies with the new contacts it meets (commands.proto): resumed
-      // keeping the identified contact (thesis 4.4).
-      resumed = motion::Resumed(*m, t);
+      // keeping the identified contact (thesis 4.4). Resumed on one and then told another (a vertex
+      // on the face's end and the face's end on M's edge give the same force to within the torque
+      // noise), it complies with the one now identified: the label holds for every contact the arc
+      // can meet.
+      resumed = motion::Resumed(*original, t);
       m = &resumed;
       EstimateParameters({t.contact});
       continue;
     }
+    // Nor is a contact the force does not tell (two at once, or the torque within its noise): the
+    // damper complies with whatever it is, as the label promises, and the motion goes on.
+    if (t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT && t.contact < 0 &&
+        original->kept_contacts_size() == 0)
+      t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (!original->until_support_lost() && k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c))
       return true;
