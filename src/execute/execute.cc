@@ -75,6 +75,8 @@ class Trial {
   }
   void TaskExecution();
   bool FollowMotion(int i);
+  bool SupportLost(int i, const Motion& m, bool* supported, graph::Config* last_supported);
+  bool DoneWithoutProgress(int i, int k, const Motion& m, const Motion& original, const graph::Config& c) const;
   void SetAccommodation(const Motion& m);
   bool FollowPositionPath(int i);
   bool Advance(const motion::Vec3& velocity, int i);
@@ -230,20 +232,7 @@ bool Trial::FollowMotion(int i) {
   graph::Config last_supported;
   for (int k = 0;; ++k) {
     const graph::Config c = Nominal();
-    // A motion that ends when its support is lost (its face ends where the world's does, e.g. a
-    // slide off an edge into a hole): done once the force felt so far is gone; the configuration
-    // where it was last felt lies where the next motion's contacts take over (Estimate-parameters).
-    if (original->until_support_lost()) {
-      const bool felt = Magnitude(s_.measured.force) >= original->tcf().min_force_n();
-      if (felt) supported = true, last_supported = s_.config();
-      if (supported && !felt) {
-        // Where the support was last felt, M stood on its face and at the next one's: both hold.
-        std::vector<int> rows = NextKeptContacts(i);
-        for (const auto& w : original->kept_contacts()) rows.push_back(w.contact());
-        EstimateParametersAt(rows, last_supported);
-        return true;
-      }
-    }
+    if (original->until_support_lost() && SupportLost(i, *original, &supported, &last_supported)) return true;
     // A motion resumed on a contact met on its way goes back to its own law once the contact is
     // lost (no force felt): its arc leads away from the face.
     if (m != original && Magnitude(s_.measured.force) < m->tcf().min_force_n()) m = original;
@@ -286,15 +275,7 @@ bool Trial::FollowMotion(int i) {
         original->kept_contacts_size() == 0)
       t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
-    if (!original->until_support_lost() && k >= kStallPeriods && NoProgress(*m) && InContactDomain(*m, c))
-      return true;
-    // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
-    // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
-    // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
-    // tolerance is the task's.
-    if (!original->until_support_lost() && k >= kStallPeriods && m->tcf().expected_contacts_size() == 0 &&
-        !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(*m, c))
-      return true;
+    if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
@@ -306,6 +287,35 @@ bool Trial::FollowMotion(int i) {
     }
     if (!Advance(v, i)) return false;
   }
+}
+
+// A motion that ends when its support is lost (its face ends where the world's does, e.g. a
+// slide off an edge into a hole): done once the force felt so far is gone; the configuration
+// where it was last felt lies where the next motion's contacts take over (Estimate-parameters).
+// supported, last_supported: whether and where motion i's (m's) support was felt so far in it.
+bool Trial::SupportLost(int i, const Motion& m, bool* supported, graph::Config* last_supported) {
+  const bool felt = Magnitude(s_.measured.force) >= m.tcf().min_force_n();
+  if (felt) *supported = true, *last_supported = s_.config();
+  if (*supported && !felt) {
+    // Where the support was last felt, M stood on its face and at the next one's: both hold.
+    std::vector<int> rows = NextKeptContacts(i);
+    for (const auto& w : m.kept_contacts()) rows.push_back(w.contact());
+    EstimateParametersAt(rows, *last_supported);
+    return true;
+  }
+  return false;
+}
+
+// Motion i, following m (its own law, or resumed on a contact) in period k at c, is done though it
+// makes no progress: stalled in its arc's contact domain, or blocked near its arc's end.
+bool Trial::DoneWithoutProgress(int i, int k, const Motion& m, const Motion& original, const graph::Config& c) const {
+  if (!original.until_support_lost() && k >= kStallPeriods && NoProgress(m) && InContactDomain(m, c)) return true;
+  // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
+  // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
+  // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
+  // tolerance is the task's.
+  return !original.until_support_lost() && k >= kStallPeriods && m.tcf().expected_contacts_size() == 0 &&
+         !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(m, c);
 }
 
 // The motion's accommodation (DESIGN.md section 5): the commands' damping, with an infinite b_phi

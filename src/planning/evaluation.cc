@@ -309,66 +309,86 @@ SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVer
   return v;
 }
 
+namespace {
+// The pairs of a configuration's situations Distinguishable-Configuration tells apart, and what it
+// asks of each situation (whether it reaches the goal, whether it may stop M, its force domain),
+// each found once, when first asked.
+// A pair is excused when related by inclusion (thesis eq. 4.2), or, on the motion into a contact
+// goal (docs/EVALUATION.md "The motion into a contact goal"), when both are harmless. There the
+// executor ends the motion once M has stopped with the force in a goal situation's domain
+// (execute: Trial::FollowMotion) and success is the goal's edges touched (io/contact_goal.h): the
+// one decision taken is "stopped: the goal". A situation is harmless when it reaches the goal or
+// cannot stop M (the stop reaction -B v_t outside the outer bound of its reactions under v_t: M
+// moves on in it). A situation that can stop M short of the goal must be told apart from every
+// other one, even from a goal situation that contains it: inclusion does not excuse that pair
+// (the stop would be taken for the goal).
+class SituationPairs {
+ public:
+  SituationPairs(const Evaluator& ev, ConfigurationVerdict* verdict)
+      : ev_(ev), verdict_(verdict), sit_(verdict->situations), goal_(sit_.size(), -1), stops_(sit_.size(), -1) {}
+
+  bool Reaches(size_t i) {
+    if (goal_[i] < 0) goal_[i] = ev_.ReachesGoal(sit_[i].situation, verdict_->c) ? 1 : 0;
+    return goal_[i] == 1;
+  }
+  bool MayStop(size_t i) {
+    const Vec3& v_t = verdict_->v_t;
+    if (stops_[i] < 0)
+      stops_[i] = uncertainty::MayStop(ev_.ReactionConeOf(verdict_->c, sit_[i].situation, v_t).generators, v_t,
+                                       ev_.bounds().accommodation) ? 1 : 0;
+    return stops_[i] == 1;
+  }
+  bool Harmless(size_t i) { return Reaches(i) || !MayStop(i); }
+  bool WithinGoal(size_t i) const {
+    const std::vector<int>& own = verdict_->arc_goal;
+    return !own.empty() && std::all_of(sit_[i].situation.contacts.begin(), sit_[i].situation.contacts.end(),
+                                       [&](int c) { return std::binary_search(own.begin(), own.end(), c); });
+  }
+  bool HarmlessPair(size_t i, size_t j) {
+    return (verdict_->into_goal && Harmless(i) && Harmless(j)) || (WithinGoal(i) && WithinGoal(j));
+  }
+  bool StopShort(size_t i, size_t j) {  // one a goal, the other a stop short of it
+    return verdict_->into_goal && ((Reaches(i) && !Harmless(j)) || (Reaches(j) && !Harmless(i)));
+  }
+  bool Related(size_t i, size_t j) {
+    if (StopShort(i, j)) return false;
+    return Subset(sit_[i].situation, sit_[j].situation) || Subset(sit_[j].situation, sit_[i].situation);
+  }
+  const uncertainty::ForceDomain& Gfd(size_t i) {
+    if (sit_[i].gfd.generators.empty() && !sit_[i].gfd.impossible)
+      sit_[i].gfd = ev_.ForceDomainOf(verdict_->c, sit_[i].situation, verdict_->v_t);
+    return sit_[i].gfd;
+  }
+
+ private:
+  const Evaluator& ev_;
+  const ConfigurationVerdict* verdict_;
+  std::vector<SituationVerdict>& sit_;
+  std::vector<int> goal_, stops_;  // per situation: -1 not yet asked, else 0 or 1
+};
+}  // namespace
+
 // Distinguishable-Configuration(c, C(c)), thesis 4.3.1 eq. 4.2.
 bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) const {
   verdict->distinguishability_known = true;
   verdict->distinguishable = true;
   auto& sit = verdict->situations;
   if (sit.size() < 2) return true;
-  // A pair is excused when related by inclusion (thesis eq. 4.2), or, on the motion into a contact
-  // goal (docs/EVALUATION.md "The motion into a contact goal"), when both are harmless. There the
-  // executor ends the motion once M has stopped with the force in a goal situation's domain
-  // (execute: Trial::FollowMotion) and success is the goal's edges touched (io/contact_goal.h): the
-  // one decision taken is "stopped: the goal". A situation is harmless when it reaches the goal or
-  // cannot stop M (the stop reaction -B v_t outside the outer bound of its reactions under v_t: M
-  // moves on in it). A situation that can stop M short of the goal must be told apart from every
-  // other one, even from a goal situation that contains it: inclusion does not excuse that pair
-  // (the stop would be taken for the goal).
-  std::vector<int> goal(sit.size(), -1), stops(sit.size(), -1);
-  const Vec3& v_t = verdict->v_t;
-  auto reaches = [&](size_t i) {
-    if (goal[i] < 0) goal[i] = ReachesGoal(sit[i].situation, verdict->c) ? 1 : 0;
-    return goal[i] == 1;
-  };
-  auto may_stop = [&](size_t i) {
-    if (stops[i] < 0)
-      stops[i] = uncertainty::MayStop(ReactionConeOf(verdict->c, sit[i].situation, v_t).generators, v_t,
-                                      bounds().accommodation) ? 1 : 0;
-    return stops[i] == 1;
-  };
-  auto harmless = [&](size_t i) { return reaches(i) || !may_stop(i); };
-  const std::vector<int>& own = verdict->arc_goal;
-  auto within_goal = [&](size_t i) {
-    return !own.empty() && std::all_of(sit[i].situation.contacts.begin(), sit[i].situation.contacts.end(),
-                                       [&](int c) { return std::binary_search(own.begin(), own.end(), c); });
-  };
-  auto harmless_pair = [&](size_t i, size_t j) {
-    return (verdict->into_goal && harmless(i) && harmless(j)) || (within_goal(i) && within_goal(j));
-  };
-  auto stop_short = [&](size_t i, size_t j) {  // one a goal, the other a stop short of it
-    return verdict->into_goal && ((reaches(i) && !harmless(j)) || (reaches(j) && !harmless(i)));
-  };
-  auto related = [&](size_t i, size_t j) {
-    if (stop_short(i, j)) return false;
-    return Subset(sit[i].situation, sit[j].situation) || Subset(sit[j].situation, sit[i].situation);
-  };
-  auto gfd = [&](size_t i) -> const uncertainty::ForceDomain& {
-    if (sit[i].gfd.generators.empty() && !sit[i].gfd.impossible) sit[i].gfd = ForceDomainOf(verdict->c, sit[i].situation, verdict->v_t);
-    return sit[i].gfd;
-  };
+  // Which pairs are excused (related by inclusion or harmless on the motion into a contact goal): SituationPairs.
+  SituationPairs pairs(*this, verdict);
   // Two situations that share a basic contact (and neither holds the other) both hold its
   // reactions when neither domain is reduced under the command: they meet without a test.
   verdict->goal_pairs_exempted = 0;
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j)
-      if (!related(i, j) && harmless_pair(i, j)) ++verdict->goal_pairs_exempted;
+      if (!pairs.Related(i, j) && pairs.HarmlessPair(i, j)) ++verdict->goal_pairs_exempted;
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j) || harmless_pair(i, j)) continue;
+      if (pairs.Related(i, j) || pairs.HarmlessPair(i, j)) continue;
       bool shares = false;
       for (int k : sit[i].situation.contacts)
         shares = shares || std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k);
-      if (!shares || gfd(i).under_command || gfd(j).under_command) continue;
+      if (!shares || pairs.Gfd(i).under_command || pairs.Gfd(j).under_command) continue;
       for (int k : sit[i].situation.contacts)
         if (std::count(sit[j].situation.contacts.begin(), sit[j].situation.contacts.end(), k)) {
           verdict->distinguishable = false;
@@ -381,14 +401,14 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
     }
   for (size_t i = 0; i < sit.size(); ++i)
     for (size_t j = i + 1; j < sit.size(); ++j) {
-      if (related(i, j) || harmless_pair(i, j)) continue;
+      if (pairs.Related(i, j) || pairs.HarmlessPair(i, j)) continue;
       Vec3 w;
-      if (uncertainty::DomainsMeet(gfd(i), gfd(j), &w)) {
+      if (uncertainty::DomainsMeet(pairs.Gfd(i), pairs.Gfd(j), &w)) {
         verdict->distinguishable = false;
         verdict->overlap_a = static_cast<int>(i);
         verdict->overlap_b = static_cast<int>(j);
         verdict->overlap_force = w;
-        verdict->overlap_both_stop = may_stop(i) && may_stop(j);
+        verdict->overlap_both_stop = pairs.MayStop(i) && pairs.MayStop(j);
         return false;
       }
     }
@@ -488,6 +508,41 @@ Vec3 ArcTangent(const cspace::Model& model, const graph::CellArc& arc, double s,
   return {d[0] / n, d[1] / n, d[2] / n};
 }
 
+// Arc-Evaluation's command v_t at configuration c of an arc whose unit tangent there is t: t at the
+// nominal speed (nominal: the arc's contacts, index ids).
+Vec3 Evaluator::CommandAlong(const Vec3& t, const Configuration& c, const std::vector<int>& nominal) const {
+  Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
+              t[2] * bounds().nominal_speed_mm_s};
+  // On a contact-space arc the command also presses into the nominal contacts with f_d
+  // (the accommodation component, thesis eq. 4.7).
+  for (int k : nominal) {
+    DamperContact dc = DamperContactAt(k, c, 0);
+    double n = std::sqrt(Dot3(dc.N, dc.N));
+    for (int i = 0; i < 3; ++i)
+      v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
+  }
+  return v_t;
+}
+
+namespace {
+// Arc-Evaluation's march along the arc from s (prev: the configuration there) to the next configuration, at most
+// `step` from prev in q: the step in s (ds) halves until it is (or is down to kMinArcStepS), and grows by a quarter
+// after each configuration.
+void StepAlongArc(const cspace::Model& model, const graph::CellArc& arc, double rho, double step, double* s,
+                  double* ds, graph::Config* prev) {
+  double next = std::min(1.0, *s + *ds);
+  graph::Config c = graph::AtArc(model, arc, next);
+  while (graph::QDistance(*prev, c, rho) > step && next - *s > kMinArcStepS) {
+    *ds *= 0.5;
+    next = std::min(1.0, *s + *ds);
+    c = graph::AtArc(model, arc, next);
+  }
+  *s = next;
+  *prev = c;
+  *ds *= 1.25;
+}
+}  // namespace
+
 // Arc-Evaluation(A), thesis 4.3.1.
 ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model,
                                     bool explain, bool into_goal, bool until_support_lost,
@@ -519,17 +574,8 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
     Vec3 t = !near ? Vec3{0, 0, 0} : beyond > 0 ? final_tangent : ArcTangent(model, arc, s, rho);
     if (!near) ++out.configurations, out.work += 1;
     if (Dot3(t, t) > 0) {
-      Vec3 v_t = {t[0] * bounds().nominal_speed_mm_s, t[1] * bounds().nominal_speed_mm_s,
-                  t[2] * bounds().nominal_speed_mm_s};
       Configuration c = {prev.x, prev.y, prev.phi};
-      // On a contact-space arc the command also presses into the nominal contacts with f_d
-      // (the accommodation component, thesis eq. 4.7).
-      for (int k : nominal) {
-        DamperContact dc = DamperContactAt(k, c, 0);
-        double n = std::sqrt(Dot3(dc.N, dc.N));
-        for (int i = 0; i < 3; ++i)
-          v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
-      }
+      const Vec3 v_t = CommandAlong(t, c, nominal);
       ++out.configurations;
       ConfigurationVerdict cv =
           ConfigurationEvaluation(c, v_t, nominal, false, into_goal, allowed, until_support_lost, departed);
@@ -557,16 +603,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
               end.phi + beyond * final_tangent[2] / rho};
       continue;
     }
-    double next = std::min(1.0, s + ds);
-    graph::Config c = graph::AtArc(model, arc, next);
-    while (graph::QDistance(prev, c, rho) > step && next - s > kMinArcStepS) {
-      ds *= 0.5;
-      next = std::min(1.0, s + ds);
-      c = graph::AtArc(model, arc, next);
-    }
-    s = next;
-    prev = c;
-    ds *= 1.25;
+    StepAlongArc(model, arc, rho, step, &s, &ds, &prev);
   }
   if (out.label == Label::kGuarded && !until_support_lost) {
     out.unfelt_end_contact = UnfeltEndContact(arc, nominal_model);

@@ -210,6 +210,7 @@ class Evaluator {
   std::vector<int> IndexContacts(const std::vector<int>& model_contacts) const;
   bool HoldsFlat(const SituationVerdict& v, const Situation& s) const;
   SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
+  Vec3 CommandAlong(const Vec3& t, const Configuration& c, const std::vector<int>& nominal) const;
   uncertainty::ContactIndex index_;
   std::vector<int> of_model_contact_;  // model contact id -> index, or -1
   std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)

@@ -137,6 +137,27 @@ struct FoundPath {
   int ambiguous = 0;
 };
 
+// Appends arc to path p, joining graph nodes `from` and `to` (-1: an anchor), and where it came from
+// (kind 'd'|'s'|'g'|'t', index j) to origin.
+void AddPathArc(const PlanArc& arc, char kind, int j, int from, int to, FoundPath* p,
+                std::vector<std::pair<char, int>>* origin) {
+  p->arcs.push_back(arc);
+  origin->push_back({kind, j});
+  p->from_node.push_back(from);
+  p->to_node.push_back(to);
+}
+
+// Records path arc a (AMBIGUOUS) among the arcs removed after iteration `it`, with the configuration
+// that decided it and why.
+void RecordRemoved(const PlanArc& arc, int a, fmp::v1::Iteration* it) {
+  auto* rm = it->add_removed();
+  rm->set_path_arc(a);
+  rm->set_graph_arc(arc.graph_arc());
+  rm->set_cell(arc.cell());
+  *rm->mutable_deciding() = arc.deciding();
+  rm->set_why(arc.evaluation());
+}
+
 class Synthesis {
  public:
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
@@ -160,6 +181,10 @@ class Synthesis {
   FoundPath FindPath(const graph::SubGraphIndex& g, const std::vector<Endpoint>& sources,
                      const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
                      const std::string& name);
+  // Appends to p the path of search result r over g: the connection arc of its source src (sources[s]), its graph
+  // arcs, the connection arc of its target dst (targets[t]); origin gets where each came from.
+  void AddSearchedPath(const graph::SubGraphIndex& g, const graph::SearchResult& r, const Endpoint& src, int s,
+                       const Endpoint& dst, int t, FoundPath* p, std::vector<std::pair<char, int>>* origin) const;
   std::vector<Endpoint> Connections(int prism, const CellPoint& at, bool outgoing) const;
   std::vector<Endpoint> ContactConnections(const geometry::Pose& pose, bool outgoing) const;
   PlanArc ItemConnection(int item, const CellPoint& from, const CellPoint& to,
@@ -437,7 +462,6 @@ void Synthesis::Evaluate(PlanArc* arc) {
 FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<Endpoint>& sources,
                               const std::vector<Endpoint>& targets, const std::vector<PlanArc>& direct, int patch,
                               const std::string& name) {
-  const bool contact_space = g.space() == graph::Space::kContact;
   graph::SearchGraph<graph::SubGraphIndex> search(g);
   std::vector<bool> source_live(sources.size(), true), target_live(targets.size(), true),
       direct_live(direct.size(), true);
@@ -466,33 +490,11 @@ FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<E
     FoundPath p;
     p.found = true;
     std::vector<std::pair<char, int>> origin;  // ('d'|'s'|'g'|'t', index)
-    auto add = [&](const PlanArc& arc, char kind, int j, int from, int to) {
-      p.arcs.push_back(arc);
-      origin.push_back({kind, j});
-      p.from_node.push_back(from);
-      p.to_node.push_back(to);
-    };
-    if (take_direct) {
-      add(direct[d], 'd', d, -1, -1);
-    } else {
-      const Endpoint& src = sources[s_of[r.source]];
-      const Endpoint& dst = targets[t_of[r.target]];
-      if (src.arc) add(*src.arc, 's', s_of[r.source], -1, src.node);
-      for (size_t a = 0; a < r.arcs.size(); ++a) {
-        p.from_node.push_back(r.nodes[a]);
-        p.to_node.push_back(r.nodes[a + 1]);
-        if (contact_space) {
-          p.arcs.push_back(ContactArc(r.arcs[a], r.forward[a]));
-        } else {
-          const int ga = r.arcs[a];
-          const CellPoint from = g.FromAt(ga), to = g.ToAt(ga);
-          p.arcs.push_back(FreeArc(g.arc(ga).cell, r.forward[a] ? from : to, r.forward[a] ? to : from, ga, g.cost(ga)));
-        }
-        origin.push_back({'g', r.arcs[a]});
-      }
-      if (dst.arc) add(*dst.arc, 't', t_of[r.target], dst.node, -1);
-      p.nodes = r.nodes;
-    }
+    if (take_direct)
+      AddPathArc(direct[d], 'd', d, -1, -1, &p, &origin);
+    else
+      AddSearchedPath(g, r, sources[s_of[r.source]], s_of[r.source], targets[t_of[r.target]], t_of[r.target], &p,
+                      &origin);
     auto* it = plan_->add_iterations();
     it->set_index(k);
     it->set_graph(name);
@@ -509,12 +511,7 @@ FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<E
       if (kind == 's') source_live[j] = false;
       if (kind == 't') target_live[j] = false;
       if (kind == 'd') direct_live[j] = false;
-      auto* rm = it->add_removed();
-      rm->set_path_arc(static_cast<int>(a));
-      rm->set_graph_arc(p.arcs[a].graph_arc());
-      rm->set_cell(p.arcs[a].cell());
-      *rm->mutable_deciding() = p.arcs[a].deciding();
-      rm->set_why(p.arcs[a].evaluation());
+      RecordRemoved(p.arcs[a], static_cast<int>(a), it);
     }
     it->set_cost(Cost(p.arcs));
     it->set_arcs(static_cast<int>(p.arcs.size()));
@@ -524,6 +521,27 @@ FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<E
     if (p.ambiguous == 0) break;
   }
   return best;
+}
+
+void Synthesis::AddSearchedPath(const graph::SubGraphIndex& g, const graph::SearchResult& r, const Endpoint& src,
+                                int s, const Endpoint& dst, int t, FoundPath* p,
+                                std::vector<std::pair<char, int>>* origin) const {
+  const bool contact_space = g.space() == graph::Space::kContact;
+  if (src.arc) AddPathArc(*src.arc, 's', s, -1, src.node, p, origin);
+  for (size_t a = 0; a < r.arcs.size(); ++a) {
+    p->from_node.push_back(r.nodes[a]);
+    p->to_node.push_back(r.nodes[a + 1]);
+    if (contact_space) {
+      p->arcs.push_back(ContactArc(r.arcs[a], r.forward[a]));
+    } else {
+      const int ga = r.arcs[a];
+      const CellPoint from = g.FromAt(ga), to = g.ToAt(ga);
+      p->arcs.push_back(FreeArc(g.arc(ga).cell, r.forward[a] ? from : to, r.forward[a] ? to : from, ga, g.cost(ga)));
+    }
+    origin->push_back({'g', r.arcs[a]});
+  }
+  if (dst.arc) AddPathArc(*dst.arc, 't', t, dst.node, -1, p, origin);
+  p->nodes = r.nodes;
 }
 
 // The C-items closest to a configuration (Patch-Path-Synthesis step 1: "the middle configuration
