@@ -10,9 +10,9 @@
 //
 //   evaluation-bench SAMPLES_DIR [--repeat N]
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -156,10 +156,12 @@ int main(int argc, char** argv) {
     if (std::filesystem::exists(e.path() / "task.txtpb")) samples.push_back(e.path().filename().string());
   std::sort(samples.begin(), samples.end());
   const double clock_cost = ClockCost();
-  std::printf("Thread CPU clock: %.3f us per pair of readings (subtracted from the per-call times).\n\n", clock_cost * 1e6);
-  std::printf("| sample | Cf-arcs | configurations | Configuration-Evaluation median / p95 (us) | configurations/s | "
-              "configurations/s timed per call | Arc-Evaluation median / p95 (us) | all Cf-arcs (s) | "
-              "AMBIGUOUS / GUARDED / COMPLIANT |\n");
+  std::printf("Thread CPU clock: %.3f us per pair of readings (subtracted from the per-call times).\n\n",
+              clock_cost * 1e6);
+  std::printf(
+      "| sample | Cf-arcs | configurations | Configuration-Evaluation median / p95 (us) | configurations/s | "
+      "configurations/s timed per call | Arc-Evaluation median / p95 (us) | all Cf-arcs (s) | "
+      "AMBIGUOUS / GUARDED / COMPLIANT |\n");
   std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n");
   double all = 0;
   long configs = 0;

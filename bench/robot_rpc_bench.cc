@@ -117,14 +117,14 @@ struct RobotSim {
   }
 };
 
-void Measure(const std::string& exe, const io::TaskModel& task, const std::string& listen,
-             const std::string& transport, int trials, std::uint64_t seed, std::vector<Row>& rows) {
+void Measure(const std::string& exe, const io::TaskModel& task, const std::string& listen, const std::string& transport,
+             int trials, std::uint64_t seed, std::vector<Row>& rows) {
   RobotSim server(exe, task.path, listen);
   robot_rpc::RemoteTrialRobot robot(server.address, robot_rpc::TaskDigest(task), robot_rpc::TaskPeriod(task));
-  rows.push_back({transport, "step (command + read + truth)",
-                  TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
-                    return robot.Step({v, {}}).measured;
-                  })});
+  rows.push_back(
+      {transport, "step (command + read + truth)", TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
+         return robot.Step({v, {}}).measured;
+       })});
   rows.push_back({transport, "command, then read", TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
                     robot.Command({v, {}});
                     return robot.Read();
@@ -143,10 +143,14 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--robot-sim" && i + 1 < argc) exe = argv[++i];
-    else if (a == "--trials" && i + 1 < argc) trials = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (!a.empty() && a[0] != '-') task_path = a;
+    if (a == "--robot-sim" && i + 1 < argc)
+      exe = argv[++i];
+    else if (a == "--trials" && i + 1 < argc)
+      trials = std::atoi(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (!a.empty() && a[0] != '-')
+      task_path = a;
     else {
       std::fprintf(stderr, "usage: robot-rpc-bench [TASK] [--robot-sim PATH] [--trials N] [--seed S]\n");
       return 1;
@@ -158,10 +162,11 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   {
     sim::InProcessTrialRobot local(task);
-    rows.push_back({"in process", "command, then read", TimeTrials(local, trials, seed, [&](const std::array<double, 3>& v) {
-                      local.Command({v, {}});
-                      return local.Read();
-                    })});
+    rows.push_back(
+        {"in process", "command, then read", TimeTrials(local, trials, seed, [&](const std::array<double, 3>& v) {
+           local.Command({v, {}});
+           return local.Read();
+         })});
   }
   char dir[] = "/tmp/robot-rpc-bench.XXXXXX";
   if (!mkdtemp(dir)) return 3;
@@ -169,15 +174,16 @@ int main(int argc, char** argv) {
   rmdir(dir);
   Measure(exe, task, "tcp:127.0.0.1:0", "tcp 127.0.0.1", trials, seed, rows);
 
-  std::printf("Control round trip, %s: %d trials x %d periods (world seeds %llu..%llu), wall time, "
-              "one client; control period %.0f ms.\n\n",
-              task.proto.name().c_str(), trials, kPeriodsPerTrial, static_cast<unsigned long long>(seed),
-              static_cast<unsigned long long>(seed + trials - 1), period * 1e3);
+  std::printf(
+      "Control round trip, %s: %d trials x %d periods (world seeds %llu..%llu), wall time, "
+      "one client; control period %.0f ms.\n\n",
+      task.proto.name().c_str(), trials, kPeriodsPerTrial, static_cast<unsigned long long>(seed),
+      static_cast<unsigned long long>(seed + trials - 1), period * 1e3);
   std::printf("| transport | calls per period | periods | median (us) | p99 (us) | max (us) | p99 / period |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows)
-    std::printf("| %s | %s | %zu | %.1f | %.1f | %.1f | %.2f %% |\n", r.transport.c_str(), r.calls.c_str(),
-                r.us.size(), Quantile(r.us, 0.5), Quantile(r.us, 0.99),
-                *std::max_element(r.us.begin(), r.us.end()), 100 * Quantile(r.us, 0.99) * 1e-6 / period);
+    std::printf("| %s | %s | %zu | %.1f | %.1f | %.1f | %.2f %% |\n", r.transport.c_str(), r.calls.c_str(), r.us.size(),
+                Quantile(r.us, 0.5), Quantile(r.us, 0.99), *std::max_element(r.us.begin(), r.us.end()),
+                100 * Quantile(r.us, 0.99) * 1e-6 / period);
   return 0;
 }

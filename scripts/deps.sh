@@ -14,7 +14,7 @@ packages=(
   capnproto libcapnp-dev
   libssl-dev
   googletest libgtest-dev libgmock-dev
-  llvm-14-tools
+  llvm-14-tools clang-format
   snakemake
 )
 bench_packages=(libbenchmark-dev libompl-dev)

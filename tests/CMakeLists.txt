@@ -38,6 +38,12 @@ add_test(NAME design_module_graph
           --design ${CMAKE_SOURCE_DIR}/docs/DESIGN.md --cmake-graph ${CMAKE_CURRENT_BINARY_DIR}/module-graph.txt
           --src ${CMAKE_SOURCE_DIR}/src)
 
+# The house style (.clang-format: Google, 120 columns) and the function length, over every tracked
+# C++ file: `make format` rewrites the files, scripts/format-check.sh lists those it would change;
+# scripts/long-functions.py lists the functions in src/ over 80 lines.
+add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/format-check.sh)
+add_test(NAME long_functions COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/long-functions.py --fail)
+
 # C-space soundness and coverage (tests/cspace/check_cspace.py): the decomposition of cspace-build
 # checked against placement-check, the exact oracle that shares no code with src/cspace/. Seeds,
 # sample counts and jobs are explicit. Added only once the cspace-build target exists.

@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
     *commands.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_COMMANDS, spec.name, args.Effective());
     fmp::io::AddInput(commands.mutable_header(), "plan", fmp::v1::ARTEFACT_KIND_PLAN, plan_path, plan_digest);
     if (args.Has("cspace"))
-      fmp::io::AddInput(commands.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, args.Get("cspace"), cspace_digest);
+      fmp::io::AddInput(commands.mutable_header(), "cspace", fmp::v1::ARTEFACT_KIND_CSPACE, args.Get("cspace"),
+                        cspace_digest);
     fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(commands, fmp::io::Format::kBinary), true);
     if (args.Has("explain")) std::cout << fmp::motion::ExplainCommands(commands);
     if (!args.quiet())

@@ -1,10 +1,9 @@
 #include "command_line.h"
 
-#include <optional>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 namespace fmp::tools {
 

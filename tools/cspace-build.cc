@@ -1,9 +1,9 @@
 // cspace-build TASK -o CSPACE: the exact cell decomposition of the task's configuration space.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-
-#include <unistd.h>
 
 #include "common/cli.h"
 #include "cspace/decompose.h"
@@ -29,9 +29,11 @@ int main(int argc, char** argv) {
        std::to_string(fmp::cspace::kDefaultMaxSlabWork)},
       {"max-prisms", 0, "N", "refuse a decomposition of more than N C-prisms (<= 0: no limit)",
        std::to_string(fmp::cspace::kDefaultMaxPrisms)},
-      {"verify-slabs", 0, "", "probe the structure near every slab end with an exact slice, and within 1e-7 rad "
-                              "of a parallel orientation under an exact rotation (an assertion: what the "
-                              "equations missed counts in stats.bisection_orientations)", ""},
+      {"verify-slabs", 0, "",
+       "probe the structure near every slab end with an exact slice, and within 1e-7 rad "
+       "of a parallel orientation under an exact rotation (an assertion: what the "
+       "equations missed counts in stats.bisection_orientations)",
+       ""},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& path = args.positional()[0];
@@ -52,9 +54,8 @@ int main(int argc, char** argv) {
                                  /*binary=*/true);
     if (!args.quiet()) {
       char line[256];
-      std::snprintf(line, sizeof line, "%s: %d slabs, %d prisms, %d items, %d C-edges, %.3f s\n",
-                    spec.name.c_str(), cspace.slabs_size(), cspace.prisms_size(), cspace.items_size(),
-                    cspace.cedges_size(), seconds);
+      std::snprintf(line, sizeof line, "%s: %d slabs, %d prisms, %d items, %d C-edges, %.3f s\n", spec.name.c_str(),
+                    cspace.slabs_size(), cspace.prisms_size(), cspace.items_size(), cspace.cedges_size(), seconds);
       std::cerr << line;
     }
     return 0;

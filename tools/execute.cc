@@ -1,5 +1,7 @@
 // execute COMMANDS --trials N --seed S: the commands run in N sampled worlds (thesis 4.5;
 // execute/execute.h, docs/EXECUTION.md).
+#include "execute/execute.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -10,7 +12,6 @@
 #include <thread>
 
 #include "common/cli.h"
-#include "execute/execute.h"
 #include "execute/limits.h"
 #include "execute/merge.h"
 #include "execute/report.h"
@@ -52,7 +53,8 @@ fmp::execute::Mode ModeOf(const fmp::Args& args) {
 int Merge(const fmp::ToolSpec& spec, const fmp::Args& args) {
   for (const auto& o : spec.options)
     if (o.long_name != "merge" && o.long_name != "json" && args.Has(o.long_name))
-      fmp::UsageError("option --" + o.long_name + " does not apply to --merge (the shards' traces hold their run's options)");
+      fmp::UsageError("option --" + o.long_name +
+                      " does not apply to --merge (the shards' traces hold their run's options)");
   std::vector<fmp::execute::Shard> shards;
   for (const std::string& path : args.positional()) {
     shards.push_back({path, {}});
@@ -93,9 +95,12 @@ int main(int argc, char** argv) {
   spec.has_output = true;
   spec.options = {
       {"trials", 0, "N", "the number of trials (worlds), >= 1", "100"},
-      {"first-trial", 0, "K", "the index of the first trial: run trials K .. K+N-1 of the run (a shard; default 0)", ""},
-      {"trial", 0, "K", "rerun trial K of the run alone, keeping its time series (not with --trials, --first-trial)", ""},
-      {"merge", 0, "", "join the traces of shards (the positional arguments) into the whole run's trace and report", ""},
+      {"first-trial", 0, "K", "the index of the first trial: run trials K .. K+N-1 of the run (a shard; default 0)",
+       ""},
+      {"trial", 0, "K", "rerun trial K of the run alone, keeping its time series (not with --trials, --first-trial)",
+       ""},
+      {"merge", 0, "", "join the traces of shards (the positional arguments) into the whole run's trace and report",
+       ""},
       {"seed", 0, "S", "the seed the worlds are derived from", "1"},
       {"threads", 0, "T", "worker threads, each with its own robot, >= 1", "2"},
       {"keep", 0, "K", "keep the time series of the first K trials in the trace", "10"},
@@ -108,12 +113,20 @@ int main(int argc, char** argv) {
       {"uncertainty-scale", 0, "K", "draw the worlds at K times the task's bounds, not at the plan's scale", ""},
       {"goal-tolerance-mm", 0, "MM", "success tolerance, instead of the task's control.goal_tolerance_mm", ""},
       {"goal-tolerance-deg", 0, "DEG", "success tolerance, instead of the task's control.goal_tolerance_*", ""},
-      {"robot", 0, "ADDRESS", "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of the in-process simulator; exit 3 when it cannot connect, loses the connection or a call goes unanswered (the trace of the trials run so far is still written), 5 for a robot serving another task, 4 for another protocol version, 2 for another control period or a call the robot refused", ""},
-      {"robot-timeout", 0, "S", "with --robot: a call unanswered for S seconds (at most 3600) means the robot stopped answering (default: two control periods)", ""},
+      {"robot", 0, "ADDRESS",
+       "drive the robot served at ADDRESS (unix:PATH or tcp:HOST:PORT: robot-sim, or a real robot's driver) instead of "
+       "the in-process simulator; exit 3 when it cannot connect, loses the connection or a call goes unanswered (the "
+       "trace of the trials run so far is still written), 5 for a robot serving another task, 4 for another protocol "
+       "version, 2 for another control period or a call the robot refused",
+       ""},
+      {"robot-timeout", 0, "S",
+       "with --robot: a call unanswered for S seconds (at most 3600) means the robot stopped answering (default: two "
+       "control periods)",
+       ""},
       {"max-periods", 0, "N", "refuse a run whose trials could take more than N control periods in all (0: no limit)",
        "1e8"},
-      {"max-trace-mb", 0, "MB", "refuse a run whose kept time series and summaries could take more than MB MiB (0: no limit)",
-       "256"},
+      {"max-trace-mb", 0, "MB",
+       "refuse a run whose kept time series and summaries could take more than MB MiB (0: no limit)", "256"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     if (args.output_given() && args.output() == "-")
@@ -126,7 +139,8 @@ int main(int argc, char** argv) {
     fmp::execute::TrialRange range{0, int(args.GetInt("trials", 1, 100000000))};
     int keep = int(args.GetInt("keep", 0, 100000000));
     if (args.Has("trial")) {
-      if (args.Has("trials") || args.Has("first-trial")) fmp::UsageError("option --trial runs one trial: not with --trials or --first-trial");
+      if (args.Has("trials") || args.Has("first-trial"))
+        fmp::UsageError("option --trial runs one trial: not with --trials or --first-trial");
       range = {int(args.GetInt("trial", 0, 2147483646L)), 1};
       keep = range.first + 1;
     } else if (args.Has("first-trial")) {
@@ -144,23 +158,27 @@ int main(int argc, char** argv) {
 
     auto tolerance = [&](const std::string& name) {
       const double v = args.GetDouble(name);
-      if (!(v > 0) || !std::isfinite(v)) fmp::UsageError("option --" + name + " expects a finite value > 0, got '" + args.Get(name) + "'");
+      if (!(v > 0) || !std::isfinite(v))
+        fmp::UsageError("option --" + name + " expects a finite value > 0, got '" + args.Get(name) + "'");
       return v;
     };
     if (args.Has("uncertainty-scale")) {
       const double k = args.GetDouble("uncertainty-scale");
       if (!(k > 0) || !std::isfinite(k))
-        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" + args.Get("uncertainty-scale") + "'");
+        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" +
+                        args.Get("uncertainty-scale") + "'");
       options.world_scale = k;
     }
     if (args.Has("goal-tolerance-mm")) options.goal_tolerance_mm = tolerance("goal-tolerance-mm");
-    if (args.Has("goal-tolerance-deg")) options.goal_tolerance_rad = tolerance("goal-tolerance-deg") / 180 * M_PI;  // no overflow
+    if (args.Has("goal-tolerance-deg"))
+      options.goal_tolerance_rad = tolerance("goal-tolerance-deg") / 180 * M_PI;  // no overflow
     fmp::v1::Commands commands;
     const std::string commands_digest = fmp::io::ReadArtefact(path, fmp::v1::ARTEFACT_KIND_COMMANDS, &commands);
     const fmp::execute::Executor executor(commands, path, options);
     const fmp::io::TaskModel world_task = fmp::execute::WorldTask(commands, path, options.world_scale);
     fmp::execute::CheckOptions(options, world_task);
-    fmp::execute::CheckRun(executor, path, trials, keep, NonNegative(args, "max-periods"), NonNegative(args, "max-trace-mb"));
+    fmp::execute::CheckRun(executor, path, trials, keep, NonNegative(args, "max-periods"),
+                           NonNegative(args, "max-trace-mb"));
     // The trials' robots: in process, or (--robot ADDRESS) robot-sim or a real robot's driver over
     // Cap'n Proto (robot_rpc), which must serve world_task: the handshake compares its digest.
     fmp::execute::RobotFactory factory = [&world_task] {
@@ -171,7 +189,8 @@ int main(int argc, char** argv) {
       if (args.Has("robot-timeout")) {
         connect.call_timeout_s = args.GetDouble("robot-timeout");
         if (!(connect.call_timeout_s > 0) || !(connect.call_timeout_s <= fmp::execute::kMaxRobotTimeoutS))
-          fmp::UsageError("option --robot-timeout expects a time in (0, 3600] s, got '" + args.Get("robot-timeout") + "'");
+          fmp::UsageError("option --robot-timeout expects a time in (0, 3600] s, got '" + args.Get("robot-timeout") +
+                          "'");
       }
       factory = fmp::robot_rpc::RemoteRobotFactory(args.Get("robot"), world_task, connect);
     } else if (args.Has("robot-timeout")) {
@@ -181,11 +200,13 @@ int main(int argc, char** argv) {
     std::atomic<int> done{0};
     std::atomic<bool> finished{false};
     std::thread progress;
-    if (!args.quiet() && ::isatty(STDERR_FILENO)) progress = std::thread(ShowProgress, std::cref(done), trials, std::cref(finished));
+    if (!args.quiet() && ::isatty(STDERR_FILENO))
+      progress = std::thread(ShowProgress, std::cref(done), trials, std::cref(finished));
     std::vector<fmp::execute::TrialResult> results;
     std::shared_ptr<fmp::Error> robot_error;
     try {
-      results = fmp::execute::RunTrials(executor, factory, range, std::uint64_t(seed), threads, keep, &done, &robot_error);
+      results =
+          fmp::execute::RunTrials(executor, factory, range, std::uint64_t(seed), threads, keep, &done, &robot_error);
     } catch (...) {
       finished = true;
       if (progress.joinable()) progress.join();
@@ -205,8 +226,8 @@ int main(int argc, char** argv) {
     if (robot_error) {
       const int run = int(results.size());
       throw fmp::Error(robot_error->code(), robot_error->file(),
-                       std::string(robot_error->what()) + " (trial " + std::to_string(range.first + run - 1) + " stopped; " +
-                           std::to_string(run) + " of " + std::to_string(trials) + " trials run" +
+                       std::string(robot_error->what()) + " (trial " + std::to_string(range.first + run - 1) +
+                           " stopped; " + std::to_string(run) + " of " + std::to_string(trials) + " trials run" +
                            (args.output() != "-" ? ", their trace written to " + args.output() : "") + ")");
     }
     const fmp::execute::Report report = fmp::execute::Summarize(executor, results);

@@ -37,8 +37,7 @@ std::unique_ptr<google::protobuf::Message> NewMessageFor(const std::string& path
   if (kind == fmp::v1::ARTEFACT_KIND_UNSPECIFIED) kind = fmp::v1::ARTEFACT_KIND_TASK;  // no header
   auto msg = fmp::io::NewMessageForKind(kind);
   if (!msg)
-    throw Error(ExitCode::kWrongKind, path,
-                "artefact kind " + fmp::io::KindName(kind) + " is not known to this build");
+    throw Error(ExitCode::kWrongKind, path, "artefact kind " + fmp::io::KindName(kind) + " is not known to this build");
   *kind_out = kind;
   return msg;
 }
@@ -141,12 +140,10 @@ int main(int argc, char** argv) {
       fmp::v1::Task task;
       task.CopyFrom(*msg);
       fmp::io::ValidateTask(task, path);
-      if (!task.has_header())
-        *task.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TASK, "fmp-pb", {});
+      if (!task.has_header()) *task.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_TASK, "fmp-pb", {});
       msg->CopyFrom(task);
     }
-    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(*msg, format),
-                                 format == fmp::io::Format::kBinary);
+    fmp::io::WriteFileAtomically(args.output(), fmp::io::Serialize(*msg, format), format == fmp::io::Format::kBinary);
     return 0;
   });
 }

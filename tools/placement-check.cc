@@ -10,8 +10,9 @@
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "placement-check";
-  spec.summary = "Classify configurations of the manipulated object exactly: free, touching, "
-                 "penetrating or outside.";
+  spec.summary =
+      "Classify configurations of the manipulated object exactly: free, touching, "
+      "penetrating or outside.";
   spec.usage = "[options] TASK < CONFIGURATIONS";
   spec.description =
       "Reads lines '[word...] X Y PHI' on stdin (mm, mm, rad; the configuration is the last three\n"

@@ -1,14 +1,13 @@
 // plan-synth TASK CSPACE GRAPH -o PLAN: the plan from the initial to the goal configuration
 // (Path-Synthesis, thesis 4.3.2; planning/synthesis.h).
 #include <google/protobuf/arena.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
-
-#include <sys/resource.h>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 
@@ -19,8 +18,8 @@
 #include "execute/confirm.h"
 #include "io/artefact.h"
 #include "io/task.h"
-#include "planning/evaluation.h"
 #include "io/validate.h"
+#include "planning/evaluation.h"
 #include "planning/synthesis.h"
 
 int main(int argc, char** argv) {
@@ -54,12 +53,20 @@ int main(int argc, char** argv) {
       {"patch-candidates", 0, "N", "C-items tried at each end of an ambiguous run, closest first", "3"},
       {"uncertainty-scale", 0, "K", "evaluate with every uncertainty bound of the task times K", "1"},
       {"nominal", 0, "", "the nominal minimum-cost path only, its arcs UNEVALUATED", ""},
-      {"max-configurations", 0, "N", "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact situation compatible with it (0: no limit; each confirmation round searches anew)", "1e7"},
+      {"max-configurations", 0, "N",
+       "refuse a search whose Arc-Evaluations would take more than N configurations, each counted once per contact "
+       "situation compatible with it (0: no limit; each confirmation round searches anew)",
+       "1e7"},
       {"explain", 0, "", "print the plan's story (iterations, arcs removed and why, patches) to stdout", ""},
-      {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)", std::to_string(kConfirm.worlds)},
+      {"confirm", 0, "N", "run a FREE or GUARANTEED plan in N sampled worlds before giving its flag (0: not)",
+       std::to_string(kConfirm.worlds)},
       {"confirm-seed", 0, "S", "the seed of the confirmation's worlds (execute --seed)", std::to_string(kConfirm.seed)},
-      {"confirm-max-periods", 0, "N", "the control periods the confirmation's worlds may take together at most (fewer worlds where N would take more)", "1e7"},
-      {"confirm-rounds", 0, "R", "syntheses at most: an arc the confirmation broke is rejected and the search runs again", std::to_string(kConfirm.rounds)},
+      {"confirm-max-periods", 0, "N",
+       "the control periods the confirmation's worlds may take together at most (fewer worlds where N would take more)",
+       "1e7"},
+      {"confirm-rounds", 0, "R",
+       "syntheses at most: an arc the confirmation broke is rejected and the search runs again",
+       std::to_string(kConfirm.rounds)},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     const std::string& task_path = args.positional()[0];
@@ -115,11 +122,12 @@ int main(int argc, char** argv) {
     status.reset();
     if (args.verbose()) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr,
-                   "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused, "
-                   "%.0f configuration-situations (--max-configurations)\n",
-                   total, stats.evaluation_s, total > 0 ? 100 * stats.evaluation_s / total : 0.0, stats.evaluations,
-                   stats.reuses, stats.work);
+      std::fprintf(
+          stderr,
+          "plan-synth: synthesis %.4f s, of which Arc-Evaluation %.4f s (%.0f%%): %d arcs evaluated, %d reused, "
+          "%.0f configuration-situations (--max-configurations)\n",
+          total, stats.evaluation_s, total > 0 ? 100 * stats.evaluation_s / total : 0.0, stats.evaluations,
+          stats.reuses, stats.work);
     }
     *plan.mutable_header() = fmp::io::MakeHeader(fmp::v1::ARTEFACT_KIND_PLAN, spec.name, args.Effective());
     fmp::io::AddInput(plan.mutable_header(), "task", fmp::v1::ARTEFACT_KIND_TASK, task_path, task.proto);
@@ -131,8 +139,8 @@ int main(int argc, char** argv) {
       // Against the whole process so far (start-up, reading, synthesis, writing), user + system.
       struct rusage usage;
       getrusage(RUSAGE_SELF, &usage);
-      const double all_s = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
-                           1e-6 * usage.ru_stime.tv_usec;
+      const double all_s =
+          usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec + 1e-6 * usage.ru_stime.tv_usec;
       const double read_s = double(cpu_read - cpu0) / CLOCKS_PER_SEC;
       std::fprintf(stderr,
                    "plan-synth: reading the inputs (task, cspace, graph: parse, digests, validation) %.4f s of CPU, "

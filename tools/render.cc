@@ -24,10 +24,10 @@
 #include "common/cli.h"
 #include "cspace/query.h"
 #include "io/artefact.h"
+#include "io/validate.h"
 #include "render/commands.h"
 #include "render/config.h"
 #include "render/execution.h"
-#include "io/validate.h"
 #include "render/graph_view.h"
 #include "render/plan.h"
 #include "render/slice.h"
@@ -36,10 +36,10 @@ namespace {
 
 struct Command {
   std::string name;
-  std::string args;                   // for messages, e.g. "CSPACE"
-  int inputs;                         // positional arguments after the command name
-  std::set<std::string> options;      // the tool options that apply to it
-  std::string help;                   // lines for --help
+  std::string args;                           // for messages, e.g. "CSPACE"
+  int inputs;                                 // positional arguments after the command name
+  std::set<std::string> options;              // the tool options that apply to it
+  std::string help;                           // lines for --help
   std::string (*run)(const fmp::Args& args);  // returns the SVG document
 };
 
@@ -60,9 +60,9 @@ void Verbose(const fmp::Args& args, const std::string& text) {
 }
 
 std::string Summary(const fmp::render::SliceSummary& s) {
-  return "slab " + std::to_string(s.slab) + ": " + std::to_string(s.prisms) + " prisms, " +
-         std::to_string(s.items) + " items, " + std::to_string(s.labels) + " item labels placed, " +
-         std::to_string(s.labels_skipped) + " left out";
+  return "slab " + std::to_string(s.slab) + ": " + std::to_string(s.prisms) + " prisms, " + std::to_string(s.items) +
+         " items, " + std::to_string(s.labels) + " item labels placed, " + std::to_string(s.labels_skipped) +
+         " left out";
 }
 
 // --view X0,Y0,X1,Y1 (mm): the world region drawn.
@@ -83,14 +83,13 @@ void ParseWidth(const fmp::Args& args, double lo, double hi, const std::string& 
   if (!args.Has("width")) return;
   *width_px = args.GetDouble("width");
   if (!(*width_px >= lo && *width_px <= hi))
-    fmp::UsageError("option --width expects " + fmp::Num(lo) + ".." + fmp::Num(hi) + " px for " + command +
-                    ", got " + args.Get("width"));
+    fmp::UsageError("option --width expects " + fmp::Num(lo) + ".." + fmp::Num(hi) + " px for " + command + ", got " +
+                    args.Get("width"));
 }
 
 // The options of a single slice picture (render slice, render graph).
 fmp::render::SliceOptions SliceOptionsFrom(const fmp::Args& args, const std::string& command) {
-  if (!args.Has("phi-deg"))
-    fmp::UsageError("render " + command + " needs --phi-deg D (the orientation, degrees)");
+  if (!args.Has("phi-deg")) fmp::UsageError("render " + command + " needs --phi-deg D (the orientation, degrees)");
   fmp::render::SliceOptions options;
   options.phi_rad = args.GetDouble("phi-deg") * M_PI / 180;
   options.ids = args.Has("ids");
@@ -212,36 +211,54 @@ std::string RunTrials(const fmp::Args& args) {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
-      {"slice", "CSPACE", 1, {"phi-deg", "width", "view", "ids"},
+      {"slice",
+       "CSPACE",
+       1,
+       {"phi-deg", "width", "view", "ids"},
        "  slice CSPACE --phi-deg D    the slice of the decomposition at orientation D degrees:\n"
        "                              workspace box, static objects, C-obstacle, the C-prisms\n"
        "                              and C-items of the slab holding D, the initial and goal\n"
        "                              configurations, a legend and a mm scale bar\n",
        RunSlice},
-      {"slices", "CSPACE", 1, {"count", "width", "view", "ids"},
+      {"slices",
+       "CSPACE",
+       1,
+       {"count", "width", "view", "ids"},
        "  slices CSPACE [--count N]   N slices side by side: the goal's orientation and the\n"
        "                              middle of slabs spread evenly over the phi range\n",
        RunSlices},
-      {"plan", "PLAN", 1, {"width"},
+      {"plan",
+       "PLAN",
+       1,
+       {"width"},
        "  plan PLAN                   a plan over its task: workspace box, static objects, the\n"
        "                              reference point's trace along each arc (free / contact),\n"
        "                              M at each path node and at the initial and goal, a title\n"
        "                              with the flag, arcs and cost (NON_FEASIBLE: the reason)\n",
        RunPlan},
-      {"commands", "COMMANDS", 1, {"width"},
+      {"commands",
+       "COMMANDS",
+       1,
+       {"width"},
        "  commands COMMANDS           cmd-gen's motions over their task: each nominal arc (the\n"
        "                              reference point's trace) by type (compliant / guarded,\n"
        "                              dotted: not guaranteed), its TCC domain at the arc's end (the\n"
        "                              eps_pr circle, x-y projection) and the accommodation\n"
        "                              direction v_f on contact arcs\n",
        RunCommands},
-      {"graph", "CSPACE GRAPH", 2, {"phi-deg", "width", "view", "ids"},
+      {"graph",
+       "CSPACE GRAPH",
+       2,
+       {"phi-deg", "width", "view", "ids"},
        "  graph CSPACE GRAPH --phi-deg D\n"
        "                              the Cf-graph of the slab holding D over its slice (drawn as\n"
        "                              by slice): the Cf-nodes of the slab's prisms at their (x, y)\n"
        "                              and its Cf-arcs as straight segments (a projection)\n",
        RunGraph},
-      {"config", "CSPACE", 1, {"config", "velocity", "uncertainty-scale", "width"},
+      {"config",
+       "CSPACE",
+       1,
+       {"config", "velocity", "uncertainty-scale", "width"},
        "  config CSPACE --config X,Y,PHI_DEG --velocity VX,VY,WZ_DEG_S\n"
        "                              one Configuration-Evaluation (as motion-eval): M at the\n"
        "                              observed configuration, the commanded velocity, each\n"
@@ -249,14 +266,20 @@ const std::vector<Command>& Commands() {
        "                              configuration (green compliant, red not) and each contact's\n"
        "                              force domain as a wedge of reaction directions\n",
        RunConfig},
-      {"execution", "TRACE", 1, {"trial", "width"},
+      {"execution",
+       "TRACE",
+       1,
+       {"trial", "width"},
        "  execution TRACE [--trial K]  one trial kept by execute (--keep) as an SVG animation:\n"
        "                              M moving at its real configuration over the static objects,\n"
        "                              the measured force as an arrow, and below a plot of |F| and\n"
        "                              of the distance to the world's goal over time with the\n"
        "                              motion boundaries and the outcome (default: the first kept)\n",
        RunExecution},
-      {"trials", "TRACE", 1, {"around", "width"},
+      {"trials",
+       "TRACE",
+       1,
+       {"around", "width"},
        "  trials TRACE [--around goal|task]\n"
        "                              the final real positions of all trials coloured by outcome\n"
        "                              (M's outline for the first 200), the world goals as crosses,\n"

@@ -32,7 +32,10 @@ int main(int argc, char** argv) {
   spec.options = {
       {"listen", 0, "ADDRESS", "where to listen: unix:PATH or tcp:HOST:PORT (required)", ""},
       {"seed", 0, "S", "added to every trial's world seed", "0"},
-      {"uncertainty-scale", 0, "K", "serve worlds drawn at the task's uncertainty times K (as plan-synth and execute --uncertainty-scale; the handshake's task digest names the scaled task)", "1"},
+      {"uncertainty-scale", 0, "K",
+       "serve worlds drawn at the task's uncertainty times K (as plan-synth and execute --uncertainty-scale; the "
+       "handshake's task digest names the scaled task)",
+       "1"},
   };
   return fmp::RunTool(spec, argc, argv, [&](const fmp::Args& args) {
     if (!args.Has("listen")) fmp::UsageError("--listen ADDRESS is required");
@@ -45,7 +48,8 @@ int main(int argc, char** argv) {
     if (args.Has("uncertainty-scale")) {
       scale = args.GetDouble("uncertainty-scale");
       if (!(scale > 0) || !std::isfinite(scale))
-        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" + args.Get("uncertainty-scale") + "'");
+        fmp::UsageError("option --uncertainty-scale expects a finite factor > 0, got '" +
+                        args.Get("uncertainty-scale") + "'");
     }
     fmp::io::TaskModel task = fmp::io::LoadTask(args.positional()[0]);
     fmp::io::CheckUncertaintyScale(task, scale, "--uncertainty-scale");
@@ -53,9 +57,8 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     fmp::robot_rpc::ServeUntilSignal(task, address, options, [&](const std::string& bound) {
       if (!args.quiet())
-        std::cerr << spec.name << ": listening on " << bound << " (task "
-                  << fmp::robot_rpc::TaskDigest(task) << ", period "
-                  << fmp::robot_rpc::TaskPeriod(task) << " s)" << std::endl;
+        std::cerr << spec.name << ": listening on " << bound << " (task " << fmp::robot_rpc::TaskDigest(task)
+                  << ", period " << fmp::robot_rpc::TaskPeriod(task) << " s)" << std::endl;
     });
     if (args.verbose()) std::cerr << spec.name << ": stopped\n";
     return 0;

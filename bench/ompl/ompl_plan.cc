@@ -24,17 +24,6 @@
 //               roadmap in one thread and searches it in a second)
 //   kpiece1     KPIECE, Sucan and Kavraki, WAFR 2008 (SE2's default projection on (x, y))
 //   bitstar     BIT*, Gammell, Srinivasa and Barfoot, ICRA 2015
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <ctime>
-#include <iostream>
-#include <limits>
-#include <memory>
-#include <string>
-
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -46,6 +35,17 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
 
 #include "common/cli.h"
 #include "common/error.h"
@@ -61,18 +61,18 @@ namespace og = ompl::geometric;
 struct OmplPlanOptions {
   std::string planner = "rrtconnect";  // rrtconnect | prm | kpiece1 | bitstar
   double time_limit_s = 20;
-  bool cpu_clock = false;               // the limit and the time in process CPU time, not wall
-  unsigned long seed = 1;               // >= 1 (OMPL ignores 0)
-  double resolution = 0.01;             // fraction of the space's maximum extent (OMPL default)
-  bool sample_phi_in_range = true;      // uniform samples with phi in the task's range
-  double step_q_mm = 0.01;              // spacing of the written path, in q
+  bool cpu_clock = false;           // the limit and the time in process CPU time, not wall
+  unsigned long seed = 1;           // >= 1 (OMPL ignores 0)
+  double resolution = 0.01;         // fraction of the space's maximum extent (OMPL default)
+  bool sample_phi_in_range = true;  // uniform samples with phi in the task's range
+  double step_q_mm = 0.01;          // spacing of the written path, in q
   bool verbose = false;
 };
 
 struct OmplPlanResult {
-  std::string status;  // solved | timeout | approximate
-  double time_s = 0;   // time of SimpleSetup::solve (setup included), on the chosen clock
-  double wall_s = 0, cpu_s = 0;  // the same on both clocks
+  std::string status;             // solved | timeout | approximate
+  double time_s = 0;              // time of SimpleSetup::solve (setup included), on the chosen clock
+  double wall_s = 0, cpu_s = 0;   // the same on both clocks
   double path_length_q_mm = NAN;  // length in q of the (exact or approximate) solution
   long states_checked = 0;        // calls of the state validity checker
   std::string path_text;          // interpolated solution, lines "x y phi", when solved
@@ -83,12 +83,10 @@ namespace {
 // Sends OMPL's messages to stderr (its default handler prints information on stdout).
 class StderrOutputHandler : public ompl::msg::OutputHandler {
  public:
-  void log(const std::string& text, ompl::msg::LogLevel level, const char* filename,
-           int line) override {
+  void log(const std::string& text, ompl::msg::LogLevel level, const char* filename, int line) override {
     static const char* kNames[] = {"debug", "info", "warning", "error"};
     int i = static_cast<int>(level);
-    std::cerr << "ompl-plan: ompl " << (i >= 0 && i < 4 ? kNames[i] : "message") << ": " << text
-              << "\n";
+    std::cerr << "ompl-plan: ompl " << (i >= 0 && i < 4 ? kNames[i] : "message") << ": " << text << "\n";
   }
 };
 
@@ -96,18 +94,13 @@ class StderrOutputHandler : public ompl::msg::OutputHandler {
 // near a state or around it is SE2's default (the validity checker rejects what leaves the range).
 class PhiRangeSampler : public ob::StateSampler {
  public:
-  PhiRangeSampler(const ob::StateSpace* space, ob::StateSamplerPtr se2_default, double phi_min,
-                  double phi_max)
-      : ob::StateSampler(space),
-        default_(std::move(se2_default)),
-        phi_min_(phi_min),
-        phi_max_(phi_max) {}
+  PhiRangeSampler(const ob::StateSpace* space, ob::StateSamplerPtr se2_default, double phi_min, double phi_max)
+      : ob::StateSampler(space), default_(std::move(se2_default)), phi_min_(phi_min), phi_max_(phi_max) {}
 
   void sampleUniform(ob::State* state) override {
     const auto& bounds = space_->as<ob::SE2StateSpace>()->getBounds();
     auto* se2 = state->as<ob::SE2StateSpace::StateType>();
-    se2->setXY(rng_.uniformReal(bounds.low[0], bounds.high[0]),
-               rng_.uniformReal(bounds.low[1], bounds.high[1]));
+    se2->setXY(rng_.uniformReal(bounds.low[0], bounds.high[0]), rng_.uniformReal(bounds.low[1], bounds.high[1]));
     se2->setYaw(rng_.uniformReal(phi_min_, phi_max_));
   }
   void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
@@ -129,8 +122,7 @@ class PhiRangeSE2StateSpace : public ob::SE2StateSpace {
  public:
   PhiRangeSE2StateSpace(double phi_min, double phi_max) : phi_min_(phi_min), phi_max_(phi_max) {}
   ob::StateSamplerPtr allocDefaultStateSampler() const override {
-    return std::make_shared<PhiRangeSampler>(this, ob::SE2StateSpace::allocDefaultStateSampler(),
-                                             phi_min_, phi_max_);
+    return std::make_shared<PhiRangeSampler>(this, ob::SE2StateSpace::allocDefaultStateSampler(), phi_min_, phi_max_);
   }
 
  private:
@@ -153,8 +145,7 @@ geometry::Pose PoseOf(const ob::State* state) {
 // interpolates).
 double SegmentLengthQ(const geometry::Pose& a, const geometry::Pose& b, double rho) {
   double dphi = std::remainder(b.phi_rad - a.phi_rad, 2 * M_PI);
-  return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) +
-                   rho * dphi * rho * dphi);
+  return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + rho * dphi * rho * dphi);
 }
 
 ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -193,8 +184,7 @@ OmplPlanResult RunOmplPlan(const io::TaskModel& task, const OmplPlanOptions& opt
   setup.setStateValidityChecker([&task, &checked](const ob::State* state) {
     checked.fetch_add(1, std::memory_order_relaxed);
     geometry::Pose pose = PoseOf(state);
-    return io::InsideWorkspace(task, pose) &&
-           io::CheckPlacement(task, pose).state == io::PlacementCheck::State::kFree;
+    return io::InsideWorkspace(task, pose) && io::CheckPlacement(task, pose).state == io::PlacementCheck::State::kFree;
   });
   ob::SpaceInformationPtr si = setup.getSpaceInformation();
   si->setStateValidityCheckingResolution(options.resolution);
@@ -217,8 +207,8 @@ OmplPlanResult RunOmplPlan(const io::TaskModel& task, const OmplPlanOptions& opt
   ob::PlannerStatus status;
   if (options.cpu_clock) {
     double limit = options.time_limit_s;
-    status = setup.solve(ob::PlannerTerminationCondition(
-        [cpu0, limit] { return ProcessCpuSeconds() - cpu0 >= limit; }));
+    status =
+        setup.solve(ob::PlannerTerminationCondition([cpu0, limit] { return ProcessCpuSeconds() - cpu0 >= limit; }));
   } else {
     status = setup.solve(options.time_limit_s);
   }
@@ -231,16 +221,18 @@ OmplPlanResult RunOmplPlan(const io::TaskModel& task, const OmplPlanOptions& opt
   result.time_s = options.cpu_clock ? result.cpu_s : result.wall_s;
   result.states_checked = checked.load();
   if (options.verbose)
-    std::cerr << "ompl-plan: state space extent " << Num(space->getMaximumExtent())
-              << " (|dxy| + rho |dphi|, rho " << Num(task.rho_mm_per_rad)
-              << " mm/rad); states checked along a motion at most "
-              << Num(space->getLongestValidSegmentLength()) << " apart (resolution "
-              << Num(options.resolution) << "); planner status " << status.asString() << "; "
-              << Num(result.wall_s) << " s wall, " << Num(result.cpu_s) << " s cpu\n";
+    std::cerr << "ompl-plan: state space extent " << Num(space->getMaximumExtent()) << " (|dxy| + rho |dphi|, rho "
+              << Num(task.rho_mm_per_rad) << " mm/rad); states checked along a motion at most "
+              << Num(space->getLongestValidSegmentLength()) << " apart (resolution " << Num(options.resolution)
+              << "); planner status " << status.asString() << "; " << Num(result.wall_s) << " s wall, "
+              << Num(result.cpu_s) << " s cpu\n";
 
-  if (status == ob::PlannerStatus::EXACT_SOLUTION) result.status = "solved";
-  else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION) result.status = "approximate";
-  else if (status == ob::PlannerStatus::TIMEOUT) result.status = "timeout";
+  if (status == ob::PlannerStatus::EXACT_SOLUTION)
+    result.status = "solved";
+  else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+    result.status = "approximate";
+  else if (status == ob::PlannerStatus::TIMEOUT)
+    result.status = "timeout";
   else
     throw Error(ExitCode::kInternal, task.path, "ompl planner failed: " + status.asString());
   if (!setup.haveSolutionPath()) return result;
@@ -295,13 +287,10 @@ int main(int argc, char** argv) {
   spec.options = {
       {"planner", 0, "NAME", "rrtconnect, prm, kpiece1 or bitstar", "rrtconnect"},
       {"time-limit", 0, "S", "planning time limit, seconds", "20"},
-      {"clock", 0, "CLOCK", "wall (OMPL's usual) or cpu (the process's CPU time, all threads)",
-       "wall"},
+      {"clock", 0, "CLOCK", "wall (OMPL's usual) or cpu (the process's CPU time, all threads)", "wall"},
       {"seed", 0, "N", "seed of OMPL's random generators (ompl::RNG::setSeed), N >= 1", "1"},
-      {"resolution", 0, "F", "check states along a motion at most F x the space's extent apart",
-       "0.01"},
-      {"phi-sampling", 0, "MODE", "range (uniform samples draw phi in the task's range) or circle",
-       "range"},
+      {"resolution", 0, "F", "check states along a motion at most F x the space's extent apart", "0.01"},
+      {"phi-sampling", 0, "MODE", "range (uniform samples draw phi in the task's range) or circle", "range"},
       {"step", 0, "MM", "spacing in q of the states written with -o", "0.01"},
   };
   return fmp::RunTool(spec, argc, argv, [](const fmp::Args& args) {
@@ -310,8 +299,7 @@ int main(int argc, char** argv) {
     options.time_limit_s = args.GetDouble("time-limit");
     long seed = args.GetInt("seed");
     std::string clock = args.Get("clock");
-    if (clock != "wall" && clock != "cpu")
-      fmp::UsageError("option --clock expects wall or cpu, got '" + clock + "'");
+    if (clock != "wall" && clock != "cpu") fmp::UsageError("option --clock expects wall or cpu, got '" + clock + "'");
     options.cpu_clock = clock == "cpu";
     options.resolution = args.GetDouble("resolution");
     std::string phi_sampling = args.Get("phi-sampling");
@@ -326,17 +314,15 @@ int main(int argc, char** argv) {
     if (phi_sampling != "range" && phi_sampling != "circle")
       fmp::UsageError("option --phi-sampling expects range or circle, got '" + phi_sampling + "'");
     options.sample_phi_in_range = phi_sampling == "range";
-    if (!(options.step_q_mm > 0))
-      fmp::UsageError("option --step expects MM > 0, got " + fmp::Num(options.step_q_mm));
+    if (!(options.step_q_mm > 0)) fmp::UsageError("option --step expects MM > 0, got " + fmp::Num(options.step_q_mm));
 
     fmp::io::TaskModel task = fmp::io::LoadTask(args.positional()[0]);
     fmp::bench::OmplPlanResult result = fmp::bench::RunOmplPlan(task, options);
     if (result.status == "solved" && args.output() != "-")
       fmp::io::WriteFileAtomically(args.output(), result.path_text);
     char line[256];
-    std::snprintf(line, sizeof line, "%s %s %.6f %.6g %ld\n", options.planner.c_str(),
-                  result.status.c_str(), result.time_s, result.path_length_q_mm,
-                  result.states_checked);
+    std::snprintf(line, sizeof line, "%s %s %.6f %.6g %ld\n", options.planner.c_str(), result.status.c_str(),
+                  result.time_s, result.path_length_q_mm, result.states_checked);
     std::cout << line;
     return result.status == "solved" ? 0 : fmp::ToInt(fmp::ExitCode::kNoPlan);
   });

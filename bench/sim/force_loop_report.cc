@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
   std::printf("## Poles\n\n");
   PrintPoles("seed preset (kp 1266, ki 920.6, kd 20.6), k_m = k_hat", thesis);
   sim::StepResponse ts = sim::SimulateStep(thesis, 5.0, 400);
-  std::printf("seed preset step: %s after %zu periods\n\n", ts.diverged ? "diverged" : "bounded",
-              ts.force_n.size());
+  std::printf("seed preset step: %s after %zu periods\n\n", ts.diverged ? "diverged" : "bounded", ts.force_n.size());
   sim::ForceLoopParams scaled = thesis;
   scaled.kp *= 1e-3, scaled.ki *= 1e-3, scaled.kd *= 1e-3;
   PrintPoles("seed preset with gains / 1000 (k_m in N/m)", scaled);
@@ -117,8 +116,7 @@ int main(int argc, char** argv) {
   sim::ForceLoopParams m = d;
   m.stiffness_n_mm = 1.7 * m.stiffness_estimate_n_mm;
   sim::StepResponse sm = sim::SimulateStep(m, 5.0, 63);
-  std::printf("\ndefault: overshoot %.2e, settling %.3f s, final %.6f N\n", s.overshoot,
-              s.settling_s, s.final_n);
+  std::printf("\ndefault: overshoot %.2e, settling %.3f s, final %.6f N\n", s.overshoot, s.settling_s, s.final_n);
   if (argc > 1) {
     std::ofstream out(argv[1]);
     out << Svg(s, sm, 5.0);

@@ -9,12 +9,13 @@
 // speed, toward the hole's axis and back to the goal orientation), through contact with the
 // block's top, the fall into the hole, sliding down its wall, to the hole's bottom. Each insertion
 // is timed R times in thread CPU time (the best is kept; one thread). Prints one Markdown table.
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <time.h>
 
 #include "io/task.h"
 #include "sim/physics.h"
@@ -77,10 +78,14 @@ int main(int argc, char** argv) {
   unsigned long long seed = 1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--worlds" && i + 1 < argc) worlds = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (!a.empty() && a[0] != '-') task_path = a;
+    if (a == "--worlds" && i + 1 < argc)
+      worlds = std::atoi(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::atoi(argv[++i]);
+    else if (!a.empty() && a[0] != '-')
+      task_path = a;
     else {
       std::fprintf(stderr, "sim-bench: error: unknown option '%s'\n", a.c_str());
       return 2;
@@ -88,7 +93,10 @@ int main(int argc, char** argv) {
   }
   io::TaskModel task = io::LoadTask(task_path);
   double speed = task.proto.control().nominal_speed_mm_s() > 0 ? task.proto.control().nominal_speed_mm_s() : 5.0;
-  std::printf("| seed | periods | in contact | sub-steps | events | end above goal along the axis (mm) | max depth (mm) | stalled | best of %d (ms) | periods/s |\n", repeats);
+  std::printf(
+      "| seed | periods | in contact | sub-steps | events | end above goal along the axis (mm) | max depth (mm) | "
+      "stalled | best of %d (ms) | periods/s |\n",
+      repeats);
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   double total_s = 0, worst_ms = 0;
   long total_periods = 0;
@@ -105,10 +113,9 @@ int main(int argc, char** argv) {
     worst_ms = std::max(worst_ms, 1e3 * best.seconds);
     std::printf("| %llu | %d | %d | %d | %d | %.6f | %.2g | %s | %.3f | %.0f |\n", seed + i, best.periods,
                 best.contact_periods, best.sub_steps, best.events, best.final_dy, best.max_depth,
-                best.stalled ? "yes" : "no",
-                1e3 * best.seconds, best.periods / best.seconds);
+                best.stalled ? "yes" : "no", 1e3 * best.seconds, best.periods / best.seconds);
   }
-  std::printf("\nmean insertion %.3f ms, worst %.3f ms, %.0f periods/s over %d worlds\n",
-              1e3 * total_s / worlds, worst_ms, total_periods / total_s, worlds);
+  std::printf("\nmean insertion %.3f ms, worst %.3f ms, %.0f periods/s over %d worlds\n", 1e3 * total_s / worlds,
+              worst_ms, total_periods / total_s, worlds);
   return 0;
 }

@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "common/temp_file.h"
-
 #include "fmp_version.h"
 
 namespace fmp {
@@ -48,14 +47,12 @@ long GetIntImpl(const std::string& name, const std::string& text, long lo, long 
   if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])) || *end != '\0')
     UsageError("option --" + name + " expects an integer, got '" + text + "'");
   if (errno == ERANGE || value < lo || value > hi)
-    UsageError("option --" + name + " expects an integer from " + std::to_string(lo) + " to " +
-               std::to_string(hi) + ", got '" + text + "'");
+    UsageError("option --" + name + " expects an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
+               ", got '" + text + "'");
   return value;
 }
 
-long Args::GetInt(const std::string& name, long lo, long hi) const {
-  return GetIntImpl(name, Get(name), lo, hi);
-}
+long Args::GetInt(const std::string& name, long lo, long hi) const { return GetIntImpl(name, Get(name), lo, hi); }
 
 std::vector<std::pair<std::string, std::string>> Args::Effective() const {
   std::vector<std::pair<std::string, std::string>> out;
@@ -79,8 +76,7 @@ std::vector<OptionSpec> StandardOptions(const ToolSpec& spec) {
       {"quiet", 0, "", "print nothing but errors and warnings", ""},
       {"list-inputs", 0, "", "print the input files one per line and exit", ""},
   };
-  if (spec.has_output)
-    std_opts.push_back({"output", 'o', "FILE", "write the result to FILE ('-': stdout)", "-"});
+  if (spec.has_output) std_opts.push_back({"output", 'o', "FILE", "write the result to FILE ('-': stdout)", "-"});
   return std_opts;
 }
 
@@ -95,11 +91,12 @@ void PrintHelp(const ToolSpec& spec) {
       left += "--" + o.long_name;
       if (!o.value_name.empty()) left += " " + o.value_name;
       out << left;
-      if (left.size() < 28) out << std::string(28 - left.size(), ' ');
-      else out << "\n" << std::string(28, ' ');
+      if (left.size() < 28)
+        out << std::string(28 - left.size(), ' ');
+      else
+        out << "\n" << std::string(28, ' ');
       out << o.help;
-      if (!o.default_value.empty() && o.long_name != "output")
-        out << " (default " << o.default_value << ")";
+      if (!o.default_value.empty() && o.long_name != "output") out << " (default " << o.default_value << ")";
       out << "\n";
     }
   };
@@ -174,8 +171,7 @@ struct CommandLine {
 
 // One option argument argv[*i] ('-x', '--name', '--name=value'): its spec and value (the next
 // argument for an option that takes one; *i moves past it).
-const OptionSpec& ParseOption(const std::vector<OptionSpec>& all, int argc, char** argv, int* i,
-                              std::string* value) {
+const OptionSpec& ParseOption(const std::vector<OptionSpec>& all, int argc, char** argv, int* i, std::string* value) {
   const std::string a = argv[*i];
   const OptionSpec* o = nullptr;
   bool has_inline_value = false;
@@ -227,10 +223,14 @@ CommandLine ParseArguments(const ToolSpec& spec, int argc, char** argv) {
       cl.ask = o.long_name == "help" ? CommandLine::Ask::kHelp : CommandLine::Ask::kVersion;
       return cl;
     }
-    if (o.long_name == "verbose") cl.verbose = true;
-    else if (o.long_name == "quiet") cl.quiet = true;
-    else if (o.long_name == "output") cl.output = value, cl.output_given = true;
-    else cl.values[o.long_name] = value;
+    if (o.long_name == "verbose")
+      cl.verbose = true;
+    else if (o.long_name == "quiet")
+      cl.quiet = true;
+    else if (o.long_name == "output")
+      cl.output = value, cl.output_given = true;
+    else
+      cl.values[o.long_name] = value;
   }
   return cl;
 }
@@ -245,8 +245,7 @@ void CheckArgumentCount(const ToolSpec& spec, const std::vector<std::string>& po
 
 }  // namespace
 
-int RunTool(const ToolSpec& spec, int argc, char** argv,
-            const std::function<int(const Args&)>& body) {
+int RunTool(const ToolSpec& spec, int argc, char** argv, const std::function<int(const Args&)>& body) {
   SetToolName(spec.name);
   InstallSignalCleanup();
   std::vector<std::string> inputs;  // known once the arguments are parsed
@@ -289,8 +288,7 @@ int RunTool(const ToolSpec& spec, int argc, char** argv,
     std::cerr << FormatDiagnostic(spec.name, "error", file, e.what()) << "\n";
     return ToInt(e.code());
   } catch (const std::exception& e) {
-    std::cerr << FormatDiagnostic(spec.name, "error", InputsText(inputs),
-                                  std::string("internal error: ") + e.what())
+    std::cerr << FormatDiagnostic(spec.name, "error", InputsText(inputs), std::string("internal error: ") + e.what())
               << "\n";
     return ToInt(ExitCode::kInternal);
   }

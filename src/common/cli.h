@@ -19,21 +19,21 @@
 namespace fmp {
 
 struct OptionSpec {
-  std::string long_name;      // without dashes, e.g. "phi-deg"
-  char short_name = 0;        // 0: none
-  std::string value_name;     // empty: a flag without value
+  std::string long_name;   // without dashes, e.g. "phi-deg"
+  char short_name = 0;     // 0: none
+  std::string value_name;  // empty: a flag without value
   std::string help;
   std::string default_value;  // shown in --help and returned by Get() when absent
 };
 
 struct ToolSpec {
-  std::string name;          // e.g. "task-check"
-  std::string summary;       // one line
-  std::string usage;         // e.g. "[options] TASK"
-  std::string description;   // free text after the usage, may be empty
+  std::string name;         // e.g. "task-check"
+  std::string summary;      // one line
+  std::string usage;        // e.g. "[options] TASK"
+  std::string description;  // free text after the usage, may be empty
   int min_positional = 0;
-  int max_positional = 0;    // -1: unbounded
-  bool has_output = false;   // whether -o/--output applies
+  int max_positional = 0;           // -1: unbounded
+  bool has_output = false;          // whether -o/--output applies
   std::vector<OptionSpec> options;  // tool-specific options
   // Which positional arguments are input files (for --list-inputs). Default: all of them.
   std::function<std::vector<std::string>(const std::vector<std::string>&)> inputs_of;
@@ -69,8 +69,7 @@ class Args {
 
 // Parses argv against spec, handles the standard options, runs body and maps fmp::Error (and any
 // other exception, as an internal error) to a diagnostic and exit code.
-int RunTool(const ToolSpec& spec, int argc, char** argv,
-            const std::function<int(const Args&)>& body);
+int RunTool(const ToolSpec& spec, int argc, char** argv, const std::function<int(const Args&)>& body);
 
 // Throws a usage error (exit code 1).
 [[noreturn]] void UsageError(const std::string& message);

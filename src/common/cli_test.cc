@@ -36,8 +36,9 @@ struct ToolRun {
   Args args;  // a copy of what the body saw
 };
 
-ToolRun RunDemo(const ToolSpec& spec, std::vector<std::string> argv,
-            const std::function<int(const Args&)>& body = [](const Args&) { return 0; }) {
+ToolRun RunDemo(
+    const ToolSpec& spec, std::vector<std::string> argv,
+    const std::function<int(const Args&)>& body = [](const Args&) { return 0; }) {
   argv.insert(argv.begin(), "demo");
   std::vector<char*> raw;
   for (std::string& a : argv) raw.push_back(a.data());
@@ -192,9 +193,8 @@ TEST(RunToolTest, ErrorsFromTheBody) {
   });
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "demo: error: in.txtpb: field 'x' is nan; numbers must be finite\n");
-  r = RunDemo(DemoSpec(), {"in"}, [](const Args&) -> int {
-    throw Error(ExitCode::kLineageMismatch, "", "no file named");
-  });
+  r = RunDemo(DemoSpec(), {"in"},
+              [](const Args&) -> int { throw Error(ExitCode::kLineageMismatch, "", "no file named"); });
   EXPECT_EQ(r.code, 5);
   EXPECT_EQ(r.err, "demo: error: no file named\n");
   r = RunDemo(DemoSpec(), {"in"}, [](const Args&) -> int { throw std::logic_error("boom"); });

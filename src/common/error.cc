@@ -11,8 +11,8 @@ std::string& ToolNameStorage() {
 }
 }  // namespace
 
-std::string FormatDiagnostic(const std::string& tool, const std::string& severity,
-                             const std::string& file, const std::string& message) {
+std::string FormatDiagnostic(const std::string& tool, const std::string& severity, const std::string& file,
+                             const std::string& message) {
   std::string out = tool + ": " + severity + ": ";
   if (!file.empty()) out += file + ": ";
   out += message;

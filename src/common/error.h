@@ -26,8 +26,8 @@ class Error : public std::runtime_error {
 };
 
 // Formats `tool: severity: file: message` (the file part omitted when empty).
-std::string FormatDiagnostic(const std::string& tool, const std::string& severity,
-                             const std::string& file, const std::string& message);
+std::string FormatDiagnostic(const std::string& tool, const std::string& severity, const std::string& file,
+                             const std::string& message);
 
 // Prints a warning on stderr in the diagnostic format.
 void Warn(const std::string& tool, const std::string& file, const std::string& message);

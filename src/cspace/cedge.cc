@@ -56,9 +56,7 @@ bool SolveFaces(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
 // determinant (the vertex stays in the bounded workspace), so by l'Hopital's rule the limit is the
 // ratio of their derivatives. Without it a section at such a boundary has NaN vertices (and
 // the slab-overlap nodes NaN coordinates).
-bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) {
-  return SolveFacesLimit(a, b, Angle(phi), p);
-}
+bool SolveFacesLimit(const Face& a, const Face& b, double phi, Vec2* p) { return SolveFacesLimit(a, b, Angle(phi), p); }
 
 bool SolveFacesLimit(const Face& a, const Face& b, const Angle& phi, Vec2* p) {
   const double c = phi.cos, s = phi.sin;
@@ -192,11 +190,12 @@ std::string CEdgeMismatch(const Model& model, const fmp::v1::CEdge& e) {
              " contacts of its task";
   const ContactDef& ca = model.contacts()[e.contact_a()];
   const ContactDef& cb = model.contacts()[e.contact_b()];
-  const int bounds = (ca.proto.type() == fmp::v1::Contact::TYPE_BOUND) + (cb.proto.type() == fmp::v1::Contact::TYPE_BOUND);
-  const bool kind_fits = bounds == 2   ? e.kind() == fmp::v1::CEdge::KIND_BOUND_CORNER
-                         : bounds == 1 ? e.kind() == fmp::v1::CEdge::KIND_FACE_BOUND
-                                       : e.kind() == fmp::v1::CEdge::KIND_VERTEX_VERTEX ||
-                                             e.kind() == fmp::v1::CEdge::KIND_FACE_FACE;
+  const int bounds =
+      (ca.proto.type() == fmp::v1::Contact::TYPE_BOUND) + (cb.proto.type() == fmp::v1::Contact::TYPE_BOUND);
+  const bool kind_fits =
+      bounds == 2   ? e.kind() == fmp::v1::CEdge::KIND_BOUND_CORNER
+      : bounds == 1 ? e.kind() == fmp::v1::CEdge::KIND_FACE_BOUND
+                    : e.kind() == fmp::v1::CEdge::KIND_VERTEX_VERTEX || e.kind() == fmp::v1::CEdge::KIND_FACE_FACE;
   if (!kind_fits)
     return "kind " + fmp::v1::CEdge::Kind_Name(e.kind()) + " does not fit contacts " + std::to_string(e.contact_a()) +
            " and " + std::to_string(e.contact_b()) + " (" + std::to_string(bounds) + " of them workspace bounds)";

@@ -41,8 +41,10 @@ SliceAt Slice(const Model& model, double phi, long* count) {
 double BisectStructure(const Model& model, double x0, double x1, const std::vector<std::string>& s0, long* count) {
   while (std::fabs(x1 - x0) > kBisectPhi) {
     double m = 0.5 * (x0 + x1);
-    if (Slice(model, m, count).structure == s0) x0 = m;
-    else x1 = m;
+    if (Slice(model, m, count).structure == s0)
+      x0 = m;
+    else
+      x1 = m;
   }
   return 0.5 * (x0 + x1);
 }
@@ -81,12 +83,13 @@ class Progress {
 };
 
 // Signed area of the triangle of three C-edges at phi, in the task-local frame.
-double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, const std::array<int, 3>& tri,
-                    double phi, double* longest2 = nullptr, double* coord = nullptr) {
+double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, const std::array<int, 3>& tri, double phi,
+                    double* longest2 = nullptr, double* coord = nullptr) {
   Vec2 p0 = EvaluateLocal(model, cedges[tri[0]], phi), p1 = EvaluateLocal(model, cedges[tri[1]], phi),
        p2 = EvaluateLocal(model, cedges[tri[2]], phi);
   if (longest2)
-    *longest2 = std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1), geometry::Dot(p0 - p2, p0 - p2)});
+    *longest2 =
+        std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1), geometry::Dot(p0 - p2, p0 - p2)});
   if (coord) *coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
   return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
 }
@@ -104,8 +107,7 @@ struct Interval {
 
 class Builder {
  public:
-  Builder(const io::TaskModel& task, const BuildOptions& options)
-      : task_(task), model_(task), options_(options) {}
+  Builder(const io::TaskModel& task, const BuildOptions& options) : task_(task), model_(task), options_(options) {}
 
   fmp::v1::CSpace Run() {
     out_.mutable_task()->CopyFrom(task_.proto);
@@ -139,8 +141,8 @@ class Builder {
                 << " roots, " << cstats.triple_events << " triple events)\n";
     std::vector<Interval> work;
     for (size_t k = 0; k + 1 < cands.size(); ++k)
-      work.push_back({cands[k].phi, cands[k + 1].phi, cands[k].kind, cands[k + 1].kind, cands[k].contacts,
-                      cands[k + 1].contacts});
+      work.push_back(
+          {cands[k].phi, cands[k + 1].phi, cands[k].kind, cands[k + 1].kind, cands[k].contacts, cands[k + 1].contacts});
     // Process left to right; a split pushes the right part back to be processed next.
     std::reverse(work.begin(), work.end());
     while (!work.empty()) {
@@ -149,8 +151,9 @@ class Builder {
       progress.Show(iv.a, out_.slabs_size(), out_.prisms_size());
       if (options_.max_prisms > 0 && out_.prisms_size() > options_.max_prisms)
         throw Error(ExitCode::kDataError, task_.path,
-                    "the decomposition has more than " + std::to_string(options_.max_prisms) +
-                        " C-prisms after " + std::to_string(out_.slabs_size()) + " slabs (the budget --max-prisms); raise --max-prisms to build it");
+                    "the decomposition has more than " + std::to_string(options_.max_prisms) + " C-prisms after " +
+                        std::to_string(out_.slabs_size()) +
+                        " slabs (the budget --max-prisms); raise --max-prisms to build it");
       Interval right;
       if (ProcessSlab(iv, &right)) continue;
       work.push_back(right);
@@ -170,8 +173,8 @@ class Builder {
     }
     progress.Done();
     if (options_.verbose)
-      std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_
-                << " slab ends probed" << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
+      std::cerr << "cspace-build: " << slices_ << " exact slices computed (" << structure_probes_ << " slab ends probed"
+                << (options_.verify_slabs ? ", every end: --verify-slabs" : "") << ")\n";
     if (options_.verbose && options_.verify_slabs)
       std::cerr << "cspace-build: --verify-slabs: " << band_mismatches_
                 << " exact slices inside kRoundingBand with another structure than their slab; " << cluster_mismatches_
@@ -224,8 +227,10 @@ class Builder {
     return false;
   }
   void CountSplit(bool rounding) {
-    if (rounding) out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
-    else out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
+    if (rounding)
+      out_.mutable_stats()->set_rounding_orientations(out_.stats().rounding_orientations() + 1);
+    else
+      out_.mutable_stats()->set_bisection_orientations(out_.stats().bisection_orientations() + 1);
   }
 
   // Whether the structure near a slab end is compared with the middle by an exact slice. The
@@ -280,7 +285,8 @@ class Builder {
       for (const Parallel& par : parallel_) {
         if (std::fabs(end - par.phi) > kRoundingBand) continue;
         std::vector<double> offsets;
-        for (int k = 0; k < kBandProbes; ++k) offsets.push_back(kRoundingBand * std::pow(10.0, -0.5 - k));  // 3.2e-8, 3.2e-9 rad
+        for (int k = 0; k < kBandProbes; ++k)
+          offsets.push_back(kRoundingBand * std::pow(10.0, -0.5 - k));  // 3.2e-8, 3.2e-9 rad
         if (par.rad > 0) offsets.push_back(1.5 * par.rad);
         for (double off : offsets) {
           const double x = par.phi + dir * off;
@@ -328,9 +334,8 @@ class Builder {
       const bool rounding = NearParallel(split);
       CountSplit(rounding);
       if (options_.verbose)
-        std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", "
-                  << iv.b << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "")
-                  << "\n";
+        std::cerr << "cspace-build: structure changes at phi " << split << " inside slab [" << iv.a << ", " << iv.b
+                  << "], found by bisection" << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
       *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_BISECTION, iv.kind_b, {}, iv.contacts_b};
       return true;
     }
@@ -360,8 +365,8 @@ class Builder {
         continue;
       }
       if (!(std::fabs(a) <= bound))
-        throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) +
-                               " has area " + Num(a) + " (task-local), longest side^2 " + Num(scale));
+        throw std::logic_error("cspace: a triangle of the mid-slab slice at phi " + std::to_string(mid) + " has area " +
+                               Num(a) + " (task-local), longest side^2 " + Num(scale));
       out_.mutable_stats()->set_sliver_triangles(out_.stats().sliver_triangles() + 1);
     }
     triangles->swap(kept);
@@ -450,7 +455,8 @@ class Builder {
     const double width = iv.b - iv.a;
     for (const auto& tri : triangles) {
       auto area = [&](double phi) { return TriangleArea(model_, cedges, tri, phi); };
-      std::vector<double> roots = TriangleAreaRoots(model_, {&cedges[tri[0]], &cedges[tri[1]], &cedges[tri[2]]}, iv.a, iv.b);
+      std::vector<double> roots =
+          TriangleAreaRoots(model_, {&cedges[tri[0]], &cedges[tri[1]], &cedges[tri[2]]}, iv.a, iv.b);
       std::vector<double> probes;  // one between each two consecutive roots (and the ends)
       std::vector<double> cuts{iv.a};
       for (double r : roots) cuts.push_back(r);
@@ -461,7 +467,8 @@ class Builder {
         if (pass == 1) {
           xs.clear();
           for (int k = 1; k <= kAreaSamples / 2; ++k)
-            for (int dir = -1; dir <= 1; dir += 2) xs.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
+            for (int dir = -1; dir <= 1; dir += 2)
+              xs.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
         }
         // From the middle outwards, so that the split is the first sign change on each side.
         std::sort(xs.begin(), xs.end(), [&](double x, double y) { return std::fabs(x - mid) < std::fabs(y - mid); });
@@ -470,8 +477,10 @@ class Builder {
           double good = mid, bad = x;
           while (std::fabs(bad - good) > kBisectTrianglePhi) {
             double m2 = 0.5 * (good + bad);
-            if (area(m2) > 0) good = m2;
-            else bad = m2;
+            if (area(m2) > 0)
+              good = m2;
+            else
+              bad = m2;
           }
           double split = 0.5 * (good + bad);
           if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) continue;
@@ -479,8 +488,8 @@ class Builder {
             const bool rounding = NearParallel(split);
             CountSplit(rounding);
             if (options_.verbose)
-              std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", " << iv.b
-                        << "], found by the fixed samples, not by its area's roots"
+              std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", "
+                        << iv.b << "], found by the fixed samples, not by its area's roots"
                         << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
           }
           out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
@@ -518,8 +527,7 @@ class Builder {
                   fmp::v1::Adjacency::KIND_WRAP);
   }
 
-  void ConnectPair(const Sections& sections, int s, int t, double phi_s, double phi_t,
-                   fmp::v1::Adjacency::Kind kind) {
+  void ConnectPair(const Sections& sections, int s, int t, double phi_s, double phi_t, fmp::v1::Adjacency::Kind kind) {
     // Sections of both slabs at the boundary, once each; candidate pairs by bounding boxes, the
     // boxes of t sorted by their left edge.
     struct Section {
@@ -599,9 +607,9 @@ class Builder {
     double Band() const { return std::max(kRoundingBand, rad); }
   };
   std::vector<Parallel> parallel_;
-  long slices_ = 0;  // exact slices computed
-  long structure_probes_ = 0;  // of them, slab ends compared with the middle (ProbeEnd)
-  long band_mismatches_ = 0;   // VerifyBand
+  long slices_ = 0;              // exact slices computed
+  long structure_probes_ = 0;    // of them, slab ends compared with the middle (ProbeEnd)
+  long band_mismatches_ = 0;     // VerifyBand
   long cluster_mismatches_ = 0;  // VerifyBand, inside a certified root cluster
   std::vector<fmp::v1::CriticalKind> begin_kind_;
   std::vector<std::vector<int>> begin_contacts_;

@@ -52,8 +52,7 @@ TEST_P(SweepTest, NoStructuralChangeInsideAnySlab) {
 INSTANTIATE_TEST_SUITE_P(Samples, SweepTest,
                          ::testing::Values("samples/peg-in-hole/task.txtpb", "samples/chamfered-peg-in-hole/task.txtpb",
                                            "samples/block-in-corner/task.txtpb", "samples/l-peg/task.txtpb",
-                                           "samples/pocket-field/task.txtpb",
-                                           "tests/cspace/degenerate/collinear.txtpb",
+                                           "samples/pocket-field/task.txtpb", "tests/cspace/degenerate/collinear.txtpb",
                                            "tests/cspace/degenerate/touching-statics.txtpb",
                                            "tests/cspace/degenerate/parallel-at-range-end.txtpb",
                                            "tests/cspace/degenerate/full-circle.txtpb",
@@ -101,11 +100,12 @@ TEST_P(NearParallelEventTest, TrueEventNextToAParallelOrientationIsKept) {
   EXPECT_EQ(cs.stats().bisection_orientations(), 0) << c.file;
 }
 
-INSTANTIATE_TEST_SUITE_P(Steps, NearParallelEventTest,
-                         ::testing::Values(NearParallelEvent{"tests/cspace/near-parallel/near-parallel-event-3.8e-7.txtpb", -0x1p-40},
-                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.5e-6.txtpb", -0x1p-36},
-                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.9e-6.txtpb", -0x3p-37},
-                                           NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-3.1e-6.txtpb", -0x1p-34}));
+INSTANTIATE_TEST_SUITE_P(
+    Steps, NearParallelEventTest,
+    ::testing::Values(NearParallelEvent{"tests/cspace/near-parallel/near-parallel-event-3.8e-7.txtpb", -0x1p-40},
+                      NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.5e-6.txtpb", -0x1p-36},
+                      NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-1.9e-6.txtpb", -0x3p-37},
+                      NearParallelEvent{"tests/cspace/degenerate/near-parallel-event-3.1e-6.txtpb", -0x1p-34}));
 
 TEST(DecomposeTest, PegInHoleGoalOrientationIsASlabBoundary) {
   // At phi = 0 the peg's sides are parallel to the hole's: a critical orientation, found in closed
@@ -155,8 +155,10 @@ TEST_P(ParallelTest, ParallelOrientationsAreTheAntiparallelEdgePairs) {
           if (!(cross(x0) * cross(x1) < 0)) continue;
           while (x1 - x0 > 1e-13) {
             double mid = 0.5 * (x0 + x1);
-            if (cross(x0) * cross(mid) <= 0) x1 = mid;
-            else x0 = mid;
+            if (cross(x0) * cross(mid) <= 0)
+              x1 = mid;
+            else
+              x0 = mid;
           }
           double root = 0.5 * (x0 + x1);
           if (geometry::Dot(geometry::Rotate(root, e0), es) >= 0 || root - lo < 1e-9 || hi - root < 1e-9) continue;
@@ -171,7 +173,8 @@ TEST_P(ParallelTest, ParallelOrientationsAreTheAntiparallelEdgePairs) {
 
 INSTANTIATE_TEST_SUITE_P(Samples, ParallelTest,
                          ::testing::Values("samples/chamfered-peg-in-hole/task.txtpb", "samples/l-peg/task.txtpb",
-                                           "samples/peg-in-hole/task.txtpb", "tests/cspace/degenerate/full-circle.txtpb"));
+                                           "samples/peg-in-hole/task.txtpb",
+                                           "tests/cspace/degenerate/full-circle.txtpb"));
 
 TEST(DecomposeTest, FullCircleWrapsAround) {
   io::TaskModel task = io::LoadTask(Source("tests/cspace/degenerate/full-circle.txtpb"));
@@ -261,8 +264,10 @@ TEST(EventsTest, TripleRootsMultipleRootAtAParallelOrientationIsExact) {
     auto near = [&](const std::vector<double>& roots) {
       std::vector<double> out;
       for (double r : roots)
-        if (std::fabs(r - phi0) < 1e-3) out.push_back(r);
-        else EXPECT_NEAR(r, phi0 - M_PI, 1e-12) << "phi0 " << phi0;
+        if (std::fabs(r - phi0) < 1e-3)
+          out.push_back(r);
+        else
+          EXPECT_NEAR(r, phi0 - M_PI, 1e-12) << "phi0 " << phi0;
       return out;
     };
     std::vector<double> loose = near(TripleRoots(f1, f2, f3, -1, 3.0));

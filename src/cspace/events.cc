@@ -1,9 +1,6 @@
 #include "cspace/events.h"
 
-#include "common/error.h"
-
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -12,6 +9,7 @@
 #include <set>
 #include <utility>
 
+#include "common/error.h"
 #include "cspace/cedge.h"
 #include "cspace/model.h"
 #include "cspace/tolerances.h"
@@ -190,8 +188,10 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
       const double rr = r_max * std::exp2(-0.25 * g);
       double others = 0, rk = 1, lead = 0;
       for (int k = 0; k <= deg; ++k, rk *= rr) {
-        if (k == mm) lead = lo[k] * rk;
-        else others += hi[k] * rk;
+        if (k == mm)
+          lead = lo[k] * rk;
+        else
+          others += hi[k] * rk;
       }
       if (lead > others * (1 + kPelletMargin)) {
         best = rr;
@@ -224,8 +224,7 @@ using Certify = std::function<bool(double psi, int* m, double* rad)>;
 // (DeflateKnownRoot). `coef_err`: bounds on the coefficients' errors (default: their rounding).
 std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically_zero,
                                  const std::vector<double>& known_psi = {}, std::vector<double>* exact_psi = nullptr,
-                                 Poly coef_err = {},
-                                 std::vector<std::pair<double, double>>* clusters = nullptr,
+                                 Poly coef_err = {}, std::vector<std::pair<double, double>>* clusters = nullptr,
                                  const Certify& certify = nullptr, std::vector<double>* certified_psi = nullptr) {
   double max_coef = 0;
   for (double c : poly) max_coef = std::fmax(max_coef, std::fabs(c));
@@ -248,7 +247,7 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   std::vector<double> done;
   for (double psi : known_psi) {
     if (!(std::fabs(psi) <= 3)) continue;  // t = tan(psi / 2) stays below ~14
-    bool seen = false;  // one orientation given twice (within kPhiTolerance) is one
+    bool seen = false;                     // one orientation given twice (within kPhiTolerance) is one
     for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
     if (seen) continue;
     done.push_back(psi);
@@ -348,8 +347,10 @@ RationalPoint PointOf(const Model& model, const CEdgeDef& e, double center) {
   }
   const Face& a = model.contacts()[e.contact_a].local.face;
   const Face& b = model.contacts()[e.contact_b].local.face;
-  TPoly a11 = FromLinear(Shift(a.nx, center)), a12 = FromLinear(Shift(a.ny, center)), h1 = FromLinear(Shift(a.h, center));
-  TPoly a21 = FromLinear(Shift(b.nx, center)), a22 = FromLinear(Shift(b.ny, center)), h2 = FromLinear(Shift(b.h, center));
+  TPoly a11 = FromLinear(Shift(a.nx, center)), a12 = FromLinear(Shift(a.ny, center)),
+        h1 = FromLinear(Shift(a.h, center));
+  TPoly a21 = FromLinear(Shift(b.nx, center)), a22 = FromLinear(Shift(b.ny, center)),
+        h2 = FromLinear(Shift(b.h, center));
   return {h1 * a22 - a12 * h2, a11 * h2 - h1 * a21, a11 * a22 - a12 * a21};
 }
 
@@ -359,14 +360,13 @@ double Det3(const Face& f1, const Face& f2, const Face& f3, double phi) {
   double m[3][3] = {{f1.nx.At(phi), f1.ny.At(phi), f1.h.At(phi)},
                     {f2.nx.At(phi), f2.ny.At(phi), f2.h.At(phi)},
                     {f3.nx.At(phi), f3.ny.At(phi), f3.h.At(phi)}};
-  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
 double FaceScale(const Face& f) {
-  return std::fabs(f.nx.c) + std::fabs(f.nx.s) + std::fabs(f.nx.k) + std::fabs(f.ny.c) +
-         std::fabs(f.ny.s) + std::fabs(f.ny.k) + std::fabs(f.h.c) + std::fabs(f.h.s) + std::fabs(f.h.k);
+  return std::fabs(f.nx.c) + std::fabs(f.nx.s) + std::fabs(f.nx.k) + std::fabs(f.ny.c) + std::fabs(f.ny.s) +
+         std::fabs(f.ny.k) + std::fabs(f.h.c) + std::fabs(f.h.s) + std::fabs(f.h.k);
 }
 
 // Bounding box of the arc of centre c, radius r, angles [t0, t1] (t1 - t0 <= 2 pi).
@@ -405,8 +405,8 @@ geometry::BBox SweptBox(fmp::v1::Contact::Type type, const ContactGeometry& c, d
 
 }  // namespace
 
-bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z,
-                        double r_max, int* m, double* r) {
+bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z, double r_max,
+                        int* m, double* r) {
   const int deg = static_cast<int>(poly.size()) - 1;
   if (deg < 1 || coef_err.size() != poly.size()) return false;
   return ClusterAt(poly, deg, z, coef_err, r_max, m, r);
@@ -471,8 +471,8 @@ bool ResolvedFromZero(const Poly& p, const Poly& coef_err, double u) {
 }  // namespace
 
 std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, double lo, double hi,
-                                const std::vector<double>& parallel,
-                                std::vector<std::pair<double, double>>* clusters, std::vector<double>* certified) {
+                                const std::vector<double>& parallel, std::vector<std::pair<double, double>>* clusters,
+                                std::vector<double>* certified) {
   const double center = 0.5 * (lo + hi);
   Poly poly, coef_err;
   TriplePolynomial(f1, f2, f3, center, &poly, &coef_err);
@@ -504,7 +504,7 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
     if (par >= lo - kRootClusterRad && par <= hi + kRootClusterRad) known.push_back(par - center);
   std::vector<double> psis =
       RealPsiRoots(poly, kTripleIdenticallyZero * scale, &zero, known, &exact, coef_err, &found, certify, &resolved);
-  if (zero) return roots;  // vanishes identically: concurrent faces
+  if (zero) return roots;                                  // vanishes identically: concurrent faces
   for (double psi : exact) roots.push_back(center + psi);  // exact: no polish
   if (clusters)
     for (const auto& [psi, rad] : found) clusters->push_back({center + psi, rad});
@@ -623,9 +623,9 @@ class CandidateFinder {
       }
     }
     std::sort(parallel_.begin(), parallel_.end());
-    parallel_.erase(std::unique(parallel_.begin(), parallel_.end(),
-                                [](double a, double b) { return b - a <= kPhiTolerance; }),
-                    parallel_.end());
+    parallel_.erase(
+        std::unique(parallel_.begin(), parallel_.end(), [](double a, double b) { return b - a <= kPhiTolerance; }),
+        parallel_.end());
   }
 
   // The contacts that can bound the free space: type A at a convex static vertex, type B at a
@@ -791,7 +791,8 @@ class CandidateFinder {
     std::sort(clusters_.begin(), clusters_.end(), [](const Cluster& x, const Cluster& y) { return x.phi < y.phi; });
     for (Candidate& c : merged) {
       auto near = std::lower_bound(parallel_.begin(), parallel_.end(), c.phi - kPhiTolerance);
-      c.at_parallel = c.kind == fmp::v1::CRITICAL_KIND_PARALLEL || (near != parallel_.end() && *near <= c.phi + kPhiTolerance);
+      c.at_parallel =
+          c.kind == fmp::v1::CRITICAL_KIND_PARALLEL || (near != parallel_.end() && *near <= c.phi + kPhiTolerance);
       auto cl = std::lower_bound(clusters_.begin(), clusters_.end(), c.phi - kPhiTolerance,
                                  [](const Cluster& x, double phi) { return x.phi < phi; });
       for (; cl != clusters_.end() && cl->phi <= c.phi + kPhiTolerance; ++cl) {
@@ -799,7 +800,8 @@ class CandidateFinder {
         c.cluster_contacts.insert(c.cluster_contacts.end(), cl->contacts.begin(), cl->contacts.end());
       }
       std::sort(c.cluster_contacts.begin(), c.cluster_contacts.end());
-      c.cluster_contacts.erase(std::unique(c.cluster_contacts.begin(), c.cluster_contacts.end()), c.cluster_contacts.end());
+      c.cluster_contacts.erase(std::unique(c.cluster_contacts.begin(), c.cluster_contacts.end()),
+                               c.cluster_contacts.end());
     }
     return merged;
   }

@@ -5,13 +5,12 @@
 // Candidate triples are pruned by the bounding boxes their contact segments sweep.
 #pragma once
 
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cspace.pb.h"
-#include <array>
-#include <utility>
-
 #include "cspace/cedge.h"
 #include "cspace/model.h"
 
@@ -68,8 +67,8 @@ std::vector<double> TripleRoots(const Face& f1, const Face& f2, const Face& f3, 
 // coef_err (events.cc ClusterAt): the least m >= 1 such that a_0 .. a_(m-1) (Taylor
 // coefficients at z) vanish within their error bounds, and the least radius r <= r_max for which
 // Pellet's theorem certifies exactly m roots, with multiplicity, in |t - z| < r. False if none.
-bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z,
-                        double r_max, int* m, double* r);
+bool CertifyRootCluster(const std::vector<double>& poly, const std::vector<double>& coef_err, double z, double r_max,
+                        int* m, double* r);
 
 // Certification by algebra: the real roots in (lo, hi), sorted, of the signed area of
 // the triangle of three C-edges (task-local frame), a trigonometric polynomial in phi once

@@ -1,8 +1,8 @@
 #include "cspace/model.h"
 
 #include <algorithm>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -196,9 +196,8 @@ Model::Model(const io::TaskModel& task) : task_(&task) {
     }
   }
   // The workspace bounds: x = xmin, x = xmax, y = ymin, y = ymax.
-  const fmp::v1::Contact::Bound bounds[4] = {
-      fmp::v1::Contact::BOUND_X_MIN, fmp::v1::Contact::BOUND_X_MAX, fmp::v1::Contact::BOUND_Y_MIN,
-      fmp::v1::Contact::BOUND_Y_MAX};
+  const fmp::v1::Contact::Bound bounds[4] = {fmp::v1::Contact::BOUND_X_MIN, fmp::v1::Contact::BOUND_X_MAX,
+                                             fmp::v1::Contact::BOUND_Y_MIN, fmp::v1::Contact::BOUND_Y_MAX};
   for (int side = 0; side < 4; ++side) {
     ContactDef c;
     c.proto.set_type(fmp::v1::Contact::TYPE_BOUND);
@@ -251,7 +250,6 @@ bool Model::DeepInsideObstacle(double phi, Vec2 p, double depth) const {
       });
   return inside;
 }
-
 
 void Model::ForEachPiece(double phi, bool local, const std::function<bool(const geometry::BBox&)>& wanted,
                          const std::function<bool(geometry::LabelledPolygon&&)>& emit, bool inputs) const {

@@ -64,8 +64,8 @@ struct ContactGeometry {
 };
 
 struct ContactDef : ContactGeometry {  // the world frame (as written to the artefact)
-  fmp::v1::Contact proto;  // type and original indices (as written to the artefact)
-  ContactGeometry local;   // the same contact in the task-local frame (Frame)
+  fmp::v1::Contact proto;              // type and original indices (as written to the artefact)
+  ContactGeometry local;               // the same contact in the task-local frame (Frame)
 };
 
 struct SimplePolygon {
@@ -117,7 +117,8 @@ class Model {
   // Structure of a slice as text: one line per loop of contact ids, canonical (rotated to the
   // smallest first label, loops sorted), for comparing slices.
   // With `without`: those contacts' labels left out (a loop left empty is dropped).
-  static std::vector<std::string> Structure(const geometry::FreeSlice& slice, const std::vector<int>* without = nullptr);
+  static std::vector<std::string> Structure(const geometry::FreeSlice& slice,
+                                            const std::vector<int>* without = nullptr);
 
   // A convex piece's vertices in one frame, with its box, lowest vertex and edge angles (the
   // Minkowski sums merge the edges of two pieces by angle from their lowest vertices).

@@ -33,7 +33,8 @@ void CSpaceIndex::CheckReferences(const std::string& path) const {
     if (cspace_.contacts(i).SerializeAsString() != model_->contacts()[i].proto.SerializeAsString())
       violation("contact " + std::to_string(i), "is not contact " + std::to_string(i) + " of its task's model");
   for (int i = 0; i < cspace_.cedges_size(); ++i)
-    if (std::string bad = CEdgeMismatch(*model_, cspace_.cedges(i)); !bad.empty()) violation("C-edge " + std::to_string(i), bad);
+    if (std::string bad = CEdgeMismatch(*model_, cspace_.cedges(i)); !bad.empty())
+      violation("C-edge " + std::to_string(i), bad);
   auto finite = [](Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); };
   for (int p = 0; p < cspace_.prisms_size(); ++p) {
     const auto& slab = cspace_.slabs(cspace_.prisms(p).slab());
@@ -85,8 +86,8 @@ CSpaceIndex::Location CSpaceIndex::Locate(double x, double y, double phi) const 
     if (phi >= M_PI) phi -= 2 * M_PI;
   }
   const geometry::Box& box = model_->box();
-  if (!(phi >= cspace_.phi_min() && phi <= cspace_.phi_max()) || x < box.xmin || x > box.xmax ||
-      y < box.ymin || y > box.ymax)
+  if (!(phi >= cspace_.phi_min() && phi <= cspace_.phi_max()) || x < box.xmin || x > box.xmax || y < box.ymin ||
+      y > box.ymax)
     return loc;
   Vec2 p{x, y};
   const double tol = kLocateContact * (1 + geometry::Norm(p));
@@ -182,10 +183,14 @@ std::string CSpaceIndex::Sample(int per_cell, uint64_t seed) const {
 
 std::string LocationText(const CSpaceIndex::Location& loc) {
   switch (loc.kind) {
-    case CSpaceIndex::Location::Kind::kFree: return "free " + std::to_string(loc.id);
-    case CSpaceIndex::Location::Kind::kContact: return "contact " + std::to_string(loc.id);
-    case CSpaceIndex::Location::Kind::kObstacle: return "obstacle";
-    default: return "outside";
+    case CSpaceIndex::Location::Kind::kFree:
+      return "free " + std::to_string(loc.id);
+    case CSpaceIndex::Location::Kind::kContact:
+      return "contact " + std::to_string(loc.id);
+    case CSpaceIndex::Location::Kind::kObstacle:
+      return "obstacle";
+    default:
+      return "outside";
   }
 }
 

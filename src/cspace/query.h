@@ -24,7 +24,7 @@ class CSpaceIndex {
 
   struct Location {
     enum class Kind { kFree, kContact, kObstacle, kOutside } kind = Kind::kOutside;
-    int id = -1;  // prism or item: the first one found (the text answer of cspace-query locate)
+    int id = -1;              // prism or item: the first one found (the text answer of cspace-query locate)
     std::vector<int> items;   // every C-item within kLocateContact (kContact)
     std::vector<int> prisms;  // every C-prism touched, in every slab whose range holds phi: a
                               // configuration on a cell side or a slab boundary is in all of them

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -115,9 +115,8 @@ TEST(CEdgeMismatchTest, EveryBuiltCEdgeFitsAndEditsDoNot) {
   ASSERT_GE(face_face, 0);
   fmp::v1::CEdge e = cs.cedges(vertex_vertex);
   e.set_contact_a(cs.contacts_size());
-  EXPECT_EQ(CEdgeMismatch(model, e), "contact_a is " + std::to_string(cs.contacts_size()) +
-                                         ", not an index into the " + std::to_string(cs.contacts_size()) +
-                                         " contacts of its task");
+  EXPECT_EQ(CEdgeMismatch(model, e), "contact_a is " + std::to_string(cs.contacts_size()) + ", not an index into the " +
+                                         std::to_string(cs.contacts_size()) + " contacts of its task");
   // The peg's vertices are (+-10, +-20): (-10, -2000) is none of them.
   e = cs.cedges(vertex_vertex);
   e.mutable_manipulated_point()->set_y(-2000);

@@ -23,7 +23,6 @@ Segment2 Sections::ItemAt(int item, double phi) const {
   return {CEdgeAt(it.cedges(0), phi), CEdgeAt(it.cedges(1), phi)};
 }
 
-
 namespace {
 // A convex polygon of at most 9 vertices (a triangle clipped by three half-planes has at most 6),
 // on the stack: the adjacency across slabs clips millions of pairs.

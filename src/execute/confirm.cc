@@ -71,10 +71,10 @@ void ApplyConfirmation(const fmp::v1::Confirmation& confirmation, fmp::v1::Plan*
   const bool promised = confirmation.model_flag() != fmp::v1::PLAN_FLAG_NON_GUARANTEED;
   const std::string of = std::to_string(failed) + " of " + std::to_string(confirmation.judged()) +
                          " sampled worlds of the declared uncertainty";
-  std::string text = promised ? "the " +
-                                    std::string(confirmation.model_flag() == fmp::v1::PLAN_FLAG_FREE ? "FREE" : "GUARANTEED") +
-                                    " verdict did not hold in " + of
-                              : "it failed in " + of;
+  std::string text =
+      promised ? "the " + std::string(confirmation.model_flag() == fmp::v1::PLAN_FLAG_FREE ? "FREE" : "GUARANTEED") +
+                     " verdict did not hold in " + of
+               : "it failed in " + of;
   text += "; the first, trial " + std::to_string(confirmation.first_failed_trial()) + ", failed on plan arc " +
           std::to_string(confirmation.first_failed_arc()) + ": " + confirmation.first_failure() +
           " (cmd-gen, then execute COMMANDS --seed " + std::to_string(confirmation.seed()) + " --trial " +
@@ -139,9 +139,9 @@ fmp::v1::Plan ConfirmedPathSynthesis(const io::TaskModel& task, const cspace::CS
     const auto& arc = plan.arcs(c.most_failed_arc());
     const std::string failed = std::to_string(c.most_failed_count()) + " of " + std::to_string(c.judged());
     rejected.push_back("round " + std::to_string(round) + ": plan arc " + std::to_string(c.most_failed_arc()) + " (" +
-                       (arc.space() == fmp::v1::PlanArc::SPACE_FREE ? "prism " : "cell ") +
-                       std::to_string(arc.cell()) + ", graph arc " + std::to_string(arc.graph_arc()) + ", " +
-                       fmp::v1::ArcLabel_Name(arc.label()) + "): " + failed + " worlds failed on it");
+                       (arc.space() == fmp::v1::PlanArc::SPACE_FREE ? "prism " : "cell ") + std::to_string(arc.cell()) +
+                       ", graph arc " + std::to_string(arc.graph_arc()) + ", " + fmp::v1::ArcLabel_Name(arc.label()) +
+                       "): " + failed + " worlds failed on it");
     synthesis.rejected.push_back({arc, "rejected by the confirmation: " + failed + " sampled worlds (seed " +
                                            std::to_string(c.seed()) + ") failed on it"});
   }

@@ -20,8 +20,8 @@ namespace fmp::execute {
 
 // The defaults are plan-synth's (--confirm, --confirm-seed, --confirm-max-periods, --confirm-rounds).
 struct ConfirmOptions {
-  int worlds = 100;         // trials 0 .. worlds-1 (0: no confirmation)
-  std::uint64_t seed = 2;   // execute --seed: trial k's world is TrialSeed(seed, k)
+  int worlds = 100;        // trials 0 .. worlds-1 (0: no confirmation)
+  std::uint64_t seed = 2;  // execute --seed: trial k's world is TrialSeed(seed, k)
   int threads = 2;
   // The control periods all worlds together may take at most (their budgets, BoundTrial): fewer
   // worlds are run where N would take more, none where one would (plan-synth --confirm-max-periods).

@@ -70,8 +70,8 @@ EstimateModel EstimateModelOf(const io::TaskModel& task, bool rotation) {
   const bool placement = task.deviation == io::DeviationModel::kPlacement;
   const geometry::Ring& ring_m = task.manipulated.ring;
   const geometry::Vec2 centre_m = Centroid(ring_m);
-  const double r_m = MaxDistance(ring_m, centre_m);            // M's vertices about its centroid
-  const double lever_m = MaxDistance(ring_m, {0, 0});          // ... and about the reference point
+  const double r_m = MaxDistance(ring_m, centre_m);    // M's vertices about its centroid
+  const double lever_m = MaxDistance(ring_m, {0, 0});  // ... and about the reference point
   // M's rotation in the gripper about its centroid moves the reference point too.
   const double grip_rotation = placement ? task.theta_m_rad : RigidRotation(task.eps_m_mm, r_m);
   const double grip_shift = 2 * std::sin(grip_rotation / 2) * geometry::Norm(centre_m);
@@ -115,7 +115,8 @@ OffsetEstimate::OffsetEstimate(EstimateModel model)
 int OffsetEstimate::VertexOf(bool manipulated, int object, geometry::Vec2 at) {
   for (size_t k = 0; k < vertices_.size(); ++k) {
     const Vertex& v = vertices_[k];
-    if (v.manipulated == manipulated && v.object == object && v.at.x == at.x && v.at.y == at.y) return static_cast<int>(k);
+    if (v.manipulated == manipulated && v.object == object && v.at.x == at.x && v.at.y == at.y)
+      return static_cast<int>(k);
   }
   vertices_.push_back({manipulated, object, at});
   return static_cast<int>(vertices_.size() - 1);
@@ -152,7 +153,8 @@ bool OffsetEstimate::AddContact(const cspace::ContactDef& def, const graph::Conf
     return len2 > 0 ? std::clamp(geometry::Dot(q - e0, d) / len2, 0.0, 1.0) : 0.0;
   };
   if (!type_a) {  // M's vertex a0 on the static edge [b0, b1]
-    const double s = share({c.x + geometry::Rotate(c.phi, def.a0).x, c.y + geometry::Rotate(c.phi, def.a0).y}, def.b0, def.b1);
+    const double s =
+        share({c.x + geometry::Rotate(c.phi, def.a0).x, c.y + geometry::Rotate(c.phi, def.a0).y}, def.b0, def.b1);
     if (model_.static_shape_mm > 0) {
       r.shape.push_back({VertexOf(false, object, def.b0), (1 - s) * n});
       r.shape.push_back({VertexOf(false, object, def.b1), s * n});
@@ -180,8 +182,10 @@ double OffsetEstimate::Fit(bool shape, std::vector<double>* u, int* rank) const 
   std::vector<double> prior;  // 1 / bound^2
   for (int j = 0; j < objects(); ++j) {
     for (int d = 0; d < 2; ++d)
-      if (model_.translation_mm[j] > 0) param.push_back(3 * j + d), prior.push_back(1 / std::pow(model_.translation_mm[j], 2));
-    if (model_.rotation_rad[j] > 0) param.push_back(3 * j + 2), prior.push_back(1 / std::pow(model_.rotation_rad[j], 2));
+      if (model_.translation_mm[j] > 0)
+        param.push_back(3 * j + d), prior.push_back(1 / std::pow(model_.translation_mm[j], 2));
+    if (model_.rotation_rad[j] > 0)
+      param.push_back(3 * j + 2), prior.push_back(1 / std::pow(model_.rotation_rad[j], 2));
   }
   if (model_.phi_rad > 0) param.push_back(Common()), prior.push_back(1 / std::pow(model_.phi_rad, 2));
   for (int d = 1; d <= 2; ++d)
@@ -201,8 +205,10 @@ double OffsetEstimate::Fit(bool shape, std::vector<double>* u, int* rank) const 
     std::fill(a.begin(), a.end(), 0.0);
     for (size_t i = 0; i < np; ++i) {
       const int q = param[i];
-      if (q >= Common()) a[i] = r.a[3 + q - Common()];
-      else if (q / 3 == r.object) a[i] = r.a[q % 3];
+      if (q >= Common())
+        a[i] = r.a[3 + q - Common()];
+      else if (q / 3 == r.object)
+        a[i] = r.a[q % 3];
     }
     rigid_rows.emplace_back(a.begin(), a.begin() + np);
     if (shape)
@@ -254,7 +260,8 @@ int OffsetEstimate::Rank(std::vector<std::vector<double>> rows, size_t columns) 
 
 bool OffsetEstimate::WithinBounds(const std::vector<double>& u) const {
   for (int j = 0; j < objects(); ++j)
-    if (std::hypot(u[3 * j], u[3 * j + 1]) > model_.translation_mm[j] || std::abs(u[3 * j + 2]) > model_.rotation_rad[j])
+    if (std::hypot(u[3 * j], u[3 * j + 1]) > model_.translation_mm[j] ||
+        std::abs(u[3 * j + 2]) > model_.rotation_rad[j])
       return false;
   return std::abs(u[Common()]) <= model_.phi_rad && std::hypot(u[Common() + 1], u[Common() + 2]) <= model_.grip_mm;
 }
@@ -294,9 +301,11 @@ int OffsetEstimate::DistinctRows() const {
       const Row &a = rows_[i], &b = rows_[j];
       if (a.object != b.object || a.shape.size() != b.shape.size() || std::abs(a.g - b.g) > kSameRowMm) continue;
       double d = 0;
-      for (int k = 0; k < 6; ++k) d = std::max(d, std::abs(a.a[k] - b.a[k]) * (k == 2 || k == 3 ? kSameRowLeverRad : 1.0));
+      for (int k = 0; k < 6; ++k)
+        d = std::max(d, std::abs(a.a[k] - b.a[k]) * (k == 2 || k == 3 ? kSameRowLeverRad : 1.0));
       for (size_t k = 0; k < a.shape.size(); ++k)
-        d = std::max(d, a.shape[k].first != b.shape[k].first ? INFINITY : geometry::Norm(a.shape[k].second - b.shape[k].second));
+        d = std::max(
+            d, a.shape[k].first != b.shape[k].first ? INFINITY : geometry::Norm(a.shape[k].second - b.shape[k].second));
       same = d <= kSameRowMm;
     }
     distinct += !same;

@@ -65,15 +65,15 @@ constexpr double kNegligibleBound = 1e-10;
 
 // What the declaration lets the estimate fit (docs/EXECUTION.md "Estimate-parameters").
 struct EstimateModel {
-  std::vector<geometry::Vec2> pivots;   // each static object's vertex centroid
-  std::vector<double> translation_mm;   // bound of |t_j|
-  std::vector<double> rotation_rad;     // bound of |theta_j| (0: not estimated)
-  double grip_mm = 0;                   // bound of |g| (0: not estimated)
-  double goal_phi_rad = 0;              // phi_g: the orientation at which t_j carries g
-  double phi_rad = 0;                   // bound of |psi| (0: not estimated)
-  double static_shape_mm = 0;           // a static vertex's shape allowance (0: none)
-  double manipulated_shape_mm = 0;      // a vertex of M's shape allowance (0: none)
-  double row_bound_mm = 0;              // a row farther than this from its face is refused
+  std::vector<geometry::Vec2> pivots;  // each static object's vertex centroid
+  std::vector<double> translation_mm;  // bound of |t_j|
+  std::vector<double> rotation_rad;    // bound of |theta_j| (0: not estimated)
+  double grip_mm = 0;                  // bound of |g| (0: not estimated)
+  double goal_phi_rad = 0;             // phi_g: the orientation at which t_j carries g
+  double phi_rad = 0;                  // bound of |psi| (0: not estimated)
+  double static_shape_mm = 0;          // a static vertex's shape allowance (0: none)
+  double manipulated_shape_mm = 0;     // a vertex of M's shape allowance (0: none)
+  double row_bound_mm = 0;             // a row farther than this from its face is refused
 };
 // The model of a task's declaration (the task at the plan's uncertainty scale). rotation: estimate
 // the rotations (false: translations only, execute --translation-only).

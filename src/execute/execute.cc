@@ -87,7 +87,7 @@ class Trial {
   // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
     return ex_.options().estimate && ex_.options().mode == Mode::kPlan ? estimate_.Apply(s_.config(), object_)
-                                                                        : s_.config();
+                                                                       : s_.config();
   }
   // The static object of a motion's contacts (kept, expected, goal, start), or the goal's object.
   int MotionObject(const Motion& m) const;
@@ -106,9 +106,7 @@ class Trial {
   // motion's step per period (times kGoalStopPeriods) of where they were kGoalStopPeriods ago.
   bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
-  bool IntoContactGoal(int i) const {
-    return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size();
-  }
+  bool IntoContactGoal(int i) const { return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size(); }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
   // Within the contact domain of the motion's arc end: its TCC cylinder widened by the worlds'
   // deviations (eps_pr + eps_s + eps_m, scaled), the orientation also by that radius over rho.
@@ -134,8 +132,8 @@ class Trial {
   std::array<double, 3> damping_{};
   TrialResult out_;
   int periods_ = 0;
-  int object_ = 0;                // the static object whose frame the current motion runs in
-  int contact_run_ = 0;           // consecutive periods with a loaded contact
+  int object_ = 0;                    // the static object whose frame the current motion runs in
+  int contact_run_ = 0;               // consecutive periods with a loaded contact
   std::deque<graph::Config> recent_;  // the last kJamPeriods + 1 measured configurations
   std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
   std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kBlockedPeriods periods
@@ -241,8 +239,7 @@ bool Trial::FollowMotion(int i) {
     // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
     // a compliant slide that loads a goal contact on the way goes on (the planner's promise for
     // it, planning::ConfigurationVerdict::into_goal).
-    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m))
-      t.verdict = V::kContinue;
+    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m)) t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") {
         std::vector<int> contacts;
@@ -281,7 +278,9 @@ bool Trial::FollowMotion(int i) {
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
     // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.
-    if (Stalled(*m, k) && !original->until_support_lost() && !(m->into_contact_goal() && m->tcf().expected_contacts_size() > 0 && m->kept_contacts_size() == 0) && graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
+    if (Stalled(*m, k) && !original->until_support_lost() &&
+        !(m->into_contact_goal() && m->tcf().expected_contacts_size() > 0 && m->kept_contacts_size() == 0) &&
+        graph::QDistance(c, graph::AtArc(f_.model(), motion::ArcOf(*m), 1), f_.rho()) > motion::kAtEndMm) {
       const motion::Vec3 press = motion::PressVelocity(f_, *m, c);
       v[0] += press[0], v[1] += press[1], v[2] += press[2] / f_.rho();
     }
@@ -323,7 +322,9 @@ bool Trial::DoneWithoutProgress(int i, int k, const Motion& m, const Motion& ori
 void Trial::SetAccommodation(const Motion& m) {
   const auto& d = f_.commands().damping();
   const std::array<double, 3> b = {d.size() == 3 ? d[0] : 1, d.size() == 3 ? d[1] : 1,
-                                   m.orientation_held() ? INFINITY : d.size() == 3 ? d[2] : 1};
+                                   m.orientation_held() ? INFINITY
+                                   : d.size() == 3      ? d[2]
+                                                        : 1};
   damping_ = b;
 }
 
@@ -400,7 +401,8 @@ bool Trial::FollowPositionPath(int i) {
     if (k >= steps && std::hypot(c.x - g.x(), c.y - g.y()) <= m.tcc().radius_mm() &&
         std::abs(c.phi - g.phi_rad()) <= m.tcc().half_height_rad())
       return true;
-    if (k - kSlackPeriods >= steps) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    if (k - kSlackPeriods >= steps)
+      return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     const graph::Config p = graph::AtArc(f_.model(), arc, std::min(1.0, double(k + 1) / steps));
     if (!Advance({(p.x - c.x) / T, (p.y - c.y) / T, (p.phi - c.phi) / T}, i)) return false;
   }
@@ -410,8 +412,8 @@ bool Trial::FollowPositionPath(int i) {
 bool Trial::Advance(const motion::Vec3& velocity, int i) {
   s_ = ExecuteMotion(robot_, {velocity, damping_});
   const double T = f_.commands().control_period_s(), rho = f_.rho();
-  asked_.push_back(T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] +
-                                 rho * rho * velocity[2] * velocity[2]));
+  asked_.push_back(
+      T * std::sqrt(velocity[0] * velocity[0] + velocity[1] * velocity[1] + rho * rho * velocity[2] * velocity[2]));
   if (int(asked_.size()) > kBlockedPeriods) asked_.pop_front();
   ++periods_;
   real_.push_back({s_.truth.real.x, s_.truth.real.y, s_.truth.real.phi_rad});
@@ -494,7 +496,8 @@ std::vector<int> Trial::NextKeptContacts(int i) const {
 }
 
 int Trial::MotionObject(const Motion& m) const {
-  for (const auto* list : {&m.kept_contacts(), &m.tcf().expected_contacts(), &m.tcc().goal_contacts(), &m.start_contacts()})
+  for (const auto* list :
+       {&m.kept_contacts(), &m.tcf().expected_contacts(), &m.tcc().goal_contacts(), &m.start_contacts()})
     for (const auto& w : *list) {
       const int k = w.contact();
       if (k < 0 || k >= int(f_.model().contacts().size())) continue;
@@ -560,9 +563,12 @@ void Trial::Judge() {
 
 const char* ModeName(Mode mode) {
   switch (mode) {
-    case Mode::kPlan: return "plan";
-    case Mode::kPosition: return "position";
-    case Mode::kNominalCompliant: return "nominal-compliant";
+    case Mode::kPlan:
+      return "plan";
+    case Mode::kPosition:
+      return "position";
+    case Mode::kNominalCompliant:
+      return "nominal-compliant";
   }
   return "?";
 }
@@ -620,10 +626,9 @@ Executor::Executor(const fmp::v1::Commands& commands, const std::string& path, c
     : follower_(commands, path),
       options_(options),
       limits_(LimitsOf(follower_.task())),
-      estimate_model_(EstimateModelOf(io::ScaleUncertainty(follower_.task(), commands.uncertainty_scale() > 0
-                                                                                  ? commands.uncertainty_scale()
-                                                                                  : 1),
-                                      options.estimate_rotation)),
+      estimate_model_(EstimateModelOf(
+          io::ScaleUncertainty(follower_.task(), commands.uncertainty_scale() > 0 ? commands.uncertainty_scale() : 1),
+          options.estimate_rotation)),
       goal_object_(GoalObject(follower_.task())) {
   if (options.goal_tolerance_mm > 0) limits_.goal_tolerance_mm = options.goal_tolerance_mm;
   if (options.goal_tolerance_rad > 0) limits_.goal_tolerance_rad = options.goal_tolerance_rad;

@@ -75,10 +75,10 @@ const char* ModeName(Mode mode);
 
 struct Options {
   Mode mode = Mode::kPlan;
-  bool estimate = true;       // Estimate-parameters (--no-estimate: off)
+  bool estimate = true;           // Estimate-parameters (--no-estimate: off)
   bool estimate_rotation = true;  // and the rotation with the translation (--translation-only: not)
-  bool nominal = false;       // the task's nominal world in every trial (--nominal)
-  bool shape_errors = false;  // sim::SampleOptions::shape_errors (--shape-errors)
+  bool nominal = false;           // the task's nominal world in every trial (--nominal)
+  bool shape_errors = false;      // sim::SampleOptions::shape_errors (--shape-errors)
   // Worlds drawn at this uncertainty scale instead of the commands' (0: the commands';
   // --uncertainty-scale: e.g. the nominal-compliant baseline on a `plan-synth --nominal` plan's
   // commands, which record no scale, in the worlds of a plan made at x0.1).

@@ -26,10 +26,10 @@
 #include "io/contact_goal.h"
 #include "io/placement_eval.h"
 #include "io/task.h"
+#include "motion/sample_plan_for_tests.h"
 #include "planning/evaluation.h"
 #include "planning/plan_path.h"
 #include "planning/synthesis.h"
-#include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
 #include "uncertainty/force_domain.h"
@@ -160,7 +160,8 @@ TEST(EstimateParameters, RecoversARotationWhenTheContactsDetermineIt) {
 
   OffsetEstimate t(EstimateModelOf(io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/l-peg/task.txtpb"),
                                    /*rotation=*/false));
-  for (auto [p, face] : {std::pair{Moved(5, 0, th, dx, dy), kFloor}, {Moved(-5, 0, th, dx, dy), kFloor},
+  for (auto [p, face] : {std::pair{Moved(5, 0, th, dx, dy), kFloor},
+                         {Moved(-5, 0, th, dx, dy), kFloor},
                          {Moved(0, 5, th, dx, dy), kWall}})
     ASSERT_TRUE(t.AddContact(face, p));
   EXPECT_EQ(t.theta(0), 0);
@@ -180,8 +181,10 @@ TEST(EstimateParameters, ShapeErrorsAreNotFittedAsARigidMotion) {
   {
     const double th = 0.0015, dx = 0.08, dy = -0.05;
     OffsetEstimate e(model);
-    for (auto [p, face] : {std::pair{Moved(-5, 0, th, dx, dy), kFloor}, {Moved(0, 0, th, dx, dy), kFloor},
-                           {Moved(5, 0, th, dx, dy), kFloor}, {Moved(0, 2, th, dx, dy), kWall},
+    for (auto [p, face] : {std::pair{Moved(-5, 0, th, dx, dy), kFloor},
+                           {Moved(0, 0, th, dx, dy), kFloor},
+                           {Moved(5, 0, th, dx, dy), kFloor},
+                           {Moved(0, 2, th, dx, dy), kWall},
                            {Moved(0, 6, th, dx, dy), kWall}})
       ASSERT_TRUE(e.AddContact(face, p));
     EXPECT_NEAR(e.theta(0), th, 1e-5) << "a rigid motion the rows over-determine";
@@ -192,8 +195,11 @@ TEST(EstimateParameters, ShapeErrorsAreNotFittedAsARigidMotion) {
     SCOPED_TRACE("floor's right vertex raised " + std::to_string(h) + " mm");
     auto floor_at = [&](double x) { return graph::Config{x, h * (x + 10) / 20, 0}; };
     OffsetEstimate e(model);
-    for (auto [p, face] : {std::pair{floor_at(-5), kFloor}, {floor_at(0), kFloor}, {floor_at(5), kFloor},
-                           {graph::Config{0, 2, 0}, kWall}, {graph::Config{0, 6, 0}, kWall}})
+    for (auto [p, face] : {std::pair{floor_at(-5), kFloor},
+                           {floor_at(0), kFloor},
+                           {floor_at(5), kFloor},
+                           {graph::Config{0, 2, 0}, kWall},
+                           {graph::Config{0, 6, 0}, kWall}})
       ASSERT_TRUE(e.AddContact(face, p));
     const double tilt = h / 20;
     EXPECT_LT(std::abs(e.theta(0)), 0.25 * tilt) << "theta " << e.theta(0);
@@ -203,8 +209,11 @@ TEST(EstimateParameters, ShapeErrorsAreNotFittedAsARigidMotion) {
     EXPECT_LT(std::hypot(w.x, w.y - 1), h / 2);
     // One rigid motion (no shape allowance) turns it by the tilt (to the bound).
     OffsetEstimate rigid(HandModel(1, 0.002));
-    for (auto [p, face] : {std::pair{floor_at(-5), kFloor}, {floor_at(0), kFloor}, {floor_at(5), kFloor},
-                           {graph::Config{0, 2, 0}, kWall}, {graph::Config{0, 6, 0}, kWall}})
+    for (auto [p, face] : {std::pair{floor_at(-5), kFloor},
+                           {floor_at(0), kFloor},
+                           {floor_at(5), kFloor},
+                           {graph::Config{0, 2, 0}, kWall},
+                           {graph::Config{0, 6, 0}, kWall}})
       ASSERT_TRUE(rigid.AddContact(face, p));
     EXPECT_GT(std::abs(rigid.theta(0)), 0.5 * std::min(tilt, 0.002));
   }
@@ -291,7 +300,8 @@ TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
   for (const auto& m : s.commands.motions()) {
     if (m.kept_contacts_size() != 1 || !m.accommodation()) continue;
     const graph::Config from{m.from().x(), m.from().y(), m.from().phi_rad()};
-    const auto frame = uncertainty::FrameOf(f.model().contacts()[m.kept_contacts(0).contact()], {from.x, from.y}, from.phi, rho);
+    const auto frame =
+        uncertainty::FrameOf(f.model().contacts()[m.kept_contacts(0).contact()], {from.x, from.y}, from.phi, rho);
     const double n = std::sqrt(frame.N[0] * frame.N[0] + frame.N[1] * frame.N[1] + frame.N[2] * frame.N[2]);
     const motion::Vec3 u{frame.N[0] / n, frame.N[1] / n, frame.N[2] / n};
     // Off the face along its generalized normal, in q.
@@ -302,7 +312,8 @@ TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
     double b_min = 1e9;
     for (int d = 0; d < 3; ++d) b_min = std::min(b_min, s.commands.damping(d));
     const double press = m.desired_force_n() / b_min * (1 + s.commands.mu());
-    EXPECT_LE(into, m.speed_mm_s() + press + 1e-9) << "motion " << m.plan_arc() << ": " << into << " mm/s into the face";
+    EXPECT_LE(into, m.speed_mm_s() + press + 1e-9)
+        << "motion " << m.plan_arc() << ": " << into << " mm/s into the face";
     EXPECT_GT(into, 0) << "motion " << m.plan_arc() << ": the accommodation still presses";
     ++checked;
   }
@@ -446,8 +457,8 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
   struct Case {
     const char* name;
     double scale;
-  } cases[] = {{"peg-in-hole", 1}, {"chamfered-peg-in-hole", 1}, {"l-peg", 1}, {"block-in-corner", 1},
-               {"pocket-field", 1}, {"l-peg", 0.1}};
+  } cases[] = {{"peg-in-hole", 1},     {"chamfered-peg-in-hole", 1}, {"l-peg", 1},
+               {"block-in-corner", 1}, {"pocket-field", 1},          {"l-peg", 0.1}};
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string(c.name) + " x" + std::to_string(c.scale));
     Sample s = Confirmed(c.name, c.scale);
@@ -462,7 +473,8 @@ TEST(Execute, WithZeroDeviationsEverySamplePlanReachesItsGoal) {
     EXPECT_LE(sum.goal_error_rad(), ex.limits().goal_tolerance_rad);
     std::printf("%s x%g (%s, %d motions): nominal world, %s in %.2f s, %.3g mm and %.3g deg from the goal\n", c.name,
                 c.scale, fmp::v1::PlanFlag_Name(s.plan.flag()).c_str(), s.commands.motions_size(),
-                OutcomeName(sum.outcome()).c_str(), sum.time_s(), sum.goal_error_mm(), sum.goal_error_rad() * 180 / M_PI);
+                OutcomeName(sum.outcome()).c_str(), sum.time_s(), sum.goal_error_mm(),
+                sum.goal_error_rad() * 180 / M_PI);
   }
 }
 
@@ -493,8 +505,8 @@ void MakeFlatSlidePlan(double goal_x, io::TaskModel* task_out, fmp::v1::Plan* pl
   };
   for (int i = 0; i < cc.arcs_size() && flat < 0; ++i) {
     const fmp::v1::Arc& a = cc.arcs(i);
-    if (a.kind() != fmp::v1::Arc::KIND_FLAT || std::set<int>(a.flat_contacts().begin(), a.flat_contacts().end()) !=
-                                                   std::set<int>(floor.begin(), floor.end()))
+    if (a.kind() != fmp::v1::Arc::KIND_FLAT ||
+        std::set<int>(a.flat_contacts().begin(), a.flat_contacts().end()) != std::set<int>(floor.begin(), floor.end()))
       continue;
     if (at_corner(cc.nodes(a.to()))) flat = i, forward = true;
     if (at_corner(cc.nodes(a.from()))) flat = i, forward = false;
@@ -607,7 +619,8 @@ TEST(Execute, AMotionReversingTheOneBeforeItIsNotJammed) {
     // Worlds at x0.01: the hand-made plan is not robust to the task's own deviations.
     for (const auto& r : RunTrials(ex, InProcess(commands, 0.01), nominal ? 1 : 5, 7, 1, 0)) {
       const auto& sum = r.summary;
-      EXPECT_NE(sum.outcome(), fmp::v1::TRIAL_OUTCOME_JAMMED) << "trial " << sum.trial() << " at motion " << sum.motion();
+      EXPECT_NE(sum.outcome(), fmp::v1::TRIAL_OUTCOME_JAMMED)
+          << "trial " << sum.trial() << " at motion " << sum.motion();
       EXPECT_EQ(sum.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
           << "trial " << sum.trial() << ": " << OutcomeName(sum.outcome()) << " at motion " << sum.motion() << ": "
           << sum.detail();
@@ -681,7 +694,8 @@ TEST(Execute, TheMotionIntoAContactGoalEndsWithMSeated) {
   Executor ex(s.commands, "block-in-corner", Options{});
   const geometry::Pose statics{0.386994, 0.399620, 0.0295175}, grip{-0.032061, 0.340203, 0.0060092};
   auto r = RunTrials(ex, RigidWorld(s.task, statics, grip, {-0.045218, -0.078172, 0.0015718}, 0.3936), 1, 1, 1, 0)[0];
-  EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << OutcomeName(r.summary.outcome()) << ": " << r.summary.detail();
+  EXPECT_EQ(r.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS)
+      << OutcomeName(r.summary.outcome()) << ": " << r.summary.detail();
   const geometry::Pose goal = sim::Compose(sim::Compose(statics, s.task.goal), sim::Inverse(grip));
   const auto& end = r.summary.final_real();
   EXPECT_LT(std::hypot(end.x() - goal.x, end.y() - goal.y), 1e-3);
@@ -696,7 +710,8 @@ TEST(Execute, TheMotionIntoAContactGoalEndsWithMSeated) {
 // moving on its way): not at rest, not a success.
 class DriftingRobot : public sim::TrialRobot {
  public:
-  DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm) : robot_(std::move(robot)), drift_mm_(drift_mm) {}
+  DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm)
+      : robot_(std::move(robot)), drift_mm_(drift_mm) {}
   double period_s() const override { return robot_->period_s(); }
   sim::Measured Read() override { return robot_->Read(); }
   void Command(const sim::PeriodCommand& c) override {
@@ -814,17 +829,39 @@ TEST(Execute, AMotionInContactStoppedEarlyByTheNextContactEndsThere) {
     VertexMoves block, key;
     geometry::Pose sensing;
   } worlds[] = {
-      {{{0, {-0.0723, 0.0495}}, {1, {0.0119, 0.0158}}, {2, {-0.0468, -0.0053}}, {3, {0.0918, -0.0329}},
-        {4, {-0.0419, 0.0260}}, {5, {0.0026, -0.0145}}, {6, {0.0335, -0.0501}}, {7, {-0.0870, -0.0380}},
-        {8, {-0.0453, 0.0141}}, {9, {0.0102, -0.0744}}},
-       {{0, {-0.0174, 0.0086}}, {1, {0.0022, 0.0049}}, {2, {-0.0139, -0.0253}}, {3, {-0.0184, -0.0125}},
-        {4, {-0.0209, -0.0438}}, {5, {0.0082, -0.0071}}},
+      {{{0, {-0.0723, 0.0495}},
+        {1, {0.0119, 0.0158}},
+        {2, {-0.0468, -0.0053}},
+        {3, {0.0918, -0.0329}},
+        {4, {-0.0419, 0.0260}},
+        {5, {0.0026, -0.0145}},
+        {6, {0.0335, -0.0501}},
+        {7, {-0.0870, -0.0380}},
+        {8, {-0.0453, 0.0141}},
+        {9, {0.0102, -0.0744}}},
+       {{0, {-0.0174, 0.0086}},
+        {1, {0.0022, 0.0049}},
+        {2, {-0.0139, -0.0253}},
+        {3, {-0.0184, -0.0125}},
+        {4, {-0.0209, -0.0438}},
+        {5, {0.0082, -0.0071}}},
        {-0.0070, 0.0068, -0.00008}},
-      {{{0, {0.0315, -0.0867}}, {1, {0.0499, 0.0215}}, {2, {0.0718, 0.0138}}, {3, {0.0336, -0.0425}},
-        {4, {-0.0553, -0.0144}}, {5, {-0.0118, 0.0427}}, {6, {0.0908, 0.0111}}, {7, {-0.0711, -0.0140}},
-        {8, {-0.0933, -0.0091}}, {9, {0.0303, 0.0159}}},
-       {{0, {0.0416, 0.0253}}, {1, {-0.0156, -0.0170}}, {2, {0.0330, 0.0316}}, {3, {-0.0446, -0.0117}},
-        {4, {0.0160, 0.0294}}, {5, {0.0302, -0.0273}}},
+      {{{0, {0.0315, -0.0867}},
+        {1, {0.0499, 0.0215}},
+        {2, {0.0718, 0.0138}},
+        {3, {0.0336, -0.0425}},
+        {4, {-0.0553, -0.0144}},
+        {5, {-0.0118, 0.0427}},
+        {6, {0.0908, 0.0111}},
+        {7, {-0.0711, -0.0140}},
+        {8, {-0.0933, -0.0091}},
+        {9, {0.0303, 0.0159}}},
+       {{0, {0.0416, 0.0253}},
+        {1, {-0.0156, -0.0170}},
+        {2, {0.0330, 0.0316}},
+        {3, {-0.0446, -0.0117}},
+        {4, {0.0160, 0.0294}},
+        {5, {0.0302, -0.0273}}},
        {-0.0066, -0.0055, -0.00008}},
   };
   for (const World& w : worlds) {
@@ -904,7 +941,6 @@ TEST(Execute, EstimateParametersFindsTheStaticObjectsTranslation) {
               r.summary.estimate_x_mm(), r.summary.estimate_y_mm(), r.summary.estimates(),
               OutcomeName(r.summary.outcome()).c_str());
 }
-
 
 // A robot that fails (as robot_rpc's client does when the connection is lost) at its n-th command
 // of the whole run, over the in-process simulator.

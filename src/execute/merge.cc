@@ -37,8 +37,8 @@ void CheckShard(const Shard& s) {
   for (const auto& o : t.header().options()) {
     if (o.name() == "trial")
       throw Error(ExitCode::kDataError, s.path,
-                  "the replay of trial " + o.value() + " (execute --trial), not a shard: run --first-trial " + o.value() +
-                      " --trials 1 for a shard of that trial");
+                  "the replay of trial " + o.value() + " (execute --trial), not a shard: run --first-trial " +
+                      o.value() + " --trials 1 for a shard of that trial");
     if (o.name() == "trials") trials = o.value();
   }
   if (trials != std::to_string(t.trials_size()))

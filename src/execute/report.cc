@@ -26,13 +26,14 @@ std::string Fmt(const char* format, double v) {
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
     else if (static_cast<unsigned char>(c) < 0x20) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
       out += buf;
-    }
-    else out += c;
+    } else
+      out += c;
   }
   return out + "\"";
 }
@@ -47,16 +48,26 @@ std::string JsonNumber(double v) {
 
 std::string OutcomeName(fmp::v1::TrialOutcome o) {
   switch (o) {
-    case fmp::v1::TRIAL_OUTCOME_SUCCESS: return "success";
-    case fmp::v1::TRIAL_OUTCOME_JAMMED: return "jammed";
-    case fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT: return "unexpected contact";
-    case fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE: return "excessive force";
-    case fmp::v1::TRIAL_OUTCOME_TIMEOUT: return "timeout";
-    case fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE: return "left the workspace";
-    case fmp::v1::TRIAL_OUTCOME_OFF_GOAL: return "off the goal";
-    case fmp::v1::TRIAL_OUTCOME_INFEASIBLE: return "infeasible";
-    case fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE: return "robot failure";
-    default: return "unspecified";
+    case fmp::v1::TRIAL_OUTCOME_SUCCESS:
+      return "success";
+    case fmp::v1::TRIAL_OUTCOME_JAMMED:
+      return "jammed";
+    case fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT:
+      return "unexpected contact";
+    case fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE:
+      return "excessive force";
+    case fmp::v1::TRIAL_OUTCOME_TIMEOUT:
+      return "timeout";
+    case fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE:
+      return "left the workspace";
+    case fmp::v1::TRIAL_OUTCOME_OFF_GOAL:
+      return "off the goal";
+    case fmp::v1::TRIAL_OUTCOME_INFEASIBLE:
+      return "infeasible";
+    case fmp::v1::TRIAL_OUTCOME_ROBOT_FAILURE:
+      return "robot failure";
+    default:
+      return "unspecified";
   }
 }
 
@@ -87,7 +98,8 @@ Report Tally(Report r, int first_trial, const std::vector<const fmp::v1::TrialSu
     }
     ++r.failures;
     r.causes[OutcomeName(s.outcome())]++;
-    if (int(r.first_failures.size()) < kListedFailures) r.first_failures.push_back({s.trial(), OutcomeName(s.outcome())});
+    if (int(r.first_failures.size()) < kListedFailures)
+      r.first_failures.push_back({s.trial(), OutcomeName(s.outcome())});
     FailureSite& site = sites[s.motion()];
     site.motion = s.motion(), site.plan_arc = s.plan_arc(), site.guaranteed = s.guaranteed();
     site.label = fmp::v1::ArcLabel_Name(s.label());
@@ -136,15 +148,18 @@ std::string ReportText(const Report& r) {
   out << "execute: " << r.trials << " trials";
   if (r.first_trial > 0) out << ", " << r.first_trial << " .. " << r.first_trial + r.trials - 1;
   out << " (" << r.mode
-      << (r.estimate ? (r.estimate_rotation ? ", Estimate-parameters on" : ", Estimate-parameters on (translation only)") : "")
+      << (r.estimate
+              ? (r.estimate_rotation ? ", Estimate-parameters on" : ", Estimate-parameters on (translation only)")
+              : "")
       << ", worlds at uncertainty x" << r.uncertainty_scale << ")\n";
   out << "infeasible worlds: " << r.infeasible << " (not counted)\n";
   const double rate = r.feasible > 0 ? double(r.successes) / r.feasible : 0;
   if (r.feasible == 0)
     out << "success: no rate: every one of the " << r.trials << " worlds is infeasible, no trial ran\n";
   else
-    out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate) << " % (Wilson 95 %: "
-        << Fmt("%.1f", 100 * r.success_interval.lo) << " .. " << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
+    out << "success: " << r.successes << " of " << r.feasible << " = " << Fmt("%.1f", 100 * rate)
+        << " % (Wilson 95 %: " << Fmt("%.1f", 100 * r.success_interval.lo) << " .. "
+        << Fmt("%.1f", 100 * r.success_interval.hi) << " %)\n";
   out << "every motion terminated: " << r.completed << " of " << r.feasible << " (success or off the goal)\n";
   out << "failures: " << r.failures;
   for (const auto& [name, n] : r.causes)
@@ -156,7 +171,8 @@ std::string ReportText(const Report& r) {
   out << "goal tolerance: " << Fmt("%.4g", r.limits.goal_tolerance_mm) << " mm, "
       << Fmt("%.4g", r.limits.goal_tolerance_rad * 180 / M_PI) << " deg\n";
   if (r.failures > 0) {
-    out << "failures started on arcs that are not guaranteed: " << r.failures_on_unguaranteed << " of " << r.failures << "\n";
+    out << "failures started on arcs that are not guaranteed: " << r.failures_on_unguaranteed << " of " << r.failures
+        << "\n";
     for (const auto& s : r.sites) {
       out << "  motion " << s.motion << " (plan arc " << s.plan_arc << ", " << s.label
           << (s.guaranteed ? "" : ", NOT GUARANTEED") << "): " << s.count;
@@ -164,7 +180,8 @@ std::string ReportText(const Report& r) {
       out << "\n";
     }
     out << "first failed trials (execute --trial K replays one alone):";
-    for (const auto& f : r.first_failures) out << (&f == &r.first_failures.front() ? " " : ", ") << f.trial << " " << f.outcome;
+    for (const auto& f : r.first_failures)
+      out << (&f == &r.first_failures.front() ? " " : ", ") << f.trial << " " << f.outcome;
     out << "\n";
   }
   return out.str();
@@ -175,17 +192,19 @@ std::string ReportJson(const Report& r) {
   out << "{\"mode\": " << Quote(r.mode) << ", \"estimate\": " << (r.estimate ? "true" : "false")
       << ", \"estimate_rotation\": " << (r.estimate_rotation ? "true" : "false")
       << ", \"uncertainty_scale\": " << JsonNumber(r.uncertainty_scale) << ", \"first_trial\": " << r.first_trial
-      << ", \"trials\": " << r.trials
-      << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible << ", \"successes\": " << r.successes
+      << ", \"trials\": " << r.trials << ", \"infeasible\": " << r.infeasible << ", \"feasible\": " << r.feasible
+      << ", \"successes\": " << r.successes
       << ", \"success_rate\": " << JsonNumber(r.feasible > 0 ? double(r.successes) / r.feasible : 0)
       << ", \"wilson95\": [" << JsonNumber(r.success_interval.lo) << ", " << JsonNumber(r.success_interval.hi) << "]"
       << ", \"completed\": " << r.completed << ", \"failures\": " << r.failures << ", \"causes\": {";
   bool first = true;
   for (const auto& [name, n] : r.causes) out << (first ? "" : ", ") << Quote(name) << ": " << n, first = false;
-  out << "}, \"time_to_goal_s\": {\"median\": " << JsonNumber(r.time_median_s) << ", \"p95\": " << JsonNumber(r.time_p95_s)
-      << "}, \"peak_force_n\": {\"median\": " << JsonNumber(r.force_median_n) << ", \"max\": " << JsonNumber(r.force_max_n)
-      << ", \"limit\": " << JsonNumber(r.limits.max_force_n) << "}, \"goal_tolerance\": {\"mm\": "
-      << JsonNumber(r.limits.goal_tolerance_mm) << ", \"rad\": " << JsonNumber(r.limits.goal_tolerance_rad)
+  out << "}, \"time_to_goal_s\": {\"median\": " << JsonNumber(r.time_median_s)
+      << ", \"p95\": " << JsonNumber(r.time_p95_s)
+      << "}, \"peak_force_n\": {\"median\": " << JsonNumber(r.force_median_n)
+      << ", \"max\": " << JsonNumber(r.force_max_n) << ", \"limit\": " << JsonNumber(r.limits.max_force_n)
+      << "}, \"goal_tolerance\": {\"mm\": " << JsonNumber(r.limits.goal_tolerance_mm)
+      << ", \"rad\": " << JsonNumber(r.limits.goal_tolerance_rad)
       << "}, \"failures_not_guaranteed\": " << r.failures_on_unguaranteed << ", \"failure_sites\": [";
   first = true;
   for (const auto& s : r.sites) {

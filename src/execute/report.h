@@ -40,7 +40,7 @@ struct Report {
   std::map<std::string, int> causes;  // failure outcome name -> count (in TrialOutcome order)
   std::vector<FailureSite> sites;     // by motion
   int failures_on_unguaranteed = 0, failures = 0;
-  double time_median_s = 0, time_p95_s = 0;  // of the successful trials
+  double time_median_s = 0, time_p95_s = 0;    // of the successful trials
   double force_median_n = 0, force_max_n = 0;  // peak force, over the feasible trials
   Limits limits;
   std::vector<FailedTrial> first_failures;  // the first kListedFailures failed trials, in trial order

@@ -34,9 +34,12 @@ PolygonE ToExactCcw(const Ring& ring) {
 
 int OrientationSign(Vec2 a, Vec2 b, Vec2 c) {
   switch (CGAL::orientation(ToI(a), ToI(b), ToI(c))) {
-    case CGAL::LEFT_TURN: return 1;
-    case CGAL::RIGHT_TURN: return -1;
-    default: return 0;
+    case CGAL::LEFT_TURN:
+      return 1;
+    case CGAL::RIGHT_TURN:
+      return -1;
+    default:
+      return 0;
   }
 }
 

@@ -16,21 +16,19 @@ using EdgePair = std::optional<std::pair<int, int>>;
 EdgePair Edges(int i, int j) { return std::make_pair(i, j); }
 
 // The axis-aligned rectangle [x0, x1] x [y0, y1], counter-clockwise.
-Ring Rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
+Ring Rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
 Ring Reversed(Ring r) { return Ring(r.rbegin(), r.rend()); }
 
 constexpr double kE = 0x1p-52;  // the spacing of doubles just above 1
 
 TEST(OrientationSignTest, LeftTurnRightTurnCollinear) {
-  EXPECT_EQ(OrientationSign({0, 0}, {1, 0}, {0, 1}), 1);   // counter-clockwise
-  EXPECT_EQ(OrientationSign({0, 0}, {0, 1}, {1, 0}), -1);  // clockwise
-  EXPECT_EQ(OrientationSign({0, 0}, {1, 1}, {2, 2}), 0);   // c beyond b
-  EXPECT_EQ(OrientationSign({0, 0}, {2, 2}, {1, 1}), 0);   // c between a and b
-  EXPECT_EQ(OrientationSign({0, 0}, {1, 1}, {-3, -3}), 0); // c behind a
-  EXPECT_EQ(OrientationSign({1, 2}, {1, 2}, {5, 7}), 0);   // a == b
+  EXPECT_EQ(OrientationSign({0, 0}, {1, 0}, {0, 1}), 1);    // counter-clockwise
+  EXPECT_EQ(OrientationSign({0, 0}, {0, 1}, {1, 0}), -1);   // clockwise
+  EXPECT_EQ(OrientationSign({0, 0}, {1, 1}, {2, 2}), 0);    // c beyond b
+  EXPECT_EQ(OrientationSign({0, 0}, {2, 2}, {1, 1}), 0);    // c between a and b
+  EXPECT_EQ(OrientationSign({0, 0}, {1, 1}, {-3, -3}), 0);  // c behind a
+  EXPECT_EQ(OrientationSign({1, 2}, {1, 2}, {5, 7}), 0);    // a == b
 }
 
 TEST(OrientationSignTest, ExactWhereDoubleArithmeticIsZero) {
@@ -65,10 +63,9 @@ TEST(FindSelfIntersectionTest, SimpleConvex) {
 
 TEST(FindSelfIntersectionTest, SimpleNonConvex) {
   // L-shape, and the U of the peg-in-hole sample.
-  EXPECT_EQ(FindSelfIntersection({{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}}),
-            std::nullopt);
-  EXPECT_EQ(FindSelfIntersection({{-60, -40}, {60, -40}, {60, 0}, {10.5, 0}, {10.5, -30},
-                                  {-10.5, -30}, {-10.5, 0}, {-60, 0}}),
+  EXPECT_EQ(FindSelfIntersection({{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}}), std::nullopt);
+  EXPECT_EQ(FindSelfIntersection(
+                {{-60, -40}, {60, -40}, {60, 0}, {10.5, 0}, {10.5, -30}, {-10.5, -30}, {-10.5, 0}, {-60, 0}}),
             std::nullopt);
 }
 
@@ -107,15 +104,13 @@ TEST(FindSelfIntersectionTest, CollinearTriangleFoldsBackAtTheClosingVertex) {
 TEST(FindSelfIntersectionTest, NonAdjacentEdgesSharingAVertexAreNotSimple) {
   // Two triangles joined at (5, 5), listed as one ring: edge 1 (10,0)-(5,5) and edge 4
   // (0,10)-(5,5) meet there. Pairs before (1, 4) do not meet.
-  EXPECT_EQ(FindSelfIntersection({{0, 0}, {10, 0}, {5, 5}, {10, 10}, {0, 10}, {5, 5}}),
-            Edges(1, 4));
+  EXPECT_EQ(FindSelfIntersection({{0, 0}, {10, 0}, {5, 5}, {10, 10}, {0, 10}, {5, 5}}), Edges(1, 4));
 }
 
 TEST(FindSelfIntersectionTest, VertexTouchingANonAdjacentEdge) {
   // Vertex 4 (5, 0) lies inside edge 0 (0,0)-(10,0); edge 3 (7,10)-(5,0) is the first edge after
   // edge 0 that reaches it.
-  EXPECT_EQ(FindSelfIntersection({{0, 0}, {10, 0}, {10, 10}, {7, 10}, {5, 0}, {3, 10}, {0, 10}}),
-            Edges(0, 3));
+  EXPECT_EQ(FindSelfIntersection({{0, 0}, {10, 0}, {10, 10}, {7, 10}, {5, 0}, {3, 10}, {0, 10}}), Edges(0, 3));
 }
 
 TEST(ClassifyTest, Separate) {
@@ -133,8 +128,7 @@ TEST(ClassifyTest, TouchingAtAnEdge) {
   Ring l_shape = {{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}};
   EXPECT_EQ(Classify(l_shape, Rect(10, 10, 18, 18)), Overlap::kTouching);
   // The orientation in which the rings are given does not matter.
-  EXPECT_EQ(Classify(Reversed(Rect(0, 0, 10, 10)), Reversed(Rect(10, 0, 20, 10))),
-            Overlap::kTouching);
+  EXPECT_EQ(Classify(Reversed(Rect(0, 0, 10, 10)), Reversed(Rect(10, 0, 20, 10))), Overlap::kTouching);
 }
 
 TEST(ClassifyTest, TouchingAtAVertex) {

@@ -99,8 +99,7 @@ void LabelEdge(const Point& u, const Point& v, const EdgeIndex& index, std::vect
   BBox eb;
   eb.Add(ToVec(u));
   eb.Add(ToVec(v));
-  double margin = 1e-9 * (1 + std::fabs(eb.xmin) + std::fabs(eb.ymin) + std::fabs(eb.xmax) +
-                          std::fabs(eb.ymax));
+  double margin = 1e-9 * (1 + std::fabs(eb.xmin) + std::fabs(eb.ymin) + std::fabs(eb.xmax) + std::fabs(eb.ymax));
   std::vector<const InputEdge*> collinear;
   for (int i : index.Candidates(eb.xmin - margin, eb.xmax + margin)) {
     const InputEdge& e = inputs[i];
@@ -129,9 +128,8 @@ void LabelEdge(const Point& u, const Point& v, const EdgeIndex& index, std::vect
   for (const InputEdge* e : collinear)
     for (const Point& p : {e->a, e->b})
       if (p != u && p != v && CGAL::collinear_are_ordered_along_line(u, p, v)) cuts.push_back(p);
-  std::sort(cuts.begin(), cuts.end(), [&](const Point& p, const Point& q) {
-    return CGAL::collinear_are_strictly_ordered_along_line(u, p, q);
-  });
+  std::sort(cuts.begin(), cuts.end(),
+            [&](const Point& p, const Point& q) { return CGAL::collinear_are_strictly_ordered_along_line(u, p, q); });
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   Point from = u;
   cuts.push_back(v);
@@ -139,9 +137,8 @@ void LabelEdge(const Point& u, const Point& v, const EdgeIndex& index, std::vect
     int label = covering(from, to);
     if (label < kInternalLabel) {
       Vec2 a = ToVec(from), b = ToVec(to);
-      throw std::logic_error("free slice: boundary edge (" + std::to_string(a.x) + ", " +
-                             std::to_string(a.y) + ")-(" + std::to_string(b.x) + ", " +
-                             std::to_string(b.y) + ") lies on no input edge");
+      throw std::logic_error("free slice: boundary edge (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ")-(" +
+                             std::to_string(b.x) + ", " + std::to_string(b.y) + ") lies on no input edge");
     }
     out_points->push_back(from);
     out_labels->push_back(label);
@@ -192,8 +189,8 @@ FreeSlice ComputeFreeSlice(const std::vector<LabelledPolygon>& obstacles, const 
         throw std::logic_error("free slice: an exact rotation needs every obstacle vertex's inputs");
       for (size_t k = 0; k < lp.ring.size(); ++k) {
         const K::FT qx(lp.turned[k].x), qy(lp.turned[k].y);
-        poly.push_back(Point(K::FT(lp.fixed[k].x) - (cos_t * qx - sin_t * qy),
-                             K::FT(lp.fixed[k].y) - (sin_t * qx + cos_t * qy)));
+        poly.push_back(
+            Point(K::FT(lp.fixed[k].x) - (cos_t * qx - sin_t * qy), K::FT(lp.fixed[k].y) - (sin_t * qx + cos_t * qy)));
       }
     } else {
       for (Vec2 p : lp.ring) poly.push_back(ToPoint(p));
@@ -276,8 +273,10 @@ void MarkDomains(Cdt& cdt) {
         for (int i = 0; i < 3; ++i) {
           Cdt::Face_handle n = f->neighbor(i);
           if (n->info().depth != -1) continue;
-          if (cdt.is_constrained({f, i})) next_border.push_back(n);
-          else queue.push_back(n);
+          if (cdt.is_constrained({f, i}))
+            next_border.push_back(n);
+          else
+            queue.push_back(n);
         }
       }
     }

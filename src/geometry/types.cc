@@ -40,8 +40,8 @@ bool ProperCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 
 double SegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   if (ProperCross(a, b, c, d)) return 0;
-  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
-                   PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
+  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d), PointSegmentDistance(c, a, b),
+                   PointSegmentDistance(d, a, b)});
 }
 
 double BoundaryDistance(const Ring& a, const Ring& b) {

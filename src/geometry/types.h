@@ -50,12 +50,13 @@ double SignedAreaApprox(const Ring& ring);
 struct BBox {
   double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
   void Add(Vec2 p) {
-    xmin = std::fmin(xmin, p.x); ymin = std::fmin(ymin, p.y);
-    xmax = std::fmax(xmax, p.x); ymax = std::fmax(ymax, p.y);
+    xmin = std::fmin(xmin, p.x);
+    ymin = std::fmin(ymin, p.y);
+    xmax = std::fmax(xmax, p.x);
+    ymax = std::fmax(ymax, p.y);
   }
   bool Overlaps(const BBox& o, double margin = 0) const {
-    return xmin <= o.xmax + margin && o.xmin <= xmax + margin && ymin <= o.ymax + margin &&
-           o.ymin <= ymax + margin;
+    return xmin <= o.xmax + margin && o.xmin <= xmax + margin && ymin <= o.ymax + margin && o.ymin <= ymax + margin;
   }
 };
 BBox BoundingBox(const Ring& ring);

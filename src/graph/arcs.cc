@@ -133,7 +133,8 @@ fmp::v1::CellPoint PrismPoint(const cspace::Model& model, const cspace::CEdgeDef
   } sides[3] = {{e1, e2, 0, 0, 1, 0}, {e1, e3, 0, 0, 0, 1}, {e2, e3, 1, 0, 0, 1}};
   const Side* longest = &sides[0];
   for (const Side& side : sides)
-    if (geometry::Dot(side.b - side.a, side.b - side.a) > geometry::Dot(longest->b - longest->a, longest->b - longest->a))
+    if (geometry::Dot(side.b - side.a, side.b - side.a) >
+        geometry::Dot(longest->b - longest->a, longest->b - longest->a))
       longest = &side;
   const Vec2 d = longest->b - longest->a;
   const double len2 = geometry::Dot(d, d);

@@ -148,8 +148,8 @@ class GraphBuilder {
     fmp::v1::SubGraph* g = graph_.mutable_cc();
     for (int i = 0; i < cs_.items_size(); ++i) {
       double phi = MidPhi(cs_.slabs(cs_.items(i).slab()));
-      AddNode(g, Node::KIND_ITEM_MIDDLE, AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), MakeCellPoint(0.5, 0, phi)),
-              {i});
+      AddNode(g, Node::KIND_ITEM_MIDDLE,
+              AtCellPoint(model_, CellKind::kItem, ItemCEdges(cs_, i), MakeCellPoint(0.5, 0, phi)), {i});
     }
     // C-edge nodes, keyed by (C-edge, slab), for the arcs along C-edges.
     std::map<std::pair<int, int>, int> cedge_node;
@@ -296,7 +296,8 @@ class GraphBuilder {
       key[i] = {std::lround(std::floor(angle / kFlatPrefilterRad)), std::lround(std::floor(offset / offset_cell))};
       grid[key[i]].push_back(i);
     }
-    const long wrap = std::lround(std::floor(M_PI / kFlatPrefilterRad)) - std::lround(std::floor(-M_PI / kFlatPrefilterRad));
+    const long wrap =
+        std::lround(std::floor(M_PI / kFlatPrefilterRad)) - std::lround(std::floor(-M_PI / kFlatPrefilterRad));
     std::set<std::pair<int, int>> pairs;
     for (const auto& [cell, members] : grid)
       for (long da : {-1L, 0L, 1L})

@@ -137,7 +137,8 @@ TEST(FlatContacts, FlatNodesJoinBothSlabsAndReplaceInItemArcsAlongTheFlat) {
     const ArcInfo arc = view.arc(i);
     if (arc.kind != fmp::v1::Arc::KIND_IN_CELL) continue;
     const fmp::v1::Node &p = cc.nodes(arc.from), &q = cc.nodes(arc.to);
-    const bool on_floor_flat = p.phi() == 0 && q.phi() == 0 && std::fabs(p.y() - 5) < 1e-9 && std::fabs(q.y() - 5) < 1e-9;
+    const bool on_floor_flat =
+        p.phi() == 0 && q.phi() == 0 && std::fabs(p.y() - 5) < 1e-9 && std::fabs(q.y() - 5) < 1e-9;
     EXPECT_FALSE(on_floor_flat) << "in-item Cc arc " << i << " along the floor flat";
   }
 }

@@ -62,8 +62,9 @@ CellPoint NodeCellPointWith(const cspace::CSpaceIndex& index, Space space, const
       static constexpr double kSideMiddle[3][2] = {{0.5, 0}, {0.5, 0.5}, {0, 0.5}};
       const int other = node.cells(1 - k);
       const int side = SharedSide(cs.prisms(cell), cs.prisms(other));
-      if (side < 0) throw std::logic_error("graph: prisms " + std::to_string(cell) + " and " +
-                                           std::to_string(other) + " of a side-middle node share no side");
+      if (side < 0)
+        throw std::logic_error("graph: prisms " + std::to_string(cell) + " and " + std::to_string(other) +
+                               " of a side-middle node share no side");
       return MakeCellPoint(kSideMiddle[side][0], kSideMiddle[side][1], MidPhi(slab));
     }
     case Node::KIND_ITEM_MIDDLE:
@@ -86,8 +87,7 @@ CellPoint NodeCellPoint(const cspace::CSpaceIndex& index, Space space, const Nod
   return NodeCellPointWith(index, space, node, k, cedges);
 }
 
-SubGraphIndex::SubGraphIndex(const cspace::CSpaceIndex& index, const fmp::v1::SubGraph& g, Space space,
-                             bool lengths)
+SubGraphIndex::SubGraphIndex(const cspace::CSpaceIndex& index, const fmp::v1::SubGraph& g, Space space, bool lengths)
     : index_(index), g_(g), space_(space) {
   const fmp::v1::CSpace& cs = index.cspace();
   const int cells = space == Space::kFree ? cs.prisms_size() : cs.items_size();
@@ -243,8 +243,9 @@ ArcInfo SubGraphIndex::arc(int a) const {
     return out;
   }
   const int64_t r = a - g_.arcs_size();
-  const int c = static_cast<int>(std::upper_bound(cell_arc_begin_.begin(), cell_arc_begin_.end(), r) -
-                                 cell_arc_begin_.begin()) - 1;
+  const int c =
+      static_cast<int>(std::upper_bound(cell_arc_begin_.begin(), cell_arc_begin_.end(), r) - cell_arc_begin_.begin()) -
+      1;
   // The r-th joined pair of the cell: its pair index, past the unjoined ones before it.
   int64_t pair = r - cell_arc_begin_[c];
   for (int u = unjoined_begin_[c]; u < unjoined_begin_[c + 1] && unjoined_[u] <= pair; ++u) ++pair;

@@ -34,7 +34,8 @@ EdgeList ListOf(int n, const std::vector<TestArc>& arcs) {
 }
 
 // All-pairs shortest distances over the arcs not removed.
-std::vector<std::vector<double>> FloydWarshall(int n, const std::vector<TestArc>& arcs, const std::vector<bool>& removed) {
+std::vector<std::vector<double>> FloydWarshall(int n, const std::vector<TestArc>& arcs,
+                                               const std::vector<bool>& removed) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> d(n, std::vector<double>(n, inf));
   for (int i = 0; i < n; ++i) d[i][i] = 0;

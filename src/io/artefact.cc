@@ -1,22 +1,22 @@
 #include "io/artefact.h"
 
+#include <fcntl.h>
+#include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
-#include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/json_util.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -52,13 +52,20 @@ uint32_t SchemaVersion(ArtefactKind kind) {
 
 std::string KindName(ArtefactKind kind) {
   switch (kind) {
-    case fmp::v1::ARTEFACT_KIND_TASK: return "task";
-    case fmp::v1::ARTEFACT_KIND_CSPACE: return "cspace";
-    case fmp::v1::ARTEFACT_KIND_GRAPH: return "graph";
-    case fmp::v1::ARTEFACT_KIND_PLAN: return "plan";
-    case fmp::v1::ARTEFACT_KIND_COMMANDS: return "commands";
-    case fmp::v1::ARTEFACT_KIND_TRACE: return "trace";
-    default: return "unspecified (" + std::to_string(int(kind)) + ")";
+    case fmp::v1::ARTEFACT_KIND_TASK:
+      return "task";
+    case fmp::v1::ARTEFACT_KIND_CSPACE:
+      return "cspace";
+    case fmp::v1::ARTEFACT_KIND_GRAPH:
+      return "graph";
+    case fmp::v1::ARTEFACT_KIND_PLAN:
+      return "plan";
+    case fmp::v1::ARTEFACT_KIND_COMMANDS:
+      return "commands";
+    case fmp::v1::ARTEFACT_KIND_TRACE:
+      return "trace";
+    default:
+      return "unspecified (" + std::to_string(int(kind)) + ")";
   }
 }
 
@@ -69,8 +76,8 @@ size_t MaxInputBytes() {
     errno = 0;
     unsigned long long mb = std::strtoull(env, &end, 10);
     if (*end != '\0' || errno == ERANGE || mb == 0 || mb > (1ull << 20))
-      throw Error(ExitCode::kUsage, "", std::string("FMP_MAX_INPUT_MB expects a size in MiB from 1 to 1048576, got '") +
-                                            env + "'");
+      throw Error(ExitCode::kUsage, "",
+                  std::string("FMP_MAX_INPUT_MB expects a size in MiB from 1 to 1048576, got '") + env + "'");
     return static_cast<size_t>(mb) << 20;
   }
   return kDefaultMaxInputMiB << 20;
@@ -79,9 +86,9 @@ size_t MaxInputBytes() {
 namespace {
 
 [[noreturn]] void TooLarge(const std::string& path, size_t limit) {
-  throw Error(ExitCode::kIoError, path,
-              "is larger than the input limit of " + std::to_string(limit >> 20) +
-                  " MiB (set FMP_MAX_INPUT_MB to raise it)");
+  throw Error(
+      ExitCode::kIoError, path,
+      "is larger than the input limit of " + std::to_string(limit >> 20) + " MiB (set FMP_MAX_INPUT_MB to raise it)");
 }
 
 // Reads fd to its end, refusing more than `limit` bytes; `size_hint` (a regular file's size) is
@@ -199,7 +206,8 @@ class FileBytes {
     // It grew while read: all of it, the ordinary way.
     Release();
     size_ = 0;
-    if (::lseek(fd, 0, SEEK_SET) != 0) throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
+    if (::lseek(fd, 0, SEEK_SET) != 0)
+      throw Error(ExitCode::kIoError, path, std::string("cannot read: ") + std::strerror(errno));
     owned_ = ReadAll(fd, path, limit);
   }
 
@@ -272,8 +280,7 @@ class Collector : public google::protobuf::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
     if (first.empty())
-      first = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) +
-              ": " + message;
+      first = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + message;
   }
   void AddWarning(int, int, const std::string&) override {}
   std::string first;
@@ -298,19 +305,19 @@ void ParseAs(const std::string& path, std::string_view bytes, Format format, goo
                     "binary " + msg->GetTypeName() + " does not parse: the file is damaged (truncated?)");
       return;
     case Format::kJson: {
-      auto status = google::protobuf::util::JsonStringToMessage(
-          google::protobuf::StringPiece(bytes.data(), bytes.size()), msg);
+      auto status =
+          google::protobuf::util::JsonStringToMessage(google::protobuf::StringPiece(bytes.data(), bytes.size()), msg);
       if (!status.ok())
         throw Error(ExitCode::kDataError, path,
-                    "json does not parse as " + msg->GetTypeName() + ": " +
-                        std::string(status.message()));
+                    "json does not parse as " + msg->GetTypeName() + ": " + std::string(status.message()));
       return;
     }
     case Format::kText: {
       google::protobuf::TextFormat::Parser parser;
       Collector collector;
       parser.RecordErrorsTo(&collector);
-      google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+      google::protobuf::io::ArrayInputStream input(bytes.data(),
+                                                   static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
       if (!parser.Parse(&input, msg))
         throw Error(ExitCode::kDataError, path,
                     "text does not parse as " + msg->GetTypeName() + ": " + collector.first);
@@ -331,16 +338,16 @@ Header ReadHeader(const std::string& path, std::string_view bytes) {
   if (format == Format::kJson) {
     google::protobuf::util::JsonParseOptions options;
     options.ignore_unknown_fields = true;
-    auto status = google::protobuf::util::JsonStringToMessage(
-        google::protobuf::StringPiece(bytes.data(), bytes.size()), &prefix, options);
-    if (!status.ok())
-      throw Error(ExitCode::kDataError, path, "json does not parse: " + std::string(status.message()));
+    auto status = google::protobuf::util::JsonStringToMessage(google::protobuf::StringPiece(bytes.data(), bytes.size()),
+                                                              &prefix, options);
+    if (!status.ok()) throw Error(ExitCode::kDataError, path, "json does not parse: " + std::string(status.message()));
   } else {
     google::protobuf::TextFormat::Parser parser;
     Collector collector;
     parser.RecordErrorsTo(&collector);
     parser.AllowUnknownField(true);
-    google::protobuf::io::ArrayInputStream input(bytes.data(), static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
+    google::protobuf::io::ArrayInputStream input(bytes.data(),
+                                                 static_cast<int>(std::min<size_t>(bytes.size(), INT_MAX)));
     if (!parser.Parse(&input, &prefix))
       throw Error(ExitCode::kDataError, path, "text does not parse: " + collector.first);
   }
@@ -352,8 +359,8 @@ namespace {
 // The header field (field 1) of an artefact message, or nullptr when msg has none.
 const google::protobuf::FieldDescriptor* HeaderField(const google::protobuf::Message& msg) {
   const auto* field = msg.GetDescriptor()->FindFieldByNumber(1);
-  if (field && field->message_type() &&
-      field->message_type()->full_name() == Header::descriptor()->full_name() && !field->is_repeated())
+  if (field && field->message_type() && field->message_type()->full_name() == Header::descriptor()->full_name() &&
+      !field->is_repeated())
     return field;
   return nullptr;
 }
@@ -375,8 +382,8 @@ void CheckHeader(const std::string& path, ArtefactKind kind, const Header& heade
   if (header.kind() != kind)
     throw Error(ExitCode::kWrongKind, path,
                 "is a " + KindName(header.kind()) + " artefact" +
-                    (header.producer().empty() ? "" : " (made by " + header.producer() + ")") +
-                    ", expected a " + KindName(kind) + " artefact");
+                    (header.producer().empty() ? "" : " (made by " + header.producer() + ")") + ", expected a " +
+                    KindName(kind) + " artefact");
   if (header.schema_version() != SchemaVersion(kind))
     throw Error(ExitCode::kWrongKind, path,
                 KindName(kind) + " schema version " + std::to_string(header.schema_version()) +
@@ -396,7 +403,8 @@ void CheckRecordedDigest(const std::string& path, ArtefactKind kind, const Heade
     if (kind == fmp::v1::ARTEFACT_KIND_TASK) return;
     throw Error(ExitCode::kCorrupt, path,
                 "records no payload digest (header.payload_sha256); if it was written by hand on purpose, "
-                "`fmp-pb reseal " + path + "` accepts it");
+                "`fmp-pb reseal " +
+                    path + "` accepts it");
   }
   if (actual != recorded)
     throw Error(ExitCode::kCorrupt, path,
@@ -408,8 +416,9 @@ void CheckRecordedDigest(const std::string& path, ArtefactKind kind, const Heade
 // empty binary message) holds no artefact of any kind.
 void RequireSomeField(const std::string& path, ArtefactKind kind, const google::protobuf::Message& msg) {
   if (msg.ByteSizeLong() == 0)
-    throw Error(ExitCode::kDataError, path,
-                "holds no " + KindName(kind) + ": it parses as an empty message (nothing but white space or comments?)");
+    throw Error(
+        ExitCode::kDataError, path,
+        "holds no " + KindName(kind) + ": it parses as an empty message (nothing but white space or comments?)");
 }
 
 // The length of the record of field 1 (the header) at the start of a binary message's bytes, or 0
@@ -465,8 +474,8 @@ std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::pro
     if (skip > 0) digest = Sha256Hex(bytes.data() + skip, bytes.size() - skip);
   }
   // The field checks over the bytes too (CheckFields on the parsed message when they do not hold).
-  const bool fields_ok =
-      format == Format::kBinary && BinaryFieldsOk(msg->GetDescriptor(), bytes.data(), bytes.size(), MaxMagnitudeOf(kind));
+  const bool fields_ok = format == Format::kBinary &&
+                         BinaryFieldsOk(msg->GetDescriptor(), bytes.data(), bytes.size(), MaxMagnitudeOf(kind));
   file.Release();  // the parsed message is all that is needed from here
   if (digest != header.payload_sha256()) digest = ContentDigest(*msg);
   CheckRecordedDigest(path, kind, header, digest);
@@ -536,9 +545,8 @@ void AddInput(Header* header, const std::string& role, ArtefactKind kind, const 
   in->set_sha256(input_digest);
 }
 
-void CheckLineage(const Header& artefact_header, const std::string& artefact_path,
-                  const std::string& role, const google::protobuf::Message& input,
-                  const std::string& input_path) {
+void CheckLineage(const Header& artefact_header, const std::string& artefact_path, const std::string& role,
+                  const google::protobuf::Message& input, const std::string& input_path) {
   CheckLineage(artefact_header, artefact_path, role, ContentDigest(input), input_path);
 }
 
@@ -548,9 +556,8 @@ void CheckLineage(const Header& artefact_header, const std::string& artefact_pat
     if (in.role() != role) continue;
     if (in.sha256() == digest) return;
     throw Error(ExitCode::kLineageMismatch, artefact_path,
-                "was made from a different " + role + " (" + in.sha256().substr(0, 16) +
-                    "...) than " + input_path + " (" + digest.substr(0, 16) +
-                    "...); rebuild it from " + input_path);
+                "was made from a different " + role + " (" + in.sha256().substr(0, 16) + "...) than " + input_path +
+                    " (" + digest.substr(0, 16) + "...); rebuild it from " + input_path);
   }
   throw Error(ExitCode::kLineageMismatch, artefact_path,
               "records no " + role + " input, so it cannot be checked against " + input_path);

@@ -59,18 +59,16 @@ google::protobuf::ArenaOptions LargeArtefactArenaOptions();
 // Returns the payload's digest, ContentDigest(*msg), for AddInput and CheckLineage: for a binary
 // artefact as fmp writes it (deterministic serialization), the SHA-256 of the bytes as read after
 // the header's record, so that the message is neither re-serialized nor hashed again.
-std::string ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind,
-                         google::protobuf::Message* msg);
+std::string ReadArtefact(const std::string& path, fmp::v1::ArtefactKind kind, google::protobuf::Message* msg);
 
 // For `fmp-pb reseal`: reads like ReadArtefact (header, parse, finite numbers, known fields) but
 // neither checks the payload digest nor validates the structure; returns the file's format.
-Format ReadArtefactUnsealed(const std::string& path, fmp::v1::ArtefactKind kind,
-                            google::protobuf::Message* msg);
+Format ReadArtefactUnsealed(const std::string& path, fmp::v1::ArtefactKind kind, google::protobuf::Message* msg);
 
 // Checks header.payload_sha256 against ContentDigest(msg): kCorrupt naming both digests on a
 // mismatch, or when it is absent (except for a task).
-void CheckPayloadDigest(const std::string& path, fmp::v1::ArtefactKind kind,
-                        const fmp::v1::Header& header, const google::protobuf::Message& msg);
+void CheckPayloadDigest(const std::string& path, fmp::v1::ArtefactKind kind, const fmp::v1::Header& header,
+                        const google::protobuf::Message& msg);
 
 // Records ContentDigest(*msg) as the payload digest of msg's header (nothing when it has none).
 void Seal(google::protobuf::Message* msg);
@@ -82,20 +80,19 @@ std::string ContentDigest(const google::protobuf::Message& msg);
 // A header for an artefact produced now by `tool`.
 fmp::v1::Header MakeHeader(fmp::v1::ArtefactKind kind, const std::string& tool,
                            const std::vector<std::pair<std::string, std::string>>& options);
-void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind,
-              const std::string& path, const google::protobuf::Message& input);
+void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind, const std::string& path,
+              const google::protobuf::Message& input);
 // The same with the input's digest known (what ReadArtefact returned).
-void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind,
-              const std::string& path, const std::string& input_digest);
+void AddInput(fmp::v1::Header* header, const std::string& role, fmp::v1::ArtefactKind kind, const std::string& path,
+              const std::string& input_digest);
 
 // Checks that `artefact_header` (read from artefact_path) was made from `input` in `role`;
 // kLineageMismatch naming both digests otherwise.
-void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path,
-                  const std::string& role, const google::protobuf::Message& input,
-                  const std::string& input_path);
+void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path, const std::string& role,
+                  const google::protobuf::Message& input, const std::string& input_path);
 // The same with the input's digest known (what ReadArtefact returned).
-void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path,
-                  const std::string& role, const std::string& input_digest, const std::string& input_path);
+void CheckLineage(const fmp::v1::Header& artefact_header, const std::string& artefact_path, const std::string& role,
+                  const std::string& input_digest, const std::string& input_path);
 
 // Serializes msg in the format, sealed (its header, if it has one, records its payload digest).
 // A non-finite number anywhere in msg is an internal error (kInternal, naming the field): no
@@ -109,7 +106,6 @@ bool AllFinite(const google::protobuf::Message& msg);
 // removed again on failure or on SIGINT/SIGTERM/SIGHUP (common/temp_file.h). A symbolic link is
 // written through to its target; a device or pipe is written in place. Refuses to write binary
 // to a terminal.
-void WriteFileAtomically(const std::string& path, const std::string& bytes,
-                         bool binary = false);
+void WriteFileAtomically(const std::string& path, const std::string& bytes, bool binary = false);
 
 }  // namespace fmp::io

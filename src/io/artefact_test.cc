@@ -16,8 +16,8 @@
 #include <string>
 
 #include "common/error.h"
-#include "fmp_version.h"
 #include "cspace.pb.h"
+#include "fmp_version.h"
 #include "task.pb.h"
 
 namespace fmp::io {
@@ -77,8 +77,7 @@ class TempDir {
   std::string File(const std::string& name) const { return (path_ / name).string(); }
   std::set<std::string> Names() const {
     std::set<std::string> names;
-    for (const auto& entry : fs::directory_iterator(path_))
-      names.insert(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(path_)) names.insert(entry.path().filename().string());
     return names;
   }
 
@@ -91,9 +90,7 @@ std::string ReadAll(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-void WriteRaw(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+void WriteRaw(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 TEST(DetectFormatTest, BinaryWithHeader) {
   fmp::v1::Task t = SmallTask();
@@ -216,8 +213,7 @@ TEST(WriteFileAtomicallyTest, WritesAndLeavesNoTemporaryFile) {
 TEST(WriteFileAtomicallyTest, FailureLeavesNothing) {
   TempDir dir;
   // The directory of the output does not exist: the temporary file cannot be created.
-  EXPECT_EQ(CodeOf([&] { WriteFileAtomically(dir.File("no-such-dir/out.pb"), "x"); }),
-            ExitCode::kIoError);
+  EXPECT_EQ(CodeOf([&] { WriteFileAtomically(dir.File("no-such-dir/out.pb"), "x"); }), ExitCode::kIoError);
   EXPECT_TRUE(dir.Names().empty());
   // The output is a non-empty directory: the temporary file is written, the rename fails, and the
   // temporary file is removed again.
@@ -259,8 +255,7 @@ TEST(ReadArtefactTest, KindAndSchemaVersion) {
   ReadArtefact(dir.File("hand.txtpb"), ARTEFACT_KIND_TASK, &read);
   EXPECT_EQ(read.name(), "small");
   // ... but not as anything else.
-  EXPECT_EQ(CodeOf([&] { ReadArtefact(dir.File("hand.txtpb"), ARTEFACT_KIND_CSPACE, &read); }),
-            ExitCode::kWrongKind);
+  EXPECT_EQ(CodeOf([&] { ReadArtefact(dir.File("hand.txtpb"), ARTEFACT_KIND_CSPACE, &read); }), ExitCode::kWrongKind);
   // A binary task with its header is read back.
   *t.mutable_header() = MakeHeader(ARTEFACT_KIND_TASK, "test", {});
   WriteRaw(dir.File("task.pb"), Serialize(t, Format::kBinary));
@@ -268,8 +263,7 @@ TEST(ReadArtefactTest, KindAndSchemaVersion) {
   ReadArtefact(dir.File("task.pb"), ARTEFACT_KIND_TASK, &from_binary);
   EXPECT_EQ(ContentDigest(from_binary), ContentDigest(t));
   // Expected a cspace, got a task.
-  EXPECT_EQ(CodeOf([&] { ReadArtefact(dir.File("task.pb"), ARTEFACT_KIND_CSPACE, &read); }),
-            ExitCode::kWrongKind);
+  EXPECT_EQ(CodeOf([&] { ReadArtefact(dir.File("task.pb"), ARTEFACT_KIND_CSPACE, &read); }), ExitCode::kWrongKind);
   // A schema version this build does not know.
   t.mutable_header()->set_schema_version(2);
   WriteRaw(dir.File("v2.pb"), Serialize(t, Format::kBinary));
@@ -291,8 +285,7 @@ TEST(CheckLineageTest, MatchingInputPasses) {
   // The same task with a header (converted by fmp-pb) is the same input.
   fmp::v1::Task converted = task;
   *converted.mutable_header() = MakeHeader(ARTEFACT_KIND_TASK, "fmp-pb", {});
-  EXPECT_EQ(CodeOf([&] { CheckLineage(h, "cspace.pb", "task", converted, "task.pb"); }),
-            ExitCode::kOk);
+  EXPECT_EQ(CodeOf([&] { CheckLineage(h, "cspace.pb", "task", converted, "task.pb"); }), ExitCode::kOk);
 }
 
 TEST(CheckLineageTest, MismatchThrowsWithBothDigests) {
@@ -313,8 +306,7 @@ TEST(CheckLineageTest, MissingRoleThrows) {
   fmp::v1::Task task = SmallTask();
   fmp::v1::Header h = MakeHeader(ARTEFACT_KIND_GRAPH, "graph-build", {});
   AddInput(&h, "cspace", ARTEFACT_KIND_CSPACE, "cspace.pb", task);
-  EXPECT_EQ(CodeOf([&] { CheckLineage(h, "graph.pb", "task", task, "task.txtpb"); }),
-            ExitCode::kLineageMismatch);
+  EXPECT_EQ(CodeOf([&] { CheckLineage(h, "graph.pb", "task", task, "task.txtpb"); }), ExitCode::kLineageMismatch);
 }
 
 }  // namespace

@@ -34,8 +34,8 @@ TEST(ContactGoal, TouchesEveryEdgeIsDistanceToEachEdge) {
   std::vector<geometry::Ring> statics = {task.statics[0].ring};
   const geometry::Ring& block = task.manipulated.ring;  // 20 x 10, reference point at its centre
   EXPECT_TRUE(TouchesEveryEdge(geometry::Place({-30, 5, 0}, block), statics, edges, kGoalEdgeTouchMm));
-  EXPECT_FALSE(TouchesEveryEdge(geometry::Place({-30, 5 + 2 * kGoalEdgeTouchMm, 0}, block), statics, edges,
-                                kGoalEdgeTouchMm));
+  EXPECT_FALSE(
+      TouchesEveryEdge(geometry::Place({-30, 5 + 2 * kGoalEdgeTouchMm, 0}, block), statics, edges, kGoalEdgeTouchMm));
   EXPECT_FALSE(TouchesEveryEdge(geometry::Place({-29.99, 5, 0}, block), statics, edges, kGoalEdgeTouchMm));
   // Tilted by a small angle, its bottom-left vertex on the floor and its top-left one on the wall
   // (the wedge of a corner whose angle is not the block's): it touches both, without penetrating.

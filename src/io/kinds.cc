@@ -4,11 +4,11 @@
 
 #include <cstdio>
 
-#include "common/error.h"
-#include "io/artefact.h"
 #include "commands.pb.h"
+#include "common/error.h"
 #include "cspace.pb.h"
 #include "graph.pb.h"
+#include "io/artefact.h"
 #include "plan.pb.h"
 #include "task.pb.h"
 #include "trace.pb.h"
@@ -17,20 +17,26 @@ namespace fmp::io {
 
 std::unique_ptr<google::protobuf::Message> NewMessageForKind(fmp::v1::ArtefactKind kind) {
   switch (kind) {
-    case fmp::v1::ARTEFACT_KIND_TASK: return std::make_unique<fmp::v1::Task>();
-    case fmp::v1::ARTEFACT_KIND_CSPACE: return std::make_unique<fmp::v1::CSpace>();
-    case fmp::v1::ARTEFACT_KIND_GRAPH: return std::make_unique<fmp::v1::Graph>();
-    case fmp::v1::ARTEFACT_KIND_PLAN: return std::make_unique<fmp::v1::Plan>();
-    case fmp::v1::ARTEFACT_KIND_COMMANDS: return std::make_unique<fmp::v1::Commands>();
-    case fmp::v1::ARTEFACT_KIND_TRACE: return std::make_unique<fmp::v1::Trace>();
-    default: return nullptr;
+    case fmp::v1::ARTEFACT_KIND_TASK:
+      return std::make_unique<fmp::v1::Task>();
+    case fmp::v1::ARTEFACT_KIND_CSPACE:
+      return std::make_unique<fmp::v1::CSpace>();
+    case fmp::v1::ARTEFACT_KIND_GRAPH:
+      return std::make_unique<fmp::v1::Graph>();
+    case fmp::v1::ARTEFACT_KIND_PLAN:
+      return std::make_unique<fmp::v1::Plan>();
+    case fmp::v1::ARTEFACT_KIND_COMMANDS:
+      return std::make_unique<fmp::v1::Commands>();
+    case fmp::v1::ARTEFACT_KIND_TRACE:
+      return std::make_unique<fmp::v1::Trace>();
+    default:
+      return nullptr;
   }
 }
 
 fmp::v1::ArtefactKind KindFromName(const std::string& name) {
   for (int k = 1; fmp::v1::ArtefactKind_IsValid(k); ++k)
-    if (KindName(static_cast<fmp::v1::ArtefactKind>(k)) == name)
-      return static_cast<fmp::v1::ArtefactKind>(k);
+    if (KindName(static_cast<fmp::v1::ArtefactKind>(k)) == name) return static_cast<fmp::v1::ArtefactKind>(k);
   return fmp::v1::ARTEFACT_KIND_UNSPECIFIED;
 }
 
@@ -56,8 +62,7 @@ class PrecisionPrinter : public google::protobuf::TextFormat::FastFieldValuePrin
 
 std::string ToText(const google::protobuf::Message& msg, int significant_digits) {
   google::protobuf::TextFormat::Printer printer;
-  if (significant_digits > 0)
-    printer.SetDefaultFieldValuePrinter(new PrecisionPrinter(significant_digits));
+  if (significant_digits > 0) printer.SetDefaultFieldValuePrinter(new PrecisionPrinter(significant_digits));
   std::string out;
   printer.PrintToString(msg, &out);
   return out;

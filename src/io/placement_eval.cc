@@ -19,10 +19,14 @@ using geometry::Ring;
 
 const char* PlacementClassName(PlacementClass c) {
   switch (c) {
-    case PlacementClass::kFree: return "free";
-    case PlacementClass::kTouching: return "touching";
-    case PlacementClass::kPenetrating: return "penetrating";
-    case PlacementClass::kOutside: return "outside";
+    case PlacementClass::kFree:
+      return "free";
+    case PlacementClass::kTouching:
+      return "touching";
+    case PlacementClass::kPenetrating:
+      return "penetrating";
+    case PlacementClass::kOutside:
+      return "outside";
   }
   return "?";
 }
@@ -60,10 +64,14 @@ PlacementEvaluation EvaluatePlacement(const TaskModel& task, Pose world_from_obj
     }
   }
   out.distance_mm = (out.penetrating || out.touching) ? 0.0 : distance;
-  if (!InsideWorkspace(task, world_from_object)) out.config_class = PlacementClass::kOutside;
-  else if (out.penetrating) out.config_class = PlacementClass::kPenetrating;
-  else if (out.touching) out.config_class = PlacementClass::kTouching;
-  else out.config_class = PlacementClass::kFree;
+  if (!InsideWorkspace(task, world_from_object))
+    out.config_class = PlacementClass::kOutside;
+  else if (out.penetrating)
+    out.config_class = PlacementClass::kPenetrating;
+  else if (out.touching)
+    out.config_class = PlacementClass::kTouching;
+  else
+    out.config_class = PlacementClass::kFree;
   return out;
 }
 
@@ -110,8 +118,8 @@ std::string WorkspaceLine(const TaskModel& task) {
   return out;
 }
 
-std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in,
-                                const std::string& input_name, PlacementCounts* counts) {
+std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in, const std::string& input_name,
+                                   PlacementCounts* counts) {
   std::string out;
   std::string line;
   long line_number = 0;
@@ -128,8 +136,7 @@ std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in,
     for (size_t k = 0; ok && k < 3; ++k) ok = ParseNumber(words[n - 3 + k], &xyz[k]);
     if (!ok)
       throw Error(ExitCode::kDataError, input_name,
-                  "line " + std::to_string(line_number) + ": expected three numbers x y phi, got " +
-                      Quoted(line));
+                  "line " + std::to_string(line_number) + ": expected three numbers x y phi, got " + Quoted(line));
     PlacementEvaluation e = EvaluatePlacement(task, Pose{xyz[0], xyz[1], xyz[2]});
     for (size_t k = 0; k + 3 < n; ++k) out += words[k] + " ";
     out += PlacementClassName(e.config_class);

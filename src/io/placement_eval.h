@@ -58,7 +58,7 @@ struct PlacementCounts {
 // Reads every line of `in` (named `input_name` in messages), evaluates each configuration and
 // returns the whole output text. A malformed line throws fmp::Error (kDataError):
 // `line N: expected three numbers x y phi, got '...'`; nothing is returned then.
-std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in,
-                                const std::string& input_name, PlacementCounts* counts);
+std::string EvaluatePlacementLines(const TaskModel& task, std::istream& in, const std::string& input_name,
+                                   PlacementCounts* counts);
 
 }  // namespace fmp::io

@@ -23,8 +23,7 @@ std::string F(const char* fmt, double v) {
 void CSpaceSummary(const fmp::v1::CSpace& cs, std::ostringstream& out) {
   out << "slabs: " << cs.slabs_size() << "\nprisms: " << cs.prisms_size() << "\nitems: " << cs.items_size()
       << "\ncedges: " << cs.cedges_size() << "\ncontacts: " << cs.contacts_size()
-      << "\nprism_adjacency: " << cs.prism_adjacency_size() << "\nitem_adjacency: " << cs.item_adjacency_size()
-      << "\n";
+      << "\nprism_adjacency: " << cs.prism_adjacency_size() << "\nitem_adjacency: " << cs.item_adjacency_size() << "\n";
   for (const auto& c : cs.critical())
     out << "critical: " << F("%.9f", c.phi()) << " " << fmp::v1::CriticalKind_Name(c.kind()) << "\n";
 }
@@ -42,8 +41,8 @@ void PlanSummary(const fmp::v1::Plan& p, std::ostringstream& out) {
     const auto& a = p.arcs(k);
     out << "arc " << k << ": " << fmp::v1::PlanArc::Space_Name(a.space()) << " cell " << a.cell() << " graph_arc "
         << a.graph_arc() << " cost " << F("%.6f", a.cost()) << " to (" << F("%.6f", a.to().x()) << ", "
-        << F("%.6f", a.to().y()) << ", " << F("%.9f", a.to().phi_rad()) << ") "
-        << fmp::v1::ArcLabel_Name(a.label()) << "\n";
+        << F("%.6f", a.to().y()) << ", " << F("%.9f", a.to().phi_rad()) << ") " << fmp::v1::ArcLabel_Name(a.label())
+        << "\n";
   }
   out << "cf_nodes:";
   for (int n : p.cf_nodes()) out << " " << n;
@@ -62,10 +61,17 @@ std::string Summary(fmp::v1::ArtefactKind kind, const google::protobuf::Message&
           << "\nmanipulated_vertices: " << t.manipulated_object().vertices_size() << "\n";
       break;
     }
-    case fmp::v1::ARTEFACT_KIND_CSPACE: CSpaceSummary(static_cast<const fmp::v1::CSpace&>(msg), out); break;
-    case fmp::v1::ARTEFACT_KIND_GRAPH: GraphSummary(static_cast<const fmp::v1::Graph&>(msg), out); break;
-    case fmp::v1::ARTEFACT_KIND_PLAN: PlanSummary(static_cast<const fmp::v1::Plan&>(msg), out); break;
-    default: out << "(no summary for this kind)\n";
+    case fmp::v1::ARTEFACT_KIND_CSPACE:
+      CSpaceSummary(static_cast<const fmp::v1::CSpace&>(msg), out);
+      break;
+    case fmp::v1::ARTEFACT_KIND_GRAPH:
+      GraphSummary(static_cast<const fmp::v1::Graph&>(msg), out);
+      break;
+    case fmp::v1::ARTEFACT_KIND_PLAN:
+      PlanSummary(static_cast<const fmp::v1::Plan&>(msg), out);
+      break;
+    default:
+      out << "(no summary for this kind)\n";
   }
   return out.str();
 }

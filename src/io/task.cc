@@ -1,9 +1,9 @@
 #include "io/task.h"
 
-#include <algorithm>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -34,32 +34,28 @@ bool AllCollinear(const Ring& ring) {
   return true;
 }
 
-PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& field,
-                             const std::string& kind, const std::string& default_name,
-                             const std::string& path, bool warn) {
+PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& field, const std::string& kind,
+                             const std::string& default_name, const std::string& path, bool warn) {
   PolygonModel m;
   m.short_name = poly.name().empty() ? default_name : poly.name();
   m.name = kind + " '" + m.short_name + "' (" + field + ")";
   for (const auto& v : poly.vertices()) m.ring.push_back({v.x(), v.y()});
   const int n = static_cast<int>(m.ring.size());
-  if (n < 3)
-    Reject(path, m.name + " has " + std::to_string(n) + " vertices; a polygon needs at least 3");
+  if (n < 3) Reject(path, m.name + " has " + std::to_string(n) + " vertices; a polygon needs at least 3");
   for (int i = 0; i < n; ++i) {
     int j = (i + 1) % n;
     if (m.ring[i] == m.ring[j])
-      Reject(path, m.name + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
-                       " are the same point " + PointText(m.ring[i]) + "; remove the repeat");
+      Reject(path, m.name + ": vertices " + std::to_string(i) + " and " + std::to_string(j) + " are the same point " +
+                       PointText(m.ring[i]) + "; remove the repeat");
   }
   int sign = geometry::AreaSign(m.ring);
-  if (sign == 0 && AllCollinear(m.ring))
-    Reject(path, m.name + " has zero area (all its vertices are collinear)");
+  if (sign == 0 && AllCollinear(m.ring)) Reject(path, m.name + " has zero area (all its vertices are collinear)");
   // A zero signed area with non-collinear vertices (a symmetric bow-tie) is a self-intersection.
   if (auto bad = geometry::FindSelfIntersection(m.ring)) {
     auto [i, j] = *bad;
-    Reject(path, m.name + " is not simple: edge " + std::to_string(i) + " " +
-                     PointText(m.ring[i]) + "-" + PointText(m.ring[(i + 1) % n]) + " and edge " +
-                     std::to_string(j) + " " + PointText(m.ring[j]) + "-" +
-                     PointText(m.ring[(j + 1) % n]) + " intersect");
+    Reject(path, m.name + " is not simple: edge " + std::to_string(i) + " " + PointText(m.ring[i]) + "-" +
+                     PointText(m.ring[(i + 1) % n]) + " and edge " + std::to_string(j) + " " + PointText(m.ring[j]) +
+                     "-" + PointText(m.ring[(j + 1) % n]) + " intersect");
   }
   if (sign == 0) Reject(path, m.name + " has zero area");  // not reached for a simple ring
   if (sign < 0) {
@@ -67,8 +63,8 @@ PolygonModel ValidatePolygon(const fmp::v1::Polygon& poly, const std::string& fi
     m.reoriented = true;
     if (warn)
       Warn(ToolName(), path,
-         m.name + " is clockwise (area " + Num(geometry::SignedAreaApprox(m.ring) * -1) +
-             " mm^2); using it reoriented counter-clockwise");
+           m.name + " is clockwise (area " + Num(geometry::SignedAreaApprox(m.ring) * -1) +
+               " mm^2); using it reoriented counter-clockwise");
   }
   return m;
 }
@@ -77,12 +73,11 @@ void CheckNonNegative(double v, const std::string& field, const std::string& pat
   if (v < 0) Reject(path, "field '" + field + "' is " + Num(v) + "; it must be >= 0");
 }
 
-void CheckInterval(const fmp::v1::Workspace& ws, bool has, const fmp::v1::Interval& iv,
-                   const std::string& field, const std::string& path) {
+void CheckInterval(const fmp::v1::Workspace& ws, bool has, const fmp::v1::Interval& iv, const std::string& field,
+                   const std::string& path) {
   if (!has) Reject(path, "missing field '" + field + "' (the reference point's range, mm)");
   if (!(iv.min() < iv.max()))
-    Reject(path, "field '" + field + "' is [" + Num(iv.min()) + ", " + Num(iv.max()) +
-                     "]; it must have min < max");
+    Reject(path, "field '" + field + "' is [" + Num(iv.min()) + ", " + Num(iv.max()) + "]; it must have min < max");
 }
 
 // A limit for messages, to 3 significant digits.
@@ -125,13 +120,12 @@ void CheckWidth(double lo, double hi, double scale, const std::string& field, co
   const double min_width = kMinWorkspaceWidthRelative * (1 + scale);
   if (hi - lo < min_width)
     Reject(path, "field '" + field + "' is [" + Num(lo) + ", " + Num(hi) + "], " + Num(hi - lo) +
-                     " mm wide; at this task's scale (" + Num(scale) + " mm) a range narrower than " + Limit(min_width) +
-                     " mm is below what the C-space tolerances represent");
+                     " mm wide; at this task's scale (" + Num(scale) + " mm) a range narrower than " +
+                     Limit(min_width) + " mm is below what the C-space tolerances represent");
 }
 
 std::string ConfigText(const Pose& p) {
-  return "(x " + Num(p.x) + " mm, y " + Num(p.y) + " mm, phi " + Num(p.phi_rad * 180 / M_PI) +
-         " deg)";
+  return "(x " + Num(p.x) + " mm, y " + Num(p.y) + " mm, phi " + Num(p.phi_rad * 180 / M_PI) + " deg)";
 }
 
 // The static object nearest to the placed manipulated object, for messages.
@@ -170,8 +164,8 @@ std::string NonFiniteField(const google::protobuf::Message& msg, const std::stri
       }
     } else if (f->cpp_type() == FD::CPPTYPE_MESSAGE) {
       for (int i = 0; i < n; ++i) {
-        std::string bad = NonFiniteField(f->is_repeated() ? refl->GetRepeatedMessage(msg, f, i) : refl->GetMessage(msg, f),
-                                         indexed(i));
+        std::string bad = NonFiniteField(
+            f->is_repeated() ? refl->GetRepeatedMessage(msg, f, i) : refl->GetMessage(msg, f), indexed(i));
         if (!bad.empty()) return bad;
       }
     }
@@ -246,8 +240,7 @@ namespace {
 // for the first). Each reads one part of the task into t, or refuses it.
 
 void RequireParts(const fmp::v1::Task& proto, const std::string& path) {
-  if (std::string bad = NonFiniteField(proto, ""); !bad.empty())
-    Reject(path, bad + "; numbers must be finite");
+  if (std::string bad = NonFiniteField(proto, ""); !bad.empty()) Reject(path, bad + "; numbers must be finite");
   if (proto.static_objects_size() == 0)
     Reject(path, "missing field 'static_objects' (a task needs at least one static object)");
   if (!proto.has_manipulated_object()) Reject(path, "missing field 'manipulated_object'");
@@ -261,8 +254,8 @@ void ReadPolygons(const fmp::v1::Task& proto, const std::string& path, bool warn
   for (int i = 0; i < proto.static_objects_size(); ++i)
     t->statics.push_back(ValidatePolygon(proto.static_objects(i), "static_objects[" + std::to_string(i) + "]",
                                          "static object", "static[" + std::to_string(i) + "]", path, warn));
-  t->manipulated =
-      ValidatePolygon(proto.manipulated_object(), "manipulated_object", "manipulated object", "manipulated", path, warn);
+  t->manipulated = ValidatePolygon(proto.manipulated_object(), "manipulated_object", "manipulated object",
+                                   "manipulated", path, warn);
 }
 
 // The workspace frame (task.proto Workspace.frame_deg): the static objects turned into it, the
@@ -356,7 +349,7 @@ void ReadPlacement(const fmp::v1::Placement& pl, const std::string& path, TaskMo
   t->theta_s_rad =
       pl.static_rotation_case() == fmp::v1::Placement::kThetaSDeg ? pl.theta_s_deg() * M_PI / 180 : pl.theta_s_rad();
   t->theta_m_rad = pl.manipulated_rotation_case() == fmp::v1::Placement::kThetaMDeg ? pl.theta_m_deg() * M_PI / 180
-                                                                                   : pl.theta_m_rad();
+                                                                                    : pl.theta_m_rad();
   t->sigma_s_mm = pl.sigma_s_mm();
   t->sigma_m_mm = pl.sigma_m_mm();
 }
@@ -384,7 +377,7 @@ void ReadUncertainty(const fmp::v1::Uncertainty& u, const std::string& path, Tas
   CheckNonNegative(u.eps_tau_nmm(), "uncertainty.eps_tau_nmm", path);
   t->eps_pr_mm = u.eps_pr_mm();
   t->eps_phir_rad = u.robot_orientation_case() == fmp::v1::Uncertainty::kEpsPhirDeg ? u.eps_phir_deg() * M_PI / 180
-                                                                                     : u.eps_phir_rad();
+                                                                                    : u.eps_phir_rad();
   t->eps_s_mm = u.eps_s_mm();
   t->eps_m_mm = u.eps_m_mm();
   t->eps_f_n = u.eps_f_n();
@@ -395,12 +388,12 @@ void ReadUncertainty(const fmp::v1::Uncertainty& u, const std::string& path, Tas
 
 void ReadControl(const fmp::v1::Control& c, const std::string& path) {
   if (c.damping_size() != 0 && c.damping_size() != 3)
-    Reject(path, "field 'control.damping' has " + std::to_string(c.damping_size()) +
-                     " values; it needs 3 (b_x, b_y, b_phi)");
+    Reject(path,
+           "field 'control.damping' has " + std::to_string(c.damping_size()) + " values; it needs 3 (b_x, b_y, b_phi)");
   for (int i = 0; i < c.damping_size(); ++i)
     if (!(c.damping(i) > 0))
-      Reject(path, "field 'control.damping[" + std::to_string(i) + "]' is " + Num(c.damping(i)) +
-                       "; damping must be > 0");
+      Reject(path,
+             "field 'control.damping[" + std::to_string(i) + "]' is " + Num(c.damping(i)) + "; damping must be > 0");
   CheckNonNegative(c.desired_force_n(), "control.desired_force_n", path);
   CheckNonNegative(c.nominal_speed_mm_s(), "control.nominal_speed_mm_s", path);
   CheckNonNegative(c.control_period_s(), "control.control_period_s", path);

@@ -4,11 +4,11 @@
 // stage that reads a task go through LoadTask, so they reject the same inputs the same way.
 #pragma once
 
+#include <google/protobuf/message.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <google/protobuf/message.h>
 
 #include "geometry/types.h"
 #include "task.pb.h"
@@ -16,9 +16,9 @@
 namespace fmp::io {
 
 struct PolygonModel {
-  std::string name;       // "static object 'hole' (static_objects[0])" style label for messages
-  std::string short_name; // the name field, or "static[i]" / "manipulated"
-  geometry::Ring ring;    // counter-clockwise, as given otherwise (collinear vertices kept)
+  std::string name;         // "static object 'hole' (static_objects[0])" style label for messages
+  std::string short_name;   // the name field, or "static[i]" / "manipulated"
+  geometry::Ring ring;      // counter-clockwise, as given otherwise (collinear vertices kept)
   bool reoriented = false;  // it was clockwise in the file
 };
 
@@ -110,7 +110,6 @@ GoalTolerance GoalToleranceOf(const fmp::v1::Task& task, double eps_pr_mm, doubl
 geometry::Vec2 VertexCentroid(const geometry::Ring& ring);
 // The distance of the ring's farthest vertex from its vertex centroid, mm.
 double VertexRadius(const geometry::Ring& ring);
-
 
 // A goal with goal_in_contact may overlap the static objects by at most this area (mm^2), or miss
 // them by at most this gap (mm): the rounding of its placed vertices when its orientation is not a

@@ -24,7 +24,8 @@ std::string Short(double v) {
 }
 
 std::string AtMostSize(double size_mm) {
-  return "it must be at most " + Short(size_mm) + " mm (the task's size: an uncertainty beyond the whole task bounds nothing)";
+  return "it must be at most " + Short(size_mm) +
+         " mm (the task's size: an uncertainty beyond the whole task bounds nothing)";
 }
 
 // A rotation field as written (rad, or deg: written_deg, the field's value times k) against a
@@ -36,7 +37,8 @@ std::optional<RangeViolation> Rotation(const std::string& field_rad, double valu
   if (in_deg)
     return RangeViolation{base + "_deg", written_deg, " deg",
                           "it must be at most " + Short(limit_rad * 180 / M_PI) + " deg (" + reason + ")"};
-  return RangeViolation{field_rad, value_rad, " rad", "it must be at most " + Short(limit_rad) + " rad (" + reason + ")"};
+  return RangeViolation{field_rad, value_rad, " rad",
+                        "it must be at most " + Short(limit_rad) + " rad (" + reason + ")"};
 }
 
 std::optional<RangeViolation> Length(const std::string& field, double value_mm, double size_mm) {
@@ -63,14 +65,14 @@ std::optional<RangeViolation> PlacementBeyondRange(const TaskModel& t, double k)
 
 std::optional<RangeViolation> FrictionBeyondRange(const TaskModel& t, double k) {
   // ScaleUncertainty widens the range about its middle.
-  const double mu_max = k == 1 ? t.friction.mu_max
-                               : 0.5 * (t.friction.mu_min + t.friction.mu_max) +
-                                     0.5 * (t.friction.mu_max - t.friction.mu_min) * k;
+  const double mu_max =
+      k == 1 ? t.friction.mu_max
+             : 0.5 * (t.friction.mu_min + t.friction.mu_max) + 0.5 * (t.friction.mu_max - t.friction.mu_min) * k;
   if (mu_max <= kMaxFriction) return std::nullopt;
   const bool single = t.proto.uncertainty().friction().has_mu();
-  return RangeViolation{single ? "uncertainty.friction.mu" : "uncertainty.friction.mu_max", mu_max, "",
-                        "it must be at most " + Short(kMaxFriction) +
-                            " (beyond it the contact of rigid parts is not Coulomb friction)"};
+  return RangeViolation{
+      single ? "uncertainty.friction.mu" : "uncertainty.friction.mu_max", mu_max, "",
+      "it must be at most " + Short(kMaxFriction) + " (beyond it the contact of rigid parts is not Coulomb friction)"};
 }
 
 std::optional<RangeViolation> ForceBeyondRange(const TaskModel& t, double k) {
@@ -97,9 +99,9 @@ void CheckOptional(double v, double lo, double hi, const std::string& field, con
 void CheckAtMost(double v, double hi, const std::string& field, const std::string& unit, const std::string& reason,
                  const std::string& path) {
   if (v <= hi) return;
-  throw Error(ExitCode::kDataError, path,
-              "field '" + field + "' is " + Num(v) + unit + "; it must be at most " + Short(hi) + unit + " (" + reason +
-                  ")");
+  throw Error(
+      ExitCode::kDataError, path,
+      "field '" + field + "' is " + Num(v) + unit + "; it must be at most " + Short(hi) + unit + " (" + reason + ")");
 }
 
 // A motion across the task's size takes at most kMaxPeriodsAcrossTask control periods. The message
@@ -114,10 +116,9 @@ void CheckPeriodsAcross(const TaskModel& t, const std::string& path) {
   const std::string period_field = "'control.control_period_s' (" + Num(period) + " s)";
   const bool speed = c.nominal_speed_mm_s() > 0, period_set = c.control_period_s() > 0;
   const std::string fields = speed && period_set ? "fields " + speed_field + " and " + period_field
-                             : speed             ? "field " + speed_field + " at the default control period of " +
-                                                       Num(period) + " s"
-                                                 : "field " + period_field + " at the default speed of " + Num(v) +
-                                                       " mm/s";
+                             : speed
+                                 ? "field " + speed_field + " at the default control period of " + Num(period) + " s"
+                                 : "field " + period_field + " at the default speed of " + Num(v) + " mm/s";
   throw Error(ExitCode::kDataError, path,
               fields + ": a motion across the task's size (" + Short(t.size_mm) + " mm) takes " + Short(periods) +
                   " control periods, more than " + Short(kMaxPeriodsAcrossTask) + "; raise the speed or the period");
@@ -188,8 +189,9 @@ void CheckTaskRanges(const TaskModel& t, const std::string& path) {
 
 void CheckUncertaintyScale(const TaskModel& t, double k, const std::string& option) {
   if (auto v = UncertaintyBeyondRange(t, k))
-    throw Error(ExitCode::kUsage, "",
-                "option " + option + " " + Num(k) + " makes field '" + v->field + "' of the task " + Describe(*v, true));
+    throw Error(
+        ExitCode::kUsage, "",
+        "option " + option + " " + Num(k) + " makes field '" + v->field + "' of the task " + Describe(*v, true));
 }
 
 void CheckRecordedUncertaintyScale(const TaskModel& t, double k, const std::string& path, const std::string& field) {

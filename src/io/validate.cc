@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
-#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -27,20 +27,18 @@ void Violation(const std::string& path, const std::string& where, const std::str
   throw Error(ExitCode::kDataError, path, where.empty() ? what : where + ": " + what);
 }
 
-void CheckIndex(const std::string& path, const std::string& where, const std::string& field,
-                long index, int size, const std::string& of, bool allow_none) {
+void CheckIndex(const std::string& path, const std::string& where, const std::string& field, long index, int size,
+                const std::string& of, bool allow_none) {
   if (allow_none && index == -1) return;
   if (index < 0 || index >= size)
     Violation(path, where,
-              field + " is " + std::to_string(index) + ", not an index into the " + std::to_string(size) + " " +
-                  of + (allow_none ? " (or -1)" : ""));
+              field + " is " + std::to_string(index) + ", not an index into the " + std::to_string(size) + " " + of +
+                  (allow_none ? " (or -1)" : ""));
 }
 
-void CheckCount(const std::string& path, const std::string& where, const std::string& field,
-                int count, int expected) {
+void CheckCount(const std::string& path, const std::string& where, const std::string& field, int count, int expected) {
   if (count != expected)
-    Violation(path, where,
-              field + " has " + std::to_string(count) + " entries, expected " + std::to_string(expected));
+    Violation(path, where, field + " has " + std::to_string(count) + " entries, expected " + std::to_string(expected));
 }
 
 void CheckCellPoint(const std::string& path, const std::string& where, const std::string& field,
@@ -49,8 +47,7 @@ void CheckCellPoint(const std::string& path, const std::string& where, const std
   if (!in_unit(p.alpha())) Violation(path, where, field + ".alpha is " + Num(p.alpha()) + ", not in [0, 1]");
   if (!in_unit(p.beta())) Violation(path, where, field + ".beta is " + Num(p.beta()) + ", not in [0, 1]");
   if (prism && !(p.alpha() + p.beta() <= 1 + kCellPointSlack))
-    Violation(path, where,
-              field + ".alpha + beta is " + Num(p.alpha() + p.beta()) + ", above 1 (outside its prism)");
+    Violation(path, where, field + ".alpha + beta is " + Num(p.alpha() + p.beta()) + ", above 1 (outside its prism)");
 }
 
 void CheckConfiguration(const std::string& path, const std::string& where, const std::string& field,
@@ -63,8 +60,9 @@ void CheckConfiguration(const std::string& path, const std::string& where, const
                 prefix + name + " is " + Num(v) + " mm, outside [" + Num(-kMaxCoordinateMm) + ", " +
                     Num(kMaxCoordinateMm) + "] mm (the range of a task's coordinates)");
   if (!(std::fabs(c.phi_rad()) <= kMaxConfigurationPhiRad))
-    Violation(path, where, prefix + (field.empty() ? "phi" : "phi_rad") + " is " + Num(c.phi_rad()) +
-                               ", not an orientation of a task");
+    Violation(
+        path, where,
+        prefix + (field.empty() ? "phi" : "phi_rad") + " is " + Num(c.phi_rad()) + ", not an orientation of a task");
 }
 
 void CheckArcEnds(const std::string& path, const std::string& where, bool prism, const fmp::v1::CellPoint& from_at,
@@ -96,8 +94,7 @@ namespace {
 
 // Visits every set field of msg and its sub-messages, depth first, with its path
 // ("slabs[3].phi_end"); index is -1 for a singular field. visit returns false to stop.
-using Visitor = std::function<bool(const Message& msg, const FieldDescriptor* f, int index,
-                                   const std::string& name)>;
+using Visitor = std::function<bool(const Message& msg, const FieldDescriptor* f, int index, const std::string& name)>;
 
 bool Walk(const Message& msg, const std::string& prefix, const Visitor& visit,
           const std::function<bool(const Message&, const std::string&)>& on_message) {
@@ -245,23 +242,42 @@ class Plans {
       FieldPlan fp;
       fp.known = true;
       switch (f->type()) {
-        case FieldDescriptor::TYPE_DOUBLE: fp.wire = 1; fp.check = FieldPlan::Check::kDouble; break;
+        case FieldDescriptor::TYPE_DOUBLE:
+          fp.wire = 1;
+          fp.check = FieldPlan::Check::kDouble;
+          break;
         case FieldDescriptor::TYPE_FIXED64:
-        case FieldDescriptor::TYPE_SFIXED64: fp.wire = 1; break;
-        case FieldDescriptor::TYPE_FLOAT: fp.wire = 5; fp.check = FieldPlan::Check::kFloat; break;
+        case FieldDescriptor::TYPE_SFIXED64:
+          fp.wire = 1;
+          break;
+        case FieldDescriptor::TYPE_FLOAT:
+          fp.wire = 5;
+          fp.check = FieldPlan::Check::kFloat;
+          break;
         case FieldDescriptor::TYPE_FIXED32:
-        case FieldDescriptor::TYPE_SFIXED32: fp.wire = 5; break;
-        case FieldDescriptor::TYPE_ENUM: fp.wire = 0; fp.check = FieldPlan::Check::kEnum; fp.en = Enum(f->enum_type()); break;
+        case FieldDescriptor::TYPE_SFIXED32:
+          fp.wire = 5;
+          break;
+        case FieldDescriptor::TYPE_ENUM:
+          fp.wire = 0;
+          fp.check = FieldPlan::Check::kEnum;
+          fp.en = Enum(f->enum_type());
+          break;
         case FieldDescriptor::TYPE_STRING:
-        case FieldDescriptor::TYPE_BYTES: fp.wire = 2; break;
+        case FieldDescriptor::TYPE_BYTES:
+          fp.wire = 2;
+          break;
         case FieldDescriptor::TYPE_MESSAGE:
           fp.wire = 2;
           fp.check = FieldPlan::Check::kMessage;
           fp.sub = Of(f->message_type());
           if (!fp.sub) return nullptr;
           break;
-        case FieldDescriptor::TYPE_GROUP: return nullptr;
-        default: fp.wire = 0; break;  // the varint types
+        case FieldDescriptor::TYPE_GROUP:
+          return nullptr;
+        default:
+          fp.wire = 0;
+          break;  // the varint types
       }
       fp.packable = f->is_repeated() && fp.wire != 2;
       out->by_number[f->number()] = fp;
@@ -336,7 +352,8 @@ bool ScanMessage(const MessagePlan& plan, const uint8_t* p, const uint8_t* end, 
         case 5: {
           const int size = wire == 1 ? 8 : 4;
           if (end - p < size) return false;
-          if ((f.check == Check::kDouble || f.check == Check::kFloat) && !FiniteBits(p, size, max_magnitude)) return false;
+          if ((f.check == Check::kDouble || f.check == Check::kFloat) && !FiniteBits(p, size, max_magnitude))
+            return false;
           p += size;
           break;
         }
@@ -393,16 +410,19 @@ void CheckFields(const Message& msg, const std::string& path, double max_magnitu
   Visitor visit = [&](const Message& m, const FieldDescriptor* f, int index, const std::string& name) {
     if (IsNumber(f)) {
       double v = NumberOf(m, f, index);
-      if (!std::isfinite(v)) internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; numbers must be finite");
+      if (!std::isfinite(v))
+        internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; numbers must be finite");
       if (std::fabs(v) > max_magnitude)
-        internal::Violation(path, "", "field '" + name + "' is " + Num(v) + "; no number of an artefact exceeds " +
-                                          Num(max_magnitude) + " in magnitude");
+        internal::Violation(path, "",
+                            "field '" + name + "' is " + Num(v) + "; no number of an artefact exceeds " +
+                                Num(max_magnitude) + " in magnitude");
     } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_ENUM) {
       const auto* refl = m.GetReflection();
       int v = index < 0 ? refl->GetEnumValue(m, f) : refl->GetRepeatedEnumValue(m, f, index);
       if (!f->enum_type()->FindValueByNumber(v))
-        internal::Violation(path, "", "field '" + name + "' is " + std::to_string(v) + ", not a value of " +
-                                          f->enum_type()->full_name());
+        internal::Violation(
+            path, "",
+            "field '" + name + "' is " + std::to_string(v) + ", not a value of " + f->enum_type()->full_name());
     }
     return true;
   };

@@ -64,8 +64,7 @@ int64_t GraphArcCount(const fmp::v1::SubGraph& g);
 
 // Cross-artefact checks a single file cannot make.
 // The graph's cells and C-edges exist in the cspace it was built from.
-void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path,
-                      const fmp::v1::CSpace& cspace);
+void ValidateGraphFor(const fmp::v1::Graph& graph, const std::string& graph_path, const fmp::v1::CSpace& cspace);
 // (The contacts and C-edges of a plan and of commands against the contact model of their task:
 // planning/references.h; of a cspace: cspace::CSpaceIndex.)
 // The plan's record of its cspace's sizes is the cspace's, and every arc's C-edges are those of its
@@ -84,8 +83,8 @@ bool BinaryFieldsOk(const google::protobuf::Descriptor* type, const char* data, 
 // CheckFields (unless fields_checked: BinaryFieldsOk held for the bytes msg was parsed from), then
 // the validator of the kind (none for a task: io::ValidateTask checks it). Called by ReadArtefact
 // on every artefact it returns.
-void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg,
-                      const std::string& path, bool fields_checked = false);
+void ValidateArtefact(fmp::v1::ArtefactKind kind, const google::protobuf::Message& msg, const std::string& path,
+                      bool fields_checked = false);
 
 namespace internal {
 // Where a check is, spelled only when it fails: `what index` ("prism 17"), or `what` alone for
@@ -99,11 +98,10 @@ struct Where {
 // Throws kDataError at path: "<where>: <what>" (where empty: just what).
 [[noreturn]] void Violation(const std::string& path, const std::string& where, const std::string& what);
 // Checks 0 <= index < size (or index == -1 when allow_none), naming the field.
-void CheckIndex(const std::string& path, const std::string& where, const std::string& field,
-                long index, int size, const std::string& of, bool allow_none = false);
+void CheckIndex(const std::string& path, const std::string& where, const std::string& field, long index, int size,
+                const std::string& of, bool allow_none = false);
 // Checks that a repeated field has exactly `expected` entries.
-void CheckCount(const std::string& path, const std::string& where, const std::string& field,
-                int count, int expected);
+void CheckCount(const std::string& path, const std::string& where, const std::string& field, int count, int expected);
 // Checks a cell point's alpha and beta in [0, 1] (alpha + beta <= 1 when prism), to kCellPointSlack.
 void CheckCellPoint(const std::string& path, const std::string& where, const std::string& field,
                     const fmp::v1::CellPoint& p, bool prism);

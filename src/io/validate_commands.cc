@@ -51,8 +51,9 @@ void ValidateTermination(const fmp::v1::Motion& m, const std::string& where, con
   CheckNonNegative(path, where, "tcf.eps_f_n", m.tcf().eps_f_n());
   CheckNonNegative(path, where, "tcf.identify_radius_mm", m.tcf().identify_radius_mm());
   if (!(m.tcf().identify_radius_mm() <= kMaxCoordinateMm))
-    Violation(path, where, "tcf.identify_radius_mm is " + Num(m.tcf().identify_radius_mm()) + " mm, above " +
-                               Num(kMaxCoordinateMm) + " mm");
+    Violation(path, where,
+              "tcf.identify_radius_mm is " + Num(m.tcf().identify_radius_mm()) + " mm, above " + Num(kMaxCoordinateMm) +
+                  " mm");
 }
 
 void ValidateMotion(const fmp::v1::Motion& m, int i, const std::string& path) {
@@ -60,9 +61,11 @@ void ValidateMotion(const fmp::v1::Motion& m, int i, const std::string& path) {
   if (m.type() == fmp::v1::Motion::TYPE_UNSPECIFIED) Violation(path, where, "type is unspecified");
   if (m.space() == fmp::v1::PlanArc::SPACE_UNSPECIFIED) Violation(path, where, "space is unspecified");
   if (m.kind() == fmp::v1::Arc::KIND_UNSPECIFIED) Violation(path, where, "kind is unspecified");
-  if (m.plan_arc() != i) Violation(path, where, "plan_arc is " + std::to_string(m.plan_arc()) + ", expected " + std::to_string(i));
+  if (m.plan_arc() != i)
+    Violation(path, where, "plan_arc is " + std::to_string(m.plan_arc()) + ", expected " + std::to_string(i));
   CheckCount(path, where, "cedges", m.cedges_size(), ExpectedCEdges(m));
-  if (m.kept_contacts_size() > 2) Violation(path, where, "kept_contacts has " + std::to_string(m.kept_contacts_size()) + " entries, at most 2");
+  if (m.kept_contacts_size() > 2)
+    Violation(path, where, "kept_contacts has " + std::to_string(m.kept_contacts_size()) + " entries, at most 2");
   CheckPositive(path, where, "speed_mm_s", m.speed_mm_s(), kMaxSpeedMmS, " mm/s");
   CheckPositive(path, where, "desired_force_n", m.desired_force_n(), kMaxForceN, " N");
   ValidateTermination(m, where, path);
@@ -82,11 +85,13 @@ void ValidateCommands(const fmp::v1::Commands& commands, const std::string& path
   CheckCount(path, "", "damping", commands.damping_size(), 3);
   for (double b : commands.damping())
     if (!(b >= kMinDampingNsPerMm && b <= kMaxDampingNsPerMm))
-      Violation(path, "", "damping holds " + Num(b) + " N*s/mm, not in [" + Num(kMinDampingNsPerMm) + ", " +
-                              Num(kMaxDampingNsPerMm) + "] N*s/mm");
+      Violation(path, "",
+                "damping holds " + Num(b) + " N*s/mm, not in [" + Num(kMinDampingNsPerMm) + ", " +
+                    Num(kMaxDampingNsPerMm) + "] N*s/mm");
   if (!(commands.control_period_s() >= kMinControlPeriodS && commands.control_period_s() <= kMaxControlPeriodS))
-    Violation(path, "", "control_period_s is " + Num(commands.control_period_s()) + " s, not in [" +
-                            Num(kMinControlPeriodS) + ", " + Num(kMaxControlPeriodS) + "] s");
+    Violation(path, "",
+              "control_period_s is " + Num(commands.control_period_s()) + " s, not in [" + Num(kMinControlPeriodS) +
+                  ", " + Num(kMaxControlPeriodS) + "] s");
   if (!(commands.mu() >= 0 && commands.mu() <= kMaxFriction))
     Violation(path, "", "mu is " + Num(commands.mu()) + ", not in [0, " + Num(kMaxFriction) + "]");
   // 0: made before the scale was recorded, read as 1 (commands.proto).

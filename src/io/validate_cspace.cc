@@ -16,9 +16,7 @@ using internal::Where;
 
 namespace {
 
-int VertexCount(const fmp::v1::Task& task, int object) {
-  return task.static_objects(object).vertices_size();
-}
+int VertexCount(const fmp::v1::Task& task, int object) { return task.static_objects(object).vertices_size(); }
 
 void ValidateContact(const fmp::v1::CSpace& cs, int i, const std::string& path) {
   const fmp::v1::Contact& c = cs.contacts(i);
@@ -78,12 +76,14 @@ void ValidateSlabs(const fmp::v1::CSpace& cs, const std::string& path) {
     for (int p : slab.prisms()) {
       CheckIndex(path, where, "prisms", p, cs.prisms_size(), "prisms");
       if (cs.prisms(p).slab() != s)
-        Violation(path, where, "lists prism " + std::to_string(p) + ", which is in slab " + std::to_string(cs.prisms(p).slab()));
+        Violation(path, where,
+                  "lists prism " + std::to_string(p) + ", which is in slab " + std::to_string(cs.prisms(p).slab()));
     }
     for (int i : slab.items()) {
       CheckIndex(path, where, "items", i, cs.items_size(), "items");
       if (cs.items(i).slab() != s)
-        Violation(path, where, "lists item " + std::to_string(i) + ", which is in slab " + std::to_string(cs.items(i).slab()));
+        Violation(path, where,
+                  "lists item " + std::to_string(i) + ", which is in slab " + std::to_string(cs.items(i).slab()));
     }
     previous_end = slab.phi_end();
   }
@@ -152,8 +152,9 @@ void CheckAdjacentSlabs(const fmp::v1::CSpace& cs, const fmp::v1::Adjacency& adj
     }
     case fmp::v1::Adjacency::KIND_WRAP:
       if (!cs.full_circle() || !((slab_a == last && slab_b == 0) || (slab_a == 0 && slab_b == last)))
-        Violation(path, where, "across the wrap, but its cells are in " + slabs() + " of " +
-                                   std::to_string(cs.slabs_size()) + (cs.full_circle() ? "" : " (not a full circle)"));
+        Violation(path, where,
+                  "across the wrap, but its cells are in " + slabs() + " of " + std::to_string(cs.slabs_size()) +
+                      (cs.full_circle() ? "" : " (not a full circle)"));
       return;
     default:
       Violation(path, where, "kind is unspecified");
@@ -168,7 +169,8 @@ void ValidatePrismAdjacency(const fmp::v1::CSpace& cs, const std::string& path) 
     CheckIndex(path, where, "b", adj.b(), cs.prisms_size(), "prisms");
     CheckAdjacentSlabs(cs, adj, cs.prisms(adj.a()).slab(), cs.prisms(adj.b()).slab(), where, path);
     if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB && !ShareSide(cs.prisms(adj.a()), cs.prisms(adj.b())))
-      Violation(path, where, "prisms " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no side");
+      Violation(path, where,
+                "prisms " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no side");
   }
 }
 
@@ -180,7 +182,8 @@ void ValidateItemAdjacency(const fmp::v1::CSpace& cs, const std::string& path) {
     CheckIndex(path, where, "b", adj.b(), cs.items_size(), "items");
     CheckAdjacentSlabs(cs, adj, cs.items(adj.a()).slab(), cs.items(adj.b()).slab(), where, path);
     if (adj.kind() == fmp::v1::Adjacency::KIND_WITHIN_SLAB && !ShareCEdge(cs.items(adj.a()), cs.items(adj.b())))
-      Violation(path, where, "items " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no C-edge");
+      Violation(path, where,
+                "items " + std::to_string(adj.a()) + " and " + std::to_string(adj.b()) + " share no C-edge");
   }
 }
 

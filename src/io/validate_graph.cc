@@ -41,10 +41,13 @@ bool InRange(long index, int size) { return index >= 0 && index < size; }
 // The cells a node of this kind lies in: exactly `cells`, or at least one (a flat node) for -1.
 int CellsOfKind(Node::Kind kind) {
   switch (kind) {
-    case Node::KIND_ITEM_MIDDLE: return 1;
+    case Node::KIND_ITEM_MIDDLE:
+      return 1;
     case Node::KIND_FLAT_MIDDLE:
-    case Node::KIND_FLAT_END: return -1;
-    default: return 2;
+    case Node::KIND_FLAT_END:
+      return -1;
+    default:
+      return 2;
   }
 }
 
@@ -56,14 +59,15 @@ bool KindInSubGraph(Node::Kind kind, bool contact) {
 void ValidateNode(const Node& node, int n, const char* name, bool contact, const std::string& path) {
   if (!KindInSubGraph(node.kind(), contact))
     Violation(path, NodeWhere(name, n),
-              node.kind() == Node::KIND_UNSPECIFIED ? "kind is unspecified"
-                                                    : "is a " + Node::Kind_Name(node.kind()) + " node in the " + name +
-                                                          "-graph");
+              node.kind() == Node::KIND_UNSPECIFIED
+                  ? "kind is unspecified"
+                  : "is a " + Node::Kind_Name(node.kind()) + " node in the " + name + "-graph");
   const int cells = CellsOfKind(node.kind());
   if (cells > 0 && node.cells_size() != cells) CheckCount(path, NodeWhere(name, n), "cells", node.cells_size(), cells);
   if (node.cells_size() == 0) Violation(path, NodeWhere(name, n), "lies in no cell");
   for (int k = 0; k < node.cells_size(); ++k) {
-    if (node.cells(k) < 0) Violation(path, NodeWhere(name, n), "cells holds " + std::to_string(node.cells(k)) + ", not a cell index");
+    if (node.cells(k) < 0)
+      Violation(path, NodeWhere(name, n), "cells holds " + std::to_string(node.cells(k)) + ", not a cell index");
     for (int j = 0; j < k; ++j)
       if (node.cells(j) == node.cells(k))
         Violation(path, NodeWhere(name, n), "cells names cell " + std::to_string(node.cells(k)) + " twice");
@@ -82,21 +86,26 @@ void ValidateNode(const Node& node, int n, const char* name, bool contact, const
 void ValidateArc(const Arc& arc, int a, const char* name, bool contact, int nodes, const std::string& path) {
   if (arc.kind() != Arc::KIND_ALONG_CEDGE && arc.kind() != Arc::KIND_FLAT)
     Violation(path, ArcWhere(name, a),
-              arc.kind() == Arc::KIND_UNSPECIFIED ? "kind is unspecified"
-                                                  : "is a written " + Arc::Kind_Name(arc.kind()) +
-                                                        " arc (in-cell arcs follow from the nodes' cells)");
+              arc.kind() == Arc::KIND_UNSPECIFIED
+                  ? "kind is unspecified"
+                  : "is a written " + Arc::Kind_Name(arc.kind()) + " arc (in-cell arcs follow from the nodes' cells)");
   if (!contact) Violation(path, ArcWhere(name, a), "is a " + Arc::Kind_Name(arc.kind()) + " arc outside the Cc-graph");
-  if (!InRange(arc.from(), nodes)) CheckIndex(path, ArcWhere(name, a), "from", arc.from(), nodes, std::string(name) + " nodes");
-  if (!InRange(arc.to(), nodes)) CheckIndex(path, ArcWhere(name, a), "to", arc.to(), nodes, std::string(name) + " nodes");
-  if (arc.from() == arc.to()) Violation(path, ArcWhere(name, a), "joins node " + std::to_string(arc.from()) + " to itself");
-  if (arc.cell() < 0) Violation(path, ArcWhere(name, a), "cell is " + std::to_string(arc.cell()) + ", not a cell index");
+  if (!InRange(arc.from(), nodes))
+    CheckIndex(path, ArcWhere(name, a), "from", arc.from(), nodes, std::string(name) + " nodes");
+  if (!InRange(arc.to(), nodes))
+    CheckIndex(path, ArcWhere(name, a), "to", arc.to(), nodes, std::string(name) + " nodes");
+  if (arc.from() == arc.to())
+    Violation(path, ArcWhere(name, a), "joins node " + std::to_string(arc.from()) + " to itself");
+  if (arc.cell() < 0)
+    Violation(path, ArcWhere(name, a), "cell is " + std::to_string(arc.cell()) + ", not a cell index");
   if (arc.kind() != Arc::KIND_FLAT) {
     if (arc.flat_contacts_size() > 0) Violation(path, ArcWhere(name, a), "names flat_contacts but is not a flat arc");
     return;
   }
   if (arc.flat_contacts_size() != 2) CheckCount(path, ArcWhere(name, a), "flat_contacts", arc.flat_contacts_size(), 2);
   if (arc.flat_contacts(0) == arc.flat_contacts(1))
-    Violation(path, ArcWhere(name, a), "flat_contacts names contact " + std::to_string(arc.flat_contacts(0)) + " twice");
+    Violation(path, ArcWhere(name, a),
+              "flat_contacts names contact " + std::to_string(arc.flat_contacts(0)) + " twice");
   if (arc.flat_item() < 0)
     Violation(path, ArcWhere(name, a), "flat_item is " + std::to_string(arc.flat_item()) + ", not an item index");
 }
@@ -109,9 +118,13 @@ bool NodeInCell(const Node& node, int cell) {
 void ValidateUnjoined(const fmp::v1::SubGraph& g, const char* name, const std::string& path) {
   for (int u = 0; u < g.unjoined_size(); ++u) {
     const fmp::v1::NodePair& p = g.unjoined(u);
-    if (!InRange(p.a(), g.nodes_size())) CheckIndex(path, UnjoinedWhere(name, u), "a", p.a(), g.nodes_size(), std::string(name) + " nodes");
-    if (!InRange(p.b(), g.nodes_size())) CheckIndex(path, UnjoinedWhere(name, u), "b", p.b(), g.nodes_size(), std::string(name) + " nodes");
-    if (!(p.a() < p.b())) Violation(path, UnjoinedWhere(name, u), "a " + std::to_string(p.a()) + " is not below b " + std::to_string(p.b()));
+    if (!InRange(p.a(), g.nodes_size()))
+      CheckIndex(path, UnjoinedWhere(name, u), "a", p.a(), g.nodes_size(), std::string(name) + " nodes");
+    if (!InRange(p.b(), g.nodes_size()))
+      CheckIndex(path, UnjoinedWhere(name, u), "b", p.b(), g.nodes_size(), std::string(name) + " nodes");
+    if (!(p.a() < p.b()))
+      Violation(path, UnjoinedWhere(name, u),
+                "a " + std::to_string(p.a()) + " is not below b " + std::to_string(p.b()));
     if (!NodeInCell(g.nodes(p.a()), p.cell()) || !NodeInCell(g.nodes(p.b()), p.cell()))
       Violation(path, UnjoinedWhere(name, u),
                 "nodes " + std::to_string(p.a()) + " and " + std::to_string(p.b()) + " are not both in cell " +
@@ -165,7 +178,8 @@ void ValidateNodeFor(const Node& node, int n, const char* name, bool contact, co
       for (int c : node.cells()) {
         const auto& e = cs.items(c).cedges();
         if (std::find(e.begin(), e.end(), node.cedge()) == e.end())
-          Violation(path, NodeWhere(name, n), "C-edge " + std::to_string(node.cedge()) + " is not an end of item " + std::to_string(c));
+          Violation(path, NodeWhere(name, n),
+                    "C-edge " + std::to_string(node.cedge()) + " is not an end of item " + std::to_string(c));
       }
       return;
     case Node::KIND_SLAB_OVERLAP:
@@ -221,10 +235,12 @@ void ValidateCells(const fmp::v1::SubGraph& g, const char* name, bool contact, c
         CheckIndex(path, ArcWhere(name, a), "flat_contacts", c, cs.contacts_size(), "contacts of the cspace");
     for (int end : {arc.from(), arc.to()})
       if (!NodeInCell(g.nodes(end), arc.cell()))
-        Violation(path, ArcWhere(name, a), "node " + std::to_string(end) + " is not in its item " + std::to_string(arc.cell()));
+        Violation(path, ArcWhere(name, a),
+                  "node " + std::to_string(end) + " is not in its item " + std::to_string(arc.cell()));
   }
   for (int u = 0; u < g.unjoined_size(); ++u)
-    if (!InRange(g.unjoined(u).cell(), cells)) CheckIndex(path, UnjoinedWhere(name, u), "cell", g.unjoined(u).cell(), cells, of);
+    if (!InRange(g.unjoined(u).cell(), cells))
+      CheckIndex(path, UnjoinedWhere(name, u), "cell", g.unjoined(u).cell(), cells, of);
   int64_t implied = 0;
   for (int64_t k : nodes_in) implied += k * (k - 1) / 2;
   if (implied - g.unjoined_size() > kMaxImpliedArcs)

@@ -103,25 +103,28 @@ void ValidateCSpaceSizes(const fmp::v1::Plan& plan, const std::string& path) {
 void ValidatePathEnds(const fmp::v1::Plan& plan, const std::string& path) {
   if (plan.arcs_size() == 0 || plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE) return;
   if (plan.arcs(0).space() == fmp::v1::PlanArc::SPACE_FREE && plan.initial_cell() != plan.arcs(0).cell())
-    Violation(path, "", "initial_cell is " + std::to_string(plan.initial_cell()) + ", but arc 0 is in prism " +
-                            std::to_string(plan.arcs(0).cell()));
+    Violation(path, "",
+              "initial_cell is " + std::to_string(plan.initial_cell()) + ", but arc 0 is in prism " +
+                  std::to_string(plan.arcs(0).cell()));
   const auto& last = plan.arcs(plan.arcs_size() - 1);
   if (last.space() == fmp::v1::PlanArc::SPACE_FREE && plan.goal_cell() != last.cell())
-    Violation(path, "", "goal_cell is " + std::to_string(plan.goal_cell()) + ", but the last arc is in prism " +
-                            std::to_string(last.cell()));
+    Violation(path, "",
+              "goal_cell is " + std::to_string(plan.goal_cell()) + ", but the last arc is in prism " +
+                  std::to_string(last.cell()));
 }
 
 bool SameCEdge(const fmp::v1::CEdge& a, const fmp::v1::CEdge& b) {
   return a.kind() == b.kind() && a.contact_a() == b.contact_a() && a.contact_b() == b.contact_b() &&
          a.static_point().x() == b.static_point().x() && a.static_point().y() == b.static_point().y() &&
-         a.manipulated_point().x() == b.manipulated_point().x() && a.manipulated_point().y() == b.manipulated_point().y();
+         a.manipulated_point().x() == b.manipulated_point().x() &&
+         a.manipulated_point().y() == b.manipulated_point().y();
 }
 
 // The C-edges of an arc's cell in the cspace (the cell in range: ValidatePlanFor checked the sizes).
 std::vector<int> CellCEdges(const fmp::v1::CSpace& cs, const fmp::v1::PlanArc& arc) {
   if (arc.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE) return {arc.cell()};
-  const auto& cedges = arc.space() == fmp::v1::PlanArc::SPACE_FREE ? cs.prisms(arc.cell()).cedges()
-                                                                   : cs.items(arc.cell()).cedges();
+  const auto& cedges =
+      arc.space() == fmp::v1::PlanArc::SPACE_FREE ? cs.prisms(arc.cell()).cedges() : cs.items(arc.cell()).cedges();
   return {cedges.begin(), cedges.end()};
 }
 
@@ -137,15 +140,17 @@ void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path) {
   if (plan.has_confirmation()) {
     const auto& c = plan.confirmation();
     if (c.worlds() < 0 || c.judged() < 0 || c.judged() > c.worlds() || c.successes() < 0 || c.successes() > c.judged())
-      Violation(path, "confirmation", "worlds " + std::to_string(c.worlds()) + ", judged " + std::to_string(c.judged()) +
-                                          ", successes " + std::to_string(c.successes()) +
-                                          ": not 0 <= successes <= judged <= worlds");
+      Violation(path, "confirmation",
+                "worlds " + std::to_string(c.worlds()) + ", judged " + std::to_string(c.judged()) + ", successes " +
+                    std::to_string(c.successes()) + ": not 0 <= successes <= judged <= worlds");
     if (c.first_failed_arc() < -1 || c.first_failed_arc() >= plan.arcs_size())
-      Violation(path, "confirmation", "first_failed_arc is " + std::to_string(c.first_failed_arc()) +
-                                          ", not -1 or a plan arc (0 .. " + std::to_string(plan.arcs_size() - 1) + ")");
+      Violation(path, "confirmation",
+                "first_failed_arc is " + std::to_string(c.first_failed_arc()) + ", not -1 or a plan arc (0 .. " +
+                    std::to_string(plan.arcs_size() - 1) + ")");
     if (c.first_failed_trial() < -1 || c.first_failed_trial() >= std::max(1, c.worlds()))
-      Violation(path, "confirmation", "first_failed_trial is " + std::to_string(c.first_failed_trial()) +
-                                          ", not -1 or a trial of the " + std::to_string(c.worlds()) + " run");
+      Violation(path, "confirmation",
+                "first_failed_trial is " + std::to_string(c.first_failed_trial()) + ", not -1 or a trial of the " +
+                    std::to_string(c.worlds()) + " run");
   }
   if (plan.initial_cell() < -1) Violation(path, "", "initial_cell is " + std::to_string(plan.initial_cell()));
   if (plan.goal_cell() < -1) Violation(path, "", "goal_cell is " + std::to_string(plan.goal_cell()));
@@ -160,8 +165,9 @@ void ValidatePlan(const fmp::v1::Plan& plan, const std::string& path) {
 void ValidatePlanFor(const fmp::v1::Plan& plan, const std::string& plan_path, const fmp::v1::CSpace& cs) {
   auto same = [&](const char* field, int recorded, int actual) {
     if (recorded != actual)
-      Violation(plan_path, "", std::string(field) + " is " + std::to_string(recorded) + ", but its cspace has " +
-                                   std::to_string(actual));
+      Violation(
+          plan_path, "",
+          std::string(field) + " is " + std::to_string(recorded) + ", but its cspace has " + std::to_string(actual));
   };
   same("cspace_prisms", plan.cspace_prisms(), cs.prisms_size());
   same("cspace_items", plan.cspace_items(), cs.items_size());
@@ -172,8 +178,8 @@ void ValidatePlanFor(const fmp::v1::Plan& plan, const std::string& plan_path, co
     for (int k = 0; k < arc.cedges_size() && k < static_cast<int>(cell_cedges.size()); ++k)
       if (!SameCEdge(arc.cedges(k), cs.cedges(cell_cedges[k])))
         Violation(plan_path, "arc " + std::to_string(a),
-                  "cedges[" + std::to_string(k) + "] is not C-edge " + std::to_string(cell_cedges[k]) + " of its cell " +
-                      std::to_string(arc.cell()) + " in the cspace");
+                  "cedges[" + std::to_string(k) + "] is not C-edge " + std::to_string(cell_cedges[k]) +
+                      " of its cell " + std::to_string(arc.cell()) + " in the cspace");
   }
 }
 

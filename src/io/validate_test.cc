@@ -191,9 +191,11 @@ TEST(ValidatePlanTest, AFlatArcNamesTwoDifferentContactsInContactSpace) {
     std::string message;
   };
   const Case cases[] = {
-      {[](fmp::v1::PlanArc* a) { a->mutable_flat_contacts()->RemoveLast(); }, "arc 0: flat_contacts has 1 entries, expected 2"},
+      {[](fmp::v1::PlanArc* a) { a->mutable_flat_contacts()->RemoveLast(); },
+       "arc 0: flat_contacts has 1 entries, expected 2"},
       {[](fmp::v1::PlanArc* a) { a->set_flat_contacts(1, 0); }, "arc 0: flat_contacts names contact 0 twice"},
-      {[](fmp::v1::PlanArc* a) { a->set_space(fmp::v1::PlanArc::SPACE_FREE); }, "arc 0: is flat but not in contact space"},
+      {[](fmp::v1::PlanArc* a) { a->set_space(fmp::v1::PlanArc::SPACE_FREE); },
+       "arc 0: is flat but not in contact space"},
       {[](fmp::v1::PlanArc* a) { a->set_kind(fmp::v1::Arc::KIND_IN_CELL); },
        "arc 0: names flat_contacts but is not a flat arc"},
   };
@@ -225,8 +227,8 @@ TEST(BinaryFieldsOkTest, AgreesWithCheckFields) {
   nan.mutable_slabs(0)->set_phi_end(NAN);
   fmp::v1::CSpace bad_enum = cs;
   bad_enum.mutable_cedges(1)->set_kind(static_cast<fmp::v1::CEdge::Kind>(17));
-  const std::string unknown = bytes + std::string("\x98\x06\x01", 3);     // field 99, varint 1
-  const std::string mistyped = bytes + std::string("\x18\x05", 2);         // field 3 (a double) as a varint
+  const std::string unknown = bytes + std::string("\x98\x06\x01", 3);  // field 99, varint 1
+  const std::string mistyped = bytes + std::string("\x18\x05", 2);     // field 3 (a double) as a varint
   for (const std::string& b : {nan.SerializeAsString(), bad_enum.SerializeAsString(), unknown, mistyped}) {
     EXPECT_FALSE(BinaryFieldsOk(type, b.data(), b.size()));
     EXPECT_TRUE(refused(b));
@@ -322,15 +324,18 @@ TEST(ValidateGraphTest, EachRuleBrokenOnceIsNamed) {
        "Cc arc 0: flat_contacts is 7, not an index into the 3 contacts of the cspace"},
       {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_cell(1); }, true,
        "Cc arc 0: cell is 1, not an index into the 1 items of the cspace"},
-      {[](fmp::v1::Graph* g) { g->mutable_cc()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
-                               g->mutable_cc()->mutable_arcs(0)->clear_flat_contacts(); }, true,
-       "Cc arc 0: runs along C-edge 0, but node 1 is not a node on it"},
+      {[](fmp::v1::Graph* g) {
+         g->mutable_cc()->mutable_arcs(0)->set_kind(fmp::v1::Arc::KIND_ALONG_CEDGE);
+         g->mutable_cc()->mutable_arcs(0)->clear_flat_contacts();
+       },
+       true, "Cc arc 0: runs along C-edge 0, but node 1 is not a node on it"},
       {[](fmp::v1::Graph* g) {
          auto* n = g->mutable_cc()->mutable_nodes(0);
          n->set_kind(fmp::v1::Node::KIND_CEDGE_SHARED);
          n->set_cedge(2);
          n->add_cells(1);
-       }, true, "Cc node 0: cells is 1, not an index into the 1 items of the cspace"},
+       },
+       true, "Cc node 0: cells is 1, not an index into the 1 items of the cspace"},
   };
   for (const Case& c : cases) {
     fmp::v1::Graph graph = SmallGraph();

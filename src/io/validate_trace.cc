@@ -30,7 +30,8 @@ constexpr double kMaxRecordedTimeS = 1e10;
 // |f| <= limit (the unit: " N", " N*mm").
 void CheckForce(const std::string& path, const std::string& where, const std::string& field, double f,
                 double limit = kMaxRecordedForceN, const std::string& unit = " N") {
-  if (!(std::fabs(f) <= limit)) Violation(path, where, field + " is " + Num(f) + unit + ", beyond " + Num(limit) + unit);
+  if (!(std::fabs(f) <= limit))
+    Violation(path, where, field + " is " + Num(f) + unit + ", beyond " + Num(limit) + unit);
 }
 
 void CheckTime(const std::string& path, const std::string& where, const std::string& field, double t) {
@@ -75,8 +76,9 @@ void ValidateSeries(const fmp::v1::TrialSeries& series, int k, int first, int tr
                     const std::string& path) {
   const std::string where = "series " + std::to_string(k);
   if (series.trial() < first || series.trial() - first >= trials)
-    Violation(path, where, "trial is " + std::to_string(series.trial()) + ", not one of the trace's trials " +
-                               std::to_string(first) + " .. " + std::to_string(first + trials - 1));
+    Violation(path, where,
+              "trial is " + std::to_string(series.trial()) + ", not one of the trace's trials " +
+                  std::to_string(first) + " .. " + std::to_string(first + trials - 1));
   double t = 0;
   for (int j = 0; j < series.samples_size(); ++j) {
     const auto& s = series.samples(j);
@@ -100,7 +102,8 @@ void ValidateTrace(const fmp::v1::Trace& trace, const std::string& path) {
   CheckNonNegative(path, "", "goal_tolerance_rad", trace.goal_tolerance_rad());
   CheckNonNegative(path, "", "max_force_n", trace.max_force_n());
   CheckForce(path, "", "max_force_n", trace.max_force_n());
-  if (trace.first_trial() < 0) Violation(path, "", "first_trial is " + std::to_string(trace.first_trial()) + ", not >= 0");
+  if (trace.first_trial() < 0)
+    Violation(path, "", "first_trial is " + std::to_string(trace.first_trial()) + ", not >= 0");
   const int first = trace.first_trial();
   for (int i = 0; i < trace.trials_size(); ++i) ValidateSummary(trace.trials(i), i, first, trace.motions(), path);
   for (int k = 0; k < trace.series_size(); ++k)

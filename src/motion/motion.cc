@@ -117,8 +117,8 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   // hold at a goal in contact. (Not every contact touching the arc's end: at a critical
   // orientation more faces meet than the path goes on with.)
   std::vector<int> goal = a + 1 < plan.arcs_size() ? KeptContacts(model, plan.arcs(a + 1))
-                          : task.goal_in_contact    ? ContactsAt(model, ConfigOf(arc.to()))
-                                                    : std::vector<int>{};
+                          : task.goal_in_contact   ? ContactsAt(model, ConfigOf(arc.to()))
+                                                   : std::vector<int>{};
   // A guarded move into contact followed by a free arc (a patch that touches a face and leaves it
   // at once): its goal is the contacts holding at its end, so that TCF ends it there (and
   // Estimate-parameters learns from the touch) before the free arc leaves.
@@ -176,7 +176,8 @@ fmp::v1::Commands GenerateCommands(const fmp::v1::Plan& plan, const std::string&
   out.set_rho_mm_per_rad(plan.rho_mm_per_rad());
   const auto& d = task.proto.control().damping();
   for (int i = 0; i < 3; ++i) out.add_damping(d.size() == 3 ? d[i] : 1.0);
-  out.set_control_period_s(task.proto.control().control_period_s() > 0 ? task.proto.control().control_period_s() : 0.032);
+  out.set_control_period_s(task.proto.control().control_period_s() > 0 ? task.proto.control().control_period_s()
+                                                                       : 0.032);
   out.set_mu(task.friction.mu_min);
   out.set_uncertainty_scale(plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1);
   for (int a = 0; a < plan.arcs_size(); ++a) *out.add_motions() = MotionOf(plan, task, model, a);
@@ -243,8 +244,8 @@ double Follower::ArcLength(const Motion& m) const {
 graph::CellArc ArcOf(const Motion& m) {
   graph::CellArc arc;
   arc.cell_kind = m.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
-                  : m.space() == PlanArc::SPACE_FREE        ? graph::CellKind::kPrism
-                                                            : graph::CellKind::kItem;
+                  : m.space() == PlanArc::SPACE_FREE         ? graph::CellKind::kPrism
+                                                             : graph::CellKind::kItem;
   for (const auto& e : m.cedges()) arc.cedges.push_back(cspace::FromProto(e));
   arc.from = m.from_at();
   arc.to = m.to_at();
@@ -290,9 +291,12 @@ Vec3 Q(const graph::Config& c, double rho) { return {c.x, c.y, rho * c.phi}; }
 bool GoalOnOneFace(const Follower& f, const Motion& m, const graph::Config& measured) {
   std::optional<cspace::Vec2> first;
   for (const auto& ec : m.tcf().expected_contacts()) {
-    const auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
-    if (!first) first = frame.normal;
-    else if (geometry::Dot(*first, frame.normal) < std::cos(kFlushNormalRad)) return false;
+    const auto frame =
+        uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    if (!first)
+      first = frame.normal;
+    else if (geometry::Dot(*first, frame.normal) < std::cos(kFlushNormalRad))
+      return false;
   }
   return true;
 }
@@ -303,7 +307,8 @@ Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& meas
     bool is_kept = false;
     for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
     if (is_kept) continue;
-    auto frame = uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    auto frame =
+        uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
     const double norm = std::sqrt(Dot(frame.N, frame.N));
     auto face = std::find_if(faces.begin(), faces.end(), [&](const auto& fc) {
       return geometry::Dot(fc.first, frame.normal) >= std::cos(kFlushNormalRad);
@@ -315,7 +320,8 @@ Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& meas
   for (const auto& [normal, n] : faces) {
     const double norm = std::sqrt(Dot(n, n));
     if (!(norm > 0)) continue;
-    for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d) v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
+    for (int d = 0; d < (m.orientation_held() ? 2 : 3); ++d)
+      v[d] -= m.desired_force_n() * n[d] / norm / f.commands().damping(d);
   }
   return v;
 }
@@ -438,7 +444,8 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // And only a goal on one face (its contacts' normals within kFlushNormalRad): into a corner the
   // tangent goes on until M stops, the walls turning it (a sticky corner pressed by the walls'
   // normals alone stuck short of it in 5 of 300 worlds).
-  const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 && m.kept_contacts_size() == 0 &&
+  const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 &&
+                                m.kept_contacts_size() == 0 &&
                                 (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
   // A motion that ends where its support is lost goes at speed through its last step and on past
   // its end: the law's pull onto the end slows it there to a speed friction holds (peg-in-hole's
@@ -585,8 +592,8 @@ int Identify(const Follower& f, const Motion& m, const graph::Config& c, const V
   *name = best < 0 ? "an unidentified contact" : label(best);
   // The contact point may be off the nominal one by identify_radius_mm: a torque error up to
   // |f| * radius, i.e. |f| * radius / rho in q.
-  const double tolerance = (kConeResidualFraction + m.tcf().identify_radius_mm() / f.rho()) * std::sqrt(Dot(fq, fq)) +
-                           m.tcf().eps_f_n();
+  const double tolerance =
+      (kConeResidualFraction + m.tcf().identify_radius_mm() / f.rho()) * std::sqrt(Dot(fq, fq)) + m.tcf().eps_f_n();
   if (best < 0 || best_r <= tolerance) return best;
   for (size_t a = 0; a < near.size(); ++a)
     for (size_t b = a + 1; b < near.size(); ++b) {
@@ -602,10 +609,14 @@ int Identify(const Follower& f, const Motion& m, const graph::Config& c, const V
 
 const char* VerdictName(Termination::Verdict v) {
   switch (v) {
-    case Termination::Verdict::kContinue: return "continue";
-    case Termination::Verdict::kDone: return "done";
-    case Termination::Verdict::kComply: return "comply";
-    case Termination::Verdict::kUnexpectedContact: return "unexpected contact";
+    case Termination::Verdict::kContinue:
+      return "continue";
+    case Termination::Verdict::kDone:
+      return "done";
+    case Termination::Verdict::kComply:
+      return "comply";
+    case Termination::Verdict::kUnexpectedContact:
+      return "unexpected contact";
   }
   return "?";
 }
@@ -640,7 +651,8 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const double noise_scale = f.commands().uncertainty_scale() > 0 ? f.commands().uncertainty_scale() : 1;
   const double tau_beyond_noise =
       std::max(0.0, std::abs(force[2]) - kFeltEpsFFactor * f.task().eps_tau_nmm * noise_scale) / rho;
-  const bool felt = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
+  const bool felt =
+      std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + tau_beyond_noise * tau_beyond_noise) >= m.tcf().min_force_n();
   const std::vector<int> start = Contacts(m.start_contacts());
   // Only the kept (or departed) contacts loaded: the force in their own domain (the same test),
   // which the goal's domain contains; the new contact is felt once the force leaves it.
@@ -680,7 +692,8 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
       auto frame = uncertainty::FrameOf(f.model().contacts()[t.contact], {measured.x, measured.y}, measured.phi, rho);
       for (Vec3 e : uncertainty::FrictionConeEdges(frame, f.commands().mu())) g.push_back({e[0], e[1], 0});
       const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1), 0};
-      if (ConeResidual(g, vq) > kConeResidualFraction * std::sqrt(Dot(vq, vq))) t.verdict = Termination::Verdict::kComply;
+      if (ConeResidual(g, vq) > kConeResidualFraction * std::sqrt(Dot(vq, vq)))
+        t.verdict = Termination::Verdict::kComply;
     } else {
       const Vec3 vq{-v[0] * f.commands().damping(0), -v[1] * f.commands().damping(1),
                     -v[2] * rho * f.commands().damping(2)};
@@ -702,8 +715,9 @@ std::string ExplainCommands(const fmp::v1::Commands& cmds) {
   for (int i = 0; i < cmds.motions_size(); ++i) {
     const Motion& m = cmds.motions(i);
     out << "motion " << i << ": " << (m.type() == Motion::TYPE_COMPLIANT ? "compliant" : "guarded")
-        << (m.guaranteed() ? "" : std::string(" (NOT GUARANTEED: the arc is ") +
-                                      (m.label() == fmp::v1::ARC_LABEL_AMBIGUOUS ? "AMBIGUOUS" : "UNEVALUATED") + ")")
+        << (m.guaranteed() ? ""
+                           : std::string(" (NOT GUARANTEED: the arc is ") +
+                                 (m.label() == fmp::v1::ARC_LABEL_AMBIGUOUS ? "AMBIGUOUS" : "UNEVALUATED") + ")")
         << " move along arc " << m.plan_arc() << (m.space() == PlanArc::SPACE_FREE ? " in free space" : " in contact");
     std::snprintf(buf, sizeof buf, " from (%.4f, %.4f, %.4f deg) to (%.4f, %.4f, %.4f deg) at %.3g mm/s", m.from().x(),
                   m.from().y(), m.from().phi_rad() * 180 / M_PI, m.to().x(), m.to().y(), m.to().phi_rad() * 180 / M_PI,
@@ -722,7 +736,8 @@ std::string ExplainCommands(const fmp::v1::Commands& cmds) {
                     m.tcf().min_force_n(), m.tcf().eps_f_n());
       out << buf << list(m.tcf().expected_contacts()) << ": the contact goal (every goal edge touched)";
     } else if (m.tcf().expected_contacts_size() > 0) {
-      std::snprintf(buf, sizeof buf, " until contact is felt (force at least %.3g N, within the friction cones to %.3g N) with ",
+      std::snprintf(buf, sizeof buf,
+                    " until contact is felt (force at least %.3g N, within the friction cones to %.3g N) with ",
                     m.tcf().min_force_n(), m.tcf().eps_f_n());
       out << buf << list(m.tcf().expected_contacts()) << ", then comply";
     } else {

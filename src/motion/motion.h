@@ -114,8 +114,8 @@ Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured,
 Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
 
 // The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected
-// new contacts, f_d under the damper per face they lie on (kFlushNormalRad): what a motion ended by TCF adds at its arc's end (and what the
-// executor adds when the motion stalls short of it, the contact met early: docs/EXECUTION.md).
+// new contacts, f_d under the damper per face they lie on (kFlushNormalRad): what a motion ended by TCF adds at its
+// arc's end (and what the executor adds when the motion stalls short of it, the contact met early: docs/EXECUTION.md).
 // Whether the expected contacts of a motion all lie on one face (their normals within
 // kFlushNormalRad at the measured configuration): a goal seated flush, not a corner.
 bool GoalOnOneFace(const Follower& f, const fmp::v1::Motion& m, const graph::Config& measured);
@@ -128,17 +128,18 @@ struct Termination {
     kComply,             // guarded motion stopped by a contact it can comply with: resume compliant
     kUnexpectedContact,  // a contact neither kept nor expected (contact, name)
   } verdict = Verdict::kContinue;
-  std::string by;        // "TCC" or "TCF" when done
+  std::string by;  // "TCC" or "TCF" when done
   // The contact identified (-1: none or unidentified); with kContinue, a contact the motion keeps
   // or expects whose force is not (yet) in the goal's domain: never complied with.
   int contact = -1;
-  std::string name;      // its name, or "an unidentified contact"
+  std::string name;  // its name, or "an unidentified contact"
 };
 const char* VerdictName(Termination::Verdict v);
 
 // Terminate (thesis 4.5.1) with TCC and TCF of the motion.
 Termination Terminate(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
-Termination Terminate(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
+Termination Terminate(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured,
+                      const Vec3& force);
 
 // A guarded motion stopped by a contact it can comply with (Terminate: kComply), resumed as a
 // compliant motion keeping the identified contact, accommodation on (thesis 4.4).
@@ -155,7 +156,7 @@ bool InForceDomain(const Follower& f, const std::vector<int>& contacts, const gr
 
 // Whether the force (in q: f_x, f_y, tau / rho) lies in the friction cones (mu) of the contacts
 // at the configuration, to the tolerance: the GFD test of TCF.
-bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::Config& c,
-             const Vec3& force_q, double mu, double tolerance_n);
+bool InCones(const Follower& f, const std::vector<int>& contacts, const graph::Config& c, const Vec3& force_q,
+             double mu, double tolerance_n);
 
 }  // namespace fmp::motion

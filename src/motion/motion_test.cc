@@ -15,9 +15,9 @@
 #include "cspace/query.h"
 #include "graph/build.h"
 #include "io/task.h"
+#include "motion/sample_plan_for_tests.h"
 #include "planning/evaluation.h"
 #include "planning/synthesis.h"
-#include "motion/sample_plan_for_tests.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
 
@@ -143,7 +143,8 @@ std::pair<double, double> Deviation(const cspace::Model& model, const graph::Cel
     double d = graph::QDistance(graph::AtArc(model, arc, double(i) / kDenseSamples), c, rho);
     if (d < best_d) best_d = d, best = i;
   }
-  double lo = std::max(0, best - 1) / double(kDenseSamples), hi = std::min(kDenseSamples, best + 1) / double(kDenseSamples);
+  double lo = std::max(0, best - 1) / double(kDenseSamples),
+         hi = std::min(kDenseSamples, best + 1) / double(kDenseSamples);
   for (int it = 0; it < 50; ++it) {
     double a = (2 * lo + hi) / 3, b = (lo + 2 * hi) / 3;
     if (graph::QDistance(graph::AtArc(model, arc, a), c, rho) < graph::QDistance(graph::AtArc(model, arc, b), c, rho))
@@ -170,8 +171,7 @@ MotionRun FollowMotion(sim::SimulatedRobot& robot, const Follower& f, int i,
     sim::Measured meas = robot.Read();
     graph::Config c{meas.config[0], meas.config[1], meas.config[2]};
     run.end = Terminate(f, i, c, meas.force);
-    if (run.end.verdict == Termination::Verdict::kDone ||
-        run.end.verdict == Termination::Verdict::kUnexpectedContact ||
+    if (run.end.verdict == Termination::Verdict::kDone || run.end.verdict == Termination::Verdict::kUnexpectedContact ||
         (stop_on_comply && run.end.verdict == Termination::Verdict::kComply)) {
       run.end_mm = std::hypot(c.x - to.x(), c.y - to.y());
       run.end_deg = std::abs(c.phi - to.phi_rad()) * 180 / M_PI;
@@ -332,9 +332,9 @@ TEST(Commands, TwoContactCEdgeArcsKeepBothContacts) {
     int both = 0;
     for (const auto& n : runs[0].normal_n) both += n.size() == 2;
     EXPECT_EQ(both, int(runs[0].normal_n.size())) << "periods with both contacts loaded";
-    std::printf("l-peg C-edge %d %s (arc %d): %d periods, both contacts loaded in %d, deviation %.3g mm %.3g deg\n", ga.cell(),
-                fmp::v1::CEdge::Kind_Name(ce.kind()).c_str(), gi,
-                int(runs[0].normal_n.size()), both, runs[0].max_mm, runs[0].max_deg);
+    std::printf("l-peg C-edge %d %s (arc %d): %d periods, both contacts loaded in %d, deviation %.3g mm %.3g deg\n",
+                ga.cell(), fmp::v1::CEdge::Kind_Name(ce.kind()).c_str(), gi, int(runs[0].normal_n.size()), both,
+                runs[0].max_mm, runs[0].max_deg);
   }
   EXPECT_EQ(tried, kCEdgeArcs);
 }
@@ -438,9 +438,10 @@ TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToIts
   int loaded = 0;
   for (const auto& n : run.normal_n) loaded += n.size() == 1;
   EXPECT_EQ(loaded, int(run.normal_n.size())) << "periods with the single contact loaded";
-  std::printf("l-peg x0.1 motion %d as guarded: comply at period %d on %s; resumed compliant: %d periods, end %.3g mm "
-              "%.3g deg from the arc's end by %s, deviation %.3g mm\n",
-              i, met.periods, met.end.name.c_str(), run.periods, run.end_mm, run.end_deg, run.end.by.c_str(), run.max_mm);
+  std::printf(
+      "l-peg x0.1 motion %d as guarded: comply at period %d on %s; resumed compliant: %d periods, end %.3g mm "
+      "%.3g deg from the arc's end by %s, deviation %.3g mm\n",
+      i, met.periods, met.end.name.c_str(), run.periods, run.end_mm, run.end_deg, run.end.by.c_str(), run.max_mm);
 }
 
 }  // namespace

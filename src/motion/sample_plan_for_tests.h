@@ -26,7 +26,8 @@ struct SamplePlan {
   SamplePlan() = default;
   SamplePlan(SamplePlan&&) = default;
   SamplePlan(const std::string& name, double scale) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((name).find('/') == std::string::npos ? "/samples/" + (name) + "/task.txtpb" : "/" + (name)));
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) +
+                        ((name).find('/') == std::string::npos ? "/samples/" + (name) + "/task.txtpb" : "/" + (name)));
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, name);
     fmp::v1::Graph graph = graph::BuildGraph(*index);

@@ -27,7 +27,6 @@ bool Subset(const Situation& a, const Situation& b) {
          std::includes(b.contacts.begin(), b.contacts.end(), a.contacts.begin(), a.contacts.end());
 }
 
-
 Vec3 Q(const Configuration& a, const Configuration& b, double rho) {
   return {a.x - b.x, a.y - b.y, rho * (a.phi - b.phi)};
 }
@@ -36,34 +35,50 @@ Vec3 Q(const Configuration& a, const Configuration& b, double rho) {
 
 std::string LabelName(Label label) {
   switch (label) {
-    case Label::kCompliant: return "COMPLIANT";
-    case Label::kGuarded: return "GUARDED";
-    case Label::kAmbiguous: return "AMBIGUOUS";
+    case Label::kCompliant:
+      return "COMPLIANT";
+    case Label::kGuarded:
+      return "GUARDED";
+    case Label::kAmbiguous:
+      return "AMBIGUOUS";
   }
   return "?";
 }
 
 fmp::v1::ArcLabel ToArcLabel(Label label) {
   switch (label) {
-    case Label::kCompliant: return fmp::v1::ARC_LABEL_COMPLIANT;
-    case Label::kGuarded: return fmp::v1::ARC_LABEL_GUARDED;
-    case Label::kAmbiguous: return fmp::v1::ARC_LABEL_AMBIGUOUS;
+    case Label::kCompliant:
+      return fmp::v1::ARC_LABEL_COMPLIANT;
+    case Label::kGuarded:
+      return fmp::v1::ARC_LABEL_GUARDED;
+    case Label::kAmbiguous:
+      return fmp::v1::ARC_LABEL_AMBIGUOUS;
   }
   return fmp::v1::ARC_LABEL_UNSPECIFIED;
 }
 
 std::string ReasonText(Reason reason) {
   switch (reason) {
-    case Reason::kNone: return "compliant";
-    case Reason::kBandT: return "v_t in D_pi_t: it may press into the contact or leave it";
-    case Reason::kBandF: return "v_t in D_pi_f: it may slide either way or stick";
-    case Reason::kBandR0: return "v_t in D_pi_r0: the rotation may go either way";
-    case Reason::kSticks: return "the object sticks (pivots about the contact point)";
-    case Reason::kErrorNotReduced: return "the compliant motion does not reduce the error";
-    case Reason::kContactNotCompliant: return "not compliant at one of its contacts";
-    case Reason::kJams: return "the object may jam (both contacts can stop it)";
-    case Reason::kRegionsDiffer: return "the contacts' motion regions disagree";
-    case Reason::kAmbiguousMotion: return "the damper has several consistent motions";
+    case Reason::kNone:
+      return "compliant";
+    case Reason::kBandT:
+      return "v_t in D_pi_t: it may press into the contact or leave it";
+    case Reason::kBandF:
+      return "v_t in D_pi_f: it may slide either way or stick";
+    case Reason::kBandR0:
+      return "v_t in D_pi_r0: the rotation may go either way";
+    case Reason::kSticks:
+      return "the object sticks (pivots about the contact point)";
+    case Reason::kErrorNotReduced:
+      return "the compliant motion does not reduce the error";
+    case Reason::kContactNotCompliant:
+      return "not compliant at one of its contacts";
+    case Reason::kJams:
+      return "the object may jam (both contacts can stop it)";
+    case Reason::kRegionsDiffer:
+      return "the contacts' motion regions disagree";
+    case Reason::kAmbiguousMotion:
+      return "the damper has several consistent motions";
   }
   return "?";
 }
@@ -174,7 +189,8 @@ std::vector<uncertainty::ForceRange> RangesOf(const uncertainty::ContactIndex& i
 }  // namespace
 
 uncertainty::ForceDomain Evaluator::ForceDomainOf(const Configuration& c, const Situation& s, const Vec3& v_t) const {
-  if (!bounds().force_domains_under_command) return uncertainty::GeneralizedForceDomain(RangesOf(index_, c, s), bounds());
+  if (!bounds().force_domains_under_command)
+    return uncertainty::GeneralizedForceDomain(RangesOf(index_, c, s), bounds());
   return uncertainty::GeneralizedForceDomainUnder(RangesOf(index_, c, s), v_t, bounds());
 }
 
@@ -191,8 +207,8 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   // Partition the dual plane considering uncertainty: is v_t in D_pi_t, D_pi_f or D_pi_r0?
   v.region = uncertainty::ClassifyCommand(v.range, v_t, bounds());
   v.c_A = index_.NearestContactConfiguration(contact, c_o);
-  v.motion = uncertainty::SolveDamper({DamperContactAt(contact, v.c_A, bounds().mu_nominal)}, v_t,
-                                      bounds().accommodation);
+  v.motion =
+      uncertainty::SolveDamper({DamperContactAt(contact, v.c_A, bounds().mu_nominal)}, v_t, bounds().accommodation);
   const double rho = bounds().rho_mm_per_rad;
   Vec3 e = Q(c_o, v.c_A, rho);
   v.d1 = std::sqrt(Dot3(e, e));
@@ -242,9 +258,10 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
 // |Cross(d, N0)| exceeds what the contact points' disks and the normal's turn can change.
 bool Evaluator::HoldsFlat(const SituationVerdict& v, const Situation& s) const {
   const uncertainty::BasicContact &a = index_.contacts()[s.contacts[0]], &b = index_.contacts()[s.contacts[1]];
-  const bool same_edge = a.type_a == b.type_a && a.static_object == b.static_object &&
-                         (a.type_a ? a.manipulated_feature == b.manipulated_feature && a.static_feature != b.static_feature
-                                   : a.static_feature == b.static_feature && a.manipulated_feature != b.manipulated_feature);
+  const bool same_edge =
+      a.type_a == b.type_a && a.static_object == b.static_object &&
+      (a.type_a ? a.manipulated_feature == b.manipulated_feature && a.static_feature != b.static_feature
+                : a.static_feature == b.static_feature && a.manipulated_feature != b.manipulated_feature);
   if (!same_edge) return false;
   const uncertainty::ForceRange &fa = v.contacts[0].range, &fb = v.contacts[1].range;
   const cspace::Vec2 d = fb.r0 - fa.r0, n = {std::cos(fa.theta0), std::sin(fa.theta0)};
@@ -335,7 +352,9 @@ class SituationPairs {
     const Vec3& v_t = verdict_->v_t;
     if (stops_[i] < 0)
       stops_[i] = uncertainty::MayStop(ev_.ReactionConeOf(verdict_->c, sit_[i].situation, v_t).generators, v_t,
-                                       ev_.bounds().accommodation) ? 1 : 0;
+                                       ev_.bounds().accommodation)
+                      ? 1
+                      : 0;
     return stops_[i] == 1;
   }
   bool Harmless(size_t i) { return Reaches(i) || !MayStop(i); }
@@ -426,8 +445,7 @@ void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<in
     if (own) continue;
     if (v->into_goal &&
         (ReachesGoal(s.situation, v->c) ||
-         !uncertainty::MayStop(ReactionConeOf(v->c, s.situation, v->v_t).generators, v->v_t,
-                               bounds().accommodation)))
+         !uncertainty::MayStop(ReactionConeOf(v->c, s.situation, v->v_t).generators, v->v_t, bounds().accommodation)))
       continue;
     v->stop_outside_goal = static_cast<int>(k);
     v->label = Label::kAmbiguous;
@@ -437,18 +455,17 @@ void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<in
 
 // Configuration-Evaluation(c, v_t), thesis 4.3.1.
 ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, const Vec3& v_t,
-                                                        const std::vector<int>& nominal, bool full,
-                                                        bool into_goal, const std::vector<int>& arc_goal,
-                                                        bool supported, const std::vector<int>& departed) const {
+                                                        const std::vector<int>& nominal, bool full, bool into_goal,
+                                                        const std::vector<int>& arc_goal, bool supported,
+                                                        const std::vector<int>& departed) const {
   ConfigurationVerdict v;
   v.c = c;
   v.v_t = v_t;
   v.into_goal = into_goal;
   v.arc_goal = arc_goal;
   for (const Situation& s : index_.CompatibleConfiguration(c, nominal)) {
-    if (supported && std::none_of(s.contacts.begin(), s.contacts.end(), [&](int k) {
-          return std::binary_search(nominal.begin(), nominal.end(), k);
-        }))
+    if (supported && std::none_of(s.contacts.begin(), s.contacts.end(),
+                                  [&](int k) { return std::binary_search(nominal.begin(), nominal.end(), k); }))
       continue;  // without its support the motion has ended
     if (std::any_of(s.contacts.begin(), s.contacts.end(),
                     [&](int k) { return std::binary_search(departed.begin(), departed.end(), k); }))
@@ -464,8 +481,10 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
     if (!v.situations[k].compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(k);
   }
   if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
-  if (v.first_non_compliant < 0) v.label = Label::kCompliant;
-  else v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
+  if (v.first_non_compliant < 0)
+    v.label = Label::kCompliant;
+  else
+    v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
   if (v.label == Label::kAmbiguous && !full) return v;  // more situations cannot change it
   // Situations of three contacts could make a COMPLIANT set non-compliant or a distinguishable one
   // not (docs/EVALUATION.md): add them, and decide again.
@@ -478,9 +497,8 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   std::vector<Situation> triples = index_.CompatibleTriples(c, pairs);
   if (triples.empty()) return v;
   for (const Situation& t : triples) {
-    if (supported && std::none_of(t.contacts.begin(), t.contacts.end(), [&](int k) {
-          return std::binary_search(nominal.begin(), nominal.end(), k);
-        }))
+    if (supported && std::none_of(t.contacts.begin(), t.contacts.end(),
+                                  [&](int k) { return std::binary_search(nominal.begin(), nominal.end(), k); }))
       continue;
     if (std::any_of(t.contacts.begin(), t.contacts.end(),
                     [&](int k) { return std::binary_search(departed.begin(), departed.end(), k); }))
@@ -493,8 +511,10 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   for (SituationVerdict& s : v.situations)
     if (!s.evaluated && (full || v.first_non_compliant < 0)) s = CompliantConfiguration(c, s.situation, v_t);
   if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
-  if (v.first_non_compliant < 0) v.label = Label::kCompliant;
-  else v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
+  if (v.first_non_compliant < 0)
+    v.label = Label::kCompliant;
+  else
+    v.label = v.distinguishable ? Label::kGuarded : Label::kAmbiguous;
   return v;
 }
 
@@ -518,8 +538,7 @@ Vec3 Evaluator::CommandAlong(const Vec3& t, const Configuration& c, const std::v
   for (int k : nominal) {
     DamperContact dc = DamperContactAt(k, c, 0);
     double n = std::sqrt(Dot3(dc.N, dc.N));
-    for (int i = 0; i < 3; ++i)
-      v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
+    for (int i = 0; i < 3; ++i) v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
   }
   return v_t;
 }
@@ -528,8 +547,8 @@ namespace {
 // Arc-Evaluation's march along the arc from s (prev: the configuration there) to the next configuration, at most
 // `step` from prev in q: the step in s (ds) halves until it is (or is down to kMinArcStepS), and grows by a quarter
 // after each configuration.
-void StepAlongArc(const cspace::Model& model, const graph::CellArc& arc, double rho, double step, double* s,
-                  double* ds, graph::Config* prev) {
+void StepAlongArc(const cspace::Model& model, const graph::CellArc& arc, double rho, double step, double* s, double* ds,
+                  graph::Config* prev) {
   double next = std::min(1.0, *s + *ds);
   graph::Config c = graph::AtArc(model, arc, next);
   while (graph::QDistance(*prev, c, rho) > step && next - *s > kMinArcStepS) {
@@ -544,8 +563,8 @@ void StepAlongArc(const cspace::Model& model, const graph::CellArc& arc, double 
 }  // namespace
 
 // Arc-Evaluation(A), thesis 4.3.1.
-ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model,
-                                    bool explain, bool into_goal, bool until_support_lost,
+ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector<int>& nominal_model, bool explain,
+                                    bool into_goal, bool until_support_lost,
                                     const std::vector<int>& departed_model) const {
   const cspace::Model& model = index_.model();
   const double rho = bounds().rho_mm_per_rad;
@@ -676,7 +695,6 @@ std::string JsonQuote(const std::string& s) {
 
 }  // namespace fmp::planning
 
-
 namespace fmp::planning {
 
 namespace {
@@ -717,8 +735,7 @@ std::string MotionJson(const std::vector<DamperSolution>& m) {
 std::string SituationLabel(const Evaluator& ev, const Situation& s) {
   if (s.contacts.size() == 1) return ev.index().contacts()[s.contacts[0]].label;
   std::string out = "{";
-  for (size_t k = 0; k < s.contacts.size(); ++k)
-    out += (k ? ", " : "") + ev.index().contacts()[s.contacts[k]].label;
+  for (size_t k = 0; k < s.contacts.size(); ++k) out += (k ? ", " : "") + ev.index().contacts()[s.contacts[k]].label;
   return out + "}";
 }
 
@@ -772,18 +789,21 @@ std::string VerdictJson(const Evaluator& ev, const ConfigurationVerdict& v) {
     for (size_t c = 0; c < s.situation.contacts.size(); ++c)
       out += std::string(c ? ", " : "") + JsonQuote(ev.index().contacts()[s.situation.contacts[c]].label);
     out += "], \"evaluated\": " + std::string(s.evaluated ? "true" : "false") +
-           ", \"compliant\": " + (s.compliant() ? "true" : "false") + ", \"reason\": " + JsonQuote(ReasonText(s.reason)) +
-           ", \"c_A\": " + ConfigJson(s.c_A) + ", \"per_contact\": [";
+           ", \"compliant\": " + (s.compliant() ? "true" : "false") +
+           ", \"reason\": " + JsonQuote(ReasonText(s.reason)) + ", \"c_A\": " + ConfigJson(s.c_A) +
+           ", \"per_contact\": [";
     for (size_t c = 0; c < s.contacts.size(); ++c) {
       const ContactVerdict& cv = s.contacts[c];
       out += std::string(c ? ", " : "") + "{\"contact\": " + JsonQuote(ev.index().contacts()[cv.contact].label) +
-             ", \"region\": " + JsonQuote(cv.region.Describe()) + ", \"in_pi_t\": " + (cv.region.in_pi_t() ? "true" : "false") +
+             ", \"region\": " + JsonQuote(cv.region.Describe()) +
+             ", \"in_pi_t\": " + (cv.region.in_pi_t() ? "true" : "false") +
              ", \"in_pi_f\": " + (cv.region.in_pi_f() ? "true" : "false") +
              ", \"in_pi_r0\": " + (cv.region.in_pi_r0() ? "true" : "false") +
-             ", \"compliant\": " + (cv.compliant() ? "true" : "false") + ", \"reason\": " + JsonQuote(ReasonText(cv.reason)) +
-             ", \"c_A\": " + ConfigJson(cv.c_A) + ", \"distance_mm\": " + F(cv.d1) + ", \"v_N\": " + J3(cv.v_N) +
-             ", \"normal_deg\": " + F(cv.range.theta0 * 180 / M_PI) + ", \"normal_spread_deg\": " +
-             F(cv.range.dtheta * 180 / M_PI) + "}";
+             ", \"compliant\": " + (cv.compliant() ? "true" : "false") +
+             ", \"reason\": " + JsonQuote(ReasonText(cv.reason)) + ", \"c_A\": " + ConfigJson(cv.c_A) +
+             ", \"distance_mm\": " + F(cv.d1) + ", \"v_N\": " + J3(cv.v_N) +
+             ", \"normal_deg\": " + F(cv.range.theta0 * 180 / M_PI) +
+             ", \"normal_spread_deg\": " + F(cv.range.dtheta * 180 / M_PI) + "}";
     }
     out += "], \"motion\": " + MotionJson(s.motion) + ", \"force_domain\": [";
     for (size_t g = 0; g < s.gfd.generators.size(); ++g) out += std::string(g ? ", " : "") + J3(s.gfd.generators[g]);
@@ -826,11 +846,11 @@ std::string ArcVerdictText(const Evaluator& ev, int arc, const fmp::v1::PlanArc&
 }
 
 std::string ArcVerdictJson(const Evaluator& ev, int arc, const fmp::v1::PlanArc& pa, const ArcVerdict& v) {
-  std::string out = "{\"arc\": " + std::to_string(arc) + ", \"space\": " +
-                    JsonQuote(pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") +
-                    ", \"label\": " + JsonQuote(LabelName(v.label)) + ", \"configurations\": " + std::to_string(v.configurations);
-  if (v.deciding >= 0)
-    out += ", \"deciding_s\": " + F(v.deciding_s) + ", \"decided\": " + VerdictJson(ev, v.decided);
+  std::string out = "{\"arc\": " + std::to_string(arc) +
+                    ", \"space\": " + JsonQuote(pa.space() == fmp::v1::PlanArc::SPACE_CONTACT ? "contact" : "free") +
+                    ", \"label\": " + JsonQuote(LabelName(v.label)) +
+                    ", \"configurations\": " + std::to_string(v.configurations);
+  if (v.deciding >= 0) out += ", \"deciding_s\": " + F(v.deciding_s) + ", \"decided\": " + VerdictJson(ev, v.decided);
   return out + "}";
 }
 
@@ -872,14 +892,14 @@ uncertainty::Bounds CommandBounds(const io::TaskModel& task, double scale, bool 
                                   const fmp::v1::Localization* l) {
   uncertainty::Bounds b = BoundsWithScale(task, scale);
   if (l)
-    b = b.Localized({l->static_point().x(), l->static_point().y()}, {l->manipulated_point().x(), l->manipulated_point().y()},
-                    l->residual_mm());
+    b = b.Localized({l->static_point().x(), l->static_point().y()},
+                    {l->manipulated_point().x(), l->manipulated_point().y()}, l->residual_mm());
   return orientation_held ? b.OrientationHeld() : b;
 }
 
 CommandEvaluation::CommandEvaluation(const fmp::v1::CSpace& cspace, const std::string& path, const Configuration& c,
-                                     const Vec3& velocity_rad_s, const std::string& what, double scale,
-                                     bool into_goal, bool orientation_held, const fmp::v1::Localization* localized)
+                                     const Vec3& velocity_rad_s, const std::string& what, double scale, bool into_goal,
+                                     bool orientation_held, const fmp::v1::Localization* localized)
     : task(io::ValidateTask(cspace.task(), path, /*warn=*/false)),
       command(MakeCommand(task, c, velocity_rad_s, path, what)),
       model(task),

@@ -41,27 +41,27 @@ fmp::v1::ArcLabel ToArcLabel(Label label);
 // Why a contact or situation is not compliant (kNone: it is).
 enum class Reason {
   kNone,
-  kBandT,           // v_t in D_pi_t: it may press into the contact or leave it
-  kBandF,           // v_t in D_pi_f: the sliding sense (or sticking) depends on the deviations
-  kBandR0,          // v_t in D_pi_r0: the rotation sense depends on the deviations
-  kSticks,          // the object sticks (pivots about the contact point) for every deviation
-  kErrorNotReduced, // the compliant motion at c_A does not reduce the distance to the nominal one
+  kBandT,                // v_t in D_pi_t: it may press into the contact or leave it
+  kBandF,                // v_t in D_pi_f: the sliding sense (or sticking) depends on the deviations
+  kBandR0,               // v_t in D_pi_r0: the rotation sense depends on the deviations
+  kSticks,               // the object sticks (pivots about the contact point) for every deviation
+  kErrorNotReduced,      // the compliant motion at c_A does not reduce the distance to the nominal one
   kContactNotCompliant,  // (situations) one of its contacts is not compliant
-  kJams,            // (two contacts) the object may stop: -B v_t in the outer bound of the cones' sum
-  kRegionsDiffer,   // (two contacts) the contacts' motion regions or the joint motion disagree
-  kAmbiguousMotion, // the damper has several consistent solutions at c_A
+  kJams,                 // (two contacts) the object may stop: -B v_t in the outer bound of the cones' sum
+  kRegionsDiffer,        // (two contacts) the contacts' motion regions or the joint motion disagree
+  kAmbiguousMotion,      // the damper has several consistent solutions at c_A
 };
 std::string ReasonText(Reason reason);
 
 // Compliant-Configuration(c_o, C_i, v_t) for one basic contact.
 struct ContactVerdict {
-  int contact = -1;                    // index into ContactIndex::contacts()
-  uncertainty::ForceRange range;       // what the deviations allow at c_o
-  uncertainty::MotionRegion region;    // where v_t lies, robustly
-  Configuration c_A;                   // the nominal contact configuration judged at
+  int contact = -1;                                 // index into ContactIndex::contacts()
+  uncertainty::ForceRange range;                    // what the deviations allow at c_o
+  uncertainty::MotionRegion region;                 // where v_t lies, robustly
+  Configuration c_A;                                // the nominal contact configuration judged at
   std::vector<uncertainty::DamperSolution> motion;  // the resulting motion at c_A (mu nominal)
-  Vec3 v_N = {0, 0, 0};                // the compliant motion at c_A (v_t when leaving)
-  double d1 = 0, d2_rate = 0;          // |c_o - c_A| (mm) and d/dt of it along (v_t, v_N)
+  Vec3 v_N = {0, 0, 0};                             // the compliant motion at c_A (v_t when leaving)
+  double d1 = 0, d2_rate = 0;                       // |c_o - c_A| (mm) and d/dt of it along (v_t, v_N)
   Reason reason = Reason::kNone;
   bool compliant() const { return reason == Reason::kNone; }
 };
@@ -69,10 +69,10 @@ struct ContactVerdict {
 // Compliant-Configuration(c, C_S, v_t) for a situation, with what the checker needs.
 struct SituationVerdict {
   Situation situation;
-  std::vector<ContactVerdict> contacts;              // one per basic contact of the situation
-  std::vector<uncertainty::DamperSolution> motion;   // the joint resulting motion at c_A (pairs)
-  Configuration c_A;                                 // nominal configuration of the situation
-  uncertainty::ForceDomain gfd;                      // G'_S under v_t (outer bound)
+  std::vector<ContactVerdict> contacts;             // one per basic contact of the situation
+  std::vector<uncertainty::DamperSolution> motion;  // the joint resulting motion at c_A (pairs)
+  Configuration c_A;                                // nominal configuration of the situation
+  uncertainty::ForceDomain gfd;                     // G'_S under v_t (outer bound)
   Reason reason = Reason::kNone;
   bool evaluated = false;  // compliance evaluated (Configuration-Evaluation stops at the first no)
   bool compliant() const { return reason == Reason::kNone; }
@@ -85,12 +85,12 @@ struct ConfigurationVerdict {
   std::vector<SituationVerdict> situations;  // C(c), every one evaluated when `full`
   bool distinguishability_known = false;     // evaluated (always when full, or when needed)
   bool distinguishable = true;
-  int overlap_a = -1, overlap_b = -1;        // indices into situations: a pair whose G' meet
-  Vec3 overlap_force = {0, 0, 0};            // a generalized force in both
+  int overlap_a = -1, overlap_b = -1;  // indices into situations: a pair whose G' meet
+  Vec3 overlap_force = {0, 0, 0};      // a generalized force in both
   // Both situations of the overlapping pair may stop the object (v_o = 0): the reaction -B v_t is in
   // the reactions of each under the command, so no sensed force can tell them apart.
   bool overlap_both_stop = false;
-  int first_non_compliant = -1;              // index into situations
+  int first_non_compliant = -1;  // index into situations
   // The motion ends at the task's contact goal: a pair of situations each of which reaches the goal
   // (touches every goal edge, io/contact_goal.h) or cannot stop the object need not be told apart
   // (docs/EVALUATION.md "The motion into a contact goal"); goal_pairs_exempted counts the pairs so
@@ -110,13 +110,13 @@ struct ConfigurationVerdict {
 
 struct ArcVerdict {
   Label label = Label::kCompliant;
-  int configurations = 0;      // evaluated (up to the deciding one)
+  int configurations = 0;  // evaluated (up to the deciding one)
   // What they cost: each configuration counted once per contact situation compatible with it (at
   // least once): the unit of EvaluationBudget, as a configuration near k contacts takes about k
   // situations' evaluations.
   double work = 0;
-  int deciding = -1;           // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
-  double deciding_s = 0;       // its arc parameter
+  int deciding = -1;             // index of the first AMBIGUOUS (or, for GUARDED, first GUARDED) one
+  double deciding_s = 0;         // its arc parameter
   ConfigurationVerdict decided;  // its evaluation (in full with `explain`)
   // A GUARDED arc whose end TCF cannot feel: the final tangent leaves (or runs along) this contact
   // of the end (an index id, ContactIndex::contacts()), so in a world where the end lies a little further on, M
@@ -212,7 +212,7 @@ class Evaluator {
   SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
   Vec3 CommandAlong(const Vec3& t, const Configuration& c, const std::vector<int>& nominal) const;
   uncertainty::ContactIndex index_;
-  std::vector<int> of_model_contact_;  // model contact id -> index, or -1
+  std::vector<int> of_model_contact_;     // model contact id -> index, or -1
   std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)
   io::GoalTolerance goal_tolerance_;      // of the task as written
 };

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <random>
 
@@ -132,12 +131,14 @@ TEST(Figures, Fig42CompliantNonDistinguishable) {
     const SituationVerdict *a = s.Find(v, "B m0/s0e2"), *e = s.Find(v, "B m0/s0e3");
     ASSERT_TRUE(a && e) << VerdictText(*s.ev, v);
     auto whole = [&](const SituationVerdict* sv) {
-      return uncertainty::GeneralizedForceDomain({uncertainty::ForceRangeOf(s.ev->index(), sv->situation.contacts[0], c)},
-                                                 s.ev->bounds()).generators;
+      return uncertainty::GeneralizedForceDomain(
+                 {uncertainty::ForceRangeOf(s.ev->index(), sv->situation.contacts[0], c)}, s.ev->bounds())
+          .generators;
     };
     EXPECT_TRUE(uncertainty::ConesIntersect(whole(a), whole(e))) << VerdictText(*s.ev, v);
     EXPECT_EQ(a->gfd.under_command && e->gfd.under_command, under_command) << VerdictText(*s.ev, v);
-    EXPECT_EQ(uncertainty::ConesIntersect(a->gfd.generators, e->gfd.generators), !under_command) << VerdictText(*s.ev, v);
+    EXPECT_EQ(uncertainty::ConesIntersect(a->gfd.generators, e->gfd.generators), !under_command)
+        << VerdictText(*s.ev, v);
     EXPECT_EQ(v.distinguishable, under_command) << VerdictText(*s.ev, v);
     EXPECT_EQ(v.label, Label::kCompliant) << VerdictText(*s.ev, v);
   }
@@ -219,12 +220,13 @@ io::TaskModel RandomTask(std::mt19937& rng, fmp::v1::Task* proto) {
     double pw = 3 + 6 * u01(rng), ph = 3 + 6 * u01(rng);
     text += "manipulated_object { vertices { x: " + std::to_string(-pw) + " y: " + std::to_string(-ph) +
             " } vertices { x: " + std::to_string(pw) + " y: " + std::to_string(-ph * (0.5 + 0.5 * u01(rng))) +
-            " } vertices { x: " + std::to_string(pw * 0.7) + " y: " + std::to_string(ph) + " } vertices { x: " +
-            std::to_string(-pw) + " y: " + std::to_string(ph) + " } }\n";
-    text += "workspace { x { min: -40 max: 40 } y { min: -25 max: 40 } phi { min_deg: -30 max_deg: 30 } }\n"
-            "initial { x: 0 y: 35 phi_deg: 0 } goal { x: 5 y: 35 phi_deg: 0 }\n"
-            "uncertainty { eps_pr_mm: 0.1 eps_phir_deg: 0.2 eps_s_mm: 1 eps_m_mm: 0.1 friction { mu_min: 0.15 mu_max: 0.3 }"
-            " eps_f_n: 0.2 eps_tau_nmm: 2 }\n";
+            " } vertices { x: " + std::to_string(pw * 0.7) + " y: " + std::to_string(ph) +
+            " } vertices { x: " + std::to_string(-pw) + " y: " + std::to_string(ph) + " } }\n";
+    text +=
+        "workspace { x { min: -40 max: 40 } y { min: -25 max: 40 } phi { min_deg: -30 max_deg: 30 } }\n"
+        "initial { x: 0 y: 35 phi_deg: 0 } goal { x: 5 y: 35 phi_deg: 0 }\n"
+        "uncertainty { eps_pr_mm: 0.1 eps_phir_deg: 0.2 eps_s_mm: 1 eps_m_mm: 0.1 friction { mu_min: 0.15 mu_max: 0.3 }"
+        " eps_f_n: 0.2 eps_tau_nmm: 2 }\n";
     if (!google::protobuf::TextFormat::ParseFromString(text, proto)) continue;
     try {
       return io::ValidateTask(*proto, "random", /*warn=*/false);
@@ -288,15 +290,30 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
         uncertainty::Bounds g = base;
         double f = 1 + 2 * u01(rng);
         switch (which) {
-          case 0: g.eps_pr_mm *= f; break;
-          case 1: g.eps_phir_rad *= f; break;
-          case 2: g.statics.eps_mm *= f; break;
-          case 3: g.manipulated.eps_mm *= f; break;
-          case 4: g.mu_min = std::max(0.0, g.mu_nominal - f * (g.mu_nominal - g.mu_min));
-                  g.mu_max = g.mu_nominal + f * (g.mu_max - g.mu_nominal); break;
-          case 5: g.eps_f_n *= f; break;
-          case 6: g.eps_tau_nmm *= f; break;
-          default: g = uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, f));
+          case 0:
+            g.eps_pr_mm *= f;
+            break;
+          case 1:
+            g.eps_phir_rad *= f;
+            break;
+          case 2:
+            g.statics.eps_mm *= f;
+            break;
+          case 3:
+            g.manipulated.eps_mm *= f;
+            break;
+          case 4:
+            g.mu_min = std::max(0.0, g.mu_nominal - f * (g.mu_nominal - g.mu_min));
+            g.mu_max = g.mu_nominal + f * (g.mu_max - g.mu_nominal);
+            break;
+          case 5:
+            g.eps_f_n *= f;
+            break;
+          case 6:
+            g.eps_tau_nmm *= f;
+            break;
+          default:
+            g = uncertainty::Bounds::FromTask(io::ScaleUncertainty(task, f));
         }
         Evaluator big(model, g);
         ConfigurationVerdict b = big.ConfigurationEvaluation(c, v_t, {}, /*full=*/true);
@@ -305,7 +322,8 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
           for (const SituationVerdict& r : b.situations) kept |= r.situation == s.situation;
           EXPECT_TRUE(kept) << "task " << t << " parameter " << which << " lost " << SituationLabel(small, s.situation);
         }
-        if (a.label == Label::kAmbiguous) EXPECT_EQ(b.label, Label::kAmbiguous) << "task " << t << " parameter " << which;
+        if (a.label == Label::kAmbiguous)
+          EXPECT_EQ(b.label, Label::kAmbiguous) << "task " << t << " parameter " << which;
         ++compared;
       }
     }
@@ -319,7 +337,9 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
 
 struct Pipeline {
   explicit Pipeline(const std::string& sample) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos ? "/samples/" + (sample) + "/task.txtpb" : "/" + (sample)));
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos
+                                                           ? "/samples/" + (sample) + "/task.txtpb"
+                                                           : "/" + (sample)));
     cspace = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cspace, sample);
     graph = graph::BuildGraph(*index);
@@ -359,8 +379,8 @@ TEST(PegInHole, ArcsIntoTheHoleAreAmbiguousAndCompliantWithAHundredthOfTheUncert
     if (pa.graph_arc() < 0) continue;
     const graph::SubGraphIndex& cf = p.graphs->cf();
     const fmp::v1::CellPoint from = cf.FromAt(pa.graph_arc());
-    bool reverse = from.phi() != pa.from_at().phi() || from.alpha() != pa.from_at().alpha() ||
-                   from.beta() != pa.from_at().beta();
+    bool reverse =
+        from.phi() != pa.from_at().phi() || from.alpha() != pa.from_at().alpha() || from.beta() != pa.from_at().beta();
     ArcVerdict g = coarse.ArcEvaluation(cf, pa.graph_arc(), reverse);
     ArcVerdict q = coarse.ArcEvaluation(pa);
     EXPECT_EQ(g.label, q.label);

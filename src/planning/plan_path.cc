@@ -7,15 +7,15 @@
 #include "common/error.h"
 #include "cspace/model.h"
 #include "graph/arcs.h"
-#include "planning/references.h"
 #include "io/task.h"
 #include "io/validate.h"
+#include "planning/references.h"
 
 namespace fmp::planning {
 
 graph::CellArc CellArcOf(const fmp::v1::PlanArc& pa) {
   graph::CellArc arc;
-  arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? graph::CellKind::kCEdge
+  arc.cell_kind = pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE  ? graph::CellKind::kCEdge
                   : pa.space() == fmp::v1::PlanArc::SPACE_FREE ? graph::CellKind::kPrism
                                                                : graph::CellKind::kItem;
   for (const auto& e : pa.cedges()) arc.cedges.push_back(cspace::FromProto(e));
@@ -61,8 +61,7 @@ double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::
   return total;
 }
 
-std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path,
-                         long max_configs) {
+std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path, long max_configs) {
   io::TaskModel task = io::ValidateTask(plan.task(), path, /*warn=*/false);
   cspace::Model model(task);
   CheckPlanReferences(plan, path, model);

@@ -39,7 +39,6 @@ constexpr long kDefaultMaxPathConfigs = 2000000;
 // naming --max-configs) as soon as it would print more than max_configs lines (<= 0: no limit):
 // the prediction above is an estimate from 64 pieces per arc, and an arc whose C-edges nearly
 // lose their solution (e.g. a hand-edited plan) can be far longer than it says.
-std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path,
-                         long max_configs = 0);
+std::string PlanPathText(const fmp::v1::Plan& plan, double step_mm, const std::string& path, long max_configs = 0);
 
 }  // namespace fmp::planning

@@ -58,7 +58,8 @@ void CheckEnds(const cspace::Model& model, const graph::CellArc& arc, const fmp:
           std::fabs(at.phi - c->phi_rad()) <= kEndMatchRelative))
       Refuse(path, where,
              std::string(field) + " (" + Num(c->x()) + ", " + Num(c->y()) + ", " + Num(c->phi_rad()) +
-                 ") is not where its cell's C-edges put it (" + Num(at.x) + ", " + Num(at.y) + ", " + Num(at.phi) + ")");
+                 ") is not where its cell's C-edges put it (" + Num(at.x) + ", " + Num(at.y) + ", " + Num(at.phi) +
+                 ")");
   }
 }
 

@@ -23,10 +23,10 @@ namespace fmp::planning {
 
 using fmp::v1::CellPoint;
 using fmp::v1::PlanArc;
+using geometry::Vec2;
 using graph::CellArc;
 using graph::CellKind;
 using graph::Config;
-using geometry::Vec2;
 
 namespace {
 
@@ -117,8 +117,7 @@ std::string Fmt(const char* fmt, double v) {
 }
 
 std::string ConfigText(const fmp::v1::Configuration& c) {
-  return "(" + Fmt("%.4f", c.x()) + ", " + Fmt("%.4f", c.y()) + ", " + Fmt("%.4f", c.phi_rad() * 180 / M_PI) +
-         " deg)";
+  return "(" + Fmt("%.4f", c.x()) + ", " + Fmt("%.4f", c.y()) + ", " + Fmt("%.4f", c.phi_rad() * 180 / M_PI) + " deg)";
 }
 
 // A search's end: a graph node, reached from the anchor by a connection arc (Cf) or directly (Cc).
@@ -162,8 +161,17 @@ class Synthesis {
  public:
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
             const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats)
-      : stats_(stats), task_(task), index_(index), cs_(index.cspace()), model_(index.model()), graph_(graph),
-        graphs_(index, graph), ev_(ev), options_(options), plan_(plan), rho_(cs_.rho_mm_per_rad()),
+      : stats_(stats),
+        task_(task),
+        index_(index),
+        cs_(index.cspace()),
+        model_(index.model()),
+        graph_(graph),
+        graphs_(index, graph),
+        ev_(ev),
+        options_(options),
+        plan_(plan),
+        rho_(cs_.rho_mm_per_rad()),
         budget_(options.max_configurations) {
     if (!stats_) stats_ = &own_stats_;
     // The accommodation is chosen per motion: with Control.hold_orientation every arc is also
@@ -199,13 +207,12 @@ class Synthesis {
   struct Candidate {
     int item, node;
     double distance;
-    bool flat = false;  // a flat node (Node.KIND_FLAT_MIDDLE) of item
+    bool flat = false;      // a flat node (Node.KIND_FLAT_MIDDLE) of item
     bool isolated = false;  // every contact compatible there holds there (Isolated)
   };
   std::pair<int, CellPoint> ItemPoint(const Candidate& c) const;
   FoundPath MoveIntoContact(const Candidate& e, const FoundPath& path, int first, int index);
-  static std::string PatchFailure(const FoundPath& in, const FoundPath& out, const Candidate& e,
-                                  const Candidate& x);
+  static std::string PatchFailure(const FoundPath& in, const FoundPath& out, const Candidate& e, const Candidate& x);
   // Every basic contact compatible with configuration c (under the uncertainty) holds at c: a
   // guarded move that ends there can meet no other.
   bool Isolated(const Config& c) const;
@@ -239,7 +246,7 @@ class Synthesis {
   const fmp::v1::Graph& graph_;
   graph::GraphIndex graphs_;  // the Cf-graph's and (when a patch needs it) the Cc-graph's view
   const Evaluator* ev_;
-  std::unique_ptr<Evaluator> held_;  // the same bounds, the orientation held (or none)
+  std::unique_ptr<Evaluator> held_;                              // the same bounds, the orientation held (or none)
   std::map<std::string, std::unique_ptr<Evaluator>> localized_;  // by Localization and held
   SynthesisOptions options_;
   fmp::v1::Plan* plan_;
@@ -315,7 +322,8 @@ void Synthesis::MarkSupportLost(std::vector<PlanArc>* arcs) const {
 // The located points of an event at configuration c in the contacts (model ids): under the
 // placement model, where their faces' normals span both directions and they touch one static
 // object, at a static vertex one of them touches (type A) or at M's vertex (type B).
-std::optional<fmp::v1::Localization> Synthesis::LocalizationAt(const Config& c, const std::vector<int>& contacts) const {
+std::optional<fmp::v1::Localization> Synthesis::LocalizationAt(const Config& c,
+                                                               const std::vector<int>& contacts) const {
   if (!ev_ || task_.deviation != io::DeviationModel::kPlacement || contacts.empty()) return std::nullopt;
   const int object = model_.contacts()[contacts[0]].proto.static_object();
   std::vector<Vec2> normals;
@@ -326,7 +334,8 @@ std::optional<fmp::v1::Localization> Synthesis::LocalizationAt(const Config& c, 
   }
   bool spans = false;
   for (size_t i = 0; i < normals.size(); ++i)
-    for (size_t j = i + 1; j < normals.size(); ++j) spans = spans || std::fabs(geometry::Cross(normals[i], normals[j])) > kSpanningNormals;
+    for (size_t j = i + 1; j < normals.size(); ++j)
+      spans = spans || std::fabs(geometry::Cross(normals[i], normals[j])) > kSpanningNormals;
   if (!spans) return std::nullopt;
   const cspace::ContactDef& d = model_.contacts()[contacts[0]];
   const Vec2 p{c.x, c.y};
@@ -358,8 +367,9 @@ const Evaluator* Synthesis::EvaluatorFor(const PlanArc& arc, bool held) {
   const std::string key = l.SerializeAsString() + (held ? "h" : "f");
   auto it = localized_.find(key);
   if (it == localized_.end()) {
-    uncertainty::Bounds b = ev_->bounds().Localized({l.static_point().x(), l.static_point().y()},
-                                                    {l.manipulated_point().x(), l.manipulated_point().y()}, l.residual_mm());
+    uncertainty::Bounds b =
+        ev_->bounds().Localized({l.static_point().x(), l.static_point().y()},
+                                {l.manipulated_point().x(), l.manipulated_point().y()}, l.residual_mm());
     if (held) b = b.OrientationHeld();
     it = localized_.emplace(key, std::make_unique<Evaluator>(ev_->index().model(), b)).first;
   }
@@ -395,7 +405,6 @@ bool Synthesis::MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts
   }
   return true;
 }
-
 
 // Arc-Evaluation, thesis 4.3.1, of a plan arc: its label, and for GUARDED and AMBIGUOUS the
 // deciding configuration with motion-eval's line (its contacts and why).
@@ -523,8 +532,8 @@ FoundPath Synthesis::FindPath(const graph::SubGraphIndex& g, const std::vector<E
   return best;
 }
 
-void Synthesis::AddSearchedPath(const graph::SubGraphIndex& g, const graph::SearchResult& r, const Endpoint& src,
-                                int s, const Endpoint& dst, int t, FoundPath* p,
+void Synthesis::AddSearchedPath(const graph::SubGraphIndex& g, const graph::SearchResult& r, const Endpoint& src, int s,
+                                const Endpoint& dst, int t, FoundPath* p,
                                 std::vector<std::pair<char, int>>* origin) const {
   const bool contact_space = g.space() == graph::Space::kContact;
   if (src.arc) AddPathArc(*src.arc, 's', s, -1, src.node, p, origin);
@@ -601,7 +610,8 @@ std::optional<std::vector<PlanArc>> Synthesis::StraightFree(const geometry::Pose
       if (w1[k] < -kInPrismSlack && w0[k] > w1[k]) exit = std::min(exit, t + (1 - t) * w0[k] / (w0[k] - w1[k]));
     const Vec2 p0 = at(t), p1 = at(exit);
     const auto& cedges = graph::PrismCEdges(cs_, prism);
-    out.push_back(FreeArc(prism, graph::PrismPoint(model_, cedges, p0, phi), graph::PrismPoint(model_, cedges, p1, phi), -1));
+    out.push_back(
+        FreeArc(prism, graph::PrismPoint(model_, cedges, p0, phi), graph::PrismPoint(model_, cedges, p1, phi), -1));
     if (exit >= 1) return out;
     if (!(exit > t)) return std::nullopt;
     t = exit;
@@ -780,8 +790,8 @@ FoundPath Synthesis::MoveIntoContact(const Candidate& e, const FoundPath& path, 
   FoundPath into;
   std::optional<Approach> approach = ApproachOf(e);
   if (approach) {
-    into = FreePath(a0.cell(), a0.from_at(), path.from_node[first], approach->prism, approach->above, -1, index,
-                    "Cf-in");
+    into =
+        FreePath(a0.cell(), a0.from_at(), path.from_node[first], approach->prism, approach->above, -1, index, "Cf-in");
     if (into.found)
       for (PlanArc descent : approach->descent) {
         Evaluate(&descent);
@@ -798,8 +808,7 @@ FoundPath Synthesis::MoveIntoContact(const Candidate& e, const FoundPath& path, 
 }
 
 // Why a patch with entry e and exit x was not made, for Patch.result (PatchFailures counts these).
-std::string Synthesis::PatchFailure(const FoundPath& in, const FoundPath& out,
-                                    const Candidate& e, const Candidate& x) {
+std::string Synthesis::PatchFailure(const FoundPath& in, const FoundPath& out, const Candidate& e, const Candidate& x) {
   if (!in.found) return "no free path into contact at item " + std::to_string(e.item);
   if (!out.found) return "no free path out of contact from item " + std::to_string(x.item);
   if (in.ambiguous > 0)
@@ -811,8 +820,7 @@ std::string Synthesis::PatchFailure(const FoundPath& in, const FoundPath& out,
   return "no path in the Cc-graph from item " + std::to_string(e.item) + " to item " + std::to_string(x.item);
 }
 
-std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPath& path, int first, int last,
-                                                                  int run) {
+std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPath& path, int first, int last, int run) {
   const PlanArc& a0 = path.arcs[first];
   const PlanArc& a1 = path.arcs[last];
   // A run that starts at an initial configuration in contact (ends at a goal in contact) starts
@@ -850,8 +858,7 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       const FoundPath& out = out_of[j];
       FoundPath cc;
       if (in.found && out.found && in.ambiguous == 0 && out.ambiguous == 0)
-        cc = FindPath(graphs_.cc(),
-                      from_contact ? contact_initial_ : std::vector<Endpoint>{{e.node, std::nullopt}},
+        cc = FindPath(graphs_.cc(), from_contact ? contact_initial_ : std::vector<Endpoint>{{e.node, std::nullopt}},
                       to_contact ? contact_goal_ : std::vector<Endpoint>{{x.node, std::nullopt}}, {}, index, "Cc");
       rec = plan_->mutable_patches(index);
       if (!in.found || !out.found || !cc.found) {
@@ -882,7 +889,9 @@ std::optional<std::vector<PlanArc>> Synthesis::PatchPathSynthesis(const FoundPat
       }
       std::string which;
       for (const PlanArc& a : cc.arcs)
-        if (Ambiguous(a)) which += std::string(which.empty() ? "" : "; ") + "Cc arc " + std::to_string(a.graph_arc()) + " " + a.evaluation();
+        if (Ambiguous(a))
+          which +=
+              std::string(which.empty() ? "" : "; ") + "Cc arc " + std::to_string(a.graph_arc()) + " " + a.evaluation();
       rec->set_result("rejected: " + std::to_string(ambiguous) + " ambiguous arcs in the Cc-graph path: " + which);
     }
   return std::nullopt;
@@ -893,8 +902,9 @@ std::string RunText(const FoundPath& path, int first, int last) {
   std::string out;
   for (int k = first; k <= last; ++k) {
     const PlanArc& a = path.arcs[k];
-    out += std::string(k > first ? "; " : "") + (a.graph_arc() < 0 ? "connection arc" : "Cf arc " + std::to_string(a.graph_arc())) +
-           " in prism " + std::to_string(a.cell()) + " AMBIGUOUS " + a.evaluation();
+    out += std::string(k > first ? "; " : "") +
+           (a.graph_arc() < 0 ? "connection arc" : "Cf arc " + std::to_string(a.graph_arc())) + " in prism " +
+           std::to_string(a.cell()) + " AMBIGUOUS " + a.evaluation();
   }
   return out;
 }
@@ -904,10 +914,14 @@ std::string Synthesis::PatchFailures(int first) const {
   int in = 0, out = 0, cc = 0, none = 0;
   for (int p = first; p < plan_->patches_size(); ++p) {
     const std::string& r = plan_->patches(p).result();
-    if (r.find("move into contact") != std::string::npos) ++in;
-    else if (r.find("move out of contact") != std::string::npos) ++out;
-    else if (r.find("Cc-graph path") != std::string::npos) ++cc;
-    else ++none;
+    if (r.find("move into contact") != std::string::npos)
+      ++in;
+    else if (r.find("move out of contact") != std::string::npos)
+      ++out;
+    else if (r.find("Cc-graph path") != std::string::npos)
+      ++cc;
+    else
+      ++none;
   }
   const int tried = plan_->patches_size() - first;
   if (tried == 0) return "no C-item to patch through";
@@ -950,9 +964,12 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
         into_failed |= r.find("into contact") != std::string::npos;
         out_failed |= r.find("out of contact") != std::string::npos;
       }
-      if (into_failed && start > floor) --start;
-      else if (out_failed && end + 1 < n) ++end;
-      else break;
+      if (into_failed && start > floor)
+        --start;
+      else if (out_failed && end + 1 < n)
+        ++end;
+      else
+        break;
     }
     if (patch) {
       out.resize(out.size() - (i - start));
@@ -965,8 +982,7 @@ std::vector<PlanArc> Synthesis::FindPatches(const FoundPath& path, bool* guarant
     } else {
       *guaranteed = false;
       *unfixed += std::string(unfixed->empty() ? "" : "; ") + "plan arcs " + std::to_string(out.size()) + "-" +
-                  std::to_string(out.size() + z - i) + " (" + RunText(path, i, z) + "): " +
-                  PatchFailures(first_patch);
+                  std::to_string(out.size() + z - i) + " (" + RunText(path, i, z) + "): " + PatchFailures(first_patch);
       for (int k = i; k <= z; ++k) out.push_back(path.arcs[k]);
     }
     i = z + 1;
@@ -992,8 +1008,7 @@ std::string Synthesis::NonFeasibleExplanation(const std::vector<Anchor>& starts,
   auto describe = [&](int prism) {
     auto c = comp_of_prism.find(prism);
     if (c == comp_of_prism.end()) return std::string("isolated (no Cf-graph node)");
-    return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) +
-           " prisms)";
+    return "component " + std::to_string(c->second) + " (" + std::to_string(prisms_of[c->second].size()) + " prisms)";
   };
   // Every cell the configuration touches, grouped by component: "prisms 13 and 30, component 0
   // (32 prisms)".
@@ -1035,7 +1050,8 @@ std::string Synthesis::UnlearnedGoalExplanation() const {
   const uncertainty::Bounds& b = ev_->bounds();
   const io::GoalTolerance& tol = ev_->goal_tolerance();
   double carrier_turn = task_.statics.empty() ? 0 : INFINITY;
-  for (const auto& s : task_.statics) carrier_turn = std::min(carrier_turn, b.statics.RigidTurnRad(io::VertexRadius(s.ring)));
+  for (const auto& s : task_.statics)
+    carrier_turn = std::min(carrier_turn, b.statics.RigidTurnRad(io::VertexRadius(s.ring)));
   const double m_turn = b.manipulated.RigidTurnRad(io::VertexRadius(task_.manipulated.ring));
   const double mm = b.eps_pr_mm + b.statics.eps_mm + b.manipulated.eps_mm;
   const double rad = b.eps_phir_rad + carrier_turn + m_turn;
@@ -1047,7 +1063,8 @@ std::string Synthesis::UnlearnedGoalExplanation() const {
       << Fmt("%.4g", mm) << " mm (eps_pr " << Fmt("%.4g", b.eps_pr_mm) << " + eps_s " << Fmt("%.4g", b.statics.eps_mm)
       << " + eps_m " << Fmt("%.4g", b.manipulated.eps_mm) << ") and " << Fmt("%.4g", rad * deg) << " deg (eps_phir "
       << Fmt("%.4g", b.eps_phir_rad * deg) << " + the static object's turn " << Fmt("%.4g", carrier_turn * deg)
-      << " + M's turn in the grip " << Fmt("%.4g", m_turn * deg) << ") from there, beyond its tolerance of " << Fmt("%.4g", tol.mm) << " mm and " << Fmt("%.4g", tol.rad * deg)
+      << " + M's turn in the grip " << Fmt("%.4g", m_turn * deg) << ") from there, beyond its tolerance of "
+      << Fmt("%.4g", tol.mm) << " mm and " << Fmt("%.4g", tol.rad * deg)
       << " deg; a contact goal (goal_in_contact: M seated against the edges it touches there), or a tolerance of at "
          "least "
       << Fmt("%.4g", std::max(mm, tol.mm)) << " mm and " << Fmt("%.4g", std::max(rad, tol.rad) * deg)
@@ -1076,7 +1093,8 @@ void Synthesis::Run() {
     for (int n = 0; n < graph_.cc().nodes_size(); ++n) {
       const fmp::v1::Node& node = graph_.cc().nodes(n);
       if (ev_->AtContactGoal({node.x(), node.y(), node.phi()}) &&
-          std::none_of(contact_goal_.begin(), contact_goal_.end(), [&](const Endpoint& e) { return e.node == n && !e.arc; }))
+          std::none_of(contact_goal_.begin(), contact_goal_.end(),
+                       [&](const Endpoint& e) { return e.node == n && !e.arc; }))
         contact_goal_.push_back({n, std::nullopt});
     }
   // Step 1: connection arcs from the anchors to the Cf-nodes of their prisms, and a direct arc
@@ -1121,8 +1139,10 @@ void Synthesis::Run() {
     arcs = FindPatches(path, &guaranteed, &unfixed);
     plan_->set_flag(guaranteed ? fmp::v1::PLAN_FLAG_GUARANTEED : fmp::v1::PLAN_FLAG_NON_GUARANTEED);
     if (!guaranteed)
-      plan_->set_explanation("no free path without ambiguous arcs, and no patch through contact space made every "
-                             "arc of these runs non-ambiguous: " + unfixed);
+      plan_->set_explanation(
+          "no free path without ambiguous arcs, and no patch through contact space made every "
+          "arc of these runs non-ambiguous: " +
+          unfixed);
   }
   for (const PlanArc& a : arcs) *plan_->add_arcs() = a;
   plan_->set_cost(Cost(arcs));
@@ -1155,7 +1175,8 @@ void ExplainIterations(const fmp::v1::Plan& plan, int patch, const std::string& 
     out << "\n";
     for (const auto& rm : it.removed())
       out << indent << "  removed path arc " << rm.path_arc() << " ("
-          << (rm.graph_arc() < 0 ? std::string("connection arc") : it.graph() + " arc " + std::to_string(rm.graph_arc()))
+          << (rm.graph_arc() < 0 ? std::string("connection arc")
+                                 : it.graph() + " arc " + std::to_string(rm.graph_arc()))
           << ", cell " << rm.cell() << "): " << rm.why() << "\n";
     if (!it.note().empty()) out << indent << "  " << it.note() << "\n";
   }
@@ -1239,9 +1260,11 @@ std::string ExplainPlan(const fmp::v1::Plan& plan) {
   for (int a = 0; a < plan.arcs_size(); ++a) {
     const auto& pa = plan.arcs(a);
     out << "  arc " << a << " " << (pa.space() == PlanArc::SPACE_FREE ? "free    prism " : "contact ")
-        << (pa.space() == PlanArc::SPACE_FREE ? "" : pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? "cedge " : "item ")
-        << pa.cell() << (pa.kind() == fmp::v1::Arc::KIND_FLAT ? " flat" : "") << " " << LabelText(pa.label())
-        << " to " << ConfigText(pa.to());
+        << (pa.space() == PlanArc::SPACE_FREE             ? ""
+            : pa.kind() == fmp::v1::Arc::KIND_ALONG_CEDGE ? "cedge "
+                                                          : "item ")
+        << pa.cell() << (pa.kind() == fmp::v1::Arc::KIND_FLAT ? " flat" : "") << " " << LabelText(pa.label()) << " to "
+        << ConfigText(pa.to());
     if (pa.has_patch()) out << " [patch " << pa.patch() << "]";
     if (pa.orientation_held()) out << " (orientation held)";
     if (!pa.evaluation().empty()) out << ": " << pa.evaluation();

@@ -63,8 +63,7 @@ struct SynthesisStats {
 // Path-Synthesis(c_i, c_g), thesis 4.3.2, with every arc evaluated by `ev` (Arc-Evaluation,
 // 4.3.1). No header (the tool adds it).
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-                            const Evaluator& ev, const SynthesisOptions& options = {},
-                            SynthesisStats* stats = nullptr);
+                            const Evaluator& ev, const SynthesisOptions& options = {}, SynthesisStats* stats = nullptr);
 
 // The nominal plan (no uncertainty evaluation): the minimum-cost free path, flag FREE with its
 // arcs labelled UNEVALUATED, or NON_FEASIBLE with an explanation.

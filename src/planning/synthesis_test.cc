@@ -9,11 +9,11 @@
 #include <memory>
 #include <string>
 
+#include "common/error.h"
 #include "cspace/decompose.h"
 #include "cspace/query.h"
 #include "graph/build.h"
 #include "io/task.h"
-#include "common/error.h"
 #include "planning/plan_path.h"
 
 namespace fmp::planning {
@@ -25,7 +25,9 @@ constexpr double kJoinMm = 1e-6;
 
 struct Synthesized {
   Synthesized(const std::string& sample, double scale) {
-    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos ? "/samples/" + (sample) + "/task.txtpb" : "/" + (sample)));
+    task = io::LoadTask(std::string(FMP_SOURCE_DIR) + ((sample).find('/') == std::string::npos
+                                                           ? "/samples/" + (sample) + "/task.txtpb"
+                                                           : "/" + (sample)));
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, sample);
     graph = graph::BuildGraph(*index);
@@ -48,12 +50,15 @@ void ExpectStoryConsistent(const Synthesized& s) {
   ASSERT_GT(plan.arcs_size(), 0);
   // The path runs from the initial to the goal configuration without gaps.
   auto config = [](const fmp::v1::Configuration& c) { return graph::Config{c.x(), c.y(), c.phi_rad()}; };
-  EXPECT_LT(graph::QDistance(config(plan.arcs(0).from()), {s.task.initial.x, s.task.initial.y, s.task.initial.phi_rad}, rho),
-            kJoinMm);
-  EXPECT_LT(graph::QDistance(config(plan.arcs(plan.arcs_size() - 1).to()), {s.task.goal.x, s.task.goal.y, s.task.goal.phi_rad}, rho),
+  EXPECT_LT(
+      graph::QDistance(config(plan.arcs(0).from()), {s.task.initial.x, s.task.initial.y, s.task.initial.phi_rad}, rho),
+      kJoinMm);
+  EXPECT_LT(graph::QDistance(config(plan.arcs(plan.arcs_size() - 1).to()),
+                             {s.task.goal.x, s.task.goal.y, s.task.goal.phi_rad}, rho),
             kJoinMm);
   for (int k = 0; k + 1 < plan.arcs_size(); ++k)
-    EXPECT_LT(graph::QDistance(config(plan.arcs(k).to()), config(plan.arcs(k + 1).from()), rho), kJoinMm) << "arc " << k;
+    EXPECT_LT(graph::QDistance(config(plan.arcs(k).to()), config(plan.arcs(k + 1).from()), rho), kJoinMm)
+        << "arc " << k;
   // Every label is what a fresh Arc-Evaluation says.
   int ambiguous = 0;
   for (int k = 0; k < plan.arcs_size(); ++k) {
@@ -61,8 +66,10 @@ void ExpectStoryConsistent(const Synthesized& s) {
     ambiguous += plan.arcs(k).label() == fmp::v1::ARC_LABEL_AMBIGUOUS;
   }
   // AMBIGUOUS only inside a NON-GUARANTEED plan; a patch's arcs only where a patch was accepted.
-  if (plan.flag() != fmp::v1::PLAN_FLAG_NON_GUARANTEED) EXPECT_EQ(ambiguous, 0);
-  else EXPECT_GT(ambiguous, 0);
+  if (plan.flag() != fmp::v1::PLAN_FLAG_NON_GUARANTEED)
+    EXPECT_EQ(ambiguous, 0);
+  else
+    EXPECT_GT(ambiguous, 0);
   for (const auto& pa : plan.arcs())
     if (pa.has_patch()) {
       ASSERT_LT(pa.patch(), plan.patches_size());
@@ -72,8 +79,8 @@ void ExpectStoryConsistent(const Synthesized& s) {
   // configuration and the contacts there).
   int min_cf = 1 << 30;
   for (const auto& it : plan.iterations()) {
-    const int labelled = static_cast<int>(std::count(it.path_labels().begin(), it.path_labels().end(),
-                                                     fmp::v1::ARC_LABEL_AMBIGUOUS));
+    const int labelled =
+        static_cast<int>(std::count(it.path_labels().begin(), it.path_labels().end(), fmp::v1::ARC_LABEL_AMBIGUOUS));
     EXPECT_EQ(it.ambiguous_arcs(), labelled);
     EXPECT_EQ(it.removed_size(), labelled);
     for (const auto& rm : it.removed()) EXPECT_NE(rm.why().find("decided at"), std::string::npos);

@@ -5,14 +5,13 @@
 
 #include "graph/arcs.h"
 #include "motion/motion.h"
-#include "render/slice.h"
 #include "render/palette.h"
+#include "render/slice.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
-
 
 // v_f (thesis 4.4.2, eq. 4.7 / 4.8) at c: Compute-motion with the accommodation minus without it.
 motion::Vec3 Accommodation(const motion::Follower& with, const motion::Follower& without, int i,
@@ -60,7 +59,8 @@ void DrawMotion(SvgDocument* doc, const Transform& t, const fmp::v1::Motion& m, 
   const bool compliant = m.type() == fmp::v1::Motion::TYPE_COMPLIANT;
   Style s;
   s.stroke = compliant ? palette::kCompliant : palette::kGuarded, s.stroke_width = 2.4, s.line_cap = "round";
-  s.css_class = std::string("motion ") + (compliant ? "compliant" : "guarded") + (m.guaranteed() ? "" : " not-guaranteed");
+  s.css_class =
+      std::string("motion ") + (compliant ? "compliant" : "guarded") + (m.guaranteed() ? "" : " not-guaranteed");
   if (!m.guaranteed()) s.dash = "2 3";
   s.tooltip = "motion " + std::to_string(i + 1) + ": " + (compliant ? "compliant" : "guarded") +
               (m.guaranteed() ? "" : ", NOT GUARANTEED") + ", ends by " +
@@ -96,8 +96,7 @@ void DrawAccommodation(SvgDocument* doc, const Transform& t, const motion::Follo
 
 }  // namespace
 
-std::string RenderCommands(const fmp::v1::Commands& commands, const std::string& path,
-                           const CommandsOptions& options) {
+std::string RenderCommands(const fmp::v1::Commands& commands, const std::string& path, const CommandsOptions& options) {
   const motion::Follower with(commands, path);
   fmp::v1::Commands plain = commands;
   for (auto& m : *plain.mutable_motions()) m.set_accommodation(false);

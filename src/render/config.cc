@@ -4,14 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "render/slice.h"
 #include "render/palette.h"
+#include "render/slice.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
-
 
 std::string N6(double v) {
   char buf[32];
@@ -67,7 +66,8 @@ std::vector<LegendEntry> ConfigLegend() {
 }
 
 // The title (the task and the verdict) and the line under it (c_o, v_t, the situations).
-void DrawConfigTitle(SvgDocument* doc, double margin, const std::string& head, const planning::ConfigurationVerdict& v) {
+void DrawConfigTitle(SvgDocument* doc, double margin, const std::string& head,
+                     const planning::ConfigurationVerdict& v) {
   doc->SetTitle(head);
   TextStyle title;
   title.size_px = 18;
@@ -80,8 +80,9 @@ void DrawConfigTitle(SvgDocument* doc, double margin, const std::string& head, c
                      N6(v.v_t[0]) + ", " + N6(v.v_t[1]) + ", " + N6(v.v_t[2]) + ") in q; " +
                      std::to_string(v.situations.size()) + " compatible situations";
   if (v.distinguishability_known)
-    line += v.distinguishable ? ", distinguishable" : ", force domains of [" + std::to_string(v.overlap_a) + "] and [" +
-                                                          std::to_string(v.overlap_b) + "] overlap";
+    line += v.distinguishable ? ", distinguishable"
+                              : ", force domains of [" + std::to_string(v.overlap_a) + "] and [" +
+                                    std::to_string(v.overlap_b) + "] overlap";
   doc->Text({margin, margin + 44}, line, sub);
 }
 
@@ -157,7 +158,8 @@ void DrawObjectAndCommand(SvgDocument* doc, const Transform& t, const io::TaskMo
     Style head;
     head.fill = palette::kCommand;
     head.stroke = palette::kCommand;
-    doc->Polygon({tip, {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
+    doc->Polygon({tip,
+                  {tip.x - 10 * d.x + 5 * n.x, tip.y - 10 * d.y + 5 * n.y},
                   {tip.x - 10 * d.x - 5 * n.x, tip.y - 10 * d.y - 5 * n.y}},
                  head);
   }
@@ -179,8 +181,8 @@ std::string RenderConfig(const io::TaskModel& task, const planning::Evaluator& e
   const std::vector<LegendEntry> legend = ConfigLegend();
   const double legend_w = LegendWidth(legend, "Legend"), legend_h = LegendHeight(legend);
   SvgDocument doc(area.x1 + 20 + legend_w + margin, std::max(area.y1 + 40, area.y0 + legend_h) + margin);
-  const std::string head = (task.proto.name().empty() ? std::string("task") : task.proto.name()) + ": " +
-                           planning::LabelName(v.label);
+  const std::string head =
+      (task.proto.name().empty() ? std::string("task") : task.proto.name()) + ": " + planning::LabelName(v.label);
   DrawConfigTitle(&doc, margin, head, v);
 
   doc.ClipRect("config-view", area);

@@ -7,14 +7,13 @@
 
 #include "common/error.h"
 #include "io/task.h"
-#include "render/slice.h"
 #include "render/palette.h"
+#include "render/slice.h"
 #include "render/svg.h"
 
 namespace fmp::render {
 
 namespace {
-
 
 struct OutcomeLook {
   fmp::v1::TrialOutcome outcome;
@@ -81,7 +80,8 @@ std::string AnimateTransform(const std::string& type, const std::vector<std::str
          " repeatCount=\"indefinite\" fill=\"freeze\"/>";
 }
 
-void Cross(SvgDocument* doc, Vec2 c, double r, const std::string& color, const std::string& css, const std::string& tip) {
+void Cross(SvgDocument* doc, Vec2 c, double r, const std::string& color, const std::string& css,
+           const std::string& tip) {
   Style s;
   s.stroke = color, s.stroke_width = 1.4, s.css_class = css, s.tooltip = tip;
   doc->BeginGroup(css);
@@ -134,7 +134,8 @@ void DrawMovingObject(SvgDocument* doc, const io::TaskModel& task, const Transfo
   doc->Raw(AnimateTransform("translate", moves, false, timing));
   doc->Raw(AnimateTransform("rotate", turns, true, timing));
   Style m;
-  m.fill = palette::kManipulated, m.fill_opacity = 0.3, m.stroke = palette::kManipulated, m.stroke_width = 2, m.css_class = "manipulated";
+  m.fill = palette::kManipulated, m.fill_opacity = 0.3, m.stroke = palette::kManipulated, m.stroke_width = 2,
+  m.css_class = "manipulated";
   m.tooltip = task.manipulated.short_name + " at its real configuration";
   doc->Polygon(ring, m);
   doc->EndGroup();
@@ -315,9 +316,10 @@ geometry::BBox GoalViewBox(const fmp::v1::Trace& trace, const io::TaskModel& tas
 std::vector<LegendEntry> TrialsLegend(const fmp::v1::Trace& trace, int outside) {
   std::map<int, int> counts;
   for (const auto& s : trace.trials()) ++counts[s.outcome()];
-  std::vector<LegendEntry> legend{LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S (nominal)"),
-                                  LegendFill(palette::kGoal, palette::kGoal, -1, 1.2, "M at the task's goal (dashed)"),
-                                  LegendLine(palette::kGoal, 1.4, "", "x: a world's goal")};
+  std::vector<LegendEntry> legend{
+      LegendFill(palette::kStaticFill, palette::kStatic, -1, 1, "static objects S (nominal)"),
+      LegendFill(palette::kGoal, palette::kGoal, -1, 1.2, "M at the task's goal (dashed)"),
+      LegendLine(palette::kGoal, 1.4, "", "x: a world's goal")};
   for (const auto& [outcome, n] : counts) {
     LegendEntry e;
     e.swatch = LegendEntry::Swatch::kMarker;
@@ -342,8 +344,8 @@ Vec2 FinalPoint(const fmp::v1::TrialSummary& s, const io::TaskModel& task) {
 void DrawTrial(SvgDocument* doc, const Transform& t, const io::TaskModel& task, const fmp::v1::TrialSummary& s,
                bool outline) {
   const OutcomeLook& look = Look(s.outcome());
-  const std::string tip = "trial " + std::to_string(s.trial()) + ": " + OutcomeText(s) + "; goal error " +
-                          G6(s.goal_error_mm()) + " mm";
+  const std::string tip =
+      "trial " + std::to_string(s.trial()) + ": " + OutcomeText(s) + "; goal error " + G6(s.goal_error_mm()) + " mm";
   if (outline && s.has_final_real()) {
     Style o;
     o.stroke = look.color, o.stroke_width = 0.8, o.opacity = 0.5, o.css_class = std::string("final-pose ") + look.css;
@@ -386,7 +388,8 @@ std::string RenderTrials(const fmp::v1::Trace& trace, const std::string& path, c
   for (const auto& s : trace.trials())
     Cross(&doc, t.PageFromWorld(Vec2{s.world_goal().x(), s.world_goal().y()}), 3, palette::kGoal, "world-goal",
           "world goal of trial " + std::to_string(s.trial()));
-  for (const auto& s : trace.trials()) DrawTrial(&doc, t, task, s, s.trial() - trace.first_trial() < options.max_outlines);
+  for (const auto& s : trace.trials())
+    DrawTrial(&doc, t, task, s, s.trial() - trace.first_trial() < options.max_outlines);
   doc.EndGroup();
   DrawPageFrame(&doc, t, area, margin, head, legend_w, "Outcomes", legend);
   return doc.str();

@@ -26,7 +26,7 @@ namespace fmp::render {
 std::string OutcomeClass(fmp::v1::TrialOutcome outcome);
 
 struct ExecutionOptions {
-  int trial = -1;            // the trial drawn; -1: the first kept one
+  int trial = -1;  // the trial drawn; -1: the first kept one
   double width_px = 900;
   double plot_height_px = 220;
   double seconds_per_s = 1;  // playback: animation seconds per simulated second (at least 2 s in all)
@@ -39,7 +39,7 @@ std::string RenderExecution(const fmp::v1::Trace& trace, const std::string& path
 struct TrialsOptions {
   bool around_task = false;  // false: zoom around the goal region; true: the whole task
   double width_px = 900;
-  int max_outlines = 200;    // M's outline at the final pose for the first this many trials
+  int max_outlines = 200;  // M's outline at the final pose for the first this many trials
 };
 
 // `render trials`.

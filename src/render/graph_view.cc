@@ -13,7 +13,6 @@ namespace fmp::render {
 
 namespace {
 
-
 // The Cf-graph of the slab shown: which nodes have a cell among its prisms, and its arcs (the
 // in-cell arcs of those prisms, graph.proto: the Cf-graph has no other), in increasing index.
 struct SlabGraph {
@@ -84,8 +83,8 @@ void DrawSlabGraph(SvgDocument* doc, const Transform& t, const graph::SubGraphIn
     s.stroke_width = 1.4;
     s.opacity = 0.85;
     s.css_class = "cf-arc";
-    s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from) + " - " +
-                std::to_string(arc.to) + " in prism " + std::to_string(arc.cell);
+    s.tooltip = "Cf-arc " + std::to_string(a) + ": node " + std::to_string(arc.from) + " - " + std::to_string(arc.to) +
+                " in prism " + std::to_string(arc.cell);
     doc->Line(t.PageFromWorld(Vec2{f.x(), f.y()}), t.PageFromWorld(Vec2{to.x(), to.y()}), s);
   }
   doc->EndGroup();
@@ -115,9 +114,8 @@ void DrawSlabGraph(SvgDocument* doc, const Transform& t, const graph::SubGraphIn
 
 }  // namespace
 
-std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path,
-                        const fmp::v1::Graph& graph, const std::string& graph_path, SliceOptions options,
-                        GraphSummary* summary) {
+std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path, const fmp::v1::Graph& graph,
+                        const std::string& graph_path, SliceOptions options, GraphSummary* summary) {
   const fmp::v1::CSpace& cs = index.cspace();
   const SlabAt at = FindSlab(cs, options.phi_rad, cspace_path);
   const fmp::v1::Slab& slab = cs.slabs(at.slab);
@@ -130,12 +128,12 @@ std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& csp
 
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
   options.title = name + ": Cf-graph at phi = " + FormatDeg(at.phi_rad) + " deg, slab " + std::to_string(at.slab);
-  options.extra_line = std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) +
-                       " slab-overlap), " + std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " +
-                       std::to_string(cf.nodes_size()) + " Cf-nodes, " + std::to_string(view.num_arcs()) +
-                       " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) + " Cc-nodes, " +
-                       std::to_string(graph::SubGraphIndex(index, graph.cc(), graph::Space::kContact, false).num_arcs()) +
-                       " Cc-arcs";
+  options.extra_line =
+      std::to_string(sum.nodes) + " Cf-nodes (" + std::to_string(sum.overlap_nodes) + " slab-overlap), " +
+      std::to_string(sum.arcs) + " Cf-arcs in this slab's prisms; the graph has " + std::to_string(cf.nodes_size()) +
+      " Cf-nodes, " + std::to_string(view.num_arcs()) + " Cf-arcs, " + std::to_string(graph.cc().nodes_size()) +
+      " Cc-nodes, " +
+      std::to_string(graph::SubGraphIndex(index, graph.cc(), graph::Space::kContact, false).num_arcs()) + " Cc-arcs";
   const std::vector<LegendEntry> legend = GraphLegend();
   options.extra_legend.insert(options.extra_legend.end(), legend.begin(), legend.end());
   options.overlay = [&](SvgDocument* doc, const Transform& t, const Rect&, const SlabAt&) {

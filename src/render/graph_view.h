@@ -25,8 +25,7 @@ struct GraphSummary {
 // The SVG document. index holds the cspace read from cspace_path; graph (read from graph_path)
 // must have been built from it (the caller checks the lineage). options as for RenderSlice
 // (phi_rad, width, view, ids); its overlay, title, extra_line and extra_legend are set here.
-std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path,
-                        const fmp::v1::Graph& graph, const std::string& graph_path, SliceOptions options,
-                        GraphSummary* summary = nullptr);
+std::string RenderGraph(const cspace::CSpaceIndex& index, const std::string& cspace_path, const fmp::v1::Graph& graph,
+                        const std::string& graph_path, SliceOptions options, GraphSummary* summary = nullptr);
 
 }  // namespace fmp::render

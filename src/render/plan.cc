@@ -1,8 +1,5 @@
 #include "render/plan.h"
 
-#include "planning/plan_path.h"
-#include "planning/references.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +10,10 @@
 #include "graph/arcs.h"
 #include "io/task.h"
 #include "io/validate.h"
-#include "render/slice.h"
+#include "planning/plan_path.h"
+#include "planning/references.h"
 #include "render/palette.h"
+#include "render/slice.h"
 #include "render/svg.h"
 
 namespace fmp::render {
@@ -24,10 +23,14 @@ namespace {
 // Arc labels (Arc-Evaluation): the trace's colour; UNEVALUATED arcs keep the space's colour.
 const char* LabelColor(fmp::v1::ArcLabel label, bool free) {
   switch (label) {
-    case fmp::v1::ARC_LABEL_COMPLIANT: return palette::kCompliant;
-    case fmp::v1::ARC_LABEL_GUARDED: return palette::kGuarded;
-    case fmp::v1::ARC_LABEL_AMBIGUOUS: return palette::kAmbiguous;
-    default: return free ? palette::kFreeArc : palette::kContactArc;
+    case fmp::v1::ARC_LABEL_COMPLIANT:
+      return palette::kCompliant;
+    case fmp::v1::ARC_LABEL_GUARDED:
+      return palette::kGuarded;
+    case fmp::v1::ARC_LABEL_AMBIGUOUS:
+      return palette::kAmbiguous;
+    default:
+      return free ? palette::kFreeArc : palette::kContactArc;
   }
 }
 
@@ -81,8 +84,8 @@ struct Trace {
 
 // The traces of a feasible plan's arcs (none for a NON_FEASIBLE plan), each sampled in n pieces;
 // every point is added to view, and the arcs are counted in sum.
-std::vector<Trace> PlanTraces(const fmp::v1::Plan& plan, const io::TaskModel& task, const std::string& path,
-                              int n, geometry::BBox* view, PlanSummary* sum) {
+std::vector<Trace> PlanTraces(const fmp::v1::Plan& plan, const io::TaskModel& task, const std::string& path, int n,
+                              geometry::BBox* view, PlanSummary* sum) {
   std::vector<Trace> traces;
   if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE || plan.arcs_size() == 0) return traces;
   const cspace::Model model(task);
@@ -111,8 +114,7 @@ std::string PlanHeading(const fmp::v1::Plan& plan, const std::string& name) {
          Printf("%.6g", plan.cost()) + " mm";
 }
 
-std::vector<std::string> PlanTitleLines(const fmp::v1::Plan& plan, const io::TaskModel& task,
-                                        const PlanSummary& sum) {
+std::vector<std::string> PlanTitleLines(const fmp::v1::Plan& plan, const io::TaskModel& task, const PlanSummary& sum) {
   std::vector<std::string> lines;
   if (plan.flag() == fmp::v1::PLAN_FLAG_NON_FEASIBLE) {
     const std::string why = plan.explanation().empty() ? "(no explanation recorded)" : plan.explanation();
@@ -121,8 +123,8 @@ std::vector<std::string> PlanTitleLines(const fmp::v1::Plan& plan, const io::Tas
   }
   lines.push_back(std::to_string(sum.free_arcs) + " arcs in free space, " + std::to_string(sum.contact_arcs) +
                   " in contact; " + std::to_string(plan.iterations_size()) + " Find-Path iterations, " +
-                  std::to_string(plan.patches_size()) + " patches; cost in q = (x, y, rho phi), rho = " +
-                  Printf("%.6g", plan.rho_mm_per_rad()) + " mm/rad");
+                  std::to_string(plan.patches_size()) +
+                  " patches; cost in q = (x, y, rho phi), rho = " + Printf("%.6g", plan.rho_mm_per_rad()) + " mm/rad");
   lines.push_back("initial (" + Printf("%.6g", task.initial.x) + ", " + Printf("%.6g", task.initial.y) + ", " +
                   FormatDeg(task.initial.phi_rad) + " deg), goal (" + Printf("%.6g", task.goal.x) + ", " +
                   Printf("%.6g", task.goal.y) + ", " + FormatDeg(task.goal.phi_rad) + " deg)");
@@ -170,8 +172,8 @@ struct PlanDrawing {
 };
 
 // M at the path's nodes (light), every node but the goal.
-void DrawNodePoses(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
-                   const std::vector<Trace>& traces, PlanDrawing* drawing) {
+void DrawNodePoses(SvgDocument* doc, const Transform& t, const io::TaskModel& task, const std::vector<Trace>& traces,
+                   PlanDrawing* drawing) {
   doc->BeginGroup("nodes");
   for (size_t k = 0; k + 1 < traces.size(); ++k) {
     Style s;
@@ -199,15 +201,14 @@ void DrawEndPoses(SvgDocument* doc, const Transform& t, const io::TaskModel& tas
     s.stroke = color;
     s.stroke_width = 2;
     s.css_class = "manipulated";
-    s.tooltip = task.manipulated.short_name + std::string(" at the ") + (which == 0 ? "initial" : "goal") +
-                " configuration";
+    s.tooltip =
+        task.manipulated.short_name + std::string(" at the ") + (which == 0 ? "initial" : "goal") + " configuration";
     doc->Polygon(t.PageFromWorld(geometry::Place(pose, task.manipulated.ring)), s);
   }
 }
 
 // Find-Patches' patches: a halo under their arcs.
-void DrawPatchHalos(SvgDocument* doc, const Transform& t, const fmp::v1::Plan& plan,
-                    const std::vector<Trace>& traces) {
+void DrawPatchHalos(SvgDocument* doc, const Transform& t, const fmp::v1::Plan& plan, const std::vector<Trace>& traces) {
   doc->BeginGroup("patches");
   for (size_t k = 0; k < traces.size(); ++k) {
     if (!plan.arcs(k).has_patch()) continue;
@@ -321,11 +322,16 @@ void DrawPlanLabels(SvgDocument* doc, const Rect& area, const PlanDrawing& drawi
 
 std::string PlanFlagName(fmp::v1::PlanFlag flag) {
   switch (flag) {
-    case fmp::v1::PLAN_FLAG_FREE: return "FREE";
-    case fmp::v1::PLAN_FLAG_GUARANTEED: return "GUARANTEED";
-    case fmp::v1::PLAN_FLAG_NON_GUARANTEED: return "NON_GUARANTEED";
-    case fmp::v1::PLAN_FLAG_NON_FEASIBLE: return "NON_FEASIBLE";
-    default: return "UNSPECIFIED";
+    case fmp::v1::PLAN_FLAG_FREE:
+      return "FREE";
+    case fmp::v1::PLAN_FLAG_GUARANTEED:
+      return "GUARANTEED";
+    case fmp::v1::PLAN_FLAG_NON_GUARANTEED:
+      return "NON_GUARANTEED";
+    case fmp::v1::PLAN_FLAG_NON_FEASIBLE:
+      return "NON_FEASIBLE";
+    default:
+      return "UNSPECIFIED";
   }
 }
 
@@ -335,8 +341,7 @@ std::string RenderPlan(const fmp::v1::Plan& plan, const std::string& path, const
   const bool feasible = plan.flag() != fmp::v1::PLAN_FLAG_NON_FEASIBLE;
   PlanSummary sum;
   geometry::BBox view = TaskViewBox(task);
-  const std::vector<Trace> traces =
-      PlanTraces(plan, task, path, std::max(1, options.samples_per_arc), &view, &sum);
+  const std::vector<Trace> traces = PlanTraces(plan, task, path, std::max(1, options.samples_per_arc), &view, &sum);
   sum.arcs = plan.arcs_size();
 
   const std::string name = task.proto.name().empty() ? "(unnamed task)" : task.proto.name();

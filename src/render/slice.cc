@@ -18,7 +18,6 @@ using fmp::v1::Contact;
 
 constexpr double kSamePhi = 1e-9;  // rad: M is drawn at a configuration whose phi is this close
 
-
 // A free component whose page size is below this (px) is circled.
 constexpr double kSmallComponentPx = 8;
 
@@ -36,9 +35,12 @@ bool SamePhi(const fmp::v1::CSpace& cs, double a, double b) {
 
 std::string ItemColor(const Contact& c) {
   switch (c.type()) {
-    case Contact::TYPE_A: return palette::kTypeA;
-    case Contact::TYPE_B: return palette::kTypeB;
-    default: return palette::kBoundItem;
+    case Contact::TYPE_A:
+      return palette::kTypeA;
+    case Contact::TYPE_B:
+      return palette::kTypeB;
+    default:
+      return palette::kBoundItem;
   }
 }
 
@@ -57,8 +59,7 @@ geometry::BBox TaskViewBox(const io::TaskModel& task) {
   geometry::BBox limit{core.xmin - 0.5 * w, core.ymin - 0.5 * h, core.xmax + 0.5 * w, core.ymax + 0.5 * h};
   geometry::BBox view = core;
   for (const auto& s : task.statics)
-    for (Vec2 p : s.ring)
-      view.Add({std::clamp(p.x, limit.xmin, limit.xmax), std::clamp(p.y, limit.ymin, limit.ymax)});
+    for (Vec2 p : s.ring) view.Add({std::clamp(p.x, limit.xmin, limit.xmax), std::clamp(p.y, limit.ymin, limit.ymax)});
   const double m = 0.04 * std::max(view.xmax - view.xmin, view.ymax - view.ymin);
   view.xmin -= m;
   view.ymin -= m;
@@ -67,8 +68,7 @@ geometry::BBox TaskViewBox(const io::TaskModel& task) {
   return view;
 }
 
-void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task,
-                    const std::string& statics_group) {
+void DrawTaskGround(SvgDocument* doc, const Transform& t, const io::TaskModel& task, const std::string& statics_group) {
   Style box;
   box.stroke = "#000", box.stroke_width = 1, box.dash = "6 3", box.css_class = "workspace";
   doc->Rectangle(t.PageFromWorld(geometry::BBox{task.x_min, task.y_min, task.x_max, task.y_max}), box);
@@ -193,8 +193,7 @@ void DrawBoxAndStatics(SvgDocument* doc, const io::TaskModel& task, const Transf
 
 // The C-items of the slab at phi, coloured by contact type.
 std::vector<ItemPage> DrawItems(SvgDocument* doc, const fmp::v1::CSpace& cs, const fmp::v1::Slab& slab,
-                                const cspace::Sections& sections, double phi, const Transform& t,
-                                double item_width) {
+                                const cspace::Sections& sections, double phi, const Transform& t, double item_width) {
   std::vector<ItemPage> items;
   doc->BeginGroup("items");
   for (int it : slab.items()) {
@@ -206,8 +205,8 @@ std::vector<ItemPage> DrawItems(SvgDocument* doc, const fmp::v1::CSpace& cs, con
     s.stroke_width = item_width;
     s.line_cap = "round";
     s.css_class = "item";
-    s.tooltip = "item " + std::to_string(it) + ": " + ip.label + " (contact " +
-                std::to_string(cs.items(it).contact()) + ")";
+    s.tooltip =
+        "item " + std::to_string(it) + ": " + ip.label + " (contact " + std::to_string(cs.items(it).contact()) + ")";
     doc->Line(ip.a, ip.b, s);
     items.push_back(ip);
   }
@@ -266,8 +265,8 @@ void DrawSmallFree(SvgDocument* doc, const std::vector<Vec2>& small) {
 
 // The C-items' labels, longest item first, each preferring the obstacle side (the free side is on
 // the item's left, in the world frame); counts the placed and skipped ones.
-void PlaceItemLabels(LabelPlacer* placer, const Rect& area, const std::vector<ItemPage>& items,
-                     const PanelStyle& ps, std::vector<Pending>* drawn, int* placed, int* skipped) {
+void PlaceItemLabels(LabelPlacer* placer, const Rect& area, const std::vector<ItemPage>& items, const PanelStyle& ps,
+                     std::vector<Pending>* drawn, int* placed, int* skipped) {
   std::vector<const ItemPage*> order;
   for (const ItemPage& ip : items) order.push_back(&ip);
   std::stable_sort(order.begin(), order.end(), [](const ItemPage* x, const ItemPage* y) {
@@ -316,16 +315,15 @@ void DrawPanelLabels(SvgDocument* doc, const cspace::CSpaceIndex& index, const f
   for (const Marker& m : markers) placer.Reserve(Rect{m.p.x, m.p.y, m.p.x, m.p.y}.Inflated(ps.marker_r + 1));
   for (const ItemPage& ip : items) placer.ReserveSegment(ip.a, ip.b, 0.5 * ps.item_width + 0.5);
   // Keep labels off the workspace box's dashed outline too.
-  const Vec2 corners[4] = {{box_page.x0, box_page.y0}, {box_page.x1, box_page.y0}, {box_page.x1, box_page.y1},
-                           {box_page.x0, box_page.y1}};
+  const Vec2 corners[4] = {
+      {box_page.x0, box_page.y0}, {box_page.x1, box_page.y0}, {box_page.x1, box_page.y1}, {box_page.x0, box_page.y1}};
   for (int k = 0; k < 4; ++k) placer.ReserveSegment(corners[k], corners[(k + 1) % 4], 1);
   std::vector<Pending> drawn;
   for (const Marker& m : markers)
     if (auto l = placer.Place(m.p, m.text, ps.label_px, ps.label_min_px, {1, -1}))
       drawn.push_back({*l, m.color, "label config"});
   PlaceItemLabels(&placer, area, items, ps, &drawn, placed_items, skipped_items);
-  if (ps.ids)
-    PlaceIdLabels(&placer, area, index.model().task(), slab, index.sections(), phi, t, ps, &drawn);
+  if (ps.ids) PlaceIdLabels(&placer, area, index.model().task(), slab, index.sections(), phi, t, ps, &drawn);
   doc->BeginGroup("labels");
   for (const Pending& p : drawn) DrawLabel(doc, p.label, p.color, p.css);
   doc->EndGroup();
@@ -386,9 +384,7 @@ std::string SlabRange(const fmp::v1::Slab& slab) {
   return out;
 }
 
-std::string PhiText(double phi) {
-  return "phi = " + FormatDeg(phi) + " deg = " + Printf("%.6g", phi) + " rad";
-}
+std::string PhiText(double phi) { return "phi = " + FormatDeg(phi) + " deg = " + Printf("%.6g", phi) + " rad"; }
 
 std::vector<LegendEntry> Legend(const io::TaskModel& task, bool ids) {
   std::vector<LegendEntry> e;
@@ -465,11 +461,16 @@ std::string ContactLabel(const Contact& c) {
       return "B m" + std::to_string(c.manipulated_vertex()) + "/s" + so + "e" + std::to_string(c.static_edge());
     case Contact::TYPE_BOUND:
       switch (c.bound()) {
-        case Contact::BOUND_X_MIN: return "x=min";
-        case Contact::BOUND_X_MAX: return "x=max";
-        case Contact::BOUND_Y_MIN: return "y=min";
-        case Contact::BOUND_Y_MAX: return "y=max";
-        default: return "bound?";
+        case Contact::BOUND_X_MIN:
+          return "x=min";
+        case Contact::BOUND_X_MAX:
+          return "x=max";
+        case Contact::BOUND_Y_MIN:
+          return "y=min";
+        case Contact::BOUND_Y_MAX:
+          return "y=max";
+        default:
+          return "bound?";
       }
     default:
       return "?";
@@ -481,8 +482,7 @@ std::string FormatDeg(double phi_rad) { return Printf("%.6g", phi_rad * 180 / M_
 SlabAt FindSlab(const fmp::v1::CSpace& cs, double phi_rad, const std::string& path) {
   SlabAt at;
   double phi = cs.full_circle() ? Wrap(phi_rad) : phi_rad;
-  if (!std::isfinite(phi) || phi < cs.phi_min() - cspace::kPhiTolerance ||
-      phi > cs.phi_max() + cspace::kPhiTolerance)
+  if (!std::isfinite(phi) || phi < cs.phi_min() - cspace::kPhiTolerance || phi > cs.phi_max() + cspace::kPhiTolerance)
     throw Error(ExitCode::kDataError, path,
                 "phi " + Printf("%.10g", phi_rad * 180 / M_PI) + " deg is outside the decomposition's range [" +
                     FormatDeg(cs.phi_min()) + ", " + FormatDeg(cs.phi_max()) + "] deg");
@@ -505,15 +505,14 @@ namespace {
 // decomposition's range, and the caller's extra line.
 std::vector<std::string> SliceTitleLines(const fmp::v1::CSpace& cs, const SlabAt& at, const SliceOptions& options) {
   const fmp::v1::Slab& slab = cs.slabs(at.slab);
-  std::string line2 = "slab " + std::to_string(at.slab) + " of " + std::to_string(cs.slabs_size()) +
-                      ", phi in " + SlabRange(slab);
+  std::string line2 =
+      "slab " + std::to_string(at.slab) + " of " + std::to_string(cs.slabs_size()) + ", phi in " + SlabRange(slab);
   if (at.on_boundary)
-    line2 += " (phi is on the boundary of slabs " + std::to_string(at.slab - 1) + " and " +
-             std::to_string(at.slab) + ": the slab after it is shown)";
+    line2 += " (phi is on the boundary of slabs " + std::to_string(at.slab - 1) + " and " + std::to_string(at.slab) +
+             ": the slab after it is shown)";
   else if (at.slab == cs.slabs_size() - 1 && at.phi_rad >= slab.phi_end() - cspace::kPhiTolerance)
     line2 += " (phi is the end of the range: the last slab is shown)";
-  if (std::fabs(at.phi_rad - options.phi_rad) > 1e-12)
-    line2 += "; phi given as " + FormatDeg(options.phi_rad) + " deg";
+  if (std::fabs(at.phi_rad - options.phi_rad) > 1e-12) line2 += "; phi given as " + FormatDeg(options.phi_rad) + " deg";
   std::string line3 = std::to_string(slab.prisms_size()) + " C-prisms, " + std::to_string(slab.items_size()) +
                       " C-items; decomposition range " +
                       (cs.full_circle() ? std::string("full circle")
@@ -536,8 +535,7 @@ std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& pat
   std::vector<LegendEntry> legend = Legend(task, options.ids);
   legend.insert(legend.end(), options.extra_legend.begin(), options.extra_legend.end());
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
-  const std::string head =
-      options.title.empty() ? name + ": C-space slice at " + PhiText(at.phi_rad) : options.title;
+  const std::string head = options.title.empty() ? name + ": C-space slice at " + PhiText(at.phi_rad) : options.title;
   const std::vector<std::string> lines = SliceTitleLines(cs, at, options);
   const ViewPage page = LayoutViewPage(view, options.width_px, head, lines, legend, legend_px);
   const Rect& area = page.area;
@@ -658,8 +656,9 @@ std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& pa
   const double grid_x0 = margin, grid_y0 = margin + title_h;
   const double grid_w = cols * cell_w + (cols - 1) * gap, grid_h = rows * cell_h + (rows - 1) * gap;
   const std::string name = cs.task().name().empty() ? "(unnamed task)" : cs.task().name();
-  std::string range = cs.full_circle() ? std::string("the full circle of phi")
-                                       : "phi in [" + FormatDeg(cs.phi_min()) + ", " + FormatDeg(cs.phi_max()) + "] deg";
+  std::string range = cs.full_circle()
+                          ? std::string("the full circle of phi")
+                          : "phi in [" + FormatDeg(cs.phi_min()) + ", " + FormatDeg(cs.phi_max()) + "] deg";
   const std::string head = name + ": " + std::to_string(n) + " C-space slices over " + range;
   const double page_w = std::max(grid_x0 + grid_w + 20 + legend_w, margin + SansWidth(head, 18, true)) + margin;
   const double page_h = grid_y0 + std::max(grid_h, legend_h) + margin;
@@ -672,9 +671,10 @@ std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& pa
   doc.Text({margin, margin + 18}, head, t1);
   TextStyle t2;
   t2.size_px = 13;
-  doc.Text({margin, margin + 38},
-           std::to_string(cs.slabs_size()) + " slabs; the goal's orientation and the middle of slabs spread over the range",
-           t2);
+  doc.Text(
+      {margin, margin + 38},
+      std::to_string(cs.slabs_size()) + " slabs; the goal's orientation and the middle of slabs spread over the range",
+      t2);
   for (int k = 0; k < n; ++k) {
     const int r = k / cols, c = k % cols;
     SliceSummary sum;

@@ -86,8 +86,8 @@ struct SliceSummary {
 
 // `render slice`: one slice at options.phi_rad, as an SVG document. index rebuilds the model from
 // the artefact read from path (named in errors).
-std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& path,
-                        const SliceOptions& options, SliceSummary* summary = nullptr);
+std::string RenderSlice(const cspace::CSpaceIndex& index, const std::string& path, const SliceOptions& options,
+                        SliceSummary* summary = nullptr);
 
 struct SlicesOptions {
   int count = 6;  // panels
@@ -105,7 +105,7 @@ std::vector<double> SliceOrientations(const fmp::v1::CSpace& cspace, double goal
                                       const std::string& path);
 
 // `render slices`: a grid of slice panels, each with its own small title, one shared legend.
-std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& path,
-                         const SlicesOptions& options, std::vector<SliceSummary>* summaries = nullptr);
+std::string RenderSlices(const cspace::CSpaceIndex& index, const std::string& path, const SlicesOptions& options,
+                         std::vector<SliceSummary>* summaries = nullptr);
 
 }  // namespace fmp::render

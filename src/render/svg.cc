@@ -21,16 +21,16 @@ bool SegmentMeetsRect(Vec2 a, Vec2 b, const Rect& r) {
       continue;
     }
     double t = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (p[k] < 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
     if (t0 > t1) return false;
   }
   return true;
 }
 
-Vec2 NearestPoint(const Rect& r, Vec2 p) {
-  return {std::clamp(p.x, r.x0, r.x1), std::clamp(p.y, r.y0, r.y1)};
-}
+Vec2 NearestPoint(const Rect& r, Vec2 p) { return {std::clamp(p.x, r.x0, r.x1), std::clamp(p.y, r.y0, r.y1)}; }
 
 Transform Transform::Fit(const geometry::BBox& world, const Rect& page) {
   double w = world.xmax - world.xmin, h = world.ymax - world.ymin;
@@ -68,11 +68,20 @@ std::string XmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -85,7 +94,8 @@ std::string Fmt(double value) {
   // A picture never holds a non-finite number: the readers keep every input within the ranges in
   // which the drawing's arithmetic stays finite, so one here is a bug.
   if (!std::isfinite(value))
-    throw Error(ExitCode::kInternal, "", "the picture would hold a non-finite number (" + Num(value) + "); nothing was written");
+    throw Error(ExitCode::kInternal, "",
+                "the picture would hold a non-finite number (" + Num(value) + "); nothing was written");
   char buf[64];
   // Beyond kFixedPx the fixed notation would not fit: such a number is far off the page anyway.
   const bool fixed = std::fabs(value) < kFixedPx;
@@ -156,18 +166,18 @@ void SvgDocument::EndGroup() {
 }
 
 void SvgDocument::ClipRect(const std::string& id, const Rect& r) {
-  defs_ += "<clipPath id=\"" + XmlEscape(id) + "\"><rect x=\"" + Fmt(r.x0) + "\" y=\"" + Fmt(r.y0) +
-           "\" width=\"" + Fmt(r.width()) + "\" height=\"" + Fmt(r.height()) + "\"/></clipPath>\n";
+  defs_ += "<clipPath id=\"" + XmlEscape(id) + "\"><rect x=\"" + Fmt(r.x0) + "\" y=\"" + Fmt(r.y0) + "\" width=\"" +
+           Fmt(r.width()) + "\" height=\"" + Fmt(r.height()) + "\"/></clipPath>\n";
 }
 
 void SvgDocument::Rectangle(const Rect& r, const Style& style) {
-  body_ += "<rect x=\"" + Fmt(r.x0) + "\" y=\"" + Fmt(r.y0) + "\" width=\"" + Fmt(r.width()) +
-           "\" height=\"" + Fmt(r.height()) + "\"" + StyleAttributes(style) + Close("rect", style);
+  body_ += "<rect x=\"" + Fmt(r.x0) + "\" y=\"" + Fmt(r.y0) + "\" width=\"" + Fmt(r.width()) + "\" height=\"" +
+           Fmt(r.height()) + "\"" + StyleAttributes(style) + Close("rect", style);
 }
 
 void SvgDocument::Line(Vec2 a, Vec2 b, const Style& style) {
-  body_ += "<line x1=\"" + Fmt(a.x) + "\" y1=\"" + Fmt(a.y) + "\" x2=\"" + Fmt(b.x) + "\" y2=\"" +
-           Fmt(b.y) + "\"" + StyleAttributes(style) + Close("line", style);
+  body_ += "<line x1=\"" + Fmt(a.x) + "\" y1=\"" + Fmt(a.y) + "\" x2=\"" + Fmt(b.x) + "\" y2=\"" + Fmt(b.y) + "\"" +
+           StyleAttributes(style) + Close("line", style);
 }
 
 void SvgDocument::Polyline(const std::vector<Vec2>& points, const Style& style) {
@@ -182,8 +192,7 @@ void SvgDocument::Path(const std::vector<std::vector<Vec2>>& rings, const Style&
   std::string d;
   for (const auto& ring : rings) {
     if (ring.empty()) continue;
-    for (size_t i = 0; i < ring.size(); ++i)
-      d += (i == 0 ? "M" : "L") + Fmt(ring[i].x) + "," + Fmt(ring[i].y) + " ";
+    for (size_t i = 0; i < ring.size(); ++i) d += (i == 0 ? "M" : "L") + Fmt(ring[i].x) + "," + Fmt(ring[i].y) + " ";
     d += "Z ";
   }
   if (!d.empty()) d.pop_back();
@@ -191,8 +200,8 @@ void SvgDocument::Path(const std::vector<std::vector<Vec2>>& rings, const Style&
 }
 
 void SvgDocument::Circle(Vec2 center, double radius_px, const Style& style) {
-  body_ += "<circle cx=\"" + Fmt(center.x) + "\" cy=\"" + Fmt(center.y) + "\" r=\"" + Fmt(radius_px) +
-           "\"" + StyleAttributes(style) + Close("circle", style);
+  body_ += "<circle cx=\"" + Fmt(center.x) + "\" cy=\"" + Fmt(center.y) + "\" r=\"" + Fmt(radius_px) + "\"" +
+           StyleAttributes(style) + Close("circle", style);
 }
 
 void SvgDocument::Text(Vec2 p, const std::string& text, const TextStyle& s) {
@@ -210,8 +219,8 @@ void SvgDocument::Text(Vec2 p, const std::string& text, const TextStyle& s) {
 
 std::string SvgDocument::str() const {
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + Fmt(width_) +
-         "\" height=\"" + Fmt(height_) + "\" viewBox=\"0 0 " + Fmt(width_) + " " + Fmt(height_) + "\">\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + Fmt(width_) + "\" height=\"" +
+         Fmt(height_) + "\" viewBox=\"0 0 " + Fmt(width_) + " " + Fmt(height_) + "\">\n";
   if (!title_.empty()) out += "<title>" + XmlEscape(title_) + "</title>\n";
   if (!defs_.empty()) out += "<defs>\n" + defs_ + "</defs>\n";
   out += "<rect x=\"0\" y=\"0\" width=\"" + Fmt(width_) + "\" height=\"" + Fmt(height_) +
@@ -238,7 +247,7 @@ double LegendWidth(const std::vector<LegendEntry>& entries, const std::string& h
   double w = TextWidth(heading, size_px);
   const double code = CodeColumn(entries, size_px);
   for (const LegendEntry& e : entries) {
-    double indent = e.swatch == LegendEntry::Swatch::kNote ? 0
+    double indent = e.swatch == LegendEntry::Swatch::kNote   ? 0
                     : e.swatch == LegendEntry::Swatch::kCode ? code
                                                              : kSwatchWidth + 8;
     w = std::max(w, indent + TextWidth(e.text, size_px));
@@ -292,7 +301,7 @@ Rect DrawLegend(SvgDocument* doc, Vec2 top_left, double width, const std::string
         doc->Text({box.x0 + 8, y}, e.code, code);
         break;
     }
-    const double x = e.swatch == LegendEntry::Swatch::kNote ? box.x0 + 8
+    const double x = e.swatch == LegendEntry::Swatch::kNote   ? box.x0 + 8
                      : e.swatch == LegendEntry::Swatch::kCode ? code_x
                                                               : text_x;
     if (!e.text.empty()) doc->Text({x, y}, e.text, text);
@@ -461,8 +470,8 @@ bool LabelPlacer::LeaderFree(Vec2 anchor, Vec2 foot, bool cross_segments) const 
   return true;
 }
 
-std::optional<PlacedLabel> LabelPlacer::Place(Vec2 anchor, const std::string& text, double size_px,
-                                              double min_size_px, Vec2 preferred) {
+std::optional<PlacedLabel> LabelPlacer::Place(Vec2 anchor, const std::string& text, double size_px, double min_size_px,
+                                              Vec2 preferred) {
   // Candidates: eight directions (page frame, y down) at five distances and a few sizes, tried
   // in order of a cost that grows with the distance, the angle from the preferred direction and
   // the shrinking, so that a label keeps close to its anchor on the preferred side, a little
@@ -498,33 +507,39 @@ std::optional<PlacedLabel> LabelPlacer::Place(Vec2 anchor, const std::string& te
   // Two passes: the second lets a leader cross reserved segments (a label for a point walled in
   // by C-items must cross one to get out).
   for (int pass = 0; pass < 2; ++pass)
-  for (const Candidate& c : candidates) {
-    const double w = TextWidth(text, c.size), h = 1.02 * c.size;
-    // Place the box on the side d points to: its near edge r px from the anchor.
-    double x0, y0;
-    if (c.d.x > 0.3) x0 = anchor.x + c.d.x * c.r;
-    else if (c.d.x < -0.3) x0 = anchor.x + c.d.x * c.r - w;
-    else x0 = anchor.x - 0.5 * w;
-    if (c.d.y > 0.3) y0 = anchor.y + c.d.y * c.r;
-    else if (c.d.y < -0.3) y0 = anchor.y + c.d.y * c.r - h;
-    else y0 = anchor.y - 0.5 * h;
-    const Vec2 baseline{x0, y0 + 0.78 * c.size};
-    const Rect box = TextBox(baseline, text, c.size);
-    if (!Free(box)) continue;
-    const Vec2 foot = NearestPoint(box, anchor);
-    const bool leader = geometry::Norm(foot - anchor) > 3.5;
-    if (leader && !LeaderFree(anchor, foot, /*cross_segments=*/pass == 1)) continue;
-    PlacedLabel label;
-    label.text = text;
-    label.anchor = anchor;
-    label.baseline = baseline;
-    label.box = box;
-    label.size_px = c.size;
-    label.leader = leader;
-    placed_.push_back(label);
-    if (leader) leaders_.push_back({anchor, foot, 0.5});
-    return label;
-  }
+    for (const Candidate& c : candidates) {
+      const double w = TextWidth(text, c.size), h = 1.02 * c.size;
+      // Place the box on the side d points to: its near edge r px from the anchor.
+      double x0, y0;
+      if (c.d.x > 0.3)
+        x0 = anchor.x + c.d.x * c.r;
+      else if (c.d.x < -0.3)
+        x0 = anchor.x + c.d.x * c.r - w;
+      else
+        x0 = anchor.x - 0.5 * w;
+      if (c.d.y > 0.3)
+        y0 = anchor.y + c.d.y * c.r;
+      else if (c.d.y < -0.3)
+        y0 = anchor.y + c.d.y * c.r - h;
+      else
+        y0 = anchor.y - 0.5 * h;
+      const Vec2 baseline{x0, y0 + 0.78 * c.size};
+      const Rect box = TextBox(baseline, text, c.size);
+      if (!Free(box)) continue;
+      const Vec2 foot = NearestPoint(box, anchor);
+      const bool leader = geometry::Norm(foot - anchor) > 3.5;
+      if (leader && !LeaderFree(anchor, foot, /*cross_segments=*/pass == 1)) continue;
+      PlacedLabel label;
+      label.text = text;
+      label.anchor = anchor;
+      label.baseline = baseline;
+      label.box = box;
+      label.size_px = c.size;
+      label.leader = leader;
+      placed_.push_back(label);
+      if (leader) leaders_.push_back({anchor, foot, 0.5});
+      return label;
+    }
   ++skipped_;
   return std::nullopt;
 }
@@ -545,8 +560,8 @@ void DrawLabel(SvgDocument* doc, const PlacedLabel& label, const std::string& co
   doc->Text(label.baseline, label.text, t);
 }
 
-LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity,
-                       double stroke_width, const std::string& text) {
+LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity, double stroke_width,
+                       const std::string& text) {
   LegendEntry l;
   l.swatch = LegendEntry::Swatch::kFill;
   l.style.fill = fill;
@@ -557,8 +572,7 @@ LegendEntry LegendFill(const std::string& fill, const std::string& stroke, doubl
   return l;
 }
 
-LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash,
-                       const std::string& text) {
+LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash, const std::string& text) {
   LegendEntry l;
   l.swatch = LegendEntry::Swatch::kLine;
   l.style.stroke = stroke;

@@ -48,12 +48,8 @@ class Transform {
   // (zero width or height) is widened to 1 mm.
   static Transform Fit(const geometry::BBox& world, const Rect& page);
 
-  Vec2 PageFromWorld(Vec2 p_world) const {
-    return {offset_.x + scale_ * p_world.x, offset_.y - scale_ * p_world.y};
-  }
-  Vec2 WorldFromPage(Vec2 p_page) const {
-    return {(p_page.x - offset_.x) / scale_, (offset_.y - p_page.y) / scale_};
-  }
+  Vec2 PageFromWorld(Vec2 p_world) const { return {offset_.x + scale_ * p_world.x, offset_.y - scale_ * p_world.y}; }
+  Vec2 WorldFromPage(Vec2 p_page) const { return {(p_page.x - offset_.x) / scale_, (offset_.y - p_page.y) / scale_}; }
   std::vector<Vec2> PageFromWorld(const std::vector<Vec2>& ring_world) const;
   Rect PageFromWorld(const geometry::BBox& world) const;
   double scale() const { return scale_; }  // px per mm
@@ -68,14 +64,14 @@ class Transform {
 struct Style {
   std::string fill = "none";
   std::string stroke = "none";
-  double stroke_width = -1;   // px
-  double opacity = -1;        // whole element
+  double stroke_width = -1;  // px
+  double opacity = -1;       // whole element
   double fill_opacity = -1;
-  std::string dash;           // stroke-dasharray, e.g. "4 2"
-  std::string fill_rule;      // "evenodd" for paths with holes
-  std::string line_cap;       // "round", "butt", ...
-  std::string css_class;      // class attribute (tests and style sheets find elements by it)
-  std::string tooltip;        // a <title> child: what a browser shows when hovering the element
+  std::string dash;       // stroke-dasharray, e.g. "4 2"
+  std::string fill_rule;  // "evenodd" for paths with holes
+  std::string line_cap;   // "round", "butt", ...
+  std::string css_class;  // class attribute (tests and style sheets find elements by it)
+  std::string tooltip;    // a <title> child: what a browser shows when hovering the element
 };
 
 struct TextStyle {
@@ -83,8 +79,8 @@ struct TextStyle {
   std::string fill = "#000";
   std::string anchor = "start";  // text-anchor: start, middle, end
   bool bold = false;
-  bool monospace = false;        // labels: their width is then predictable (see TextWidth)
-  double halo_px = 0;            // a white outline under the glyphs, for text over drawings
+  bool monospace = false;  // labels: their width is then predictable (see TextWidth)
+  double halo_px = 0;      // a white outline under the glyphs, for text over drawings
   std::string css_class;
 };
 
@@ -149,15 +145,14 @@ struct LegendEntry {
   // kNote: text from the left edge; kBlank: text in the column of the swatches' texts (a
   // continuation line); kCode: see code.
   enum class Swatch { kFill, kLine, kMarker, kNote, kBlank, kCode } swatch = Swatch::kNote;
-  Style style;       // the swatch's style (kMarker: a small circle)
+  Style style;  // the swatch's style (kMarker: a small circle)
   std::string text;
   std::string code;  // kCode: an example set in bold in a column of its own, then text
 };
 // Legend entries of the common kinds. stroke_width < 0: no outline.
-LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity,
-                       double stroke_width, const std::string& text);
-LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash,
+LegendEntry LegendFill(const std::string& fill, const std::string& stroke, double fill_opacity, double stroke_width,
                        const std::string& text);
+LegendEntry LegendLine(const std::string& stroke, double width, const std::string& dash, const std::string& text);
 LegendEntry LegendNote(const std::string& text);
 
 // Draws the legend with its top-left corner at top_left, inside a framed box `width` px wide;
@@ -166,15 +161,14 @@ Rect DrawLegend(SvgDocument* doc, Vec2 top_left, double width, const std::string
                 const std::vector<LegendEntry>& entries, double size_px = 12);
 // Height and width the legend needs.
 double LegendHeight(const std::vector<LegendEntry>& entries, double size_px = 12);
-double LegendWidth(const std::vector<LegendEntry>& entries, const std::string& heading,
-                   double size_px = 12);
+double LegendWidth(const std::vector<LegendEntry>& entries, const std::string& heading, double size_px = 12);
 
 // A round length for a scale bar about target_mm long: 1, 2 or 5 times a power of ten.
 double NiceLength(double target_mm);
 // Draws a scale bar of a round length near target_px px, its left end at left_bottom (page px);
 // returns the rectangle it covers.
-Rect DrawScaleBar(SvgDocument* doc, const Transform& page_from_world, Vec2 left_bottom,
-                  double target_px, double size_px = 11);
+Rect DrawScaleBar(SvgDocument* doc, const Transform& page_from_world, Vec2 left_bottom, double target_px,
+                  double size_px = 11);
 
 // The frame of a single-view page: its title (18 px bold) at the top-left margin, a scale bar under
 // the view `area`, and the legend to the view's right.
@@ -222,9 +216,9 @@ void DrawViewPageFrame(SvgDocument* doc, const Transform& page_from_world, const
 // candidate avoids it.
 struct PlacedLabel {
   std::string text;
-  Vec2 anchor;       // page px
-  Vec2 baseline;     // where the text starts (text-anchor start)
-  Rect box;          // the text's box (with a small padding)
+  Vec2 anchor;    // page px
+  Vec2 baseline;  // where the text starts (text-anchor start)
+  Rect box;       // the text's box (with a small padding)
   double size_px = 0;
   bool leader = false;  // the box is away from the anchor: draw a leader line
 };
@@ -239,8 +233,8 @@ class LabelPlacer {
 
   // Places text near anchor. preferred: a direction to try first (zero: any); its length is
   // ignored. Returns nothing when the label had to be skipped.
-  std::optional<PlacedLabel> Place(Vec2 anchor, const std::string& text, double size_px,
-                                   double min_size_px, Vec2 preferred = {0, 0});
+  std::optional<PlacedLabel> Place(Vec2 anchor, const std::string& text, double size_px, double min_size_px,
+                                   Vec2 preferred = {0, 0});
   const std::vector<PlacedLabel>& placed() const { return placed_; }
   int skipped() const { return skipped_; }
 

@@ -3,13 +3,13 @@
 // reserved area, a reserved segment or a leader line, and stay inside the bounds).
 #include "render/svg.h"
 
-#include "common/error.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <string>
+
+#include "common/error.h"
 
 namespace fmp::render {
 namespace {
@@ -100,11 +100,11 @@ TEST(Svg, NiceLength) {
 
 TEST(Svg, SegmentMeetsRect) {
   Rect r{0, 0, 10, 10};
-  EXPECT_TRUE(SegmentMeetsRect({-5, 5}, {15, 5}, r));   // through
-  EXPECT_TRUE(SegmentMeetsRect({2, 2}, {3, 3}, r));     // inside
+  EXPECT_TRUE(SegmentMeetsRect({-5, 5}, {15, 5}, r));  // through
+  EXPECT_TRUE(SegmentMeetsRect({2, 2}, {3, 3}, r));    // inside
   EXPECT_FALSE(SegmentMeetsRect({-5, -1}, {15, -1}, r));
   EXPECT_FALSE(SegmentMeetsRect({11, 0}, {20, 10}, r));
-  EXPECT_TRUE(SegmentMeetsRect({-5, 5}, {5, 15}, r));   // cuts the corner at (0, 10)
+  EXPECT_TRUE(SegmentMeetsRect({-5, 5}, {5, 15}, r));  // cuts the corner at (0, 10)
   EXPECT_FALSE(SegmentMeetsRect({-5, 6}, {4, 15.5}, r));
 }
 
@@ -122,8 +122,9 @@ TEST(Svg, DocumentIsClosed) {
   doc.Text({1, 2}, "x & y", ts);
   std::string out = doc.str();
   EXPECT_NE(out.find("<title>a &lt; b</title>"), std::string::npos);
-  EXPECT_NE(out.find("<polygon points=\"0,0 10,0 0,10\" fill=\"#abc\" class=\"prism\"><title>prism 3</title></polygon>"),
-            std::string::npos);
+  EXPECT_NE(
+      out.find("<polygon points=\"0,0 10,0 0,10\" fill=\"#abc\" class=\"prism\"><title>prism 3</title></polygon>"),
+      std::string::npos);
   EXPECT_NE(out.find(">x &amp; y</text>"), std::string::npos);
   // Both open groups are closed before the end of the document.
   size_t opens = 0, closes = 0;

@@ -32,14 +32,18 @@ kj::Promise<size_t> BufferedStream::tryRead(void* buffer, size_t min_bytes, size
 
 kj::Promise<void> BufferedStream::write(const void* buffer, size_t size) {
   if (!coalesce_) return inner_->write(buffer, size);
-  KJ_IF_MAYBE(e, write_error_) { return kj::cp(*e); }
+  KJ_IF_MAYBE (e, write_error_) {
+    return kj::cp(*e);
+  }
   Queue(static_cast<const kj::byte*>(buffer), size);
   return kj::READY_NOW;
 }
 
 kj::Promise<void> BufferedStream::write(kj::ArrayPtr<const kj::ArrayPtr<const kj::byte>> pieces) {
   if (!coalesce_) return inner_->write(pieces);
-  KJ_IF_MAYBE(e, write_error_) { return kj::cp(*e); }
+  KJ_IF_MAYBE (e, write_error_) {
+    return kj::cp(*e);
+  }
   for (const auto& piece : pieces) Queue(piece.begin(), piece.size());
   return kj::READY_NOW;
 }

@@ -53,7 +53,7 @@ class BufferedStream final : public kj::AsyncIoStream, private kj::TaskSet::Erro
   kj::Vector<kj::byte> pending_;   // written, not flushed yet
   kj::Vector<kj::byte> flushing_;  // being written by the flush in flight
   bool flush_scheduled_ = false;
-  bool writing_ = false;  // a write of flushing_ in flight
+  bool writing_ = false;                  // a write of flushing_ in flight
   kj::Maybe<kj::Exception> write_error_;  // the first failed flush: every later write fails with it
   kj::TaskSet flushes_;
 };

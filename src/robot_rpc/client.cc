@@ -3,7 +3,6 @@
 #include <capnp/rpc-twoparty.h>
 #include <kj/async-io.h>
 #include <kj/timer.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -107,32 +106,30 @@ struct RemoteTrialRobot::Loop {
 namespace {
 
 // Checks the server's answer to the handshake against what the client executes.
-void CheckServer(const std::string& address, wire::ServerInfo::Reader server,
-                 const std::string& task_digest, double period_s) {
+void CheckServer(const std::string& address, wire::ServerInfo::Reader server, const std::string& task_digest,
+                 double period_s) {
   if (server.getVersion() != wire::PROTOCOL_VERSION)
     throw Error(ExitCode::kWrongKind, address,
-                "the robot speaks protocol version " + std::to_string(server.getVersion()) +
-                    ", this build speaks " + std::to_string(wire::PROTOCOL_VERSION) +
-                    " (proto/robot.capnp)");
+                "the robot speaks protocol version " + std::to_string(server.getVersion()) + ", this build speaks " +
+                    std::to_string(wire::PROTOCOL_VERSION) + " (proto/robot.capnp)");
   std::string digest = server.getTaskDigest().cStr();
   if (digest != task_digest)
-    throw Error(ExitCode::kLineageMismatch, address,
-                "the robot serves another task: its task digest is " + digest +
-                    ", the task executed here has " + task_digest);
+    throw Error(
+        ExitCode::kLineageMismatch, address,
+        "the robot serves another task: its task digest is " + digest + ", the task executed here has " + task_digest);
   if (server.getPeriodS() != period_s)
-    throw Error(ExitCode::kDataError, address,
-                "the robot's control period is " + Num(server.getPeriodS()) +
-                    " s, the task's is " + Num(period_s) + " s");
+    throw Error(
+        ExitCode::kDataError, address,
+        "the robot's control period is " + Num(server.getPeriodS()) + " s, the task's is " + Num(period_s) + " s");
 }
 
 }  // namespace
 
-RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string& task_digest,
-                                   double period_s, const ConnectOptions& options)
+RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string& task_digest, double period_s,
+                                   const ConnectOptions& options)
     : address_(address),
       period_s_(period_s),
-      call_timeout_s_(options.call_timeout_s > 0 ? options.call_timeout_s
-                                                 : kCallTimeoutPeriods * period_s),
+      call_timeout_s_(options.call_timeout_s > 0 ? options.call_timeout_s : kCallTimeoutPeriods * period_s),
       reset_timeout_s_(options.reset_timeout_s > 0 ? options.reset_timeout_s : kResetTimeoutS),
       loop_(std::make_unique<Loop>()) {
   Address parsed = ParseAddress(address);
@@ -144,8 +141,10 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
     kj::AsyncIoContext& io = L->io->io;
     kj::Timer& timer = io.provider->getTimer();
     try {
-      auto connecting = io.provider->getNetwork().parseAddress(KjAddress(parsed)).then(
-          [](kj::Own<kj::NetworkAddress> a) { return a->connect().attach(kj::mv(a)); });
+      auto connecting =
+          io.provider->getNetwork().parseAddress(KjAddress(parsed)).then([](kj::Own<kj::NetworkAddress> a) {
+            return a->connect().attach(kj::mv(a));
+          });
       L->stream = kj::heap<BufferedStream>(WithTimeout(timer, connect_s, kj::mv(connecting)).wait(io.waitScope),
                                            /*coalesce_writes=*/true);
     } catch (const kj::Exception& e) {
@@ -164,15 +163,16 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
     request.setTaskDigest(task_digest);
     request.setPeriodS(period_s);
     try {
-      auto response = WithTimeout(timer, connect_s, kj::Promise<capnp::Response<
-          wire::RobotServer::HandshakeResults>>(request.send())).wait(io.waitScope);
+      auto response = WithTimeout(timer, connect_s,
+                                  kj::Promise<capnp::Response<wire::RobotServer::HandshakeResults>>(request.send()))
+                          .wait(io.waitScope);
       server_digest_ = response.getServer().getTaskDigest().cStr();
       CheckServer(address, response.getServer(), task_digest, period_s);
       L->robot = response.getRobot();
     } catch (const kj::Exception& e) {
-      throw Error(ExitCode::kIoError, address,
-                  "no handshake with the robot: " +
-                      (IsTimeout(e) ? "no answer within " + Num(connect_s) + " s" : Describe(e)));
+      throw Error(
+          ExitCode::kIoError, address,
+          "no handshake with the robot: " + (IsTimeout(e) ? "no answer within " + Num(connect_s) + " s" : Describe(e)));
     }
   } catch (...) {
     Close();
@@ -195,12 +195,11 @@ void RemoteTrialRobot::Close() {
 
 RemoteTrialRobot::~RemoteTrialRobot() { Close(); }
 
-void RemoteTrialRobot::Fail(const char* method, double timeout_s, const std::string& description,
-                            bool timed_out, bool disconnected) {
+void RemoteTrialRobot::Fail(const char* method, double timeout_s, const std::string& description, bool timed_out,
+                            bool disconnected) {
   if (timed_out) {
-    broken_ = "the robot stopped answering: no reply to " + std::string(method) + " within " +
-              Num(timeout_s) + " s (" + Num(timeout_s / period_s_) + " control periods of " +
-              Num(period_s_) + " s)";
+    broken_ = "the robot stopped answering: no reply to " + std::string(method) + " within " + Num(timeout_s) + " s (" +
+              Num(timeout_s / period_s_) + " control periods of " + Num(period_s_) + " s)";
   } else if (disconnected) {
     broken_ = "lost the connection to the robot during " + std::string(method) + ": " + description;
   } else {
@@ -218,7 +217,7 @@ auto RemoteTrialRobot::Run(const char* method, double timeout_s, Call&& call) {
     throw std::logic_error("robot_rpc: a remote robot is used on a thread other than the one that made it");
   kj::AsyncIoContext& io = L->io->io;
   try {
-    KJ_IF_MAYBE(robot, L->robot) {
+    KJ_IF_MAYBE (robot, L->robot) {
       auto answer = call(*robot, *L);  // sent (queued in the stream)
       L->last_answer.reset();          // the previous call's Finish, in the same write
       return WithTimeout(io.provider->getTimer(), timeout_s, kj::mv(answer)).wait(io.waitScope);
@@ -285,13 +284,12 @@ sim::Truth RemoteTrialRobot::truth() {
   });
 }
 
-std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest,
-                                         double period_s, const ConnectOptions& options) {
+std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest, double period_s,
+                                         const ConnectOptions& options) {
   return std::make_unique<RemoteTrialRobot>(address, task_digest, period_s, options);
 }
 
-RobotFactory RemoteRobotFactory(const std::string& address, const io::TaskModel& task,
-                                const ConnectOptions& options) {
+RobotFactory RemoteRobotFactory(const std::string& address, const io::TaskModel& task, const ConnectOptions& options) {
   ParseAddress(address);
   std::string digest = TaskDigest(task);
   double period_s = TaskPeriod(task);

@@ -72,8 +72,8 @@ class RemoteTrialRobot : public sim::TrialRobot {
   struct Loop;
   template <typename Call>
   auto Run(const char* method, double timeout_s, Call&& call);
-  [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description,
-                         bool timed_out, bool disconnected);
+  [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description, bool timed_out,
+                         bool disconnected);
   void Close();  // releases the connection and the thread's event loop
 
   std::string address_;
@@ -87,8 +87,8 @@ class RemoteTrialRobot : public sim::TrialRobot {
 };
 
 // A RemoteTrialRobot as the executor's factory wants it.
-std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest,
-                                         double period_s, const ConnectOptions& options = {});
+std::unique_ptr<sim::TrialRobot> Connect(const std::string& address, const std::string& task_digest, double period_s,
+                                         const ConnectOptions& options = {});
 
 // The executor's robot factory for a server at address serving task: parses the address at once
 // (a usage error for a bad one), and each call connects a robot of its own (a world of its own on

@@ -8,20 +8,28 @@ namespace {
 
 wire::WorldStatus ToWire(sim::WorldStatus s) {
   switch (s) {
-    case sim::WorldStatus::kFeasible: return wire::WorldStatus::FEASIBLE;
-    case sim::WorldStatus::kShapeInvalid: return wire::WorldStatus::SHAPE_INVALID;
-    case sim::WorldStatus::kGoalNotFree: return wire::WorldStatus::GOAL_NOT_FREE;
-    case sim::WorldStatus::kGoalNotContact: return wire::WorldStatus::GOAL_NOT_CONTACT;
+    case sim::WorldStatus::kFeasible:
+      return wire::WorldStatus::FEASIBLE;
+    case sim::WorldStatus::kShapeInvalid:
+      return wire::WorldStatus::SHAPE_INVALID;
+    case sim::WorldStatus::kGoalNotFree:
+      return wire::WorldStatus::GOAL_NOT_FREE;
+    case sim::WorldStatus::kGoalNotContact:
+      return wire::WorldStatus::GOAL_NOT_CONTACT;
   }
   return wire::WorldStatus::FEASIBLE;
 }
 
 sim::WorldStatus FromWire(wire::WorldStatus s) {
   switch (s) {
-    case wire::WorldStatus::FEASIBLE: return sim::WorldStatus::kFeasible;
-    case wire::WorldStatus::SHAPE_INVALID: return sim::WorldStatus::kShapeInvalid;
-    case wire::WorldStatus::GOAL_NOT_FREE: return sim::WorldStatus::kGoalNotFree;
-    case wire::WorldStatus::GOAL_NOT_CONTACT: return sim::WorldStatus::kGoalNotContact;
+    case wire::WorldStatus::FEASIBLE:
+      return sim::WorldStatus::kFeasible;
+    case wire::WorldStatus::SHAPE_INVALID:
+      return sim::WorldStatus::kShapeInvalid;
+    case wire::WorldStatus::GOAL_NOT_FREE:
+      return sim::WorldStatus::kGoalNotFree;
+    case wire::WorldStatus::GOAL_NOT_CONTACT:
+      return sim::WorldStatus::kGoalNotContact;
   }
   // An enumerant of a newer protocol: the world cannot be run by this client.
   return sim::WorldStatus::kShapeInvalid;

@@ -34,8 +34,7 @@ using Clock = std::chrono::steady_clock;
 // The peg-in-hole sample: a peg pressed from above and beside the hole's mouth onto the block and
 // towards the hole's bottom, so the sequence has free motion and contact.
 const io::TaskModel& Task() {
-  static const io::TaskModel task =
-      io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
+  static const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/peg-in-hole/task.txtpb");
   return task;
 }
 
@@ -146,8 +145,8 @@ void ExpectSame(const Trace& a, const Trace& b) {
 }
 
 int ContactPeriods(const Trace& t) {
-  return static_cast<int>(std::count_if(t.truth.begin(), t.truth.end(),
-                                        [](const sim::Truth& x) { return x.contacts > 0; }));
+  return static_cast<int>(
+      std::count_if(t.truth.begin(), t.truth.end(), [](const sim::Truth& x) { return x.contacts > 0; }));
 }
 
 // Generous call timeouts where the timeout is not what is tested (a loaded machine).
@@ -319,8 +318,8 @@ TEST(RobotRpcTest, RefusedCallsLeaveTheRobotUsable) {
 }
 
 TEST(RobotRpcTest, BadAddressesAndNoServer) {
-  for (const char* bad : {"", "unix:", "tcp:127.0.0.1", "tcp::5", "tcp:127.0.0.1:70000",
-                          "tcp:127.0.0.1:x", "http://x", "/tmp/sock"}) {
+  for (const char* bad :
+       {"", "unix:", "tcp:127.0.0.1", "tcp::5", "tcp:127.0.0.1:70000", "tcp:127.0.0.1:x", "http://x", "/tmp/sock"}) {
     try {
       ParseAddress(bad);
       FAIL() << "accepted '" << bad << "'";
@@ -475,8 +474,8 @@ TEST(RobotRpcFaultTest, AServerKilledMidTrialFailsTheCallClearly) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kIoError);
     EXPECT_EQ(e.file(), child.address());
-    EXPECT_NE(std::string(e.what()).find("lost the connection to the robot during step"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lost the connection to the robot during step"), std::string::npos)
+        << e.what();
   }
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.0);
   // Every later call repeats the error.
@@ -508,8 +507,8 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
     FAIL() << "a stopped server answered";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ExitCode::kIoError);
-    EXPECT_NE(std::string(e.what()).find("stopped answering: no reply to step within 0.064 s"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stopped answering: no reply to step within 0.064 s"), std::string::npos)
+        << e.what();
   }
   double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   // Detected at the timeout itself: not before (it waited), and within two periods plus the

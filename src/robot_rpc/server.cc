@@ -11,11 +11,11 @@
 
 #include <cerrno>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstring>
 #include <iostream>
 #include <mutex>
-#include <condition_variable>
 #include <thread>
 
 #include "common/error.h"
@@ -49,15 +49,14 @@ kj::Promise<void> Answer(const char* method, Body&& body) {
 void RequireFinite(const char* what, const std::array<double, 3>& v) {
   for (double c : v)
     if (!std::isfinite(c))
-      throw std::invalid_argument(std::string(what) + " (" + Num(v[0]) + ", " + Num(v[1]) + ", " +
-                                  Num(v[2]) + ") is not finite");
+      throw std::invalid_argument(std::string(what) + " (" + Num(v[0]) + ", " + Num(v[1]) + ", " + Num(v[2]) +
+                                  ") is not finite");
 }
 
 // One client's robot: a world of its own (sim::InProcessTrialRobot), for robot-sim.
 class TrialRobotImpl final : public wire::TrialRobot::Server {
  public:
-  TrialRobotImpl(const io::TaskModel& task, std::uint64_t seed_offset)
-      : robot_(task), seed_offset_(seed_offset) {}
+  TrialRobotImpl(const io::TaskModel& task, std::uint64_t seed_offset) : robot_(task), seed_offset_(seed_offset) {}
 
   kj::Promise<void> reset(ResetContext context) override {
     return Answer("reset", [&] {
@@ -105,8 +104,8 @@ class TrialRobotImpl final : public wire::TrialRobot::Server {
 // The bootstrap capability of one connection.
 class RobotServerImpl final : public wire::RobotServer::Server {
  public:
-  RobotServerImpl(const io::TaskModel& task, const std::string& digest, double period_s,
-                  const ServerOptions& options, int connection)
+  RobotServerImpl(const io::TaskModel& task, const std::string& digest, double period_s, const ServerOptions& options,
+                  int connection)
       : task_(task), digest_(digest), period_s_(period_s), options_(options), connection_(connection) {}
 
   kj::Promise<void> handshake(HandshakeContext context) override {
@@ -117,14 +116,12 @@ class RobotServerImpl final : public wire::RobotServer::Server {
     server.setTaskDigest(digest_);
     server.setPeriodS(period_s_);
     bool match = params.getVersion() == wire::PROTOCOL_VERSION &&
-                 std::string(params.getTaskDigest().cStr()) == digest_ &&
-                 params.getPeriodS() == period_s_;
+                 std::string(params.getTaskDigest().cStr()) == digest_ && params.getPeriodS() == period_s_;
     if (match) {
       results.setRobot(kj::heap<TrialRobotImpl>(task_, options_.seed_offset));
     } else if (options_.verbose) {
-      std::cerr << "robot-sim: connection " << connection_ << ": handshake refused (version "
-                << params.getVersion() << ", task " << params.getTaskDigest().cStr() << ", period "
-                << Num(params.getPeriodS()) << " s)\n";
+      std::cerr << "robot-sim: connection " << connection_ << ": handshake refused (version " << params.getVersion()
+                << ", task " << params.getTaskDigest().cStr() << ", period " << Num(params.getPeriodS()) << " s)\n";
     }
     return kj::READY_NOW;
   }
@@ -152,8 +149,7 @@ struct Connection {
 void PrepareUnixPath(const std::string& address, const std::string& path) {
   struct stat st;
   if (lstat(path.c_str(), &st) != 0) return;
-  if (!S_ISSOCK(st.st_mode))
-    throw Error(ExitCode::kIoError, address, "exists and is not a socket");
+  if (!S_ISSOCK(st.st_mode)) throw Error(ExitCode::kIoError, address, "exists and is not a socket");
   int fd = socket(AF_UNIX, SOCK_STREAM, 0);
   if (fd < 0) throw Error(ExitCode::kIoError, address, std::string("socket: ") + std::strerror(errno));
   sockaddr_un sa{};
@@ -171,10 +167,14 @@ void PrepareUnixPath(const std::string& address, const std::string& path) {
 // Listens and serves every connection until destroyed.
 class Listener final : private kj::TaskSet::ErrorHandler {
  public:
-  Listener(kj::AsyncIoContext& io, const io::TaskModel& task, const std::string& address,
-           const ServerOptions& options)
-      : task_(task), digest_(TaskDigest(task)), period_s_(TaskPeriod(task)), options_(options),
-        address_(ParseAddress(address)), timer_(io.provider->getTimer()), tasks_(*this) {
+  Listener(kj::AsyncIoContext& io, const io::TaskModel& task, const std::string& address, const ServerOptions& options)
+      : task_(task),
+        digest_(TaskDigest(task)),
+        period_s_(TaskPeriod(task)),
+        options_(options),
+        address_(ParseAddress(address)),
+        timer_(io.provider->getTimer()),
+        tasks_(*this) {
     if (address_.kind == Address::Kind::kUnix) PrepareUnixPath(address, address_.path);
     try {
       auto kj_address = io.provider->getNetwork().parseAddress(KjAddress(address_)).wait(io.waitScope);
@@ -196,27 +196,29 @@ class Listener final : private kj::TaskSet::ErrorHandler {
  private:
   kj::Promise<void> AcceptLoop() {
     // evalNow: kj's accept throws at once when accept(2) fails without waiting (EMFILE).
-    return kj::evalNow([this] { return receiver_->accept(); }).then([this](kj::Own<kj::AsyncIoStream>&& stream) {
-      accept_failing_ = false;
-      int id = ++connections_;
-      if (options_.verbose) std::cerr << "robot-sim: connection " << id << " opened\n";
-      auto conn = kj::heap<Connection>(
-          kj::mv(stream), kj::heap<RobotServerImpl>(task_, digest_, period_s_, options_, id));
-      tasks_.add(conn->network.onDisconnect().attach(kj::mv(conn)).then([this, id]() {
-        if (options_.verbose) std::cerr << "robot-sim: connection " << id << " closed\n";
-      }));
-      return AcceptLoop();
-    }, [this](kj::Exception&& e) {
-      // Out of file descriptors, say: go on accepting once some are free again.
-      if (!accept_failing_) std::cerr << "robot-sim: warning: accept failed: " << BriefDescription(e) << "\n";
-      accept_failing_ = true;  // said once until an accept succeeds again
-      return timer_.afterDelay(kAcceptRetryMs * kj::MILLISECONDS).then([this] { return AcceptLoop(); });
-    });
+    return kj::evalNow([this] { return receiver_->accept(); })
+        .then(
+            [this](kj::Own<kj::AsyncIoStream>&& stream) {
+              accept_failing_ = false;
+              int id = ++connections_;
+              if (options_.verbose) std::cerr << "robot-sim: connection " << id << " opened\n";
+              auto conn = kj::heap<Connection>(kj::mv(stream),
+                                               kj::heap<RobotServerImpl>(task_, digest_, period_s_, options_, id));
+              tasks_.add(conn->network.onDisconnect().attach(kj::mv(conn)).then([this, id]() {
+                if (options_.verbose) std::cerr << "robot-sim: connection " << id << " closed\n";
+              }));
+              return AcceptLoop();
+            },
+            [this](kj::Exception&& e) {
+              // Out of file descriptors, say: go on accepting once some are free again.
+              if (!accept_failing_) std::cerr << "robot-sim: warning: accept failed: " << BriefDescription(e) << "\n";
+              accept_failing_ = true;  // said once until an accept succeeds again
+              return timer_.afterDelay(kAcceptRetryMs * kj::MILLISECONDS).then([this] { return AcceptLoop(); });
+            });
   }
   void taskFailed(kj::Exception&& exception) override {
     // A connection that failed (a malformed message, a reset peer) is dropped; the others go on.
-    if (options_.verbose)
-      std::cerr << "robot-sim: connection dropped: " << BriefDescription(exception) << "\n";
+    if (options_.verbose) std::cerr << "robot-sim: connection dropped: " << BriefDescription(exception) << "\n";
   }
 
   const io::TaskModel& task_;
@@ -234,17 +236,14 @@ class Listener final : private kj::TaskSet::ErrorHandler {
 
 }  // namespace
 
-void ServeUntilSignal(const io::TaskModel& task, const std::string& address,
-                      const ServerOptions& options,
+void ServeUntilSignal(const io::TaskModel& task, const std::string& address, const ServerOptions& options,
                       const std::function<void(const std::string&)>& ready) {
   kj::UnixEventPort::captureSignal(SIGTERM);
   kj::UnixEventPort::captureSignal(SIGINT);
   auto io = kj::setupAsyncIo();
   Listener listener(io, task, address, options);
   ready(listener.bound());
-  io.unixEventPort.onSignal(SIGTERM)
-      .exclusiveJoin(io.unixEventPort.onSignal(SIGINT))
-      .wait(io.waitScope);
+  io.unixEventPort.onSignal(SIGTERM).exclusiveJoin(io.unixEventPort.onSignal(SIGINT)).wait(io.waitScope);
 }
 
 struct ServerThread::State {
@@ -258,8 +257,7 @@ struct ServerThread::State {
   kj::Own<kj::PromiseFulfiller<void>> stop;  // used on the server's thread only
 };
 
-ServerThread::ServerThread(const io::TaskModel& task, const std::string& address,
-                           const ServerOptions& options)
+ServerThread::ServerThread(const io::TaskModel& task, const std::string& address, const ServerOptions& options)
     : state_(std::make_unique<State>()) {
   State* s = state_.get();
   s->thread = std::thread([s, &task, address, options] {

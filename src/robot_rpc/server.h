@@ -33,8 +33,7 @@ double TaskPeriod(const io::TaskModel& task);
 // Unix socket. A stale Unix socket file at the path (no server answering on it) is replaced; a
 // live one, or any other file, is refused (fmp::Error, kIoError). The signals are captured by the
 // calling thread: call it before any other thread is started.
-void ServeUntilSignal(const io::TaskModel& task, const std::string& address,
-                      const ServerOptions& options,
+void ServeUntilSignal(const io::TaskModel& task, const std::string& address, const ServerOptions& options,
                       const std::function<void(const std::string&)>& ready);
 
 // The same server in a thread of its own (tests, benchmarks): listening once the constructor

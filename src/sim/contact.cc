@@ -13,9 +13,7 @@ using geometry::Vec2;
 int Next(const Ring& r, int i) { return (i + 1) % static_cast<int>(r.size()); }
 int Prev(const Ring& r, int i) { return (i + static_cast<int>(r.size()) - 1) % static_cast<int>(r.size()); }
 
-bool Convex(const Ring& r, int i) {
-  return geometry::Cross(r[i] - r[Prev(r, i)], r[Next(r, i)] - r[i]) > 0;
-}
+bool Convex(const Ring& r, int i) { return geometry::Cross(r[i] - r[Prev(r, i)], r[Next(r, i)] - r[i]) > 0; }
 
 // Outward unit normal of edge (a, b) of a counter-clockwise ring.
 Vec2 OutwardNormal(Vec2 a, Vec2 b) {

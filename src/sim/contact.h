@@ -20,8 +20,8 @@ namespace fmp::sim {
 struct Scene {
   std::vector<geometry::Ring> statics;  // world frame
   std::vector<geometry::BBox> static_boxes;
-  geometry::Ring manipulated;           // gripper frame
-  double m_radius_mm = 0;               // largest |vertex| of M: bounds a point's speed
+  geometry::Ring manipulated;  // gripper frame
+  double m_radius_mm = 0;      // largest |vertex| of M: bounds a point's speed
   double rho_mm_per_rad = 1;
   static Scene Of(const World& world);
 };
@@ -29,19 +29,18 @@ struct Scene {
 struct Contact {
   enum class Type { kA, kB } type = Type::kB;
   int static_object = -1;
-  int static_vertex = -1;        // type A
-  int static_edge = -1;          // type B (its first vertex)
-  int manipulated_vertex = -1;   // type B
-  int manipulated_edge = -1;     // type A (its first vertex)
-  geometry::Vec2 point;          // world, mm: the touching vertex
-  geometry::Vec2 normal;         // unit, the direction of the reaction on M
-  double gap_mm = 0;             // signed distance of the vertex to the edge line (> 0 apart)
-  Vec3 N{}, T{};                 // generalized normal and tangent in q (DESIGN.md section 3)
+  int static_vertex = -1;       // type A
+  int static_edge = -1;         // type B (its first vertex)
+  int manipulated_vertex = -1;  // type B
+  int manipulated_edge = -1;    // type A (its first vertex)
+  geometry::Vec2 point;         // world, mm: the touching vertex
+  geometry::Vec2 normal;        // unit, the direction of the reaction on M
+  double gap_mm = 0;            // signed distance of the vertex to the edge line (> 0 apart)
+  Vec3 N{}, T{};                // generalized normal and tangent in q (DESIGN.md section 3)
 };
 
 // Every applicable vertex-edge pair within `distance` (mm) of touching at world_from_gripper.
-std::vector<Contact> FindContacts(const Scene& scene, const geometry::Pose& world_from_gripper,
-                                  double distance);
+std::vector<Contact> FindContacts(const Scene& scene, const geometry::Pose& world_from_gripper, double distance);
 
 // The gap of one contact's features at another configuration (for post-stabilisation), and its
 // generalized normal there.

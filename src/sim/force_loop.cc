@@ -41,8 +41,8 @@ namespace {
 // factor (z - 1) when ki = 0 or z when kd = 0 (a cancelled pole is no pole of the loop).
 void Controller(const ForceLoopParams& p, Poly* num_c, Poly* den_c) {
   double T = p.period_s;
-  Poly integ = p.ki != 0 ? Poly{1, -1} : Poly{1};   // z - 1
-  Poly deriv = p.kd != 0 ? Poly{T, 0} : Poly{1};    // T z
+  Poly integ = p.ki != 0 ? Poly{1, -1} : Poly{1};  // z - 1
+  Poly deriv = p.kd != 0 ? Poly{T, 0} : Poly{1};   // T z
   *den_c = PolyMul(integ, deriv);
   Poly n = PolyMul({p.kp}, *den_c);
   if (p.ki != 0) n = PolyAdd(n, PolyMul({p.ki * T, 0}, deriv));
@@ -96,8 +96,7 @@ double ForceLoop::Command(double f_desired, double f_measured) {
 }
 
 RobotModel::RobotModel(Poly num, Poly den)
-    : num_(std::move(num)), den_(std::move(den)), u_hist_(den_.size(), 0.0),
-      x_hist_(den_.size(), 0.0) {}
+    : num_(std::move(num)), den_(std::move(den)), u_hist_(den_.size(), 0.0), x_hist_(den_.size(), 0.0) {}
 
 // Step(u_k) returns x_{k+1}: den_0 x_{k+1} = sum_i num_i u_{k+1-d-i} - sum_{i>=1} den_i x_{k+1-i},
 // d = deg den - deg num >= 1 (G_R strictly proper).

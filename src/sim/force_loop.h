@@ -15,12 +15,12 @@
 namespace fmp::sim {
 
 struct ForceLoopParams {
-  double kp = 0, ki = 0, kd = 0;       // PID gains (the seed's units: N/mm per N of error)
-  std::vector<double> robot_num;        // G_R numerator, highest power first
-  std::vector<double> robot_den;        // G_R denominator, highest power first
-  double period_s = 0.032;              // T
-  double stiffness_n_mm = 100;          // k_m, the environment
-  double stiffness_estimate_n_mm = 100; // k_hat, the controller's estimate
+  double kp = 0, ki = 0, kd = 0;         // PID gains (the seed's units: N/mm per N of error)
+  std::vector<double> robot_num;         // G_R numerator, highest power first
+  std::vector<double> robot_den;         // G_R denominator, highest power first
+  double period_s = 0.032;               // T
+  double stiffness_n_mm = 100;           // k_m, the environment
+  double stiffness_estimate_n_mm = 100;  // k_hat, the controller's estimate
 };
 
 // The seed's values (eq. 4.10-4.13), kept as a preset.

@@ -69,14 +69,15 @@ struct Tableau {
 
 // The tableau accumulates rounding over the pivots; the final basis is solved again directly:
 // w_B - M_{., zB} z_B = q with the non-basic variables at zero (full-pivot LU).
-Eigen::VectorXd Polish(const Eigen::MatrixXd& M, const Eigen::VectorXd& q,
-                       const std::vector<int>& basis) {
+Eigen::VectorXd Polish(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const std::vector<int>& basis) {
   const int n = static_cast<int>(q.size());
   Eigen::MatrixXd Bm(n, n);
   for (int i = 0; i < n; ++i) {
     int v = basis[i];
-    if (v < n) Bm.col(i) = Eigen::VectorXd::Unit(n, v);
-    else Bm.col(i) = -M.col(v - n);
+    if (v < n)
+      Bm.col(i) = Eigen::VectorXd::Unit(n, v);
+    else
+      Bm.col(i) = -M.col(v - n);
   }
   Eigen::VectorXd x = Bm.fullPivLu().solve(q);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
@@ -176,7 +177,7 @@ LcpResult SolveByLemke(const Eigen::MatrixXd& M, const Eigen::VectorXd& q) {
   int row;
   q.minCoeff(&row);
   tab.Pivot(row, 2 * n);  // z0 enters, the most negative w leaves
-  int left_var = row;  // w_row left
+  int left_var = row;     // w_row left
   for (out.pivots = 1; out.pivots < kLcpMaxPivots; ++out.pivots) {
     int entering = left_var < n ? left_var + n : left_var - n;  // the complement
     int r = tab.RatioTest(entering);

@@ -10,7 +10,7 @@
 namespace fmp::sim {
 
 struct LcpResult {
-  bool solved = false;     // false: ray termination or the pivot limit (kLcpMaxPivots)
+  bool solved = false;  // false: ray termination or the pivot limit (kLcpMaxPivots)
   Eigen::VectorXd z;
   Eigen::VectorXd w;
   int pivots = 0;

@@ -76,20 +76,28 @@ bool IsWedged(const Response& response, double mu) {
 
 const char* ContactModeName(ContactState::Mode m) {
   switch (m) {
-    case ContactState::Mode::kSeparating: return "separating";
-    case ContactState::Mode::kSticking: return "sticking";
-    case ContactState::Mode::kSlidingPositive: return "sliding+";
-    case ContactState::Mode::kSlidingNegative: return "sliding-";
+    case ContactState::Mode::kSeparating:
+      return "separating";
+    case ContactState::Mode::kSticking:
+      return "sticking";
+    case ContactState::Mode::kSlidingPositive:
+      return "sliding+";
+    case ContactState::Mode::kSlidingNegative:
+      return "sliding-";
   }
   return "?";
 }
 
 const char* MotionKindName(MotionKind k) {
   switch (k) {
-    case MotionKind::kFree: return "free";
-    case MotionKind::kSliding: return "sliding";
-    case MotionKind::kPivoting: return "pivoting";
-    case MotionKind::kJammed: return "jammed";
+    case MotionKind::kFree:
+      return "free";
+    case MotionKind::kSliding:
+      return "sliding";
+    case MotionKind::kPivoting:
+      return "pivoting";
+    case MotionKind::kJammed:
+      return "jammed";
   }
   return "?";
 }
@@ -108,15 +116,12 @@ Pose ScrewMotion(const Pose& pose, const Vec3& v, double rho, double h) {
     a = std::sin(theta) / theta;
     b = (1 - std::cos(theta)) / theta;
   }
-  return {pose.x + h * (a * v[0] - b * v[1]), pose.y + h * (a * v[1] + b * v[0]),
-          pose.phi_rad + theta};
+  return {pose.x + h * (a * v[0] - b * v[1]), pose.y + h * (a * v[1] + b * v[0]), pose.phi_rad + theta};
 }
 
-QuasiStatic::QuasiStatic(const World& world)
-    : QuasiStatic(Scene::Of(world), world.damping, world.mu) {}
+QuasiStatic::QuasiStatic(const World& world) : QuasiStatic(Scene::Of(world), world.damping, world.mu) {}
 
-QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu)
-    : scene_(std::move(scene)), damping_(damping), mu_(mu) {}
+QuasiStatic::QuasiStatic(Scene scene, Vec3 damping, double mu) : scene_(std::move(scene)), damping_(damping), mu_(mu) {}
 
 namespace {
 
@@ -214,15 +219,17 @@ void ClassifyContacts(const std::vector<Contact>& contacts, const ContactGroups&
         s.mode = ContactState::Mode::kSticking;
         sticking = true;
       } else {
-        s.mode = s.slip_mm_s > 0 ? ContactState::Mode::kSlidingPositive
-                                 : ContactState::Mode::kSlidingNegative;
+        s.mode = s.slip_mm_s > 0 ? ContactState::Mode::kSlidingPositive : ContactState::Mode::kSlidingNegative;
       }
     }
     r->contacts.push_back(s);
   }
-  if (!loaded) r->kind = MotionKind::kFree;
-  else if (v.norm() <= rest) r->kind = MotionKind::kJammed;
-  else r->kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
+  if (!loaded)
+    r->kind = MotionKind::kFree;
+  else if (v.norm() <= rest)
+    r->kind = MotionKind::kJammed;
+  else
+    r->kind = sticking ? MotionKind::kPivoting : MotionKind::kSliding;
 }
 
 }  // namespace
@@ -262,7 +269,9 @@ Response QuasiStatic::SolveContacts(const std::vector<Contact>& contacts, const 
   return r;
 }
 
-Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const { return Solve(pose, commanded_q, damping_); }
+Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q) const {
+  return Solve(pose, commanded_q, damping_);
+}
 
 Response QuasiStatic::Solve(const Pose& pose, const Vec3& commanded_q, const Vec3& damping) const {
   return SolveContacts(FindContacts(scene_, pose, kContactDistanceMm), commanded_q, damping);
@@ -310,8 +319,7 @@ Pose QuasiStatic::Move(const Pose& pose, const Response& r, double h, const Vec3
   const Vec3& v = r.velocity_q;
   Pose next = r.kind == MotionKind::kPivoting
                   ? ScrewMotion(pose, v, scene_.rho_mm_per_rad, h)
-                  : Pose{pose.x + h * v[0], pose.y + h * v[1],
-                         pose.phi_rad + h * v[2] / scene_.rho_mm_per_rad};
+                  : Pose{pose.x + h * v[0], pose.y + h * v[1], pose.phi_rad + h * v[2] / scene_.rho_mm_per_rad};
   return Project(next, loaded, damping);
 }
 

@@ -26,8 +26,7 @@ struct ContactState {
   double lambda_n = 0;   // normal reaction, N
   double lambda_t = 0;   // tangential reaction along contact.T, N
   double slip_mm_s = 0;  // T . v_o: sliding speed of M at the contact along T
-  enum class Mode { kSeparating, kSticking, kSlidingPositive, kSlidingNegative } mode =
-      Mode::kSeparating;
+  enum class Mode { kSeparating, kSticking, kSlidingPositive, kSlidingNegative } mode = Mode::kSeparating;
 };
 const char* ContactModeName(ContactState::Mode m);
 
@@ -41,23 +40,23 @@ enum class MotionKind {
 const char* MotionKindName(MotionKind k);
 
 struct Response {
-  bool solved = true;     // false: the LCP failed (never seen; reported, M then stays put)
-  Vec3 velocity_q{};      // v_o in q (mm/s, mm/s, rho * rad/s)
-  Vec3 reaction_q{};      // R in q (N, N, N*mm / rho)
+  bool solved = true;                  // false: the LCP failed (never seen; reported, M then stays put)
+  Vec3 velocity_q{};                   // v_o in q (mm/s, mm/s, rho * rad/s)
+  Vec3 reaction_q{};                   // R in q (N, N, N*mm / rho)
   std::vector<ContactState> contacts;  // every contact found, with its force and mode
   MotionKind kind = MotionKind::kFree;
   double reaction_power = 0;  // R . v_o (N*mm/s): <= 0, the reaction never does positive work
 };
 
 struct Advance {
-  geometry::Pose pose;          // real world_from_gripper at the end
-  Response response;            // the solve at the end pose under the same command
-  double simulated_s = 0;       // the time simulated (< dt only when kMaxSubSteps ran out)
+  geometry::Pose pose;     // real world_from_gripper at the end
+  Response response;       // the solve at the end pose under the same command
+  double simulated_s = 0;  // the time simulated (< dt only when kMaxSubSteps ran out)
   int sub_steps = 0;
-  int events = 0;               // sub-steps cut at a contact event
-  bool stalled = false;         // a contact event left no progress (reported, M stops)
-  int lcp_failures = 0;         // sub-steps whose LCP Lemke did not solve (M held still)
-  double max_depth_mm = 0;      // the deepest penetration at any sub-step end
+  int events = 0;                         // sub-steps cut at a contact event
+  bool stalled = false;                   // a contact event left no progress (reported, M stops)
+  int lcp_failures = 0;                   // sub-steps whose LCP Lemke did not solve (M held still)
+  double max_depth_mm = 0;                // the deepest penetration at any sub-step end
   double max_reaction_power = -INFINITY;  // over the sub-steps
 };
 

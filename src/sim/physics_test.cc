@@ -17,9 +17,7 @@ using geometry::Pose;
 using geometry::Ring;
 using geometry::Vec2;
 
-Ring Rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
+Ring Rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
 Ring Transformed(const Pose& p, const Ring& r) { return geometry::Place(p, r); }
 
@@ -51,9 +49,7 @@ struct Wall {
     Vec2 d = geometry::Rotate(beta, {std::sin(alpha), -std::cos(alpha)});
     return {speed * d.x, speed * d.y, 0};
   }
-  double AlongWall(const Vec3& v) const {
-    return geometry::Dot({v[0], v[1]}, geometry::Rotate(beta, {1, 0}));
-  }
+  double AlongWall(const Vec3& v) const { return geometry::Dot({v[0], v[1]}, geometry::Rotate(beta, {1, 0})); }
 };
 
 TEST(PhysicsTest, BlockOnAWallFindsItsTwoCornerContacts) {
@@ -142,8 +138,7 @@ TEST(PhysicsTest, PivotAboutAVertexContactRotatesInThePredictedSense) {
 // independent subset of at most three generators. Cramer's rule, independent of the LCP.
 bool InCone(const std::vector<Vec3>& g, const Vec3& x, double margin) {
   auto det = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-           a[2] * (b[0] * c[1] - b[1] * c[0]);
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
   };
   int n = static_cast<int>(g.size());
   for (int i = 0; i < n; ++i)
@@ -179,8 +174,7 @@ TEST(PhysicsTest, PegInTwoPointContactJamsExactlyInsideTheJammingRegion) {
   std::vector<Vec3> gens;
   for (const Contact& c : contacts) {
     for (double sgn : {1.0, -1.0}) {
-      gens.push_back({c.N[0] + sgn * mu * c.T[0], c.N[1] + sgn * mu * c.T[1],
-                      c.N[2] + sgn * mu * c.T[2]});
+      gens.push_back({c.N[0] + sgn * mu * c.T[0], c.N[1] + sgn * mu * c.T[1], c.N[2] + sgn * mu * c.T[2]});
     }
   }
   // Seeded directions (a fixed LCG), each command pressing in somewhere.
@@ -260,7 +254,7 @@ TEST(PhysicsTest, ScrewMotionAboutAFixedPointKeepsItFixed) {
 
 TEST(PhysicsTest, GuardedMotionStopsAtTheWallWithinTheTolerance) {
   QuasiStatic physics = Physics({Rect(-50, -10, 50, 0)}, Rect(-5, -5, 5, 5), 0.3, 7.07);
-  Pose p{0, 5.5, 0};  // 0.5 mm above the floor
+  Pose p{0, 5.5, 0};                             // 0.5 mm above the floor
   Advance a = physics.Run(p, {0, -10, 0}, 0.1);  // would go 1 mm down
   EXPECT_EQ(a.events, 1);
   EXPECT_FALSE(a.stalled);
@@ -279,8 +273,8 @@ TEST(PhysicsTest, NearlyFlushEdgeContactSlidesWithoutStalling) {
   geometry::Ring peg = Rect(-10, -20, 10, 20);
   Pose p{10.0, -5.0, delta};
   Vec2 bl = geometry::Apply(p, {-10, -20}), tl = geometry::Apply(p, {-10, 20});
-  double s = (0 - bl.y) / (tl.y - bl.y);   // where the left side crosses y = 0
-  p.x -= bl.x + s * (tl.x - bl.x);         // put that point on the wall's corner (0, 0)
+  double s = (0 - bl.y) / (tl.y - bl.y);  // where the left side crosses y = 0
+  p.x -= bl.x + s * (tl.x - bl.x);        // put that point on the wall's corner (0, 0)
   QuasiStatic physics = Physics({Rect(-30, -60, 0, 0)}, peg, 0.2, 22.36);
   std::vector<Contact> c = FindContacts(physics.scene(), p, kContactDistanceMm);
   ASSERT_EQ(c.size(), 2u);
@@ -317,12 +311,17 @@ namespace {
 // rest of the motion. The block is jammed: v_o = 0 and the reaction -B v_c exactly.
 TEST(PhysicsTest, ABlockWedgedInACornerOnRedundantContactsIsSolved) {
   Scene s;
-  s.statics = {{{-49.766420335275896, -10.550647447786098}, {81.852827869783169, -9.3201487947783654},
-                {81.759342691966822, 0.67941422175033839}, {-39.860342496563547, -0.45759925344104152},
-                {-40.381522362889712, 55.289964563706484}, {-50.381085379418415, 55.196479385890129}}};
+  s.statics = {{{-49.766420335275896, -10.550647447786098},
+                {81.852827869783169, -9.3201487947783654},
+                {81.759342691966822, 0.67941422175033839},
+                {-39.860342496563547, -0.45759925344104152},
+                {-40.381522362889712, 55.289964563706484},
+                {-50.381085379418415, 55.196479385890129}}};
   s.static_boxes = {geometry::BoundingBox(s.statics[0])};
-  s.manipulated = {{-7.4429088763907112, -2.1181561992405484}, {7.1615538882780738, -2.8929415601005415},
-                   {7.4264377723327728, 2.1000371628631456}, {-7.1780249923360122, 2.8748225237231386}};
+  s.manipulated = {{-7.4429088763907112, -2.1181561992405484},
+                   {7.1615538882780738, -2.8929415601005415},
+                   {7.4264377723327728, 2.1000371628631456},
+                   {-7.1780249923360122, 2.8748225237231386}};
   for (geometry::Vec2 v : s.manipulated) s.m_radius_mm = std::max(s.m_radius_mm, geometry::Norm(v));
   s.rho_mm_per_rad = 7.7280434943134217;
   QuasiStatic q(s, {1, 1, 1}, 0.30029947325786943);

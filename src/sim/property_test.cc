@@ -35,8 +35,7 @@ struct Stats {
 
 // Pushes from free configurations above the world's goal, commanded roughly toward it.
 void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
-  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample +
-                                    "/task.txtpb");
+  io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + sample + "/task.txtpb");
   for (std::uint64_t seed = 0; seed < seeds; ++seed) {
     SampleOptions rigid;  // the physics in rigid worlds (every vertex within its disk)
     rigid.only = WorldKind::kRigid;
@@ -56,8 +55,7 @@ void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
     double speed = prng.Uniform(2, 30);
     geometry::Vec2 dir = geometry::Rotate(prng.Uniform(-1.2, 1.2), {w.goal.x - start.x, w.goal.y - start.y});
     double len = std::max(1e-9, geometry::Norm(dir));
-    Vec3 vc{speed * dir.x / len, speed * dir.y / len,
-            w.rho_mm_per_rad * prng.Uniform(-0.3, 0.3)};
+    Vec3 vc{speed * dir.x / len, speed * dir.y / len, w.rho_mm_per_rad * prng.Uniform(-0.3, 0.3)};
     double bound = kPenetrationToleranceMm * Perimeter(w.manipulated);
     Pose pose = start;
     for (int k = 0; k < 8; ++k) {
@@ -85,8 +83,7 @@ void PushAround(const std::string& sample, std::uint64_t seeds, Stats* stats) {
 
 TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
   Stats stats;
-  for (const char* sample :
-       {"peg-in-hole", "chamfered-peg-in-hole", "l-peg", "block-in-corner", "pocket-field"}) {
+  for (const char* sample : {"peg-in-hole", "chamfered-peg-in-hole", "l-peg", "block-in-corner", "pocket-field"}) {
     PushAround(sample, /*seeds=*/640, &stats);
     if (HasFatalFailure()) return;
   }
@@ -94,8 +91,8 @@ TEST(SimPropertyTest, RandomPushesNeverPenetrateAndNeverCreateEnergy) {
   // The pushes must reach contacts for the property to mean something.
   EXPECT_GT(stats.contact_periods, stats.periods / 4);
   EXPECT_GT(stats.events, stats.pushes / 2);
-  std::printf("pushes %ld periods %ld in contact %ld events %ld\n", stats.pushes, stats.periods,
-              stats.contact_periods, stats.events);
+  std::printf("pushes %ld periods %ld in contact %ld events %ld\n", stats.pushes, stats.periods, stats.contact_periods,
+              stats.events);
 }
 
 // Full compliant insertions (the law of bench/sim/sim_bench.cc: onto the mouth 3 mm off the axis,

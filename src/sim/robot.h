@@ -10,9 +10,9 @@
 namespace fmp::sim {
 
 struct Measured {
-  double t_s = 0;                     // time of the measurement, s
-  std::array<double, 3> config{};     // observed configuration (x mm, y mm, phi rad)
-  std::array<double, 3> force{};      // measured generalized force on M (f_x N, f_y N, tau N*mm)
+  double t_s = 0;                  // time of the measurement, s
+  std::array<double, 3> config{};  // observed configuration (x mm, y mm, phi rad)
+  std::array<double, 3> force{};   // measured generalized force on M (f_x N, f_y N, tau N*mm)
 };
 
 // What the robot is told for one control period: the velocity to hold, and the damping its force

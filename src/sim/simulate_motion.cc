@@ -23,13 +23,13 @@ double DistanceToLine(const Vec3& c, const Vec3& start, const Vec3& dir) {
 }
 
 bool SameContact(const Contact& a, const Contact& b) {
-  return a.type == b.type && a.static_object == b.static_object &&
-         a.static_vertex == b.static_vertex && a.static_edge == b.static_edge &&
-         a.manipulated_vertex == b.manipulated_vertex && a.manipulated_edge == b.manipulated_edge;
+  return a.type == b.type && a.static_object == b.static_object && a.static_vertex == b.static_vertex &&
+         a.static_edge == b.static_edge && a.manipulated_vertex == b.manipulated_vertex &&
+         a.manipulated_edge == b.manipulated_edge;
 }
 
-void RecordContacts(const Response& r, double t, const std::array<double, 3>& sensed,
-                    const Pose& real, MotionOutcome& out) {
+void RecordContacts(const Response& r, double t, const std::array<double, 3>& sensed, const Pose& real,
+                    MotionOutcome& out) {
   for (ContactSeen& seen : out.contacts) seen.last_mode = ContactState::Mode::kSeparating;
   for (const ContactState& s : r.contacts) {
     if (s.mode == ContactState::Mode::kSeparating) continue;
@@ -83,15 +83,17 @@ double BackOff(const Scene& scene, const Pose& start, const Vec3& vc, double max
 
 const char* MotionStatusName(MotionOutcome::Status s) {
   switch (s) {
-    case MotionOutcome::Status::kSimulated: return "simulated";
-    case MotionOutcome::Status::kStartPenetrates: return "start-penetrates";
-    case MotionOutcome::Status::kWorldInfeasible: return "world-infeasible";
+    case MotionOutcome::Status::kSimulated:
+      return "simulated";
+    case MotionOutcome::Status::kStartPenetrates:
+      return "start-penetrates";
+    case MotionOutcome::Status::kWorldInfeasible:
+      return "world-infeasible";
   }
   return "?";
 }
 
-MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
-                                      const Vec3& vc, double horizon_s,
+MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed, const Vec3& vc, double horizon_s,
                                       const SimulateOptions& options) {
   MotionOutcome out;
   const double rho = world.rho_mm_per_rad;
@@ -127,8 +129,7 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
     RecordContacts(a.response, m.t_s, m.force, robot.real_pose(), out);
     out.sensed_force = m.force;
     if (options.keep_trace) {
-      out.trace.push_back({m.t_s, {m.config[0], m.config[1], m.config[2]}, m.force,
-                           a.response.kind});
+      out.trace.push_back({m.t_s, {m.config[0], m.config[1], m.config[2]}, m.force, a.response.kind});
     }
   }
   const Response& last = robot.last_advance().response;
@@ -144,8 +145,8 @@ MotionOutcome SimulateCommandedMotion(const World& world, const Pose& observed,
   Vec3 q0 = Q(out.real_start, rho), q1 = Q(out.real_end, rho);
   if (T > 0) out.mean_velocity_q = {(q1[0] - q0[0]) / T, (q1[1] - q0[1]) / T, (q1[2] - q0[2]) / T};
   out.error_end_mm = DistanceToLine(Q(out.observed_end, rho), start, dir);
-  out.error_shrank = out.error_end_mm < out.error_start_mm ||
-                     (out.error_end_mm <= kZeroErrorMm && out.error_start_mm <= kZeroErrorMm);
+  out.error_shrank =
+      out.error_end_mm < out.error_start_mm || (out.error_end_mm <= kZeroErrorMm && out.error_start_mm <= kZeroErrorMm);
   out.max_depth_mm = robot.max_depth_mm();
   return out;
 }

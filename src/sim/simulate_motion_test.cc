@@ -13,9 +13,7 @@ namespace {
 
 using geometry::Pose;
 
-geometry::Ring Rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
+geometry::Ring Rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
 // A 10 x 10 block above a floor y <= 0, sensing offset (0.05, -0.03, 0.001), noise 0.5 N, 10 N*mm.
 World BlockOverFloor(double mu) {

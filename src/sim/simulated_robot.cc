@@ -61,9 +61,7 @@ void SimulatedRobot::Command(const PeriodCommand& command) {
 InProcessTrialRobot::InProcessTrialRobot(io::TaskModel task)
     : task_(std::move(task)), goal_edges_(io::GoalEdges(task_)) {}
 
-double InProcessTrialRobot::period_s() const {
-  return robot_ ? robot_->period_s() : NominalWorld(task_).period_s;
-}
+double InProcessTrialRobot::period_s() const { return robot_ ? robot_->period_s() : NominalWorld(task_).period_s; }
 
 Measured InProcessTrialRobot::Read() {
   if (!robot_) throw std::logic_error("InProcessTrialRobot::Read before Reset");
@@ -102,8 +100,8 @@ Truth InProcessTrialRobot::truth() {
     if (c.lambda_n > 0) ++t.contacts;
   const World& w = robot_->world();
   if (w.goal_in_contact && !goal_edges_.empty())
-    t.goal_contacts_held = io::TouchesEveryEdge(geometry::Place(t.real, w.manipulated), w.statics, goal_edges_,
-                                                io::kGoalEdgeTouchMm);
+    t.goal_contacts_held =
+        io::TouchesEveryEdge(geometry::Place(t.real, w.manipulated), w.statics, goal_edges_, io::kGoalEdgeTouchMm);
   return t;
 }
 

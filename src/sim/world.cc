@@ -39,7 +39,8 @@ Pose RigidWithin(const Ring& ring, double eps, bool extreme, Prng& prng) {
 // A placement: translation within eps (a disk), rotation within theta about the vertex centroid.
 Pose Placement(const Ring& ring, double eps, double theta_max, bool extreme, Prng& prng) {
   const Vec2 c = io::VertexCentroid(ring);
-  const double theta = extreme ? (prng.Uniform01() < 0.5 ? -theta_max : theta_max) : prng.Uniform(-theta_max, theta_max);
+  const double theta =
+      extreme ? (prng.Uniform01() < 0.5 ? -theta_max : theta_max) : prng.Uniform(-theta_max, theta_max);
   const Vec2 t = DiskPoint(eps, extreme, prng);
   const Vec2 shift = c + t - geometry::Rotate(theta, c);
   return {shift.x, shift.y, theta};
@@ -82,9 +83,7 @@ Ring Deviate(const Ring& ring, const io::PartDeviation& d, double share, bool ex
   return rest > 0 ? MoveCorners(geometry::Place(*rigid, ring), rest, extreme, prng) : geometry::Place(*rigid, ring);
 }
 
-bool ValidShape(const Ring& ring) {
-  return geometry::AreaSign(ring) > 0 && !geometry::FindSelfIntersection(ring);
-}
+bool ValidShape(const Ring& ring) { return geometry::AreaSign(ring) > 0 && !geometry::FindSelfIntersection(ring); }
 
 // The static object the nominal goal lies in or touches: the nearest one to M placed there.
 int GoalObject(const io::TaskModel& task) {
@@ -140,8 +139,7 @@ void CheckGoal(World& world) {
   }
   if (world.goal_in_contact && !touches_carrier) {
     world.status = WorldStatus::kGoalNotContact;
-    world.status_detail = "the contact goal no longer touches static object " +
-                          std::to_string(world.goal_object);
+    world.status_detail = "the contact goal no longer touches static object " + std::to_string(world.goal_object);
   }
 }
 
@@ -155,10 +153,14 @@ Vec3 Damping(const io::TaskModel& task) {
 
 const char* WorldStatusName(WorldStatus s) {
   switch (s) {
-    case WorldStatus::kFeasible: return "feasible";
-    case WorldStatus::kShapeInvalid: return "shape-invalid";
-    case WorldStatus::kGoalNotFree: return "goal-not-free";
-    case WorldStatus::kGoalNotContact: return "goal-not-contact";
+    case WorldStatus::kFeasible:
+      return "feasible";
+    case WorldStatus::kShapeInvalid:
+      return "shape-invalid";
+    case WorldStatus::kGoalNotFree:
+      return "goal-not-free";
+    case WorldStatus::kGoalNotContact:
+      return "goal-not-contact";
   }
   return "?";
 }
@@ -203,11 +205,16 @@ World NominalWorld(const io::TaskModel& task) {
 
 const char* WorldKindName(WorldKind k) {
   switch (k) {
-    case WorldKind::kNominal: return "nominal";
-    case WorldKind::kRigid: return "rigid";
-    case WorldKind::kIndependent: return "independent";
-    case WorldKind::kMixed: return "mixed";
-    case WorldKind::kPlacement: return "placement";
+    case WorldKind::kNominal:
+      return "nominal";
+    case WorldKind::kRigid:
+      return "rigid";
+    case WorldKind::kIndependent:
+      return "independent";
+    case WorldKind::kMixed:
+      return "mixed";
+    case WorldKind::kPlacement:
+      return "placement";
   }
   return "?";
 }

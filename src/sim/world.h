@@ -20,7 +20,6 @@ namespace fmp::sim {
 
 using Vec3 = std::array<double, 3>;
 
-
 // The kind of a sampled world, as the task's uncertainty declaration allows it (io/task.h): under
 // the per-vertex declaration rigid (every part displaced rigidly, each vertex within its disk),
 // independent (every corner within its disk on its own) or mixed (a rigid part and independent
@@ -43,7 +42,6 @@ struct SampleOptions {
   WorldKind only = WorldKind::kNominal;
 };
 
-
 enum class WorldStatus {
   kFeasible,
   kShapeInvalid,    // shape errors made a polygon non-simple or clockwise
@@ -63,11 +61,11 @@ struct World {
   double eps_f_n = 0, eps_tau_nmm = 0;        // force and torque sensing noise bounds
   std::uint64_t noise_seed = 0;               // the stream of the sensor noise
   double rho_mm_per_rad = 1;
-  Vec3 damping{1, 1, 1};                      // diagonal of B in q, N*s/mm
-  double period_s = 0.032;                    // the control period
-  geometry::Pose goal;                        // real robot configuration at the world's goal
+  Vec3 damping{1, 1, 1};    // diagonal of B in q, N*s/mm
+  double period_s = 0.032;  // the control period
+  geometry::Pose goal;      // real robot configuration at the world's goal
   bool goal_in_contact = false;
-  int goal_object = -1;                       // the static object the goal is carried with
+  int goal_object = -1;  // the static object the goal is carried with
   WorldKind kind = WorldKind::kNominal;
   bool extreme = false;  // every draw on its bound
   bool rigid = true;     // no vertex moves but with its part's rigid motion

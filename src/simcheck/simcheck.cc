@@ -68,8 +68,7 @@ void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::M
   const auto& sensed = *o.first_contact_force;
   const double scale = std::max(1.0, ev.bounds().desired_force_n / n);
   w->sensed_noise_free = {scale * R[0], scale * R[1], scale * R[2]};
-  Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1],
-            scale * R[2] + sensed[2] / rho - R[2]};
+  Vec3 F = {scale * R[0] + sensed[0] - R[0], scale * R[1] + sensed[1] - R[1], scale * R[2] + sensed[2] / rho - R[2]};
   const uncertainty::ForceDomain& own = s.gfd.generators.empty() ? ev.ForceDomainOf(v.c, s.situation, v.v_t) : s.gfd;
   w->identified = uncertainty::DomainContains(own, F);
   for (size_t k = 0; k < v.situations.size() && w->identified; ++k) {
@@ -85,8 +84,8 @@ void JudgeForce(const Evaluator& ev, const ConfigurationVerdict& v, const sim::M
 // frame the task, its goal and the planner's model live in, carried with that object as the
 // world's goal is): g_nominal = static_motion^-1 * g * grip_from_nominal, so that the object
 // touches the nominal face there. The error to the nominal trajectory is measured in this frame.
-void InTouchedFrame(const sim::World& world, int object, const geometry::Pose& g, const Vec3& v_q,
-                    Configuration* c, Vec3* v) {
+void InTouchedFrame(const sim::World& world, int object, const geometry::Pose& g, const Vec3& v_q, Configuration* c,
+                    Vec3* v) {
   const double rho = world.rho_mm_per_rad;
   const geometry::Pose S = world.static_motion.at(object), G = world.grip_from_nominal;
   geometry::Pose n = sim::Compose(sim::Inverse(S), sim::Compose(g, G));
@@ -114,7 +113,8 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
   std::string d = planning::CheckObservedMotion(ev, v, w.situation, c_real, v_real);
   if (!d.empty()) {
     const double rho = ev.bounds().rho_mm_per_rad;
-    d += "; c - c_real " + V3({v.c.x - c_real.x, v.c.y - c_real.y, rho * (v.c.phi - c_real.phi)}) + ", v_real " + V3(v_real);
+    d += "; c - c_real " + V3({v.c.x - c_real.x, v.c.y - c_real.y, rho * (v.c.phi - c_real.phi)}) + ", v_real " +
+         V3(v_real);
     // Condition 2 (error-corrective) is the seed's nominal condition, not an outer bound
     // (docs/EVALUATION.md): reported apart, never hidden.
     if (d.rfind(kErrorNotReduced, 0) == 0) {
@@ -139,13 +139,15 @@ std::string JudgeMotion(const Evaluator& ev, const ConfigurationVerdict& v, cons
 std::string Contradiction(const ConfigurationVerdict& v, const WorldCheck& w) {
   // The contact identification is an outer bound whatever the label: counted before the label's
   // promise is asked for.
-  if (w.kind == WorldCheck::Kind::kOutsideModel) return "the contact that occurred is not in C of the configuration where it occurred";
+  if (w.kind == WorldCheck::Kind::kOutsideModel)
+    return "the contact that occurred is not in C of the configuration where it occurred";
   if (v.label == Label::kAmbiguous) return "";
   if (w.kind != WorldCheck::Kind::kInCompatible && w.kind != WorldCheck::Kind::kBeyond) return "";
   if (!w.motion_disagreement.empty()) return w.motion_disagreement;
   if (v.label == Label::kGuarded && w.judged_force && !w.reaction_in_cone)
     return "the reaction lies outside the situation's reaction cone";
-  if (v.label == Label::kGuarded && w.judged_force && !w.identified) return "the sensed force does not identify the contact";
+  if (v.label == Label::kGuarded && w.judged_force && !w.identified)
+    return "the sensed force does not identify the contact";
   return "";
 }
 
@@ -167,8 +169,9 @@ bool MapContacts(const Evaluator& ev, const io::TaskModel& task, WorldCheck* w) 
   for (const auto& [i, k] : order) {
     w->contacts.push_back(i);
     const sim::Contact& c = o.first_contact_states[k].contact;
-    w->contact_labels.push_back(i >= 0 ? ev.index().contacts()[i].label
-                                       : SimLabel(c, c.type == sim::Contact::Type::kA ? c.manipulated_edge : c.static_edge));
+    w->contact_labels.push_back(
+        i >= 0 ? ev.index().contacts()[i].label
+               : SimLabel(c, c.type == sim::Contact::Type::kA ? c.manipulated_edge : c.static_edge));
     states.push_back(o.first_contact_states[k]);
   }
   w->outcome.first_contact_states = states;
@@ -195,7 +198,8 @@ void FindConfusablePairs(const uncertainty::Bounds& b, SimulationCheck* s) {
   auto related = [](std::vector<int> a, std::vector<int> c) {
     std::sort(a.begin(), a.end());
     std::sort(c.begin(), c.end());
-    return std::includes(a.begin(), a.end(), c.begin(), c.end()) || std::includes(c.begin(), c.end(), a.begin(), a.end());
+    return std::includes(a.begin(), a.end(), c.begin(), c.end()) ||
+           std::includes(c.begin(), c.end(), a.begin(), a.end());
   };
   const double df = 2 * b.eps_f_n, dtau = 2 * b.eps_tau_nmm / b.rho_mm_per_rad;
   for (size_t i = 0; i < s->checks.size(); ++i)
@@ -212,11 +216,16 @@ void FindConfusablePairs(const uncertainty::Bounds& b, SimulationCheck* s) {
 
 const char* WorldKindName(WorldCheck::Kind k) {
   switch (k) {
-    case WorldCheck::Kind::kUnrealizable: return "unrealizable";
-    case WorldCheck::Kind::kNoContact: return "no-contact";
-    case WorldCheck::Kind::kInCompatible: return "contact-in-C";
-    case WorldCheck::Kind::kBeyond: return "contact-beyond-c_o";
-    case WorldCheck::Kind::kOutsideModel: return "contact-outside-model";
+    case WorldCheck::Kind::kUnrealizable:
+      return "unrealizable";
+    case WorldCheck::Kind::kNoContact:
+      return "no-contact";
+    case WorldCheck::Kind::kInCompatible:
+      return "contact-in-C";
+    case WorldCheck::Kind::kBeyond:
+      return "contact-beyond-c_o";
+    case WorldCheck::Kind::kOutsideModel:
+      return "contact-outside-model";
   }
   return "?";
 }
@@ -327,7 +336,8 @@ SimulationCheck CheckBySimulation(const Evaluator& ev, const io::TaskModel& task
     // shape errors its goal is the nominal one: no rigid part carries it).
     const bool goal_infeasible =
         world.status == sim::WorldStatus::kGoalNotFree || world.status == sim::WorldStatus::kGoalNotContact;
-    const bool measure_goal = !goal_infeasible || (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact);
+    const bool measure_goal =
+        !goal_infeasible || (options.keep_goal_not_contact && world.status == sim::WorldStatus::kGoalNotContact);
     if (goal_infeasible) world.status = sim::WorldStatus::kFeasible;
     WorldCheck w = CheckWorld(ev, task, v, world, options);
     if (!measure_goal) w.goal_measured = w.ended_at_goal = w.ended_stopped = w.ended_touching_goal = false;
@@ -376,9 +386,11 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
   (void)ev;
   std::string out = "simulation: " + std::to_string(s.judged) + " worlds judged of " + std::to_string(s.worlds) +
                     " drawn (target " + std::to_string(s.target) + ", at most " + std::to_string(s.max_draws) +
-                    " draws; " + std::to_string(s.goal_infeasible) + " judged with their goal not free or not a contact): ";
+                    " draws; " + std::to_string(s.goal_infeasible) +
+                    " judged with their goal not free or not a contact): ";
   for (int k = 0; k < 5; ++k)
-    out += std::string(k ? ", " : "") + WorldKindName(static_cast<WorldCheck::Kind>(k)) + " " + std::to_string(s.count[k]);
+    out +=
+        std::string(k ? ", " : "") + WorldKindName(static_cast<WorldCheck::Kind>(k)) + " " + std::to_string(s.count[k]);
   out += "; backed off " + std::to_string(s.backed_off) + "; identified by force " + std::to_string(s.identified) +
          " of " + std::to_string(s.judged_force) + "; error shrank " + std::to_string(s.error_shrank) + " of " +
          std::to_string(s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)]) + "\n";
@@ -386,7 +398,9 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
     if (w.kind == WorldCheck::Kind::kNoContact || w.kind == WorldCheck::Kind::kUnrealizable) continue;
     out += "  world " + std::to_string(w.seed) + ": " + WorldKindName(w.kind) + " " + Labels(w);
     if (w.situation >= 0) out += " [" + std::to_string(w.situation) + "]";
-    if (w.kind == WorldCheck::Kind::kBeyond) out += " (at " + V3({w.c_1.x, w.c_1.y, w.c_1.phi * 180 / M_PI}) + ": " + planning::LabelName(w.judged_label) + ")";
+    if (w.kind == WorldCheck::Kind::kBeyond)
+      out +=
+          " (at " + V3({w.c_1.x, w.c_1.y, w.c_1.phi * 180 / M_PI}) + ": " + planning::LabelName(w.judged_label) + ")";
     out += std::string(" ") + sim::MotionKindName(w.outcome.first_contact_kind) + " v_o " +
            V3(w.outcome.first_contact_velocity_q) + ", error " + Fmt(w.error_first_mm) + " -> " + Fmt(w.error_end_mm) +
            " mm";
@@ -404,14 +418,17 @@ std::string SimulationText(const Evaluator& ev, const SimulationCheck& s) {
     const WorldCheck &a = s.checks[s.confusable_a], &c = s.checks[s.confusable_b];
     out += "force sensing cannot tell apart " + std::to_string(s.confusable_pairs) + " pairs of worlds, e.g. world " +
            std::to_string(a.seed) + " " + Labels(a) + " sensing " + V3(a.sensed_noise_free) + " and world " +
-           std::to_string(c.seed) + " " + Labels(c) + " sensing " + V3(c.sensed_noise_free) + " (q: N, N, N mm / rho)\n";
+           std::to_string(c.seed) + " " + Labels(c) + " sensing " + V3(c.sensed_noise_free) +
+           " (q: N, N, N mm / rho)\n";
   }
   if (s.stopped > 0)
-    out += "stopped at the end: " + std::to_string(s.stopped) + " contact worlds, " + std::to_string(s.stopped_at_goal) +
+    out += "stopped at the end: " + std::to_string(s.stopped) + " contact worlds, " +
+           std::to_string(s.stopped_at_goal) +
            " of them inside the goal domain (eps_pr, eps_phir of the world's goal), " +
            std::to_string(s.stopped_touching_goal) + " touching every goal edge\n";
-  out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) + " contradictions; error not reduced in " +
-         std::to_string(s.error_not_reduced) + " worlds, condition 2 is nominal" +
+  out += "simulation " + Verdict(s) + " (" + std::to_string(s.contradictions) +
+         " contradictions; error not reduced in " + std::to_string(s.error_not_reduced) +
+         " worlds, condition 2 is nominal" +
          (s.judged < s.target ? "; only " + std::to_string(s.judged) + " of " + std::to_string(s.target) +
                                     " worlds judged in " + std::to_string(s.worlds) + " draws"
                               : "") +
@@ -425,33 +442,43 @@ std::string SimulationJson(const Evaluator& ev, const SimulationCheck& s) {
                     ", \"target\": " + std::to_string(s.target) + ", \"max_draws\": " + std::to_string(s.max_draws) +
                     ", \"goal_infeasible\": " + std::to_string(s.goal_infeasible) + ", \"counts\": {";
   for (int k = 0; k < 5; ++k)
-    out += std::string(k ? ", " : "") + planning::JsonQuote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " + std::to_string(s.count[k]);
+    out += std::string(k ? ", " : "") + planning::JsonQuote(WorldKindName(static_cast<WorldCheck::Kind>(k))) + ": " +
+           std::to_string(s.count[k]);
   out += "}, \"backed_off\": " + std::to_string(s.backed_off) + ", \"identified\": " + std::to_string(s.identified) +
-         ", \"judged_force\": " + std::to_string(s.judged_force) + ", \"error_shrank\": " + std::to_string(s.error_shrank) +
-         ", \"contradictions\": " + std::to_string(s.contradictions) + ", \"error_not_reduced\": " +
-         std::to_string(s.error_not_reduced) + ", \"confusable_pairs\": " + std::to_string(s.confusable_pairs) +
+         ", \"judged_force\": " + std::to_string(s.judged_force) +
+         ", \"error_shrank\": " + std::to_string(s.error_shrank) +
+         ", \"contradictions\": " + std::to_string(s.contradictions) +
+         ", \"error_not_reduced\": " + std::to_string(s.error_not_reduced) +
+         ", \"confusable_pairs\": " + std::to_string(s.confusable_pairs) +
          ", \"stopped\": " + std::to_string(s.stopped) + ", \"stopped_at_goal\": " + std::to_string(s.stopped_at_goal) +
-         ", \"stopped_touching_goal\": " + std::to_string(s.stopped_touching_goal) +
-         ", \"confirms\": " +
-         (s.label == Label::kAmbiguous && s.confirms() ? "null" : (s.confirms() ? "true" : "false")) + ", \"results\": [";
+         ", \"stopped_touching_goal\": " + std::to_string(s.stopped_touching_goal) + ", \"confirms\": " +
+         (s.label == Label::kAmbiguous && s.confirms() ? "null" : (s.confirms() ? "true" : "false")) +
+         ", \"results\": [";
   for (size_t k = 0; k < s.checks.size(); ++k) {
     const WorldCheck& w = s.checks[k];
-    out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) + ", \"kind\": " + planning::JsonQuote(WorldKindName(w.kind)) +
+    out += std::string(k ? ", " : "") + "{\"seed\": " + std::to_string(w.seed) +
+           ", \"kind\": " + planning::JsonQuote(WorldKindName(w.kind)) +
            ", \"backed_off_mm\": " + Fmt(w.outcome.backed_off_mm) + ", \"contacts\": [";
-    for (size_t c = 0; c < w.contact_labels.size(); ++c) out += std::string(c ? ", " : "") + planning::JsonQuote(w.contact_labels[c]);
-    out += "], \"situation\": " + std::to_string(w.situation) + ", \"first_motion\": " +
-           planning::JsonQuote(sim::MotionKindName(w.outcome.first_contact_kind)) + ", \"first_velocity_q\": " +
-           J3(w.outcome.first_contact_velocity_q) + ", \"final_motion\": " + planning::JsonQuote(sim::MotionKindName(w.outcome.final_kind)) +
-           ", \"mean_velocity_q\": " + J3(w.outcome.mean_velocity_q) + ", \"error_first_mm\": " + Fmt(w.error_first_mm) +
-           ", \"error_end_mm\": " + Fmt(w.error_end_mm) + ", \"error_shrank\": " + (w.error_shrank ? "true" : "false") +
-           ", \"c_1\": " + J3({w.c_1.x, w.c_1.y, w.c_1.phi}) + ", \"reaction_q\": " +
-           J3(w.outcome.first_contact_reaction_q) + ", \"reaction_in_cone\": " + (w.reaction_in_cone ? "true" : "false") +
-           ", \"force_judged\": " + (w.judged_force ? "true" : "false") + ", \"identified\": " +
-           (w.identified ? "true" : "false") + ", \"contradiction\": " + planning::JsonQuote(w.contradiction) +
+    for (size_t c = 0; c < w.contact_labels.size(); ++c)
+      out += std::string(c ? ", " : "") + planning::JsonQuote(w.contact_labels[c]);
+    out += "], \"situation\": " + std::to_string(w.situation) +
+           ", \"first_motion\": " + planning::JsonQuote(sim::MotionKindName(w.outcome.first_contact_kind)) +
+           ", \"first_velocity_q\": " + J3(w.outcome.first_contact_velocity_q) +
+           ", \"final_motion\": " + planning::JsonQuote(sim::MotionKindName(w.outcome.final_kind)) +
+           ", \"mean_velocity_q\": " + J3(w.outcome.mean_velocity_q) +
+           ", \"error_first_mm\": " + Fmt(w.error_first_mm) + ", \"error_end_mm\": " + Fmt(w.error_end_mm) +
+           ", \"error_shrank\": " + (w.error_shrank ? "true" : "false") +
+           ", \"c_1\": " + J3({w.c_1.x, w.c_1.y, w.c_1.phi}) +
+           ", \"reaction_q\": " + J3(w.outcome.first_contact_reaction_q) +
+           ", \"reaction_in_cone\": " + (w.reaction_in_cone ? "true" : "false") +
+           ", \"force_judged\": " + (w.judged_force ? "true" : "false") +
+           ", \"identified\": " + (w.identified ? "true" : "false") +
+           ", \"contradiction\": " + planning::JsonQuote(w.contradiction) +
            ", \"error_not_reduced\": " + planning::JsonQuote(w.error_disagreement);
     if (w.goal_measured)
-      out += std::string(", \"goal\": {\"distance_mm\": ") + Fmt(w.goal_distance_mm) + ", \"dphi_deg\": " +
-             Fmt(w.goal_dphi_rad * 180 / M_PI) + ", \"stopped\": " + (w.ended_stopped ? "true" : "false") +
+      out += std::string(", \"goal\": {\"distance_mm\": ") + Fmt(w.goal_distance_mm) +
+             ", \"dphi_deg\": " + Fmt(w.goal_dphi_rad * 180 / M_PI) +
+             ", \"stopped\": " + (w.ended_stopped ? "true" : "false") +
              ", \"inside\": " + (w.ended_at_goal ? "true" : "false") +
              ", \"touching\": " + (w.ended_touching_goal ? "true" : "false") + "}";
     out += "}";

@@ -30,9 +30,9 @@
 namespace fmp::simcheck {
 
 struct SimCheckOptions {
-  double horizon_s = 0.25;      // how long v_t is held (rounded up to control periods)
-  double max_back_off_mm = 20;  // a penetrating real start is moved back along -v_t at most this far
-  bool shape_errors = false;    // sim::SampleOptions::shape_errors
+  double horizon_s = 0.25;                         // how long v_t is held (rounded up to control periods)
+  double max_back_off_mm = 20;                     // a penetrating real start is moved back along -v_t at most this far
+  bool shape_errors = false;                       // sim::SampleOptions::shape_errors
   sim::WorldKind only = sim::WorldKind::kNominal;  // sim::SampleOptions::only
   // Simulate the worlds whose contact goal penetrates or no longer touches (WorldStatus::
   // kGoalNotContact; with shape_errors, almost every world) instead of counting them unrealizable;
@@ -58,12 +58,12 @@ struct WorldCheck {
     kOutsideModel,  // it is not in C of the configuration where it occurred, or unknown to the model
   } kind = Kind::kNoContact;
   sim::MotionOutcome outcome;
-  std::vector<int> contacts;     // the loaded contacts at the first loaded period (index contacts)
+  std::vector<int> contacts;                // the loaded contacts at the first loaded period (index contacts)
   std::vector<std::string> contact_labels;  // their labels (the sim's, for unknown ones)
-  int situation = -1;            // index into the judged verdict's situations
+  int situation = -1;                       // index into the judged verdict's situations
   planning::Label judged_label = planning::Label::kCompliant;  // the verdict judged by (at c_o or c_1)
   bool judged_compliant = false;  // the situation that occurred is compliant in that verdict
-  planning::Configuration c_1;   // the observed configuration at the first loaded period
+  planning::Configuration c_1;    // the observed configuration at the first loaded period
   // Identification: the noise-free reaction lies in the reaction cone of the situation; the force
   // the force loop would sense (the reaction at magnitude max(|R|, f_d) plus this reading's noise)
   // lies in its force domain and in no domain disjoint from it.
@@ -100,10 +100,10 @@ const char* WorldKindName(WorldCheck::Kind k);
 
 struct SimulationCheck {
   planning::Label label = planning::Label::kCompliant;
-  int worlds = 0;   // drawn
-  int target = 0;   // worlds to judge
+  int worlds = 0;  // drawn
+  int target = 0;  // worlds to judge
   int max_draws = 0;
-  int judged = 0;   // realizable worlds (every kind but kUnrealizable)
+  int judged = 0;  // realizable worlds (every kind but kUnrealizable)
   // Judged worlds whose goal is not free (or not a contact) in that world: still worlds of the
   // bounds, and simulated for the verdict (their goal is not measured).
   int goal_infeasible = 0;
@@ -143,9 +143,8 @@ void MeasureGoal(const sim::World& world, double eps_pr_mm, double eps_phir_rad,
 std::string Contradiction(const planning::ConfigurationVerdict& v, const WorldCheck& w);
 
 // One world: simulate v.v_t from v.c and judge it against the verdict v (evaluated in full).
-WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task,
-                      const planning::ConfigurationVerdict& v, const sim::World& world,
-                      const SimCheckOptions& options = {});
+WorldCheck CheckWorld(const planning::Evaluator& ev, const io::TaskModel& task, const planning::ConfigurationVerdict& v,
+                      const sim::World& world, const SimCheckOptions& options = {});
 
 // Worlds k = 0, 1, ... sampled with seed sim::DeriveSeed(seed, k) until `worlds` are judged or
 // options.max_draws are drawn. A world whose goal is not free (or not a contact) in it is a world of

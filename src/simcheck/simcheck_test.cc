@@ -101,7 +101,8 @@ TEST_F(SimCheckPegInHole, DrawsUntilTheWorldsAskedForAreJudged) {
   EXPECT_EQ(s.judged, 50);
   EXPECT_EQ(s.judged, s.worlds - s.count[static_cast<int>(WorldCheck::Kind::kUnrealizable)]);
   EXPECT_GE(s.goal_infeasible, 40) << "the hole's goal is not free in most shape-error worlds";
-  const int contact = s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)] + s.count[static_cast<int>(WorldCheck::Kind::kBeyond)];
+  const int contact =
+      s.count[static_cast<int>(WorldCheck::Kind::kInCompatible)] + s.count[static_cast<int>(WorldCheck::Kind::kBeyond)];
   EXPECT_GE(contact, 30);
   EXPECT_TRUE(s.confirms());
   // Capped: at most max_draws drawn, and the shortfall said.
@@ -135,7 +136,8 @@ TEST(SimCheckFlat, FlatPairSlidesFlatAndIsCompliant) {
   // The physics, independently: both vertices land and the peg slides left without turning.
   WorldCheck w = CheckWorld(ev, task, v, sim::NominalWorld(task));
   ASSERT_EQ(w.contact_labels, (std::vector<std::string>{"B m0/s0e2", "B m1/s0e2"})) << WorldKindName(w.kind);
-  EXPECT_EQ(w.outcome.first_contact_kind, sim::MotionKind::kSliding) << sim::MotionKindName(w.outcome.first_contact_kind);
+  EXPECT_EQ(w.outcome.first_contact_kind, sim::MotionKind::kSliding)
+      << sim::MotionKindName(w.outcome.first_contact_kind);
   EXPECT_LT(w.outcome.first_contact_velocity_q[0], 0);
   EXPECT_NEAR(w.outcome.first_contact_velocity_q[1], 0, 1e-6);
   EXPECT_NEAR(w.outcome.first_contact_velocity_q[2], 0, 1e-6);
@@ -171,8 +173,9 @@ TEST(SimCheckFrames, ErrorIsMeasuredInTheFrameOfTheObjectTouched) {
   // The world-frame reading disagrees.
   planning::ConfigurationVerdict v_1 = ev.ConfigurationEvaluation(w.c_1, v.v_t, {}, /*full=*/true);
   const geometry::Pose& g = w.outcome.first_contact_real;
-  EXPECT_NE(planning::CheckObservedMotion(ev, v_1, w.situation, {g.x, g.y, g.phi_rad}, w.outcome.first_contact_velocity_q),
-            "");
+  EXPECT_NE(
+      planning::CheckObservedMotion(ev, v_1, w.situation, {g.x, g.y, g.phi_rad}, w.outcome.first_contact_velocity_q),
+      "");
 }
 
 }  // namespace
@@ -198,7 +201,8 @@ TEST(SimCheckConfusable, PegIntoTheHoleHasWorldsForceSensingCannotTellApart) {
   const WorldCheck &a = s.checks.at(s.confusable_a), &b = s.checks.at(s.confusable_b);
   EXPECT_TRUE(a.judged_force && b.judged_force);
   EXPECT_NE(a.contacts, b.contacts);
-  for (int k : a.contacts) EXPECT_EQ(std::count(b.contacts.begin(), b.contacts.end(), k), 0);  // singles or disjoint here
+  for (int k : a.contacts)
+    EXPECT_EQ(std::count(b.contacts.begin(), b.contacts.end(), k), 0);  // singles or disjoint here
   const uncertainty::Bounds& bd = ev.bounds();
   EXPECT_LE(std::fabs(a.sensed_noise_free[0] - b.sensed_noise_free[0]), 2 * bd.eps_f_n);
   EXPECT_LE(std::fabs(a.sensed_noise_free[1] - b.sensed_noise_free[1]), 2 * bd.eps_f_n);

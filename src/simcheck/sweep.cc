@@ -66,7 +66,8 @@ bool NearContact(const io::TaskModel& task, const planning::Evaluator& ev, sim::
 bool OnArc(const io::TaskModel& task, const planning::Evaluator& ev, const FreeArc& a, sim::Prng& prng,
            Configuration* c, Vec3* v) {
   const double rho = ev.bounds().rho_mm_per_rad, s = prng.Uniform01();
-  *c = {a.from.x + s * (a.to.x - a.from.x), a.from.y + s * (a.to.y - a.from.y), a.from.phi + s * (a.to.phi - a.from.phi)};
+  *c = {a.from.x + s * (a.to.x - a.from.x), a.from.y + s * (a.to.y - a.from.y),
+        a.from.phi + s * (a.to.phi - a.from.phi)};
   if (!Admissible(task, *c)) return false;
   Vec3 t = {a.to.x - a.from.x, a.to.y - a.from.y, rho * (a.to.phi - a.from.phi)};
   *v = Scaled(prng.Uniform01() < 0.7 ? t : RandomDirection(prng), ev.bounds().nominal_speed_mm_s);
@@ -77,10 +78,10 @@ bool OnArc(const io::TaskModel& task, const planning::Evaluator& ev, const FreeA
 // its last world is that one.
 std::string Line(const Configuration& c, const Vec3& v, double rho, std::uint64_t seed, int k, int j) {
   char buf[360];
-  std::snprintf(buf, sizeof buf,
-                "--config %.17g,%.17g,%.17g --velocity %.17g,%.17g,%.17g --simulate %d --max-draws %d --seed %llu: ", c.x,
-                c.y, c.phi * 180 / M_PI, v[0], v[1], v[2] / rho * 180 / M_PI, j, k + 1,
-                static_cast<unsigned long long>(seed));
+  std::snprintf(
+      buf, sizeof buf,
+      "--config %.17g,%.17g,%.17g --velocity %.17g,%.17g,%.17g --simulate %d --max-draws %d --seed %llu: ", c.x, c.y,
+      c.phi * 180 / M_PI, v[0], v[1], v[2] / rho * 180 / M_PI, j, k + 1, static_cast<unsigned long long>(seed));
   return buf;
 }
 
@@ -95,7 +96,8 @@ SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, cons
     bool found = false;
     for (int t = 0; t < kTries && !found; ++t) {
       if (!options.arcs.empty() && prng.Uniform01() < options.arc_fraction) {
-        const FreeArc& a = options.arcs[static_cast<size_t>(prng.Uniform01() * options.arcs.size()) % options.arcs.size()];
+        const FreeArc& a =
+            options.arcs[static_cast<size_t>(prng.Uniform01() * options.arcs.size()) % options.arcs.size()];
         found = OnArc(task, ev, a, prng, &c, &v);
       } else {
         found = NearContact(task, ev, prng, &c, &v);
@@ -138,19 +140,20 @@ SweepResult Sweep(const io::TaskModel& task, const planning::Evaluator& ev, cons
 
 std::string SweepText(const std::string& name, const SweepResult& r) {
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds judged %ld of %ld drawn (%ld with "
-                "the goal not free or not a contact; %d configurations short of their target): no contact %ld, "
-                "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld; contact worlds judged by "
-                "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld; identified %ld of %ld, "
-                "contradicted configurations: COMPLIANT %d, GUARDED %d, AMBIGUOUS %d; contradicting worlds %zu; error not reduced in %zu "
-                "of %ld worlds at a compliant situation\n",
-                name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.judged, r.worlds,
-                r.goal_infeasible, r.short_of_target, r.kinds[1],
-                r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0], r.contact_worlds_judged_by[0],
-                r.contact_worlds_judged_by[1], r.contact_worlds_judged_by[2], r.identified, r.judged_force,
-                r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradicted_by_label[2], r.contradictions.size(),
-                r.error_not_reduced.size(), r.compliant_contact_worlds);
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: configurations %d (COMPLIANT %d, GUARDED %d, AMBIGUOUS %d), worlds judged %ld of %ld drawn (%ld with "
+      "the goal not free or not a contact; %d configurations short of their target): no contact %ld, "
+      "contact in C %ld, beyond c_o %ld, outside the model %ld, unrealizable %ld; contact worlds judged by "
+      "COMPLIANT %ld, GUARDED %ld, AMBIGUOUS %ld; identified %ld of %ld, "
+      "contradicted configurations: COMPLIANT %d, GUARDED %d, AMBIGUOUS %d; contradicting worlds %zu; error not "
+      "reduced in %zu "
+      "of %ld worlds at a compliant situation\n",
+      name.c_str(), r.configurations, r.by_label[0], r.by_label[1], r.by_label[2], r.judged, r.worlds,
+      r.goal_infeasible, r.short_of_target, r.kinds[1], r.kinds[2], r.kinds[3], r.kinds[4], r.kinds[0],
+      r.contact_worlds_judged_by[0], r.contact_worlds_judged_by[1], r.contact_worlds_judged_by[2], r.identified,
+      r.judged_force, r.contradicted_by_label[0], r.contradicted_by_label[1], r.contradicted_by_label[2],
+      r.contradictions.size(), r.error_not_reduced.size(), r.compliant_contact_worlds);
   return buf;
 }
 

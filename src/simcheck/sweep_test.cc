@@ -64,7 +64,8 @@ TEST_P(SimulationNeverContradicts, CompliantOrGuardedVerdicts) {
   // Whatever the label: every contact that occurs is compatible where it occurs (outer bound).
   EXPECT_EQ(r.kinds[static_cast<int>(WorldCheck::Kind::kOutsideModel)], 0);
   // Condition 2 is nominal (docs/EVALUATION.md): listed, never a failure.
-  for (const std::string& c : r.error_not_reduced) std::printf("%s: error not reduced: %s\n", sample.c_str(), c.c_str());
+  for (const std::string& c : r.error_not_reduced)
+    std::printf("%s: error not reduced: %s\n", sample.c_str(), c.c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, SimulationNeverContradicts,

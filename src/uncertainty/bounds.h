@@ -1,8 +1,8 @@
 // The uncertainty bounds and control constants the evaluation uses (DESIGN.md section 3), taken
 // from a task: robot position eps_pr and orientation eps_phir (observed versus real), how the
-// static and manipulated vertices deviate (the declaration: per vertex, or placement), the friction range [mu_min, mu_max], force and torque
-// sensing errors eps_f, eps_tau, and the generalized damper (thesis eq. 4.1) A = B^-1 in
-// q = (x, y, rho phi).
+// static and manipulated vertices deviate (the declaration: per vertex, or placement), the friction range [mu_min,
+// mu_max], force and torque sensing errors eps_f, eps_tau, and the generalized damper (thesis eq. 4.1) A = B^-1 in q =
+// (x, y, rho phi).
 #pragma once
 
 #include <optional>

@@ -61,7 +61,8 @@ ContactIndex::ContactIndex(const cspace::Model& model, const Bounds& bounds) : m
   // The centres of the parts' rigid deviations: the vertex centroids of the task's own rings (the
   // worlds' sim::SampleWorld turns each part about them).
   const io::TaskModel& task = model.task();
-  for (const auto& o : task.statics) static_centre_.push_back(bounds_.static_pivot.value_or(io::VertexCentroid(o.ring)));
+  for (const auto& o : task.statics)
+    static_centre_.push_back(bounds_.static_pivot.value_or(io::VertexCentroid(o.ring)));
   manipulated_centre_ = bounds_.manipulated_pivot.value_or(io::VertexCentroid(task.manipulated.ring));
   auto static_move = [&](int object, Vec2 p) { return bounds_.statics.VertexMm(Norm(p - static_centre_[object])); };
   auto manipulated_move = [&](Vec2 a) { return bounds_.manipulated.VertexMm(Norm(a - manipulated_centre_)); };
@@ -146,7 +147,8 @@ void ContactIndex::BuildGrid() {
     all.Add({b.xmin, b.ymin});
     all.Add({b.xmax, b.ymax});
   }
-  cell_mm_ = std::max({0.5 * object_radius_, kMinIndexCellMm, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
+  cell_mm_ =
+      std::max({0.5 * object_radius_, kMinIndexCellMm, (all.xmax - all.xmin) / 512, (all.ymax - all.ymin) / 512});
   x0_ = all.xmin;
   y0_ = all.ymin;
   nx_ = std::max(1, static_cast<int>(std::ceil((all.xmax - all.xmin) / cell_mm_)));
@@ -230,7 +232,8 @@ bool ContactIndex::Applicable(int contact, double cs, double sn) const {
 std::vector<int> ContactIndex::CompatibleContacts(const Configuration& c) const {
   std::vector<int> out;
   if (cells_.empty()) return out;
-  const int ix = static_cast<int>(std::floor((c.x - x0_) / cell_mm_)), iy = static_cast<int>(std::floor((c.y - y0_) / cell_mm_));
+  const int ix = static_cast<int>(std::floor((c.x - x0_) / cell_mm_)),
+            iy = static_cast<int>(std::floor((c.y - y0_) / cell_mm_));
   if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return out;
   const std::vector<int>& cell = cells_[static_cast<size_t>(iy) * nx_ + ix];
   if (cell.empty()) return out;
@@ -253,8 +256,8 @@ double ContactIndex::SharedMove(const std::vector<int>& ids) const {
   for (int k : ids) {
     const BasicContact& c = contacts_[k];
     one_m_vertex = one_m_vertex && !c.type_a && c.manipulated_feature == first.manipulated_feature;
-    one_s_vertex = one_s_vertex && c.type_a && c.static_object == first.static_object &&
-                   c.static_feature == first.static_feature;
+    one_s_vertex =
+        one_s_vertex && c.type_a && c.static_object == first.static_object && c.static_feature == first.static_feature;
     one_object = one_object && c.static_object == first.static_object;
   }
   double shared_m = one_m_vertex ? first.manipulated_move_mm : bounds_.manipulated.SharedMm();
@@ -268,7 +271,6 @@ double ContactIndex::SharedMove(const std::vector<int>& ids) const {
   return bounds_.eps_pr_mm + shared_m + shared_s;
 }
 
-
 bool ContactIndex::PairAboutPivot(const Configuration& c, int i, int j) const {
   // Both contacts touch one static object, whose shape the placement keeps: what matters is M's
   // pose relative to it. Its rotation relative to the observed one lies within
@@ -279,7 +281,8 @@ bool ContactIndex::PairAboutPivot(const Configuration& c, int i, int j) const {
   // step).
   const io::PartDeviation &st = bounds_.statics, &mp = bounds_.manipulated;
   const int object = contacts_[i].static_object;
-  const double turn_s = 2 * std::sin(std::min(st.theta_rad, M_PI) / 2), turn_m = 2 * std::sin(std::min(mp.theta_rad, M_PI) / 2);
+  const double turn_s = 2 * std::sin(std::min(st.theta_rad, M_PI) / 2),
+               turn_m = 2 * std::sin(std::min(mp.theta_rad, M_PI) / 2);
   const double near = bounds_.eps_pr_mm + mp.eps_mm + turn_m * Norm(manipulated_centre_) + st.eps_mm;
   const double shared = near + turn_s * (Norm(Vec2{c.x, c.y} - static_centre_[object]) + near);
   const double span = bounds_.eps_phir_rad + mp.theta_rad + st.theta_rad;
@@ -317,7 +320,8 @@ bool ContactIndex::PairIdentification(const Configuration& c, int i, int j) cons
   return CapsulesMeet(sets, kCompatibleSlackMm);
 }
 
-std::vector<Situation> ContactIndex::CompatibleTriples(const Configuration& c, const std::vector<Situation>& pairs) const {
+std::vector<Situation> ContactIndex::CompatibleTriples(const Configuration& c,
+                                                       const std::vector<Situation>& pairs) const {
   std::set<std::pair<int, int>> have;
   std::vector<int> members;
   for (const Situation& s : pairs)

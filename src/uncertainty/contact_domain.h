@@ -35,12 +35,12 @@ struct Configuration {
 
 // A basic contact of the model, with what the uncertainty tests need.
 struct BasicContact {
-  int id = -1;               // index into cspace::Model::contacts()
-  bool type_a = false;       // static vertex on manipulated edge (else type B)
+  int id = -1;          // index into cspace::Model::contacts()
+  bool type_a = false;  // static vertex on manipulated edge (else type B)
   int static_object = -1;
-  int static_feature = -1;   // simplified index: vertex (A) or edge (B)
+  int static_feature = -1;       // simplified index: vertex (A) or edge (B)
   int manipulated_feature = -1;  // simplified index: edge (A) or vertex (B)
-  double lever_mm = 0;       // largest distance from the reference point to the manipulated feature
+  double lever_mm = 0;           // largest distance from the reference point to the manipulated feature
   // The largest move of the touching features in a world of the declaration (io::PartDeviation):
   // the static vertex or edge (its end vertices), the manipulated vertex or edge, mm.
   double static_move_mm = 0, manipulated_move_mm = 0;
@@ -49,7 +49,7 @@ struct BasicContact {
   // edges at the touching vertex, which must stay outside the touched edge.
   cspace::Vec2 vertex_edge_dir[2];
   double vertex_edge_len[2] = {0, 0};
-  std::string label;         // "B m2/s0e5" / "A s0v3/m1" (the task's indices)
+  std::string label;  // "B m2/s0e5" / "A s0v3/m1" (the task's indices)
 };
 
 // A contact situation: one or two basic contacts (indices into ContactIndex::contacts()), sorted.
@@ -86,8 +86,7 @@ class ContactIndex {
   // compatible with c, singles first then pairs, each sorted. `nominal` (contact-space arcs): the
   // situation c nominally is in, and every situation within it, left out (thesis: "without taking
   // into account the contact situations where c is involved").
-  std::vector<Situation> CompatibleConfiguration(const Configuration& c,
-                                                 const std::vector<int>& nominal = {}) const;
+  std::vector<Situation> CompatibleConfiguration(const Configuration& c, const std::vector<int>& nominal = {}) const;
 
   // The basic contacts compatible with c alone (the singles of CompatibleConfiguration).
   std::vector<int> CompatibleContacts(const Configuration& c) const;

@@ -26,7 +26,8 @@ TEST(CapsulesMeet, AgreesWithADenseGrid) {
     sets.push_back({{u(rng) / 3, u(rng) / 3}, {}, ur(rng)});
     sets[0].b = sets[0].a;
     for (int k = 0; k < 2; ++k) sets.push_back({{u(rng), u(rng)}, {u(rng), u(rng)}, ur(rng) / 2});
-    if (t % 5 == 0) sets[2].b = {sets[2].a.x + (sets[1].b.x - sets[1].a.x), sets[2].a.y + (sets[1].b.y - sets[1].a.y)};  // parallel
+    if (t % 5 == 0)
+      sets[2].b = {sets[2].a.x + (sets[1].b.x - sets[1].a.x), sets[2].a.y + (sets[1].b.y - sets[1].a.y)};  // parallel
     bool fast = CapsulesMeet(sets, 1e-9);
     // Grid: a point within all sets shrunk by h proves "meet"; none within all sets widened by h
     // proves "apart". In between the grid cannot tell: skipped.
@@ -102,13 +103,15 @@ void CheckOuterBound(const std::string& sample, uint32_t seed, int worlds) {
       double s = u01(rng);
       Vec2 p = p0 + s * (p1 - p0);
       // Touching within the contact-goal tolerances (io/task.h): a real contact, up to rounding.
-      if (io::CheckPlacement(real, {p.x, p.y, phi}, /*contact_goal=*/true).state != io::PlacementCheck::State::kTouching) continue;
+      if (io::CheckPlacement(real, {p.x, p.y, phi}, /*contact_goal=*/true).state !=
+          io::PlacementCheck::State::kTouching)
+        continue;
       // The contact occurs in this world at (p, phi); the robot observes within its bounds.
       double a = 2 * M_PI * u01(rng), r = task.eps_pr_mm * std::sqrt(u01(rng));
       Configuration c_o = {p.x + r * std::cos(a), p.y + r * std::sin(a), phi + task.eps_phir_rad * (2 * u01(rng) - 1)};
       std::vector<int> compatible = index.CompatibleContacts(c_o);
-      EXPECT_TRUE(std::count(compatible.begin(), compatible.end(), k)) << sample << " world " << w << " contact "
-                                                                       << index.contacts()[k].label;
+      EXPECT_TRUE(std::count(compatible.begin(), compatible.end(), k))
+          << sample << " world " << w << " contact " << index.contacts()[k].label;
       ++checked;
     }
   }

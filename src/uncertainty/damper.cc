@@ -53,7 +53,8 @@ bool TryModes(const std::vector<DamperContact>& cs, const std::vector<ContactMod
   for (size_t i = 0; i < cs.size(); ++i) {
     const DamperContact& c = cs[i];
     switch (modes[i]) {
-      case ContactMode::kLeave: break;
+      case ContactMode::kLeave:
+        break;
       case ContactMode::kSlidePositive:
       case ContactMode::kSlideNegative: {
         double s = modes[i] == ContactMode::kSlidePositive ? 1 : -1;
@@ -118,10 +119,14 @@ bool TryModes(const std::vector<DamperContact>& cs, const std::vector<ContactMod
 
 std::string ContactModeName(ContactMode m) {
   switch (m) {
-    case ContactMode::kLeave: return "leave";
-    case ContactMode::kSlidePositive: return "slide+";
-    case ContactMode::kSlideNegative: return "slide-";
-    case ContactMode::kStick: return "stick";
+    case ContactMode::kLeave:
+      return "leave";
+    case ContactMode::kSlidePositive:
+      return "slide+";
+    case ContactMode::kSlideNegative:
+      return "slide-";
+    case ContactMode::kStick:
+      return "stick";
   }
   return "?";
 }
@@ -131,7 +136,8 @@ std::string DamperSolution::Describe() const {
   if (modes.size() == 1) return modes[0] == ContactMode::kStick ? "stick (pivot)" : ContactModeName(modes[0]);
   bool l0 = modes[0] == ContactMode::kLeave, l1 = modes[1] == ContactMode::kLeave;
   if (l0 && l1) return "leave both";
-  if (!l0 && !l1) return "slide along the C-edge (" + ContactModeName(modes[0]) + ", " + ContactModeName(modes[1]) + ")";
+  if (!l0 && !l1)
+    return "slide along the C-edge (" + ContactModeName(modes[0]) + ", " + ContactModeName(modes[1]) + ")";
   int kept = l0 ? 1 : 0;
   return "break contact " + std::to_string(l0 ? 1 : 2) + ", " +
          (modes[kept] == ContactMode::kStick ? std::string("stick (pivot)") : ContactModeName(modes[kept])) +

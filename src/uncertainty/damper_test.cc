@@ -30,10 +30,17 @@ void CheckPhysics(const std::vector<DamperContact>& cs, const Vec3& v_c, const V
     EXPECT_GE(D(c.N, s.velocity), -tol) << where << " contact " << i << " penetrates";
     // Decompose R in (N, T, N x T): the last component must vanish.
     Vec3 R = s.reactions[i];
-    Vec3 nxt = {c.N[1] * c.T[2] - c.N[2] * c.T[1], c.N[2] * c.T[0] - c.N[0] * c.T[2], c.N[0] * c.T[1] - c.N[1] * c.T[0]};
+    Vec3 nxt = {c.N[1] * c.T[2] - c.N[2] * c.T[1], c.N[2] * c.T[0] - c.N[0] * c.T[2],
+                c.N[0] * c.T[1] - c.N[1] * c.T[0]};
     double det = D(nxt, nxt);
-    double ln = D({c.T[1] * nxt[2] - c.T[2] * nxt[1], c.T[2] * nxt[0] - c.T[0] * nxt[2], c.T[0] * nxt[1] - c.T[1] * nxt[0]}, R) / det;
-    double lt = D({nxt[1] * c.N[2] - nxt[2] * c.N[1], nxt[2] * c.N[0] - nxt[0] * c.N[2], nxt[0] * c.N[1] - nxt[1] * c.N[0]}, R) / det;
+    double ln =
+        D({c.T[1] * nxt[2] - c.T[2] * nxt[1], c.T[2] * nxt[0] - c.T[0] * nxt[2], c.T[0] * nxt[1] - c.T[1] * nxt[0]},
+          R) /
+        det;
+    double lt =
+        D({nxt[1] * c.N[2] - nxt[2] * c.N[1], nxt[2] * c.N[0] - nxt[0] * c.N[2], nxt[0] * c.N[1] - nxt[1] * c.N[0]},
+          R) /
+        det;
     double lz = D(nxt, R) / det;
     EXPECT_NEAR(lz, 0, tol) << where;
     EXPECT_GE(ln, -tol) << where;
@@ -115,8 +122,10 @@ TEST(ClassifyCommand, SensesHoldForSampledDeviations) {
       ContactMode expect = m.leaves > 0 ? ContactMode::kLeave : m.mode;
       EXPECT_EQ(sol[0].modes[0], expect) << "case " << t << " sample " << s;
       double w = sol[0].velocity[2];
-      if (m.rotation_zero) EXPECT_NEAR(w, 0, 1e-12);
-      else EXPECT_EQ(w > 0 ? 1 : -1, m.rotation) << "case " << t << " sample " << s << " w " << w;
+      if (m.rotation_zero)
+        EXPECT_NEAR(w, 0, 1e-12);
+      else
+        EXPECT_EQ(w > 0 ? 1 : -1, m.rotation) << "case " << t << " sample " << s << " w " << w;
     }
   }
   EXPECT_GT(decided, 300);

@@ -162,8 +162,8 @@ ForceDomain SensedForceDomain(const ForceDomain& raw, const Bounds& bounds) {
   for (const Vec3& g : raw.generators) {
     double s = bounds.desired_force_n / Norm3(g);
     for (int corner = 0; corner < 8; ++corner)
-      out.generators.push_back({s * g[0] + (corner & 1 ? ef : -ef), s * g[1] + (corner & 2 ? ef : -ef),
-                                s * g[2] + (corner & 4 ? et : -et)});
+      out.generators.push_back(
+          {s * g[0] + (corner & 1 ? ef : -ef), s * g[1] + (corner & 2 ? ef : -ef), s * g[2] + (corner & 4 ? et : -et)});
   }
   return out;
 }

@@ -27,10 +27,10 @@
 namespace fmp::uncertainty {
 
 struct ForceRange {
-  double theta0 = 0;     // direction of the nominal contact normal (the reaction on M), rad
-  double dtheta = 0;     // how far the normal can turn, rad
-  cspace::Vec2 r0;       // nominal contact point relative to the reference point, mm
-  double r_slack = 0;    // radius of the disk of contact points about r0, mm
+  double theta0 = 0;   // direction of the nominal contact normal (the reaction on M), rad
+  double dtheta = 0;   // how far the normal can turn, rad
+  cspace::Vec2 r0;     // nominal contact point relative to the reference point, mm
+  double r_slack = 0;  // radius of the disk of contact points about r0, mm
 };
 
 ForceRange ForceRangeOf(const ContactIndex& index, int contact, const Configuration& c_o);

@@ -122,7 +122,7 @@ TEST(ConesIntersect, AgreesWithBruteForceOnRandomCones) {
     }
   }
   EXPECT_LT(borderline, kCases / 100);
-  EXPECT_GT(meet, kCases / 10);           // both answers are exercised
+  EXPECT_GT(meet, kCases / 10);  // both answers are exercised
   EXPECT_LT(meet, kCases - kCases / 10);
   EXPECT_EQ(agree, kCases - borderline);
 }

@@ -14,12 +14,12 @@ namespace fmp::uncertainty {
 using Vec3 = std::array<double, 3>;  // (f_x N, f_y N, tau / rho N) or a velocity in q
 
 struct ContactFrame {
-  cspace::Vec2 point;      // contact point, world frame, mm
-  cspace::Vec2 r;          // contact point relative to the reference point, world frame, mm
-  cspace::Vec2 normal;     // unit normal of the reaction on the manipulated object
-  cspace::Vec2 tangent;    // unit tangent: normal turned +90 degrees
-  Vec3 N;                  // generalized normal (n, (r x n) / rho): the C-face normal
-  Vec3 T;                  // generalized tangent (t, (r x t) / rho)
+  cspace::Vec2 point;    // contact point, world frame, mm
+  cspace::Vec2 r;        // contact point relative to the reference point, world frame, mm
+  cspace::Vec2 normal;   // unit normal of the reaction on the manipulated object
+  cspace::Vec2 tangent;  // unit tangent: normal turned +90 degrees
+  Vec3 N;                // generalized normal (n, (r x n) / rho): the C-face normal
+  Vec3 T;                // generalized tangent (t, (r x t) / rho)
 };
 
 // The frame of a type A or type B contact at configuration (p, phi), assumed to hold there.

@@ -148,8 +148,8 @@ struct Collector {
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(p.R[k].lo) || !std::isfinite(p.R[k].hi)) return void(failed = true);
     for (int corner = 0; corner < 8; ++corner)
-      corners.push_back({corner & 1 ? p.R[0].hi : p.R[0].lo, corner & 2 ? p.R[1].hi : p.R[1].lo,
-                         corner & 4 ? p.R[2].hi : p.R[2].lo});
+      corners.push_back(
+          {corner & 1 ? p.R[0].hi : p.R[0].lo, corner & 2 ? p.R[1].hi : p.R[1].lo, corner & 4 ? p.R[2].hi : p.R[2].lo});
   }
 };
 
@@ -346,7 +346,8 @@ ForceDomain ReactionConeUnder(const std::vector<ForceRange>& contacts, const Vec
   return out;
 }
 
-ForceDomain GeneralizedForceDomainUnder(const std::vector<ForceRange>& contacts, const Vec3& v_t, const Bounds& bounds) {
+ForceDomain GeneralizedForceDomainUnder(const std::vector<ForceRange>& contacts, const Vec3& v_t,
+                                        const Bounds& bounds) {
   bool refined = false;
   ForceDomain out = SensedForceDomain(ReactionConeUnder(contacts, v_t, bounds, &refined), bounds);
   out.under_command = refined;

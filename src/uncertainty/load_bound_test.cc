@@ -57,8 +57,8 @@ World SampleWorld(const std::vector<ForceRange>& ranges, const Bounds& b, std::m
   for (const ForceRange& f : ranges) {
     const double th = f.theta0 + f.dtheta * (2 * u01(rng) - 1);
     const double ang = 2 * M_PI * u01(rng), rad = f.r_slack * std::sqrt(u01(rng));
-    w.contacts.push_back(ContactAt(th, {f.r0.x + rad * std::cos(ang), f.r0.y + rad * std::sin(ang)}, mu,
-                                   b.rho_mm_per_rad));
+    w.contacts.push_back(
+        ContactAt(th, {f.r0.x + rad * std::cos(ang), f.r0.y + rad * std::sin(ang)}, mu, b.rho_mm_per_rad));
   }
   return w;
 }
@@ -104,8 +104,8 @@ TEST(ReactionConeUnder, HoldsEveryReactionOfSampledWorlds) {
     }
   }
   EXPECT_GT(checked, 4000);
-  EXPECT_GT(reduced, 100);  // the reduction is exercised
-  EXPECT_GT(impossible, 10);   // and so is "no world loads it"
+  EXPECT_GT(reduced, 100);    // the reduction is exercised
+  EXPECT_GT(impossible, 10);  // and so is "no world loads it"
 }
 
 // A block (reference point at its centre) flat on the floor, its bottom-left vertex at the wall,

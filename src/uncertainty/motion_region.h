@@ -26,19 +26,21 @@ namespace fmp::uncertainty {
 
 // +1, -1, or 0: the sense may be either (the command is in the band).
 struct MotionRegion {
-  int leaves = 0;     // +1 leaves the contact, -1 presses into it, 0 in D_pi_t
+  int leaves = 0;  // +1 leaves the contact, -1 presses into it, 0 in D_pi_t
   // When pressing (also in D_pi_t, for the worlds in which it presses): the resulting contact mode,
   // known unless the command is in D_pi_f.
   bool mode_known = false;
   ContactMode mode = ContactMode::kLeave;
-  int rotation = 0;   // sense of the resulting rotation rate; 0 in D_pi_r0 (or exactly zero, see below)
+  int rotation = 0;  // sense of the resulting rotation rate; 0 in D_pi_r0 (or exactly zero, see below)
   // The resulting rotation is zero for every deviation (leaving, or the orientation held, with v_t a
   // pure translation).
   bool rotation_zero = false;
   // In D_pi_t, both outcomes benign: it leaves (M moves along v_t), or it presses and slides with
   // one sense and one sense of rotation for every deviation (the revised reading of
   // Compliant-Configuration, docs/EVALUATION.md).
-  bool in_pi_t_benign() const { return leaves == 0 && mode_known && mode != ContactMode::kStick && (rotation != 0 || rotation_zero); }
+  bool in_pi_t_benign() const {
+    return leaves == 0 && mode_known && mode != ContactMode::kStick && (rotation != 0 || rotation_zero);
+  }
 
   bool in_pi_t() const { return leaves == 0; }
   bool in_pi_f() const { return leaves < 0 && !mode_known; }

@@ -10,7 +10,6 @@ namespace fmp::uncertainty {
 // radius plus this slack (mm): the rounding of placing a polygon in double precision.
 constexpr double kCompatibleSlackMm = 1e-9;
 
-
 // A sign test on a quantity of size S (a dot product of unit-scale vectors, the bound of an
 // interval) counts as zero within kSignTolerance * (1 + S): such a value is "either sign" and
 // puts a command in its border's band.
