@@ -11,6 +11,7 @@ packages=(
   cmake make g++ pkg-config python3
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libprotobuf-dev protobuf-compiler python3-protobuf
+  libmimalloc-dev
   capnproto libcapnp-dev
   libssl-dev
   googletest libgtest-dev libgmock-dev

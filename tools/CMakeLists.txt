@@ -26,3 +26,8 @@ foreach(entry ${FMP_TOOLS})
   target_link_libraries(${tool} PRIVATE ${libs})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
+# cspace-build's exact free slices (CGAL's Boolean set operations and lazy exact numbers) allocate
+# and free millions of small records; with mimalloc in place of glibc's malloc the build takes
+# about a fifth less CPU, with the same decomposition (docs/BENCHMARKS.md, "cspace-build on task
+# families"). Linked by name, so that it replaces malloc for the whole process.
+target_link_libraries(cspace-build PRIVATE mimalloc)
