@@ -24,8 +24,12 @@ option(FMP_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev, libompl-de
 find_package(Protobuf 3.21 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-# mimalloc (libmimalloc-dev) replaces malloc in cspace-build (tools/CMakeLists.txt).
-find_package(mimalloc 2.0 REQUIRED)
+# mimalloc (libmimalloc-dev) replaces malloc in cspace-build (tools/CMakeLists.txt); off under the
+# sanitizers (`make sanitize`), whose own allocator must see every allocation.
+option(FMP_MIMALLOC "Link cspace-build with mimalloc" ON)
+if(FMP_MIMALLOC)
+  find_package(mimalloc 2.0 REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -30,4 +30,6 @@ endforeach()
 # and free millions of small records; with mimalloc in place of glibc's malloc the build takes
 # about a fifth less CPU, with the same decomposition (docs/BENCHMARKS.md, "cspace-build on task
 # families"). Linked by name, so that it replaces malloc for the whole process.
-target_link_libraries(cspace-build PRIVATE mimalloc)
+if(FMP_MIMALLOC)
+  target_link_libraries(cspace-build PRIVATE mimalloc)
+endif()
