@@ -267,7 +267,9 @@ bool Trial::FollowMotion(int i) {
       continue;
     }
     // Nor is a contact the force does not tell (two at once, or the torque within its noise): the
-    // damper complies with whatever it is, as the label promises, and the motion goes on.
+    // damper complies with whatever it is and the motion goes on (on a COMPLIANT arc, as its label
+    // promises; on an AMBIGUOUS one as well, the trial's outcome then tells whether it held). The
+    // jam, force and period limits still end a motion the contact stops.
     if (t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT && t.contact < 0 &&
         original->kept_contacts_size() == 0)
       t.verdict = V::kContinue;
