@@ -30,6 +30,14 @@ double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
   return Norm(p - (a + t * ab));
 }
 
+double PointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b) {
+  Vec2 ab = b - a;
+  double len2 = Dot(ab, ab);
+  double t = len2 > 0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  const Vec2 e = p - (a + t * ab);
+  return Dot(e, e);
+}
+
 namespace {
 bool ProperCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   double d1 = Cross(b - a, c - a), d2 = Cross(b - a, d - a);

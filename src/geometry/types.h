@@ -64,6 +64,9 @@ BBox BoundingBox(const Ring& ring);
 // Distance between two segments, and between the boundaries of two rings (the clearance of two
 // disjoint polygons). Double precision: a measurement, never a decision.
 double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b);
+// Its square, without the square root (a distance compared with a bound: the square compared with
+// the bound's square; std::hypot, which Norm uses, costs several times a multiply-add).
+double PointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b);
 double SegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 double BoundaryDistance(const Ring& a, const Ring& b);
 

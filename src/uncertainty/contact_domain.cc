@@ -387,7 +387,12 @@ std::vector<Situation> ContactIndex::CompatibleConfiguration(const Configuration
 
 namespace {
 
-double DistToSet(const Capsule& s, Vec2 p) { return geometry::PointSegmentDistance(p, s.a, s.b); }
+// Whether p lies within the capsule widened by slack_mm (squared distances: the test runs for
+// every candidate point of every pair of boundaries).
+bool WithinSet(const Capsule& s, Vec2 p, double slack_mm) {
+  const double r = s.r + slack_mm;
+  return geometry::PointSegmentDistanceSquared(p, s.a, s.b) <= r * r;
+}
 
 struct Line {
   Vec2 p, d;  // point, unit direction
@@ -456,7 +461,7 @@ bool Intersect(const Circle& a, const Circle& b, F&& try_point) {
 bool CapsulesMeet(const std::vector<Capsule>& sets, double slack_mm) {
   auto inside_all = [&](Vec2 p) {
     for (const Capsule& s : sets)
-      if (DistToSet(s, p) > s.r + slack_mm) return false;
+      if (!WithinSet(s, p, slack_mm)) return false;
     return true;
   };
   // A generic direction: the point of the intersection lowest along it has one or two active sets;
