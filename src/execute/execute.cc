@@ -46,9 +46,6 @@ Sensing ExecuteMotion(sim::TrialRobot& robot, const sim::PeriodCommand& command)
   return s;
 }
 
-// The damping the commands give the force controller (B's diagonal in q, N*s/mm).
-std::array<double, 3> CommandsDamping(const fmp::v1::Commands& c) { return {c.damping(0), c.damping(1), c.damping(2)}; }
-
 fmp::v1::Configuration ConfigurationOf(const geometry::Pose& p) {
   fmp::v1::Configuration c;
   c.set_x(p.x), c.set_y(p.y), c.set_phi_rad(p.phi_rad);
