@@ -83,8 +83,9 @@ TEST(LocateTest, ConfigurationOnASlabBoundaryIsInTheCellsOfBothSlabs) {
   // Every prism of those slabs whose non-flat section holds the point is listed.
   for (int s : slabs)
     for (int prism : cs.slabs(s).prisms())
-      if (InOrOnTriangle(index.sections().PrismAt(prism, 0), {0, 20}, 0))
+      if (InOrOnTriangle(index.sections().PrismAt(prism, 0), {0, 20}, 0)) {
         EXPECT_NE(std::find(loc.prisms.begin(), loc.prisms.end(), prism), loc.prisms.end()) << "prism " << prism;
+      }
 }
 
 TEST(LocateTest, ConfigurationInsideOnePrismIsInThatPrismOnly) {

@@ -322,8 +322,9 @@ TEST(Properties, GrowingAnUncertaintyKeepsSituationsAndAmbiguity) {
           for (const SituationVerdict& r : b.situations) kept |= r.situation == s.situation;
           EXPECT_TRUE(kept) << "task " << t << " parameter " << which << " lost " << SituationLabel(small, s.situation);
         }
-        if (a.label == Label::kAmbiguous)
+        if (a.label == Label::kAmbiguous) {
           EXPECT_EQ(b.label, Label::kAmbiguous) << "task " << t << " parameter " << which;
+        }
         ++compared;
       }
     }

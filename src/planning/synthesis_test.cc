@@ -91,7 +91,9 @@ void ExpectStoryConsistent(const Synthesized& s) {
   if (plan.patches_size() == 0 || plan.flag() == fmp::v1::PLAN_FLAG_NON_GUARANTEED) {
     bool any_accepted = false;
     for (const auto& p : plan.patches()) any_accepted |= p.accepted();
-    if (!any_accepted) EXPECT_EQ(ambiguous, min_cf);
+    if (!any_accepted) {
+      EXPECT_EQ(ambiguous, min_cf);
+    }
   }
 }
 

@@ -41,8 +41,12 @@ TEST(CapsulesMeet, AgreesWithADenseGrid) {
         in_shrunk |= worst <= -h;
         in_widened |= worst <= h;
       }
-    if (in_shrunk) EXPECT_TRUE(fast) << "case " << t;
-    if (!in_widened) EXPECT_FALSE(fast) << "case " << t;
+    if (in_shrunk) {
+      EXPECT_TRUE(fast) << "case " << t;
+    }
+    if (!in_widened) {
+      EXPECT_FALSE(fast) << "case " << t;
+    }
     disagree += in_shrunk != in_widened;
     meet += fast;
   }
@@ -160,7 +164,9 @@ void CheckPairOuterBound(const std::string& sample, uint32_t seed, int worlds, b
     }
   }
   EXPECT_GT(checked, worlds) << sample;
-  if (expect_shared) EXPECT_GT(shared, 0) << sample;  // pairs with a shared vertex were among them
+  if (expect_shared) {
+    EXPECT_GT(shared, 0) << sample;
+  }  // pairs with a shared vertex were among them
 }
 
 // Placement worlds keep the hole's shape: the peg never reaches into a corner with one vertex at two

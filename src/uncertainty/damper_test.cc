@@ -45,9 +45,13 @@ void CheckPhysics(const std::vector<DamperContact>& cs, const Vec3& v_c, const V
     EXPECT_NEAR(lz, 0, tol) << where;
     EXPECT_GE(ln, -tol) << where;
     EXPECT_LE(std::fabs(lt), c.mu * ln + tol) << where << " outside the friction cone";
-    if (ln > tol) EXPECT_NEAR(D(c.N, s.velocity), 0, tol) << where << " separates while pushed";
+    if (ln > tol) {
+      EXPECT_NEAR(D(c.N, s.velocity), 0, tol) << where << " separates while pushed";
+    }
     double slip = D(c.T, s.velocity);
-    if (ln > tol && std::fabs(slip) > 1e-6) EXPECT_NEAR(lt, -(slip > 0 ? 1 : -1) * c.mu * ln, 1e-6 * (1 + ln)) << where;
+    if (ln > tol && std::fabs(slip) > 1e-6) {
+      EXPECT_NEAR(lt, -(slip > 0 ? 1 : -1) * c.mu * ln, 1e-6 * (1 + ln)) << where;
+    }
   }
 }
 
@@ -149,8 +153,12 @@ TEST(ClassifyCommand, BandsGrowWithTheBounds) {
     wf.dtheta *= 2;
     wf.r_slack *= 2;
     MotionRegion big = ClassifyCommand(wf, v, wb);
-    if (small.in_pi_t()) EXPECT_TRUE(big.in_pi_t()) << t;
-    if (small.in_pi_f()) EXPECT_TRUE(big.in_pi_t() || big.in_pi_f()) << t;
+    if (small.in_pi_t()) {
+      EXPECT_TRUE(big.in_pi_t()) << t;
+    }
+    if (small.in_pi_f()) {
+      EXPECT_TRUE(big.in_pi_t() || big.in_pi_f()) << t;
+    }
     if (!big.in_pi_t() && !big.in_pi_f() && !big.in_pi_r0()) {
       EXPECT_EQ(big.leaves, small.leaves) << t;
       EXPECT_EQ(big.mode, small.mode) << t;
