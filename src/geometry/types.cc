@@ -23,18 +23,20 @@ BBox BoundingBox(const Ring& ring) {
   return b;
 }
 
-double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+namespace {
+// The point of segment [a, b] nearest p.
+Vec2 NearestOnSegment(Vec2 p, Vec2 a, Vec2 b) {
   Vec2 ab = b - a;
   double len2 = Dot(ab, ab);
   double t = len2 > 0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return Norm(p - (a + t * ab));
+  return a + t * ab;
 }
+}  // namespace
+
+double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) { return Norm(p - NearestOnSegment(p, a, b)); }
 
 double PointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b) {
-  Vec2 ab = b - a;
-  double len2 = Dot(ab, ab);
-  double t = len2 > 0 ? std::clamp(Dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  const Vec2 e = p - (a + t * ab);
+  const Vec2 e = p - NearestOnSegment(p, a, b);
   return Dot(e, e);
 }
 
