@@ -92,13 +92,14 @@ fmp::v1::Plan ConfirmedPathSynthesis(const io::TaskModel& task, const cspace::CS
     if (stage) stage(s);
   };
   std::vector<std::string> rejected;
+  planning::EvaluationCache verdicts;  // every round's Arc-Evaluations, each arc once
   // The best confirmed plan so far (most judged worlds succeeded; the earliest among equals): the
   // answer when every round fails somewhere.
   std::optional<fmp::v1::Plan> best;
   for (int round = 1;; ++round) {
     tell(round == 1 ? "Path-Synthesis (Find-Path, Arc-Evaluation, Find-Patches)"
                     : "Path-Synthesis again, round " + std::to_string(round));
-    fmp::v1::Plan plan = planning::PathSynthesis(task, index, graph, ev, synthesis, stats);
+    fmp::v1::Plan plan = planning::PathSynthesis(task, index, graph, ev, synthesis, stats, &verdicts);
     const bool promised = plan.flag() == fmp::v1::PLAN_FLAG_FREE || plan.flag() == fmp::v1::PLAN_FLAG_GUARANTEED;
     if (options.worlds <= 0 || !promised) return plan;
     tell("confirming the plan in sampled worlds");
@@ -116,7 +117,7 @@ fmp::v1::Plan ConfirmedPathSynthesis(const io::TaskModel& task, const cspace::CS
       planning::SynthesisOptions plain = synthesis;
       plain.patch_candidates = 0;
       tell("Path-Synthesis without patches");
-      fmp::v1::Plan unpatched = planning::PathSynthesis(task, index, graph, ev, plain, stats);
+      fmp::v1::Plan unpatched = planning::PathSynthesis(task, index, graph, ev, plain, stats, &verdicts);
       tell("confirming the plan in sampled worlds");
       const fmp::v1::Confirmation u = ConfirmPlan(unpatched, task_path, options, /*any_flag=*/true);
       if (u.judged() > 0 && u.successes() > best->confirmation().successes()) {

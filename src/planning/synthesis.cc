@@ -160,8 +160,10 @@ void RecordRemoved(const PlanArc& arc, int a, fmp::v1::Iteration* it) {
 class Synthesis {
  public:
   Synthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-            const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats)
-      : stats_(stats),
+            const Evaluator* ev, const SynthesisOptions& options, fmp::v1::Plan* plan, SynthesisStats* stats,
+            EvaluationCache* cache = nullptr)
+      : evaluated_(cache ? *cache : own_evaluated_),
+        stats_(stats),
         task_(task),
         index_(index),
         cs_(index.cspace()),
@@ -237,6 +239,8 @@ class Synthesis {
   std::string NonFeasibleExplanation(const std::vector<Anchor>& starts, const std::vector<Anchor>& goals) const;
   std::string UnlearnedGoalExplanation() const;
 
+  EvaluationCache own_evaluated_;  // when the caller shares none
+  EvaluationCache& evaluated_;
   SynthesisStats own_stats_;
   SynthesisStats* stats_;
   const io::TaskModel& task_;
@@ -252,7 +256,6 @@ class Synthesis {
   fmp::v1::Plan* plan_;
   double rho_;
   EvaluationBudget budget_;
-  std::map<std::string, PlanArc> evaluated_;
   // For an initial or goal configuration in contact: contact arcs between it and the Cc-nodes of
   // its C-items (empty for one in free space), so that a patch can start or end there in contact.
   std::vector<Endpoint> contact_initial_, contact_goal_;  // Arc-Evaluation is deterministic: each arc once
@@ -1220,9 +1223,10 @@ std::string RejectionKey(const fmp::v1::PlanArc& arc) {
 }
 
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-                            const Evaluator& ev, const SynthesisOptions& options, SynthesisStats* stats) {
+                            const Evaluator& ev, const SynthesisOptions& options, SynthesisStats* stats,
+                            EvaluationCache* cache) {
   fmp::v1::Plan plan;
-  Synthesis(task, index, graph, &ev, options, &plan, stats).Run();
+  Synthesis(task, index, graph, &ev, options, &plan, stats, cache).Run();
   io::RequireFinite(plan, "plan-synth", task.path);
   return plan;
 }

@@ -16,6 +16,7 @@
 // every patch tried, so that ExplainPlan can tell the story.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "cspace/query.h"
@@ -60,10 +61,19 @@ struct SynthesisStats {
   double work = 0;          // their configurations, each once per compatible situation (ArcVerdict::work)
 };
 
+// Arc-Evaluation's verdicts by arc (the plan arc as the search makes it, serialised). One cache
+// may serve the syntheses of one task with one Evaluator: the confirmation's rounds differ only in
+// the arcs they reject, and a rejection is looked up before the cache, so over all rounds each arc
+// is evaluated once. A verdict taken from the cache costs nothing of the round's
+// max_configurations budget.
+using EvaluationCache = std::map<std::string, fmp::v1::PlanArc>;
+
 // Path-Synthesis(c_i, c_g), thesis 4.3.2, with every arc evaluated by `ev` (Arc-Evaluation,
-// 4.3.1). No header (the tool adds it).
+// 4.3.1), through `cache` when given (else a cache of this synthesis alone). No header (the tool
+// adds it).
 fmp::v1::Plan PathSynthesis(const io::TaskModel& task, const cspace::CSpaceIndex& index, const fmp::v1::Graph& graph,
-                            const Evaluator& ev, const SynthesisOptions& options = {}, SynthesisStats* stats = nullptr);
+                            const Evaluator& ev, const SynthesisOptions& options = {}, SynthesisStats* stats = nullptr,
+                            EvaluationCache* cache = nullptr);
 
 // The nominal plan (no uncertainty evaluation): the minimum-cost free path, flag FREE with its
 // arcs labelled UNEVALUATED, or NON_FEASIBLE with an explanation.
