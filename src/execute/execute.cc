@@ -135,6 +135,8 @@ class Trial {
   std::deque<graph::Config> real_;    // the last kGoalStopPeriods + 1 real ones (the truth; judging only)
   std::deque<double> asked_;          // |v| T (q, mm) commanded in the last kBlockedPeriods periods
   bool failed_ = false;
+  // The last motion, into a contact goal, stopped blocked (Jammed): the trial is judged there.
+  bool blocked_ = false;
   std::shared_ptr<Error> robot_error_;
 };
 
@@ -431,7 +433,14 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
   if (s_.truth.contact_force_n > ex_.limits().max_force_n)
     return Fail(fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE, i, "contact force " + Num(s_.truth.contact_force_n) + " N");
   if (LeftWorkspace()) return Fail(fmp::v1::TRIAL_OUTCOME_LEFT_WORKSPACE, i, "");
-  if (Jammed(i)) return Fail(fmp::v1::TRIAL_OUTCOME_JAMMED, i, "");
+  if (Jammed(i)) {
+    // Into a contact goal a jam is where the robot stops: blocked, M may be seated (the judge says).
+    if (i + 1 == f_.commands().motions_size() && world_.goal_in_contact) {
+      blocked_ = true;
+      return false;
+    }
+    return Fail(fmp::v1::TRIAL_OUTCOME_JAMMED, i, "");
+  }
   return true;
 }
 
@@ -539,13 +548,16 @@ void Trial::Judge() {
   const bool within = mm <= ex_.limits().goal_tolerance_mm && rad <= ex_.limits().goal_tolerance_rad;
   if (world_.goal_in_contact) {
     // Seated: at rest (a part still turning on its way is not), touching every goal edge, and where
-    // the world's goal is carried rigidly, within the tolerance of it (DESIGN.md section 6).
+    // the world's goal is carried rigidly, within the tolerance of it (DESIGN.md section 6). A
+    // motion into the goal that stopped blocked and left M unseated is a jam.
+    const auto outcome = blocked_ ? fmp::v1::TRIAL_OUTCOME_JAMMED : fmp::v1::TRIAL_OUTCOME_OFF_GOAL;
+    const std::string blocked = blocked_ ? "blocked, " : "";
     if (!Stopped(real_, f_.commands().motions(last))) {
-      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not at rest at the contact goal (" + where + ")");
+      Fail(outcome, last, blocked + "not at rest at the contact goal (" + where + ")");
     } else if (!s_.truth.goal_contacts_held) {
-      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "not touching every edge of the contact goal (" + where + ")");
+      Fail(outcome, last, blocked + "not touching every edge of the contact goal (" + where + ")");
     } else if (world_.goal_carried && !within) {
-      Fail(fmp::v1::TRIAL_OUTCOME_OFF_GOAL, last, "touching every goal edge, but " + where);
+      Fail(outcome, last, blocked + "touching every goal edge, but " + where);
     } else {
       sum.set_outcome(fmp::v1::TRIAL_OUTCOME_SUCCESS);
     }

@@ -81,6 +81,22 @@ bool ConeEdgeDips(const cspace::Model& model, const std::vector<int>& kept, cons
 
 using planning::ContactsAt;
 
+// Adds to `contacts` every force contact holding at c whose normal there is one of theirs (the same
+// face: kSameFaceNormalDot).
+void AddSameFaceContacts(const cspace::Model& model, const graph::Config& c, double rho, std::vector<int>* contacts) {
+  std::vector<cspace::Vec2> normals;
+  for (int k : *contacts) normals.push_back(uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho).normal);
+  for (int k : ContactsAt(model, c)) {
+    if (!IsForceContact(model, k) || std::find(contacts->begin(), contacts->end(), k) != contacts->end()) continue;
+    const cspace::Vec2 n = uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho).normal;
+    for (const cspace::Vec2& m : normals)
+      if (n.x * m.x + n.y * m.y >= kSameFaceNormalDot) {
+        contacts->push_back(k);
+        break;
+      }
+  }
+}
+
 Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspace::Model& model, int a) {
   const PlanArc& arc = plan.arcs(a);
   const double scale = plan.uncertainty_scale() > 0 ? plan.uncertainty_scale() : 1;
@@ -139,6 +155,10 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
                           [&](int c) { return std::find(kept.begin(), kept.end(), c) == kept.end(); });
   // The goal's contact situation: the kept contacts and the new ones (a C-edge between two items).
   if (more) {
+    // With the face's other contact: where the goal holds one contact of an edge flush on an edge
+    // at the arc's end, whichever end of that edge touches first is an arrival Arc-Evaluation
+    // allowed (its goal is every contact holding at the end); their forces differ only in torque.
+    AddSameFaceContacts(model, ConfigOf(arc.to()), plan.rho_mm_per_rad(), &goal);
     std::set<int> situation(kept.begin(), kept.end());
     situation.insert(goal.begin(), goal.end());
     for (int c : situation) *tcf->add_expected_contacts() = Watched(model, task.proto, c);
@@ -332,20 +352,10 @@ Vec3 ComputeMotion(const Follower& f, int index, const graph::Config& measured, 
 
 namespace {
 
-// The accommodation's velocity v limited across the faces of the kept and the departed contacts
-// to the motion's speed into them.
-void LimitIntoFaces(const Follower& f, const Motion& m, const graph::Config& measured, Vec3* v) {
-  // In contact the accommodation presses across the faces (thesis 4.4.2); the law corrects a
-  // deviation within one period, but not faster than the motion's speed into the face of a kept or
-  // departed contact: a motion that starts off its arc (its expected contact met early in the
-  // world, so the motion before ended there) pulled the part onto the nominal face, into the real
-  // one, at tens of mm/s (an L key 0.85 mm off its arc pressed the pocket's walls with 20-30 N in
-  // its first period).
-  std::vector<Vec3> basis;  // the kept and the departed contacts' normals, orthonormalized
-  std::vector<int> faces = Contacts(m.kept_contacts());
-  for (int c : Contacts(m.start_contacts())) faces.push_back(c);
-  for (int c : faces) {
-    Vec3 n = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho()).N;
+// Unit vectors spanning `normals` (Gram-Schmidt; one dependent on those before it adds nothing).
+std::vector<Vec3> OrthonormalBasis(const std::vector<Vec3>& normals) {
+  std::vector<Vec3> basis;
+  for (Vec3 n : normals) {
     for (const Vec3& b : basis) {
       const double k = Dot(n, b);
       for (int d = 0; d < 3; ++d) n[d] -= k * b[d];
@@ -353,11 +363,52 @@ void LimitIntoFaces(const Follower& f, const Motion& m, const graph::Config& mea
     const double norm = std::sqrt(Dot(n, n));
     if (norm > kNormalIndependence) basis.push_back({n[0] / norm, n[1] / norm, n[2] / norm});
   }
-  for (const Vec3& b : basis) {
+  return basis;
+}
+
+// The law's pull onto the nominal arc off the faces of the contacts the commanded motion keeps
+// removed: across a kept face the accommodation's press decides where M is, not the nominal arc.
+// (A face the world turns away from the arc: the pull back onto the arc unloaded the press, by the
+// face's slope times the speed, until the support was lost on the face a few mm into the slide.)
+// Only the commanded motion's contacts (a free arc resumed on a contact it met leaves it again as
+// its arc goes on), and in translation only: the turn follows the arc (removed along the faces'
+// generalized normals, the turn's correction went too, and l-peg's key, sliding on the lip's corner
+// while it turns, never reached its arc's end in two shape-error worlds).
+void PullNotOffKeptFaces(const Follower& f, const Motion& m, const graph::Config& measured, Vec3* v) {
+  const int a = m.plan_arc();
+  if (a < 0 || a >= f.commands().motions_size() || f.commands().motions(a).plan_arc() != a) return;
+  std::vector<Vec3> normals;
+  for (int c : Contacts(f.commands().motions(a).kept_contacts())) {
+    const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
+    normals.push_back({frame.normal.x, frame.normal.y, 0});
+  }
+  for (const Vec3& b : OrthonormalBasis(normals)) {
+    const double k = Dot(*v, b);
+    if (k > 0)
+      for (int d = 0; d < 3; ++d) (*v)[d] -= k * b[d];
+  }
+}
+
+// The accommodation's velocity v limited across the faces of the kept and the departed contacts
+// to the motion's speed into them, and not pulled off the kept ones (PullNotOffKeptFaces).
+void LimitIntoFaces(const Follower& f, const Motion& m, const graph::Config& measured, Vec3* v) {
+  // In contact the accommodation presses across the faces (thesis 4.4.2); the law corrects a
+  // deviation within one period, but not faster than the motion's speed into the face of a kept or
+  // departed contact: a motion that starts off its arc (its expected contact met early in the
+  // world, so the motion before ended there) pulled the part onto the nominal face, into the real
+  // one, at tens of mm/s (an L key 0.85 mm off its arc pressed the pocket's walls with 20-30 N in
+  // its first period).
+  std::vector<Vec3> normals;  // the kept and the departed contacts'
+  std::vector<int> faces = Contacts(m.kept_contacts());
+  for (int c : Contacts(m.start_contacts())) faces.push_back(c);
+  for (int c : faces)
+    normals.push_back(uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho()).N);
+  for (const Vec3& b : OrthonormalBasis(normals)) {
     const double k = Dot(*v, b), limit = -m.speed_mm_s();
     if (k < limit)
       for (int d = 0; d < 3; ++d) (*v)[d] -= (k - limit) * b[d];
   }
+  PullNotOffKeptFaces(f, m, measured, v);
 }
 
 // The velocity at speed along the arc's tangent at parameter s (at most 1 - kTangentStep: past
