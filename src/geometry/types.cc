@@ -54,6 +54,12 @@ double SegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
                    PointSegmentDistance(d, a, b)});
 }
 
+double SegmentDistanceSquared(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (ProperCross(a, b, c, d)) return 0;
+  return std::min({PointSegmentDistanceSquared(a, c, d), PointSegmentDistanceSquared(b, c, d),
+                   PointSegmentDistanceSquared(c, a, b), PointSegmentDistanceSquared(d, a, b)});
+}
+
 double BoundaryDistance(const Ring& a, const Ring& b) {
   double best = INFINITY;
   for (size_t i = 0; i < a.size(); ++i)

@@ -68,6 +68,7 @@ double PointSegmentDistance(Vec2 p, Vec2 a, Vec2 b);
 // the bound's square; std::hypot, which Norm uses, costs several times a multiply-add).
 double PointSegmentDistanceSquared(Vec2 p, Vec2 a, Vec2 b);
 double SegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+double SegmentDistanceSquared(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 double BoundaryDistance(const Ring& a, const Ring& b);
 
 }  // namespace fmp::geometry

@@ -371,22 +371,25 @@ std::vector<Vec3> OrthonormalBasis(const std::vector<Vec3>& normals) {
 // (A face the world turns away from the arc: the pull back onto the arc unloaded the press, by the
 // face's slope times the speed, until the support was lost on the face a few mm into the slide.)
 // Only the commanded motion's contacts (a free arc resumed on a contact it met leaves it again as
-// its arc goes on), and in translation only: the turn follows the arc (removed along the faces'
-// generalized normals, the turn's correction went too, and l-peg's key, sliding on the lip's corner
-// while it turns, never reached its arc's end in two shape-error worlds).
+// its arc goes on), on one face (one contact, or an edge flush on an edge), with the orientation
+// held: across the face in translation, the turn the robot's. (Along the generalized normals of a
+// turning motion the turn's correction went too, and l-peg's key, sliding on the lip's corner while
+// it turns, never reached its arc's end in two shape-error worlds; in the nominal world the turn's
+// pull pressed the key 16 % over f_d.)
 void PullNotOffKeptFaces(const Follower& f, const Motion& m, const graph::Config& measured, Vec3* v) {
   const int a = m.plan_arc();
-  if (a < 0 || a >= f.commands().motions_size() || f.commands().motions(a).plan_arc() != a) return;
+  if (!m.orientation_held() || a < 0 || a >= f.commands().motions_size() || f.commands().motions(a).plan_arc() != a)
+    return;
   std::vector<Vec3> normals;
   for (int c : Contacts(f.commands().motions(a).kept_contacts())) {
     const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
     normals.push_back({frame.normal.x, frame.normal.y, 0});
   }
-  for (const Vec3& b : OrthonormalBasis(normals)) {
-    const double k = Dot(*v, b);
-    if (k > 0)
-      for (int d = 0; d < 3; ++d) (*v)[d] -= k * b[d];
-  }
+  const std::vector<Vec3> basis = OrthonormalBasis(normals);
+  if (basis.size() != 1) return;  // one face (a contact, or an edge flush on an edge)
+  const double k = Dot(*v, basis[0]);
+  if (k > 0)
+    for (int d = 0; d < 3; ++d) (*v)[d] -= k * basis[0][d];
 }
 
 // The accommodation's velocity v limited across the faces of the kept and the departed contacts

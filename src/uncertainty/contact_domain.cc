@@ -464,18 +464,29 @@ bool CapsulesMeet(const std::vector<Capsule>& sets, double slack_mm) {
       if (!WithinSet(s, p, slack_mm)) return false;
     return true;
   };
+  // Every two sets meet where all do: two capsules whose segments lie further apart than their radii
+  // (each widened by the slack) have no common point, and most candidate situations end here.
+  for (size_t i = 0; i < sets.size(); ++i)
+    for (size_t j = i + 1; j < sets.size(); ++j) {
+      const double r = sets[i].r + sets[j].r + 2 * slack_mm;
+      if (geometry::SegmentDistanceSquared(sets[i].a, sets[i].b, sets[j].a, sets[j].b) > r * r) return false;
+    }
   // A generic direction: the point of the intersection lowest along it has one or two active sets;
   // with one, it is that set's own extreme point; with two, a meeting point of their boundaries.
   const Vec2 u = {std::sin(0.3717), -std::cos(0.3717)};
-  std::vector<Curves> curves;
-  curves.reserve(sets.size());
-  for (const Capsule& s : sets) {
+  // The sets' boundaries, on the stack for the situations of up to four sets (a triple and the
+  // shared disk).
+  Curves small[4];
+  std::vector<Curves> large(sets.size() > 4 ? sets.size() : 0);
+  Curves* curves = sets.size() > 4 ? large.data() : small;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const Capsule& s = sets[i];
     Vec2 hi = Dot(u, s.a) >= Dot(u, s.b) ? s.a : s.b, lo = Dot(u, s.a) >= Dot(u, s.b) ? s.b : s.a;
     if (inside_all(hi + s.r * u) || inside_all(lo - s.r * u)) return true;
-    curves.push_back(Boundary(s));
+    curves[i] = Boundary(s);
     // The ends of the straight sides (where two capsules along one line stop overlapping).
-    for (int k = 0; k < curves.back().nl; ++k) {
-      const Line& l = curves.back().lines[k];
+    for (int k = 0; k < curves[i].nl; ++k) {
+      const Line& l = curves[i].lines[k];
       if (inside_all(l.p) || inside_all(l.p + Norm(s.b - s.a) * l.d)) return true;
     }
   }
