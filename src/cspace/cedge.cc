@@ -147,10 +147,15 @@ Vec2 Evaluate(const Model& model, const CEdgeDef& e, const Angle& phi) {
   return p;
 }
 
-Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi) {
+Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi) { return EvaluateLocal(model, e, Angle(phi)); }
+
+Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, const Angle& phi) {
   const Frame& f = model.frame();
-  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX)
-    return f.ToLocal(e.static_point) - geometry::Rotate(phi, f.ToLocalPart(e.manipulated_point));
+  if (e.kind == fmp::v1::CEdge::KIND_VERTEX_VERTEX) {
+    // geometry::Rotate(phi, m), from the angle's cosine and sine.
+    const Vec2 m = f.ToLocalPart(e.manipulated_point);
+    return f.ToLocal(e.static_point) - Vec2{phi.cos * m.x - phi.sin * m.y, phi.sin * m.x + phi.cos * m.y};
+  }
   const Face& a = model.contacts()[e.contact_a].local.face;
   const Face& b = model.contacts()[e.contact_b].local.face;
   Vec2 p;

@@ -35,8 +35,10 @@ struct Angle {
 Vec2 Evaluate(const Model& model, const CEdgeDef& e, double phi);
 Vec2 Evaluate(const Model& model, const CEdgeDef& e, const Angle& phi);
 Vec2 Derivative(const Model& model, const CEdgeDef& e, double phi);
-// The same point in the task-local frame, from the local faces (what cspace-build decides on).
+// The same point in the task-local frame, from the local faces (what cspace-build decides on);
+// both forms give the same bits.
 Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, double phi);
+Vec2 EvaluateLocal(const Model& model, const CEdgeDef& e, const Angle& phi);
 
 // Point where faces a and b meet at phi (2x2 solve); false if singular.
 bool SolveFaces(const Face& a, const Face& b, double phi, Vec2* p);

@@ -82,17 +82,49 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
-// Signed area of the triangle of three C-edges at phi, in the task-local frame.
+// Signed area of the triangle of three C-edges at phi, in the task-local frame (its vertices
+// evaluated from one cosine and sine of phi).
 double TriangleArea(const Model& model, const std::vector<CEdgeDef>& cedges, const std::array<int, 3>& tri, double phi,
                     double* longest2 = nullptr, double* coord = nullptr) {
-  Vec2 p0 = EvaluateLocal(model, cedges[tri[0]], phi), p1 = EvaluateLocal(model, cedges[tri[1]], phi),
-       p2 = EvaluateLocal(model, cedges[tri[2]], phi);
+  const Angle at(phi);
+  Vec2 p0 = EvaluateLocal(model, cedges[tri[0]], at), p1 = EvaluateLocal(model, cedges[tri[1]], at),
+       p2 = EvaluateLocal(model, cedges[tri[2]], at);
   if (longest2)
     *longest2 =
         std::max({geometry::Dot(p1 - p0, p1 - p0), geometry::Dot(p2 - p1, p2 - p1), geometry::Dot(p0 - p2, p0 - p2)});
   if (coord) *coord = 1 + std::max({geometry::Norm(p0), geometry::Norm(p1), geometry::Norm(p2)});
   return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
 }
+
+// The C-edges' vertices at a fixed list of orientations, each evaluated once, when first asked
+// for: the slab's fixed area samples are the same for every triangle, and each C-edge is a
+// vertex of several triangles. TriangleArea's value from the same points.
+class SampledVertices {
+ public:
+  SampledVertices(const Model& model, const std::vector<CEdgeDef>& cedges, const std::vector<double>& phis)
+      : model_(model), cedges_(cedges), points_(cedges.size() * phis.size()), done_(cedges.size(), false) {
+    for (double phi : phis) angles_.emplace_back(phi);
+  }
+  double TriangleArea(const std::array<int, 3>& tri, size_t sample) {
+    const Vec2 p0 = At(tri[0], sample), p1 = At(tri[1], sample), p2 = At(tri[2], sample);
+    return 0.5 * geometry::Cross(p1 - p0, p2 - p0);
+  }
+
+ private:
+  Vec2 At(int cedge, size_t sample) {
+    const size_t n = angles_.size();
+    if (!done_[cedge]) {
+      for (size_t k = 0; k < n; ++k) points_[cedge * n + k] = EvaluateLocal(model_, cedges_[cedge], angles_[k]);
+      done_[cedge] = true;
+    }
+    return points_[cedge * n + sample];
+  }
+  const Model& model_;
+  const std::vector<CEdgeDef>& cedges_;
+  std::vector<Angle> angles_;
+  std::vector<Vec2> points_;  // C-edge by C-edge, sample by sample
+  std::vector<bool> done_;
+};
 
 // A loop edge of the mid-slab slice: from vertex to vertex (triangulation order), on a contact.
 struct LoopEdge {
@@ -180,10 +212,10 @@ class Builder {
                 << " exact slices inside kRoundingBand with another structure than their slab; " << cluster_mismatches_
                 << " inside a certified root cluster, differing only in its contacts\n";
     ConnectSlabs();
-    // A copy, not a move: CopyFrom sizes every repeated field exactly, where the fields built by
-    // appending keep up to twice their size (a moved decomposition of 315k prisms peaked 13 MB
-    // higher while the artefact was written).
-    return out_;
+    // A move: a copy would size every repeated field exactly (appending keeps up to twice their
+    // size, 13 MB of 315k prisms), but costs 3 % of the build in allocating and copying and holds
+    // both decompositions at once.
+    return std::move(out_);
   }
 
  private:
@@ -453,6 +485,16 @@ class Builder {
   bool FindTriangleInversion(const Interval& iv, double mid, const std::vector<std::array<int, 3>>& triangles,
                              const std::vector<CEdgeDef>& cedges, Interval* right) {
     const double width = iv.b - iv.a;
+    // From the middle outwards, so that the split is the first sign change on each side.
+    auto outwards = [&](std::vector<double>* xs) {
+      std::sort(xs->begin(), xs->end(), [&](double x, double y) { return std::fabs(x - mid) < std::fabs(y - mid); });
+    };
+    std::vector<double> samples;
+    for (int k = 1; k <= kAreaSamples / 2; ++k)
+      for (int dir = -1; dir <= 1; dir += 2)
+        samples.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
+    outwards(&samples);
+    SampledVertices sampled(model_, cedges, samples);
     for (const auto& tri : triangles) {
       auto area = [&](double phi) { return TriangleArea(model_, cedges, tri, phi); };
       std::vector<double> roots =
@@ -462,43 +504,45 @@ class Builder {
       for (double r : roots) cuts.push_back(r);
       cuts.push_back(iv.b);
       for (size_t k = 0; k + 1 < cuts.size(); ++k) probes.push_back(0.5 * (cuts[k] + cuts[k + 1]));
+      outwards(&probes);
       for (int pass = 0; pass < 2; ++pass) {
-        std::vector<double> xs = probes;
-        if (pass == 1) {
-          xs.clear();
-          for (int k = 1; k <= kAreaSamples / 2; ++k)
-            for (int dir = -1; dir <= 1; dir += 2)
-              xs.push_back(mid + dir * (0.5 * width) * (k - 0.5) / (kAreaSamples / 2));
-        }
-        // From the middle outwards, so that the split is the first sign change on each side.
-        std::sort(xs.begin(), xs.end(), [&](double x, double y) { return std::fabs(x - mid) < std::fabs(y - mid); });
-        for (double x : xs) {
-          if (area(x) > 0) continue;
-          double good = mid, bad = x;
-          while (std::fabs(bad - good) > kBisectTrianglePhi) {
-            double m2 = 0.5 * (good + bad);
-            if (area(m2) > 0)
-              good = m2;
-            else
-              bad = m2;
-          }
-          double split = 0.5 * (good + bad);
-          if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) continue;
-          if (pass == 1) {  // missed by the equations, or rounding near a parallel orientation
-            const bool rounding = NearParallel(split);
-            CountSplit(rounding);
-            if (options_.verbose)
-              std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", "
-                        << iv.b << "], found by the fixed samples, not by its area's roots"
-                        << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
-          }
-          out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
-          *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
-          return true;
+        const std::vector<double>& xs = pass == 0 ? probes : samples;
+        for (size_t k = 0; k < xs.size(); ++k) {
+          if ((pass == 0 ? area(xs[k]) : sampled.TriangleArea(tri, k)) > 0) continue;
+          if (SplitAtInversion(iv, mid, xs[k], pass == 1, area, right)) return true;
         }
       }
     }
     return false;
+  }
+
+  // The split of a triangle's sign change between mid (positive area) and x (not), located by
+  // bisection; false when it falls within kPhiTolerance of the slab's ends. found_by_samples:
+  // missed by the area's roots (counted as a bisection or rounding orientation).
+  template <typename Area>
+  bool SplitAtInversion(const Interval& iv, double mid, double x, bool found_by_samples, const Area& area,
+                        Interval* right) {
+    double good = mid, bad = x;
+    while (std::fabs(bad - good) > kBisectTrianglePhi) {
+      double m2 = 0.5 * (good + bad);
+      if (area(m2) > 0)
+        good = m2;
+      else
+        bad = m2;
+    }
+    double split = 0.5 * (good + bad);
+    if (split - iv.a <= kPhiTolerance || iv.b - split <= kPhiTolerance) return false;
+    if (found_by_samples) {  // missed by the equations, or rounding near a parallel orientation
+      const bool rounding = NearParallel(split);
+      CountSplit(rounding);
+      if (options_.verbose)
+        std::cerr << "cspace-build: a triangle inverts at phi " << split << " inside slab [" << iv.a << ", " << iv.b
+                  << "], found by the fixed samples, not by its area's roots"
+                  << (rounding ? " (rounding near a parallel orientation)" : "") << "\n";
+    }
+    out_.mutable_stats()->set_triangulation_splits(out_.stats().triangulation_splits() + 1);
+    *right = Interval{split, iv.b, fmp::v1::CRITICAL_KIND_TRIANGULATION, iv.kind_b, {}, iv.contacts_b};
+    return true;
   }
 
   int CEdgeId(const CEdgeDef& e) {

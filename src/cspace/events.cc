@@ -245,10 +245,15 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   const int orig_deg = deg;
   std::vector<std::pair<double, double>> discs;  // (t, radius in t) of the certified clusters
   std::vector<double> done;
+  // Ascending orientations (as the callers give them): the nearest one done is the last.
+  const bool ascending = std::is_sorted(known_psi.begin(), known_psi.end());
   for (double psi : known_psi) {
     if (!(std::fabs(psi) <= 3)) continue;  // t = tan(psi / 2) stays below ~14
     bool seen = false;                     // one orientation given twice (within kPhiTolerance) is one
-    for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
+    if (ascending)
+      seen = !done.empty() && std::fabs(done.back() - psi) <= kPhiTolerance;
+    else
+      for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
     if (seen) continue;
     done.push_back(psi);
     const double z = std::tan(0.5 * psi), dt_dpsi = 0.5 * (1 + z * z);

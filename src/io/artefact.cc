@@ -23,6 +23,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "common/error.h"
 #include "common/sha256.h"
@@ -485,14 +486,23 @@ std::string ReadArtefact(const std::string& path, ArtefactKind kind, google::pro
 
 namespace {
 
-// The deterministic binary serialization of msg.
-std::string DeterministicBytes(const google::protobuf::Message& msg) {
-  std::string bytes;
+// The deterministic binary serialization of msg after `room` bytes left free at the front, in one
+// allocation of the exact size (a string stream grows it by doubling, copying and zero-filling
+// what it has: a fifth of the writing of a 50 MB artefact, and up to three times its size held).
+std::string DeterministicBytes(const google::protobuf::Message& msg, size_t room = 0) {
+  const size_t size = msg.ByteSizeLong();
+  if (size > static_cast<size_t>(INT_MAX))
+    throw Error(ExitCode::kInternal, "",
+                "internal error: the " + msg.GetTypeName() + " artefact would be " + std::to_string(size) +
+                    " bytes, over protobuf's 2 GiB limit");
+  std::string bytes(room + size, '\0');
   {
-    google::protobuf::io::StringOutputStream stream(&bytes);
+    google::protobuf::io::ArrayOutputStream stream(bytes.data() + room, static_cast<int>(size));
     google::protobuf::io::CodedOutputStream coded(&stream);
     coded.SetSerializationDeterministic(true);
-    msg.SerializeToCodedStream(&coded);
+    msg.SerializeWithCachedSizes(&coded);  // the sizes ByteSizeLong cached
+    if (coded.HadError() || static_cast<size_t>(coded.ByteCount()) != size)
+      throw std::logic_error("artefact: the serialization is not the size computed for it");
   }
   return bytes;
 }
@@ -500,11 +510,17 @@ std::string DeterministicBytes(const google::protobuf::Message& msg) {
 // The length of the header's record at the start of msg's serialization (0 without a header).
 // Fields are serialized in field-number order and the header is field 1, so the rest of the
 // bytes is the serialization of msg without its header, without copying the message.
-size_t HeaderRecordLength(const google::protobuf::Message& msg, const std::string& bytes) {
+size_t HeaderRecordLength(const google::protobuf::Message& msg, std::string_view bytes) {
   if (!HeaderOf(msg)) return 0;
   const size_t length = LeadingHeaderRecord(bytes.data(), bytes.size());
   if (length == 0) throw std::logic_error("artefact: the serialization does not start with the header");
   return length;
+}
+
+// The length of a header's record (field 1: its tag, its length, its bytes).
+size_t HeaderRecordSize(const Header& header) {
+  const size_t size = header.ByteSizeLong();
+  return 1 + google::protobuf::io::CodedOutputStream::VarintSize64(size) + size;
 }
 
 }  // namespace
@@ -566,14 +582,20 @@ void CheckLineage(const Header& artefact_header, const std::string& artefact_pat
 namespace {
 
 // The binary artefact with its header sealed (Seal), from one serialization of msg and no copy
-// of the message: the sealed header's record, then the rest of msg's bytes.
+// of the message: the sealed header's record, then the rest of msg's bytes. The payload is
+// serialized where it stays, behind room for the sealed record (the digest's 64 hex digits and
+// its field's tag and length more than the unsealed one).
 std::string SerializeSealedBinary(const google::protobuf::Message& msg) {
-  std::string bytes = DeterministicBytes(msg);
   const Header* header = HeaderOf(msg);
-  if (!header) return bytes;
-  const size_t skip = HeaderRecordLength(msg, bytes);
+  if (!header) return DeterministicBytes(msg);
   Header sealed = *header;
-  sealed.set_payload_sha256(Sha256Hex(bytes.data() + skip, bytes.size() - skip));
+  sealed.set_payload_sha256(std::string(64, '0'));  // a SHA-256 in hex: the sealed record's size
+  const size_t sealed_size = HeaderRecordSize(sealed), unsealed_size = HeaderRecordSize(*header);
+  const size_t room = sealed_size > unsealed_size ? sealed_size - unsealed_size : 0;
+  std::string bytes = DeterministicBytes(msg, room);
+  const std::string_view serialized = std::string_view(bytes).substr(room);
+  const size_t skip = HeaderRecordLength(msg, serialized);
+  sealed.set_payload_sha256(Sha256Hex(serialized.data() + skip, serialized.size() - skip));
   std::string out;
   {
     google::protobuf::io::StringOutputStream stream(&out);
@@ -583,8 +605,9 @@ std::string SerializeSealedBinary(const google::protobuf::Message& msg) {
     coded.WriteVarint32(static_cast<uint32_t>(sealed.ByteSizeLong()));
     sealed.SerializeWithCachedSizes(&coded);
   }
-  // The sealed header's record in place of the unsealed one (the payload moves within bytes).
-  bytes.replace(0, skip, out);
+  // The sealed header's record in place of the unsealed one (and the room before it); the payload
+  // moves only when the room is not the difference (a header sealed before with another digest).
+  bytes.replace(0, room + skip, out);
   return bytes;
 }
 
