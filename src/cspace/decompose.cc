@@ -461,12 +461,14 @@ class Builder {
       adj->set_b(twin->second.first);
       adj->set_kind(fmp::v1::Adjacency::KIND_WITHIN_SLAB);
     }
-    // Items sharing a C-edge: consecutive loop edges.
+    // Items sharing a C-edge: consecutive loop edges (those from each vertex, in loop-edge order).
+    std::vector<std::vector<const LoopEdge*>> edges_from(vertex_cedge.size());
+    for (const LoopEdge& f : loop_edges) edges_from[f.from].push_back(&f);
     for (const LoopEdge& e : loop_edges) {
       auto a = item_of_edge.find({e.from, e.to});
       if (a == item_of_edge.end()) continue;
-      for (const LoopEdge& f : loop_edges) {
-        if (f.from != e.to) continue;
+      for (const LoopEdge* next : edges_from[e.to]) {
+        const LoopEdge& f = *next;
         auto b = item_of_edge.find({f.from, f.to});
         if (b == item_of_edge.end()) continue;
         auto* adj = out_.add_item_adjacency();

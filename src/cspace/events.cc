@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -178,6 +179,11 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
     lo[k] = std::fmax(0.0, std::fabs(a[k]) - err[k]);
   }
   constexpr int kGrid = 240;  // r_max 2^(-k/4): down to 1e-18 r_max
+  static const std::array<double, kGrid + 1> kGridRatio = [] {
+    std::array<double, kGrid + 1> ratio;
+    for (int g = 0; g <= kGrid; ++g) ratio[g] = std::exp2(-0.25 * g);
+    return ratio;
+  }();
   for (int mm = 1; mm <= deg; ++mm) {
     // Only a root of multiplicity mm to the coefficients' precision: a_0 .. a_(mm-1) vanish
     // within their bounds (a_(mm-1) certainly nonzero leaves at most mm - 1 roots at z).
@@ -185,7 +191,7 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
     if (lo[mm] == 0) continue;
     double best = -1;
     for (int g = kGrid; g >= 0; --g) {
-      const double rr = r_max * std::exp2(-0.25 * g);
+      const double rr = r_max * kGridRatio[g];
       double others = 0, rk = 1, lead = 0;
       for (int k = 0; k <= deg; ++k, rk *= rr) {
         if (k == mm)
@@ -442,13 +448,21 @@ void TriplePolynomial(const Face& f1, const Face& f2, const Face& f3, double cen
     AddProduct(&cubic_abs, 1, abs_linear(r[0][perms[k][0]]), abs_linear(r[1][perms[k][1]]),
                abs_linear(r[2][perms[k][2]]));
   }
-  // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3.
+  // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3. The products of
+  // those numerators, (1 - t^2)^i (2t)^j (1 + t^2)^(3-i-j), are the same for every triple.
+  static const std::array<std::array<Poly, 4>, 4> kTerms = [] {
+    std::array<std::array<Poly, 4>, 4> terms;
+    for (int i = 0; i <= 3; ++i)
+      for (int j = 0; i + j <= 3; ++j)
+        terms[i][j] = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
+    return terms;
+  }();
   poly->assign(7, 0.0);
   Poly poly_abs(7, 0.0);
   for (int i = 0; i <= 3; ++i)
     for (int j = 0; i + j <= 3; ++j) {
       if (cubic_abs.p[i][j] == 0) continue;
-      Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
+      const Poly& term = kTerms[i][j];
       for (size_t d = 0; d < term.size(); ++d) {
         (*poly)[d] += cubic.p[i][j] * term[d];
         poly_abs[d] += cubic_abs.p[i][j] * std::fabs(term[d]);
@@ -692,11 +706,14 @@ class CandidateFinder {
 
   // The budget on triples, before any is tested: the pairs of neighbours of each contact, over the
   // chunks, bound the triples enumerated (and the enumeration's own cost).
-  void CheckTripleBudget() const {
+  // The chunks' adjacencies are kept for TriplesOfChunk.
+  void CheckTripleBudget() {
     if (budget_.max_triples <= 0) return;
     long bound = 0;
-    for (int ch = 0; ch < Chunks(); ++ch)
-      for (const auto& [u, vs] : ChunkAdjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    for (int ch = 0; ch < Chunks(); ++ch) {
+      chunk_adjacency_.push_back(ChunkAdjacency(ch));
+      for (const auto& [u, vs] : chunk_adjacency_.back()) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    }
     if (bound > budget_.max_triples)
       throw Error(ExitCode::kDataError, budget_.file,
                   "up to " + std::to_string(bound) + " contact triples to enumerate for critical orientations (" +
@@ -706,7 +723,9 @@ class CandidateFinder {
 
   // Every triple of mutually neighbouring contacts of the chunk, once over the range.
   void TriplesOfChunk(int ch) {
-    const std::map<int, std::vector<int>> adj = ChunkAdjacency(ch);
+    const bool kept = ch < static_cast<int>(chunk_adjacency_.size());
+    const std::map<int, std::vector<int>> computed = kept ? std::map<int, std::vector<int>>() : ChunkAdjacency(ch);
+    const std::map<int, std::vector<int>>& adj = kept ? chunk_adjacency_[ch] : computed;
     for (const auto& [u, vs] : adj)
       for (size_t x = 0; x < vs.size(); ++x) {
         auto it = adj.find(vs[x]);
@@ -821,6 +840,7 @@ class CandidateFinder {
   geometry::BBox workspace_;
   std::set<std::array<int, 3>> done_;
   std::vector<Cluster> clusters_;
+  std::vector<std::map<int, std::vector<int>>> chunk_adjacency_;  // by chunk (CheckTripleBudget)
 };
 
 }  // namespace
