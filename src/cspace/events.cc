@@ -213,6 +213,23 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
   return false;
 }
 
+// The eigenvalues of the companion matrix of the polynomial (lowest power first, degree deg >= 1,
+// poly[deg] != 0): its roots. The same algorithm on either matrix type (the same bits); one of at
+// most kCompanionOnStack rows (a triple determinant has degree 6, a triangle's area 12) keeps
+// the solver's work space out of the heap.
+constexpr int kCompanionOnStack = 16;
+using CompanionOnStack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kCompanionOnStack, kCompanionOnStack>;
+
+template <typename Matrix>
+std::vector<std::complex<double>> CompanionEigenvalues(const Poly& poly, int deg) {
+  Matrix comp = Matrix::Zero(deg, deg);
+  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
+  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
+  Eigen::EigenSolver<Matrix> solver(comp, /*computeEigenvectors=*/false);
+  const auto& values = solver.eigenvalues();
+  return std::vector<std::complex<double>>(values.data(), values.data() + values.size());
+}
+
 // Certifies the cluster of roots at a known orientation psi (ClusterAt on a polynomial that the
 // caller may build centred there): its multiplicity m and disc radius (rad).
 using Certify = std::function<bool(double psi, int* m, double* rad)>;
@@ -287,12 +304,11 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
       for (int k = 0; k < times; ++k) exact_psi->push_back(psi);
   }
   if (deg < 1) return psis;
-  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
-  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
-  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
+  const std::vector<std::complex<double>> eigenvalues = deg <= kCompanionOnStack
+                                                            ? CompanionEigenvalues<CompanionOnStack>(poly, deg)
+                                                            : CompanionEigenvalues<Eigen::MatrixXd>(poly, deg);
   for (int i = 0; i < deg; ++i) {
-    std::complex<double> z = solver.eigenvalues()[i];
+    std::complex<double> z = eigenvalues[i];
     if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
     // A quotient's root inside a certified disc is what is left of that cluster's division.
     bool in_disc = false;
