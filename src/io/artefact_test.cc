@@ -143,22 +143,26 @@ TEST(ContentDigestTest, UnchangedByHeader) {
   EXPECT_EQ(with_header.header().producer(), "fmp-pb");
 }
 
-// Serialize writes the sealed binary artefact from one serialization of the message; it must be
-// the bytes of the straightforward way: a copy, sealed, serialized deterministically.
+// Serialize writes the sealed binary artefact from one serialization of the message, behind room
+// for the sealed header; it must be the bytes of the straightforward way: a copy, sealed,
+// serialized deterministically. Unsealed, or sealed before with a digest shorter or longer than a
+// SHA-256's 64 hex digits (the room then is too much or none).
 TEST(SerializeTest, BinaryEqualsTheSealedCopySerialized) {
-  fmp::v1::Task task = SmallTask();
-  *task.mutable_header() = MakeHeader(ARTEFACT_KIND_TASK, "test", {{"seed", "7"}});
-  task.mutable_header()->set_payload_sha256("stale");
-  fmp::v1::Task sealed = task;
-  sealed.mutable_header()->set_payload_sha256(ContentDigest(task));
-  std::string expected;
-  {
-    google::protobuf::io::StringOutputStream stream(&expected);
-    google::protobuf::io::CodedOutputStream coded(&stream);
-    coded.SetSerializationDeterministic(true);
-    sealed.SerializeToCodedStream(&coded);
+  for (const std::string& stale : {std::string(), std::string("stale"), std::string(64, 'f'), std::string(100, 'e')}) {
+    fmp::v1::Task task = SmallTask();
+    *task.mutable_header() = MakeHeader(ARTEFACT_KIND_TASK, "test", {{"seed", "7"}});
+    task.mutable_header()->set_payload_sha256(stale);
+    fmp::v1::Task sealed = task;
+    sealed.mutable_header()->set_payload_sha256(ContentDigest(task));
+    std::string expected;
+    {
+      google::protobuf::io::StringOutputStream stream(&expected);
+      google::protobuf::io::CodedOutputStream coded(&stream);
+      coded.SetSerializationDeterministic(true);
+      sealed.SerializeToCodedStream(&coded);
+    }
+    EXPECT_EQ(Serialize(task, Format::kBinary), expected) << "stale digest of " << stale.size() << " characters";
   }
-  EXPECT_EQ(Serialize(task, Format::kBinary), expected);
   fmp::v1::Task plain = SmallTask();  // no header: the plain serialization
   EXPECT_EQ(Serialize(plain, Format::kBinary), plain.SerializeAsString());
 }
