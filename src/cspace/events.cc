@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -178,6 +179,11 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
     lo[k] = std::fmax(0.0, std::fabs(a[k]) - err[k]);
   }
   constexpr int kGrid = 240;  // r_max 2^(-k/4): down to 1e-18 r_max
+  static const std::array<double, kGrid + 1> kGridRatio = [] {
+    std::array<double, kGrid + 1> ratio;
+    for (int g = 0; g <= kGrid; ++g) ratio[g] = std::exp2(-0.25 * g);
+    return ratio;
+  }();
   for (int mm = 1; mm <= deg; ++mm) {
     // Only a root of multiplicity mm to the coefficients' precision: a_0 .. a_(mm-1) vanish
     // within their bounds (a_(mm-1) certainly nonzero leaves at most mm - 1 roots at z).
@@ -185,7 +191,7 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
     if (lo[mm] == 0) continue;
     double best = -1;
     for (int g = kGrid; g >= 0; --g) {
-      const double rr = r_max * std::exp2(-0.25 * g);
+      const double rr = r_max * kGridRatio[g];
       double others = 0, rk = 1, lead = 0;
       for (int k = 0; k <= deg; ++k, rk *= rr) {
         if (k == mm)
@@ -205,6 +211,23 @@ bool ClusterAt(const Poly& p, int deg, double z, const Poly& coef_err, double r_
     }
   }
   return false;
+}
+
+// The eigenvalues of the companion matrix of the polynomial (lowest power first, degree deg >= 1,
+// poly[deg] != 0): its roots. The same algorithm on either matrix type (the same bits); one of at
+// most kCompanionOnStack rows (a triple determinant has degree 6, a triangle's area 12) keeps
+// the solver's work space out of the heap.
+constexpr int kCompanionOnStack = 16;
+using CompanionOnStack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kCompanionOnStack, kCompanionOnStack>;
+
+template <typename Matrix>
+std::vector<std::complex<double>> CompanionEigenvalues(const Poly& poly, int deg) {
+  Matrix comp = Matrix::Zero(deg, deg);
+  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
+  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
+  Eigen::EigenSolver<Matrix> solver(comp, /*computeEigenvectors=*/false);
+  const auto& values = solver.eigenvalues();
+  return std::vector<std::complex<double>>(values.data(), values.data() + values.size());
 }
 
 // Certifies the cluster of roots at a known orientation psi (ClusterAt on a polynomial that the
@@ -245,10 +268,15 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
   const int orig_deg = deg;
   std::vector<std::pair<double, double>> discs;  // (t, radius in t) of the certified clusters
   std::vector<double> done;
+  // Ascending orientations (as the callers give them): the nearest one done is the last.
+  const bool ascending = std::is_sorted(known_psi.begin(), known_psi.end());
   for (double psi : known_psi) {
     if (!(std::fabs(psi) <= 3)) continue;  // t = tan(psi / 2) stays below ~14
     bool seen = false;                     // one orientation given twice (within kPhiTolerance) is one
-    for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
+    if (ascending)
+      seen = !done.empty() && std::fabs(done.back() - psi) <= kPhiTolerance;
+    else
+      for (double d : done) seen = seen || std::fabs(d - psi) <= kPhiTolerance;
     if (seen) continue;
     done.push_back(psi);
     const double z = std::tan(0.5 * psi), dt_dpsi = 0.5 * (1 + z * z);
@@ -276,12 +304,11 @@ std::vector<double> RealPsiRoots(Poly poly, double zero_below, bool* identically
       for (int k = 0; k < times; ++k) exact_psi->push_back(psi);
   }
   if (deg < 1) return psis;
-  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(deg, deg);
-  for (int i = 1; i < deg; ++i) comp(i, i - 1) = 1;
-  for (int i = 0; i < deg; ++i) comp(i, deg - 1) = -poly[i] / poly[deg];
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(comp, /*computeEigenvectors=*/false);
+  const std::vector<std::complex<double>> eigenvalues = deg <= kCompanionOnStack
+                                                            ? CompanionEigenvalues<CompanionOnStack>(poly, deg)
+                                                            : CompanionEigenvalues<Eigen::MatrixXd>(poly, deg);
   for (int i = 0; i < deg; ++i) {
-    std::complex<double> z = solver.eigenvalues()[i];
+    std::complex<double> z = eigenvalues[i];
     if (std::fabs(z.imag()) > kTripleRealRoot * (1 + std::abs(z))) continue;
     // A quotient's root inside a certified disc is what is left of that cluster's division.
     bool in_disc = false;
@@ -437,13 +464,21 @@ void TriplePolynomial(const Face& f1, const Face& f2, const Face& f3, double cen
     AddProduct(&cubic_abs, 1, abs_linear(r[0][perms[k][0]]), abs_linear(r[1][perms[k][1]]),
                abs_linear(r[2][perms[k][2]]));
   }
-  // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3.
+  // c = (1 - t^2)/(1 + t^2), s = 2t/(1 + t^2): multiply through by (1 + t^2)^3. The products of
+  // those numerators, (1 - t^2)^i (2t)^j (1 + t^2)^(3-i-j), are the same for every triple.
+  static const std::array<std::array<Poly, 4>, 4> kTerms = [] {
+    std::array<std::array<Poly, 4>, 4> terms;
+    for (int i = 0; i <= 3; ++i)
+      for (int j = 0; i + j <= 3; ++j)
+        terms[i][j] = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
+    return terms;
+  }();
   poly->assign(7, 0.0);
   Poly poly_abs(7, 0.0);
   for (int i = 0; i <= 3; ++i)
     for (int j = 0; i + j <= 3; ++j) {
       if (cubic_abs.p[i][j] == 0) continue;
-      Poly term = Mul(Mul(Pow({1, 0, -1}, i), Pow({0, 2}, j)), Pow({1, 0, 1}, 3 - i - j));
+      const Poly& term = kTerms[i][j];
       for (size_t d = 0; d < term.size(); ++d) {
         (*poly)[d] += cubic.p[i][j] * term[d];
         poly_abs[d] += cubic_abs.p[i][j] * std::fabs(term[d]);
@@ -687,11 +722,14 @@ class CandidateFinder {
 
   // The budget on triples, before any is tested: the pairs of neighbours of each contact, over the
   // chunks, bound the triples enumerated (and the enumeration's own cost).
-  void CheckTripleBudget() const {
+  // The chunks' adjacencies are kept for TriplesOfChunk.
+  void CheckTripleBudget() {
     if (budget_.max_triples <= 0) return;
     long bound = 0;
-    for (int ch = 0; ch < Chunks(); ++ch)
-      for (const auto& [u, vs] : ChunkAdjacency(ch)) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    for (int ch = 0; ch < Chunks(); ++ch) {
+      chunk_adjacency_.push_back(ChunkAdjacency(ch));
+      for (const auto& [u, vs] : chunk_adjacency_.back()) bound += static_cast<long>(vs.size()) * (vs.size() - 1) / 2;
+    }
     if (bound > budget_.max_triples)
       throw Error(ExitCode::kDataError, budget_.file,
                   "up to " + std::to_string(bound) + " contact triples to enumerate for critical orientations (" +
@@ -701,7 +739,9 @@ class CandidateFinder {
 
   // Every triple of mutually neighbouring contacts of the chunk, once over the range.
   void TriplesOfChunk(int ch) {
-    const std::map<int, std::vector<int>> adj = ChunkAdjacency(ch);
+    const bool kept = ch < static_cast<int>(chunk_adjacency_.size());
+    const std::map<int, std::vector<int>> computed = kept ? std::map<int, std::vector<int>>() : ChunkAdjacency(ch);
+    const std::map<int, std::vector<int>>& adj = kept ? chunk_adjacency_[ch] : computed;
     for (const auto& [u, vs] : adj)
       for (size_t x = 0; x < vs.size(); ++x) {
         auto it = adj.find(vs[x]);
@@ -816,6 +856,7 @@ class CandidateFinder {
   geometry::BBox workspace_;
   std::set<std::array<int, 3>> done_;
   std::vector<Cluster> clusters_;
+  std::vector<std::map<int, std::vector<int>>> chunk_adjacency_;  // by chunk (CheckTripleBudget)
 };
 
 }  // namespace
