@@ -1,16 +1,23 @@
-# The robot interface over Cap'n Proto RPC (docs/ROBOT-RPC.md; DESIGN.md section 6; thesis 4.5.1,
-# Execute-motion and Get-sensory-information): sim::TrialRobot (src/sim/trial_robot.h) across a
-# process boundary.
+# The robot interface (docs/ROBOT-RPC.md; DESIGN.md section 6; thesis 4.5.1, Execute-motion and
+# Get-sensory-information): sim::TrialRobot (src/sim/trial_robot.h) across a process boundary, as
+# a stream of framed Cap'n Proto messages on one connection: the client sends a Request, the
+# server answers it with one Reply, and so on in lockstep. The first request of a connection is
+# the handshake; every other one is a call of sim::TrialRobot.
 #
-# Served by:  robot-sim (the simulator of src/sim, one world per session), or a driver for a real
-#             robot implementing RobotServer and TrialRobot.
+# Framing: Cap'n Proto's standard stream framing (capnp::writeMessage / readMessage: a segment
+# table, then the segments), one message after the other, nothing else on the connection.
+#
+# Served by:  robot-sim (the simulator of src/sim, one world per connection), or a driver for a
+#             real robot reading Requests and writing Replies.
 # Used by:    robot_rpc::RemoteTrialRobot (src/robot_rpc/client.h), the robot execute drives with
 #             --robot ADDRESS.
 #
 # Versioning, like the protobuf artefacts' schema versions: protocolVersion changes whenever a
 # change would let an old peer misread a message (a changed meaning, a removed field); the
-# handshake carries both sides' versions and the client refuses a server of another version.
-# Fields and methods are append-only (Cap'n Proto ordinals), as in proto/*.proto.
+# handshake carries both sides' versions and the client refuses a server of another version. The
+# handshake (Request.handshake, Reply.server) keeps its ordinals and fields in every version, so
+# that any two versions understand each other's. Fields and union members are otherwise
+# append-only (Cap'n Proto ordinals), as in proto/*.proto.
 #
 # Units: mm, rad, s, N, N*mm; every number is a Float64, so a double crosses bit-exactly.
 @0xdf100b87ce15e42b;
@@ -18,9 +25,10 @@
 using Cxx = import "/capnp/c++.capnp";
 $Cxx.namespace("fmp::rpc::v1");
 
-const protocolVersion :UInt32 = 2;
+const protocolVersion :UInt32 = 3;
 # 2: command and step carry the damping of the force controller for the period; step answers the
 # truth too (one round trip per control period).
+# 3: framed Request and Reply messages in lockstep instead of Cap'n Proto RPC interfaces.
 
 struct Pose {
   # world_from_gripper: x mm, y mm, phi rad.
@@ -86,28 +94,53 @@ struct ServerInfo {
   periodS @2 :Float64;    # the served control period, s
 }
 
-interface RobotServer {
-  # The bootstrap capability of a connection.
-  handshake @0 (version :UInt32, taskDigest :Text, periodS :Float64)
-      -> (server :ServerInfo, robot :TrialRobot);
-  # Names the task the client executes (by its lineage digest) and the control period it expects.
-  # The server always answers with its own version, digest and period; it hands out a robot (a
-  # world of its own, sim::InProcessTrialRobot for robot-sim) only when all three match, otherwise
-  # `robot` is null and the client refuses the server.
+struct Handshake {
+  # The first request of a connection: names the task the client executes (by its lineage digest)
+  # and the control period it expects. The server always answers Reply.server with its own
+  # version, digest and period; it serves the connection a robot (a world of its own,
+  # sim::InProcessTrialRobot for robot-sim) only when all three match, and otherwise closes the
+  # connection after the answer. The client refuses a server whose answer differs.
+  version @0 :UInt32;
+  taskDigest @1 :Text;
+  periodS @2 :Float64;
 }
 
-interface TrialRobot {
-  # sim::TrialRobot. Every call is answered after the server has done it; a call before the first
-  # reset fails.
-  reset @0 (spec :TrialSpec) -> (world :TrialWorld);
-  read @1 () -> (measured :Measured);
-  command @2 (velocity :Vec3, damping :Vec3) -> ();
-  # Holds the velocity (x mm/s, y mm/s, phi rad/s) for one control period with B's diagonal
-  # `damping` (b_x, b_y, b_phi) in q = (x, y, rho phi), N*s/mm, as the force controller's
-  # damping (sim::PeriodCommand: an entry 0, or no damping, takes the task's control.damping);
-  # answered once the period has been simulated (a real robot: once it has elapsed).
-  step @3 (velocity :Vec3, damping :Vec3) -> (measured :Measured, truth :Truth);
-  # command, then read, then truth: the control loop's round trip in one call
-  # (sim::TrialRobot::Step).
-  truth @4 () -> (truth :Truth);
+struct PeriodCommand {
+  # sim::PeriodCommand: hold `velocity` (x mm/s, y mm/s, phi rad/s) for one control period with
+  # B's diagonal `damping` (b_x, b_y, b_phi) in q = (x, y, rho phi), N*s/mm, as the force
+  # controller's damping (an entry 0, or no damping, takes the task's control.damping).
+  velocity @0 :Vec3;
+  damping @1 :Vec3;
+}
+
+struct StepResult {
+  # sim::StepResult: the measurement after the period and the truth.
+  measured @0 :Measured;
+  truth @1 :Truth;
+}
+
+struct Request {
+  union {
+    handshake @0 :Handshake;
+    reset @1 :TrialSpec;      # -> world: draws the trial's world, the robot at rest at realStart
+    read @2 :Void;            # -> measured
+    command @3 :PeriodCommand;  # -> done, once the period has been simulated (a real robot: elapsed)
+    step @4 :PeriodCommand;   # -> step: command, then read, then truth (the control loop's period)
+    truth @5 :Void;           # -> truth: the ground truth after the last command
+  }
+}
+
+struct Reply {
+  # The answer to the request before it: the member the request names, or `refused`.
+  union {
+    refused @0 :Text;         # the call was refused (before the first reset, a non-finite
+                              # velocity, a malformed request): why; the robot stays usable
+                              # unless the request was malformed, when the connection is closed
+    server @1 :ServerInfo;    # handshake
+    world @2 :TrialWorld;     # reset
+    measured @3 :Measured;    # read
+    done @4 :Void;            # command
+    step @5 :StepResult;      # step
+    truth @6 :Truth;          # truth
+  }
 }

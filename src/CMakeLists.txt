@@ -83,7 +83,7 @@ fmp_module(execute
           execute/confirm.cc
   DEPS fmp::motion fmp::sim fmp::io)
 
-# robot_rpc: the robot interface over Cap'n Proto RPC (proto/robot.capnp, docs/ROBOT-RPC.md): the
+# robot_rpc: the robot interface, Cap'n Proto messages over a socket (proto/robot.capnp, docs/ROBOT-RPC.md): the
 # server robot-sim runs and the client adapter execute --robot drives. The only module (with
 # tools/robot-sim) that links Cap'n Proto; sim never depends on it.
 find_package(CapnProto REQUIRED)
@@ -93,9 +93,9 @@ file(MAKE_DIRECTORY ${CAPNPC_OUTPUT_DIR})
 capnp_generate_cpp(FMP_CAPNP_SRCS FMP_CAPNP_HDRS ${CMAKE_SOURCE_DIR}/proto/robot.capnp)
 set_source_files_properties(${FMP_CAPNP_SRCS} PROPERTIES COMPILE_OPTIONS -w)
 fmp_module(robot_rpc
-  SOURCES robot_rpc/address.cc robot_rpc/buffered_stream.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
+  SOURCES robot_rpc/address.cc robot_rpc/message_socket.cc robot_rpc/convert.cc robot_rpc/server.cc robot_rpc/client.cc
           ${FMP_CAPNP_SRCS} ${FMP_CAPNP_HDRS}
-  DEPS fmp::sim CapnProto::capnp-rpc)
+  DEPS fmp::sim CapnProto::capnp)
 target_include_directories(fmp_robot_rpc PUBLIC ${CAPNPC_OUTPUT_DIR})
 
 # Everything, for the unit-test binary.

@@ -1,5 +1,5 @@
-// robot-sim TASK --listen ADDRESS [--seed S]: the simulated robot (src/sim) served over Cap'n
-// Proto RPC (proto/robot.capnp; robot_rpc/server.h, docs/ROBOT-RPC.md), so that execute --robot
+// robot-sim TASK --listen ADDRESS [--seed S]: the simulated robot (src/sim) served as Cap'n
+// Proto messages on a socket (proto/robot.capnp; robot_rpc/server.h, docs/ROBOT-RPC.md), so that execute --robot
 // ADDRESS drives it across a process boundary, as it would a driver for a real robot.
 #include <cmath>
 #include <csignal>
@@ -14,7 +14,7 @@
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "robot-sim";
-  spec.summary = "Serve the simulated robot of a task over Cap'n Proto RPC.";
+  spec.summary = "Serve the simulated robot of a task over a socket (Cap'n Proto messages).";
   spec.usage = "[options] TASK --listen ADDRESS";
   spec.description =
       "ADDRESS is unix:PATH or tcp:HOST:PORT (tcp:127.0.0.1:0 picks a free port). Once listening,\n"

@@ -17,7 +17,7 @@ namespace fmp::execute {
 constexpr double kDefaultMaxPeriods = 1e8;
 // The default --max-trace-mb: what a reader of the trace takes (io/artefact.h, FMP_MAX_INPUT_MB).
 constexpr double kDefaultMaxTraceMb = 256;
-// --robot-timeout at most this, s: an hour (kj's timer counts int64 nanoseconds: 292 years).
+// --robot-timeout at most this, s: an hour (a socket's receive timeout holds far more).
 constexpr double kMaxRobotTimeoutS = 3600;
 // The bytes of a trial's summary in the trace, at most (its detail names a contact or a world's
 // infeasibility: a few hundred bytes).

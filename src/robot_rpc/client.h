@@ -17,12 +17,10 @@
 // After a call timed out or the connection was lost the robot is unusable: every later call
 // repeats that error. A refused call leaves it usable.
 //
-// The robot's calls run on the thread that made it, in that thread's Cap'n Proto event loop (one
-// per thread, shared by every remote robot the thread holds, made with the first): a call sends
-// its request and waits on the socket itself, with no hand-over to another thread. It is used on
-// the thread that made it only (another thread's call is a logic error), and that thread must not
-// run an event loop of its own. Any number of them may exist in one thread. A child of fork() makes
-// no robot in a thread that held one when it forked (the loop is its parent's).
+// Each call is one request and its reply on the robot's own connection (message_socket.h), made
+// by the calling thread itself: blocking system calls, no event loop, no thread of its own. A
+// robot is used by one thread at a time (the executor's factory gives each worker thread its
+// own); any number of them may exist.
 #pragma once
 
 #include <array>
@@ -69,12 +67,13 @@ class RemoteTrialRobot : public sim::TrialRobot {
   const std::string& server_task_digest() const { return server_digest_; }
 
  private:
-  struct Loop;
-  template <typename Call>
-  auto Run(const char* method, double timeout_s, Call&& call);
+  struct Link;
+  // Sends the request fill(request) builds, waits up to timeout_s for its reply, checks it is
+  // the member expected_reply (a wire::Reply::Which) or `refused`, and returns take(reply).
+  template <typename Fill, typename Take>
+  auto Call(const char* method, double timeout_s, unsigned expected_reply, Fill&& fill, Take&& take);
   [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description, bool timed_out,
                          bool disconnected);
-  void Close();  // releases the connection and the thread's event loop
 
   std::string address_;
   double period_s_;
@@ -83,7 +82,7 @@ class RemoteTrialRobot : public sim::TrialRobot {
   std::string server_digest_;
   std::string broken_;  // the first failure, repeated by every later call
   ExitCode broken_code_ = ExitCode::kOk;
-  std::unique_ptr<Loop> loop_;
+  std::unique_ptr<Link> link_;
 };
 
 // A RemoteTrialRobot as the executor's factory wants it.

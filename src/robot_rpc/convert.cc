@@ -123,6 +123,15 @@ sim::Truth FromWire(wire::Truth::Reader in) {
   return t;
 }
 
+void ToWire(const sim::PeriodCommand& c, wire::PeriodCommand::Builder out) {
+  ToWire(c.velocity, out.initVelocity());
+  ToWire(c.damping, out.initDamping());
+}
+
+sim::PeriodCommand FromWire(wire::PeriodCommand::Reader in) {
+  return {FromWire(in.getVelocity()), FromWire(in.getDamping())};
+}
+
 std::string BriefDescription(const kj::Exception& e) {
   std::string text = e.getDescription().cStr();
   std::string reason;

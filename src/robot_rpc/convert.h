@@ -24,6 +24,8 @@ void ToWire(const sim::TrialWorld& w, wire::TrialWorld::Builder out);
 sim::TrialWorld FromWire(wire::TrialWorld::Reader in);
 void ToWire(const sim::Truth& t, wire::Truth::Builder out);
 sim::Truth FromWire(wire::Truth::Reader in);
+void ToWire(const sim::PeriodCommand& c, wire::PeriodCommand::Builder out);
+sim::PeriodCommand FromWire(wire::PeriodCommand::Reader in);
 
 }  // namespace fmp::robot_rpc
 

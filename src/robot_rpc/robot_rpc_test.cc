@@ -2,6 +2,8 @@
 // same sequence (bit-identical Measured and Truth), and the faults: a killed server, a stopped
 // one (detected within two control periods), garbage on the socket, a client that disconnects in
 // the middle of a call, two clients at once, the wrong task.
+#include <capnp/message.h>
+#include <capnp/serialize.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -21,6 +23,7 @@
 #include "io/task.h"
 #include "robot_rpc/address.h"
 #include "robot_rpc/client.h"
+#include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
 #include "robot_rpc/server.h"
 #include "sim/simulated_robot.h"
@@ -340,6 +343,8 @@ TEST(RobotRpcTest, BadAddressesAndNoServer) {
   }
 }
 
+int OpenRaw(const std::string& address);
+
 // Writes bytes to a Unix socket from a plain POSIX client, then closes it.
 void SendRaw(const std::string& address, const std::string& bytes, bool wait_for_close) {
   Address a = ParseAddress(address);
@@ -394,6 +399,139 @@ TEST(RobotRpcTest, GarbageAndDisconnectsDoNotHurtOtherClients) {
   Trace after = RunTrial(*Remote(server.address()), Spec(4), 40);
   ExpectSame(RunTrial(local, Spec(4), 40), after);
   ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*before, Spec(4), 40));
+}
+
+// A connection that sent half a message and waits (a stalled client) holds up no other client:
+// every connection is served on its own.
+TEST(RobotRpcTest, AStalledConnectionDoesNotHoldUpTheOthers) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  int stalled = OpenRaw(server.address());
+  ASSERT_GE(stalled, 0);
+  // The first word of a frame of one segment of 16 words, and 3 of its words.
+  const std::string half = std::string("\0\0\0\0\x10\0\0\0", 8) + std::string(24, '\0');
+  ASSERT_EQ(send(stalled, half.data(), half.size(), MSG_NOSIGNAL), static_cast<ssize_t>(half.size()));
+  auto remote = Remote(server.address());
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(6), 30), RunTrial(*remote, Spec(6), 30, true));
+  close(stalled);
+}
+
+// Writes the request on a raw connection and reads the one reply (the test's own framing, Cap'n
+// Proto's standard one); "closed" when the server closed the connection instead.
+std::string RawCall(int fd, const std::function<void(wire::Request::Builder)>& fill) {
+  capnp::MallocMessageBuilder request;
+  fill(request.initRoot<wire::Request>());
+  auto words = capnp::messageToFlatArray(request);
+  const ssize_t bytes = static_cast<ssize_t>(words.size() * sizeof(capnp::word));
+  if (send(fd, words.begin(), bytes, MSG_NOSIGNAL) != bytes) return "closed";
+  char byte;
+  if (recv(fd, &byte, 1, MSG_PEEK) <= 0) return "closed";
+  capnp::StreamFdMessageReader reply(fd);
+  auto r = reply.getRoot<wire::Reply>();
+  if (r.isRefused()) return std::string("refused: ") + r.getRefused().cStr();
+  if (r.isServer()) return "server " + std::to_string(r.getServer().getVersion());
+  return "member " + std::to_string(static_cast<unsigned>(r.which()));
+}
+
+// A request before the handshake, or one of an unknown kind, is refused with the reason and the
+// connection closed; the server goes on serving.
+TEST(RobotRpcTest, RequestsOutOfTheProtocolAreRefusedClearly) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  int fd = OpenRaw(server.address());
+  EXPECT_EQ(RawCall(fd, [](wire::Request::Builder r) { r.setRead(); }),
+            "refused: no handshake: the first request of a connection is the handshake");
+  EXPECT_EQ(RawCall(fd, [](wire::Request::Builder r) { r.setRead(); }), "closed");
+  close(fd);
+  fd = OpenRaw(server.address());
+  auto handshake = [](wire::Request::Builder r) {
+    auto h = r.initHandshake();
+    h.setVersion(wire::PROTOCOL_VERSION);
+    h.setTaskDigest(TaskDigest(Task()));
+    h.setPeriodS(TaskPeriod(Task()));
+  };
+  EXPECT_EQ(RawCall(fd, handshake), "server " + std::to_string(wire::PROTOCOL_VERSION));
+  EXPECT_EQ(RawCall(fd, [](wire::Request::Builder r) { r.setRead(); }),
+            "refused: InProcessTrialRobot::Read before Reset");
+  EXPECT_EQ(RawCall(fd, handshake), "refused: a second handshake on one connection");
+  EXPECT_EQ(RawCall(fd, [](wire::Request::Builder r) { r.setTruth(); }), "closed");
+  close(fd);
+  // A request member of a later protocol (the union's discriminant past TRUTH).
+  fd = OpenRaw(server.address());
+  EXPECT_EQ(RawCall(fd, handshake), "server " + std::to_string(wire::PROTOCOL_VERSION));
+  capnp::MallocMessageBuilder later;
+  auto root = later.initRoot<wire::Request>();
+  root.setRead();
+  auto words = capnp::messageToFlatArray(later);
+  // The frame: the segment table (1 word), the root pointer (1 word), then the struct's data word
+  // whose first 16 bits are the discriminant.
+  reinterpret_cast<uint16_t*>(&words[2])[0] = 99;
+  ASSERT_EQ(send(fd, words.begin(), words.size() * sizeof(capnp::word), MSG_NOSIGNAL),
+            static_cast<ssize_t>(words.size() * sizeof(capnp::word)));
+  capnp::StreamFdMessageReader reply(fd);
+  EXPECT_EQ(std::string(reply.getRoot<wire::Reply>().getRefused().cStr()),
+            "not a request of protocol version " + std::to_string(wire::PROTOCOL_VERSION) + " (request member 99)");
+  close(fd);
+  sim::InProcessTrialRobot local(Task());
+  ExpectSame(RunTrial(local, Spec(2), 20), RunTrial(*Remote(server.address()), Spec(2), 20));
+}
+
+// A server that answers the handshake with something else is not one of this protocol
+// (kWrongKind); one that answers a call with another reply member breaks the robot (kIoError).
+TEST(RobotRpcTest, ARobotAnsweringOutOfTheProtocolIsRefused) {
+  SocketDir dir;
+  Address a = ParseAddress(dir.Address());
+  int listener = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  std::strncpy(sa.sun_path, a.path.c_str(), sizeof(sa.sun_path) - 1);
+  ASSERT_EQ(bind(listener, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0);
+  ASSERT_EQ(listen(listener, 4), 0);
+  // The fake robot: the first connection gets a `world` for its handshake; the second a proper
+  // handshake answer, then `truth` for its read.
+  std::thread fake([listener] {
+    for (int connection = 0; connection < 2; ++connection) {
+      int fd = accept(listener, nullptr, nullptr);
+      for (int call = 0; call < 2; ++call) {
+        capnp::StreamFdMessageReader request(fd);
+        capnp::MallocMessageBuilder reply;
+        auto r = reply.initRoot<wire::Reply>();
+        if (connection == 1 && call == 0) {
+          auto server = r.initServer();
+          server.setVersion(wire::PROTOCOL_VERSION);
+          server.setTaskDigest(TaskDigest(Task()));
+          server.setPeriodS(TaskPeriod(Task()));
+        } else if (connection == 1) {
+          r.initTruth();
+        } else {
+          r.initWorld();
+        }
+        capnp::writeMessageToFd(fd, reply);
+        if (connection == 0) break;
+      }
+      close(fd);
+    }
+  });
+  try {
+    Remote(dir.Address());
+    FAIL() << "a robot answering the handshake with a world was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kWrongKind);
+    EXPECT_NE(std::string(e.what()).find("answer to the handshake is not protocol version"), std::string::npos)
+        << e.what();
+  }
+  auto remote = Remote(dir.Address());
+  try {
+    remote->Read();
+    FAIL() << "a truth was taken for a measurement";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kIoError);
+    EXPECT_NE(std::string(e.what()).find("a malformed reply to read: reply member 6"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(remote->truth(), Error);  // broken from then on
+  fake.join();
+  close(listener);
 }
 
 // robot-sim's loop in a child process (so that it can be killed and stopped); the address as
@@ -501,6 +639,11 @@ TEST(RobotRpcFaultTest, AServerThatStopsAnsweringIsDetectedWithinTwoPeriods) {
   sim::Measured m;
   m.config = {25, 40, 0.02};
   kill(child.pid(), SIGSTOP);
+  // Stopped once every thread of it is: its connection threads stop only after the thread that
+  // takes the signal, so a request sent at once could still be answered.
+  int stopped = 0;
+  ASSERT_EQ(waitpid(child.pid(), &stopped, WUNTRACED), child.pid());
+  ASSERT_TRUE(WIFSTOPPED(stopped));
   auto start = Clock::now();
   try {
     remote->Step({Policy(world, m), {}});
@@ -524,7 +667,7 @@ TEST(RobotRpcFaultTest, AClientKilledInTheMiddleOfItsCallsDoesNotHurtTheServer) 
   ChildServer server(dir.Address());
   // A client process in a tight loop of calls (every moment is inside a call or between two),
   // killed after 50 ms: the server sees the connection go in the middle of a call or of a message.
-  // (Forked before this process makes a robot: a robot's event loop is its thread's.)
+  // (Forked before this process makes a robot.)
   pid_t client = fork();
   if (client == 0) {
     try {
@@ -570,7 +713,7 @@ int OpenRaw(const std::string& address) {
 
 TEST(RobotRpcFaultTest, AServerOutOfFileDescriptorsAcceptsAgainLater) {
   SocketDir dir;
-  ChildServer server(dir.Address(), 12);  // the event loop's own, and a few connections
+  ChildServer server(dir.Address(), 12);  // the listening socket and signalfd, and a few connections
   // More connections than the server has descriptors for: its accepts fail (EMFILE) while they
   // are open (the kernel still completes them into the backlog).
   std::vector<int> raw;

@@ -1,9 +1,12 @@
 #include "robot_rpc/server.h"
 
-#include <capnp/rpc-twoparty.h>
-#include <kj/async-io.h>
-#include <kj/async-unix.h>
-#include <kj/timer.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/signalfd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -12,18 +15,18 @@
 #include <cerrno>
 #include <cmath>
 #include <condition_variable>
-#include <csignal>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <thread>
 
 #include "common/error.h"
 #include "io/artefact.h"
 #include "robot_rpc/address.h"
-#include "robot_rpc/buffered_stream.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
+#include "robot_rpc/message_socket.h"
 #include "sim/simulated_robot.h"
 #include "sim/world.h"
 
@@ -34,16 +37,11 @@ double TaskPeriod(const io::TaskModel& task) { return sim::NominalWorld(task).pe
 
 namespace {
 
-// Runs body, turning any exception into a kj FAILED exception for the client (kj would do it
-// too, but prefixed with the C++ type): the server never dies of a bad request.
-template <typename Body>
-kj::Promise<void> Answer(const char* method, Body&& body) {
-  try {
-    body();
-  } catch (const std::exception& e) {
-    return KJ_EXCEPTION(FAILED, kj::str(method, ": ", e.what()));
-  }
-  return kj::READY_NOW;
+// One line on stderr, whole, whichever connection thread says it.
+void Say(const std::string& line) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::cerr << line + "\n" << std::flush;
 }
 
 void RequireFinite(const char* what, const std::array<double, 3>& v) {
@@ -53,97 +51,147 @@ void RequireFinite(const char* what, const std::array<double, 3>& v) {
                                   ") is not finite");
 }
 
-// One client's robot: a world of its own (sim::InProcessTrialRobot), for robot-sim.
-class TrialRobotImpl final : public wire::TrialRobot::Server {
- public:
-  TrialRobotImpl(const io::TaskModel& task, std::uint64_t seed_offset) : robot_(task), seed_offset_(seed_offset) {}
+// What every connection of a server shares.
+struct Served {
+  const io::TaskModel& task;
+  std::string digest;
+  double period_s;
+  ServerOptions options;
+};
 
-  kj::Promise<void> reset(ResetContext context) override {
-    return Answer("reset", [&] {
-      sim::TrialSpec spec = FromWire(context.getParams().getSpec());
+// The connections being served, for the listener to end them when it stops.
+struct Connections {
+  std::mutex mutex;
+  std::condition_variable ended;
+  std::map<int, int> fds;  // connection id -> its socket, while it is served
+};
+
+// One connection, served on a thread of its own: the handshake, then a robot of its own (a world
+// of its own, sim::InProcessTrialRobot) answering request after request, until the client closes
+// the connection, sends what is not a request, or the server stops.
+class Connection {
+ public:
+  Connection(const Served& served, int id, int fd) : served_(served), id_(id), socket_(fd) {}
+  void Serve();
+
+ private:
+  // Answers the request in reply; false when the connection is to be closed after the answer.
+  bool Answer(wire::Request::Reader request, wire::Reply::Builder reply);
+  bool Handshake(wire::Handshake::Reader hello, wire::Reply::Builder reply);
+  void Call(wire::Request::Reader request, wire::Reply::Builder reply);
+  void Command(const sim::PeriodCommand& command) {
+    RequireFinite("the velocity", command.velocity);
+    sim::EffectiveDamping(command, {1, 1, 1});  // refuses a negative or NaN damping here (inf: held)
+    robot_->Command(command);
+  }
+  void Log(const std::string& what) const {
+    if (served_.options.verbose) Say("robot-sim: connection " + std::to_string(id_) + " " + what);
+  }
+
+  const Served& served_;
+  int id_;
+  MessageSocket socket_;
+  std::unique_ptr<sim::InProcessTrialRobot> robot_;  // once the handshake matched
+};
+
+void Connection::Serve() {
+  Log("opened");
+  try {
+    for (;;) {
+      if (socket_.Receive(0) == MessageSocket::Got::kClosed) {
+        Log("closed");
+        return;
+      }
+      OutMessage out;
+      auto reply = out.builder().initRoot<wire::Reply>();
+      bool keep;
+      try {
+        keep = Answer(socket_.message().getRoot<wire::Request>(), reply);
+      } catch (const kj::Exception& e) {
+        reply.setRefused("a malformed request: " + BriefDescription(e));
+        keep = false;
+      }
+      socket_.Send(out.builder());
+      if (!keep) {  // a refused handshake (logged by Handshake) or a request that is not one
+        if (reply.which() == wire::Reply::REFUSED) Log("dropped: " + std::string(reply.getRefused().cStr()));
+        return;
+      }
+    }
+  } catch (const LinkError& e) {
+    Log("dropped: " + std::string(e.what()));
+  }
+}
+
+bool Connection::Answer(wire::Request::Reader request, wire::Reply::Builder reply) {
+  const auto which = request.which();
+  if (which == wire::Request::HANDSHAKE) {
+    if (!robot_) return Handshake(request.getHandshake(), reply);
+    reply.setRefused("a second handshake on one connection");
+    return false;
+  }
+  if (which > wire::Request::TRUTH) {
+    reply.setRefused("not a request of protocol version " + std::to_string(wire::PROTOCOL_VERSION) +
+                     " (request member " + std::to_string(static_cast<unsigned>(which)) + ")");
+    return false;
+  }
+  if (!robot_) {
+    reply.setRefused("no handshake: the first request of a connection is the handshake");
+    return false;
+  }
+  try {
+    Call(request, reply);
+  } catch (const std::exception& e) {
+    reply.setRefused(e.what());  // the robot stays usable
+  }
+  return true;
+}
+
+bool Connection::Handshake(wire::Handshake::Reader hello, wire::Reply::Builder reply) {
+  auto server = reply.initServer();
+  server.setVersion(wire::PROTOCOL_VERSION);
+  server.setTaskDigest(served_.digest);
+  server.setPeriodS(served_.period_s);
+  if (hello.getVersion() == wire::PROTOCOL_VERSION && std::string(hello.getTaskDigest().cStr()) == served_.digest &&
+      hello.getPeriodS() == served_.period_s) {
+    robot_ = std::make_unique<sim::InProcessTrialRobot>(served_.task);
+    return true;
+  }
+  Log("handshake refused (version " + std::to_string(hello.getVersion()) + ", task " + hello.getTaskDigest().cStr() +
+      ", period " + Num(hello.getPeriodS()) + " s)");
+  return false;
+}
+
+void Connection::Call(wire::Request::Reader request, wire::Reply::Builder reply) {
+  switch (request.which()) {
+    case wire::Request::RESET: {
+      sim::TrialSpec spec = FromWire(request.getReset());
       const geometry::Pose& p = spec.real_start;
       RequireFinite("the start configuration", {p.x, p.y, p.phi_rad});
-      spec.world_seed += seed_offset_;
-      ToWire(robot_.Reset(spec), context.getResults().initWorld());
-    });
-  }
-  kj::Promise<void> read(ReadContext context) override {
-    return Answer("read", [&] { ToWire(robot_.Read(), context.getResults().initMeasured()); });
-  }
-  kj::Promise<void> command(CommandContext context) override {
-    return Answer("command", [&] {
-      auto params = context.getParams();
-      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
-    });
-  }
-  kj::Promise<void> step(StepContext context) override {
-    return Answer("step", [&] {
-      auto params = context.getParams();
-      Command(FromWire(params.getVelocity()), FromWire(params.getDamping()));
-      auto results = context.getResults();
-      ToWire(robot_.Read(), results.initMeasured());
-      ToWire(robot_.truth(), results.initTruth());
-    });
-  }
-  kj::Promise<void> truth(TruthContext context) override {
-    return Answer("truth", [&] { ToWire(robot_.truth(), context.getResults().initTruth()); });
-  }
-
- private:
-  void Command(const std::array<double, 3>& v, const std::array<double, 3>& damping) {
-    RequireFinite("the velocity", v);
-    sim::PeriodCommand command{v, damping};
-    sim::EffectiveDamping(command, {1, 1, 1});  // refuses a negative or NaN damping here (inf: held)
-    robot_.Command(command);
-  }
-
-  sim::InProcessTrialRobot robot_;
-  std::uint64_t seed_offset_;
-};
-
-// The bootstrap capability of one connection.
-class RobotServerImpl final : public wire::RobotServer::Server {
- public:
-  RobotServerImpl(const io::TaskModel& task, const std::string& digest, double period_s, const ServerOptions& options,
-                  int connection)
-      : task_(task), digest_(digest), period_s_(period_s), options_(options), connection_(connection) {}
-
-  kj::Promise<void> handshake(HandshakeContext context) override {
-    auto params = context.getParams();
-    auto results = context.getResults();
-    auto server = results.initServer();
-    server.setVersion(wire::PROTOCOL_VERSION);
-    server.setTaskDigest(digest_);
-    server.setPeriodS(period_s_);
-    bool match = params.getVersion() == wire::PROTOCOL_VERSION &&
-                 std::string(params.getTaskDigest().cStr()) == digest_ && params.getPeriodS() == period_s_;
-    if (match) {
-      results.setRobot(kj::heap<TrialRobotImpl>(task_, options_.seed_offset));
-    } else if (options_.verbose) {
-      std::cerr << "robot-sim: connection " << connection_ << ": handshake refused (version " << params.getVersion()
-                << ", task " << params.getTaskDigest().cStr() << ", period " << Num(params.getPeriodS()) << " s)\n";
+      spec.world_seed += served_.options.seed_offset;
+      ToWire(robot_->Reset(spec), reply.initWorld());
+      break;
     }
-    return kj::READY_NOW;
+    case wire::Request::READ:
+      ToWire(robot_->Read(), reply.initMeasured());
+      break;
+    case wire::Request::COMMAND:
+      Command(FromWire(request.getCommand()));
+      reply.setDone();
+      break;
+    case wire::Request::STEP: {
+      Command(FromWire(request.getStep()));
+      auto step = reply.initStep();
+      ToWire(robot_->Read(), step.initMeasured());
+      ToWire(robot_->truth(), step.initTruth());
+      break;
+    }
+    case wire::Request::TRUTH:
+      ToWire(robot_->truth(), reply.initTruth());
+      break;
+    case wire::Request::HANDSHAKE:
+      break;  // answered by Answer
   }
-
- private:
-  const io::TaskModel& task_;
-  const std::string& digest_;
-  double period_s_;
-  ServerOptions options_;
-  int connection_;
-};
-
-// One accepted connection and its RPC system.
-struct Connection {
-  Connection(kj::Own<kj::AsyncIoStream> s, capnp::Capability::Client bootstrap)
-      : stream(kj::heap<BufferedStream>(kj::mv(s))),
-        network(*stream, capnp::rpc::twoparty::Side::SERVER, ReaderLimits()),
-        rpc(capnp::makeRpcServer(network, kj::mv(bootstrap))) {}
-  kj::Own<kj::AsyncIoStream> stream;
-  capnp::TwoPartyVatNetwork network;
-  capnp::RpcSystem<capnp::rpc::twoparty::VatId> rpc;
-};
+}
 
 // Replaces a stale socket file (nobody accepting on it); refuses a live one or another file.
 void PrepareUnixPath(const std::string& address, const std::string& path) {
@@ -164,143 +212,140 @@ void PrepareUnixPath(const std::string& address, const std::string& path) {
   unlink(path.c_str());
 }
 
-// Listens and serves every connection until destroyed.
-class Listener final : private kj::TaskSet::ErrorHandler {
+// Listens, and serves every connection on a thread of its own until Run's stop.
+class Listener {
  public:
-  Listener(kj::AsyncIoContext& io, const io::TaskModel& task, const std::string& address, const ServerOptions& options)
-      : task_(task),
-        digest_(TaskDigest(task)),
-        period_s_(TaskPeriod(task)),
-        options_(options),
-        address_(ParseAddress(address)),
-        timer_(io.provider->getTimer()),
-        tasks_(*this) {
+  Listener(const io::TaskModel& task, const std::string& address, const ServerOptions& options)
+      : served_{task, TaskDigest(task), TaskPeriod(task), options}, address_(ParseAddress(address)) {
     if (address_.kind == Address::Kind::kUnix) PrepareUnixPath(address, address_.path);
-    try {
-      auto kj_address = io.provider->getNetwork().parseAddress(KjAddress(address_)).wait(io.waitScope);
-      receiver_ = kj_address->listen();
-    } catch (const kj::Exception& e) {
-      throw Error(ExitCode::kIoError, address, "cannot listen: " + BriefDescription(e));
-    }
-    if (address_.kind == Address::Kind::kTcp) address_.port = static_cast<int>(receiver_->getPort());
+    fd_ = ListenSocket(address_, address);
     bound_ = FormatAddress(address_);
-    tasks_.add(AcceptLoop());
   }
-  // The connections and the pending accept go first (tasks_ is the last member), then the
-  // listening socket.
   ~Listener() {
+    close(fd_);
     if (address_.kind == Address::Kind::kUnix) unlink(address_.path.c_str());
   }
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
   const std::string& bound() const { return bound_; }
 
- private:
-  kj::Promise<void> AcceptLoop() {
-    // evalNow: kj's accept throws at once when accept(2) fails without waiting (EMFILE).
-    return kj::evalNow([this] { return receiver_->accept(); })
-        .then(
-            [this](kj::Own<kj::AsyncIoStream>&& stream) {
-              accept_failing_ = false;
-              int id = ++connections_;
-              if (options_.verbose) std::cerr << "robot-sim: connection " << id << " opened\n";
-              auto conn = kj::heap<Connection>(kj::mv(stream),
-                                               kj::heap<RobotServerImpl>(task_, digest_, period_s_, options_, id));
-              tasks_.add(conn->network.onDisconnect().attach(kj::mv(conn)).then([this, id]() {
-                if (options_.verbose) std::cerr << "robot-sim: connection " << id << " closed\n";
-              }));
-              return AcceptLoop();
-            },
-            [this](kj::Exception&& e) {
-              // Out of file descriptors, say: go on accepting once some are free again.
-              if (!accept_failing_) std::cerr << "robot-sim: warning: accept failed: " << BriefDescription(e) << "\n";
-              accept_failing_ = true;  // said once until an accept succeeds again
-              return timer_.afterDelay(kAcceptRetryMs * kj::MILLISECONDS).then([this] { return AcceptLoop(); });
-            });
-  }
-  void taskFailed(kj::Exception&& exception) override {
-    // A connection that failed (a malformed message, a reset peer) is dropped; the others go on.
-    if (options_.verbose) std::cerr << "robot-sim: connection dropped: " << BriefDescription(exception) << "\n";
-  }
+  // Accepts and serves until stop_fd is readable; then ends every connection (shutdown(2)) and
+  // waits for their threads.
+  void Run(int stop_fd);
 
-  const io::TaskModel& task_;
-  std::string digest_;
-  double period_s_;
-  ServerOptions options_;
+ private:
+  void Start(int fd);
+
+  Served served_;
   Address address_;
   std::string bound_;
+  int fd_ = -1;
   int connections_ = 0;
-  bool accept_failing_ = false;
-  kj::Timer& timer_;
-  kj::Own<kj::ConnectionReceiver> receiver_;
-  kj::TaskSet tasks_;
+  Connections live_;
 };
+
+void Listener::Run(int stop_fd) {
+  bool accept_failing = false;
+  for (;;) {
+    // While accepts fail (no descriptor left), they are retried every kAcceptRetryMs.
+    pollfd p[2] = {{stop_fd, POLLIN, 0}, {fd_, POLLIN, 0}};
+    if (poll(p, accept_failing ? 1 : 2, accept_failing ? kAcceptRetryMs : -1) < 0 && errno != EINTR)
+      throw Error(ExitCode::kIoError, bound_, std::string("poll: ") + std::strerror(errno));
+    if (p[0].revents) break;
+    int fd = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
+    if (fd >= 0) {
+      accept_failing = false;
+      Start(fd);
+    } else if (errno == EAGAIN || errno == EWOULDBLOCK) {
+      accept_failing = false;  // nobody waiting
+    } else if (errno != EINTR && errno != ECONNABORTED) {
+      if (!accept_failing)  // said once until an accept succeeds again
+        Say(std::string("robot-sim: warning: accept failed: accept: ") + std::strerror(errno));
+      accept_failing = true;
+    }
+  }
+  std::unique_lock<std::mutex> lock(live_.mutex);
+  for (const auto& [id, fd] : live_.fds) shutdown(fd, SHUT_RDWR);  // their reads end
+  live_.ended.wait(lock, [this] { return live_.fds.empty(); });
+}
+
+void Listener::Start(int fd) {
+  if (address_.kind == Address::Kind::kTcp) {
+    int one = 1;  // no Nagle delay on the request/reply pattern
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  }
+  const int id = ++connections_;
+  std::lock_guard<std::mutex> lock(live_.mutex);
+  try {
+    std::thread([this, id, fd] {
+      auto connection = std::make_unique<Connection>(served_, id, fd);
+      connection->Serve();
+      std::lock_guard<std::mutex> lock(live_.mutex);
+      connection.reset();  // its socket closed under the lock: Run never shuts down a reused number
+      live_.fds.erase(id);
+      live_.ended.notify_all();
+    }).detach();
+    live_.fds[id] = fd;
+  } catch (const std::system_error& e) {
+    Say(std::string("robot-sim: warning: connection dropped: no thread for it: ") + e.what());
+    close(fd);
+  }
+}
 
 }  // namespace
 
 void ServeUntilSignal(const io::TaskModel& task, const std::string& address, const ServerOptions& options,
                       const std::function<void(const std::string&)>& ready) {
-  kj::UnixEventPort::captureSignal(SIGTERM);
-  kj::UnixEventPort::captureSignal(SIGINT);
-  auto io = kj::setupAsyncIo();
-  Listener listener(io, task, address, options);
-  ready(listener.bound());
-  io.unixEventPort.onSignal(SIGTERM).exclusiveJoin(io.unixEventPort.onSignal(SIGINT)).wait(io.waitScope);
+  // SIGTERM and SIGINT blocked in this thread (and so in every connection thread it starts) and
+  // read from a signalfd, the listener's stop.
+  sigset_t stop_signals, before;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, &before);
+  int stop_fd = signalfd(-1, &stop_signals, SFD_CLOEXEC);
+  try {
+    if (stop_fd < 0) throw Error(ExitCode::kIoError, address, std::string("signalfd: ") + std::strerror(errno));
+    Listener listener(task, address, options);
+    ready(listener.bound());
+    listener.Run(stop_fd);
+    signalfd_siginfo info;
+    if (read(stop_fd, &info, sizeof info) < 0) info.ssi_signo = 0;  // the signal taken
+  } catch (...) {
+    if (stop_fd >= 0) close(stop_fd);
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
+    throw;
+  }
+  close(stop_fd);
+  pthread_sigmask(SIG_SETMASK, &before, nullptr);
 }
 
 struct ServerThread::State {
+  State(const io::TaskModel& task, const std::string& address, const ServerOptions& options)
+      : listener(task, address, options) {}
+  Listener listener;
+  int stop[2] = {-1, -1};  // a pipe: a byte written stops the listener
   std::thread thread;
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool started = false;
-  std::exception_ptr error;
-  std::string bound;
-  const kj::Executor* executor = nullptr;
-  kj::Own<kj::PromiseFulfiller<void>> stop;  // used on the server's thread only
 };
 
 ServerThread::ServerThread(const io::TaskModel& task, const std::string& address, const ServerOptions& options)
-    : state_(std::make_unique<State>()) {
+    : state_(std::make_unique<State>(task, address, options)) {
   State* s = state_.get();
-  s->thread = std::thread([s, &task, address, options] {
-    try {
-      auto io = kj::setupAsyncIo();
-      Listener listener(io, task, address, options);  // destroyed before io
-      auto paf = kj::newPromiseAndFulfiller<void>();
-      {
-        std::lock_guard<std::mutex> lock(s->mutex);
-        s->bound = listener.bound();
-        s->executor = &kj::getCurrentThreadExecutor();
-        s->stop = kj::mv(paf.fulfiller);
-        s->started = true;
-      }
-      s->cv.notify_all();
-      paf.promise.wait(io.waitScope);
-      s->stop = nullptr;  // kj objects die on their loop's thread
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(s->mutex);
-      s->error = std::current_exception();
-      s->started = true;
-      s->cv.notify_all();
-    }
-  });
-  std::unique_lock<std::mutex> lock(s->mutex);
-  s->cv.wait(lock, [s] { return s->started; });
-  if (s->error) {
-    lock.unlock();
-    s->thread.join();
-    std::rethrow_exception(s->error);
-  }
+  if (pipe2(s->stop, O_CLOEXEC) != 0)
+    throw Error(ExitCode::kIoError, address, std::string("pipe: ") + std::strerror(errno));
+  s->thread = std::thread([s] { s->listener.Run(s->stop[0]); });
 }
 
 ServerThread::~ServerThread() {
   State* s = state_.get();
-  try {
-    s->executor->executeSync([s] { s->stop->fulfill(); });
-  } catch (const kj::Exception&) {
-    // The loop has ended already.
+  if (s->thread.joinable()) {
+    if (write(s->stop[1], "x", 1) != 1) std::cerr << "robot_rpc: cannot stop the server thread\n";
+    s->thread.join();
   }
-  s->thread.join();
+  close(s->stop[0]);
+  close(s->stop[1]);
 }
 
-const std::string& ServerThread::address() const { return state_->bound; }
+const std::string& ServerThread::address() const { return state_->listener.bound(); }
 
 }  // namespace fmp::robot_rpc

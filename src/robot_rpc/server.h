@@ -1,7 +1,8 @@
-// The robot server (docs/ROBOT-RPC.md): sim::InProcessTrialRobot served over Cap'n Proto RPC
-// (proto/robot.capnp). Every successful handshake gets a robot of its own (a world of its own), so
-// two clients at once never share a trial; a malformed message or a client that disconnects ends
-// that connection only. One event loop serves every connection, one call at a time.
+// The robot server (docs/ROBOT-RPC.md): sim::InProcessTrialRobot served as framed Cap'n Proto
+// messages (proto/robot.capnp, message_socket.h). Every connection is served on a thread of its
+// own, and every successful handshake gets a robot of its own (a world of its own), so clients
+// run in parallel and two never share a trial; a malformed message or a client that disconnects
+// ends that connection only.
 #pragma once
 
 #include <cstdint>
@@ -31,8 +32,9 @@ double TaskPeriod(const io::TaskModel& task);
 // robot-sim's loop: listens at address (address.h), calls ready with the address as bound (a tcp
 // port 0 resolved), serves until SIGTERM or SIGINT, then closes every connection and removes its
 // Unix socket. A stale Unix socket file at the path (no server answering on it) is replaced; a
-// live one, or any other file, is refused (fmp::Error, kIoError). The signals are captured by the
-// calling thread: call it before any other thread is started.
+// live one, or any other file, is refused (fmp::Error, kIoError). The signals are blocked in the
+// calling thread and read from a signalfd: call it before any other thread is started (a thread
+// started earlier would take them with their default action).
 void ServeUntilSignal(const io::TaskModel& task, const std::string& address, const ServerOptions& options,
                       const std::function<void(const std::string&)>& ready);
 

@@ -1,0 +1,274 @@
+#include "robot_rpc/message_socket.h"
+
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "common/error.h"
+#include "robot_rpc/convert.h"
+#include "robot_rpc/limits.h"
+
+namespace fmp::robot_rpc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The receive buffer's first size, words (8 KiB: a control period's messages are well under 1 KiB).
+constexpr size_t kFirstBufferWords = 1024;
+// The segment table of the largest message read: its count word and up to this many segment sizes.
+constexpr size_t kMaxSegments = 512;
+
+std::string Errno(const char* call) { return std::string(call) + ": " + std::strerror(errno); }
+
+bool IsDisconnect(int err) { return err == EPIPE || err == ECONNRESET || err == ENOTCONN || err == ESHUTDOWN; }
+
+timeval ToTimeval(double s) {
+  // A timeout of 0 or less is none (wait for ever); a positive one at least 1 µs.
+  if (!(s > 0)) return timeval{0, 0};
+  const double us = std::fmax(1.0, std::ceil(s * 1e6));
+  return timeval{static_cast<time_t>(us / 1e6), static_cast<suseconds_t>(std::fmod(us, 1e6))};
+}
+
+}  // namespace
+
+MessageSocket::MessageSocket(int fd) : fd_(fd), buffer_(kj::heapArray<capnp::word>(kFirstBufferWords)) {}
+
+MessageSocket::~MessageSocket() {
+  reader_.reset();
+  if (fd_ >= 0) close(fd_);
+}
+
+void MessageSocket::Send(capnp::MessageBuilder& message) {
+  auto segments = message.getSegmentsForOutput();
+  // The segment table (the count less one, then each size, padded to a word), then the segments.
+  std::vector<uint32_t> table(segments.size() + 1 + (segments.size() % 2 == 0));
+  table[0] = static_cast<uint32_t>(segments.size() - 1);
+  for (size_t i = 0; i < segments.size(); ++i) table[i + 1] = static_cast<uint32_t>(segments[i].size());
+  std::vector<iovec> pieces;
+  pieces.push_back({table.data(), table.size() * sizeof(uint32_t)});
+  for (auto s : segments) pieces.push_back({const_cast<capnp::word*>(s.begin()), s.size() * sizeof(capnp::word)});
+  size_t first = 0;
+  while (first < pieces.size()) {
+    msghdr header{};
+    header.msg_iov = pieces.data() + first;
+    header.msg_iovlen = pieces.size() - first;
+    ssize_t n = sendmsg(fd_, &header, MSG_NOSIGNAL);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw LinkError(Errno("send"), true);
+    }
+    // Past what was sent: whole pieces, then into the next.
+    size_t sent = static_cast<size_t>(n);
+    while (first < pieces.size() && sent >= pieces[first].iov_len) sent -= pieces[first++].iov_len;
+    if (first < pieces.size()) {
+      pieces[first].iov_base = static_cast<char*>(pieces[first].iov_base) + sent;
+      pieces[first].iov_len -= sent;
+    }
+  }
+}
+
+size_t MessageSocket::WholeMessageWords() {
+  const size_t words = have_bytes_ / sizeof(capnp::word);
+  if (words == 0) return 0;
+  const uint64_t segment_count = uint64_t{reinterpret_cast<const uint32_t*>(buffer_.begin())[0]} + 1;
+  if (segment_count > kMaxSegments)
+    throw LinkError(
+        "a frame of " + std::to_string(segment_count) + " segments, over the limit of " + std::to_string(kMaxSegments),
+        false);
+  const size_t expected = capnp::expectedSizeInWordsFromPrefix(kj::arrayPtr(buffer_.begin(), words));
+  if (expected > kMaxMessageWords + kMaxSegments)
+    throw LinkError("a frame claiming " + std::to_string(expected) + " words, over the limit of " +
+                        std::to_string(kMaxMessageWords),
+                    false);
+  if (expected > buffer_.size()) {  // a message larger than the buffer: grow it
+    auto larger = kj::heapArray<capnp::word>(expected);
+    std::memcpy(larger.begin(), buffer_.begin(), have_bytes_);
+    buffer_ = kj::mv(larger);
+  }
+  return expected <= words ? expected : 0;
+}
+
+ssize_t MessageSocket::ReadSome(double timeout_s) {
+  if (timeout_s != receive_timeout_s_) {
+    const timeval tv = ToTimeval(timeout_s);
+    if (setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) throw LinkError(Errno("setsockopt"), true);
+    receive_timeout_s_ = timeout_s;
+  }
+  for (;;) {
+    ssize_t n = recv(fd_, reinterpret_cast<char*>(buffer_.begin()) + have_bytes_,
+                     buffer_.size() * sizeof(capnp::word) - have_bytes_, 0);
+    if (n >= 0) return n;
+    if (errno == EINTR) continue;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return -1;
+    throw LinkError(Errno("recv"), IsDisconnect(errno) || errno == ECONNABORTED);
+  }
+}
+
+MessageSocket::Got MessageSocket::Receive(double timeout_s) {
+  // The message handed out last goes; whatever followed it moves to the front.
+  reader_.reset();
+  if (message_bytes_ > 0) {
+    std::memmove(buffer_.begin(), reinterpret_cast<char*>(buffer_.begin()) + message_bytes_,
+                 have_bytes_ - message_bytes_);
+    have_bytes_ -= message_bytes_;
+    message_bytes_ = 0;
+  }
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  // What is left of the timeout by the clock (the kernel's SO_RCVTIMEO counts in scheduler ticks).
+  auto left_s = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  double wait_s = timeout_s;  // the whole timeout for the first read (SO_RCVTIMEO then stays set)
+  size_t words;
+  while ((words = WholeMessageWords()) == 0) {
+    const ssize_t n = ReadSome(wait_s);
+    if (n == 0) {
+      if (have_bytes_ == 0) return Got::kClosed;
+      throw LinkError("the connection closed inside a message", true);
+    }
+    if (n > 0) have_bytes_ += static_cast<size_t>(n);
+    if (timeout_s > 0 && (wait_s = left_s()) <= 0) break;
+  }
+  // A message whole only after the deadline is late too.
+  if (timeout_s > 0 && (words == 0 || left_s() < 0)) return Got::kTimedOut;
+  message_bytes_ = words * sizeof(capnp::word);
+  try {
+    reader_.emplace(kj::arrayPtr(buffer_.begin(), words), ReaderLimits());
+  } catch (const kj::Exception& e) {
+    throw LinkError("a malformed frame: " + BriefDescription(e), false);
+  }
+  return Got::kMessage;
+}
+
+namespace {
+
+void SetTimeout(int fd, int option, double s) {
+  const timeval tv = ToTimeval(s);
+  setsockopt(fd, SOL_SOCKET, option, &tv, sizeof tv);
+}
+
+sockaddr_un UnixAddress(const std::string& path) {
+  sockaddr_un sa{};
+  sa.sun_family = AF_UNIX;
+  std::strncpy(sa.sun_path, path.c_str(), sizeof(sa.sun_path) - 1);
+  return sa;
+}
+
+// getaddrinfo for the address (a tcp one): the list, or an error naming the reason.
+addrinfo* Resolve(const Address& a, bool passive, std::string& error) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_NUMERICSERV | (passive ? AI_PASSIVE : 0);
+  addrinfo* list = nullptr;
+  const std::string port = std::to_string(a.port);
+  int rc = getaddrinfo(a.host.c_str(), port.c_str(), &hints, &list);
+  if (rc != 0) {
+    error = "cannot resolve " + a.host + " (" + gai_strerror(rc) + ")";
+    return nullptr;
+  }
+  return list;
+}
+
+// Connects fd within timeout_s (SO_SNDTIMEO bounds a blocking connect); "" or the reason.
+std::string ConnectWithin(int fd, const sockaddr* sa, socklen_t length, double timeout_s) {
+  SetTimeout(fd, SO_SNDTIMEO, timeout_s);
+  int rc;
+  while ((rc = connect(fd, sa, length)) != 0 && errno == EINTR) {
+  }
+  if (rc != 0) {
+    if (errno == EINPROGRESS || errno == EAGAIN) return "no connection within " + Num(timeout_s) + " s";
+    return Errno("connect");
+  }
+  SetTimeout(fd, SO_SNDTIMEO, 0);
+  return "";
+}
+
+}  // namespace
+
+int ConnectSocket(const Address& address, const std::string& text, double timeout_s) {
+  std::string error;
+  if (address.kind == Address::Kind::kUnix) {
+    int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) throw Error(ExitCode::kIoError, text, "cannot connect to the robot: " + Errno("socket"));
+    const sockaddr_un sa = UnixAddress(address.path);
+    error = ConnectWithin(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa, timeout_s);
+    if (error.empty()) return fd;
+    close(fd);
+  } else if (addrinfo* list = Resolve(address, false, error)) {
+    for (addrinfo* ai = list; ai; ai = ai->ai_next) {
+      int fd = socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC, ai->ai_protocol);
+      if (fd < 0) {
+        error = Errno("socket");
+        continue;
+      }
+      error = ConnectWithin(fd, ai->ai_addr, ai->ai_addrlen, timeout_s);
+      if (error.empty()) {
+        freeaddrinfo(list);
+        int one = 1;  // no Nagle delay on the request/reply pattern
+        setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+        return fd;
+      }
+      close(fd);
+    }
+    freeaddrinfo(list);
+  }
+  throw Error(ExitCode::kIoError, text, "cannot connect to the robot: " + error);
+}
+
+int ListenSocket(Address& address, const std::string& text) {
+  auto fail = [&](const std::string& why) { return Error(ExitCode::kIoError, text, "cannot listen: " + why); };
+  int fd = -1;
+  if (address.kind == Address::Kind::kUnix) {
+    fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    if (fd < 0) throw fail(Errno("socket"));
+    const sockaddr_un sa = UnixAddress(address.path);
+    if (bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
+      std::string why = Errno("bind");
+      close(fd);
+      throw fail(why);
+    }
+  } else {
+    std::string error;
+    addrinfo* list = Resolve(address, true, error);
+    if (!list) throw fail(error);
+    for (addrinfo* ai = list; ai && fd < 0; ai = ai->ai_next) {
+      fd = socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol);
+      if (fd < 0) {
+        error = Errno("socket");
+        continue;
+      }
+      int one = 1;
+      setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+      if (bind(fd, ai->ai_addr, ai->ai_addrlen) != 0) {
+        error = Errno("bind");
+        close(fd);
+        fd = -1;
+      }
+    }
+    freeaddrinfo(list);
+    if (fd < 0) throw fail(error);
+    sockaddr_storage bound{};
+    socklen_t length = sizeof bound;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &length);
+    address.port = ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
+                                                     : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+  }
+  if (listen(fd, SOMAXCONN) != 0) {
+    std::string why = Errno("listen");
+    close(fd);
+    throw fail(why);
+  }
+  return fd;
+}
+
+}  // namespace fmp::robot_rpc
