@@ -26,6 +26,8 @@ using Clock = std::chrono::steady_clock;
 
 // The receive buffer's first size, words (8 KiB: a control period's messages are well under 1 KiB).
 constexpr size_t kFirstBufferWords = 1024;
+// The segments of a message sent with its segment table on the stack (more take the heap).
+constexpr size_t kStackSegments = 8;
 // The segment table of the largest message read: its count word and up to this many segment sizes.
 constexpr size_t kMaxSegments = 512;
 
@@ -51,18 +53,34 @@ MessageSocket::~MessageSocket() {
 
 void MessageSocket::Send(capnp::MessageBuilder& message) {
   auto segments = message.getSegmentsForOutput();
-  // The segment table (the count less one, then each size, padded to a word), then the segments.
-  std::vector<uint32_t> table(segments.size() + 1 + (segments.size() % 2 == 0));
-  table[0] = static_cast<uint32_t>(segments.size() - 1);
-  for (size_t i = 0; i < segments.size(); ++i) table[i + 1] = static_cast<uint32_t>(segments[i].size());
-  std::vector<iovec> pieces;
-  pieces.push_back({table.data(), table.size() * sizeof(uint32_t)});
-  for (auto s : segments) pieces.push_back({const_cast<capnp::word*>(s.begin()), s.size() * sizeof(capnp::word)});
+  const size_t count = segments.size();
+  // The segment table (the count less one, then each size, padded to a word), then the segments;
+  // on the stack for the usual message of one segment (or a few).
+  uint32_t table_on_stack[kStackSegments + 2];
+  iovec pieces_on_stack[kStackSegments + 1];
+  std::vector<uint32_t> table_on_heap;
+  std::vector<iovec> pieces_on_heap;
+  uint32_t* table = table_on_stack;
+  iovec* piece = pieces_on_stack;
+  if (count > kStackSegments) {
+    table_on_heap.resize(count + 2);
+    pieces_on_heap.resize(count + 1);
+    table = table_on_heap.data();
+    piece = pieces_on_heap.data();
+  }
+  const size_t table_words = count / 2 + 1;
+  table[0] = static_cast<uint32_t>(count - 1);
+  for (size_t i = 0; i < count; ++i) table[i + 1] = static_cast<uint32_t>(segments[i].size());
+  if (count % 2 == 0) table[count + 1] = 0;
+  piece[0] = {table, table_words * sizeof(capnp::word)};
+  for (size_t i = 0; i < count; ++i)
+    piece[i + 1] = {const_cast<capnp::word*>(segments[i].begin()), segments[i].size() * sizeof(capnp::word)};
+  const size_t pieces = count + 1;
   size_t first = 0;
-  while (first < pieces.size()) {
+  while (first < pieces) {
     msghdr header{};
-    header.msg_iov = pieces.data() + first;
-    header.msg_iovlen = pieces.size() - first;
+    header.msg_iov = piece + first;
+    header.msg_iovlen = pieces - first;
     ssize_t n = sendmsg(fd_, &header, MSG_NOSIGNAL);
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -70,10 +88,10 @@ void MessageSocket::Send(capnp::MessageBuilder& message) {
     }
     // Past what was sent: whole pieces, then into the next.
     size_t sent = static_cast<size_t>(n);
-    while (first < pieces.size() && sent >= pieces[first].iov_len) sent -= pieces[first++].iov_len;
-    if (first < pieces.size()) {
-      pieces[first].iov_base = static_cast<char*>(pieces[first].iov_base) + sent;
-      pieces[first].iov_len -= sent;
+    while (first < pieces && sent >= piece[first].iov_len) sent -= piece[first++].iov_len;
+    if (first < pieces) {
+      piece[first].iov_base = static_cast<char*>(piece[first].iov_base) + sent;
+      piece[first].iov_len -= sent;
     }
   }
 }

@@ -25,6 +25,7 @@
 #include "robot_rpc/client.h"
 #include "robot_rpc/convert.h"
 #include "robot_rpc/limits.h"
+#include "robot_rpc/message_socket.h"
 #include "robot_rpc/server.h"
 #include "sim/simulated_robot.h"
 
@@ -399,6 +400,35 @@ TEST(RobotRpcTest, GarbageAndDisconnectsDoNotHurtOtherClients) {
   Trace after = RunTrial(*Remote(server.address()), Spec(4), 40);
   ExpectSame(RunTrial(local, Spec(4), 40), after);
   ExpectSame(RunTrial(local, Spec(4), 40), RunTrial(*before, Spec(4), 40));
+}
+
+// The framing against Cap'n Proto's own stream reader and writer, both ways, for messages of one
+// segment and of several (a status text far larger than the first segment on the stack).
+TEST(RobotRpcTest, TheFramingIsCapnProtosStreamFraming) {
+  for (size_t text_bytes : {size_t{10}, size_t{40000}}) {
+    int pair[2];
+    ASSERT_EQ(socketpair(AF_UNIX, SOCK_STREAM, 0, pair), 0);
+    MessageSocket ours(pair[0]);
+    const std::string text(text_bytes, 'x');
+    OutMessage out;
+    out.builder().initRoot<wire::Reply>().setRefused(text);
+    const size_t segments = out.builder().getSegmentsForOutput().size();
+    EXPECT_EQ(segments > 1, text_bytes > 8 * kScratchWords) << segments << " segments";
+    std::thread sender([&] { ours.Send(out.builder()); });
+    {
+      capnp::StreamFdMessageReader theirs(pair[1], ReaderLimits());
+      EXPECT_EQ(std::string(theirs.getRoot<wire::Reply>().getRefused().cStr()), text);
+    }
+    sender.join();
+    capnp::MallocMessageBuilder back(16);  // small segments: several for the long text
+    back.initRoot<wire::Reply>().setRefused(text + "y");
+    std::thread writer([&] { capnp::writeMessageToFd(pair[1], back); });
+    ASSERT_EQ(ours.Receive(5), MessageSocket::Got::kMessage);
+    EXPECT_EQ(std::string(ours.message().getRoot<wire::Reply>().getRefused().cStr()), text + "y");
+    writer.join();
+    close(pair[1]);
+    EXPECT_EQ(ours.Receive(5), MessageSocket::Got::kClosed);
+  }
 }
 
 // A connection that sent half a message and waits (a stalled client) holds up no other client:
