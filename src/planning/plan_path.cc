@@ -36,8 +36,22 @@ std::vector<int> ArcContacts(const fmp::v1::PlanArc& pa) {
 
 std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
   std::vector<int> out;
+  const cspace::Vec2 q{c.x, c.y};
   for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
-    if (model.contacts()[k].proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
+    const cspace::ContactDef& def = model.contacts()[k];
+    if (def.proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
+    // Without the turn first: the face's reference points lie within M's touching feature's reach
+    // of the static feature (type B: |a0| of the edge [b0, b1]; type A: |a0| or |a1| of the vertex
+    // b0), so a contact whose static feature is further from c holds no face through it (twice
+    // kOnContactMm: a margin for the rounding). A large task has hundreds of thousands of
+    // contacts, and the turn's sine and cosine for each made this most of plan-synth's time.
+    const double reach =
+        std::sqrt(std::max(geometry::Dot(def.a0, def.a0),
+                           def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(def.a1, def.a1) : 0.0)) +
+        2 * kOnContactMm;
+    const double d2 = def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(q - def.b0, q - def.b0)
+                                                           : geometry::PointSegmentDistanceSquared(q, def.b0, def.b1);
+    if (d2 > reach * reach) continue;
     cspace::Vec2 p0, p1;
     model.contacts()[k].Segment(c.phi, &p0, &p1);
     const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
