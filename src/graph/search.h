@@ -94,7 +94,10 @@ class SearchGraph {
   Result ShortestPath(const std::vector<std::pair<int, double>>& sources,
                       const std::vector<std::pair<int, double>>& targets) const {
     if (sources.empty() || targets.empty()) return Result();  // nothing to search from or for
-    return PathTo(Expand(sources, targets), targets);
+    Expand(sources, targets);
+    Result r = PathTo(targets);
+    Reset();
+    return r;
   }
 
   // Connected component of every node over the arcs not removed (components numbered from 0 in
@@ -125,34 +128,52 @@ class SearchGraph {
 
  private:
   // What a search knows of each node: its least cost so far, the node, arc and direction it was
-  // reached by from there, and the index of the source it came from.
+  // reached by from there, the index of the source it came from, its bound to the nearest target
+  // (computed when first reached) and its own cost as a target. Sized to the graph once and reset
+  // after each search at the nodes it touched only: a search on a large graph reaches few of its
+  // nodes, and filling every label for every search of static-drafted-800's million nodes was most
+  // of plan-synth's time. (So one SearchGraph serves one search at a time.)
   struct Labels {
-    std::vector<double> dist;
+    std::vector<double> dist, bound, target_cost;
     std::vector<int> prev_node, prev_arc, origin;
-    std::vector<bool> prev_forward;
+    std::vector<char> prev_forward, touched;
+    std::vector<int> touched_nodes;
   };
 
-  // The labels of a search from the sources towards the targets, both non-empty (Search-Graph,
+  void Touch(int v) const {
+    if (!l_.touched[v]) l_.touched[v] = 1, l_.touched_nodes.push_back(v);
+  }
+
+  void Reset() const {
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int v : l_.touched_nodes) {
+      l_.dist[v] = inf, l_.bound[v] = -1, l_.target_cost[v] = inf;
+      l_.prev_node[v] = -1, l_.prev_arc[v] = -1, l_.origin[v] = -1;
+      l_.prev_forward[v] = 0, l_.touched[v] = 0;
+    }
+    l_.touched_nodes.clear();
+  }
+
+  // The labels (l_) of a search from the sources towards the targets, both non-empty (Search-Graph,
   // thesis 4.3.2): Dijkstra over the arcs not removed, A* with the graph's TargetBound, until no
   // node left can improve the best total over the targets.
-  Labels Expand(const std::vector<std::pair<int, double>>& sources,
-                const std::vector<std::pair<int, double>>& targets) const {
+  void Expand(const std::vector<std::pair<int, double>>& sources,
+              const std::vector<std::pair<int, double>>& targets) const {
     const int n = num_nodes();
     const double inf = std::numeric_limits<double>::infinity();
-    Labels l;
-    l.dist.assign(n, inf);
-    l.prev_node.assign(n, -1);
-    l.prev_arc.assign(n, -1);
-    l.origin.assign(n, -1);
-    l.prev_forward.assign(n, false);
-    // The bound to the nearest target, computed when a node is first reached.
+    if (static_cast<int>(l_.dist.size()) != n) {
+      l_.dist.assign(n, inf), l_.bound.assign(n, -1), l_.target_cost.assign(n, inf);
+      l_.prev_node.assign(n, -1), l_.prev_arc.assign(n, -1), l_.origin.assign(n, -1);
+      l_.prev_forward.assign(n, 0), l_.touched.assign(n, 0);
+      l_.touched_nodes.clear();
+    }
+    Labels& l = l_;
     std::vector<int> target_nodes;
     for (const auto& t : targets) target_nodes.push_back(t.first);
     const auto target_bound = g_.TargetBound(target_nodes);
-    std::vector<double> bound(n, -1);
     auto bound_of = [&](int v) {
-      if (bound[v] < 0) bound[v] = target_bound(v);
-      return bound[v];
+      if (l.bound[v] < 0) Touch(v), l.bound[v] = target_bound(v);
+      return l.bound[v];
     };
     struct Entry {
       double key, cost;  // cost so far plus the bound; cost so far
@@ -163,6 +184,7 @@ class SearchGraph {
     for (int i = 0; i < static_cast<int>(sources.size()); ++i) {
       auto [node, cost] = sources[i];
       if (cost < l.dist[node] || (cost == l.dist[node] && i < l.origin[node])) {
+        Touch(node);
         l.dist[node] = cost;
         l.origin[node] = i;
         queue.push({cost + bound_of(node), cost, node});
@@ -171,8 +193,7 @@ class SearchGraph {
     // The best total over the targets so far: once every node left is farther than it (by its
     // key, a lower bound on any total through it), nothing can improve the result; a node whose
     // key is exactly that total is still expanded, so that ties come out as a complete search's.
-    std::vector<double> target_cost(n, inf);
-    for (auto [node, cost] : targets) target_cost[node] = std::min(target_cost[node], cost);
+    for (auto [node, cost] : targets) Touch(node), l.target_cost[node] = std::min(l.target_cost[node], cost);
     double best_total = inf;
     while (!queue.empty()) {
       const Entry e = queue.top();
@@ -181,11 +202,12 @@ class SearchGraph {
       const int u = e.node;
       const double d = e.cost;
       if (d > l.dist[u]) continue;  // reached at a lower cost since
-      best_total = std::min(best_total, d + target_cost[u]);
+      best_total = std::min(best_total, d + l.target_cost[u]);
       g_.ForEachArc(u, [&](int arc, int v, double cost, bool forward) {
         if (removed_[arc]) return;
         const double nd = d + cost;
         if (nd < l.dist[v]) {
+          Touch(v);
           l.dist[v] = nd;
           l.prev_node[v] = u;
           l.prev_arc[v] = arc;
@@ -195,12 +217,12 @@ class SearchGraph {
         }
       });
     }
-    return l;
   }
 
   // The least-cost path the labels give to the targets (the first of equal totals), traced back
   // from its target to its source; not found when no target was reached.
-  static Result PathTo(const Labels& l, const std::vector<std::pair<int, double>>& targets) {
+  Result PathTo(const std::vector<std::pair<int, double>>& targets) const {
+    const Labels& l = l_;
     Result r;
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < static_cast<int>(targets.size()); ++j) {
@@ -230,6 +252,7 @@ class SearchGraph {
 
   const Graph& g_;
   std::vector<bool> removed_;
+  mutable Labels l_;
 };
 
 }  // namespace fmp::graph

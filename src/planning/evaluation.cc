@@ -84,7 +84,7 @@ std::string ReasonText(Reason reason) {
 }
 
 Evaluator::Evaluator(const cspace::Model& model, const uncertainty::Bounds& bounds)
-    : index_(model, bounds), goal_edges_(io::GoalEdges(model.task())) {
+    : index_(model, bounds), locator_(model), goal_edges_(io::GoalEdges(model.task())) {
   of_model_contact_.assign(model.contacts().size(), -1);
   for (int k = 0; k < static_cast<int>(index_.contacts().size()); ++k) of_model_contact_[index_.contacts()[k].id] = k;
   const io::TaskModel& task = model.task();
@@ -150,7 +150,7 @@ bool Evaluator::EndsAtContactGoal(const fmp::v1::PlanArc& pa) const {
 
 bool Evaluator::AtContactGoal(const Configuration& c) const {
   if (!index_.model().task().goal_in_contact || goal_edges_.empty()) return false;
-  const std::vector<int> here = IndexContacts(ContactsAt(index_.model(), {c.x, c.y, c.phi}));
+  const std::vector<int> here = IndexContacts(locator_.At({c.x, c.y, c.phi}));
   return !here.empty() && ReachesGoal({here}, c);
 }
 
@@ -572,7 +572,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
   const std::vector<int> nominal = IndexContacts(nominal_model);
   // The arc's own goal: the contacts holding at its end, and its own (a guarded stop elsewhere has
   // no recovery plan).
-  std::vector<int> allowed_model = ContactsAt(model, graph::AtArc(model, arc, 1));
+  std::vector<int> allowed_model = locator_.At(graph::AtArc(model, arc, 1));
   allowed_model.insert(allowed_model.end(), nominal_model.begin(), nominal_model.end());
   const std::vector<int> allowed = IndexContacts(allowed_model);
   const std::vector<int> departed = IndexContacts(departed_model);
@@ -643,7 +643,7 @@ int Evaluator::UnfeltEndContact(const graph::CellArc& arc, const std::vector<int
   if (!(norm_t > 0)) return -1;
   const graph::Config end = graph::AtArc(model, arc, 1);
   const Configuration c{end.x, end.y, end.phi};
-  for (int k : ContactsAt(model, end)) {
+  for (int k : locator_.At(end)) {
     if (std::find(nominal_model.begin(), nominal_model.end(), k) != nominal_model.end()) continue;
     const int index = k < int(of_model_contact_.size()) ? of_model_contact_[k] : -1;
     if (index < 0) continue;

@@ -22,6 +22,7 @@
 #include "io/contact_goal.h"
 #include "io/task.h"
 #include "plan.pb.h"
+#include "planning/plan_path.h"
 #include "uncertainty/contact_domain.h"
 #include "uncertainty/damper.h"
 #include "uncertainty/force_domain.h"
@@ -203,6 +204,8 @@ class Evaluator {
   bool AtContactGoal(const Configuration& c) const;
   // The goal's success tolerance (io::GoalToleranceOf of the task as written).
   const io::GoalTolerance& goal_tolerance() const { return goal_tolerance_; }
+  // The basic contacts holding at a configuration (planning::ContactsAt, by a grid).
+  const ContactLocator& locator() const { return locator_; }
   // The damper contact of basic contact k at a nominal contact configuration.
   uncertainty::DamperContact DamperContactAt(int contact, const Configuration& c_A, double mu) const;
 
@@ -212,6 +215,7 @@ class Evaluator {
   SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
   Vec3 CommandAlong(const Vec3& t, const Configuration& c, const std::vector<int>& nominal) const;
   uncertainty::ContactIndex index_;
+  ContactLocator locator_;
   std::vector<int> of_model_contact_;     // model contact id -> index, or -1
   std::vector<io::TaskEdge> goal_edges_;  // io::GoalEdges of the task (empty: a free goal)
   io::GoalTolerance goal_tolerance_;      // of the task as written

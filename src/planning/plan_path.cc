@@ -1,5 +1,6 @@
 #include "planning/plan_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -34,32 +35,82 @@ std::vector<int> ArcContacts(const fmp::v1::PlanArc& pa) {
   return {};
 }
 
+namespace {
+
+// How far a contact's face of reference points reaches from its static feature (type B: |a0| of the
+// edge [b0, b1]; type A: |a0| or |a1| of the vertex b0), with twice kOnContactMm for the rounding.
+double Reach(const cspace::ContactDef& def) {
+  return std::sqrt(std::max(geometry::Dot(def.a0, def.a0),
+                            def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(def.a1, def.a1) : 0.0)) +
+         2 * kOnContactMm;
+}
+
+// Whether contact k's face at c.phi holds c (to kOnContactMm); first, without the turn, whether its
+// static feature lies within its reach of c.
+bool Holds(const cspace::ContactDef& def, const graph::Config& c) {
+  const cspace::Vec2 q{c.x, c.y};
+  const double reach = Reach(def);
+  const double d2 = def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(q - def.b0, q - def.b0)
+                                                         : geometry::PointSegmentDistanceSquared(q, def.b0, def.b1);
+  if (d2 > reach * reach) return false;
+  cspace::Vec2 p0, p1;
+  def.Segment(c.phi, &p0, &p1);
+  const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0;
+  t = std::min(1.0, std::max(0.0, t));
+  return std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy) <= kOnContactMm;
+}
+
+// Cells per side of a ContactLocator's grid at most (the workspace box's longer side over this many
+// cells at the finest).
+constexpr int kLocatorMaxCells = 512;
+
+}  // namespace
+
 std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
   std::vector<int> out;
-  const cspace::Vec2 q{c.x, c.y};
+  for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
+    const cspace::ContactDef& def = model.contacts()[k];
+    if (def.proto.type() != fmp::v1::Contact::TYPE_BOUND && Holds(def, c)) out.push_back(k);
+  }
+  return out;
+}
+
+ContactLocator::ContactLocator(const cspace::Model& model) : model_(model) {
+  const geometry::Box& box = model.box();
+  double reach = 0;
+  for (const auto& def : model.contacts())
+    if (def.proto.type() != fmp::v1::Contact::TYPE_BOUND) reach = std::max(reach, Reach(def));
+  const double side = std::max(box.xmax - box.xmin, box.ymax - box.ymin);
+  cell_ = std::max({reach, side / kLocatorMaxCells, kOnContactMm});
+  x0_ = box.xmin, y0_ = box.ymin;
+  nx_ = std::max(1, int(std::ceil((box.xmax - box.xmin) / cell_)));
+  ny_ = std::max(1, int(std::ceil((box.ymax - box.ymin) / cell_)));
+  cells_.assign(size_t(nx_) * ny_, {});
+  auto clamp_x = [&](double x) { return std::clamp(int(std::floor((x - x0_) / cell_)), 0, nx_ - 1); };
+  auto clamp_y = [&](double y) { return std::clamp(int(std::floor((y - y0_) / cell_)), 0, ny_ - 1); };
   for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
     const cspace::ContactDef& def = model.contacts()[k];
     if (def.proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
-    // Without the turn first: the face's reference points lie within M's touching feature's reach
-    // of the static feature (type B: |a0| of the edge [b0, b1]; type A: |a0| or |a1| of the vertex
-    // b0), so a contact whose static feature is further from c holds no face through it (twice
-    // kOnContactMm: a margin for the rounding). A large task has hundreds of thousands of
-    // contacts, and the turn's sine and cosine for each made this most of plan-synth's time.
-    const double reach =
-        std::sqrt(std::max(geometry::Dot(def.a0, def.a0),
-                           def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(def.a1, def.a1) : 0.0)) +
-        2 * kOnContactMm;
-    const double d2 = def.type == fmp::v1::Contact::TYPE_A ? geometry::Dot(q - def.b0, q - def.b0)
-                                                           : geometry::PointSegmentDistanceSquared(q, def.b0, def.b1);
-    if (d2 > reach * reach) continue;
-    cspace::Vec2 p0, p1;
-    model.contacts()[k].Segment(c.phi, &p0, &p1);
-    const double dx = p1.x - p0.x, dy = p1.y - p0.y, len2 = dx * dx + dy * dy;
-    double t = len2 > 0 ? ((c.x - p0.x) * dx + (c.y - p0.y) * dy) / len2 : 0;
-    t = std::min(1.0, std::max(0.0, t));
-    if (std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy) <= kOnContactMm) out.push_back(k);
+    const double r = Reach(def);
+    const cspace::Vec2 b1 = def.type == fmp::v1::Contact::TYPE_A ? def.b0 : def.b1;
+    const double xmin = std::min(def.b0.x, b1.x) - r, xmax = std::max(def.b0.x, b1.x) + r;
+    const double ymin = std::min(def.b0.y, b1.y) - r, ymax = std::max(def.b0.y, b1.y) + r;
+    if (xmax < box.xmin || xmin > box.xmax || ymax < box.ymin || ymin > box.ymax) continue;  // At falls back
+    for (int i = clamp_x(xmin); i <= clamp_x(xmax); ++i)
+      for (int j = clamp_y(ymin); j <= clamp_y(ymax); ++j) cells_[size_t(j) * nx_ + i].push_back(k);
   }
-  return out;
+}
+
+std::vector<int> ContactLocator::At(const graph::Config& c) const {
+  const geometry::Box& box = model_.box();
+  if (!(c.x >= box.xmin && c.x <= box.xmax && c.y >= box.ymin && c.y <= box.ymax)) return ContactsAt(model_, c);
+  const int i = std::clamp(int(std::floor((c.x - x0_) / cell_)), 0, nx_ - 1);
+  const int j = std::clamp(int(std::floor((c.y - y0_) / cell_)), 0, ny_ - 1);
+  std::vector<int> out;
+  for (int k : cells_[size_t(j) * nx_ + i])
+    if (Holds(model_.contacts()[k], c)) out.push_back(k);
+  return out;  // ascending: each cell lists its contacts in id order
 }
 
 double PredictPathConfigs(const fmp::v1::Plan& plan, double step_mm, const std::string& path) {

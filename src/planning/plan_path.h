@@ -27,6 +27,21 @@ constexpr double kOnContactMm = 1e-6;
 // kOnContactMm (model contact ids): the contact situation an arc ends in.
 std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c);
 
+// ContactsAt over a grid of the contacts' static features (built once; the same contacts in the
+// same order): a large task has hundreds of thousands of contacts, and Arc-Evaluation asks at
+// every arc's end and every configuration it tests against a contact goal.
+class ContactLocator {
+ public:
+  explicit ContactLocator(const cspace::Model& model);
+  std::vector<int> At(const graph::Config& c) const;
+
+ private:
+  const cspace::Model& model_;
+  double x0_ = 0, y0_ = 0, cell_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> cells_;  // contact ids whose feature lies within reach of the cell
+};
+
 // The number of configurations PlanPathText prints at step_mm, predicted from the arcs' lengths in
 // q before any is computed: the subdivision halves a piece until it is at most step_mm long, so
 // each arc gives at most 9 + 2 * length / step_mm lines. Infinite for a non-finite length.

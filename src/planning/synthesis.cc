@@ -625,7 +625,7 @@ std::optional<std::vector<PlanArc>> Synthesis::StraightFree(const geometry::Pose
 
 bool Synthesis::Isolated(const Config& c) const {
   if (!ev_) return false;
-  std::vector<int> here = ContactsAt(model_, c);
+  std::vector<int> here = ev_->locator().At(c);
   std::sort(here.begin(), here.end());
   for (int k : ev_->index().CompatibleContacts({c.x, c.y, c.phi}))
     if (!std::binary_search(here.begin(), here.end(), ev_->index().contacts()[k].id)) return false;

@@ -159,5 +159,33 @@ TEST(PlanPathText, RefusesAtTheLineAfterMaxConfigs) {
   }
 }
 
+// ContactLocator (a grid) finds exactly the contacts the linear scan ContactsAt finds, in the same
+// order: at points on every contact's face (its middle and ends at several orientations, where
+// that contact holds and often others), and off them by less and more than the on-face distance.
+TEST(ContactLocator, FindsWhatTheLinearScanFinds) {
+  for (const char* name : {"peg-in-hole", "pocket-field", "l-peg"}) {
+    SCOPED_TRACE(name);
+    const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/" + name + "/task.txtpb");
+    const cspace::Model model(task);
+    const ContactLocator locator(model);
+    int checked = 0, held = 0;
+    for (const auto& def : model.contacts()) {
+      if (def.proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
+      for (double phi : {-0.3, 0.0, 0.17, 0.5}) {
+        cspace::Vec2 p0, p1;
+        def.Segment(phi, &p0, &p1);
+        for (double t : {0.0, 0.5, 1.0})
+          for (double off : {0.0, 0.5 * kOnContactMm, 3 * kOnContactMm}) {
+            const graph::Config c{p0.x + t * (p1.x - p0.x) + off, p0.y + t * (p1.y - p0.y), phi};
+            const std::vector<int> scan = ContactsAt(model, c);
+            ASSERT_EQ(locator.At(c), scan) << "at " << c.x << " " << c.y << " " << c.phi;
+            ++checked, held += !scan.empty();
+          }
+      }
+    }
+    EXPECT_GT(held, checked / 4) << "points on faces hold contacts";
+  }
+}
+
 }  // namespace
 }  // namespace fmp::planning
