@@ -215,7 +215,12 @@ Follower::Follower(const fmp::v1::Commands& commands, const std::string& path)
       model_, uncertainty::Bounds::FromTask(io::ScaleUncertainty(task_, scale)));
   index_of_.assign(model_.contacts().size(), -1);
   for (int i = 0; i < static_cast<int>(index_->contacts().size()); ++i) index_of_[index_->contacts()[i].id] = i;
-  for (const auto& m : commands_.motions()) lengths_.push_back(graph::ArcLength(model_, ArcOf(m), rho()));
+  for (const auto& m : commands_.motions()) {
+    const graph::CellArc arc = ArcOf(m);
+    lengths_.push_back(graph::ArcLength(model_, arc, rho()));
+    std::vector<graph::Config>& samples = samples_.emplace_back();
+    for (int k = 0; k <= kLocateSamples; ++k) samples.push_back(graph::AtArc(model_, arc, double(k) / kLocateSamples));
+  }
 }
 
 int Follower::IndexContact(int model_contact) const {
@@ -250,15 +255,25 @@ bool InForceDomain(const Follower& f, const std::vector<int>& contacts, const gr
   return ConeDistance(g, force_q) <= kConeResidualFraction * std::sqrt(Dot(force_q, force_q)) + f.NoiseQ();
 }
 
-double Follower::ArcLength(const Motion& m) const {
+int Follower::OwnArc(const Motion& m) const {
   const int i = m.plan_arc();
-  if (i >= 0 && i < commands_.motions_size()) {
-    const Motion& own = commands_.motions(i);
-    if (own.from_at().SerializeAsString() == m.from_at().SerializeAsString() &&
-        own.to_at().SerializeAsString() == m.to_at().SerializeAsString() && own.cedges_size() == m.cedges_size())
-      return lengths_[i];
-  }
-  return graph::ArcLength(model_, ArcOf(m), rho());
+  if (i < 0 || i >= commands_.motions_size()) return -1;
+  const Motion& own = commands_.motions(i);
+  return own.from_at().SerializeAsString() == m.from_at().SerializeAsString() &&
+                 own.to_at().SerializeAsString() == m.to_at().SerializeAsString() &&
+                 own.cedges_size() == m.cedges_size()
+             ? i
+             : -1;
+}
+
+double Follower::ArcLength(const Motion& m) const {
+  const int i = OwnArc(m);
+  return i >= 0 ? lengths_[i] : graph::ArcLength(model_, ArcOf(m), rho());
+}
+
+const std::vector<graph::Config>* Follower::LocateSamples(const Motion& m) const {
+  const int i = OwnArc(m);
+  return i >= 0 ? &samples_[i] : nullptr;
 }
 
 graph::CellArc ArcOf(const Motion& m) {
@@ -275,12 +290,17 @@ graph::CellArc ArcOf(const Motion& m) {
 namespace {
 
 // The parameter of the arc's point closest in q to c.
-double Locate(const cspace::Model& model, const graph::CellArc& arc, const graph::Config& c, double rho) {
+double Locate(const cspace::Model& model, const graph::CellArc& arc, const graph::Config& c, double rho,
+              const std::vector<graph::Config>* samples) {
   auto dist = [&](double s) { return graph::QDistance(graph::AtArc(model, arc, s), c, rho); };
+  // The first scan over the arc's samples (the Follower's, computed once, or evaluated now).
+  auto sample = [&](int i) {
+    return samples ? graph::QDistance((*samples)[i], c, rho) : dist(double(i) / kLocateSamples);
+  };
   int best = 0;
-  double best_d = dist(0);
+  double best_d = sample(0);
   for (int i = 1; i <= kLocateSamples; ++i) {
-    double d = dist(double(i) / kLocateSamples);
+    double d = sample(i);
     if (d < best_d) best_d = d, best = i;
   }
   double lo = std::max(0.0, (best - 1.0) / kLocateSamples), hi = std::min(1.0, (best + 1.0) / kLocateSamples);
@@ -481,7 +501,7 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);
   const double length = f.ArcLength(m);
-  const double s = Locate(f.model(), arc, measured, rho);
+  const double s = Locate(f.model(), arc, measured, rho, f.LocateSamples(m));
   const double step = length > 0 ? m.speed_mm_s() * T / length : 1;
   Vec3 target = Q(graph::AtArc(f.model(), arc, std::min(1.0, s + step)), rho);
   const Vec3 here = Q(measured, rho);

@@ -80,6 +80,9 @@ class Follower {
   // The length in q (graph::ArcLength) of a motion's nominal arc, computed once: the arc of plan arc
   // m.plan_arc() (a resumed motion keeps its arc), or computed now for a motion of another arc.
   double ArcLength(const fmp::v1::Motion& m) const;
+  // The nominal arc's configurations at s = k / kLocateSamples, k = 0 .. kLocateSamples (Locate's
+  // first scan), computed once for the arc of plan arc m.plan_arc(); null for a motion of another arc.
+  const std::vector<graph::Config>* LocateSamples(const fmp::v1::Motion& m) const;
   // The bounds the plan was made for: the task's uncertainty declaration times the commands'
   // uncertainty scale (uncertainty::Bounds of io::ScaleUncertainty), and its contact index.
   const uncertainty::Bounds& bounds() const { return index_->bounds(); }
@@ -100,8 +103,11 @@ class Follower {
   io::TaskModel task_;
   cspace::Model model_;
   std::unique_ptr<uncertainty::ContactIndex> index_;
-  std::vector<int> index_of_;    // model contact -> index contact
-  std::vector<double> lengths_;  // per motion
+  std::vector<int> index_of_;  // model contact -> index contact
+  // The motion's own arc (plan arc m.plan_arc(), a resumed motion keeping it), or -1.
+  int OwnArc(const fmp::v1::Motion& m) const;
+  std::vector<double> lengths_;                      // per motion
+  std::vector<std::vector<graph::Config>> samples_;  // per motion: LocateSamples
 };
 
 // The motion's nominal C-arc, evaluable with graph::AtArc.
