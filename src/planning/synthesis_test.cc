@@ -159,9 +159,24 @@ TEST(PlanPathText, RefusesAtTheLineAfterMaxConfigs) {
   }
 }
 
-// ContactLocator (a grid) finds exactly the contacts the linear scan ContactsAt finds, in the same
-// order: at points on every contact's face (its middle and ends at several orientations, where
-// that contact holds and often others), and off them by less and more than the on-face distance.
+// The contacts whose face at c.phi passes within kOnContactMm of c, by brute force: every contact's
+// segment, no reach filter, no grid.
+std::vector<int> BruteForceContactsAt(const cspace::Model& model, const graph::Config& c) {
+  std::vector<int> out;
+  for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
+    const auto& def = model.contacts()[k];
+    if (def.proto.type() == fmp::v1::Contact::TYPE_BOUND) continue;
+    cspace::Vec2 p0, p1;
+    def.Segment(c.phi, &p0, &p1);
+    if (geometry::PointSegmentDistance({c.x, c.y}, p0, p1) <= kOnContactMm) out.push_back(k);
+  }
+  return out;
+}
+
+// ContactLocator (a grid) and ContactsAt (a scan with a reach filter) find exactly the contacts a
+// brute force over every face finds, in the same order: at points on every contact's face (its
+// middle and ends at several orientations, where that contact holds and often others), and off
+// them by less and more than the on-face distance.
 TEST(ContactLocator, FindsWhatTheLinearScanFinds) {
   for (const char* name : {"peg-in-hole", "pocket-field", "l-peg"}) {
     SCOPED_TRACE(name);
@@ -177,7 +192,8 @@ TEST(ContactLocator, FindsWhatTheLinearScanFinds) {
         for (double t : {0.0, 0.5, 1.0})
           for (double off : {0.0, 0.5 * kOnContactMm, 3 * kOnContactMm}) {
             const graph::Config c{p0.x + t * (p1.x - p0.x) + off, p0.y + t * (p1.y - p0.y), phi};
-            const std::vector<int> scan = ContactsAt(model, c);
+            const std::vector<int> scan = BruteForceContactsAt(model, c);
+            ASSERT_EQ(ContactsAt(model, c), scan) << "at " << c.x << " " << c.y << " " << c.phi;
             ASSERT_EQ(locator.At(c), scan) << "at " << c.x << " " << c.y << " " << c.phi;
             ++checked, held += !scan.empty();
           }
