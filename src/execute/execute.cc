@@ -80,6 +80,7 @@ class Trial {
   void EstimateParameters(const std::vector<int>& contacts);
   void EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured);
   std::vector<int> NextKeptContacts(int i) const;
+  std::vector<int> LoadedContacts(const Motion& m, const graph::Config& c) const;
   // The measured configuration in the nominal C-space of the motion's static object (W_j(c),
   // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
@@ -240,11 +241,7 @@ bool Trial::FollowMotion(int i) {
     // it, planning::ConfigurationVerdict::into_goal).
     if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m)) t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
-      if (t.by == "TCF") {
-        std::vector<int> contacts;
-        for (const auto& w : m->tcf().expected_contacts()) contacts.push_back(w.contact());
-        EstimateParameters(contacts);
-      }
+      if (t.by == "TCF") EstimateParameters(LoadedContacts(*m, c));
       return true;
     }
     if (t.verdict == V::kComply) {
@@ -493,6 +490,25 @@ void Trial::EstimateParametersAt(const std::vector<int>& contacts, const graph::
   if (!ex_.options().estimate || ex_.options().mode != Mode::kPlan) return;
   for (int k : contacts)
     if (k >= 0 && k < int(f_.model().contacts().size())) estimate_.AddContact(f_.model().contacts()[k], measured);
+}
+
+// The contacts of m's expected situation that the force felt at c says are loaded: those without
+// which the rest of the situation cannot produce it (to the sensing error, over every deviation
+// of the plan's bounds). A contact of the situation that the force does not need may be apart in
+// this world (a guarded move onto a face with the orientation held meets a face turned by the
+// world with one end of the flush pair, the other a few tenths of a millimetre off): its row
+// would tell Estimate-parameters a distance that does not hold.
+std::vector<int> Trial::LoadedContacts(const Motion& m, const graph::Config& c) const {
+  const double rho = f_.rho();
+  const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / rho};
+  std::vector<int> expected, loaded;
+  for (const auto& w : m.tcf().expected_contacts()) expected.push_back(w.contact());
+  for (size_t k = 0; k < expected.size(); ++k) {
+    std::vector<int> others = expected;
+    others.erase(others.begin() + k);
+    if (!motion::InForceDomain(f_, others, c, fq)) loaded.push_back(expected[k]);
+  }
+  return loaded;
 }
 
 // The contacts motion i + 1 keeps (none after the last).
