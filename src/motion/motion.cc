@@ -150,9 +150,21 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   tcf->set_eps_f_n(task.eps_f_n * scale);
   tcf->set_identify_radius_mm(task.eps_pr_mm + task.eps_s_mm + task.eps_m_mm);
   tcf->set_min_force_n(std::max(kFeltEpsFFactor * task.eps_f_n * scale, kFeltDesiredFraction * m.desired_force_n()));
-  // TCF ends the motion when the goal has a contact the arc does not keep (thesis 4.5.1).
+  // TCF ends the motion when the goal has a contact the arc does not keep (thesis 4.5.1), but for
+  // one on the line of a kept contact (a flush section of a face going on into the next: its force
+  // is the kept contacts' own, nothing to feel; the motion ends where its arc does, TCC).
+  const graph::Config end = ConfigOf(arc.to());
+  auto same_line = [&](int c) {
+    const cspace::Vec2 n =
+        uncertainty::FrameOf(model.contacts()[c], {end.x, end.y}, end.phi, plan.rho_mm_per_rad()).normal;
+    return std::any_of(kept.begin(), kept.end(), [&](int k) {
+      const cspace::Vec2 m =
+          uncertainty::FrameOf(model.contacts()[k], {end.x, end.y}, end.phi, plan.rho_mm_per_rad()).normal;
+      return n.x * m.x + n.y * m.y >= kSameFaceNormalDot;
+    });
+  };
   bool more = std::any_of(goal.begin(), goal.end(),
-                          [&](int c) { return std::find(kept.begin(), kept.end(), c) == kept.end(); });
+                          [&](int c) { return std::find(kept.begin(), kept.end(), c) == kept.end() && !same_line(c); });
   // The goal's contact situation: the kept contacts and the new ones (a C-edge between two items).
   if (more) {
     // With the face's other contact: where the goal holds one contact of an edge flush on an edge
@@ -405,7 +417,15 @@ void PullNotOffKeptFaces(const Follower& f, const Motion& m, const graph::Config
     const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
     normals.push_back({frame.normal.x, frame.normal.y, 0});
   }
-  const std::vector<Vec3> basis = OrthonormalBasis(normals);
+  // A flat arc's two contacts are one face (an edge flush on an edge), its normal their mean: held
+  // off the flush orientation by a few microradians (the sensing's drift), their normals span two
+  // directions, and the pull off the face came back at once (0.64 mm a period where the world's face
+  // lies below the nominal one: the support was lost on the face).
+  std::vector<Vec3> basis;
+  if (m.kind() == fmp::v1::Arc::KIND_FLAT && normals.size() == 2)
+    basis = OrthonormalBasis({{normals[0][0] + normals[1][0], normals[0][1] + normals[1][1], 0}});
+  else
+    basis = OrthonormalBasis(normals);
   if (basis.size() != 1) return;  // one face (a contact, or an edge flush on an edge)
   const double k = Dot(*v, basis[0]);
   if (k > 0)
@@ -424,8 +444,13 @@ void LimitIntoFaces(const Follower& f, const Motion& m, const graph::Config& mea
   std::vector<Vec3> normals;  // the kept and the departed contacts'
   std::vector<int> faces = Contacts(m.kept_contacts());
   for (int c : Contacts(m.start_contacts())) faces.push_back(c);
-  for (int c : faces)
-    normals.push_back(uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho()).N);
+  // With the orientation held, across the faces in translation (the turn is the robot's): along
+  // the generalized normals a clamped pull across two contacts of one flush edge, whose normals
+  // differ in torque only, came out as a turn that tipped the held part by 1.5 degrees.
+  for (int c : faces) {
+    const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
+    normals.push_back(m.orientation_held() ? Vec3{frame.normal.x, frame.normal.y, 0} : frame.N);
+  }
   for (const Vec3& b : OrthonormalBasis(normals)) {
     const double k = Dot(*v, b), limit = -m.speed_mm_s();
     if (k < limit)

@@ -199,8 +199,42 @@ uncertainty::ForceDomain Evaluator::ReactionConeOf(const Configuration& c, const
   return uncertainty::ReactionConeUnder(RangesOf(index_, c, s), v_t, bounds());
 }
 
+namespace {
+
+// The part of a across the nominal trajectory, whose direction is u (|u| > 0).
+Vec3 Across(const Vec3& a, const Vec3& u) {
+  const double k = Dot3(a, u) / Dot3(u, u);
+  return {a[0] - k * u[0], a[1] - k * u[1], a[2] - k * u[2]};
+}
+
+}  // namespace
+
+// Condition 2 of Compliant-Configuration, the error reduced: how fast the distance between the
+// actual trajectory (at c_A, moving at v_N) and the nominal one (at c_o, moving at v_nominal)
+// grows, d2 - d1 per unit time, with e = c_o - c_A and d1 = |e|. Our reading (docs/EVALUATION.md
+// "The error is a distance to the nominal trajectory"): where M moves on along the nominal
+// trajectory's direction (v_N . v_nominal > 0), the distance to the trajectory, the path, across
+// its direction: a motion slowed by friction along its path, or behind its nominal place on it,
+// stays on it. On the trajectory (no error across it) the error grows at |v_N - v_nominal| across
+// it. Otherwise the distance to the nominal configuration itself.
+double Evaluator::ErrorRate(const Vec3& e, const Vec3& v_N, const Vec3& v_nominal) {
+  const Vec3 dv = {v_nominal[0] - v_N[0], v_nominal[1] - v_N[1], v_nominal[2] - v_N[2]};
+  if (Dot3(v_nominal, v_nominal) > 0 && Dot3(v_N, v_nominal) > 0) {
+    const Vec3 e_across = Across(e, v_nominal), dv_across = Across(dv, v_nominal);
+    const double d1 = std::sqrt(Dot3(e_across, e_across));
+    return d1 > kOnTrajectoryMm ? Dot3(e_across, dv_across) / d1 : std::sqrt(Dot3(dv_across, dv_across));
+  }
+  const double d1 = std::sqrt(Dot3(e, e));
+  return d1 > 0 ? Dot3(e, dv) / d1 : std::sqrt(Dot3(dv, dv));
+}
+
 // Compliant-Configuration(c_o, C_i, v_t), thesis 4.3.1 (one contact).
 ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t) const {
+  return CompliantContact(c_o, contact, v_t, v_t);
+}
+
+ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t,
+                                           const Vec3& v_nominal) const {
   ContactVerdict v;
   v.contact = contact;
   v.range = uncertainty::ForceRangeOf(index_, contact, c_o);
@@ -232,7 +266,7 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
     for (const DamperSolution& d : v.motion)
       if (d.modes[0] == v.region.mode) pressed = &d;
     v.v_N = pressed ? pressed->velocity : v_t;
-    Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
+    const Vec3 dv = {v_nominal[0] - v.v_N[0], v_nominal[1] - v.v_N[1], v_nominal[2] - v.v_N[2]};
     v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : 0;
     if (v.d2_rate > uncertainty::kSignTolerance * (1 + std::sqrt(Dot3(v_t, v_t)))) v.reason = Reason::kErrorNotReduced;
     return v;
@@ -242,10 +276,13 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
   // contact itself (d1 = 0) the error grows at |v_t - v_N| unless the two motions agree: reading
   // d1 = 0 as "no error to reduce" labelled pocket-field's contact arcs GUARANTEED, and its plan
   // then succeeded in 0 to 33 of 100 sampled worlds (docs/EVALUATION.md).
+  // Along the nominal trajectory and on it, the error does not grow (to the rounding of the
+  // motions: kOnTrajectoryRate of the nominal speed).
   v.v_N = v.motion[0].velocity;
-  Vec3 dv = {v_t[0] - v.v_N[0], v_t[1] - v.v_N[1], v_t[2] - v.v_N[2]};
-  v.d2_rate = v.d1 > 0 ? Dot3(e, dv) / v.d1 : std::sqrt(Dot3(dv, dv));
-  if (!(v.d2_rate < 0)) v.reason = Reason::kErrorNotReduced;
+  v.d2_rate = ErrorRate(e, v.v_N, v_nominal);
+  if (v.d2_rate <= kOnTrajectoryRate * std::sqrt(Dot3(v_nominal, v_nominal)) && Dot3(v.v_N, v_nominal) > 0)
+    v.on_trajectory = true;
+  if (!(v.d2_rate < 0) && !v.on_trajectory) v.reason = Reason::kErrorNotReduced;
   return v;
 }
 
@@ -274,17 +311,22 @@ bool Evaluator::HoldsFlat(const SituationVerdict& v, const Situation& s) const {
 
 // Compliant-Configuration(c, C_S, v_t), thesis 4.3.1 (several contacts).
 SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const {
+  return CompliantConfiguration(c, s, v_t, v_t);
+}
+
+SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t,
+                                                   const Vec3& v_nominal) const {
   SituationVerdict v;
   v.situation = s;
   v.evaluated = true;
   v.c_A = NominalContactConfiguration(c, s);
-  for (int k : s.contacts) v.contacts.push_back(CompliantContact(c, k, v_t));
+  for (int k : s.contacts) v.contacts.push_back(CompliantContact(c, k, v_t, v_nominal));
   if (s.contacts.size() == 1) {
     v.motion = v.contacts[0].motion;
     v.reason = v.contacts[0].reason;
     return v;
   }
-  if (s.contacts.size() == 3) return CompliantTriple(c, v, v_t);
+  if (s.contacts.size() == 3) return CompliantTriple(c, v, v_t, v_nominal);
   std::vector<DamperContact> dcs;
   for (int k : s.contacts) dcs.push_back(DamperContactAt(k, v.c_A, bounds().mu_nominal));
   v.motion = uncertainty::SolveDamper(dcs, v_t, bounds().accommodation);
@@ -313,7 +355,8 @@ SituationVerdict Evaluator::CompliantConfiguration(const Configuration& c, const
 // Three contacts (beyond the thesis' one or two): all three held stop the object (three
 // constraints on three velocities), so it moves only by breaking one, as one of its pairs: compliant
 // when no world can jam it with all three and each of its pairs is compliant.
-SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const {
+SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t,
+                                            const Vec3& v_nominal) const {
   for (const ContactVerdict& cv : v.contacts)
     if (!cv.compliant()) return v.reason = Reason::kContactNotCompliant, v;
   std::vector<uncertainty::ForceRange> ranges;
@@ -322,7 +365,7 @@ SituationVerdict Evaluator::CompliantTriple(const Configuration& c, SituationVer
     return v.reason = Reason::kJams, v;
   const std::vector<int>& k = v.situation.contacts;
   for (const Situation& pair : {Situation{{k[0], k[1]}}, Situation{{k[0], k[2]}}, Situation{{k[1], k[2]}}})
-    if (!CompliantConfiguration(c, pair, v_t).compliant()) return v.reason = Reason::kRegionsDiffer, v;
+    if (!CompliantConfiguration(c, pair, v_t, v_nominal).compliant()) return v.reason = Reason::kRegionsDiffer, v;
   return v;
 }
 
@@ -438,7 +481,7 @@ void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<in
   if (v->label != Label::kGuarded) return;
   for (size_t k = 0; k < v->situations.size(); ++k) {
     SituationVerdict& s = v->situations[k];
-    if (!s.evaluated) s = CompliantConfiguration(v->c, s.situation, v->v_t);
+    if (!s.evaluated) s = CompliantConfiguration(v->c, s.situation, v->v_t, v->v_nominal);
     if (s.compliant()) continue;
     const bool own = std::all_of(s.situation.contacts.begin(), s.situation.contacts.end(),
                                  [&](int c) { return std::binary_search(allowed.begin(), allowed.end(), c); });
@@ -461,6 +504,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   ConfigurationVerdict v;
   v.c = c;
   v.v_t = v_t;
+  v.v_nominal = NominalMotion(v_t, c, nominal);
   v.into_goal = into_goal;
   v.arc_goal = arc_goal;
   for (const Situation& s : index_.CompatibleConfiguration(c, nominal)) {
@@ -476,7 +520,7 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
   }
   for (size_t k = 0; k < v.situations.size(); ++k) {
     if (v.first_non_compliant >= 0 && !full) break;
-    v.situations[k] = CompliantConfiguration(c, v.situations[k].situation, v_t);
+    v.situations[k] = CompliantConfiguration(c, v.situations[k].situation, v_t, v.v_nominal);
     if (full) v.situations[k].gfd = ForceDomainOf(c, v.situations[k].situation, v_t);
     if (!v.situations[k].compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(k);
   }
@@ -503,13 +547,14 @@ ConfigurationVerdict Evaluator::ConfigurationEvaluation(const Configuration& c, 
     if (std::any_of(t.contacts.begin(), t.contacts.end(),
                     [&](int k) { return std::binary_search(departed.begin(), departed.end(), k); }))
       continue;
-    SituationVerdict sv = CompliantConfiguration(c, t, v_t);
+    SituationVerdict sv = CompliantConfiguration(c, t, v_t, v.v_nominal);
     if (full) sv.gfd = ForceDomainOf(c, t, v_t);
     if (!sv.compliant() && v.first_non_compliant < 0) v.first_non_compliant = static_cast<int>(v.situations.size());
     v.situations.push_back(sv);
   }
   for (SituationVerdict& s : v.situations)
-    if (!s.evaluated && (full || v.first_non_compliant < 0)) s = CompliantConfiguration(c, s.situation, v_t);
+    if (!s.evaluated && (full || v.first_non_compliant < 0))
+      s = CompliantConfiguration(c, s.situation, v_t, v.v_nominal);
   if (full || v.first_non_compliant >= 0) DistinguishableConfiguration(&v);
   if (v.first_non_compliant < 0)
     v.label = Label::kCompliant;
@@ -541,6 +586,16 @@ Vec3 Evaluator::CommandAlong(const Vec3& t, const Configuration& c, const std::v
     for (int i = 0; i < 3; ++i) v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
   }
   return v_t;
+}
+
+Vec3 Evaluator::NominalMotion(const Vec3& v_t, const Configuration& c, const std::vector<int>& nominal) const {
+  Vec3 v = v_t;
+  for (int k : nominal) {
+    DamperContact dc = DamperContactAt(k, c, 0);
+    double n = std::sqrt(Dot3(dc.N, dc.N));
+    for (int i = 0; i < 3; ++i) v[i] += bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
+  }
+  return v;
 }
 
 namespace {

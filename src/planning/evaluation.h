@@ -63,6 +63,7 @@ struct ContactVerdict {
   std::vector<uncertainty::DamperSolution> motion;  // the resulting motion at c_A (mu nominal)
   Vec3 v_N = {0, 0, 0};                             // the compliant motion at c_A (v_t when leaving)
   double d1 = 0, d2_rate = 0;                       // |c_o - c_A| (mm) and d/dt of it along (v_t, v_N)
+  bool on_trajectory = false;  // condition 2: M moves on along the nominal trajectory, the error not growing
   Reason reason = Reason::kNone;
   bool compliant() const { return reason == Reason::kNone; }
 };
@@ -82,6 +83,7 @@ struct SituationVerdict {
 struct ConfigurationVerdict {
   Configuration c;
   Vec3 v_t = {0, 0, 0};
+  Vec3 v_nominal = {0, 0, 0};  // the motion along the nominal trajectory (Evaluator::NominalMotion)
   Label label = Label::kCompliant;
   std::vector<SituationVerdict> situations;  // C(c), every one evaluated when `full`
   bool distinguishability_known = false;     // evaluated (always when full, or when needed)
@@ -136,10 +138,16 @@ class Evaluator {
 
   // Compliant-Configuration(c_o, C_i, v_t), thesis 4.3.1, one contact: v_t outside the bands
   // D_pi_t, D_pi_f, D_pi_r0 and the compliant motion v_N at c_A error-corrective.
+  // v_nominal: the motion along the nominal trajectory, against which the error's growth is measured
+  // (condition 2): v_t without the accommodation's press into an arc's nominal contacts
+  // (NominalMotion); v_t itself for a bare command.
   ContactVerdict CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t) const;
+  ContactVerdict CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t, const Vec3& v_nominal) const;
   // Compliant-Configuration(c, C_S, v_t), thesis 4.3.1, several contacts: compliant at each and
   // in the same motion region at all (docs/EVALUATION.md: our reading).
   SituationVerdict CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const;
+  SituationVerdict CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t,
+                                          const Vec3& v_nominal) const;
   // Distinguishable-Configuration(c, C(c)), thesis 4.3.1 eq. 4.2 (the set, DESIGN.md section 8).
   bool DistinguishableConfiguration(ConfigurationVerdict* verdict) const;
   // Configuration-Evaluation(c, v_t), thesis 4.3.1. nominal: the situation c is nominally in
@@ -212,8 +220,14 @@ class Evaluator {
  private:
   std::vector<int> IndexContacts(const std::vector<int>& model_contacts) const;
   bool HoldsFlat(const SituationVerdict& v, const Situation& s) const;
-  SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t) const;
+  SituationVerdict CompliantTriple(const Configuration& c, SituationVerdict v, const Vec3& v_t,
+                                   const Vec3& v_nominal) const;
   Vec3 CommandAlong(const Vec3& t, const Configuration& c, const std::vector<int>& nominal) const;
+  // The command's motion along the nominal trajectory: v_t without CommandAlong's press into the
+  // nominal contacts (v_t itself without them).
+  Vec3 NominalMotion(const Vec3& v_t, const Configuration& c, const std::vector<int>& nominal) const;
+  // Condition 2's rate of growth of the error e = c_o - c_A (CompliantContact).
+  static double ErrorRate(const Vec3& e, const Vec3& v_N, const Vec3& v_nominal);
   uncertainty::ContactIndex index_;
   ContactLocator locator_;
   std::vector<int> of_model_contact_;     // model contact id -> index, or -1

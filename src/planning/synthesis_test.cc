@@ -31,11 +31,13 @@ struct Synthesized {
     cs = cspace::BuildCSpace(task);
     index = std::make_unique<cspace::CSpaceIndex>(cs, sample);
     graph = graph::BuildGraph(*index);
+    this->scale = scale;
     ev = std::make_unique<Evaluator>(index->model(), BoundsWithScale(task, scale));
     SynthesisOptions options;
     options.uncertainty_scale = scale;
     plan = PathSynthesis(task, *index, graph, *ev, options);
   }
+  double scale = 1;
   io::TaskModel task;
   fmp::v1::CSpace cs;
   std::unique_ptr<cspace::CSpaceIndex> index;
@@ -59,10 +61,14 @@ void ExpectStoryConsistent(const Synthesized& s) {
   for (int k = 0; k + 1 < plan.arcs_size(); ++k)
     EXPECT_LT(graph::QDistance(config(plan.arcs(k).to()), config(plan.arcs(k + 1).from()), rho), kJoinMm)
         << "arc " << k;
-  // Every label is what a fresh Arc-Evaluation says.
+  // Every label is what a fresh Arc-Evaluation says, under the arc's own accommodation (the
+  // orientation held or not) and bounds (located by an earlier event or not).
   int ambiguous = 0;
   for (int k = 0; k < plan.arcs_size(); ++k) {
-    EXPECT_EQ(plan.arcs(k).label(), ToArcLabel(s.ev->ArcEvaluation(plan.arcs(k)).label)) << "arc " << k;
+    const fmp::v1::PlanArc& pa = plan.arcs(k);
+    const Evaluator own(s.index->model(), CommandBounds(s.task, s.scale, pa.orientation_held(),
+                                                        pa.has_localized() ? &pa.localized() : nullptr));
+    EXPECT_EQ(pa.label(), ToArcLabel(own.ArcEvaluation(pa).label)) << "arc " << k;
     ambiguous += plan.arcs(k).label() == fmp::v1::ARC_LABEL_AMBIGUOUS;
   }
   // AMBIGUOUS only inside a NON-GUARANTEED plan; a patch's arcs only where a patch was accepted.

@@ -44,5 +44,14 @@ constexpr double kPrintedZero = 1e-12;
 // replace up to this many path arcs more, before (after) the run, one at a time. A count, not a
 // tolerance; it bounds the patches tried per run to K + 1 times the square of --patch-candidates.
 constexpr int kPatchWidenArcs = 4;
+// An error across the nominal trajectory below this (mm, in q) is none: the rounding of a
+// configuration computed on the trajectory (Evaluator::ErrorRate).
+constexpr double kOnTrajectoryMm = 1e-9;
+// ... and a rate of its growth below this times the nominal speed is none either (mm/s per mm/s).
+constexpr double kOnTrajectoryRate = 1e-9;
+// Two contacts whose faces' normals at a configuration agree to this (cosine) lie on one line: a
+// flush section of a face that goes on into the next (a chamfer slid along, traded from one pair of
+// its ends to the next) is not a face that ends. Rounding of the normals' sines and cosines only.
+constexpr double kSameLineNormalDot = 1 - 1e-9;
 
 }  // namespace fmp::planning
