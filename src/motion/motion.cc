@@ -417,15 +417,7 @@ void PullNotOffKeptFaces(const Follower& f, const Motion& m, const graph::Config
     const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
     normals.push_back({frame.normal.x, frame.normal.y, 0});
   }
-  // A flat arc's two contacts are one face (an edge flush on an edge), its normal their mean: held
-  // off the flush orientation by a few microradians (the sensing's drift), their normals span two
-  // directions, and the pull off the face came back at once (0.64 mm a period where the world's face
-  // lies below the nominal one: the support was lost on the face).
-  std::vector<Vec3> basis;
-  if (m.kind() == fmp::v1::Arc::KIND_FLAT && normals.size() == 2)
-    basis = OrthonormalBasis({{normals[0][0] + normals[1][0], normals[0][1] + normals[1][1], 0}});
-  else
-    basis = OrthonormalBasis(normals);
+  const std::vector<Vec3> basis = OrthonormalBasis(normals);
   if (basis.size() != 1) return;  // one face (a contact, or an edge flush on an edge)
   const double k = Dot(*v, basis[0]);
   if (k > 0)

@@ -1010,10 +1010,11 @@ std::string CheckObservedMotion(const Evaluator& ev, const ConfigurationVerdict&
       return name + ": predicted rotation " + std::string(c.region.rotation > 0 ? "+" : "-") + ", observed " +
              F(v_observed[2]);
   }
+  // Condition 2 as the evaluation reads it (Evaluator::ErrorRate): the distance to the nominal
+  // trajectory, the observed motion against the command's own along it.
   Vec3 e = Q(v.c, c_real, ev.bounds().rho_mm_per_rad);
-  Vec3 dv = {v.v_t[0] - v_observed[0], v.v_t[1] - v_observed[1], v.v_t[2] - v_observed[2]};
-  if (Dot3(e, e) > 0 && Dot3(e, dv) > tol * std::sqrt(Dot3(e, e)))
-    return "the observed motion does not reduce the error (rate " + F(Dot3(e, dv) / std::sqrt(Dot3(e, e))) + ")";
+  const double rate = Evaluator::ErrorRate(e, v_observed, v.v_nominal);
+  if (Dot3(e, e) > 0 && rate > tol) return "the observed motion does not reduce the error (rate " + F(rate) + ")";
   return "";
 }
 

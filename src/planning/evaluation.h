@@ -143,6 +143,9 @@ class Evaluator {
   // (NominalMotion); v_t itself for a bare command.
   ContactVerdict CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t) const;
   ContactVerdict CompliantContact(const Configuration& c_o, int contact, const Vec3& v_t, const Vec3& v_nominal) const;
+  // Condition 2's rate of growth of the error e = c_o - c_A: M at c_A moving at v_N, the nominal
+  // configuration c_o at v_nominal (the distance to the nominal trajectory, docs/EVALUATION.md).
+  static double ErrorRate(const Vec3& e, const Vec3& v_N, const Vec3& v_nominal);
   // Compliant-Configuration(c, C_S, v_t), thesis 4.3.1, several contacts: compliant at each and
   // in the same motion region at all (docs/EVALUATION.md: our reading).
   SituationVerdict CompliantConfiguration(const Configuration& c, const Situation& s, const Vec3& v_t) const;
@@ -226,8 +229,6 @@ class Evaluator {
   // The command's motion along the nominal trajectory: v_t without CommandAlong's press into the
   // nominal contacts (v_t itself without them).
   Vec3 NominalMotion(const Vec3& v_t, const Configuration& c, const std::vector<int>& nominal) const;
-  // Condition 2's rate of growth of the error e = c_o - c_A (CompliantContact).
-  static double ErrorRate(const Vec3& e, const Vec3& v_N, const Vec3& v_nominal);
   uncertainty::ContactIndex index_;
   ContactLocator locator_;
   std::vector<int> of_model_contact_;     // model contact id -> index, or -1

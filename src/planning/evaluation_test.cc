@@ -409,6 +409,42 @@ TEST(CheckObservedMotion, AcceptsThePredictionAndRejectsItsReverse) {
   EXPECT_NE(CheckObservedMotion(*s.ev, v, k, ramp->c_A, {-predicted[0], -predicted[1], -predicted[2]}), "");
 }
 
+// Condition 2 read as the distance to the nominal trajectory (docs/EVALUATION.md): each rate is
+// checked against the distance computed by hand, a short time dt on, from the two straight motions.
+TEST(ErrorRate, IsTheDistanceToTheNominalTrajectory) {
+  const double dt = 1e-6;
+  // The distance from the actual configuration (at -e, moving at v_N) to the line of the nominal
+  // trajectory (through 0 along v_nominal) after dt, minus its distance now, per unit time.
+  auto across_rate = [&](const Vec3& e, const Vec3& v_N, const Vec3& v_nom) {
+    auto dist = [&](const Vec3& p) {
+      const double k = (p[0] * v_nom[0] + p[1] * v_nom[1] + p[2] * v_nom[2]) /
+                       (v_nom[0] * v_nom[0] + v_nom[1] * v_nom[1] + v_nom[2] * v_nom[2]);
+      return std::hypot(p[0] - k * v_nom[0], p[1] - k * v_nom[1], p[2] - k * v_nom[2]);
+    };
+    // Relative to the nominal configuration: the actual one is at -e and moves at v_N - v_nom.
+    const Vec3 now = {-e[0], -e[1], -e[2]};
+    const Vec3 later = {now[0] + dt * (v_N[0] - v_nom[0]), now[1] + dt * (v_N[1] - v_nom[1]),
+                        now[2] + dt * (v_N[2] - v_nom[2])};
+    return (dist(later) - dist(now)) / dt;
+  };
+  const Vec3 v_nom = {5, 0, 0};
+  // Behind its nominal place on the trajectory and slower (friction along the path): on it, the
+  // error across it does not grow, though the distance to the nominal configuration does.
+  EXPECT_LE(Evaluator::ErrorRate({0.5, 0, 0}, {3, 0, 0}, v_nom), 0);
+  // Beside the trajectory and moving back towards it: the error across it falls, as by hand.
+  EXPECT_NEAR(Evaluator::ErrorRate({0, 0.2, 0}, {5, 1, 0}, v_nom), across_rate({0, 0.2, 0}, {5, 1, 0}, v_nom), 1e-4);
+  EXPECT_LT(Evaluator::ErrorRate({0, 0.2, 0}, {5, 1, 0}, v_nom), 0);
+  // ... and away from it: it grows.
+  EXPECT_NEAR(Evaluator::ErrorRate({0, 0.2, 0}, {5, -1, 0}, v_nom), across_rate({0, 0.2, 0}, {5, -1, 0}, v_nom), 1e-4);
+  EXPECT_GT(Evaluator::ErrorRate({0, 0.2, 0}, {5, -1, 0}, v_nom), 0);
+  // On the trajectory, a motion off it grows the error at its speed across it.
+  EXPECT_NEAR(Evaluator::ErrorRate({0, 0, 0}, {4, 0, 0.3}, v_nom), 0.3, 1e-12);
+  // Moving back along the trajectory is no motion along it: the distance to the nominal
+  // configuration, which grows.
+  EXPECT_GT(Evaluator::ErrorRate({0.5, 0, 0}, {-1, 0, 0}, v_nom), 0);
+  EXPECT_NEAR(Evaluator::ErrorRate({0.5, 0, 0}, {-1, 0, 0}, v_nom), 6, 1e-12);
+}
+
 }  // namespace
 }  // namespace fmp::planning
 
