@@ -417,7 +417,16 @@ void PullNotOffKeptFaces(const Follower& f, const Motion& m, const graph::Config
     const auto frame = uncertainty::FrameOf(f.model().contacts()[c], {measured.x, measured.y}, measured.phi, f.rho());
     normals.push_back({frame.normal.x, frame.normal.y, 0});
   }
-  const std::vector<Vec3> basis = OrthonormalBasis(normals);
+  // A flat arc's two contacts are one face (an edge flush on an edge), its normal their mean: held
+  // off flush (the world's face turned by up to theta_s, the sensing's drift), their normals span
+  // two directions, and the pull off the face came back: where Estimate-parameters had just moved
+  // the nominal face, the first period of the slide pulled the peg 1.7 mm up off it and the
+  // support was "lost" at once (peg-in-hole-double, 3 of 1,000 worlds).
+  std::vector<Vec3> basis;
+  if (m.kind() == fmp::v1::Arc::KIND_FLAT && normals.size() == 2)
+    basis = OrthonormalBasis({{normals[0][0] + normals[1][0], normals[0][1] + normals[1][1], 0}});
+  else
+    basis = OrthonormalBasis(normals);
   if (basis.size() != 1) return;  // one face (a contact, or an edge flush on an edge)
   const double k = Dot(*v, basis[0]);
   if (k > 0)
