@@ -272,12 +272,12 @@ ContactVerdict Evaluator::CompliantContact(const Configuration& c_o, int contact
     return v;
   }
   if (v.motion.size() != 1 || v.motion[0].modes[0] != v.region.mode) return v.reason = Reason::kAmbiguousMotion, v;
-  // Error-corrective: c'_o = c_o + eps v_t, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+. On the
-  // contact itself (d1 = 0) the error grows at |v_t - v_N| unless the two motions agree: reading
-  // d1 = 0 as "no error to reduce" labelled pocket-field's contact arcs GUARANTEED, and its plan
-  // then succeeded in 0 to 33 of 100 sampled worlds (docs/EVALUATION.md).
-  // Along the nominal trajectory and on it, the error does not grow (to the rounding of the
-  // motions: kOnTrajectoryRate of the nominal speed).
+  // Error-corrective: c'_o = c_o + eps v_nominal, c'_A = c_A + eps v_N, d2 < d1 as eps -> 0+, the
+  // distance to the nominal trajectory (ErrorRate). On the trajectory (no error across it) the error
+  // grows at the speed at which v_N leaves it: reading d1 = 0 as "no error to reduce" whatever v_N
+  // labelled pocket-field's contact arcs GUARANTEED, and its plan then succeeded in 0 to 33 of 100
+  // sampled worlds (docs/EVALUATION.md). M moving on along the trajectory and on it keeps the error
+  // from growing (to kOnTrajectoryRate of the nominal speed: the rounding of the motions).
   v.v_N = v.motion[0].velocity;
   v.d2_rate = ErrorRate(e, v.v_N, v_nominal);
   if (v.d2_rate <= kOnTrajectoryRate * std::sqrt(Dot3(v_nominal, v_nominal)) && Dot3(v.v_N, v_nominal) > 0)
