@@ -81,20 +81,13 @@ bool ConeEdgeDips(const cspace::Model& model, const std::vector<int>& kept, cons
 
 using planning::ContactsAt;
 
-// Adds to `contacts` every force contact holding at c whose normal there is one of theirs (the same
-// face: kSameFaceNormalDot).
+// Adds to `contacts` every force contact holding at c on the face of one of them (planning::OnFaceOf).
 void AddSameFaceContacts(const cspace::Model& model, const graph::Config& c, double rho, std::vector<int>* contacts) {
-  std::vector<cspace::Vec2> normals;
-  for (int k : *contacts) normals.push_back(uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho).normal);
-  for (int k : ContactsAt(model, c)) {
-    if (!IsForceContact(model, k) || std::find(contacts->begin(), contacts->end(), k) != contacts->end()) continue;
-    const cspace::Vec2 n = uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho).normal;
-    for (const cspace::Vec2& m : normals)
-      if (n.x * m.x + n.y * m.y >= kSameFaceNormalDot) {
-        contacts->push_back(k);
-        break;
-      }
-  }
+  const std::vector<int> given = *contacts;
+  for (int k : ContactsAt(model, c))
+    if (IsForceContact(model, k) && std::find(given.begin(), given.end(), k) == given.end() &&
+        planning::OnFaceOf(model, k, given, c, rho))
+      contacts->push_back(k);
 }
 
 Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspace::Model& model, int a) {
@@ -154,17 +147,10 @@ Motion MotionOf(const fmp::v1::Plan& plan, const io::TaskModel& task, const cspa
   // one on the line of a kept contact (a flush section of a face going on into the next: its force
   // is the kept contacts' own, nothing to feel; the motion ends where its arc does, TCC).
   const graph::Config end = ConfigOf(arc.to());
-  auto same_line = [&](int c) {
-    const cspace::Vec2 n =
-        uncertainty::FrameOf(model.contacts()[c], {end.x, end.y}, end.phi, plan.rho_mm_per_rad()).normal;
-    return std::any_of(kept.begin(), kept.end(), [&](int k) {
-      const cspace::Vec2 m =
-          uncertainty::FrameOf(model.contacts()[k], {end.x, end.y}, end.phi, plan.rho_mm_per_rad()).normal;
-      return n.x * m.x + n.y * m.y >= kSameFaceNormalDot;
-    });
-  };
-  bool more = std::any_of(goal.begin(), goal.end(),
-                          [&](int c) { return std::find(kept.begin(), kept.end(), c) == kept.end() && !same_line(c); });
+  bool more = std::any_of(goal.begin(), goal.end(), [&](int c) {
+    return std::find(kept.begin(), kept.end(), c) == kept.end() &&
+           !planning::OnFaceOf(model, c, kept, end, plan.rho_mm_per_rad());
+  });
   // The goal's contact situation: the kept contacts and the new ones (a C-edge between two items).
   if (more) {
     // With the face's other contact: where the goal holds one contact of an edge flush on an edge

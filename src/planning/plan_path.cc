@@ -11,6 +11,8 @@
 #include "io/task.h"
 #include "io/validate.h"
 #include "planning/references.h"
+#include "planning/tolerances.h"
+#include "uncertainty/friction_cone.h"
 
 namespace fmp::planning {
 
@@ -66,6 +68,14 @@ bool Holds(const cspace::ContactDef& def, const graph::Config& c) {
 constexpr int kLocatorMaxCells = 512;
 
 }  // namespace
+
+bool OnFaceOf(const cspace::Model& model, int k, const std::vector<int>& others, const graph::Config& c, double rho) {
+  const cspace::Vec2 n = uncertainty::FrameOf(model.contacts()[k], {c.x, c.y}, c.phi, rho).normal;
+  return std::any_of(others.begin(), others.end(), [&](int o) {
+    const cspace::Vec2 m = uncertainty::FrameOf(model.contacts()[o], {c.x, c.y}, c.phi, rho).normal;
+    return n.x * m.x + n.y * m.y >= kSameFaceNormalDot;
+  });
+}
 
 std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c) {
   std::vector<int> out;

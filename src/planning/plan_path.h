@@ -27,6 +27,11 @@ constexpr double kOnContactMm = 1e-6;
 // kOnContactMm (model contact ids): the contact situation an arc ends in.
 std::vector<int> ContactsAt(const cspace::Model& model, const graph::Config& c);
 
+// Whether basic contact k's face at c has the normal of one of `others` there (model contact ids;
+// to kSameFaceNormalDot): the same face, an edge of M flush on an edge of S (its two vertex-on-edge
+// contacts) or the next flush section of a face along the same line.
+bool OnFaceOf(const cspace::Model& model, int k, const std::vector<int>& others, const graph::Config& c, double rho);
+
 // ContactsAt over a grid of the contacts' static features (built once; the same contacts in the
 // same order): a large task has hundreds of thousands of contacts, and Arc-Evaluation asks at
 // every arc's end and every configuration it tests against a contact goal.

@@ -230,7 +230,6 @@ class Synthesis {
   std::optional<Approach> ApproachOf(const Candidate& c) const;
   std::optional<std::vector<PlanArc>> StraightFree(const geometry::Pose& a, const geometry::Pose& b) const;
   void MarkSupportLost(std::vector<PlanArc>* arcs) const;
-  bool SameLine(const PlanArc& pa, int k, const std::vector<int>& others) const;
   // Whether the arc's end moves into the contact's face (its outward normal against the tangent).
   bool ArrivesAgainst(const PlanArc& pa, int contact) const;
   bool MovesAgainst(const PlanArc& pa, const std::vector<int>& contacts) const;
@@ -309,8 +308,10 @@ void Synthesis::MarkSupportLost(std::vector<PlanArc>* arcs) const {
     // the next one along the same face): the support goes on, no force is lost.
     std::vector<int> dropped;
     std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(), std::back_inserter(dropped));
-    const bool continues = ev_ && !dropped.empty() &&
-                           std::all_of(dropped.begin(), dropped.end(), [&](int k) { return SameLine(pa, k, theirs); });
+    const Config end = FromConfiguration(pa.to());
+    const bool continues = ev_ && !dropped.empty() && std::all_of(dropped.begin(), dropped.end(), [&](int k) {
+                             return OnFaceOf(model_, k, theirs, end, rho_);
+                           });
     pa.set_until_support_lost(drops && adds && !met && !continues);
     if (!pa.until_support_lost()) continue;
     std::vector<int> departed;
@@ -327,17 +328,6 @@ void Synthesis::MarkSupportLost(std::vector<PlanArc>* arcs) const {
     if (where)
       for (size_t b = a + 1; b < arcs->size(); ++b) *(*arcs)[b].mutable_localized() = *where;
   }
-}
-
-// Whether contact k's face at the end of pa has the normal of one of the contacts `others` there
-// (to kSameLineNormalDot): k's section of the face goes on in theirs.
-bool Synthesis::SameLine(const PlanArc& pa, int k, const std::vector<int>& others) const {
-  const Config c = FromConfiguration(pa.to());
-  const Vec2 n = uncertainty::FrameOf(model_.contacts()[k], {c.x, c.y}, c.phi, rho_).normal;
-  return std::any_of(others.begin(), others.end(), [&](int o) {
-    const Vec2 m = uncertainty::FrameOf(model_.contacts()[o], {c.x, c.y}, c.phi, rho_).normal;
-    return geometry::Dot(n, m) >= kSameLineNormalDot;
-  });
 }
 
 // The located points of an event at configuration c in the contacts (model ids): under the

@@ -49,9 +49,10 @@ constexpr int kPatchWidenArcs = 4;
 constexpr double kOnTrajectoryMm = 1e-9;
 // ... and a rate of its growth below this times the nominal speed is none either (mm/s per mm/s).
 constexpr double kOnTrajectoryRate = 1e-9;
-// Two contacts whose faces' normals at a configuration agree to this (cosine) lie on one line: a
-// flush section of a face that goes on into the next (a chamfer slid along, traded from one pair of
-// its ends to the next) is not a face that ends. Rounding of the normals' sines and cosines only.
-constexpr double kSameLineNormalDot = 1 - 1e-9;
+// Two contacts whose faces' normals at a configuration agree to this (cosine) are one face's
+// (OnFaceOf: an edge of M flush on an edge of S, or a flush section of a face that goes on into the
+// next along the same line); 1 - 1e-9 is a turn of about 0.003 degrees, the rounding of the arcs'
+// ends.
+constexpr double kSameFaceNormalDot = 1 - 1e-9;
 
 }  // namespace fmp::planning
