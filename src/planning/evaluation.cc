@@ -580,21 +580,21 @@ Vec3 Evaluator::CommandAlong(const Vec3& t, const Configuration& c, const std::v
               t[2] * bounds().nominal_speed_mm_s};
   // On a contact-space arc the command also presses into the nominal contacts with f_d
   // (the accommodation component, thesis eq. 4.7).
+  AddPress(c, nominal, -1, &v_t);
+  return v_t;
+}
+
+void Evaluator::AddPress(const Configuration& c, const std::vector<int>& nominal, double sign, Vec3* v) const {
   for (int k : nominal) {
     DamperContact dc = DamperContactAt(k, c, 0);
     double n = std::sqrt(Dot3(dc.N, dc.N));
-    for (int i = 0; i < 3; ++i) v_t[i] -= bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
+    for (int i = 0; i < 3; ++i) (*v)[i] += sign * (bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n);
   }
-  return v_t;
 }
 
 Vec3 Evaluator::NominalMotion(const Vec3& v_t, const Configuration& c, const std::vector<int>& nominal) const {
   Vec3 v = v_t;
-  for (int k : nominal) {
-    DamperContact dc = DamperContactAt(k, c, 0);
-    double n = std::sqrt(Dot3(dc.N, dc.N));
-    for (int i = 0; i < 3; ++i) v[i] += bounds().accommodation[i] * bounds().desired_force_n * dc.N[i] / n;
-  }
+  AddPress(c, nominal, 1, &v);
   return v;
 }
 

@@ -229,6 +229,9 @@ class Evaluator {
   // The command's motion along the nominal trajectory: v_t without CommandAlong's press into the
   // nominal contacts (v_t itself without them).
   Vec3 NominalMotion(const Vec3& v_t, const Configuration& c, const std::vector<int>& nominal) const;
+  // Adds sign times the accommodation's press into the nominal contacts at c (B^-1 f_d along each
+  // one's unit generalized normal, thesis eq. 4.7) to *v.
+  void AddPress(const Configuration& c, const std::vector<int>& nominal, double sign, Vec3* v) const;
   uncertainty::ContactIndex index_;
   ContactLocator locator_;
   std::vector<int> of_model_contact_;     // model contact id -> index, or -1
