@@ -21,3 +21,8 @@ target_link_libraries(robot-rpc-bench PRIVATE fmp::robot_rpc)
 target_compile_definitions(robot-rpc-bench PRIVATE FMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(robot-rpc-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(robot-rpc-bench robot-sim)
+
+# What handing a control period to another process and back costs on the machine, with no fmp
+# code in it (docs/BENCHMARKS.md "The floor of a round trip").
+add_executable(handoff-floor handoff_floor.cc)
+set_target_properties(handoff-floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

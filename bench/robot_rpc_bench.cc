@@ -3,14 +3,14 @@
 //
 //   robot-rpc-bench [TASK] [--robot-sim PATH] [--trials N] [--seed S]
 //
-// Starts robot-sim (default: beside this program) on a Unix socket and on tcp 127.0.0.1 (port 0),
-// one after the other, and drives N trials of 300 periods each (world seeds S, S+1, ...) of TASK
-// (default samples/peg-in-hole) with the proportional law of the robot_rpc tests (from above and
-// beside the hole onto the block and into it: free motion and contact). Each period's round trip
-// is timed in wall time (what the control loop waits for): `step` (command + read in one call)
-// and, separately, `command` then `read` (two calls). The same periods in process give the
-// simulation's own share. Prints one Markdown table: median, 99th percentile and maximum in
-// microseconds, and the 99th percentile as a share of the control period.
+// Starts robot-sim (default: beside this program) on a Unix socket (with the shared lane, then
+// without it: docs/ROBOT-RPC.md "The shared lane") and on tcp 127.0.0.1 (port 0), one after the other, and drives N
+// trials of 300 periods each (world seeds S, S+1, ...) of TASK (default samples/peg-in-hole) with the proportional law
+// of the robot_rpc tests (from above and beside the hole onto the block and into it: free motion and contact). Each
+// period's round trip is timed in wall time (what the control loop waits for): `step` (command + read in one call) and,
+// separately, `command` then `read` (two calls). The same periods in process give the simulation's own share. Prints
+// one Markdown table: median, 99th percentile and maximum in microseconds, and the 99th percentile as a share of the
+// control period.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -118,9 +118,11 @@ struct RobotSim {
 };
 
 void Measure(const std::string& exe, const io::TaskModel& task, const std::string& listen, const std::string& transport,
-             int trials, std::uint64_t seed, std::vector<Row>& rows) {
+             int trials, std::uint64_t seed, std::vector<Row>& rows, bool shared_lane = true) {
   RobotSim server(exe, task.path, listen);
-  robot_rpc::RemoteTrialRobot robot(server.address, robot_rpc::TaskDigest(task), robot_rpc::TaskPeriod(task));
+  robot_rpc::ConnectOptions options;
+  options.shared_lane = shared_lane;
+  robot_rpc::RemoteTrialRobot robot(server.address, robot_rpc::TaskDigest(task), robot_rpc::TaskPeriod(task), options);
   rows.push_back(
       {transport, "step (command + read + truth)", TimeTrials(robot, trials, seed, [&](const std::array<double, 3>& v) {
          return robot.Step({v, {}}).measured;
@@ -170,7 +172,9 @@ int main(int argc, char** argv) {
   }
   char dir[] = "/tmp/robot-rpc-bench.XXXXXX";
   if (!mkdtemp(dir)) return 3;
-  Measure(exe, task, std::string("unix:") + dir + "/robot.sock", "unix socket", trials, seed, rows);
+  Measure(exe, task, std::string("unix:") + dir + "/robot.sock", "unix socket, shared lane", trials, seed, rows);
+  Measure(exe, task, std::string("unix:") + dir + "/robot.sock", "unix socket, no lane", trials, seed, rows,
+          /*shared_lane=*/false);
   rmdir(dir);
   Measure(exe, task, "tcp:127.0.0.1:0", "tcp 127.0.0.1", trials, seed, rows);
 

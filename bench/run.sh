@@ -39,11 +39,13 @@
 #            pocket-field only; drafted-800 takes about 35 s of CPU)
 #   robotexec  bench/execute_robot_bench.py: 1,000 trials of l-peg x0.1 in process and through
 #            robot-sim, threads 1 and 2 (best of 3; 1 quick)
+#   handoff  bench/handoff_floor.cc: what handing a period to another process and back costs on
+#            the machine, with no fmp code (socket, futex, spin; 100,000 periods, 10,000 quick)
 # A new benchmark is one more bench_<name> function and one more entry in BENCHMARKS.
 set -uo pipefail
 
 if [ $# -lt 1 ] || [ $# -gt 2 ] || [ "$1" = -h ] || [ "$1" = --help ]; then
-  sed -n '2,42p' "$0" >&2
+  sed -n '2,44p' "$0" >&2
   exit 2
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -55,7 +57,7 @@ results="$(cd "$results" && pwd)"
 quick="${BENCH_QUICK:-0}"
 full="${BENCH_FULL:-0}"
 
-BENCHMARKS=(cspace ompl sim evaluation plan execute rpc budget robotexec)
+BENCHMARKS=(cspace ompl sim evaluation plan execute rpc budget robotexec handoff)
 
 bench_cspace() {
   local out="$results/cspace"
@@ -143,6 +145,14 @@ bench_robotexec() {
   python3 "$here/execute_robot_bench.py" --bin "$bin" --work "$results/robotexec/work" --repeat "$repeat" \
     > "$results/robotexec/robotexec.md"
   cat "$results/robotexec/robotexec.md"
+}
+
+bench_handoff() {
+  mkdir -p "$results/handoff"
+  local periods=100000
+  [ "$quick" = 1 ] && periods=10000
+  "$bin/handoff-floor" --periods "$periods" > "$results/handoff/handoff.md"
+  cat "$results/handoff/handoff.md"
 }
 
 bench_execute() {

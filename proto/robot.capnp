@@ -92,6 +92,19 @@ struct ServerInfo {
   version @0 :UInt32;     # the server's protocolVersion
   taskDigest @1 :Text;    # the served task's lineage digest (hex SHA-256, io::ContentDigest)
   periodS @2 :Float64;    # the served control period, s
+  sharedLane @3 :Bool;    # the server takes Request.lane on a Unix socket (robot-sim does; a peer
+                          # that leaves it false is spoken to on the socket only)
+}
+
+struct Lane {
+  # Request.lane: from the next request on, the connection's messages travel through memory the
+  # two processes share instead of the socket (docs/ROBOT-RPC.md "The shared lane"). The memory
+  # is a file the client passes along with this request (SCM_RIGHTS, one descriptor of at least
+  # robot_rpc::LaneBytes() bytes, laid out as robot_rpc::LaneWords says in
+  # src/robot_rpc/message_socket.h). The socket stays open and carries nothing more: its end is
+  # the peer's end.
+  cpu @0 :Int32;          # the CPU the client's thread is pinned to, for the server's thread of
+                          # the connection to run on too; -1: none
 }
 
 struct Handshake {
@@ -127,6 +140,8 @@ struct Request {
     command @3 :PeriodCommand;  # -> done, once the period has been simulated (a real robot: elapsed)
     step @4 :PeriodCommand;   # -> step: command, then read, then truth (the control loop's period)
     truth @5 :Void;           # -> truth: the ground truth after the last command
+    lane @6 :Lane;            # -> lane: the messages after this one through the shared lane
+                              # (only after a handshake whose answer offered it)
   }
 }
 
@@ -142,5 +157,6 @@ struct Reply {
     done @4 :Void;            # command
     step @5 :StepResult;      # step
     truth @6 :Truth;          # truth
+    lane @7 :Void;            # lane: taken; the next request comes through the lane
   }
 }

@@ -1,6 +1,11 @@
 #include "robot_rpc/client.h"
 
+#include <sched.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <stdexcept>
+#include <thread>
 
 #include "common/error.h"
 #include "robot_rpc/address.h"
@@ -11,10 +16,16 @@
 
 namespace fmp::robot_rpc {
 
-// The connection: its socket.
+// The connection: its socket, and the CPU affinity its thread had before the lane pinned it.
 struct RemoteTrialRobot::Link {
   explicit Link(int fd) : socket(fd) {}
+  ~Link() {
+    if (pinned && std::this_thread::get_id() == pinned_thread) sched_setaffinity(0, sizeof before, &before);
+  }
   MessageSocket socket;
+  bool pinned = false;
+  std::thread::id pinned_thread;
+  cpu_set_t before{};
 };
 
 namespace {
@@ -39,7 +50,8 @@ void CheckServer(const std::string& address, wire::ServerInfo::Reader server, co
 
 // Sends the handshake and reads the answer's ServerInfo; the failures as "no handshake with the
 // robot: ..." (kIoError), an answer that is not a ServerInfo as another protocol (kWrongKind).
-void Handshake(MessageSocket& socket, const std::string& address, const std::string& task_digest, double period_s,
+// Returns whether the server offers the shared lane.
+bool Handshake(MessageSocket& socket, const std::string& address, const std::string& task_digest, double period_s,
                double timeout_s, std::string& server_digest) {
   auto fail = [&](const std::string& why) {
     return Error(ExitCode::kIoError, address, "no handshake with the robot: " + why);
@@ -67,6 +79,7 @@ void Handshake(MessageSocket& socket, const std::string& address, const std::str
                       std::to_string(static_cast<unsigned>(reply.which())));
     server_digest = reply.getServer().getTaskDigest().cStr();
     CheckServer(address, reply.getServer(), task_digest, period_s);
+    return reply.getServer().getSharedLane();
   } catch (const kj::Exception& e) {
     throw Error(ExitCode::kWrongKind, address,
                 "the robot's answer to the handshake is not a message of protocol version " +
@@ -74,7 +87,59 @@ void Handshake(MessageSocket& socket, const std::string& address, const std::str
   }
 }
 
+// The next CPU of the calling thread's allowed ones, round robin over the process's robots (two
+// worker threads of execute: two CPUs), or -1.
+int NextCpu(const cpu_set_t& allowed) {
+  static std::atomic<unsigned> next{0};
+  const int count = CPU_COUNT(&allowed);
+  if (count <= 0) return -1;
+  const unsigned k = next.fetch_add(1) % static_cast<unsigned>(count);
+  for (int cpu = 0, seen = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &allowed) && seen++ == static_cast<int>(k)) return cpu;
+  return -1;
+}
+
 }  // namespace
+
+// The shared lane (docs/ROBOT-RPC.md "The shared lane"): the client pins its thread to one CPU,
+// makes the lane's memory and passes it with Request.lane; once the server has taken it, both
+// sides' messages go through it. Anything short of that (no memfd, a refusal) leaves the
+// connection on the socket, as it was.
+void RemoteTrialRobot::OpenLane(double timeout_s, bool pin) {
+  Link& link = *link_;
+  int cpu = -1;
+  if (pin && sched_getaffinity(0, sizeof link.before, &link.before) == 0 && (cpu = NextCpu(link.before)) >= 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    if (sched_setaffinity(0, sizeof one, &one) == 0) {
+      link.pinned = true;
+      link.pinned_thread = std::this_thread::get_id();
+    } else {
+      cpu = -1;
+    }
+  }
+  const int memfd = CreateLaneMemory();
+  if (memfd < 0) return;
+  bool taken = false;
+  try {
+    OutMessage out;
+    out.builder().initRoot<wire::Request>().initLane().setCpu(cpu);
+    link.socket.Send(out.builder(), memfd);
+    const MessageSocket::Got got = link.socket.Receive(timeout_s);
+    if (got == MessageSocket::Got::kTimedOut) throw LinkError("no answer within " + Num(timeout_s) + " s", false);
+    if (got == MessageSocket::Got::kClosed) throw LinkError("the robot closed the connection", true);
+    taken = link.socket.message().getRoot<wire::Reply>().which() == wire::Reply::LANE;
+    if (taken) link.socket.AttachLane(memfd, /*client=*/true);
+  } catch (const LinkError& e) {
+    close(memfd);
+    throw Error(ExitCode::kIoError, address_, "no shared lane with the robot: " + std::string(e.what()));
+  } catch (const kj::Exception& e) {
+    close(memfd);
+    throw Error(ExitCode::kIoError, address_, "no shared lane with the robot: " + BriefDescription(e));
+  }
+  close(memfd);  // the mapping stays
+}
 
 RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string& task_digest, double period_s,
                                    const ConnectOptions& options)
@@ -85,8 +150,11 @@ RemoteTrialRobot::RemoteTrialRobot(const std::string& address, const std::string
   Address parsed = ParseAddress(address);
   const double connect_s = options.connect_timeout_s > 0 ? options.connect_timeout_s : kConnectTimeoutS;
   link_ = std::make_unique<Link>(ConnectSocket(parsed, address, connect_s));
-  Handshake(link_->socket, address, task_digest, period_s, connect_s, server_digest_);
+  const bool offered = Handshake(link_->socket, address, task_digest, period_s, connect_s, server_digest_);
+  if (offered && options.shared_lane && parsed.kind == Address::Kind::kUnix) OpenLane(connect_s, options.pin_cpu);
 }
+
+bool RemoteTrialRobot::shared_lane() const { return link_->socket.has_lane(); }
 
 RemoteTrialRobot::~RemoteTrialRobot() = default;
 

@@ -42,6 +42,13 @@ struct ConnectOptions {
   double connect_timeout_s = 0;
   // Reset (a real robot moves to the start), s; 0: kResetTimeoutS.
   double reset_timeout_s = 0;
+  // On a Unix socket to a server that offers it (robot-sim), move the messages into the shared
+  // lane (docs/ROBOT-RPC.md "The shared lane"); false: the socket only.
+  bool shared_lane = true;
+  // With the lane, pin the connecting thread to one CPU (round robin over its allowed ones) and
+  // have the server's thread of the connection run on the same one; the thread's affinity is
+  // restored when the robot is destroyed on it.
+  bool pin_cpu = true;
 };
 
 class RemoteTrialRobot : public sim::TrialRobot {
@@ -62,6 +69,8 @@ class RemoteTrialRobot : public sim::TrialRobot {
   sim::StepResult Step(const sim::PeriodCommand& command) override;
 
   const std::string& address() const { return address_; }
+  // Whether the messages go through the shared lane (else the socket).
+  bool shared_lane() const;
   double call_timeout_s() const { return call_timeout_s_; }
   // The server's answer to the handshake: its version, task digest and period.
   const std::string& server_task_digest() const { return server_digest_; }
@@ -72,6 +81,7 @@ class RemoteTrialRobot : public sim::TrialRobot {
   // the member expected_reply (a wire::Reply::Which) or `refused`, and returns take(reply).
   template <typename Fill, typename Take>
   auto Call(const char* method, double timeout_s, unsigned expected_reply, Fill&& fill, Take&& take);
+  void OpenLane(double timeout_s, bool pin);
   [[noreturn]] void Fail(const char* method, double timeout_s, const std::string& description, bool timed_out,
                          bool disconnected);
 

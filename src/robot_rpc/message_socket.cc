@@ -1,13 +1,19 @@
 #include "robot_rpc/message_socket.h"
 
 #include <fcntl.h>
+#include <linux/futex.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -46,12 +52,154 @@ timeval ToTimeval(double s) {
 
 MessageSocket::MessageSocket(int fd) : fd_(fd), buffer_(kj::heapArray<capnp::word>(kFirstBufferWords)) {}
 
+size_t LaneBytes() { return kLaneHeaderBytes + 2 * kLaneAreaBytes; }
+
+int CreateLaneMemory() {
+  const int fd = memfd_create("fmp-robot-lane", MFD_CLOEXEC);
+  if (fd < 0) return -1;
+  if (ftruncate(fd, static_cast<off_t>(LaneBytes())) != 0) {
+    const int err = errno;
+    close(fd);
+    errno = err;
+    return -1;
+  }
+  return fd;
+}
+
+struct MessageSocket::Lane {
+  void* base = nullptr;
+  LaneWords* words = nullptr;
+  int out = 0, in = 1;    // the directions this side writes and reads
+  uint32_t consumed = 0;  // messages read in direction `in`
+  char* Area(int d) const { return static_cast<char*>(base) + kLaneHeaderBytes + d * kLaneAreaBytes; }
+};
+
+namespace {
+
+// futex(2) on a word of the shared memory (not FUTEX_PRIVATE: two processes wait on it).
+void FutexWait(std::atomic<uint32_t>* word, uint32_t value, double timeout_s) {
+  const double s = std::fmax(timeout_s, 1e-6);
+  timespec ts{static_cast<time_t>(s), static_cast<long>(std::fmod(s, 1.0) * 1e9)};
+  syscall(SYS_futex, reinterpret_cast<uint32_t*>(word), FUTEX_WAIT, value, &ts, nullptr, 0);
+}
+void FutexWake(std::atomic<uint32_t>* word) {
+  syscall(SYS_futex, reinterpret_cast<uint32_t*>(word), FUTEX_WAKE, 1, nullptr, nullptr, 0);
+}
+
+}  // namespace
+
 MessageSocket::~MessageSocket() {
   reader_.reset();
+  if (lane_) {
+    munmap(lane_->base, LaneBytes());
+    delete lane_;
+  }
+  if (received_fd_ >= 0) close(received_fd_);
   if (fd_ >= 0) close(fd_);
 }
 
-void MessageSocket::Send(capnp::MessageBuilder& message) {
+int MessageSocket::TakeReceivedFd() {
+  const int fd = received_fd_;
+  received_fd_ = -1;
+  return fd;
+}
+
+void MessageSocket::AttachLane(int memfd, bool client) {
+  struct stat st;
+  if (fstat(memfd, &st) != 0 || static_cast<size_t>(st.st_size) < LaneBytes())
+    throw LinkError("the lane's memory is not " + std::to_string(LaneBytes()) + " bytes", false);
+  void* base = mmap(nullptr, LaneBytes(), PROT_READ | PROT_WRITE, MAP_SHARED, memfd, 0);
+  if (base == MAP_FAILED) throw LinkError(Errno("mmap"), false);
+  lane_ = new Lane;
+  lane_->base = base;
+  lane_->words = static_cast<LaneWords*>(base);
+  lane_->out = client ? 0 : 1;
+  lane_->in = client ? 1 : 0;
+  // A new lane's memory is zero: no message in either direction yet. (Not read from the memory: the
+  // client may write its first request before the server has attached.)
+  lane_->consumed = 0;
+}
+
+void MessageSocket::SendOnLane(capnp::MessageBuilder& message) {
+  auto segments = message.getSegmentsForOutput();
+  const size_t count = segments.size();
+  const size_t table_words = count / 2 + 1;
+  size_t words = table_words;
+  for (auto& segment : segments) words += segment.size();
+  if (count > kMaxSegments || words > kMaxMessageWords)
+    throw LinkError(
+        "a message of " + std::to_string(words) + " words, over the lane's " + std::to_string(kMaxMessageWords), false);
+  uint32_t* table = reinterpret_cast<uint32_t*>(lane_->Area(lane_->out));
+  table[0] = static_cast<uint32_t>(count - 1);
+  for (size_t i = 0; i < count; ++i) table[i + 1] = static_cast<uint32_t>(segments[i].size());
+  if (count % 2 == 0) table[count + 1] = 0;
+  char* at = lane_->Area(lane_->out) + table_words * sizeof(capnp::word);
+  for (auto& segment : segments) {
+    std::memcpy(at, segment.begin(), segment.size() * sizeof(capnp::word));
+    at += segment.size() * sizeof(capnp::word);
+  }
+  LaneWords& w = *lane_->words;
+  w.bytes[lane_->out].store(static_cast<uint32_t>(words * sizeof(capnp::word)), std::memory_order_relaxed);
+  w.seq[lane_->out].fetch_add(1);  // seq_cst: before the look at asleep (no wake-up lost)
+  if (w.asleep[lane_->out].load()) FutexWake(&w.seq[lane_->out]);
+}
+
+MessageSocket::Got MessageSocket::ReceiveOnLane(double timeout_s) {
+  LaneWords& w = *lane_->words;
+  const int d = lane_->in;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  auto left_s = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  uint32_t seq;
+  while ((seq = w.seq[d].load()) == lane_->consumed) {
+    double wait_s = kLaneLookS;
+    if (timeout_s > 0) {
+      const double left = left_s();
+      if (left <= 0) return Got::kTimedOut;
+      wait_s = std::fmin(wait_s, left);
+    }
+    w.asleep[d].store(1);  // seq_cst: before the second look at seq (no wake-up lost)
+    if (w.seq[d].load() == lane_->consumed) FutexWait(&w.seq[d], lane_->consumed, wait_s);
+    w.asleep[d].store(0);
+    if (w.seq[d].load() != lane_->consumed) continue;
+    // Still nothing: the socket carries nothing after the lane, so anything on it is the end.
+    pollfd p{fd_, POLLIN | POLLRDHUP, 0};
+    if (poll(&p, 1, 0) > 0 && p.revents) return Got::kClosed;
+  }
+  if (seq != lane_->consumed + 1)
+    throw LinkError("the lane's sequence jumped by " + std::to_string(seq - lane_->consumed), false);
+  lane_->consumed = seq;
+  const size_t bytes = w.bytes[d].load(std::memory_order_relaxed);
+  if (bytes > kLaneAreaBytes || bytes % sizeof(capnp::word) != 0 || bytes == 0)
+    throw LinkError("a message of " + std::to_string(bytes) + " bytes in the lane", false);
+  if (bytes > buffer_.size() * sizeof(capnp::word)) buffer_ = kj::heapArray<capnp::word>(bytes / sizeof(capnp::word));
+  std::memcpy(buffer_.begin(), lane_->Area(d), bytes);  // copied out: the peer cannot change it now
+  have_bytes_ = bytes;
+  const size_t words = WholeMessageWords();
+  if (words * sizeof(capnp::word) != bytes)
+    throw LinkError("a frame of " + std::to_string(bytes) + " bytes whose segment table says otherwise", false);
+  // A message whole only after the deadline is late too.
+  if (timeout_s > 0 && left_s() < 0) return Got::kTimedOut;
+  message_bytes_ = bytes;
+  try {
+    reader_.emplace(kj::arrayPtr(buffer_.begin(), words), ReaderLimits());
+  } catch (const kj::Exception& e) {
+    throw LinkError("a malformed frame: " + BriefDescription(e), false);
+  }
+  return Got::kMessage;
+}
+
+void PassFd(msghdr& header, char* control, size_t control_bytes, int fd) {
+  header.msg_control = control;
+  header.msg_controllen = control_bytes;
+  cmsghdr* c = CMSG_FIRSTHDR(&header);
+  c->cmsg_level = SOL_SOCKET;
+  c->cmsg_type = SCM_RIGHTS;
+  c->cmsg_len = CMSG_LEN(sizeof(int));
+  std::memcpy(CMSG_DATA(c), &fd, sizeof(int));
+}
+
+void MessageSocket::Send(capnp::MessageBuilder& message, int pass_fd) {
+  if (lane_) return SendOnLane(message);
   auto segments = message.getSegmentsForOutput();
   const size_t count = segments.size();
   // The segment table (the count less one, then each size, padded to a word), then the segments;
@@ -77,15 +225,18 @@ void MessageSocket::Send(capnp::MessageBuilder& message) {
     piece[i + 1] = {const_cast<capnp::word*>(segments[i].begin()), segments[i].size() * sizeof(capnp::word)};
   const size_t pieces = count + 1;
   size_t first = 0;
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
   while (first < pieces) {
     msghdr header{};
     header.msg_iov = piece + first;
     header.msg_iovlen = pieces - first;
+    if (pass_fd >= 0) PassFd(header, control, sizeof control, pass_fd);  // with the first bytes
     ssize_t n = sendmsg(fd_, &header, MSG_NOSIGNAL);
     if (n < 0) {
       if (errno == EINTR) continue;
       throw LinkError(Errno("send"), true);
     }
+    pass_fd = -1;
     // Past what was sent: whole pieces, then into the next.
     size_t sent = static_cast<size_t>(n);
     while (first < pieces && sent >= piece[first].iov_len) sent -= piece[first++].iov_len;
@@ -124,9 +275,26 @@ ssize_t MessageSocket::ReadSome(double timeout_s) {
     receive_timeout_s_ = timeout_s;
   }
   for (;;) {
-    ssize_t n = recv(fd_, reinterpret_cast<char*>(buffer_.begin()) + have_bytes_,
-                     buffer_.size() * sizeof(capnp::word) - have_bytes_, 0);
-    if (n >= 0) return n;
+    iovec piece{reinterpret_cast<char*>(buffer_.begin()) + have_bytes_,
+                buffer_.size() * sizeof(capnp::word) - have_bytes_};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))];
+    msghdr header{};
+    header.msg_iov = &piece;
+    header.msg_iovlen = 1;
+    header.msg_control = control;
+    header.msg_controllen = sizeof control;
+    ssize_t n = recvmsg(fd_, &header, MSG_CMSG_CLOEXEC);
+    if (n >= 0) {
+      // A descriptor passed along (the lane's memory): kept for TakeReceivedFd, one at a time.
+      for (cmsghdr* c = CMSG_FIRSTHDR(&header); c; c = CMSG_NXTHDR(&header, c))
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_RIGHTS && c->cmsg_len >= CMSG_LEN(sizeof(int))) {
+          int fd;
+          std::memcpy(&fd, CMSG_DATA(c), sizeof fd);
+          if (received_fd_ >= 0) close(received_fd_);
+          received_fd_ = fd;
+        }
+      return n;
+    }
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK) return -1;
     throw LinkError(Errno("recv"), IsDisconnect(errno) || errno == ECONNABORTED);
@@ -136,6 +304,10 @@ ssize_t MessageSocket::ReadSome(double timeout_s) {
 MessageSocket::Got MessageSocket::Receive(double timeout_s) {
   // The message handed out last goes; whatever followed it moves to the front.
   reader_.reset();
+  if (lane_) {
+    have_bytes_ = message_bytes_ = 0;
+    return ReceiveOnLane(timeout_s);
+  }
   if (message_bytes_ > 0) {
     std::memmove(buffer_.begin(), reinterpret_cast<char*>(buffer_.begin()) + message_bytes_,
                  have_bytes_ - message_bytes_);

@@ -1,13 +1,19 @@
 // The robot over RPC: the remote robot against the in-process one driven through the
 // same sequence (bit-identical Measured and Truth), and the faults: a killed server, a stopped
 // one (detected within two control periods), garbage on the socket, a client that disconnects in
-// the middle of a call, two clients at once, the wrong task.
+// the middle of a call, two clients at once, the wrong task; the shared lane on a Unix socket.
 #include <capnp/message.h>
 #include <capnp/serialize.h>
 #include <gtest/gtest.h>
+#include <linux/futex.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -787,6 +793,153 @@ TEST(RobotRpcFaultTest, SigtermStopsTheServerCleanly) {
     EXPECT_EQ(e.code(), ExitCode::kIoError);
     EXPECT_NE(std::string(e.what()).find("already listening"), std::string::npos) << e.what();
   }
+}
+
+// The shared lane (docs/ROBOT-RPC.md "The shared lane"): a robot on a Unix socket moves its
+// messages into memory both processes map, and the trial is the in-process one bit for bit; with
+// the lane turned off, or over tcp, the socket carries them as before. The connecting thread is
+// pinned to one CPU while the robot lives, and its affinity is back afterwards.
+TEST(RobotRpcTest, AUnixConnectionMovesToTheSharedLaneWithTheSameTrial) {
+  SocketDir dir;
+  ChildServer child(dir.Address());
+  sim::InProcessTrialRobot local(Task());
+  const Trace expected = RunTrial(local, Spec(4), 200, /*step=*/false, /*damped=*/true);
+  EXPECT_GT(ContactPeriods(expected), 50);
+  cpu_set_t before, during, after;
+  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
+  {
+    auto remote = Remote(child.address());
+    EXPECT_TRUE(remote->shared_lane());
+    ASSERT_EQ(sched_getaffinity(0, sizeof during, &during), 0);
+    EXPECT_EQ(CPU_COUNT(&during), 1);
+    ExpectSame(expected, RunTrial(*remote, Spec(4), 200, /*step=*/true, /*damped=*/true));
+    ExpectSame(expected, RunTrial(*remote, Spec(4), 200, /*step=*/false, /*damped=*/true));
+  }
+  ASSERT_EQ(sched_getaffinity(0, sizeof after, &after), 0);
+  EXPECT_TRUE(CPU_EQUAL(&before, &after));
+  ConnectOptions socket_only = Patient();
+  socket_only.shared_lane = false;
+  auto plain = Remote(child.address(), socket_only);
+  EXPECT_FALSE(plain->shared_lane());
+  ExpectSame(expected, RunTrial(*plain, Spec(4), 200, /*step=*/true, /*damped=*/true));
+  ConnectOptions unpinned = Patient();
+  unpinned.pin_cpu = false;
+  auto free_thread = Remote(child.address(), unpinned);
+  EXPECT_TRUE(free_thread->shared_lane());
+  ASSERT_EQ(sched_getaffinity(0, sizeof during, &during), 0);
+  EXPECT_TRUE(CPU_EQUAL(&before, &during));
+  ExpectSame(expected, RunTrial(*free_thread, Spec(4), 200, /*step=*/true, /*damped=*/true));
+  ServerThread tcp(Task(), "tcp:127.0.0.1:0");
+  EXPECT_FALSE(Remote(tcp.address())->shared_lane());
+}
+
+// Sends a request on a raw connection with a descriptor passed along (SCM_RIGHTS; -1: none) and
+// reads its reply as RawCall does.
+std::string RawCallWithFd(int fd, const std::function<void(wire::Request::Builder)>& fill, int pass_fd) {
+  capnp::MallocMessageBuilder request;
+  fill(request.initRoot<wire::Request>());
+  auto words = capnp::messageToFlatArray(request);
+  iovec piece{words.begin(), words.size() * sizeof(capnp::word)};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+  msghdr header{};
+  header.msg_iov = &piece;
+  header.msg_iovlen = 1;
+  if (pass_fd >= 0) PassFd(header, control, sizeof control, pass_fd);
+  if (sendmsg(fd, &header, MSG_NOSIGNAL) != static_cast<ssize_t>(piece.iov_len)) return "closed";
+  char byte;
+  if (recv(fd, &byte, 1, MSG_PEEK) <= 0) return "closed";
+  capnp::StreamFdMessageReader reply(fd);
+  auto r = reply.getRoot<wire::Reply>();
+  if (r.isRefused()) return std::string("refused: ") + r.getRefused().cStr();
+  if (r.isServer()) return std::string("server, lane ") + (r.getServer().getSharedLane() ? "offered" : "not offered");
+  if (r.isLane()) return "lane";
+  return "member " + std::to_string(static_cast<unsigned>(r.which()));
+}
+
+// Waits up to 2 s for the server to close the raw connection.
+bool ClosedByServer(int fd) {
+  pollfd p{fd, POLLIN | POLLRDHUP, 0};
+  if (poll(&p, 1, 2000) <= 0) return false;
+  char byte;
+  return recv(fd, &byte, 1, MSG_DONTWAIT) <= 0;
+}
+
+// A lane request the server cannot take is refused with the reason and the connection closed: one
+// before the handshake, one without its memory, one over tcp, memory too small; a message in the
+// lane that is not one (a length past the area, a frame whose table disagrees, garbage) drops that
+// connection. The server goes on serving every other client, bit for bit.
+TEST(RobotRpcTest, LaneRequestsAndMessagesOutOfTheProtocolDropOnlyTheirConnection) {
+  SocketDir dir;
+  ServerThread server(Task(), dir.Address());
+  auto handshake = [](wire::Request::Builder r) {
+    auto h = r.initHandshake();
+    h.setVersion(wire::PROTOCOL_VERSION);
+    h.setTaskDigest(TaskDigest(Task()));
+    h.setPeriodS(TaskPeriod(Task()));
+  };
+  auto lane = [](wire::Request::Builder r) { r.initLane().setCpu(-1); };
+  int fd = OpenRaw(server.address());
+  EXPECT_EQ(RawCallWithFd(fd, lane, -1), "refused: no handshake: the first request of a connection is the handshake");
+  EXPECT_TRUE(ClosedByServer(fd));
+  close(fd);
+  fd = OpenRaw(server.address());
+  EXPECT_EQ(RawCallWithFd(fd, handshake, -1), "server, lane offered");
+  EXPECT_EQ(RawCallWithFd(fd, lane, -1), "refused: a lane request without its memory");
+  EXPECT_TRUE(ClosedByServer(fd));
+  close(fd);
+  {
+    ServerThread tcp(Task(), "tcp:127.0.0.1:0");
+    Address a = ParseAddress(tcp.address());
+    int t = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons(static_cast<uint16_t>(a.port));
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(connect(t, reinterpret_cast<sockaddr*>(&sa), sizeof sa), 0);
+    EXPECT_EQ(RawCallWithFd(t, handshake, -1), "server, lane not offered");
+    EXPECT_EQ(RawCallWithFd(t, lane, -1), "refused: no shared lane on this connection (not a Unix socket)");
+    EXPECT_TRUE(ClosedByServer(t));
+    close(t);
+  }
+  // Memory smaller than a lane: taken, then the server cannot map it and drops the connection.
+  fd = OpenRaw(server.address());
+  EXPECT_EQ(RawCallWithFd(fd, handshake, -1), "server, lane offered");
+  int small = memfd_create("small", MFD_CLOEXEC);
+  ASSERT_EQ(ftruncate(small, 4096), 0);
+  EXPECT_EQ(RawCallWithFd(fd, lane, small), "lane");
+  EXPECT_TRUE(ClosedByServer(fd));
+  close(small);
+  close(fd);
+  // Messages in the lane that are not messages.
+  struct Bad {
+    uint32_t bytes;
+    std::string what;
+  };
+  const std::string table_says_more = std::string("\0\0\0\0\x10\0\0\0", 8);  // one segment of 16 words
+  for (const Bad& bad : {Bad{static_cast<uint32_t>(kLaneAreaBytes + 8), ""}, Bad{8, table_says_more},
+                         Bad{24, std::string("\xff\xff\xff\xff", 4) + std::string(20, '\x5a')}, Bad{0, ""}}) {
+    fd = OpenRaw(server.address());
+    EXPECT_EQ(RawCallWithFd(fd, handshake, -1), "server, lane offered");
+    int memfd = CreateLaneMemory();
+    ASSERT_GE(memfd, 0);
+    void* base = mmap(nullptr, LaneBytes(), PROT_READ | PROT_WRITE, MAP_SHARED, memfd, 0);
+    ASSERT_NE(base, MAP_FAILED);
+    EXPECT_EQ(RawCallWithFd(fd, lane, memfd), "lane");
+    auto* words = static_cast<LaneWords*>(base);
+    std::memcpy(static_cast<char*>(base) + kLaneHeaderBytes, bad.what.data(), bad.what.size());
+    words->bytes[0].store(bad.bytes);
+    words->seq[0].fetch_add(1);
+    syscall(SYS_futex, reinterpret_cast<uint32_t*>(&words->seq[0]), FUTEX_WAKE, 1, nullptr, nullptr, 0);
+    EXPECT_TRUE(ClosedByServer(fd)) << "a message of " << bad.bytes << " bytes";
+    EXPECT_EQ(words->seq[1].load(), 0u) << "the server answered a message that is none";
+    munmap(base, LaneBytes());
+    close(memfd);
+    close(fd);
+  }
+  sim::InProcessTrialRobot local(Task());
+  auto remote = Remote(server.address());
+  EXPECT_TRUE(remote->shared_lane());
+  ExpectSame(RunTrial(local, Spec(2), 40), RunTrial(*remote, Spec(2), 40, true));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/signalfd.h>
 #include <sys/socket.h>
@@ -57,6 +58,7 @@ struct Served {
   std::string digest;
   double period_s;
   ServerOptions options;
+  bool lane = false;  // a Unix socket: the shared lane is offered
 };
 
 // The connections being served, for the listener to end them when it stops.
@@ -78,6 +80,7 @@ class Connection {
   // Answers the request in reply; false when the connection is to be closed after the answer.
   bool Answer(wire::Request::Reader request, wire::Reply::Builder reply);
   bool Handshake(wire::Handshake::Reader hello, wire::Reply::Builder reply);
+  bool Lane(wire::Lane::Reader lane, wire::Reply::Builder reply);
   void Call(wire::Request::Reader request, wire::Reply::Builder reply);
   void Command(const sim::PeriodCommand& command) {
     RequireFinite("the velocity", command.velocity);
@@ -92,6 +95,7 @@ class Connection {
   int id_;
   MessageSocket socket_;
   std::unique_ptr<sim::InProcessTrialRobot> robot_;  // once the handshake matched
+  int lane_fd_ = -1;  // the lane's memory, taken once its answer has gone out on the socket
 };
 
 void Connection::Serve() {
@@ -112,6 +116,18 @@ void Connection::Serve() {
         keep = false;
       }
       socket_.Send(out.builder());
+      if (lane_fd_ >= 0) {  // the lane from the next request on
+        const int fd = lane_fd_;
+        lane_fd_ = -1;
+        try {
+          socket_.AttachLane(fd, /*client=*/false);
+        } catch (...) {
+          close(fd);
+          throw;
+        }
+        close(fd);
+        Log("moved to the shared lane");
+      }
       if (!keep) {  // a refused handshake (logged by Handshake) or a request that is not one
         if (reply.which() == wire::Reply::REFUSED) Log("dropped: " + std::string(reply.getRefused().cStr()));
         return;
@@ -129,7 +145,14 @@ bool Connection::Answer(wire::Request::Reader request, wire::Reply::Builder repl
     reply.setRefused("a second handshake on one connection");
     return false;
   }
-  if (which > wire::Request::TRUTH) {
+  if (which == wire::Request::LANE) {
+    if (!robot_) {
+      reply.setRefused("no handshake: the first request of a connection is the handshake");
+      return false;
+    }
+    return Lane(request.getLane(), reply);
+  }
+  if (which > wire::Request::LANE) {
     reply.setRefused("not a request of protocol version " + std::to_string(wire::PROTOCOL_VERSION) +
                      " (request member " + std::to_string(static_cast<unsigned>(which)) + ")");
     return false;
@@ -151,6 +174,7 @@ bool Connection::Handshake(wire::Handshake::Reader hello, wire::Reply::Builder r
   server.setVersion(wire::PROTOCOL_VERSION);
   server.setTaskDigest(served_.digest);
   server.setPeriodS(served_.period_s);
+  server.setSharedLane(served_.lane);
   if (hello.getVersion() == wire::PROTOCOL_VERSION && std::string(hello.getTaskDigest().cStr()) == served_.digest &&
       hello.getPeriodS() == served_.period_s) {
     robot_ = std::make_unique<sim::InProcessTrialRobot>(served_.task);
@@ -159,6 +183,34 @@ bool Connection::Handshake(wire::Handshake::Reader hello, wire::Reply::Builder r
   Log("handshake refused (version " + std::to_string(hello.getVersion()) + ", task " + hello.getTaskDigest().cStr() +
       ", period " + Num(hello.getPeriodS()) + " s)");
   return false;
+}
+
+// The lane's memory came with the request: taken (answered on the socket, then attached by
+// Serve), its thread pinned to the client's CPU where it may run there. A second lane, one over
+// tcp or one without its memory is refused and the connection closed.
+bool Connection::Lane(wire::Lane::Reader lane, wire::Reply::Builder reply) {
+  const int fd = socket_.TakeReceivedFd();
+  const char* why = !served_.lane        ? "no shared lane on this connection (not a Unix socket)"
+                    : socket_.has_lane() ? "a second lane on one connection"
+                    : fd < 0             ? "a lane request without its memory"
+                                         : nullptr;
+  if (why) {
+    if (fd >= 0) close(fd);
+    reply.setRefused(why);
+    return false;
+  }
+  const int cpu = lane.getCpu();
+  cpu_set_t allowed;
+  if (cpu >= 0 && cpu < CPU_SETSIZE && sched_getaffinity(0, sizeof allowed, &allowed) == 0 &&
+      CPU_ISSET(cpu, &allowed)) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof one, &one);  // this connection's thread only
+  }
+  lane_fd_ = fd;
+  reply.setLane();
+  return true;
 }
 
 void Connection::Call(wire::Request::Reader request, wire::Reply::Builder reply) {
@@ -189,6 +241,7 @@ void Connection::Call(wire::Request::Reader request, wire::Reply::Builder reply)
       ToWire(robot_->truth(), reply.initTruth());
       break;
     case wire::Request::HANDSHAKE:
+    case wire::Request::LANE:
       break;  // answered by Answer
   }
 }
@@ -217,6 +270,7 @@ class Listener {
  public:
   Listener(const io::TaskModel& task, const std::string& address, const ServerOptions& options)
       : served_{task, TaskDigest(task), TaskPeriod(task), options}, address_(ParseAddress(address)) {
+    served_.lane = address_.kind == Address::Kind::kUnix;
     if (address_.kind == Address::Kind::kUnix) PrepareUnixPath(address, address_.path);
     fd_ = ListenSocket(address_, address);
     bound_ = FormatAddress(address_);
