@@ -103,6 +103,9 @@ class Trial {
   // The configurations (measured, or the truth's real ones) stayed within kGoalStopFraction of the
   // motion's step per period (times kGoalStopPeriods) of where they were kGoalStopPeriods ago.
   bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
+  // The configurations of the last kFlipPeriods periods, each against the window's first of the
+  // same parity, stayed as close as Stopped asks: M flips between two poses in alternate periods.
+  bool Flipping(const std::deque<graph::Config>& configs, const Motion& m) const;
   // Motion i is the last one and the task's goal is a contact.
   bool IntoContactGoal(int i) const { return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size(); }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
@@ -239,7 +242,10 @@ bool Trial::FollowMotion(int i) {
     // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
     // a compliant slide that loads a goal contact on the way goes on (the planner's promise for
     // it, planning::ConfigurationVerdict::into_goal).
-    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m)) t.verdict = V::kContinue;
+    // Stopped is also a part flipping between two poses in alternate periods for kFlipPeriods (the
+    // press and the seat's reaction trading a tilt), which no further press seats.
+    if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m) && !Flipping(recent_, *m))
+      t.verdict = V::kContinue;
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") EstimateParameters(LoadedContacts(*m, c));
       return true;
@@ -348,6 +354,18 @@ bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) c
   const graph::Config& first = configs[configs.size() - 1 - kGoalStopPeriods];
   for (size_t k = configs.size() - kGoalStopPeriods; k < configs.size(); ++k)
     if (graph::QDistance(first, configs[k], f_.rho()) >= kGoalStopFraction * asked * kGoalStopPeriods) return false;
+  return true;
+}
+
+bool Trial::Flipping(const std::deque<graph::Config>& configs, const Motion& m) const {
+  if (int(configs.size()) <= kFlipPeriods) return false;
+  const double asked = m.speed_mm_s() * f_.commands().control_period_s();
+  // Each configuration against the window's first of the same parity.
+  const size_t first = configs.size() - 1 - kFlipPeriods;
+  for (size_t k = first + 1; k < configs.size(); ++k)
+    if (graph::QDistance(configs[first + (k - first) % 2], configs[k], f_.rho()) >=
+        kGoalStopFraction * asked * kGoalStopPeriods)
+      return false;
   return true;
 }
 

@@ -57,6 +57,10 @@ constexpr double kMinBlockedAskMm = 1e-3;
 // place (2 % of the step back and forth every period, seated) from ever stopping.
 constexpr double kGoalStopFraction = 0.01;
 constexpr int kGoalStopPeriods = 5;
+// A motion into a contact goal whose part flips between two poses in alternate periods (the press
+// and the seat's reaction trading a tilt) for this many periods, with the force in the goal's
+// domain, has stopped (Trial::Flipping; no more than kJamPeriods, the window kept).
+constexpr int kFlipPeriods = 24;
 // A contact goal is achieved with M at rest: after the last motion the robot holds still for
 // kGoalStopPeriods periods, and M's real configuration stays within kGoalStopFraction of the last
 // motion's step per period (times kGoalStopPeriods) over them.
