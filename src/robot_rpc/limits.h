@@ -15,6 +15,9 @@ constexpr double kConnectTimeoutS = 2.0;
 constexpr double kResetTimeoutS = 10.0;
 // After a failed accept (no file descriptor left), the server tries again after this long, ms.
 constexpr int kAcceptRetryMs = 100;
+// A side waiting on the shared lane looks at the socket for the peer's end this often, s: a killed
+// peer is seen within it (docs/ROBOT-RPC.md "The shared lane").
+constexpr double kLaneLookS = 0.002;
 // The largest message either side reads, in 8-byte words (512 KiB; the largest real message, a
 // TrialWorld with its status text, is well under 1 KiB). A bigger one ends the connection.
 constexpr std::uint64_t kMaxMessageWords = std::uint64_t{1} << 16;

@@ -125,8 +125,6 @@ size_t LaneBytes();
 void PassFd(msghdr& header, char* control, size_t control_bytes, int fd);
 // A new lane's memory (a memfd of LaneBytes(), zero: no message yet), or -1 with errno.
 int CreateLaneMemory();
-// How often a side waiting on the lane looks at the socket for the peer's end, s.
-constexpr double kLaneLookS = 0.002;
 
 // A connected stream socket to the address (TCP_NODELAY for tcp): fmp::Error (kIoError, file the
 // address text) "cannot connect to the robot: ..." when it cannot connect within timeout_s.
