@@ -12,6 +12,8 @@
 //   futex   a flag in shared memory and a futex wake and wait: the cheapest blocking hand-over
 //           the kernel offers;
 //   spin    a flag in shared memory, busy-waited on: no system call and no sleep at all;
+//   yield   a flag in shared memory, the CPU yielded (sched_yield) until it turns: with both
+//           processes on one CPU the peer runs at once, with no wake-up;
 // with the two processes of a pair unpinned, pinned to one CPU (no wake-up across CPUs) or to two,
 // and with one pair or two pairs at once (two client threads of execute, each with its own
 // connection). Prints a Markdown table: the wall time of a period per pair, and its ratio to the
@@ -37,9 +39,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-enum class Transport { kSocket, kFutex, kSpin };
+enum class Transport { kSocket, kFutex, kSpin, kYield };
 
-const char* Name(Transport t) { return t == Transport::kSocket ? "socket" : t == Transport::kFutex ? "futex" : "spin"; }
+const char* Name(Transport t) {
+  switch (t) {
+    case Transport::kSocket:
+      return "socket";
+    case Transport::kFutex:
+      return "futex";
+    case Transport::kSpin:
+      return "spin";
+    case Transport::kYield:
+      return "yield";
+  }
+  return "?";
+}
 
 void Pin(int cpu) {
   if (cpu < 0) return;
@@ -71,8 +85,10 @@ void FutexWake(std::atomic<int>* word) {
 
 // Waits until it is `mine`'s turn.
 void WaitTurn(Shared* s, int mine, Transport t) {
-  for (int now = s->turn.load(); now != mine; now = s->turn.load())
+  for (int now = s->turn.load(); now != mine; now = s->turn.load()) {
     if (t == Transport::kFutex) FutexWait(&s->turn, now);
+    if (t == Transport::kYield) sched_yield();
+  }
 }
 void GiveTurn(Shared* s, int to, Transport t) {
   s->turn.store(to);
@@ -219,6 +235,7 @@ int main(int argc, char** argv) {
       {Transport::kSocket, "none", 2}, {Transport::kSocket, "one", 2}, {Transport::kFutex, "none", 1},
       {Transport::kFutex, "one", 1},   {Transport::kFutex, "two", 1},  {Transport::kFutex, "none", 2},
       {Transport::kFutex, "one", 2},   {Transport::kSpin, "two", 1},   {Transport::kSpin, "none", 2},
+      {Transport::kYield, "one", 1},   {Transport::kYield, "one", 2},
   };
   for (const Case& c : cases) {
     // Two spinning pairs share 2 CPUs only by preemption: a tenth of the periods keeps it short.

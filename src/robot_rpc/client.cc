@@ -130,7 +130,7 @@ void RemoteTrialRobot::OpenLane(double timeout_s, bool pin) {
     if (got == MessageSocket::Got::kTimedOut) throw LinkError("no answer within " + Num(timeout_s) + " s", false);
     if (got == MessageSocket::Got::kClosed) throw LinkError("the robot closed the connection", true);
     taken = link.socket.message().getRoot<wire::Reply>().which() == wire::Reply::LANE;
-    if (taken) link.socket.AttachLane(memfd, /*client=*/true);
+    if (taken) link.socket.AttachLane(memfd, /*client=*/true, link.pinned ? cpu : -1);
   } catch (const LinkError& e) {
     close(memfd);
     throw Error(ExitCode::kIoError, address_, "no shared lane with the robot: " + std::string(e.what()));

@@ -18,6 +18,10 @@ constexpr int kAcceptRetryMs = 100;
 // A side waiting on the shared lane looks at the socket for the peer's end this often, s: a killed
 // peer is seen within it (docs/ROBOT-RPC.md "The shared lane").
 constexpr double kLaneLookS = 0.002;
+// Where both ends of a lane are pinned to one CPU, a waiting side yields the CPU to its peer for up
+// to this long before it sleeps on the futex, s: a control period's work on the other side takes a
+// few microseconds; an idle peer costs at most this much yielding per wait.
+constexpr double kLaneYieldS = 50e-6;
 // The largest message either side reads, in 8-byte words (512 KiB; the largest real message, a
 // TrialWorld with its status text, is well under 1 KiB). A bigger one ends the connection.
 constexpr std::uint64_t kMaxMessageWords = std::uint64_t{1} << 16;

@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -104,7 +105,7 @@ int MessageSocket::TakeReceivedFd() {
   return fd;
 }
 
-void MessageSocket::AttachLane(int memfd, bool client) {
+void MessageSocket::AttachLane(int memfd, bool client, int cpu) {
   struct stat st;
   if (fstat(memfd, &st) != 0 || static_cast<size_t>(st.st_size) < LaneBytes())
     throw LinkError("the lane's memory is not " + std::to_string(LaneBytes()) + " bytes", false);
@@ -118,6 +119,7 @@ void MessageSocket::AttachLane(int memfd, bool client) {
   // A new lane's memory is zero: no message in either direction yet. (Not read from the memory: the
   // client may write its first request before the server has attached.)
   lane_->consumed = 0;
+  lane_->words->cpu_plus_one[client ? 0 : 1].store(cpu >= 0 ? cpu + 1 : 0);
 }
 
 void MessageSocket::SendOnLane(capnp::MessageBuilder& message) {
@@ -149,6 +151,13 @@ MessageSocket::Got MessageSocket::ReceiveOnLane(double timeout_s) {
   const int d = lane_->in;
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   auto left_s = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  // Both ends on one CPU: the peer can only run if this side gives the CPU up, and yielding it costs
+  // less than a futex's wake and sleep (docs/BENCHMARKS.md "The floor of a round trip").
+  const int32_t mine = w.cpu_plus_one[d == 0 ? 1 : 0].load(), theirs = w.cpu_plus_one[d].load();
+  if (mine > 0 && mine == theirs && w.seq[d].load() == lane_->consumed) {
+    const auto until = Clock::now() + std::chrono::duration<double>(kLaneYieldS);
+    while (w.seq[d].load() == lane_->consumed && Clock::now() < until) sched_yield();
+  }
   uint32_t seq;
   while ((seq = w.seq[d].load()) == lane_->consumed) {
     double wait_s = kLaneLookS;

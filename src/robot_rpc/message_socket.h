@@ -13,7 +13,9 @@
 // Lockstep makes one area per direction enough: a side writes its next message only after the
 // peer's answer to its last, which the peer sends after copying it out. The socket carries
 // nothing more: a waiting side looks at it every kLaneLookS, and its end (or anything arriving on
-// it) is the peer's end.
+// it) is the peer's end. Where both sides' threads are pinned to one CPU, a waiting side first
+// yields that CPU to its peer (sched_yield, up to kLaneYieldS) before it sleeps: the peer runs at
+// once and the period needs no futex at all.
 #pragma once
 
 #include <capnp/message.h>
@@ -78,9 +80,9 @@ class MessageSocket {
   int TakeReceivedFd();
 
   // From now on the messages travel through the lane in the memory of memfd (at least
-  // LaneBytes() long; the caller keeps the descriptor), this side the client or the server.
-  // LinkError when it cannot be mapped.
-  void AttachLane(int memfd, bool client);
+  // LaneBytes() long; the caller keeps the descriptor), this side the client or the server, its
+  // thread pinned to `cpu` (-1: not pinned). LinkError when it cannot be mapped.
+  void AttachLane(int memfd, bool client, int cpu = -1);
   bool has_lane() const { return lane_ != nullptr; }
 
  private:
@@ -113,6 +115,9 @@ struct LaneWords {
   std::atomic<uint32_t> seq[2];
   std::atomic<uint32_t> asleep[2];
   std::atomic<uint32_t> bytes[2];
+  // The CPU each side's thread is pinned to, plus one (0: not pinned, or not attached yet): side 0
+  // the client, 1 the server. On one CPU a waiting side yields to its peer (kLaneYieldS).
+  std::atomic<int32_t> cpu_plus_one[2];
 };
 static_assert(sizeof(std::atomic<uint32_t>) == sizeof(uint32_t) && std::atomic<uint32_t>::is_always_lock_free,
               "a futex word is a plain 32-bit word");

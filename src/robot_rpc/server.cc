@@ -95,7 +95,8 @@ class Connection {
   int id_;
   MessageSocket socket_;
   std::unique_ptr<sim::InProcessTrialRobot> robot_;  // once the handshake matched
-  int lane_fd_ = -1;  // the lane's memory, taken once its answer has gone out on the socket
+  int lane_fd_ = -1;   // the lane's memory, taken once its answer has gone out on the socket
+  int lane_cpu_ = -1;  // the CPU this connection's thread is pinned to for the lane (-1: none)
 };
 
 void Connection::Serve() {
@@ -120,7 +121,7 @@ void Connection::Serve() {
         const int fd = lane_fd_;
         lane_fd_ = -1;
         try {
-          socket_.AttachLane(fd, /*client=*/false);
+          socket_.AttachLane(fd, /*client=*/false, lane_cpu_);
         } catch (...) {
           close(fd);
           throw;
@@ -206,7 +207,7 @@ bool Connection::Lane(wire::Lane::Reader lane, wire::Reply::Builder reply) {
     cpu_set_t one;
     CPU_ZERO(&one);
     CPU_SET(cpu, &one);
-    sched_setaffinity(0, sizeof one, &one);  // this connection's thread only
+    if (sched_setaffinity(0, sizeof one, &one) == 0) lane_cpu_ = cpu;  // this connection's thread only
   }
   lane_fd_ = fd;
   reply.setLane();
