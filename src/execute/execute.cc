@@ -100,12 +100,17 @@ class Trial {
   bool Stalled(const Motion& m, int k) const;
   double Magnitude(const std::array<double, 3>& f) const { return MagnitudeQ(f, f_.rho()); }
   bool NoProgress(const Motion& m) const;
-  // The configurations (measured, or the truth's real ones) stayed within kGoalStopFraction of the
-  // motion's step per period (times kGoalStopPeriods) of where they were kGoalStopPeriods ago.
-  bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const;
-  // The configurations of the last kFlipPeriods periods, each against the window's first of the
-  // same parity, stayed as close as Stopped asks: M flips between two poses in alternate periods.
-  bool Flipping(const std::deque<graph::Config>& configs, const Motion& m) const;
+  // Each of the last `periods` configurations (measured, or the truth's real ones) stayed within
+  // kGoalStopFraction of the motion's step per period (times kGoalStopPeriods) of the window's first
+  // one of the same phase modulo `stride`: stride 1, M stood still; stride 2, M flipped between two
+  // poses in alternate periods.
+  bool Still(const std::deque<graph::Config>& configs, const Motion& m, int periods, int stride) const;
+  bool Stopped(const std::deque<graph::Config>& configs, const Motion& m) const {
+    return Still(configs, m, kGoalStopPeriods, 1);
+  }
+  bool Flipping(const std::deque<graph::Config>& configs, const Motion& m) const {
+    return Still(configs, m, kFlipPeriods, 2);
+  }
   // Motion i is the last one and the task's goal is a contact.
   bool IntoContactGoal(int i) const { return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size(); }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
@@ -348,22 +353,12 @@ bool Trial::NoProgress(const Motion& m) const {
   return graph::QDistance(before, recent_.back(), f_.rho()) < kStallFraction * asked;
 }
 
-bool Trial::Stopped(const std::deque<graph::Config>& configs, const Motion& m) const {
-  if (int(configs.size()) <= kGoalStopPeriods) return false;
+bool Trial::Still(const std::deque<graph::Config>& configs, const Motion& m, int periods, int stride) const {
+  if (int(configs.size()) <= periods) return false;
   const double asked = m.speed_mm_s() * f_.commands().control_period_s();
-  const graph::Config& first = configs[configs.size() - 1 - kGoalStopPeriods];
-  for (size_t k = configs.size() - kGoalStopPeriods; k < configs.size(); ++k)
-    if (graph::QDistance(first, configs[k], f_.rho()) >= kGoalStopFraction * asked * kGoalStopPeriods) return false;
-  return true;
-}
-
-bool Trial::Flipping(const std::deque<graph::Config>& configs, const Motion& m) const {
-  if (int(configs.size()) <= kFlipPeriods) return false;
-  const double asked = m.speed_mm_s() * f_.commands().control_period_s();
-  // Each configuration against the window's first of the same parity.
-  const size_t first = configs.size() - 1 - kFlipPeriods;
+  const size_t first = configs.size() - 1 - periods;
   for (size_t k = first + 1; k < configs.size(); ++k)
-    if (graph::QDistance(configs[first + (k - first) % 2], configs[k], f_.rho()) >=
+    if (graph::QDistance(configs[first + (k - first) % stride], configs[k], f_.rho()) >=
         kGoalStopFraction * asked * kGoalStopPeriods)
       return false;
   return true;

@@ -101,12 +101,15 @@ int NextCpu(const cpu_set_t& allowed) {
 
 }  // namespace
 
-// The shared lane (docs/ROBOT-RPC.md "The shared lane"): the client pins its thread to one CPU,
-// makes the lane's memory and passes it with Request.lane; once the server has taken it, both
-// sides' messages go through it. Anything short of that (no memfd, a refusal) leaves the
-// connection on the socket, as it was.
+// The shared lane (docs/ROBOT-RPC.md "The shared lane"): the client makes the lane's memory, pins
+// its thread to one CPU and passes both with Request.lane; once the server has taken it, both
+// sides' messages go through it. Without a memfd the connection stays on the socket, unpinned;
+// an answer other than `lane` leaves it on the socket too (robot-sim refuses only requests it
+// cannot take and then closes the connection, which the next call reports).
 void RemoteTrialRobot::OpenLane(double timeout_s, bool pin) {
   Link& link = *link_;
+  const int memfd = CreateLaneMemory();
+  if (memfd < 0) return;
   int cpu = -1;
   if (pin && sched_getaffinity(0, sizeof link.before, &link.before) == 0 && (cpu = NextCpu(link.before)) >= 0) {
     cpu_set_t one;
@@ -119,8 +122,6 @@ void RemoteTrialRobot::OpenLane(double timeout_s, bool pin) {
       cpu = -1;
     }
   }
-  const int memfd = CreateLaneMemory();
-  if (memfd < 0) return;
   bool taken = false;
   try {
     OutMessage out;
