@@ -15,7 +15,22 @@ row (y = Y1) to a point with y <= Y is a bottleneck search over the grid's 8-nei
 spanning path). A passage narrower than the step may be missed; halve the step to look closer.
 
 Prints one line per orientation: the bottleneck (mm) and where the path reaches the target row, or
-`closed` with the lowest y reached. Python standard library only.
+`closed` with the lowest y reached.
+
+    scripts/passage-clearance.py TASK --track=PHI0,PHI1,STEP --start=X,Y [--window MM] [--worst-world]
+
+The room along a turn: for each orientation from PHI0 to PHI1, the largest distance between M and the
+static objects that M's reference point finds within --window mm of where the previous orientation's
+room was largest (from X,Y at PHI0): a bounded local maximisation of the exact distance (a grid
+refined down to 1e-4 mm), with the feature pairs (a vertex and an edge) within 0.01 mm of it. The
+narrowest orientation of the track is the turn's bottleneck. With --worst-world the same track runs
+in one world of the task's placement declaration built to close it: at the bottleneck every vertex
+of those feature pairs moves toward the other part, a static vertex by sigma_s, a vertex of M by
+sigma_m (an edge: both its ends), each vertex's moves summed and kept within its sigma, as the
+declaration allows every corner to move (rigid placements leave the relative shape unchanged and
+are left out), and each orientation is looked at within --window of its nominal best place.
+`closed` at an orientation: no free place for M within the window there.
+Python standard library only.
 """
 import argparse
 import heapq
@@ -122,15 +137,167 @@ def widest(statics, m, phi, region, step, to_y):
     return None, None, None, lowest
 
 
+def features(statics, m, x, y, phi, tol):
+    """The vertex-edge pairs of M placed at (x, y, phi) and the static objects within tol of their
+    distance: (part of the vertex 'm' or 's', static object, vertex index, edge index, unit vector
+    from the vertex to the nearest point of the edge)."""
+    c, s = math.cos(phi), math.sin(phi)
+    placed = [(x + c * u - s * v, y + s * u + c * v) for u, v in m]
+    found = []
+
+    def pair(part, k, vi, ei, p, a, b):
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        ll = dx * dx + dy * dy
+        t = max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / ll))
+        qx, qy = a[0] + t * dx - p[0], a[1] + t * dy - p[1]
+        d = math.hypot(qx, qy)
+        found.append((d, part, k, vi, ei, (qx / d, qy / d) if d > 0 else (0.0, 0.0)))
+
+    for k, poly in enumerate(statics):
+        for vi, p in enumerate(placed):
+            for ei in range(len(poly)):
+                pair("m", k, vi, ei, p, poly[ei], poly[(ei + 1) % len(poly)])
+        for vi, q in enumerate(poly):
+            for ei in range(len(placed)):
+                pair("s", k, vi, ei, q, placed[ei], placed[(ei + 1) % len(placed)])
+    low = min(f[0] for f in found)
+    return sorted((f for f in found if f[0] <= low + tol), key=lambda f: f[0])
+
+
+def roomiest(statics, m, phi, cx, cy, window):
+    """The largest clearance of M at orientation phi with its reference point within window of
+    (cx, cy): a 9 x 9 grid around the best place so far, halved until it is 1e-4 mm fine."""
+    best, bx, by = clearance(statics, m, cx, cy, phi), cx, cy
+    h = window / 4
+    while h > 1e-4:
+        moved = False
+        for i in range(-4, 5):
+            for j in range(-4, 5):
+                x, y = bx + i * h, by + j * h
+                if abs(x - cx) > window or abs(y - cy) > window:
+                    continue
+                c = clearance(statics, m, x, y, phi)
+                if c > best:
+                    best, nx, ny, moved = c, x, y, True
+        if moved:
+            bx, by = nx, ny
+        else:
+            h /= 2
+    return best, bx, by
+
+
+def track(statics, m, phis, start, window, centers=None):
+    """The room at each orientation, looked for around the previous orientation's best place, or
+    around centers[i] (x, y) where they are given."""
+    rows, (x, y) = [], start
+    for i, deg in enumerate(phis):
+        if centers:
+            x, y = centers[i]
+        room, x, y = roomiest(statics, m, math.radians(deg), x, y, window)
+        rows.append((deg, room, x, y))
+    return rows
+
+
+def print_track(statics, m, rows):
+    for deg, room, x, y in rows:
+        if room > 0:
+            # fmp's names: s<object>v<vertex>/m<edge>, m<vertex>/s<object>e<edge>.
+            pairs = " ".join(("s%dv%d/m%d" if f[1] == "s" else "m%d/s%de%d") %
+                             ((f[2], f[3], f[4]) if f[1] == "s" else (f[3], f[2], f[4]))
+                             for f in features(statics, m, x, y, math.radians(deg), 0.01))
+            print("phi %8.3f deg: room %.4f mm at (%.4f, %.4f), nearest %s" % (deg, room, x, y, pairs))
+        else:
+            print("phi %8.3f deg: closed (nothing free within the window)" % deg)
+    deg, room, x, y = min(rows, key=lambda r: r[1])
+    print("narrowest: %.4f mm at phi %.3f deg, (%.4f, %.4f)" % (room, deg, x, y))
+    return deg, room, x, y
+
+
+def worst_world(statics, m, at, sigma_s, sigma_m):
+    """Statics and M (its own frame) with the vertices of the bottleneck's feature pairs moved toward
+    each other (see the module's text)."""
+    deg, _, x, y = at
+    phi = math.radians(deg)
+    c, s = math.cos(phi), math.sin(phi)
+    smove, mmove = {}, {}
+
+    def add(table, key, v):
+        old = table.get(key, (0.0, 0.0))
+        table[key] = (old[0] + v[0], old[1] + v[1])
+
+    for _, part, k, vi, ei, (ux, uy) in features(statics, m, x, y, phi, 0.01):
+        if part == "m":  # M's vertex vi toward static edge ei of object k
+            add(mmove, vi, (ux, uy))
+            for e in (ei, (ei + 1) % len(statics[k])):
+                add(smove, (k, e), (-ux, -uy))
+        else:  # static vertex vi of object k toward M's edge ei
+            add(smove, (k, vi), (ux, uy))
+            for e in (ei, (ei + 1) % len(m)):
+                add(mmove, e, (-ux, -uy))
+
+    def clip(v, r):
+        n = math.hypot(v[0], v[1])
+        return (0.0, 0.0) if n == 0 else (v[0] * r / n, v[1] * r / n)
+
+    new_statics = [list(p) for p in statics]
+    for (k, vi), v in sorted(smove.items()):
+        dx, dy = clip(v, sigma_s)
+        new_statics[k][vi] = (statics[k][vi][0] + dx, statics[k][vi][1] + dy)
+        x0, y0 = statics[k][vi]
+        print("static object %d vertex %d (%g, %g) moves (%+.4f, %+.4f)" % (k, vi, x0, y0, dx, dy))
+    new_m = list(m)
+    for vi, v in sorted(mmove.items()):
+        wx, wy = clip(v, sigma_m)
+        dx, dy = c * wx + s * wy, -s * wx + c * wy  # into M's own frame
+        new_m[vi] = (m[vi][0] + dx, m[vi][1] + dy)
+        print("M vertex %d (%g, %g) moves (%+.4f, %+.4f) in its own frame" % (vi, m[vi][0], m[vi][1], dx, dy))
+    return new_statics, new_m
+
+
+def main_track(a, statics, m):
+    try:
+        phi0, phi1, step = [float(v) for v in a.track.split(",")]
+        start = [float(v) for v in a.start.split(",")]
+    except ValueError as e:
+        sys.exit("passage-clearance.py: error: %s" % e)
+    if len(start) != 2 or not step > 0 or phi1 < phi0 or not a.window > 0:
+        sys.exit("passage-clearance.py: error: --track needs PHI0 <= PHI1 and STEP > 0, --start X,Y, --window > 0")
+    phis = [phi0 + step * i for i in range(int(math.floor((phi1 - phi0) / step + 1e-9)) + 1)]
+    rows = track(statics, m, phis, start, a.window)
+    at = print_track(statics, m, rows)
+    if a.worst_world:
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "task.json")
+            subprocess.run([a.fmp_pb, "convert", a.task, "--to", "json", "-o", out], check=True)
+            with open(out) as f:
+                pl = json.load(f).get("uncertainty", {}).get("placement")
+        if pl is None:
+            sys.exit("passage-clearance.py: error: %s: --worst-world needs a placement declaration" % a.task)
+        ws, wm = worst_world(statics, m, at, float(pl.get("sigma_s_mm", 0)), float(pl.get("sigma_m_mm", 0)))
+        print("in that world:")
+        print_track(ws, wm, track(ws, wm, phis, start, a.window, [(r[2], r[3]) for r in rows]))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("task")
-    ap.add_argument("--phi-deg", required=True, help="orientations, comma-separated, degrees")
-    ap.add_argument("--region", required=True, help="X0,X1,Y0,Y1 of M's reference point, mm")
-    ap.add_argument("--to-y", type=float, required=True, help="the target row: y at most this, mm")
+    ap.add_argument("--phi-deg", help="orientations, comma-separated, degrees")
+    ap.add_argument("--region", help="X0,X1,Y0,Y1 of M's reference point, mm")
+    ap.add_argument("--to-y", type=float, help="the target row: y at most this, mm")
+    ap.add_argument("--track", help="PHI0,PHI1,STEP: the room along a turn, degrees")
+    ap.add_argument("--start", help="X,Y: where the track starts looking, mm")
+    ap.add_argument("--window", type=float, default=0.3, help="how far from the last place to look, mm (default 0.3)")
+    ap.add_argument("--worst-world", action="store_true", help="the track again in a world built to close it")
     ap.add_argument("--step", type=float, default=0.05, help="grid step, mm (default 0.05)")
     ap.add_argument("--fmp-pb", default=os.path.join(TOP, "build", "bin", "fmp-pb"))
     a = ap.parse_args()
+    if a.track:
+        if a.start is None:
+            sys.exit("passage-clearance.py: error: --track needs --start X,Y")
+        main_track(a, *polygons(a.task, a.fmp_pb))
+        return
+    if a.phi_deg is None or a.region is None or a.to_y is None:
+        sys.exit("passage-clearance.py: error: give --phi-deg, --region and --to-y, or --track and --start")
     try:
         region = [float(v) for v in a.region.split(",")]
         phis = [float(v) for v in a.phi_deg.split(",")]

@@ -29,6 +29,8 @@ config.substitutions.append(("%samples", os.path.join(config.fmp_source_dir, "sa
 config.substitutions.append(("%tasks", os.path.join(config.fmp_source_dir, "tests", "tasks")))
 config.substitutions.append(("%inputs", os.path.join(config.test_source_root, "Inputs")))
 config.substitutions.append(("%python", config.python))
+# %scripts: the project's scripts (independent checks that share no code with the tools).
+config.substitutions.append(("%scripts", os.path.join(config.fmp_source_dir, "scripts")))
 
 # %expect-exit CODE CMD...: runs CMD and fails unless it exits with exactly CODE (a test tells an
 # invalid input, exit 2, from an i/o error, exit 3, and from a crash).
