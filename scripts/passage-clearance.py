@@ -18,6 +18,7 @@ Prints one line per orientation: the bottleneck (mm) and where the path reaches 
 `closed` with the lowest y reached.
 
     scripts/passage-clearance.py TASK --track=PHI0,PHI1,STEP --start=X,Y [--window MM] [--worst-world]
+                                 [--worlds N [--seed S]]
 
 The room along a turn: for each orientation from PHI0 to PHI1, the largest distance between M and the
 static objects that M's reference point finds within --window mm of where the previous orientation's
@@ -29,7 +30,10 @@ of those feature pairs moves toward the other part, a static vertex by sigma_s, 
 sigma_m (an edge: both its ends), each vertex's moves summed and kept within its sigma, as the
 declaration allows every corner to move (rigid placements leave the relative shape unchanged and
 are left out), and each orientation is looked at within --window of its nominal best place.
-`closed` at an orientation: no free place for M within the window there.
+`closed` at an orientation: no free place for M within the window there. With --worlds N the
+track's three narrowest orientations are looked at again in N worlds drawn as the placement
+declaration draws its shapes (every corner within its sigma, uniform in the disk, or on its circle
+in a quarter of the worlds), and the distribution of their narrowest room is printed.
 Python standard library only.
 """
 import argparse
@@ -254,6 +258,34 @@ def worst_world(statics, m, at, sigma_s, sigma_m):
     return new_statics, new_m
 
 
+def sampled_worlds(statics, m, rows, n, seed, sigma_s, sigma_m, window):
+    import random
+    rng = random.Random(seed)
+    narrow = sorted(rows, key=lambda r: r[1])[:3]
+
+    def disk(r, extreme):
+        if extreme:
+            t = rng.uniform(0, 2 * math.pi)
+            return (r * math.cos(t), r * math.sin(t))
+        while True:
+            x, y = rng.uniform(-r, r), rng.uniform(-r, r)
+            if x * x + y * y <= r * r:
+                return (x, y)
+
+    rooms, shut = [], 0
+    for _ in range(n):
+        extreme = rng.random() < 0.25
+        ws = [[(x + dx, y + dy) for (x, y) in poly for dx, dy in [disk(sigma_s, extreme)]] for poly in statics]
+        wm = [(x + dx, y + dy) for (x, y) in m for dx, dy in [disk(sigma_m, extreme)]]
+        room = min(roomiest(ws, wm, math.radians(deg), x, y, window)[0] for deg, _, x, y in narrow)
+        rooms.append(room)
+        shut += room <= 0
+    rooms.sort()
+    print("%d sampled worlds (seed %d), the narrowest room at phi %s deg: %d shut, min %.4f mm, 1 %% %.4f, "
+          "5 %% %.4f, median %.4f" % (n, seed, ", ".join("%.3f" % r[0] for r in narrow), shut, rooms[0],
+                                      rooms[int(0.01 * (n - 1))], rooms[int(0.05 * (n - 1))], rooms[(n - 1) // 2]))
+
+
 def main_track(a, statics, m):
     try:
         phi0, phi1, step = [float(v) for v in a.track.split(",")]
@@ -265,17 +297,22 @@ def main_track(a, statics, m):
     phis = [phi0 + step * i for i in range(int(math.floor((phi1 - phi0) / step + 1e-9)) + 1)]
     rows = track(statics, m, phis, start, a.window)
     at = print_track(statics, m, rows)
+    if not a.worst_world and not a.worlds:
+        return
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "task.json")
+        subprocess.run([a.fmp_pb, "convert", a.task, "--to", "json", "-o", out], check=True)
+        with open(out) as f:
+            pl = json.load(f).get("uncertainty", {}).get("placement")
+    if pl is None:
+        sys.exit("passage-clearance.py: error: %s: --worst-world and --worlds need a placement declaration" % a.task)
+    sigma_s, sigma_m = float(pl.get("sigma_s_mm", 0)), float(pl.get("sigma_m_mm", 0))
     if a.worst_world:
-        with tempfile.TemporaryDirectory() as d:
-            out = os.path.join(d, "task.json")
-            subprocess.run([a.fmp_pb, "convert", a.task, "--to", "json", "-o", out], check=True)
-            with open(out) as f:
-                pl = json.load(f).get("uncertainty", {}).get("placement")
-        if pl is None:
-            sys.exit("passage-clearance.py: error: %s: --worst-world needs a placement declaration" % a.task)
-        ws, wm = worst_world(statics, m, at, float(pl.get("sigma_s_mm", 0)), float(pl.get("sigma_m_mm", 0)))
+        ws, wm = worst_world(statics, m, at, sigma_s, sigma_m)
         print("in that world:")
         print_track(ws, wm, track(ws, wm, phis, start, a.window, [(r[2], r[3]) for r in rows]))
+    if a.worlds:
+        sampled_worlds(statics, m, rows, a.worlds, a.seed, sigma_s, sigma_m, a.window)
 
 
 def main():
@@ -288,6 +325,8 @@ def main():
     ap.add_argument("--start", help="X,Y: where the track starts looking, mm")
     ap.add_argument("--window", type=float, default=0.3, help="how far from the last place to look, mm (default 0.3)")
     ap.add_argument("--worst-world", action="store_true", help="the track again in a world built to close it")
+    ap.add_argument("--worlds", type=int, default=0, help="the narrowest orientations in N sampled worlds")
+    ap.add_argument("--seed", type=int, default=1, help="the sampled worlds' seed (default 1)")
     ap.add_argument("--step", type=float, default=0.05, help="grid step, mm (default 0.05)")
     ap.add_argument("--fmp-pb", default=os.path.join(TOP, "build", "bin", "fmp-pb"))
     a = ap.parse_args()
