@@ -41,6 +41,7 @@ import heapq
 import json
 import math
 import os
+import random
 import subprocess
 import sys
 import tempfile
@@ -48,12 +49,16 @@ import tempfile
 TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def polygons(task, fmp_pb):
+def read_task(task, fmp_pb):
+    """The task as JSON (`fmp-pb convert`)."""
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, "task.json")
         subprocess.run([fmp_pb, "convert", task, "--to", "json", "-o", out], check=True)
         with open(out) as f:
-            t = json.load(f)
+            return json.load(f)
+
+
+def polygons(t):
     pts = lambda obj: [(float(v.get("x", 0)), float(v.get("y", 0))) for v in obj["vertices"]]
     return [pts(o) for o in t["static_objects"]], pts(t["manipulated_object"])
 
@@ -259,7 +264,6 @@ def worst_world(statics, m, at, sigma_s, sigma_m):
 
 
 def sampled_worlds(statics, m, rows, n, seed, sigma_s, sigma_m, window):
-    import random
     rng = random.Random(seed)
     narrow = sorted(rows, key=lambda r: r[1])[:3]
 
@@ -275,8 +279,12 @@ def sampled_worlds(statics, m, rows, n, seed, sigma_s, sigma_m, window):
     rooms, shut = [], 0
     for _ in range(n):
         extreme = rng.random() < 0.25
-        ws = [[(x + dx, y + dy) for (x, y) in poly for dx, dy in [disk(sigma_s, extreme)]] for poly in statics]
-        wm = [(x + dx, y + dy) for (x, y) in m for dx, dy in [disk(sigma_m, extreme)]]
+        def moved(p, r):
+            dx, dy = disk(r, extreme)
+            return (p[0] + dx, p[1] + dy)
+
+        ws = [[moved(p, sigma_s) for p in poly] for poly in statics]
+        wm = [moved(p, sigma_m) for p in m]
         room = min(roomiest(ws, wm, math.radians(deg), x, y, window)[0] for deg, _, x, y in narrow)
         rooms.append(room)
         shut += room <= 0
@@ -286,7 +294,8 @@ def sampled_worlds(statics, m, rows, n, seed, sigma_s, sigma_m, window):
                                       rooms[int(0.01 * (n - 1))], rooms[int(0.05 * (n - 1))], rooms[(n - 1) // 2]))
 
 
-def main_track(a, statics, m):
+def main_track(a, t):
+    statics, m = polygons(t)
     try:
         phi0, phi1, step = [float(v) for v in a.track.split(",")]
         start = [float(v) for v in a.start.split(",")]
@@ -299,11 +308,7 @@ def main_track(a, statics, m):
     at = print_track(statics, m, rows)
     if not a.worst_world and not a.worlds:
         return
-    with tempfile.TemporaryDirectory() as d:
-        out = os.path.join(d, "task.json")
-        subprocess.run([a.fmp_pb, "convert", a.task, "--to", "json", "-o", out], check=True)
-        with open(out) as f:
-            pl = json.load(f).get("uncertainty", {}).get("placement")
+    pl = t.get("uncertainty", {}).get("placement")
     if pl is None:
         sys.exit("passage-clearance.py: error: %s: --worst-world and --worlds need a placement declaration" % a.task)
     sigma_s, sigma_m = float(pl.get("sigma_s_mm", 0)), float(pl.get("sigma_m_mm", 0))
@@ -333,7 +338,7 @@ def main():
     if a.track:
         if a.start is None:
             sys.exit("passage-clearance.py: error: --track needs --start X,Y")
-        main_track(a, *polygons(a.task, a.fmp_pb))
+        main_track(a, read_task(a.task, a.fmp_pb))
         return
     if a.phi_deg is None or a.region is None or a.to_y is None:
         sys.exit("passage-clearance.py: error: give --phi-deg, --region and --to-y, or --track and --start")
@@ -344,7 +349,7 @@ def main():
         sys.exit("passage-clearance.py: error: %s" % e)
     if len(region) != 4 or region[0] >= region[1] or region[2] >= region[3] or not a.step > 0:
         sys.exit("passage-clearance.py: error: --region needs X0 < X1 and Y0 < Y1, --step > 0")
-    statics, m = polygons(a.task, a.fmp_pb)
+    statics, m = polygons(read_task(a.task, a.fmp_pb))
     for deg in phis:
         b, x, y, lowest = widest(statics, m, math.radians(deg), region, a.step, a.to_y)
         if b is None:
