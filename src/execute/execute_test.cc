@@ -320,6 +320,39 @@ TEST(ComputeMotion, TheLawPressesIntoAKeptFaceNoFasterThanTheSpeed) {
   EXPECT_GE(checked, 4);
 }
 
+// A motion that keeps no contact may still start in one: the motion before ended where the world's
+// contact stopped it, off the nominal end. The velocity law's pull back onto the arc, blocked by
+// that contact, is what the damper presses with; with the accommodation's 2 f_d of a C-edge on top
+// it must stay within the force limit (4 f_d by default, Executor::limits). l-peg x0.1's motions
+// that keep nothing, each started 0.85 mm (in q) off its arc's start in six directions: pulled back
+// in one period, the law asked for 26.6 mm/s, 26.6 N under B = 1 (a wider l-peg's free arcs pressed
+// the pocket's walls with 21 to 30 N in 5 of 1,000 worlds).
+TEST(ComputeMotion, TheLawsPullOffTheArcStaysWithinTheForceLimit) {
+  Sample s = Sample::Frozen(motion::test_support::kLPegPatchCommands);
+  const motion::Follower f(s.commands, "l-peg");
+  const Executor ex(s.commands, "l-peg", Options{});
+  const double rho = f.rho(), off_mm = 0.85;
+  int checked = 0;
+  for (const auto& m : s.commands.motions()) {
+    if (m.kept_contacts_size() != 0) continue;
+    const graph::Config from{m.from().x(), m.from().y(), m.from().phi_rad()};
+    for (int axis = 0; axis < 3; ++axis)
+      for (double side : {-1.0, 1.0}) {
+        graph::Config off = from;
+        if (axis == 0) off.x += side * off_mm;
+        if (axis == 1) off.y += side * off_mm;
+        if (axis == 2) off.phi += side * off_mm / rho;
+        const motion::Vec3 v = motion::ComputeMotion(f, m, off, {0, 0, 0});
+        // The damper's force where M cannot move (x and y: the force the limit judges).
+        const double blocked = std::hypot(s.commands.damping(0) * v[0], s.commands.damping(1) * v[1]);
+        EXPECT_LE(blocked + 2 * m.desired_force_n(), ex.limits().max_force_n + 1e-9)
+            << "motion " << m.plan_arc() << ", off along axis " << axis << " by " << side * off_mm;
+        ++checked;
+      }
+  }
+  EXPECT_GE(checked, 12);
+}
+
 // TCF tests the measured force against the Generalized Force Domain of the goal's situation over
 // every deviation the bounds allow (thesis 4.5.1), not against the nominal friction cones: on
 // peg-in-hole under the per-vertex declaration (eps_s 5 mm) the hole's 21 mm bottom may turn by

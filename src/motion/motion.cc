@@ -519,6 +519,11 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   const Vec3 here = Q(measured, rho);
   Vec3 v{(target[0] - here[0]) / T, (target[1] - here[1]) / T, (target[2] - here[2]) / T};
   if (m.accommodation() && m.kept_contacts_size() > 0) LimitIntoFaces(f, m, measured, &v);
+  // After the limit into the kept faces: capped before it, a pull across a kept face (removed by
+  // the limit) took the slide's speed along the face down with it.
+  const double pull = std::sqrt(Dot(v, v)), most = kMaxLawSpeedFactor * m.speed_mm_s();
+  if (pull > most)
+    for (double& d : v) d *= most / pull;
   // A guarded motion into a contact goal seats M once it is past its arc's end or a contact is felt
   // (the world's goal met early): pressed along the goal contacts' normals (PressOn), a translation,
   // and not carried on along the tangent: an arc that turns M into a face flush (l-peg's key seated

@@ -57,6 +57,14 @@ constexpr double kFlushNormalRad = 0.01;
 // The closest point of the arc to the measured configuration: the arc sampled at this many
 // pieces, then refined by golden section.
 constexpr int kLocateSamples = 64;
+// The velocity law's pull (in q) is at most this many times the motion's speed: a motion that starts
+// off its arc (the motion before ended where the world's contact stopped it, short of or past the
+// nominal end) comes back onto it over a few periods instead of in one. Pulled back in one period
+// (0.5 to 0.85 mm, up to 1.7 deg), a free arc whose part still touched the pocket's walls pressed
+// them with 21 to 30 N against the 20 N limit (l-peg drawn wider, 5 of 1,000 worlds); at twice the
+// speed the pull into a face is at most 2 f_d under the damper, the accommodation's 2 f_d on top
+// of it within the default limit of 4 f_d.
+constexpr double kMaxLawSpeedFactor = 2.0;
 // Golden-section steps after the sampling: the bracket of 2 / kLocateSamples shrinks by 0.618 per
 // step, to 1e-12 of the arc in 50.
 constexpr int kLocateGoldenSteps = 50;
