@@ -226,12 +226,13 @@ TEST(EventsTest, TripleRootsOfKnownFaces) {
 }
 
 // Next to a parallel orientation the slices made with R(phi) rounded in double are
-// not the task's (cos phi is exactly 1 for |phi| < 1.05e-8): on l-peg the rounded slice 3e-9 rad
+// not the task's (cos phi is exactly 1 for |phi| < 1.05e-8): on l-peg as first drawn (its pocket
+// 32 mm wide, tests/tasks/l-peg-tight.txtpb) the rounded slice 3e-9 rad
 // from phi = 0 has another label structure than the slab that ends there, which split a
 // micro-slab off before. The slice under a true rotation (t = tan(phi/2) rational) has the slab's
 // structure, and no slab boundary lies in (-1e-7, 0).
 TEST(DecomposeTest, ExactRotationSliceNextToAParallelOrientationHasTheSlabStructure) {
-  io::TaskModel task = io::LoadTask(Source("samples/l-peg/task.txtpb"));
+  io::TaskModel task = io::LoadTask(Source("tests/tasks/l-peg-tight.txtpb"));
   fmp::v1::CSpace cs = BuildCSpace(task);
   Model model(task);
   int slab = -1;
