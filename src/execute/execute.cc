@@ -120,6 +120,9 @@ class Trial {
   // Over the last kBlockedPeriods periods the measured configuration got less than kStallFraction
   // of what was commanded (|v| T in q, summed) away from where it was, and something was commanded.
   bool Blocked() const;
+  // Over the last kBlockedPeriods periods at most kMinBlockedAskMm (q) was commanded in all: the
+  // law's pull and the accommodation's press cancel.
+  bool Idle() const;
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
@@ -318,6 +321,12 @@ bool Trial::SupportLost(int i, const Motion& m, bool* supported, graph::Config* 
 // makes no progress: stalled in its arc's contact domain, or blocked near its arc's end.
 bool Trial::DoneWithoutProgress(int i, int k, const Motion& m, const Motion& original, const graph::Config& c) const {
   if (!original.until_support_lost() && k >= kStallPeriods && NoProgress(m) && InContactDomain(m, c)) return true;
+  // A motion near its arc's end whose command has vanished: the law pulls M back onto the nominal
+  // faces and the accommodation presses it into faces that the world holds further out (its kept
+  // contacts lost), and the two cancel. Nothing moves it again, and its budget ran out (l-peg's
+  // turn on a C-edge, 0.43 mm from its end in free space): it is done there, and the next motion
+  // goes on from where M stands.
+  if (!original.until_support_lost() && k >= kStallPeriods && NoProgress(m) && Idle() && NearArcEnd(m, c)) return true;
   // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
   // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
   // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
@@ -467,6 +476,13 @@ bool Trial::Blocked() const {
   for (double a : asked_) asked += a;
   const double moved = graph::QDistance(recent_[recent_.size() - 1 - kBlockedPeriods], recent_.back(), f_.rho());
   return asked > kMinBlockedAskMm && moved < kStallFraction * asked;
+}
+
+bool Trial::Idle() const {
+  if (int(asked_.size()) < kBlockedPeriods) return false;
+  double asked = 0;
+  for (double a : asked_) asked += a;
+  return asked <= kMinBlockedAskMm;
 }
 
 bool Trial::Jammed(int i) {
