@@ -120,6 +120,8 @@ class Trial {
   // Over the last kBlockedPeriods periods the measured configuration got less than kStallFraction
   // of what was commanded (|v| T in q, summed) away from where it was, and something was commanded.
   bool Blocked() const;
+  // What was commanded over the last kBlockedPeriods periods (|v| T in q, summed).
+  double Asked() const;
   // Over the last kBlockedPeriods periods at most kMinBlockedAskMm (q) was commanded in all: the
   // law's pull and the accommodation's press cancel.
   bool Idle() const;
@@ -470,20 +472,20 @@ void Trial::StartWindows() {
   asked_.clear();
 }
 
-bool Trial::Blocked() const {
-  if (int(asked_.size()) < kBlockedPeriods || int(recent_.size()) <= kBlockedPeriods) return false;
+double Trial::Asked() const {
   double asked = 0;
   for (double a : asked_) asked += a;
+  return asked;
+}
+
+bool Trial::Blocked() const {
+  if (int(asked_.size()) < kBlockedPeriods || int(recent_.size()) <= kBlockedPeriods) return false;
+  const double asked = Asked();
   const double moved = graph::QDistance(recent_[recent_.size() - 1 - kBlockedPeriods], recent_.back(), f_.rho());
   return asked > kMinBlockedAskMm && moved < kStallFraction * asked;
 }
 
-bool Trial::Idle() const {
-  if (int(asked_.size()) < kBlockedPeriods) return false;
-  double asked = 0;
-  for (double a : asked_) asked += a;
-  return asked <= kMinBlockedAskMm;
-}
+bool Trial::Idle() const { return int(asked_.size()) >= kBlockedPeriods && Asked() <= kMinBlockedAskMm; }
 
 bool Trial::Jammed(int i) {
   contact_run_ = s_.truth.contacts > 0 ? contact_run_ + 1 : 0;
