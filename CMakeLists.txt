@@ -21,8 +21,33 @@ endif()
 option(FMP_BUILD_TESTS "Build the unit and lit tests" ON)
 option(FMP_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev, libompl-dev)" OFF)
 
+# The tools are small processes that the pipelines and the tests start thousands of times. Linked
+# against the shared libraries, each start spent about 7.5 ms of CPU in the dynamic loader
+# (relocating libstdc++, libprotobuf, libcrypto, GMP and MPFR), as much as the work of a small task;
+# linked with the archives Debian ships beside them (the same -dev packages), 3.4 ms
+# (docs/BENCHMARKS.md, "Start-up"). libc, libm and mimalloc (no archive in Debian) stay shared.
+# Off under the sanitizers, whose runtime must interpose operator new.
+option(FMP_STATIC_DEPS "Link the tools with the static archives of their C++ dependencies" ON)
+if(FMP_STATIC_DEPS)
+  set(Protobuf_USE_STATIC_LIBS ON)
+  set(OPENSSL_USE_STATIC_LIBS ON)
+  find_package(ZLIB REQUIRED)
+  find_package(Threads REQUIRED)
+endif()
+
 find_package(Protobuf 3.21 REQUIRED)
+if(FMP_STATIC_DEPS)
+  # libprotobuf.a needs what libprotobuf.so brings along.
+  set_property(TARGET protobuf::libprotobuf APPEND PROPERTY INTERFACE_LINK_LIBRARIES
+    ZLIB::ZLIB Threads::Threads)
+  # CGAL's FindGMP and FindMPFR search by plain names: let them find the archives.
+  set(FMP_SAVED_SUFFIXES ${CMAKE_FIND_LIBRARY_SUFFIXES})
+  set(CMAKE_FIND_LIBRARY_SUFFIXES .a)
+endif()
 find_package(CGAL REQUIRED)
+if(FMP_STATIC_DEPS)
+  set(CMAKE_FIND_LIBRARY_SUFFIXES ${FMP_SAVED_SUFFIXES})
+endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
 # mimalloc (libmimalloc-dev) replaces malloc in cspace-build (tools/CMakeLists.txt); off under the
 # sanitizers (`make sanitize`), whose own allocator must see every allocation.

@@ -107,7 +107,7 @@ fuzz: build
 	  --tasks $(FUZZ_TASKS) --seed $(FUZZ_SEED) --jobs $(JOBS) --work $(BUILD)/fuzz
 
 sanitize: deps
-	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFMP_MIMALLOC=OFF \
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFMP_MIMALLOC=OFF -DFMP_STATIC_DEPS=OFF \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
 	  > $(BUILD)-asan.configure.log 2>&1 || { cat $(BUILD)-asan.configure.log; exit 1; }
 	@cmake --build $(BUILD)-asan -j$(JOBS)

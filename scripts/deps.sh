@@ -13,7 +13,7 @@ packages=(
   libprotobuf-dev protobuf-compiler python3-protobuf
   libmimalloc-dev
   capnproto libcapnp-dev
-  libssl-dev
+  libssl-dev zlib1g-dev
   googletest libgtest-dev libgmock-dev
   llvm-14-tools clang-format
   snakemake

@@ -86,6 +86,12 @@ fmp_module(execute
 # robot_rpc: the robot interface, Cap'n Proto messages over a socket (proto/robot.capnp, docs/ROBOT-RPC.md): the
 # server robot-sim runs and the client adapter execute --robot drives. The only module (with
 # tools/robot-sim) that links Cap'n Proto; sim never depends on it.
+if(FMP_STATIC_DEPS)
+  # CapnProtoTargets.cmake prefers libcapnp-<version>.so by its full name; point it at the archives.
+  foreach(lib kj capnp)
+    find_library(CapnProto_${lib}_IMPORTED_LOCATION NAMES lib${lib}.a)
+  endforeach()
+endif()
 find_package(CapnProto REQUIRED)
 set(CAPNPC_SRC_PREFIX ${CMAKE_SOURCE_DIR}/proto)
 set(CAPNPC_OUTPUT_DIR ${CMAKE_BINARY_DIR}/capnp)

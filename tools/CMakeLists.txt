@@ -25,6 +25,9 @@ foreach(entry ${FMP_TOOLS})
   add_executable(${tool} ${tool}.cc)
   target_link_libraries(${tool} PRIVATE ${libs})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  if(FMP_STATIC_DEPS)
+    target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
 endforeach()
 # cspace-build's exact free slices (CGAL's Boolean set operations and lazy exact numbers) allocate
 # and free millions of small records; with mimalloc in place of glibc's malloc the build takes
