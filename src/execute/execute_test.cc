@@ -237,6 +237,24 @@ TEST(EstimateParameters, EachStaticObjectHasItsOwnDisplacement) {
   EXPECT_NEAR(e.Apply({1, 2, 0}, 0).x, 0.95, 1e-6);
 }
 
+// The orientation offset psi (the sensing error and M's rotation in the gripper): M's vertex 10 mm
+// from its origin on the floor, which stands dy = 0.2 mm higher, at three orientations, measured
+// psi = 0.01 rad off. The rows' distances change with the orientation by 10 mm times the sine's
+// change, so psi and dy are told apart (one row alone cannot), to the first-order model's error
+// (psi^2 times 10 mm).
+TEST(EstimateParameters, RecoversAnOrientationOffset) {
+  EstimateModel model = HandModel(1, 0);
+  model.phi_rad = 0.02;
+  OffsetEstimate e(model);
+  cspace::ContactDef floor = Edge({-50, 0}, {50, 0});
+  floor.a0 = floor.a1 = {10, 0};
+  const double psi = 0.01, dy = 0.2;
+  for (double phi : {-0.3, 0.0, 0.3}) ASSERT_TRUE(e.AddContact(floor, {1, dy - 10 * std::sin(phi), phi + psi}));
+  EXPECT_NEAR(e.psi(), psi, 5e-4);
+  EXPECT_NEAR(e.y(0), dy, 5e-3);
+  EXPECT_EQ(e.x(0), 0);
+}
+
 using Sample = motion::test_support::SamplePlan;
 
 // A guarded motion's own expected contact, felt with a force outside the goal's domain (its
