@@ -91,15 +91,6 @@ EstimateModel EstimateModelOf(const io::TaskModel& task, bool rotation) {
   m.manipulated_shape_mm = placement ? task.sigma_m_mm : task.eps_m_mm;
   m.row_bound_mm = task.eps_pr_mm + io::VertexDeviationMm(task, true, largest_static) +
                    io::VertexDeviationMm(task, false, r_m) + lever_m * task.eps_phir_rad;
-  // The first-order model's own error at these bounds: the rotations (theta_j and psi together)
-  // times the translation and grip they turn, and their square times the lever (M's, or a static
-  // object's about its pivot). Translation only, the rows carry the rotations the model leaves out
-  // as they are (kRowNoiseMm).
-  if (rotation) {
-    const double turn = *std::max_element(m.rotation_rad.begin(), m.rotation_rad.end()) + m.phi_rad;
-    const double reach = *std::max_element(m.translation_mm.begin(), m.translation_mm.end()) + m.grip_mm;
-    m.row_noise_mm = std::max(kRowNoiseMm, turn * reach + turn * turn * std::max(lever_m, largest_static));
-  }
   return m;
 }
 
@@ -183,9 +174,9 @@ bool OffsetEstimate::AddContact(const cspace::ContactDef& def, const graph::Conf
 }
 
 // The unknowns (the parameters with a bound; with shape, the shape error of every vertex seen)
-// that satisfy the rows to the model's row noise (row_noise_mm) and are smallest in units of their bounds, from the
-// normal equations of the whitened problem: the rigid parameters into *u, and the largest residual of a row the rigid
-// parameters alone leave.
+// that satisfy the rows to kRowNoiseMm and are smallest in units of their bounds, from the normal
+// equations of the whitened problem: the rigid parameters into *u, and the largest residual of a
+// row the rigid parameters alone leave.
 double OffsetEstimate::Fit(bool shape, std::vector<double>* u, int* rank) const {
   std::vector<int> param;     // the parameters with a bound: index into u_
   std::vector<double> prior;  // 1 / bound^2
@@ -207,7 +198,7 @@ double OffsetEstimate::Fit(bool shape, std::vector<double>* u, int* rank) const 
     const double sigma = vertices_[k].manipulated ? model_.manipulated_shape_mm : model_.static_shape_mm;
     for (int d = 0; d < 2; ++d) M[(np + 2 * k + d) * (n + 1)] += 1 / (sigma * sigma);
   }
-  const double w = 1 / (model_.row_noise_mm * model_.row_noise_mm);
+  const double w = 1 / (kRowNoiseMm * kRowNoiseMm);
   std::vector<std::vector<double>> rigid_rows;  // each row's coefficients of the parameters
   std::vector<double> a(n);
   for (const Row& r : rows_) {

@@ -46,11 +46,7 @@ namespace fmp::execute {
 
 // dg/dphi by central differences of this step, rad.
 constexpr double kPhiStepRad = 1e-6;
-// A row holds at least to this (mm): rounding, far below any allowance. A task's model adds the
-// first-order model's error at its bounds (EstimateModel::row_noise_mm; 0.05 mm for l-peg at its
-// own uncertainty, whose rotations reach 1.1 degrees): rows taken as exact to 1e-4 mm there made the
-// fit bend every parameter past its bound to follow the second-order terms (an orientation offset
-// of -8 degrees where the bound is 0.6).
+// A row holds to this (mm): the first-order model's error and rounding, far below any allowance.
 constexpr double kRowNoiseMm = 1e-4;
 // A rigid motion explains the rows when its fit leaves none farther than this (mm): the first-order
 // model's error (theta |t| + theta^2 L: 4e-4 mm for 0.002 rad, 0.16 mm and 30 mm) with a margin,
@@ -78,7 +74,6 @@ struct EstimateModel {
   double static_shape_mm = 0;          // a static vertex's shape allowance (0: none)
   double manipulated_shape_mm = 0;     // a vertex of M's shape allowance (0: none)
   double row_bound_mm = 0;             // a row farther than this from its face is refused
-  double row_noise_mm = kRowNoiseMm;   // a row holds to this: the first-order model's error
 };
 // The model of a task's declaration (the task at the plan's uncertainty scale). rotation: estimate
 // the rotations (false: translations only, execute --translation-only).

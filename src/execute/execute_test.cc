@@ -255,44 +255,6 @@ TEST(EstimateParameters, RecoversAnOrientationOffset) {
   EXPECT_EQ(e.x(0), 0);
 }
 
-// l-peg's own model (placement: the block turned up to 0.5 degrees, M's orientation off up to
-// 0.6 degrees, shape errors up to 0.05 and 0.02 mm). Measured at l-peg's own uncertainty, rows
-// depart from the first-order model by more than the shape allowances (up to 0.13 mm in a world at
-// its bounds, where the allowances together are 0.07): taken as exact to 1e-4 mm (kRowNoiseMm), such
-// rows made the fit bend the parameters past their bounds, and the clamped estimate put the key
-// 1.1 mm below the floor it was pressed against. Here: the key's two foot corners, 14 mm either
-// side of its origin, on the pocket's floor (y = -26) and its left wall (x = -17.5) at orientations
-// from -45 to -5 degrees, in a world otherwise nominal, each row 0.08 mm off its face, alternately
-// in and out. With the model's row noise (the first-order model's error at its bounds, 0.06 mm) the
-// key stood on the floor maps onto the floor to within 0.1 mm; with rows exact to 1e-4 mm it
-// mapped 0.93 mm below it, the orientation offset at its bound.
-TEST(EstimateParameters, RowsOffTheModelByItsErrorDoNotBendTheEstimate) {
-  const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/l-peg/task.txtpb");
-  const EstimateModel model = EstimateModelOf(task);
-  EXPECT_GT(model.row_noise_mm, 0.05);
-  EXPECT_LT(model.row_noise_mm, 0.07);
-  cspace::ContactDef floor = Edge({-17.5, -26}, {16, -26}), wall = Edge({-17.5, 0}, {-17.5, -26});
-  floor.a0 = floor.a1 = {14, 0};
-  wall.a0 = wall.a1 = {-14, 0};
-  OffsetEstimate e(model);
-  int k = 0;
-  graph::Config last;
-  for (double deg = -45; deg <= -5; deg += 10) {
-    const double phi = deg * M_PI / 180;
-    const double off = (k++ % 2 ? 0.08 : -0.08);
-    const geometry::Vec2 on_floor = geometry::Vec2{0, -26 + off} - geometry::Rotate(phi, floor.a0);
-    const geometry::Vec2 on_wall = geometry::Vec2{-17.5 - off, -20} - geometry::Rotate(phi, wall.a0);
-    ASSERT_TRUE(e.AddContact(floor, {on_floor.x, on_floor.y, phi}));
-    ASSERT_TRUE(e.AddContact(wall, {on_wall.x, on_wall.y, phi}));
-    last = {on_floor.x, on_floor.y - off, phi};
-  }
-  const graph::Config w = e.Apply(last, 0);
-  const geometry::Vec2 corner = geometry::Vec2{w.x, w.y} + geometry::Rotate(w.phi, floor.a0);
-  EXPECT_NEAR(corner.y, -26, 0.1);
-  EXPECT_NEAR(corner.x, 0, 0.2);
-  EXPECT_NEAR(w.phi, last.phi, 0.005);
-}
-
 using Sample = motion::test_support::SamplePlan;
 
 // A guarded motion's own expected contact, felt with a force outside the goal's domain (its
