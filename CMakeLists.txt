@@ -24,8 +24,8 @@ option(FMP_BUILD_BENCH "Build the benchmarks (needs libbenchmark-dev, libompl-de
 # The tools are small processes that the pipelines and the tests start thousands of times. Linked
 # against the shared libraries, each start spent about 7.5 ms of CPU in the dynamic loader
 # (relocating libstdc++, libprotobuf, libcrypto, GMP and MPFR), as much as the work of a small task;
-# linked with the archives Debian ships beside them (the same -dev packages), 3.4 ms
-# (docs/BENCHMARKS.md, "Start-up"). libc, libm and mimalloc (no archive in Debian) stay shared.
+# linked with the archives Debian ships beside them (the same -dev packages), 3.3 ms
+# (docs/BENCHMARKS.md, "Start-up of the tools"). libc, libm and mimalloc (no archive in Debian) stay shared.
 # Off under the sanitizers, whose runtime must interpose operator new.
 option(FMP_STATIC_DEPS "Link the tools with the static archives of their C++ dependencies" ON)
 if(FMP_STATIC_DEPS)

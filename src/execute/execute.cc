@@ -322,18 +322,21 @@ bool Trial::SupportLost(int i, const Motion& m, bool* supported, graph::Config* 
 // Motion i, following m (its own law, or resumed on a contact) in period k at c, is done though it
 // makes no progress: stalled in its arc's contact domain, or blocked near its arc's end.
 bool Trial::DoneWithoutProgress(int i, int k, const Motion& m, const Motion& original, const graph::Config& c) const {
-  if (!original.until_support_lost() && k >= kStallPeriods && NoProgress(m) && InContactDomain(m, c)) return true;
+  // A slide that ends where its support is lost ends only so (SupportLost), and no motion is done
+  // before kStallPeriods have shown whether it progresses.
+  if (original.until_support_lost() || k < kStallPeriods) return false;
+  if (NoProgress(m) && InContactDomain(m, c)) return true;
   // A motion near its arc's end whose command has vanished: the law pulls M back onto the nominal
   // faces and the accommodation presses it into faces that the world holds further out (its kept
   // contacts lost), and the two cancel. Nothing moves it again, and its budget ran out (l-peg's
   // turn on a C-edge, 0.43 mm from its end in free space): it is done there, and the next motion
   // goes on from where M stands.
-  if (!original.until_support_lost() && k >= kStallPeriods && NoProgress(m) && Idle() && NearArcEnd(m, c)) return true;
+  if (NoProgress(m) && Idle() && NearArcEnd(m, c)) return true;
   // A motion blocked near its arc's end (the velocity law asks for motion and M does not move: a
   // face within the deviations stands where the nominal arc ends, whatever the force it takes) is
   // done there, but for a guarded move (TCF ends it) and the last motion to a free goal, whose
   // tolerance is the task's.
-  return !original.until_support_lost() && k >= kStallPeriods && m.tcf().expected_contacts_size() == 0 &&
+  return m.tcf().expected_contacts_size() == 0 &&
          !(i + 1 == f_.commands().motions_size() && !f_.task().goal_in_contact) && Blocked() && NearArcEnd(m, c);
 }
 
