@@ -32,7 +32,9 @@ endforeach()
 # cspace-build's exact free slices (CGAL's Boolean set operations and lazy exact numbers) allocate
 # and free millions of small records; with mimalloc in place of glibc's malloc the build takes
 # about a fifth less CPU, with the same decomposition (docs/BENCHMARKS.md, "cspace-build on task
-# families"). Linked by name, so that it replaces malloc for the whole process.
+# families"). Linked by name, so that it replaces malloc for the whole process; cspace-build.cc
+# puts its heap on huge pages (FMP_MIMALLOC; "Page faults" there).
 if(FMP_MIMALLOC)
   target_link_libraries(cspace-build PRIVATE mimalloc)
+  target_compile_definitions(cspace-build PRIVATE FMP_MIMALLOC)
 endif()

@@ -10,6 +10,17 @@
 #include "io/artefact.h"
 #include "io/task.h"
 
+#ifdef FMP_MIMALLOC
+#include <mimalloc.h>
+
+// mimalloc's heap on 2 MiB pages (transparent huge pages, where the kernel offers them): each first
+// touch of a 4 KiB page is a page fault of 10 to 15 us of CPU on the machines we measured, and
+// they were a third of a small task's build (docs/BENCHMARKS.md, "Page faults"). Set before the
+// first allocation (priority 101 runs ahead of every default-priority static initializer), as a
+// default: MIMALLOC_LARGE_OS_PAGES in the environment still decides.
+__attribute__((constructor(101))) static void UseLargeOsPages() { mi_option_set_default(mi_option_large_os_pages, 1); }
+#endif
+
 int main(int argc, char** argv) {
   fmp::ToolSpec spec;
   spec.name = "cspace-build";

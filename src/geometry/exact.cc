@@ -83,6 +83,9 @@ std::optional<std::pair<int, int>> FindSelfIntersection(const Ring& ring) {
 }
 
 Overlap Classify(const Ring& a, const Ring& b) {
+  // Bounding boxes apart (compared exactly: the boxes' bounds are input coordinates) leave no
+  // common point; the exact intersection below is only for rings whose boxes meet.
+  if (!BoundingBox(a).Overlaps(BoundingBox(b))) return Overlap::kSeparate;
   // Penetration: the regularized intersection (interiors) is not empty.
   PolygonE pa = ToExactCcw(a), pb = ToExactCcw(b);
   std::list<PolygonWithHolesE> parts;

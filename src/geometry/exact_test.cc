@@ -158,6 +158,16 @@ TEST(ClassifyTest, ExactAtOneUlp) {
   EXPECT_EQ(Classify(Rect(0, 0, 10, 10), Rect(just_left, 0, 20, 10)), Overlap::kPenetrating);
 }
 
+TEST(ClassifyTest, ExactAtOneUlpWhereTheBoxesOverlap) {
+  // In the notch of the L, one double off both inner edges (the bounding boxes overlap, so the
+  // exact test decides), and on them.
+  Ring l_shape = {{0, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}};
+  const double off = std::nextafter(10.0, 20.0), in = std::nextafter(10.0, 0.0);
+  EXPECT_EQ(Classify(l_shape, Rect(off, off, 18, 18)), Overlap::kSeparate);
+  EXPECT_EQ(Classify(l_shape, Rect(off, 10, 18, 18)), Overlap::kTouching);
+  EXPECT_EQ(Classify(l_shape, Rect(in, off, 18, 18)), Overlap::kPenetrating);
+}
+
 TEST(IntersectionAreaTest, Areas) {
   EXPECT_DOUBLE_EQ(IntersectionArea(Rect(0, 0, 10, 10), Rect(5, 5, 15, 15)), 25);
   EXPECT_DOUBLE_EQ(IntersectionArea(Rect(0, 0, 10, 10), Rect(2, 2, 8, 8)), 36);
