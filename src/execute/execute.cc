@@ -282,13 +282,23 @@ bool Trial::FollowMotion(int i) {
     // damper complies with whatever it is and the motion goes on (on a COMPLIANT arc, as its label
     // promises; on an AMBIGUOUS one as well, the trial's outcome then tells whether it held). The
     // jam, force and period limits still end a motion the contact stops.
-    if (t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT && t.contact < 0 &&
-        original->kept_contacts_size() == 0)
-      t.verdict = V::kContinue;
+    // It goes on as the arc was judged: translated along its tangent at speed, without the law's
+    // pull back onto the arc, which runs into the face the world holds nearer (peg-in-hole's block
+    // standing 6 mm higher: the pull, across the slanted descent, cancelled its slide along the top
+    // face and pressed the peg into it, inside the friction cone). The law still holds the
+    // orientation: with the tangent's turn alone the contact's torque turned the peg 12 degrees
+    // about its corner as it slid (the doubled peg-in-hole).
+    const bool untold = t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT &&
+                        t.contact < 0 && original->kept_contacts_size() == 0;
+    if (untold) t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
+    if (untold && m->kept_contacts_size() == 0) {
+      const motion::Vec3 along = motion::TangentMotion(f_, *m, c);
+      v[0] = along[0], v[1] = along[1];
+    }
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
     // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.

@@ -509,6 +509,14 @@ Vec3 AccommodationVelocity(const Follower& f, const Motion& m, const graph::Conf
 
 }  // namespace
 
+Vec3 TangentMotion(const Follower& f, const Motion& m, const graph::Config& measured) {
+  const graph::CellArc arc = ArcOf(m);
+  const double s = Locate(f.model(), arc, measured, f.rho(), f.LocateSamples(m));
+  Vec3 v{};
+  AlongTangent(f, m, arc, s, /*pressed_past_end=*/false, &v);
+  return {v[0], v[1], v[2] / f.rho()};
+}
+
 Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& measured, const Vec3& force) {
   const double rho = f.rho(), T = f.commands().control_period_s();
   const graph::CellArc arc = ArcOf(m);

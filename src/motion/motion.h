@@ -126,6 +126,9 @@ graph::CellArc ArcOf(const fmp::v1::Motion& motion);
 Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured, const Vec3& force);
 // The same for a motion of the executor's own (e.g. a guarded motion resumed compliant, thesis 4.4).
 Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
+// The command a free arc is judged under (Arc-Evaluation): along the arc's tangent at the measured
+// configuration's place on it, at the motion's speed, without the law's pull back onto the arc.
+Vec3 TangentMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured);
 
 // The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected
 // new contacts, f_d under the damper per face they lie on (kFlushNormalRad): what a motion ended by TCF adds at its
