@@ -81,6 +81,7 @@ class Trial {
   void EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured);
   std::vector<int> NextKeptContacts(int i) const;
   std::vector<int> LoadedContacts(const Motion& m, const graph::Config& c) const;
+  motion::Vec3 Command(const Motion& m, const graph::Config& c, bool untold) const;
   // The measured configuration in the nominal C-space of the motion's static object (W_j(c),
   // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
@@ -282,23 +283,13 @@ bool Trial::FollowMotion(int i) {
     // damper complies with whatever it is and the motion goes on (on a COMPLIANT arc, as its label
     // promises; on an AMBIGUOUS one as well, the trial's outcome then tells whether it held). The
     // jam, force and period limits still end a motion the contact stops.
-    // It goes on as the arc was judged: translated along its tangent at speed, without the law's
-    // pull back onto the arc, which runs into the face the world holds nearer (peg-in-hole's block
-    // standing 6 mm higher: the pull, across the slanted descent, cancelled its slide along the top
-    // face and pressed the peg into it, inside the friction cone). The law still holds the
-    // orientation: with the tangent's turn alone the contact's torque turned the peg 12 degrees
-    // about its corner as it slid (the doubled peg-in-hole).
     const bool untold = t.verdict == V::kUnexpectedContact && original->type() == Motion::TYPE_COMPLIANT &&
                         t.contact < 0 && original->kept_contacts_size() == 0;
     if (untold) t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
-    motion::Vec3 v = motion::ComputeMotion(f_, *m, c, s_.measured.force);
-    if (untold && m->kept_contacts_size() == 0) {
-      const motion::Vec3 along = motion::TangentMotion(f_, *m, c);
-      v[0] = along[0], v[1] = along[1];
-    }
+    motion::Vec3 v = Command(*m, c, untold);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
     // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.
@@ -310,6 +301,25 @@ bool Trial::FollowMotion(int i) {
     }
     if (!Advance(v, i)) return false;
   }
+}
+
+// Compute-motion's command for m at c. On a COMPLIANT free arc that met a contact the force does
+// not tell (untold), where the law's translation presses against the force felt (into the face
+// met), the motion goes on as the arc was judged instead: translated along its tangent at speed,
+// without the law's pull back onto an arc that runs into the face the world holds nearer
+// (peg-in-hole's block standing 6 mm higher: the pull, across the slanted descent, cancelled the
+// slide along the top face and pressed the peg into it, inside the friction cone). A pull along or
+// off the face stays: it keeps M on its arc (without it a pocket's key drifted off a short arc
+// past the lip and met a contact the next guarded motion did not expect). The law still holds the
+// orientation: with the tangent's turn the contact's torque turned the peg 12 degrees about its
+// corner as it slid (the doubled peg-in-hole).
+motion::Vec3 Trial::Command(const Motion& m, const graph::Config& c, bool untold) const {
+  motion::Vec3 v = motion::ComputeMotion(f_, m, c, s_.measured.force);
+  if (untold && m.kept_contacts_size() == 0 && v[0] * s_.measured.force[0] + v[1] * s_.measured.force[1] < 0) {
+    const motion::Vec3 along = motion::TangentMotion(f_, m, c);
+    v[0] = along[0], v[1] = along[1];
+  }
+  return v;
 }
 
 // A motion that ends when its support is lost (its face ends where the world's does, e.g. a
