@@ -304,7 +304,9 @@ bool Trial::FollowMotion(int i) {
 }
 
 // Compute-motion's command for m at c. On a COMPLIANT free arc that met a contact the force does
-// not tell (untold), where the law's translation presses against the force felt (into the face
+// not tell (untold), away from the arc's end (near it, M stopped there is done, and the guarded
+// move that follows expects the face it met: sliding on along the tangent took peg-in-hole's plan
+// at x1.189 off it) and where the law's translation presses against the force felt (into the face
 // met), the motion goes on as the arc was judged instead: translated along its tangent at speed,
 // without the law's pull back onto an arc that runs into the face the world holds nearer
 // (peg-in-hole's block standing 6 mm higher: the pull, across the slanted descent, cancelled the
@@ -315,7 +317,8 @@ bool Trial::FollowMotion(int i) {
 // corner as it slid (the doubled peg-in-hole).
 motion::Vec3 Trial::Command(const Motion& m, const graph::Config& c, bool untold) const {
   motion::Vec3 v = motion::ComputeMotion(f_, m, c, s_.measured.force);
-  if (untold && m.kept_contacts_size() == 0 && v[0] * s_.measured.force[0] + v[1] * s_.measured.force[1] < 0) {
+  if (untold && m.kept_contacts_size() == 0 && v[0] * s_.measured.force[0] + v[1] * s_.measured.force[1] < 0 &&
+      !NearArcEnd(m, c)) {
     const motion::Vec3 along = motion::TangentMotion(f_, m, c);
     v[0] = along[0], v[1] = along[1];
   }
