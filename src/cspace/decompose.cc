@@ -665,7 +665,7 @@ class Builder {
 
 fmp::v1::CSpace BuildCSpace(const io::TaskModel& task, const BuildOptions& options) {
   fmp::v1::CSpace out = Builder(task, options).Run();
-  if (!io::AllFinite(out)) io::RequireFinite(out, "cspace-build", task.path);  // names the field
+  io::RequireFinite(out, "cspace-build", task.path);
   return out;
 }
 

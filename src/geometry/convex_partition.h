@@ -1,6 +1,15 @@
-// Convex decomposition of a simple polygon (Hertel-Mehlhorn, via CGAL's
-// approx_convex_partition_2), keeping track of which piece edges are edges of the polygon and
-// which are diagonals. CGAL stays inside convex_partition.cc.
+// Convex decomposition of a simple polygon by diagonals, keeping track of which piece edges are
+// edges of the polygon and which are diagonals. CGAL stays inside convex_partition.cc.
+//
+// The fewest pieces (Greene's dynamic programme, CGAL's optimal_convex_partition_2) where its
+// cost is bounded, else Hertel-Mehlhorn (approx_convex_partition_2: at most four times the
+// fewest). Fewer pieces mean fewer overlapping Minkowski sums for every free slice to unite: on a
+// floor with 10 drafted pockets (bench/cspace_families.py, static-drafted 50) 23 pieces instead of
+// 28, and the union of their sums a third cheaper. The programme's cost grows with the polygon's
+// visibility: a star of 200 vertices, every pair of them visible, takes 20 s; a floor of 800
+// vertices with pockets, each vertex seeing about three others, 0.13 s. So it runs only where the
+// vertex visibility graph has at most kOptimalPartitionVisibility edges per vertex and the ring at
+// most kOptimalPartitionMaxVertices vertices (its table holds n^2 cells of 40 bytes).
 #pragma once
 
 #include <vector>
@@ -16,8 +25,16 @@ struct ConvexPiece {
   std::vector<int> edges;
 };
 
+constexpr int kOptimalPartitionVisibility = 4;
+constexpr int kOptimalPartitionMaxVertices = 1024;
+
+enum class PartitionMethod { kAuto, kFewest, kHertelMehlhorn };
+
 // ring: simple, counter-clockwise, no collinear consecutive vertices. A convex ring gives one
-// piece.
-std::vector<ConvexPiece> ConvexPartition(const Ring& ring);
+// piece. kAuto chooses as above; the others are for tests and benchmarks.
+std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod method = PartitionMethod::kAuto);
+
+// Whether kAuto takes the fewest pieces for this ring (the bound on the programme's cost holds).
+bool FewestPiecesAffordable(const Ring& ring);
 
 }  // namespace fmp::geometry

@@ -4,6 +4,7 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/reflection.h>
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/json_util.h>
 #include <limits.h>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -618,45 +620,59 @@ namespace {
 using google::protobuf::Descriptor;
 using google::protobuf::FieldDescriptor;
 
-// Whether messages of this type can hold a double or float (in themselves or a sub-message).
-bool HoldsNumbers(const Descriptor* d, std::map<const Descriptor*, bool>* memo) {
-  auto it = memo->find(d);
-  if (it != memo->end()) return it->second;
-  (*memo)[d] = false;  // a recursive type is settled by its other fields
-  bool holds = false;
-  for (int k = 0; k < d->field_count() && !holds; ++k) {
-    const FieldDescriptor* f = d->field(k);
-    holds = f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
-            (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && HoldsNumbers(f->message_type(), memo));
+// The fields of a message type that can hold a double or float (in themselves or in a
+// sub-message), found once per type: the walk below reads only those.
+class NumberFields {
+ public:
+  const std::vector<const FieldDescriptor*>& Of(const Descriptor* d) {
+    for (const auto& [type, fields] : known_)
+      if (type == d) return fields;
+    // A recursive type is settled by its other fields: holding nothing until it is known.
+    const size_t at = known_.size();
+    known_.push_back({d, {}});
+    std::vector<const FieldDescriptor*> fields;
+    for (int k = 0; k < d->field_count(); ++k) {
+      const FieldDescriptor* f = d->field(k);
+      if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
+          (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !Of(f->message_type()).empty()))
+        fields.push_back(f);
+    }
+    known_[at].second = std::move(fields);
+    return known_[at].second;
   }
-  return (*memo)[d] = holds;
-}
 
-bool AllFiniteIn(const google::protobuf::Message& msg, std::map<const Descriptor*, bool>* memo) {
-  if (!HoldsNumbers(msg.GetDescriptor(), memo)) return true;
+ private:
+  std::deque<std::pair<const Descriptor*, std::vector<const FieldDescriptor*>>> known_;  // few types
+};
+
+bool AllFiniteIn(const google::protobuf::Message& msg, NumberFields* number_fields) {
   const auto* refl = msg.GetReflection();
-  std::vector<const FieldDescriptor*> fields;
-  refl->ListFields(msg, &fields);
-  for (const FieldDescriptor* f : fields) {
-    const int n = f->is_repeated() ? refl->FieldSize(msg, f) : 1;
+  for (const FieldDescriptor* f : number_fields->Of(msg.GetDescriptor())) {
     switch (f->cpp_type()) {
       case FieldDescriptor::CPPTYPE_DOUBLE:
-        for (int i = 0; i < n; ++i)
-          if (!std::isfinite(f->is_repeated() ? refl->GetRepeatedDouble(msg, f, i) : refl->GetDouble(msg, f)))
-            return false;
+        if (f->is_repeated()) {
+          for (double v : refl->GetRepeatedFieldRef<double>(msg, f))
+            if (!std::isfinite(v)) return false;
+        } else if (!std::isfinite(refl->GetDouble(msg, f))) {
+          return false;
+        }
         break;
       case FieldDescriptor::CPPTYPE_FLOAT:
-        for (int i = 0; i < n; ++i)
-          if (!std::isfinite(f->is_repeated() ? refl->GetRepeatedFloat(msg, f, i) : refl->GetFloat(msg, f)))
-            return false;
+        if (f->is_repeated()) {
+          for (float v : refl->GetRepeatedFieldRef<float>(msg, f))
+            if (!std::isfinite(v)) return false;
+        } else if (!std::isfinite(refl->GetFloat(msg, f))) {
+          return false;
+        }
         break;
-      case FieldDescriptor::CPPTYPE_MESSAGE:
-        if (!HoldsNumbers(f->message_type(), memo)) break;
-        for (int i = 0; i < n; ++i)
-          if (!AllFiniteIn(f->is_repeated() ? refl->GetRepeatedMessage(msg, f, i) : refl->GetMessage(msg, f), memo))
-            return false;
-        break;
-      default:
+      default:  // a message
+        if (f->is_repeated()) {
+          const int n = refl->FieldSize(msg, f);
+          for (int i = 0; i < n; ++i)
+            if (!AllFiniteIn(refl->GetRepeatedMessage(msg, f, i), number_fields)) return false;
+        } else if (refl->HasField(msg, f) && !AllFiniteIn(refl->GetMessage(msg, f), number_fields)) {
+          return false;
+        }
         break;
     }
   }
@@ -666,8 +682,8 @@ bool AllFiniteIn(const google::protobuf::Message& msg, std::map<const Descriptor
 }  // namespace
 
 bool AllFinite(const google::protobuf::Message& msg) {
-  std::map<const Descriptor*, bool> memo;
-  return AllFiniteIn(msg, &memo);
+  NumberFields number_fields;
+  return AllFiniteIn(msg, &number_fields);
 }
 
 std::string Serialize(const google::protobuf::Message& msg, Format format) {

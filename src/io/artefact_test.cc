@@ -177,6 +177,13 @@ TEST(SerializeTest, RefusesANonFiniteNumberDeepInside) {
   fmp::v1::CSpace inf;
   inf.add_prism_adjacency()->set_phi(-INFINITY);
   EXPECT_FALSE(AllFinite(inf));
+  // A repeated double two singular messages down (the task's control's force loop).
+  fmp::v1::CSpace deep;
+  deep.mutable_task()->mutable_control()->mutable_force_loop()->add_robot_den(1.0);
+  deep.mutable_task()->mutable_control()->mutable_force_loop()->add_robot_den(0.5);
+  EXPECT_TRUE(AllFinite(deep));
+  deep.mutable_task()->mutable_control()->mutable_force_loop()->set_robot_den(1, INFINITY);
+  EXPECT_FALSE(AllFinite(deep));
 }
 
 TEST(ContentDigestTest, ChangedByContent) {

@@ -174,6 +174,7 @@ std::string NonFiniteField(const google::protobuf::Message& msg, const std::stri
 }
 
 void RequireFinite(const google::protobuf::Message& msg, const std::string& stage, const std::string& file) {
+  if (AllFinite(msg)) return;  // the fast test; the walk that names the field only when there is one
   std::string bad = NonFiniteField(msg, "");
   if (!bad.empty())
     throw Error(ExitCode::kInternal, file,

@@ -1,0 +1,136 @@
+// Convex partitions (geometry/convex_partition.h), checked without the code under test: every
+// polygon has small integer coordinates, so the shoelace areas and the cross products below are
+// exact in doubles. A partition is right when its pieces are convex (a piece may keep collinear
+// vertices of the polygon, as both methods leave the floor under a comb's slots) and
+// counter-clockwise with an area, every edge of the polygon is a piece edge exactly once (and so labelled),
+// every diagonal is a piece edge exactly twice (once each way), and the pieces' areas add up to the
+// polygon's: pieces bounded by the polygon's edges and diagonals that cover its area once cannot
+// overlap.
+#include "geometry/convex_partition.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace fmp::geometry {
+namespace {
+
+double Cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+double TwiceArea(const Ring& r) {
+  double a = 0;
+  for (size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  return a;
+}
+
+int ReflexVertices(const Ring& r) {
+  const size_t n = r.size();
+  int reflex = 0;
+  for (size_t i = 0; i < n; ++i) reflex += Cross(r[(i + n - 1) % n], r[i], r[(i + 1) % n]) < 0;
+  return reflex;
+}
+
+void ExpectPartition(const Ring& ring, const std::vector<ConvexPiece>& pieces) {
+  const int n = static_cast<int>(ring.size());
+  std::map<std::pair<int, int>, int> used;  // directed piece edge -> times
+  double area = 0;
+  for (const ConvexPiece& p : pieces) {
+    const int m = static_cast<int>(p.vertices.size());
+    ASSERT_GE(m, 3);
+    ASSERT_EQ(p.edges.size(), p.vertices.size());
+    Ring placed;
+    for (int v : p.vertices) placed.push_back(ring[v]);
+    for (int k = 0; k < m; ++k) {
+      EXPECT_GE(Cross(placed[k], placed[(k + 1) % m], placed[(k + 2) % m]), 0) << "a piece is not convex";
+      const int a = p.vertices[k], b = p.vertices[(k + 1) % m];
+      const bool polygon_edge = (a + 1) % n == b;
+      EXPECT_EQ(p.edges[k], polygon_edge ? a : -1) << "piece edge " << a << " -> " << b;
+      ++used[{a, b}];
+    }
+    EXPECT_GT(TwiceArea(placed), 0);
+    area += TwiceArea(placed);
+  }
+  EXPECT_EQ(area, TwiceArea(ring));
+  for (int i = 0; i < n; ++i) EXPECT_EQ((used[{i, (i + 1) % n}]), 1) << "polygon edge " << i;
+  for (const auto& [e, times] : used) {
+    if ((e.first + 1) % n == e.second) continue;
+    EXPECT_EQ(times, 1) << "diagonal " << e.first << " -> " << e.second;
+    EXPECT_EQ((used.count({e.second, e.first})), 1u) << "diagonal " << e.first << " -> " << e.second << " one way only";
+  }
+}
+
+// A floor 50 deep under y = 0 with `slots` slots 40 deep and 2 wide at the top, 10 apart, their
+// walls leaning in by 1 over the depth.
+Ring Comb(int slots) {
+  const double w = 10;
+  Ring r{{0, -50}, {(slots + 1) * w, -50}, {(slots + 1) * w, 0}};
+  for (int i = slots; i >= 1; --i) {
+    const double x = i * w;
+    r.insert(r.end(), {{x + 1, 0}, {x, -40}, {x - 1, -40}, {x - 2, 0}});
+  }
+  r.push_back({0, 0});
+  return r;
+}
+
+// A star of 2 * points vertices: its tips at radius 1000 and its notches at 970, rounded to
+// integers. Every vertex sees nearly every other.
+Ring Star(int points) {
+  Ring r;
+  for (int i = 0; i < 2 * points; ++i) {
+    const double a = M_PI * i / points, rad = i % 2 == 0 ? 1000 : 970;
+    r.push_back({std::round(rad * std::cos(a)), std::round(rad * std::sin(a))});
+  }
+  return r;
+}
+
+TEST(ConvexPartitionTest, EitherMethodPartitionsTheCombAndTheStar) {
+  for (const Ring& ring : {Comb(1), Comb(3), Comb(8), Star(5), Star(12)})
+    for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
+      SCOPED_TRACE(testing::Message() << ring.size() << " vertices, method " << static_cast<int>(m));
+      ExpectPartition(ring, ConvexPartition(ring, m));
+    }
+}
+
+// Each slot's two top corners are reflex. The fewest pieces for k slots: a tooth beside each slot
+// and one under them all (k + 2); Hertel-Mehlhorn leaves more, and no partition has fewer than
+// half the reflex vertices plus one.
+TEST(ConvexPartitionTest, TheFewestPiecesOfAComb) {
+  for (int slots : {1, 3, 8}) {
+    const Ring ring = Comb(slots);
+    ASSERT_EQ(ReflexVertices(ring), 2 * slots);
+    const size_t fewest = ConvexPartition(ring, PartitionMethod::kFewest).size();
+    const size_t approx = ConvexPartition(ring, PartitionMethod::kHertelMehlhorn).size();
+    EXPECT_EQ(fewest, static_cast<size_t>(slots + 2)) << slots << " slots";
+    EXPECT_LE(fewest, approx);
+    EXPECT_GE(fewest, static_cast<size_t>(slots + 1));
+  }
+  EXPECT_LT(ConvexPartition(Comb(8), PartitionMethod::kFewest).size(),
+            ConvexPartition(Comb(8), PartitionMethod::kHertelMehlhorn).size());
+}
+
+// The comb's vertices see few others (its visibility graph about 3 edges per vertex), the star's
+// nearly all: kAuto takes the fewest pieces for the one and Hertel-Mehlhorn for the other.
+TEST(ConvexPartitionTest, AutoTakesTheFewestWhereTheirCostIsBounded) {
+  const Ring comb = Comb(8), star = Star(12);
+  EXPECT_TRUE(FewestPiecesAffordable(comb));
+  EXPECT_FALSE(FewestPiecesAffordable(star));
+  EXPECT_EQ(ConvexPartition(comb).size(), ConvexPartition(comb, PartitionMethod::kFewest).size());
+  EXPECT_EQ(ConvexPartition(star).size(), ConvexPartition(star, PartitionMethod::kHertelMehlhorn).size());
+  Ring huge = Comb((kOptimalPartitionMaxVertices + 4) / 4);
+  EXPECT_GT(huge.size(), static_cast<size_t>(kOptimalPartitionMaxVertices));
+  EXPECT_FALSE(FewestPiecesAffordable(huge));
+}
+
+TEST(ConvexPartitionTest, AConvexRingIsOnePiece) {
+  const Ring square{{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
+    const std::vector<ConvexPiece> pieces = ConvexPartition(square, m);
+    ASSERT_EQ(pieces.size(), 1u);
+    EXPECT_EQ(pieces[0].edges, (std::vector<int>{0, 1, 2, 3}));
+  }
+}
+
+}  // namespace
+}  // namespace fmp::geometry
