@@ -24,7 +24,55 @@ PPolygon ToPartitionPolygon(const Ring& ring) {
   return poly;
 }
 
+// CGAL's pieces as indices into the ring; empty when a piece has a vertex that is not one of the
+// ring's.
+std::vector<ConvexPiece> ToPieces(const std::list<PPolygon>& parts,
+                                  const std::map<std::pair<double, double>, int>& index, int n) {
+  std::vector<ConvexPiece> pieces;
+  for (const PPolygon& part : parts) {
+    ConvexPiece p;
+    for (auto v = part.vertices_begin(); v != part.vertices_end(); ++v) {
+      auto it = index.find({CGAL::to_double(v->x()), CGAL::to_double(v->y())});
+      if (it == index.end()) return {};
+      p.vertices.push_back(it->second);
+    }
+    const int m = static_cast<int>(p.vertices.size());
+    for (int k = 0; k < m; ++k) {
+      int a = p.vertices[k], b = p.vertices[(k + 1) % m];
+      p.edges.push_back((a + 1) % n == b ? a : -1);
+    }
+    pieces.push_back(p);
+  }
+  return pieces;
+}
+
 }  // namespace
+
+bool PartitionsRing(const Ring& ring, const std::vector<ConvexPiece>& pieces) {
+  const int n = static_cast<int>(ring.size());
+  if (pieces.empty()) return false;
+  std::map<std::pair<int, int>, int> used;  // directed piece edge -> times
+  for (const ConvexPiece& p : pieces) {
+    const size_t m = p.vertices.size();
+    if (m < 3 || p.edges.size() != m) return false;
+    PPolygon placed;
+    for (int v : p.vertices) {
+      if (v < 0 || v >= n) return false;
+      placed.push_back(PPoint(ring[v].x, ring[v].y));
+    }
+    if (!placed.is_convex() || placed.orientation() != CGAL::COUNTERCLOCKWISE) return false;
+    for (size_t k = 0; k < m; ++k) {
+      const int a = p.vertices[k], b = p.vertices[(k + 1) % m];
+      if (p.edges[k] != ((a + 1) % n == b ? a : -1)) return false;
+      if (++used[{a, b}] > 1) return false;
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (!used.count({i, (i + 1) % n})) return false;
+  for (const auto& [e, times] : used)
+    if ((e.first + 1) % n != e.second && !used.count({e.second, e.first})) return false;
+  return true;
+}
 
 bool FewestPiecesAffordable(const Ring& ring) {
   const size_t n = ring.size();
@@ -59,25 +107,18 @@ std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod metho
   if (method == PartitionMethod::kAuto)
     method = FewestPiecesAffordable(ring) ? PartitionMethod::kFewest : PartitionMethod::kHertelMehlhorn;
   const PPolygon poly = ToPartitionPolygon(ring);
-  std::list<PPolygon> parts;
-  if (method == PartitionMethod::kFewest)
+  if (method == PartitionMethod::kFewest) {
+    std::list<PPolygon> parts;
     CGAL::optimal_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts));
-  else
-    CGAL::approx_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts));
-  for (const PPolygon& part : parts) {
-    ConvexPiece p;
-    for (auto v = part.vertices_begin(); v != part.vertices_end(); ++v) {
-      auto it = index.find({CGAL::to_double(v->x()), CGAL::to_double(v->y())});
-      if (it == index.end()) throw std::logic_error("convex partition: a piece has a new vertex");
-      p.vertices.push_back(it->second);
-    }
-    const int m = static_cast<int>(p.vertices.size());
-    for (int k = 0; k < m; ++k) {
-      int a = p.vertices[k], b = p.vertices[(k + 1) % m];
-      p.edges.push_back((a + 1) % n == b ? a : -1);
-    }
-    pieces.push_back(p);
+    pieces = ToPieces(parts, index, n);
+    // Debian's CGAL (5.5) can return a piece that is neither convex nor simple (CGAL issue 9322:
+    // the "cup" octagon of the unit test, from three of its eight starting vertices).
+    if (PartitionsRing(ring, pieces)) return pieces;
   }
+  std::list<PPolygon> parts;
+  CGAL::approx_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts));
+  pieces = ToPieces(parts, index, n);
+  if (pieces.empty()) throw std::logic_error("convex partition: a piece has a new vertex");
   return pieces;
 }
 

@@ -31,10 +31,18 @@ constexpr int kOptimalPartitionMaxVertices = 1024;
 enum class PartitionMethod { kAuto, kFewest, kHertelMehlhorn };
 
 // ring: simple, counter-clockwise, no collinear consecutive vertices. A convex ring gives one
-// piece. kAuto chooses as above; the others are for tests and benchmarks.
+// piece. kAuto chooses as above; kFewest takes the programme's pieces whatever their cost (when
+// they partition the ring) and kHertelMehlhorn the others, for tests and benchmarks.
 std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod method = PartitionMethod::kAuto);
 
 // Whether kAuto takes the fewest pieces for this ring (the bound on the programme's cost holds).
 bool FewestPiecesAffordable(const Ring& ring);
+
+// Whether the pieces partition the ring: each is convex (collinear vertices allowed), simple and
+// counter-clockwise, every edge of the ring is a piece edge exactly once (and labelled so), and
+// every diagonal is a piece edge exactly once each way. Then the pieces' indicator functions add
+// up to the ring's (the boundary of their sum is the ring's), so they cover it without overlapping.
+// The programme's pieces are taken only when this holds; else Hertel-Mehlhorn's.
+bool PartitionsRing(const Ring& ring, const std::vector<ConvexPiece>& pieces);
 
 }  // namespace fmp::geometry

@@ -123,6 +123,49 @@ TEST(ConvexPartitionTest, AutoTakesTheFewestWhereTheirCostIsBounded) {
   EXPECT_FALSE(FewestPiecesAffordable(huge));
 }
 
+// The "cup" octagon of CGAL issue 9322: from three of its eight starting vertices Debian's CGAL
+// (5.5) partitions it into 3 pieces of which one is neither convex nor simple. Every start must
+// give a partition (the programme's result is refused there and Hertel-Mehlhorn's taken).
+TEST(ConvexPartitionTest, TheCupOctagonFromEveryStartingVertex) {
+  const Ring cup{{4, 4}, {6, 6}, {0, 6}, {2, 4}, {2, 2}, {0, 0}, {6, 0}, {4, 2}};
+  for (size_t start = 0; start < cup.size(); ++start) {
+    Ring ring;
+    for (size_t k = 0; k < cup.size(); ++k) ring.push_back(cup[(start + k) % cup.size()]);
+    for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
+      SCOPED_TRACE(testing::Message() << "start " << start << ", method " << static_cast<int>(m));
+      const std::vector<ConvexPiece> pieces = ConvexPartition(ring, m);
+      ExpectPartition(ring, pieces);
+      EXPECT_TRUE(PartitionsRing(ring, pieces));
+    }
+  }
+}
+
+// PartitionsRing against partitions of the 4 x 4 square with a notch (0, 0) (4, 0) (4, 4) (2, 2)
+// (0, 4), spoiled one way at a time.
+TEST(ConvexPartitionTest, PartitionsRingRefusesWhatIsNotAPartition) {
+  const Ring notch{{0, 0}, {4, 0}, {4, 4}, {2, 2}, {0, 4}};
+  auto piece = [&](std::vector<int> v) {
+    ConvexPiece p;
+    p.vertices = v;
+    for (size_t k = 0; k < v.size(); ++k) {
+      const int a = v[k], b = v[(k + 1) % v.size()];
+      p.edges.push_back((a + 1) % 5 == b ? a : -1);
+    }
+    return p;
+  };
+  const ConvexPiece left = piece({0, 3, 4}), right = piece({0, 1, 2, 3});
+  EXPECT_TRUE(PartitionsRing(notch, {left, right}));
+  EXPECT_FALSE(PartitionsRing(notch, {piece({0, 1, 2, 3, 4})}));   // the ring itself: not convex
+  EXPECT_FALSE(PartitionsRing(notch, {left}));                     // edges 0 to 2 uncovered
+  EXPECT_FALSE(PartitionsRing(notch, {left, right, right}));       // a piece twice
+  EXPECT_FALSE(PartitionsRing(notch, {piece({0, 4, 3}), right}));  // clockwise
+  ConvexPiece mislabelled = right;
+  mislabelled.edges[1] = -1;  // edge 1 -> 2 of the ring taken for a diagonal
+  EXPECT_FALSE(PartitionsRing(notch, {left, mislabelled}));
+  // The notch's own triangle (2, 2) (4, 4) (0, 4), outside the ring, beside the two pieces.
+  EXPECT_FALSE(PartitionsRing(notch, {left, right, piece({3, 2, 4})}));
+}
+
 TEST(ConvexPartitionTest, AConvexRingIsOnePiece) {
   const Ring square{{0, 0}, {4, 0}, {4, 4}, {0, 4}};
   for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
