@@ -118,7 +118,8 @@ std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod metho
   std::list<PPolygon> parts;
   CGAL::approx_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts));
   pieces = ToPieces(parts, index, n);
-  if (pieces.empty()) throw std::logic_error("convex partition: a piece has a new vertex");
+  if (!PartitionsRing(ring, pieces))
+    throw std::logic_error("convex partition: CGAL's pieces (Hertel-Mehlhorn) do not partition the polygon");
   return pieces;
 }
 

@@ -140,6 +140,32 @@ TEST(ConvexPartitionTest, TheCupOctagonFromEveryStartingVertex) {
   }
 }
 
+// The polygons of CGAL issue 2575, on which the programme's own check of its result fails: 54
+// vertices with collinear runs on y = 34 and elsewhere, and the 6 they were reduced to, from every
+// starting vertex.
+TEST(ConvexPartitionTest, ThePolygonsOfAFailedPostcondition) {
+  const std::vector<double> xy{8,  50, 7,  43, 0,  34, 0,  31, 3,  29, 10, 34, 7,  26, 10, 22, 13, 27, 16, 26, 19, 28,
+                               20, 24, 16, 23, 10, 10, 12, 9,  11, 6,  19, 5,  19, 3,  30, 0,  31, 3,  72, 3,  62, 9,
+                               62, 7,  55, 7,  55, 9,  61, 9,  61, 11, 49, 10, 60, 25, 49, 34, 46, 34, 46, 36, 52, 39,
+                               59, 39, 64, 43, 83, 44, 86, 47, 89, 46, 93, 48, 92, 51, 94, 51, 92, 60, 88, 60, 78, 67,
+                               75, 67, 68, 73, 59, 74, 58, 72, 50, 76, 27, 75, 20, 64, 16, 64, 16, 62, 13, 62};
+  Ring large;
+  for (size_t k = 0; k < xy.size(); k += 2) large.push_back({xy[k], xy[k + 1]});
+  const Ring reduced{{8, 50}, {0, 34}, {10, 34}, {10, 10}, {49, 34}, {46, 34}};
+  std::vector<Ring> rings{large};
+  for (size_t start = 0; start < reduced.size(); ++start) {
+    Ring ring;
+    for (size_t k = 0; k < reduced.size(); ++k) ring.push_back(reduced[(start + k) % reduced.size()]);
+    rings.push_back(ring);
+  }
+  for (const Ring& ring : rings)
+    for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
+      SCOPED_TRACE(testing::Message() << ring.size() << " vertices from " << ring[0].x << ", " << ring[0].y
+                                      << ", method " << static_cast<int>(m));
+      ExpectPartition(ring, ConvexPartition(ring, m));
+    }
+}
+
 // PartitionsRing against partitions of the 4 x 4 square with a notch (0, 0) (4, 0) (4, 4) (2, 2)
 // (0, 4), spoiled one way at a time.
 TEST(ConvexPartitionTest, PartitionsRingRefusesWhatIsNotAPartition) {
