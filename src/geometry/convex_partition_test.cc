@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <utility>
 
 namespace fmp::geometry {
@@ -164,6 +165,52 @@ TEST(ConvexPartitionTest, ThePolygonsOfAFailedPostcondition) {
                                       << ", method " << static_cast<int>(m));
       ExpectPartition(ring, ConvexPartition(ring, m));
     }
+}
+
+// Star-shaped polygons on a small integer grid, where three vertices on a line are common (what
+// trips the programme's visibility): vertices at distinct angles around the origin, consecutive
+// collinear ones dropped (the ring's precondition), checked for every method.
+TEST(ConvexPartitionTest, RandomStarShapedPolygonsOnAGrid) {
+  std::mt19937 rng(20261225);
+  int fewest_taken = 0, rings = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::map<double, Vec2> by_angle;  // distinct angles: a star-shaped, simple ring
+    const int want = 5 + static_cast<int>(rng() % 14);
+    while (static_cast<int>(by_angle.size()) < want) {
+      const Vec2 v{static_cast<double>(static_cast<int>(rng() % 13) - 6),
+                   static_cast<double>(static_cast<int>(rng() % 13) - 6)};
+      if (v.x == 0 && v.y == 0) continue;
+      by_angle.emplace(std::atan2(v.y, v.x), v);
+    }
+    // Every angular gap under pi: the origin inside, each edge within its own sector, so the ring
+    // is simple.
+    double last = by_angle.rbegin()->first - 2 * M_PI, widest = 0;
+    for (const auto& [angle, v] : by_angle) {
+      widest = std::fmax(widest, angle - last);
+      last = angle;
+    }
+    if (widest >= 0.99 * M_PI) continue;
+    Ring ring;
+    for (const auto& [angle, v] : by_angle) ring.push_back(v);
+    for (bool dropped = true; dropped && ring.size() > 3;) {
+      dropped = false;
+      for (size_t i = 0; i < ring.size() && ring.size() > 3; ++i) {
+        const size_t n = ring.size();
+        if (Cross(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) == 0) {
+          ring.erase(ring.begin() + static_cast<long>(i));
+          dropped = true;
+        }
+      }
+    }
+    ++rings;
+    fewest_taken += FewestPiecesAffordable(ring);
+    for (PartitionMethod m : {PartitionMethod::kAuto, PartitionMethod::kFewest, PartitionMethod::kHertelMehlhorn}) {
+      SCOPED_TRACE(testing::Message() << "trial " << trial << ", method " << static_cast<int>(m));
+      ExpectPartition(ring, ConvexPartition(ring, m));
+    }
+  }
+  EXPECT_GT(rings, 100);
+  EXPECT_GT(fewest_taken, 0);
 }
 
 // PartitionsRing against partitions of the 4 x 4 square with a notch (0, 0) (4, 0) (4, 4) (2, 2)
