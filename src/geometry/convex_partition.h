@@ -31,8 +31,9 @@ constexpr int kOptimalPartitionMaxVertices = 1024;
 enum class PartitionMethod { kAuto, kFewest, kHertelMehlhorn };
 
 // ring: simple, counter-clockwise, no collinear consecutive vertices. A convex ring gives one
-// piece. kAuto chooses as above; kFewest takes the programme's pieces whatever their cost (when
-// they partition the ring) and kHertelMehlhorn the others, for tests and benchmarks.
+// piece. kAuto chooses as above. For tests and benchmarks: kFewest runs the programme whatever
+// its cost (and still takes Hertel-Mehlhorn's pieces where its own do not partition the ring);
+// kHertelMehlhorn takes Hertel-Mehlhorn's. Throws std::logic_error when even those do not.
 std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod method = PartitionMethod::kAuto);
 
 // Whether kAuto takes the fewest pieces for this ring (the bound on the programme's cost holds).

@@ -62,8 +62,8 @@ void ExpectPartition(const Ring& ring, const std::vector<ConvexPiece>& pieces) {
   }
 }
 
-// A floor 50 deep under y = 0 with `slots` slots 40 deep and 2 wide at the top, 10 apart, their
-// walls leaning in by 1 over the depth.
+// A floor 50 deep under y = 0 with `slots` slots 40 deep, 10 apart, 3 wide at the top and 1 at the
+// bottom (each wall leaning in by 1 over the depth).
 Ring Comb(int slots) {
   const double w = 10;
   Ring r{{0, -50}, {(slots + 1) * w, -50}, {(slots + 1) * w, 0}};
