@@ -111,7 +111,7 @@ std::vector<ConvexPiece> ConvexPartition(const Ring& ring, PartitionMethod metho
     std::list<PPolygon> parts;
     CGAL::optimal_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts));
     pieces = ToPieces(parts, index, n);
-    // Debian's CGAL (5.5) can return a piece that is neither convex nor simple (CGAL issue 9322:
+    // Debian's CGAL (5.5) can return a piece that is neither convex nor simple (CGAL bug report 9322:
     // the "cup" octagon of the unit test, from three of its eight starting vertices).
     if (PartitionsRing(ring, pieces)) return pieces;
   }

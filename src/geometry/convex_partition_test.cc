@@ -124,7 +124,7 @@ TEST(ConvexPartitionTest, AutoTakesTheFewestWhereTheirCostIsBounded) {
   EXPECT_FALSE(FewestPiecesAffordable(huge));
 }
 
-// The "cup" octagon of CGAL issue 9322: from three of its eight starting vertices Debian's CGAL
+// The "cup" octagon of CGAL bug report 9322: from three of its eight starting vertices Debian's CGAL
 // (5.5) partitions it into 3 pieces of which one is neither convex nor simple. Every start must
 // give a partition (the programme's result is refused there and Hertel-Mehlhorn's taken).
 TEST(ConvexPartitionTest, TheCupOctagonFromEveryStartingVertex) {
@@ -141,7 +141,7 @@ TEST(ConvexPartitionTest, TheCupOctagonFromEveryStartingVertex) {
   }
 }
 
-// The polygons of CGAL issue 2575, on which the programme's own check of its result fails: 54
+// The polygons of CGAL bug report 2575, on which the programme's own check of its result fails: 54
 // vertices with collinear runs on y = 34 and elsewhere, and the 6 they were reduced to, from every
 // starting vertex.
 TEST(ConvexPartitionTest, ThePolygonsOfAFailedPostcondition) {

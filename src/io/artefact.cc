@@ -620,28 +620,40 @@ namespace {
 using google::protobuf::Descriptor;
 using google::protobuf::FieldDescriptor;
 
-// The fields of a message type that can hold a double or float (in themselves or in a
-// sub-message), found once per type: the walk below reads only those.
+// Whether messages of this type can hold a double or float (in themselves or a sub-message).
+bool HoldsNumbers(const Descriptor* d, std::map<const Descriptor*, bool>* memo) {
+  auto it = memo->find(d);
+  if (it != memo->end()) return it->second;
+  (*memo)[d] = false;  // a recursive type is settled by its other fields
+  bool holds = false;
+  for (int k = 0; k < d->field_count() && !holds; ++k) {
+    const FieldDescriptor* f = d->field(k);
+    holds = f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
+            (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && HoldsNumbers(f->message_type(), memo));
+  }
+  return (*memo)[d] = holds;
+}
+
+// The fields of a message type that can hold a double or float (HoldsNumbers), listed once per
+// type as the walk below first meets it: the walk reads only those.
 class NumberFields {
  public:
   const std::vector<const FieldDescriptor*>& Of(const Descriptor* d) {
     for (const auto& [type, fields] : known_)
       if (type == d) return fields;
-    // A recursive type is settled by its other fields: holding nothing until it is known.
-    const size_t at = known_.size();
-    known_.push_back({d, {}});
     std::vector<const FieldDescriptor*> fields;
     for (int k = 0; k < d->field_count(); ++k) {
       const FieldDescriptor* f = d->field(k);
       if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || f->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
-          (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !Of(f->message_type()).empty()))
+          (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && HoldsNumbers(f->message_type(), &holds_)))
         fields.push_back(f);
     }
-    known_[at].second = std::move(fields);
-    return known_[at].second;
+    known_.emplace_back(d, std::move(fields));
+    return known_.back().second;
   }
 
  private:
+  std::map<const Descriptor*, bool> holds_;
   std::deque<std::pair<const Descriptor*, std::vector<const FieldDescriptor*>>> known_;  // few types
 };
 
