@@ -543,9 +543,14 @@ Vec3 ComputeMotion(const Follower& f, const Motion& m, const graph::Config& meas
   // And only a goal on one face (its contacts' normals within kFlushNormalRad): into a corner the
   // tangent goes on until M stops, the walls turning it (a sticky corner pressed by the walls'
   // normals alone stuck short of it in 5 of 300 worlds).
-  const bool pressed_past_end = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0 &&
-                                m.kept_contacts_size() == 0 &&
-                                (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n());
+  // A guarded motion resumed on a contact met on its way (ResumedGuarded) feels that contact all
+  // along: it is seated so once past its arc's end, where its tangent's turn carried on wedged a
+  // peg pressed on one wall of its hole against the other.
+  const bool seat = m.into_contact_goal() && m.tcf().expected_contacts_size() > 0;
+  const bool pressed_past_end =
+      seat && ((m.kept_contacts_size() == 0 &&
+                (s >= 1 - kTangentStep || std::hypot(force[0], force[1]) >= m.tcf().min_force_n())) ||
+               (ResumedGuarded(m) && s >= 1 - kTangentStep));
   // A motion that ends where its support is lost goes at speed through its last step and on past
   // its end: the law's pull onto the end slows it there to a speed friction holds (peg-in-hole's
   // slide on the top face stuck 0.012 mm short of its end, 11 N pressed, where the world's hole lay
@@ -668,6 +673,52 @@ double SegmentDistance(const cspace::ContactDef& def, const graph::Config& c) {
   return std::hypot(c.x - p0.x - t * dx, c.y - p0.y - t * dy);
 }
 
+// The ring position of a polygon's vertex given by its index in the task (-1: a collinear vertex).
+int RingPosition(const cspace::SimplePolygon& polygon, int original) {
+  const auto it = std::find(polygon.original.begin(), polygon.original.end(), original);
+  return it == polygon.original.end() ? -1 : static_cast<int>(it - polygon.original.begin());
+}
+
+}  // namespace
+
+std::vector<int> FlushPartners(const Follower& f, int k, const graph::Config& c, double radius_mm) {
+  const cspace::Model& model = f.model();
+  std::vector<int> out;
+  if (k < 0 || k >= static_cast<int>(model.contacts().size())) return out;
+  const fmp::v1::Contact& p = model.contacts()[k].proto;
+  if (p.type() != fmp::v1::Contact::TYPE_A && p.type() != fmp::v1::Contact::TYPE_B) return out;
+  const int o = p.static_object();
+  const cspace::SimplePolygon& s = model.statics()[o];
+  const cspace::SimplePolygon& m = model.manipulated();
+  const int ns = static_cast<int>(s.ring.size()), nm = static_cast<int>(m.ring.size());
+  // The (static edge, manipulated edge) pairs that meet at the contact, as ring positions.
+  std::vector<std::pair<int, int>> pairs;
+  if (p.type() == fmp::v1::Contact::TYPE_B) {
+    const int l = RingPosition(s, p.static_edge()), j = RingPosition(m, p.manipulated_vertex());
+    if (l < 0 || j < 0) return out;
+    pairs = {{l, j}, {l, (j + nm - 1) % nm}};
+  } else {
+    const int i = RingPosition(s, p.static_vertex()), e = RingPosition(m, p.manipulated_edge());
+    if (i < 0 || e < 0) return out;
+    pairs = {{i, e}, {(i + ns - 1) % ns, e}};
+  }
+  for (const auto& [l, e] : pairs) {
+    // Flush: the edges antiparallel at c to within kFlushNormalRad.
+    const cspace::Vec2 ds = s.ring[(l + 1) % ns] - s.ring[l];
+    const cspace::Vec2 dm = geometry::Rotate(c.phi, m.ring[(e + 1) % nm] - m.ring[e]);
+    if (std::atan2(std::fabs(geometry::Cross(ds, dm)), -geometry::Dot(ds, dm)) > kFlushNormalRad) continue;
+    const int sv[2] = {s.original[l], s.original[(l + 1) % ns]}, mv[2] = {m.original[e], m.original[(e + 1) % nm]};
+    for (int q = 0; q < 2; ++q)
+      for (int id : {model.ContactA(o, sv[q], m.original[e]), model.ContactB(o, s.original[l], mv[q])})
+        if (id != cspace::Model::kNoContact && id != k && std::find(out.begin(), out.end(), id) == out.end() &&
+            SegmentDistance(model.contacts()[id], c) <= radius_mm)
+          out.push_back(id);
+  }
+  return out;
+}
+
+namespace {
+
 // The contact (among those whose face is within identify_radius_mm) whose friction cone (mu_max)
 // fits the force best, or the best pair when no single one fits to the tolerance; -1 if none near.
 int Identify(const Follower& f, const Motion& m, const graph::Config& c, const Vec3& fq, std::string* name) {
@@ -720,6 +771,10 @@ const char* VerdictName(Termination::Verdict v) {
   return "?";
 }
 
+bool ResumedGuarded(const Motion& m) {
+  return m.type() == Motion::TYPE_COMPLIANT && m.label() != fmp::v1::ARC_LABEL_COMPLIANT;
+}
+
 Termination Terminate(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
   return Terminate(f, f.commands().motions(index), measured, force);
 }
@@ -744,6 +799,20 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   auto in = [&](const std::vector<int>& cs) { return InForceDomain(f, cs, measured, fq); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
+  // A guarded motion resumed compliant on a contact met on its way (Resumed) keeps pressing that
+  // contact at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation
+  // with the kept contact, and the force that tells it lies in their joint domain (a peg pressed
+  // against the hole's wall as it meets the floor). Where the kept contact's edges lie flush, the
+  // wall pushes anywhere along their overlap: its flush partners are the same touch, kept too.
+  std::vector<int> touch = kept, goal = expected;
+  auto add = [](std::vector<int>* to, int k) {
+    if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
+  };
+  if (ResumedGuarded(m)) {
+    for (int k : kept)
+      for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm())) add(&touch, p);
+    for (int k : touch) add(&goal, k);
+  }
   // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
   // bound (eps_tau x the plan's scale): on a small part (rho of a few mm) eps_tau / rho alone
   // exceeds min_force_n, and every period in free space would feel "an unidentified contact".
@@ -755,13 +824,13 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const std::vector<int> start = Contacts(m.start_contacts());
   // Only the kept (or departed) contacts loaded: the force in their own domain (the same test),
   // which the goal's domain contains; the new contact is felt once the force leaves it.
-  const bool old_only = (!kept.empty() && in(kept)) || (!start.empty() && in(start));
-  if (felt && !expected.empty() && in(expected) && !old_only) {
+  const bool old_only = (!touch.empty() && in(touch)) || (!start.empty() && in(start));
+  if (felt && !expected.empty() && in(goal) && !old_only) {
     t.verdict = Termination::Verdict::kDone;
     t.by = "TCF";
     return t;
   }
-  if (!felt || old_only || in(expected)) {
+  if (!felt || old_only || in(goal)) {
     if (expected.empty() && TccHolds(m.tcc(), measured)) {
       t.verdict = Termination::Verdict::kDone;
       t.by = "TCC";

@@ -444,5 +444,75 @@ TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToIts
       i, met.periods, met.end.name.c_str(), run.periods, run.end_mm, run.end_deg, run.end.by.c_str(), run.max_mm);
 }
 
+// chamfered-peg-in-hole at x0.1 ends with a guarded descent from free space onto the hole's floor
+// (expected: the peg's bottom vertices on the floor). Where the world's hole stands off, the peg
+// meets the right wall on the way and the executor resumes the motion compliant keeping the contact
+// it identified, the peg's vertex 2 on the wall. Seated, with the peg flush on the wall, the wall
+// may push at the other end of the overlap (the wall's top corner on the peg's side): the force
+// built here by hand, the floor's reaction at the peg's vertex 1 and the wall's at the corner, with
+// its torque about M's origin, must end the resumed motion by TCF, and must not end the planned
+// one, which expects the floor alone. It fails if the kept contact or its flush partner is left out
+// of the goal's situation (the force then reads as an unexpected contact), or if the partners take
+// in the chamfer, which is not flush. Past its arc's end the resumed motion is seated by the press,
+// a translation: carried on along its tangent's turn it wedged the peg between both walls.
+TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
+  Sample s("chamfered-peg-in-hole", 0.1);
+  Follower f(s.commands, "chamfered-peg-in-hole");
+  const int last = s.commands.motions_size() - 1;
+  const fmp::v1::Motion& planned = s.commands.motions(last);
+  ASSERT_EQ(planned.type(), fmp::v1::Motion::TYPE_GUARDED);
+  ASSERT_TRUE(planned.into_contact_goal());
+  ASSERT_EQ(planned.kept_contacts_size(), 0);
+  const cspace::Model& model = f.model();
+  // The block's edges: 4 the right wall (10.5, -3) -> (10.5, -30), 5 the floor; the peg's: 1 the
+  // right chamfer (8, -20) -> (10, -18), 2 the right side (10, -18) -> (10, 20).
+  const int wall = model.ContactB(0, 4, 2);     // vertex 2 of the peg on the wall
+  const int corner = model.ContactA(0, 4, 2);   // the wall's top corner on the peg's side
+  const int chamfer = model.ContactB(0, 4, 1);  // vertex 1 of the peg (the chamfer's foot) on the wall
+  const int floor1 = model.ContactB(0, 5, 1);   // vertex 1 of the peg on the floor
+  ASSERT_NE(wall, cspace::Model::kNoContact);
+  ASSERT_NE(corner, cspace::Model::kNoContact);
+  ASSERT_NE(chamfer, cspace::Model::kNoContact);
+  std::set<int> expected;
+  for (const auto& ec : planned.tcf().expected_contacts()) expected.insert(ec.contact());
+  ASSERT_TRUE(expected.count(floor1)) << "the descent expects the peg's vertex 1 on the floor";
+
+  // Seated in the nominal hole against its right wall: x = 10.5 - 10, y = -30 + 20.
+  const graph::Config seated{0.5, -10, 0};
+  const std::vector<int> partners = FlushPartners(f, wall, seated, planned.tcf().identify_radius_mm());
+  EXPECT_NE(std::find(partners.begin(), partners.end(), corner), partners.end());
+  EXPECT_EQ(std::find(partners.begin(), partners.end(), chamfer), partners.end()) << "the chamfer is not flush";
+  // Turned by 0.05 rad the side is no longer flush on the wall.
+  const std::vector<int> turned = FlushPartners(f, wall, {0.5, -10, 0.05}, planned.tcf().identify_radius_mm());
+  EXPECT_EQ(std::find(turned.begin(), turned.end(), corner), turned.end());
+
+  Termination met;
+  met.verdict = Termination::Verdict::kComply;
+  met.contact = wall;
+  met.name = "vertex 2 of `peg` on edge 4 of `block`";
+  const fmp::v1::Motion resumed = Resumed(planned, met);
+  ASSERT_TRUE(ResumedGuarded(resumed));
+  ASSERT_FALSE(ResumedGuarded(planned));
+  // The reactions on M: the wall's 5 N at the corner (10.5, -3), the floor's 6 N at the peg's
+  // vertex 1 (8.5, -30); torque about M's origin (0.5, -10): r x F.
+  const double wall_n = 5, floor_n = 6;
+  const double tau = (10.5 - 0.5) * 0 - (-3 - -10) * -wall_n + (8.5 - 0.5) * floor_n - (-30 - -10) * 0;
+  const Vec3 force{-wall_n, floor_n, tau};
+  const Termination done = Terminate(f, resumed, seated, force);
+  EXPECT_EQ(done.verdict, Termination::Verdict::kDone) << VerdictName(done.verdict) << " " << done.name;
+  EXPECT_EQ(done.by, "TCF");
+  EXPECT_NE(Terminate(f, planned, seated, force).verdict, Termination::Verdict::kDone);
+  // Sliding down the wall, 5 mm above the floor, the wall's press and friction (mu = 0.2 of it, up)
+  // at its top corner are the kept touch's, not the goal's: the motion goes on.
+  const double up = 0.2 * wall_n;
+  const Vec3 sliding{-wall_n, up, (10.5 - 0.5) * up - (-3 - -5) * -wall_n};
+  const Termination on = Terminate(f, resumed, {0.5, -5, 0}, sliding);
+  EXPECT_EQ(on.verdict, Termination::Verdict::kContinue) << VerdictName(on.verdict) << " " << on.by << " " << on.name;
+
+  // Past the arc's end, the resumed motion presses without turning.
+  const Vec3 v = ComputeMotion(f, resumed, {0.5, -10.2, -0.002}, force);
+  EXPECT_EQ(v[2], 0) << "turned along the tangent past the arc's end";
+}
+
 }  // namespace
 }  // namespace fmp::motion
