@@ -804,17 +804,15 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
   // The kept touch: the kept contacts and, where a kept contact's edges lie flush, the contacts at
-  // the other ends of that edge pair (FlushPartners) that the motion does not expect as new (nor
-  // wait for at its arc's end, as a part turned flush onto a floor waits for its second vertex). Along
+  // the other ends of that edge pair (FlushPartners) that the motion does not expect as new. Along
   // a flush overlap the reaction acts anywhere, so their force is the kept contact's own (a part
   // resting flat on the face beside a slot's mouth, pressed at its own vertex, not at the mouth's
   // corner it was planned to keep).
   auto has = [](const std::vector<int>& v, int k) { return std::find(v.begin(), v.end(), k) != v.end(); };
-  const std::vector<int> arriving = Contacts(m.tcc().goal_contacts());  // those TCC waits for
   std::vector<int> touch = kept, goal = expected;
   for (int k : kept)
     for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm()))
-      if (!has(expected, p) && !has(arriving, p) && !has(touch, p)) touch.push_back(p);
+      if (!has(expected, p) && !has(touch, p)) touch.push_back(p);
   // A guarded motion resumed compliant on a contact met on its way (Resumed) keeps pressing that
   // touch at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation with
   // it, and the force that tells it lies in their joint domain (a peg pressed against the hole's

@@ -520,11 +520,6 @@ TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
   ASSERT_FALSE(ResumedGuarded(slide));
   const Termination kept_on = Terminate(f, slide, {0.5, -5, 0}, sliding);
   EXPECT_EQ(kept_on.verdict, Termination::Verdict::kContinue) << VerdictName(kept_on.verdict) << " " << kept_on.name;
-  // Unless the motion waits for the corner at its arc's end (a TCC goal contact): its push is then
-  // the arrival, told as a contact of its own (which the executor complies with), not the kept touch.
-  fmp::v1::Motion waiting = slide;
-  waiting.mutable_tcc()->add_goal_contacts()->set_contact(corner);
-  EXPECT_NE(Terminate(f, waiting, {0.5, -5, 0}, sliding).verdict, Termination::Verdict::kContinue);
 
   // Past the arc's end, the resumed motion presses without turning.
   const Vec3 v = ComputeMotion(f, resumed, {0.5, -10.2, -0.002}, force);
