@@ -702,15 +702,11 @@ std::vector<int> FlushPartners(const Follower& f, int k, const graph::Config& c,
     if (i < 0 || e < 0) return out;
     pairs = {{i, e}, {(i + ns - 1) % ns, e}};
   }
-  const uncertainty::Bounds& b = f.bounds();
   for (const auto& [l, e] : pairs) {
-    // Flush: the edges antiparallel at c to within kFlushNormalRad, or within what the bounds let
-    // them turn in a world (the orientation's error and each edge's declared turn).
+    // Flush: the edges antiparallel at c to within kFlushNormalRad.
     const cspace::Vec2 ds = s.ring[(l + 1) % ns] - s.ring[l];
     const cspace::Vec2 dm = geometry::Rotate(c.phi, m.ring[(e + 1) % nm] - m.ring[e]);
-    const double allowed = std::max(kFlushNormalRad, b.eps_phir_rad + b.statics.EdgeTurnRad(geometry::Norm(ds)) +
-                                                         b.manipulated.EdgeTurnRad(geometry::Norm(dm)));
-    if (std::atan2(std::fabs(geometry::Cross(ds, dm)), -geometry::Dot(ds, dm)) > allowed) continue;
+    if (std::atan2(std::fabs(geometry::Cross(ds, dm)), -geometry::Dot(ds, dm)) > kFlushNormalRad) continue;
     const int sv[2] = {s.original[l], s.original[(l + 1) % ns]}, mv[2] = {m.original[e], m.original[(e + 1) % nm]};
     for (int q = 0; q < 2; ++q)
       for (int id : {model.ContactA(o, sv[q], m.original[e]), model.ContactB(o, s.original[l], mv[q])})
@@ -803,23 +799,20 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   auto in = [&](const std::vector<int>& cs) { return InForceDomain(f, cs, measured, fq); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
-  // The kept touch: the kept contacts and, where a kept contact's edges lie flush, the contacts at
-  // the other ends of that edge pair (FlushPartners) that the motion does not expect as new. Along
-  // a flush overlap the reaction acts anywhere, so their force is the kept contact's own (a part
-  // resting flat on the face beside a slot's mouth, pressed at its own vertex, not at the mouth's
-  // corner it was planned to keep).
-  auto has = [](const std::vector<int>& v, int k) { return std::find(v.begin(), v.end(), k) != v.end(); };
-  std::vector<int> touch = kept, goal = expected;
-  for (int k : kept)
-    for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm()))
-      if (!has(expected, p) && !has(touch, p)) touch.push_back(p);
   // A guarded motion resumed compliant on a contact met on its way (Resumed) keeps pressing that
-  // touch at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation with
-  // it, and the force that tells it lies in their joint domain (a peg pressed against the hole's
-  // wall as it meets the floor).
-  if (ResumedGuarded(m))
-    for (int k : touch)
-      if (!has(goal, k)) goal.push_back(k);
+  // contact at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation
+  // with the kept contact, and the force that tells it lies in their joint domain (a peg pressed
+  // against the hole's wall as it meets the floor). Where the kept contact's edges lie flush, the
+  // wall pushes anywhere along their overlap: its flush partners are the same touch, kept too.
+  std::vector<int> touch = kept, goal = expected;
+  auto add = [](std::vector<int>* to, int k) {
+    if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
+  };
+  if (ResumedGuarded(m)) {
+    for (int k : kept)
+      for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm())) add(&touch, p);
+    for (int k : touch) add(&goal, k);
+  }
   // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
   // bound (eps_tau x the plan's scale): on a small part (rho of a few mm) eps_tau / rho alone
   // exceeds min_force_n, and every period in free space would feel "an unidentified contact".
@@ -852,7 +845,8 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   // unexpected: its force is not in the goal's domain yet (a first noisy reading, the press still
   // building up), so the motion goes on. Resumed keeping its own expected contact, the force of
   // that contact would count as a kept contact's and TCF would never fire.
-  if (t.contact >= 0 && (has(expected, t.contact) || has(touch, t.contact))) {
+  if (t.contact >= 0 && (std::find(expected.begin(), expected.end(), t.contact) != expected.end() ||
+                         std::find(kept.begin(), kept.end(), t.contact) != kept.end())) {
     t.verdict = Termination::Verdict::kContinue;
     return t;
   }

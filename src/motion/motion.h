@@ -162,15 +162,14 @@ Termination Terminate(const Follower& f, const fmp::v1::Motion& motion, const gr
 // compliant motion keeping the identified contact, accommodation on (thesis 4.4).
 fmp::v1::Motion Resumed(const fmp::v1::Motion& guarded, const Termination& t);
 // Whether the motion is a guarded one resumed so (its type COMPLIANT, while its arc's label, which
-// gave the planned motion its type, is not); its kept touch (the kept contacts and their flush
-// partners) is then part of the goal's contact situation that Terminate's TCF tells.
+// gave the planned motion its type, is not); its kept contacts are then part of the goal's contact
+// situation that Terminate's TCF tells.
 bool ResumedGuarded(const fmp::v1::Motion& m);
 
 // The contacts that are one touch with contact k at c: on a pair of a static and a manipulated
-// edge that meet at k and may lie flush (antiparallel at c within kFlushNormalRad, or within the
-// orientation's error and the turns the bounds allow the two edges), a vertex of either edge on the
-// other, within radius_mm of meeting at c. Along a flush overlap the reaction acts anywhere, and
-// which end carries it turns on a rotation below what the bounds leave unknown.
+// edge that meet at k and lie flush at c (antiparallel within kFlushNormalRad), a vertex of either
+// edge on the other, within radius_mm of meeting at c. Along a flush overlap the reaction acts
+// anywhere, and which end carries it turns on a rotation far below the orientation's error.
 std::vector<int> FlushPartners(const Follower& f, int k, const graph::Config& c, double radius_mm);
 
 // The distance (Euclidean, in the units of x) of x to the cone the generators span (0 inside it).

@@ -452,9 +452,8 @@ TEST(Commands, AGuardedMotionMeetingAContactItCanComplyWithResumesCompliantToIts
 // built here by hand, the floor's reaction at the peg's vertex 1 and the wall's at the corner, with
 // its torque about M's origin, must end the resumed motion by TCF, and must not end the planned
 // one, which expects the floor alone. It fails if the kept contact or its flush partner is left out
-// of the goal's situation (the force then reads as an unexpected contact), if the partners take in
-// the chamfer, which is not flush, or if a planned slide keeping the wall takes the corner's push
-// for a new contact. Past its arc's end the resumed motion is seated by the press,
+// of the goal's situation (the force then reads as an unexpected contact), or if the partners take
+// in the chamfer, which is not flush. Past its arc's end the resumed motion is seated by the press,
 // a translation: carried on along its tangent's turn it wedged the peg between both walls.
 TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
   Sample s("chamfered-peg-in-hole", 0.1);
@@ -509,17 +508,6 @@ TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
   const Vec3 sliding{-wall_n, up, (10.5 - 0.5) * up - (-3 - -5) * -wall_n};
   const Termination on = Terminate(f, resumed, {0.5, -5, 0}, sliding);
   EXPECT_EQ(on.verdict, Termination::Verdict::kContinue) << VerdictName(on.verdict) << " " << on.by << " " << on.name;
-
-  // A planned slide down the wall keeping the peg's vertex 2 on it: the wall pushing at its corner
-  // instead is still the kept touch, not a new contact.
-  fmp::v1::Motion slide = planned;
-  slide.set_type(fmp::v1::Motion::TYPE_COMPLIANT);
-  slide.set_label(fmp::v1::ARC_LABEL_COMPLIANT);
-  slide.set_accommodation(true);
-  slide.add_kept_contacts()->set_contact(wall);
-  ASSERT_FALSE(ResumedGuarded(slide));
-  const Termination kept_on = Terminate(f, slide, {0.5, -5, 0}, sliding);
-  EXPECT_EQ(kept_on.verdict, Termination::Verdict::kContinue) << VerdictName(kept_on.verdict) << " " << kept_on.name;
 
   // Past the arc's end, the resumed motion presses without turning.
   const Vec3 v = ComputeMotion(f, resumed, {0.5, -10.2, -0.002}, force);
