@@ -775,6 +775,28 @@ bool ResumedGuarded(const Motion& m) {
   return m.type() == Motion::TYPE_COMPLIANT && m.label() != fmp::v1::ARC_LABEL_COMPLIANT;
 }
 
+namespace {
+
+// A guarded motion resumed compliant on a contact met on its way (Resumed) keeps pressing that
+// contact at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation
+// with the kept contact, and the force that tells it lies in their joint domain (a peg pressed
+// against the hole's wall as it meets the floor). Where the kept contact's edges lie flush, the
+// wall pushes anywhere along their overlap: its flush partners are the same touch, kept too. So
+// for such a motion the kept contacts' partners join *touch, and the touch joins *goal.
+void ResumedGoal(const Follower& f, const Motion& m, const graph::Config& measured, std::vector<int>* touch,
+                 std::vector<int>* goal) {
+  if (!ResumedGuarded(m)) return;
+  auto add = [](std::vector<int>* to, int k) {
+    if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
+  };
+  const std::vector<int> kept = *touch;
+  for (int k : kept)
+    for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm())) add(touch, p);
+  for (int k : *touch) add(goal, k);
+}
+
+}  // namespace
+
 Termination Terminate(const Follower& f, int index, const graph::Config& measured, const Vec3& force) {
   return Terminate(f, f.commands().motions(index), measured, force);
 }
@@ -799,20 +821,8 @@ Termination Terminate(const Follower& f, const Motion& m, const graph::Config& m
   auto in = [&](const std::vector<int>& cs) { return InForceDomain(f, cs, measured, fq); };
   const std::vector<int> kept = Contacts(m.kept_contacts());
   const std::vector<int> expected = Contacts(m.tcf().expected_contacts());
-  // A guarded motion resumed compliant on a contact met on its way (Resumed) keeps pressing that
-  // contact at f_d as it reaches the goal's contacts: it arrives in the goal's contact situation
-  // with the kept contact, and the force that tells it lies in their joint domain (a peg pressed
-  // against the hole's wall as it meets the floor). Where the kept contact's edges lie flush, the
-  // wall pushes anywhere along their overlap: its flush partners are the same touch, kept too.
   std::vector<int> touch = kept, goal = expected;
-  auto add = [](std::vector<int>* to, int k) {
-    if (std::find(to->begin(), to->end(), k) == to->end()) to->push_back(k);
-  };
-  if (ResumedGuarded(m)) {
-    for (int k : kept)
-      for (int p : FlushPartners(f, k, measured, m.tcf().identify_radius_mm())) add(&touch, p);
-    for (int k : touch) add(&goal, k);
-  }
+  ResumedGoal(f, m, measured, &touch, &goal);
   // Felt: above the sensing noise. The torque counts only beyond kFeltEpsFFactor times its noise
   // bound (eps_tau x the plan's scale): on a small part (rho of a few mm) eps_tau / rho alone
   // exceeds min_force_n, and every period in free space would feel "an unidentified contact".
