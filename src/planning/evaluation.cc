@@ -477,15 +477,26 @@ bool Evaluator::DistinguishableConfiguration(ConfigurationVerdict* verdict) cons
   return true;
 }
 
-void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<int>& allowed) const {
+void Evaluator::RequireStopsAtGoal(ConfigurationVerdict* v, const std::vector<int>& allowed,
+                                   const std::vector<int>& nominal, const graph::Config& end) const {
   if (v->label != Label::kGuarded) return;
   for (size_t k = 0; k < v->situations.size(); ++k) {
     SituationVerdict& s = v->situations[k];
     if (!s.evaluated) s = CompliantConfiguration(v->c, s.situation, v->v_t, v->v_nominal);
     if (s.compliant()) continue;
-    const bool own = std::all_of(s.situation.contacts.begin(), s.situation.contacts.end(),
-                                 [&](int c) { return std::binary_search(allowed.begin(), allowed.end(), c); });
-    if (own) continue;
+    auto all_in = [&](const std::vector<int>& set) {
+      return std::all_of(s.situation.contacts.begin(), s.situation.contacts.end(),
+                         [&](int c) { return std::find(set.begin(), set.end(), c) != set.end(); });
+    };
+    // The end's contacts met where the world's end may lie: within their reach of the nominal end.
+    // Met farther away (the lip's top corner on l-peg's stem half way down the wall, 4 degrees
+    // short of the end's turn), the stop is short of the goal: the next motion starts at the end.
+    // The motion into a contact goal has no next motion: a stop on the goal's contacts is the
+    // world's goal wherever it lies (execute judges it by the goal edges touched).
+    double reach = 0;
+    for (int c : s.situation.contacts) reach = std::max(reach, index_.Radius(c));
+    const bool near_end = graph::QDistance({v->c.x, v->c.y, v->c.phi}, end, bounds().rho_mm_per_rad) <= reach;
+    if (all_in(allowed) && (all_in(nominal) || v->into_goal || near_end)) continue;
     if (v->into_goal &&
         (ReachesGoal(s.situation, v->c) ||
          !uncertainty::MayStop(ReactionConeOf(v->c, s.situation, v->v_t).generators, v->v_t, bounds().accommodation)))
@@ -653,7 +664,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
       ++out.configurations;
       ConfigurationVerdict cv =
           ConfigurationEvaluation(c, v_t, nominal, false, into_goal, allowed, until_support_lost, departed);
-      RequireStopsAtGoal(&cv, allowed);
+      RequireStopsAtGoal(&cv, allowed, nominal, end);
       out.work += std::max<double>(1, cv.situations.size());
       if (cv.label == Label::kAmbiguous || (cv.label == Label::kGuarded && !guarded)) {
         out.deciding = out.configurations - 1;
@@ -661,7 +672,7 @@ ArcVerdict Evaluator::ArcEvaluation(const graph::CellArc& arc, const std::vector
         if (explain) {
           out.decided =
               ConfigurationEvaluation(c, v_t, nominal, true, into_goal, allowed, until_support_lost, departed);
-          RequireStopsAtGoal(&out.decided, allowed);
+          RequireStopsAtGoal(&out.decided, allowed, nominal, end);
         } else {
           out.decided = cv;
         }

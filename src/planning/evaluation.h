@@ -105,9 +105,10 @@ struct ConfigurationVerdict {
   // the stop the motion is for (TCF ends it on any of them).
   std::vector<int> arc_goal;
   // Arc-Evaluation: a non-compliant situation that can stop the motion short of the arc's own goal
-  // (its contacts not among those holding at the arc's end nor the arc's own): the guarded motion
-  // would stop there with no recovery plan, so the configuration counts as AMBIGUOUS
-  // (docs/EVALUATION.md "A guarded stop is the arc's own goal"). Index into situations, or -1.
+  // (its contacts not among those holding at the arc's end nor the arc's own, or among them but
+  // met farther from the end than they reach, short of a next motion): the guarded motion would stop there with no
+  // recovery plan, so the configuration counts as AMBIGUOUS (docs/EVALUATION.md "A guarded stop
+  // must be the arc's own goal"). Index into situations, or -1.
   int stop_outside_goal = -1;
 };
 
@@ -202,10 +203,14 @@ class Evaluator {
   bool ReachesGoal(const Situation& s, const Configuration& c) const;
   // Whether every non-compliant situation of a GUARDED verdict is a stop at the arc's own goal:
   // its contacts among `allowed` (index ids: those holding at the arc's end and the arc's own),
-  // or, on the motion into a contact goal, a situation that reaches the goal or cannot stop M.
-  // Otherwise the verdict becomes AMBIGUOUS with stop_outside_goal set. Evaluates every
-  // situation's compliance it needs.
-  void RequireStopsAtGoal(ConfigurationVerdict* verdict, const std::vector<int>& allowed) const;
+  // and either all of them the arc's own (`nominal`), or the verdict's configuration within their
+  // reach (ContactIndex::Radius, in q) of the arc's `end` (where no world's end can lie, a stop on
+  // the end's contacts is a stop short of it: the next motion starts at the end), or the arc the
+  // motion into a contact goal (no next motion). Or, on the motion into a contact goal, a
+  // situation that reaches the goal or cannot stop M. Otherwise the verdict becomes AMBIGUOUS with
+  // stop_outside_goal set. Evaluates every situation's compliance it needs.
+  void RequireStopsAtGoal(ConfigurationVerdict* verdict, const std::vector<int>& allowed,
+                          const std::vector<int>& nominal, const graph::Config& end) const;
   // Whether plan arc pa ends at the task's contact goal: its end reaches the goal (AtContactGoal).
   bool EndsAtContactGoal(const fmp::v1::PlanArc& pa) const;
   // ArcVerdict::unfelt_end_contact of a GUARDED arc (nominal_model: the contacts kept along it).

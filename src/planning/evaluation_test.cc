@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "cspace/decompose.h"
 #include "cspace/query.h"
 #include "graph/build.h"
 #include "io/task.h"
+#include "planning/plan_path.h"
 #include "planning/synthesis.h"
 
 namespace fmp::planning {
@@ -480,6 +482,78 @@ TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
   }
   EXPECT_EQ(labelled, cc.num_arcs());
   EXPECT_GT(decided, 0);
+}
+
+// A guarded arc may stop at a situation whose contacts all hold at its end before it gets there.
+// l-peg at its own uncertainty: the key's vertex 0 slides down the pocket's left wall (edge 7),
+// turning, in the wall's item between its C-edges with the lip's corners, until the lip's top
+// corner (vertex 3) meets the stem's side (edge 3). Where the lip stands nearer, that corner meets
+// the stem half way down, 4 degrees before the end's turn, and the key jams between it and the
+// wall (1 in 1,000 of the worlds `execute` samples, under the rule that counted the contacts only).
+// That stop lies farther from the arc's end than the contacts reach (R): the next motion starts
+// at the end, so it is a stop short of the goal with no recovery plan, AMBIGUOUS. On the arc's
+// last stretch, within R of its end, the same stop is the arc's goal.
+TEST(LPeg, AGuardedStopOnItsEndsContactsShortOfTheEndIsAmbiguous) {
+  const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/l-peg/task.txtpb");
+  const cspace::Model model(task);
+  auto find = [&](fmp::v1::Contact::Type type, int static_feature, int manipulated_feature) {
+    for (size_t k = 0; k < model.contacts().size(); ++k) {
+      const fmp::v1::Contact& c = model.contacts()[k].proto;
+      if (c.type() != type) continue;
+      if (type == fmp::v1::Contact::TYPE_A && c.static_vertex() == static_feature &&
+          c.manipulated_edge() == manipulated_feature)
+        return static_cast<int>(k);
+      if (type == fmp::v1::Contact::TYPE_B && c.static_edge() == static_feature &&
+          c.manipulated_vertex() == manipulated_feature)
+        return static_cast<int>(k);
+    }
+    return -1;
+  };
+  const int wall = find(fmp::v1::Contact::TYPE_B, 7, 0), lip_bottom = find(fmp::v1::Contact::TYPE_A, 4, 2),
+            lip_top = find(fmp::v1::Contact::TYPE_A, 3, 3);
+  ASSERT_TRUE(wall >= 0 && lip_bottom >= 0 && lip_top >= 0);
+  // The arc of the plan made under the old rule (plan-synth at --uncertainty-scale 1): in the wall's
+  // item, from half way between its C-edges with the lip's corners to the one with its top corner.
+  auto arc_from = [&](double alpha, double phi) {
+    fmp::v1::PlanArc pa;
+    pa.set_space(fmp::v1::PlanArc::SPACE_CONTACT);
+    pa.set_kind(fmp::v1::Arc::KIND_IN_CELL);
+    for (auto [a, b] : {std::pair{lip_bottom, wall}, std::pair{wall, lip_top}}) {
+      auto* e = pa.add_cedges();
+      e->set_kind(fmp::v1::CEdge::KIND_FACE_FACE);
+      e->set_contact_a(a);
+      e->set_contact_b(b);
+    }
+    *pa.mutable_from_at() = graph::MakeCellPoint(alpha, 0, phi);
+    *pa.mutable_to_at() = graph::MakeCellPoint(1, 0, -0.589793);
+    pa.set_orientation_held(true);
+    return pa;
+  };
+  // Located by the event before it: the wall's top corner on the key's left end.
+  fmp::v1::Localization located;
+  located.mutable_static_point()->set_x(-17.5);
+  located.mutable_manipulated_point()->set_x(-14);
+  located.set_residual_mm(0.23);
+  const Evaluator ev(model, CommandBounds(task, 1, /*orientation_held=*/true, &located));
+  const fmp::v1::PlanArc whole = arc_from(0.5, -0.712439);
+  const ArcVerdict v = ev.ArcEvaluation(whole, /*explain=*/true);
+  ASSERT_EQ(v.label, Label::kAmbiguous) << VerdictText(ev, v.decided);
+  ASSERT_GE(v.decided.stop_outside_goal, 0) << VerdictText(ev, v.decided);
+  std::vector<int> stop;
+  for (int k : v.decided.situations[v.decided.stop_outside_goal].situation.contacts)
+    stop.push_back(ev.index().contacts()[k].id);
+  std::sort(stop.begin(), stop.end());
+  EXPECT_EQ(stop, (std::vector<int>{std::min(wall, lip_top), std::max(wall, lip_top)})) << VerdictText(ev, v.decided);
+  // Farther from the end than the two contacts reach.
+  const graph::Config end = graph::AtArc(model, CellArcOf(whole), 1);
+  double reach = 0;
+  for (int k : v.decided.situations[v.decided.stop_outside_goal].situation.contacts)
+    reach = std::max(reach, ev.index().Radius(k));
+  const Configuration& c = v.decided.c;
+  EXPECT_GT(graph::QDistance({c.x, c.y, c.phi}, end, ev.bounds().rho_mm_per_rad), reach);
+  // The last stretch: whatever it meets there is its own goal, not a stop short of it.
+  const ArcVerdict tail = ev.ArcEvaluation(arc_from(0.983, -0.5940), /*explain=*/true);
+  EXPECT_LT(tail.decided.stop_outside_goal, 0) << VerdictText(ev, tail.decided);
 }
 
 }  // namespace

@@ -119,21 +119,38 @@ TEST(PathSynthesis, PegInHoleIsFreeWithAHundredthOfTheUncertainty) {
 }
 
 // Under placement at x0.1 the key's deviations (0.1 mm, 0.1 degree) leave free arcs that no world
-// can touch, and the plan is FREE; under the per-vertex reading the same scale needs a patch
-// through contact space (its arcs judged, the flag what they give).
+// can touch, and the plan is FREE. At its own uncertainty the free path is ambiguous where the key
+// enters the mouth and turns, and patches through contact space make it GUARANTEED. Under the
+// per-vertex reading at x0.1, Find-Patches searches contact space too, but every patch it finds
+// still holds an ambiguous arc (a guarded stop short of its arc's end among them), so none is taken
+// and the plan is NON-GUARANTEED (its arcs judged, the flag what they give).
 TEST(PathSynthesis, LPegIsFreeAtATenthOfThePlacementUncertainty) {
   Synthesized s("l-peg", 0.1);
   EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_FREE);
   ExpectStoryConsistent(s);
 }
 
-TEST(PathSynthesis, PerVertexLPegIsPatchedThroughContactSpaceAtATenthOfTheUncertainty) {
-  Synthesized s("tests/tasks/l-peg-per-vertex.txtpb", 0.1);
-  ASSERT_NE(s.plan.flag(), fmp::v1::PLAN_FLAG_NON_FEASIBLE);
-  ASSERT_GT(s.plan.patches_size(), 0);
-  int contact = 0;
+TEST(PathSynthesis, LPegIsPatchedThroughContactSpaceAtItsOwnUncertainty) {
+  Synthesized s("l-peg", 1);
+  EXPECT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_GUARANTEED);
+  int accepted = 0, contact = 0;
+  for (const auto& p : s.plan.patches()) accepted += p.result().rfind("accepted", 0) == 0;
   for (const auto& pa : s.plan.arcs()) contact += pa.space() == fmp::v1::PlanArc::SPACE_CONTACT;
+  EXPECT_GT(accepted, 0);
   EXPECT_GT(contact, 0);
+  ExpectStoryConsistent(s);
+}
+
+TEST(PathSynthesis, PerVertexLPegSeeksPatchesThroughContactSpaceAtATenthOfTheUncertainty) {
+  Synthesized s("tests/tasks/l-peg-per-vertex.txtpb", 0.1);
+  ASSERT_EQ(s.plan.flag(), fmp::v1::PLAN_FLAG_NON_GUARANTEED);
+  ASSERT_GT(s.plan.patches_size(), 0);
+  int through_contact = 0;
+  for (const auto& p : s.plan.patches()) {
+    through_contact += p.result().find("Cc-graph path") != std::string::npos;
+    EXPECT_EQ(p.result().rfind("rejected", 0), 0u) << p.result();
+  }
+  EXPECT_GT(through_contact, 0);
   ExpectStoryConsistent(s);
 }
 
