@@ -257,6 +257,16 @@ bool Trial::FollowMotion(int i) {
     // press and the seat's reaction trading a tilt), which no further press seats.
     if (t.verdict == V::kDone && t.by == "TCF" && IntoContactGoal(i) && !Stopped(recent_, *m) && !Flipping(recent_, *m))
       t.verdict = V::kContinue;
+    // Stopped with a contact felt but its force outside the goal's domain (seated a little turned,
+    // or held short), it is judged where it stopped: pressing on only winds up the force loop,
+    // whose alter mode integrates the command (a peg seated 0.35 degrees turned, outside the goal's
+    // domain by more than eps_f = 0.05 N, was pressed from 8 to 20.7 N in six periods, before the
+    // jam window could end the motion).
+    if (t.verdict == V::kContinue && IntoContactGoal(i) && Magnitude(s_.measured.force) >= m->tcf().min_force_n() &&
+        Stopped(recent_, *m)) {
+      blocked_ = true;
+      return true;
+    }
     if (t.verdict == V::kDone) {
       if (t.by == "TCF") EstimateParameters(LoadedContacts(*m, c));
       return true;
