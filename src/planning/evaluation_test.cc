@@ -496,22 +496,12 @@ TEST(PegInHole, ContactArcsLeaveTheirNominalContactOut) {
 TEST(LPeg, AGuardedStopOnItsEndsContactsShortOfTheEndIsAmbiguous) {
   const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/l-peg/task.txtpb");
   const cspace::Model model(task);
-  auto find = [&](fmp::v1::Contact::Type type, int static_feature, int manipulated_feature) {
-    for (size_t k = 0; k < model.contacts().size(); ++k) {
-      const fmp::v1::Contact& c = model.contacts()[k].proto;
-      if (c.type() != type) continue;
-      if (type == fmp::v1::Contact::TYPE_A && c.static_vertex() == static_feature &&
-          c.manipulated_edge() == manipulated_feature)
-        return static_cast<int>(k);
-      if (type == fmp::v1::Contact::TYPE_B && c.static_edge() == static_feature &&
-          c.manipulated_vertex() == manipulated_feature)
-        return static_cast<int>(k);
-    }
-    return -1;
-  };
-  const int wall = find(fmp::v1::Contact::TYPE_B, 7, 0), lip_bottom = find(fmp::v1::Contact::TYPE_A, 4, 2),
-            lip_top = find(fmp::v1::Contact::TYPE_A, 3, 3);
-  ASSERT_TRUE(wall >= 0 && lip_bottom >= 0 && lip_top >= 0);
+  // The task's indices: the wall is the block's edge 7, the lip's corners its vertices 4 and 3;
+  // the key's vertex 0, the foot's top its edge 2, the stem's right side its edge 3.
+  const int wall = model.ContactB(0, 7, 0), lip_bottom = model.ContactA(0, 4, 2), lip_top = model.ContactA(0, 3, 3);
+  ASSERT_NE(wall, cspace::Model::kNoContact);
+  ASSERT_NE(lip_bottom, cspace::Model::kNoContact);
+  ASSERT_NE(lip_top, cspace::Model::kNoContact);
   // The arc of the plan made under the old rule (plan-synth at --uncertainty-scale 1): in the wall's
   // item, from half way between its C-edges with the lip's corners to the one with its top corner.
   auto arc_from = [&](double alpha, double phi) {
