@@ -86,6 +86,9 @@ struct Truth {
   maxDepthMm @3 :Float64;
   contacts @4 :Int32;
   goalContactsHeld @5 :Bool;  # a contact goal: M touches every goal edge (io/contact_goal.h)
+  reactionFxN @6 :Float64;    # the reaction on M, noise-free: world frame, N
+  reactionFyN @7 :Float64;
+  reactionTauNmm @8 :Float64; # about M's reference point, N*mm
 }
 
 struct ServerInfo {

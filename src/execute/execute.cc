@@ -81,7 +81,7 @@ class Trial {
   void EstimateParametersAt(const std::vector<int>& contacts, const graph::Config& measured);
   std::vector<int> NextKeptContacts(int i) const;
   std::vector<int> LoadedContacts(const Motion& m, const graph::Config& c) const;
-  motion::Vec3 Command(const Motion& m, const graph::Config& c, bool untold) const;
+  motion::Vec3 Command(const Motion& m, const Motion& original, const graph::Config& c, bool untold) const;
   // The measured configuration in the nominal C-space of the motion's static object (W_j(c),
   // Estimate-parameters), or as measured without the estimate.
   graph::Config Nominal() const {
@@ -299,7 +299,7 @@ bool Trial::FollowMotion(int i) {
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
     if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
-    motion::Vec3 v = Command(*m, c, untold);
+    motion::Vec3 v = Command(*m, *original, c, untold);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
     // Nor into a contact goal, which Compute-motion seats by itself once a contact is felt.
@@ -313,22 +313,35 @@ bool Trial::FollowMotion(int i) {
   }
 }
 
-// Compute-motion's command for m at c. On a COMPLIANT free arc that met a contact the force does
-// not tell (untold), away from the arc's end (near it, M stopped there is done, and the guarded
-// move that follows expects the face it met: sliding on along the tangent took peg-in-hole's plan
-// at x1.189 off it) and where the law's translation presses against the force felt (into the face
-// met), the motion goes on as the arc was judged instead: translated along its tangent at speed,
-// without the law's pull back onto an arc that runs into the face the world holds nearer
-// (peg-in-hole's block standing 6 mm higher: the pull, across the slanted descent, cancelled the
-// slide along the top face and pressed the peg into it, inside the friction cone). A pull along or
-// off the face stays: it keeps M on its arc (without it a pocket's key drifted off a short arc
-// past the lip and met a contact the next guarded motion did not expect). The law still holds the
-// orientation: with the tangent's turn the contact's torque turned the peg 12 degrees about its
-// corner as it slid (the doubled peg-in-hole).
-motion::Vec3 Trial::Command(const Motion& m, const graph::Config& c, bool untold) const {
+// Compute-motion's command for m (following original) at c. On a COMPLIANT free arc that met a
+// contact, away from the arc's end (near it, M stopped there is done, and the guarded move that
+// follows expects the face it met: sliding on along the tangent took peg-in-hole's plan at x1.189
+// off it) and where the law's translation presses against the force felt (into the face met),
+// the motion goes on as the arc was judged instead: translated along its tangent at speed, with
+// the accommodation's press into the contact where the motion was resumed keeping it (the force
+// told it), without the law's pull back onto an arc that runs into the face the world holds
+// nearer. The pull, across the arc, has a part along the face against the slide: with the contact
+// untold, peg-in-hole's block standing 6 mm higher, it cancelled the slide along the top face and
+// pressed the peg into it, inside the friction cone; with the contact told and kept, l-peg's key
+// entering the mouth on a lip 0.72 mm nearer slid down the lip's face at 1.1 mm/s under the
+// accommodation's 5 N along the cone's edge, and stuck with the reaction 12 degrees off the face's
+// nominal normal: inside the cone (11.3 degrees) of the world's face, turned by at least 0.7 degree.
+// A pull along or off the face stays: it keeps M on its arc (without it a pocket's key drifted off
+// a short arc past the lip and met a contact the next guarded motion did not expect). The law
+// still holds the orientation: with the tangent's turn the contact's torque turned the peg 12
+// degrees about its corner as it slid (the doubled peg-in-hole).
+motion::Vec3 Trial::Command(const Motion& m, const Motion& original, const graph::Config& c, bool untold) const {
   motion::Vec3 v = motion::ComputeMotion(f_, m, c, s_.measured.force);
-  if (untold && m.kept_contacts_size() == 0 && v[0] * s_.measured.force[0] + v[1] * s_.measured.force[1] < 0 &&
-      !NearArcEnd(m, c)) {
+  const bool free_arc = original.type() == Motion::TYPE_COMPLIANT && original.kept_contacts_size() == 0;
+  const bool kept = &m != &original && m.kept_contacts_size() > 0;  // resumed on the contact met
+  if (!free_arc || !(kept || (untold && m.kept_contacts_size() == 0)) || NearArcEnd(m, c)) return v;
+  motion::Vec3 law = v;  // the law's own command, without the accommodation's press
+  if (kept) {
+    Motion bare = m;
+    bare.set_accommodation(false);
+    law = motion::ComputeMotion(f_, bare, c, s_.measured.force);
+  }
+  if (law[0] * s_.measured.force[0] + law[1] * s_.measured.force[1] < 0) {
     const motion::Vec3 along = motion::TangentMotion(f_, m, c);
     v[0] = along[0], v[1] = along[1];
   }
@@ -486,6 +499,10 @@ bool Trial::Advance(const motion::Vec3& velocity, int i) {
     p->set_real_x_mm(s_.truth.real.x), p->set_real_y_mm(s_.truth.real.y), p->set_real_phi_rad(s_.truth.real.phi_rad);
     p->set_force_n(s_.truth.contact_force_n);
     p->set_motion(i);
+    p->set_cmd_vx_mm_s(velocity[0]), p->set_cmd_vy_mm_s(velocity[1]), p->set_cmd_omega_rad_s(velocity[2]);
+    p->set_real_fx_n(s_.truth.reaction[0]), p->set_real_fy_n(s_.truth.reaction[1]);
+    p->set_real_tau_nmm(s_.truth.reaction[2]);
+    p->set_real_contacts(s_.truth.contacts);
   }
   if (s_.truth.contact_force_n > ex_.limits().max_force_n)
     return Fail(fmp::v1::TRIAL_OUTCOME_EXCESSIVE_FORCE, i, "contact force " + Num(s_.truth.contact_force_n) + " N");

@@ -514,6 +514,10 @@ Vec3 TangentMotion(const Follower& f, const Motion& m, const graph::Config& meas
   const double s = Locate(f.model(), arc, measured, f.rho(), f.LocateSamples(m));
   Vec3 v{};
   AlongTangent(f, m, arc, s, /*pressed_past_end=*/false, &v);
+  if (m.accommodation()) {
+    const Vec3 vf = AccommodationVelocity(f, m, measured, v);
+    for (int d = 0; d < 3; ++d) v[d] += vf[d];
+  }
   return {v[0], v[1], v[2] / f.rho()};
 }
 

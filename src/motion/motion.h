@@ -127,7 +127,9 @@ Vec3 ComputeMotion(const Follower& f, int motion, const graph::Config& measured,
 // The same for a motion of the executor's own (e.g. a guarded motion resumed compliant, thesis 4.4).
 Vec3 ComputeMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured, const Vec3& force);
 // The command a free arc is judged under (Arc-Evaluation): along the arc's tangent at the measured
-// configuration's place on it, at the motion's speed, without the law's pull back onto the arc.
+// configuration's place on it, at the motion's speed, without the law's pull back onto the arc;
+// with the accommodation's press into the contacts the motion keeps (thesis eq. 4.7 / 4.8), where
+// it keeps any (a free arc resumed on a contact it met).
 Vec3 TangentMotion(const Follower& f, const fmp::v1::Motion& motion, const graph::Config& measured);
 
 // The guarded press (in q: x, y mm/s, rho * phi mm/s) along the normals of the motion's expected

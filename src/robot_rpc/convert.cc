@@ -110,6 +110,9 @@ void ToWire(const sim::Truth& t, wire::Truth::Builder out) {
   out.setMaxDepthMm(t.max_depth_mm);
   out.setContacts(t.contacts);
   out.setGoalContactsHeld(t.goal_contacts_held);
+  out.setReactionFxN(t.reaction[0]);
+  out.setReactionFyN(t.reaction[1]);
+  out.setReactionTauNmm(t.reaction[2]);
 }
 
 sim::Truth FromWire(wire::Truth::Reader in) {
@@ -120,6 +123,7 @@ sim::Truth FromWire(wire::Truth::Reader in) {
   t.max_depth_mm = in.getMaxDepthMm();
   t.contacts = in.getContacts();
   t.goal_contacts_held = in.getGoalContactsHeld();
+  t.reaction = {in.getReactionFxN(), in.getReactionFyN(), in.getReactionTauNmm()};
   return t;
 }
 

@@ -95,6 +95,7 @@ Truth InProcessTrialRobot::truth() {
   const Response& r = robot_->last_advance().response;
   t.contact_force_n = std::hypot(r.reaction_q[0], r.reaction_q[1]);
   t.contact_torque_nmm = std::abs(r.reaction_q[2]) * robot_->world().rho_mm_per_rad;
+  t.reaction = {r.reaction_q[0], r.reaction_q[1], r.reaction_q[2] * robot_->world().rho_mm_per_rad};
   t.max_depth_mm = robot_->max_depth_mm();
   for (const auto& c : r.contacts)
     if (c.lambda_n > 0) ++t.contacts;

@@ -43,8 +43,11 @@ struct Truth {
   geometry::Pose real;            // real world_from_gripper
   double contact_force_n = 0;     // |reaction| in q's (x, y) part at the last command, N
   double contact_torque_nmm = 0;  // |reaction torque| at the last command, N*mm
-  double max_depth_mm = 0;        // deepest penetration so far (the simulator's bound: kPenetrationToleranceMm)
-  int contacts = 0;               // contacts loaded at the last command
+  // The reaction on M at the last command, noise-free: force in the world frame (N) and torque
+  // about M's reference point (N*mm, counter-clockwise positive).
+  std::array<double, 3> reaction{};
+  double max_depth_mm = 0;  // deepest penetration so far (the simulator's bound: kPenetrationToleranceMm)
+  int contacts = 0;         // contacts loaded at the last command
   // A contact goal (task.goal_in_contact): M touches every static edge M at the nominal goal
   // touches, in this world's geometry, to io::kGoalEdgeTouchMm (io/contact_goal.h): the success
   // criterion of a contact goal. False for a free goal.
