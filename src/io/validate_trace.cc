@@ -23,6 +23,9 @@ namespace {
 // exceeds its limit (at most kMaxForceN), and one period's penetration times the simulator's
 // stiffness stays far below this.
 constexpr double kMaxRecordedForceN = 1e9;
+// The fastest command a trace may record (mm/s, and rad/s for the turn): the law's speed plus
+// presses of recorded forces under the least damping a task may declare.
+constexpr double kMaxRecordedSpeed = kMaxRecordedForceN / kMinDampingNsPerMm;
 // The longest time a trace may record, s: a trial's period budget (far below 1e9 periods) times
 // the longest control period.
 constexpr double kMaxRecordedTimeS = 1e10;
@@ -70,6 +73,14 @@ void ValidateSample(const fmp::v1::TraceSample& s, const std::string& at, int mo
   CheckForce(path, at, "fy_n", s.fy_n());
   CheckForce(path, at, "tau_nmm", s.tau_nmm(), kMaxRecordedForceN * kMaxCoordinateMm, " N*mm");  // at most that far
   CheckForce(path, at, "force_n", s.force_n());
+  CheckForce(path, at, "real_fx_n", s.real_fx_n());
+  CheckForce(path, at, "real_fy_n", s.real_fy_n());
+  CheckForce(path, at, "real_tau_nmm", s.real_tau_nmm(), kMaxRecordedForceN * kMaxCoordinateMm, " N*mm");
+  CheckForce(path, at, "cmd_vx_mm_s", s.cmd_vx_mm_s(), kMaxRecordedSpeed, " mm/s");
+  CheckForce(path, at, "cmd_vy_mm_s", s.cmd_vy_mm_s(), kMaxRecordedSpeed, " mm/s");
+  CheckForce(path, at, "cmd_omega_rad_s", s.cmd_omega_rad_s(), kMaxRecordedSpeed, " rad/s");
+  if (s.real_contacts() < 0)
+    Violation(path, at, "real_contacts is " + std::to_string(s.real_contacts()) + ", not >= 0");
 }
 
 void ValidateSeries(const fmp::v1::TrialSeries& series, int k, int first, int trials, int motions,
