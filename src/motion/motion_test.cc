@@ -512,6 +512,24 @@ TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
   // Past the arc's end, the resumed motion presses without turning.
   const Vec3 v = ComputeMotion(f, resumed, {0.5, -10.2, -0.002}, force);
   EXPECT_EQ(v[2], 0) << "turned along the tangent past the arc's end";
+
+  // The command the resumed motion is judged under (TangentMotion): the arc's tangent at speed (in
+  // q), and the accommodation's press into the kept wall along its friction cone's edge tilted down
+  // the slide (thesis eq. 4.7: -B^-1 f_d e, e = N + mu T the reaction cone's edge least along the
+  // motion). From the wall's own geometry: its reaction on M is (-1, 0), the cone's edges
+  // (-1, +-mu), and the one least along a descent is (-1, mu): the press is (f_d / b_x, -mu f_d / b_y).
+  const graph::Config on_wall{0.5, -5, 0};
+  const Vec3 along = TangentMotion(f, planned, on_wall);
+  const Vec3 pressed = TangentMotion(f, resumed, on_wall);
+  const double rho = f.rho();
+  EXPECT_NEAR(std::sqrt(along[0] * along[0] + along[1] * along[1] + rho * rho * along[2] * along[2]),
+              planned.speed_mm_s(), 1e-9)
+      << "not at speed";
+  EXPECT_LT(along[1], 0) << "the descent's tangent goes down";
+  const double mu = s.commands.mu(), fd = resumed.desired_force_n();
+  ASSERT_EQ(s.commands.damping_size(), 3);
+  EXPECT_NEAR(pressed[0] - along[0], fd / s.commands.damping(0), 1e-9);
+  EXPECT_NEAR(pressed[1] - along[1], -mu * fd / s.commands.damping(1), 1e-9);
 }
 
 }  // namespace
