@@ -340,18 +340,25 @@ bool GoalOnOneFace(const Follower& f, const Motion& m, const graph::Config& meas
 }
 
 Vec3 PressVelocity(const Follower& f, const Motion& m, const graph::Config& measured) {
-  std::vector<std::pair<cspace::Vec2, Vec3>> faces;  // (normal, sum of unit generalized normals)
+  // Which contacts lie on one face is the goal situation's: their normals are compared at the arc's
+  // end, not at the measured configuration. Compared there, a part seated 0.55 to 0.6 degrees
+  // tilted (shape errors) had its edge flush on the floor counted as one face and as two in
+  // alternate periods (kFlushNormalRad = 0.57 degrees): the press doubled and halved, the part
+  // rocked, and the motion into its contact goal never stopped.
+  const graph::Config end = graph::AtArc(f.model(), ArcOf(m), 1);
+  std::vector<std::pair<cspace::Vec2, Vec3>> faces;  // (normal at the end, sum of unit generalized normals)
   for (const auto& ec : m.tcf().expected_contacts()) {
     bool is_kept = false;
     for (const auto& kc : m.kept_contacts()) is_kept |= kc.contact() == ec.contact();
     if (is_kept) continue;
-    auto frame =
-        uncertainty::FrameOf(f.model().contacts()[ec.contact()], {measured.x, measured.y}, measured.phi, f.rho());
+    const cspace::ContactDef& contact = f.model().contacts()[ec.contact()];
+    auto frame = uncertainty::FrameOf(contact, {measured.x, measured.y}, measured.phi, f.rho());
+    const cspace::Vec2 at_end = uncertainty::FrameOf(contact, {end.x, end.y}, end.phi, f.rho()).normal;
     const double norm = std::sqrt(Dot(frame.N, frame.N));
     auto face = std::find_if(faces.begin(), faces.end(), [&](const auto& fc) {
-      return geometry::Dot(fc.first, frame.normal) >= std::cos(kFlushNormalRad);
+      return geometry::Dot(fc.first, at_end) >= std::cos(kFlushNormalRad);
     });
-    if (face == faces.end()) face = faces.insert(faces.end(), {frame.normal, Vec3{}});
+    if (face == faces.end()) face = faces.insert(faces.end(), {at_end, Vec3{}});
     for (int d = 0; d < 3; ++d) face->second[d] += frame.N[d] / norm;
   }
   Vec3 v{};

@@ -532,5 +532,39 @@ TEST(Commands, AGuardedDescentResumedOnAWallEndsOnTheFloorWithTheWallPressed) {
   EXPECT_NEAR(pressed[1] - along[1], -mu * fd / s.commands.damping(1), 1e-9);
 }
 
+// The guarded press (PressVelocity) does not jump as the measured orientation changes by a
+// hundredth of a degree: which expected contacts lie on one face (pressed together with f_d) is
+// the goal situation's. Over every guarded motion of the samples' plans, at the arc's end turned
+// by -1 to 1 degree in steps of 0.01 degree, consecutive presses differ by at most 2 % of f_d / b.
+// Grouped by the normals at the measured configuration, an edge flush at the end split into two
+// faces where its tilt passed kFlushNormalRad (0.57 degrees), and the press doubled (a generated
+// step task's part rocked at its seat, the press doubling and halving in alternate periods).
+TEST(Commands, TheGuardedPressIsContinuousInTheMeasuredOrientation) {
+  int guarded = 0, flush = 0;
+  for (const char* name : {"peg-in-hole", "chamfered-peg-in-hole", "block-in-corner", "l-peg"}) {
+    Sample s(name, 1);
+    Follower f(s.commands, name);
+    for (const auto& m : s.commands.motions()) {
+      if (m.tcf().expected_contacts_size() == 0) continue;
+      ++guarded;
+      const graph::Config end = graph::AtArc(f.model(), ArcOf(m), 1);
+      const double unit = m.desired_force_n() / s.commands.damping(0);
+      double largest = 0;
+      Vec3 before{};
+      for (int k = -100; k <= 100; ++k) {
+        const graph::Config c{end.x, end.y, end.phi + k * 0.01 * M_PI / 180};
+        const Vec3 v = PressVelocity(f, m, c);
+        if (k > -100) largest = std::max(largest, std::hypot(v[0] - before[0], v[1] - before[1]));
+        before = v;
+      }
+      EXPECT_LE(largest, 0.02 * unit) << name << " motion " << m.plan_arc() << ": the press jumps by " << largest
+                                      << " mm/s between orientations 0.01 degree apart";
+      if (m.tcf().expected_contacts_size() >= 2) ++flush;
+    }
+  }
+  EXPECT_GT(guarded, 4);
+  EXPECT_GT(flush, 0);
+}
+
 }  // namespace
 }  // namespace fmp::motion
