@@ -822,6 +822,47 @@ TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
   EXPECT_NE(moving.summary.detail().find("not at rest"), std::string::npos) << moving.summary.detail();
 }
 
+// A part flipping between two poses in alternate periods at its seat has stopped (Trial::Flipping):
+// a robot whose measured x alternates by 0.02 mm from one period to the next (more than the stop's
+// tolerance over its window, 0.008 mm; a path of 0.5 mm over the jam window, more than its 0.04 mm)
+// seats the block in its corner, the motion into the goal ended by TCF once the flip has lasted
+// kFlipPeriods. Compared period by period the flip is motion: without the rule the motion never
+// stops and runs out of its budget.
+class FlippingRobot : public sim::TrialRobot {
+ public:
+  FlippingRobot(std::unique_ptr<sim::TrialRobot> robot, double flip_mm) : robot_(std::move(robot)), flip_mm_(flip_mm) {}
+  double period_s() const override { return robot_->period_s(); }
+  sim::Measured Read() override {
+    sim::Measured m = robot_->Read();
+    if (reads_++ % 2) m.config[0] += flip_mm_;
+    return m;
+  }
+  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
+    reads_ = 0;
+    return robot_->Reset(spec);
+  }
+  sim::Truth truth() override { return robot_->truth(); }
+
+ private:
+  std::unique_ptr<sim::TrialRobot> robot_;
+  double flip_mm_;
+  long reads_ = 0;
+};
+
+TEST(Execute, APartFlippingAtItsSeatHasStopped) {
+  Sample s("block-in-corner", 1);
+  Executor ex(s.commands, "block-in-corner", Options{});
+  const geometry::Pose statics{0.2, -0.3, 0.01}, grip{0.1, 0.1, 0.002}, sensing{0.03, -0.02, 0.0005};
+  ASSERT_EQ(RunTrials(ex, RigidWorld(s.task, statics, grip, sensing, 0.3), 1, 1, 1, 0)[0].summary.outcome(),
+            fmp::v1::TRIAL_OUTCOME_SUCCESS);
+  RobotFactory flipping = [&] {
+    return std::make_unique<FlippingRobot>(RigidWorld(s.task, statics, grip, sensing, 0.3)(), 0.02);
+  };
+  const auto flipped = RunTrials(ex, flipping, 1, 1, 1, 0)[0];
+  EXPECT_EQ(flipped.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << flipped.summary.detail();
+}
+
 // The nominal world with the static objects moved by (dx, dy) mm (the goal with them).
 RobotFactory Moved(const io::TaskModel& task, double dx, double dy) {
   sim::World w = sim::NominalWorld(task);
