@@ -753,34 +753,46 @@ TEST(Execute, TheMotionIntoAContactGoalEndsWithMSeated) {
   EXPECT_LT(std::abs(end.phi_rad() - goal.phi_rad), 1e-4);
 }
 
+// A robot that passes every call on to another (its one-period Step as Command, Read and truth, the
+// TrialRobot default): what a test robot changes, it overrides.
+class ForwardingRobot : public sim::TrialRobot {
+ public:
+  explicit ForwardingRobot(std::unique_ptr<sim::TrialRobot> robot) : robot_(std::move(robot)) {}
+  double period_s() const override { return robot_->period_s(); }
+  sim::Measured Read() override { return robot_->Read(); }
+  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
+  sim::TrialWorld Reset(const sim::TrialSpec& spec) override { return robot_->Reset(spec); }
+  sim::Truth truth() override { return robot_->truth(); }
+
+ private:
+  std::unique_ptr<sim::TrialRobot> robot_;
+};
+
 // Touching is not seated (DESIGN.md section 6): a contact goal is achieved with M at rest, touching
 // every goal edge, and within the goal tolerance of the world's goal. The block ends seated in the
 // corner of a rigid world whose stated goal lies 0.5 mm beside that corner (the world's goal moved by
 // hand): touching both edges, but not a success (it was, judged by the edges alone). And a robot
 // whose truth has the block still drifting 0.01 mm a period when the motion ends (a part still
 // moving on its way): not at rest, not a success.
-class DriftingRobot : public sim::TrialRobot {
+class DriftingRobot : public ForwardingRobot {
  public:
   DriftingRobot(std::unique_ptr<sim::TrialRobot> robot, double drift_mm)
-      : robot_(std::move(robot)), drift_mm_(drift_mm) {}
-  double period_s() const override { return robot_->period_s(); }
-  sim::Measured Read() override { return robot_->Read(); }
+      : ForwardingRobot(std::move(robot)), drift_mm_(drift_mm) {}
   void Command(const sim::PeriodCommand& c) override {
-    robot_->Command(c);
+    ForwardingRobot::Command(c);
     ++commands_;
   }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     commands_ = 0;
-    return robot_->Reset(spec);
+    return ForwardingRobot::Reset(spec);
   }
   sim::Truth truth() override {
-    sim::Truth t = robot_->truth();
+    sim::Truth t = ForwardingRobot::truth();
     t.real.x += drift_mm_ * commands_;
     return t;
   }
 
  private:
-  std::unique_ptr<sim::TrialRobot> robot_;
   double drift_mm_;
   int commands_ = 0;
 };
@@ -828,24 +840,21 @@ TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
 // seats the block in its corner, the motion into the goal ended by TCF once the flip has lasted
 // kFlipPeriods. Compared period by period the flip is motion: without the rule the motion never
 // stops and runs out of its budget.
-class FlippingRobot : public sim::TrialRobot {
+class FlippingRobot : public ForwardingRobot {
  public:
-  FlippingRobot(std::unique_ptr<sim::TrialRobot> robot, double flip_mm) : robot_(std::move(robot)), flip_mm_(flip_mm) {}
-  double period_s() const override { return robot_->period_s(); }
+  FlippingRobot(std::unique_ptr<sim::TrialRobot> robot, double flip_mm)
+      : ForwardingRobot(std::move(robot)), flip_mm_(flip_mm) {}
   sim::Measured Read() override {
-    sim::Measured m = robot_->Read();
+    sim::Measured m = ForwardingRobot::Read();
     if (reads_++ % 2) m.config[0] += flip_mm_;
     return m;
   }
-  void Command(const sim::PeriodCommand& c) override { robot_->Command(c); }
   sim::TrialWorld Reset(const sim::TrialSpec& spec) override {
     reads_ = 0;
-    return robot_->Reset(spec);
+    return ForwardingRobot::Reset(spec);
   }
-  sim::Truth truth() override { return robot_->truth(); }
 
  private:
-  std::unique_ptr<sim::TrialRobot> robot_;
   double flip_mm_;
   long reads_ = 0;
 };
