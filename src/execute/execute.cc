@@ -298,7 +298,11 @@ bool Trial::FollowMotion(int i) {
     if (untold) t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
-    if (k >= budget) return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    // Into a contact goal with its contacts' force felt, M still seating (not stopped: above), up to
+    // its seat budget.
+    const bool seating = IntoContactGoal(i) && Magnitude(s_.measured.force) >= m->tcf().min_force_n();
+    if (k >= (seating ? SeatBudget(budget) : budget))
+      return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
     motion::Vec3 v = Command(*m, *original, c, untold);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).

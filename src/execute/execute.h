@@ -26,6 +26,12 @@ namespace fmp::execute {
 // (a guarded motion's press at the arc's end, a comply resumption, the first periods' correction).
 constexpr double kBudgetFactor = 3.0;
 constexpr int kSlackPeriods = 100;
+// The motion into a contact goal that is still seating when its budget runs out (its contacts'
+// force felt, M not stopped: execute's loop ends a stopped one) goes on up to this many times its
+// budget. The seat's last turn is the press's torque on the damper, not the commanded speed: a
+// block pressed into a corner the world turned by 4.3 degrees turns into it at 1.3 degrees per
+// second, pressed with f_d per face, and took 180 periods where its budget held 170.
+constexpr double kSeatBudgetFactor = 2.0;
 // Jammed: in contact (a loaded contact in the truth) in each of the last kJamPeriods periods while
 // the measured configuration travelled (the path, period by period) less than kJamFraction of the
 // distance the velocity law asks for in that time (speed * T * kJamPeriods, in q). A twentieth of

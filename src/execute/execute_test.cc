@@ -438,16 +438,21 @@ TEST(Limits, PeriodBudgetIsCheckedAndSaturates) {
   EXPECT_EQ(PositionSteps(200, 1e-300, 0.032), INT_MAX);
 }
 
-// The run's bound is the sum of its motions' budgets (each plus the period that finds it spent) and
-// the goal's rest periods, times the trials, computed from the commands' own arc lengths; a run beyond --max-periods or
+// The run's bound is the sum of its motions' budgets (each plus the period that finds it spent; the
+// motion into a contact goal its seat budget, kSeatBudgetFactor times its own) and the goal's rest
+// periods, times the trials, computed from the commands' own arc lengths; a run beyond --max-periods or
 // --max-trace-mb is refused naming the option, one within runs.
 TEST(Limits, ARunBeyondItsBudgetIsRefusedBeforeItStarts) {
   Sample s("peg-in-hole", 1);
   Executor ex(s.commands, "c.pb", Options{});
+  ASSERT_TRUE(ex.follower().task().goal_in_contact);  // the peg seated on the hole's floor
   double periods = 0;
-  for (const auto& m : s.commands.motions()) {
+  for (int i = 0; i < s.commands.motions_size(); ++i) {
+    const auto& m = s.commands.motions(i);
     const double length = ex.follower().ArcLength(m), v = m.speed_mm_s(), T = s.commands.control_period_s();
-    periods += std::max(PeriodBudget(length, v, T), PositionSteps(length, v, T) + kSlackPeriods) + 1;
+    int budget = PeriodBudget(length, v, T);
+    if (i + 1 == s.commands.motions_size()) budget = int(kSeatBudgetFactor * budget);
+    periods += std::max(budget, PositionSteps(length, v, T) + kSlackPeriods) + 1;
   }
   periods += kGoalStopPeriods;  // M comes to rest at a contact goal (counted whatever the goal)
   EXPECT_DOUBLE_EQ(BoundTrial(ex).periods, periods);

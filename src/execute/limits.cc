@@ -43,6 +43,8 @@ int PeriodBudget(double length_mm, double speed_mm_s, double period_s) {
   return budget > INT_MAX - kSlackPeriods ? INT_MAX : budget + kSlackPeriods;
 }
 
+int SeatBudget(int budget) { return Saturated(kSeatBudgetFactor * budget); }
+
 int PositionSteps(double length_mm, double speed_mm_s, double period_s) {
   return std::max(1, Saturated(std::ceil(length_mm / (speed_mm_s * period_s))));
 }
@@ -55,12 +57,15 @@ TrialBound BoundTrial(const Executor& executor) {
     const auto& m = f.commands().motions(i);
     // Each motion runs at most its budget (the position baseline: its steps plus the slack) plus the
     // period that finds it spent.
+    // The motion into a contact goal: its seat budget.
     const double length = f.ArcLength(m), period = f.commands().control_period_s();
-    const double budget = std::max(double(PeriodBudget(length, m.speed_mm_s(), period)),
+    const int plan_budget = PeriodBudget(length, m.speed_mm_s(), period);
+    const bool seat = f.task().goal_in_contact && i + 1 == f.commands().motions_size();
+    const double budget = std::max(double(seat ? SeatBudget(plan_budget) : plan_budget),
                                    double(PositionSteps(length, m.speed_mm_s(), period)) + kSlackPeriods) +
                           1;
     b.periods += budget;
-    if (budget > longest) longest = budget, b.longest_motion = i;
+    if (budget > longest) longest = budget, b.longest_motion = i, b.longest_seats = seat;
   }
   // At a contact goal the robot then holds still while M comes to rest.
   b.periods += kGoalStopPeriods;
@@ -73,7 +78,8 @@ void CheckRun(const Executor& executor, const std::string& path, int trials, int
   const auto& f = executor.follower();
   const auto& m = f.commands().motions(b.longest_motion);
   const std::string longest = "motion " + std::to_string(b.longest_motion) + ": " + Short(f.ArcLength(m)) + " mm at " +
-                              Short(m.speed_mm_s()) + " mm/s, period " + Short(f.commands().control_period_s()) + " s";
+                              Short(m.speed_mm_s()) + " mm/s, period " + Short(f.commands().control_period_s()) + " s" +
+                              (b.longest_seats ? ", seating into the contact goal" : "");
   const double periods = double(trials) * b.periods;
   if (max_periods > 0 && periods > max_periods)
     throw Error(ExitCode::kDataError, path,

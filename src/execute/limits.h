@@ -1,9 +1,9 @@
 // What an execute run may take, decided before any trial starts (docs/EXECUTION.md "Budgets"): a
 // trial runs each motion for at most its period budget (kBudgetFactor times its arc's length over
-// speed and period, plus kSlackPeriods), so a run of N trials takes at most N times the sum of its
-// motions' budgets; the time series of the first K trials hold at most K times that many samples,
-// in memory and in the trace. execute refuses (kDataError, naming the option to change) a run
-// beyond --max-periods or --max-trace-mb, and an option beyond its range.
+// speed and period, plus kSlackPeriods; the motion into a contact goal, seating, kSeatBudgetFactor
+// times that), so a run of N trials takes at most N times the sum of its motions' budgets; the time series of the first
+// K trials hold at most K times that many samples, in memory and in the trace. execute refuses (kDataError, naming the
+// option to change) a run beyond --max-periods or --max-trace-mb, and an option beyond its range.
 #pragma once
 
 #include <string>
@@ -27,14 +27,18 @@ constexpr double kSummaryBytes = 1024;
 // conversion to int checked: saturated at the largest int (a run with such a motion is refused by
 // CheckRun long before).
 int PeriodBudget(double length_mm, double speed_mm_s, double period_s);
+// The budget of the motion into a contact goal while it seats (kSeatBudgetFactor times its period
+// budget), saturated.
+int SeatBudget(int budget);
 // The position baseline's steps of a motion, ceil(length / (speed period)) at least 1, saturated.
 int PositionSteps(double length_mm, double speed_mm_s, double period_s);
 
 // The largest number of control periods one trial of the executor's commands can take, and the
-// motion with the largest budget.
+// motion with the largest budget (whether that is its seat budget: the motion into a contact goal).
 struct TrialBound {
   double periods = 0;
   int longest_motion = 0;
+  bool longest_seats = false;
 };
 TrialBound BoundTrial(const Executor& executor);
 
