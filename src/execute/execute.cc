@@ -91,6 +91,10 @@ class Trial {
   // The static object of a motion's contacts (kept, expected, goal, start), or the goal's object.
   int MotionObject(const Motion& m) const;
   bool Fail(TrialOutcome outcome, int motion, const std::string& detail);
+  // Motion i timed out in period k.
+  bool TimedOut(int i, int k) {
+    return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+  }
   TrialResult RobotFailed(const Error& e);
   TrialResult Finish();
   bool Jammed(int i);
@@ -126,6 +130,13 @@ class Trial {
   // Over the last kBlockedPeriods periods at most kMinBlockedAskMm (q) was commanded in all: the
   // law's pull and the accommodation's press cancel.
   bool Idle() const;
+  // Motion i (following m) has spent its budget in period k: the motion into a contact goal with its
+  // contacts' force felt, M still seating (not stopped: FollowMotion ends a stopped one), its seat
+  // budget.
+  bool OverBudget(int i, int k, int budget, const Motion& m) const {
+    const bool seating = IntoContactGoal(i) && Magnitude(s_.measured.force) >= m.tcf().min_force_n();
+    return k >= (seating ? SeatBudget(budget) : budget);
+  }
   bool LeftWorkspace() const;
   void Judge();
   int Budget(const Motion& m) const {
@@ -298,11 +309,7 @@ bool Trial::FollowMotion(int i) {
     if (untold) t.verdict = V::kContinue;
     if (t.verdict == V::kUnexpectedContact) return Fail(fmp::v1::TRIAL_OUTCOME_UNEXPECTED_CONTACT, i, t.name);
     if (DoneWithoutProgress(i, k, *m, *original, c)) return true;
-    // Into a contact goal with its contacts' force felt, M still seating (not stopped: above), up to
-    // its seat budget.
-    const bool seating = IntoContactGoal(i) && Magnitude(s_.measured.force) >= m->tcf().min_force_n();
-    if (k >= (seating ? SeatBudget(budget) : budget))
-      return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    if (OverBudget(i, k, budget, *m)) return TimedOut(i, k);
     motion::Vec3 v = Command(*m, *original, c, untold);
     // Stalled short of the arc's end (at the end Compute-motion presses on by itself: pressed twice,
     // the motion into block-in-corner's corner reached 3.6 f_d while it waited for M to rest).
@@ -476,8 +483,7 @@ bool Trial::FollowPositionPath(int i) {
     if (k >= steps && std::hypot(c.x - g.x(), c.y - g.y()) <= m.tcc().radius_mm() &&
         std::abs(c.phi - g.phi_rad()) <= m.tcc().half_height_rad())
       return true;
-    if (k - kSlackPeriods >= steps)
-      return Fail(fmp::v1::TRIAL_OUTCOME_TIMEOUT, i, "after " + std::to_string(k) + " periods");
+    if (k - kSlackPeriods >= steps) return TimedOut(i, k);
     const graph::Config p = graph::AtArc(f_.model(), arc, std::min(1.0, double(k + 1) / steps));
     if (!Advance({(p.x - c.x) / T, (p.y - c.y) / T, (p.phi - c.phi) / T}, i)) return false;
   }
