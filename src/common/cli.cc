@@ -73,7 +73,7 @@ std::vector<OptionSpec> StandardOptions(const ToolSpec& spec) {
       {"help", 'h', "", "print this help and exit", ""},
       {"version", 0, "", "print the version and exit", ""},
       {"verbose", 'v', "", "print more about what is done, on stderr", ""},
-      {"quiet", 0, "", "print nothing but errors and warnings", ""},
+      {"quiet", 0, "", "print nothing but errors, warnings and the answer asked for (a report or query on stdout)", ""},
       {"list-inputs", 0, "", "print the input files one per line and exit", ""},
   };
   if (spec.has_output) std_opts.push_back({"output", 'o', "FILE", "write the result to FILE ('-': stdout)", "-"});
