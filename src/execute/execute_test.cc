@@ -802,16 +802,23 @@ class DriftingRobot : public ForwardingRobot {
   int commands_ = 0;
 };
 
+// A rigid world of block-in-corner in which its plan seats the block (the statics, the grip and the
+// sensing offset moved, mu 0.3).
+const geometry::Pose kCornerStatics{0.2, -0.3, 0.01}, kCornerGrip{0.1, 0.1, 0.002}, kCornerSensing{0.03, -0.02, 0.0005};
+constexpr double kCornerMu = 0.3;
+RobotFactory SeatingCornerWorld(const io::TaskModel& task) {
+  return RigidWorld(task, kCornerStatics, kCornerGrip, kCornerSensing, kCornerMu);
+}
+
 TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
   Sample s("block-in-corner", 1);
   Executor ex(s.commands, "block-in-corner", Options{});
-  const geometry::Pose statics{0.2, -0.3, 0.01}, grip{0.1, 0.1, 0.002}, sensing{0.03, -0.02, 0.0005};
-  auto seated = RunTrials(ex, RigidWorld(s.task, statics, grip, sensing, 0.3), 1, 1, 1, 0)[0];
+  auto seated = RunTrials(ex, SeatingCornerWorld(s.task), 1, 1, 1, 0)[0];
   ASSERT_EQ(seated.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << seated.summary.detail();
   // The same world with its goal stated 0.5 mm beside the corner.
   sim::World w = sim::NominalWorld(s.task);
   {
-    auto robot = RigidWorld(s.task, statics, grip, sensing, 0.3)();
+    auto robot = SeatingCornerWorld(s.task)();
     sim::TrialSpec spec;
     spec.real_start = s.task.initial;
     w.goal = robot->Reset(spec).goal;
@@ -819,10 +826,10 @@ TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
   const std::vector<io::TaskEdge> edges = io::GoalEdges(s.task);
   RobotFactory beside = [&] {
     sim::World moved = sim::NominalWorld(s.task);
-    for (auto& ring : moved.statics) ring = geometry::Place(statics, ring);
-    moved.manipulated = geometry::Place(grip, s.task.manipulated.ring);
-    moved.sensing_offset = sensing;
-    moved.mu = 0.3;
+    for (auto& ring : moved.statics) ring = geometry::Place(kCornerStatics, ring);
+    moved.manipulated = geometry::Place(kCornerGrip, s.task.manipulated.ring);
+    moved.sensing_offset = kCornerSensing;
+    moved.mu = kCornerMu;
     moved.goal = {w.goal.x + 0.5, w.goal.y, w.goal.phi_rad};
     return std::make_unique<WorldRobot>(moved, edges);
   };
@@ -831,9 +838,7 @@ TEST(Execute, AContactGoalIsAchievedSeatedAtRestWithinTheTolerance) {
   EXPECT_NE(off.summary.detail().find("touching every goal edge, but"), std::string::npos) << off.summary.detail();
   EXPECT_NEAR(off.summary.goal_error_mm(), 0.5, 1e-3);
   // Still moving when the motion ends: not at rest.
-  RobotFactory drifting = [&] {
-    return std::make_unique<DriftingRobot>(RigidWorld(s.task, statics, grip, sensing, 0.3)(), 0.01);
-  };
+  RobotFactory drifting = [&] { return std::make_unique<DriftingRobot>(SeatingCornerWorld(s.task)(), 0.01); };
   auto moving = RunTrials(ex, drifting, 1, 1, 1, 0)[0];
   EXPECT_EQ(moving.summary.outcome(), fmp::v1::TRIAL_OUTCOME_OFF_GOAL) << moving.summary.detail();
   EXPECT_NE(moving.summary.detail().find("not at rest"), std::string::npos) << moving.summary.detail();
@@ -867,12 +872,8 @@ class FlippingRobot : public ForwardingRobot {
 TEST(Execute, APartFlippingAtItsSeatHasStopped) {
   Sample s("block-in-corner", 1);
   Executor ex(s.commands, "block-in-corner", Options{});
-  const geometry::Pose statics{0.2, -0.3, 0.01}, grip{0.1, 0.1, 0.002}, sensing{0.03, -0.02, 0.0005};
-  ASSERT_EQ(RunTrials(ex, RigidWorld(s.task, statics, grip, sensing, 0.3), 1, 1, 1, 0)[0].summary.outcome(),
-            fmp::v1::TRIAL_OUTCOME_SUCCESS);
-  RobotFactory flipping = [&] {
-    return std::make_unique<FlippingRobot>(RigidWorld(s.task, statics, grip, sensing, 0.3)(), 0.02);
-  };
+  ASSERT_EQ(RunTrials(ex, SeatingCornerWorld(s.task), 1, 1, 1, 0)[0].summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS);
+  RobotFactory flipping = [&] { return std::make_unique<FlippingRobot>(SeatingCornerWorld(s.task)(), 0.02); };
   const auto flipped = RunTrials(ex, flipping, 1, 1, 1, 0)[0];
   EXPECT_EQ(flipped.summary.outcome(), fmp::v1::TRIAL_OUTCOME_SUCCESS) << flipped.summary.detail();
 }
