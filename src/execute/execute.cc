@@ -117,7 +117,9 @@ class Trial {
     return Still(configs, m, kFlipPeriods, 2);
   }
   // Motion i is the last one and the task's goal is a contact.
-  bool IntoContactGoal(int i) const { return f_.task().goal_in_contact && i + 1 == f_.commands().motions_size(); }
+  bool IntoContactGoal(int i) const { return execute::IntoContactGoal(f_, i); }
+  // A contact's force felt: the measured force (in q) at least m's TCF minimum.
+  bool Felt(const Motion& m) const { return Magnitude(s_.measured.force) >= m.tcf().min_force_n(); }
   bool InContactDomain(const Motion& m, const graph::Config& c) const;
   // Within the contact domain of the motion's arc end: its TCC cylinder widened by the worlds'
   // deviations (eps_pr + eps_s + eps_m, scaled), the orientation also by that radius over rho.
@@ -134,7 +136,7 @@ class Trial {
   // contacts' force felt, M still seating (not stopped: FollowMotion ends a stopped one), its seat
   // budget.
   bool OverBudget(int i, int k, int budget, const Motion& m) const {
-    const bool seating = IntoContactGoal(i) && Magnitude(s_.measured.force) >= m.tcf().min_force_n();
+    const bool seating = IntoContactGoal(i) && Felt(m);
     return k >= (seating ? SeatBudget(budget) : budget);
   }
   bool LeftWorkspace() const;
@@ -258,7 +260,7 @@ bool Trial::FollowMotion(int i) {
     if (original->until_support_lost() && SupportLost(i, *original, &supported, &last_supported)) return true;
     // A motion resumed on a contact met on its way goes back to its own law once the contact is
     // lost (no force felt): its arc leads away from the face.
-    if (m != original && Magnitude(s_.measured.force) < m->tcf().min_force_n()) m = original;
+    if (m != original && !Felt(*m)) m = original;
     motion::Termination t = motion::Terminate(f_, *m, c, s_.measured.force);
     using V = motion::Termination::Verdict;
     // The motion into a contact goal ends when M has stopped with the force in the goal's domain:
@@ -273,8 +275,7 @@ bool Trial::FollowMotion(int i) {
     // whose alter mode integrates the command (a peg seated 0.35 degrees turned, outside the goal's
     // domain by more than eps_f = 0.05 N, was pressed from 8 to 20.7 N in six periods, before the
     // jam window could end the motion).
-    if (t.verdict == V::kContinue && IntoContactGoal(i) && Magnitude(s_.measured.force) >= m->tcf().min_force_n() &&
-        Stopped(recent_, *m)) {
+    if (t.verdict == V::kContinue && IntoContactGoal(i) && Felt(*m) && Stopped(recent_, *m)) {
       blocked_ = true;
       return true;
     }
@@ -364,7 +365,7 @@ motion::Vec3 Trial::Command(const Motion& m, const Motion& original, const graph
 // where it was last felt lies where the next motion's contacts take over (Estimate-parameters).
 // supported, last_supported: whether and where motion i's (m's) support was felt so far in it.
 bool Trial::SupportLost(int i, const Motion& m, bool* supported, graph::Config* last_supported) {
-  const bool felt = Magnitude(s_.measured.force) >= m.tcf().min_force_n();
+  const bool felt = Felt(m);
   if (felt) *supported = true, *last_supported = s_.config();
   if (*supported && !felt) {
     // Where the support was last felt, M stood on its face and at the next one's: both hold.
@@ -458,8 +459,7 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
     return false;
   if (!NearArcEnd(m, c)) return false;
   const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
-  const double magnitude = std::sqrt(fq[0] * fq[0] + fq[1] * fq[1] + fq[2] * fq[2]);
-  if (magnitude < m.tcf().min_force_n()) return false;
+  if (!Felt(m)) return false;
   std::vector<int> goal;
   for (const auto& w : m.tcc().goal_contacts()) goal.push_back(w.contact());
   if (goal.empty()) return true;  // a contact arc ending in free space, stopped at its real end
@@ -681,6 +681,10 @@ void Trial::Judge() {
 }
 
 }  // namespace
+
+bool IntoContactGoal(const motion::Follower& f, int i) {
+  return f.task().goal_in_contact && i + 1 == f.commands().motions_size();
+}
 
 const char* ModeName(Mode mode) {
   switch (mode) {

@@ -83,6 +83,10 @@ enum class Mode {
 };
 const char* ModeName(Mode mode);
 
+// Motion i of the follower's commands is the motion into a contact goal: the last one, the task's
+// goal a contact.
+bool IntoContactGoal(const motion::Follower& f, int i);
+
 struct Options {
   Mode mode = Mode::kPlan;
   bool estimate = true;           // Estimate-parameters (--no-estimate: off)

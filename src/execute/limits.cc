@@ -60,7 +60,7 @@ TrialBound BoundTrial(const Executor& executor) {
     // The motion into a contact goal: its seat budget.
     const double length = f.ArcLength(m), period = f.commands().control_period_s();
     const int plan_budget = PeriodBudget(length, m.speed_mm_s(), period);
-    const bool seat = f.task().goal_in_contact && i + 1 == f.commands().motions_size();
+    const bool seat = IntoContactGoal(f, i);
     const double budget = std::max(double(seat ? SeatBudget(plan_budget) : plan_budget),
                                    double(PositionSteps(length, m.speed_mm_s(), period)) + kSlackPeriods) +
                           1;
