@@ -9,7 +9,8 @@
 #   make study    the study (pipelines/Snakefile, docs/STUDIES.md): every sample's plan run in 1,000 sampled
 #                 worlds against the baselines, the tolerance margins and design sweeps, their tables
 #                 and plots written into docs/; cached by Snakemake (a second run does nothing)
-#   make guarantees  every FREE or GUARANTEED plan of 50 generated tasks (x1, x0.1) and of the samples
+#   make guarantees  every FREE or GUARANTEED plan of 50 generated tasks and 20 of the placement
+#                 declaration (x1, x0.1) and of the samples
 #                 (x1, x0.1, x0.01) in 1,000 worlds of each kind, with the position baseline (before a merge)
 #   make bench    build and run the benchmarks (installs the benchmark peers, OMPL); the default
 #                 setting takes well under 15 min on 2 cores; BENCH_FULL=1 the long setting of
@@ -91,12 +92,16 @@ study: build
 	@snakemake -s pipelines/Snakefile --cores $(JOBS) --config bin=$(BUILD)/bin out=$(OUT)/study
 
 GUARANTEE_TASKS ?= 50
+GUARANTEE_PLACEMENT_TASKS ?= 20
 GUARANTEE_WORLDS ?= 1000
 guarantees: build
 	@status=0; \
 	python3 tests/guarantee/check_guarantees.py --bin $(BUILD)/bin --work $(BUILD)/guarantees/generated \
 	  --generate $(GUARANTEE_TASKS) --gen-seed 20261215 --scales 1,0.1 --worlds $(GUARANTEE_WORLDS) \
 	  --jobs $(JOBS) || status=1; \
+	python3 tests/guarantee/check_guarantees.py --bin $(BUILD)/bin --work $(BUILD)/guarantees/placement \
+	  --generate $(GUARANTEE_PLACEMENT_TASKS) --gen-seed 20270107 --declarations placement --scales 1,0.1 \
+	  --worlds $(GUARANTEE_WORLDS) --jobs $(JOBS) || status=1; \
 	python3 tests/guarantee/check_guarantees.py --bin $(BUILD)/bin --work $(BUILD)/guarantees/samples \
 	  $(foreach s,$(wildcard samples/*/task.txtpb),--task $(s)) --scales 1,0.1,0.01 --worlds $(GUARANTEE_WORLDS) \
 	  --jobs $(JOBS) || status=1; \

@@ -52,17 +52,22 @@ def configuration_line(field, c):
     return f"{field} {{ x: {fmt(c[0])} y: {fmt(c[1])} phi_deg: {fmt(c[2])} }}"
 
 
-def uncertainty_lines(eps_pr_mm, eps_phir_deg, eps_s_mm, eps_m_mm, friction, eps_f_n=0.5, eps_tau_nmm=10):
-    """The uncertainty block; friction: its fields in order, e.g. {"mu": 0.25} or {"mu_min": .., "mu_max": ..}."""
-    return ["uncertainty {",
-            f"  eps_pr_mm: {fmt(eps_pr_mm)}",
-            f"  eps_phir_deg: {fmt(eps_phir_deg)}",
-            f"  eps_s_mm: {fmt(eps_s_mm)}",
-            f"  eps_m_mm: {fmt(eps_m_mm)}",
-            "  friction { " + " ".join(f"{k}: {fmt(v)}" for k, v in friction.items()) + " }",
-            f"  eps_f_n: {fmt(eps_f_n)}",
-            f"  eps_tau_nmm: {fmt(eps_tau_nmm)}",
-            "}"]
+def uncertainty_lines(eps_pr_mm, eps_phir_deg, eps_s_mm, eps_m_mm, friction, eps_f_n=0.5, eps_tau_nmm=10,
+                      placement=None):
+    """The uncertainty block; friction: its fields in order, e.g. {"mu": 0.25} or {"mu_min": .., "mu_max": ..};
+    placement: None for the per-vertex declaration, or the placement model's fields in order, e.g.
+    {"theta_s_deg": 1, "theta_m_deg": 0.5, "sigma_s_mm": 0.05, "sigma_m_mm": 0.02}."""
+    lines = ["uncertainty {",
+             f"  eps_pr_mm: {fmt(eps_pr_mm)}",
+             f"  eps_phir_deg: {fmt(eps_phir_deg)}",
+             f"  eps_s_mm: {fmt(eps_s_mm)}",
+             f"  eps_m_mm: {fmt(eps_m_mm)}",
+             "  friction { " + " ".join(f"{k}: {fmt(v)}" for k, v in friction.items()) + " }",
+             f"  eps_f_n: {fmt(eps_f_n)}",
+             f"  eps_tau_nmm: {fmt(eps_tau_nmm)}"]
+    if placement is not None:
+        lines.append("  placement { " + " ".join(f"{k}: {fmt(v)}" for k, v in placement.items()) + " }")
+    return lines + ["}"]
 
 
 def add_generator_arguments(ap, bin_help):
