@@ -75,14 +75,13 @@ EstimateModel EstimateModelOf(const io::TaskModel& task, bool rotation) {
   // M's rotation in the gripper about its centroid moves the reference point too.
   const double grip_rotation = placement ? task.theta_m_rad : RigidRotation(task.eps_m_mm, r_m);
   const double grip_shift = 2 * std::sin(grip_rotation / 2) * geometry::Norm(centre_m);
-  const double translation = task.eps_pr_mm + task.eps_s_mm + task.eps_m_mm + grip_shift;
   double largest_static = 0;
   for (const io::PolygonModel& s : task.statics) {
     const geometry::Vec2 c = Centroid(s.ring);
     const double r = MaxDistance(s.ring, c);
     largest_static = std::max(largest_static, r);
     m.pivots.push_back(c);
-    m.translation_mm.push_back(translation);
+    m.translation_mm.push_back(task.eps_pr_mm + task.eps_s_mm + task.eps_m_mm + grip_shift);
     m.rotation_rad.push_back(!rotation ? 0 : placement ? task.theta_s_rad : RigidRotation(task.eps_s_mm, r));
   }
   m.grip_mm = task.eps_m_mm;
@@ -90,7 +89,6 @@ EstimateModel EstimateModelOf(const io::TaskModel& task, bool rotation) {
   m.phi_rad = rotation ? task.eps_phir_rad + grip_rotation : 0;
   m.static_shape_mm = placement ? task.sigma_s_mm : task.eps_s_mm;
   m.manipulated_shape_mm = placement ? task.sigma_m_mm : task.eps_m_mm;
-  m.shape_fit_rigid_share = placement || !(translation > 0) ? 1 : task.eps_pr_mm / translation;
   m.row_bound_mm = task.eps_pr_mm + io::VertexDeviationMm(task, true, largest_static) +
                    io::VertexDeviationMm(task, false, r_m) + lever_m * task.eps_phir_rad;
   return m;
@@ -181,15 +179,13 @@ bool OffsetEstimate::AddContact(const cspace::ContactDef& def, const graph::Conf
 // row the rigid parameters alone leave.
 double OffsetEstimate::Fit(bool shape, std::vector<double>* u, int* rank) const {
   std::vector<int> param;     // the parameters with a bound: index into u_
-  std::vector<double> prior;  // 1 / scale^2
-  // With shape errors the static objects' rigid parameters have priors of their share of the bounds
-  // (EstimateModel::shape_fit_rigid_share); a scale below kNegligibleBound fixes its parameter.
-  const double share = shape ? model_.shape_fit_rigid_share : 1;
+  std::vector<double> prior;  // 1 / bound^2
   for (int j = 0; j < objects(); ++j) {
-    const double translation = share * model_.translation_mm[j], rotation = share * model_.rotation_rad[j];
     for (int d = 0; d < 2; ++d)
-      if (translation >= kNegligibleBound) param.push_back(3 * j + d), prior.push_back(1 / std::pow(translation, 2));
-    if (rotation >= kNegligibleBound) param.push_back(3 * j + 2), prior.push_back(1 / std::pow(rotation, 2));
+      if (model_.translation_mm[j] > 0)
+        param.push_back(3 * j + d), prior.push_back(1 / std::pow(model_.translation_mm[j], 2));
+    if (model_.rotation_rad[j] > 0)
+      param.push_back(3 * j + 2), prior.push_back(1 / std::pow(model_.rotation_rad[j], 2));
   }
   if (model_.phi_rad > 0) param.push_back(Common()), prior.push_back(1 / std::pow(model_.phi_rad, 2));
   for (int d = 1; d <= 2; ++d)

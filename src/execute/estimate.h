@@ -74,12 +74,6 @@ struct EstimateModel {
   double static_shape_mm = 0;          // a static vertex's shape allowance (0: none)
   double manipulated_shape_mm = 0;     // a vertex of M's shape allowance (0: none)
   double row_bound_mm = 0;             // a row farther than this from its face is refused
-  // The static objects' rigid parameters' priors in the fit with shape errors, as a share of their
-  // bounds: what every contact with an object shares in every world the declaration allows. 1 under
-  // placement (each object placed rigidly); under per-vertex the sensing offset's share of the
-  // translation's bound (the rest of a row's offset is the object's rigid motion in a rigid world,
-  // its touching vertices' own in an independent one). The rigid fit keeps the whole bounds.
-  double shape_fit_rigid_share = 1;
 };
 // The model of a task's declaration (the task at the plan's uncertainty scale). rotation: estimate
 // the rotations (false: translations only, execute --translation-only).

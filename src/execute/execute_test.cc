@@ -219,39 +219,6 @@ TEST(EstimateParameters, ShapeErrorsAreNotFittedAsARigidMotion) {
   }
 }
 
-// Under the per-vertex declaration (block-in-corner: eps_pr 0.1 mm, eps_s 2 mm, eps_m 0.5 mm) only
-// the sensing offset is common to every contact in every world the declaration allows: one row
-// 0.6 mm off the floor is its touching vertices' shape errors to within that offset, and the wall is
-// not moved by it; with the priors of the whole bounds (as under placement) 0.41 mm of it is taken
-// as the object's translation. Rows that one rigid motion explains exactly and over-determine (a
-// rigid world) are still taken whole.
-TEST(EstimateParameters, PerVertexOneRowMovesOnlyItsOwnVertices) {
-  const io::TaskModel task = io::LoadTask(std::string(FMP_SOURCE_DIR) + "/samples/block-in-corner/task.txtpb");
-  ASSERT_EQ(task.deviation, io::DeviationModel::kPerVertex);
-  const EstimateModel model = EstimateModelOf(task);
-  OffsetEstimate e(model);
-  ASSERT_TRUE(e.AddContact(kFloor, {5, 0.6, 0}));
-  EXPECT_LT(std::hypot(e.x(0), e.y(0)), task.eps_pr_mm);
-  const graph::Config w = e.Apply({0, 5, 0}, 0);  // on the wall
-  EXPECT_LT(std::hypot(w.x, w.y - 5), task.eps_pr_mm);
-  EstimateModel whole = model;
-  whole.shape_fit_rigid_share = 1;
-  OffsetEstimate rigid_prior(whole);
-  ASSERT_TRUE(rigid_prior.AddContact(kFloor, {5, 0.6, 0}));
-  EXPECT_GT(rigid_prior.y(0), 0.3) << "the priors of the whole bounds";
-
-  const double dx = 0.5, dy = -0.3;
-  OffsetEstimate r(model);
-  for (auto [p, face] : {std::pair{graph::Config{-5 + dx, dy, 0}, kFloor},
-                         {graph::Config{dx, dy, 0}, kFloor},
-                         {graph::Config{5 + dx, dy, 0}, kFloor},
-                         {graph::Config{dx, 2 + dy, 0}, kWall},
-                         {graph::Config{dx, 6 + dy, 0}, kWall}})
-    ASSERT_TRUE(r.AddContact(face, p));
-  EXPECT_NEAR(r.x(0), dx, 1e-5) << "a rigid motion the rows over-determine";
-  EXPECT_NEAR(r.y(0), dy, 1e-5);
-}
-
 // Each static object has its own displacement (placements are independent): object 0 (its floor
 // and wall about the origin) moved by (0.05, 0.02) mm and object 1 (the same faces about x = 100)
 // by (-0.04, 0.06) mm; one translation for both cannot be either.
