@@ -31,6 +31,10 @@ config.substitutions.append(("%inputs", os.path.join(config.test_source_root, "I
 config.substitutions.append(("%python", config.python))
 # %scripts: the project's scripts (independent checks that share no code with the tools).
 config.substitutions.append(("%scripts", os.path.join(config.fmp_source_dir, "scripts")))
+# %guarantee: the guarantee test's scripts (tests/guarantee); %bin: the tools' directory, for the
+# scripts that take it (--bin).
+config.substitutions.append(("%guarantee", os.path.join(config.fmp_source_dir, "tests", "guarantee")))
+config.substitutions.append(("%bin", config.fmp_bin_dir))
 
 # %expect-exit CODE CMD...: runs CMD and fails unless it exits with exactly CODE (a test tells an
 # invalid input, exit 2, from an i/o error, exit 3, and from a crash).
