@@ -458,11 +458,11 @@ bool Trial::InContactDomain(const Motion& m, const graph::Config& c) const {
   if (m.tcf().expected_contacts_size() > 0 || (m.tcc().goal_contacts_size() == 0 && m.kept_contacts_size() == 0))
     return false;
   if (!NearArcEnd(m, c)) return false;
-  const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
   if (!Felt(m)) return false;
   std::vector<int> goal;
   for (const auto& w : m.tcc().goal_contacts()) goal.push_back(w.contact());
   if (goal.empty()) return true;  // a contact arc ending in free space, stopped at its real end
+  const motion::Vec3 fq{s_.measured.force[0], s_.measured.force[1], s_.measured.force[2] / f_.rho()};
   return motion::InForceDomain(f_, goal, c, fq);
 }
 

@@ -55,9 +55,8 @@ TrialBound BoundTrial(const Executor& executor) {
   double longest = -1;
   for (int i = 0; i < f.commands().motions_size(); ++i) {
     const auto& m = f.commands().motions(i);
-    // Each motion runs at most its budget (the position baseline: its steps plus the slack) plus the
-    // period that finds it spent.
-    // The motion into a contact goal: its seat budget.
+    // Each motion runs at most its budget (the motion into a contact goal its seat budget; the
+    // position baseline its steps plus the slack) plus the period that finds it spent.
     const double length = f.ArcLength(m), period = f.commands().control_period_s();
     const int plan_budget = PeriodBudget(length, m.speed_mm_s(), period);
     const bool seat = IntoContactGoal(f, i);

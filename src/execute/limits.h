@@ -1,9 +1,10 @@
 // What an execute run may take, decided before any trial starts (docs/EXECUTION.md "Budgets"): a
 // trial runs each motion for at most its period budget (kBudgetFactor times its arc's length over
 // speed and period, plus kSlackPeriods; the motion into a contact goal, seating, kSeatBudgetFactor
-// times that), so a run of N trials takes at most N times the sum of its motions' budgets; the time series of the first
-// K trials hold at most K times that many samples, in memory and in the trace. execute refuses (kDataError, naming the
-// option to change) a run beyond --max-periods or --max-trace-mb, and an option beyond its range.
+// times that), so a run of N trials takes at most N times the sum of its motions' budgets; the
+// time series of the first K trials hold at most K times that many samples, in memory and in the
+// trace. execute refuses (kDataError, naming the option to change) a run beyond --max-periods or
+// --max-trace-mb, and an option beyond its range.
 #pragma once
 
 #include <string>
